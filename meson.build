@@ -1,0 +1,82 @@
+project('apogee', 'c',
+  version : '0.1.0',
+  license : 'MIT',
+  meson_version : '>= 0.63',
+  default_options : ['c_std=c11', 'warning_level=3', 'buildtype=release',
+                     'b_ndebug=if-release'])
+
+cc = meson.get_compiler('c')
+add_project_arguments('-D_XOPEN_SOURCE=700', '-Wshadow', '-Wstrict-prototypes',
+                      '-Wmissing-prototypes', '-Wno-unused-parameter',
+                      language : 'c')
+
+m_dep       = cc.find_library('m')
+thread_dep  = dependency('threads')
+osmesa_dep  = dependency('osmesa')
+png_dep     = dependency('libpng')
+ft_dep      = dependency('freetype2')
+fc_dep      = dependency('fontconfig')
+inih_dep    = dependency('inih')
+cjson_dep   = dependency('libcjson')
+
+python = find_program('python3')
+
+# Every shader in shaders/ is a real GLSL file, embedded into the binary here.
+shader_files = files(
+  'shaders/common.vert',
+  'shaders/line.frag',
+  'shaders/marker.frag',
+  'shaders/solid.frag',
+  'shaders/composite.frag',
+  'shaders/text.frag',
+)
+shaders_c = custom_target('shaders.c',
+  input : shader_files,
+  output : 'shaders.c',
+  command : [python, files('tools/embed_shaders.py'), '@OUTPUT@', '@INPUT@'])
+
+conf = configuration_data()
+conf.set_quoted('APOGEE_VERSION', meson.project_version())
+configure_file(output : 'apogee_config.h', configuration : conf)
+
+core_src = files(
+  'src/core/err.c',
+  'src/core/vec.c',
+  'src/scene/scene.c',
+  'src/scene/suggest.c',
+  'src/model/registry.c',
+  'src/model/quantity.c',
+  'src/model/ballistic.c',
+  'src/model/simple.c',
+  'src/model/analytic.c',
+  'src/figure/dlist.c',
+  'src/figure/plot.c',
+  'src/figure/ticks.c',
+  'src/figure/layout.c',
+  'src/figure/recipe.c',
+  'src/figure/recipe_simple.c',
+  'src/figure/recipe_analytic.c',
+  'src/simplify/rdp.c',
+  'src/text/font.c',
+  'src/render/render.c',
+  'src/render/glctx_osmesa.c',
+  'src/png/png_write.c',
+  'src/output/writer.c',
+  'src/output/summary.c',
+  'src/pipeline.c',
+)
+
+inc = include_directories('src', '.')
+core_deps = [m_dep, thread_dep, osmesa_dep, png_dep, ft_dep, fc_dep, inih_dep, cjson_dep]
+
+core_lib = static_library('apogee_core', core_src, shaders_c,
+  include_directories : inc,
+  dependencies : core_deps)
+core_dep = declare_dependency(link_with : core_lib, include_directories : inc,
+  dependencies : core_deps)
+
+apogee = executable('apogee', 'src/main.c',
+  dependencies : core_dep,
+  install : true)
+
+subdir('tests')

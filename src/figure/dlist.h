@@ -1,0 +1,116 @@
+/* The display list: everything a figure draws, in image pixels.
+ *
+ * The figure stage decides where everything goes and records it here; a
+ * renderer draws the list and knows nothing of axes or data. Coordinates
+ * are pixels, origin at the top-left corner, y down; a pixel's centre is at
+ * (i + 0.5, j + 0.5). Colours are straight (not premultiplied) RGBA.
+ */
+#ifndef AP_DLIST_H
+#define AP_DLIST_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "core/vec.h"
+
+struct text_font;
+
+/* Straight RGBA, 0..1 each. */
+struct rgba {
+    float r, g, b, a;
+};
+
+struct dl_point {
+    double x, y;
+};
+
+/* An axis-aligned rectangle in pixels: [x0, x1) x [y0, y1). */
+struct dl_rect {
+    double x0, y0, x1, y1;
+};
+
+enum dl_kind {
+    DL_POLYLINE, /* a stroked open polyline: round joins and caps, optional dashes */
+    DL_MARKERS,  /* one marker shape at many points */
+    DL_FILL,     /* a filled polygon (any shape; even-odd rule), antialiased edge */
+    DL_RECT,     /* a filled axis-aligned rectangle */
+    DL_TEXT,     /* a run of text */
+};
+
+enum dl_marker {
+    DL_MARKER_CIRCLE,
+    DL_MARKER_SQUARE,
+    DL_MARKER_DIAMOND,
+    DL_MARKER_TRIANGLE,
+    DL_MARKER_STAR,
+    DL_MARKER_COUNT
+};
+
+/* One drawing command. Points are owned by the item. */
+struct dl_item {
+    enum dl_kind kind;
+    struct rgba color;      /* stroke, marker fill, fill or text colour */
+    int clipped;            /* draw only inside clip */
+    struct dl_rect clip;
+    struct dl_point *pts;   /* polyline vertices, marker centres or polygon */
+    size_t n;
+    int series;             /* index into the figure's series report, or -1 */
+    union {
+        struct {
+            double width;           /* stroke width, px */
+            double dash_on, dash_off; /* dash pattern, px; 0, 0 for solid */
+        } line;
+        struct {
+            enum dl_marker shape;
+            double radius;          /* px: circumradius of the shape */
+            struct rgba edge;       /* outline colour */
+            double edge_width;      /* px; 0 for none */
+        } marker;
+        struct dl_rect rect;
+        struct {
+            char *utf8;
+            struct text_font *font;
+            double size;            /* px */
+            int x, y;               /* start of the baseline, whole px */
+            int vertical;           /* 1: rotated 90 degrees, reading upwards */
+        } text;
+    } u;
+};
+
+/* A list of items in drawing order over a background colour. */
+struct dlist {
+    int width, height; /* px */
+    struct rgba background;
+    AP_VEC(struct dl_item) items;
+};
+
+/* An empty list for a width x height image. */
+void dl_init(struct dlist *dl, int width, int height, struct rgba background);
+
+/* Release the list and every item's points and text. */
+void dl_free(struct dlist *dl);
+
+/* Append a polyline of n points (copied); returns the item for clipping. */
+struct dl_item *dl_polyline(struct dlist *dl, const struct dl_point *pts, size_t n,
+                            struct rgba color, double width_px);
+
+/* Append n markers (centres copied). */
+struct dl_item *dl_markers(struct dlist *dl, const struct dl_point *pts, size_t n,
+                           enum dl_marker shape, double radius_px, struct rgba fill,
+                           struct rgba edge, double edge_px);
+
+/* Append a filled polygon of n vertices (copied). */
+struct dl_item *dl_fill(struct dlist *dl, const struct dl_point *pts, size_t n,
+                        struct rgba color);
+
+/* Append a filled rectangle. */
+struct dl_item *dl_rect(struct dlist *dl, struct dl_rect r, struct rgba color);
+
+/* Append a text run starting at baseline (x, y). */
+struct dl_item *dl_text(struct dlist *dl, struct text_font *font, double size_px,
+                        const char *utf8, int x, int y, int vertical, struct rgba color);
+
+/* Clip an item to r. */
+void dl_clip(struct dl_item *it, struct dl_rect r);
+
+#endif

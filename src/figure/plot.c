@@ -1,0 +1,141 @@
+/* Building a plot description. */
+#include "figure/plot.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/err.h"
+
+#define RGB(r, g, b) {(r) / 255.0f, (g) / 255.0f, (b) / 255.0f, 1.0f}
+const struct rgba palette_blue = RGB(0, 114, 178);
+const struct rgba palette_vermillion = RGB(213, 94, 0);
+const struct rgba palette_green = RGB(0, 158, 115);
+const struct rgba palette_orange = RGB(230, 159, 0);
+const struct rgba palette_sky = RGB(86, 180, 233);
+const struct rgba palette_purple = RGB(204, 121, 167);
+const struct rgba palette_yellow = RGB(240, 228, 66);
+const struct rgba palette_black = RGB(0, 0, 0);
+const struct rgba palette_grey = RGB(110, 110, 110);
+
+static char *dup_or_null(const char *s)
+{
+    return s ? ap_strdup(s) : NULL;
+}
+
+static double *dup_doubles(const double *v, size_t n)
+{
+    return memcpy(ap_malloc(n * sizeof *v), v, n * sizeof *v);
+}
+
+void plot_init(struct plot *p, const char *title)
+{
+    memset(p, 0, sizeof *p);
+    p->title = dup_or_null(title);
+    p->cols = 1;
+}
+
+void plot_free(struct plot *p)
+{
+    free(p->title);
+    free(p->note);
+    for (size_t i = 0; i < p->panels.n; i++) {
+        free(p->panels.v[i].title);
+        free(p->panels.v[i].xlabel);
+        free(p->panels.v[i].ylabel);
+    }
+    for (size_t i = 0; i < p->series.n; i++) {
+        free(p->series.v[i].name);
+        free(p->series.v[i].x);
+        free(p->series.v[i].y);
+    }
+    for (size_t i = 0; i < p->points.n; i++)
+        free(p->points.v[i].annotation);
+    for (size_t i = 0; i < p->fills.n; i++) {
+        free(p->fills.v[i].x);
+        free(p->fills.v[i].y);
+    }
+    for (size_t i = 0; i < p->legend.n; i++)
+        free(p->legend.v[i].text);
+    ap_vec_free(&p->panels);
+    ap_vec_free(&p->series);
+    ap_vec_free(&p->points);
+    ap_vec_free(&p->fills);
+    ap_vec_free(&p->legend);
+}
+
+int plot_panel(struct plot *p, const char *xlabel, const char *ylabel)
+{
+    struct plot_panel pn;
+    memset(&pn, 0, sizeof pn);
+    pn.xlabel = dup_or_null(xlabel);
+    pn.ylabel = dup_or_null(ylabel);
+    ap_vec_push(&p->panels, pn);
+    return (int)p->panels.n - 1;
+}
+
+void plot_include(struct plot *p, int panel, int axis, double v)
+{
+    struct plot_panel *pn = &p->panels.v[panel];
+    if (axis == 0 && pn->n_include_x < 4)
+        pn->include_x[pn->n_include_x++] = v;
+    else if (axis == 1 && pn->n_include_y < 4)
+        pn->include_y[pn->n_include_y++] = v;
+}
+
+static void add_legend(struct plot *p, int panel, const char *text, enum legend_kind kind,
+                       struct plot_style style)
+{
+    if (!text)
+        return;
+    struct plot_legend e = {panel, ap_strdup(text), kind, style};
+    ap_vec_push(&p->legend, e);
+}
+
+int plot_series(struct plot *p, int panel, const char *name, const double *x, const double *y,
+                size_t n, struct plot_style style, const char *legend)
+{
+    struct plot_series s = {ap_strdup(name), panel, dup_doubles(x, n), dup_doubles(y, n), n,
+                            style};
+    ap_vec_push(&p->series, s);
+    add_legend(p, panel, legend, style.width_pt > 0 ? LEGEND_LINE : LEGEND_MARKER, style);
+    return (int)p->series.n - 1;
+}
+
+void plot_point(struct plot *p, int panel, double x, double y, struct plot_style style,
+                const char *annotation, const char *legend)
+{
+    struct plot_point pt = {panel, x, y, style, dup_or_null(annotation)};
+    ap_vec_push(&p->points, pt);
+    add_legend(p, panel, legend, LEGEND_MARKER, style);
+}
+
+void plot_fill(struct plot *p, int panel, const double *x, const double *y, size_t n,
+               struct rgba color, const char *legend)
+{
+    struct plot_fill f = {panel, dup_doubles(x, n), dup_doubles(y, n), n, color};
+    ap_vec_push(&p->fills, f);
+    struct plot_style st = {.color = color};
+    add_legend(p, panel, legend, LEGEND_FILL, st);
+}
+
+struct plot_style plot_line(struct rgba color, double width_pt)
+{
+    struct plot_style s = {.color = color, .width_pt = width_pt};
+    return s;
+}
+
+struct plot_style plot_marker(struct rgba color, enum dl_marker shape, double radius_pt)
+{
+    struct plot_style s = {.color = color, .marker = 1, .shape = shape, .marker_pt = radius_pt};
+    return s;
+}
+
+void plot_format(char *buf, size_t n, double v)
+{
+    double a = fabs(v);
+    if (a < 5e-3)
+        v = 0; /* never print "-0.00" */
+    snprintf(buf, n, a < 100 ? "%.2f" : a < 1000 ? "%.1f" : "%.0f", v);
+}

@@ -1,0 +1,121 @@
+/* What a figure shows, in data units: the recipe's output, layout's input.
+ *
+ * A recipe (one a task) turns model results into a struct plot: panels with
+ * axis labels, curves, marked points, filled regions and legend entries. It
+ * decides what is shown and in which style, never where in pixels; that is
+ * layout's job. Sizes in styles are points (1/72 in), so a figure keeps its
+ * proportions at any dpi.
+ */
+#ifndef AP_PLOT_H
+#define AP_PLOT_H
+
+#include <stddef.h>
+
+#include "core/vec.h"
+#include "figure/dlist.h"
+
+/* The Okabe-Ito palette: distinguishable with every common colour-vision
+ * deficiency, and in greyscale print by lightness. */
+extern const struct rgba palette_blue, palette_vermillion, palette_green, palette_orange,
+    palette_sky, palette_purple, palette_yellow, palette_black, palette_grey;
+
+/* How a curve or point is drawn. */
+struct plot_style {
+    struct rgba color;
+    double width_pt;           /* line width; 0 for no line */
+    double dash_on_pt, dash_off_pt; /* 0, 0: solid */
+    int marker;                /* 1 to draw a marker at the point(s) */
+    enum dl_marker shape;
+    double marker_pt;          /* marker radius */
+};
+
+/* A curve: x[i], y[i] in data units. */
+struct plot_series {
+    char *name;   /* short id for summary.json, e.g. "trajectory" */
+    int panel;
+    double *x, *y; /* owned */
+    size_t n;
+    struct plot_style style;
+};
+
+/* One marked point, with optional text beside it. */
+struct plot_point {
+    int panel;
+    double x, y;
+    struct plot_style style;
+    char *annotation; /* drawn next to the point; NULL for none */
+};
+
+/* A filled region (polygon in data units). */
+struct plot_fill {
+    int panel;
+    double *x, *y;
+    size_t n;
+    struct rgba color;
+};
+
+enum legend_kind { LEGEND_LINE, LEGEND_MARKER, LEGEND_FILL };
+
+/* A legend entry: its text and a sample drawn in the entry's style. */
+struct plot_legend {
+    int panel;
+    char *text;
+    enum legend_kind kind;
+    struct plot_style style;
+};
+
+/* One set of axes. */
+struct plot_panel {
+    char *title;          /* NULL for none */
+    char *xlabel, *ylabel;
+    /* Ranges the axes must include besides the data (e.g. y = 0). */
+    double include_x[4], include_y[4];
+    int n_include_x, n_include_y;
+};
+
+/* A whole figure. */
+struct plot {
+    char *title;
+    char *note;  /* a warning shown on the figure, e.g. an unreachable target */
+    int cols;    /* panels per row */
+    AP_VEC(struct plot_panel) panels;
+    AP_VEC(struct plot_series) series;
+    AP_VEC(struct plot_point) points;
+    AP_VEC(struct plot_fill) fills;
+    AP_VEC(struct plot_legend) legend;
+};
+
+/* An empty plot with the given title (copied). */
+void plot_init(struct plot *p, const char *title);
+
+/* Release everything a plot owns. */
+void plot_free(struct plot *p);
+
+/* Add a panel with axis labels (copied); returns its index. */
+int plot_panel(struct plot *p, const char *xlabel, const char *ylabel);
+
+/* Make panel's axes include the value v on x (axis 0) or y (axis 1). */
+void plot_include(struct plot *p, int panel, int axis, double v);
+
+/* Add a curve (arrays copied); legend text may be NULL. Returns its index. */
+int plot_series(struct plot *p, int panel, const char *name, const double *x, const double *y,
+                size_t n, struct plot_style style, const char *legend);
+
+/* Add a marked point; annotation and legend may be NULL. */
+void plot_point(struct plot *p, int panel, double x, double y, struct plot_style style,
+                const char *annotation, const char *legend);
+
+/* Add a filled polygon (arrays copied); legend may be NULL. */
+void plot_fill(struct plot *p, int panel, const double *x, const double *y, size_t n,
+               struct rgba color, const char *legend);
+
+/* A solid line style. */
+struct plot_style plot_line(struct rgba color, double width_pt);
+
+/* A marker style (no line). */
+struct plot_style plot_marker(struct rgba color, enum dl_marker shape, double radius_pt);
+
+/* Format v for a legend or annotation: 2 decimals below 100, fewer above. */
+void plot_format(char *buf, size_t n, double v);
+
+#endif

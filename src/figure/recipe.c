@@ -1,0 +1,75 @@
+/* Recipe dispatch and the helpers recipes share. */
+#include "figure/recipe.h"
+
+#include <stdio.h>
+#include <string.h>
+
+#include "model/ballistic.h"
+
+typedef int (*recipe_fn)(const struct item *, struct plot *, struct quantities *,
+                         struct ap_err *);
+
+static const recipe_fn recipes[] = {
+    [1] = recipe_simple,
+    [2] = recipe_analytic,
+};
+
+int recipe_build(const struct item *it, struct plot *p, struct quantities *q,
+                 struct ap_err *err)
+{
+    int t = it->model->task;
+    if (t < 1 || (size_t)t >= sizeof recipes / sizeof *recipes || !recipes[t])
+        return ap_fail(err, "task %d has no figure recipe", t);
+    return recipes[t](it, p, q, err);
+}
+
+static const char *symbol_of(const char *key)
+{
+    if (strcmp(key, "theta") == 0)
+        return "\xCE\xB8"; /* θ */
+    if (strcmp(key, "dt") == 0)
+        return "\xCE\x94t"; /* Δt */
+    return key;
+}
+
+static const char *unit_of(const char *unit)
+{
+    if (strcmp(unit, "deg") == 0)
+        return "\xC2\xB0"; /* ° */
+    if (strcmp(unit, "m/s^2") == 0)
+        return " m/s\xC2\xB2";
+    return NULL;
+}
+
+void recipe_title(const struct item *it, const char *const *keys, char *buf, size_t n)
+{
+    if (it->title[0]) {
+        snprintf(buf, n, "%s", it->title);
+        return;
+    }
+    const struct model_desc *m = it->model;
+    size_t len = (size_t)snprintf(buf, n, "Task %d: %s", m->task, m->title);
+    buf[0] = (char)(buf[0] == 't' ? 'T' : buf[0]);
+    for (size_t i = 0; keys && keys[i] && len < n; i++) {
+        int k = model_key_index(m, keys[i]);
+        if (k < 0)
+            continue;
+        const char *u = unit_of(m->keys[k].unit);
+        char unit[32];
+        if (u)
+            snprintf(unit, sizeof unit, "%s", u);
+        else
+            snprintf(unit, sizeof unit, "%s%s", *m->keys[k].unit ? " " : "", m->keys[k].unit);
+        len += (size_t)snprintf(buf + len, n - len, "%s%s = %g%s", i ? ", " : "  \xE2\x80\x94  ",
+                                symbol_of(keys[i]), it->params.v[k].x, unit);
+    }
+}
+
+struct launch recipe_launch(const struct item *it)
+{
+    const struct model_desc *m = it->model;
+    struct launch l = {params_get(m, &it->params, "u"),
+                       deg2rad(params_get(m, &it->params, "theta")),
+                       params_get(m, &it->params, "h"), params_get(m, &it->params, "g")};
+    return l;
+}

@@ -1,0 +1,39 @@
+/* Figure recipes: one a task, from model results to a plot.
+ *
+ * A recipe runs its task's model on the item's parameters, reports the
+ * task's quantities, and describes the figure: which curves, markers and
+ * legend entries, in which style. It never decides pixels.
+ */
+#ifndef AP_RECIPE_H
+#define AP_RECIPE_H
+
+#include <stddef.h>
+
+#include "core/err.h"
+#include "figure/plot.h"
+#include "model/quantity.h"
+#include "scene/scene.h"
+
+/* Build item's plot and quantities. Returns 0, or -1 with err. */
+int recipe_build(const struct item *it, struct plot *p, struct quantities *q,
+                 struct ap_err *err);
+
+/* The recipes, one a task; each has recipe_build's contract. */
+int recipe_simple(const struct item *it, struct plot *p, struct quantities *q,
+                  struct ap_err *err);
+int recipe_analytic(const struct item *it, struct plot *p, struct quantities *q,
+                    struct ap_err *err);
+
+/* Shared by recipes: the item's title, or "Task N: title (key = value, ...)"
+ * listing the keys named in `keys` (NULL-terminated) with their units. */
+void recipe_title(const struct item *it, const char *const *keys, char *buf, size_t n);
+
+/* The launch (u, theta in radians, h, g) of an item that has those keys. */
+struct launch recipe_launch(const struct item *it);
+
+/* Line widths and marker sizes shared by every recipe, in points. */
+#define RECIPE_LINE_PT 1.9
+#define RECIPE_POINT_PT 4.2
+#define RECIPE_STEP_PT 2.3
+
+#endif

@@ -1,0 +1,189 @@
+/* apogee: projectile-motion figures from declarative scene files.
+ *
+ * main() parses the command line, validates every scene before anything is
+ * drawn (one bad scene renders nothing and exits 2), then hands the scenes
+ * to the pipeline. It is the only place that prints errors or exits.
+ */
+#include <getopt.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "apogee_config.h"
+#include "core/err.h"
+#include "model/model.h"
+#include "pipeline.h"
+#include "scene/scene.h"
+
+enum { EXIT_RENDER = 1, EXIT_USAGE = 2 };
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+        "usage: apogee [OPTIONS] SCENE...\n"
+        "\n"
+        "Render the figures of projectile-motion scene files (INI) to PNG, with a\n"
+        "summary.json of every number shown, under OUT/SCENE/.\n"
+        "\n"
+        "options:\n"
+        "  -o, --out DIR     output root (default: out)\n"
+        "  -j, --jobs N      PNG encoder threads (default: the number of CPUs)\n"
+        "      --only NAME   render only the items named NAME (repeatable)\n"
+        "      --check       parse and validate the scenes, render nothing\n"
+        "  -q, --quiet       print errors only\n"
+        "  -v, --verbose     print per-item timings and RDP statistics\n"
+        "  -h, --help        this help, with every scene key\n"
+        "  -V, --version     version\n"
+        "\n"
+        "exit status: 0 all rendered; 1 a render or I/O failure; 2 a usage or scene\n"
+        "error (then nothing is rendered).\n"
+        "\n"
+        "output: OUT/SCENE/NAME.png for [figure NAME], OUT/SCENE/summary.json;\n"
+        "SCENE is the scene file's name without its extension.\n");
+}
+
+static void help_keys(void)
+{
+    printf("\nscene file:\n"
+           "  [scene]            optional defaults for the file's items:\n"
+           "                     width, height, dpi, tolerance, font\n"
+           "  [figure NAME]      one PNG; NAME uses letters, digits, '-' and '_'\n"
+           "\n"
+           "keys of every item:\n"
+           "  task = N|NAME      the task, 1..9 or its name (required)\n"
+           "  width = 1600       image width, px (16..8192)\n"
+           "  height = 1000      image height, px (16..8192)\n"
+           "  dpi = 100          pixels per inch: text and lines are sized in points\n"
+           "  tolerance = 0.25   RDP simplification tolerance, px\n"
+           "  font = DejaVu Sans a fontconfig pattern or a font file\n"
+           "  title = TEXT       the figure title (default: task and inputs)\n");
+    size_t n;
+    const struct model_desc *const *all = model_all(&n);
+    for (size_t i = 0; i < n; i++) {
+        const struct model_desc *m = all[i];
+        printf("\ntask %d '%s': %s\n", m->task, m->name, m->title);
+        for (size_t k = 0; k < m->nkeys; k++) {
+            const struct key_spec *s = &m->keys[k];
+            char def[64];
+            if (s->kind == KEY_LIST)
+                snprintf(def, sizeof def, "%s = %s", s->name, s->def_list);
+            else
+                snprintf(def, sizeof def, "%s = %g", s->name, s->def);
+            printf("  %-18s %s%s%s%s\n", def, s->help, *s->unit ? " (" : "", s->unit,
+                   *s->unit ? ")" : "");
+        }
+    }
+    printf("\nangles are in degrees, everything else in SI units. Example:\n"
+           "  [figure trajectory]\n  task = analytic\n  u = 10\n  theta = 42\n");
+}
+
+static int parse_jobs(const char *s, int *out)
+{
+    char *end;
+    long v = strtol(s, &end, 10);
+    if (!*s || *end || v < 1 || v > 256)
+        return -1;
+    *out = (int)v;
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    enum { OPT_ONLY = 256, OPT_CHECK };
+    static const struct option longopts[] = {
+        {"out", required_argument, NULL, 'o'},  {"jobs", required_argument, NULL, 'j'},
+        {"only", required_argument, NULL, OPT_ONLY}, {"check", no_argument, NULL, OPT_CHECK},
+        {"quiet", no_argument, NULL, 'q'},      {"verbose", no_argument, NULL, 'v'},
+        {"help", no_argument, NULL, 'h'},       {"version", no_argument, NULL, 'V'},
+        {NULL, 0, NULL, 0},
+    };
+    long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
+    struct run_opts o = {.out = "out", .jobs = ncpu > 0 ? (int)ncpu : 1};
+    char **only = calloc((size_t)argc, sizeof *only);
+    int check = 0, c;
+    while ((c = getopt_long(argc, argv, "o:j:qvhV", longopts, NULL)) != -1) {
+        switch (c) {
+        case 'o': o.out = optarg; break;
+        case 'j':
+            if (parse_jobs(optarg, &o.jobs)) {
+                fprintf(stderr, "apogee: --jobs takes a whole number from 1 to 256, not '%s'\n",
+                        optarg);
+                return EXIT_USAGE;
+            }
+            break;
+        case OPT_ONLY: only[o.nonly++] = optarg; break;
+        case OPT_CHECK: check = 1; break;
+        case 'q': o.quiet = 1; break;
+        case 'v': o.verbose = 1; break;
+        case 'h': usage(stdout); help_keys(); return 0;
+        case 'V': printf("apogee %s\n", APOGEE_VERSION); return 0;
+        default: fprintf(stderr, "apogee: try 'apogee --help'\n"); return EXIT_USAGE;
+        }
+    }
+    o.only = only;
+    if (optind >= argc) {
+        usage(stderr);
+        return EXIT_USAGE;
+    }
+    if (!*o.out) {
+        fprintf(stderr, "apogee: --out needs a folder name\n");
+        return EXIT_USAGE;
+    }
+
+    size_t n = (size_t)(argc - optind);
+    struct scene *scenes = calloc(n, sizeof *scenes);
+    struct ap_diag diag = {0};
+    int bad = 0;
+    for (size_t i = 0; i < n; i++) {
+        if (scene_load(argv[optind + (int)i], &scenes[i], &diag))
+            bad = 1;
+        for (size_t j = 0; j < i && !bad; j++)
+            if (strcmp(scenes[i].stem, scenes[j].stem) == 0) {
+                ap_diag_add(&diag, "%s:0: renders into the same folder '%s/%s' as %s; "
+                            "rename one of them", scenes[i].path, o.out, scenes[i].stem,
+                            scenes[j].path);
+                bad = 1;
+            }
+        for (size_t k = 0; k < scenes[i].nitems && !bad; k++)
+            if (scenes[i].items[k].kind == ITEM_ANIMATION) {
+                ap_diag_add(&diag, "%s:%d: [animation %s]: animations are not available in "
+                            "apogee %s yet; use [figure %s]", scenes[i].path,
+                            scenes[i].items[k].line, scenes[i].items[k].name, APOGEE_VERSION,
+                            scenes[i].items[k].name);
+                bad = 1;
+            }
+    }
+    for (size_t i = 0; i < o.nonly && !bad; i++) {
+        int found = 0;
+        for (size_t s = 0; s < n; s++)
+            for (size_t k = 0; k < scenes[s].nitems; k++)
+                found |= strcmp(scenes[s].items[k].name, o.only[i]) == 0;
+        if (!found) {
+            ap_diag_add(&diag, "apogee: --only %s: no item of that name in the scenes given",
+                        o.only[i]);
+            bad = 1;
+        }
+    }
+    int status = 0;
+    if (bad) {
+        status = EXIT_USAGE;
+    } else if (!check) {
+        if (pipeline_run(scenes, n, &o, &diag))
+            status = EXIT_RENDER;
+    } else if (!o.quiet) {
+        size_t items = 0;
+        for (size_t i = 0; i < n; i++)
+            items += scenes[i].nitems;
+        printf("%zu scene%s, %zu item%s: valid\n", n, n == 1 ? "" : "s", items,
+               items == 1 ? "" : "s");
+    }
+    for (size_t i = 0; i < diag.n; i++)
+        fprintf(stderr, "%s\n", diag.msgs[i]);
+    ap_diag_free(&diag);
+    for (size_t i = 0; i < n; i++)
+        scene_free(&scenes[i]);
+    free(scenes);
+    free(only);
+    return status;
+}

@@ -1,0 +1,45 @@
+/* Closed forms of drag-free projectile motion.
+ *
+ * Written to stay accurate at the edges: theta near 0 or 90 degrees, h = 0,
+ * very large h. The flight time avoids the cancellation of
+ * (u s + sqrt(...)) when u s < 0 by using the conjugate form.
+ */
+#include "model/ballistic.h"
+
+#include <math.h>
+
+double deg2rad(double deg) { return deg * (M_PI / 180.0); }
+double rad2deg(double rad) { return rad * (180.0 / M_PI); }
+
+double ballistic_flight_time(const struct launch *l)
+{
+    double vy = l->u * sin(l->theta);
+    double root = sqrt(vy * vy + 2.0 * l->g * l->h);
+    if (vy >= 0)
+        return (vy + root) / l->g;
+    /* vy < 0: (vy + root)/g = 2h / (root - vy), no cancellation. */
+    return 2.0 * l->h / (root - vy);
+}
+
+double ballistic_range(const struct launch *l)
+{
+    return l->u * cos(l->theta) * ballistic_flight_time(l);
+}
+
+double ballistic_y_at_x(const struct launch *l, double x)
+{
+    double c = cos(l->theta);
+    return l->h + x * tan(l->theta) - l->g * x * x / (2.0 * l->u * l->u * c * c);
+}
+
+void ballistic_apogee(const struct launch *l, double *xa, double *ya)
+{
+    double s = sin(l->theta), c = cos(l->theta);
+    if (s <= 0) {
+        *xa = 0;
+        *ya = l->h;
+        return;
+    }
+    *xa = l->u * l->u * s * c / l->g;
+    *ya = l->h + l->u * l->u * s * s / (2.0 * l->g);
+}

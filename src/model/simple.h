@@ -1,0 +1,36 @@
+/* Task 1 `simple`: the fixed-step model of drag-free flight. */
+#ifndef AP_SIMPLE_H
+#define AP_SIMPLE_H
+
+#include <stddef.h>
+
+#include "core/err.h"
+#include "model/ballistic.h"
+
+/* Inputs: the launch and the time step dt (s). */
+struct simple_params {
+    struct launch launch;
+    double dt;
+};
+
+/* The stepped points (t, x, y), n = steps + 1 of them, the last on y = 0. */
+struct simple_result {
+    double *t, *x, *y;
+    size_t n;
+    size_t steps;  /* steps taken, the final partial step included */
+    double T, R;   /* flight time (s) and range (m) */
+};
+
+/* Largest number of steps a run may take; a smaller dt is refused. */
+#define SIMPLE_MAX_STEPS 10000000u
+
+/* Number of steps the run will take for these inputs. */
+double simple_step_count(const struct simple_params *p);
+
+/* Step the model from launch to landing. Returns 0, or -1 with err. */
+int simple_run(const struct simple_params *p, struct simple_result *r, struct ap_err *err);
+
+/* Release the arrays of r. */
+void simple_free(struct simple_result *r);
+
+#endif

@@ -1,0 +1,24 @@
+/* summary.json: what a run rendered, with its numbers (SPEC.md). */
+#ifndef AP_SUMMARY_H
+#define AP_SUMMARY_H
+
+#include <stddef.h>
+
+#include "core/err.h"
+#include "figure/layout.h"
+#include "model/quantity.h"
+#include "scene/scene.h"
+
+/* One rendered item, as summary.json reports it. */
+struct item_result {
+    const struct item *item;
+    struct quantities quantities;
+    struct fig_report report;
+    char *file; /* relative to the summary's folder: "NAME.png" or "NAME" */
+};
+
+/* Write dir/summary.json for scene s atomically. */
+int summary_write(const char *dir, const struct scene *s, const struct item_result *res,
+                  size_t n, struct ap_err *err);
+
+#endif

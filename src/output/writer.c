@@ -1,0 +1,115 @@
+/* A bounded queue of PNG jobs and the threads that drain it. */
+#include "output/writer.h"
+
+#include <pthread.h>
+#include <stdlib.h>
+#include <string.h>
+
+struct writer {
+    pthread_mutex_t lock;
+    pthread_cond_t not_empty, not_full;
+    struct png_job *queue;
+    size_t cap, head, count;
+    int stop;
+    int nthreads;
+    pthread_t *threads;
+    char *software;
+    struct ap_diag failures;
+};
+
+static void run_job(struct writer *w, struct png_job *j)
+{
+    struct png_meta meta = {j->dpi, w->software, j->source, j->level};
+    struct ap_err err;
+    int rc = png_write_file(j->path, j->rgb, j->width, j->height, &meta, &err);
+    free(j->rgb);
+    free(j->path);
+    free(j->source);
+    if (rc) {
+        pthread_mutex_lock(&w->lock);
+        ap_diag_add(&w->failures, "%s", err.msg);
+        pthread_mutex_unlock(&w->lock);
+    }
+}
+
+static void *worker(void *arg)
+{
+    struct writer *w = arg;
+    for (;;) {
+        pthread_mutex_lock(&w->lock);
+        while (!w->count && !w->stop)
+            pthread_cond_wait(&w->not_empty, &w->lock);
+        if (!w->count && w->stop) {
+            pthread_mutex_unlock(&w->lock);
+            return NULL;
+        }
+        struct png_job j = w->queue[w->head];
+        w->head = (w->head + 1) % w->cap;
+        w->count--;
+        pthread_cond_signal(&w->not_full);
+        pthread_mutex_unlock(&w->lock);
+        run_job(w, &j);
+    }
+}
+
+int writer_start(struct writer **out, int threads, const char *software, struct ap_err *err)
+{
+    struct writer *w = ap_calloc(1, sizeof *w);
+    pthread_mutex_init(&w->lock, NULL);
+    pthread_cond_init(&w->not_empty, NULL);
+    pthread_cond_init(&w->not_full, NULL);
+    w->software = ap_strdup(software);
+    w->cap = threads > 0 ? (size_t)threads * 2 : 1;
+    w->queue = ap_calloc(w->cap, sizeof *w->queue);
+    w->threads = ap_calloc(threads > 0 ? (size_t)threads : 1, sizeof *w->threads);
+    for (int i = 0; i < threads; i++) {
+        if (pthread_create(&w->threads[i], NULL, worker, w) != 0) {
+            ap_fail(err, "cannot start encoder thread %d", i + 1);
+            break;
+        }
+        w->nthreads++;
+    }
+    if (threads > 0 && w->nthreads == 0) {
+        writer_finish(w, NULL);
+        return -1;
+    }
+    *out = w;
+    return 0;
+}
+
+void writer_submit(struct writer *w, struct png_job job)
+{
+    if (w->nthreads == 0) {
+        run_job(w, &job);
+        return;
+    }
+    pthread_mutex_lock(&w->lock);
+    while (w->count == w->cap)
+        pthread_cond_wait(&w->not_full, &w->lock);
+    w->queue[(w->head + w->count) % w->cap] = job;
+    w->count++;
+    pthread_cond_signal(&w->not_empty);
+    pthread_mutex_unlock(&w->lock);
+}
+
+int writer_finish(struct writer *w, struct ap_diag *diag)
+{
+    pthread_mutex_lock(&w->lock);
+    w->stop = 1;
+    pthread_cond_broadcast(&w->not_empty);
+    pthread_mutex_unlock(&w->lock);
+    for (int i = 0; i < w->nthreads; i++)
+        pthread_join(w->threads[i], NULL);
+    int failed = (int)w->failures.n;
+    for (size_t i = 0; diag && i < w->failures.n; i++)
+        ap_diag_add(diag, "%s", w->failures.msgs[i]);
+    ap_diag_free(&w->failures);
+    pthread_mutex_destroy(&w->lock);
+    pthread_cond_destroy(&w->not_empty);
+    pthread_cond_destroy(&w->not_full);
+    free(w->queue);
+    free(w->threads);
+    free(w->software);
+    free(w);
+    return failed;
+}

@@ -1,0 +1,36 @@
+/* PNG encoding on worker threads.
+ *
+ * The GL thread renders; encoding, the slow part, runs on a pool of workers
+ * fed through a bounded queue, so memory stays flat however many images a
+ * run makes: when the queue is full, the renderer waits for a free slot.
+ */
+#ifndef AP_WRITER_H
+#define AP_WRITER_H
+
+#include "core/err.h"
+#include "png/png_write.h"
+
+struct writer;
+
+/* One image to write; the writer takes ownership of rgb (malloc'd). */
+struct png_job {
+    char *path;
+    unsigned char *rgb;
+    int width, height;
+    double dpi;
+    char *source;
+    int level;
+};
+
+/* Start a pool of `threads` workers (0: encode in writer_submit itself). */
+int writer_start(struct writer **out, int threads, const char *software, struct ap_err *err);
+
+/* Queue a job, waiting while the queue is full. The job's strings and
+ * pixels now belong to the writer. */
+void writer_submit(struct writer *w, struct png_job job);
+
+/* Wait for every queued job, stop the workers, append every failure to
+ * diag and free the writer. Returns the number of failed jobs. */
+int writer_finish(struct writer *w, struct ap_diag *diag);
+
+#endif

@@ -1,0 +1,32 @@
+/* The batch pipeline: validated scenes in, PNGs and summary.json out.
+ *
+ *   scene -> recipe (model + plot) -> layout -> simplify -> render -> png
+ *
+ * One renderer (one GL context) serves the whole run on the calling
+ * thread; PNG encoding runs on `jobs` worker threads.
+ */
+#ifndef AP_PIPELINE_H
+#define AP_PIPELINE_H
+
+#include <stddef.h>
+
+#include "core/err.h"
+#include "scene/scene.h"
+
+struct run_opts {
+    const char *out;      /* output root */
+    int jobs;             /* encoder threads */
+    char *const *only;    /* render only items with these names (nonly > 0) */
+    size_t nonly;
+    int quiet, verbose;
+};
+
+/* Whether item `name` is selected by opts' --only list. */
+int pipeline_selected(const struct run_opts *o, const char *name);
+
+/* Render every selected item of the scenes. Errors are appended to diag;
+ * returns 0 when everything was written, -1 otherwise. */
+int pipeline_run(const struct scene *scenes, size_t n, const struct run_opts *o,
+                 struct ap_diag *diag);
+
+#endif

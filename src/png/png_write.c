@@ -1,0 +1,108 @@
+/* PNG encoding with libpng, written atomically.
+ *
+ * libpng reports errors through longjmp; the setjmp lives in one small
+ * function so no local state is live across it. The temporary file is a
+ * hidden name in the target's folder (same file system, so rename is
+ * atomic) and carries the process id and a counter, so parallel writers
+ * never collide.
+ */
+#include "png/png_write.h"
+
+#include <errno.h>
+#include <math.h>
+#include <png.h>
+#include <stdatomic.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+struct png_err_ctx {
+    char msg[256];
+};
+
+static void on_error(png_structp png, png_const_charp msg)
+{
+    struct png_err_ctx *e = png_get_error_ptr(png);
+    snprintf(e->msg, sizeof e->msg, "%s", msg);
+    png_longjmp(png, 1);
+}
+
+static void on_warning(png_structp png, png_const_charp msg)
+{
+    (void)png;
+    (void)msg;
+}
+
+static int encode(FILE *f, const unsigned char *rgb, int w, int h, const struct png_meta *m,
+                  struct png_err_ctx *e)
+{
+    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, e, on_error, on_warning);
+    if (!png)
+        return -1;
+    png_infop info = png_create_info_struct(png);
+    png_bytep *rows = malloc((size_t)h * sizeof *rows);
+    if (!info || !rows) {
+        free(rows);
+        png_destroy_write_struct(&png, info ? &info : NULL);
+        snprintf(e->msg, sizeof e->msg, "out of memory");
+        return -1;
+    }
+    if (setjmp(png_jmpbuf(png))) {
+        png_destroy_write_struct(&png, &info);
+        free(rows);
+        return -1;
+    }
+    png_init_io(png, f);
+    png_set_IHDR(png, info, (png_uint_32)w, (png_uint_32)h, 8, PNG_COLOR_TYPE_RGB,
+                 PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_uint_32 ppm = (png_uint_32)lround(m->dpi / 0.0254);
+    png_set_pHYs(png, info, ppm, ppm, PNG_RESOLUTION_METER);
+    png_text text[2];
+    memset(text, 0, sizeof text);
+    text[0].compression = PNG_TEXT_COMPRESSION_NONE;
+    text[0].key = (png_charp) "Software";
+    text[0].text = (png_charp)m->software;
+    text[1].compression = PNG_TEXT_COMPRESSION_NONE;
+    text[1].key = (png_charp) "Source";
+    text[1].text = (png_charp)m->source;
+    png_set_text(png, info, text, 2);
+    png_set_compression_level(png, m->level);
+    png_set_filter(png, 0, PNG_FILTER_UP);
+    for (int y = 0; y < h; y++)
+        rows[y] = (png_bytep)(rgb + (size_t)y * (size_t)w * 3);
+    png_set_rows(png, info, rows);
+    png_write_png(png, info, PNG_TRANSFORM_IDENTITY, NULL);
+    png_destroy_write_struct(&png, &info);
+    free(rows);
+    return 0;
+}
+
+int png_write_file(const char *path, const unsigned char *rgb, int w, int h,
+                   const struct png_meta *meta, struct ap_err *err)
+{
+    static atomic_uint counter;
+    char tmp[4096];
+    const char *slash = strrchr(path, '/');
+    int dirlen = slash ? (int)(slash - path + 1) : 0;
+    snprintf(tmp, sizeof tmp, "%.*s.%s.tmp-%ld-%u", dirlen, path, slash ? slash + 1 : path,
+             (long)getpid(), atomic_fetch_add(&counter, 1));
+    FILE *f = fopen(tmp, "wb");
+    if (!f)
+        return ap_fail(err, "%s: cannot create: %s", path, strerror(errno));
+    struct png_err_ctx e = {""};
+    int rc = encode(f, rgb, w, h, meta, &e);
+    if (fclose(f) != 0 && rc == 0) {
+        snprintf(e.msg, sizeof e.msg, "%s", strerror(errno));
+        rc = -1;
+    }
+    if (rc == 0 && rename(tmp, path) != 0) {
+        snprintf(e.msg, sizeof e.msg, "cannot rename into place: %s", strerror(errno));
+        rc = -1;
+    }
+    if (rc) {
+        unlink(tmp);
+        return ap_fail(err, "%s: %s", path, e.msg[0] ? e.msg : "PNG encoding failed");
+    }
+    return 0;
+}

@@ -1,0 +1,25 @@
+/* The OpenGL context, behind the smallest interface that works.
+ *
+ * The renderer draws into its own framebuffer objects and reads pixels
+ * back, so all it needs from a platform is an OpenGL 3.3 core context made
+ * current on the calling thread. Mesa 25.1 removed OSMesa; when a
+ * distribution drops it, an EGL surfaceless backend is one new file that
+ * implements these three functions.
+ */
+#ifndef AP_GLCTX_H
+#define AP_GLCTX_H
+
+#include "core/err.h"
+
+struct glctx;
+
+/* Create a GL 3.3 core context and make it current on this thread. */
+int glctx_create(struct glctx **out, struct ap_err *err);
+
+/* Release the context (current on this thread). */
+void glctx_destroy(struct glctx *ctx);
+
+/* One line naming the backend and GL renderer, for --verbose. */
+const char *glctx_describe(const struct glctx *ctx);
+
+#endif

@@ -1,0 +1,618 @@
+/* Drawing a display list with OpenGL 3.3 core.
+ *
+ * Antialiasing is analytic, not multisampled: llvmpipe's 4x MSAA gives only
+ * five coverage levels, while a fragment shader that knows its distance to
+ * the ideal shape gives the exact box-filtered coverage. Strokes and fills
+ * go through a one-channel coverage buffer first (segments MAX-blended, so
+ * overlapping joins do not darken, and translucent curves stay even), then
+ * one composite pass paints their colour through it. Markers and glyphs do
+ * not self-overlap and are drawn straight into the image.
+ *
+ * Blending is premultiplied (ONE, ONE_MINUS_SRC_ALPHA) throughout, over an
+ * opaque background.
+ */
+#include "render/render.h"
+
+#define GL_GLEXT_PROTOTYPES 1
+#include <GL/gl.h>
+#include <GL/glext.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/vec.h"
+#include "render/glctx.h"
+#include "text/font.h"
+
+extern const char apogee_shader_common_vert[], apogee_shader_line_frag[],
+    apogee_shader_marker_frag[], apogee_shader_solid_frag[], apogee_shader_composite_frag[],
+    apogee_shader_text_frag[];
+
+#define ATLAS_SIZE 2048
+#define ATLAS_SLOTS 8192 /* hash slots for cached glyphs; a power of two */
+
+struct vtx {
+    float x, y;
+    float d0[4], d1[4];
+};
+
+struct program {
+    GLuint id;
+    GLint u_size, u_color, u_edge, u_mode, u_tex;
+};
+
+struct glyph_slot {
+    const struct text_font *font;
+    long size_key;
+    unsigned index;
+    int used;
+    int ax, ay, w, h, left, top; /* atlas position and bitmap metrics */
+};
+
+struct renderer {
+    struct glctx *ctx;
+    struct program line, marker, solid, composite, text;
+    GLuint vao, vbo;
+    GLuint fbo, color_rb;               /* the image */
+    GLuint cov_fbo, cov_tex, cov_depth; /* coverage buffer + stencil */
+    GLuint atlas;
+    int width, height;                  /* current target size */
+    struct glyph_slot *slots;
+    int shelf_x, shelf_y, shelf_h;      /* atlas packing cursor */
+    unsigned atlas_generation;          /* bumped whenever the atlas is emptied */
+    AP_VEC(struct vtx) verts;
+};
+
+/* ---- setup ---- */
+
+static GLuint compile(GLenum type, const char *src, const char *name, struct ap_err *err)
+{
+    GLuint s = glCreateShader(type);
+    glShaderSource(s, 1, &src, NULL);
+    glCompileShader(s);
+    GLint ok;
+    glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+    if (!ok) {
+        char log[1024];
+        glGetShaderInfoLog(s, sizeof log, NULL, log);
+        ap_fail(err, "shader %s does not compile: %s", name, log);
+        glDeleteShader(s);
+        return 0;
+    }
+    return s;
+}
+
+static int link_program(struct program *p, const char *frag, const char *name,
+                        struct ap_err *err)
+{
+    GLuint vs = compile(GL_VERTEX_SHADER, apogee_shader_common_vert, "common.vert", err);
+    if (!vs)
+        return -1;
+    GLuint fs = compile(GL_FRAGMENT_SHADER, frag, name, err);
+    if (!fs)
+        return -1;
+    p->id = glCreateProgram();
+    glAttachShader(p->id, vs);
+    glAttachShader(p->id, fs);
+    glLinkProgram(p->id);
+    glDeleteShader(vs);
+    glDeleteShader(fs);
+    GLint ok;
+    glGetProgramiv(p->id, GL_LINK_STATUS, &ok);
+    if (!ok) {
+        char log[1024];
+        glGetProgramInfoLog(p->id, sizeof log, NULL, log);
+        return ap_fail(err, "shader program %s does not link: %s", name, log);
+    }
+    p->u_size = glGetUniformLocation(p->id, "u_size");
+    p->u_color = glGetUniformLocation(p->id, "u_color");
+    p->u_edge = glGetUniformLocation(p->id, "u_edge");
+    p->u_mode = glGetUniformLocation(p->id, "u_mode");
+    p->u_tex = glGetUniformLocation(p->id, glGetUniformLocation(p->id, "u_atlas") >= 0
+                                               ? "u_atlas" : "u_coverage");
+    return 0;
+}
+
+int render_create(struct renderer **out, struct ap_err *err)
+{
+    struct renderer *r = ap_calloc(1, sizeof *r);
+    if (glctx_create(&r->ctx, err)) {
+        free(r);
+        return -1;
+    }
+    if (link_program(&r->line, apogee_shader_line_frag, "line.frag", err) ||
+        link_program(&r->marker, apogee_shader_marker_frag, "marker.frag", err) ||
+        link_program(&r->solid, apogee_shader_solid_frag, "solid.frag", err) ||
+        link_program(&r->composite, apogee_shader_composite_frag, "composite.frag", err) ||
+        link_program(&r->text, apogee_shader_text_frag, "text.frag", err)) {
+        render_destroy(r);
+        return -1;
+    }
+    glGenVertexArrays(1, &r->vao);
+    glBindVertexArray(r->vao);
+    glGenBuffers(1, &r->vbo);
+    glBindBuffer(GL_ARRAY_BUFFER, r->vbo);
+    glEnableVertexAttribArray(0);
+    glEnableVertexAttribArray(1);
+    glEnableVertexAttribArray(2);
+    glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, sizeof(struct vtx), (void *)0);
+    glVertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, sizeof(struct vtx),
+                          (void *)offsetof(struct vtx, d0));
+    glVertexAttribPointer(2, 4, GL_FLOAT, GL_FALSE, sizeof(struct vtx),
+                          (void *)offsetof(struct vtx, d1));
+
+    glGenTextures(1, &r->atlas);
+    glBindTexture(GL_TEXTURE_2D, r->atlas);
+    glTexStorage2D(GL_TEXTURE_2D, 1, GL_R8, ATLAS_SIZE, ATLAS_SIZE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    r->slots = ap_calloc(ATLAS_SLOTS, sizeof *r->slots);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    if (glGetError() != GL_NO_ERROR) {
+        render_destroy(r);
+        return ap_fail(err, "OpenGL setup failed");
+    }
+    *out = r;
+    return 0;
+}
+
+static void free_targets(struct renderer *r)
+{
+    if (!r->fbo)
+        return;
+    glDeleteFramebuffers(1, &r->fbo);
+    glDeleteFramebuffers(1, &r->cov_fbo);
+    glDeleteRenderbuffers(1, &r->color_rb);
+    glDeleteRenderbuffers(1, &r->cov_depth);
+    glDeleteTextures(1, &r->cov_tex);
+    r->fbo = 0;
+}
+
+void render_destroy(struct renderer *r)
+{
+    if (!r)
+        return;
+    free_targets(r);
+    ap_vec_free(&r->verts);
+    free(r->slots);
+    glctx_destroy(r->ctx);
+    free(r);
+}
+
+const char *render_describe(const struct renderer *r)
+{
+    return glctx_describe(r->ctx);
+}
+
+static int ensure_targets(struct renderer *r, int w, int h, struct ap_err *err)
+{
+    if (r->fbo && r->width == w && r->height == h)
+        return 0;
+    free_targets(r);
+    glGenFramebuffers(1, &r->fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, r->fbo);
+    glGenRenderbuffers(1, &r->color_rb);
+    glBindRenderbuffer(GL_RENDERBUFFER, r->color_rb);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
+                              r->color_rb);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+        return ap_fail(err, "OpenGL cannot make a %dx%d image target", w, h);
+
+    glGenFramebuffers(1, &r->cov_fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, r->cov_fbo);
+    glGenTextures(1, &r->cov_tex);
+    glBindTexture(GL_TEXTURE_2D, r->cov_tex);
+    glTexStorage2D(GL_TEXTURE_2D, 1, GL_R8, w, h);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, r->cov_tex, 0);
+    glGenRenderbuffers(1, &r->cov_depth);
+    glBindRenderbuffer(GL_RENDERBUFFER, r->cov_depth);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH24_STENCIL8, w, h);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER,
+                              r->cov_depth);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+        return ap_fail(err, "OpenGL cannot make a %dx%d coverage buffer", w, h);
+    r->width = w;
+    r->height = h;
+    return 0;
+}
+
+/* ---- geometry ---- */
+
+static void push_vtx(struct renderer *r, double x, double y, const float d0[4],
+                     const float d1[4])
+{
+    struct vtx v = {(float)x, (float)y, {d0[0], d0[1], d0[2], d0[3]},
+                    {d1[0], d1[1], d1[2], d1[3]}};
+    ap_vec_push(&r->verts, v);
+}
+
+/* Two triangles covering the rectangle [x0, x1] x [y0, y1]. */
+static void push_rect(struct renderer *r, double x0, double y0, double x1, double y1,
+                      const float d0[4], const float d1[4])
+{
+    push_vtx(r, x0, y0, d0, d1);
+    push_vtx(r, x1, y0, d0, d1);
+    push_vtx(r, x1, y1, d0, d1);
+    push_vtx(r, x0, y0, d0, d1);
+    push_vtx(r, x1, y1, d0, d1);
+    push_vtx(r, x0, y1, d0, d1);
+}
+
+/* An oriented quad around segment a-b, extended by `pad` px on every side. */
+static void push_segment(struct renderer *r, struct dl_point a, struct dl_point b, double pad,
+                         const float d1[4])
+{
+    double dx = b.x - a.x, dy = b.y - a.y, len = sqrt(dx * dx + dy * dy);
+    double ux = len > 0 ? dx / len : 1, uy = len > 0 ? dy / len : 0;
+    double nx = -uy * pad, ny = ux * pad;
+    ux *= pad;
+    uy *= pad;
+    float d0[4] = {(float)a.x, (float)a.y, (float)b.x, (float)b.y};
+    struct dl_point p0 = {a.x - ux + nx, a.y - uy + ny}, p1 = {b.x + ux + nx, b.y + uy + ny};
+    struct dl_point p2 = {b.x + ux - nx, b.y + uy - ny}, p3 = {a.x - ux - nx, a.y - uy - ny};
+    push_vtx(r, p0.x, p0.y, d0, d1);
+    push_vtx(r, p1.x, p1.y, d0, d1);
+    push_vtx(r, p2.x, p2.y, d0, d1);
+    push_vtx(r, p0.x, p0.y, d0, d1);
+    push_vtx(r, p2.x, p2.y, d0, d1);
+    push_vtx(r, p3.x, p3.y, d0, d1);
+}
+
+static void draw(struct renderer *r, GLenum mode)
+{
+    if (!r->verts.n)
+        return;
+    glBufferData(GL_ARRAY_BUFFER, (GLsizeiptr)(r->verts.n * sizeof *r->verts.v), r->verts.v,
+                 GL_STREAM_DRAW);
+    glDrawArrays(mode, 0, (GLsizei)r->verts.n);
+    r->verts.n = 0;
+}
+
+static void use(struct renderer *r, const struct program *p, struct rgba color)
+{
+    glUseProgram(p->id);
+    glUniform2f(p->u_size, (float)r->width, (float)r->height);
+    if (p->u_color >= 0)
+        glUniform4f(p->u_color, color.r, color.g, color.b, color.a);
+}
+
+/* ---- clipping ---- */
+
+struct irect {
+    int x0, y0, x1, y1; /* image pixels, y down, half-open */
+};
+
+static struct irect bounds_of(const struct dl_point *pts, size_t n, double pad, int w, int h)
+{
+    double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+    for (size_t i = 0; i < n; i++) {
+        x0 = fmin(x0, pts[i].x);
+        y0 = fmin(y0, pts[i].y);
+        x1 = fmax(x1, pts[i].x);
+        y1 = fmax(y1, pts[i].y);
+    }
+    struct irect b = {(int)floor(fmax(x0 - pad, 0)), (int)floor(fmax(y0 - pad, 0)),
+                      (int)ceil(fmin(x1 + pad, w)), (int)ceil(fmin(y1 + pad, h))};
+    return b;
+}
+
+static struct irect clip_to(struct irect b, const struct dl_item *it)
+{
+    if (!it->clipped)
+        return b;
+    int cx0 = (int)floor(it->clip.x0), cy0 = (int)floor(it->clip.y0);
+    int cx1 = (int)ceil(it->clip.x1), cy1 = (int)ceil(it->clip.y1);
+    if (b.x0 < cx0) b.x0 = cx0;
+    if (b.y0 < cy0) b.y0 = cy0;
+    if (b.x1 > cx1) b.x1 = cx1;
+    if (b.y1 > cy1) b.y1 = cy1;
+    return b;
+}
+
+/* Scissor to b (image coordinates); returns 0 when b is empty. */
+static int scissor(struct renderer *r, struct irect b)
+{
+    if (b.x1 <= b.x0 || b.y1 <= b.y0)
+        return 0;
+    glScissor(b.x0, r->height - b.y1, b.x1 - b.x0, b.y1 - b.y0);
+    return 1;
+}
+
+/* ---- strokes and fills through the coverage buffer ---- */
+
+static void begin_coverage(struct renderer *r)
+{
+    glBindFramebuffer(GL_FRAMEBUFFER, r->cov_fbo);
+    glClearColor(0, 0, 0, 0);
+    glClearStencil(0);
+    glClear(GL_COLOR_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+    glBlendEquation(GL_MAX);
+    glBlendFunc(GL_ONE, GL_ONE);
+}
+
+static void composite(struct renderer *r, struct irect b, struct rgba color)
+{
+    glBindFramebuffer(GL_FRAMEBUFFER, r->fbo);
+    glBlendEquation(GL_FUNC_ADD);
+    glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    use(r, &r->composite, color);
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, r->cov_tex);
+    glUniform1i(r->composite.u_tex, 0);
+    static const float z[4] = {0, 0, 0, 0};
+    push_rect(r, b.x0, b.y0, b.x1, b.y1, z, z);
+    draw(r, GL_TRIANGLES);
+}
+
+static void stroke_segments(struct renderer *r, const struct dl_point *pts, size_t n,
+                            double half_width, double on, double off, int mode, int closed)
+{
+    double pad = half_width + 1.5;
+    double s = 0;
+    size_t segs = closed ? n : n - 1;
+    for (size_t i = 0; i < segs; i++) {
+        struct dl_point a = pts[i], b = pts[(i + 1) % n];
+        float d1[4] = {(float)half_width, (float)s, (float)on, (float)off};
+        push_segment(r, a, b, pad, d1);
+        s += hypot(b.x - a.x, b.y - a.y);
+    }
+    glUniform1i(r->line.u_mode, mode);
+    draw(r, GL_TRIANGLES);
+}
+
+static void draw_polyline(struct renderer *r, const struct dl_item *it)
+{
+    if (it->n < 2)
+        return;
+    double hw = it->u.line.width / 2;
+    struct irect b = clip_to(bounds_of(it->pts, it->n, hw + 2, r->width, r->height), it);
+    if (!scissor(r, b))
+        return;
+    begin_coverage(r);
+    use(r, &r->line, it->color);
+    stroke_segments(r, it->pts, it->n, hw, it->u.line.dash_on, it->u.line.dash_off, 0, 0);
+    composite(r, b, it->color);
+}
+
+static void draw_fill(struct renderer *r, const struct dl_item *it)
+{
+    if (it->n < 3)
+        return;
+    struct irect b = clip_to(bounds_of(it->pts, it->n, 2, r->width, r->height), it);
+    if (!scissor(r, b))
+        return;
+    begin_coverage(r);
+    /* Even-odd stencil: every pixel covered an odd number of times by the
+     * fan is inside. */
+    glEnable(GL_STENCIL_TEST);
+    glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+    glStencilFunc(GL_ALWAYS, 0, 0xFF);
+    glStencilOp(GL_KEEP, GL_KEEP, GL_INVERT);
+    use(r, &r->solid, (struct rgba){1, 1, 1, 1});
+    static const float z[4] = {0, 0, 0, 0};
+    for (size_t i = 0; i < it->n; i++)
+        push_vtx(r, it->pts[i].x, it->pts[i].y, z, z);
+    draw(r, GL_TRIANGLE_FAN);
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    glStencilFunc(GL_NOTEQUAL, 0, 0xFF);
+    glStencilOp(GL_ZERO, GL_ZERO, GL_ZERO);
+    push_rect(r, b.x0, b.y0, b.x1, b.y1, z, z);
+    draw(r, GL_TRIANGLES);
+    glDisable(GL_STENCIL_TEST);
+    /* Antialias the outline: pixels just outside get their partial cover. */
+    use(r, &r->line, it->color);
+    stroke_segments(r, it->pts, it->n, 0, 0, 0, 1, 1);
+    composite(r, b, it->color);
+}
+
+/* ---- markers, rectangles ---- */
+
+static void draw_markers(struct renderer *r, const struct dl_item *it)
+{
+    double rad = it->u.marker.radius, ew = it->u.marker.edge_width;
+    double pad = rad * 1.3 + ew + 1.5;
+    struct irect b = {0, 0, r->width, r->height};
+    if (!scissor(r, clip_to(b, it)))
+        return;
+    use(r, &r->marker, it->color);
+    struct rgba e = it->u.marker.edge;
+    glUniform4f(r->marker.u_edge, e.r, e.g, e.b, e.a);
+    for (size_t i = 0; i < it->n; i++) {
+        struct dl_point c = it->pts[i];
+        float d0[4] = {(float)c.x, (float)c.y, (float)rad, (float)it->u.marker.shape};
+        float d1[4] = {(float)ew, 0, 0, 0};
+        push_rect(r, c.x - pad, c.y - pad, c.x + pad, c.y + pad, d0, d1);
+    }
+    draw(r, GL_TRIANGLES);
+}
+
+static void draw_rect(struct renderer *r, const struct dl_item *it)
+{
+    struct irect b = {0, 0, r->width, r->height};
+    if (!scissor(r, clip_to(b, it)))
+        return;
+    use(r, &r->solid, it->color);
+    static const float z[4] = {0, 0, 0, 0};
+    push_rect(r, it->u.rect.x0, it->u.rect.y0, it->u.rect.x1, it->u.rect.y1, z, z);
+    draw(r, GL_TRIANGLES);
+}
+
+/* ---- text ---- */
+
+static void atlas_reset(struct renderer *r)
+{
+    memset(r->slots, 0, ATLAS_SLOTS * sizeof *r->slots);
+    r->shelf_x = r->shelf_y = r->shelf_h = 0;
+    r->atlas_generation++;
+}
+
+static size_t slot_hash(const struct text_font *f, long size_key, unsigned index)
+{
+    uint64_t h = (uint64_t)(uintptr_t)f * 0x9E3779B97F4A7C15ull;
+    h ^= (uint64_t)size_key * 0xC2B2AE3D27D4EB4Full;
+    h ^= (uint64_t)index * 0x165667B19E3779F9ull;
+    h ^= h >> 29;
+    return (size_t)h & (ATLAS_SLOTS - 1);
+}
+
+/* The atlas entry of a glyph, rasterising and uploading it on first use. */
+static const struct glyph_slot *glyph(struct renderer *r, struct text_font *f, double size,
+                                      unsigned index)
+{
+    long key = text_size_key(size);
+    for (int attempt = 0; attempt < 2; attempt++) {
+        size_t h = slot_hash(f, key, index), probes = 0;
+        while (r->slots[h].used && probes < ATLAS_SLOTS / 2) {
+            struct glyph_slot *s = &r->slots[h];
+            if (s->font == f && s->size_key == key && s->index == index)
+                return s;
+            h = (h + 1) & (ATLAS_SLOTS - 1);
+            probes++;
+        }
+        struct text_bitmap bm;
+        if (text_glyph_bitmap(f, size, index, &bm))
+            return NULL;
+        if (r->shelf_x + bm.width + 1 > ATLAS_SIZE) {
+            r->shelf_x = 0;
+            r->shelf_y += r->shelf_h + 1;
+            r->shelf_h = 0;
+        }
+        if (probes >= ATLAS_SLOTS / 2 || r->shelf_y + bm.rows + 1 > ATLAS_SIZE ||
+            bm.width + 1 > ATLAS_SIZE) {
+            atlas_reset(r); /* full: start over (earlier draws keep their texels) */
+            continue;
+        }
+        struct glyph_slot *s = &r->slots[h];
+        *s = (struct glyph_slot){f, key, index, 1, r->shelf_x, r->shelf_y, bm.width, bm.rows,
+                                 bm.left, bm.top};
+        if (bm.width > 0 && bm.rows > 0) {
+            glBindTexture(GL_TEXTURE_2D, r->atlas);
+            glPixelStorei(GL_UNPACK_ROW_LENGTH, bm.pitch);
+            glTexSubImage2D(GL_TEXTURE_2D, 0, s->ax, s->ay, bm.width, bm.rows, GL_RED,
+                            GL_UNSIGNED_BYTE, bm.buffer);
+            glPixelStorei(GL_UNPACK_ROW_LENGTH, 0);
+        }
+        r->shelf_x += bm.width + 1;
+        if (bm.rows > r->shelf_h)
+            r->shelf_h = bm.rows;
+        return s;
+    }
+    return NULL;
+}
+
+static void draw_text(struct renderer *r, const struct dl_item *it)
+{
+    struct irect b = {0, 0, r->width, r->height};
+    if (!scissor(r, clip_to(b, it)))
+        return;
+    struct text_run run;
+    text_shape(it->u.text.font, it->u.text.size, it->u.text.utf8, &run);
+    /* Rasterise first: uploading may reset the atlas, which must not happen
+     * between queuing a glyph's quad and drawing it. */
+    const struct glyph_slot **gs = ap_malloc((run.n ? run.n : 1) * sizeof *gs);
+    for (int attempt = 0; attempt < 2; attempt++) {
+        unsigned gen = r->atlas_generation;
+        for (size_t i = 0; i < run.n; i++)
+            gs[i] = glyph(r, it->u.text.font, it->u.text.size, run.glyphs[i].index);
+        if (gen == r->atlas_generation)
+            break;
+    }
+    use(r, &r->text, it->color);
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, r->atlas);
+    glUniform1i(r->text.u_tex, 0);
+    static const float z[4] = {0, 0, 0, 0};
+    int ox = it->u.text.x, oy = it->u.text.y;
+    for (size_t i = 0; i < run.n; i++) {
+        const struct glyph_slot *g = gs[i];
+        if (!g || g->w == 0 || g->h == 0)
+            continue;
+        int u0 = run.glyphs[i].x + g->left, v0 = -g->top; /* bitmap corner, layout space */
+        float t00[4] = {(float)g->ax, (float)g->ay, 0, 0};
+        float t10[4] = {(float)(g->ax + g->w), (float)g->ay, 0, 0};
+        float t01[4] = {(float)g->ax, (float)(g->ay + g->h), 0, 0};
+        float t11[4] = {(float)(g->ax + g->w), (float)(g->ay + g->h), 0, 0};
+        if (!it->u.text.vertical) {
+            double x0 = ox + u0, y0 = oy + v0, x1 = x0 + g->w, y1 = y0 + g->h;
+            push_vtx(r, x0, y0, t00, z);
+            push_vtx(r, x1, y0, t10, z);
+            push_vtx(r, x1, y1, t11, z);
+            push_vtx(r, x0, y0, t00, z);
+            push_vtx(r, x1, y1, t11, z);
+            push_vtx(r, x0, y1, t01, z);
+        } else {
+            /* Rotated a quarter turn to read upwards: layout (u, v) goes to
+             * image (ox + v, oy - u). */
+            double xa = ox + v0, xb = xa + g->h; /* bitmap rows run along +x */
+            double ya = oy - u0, yb = ya - g->w; /* bitmap columns run along -y */
+            push_vtx(r, xa, ya, t00, z);
+            push_vtx(r, xb, ya, t01, z);
+            push_vtx(r, xb, yb, t11, z);
+            push_vtx(r, xa, ya, t00, z);
+            push_vtx(r, xb, yb, t11, z);
+            push_vtx(r, xa, yb, t10, z);
+        }
+    }
+    draw(r, GL_TRIANGLES);
+    free(gs);
+    text_run_free(&run);
+}
+
+/* ---- a whole list ---- */
+
+int render_dlist(struct renderer *r, const struct dlist *dl, unsigned char *rgb,
+                 struct ap_err *err)
+{
+    if (ensure_targets(r, dl->width, dl->height, err))
+        return -1;
+    glBindFramebuffer(GL_FRAMEBUFFER, r->fbo);
+    glViewport(0, 0, dl->width, dl->height);
+    glDisable(GL_SCISSOR_TEST);
+    struct rgba bg = dl->background;
+    glClearColor(bg.r, bg.g, bg.b, 1);
+    glClear(GL_COLOR_BUFFER_BIT);
+    glEnable(GL_BLEND);
+    glEnable(GL_SCISSOR_TEST);
+    glBlendEquation(GL_FUNC_ADD);
+    glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+
+    for (size_t i = 0; i < dl->items.n; i++) {
+        const struct dl_item *it = &dl->items.v[i];
+        glBindFramebuffer(GL_FRAMEBUFFER, r->fbo);
+        glBlendEquation(GL_FUNC_ADD);
+        glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+        switch (it->kind) {
+        case DL_POLYLINE: draw_polyline(r, it); break;
+        case DL_FILL: draw_fill(r, it); break;
+        case DL_MARKERS: draw_markers(r, it); break;
+        case DL_RECT: draw_rect(r, it); break;
+        case DL_TEXT: draw_text(r, it); break;
+        }
+    }
+    glDisable(GL_SCISSOR_TEST);
+    glBindFramebuffer(GL_FRAMEBUFFER, r->fbo);
+
+    /* Read back RGBA (llvmpipe's fast path) and pack RGB, flipping rows:
+     * GL's first row is the bottom of the image. */
+    size_t w = (size_t)dl->width, h = (size_t)dl->height;
+    unsigned char *rgba = ap_malloc(w * h * 4);
+    glReadPixels(0, 0, dl->width, dl->height, GL_RGBA, GL_UNSIGNED_BYTE, rgba);
+    for (size_t y = 0; y < h; y++) {
+        const unsigned char *src = rgba + (h - 1 - y) * w * 4;
+        unsigned char *dst = rgb + y * w * 3;
+        for (size_t x = 0; x < w; x++) {
+            dst[3 * x] = src[4 * x];
+            dst[3 * x + 1] = src[4 * x + 1];
+            dst[3 * x + 2] = src[4 * x + 2];
+        }
+    }
+    free(rgba);
+    GLenum e = glGetError();
+    if (e != GL_NO_ERROR)
+        return ap_fail(err, "OpenGL error 0x%04x while drawing", e);
+    return 0;
+}

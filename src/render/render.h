@@ -1,0 +1,28 @@
+/* The OpenGL renderer: draws a display list and reads the image back.
+ *
+ * One renderer owns one GL context, its shaders and a glyph atlas, and is
+ * reused for every image a process draws; it must be used from the thread
+ * that created it. Output is 8-bit RGB, top row first.
+ */
+#ifndef AP_RENDER_H
+#define AP_RENDER_H
+
+#include "core/err.h"
+#include "figure/dlist.h"
+
+struct renderer;
+
+/* Create the GL context and compile the shaders. Returns 0 or -1 with err. */
+int render_create(struct renderer **out, struct ap_err *err);
+
+/* Destroy the renderer and its context. */
+void render_destroy(struct renderer *r);
+
+/* Draw dl and read it back into rgb (dl->width * dl->height * 3 bytes). */
+int render_dlist(struct renderer *r, const struct dlist *dl, unsigned char *rgb,
+                 struct ap_err *err);
+
+/* The GL backend and renderer, for --verbose. */
+const char *render_describe(const struct renderer *r);
+
+#endif

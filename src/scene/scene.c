@@ -1,0 +1,686 @@
+/* Scene parsing and validation.
+ *
+ * inih does the INI syntax. Two things it cannot tell its handler are the
+ * line of each key and which sections exist when they are empty, so the
+ * lines reach inih through our own reader, which counts them and notes every
+ * "[section]" header as it passes. The handler only records raw key/value
+ * pairs; validation runs once the whole file is read, because a section's
+ * keys depend on its `task`, which may come last.
+ */
+#include "scene/scene.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <ini.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+#include "apogee_config.h"
+#include "core/vec.h"
+#include "scene/suggest.h"
+
+struct raw_key {
+    char *name, *value;
+    int line;
+};
+
+struct raw_section {
+    char *name; /* the whole header text, e.g. "figure trajectory" */
+    int line;
+    AP_VEC(struct raw_key) keys;
+};
+
+struct parse_ctx {
+    const char *path;
+    const char *buf;
+    size_t len, pos;
+    int lineno;
+    AP_VEC(struct raw_section) sections;
+    struct ap_diag *diag;
+    int errors;
+};
+
+#define ERR(ctx, line, ...)                                                   \
+    do {                                                                      \
+        char msg_[2 * AP_ERR_MSG];                                                \
+        snprintf(msg_, sizeof msg_, __VA_ARGS__);                             \
+        ap_diag_add((ctx)->diag, "%s:%d: %s", (ctx)->path, (line), msg_);     \
+        (ctx)->errors++;                                                      \
+    } while (0)
+
+/* ---- reading: the reader inih calls, one line a call ---- */
+
+static void trim(char **s)
+{
+    while (isspace((unsigned char)**s))
+        (*s)++;
+    char *e = *s + strlen(*s);
+    while (e > *s && isspace((unsigned char)e[-1]))
+        *--e = 0;
+}
+
+static void note_section(struct parse_ctx *c, const char *line)
+{
+    while (isspace((unsigned char)*line))
+        line++;
+    if (*line != '[')
+        return;
+    const char *end = strchr(line, ']');
+    if (!end)
+        return; /* inih reports the syntax error */
+    size_t n = (size_t)(end - line - 1);
+    char *name = ap_malloc(n + 1);
+    memcpy(name, line + 1, n);
+    name[n] = 0;
+    char *t = name;
+    trim(&t);
+    memmove(name, t, strlen(t) + 1);
+    struct raw_section sec = {name, c->lineno, {0}};
+    ap_vec_push(&c->sections, sec);
+}
+
+static char *reader(char *str, int num, void *stream)
+{
+    struct parse_ctx *c = stream;
+    if (c->pos >= c->len)
+        return NULL;
+    const char *start = c->buf + c->pos;
+    const char *nl = memchr(start, '\n', c->len - c->pos);
+    size_t n = nl ? (size_t)(nl - start) + 1 : c->len - c->pos;
+    c->pos += n;
+    c->lineno++;
+    if (memchr(start, 0, n)) {
+        ERR(c, c->lineno, "the file holds a NUL byte: a scene is UTF-8 text");
+        n = (size_t)((const char *)memchr(start, 0, n) - start);
+    }
+    if (n >= (size_t)num) {
+        ERR(c, c->lineno, "line is too long (%zu characters, at most %d)", n, num - 2);
+        n = (size_t)num - 1;
+    }
+    memcpy(str, start, n);
+    str[n] = 0;
+    note_section(c, str);
+    return str;
+}
+
+static int handler(void *user, const char *section, const char *name, const char *value)
+{
+    struct parse_ctx *c = user;
+    if (!*section) {
+        ERR(c, c->lineno,
+            "key '%s' comes before any section; put it under [scene], "
+            "[figure NAME] or [animation NAME]", name);
+        return 1;
+    }
+    struct raw_section *sec = c->sections.n ? &c->sections.v[c->sections.n - 1] : NULL;
+    if (!sec || strcmp(sec->name, section) != 0)
+        return 1; /* cannot happen: every header passed through the reader */
+    for (size_t i = 0; i < sec->keys.n; i++) {
+        if (strcmp(sec->keys.v[i].name, name) == 0) {
+            ERR(c, c->lineno,
+                "[%s] %s: given twice (first at line %d); note that an indented line "
+                "continues the value above it", section, name, sec->keys.v[i].line);
+            return 1;
+        }
+    }
+    struct raw_key k = {ap_strdup(name), ap_strdup(value), c->lineno};
+    ap_vec_push(&sec->keys, k);
+    return 1;
+}
+
+/* ---- values ---- */
+
+static int parse_real(const char *s, double *out)
+{
+    if (!*s)
+        return -1;
+    for (const char *p = s; *p; p++)
+        if (!strchr("0123456789+-.eE", *p))
+            return -1;
+    char *end;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (*end || end == s)
+        return -1;
+    *out = v;
+    return errno == ERANGE && isinf(v) ? -2 : 0;
+}
+
+static const char *kind_word(enum key_kind k)
+{
+    return k == KEY_INT ? "a whole number" : "a number";
+}
+
+static int range_ok(const struct key_spec *k, double v)
+{
+    if ((k->flags & KEY_MIN_OPEN) ? !(v > k->min) : !(v >= k->min))
+        return 0;
+    if ((k->flags & KEY_MAX_OPEN) ? !(v < k->max) : !(v <= k->max))
+        return 0;
+    return 1;
+}
+
+static void describe_range(const struct key_spec *k, char *buf, size_t n)
+{
+    snprintf(buf, n, "%s%g..%g%s%s%s", (k->flags & KEY_MIN_OPEN) ? "(" : "[", k->min, k->max,
+             (k->flags & KEY_MAX_OPEN) ? ")" : "]", *k->unit ? " " : "", k->unit);
+}
+
+/* Parse one number for key k; on error report it at line and return -1. */
+static int value_number(struct parse_ctx *c, const char *sec, const struct key_spec *k,
+                        const char *text, int line, double *out)
+{
+    double v;
+    char vt[64];
+    snprintf(vt, sizeof vt, "%s", text);
+    char *t = vt;
+    trim(&t);
+    int rc = parse_real(t, &v);
+    if (rc == -1 || (rc == 0 && !isfinite(v))) {
+        const char *low = t;
+        int special = strncasecmp(low, "nan", 3) == 0 || strncasecmp(low, "inf", 3) == 0 ||
+                      strncasecmp(low, "-inf", 4) == 0 || strncasecmp(low, "+inf", 4) == 0;
+        if (special)
+            ERR(c, line, "[%s] %s: '%s' is not a finite number", sec, k->name, text);
+        else
+            ERR(c, line, "[%s] %s: '%s' is not %s", sec, k->name, text, kind_word(k->kind));
+        return -1;
+    }
+    if (rc == -2) {
+        ERR(c, line, "[%s] %s: '%s' is too large to be a finite number", sec, k->name, text);
+        return -1;
+    }
+    if (k->kind == KEY_INT && v != floor(v)) {
+        ERR(c, line, "[%s] %s: '%s' is not a whole number", sec, k->name, text);
+        return -1;
+    }
+    if (!range_ok(k, v)) {
+        char r[96];
+        describe_range(k, r, sizeof r);
+        ERR(c, line, "[%s] %s: %s is out of range; it must lie in %s", sec, k->name, t, r);
+        return -1;
+    }
+    *out = v;
+    return 0;
+}
+
+static int value_list(struct parse_ctx *c, const char *sec, const struct key_spec *k,
+                      const char *text, int line, struct param_value *pv)
+{
+    size_t cap = 1;
+    for (const char *p = text; *p; p++)
+        cap += *p == ',';
+    double *list = ap_malloc(cap * sizeof *list);
+    size_t n = 0;
+    char *copy = ap_strdup(text), *save = NULL;
+    int ok = 1;
+    char *tok = strtok_r(copy, ",", &save);
+    size_t pos = 1;
+    for (const char *p = text; *p; p++)
+        if (*p == ',' && (p[1] == ',' || p[1] == 0))
+            ok = 0;
+    if (!ok)
+        ERR(c, line, "[%s] %s: empty element in the list '%s'", sec, k->name, text);
+    for (; ok && tok; tok = strtok_r(NULL, ",", &save), pos++) {
+        char elt[96];
+        snprintf(elt, sizeof elt, "%s (element %zu)", k->name, pos);
+        struct key_spec ek = *k;
+        ek.name = elt;
+        ek.kind = KEY_REAL;
+        if (value_number(c, sec, &ek, tok, line, &list[n]))
+            ok = 0;
+        else
+            n++;
+    }
+    free(copy);
+    if (ok && n == 0) {
+        ERR(c, line, "[%s] %s: the list is empty", sec, k->name);
+        ok = 0;
+    }
+    if (!ok) {
+        free(list);
+        return -1;
+    }
+    free(pv->list);
+    pv->list = list;
+    pv->n = n;
+    pv->x = list[0];
+    return 0;
+}
+
+/* ---- the keys every item and [scene] accept ---- */
+
+enum common_key { CK_TASK, CK_WIDTH, CK_HEIGHT, CK_DPI, CK_TOLERANCE, CK_FONT, CK_TITLE,
+                  CK_FPS, CK_FRAMES, CK_COUNT };
+
+const char *const scene_item_keys[] = {"task", "width", "height", "dpi", "tolerance",
+                                       "font", "title", "fps", "frames"};
+const size_t scene_item_nkeys = CK_COUNT;
+
+static const struct key_spec common_specs[CK_COUNT] = {
+    [CK_WIDTH] = {"width", KEY_INT, 1600, NULL, 16, 8192, 0, "px", "image width"},
+    [CK_HEIGHT] = {"height", KEY_INT, 1000, NULL, 16, 8192, 0, "px", "image height"},
+    [CK_DPI] = {"dpi", KEY_REAL, 100, NULL, 10, 2400, 0, "",
+                "pixels per inch: stored in the PNG, scales text and lines"},
+    [CK_TOLERANCE] = {"tolerance", KEY_REAL, 0.25, NULL, 0, 100, 0, "px",
+                      "RDP simplification tolerance"},
+    [CK_FPS] = {"fps", KEY_REAL, 30, NULL, 0, 1000, KEY_MIN_OPEN, "",
+                "frames per second of the intended video"},
+    [CK_FRAMES] = {"frames", KEY_INT, 120, NULL, 1, 100000, 0, "", "number of frames"},
+};
+
+static int common_index(const char *name)
+{
+    for (int i = 0; i < CK_COUNT; i++)
+        if (strcmp(scene_item_keys[i], name) == 0)
+            return i;
+    return -1;
+}
+
+void scene_default_opts(struct render_opts *o)
+{
+    o->width = (int)common_specs[CK_WIDTH].def;
+    o->height = (int)common_specs[CK_HEIGHT].def;
+    o->dpi = common_specs[CK_DPI].def;
+    o->tolerance = common_specs[CK_TOLERANCE].def;
+    snprintf(o->font, sizeof o->font, "DejaVu Sans");
+}
+
+static int valid_utf8(const char *s)
+{
+    const unsigned char *p = (const unsigned char *)s;
+    while (*p) {
+        int n = *p < 0x80 ? 0 : (*p & 0xE0) == 0xC0 ? 1 : (*p & 0xF0) == 0xE0 ? 2
+              : (*p & 0xF8) == 0xF0 ? 3 : -1;
+        if (n < 0 || (n == 1 && *p < 0xC2))
+            return 0;
+        p++;
+        for (int i = 0; i < n; i++, p++)
+            if ((*p & 0xC0) != 0x80)
+                return 0;
+    }
+    return 1;
+}
+
+static int value_text(struct parse_ctx *c, const char *sec, const char *key, const char *text,
+                      int line, char *out, size_t cap)
+{
+    if (strlen(text) >= cap) {
+        ERR(c, line, "[%s] %s: text is too long (at most %zu bytes)", sec, key, cap - 1);
+        return -1;
+    }
+    if (!valid_utf8(text)) {
+        ERR(c, line, "[%s] %s: text is not valid UTF-8", sec, key);
+        return -1;
+    }
+    snprintf(out, cap, "%s", text);
+    return 0;
+}
+
+/* Apply a render option key (width, height, dpi, tolerance, font) to o. */
+static int apply_opt(struct parse_ctx *c, const char *sec, int ck, const struct raw_key *k,
+                     struct render_opts *o)
+{
+    double v;
+    if (ck == CK_FONT) {
+        if (!*k->value) {
+            ERR(c, k->line, "[%s] font: needs a font name, e.g. 'DejaVu Serif'", sec);
+            return -1;
+        }
+        return value_text(c, sec, "font", k->value, k->line, o->font, sizeof o->font);
+    }
+    if (value_number(c, sec, &common_specs[ck], k->value, k->line, &v))
+        return -1;
+    switch (ck) {
+    case CK_WIDTH: o->width = (int)v; break;
+    case CK_HEIGHT: o->height = (int)v; break;
+    case CK_DPI: o->dpi = v; break;
+    case CK_TOLERANCE: o->tolerance = v; break;
+    default: break;
+    }
+    return 0;
+}
+
+static int is_opt_key(int ck)
+{
+    return ck == CK_WIDTH || ck == CK_HEIGHT || ck == CK_DPI || ck == CK_TOLERANCE ||
+           ck == CK_FONT;
+}
+
+/* The task a value names: "2" or "analytic". Reports and returns NULL if none. */
+static const char *const task_names[9] = {"simple", "analytic", "target", "maxrange",
+                                          "envelope", "arclength", "rangetime", "bounce",
+                                          "drag"};
+
+static const struct model_desc *resolve_task(struct parse_ctx *c, const char *sec,
+                                             const struct raw_key *k)
+{
+    const char *v = k->value;
+    int n = 0;
+    char *end;
+    long t = strtol(v, &end, 10);
+    if (*v && !*end)
+        n = (t >= 1 && t <= 9) ? (int)t : -1;
+    else
+        for (int i = 0; i < 9; i++)
+            if (strcmp(task_names[i], v) == 0)
+                n = i + 1;
+    if (n == 0) {
+        const char *s = suggest_nearest(v, task_names, 9);
+        if (s)
+            ERR(c, k->line, "[%s] task: unknown task '%s'; did you mean '%s'?", sec, v, s);
+        else
+            ERR(c, k->line,
+                "[%s] task: unknown task '%s'; use 1..9 or a name (simple, analytic, "
+                "target, maxrange, envelope, arclength, rangetime, bounce, drag)", sec, v);
+        return NULL;
+    }
+    if (n < 0) {
+        ERR(c, k->line, "[%s] task: %s is out of range; tasks are numbered 1..9", sec, v);
+        return NULL;
+    }
+    const struct model_desc *m = model_by_task(n);
+    if (!m)
+        ERR(c, k->line, "[%s] task: task %d (%s) is not available in apogee %s", sec, n,
+            task_names[n - 1], APOGEE_VERSION);
+    return m;
+}
+
+/* Which other tasks have a key of this name, for "it belongs to task N". */
+static const struct model_desc *owner_of(const char *key)
+{
+    size_t n;
+    const struct model_desc *const *all = model_all(&n);
+    for (size_t i = 0; i < n; i++)
+        if (model_key_index(all[i], key) >= 0)
+            return all[i];
+    return NULL;
+}
+
+static void unknown_key(struct parse_ctx *c, const char *sec, const struct raw_key *k,
+                        const struct model_desc *m, int is_scene, int is_anim)
+{
+    const char *cands[CK_COUNT + MODEL_MAX_KEYS];
+    size_t n = 0;
+    for (int i = 0; i < CK_COUNT; i++) {
+        if (is_scene && !is_opt_key(i))
+            continue;
+        if (!is_anim && (i == CK_FPS || i == CK_FRAMES))
+            continue;
+        cands[n++] = scene_item_keys[i];
+    }
+    for (size_t i = 0; m && i < m->nkeys; i++)
+        cands[n++] = m->keys[i].name;
+    const char *s = suggest_nearest(k->name, cands, n);
+    const struct model_desc *owner = owner_of(k->name);
+    int ck = common_index(k->name);
+    if (s)
+        ERR(c, k->line, "[%s] %s: unknown key; did you mean '%s'?", sec, k->name, s);
+    else if (is_scene && (owner || ck >= 0))
+        ERR(c, k->line, "[%s] %s: not a [scene] key; [scene] sets only width, height, dpi, "
+            "tolerance and font; put '%s' in each item", sec, k->name, k->name);
+    else if (!is_anim && (ck == CK_FPS || ck == CK_FRAMES))
+        ERR(c, k->line, "[%s] %s: only animations have this key; did you mean "
+            "[animation ...]?", sec, k->name);
+    else if (owner && m)
+        ERR(c, k->line, "[%s] %s: task %d (%s) has no such key; it is a key of task %d (%s)",
+            sec, k->name, m->task, m->name, owner->task, owner->name);
+    else
+        ERR(c, k->line, "[%s] %s: unknown key", sec, k->name);
+}
+
+static int valid_name(const char *s)
+{
+    if (!*s || strlen(s) >= SCENE_NAME_MAX)
+        return 0;
+    for (; *s; s++)
+        if (!isalnum((unsigned char)*s) && *s != '-' && *s != '_')
+            return 0;
+    return 1;
+}
+
+/* Validate one item section into it. */
+static int build_item(struct parse_ctx *c, const struct raw_section *sec, enum item_kind kind,
+                      const char *name, const struct render_opts *defaults, struct item *it)
+{
+    int before = c->errors;
+    memset(it, 0, sizeof *it);
+    it->kind = kind;
+    it->line = sec->line;
+    snprintf(it->name, sizeof it->name, "%s", name);
+    it->opts = *defaults;
+    it->fps = common_specs[CK_FPS].def;
+    it->frames = (int)common_specs[CK_FRAMES].def;
+
+    const struct raw_key *task = NULL;
+    for (size_t i = 0; i < sec->keys.n; i++)
+        if (strcmp(sec->keys.v[i].name, "task") == 0)
+            task = &sec->keys.v[i];
+    if (!task) {
+        ERR(c, sec->line, "[%s] task: missing; every item names its task (1..9 or a name "
+            "such as 'analytic')", sec->name);
+        return -1;
+    }
+    it->model = resolve_task(c, sec->name, task);
+    if (it->model)
+        model_defaults(it->model, &it->params);
+
+    for (size_t i = 0; i < sec->keys.n; i++) {
+        const struct raw_key *k = &sec->keys.v[i];
+        int ck = common_index(k->name);
+        int mk = it->model ? model_key_index(it->model, k->name) : -1;
+        if (ck == CK_TASK)
+            continue;
+        if (mk >= 0) {
+            const struct key_spec *spec = &it->model->keys[mk];
+            struct param_value *pv = &it->params.v[mk];
+            if (spec->kind == KEY_LIST)
+                value_list(c, sec->name, spec, k->value, k->line, pv);
+            else
+                value_number(c, sec->name, spec, k->value, k->line, &pv->x);
+            pv->line = k->line;
+        } else if (ck >= 0 && is_opt_key(ck)) {
+            apply_opt(c, sec->name, ck, k, &it->opts);
+        } else if (ck == CK_TITLE) {
+            value_text(c, sec->name, "title", k->value, k->line, it->title, sizeof it->title);
+        } else if (kind == ITEM_ANIMATION && ck == CK_FPS) {
+            value_number(c, sec->name, &common_specs[CK_FPS], k->value, k->line, &it->fps);
+        } else if (kind == ITEM_ANIMATION && ck == CK_FRAMES) {
+            double v;
+            if (!value_number(c, sec->name, &common_specs[CK_FRAMES], k->value, k->line, &v))
+                it->frames = (int)v;
+        } else if (it->model || (ck < 0 && !owner_of(k->name))) {
+            /* Without a valid task a task key cannot be judged: skip it. */
+            unknown_key(c, sec->name, k, it->model, 0, kind == ITEM_ANIMATION);
+        }
+    }
+    if (c->errors == before && it->model && it->model->check) {
+        size_t bad = 0;
+        struct ap_err e;
+        if (it->model->check(&it->params, &bad, &e)) {
+            int line = it->params.v[bad].line ? it->params.v[bad].line : sec->line;
+            ERR(c, line, "[%s] %s: %s", sec->name, it->model->keys[bad].name, e.msg);
+        }
+    }
+    return c->errors == before ? 0 : -1;
+}
+
+static void validate(struct parse_ctx *c, struct scene *s)
+{
+    struct render_opts defaults;
+    scene_default_opts(&defaults);
+    static const char *const section_words[] = {"scene", "figure", "animation"};
+
+    /* [scene] first, wherever it stands: it sets the defaults of every item. */
+    int scene_line = 0;
+    for (size_t i = 0; i < c->sections.n; i++) {
+        const struct raw_section *sec = &c->sections.v[i];
+        if (strcmp(sec->name, "scene") != 0)
+            continue;
+        if (scene_line) {
+            ERR(c, sec->line, "[scene]: a scene has one [scene] section (the first is at "
+                "line %d)", scene_line);
+            continue;
+        }
+        scene_line = sec->line;
+        for (size_t j = 0; j < sec->keys.n; j++) {
+            const struct raw_key *k = &sec->keys.v[j];
+            int ck = common_index(k->name);
+            if (ck >= 0 && is_opt_key(ck))
+                apply_opt(c, "scene", ck, k, &defaults);
+            else
+                unknown_key(c, "scene", k, NULL, 1, 0);
+        }
+    }
+
+    s->items = ap_calloc(c->sections.n ? c->sections.n : 1, sizeof *s->items);
+    for (size_t i = 0; i < c->sections.n; i++) {
+        const struct raw_section *sec = &c->sections.v[i];
+        if (strcmp(sec->name, "scene") == 0)
+            continue;
+        char word[32] = "", rest[SCENE_TEXT_MAX] = "";
+        const char *sp = sec->name;
+        size_t wl = strcspn(sp, " \t");
+        snprintf(word, sizeof word, "%.*s", (int)(wl < 31 ? wl : 31), sp);
+        const char *nm = sp + wl;
+        while (isspace((unsigned char)*nm))
+            nm++;
+        snprintf(rest, sizeof rest, "%s", nm);
+        enum item_kind kind;
+        if (strcmp(word, "figure") == 0)
+            kind = ITEM_FIGURE;
+        else if (strcmp(word, "animation") == 0)
+            kind = ITEM_ANIMATION;
+        else {
+            const char *sug = suggest_nearest(word, section_words, 3);
+            if (sug && strcmp(sug, "scene") != 0)
+                ERR(c, sec->line, "[%s]: unknown section; did you mean [%s %s]?", sec->name,
+                    sug, *rest ? rest : "NAME");
+            else if (sug)
+                ERR(c, sec->line, "[%s]: unknown section; did you mean [scene]?", sec->name);
+            else
+                ERR(c, sec->line, "[%s]: unknown section; sections are [scene], "
+                    "[figure NAME] and [animation NAME]", sec->name);
+            continue;
+        }
+        if (!*rest) {
+            ERR(c, sec->line, "[%s]: the item needs a name, e.g. [%s trajectory]; it "
+                "becomes the file name", sec->name, word);
+            continue;
+        }
+        if (!valid_name(rest)) {
+            ERR(c, sec->line, "[%s]: item name '%s' may use only letters, digits, '-' and "
+                "'_' (at most %d), since it becomes a file name", sec->name, rest,
+                SCENE_NAME_MAX - 1);
+            continue;
+        }
+        int dup = 0;
+        for (size_t j = 0; j < s->nitems; j++) {
+            if (strcmp(s->items[j].name, rest) == 0) {
+                ERR(c, sec->line, "[%s]: item name '%s' is already used at line %d",
+                    sec->name, rest, s->items[j].line);
+                dup = 1;
+            }
+        }
+        if (dup)
+            continue;
+        if (build_item(c, sec, kind, rest, &defaults, &s->items[s->nitems]) == 0)
+            s->nitems++;
+        else
+            params_free(&s->items[s->nitems].params);
+    }
+    if (c->errors == 0 && s->nitems == 0)
+        ERR(c, c->lineno ? 1 : 0, "the scene has no [figure NAME] or [animation NAME] items");
+}
+
+static char *stem_of(const char *path)
+{
+    const char *b = strrchr(path, '/');
+    b = b ? b + 1 : path;
+    char *s = ap_strdup(b);
+    char *dot = strrchr(s, '.');
+    if (dot && dot != s)
+        *dot = 0;
+    return s;
+}
+
+static char *read_file(const char *path, size_t *len, struct ap_err *err)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f) {
+        ap_fail(err, "cannot open the scene file: %s", strerror(errno));
+        return NULL;
+    }
+    size_t cap = 4096, n = 0;
+    char *buf = ap_malloc(cap);
+    size_t got;
+    while ((got = fread(buf + n, 1, cap - n, f)) > 0) {
+        n += got;
+        if (n == cap)
+            buf = ap_realloc(buf, cap *= 2);
+        if (n > (16u << 20)) {
+            fclose(f);
+            free(buf);
+            ap_fail(err, "the scene file is larger than 16 MiB");
+            return NULL;
+        }
+    }
+    int bad = ferror(f);
+    fclose(f);
+    if (bad) {
+        free(buf);
+        ap_fail(err, "cannot read the scene file: %s", strerror(errno));
+        return NULL;
+    }
+    *len = n;
+    return buf;
+}
+
+int scene_load(const char *path, struct scene *s, struct ap_diag *diag)
+{
+    memset(s, 0, sizeof *s);
+    s->path = ap_strdup(path);
+    s->stem = stem_of(path);
+
+    struct parse_ctx c = {.path = path, .diag = diag};
+    struct ap_err err;
+    char *buf = read_file(path, &c.len, &err);
+    if (!buf) {
+        ap_diag_add(diag, "%s:0: %s", path, err.msg);
+        return -1;
+    }
+    c.buf = buf;
+    int rc = ini_parse_stream(reader, &c, handler, &c);
+    if (rc > 0)
+        ERR(&c, rc, "syntax error: expected '[section]', 'key = value' or a comment");
+    else if (rc < 0)
+        ERR(&c, 0, "out of memory while parsing");
+    if (rc >= 0)
+        validate(&c, s);
+
+    for (size_t i = 0; i < c.sections.n; i++) {
+        struct raw_section *sec = &c.sections.v[i];
+        for (size_t j = 0; j < sec->keys.n; j++) {
+            free(sec->keys.v[j].name);
+            free(sec->keys.v[j].value);
+        }
+        ap_vec_free(&sec->keys);
+        free(sec->name);
+    }
+    ap_vec_free(&c.sections);
+    free(buf);
+    return c.errors ? -1 : 0;
+}
+
+void scene_free(struct scene *s)
+{
+    for (size_t i = 0; i < s->nitems; i++)
+        params_free(&s->items[i].params);
+    free(s->items);
+    free(s->path);
+    free(s->stem);
+    memset(s, 0, sizeof *s);
+}

@@ -1,0 +1,65 @@
+/* Scene files: parse and validate.
+ *
+ * A scene is an INI file (read with inih) listing figure and animation
+ * items. Parsing is all-or-nothing: scene_load either returns a fully
+ * validated scene, with every default filled in, or a list of errors of the
+ * form "FILE:LINE: [section] key: message". Later stages never see a bad
+ * value, so they never need to check one.
+ */
+#ifndef AP_SCENE_H
+#define AP_SCENE_H
+
+#include <stddef.h>
+
+#include "core/err.h"
+#include "model/model.h"
+
+#define SCENE_NAME_MAX 64
+#define SCENE_TEXT_MAX 256
+
+enum item_kind { ITEM_FIGURE, ITEM_ANIMATION };
+
+/* How an item is drawn: size, resolution and simplification. */
+struct render_opts {
+    int width, height;        /* pixels */
+    double dpi;               /* pixels per inch; sizes in points scale with it */
+    double tolerance;         /* RDP tolerance, pixels */
+    char font[SCENE_TEXT_MAX]; /* fontconfig pattern */
+};
+
+/* One [figure NAME] or [animation NAME] section. */
+struct item {
+    enum item_kind kind;
+    char name[SCENE_NAME_MAX];
+    int line;                       /* line of its section header */
+    const struct model_desc *model;
+    struct params params;
+    struct render_opts opts;
+    char title[SCENE_TEXT_MAX];     /* "" for the task's default title */
+    double fps;                     /* animations only */
+    int frames;                     /* animations only */
+};
+
+/* A parsed scene file. */
+struct scene {
+    char *path;   /* as given on the command line */
+    char *stem;   /* file name without folder and extension: the output folder */
+    struct item *items;
+    size_t nitems;
+};
+
+/* The defaults of every render option (1600x1000 at 100 dpi, 0.25 px). */
+void scene_default_opts(struct render_opts *o);
+
+/* Parse and validate the scene at path. Returns 0, or -1 with one message a
+ * problem appended to diag (each starting "path:line: "). */
+int scene_load(const char *path, struct scene *s, struct ap_diag *diag);
+
+/* Release everything scene_load allocated. */
+void scene_free(struct scene *s);
+
+/* Keys every item accepts besides its task's (for --help and suggestions). */
+extern const char *const scene_item_keys[];
+extern const size_t scene_item_nkeys;
+
+#endif

@@ -1,0 +1,88 @@
+/* Iterative Ramer-Douglas-Peucker.
+ *
+ * A range [first, last] whose farthest interior point lies within the
+ * tolerance of the chord first-last is replaced by that chord; otherwise it
+ * is split at the farthest point and both halves are pushed. Distances are
+ * to the chord as a segment, not as an infinite line, so a curve that
+ * doubles back is not flattened through its turn.
+ */
+#include "simplify/rdp.h"
+
+#include <math.h>
+#include <stdlib.h>
+
+#include "core/err.h"
+
+double rdp_segment_distance(struct dl_point p, struct dl_point a, struct dl_point b)
+{
+    double dx = b.x - a.x, dy = b.y - a.y;
+    double len2 = dx * dx + dy * dy;
+    double t = len2 > 0 ? ((p.x - a.x) * dx + (p.y - a.y) * dy) / len2 : 0;
+    t = t < 0 ? 0 : t > 1 ? 1 : t;
+    double ex = a.x + t * dx - p.x, ey = a.y + t * dy - p.y;
+    return sqrt(ex * ex + ey * ey);
+}
+
+struct range {
+    size_t first, last;
+};
+
+size_t rdp_simplify(struct dl_point *pts, size_t n, double tolerance, double *max_dev)
+{
+    double dev = 0;
+    if (n < 3) {
+        if (max_dev)
+            *max_dev = 0;
+        return n;
+    }
+    unsigned char *keep = ap_calloc(n, 1);
+    keep[0] = keep[n - 1] = 1;
+    /* Each push splits a range into two disjoint ones, so the stack never
+     * holds more ranges than there are points. */
+    struct range *stack = ap_malloc(n * sizeof *stack);
+    size_t top = 0;
+    stack[top++] = (struct range){0, n - 1};
+    while (top) {
+        struct range r = stack[--top];
+        if (r.last <= r.first + 1)
+            continue;
+        double dmax = -1;
+        size_t imax = r.first;
+        for (size_t i = r.first + 1; i < r.last; i++) {
+            double d = rdp_segment_distance(pts[i], pts[r.first], pts[r.last]);
+            if (d > dmax) {
+                dmax = d;
+                imax = i;
+            }
+        }
+        if (dmax > tolerance) {
+            keep[imax] = 1;
+            stack[top++] = (struct range){r.first, imax};
+            stack[top++] = (struct range){imax, r.last};
+        } else if (dmax > dev) {
+            dev = dmax;
+        }
+    }
+    size_t m = 0;
+    for (size_t i = 0; i < n; i++)
+        if (keep[i])
+            pts[m++] = pts[i];
+    free(stack);
+    free(keep);
+    if (max_dev)
+        *max_dev = dev;
+    return m;
+}
+
+void simplify_dlist(struct dlist *dl, double tolerance, struct fig_report *rep)
+{
+    for (size_t i = 0; i < dl->items.n; i++) {
+        struct dl_item *it = &dl->items.v[i];
+        if (it->kind != DL_POLYLINE || it->series < 0 || (size_t)it->series >= rep->series.n)
+            continue;
+        struct fig_series *s = &rep->series.v[it->series];
+        s->points = it->n;
+        it->n = rdp_simplify(it->pts, it->n, tolerance, &s->max_dev_px);
+        s->kept = it->n;
+    }
+}

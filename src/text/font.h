@@ -1,0 +1,77 @@
+/* Text: fonts found by fontconfig, shaped and rasterised by FreeType.
+ *
+ * The figure stage measures strings with this module to lay them out; the
+ * renderer asks it for glyph bitmaps. Both see the same shaping, so a label
+ * is drawn exactly where it was measured. Sizes are in pixels (the figure
+ * converts points with the item's dpi); positions are whole pixels, y down,
+ * relative to the start of the baseline.
+ */
+#ifndef AP_FONT_H
+#define AP_FONT_H
+
+#include <stddef.h>
+
+#include "core/err.h"
+
+struct text_font;
+
+/* A glyph placed in a run: font glyph index and pen position (px). */
+struct text_glyph {
+    unsigned index;
+    int x, y;
+};
+
+/* A shaped string. ascent and descent are the font's line metrics at this
+ * size (positive, px), not the ink of these glyphs, so labels align. */
+struct text_run {
+    struct text_glyph *glyphs;
+    size_t n;
+    int width;   /* advance width of the whole run, px */
+    int ascent, descent;
+};
+
+/* A glyph's coverage bitmap: rows of `pitch` bytes, 0..255; left/top place
+ * its top-left corner relative to the pen position (top is up, positive). */
+struct text_bitmap {
+    int width, rows, pitch, left, top;
+    const unsigned char *buffer;
+};
+
+/* Open the font that fontconfig matches for pattern (e.g. "DejaVu Sans",
+ * "DejaVu Serif:bold"), or a font file when pattern is a path. When the
+ * match is another family than asked for, *substituted receives that
+ * family's name (caller frees); otherwise NULL. */
+int text_font_open(const char *pattern, struct text_font **out, char **substituted,
+                   struct ap_err *err);
+
+/* Close a font opened with text_font_open. */
+void text_font_close(struct text_font *f);
+
+/* The file the font was loaded from. */
+const char *text_font_path(const struct text_font *f);
+
+/* Shape UTF-8 text at size_px into run (free with text_run_free). */
+void text_shape(struct text_font *f, double size_px, const char *utf8, struct text_run *run);
+
+/* Release a run's glyphs. */
+void text_run_free(struct text_run *run);
+
+/* Width of utf8 at size_px, px (shapes and frees). */
+int text_width(struct text_font *f, double size_px, const char *utf8);
+
+/* Line metrics at size_px: ascent and descent, px, both positive. */
+void text_metrics(struct text_font *f, double size_px, int *ascent, int *descent);
+
+/* Rasterise glyph `index` at size_px; the bitmap stays valid until the next
+ * call on f. Returns 0, or -1 when FreeType fails on the glyph. */
+int text_glyph_bitmap(struct text_font *f, double size_px, unsigned index,
+                      struct text_bitmap *bm);
+
+/* Size in 1/64 px as the font uses it: glyph caches key on this. */
+long text_size_key(double size_px);
+
+
+
+/* Height of capital letters and digits above the baseline at size_px (px). */
+int text_cap_height(struct text_font *f, double size_px);
+#endif
