@@ -1,1 +1,20 @@
-# tests
+# Tests: one program a stage, plus command-line and image tests that run the
+# real binary on real scenes. `meson test` runs them all.
+
+test_env = environment()
+test_env.set('APOGEE', apogee.full_path())
+test_env.set('SOURCE_ROOT', meson.project_source_root())
+
+test_model = executable('test_model', 'test_model.c', dependencies : core_dep)
+test('model', test_model, timeout : 120)
+
+test_rdp = executable('test_rdp', 'test_rdp.c', dependencies : core_dep)
+test('rdp', test_rdp, timeout : 120)
+
+image_lib = static_library('test_image', 'image.c', dependencies : [png_dep, cjson_dep, m_dep])
+test_figure_task2 = executable('test_figure_task2', 'test_figure_task2.c',
+  link_with : image_lib, dependencies : [core_dep])
+test('figure-task2', test_figure_task2, env : test_env, timeout : 120)
+
+bash = find_program('bash')
+test('cli', bash, args : [files('test_cli.sh')], env : test_env, timeout : 300)

@@ -459,7 +459,7 @@ static double box_cost(struct ctx *c, int panel, struct box b)
             continue;
         /* Sample each curve densely enough along its length. */
         size_t stride = s->n > 4000 ? s->n / 4000 : 1;
-        double per = (double)stride / (double)s->n * 100.0;
+        double per = (double)stride;
         for (size_t k = 0; k < s->n; k += stride) {
             struct dl_point q = fig_map(fp, s->x[k], s->y[k]);
             if (q.x >= b.x0 && q.x <= b.x1 && q.y >= b.y0 && q.y <= b.y1)
@@ -523,6 +523,12 @@ static void draw_legend(struct ctx *c, int panel)
         }
     }
     ap_vec_push(&c->taken, best);
+    struct fig_panel *rp = &c->rep->panels.v[panel];
+    rp->has_legend = 1;
+    rp->legend_px[0] = (int)best.x0;
+    rp->legend_px[1] = (int)best.y0;
+    rp->legend_px[2] = (int)best.x1;
+    rp->legend_px[3] = (int)best.y1;
 
     struct dl_rect r = {best.x0, best.y0, best.x1, best.y1};
     dl_rect(c->dl, r, with_alpha(white, 0.92f));
@@ -571,21 +577,33 @@ static void draw_annotations(struct ctx *c, int panel)
         int cap = text_cap_height(c->o->font, c->fs_annot);
         double r = pt(c, pp->style.marker_pt) + pt(c, 5);
         double m = pt(c, 2); /* halo margin */
-        /* Anchor candidates: (x of left edge, baseline). */
-        double cand[][2] = {
-            {q.x - w / 2.0, q.y - r - m},              /* above */
-            {q.x + r, q.y - r * 0.7},                  /* above right */
-            {q.x - r - w, q.y - r * 0.7},              /* above left */
-            {q.x + r + m, q.y + cap / 2.0},            /* right */
-            {q.x - r - m - w, q.y + cap / 2.0},        /* left */
-            {q.x - w / 2.0, q.y + r + cap + m},        /* below */
-        };
-        size_t nc = sizeof cand / sizeof *cand, pick = 0;
+        /* Anchor candidates (x of left edge, baseline), nearest first, then
+         * the same directions further out. */
+        double cand[12][2];
+        size_t nc = 0;
+        for (int ring = 1; ring <= 2; ring++) {
+            double d = r * (ring == 1 ? 1.0 : 2.6);
+            double dy = d * 0.7;
+            double dirs[6][2] = {
+                {q.x - w / 2.0, q.y - d - m},            /* above */
+                {q.x + d * 0.8, q.y - dy},               /* above right */
+                {q.x - d * 0.8 - w, q.y - dy},           /* above left */
+                {q.x + d + m, q.y + cap / 2.0},          /* right */
+                {q.x - d - m - w, q.y + cap / 2.0},      /* left */
+                {q.x - w / 2.0, q.y + d + cap + m},      /* below */
+            };
+            for (int k = 0; k < 6; k++) {
+                cand[nc][0] = dirs[k][0];
+                cand[nc][1] = dirs[k][1];
+                nc++;
+            }
+        }
+        size_t pick = 0;
         double best_cost = DBL_MAX;
         for (size_t k = 0; k < nc; k++) {
             struct box b = {cand[k][0] - m, cand[k][1] - cap - m, cand[k][0] + w + m,
                             cand[k][1] + m + cap * 0.25};
-            double cost = box_cost(c, panel, b) + (box_inside(b, fp) ? 0 : 1e6) + k * 0.5;
+            double cost = box_cost(c, panel, b) + (box_inside(b, fp) ? 0 : 1e6) + k * 0.01;
             if (cost < best_cost) {
                 best_cost = cost;
                 pick = k;

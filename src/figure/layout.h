@@ -28,6 +28,8 @@ struct fig_opts {
 struct fig_panel {
     double x0, x1, y0, y1;
     int left, top, right, bottom;
+    int has_legend;
+    int legend_px[4]; /* the legend box, [left, top, right, bottom] */
 };
 
 /* A plotted curve's statistics; simplification fills kept and max_dev_px. */

@@ -52,6 +52,8 @@ static cJSON *item_json(const struct item_result *r)
         cJSON_AddItemToObject(pj, "x", cJSON_CreateDoubleArray(x, 2));
         cJSON_AddItemToObject(pj, "y", cJSON_CreateDoubleArray(y, 2));
         cJSON_AddItemToObject(pj, "plot_px", cJSON_CreateIntArray(px, 4));
+        if (p->has_legend)
+            cJSON_AddItemToObject(pj, "legend_px", cJSON_CreateIntArray(p->legend_px, 4));
         cJSON_AddItemToArray(panels, pj);
     }
     cJSON *legend = cJSON_AddArrayToObject(o, "legend");

@@ -417,14 +417,14 @@ static void unknown_key(struct parse_ctx *c, const char *sec, const struct raw_k
     const char *s = suggest_nearest(k->name, cands, n);
     const struct model_desc *owner = owner_of(k->name);
     int ck = common_index(k->name);
-    if (s)
+    if (!is_scene && !is_anim && (ck == CK_FPS || ck == CK_FRAMES))
+        ERR(c, k->line, "[%s] %s: only animations have this key; did you mean "
+            "[animation ...]?", sec, k->name);
+    else if (s)
         ERR(c, k->line, "[%s] %s: unknown key; did you mean '%s'?", sec, k->name, s);
     else if (is_scene && (owner || ck >= 0))
         ERR(c, k->line, "[%s] %s: not a [scene] key; [scene] sets only width, height, dpi, "
             "tolerance and font; put '%s' in each item", sec, k->name, k->name);
-    else if (!is_anim && (ck == CK_FPS || ck == CK_FRAMES))
-        ERR(c, k->line, "[%s] %s: only animations have this key; did you mean "
-            "[animation ...]?", sec, k->name);
     else if (owner && m)
         ERR(c, k->line, "[%s] %s: task %d (%s) has no such key; it is a key of task %d (%s)",
             sec, k->name, m->task, m->name, owner->task, owner->name);

@@ -1,0 +1,203 @@
+#!/usr/bin/env bash
+# Command-line tests: bad scenes fail with exit 2, a FILE:LINE: message and
+# nothing written; good scenes render valid, deterministic PNGs.
+# Needs $APOGEE (the binary) and $SOURCE_ROOT; pngcheck must be installed.
+set -u
+APOGEE=${APOGEE:?set APOGEE to the apogee binary}
+ROOT=${SOURCE_ROOT:?set SOURCE_ROOT to the source tree}
+T=$(mktemp -d /tmp/apogee-cli-XXXXXX)
+trap 'rm -rf "$T"' EXIT
+pass=0 fail=0
+ok()  { pass=$((pass + 1)); }
+bad() { fail=$((fail + 1)); echo "FAIL: $*" >&2; }
+
+# expect_error NAME PATTERN: writes $T/NAME.ini from stdin, expects exit 2,
+# a first stderr line "FILE:LINE: ..." matching PATTERN, and no output.
+expect_error() {
+    local name=$1 pattern=$2 scene="$T/$1.ini" out="$T/out-$1"
+    cat > "$scene"
+    "$APOGEE" -o "$out" "$scene" > "$T/stdout" 2> "$T/stderr"
+    local rc=$?
+    local first; first=$(head -n 1 "$T/stderr")
+    if [ $rc -ne 2 ]; then bad "$name: exit $rc, expected 2"; return; fi
+    if ! grep -Eq "^$scene:[0-9]+: " <<< "$first"; then bad "$name: no FILE:LINE: in '$first'"; return; fi
+    if ! grep -Eq -- "$pattern" <<< "$first"; then bad "$name: '$first' does not match '$pattern'"; return; fi
+    if [ -e "$out" ]; then bad "$name: the output folder was created"; return; fi
+    ok
+}
+
+expect_error unknown_key "\\[figure f\\] colour: unknown key" <<'EOF2'
+[figure f]
+task = 2
+colour = red
+EOF2
+expect_error misspelt_key "thta: unknown key; did you mean 'theta'\\?" <<'EOF2'
+[figure f]
+task = 2
+thta = 40
+EOF2
+expect_error misspelt_scene_key "widht: unknown key; did you mean 'width'\\?" <<'EOF2'
+[scene]
+widht = 800
+[figure f]
+task = 2
+EOF2
+expect_error not_a_number ":3: \\[figure f\\] u: 'fast' is not a number" <<'EOF2'
+[figure f]
+task = 2
+u = fast
+EOF2
+expect_error out_of_range ":4: \\[figure f\\] theta: 95 is out of range" <<'EOF2'
+[figure f]
+task = 2
+u = 10
+theta = 95
+EOF2
+expect_error nan "u: 'nan' is not a finite number" <<'EOF2'
+[figure f]
+task = 2
+u = nan
+EOF2
+expect_error infinity "u: 'inf' is not a finite number" <<'EOF2'
+[figure f]
+task = 2
+u = inf
+EOF2
+expect_error overflow "u: '1e999' is too large" <<'EOF2'
+[figure f]
+task = 2
+u = 1e999
+EOF2
+expect_error not_integer "width: '800.5' is not a whole number" <<'EOF2'
+[figure f]
+task = 2
+width = 800.5
+EOF2
+expect_error before_section ":2: key 'u' comes before any section" <<'EOF2'
+; a comment
+u = 10
+[figure f]
+task = 2
+EOF2
+expect_error duplicate_item ":4: \\[figure f\\]: item name 'f' is already used at line 1" <<'EOF2'
+[figure f]
+task = 2
+theta = 40
+[figure f]
+task = 1
+EOF2
+expect_error slash_name "item name 'a/b' may use only letters" <<'EOF2'
+[figure a/b]
+task = 2
+EOF2
+expect_error dotdot_name "item name '\\.\\.' may use only letters" <<'EOF2'
+[figure ..]
+task = 2
+EOF2
+expect_error dotdot_path_name "item name '\\.\\./\\.\\./etc' may use only letters" <<'EOF2'
+[figure ../../etc]
+task = 2
+EOF2
+expect_error unknown_section "\\[figur f\\]: unknown section; did you mean \\[figure f\\]\\?" <<'EOF2'
+[figur f]
+task = 2
+EOF2
+expect_error missing_task ":1: \\[figure f\\] task: missing" <<'EOF2'
+[figure f]
+u = 3
+EOF2
+expect_error bad_task "task: unknown task 'analytc'; did you mean 'analytic'\\?" <<'EOF2'
+[figure f]
+task = analytc
+EOF2
+expect_error wrong_task_key "dt: task 2 \\(analytic\\) has no such key; it is a key of task 1" <<'EOF2'
+[figure f]
+task = 2
+dt = 0.1
+EOF2
+expect_error no_flight "theta: with h = 0 the ball must be launched upwards" <<'EOF2'
+[figure f]
+task = 2
+h = 0
+theta = -10
+EOF2
+expect_error tiny_dt "dt: dt is too small" <<'EOF2'
+[figure f]
+task = 1
+dt = 1e-9
+EOF2
+expect_error syntax ":2: syntax error" <<'EOF2'
+[figure f]
+this line has no equals sign
+task = 2
+EOF2
+expect_error duplicate_key ":3: \\[figure f\\] u: given twice \\(first at line 2\\)" <<'EOF2'
+[figure f]
+u = 10
+u = 12
+task = 2
+EOF2
+expect_error empty "no \\[figure NAME\\]" <<'EOF2'
+; nothing here
+EOF2
+
+# A missing file: FILE:0: names the file as a whole.
+"$APOGEE" -o "$T/out-missing" "$T/does-not-exist.ini" 2> "$T/stderr"; rc=$?
+if [ $rc -eq 2 ] && grep -q "^$T/does-not-exist.ini:0: cannot open the scene file" "$T/stderr" &&
+   [ ! -e "$T/out-missing" ]; then ok; else bad "missing file: rc=$rc $(cat "$T/stderr")"; fi
+
+# One bad scene among good ones: nothing at all is rendered.
+"$APOGEE" -o "$T/out-mixed" "$ROOT/scenes/task2.ini" "$T/unknown_key.ini" 2> /dev/null; rc=$?
+if [ $rc -eq 2 ] && [ ! -e "$T/out-mixed" ]; then ok; else bad "mixed scenes: rc=$rc"; fi
+
+# Every error of a file is reported, not only the first.
+printf '[figure f]\ntask = 2\nu = x\ntheta = 100\n' > "$T/two.ini"
+n=$("$APOGEE" -o "$T/out-two" "$T/two.ini" 2>&1 | grep -c "^$T/two.ini:")
+if [ "$n" -eq 2 ]; then ok; else bad "two errors reported as $n"; fi
+
+# Usage errors.
+"$APOGEE" > /dev/null 2>&1; [ $? -eq 2 ] && ok || bad "no scene: exit 2"
+"$APOGEE" --bogus x.ini > /dev/null 2>&1; [ $? -eq 2 ] && ok || bad "unknown option: exit 2"
+"$APOGEE" -j 0 "$ROOT/scenes/task2.ini" > /dev/null 2>&1; [ $? -eq 2 ] && ok || bad "-j 0: exit 2"
+"$APOGEE" -o "$T/out-only" --only nosuch "$ROOT/scenes/task2.ini" > /dev/null 2>&1; rc=$?
+[ $rc -eq 2 ] && [ ! -e "$T/out-only" ] && ok || bad "--only nosuch: exit $rc"
+"$APOGEE" --help | grep -q "theta = 42" && ok || bad "--help lists task keys"
+"$APOGEE" --version | grep -Eq "^apogee [0-9]+\.[0-9]+\.[0-9]+$" && ok || bad "--version"
+"$APOGEE" --check -o "$T/out-check" "$ROOT"/scenes/*.ini > /dev/null; rc=$?
+[ $rc -eq 0 ] && [ ! -e "$T/out-check" ] && ok || bad "--check renders nothing (rc $rc)"
+
+# An output root that cannot be created: exit 1, no partial file.
+touch "$T/a-file"
+"$APOGEE" -q -o "$T/a-file/out" "$ROOT/scenes/task2.ini" 2> "$T/stderr"; rc=$?
+[ $rc -eq 1 ] && grep -q "cannot create folder\|not a folder" "$T/stderr" && ok ||
+    bad "unwritable output: rc=$rc $(cat "$T/stderr")"
+
+# Render every shipped scene twice (1 and 2 encoder threads): valid PNGs,
+# byte-identical, no temporary files left, summary in place.
+"$APOGEE" -q -j 1 -o "$T/r1" "$ROOT"/scenes/*.ini; rc1=$?
+"$APOGEE" -q -j 2 -o "$T/r2" "$ROOT"/scenes/*.ini; rc2=$?
+[ $rc1 -eq 0 ] && [ $rc2 -eq 0 ] && ok || bad "render shipped scenes: $rc1 $rc2"
+for s in "$ROOT"/scenes/*.ini; do
+    stem=$(basename "$s" .ini)
+    [ -f "$T/r1/$stem/summary.json" ] && ok || bad "$stem: no summary.json"
+done
+npng=0
+while IFS= read -r f; do
+    npng=$((npng + 1))
+    rel=${f#"$T/r1/"}
+    if pngcheck -q "$f" > /dev/null; then ok; else bad "pngcheck $rel: $(pngcheck "$f")"; fi
+    if cmp -s "$f" "$T/r2/$rel"; then ok; else bad "$rel differs between runs"; fi
+    info=$(pngcheck -v -t "$f")
+    grep -q "pHYs" <<< "$info" && grep -q "Software" <<< "$info" &&
+        grep -q "Source" <<< "$info" && grep -q "RGB" <<< "$info" && ok ||
+        bad "$rel: chunks: $info"
+done < <(find "$T/r1" -name '*.png' | sort)
+[ "$npng" -ge 2 ] && ok || bad "only $npng PNGs rendered"
+for f in "$T"/r1/*/summary.json; do
+    cmp -s "$f" "$T/r2/${f#"$T/r1/"}" && ok || bad "${f#"$T/r1/"} differs between runs"
+done
+leftover=$(find "$T/r1" "$T/r2" -name '.*' | head -n 3)
+[ -z "$leftover" ] && ok || bad "temporary files left: $leftover"
+
+echo "test_cli: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]

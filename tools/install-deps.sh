@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Install what apogee needs to build, test and render, on Debian 12, as root.
+# Does nothing (and needs no network) when everything is already there.
+set -euo pipefail
+
+packages=(
+    build-essential meson ninja-build pkg-config python3   # build
+    libosmesa6-dev libpng-dev libfreetype-dev libfontconfig-dev libinih-dev libcjson-dev
+    fonts-dejavu-core                                      # the default font
+    pngcheck                                               # tests
+)
+
+missing=()
+for p in "${packages[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+    echo "install-deps: all ${#packages[@]} packages are installed"
+    exit 0
+fi
+if [ "$(id -u)" -ne 0 ]; then
+    echo "install-deps: run as root to install: ${missing[*]}" >&2
+    exit 1
+fi
+echo "install-deps: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+apt-get update -q
+apt-get install -y -q --no-install-recommends "${missing[@]}"
