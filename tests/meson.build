@@ -18,3 +18,11 @@ test('figure-task2', test_figure_task2, env : test_env, timeout : 120)
 
 bash = find_program('bash')
 test('cli', bash, args : [files('test_cli.sh')], env : test_env, timeout : 300)
+
+test_render = executable('test_render', 'test_render.c', dependencies : core_dep)
+test('render', test_render, timeout : 120)
+
+test_scene = executable('test_scene', 'test_scene.c', dependencies : core_dep)
+test('scene', test_scene)
+test_ticks = executable('test_ticks', 'test_ticks.c', dependencies : core_dep)
+test('ticks', test_ticks)

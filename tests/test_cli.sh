@@ -199,5 +199,16 @@ done
 leftover=$(find "$T/r1" "$T/r2" -name '.*' | head -n 3)
 [ -z "$leftover" ] && ok || bad "temporary files left: $leftover"
 
+# The font key: another family changes the pixels; a missing one warns.
+printf '[figure f]\ntask = 2\nfont = DejaVu Serif\n' > "$T/serif.ini"
+printf '[figure f]\ntask = 2\n' > "$T/sans.ini"
+"$APOGEE" -q -o "$T/fonts" "$T/serif.ini" "$T/sans.ini"; rc=$?
+[ $rc -eq 0 ] && ! cmp -s "$T/fonts/serif/f.png" "$T/fonts/sans/f.png" && ok ||
+    bad "font = DejaVu Serif: rc=$rc, or same pixels as DejaVu Sans"
+printf '[figure f]\ntask = 2\nfont = No Such Font Family\n' > "$T/nofont.ini"
+"$APOGEE" -o "$T/nofont" "$T/nofont.ini" > /dev/null 2> "$T/stderr"; rc=$?
+[ $rc -eq 0 ] && grep -q "font 'No Such Font Family' is not installed; using" "$T/stderr" && ok ||
+    bad "missing font: rc=$rc $(cat "$T/stderr")"
+
 echo "test_cli: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -83,7 +83,9 @@ void ticks_extended(double dmin, double dmax, int m, struct ticks *t)
     double best = -DBL_MAX;
     double blo = dmin, bhi = dmax, bstep = dmax - dmin;
     int found = 0;
-    for (int j = 1; j < 50; j++) {
+    /* The paper lets a labelling skip j nice steps (steps like 4 x 4 =
+     * 16); such steps read badly on a physics axis, so j stays 1. */
+    for (int j = 1; j <= 1; j++) {
         int stop_j = 0;
         for (int qi = 0; qi < NQ; qi++) {
             double q = Q[qi];

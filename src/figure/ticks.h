@@ -4,7 +4,8 @@
  * Axes" (InfoVis 2010) scores every candidate labelling for simplicity
  * (nice steps 1, 5, 2, 2.5, 4, 3 and including zero), coverage of the data,
  * density against a target count, and picks the best. Only labellings that
- * cover the data are accepted here, so the axis limits are the outer ticks.
+ * cover the data are accepted here, so the axis limits are the outer ticks,
+ * and steps do not skip (step = q x 10^z, q in {1, 2, 2.5, 3, 4, 5}).
  */
 #ifndef AP_TICKS_H
 #define AP_TICKS_H
