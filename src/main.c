@@ -66,8 +66,11 @@ static void help_keys(void)
         for (size_t k = 0; k < m->nkeys; k++) {
             const struct key_spec *s = &m->keys[k];
             char def[64];
+            char word[KEY_WORD_MAX];
             if (s->kind == KEY_LIST)
                 snprintf(def, sizeof def, "%s = %s", s->name, s->def_list);
+            else if (s->kind == KEY_CHOICE)
+                snprintf(def, sizeof def, "%s = %s", s->name, key_choice(s, (int)s->def, word));
             else
                 snprintf(def, sizeof def, "%s = %g", s->name, s->def);
             printf("  %-18s %s%s%s%s\n", def, s->help, *s->unit ? " (" : "", s->unit,

@@ -165,25 +165,25 @@ static void grid_simple(void)
                           "%.17g vs %.17g", u, th, h, dts[e], r.T, ref.T);
                     CHECK(check_close(r.R, ref.R, 1e-9, 1e-12 * len), "R u=%g th=%g h=%g dt=%g: "
                           "%.17g vs %.17g", u, th, h, dts[e], r.R, ref.R);
-                    CHECK(r.y[r.n - 1] == 0, "last point on the ground");
-                    CHECK(r.steps == r.n - 1, "steps = points - 1");
+                    CHECK(r.path.y[r.path.n - 1] == 0, "last point on the ground");
+                    CHECK(r.steps == r.path.n - 1, "steps = points - 1");
                     int below = 0;
-                    for (size_t i = 0; i < r.n; i++)
-                        below += r.y[i] < 0;
+                    for (size_t i = 0; i < r.path.n; i++)
+                        below += r.path.y[i] < 0;
                     CHECK(below == 0, "%d points below ground", below);
                     /* Same points as the literal update x += vx dt,
                      * y += vy dt - g dt^2/2, vy -= g dt (checked where its
                      * accumulated rounding stays far below the tolerance). */
-                    if (r.n < 5000) {
+                    if (r.path.n < 5000) {
                         double x = 0, y = h, vx = u * cos(p.launch.theta),
                                vy = u * sin(p.launch.theta);
                         int diff = 0;
-                        for (size_t i = 1; i + 1 < r.n; i++) {
+                        for (size_t i = 1; i + 1 < r.path.n; i++) {
                             x += vx * p.dt;
                             y += vy * p.dt - 0.5 * g * p.dt * p.dt;
                             vy -= g * p.dt;
-                            if (!check_close(r.x[i], x, 1e-9, 1e-9 * len) ||
-                                !check_close(r.y[i], y, 1e-9, 1e-9 * len))
+                            if (!check_close(r.path.x[i], x, 1e-9, 1e-9 * len) ||
+                                !check_close(r.path.y[i], y, 1e-9, 1e-9 * len))
                                 diff++;
                         }
                         CHECK(diff == 0, "%d points differ from the literal update", diff);

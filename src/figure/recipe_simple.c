@@ -30,7 +30,7 @@ int recipe_simple(const struct item *it, struct plot *p, struct quantities *q,
     st.shape = DL_MARKER_CIRCLE;
     st.marker_pt = RECIPE_STEP_PT;
     snprintf(text, sizeof text, "Fixed-step model: \xCE\x94t = %g s, %zu steps", sp.dt, r.steps);
-    plot_series(p, pn, "trajectory", r.x, r.y, r.n, st, text);
+    plot_series(p, pn, "trajectory", r.path.x, r.path.y, r.path.n, st, text);
 
     plot_format(a, sizeof a, sp.launch.h);
     snprintf(text, sizeof text, "Launch (0, %s) m", a);

@@ -18,6 +18,7 @@ enum key_kind {
     KEY_REAL, /* a finite real number */
     KEY_INT,  /* a whole number */
     KEY_LIST, /* a comma-separated list of finite reals */
+    KEY_CHOICE, /* one word of `choices`; the value is its index */
 };
 
 /* Range flags: by default min <= v <= max; these make a bound strict. */
@@ -34,6 +35,7 @@ struct key_spec {
     unsigned flags;
     const char *unit;     /* SI unit as printed in help and errors, "" if none */
     const char *help;     /* one line for --help and the README */
+    const char *choices;  /* KEY_CHOICE: the words, comma-separated; def is an index */
 };
 
 /* A key's value after parsing: a number, or a list of numbers. */
@@ -82,6 +84,12 @@ void params_free(struct params *p);
 
 /* Deep copy of src into dst. */
 void params_copy(struct params *dst, const struct params *src);
+
+#define KEY_WORD_MAX 32
+
+/* The i-th word of a choice key's list (e.g. "rk4") copied into buf, or NULL
+ * when there is no such word. */
+const char *key_choice(const struct key_spec *k, int i, char buf[KEY_WORD_MAX]);
 
 /* Value of key `name` in p under model m; the key must exist. */
 double params_get(const struct model_desc *m, const struct params *p, const char *name);

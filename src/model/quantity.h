@@ -6,10 +6,26 @@
 
 #define QUANTITY_NAME_MAX 32
 
-/* A named number in SI units (angles in degrees), unrounded. */
+#define QRECORD_MAX_FIELDS 12
+
+/* One record of a list of records (task 7's extrema, say). */
+struct qrecord {
+    char names[QRECORD_MAX_FIELDS][QUANTITY_NAME_MAX];
+    double values[QRECORD_MAX_FIELDS];
+    int n;
+};
+
+enum quantity_kind { Q_NUMBER, Q_LIST, Q_RECORDS };
+
+/* A named number, list of numbers or list of records, in SI units (angles in
+ * degrees), unrounded. */
 struct quantity {
     char name[QUANTITY_NAME_MAX];
+    enum quantity_kind kind;
     double value;
+    double *list;
+    struct qrecord *records;
+    size_t n; /* list or records length */
 };
 
 struct quantities {
@@ -18,6 +34,21 @@ struct quantities {
 
 /* Append name = value. */
 void quantities_add(struct quantities *q, const char *name, double value);
+
+/* Append name = [v[0], ..., v[n-1]]. */
+void quantities_add_list(struct quantities *q, const char *name, const double *v, size_t n);
+
+/* Make sure a (possibly empty) list of records called name exists. */
+void quantities_add_records(struct quantities *q, const char *name);
+
+/* Append a record to the list called name (created if needed). */
+struct qrecord *quantities_add_record(struct quantities *q, const char *name);
+
+/* Set a field of a record. */
+void qrecord_set(struct qrecord *r, const char *name, double value);
+
+/* The number called name, or NaN. */
+double quantities_get(const struct quantities *q, const char *name);
 
 /* Release the list. */
 void quantities_free(struct quantities *q);

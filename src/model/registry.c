@@ -8,17 +8,18 @@
 
 #include <math.h>
 #include <stdlib.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "model/ballistic.h"
 #include "model/simple.h"
 
-#define KEY_U(d)     {"u", KEY_REAL, d, NULL, 0, 1e6, KEY_MIN_OPEN, "m/s", "launch speed"}
+#define KEY_U(d)     {"u", KEY_REAL, d, NULL, 0, 1e6, KEY_MIN_OPEN, "m/s", "launch speed", NULL}
 #define KEY_THETA(d) {"theta", KEY_REAL, d, NULL, -90, 90, KEY_MIN_OPEN | KEY_MAX_OPEN, \
-                      "deg", "launch angle above the horizontal"}
-#define KEY_H(d)     {"h", KEY_REAL, d, NULL, 0, 1e7, 0, "m", "launch height"}
+                      "deg", "launch angle above the horizontal", NULL}
+#define KEY_H(d)     {"h", KEY_REAL, d, NULL, 0, 1e7, 0, "m", "launch height", NULL}
 #define KEY_G        {"g", KEY_REAL, 9.81, NULL, 0, 1e4, KEY_MIN_OPEN, "m/s^2", \
-                      "gravitational acceleration"}
+                      "gravitational acceleration", NULL}
 
 static struct launch launch_of(const struct model_desc *m, const struct params *p)
 {
@@ -45,7 +46,7 @@ static int check_takes_off(const struct model_desc *m, const struct params *p, s
 
 static const struct key_spec simple_keys[] = {
     KEY_U(20), KEY_THETA(45), KEY_H(2), KEY_G,
-    {"dt", KEY_REAL, 0.02, NULL, 0, 1e3, KEY_MIN_OPEN, "s", "time step of the fixed-step model"},
+    {"dt", KEY_REAL, 0.02, NULL, 0, 1e3, KEY_MIN_OPEN, "s", "time step of the fixed-step model", NULL},
 };
 
 static const struct model_desc simple_desc;
@@ -72,7 +73,7 @@ static const struct model_desc simple_desc = {
 
 static const struct key_spec analytic_keys[] = {
     KEY_U(10), KEY_THETA(42), KEY_H(1), KEY_G,
-    {"points", KEY_INT, 2000, NULL, 2, 1e6, 0, "", "samples of the equally spaced x array"},
+    {"points", KEY_INT, 2000, NULL, 2, 1e6, 0, "", "samples of the equally spaced x array", NULL},
 };
 
 static const struct model_desc analytic_desc;
@@ -87,7 +88,162 @@ static const struct model_desc analytic_desc = {
     sizeof analytic_keys / sizeof *analytic_keys, analytic_check,
 };
 
-static const struct model_desc *const models[] = {&simple_desc, &analytic_desc};
+/* ---- task 3: target ---- */
+
+#define KEY_X {"X", KEY_REAL, 1000, NULL, 0, 1e7, KEY_MIN_OPEN, "m", "target distance", NULL}
+#define KEY_Y {"Y", KEY_REAL, 300, NULL, 0, 1e7, 0, "m", "target height", NULL}
+
+static const struct key_spec target_keys[] = {
+    KEY_X, KEY_Y, KEY_U(150), KEY_G, KEY_H(0),
+};
+
+static const struct model_desc target_desc = {
+    3, "target", "through a fixed point (X, Y)", target_keys,
+    sizeof target_keys / sizeof *target_keys, NULL,
+};
+
+/* ---- task 4: maxrange ---- */
+
+static const struct key_spec maxrange_keys[] = {KEY_U(10), KEY_THETA(60), KEY_H(2), KEY_G};
+static const struct model_desc maxrange_desc;
+
+static int maxrange_check(const struct params *p, size_t *key, struct ap_err *err)
+{
+    return check_takes_off(&maxrange_desc, p, key, err);
+}
+
+static const struct model_desc maxrange_desc = {
+    4, "maxrange", "a trajectory against the maximum-range one", maxrange_keys,
+    sizeof maxrange_keys / sizeof *maxrange_keys, maxrange_check,
+};
+
+/* ---- task 5: envelope ---- */
+
+static const struct key_spec envelope_keys[] = {
+    KEY_X, KEY_Y, KEY_U(150), KEY_H(0), KEY_G,
+};
+
+static const struct model_desc envelope_desc = {
+    5, "envelope", "the bounding parabola", envelope_keys,
+    sizeof envelope_keys / sizeof *envelope_keys, NULL,
+};
+
+/* ---- task 6: arclength ---- */
+
+static const struct key_spec arclength_keys[] = {KEY_U(10), KEY_THETA(60), KEY_H(2), KEY_G};
+static const struct model_desc arclength_desc;
+
+static int arclength_check(const struct params *p, size_t *key, struct ap_err *err)
+{
+    return check_takes_off(&arclength_desc, p, key, err);
+}
+
+static const struct model_desc arclength_desc = {
+    6, "arclength", "distance travelled along the path", arclength_keys,
+    sizeof arclength_keys / sizeof *arclength_keys, arclength_check,
+};
+
+/* ---- task 7: rangetime ---- */
+
+static const struct key_spec rangetime_keys[] = {
+    KEY_U(10),
+    {"g", KEY_REAL, 10, NULL, 0, 1e4, KEY_MIN_OPEN, "m/s^2", "gravitational acceleration", NULL},
+    KEY_H(0),
+    {"angles", KEY_LIST, 0, "30,45,60,70.5,78,85", 0, 90, 0, "deg",
+     "launch angles, a comma-separated list", NULL},
+    {"t_end", KEY_REAL, 2.5, NULL, 0, 1e6, KEY_MIN_OPEN, "s", "time span plotted", NULL},
+};
+
+static const struct model_desc rangetime_desc = {
+    7, "rangetime", "range against time", rangetime_keys,
+    sizeof rangetime_keys / sizeof *rangetime_keys, NULL,
+};
+
+/* ---- task 8: bounce ---- */
+
+static const struct key_spec bounce_keys[] = {
+    KEY_U(5), KEY_THETA(45), KEY_H(10), KEY_G,
+    {"e", KEY_REAL, 0.7, NULL, 0, 1, KEY_MAX_OPEN, "", "coefficient of restitution", NULL},
+    {"bounces", KEY_INT, 6, NULL, 0, 10000, 0, "", "rebounds before the run stops", NULL},
+    {"dt", KEY_REAL, 0.01, NULL, 0, 1e3, KEY_MIN_OPEN, "s", "time step", NULL},
+};
+static const struct model_desc bounce_desc;
+
+static int bounce_check(const struct params *p, size_t *key, struct ap_err *err)
+{
+    const struct model_desc *m = &bounce_desc;
+    if (check_takes_off(m, p, key, err))
+        return -1;
+    /* Total time: the first flight plus a geometric series of rebounds. */
+    struct launch l = launch_of(m, p);
+    double e = params_get(m, p, "e"), g = l.g;
+    double v1 = sqrt(pow(l.u * sin(l.theta), 2) + 2 * g * l.h);
+    double total = ballistic_flight_time(&l) + (e > 0 ? 2 * v1 * e / (g * (1 - e)) : 0);
+    double steps = total / params_get(m, p, "dt");
+    if (!(steps <= SIMPLE_MAX_STEPS)) {
+        *key = (size_t)model_key_index(m, "dt");
+        return ap_fail(err, "dt is too small for %.3g s of bouncing: %.0f steps, at most %u",
+                       total, steps, SIMPLE_MAX_STEPS);
+    }
+    return 0;
+}
+
+static const struct model_desc bounce_desc = {
+    8, "bounce", "bouncing ball", bounce_keys, sizeof bounce_keys / sizeof *bounce_keys,
+    bounce_check,
+};
+
+/* ---- task 9: drag ---- */
+
+static const struct key_spec drag_keys[] = {
+    KEY_U(20), KEY_THETA(30), KEY_H(2), KEY_G,
+    {"cd", KEY_REAL, 1, NULL, 0, 1e6, 0, "", "drag coefficient", NULL},
+    {"rho", KEY_REAL, 1, NULL, 0, 1e5, 0, "kg/m^3", "air density", NULL},
+    {"A", KEY_REAL, 0.007854, NULL, 0, 1e6, 0, "m^2", "cross-sectional area", NULL},
+    {"m", KEY_REAL, 0.1, NULL, 0, 1e9, KEY_MIN_OPEN, "kg", "mass", NULL},
+    {"dt", KEY_REAL, 0.01, NULL, 0, 1e3, KEY_MIN_OPEN, "s", "time step", NULL},
+    {"method", KEY_CHOICE, 0, NULL, 0, 0, 0, "", "integrator: verlet or rk4", "verlet,rk4"},
+};
+static const struct model_desc drag_desc;
+
+static int drag_check(const struct params *p, size_t *key, struct ap_err *err)
+{
+    const struct model_desc *m = &drag_desc;
+    if (check_takes_off(m, p, key, err))
+        return -1;
+    struct simple_params sp = {launch_of(m, p), params_get(m, p, "dt")};
+    double steps = simple_step_count(&sp);
+    if (!(steps <= SIMPLE_MAX_STEPS)) {
+        *key = (size_t)model_key_index(m, "dt");
+        return ap_fail(err, "dt is too small for a %.3g s flight: %.0f steps, at most %u",
+                       ballistic_flight_time(&sp.launch), steps, SIMPLE_MAX_STEPS);
+    }
+    return 0;
+}
+
+static const struct model_desc drag_desc = {
+    9, "drag", "quadratic air resistance", drag_keys, sizeof drag_keys / sizeof *drag_keys,
+    drag_check,
+};
+
+static const struct model_desc *const models[] = {
+    &simple_desc, &analytic_desc, &target_desc, &maxrange_desc, &envelope_desc,
+    &arclength_desc, &rangetime_desc, &bounce_desc, &drag_desc,
+};
+
+const char *key_choice(const struct key_spec *k, int i, char buf[KEY_WORD_MAX])
+{
+    const char *c = k->choices;
+    for (int w = 0; c && *c; w++) {
+        size_t len = strcspn(c, ",");
+        if (w == i) {
+            snprintf(buf, KEY_WORD_MAX, "%.*s", (int)len, c);
+            return buf;
+        }
+        c += len + (c[len] == ',');
+    }
+    return NULL;
+}
 
 const struct model_desc *const *model_all(size_t *n)
 {

@@ -6,6 +6,7 @@
 
 #include "core/err.h"
 #include "model/ballistic.h"
+#include "model/integrate.h"
 
 /* Inputs: the launch and the time step dt (s). */
 struct simple_params {
@@ -13,10 +14,9 @@ struct simple_params {
     double dt;
 };
 
-/* The stepped points (t, x, y), n = steps + 1 of them, the last on y = 0. */
+/* The stepped points, steps + 1 of them, the last on y = 0. */
 struct simple_result {
-    double *t, *x, *y;
-    size_t n;
+    struct trajectory path;
     size_t steps;  /* steps taken, the final partial step included */
     double T, R;   /* flight time (s) and range (m) */
 };

@@ -23,6 +23,12 @@ static cJSON *params_json(const struct item *it)
         if (m->keys[i].kind == KEY_LIST)
             cJSON_AddItemToObject(o, m->keys[i].name,
                                   cJSON_CreateDoubleArray(v->list, (int)v->n));
+        else if (m->keys[i].kind == KEY_CHOICE)
+        {
+            char word[KEY_WORD_MAX];
+            cJSON_AddStringToObject(o, m->keys[i].name,
+                                    key_choice(&m->keys[i], (int)v->x, word));
+        }
         else
             cJSON_AddNumberToObject(o, m->keys[i].name, v->x);
     }
@@ -41,8 +47,23 @@ static cJSON *item_json(const struct item_result *r)
     cJSON_AddItemToArray(files, cJSON_CreateString(r->file));
     cJSON_AddItemToObject(o, "params", params_json(it));
     cJSON *q = cJSON_AddObjectToObject(o, "quantities");
-    for (size_t i = 0; i < r->quantities.v.n; i++)
-        cJSON_AddNumberToObject(q, r->quantities.v.v[i].name, r->quantities.v.v[i].value);
+    for (size_t i = 0; i < r->quantities.v.n; i++) {
+        const struct quantity *e = &r->quantities.v.v[i];
+        if (e->kind == Q_NUMBER) {
+            cJSON_AddNumberToObject(q, e->name, e->value);
+        } else if (e->kind == Q_LIST) {
+            cJSON_AddItemToObject(q, e->name, cJSON_CreateDoubleArray(e->list, (int)e->n));
+        } else {
+            cJSON *list = cJSON_AddArrayToObject(q, e->name);
+            for (size_t k = 0; k < e->n; k++) {
+                cJSON *rec = cJSON_CreateObject();
+                for (int f = 0; f < e->records[k].n; f++)
+                    cJSON_AddNumberToObject(rec, e->records[k].names[f],
+                                            e->records[k].values[f]);
+                cJSON_AddItemToArray(list, rec);
+            }
+        }
+    }
     cJSON *panels = cJSON_AddArrayToObject(o, "panels");
     for (size_t i = 0; i < r->report.panels.n; i++) {
         const struct fig_panel *p = &r->report.panels.v[i];

@@ -251,6 +251,28 @@ static int value_list(struct parse_ctx *c, const char *sec, const struct key_spe
     return 0;
 }
 
+static int value_choice(struct parse_ctx *c, const char *sec, const struct key_spec *k,
+                        const char *text, int line, struct param_value *pv)
+{
+    char store[16][KEY_WORD_MAX];
+    const char *words[16];
+    int n = 0;
+    for (; n < 16 && key_choice(k, n, store[n]); n++)
+        words[n] = store[n];
+    for (int i = 0; i < n; i++)
+        if (strcmp(words[i], text) == 0) {
+            pv->x = i;
+            return 0;
+        }
+    const char *s = suggest_nearest(text, words, (size_t)n);
+    if (s)
+        ERR(c, line, "[%s] %s: '%s' is not one of %s; did you mean '%s'?", sec, k->name, text,
+            k->choices, s);
+    else
+        ERR(c, line, "[%s] %s: '%s' is not one of %s", sec, k->name, text, k->choices);
+    return -1;
+}
+
 /* ---- the keys every item and [scene] accept ---- */
 
 enum common_key { CK_TASK, CK_WIDTH, CK_HEIGHT, CK_DPI, CK_TOLERANCE, CK_FONT, CK_TITLE,
@@ -261,15 +283,15 @@ const char *const scene_item_keys[] = {"task", "width", "height", "dpi", "tolera
 const size_t scene_item_nkeys = CK_COUNT;
 
 static const struct key_spec common_specs[CK_COUNT] = {
-    [CK_WIDTH] = {"width", KEY_INT, 1600, NULL, 16, 8192, 0, "px", "image width"},
-    [CK_HEIGHT] = {"height", KEY_INT, 1000, NULL, 16, 8192, 0, "px", "image height"},
+    [CK_WIDTH] = {"width", KEY_INT, 1600, NULL, 16, 8192, 0, "px", "image width", NULL},
+    [CK_HEIGHT] = {"height", KEY_INT, 1000, NULL, 16, 8192, 0, "px", "image height", NULL},
     [CK_DPI] = {"dpi", KEY_REAL, 100, NULL, 10, 2400, 0, "",
-                "pixels per inch: stored in the PNG, scales text and lines"},
+                "pixels per inch: stored in the PNG, scales text and lines", NULL},
     [CK_TOLERANCE] = {"tolerance", KEY_REAL, 0.25, NULL, 0, 100, 0, "px",
-                      "RDP simplification tolerance"},
+                      "RDP simplification tolerance", NULL},
     [CK_FPS] = {"fps", KEY_REAL, 30, NULL, 0, 1000, KEY_MIN_OPEN, "",
-                "frames per second of the intended video"},
-    [CK_FRAMES] = {"frames", KEY_INT, 120, NULL, 1, 100000, 0, "", "number of frames"},
+                "frames per second of the intended video", NULL},
+    [CK_FRAMES] = {"frames", KEY_INT, 120, NULL, 1, 100000, 0, "", "number of frames", NULL},
 };
 
 static int common_index(const char *name)
@@ -479,6 +501,8 @@ static int build_item(struct parse_ctx *c, const struct raw_section *sec, enum i
             struct param_value *pv = &it->params.v[mk];
             if (spec->kind == KEY_LIST)
                 value_list(c, sec->name, spec, k->value, k->line, pv);
+            else if (spec->kind == KEY_CHOICE)
+                value_choice(c, sec->name, spec, k->value, k->line, pv);
             else
                 value_number(c, sec->name, spec, k->value, k->line, &pv->x);
             pv->line = k->line;

@@ -1,0 +1,24 @@
+/* Task 6 `arclength`: distance travelled along the path, launch to landing.
+ *
+ * s = (1/g) [G(u s_th) - G(v_land)], G(w) = (w sqrt(vx^2 + w^2) + vx^2 asinh(w/vx)) / 2,
+ * with vx = u cos(theta) and v_land the (negative) vertical speed at landing:
+ * the TASKS.md form (u^2 c^2 / g)(F(tan theta) - F(z2)) written in velocities,
+ * which stays accurate as theta approaches 90 degrees.
+ */
+#ifndef AP_ARCLENGTH_H
+#define AP_ARCLENGTH_H
+
+#include "model/ballistic.h"
+
+/* Path length (m) from launch to landing. */
+double arc_length(const struct launch *l);
+
+/* s of the launch, s of the maximum-range trajectory, and the angle
+ * (degrees) and value of the longest path at this u, h, g. */
+struct arclength_result {
+    double s, s_max_range, theta_s_max_deg, s_max;
+};
+
+void arclength_solve(const struct launch *l, struct arclength_result *r);
+
+#endif

@@ -1,0 +1,56 @@
+/* Task 9: quadratic drag against the drag-free flight. */
+#include "model/drag.h"
+
+#include <math.h>
+#include <string.h>
+
+#define DRAG_MAX_STEPS 10000000u
+
+struct drag_ctx {
+    double g, k;
+};
+
+static void drag_accel(const struct integ_state *s, const void *ctx, double *ax, double *ay)
+{
+    const struct drag_ctx *c = ctx;
+    double v = hypot(s->vx, s->vy);
+    *ax = -c->k * v * s->vx;
+    *ay = -c->g - c->k * v * s->vy;
+}
+
+double drag_k(const struct drag_params *p)
+{
+    return p->cd * p->rho * p->A / (2 * p->m);
+}
+
+int drag_run(const struct drag_params *p, struct drag_result *r, struct ap_err *err)
+{
+    const struct launch *l = &p->launch;
+    memset(r, 0, sizeof *r);
+    r->k = drag_k(p);
+    struct integ_state start = {0, 0, l->h, l->u * cos(l->theta), l->u * sin(l->theta)};
+    struct drag_ctx with = {l->g, r->k}, without = {l->g, 0};
+    struct integ_opts o = {p->method, p->dt, DRAG_MAX_STEPS, drag_accel, &with};
+    struct integ_flight f;
+    if (integ_fly(&o, start, &r->drag, &f, err))
+        goto fail;
+    r->R_drag = f.landing.x;
+    r->T_drag = f.landing.t;
+    r->x_apogee_drag = f.apogee.x;
+    r->y_apogee_drag = f.apogee.y;
+    o.accel_ctx = &without;
+    if (integ_fly(&o, start, &r->free, &f, err))
+        goto fail;
+    r->R_free = f.landing.x;
+    r->T_free = f.landing.t;
+    return 0;
+fail:
+    drag_free(r);
+    return -1;
+}
+
+void drag_free(struct drag_result *r)
+{
+    trajectory_free(&r->drag);
+    trajectory_free(&r->free);
+}

@@ -1,0 +1,34 @@
+/* Task 9 `drag`: flight with quadratic air resistance, and without.
+ *
+ * k = cd rho A / (2 m); a_x = -k v v_x, a_y = -g - k v v_y, v = |v|. Both
+ * flights use the shared integrator with the chosen method and dt.
+ */
+#ifndef AP_DRAG_H
+#define AP_DRAG_H
+
+#include "core/err.h"
+#include "model/ballistic.h"
+#include "model/integrate.h"
+
+struct drag_params {
+    struct launch launch;
+    double cd, rho, A, m; /* drag coefficient, air density (kg/m^3), area (m^2), mass (kg) */
+    double dt;
+    enum integ_method method;
+};
+
+struct drag_result {
+    double k; /* 1/m */
+    struct trajectory drag, free;
+    double R_drag, T_drag, x_apogee_drag, y_apogee_drag;
+    double R_free, T_free;
+};
+
+/* The drag constant k = cd rho A / (2 m). */
+double drag_k(const struct drag_params *p);
+
+int drag_run(const struct drag_params *p, struct drag_result *r, struct ap_err *err);
+
+void drag_free(struct drag_result *r);
+
+#endif

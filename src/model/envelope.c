@@ -1,0 +1,22 @@
+/* Task 5: the bounding parabola and what it bounds. */
+#include "model/envelope.h"
+
+#include "model/ballistic.h"
+#include "model/maxrange.h"
+
+double envelope_y(double u, double h, double g, double x)
+{
+    return h + u * u / (2 * g) - g * x * x / (2 * u * u);
+}
+
+void envelope_solve(const struct target_params *p, struct envelope_result *r)
+{
+    struct target_result t;
+    target_solve(p, &t);
+    r->u_min = t.u_min;
+    r->theta_low_deg = t.theta_low_deg;
+    r->theta_high_deg = t.theta_high_deg;
+    r->reachable = t.reachable;
+    r->theta_max_deg = rad2deg(maxrange_theta(p->u, p->h, p->g));
+    r->R_max = maxrange_range(p->u, p->h, p->g);
+}

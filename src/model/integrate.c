@@ -1,0 +1,238 @@
+/* Fixed-step Verlet and RK4 with events located inside the step.
+ *
+ * Positions and velocities are accumulated with compensated (Kahan)
+ * summation and time is computed from the step index, so ten million steps
+ * lose no more precision than ten: under constant gravity a landing time is
+ * exact to rounding whatever dt is.
+ *
+ * Velocity Verlet with a velocity-dependent force uses the usual predictor:
+ *   x1 = x0 + v0 dt + a0 dt^2 / 2
+ *   a1 = a(x1, v0 + a0 dt)
+ *   v1 = v0 + (a0 + a1) dt / 2
+ * which is exact for constant acceleration and second order with drag. Its
+ * in-step interpolant is the same quadratic in position and linear in
+ * velocity. RK4's is the cubic Hermite through both ends' positions and
+ * velocities (and velocities and accelerations for v), fourth order.
+ */
+#include "model/integrate.h"
+
+#include <math.h>
+#include <stdlib.h>
+
+#include "core/err.h"
+
+void integ_gravity(const struct integ_state *s, const void *ctx, double *ax, double *ay)
+{
+    (void)s;
+    *ax = 0;
+    *ay = -*(const double *)ctx;
+}
+
+void trajectory_push(struct trajectory *p, struct integ_state s)
+{
+    if (p->n == p->cap) {
+        p->cap = p->cap ? 2 * p->cap : 256;
+        p->t = ap_realloc(p->t, p->cap * sizeof *p->t);
+        p->x = ap_realloc(p->x, p->cap * sizeof *p->x);
+        p->y = ap_realloc(p->y, p->cap * sizeof *p->y);
+        p->vx = ap_realloc(p->vx, p->cap * sizeof *p->vx);
+        p->vy = ap_realloc(p->vy, p->cap * sizeof *p->vy);
+    }
+    p->t[p->n] = s.t;
+    p->x[p->n] = s.x;
+    p->y[p->n] = s.y;
+    p->vx[p->n] = s.vx;
+    p->vy[p->n] = s.vy;
+    p->n++;
+}
+
+void trajectory_free(struct trajectory *p)
+{
+    free(p->t);
+    free(p->x);
+    free(p->y);
+    free(p->vx);
+    free(p->vy);
+    p->t = p->x = p->y = p->vx = p->vy = NULL;
+    p->n = p->cap = 0;
+}
+
+/* A compensated accumulator. */
+struct ksum {
+    double v, c;
+};
+
+static void kadd(struct ksum *s, double d)
+{
+    double y = d - s->c, t = s->v + y;
+    s->c = (t - s->v) - y;
+    s->v = t;
+}
+
+/* One step's two ends and what the interpolants need. */
+struct step {
+    struct integ_state a, b;
+    double ax0, ay0, ax1, ay1; /* accelerations at both ends */
+};
+
+static void accel(const struct integ_opts *o, const struct integ_state *s, double *ax,
+                  double *ay)
+{
+    o->accel(s, o->accel_ctx, ax, ay);
+}
+
+/* State inside the step at a + tau. */
+static struct integ_state interpolate(const struct integ_opts *o, const struct step *st,
+                                      double tau)
+{
+    const struct integ_state *a = &st->a, *b = &st->b;
+    double h = b->t - a->t;
+    struct integ_state s;
+    s.t = a->t + tau;
+    if (o->method == INTEG_VERLET) {
+        s.x = a->x + a->vx * tau + 0.5 * st->ax0 * tau * tau;
+        s.y = a->y + a->vy * tau + 0.5 * st->ay0 * tau * tau;
+        double f = h > 0 ? tau / h : 0;
+        s.vx = a->vx + (b->vx - a->vx) * f;
+        s.vy = a->vy + (b->vy - a->vy) * f;
+        return s;
+    }
+    /* Cubic Hermite basis on [0, h]. */
+    double u = h > 0 ? tau / h : 0, u2 = u * u, u3 = u2 * u;
+    double h00 = 2 * u3 - 3 * u2 + 1, h10 = u3 - 2 * u2 + u, h01 = -2 * u3 + 3 * u2,
+           h11 = u3 - u2;
+    s.x = h00 * a->x + h10 * h * a->vx + h01 * b->x + h11 * h * b->vx;
+    s.y = h00 * a->y + h10 * h * a->vy + h01 * b->y + h11 * h * b->vy;
+    s.vx = h00 * a->vx + h10 * h * st->ax0 + h01 * b->vx + h11 * h * st->ax1;
+    s.vy = h00 * a->vy + h10 * h * st->ay0 + h01 * b->vy + h11 * h * st->ay1;
+    return s;
+}
+
+/* The smallest root in (0, h] of A t^2 + B t + C (C >= 0), or -1. */
+static double quadratic_first_root(double A, double B, double C, double h)
+{
+    double best = -1;
+    if (A == 0) {
+        if (B != 0) {
+            double t = -C / B;
+            if (t > 0 && t <= h)
+                best = t;
+        }
+        return best;
+    }
+    double disc = B * B - 4 * A * C;
+    if (disc < 0)
+        return -1;
+    double q = -0.5 * (B + copysign(sqrt(disc), B));
+    double r1 = q / A, r2 = q != 0 ? C / q : r1;
+    if (r1 > 0 && r1 <= h * (1 + 1e-12))
+        best = r1;
+    if (r2 > 0 && r2 <= h * (1 + 1e-12) && (best < 0 || r2 < best))
+        best = r2;
+    return best < 0 ? -1 : fmin(best, h);
+}
+
+/* Where in the step does component f (0: y, 1: v_y) fall through zero? */
+static double locate(const struct integ_opts *o, const struct step *st, int f)
+{
+    double h = st->b.t - st->a.t;
+    if (o->method == INTEG_VERLET) {
+        if (f == 0) {
+            double t = quadratic_first_root(0.5 * st->ay0, st->a.vy, st->a.y, h);
+            return t < 0 ? h : t;
+        }
+        double d = st->a.vy - st->b.vy;
+        return d > 0 ? h * st->a.vy / d : h;
+    }
+    /* RK4: bisection on the Hermite interpolant, to the last bit. */
+    double lo = 0, hi = h;
+    for (int i = 0; i < 200 && hi - lo > 0; i++) {
+        double mid = 0.5 * (lo + hi);
+        if (mid <= lo || mid >= hi)
+            break;
+        struct integ_state s = interpolate(o, st, mid);
+        double v = f == 0 ? s.y : s.vy;
+        if (v > 0)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    return hi;
+}
+
+static void rk4(const struct integ_opts *o, const struct integ_state *s, double h,
+                double *dx, double *dy, double *dvx, double *dvy)
+{
+    double k1x = s->vx, k1y = s->vy, k1vx, k1vy;
+    accel(o, s, &k1vx, &k1vy);
+    struct integ_state s2 = {s->t + h / 2, s->x + h / 2 * k1x, s->y + h / 2 * k1y,
+                             s->vx + h / 2 * k1vx, s->vy + h / 2 * k1vy};
+    double k2x = s2.vx, k2y = s2.vy, k2vx, k2vy;
+    accel(o, &s2, &k2vx, &k2vy);
+    struct integ_state s3 = {s->t + h / 2, s->x + h / 2 * k2x, s->y + h / 2 * k2y,
+                             s->vx + h / 2 * k2vx, s->vy + h / 2 * k2vy};
+    double k3x = s3.vx, k3y = s3.vy, k3vx, k3vy;
+    accel(o, &s3, &k3vx, &k3vy);
+    struct integ_state s4 = {s->t + h, s->x + h * k3x, s->y + h * k3y, s->vx + h * k3vx,
+                             s->vy + h * k3vy};
+    double k4x = s4.vx, k4y = s4.vy, k4vx, k4vy;
+    accel(o, &s4, &k4vx, &k4vy);
+    *dx = h / 6 * (k1x + 2 * k2x + 2 * k3x + k4x);
+    *dy = h / 6 * (k1y + 2 * k2y + 2 * k3y + k4y);
+    *dvx = h / 6 * (k1vx + 2 * k2vx + 2 * k3vx + k4vx);
+    *dvy = h / 6 * (k1vy + 2 * k2vy + 2 * k3vy + k4vy);
+}
+
+int integ_fly(const struct integ_opts *o, struct integ_state start, struct trajectory *path,
+              struct integ_flight *out, struct ap_err *err)
+{
+    struct ksum x = {start.x, 0}, y = {start.y, 0}, vx = {start.vx, 0}, vy = {start.vy, 0};
+    double h = o->dt;
+    int apogee_found = start.vy <= 0;
+    out->apogee = start;
+    trajectory_push(path, start);
+    struct step st;
+    st.a = start;
+    accel(o, &st.a, &st.ax0, &st.ay0);
+    for (size_t k = 1;; k++) {
+        if (k > o->max_steps)
+            return ap_fail(err, "dt = %g s would take more than %zu steps", h, o->max_steps);
+        double dx, dy, dvx, dvy;
+        if (o->method == INTEG_VERLET) {
+            dx = st.a.vx * h + 0.5 * st.ax0 * h * h;
+            dy = st.a.vy * h + 0.5 * st.ay0 * h * h;
+            struct integ_state pred = {start.t + (double)k * h, st.a.x + dx, st.a.y + dy,
+                                       st.a.vx + st.ax0 * h, st.a.vy + st.ay0 * h};
+            double ax1, ay1;
+            accel(o, &pred, &ax1, &ay1);
+            dvx = 0.5 * (st.ax0 + ax1) * h;
+            dvy = 0.5 * (st.ay0 + ay1) * h;
+        } else {
+            rk4(o, &st.a, h, &dx, &dy, &dvx, &dvy);
+        }
+        kadd(&x, dx);
+        kadd(&y, dy);
+        kadd(&vx, dvx);
+        kadd(&vy, dvy);
+        st.b = (struct integ_state){start.t + (double)k * h, x.v, y.v, vx.v, vy.v};
+        accel(o, &st.b, &st.ax1, &st.ay1);
+
+        if (!apogee_found && st.b.vy <= 0) {
+            out->apogee = interpolate(o, &st, locate(o, &st, 1));
+            apogee_found = 1;
+        }
+        if (st.b.y <= 0 && (st.a.y > 0 || st.b.vy < 0)) {
+            double tau = locate(o, &st, 0);
+            struct integ_state land = interpolate(o, &st, tau);
+            land.y = 0;
+            out->landing = land;
+            out->steps = k;
+            trajectory_push(path, land);
+            return 0;
+        }
+        trajectory_push(path, st.b);
+        st.a = st.b;
+        st.ax0 = st.ax1;
+        st.ay0 = st.ay1;
+    }
+}

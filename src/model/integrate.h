@@ -1,0 +1,67 @@
+/* The shared fixed-step integrator of tasks 1, 8 and 9.
+ *
+ * Steps a point mass under an acceleration a(state) with a fixed dt, by
+ * velocity Verlet (second order) or classical RK4 (fourth order), and
+ * locates events inside the step that contains them: the landing (y falls
+ * through 0) and the apogee (v_y falls through 0). Events are found on the
+ * method's own in-step interpolant (Verlet's quadratic, RK4's cubic
+ * Hermite), so under constant gravity, where both are exact, landing and
+ * contact times are exact whatever dt is, and with drag they converge at
+ * the method's order.
+ */
+#ifndef AP_INTEGRATE_H
+#define AP_INTEGRATE_H
+
+#include <stddef.h>
+
+#include "core/err.h"
+
+enum integ_method { INTEG_VERLET, INTEG_RK4 };
+
+/* Time (s), position (m) and velocity (m/s). */
+struct integ_state {
+    double t, x, y, vx, vy;
+};
+
+/* Acceleration (m/s^2) at state s; ctx is the integrator's accel_ctx. */
+typedef void (*integ_accel)(const struct integ_state *s, const void *ctx, double *ax,
+                            double *ay);
+
+struct integ_opts {
+    enum integ_method method;
+    double dt;            /* s, > 0 */
+    size_t max_steps;     /* refuse to take more */
+    integ_accel accel;
+    const void *accel_ctx;
+};
+
+/* A sampled path: parallel arrays of n states. */
+struct trajectory {
+    double *t, *x, *y, *vx, *vy;
+    size_t n, cap;
+};
+
+/* What a flight ended with. */
+struct integ_flight {
+    struct integ_state landing; /* on y = 0 */
+    struct integ_state apogee;  /* highest point (the start if v_y <= 0 there) */
+    size_t steps;               /* steps taken, the final partial one included */
+};
+
+/* Fly from `start` (y >= 0) until the path reaches y = 0 going down,
+ * appending every step's state to path (start first, landing last, exactly
+ * on y = 0). A start on the ground moving up does not count as a landing.
+ * Returns 0, or -1 with err when max_steps would be exceeded. */
+int integ_fly(const struct integ_opts *o, struct integ_state start, struct trajectory *path,
+              struct integ_flight *out, struct ap_err *err);
+
+/* Constant gravity: ctx points to g (m/s^2, downwards). */
+void integ_gravity(const struct integ_state *s, const void *ctx, double *ax, double *ay);
+
+/* Append one state to path. */
+void trajectory_push(struct trajectory *path, struct integ_state s);
+
+/* Release the arrays of path. */
+void trajectory_free(struct trajectory *path);
+
+#endif

@@ -1,0 +1,31 @@
+/* Task 7: the distance from the launch point over time, and its extrema. */
+#include "model/rangetime.h"
+
+#include <math.h>
+
+#include "model/ballistic.h"
+
+double rangetime_r(double u, double theta, double g, double t)
+{
+    double s = sin(theta);
+    return fabs(t) * sqrt(fmax(u * u - g * u * s * t + 0.25 * g * g * t * t, 0));
+}
+
+int rangetime_extrema(double u, double theta, double g, struct rt_extremum *e)
+{
+    double s = sin(theta), c = cos(theta);
+    double disc = s * s - 8.0 / 9.0;
+    if (!(disc > 0))
+        return 0;
+    double root = sqrt(disc), k = 1.5 * u / g;
+    e->theta_deg = rad2deg(theta);
+    e->t_max = k * (s - root);
+    e->t_min = k * (s + root);
+    e->r_max = rangetime_r(u, theta, g, e->t_max);
+    e->r_min = rangetime_r(u, theta, g, e->t_min);
+    e->x_max = u * c * e->t_max;
+    e->y_max = u * s * e->t_max - 0.5 * g * e->t_max * e->t_max;
+    e->x_min = u * c * e->t_min;
+    e->y_min = u * s * e->t_min - 0.5 * g * e->t_min * e->t_min;
+    return 1;
+}

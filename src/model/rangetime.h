@@ -1,0 +1,24 @@
+/* Task 7 `rangetime`: distance from the launch point against time.
+ *
+ * r^2 = u^2 t^2 - g u s t^3 + g^2 t^4 / 4. r(t) has a local maximum at t-
+ * and a local minimum at t+, t+- = (3u / 2g)(s +- sqrt(s^2 - 8/9)), real only
+ * for theta > asin(sqrt(8/9)) = 70.53 degrees.
+ */
+#ifndef AP_RANGETIME_H
+#define AP_RANGETIME_H
+
+/* Distance from the launch point at time t (theta in radians). */
+double rangetime_r(double u, double theta, double g, double t);
+
+/* The extrema of r(t) for one angle: times (s), distances (m) and the
+ * positions (m, relative to the launch point) where they happen. */
+struct rt_extremum {
+    double theta_deg;
+    double t_max, r_max, x_max, y_max;
+    double t_min, r_min, x_min, y_min;
+};
+
+/* Fill e and return 1 when theta (radians) has extrema, else return 0. */
+int rangetime_extrema(double u, double theta, double g, struct rt_extremum *e);
+
+#endif
