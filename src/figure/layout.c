@@ -618,6 +618,31 @@ static void draw_annotations(struct ctx *c, int panel)
     }
 }
 
+/* The info box: result lines in the first free cell of the panel grid, or,
+ * when the grid is full, under the title. */
+static void draw_info(struct ctx *c)
+{
+    const struct plot *p = c->p;
+    if (!p->info.n)
+        return;
+    int np = (int)p->panels.n, cols = clampi(p->cols, 1, np);
+    int rows = (np + cols - 1) / cols;
+    if (np >= rows * cols)
+        return;
+    /* The first free cell is number np in reading order: in the last row,
+     * under panel np - cols, level with the last panel. */
+    const struct fig_panel *last = &c->rep->panels.v[np - 1];
+    double x0 = c->rep->panels.v[np - cols].left;
+    int asc, desc;
+    text_metrics(c->o->font, c->fs_legend, &asc, &desc);
+    double row = (asc + desc) * 1.45;
+    double y = last->top + asc;
+    put_text(c, c->fs_label, "Results", x0, y, 0, 0, ink);
+    y += row * 1.3;
+    for (size_t i = 0; i < p->info.n; i++, y += row)
+        put_text(c, c->fs_legend, p->info.v[i], x0, y, 0, 0, ink);
+}
+
 static void draw_header(struct ctx *c)
 {
     double y = pt(c, PT_PAD);
@@ -689,6 +714,7 @@ int fig_layout(const struct plot *p, const struct fig_opts *o, struct dlist *dl,
         draw_annotations(&c, (int)i);
     }
     draw_header(&c);
+    draw_info(&c);
 
     free(bounds);
     free(c.tx);

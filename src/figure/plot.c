@@ -63,6 +63,9 @@ void plot_free(struct plot *p)
     ap_vec_free(&p->points);
     ap_vec_free(&p->fills);
     ap_vec_free(&p->legend);
+    for (size_t i = 0; i < p->info.n; i++)
+        free(p->info.v[i]);
+    ap_vec_free(&p->info);
 }
 
 int plot_panel(struct plot *p, const char *xlabel, const char *ylabel)
@@ -84,7 +87,7 @@ void plot_include(struct plot *p, int panel, int axis, double v)
         pn->include_y[pn->n_include_y++] = v;
 }
 
-static void add_legend(struct plot *p, int panel, const char *text, enum legend_kind kind,
+void plot_legend_entry(struct plot *p, int panel, const char *text, enum legend_kind kind,
                        struct plot_style style)
 {
     if (!text)
@@ -99,7 +102,7 @@ int plot_series(struct plot *p, int panel, const char *name, const double *x, co
     struct plot_series s = {ap_strdup(name), panel, dup_doubles(x, n), dup_doubles(y, n), n,
                             style};
     ap_vec_push(&p->series, s);
-    add_legend(p, panel, legend, style.width_pt > 0 ? LEGEND_LINE : LEGEND_MARKER, style);
+    plot_legend_entry(p, panel, legend, style.width_pt > 0 ? LEGEND_LINE : LEGEND_MARKER, style);
     return (int)p->series.n - 1;
 }
 
@@ -108,7 +111,7 @@ void plot_point(struct plot *p, int panel, double x, double y, struct plot_style
 {
     struct plot_point pt = {panel, x, y, style, dup_or_null(annotation)};
     ap_vec_push(&p->points, pt);
-    add_legend(p, panel, legend, LEGEND_MARKER, style);
+    plot_legend_entry(p, panel, legend, LEGEND_MARKER, style);
 }
 
 void plot_fill(struct plot *p, int panel, const double *x, const double *y, size_t n,
@@ -117,7 +120,7 @@ void plot_fill(struct plot *p, int panel, const double *x, const double *y, size
     struct plot_fill f = {panel, dup_doubles(x, n), dup_doubles(y, n), n, color};
     ap_vec_push(&p->fills, f);
     struct plot_style st = {.color = color};
-    add_legend(p, panel, legend, LEGEND_FILL, st);
+    plot_legend_entry(p, panel, legend, LEGEND_FILL, st);
 }
 
 struct plot_style plot_line(struct rgba color, double width_pt)
@@ -137,5 +140,13 @@ void plot_format(char *buf, size_t n, double v)
     double a = fabs(v);
     if (a < 5e-3)
         v = 0; /* never print "-0.00" */
-    snprintf(buf, n, a < 100 ? "%.2f" : a < 1000 ? "%.1f" : "%.0f", v);
+    if (v == floor(v) && a < 1e15)
+        snprintf(buf, n, "%.0f", v); /* an input such as 30 or 1000 reads as typed */
+    else
+        snprintf(buf, n, a < 100 ? "%.2f" : a < 1000 ? "%.1f" : "%.0f", v);
+}
+
+void plot_info(struct plot *p, const char *line)
+{
+    ap_vec_push(&p->info, ap_strdup(line));
 }

@@ -83,6 +83,7 @@ struct plot {
     AP_VEC(struct plot_point) points;
     AP_VEC(struct plot_fill) fills;
     AP_VEC(struct plot_legend) legend;
+    AP_VEC(char *) info; /* result lines, shown in a free cell of the panel grid */
 };
 
 /* An empty plot with the given title (copied). */
@@ -109,13 +110,21 @@ void plot_point(struct plot *p, int panel, double x, double y, struct plot_style
 void plot_fill(struct plot *p, int panel, const double *x, const double *y, size_t n,
                struct rgba color, const char *legend);
 
+/* Add a legend entry of its own (not tied to a curve or point). */
+void plot_legend_entry(struct plot *p, int panel, const char *text, enum legend_kind kind,
+                       struct plot_style style);
+
 /* A solid line style. */
 struct plot_style plot_line(struct rgba color, double width_pt);
 
 /* A marker style (no line). */
 struct plot_style plot_marker(struct rgba color, enum dl_marker shape, double radius_pt);
 
-/* Format v for a legend or annotation: 2 decimals below 100, fewer above. */
+/* Format v for a legend or annotation: whole numbers as typed, otherwise 2
+ * decimals below 100 and fewer above. */
 void plot_format(char *buf, size_t n, double v);
+
+/* Add a line of results to the figure's info box (copied). */
+void plot_info(struct plot *p, const char *line);
 
 #endif

@@ -1,7 +1,9 @@
 /* Recipe dispatch and the helpers recipes share. */
 #include "figure/recipe.h"
 
+#include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "model/ballistic.h"
@@ -10,8 +12,9 @@ typedef int (*recipe_fn)(const struct item *, struct plot *, struct quantities *
                          struct ap_err *);
 
 static const recipe_fn recipes[] = {
-    [1] = recipe_simple,
-    [2] = recipe_analytic,
+    [1] = recipe_simple,   [2] = recipe_analytic, [3] = recipe_target,
+    [4] = recipe_maxrange, [5] = recipe_envelope, [6] = recipe_arclength,
+    [7] = recipe_rangetime, [8] = recipe_bounce,  [9] = recipe_drag,
 };
 
 int recipe_build(const struct item *it, struct plot *p, struct quantities *q,
@@ -29,6 +32,8 @@ static const char *symbol_of(const char *key)
         return "\xCE\xB8"; /* θ */
     if (strcmp(key, "dt") == 0)
         return "\xCE\x94t"; /* Δt */
+    if (strcmp(key, "rho") == 0)
+        return "\xCF\x81"; /* ρ */
     return key;
 }
 
@@ -38,6 +43,10 @@ static const char *unit_of(const char *unit)
         return "\xC2\xB0"; /* ° */
     if (strcmp(unit, "m/s^2") == 0)
         return " m/s\xC2\xB2";
+    if (strcmp(unit, "m^2") == 0)
+        return " m\xC2\xB2";
+    if (strcmp(unit, "kg/m^3") == 0)
+        return " kg/m\xC2\xB3";
     return NULL;
 }
 
@@ -49,7 +58,6 @@ void recipe_title(const struct item *it, const char *const *keys, char *buf, siz
     }
     const struct model_desc *m = it->model;
     size_t len = (size_t)snprintf(buf, n, "Task %d: %s", m->task, m->title);
-    buf[0] = (char)(buf[0] == 't' ? 'T' : buf[0]);
     for (size_t i = 0; keys && keys[i] && len < n; i++) {
         int k = model_key_index(m, keys[i]);
         if (k < 0)
@@ -72,4 +80,31 @@ struct launch recipe_launch(const struct item *it)
                        deg2rad(params_get(m, &it->params, "theta")),
                        params_get(m, &it->params, "h"), params_get(m, &it->params, "g")};
     return l;
+}
+
+int recipe_flight(struct plot *p, int panel, const char *name, const struct launch *l,
+                  size_t n, struct plot_style style, const char *legend)
+{
+    /* Sampled in time, not x, so near-vertical launches keep their shape. */
+    double T = ballistic_flight_time(l);
+    double vx = l->u * cos(l->theta), vy = l->u * sin(l->theta);
+    double *x = ap_malloc(n * sizeof *x), *y = ap_malloc(n * sizeof *y);
+    for (size_t i = 0; i < n; i++) {
+        double t = T * (double)i / (double)(n - 1);
+        x[i] = vx * t;
+        y[i] = l->h + vy * t - 0.5 * l->g * t * t;
+    }
+    y[n - 1] = 0;
+    int id = plot_series(p, panel, name, x, y, n, style, legend);
+    free(x);
+    free(y);
+    return id;
+}
+
+struct plot_style recipe_dashed(struct rgba color, double width_pt)
+{
+    struct plot_style s = plot_line(color, width_pt);
+    s.dash_on_pt = 5.5;
+    s.dash_off_pt = 3.5;
+    return s;
 }

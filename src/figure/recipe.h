@@ -11,6 +11,7 @@
 
 #include "core/err.h"
 #include "figure/plot.h"
+#include "model/ballistic.h"
 #include "model/quantity.h"
 #include "scene/scene.h"
 
@@ -23,6 +24,20 @@ int recipe_simple(const struct item *it, struct plot *p, struct quantities *q,
                   struct ap_err *err);
 int recipe_analytic(const struct item *it, struct plot *p, struct quantities *q,
                     struct ap_err *err);
+int recipe_target(const struct item *it, struct plot *p, struct quantities *q,
+                  struct ap_err *err);
+int recipe_maxrange(const struct item *it, struct plot *p, struct quantities *q,
+                    struct ap_err *err);
+int recipe_envelope(const struct item *it, struct plot *p, struct quantities *q,
+                    struct ap_err *err);
+int recipe_arclength(const struct item *it, struct plot *p, struct quantities *q,
+                     struct ap_err *err);
+int recipe_rangetime(const struct item *it, struct plot *p, struct quantities *q,
+                     struct ap_err *err);
+int recipe_bounce(const struct item *it, struct plot *p, struct quantities *q,
+                  struct ap_err *err);
+int recipe_drag(const struct item *it, struct plot *p, struct quantities *q,
+                struct ap_err *err);
 
 /* Shared by recipes: the item's title, or "Task N: title (key = value, ...)"
  * listing the keys named in `keys` (NULL-terminated) with their units. */
@@ -30,6 +45,18 @@ void recipe_title(const struct item *it, const char *const *keys, char *buf, siz
 
 /* The launch (u, theta in radians, h, g) of an item that has those keys. */
 struct launch recipe_launch(const struct item *it);
+
+/* Add the drag-free flight of l, launch to landing, sampled at n times, as
+ * a curve on panel; returns the series index. */
+int recipe_flight(struct plot *p, int panel, const char *name, const struct launch *l,
+                  size_t n, struct plot_style style, const char *legend);
+
+/* A dashed line style. */
+struct plot_style recipe_dashed(struct rgba color, double width_pt);
+
+/* The x and y axis labels every trajectory panel uses. */
+#define RECIPE_X_LABEL "Horizontal distance x (m)"
+#define RECIPE_Y_LABEL "Height y (m)"
 
 /* Line widths and marker sizes shared by every recipe, in points. */
 #define RECIPE_LINE_PT 1.9
