@@ -22,13 +22,17 @@ test('cli', bash, args : [files('test_cli.sh')], env : test_env, timeout : 300)
 test_render = executable('test_render', 'test_render.c', dependencies : core_dep)
 test('render', test_render, timeout : 120)
 
-fs = import('fs')
-if fs.exists('test_tasks.c')
-  test_tasks = executable('test_tasks', 'test_tasks.c', dependencies : core_dep)
-  test('tasks', test_tasks, timeout : 120)
-endif
+test_tasks = executable('test_tasks', 'test_tasks.c', dependencies : core_dep)
+test('tasks', test_tasks, timeout : 120)
 
 test_scene = executable('test_scene', 'test_scene.c', dependencies : core_dep)
 test('scene', test_scene)
 test_ticks = executable('test_ticks', 'test_ticks.c', dependencies : core_dep)
 test('ticks', test_ticks)
+
+placement_lib = static_library('test_placement', 'placement.c', link_with : image_lib,
+  dependencies : [png_dep, cjson_dep, m_dep])
+test_figures = executable('test_figures', 'test_figures.c',
+  link_with : [placement_lib, image_lib], dependencies : [core_dep])
+test('figures', test_figures, env : test_env, timeout : 300)
+test('tasks-cli', bash, args : [files('test_tasks_cli.sh')], env : test_env, timeout : 300)

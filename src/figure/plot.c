@@ -138,10 +138,10 @@ struct plot_style plot_marker(struct rgba color, enum dl_marker shape, double ra
 void plot_format(char *buf, size_t n, double v)
 {
     double a = fabs(v);
-    if (a < 5e-3)
-        v = 0; /* never print "-0.00" */
-    if (v == floor(v) && a < 1e15)
-        snprintf(buf, n, "%.0f", v); /* an input such as 30 or 1000 reads as typed */
+    if (a > 0 && a < 5e-3)
+        snprintf(buf, n, "%.2g", v); /* small but not zero: keep two figures */
+    else if (fabs(v - round(v)) <= 1e-9 * fmax(1, a) && a < 1e15)
+        snprintf(buf, n, "%.0f", round(v)); /* 30 and 1000 read as typed */
     else
         snprintf(buf, n, a < 100 ? "%.2f" : a < 1000 ? "%.1f" : "%.0f", v);
 }

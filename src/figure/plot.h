@@ -121,7 +121,7 @@ struct plot_style plot_line(struct rgba color, double width_pt);
 struct plot_style plot_marker(struct rgba color, enum dl_marker shape, double radius_pt);
 
 /* Format v for a legend or annotation: whole numbers as typed, otherwise 2
- * decimals below 100 and fewer above. */
+ * decimals below 100 and fewer above, two significant figures below 0.005. */
 void plot_format(char *buf, size_t n, double v);
 
 /* Add a line of results to the figure's info box (copied). */

@@ -80,6 +80,11 @@ int recipe_drag(const struct item *it, struct plot *p, struct quantities *q,
     snprintf(line, sizeof line, "Integrator: %s, \xCE\x94t = %s s",
              key_choice(&m->keys[mk], (int)dp.method, word), c4);
     plot_info(p, line);
+    if (r.shortened) {
+        snprintf(line, sizeof line, "(%zu steps shortened: strong drag, k|v|\xCE\x94t > %g)",
+                 r.shortened, INTEG_MAX_RATE_STEP);
+        plot_info(p, line);
+    }
 
     size_t n = r.drag.n > r.free.n ? r.drag.n : r.free.n;
     double *x = malloc(n * sizeof *x), *y = malloc(n * sizeof *y);

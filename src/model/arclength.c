@@ -5,8 +5,9 @@
  * landing speed to the launch one: G below is its antiderivative. G is odd,
  * so for an upward launch the two ends add instead of cancelling.
  *
- * The longest path is found by golden-section search on (0, 90) degrees:
- * s(theta) has one maximum there (at 56.47 degrees when h = 0).
+ * The longest path is found by golden-section search on (0, 90) degrees,
+ * polished by parabolic steps: s(theta) has one maximum there (at 56.47
+ * degrees when h = 0).
  */
 #include "model/arclength.h"
 
@@ -59,7 +60,23 @@ void arclength_solve(const struct launch *l, struct arclength_result *r)
             fd = arc_length(&m);
         }
     }
-    m.theta = 0.5 * (a + b);
+    /* Golden section stops at sqrt(eps) in theta on a flat peak; a few
+     * parabolic steps through three nearby values of s finish the job. */
+    double t0 = 0.5 * (a + b);
+    for (int i = 0; i < 3; i++) {
+        double step = 1e-4 / (i * 30 + 1);
+        m.theta = t0 - step;
+        double fm = arc_length(&m);
+        m.theta = t0;
+        double f0 = arc_length(&m);
+        m.theta = t0 + step;
+        double fp = arc_length(&m);
+        double curv = fp - 2 * f0 + fm;
+        if (!(curv < 0))
+            break;
+        t0 -= step * (fp - fm) / (2 * curv);
+    }
+    m.theta = t0;
     r->theta_s_max_deg = rad2deg(m.theta);
     r->s_max = arc_length(&m);
 }

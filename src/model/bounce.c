@@ -14,7 +14,7 @@ int bounce_run(const struct bounce_params *p, struct bounce_result *r, struct ap
     size_t want = p->e > 0 ? (size_t)p->bounces + 1 : 1;
     r->contacts = ap_malloc(want * sizeof *r->contacts);
     r->contact_x = ap_malloc(want * sizeof *r->contact_x);
-    struct integ_opts o = {INTEG_VERLET, p->dt, BOUNCE_MAX_STEPS, integ_gravity, &l->g};
+    struct integ_opts o = {INTEG_VERLET, p->dt, BOUNCE_MAX_STEPS, integ_gravity, &l->g, NULL};
     struct integ_state s = {0, 0, l->h, l->u * cos(l->theta), l->u * sin(l->theta)};
     size_t steps = 0;
     while (r->ncontacts < want) {

@@ -18,6 +18,13 @@ static void drag_accel(const struct integ_state *s, const void *ctx, double *ax,
     *ay = -c->g - c->k * v * s->vy;
 }
 
+/* Quadratic drag relaxes the speed at a rate of about k |v| (1/s). */
+static double drag_rate(const struct integ_state *s, const void *ctx)
+{
+    const struct drag_ctx *c = ctx;
+    return c->k * hypot(s->vx, s->vy);
+}
+
 double drag_k(const struct drag_params *p)
 {
     return p->cd * p->rho * p->A / (2 * p->m);
@@ -30,15 +37,17 @@ int drag_run(const struct drag_params *p, struct drag_result *r, struct ap_err *
     r->k = drag_k(p);
     struct integ_state start = {0, 0, l->h, l->u * cos(l->theta), l->u * sin(l->theta)};
     struct drag_ctx with = {l->g, r->k}, without = {l->g, 0};
-    struct integ_opts o = {p->method, p->dt, DRAG_MAX_STEPS, drag_accel, &with};
+    struct integ_opts o = {p->method, p->dt, DRAG_MAX_STEPS, drag_accel, &with, drag_rate};
     struct integ_flight f;
     if (integ_fly(&o, start, &r->drag, &f, err))
         goto fail;
+    r->shortened = f.shortened;
     r->R_drag = f.landing.x;
     r->T_drag = f.landing.t;
     r->x_apogee_drag = f.apogee.x;
     r->y_apogee_drag = f.apogee.y;
     o.accel_ctx = &without;
+    o.rate = NULL;
     if (integ_fly(&o, start, &r->free, &f, err))
         goto fail;
     r->R_free = f.landing.x;

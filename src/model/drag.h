@@ -1,7 +1,9 @@
 /* Task 9 `drag`: flight with quadratic air resistance, and without.
  *
  * k = cd rho A / (2 m); a_x = -k v v_x, a_y = -g - k v v_y, v = |v|. Both
- * flights use the shared integrator with the chosen method and dt.
+ * flights use the shared integrator with the chosen method and dt; where
+ * drag is so strong that k |v| dt would make the explicit step unstable,
+ * the step is shortened there (and the count reported).
  */
 #ifndef AP_DRAG_H
 #define AP_DRAG_H
@@ -22,6 +24,7 @@ struct drag_result {
     struct trajectory drag, free;
     double R_drag, T_drag, x_apogee_drag, y_apogee_drag;
     double R_free, T_free;
+    size_t shortened; /* drag steps shortened for stability (see integrate.h) */
 };
 
 /* The drag constant k = cd rho A / (2 m). */

@@ -1,9 +1,11 @@
 /* Fixed-step Verlet and RK4 with events located inside the step.
  *
- * Positions and velocities are accumulated with compensated (Kahan)
- * summation and time is computed from the step index, so ten million steps
- * lose no more precision than ten: under constant gravity a landing time is
- * exact to rounding whatever dt is.
+ * Positions, velocities and time are accumulated with compensated (Kahan)
+ * summation, so ten million steps lose no more precision than ten: under
+ * constant gravity a landing time is exact to rounding whatever dt is.
+ *
+ * Steps are dt long, except where an optional rate limit (strong drag)
+ * shortens them to keep the explicit step stable.
  *
  * Velocity Verlet with a velocity-dependent force uses the usual predictor:
  *   x1 = x0 + v0 dt + a0 dt^2 / 2
@@ -187,7 +189,8 @@ int integ_fly(const struct integ_opts *o, struct integ_state start, struct traje
               struct integ_flight *out, struct ap_err *err)
 {
     struct ksum x = {start.x, 0}, y = {start.y, 0}, vx = {start.vx, 0}, vy = {start.vy, 0};
-    double h = o->dt;
+    struct ksum t = {start.t, 0};
+    out->shortened = 0;
     int apogee_found = start.vy <= 0;
     out->apogee = start;
     trajectory_push(path, start);
@@ -196,12 +199,21 @@ int integ_fly(const struct integ_opts *o, struct integ_state start, struct traje
     accel(o, &st.a, &st.ax0, &st.ay0);
     for (size_t k = 1;; k++) {
         if (k > o->max_steps)
-            return ap_fail(err, "dt = %g s would take more than %zu steps", h, o->max_steps);
+            return ap_fail(err, "dt = %g s would take more than %zu steps", o->dt,
+                           o->max_steps);
+        double h = o->dt;
+        if (o->rate) {
+            double lim = INTEG_MAX_RATE_STEP / o->rate(&st.a, o->accel_ctx);
+            if (lim < h) {
+                h = lim;
+                out->shortened++;
+            }
+        }
         double dx, dy, dvx, dvy;
         if (o->method == INTEG_VERLET) {
             dx = st.a.vx * h + 0.5 * st.ax0 * h * h;
             dy = st.a.vy * h + 0.5 * st.ay0 * h * h;
-            struct integ_state pred = {start.t + (double)k * h, st.a.x + dx, st.a.y + dy,
+            struct integ_state pred = {st.a.t + h, st.a.x + dx, st.a.y + dy,
                                        st.a.vx + st.ax0 * h, st.a.vy + st.ay0 * h};
             double ax1, ay1;
             accel(o, &pred, &ax1, &ay1);
@@ -214,7 +226,8 @@ int integ_fly(const struct integ_opts *o, struct integ_state start, struct traje
         kadd(&y, dy);
         kadd(&vx, dvx);
         kadd(&vy, dvy);
-        st.b = (struct integ_state){start.t + (double)k * h, x.v, y.v, vx.v, vy.v};
+        kadd(&t, h);
+        st.b = (struct integ_state){t.v, x.v, y.v, vx.v, vy.v};
         accel(o, &st.b, &st.ax1, &st.ay1);
 
         if (!apogee_found && st.b.vy <= 0) {

@@ -27,12 +27,20 @@ struct integ_state {
 typedef void (*integ_accel)(const struct integ_state *s, const void *ctx, double *ax,
                             double *ay);
 
+/* How fast the state relaxes at s (1/s), e.g. k |v| under quadratic drag:
+ * a step is shortened so that rate * step <= INTEG_MAX_RATE_STEP, which
+ * keeps an explicit method stable when drag is strong. */
+typedef double (*integ_rate)(const struct integ_state *s, const void *ctx);
+
+#define INTEG_MAX_RATE_STEP 0.1
+
 struct integ_opts {
     enum integ_method method;
     double dt;            /* s, > 0 */
     size_t max_steps;     /* refuse to take more */
     integ_accel accel;
     const void *accel_ctx;
+    integ_rate rate;      /* NULL: every step is dt */
 };
 
 /* A sampled path: parallel arrays of n states. */
@@ -46,6 +54,7 @@ struct integ_flight {
     struct integ_state landing; /* on y = 0 */
     struct integ_state apogee;  /* highest point (the start if v_y <= 0 there) */
     size_t steps;               /* steps taken, the final partial one included */
+    size_t shortened;           /* steps the rate limit made shorter than dt */
 };
 
 /* Fly from `start` (y >= 0) until the path reaches y = 0 going down,

@@ -15,8 +15,8 @@ int rangetime_extrema(double u, double theta, double g, struct rt_extremum *e)
 {
     double s = sin(theta), c = cos(theta);
     double disc = s * s - 8.0 / 9.0;
-    if (!(disc > 0))
-        return 0;
+    if (!(s > 0 && disc > 0))
+        return 0; /* a downward launch only ever moves away */
     double root = sqrt(disc), k = 1.5 * u / g;
     e->theta_deg = rad2deg(theta);
     e->t_max = k * (s - root);

@@ -14,7 +14,10 @@
 void target_solve(const struct target_params *p, struct target_result *r)
 {
     double X = p->X, Yp = p->Y - p->h, g = p->g, u = p->u;
-    r->u_min = sqrt(g * (Yp + hypot(X, Yp)));
+    /* Y' + sqrt(X^2 + Y'^2) cancels when the target is far below and close:
+     * there it equals X^2 / (sqrt(X^2 + Y'^2) - Y'). */
+    double hyp = hypot(X, Yp);
+    r->u_min = sqrt(g * (Yp >= 0 ? Yp + hyp : X * X / (hyp - Yp)));
     double tmin = atan(r->u_min * r->u_min / (g * X));
     r->theta_min_deg = rad2deg(tmin);
     r->T_min = X / (r->u_min * cos(tmin));

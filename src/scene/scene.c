@@ -184,17 +184,17 @@ static int value_number(struct parse_ctx *c, const char *sec, const struct key_s
         int special = strncasecmp(low, "nan", 3) == 0 || strncasecmp(low, "inf", 3) == 0 ||
                       strncasecmp(low, "-inf", 4) == 0 || strncasecmp(low, "+inf", 4) == 0;
         if (special)
-            ERR(c, line, "[%s] %s: '%s' is not a finite number", sec, k->name, text);
+            ERR(c, line, "[%s] %s: '%s' is not a finite number", sec, k->name, t);
         else
-            ERR(c, line, "[%s] %s: '%s' is not %s", sec, k->name, text, kind_word(k->kind));
+            ERR(c, line, "[%s] %s: '%s' is not %s", sec, k->name, t, kind_word(k->kind));
         return -1;
     }
     if (rc == -2) {
-        ERR(c, line, "[%s] %s: '%s' is too large to be a finite number", sec, k->name, text);
+        ERR(c, line, "[%s] %s: '%s' is too large to be a finite number", sec, k->name, t);
         return -1;
     }
     if (k->kind == KEY_INT && v != floor(v)) {
-        ERR(c, line, "[%s] %s: '%s' is not a whole number", sec, k->name, text);
+        ERR(c, line, "[%s] %s: '%s' is not a whole number", sec, k->name, t);
         return -1;
     }
     if (!range_ok(k, v)) {

@@ -1,0 +1,183 @@
+#!/usr/bin/env bash
+# Every shipped scene renders, and each item's legend in summary.json has
+# the entries TASKS.md lists for its task; edge-case inputs give clear
+# errors or figures, never NaN in summary.json.
+set -u
+APOGEE=${APOGEE:?set APOGEE to the apogee binary}
+ROOT=${SOURCE_ROOT:?set SOURCE_ROOT to the source tree}
+T=$(mktemp -d /tmp/apogee-tasks-XXXXXX)
+trap 'rm -rf "$T"' EXIT
+pass=0 fail=0
+ok()  { pass=$((pass + 1)); }
+bad() { fail=$((fail + 1)); echo "FAIL: $*" >&2; }
+
+"$APOGEE" -q -o "$T/out" "$ROOT"/scenes/*.ini; rc=$?
+[ $rc -eq 0 ] && ok || bad "shipped scenes: exit $rc"
+
+# legend SCENE ITEM PATTERN...: every pattern matches one legend entry.
+legend() {
+    local scene=$1 item=$2; shift 2
+    python3 - "$T/out/$scene/summary.json" "$item" "$@" <<'PY' && ok || bad "legend of $scene/$item"
+import json, re, sys
+path, item, patterns = sys.argv[1], sys.argv[2], sys.argv[3:]
+s = json.load(open(path))
+it = [i for i in s["items"] if i["name"] == item][0]
+entries = it["legend"]
+missing = [p for p in patterns if not any(re.search(p, e) for e in entries)]
+if missing:
+    print("missing %s in %s" % (missing, entries), file=sys.stderr)
+    sys.exit(1)
+PY
+}
+legend task1 trajectory "Fixed-step model: Δt = 0.02 s" "^Launch \(0, 2\) m$" "^Landing: R = [0-9.]+ m, T = [0-9.]+ s$"
+legend task2 trajectory "^Trajectory$" "^Apogee \(5.07, 3.28\) m$" "^Range R = 11.15 m"
+legend task3 target "^Low ball: θ = [0-9.]+°" "^High ball: θ = [0-9.]+°" "^Minimum speed: θ = [0-9.]+°, u = [0-9.]+ m/s" "^Target \(1000, 300\) m$"
+legend task4 maxrange "^θ = 60°: R = " "^Maximum range: θ = [0-9.]+°, Rₘₐₓ = "
+legend task5 envelope "^Bounding parabola$" "^Reachable at u = 150 m/s$" "^Maximum range: θ = 45°" "^High ball" "^Low ball" "^Minimum speed" "^Launch" "^Target"
+legend task6 arclength "^θ = 60°: s = [0-9.]+ m$" "^Maximum range, θ = [0-9.]+°: s = " "^Path length s\(θ\)$" "^Range R\(θ\)$" "^Longest path: θ = [0-9.]+°, s = "
+legend task7 rangetime "^θ = 30°$" "^θ = 45°$" "^θ = 60°$" "^θ = 70.50°$" "^θ = 78°$" "^θ = 85°$" "^Local maximum of r$" "^Local minimum of r$"
+legend task8 bounce "^Path: e = 0.7, 6 rebounds$" "^Contacts: 7, the last at t = [0-9.]+ s"
+legend task9 drag "^With drag$" "^Without drag$"
+
+# Quantities under the names of TASKS.md.
+python3 - "$T/out" <<'PY' && ok || bad "quantity names"
+import json, sys
+want = {
+    "task1": ["T", "R", "steps"],
+    "task2": ["R", "T", "x_apogee", "y_apogee"],
+    "task3": ["u_min", "theta_min", "theta_low", "theta_high", "T_low", "T_high", "T_min"],
+    "task4": ["R", "T", "x_apogee", "y_apogee", "theta_max", "R_max", "T_max"],
+    "task5": ["u_min", "theta_low", "theta_high", "theta_max", "R_max"],
+    "task6": ["s", "s_max_range", "theta_s_max", "s_max"],
+    "task7": ["extrema"],
+    "task8": ["contacts", "x_end", "t_end"],
+    "task9": ["k", "R_drag", "T_drag", "x_apogee_drag", "y_apogee_drag", "R_free", "T_free"],
+}
+bad = []
+for scene, names in want.items():
+    q = json.load(open("%s/%s/summary.json" % (sys.argv[1], scene)))["items"][0]["quantities"]
+    bad += ["%s.%s" % (scene, n) for n in names if n not in q]
+ex = json.load(open("%s/task7/summary.json" % sys.argv[1]))["items"][0]["quantities"]["extrema"]
+if sorted(round(e["theta"], 6) for e in ex) != [78, 85]:
+    bad.append("task7 extrema at %s" % [e["theta"] for e in ex])
+if len(json.load(open("%s/task8/summary.json" % sys.argv[1]))["items"][0]["quantities"]["contacts"]) != 7:
+    bad.append("task8 contacts")
+if bad:
+    print("missing:", bad, file=sys.stderr)
+    sys.exit(1)
+PY
+
+# Edge cases: each renders (exit 0) with only finite numbers in summary.json.
+cat > "$T/edges.ini" <<'EOF2'
+[figure t2_flat]
+task = 2
+theta = 0
+h = 5
+[figure t2_steep]
+task = 2
+theta = 89.999
+[figure t4_flat]
+task = 4
+theta = 0
+[figure t4_steep]
+task = 4
+theta = 89.99
+[figure t3_h0]
+task = 3
+h = 0
+[figure t3_close]
+task = 3
+X = 0.001
+Y = 0
+[figure t3_far]
+task = 3
+u = 50
+[figure t5_far]
+task = 5
+u = 50
+[figure t5_close]
+task = 5
+X = 0.001
+Y = 0.5
+[figure t6_flat]
+task = 6
+theta = 0
+[figure t6_steep]
+task = 6
+theta = 89.99
+h = 0
+[figure t7_one]
+task = 7
+angles = 90
+[figure t8_e0]
+task = 8
+e = 0
+[figure t8_h0]
+task = 8
+h = 0
+theta = 30
+[figure t9_strong]
+task = 9
+cd = 1000
+m = 0.001
+[figure t9_nodrag]
+task = 9
+cd = 0
+[figure t9_rk4]
+task = 9
+method = rk4
+[figure t1_big_dt]
+task = 1
+dt = 100
+EOF2
+"$APOGEE" -o "$T/edges" "$T/edges.ini" > /dev/null 2> "$T/stderr"; rc=$?
+[ $rc -eq 0 ] && ! grep -v "warning:" "$T/stderr" | grep -q . && ok ||
+    bad "edge cases: exit $rc: $(cat "$T/stderr")"
+grep -q "warning: Target out of reach" "$T/stderr" && ok || bad "out-of-reach warning on stderr"
+python3 - "$T/edges/edges/summary.json" <<'PY' && ok || bad "edge cases: non-finite numbers"
+import json, math, sys
+text = open(sys.argv[1]).read()
+if "null" in text or "NaN" in text or "Infinity" in text:
+    print("summary holds null/NaN/Infinity", file=sys.stderr)
+    sys.exit(1)
+s = json.loads(text)
+def walk(v, where):
+    if isinstance(v, dict):
+        for k, x in v.items():
+            walk(x, where + "." + k)
+    elif isinstance(v, list):
+        for i, x in enumerate(v):
+            walk(x, "%s[%d]" % (where, i))
+    elif isinstance(v, float) and not math.isfinite(v):
+        print("non-finite at", where, file=sys.stderr)
+        sys.exit(1)
+walk(s, "summary")
+q = {i["name"]: i["quantities"] for i in s["items"]}
+assert q["t3_far"]["reachable"] == 0 and "theta_low" not in q["t3_far"], q["t3_far"]
+assert q["t8_e0"]["contacts"] == [q["t8_e0"]["t_end"]], q["t8_e0"]
+assert abs(q["t9_nodrag"]["R_drag"] - q["t9_nodrag"]["R_free"]) < 1e-9 * q["t9_nodrag"]["R_free"]
+assert abs(q["t9_strong"]["R_drag"] - 0.0016) < 0.0002, q["t9_strong"]
+PY
+for f in "$T"/edges/edges/*.png; do
+    pngcheck -q "$f" > /dev/null && ok || bad "pngcheck $(basename "$f")"
+done
+
+# Bad values specific to tasks 3-9 name their key.
+printf '[figure f]\ntask = 7\nangles = 30, x, 60\n' > "$T/list.ini"
+"$APOGEE" -o "$T/o1" "$T/list.ini" 2> "$T/stderr"; rc=$?
+[ $rc -eq 2 ] && grep -q "^$T/list.ini:3: \[figure f\] angles (element 2): 'x' is not a number" "$T/stderr" &&
+    ok || bad "bad list element: $(cat "$T/stderr")"
+printf '[figure f]\ntask = 7\nangles = 30,,60\n' > "$T/list2.ini"
+"$APOGEE" -o "$T/o2" "$T/list2.ini" 2> "$T/stderr"; rc=$?
+[ $rc -eq 2 ] && grep -q "angles: empty element" "$T/stderr" && ok || bad "empty list element: $(cat "$T/stderr")"
+printf '[figure f]\ntask = 9\nmethod = rk5\n' > "$T/method.ini"
+"$APOGEE" -o "$T/o3" "$T/method.ini" 2> "$T/stderr"; rc=$?
+[ $rc -eq 2 ] && grep -q "method: 'rk5' is not one of verlet,rk4; did you mean 'rk4'?" "$T/stderr" &&
+    ok || bad "bad method: $(cat "$T/stderr")"
+printf '[figure f]\ntask = 8\ne = 1\n' > "$T/e.ini"
+"$APOGEE" -o "$T/o4" "$T/e.ini" 2> "$T/stderr"; rc=$?
+[ $rc -eq 2 ] && grep -q "e: 1 is out of range" "$T/stderr" && ok || bad "e = 1: $(cat "$T/stderr")"
+[ ! -e "$T/o1" ] && [ ! -e "$T/o2" ] && [ ! -e "$T/o3" ] && [ ! -e "$T/o4" ] && ok || bad "output written on error"
+
+echo "test_tasks_cli: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]
