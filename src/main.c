@@ -31,6 +31,8 @@ static void usage(FILE *f)
         "  -j, --jobs N      PNG encoder threads (default: the number of CPUs)\n"
         "      --only NAME   render only the items named NAME (repeatable)\n"
         "      --check       parse and validate the scenes, render nothing\n"
+        "      --video       also assemble each animation into OUT/SCENE/NAME.mp4\n"
+        "                    (H.264, yuv420p, at its fps) where ffmpeg is installed\n"
         "  -q, --quiet       print errors only\n"
         "  -v, --verbose     print per-item timings and RDP statistics\n"
         "  -h, --help        this help, with every scene key\n"
@@ -39,16 +41,19 @@ static void usage(FILE *f)
         "exit status: 0 all rendered; 1 a render or I/O failure; 2 a usage or scene\n"
         "error (then nothing is rendered).\n"
         "\n"
-        "output: OUT/SCENE/NAME.png for [figure NAME], OUT/SCENE/summary.json;\n"
-        "SCENE is the scene file's name without its extension.\n");
+        "output: OUT/SCENE/NAME.png for [figure NAME], OUT/SCENE/NAME/frame_00000.png ...\n"
+        "for [animation NAME], and OUT/SCENE/summary.json; SCENE is the scene file's\n"
+        "name without its extension.\n");
 }
 
 static void help_keys(void)
 {
     printf("\nscene file:\n"
            "  [scene]            optional defaults for the file's items:\n"
-           "                     width, height, dpi, tolerance, font\n"
+           "                     width, height, dpi, tolerance, font, png_level\n"
            "  [figure NAME]      one PNG; NAME uses letters, digits, '-' and '_'\n"
+           "  [animation NAME]   a PNG sequence: the projectile moving with its trail;\n"
+           "                     also fps = 30 and frames = 120 (1..100000)\n"
            "\n"
            "keys of every item:\n"
            "  task = N|NAME      the task, 1..9 or its name (required)\n"
@@ -57,7 +62,8 @@ static void help_keys(void)
            "  dpi = 100          pixels per inch: text and lines are sized in points\n"
            "  tolerance = 0.25   RDP simplification tolerance, px\n"
            "  font = DejaVu Sans a fontconfig pattern or a font file\n"
-           "  title = TEXT       the figure title (default: task and inputs)\n");
+           "  title = TEXT       the figure title (default: task and inputs)\n"
+           "  png_level = N      zlib level 1..9 (default 6 for figures, 2 for frames)\n");
     size_t n;
     const struct model_desc *const *all = model_all(&n);
     for (size_t i = 0; i < n; i++) {
@@ -93,10 +99,11 @@ static int parse_jobs(const char *s, int *out)
 
 int main(int argc, char **argv)
 {
-    enum { OPT_ONLY = 256, OPT_CHECK };
+    enum { OPT_ONLY = 256, OPT_CHECK, OPT_VIDEO };
     static const struct option longopts[] = {
         {"out", required_argument, NULL, 'o'},  {"jobs", required_argument, NULL, 'j'},
         {"only", required_argument, NULL, OPT_ONLY}, {"check", no_argument, NULL, OPT_CHECK},
+        {"video", no_argument, NULL, OPT_VIDEO},
         {"quiet", no_argument, NULL, 'q'},      {"verbose", no_argument, NULL, 'v'},
         {"help", no_argument, NULL, 'h'},       {"version", no_argument, NULL, 'V'},
         {NULL, 0, NULL, 0},
@@ -117,6 +124,7 @@ int main(int argc, char **argv)
             break;
         case OPT_ONLY: only[o.nonly++] = optarg; break;
         case OPT_CHECK: check = 1; break;
+        case OPT_VIDEO: o.video = 1; break;
         case 'q': o.quiet = 1; break;
         case 'v': o.verbose = 1; break;
         case 'h': usage(stdout); help_keys(); return 0;
@@ -125,6 +133,7 @@ int main(int argc, char **argv)
         }
     }
     o.only = only;
+    o.progress = !o.quiet && isatty(STDERR_FILENO);
     if (optind >= argc) {
         usage(stderr);
         return EXIT_USAGE;
@@ -146,14 +155,6 @@ int main(int argc, char **argv)
                 ap_diag_add(&diag, "%s:0: renders into the same folder '%s/%s' as %s; "
                             "rename one of them", scenes[i].path, o.out, scenes[i].stem,
                             scenes[j].path);
-                bad = 1;
-            }
-        for (size_t k = 0; k < scenes[i].nitems && !bad; k++)
-            if (scenes[i].items[k].kind == ITEM_ANIMATION) {
-                ap_diag_add(&diag, "%s:%d: [animation %s]: animations are not available in "
-                            "apogee %s yet; use [figure %s]", scenes[i].path,
-                            scenes[i].items[k].line, scenes[i].items[k].name, APOGEE_VERSION,
-                            scenes[i].items[k].name);
                 bad = 1;
             }
     }

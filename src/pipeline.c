@@ -2,11 +2,15 @@
 #include "pipeline.h"
 
 #include <errno.h>
+#include <math.h>
+#include <spawn.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "apogee_config.h"
 #include "figure/layout.h"
@@ -17,7 +21,7 @@
 #include "simplify/rdp.h"
 #include "text/font.h"
 
-#define PNG_LEVEL 6
+extern char **environ;
 
 struct font_cache {
     char *pattern[16];
@@ -86,6 +90,121 @@ int pipeline_selected(const struct run_opts *o, const char *name)
     return 0;
 }
 
+static struct png_job frame_job(const struct scene *s, const struct item *it, char *path,
+                                unsigned char *rgba, const char *what)
+{
+    char source[1024];
+    snprintf(source, sizeof source, "%s [%s %s]", s->path, what, it->name);
+    struct png_job job = {path, rgba, it->opts.width, it->opts.height, it->opts.dpi,
+                          ap_strdup(source), it->opts.png_level};
+    return job;
+}
+
+static void verbose_series(const struct item_result *res)
+{
+    for (size_t i = 0; i < res->report.series.n; i++) {
+        const struct fig_series *fs = &res->report.series.v[i];
+        fprintf(stderr, "  series %-12s %7zu -> %5zu points (max deviation %.3f px)\n",
+                fs->name, fs->points, fs->kept, fs->max_dev_px);
+    }
+}
+
+/* Delete frame_N.png for N >= from: what a longer earlier run left. */
+static void remove_stale_frames(const char *dir, int from)
+{
+    char path[4200];
+    for (int i = from;; i++) {
+        snprintf(path, sizeof path, "%s/frame_%05d.png", dir, i);
+        if (unlink(path) != 0)
+            break;
+    }
+}
+
+struct progress {
+    double start, last;
+    int shown;
+};
+
+static void show_progress(struct progress *p, const char *what, int done, int total, int final)
+{
+    double now = now_ms();
+    if (!final && now - p->last < 100)
+        return;
+    p->last = now;
+    double rate = done / fmax((now - p->start) / 1e3, 1e-9);
+    fprintf(stderr, "\r%s: %d/%d frames, %.0f frames/s, %.1f s left   ", what, done, total,
+            rate, (total - done) / fmax(rate, 1e-9));
+    if (final)
+        fputc('\n', stderr);
+    p->shown = 1;
+}
+
+/* An animation: the still layer is laid out and drawn once; each frame
+ * draws only the trails and balls over it, and goes to the encoders. */
+static int render_animation(const struct scene *s, const struct item *it, const char *dir,
+                            struct renderer *rd, struct writer *wr, struct font_cache *fc,
+                            const struct run_opts *o, struct item_result *res,
+                            struct ap_err *err)
+{
+    struct text_font *font = font_for(fc, it->opts.font, o, err);
+    if (!font)
+        return -1;
+    struct plot plot;
+    if (recipe_build(it, &plot, &res->quantities, err))
+        return -1;
+    struct fig_opts fo = {it->opts.width, it->opts.height, it->opts.dpi, font, 1};
+    struct dlist dl;
+    if (fig_layout(&plot, &fo, &dl, &res->report, err)) {
+        plot_free(&plot);
+        return -1;
+    }
+    simplify_dlist(&dl, it->opts.tolerance, &res->report);
+    int rc = render_base(rd, &dl, err);
+    dl_free(&dl);
+    char fdir[4096];
+    snprintf(fdir, sizeof fdir, "%s/%s", dir, it->name);
+    if (rc || mkdir_p(fdir, err)) {
+        plot_free(&plot);
+        return -1;
+    }
+    remove_stale_frames(fdir, it->frames);
+    double t_end = fig_time_end(&plot), t0 = now_ms();
+    char what[256];
+    snprintf(what, sizeof what, "%s/%s", s->stem, it->name);
+    struct progress pr = {t0, 0, 0};
+    size_t bytes = (size_t)it->opts.width * (size_t)it->opts.height * 4;
+    for (int i = 0; i < it->frames; i++) {
+        /* Evenly over the flight: the first frame is the launch, the last
+         * the final state. */
+        double tau = it->frames == 1 ? t_end : t_end * i / (it->frames - 1);
+        fig_frame(&plot, &res->report, &fo, tau, &dl);
+        simplify_dlist(&dl, it->opts.tolerance, NULL);
+        unsigned char *rgba = ap_malloc(bytes);
+        rc = render_over_base(rd, &dl, rgba, err);
+        dl_free(&dl);
+        if (rc) {
+            free(rgba);
+            plot_free(&plot);
+            return -1;
+        }
+        char path[4200];
+        snprintf(path, sizeof path, "%s/frame_%05d.png", fdir, i);
+        writer_submit(wr, frame_job(s, it, ap_strdup(path), rgba, "animation"));
+        if (o->progress)
+            show_progress(&pr, what, i + 1, it->frames, i + 1 == it->frames);
+    }
+    plot_free(&plot);
+    res->file = ap_strdup(it->name);
+    if (o->verbose) {
+        double ms = now_ms() - t0;
+        fprintf(stderr, "%s: %d frames in %.0f ms (%.1f frames/s rendered; encoding "
+                "continues on %d threads)\n", what, it->frames, ms, it->frames / (ms / 1e3),
+                o->jobs);
+        verbose_series(res);
+    }
+    return 0;
+}
+
 /* Model, layout, simplification and rendering of one figure; the PNG goes
  * to the writer. */
 static int render_figure(const struct scene *s, const struct item *it, const char *dir,
@@ -103,7 +222,7 @@ static int render_figure(const struct scene *s, const struct item *it, const cha
         fprintf(stderr, "%s:%d: [%s %s] warning: %s\n", s->path, it->line, "figure", it->name,
                 plot.note);
     double t1 = now_ms();
-    struct fig_opts fo = {it->opts.width, it->opts.height, it->opts.dpi, font};
+    struct fig_opts fo = {it->opts.width, it->opts.height, it->opts.dpi, font, 0};
     struct dlist dl;
     int rc = fig_layout(&plot, &fo, &dl, &res->report, err);
     plot_free(&plot);
@@ -111,32 +230,25 @@ static int render_figure(const struct scene *s, const struct item *it, const cha
         return -1;
     simplify_dlist(&dl, it->opts.tolerance, &res->report);
     double t2 = now_ms();
-    size_t bytes = (size_t)it->opts.width * (size_t)it->opts.height * 3;
-    unsigned char *rgb = ap_malloc(bytes);
-    rc = render_dlist(rd, &dl, rgb, err);
+    size_t bytes = (size_t)it->opts.width * (size_t)it->opts.height * 4;
+    unsigned char *rgba = ap_malloc(bytes);
+    rc = render_dlist(rd, &dl, rgba, err);
     dl_free(&dl);
     if (rc) {
-        free(rgb);
+        free(rgba);
         return -1;
     }
     double t3 = now_ms();
-    char path[4096], source[1024];
+    char path[4200];
     snprintf(path, sizeof path, "%s/%s.png", dir, it->name);
-    snprintf(source, sizeof source, "%s [figure %s]", s->path, it->name);
-    struct png_job job = {ap_strdup(path), rgb, it->opts.width, it->opts.height, it->opts.dpi,
-                          ap_strdup(source), PNG_LEVEL};
-    writer_submit(wr, job);
+    writer_submit(wr, frame_job(s, it, ap_strdup(path), rgba, "figure"));
     size_t len = strlen(it->name) + 5;
     res->file = ap_malloc(len);
     snprintf(res->file, len, "%s.png", it->name);
     if (o->verbose) {
         fprintf(stderr, "%s: %s.png: model %.1f ms, layout+rdp %.1f ms, render %.1f ms\n",
                 s->stem, it->name, t1 - t0, t2 - t1, t3 - t2);
-        for (size_t i = 0; i < res->report.series.n; i++) {
-            const struct fig_series *fs = &res->report.series.v[i];
-            fprintf(stderr, "  series %-12s %7zu -> %5zu points (max deviation %.3f px)\n",
-                    fs->name, fs->points, fs->kept, fs->max_dev_px);
-        }
+        verbose_series(res);
     }
     return 0;
 }
@@ -146,6 +258,53 @@ static void result_free(struct item_result *r)
     quantities_free(&r->quantities);
     fig_report_free(&r->report);
     free(r->file);
+    free(r->video);
+}
+
+/* Where ffmpeg is on PATH, or NULL. */
+static char *find_program(const char *name)
+{
+    const char *path = getenv("PATH");
+    if (!path)
+        return NULL;
+    char buf[4096];
+    for (const char *p = path; *p;) {
+        size_t len = strcspn(p, ":");
+        snprintf(buf, sizeof buf, "%.*s/%s", (int)len, p, name);
+        if (len && access(buf, X_OK) == 0)
+            return ap_strdup(buf);
+        p += len + (p[len] == ':');
+    }
+    return NULL;
+}
+
+/* Assemble dir/NAME/frame_*.png into dir/NAME.mp4 (H.264, yuv420p) through
+ * a temporary file, so a failed ffmpeg leaves no broken video behind. */
+static int make_video(const char *ffmpeg, const char *dir, const struct item *it,
+                      struct ap_err *err)
+{
+    char in[4200], out[4200], tmp[4300], rate[32];
+    snprintf(in, sizeof in, "%s/%s/frame_%%05d.png", dir, it->name);
+    snprintf(out, sizeof out, "%s/%s.mp4", dir, it->name);
+    snprintf(tmp, sizeof tmp, "%s/.%s.mp4.tmp-%ld", dir, it->name, (long)getpid());
+    snprintf(rate, sizeof rate, "%.9g", it->fps);
+    char *argv[] = {(char *)ffmpeg, "-y", "-loglevel", "error", "-framerate", rate,
+                    "-i", in, "-c:v", "libx264", "-pix_fmt", "yuv420p",
+                    "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-r", rate, "-f", "mp4",
+                    tmp, NULL};
+    pid_t pid;
+    if (posix_spawn(&pid, ffmpeg, NULL, NULL, argv, environ) != 0)
+        return ap_fail(err, "%s: cannot run %s: %s", out, ffmpeg, strerror(errno));
+    int st;
+    if (waitpid(pid, &st, 0) < 0 || !WIFEXITED(st) || WEXITSTATUS(st) != 0) {
+        unlink(tmp);
+        return ap_fail(err, "%s: ffmpeg failed (see its message above)", out);
+    }
+    if (rename(tmp, out) != 0) {
+        unlink(tmp);
+        return ap_fail(err, "%s: cannot rename into place: %s", out, strerror(errno));
+    }
+    return 0;
 }
 
 int pipeline_run(const struct scene *scenes, size_t n, const struct run_opts *o,
@@ -191,8 +350,12 @@ int pipeline_run(const struct scene *scenes, size_t n, const struct run_opts *o,
             struct item_result *res = &results[si][counts[si]];
             memset(res, 0, sizeof *res);
             res->item = it;
-            if (render_figure(s, it, dirs[si], rd, wr, &fc, o, res, &err)) {
-                ap_diag_add(diag, "%s:%d: [figure %s] %s", s->path, it->line, it->name,
+            int rc = it->kind == ITEM_ANIMATION
+                         ? render_animation(s, it, dirs[si], rd, wr, &fc, o, res, &err)
+                         : render_figure(s, it, dirs[si], rd, wr, &fc, o, res, &err);
+            if (rc) {
+                ap_diag_add(diag, "%s:%d: [%s %s] %s", s->path, it->line,
+                            it->kind == ITEM_ANIMATION ? "animation" : "figure", it->name,
                             err.msg);
                 result_free(res);
                 failed = 1;
@@ -203,9 +366,34 @@ int pipeline_run(const struct scene *scenes, size_t n, const struct run_opts *o,
                 printf("%s/%s\n", dirs[si], res->file);
         }
     }
-    /* Summaries last: they describe files that are now in place. */
+    /* Videos and summaries last: they use and describe files now in place. */
     if (writer_finish(wr, diag))
         failed = 1;
+    char *ffmpeg = o->video ? find_program("ffmpeg") : NULL;
+    int told = 0;
+    for (size_t si = 0; o->video && si < n; si++)
+        for (size_t i = 0; i < counts[si]; i++) {
+            struct item_result *res = &results[si][i];
+            if (res->item->kind != ITEM_ANIMATION)
+                continue;
+            if (!ffmpeg) {
+                if (!told++)
+                    fprintf(stderr, "apogee: --video: ffmpeg is not installed (apt-get install "
+                            "ffmpeg); the frames are written as usual\n");
+                continue;
+            }
+            if (make_video(ffmpeg, dirs[si], res->item, &err)) {
+                ap_diag_add(diag, "apogee: %s", err.msg);
+                failed = 1;
+                continue;
+            }
+            size_t len = strlen(res->item->name) + 5;
+            res->video = ap_malloc(len);
+            snprintf(res->video, len, "%s.mp4", res->item->name);
+            if (!o->quiet)
+                printf("%s/%s\n", dirs[si], res->video);
+        }
+    free(ffmpeg);
     for (size_t si = 0; si < n; si++) {
         if (counts[si] && summary_write(dirs[si], &scenes[si], results[si], counts[si], &err)) {
             ap_diag_add(diag, "apogee: %s", err.msg);

@@ -19,6 +19,8 @@ struct run_opts {
     char *const *only;    /* render only items with these names (nonly > 0) */
     size_t nonly;
     int quiet, verbose;
+    int video;            /* also assemble each animation into an MP4 with ffmpeg */
+    int progress;         /* show progress on stderr (a terminal) */
 };
 
 /* Whether item `name` is selected by opts' --only list. */

@@ -20,9 +20,10 @@
 
 static unsigned char *rgb;
 
+/* The renderer returns RGBA rows bottom first, as OpenGL reads them. */
 static int at(int x, int y, int c)
 {
-    return rgb[((size_t)y * W + (size_t)x) * 3 + (size_t)c];
+    return rgb[((size_t)(H - 1 - y) * W + (size_t)x) * 4 + (size_t)c];
 }
 
 /* Darkness of a pixel against white, 0..1 (mean of channels). */
@@ -86,7 +87,7 @@ int main(void)
     struct dl_point cl[2] = {{40, 360}, {300, 360}};
     dl_clip(dl_polyline(&dl, cl, 2, black, 6), (struct dl_rect){0, 0, 100, H});
 
-    rgb = malloc((size_t)W * H * 3);
+    rgb = malloc((size_t)W * H * 4);
     CHECK(render_dlist(r, &dl, rgb, &err) == 0, "render: %s", err.msg);
 
     for (int k = 0; k < 5; k++) {
@@ -144,7 +145,8 @@ int main(void)
     const char *out = getenv("TEST_OUT");
     if (out) {
         struct png_meta meta = {100, "apogee test", "test_render", 6};
-        CHECK(png_write_file(out, rgb, W, H, &meta, &err) == 0, "png: %s", err.msg);
+        struct png_pixels pxs = {rgb, W, H, 4, 1};
+        CHECK(png_write_file(out, &pxs, &meta, &err) == 0, "png: %s", err.msg);
     }
     free(rgb);
     dl_free(&dl);

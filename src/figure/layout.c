@@ -35,6 +35,9 @@
 #define PT_GRID 0.7
 #define PT_FRAME 0.9
 
+#define PT_BALL 5.5    /* radius of an animation's moving ball */
+#define FAINT 0.22f    /* opacity of a path still to be travelled */
+
 static const struct rgba ink = {0.13f, 0.13f, 0.13f, 1.0f};
 static const struct rgba grid_ink = {0.0f, 0.0f, 0.0f, 0.11f};
 static const struct rgba white = {1, 1, 1, 1};
@@ -410,15 +413,21 @@ static void draw_series(struct ctx *c, int panel)
         struct fig_series fs = {ap_strdup(s->name), panel, m, m, 0};
         ap_vec_push(&c->rep->series, fs);
         int id = (int)c->rep->series.n - 1;
-        if (s->style.width_pt > 0 && m >= 2) {
-            struct dl_item *it = dl_polyline(c->dl, q, m, s->style.color, pt(c, s->style.width_pt));
+        struct plot_style st = s->style;
+        if (c->o->animated && s->t) {
+            /* The whole path, faint: the frames draw the trail over it. */
+            st.color.a *= FAINT;
+            st.marker = 0;
+        }
+        if (st.width_pt > 0 && m >= 2) {
+            struct dl_item *it = dl_polyline(c->dl, q, m, st.color, pt(c, st.width_pt));
             it->u.line.dash_on = pt(c, s->style.dash_on_pt);
             it->u.line.dash_off = pt(c, s->style.dash_off_pt);
             it->series = id;
             dl_clip(it, panel_rect(fp));
         }
-        if (s->style.marker && m)
-            marker_at(c, q, m, &s->style, panel_rect(fp), 1);
+        if (st.marker && m)
+            marker_at(c, q, m, &st, panel_rect(fp), 1);
         free(q);
     }
 }
@@ -721,6 +730,68 @@ int fig_layout(const struct plot *p, const struct fig_opts *o, struct dlist *dl,
     free(c.ty);
     ap_vec_free(&c.taken);
     return 0;
+}
+
+/* Index of the last sample at or before t (t[] ascending). */
+static size_t sample_before(const double *t, size_t n, double tau)
+{
+    size_t lo = 0, hi = n; /* t[lo] <= tau < t[hi] */
+    while (hi - lo > 1) {
+        size_t mid = lo + (hi - lo) / 2;
+        if (t[mid] <= tau)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    return lo;
+}
+
+double fig_time_end(const struct plot *p)
+{
+    double end = 0;
+    for (size_t i = 0; i < p->series.n; i++)
+        if (p->series.v[i].t && p->series.v[i].n)
+            end = fmax(end, p->series.v[i].t[p->series.v[i].n - 1]);
+    return end;
+}
+
+void fig_frame(const struct plot *p, const struct fig_report *rep, const struct fig_opts *o,
+               double tau, struct dlist *dl)
+{
+    static const struct rgba none = {0, 0, 0, 0};
+    dl_init(dl, o->width, o->height, none);
+    double px = o->dpi / 72.0;
+    for (size_t i = 0; i < p->series.n; i++) {
+        const struct plot_series *s = &p->series.v[i];
+        if (!s->t || s->n == 0)
+            continue;
+        const struct fig_panel *fp = &rep->panels.v[s->panel];
+        struct dl_rect clip = panel_rect(fp);
+        size_t k = tau >= s->t[s->n - 1] ? s->n - 1 : sample_before(s->t, s->n, tau);
+        struct dl_point *q = ap_malloc((k + 2) * sizeof *q);
+        for (size_t j = 0; j <= k; j++)
+            q[j] = fig_map(fp, s->x[j], s->y[j]);
+        size_t m = k + 1;
+        if (k + 1 < s->n && s->t[k + 1] > s->t[k]) {
+            /* The head, between two samples. */
+            double f = (tau - s->t[k]) / (s->t[k + 1] - s->t[k]);
+            q[m++] = fig_map(fp, s->x[k] + f * (s->x[k + 1] - s->x[k]),
+                             s->y[k] + f * (s->y[k + 1] - s->y[k]));
+        }
+        if (s->style.width_pt > 0 && m >= 2) {
+            struct dl_item *it = dl_polyline(dl, q, m, s->style.color, s->style.width_pt * px);
+            it->u.line.dash_on = s->style.dash_on_pt * px;
+            it->u.line.dash_off = s->style.dash_off_pt * px;
+            it->series = (int)i; /* data: simplified like a figure's curves */
+            dl_clip(it, clip);
+        }
+        if (s->style.marker)
+            dl_clip(dl_markers(dl, q, k + 1, s->style.shape, s->style.marker_pt * px,
+                               s->style.color, white, 0.8 * px), clip);
+        dl_markers(dl, &q[m - 1], 1, DL_MARKER_CIRCLE, PT_BALL * px, s->style.color, white,
+                   1.2 * px);
+        free(q);
+    }
 }
 
 void fig_report_free(struct fig_report *rep)

@@ -21,6 +21,7 @@ struct fig_opts {
     int width, height; /* px */
     double dpi;
     struct text_font *font;
+    int animated;      /* 1: the still layer of an animation (timed curves faint) */
 };
 
 /* Where a panel ended up: its data ranges and its data rectangle in pixels
@@ -50,6 +51,16 @@ struct fig_report {
 /* Lay out p at o into dl (initialised here) and fill rep. Returns 0 or -1. */
 int fig_layout(const struct plot *p, const struct fig_opts *o, struct dlist *dl,
                struct fig_report *rep, struct ap_err *err);
+
+/* The moving parts of an animation frame at time t (s), to draw over the
+ * still layer fig_layout made with o->animated: each timed curve's trail up
+ * to t, and a ball at its head. dl is initialised here. */
+void fig_frame(const struct plot *p, const struct fig_report *rep, const struct fig_opts *o,
+               double t, struct dlist *dl);
+
+/* The end of the plot's time span: the latest time of any timed curve (s),
+ * or 0 when nothing moves. */
+double fig_time_end(const struct plot *p);
 
 /* Data to pixel coordinates within a laid-out panel. */
 struct dl_point fig_map(const struct fig_panel *pn, double x, double y);

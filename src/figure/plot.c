@@ -49,6 +49,7 @@ void plot_free(struct plot *p)
         free(p->series.v[i].name);
         free(p->series.v[i].x);
         free(p->series.v[i].y);
+        free(p->series.v[i].t);
     }
     for (size_t i = 0; i < p->points.n; i++)
         free(p->points.v[i].annotation);
@@ -99,11 +100,18 @@ void plot_legend_entry(struct plot *p, int panel, const char *text, enum legend_
 int plot_series(struct plot *p, int panel, const char *name, const double *x, const double *y,
                 size_t n, struct plot_style style, const char *legend)
 {
-    struct plot_series s = {ap_strdup(name), panel, dup_doubles(x, n), dup_doubles(y, n), n,
-                            style};
+    struct plot_series s = {ap_strdup(name), panel, dup_doubles(x, n), dup_doubles(y, n), NULL,
+                            n, style};
     ap_vec_push(&p->series, s);
     plot_legend_entry(p, panel, legend, style.width_pt > 0 ? LEGEND_LINE : LEGEND_MARKER, style);
     return (int)p->series.n - 1;
+}
+
+void plot_series_time(struct plot *p, int id, const double *t)
+{
+    struct plot_series *s = &p->series.v[id];
+    free(s->t);
+    s->t = dup_doubles(t, s->n);
 }
 
 void plot_point(struct plot *p, int panel, double x, double y, struct plot_style style,

@@ -34,6 +34,7 @@ struct plot_series {
     char *name;   /* short id for summary.json, e.g. "trajectory" */
     int panel;
     double *x, *y; /* owned */
+    double *t;     /* time of each point (s), or NULL: animations move along it */
     size_t n;
     struct plot_style style;
 };
@@ -101,6 +102,10 @@ void plot_include(struct plot *p, int panel, int axis, double v);
 /* Add a curve (arrays copied); legend text may be NULL. Returns its index. */
 int plot_series(struct plot *p, int panel, const char *name, const double *x, const double *y,
                 size_t n, struct plot_style style, const char *legend);
+
+/* Give series `id` the time of each of its points (copied): an animation
+ * then draws its trail and a moving ball along it. */
+void plot_series_time(struct plot *p, int id, const double *t);
 
 /* Add a marked point; annotation and legend may be NULL. */
 void plot_point(struct plot *p, int panel, double x, double y, struct plot_style style,

@@ -89,13 +89,17 @@ int recipe_flight(struct plot *p, int panel, const char *name, const struct laun
     double T = ballistic_flight_time(l);
     double vx = l->u * cos(l->theta), vy = l->u * sin(l->theta);
     double *x = ap_malloc(n * sizeof *x), *y = ap_malloc(n * sizeof *y);
+    double *ts = ap_malloc(n * sizeof *ts);
     for (size_t i = 0; i < n; i++) {
         double t = T * (double)i / (double)(n - 1);
+        ts[i] = t;
         x[i] = vx * t;
         y[i] = l->h + vy * t - 0.5 * l->g * t * t;
     }
     y[n - 1] = 0;
     int id = plot_series(p, panel, name, x, y, n, style, legend);
+    plot_series_time(p, id, ts);
+    free(ts);
     free(x);
     free(y);
     return id;

@@ -1,6 +1,7 @@
 /* Task 2 figure: the exact trajectory from an equally spaced x array, the
  * apogee marked and labelled with its coordinates, and the range marked. */
 #include <stdio.h>
+#include <stdlib.h>
 
 #include "figure/recipe.h"
 #include "model/analytic.h"
@@ -24,8 +25,14 @@ int recipe_analytic(const struct item *it, struct plot *p, struct quantities *q,
     plot_include(p, pn, 0, 0);
     plot_include(p, pn, 1, 0);
 
-    plot_series(p, pn, "trajectory", r.x, r.y, r.n, plot_line(palette_blue, RECIPE_LINE_PT),
-                "Trajectory");
+    int id = plot_series(p, pn, "trajectory", r.x, r.y, r.n,
+                         plot_line(palette_blue, RECIPE_LINE_PT), "Trajectory");
+    /* Equally spaced in x is equally spaced in time: t = x / (u cos theta). */
+    double *t = ap_malloc(r.n * sizeof *t);
+    for (size_t i = 0; i < r.n; i++)
+        t[i] = r.x[i] / r.R * r.T;
+    plot_series_time(p, id, t);
+    free(t);
 
     plot_format(a, sizeof a, r.xa);
     plot_format(b, sizeof b, r.ya);

@@ -27,8 +27,9 @@ int recipe_bounce(const struct item *it, struct plot *p, struct quantities *q,
     plot_include(p, pn, 1, 0);
     snprintf(text, sizeof text, "Path: e = %g, %zu rebound%s", bp.e, r.ncontacts - 1,
              r.ncontacts == 2 ? "" : "s");
-    plot_series(p, pn, "path", r.path.x, r.path.y, r.path.n,
-                plot_line(palette_blue, RECIPE_LINE_PT), text);
+    int id = plot_series(p, pn, "path", r.path.x, r.path.y, r.path.n,
+                         plot_line(palette_blue, RECIPE_LINE_PT), text);
+    plot_series_time(p, id, r.path.t);
     plot_format(a, sizeof a, r.t_end);
     plot_format(b, sizeof b, r.x_end);
     snprintf(text, sizeof text, "Contacts: %zu, the last at t = %s s, x = %s m", r.ncontacts,

@@ -96,12 +96,14 @@ int recipe_drag(const struct item *it, struct plot *p, struct quantities *q,
         char name[32];
         component(&r.free, c, x, y);
         snprintf(name, sizeof name, "free_%d", c);
-        plot_series(p, pn, name, x, y, r.free.n, recipe_dashed(palette_orange, RECIPE_LINE_PT),
-                    "Without drag");
+        int id = plot_series(p, pn, name, x, y, r.free.n,
+                             recipe_dashed(palette_orange, RECIPE_LINE_PT), "Without drag");
+        plot_series_time(p, id, r.free.t);
         component(&r.drag, c, x, y);
         snprintf(name, sizeof name, "drag_%d", c);
-        plot_series(p, pn, name, x, y, r.drag.n, plot_line(palette_blue, RECIPE_LINE_PT),
-                    "With drag");
+        id = plot_series(p, pn, name, x, y, r.drag.n, plot_line(palette_blue, RECIPE_LINE_PT),
+                         "With drag");
+        plot_series_time(p, id, r.drag.t);
     }
     free(x);
     free(y);

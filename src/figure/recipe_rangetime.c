@@ -56,9 +56,9 @@ int recipe_rangetime(const struct item *it, struct plot *p, struct quantities *q
         snprintf(text, sizeof text, THETA " = %s" DEG, a);
         char name[32];
         snprintf(name, sizeof name, "r_%zu", k);
-        plot_series(p, p1, name, t, r, n, st, text);
+        plot_series_time(p, plot_series(p, p1, name, t, r, n, st, text), t);
         snprintf(name, sizeof name, "y_%zu", k);
-        plot_series(p, p2, name, x, y, n, st, NULL);
+        plot_series_time(p, plot_series(p, p2, name, x, y, n, st, NULL), t);
 
         struct rt_extremum e;
         if (!rangetime_extrema(u, th, g, &e))

@@ -30,7 +30,8 @@ int recipe_simple(const struct item *it, struct plot *p, struct quantities *q,
     st.shape = DL_MARKER_CIRCLE;
     st.marker_pt = RECIPE_STEP_PT;
     snprintf(text, sizeof text, "Fixed-step model: \xCE\x94t = %g s, %zu steps", sp.dt, r.steps);
-    plot_series(p, pn, "trajectory", r.path.x, r.path.y, r.path.n, st, text);
+    int id = plot_series(p, pn, "trajectory", r.path.x, r.path.y, r.path.n, st, text);
+    plot_series_time(p, id, r.path.t);
 
     plot_format(a, sizeof a, sp.launch.h);
     snprintf(text, sizeof text, "Launch (0, %s) m", a);

@@ -45,6 +45,12 @@ static cJSON *item_json(const struct item_result *r)
     cJSON_AddStringToObject(o, "model", it->model->name);
     cJSON *files = cJSON_AddArrayToObject(o, "files");
     cJSON_AddItemToArray(files, cJSON_CreateString(r->file));
+    if (r->video)
+        cJSON_AddItemToArray(files, cJSON_CreateString(r->video));
+    if (it->kind == ITEM_ANIMATION) {
+        cJSON_AddNumberToObject(o, "frames", it->frames);
+        cJSON_AddNumberToObject(o, "fps", it->fps);
+    }
     cJSON_AddItemToObject(o, "params", params_json(it));
     cJSON *q = cJSON_AddObjectToObject(o, "quantities");
     for (size_t i = 0; i < r->quantities.v.n; i++) {

@@ -15,6 +15,7 @@ struct item_result {
     struct quantities quantities;
     struct fig_report report;
     char *file; /* relative to the summary's folder: "NAME.png" or "NAME" */
+    char *video; /* "NAME.mp4" when --video made one, else NULL */
 };
 
 /* Write dir/summary.json for scene s atomically. */

@@ -20,9 +20,10 @@ struct writer {
 static void run_job(struct writer *w, struct png_job *j)
 {
     struct png_meta meta = {j->dpi, w->software, j->source, j->level};
+    struct png_pixels px = {j->rgba, j->width, j->height, 4, 1};
     struct ap_err err;
-    int rc = png_write_file(j->path, j->rgb, j->width, j->height, &meta, &err);
-    free(j->rgb);
+    int rc = png_write_file(j->path, &px, &meta, &err);
+    free(j->rgba);
     free(j->path);
     free(j->source);
     if (rc) {

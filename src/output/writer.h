@@ -12,10 +12,11 @@
 
 struct writer;
 
-/* One image to write; the writer takes ownership of rgb (malloc'd). */
+/* One image to write; the writer takes ownership of the pixels (malloc'd,
+ * RGBA, bottom row first: as the renderer reads them back). */
 struct png_job {
     char *path;
-    unsigned char *rgb;
+    unsigned char *rgba;
     int width, height;
     double dpi;
     char *source;

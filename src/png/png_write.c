@@ -34,9 +34,10 @@ static void on_warning(png_structp png, png_const_charp msg)
     (void)msg;
 }
 
-static int encode(FILE *f, const unsigned char *rgb, int w, int h, const struct png_meta *m,
+static int encode(FILE *f, const struct png_pixels *px, const struct png_meta *m,
                   struct png_err_ctx *e)
 {
+    int w = px->width, h = px->height;
     png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, e, on_error, on_warning);
     if (!png)
         return -1;
@@ -68,18 +69,23 @@ static int encode(FILE *f, const unsigned char *rgb, int w, int h, const struct 
     text[1].text = (png_charp)m->source;
     png_set_text(png, info, text, 2);
     png_set_compression_level(png, m->level);
+    /* UP suits plots: long runs of identical rows; measured in bench/. */
     png_set_filter(png, 0, PNG_FILTER_UP);
+    size_t stride = (size_t)w * (size_t)px->channels;
     for (int y = 0; y < h; y++)
-        rows[y] = (png_bytep)(rgb + (size_t)y * (size_t)w * 3);
+        rows[y] = (png_bytep)(px->data + (size_t)(px->bottom_up ? h - 1 - y : y) * stride);
     png_set_rows(png, info, rows);
-    png_write_png(png, info, PNG_TRANSFORM_IDENTITY, NULL);
+    /* RGBA input: libpng drops the filler byte as it writes each row. */
+    png_write_png(png, info,
+                  px->channels == 4 ? PNG_TRANSFORM_STRIP_FILLER_AFTER : PNG_TRANSFORM_IDENTITY,
+                  NULL);
     png_destroy_write_struct(&png, &info);
     free(rows);
     return 0;
 }
 
-int png_write_file(const char *path, const unsigned char *rgb, int w, int h,
-                   const struct png_meta *meta, struct ap_err *err)
+int png_write_file(const char *path, const struct png_pixels *px, const struct png_meta *meta,
+                   struct ap_err *err)
 {
     static atomic_uint counter;
     char tmp[4096];
@@ -91,7 +97,7 @@ int png_write_file(const char *path, const unsigned char *rgb, int w, int h,
     if (!f)
         return ap_fail(err, "%s: cannot create: %s", path, strerror(errno));
     struct png_err_ctx e = {""};
-    int rc = encode(f, rgb, w, h, meta, &e);
+    int rc = encode(f, px, meta, &e);
     if (fclose(f) != 0 && rc == 0) {
         snprintf(e.msg, sizeof e.msg, "%s", strerror(errno));
         rc = -1;

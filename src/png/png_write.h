@@ -18,8 +18,17 @@ struct png_meta {
     int level;            /* zlib level, 0..9 */
 };
 
-/* Write rgb (w * h * 3 bytes, top row first) to path atomically. */
-int png_write_file(const char *path, const unsigned char *rgb, int w, int h,
-                   const struct png_meta *meta, struct ap_err *err);
+/* Pixels to encode: 3 (RGB) or 4 (RGBA, alpha dropped) bytes a pixel, rows
+ * top first, or bottom first as OpenGL reads them back. */
+struct png_pixels {
+    const unsigned char *data;
+    int width, height;
+    int channels;  /* 3 or 4 */
+    int bottom_up; /* 1: the first row in memory is the image's last */
+};
+
+/* Write px as an 8-bit RGB PNG to path atomically. */
+int png_write_file(const char *path, const struct png_pixels *px, const struct png_meta *meta,
+                   struct ap_err *err);
 
 #endif

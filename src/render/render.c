@@ -56,6 +56,8 @@ struct renderer {
     struct program line, marker, solid, composite, text;
     GLuint vao, vbo;
     GLuint fbo, color_rb;               /* the image */
+    GLuint base_fbo, base_rb;           /* an animation's still layer */
+    int base_w, base_h;
     GLuint cov_fbo, cov_tex, cov_depth; /* coverage buffer + stencil */
     GLuint atlas;
     int width, height;                  /* current target size */
@@ -171,10 +173,20 @@ static void free_targets(struct renderer *r)
     r->fbo = 0;
 }
 
+static void free_base(struct renderer *r)
+{
+    if (!r->base_fbo)
+        return;
+    glDeleteFramebuffers(1, &r->base_fbo);
+    glDeleteRenderbuffers(1, &r->base_rb);
+    r->base_fbo = 0;
+}
+
 void render_destroy(struct renderer *r)
 {
     if (!r)
         return;
+    free_base(r);
     free_targets(r);
     ap_vec_free(&r->verts);
     free(r->slots);
@@ -564,22 +576,10 @@ static void draw_text(struct renderer *r, const struct dl_item *it)
 
 /* ---- a whole list ---- */
 
-int render_dlist(struct renderer *r, const struct dlist *dl, unsigned char *rgb,
-                 struct ap_err *err)
+static void draw_items(struct renderer *r, const struct dlist *dl)
 {
-    if (ensure_targets(r, dl->width, dl->height, err))
-        return -1;
-    glBindFramebuffer(GL_FRAMEBUFFER, r->fbo);
-    glViewport(0, 0, dl->width, dl->height);
-    glDisable(GL_SCISSOR_TEST);
-    struct rgba bg = dl->background;
-    glClearColor(bg.r, bg.g, bg.b, 1);
-    glClear(GL_COLOR_BUFFER_BIT);
     glEnable(GL_BLEND);
     glEnable(GL_SCISSOR_TEST);
-    glBlendEquation(GL_FUNC_ADD);
-    glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-
     for (size_t i = 0; i < dl->items.n; i++) {
         const struct dl_item *it = &dl->items.v[i];
         glBindFramebuffer(GL_FRAMEBUFFER, r->fbo);
@@ -595,24 +595,80 @@ int render_dlist(struct renderer *r, const struct dlist *dl, unsigned char *rgb,
     }
     glDisable(GL_SCISSOR_TEST);
     glBindFramebuffer(GL_FRAMEBUFFER, r->fbo);
+}
 
-    /* Read back RGBA (llvmpipe's fast path) and pack RGB, flipping rows:
-     * GL's first row is the bottom of the image. */
-    size_t w = (size_t)dl->width, h = (size_t)dl->height;
-    unsigned char *rgba = ap_malloc(w * h * 4);
-    glReadPixels(0, 0, dl->width, dl->height, GL_RGBA, GL_UNSIGNED_BYTE, rgba);
-    for (size_t y = 0; y < h; y++) {
-        const unsigned char *src = rgba + (h - 1 - y) * w * 4;
-        unsigned char *dst = rgb + y * w * 3;
-        for (size_t x = 0; x < w; x++) {
-            dst[3 * x] = src[4 * x];
-            dst[3 * x + 1] = src[4 * x + 1];
-            dst[3 * x + 2] = src[4 * x + 2];
-        }
-    }
-    free(rgba);
+static void clear_to(struct renderer *r, const struct dlist *dl)
+{
+    glBindFramebuffer(GL_FRAMEBUFFER, r->fbo);
+    glViewport(0, 0, dl->width, dl->height);
+    glDisable(GL_SCISSOR_TEST);
+    struct rgba bg = dl->background;
+    glClearColor(bg.r, bg.g, bg.b, 1);
+    glClear(GL_COLOR_BUFFER_BIT);
+}
+
+static int read_back(struct renderer *r, unsigned char *rgba, struct ap_err *err)
+{
+    glReadPixels(0, 0, r->width, r->height, GL_RGBA, GL_UNSIGNED_BYTE, rgba);
     GLenum e = glGetError();
     if (e != GL_NO_ERROR)
         return ap_fail(err, "OpenGL error 0x%04x while drawing", e);
     return 0;
+}
+
+int render_dlist(struct renderer *r, const struct dlist *dl, unsigned char *rgba,
+                 struct ap_err *err)
+{
+    if (ensure_targets(r, dl->width, dl->height, err))
+        return -1;
+    clear_to(r, dl);
+    draw_items(r, dl);
+    return read_back(r, rgba, err);
+}
+
+int render_base(struct renderer *r, const struct dlist *dl, struct ap_err *err)
+{
+    if (ensure_targets(r, dl->width, dl->height, err))
+        return -1;
+    if (!r->base_fbo || r->base_w != dl->width || r->base_h != dl->height) {
+        free_base(r);
+        glGenFramebuffers(1, &r->base_fbo);
+        glBindFramebuffer(GL_FRAMEBUFFER, r->base_fbo);
+        glGenRenderbuffers(1, &r->base_rb);
+        glBindRenderbuffer(GL_RENDERBUFFER, r->base_rb);
+        glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, dl->width, dl->height);
+        glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
+                                  r->base_rb);
+        if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+            return ap_fail(err, "OpenGL cannot make a %dx%d base layer", dl->width,
+                           dl->height);
+        r->base_w = dl->width;
+        r->base_h = dl->height;
+    }
+    clear_to(r, dl);
+    draw_items(r, dl);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, r->fbo);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, r->base_fbo);
+    glBlitFramebuffer(0, 0, dl->width, dl->height, 0, 0, dl->width, dl->height,
+                      GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    glBindFramebuffer(GL_FRAMEBUFFER, r->fbo);
+    GLenum e = glGetError();
+    return e == GL_NO_ERROR ? 0 : ap_fail(err, "OpenGL error 0x%04x in the base layer", e);
+}
+
+int render_over_base(struct renderer *r, const struct dlist *dl, unsigned char *rgba,
+                     struct ap_err *err)
+{
+    if (!r->base_fbo || r->base_w != dl->width || r->base_h != dl->height)
+        return ap_fail(err, "internal: no %dx%d base layer to draw over", dl->width,
+                       dl->height);
+    glDisable(GL_SCISSOR_TEST);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, r->base_fbo);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, r->fbo);
+    glBlitFramebuffer(0, 0, dl->width, dl->height, 0, 0, dl->width, dl->height,
+                      GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    glBindFramebuffer(GL_FRAMEBUFFER, r->fbo);
+    glViewport(0, 0, dl->width, dl->height);
+    draw_items(r, dl);
+    return read_back(r, rgba, err);
 }

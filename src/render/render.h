@@ -18,9 +18,20 @@ int render_create(struct renderer **out, struct ap_err *err);
 /* Destroy the renderer and its context. */
 void render_destroy(struct renderer *r);
 
-/* Draw dl and read it back into rgb (dl->width * dl->height * 3 bytes). */
-int render_dlist(struct renderer *r, const struct dlist *dl, unsigned char *rgb,
+/* Draw dl and read it back into rgba (dl->width * dl->height * 4 bytes),
+ * bottom row first, as OpenGL returns it: the PNG encoder flips the rows
+ * and drops alpha as it goes, on its own thread. */
+int render_dlist(struct renderer *r, const struct dlist *dl, unsigned char *rgba,
                  struct ap_err *err);
+
+/* Draw dl into the base layer that render_over_base starts from: an
+ * animation's still parts (axes, labels, faint paths), drawn once. */
+int render_base(struct renderer *r, const struct dlist *dl, struct ap_err *err);
+
+/* Copy the base layer, draw dl over it and read back as render_dlist does.
+ * dl must have the base layer's size. */
+int render_over_base(struct renderer *r, const struct dlist *dl, unsigned char *rgba,
+                     struct ap_err *err);
 
 /* The GL backend and renderer, for --verbose. */
 const char *render_describe(const struct renderer *r);

@@ -276,10 +276,10 @@ static int value_choice(struct parse_ctx *c, const char *sec, const struct key_s
 /* ---- the keys every item and [scene] accept ---- */
 
 enum common_key { CK_TASK, CK_WIDTH, CK_HEIGHT, CK_DPI, CK_TOLERANCE, CK_FONT, CK_TITLE,
-                  CK_FPS, CK_FRAMES, CK_COUNT };
+                  CK_FPS, CK_FRAMES, CK_PNG_LEVEL, CK_COUNT };
 
 const char *const scene_item_keys[] = {"task", "width", "height", "dpi", "tolerance",
-                                       "font", "title", "fps", "frames"};
+                                       "font", "title", "fps", "frames", "png_level"};
 const size_t scene_item_nkeys = CK_COUNT;
 
 static const struct key_spec common_specs[CK_COUNT] = {
@@ -292,6 +292,8 @@ static const struct key_spec common_specs[CK_COUNT] = {
     [CK_FPS] = {"fps", KEY_REAL, 30, NULL, 0, 1000, KEY_MIN_OPEN, "",
                 "frames per second of the intended video", NULL},
     [CK_FRAMES] = {"frames", KEY_INT, 120, NULL, 1, 100000, 0, "", "number of frames", NULL},
+    [CK_PNG_LEVEL] = {"png_level", KEY_INT, 0, NULL, 1, 9, 0, "",
+                      "zlib level: 1 fastest, 9 smallest files", NULL},
 };
 
 static int common_index(const char *name)
@@ -308,6 +310,7 @@ void scene_default_opts(struct render_opts *o)
     o->height = (int)common_specs[CK_HEIGHT].def;
     o->dpi = common_specs[CK_DPI].def;
     o->tolerance = common_specs[CK_TOLERANCE].def;
+    o->png_level = 0;
     snprintf(o->font, sizeof o->font, "DejaVu Sans");
 }
 
@@ -361,6 +364,7 @@ static int apply_opt(struct parse_ctx *c, const char *sec, int ck, const struct 
     case CK_HEIGHT: o->height = (int)v; break;
     case CK_DPI: o->dpi = v; break;
     case CK_TOLERANCE: o->tolerance = v; break;
+    case CK_PNG_LEVEL: o->png_level = (int)v; break;
     default: break;
     }
     return 0;
@@ -369,7 +373,7 @@ static int apply_opt(struct parse_ctx *c, const char *sec, int ck, const struct 
 static int is_opt_key(int ck)
 {
     return ck == CK_WIDTH || ck == CK_HEIGHT || ck == CK_DPI || ck == CK_TOLERANCE ||
-           ck == CK_FONT;
+           ck == CK_FONT || ck == CK_PNG_LEVEL;
 }
 
 /* The task a value names: "2" or "analytic". Reports and returns NULL if none. */
@@ -446,7 +450,7 @@ static void unknown_key(struct parse_ctx *c, const char *sec, const struct raw_k
         ERR(c, k->line, "[%s] %s: unknown key; did you mean '%s'?", sec, k->name, s);
     else if (is_scene && (owner || ck >= 0))
         ERR(c, k->line, "[%s] %s: not a [scene] key; [scene] sets only width, height, dpi, "
-            "tolerance and font; put '%s' in each item", sec, k->name, k->name);
+            "tolerance, font and png_level; put '%s' in each item", sec, k->name, k->name);
     else if (owner && m)
         ERR(c, k->line, "[%s] %s: task %d (%s) has no such key; it is a key of task %d (%s)",
             sec, k->name, m->task, m->name, owner->task, owner->name);
@@ -521,6 +525,9 @@ static int build_item(struct parse_ctx *c, const struct raw_section *sec, enum i
             unknown_key(c, sec->name, k, it->model, 0, kind == ITEM_ANIMATION);
         }
     }
+    if (!it->opts.png_level)
+        it->opts.png_level = kind == ITEM_ANIMATION ? SCENE_PNG_LEVEL_FRAMES
+                                                    : SCENE_PNG_LEVEL_FIGURE;
     if (c->errors == before && it->model && it->model->check) {
         size_t bad = 0;
         struct ap_err e;

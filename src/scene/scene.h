@@ -19,11 +19,17 @@
 
 enum item_kind { ITEM_FIGURE, ITEM_ANIMATION };
 
+/* Default zlib levels (bench/ measured the trade-off): figures are kept
+ * small, frames are encoded fast. */
+#define SCENE_PNG_LEVEL_FIGURE 6
+#define SCENE_PNG_LEVEL_FRAMES 2
+
 /* How an item is drawn: size, resolution and simplification. */
 struct render_opts {
     int width, height;        /* pixels */
     double dpi;               /* pixels per inch; sizes in points scale with it */
     double tolerance;         /* RDP tolerance, pixels */
+    int png_level;            /* zlib level 1..9; 0 picks the kind's default */
     char font[SCENE_TEXT_MAX]; /* fontconfig pattern */
 };
 

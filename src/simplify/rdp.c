@@ -78,7 +78,13 @@ void simplify_dlist(struct dlist *dl, double tolerance, struct fig_report *rep)
 {
     for (size_t i = 0; i < dl->items.n; i++) {
         struct dl_item *it = &dl->items.v[i];
-        if (it->kind != DL_POLYLINE || it->series < 0 || (size_t)it->series >= rep->series.n)
+        if (it->kind != DL_POLYLINE || it->series < 0)
+            continue;
+        if (!rep) {
+            it->n = rdp_simplify(it->pts, it->n, tolerance, NULL);
+            continue;
+        }
+        if ((size_t)it->series >= rep->series.n)
             continue;
         struct fig_series *s = &rep->series.v[it->series];
         s->points = it->n;

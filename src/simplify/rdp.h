@@ -24,7 +24,8 @@ size_t rdp_simplify(struct dl_point *pts, size_t n, double tolerance, double *ma
 double rdp_segment_distance(struct dl_point p, struct dl_point a, struct dl_point b);
 
 /* Simplify every data polyline of dl (items with a series) and record the
- * counts and deviations in rep->series. */
+ * counts and deviations in rep->series (rep may be NULL: an animation
+ * frame's trails are simplified without being reported). */
 void simplify_dlist(struct dlist *dl, double tolerance, struct fig_report *rep);
 
 #endif
