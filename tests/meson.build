@@ -36,3 +36,8 @@ test_figures = executable('test_figures', 'test_figures.c',
   link_with : [placement_lib, image_lib], dependencies : [core_dep])
 test('figures', test_figures, env : test_env, timeout : 300)
 test('tasks-cli', bash, args : [files('test_tasks_cli.sh')], env : test_env, timeout : 300)
+
+test_anim = executable('test_anim', 'test_anim.c', link_with : [placement_lib, image_lib],
+  dependencies : [core_dep])
+test('animation', test_anim, env : test_env, timeout : 300)
+test('video', bash, args : [files('test_video.sh')], env : test_env, timeout : 300)

@@ -7,7 +7,7 @@ packages=(
     build-essential meson ninja-build pkg-config python3   # build
     libosmesa6-dev libpng-dev libfreetype-dev libfontconfig-dev libinih-dev libcjson-dev
     fonts-dejavu-core                                      # the default font
-    pngcheck                                               # tests
+    pngcheck ffmpeg                                        # tests (ffmpeg: --video)
 )
 
 missing=()

@@ -1,0 +1,159 @@
+/* Animation tests: frame count and numbering; the first frame shows the
+ * launch and the last the final state (decoded pixels); the same scene
+ * rendered with 1 and 2 encoder threads gives byte-identical frames; a
+ * shorter rerun removes the frames a longer one left. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "check.h"
+#include "image.h"
+#include "placement.h"
+
+static const int BLUE[3] = {0, 114, 178};
+
+static int frame_count(const char *dir)
+{
+    char path[4400];
+    int n = 0;
+    struct stat st;
+    for (;; n++) {
+        snprintf(path, sizeof path, "%s/frame_%05d.png", dir, n);
+        if (stat(path, &st) != 0)
+            return n;
+    }
+}
+
+static int same_file(const char *a, const char *b)
+{
+    char cmd[9000];
+    snprintf(cmd, sizeof cmd, "cmp -s '%s' '%s'", a, b);
+    return system(cmd) == 0;
+}
+
+/* Blue pixels with alpha >= 0.5 further than r from (cx, cy). */
+static int blue_outside(const struct image *im, const struct mapping *m, double cx, double cy,
+                        double r)
+{
+    struct placement_opts o;
+    memset(&o, 0, sizeof o);
+    o.test = COLOUR_HUE;
+    memcpy(o.colour, BLUE, sizeof o.colour);
+    int n = 0;
+    for (int y = (int)m->top; y < (int)m->bottom; y++)
+        for (int x = (int)m->left; x < (int)m->right; x++)
+            if (!in_legend(m, x, y, 2) && hypot(x + 0.5 - cx, y + 0.5 - cy) > r &&
+                pixel_alpha(im, x, y, &o) >= 0.5)
+                n++;
+    return n;
+}
+
+int main(void)
+{
+    const char *root = getenv("SOURCE_ROOT");
+    char dir[] = "/tmp/apogee-anim-XXXXXX", args[9000], a[4300], b[4300];
+    CHECK(root && mkdtemp(dir), "SOURCE_ROOT and a temp folder");
+    if (!root)
+        return check_report("test_anim");
+    snprintf(args, sizeof args, "-q -j 1 -o '%s/j1' '%s/tests/scenes/anim.ini'", dir, root);
+    CHECK(run_apogee(args) == 0, "render with 1 thread");
+    snprintf(args, sizeof args, "-q -j 2 -o '%s/j2' '%s/tests/scenes/anim.ini'", dir, root);
+    CHECK(run_apogee(args) == 0, "render with 2 threads");
+
+    static const struct { const char *name; int frames; } anims[] = {
+        {"bounce", 12}, {"simple", 5}, {"analytic", 4}, {"drag", 6}, {"rangetime", 7},
+        {"one", 1},
+    };
+    for (size_t i = 0; i < sizeof anims / sizeof *anims; i++) {
+        snprintf(a, sizeof a, "%s/j1/anim/%s", dir, anims[i].name);
+        int n = frame_count(a);
+        CHECK(n == anims[i].frames, "%s: %d frames, expected %d", anims[i].name, n,
+              anims[i].frames);
+        for (int k = 0; k < n; k++) {
+            snprintf(a, sizeof a, "%s/j1/anim/%s/frame_%05d.png", dir, anims[i].name, k);
+            snprintf(b, sizeof b, "%s/j2/anim/%s/frame_%05d.png", dir, anims[i].name, k);
+            CHECK(same_file(a, b), "%s frame %d differs between 1 and 2 threads",
+                  anims[i].name, k);
+        }
+    }
+
+    /* First and last frames of the bouncing ball. */
+    snprintf(a, sizeof a, "%s/j1/anim/summary.json", dir);
+    cJSON *sum = json_load(a);
+    const cJSON *item = sum ? summary_item(sum, "bounce") : NULL;
+    CHECK(item != NULL, "summary lists the animation");
+    if (item) {
+        const cJSON *files = cJSON_GetObjectItem(item, "files");
+        CHECK(strcmp(cJSON_GetArrayItem(files, 0)->valuestring, "bounce") == 0,
+              "files lists the folder");
+        CHECK(cJSON_GetObjectItem(item, "frames")->valueint == 12, "frames in summary");
+        struct mapping m;
+        panel_mapping(item, 0, &m);
+        double h = item_param(item, "h");
+        double x_end = item_quantity(item, "x_end");
+        struct image im;
+        snprintf(a, sizeof a, "%s/j1/anim/bounce/frame_00000.png", dir);
+        CHECK(image_load(a, &im) == 0, "first frame decodes");
+        struct placement_opts o;
+        memset(&o, 0, sizeof o);
+        o.test = COLOUR_HUE;
+        memcpy(o.colour, BLUE, sizeof o.colour);
+        double bx, by;
+        double lx = map_x(&m, 0), ly = map_y(&m, h);
+        double w = blob_centre(&im, &o, lx, ly, 10, &bx, &by);
+        CHECK(w > 5 && hypot(bx - lx, by - ly) <= 1.0,
+              "first frame: ball at (%.2f, %.2f), launch at (%.2f, %.2f)", bx, by, lx, ly);
+        CHECK(blue_outside(&im, &m, lx, ly, 10) == 0, "first frame: no trail yet (%d px)",
+              blue_outside(&im, &m, lx, ly, 10));
+        image_free(&im);
+
+        snprintf(a, sizeof a, "%s/j1/anim/bounce/frame_00011.png", dir);
+        CHECK(image_load(a, &im) == 0, "last frame decodes");
+        double ex = map_x(&m, x_end), ey = map_y(&m, 0);
+        /* The ball sits at the last contact: its disc is solid blue. */
+        int solid = 0, total = 0;
+        for (int y = (int)ey - 4; y <= (int)ey + 4; y++)
+            for (int x = (int)ex - 4; x <= (int)ex + 4; x++)
+                if (hypot(x + 0.5 - ex, y + 0.5 - ey) <= 3.5) {
+                    total++;
+                    solid += pixel_alpha(&im, x, y, &o) >= 0.85;
+                }
+        CHECK(total > 0 && solid == total, "last frame: ball at the last contact (%d/%d px)",
+              solid, total);
+        /* The whole path is drawn: the top of the first arc is solid blue. */
+        double u = item_param(item, "u"), th = item_param(item, "theta") * M_PI / 180;
+        double g = item_param(item, "g");
+        double xa = u * u * sin(th) * cos(th) / g, ya = h + pow(u * sin(th), 2) / (2 * g);
+        int X = (int)map_x(&m, xa), Y = (int)map_y(&m, ya);
+        int seen = 0;
+        for (int y = Y - 2; y <= Y + 2; y++)
+            seen |= pixel_alpha(&im, X, y, &o) >= 0.85;
+        CHECK(seen, "last frame: the trail covers the first apogee");
+        image_free(&im);
+    }
+    cJSON_Delete(sum);
+
+    /* A shorter rerun leaves exactly its own frames. */
+    char scene[4096];
+    snprintf(scene, sizeof scene, "%s/short.ini", dir);
+    FILE *f = fopen(scene, "w");
+    fputs("[scene]\nwidth = 320\nheight = 200\n[animation bounce]\ntask = bounce\nframes = 3\n",
+          f);
+    fclose(f);
+    snprintf(args, sizeof args, "-q -o '%s/re' '%s'", dir, scene);
+    CHECK(run_apogee(args) == 0, "first run");
+    f = fopen(scene, "w");
+    fputs("[scene]\nwidth = 320\nheight = 200\n[animation bounce]\ntask = bounce\nframes = 2\n",
+          f);
+    fclose(f);
+    CHECK(run_apogee(args) == 0, "shorter rerun");
+    snprintf(a, sizeof a, "%s/re/short/bounce", dir);
+    CHECK(frame_count(a) == 2, "stale frames removed: %d left", frame_count(a));
+
+    snprintf(args, sizeof args, "rm -rf '%s'", dir);
+    if (system(args) != 0)
+        fprintf(stderr, "could not remove %s\n", dir);
+    return check_report("test_anim");
+}
