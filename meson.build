@@ -18,6 +18,7 @@ ft_dep      = dependency('freetype2')
 fc_dep      = dependency('fontconfig')
 inih_dep    = dependency('inih')
 cjson_dep   = dependency('libcjson')
+zlib_dep    = dependency('zlib')
 
 python = find_program('python3')
 
@@ -82,7 +83,8 @@ core_src = files(
 )
 
 inc = include_directories('src', '.')
-core_deps = [m_dep, thread_dep, osmesa_dep, png_dep, ft_dep, fc_dep, inih_dep, cjson_dep]
+core_deps = [m_dep, thread_dep, osmesa_dep, png_dep, zlib_dep, ft_dep, fc_dep, inih_dep,
+             cjson_dep]
 
 core_lib = static_library('apogee_core', core_src, shaders_c,
   include_directories : inc,

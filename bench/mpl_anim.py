@@ -30,9 +30,13 @@ def main():
     dpi = p["dpi"]
     fig, ax = plt.subplots(figsize=(p["width"] / dpi, p["height"] / dpi), dpi=dpi)
     ax.plot(x, y, color=C.BLUE, lw=1.9, alpha=0.25)                 # faint full path
-    trail, = ax.plot([], [], color=C.BLUE, lw=1.9)                  # trail so far
-    ax.plot(cx, np.zeros_like(cx), "o", color=C.VERMILLION, ms=8.4, clip_on=False)
-    ball, = ax.plot([], [], "o", color=C.VERMILLION, mec=C.BLACK, ms=16, clip_on=False)
+    nreb = len(ct) - 1
+    trail, = ax.plot([], [], color=C.BLUE, lw=1.9,                  # trail so far
+                     label=f"Path: e = {p['e']:g}, {nreb} rebound{'s' if nreb != 1 else ''}")
+    ax.plot(cx, np.zeros_like(cx), "o", color=C.VERMILLION, ms=8.4, clip_on=False,
+            label=f"Contacts: {len(ct)}, the last at t = {ct[-1]:.2f} s, x = {cx[-1]:.2f} m")
+    ball, = ax.plot([], [], "o", color=C.BLUE, mec="white", mew=1.5, ms=14, clip_on=False)
+    ax.legend(loc="upper right")
     ax.set_xlim(0, 30)
     ax.set_ylim(0, 11)
     ax.set_xlabel("Horizontal distance x (m)")

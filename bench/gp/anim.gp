@@ -43,6 +43,8 @@ set print $contacts
 do for [k = 1:ncont] { print sprintf("%.9g 0", xc[k]) }
 unset print
 t_end = tc[ncont]
+path_key = sprintf("Path: e = %g, %d rebound%s", e, ncont - 1, ncont == 2 ? "" : "s")
+cont_key = sprintf("Contacts: %d, the last at t = %.2f s, x = %.2f m", ncont, t_end, xc[ncont])
 
 # --- the static parts ---
 set title sprintf("Task 8: bouncing ball — u = %g m/s, θ = %g°, h = %g m, e = %g, Δt = %g s", \
@@ -54,7 +56,7 @@ set yrange [0:11]
 set grid back linecolor rgb "#d8d8d8" linewidth 1 dashtype solid
 set border 15 lw 1
 set tics out nomirror
-unset key
+set key top right box opaque reverse Left spacing 1.2 samplen 3
 set lmargin at screen 0.05
 set rmargin at screen 0.98
 set tmargin at screen 0.94
@@ -62,7 +64,8 @@ set bmargin at screen 0.07
 set style line 1 lc rgb "#0072B2" lw 2.6                     # trail
 set style line 2 lc rgb "#B3D4E8" lw 2.6                     # faint full path
 set style line 3 lc rgb "#D55E00" pt 7 ps 1.6                # contacts
-set style line 4 lc rgb "#D55E00" pt 7 ps 3.2                # ball
+set style line 4 lc rgb "#0072B2" pt 7 ps 2.6                # ball
+set style line 5 lc rgb "#FFFFFF" pt 7 ps 3.2                # its white rim
 
 # --- the frames ---
 do for [i = 0:frames - 1] {
@@ -80,9 +83,10 @@ do for [i = 0:frames - 1] {
     ly = y0l[k] + vyl[k] * sl - 0.5 * g * sl * sl
     set arrow 1 from lx, ly to bx, by nohead ls 1 front
     set output sprintf("%s/frame_%05d.png", out, i)
-    plot $path using 2:3 with lines ls 2, \
-         $path using 2:($1 <= tn ? $3 : NaN) with lines ls 1, \
-         $contacts using 1:2 with points ls 3, \
-         '+' using (bx):(by) every ::0::0 with points ls 4
+    plot $path using 2:3 with lines ls 2 notitle, \
+         $path using 2:($1 <= tn ? $3 : NaN) with lines ls 1 title path_key, \
+         $contacts using 1:2 with points ls 3 title cont_key, \
+         '+' using (bx):(by) every ::0::0 with points ls 5 notitle, \
+         '+' using (bx):(by) every ::0::0 with points ls 4 notitle
 }
 set output

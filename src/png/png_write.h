@@ -15,7 +15,7 @@ struct png_meta {
     double dpi;
     const char *software; /* tEXt Software */
     const char *source;   /* tEXt Source: scene file and item */
-    int level;            /* zlib level, 0..9 */
+    int level;            /* zlib level, 1..9; 1-3 also use zlib's RLE strategy */
 };
 
 /* Pixels to encode: 3 (RGB) or 4 (RGBA, alpha dropped) bytes a pixel, rows

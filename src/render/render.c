@@ -8,6 +8,14 @@
  * one composite pass paints their colour through it. Markers and glyphs do
  * not self-overlap and are drawn straight into the image.
  *
+ * A stroke touches only its own pixels: the coverage pass also marks them
+ * in the stencil buffer (shared by the image and the coverage buffer), the
+ * composite pass redraws the same quads where the mark is, once a pixel,
+ * clearing it, and a last pass zeroes the coverage there again. The
+ * coverage buffer is all zero between primitives, so nothing is cleared
+ * per stroke: a long trail over a large plot costs its length, not its
+ * bounding box.
+ *
  * Blending is premultiplied (ONE, ONE_MINUS_SRC_ALPHA) throughout, over an
  * opaque background.
  */
@@ -211,6 +219,11 @@ static int ensure_targets(struct renderer *r, int w, int h, struct ap_err *err)
     glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
                               r->color_rb);
+    glGenRenderbuffers(1, &r->cov_depth);
+    glBindRenderbuffer(GL_RENDERBUFFER, r->cov_depth);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH24_STENCIL8, w, h);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER,
+                              r->cov_depth);
     if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
         return ap_fail(err, "OpenGL cannot make a %dx%d image target", w, h);
 
@@ -220,13 +233,15 @@ static int ensure_targets(struct renderer *r, int w, int h, struct ap_err *err)
     glBindTexture(GL_TEXTURE_2D, r->cov_tex);
     glTexStorage2D(GL_TEXTURE_2D, 1, GL_R8, w, h);
     glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, r->cov_tex, 0);
-    glGenRenderbuffers(1, &r->cov_depth);
-    glBindRenderbuffer(GL_RENDERBUFFER, r->cov_depth);
-    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH24_STENCIL8, w, h);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER,
                               r->cov_depth);
     if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
         return ap_fail(err, "OpenGL cannot make a %dx%d coverage buffer", w, h);
+    /* The invariant every primitive keeps: coverage and stencil all zero. */
+    glDisable(GL_SCISSOR_TEST);
+    glClearColor(0, 0, 0, 0);
+    glClearStencil(0);
+    glClear(GL_COLOR_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
     r->width = w;
     r->height = h;
     return 0;
@@ -274,12 +289,17 @@ static void push_segment(struct renderer *r, struct dl_point a, struct dl_point 
     push_vtx(r, p3.x, p3.y, d0, d1);
 }
 
+static void upload(struct renderer *r)
+{
+    glBufferData(GL_ARRAY_BUFFER, (GLsizeiptr)(r->verts.n * sizeof *r->verts.v), r->verts.v,
+                 GL_STREAM_DRAW);
+}
+
 static void draw(struct renderer *r, GLenum mode)
 {
     if (!r->verts.n)
         return;
-    glBufferData(GL_ARRAY_BUFFER, (GLsizeiptr)(r->verts.n * sizeof *r->verts.v), r->verts.v,
-                 GL_STREAM_DRAW);
+    upload(r);
     glDrawArrays(mode, 0, (GLsizei)r->verts.n);
     r->verts.n = 0;
 }
@@ -339,14 +359,11 @@ static int scissor(struct renderer *r, struct irect b)
 static void begin_coverage(struct renderer *r)
 {
     glBindFramebuffer(GL_FRAMEBUFFER, r->cov_fbo);
-    glClearColor(0, 0, 0, 0);
-    glClearStencil(0);
-    glClear(GL_COLOR_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
     glBlendEquation(GL_MAX);
     glBlendFunc(GL_ONE, GL_ONE);
 }
 
-static void composite(struct renderer *r, struct irect b, struct rgba color)
+static void composite_setup(struct renderer *r, struct rgba color)
 {
     glBindFramebuffer(GL_FRAMEBUFFER, r->fbo);
     glBlendEquation(GL_FUNC_ADD);
@@ -355,13 +372,20 @@ static void composite(struct renderer *r, struct irect b, struct rgba color)
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_2D, r->cov_tex);
     glUniform1i(r->composite.u_tex, 0);
+}
+
+/* Paint color through the coverage buffer over the rectangle b. */
+static void composite(struct renderer *r, struct irect b, struct rgba color)
+{
+    composite_setup(r, color);
     static const float z[4] = {0, 0, 0, 0};
     push_rect(r, b.x0, b.y0, b.x1, b.y1, z, z);
     draw(r, GL_TRIANGLES);
 }
 
-static void stroke_segments(struct renderer *r, const struct dl_point *pts, size_t n,
-                            double half_width, double on, double off, int mode, int closed)
+/* Queue one quad a segment (no draw yet). */
+static void queue_segments(struct renderer *r, const struct dl_point *pts, size_t n,
+                           double half_width, double on, double off, int closed)
 {
     double pad = half_width + 1.5;
     double s = 0;
@@ -372,8 +396,6 @@ static void stroke_segments(struct renderer *r, const struct dl_point *pts, size
         push_segment(r, a, b, pad, d1);
         s += hypot(b.x - a.x, b.y - a.y);
     }
-    glUniform1i(r->line.u_mode, mode);
-    draw(r, GL_TRIANGLES);
 }
 
 static void draw_polyline(struct renderer *r, const struct dl_item *it)
@@ -384,10 +406,31 @@ static void draw_polyline(struct renderer *r, const struct dl_item *it)
     struct irect b = clip_to(bounds_of(it->pts, it->n, hw + 2, r->width, r->height), it);
     if (!scissor(r, b))
         return;
+    queue_segments(r, it->pts, it->n, hw, it->u.line.dash_on, it->u.line.dash_off, 0);
+    GLsizei count = (GLsizei)r->verts.n;
+    upload(r);
+    r->verts.n = 0;
+
+    /* 1: coverage, MAX-blended, every touched pixel marked in the stencil. */
     begin_coverage(r);
     use(r, &r->line, it->color);
-    stroke_segments(r, it->pts, it->n, hw, it->u.line.dash_on, it->u.line.dash_off, 0, 0);
-    composite(r, b, it->color);
+    glUniform1i(r->line.u_mode, 0);
+    glEnable(GL_STENCIL_TEST);
+    glStencilFunc(GL_ALWAYS, 1, 0xFF);
+    glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+    glDrawArrays(GL_TRIANGLES, 0, count);
+    /* 2: colour through the coverage, once a marked pixel, unmarking it. */
+    composite_setup(r, it->color);
+    glStencilFunc(GL_EQUAL, 1, 0xFF);
+    glStencilOp(GL_KEEP, GL_KEEP, GL_ZERO);
+    glDrawArrays(GL_TRIANGLES, 0, count);
+    glDisable(GL_STENCIL_TEST);
+    /* 3: back to zero coverage under the same quads. */
+    glBindFramebuffer(GL_FRAMEBUFFER, r->cov_fbo);
+    glDisable(GL_BLEND);
+    use(r, &r->solid, (struct rgba){0, 0, 0, 0});
+    glDrawArrays(GL_TRIANGLES, 0, count);
+    glEnable(GL_BLEND);
 }
 
 static void draw_fill(struct renderer *r, const struct dl_item *it)
@@ -417,8 +460,15 @@ static void draw_fill(struct renderer *r, const struct dl_item *it)
     glDisable(GL_STENCIL_TEST);
     /* Antialias the outline: pixels just outside get their partial cover. */
     use(r, &r->line, it->color);
-    stroke_segments(r, it->pts, it->n, 0, 0, 0, 1, 1);
+    glUniform1i(r->line.u_mode, 1);
+    queue_segments(r, it->pts, it->n, 0, 0, 0, 1);
+    draw(r, GL_TRIANGLES);
     composite(r, b, it->color);
+    /* Restore the all-zero coverage and stencil over the box. */
+    glBindFramebuffer(GL_FRAMEBUFFER, r->cov_fbo);
+    glClearColor(0, 0, 0, 0);
+    glClearStencil(0);
+    glClear(GL_COLOR_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
 }
 
 /* ---- markers, rectangles ---- */
