@@ -5,19 +5,26 @@
  *
  * Decodes every FRAMES_DIR/frame_*.png to 8-bit RGB in memory (not timed),
  * then times encoding all of them, one after the other on one thread, into
- * OUT_DIR with png_write_file(); best of REPEATS (default 1) passes. Prints
- * key=value lines for bench/run.sh:
+ * OUT_DIR with png_write_file(); best of REPEATS (default 1) passes. Then the
+ * same again from RGBA rows stored bottom up, the layout apogee's renderer
+ * reads back from OpenGL and hands to png_write_file (libpng strips the
+ * filler byte). Prints key=value lines for bench/run.sh:
  *
- *   frames=300 width=1600 height=1000 level=6 dpi=100
- *   encode_s=...          wall time of the best pass (one thread)
+ *   frames= width= height= level= dpi= bytes=
+ *   encode_s=...          RGB input: wall time of the best pass, one thread
+ *   encode_rgba_s=...     RGBA bottom-up input, the same
  *   identical=300         outputs byte-identical to apogee's files
  *
- * The png_meta is filled as src/pipeline.c and src/output/writer.c fill it:
- * software "apogee " APOGEE_VERSION (apogee_config.h in the build folder),
- * level BENCH_PNG_LEVEL (run.sh takes it at compile time from where apogee
- * defines it), dpi and source as the item had them, read back from each
- * frame's pHYs and tEXt Source. The byte-identity count checks all of that:
- * it is only 300/300 when the settings really are apogee's.
+ * The png_meta is filled as src/pipeline.c (frame_job) and
+ * src/output/writer.c fill it: software "apogee " APOGEE_VERSION
+ * (apogee_config.h in the build folder); level: the frames' default zlib
+ * level, SCENE_PNG_LEVEL_FRAMES from src/scene/scene.h, unless run.sh passes
+ * -DBENCH_PNG_LEVEL=N (when the bench scene sets png_level); dpi and source
+ * as the item had them, read back from each frame's pHYs and tEXt Source.
+ * Everything else (filter, zlib strategy, any environment variable it reads)
+ * is inside png_write_file itself, linked from build/libapogee_core.a. The
+ * byte-identity count checks all of that: it is 300/300 only when the
+ * settings really are apogee's.
  */
 #define _XOPEN_SOURCE 700
 #include <dirent.h>
@@ -30,14 +37,20 @@
 
 #include "apogee_config.h"
 #include "png/png_write.h"
+#include "scene/scene.h"
 
 #ifndef BENCH_PNG_LEVEL
-#error "compile with -DBENCH_PNG_LEVEL=<apogee's zlib level> (bench/run.sh does)"
+#ifdef SCENE_PNG_LEVEL_FRAMES
+#define BENCH_PNG_LEVEL SCENE_PNG_LEVEL_FRAMES
+#else
+#error "no SCENE_PNG_LEVEL_FRAMES in scene/scene.h: compile with -DBENCH_PNG_LEVEL=N"
+#endif
 #endif
 
 struct frame {
     char *name;
     unsigned char *rgb;
+    unsigned char *rgba; /* bottom row first, as glReadPixels gives it */
     int w, h;
     double dpi;
     char *source;
@@ -126,6 +139,32 @@ static int decode(const char *path, struct frame *fr)
     return 0;
 }
 
+/* Encode every frame into out, best wall time of `repeats` passes. */
+static double encode_all(const struct frame *fr, int n, const char *out, int repeats, int rgba)
+{
+    const char *software = "apogee " APOGEE_VERSION;
+    char path[4096];
+    double best = INFINITY;
+    for (int r = 0; r < repeats; r++) {
+        double t0 = now_s();
+        for (int i = 0; i < n; i++) {
+            struct png_meta meta = {fr[i].dpi, software, fr[i].source, BENCH_PNG_LEVEL};
+            struct png_pixels px = {rgba ? fr[i].rgba : fr[i].rgb, fr[i].w, fr[i].h,
+                                    rgba ? 4 : 3, rgba ? 1 : 0};
+            struct ap_err err;
+            snprintf(path, sizeof path, "%s/%s", out, fr[i].name);
+            if (png_write_file(path, &px, &meta, &err)) {
+                fprintf(stderr, "encode_floor: %s\n", err.msg);
+                return -1;
+            }
+        }
+        double t = now_s() - t0;
+        if (t < best)
+            best = t;
+    }
+    return best;
+}
+
 int main(int argc, char **argv)
 {
     if (argc < 3) {
@@ -155,23 +194,24 @@ int main(int argc, char **argv)
     }
     free(ents);
 
-    const char *software = "apogee " APOGEE_VERSION;
-    double best = INFINITY;
-    for (int r = 0; r < repeats; r++) {
-        double t0 = now_s();
-        for (int i = 0; i < n; i++) {
-            struct png_meta meta = {fr[i].dpi, software, fr[i].source, BENCH_PNG_LEVEL};
-            struct ap_err err;
-            snprintf(path, sizeof path, "%s/%s", out, fr[i].name);
-            if (png_write_file(path, fr[i].rgb, fr[i].w, fr[i].h, &meta, &err)) {
-                fprintf(stderr, "encode_floor: %s\n", err.msg);
-                return 1;
+    for (int i = 0; i < n; i++) {
+        size_t stride = (size_t)fr[i].w * 4;
+        fr[i].rgba = malloc(stride * (size_t)fr[i].h);
+        for (int y = 0; y < fr[i].h; y++) {
+            const unsigned char *src = fr[i].rgb + (size_t)y * (size_t)fr[i].w * 3;
+            unsigned char *dst = fr[i].rgba + (size_t)(fr[i].h - 1 - y) * stride;
+            for (int x = 0; x < fr[i].w; x++) {
+                dst[4 * x] = src[3 * x];
+                dst[4 * x + 1] = src[3 * x + 1];
+                dst[4 * x + 2] = src[3 * x + 2];
+                dst[4 * x + 3] = 255;
             }
         }
-        double t = now_s() - t0;
-        if (t < best)
-            best = t;
     }
+    double rgba_s = encode_all(fr, n, out, repeats, 1);
+    double best = encode_all(fr, n, out, repeats, 0);
+    if (best < 0 || rgba_s < 0)
+        return 1;
 
     /* Same settings, same pixels: the bytes should be apogee's. */
     int identical = 0;
@@ -188,11 +228,12 @@ int main(int argc, char **argv)
         free(b);
     }
     printf("frames=%d\nwidth=%d\nheight=%d\nlevel=%d\ndpi=%g\nbytes=%zu\nencode_s=%.3f\n"
-           "identical=%d\n",
-           n, fr[0].w, fr[0].h, BENCH_PNG_LEVEL, fr[0].dpi, bytes, best, identical);
+           "encode_rgba_s=%.3f\nidentical=%d\n",
+           n, fr[0].w, fr[0].h, BENCH_PNG_LEVEL, fr[0].dpi, bytes, best, rgba_s, identical);
     for (int i = 0; i < n; i++) {
         free(fr[i].name);
         free(fr[i].rgb);
+        free(fr[i].rgba);
         free(fr[i].source);
     }
     free(fr);
