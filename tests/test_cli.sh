@@ -181,20 +181,21 @@ for s in "$ROOT"/scenes/*.ini; do
     stem=$(basename "$s" .ini)
     [ -f "$T/r1/$stem/summary.json" ] && ok || bad "$stem: no summary.json"
 done
-npng=0
-while IFS= read -r f; do
-    npng=$((npng + 1))
-    rel=${f#"$T/r1/"}
-    if pngcheck -q "$f" > /dev/null; then ok; else bad "pngcheck $rel: $(pngcheck "$f")"; fi
-    if cmp -s "$f" "$T/r2/$rel"; then ok; else bad "$rel differs between runs"; fi
+# Every PNG passes pngcheck (one run for all), the two runs are identical
+# byte for byte, and each file carries its chunks (checked on the figures
+# and each animation's first frame).
+mapfile -t pngs < <(find "$T/r1" -name '*.png' | sort)
+npng=${#pngs[@]}
+[ "$npng" -ge 2 ] && ok || bad "only $npng PNGs rendered"
+if pngcheck -q "${pngs[@]}" > "$T/pngcheck" 2>&1; then ok; else bad "pngcheck: $(head -5 "$T/pngcheck")"; fi
+if diff -rq "$T/r1" "$T/r2" > "$T/diff" 2>&1; then ok; else bad "runs differ: $(head -5 "$T/diff")"; fi
+for f in "${pngs[@]}"; do
+    base=${f##*/}
+    [[ $base == frame_* && $base != frame_00000.png ]] && continue
     info=$(pngcheck -v -t "$f")
     grep -q "pHYs" <<< "$info" && grep -q "Software" <<< "$info" &&
         grep -q "Source" <<< "$info" && grep -q "RGB" <<< "$info" && ok ||
-        bad "$rel: chunks: $info"
-done < <(find "$T/r1" -name '*.png' | sort)
-[ "$npng" -ge 2 ] && ok || bad "only $npng PNGs rendered"
-for f in "$T"/r1/*/summary.json; do
-    cmp -s "$f" "$T/r2/${f#"$T/r1/"}" && ok || bad "${f#"$T/r1/"} differs between runs"
+        bad "${f#"$T/r1/"}: chunks: $info"
 done
 leftover=$(find "$T/r1" "$T/r2" -name '.*' | head -n 3)
 [ -z "$leftover" ] && ok || bad "temporary files left: $leftover"

@@ -1,0 +1,279 @@
+#!/usr/bin/env bash
+# apogee against gnuplot (pngcairo) and matplotlib (Agg), and against the
+# libpng encode floor; peak memory for 300 and 3000 frames.
+#
+#   bench/install-deps.sh     # once, as root: gnuplot-nox, matplotlib, numpy, GNU time
+#   bench/run.sh              # after the README quick start (build/apogee exists)
+#
+# Prints a table of wall times and ratios and writes it as Markdown to
+# bench/results.md. Every output goes to a temporary folder under /tmp,
+# removed at the end. About 3-5 minutes on 2 cores.
+#
+#   (a) a 300-frame 1600x1000 bouncing-ball animation (bench/scenes/anim300.ini,
+#       task 8 defaults): apogee; gnuplot, one process, `set output` per frame
+#       (bench/gp/anim.gp); matplotlib Agg, one figure, artists updated and
+#       savefig per frame (bench/mpl_anim.py)
+#   (b) 20 static figures (bench/scenes/static20.ini): apogee, one process;
+#       gnuplot, one process running one driver script that loads a script a
+#       task (bench/gp/TASK.gp) per figure, as a user batching figures would;
+#       matplotlib, one python process (bench/mpl_static.py)
+#   (c) the encode floor: libpng alone through apogee's png_write_file()
+#       encoding apogee's 300 frames (bench/encode_floor.c), divided by nproc
+#   (d) peak RSS (GNU time -v) of apogee for 300 and 3000 frames
+#
+# Timing: wall clock; each measurement runs once as a warm-up, then three
+# times, and the best of the three is reported. A command whose warm-up took
+# longer than BENCH_LONG seconds (default 60) is reported from that one run.
+# APOGEE=path picks another apogee binary (default build/apogee).
+set -euo pipefail
+
+ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+B=$ROOT/bench
+BUILD=$ROOT/build
+APOGEE=${APOGEE:-$BUILD/apogee}
+PY=/usr/bin/python3          # Debian's python, where python3-matplotlib lives
+LONG=${BENCH_LONG:-60}
+NPROC=$(nproc)
+
+die() { echo "bench: $*" >&2; exit 1; }
+[ -x "$APOGEE" ] || die "$APOGEE not found: run the README quick start first"
+[ -f "$BUILD/libapogee_core.a" ] || die "$BUILD/libapogee_core.a not found: build apogee first"
+command -v gnuplot >/dev/null || die "gnuplot not found: run bench/install-deps.sh"
+[ -x /usr/bin/time ] || die "/usr/bin/time not found: run bench/install-deps.sh"
+"$PY" -c 'import matplotlib, numpy' 2>/dev/null || die "matplotlib/numpy not found for $PY: run bench/install-deps.sh"
+command -v cc >/dev/null || die "cc not found"
+if command -v ninja >/dev/null && [ -f "$BUILD/build.ninja" ] &&
+   ninja -C "$BUILD" -n 2>/dev/null | grep -q '^\['; then
+    echo "bench: warning: $BUILD is out of date with the sources (ninja -C build would rebuild)" >&2
+fi
+
+TMP=$(mktemp -d /tmp/apogee-bench.XXXXXX)
+trap 'rm -rf "$TMP"' EXIT
+cd "$ROOT"
+
+S300=bench/scenes/anim300.ini
+S3000=bench/scenes/anim3000.ini
+S20=bench/scenes/static20.ini
+"$APOGEE" --check -q "$S300" "$S3000" "$S20" ||
+    die "apogee rejects the bench scenes (apogee --check $S300 $S3000 $S20)"
+
+# ---------------------------------------------------------------- helpers
+# fresh DIR: an empty output folder (not timed)
+fresh() { rm -rf "$1"; mkdir -p "$1"; }
+
+# count_png DIR N WHAT: fail unless DIR holds exactly N PNGs
+count_png() {
+    local n
+    n=$(find "$1" -name '*.png' -type f | wc -l)
+    [ "$n" -eq "$2" ] || die "$3 wrote $n PNGs, not $2 (in $1)"
+}
+
+# bench_cmd NAME OUTDIR NPNG CMD...: warm-up + best of 3 (or the warm-up
+# alone when it took longer than LONG s); sets T[NAME] and RUNS[NAME].
+declare -A T RUNS
+bench_cmd() {
+    local name=$1 out=$2 npng=$3
+    shift 3
+    local best="" t0 t1 dt i runs=0
+    for i in 0 1 2 3; do
+        fresh "$out"
+        t0=$EPOCHREALTIME
+        "$@" >"$TMP/$name.log" 2>&1 || { cat "$TMP/$name.log" >&2; die "$name failed: $*"; }
+        t1=$EPOCHREALTIME
+        count_png "$out" "$npng" "$name"
+        dt=$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.3f", b - a }')
+        if [ "$i" -eq 0 ]; then
+            printf '  %-22s warm-up %8.2f s\n' "$name" "$dt" >&2
+            if awk -v d="$dt" -v l="$LONG" 'BEGIN { exit !(d > l) }'; then
+                best=$dt; runs=1; break
+            fi
+            continue
+        fi
+        runs=$((runs + 1))
+        printf '  %-22s run %d   %8.2f s\n' "$name" "$i" "$dt" >&2
+        if [ -z "$best" ] || awk -v d="$dt" -v b="$best" 'BEGIN { exit !(d < b) }'; then best=$dt; fi
+    done
+    T[$name]=$best
+    RUNS[$name]=$runs
+}
+
+ratio() { awk -v a="$1" -v b="$2" 'BEGIN { if (b > 0) printf "%.1f", a / b; else print "n/a" }'; }
+ratio2() { awk -v a="$1" -v b="$2" 'BEGIN { if (b > 0) printf "%.2f", a / b; else print "n/a" }'; }
+
+# ---------------------------------------------------------------- machine
+CPU=$(grep -m1 'model name' /proc/cpuinfo | sed 's/.*: //')
+MEM=$(awk '/MemTotal/ { printf "%.1f GiB", $2 / 1048576 }' /proc/meminfo)
+OS=$(. /etc/os-release && echo "$PRETTY_NAME")
+KERNEL=$(uname -r)
+GNUPLOT_V=$(gnuplot --version)
+MPL_V=$("$PY" -c 'import matplotlib; print(matplotlib.__version__)')
+NUMPY_V=$("$PY" -c 'import numpy; print(numpy.__version__)')
+PY_V=$("$PY" -c 'import platform; print(platform.python_version())')
+APOGEE_V=$("$APOGEE" -V)
+LIBPNG_V=$(pkg-config --modversion libpng 2>/dev/null || echo "?")
+ZLIB_V=$(pkg-config --modversion zlib 2>/dev/null || echo "?")
+LOAD=$(cut -d' ' -f1-3 /proc/loadavg)
+fresh "$TMP/probe"
+"$APOGEE" -v -o "$TMP/probe" scenes/task2.ini >/dev/null 2>"$TMP/probe.log" ||
+    die "apogee -v scenes/task2.ini failed: $(cat "$TMP/probe.log")"
+MESA=$(head -n1 "$TMP/probe.log" | sed 's/^apogee: //')
+CC_V=$(cc --version | head -n1)
+echo "bench: $APOGEE_V on $CPU, $NPROC cores, load $LOAD; outputs in $TMP" >&2
+
+# ---------------------------------------------------------------- (a) animation
+echo "bench: (a) 300-frame animation" >&2
+bench_cmd apogee_anim "$TMP/apo_anim" 300 "$APOGEE" -q -o "$TMP/apo_anim" "$S300"
+GP_ANIM_ARGS=$("$PY" "$B/gp_driver.py" anim "$S300" "$TMP/gp_anim")
+bench_cmd gnuplot_anim "$TMP/gp_anim" 300 gnuplot -e "$GP_ANIM_ARGS" "$B/gp/anim.gp"
+bench_cmd mpl_anim "$TMP/mpl_anim" 300 "$PY" "$B/mpl_anim.py" "$S300" "$TMP/mpl_anim"
+# one more apogee run with -v, kept: its timings, and the frames for (c)
+fresh "$TMP/frames"
+"$APOGEE" -v -o "$TMP/frames" "$S300" >/dev/null 2>"$TMP/apogee_v.log"
+count_png "$TMP/frames/anim300/bounce" 300 "apogee -v"
+APOGEE_VLINE=$(tr '\r' '\n' <"$TMP/apogee_v.log" | grep -m1 'frames in' || true)
+
+# ---------------------------------------------------------------- (b) static
+echo "bench: (b) 20 static figures" >&2
+bench_cmd apogee_static "$TMP/apo_static" 20 "$APOGEE" -q -o "$TMP/apo_static" "$S20"
+"$PY" "$B/gp_driver.py" static "$S20" "$TMP/gp_static" >"$TMP/static20.gp"
+bench_cmd gnuplot_static "$TMP/gp_static" 20 gnuplot "$TMP/static20.gp"
+bench_cmd mpl_static "$TMP/mpl_static" 20 "$PY" "$B/mpl_static.py" "$S20" "$TMP/mpl_static"
+
+# ---------------------------------------------------------------- (c) encode floor
+echo "bench: (c) encode floor" >&2
+# The level: apogee's default for frames, SCENE_PNG_LEVEL_FRAMES in
+# src/scene/scene.h, read by encode_floor.c at compile time; a png_level key
+# in the bench scene overrides it, as it does in apogee.
+LEVEL_DEF=()
+SCENE_LEVEL=$(sed -n 's/^[[:space:]]*png_level[[:space:]]*=[[:space:]]*\([0-9]\+\).*/\1/p' "$S300" | tail -n1)
+[ -n "$SCENE_LEVEL" ] && LEVEL_DEF=(-DBENCH_PNG_LEVEL="$SCENE_LEVEL")
+cc -O2 -std=c11 -Wall -Wextra -I"$ROOT/src" -I"$BUILD" ${LEVEL_DEF[@]+"${LEVEL_DEF[@]}"} \
+    "$B/encode_floor.c" "$BUILD/libapogee_core.a" -lpng -lm -lpthread -o "$TMP/encode_floor"
+fresh "$TMP/floor_out"
+"$TMP/encode_floor" "$TMP/frames/anim300/bounce" "$TMP/floor_out" 1 >/dev/null   # warm-up
+"$TMP/encode_floor" "$TMP/frames/anim300/bounce" "$TMP/floor_out" 3 >"$TMP/floor.txt"
+floor_get() { sed -n "s/^$1=//p" "$TMP/floor.txt"; }
+ENC_S=$(floor_get encode_s)
+ENC_RGBA_S=$(floor_get encode_rgba_s)
+ENC_LEVEL=$(floor_get level)
+ENC_IDENT=$(floor_get identical)
+ENC_BYTES=$(floor_get bytes)
+FLOOR=$(awk -v e="$ENC_S" -v n="$NPROC" 'BEGIN { printf "%.3f", e / n }')
+[ "$ENC_IDENT" = 300 ] || echo "bench: warning: only $ENC_IDENT/300 re-encoded frames are byte-identical to apogee's: the floor's settings differ from apogee's" >&2
+
+# ---------------------------------------------------------------- (d) memory
+echo "bench: (d) peak memory" >&2
+rss_run() {   # rss_run SCENE OUT -> "maxrss_kB wall_s"
+    fresh "$2"
+    /usr/bin/time -v "$APOGEE" -q -o "$2" "$1" >/dev/null 2>"$TMP/rss.log" ||
+        { cat "$TMP/rss.log" >&2; die "apogee $1 failed"; }
+    local kb wall
+    kb=$(sed -n 's/.*Maximum resident set size (kbytes): //p' "$TMP/rss.log")
+    wall=$(sed -n 's/.*Elapsed (wall clock) time (h:mm:ss or m:ss): //p' "$TMP/rss.log" |
+           awk -F: '{ s = 0; for (i = 1; i <= NF; i++) s = s * 60 + $i; printf "%.2f", s }')
+    echo "$kb $wall"
+}
+read -r RSS300 W300 < <(rss_run "$S300" "$TMP/rss300")
+count_png "$TMP/rss300" 300 "apogee (300 frames)"
+rm -rf "$TMP/rss300"
+read -r RSS3000 W3000 < <(rss_run "$S3000" "$TMP/rss3000")
+count_png "$TMP/rss3000" 3000 "apogee (3000 frames)"
+rm -rf "$TMP/rss3000"
+mib() { awk -v k="$1" 'BEGIN { printf "%.1f", k / 1024 }'; }
+
+# ---------------------------------------------------------------- the table
+runs_of() { [ "${RUNS[$1]}" -eq 1 ] && echo "1 run" || echo "best of ${RUNS[$1]}"; }
+A=${T[apogee_anim]}; G=${T[gnuplot_anim]}; M=${T[mpl_anim]}
+AS=${T[apogee_static]}; GS=${T[gnuplot_static]}; MS=${T[mpl_static]}
+DATE=$(date -u '+%Y-%m-%d %H:%M UTC')
+FPS_A=$(awk -v t="$A" 'BEGIN { printf "%.0f", 300 / t }')
+
+{
+echo "# apogee benchmark"
+echo
+echo "Run by \`bench/run.sh\` on $DATE. Wall times, warm-up then best of 3 unless marked."
+echo
+echo "## (a) 300-frame 1600x1000 bouncing-ball animation (task 8 defaults)"
+echo
+echo "| tool | wall time (s) | frames/s | vs apogee |"
+echo "| --- | ---: | ---: | ---: |"
+echo "| apogee ($(runs_of apogee_anim)) | $A | $FPS_A | 1.0 |"
+echo "| gnuplot pngcairo, one process ($(runs_of gnuplot_anim)) | $G | $(awk -v t="$G" 'BEGIN { printf "%.0f", 300 / t }') | $(ratio "$G" "$A") |"
+echo "| matplotlib Agg, one figure, savefig per frame ($(runs_of mpl_anim)) | $M | $(awk -v t="$M" 'BEGIN { printf "%.0f", 300 / t }') | $(ratio "$M" "$A") |"
+echo
+echo "## (b) 20 static 1600x1000 figures (bench/scenes/static20.ini)"
+echo
+echo "| tool | wall time (s) | per figure (ms) | vs apogee |"
+echo "| --- | ---: | ---: | ---: |"
+echo "| apogee, one process ($(runs_of apogee_static)) | $AS | $(awk -v t="$AS" 'BEGIN { printf "%.0f", t * 50 }') | 1.0 |"
+echo "| gnuplot, one process, one driver script ($(runs_of gnuplot_static)) | $GS | $(awk -v t="$GS" 'BEGIN { printf "%.0f", t * 50 }') | $(ratio "$GS" "$AS") |"
+echo "| matplotlib, one python process ($(runs_of mpl_static)) | $MS | $(awk -v t="$MS" 'BEGIN { printf "%.0f", t * 50 }') | $(ratio "$MS" "$AS") |"
+echo
+echo "## (c) encode floor: libpng alone on apogee's 300 frames"
+echo
+echo "| measurement | value |"
+echo "| --- | ---: |"
+echo "| png_write_file, RGB rows, one thread, best of 3 (s) | $ENC_S |"
+echo "| png_write_file, RGBA bottom-up rows as apogee passes them, one thread (s) | $ENC_RGBA_S |"
+echo "| encode floor = RGB time / nproc ($NPROC) (s) | $FLOOR |"
+echo "| apogee / floor | $(ratio2 "$A" "$FLOOR") |"
+echo "| zlib level (SCENE_PNG_LEVEL_FRAMES${SCENE_LEVEL:+, png_level in the scene}) | $ENC_LEVEL |"
+echo "| re-encoded frames byte-identical to apogee's | $ENC_IDENT / 300 |"
+echo "| total PNG bytes, 300 frames | $(awk -v b="$ENC_BYTES" 'BEGIN { printf "%.1f MB (%.0f KB a frame)", b / 1e6, b / 300e3 }') |"
+echo
+echo "## (d) apogee peak memory (GNU time -v, max RSS)"
+echo
+echo "| frames | max RSS (MiB) | wall time (s, one run) |"
+echo "| ---: | ---: | ---: |"
+echo "| 300 | $(mib "$RSS300") | $W300 |"
+echo "| 3000 | $(mib "$RSS3000") | $W3000 |"
+echo "| ratio 3000/300 | $(ratio2 "$RSS3000" "$RSS300") | $(ratio2 "$W3000" "$W300") |"
+echo
+echo "## Machine"
+echo
+echo "| | |"
+echo "| --- | --- |"
+echo "| CPU | $CPU |"
+echo "| cores (nproc) | $NPROC |"
+echo "| memory | $MEM |"
+echo "| OS | $OS, Linux $KERNEL |"
+echo "| load average at start | $LOAD |"
+echo "| apogee | $APOGEE_V |"
+echo "| Mesa (apogee -v) | $MESA |"
+echo "| gnuplot | $GNUPLOT_V |"
+echo "| matplotlib | $MPL_V (numpy $NUMPY_V, Python $PY_V) |"
+echo "| libpng, zlib | $LIBPNG_V, $ZLIB_V |"
+echo "| compiler (encode_floor) | $CC_V |"
+echo
+echo "apogee -v on the 300 frames: \`${APOGEE_VLINE:-n/a}\`"
+[ -n "${APOGEE_ZSTRAT:-}" ] && echo && echo "APOGEE_ZSTRAT=$APOGEE_ZSTRAT was set in the environment."
+true
+} >"$TMP/results.md"
+
+cp "$TMP/results.md" "$B/results.md"
+# The same tables on the terminal, each aligned, without the Markdown rules.
+awk '
+function flush(   i, j, line) {
+    for (i = 1; i <= nr; i++) {
+        line = ""
+        for (j = 1; j <= nc[i]; j++)
+            line = line sprintf(j == 1 ? "  %-*s" : "  %*s", w[j], cell[i, j])
+        print line
+    }
+    nr = 0; delete w
+}
+/^\| *---/ { next }
+/^\|/ {
+    n = split($0, f, "|"); nr++; nc[nr] = 0
+    for (j = 2; j < n; j++) {
+        c = f[j]; gsub(/^ +| +$/, "", c); gsub(/`/, "", c)
+        cell[nr, j - 1] = c; nc[nr] = j - 1
+        if (length(c) > w[j - 1]) w[j - 1] = length(c)
+    }
+    next
+}
+{ if (nr) flush(); gsub(/^#+ /, ""); gsub(/`/, ""); print }
+END { if (nr) flush() }
+' "$TMP/results.md"
+echo
+echo "bench: written to bench/results.md" >&2
