@@ -139,6 +139,31 @@ static void show_progress(struct progress *p, const char *what, int done, int to
     p->shown = 1;
 }
 
+/* The stages every item shares: font, model and recipe (with its warning,
+ * if any), layout and simplification of the still picture. On success the
+ * caller owns plot and dl. */
+static int lay_out(const struct scene *s, const struct item *it, struct font_cache *fc,
+                   const struct run_opts *o, int animated, struct plot *plot,
+                   struct fig_opts *fo, struct dlist *dl, struct item_result *res,
+                   struct ap_err *err)
+{
+    struct text_font *font = font_for(fc, it->opts.font, o, err);
+    if (!font)
+        return -1;
+    if (recipe_build(it, plot, &res->quantities, err))
+        return -1;
+    if (plot->note && !o->quiet)
+        fprintf(stderr, "%s:%d: [%s %s] warning: %s\n", s->path, it->line,
+                it->kind == ITEM_ANIMATION ? "animation" : "figure", it->name, plot->note);
+    *fo = (struct fig_opts){it->opts.width, it->opts.height, it->opts.dpi, font, animated};
+    if (fig_layout(plot, fo, dl, &res->report, err)) {
+        plot_free(plot);
+        return -1;
+    }
+    simplify_dlist(dl, it->opts.tolerance, &res->report);
+    return 0;
+}
+
 /* An animation: the still layer is laid out and drawn once; each frame
  * draws only the trails and balls over it, and goes to the encoders. */
 static int render_animation(const struct scene *s, const struct item *it, const char *dir,
@@ -146,19 +171,11 @@ static int render_animation(const struct scene *s, const struct item *it, const 
                             const struct run_opts *o, struct item_result *res,
                             struct ap_err *err)
 {
-    struct text_font *font = font_for(fc, it->opts.font, o, err);
-    if (!font)
-        return -1;
     struct plot plot;
-    if (recipe_build(it, &plot, &res->quantities, err))
-        return -1;
-    struct fig_opts fo = {it->opts.width, it->opts.height, it->opts.dpi, font, 1};
+    struct fig_opts fo;
     struct dlist dl;
-    if (fig_layout(&plot, &fo, &dl, &res->report, err)) {
-        plot_free(&plot);
+    if (lay_out(s, it, fc, o, 1, &plot, &fo, &dl, res, err))
         return -1;
-    }
-    simplify_dlist(&dl, it->opts.tolerance, &res->report);
     int rc = render_base(rd, &dl, err);
     dl_free(&dl);
     char fdir[4096];
@@ -212,27 +229,16 @@ static int render_figure(const struct scene *s, const struct item *it, const cha
                          const struct run_opts *o, struct item_result *res, struct ap_err *err)
 {
     double t0 = now_ms();
-    struct text_font *font = font_for(fc, it->opts.font, o, err);
-    if (!font)
-        return -1;
     struct plot plot;
-    if (recipe_build(it, &plot, &res->quantities, err))
-        return -1;
-    if (plot.note && !o->quiet)
-        fprintf(stderr, "%s:%d: [%s %s] warning: %s\n", s->path, it->line, "figure", it->name,
-                plot.note);
-    double t1 = now_ms();
-    struct fig_opts fo = {it->opts.width, it->opts.height, it->opts.dpi, font, 0};
+    struct fig_opts fo;
     struct dlist dl;
-    int rc = fig_layout(&plot, &fo, &dl, &res->report, err);
-    plot_free(&plot);
-    if (rc)
+    if (lay_out(s, it, fc, o, 0, &plot, &fo, &dl, res, err))
         return -1;
-    simplify_dlist(&dl, it->opts.tolerance, &res->report);
+    plot_free(&plot);
     double t2 = now_ms();
     size_t bytes = (size_t)it->opts.width * (size_t)it->opts.height * 4;
     unsigned char *rgba = ap_malloc(bytes);
-    rc = render_dlist(rd, &dl, rgba, err);
+    int rc = render_dlist(rd, &dl, rgba, err);
     dl_free(&dl);
     if (rc) {
         free(rgba);
@@ -246,8 +252,8 @@ static int render_figure(const struct scene *s, const struct item *it, const cha
     res->file = ap_malloc(len);
     snprintf(res->file, len, "%s.png", it->name);
     if (o->verbose) {
-        fprintf(stderr, "%s: %s.png: model %.1f ms, layout+rdp %.1f ms, render %.1f ms\n",
-                s->stem, it->name, t1 - t0, t2 - t1, t3 - t2);
+        fprintf(stderr, "%s: %s.png: model and layout %.1f ms, render %.1f ms\n", s->stem,
+                it->name, t2 - t0, t3 - t2);
         verbose_series(res);
     }
     return 0;

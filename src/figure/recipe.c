@@ -112,3 +112,14 @@ struct plot_style recipe_dashed(struct rgba color, double width_pt)
     s.dash_off_pt = 3.5;
     return s;
 }
+
+void recipe_unreachable(struct plot *p, double u, double u_min)
+{
+    char a[32], b[32], note[256];
+    plot_format(a, sizeof a, u);
+    plot_format(b, sizeof b, u_min);
+    snprintf(note, sizeof note,
+             "Target out of reach: u = %s m/s is below u\xE2\x82\x98\xE1\xB5\xA2\xE2\x82\x99 = "
+             "%s m/s; the minimum-speed path is shown", a, b);
+    p->note = ap_strdup(note);
+}

@@ -51,6 +51,9 @@ struct launch recipe_launch(const struct item *it);
 int recipe_flight(struct plot *p, int panel, const char *name, const struct launch *l,
                   size_t n, struct plot_style style, const char *legend);
 
+/* Note on the figure (and stderr) that a target at u_min is out of reach at u. */
+void recipe_unreachable(struct plot *p, double u, double u_min);
+
 /* A dashed line style. */
 struct plot_style recipe_dashed(struct rgba color, double width_pt);
 

@@ -77,13 +77,7 @@ int recipe_envelope(const struct item *it, struct plot *p, struct quantities *q,
         snprintf(text, sizeof text, "Low ball: " THETA " = %s" DEG, a);
         recipe_flight(p, pn, "low", &l, 1200, plot_line(palette_blue, RECIPE_LINE_PT), text);
     } else {
-        plot_format(a, sizeof a, tp.u);
-        plot_format(b, sizeof b, r.u_min);
-        char note[256];
-        snprintf(note, sizeof note,
-                 "Target out of reach: u = %s m/s is below u\xE2\x82\x98\xE1\xB5\xA2\xE2\x82\x99 = %s m/s; "
-                 "the minimum-speed path is shown", a, b);
-        p->note = ap_strdup(note);
+        recipe_unreachable(p, tp.u, r.u_min);
     }
     l.u = r.u_min;
     l.theta = deg2rad(t.theta_min_deg);

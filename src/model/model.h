@@ -61,7 +61,8 @@ struct model_desc {
     /* Checks that need several keys at once. On failure returns -1, fills
      * err (without file or line) and sets *key to the index of the key to
      * blame. NULL when every key is independent. */
-    int (*check)(const struct params *p, size_t *key, struct ap_err *err);
+    int (*check)(const struct model_desc *m, const struct params *p, size_t *key,
+                 struct ap_err *err);
 };
 
 /* The model with task number `task` (1..9), or NULL. */

@@ -49,11 +49,9 @@ static const struct key_spec simple_keys[] = {
     {"dt", KEY_REAL, 0.02, NULL, 0, 1e3, KEY_MIN_OPEN, "s", "time step of the fixed-step model", NULL},
 };
 
-static const struct model_desc simple_desc;
-
-static int simple_check(const struct params *p, size_t *key, struct ap_err *err)
+static int simple_check(const struct model_desc *m, const struct params *p, size_t *key,
+                        struct ap_err *err)
 {
-    const struct model_desc *m = &simple_desc;
     if (check_takes_off(m, p, key, err))
         return -1;
     struct simple_params sp = {launch_of(m, p), params_get(m, p, "dt")};
@@ -76,16 +74,9 @@ static const struct key_spec analytic_keys[] = {
     {"points", KEY_INT, 2000, NULL, 2, 1e6, 0, "", "samples of the equally spaced x array", NULL},
 };
 
-static const struct model_desc analytic_desc;
-
-static int analytic_check(const struct params *p, size_t *key, struct ap_err *err)
-{
-    return check_takes_off(&analytic_desc, p, key, err);
-}
-
 static const struct model_desc analytic_desc = {
     2, "analytic", "exact trajectory and apogee", analytic_keys,
-    sizeof analytic_keys / sizeof *analytic_keys, analytic_check,
+    sizeof analytic_keys / sizeof *analytic_keys, check_takes_off,
 };
 
 /* ---- task 3: target ---- */
@@ -105,16 +96,9 @@ static const struct model_desc target_desc = {
 /* ---- task 4: maxrange ---- */
 
 static const struct key_spec maxrange_keys[] = {KEY_U(10), KEY_THETA(60), KEY_H(2), KEY_G};
-static const struct model_desc maxrange_desc;
-
-static int maxrange_check(const struct params *p, size_t *key, struct ap_err *err)
-{
-    return check_takes_off(&maxrange_desc, p, key, err);
-}
-
 static const struct model_desc maxrange_desc = {
     4, "maxrange", "a trajectory against the maximum-range one", maxrange_keys,
-    sizeof maxrange_keys / sizeof *maxrange_keys, maxrange_check,
+    sizeof maxrange_keys / sizeof *maxrange_keys, check_takes_off,
 };
 
 /* ---- task 5: envelope ---- */
@@ -131,16 +115,9 @@ static const struct model_desc envelope_desc = {
 /* ---- task 6: arclength ---- */
 
 static const struct key_spec arclength_keys[] = {KEY_U(10), KEY_THETA(60), KEY_H(2), KEY_G};
-static const struct model_desc arclength_desc;
-
-static int arclength_check(const struct params *p, size_t *key, struct ap_err *err)
-{
-    return check_takes_off(&arclength_desc, p, key, err);
-}
-
 static const struct model_desc arclength_desc = {
     6, "arclength", "distance travelled along the path", arclength_keys,
-    sizeof arclength_keys / sizeof *arclength_keys, arclength_check,
+    sizeof arclength_keys / sizeof *arclength_keys, check_takes_off,
 };
 
 /* ---- task 7: rangetime ---- */
@@ -167,11 +144,9 @@ static const struct key_spec bounce_keys[] = {
     {"bounces", KEY_INT, 6, NULL, 0, 10000, 0, "", "rebounds before the run stops", NULL},
     {"dt", KEY_REAL, 0.01, NULL, 0, 1e3, KEY_MIN_OPEN, "s", "time step", NULL},
 };
-static const struct model_desc bounce_desc;
-
-static int bounce_check(const struct params *p, size_t *key, struct ap_err *err)
+static int bounce_check(const struct model_desc *m, const struct params *p, size_t *key,
+                        struct ap_err *err)
 {
-    const struct model_desc *m = &bounce_desc;
     if (check_takes_off(m, p, key, err))
         return -1;
     /* Total time: the first flight plus a geometric series of rebounds. */
@@ -204,11 +179,9 @@ static const struct key_spec drag_keys[] = {
     {"dt", KEY_REAL, 0.01, NULL, 0, 1e3, KEY_MIN_OPEN, "s", "time step", NULL},
     {"method", KEY_CHOICE, 0, NULL, 0, 0, 0, "", "integrator: verlet or rk4", "verlet,rk4"},
 };
-static const struct model_desc drag_desc;
-
-static int drag_check(const struct params *p, size_t *key, struct ap_err *err)
+static int drag_check(const struct model_desc *m, const struct params *p, size_t *key,
+                      struct ap_err *err)
 {
-    const struct model_desc *m = &drag_desc;
     if (check_takes_off(m, p, key, err))
         return -1;
     struct simple_params sp = {launch_of(m, p), params_get(m, p, "dt")};

@@ -531,7 +531,7 @@ static int build_item(struct parse_ctx *c, const struct raw_section *sec, enum i
     if (c->errors == before && it->model && it->model->check) {
         size_t bad = 0;
         struct ap_err e;
-        if (it->model->check(&it->params, &bad, &e)) {
+        if (it->model->check(it->model, &it->params, &bad, &e)) {
             int line = it->params.v[bad].line ? it->params.v[bad].line : sec->line;
             ERR(c, line, "[%s] %s: %s", sec->name, it->model->keys[bad].name, e.msg);
         }
