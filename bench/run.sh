@@ -102,6 +102,8 @@ ratio2() { awk -v a="$1" -v b="$2" 'BEGIN { if (b > 0) printf "%.2f", a / b; els
 
 # ---------------------------------------------------------------- machine
 CPU=$(grep -m1 'model name' /proc/cpuinfo | sed 's/.*: //')
+CPU_FM=$(awk -F': ' '/^cpu family/ { f = $2 } /^model\t/ { m = $2 } END { if (f != "") printf " (family %s, model %s)", f, m }' /proc/cpuinfo)
+CPU="$CPU$CPU_FM"
 MEM=$(awk '/MemTotal/ { printf "%.1f GiB", $2 / 1048576 }' /proc/meminfo)
 OS=$(. /etc/os-release && echo "$PRETTY_NAME")
 KERNEL=$(uname -r)
@@ -231,13 +233,13 @@ echo "| ratio 3000/300 | $(ratio2 "$RSS3000" "$RSS300") | $(ratio2 "$W3000" "$W3
 echo
 echo "## Machine"
 echo
-echo "| | |"
+echo "| what | value |"
 echo "| --- | --- |"
 echo "| CPU | $CPU |"
 echo "| cores (nproc) | $NPROC |"
 echo "| memory | $MEM |"
 echo "| OS | $OS, Linux $KERNEL |"
-echo "| load average at start | $LOAD |"
+echo "| load average at start, at the end | $LOAD; $(cut -d' ' -f1-3 /proc/loadavg) |"
 echo "| apogee | $APOGEE_V |"
 echo "| Mesa (apogee -v) | $MESA |"
 echo "| gnuplot | $GNUPLOT_V |"
@@ -246,21 +248,26 @@ echo "| libpng, zlib | $LIBPNG_V, $ZLIB_V |"
 echo "| compiler (encode_floor) | $CC_V |"
 echo
 echo "apogee -v on the 300 frames: \`${APOGEE_VLINE:-n/a}\`"
-[ -n "${APOGEE_ZSTRAT:-}" ] && echo && echo "APOGEE_ZSTRAT=$APOGEE_ZSTRAT was set in the environment."
 true
 } >"$TMP/results.md"
 
 cp "$TMP/results.md" "$B/results.md"
 # The same tables on the terminal, each aligned, without the Markdown rules.
 awk '
-function flush(   i, j, line) {
+function isnum(c) { return c ~ /^-?[0-9][0-9.]*$/ || c == "n/a" }
+function flush(   i, j, line, right) {
+    for (j = 1; j <= maxc; j++) {
+        numcol[j] = nr > 1
+        for (i = 2; i <= nr; i++) if (!isnum(cell[i, j])) numcol[j] = 0
+    }
     for (i = 1; i <= nr; i++) {
         line = ""
         for (j = 1; j <= nc[i]; j++)
-            line = line sprintf(j == 1 ? "  %-*s" : "  %*s", w[j], cell[i, j])
+            line = line sprintf(numcol[j] ? "  %*s" : "  %-*s", w[j], cell[i, j])
+        sub(/ +$/, "", line)
         print line
     }
-    nr = 0; delete w
+    nr = 0; maxc = 0; delete w; delete numcol
 }
 /^\| *---/ { next }
 /^\|/ {
@@ -270,6 +277,7 @@ function flush(   i, j, line) {
         cell[nr, j - 1] = c; nc[nr] = j - 1
         if (length(c) > w[j - 1]) w[j - 1] = length(c)
     }
+    if (nc[nr] > maxc) maxc = nc[nr]
     next
 }
 { if (nr) flush(); gsub(/^#+ /, ""); gsub(/`/, ""); print }

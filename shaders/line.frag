@@ -5,7 +5,9 @@
 //
 // v_data0 = segment (a.x, a.y, b.x, b.y); v_data1 = (half width, arc length
 // at a, dash on, dash off), px. u_mode 1 draws a polygon's antialiased edge
-// instead: coverage of the half-plane outside the edge.
+// instead: coverage of the half-plane outside the edge. u_mode 2 paints a
+// lone segment straight into the image: colour times coverage, premultiplied
+// (a single segment has no joins, so nothing can be blended twice).
 #version 330 core
 
 in vec2 v_pos;
@@ -13,6 +15,7 @@ in vec4 v_data0;
 in vec4 v_data1;
 
 uniform int u_mode;
+uniform vec4 u_color; // straight RGBA, for u_mode 2
 
 out vec4 o_color;
 
@@ -41,5 +44,10 @@ void main()
     // Exact box-filter coverage of a band of half width hw at distance d.
     float hw = v_data1.x;
     float cov = clamp(min(hw, d + 0.5) - max(-hw, d - 0.5), 0.0, 1.0);
+    if (u_mode == 2) {
+        float a = u_color.a * cov;
+        o_color = vec4(u_color.rgb * a, a);
+        return;
+    }
     o_color = vec4(cov);
 }

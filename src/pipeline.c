@@ -196,7 +196,7 @@ static int render_animation(const struct scene *s, const struct item *it, const 
         double tau = it->frames == 1 ? t_end : t_end * i / (it->frames - 1);
         fig_frame(&plot, &res->report, &fo, tau, &dl);
         simplify_dlist(&dl, it->opts.tolerance, NULL);
-        unsigned char *rgba = ap_malloc(bytes);
+        unsigned char *rgba = writer_buffer(wr, bytes);
         rc = render_over_base(rd, &dl, rgba, err);
         dl_free(&dl);
         if (rc) {
@@ -237,7 +237,7 @@ static int render_figure(const struct scene *s, const struct item *it, const cha
     plot_free(&plot);
     double t2 = now_ms();
     size_t bytes = (size_t)it->opts.width * (size_t)it->opts.height * 4;
-    unsigned char *rgba = ap_malloc(bytes);
+    unsigned char *rgba = writer_buffer(wr, bytes);
     int rc = render_dlist(rd, &dl, rgba, err);
     dl_free(&dl);
     if (rc) {

@@ -171,6 +171,17 @@ static double snap_width(double w)
     return w < 1 ? 1 : round(w);
 }
 
+/* An axis-aligned box outline, w px wide, drawn inside [x0, x1] x [y0, y1] as
+ * four pixel-exact rectangles (the box is on whole pixels, w is whole). */
+static void box_outline(struct ctx *c, double x0, double y0, double x1, double y1, double w,
+                        struct rgba col)
+{
+    dl_rect(c->dl, (struct dl_rect){x0, y0, x1, y0 + w}, col);
+    dl_rect(c->dl, (struct dl_rect){x0, y1 - w, x1, y1}, col);
+    dl_rect(c->dl, (struct dl_rect){x0, y0 + w, x0 + w, y1 - w}, col);
+    dl_rect(c->dl, (struct dl_rect){x1 - w, y0 + w, x1, y1 - w}, col);
+}
+
 static void hline(struct ctx *c, double x0, double x1, double y, double w, struct rgba col)
 {
     struct dl_point q[2] = {{x0, y}, {x1, y}};
@@ -321,10 +332,7 @@ static void draw_frame(struct ctx *c, int panel)
     const struct plot_panel *pn = &c->p->panels.v[panel];
     double w = snap_width(pt(c, PT_FRAME));
     double h = w / 2;
-    struct dl_point q[5] = {{fp->left + h, fp->top + h}, {fp->right - h, fp->top + h},
-                            {fp->right - h, fp->bottom - h}, {fp->left + h, fp->bottom - h},
-                            {fp->left + h, fp->top + h}};
-    dl_polyline(c->dl, q, 5, ink, w);
+    box_outline(c, fp->left, fp->top, fp->right, fp->bottom, w, ink);
 
     double tl = pt(c, PT_TICK_LEN), tp = pt(c, PT_TICK_PAD);
     char buf[64];
@@ -541,11 +549,8 @@ static void draw_legend(struct ctx *c, int panel)
 
     struct dl_rect r = {best.x0, best.y0, best.x1, best.y1};
     dl_rect(c->dl, r, with_alpha(white, 0.92f));
-    double fw = snap_width(pt(c, 0.8)), h = fw / 2;
-    struct dl_point q[5] = {{best.x0 + h, best.y0 + h}, {best.x1 - h, best.y0 + h},
-                            {best.x1 - h, best.y1 - h}, {best.x0 + h, best.y1 - h},
-                            {best.x0 + h, best.y0 + h}};
-    dl_polyline(c->dl, q, 5, (struct rgba){0, 0, 0, 0.25f}, fw);
+    double fw = snap_width(pt(c, 0.8));
+    box_outline(c, best.x0, best.y0, best.x1, best.y1, fw, (struct rgba){0, 0, 0, 0.25f});
 
     double y = best.y0 + pady + row / 2;
     for (size_t i = 0; i < p->legend.n; i++) {

@@ -15,7 +15,38 @@ struct writer {
     pthread_t *threads;
     char *software;
     struct ap_diag failures;
+    /* Finished jobs' pixel buffers, all of pool_bytes, for writer_buffer. */
+    unsigned char **pool;
+    size_t pool_n, pool_cap, pool_bytes;
 };
+
+static void recycle(struct writer *w, unsigned char *buf, size_t bytes)
+{
+    pthread_mutex_lock(&w->lock);
+    if (bytes != w->pool_bytes) {
+        /* A new image size: the old buffers will not be asked for again. */
+        for (size_t i = 0; i < w->pool_n; i++)
+            free(w->pool[i]);
+        w->pool_n = 0;
+        w->pool_bytes = bytes;
+    }
+    if (w->pool_n < w->pool_cap) {
+        w->pool[w->pool_n++] = buf;
+        buf = NULL;
+    }
+    pthread_mutex_unlock(&w->lock);
+    free(buf);
+}
+
+unsigned char *writer_buffer(struct writer *w, size_t bytes)
+{
+    unsigned char *buf = NULL;
+    pthread_mutex_lock(&w->lock);
+    if (w->pool_n && w->pool_bytes == bytes)
+        buf = w->pool[--w->pool_n];
+    pthread_mutex_unlock(&w->lock);
+    return buf ? buf : ap_malloc(bytes);
+}
 
 static void run_job(struct writer *w, struct png_job *j)
 {
@@ -23,7 +54,7 @@ static void run_job(struct writer *w, struct png_job *j)
     struct png_pixels px = {j->rgba, j->width, j->height, 4, 1};
     struct ap_err err;
     int rc = png_write_file(j->path, &px, &meta, &err);
-    free(j->rgba);
+    recycle(w, j->rgba, (size_t)j->width * (size_t)j->height * 4);
     free(j->path);
     free(j->source);
     if (rc) {
@@ -62,6 +93,9 @@ int writer_start(struct writer **out, int threads, const char *software, struct 
     w->software = ap_strdup(software);
     w->cap = threads > 0 ? (size_t)threads * 2 : 1;
     w->queue = ap_calloc(w->cap, sizeof *w->queue);
+    /* Enough for every buffer in flight: queued, encoding, being drawn. */
+    w->pool_cap = w->cap + (size_t)(threads > 0 ? threads : 1) + 1;
+    w->pool = ap_calloc(w->pool_cap, sizeof *w->pool);
     w->threads = ap_calloc(threads > 0 ? (size_t)threads : 1, sizeof *w->threads);
     for (int i = 0; i < threads; i++) {
         if (pthread_create(&w->threads[i], NULL, worker, w) != 0) {
@@ -109,6 +143,9 @@ int writer_finish(struct writer *w, struct ap_diag *diag)
     pthread_cond_destroy(&w->not_empty);
     pthread_cond_destroy(&w->not_full);
     free(w->queue);
+    for (size_t i = 0; i < w->pool_n; i++)
+        free(w->pool[i]);
+    free(w->pool);
     free(w->threads);
     free(w->software);
     free(w);

@@ -26,6 +26,11 @@ struct png_job {
 /* Start a pool of `threads` workers (0: encode in writer_submit itself). */
 int writer_start(struct writer **out, int threads, const char *software, struct ap_err *err);
 
+/* A pixel buffer of `bytes` for a job: a recycled one when a finished job
+ * left one of that size, else a new one. Recycling keeps the pages mapped,
+ * which saves the kernel a page fault for every 4 KiB of every image. */
+unsigned char *writer_buffer(struct writer *w, size_t bytes);
+
 /* Queue a job, waiting while the queue is full. The job's strings and
  * pixels now belong to the writer. */
 void writer_submit(struct writer *w, struct png_job job);

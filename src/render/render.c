@@ -16,6 +16,11 @@
  * per stroke: a long trail over a large plot costs its length, not its
  * bounding box.
  *
+ * Items that draw straight into the image (text, rectangles, markers, lone
+ * segments) are batched: consecutive ones with the same program, colours
+ * and clip go out as one draw call, which is what llvmpipe's per-draw cost
+ * rewards (a figure's sixty labels become a handful of draws).
+ *
  * Blending is premultiplied (ONE, ONE_MINUS_SRC_ALPHA) throughout, over an
  * opaque background.
  */
@@ -73,6 +78,12 @@ struct renderer {
     int shelf_x, shelf_y, shelf_h;      /* atlas packing cursor */
     unsigned atlas_generation;          /* bumped whenever the atlas is emptied */
     AP_VEC(struct vtx) verts;
+    struct batch {                      /* simple items queued into one draw */
+        const struct program *prog;     /* NULL: nothing queued */
+        struct rgba color, edge;
+        int mode;
+        int sx, sy, sw, sh;             /* GL scissor box */
+    } batch;
 };
 
 /* ---- setup ---- */
@@ -354,6 +365,51 @@ static int scissor(struct renderer *r, struct irect b)
     return 1;
 }
 
+static int same_rgba(struct rgba a, struct rgba b)
+{
+    return a.r == b.r && a.g == b.g && a.b == b.b && a.a == b.a;
+}
+
+/* Draw what the batch holds. Every draw that is not batched flushes first,
+ * so the order of items is kept. */
+static void flush(struct renderer *r)
+{
+    struct batch *b = &r->batch;
+    if (!b->prog)
+        return;
+    glScissor(b->sx, b->sy, b->sw, b->sh);
+    use(r, b->prog, b->color);
+    if (b->prog->u_edge >= 0)
+        glUniform4f(b->prog->u_edge, b->edge.r, b->edge.g, b->edge.b, b->edge.a);
+    if (b->prog->u_mode >= 0)
+        glUniform1i(b->prog->u_mode, b->mode);
+    if (b->prog->u_tex >= 0) {
+        glActiveTexture(GL_TEXTURE0);
+        glBindTexture(GL_TEXTURE_2D, r->atlas);
+        glUniform1i(b->prog->u_tex, 0);
+    }
+    draw(r, GL_TRIANGLES);
+    b->prog = NULL;
+}
+
+/* Make the batch take triangles for program p with these uniforms, inside
+ * clip box c: keeps queuing when they match, else flushes and starts anew.
+ * Returns 0 when c is empty (nothing to draw). */
+static int batch(struct renderer *r, const struct program *p, struct rgba color,
+                 struct rgba edge, int mode, struct irect c)
+{
+    if (c.x1 <= c.x0 || c.y1 <= c.y0)
+        return 0;
+    struct batch *b = &r->batch;
+    int sx = c.x0, sy = r->height - c.y1, sw = c.x1 - c.x0, sh = c.y1 - c.y0;
+    if (b->prog == p && same_rgba(b->color, color) && same_rgba(b->edge, edge) &&
+        b->mode == mode && b->sx == sx && b->sy == sy && b->sw == sw && b->sh == sh)
+        return 1;
+    flush(r);
+    *b = (struct batch){p, color, edge, mode, sx, sy, sw, sh};
+    return 1;
+}
+
 /* ---- strokes and fills through the coverage buffer ---- */
 
 static void begin_coverage(struct renderer *r)
@@ -403,6 +459,16 @@ static void draw_polyline(struct renderer *r, const struct dl_item *it)
     if (it->n < 2)
         return;
     double hw = it->u.line.width / 2;
+    if (it->n == 2) {
+        /* One segment (grid lines, ticks): no joins, straight into the image. */
+        struct irect full = {0, 0, r->width, r->height};
+        static const struct rgba none = {0, 0, 0, 0};
+        if (batch(r, &r->line, it->color, none, 2, clip_to(full, it)))
+            queue_segments(r, it->pts, it->n, hw, it->u.line.dash_on, it->u.line.dash_off,
+                           0);
+        return;
+    }
+    flush(r);
     struct irect b = clip_to(bounds_of(it->pts, it->n, hw + 2, r->width, r->height), it);
     if (!scissor(r, b))
         return;
@@ -431,12 +497,14 @@ static void draw_polyline(struct renderer *r, const struct dl_item *it)
     use(r, &r->solid, (struct rgba){0, 0, 0, 0});
     glDrawArrays(GL_TRIANGLES, 0, count);
     glEnable(GL_BLEND);
+    glBindFramebuffer(GL_FRAMEBUFFER, r->fbo);
 }
 
 static void draw_fill(struct renderer *r, const struct dl_item *it)
 {
     if (it->n < 3)
         return;
+    flush(r);
     struct irect b = clip_to(bounds_of(it->pts, it->n, 2, r->width, r->height), it);
     if (!scissor(r, b))
         return;
@@ -469,6 +537,7 @@ static void draw_fill(struct renderer *r, const struct dl_item *it)
     glClearColor(0, 0, 0, 0);
     glClearStencil(0);
     glClear(GL_COLOR_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+    glBindFramebuffer(GL_FRAMEBUFFER, r->fbo);
 }
 
 /* ---- markers, rectangles ---- */
@@ -478,35 +547,31 @@ static void draw_markers(struct renderer *r, const struct dl_item *it)
     double rad = it->u.marker.radius, ew = it->u.marker.edge_width;
     double pad = rad * 1.3 + ew + 1.5;
     struct irect b = {0, 0, r->width, r->height};
-    if (!scissor(r, clip_to(b, it)))
+    if (!batch(r, &r->marker, it->color, it->u.marker.edge, 0, clip_to(b, it)))
         return;
-    use(r, &r->marker, it->color);
-    struct rgba e = it->u.marker.edge;
-    glUniform4f(r->marker.u_edge, e.r, e.g, e.b, e.a);
     for (size_t i = 0; i < it->n; i++) {
         struct dl_point c = it->pts[i];
         float d0[4] = {(float)c.x, (float)c.y, (float)rad, (float)it->u.marker.shape};
         float d1[4] = {(float)ew, 0, 0, 0};
         push_rect(r, c.x - pad, c.y - pad, c.x + pad, c.y + pad, d0, d1);
     }
-    draw(r, GL_TRIANGLES);
 }
 
 static void draw_rect(struct renderer *r, const struct dl_item *it)
 {
     struct irect b = {0, 0, r->width, r->height};
-    if (!scissor(r, clip_to(b, it)))
+    static const struct rgba none = {0, 0, 0, 0};
+    if (!batch(r, &r->solid, it->color, none, 0, clip_to(b, it)))
         return;
-    use(r, &r->solid, it->color);
     static const float z[4] = {0, 0, 0, 0};
     push_rect(r, it->u.rect.x0, it->u.rect.y0, it->u.rect.x1, it->u.rect.y1, z, z);
-    draw(r, GL_TRIANGLES);
 }
 
 /* ---- text ---- */
 
 static void atlas_reset(struct renderer *r)
 {
+    flush(r); /* queued glyphs point at texels about to be reused */
     memset(r->slots, 0, ATLAS_SLOTS * sizeof *r->slots);
     r->shelf_x = r->shelf_y = r->shelf_h = 0;
     r->atlas_generation++;
@@ -568,8 +633,8 @@ static const struct glyph_slot *glyph(struct renderer *r, struct text_font *f, d
 
 static void draw_text(struct renderer *r, const struct dl_item *it)
 {
-    struct irect b = {0, 0, r->width, r->height};
-    if (!scissor(r, clip_to(b, it)))
+    struct irect b = clip_to((struct irect){0, 0, r->width, r->height}, it);
+    if (b.x1 <= b.x0 || b.y1 <= b.y0)
         return;
     struct text_run run;
     text_shape(it->u.text.font, it->u.text.size, it->u.text.utf8, &run);
@@ -583,10 +648,8 @@ static void draw_text(struct renderer *r, const struct dl_item *it)
         if (gen == r->atlas_generation)
             break;
     }
-    use(r, &r->text, it->color);
-    glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_2D, r->atlas);
-    glUniform1i(r->text.u_tex, 0);
+    static const struct rgba none = {0, 0, 0, 0};
+    batch(r, &r->text, it->color, none, 0, b);
     static const float z[4] = {0, 0, 0, 0};
     int ox = it->u.text.x, oy = it->u.text.y;
     for (size_t i = 0; i < run.n; i++) {
@@ -619,7 +682,6 @@ static void draw_text(struct renderer *r, const struct dl_item *it)
             push_vtx(r, xa, yb, t10, z);
         }
     }
-    draw(r, GL_TRIANGLES);
     free(gs);
     text_run_free(&run);
 }
@@ -630,11 +692,11 @@ static void draw_items(struct renderer *r, const struct dlist *dl)
 {
     glEnable(GL_BLEND);
     glEnable(GL_SCISSOR_TEST);
+    glBindFramebuffer(GL_FRAMEBUFFER, r->fbo);
+    glBlendEquation(GL_FUNC_ADD);
+    glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
     for (size_t i = 0; i < dl->items.n; i++) {
         const struct dl_item *it = &dl->items.v[i];
-        glBindFramebuffer(GL_FRAMEBUFFER, r->fbo);
-        glBlendEquation(GL_FUNC_ADD);
-        glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
         switch (it->kind) {
         case DL_POLYLINE: draw_polyline(r, it); break;
         case DL_FILL: draw_fill(r, it); break;
@@ -643,6 +705,7 @@ static void draw_items(struct renderer *r, const struct dlist *dl)
         case DL_TEXT: draw_text(r, it); break;
         }
     }
+    flush(r);
     glDisable(GL_SCISSOR_TEST);
     glBindFramebuffer(GL_FRAMEBUFFER, r->fbo);
 }

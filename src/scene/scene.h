@@ -19,9 +19,10 @@
 
 enum item_kind { ITEM_FIGURE, ITEM_ANIMATION };
 
-/* Default zlib levels (bench/ measured the trade-off): figures are kept
- * small, frames are encoded fast. */
-#define SCENE_PNG_LEVEL_FIGURE 6
+/* Default zlib levels: the fast end, measured in bench/ (level 2 with the
+ * run-length strategy encodes a 1600x1000 plot in half the time of level 6
+ * for 15% more bytes); png_level = 9 asks for the smallest files. */
+#define SCENE_PNG_LEVEL_FIGURE 2
 #define SCENE_PNG_LEVEL_FRAMES 2
 
 /* How an item is drawn: size, resolution and simplification. */
