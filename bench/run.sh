@@ -153,7 +153,26 @@ cc -O2 -std=c11 -Wall -Wextra -I"$ROOT/src" -I"$BUILD" ${LEVEL_DEF[@]+"${LEVEL_D
     "$B/encode_floor.c" "$BUILD/libapogee_core.a" -lpng -lm -lpthread -o "$TMP/encode_floor"
 fresh "$TMP/floor_out"
 "$TMP/encode_floor" "$TMP/frames/anim300/bounce" "$TMP/floor_out" 1 >/dev/null   # warm-up
-"$TMP/encode_floor" "$TMP/frames/anim300/bounce" "$TMP/floor_out" 3 >"$TMP/floor.txt"
+# This kind of machine (a VM) drifts in speed by up to 50% over minutes, so
+# the floor is measured in pairs with apogee, back to back, three times:
+# the ratio compares the best of each from the same few seconds.
+A_PAIR=""
+ENC_BEST=""
+for i in 1 2 3; do
+    fresh "$TMP/apo_pair"
+    t0=$EPOCHREALTIME
+    "$APOGEE" -q -o "$TMP/apo_pair" "$S300" || die "apogee (paired run) failed"
+    t1=$EPOCHREALTIME
+    dt=$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.3f", b - a }')
+    "$TMP/encode_floor" "$TMP/frames/anim300/bounce" "$TMP/floor_out" 1 >"$TMP/floor_$i.txt"
+    e=$(sed -n 's/^encode_s=//p' "$TMP/floor_$i.txt")
+    printf '  %-22s pair %d  %8.2f s apogee, %8.2f s encode (one thread)\n' floor "$i" "$dt" "$e" >&2
+    if [ -z "$A_PAIR" ] || awk -v d="$dt" -v b="$A_PAIR" 'BEGIN { exit !(d < b) }'; then A_PAIR=$dt; fi
+    if [ -z "$ENC_BEST" ] || awk -v d="$e" -v b="$ENC_BEST" 'BEGIN { exit !(d < b) }'; then
+        ENC_BEST=$e
+        cp "$TMP/floor_$i.txt" "$TMP/floor.txt"
+    fi
+done
 floor_get() { sed -n "s/^$1=//p" "$TMP/floor.txt"; }
 ENC_S=$(floor_get encode_s)
 ENC_RGBA_S=$(floor_get encode_rgba_s)
@@ -215,10 +234,11 @@ echo "## (c) encode floor: libpng alone on apogee's 300 frames"
 echo
 echo "| measurement | value |"
 echo "| --- | ---: |"
-echo "| png_write_file, RGB rows, one thread, best of 3 (s) | $ENC_S |"
+echo "| png_write_file, RGB rows, one thread, best of 3 paired runs (s) | $ENC_S |"
 echo "| png_write_file, RGBA bottom-up rows as apogee passes them, one thread (s) | $ENC_RGBA_S |"
 echo "| encode floor = RGB time / nproc ($NPROC) (s) | $FLOOR |"
-echo "| apogee / floor | $(ratio2 "$A" "$FLOOR") |"
+echo "| apogee, measured in the same pairs (s) | $A_PAIR |"
+echo "| apogee / floor (paired) | $(ratio2 "$A_PAIR" "$FLOOR") |"
 echo "| zlib level (SCENE_PNG_LEVEL_FRAMES${SCENE_LEVEL:+, png_level in the scene}) | $ENC_LEVEL |"
 echo "| re-encoded frames byte-identical to apogee's | $ENC_IDENT / 300 |"
 echo "| total PNG bytes, 300 frames | $(awk -v b="$ENC_BYTES" 'BEGIN { printf "%.1f MB (%.0f KB a frame)", b / 1e6, b / 300e3 }') |"
