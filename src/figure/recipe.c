@@ -123,3 +123,12 @@ void recipe_unreachable(struct plot *p, double u, double u_min)
              "%s m/s; the minimum-speed path is shown", a, b);
     p->note = ap_strdup(note);
 }
+
+struct target_params recipe_target_params(const struct item *it)
+{
+    const struct model_desc *m = it->model;
+    struct target_params tp = {params_get(m, &it->params, "X"), params_get(m, &it->params, "Y"),
+                               params_get(m, &it->params, "u"), params_get(m, &it->params, "g"),
+                               params_get(m, &it->params, "h")};
+    return tp;
+}

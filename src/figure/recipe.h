@@ -12,6 +12,7 @@
 #include "core/err.h"
 #include "figure/plot.h"
 #include "model/ballistic.h"
+#include "model/target.h"
 #include "model/quantity.h"
 #include "scene/scene.h"
 
@@ -45,6 +46,13 @@ void recipe_title(const struct item *it, const char *const *keys, char *buf, siz
 
 /* The launch (u, theta in radians, h, g) of an item that has those keys. */
 struct launch recipe_launch(const struct item *it);
+
+/* The target inputs (X, Y, u, g, h) of a task 3 or 5 item. */
+struct target_params recipe_target_params(const struct item *it);
+
+/* UTF-8 for the degree sign and theta, for legends. */
+#define RECIPE_DEG "\xC2\xB0"
+#define RECIPE_THETA "\xCE\xB8"
 
 /* Add the drag-free flight of l, launch to landing, sampled at n times, as
  * a curve on panel; returns the series index. */

@@ -9,9 +9,6 @@
 #include "model/arclength.h"
 #include "model/maxrange.h"
 
-#define DEG "\xC2\xB0"
-#define THETA "\xCE\xB8"
-
 int recipe_arclength(const struct item *it, struct plot *p, struct quantities *q,
                      struct ap_err *err)
 {
@@ -32,19 +29,19 @@ int recipe_arclength(const struct item *it, struct plot *p, struct quantities *q
     plot_include(p, p1, 0, 0);
     plot_include(p, p1, 1, 0);
     p->panels.v[p1].title = ap_strdup("Trajectories and their path lengths s");
-    int p2 = plot_panel(p, "Launch angle " THETA " (" DEG ")", "Distance (m)");
+    int p2 = plot_panel(p, "Launch angle " RECIPE_THETA " (" RECIPE_DEG ")", "Distance (m)");
     plot_include(p, p2, 1, 0);
     p->panels.v[p2].title = ap_strdup("Path length and range against launch angle");
 
     plot_format(a, sizeof a, rad2deg(l.theta));
     plot_format(b, sizeof b, r.s);
-    snprintf(text, sizeof text, THETA " = %s" DEG ": s = %s m", a, b);
+    snprintf(text, sizeof text, RECIPE_THETA " = %s" RECIPE_DEG ": s = %s m", a, b);
     recipe_flight(p, p1, "trajectory", &l, 1200, plot_line(palette_blue, RECIPE_LINE_PT), text);
     struct launch lm = l;
     lm.theta = maxrange_theta(l.u, l.h, l.g);
     plot_format(a, sizeof a, rad2deg(lm.theta));
     plot_format(b, sizeof b, r.s_max_range);
-    snprintf(text, sizeof text, "Maximum range, " THETA " = %s" DEG ": s = %s m", a, b);
+    snprintf(text, sizeof text, "Maximum range, " RECIPE_THETA " = %s" RECIPE_DEG ": s = %s m", a, b);
     recipe_flight(p, p1, "max_range", &lm, 1200,
                   recipe_dashed(palette_vermillion, RECIPE_LINE_PT), text);
 
@@ -60,15 +57,15 @@ int recipe_arclength(const struct item *it, struct plot *p, struct quantities *q
     }
     R[n - 1] = 0; /* straight up lands where it left */
     plot_series(p, p2, "s_theta", th, s, n, plot_line(palette_blue, RECIPE_LINE_PT),
-                "Path length s(" THETA ")");
+                "Path length s(" RECIPE_THETA ")");
     plot_series(p, p2, "R_theta", th, R, n, plot_line(palette_orange, RECIPE_LINE_PT),
-                "Range R(" THETA ")");
+                "Range R(" RECIPE_THETA ")");
     free(th);
     free(s);
     free(R);
     plot_format(a, sizeof a, r.theta_s_max_deg);
     plot_format(b, sizeof b, r.s_max);
-    snprintf(text, sizeof text, "Longest path: " THETA " = %s" DEG ", s = %s m", a, b);
+    snprintf(text, sizeof text, "Longest path: " RECIPE_THETA " = %s" RECIPE_DEG ", s = %s m", a, b);
     char ann[96];
     snprintf(ann, sizeof ann, "s\xE2\x82\x98\xE2\x82\x90\xE2\x82\x93 = %s m", b);
     plot_point(p, p2, r.theta_s_max_deg, r.s_max,

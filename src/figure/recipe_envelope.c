@@ -9,16 +9,10 @@
 #include "model/envelope.h"
 #include "model/maxrange.h"
 
-#define DEG "\xC2\xB0"
-#define THETA "\xCE\xB8"
-
 int recipe_envelope(const struct item *it, struct plot *p, struct quantities *q,
                     struct ap_err *err)
 {
-    const struct model_desc *m = it->model;
-    struct target_params tp = {params_get(m, &it->params, "X"), params_get(m, &it->params, "Y"),
-                               params_get(m, &it->params, "u"), params_get(m, &it->params, "g"),
-                               params_get(m, &it->params, "h")};
+    struct target_params tp = recipe_target_params(it);
     struct envelope_result r;
     envelope_solve(&tp, &r);
     struct target_result t;
@@ -64,17 +58,17 @@ int recipe_envelope(const struct item *it, struct plot *p, struct quantities *q,
     struct launch l = {tp.u, deg2rad(r.theta_max_deg), tp.h, tp.g};
     plot_format(a, sizeof a, r.theta_max_deg);
     plot_format(b, sizeof b, r.R_max);
-    snprintf(text, sizeof text, "Maximum range: " THETA " = %s" DEG ", R = %s m", a, b);
+    snprintf(text, sizeof text, "Maximum range: " RECIPE_THETA " = %s" RECIPE_DEG ", R = %s m", a, b);
     recipe_flight(p, pn, "max_range", &l, 1200, plot_line(palette_green, RECIPE_LINE_PT), text);
     if (r.reachable) {
         l.theta = deg2rad(r.theta_high_deg);
         plot_format(a, sizeof a, r.theta_high_deg);
-        snprintf(text, sizeof text, "High ball: " THETA " = %s" DEG, a);
+        snprintf(text, sizeof text, "High ball: " RECIPE_THETA " = %s" RECIPE_DEG, a);
         recipe_flight(p, pn, "high", &l, 1200, plot_line(palette_vermillion, RECIPE_LINE_PT),
                       text);
         l.theta = deg2rad(r.theta_low_deg);
         plot_format(a, sizeof a, r.theta_low_deg);
-        snprintf(text, sizeof text, "Low ball: " THETA " = %s" DEG, a);
+        snprintf(text, sizeof text, "Low ball: " RECIPE_THETA " = %s" RECIPE_DEG, a);
         recipe_flight(p, pn, "low", &l, 1200, plot_line(palette_blue, RECIPE_LINE_PT), text);
     } else {
         recipe_unreachable(p, tp.u, r.u_min);
@@ -83,7 +77,7 @@ int recipe_envelope(const struct item *it, struct plot *p, struct quantities *q,
     l.theta = deg2rad(t.theta_min_deg);
     plot_format(a, sizeof a, t.theta_min_deg);
     plot_format(b, sizeof b, r.u_min);
-    snprintf(text, sizeof text, "Minimum speed: " THETA " = %s" DEG ", u = %s m/s", a, b);
+    snprintf(text, sizeof text, "Minimum speed: " RECIPE_THETA " = %s" RECIPE_DEG ", u = %s m/s", a, b);
     recipe_flight(p, pn, "min_speed", &l, 1200, plot_line(palette_orange, RECIPE_LINE_PT * 0.8),
                   text);
 

@@ -5,9 +5,6 @@
 #include "figure/recipe.h"
 #include "model/maxrange.h"
 
-#define DEG "\xC2\xB0"
-#define THETA "\xCE\xB8"
-
 int recipe_maxrange(const struct item *it, struct plot *p, struct quantities *q,
                     struct ap_err *err)
 {
@@ -32,14 +29,14 @@ int recipe_maxrange(const struct item *it, struct plot *p, struct quantities *q,
 
     plot_format(a, sizeof a, rad2deg(l.theta));
     plot_format(b, sizeof b, r.R);
-    snprintf(text, sizeof text, THETA " = %s" DEG ": R = %s m", a, b);
+    snprintf(text, sizeof text, RECIPE_THETA " = %s" RECIPE_DEG ": R = %s m", a, b);
     recipe_flight(p, pn, "trajectory", &l, 1200, plot_line(palette_blue, RECIPE_LINE_PT), text);
 
     struct launch lm = l;
     lm.theta = deg2rad(r.theta_max_deg);
     plot_format(a, sizeof a, r.theta_max_deg);
     plot_format(b, sizeof b, r.R_max);
-    snprintf(text, sizeof text, "Maximum range: " THETA " = %s" DEG ", R\xE2\x82\x98\xE2\x82\x90\xE2\x82\x93 = %s m", a, b);
+    snprintf(text, sizeof text, "Maximum range: " RECIPE_THETA " = %s" RECIPE_DEG ", R\xE2\x82\x98\xE2\x82\x90\xE2\x82\x93 = %s m", a, b);
     recipe_flight(p, pn, "max_range", &lm, 1200,
                   recipe_dashed(palette_vermillion, RECIPE_LINE_PT), text);
 

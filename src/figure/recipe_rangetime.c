@@ -8,9 +8,6 @@
 #include "figure/recipe.h"
 #include "model/rangetime.h"
 
-#define DEG "\xC2\xB0"
-#define THETA "\xCE\xB8"
-
 int recipe_rangetime(const struct item *it, struct plot *p, struct quantities *q,
                      struct ap_err *err)
 {
@@ -53,7 +50,7 @@ int recipe_rangetime(const struct item *it, struct plot *p, struct quantities *q
         }
         struct plot_style st = plot_line(*colours[k % 8], RECIPE_LINE_PT * 0.9);
         plot_format(a, sizeof a, angles->list[k]);
-        snprintf(text, sizeof text, THETA " = %s" DEG, a);
+        snprintf(text, sizeof text, RECIPE_THETA " = %s" RECIPE_DEG, a);
         char name[32];
         snprintf(name, sizeof name, "r_%zu", k);
         plot_series_time(p, plot_series(p, p1, name, t, r, n, st, text), t);

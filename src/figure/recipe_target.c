@@ -7,16 +7,10 @@
 #include "figure/recipe.h"
 #include "model/target.h"
 
-#define DEG "\xC2\xB0"
-#define THETA "\xCE\xB8"
-
 int recipe_target(const struct item *it, struct plot *p, struct quantities *q,
                   struct ap_err *err)
 {
-    const struct model_desc *m = it->model;
-    struct target_params tp = {params_get(m, &it->params, "X"), params_get(m, &it->params, "Y"),
-                               params_get(m, &it->params, "u"), params_get(m, &it->params, "g"),
-                               params_get(m, &it->params, "h")};
+    struct target_params tp = recipe_target_params(it);
     struct target_result r;
     target_solve(&tp, &r);
     quantities_add(q, "u_min", r.u_min);
@@ -43,12 +37,12 @@ int recipe_target(const struct item *it, struct plot *p, struct quantities *q,
         l.theta = deg2rad(r.theta_low_deg);
         plot_format(a, sizeof a, r.theta_low_deg);
         plot_format(b, sizeof b, r.T_low);
-        snprintf(text, sizeof text, "Low ball: " THETA " = %s" DEG ", T = %s s", a, b);
+        snprintf(text, sizeof text, "Low ball: " RECIPE_THETA " = %s" RECIPE_DEG ", T = %s s", a, b);
         recipe_flight(p, pn, "low", &l, 1200, plot_line(palette_blue, RECIPE_LINE_PT), text);
         l.theta = deg2rad(r.theta_high_deg);
         plot_format(a, sizeof a, r.theta_high_deg);
         plot_format(b, sizeof b, r.T_high);
-        snprintf(text, sizeof text, "High ball: " THETA " = %s" DEG ", T = %s s", a, b);
+        snprintf(text, sizeof text, "High ball: " RECIPE_THETA " = %s" RECIPE_DEG ", T = %s s", a, b);
         recipe_flight(p, pn, "high", &l, 1200, plot_line(palette_vermillion, RECIPE_LINE_PT),
                       text);
     } else {
@@ -59,7 +53,7 @@ int recipe_target(const struct item *it, struct plot *p, struct quantities *q,
     plot_format(a, sizeof a, r.theta_min_deg);
     plot_format(b, sizeof b, r.u_min);
     plot_format(c, sizeof c, r.T_min);
-    snprintf(text, sizeof text, "Minimum speed: " THETA " = %s" DEG ", u = %s m/s, T = %s s", a,
+    snprintf(text, sizeof text, "Minimum speed: " RECIPE_THETA " = %s" RECIPE_DEG ", u = %s m/s, T = %s s", a,
              b, c);
     recipe_flight(p, pn, "min_speed", &l, 1200, recipe_dashed(palette_green, RECIPE_LINE_PT),
                   text);

@@ -49,8 +49,10 @@ static const struct key_spec simple_keys[] = {
     {"dt", KEY_REAL, 0.02, NULL, 0, 1e3, KEY_MIN_OPEN, "s", "time step of the fixed-step model", NULL},
 };
 
-static int simple_check(const struct model_desc *m, const struct params *p, size_t *key,
-                        struct ap_err *err)
+/* A launch that takes off, in at most SIMPLE_MAX_STEPS steps of dt (the
+ * drag-free flight time sets the count; drag shortens flights). */
+static int check_fixed_steps(const struct model_desc *m, const struct params *p, size_t *key,
+                             struct ap_err *err)
 {
     if (check_takes_off(m, p, key, err))
         return -1;
@@ -66,7 +68,7 @@ static int simple_check(const struct model_desc *m, const struct params *p, size
 
 static const struct model_desc simple_desc = {
     1, "simple", "fixed-step model", simple_keys, sizeof simple_keys / sizeof *simple_keys,
-    simple_check,
+    check_fixed_steps,
 };
 
 static const struct key_spec analytic_keys[] = {
@@ -179,24 +181,9 @@ static const struct key_spec drag_keys[] = {
     {"dt", KEY_REAL, 0.01, NULL, 0, 1e3, KEY_MIN_OPEN, "s", "time step", NULL},
     {"method", KEY_CHOICE, 0, NULL, 0, 0, 0, "", "integrator: verlet or rk4", "verlet,rk4"},
 };
-static int drag_check(const struct model_desc *m, const struct params *p, size_t *key,
-                      struct ap_err *err)
-{
-    if (check_takes_off(m, p, key, err))
-        return -1;
-    struct simple_params sp = {launch_of(m, p), params_get(m, p, "dt")};
-    double steps = simple_step_count(&sp);
-    if (!(steps <= SIMPLE_MAX_STEPS)) {
-        *key = (size_t)model_key_index(m, "dt");
-        return ap_fail(err, "dt is too small for a %.3g s flight: %.0f steps, at most %u",
-                       ballistic_flight_time(&sp.launch), steps, SIMPLE_MAX_STEPS);
-    }
-    return 0;
-}
-
 static const struct model_desc drag_desc = {
     9, "drag", "quadratic air resistance", drag_keys, sizeof drag_keys / sizeof *drag_keys,
-    drag_check,
+    check_fixed_steps,
 };
 
 static const struct model_desc *const models[] = {
