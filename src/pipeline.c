@@ -91,12 +91,12 @@ int pipeline_selected(const struct run_opts *o, const char *name)
 }
 
 static struct png_job frame_job(const struct scene *s, const struct item *it, char *path,
-                                unsigned char *rgba, const char *what)
+                                unsigned char *rgba, const char *what, struct item_result *res)
 {
     char source[1024];
     snprintf(source, sizeof source, "%s [%s %s]", s->path, what, it->name);
-    struct png_job job = {path, rgba, it->opts.width, it->opts.height, it->opts.dpi,
-                          ap_strdup(source), it->opts.png_level};
+    struct png_job job = {&res->files, path, rgba, it->opts.width, it->opts.height,
+                          it->opts.dpi, ap_strdup(source), it->opts.png_level};
     return job;
 }
 
@@ -206,7 +206,7 @@ static int render_animation(const struct scene *s, const struct item *it, const 
         }
         char path[4200];
         snprintf(path, sizeof path, "%s/frame_%05d.png", fdir, i);
-        writer_submit(wr, frame_job(s, it, ap_strdup(path), rgba, "animation"));
+        writer_submit(wr, frame_job(s, it, ap_strdup(path), rgba, "animation", res));
         if (o->progress)
             show_progress(&pr, what, i + 1, it->frames, i + 1 == it->frames);
     }
@@ -247,7 +247,7 @@ static int render_figure(const struct scene *s, const struct item *it, const cha
     double t3 = now_ms();
     char path[4200];
     snprintf(path, sizeof path, "%s/%s.png", dir, it->name);
-    writer_submit(wr, frame_job(s, it, ap_strdup(path), rgba, "figure"));
+    writer_submit(wr, frame_job(s, it, ap_strdup(path), rgba, "figure", res));
     size_t len = strlen(it->name) + 5;
     res->file = ap_malloc(len);
     snprintf(res->file, len, "%s.png", it->name);
@@ -363,18 +363,45 @@ int pipeline_run(const struct scene *scenes, size_t n, const struct run_opts *o,
                 ap_diag_add(diag, "%s:%d: [%s %s] %s", s->path, it->line,
                             it->kind == ITEM_ANIMATION ? "animation" : "figure", it->name,
                             err.msg);
-                result_free(res);
+                /* Its slot stays: queued frames still point at its status. */
+                res->render_failed = 1;
                 failed = 1;
-                continue;
             }
             counts[si]++;
-            if (!o->quiet && !o->verbose)
-                printf("%s/%s\n", dirs[si], res->file);
         }
     }
-    /* Videos and summaries last: they use and describe files now in place. */
-    if (writer_finish(wr, diag))
+    /* Videos and summaries last: they use and describe files now in place.
+     * An item whose files could not all be written is reported once, and
+     * left out of its summary. */
+    if (writer_finish(wr))
         failed = 1;
+    for (size_t si = 0; si < n; si++) {
+        size_t kept = 0;
+        for (size_t i = 0; i < counts[si]; i++) {
+            struct item_result *res = &results[si][i];
+            const struct item *it = res->item;
+            if (res->render_failed) {
+                result_free(res);
+                continue;
+            }
+            if (res->files.failed) {
+                const char *kind = it->kind == ITEM_ANIMATION ? "animation" : "figure";
+                if (res->files.failed > 1)
+                    ap_diag_add(diag, "%s:%d: [%s %s] %s (and %d more files)", scenes[si].path,
+                                it->line, kind, it->name, res->files.first,
+                                res->files.failed - 1);
+                else
+                    ap_diag_add(diag, "%s:%d: [%s %s] %s", scenes[si].path, it->line, kind,
+                                it->name, res->files.first);
+                result_free(res);
+                continue;
+            }
+            if (!o->quiet && !o->verbose)
+                printf("%s/%s\n", dirs[si], res->file);
+            results[si][kept++] = *res;
+        }
+        counts[si] = kept;
+    }
     char *ffmpeg = o->video ? find_program("ffmpeg") : NULL;
     int told = 0;
     for (size_t si = 0; o->video && si < n; si++)

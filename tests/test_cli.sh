@@ -141,6 +141,64 @@ expect_error empty "no \\[figure NAME\\]" <<'EOF2'
 ; nothing here
 EOF2
 
+expect_error long_value "u: '1600 +junk' is not a number" <<EOF2
+[figure f]
+task = 2
+u = 1600 $(printf '%70s' '')junk
+EOF2
+expect_error leading_comma "angles: empty element" <<'EOF2'
+[figure f]
+task = 7
+angles = ,30,45
+EOF2
+expect_error indented_header ":4: an indented line continues the value above it" <<'EOF2'
+[figure a]
+task = 2
+u = 10
+  [figure b]
+task = 2
+EOF2
+expect_error long_name "may use only letters, digits, '-' and '_' \\(at most 39\\)" <<EOF2
+[figure $(printf 'a%.0s' {1..40})]
+task = 2
+EOF2
+expect_error strong_drag_dt ":6: \\[figure f\\] dt: dt = 0.001 s would take more than" <<'EOF2'
+[figure f]
+task = drag
+cd = 1e6
+rho = 1e5
+A = 1e6
+dt = 1e-3
+m = 1e-300
+EOF2
+
+# A byte order mark, a header with a trailing space, a 39-character name:
+# all understood, every key applied.
+printf '\xef\xbb\xbf[scene ]\nwidth = 300\nheight = 200\n[figure a]\ntask = analytic\n[figure %s]\ntask = 2\n' \
+    "$(printf 'b%.0s' {1..39})" > "$T/bom.ini"
+"$APOGEE" -q -o "$T/out-bom" "$T/bom.ini"; rc=$?
+w=$(python3 -c "import struct,sys; d=open(sys.argv[1],'rb').read(24); print(struct.unpack('>I', d[16:20])[0])" "$T/out-bom/bom/a.png" 2>/dev/null)
+[ $rc -eq 0 ] && [ "$w" = 300 ] && [ -f "$T/out-bom/bom/$(printf 'b%.0s' {1..39}).png" ] && ok ||
+    bad "BOM / [scene ] / 39-character name: rc=$rc width=$w"
+printf '[scene ]\nbogus = 1\n[figure a]\ntask = 2\n' > "$T/bogus.ini"
+"$APOGEE" -o "$T/out-bogus" "$T/bogus.ini" 2> "$T/stderr"; rc=$?
+[ $rc -eq 2 ] && grep -q "bogus: unknown key" "$T/stderr" && ok || bad "[scene ] keys checked: rc=$rc"
+
+# A scene whose file name cannot name a folder.
+mkdir -p "$T/dots"; printf '[figure f]\ntask = 2\n' > "$T/dots/...ini"
+"$APOGEE" -o "$T/dots/out/sub" "$T/dots/...ini" 2> "$T/stderr"; rc=$?
+[ $rc -eq 2 ] && grep -q "cannot name an output folder" "$T/stderr" && [ ! -e "$T/dots/out" ] && ok ||
+    bad "'...ini': rc=$rc $(cat "$T/stderr")"
+
+# A PNG that cannot be written: exit 1, one FILE:LINE: error naming the
+# item, the file neither printed nor listed in summary.json.
+mkdir -p "$T/blocked/task2/trajectory.png"
+"$APOGEE" -o "$T/blocked" "$ROOT/scenes/task2.ini" > "$T/stdout" 2> "$T/stderr"; rc=$?
+[ $rc -eq 1 ] && grep -q "^$ROOT/scenes/task2.ini:[0-9]*: \[figure trajectory\] .*trajectory.png" "$T/stderr" &&
+    ! grep -q "trajectory.png" "$T/stdout" && ! grep -q '"trajectory.png"' "$T/blocked/task2/summary.json" &&
+    grep -q '"flight"' "$T/blocked/task2/summary.json" && ok ||
+    bad "unwritable PNG: rc=$rc stderr=$(cat "$T/stderr") stdout=$(cat "$T/stdout")"
+
 # A missing file: FILE:0: names the file as a whole.
 "$APOGEE" -o "$T/out-missing" "$T/does-not-exist.ini" 2> "$T/stderr"; rc=$?
 if [ $rc -eq 2 ] && grep -q "^$T/does-not-exist.ini:0: cannot open the scene file" "$T/stderr" &&

@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "model/ballistic.h"
+#include "model/drag.h"
 #include "model/simple.h"
 
 #define KEY_U(d)     {"u", KEY_REAL, d, NULL, 0, 1e6, KEY_MIN_OPEN, "m/s", "launch speed", NULL}
@@ -181,9 +182,30 @@ static const struct key_spec drag_keys[] = {
     {"dt", KEY_REAL, 0.01, NULL, 0, 1e3, KEY_MIN_OPEN, "s", "time step", NULL},
     {"method", KEY_CHOICE, 0, NULL, 0, 0, 0, "", "integrator: verlet or rk4", "verlet,rk4"},
 };
+/* Drag can make a flight much longer than the drag-free one (a light ball
+ * sinking at its terminal speed), so the step budget is checked by flying
+ * it: milliseconds for sensible inputs, and the error names dt either way. */
+static int drag_check(const struct model_desc *m, const struct params *p, size_t *key,
+                      struct ap_err *err)
+{
+    if (check_fixed_steps(m, p, key, err))
+        return -1;
+    struct drag_params dp = {launch_of(m, p), params_get(m, p, "cd"), params_get(m, p, "rho"),
+                             params_get(m, p, "A"), params_get(m, p, "m"),
+                             params_get(m, p, "dt"),
+                             (enum integ_method)params_get(m, p, "method")};
+    struct drag_result r;
+    if (drag_run(&dp, &r, err)) {
+        *key = (size_t)model_key_index(m, "dt");
+        return -1;
+    }
+    drag_free(&r);
+    return 0;
+}
+
 static const struct model_desc drag_desc = {
     9, "drag", "quadratic air resistance", drag_keys, sizeof drag_keys / sizeof *drag_keys,
-    check_fixed_steps,
+    drag_check,
 };
 
 static const struct model_desc *const models[] = {

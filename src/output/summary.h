@@ -7,6 +7,7 @@
 #include "core/err.h"
 #include "figure/layout.h"
 #include "model/quantity.h"
+#include "output/writer.h"
 #include "scene/scene.h"
 
 /* One rendered item, as summary.json reports it. */
@@ -16,6 +17,8 @@ struct item_result {
     struct fig_report report;
     char *file; /* relative to the summary's folder: "NAME.png" or "NAME" */
     char *video; /* "NAME.mp4" when --video made one, else NULL */
+    struct job_status files; /* how writing its PNGs went */
+    int render_failed;       /* the item failed before all its files were queued */
 };
 
 /* Write dir/summary.json for scene s atomically. */

@@ -2,6 +2,7 @@
 #include "output/writer.h"
 
 #include <pthread.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -14,7 +15,7 @@ struct writer {
     int nthreads;
     pthread_t *threads;
     char *software;
-    struct ap_diag failures;
+    int failed;
     /* Finished jobs' pixel buffers, all of pool_bytes, for writer_buffer. */
     unsigned char **pool;
     size_t pool_n, pool_cap, pool_bytes;
@@ -59,7 +60,9 @@ static void run_job(struct writer *w, struct png_job *j)
     free(j->source);
     if (rc) {
         pthread_mutex_lock(&w->lock);
-        ap_diag_add(&w->failures, "%s", err.msg);
+        if (!j->status->failed++)
+            snprintf(j->status->first, sizeof j->status->first, "%s", err.msg);
+        w->failed++;
         pthread_mutex_unlock(&w->lock);
     }
 }
@@ -105,7 +108,7 @@ int writer_start(struct writer **out, int threads, const char *software, struct 
         w->nthreads++;
     }
     if (threads > 0 && w->nthreads == 0) {
-        writer_finish(w, NULL);
+        writer_finish(w);
         return -1;
     }
     *out = w;
@@ -127,7 +130,7 @@ void writer_submit(struct writer *w, struct png_job job)
     pthread_mutex_unlock(&w->lock);
 }
 
-int writer_finish(struct writer *w, struct ap_diag *diag)
+int writer_finish(struct writer *w)
 {
     pthread_mutex_lock(&w->lock);
     w->stop = 1;
@@ -135,10 +138,7 @@ int writer_finish(struct writer *w, struct ap_diag *diag)
     pthread_mutex_unlock(&w->lock);
     for (int i = 0; i < w->nthreads; i++)
         pthread_join(w->threads[i], NULL);
-    int failed = (int)w->failures.n;
-    for (size_t i = 0; diag && i < w->failures.n; i++)
-        ap_diag_add(diag, "%s", w->failures.msgs[i]);
-    ap_diag_free(&w->failures);
+    int failed = w->failed;
     pthread_mutex_destroy(&w->lock);
     pthread_cond_destroy(&w->not_empty);
     pthread_cond_destroy(&w->not_full);

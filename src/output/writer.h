@@ -12,9 +12,17 @@
 
 struct writer;
 
+/* How an item's files fared: shared by all its jobs, written under the
+ * writer's lock, read after writer_finish. */
+struct job_status {
+    int failed;                /* files that could not be written */
+    char first[AP_ERR_MSG];    /* the first failure's message */
+};
+
 /* One image to write; the writer takes ownership of the pixels (malloc'd,
  * RGBA, bottom row first: as the renderer reads them back). */
 struct png_job {
+    struct job_status *status; /* the item's; failures are counted here */
     char *path;
     unsigned char *rgba;
     int width, height;
@@ -35,8 +43,9 @@ unsigned char *writer_buffer(struct writer *w, size_t bytes);
  * pixels now belong to the writer. */
 void writer_submit(struct writer *w, struct png_job job);
 
-/* Wait for every queued job, stop the workers, append every failure to
- * diag and free the writer. Returns the number of failed jobs. */
-int writer_finish(struct writer *w, struct ap_diag *diag);
+/* Wait for every queued job, stop the workers and free the writer. Each
+ * failure was recorded in its job's status. Returns the number of failed
+ * jobs. */
+int writer_finish(struct writer *w);
 
 #endif

@@ -27,8 +27,12 @@ struct raw_key {
     int line;
 };
 
+/* inih keeps at most this many characters of a section header. */
+#define INIH_SECTION_MAX 49
+
 struct raw_section {
-    char *name; /* the whole header text, e.g. "figure trajectory" */
+    char *name; /* the whole header text, trimmed, e.g. "figure trajectory" */
+    char *raw;  /* the text between the brackets as inih sees it */
     int line;
     AP_VEC(struct raw_key) keys;
 };
@@ -64,6 +68,7 @@ static void trim(char **s)
 
 static void note_section(struct parse_ctx *c, const char *line)
 {
+    int indented = isspace((unsigned char)*line);
     while (isspace((unsigned char)*line))
         line++;
     if (*line != '[')
@@ -72,13 +77,24 @@ static void note_section(struct parse_ctx *c, const char *line)
     if (!end)
         return; /* inih reports the syntax error */
     size_t n = (size_t)(end - line - 1);
-    char *name = ap_malloc(n + 1);
-    memcpy(name, line + 1, n);
-    name[n] = 0;
-    char *t = name;
+    if (indented && c->sections.n && c->sections.v[c->sections.n - 1].keys.n) {
+        /* inih reads it as more of the value above, not as a section. */
+        ERR(c, c->lineno, "an indented line continues the value above it; start '[%.*s]' "
+            "at the beginning of the line", (int)n, line + 1);
+        return;
+    }
+    if (n > INIH_SECTION_MAX) {
+        ERR(c, c->lineno, "section header is too long (%zu characters between the brackets, "
+            "at most %d)", n, INIH_SECTION_MAX);
+        n = INIH_SECTION_MAX;
+    }
+    char *raw = ap_malloc(n + 1);
+    memcpy(raw, line + 1, n);
+    raw[n] = 0;
+    char *name = ap_strdup(raw), *t = name;
     trim(&t);
     memmove(name, t, strlen(t) + 1);
-    struct raw_section sec = {name, c->lineno, {0}};
+    struct raw_section sec = {name, raw, c->lineno, {0}};
     ap_vec_push(&c->sections, sec);
 }
 
@@ -92,12 +108,17 @@ static char *reader(char *str, int num, void *stream)
     size_t n = nl ? (size_t)(nl - start) + 1 : c->len - c->pos;
     c->pos += n;
     c->lineno++;
+    if (c->lineno == 1 && n >= 3 && memcmp(start, "\xEF\xBB\xBF", 3) == 0) {
+        start += 3; /* a UTF-8 byte order mark */
+        n -= 3;
+    }
     if (memchr(start, 0, n)) {
         ERR(c, c->lineno, "the file holds a NUL byte: a scene is UTF-8 text");
         n = (size_t)((const char *)memchr(start, 0, n) - start);
     }
     if (n >= (size_t)num) {
-        ERR(c, c->lineno, "line is too long (%zu characters, at most %d)", n, num - 2);
+        size_t chars = n - (start[n - 1] == '\n') - (n > 1 && start[n - 2] == '\r');
+        ERR(c, c->lineno, "line is too long (%zu characters, at most %d)", chars, num - 2);
         n = (size_t)num - 1;
     }
     memcpy(str, start, n);
@@ -116,8 +137,11 @@ static int handler(void *user, const char *section, const char *name, const char
         return 1;
     }
     struct raw_section *sec = c->sections.n ? &c->sections.v[c->sections.n - 1] : NULL;
-    if (!sec || strcmp(sec->name, section) != 0)
-        return 1; /* cannot happen: every header passed through the reader */
+    if (!sec || strcmp(sec->raw, section) != 0) {
+        ERR(c, c->lineno, "[%s] %s: the key's section was not understood; write the header "
+            "on a line of its own, as [figure NAME]", section, name);
+        return 1;
+    }
     for (size_t i = 0; i < sec->keys.n; i++) {
         if (strcmp(sec->keys.v[i].name, name) == 0) {
             ERR(c, c->lineno,
@@ -170,14 +194,10 @@ static void describe_range(const struct key_spec *k, char *buf, size_t n)
 }
 
 /* Parse one number for key k; on error report it at line and return -1. */
-static int value_number(struct parse_ctx *c, const char *sec, const struct key_spec *k,
-                        const char *text, int line, double *out)
+static int value_number_in(struct parse_ctx *c, const char *sec, const struct key_spec *k,
+                        const char *text, const char *t, int line, double *out)
 {
     double v;
-    char vt[64];
-    snprintf(vt, sizeof vt, "%s", text);
-    char *t = vt;
-    trim(&t);
     int rc = parse_real(t, &v);
     if (rc == -1 || (rc == 0 && !isfinite(v))) {
         const char *low = t;
@@ -207,6 +227,17 @@ static int value_number(struct parse_ctx *c, const char *sec, const struct key_s
     return 0;
 }
 
+/* Parse one number for key k; on error report it at line and return -1. */
+static int value_number(struct parse_ctx *c, const char *sec, const struct key_spec *k,
+                        const char *text, int line, double *out)
+{
+    char *vt = ap_strdup(text), *t = vt;
+    trim(&t);
+    int rc = value_number_in(c, sec, k, text, t, line, out);
+    free(vt);
+    return rc;
+}
+
 static int value_list(struct parse_ctx *c, const char *sec, const struct key_spec *k,
                       const char *text, int line, struct param_value *pv)
 {
@@ -220,7 +251,7 @@ static int value_list(struct parse_ctx *c, const char *sec, const struct key_spe
     char *tok = strtok_r(copy, ",", &save);
     size_t pos = 1;
     for (const char *p = text; *p; p++)
-        if (*p == ',' && (p[1] == ',' || p[1] == 0))
+        if (*p == ',' && (p[1] == ',' || p[1] == 0 || p == text))
             ok = 0;
     if (!ok)
         ERR(c, line, "[%s] %s: empty element in the list '%s'", sec, k->name, text);
@@ -700,9 +731,13 @@ int scene_load(const char *path, struct scene *s, struct ap_diag *diag)
         }
         ap_vec_free(&sec->keys);
         free(sec->name);
+        free(sec->raw);
     }
     ap_vec_free(&c.sections);
     free(buf);
+    if (!*s->stem || strcmp(s->stem, ".") == 0 || strcmp(s->stem, "..") == 0)
+        ERR(&c, 0, "the file name '%s' cannot name an output folder; rename the scene",
+            s->stem);
     return c.errors ? -1 : 0;
 }
 

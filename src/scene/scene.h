@@ -14,7 +14,7 @@
 #include "core/err.h"
 #include "model/model.h"
 
-#define SCENE_NAME_MAX 64
+#define SCENE_NAME_MAX 40 /* a name and "animation " fit inih's 49-character header */
 #define SCENE_TEXT_MAX 256
 
 enum item_kind { ITEM_FIGURE, ITEM_ANIMATION };
