@@ -202,6 +202,7 @@ static int render_animation(const struct scene *s, const struct item *it, const 
         if (rc) {
             free(rgba);
             plot_free(&plot);
+            remove_stale_frames(fdir, i); /* no old frames beside the new ones */
             return -1;
         }
         char path[4200];

@@ -25,7 +25,11 @@ struct png_err_ctx {
 static void on_error(png_structp png, png_const_charp msg)
 {
     struct png_err_ctx *e = png_get_error_ptr(png);
-    snprintf(e->msg, sizeof e->msg, "%s", msg);
+    /* libpng's I/O failures say only "Write Error"; errno says why. */
+    if (errno && strcmp(msg, "Write Error") == 0)
+        snprintf(e->msg, sizeof e->msg, "cannot write: %s", strerror(errno));
+    else
+        snprintf(e->msg, sizeof e->msg, "%s", msg);
     png_longjmp(png, 1);
 }
 
@@ -120,6 +124,7 @@ int png_write_file(const char *path, const struct png_pixels *px, const struct p
     if (!f)
         return ap_fail(err, "%s: cannot create: %s", path, strerror(errno));
     struct png_err_ctx e = {""};
+    errno = 0;
     int rc = encode(f, px, meta, &e);
     if (fclose(f) != 0 && rc == 0) {
         snprintf(e.msg, sizeof e.msg, "%s", strerror(errno));

@@ -218,11 +218,24 @@ const char *render_describe(const struct renderer *r)
     return glctx_describe(r->ctx);
 }
 
+static int make_targets(struct renderer *r, int w, int h, struct ap_err *err);
+
+/* Image and coverage targets of w x h; a failure leaves none, so the next
+ * item tries afresh instead of drawing into a broken one. */
 static int ensure_targets(struct renderer *r, int w, int h, struct ap_err *err)
 {
     if (r->fbo && r->width == w && r->height == h)
         return 0;
     free_targets(r);
+    if (make_targets(r, w, h, err) == 0)
+        return 0;
+    free_targets(r);
+    r->width = r->height = 0;
+    return -1;
+}
+
+static int make_targets(struct renderer *r, int w, int h, struct ap_err *err)
+{
     glGenFramebuffers(1, &r->fbo);
     glBindFramebuffer(GL_FRAMEBUFFER, r->fbo);
     glGenRenderbuffers(1, &r->color_rb);
