@@ -63,7 +63,7 @@ static void help_keys(void)
            "  tolerance = 0.25   RDP simplification tolerance, px\n"
            "  font = DejaVu Sans a fontconfig pattern or a font file\n"
            "  title = TEXT       the figure title (default: task and inputs)\n"
-           "  png_level = N      zlib level 1..9 (default 6 for figures, 2 for frames)\n");
+           "  png_level = N      zlib level 1..9 (default 2: fast; 9: smallest files)\n");
     size_t n;
     const struct model_desc *const *all = model_all(&n);
     for (size_t i = 0; i < n; i++) {
