@@ -269,5 +269,27 @@ printf '[figure f]\ntask = 2\nfont = No Such Font Family\n' > "$T/nofont.ini"
 [ $rc -eq 0 ] && grep -q "font 'No Such Font Family' is not installed; using" "$T/stderr" && ok ||
     bad "missing font: rc=$rc $(cat "$T/stderr")"
 
+# png_level: 9 makes a smaller file than the fast default, same pixels.
+printf '[figure f]\ntask = 2\n' > "$T/fast.ini"
+printf '[figure f]\ntask = 2\npng_level = 9\n' > "$T/small.ini"
+"$APOGEE" -q -o "$T/lv" "$T/fast.ini" "$T/small.ini"; rc=$?
+a=$(stat -c %s "$T/lv/fast/f.png" 2>/dev/null || echo 0); b=$(stat -c %s "$T/lv/small/f.png" 2>/dev/null || echo 0)
+same=$(python3 - "$T/lv/fast/f.png" "$T/lv/small/f.png" <<'PY'
+import sys, zlib, struct
+def pixels(path):
+    d = open(path, "rb").read(); i = 8; idat = b""
+    while i < len(d):
+        n, t = struct.unpack(">I4s", d[i:i + 8]); i += 8
+        if t == b"IDAT": idat += d[i:i + n]
+        i += n + 4
+    return zlib.decompress(idat)
+# Rows carry their filter byte; both files use the same filter, so the
+# decompressed streams are equal exactly when the pixels are.
+print(int(pixels(sys.argv[1]) == pixels(sys.argv[2])))
+PY
+)
+[ $rc -eq 0 ] && [ "$b" -gt 0 ] && [ "$b" -lt "$a" ] && [ "$same" = 1 ] && ok ||
+    bad "png_level = 9: rc=$rc sizes $a vs $b, same pixels: $same"
+
 echo "test_cli: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
