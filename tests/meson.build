@@ -12,9 +12,6 @@ test_rdp = executable('test_rdp', 'test_rdp.c', dependencies : core_dep)
 test('rdp', test_rdp, timeout : 120)
 
 image_lib = static_library('test_image', 'image.c', dependencies : [png_dep, cjson_dep, m_dep])
-test_figure_task2 = executable('test_figure_task2', 'test_figure_task2.c',
-  link_with : image_lib, dependencies : [core_dep])
-test('figure-task2', test_figure_task2, env : test_env, timeout : 120)
 
 bash = find_program('bash')
 test('cli', bash, args : [files('test_cli.sh')], env : test_env, timeout : 300)
@@ -32,6 +29,9 @@ test('ticks', test_ticks)
 
 placement_lib = static_library('test_placement', 'placement.c', link_with : image_lib,
   dependencies : [png_dep, cjson_dep, m_dep])
+test_figure_task2 = executable('test_figure_task2', 'test_figure_task2.c',
+  link_with : [placement_lib, image_lib], dependencies : [core_dep])
+test('figure-task2', test_figure_task2, env : test_env, timeout : 120)
 test_figures = executable('test_figures', 'test_figures.c',
   link_with : [placement_lib, image_lib], dependencies : [core_dep])
 test('figures', test_figures, env : test_env, timeout : 300)

@@ -15,97 +15,24 @@
 
 #include "check.h"
 #include "image.h"
+#include "placement.h"
 
 static const int BLUE[3] = {0, 114, 178}, VERMILLION[3] = {213, 94, 0};
 
-struct curve {
-    double *px, *py; /* dense samples of the analytic curve, in pixels */
-    size_t n;
-};
-
-static double curve_distance(const struct curve *c, double x, double y)
+static struct placement_opts blue_curve(double x_from, double x_to, double (*marks)[2])
 {
-    double best = INFINITY;
-    for (size_t i = 0; i + 1 < c->n; i++) {
-        if (fmin(c->px[i], c->px[i + 1]) > x + 8 || fmax(c->px[i], c->px[i + 1]) < x - 8)
-            continue;
-        double ax = c->px[i], ay = c->py[i], bx = c->px[i + 1], by = c->py[i + 1];
-        double dx = bx - ax, dy = by - ay, l2 = dx * dx + dy * dy;
-        double t = l2 > 0 ? ((x - ax) * dx + (y - ay) * dy) / l2 : 0;
-        t = t < 0 ? 0 : t > 1 ? 1 : t;
-        double d = hypot(ax + t * dx - x, ay + t * dy - y);
-        if (d < best)
-            best = d;
-    }
-    return best;
-}
-
-struct placement {
-    int columns, gaps, centre_off, stray;
-    double worst_centre, worst_stray;
-};
-
-static int masked(const struct mapping *m, int x, int y, double marks[][2], int nm)
-{
-    if (in_legend(m, x, y, 3))
-        return 1;
-    for (int k = 0; k < nm; k++)
-        if (hypot(x + 0.5 - marks[k][0], y + 0.5 - marks[k][1]) < 14)
-            return 1;
-    return 0;
-}
-
-static struct placement check_placement(const struct image *im, const struct mapping *m,
-                                        const struct curve *c, double x_from, double x_to,
-                                        double marks[][2], int nm, double stray_limit)
-{
-    struct placement r = {0};
-    for (int X = (int)ceil(x_from) + 1; X < (int)floor(x_to) - 1; X++) {
-        double sw = 0, sy = 0;
-        int strong = 0, skip = 0;
-        for (int Y = (int)m->top + 1; Y < (int)m->bottom - 1; Y++) {
-            if (masked(m, X, Y, marks, nm)) {
-                double a = colour_alpha(im, X, Y, BLUE[0], BLUE[1], BLUE[2]);
-                if (a > 0)
-                    skip = 1; /* the curve runs under a marker or the legend */
-                continue;
-            }
-            double a = colour_alpha(im, X, Y, BLUE[0], BLUE[1], BLUE[2]);
-            if (a <= 0.05)
-                continue;
-            double d = curve_distance(c, X + 0.5, Y + 0.5);
-            if (a >= 0.5 && d > stray_limit) {
-                r.stray++;
-                if (d > r.worst_stray)
-                    r.worst_stray = d;
-            }
-            if (d < 6) {
-                sw += a;
-                sy += a * (Y + 0.5);
-                strong += a >= 0.5;
-            }
-        }
-        /* Columns where the curve itself passes under a marker or the legend
-         * are hidden there by design. */
-        for (size_t i = 0; i + 1 < c->n && !skip; i++)
-            if (fabs(c->px[i] - (X + 0.5)) < 1 && masked(m, X, (int)c->py[i], marks, nm))
-                skip = 1;
-        if (skip)
-            continue;
-        r.columns++;
-        if (!strong) {
-            r.gaps++;
-            if (getenv("VERBOSE"))
-                fprintf(stderr, "gap at column %d\n", X);
-            continue;
-        }
-        double d = curve_distance(c, X + 0.5, sy / sw);
-        if (d > r.worst_centre)
-            r.worst_centre = d;
-        if (d > 1.0)
-            r.centre_off++;
-    }
-    return r;
+    struct placement_opts o;
+    memset(&o, 0, sizeof o);
+    o.test = COLOUR_HUE;
+    memcpy(o.colour, BLUE, sizeof o.colour);
+    o.stray_limit = 2.5;
+    o.require_coverage = 1;
+    o.marks = marks;
+    o.nmarks = 2;
+    o.mark_radius = 14;
+    o.x_from = x_from;
+    o.x_to = x_to;
+    return o;
 }
 
 int main(void)
@@ -136,17 +63,23 @@ int main(void)
     double R = item_quantity(item, "R"), xa = item_quantity(item, "x_apogee"),
            ya = item_quantity(item, "y_apogee");
 
-    /* The analytic curve, computed here from the parameters. */
-    struct curve c = {malloc(20001 * sizeof(double)), malloc(20001 * sizeof(double)), 20001};
-    for (size_t i = 0; i < c.n; i++) {
-        double x = R * (double)i / (double)(c.n - 1);
-        double y = h + x * tan(th) - g * x * x / (2 * u * u * cos(th) * cos(th));
-        c.px[i] = map_x(&m, x);
-        c.py[i] = map_y(&m, y);
+    /* The analytic curve, computed here from the parameters, and the same
+     * curve 2 px lower. */
+    enum { NS = 20001 };
+    double *x = malloc(NS * sizeof *x), *y = malloc(NS * sizeof *y), *y2 = malloc(NS * sizeof *y2);
+    double px2 = 2 * (m.y1 - m.y0) / (m.bottom - m.top); /* 2 px in data units */
+    for (int i = 0; i < NS; i++) {
+        x[i] = R * i / (NS - 1);
+        y[i] = h + x[i] * tan(th) - g * x[i] * x[i] / (2 * u * u * cos(th) * cos(th));
+        y2[i] = y[i] - px2;
     }
+    struct curve_px c, shifted;
+    curve_map(&c, &m, x, y, NS);
+    curve_map(&shifted, &m, x, y2, NS);
     double marks[2][2] = {{map_x(&m, xa), map_y(&m, ya)}, {map_x(&m, R), map_y(&m, 0)}};
     double x0 = map_x(&m, 0), x1 = map_x(&m, R);
-    struct placement p = check_placement(&im, &m, &c, x0, x1, marks, 2, 2.5);
+    struct placement_opts o = blue_curve(x0, x1, marks);
+    struct placement p = check_curve(&im, &m, &c, &o);
     CHECK(p.columns > 0.9 * (x1 - x0) - 40, "checked %d columns of %.0f", p.columns, x1 - x0);
     CHECK(p.gaps == 0, "%d columns without the curve", p.gaps);
     CHECK(p.centre_off == 0, "%d columns with the curve's centre more than 1 px off "
@@ -155,25 +88,17 @@ int main(void)
           p.worst_stray);
     printf("placement: %d columns, worst centre offset %.3f px\n", p.columns, p.worst_centre);
 
-    /* Sensitivity: the same check against a curve 2 px lower must fail. */
-    for (size_t i = 0; i < c.n; i++)
-        c.py[i] += 2;
-    struct placement q = check_placement(&im, &m, &c, x0, x1, marks, 2, 2.5);
+    /* Sensitivity: the same check against the curve 2 px lower must fail. */
+    struct placement q = check_curve(&im, &m, &shifted, &o);
     CHECK(q.centre_off > p.columns / 2, "a 2 px shift is detected (%d columns)", q.centre_off);
 
     /* Apogee marker: centroid of vermillion pixels near it. */
-    double sx = 0, sy = 0, sw = 0;
-    for (int Y = (int)marks[0][1] - 20; Y < (int)marks[0][1] + 20; Y++)
-        for (int X = (int)marks[0][0] - 20; X < (int)marks[0][0] + 20; X++) {
-            double a = colour_alpha(&im, X, Y, VERMILLION[0], VERMILLION[1], VERMILLION[2]);
-            if (a < 0.5)
-                continue;
-            sx += a * (X + 0.5);
-            sy += a * (Y + 0.5);
-            sw += a;
-        }
+    struct placement_opts mo = o;
+    memcpy(mo.colour, VERMILLION, sizeof mo.colour);
+    double bx, by;
+    double sw = blob_centre(&im, &mo, marks[0][0], marks[0][1], 20, &bx, &by);
     CHECK(sw > 20, "apogee marker found (%.0f px)", sw);
-    double ex = sx / sw - marks[0][0], ey = sy / sw - marks[0][1];
+    double ex = bx - marks[0][0], ey = by - marks[0][1];
     CHECK(hypot(ex, ey) <= 1.0, "apogee marker off by (%.2f, %.2f) px", ex, ey);
     printf("apogee marker: off by (%.3f, %.3f) px\n", ex, ey);
 
@@ -183,7 +108,7 @@ int main(void)
     for (int X = (int)map_x(&m, 0.05 * R); X < (int)map_x(&m, 0.3 * R); X++)
         for (int Y = (int)m.top; Y < (int)m.bottom; Y++) {
             double a = colour_alpha(&im, X, Y, BLUE[0], BLUE[1], BLUE[2]);
-            if (a > 0.04 && a < 0.96 && curve_distance(&c, X + 0.5, Y + 0.5 - 2) < 4) {
+            if (a > 0.04 && a < 0.96 && curve_distance(&c, X + 0.5, Y + 0.5) < 4) {
                 int v = px(&im, X, Y, 0);
                 if (!seen[v]++)
                     levels++;
@@ -200,8 +125,11 @@ int main(void)
     CHECK(kept <= 0.2 * pts, "RDP kept %.0f of %.0f", kept, pts);
     CHECK(dev <= 0.25, "RDP deviation %.3f px", dev);
 
-    free(c.px);
-    free(c.py);
+    curve_free(&c);
+    curve_free(&shifted);
+    free(x);
+    free(y);
+    free(y2);
     image_free(&im);
     cJSON_Delete(sum);
     snprintf(args, sizeof args, "rm -rf '%s'", dir);

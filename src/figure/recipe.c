@@ -132,3 +132,11 @@ struct target_params recipe_target_params(const struct item *it)
                                params_get(m, &it->params, "h")};
     return tp;
 }
+
+int recipe_ground_panel(struct plot *p)
+{
+    int pn = plot_panel(p, RECIPE_X_LABEL, RECIPE_Y_LABEL);
+    plot_include(p, pn, 0, 0);
+    plot_include(p, pn, 1, 0);
+    return pn;
+}

@@ -62,6 +62,10 @@ int recipe_flight(struct plot *p, int panel, const char *name, const struct laun
 /* Note on the figure (and stderr) that a target at u_min is out of reach at u. */
 void recipe_unreachable(struct plot *p, double u, double u_min);
 
+/* Add the trajectory panel every flight figure has: distance and height
+ * axes that include the launch line x = 0 and the ground y = 0. */
+int recipe_ground_panel(struct plot *p);
+
 /* A dashed line style. */
 struct plot_style recipe_dashed(struct rgba color, double width_pt);
 

@@ -21,9 +21,7 @@ int recipe_analytic(const struct item *it, struct plot *p, struct quantities *q,
     char title[512], text[256], ann[128], a[32], b[32];
     recipe_title(it, keys, title, sizeof title);
     plot_init(p, title);
-    int pn = plot_panel(p, "Horizontal distance x (m)", "Height y (m)");
-    plot_include(p, pn, 0, 0);
-    plot_include(p, pn, 1, 0);
+    int pn = recipe_ground_panel(p);
 
     int id = plot_series(p, pn, "trajectory", r.x, r.y, r.n,
                          plot_line(palette_blue, RECIPE_LINE_PT), "Trajectory");

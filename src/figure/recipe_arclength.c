@@ -25,9 +25,7 @@ int recipe_arclength(const struct item *it, struct plot *p, struct quantities *q
     recipe_title(it, keys, title, sizeof title);
     plot_init(p, title);
     p->cols = 2;
-    int p1 = plot_panel(p, RECIPE_X_LABEL, RECIPE_Y_LABEL);
-    plot_include(p, p1, 0, 0);
-    plot_include(p, p1, 1, 0);
+    int p1 = recipe_ground_panel(p);
     p->panels.v[p1].title = ap_strdup("Trajectories and their path lengths s");
     int p2 = plot_panel(p, "Launch angle " RECIPE_THETA " (" RECIPE_DEG ")", "Distance (m)");
     plot_include(p, p2, 1, 0);

@@ -22,9 +22,7 @@ int recipe_bounce(const struct item *it, struct plot *p, struct quantities *q,
     char title[512], text[256], a[32], b[32];
     recipe_title(it, keys, title, sizeof title);
     plot_init(p, title);
-    int pn = plot_panel(p, RECIPE_X_LABEL, RECIPE_Y_LABEL);
-    plot_include(p, pn, 0, 0);
-    plot_include(p, pn, 1, 0);
+    int pn = recipe_ground_panel(p);
     snprintf(text, sizeof text, "Path: e = %g, %zu rebound%s", bp.e, r.ncontacts - 1,
              r.ncontacts == 2 ? "" : "s");
     int id = plot_series(p, pn, "path", r.path.x, r.path.y, r.path.n,

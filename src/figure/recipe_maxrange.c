@@ -23,9 +23,7 @@ int recipe_maxrange(const struct item *it, struct plot *p, struct quantities *q,
     char title[512], text[256], a[32], b[32], ann[64];
     recipe_title(it, keys, title, sizeof title);
     plot_init(p, title);
-    int pn = plot_panel(p, RECIPE_X_LABEL, RECIPE_Y_LABEL);
-    plot_include(p, pn, 0, 0);
-    plot_include(p, pn, 1, 0);
+    int pn = recipe_ground_panel(p);
 
     plot_format(a, sizeof a, rad2deg(l.theta));
     plot_format(b, sizeof b, r.R);

@@ -28,9 +28,7 @@ int recipe_target(const struct item *it, struct plot *p, struct quantities *q,
     char title[512], text[256], a[32], b[32], c[32];
     recipe_title(it, keys, title, sizeof title);
     plot_init(p, title);
-    int pn = plot_panel(p, RECIPE_X_LABEL, RECIPE_Y_LABEL);
-    plot_include(p, pn, 0, 0);
-    plot_include(p, pn, 1, 0);
+    int pn = recipe_ground_panel(p);
 
     struct launch l = {tp.u, 0, tp.h, tp.g};
     if (r.reachable) {
