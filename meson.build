@@ -62,6 +62,7 @@ core_src = files(
   'src/figure/plot.c',
   'src/figure/ticks.c',
   'src/figure/layout.c',
+  'src/figure/occupancy.c',
   'src/figure/recipe.c',
   'src/figure/recipe_simple.c',
   'src/figure/recipe_analytic.c',
@@ -79,6 +80,7 @@ core_src = files(
   'src/png/png_write.c',
   'src/output/writer.c',
   'src/output/summary.c',
+  'src/output/atomic.c',
   'src/pipeline.c',
 )
 

@@ -25,6 +25,10 @@
 # times, and the best of the three is reported. A command whose warm-up took
 # longer than BENCH_LONG seconds (default 60) is reported from that one run.
 # APOGEE=path picks another apogee binary (default build/apogee).
+#
+# See also bench/layout_speed.sh (an old apogee binary against build/apogee on
+# the static batch, interleaved) and bench/mpl_column.py (tasks 2, 5 and 9 in
+# matplotlib at 85 mm column width, to compare looks; not timed).
 set -euo pipefail
 
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)

@@ -33,6 +33,9 @@ static void usage(FILE *f)
         "      --check       parse and validate the scenes, render nothing\n"
         "      --video       also assemble each animation into OUT/SCENE/NAME.mp4\n"
         "                    (H.264, yuv420p, at its fps) where ffmpeg is installed\n"
+        "      --strict      exit 1 when there is any warning (a figure too small for\n"
+        "                    its text, an unreachable target, a missing font ...); the\n"
+        "                    files are still written\n"
         "  -q, --quiet       print errors only\n"
         "  -v, --verbose     print per-item timings and RDP statistics\n"
         "  -h, --help        this help, with every scene key\n"
@@ -49,17 +52,33 @@ static void usage(FILE *f)
 static void help_keys(void)
 {
     printf("\nscene file:\n"
-           "  [scene]            optional defaults for the file's items:\n"
-           "                     width, height, dpi, tolerance, font, png_level\n"
+           "  [scene]            optional defaults for the file's items: every key below\n"
+           "                     except task, title, fps and frames\n"
            "  [figure NAME]      one PNG; NAME uses letters, digits, '-' and '_'\n"
            "  [animation NAME]   a PNG sequence: the projectile moving with its trail;\n"
            "                     also fps = 30 and frames = 120 (1..100000)\n"
            "\n"
            "keys of every item:\n"
            "  task = N|NAME      the task, 1..9 or its name (required)\n"
-           "  width = 1600       image width, px (16..8192)\n"
-           "  height = 1000      image height, px (16..8192)\n"
-           "  dpi = 100          pixels per inch: text and lines are sized in points\n"
+           "  width = 1600       image width: px (the default unit), mm, cm or in, e.g.\n"
+           "                     width = 85mm; at least 64 px and 1 in, at most 8192 px\n"
+           "  height = 1000      image height, likewise (the launch height is h)\n"
+           "  dpi = 100          pixels per inch: with a physical width or height it fixes\n"
+           "                     the pixel size; text and lines are sized in points\n"
+           "  font_size = 10     base text size, pt (ticks, legend; titles and labels are\n"
+           "                     larger); default 10 when width or height is in mm, cm or\n"
+           "                     in, else 11.5. Lines and markers scale with it\n"
+           "  legend = auto      auto (inside where it hides nothing, else outside), off,\n"
+           "                     inside, outside, top-left, top-right, bottom-left,\n"
+           "                     bottom-right\n"
+           "  markers = auto     per-step markers: auto (thinned to stay two marker sizes\n"
+           "                     apart; the legend says so), on (every step), off\n"
+           "  grid = on          grid lines at the ticks: on or off\n"
+           "  xlim = LO, HI      x axis range of the (main) panel; default: from the data\n"
+           "  ylim = LO, HI      y axis range of the (main) panel\n"
+           "  xlabel = TEXT      x axis label of the (main) panel\n"
+           "  ylabel = TEXT      y axis label of the (main) panel\n"
+           "  csv = off          on: also write NAME.csv (series,panel,x,y per point)\n"
            "  tolerance = 0.25   RDP simplification tolerance, px\n"
            "  font = DejaVu Sans a fontconfig pattern or a font file\n"
            "  title = TEXT       the figure title (default: task and inputs)\n"
@@ -99,11 +118,11 @@ static int parse_jobs(const char *s, int *out)
 
 int main(int argc, char **argv)
 {
-    enum { OPT_ONLY = 256, OPT_CHECK, OPT_VIDEO };
+    enum { OPT_ONLY = 256, OPT_CHECK, OPT_VIDEO, OPT_STRICT };
     static const struct option longopts[] = {
         {"out", required_argument, NULL, 'o'},  {"jobs", required_argument, NULL, 'j'},
         {"only", required_argument, NULL, OPT_ONLY}, {"check", no_argument, NULL, OPT_CHECK},
-        {"video", no_argument, NULL, OPT_VIDEO},
+        {"video", no_argument, NULL, OPT_VIDEO}, {"strict", no_argument, NULL, OPT_STRICT},
         {"quiet", no_argument, NULL, 'q'},      {"verbose", no_argument, NULL, 'v'},
         {"help", no_argument, NULL, 'h'},       {"version", no_argument, NULL, 'V'},
         {NULL, 0, NULL, 0},
@@ -125,6 +144,7 @@ int main(int argc, char **argv)
         case OPT_ONLY: only[o.nonly++] = optarg; break;
         case OPT_CHECK: check = 1; break;
         case OPT_VIDEO: o.video = 1; break;
+        case OPT_STRICT: o.strict = 1; break;
         case 'q': o.quiet = 1; break;
         case 'v': o.verbose = 1; break;
         case 'h': usage(stdout); help_keys(); return 0;

@@ -15,6 +15,7 @@
 #include "apogee_config.h"
 #include "figure/layout.h"
 #include "figure/recipe.h"
+#include "output/atomic.h"
 #include "output/summary.h"
 #include "output/writer.h"
 #include "render/render.h"
@@ -23,13 +24,16 @@
 
 extern char **environ;
 
-struct font_cache {
+/* What a run keeps across items: its open fonts, and how many warnings it
+ * printed (with --strict, any makes the run fail). */
+struct run_state {
     char *pattern[16];
     struct text_font *font[16];
     int n;
+    int warnings;
 };
 
-static struct text_font *font_for(struct font_cache *fc, const char *pattern,
+static struct text_font *font_for(struct run_state *fc, const char *pattern,
                                   const struct run_opts *o, struct ap_err *err)
 {
     for (int i = 0; i < fc->n; i++)
@@ -43,9 +47,12 @@ static struct text_font *font_for(struct font_cache *fc, const char *pattern,
     char *sub = NULL;
     if (text_font_open(pattern, &f, &sub, err))
         return NULL;
-    if (sub && !o->quiet)
-        fprintf(stderr, "apogee: warning: font '%s' is not installed; using '%s' (%s)\n",
-                pattern, sub, text_font_path(f));
+    if (sub) {
+        fc->warnings++;
+        if (!o->quiet)
+            fprintf(stderr, "apogee: warning: font '%s' is not installed; using '%s' (%s)\n",
+                    pattern, sub, text_font_path(f));
+    }
     free(sub);
     fc->pattern[fc->n] = ap_strdup(pattern);
     fc->font[fc->n++] = f;
@@ -142,7 +149,7 @@ static void show_progress(struct progress *p, const char *what, int done, int to
 /* The stages every item shares: font, model and recipe (with its warning,
  * if any), layout and simplification of the still picture. On success the
  * caller owns plot and dl. */
-static int lay_out(const struct scene *s, const struct item *it, struct font_cache *fc,
+static int lay_out(const struct scene *s, const struct item *it, struct run_state *fc,
                    const struct run_opts *o, int animated, struct plot *plot,
                    struct fig_opts *fo, struct dlist *dl, struct item_result *res,
                    struct ap_err *err)
@@ -152,13 +159,31 @@ static int lay_out(const struct scene *s, const struct item *it, struct font_cac
         return -1;
     if (recipe_build(it, plot, &res->quantities, err))
         return -1;
-    if (plot->note && !o->quiet)
-        fprintf(stderr, "%s:%d: [%s %s] warning: %s\n", s->path, it->line,
-                it->kind == ITEM_ANIMATION ? "animation" : "figure", it->name, plot->note);
-    *fo = (struct fig_opts){it->opts.width, it->opts.height, it->opts.dpi, font, animated};
+    const char *kind = it->kind == ITEM_ANIMATION ? "animation" : "figure";
+    if (plot->note) {
+        fc->warnings++;
+        if (!o->quiet)
+            fprintf(stderr, "%s:%d: [%s %s] warning: %s\n", s->path, it->line, kind, it->name,
+                    plot->note);
+    }
+    const struct render_opts *ro = &it->opts;
+    *fo = (struct fig_opts){
+        .width = ro->width, .height = ro->height, .dpi = ro->dpi, .font = font,
+        .font_pt = scene_font_pt(ro), .animated = animated,
+        .legend = (enum fig_legend)ro->legend, .markers = (enum fig_markers)ro->markers,
+        .grid = ro->grid, .has_xlim = ro->has_xlim, .has_ylim = ro->has_ylim,
+        .xlim = {ro->xlim[0], ro->xlim[1]}, .ylim = {ro->ylim[0], ro->ylim[1]},
+        .xlabel = ro->xlabel, .ylabel = ro->ylabel,
+    };
     if (fig_layout(plot, fo, dl, &res->report, err)) {
         plot_free(plot);
         return -1;
+    }
+    for (size_t i = 0; i < res->report.warnings.n; i++) {
+        fc->warnings++;
+        if (!o->quiet)
+            fprintf(stderr, "%s:%d: [%s %s] warning: %s\n", s->path, it->line, kind, it->name,
+                    res->report.warnings.v[i]);
     }
     simplify_dlist(dl, it->opts.tolerance, &res->report);
     return 0;
@@ -167,7 +192,7 @@ static int lay_out(const struct scene *s, const struct item *it, struct font_cac
 /* An animation: the still layer is laid out and drawn once; each frame
  * draws only the trails and balls over it, and goes to the encoders. */
 static int render_animation(const struct scene *s, const struct item *it, const char *dir,
-                            struct renderer *rd, struct writer *wr, struct font_cache *fc,
+                            struct renderer *rd, struct writer *wr, struct run_state *fc,
                             const struct run_opts *o, struct item_result *res,
                             struct ap_err *err)
 {
@@ -223,10 +248,38 @@ static int render_animation(const struct scene *s, const struct item *it, const 
     return 0;
 }
 
+/* dir/NAME.csv: every series' points in data units, one row a point. */
+static int write_csv(const char *dir, const struct item *it, const struct plot *p,
+                     struct item_result *res, struct ap_err *err)
+{
+    size_t cap = 64, len = 0;
+    for (size_t i = 0; i < p->series.n; i++)
+        cap += p->series.v[i].n * (strlen(p->series.v[i].name) + 56);
+    char *buf = ap_malloc(cap);
+    len += (size_t)snprintf(buf, cap, "series,panel,x,y\n");
+    for (size_t i = 0; i < p->series.n; i++) {
+        const struct plot_series *se = &p->series.v[i];
+        for (size_t k = 0; k < se->n; k++)
+            if (isfinite(se->x[k]) && isfinite(se->y[k]))
+                len += (size_t)snprintf(buf + len, cap - len, "%s,%d,%.17g,%.17g\n", se->name,
+                                        se->panel, se->x[k], se->y[k]);
+    }
+    char path[4200];
+    snprintf(path, sizeof path, "%s/%s.csv", dir, it->name);
+    int rc = atomic_write(path, buf, len, err);
+    free(buf);
+    if (!rc) {
+        size_t n = strlen(it->name) + 5;
+        res->csv = ap_malloc(n);
+        snprintf(res->csv, n, "%s.csv", it->name);
+    }
+    return rc;
+}
+
 /* Model, layout, simplification and rendering of one figure; the PNG goes
  * to the writer. */
 static int render_figure(const struct scene *s, const struct item *it, const char *dir,
-                         struct renderer *rd, struct writer *wr, struct font_cache *fc,
+                         struct renderer *rd, struct writer *wr, struct run_state *fc,
                          const struct run_opts *o, struct item_result *res, struct ap_err *err)
 {
     double t0 = now_ms();
@@ -235,6 +288,11 @@ static int render_figure(const struct scene *s, const struct item *it, const cha
     struct dlist dl;
     if (lay_out(s, it, fc, o, 0, &plot, &fo, &dl, res, err))
         return -1;
+    if (it->opts.csv && write_csv(dir, it, &plot, res, err)) {
+        plot_free(&plot);
+        dl_free(&dl);
+        return -1;
+    }
     plot_free(&plot);
     double t2 = now_ms();
     size_t bytes = (size_t)it->opts.width * (size_t)it->opts.height * 4;
@@ -266,6 +324,7 @@ static void result_free(struct item_result *r)
     fig_report_free(&r->report);
     free(r->file);
     free(r->video);
+    free(r->csv);
 }
 
 /* Where ffmpeg is on PATH, or NULL. */
@@ -331,7 +390,7 @@ int pipeline_run(const struct scene *scenes, size_t n, const struct run_opts *o,
         render_destroy(rd);
         return -1;
     }
-    struct font_cache fc = {0};
+    struct run_state fc = {0};
     int failed = 0;
     struct item_result **results = ap_calloc(n ? n : 1, sizeof *results);
     size_t *counts = ap_calloc(n ? n : 1, sizeof *counts);
@@ -411,6 +470,8 @@ int pipeline_run(const struct scene *scenes, size_t n, const struct run_opts *o,
             if (res->item->kind != ITEM_ANIMATION)
                 continue;
             if (!ffmpeg) {
+                if (!told)
+                    fc.warnings++;
                 if (!told++)
                     fprintf(stderr, "apogee: --video: ffmpeg is not installed (apt-get install "
                             "ffmpeg); the frames are written as usual\n");
@@ -445,5 +506,10 @@ int pipeline_run(const struct scene *scenes, size_t n, const struct run_opts *o,
         free(fc.pattern[i]);
     }
     render_destroy(rd);
+    if (fc.warnings && o->strict) {
+        ap_diag_add(diag, "apogee: --strict: %d warning%s (above) make%s this run fail",
+                    fc.warnings, fc.warnings == 1 ? "" : "s", fc.warnings == 1 ? "s" : "");
+        failed = 1;
+    }
     return failed ? -1 : 0;
 }

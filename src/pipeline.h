@@ -21,6 +21,7 @@ struct run_opts {
     int quiet, verbose;
     int video;            /* also assemble each animation into an MP4 with ffmpeg */
     int progress;         /* show progress on stderr (a terminal) */
+    int strict;           /* any warning makes the run fail */
 };
 
 /* Whether item `name` is selected by opts' --only list. */

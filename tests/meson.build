@@ -41,3 +41,7 @@ test_anim = executable('test_anim', 'test_anim.c', link_with : [placement_lib, i
   dependencies : [core_dep])
 test('animation', test_anim, env : test_env, timeout : 300)
 test('video', bash, args : [files('test_video.sh')], env : test_env, timeout : 300)
+
+test_layout = executable('test_layout', 'test_layout.c',
+  link_with : [placement_lib, image_lib], dependencies : [core_dep])
+test('layout', test_layout, env : test_env, timeout : 600)

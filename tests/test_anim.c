@@ -127,10 +127,11 @@ int main(void)
         double g = item_param(item, "g");
         double xa = u * u * sin(th) * cos(th) / g, ya = h + pow(u * sin(th), 2) / (2 * g);
         int X = (int)map_x(&m, xa), Y = (int)map_y(&m, ya);
-        int seen = 0;
+        /* A thin line straddles two pixel rows: add up the column's coverage. */
+        double seen = 0;
         for (int y = Y - 2; y <= Y + 2; y++)
-            seen |= pixel_alpha(&im, X, y, &o) >= 0.85;
-        CHECK(seen, "last frame: the trail covers the first apogee");
+            seen += pixel_alpha(&im, X, y, &o);
+        CHECK(seen >= 0.85, "last frame: the trail covers the first apogee (%.2f)", seen);
         image_free(&im);
     }
     cJSON_Delete(sum);

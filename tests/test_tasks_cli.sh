@@ -30,12 +30,12 @@ if missing:
 PY
 }
 legend task1 trajectory "Fixed-step model: Δt = 0.02 s" "^Launch \(0, 2\) m$" "^Landing: R = [0-9.]+ m, T = [0-9.]+ s$"
-legend task2 trajectory "^Trajectory$" "^Apogee \(5.07, 3.28\) m$" "^Range R = 11.15 m"
+legend task2 trajectory "^Trajectory$" "^Apogee \(5.069, 3.282\) m$" "^Range R = 11.15 m"
 legend task3 target "^Low ball: θ = [0-9.]+°" "^High ball: θ = [0-9.]+°" "^Minimum speed: θ = [0-9.]+°, u = [0-9.]+ m/s" "^Target \(1000, 300\) m$"
 legend task4 maxrange "^θ = 60°: R = " "^Maximum range: θ = [0-9.]+°, Rₘₐₓ = "
 legend task5 envelope "^Bounding parabola$" "^Reachable at u = 150 m/s$" "^Maximum range: θ = 45°" "^High ball" "^Low ball" "^Minimum speed" "^Launch" "^Target"
 legend task6 arclength "^θ = 60°: s = [0-9.]+ m$" "^Maximum range, θ = [0-9.]+°: s = " "^Path length s\(θ\)$" "^Range R\(θ\)$" "^Longest path: θ = [0-9.]+°, s = "
-legend task7 rangetime "^θ = 30°$" "^θ = 45°$" "^θ = 60°$" "^θ = 70.50°$" "^θ = 78°$" "^θ = 85°$" "^Local maximum of r$" "^Local minimum of r$"
+legend task7 rangetime "^θ = 30.0°$" "^θ = 45.0°$" "^θ = 60.0°$" "^θ = 70.5°$" "^θ = 78.0°$" "^θ = 85.0°$" "^Local maximum of r$" "^Local minimum of r$"
 legend task8 bounce "^Path: e = 0.7, 6 rebounds$" "^Contacts: 7, the last at t = [0-9.]+ s"
 legend task9 drag "^With drag$" "^Without drag$"
 

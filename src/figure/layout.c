@@ -1,10 +1,23 @@
-/* Figure layout.
+/* Figure layout: a constrained layout, from a plot in data units to a
+ * display list in pixels.
  *
- * Sizes are set in points and converted with the item's dpi, so a figure
- * keeps its proportions whatever its resolution. Layout runs twice: the
- * first pass guesses the plot rectangles to pick tick counts, the second
- * measures the real tick labels and fixes the margins around them. Panels
- * in a grid share their margins, so their axes line up.
+ * Every size derives from the base font (font_pt, in ems), so a figure
+ * looks the same at 8 pt in an 85 mm column as at 11.5 pt on a 1600 px
+ * screen, and only the arrangement reflows. Nothing is placed before it is
+ * measured:
+ *
+ *   1. the title and note are wrapped (then shrunk) to the figure's width;
+ *   2. the panels go in the grid (cols x rows) whose data rectangles are
+ *      largest for the figure's aspect; each column and row gets the gutters
+ *      its tick labels, axis labels, titles and outside legends need, so
+ *      axes line up; tick counts come from measured label sizes;
+ *   3. curves and markers are marked on an occupancy grid, and the legend
+ *      goes where it covers none of them, else outside the plot (which
+ *      reflows the grid once more);
+ *   4. annotations go to the nearest free place around their point, with a
+ *      leader when they had to move away;
+ *   5. whatever still cannot fit (annotations, the info box, panel titles)
+ *      is left out, and the report says so with the smallest size that fits.
  *
  * Lines that must be crisp (grid, frame, ticks) are snapped to the pixel
  * grid; data curves are not: they go exactly where the numbers put them.
@@ -17,50 +30,132 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "figure/occupancy.h"
 #include "figure/ticks.h"
 #include "text/font.h"
 
-/* Sizes in points. */
-#define PT_TITLE 16.0
-#define PT_LABEL 13.0
-#define PT_TICK 11.5
-#define PT_LEGEND 11.5
-#define PT_ANNOT 11.0
-#define PT_NOTE 12.0
-#define PT_PAD 12.0       /* outer margin */
-#define PT_TICK_LEN 4.0
-#define PT_TICK_PAD 3.5
-#define PT_LABEL_PAD 6.0
-#define PT_PANEL_GAP 18.0
+/* Text sizes and spacing in ems of the base font. */
+#define EM_TITLE 1.3
+#define EM_LABEL 1.1
+#define EM_PANEL_TITLE 1.1
+#define EM_ANNOT 0.95
+#define EM_NOTE 1.0
+#define EM_MIN_TEXT 0.75   /* titles and notes shrink no further */
+#define EM_PAD 0.6         /* outer margin */
+#define EM_TICK_LEN 0.35
+#define EM_TICK_PAD 0.3
+#define EM_LABEL_PAD 0.45
+#define EM_GAP_X 1.0       /* between grid columns, beyond their gutters */
+#define EM_GAP_Y 0.7
+#define EM_TITLE_GAP 0.45
+#define EM_INSET 0.4       /* legend and annotations keep this far inside the frame */
+#define EM_MIN_W 3.0       /* the smallest useful data rectangle */
+#define EM_MIN_H 2.0
+
+/* plot_style sizes are points at this base size, and scale with the font:
+ * at 11.5 pt a figure looks as apogee 0.1 drew it. */
+#define STYLE_BASE_PT 11.5
 #define PT_GRID 0.7
 #define PT_FRAME 0.9
-
+#define PT_LEADER 0.6
 #define PT_BALL 5.5    /* radius of an animation's moving ball */
 #define FAINT 0.22f    /* opacity of a path still to be travelled */
+#define MAX_LINES 3
 
 static const struct rgba ink = {0.13f, 0.13f, 0.13f, 1.0f};
 static const struct rgba grid_ink = {0.0f, 0.0f, 0.0f, 0.11f};
+static const struct rgba leader_ink = {0.35f, 0.35f, 0.35f, 1.0f};
 static const struct rgba white = {1, 1, 1, 1};
 
-struct box {
-    double x0, y0, x1, y1;
+const char *fig_text_role_name(enum fig_text_role r)
+{
+    static const char *const names[] = {"title", "panel_title", "tick", "axis_label",
+                                        "legend", "annotation", "note", "info"};
+    return names[r];
+}
+
+/* A text wrapped onto lines at one size. */
+struct lines {
+    char *line[MAX_LINES];
+    int n;
+    double size; /* px */
+    int w, h;    /* widest line, total height, px */
+};
+
+enum legend_where { LEG_NONE, LEG_INSIDE, LEG_RIGHT, LEG_BELOW, LEG_CELL };
+
+struct legend_box {
+    int n, ncol;
+    double size, row, sample, gap, padx, pady, colgap;
+    double colw[16];
+    double w, h;
+    enum legend_where where;
+    struct dl_rect box;
+};
+
+/* Everything layout works out about one panel. */
+struct pstate {
+    double b[4];           /* data bounds, y with headroom */
+    int fixed_x, fixed_y;  /* user limits */
+    double lim[4];
+    struct ticks tx, ty;
+    int every_x, every_y;  /* label every n-th tick */
+    double x0, x1, y0, y1; /* axis ranges */
+    const char *xsrc, *ysrc; /* axis labels as the plot (or user) gives them */
+    char xlabel[600], ylabel[600];
+    double xl_size, yl_size; /* their font, px: smaller when the cell is narrow */
+    int show_xlabel, show_ylabel;
+    struct lines title;
+    int row, col;
+    double gl, gr, gt, gb;  /* gutters the panel needs, px */
+    double gr_base, gb_base; /* the same without an outside legend */
+    struct legend_box leg;
+    struct occupancy occ;
+    int has_occ;
 };
 
 struct ctx {
     const struct plot *p;
     const struct fig_opts *o;
-    struct dlist *dl;
+    struct dlist *dl;        /* NULL while planning */
     struct fig_report *rep;
-    double px; /* pixels per point */
-    double fs_title, fs_label, fs_tick, fs_legend, fs_annot, fs_note;
-    int cap_tick, asc_tick, desc_tick;
-    struct ticks *tx, *ty;
-    AP_VEC(struct box) taken; /* text and legend boxes already placed */
+    double W, H;
+    double px;               /* pixels per point */
+    double em, sp;           /* base font, px; px per plot_style point */
+    double fs_title, fs_label, fs_ptitle, fs_tick, fs_legend, fs_annot, fs_note;
+    int cap_tick;
+    int np;
+    struct pstate *ps;
+    struct fig_panel *fp;    /* the rectangles, as reported */
+    int cols, rows, info_cell;
+    /* How much was given up to make room: 0 nothing; 1 the info box's cell;
+     * 2 also the panel titles; 3 also the title's line of inputs; 4 the
+     * whole title; 5 the axis labels; 6 the legend. */
+    int level;
+    int use_info;
+    struct lines title, subtitle, note;
+    double header_h;
+    double footer_h;         /* legends below the grid */
+    double *colL, *colR, *rowT, *rowB, dw, dh;
+    struct lines info_head;
+    double fs_info;
+    int info_ok;
+    char **legend_text;      /* per legend entry, as drawn */
+    size_t *stride;          /* per series: markers every stride-th point, 0 none */
+    AP_VEC(struct dl_rect) taken;
+    AP_VEC(struct dl_rect) ann_box;   /* per annotated point, if placed */
+    AP_VEC(int) ann_ok;
+    AP_VEC(char *) dropped;  /* what was left out */
 };
 
-static double pt(const struct ctx *c, double v)
+static double clampd(double v, double lo, double hi)
 {
-    return v * c->px;
+    return v < lo ? lo : v > hi ? hi : v;
+}
+
+static int clampi(int v, int lo, int hi)
+{
+    return v < lo ? lo : v > hi ? hi : v;
 }
 
 struct dl_point fig_map(const struct fig_panel *pn, double x, double y)
@@ -69,6 +164,156 @@ struct dl_point fig_map(const struct fig_panel *pn, double x, double y)
     q.x = pn->left + (x - pn->x0) / (pn->x1 - pn->x0) * (pn->right - pn->left);
     q.y = pn->bottom - (y - pn->y0) / (pn->y1 - pn->y0) * (pn->bottom - pn->top);
     return q;
+}
+
+static void drop(struct ctx *c, const char *what)
+{
+    for (size_t i = 0; i < c->dropped.n; i++)
+        if (strcmp(c->dropped.v[i], what) == 0)
+            return;
+    ap_vec_push(&c->dropped, ap_strdup(what));
+}
+
+/* ---- text ---- */
+
+/* Ink box of s at size with its baseline starting at (x, y). */
+static struct dl_rect ink_box(struct ctx *c, double size, const char *s, int x, int y,
+                              int vertical, int *width)
+{
+    struct text_run r;
+    text_shape(c->o->font, size, s, &r);
+    text_run_free(&r);
+    if (width)
+        *width = r.width;
+    if (r.ink_right <= r.ink_left) /* no ink: a zero box at the pen */
+        return (struct dl_rect){x, y, x, y};
+    if (!vertical)
+        return (struct dl_rect){x + r.ink_left, y + r.ink_top, x + r.ink_right,
+                                y + r.ink_bottom};
+    /* Reading upwards: run (u, v) goes to image (x + v, y - u). */
+    return (struct dl_rect){x + r.ink_top, y - r.ink_right, x + r.ink_bottom, y - r.ink_left};
+}
+
+static void record_text(struct ctx *c, const char *s, enum fig_text_role role,
+                        struct dl_rect b)
+{
+    if (!c->dl || b.x1 <= b.x0)
+        return;
+    struct fig_text t = {ap_strdup(s), role,
+                         {(int)floor(b.x0), (int)floor(b.y0), (int)ceil(b.x1),
+                          (int)ceil(b.y1)}};
+    ap_vec_push(&c->rep->texts, t);
+}
+
+/* Draw s with its anchor at (x, y): halign 0 left, 0.5 centre, 1 right; y
+ * is the baseline, or the middle of the capitals when vcentre. Returns the
+ * ink box. */
+static struct dl_rect put_text(struct ctx *c, double size, const char *s, double x, double y,
+                               double halign, int vcentre, struct rgba color,
+                               enum fig_text_role role)
+{
+    int w = text_width(c->o->font, size, s);
+    int cap = text_cap_height(c->o->font, size);
+    int bx = (int)lround(x - halign * w);
+    int by = (int)lround(vcentre ? y + cap / 2.0 : y);
+    struct dl_rect b = ink_box(c, size, s, bx, by, 0, NULL);
+    if (c->dl) {
+        dl_text(c->dl, c->o->font, size, s, bx, by, 0, color);
+        record_text(c, s, role, b);
+    }
+    return b;
+}
+
+static int line_height(struct ctx *c, double size)
+{
+    int a, d;
+    text_metrics(c->o->font, size, &a, &d);
+    return a + d;
+}
+
+static void lines_free(struct lines *l)
+{
+    for (int i = 0; i < l->n; i++)
+        free(l->line[i]);
+    memset(l, 0, sizeof *l);
+}
+
+/* Greedy word wrap of s into at most max lines of width <= wmax at size;
+ * a break after the title's em dash drops the dash. Returns 1 if it fits. */
+static int wrap(struct ctx *c, const char *s, double size, double wmax, int max,
+                struct lines *out)
+{
+    lines_free(out);
+    out->size = size;
+    if (max >= 1 && text_width(c->o->font, size, s) <= wmax) {
+        out->line[out->n++] = ap_strdup(s);
+        out->w = text_width(c->o->font, size, s);
+        out->h = line_height(c, size);
+        return 1;
+    }
+    const char *dash = strstr(s, "  \xE2\x80\x94  ");
+    char *buf = ap_strdup(s);
+    char *words[256];
+    int nw = 0;
+    for (char *t = strtok(buf, " "); t && nw < 256; t = strtok(NULL, " "))
+        words[nw++] = t;
+    int fits = 1, i = 0;
+    if (dash && text_width(c->o->font, size, s) > wmax) {
+        /* "Task N: title" on a line of its own, the inputs after it. */
+        out->line[out->n++] = ap_strdup("");
+        size_t head = (size_t)(dash - s);
+        free(out->line[0]);
+        out->line[0] = ap_malloc(head + 1);
+        memcpy(out->line[0], s, head);
+        out->line[0][head] = 0;
+        if (text_width(c->o->font, size, out->line[0]) > wmax)
+            fits = 0;
+        while (i < nw && strcmp(words[i], "\xE2\x80\x94") != 0)
+            i++;
+        i++;
+    }
+    char cur[2048];
+    while (i < nw) {
+        cur[0] = 0;
+        int k = 0;
+        while (i < nw) {
+            char next[2048];
+            snprintf(next, sizeof next, "%s%s%s", cur, *cur ? " " : "", words[i]);
+            if (k > 0 && text_width(c->o->font, size, next) > wmax)
+                break;
+            snprintf(cur, sizeof cur, "%s", next);
+            i++;
+            k++;
+        }
+        if (text_width(c->o->font, size, cur) > wmax)
+            fits = 0;
+        if (out->n == max) {
+            fits = 0;
+            break;
+        }
+        out->line[out->n++] = ap_strdup(cur);
+    }
+    free(buf);
+    out->w = 0;
+    for (int k = 0; k < out->n; k++) {
+        int w = text_width(c->o->font, size, out->line[k]);
+        out->w = w > out->w ? w : out->w;
+    }
+    out->h = out->n * line_height(c, size);
+    return fits && out->n > 0;
+}
+
+/* Wrap s to wmax in at most max lines, shrinking from size to min_size
+ * when it does not fit. Returns 1 if it fits; otherwise out holds nothing. */
+static int fit_text(struct ctx *c, const char *s, double size, double min_size, double wmax,
+                    int max, struct lines *out)
+{
+    for (double sz = size; sz >= min_size - 1e-9; sz *= 0.93)
+        for (int n = 1; n <= max; n++)
+            if (wrap(c, s, sz, wmax, n, out))
+                return 1;
+    lines_free(out);
+    return 0;
 }
 
 /* ---- data ranges and ticks ---- */
@@ -92,6 +337,8 @@ static void data_bounds(const struct plot *p, int panel, double b[4])
         if (s->panel != panel)
             continue;
         for (size_t k = 0; k < s->n; k++) {
+            if (!isfinite(s->x[k]) || !isfinite(s->y[k]))
+                continue;
             grow(s->x[k], &b[0], &b[1]);
             grow(s->y[k], &b[2], &b[3]);
         }
@@ -115,49 +362,965 @@ static void data_bounds(const struct plot *p, int panel, double b[4])
         grow(pn->include_x[i], &b[0], &b[1]);
     for (int i = 0; i < pn->n_include_y; i++)
         grow(pn->include_y[i], &b[2], &b[3]);
-    for (int a = 0; a < 4; a += 2) {
+    for (int a = 0; a < 4; a += 2)
         if (b[a] > b[a + 1]) { /* no data at all */
             b[a] = 0;
             b[a + 1] = 1;
         }
-        /* Headroom of 3% on each side, except at 0: ground and launch line
-         * are physical limits, and an axis starting there reads best. */
-        double r = b[a + 1] - b[a];
-        if (r > 0) {
-            if (b[a] != 0)
-                b[a] -= 0.03 * r;
-            if (b[a + 1] != 0)
-                b[a + 1] += 0.03 * r;
+    /* Headroom of 3% above and below the data, except at 0: the ground and
+     * the launch line are physical limits, and an axis reads best from
+     * there. The x axis ends at the first nice tick at or beyond the data. */
+    double r = b[3] - b[2];
+    if (r > 0) {
+        if (b[2] != 0)
+            b[2] -= 0.03 * r;
+        if (b[3] != 0)
+            b[3] += 0.03 * r;
+    }
+}
+
+/* The widest tick label of t, px, and the labels' cap height. */
+static int max_label_width(struct ctx *c, const struct ticks *t, int every)
+{
+    int w = 0;
+    char buf[96];
+    for (int i = 0; i < t->n; i += every) {
+        ticks_label(t, i, buf, sizeof buf);
+        int tw = text_width(c->o->font, c->fs_tick, buf);
+        w = tw > w ? tw : w;
+    }
+    return w;
+}
+
+static void axis_ticks(struct ctx *c, int fixed, int exact, const double *lim, double lo,
+                       double hi, int m, struct ticks *t)
+{
+    if (fixed)
+        ticks_within(lim[0], lim[1], m, t);
+    else if (!exact || ticks_exact(lo, hi, m, t))
+        ticks_extended(lo, hi, m, t);
+}
+
+/* Ticks for a data rectangle of len px: the most that fit the measured
+ * labels (x: widths side by side, y: cap heights), from a density of one
+ * tick per 4 ems (x) or 2.8 ems (y), a little sparser than matplotlib's. */
+static void fit_ticks(struct ctx *c, struct pstate *s, int axis, double len)
+{
+    int fixed = axis ? s->fixed_y : s->fixed_x;
+    int exact = !axis && c->p->panels.v[s - c->ps].exact_x && !fixed;
+    const double *lim = axis ? s->lim + 2 : s->lim;
+    double lo = axis ? s->b[2] : s->b[0], hi = axis ? s->b[3] : s->b[1];
+    struct ticks *t = axis ? &s->ty : &s->tx;
+    int *every = axis ? &s->every_y : &s->every_x;
+    int m = clampi((int)floor(len / (c->em * (axis ? 2.8 : 4.0))) + 1, 2, axis ? 9 : 11);
+    double need = 0;
+    for (; m >= 2; m--) {
+        axis_ticks(c, fixed, exact, lim, lo, hi, m, t);
+        double span = fixed ? lim[1] - lim[0] : t->hi - t->lo;
+        double spacing = t->n > 1 ? len * t->step / span : len;
+        need = axis ? c->cap_tick + 0.5 * c->em : max_label_width(c, t, 1) + 0.7 * c->em;
+        if (spacing >= need || m == 2) {
+            *every = spacing >= need ? 1 : (int)ceil(need / fmax(spacing, 1e-9));
+            break;
+        }
+    }
+    if (!fixed && !exact && (t->n < 3 || *every > 1)) {
+        /* Wilkinson's search jumped from too many ticks to two: take the
+         * finest plain step (1, 2, 2.5 or 5 x 10^z) whose labels fit. */
+        static const double q[] = {1, 2, 2.5, 5};
+        double span = hi - lo, z = floor(log10(span > 0 ? span : 1)) - 2;
+        for (int k = 0; k < 16; k++) {
+            struct ticks cand;
+            ticks_step(lo, hi, q[k % 4] * pow(10, z + k / 4), &cand);
+            if (cand.n < 3)
+                break;
+            double spacing = len * cand.step / (cand.hi - cand.lo);
+            double nd = axis ? c->cap_tick + 0.5 * c->em
+                             : max_label_width(c, &cand, 1) + 0.7 * c->em;
+            if (spacing >= nd && cand.n <= 12) {
+                *t = cand;
+                *every = 1;
+                break;
+            }
+        }
+    }
+    if (*every > t->n)
+        *every = t->n;
+    double a0 = fixed ? lim[0] : t->lo, a1 = fixed ? lim[1] : t->hi;
+    if (axis) {
+        s->y0 = a0;
+        s->y1 = a1;
+    } else {
+        s->x0 = a0;
+        s->x1 = a1;
+    }
+}
+
+static int tick_labelled(const struct ticks *t, int every, int i)
+{
+    (void)t;
+    return i % every == 0;
+}
+
+/* ---- the grid of panels ---- */
+
+static int panel_line_height(struct ctx *c)
+{
+    return line_height(c, c->fs_label);
+}
+
+/* The gutters panel i needs around its data rectangle. */
+static void panel_gutters(struct ctx *c, int i)
+{
+    struct pstate *s = &c->ps[i];
+    double ticks = c->em * (EM_TICK_LEN + EM_TICK_PAD);
+    char buf[96];
+    s->gl = ticks + max_label_width(c, &s->ty, s->every_y);
+    if (s->show_ylabel)
+        s->gl += c->em * EM_LABEL_PAD + panel_line_height(c);
+    /* The first and last x labels hang half out of the rectangle. */
+    ticks_label(&s->tx, 0, buf, sizeof buf);
+    double half0 = text_width(c->o->font, c->fs_tick, buf) / 2.0;
+    ticks_label(&s->tx, s->tx.n - 1, buf, sizeof buf);
+    double half1 = text_width(c->o->font, c->fs_tick, buf) / 2.0;
+    int last_labelled = tick_labelled(&s->tx, s->every_x, s->tx.n - 1);
+    s->gl = fmax(s->gl, half0 + 1);
+    s->gb = ticks + c->cap_tick + 0.25 * c->em;
+    if (s->show_xlabel)
+        s->gb += c->em * EM_LABEL_PAD + panel_line_height(c);
+    s->gr = fmax(last_labelled ? half1 : 0, c->cap_tick * 0.5) + 1;
+    s->gt = c->cap_tick * 0.5 + 2;
+    if (s->title.n)
+        s->gt = fmax(s->gt, s->title.h + c->em * 0.35);
+    s->gr_base = s->gr;
+    s->gb_base = s->gb;
+    if (s->leg.where == LEG_RIGHT)
+        s->gr += c->em * 0.6 + s->leg.w;
+}
+
+/* The title, and the default title's inputs ("Task N: name  —  u = ...")
+ * as a line of their own at the base size. */
+static void header_fit(struct ctx *c)
+{
+    double wmax = c->W - 2 * c->em * EM_PAD;
+    c->header_h = 0;
+    lines_free(&c->title);
+    lines_free(&c->subtitle);
+    lines_free(&c->note);
+    const char *t = c->p->title;
+    const char *dash = t ? strstr(t, "  \xE2\x80\x94  ") : NULL;
+    if (t && c->level < 4) {
+        char *head = ap_strdup(t);
+        if (dash && text_width(c->o->font, c->fs_title, t) > wmax)
+            head[dash - t] = 0;
+        else
+            dash = NULL;
+        if (!fit_text(c, head, c->fs_title, c->em * EM_MIN_TEXT, wmax, 2, &c->title))
+            drop(c, "the title");
+        else
+            c->header_h += c->title.h;
+        free(head);
+        if (dash && c->level < 3) {
+            const char *rest = dash + strlen("  \xE2\x80\x94  ");
+            if (fit_text(c, rest, c->em, c->em * EM_MIN_TEXT, wmax, 2, &c->subtitle))
+                c->header_h += c->subtitle.h + c->em * 0.1;
+            else
+                drop(c, "the title's inputs");
+        } else if (dash) {
+            drop(c, "the title's inputs");
+        }
+        if (c->title.n)
+            c->header_h += c->em * EM_TITLE_GAP;
+    } else if (t) {
+        drop(c, "the title");
+    }
+    if (c->p->note) {
+        if (!fit_text(c, c->p->note, c->fs_note, c->em * EM_MIN_TEXT, wmax, MAX_LINES,
+                      &c->note))
+            drop(c, "the note");
+        else
+            c->header_h += c->note.h + c->em * EM_TITLE_GAP;
+    }
+}
+
+/* Which panels show their axis labels: a label is shared with the panel
+ * below (x) or to the left (y) when both have the same label and range. */
+static void share_labels(struct ctx *c)
+{
+    for (int i = 0; i < c->np; i++) {
+        struct pstate *s = &c->ps[i];
+        s->show_xlabel = s->xsrc != NULL && c->level < 5;
+        s->show_ylabel = s->ysrc != NULL && c->level < 5;
+        if ((s->xsrc || s->ysrc) && c->level >= 5)
+            drop(c, "axis labels");
+        for (int j = 0; j < c->np; j++) {
+            const struct pstate *o = &c->ps[j];
+            if (s->xsrc && o->xsrc && o->col == s->col && o->row == s->row + 1 &&
+                strcmp(o->xsrc, s->xsrc) == 0 && o->b[0] == s->b[0] && o->b[1] == s->b[1] &&
+                !s->fixed_x && !o->fixed_x)
+                s->show_xlabel = 0;
+            if (s->ysrc && o->ysrc && o->row == s->row && o->col == s->col - 1 &&
+                strcmp(o->ysrc, s->ysrc) == 0 && o->b[2] == s->b[2] && o->b[3] == s->b[3] &&
+                !s->fixed_y && !o->fixed_y)
+                s->show_ylabel = 0;
         }
     }
 }
 
-static int clampi(int v, int lo, int hi)
+static struct dl_rect cell_rect(const struct ctx *c, int row, int col);
+
+/* The size at which an axis label fits `room` px (down to 0.7 em); a label
+ * that still does not fit loses its end to an ellipsis. */
+static double fit_label(struct ctx *c, char *label, double room)
 {
-    return v < lo ? lo : v > hi ? hi : v;
+    double size = c->fs_label;
+    while (size > 0.7 * c->em && text_width(c->o->font, size, label) > room)
+        size *= 0.95;
+    size_t len = strlen(label);
+    while (len > 0 && text_width(c->o->font, size, label) > room) {
+        do
+            len--;
+        while (len > 0 && ((unsigned char)label[len] & 0xC0) == 0x80);
+        snprintf(label + len, 600 - len, "\xE2\x80\xA6");
+        if (len == 0)
+            break;
+        label[len + 3] = 0;
+    }
+    return size;
 }
 
-/* ---- text ---- */
-
-/* Draw s with its anchor at (x, y): halign 0 left, 0.5 centre, 1 right;
- * y is the baseline, or the middle of the capitals when vcentre. */
-static struct box put_text(struct ctx *c, double size, const char *s, double x, double y,
-                           double halign, int vcentre, struct rgba color)
+/* Lay the panels out in `cols` columns: gutters, rectangles and ticks, three
+ * passes (ticks depend on the rectangles, gutters on the tick labels).
+ * Returns a score (higher is better), or -1 when a rectangle is too small. */
+static double arrange(struct ctx *c, int cols)
 {
-    struct box b;
-    int w = text_width(c->o->font, size, s);
-    int asc, desc;
-    text_metrics(c->o->font, size, &asc, &desc);
-    int cap = text_cap_height(c->o->font, size);
-    int bx = (int)lround(x - halign * w);
-    int by = (int)lround(vcentre ? y + cap / 2.0 : y);
-    dl_text(c->dl, c->o->font, size, s, bx, by, 0, color);
-    b.x0 = bx;
-    b.x1 = bx + w;
-    b.y0 = by - cap;
-    b.y1 = by + desc;
-    return b;
+    int ncell = c->np + c->use_info;
+    c->cols = clampi(cols, 1, ncell);
+    c->rows = (ncell + c->cols - 1) / c->cols;
+    c->info_cell = c->use_info ? c->np : -1;
+    for (int i = 0; i < c->np; i++) {
+        c->ps[i].row = i / c->cols;
+        c->ps[i].col = i % c->cols;
+    }
+    share_labels(c);
+    double pad = c->em * EM_PAD, gx = c->em * EM_GAP_X, gy = c->em * EM_GAP_Y;
+    for (int pass = 0; pass < 3; pass++) {
+        for (int k = 0; k < c->cols; k++)
+            c->colL[k] = c->colR[k] = 0;
+        for (int r = 0; r < c->rows; r++)
+            c->rowT[r] = c->rowB[r] = 0;
+        double cellw = (c->W - 2 * pad - (c->cols - 1) * gx) / c->cols;
+        for (int i = 0; i < c->np; i++) {
+            struct pstate *s = &c->ps[i];
+            const struct plot_panel *pn = &c->p->panels.v[i];
+            /* Titles wrap to the cell: estimated at first, then measured. */
+            double tw = cellw;
+            if (pass > 0) {
+                struct dl_rect cr = cell_rect(c, s->row, s->col);
+                tw = cr.x1 - cr.x0;
+            }
+            lines_free(&s->title);
+            if (pn->title && c->level >= 2)
+                drop(c, "panel titles");
+            else if (pn->title &&
+                     !fit_text(c, pn->title, c->fs_ptitle, c->em * 0.8, tw, 2, &s->title))
+                drop(c, "panel titles");
+            panel_gutters(c, i);
+            c->colL[s->col] = fmax(c->colL[s->col], s->gl);
+            c->colR[s->col] = fmax(c->colR[s->col], s->gr);
+            c->rowT[s->row] = fmax(c->rowT[s->row], s->gt);
+            c->rowB[s->row] = fmax(c->rowB[s->row], s->gb);
+        }
+        double sw = 0, sh = 0;
+        for (int k = 0; k < c->cols; k++)
+            sw += c->colL[k] + c->colR[k];
+        for (int r = 0; r < c->rows; r++)
+            sh += c->rowT[r] + c->rowB[r];
+        c->dw = (c->W - 2 * pad - sw - (c->cols - 1) * gx) / c->cols;
+        c->footer_h = 0;
+        for (int i = 0; i < c->np; i++)
+            if (c->ps[i].leg.where == LEG_BELOW)
+                c->footer_h += c->ps[i].leg.h + c->em * 0.5;
+        c->dh = (c->H - 2 * pad - c->header_h - c->footer_h - sh - (c->rows - 1) * gy) /
+                c->rows;
+        double dw = fmax(c->dw, 8), dh = fmax(c->dh, 8);
+        for (int i = 0; i < c->np; i++) {
+            struct pstate *s = &c->ps[i];
+            struct fig_panel *f = &c->fp[i];
+            double x = pad, y = pad + c->header_h;
+            for (int k = 0; k < s->col; k++)
+                x += c->colL[k] + dw + c->colR[k] + gx;
+            for (int r = 0; r < s->row; r++)
+                y += c->rowT[r] + dh + c->rowB[r] + gy;
+            f->left = (int)lround(x + c->colL[s->col]);
+            f->right = (int)lround(x + c->colL[s->col] + dw);
+            f->top = (int)lround(y + c->rowT[s->row]);
+            f->bottom = (int)lround(y + c->rowT[s->row] + dh);
+            fit_ticks(c, s, 0, f->right - f->left);
+            fit_ticks(c, s, 1, f->bottom - f->top);
+        }
+    }
+    for (int i = 0; i < c->np; i++) {
+        struct pstate *s = &c->ps[i];
+        struct fig_panel *f = &c->fp[i];
+        f->x0 = s->x0;
+        f->x1 = s->x1;
+        f->y0 = s->y0;
+        f->y1 = s->y1;
+        ticks_axis_label(&s->tx, s->xsrc ? s->xsrc : "", s->xlabel, sizeof s->xlabel);
+        ticks_axis_label(&s->ty, s->ysrc ? s->ysrc : "", s->ylabel, sizeof s->ylabel);
+        struct dl_rect cell = cell_rect(c, s->row, s->col);
+        s->xl_size = fit_label(c, s->xlabel, cell.x1 - cell.x0);
+        s->yl_size = fit_label(c, s->ylabel, cell.y1 - cell.y0);
+    }
+    if (c->dw < c->em * EM_MIN_W || c->dh < c->em * EM_MIN_H)
+        return fmin(c->dw / (c->em * EM_MIN_W), c->dh / (c->em * EM_MIN_H)) - 1e9;
+    /* The largest 3:2 rectangle each data rectangle holds; the grid is as
+     * good as its worst panel. */
+    return fmin(c->dw, 1.5 * c->dh) * fmin(c->dw / 1.5, c->dh);
 }
+
+/* The rectangle of grid cell (row, col) including its gutters. */
+static struct dl_rect cell_rect(const struct ctx *c, int row, int col)
+{
+    double pad = c->em * EM_PAD, gx = c->em * EM_GAP_X, gy = c->em * EM_GAP_Y;
+    double dw = fmax(c->dw, 8), dh = fmax(c->dh, 8);
+    double x = pad, y = pad + c->header_h;
+    for (int k = 0; k < col; k++)
+        x += c->colL[k] + dw + c->colR[k] + gx;
+    for (int r = 0; r < row; r++)
+        y += c->rowT[r] + dh + c->rowB[r] + gy;
+    return (struct dl_rect){x, y, x + c->colL[col] + dw + c->colR[col],
+                            y + c->rowT[row] + dh + c->rowB[row]};
+}
+
+/* ---- per-step markers, legend sizes ---- */
+
+static double marker_px(const struct ctx *c, const struct plot_style *st)
+{
+    return st->marker_pt * c->sp;
+}
+
+/* The stride that keeps consecutive markers of series i two marker sizes
+ * apart on screen (markers = auto), 1 for all (on), 0 for none. */
+static size_t marker_stride(struct ctx *c, size_t i)
+{
+    const struct plot_series *s = &c->p->series.v[i];
+    if (!s->style.marker || s->n == 0)
+        return 0;
+    if (!s->steps || c->o->markers == FIG_MARKERS_ON)
+        return 1;
+    if (c->o->markers == FIG_MARKERS_OFF)
+        return 0;
+    const struct fig_panel *f = &c->fp[s->panel];
+    double need = 4 * marker_px(c, &s->style); /* two diameters */
+    struct dl_point *q = ap_malloc(s->n * sizeof *q);
+    for (size_t k = 0; k < s->n; k++)
+        q[k] = fig_map(f, s->x[k], s->y[k]);
+    size_t stride = 1;
+    for (;;) {
+        int ok = 1;
+        for (size_t k = 0; k + stride < s->n && ok; k += stride)
+            ok = hypot(q[k + stride].x - q[k].x, q[k + stride].y - q[k].y) >= need;
+        if (ok || stride >= s->n)
+            break;
+        stride = stride < 8 ? stride + 1 : stride + stride / 8;
+    }
+    free(q);
+    /* Fewer than three markers say nothing about the steps. */
+    return (s->n - 1) / stride + 1 >= 3 ? stride : 0;
+}
+
+static const char *ordinal(size_t n)
+{
+    if (n % 100 >= 11 && n % 100 <= 13)
+        return "th";
+    return n % 10 == 1 ? "st" : n % 10 == 2 ? "nd" : n % 10 == 3 ? "rd" : "th";
+}
+
+/* Legend texts as drawn: a per-step series says how its markers were thinned. */
+static void legend_texts(struct ctx *c)
+{
+    for (size_t e = 0; e < c->p->legend.n; e++) {
+        const struct plot_legend *l = &c->p->legend.v[e];
+        free(c->legend_text[e]);
+        char buf[640];
+        snprintf(buf, sizeof buf, "%s", l->text);
+        if (l->series >= 0 && c->p->series.v[l->series].steps &&
+            c->p->series.v[l->series].style.marker && c->o->markers == FIG_MARKERS_AUTO) {
+            size_t st = c->stride[l->series];
+            size_t len = strlen(buf);
+            if (st == 0)
+                snprintf(buf + len, sizeof buf - len, " (too dense to mark)");
+            else if (st > 1)
+                snprintf(buf + len, sizeof buf - len, " (every %zu%s marked)", st, ordinal(st));
+        }
+        c->legend_text[e] = ap_strdup(buf);
+    }
+}
+
+/* Size panel i's legend box for ncol columns at the legend font size. */
+static void legend_measure(struct ctx *c, int i, int ncol, double size)
+{
+    struct legend_box *L = &c->ps[i].leg;
+    L->n = 0;
+    L->size = size;
+    double k = size / c->em;
+    L->row = line_height(c, size) * 1.25;
+    L->sample = c->em * 2.2 * k;
+    L->gap = c->em * 0.55 * k;
+    L->padx = c->em * 0.55 * k;
+    L->pady = c->em * 0.4 * k;
+    L->colgap = c->em * 1.0 * k;
+    for (size_t e = 0; e < c->p->legend.n; e++)
+        L->n += c->p->legend.v[e].panel == i;
+    L->ncol = clampi(ncol, 1, L->n > 16 ? 16 : (L->n ? L->n : 1));
+    int rows = (L->n + L->ncol - 1) / L->ncol;
+    for (int k2 = 0; k2 < 16; k2++)
+        L->colw[k2] = 0;
+    int idx = 0;
+    for (size_t e = 0; e < c->p->legend.n; e++) {
+        if (c->p->legend.v[e].panel != i)
+            continue;
+        int col = idx / (rows ? rows : 1);
+        int w = text_width(c->o->font, size, c->legend_text[e]);
+        L->colw[col] = fmax(L->colw[col], w);
+        idx++;
+    }
+    L->w = 2 * L->padx + (L->ncol - 1) * L->colgap;
+    for (int k2 = 0; k2 < L->ncol; k2++)
+        L->w += L->sample + L->gap + L->colw[k2];
+    L->h = 2 * L->pady + rows * L->row;
+    L->w = ceil(L->w);
+    L->h = ceil(L->h);
+}
+
+/* ---- occupancy and placement ---- */
+
+static void build_occupancy(struct ctx *c, int i)
+{
+    struct pstate *s = &c->ps[i];
+    const struct fig_panel *f = &c->fp[i];
+    struct dl_rect r = {f->left, f->top, f->right, f->bottom};
+    occ_init(&s->occ, r, fmax(1.0, c->em / 10));
+    s->has_occ = 1;
+    const struct plot *p = c->p;
+    struct dl_point *q = NULL;
+    size_t cap = 0;
+    for (size_t k = 0; k < p->series.n; k++) {
+        const struct plot_series *se = &p->series.v[k];
+        if (se->panel != i || !se->n)
+            continue;
+        if (se->n > cap) {
+            cap = se->n;
+            q = ap_realloc(q, cap * sizeof *q);
+        }
+        size_t m = 0;
+        for (size_t j = 0; j < se->n; j++)
+            if (isfinite(se->x[j]) && isfinite(se->y[j]))
+                q[m++] = fig_map(f, se->x[j], se->y[j]);
+        if (se->style.width_pt > 0)
+            occ_stroke(&s->occ, q, m, se->style.width_pt * c->sp / 2 + 1.5);
+        size_t st = c->stride[k];
+        for (size_t j = 0; st && j < m; j += st)
+            occ_disc(&s->occ, q[j], marker_px(c, &se->style) + 1.5);
+    }
+    free(q);
+    for (size_t k = 0; k < p->points.n; k++)
+        if (p->points.v[k].panel == i) {
+            struct dl_point pt = fig_map(f, p->points.v[k].x, p->points.v[k].y);
+            occ_disc(&s->occ, pt, marker_px(c, &p->points.v[k].style) + 1.5);
+        }
+    occ_finish(&s->occ);
+}
+
+static int rects_overlap(struct dl_rect a, struct dl_rect b)
+{
+    return a.x0 < b.x1 && b.x0 < a.x1 && a.y0 < b.y1 && b.y0 < a.y1;
+}
+
+/* How much a box in panel i would hide: marked cells, plus a large cost for
+ * every box already placed that it overlaps. */
+static double box_cost(struct ctx *c, int i, struct dl_rect b)
+{
+    double cost = occ_count(&c->ps[i].occ, b);
+    for (size_t k = 0; k < c->taken.n; k++)
+        if (rects_overlap(c->taken.v[k], b))
+            cost += 1e6;
+    return cost;
+}
+
+static int rect_inside(struct dl_rect b, const struct fig_panel *f, double inset)
+{
+    return b.x0 >= f->left + inset && b.x1 <= f->right - inset && b.y0 >= f->top + inset &&
+           b.y1 <= f->bottom - inset;
+}
+
+/* The best place inside panel i for a w x h legend: the first free one in
+ * matplotlib's order of preference, then a finer search; *cost gets what
+ * the chosen place hides (0: nothing). */
+static struct dl_rect legend_inside(struct ctx *c, int i, double w, double h, double *cost)
+{
+    const struct fig_panel *f = &c->fp[i];
+    double in = c->em * EM_INSET;
+    double L = f->left + in, R = f->right - in - w, T = f->top + in, B = f->bottom - in - h;
+    double MX = (L + R) / 2, MY = (T + B) / 2;
+    double pref[][2] = {{R, T}, {L, T}, {L, B}, {R, B}, {R, MY}, {L, MY}, {MX, B}, {MX, T},
+                        {MX, MY}};
+    struct dl_rect best = {L, T, L + w, T + h};
+    double bc = DBL_MAX;
+    size_t npref = sizeof pref / sizeof *pref;
+    for (size_t k = 0; k < npref + 81; k++) {
+        double x, y;
+        if (k < npref) {
+            x = pref[k][0];
+            y = pref[k][1];
+        } else {
+            int gi = (int)(k - npref) % 9, gj = (int)(k - npref) / 9;
+            x = L + (R - L) * gi / 8.0;
+            y = T + (B - T) * gj / 8.0;
+        }
+        struct dl_rect b = {round(x), round(y), round(x) + w, round(y) + h};
+        if (R < L || B < T)
+            continue;
+        double cst = box_cost(c, i, b);
+        if (cst < bc) {
+            bc = cst;
+            best = b;
+            if (cst == 0)
+                break;
+        }
+    }
+    *cost = bc;
+    return best;
+}
+
+static struct dl_rect legend_corner(struct ctx *c, int i, double w, double h)
+{
+    const struct fig_panel *f = &c->fp[i];
+    double in = c->em * EM_INSET;
+    enum fig_legend m = c->o->legend;
+    double x = (m == FIG_LEGEND_TOP_LEFT || m == FIG_LEGEND_BOTTOM_LEFT) ? f->left + in
+                                                                         : f->right - in - w;
+    double y = (m == FIG_LEGEND_TOP_LEFT || m == FIG_LEGEND_TOP_RIGHT) ? f->top + in
+                                                                       : f->bottom - in - h;
+    return (struct dl_rect){round(x), round(y), round(x) + w, round(y) + h};
+}
+
+/* Choose where panel i's legend goes outside, and its columns: right of
+ * the plot in a wide figure, below it in a tall one, whichever fits. A
+ * multi-panel figure puts it below the whole grid. */
+static void legend_outside(struct ctx *c, int i)
+{
+    struct legend_box *L = &c->ps[i].leg;
+    double cw = c->W - 2 * c->em * EM_PAD;
+    int right_first = c->np == 1 && c->W >= 1.25 * c->H;
+    for (double size = c->fs_legend; size >= c->em * 0.7; size *= 0.9) {
+        for (int side = 0; side < 2; side++) {
+            int right = side == 0 ? right_first : !right_first;
+            if (right && c->np > 1)
+                continue;
+            if (right) {
+                legend_measure(c, i, 1, size);
+                if (L->w <= 0.45 * (c->W - 2 * c->em) && L->h <= c->H - 2 * c->em - c->header_h) {
+                    L->where = LEG_RIGHT;
+                    return;
+                }
+            } else {
+                for (int ncol = L->n; ncol >= 1; ncol--) {
+                    legend_measure(c, i, ncol, size);
+                    if (L->w <= cw && L->h <= 0.45 * c->H) {
+                        L->where = LEG_BELOW;
+                        return;
+                    }
+                }
+            }
+        }
+    }
+    legend_measure(c, i, 1, c->fs_legend);
+    L->where = LEG_NONE;
+    drop(c, "the legend");
+}
+
+/* Where the legend of an outside kind goes, once the grid is final. */
+static struct dl_rect legend_outside_box(struct ctx *c, int i)
+{
+    const struct pstate *s = &c->ps[i];
+    const struct fig_panel *f = &c->fp[i];
+    const struct legend_box *L = &s->leg;
+    double x, y;
+    if (L->where == LEG_RIGHT) {
+        x = f->right + s->gr_base + c->em * 0.6;
+        y = f->top;
+    } else {
+        /* In the footer, stacked in panel order, under the data when there
+         * is one panel, under the figure's middle when there are more. */
+        double pad = c->em * EM_PAD;
+        y = c->H - pad - c->footer_h + c->em * 0.5;
+        for (int k = 0; k < i; k++)
+            if (c->ps[k].leg.where == LEG_BELOW)
+                y += c->ps[k].leg.h + c->em * 0.5;
+        double mid = c->np == 1 ? (f->left + f->right) / 2.0 : c->W / 2.0;
+        x = clampd(mid - L->w / 2, pad, c->W - pad - L->w);
+    }
+    return (struct dl_rect){round(x), round(y), round(x) + L->w, round(y) + L->h};
+}
+
+static void fit_info(struct ctx *c);
+static double info_height(struct ctx *c);
+
+/* The free cell of the grid (the info box's, or an empty one), for a
+ * legend that has no room inside its panel: below the info box, if it
+ * fits there. */
+static int legend_in_cell(struct ctx *c, int i)
+{
+    struct legend_box *L = &c->ps[i].leg;
+    if (c->rows * c->cols <= c->np)
+        return 0;
+    int row = c->np / c->cols, col = c->np % c->cols;
+    struct dl_rect cell = cell_rect(c, row, col);
+    double top = cell.y0 + (c->info_ok ? info_height(c) + c->em * 0.8 : 0);
+    double x0 = cell.x0 + (c->info_ok ? c->colL[col] * 0.25 : c->colL[col]);
+    for (int ncol = 1; ncol <= 2; ncol++) {
+        legend_measure(c, i, ncol, c->fs_legend);
+        if (x0 + L->w <= cell.x1 && top + L->h <= cell.y1) {
+            L->where = LEG_CELL;
+            L->box = (struct dl_rect){round(x0), round(top), round(x0) + L->w,
+                                      round(top) + L->h};
+            return 1;
+        }
+    }
+    legend_measure(c, i, 1, c->fs_legend);
+    return 0;
+}
+
+/* Decide every legend; returns 1 when a decision changes the grid's gutters
+ * (an outside legend appeared, went or changed size). */
+static int place_legends(struct ctx *c)
+{
+    int changed = 0;
+    for (int i = 0; i < c->np; i++) {
+        struct legend_box *L = &c->ps[i].leg;
+        enum legend_where before = L->where;
+        double bw = L->w, bh = L->h;
+        legend_measure(c, i, 1, c->fs_legend);
+        if (L->n && c->level >= 6 && c->o->legend != FIG_LEGEND_OFF)
+            drop(c, "the legend");
+        if (!L->n || c->o->legend == FIG_LEGEND_OFF || c->level >= 6) {
+            L->where = LEG_NONE;
+        } else if (c->o->legend >= FIG_LEGEND_TOP_LEFT) {
+            L->where = LEG_INSIDE;
+            L->box = legend_corner(c, i, L->w, L->h);
+        } else if (c->o->legend == FIG_LEGEND_OUTSIDE) {
+            if (before == LEG_RIGHT || before == LEG_BELOW) {
+                L->where = before; /* keep the side; re-measure its columns */
+                legend_outside(c, i);
+            } else {
+                legend_outside(c, i);
+            }
+        } else {
+            double cost;
+            struct dl_rect b = legend_inside(c, i, L->w, L->h, &cost);
+            if (cost > 0 && c->o->legend == FIG_LEGEND_AUTO && legend_in_cell(c, i)) {
+                /* placed in the grid's free cell */
+            } else if (cost == 0 || c->o->legend == FIG_LEGEND_INSIDE) {
+                if (before == LEG_RIGHT || before == LEG_BELOW) {
+                    /* Inside became free only because the plot shrank; stay. */
+                    legend_outside(c, i);
+                } else {
+                    L->where = LEG_INSIDE;
+                    L->box = b;
+                }
+            } else {
+                legend_outside(c, i);
+            }
+        }
+        int outside = L->where == LEG_RIGHT || L->where == LEG_BELOW;
+        int was_out = before == LEG_RIGHT || before == LEG_BELOW;
+        if (outside != was_out || (outside && (L->where != before || L->w > bw || L->h > bh)))
+            changed = 1;
+        if (outside && !changed)
+            L->box = legend_outside_box(c, i);
+        if (L->where == LEG_INSIDE || L->where == LEG_CELL)
+            ap_vec_push(&c->taken, L->box);
+    }
+    return changed;
+}
+
+/* The annotation of point k: the nearest free place around it, inside the
+ * frame, covering no curve, marker, legend or other annotation. */
+static int place_annotation(struct ctx *c, const struct plot_point *pp, struct dl_rect *out,
+                            int *far)
+{
+    const struct fig_panel *f = &c->fp[pp->panel];
+    struct dl_point q = fig_map(f, pp->x, pp->y);
+    int w;
+    struct dl_rect ib = ink_box(c, c->fs_annot, pp->annotation, 0, 0, 0, &w);
+    double bw = ib.x1 - ib.x0, bh = ib.y1 - ib.y0;
+    double r = marker_px(c, &pp->style);
+    /* Candidate boxes on a grid of offsets around the point, nearest first:
+     * the box is feasible when it lies inside the frame and covers nothing. */
+    double step = c->em * 0.25;
+    int reach = 48; /* 12 ems each way */
+    double best_d = DBL_MAX;
+    struct dl_rect best = {0, 0, 0, 0};
+    for (int j = -reach; j <= reach; j++)
+        for (int i = -reach; i <= reach; i++) {
+            double cx = q.x + i * step, cy = q.y + j * step;
+            struct dl_rect b = {round(cx - bw / 2), round(cy - bh / 2), 0, 0};
+            b.x1 = b.x0 + bw;
+            b.y1 = b.y0 + bh;
+            double dx = fmax(fmax(b.x0 - q.x, q.x - b.x1), 0);
+            double dy = fmax(fmax(b.y0 - q.y, q.y - b.y1), 0);
+            double d = hypot(dx, dy);
+            /* Above and to the right read first, as a label usually sits. */
+            double score = d + (cy > q.y ? 0.3 * c->em : 0) + (cx < q.x ? 0.15 * c->em : 0);
+            if (d < r + c->em * 0.2 || score >= best_d)
+                continue;
+            if (!rect_inside(b, f, c->em * 0.2) || box_cost(c, pp->panel, b) > 0)
+                continue;
+            best_d = score;
+            best = b;
+        }
+    if (best_d == DBL_MAX)
+        return 0;
+    *out = best;
+    double dx = fmax(fmax(best.x0 - q.x, q.x - best.x1), 0);
+    double dy = fmax(fmax(best.y0 - q.y, q.y - best.y1), 0);
+    *far = hypot(dx, dy) > r + c->em * 0.9;
+    return 1;
+}
+
+static void place_annotations(struct ctx *c)
+{
+    c->ann_box.n = c->ann_ok.n = 0;
+    int dropped = 0;
+    for (size_t k = 0; k < c->p->points.n; k++) {
+        const struct plot_point *pp = &c->p->points.v[k];
+        struct dl_rect b = {0, 0, 0, 0};
+        int far = 0, ok = pp->annotation && place_annotation(c, pp, &b, &far);
+        if (pp->annotation && !ok)
+            dropped = 1;
+        if (ok)
+            ap_vec_push(&c->taken, b);
+        ap_vec_push(&c->ann_box, b);
+        ap_vec_push(&c->ann_ok, ok ? 1 + far : 0);
+    }
+    if (dropped)
+        drop(c, "annotations");
+}
+
+/* Where the info box's lines start: a little into its cell's left gutter. */
+static double info_left(const struct ctx *c)
+{
+    struct dl_rect cell = cell_rect(c, c->info_cell / c->cols, c->info_cell % c->cols);
+    double x0 = cell.x0 + c->colL[c->info_cell % c->cols] * 0.25;
+    return x0 + 1 > cell.x1 ? cell.x0 : x0;
+}
+
+static double info_height_at(struct ctx *c, double size)
+{
+    double head = size * EM_LABEL;
+    return line_height(c, head) * 1.3 + c->p->info.n * line_height(c, size) * 1.2;
+}
+
+static double info_height(struct ctx *c)
+{
+    return c->info_ok ? info_height_at(c, c->fs_info) : 0;
+}
+
+/* The info box's font in its cell: the legend size, smaller if needed. */
+static void fit_info(struct ctx *c)
+{
+    c->info_ok = 0;
+    if (!c->p->info.n)
+        return;
+    if (c->info_cell < 0) {
+        drop(c, "the Results box");
+        return;
+    }
+    struct dl_rect cell = cell_rect(c, c->info_cell / c->cols, c->info_cell % c->cols);
+    double cw = cell.x1 - info_left(c), ch = cell.y1 - cell.y0;
+    for (double size = c->fs_legend; size >= c->em * 0.75; size *= 0.93) {
+        double head = size * EM_LABEL / 1.0;
+        double w = text_width(c->o->font, head, "Results");
+        for (size_t i = 0; i < c->p->info.n; i++)
+            w = fmax(w, text_width(c->o->font, size, c->p->info.v[i]));
+        double h = info_height_at(c, size);
+        if (w <= cw && h <= ch) {
+            c->fs_info = size;
+            c->info_ok = 1;
+            return;
+        }
+    }
+    drop(c, "the Results box");
+}
+
+/* ---- the plan: everything decided, nothing drawn ---- */
+
+static void ctx_init(struct ctx *c, const struct plot *p, const struct fig_opts *o, int W,
+                     int H, struct fig_report *rep)
+{
+    memset(c, 0, sizeof *c);
+    c->p = p;
+    c->o = o;
+    c->rep = rep;
+    c->W = W;
+    c->H = H;
+    c->px = o->dpi / 72.0;
+    c->em = o->font_pt * c->px;
+    c->sp = c->px * o->font_pt / STYLE_BASE_PT;
+    c->fs_tick = c->em;
+    c->fs_legend = c->em;
+    c->fs_title = c->em * EM_TITLE;
+    c->fs_label = c->em * EM_LABEL;
+    c->fs_ptitle = c->em * EM_PANEL_TITLE;
+    c->fs_annot = c->em * EM_ANNOT;
+    c->fs_note = c->em * EM_NOTE;
+    c->cap_tick = text_cap_height(o->font, c->fs_tick);
+    c->np = (int)p->panels.n;
+    c->ps = ap_calloc((size_t)c->np, sizeof *c->ps);
+    c->fp = ap_calloc((size_t)c->np, sizeof *c->fp);
+    int ncell = c->np + 1;
+    c->colL = ap_calloc((size_t)ncell, sizeof *c->colL);
+    c->colR = ap_calloc((size_t)ncell, sizeof *c->colR);
+    c->rowT = ap_calloc((size_t)ncell, sizeof *c->rowT);
+    c->rowB = ap_calloc((size_t)ncell, sizeof *c->rowB);
+    c->legend_text = ap_calloc(p->legend.n + 1, sizeof *c->legend_text);
+    c->stride = ap_calloc(p->series.n + 1, sizeof *c->stride);
+    for (int i = 0; i < c->np; i++) {
+        struct pstate *s = &c->ps[i];
+        const struct plot_panel *pn = &p->panels.v[i];
+        data_bounds(p, i, s->b);
+        s->xsrc = pn->xlabel;
+        s->ysrc = pn->ylabel;
+        if (i == 0) {
+            if (o->xlabel && *o->xlabel)
+                s->xsrc = o->xlabel;
+            if (o->ylabel && *o->ylabel)
+                s->ysrc = o->ylabel;
+            s->fixed_x = o->has_xlim;
+            s->fixed_y = o->has_ylim;
+            s->lim[0] = o->xlim[0];
+            s->lim[1] = o->xlim[1];
+            s->lim[2] = o->ylim[0];
+            s->lim[3] = o->ylim[1];
+        }
+        s->every_x = s->every_y = 1;
+        ticks_extended(s->b[0], s->b[1], 6, &s->tx);
+        ticks_extended(s->b[2], s->b[3], 5, &s->ty);
+    }
+}
+
+static void ctx_free(struct ctx *c)
+{
+    for (int i = 0; i < c->np; i++) {
+        lines_free(&c->ps[i].title);
+        if (c->ps[i].has_occ)
+            occ_free(&c->ps[i].occ);
+    }
+    lines_free(&c->title);
+    lines_free(&c->subtitle);
+    lines_free(&c->note);
+    for (size_t e = 0; e < c->p->legend.n; e++)
+        free(c->legend_text[e]);
+    for (size_t i = 0; i < c->dropped.n; i++)
+        free(c->dropped.v[i]);
+    free(c->legend_text);
+    free(c->stride);
+    free(c->ps);
+    free(c->fp);
+    free(c->colL);
+    free(c->colR);
+    free(c->rowT);
+    free(c->rowB);
+    ap_vec_free(&c->taken);
+    ap_vec_free(&c->ann_box);
+    ap_vec_free(&c->ann_ok);
+    ap_vec_free(&c->dropped);
+}
+
+/* The grid with the best score for the figure's aspect. */
+static int choose_cols(struct ctx *c, double *score)
+{
+    int ncell = c->np + c->use_info;
+    if (ncell <= 1) {
+        *score = arrange(c, 1);
+        return 1;
+    }
+    int best = ncell;
+    double bs = -DBL_MAX;
+    for (int cols = 1; cols <= ncell; cols++) {
+        int rows = (ncell + cols - 1) / cols;
+        if (rows * cols - ncell >= cols || (cols > 1 && (ncell + cols - 2) / (cols - 1) == rows))
+            continue; /* an empty row, or the same rows with fewer columns */
+        double s = arrange(c, cols);
+        if (s > bs) {
+            bs = s;
+            best = cols;
+        }
+    }
+    *score = bs;
+    return best;
+}
+
+static int plots_fit(const struct ctx *c)
+{
+    return c->dw >= c->em * EM_MIN_W && c->dh >= c->em * EM_MIN_H;
+}
+
+/* One attempt at the current level: grid, legends (which may reflow the
+ * grid), then the checks. Returns 1 when the plots have room. */
+static int plan_level(struct ctx *c)
+{
+    for (size_t i = 0; i < c->dropped.n; i++)
+        free(c->dropped.v[i]);
+    c->dropped.n = 0;
+    c->use_info = c->p->info.n && c->level < 1;
+    header_fit(c);
+    double best;
+    int cols = choose_cols(c, &best);
+    for (int i = 0; i < c->np; i++)
+        c->ps[i].leg.where = LEG_NONE;
+    for (int iter = 0; iter < 4; iter++) {
+        for (int i = 0; i < c->np; i++)
+            if (c->ps[i].has_occ) {
+                occ_free(&c->ps[i].occ);
+                c->ps[i].has_occ = 0;
+            }
+        c->taken.n = 0;
+        arrange(c, cols);
+        for (size_t k = 0; k < c->p->series.n; k++)
+            c->stride[k] = marker_stride(c, k);
+        legend_texts(c);
+        for (int i = 0; i < c->np; i++)
+            build_occupancy(c, i);
+        fit_info(c);
+        if (!place_legends(c))
+            break;
+    }
+    return plots_fit(c);
+}
+
+/* Give up the least important elements until the plots have room. */
+static void plan(struct ctx *c)
+{
+    for (c->level = 0; c->level < 6; c->level++)
+        if (plan_level(c))
+            break;
+    if (c->level == 6)
+        plan_level(c); /* the least that can be shown, as large as it goes */
+    if (!plots_fit(c))
+        drop(c, "room for the plots");
+    for (int i = 0; i < c->np; i++) {
+        const struct pstate *s = &c->ps[i];
+        if (s->every_x > 1 || s->every_y > 1)
+            drop(c, "tick labels");
+    }
+    place_annotations(c);
+}
+
+/* ---- drawing ---- */
 
 /* Snap a line centre so a line of width w px covers whole pixels. */
 static double snap(double v, double w)
@@ -171,8 +1334,7 @@ static double snap_width(double w)
     return w < 1 ? 1 : round(w);
 }
 
-/* An axis-aligned box outline, w px wide, drawn inside [x0, x1] x [y0, y1] as
- * four pixel-exact rectangles (the box is on whole pixels, w is whole). */
+/* An axis-aligned box outline, w px wide, drawn inside [x0, x1] x [y0, y1]. */
 static void box_outline(struct ctx *c, double x0, double y0, double x1, double y1, double w,
                         struct rgba col)
 {
@@ -182,127 +1344,12 @@ static void box_outline(struct ctx *c, double x0, double y0, double x1, double y
     dl_rect(c->dl, (struct dl_rect){x1 - w, y0 + w, x1, y1 - w}, col);
 }
 
-static void hline(struct ctx *c, double x0, double x1, double y, double w, struct rgba col)
+static void segment(struct ctx *c, double x0, double y0, double x1, double y1, double w,
+                    struct rgba col)
 {
-    struct dl_point q[2] = {{x0, y}, {x1, y}};
+    struct dl_point q[2] = {{x0, y0}, {x1, y1}};
     dl_polyline(c->dl, q, 2, col, w);
 }
-
-static void vline(struct ctx *c, double x, double y0, double y1, double w, struct rgba col)
-{
-    struct dl_point q[2] = {{x, y0}, {x, y1}};
-    dl_polyline(c->dl, q, 2, col, w);
-}
-
-/* ---- gutters: the space around a panel's data rectangle ---- */
-
-struct gutters {
-    double left, right, top, bottom;
-};
-
-static int max_tick_width(struct ctx *c, const struct ticks *t)
-{
-    int w = 0;
-    char buf[64];
-    for (int i = 0; i < t->n; i++) {
-        ticks_label(t, i, buf, sizeof buf);
-        int tw = text_width(c->o->font, c->fs_tick, buf);
-        if (tw > w)
-            w = tw;
-    }
-    return w;
-}
-
-static struct gutters panel_gutters(struct ctx *c, int panel)
-{
-    const struct plot_panel *pn = &c->p->panels.v[panel];
-    struct gutters g;
-    int la, ld;
-    text_metrics(c->o->font, c->fs_label, &la, &ld);
-    double ticks = pt(c, PT_TICK_LEN) + pt(c, PT_TICK_PAD);
-    g.left = ticks + max_tick_width(c, &c->ty[panel]) + pt(c, PT_LABEL_PAD);
-    if (pn->ylabel)
-        g.left += la + ld;
-    g.bottom = ticks + c->cap_tick + pt(c, PT_LABEL_PAD);
-    if (pn->xlabel)
-        g.bottom += la + ld;
-    char buf[64];
-    ticks_label(&c->tx[panel], c->tx[panel].n - 1, buf, sizeof buf);
-    g.right = text_width(c->o->font, c->fs_tick, buf) / 2.0 + pt(c, 2);
-    g.top = c->cap_tick / 2.0 + pt(c, 2);
-    if (pn->title) {
-        int ta, td;
-        text_metrics(c->o->font, c->fs_label, &ta, &td);
-        g.top = ta + td + pt(c, 4);
-    }
-    return g;
-}
-
-static int header_height(struct ctx *c)
-{
-    double h = 0;
-    int a, d;
-    if (c->p->title) {
-        text_metrics(c->o->font, c->fs_title, &a, &d);
-        h += a + d + pt(c, 6);
-    }
-    if (c->p->note) {
-        text_metrics(c->o->font, c->fs_note, &a, &d);
-        h += a + d + pt(c, 4);
-    }
-    return (int)ceil(h);
-}
-
-/* Place every panel's data rectangle from the current ticks. */
-static void place_panels(struct ctx *c)
-{
-    const struct plot *p = c->p;
-    int np = (int)p->panels.n;
-    int cols = clampi(p->cols, 1, np);
-    int rows = (np + cols - 1) / cols;
-    struct gutters g = {0, 0, 0, 0};
-    for (int i = 0; i < np; i++) {
-        struct gutters gi = panel_gutters(c, i);
-        g.left = fmax(g.left, gi.left);
-        g.right = fmax(g.right, gi.right);
-        g.top = fmax(g.top, gi.top);
-        g.bottom = fmax(g.bottom, gi.bottom);
-    }
-    double pad = pt(c, PT_PAD), gap = pt(c, PT_PANEL_GAP);
-    double x0 = pad, x1 = c->o->width - pad;
-    double y0 = pad + header_height(c), y1 = c->o->height - pad;
-    double cw = (x1 - x0 - (cols - 1) * gap) / cols;
-    double ch = (y1 - y0 - (rows - 1) * gap) / rows;
-    for (int i = 0; i < np; i++) {
-        int r = i / cols, k = i % cols;
-        struct fig_panel *fp = &c->rep->panels.v[i];
-        double cx = x0 + k * (cw + gap), cy = y0 + r * (ch + gap);
-        fp->left = (int)lround(cx + g.left);
-        fp->right = (int)lround(cx + cw - g.right);
-        fp->top = (int)lround(cy + g.top);
-        fp->bottom = (int)lround(cy + ch - g.bottom);
-        if (fp->right - fp->left < 8)
-            fp->right = fp->left + 8;
-        if (fp->bottom - fp->top < 8)
-            fp->bottom = fp->top + 8;
-    }
-}
-
-static void choose_ticks(struct ctx *c, int panel, const double b[4])
-{
-    struct fig_panel *fp = &c->rep->panels.v[panel];
-    double in = c->o->dpi;
-    int mx = clampi((int)lround((fp->right - fp->left) / (1.4 * in)) + 1, 3, 11);
-    int my = clampi((int)lround((fp->bottom - fp->top) / (1.1 * in)) + 1, 3, 9);
-    ticks_extended(b[0], b[1], mx, &c->tx[panel]);
-    ticks_extended(b[2], b[3], my, &c->ty[panel]);
-    fp->x0 = c->tx[panel].lo;
-    fp->x1 = c->tx[panel].hi;
-    fp->y0 = c->ty[panel].lo;
-    fp->y1 = c->ty[panel].hi;
-}
-
-/* ---- drawing the axes ---- */
 
 static struct dl_rect panel_rect(const struct fig_panel *fp)
 {
@@ -310,115 +1357,133 @@ static struct dl_rect panel_rect(const struct fig_panel *fp)
     return r;
 }
 
-static void draw_grid(struct ctx *c, int panel)
+static void draw_grid(struct ctx *c, int i)
 {
-    const struct fig_panel *fp = &c->rep->panels.v[panel];
-    double w = snap_width(pt(c, PT_GRID));
-    for (int i = 0; i < c->tx[panel].n; i++) {
-        double x = snap(fig_map(fp, ticks_value(&c->tx[panel], i), 0).x, w);
-        if (x > fp->left + 1 && x < fp->right - 1)
-            vline(c, x, fp->top, fp->bottom, w, grid_ink);
+    const struct fig_panel *f = &c->fp[i];
+    const struct pstate *s = &c->ps[i];
+    double w = snap_width(PT_GRID * c->sp);
+    for (int k = 0; k < s->tx.n; k++) {
+        double x = snap(fig_map(f, ticks_value(&s->tx, k), 0).x, w);
+        if (x > f->left + 1 && x < f->right - 1)
+            segment(c, x, f->top, x, f->bottom, w, grid_ink);
     }
-    for (int i = 0; i < c->ty[panel].n; i++) {
-        double y = snap(fig_map(fp, 0, ticks_value(&c->ty[panel], i)).y, w);
-        if (y > fp->top + 1 && y < fp->bottom - 1)
-            hline(c, fp->left, fp->right, y, w, grid_ink);
+    for (int k = 0; k < s->ty.n; k++) {
+        double y = snap(fig_map(f, 0, ticks_value(&s->ty, k)).y, w);
+        if (y > f->top + 1 && y < f->bottom - 1)
+            segment(c, f->left, y, f->right, y, w, grid_ink);
     }
 }
 
-static void draw_frame(struct ctx *c, int panel)
+static void draw_frame(struct ctx *c, int i)
 {
-    const struct fig_panel *fp = &c->rep->panels.v[panel];
-    const struct plot_panel *pn = &c->p->panels.v[panel];
-    double w = snap_width(pt(c, PT_FRAME));
-    double h = w / 2;
-    box_outline(c, fp->left, fp->top, fp->right, fp->bottom, w, ink);
-
-    double tl = pt(c, PT_TICK_LEN), tp = pt(c, PT_TICK_PAD);
-    char buf[64];
-    for (int i = 0; i < c->tx[panel].n; i++) {
-        double x = fig_map(fp, ticks_value(&c->tx[panel], i), 0).x;
-        double sx = snap(x, w);
-        sx = fmin(fmax(sx, fp->left + h), fp->right - h);
-        vline(c, sx, fp->bottom, fp->bottom + tl, w, ink);
-        ticks_label(&c->tx[panel], i, buf, sizeof buf);
-        put_text(c, c->fs_tick, buf, x, fp->bottom + tl + tp + c->cap_tick, 0.5, 0, ink);
+    const struct fig_panel *f = &c->fp[i];
+    const struct pstate *s = &c->ps[i];
+    double w = snap_width(PT_FRAME * c->sp), h = w / 2;
+    box_outline(c, f->left, f->top, f->right, f->bottom, w, ink);
+    double tl = c->em * EM_TICK_LEN, tp = c->em * EM_TICK_PAD;
+    char buf[96];
+    for (int k = 0; k < s->tx.n; k++) {
+        double v = ticks_value(&s->tx, k);
+        if (v < f->x0 - 1e-9 * fabs(f->x1 - f->x0) || v > f->x1 + 1e-9 * fabs(f->x1 - f->x0))
+            continue;
+        double x = fig_map(f, v, 0).x;
+        double sx = fmin(fmax(snap(x, w), f->left + h), f->right - h);
+        segment(c, sx, f->bottom, sx, f->bottom + tl, w, ink);
+        if (!tick_labelled(&s->tx, s->every_x, k))
+            continue;
+        ticks_label(&s->tx, k, buf, sizeof buf);
+        put_text(c, c->fs_tick, buf, x, f->bottom + tl + tp + c->cap_tick, 0.5, 0, ink,
+                 TEXT_TICK);
     }
-    for (int i = 0; i < c->ty[panel].n; i++) {
-        double y = fig_map(fp, 0, ticks_value(&c->ty[panel], i)).y;
-        double sy = snap(y, w);
-        sy = fmin(fmax(sy, fp->top + h), fp->bottom - h);
-        hline(c, fp->left - tl, fp->left, sy, w, ink);
-        ticks_label(&c->ty[panel], i, buf, sizeof buf);
-        put_text(c, c->fs_tick, buf, fp->left - tl - tp, y, 1.0, 1, ink);
+    for (int k = 0; k < s->ty.n; k++) {
+        double v = ticks_value(&s->ty, k);
+        if (v < f->y0 - 1e-9 * fabs(f->y1 - f->y0) || v > f->y1 + 1e-9 * fabs(f->y1 - f->y0))
+            continue;
+        double y = fig_map(f, 0, v).y;
+        double sy = fmin(fmax(snap(y, w), f->top + h), f->bottom - h);
+        segment(c, f->left - tl, sy, f->left, sy, w, ink);
+        if (!tick_labelled(&s->ty, s->every_y, k))
+            continue;
+        ticks_label(&s->ty, k, buf, sizeof buf);
+        put_text(c, c->fs_tick, buf, f->left - tl - tp, y, 1.0, 1, ink, TEXT_TICK);
     }
-
     int la, ld;
     text_metrics(c->o->font, c->fs_label, &la, &ld);
-    if (pn->xlabel) {
-        double y = fp->bottom + tl + tp + c->cap_tick + pt(c, PT_LABEL_PAD) + la;
-        put_text(c, c->fs_label, pn->xlabel, (fp->left + fp->right) / 2.0, y, 0.5, 0, ink);
+    /* Axis labels centre on the data rectangle, kept inside the cell. */
+    struct dl_rect cell = cell_rect(c, s->row, s->col);
+    if (s->show_xlabel && *s->xlabel) {
+        double y = f->bottom + tl + tp + c->cap_tick + 0.25 * c->em + c->em * EM_LABEL_PAD + la;
+        double w2 = text_width(c->o->font, s->xl_size, s->xlabel) / 2.0;
+        double x = clampd((f->left + f->right) / 2.0, cell.x0 + w2, cell.x1 - w2);
+        put_text(c, s->xl_size, s->xlabel, x, y, 0.5, 0, ink, TEXT_AXIS_LABEL);
     }
-    if (pn->ylabel) {
-        int yw = max_tick_width(c, &c->ty[panel]);
-        double x = fp->left - tl - tp - yw - pt(c, PT_LABEL_PAD) - ld;
-        int w2 = text_width(c->o->font, c->fs_label, pn->ylabel);
-        int by = (int)lround((fp->top + fp->bottom) / 2.0 + w2 / 2.0);
-        dl_text(c->dl, c->o->font, c->fs_label, pn->ylabel, (int)lround(x), by, 1, ink);
+    if (s->show_ylabel && *s->ylabel) {
+        int yw = max_label_width(c, &s->ty, s->every_y);
+        double x = f->left - tl - tp - yw - c->em * EM_LABEL_PAD - ld;
+        int w2 = text_width(c->o->font, s->yl_size, s->ylabel);
+        double mid = clampd((f->top + f->bottom) / 2.0, cell.y0 + w2 / 2.0, cell.y1 - w2 / 2.0);
+        int bx = (int)lround(x), by = (int)lround(mid + w2 / 2.0);
+        dl_text(c->dl, c->o->font, s->yl_size, s->ylabel, bx, by, 1, ink);
+        record_text(c, s->ylabel, TEXT_AXIS_LABEL,
+                    ink_box(c, s->yl_size, s->ylabel, bx, by, 1, NULL));
     }
-    if (pn->title) {
-        int ta, td;
-        text_metrics(c->o->font, c->fs_label, &ta, &td);
-        put_text(c, c->fs_label, pn->title, (fp->left + fp->right) / 2.0,
-                 fp->top - td - pt(c, 4), 0.5, 0, ink);
+    if (s->title.n) {
+        int lh = line_height(c, s->title.size), a, d;
+        text_metrics(c->o->font, s->title.size, &a, &d);
+        double y = f->top - c->em * 0.35 - s->title.h + a;
+        double mid = clampd((f->left + f->right) / 2.0, cell.x0 + s->title.w / 2.0,
+                            cell.x1 - s->title.w / 2.0);
+        for (int k = 0; k < s->title.n; k++, y += lh)
+            put_text(c, s->title.size, s->title.line[k], mid, y, 0.5, 0, ink, TEXT_PANEL_TITLE);
     }
 }
 
-/* ---- data ---- */
-
-static struct rgba with_alpha(struct rgba c, float a)
+static void draw_fills(struct ctx *c, int i)
 {
-    c.a = a;
-    return c;
-}
-
-static void marker_at(struct ctx *c, const struct dl_point *q, size_t n,
-                      const struct plot_style *st, struct dl_rect clip, int clipped)
-{
-    struct dl_item *it = dl_markers(c->dl, q, n, st->shape, pt(c, st->marker_pt), st->color,
-                                    white, pt(c, 0.8));
-    if (clipped)
-        dl_clip(it, clip);
-}
-
-static void draw_fills(struct ctx *c, int panel)
-{
-    const struct fig_panel *fp = &c->rep->panels.v[panel];
-    for (size_t i = 0; i < c->p->fills.n; i++) {
-        const struct plot_fill *f = &c->p->fills.v[i];
-        if (f->panel != panel)
+    const struct fig_panel *f = &c->fp[i];
+    for (size_t k = 0; k < c->p->fills.n; k++) {
+        const struct plot_fill *fl = &c->p->fills.v[k];
+        if (fl->panel != i)
             continue;
-        struct dl_point *q = ap_malloc(f->n * sizeof *q);
-        for (size_t k = 0; k < f->n; k++)
-            q[k] = fig_map(fp, f->x[k], f->y[k]);
-        dl_clip(dl_fill(c->dl, q, f->n, f->color), panel_rect(fp));
+        struct dl_point *q = ap_malloc((fl->n ? fl->n : 1) * sizeof *q);
+        for (size_t j = 0; j < fl->n; j++)
+            q[j] = fig_map(f, fl->x[j], fl->y[j]);
+        dl_clip(dl_fill(c->dl, q, fl->n, fl->color), panel_rect(f));
         free(q);
     }
 }
 
-static void draw_series(struct ctx *c, int panel)
+/* Markers every stride-th point of q[0..n), without an outline: an outline
+ * would paint the line under dense markers white. */
+static void step_markers(struct dlist *dl, const struct dl_point *q, size_t n, size_t stride,
+                         const struct plot_style *st, double sp, struct dl_rect clip)
 {
-    const struct fig_panel *fp = &c->rep->panels.v[panel];
-    for (size_t i = 0; i < c->p->series.n; i++) {
-        const struct plot_series *s = &c->p->series.v[i];
-        if (s->panel != panel)
+    if (!stride || !n)
+        return;
+    size_t m = (n - 1) / stride + 1;
+    struct dl_point *mq = ap_malloc(m * sizeof *mq);
+    for (size_t j = 0; j < m; j++)
+        mq[j] = q[j * stride];
+    static const struct rgba none = {0, 0, 0, 0};
+    dl_clip(dl_markers(dl, mq, m, st->shape, st->marker_pt * sp, st->color, none, 0), clip);
+    free(mq);
+}
+
+static void draw_series(struct ctx *c, int i)
+{
+    const struct fig_panel *f = &c->fp[i];
+    for (size_t k = 0; k < c->p->series.n; k++) {
+        const struct plot_series *s = &c->p->series.v[k];
+        if (s->panel != i)
             continue;
         struct dl_point *q = ap_malloc((s->n ? s->n : 1) * sizeof *q);
         size_t m = 0;
-        for (size_t k = 0; k < s->n; k++)
-            if (isfinite(s->x[k]) && isfinite(s->y[k]))
-                q[m++] = fig_map(fp, s->x[k], s->y[k]);
-        struct fig_series fs = {ap_strdup(s->name), panel, m, m, 0};
+        for (size_t j = 0; j < s->n; j++)
+            if (isfinite(s->x[j]) && isfinite(s->y[j]))
+                q[m++] = fig_map(f, s->x[j], s->y[j]);
+        struct fig_series fs = {ap_strdup(s->name), i, m, m, 0, s->style.color,
+                                s->style.width_pt * c->sp, s->style.dash_on_pt * c->sp,
+                                s->style.dash_off_pt * c->sp, c->stride[k]};
         ap_vec_push(&c->rep->series, fs);
         int id = (int)c->rep->series.n - 1;
         struct plot_style st = s->style;
@@ -428,249 +1493,206 @@ static void draw_series(struct ctx *c, int panel)
             st.marker = 0;
         }
         if (st.width_pt > 0 && m >= 2) {
-            struct dl_item *it = dl_polyline(c->dl, q, m, st.color, pt(c, st.width_pt));
-            it->u.line.dash_on = pt(c, s->style.dash_on_pt);
-            it->u.line.dash_off = pt(c, s->style.dash_off_pt);
+            struct dl_item *it = dl_polyline(c->dl, q, m, st.color, st.width_pt * c->sp);
+            it->u.line.dash_on = s->style.dash_on_pt * c->sp;
+            it->u.line.dash_off = s->style.dash_off_pt * c->sp;
             it->series = id;
-            dl_clip(it, panel_rect(fp));
+            dl_clip(it, panel_rect(f));
         }
-        if (st.marker && m)
-            marker_at(c, q, m, &st, panel_rect(fp), 1);
+        if (st.marker)
+            step_markers(c->dl, q, m, c->stride[k], &st, c->sp, panel_rect(f));
         free(q);
     }
 }
 
-static void draw_points(struct ctx *c, int panel)
+static void point_marker(struct ctx *c, struct dl_point q, const struct plot_style *st)
 {
-    const struct fig_panel *fp = &c->rep->panels.v[panel];
-    for (size_t i = 0; i < c->p->points.n; i++) {
-        const struct plot_point *pp = &c->p->points.v[i];
-        if (pp->panel != panel)
+    dl_markers(c->dl, &q, 1, st->shape, marker_px(c, st), st->color, white, 0.8 * c->sp);
+}
+
+static void draw_points(struct ctx *c, int i)
+{
+    const struct fig_panel *f = &c->fp[i];
+    for (size_t k = 0; k < c->p->points.n; k++) {
+        const struct plot_point *pp = &c->p->points.v[k];
+        if (pp->panel != i)
             continue;
-        struct dl_point q = fig_map(fp, pp->x, pp->y);
-        marker_at(c, &q, 1, &pp->style, panel_rect(fp), 0);
+        if (pp->x < fmin(f->x0, f->x1) || pp->x > fmax(f->x0, f->x1) ||
+            pp->y < fmin(f->y0, f->y1) || pp->y > fmax(f->y0, f->y1))
+            continue; /* outside a user's axis range */
+        struct dl_point q = fig_map(f, pp->x, pp->y);
+        point_marker(c, q, &pp->style);
+        struct fig_mark mk = {i, q.x, q.y, marker_px(c, &pp->style) + 0.8 * c->sp};
+        ap_vec_push(&c->rep->marks, mk);
     }
 }
 
-/* ---- placement of legend and annotations ---- */
-
-static int box_inside(struct box b, const struct fig_panel *fp)
+static void draw_legend(struct ctx *c, int i)
 {
-    return b.x0 >= fp->left + 2 && b.x1 <= fp->right - 2 && b.y0 >= fp->top + 2 &&
-           b.y1 <= fp->bottom - 2;
-}
-
-static int boxes_overlap(struct box a, struct box b)
-{
-    return a.x0 < b.x1 && b.x0 < a.x1 && a.y0 < b.y1 && b.y0 < a.y1;
-}
-
-/* How much data a box would hide: curve points, markers and placed boxes. */
-static double box_cost(struct ctx *c, int panel, struct box b)
-{
-    const struct fig_panel *fp = &c->rep->panels.v[panel];
-    double cost = 0;
-    for (size_t i = 0; i < c->p->series.n; i++) {
-        const struct plot_series *s = &c->p->series.v[i];
-        if (s->panel != panel || s->n == 0)
-            continue;
-        /* Sample each curve densely enough along its length. */
-        size_t stride = s->n > 4000 ? s->n / 4000 : 1;
-        double per = (double)stride;
-        for (size_t k = 0; k < s->n; k += stride) {
-            struct dl_point q = fig_map(fp, s->x[k], s->y[k]);
-            if (q.x >= b.x0 && q.x <= b.x1 && q.y >= b.y0 && q.y <= b.y1)
-                cost += per;
-        }
-    }
-    for (size_t i = 0; i < c->p->points.n; i++) {
-        const struct plot_point *pp = &c->p->points.v[i];
-        if (pp->panel != panel)
-            continue;
-        struct dl_point q = fig_map(fp, pp->x, pp->y);
-        double r = pt(c, pp->style.marker_pt) + 2;
-        struct box mb = {q.x - r, q.y - r, q.x + r, q.y + r};
-        if (boxes_overlap(mb, b))
-            cost += 1000;
-    }
-    for (size_t i = 0; i < c->taken.n; i++)
-        if (boxes_overlap(c->taken.v[i], b))
-            cost += 1000;
-    return cost;
-}
-
-static void draw_legend(struct ctx *c, int panel)
-{
-    const struct plot *p = c->p;
-    const struct fig_panel *fp = &c->rep->panels.v[panel];
-    size_t n = 0;
-    int wmax = 0;
-    for (size_t i = 0; i < p->legend.n; i++) {
-        if (p->legend.v[i].panel != panel)
-            continue;
-        n++;
-        int w = text_width(c->o->font, c->fs_legend, p->legend.v[i].text);
-        if (w > wmax)
-            wmax = w;
-    }
-    if (!n)
+    const struct legend_box *L = &c->ps[i].leg;
+    if (L->where == LEG_NONE)
         return;
-    int asc, desc;
-    text_metrics(c->o->font, c->fs_legend, &asc, &desc);
-    double row = (asc + desc) * 1.3, padx = pt(c, 7), pady = pt(c, 5);
-    double sample = pt(c, 26), gap = pt(c, 7);
-    double bw = padx * 2 + sample + gap + wmax, bh = pady * 2 + row * n;
-    double inset = pt(c, 8);
-
-    /* Candidates, best first when they hide equally little (matplotlib's order). */
-    double L = fp->left + inset, R = fp->right - inset - bw;
-    double T = fp->top + inset, B = fp->bottom - inset - bh;
-    double MX = (fp->left + fp->right - bw) / 2, MY = (fp->top + fp->bottom - bh) / 2;
-    double cand[][2] = {{R, T}, {L, T}, {L, B}, {R, B}, {R, MY}, {L, MY},
-                        {MX, B}, {MX, T}, {MX, MY}};
-    struct box best = {0};
-    double best_cost = DBL_MAX;
-    for (size_t k = 0; k < sizeof cand / sizeof *cand; k++) {
-        struct box b = {round(cand[k][0]), round(cand[k][1]), round(cand[k][0] + bw),
-                        round(cand[k][1] + bh)};
-        double cost = box_cost(c, panel, b);
-        if (cost < best_cost) {
-            best_cost = cost;
-            best = b;
-        }
-    }
-    ap_vec_push(&c->taken, best);
-    struct fig_panel *rp = &c->rep->panels.v[panel];
+    struct fig_panel *rp = &c->fp[i];
+    struct dl_rect b = L->box;
     rp->has_legend = 1;
-    rp->legend_px[0] = (int)best.x0;
-    rp->legend_px[1] = (int)best.y0;
-    rp->legend_px[2] = (int)best.x1;
-    rp->legend_px[3] = (int)best.y1;
-
-    struct dl_rect r = {best.x0, best.y0, best.x1, best.y1};
-    dl_rect(c->dl, r, with_alpha(white, 0.92f));
-    double fw = snap_width(pt(c, 0.8));
-    box_outline(c, best.x0, best.y0, best.x1, best.y1, fw, (struct rgba){0, 0, 0, 0.25f});
-
-    double y = best.y0 + pady + row / 2;
-    for (size_t i = 0; i < p->legend.n; i++) {
-        const struct plot_legend *e = &p->legend.v[i];
-        if (e->panel != panel)
+    rp->legend_px[0] = (int)b.x0;
+    rp->legend_px[1] = (int)b.y0;
+    rp->legend_px[2] = (int)b.x1;
+    rp->legend_px[3] = (int)b.y1;
+    /* Opaque: nothing shows through a legend drawn over the data area. */
+    dl_rect(c->dl, b, white);
+    double fw = snap_width(0.8 * c->sp);
+    box_outline(c, b.x0, b.y0, b.x1, b.y1, fw, (struct rgba){0.75f, 0.75f, 0.75f, 1});
+    int rows = (L->n + L->ncol - 1) / L->ncol, idx = 0;
+    for (size_t e = 0; e < c->p->legend.n; e++) {
+        const struct plot_legend *le = &c->p->legend.v[e];
+        if (le->panel != i)
             continue;
-        double sx0 = best.x0 + padx, sx1 = sx0 + sample, sc = (sx0 + sx1) / 2;
-        if (e->kind == LEGEND_FILL) {
-            struct dl_rect fr = {sx0, round(y - row * 0.3), sx1, round(y + row * 0.3)};
-            dl_rect(c->dl, fr, e->style.color);
+        int col = idx / rows, row = idx % rows;
+        idx++;
+        double x = b.x0 + L->padx;
+        for (int k = 0; k < col; k++)
+            x += L->sample + L->gap + L->colw[k] + L->colgap;
+        double y = b.y0 + L->pady + L->row * (row + 0.5);
+        double sx0 = x, sx1 = x + L->sample, sc = (sx0 + sx1) / 2;
+        struct plot_style st = le->style;
+        if (le->kind == LEGEND_FILL)
+            dl_rect(c->dl, (struct dl_rect){sx0, round(y - L->row * 0.3), sx1,
+                                            round(y + L->row * 0.3)}, st.color);
+        if (le->kind == LEGEND_LINE) {
+            struct dl_item *it = dl_polyline(c->dl, (struct dl_point[2]){{sx0, y}, {sx1, y}}, 2,
+                                             st.color, st.width_pt * c->sp);
+            it->u.line.dash_on = st.dash_on_pt * c->sp;
+            it->u.line.dash_off = st.dash_off_pt * c->sp;
         }
-        if (e->kind == LEGEND_LINE) {
-            struct dl_point lq[2] = {{sx0, y}, {sx1, y}};
-            struct dl_item *it = dl_polyline(c->dl, lq, 2, e->style.color,
-                                             pt(c, e->style.width_pt));
-            it->u.line.dash_on = pt(c, e->style.dash_on_pt);
-            it->u.line.dash_off = pt(c, e->style.dash_off_pt);
-        }
-        if (e->style.marker) {
-            struct dl_point mq = {sc, y};
-            marker_at(c, &mq, 1, &e->style, r, 0);
-        }
-        put_text(c, c->fs_legend, e->text, sx1 + gap, y, 0, 1, ink);
-        ap_vec_push(&c->rep->legend, ap_strdup(e->text));
-        y += row;
+        int marked = st.marker && (le->series < 0 || c->stride[le->series]);
+        if (marked && le->series >= 0)
+            step_markers(c->dl, &(struct dl_point){sc, y}, 1, 1, &st, c->sp, b);
+        else if (marked)
+            point_marker(c, (struct dl_point){sc, y}, &st);
+        put_text(c, L->size, c->legend_text[e], sx1 + L->gap, y, 0, 1, ink, TEXT_LEGEND);
+        ap_vec_push(&c->rep->legend, ap_strdup(c->legend_text[e]));
     }
 }
 
-static void draw_annotations(struct ctx *c, int panel)
+static void draw_annotations(struct ctx *c)
 {
-    const struct fig_panel *fp = &c->rep->panels.v[panel];
-    for (size_t i = 0; i < c->p->points.n; i++) {
-        const struct plot_point *pp = &c->p->points.v[i];
-        if (pp->panel != panel || !pp->annotation)
+    for (size_t k = 0; k < c->p->points.n; k++) {
+        const struct plot_point *pp = &c->p->points.v[k];
+        if (!c->ann_ok.v[k])
             continue;
-        struct dl_point q = fig_map(fp, pp->x, pp->y);
-        int w = text_width(c->o->font, c->fs_annot, pp->annotation);
-        int cap = text_cap_height(c->o->font, c->fs_annot);
-        double r = pt(c, pp->style.marker_pt) + pt(c, 5);
-        double m = pt(c, 2); /* halo margin */
-        /* Anchor candidates (x of left edge, baseline), nearest first, then
-         * the same directions further out. */
-        double cand[12][2];
-        size_t nc = 0;
-        for (int ring = 1; ring <= 2; ring++) {
-            double d = r * (ring == 1 ? 1.0 : 2.6);
-            double dy = d * 0.7;
-            double dirs[6][2] = {
-                {q.x - w / 2.0, q.y - d - m},            /* above */
-                {q.x + d * 0.8, q.y - dy},               /* above right */
-                {q.x - d * 0.8 - w, q.y - dy},           /* above left */
-                {q.x + d + m, q.y + cap / 2.0},          /* right */
-                {q.x - d - m - w, q.y + cap / 2.0},      /* left */
-                {q.x - w / 2.0, q.y + d + cap + m},      /* below */
-            };
-            for (int k = 0; k < 6; k++) {
-                cand[nc][0] = dirs[k][0];
-                cand[nc][1] = dirs[k][1];
-                nc++;
-            }
+        struct dl_rect b = c->ann_box.v[k];
+        const struct fig_panel *f = &c->fp[pp->panel];
+        int w;
+        struct dl_rect ink0 = ink_box(c, c->fs_annot, pp->annotation, 0, 0, 0, &w);
+        int bx = (int)lround(b.x0 - ink0.x0), by = (int)lround(b.y0 - ink0.y0);
+        dl_text(c->dl, c->o->font, c->fs_annot, pp->annotation, bx, by, 0, ink);
+        record_text(c, pp->annotation, TEXT_ANNOTATION,
+                    ink_box(c, c->fs_annot, pp->annotation, bx, by, 0, NULL));
+        if (c->ann_ok.v[k] == 2) {
+            /* A leader from the marker's edge to the box's nearest point. */
+            struct dl_point q = fig_map(f, pp->x, pp->y);
+            double nx = clampd(q.x, b.x0, b.x1), ny = clampd(q.y, b.y0, b.y1);
+            double dx = nx - q.x, dy = ny - q.y, d = hypot(dx, dy);
+            double r = marker_px(c, &pp->style) + 0.15 * c->em;
+            double gap = 0.15 * c->em;
+            if (d > r + gap)
+                segment(c, q.x + dx / d * r, q.y + dy / d * r, nx - dx / d * gap,
+                        ny - dy / d * gap, PT_LEADER * c->sp, leader_ink);
         }
-        size_t pick = 0;
-        double best_cost = DBL_MAX;
-        for (size_t k = 0; k < nc; k++) {
-            struct box b = {cand[k][0] - m, cand[k][1] - cap - m, cand[k][0] + w + m,
-                            cand[k][1] + m + cap * 0.25};
-            double cost = box_cost(c, panel, b) + (box_inside(b, fp) ? 0 : 1e6) + k * 0.01;
-            if (cost < best_cost) {
-                best_cost = cost;
-                pick = k;
-            }
-        }
-        double bx = round(cand[pick][0]), by = round(cand[pick][1]);
-        struct box b = {bx - m, by - cap - m, bx + w + m, by + m + cap * 0.25};
-        struct dl_rect halo = {b.x0, b.y0, b.x1, b.y1};
-        dl_rect(c->dl, halo, with_alpha(white, 0.8f));
-        dl_text(c->dl, c->o->font, c->fs_annot, pp->annotation, (int)bx, (int)by, 0, ink);
-        ap_vec_push(&c->taken, b);
     }
 }
 
-/* The info box: result lines in the first free cell of the panel grid, or,
- * when the grid is full, under the title. */
+/* The info box: result lines in the free cell of the panel grid. */
 static void draw_info(struct ctx *c)
 {
-    const struct plot *p = c->p;
-    if (!p->info.n)
+    if (!c->info_ok)
         return;
-    int np = (int)p->panels.n, cols = clampi(p->cols, 1, np);
-    int rows = (np + cols - 1) / cols;
-    if (np >= rows * cols)
-        return;
-    /* The first free cell is number np in reading order: in the last row,
-     * under panel np - cols, level with the last panel. */
-    const struct fig_panel *last = &c->rep->panels.v[np - 1];
-    double x0 = c->rep->panels.v[np - cols].left;
-    int asc, desc;
-    text_metrics(c->o->font, c->fs_legend, &asc, &desc);
-    double row = (asc + desc) * 1.45;
-    double y = last->top + asc;
-    put_text(c, c->fs_label, "Results", x0, y, 0, 0, ink);
-    y += row * 1.3;
-    for (size_t i = 0; i < p->info.n; i++, y += row)
-        put_text(c, c->fs_legend, p->info.v[i], x0, y, 0, 0, ink);
+    struct dl_rect cell = cell_rect(c, c->info_cell / c->cols, c->info_cell % c->cols);
+    double head = c->fs_info * EM_LABEL;
+    int a, d;
+    text_metrics(c->o->font, head, &a, &d);
+    double x0 = info_left(c);
+    double y = cell.y0 + a;
+    put_text(c, head, "Results", x0, y, 0, 0, ink, TEXT_INFO);
+    y += line_height(c, head) * 0.3 + line_height(c, c->fs_info) * 1.2;
+    for (size_t i = 0; i < c->p->info.n; i++, y += line_height(c, c->fs_info) * 1.2)
+        put_text(c, c->fs_info, c->p->info.v[i], x0, y, 0, 0, ink, TEXT_INFO);
+}
+
+static void draw_lines(struct ctx *c, const struct lines *l, double *y, struct rgba col,
+                       enum fig_text_role role)
+{
+    int a, d;
+    text_metrics(c->o->font, l->size, &a, &d);
+    for (int k = 0; k < l->n; k++) {
+        put_text(c, l->size, l->line[k], c->W / 2.0, *y + a, 0.5, 0, col, role);
+        *y += a + d;
+    }
 }
 
 static void draw_header(struct ctx *c)
 {
-    double y = pt(c, PT_PAD);
-    int a, d;
-    if (c->p->title) {
-        text_metrics(c->o->font, c->fs_title, &a, &d);
-        put_text(c, c->fs_title, c->p->title, c->o->width / 2.0, y + a, 0.5, 0, ink);
-        y += a + d + pt(c, 6);
+    double y = c->em * EM_PAD;
+    if (c->title.n) {
+        draw_lines(c, &c->title, &y, ink, TEXT_TITLE);
+        if (c->subtitle.n) {
+            y += c->em * 0.1;
+            draw_lines(c, &c->subtitle, &y, ink, TEXT_TITLE);
+        }
+        y += c->em * EM_TITLE_GAP;
     }
-    if (c->p->note) {
-        text_metrics(c->o->font, c->fs_note, &a, &d);
-        put_text(c, c->fs_note, c->p->note, c->o->width / 2.0, y + a, 0.5, 0,
-                 palette_vermillion);
+    if (c->note.n)
+        draw_lines(c, &c->note, &y, palette_vermillion, TEXT_NOTE);
+}
+
+/* ---- the public entry ---- */
+
+/* The smallest size, in steps of 10% of the given one, at which nothing is
+ * left out. */
+static void smallest_fit(const struct plot *p, const struct fig_opts *o, int *w, int *h)
+{
+    *w = *h = 0;
+    for (int k = 1; k <= 40; k++) {
+        double f = pow(1.1, k);
+        int W = (int)ceil(o->width * f), H = (int)ceil(o->height * f);
+        if (W > 8192 || H > 8192)
+            return;
+        struct fig_report scratch;
+        memset(&scratch, 0, sizeof scratch);
+        struct ctx c;
+        ctx_init(&c, p, o, W, H, &scratch);
+        plan(&c);
+        int ok = c.dropped.n == 0;
+        ctx_free(&c);
+        if (ok) {
+            *w = W;
+            *h = H;
+            return;
+        }
     }
+}
+
+static void warn_dropped(const struct ctx *c, const struct plot *p, const struct fig_opts *o)
+{
+    char what[512] = "";
+    size_t len = 0;
+    for (size_t i = 0; i < c->dropped.n; i++)
+        len += (size_t)snprintf(what + len, len < sizeof what ? sizeof what - len : 0, "%s%s",
+                                i == 0 ? "" : i + 1 == c->dropped.n ? " and " : ", ",
+                                c->dropped.v[i]);
+    int w, h;
+    smallest_fit(p, o, &w, &h);
+    char fits[160];
+    if (w)
+        snprintf(fits, sizeof fits, "%dx%d px (%.0fx%.0f mm at %g dpi) fits", w, h,
+                 w / o->dpi * 25.4, h / o->dpi * 25.4, o->dpi);
+    else
+        snprintf(fits, sizeof fits, "a smaller font_size would help");
+    char msg[900];
+    snprintf(msg, sizeof msg, "%dx%d px is too small for this figure at %g pt: left out %s; %s",
+             o->width, o->height, o->font_pt, what, fits);
+    ap_vec_push(&c->rep->warnings, ap_strdup(msg));
 }
 
 int fig_layout(const struct plot *p, const struct fig_opts *o, struct dlist *dl,
@@ -679,61 +1701,33 @@ int fig_layout(const struct plot *p, const struct fig_opts *o, struct dlist *dl,
     memset(rep, 0, sizeof *rep);
     if (p->panels.n == 0)
         return ap_fail(err, "internal: a figure without panels");
-    dl_init(dl, o->width, o->height, white);
+    if (!(o->font_pt > 0) || !(o->dpi > 0))
+        return ap_fail(err, "internal: font size and dpi must be positive");
     struct ctx c;
-    memset(&c, 0, sizeof c);
-    c.p = p;
-    c.o = o;
+    ctx_init(&c, p, o, o->width, o->height, rep);
+    plan(&c);
+    rep->font_px = c.em;
+    rep->style_px = c.sp;
+    dl_init(dl, o->width, o->height, white);
     c.dl = dl;
-    c.rep = rep;
-    c.px = o->dpi / 72.0;
-    c.fs_title = pt(&c, PT_TITLE);
-    c.fs_label = pt(&c, PT_LABEL);
-    c.fs_tick = pt(&c, PT_TICK);
-    c.fs_legend = pt(&c, PT_LEGEND);
-    c.fs_annot = pt(&c, PT_ANNOT);
-    c.fs_note = pt(&c, PT_NOTE);
-    c.cap_tick = text_cap_height(o->font, c.fs_tick);
-    text_metrics(o->font, c.fs_tick, &c.asc_tick, &c.desc_tick);
-
-    size_t np = p->panels.n;
-    c.tx = ap_calloc(np, sizeof *c.tx);
-    c.ty = ap_calloc(np, sizeof *c.ty);
-    double (*bounds)[4] = ap_malloc(np * sizeof *bounds);
-    for (size_t i = 0; i < np; i++) {
-        struct fig_panel fp;
-        memset(&fp, 0, sizeof fp);
-        ap_vec_push(&rep->panels, fp);
-        data_bounds(p, (int)i, bounds[i]);
-        ticks_extended(bounds[i][0], bounds[i][1], 8, &c.tx[i]);
-        ticks_extended(bounds[i][2], bounds[i][3], 6, &c.ty[i]);
+    for (int i = 0; i < c.np; i++) {
+        if (o->grid)
+            draw_grid(&c, i);
+        draw_fills(&c, i);
+        draw_series(&c, i);
+        draw_points(&c, i);
+        draw_frame(&c, i);
     }
-    /* Two passes: tick counts depend on the rectangles, margins on the labels. */
-    for (int pass = 0; pass < 2; pass++) {
-        place_panels(&c);
-        for (size_t i = 0; i < np; i++)
-            choose_ticks(&c, (int)i, bounds[i]);
-    }
-    place_panels(&c);
-
-    for (size_t i = 0; i < np; i++) {
-        draw_grid(&c, (int)i);
-        draw_fills(&c, (int)i);
-        draw_series(&c, (int)i);
-        draw_points(&c, (int)i);
-        draw_frame(&c, (int)i);
-    }
-    for (size_t i = 0; i < np; i++) {
-        draw_legend(&c, (int)i);
-        draw_annotations(&c, (int)i);
-    }
+    for (int i = 0; i < c.np; i++)
+        draw_legend(&c, i);
+    draw_annotations(&c);
     draw_header(&c);
     draw_info(&c);
-
-    free(bounds);
-    free(c.tx);
-    free(c.ty);
-    ap_vec_free(&c.taken);
+    for (int i = 0; i < c.np; i++)
+        ap_vec_push(&rep->panels, c.fp[i]);
+    if (c.dropped.n)
+        warn_dropped(&c, p, o);
+    ctx_free(&c);
     return 0;
 }
 
@@ -765,7 +1759,7 @@ void fig_frame(const struct plot *p, const struct fig_report *rep, const struct 
 {
     static const struct rgba none = {0, 0, 0, 0};
     dl_init(dl, o->width, o->height, none);
-    double px = o->dpi / 72.0;
+    double sp = rep->style_px;
     for (size_t i = 0; i < p->series.n; i++) {
         const struct plot_series *s = &p->series.v[i];
         if (!s->t || s->n == 0)
@@ -784,17 +1778,16 @@ void fig_frame(const struct plot *p, const struct fig_report *rep, const struct 
                              s->y[k] + f * (s->y[k + 1] - s->y[k]));
         }
         if (s->style.width_pt > 0 && m >= 2) {
-            struct dl_item *it = dl_polyline(dl, q, m, s->style.color, s->style.width_pt * px);
-            it->u.line.dash_on = s->style.dash_on_pt * px;
-            it->u.line.dash_off = s->style.dash_off_pt * px;
+            struct dl_item *it = dl_polyline(dl, q, m, s->style.color, s->style.width_pt * sp);
+            it->u.line.dash_on = s->style.dash_on_pt * sp;
+            it->u.line.dash_off = s->style.dash_off_pt * sp;
             it->series = (int)i; /* data: simplified like a figure's curves */
             dl_clip(it, clip);
         }
-        if (s->style.marker)
-            dl_clip(dl_markers(dl, q, k + 1, s->style.shape, s->style.marker_pt * px,
-                               s->style.color, white, 0.8 * px), clip);
-        dl_markers(dl, &q[m - 1], 1, DL_MARKER_CIRCLE, PT_BALL * px, s->style.color, white,
-                   1.2 * px);
+        if (s->style.marker && i < rep->series.n)
+            step_markers(dl, q, k + 1, rep->series.v[i].marker_stride, &s->style, sp, clip);
+        dl_markers(dl, &q[m - 1], 1, DL_MARKER_CIRCLE, PT_BALL * sp, s->style.color, white,
+                   1.2 * sp);
         free(q);
     }
 }
@@ -805,7 +1798,14 @@ void fig_report_free(struct fig_report *rep)
         free(rep->legend.v[i]);
     for (size_t i = 0; i < rep->series.n; i++)
         free(rep->series.v[i].name);
+    for (size_t i = 0; i < rep->texts.n; i++)
+        free(rep->texts.v[i].text);
+    for (size_t i = 0; i < rep->warnings.n; i++)
+        free(rep->warnings.v[i]);
     ap_vec_free(&rep->panels);
     ap_vec_free(&rep->legend);
     ap_vec_free(&rep->series);
+    ap_vec_free(&rep->texts);
+    ap_vec_free(&rep->warnings);
+    ap_vec_free(&rep->marks);
 }

@@ -16,12 +16,33 @@
 
 struct text_font;
 
-/* Image size, resolution and font for a layout. */
+/* Where the legend goes. The words are the scene key's values, in order. */
+enum fig_legend {
+    FIG_LEGEND_AUTO,    /* inside where it hides nothing, else outside */
+    FIG_LEGEND_OFF,
+    FIG_LEGEND_INSIDE,  /* inside, where it hides least */
+    FIG_LEGEND_OUTSIDE, /* right of or below the plot */
+    FIG_LEGEND_TOP_LEFT, FIG_LEGEND_TOP_RIGHT, FIG_LEGEND_BOTTOM_LEFT, FIG_LEGEND_BOTTOM_RIGHT,
+};
+#define FIG_LEGEND_WORDS "auto,off,inside,outside,top-left,top-right,bottom-left,bottom-right"
+
+/* Per-step markers: thinned to stay apart, all of them, or none. */
+enum fig_markers { FIG_MARKERS_AUTO, FIG_MARKERS_ON, FIG_MARKERS_OFF };
+#define FIG_MARKERS_WORDS "auto,on,off"
+
+/* Image size, resolution, font and the user's figure options. */
 struct fig_opts {
     int width, height; /* px */
     double dpi;
     struct text_font *font;
+    double font_pt;    /* base text size, pt: ticks and legend; the rest derive from it */
     int animated;      /* 1: the still layer of an animation (timed curves faint) */
+    enum fig_legend legend;
+    enum fig_markers markers;
+    int grid;          /* 1: grid lines at the ticks */
+    int has_xlim, has_ylim;
+    double xlim[2], ylim[2]; /* the main panel's axis ranges */
+    const char *xlabel, *ylabel; /* the main panel's axis labels; NULL keeps the plot's */
 };
 
 /* Where a panel ended up: its data ranges and its data rectangle in pixels
@@ -33,12 +54,36 @@ struct fig_panel {
     int legend_px[4]; /* the legend box, [left, top, right, bottom] */
 };
 
-/* A plotted curve's statistics; simplification fills kept and max_dev_px. */
+/* A plotted curve's statistics and style; simplification fills kept and
+ * max_dev_px. */
 struct fig_series {
     char *name;
     int panel;
     size_t points, kept;
     double max_dev_px;
+    struct rgba color;
+    double width_px, dash_on_px, dash_off_px;
+    size_t marker_stride; /* markers at every stride-th point; 0: none drawn */
+};
+
+/* What a drawn text is, for summary.json's `texts`. */
+enum fig_text_role { TEXT_TITLE, TEXT_PANEL_TITLE, TEXT_TICK, TEXT_AXIS_LABEL, TEXT_LEGEND,
+                     TEXT_ANNOTATION, TEXT_NOTE, TEXT_INFO };
+
+/* The role's name in summary.json ("panel_title"). */
+const char *fig_text_role_name(enum fig_text_role r);
+
+/* A drawn text and the box that holds all of its ink: [l, t, r, b) px. */
+struct fig_text {
+    char *text;
+    enum fig_text_role role;
+    int box[4];
+};
+
+/* A marked point as drawn: its panel, centre and outer radius, px. */
+struct fig_mark {
+    int panel;
+    double x, y, r;
 };
 
 /* What layout decided, for summary.json. */
@@ -46,9 +91,17 @@ struct fig_report {
     AP_VEC(struct fig_panel) panels;
     AP_VEC(char *) legend;
     AP_VEC(struct fig_series) series;
+    AP_VEC(struct fig_text) texts;
+    AP_VEC(char *) warnings; /* e.g. the figure is too small for its text */
+    AP_VEC(struct fig_mark) marks;
+    double font_px;          /* base text size, px */
+    double style_px;         /* px per point of a plot_style size (lines, markers) */
 };
 
-/* Lay out p at o into dl (initialised here) and fill rep. Returns 0 or -1. */
+/* Lay out p at o into dl (initialised here) and fill rep. Nothing drawn
+ * overlaps: where the size cannot hold everything, the least important
+ * elements are left out and rep->warnings says so, with the smallest size
+ * that fits. Returns 0 or -1. */
 int fig_layout(const struct plot *p, const struct fig_opts *o, struct dlist *dl,
                struct fig_report *rep, struct ap_err *err);
 

@@ -93,7 +93,7 @@ void plot_legend_entry(struct plot *p, int panel, const char *text, enum legend_
 {
     if (!text)
         return;
-    struct plot_legend e = {panel, ap_strdup(text), kind, style};
+    struct plot_legend e = {panel, ap_strdup(text), kind, style, -1};
     ap_vec_push(&p->legend, e);
 }
 
@@ -101,10 +101,15 @@ int plot_series(struct plot *p, int panel, const char *name, const double *x, co
                 size_t n, struct plot_style style, const char *legend)
 {
     struct plot_series s = {ap_strdup(name), panel, dup_doubles(x, n), dup_doubles(y, n), NULL,
-                            n, style};
+                            n, style, 0};
     ap_vec_push(&p->series, s);
-    plot_legend_entry(p, panel, legend, style.width_pt > 0 ? LEGEND_LINE : LEGEND_MARKER, style);
-    return (int)p->series.n - 1;
+    int id = (int)p->series.n - 1;
+    if (legend) {
+        plot_legend_entry(p, panel, legend, style.width_pt > 0 ? LEGEND_LINE : LEGEND_MARKER,
+                          style);
+        p->legend.v[p->legend.n - 1].series = id;
+    }
+    return id;
 }
 
 void plot_series_time(struct plot *p, int id, const double *t)
@@ -143,15 +148,124 @@ struct plot_style plot_marker(struct rgba color, enum dl_marker shape, double ra
     return s;
 }
 
-void plot_format(char *buf, size_t n, double v)
+#define MINUS "\xE2\x88\x92"
+#define THIN "\xE2\x80\x89"
+
+void plot_superscript(char *buf, size_t n, int e)
+{
+    static const char *const digit[] = {"\xE2\x81\xB0", "\xC2\xB9", "\xC2\xB2", "\xC2\xB3",
+                                        "\xE2\x81\xB4", "\xE2\x81\xB5", "\xE2\x81\xB6",
+                                        "\xE2\x81\xB7", "\xE2\x81\xB8", "\xE2\x81\xB9"};
+    char num[16];
+    snprintf(num, sizeof num, "%d", e < 0 ? -e : e);
+    size_t len = (size_t)snprintf(buf, n, "%s", e < 0 ? "\xE2\x81\xBB" : "");
+    for (const char *d = num; *d && len < n; d++)
+        len += (size_t)snprintf(buf + len, n - len, "%s", digit[*d - '0']);
+}
+
+/* Copy the plain digits in `num` ("-12345.00621") to buf with the true
+ * minus and thin spaces between groups of three: integers of five digits
+ * or more, and decimals of four or more. */
+static void group_digits(char *buf, size_t n, const char *num)
+{
+    size_t len = 0;
+    const char *p = num;
+    if (*p == '-') {
+        len += (size_t)snprintf(buf + len, n - len, MINUS);
+        p++;
+    }
+    size_t ni = strcspn(p, ".");
+    for (size_t i = 0; i < ni && len < n; i++) {
+        if (ni >= 5 && i > 0 && (ni - i) % 3 == 0)
+            len += (size_t)snprintf(buf + len, n - len, THIN);
+        if (len < n)
+            len += (size_t)snprintf(buf + len, n - len, "%c", p[i]);
+    }
+    if (p[ni] == '.') {
+        const char *d = p + ni + 1;
+        size_t nd = strlen(d);
+        if (len < n)
+            len += (size_t)snprintf(buf + len, n - len, ".");
+        for (size_t i = 0; i < nd && len < n; i++) {
+            if (nd >= 4 && i > 0 && i % 3 == 0)
+                len += (size_t)snprintf(buf + len, n - len, THIN);
+            if (len < n)
+                len += (size_t)snprintf(buf + len, n - len, "%c", d[i]);
+        }
+    }
+}
+
+void plot_format_fixed(char *buf, size_t n, double v, int decimals)
+{
+    char num[400];
+    if (decimals < 0)
+        decimals = 0;
+    snprintf(num, sizeof num, "%.*f", decimals > 17 ? 17 : decimals, v);
+    if (strspn(num, "-0.") == strlen(num) && num[0] == '-')
+        memmove(num, num + 1, strlen(num)); /* no "-0.0" */
+    group_digits(buf, n, num);
+}
+
+/* Decimals that show v to PLOT_SIG significant figures, trailing zeros
+ * dropped; -1 when v needs a power of ten. */
+static int sig_decimals(double v)
 {
     double a = fabs(v);
-    if (a > 0 && a < 5e-3)
-        snprintf(buf, n, "%.2g", v); /* small but not zero: keep two figures */
-    else if (fabs(v - round(v)) <= 1e-9 * fmax(1, a) && a < 1e15)
-        snprintf(buf, n, "%.0f", round(v)); /* 30 and 1000 read as typed */
-    else
-        snprintf(buf, n, a < 100 ? "%.2f" : a < 1000 ? "%.1f" : "%.0f", v);
+    if (a == 0)
+        return 0;
+    if (a >= 1e6 || a < 1e-4)
+        return -1;
+    if (fabs(v - round(v)) <= 1e-9 * a)
+        return 0; /* whole numbers as typed */
+    char num[64];
+    int d = PLOT_SIG - 1 - (int)floor(log10(a));
+    if (d < 0)
+        d = 0;
+    snprintf(num, sizeof num, "%.*f", d, a);
+    size_t len = strlen(num);
+    while (d > 0 && num[len - 1] == '0') {
+        num[--len] = 0;
+        d--;
+    }
+    return d;
+}
+
+void plot_format(char *buf, size_t n, double v)
+{
+    if (!isfinite(v)) {
+        snprintf(buf, n, "%s", isnan(v) ? "n/a" : v > 0 ? "\xE2\x88\x9E" : MINUS "\xE2\x88\x9E");
+        return;
+    }
+    int d = sig_decimals(v);
+    if (d >= 0) {
+        plot_format_fixed(buf, n, v, d);
+        return;
+    }
+    /* m x 10^e with PLOT_SIG significant figures. */
+    char num[64], mant[64], sup[32];
+    snprintf(num, sizeof num, "%.*e", PLOT_SIG - 1, v);
+    char *e = strchr(num, 'e');
+    int ex = atoi(e + 1);
+    *e = 0;
+    size_t len = strlen(num);
+    while (len > 1 && num[len - 1] == '0')
+        num[--len] = 0;
+    if (num[len - 1] == '.')
+        num[--len] = 0;
+    group_digits(mant, sizeof mant, num);
+    plot_superscript(sup, sizeof sup, ex);
+    snprintf(buf, n, "%s\xC3\x97" "10%s", mant, sup);
+}
+
+int plot_list_decimals(const double *v, size_t n)
+{
+    int d = 0;
+    for (size_t i = 0; i < n; i++) {
+        int di = sig_decimals(v[i]);
+        if (di > d)
+            d = di;
+    }
+    return d;
 }
 
 void plot_info(struct plot *p, const char *line)

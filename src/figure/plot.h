@@ -37,6 +37,7 @@ struct plot_series {
     double *t;     /* time of each point (s), or NULL: animations move along it */
     size_t n;
     struct plot_style style;
+    int steps;     /* 1: its markers are per-step and may be thinned (markers = auto) */
 };
 
 /* One marked point, with optional text beside it. */
@@ -57,12 +58,14 @@ struct plot_fill {
 
 enum legend_kind { LEGEND_LINE, LEGEND_MARKER, LEGEND_FILL };
 
-/* A legend entry: its text and a sample drawn in the entry's style. */
+/* A legend entry: its text and a sample drawn in the entry's style;
+ * `series` is the curve it names, or -1. */
 struct plot_legend {
     int panel;
     char *text;
     enum legend_kind kind;
     struct plot_style style;
+    int series;
 };
 
 /* One set of axes. */
@@ -72,6 +75,7 @@ struct plot_panel {
     /* Ranges the axes must include besides the data (e.g. y = 0). */
     double include_x[4], include_y[4];
     int n_include_x, n_include_y;
+    int exact_x;          /* 1: the x axis spans exactly the data (0..90 degrees) */
 };
 
 /* A whole figure. */
@@ -125,9 +129,23 @@ struct plot_style plot_line(struct rgba color, double width_pt);
 /* A marker style (no line). */
 struct plot_style plot_marker(struct rgba color, enum dl_marker shape, double radius_pt);
 
-/* Format v for a legend or annotation: whole numbers as typed, otherwise 2
- * decimals below 100 and fewer above, two significant figures below 0.005. */
+/* Format v for a legend, annotation or title as a careful author writes
+ * it: PLOT_SIG significant figures (trailing zeros dropped), whole numbers
+ * as typed, digits grouped in threes by thin spaces (12 345, 0.006 2),
+ * ×10ⁿ beyond 10^6 and below 10^-4, and the true minus sign. */
+#define PLOT_SIG 4
 void plot_format(char *buf, size_t n, double v);
+
+/* v with exactly `decimals` digits after the point, grouped and signed as
+ * plot_format does (tick labels, lists that share their decimals). */
+void plot_format_fixed(char *buf, size_t n, double v, int decimals);
+
+/* The decimals that show every value of v[0..n) to PLOT_SIG significant
+ * figures: one number of decimals for a list (30.0, 45.0, 70.5). */
+int plot_list_decimals(const double *v, size_t n);
+
+/* e as superscript digits, e.g. -3 as "⁻³". */
+void plot_superscript(char *buf, size_t n, int e);
 
 /* Add a line of results to the figure's info box (copied). */
 void plot_info(struct plot *p, const char *line);

@@ -68,8 +68,10 @@ void recipe_title(const struct item *it, const char *const *keys, char *buf, siz
             snprintf(unit, sizeof unit, "%s", u);
         else
             snprintf(unit, sizeof unit, "%s%s", *m->keys[k].unit ? " " : "", m->keys[k].unit);
-        len += (size_t)snprintf(buf + len, n - len, "%s%s = %g%s", i ? ", " : "  \xE2\x80\x94  ",
-                                symbol_of(keys[i]), it->params.v[k].x, unit);
+        char num[64];
+        plot_format(num, sizeof num, it->params.v[k].x);
+        len += (size_t)snprintf(buf + len, n - len, "%s%s = %s%s", i ? ", " : "  \xE2\x80\x94  ",
+                                symbol_of(keys[i]), num, unit);
     }
 }
 

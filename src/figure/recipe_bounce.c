@@ -1,5 +1,6 @@
 /* Task 8 figure: the bouncing path with every contact marked. */
 #include <stdio.h>
+#include <stdlib.h>
 
 #include "figure/recipe.h"
 #include "model/bounce.h"
@@ -32,9 +33,13 @@ int recipe_bounce(const struct item *it, struct plot *p, struct quantities *q,
     plot_format(b, sizeof b, r.x_end);
     snprintf(text, sizeof text, "Contacts: %zu, the last at t = %s s, x = %s m", r.ncontacts,
              a, b);
+    /* The contacts as a marker-only series: thinned like per-step markers
+     * when many bounces crowd them. */
     struct plot_style st = plot_marker(palette_vermillion, DL_MARKER_CIRCLE, RECIPE_POINT_PT);
-    for (size_t i = 0; i < r.ncontacts; i++)
-        plot_point(p, pn, r.contact_x[i], 0, st, NULL, i == 0 ? text : NULL);
+    double *zero = ap_calloc(r.ncontacts, sizeof *zero);
+    int cid = plot_series(p, pn, "contacts", r.contact_x, zero, r.ncontacts, st, text);
+    p->series.v[cid].steps = 1;
+    free(zero);
     if (bp.e == 0)
         p->note = ap_strdup("e = 0: the ball does not rebound; it stops at its first contact");
     bounce_free(&r);

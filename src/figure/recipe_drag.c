@@ -57,7 +57,8 @@ int recipe_drag(const struct item *it, struct plot *p, struct quantities *q,
     plot_init(p, title);
     p->cols = 3;
     char line[160], c3[32], c4[32];
-    snprintf(line, sizeof line, "k = cd \xCF\x81 A / 2m = %.4g m\xE2\x81\xBB\xC2\xB9", r.k);
+    plot_format(a, sizeof a, r.k);
+    snprintf(line, sizeof line, "k = cd \xCF\x81 A / 2m = %s m\xE2\x81\xBB\xC2\xB9", a);
     plot_info(p, line);
     plot_format(a, sizeof a, r.R_drag);
     plot_format(b, sizeof b, r.T_drag);
@@ -96,13 +97,15 @@ int recipe_drag(const struct item *it, struct plot *p, struct quantities *q,
         char name[32];
         component(&r.free, c, x, y);
         snprintf(name, sizeof name, "free_%d", c);
+        /* One legend for the five panels, on the first. */
         int id = plot_series(p, pn, name, x, y, r.free.n,
-                             recipe_dashed(palette_orange, RECIPE_LINE_PT), "Without drag");
+                             recipe_dashed(palette_orange, RECIPE_LINE_PT),
+                             c == 0 ? "Without drag" : NULL);
         plot_series_time(p, id, r.free.t);
         component(&r.drag, c, x, y);
         snprintf(name, sizeof name, "drag_%d", c);
         id = plot_series(p, pn, name, x, y, r.drag.n, plot_line(palette_blue, RECIPE_LINE_PT),
-                         "With drag");
+                         c == 0 ? "With drag" : NULL);
         plot_series_time(p, id, r.drag.t);
     }
     free(x);

@@ -21,10 +21,11 @@ int recipe_rangetime(const struct item *it, struct plot *p, struct quantities *q
     recipe_title(it, keys, title, sizeof title);
     plot_init(p, title);
     p->cols = 2;
-    int p1 = plot_panel(p, "Time t (s)", "Distance from launch r (m)");
+    int p1 = plot_panel(p, "Time t (s)", "Distance r (m)");
     p->panels.v[p1].title = ap_strdup("Distance from the launch point against time");
     plot_include(p, p1, 0, 0);
     plot_include(p, p1, 1, 0);
+    p->panels.v[p1].exact_x = 1; /* 0..t_end */
     int p2 = plot_panel(p, RECIPE_X_LABEL, RECIPE_Y_LABEL);
     p->panels.v[p2].title = ap_strdup("Trajectories, continued below the launch height");
     plot_include(p, p2, 0, 0);
@@ -39,6 +40,7 @@ int recipe_rangetime(const struct item *it, struct plot *p, struct quantities *q
     double *t = malloc(n * sizeof *t), *r = malloc(n * sizeof *r), *x = malloc(n * sizeof *x),
            *y = malloc(n * sizeof *y);
     int any = 0;
+    int decimals = plot_list_decimals(angles->list, angles->n);
     quantities_add_records(q, "extrema");
     for (size_t k = 0; k < angles->n; k++) {
         double th = deg2rad(angles->list[k]);
@@ -49,7 +51,7 @@ int recipe_rangetime(const struct item *it, struct plot *p, struct quantities *q
             y[i] = h + u * sin(th) * t[i] - 0.5 * g * t[i] * t[i];
         }
         struct plot_style st = plot_line(*colours[k % 8], RECIPE_LINE_PT * 0.9);
-        plot_format(a, sizeof a, angles->list[k]);
+        plot_format_fixed(a, sizeof a, angles->list[k], decimals);
         snprintf(text, sizeof text, RECIPE_THETA " = %s" RECIPE_DEG, a);
         char name[32];
         snprintf(name, sizeof name, "r_%zu", k);

@@ -27,8 +27,10 @@ int recipe_simple(const struct item *it, struct plot *p, struct quantities *q,
     st.marker = 1;
     st.shape = DL_MARKER_CIRCLE;
     st.marker_pt = RECIPE_STEP_PT;
-    snprintf(text, sizeof text, "Fixed-step model: \xCE\x94t = %g s, %zu steps", sp.dt, r.steps);
+    plot_format(a, sizeof a, sp.dt);
+    snprintf(text, sizeof text, "Fixed-step model: \xCE\x94t = %s s, %zu steps", a, r.steps);
     int id = plot_series(p, pn, "trajectory", r.path.x, r.path.y, r.path.n, st, text);
+    p->series.v[id].steps = 1;
     plot_series_time(p, id, r.path.t);
 
     plot_format(a, sizeof a, sp.launch.h);

@@ -9,6 +9,9 @@
 #include <float.h>
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
+
+#include "figure/plot.h"
 
 static const double Q[] = {1, 5, 2, 2.5, 4, 3};
 #define NQ ((int)(sizeof Q / sizeof *Q))
@@ -99,7 +102,10 @@ void ticks_extended(double dmin, double dmax, int m, struct ticks *t)
                 if (W[0] * sm + W[1] + W[2] * dm + W[3] < best)
                     break;
                 double delta = (dmax - dmin) / (k + 1) / j / q;
-                for (int z = (int)ceil(log10(delta)); z < 400; z++) {
+                /* A span of a few ulps still has a power of ten: never take
+                 * the log of 0 or of a denormal's quotient. */
+                int z0 = delta > 1e-300 ? (int)ceil(log10(delta)) : -300;
+                for (int z = z0; z < z0 + 40 && z < 308; z++) {
                     double step = j * q * pow(10, z);
                     double cm = coverage_max(dmin, dmax, step * (k - 1));
                     if (W[0] * sm + W[1] * cm + W[2] * dm + W[3] < best)
@@ -138,12 +144,88 @@ void ticks_extended(double dmin, double dmax, int m, struct ticks *t)
     t->hi = bhi;
     t->step = bstep;
     t->n = (int)lround((bhi - blo) / bstep) + 1;
-    t->decimals = 0;
-    for (int i = 0; i < t->n; i++) {
-        int d = decimals_for(ticks_value(t, i));
-        if (d > t->decimals)
-            t->decimals = d;
-    }
+    ticks_format(t);
+}
+
+/* The nice step nearest to span / (m - 1), from q x 10^z. */
+static double nice_step(double span, int m, const double *q, int nq)
+{
+    double raw = span / (m > 2 ? m - 1 : 1);
+    double z = floor(log10(raw));
+    double best = 0, bestd = DBL_MAX;
+    for (int dz = -1; dz <= 1; dz++)
+        for (int i = 0; i < nq; i++) {
+            double st = q[i] * pow(10, z + dz);
+            double d = fabs(log(st / raw));
+            if (d < bestd) {
+                bestd = d;
+                best = st;
+            }
+        }
+    return best;
+}
+
+void ticks_step(double dmin, double dmax, double step, struct ticks *t)
+{
+    double a = floor(dmin / step + 1e-9) * step, b = ceil(dmax / step - 1e-9) * step;
+    if (!(b > a))
+        b = a + step;
+    t->lo = a;
+    t->hi = b;
+    t->step = step;
+    t->n = (int)lround((b - a) / step) + 1;
+    ticks_format(t);
+}
+
+void ticks_within(double lo, double hi, int m, struct ticks *t)
+{
+    static const double q[] = {1, 2, 2.5, 5};
+    if (m < 2)
+        m = 2;
+    double step = nice_step(hi - lo, m, q, 4);
+    double first = ceil(lo / step - 1e-9) * step;
+    int n = (int)floor((hi - first) / step + 1e-9) + 1;
+    t->lo = first;
+    t->step = step;
+    t->n = n < 1 ? 1 : n > 200 ? 200 : n;
+    t->hi = first + (t->n - 1) * step;
+    ticks_format(t);
+}
+
+int ticks_exact(double lo, double hi, int m, struct ticks *t)
+{
+    static const double q[] = {1, 1.5, 2, 2.5, 3, 4.5, 5};
+    double span = hi - lo;
+    if (!(span > 0))
+        return -1;
+    int best_n = 0;
+    double best_step = 0;
+    double z0 = floor(log10(span));
+    for (int dz = -2; dz <= 0; dz++)
+        for (size_t i = 0; i < sizeof q / sizeof *q; i++) {
+            double st = q[i] * pow(10, z0 + dz);
+            double k = span / st, s0 = lo / st;
+            if (fabs(k - round(k)) > 1e-9 * k || fabs(s0 - round(s0)) > 1e-9 * fmax(1, fabs(s0)))
+                continue;
+            int n = (int)lround(k) + 1;
+            if (n < 2 || n > 2 * m + 1)
+                continue;
+            /* Nearest to m ticks, and not above it when there is a choice. */
+            double cost = n > m ? 2.0 * (n - m) : m - n;
+            double bcost = best_n > m ? 2.0 * (best_n - m) : m - best_n;
+            if (!best_n || cost < bcost) {
+                best_n = n;
+                best_step = st;
+            }
+        }
+    if (!best_n)
+        return -1;
+    t->lo = lo;
+    t->hi = hi;
+    t->step = best_step;
+    t->n = best_n;
+    ticks_format(t);
+    return 0;
 }
 
 double ticks_value(const struct ticks *t, int i)
@@ -154,10 +236,79 @@ double ticks_value(const struct ticks *t, int i)
     return v;
 }
 
+/* The offset and power of ten the labels need, then their decimals. An
+ * offset when labels would need five or more significant digits to differ
+ * (10 000.5, 10 001.0 ...); a power of ten, a multiple of 3, when the
+ * values reach 10^4 or stay under 10^-2. */
+void ticks_format(struct ticks *t)
+{
+    t->offset = 0;
+    t->exp10 = 0;
+    double vmax = fmax(fabs(t->lo), fabs(t->hi));
+    if (t->n >= 2 && vmax > 0 && t->step > 0 &&
+        floor(log10(vmax)) - floor(log10(t->step)) >= 4 && t->lo * t->hi > 0) {
+        double k = pow(10, ceil(log10(t->hi - t->lo + t->step * 0.5)));
+        t->offset = t->lo > 0 ? floor(t->lo / k) * k : ceil(t->hi / k) * k;
+    }
+    double rmax = fmax(fabs(t->lo - t->offset), fabs(t->hi - t->offset));
+    if (rmax > 0) {
+        int p = (int)floor(log10(rmax) + 1e-12);
+        if (p >= 4 || p <= -3)
+            t->exp10 = 3 * (int)floor(p / 3.0);
+    }
+    double scale = pow(10, -t->exp10);
+    t->decimals = 0;
+    for (int i = 0; i < t->n; i++) {
+        int d = decimals_for((ticks_value(t, i) - t->offset) * scale);
+        if (d > t->decimals)
+            t->decimals = d;
+    }
+    if (t->decimals > 12)
+        t->decimals = 12;
+}
+
 void ticks_label(const struct ticks *t, int i, char *buf, size_t n)
 {
-    double v = ticks_value(t, i);
-    char num[64];
-    snprintf(num, sizeof num, "%.*f", t->decimals, fabs(v));
-    snprintf(buf, n, "%s%s", v < 0 ? "\xE2\x88\x92" : "", num);
+    double v = (ticks_value(t, i) - t->offset) * pow(10, -t->exp10);
+    if (fabs(v) < 0.5 * pow(10, -t->decimals))
+        v = 0;
+    plot_format_fixed(buf, n, v, t->decimals);
+}
+
+void ticks_axis_label(const struct ticks *t, const char *label, char *buf, size_t n)
+{
+    if (!t->offset && !t->exp10) {
+        snprintf(buf, n, "%s", label);
+        return;
+    }
+    /* Split "Name symbol (unit)" at its unit. */
+    size_t len = strlen(label), head = len;
+    const char *unit = NULL;
+    if (len >= 2 && label[len - 1] == ')') {
+        const char *open = strrchr(label, '(');
+        if (open && open > label) {
+            unit = open + 1;
+            head = (size_t)(open - label);
+            while (head > 0 && label[head - 1] == ' ')
+                head--;
+        }
+    }
+    char off[64] = "", power[64] = "";
+    if (t->offset) {
+        char num[48];
+        plot_format(num, sizeof num, fabs(t->offset));
+        snprintf(off, sizeof off, " %s %s", t->offset > 0 ? "\xE2\x88\x92" : "+", num);
+    }
+    if (t->exp10) {
+        char e[32];
+        plot_superscript(e, sizeof e, t->exp10);
+        snprintf(power, sizeof power, "\xC3\x97" "10%s", e); /* ×10ⁿ */
+    }
+    if (unit)
+        snprintf(buf, n, "%.*s%s (%s%s%.*s)", (int)head, label, off, power, *power ? " " : "",
+                 (int)(len - 1 - (size_t)(unit - label)), unit);
+    else if (*power)
+        snprintf(buf, n, "%s%s (%s)", label, off, power);
+    else
+        snprintf(buf, n, "%s%s", label, off);
 }

@@ -12,15 +12,39 @@
 
 #include <stddef.h>
 
-/* n ticks at lo, lo + step, ..., hi. */
+/* n ticks at lo, lo + step, ..., hi. A label shows (v - offset) / 10^exp10
+ * with `decimals` digits after the point; offset and exp10 go on the axis
+ * label (ticks_axis_label), as matplotlib's ScalarFormatter does. */
 struct ticks {
     double lo, hi, step;
     int n;
     int decimals; /* digits after the point that every label needs */
+    double offset;
+    int exp10;
 };
 
 /* Choose ticks covering [dmin, dmax] with about m of them (m >= 2). */
 void ticks_extended(double dmin, double dmax, int m, struct ticks *t);
+
+/* Ticks every `step` from the last multiple at or below dmin to the first
+ * at or above dmax. */
+void ticks_step(double dmin, double dmax, double step, struct ticks *t);
+
+/* Ticks inside the fixed axis range [lo, hi] (a user's xlim): nice values,
+ * about m of them; lo and hi need not be ticks. */
+void ticks_within(double lo, double hi, int m, struct ticks *t);
+
+/* Ticks that start at lo and end at hi exactly (a range such as 0..90
+ * degrees), with a step that divides it (1, 1.5, 2, 2.5, 3, 4.5 or 5 times a
+ * power of ten) and about m ticks. Returns 0, or -1 when no step divides. */
+int ticks_exact(double lo, double hi, int m, struct ticks *t);
+
+/* The axis label with the ticks' offset and power of ten written into it:
+ * "Height y (m)" becomes "Height y (×10³ m)" or "Height y − 10 000 (m)". */
+void ticks_axis_label(const struct ticks *t, const char *label, char *buf, size_t n);
+
+/* Set the offset, power of ten and decimals of t from its values. */
+void ticks_format(struct ticks *t);
 
 /* Value of tick i. */
 double ticks_value(const struct ticks *t, int i);

@@ -7,12 +7,14 @@
 
 #include <cjson/cJSON.h>
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
 #include "apogee_config.h"
+#include "output/atomic.h"
 
 static cJSON *params_json(const struct item *it)
 {
@@ -45,6 +47,8 @@ static cJSON *item_json(const struct item_result *r)
     cJSON_AddStringToObject(o, "model", it->model->name);
     cJSON *files = cJSON_AddArrayToObject(o, "files");
     cJSON_AddItemToArray(files, cJSON_CreateString(r->file));
+    if (r->csv)
+        cJSON_AddItemToArray(files, cJSON_CreateString(r->csv));
     if (r->video)
         cJSON_AddItemToArray(files, cJSON_CreateString(r->video));
     if (it->kind == ITEM_ANIMATION) {
@@ -95,8 +99,38 @@ static cJSON *item_json(const struct item_result *r)
         cJSON_AddNumberToObject(sj, "points", (double)s->points);
         cJSON_AddNumberToObject(sj, "kept", (double)s->kept);
         cJSON_AddNumberToObject(sj, "max_dev_px", s->max_dev_px);
+        int rgb[3] = {(int)lround(s->color.r * 255), (int)lround(s->color.g * 255),
+                      (int)lround(s->color.b * 255)};
+        cJSON_AddItemToObject(sj, "color", cJSON_CreateIntArray(rgb, 3));
+        cJSON_AddNumberToObject(sj, "width_px", s->width_px);
+        double dash[2] = {s->dash_on_px, s->dash_off_px};
+        cJSON_AddItemToObject(sj, "dash_px", cJSON_CreateDoubleArray(dash, 2));
+        cJSON_AddNumberToObject(sj, "marker_stride", (double)s->marker_stride);
         cJSON_AddItemToArray(series, sj);
     }
+    cJSON_AddNumberToObject(o, "font_px", r->report.font_px);
+    cJSON *texts = cJSON_AddArrayToObject(o, "texts");
+    for (size_t i = 0; i < r->report.texts.n; i++) {
+        const struct fig_text *t = &r->report.texts.v[i];
+        cJSON *tj = cJSON_CreateObject();
+        cJSON_AddStringToObject(tj, "text", t->text);
+        cJSON_AddStringToObject(tj, "role", fig_text_role_name(t->role));
+        cJSON_AddItemToObject(tj, "box", cJSON_CreateIntArray(t->box, 4));
+        cJSON_AddItemToArray(texts, tj);
+    }
+    cJSON *marks = cJSON_AddArrayToObject(o, "markers");
+    for (size_t i = 0; i < r->report.marks.n; i++) {
+        const struct fig_mark *m = &r->report.marks.v[i];
+        cJSON *mj = cJSON_CreateObject();
+        cJSON_AddNumberToObject(mj, "panel", m->panel);
+        double xy[2] = {m->x, m->y};
+        cJSON_AddItemToObject(mj, "px", cJSON_CreateDoubleArray(xy, 2));
+        cJSON_AddNumberToObject(mj, "r", m->r);
+        cJSON_AddItemToArray(marks, mj);
+    }
+    cJSON *warn = cJSON_AddArrayToObject(o, "warnings");
+    for (size_t i = 0; i < r->report.warnings.n; i++)
+        cJSON_AddItemToArray(warn, cJSON_CreateString(r->report.warnings.v[i]));
     return o;
 }
 
@@ -114,24 +148,11 @@ int summary_write(const char *dir, const struct scene *s, const struct item_resu
     if (!text)
         return ap_fail(err, "%s/summary.json: out of memory", dir);
 
-    char path[4096], tmp[4200];
+    char path[4200];
     snprintf(path, sizeof path, "%s/summary.json", dir);
-    snprintf(tmp, sizeof tmp, "%s/.summary.json.tmp-%ld", dir, (long)getpid());
-    FILE *f = fopen(tmp, "wb");
-    int rc = -1;
-    if (f) {
-        size_t len = strlen(text);
-        int ok = fwrite(text, 1, len, f) == len && fputc('\n', f) != EOF;
-        ok = (fclose(f) == 0) && ok;
-        if (ok && rename(tmp, path) == 0)
-            rc = 0;
-        else
-            ap_fail(err, "%s: cannot write: %s", path, strerror(errno));
-        if (rc)
-            unlink(tmp);
-    } else {
-        ap_fail(err, "%s: cannot create: %s", path, strerror(errno));
-    }
+    size_t len = strlen(text);
+    text[len] = '\n'; /* cJSON_Print leaves room: its buffer ends in the NUL */
+    int rc = atomic_write(path, text, len + 1, err);
     free(text);
     return rc;
 }

@@ -17,6 +17,7 @@ struct item_result {
     struct fig_report report;
     char *file; /* relative to the summary's folder: "NAME.png" or "NAME" */
     char *video; /* "NAME.mp4" when --video made one, else NULL */
+    char *csv;   /* "NAME.csv" when csv = on, else NULL */
     struct job_status files; /* how writing its PNGs went */
     int render_failed;       /* the item failed before all its files were queued */
 };

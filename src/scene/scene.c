@@ -20,6 +20,7 @@
 
 #include "apogee_config.h"
 #include "core/vec.h"
+#include "figure/layout.h"
 #include "scene/suggest.h"
 
 struct raw_key {
@@ -307,15 +308,22 @@ static int value_choice(struct parse_ctx *c, const char *sec, const struct key_s
 /* ---- the keys every item and [scene] accept ---- */
 
 enum common_key { CK_TASK, CK_WIDTH, CK_HEIGHT, CK_DPI, CK_TOLERANCE, CK_FONT, CK_TITLE,
-                  CK_FPS, CK_FRAMES, CK_PNG_LEVEL, CK_COUNT };
+                  CK_FPS, CK_FRAMES, CK_PNG_LEVEL, CK_FONT_SIZE, CK_MARKERS, CK_LEGEND,
+                  CK_GRID, CK_XLIM, CK_YLIM, CK_XLABEL, CK_YLABEL, CK_CSV, CK_COUNT };
 
 const char *const scene_item_keys[] = {"task", "width", "height", "dpi", "tolerance",
-                                       "font", "title", "fps", "frames", "png_level"};
+                                       "font", "title", "fps", "frames", "png_level",
+                                       "font_size", "markers", "legend", "grid", "xlim",
+                                       "ylim", "xlabel", "ylabel", "csv"};
 const size_t scene_item_nkeys = CK_COUNT;
 
+#define ONOFF_WORDS "off,on"
+
 static const struct key_spec common_specs[CK_COUNT] = {
-    [CK_WIDTH] = {"width", KEY_INT, 1600, NULL, 16, 8192, 0, "px", "image width", NULL},
-    [CK_HEIGHT] = {"height", KEY_INT, 1000, NULL, 16, 8192, 0, "px", "image height", NULL},
+    [CK_WIDTH] = {"width", KEY_REAL, 1600, NULL, 0, 1e6, KEY_MIN_OPEN, "px",
+                  "image width, with a unit px, mm, cm or in", NULL},
+    [CK_HEIGHT] = {"height", KEY_REAL, 1000, NULL, 0, 1e6, KEY_MIN_OPEN, "px",
+                   "image height, with a unit px, mm, cm or in", NULL},
     [CK_DPI] = {"dpi", KEY_REAL, 100, NULL, 10, 2400, 0, "",
                 "pixels per inch: stored in the PNG, scales text and lines", NULL},
     [CK_TOLERANCE] = {"tolerance", KEY_REAL, 0.25, NULL, 0, 100, 0, "px",
@@ -325,6 +333,16 @@ static const struct key_spec common_specs[CK_COUNT] = {
     [CK_FRAMES] = {"frames", KEY_INT, 120, NULL, 1, 100000, 0, "", "number of frames", NULL},
     [CK_PNG_LEVEL] = {"png_level", KEY_INT, 0, NULL, 1, 9, 0, "",
                       "zlib level: 1 fastest, 9 smallest files", NULL},
+    [CK_FONT_SIZE] = {"font_size", KEY_REAL, 0, NULL, 2, 144, 0, "pt",
+                      "base text size", NULL},
+    [CK_MARKERS] = {"markers", KEY_CHOICE, 0, NULL, 0, 0, 0, "", "per-step markers",
+                    FIG_MARKERS_WORDS},
+    [CK_LEGEND] = {"legend", KEY_CHOICE, 0, NULL, 0, 0, 0, "", "legend placement",
+                   FIG_LEGEND_WORDS},
+    [CK_GRID] = {"grid", KEY_CHOICE, 1, NULL, 0, 0, 0, "", "grid lines", ONOFF_WORDS},
+    [CK_XLIM] = {"xlim", KEY_LIST, 0, NULL, -1e300, 1e300, 0, "", "x axis range", NULL},
+    [CK_YLIM] = {"ylim", KEY_LIST, 0, NULL, -1e300, 1e300, 0, "", "y axis range", NULL},
+    [CK_CSV] = {"csv", KEY_CHOICE, 0, NULL, 0, 0, 0, "", "write NAME.csv", ONOFF_WORDS},
 };
 
 static int common_index(const char *name)
@@ -337,12 +355,31 @@ static int common_index(const char *name)
 
 void scene_default_opts(struct render_opts *o)
 {
+    memset(o, 0, sizeof *o);
+    o->width_len = (struct scene_length){common_specs[CK_WIDTH].def, UNIT_PX, 0};
+    o->height_len = (struct scene_length){common_specs[CK_HEIGHT].def, UNIT_PX, 0};
     o->width = (int)common_specs[CK_WIDTH].def;
     o->height = (int)common_specs[CK_HEIGHT].def;
     o->dpi = common_specs[CK_DPI].def;
     o->tolerance = common_specs[CK_TOLERANCE].def;
     o->png_level = 0;
+    o->grid = 1;
     snprintf(o->font, sizeof o->font, "DejaVu Sans");
+}
+
+double scene_font_pt(const struct render_opts *o)
+{
+    if (o->font_size > 0)
+        return o->font_size;
+    return (o->width_len.unit != UNIT_PX || o->height_len.unit != UNIT_PX) ? 10.0 : 11.5;
+}
+
+int scene_length_px(const struct scene_length *l, double dpi)
+{
+    static const double per_inch[] = {[UNIT_PX] = 0, [UNIT_MM] = 25.4, [UNIT_CM] = 2.54,
+                                      [UNIT_IN] = 1};
+    double px = l->unit == UNIT_PX ? l->value : l->value / per_inch[l->unit] * dpi;
+    return px > 1e9 ? 1000000000 : (int)lround(px);
 }
 
 static int valid_utf8(const char *s)
@@ -376,35 +413,160 @@ static int value_text(struct parse_ctx *c, const char *sec, const char *key, con
     return 0;
 }
 
-/* Apply a render option key (width, height, dpi, tolerance, font) to o. */
+/* A length: a positive number with an optional unit (px, mm, cm, in). */
+static int value_length(struct parse_ctx *c, const char *sec, const struct key_spec *k,
+                        const char *text, int line, struct scene_length *out)
+{
+    static const char *const units[] = {"px", "mm", "cm", "in"};
+    char *vt = ap_strdup(text), *t = vt;
+    trim(&t);
+    size_t len = strlen(t), num = len;
+    while (num > 0 && isalpha((unsigned char)t[num - 1]))
+        num--;
+    int unit = UNIT_PX, rc = 0;
+    if (num < len) {
+        unit = -1;
+        for (int i = 0; i < 4; i++)
+            if (strcmp(t + num, units[i]) == 0)
+                unit = i;
+        if (unit < 0) {
+            ERR(c, line, "[%s] %s: unknown unit '%s' in '%s'; use px, mm, cm or in (e.g. "
+                "%s = 85mm)", sec, k->name, t + num, t, k->name);
+            rc = -1;
+        }
+        t[num] = 0;
+        trim(&t);
+    }
+    double v = 0;
+    if (!rc) {
+        struct key_spec ks = *k;
+        ks.kind = unit == UNIT_PX ? KEY_INT : KEY_REAL;
+        rc = value_number_in(c, sec, &ks, text, t, line, &v);
+    }
+    free(vt);
+    if (rc)
+        return -1;
+    *out = (struct scene_length){v, (enum scene_unit)unit, line};
+    return 0;
+}
+
+/* An axis range: two increasing finite numbers, "0, 12". */
+static int value_range(struct parse_ctx *c, const char *sec, const struct key_spec *k,
+                       const char *text, int line, double out[2])
+{
+    struct param_value pv = {0};
+    if (value_list(c, sec, k, text, line, &pv))
+        return -1;
+    int rc = 0;
+    if (pv.n != 2) {
+        ERR(c, line, "[%s] %s: needs two numbers, low and high (e.g. %s = 0, 12), not %zu",
+            sec, k->name, k->name, pv.n);
+        rc = -1;
+    } else if (!(pv.list[1] > pv.list[0]) ||
+               !isfinite(pv.list[1] - pv.list[0])) {
+        ERR(c, line, "[%s] %s: the high end must be above the low end (%g, %g)", sec,
+            k->name, pv.list[0], pv.list[1]);
+        rc = -1;
+    } else if ((pv.list[1] - pv.list[0]) < 1e-9 * fmax(fabs(pv.list[0]), fabs(pv.list[1]))) {
+        ERR(c, line, "[%s] %s: the range %g .. %g is too narrow to draw", sec, k->name,
+            pv.list[0], pv.list[1]);
+        rc = -1;
+    } else {
+        out[0] = pv.list[0];
+        out[1] = pv.list[1];
+    }
+    free(pv.list);
+    return rc;
+}
+
+/* Apply a render option key to o. */
 static int apply_opt(struct parse_ctx *c, const char *sec, int ck, const struct raw_key *k,
                      struct render_opts *o)
 {
     double v;
-    if (ck == CK_FONT) {
+    struct param_value pv = {0};
+    const struct key_spec *spec = &common_specs[ck];
+    switch (ck) {
+    case CK_FONT:
         if (!*k->value) {
             ERR(c, k->line, "[%s] font: needs a font name, e.g. 'DejaVu Serif'", sec);
             return -1;
         }
         return value_text(c, sec, "font", k->value, k->line, o->font, sizeof o->font);
+    case CK_XLABEL:
+        return value_text(c, sec, "xlabel", k->value, k->line, o->xlabel, sizeof o->xlabel);
+    case CK_YLABEL:
+        return value_text(c, sec, "ylabel", k->value, k->line, o->ylabel, sizeof o->ylabel);
+    case CK_WIDTH:
+        return value_length(c, sec, spec, k->value, k->line, &o->width_len);
+    case CK_HEIGHT:
+        return value_length(c, sec, spec, k->value, k->line, &o->height_len);
+    case CK_XLIM:
+        if (value_range(c, sec, spec, k->value, k->line, o->xlim))
+            return -1;
+        o->has_xlim = 1;
+        return 0;
+    case CK_YLIM:
+        if (value_range(c, sec, spec, k->value, k->line, o->ylim))
+            return -1;
+        o->has_ylim = 1;
+        return 0;
+    case CK_MARKERS: case CK_LEGEND: case CK_GRID: case CK_CSV:
+        if (value_choice(c, sec, spec, k->value, k->line, &pv))
+            return -1;
+        *(ck == CK_MARKERS ? &o->markers : ck == CK_LEGEND ? &o->legend
+          : ck == CK_GRID ? &o->grid : &o->csv) = (int)pv.x;
+        return 0;
+    default:
+        break;
     }
-    if (value_number(c, sec, &common_specs[ck], k->value, k->line, &v))
+    if (value_number(c, sec, spec, k->value, k->line, &v))
         return -1;
     switch (ck) {
-    case CK_WIDTH: o->width = (int)v; break;
-    case CK_HEIGHT: o->height = (int)v; break;
-    case CK_DPI: o->dpi = v; break;
+    case CK_DPI: o->dpi = v; o->dpi_line = k->line; break;
     case CK_TOLERANCE: o->tolerance = v; break;
     case CK_PNG_LEVEL: o->png_level = (int)v; break;
+    case CK_FONT_SIZE: o->font_size = v; break;
     default: break;
     }
     return 0;
 }
 
+/* Resolve width and height in pixels at the item's dpi, and check that the
+ * figure is at least 64 px and 1 inch on a side and at most 8192 px. */
+static int resolve_size(struct parse_ctx *c, const char *sec, int sec_line,
+                        struct render_opts *o)
+{
+    int rc = 0;
+    for (int side = 0; side < 2; side++) {
+        const struct scene_length *l = side ? &o->height_len : &o->width_len;
+        const char *key = side ? "height" : "width";
+        int px = scene_length_px(l, o->dpi);
+        int line = l->line ? l->line : o->dpi_line ? o->dpi_line : sec_line;
+        int least = (int)ceil(fmax(SCENE_MIN_PX, o->dpi - 1e-9));
+        char as[64] = "";
+        if (l->unit != UNIT_PX)
+            snprintf(as, sizeof as, " (%d px at %g dpi)", px, o->dpi);
+        if (px < least) {
+            ERR(c, line, "[%s] %s: %g%s%s is too small for a figure: a side needs at least "
+                "64 px and 1 inch (%d px at %g dpi)%s", sec, key, l->value,
+                (const char *[]){"px", "mm", "cm", "in"}[l->unit], as, least, o->dpi,
+                "; the launch height is the key 'h'");
+            rc = -1;
+        } else if (px > SCENE_MAX_PX) {
+            ERR(c, line, "[%s] %s: %g%s%s is too large: at most %d px a side", sec, key,
+                l->value, (const char *[]){"px", "mm", "cm", "in"}[l->unit], as,
+                SCENE_MAX_PX);
+            rc = -1;
+        }
+        *(side ? &o->height : &o->width) = px;
+    }
+    return rc;
+}
+
 static int is_opt_key(int ck)
 {
-    return ck == CK_WIDTH || ck == CK_HEIGHT || ck == CK_DPI || ck == CK_TOLERANCE ||
-           ck == CK_FONT || ck == CK_PNG_LEVEL;
+    return ck != CK_TASK && ck != CK_TITLE && ck != CK_FPS && ck != CK_FRAMES;
 }
 
 /* The task a value names: "2" or "analytic". Reports and returns NULL if none. */
@@ -480,8 +642,9 @@ static void unknown_key(struct parse_ctx *c, const char *sec, const struct raw_k
     else if (s)
         ERR(c, k->line, "[%s] %s: unknown key; did you mean '%s'?", sec, k->name, s);
     else if (is_scene && (owner || ck >= 0))
-        ERR(c, k->line, "[%s] %s: not a [scene] key; [scene] sets only width, height, dpi, "
-            "tolerance, font and png_level; put '%s' in each item", sec, k->name, k->name);
+        ERR(c, k->line, "[%s] %s: not a [scene] key; [scene] sets the figure options "
+            "(width, height, dpi, font, legend ...), not task, title, fps or frames; put "
+            "'%s' in each item", sec, k->name, k->name);
     else if (owner && m)
         ERR(c, k->line, "[%s] %s: task %d (%s) has no such key; it is a key of task %d (%s)",
             sec, k->name, m->task, m->name, owner->task, owner->name);
@@ -556,6 +719,8 @@ static int build_item(struct parse_ctx *c, const struct raw_section *sec, enum i
             unknown_key(c, sec->name, k, it->model, 0, kind == ITEM_ANIMATION);
         }
     }
+    if (c->errors == before)
+        resolve_size(c, sec->name, sec->line, &it->opts);
     if (!it->opts.png_level)
         it->opts.png_level = kind == ITEM_ANIMATION ? SCENE_PNG_LEVEL_FRAMES
                                                     : SCENE_PNG_LEVEL_FIGURE;

@@ -25,13 +25,37 @@ enum item_kind { ITEM_FIGURE, ITEM_ANIMATION };
 #define SCENE_PNG_LEVEL_FIGURE 2
 #define SCENE_PNG_LEVEL_FRAMES 2
 
-/* How an item is drawn: size, resolution and simplification. */
+/* A length as written in a scene: a number and its unit. */
+enum scene_unit { UNIT_PX, UNIT_MM, UNIT_CM, UNIT_IN };
+
+struct scene_length {
+    double value;
+    enum scene_unit unit;
+    int line; /* scene line that set it; 0 for the default */
+};
+
+/* The smallest figure side: 64 px and 1 inch. */
+#define SCENE_MIN_PX 64
+#define SCENE_MAX_PX 8192
+
+/* How an item is drawn: size, resolution, simplification and the figure
+ * options a user may set (legend, grid, markers, axis ranges and labels). */
 struct render_opts {
-    int width, height;        /* pixels */
+    int width, height;        /* pixels, resolved from width_len/height_len and dpi */
+    struct scene_length width_len, height_len;
     double dpi;               /* pixels per inch; sizes in points scale with it */
+    int dpi_line;
     double tolerance;         /* RDP tolerance, pixels */
     int png_level;            /* zlib level 1..9; 0 picks the kind's default */
     char font[SCENE_TEXT_MAX]; /* fontconfig pattern */
+    double font_size;         /* base text size, pt; 0: 10 for print units, 11.5 for px */
+    int markers;              /* enum fig_markers (figure/layout.h) */
+    int legend;               /* enum fig_legend */
+    int grid;                 /* 1: grid lines at the ticks */
+    int csv;                  /* 1: also write NAME.csv of every series */
+    int has_xlim, has_ylim;
+    double xlim[2], ylim[2];  /* the main panel's axis ranges, data units */
+    char xlabel[SCENE_TEXT_MAX], ylabel[SCENE_TEXT_MAX]; /* "" keeps the task's */
 };
 
 /* One [figure NAME] or [animation NAME] section. */
@@ -57,6 +81,12 @@ struct scene {
 
 /* The defaults of every render option (1600x1000 at 100 dpi, 0.25 px). */
 void scene_default_opts(struct render_opts *o);
+
+/* The base text size of o in points: font_size, or its default. */
+double scene_font_pt(const struct render_opts *o);
+
+/* Pixels of a length at dpi (rounded), e.g. 85 mm at 300 dpi is 1004. */
+int scene_length_px(const struct scene_length *l, double dpi);
 
 /* Parse and validate the scene at path. Returns 0, or -1 with one message a
  * problem appended to diag (each starting "path:line: "). */

@@ -16,11 +16,24 @@
 #include <string.h>
 #include <strings.h>
 
+/* What shaping needs of a glyph at one size, kept so that layout, which
+ * measures the same labels many times, loads each glyph once. */
+struct glyph_info {
+    long size_key;
+    unsigned long cp;
+    unsigned index;
+    double advance;          /* px, unhinted */
+    int x0, y0, x1, y1;      /* ink box relative to the pen, px, y down; x0 == x1: none */
+};
+
+#define GLYPH_CACHE 2048 /* a power of two */
+
 struct text_font {
     FT_Library lib;
     FT_Face face;
     char *path;
     long size_key; /* size currently set on face, 1/64 px; 0 for none */
+    struct glyph_info cache[GLYPH_CACHE];
 };
 
 long text_size_key(double size_px)
@@ -144,28 +157,63 @@ static unsigned long next_codepoint(const unsigned char **s)
     return c;
 }
 
+static const struct glyph_info *glyph_of(struct text_font *f, long key, unsigned long cp)
+{
+    size_t h = ((size_t)cp * 2654435761u ^ (size_t)key * 40503u) & (GLYPH_CACHE - 1);
+    struct glyph_info *g = &f->cache[h];
+    if (g->size_key == key && g->cp == cp)
+        return g;
+    memset(g, 0, sizeof *g);
+    g->size_key = key;
+    g->cp = cp;
+    g->index = FT_Get_Char_Index(f->face, cp);
+    if (!FT_Load_Glyph(f->face, g->index, FT_LOAD_TARGET_LIGHT)) {
+        const FT_Glyph_Metrics *m = &f->face->glyph->metrics;
+        g->advance = f->face->glyph->linearHoriAdvance / 65536.0;
+        if (m->width > 0 && m->height > 0) {
+            g->x0 = (int)floor(m->horiBearingX / 64.0);
+            g->x1 = (int)ceil((m->horiBearingX + m->width) / 64.0);
+            g->y0 = (int)floor(-m->horiBearingY / 64.0);
+            g->y1 = (int)ceil((m->height - m->horiBearingY) / 64.0);
+        }
+    }
+    return g;
+}
+
 void text_shape(struct text_font *f, double size_px, const char *utf8, struct text_run *run)
 {
     memset(run, 0, sizeof *run);
     text_metrics(f, size_px, &run->ascent, &run->descent);
+    long key = text_size_key(size_px);
     size_t cap = strlen(utf8) + 1;
     run->glyphs = ap_malloc(cap * sizeof *run->glyphs);
     double pen = 0; /* px */
     unsigned prev = 0;
-    int kern = FT_HAS_KERNING(f->face);
+    int kern = FT_HAS_KERNING(f->face), inked = 0;
     for (const unsigned char *s = (const unsigned char *)utf8; *s;) {
         unsigned long cp = next_codepoint(&s);
-        unsigned gi = FT_Get_Char_Index(f->face, cp);
-        if (kern && prev && gi) {
+        const struct glyph_info *g = glyph_of(f, key, cp);
+        if (kern && prev && g->index) {
             FT_Vector k;
-            if (!FT_Get_Kerning(f->face, prev, gi, FT_KERNING_UNFITTED, &k))
+            if (!FT_Get_Kerning(f->face, prev, g->index, FT_KERNING_UNFITTED, &k))
                 pen += k.x / 64.0;
         }
-        struct text_glyph g = {gi, (int)lround(pen), 0};
-        run->glyphs[run->n++] = g;
-        if (!FT_Load_Glyph(f->face, gi, FT_LOAD_TARGET_LIGHT))
-            pen += f->face->glyph->linearHoriAdvance / 65536.0;
-        prev = gi;
+        int gx = (int)lround(pen);
+        struct text_glyph tg = {g->index, gx, 0};
+        run->glyphs[run->n++] = tg;
+        if (g->x1 > g->x0) {
+            if (!inked || gx + g->x0 < run->ink_left)
+                run->ink_left = gx + g->x0;
+            if (!inked || gx + g->x1 > run->ink_right)
+                run->ink_right = gx + g->x1;
+            if (!inked || g->y0 < run->ink_top)
+                run->ink_top = g->y0;
+            if (!inked || g->y1 > run->ink_bottom)
+                run->ink_bottom = g->y1;
+            inked = 1;
+        }
+        pen += g->advance;
+        prev = g->index;
     }
     run->width = (int)lround(pen);
 }

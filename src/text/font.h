@@ -28,6 +28,9 @@ struct text_run {
     size_t n;
     int width;   /* advance width of the whole run, px */
     int ascent, descent;
+    /* The ink's bounding box relative to the start of the baseline, px, y
+     * down (ink_top < 0 above the baseline); all 0 for a run without ink. */
+    int ink_left, ink_top, ink_right, ink_bottom;
 };
 
 /* A glyph's coverage bitmap: rows of `pitch` bytes, 0..255; left/top place

@@ -1,0 +1,139 @@
+/* Occupancy grid with a summed-area table.
+ *
+ * A stroke is marked by walking it in steps of half a cell and marking the
+ * cells whose centres lie within radius + half a cell diagonal of each
+ * step, so no pixel the stroke touches is left unmarked.
+ */
+#include "figure/occupancy.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/err.h"
+
+void occ_init(struct occupancy *o, struct dl_rect r, double cell)
+{
+    memset(o, 0, sizeof *o);
+    o->cell = cell > 0.5 ? cell : 0.5;
+    o->x0 = r.x0;
+    o->y0 = r.y0;
+    double w = (r.x1 - r.x0) / o->cell, h = (r.y1 - r.y0) / o->cell;
+    o->w = w > 1 ? (int)ceil(w) : 1;
+    o->h = h > 1 ? (int)ceil(h) : 1;
+    o->mark = ap_calloc((size_t)o->w * (size_t)o->h, 1);
+}
+
+static void mark_near(struct occupancy *o, double x, double y, double radius)
+{
+    double r = radius + o->cell * 0.7072;
+    double gx = (x - o->x0) / o->cell - 0.5, gy = (y - o->y0) / o->cell - 0.5;
+    double rc = r / o->cell;
+    int i0 = (int)floor(gx - rc), i1 = (int)ceil(gx + rc);
+    int j0 = (int)floor(gy - rc), j1 = (int)ceil(gy + rc);
+    if (i1 < 0 || j1 < 0 || i0 >= o->w || j0 >= o->h)
+        return;
+    i0 = i0 < 0 ? 0 : i0;
+    j0 = j0 < 0 ? 0 : j0;
+    i1 = i1 >= o->w ? o->w - 1 : i1;
+    j1 = j1 >= o->h ? o->h - 1 : j1;
+    for (int j = j0; j <= j1; j++)
+        for (int i = i0; i <= i1; i++)
+            if ((i - gx) * (i - gx) + (j - gy) * (j - gy) <= rc * rc)
+                o->mark[(size_t)j * (size_t)o->w + (size_t)i] = 1;
+}
+
+void occ_disc(struct occupancy *o, struct dl_point c, double radius)
+{
+    if (isfinite(c.x) && isfinite(c.y))
+        mark_near(o, c.x, c.y, radius);
+}
+
+/* Clip the segment a-b to the grid grown by m on every side (Liang-Barsky);
+ * returns 0 when nothing of it is left. */
+static int clip_segment(const struct occupancy *o, double m, struct dl_point *a,
+                        struct dl_point *b)
+{
+    double xmin = o->x0 - m, ymin = o->y0 - m;
+    double xmax = o->x0 + o->w * o->cell + m, ymax = o->y0 + o->h * o->cell + m;
+    double dx = b->x - a->x, dy = b->y - a->y, t0 = 0, t1 = 1;
+    double p[4] = {-dx, dx, -dy, dy};
+    double q[4] = {a->x - xmin, xmax - a->x, a->y - ymin, ymax - a->y};
+    for (int i = 0; i < 4; i++) {
+        if (p[i] == 0) {
+            if (q[i] < 0)
+                return 0;
+            continue;
+        }
+        double t = q[i] / p[i];
+        if (p[i] < 0) {
+            if (t > t1)
+                return 0;
+            if (t > t0)
+                t0 = t;
+        } else {
+            if (t < t0)
+                return 0;
+            if (t < t1)
+                t1 = t;
+        }
+    }
+    struct dl_point a2 = {a->x + t0 * dx, a->y + t0 * dy}, b2 = {a->x + t1 * dx, a->y + t1 * dy};
+    *a = a2;
+    *b = b2;
+    return 1;
+}
+
+void occ_stroke(struct occupancy *o, const struct dl_point *pts, size_t n, double radius)
+{
+    if (n == 1)
+        occ_disc(o, pts[0], radius);
+    double step = o->cell * 0.5;
+    for (size_t k = 0; k + 1 < n; k++) {
+        struct dl_point a = pts[k], b = pts[k + 1];
+        if (!isfinite(a.x) || !isfinite(a.y) || !isfinite(b.x) || !isfinite(b.y))
+            continue;
+        if (!clip_segment(o, radius + o->cell, &a, &b))
+            continue;
+        double steps = ceil(hypot(b.x - a.x, b.y - a.y) / step);
+        for (double s = 0; s <= steps; s++) {
+            double f = steps > 0 ? s / steps : 0;
+            mark_near(o, a.x + f * (b.x - a.x), a.y + f * (b.y - a.y), radius);
+        }
+    }
+}
+
+void occ_finish(struct occupancy *o)
+{
+    size_t W = (size_t)o->w + 1;
+    o->sat = ap_calloc(W * ((size_t)o->h + 1), sizeof *o->sat);
+    for (int j = 0; j < o->h; j++) {
+        unsigned row = 0;
+        for (int i = 0; i < o->w; i++) {
+            row += o->mark[(size_t)j * (size_t)o->w + (size_t)i];
+            o->sat[(size_t)(j + 1) * W + (size_t)i + 1] = o->sat[(size_t)j * W + (size_t)i + 1] + row;
+        }
+    }
+}
+
+unsigned occ_count(const struct occupancy *o, struct dl_rect r)
+{
+    int i0 = (int)floor((r.x0 - o->x0) / o->cell), i1 = (int)ceil((r.x1 - o->x0) / o->cell);
+    int j0 = (int)floor((r.y0 - o->y0) / o->cell), j1 = (int)ceil((r.y1 - o->y0) / o->cell);
+    i0 = i0 < 0 ? 0 : i0 > o->w ? o->w : i0;
+    i1 = i1 < 0 ? 0 : i1 > o->w ? o->w : i1;
+    j0 = j0 < 0 ? 0 : j0 > o->h ? o->h : j0;
+    j1 = j1 < 0 ? 0 : j1 > o->h ? o->h : j1;
+    if (i1 <= i0 || j1 <= j0)
+        return 0;
+    size_t W = (size_t)o->w + 1;
+    return o->sat[(size_t)j1 * W + (size_t)i1] - o->sat[(size_t)j0 * W + (size_t)i1] -
+           o->sat[(size_t)j1 * W + (size_t)i0] + o->sat[(size_t)j0 * W + (size_t)i0];
+}
+
+void occ_free(struct occupancy *o)
+{
+    free(o->mark);
+    free(o->sat);
+    memset(o, 0, sizeof *o);
+}
