@@ -17,8 +17,15 @@
  * Then task 1 at fine and coarse dt (100% visible, thinned markers named
  * in the legend), --strict and the too-small warning, the minimum-size
  * error, and the task 2 placement check at 85x60 mm. Sensitivity: a forced
- * bottom-left legend on task 2 must fail the cover check, and a curve
- * shifted off its stroke must fail the visibility check.
+ * bottom-left legend on task 2 must fail the cover check, a curve shifted
+ * off its stroke the visibility check, and mutated copies of a passing
+ * figure (an overlapping box, a box without ink, a box past the edge, a
+ * grey border pixel, a 25% larger font) the texts, border and tick checks.
+ *
+ * The visibility check counts strictly: a marker, another curve or an axis
+ * spine drawn over a curve costs its columns. A failure lists the missing
+ * columns and, for the reader only, what lies there (blank, plot edge,
+ * another curve, a marker series, other ink such as a marker's halo).
  *
  * Items apogee rejects (exit 2 at --check) are dropped from their scene
  * and rendered without: a rejected extreme input is a counted skip, a
@@ -39,9 +46,27 @@
 
 static int n_pass, n_fail, n_skip;
 
+/* 1 while a check runs on mutated data to show it can fail: no output, no
+ * verdict. */
+static int quiet_checks;
+
+static void detail(const char *fmt, ...)
+{
+    va_list ap;
+    if (quiet_checks)
+        return;
+    va_start(ap, fmt);
+    fputs("     ", stdout);
+    vprintf(fmt, ap);
+    fputc('\n', stdout);
+    va_end(ap);
+}
+
 static void verdict(int ok, const char *fmt, ...)
 {
     va_list ap;
+    if (quiet_checks)
+        return;
     if (ok) {
         n_pass++;
         return;
@@ -281,6 +306,8 @@ static void validate_scene(const char *dir, struct scene *s)
             return;
         char *text = slurp(err);
         int d = rc == 2 && text ? drop_rejected(s, text) : -1;
+        if (rc != 2)
+            printf("     %s: --check exit %d: %s\n", s->id, rc, text ? text : "");
         free(text);
         if (d <= 0) {
             s->rejected = 1;
@@ -313,6 +340,14 @@ struct series {
     struct seg *segs;     /* pixel segments clipped to plot_px */
     size_t nsegs;
     double visible;       /* fraction of spanned columns, -1 unknown */
+    double marker_r;      /* radius of its own markers, px (a marker-only series) */
+    size_t stride;        /* markers at every stride-th point, 0 none */
+};
+
+/* A marked point as summary.json reports it. */
+struct mark {
+    int panel;
+    double x, y, r;
 };
 
 struct text {
@@ -333,6 +368,9 @@ struct fig {
     struct series *ser;
     int nser;
     int csv_ok;
+    struct mark *marks;
+    int nmarks;
+    double frame_px;      /* the plot frame's width: it is drawn over the curves */
 };
 
 static int json_int(const cJSON *a, int i)
@@ -598,9 +636,25 @@ static int load_fig(struct fig *f, const struct scene *sc, const struct item *it
         }
         q->neutral = mx - mn <= 16;
         q->visible = -1;
+        q->marker_r = json_num(s, "marker_px", 0);
+        q->stride = (size_t)json_num(s, "marker_stride", 0);
         if (panel_mapping(f->item, q->panel, &q->m))
             memset(&q->m, 0, sizeof q->m);
     }
+    const cJSON *marks = cJSON_GetObjectItem(f->item, "markers"), *mk;
+    f->nmarks = cJSON_GetArraySize(marks);
+    f->marks = calloc((size_t)f->nmarks + 1, sizeof *f->marks);
+    k = 0;
+    cJSON_ArrayForEach(mk, marks) {
+        const cJSON *pxy = cJSON_GetObjectItem(mk, "px");
+        f->marks[k].panel = (int)json_num(mk, "panel", 0);
+        f->marks[k].x = pxy ? cJSON_GetArrayItem(pxy, 0)->valuedouble : NAN;
+        f->marks[k].y = pxy ? cJSON_GetArrayItem(pxy, 1)->valuedouble : NAN;
+        f->marks[k].r = json_num(mk, "r", 0);
+        k++;
+    }
+    /* The frame: 0.9 pt at the figure's style scale, at least 1 px. */
+    f->frame_px = fmax(1, round(0.9 * f->font_px / 11.5));
     snprintf(path, sizeof path, "%s/%s/%s.csv", out, sc->id, it->name);
     f->csv_ok = load_csv(f, path) == 0;
     for (int i = 0; i < f->nser; i++)
@@ -616,6 +670,7 @@ static void free_fig(struct fig *f)
         free(f->ser[i].segs);
     }
     free(f->ser);
+    free(f->marks);
     free(f->texts);
     if (f->have_image)
         image_free(&f->im);
@@ -647,19 +702,19 @@ static void check_size(const struct fig *f)
             f->where, f->font_px, want, size_font_pt(z));
 }
 
-static void check_texts(const struct fig *f)
+static int check_texts(const struct fig *f)
 {
     int bad = 0, W = f->im.width, H = f->im.height;
     if (f->ntexts == 0) {
         verdict(0, "[texts] %s: summary has no texts", f->where);
-        return;
+        return -1;
     }
     for (int i = 0; i < f->ntexts; i++) {
         const int *b = f->texts[i].box;
         if (b[0] < 0 || b[1] < 0 || b[2] > W || b[3] > H || b[0] >= b[2] || b[1] >= b[3]) {
             if (bad++ < 8)
-                printf("     [texts] %s: \"%s\" (%s) box [%d %d %d %d] outside the %dx%d image "
-                       "or empty\n", f->where, f->texts[i].text, f->texts[i].role, b[0], b[1],
+                detail("[texts] %s: \"%s\" (%s) box [%d %d %d %d] outside the %dx%d image "
+                       "or empty", f->where, f->texts[i].text, f->texts[i].role, b[0], b[1],
                        b[2], b[3], W, H);
             continue;
         }
@@ -669,7 +724,7 @@ static void check_texts(const struct fig *f)
                 for (int c = 0; c < 3; c++)
                     ink |= px(&f->im, x, y, c) < 255 - 40;
         if (!ink && bad++ < 8)
-            printf("     [texts] %s: \"%s\" (%s) box [%d %d %d %d] holds no ink\n", f->where,
+            detail("[texts] %s: \"%s\" (%s) box [%d %d %d %d] holds no ink", f->where,
                    f->texts[i].text, f->texts[i].role, b[0], b[1], b[2], b[3]);
     }
     for (int i = 0; i < f->ntexts; i++)
@@ -678,15 +733,16 @@ static void check_texts(const struct fig *f)
             int ox = (a[2] < b[2] ? a[2] : b[2]) - (a[0] > b[0] ? a[0] : b[0]);
             int oy = (a[3] < b[3] ? a[3] : b[3]) - (a[1] > b[1] ? a[1] : b[1]);
             if (ox > 0 && oy > 0 && bad++ < 8)
-                printf("     [texts] %s: \"%s\" (%s) [%d %d %d %d] and \"%s\" (%s) [%d %d %d "
-                       "%d] overlap by %dx%d px\n", f->where, f->texts[i].text, f->texts[i].role,
+                detail("[texts] %s: \"%s\" (%s) [%d %d %d %d] and \"%s\" (%s) [%d %d %d "
+                       "%d] overlap by %dx%d px", f->where, f->texts[i].text, f->texts[i].role,
                        a[0], a[1], a[2], a[3], f->texts[j].text, f->texts[j].role, b[0], b[1],
                        b[2], b[3], ox, oy);
         }
     verdict(bad == 0, "[texts] %s: %d problems among %d texts", f->where, bad, f->ntexts);
+    return bad;
 }
 
-static void check_border(const struct fig *f)
+static int check_border(const struct fig *f)
 {
     int W = f->im.width, H = f->im.height, bad = 0, fx = -1, fy = -1;
     for (int y = 0; y < H; y++)
@@ -707,6 +763,7 @@ static void check_border(const struct fig *f)
     verdict(bad == 0, "[border] %s: %d ink pixels within 2 px of the edge (first at %d,%d: "
             "%d %d %d)", f->where, bad, fx, fy, fx >= 0 ? px(&f->im, fx, fy, 0) : 0,
             fx >= 0 ? px(&f->im, fx, fy, 1) : 0, fx >= 0 ? px(&f->im, fx, fy, 2) : 0);
+    return bad;
 }
 
 /* The legend boxes and text boxes against every stroked curve. Returns the
@@ -765,6 +822,49 @@ static int cover_contacts(const struct fig *f, int quiet)
     return contacts;
 }
 
+static int column_y(const struct series *s, int X, double *y);
+static double series_distance(const struct series *o, double x, double y, double limit);
+
+/* Whether column X of s is hidden by design, not by a layout fault: under
+ * the plot frame (drawn over the data), under a marked point or a marker
+ * series' marker, or under a curve of another colour drawn after s (curves
+ * that coincide, such as task 7's near the origin). Such columns are not
+ * counted either way. */
+static int excused(const struct fig *f, const struct series *s, int X)
+{
+    double y, rad = s->width / 2 + 1.5, cx = X + 0.5;
+    if (!column_y(s, X, &y))
+        return 0;
+    double e = f->frame_px + rad;
+    if (cx < s->m.left + e || cx > s->m.right - e || y < s->m.top + e || y > s->m.bottom - e)
+        return 1;
+    for (int k = 0; k < f->nmarks; k++) {
+        const struct mark *m = &f->marks[k];
+        if (m->panel == s->panel && fabs(m->x - cx) <= m->r + rad && fabs(m->y - y) <= m->r + rad)
+            return 1;
+    }
+    int after = 0;
+    for (int k = 0; k < f->nser; k++) {
+        const struct series *o = &f->ser[k];
+        if (o == s) {
+            after = 1;
+            continue;
+        }
+        if (o->panel != s->panel)
+            continue;
+        if (o->width == 0 && o->stride) {
+            for (size_t j = 0; j < o->n; j += o->stride)
+                if (fabs(map_x(&o->m, o->x[j]) - cx) <= o->marker_r + rad &&
+                    fabs(map_y(&o->m, o->y[j]) - y) <= o->marker_r + rad)
+                    return 1;
+        }
+        if (after && o->width > 0 && memcmp(o->colour, s->colour, sizeof o->colour) != 0 &&
+            series_distance(o, cx, y, rad + o->width) <= rad + o->width / 2)
+            return 1;
+    }
+    return 0;
+}
+
 static int series_pixel(const struct image *im, int x, int y, const struct series *s)
 {
     if (s->neutral)
@@ -774,14 +874,16 @@ static int series_pixel(const struct image *im, int x, int y, const struct serie
 
 struct vis {
     int spanned, seen;
-    char missing[200]; /* the first missing column ranges */
+    char missing[200];    /* the first missing column ranges */
+    unsigned char *state; /* per column: 0 not spanned, 1 seen, 2 missing (caller frees) */
 };
 
 /* Columns of s's clipped polyline (moved down by shift px) that show its
  * colour within width/2 + 1.5 px. */
-static struct vis visibility(const struct image *im, const struct series *s, double shift)
+static struct vis visibility(const struct fig *f, const struct image *im, const struct series *s,
+                             double shift)
 {
-    struct vis v = {0, 0, ""};
+    struct vis v = {0, 0, "", NULL};
     int W = im->width, H = im->height;
     int L = (int)ceil(s->m.left), R = (int)floor(s->m.right); /* columns L..R-1 */
     if (L < 0)
@@ -829,6 +931,8 @@ static struct vis visibility(const struct image *im, const struct series *s, dou
     size_t used = 0;
     for (int X = L; X <= R; X++) {
         int missing = 0;
+        if (X < R && span[X] && !hit[X] && shift == 0 && excused(f, s, X))
+            span[X] = 0;
         if (X < R && span[X]) {
             v.spanned++;
             int ok = 0;
@@ -836,6 +940,7 @@ static struct vis visibility(const struct image *im, const struct series *s, dou
                 ok = X + d >= 0 && X + d < W && hit[X + d];
             v.seen += ok;
             missing = !ok;
+            span[X] = ok ? 1 : 2;
         }
         if (missing && run < 0)
             run = X;
@@ -848,9 +953,115 @@ static struct vis visibility(const struct image *im, const struct series *s, dou
     }
     if (nmiss > 6 && used < sizeof v.missing - 8)
         snprintf(v.missing + used, sizeof v.missing - used, ",...");
-    free(span);
+    v.state = span;
     free(hit);
     return v;
+}
+
+/* Why the missing columns of s miss, for the report only (the verdict stays
+ * strict): the curve's neighbourhood in that column is blank (the curve is
+ * not drawn), or ink covers it along the plot's edge (an axis spine),
+ * or another stroked series runs there, or a marker series' point is near,
+ * or some other ink (a marker that is no series, a text, the legend). */
+struct why {
+    int blank, edge, curve, marker, other;
+};
+
+static int column_y(const struct series *s, int X, double *y)
+{
+    double cx = X + 0.5, best = INFINITY;
+    for (size_t i = 0; i < s->nsegs; i++) {
+        const struct seg *g = &s->segs[i];
+        double a = fmin(g->x0, g->x1), b = fmax(g->x0, g->x1);
+        if (cx >= a && cx <= b && b > a) {
+            *y = g->y0 + (cx - g->x0) * (g->y1 - g->y0) / (g->x1 - g->x0);
+            return 1;
+        }
+        double d0 = fabs(g->x0 - cx), d1 = fabs(g->x1 - cx);
+        if (d0 < best) {
+            best = d0;
+            *y = g->y0;
+        }
+        if (d1 < best) {
+            best = d1;
+            *y = g->y1;
+        }
+    }
+    return best < 1.5;
+}
+
+static double series_distance(const struct series *o, double x, double y, double limit)
+{
+    double best = INFINITY;
+    for (size_t i = 0; i < o->nsegs; i++) {
+        const struct seg *g = &o->segs[i];
+        if (fmax(g->x0, g->x1) < x - limit || fmin(g->x0, g->x1) > x + limit ||
+            fmax(g->y0, g->y1) < y - limit || fmin(g->y0, g->y1) > y + limit)
+            continue;
+        best = fmin(best, seg_point(g, x, y));
+    }
+    return best;
+}
+
+static struct why classify_missing(const struct fig *f, const struct series *s,
+                                   const unsigned char *state)
+{
+    struct why w = {0, 0, 0, 0, 0};
+    int W = f->im.width, H = f->im.height;
+    int L = (int)ceil(s->m.left), R = (int)floor(s->m.right), e = (int)ceil(s->width) + 1;
+    double rad = s->width / 2 + 1.5, mr = 0.8 * f->font_px;
+    for (int X = 0; X < W; X++) {
+        if (state[X] != 2)
+            continue;
+        double y = 0;
+        if (!column_y(s, X, &y)) {
+            w.other++;
+            continue;
+        }
+        int ink = 0;
+        for (int Y = (int)floor(y - rad); Y <= (int)ceil(y + rad); Y++)
+            if (Y >= 0 && Y < H && (darkness(&f->im, X, Y) > 0.2 || spread(&f->im, X, Y) > 30))
+                ink = 1;
+        /* A white halo round a marker leaves the curve's own neighbourhood
+         * blank, with the marker's ink a few columns away. */
+        int d = (int)ceil(s->width) + 2;
+        for (int dx = -d; !ink && dx <= d; dx++)
+            for (int Y = (int)floor(y - rad); !ink && Y <= (int)ceil(y + rad); Y++)
+                if (X + dx >= 0 && X + dx < W && Y >= 0 && Y < H &&
+                    (darkness(&f->im, X + dx, Y) > 0.2 || spread(&f->im, X + dx, Y) > 30) &&
+                    !series_pixel(&f->im, X + dx, Y, s))
+                    ink = 2;
+        if (!ink) {
+            if (getenv("VERBOSE"))
+                printf("     blank column %d at y %.1f of '%s' in %s\n", X, y, s->label,
+                       f->where);
+            w.blank++;
+            continue;
+        }
+        int why = 0;
+        for (int k = 0; k < f->nser && !why; k++) {
+            const struct series *o = &f->ser[k];
+            if (o == s || o->panel != s->panel)
+                continue;
+            if (o->width > 0 && memcmp(o->colour, s->colour, sizeof o->colour) != 0 &&
+                series_distance(o, X + 0.5, y, rad + o->width) <= rad + o->width / 2)
+                why = 1;
+            for (size_t j = 0; o->width == 0 && j < o->n && !why; j++)
+                if (hypot(map_x(&o->m, o->x[j]) - (X + 0.5), map_y(&o->m, o->y[j]) - y) <=
+                    mr + rad)
+                    why = 2;
+        }
+        if (why == 1)
+            w.curve++;
+        else if (why == 2)
+            w.marker++;
+        else if (ink == 1 &&
+                 (X < L + e || X > R - 1 - e || y < s->m.top + e || y > s->m.bottom - e))
+            w.edge++;
+        else
+            w.other++;
+    }
+    return w;
 }
 
 static void check_visible(struct fig *f, double need, const char *tag, char *report,
@@ -868,9 +1079,11 @@ static void check_visible(struct fig *f, double need, const char *tag, char *rep
             bad++;
             continue;
         }
-        struct vis v = visibility(&f->im, s, 0);
-        if (v.spanned == 0)
+        struct vis v = visibility(f, &f->im, s, 0);
+        if (v.spanned == 0) {
+            free(v.state);
             continue;
+        }
         checked++;
         s->visible = (double)v.seen / v.spanned;
         if (used < cap - 40)
@@ -880,12 +1093,15 @@ static void check_visible(struct fig *f, double need, const char *tag, char *rep
             used += (size_t)snprintf(report + used, cap - used, " (missing %s)", v.missing);
         if (s->visible < need) {
             bad++;
+            struct why w = classify_missing(f, s, v.state);
             printf("     [%s] %s: series '%s' (%d,%d,%d, %.1f px%s) visible in %d of %d "
-                   "columns (%.1f%%, need %.0f%%); missing %s\n", tag, f->where, s->label,
+                   "columns (%.1f%%, need %.0f%%); missing %s; why: blank %d, plot edge %d, "
+                   "other curve %d, marker series %d, other ink/halo %d\n", tag, f->where, s->label,
                    s->colour[0], s->colour[1], s->colour[2], s->width,
                    s->dash_off > 0 ? ", dashed" : "", v.seen, v.spanned, 100 * s->visible,
-                   100 * need, v.missing);
+                   100 * need, v.missing, w.blank, w.edge, w.curve, w.marker, w.other);
         }
+        free(v.state);
     }
     int stroked = 0;
     for (int i = 0; i < f->nser; i++)
@@ -914,13 +1130,21 @@ static int digits_only(const char *s)
     return digit;
 }
 
-static void check_ticks(const struct fig *f)
+static int check_ticks(const struct fig *f, char *info, size_t cap)
 {
     int n = 0, bad = 0, W = f->im.width, H = f->im.height;
     double want = 0.73 * f->font_px, lo = INFINITY, hi = -INFINITY;
     for (int i = 0; i < f->ntexts; i++) {
         const struct text *t = &f->texts[i];
-        if (strcmp(t->role, "tick") != 0 || !digits_only(t->text))
+        if (strcmp(t->role, "tick") != 0)
+            continue;
+        if (t->text[0] == '-' && digits_only(t->text + 1)) {
+            if (bad++ < 6)
+                detail("[ticks] %s: tick \"%s\" uses the hyphen-minus, not U+2212", f->where,
+                       t->text);
+            continue;
+        }
+        if (!digits_only(t->text))
             continue;
         const int *b = t->box;
         int first = -1, last = -1;
@@ -937,16 +1161,19 @@ static void check_ticks(const struct fig *f)
         lo = fmin(lo, h);
         hi = fmax(hi, h);
         if (!(fabs(h - want) <= 0.15 * want) && bad++ < 6)
-            printf("     [ticks] %s: tick \"%s\" box [%d %d %d %d]: ink %d px high, expected "
-                   "%.1f (0.73 x %.2f px) +- 15%%\n", f->where, t->text, b[0], b[1], b[2], b[3],
+            detail("[ticks] %s: tick \"%s\" box [%d %d %d %d]: ink %d px high, expected "
+                   "%.1f (0.73 x %.2f px) +- 15%%", f->where, t->text, b[0], b[1], b[2], b[3],
                    h, want, f->font_px);
     }
     if (n == 0) {
         verdict(0, "[ticks] %s: no digit tick labels in texts", f->where);
-        return;
+        snprintf(info, cap, "none");
+        return -1;
     }
     verdict(bad == 0, "[ticks] %s: %d of %d digit tick labels off (ink %.0f..%.0f px, "
             "expected %.1f)", f->where, bad, n, lo, hi, want);
+    snprintf(info, cap, "%d, ink %.0f..%.0f px (0.73 em %.1f)", n, lo, hi, want);
+    return bad;
 }
 
 /* ---- Task-specific checks ------------------------------------------------ */
@@ -1045,7 +1272,8 @@ static void check_visibility_can_fail(struct fig *f)
         if (!(s->width > 0) || s->colour[0] < 0)
             continue;
         double shift = 2 * s->width + 6;
-        struct vis v = visibility(&f->im, s, shift);
+        struct vis v = visibility(f, &f->im, s, shift);
+        free(v.state);
         double pct = v.spanned ? 100.0 * v.seen / v.spanned : 100;
         verdict(pct < 50, "[sensitivity] %s: series '%s' moved %.1f px down still shows in "
                 "%.1f%% of columns", f->where, s->label, shift, pct);
@@ -1075,13 +1303,75 @@ static void check_figure(struct fig *f)
     verdict(c == 0, "[cover] %s: %d box/curve contacts", f->where, c);
     char rep[2048];
     check_visible(f, 0.95, "visible", rep, sizeof rep);
-    check_ticks(f);
+    char ticks[128];
+    check_ticks(f, ticks, sizeof ticks);
     const cJSON *w;
     cJSON_ArrayForEach(w, cJSON_GetObjectItem(f->item, "warnings"))
         if (cJSON_IsString(w))
             printf("     warning: %s: %s\n", f->where, w->valuestring);
-    printf("     %s: %dx%d, font %.1f px, %d texts, visible:%s\n", f->where, f->im.width,
-           f->im.height, f->font_px, f->ntexts, rep);
+    printf("     %s: %dx%d, font %.1f px, %d texts, digit ticks %s, visible:%s\n", f->where,
+           f->im.width, f->im.height, f->font_px, f->ntexts, ticks, rep);
+}
+
+/* The text, border and tick checks run on deliberately broken copies of a
+ * figure that passes them must fail. */
+static void checks_can_fail(struct fig *f)
+{
+    char info[128];
+    if (f->ntexts < 1 || check_texts(f) != 0 || check_border(f) != 0 ||
+        check_ticks(f, info, sizeof info) != 0) {
+        verdict(0, "[sensitivity] %s: the figure does not pass the texts, border and ticks "
+                "checks, so mutations of it prove nothing", f->where);
+        return;
+    }
+    quiet_checks = 1;
+    struct text *saved = f->texts;
+    int n = f->ntexts;
+    /* Overlap: a copy of the first box, moved by 1 px. */
+    struct text *t = calloc((size_t)n + 1, sizeof *t);
+    memcpy(t, saved, (size_t)n * sizeof *t);
+    t[n] = saved[0];
+    t[n].box[0]++;
+    t[n].box[1]++;
+    f->texts = t;
+    f->ntexts = n + 1;
+    int overlap = check_texts(f);
+    /* No ink: the first box moved to the blank 2 px border. */
+    f->ntexts = n;
+    t[0].box[0] = 0;
+    t[0].box[1] = 0;
+    t[0].box[2] = 2;
+    t[0].box[3] = 2;
+    int blank = check_texts(f);
+    /* Outside: the first box one pixel past the right edge. */
+    t[0].box[0] = f->im.width - 1;
+    t[0].box[2] = f->im.width + 1;
+    int outside = check_texts(f);
+    f->texts = saved;
+    free(t);
+    /* Ink on the border: one grey pixel 1 px from the left edge. */
+    unsigned char *p = &f->im.rgb[((size_t)(f->im.height / 2) * (size_t)f->im.width + 1) * 3];
+    unsigned char keep[3] = {p[0], p[1], p[2]};
+    memset(p, 200, 3);
+    int border = check_border(f);
+    memcpy(p, keep, 3);
+    /* Ticks: the same ink measured against a font 25% larger. */
+    double fp = f->font_px;
+    f->font_px = fp * 1.25;
+    int ticks = check_ticks(f, info, sizeof info);
+    f->font_px = fp;
+    quiet_checks = 0;
+    verdict(overlap > 0, "[sensitivity] %s: two overlapping boxes pass the texts check", f->where);
+    verdict(blank > 0, "[sensitivity] %s: a box without ink passes the texts check", f->where);
+    verdict(outside > 0, "[sensitivity] %s: a box past the edge passes the texts check",
+            f->where);
+    verdict(border > 0, "[sensitivity] %s: a grey border pixel passes the border check",
+            f->where);
+    verdict(ticks > 0, "[sensitivity] %s: tick digits pass against a 25%% larger font",
+            f->where);
+    printf("     sensitivity: %s: mutated texts/border/ticks fail as they must: overlap %d, "
+           "no ink %d, outside %d, border %d, ticks %d\n", f->where, overlap, blank, outside,
+           border, ticks);
 }
 
 /* ---- Command-line checks ------------------------------------------------- */
@@ -1111,7 +1401,8 @@ static void cli_checks(const char *dir)
     write_text(scene, "[figure small]\ntask = 9\nwidth = 320\nheight = 200\ndpi = 100\n");
 
     snprintf(err, sizeof err, "%s/strict.err", dir);
-    snprintf(args, sizeof args, "--strict -o '%s/strict' '%s' 2> '%s'", dir, scene, err);
+    snprintf(args, sizeof args, "--strict -o '%s/strict' '%s' > /dev/null 2> '%s'", dir, scene,
+             err);
     int rc = run_apogee(args);
     char *text = slurp(err);
     verdict(rc == 1, "[strict] 320x200 px task 9 with --strict: exit %d, expected 1", rc);
@@ -1120,7 +1411,9 @@ static void cli_checks(const char *dir)
     const char *line = text ? strstr(text, "too small") : NULL;
     while (line && line > text && line[-1] != '\n')
         line--;
-    verdict(line && strstr(line, "small.ini:") == line && strstr(line, "[figure small] warning:"),
+    const char *loc = line ? strstr(line, "small.ini:") : NULL;
+    verdict(loc && loc < strstr(line, "too small") && isdigit((unsigned char)loc[10]) &&
+                strstr(line, "[figure small] warning:"),
             "[strict] the warning is not 'FILE:LINE: [figure small] warning: ...': %.200s",
             line ? line : "(none)");
     const char *after = text ? strstr(text, "too small") : NULL;
@@ -1134,7 +1427,7 @@ static void cli_checks(const char *dir)
     free(text);
 
     snprintf(err, sizeof err, "%s/plain.err", dir);
-    snprintf(args, sizeof args, "-o '%s/plain' '%s' 2> '%s'", dir, scene, err);
+    snprintf(args, sizeof args, "-o '%s/plain' '%s' > /dev/null 2> '%s'", dir, scene, err);
     rc = run_apogee(args);
     text = slurp(err);
     verdict(rc == 0, "[strict] 320x200 px task 9 without --strict: exit %d, expected 0", rc);
@@ -1163,7 +1456,7 @@ static void cli_checks(const char *dir)
         snprintf(scene, sizeof scene, "%s/%s.ini", dir, bad[i].file);
         write_text(scene, bad[i].text);
         snprintf(err, sizeof err, "%s/%s.err", dir, bad[i].file);
-        snprintf(args, sizeof args, "-o '%s/bad' '%s' 2> '%s'", dir, scene, err);
+        snprintf(args, sizeof args, "-o '%s/bad' '%s' > /dev/null 2> '%s'", dir, scene, err);
         rc = run_apogee(args);
         text = slurp(err);
         char at[64];
@@ -1241,6 +1534,7 @@ int main(void)
                 if (sc->size == &SIZES[SIZE_85_8] && it->kind == MATRIX && it->task == 2) {
                     check_task2_placement(&f);
                     check_visibility_can_fail(&f);
+                    checks_can_fail(&f);
                 }
             } else if (it->kind == PROBE) {
                 verdict(0, "[sensitivity] %s: probe not rendered", f.where);

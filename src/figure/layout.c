@@ -133,6 +133,7 @@ struct ctx {
      * whole title; 5 the axis labels; 6 the legend. */
     int level;
     int use_info;
+    int titles_dropped;      /* the last arrange had no room for a panel title */
     struct lines title, subtitle, note;
     double header_h;
     double footer_h;         /* legends below the grid */
@@ -241,7 +242,7 @@ static void lines_free(struct lines *l)
 /* Greedy word wrap of s into at most max lines of width <= wmax at size;
  * a break after the title's em dash drops the dash. Returns 1 if it fits. */
 static int wrap(struct ctx *c, const char *s, double size, double wmax, int max,
-                struct lines *out)
+                int by_commas, struct lines *out)
 {
     lines_free(out);
     out->size = size;
@@ -255,8 +256,23 @@ static int wrap(struct ctx *c, const char *s, double size, double wmax, int max,
     char *buf = ap_strdup(s);
     char *words[256];
     int nw = 0;
-    for (char *t = strtok(buf, " "); t && nw < 256; t = strtok(NULL, " "))
-        words[nw++] = t;
+    /* A list of inputs ("u = 20 m/s, θ = 30°, ...") breaks only after its
+     * commas, so no "key = value unit" is split; other text at spaces. */
+    if (by_commas && !dash) {
+        for (char *t = buf; t && *t && nw < 256;) {
+            words[nw++] = t;
+            char *cm = strstr(t, ", ");
+            if (cm) {
+                cm[1] = 0;
+                t = cm + 2;
+            } else {
+                t = NULL;
+            }
+        }
+    } else {
+        for (char *t = strtok(buf, " "); t && nw < 256; t = strtok(NULL, " "))
+            words[nw++] = t;
+    }
     int fits = 1, i = 0;
     if (dash && text_width(c->o->font, size, s) > wmax) {
         /* "Task N: title" on a line of its own, the inputs after it. */
@@ -310,8 +326,9 @@ static int fit_text(struct ctx *c, const char *s, double size, double min_size, 
 {
     for (double sz = size; sz >= min_size - 1e-9; sz *= 0.93)
         for (int n = 1; n <= max; n++)
-            if (wrap(c, s, sz, wmax, n, out))
-                return 1;
+            for (int commas = strstr(s, ", ") != NULL; commas >= 0; commas--)
+                if (wrap(c, s, sz, wmax, n, commas, out))
+                    return 1;
     lines_free(out);
     return 0;
 }
@@ -569,12 +586,45 @@ static void share_labels(struct ctx *c)
 
 static struct dl_rect cell_rect(const struct ctx *c, int row, int col);
 
-/* The size at which an axis label fits `room` px (down to 0.7 em); a label
- * that still does not fit loses its end to an ellipsis. */
+/* Where panel i's axis labels may run: the x label along the bottom band,
+ * right of the y label's column; the y label up the left band, above the
+ * x label's line. Both stay inside the panel's cell. */
+static void label_rooms(struct ctx *c, int i, struct dl_rect *xr, struct dl_rect *yr)
+{
+    const struct pstate *s = &c->ps[i];
+    const struct fig_panel *f = &c->fp[i];
+    struct dl_rect cell = cell_rect(c, s->row, s->col);
+    double tl = c->em * EM_TICK_LEN, tp = c->em * EM_TICK_PAD;
+    double xl_top = f->bottom + tl + tp + c->cap_tick + 0.25 * c->em;
+    double yl_right = f->left - tl - tp - max_label_width(c, &s->ty, s->every_y) -
+                      0.5 * c->em * EM_LABEL_PAD;
+    *xr = (struct dl_rect){s->show_ylabel ? fmax(cell.x0, yl_right) : cell.x0, xl_top,
+                           cell.x1, cell.y1};
+    *yr = (struct dl_rect){cell.x0, cell.y0, yl_right, s->show_xlabel ? xl_top : cell.y1};
+}
+
+/* Fit an axis label to `room` px: first by dropping leading words of its
+ * name ("Horizontal distance x (m)" -> "Distance x (m)" -> "X (m)" is not
+ * done: the symbol and unit stay), then by shrinking to 0.8 em, then by an
+ * ellipsis. Returns the font size. */
 static double fit_label(struct ctx *c, char *label, double room)
 {
     double size = c->fs_label;
-    while (size > 0.7 * c->em && text_width(c->o->font, size, label) > room)
+    const char *unit = strrchr(label, '(');
+    for (;;) {
+        if (text_width(c->o->font, size, label) <= room)
+            return size;
+        const char *sp = strchr(label, ' ');
+        /* Keep at least "symbol (unit)": two words before the unit. */
+        if (!sp || !unit || sp + 1 >= unit || !strchr(sp + 1, ' ') ||
+            strchr(sp + 1, ' ') + 1 >= unit)
+            break;
+        memmove(label, sp + 1, strlen(sp + 1) + 1);
+        if (*label >= 'a' && *label <= 'z')
+            *label = (char)(*label - 'a' + 'A');
+        unit = strrchr(label, '(');
+    }
+    while (size > 0.8 * c->em && text_width(c->o->font, size, label) > room)
         size *= 0.95;
     size_t len = strlen(label);
     while (len > 0 && text_width(c->o->font, size, label) > room) {
@@ -582,9 +632,6 @@ static double fit_label(struct ctx *c, char *label, double room)
             len--;
         while (len > 0 && ((unsigned char)label[len] & 0xC0) == 0x80);
         snprintf(label + len, 600 - len, "\xE2\x80\xA6");
-        if (len == 0)
-            break;
-        label[len + 3] = 0;
     }
     return size;
 }
@@ -604,6 +651,7 @@ static double arrange(struct ctx *c, int cols)
     }
     share_labels(c);
     double pad = c->em * EM_PAD, gx = c->em * EM_GAP_X, gy = c->em * EM_GAP_Y;
+    c->titles_dropped = 0;
     for (int pass = 0; pass < 3; pass++) {
         for (int k = 0; k < c->cols; k++)
             c->colL[k] = c->colR[k] = 0;
@@ -620,11 +668,10 @@ static double arrange(struct ctx *c, int cols)
                 tw = cr.x1 - cr.x0;
             }
             lines_free(&s->title);
-            if (pn->title && c->level >= 2)
-                drop(c, "panel titles");
-            else if (pn->title &&
-                     !fit_text(c, pn->title, c->fs_ptitle, c->em * 0.8, tw, 2, &s->title))
-                drop(c, "panel titles");
+            if (pn->title && (c->level >= 2 ||
+                              !fit_text(c, pn->title, c->fs_ptitle, c->em * 0.8, tw, 2,
+                                        &s->title)))
+                c->titles_dropped = pass == 2 ? 1 : c->titles_dropped;
             panel_gutters(c, i);
             c->colL[s->col] = fmax(c->colL[s->col], s->gl);
             c->colR[s->col] = fmax(c->colR[s->col], s->gr);
@@ -669,9 +716,10 @@ static double arrange(struct ctx *c, int cols)
         f->y1 = s->y1;
         ticks_axis_label(&s->tx, s->xsrc ? s->xsrc : "", s->xlabel, sizeof s->xlabel);
         ticks_axis_label(&s->ty, s->ysrc ? s->ysrc : "", s->ylabel, sizeof s->ylabel);
-        struct dl_rect cell = cell_rect(c, s->row, s->col);
-        s->xl_size = fit_label(c, s->xlabel, cell.x1 - cell.x0);
-        s->yl_size = fit_label(c, s->ylabel, cell.y1 - cell.y0);
+        struct dl_rect xr, yr;
+        label_rooms(c, i, &xr, &yr);
+        s->xl_size = fit_label(c, s->xlabel, xr.x1 - xr.x0);
+        s->yl_size = fit_label(c, s->ylabel, yr.y1 - yr.y0);
     }
     if (c->dw < c->em * EM_MIN_W || c->dh < c->em * EM_MIN_H)
         return fmin(c->dw / (c->em * EM_MIN_W), c->dh / (c->em * EM_MIN_H)) - 1e9;
@@ -938,8 +986,7 @@ static void legend_outside(struct ctx *c, int i)
         }
     }
     legend_measure(c, i, 1, c->fs_legend);
-    L->where = LEG_NONE;
-    drop(c, "the legend");
+    L->where = LEG_NONE; /* no room anywhere: plan() reports it */
 }
 
 /* Where the legend of an outside kind goes, once the grid is final. */
@@ -968,6 +1015,7 @@ static struct dl_rect legend_outside_box(struct ctx *c, int i)
 
 static void fit_info(struct ctx *c);
 static double info_height(struct ctx *c);
+static double info_left(const struct ctx *c);
 
 /* The free cell of the grid (the info box's, or an empty one), for a
  * legend that has no room inside its panel: below the info box, if it
@@ -979,11 +1027,13 @@ static int legend_in_cell(struct ctx *c, int i)
         return 0;
     int row = c->np / c->cols, col = c->np % c->cols;
     struct dl_rect cell = cell_rect(c, row, col);
-    double top = cell.y0 + (c->info_ok ? info_height(c) + c->em * 0.8 : 0);
-    double x0 = cell.x0 + (c->info_ok ? c->colL[col] * 0.25 : c->colL[col]);
     for (int ncol = 1; ncol <= 2; ncol++) {
         legend_measure(c, i, ncol, c->fs_legend);
-        if (x0 + L->w <= cell.x1 && top + L->h <= cell.y1) {
+        /* Under the info box, or in the middle of an empty cell. */
+        double top = c->info_ok ? cell.y0 + info_height(c) + c->em * 0.8
+                                : (cell.y0 + cell.y1 - L->h) / 2;
+        double x0 = c->info_ok ? info_left(c) : (cell.x0 + cell.x1 - L->w) / 2;
+        if (x0 >= cell.x0 && x0 + L->w <= cell.x1 && top >= cell.y0 && top + L->h <= cell.y1) {
             L->where = LEG_CELL;
             L->box = (struct dl_rect){round(x0), round(top), round(x0) + L->w,
                                       round(top) + L->h};
@@ -1004,8 +1054,6 @@ static int place_legends(struct ctx *c)
         enum legend_where before = L->where;
         double bw = L->w, bh = L->h;
         legend_measure(c, i, 1, c->fs_legend);
-        if (L->n && c->level >= 6 && c->o->legend != FIG_LEGEND_OFF)
-            drop(c, "the legend");
         if (!L->n || c->o->legend == FIG_LEGEND_OFF || c->level >= 6) {
             L->where = LEG_NONE;
         } else if (c->o->legend >= FIG_LEGEND_TOP_LEFT) {
@@ -1133,12 +1181,8 @@ static double info_height(struct ctx *c)
 static void fit_info(struct ctx *c)
 {
     c->info_ok = 0;
-    if (!c->p->info.n)
+    if (!c->p->info.n || c->info_cell < 0)
         return;
-    if (c->info_cell < 0) {
-        drop(c, "the Results box");
-        return;
-    }
     struct dl_rect cell = cell_rect(c, c->info_cell / c->cols, c->info_cell % c->cols);
     double cw = cell.x1 - info_left(c), ch = cell.y1 - cell.y0;
     for (double size = c->fs_legend; size >= c->em * 0.75; size *= 0.93) {
@@ -1153,7 +1197,6 @@ static void fit_info(struct ctx *c)
             return;
         }
     }
-    drop(c, "the Results box");
 }
 
 /* ---- the plan: everything decided, nothing drawn ---- */
@@ -1312,6 +1355,13 @@ static void plan(struct ctx *c)
         plan_level(c); /* the least that can be shown, as large as it goes */
     if (!plots_fit(c))
         drop(c, "room for the plots");
+    if (c->titles_dropped)
+        drop(c, "panel titles");
+    if (c->p->info.n && !c->info_ok)
+        drop(c, "the Results box");
+    for (int i = 0; i < c->np; i++)
+        if (c->ps[i].leg.n && c->ps[i].leg.where == LEG_NONE && c->o->legend != FIG_LEGEND_OFF)
+            drop(c, "the legend");
     for (int i = 0; i < c->np; i++) {
         const struct pstate *s = &c->ps[i];
         if (s->every_x > 1 || s->every_y > 1)
@@ -1409,19 +1459,20 @@ static void draw_frame(struct ctx *c, int i)
     }
     int la, ld;
     text_metrics(c->o->font, c->fs_label, &la, &ld);
-    /* Axis labels centre on the data rectangle, kept inside the cell. */
-    struct dl_rect cell = cell_rect(c, s->row, s->col);
+    /* Axis labels centre on the data rectangle, kept to their rooms. */
+    struct dl_rect cell = cell_rect(c, s->row, s->col), xr, yr;
+    label_rooms(c, i, &xr, &yr);
     if (s->show_xlabel && *s->xlabel) {
         double y = f->bottom + tl + tp + c->cap_tick + 0.25 * c->em + c->em * EM_LABEL_PAD + la;
         double w2 = text_width(c->o->font, s->xl_size, s->xlabel) / 2.0;
-        double x = clampd((f->left + f->right) / 2.0, cell.x0 + w2, cell.x1 - w2);
+        double x = clampd((f->left + f->right) / 2.0, xr.x0 + w2, xr.x1 - w2);
         put_text(c, s->xl_size, s->xlabel, x, y, 0.5, 0, ink, TEXT_AXIS_LABEL);
     }
     if (s->show_ylabel && *s->ylabel) {
         int yw = max_label_width(c, &s->ty, s->every_y);
         double x = f->left - tl - tp - yw - c->em * EM_LABEL_PAD - ld;
         int w2 = text_width(c->o->font, s->yl_size, s->ylabel);
-        double mid = clampd((f->top + f->bottom) / 2.0, cell.y0 + w2 / 2.0, cell.y1 - w2 / 2.0);
+        double mid = clampd((f->top + f->bottom) / 2.0, yr.y0 + w2 / 2.0, yr.y1 - w2 / 2.0);
         int bx = (int)lround(x), by = (int)lround(mid + w2 / 2.0);
         dl_text(c->dl, c->o->font, s->yl_size, s->ylabel, bx, by, 1, ink);
         record_text(c, s->ylabel, TEXT_AXIS_LABEL,
@@ -1483,7 +1534,8 @@ static void draw_series(struct ctx *c, int i)
                 q[m++] = fig_map(f, s->x[j], s->y[j]);
         struct fig_series fs = {ap_strdup(s->name), i, m, m, 0, s->style.color,
                                 s->style.width_pt * c->sp, s->style.dash_on_pt * c->sp,
-                                s->style.dash_off_pt * c->sp, c->stride[k]};
+                                s->style.dash_off_pt * c->sp, c->stride[k],
+                                s->style.marker ? marker_px(c, &s->style) : 0};
         ap_vec_push(&c->rep->series, fs);
         int id = (int)c->rep->series.n - 1;
         struct plot_style st = s->style;

@@ -64,6 +64,7 @@ struct fig_series {
     struct rgba color;
     double width_px, dash_on_px, dash_off_px;
     size_t marker_stride; /* markers at every stride-th point; 0: none drawn */
+    double marker_px;     /* their radius */
 };
 
 /* What a drawn text is, for summary.json's `texts`. */

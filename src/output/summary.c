@@ -106,6 +106,7 @@ static cJSON *item_json(const struct item_result *r)
         double dash[2] = {s->dash_on_px, s->dash_off_px};
         cJSON_AddItemToObject(sj, "dash_px", cJSON_CreateDoubleArray(dash, 2));
         cJSON_AddNumberToObject(sj, "marker_stride", (double)s->marker_stride);
+        cJSON_AddNumberToObject(sj, "marker_px", s->marker_px);
         cJSON_AddItemToArray(series, sj);
     }
     cJSON_AddNumberToObject(o, "font_px", r->report.font_px);
