@@ -138,9 +138,9 @@ struct ctx {
     double header_h;
     double footer_h;         /* legends below the grid */
     double *colL, *colR, *rowT, *rowB, dw, dh;
-    struct lines info_head;
     double fs_info;
     int info_ok;
+    AP_VEC(char *) info_lines; /* the info box's lines as drawn: long ones wrapped */
     char **legend_text;      /* per legend entry, as drawn */
     size_t *stride;          /* per series: markers every stride-th point, 0 none */
     AP_VEC(struct dl_rect) taken;
@@ -435,15 +435,17 @@ static void fit_ticks(struct ctx *c, struct pstate *s, int axis, double len)
         axis_ticks(c, fixed, exact, lim, lo, hi, m, t);
         double span = fixed ? lim[1] - lim[0] : t->hi - t->lo;
         double spacing = t->n > 1 ? len * t->step / span : len;
-        need = axis ? c->cap_tick + 0.5 * c->em : max_label_width(c, t, 1) + 0.7 * c->em;
+        need = axis ? c->cap_tick + 0.35 * c->em : max_label_width(c, t, 1) + 0.7 * c->em;
         if (spacing >= need || m == 2) {
             *every = spacing >= need ? 1 : (int)ceil(need / fmax(spacing, 1e-9));
             break;
         }
     }
-    if (!fixed && !exact && (t->n < 3 || *every > 1)) {
-        /* Wilkinson's search jumped from too many ticks to two: take the
-         * finest plain step (1, 2, 2.5 or 5 x 10^z) whose labels fit. */
+    if (!fixed && !exact) {
+        /* On a short axis Wilkinson's search can jump from too many ticks
+         * to two, or to a range far wider than the data (0..2000 for data
+         * to 1181): the finest plain step (1, 2, 2.5 or 5 x 10^z) whose
+         * labels fit wins when it spans at least 10% less. */
         static const double q[] = {1, 2, 2.5, 5};
         double span = hi - lo, z = floor(log10(span > 0 ? span : 1)) - 2;
         for (int k = 0; k < 16; k++) {
@@ -452,11 +454,13 @@ static void fit_ticks(struct ctx *c, struct pstate *s, int axis, double len)
             if (cand.n < 3)
                 break;
             double spacing = len * cand.step / (cand.hi - cand.lo);
-            double nd = axis ? c->cap_tick + 0.5 * c->em
+            double nd = axis ? c->cap_tick + 0.35 * c->em
                              : max_label_width(c, &cand, 1) + 0.7 * c->em;
             if (spacing >= nd && cand.n <= 12) {
-                *t = cand;
-                *every = 1;
+                if (t->n < 3 || *every > 1 || cand.hi - cand.lo < 0.9 * (t->hi - t->lo)) {
+                    *t = cand;
+                    *every = 1;
+                }
                 break;
             }
         }
@@ -1166,37 +1170,51 @@ static double info_left(const struct ctx *c)
     return x0 + 1 > cell.x1 ? cell.x0 : x0;
 }
 
-static double info_height_at(struct ctx *c, double size)
+static double info_height_at(struct ctx *c, double size, size_t nlines)
 {
     double head = size * EM_LABEL;
-    return line_height(c, head) * 1.3 + c->p->info.n * line_height(c, size) * 1.2;
+    return line_height(c, head) * 1.3 + nlines * line_height(c, size) * 1.2;
+}
+
+static void info_clear(struct ctx *c)
+{
+    for (size_t i = 0; i < c->info_lines.n; i++)
+        free(c->info_lines.v[i]);
+    c->info_lines.n = 0;
 }
 
 static double info_height(struct ctx *c)
 {
-    return c->info_ok ? info_height_at(c, c->fs_info) : 0;
+    return c->info_ok ? info_height_at(c, c->fs_info, c->info_lines.n) : 0;
 }
 
 /* The info box's font in its cell: the legend size, smaller if needed. */
 static void fit_info(struct ctx *c)
 {
     c->info_ok = 0;
+    info_clear(c);
     if (!c->p->info.n || c->info_cell < 0)
         return;
     struct dl_rect cell = cell_rect(c, c->info_cell / c->cols, c->info_cell % c->cols);
     double cw = cell.x1 - info_left(c), ch = cell.y1 - cell.y0;
     for (double size = c->fs_legend; size >= c->em * 0.75; size *= 0.93) {
-        double head = size * EM_LABEL / 1.0;
-        double w = text_width(c->o->font, head, "Results");
-        for (size_t i = 0; i < c->p->info.n; i++)
-            w = fmax(w, text_width(c->o->font, size, c->p->info.v[i]));
-        double h = info_height_at(c, size);
-        if (w <= cw && h <= ch) {
+        /* Each line as it is, or wrapped onto two. */
+        int ok = text_width(c->o->font, size * EM_LABEL, "Results") <= cw;
+        info_clear(c);
+        for (size_t i = 0; ok && i < c->p->info.n; i++) {
+            struct lines l = {0};
+            ok = fit_text(c, c->p->info.v[i], size, size, cw, 2, &l);
+            for (int k = 0; k < l.n; k++)
+                ap_vec_push(&c->info_lines, ap_strdup(l.line[k]));
+            lines_free(&l);
+        }
+        if (ok && info_height_at(c, size, c->info_lines.n) <= ch) {
             c->fs_info = size;
             c->info_ok = 1;
             return;
         }
     }
+    info_clear(c);
 }
 
 /* ---- the plan: everything decided, nothing drawn ---- */
@@ -1277,6 +1295,8 @@ static void ctx_free(struct ctx *c)
     free(c->colR);
     free(c->rowT);
     free(c->rowB);
+    info_clear(c);
+    ap_vec_free(&c->info_lines);
     ap_vec_free(&c->taken);
     ap_vec_free(&c->ann_box);
     ap_vec_free(&c->ann_ok);
@@ -1668,8 +1688,8 @@ static void draw_info(struct ctx *c)
     double y = cell.y0 + a;
     put_text(c, head, "Results", x0, y, 0, 0, ink, TEXT_INFO);
     y += line_height(c, head) * 0.3 + line_height(c, c->fs_info) * 1.2;
-    for (size_t i = 0; i < c->p->info.n; i++, y += line_height(c, c->fs_info) * 1.2)
-        put_text(c, c->fs_info, c->p->info.v[i], x0, y, 0, 0, ink, TEXT_INFO);
+    for (size_t i = 0; i < c->info_lines.n; i++, y += line_height(c, c->fs_info) * 1.2)
+        put_text(c, c->fs_info, c->info_lines.v[i], x0, y, 0, 0, ink, TEXT_INFO);
 }
 
 static void draw_lines(struct ctx *c, const struct lines *l, double *y, struct rgba col,
