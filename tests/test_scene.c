@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "check.h"
+#include "figure/layout.h"
 #include "scene/scene.h"
 #include "scene/suggest.h"
 
@@ -64,6 +65,78 @@ int main(void)
     rc = load(text, &s, &d);
     CHECK(rc == -1 && d.n >= 1 && strstr(d.msgs[0], ":3: line is too long"), "long line: %s",
           d.n ? d.msgs[0] : "");
+    scene_free(&s);
+    ap_diag_free(&d);
+
+    /* Sizes with units: resolved at the item's dpi, whichever comes first. */
+    static const struct {
+        const char *w, *h, *dpi;
+        int pw, ph;
+    } sizes[] = {
+        {"85mm", "60mm", "300", 1004, 709},   {"8.5 cm", "6cm", "300", 1004, 709},
+        {"3.35in", "2.5in", "100", 335, 250}, {"1600px", "1000", "100", 1600, 1000},
+        {"170mm", "110mm", "300", 2008, 1299}, {"64", "64", "64", 64, 64},
+        {"1in", "1in", "2400", 2400, 2400},
+    };
+    for (size_t i = 0; i < sizeof sizes / sizeof *sizes; i++) {
+        snprintf(text, sizeof text, "[scene]\nwidth = %s\n[figure a]\ntask = 2\nheight = %s\n"
+                 "dpi = %s\n", sizes[i].w, sizes[i].h, sizes[i].dpi);
+        rc = load(text, &s, &d);
+        CHECK(rc == 0 && s.nitems == 1 && s.items[0].opts.width == sizes[i].pw &&
+                  s.items[0].opts.height == sizes[i].ph,
+              "%s x %s at %s dpi: %dx%d (%s)", sizes[i].w, sizes[i].h, sizes[i].dpi,
+              s.nitems ? s.items[0].opts.width : -1, s.nitems ? s.items[0].opts.height : -1,
+              d.n ? d.msgs[0] : "");
+        scene_free(&s);
+        ap_diag_free(&d);
+    }
+    /* The base font: 10 pt for print units, 11.5 pt for pixels, or as set. */
+    rc = load("[figure a]\ntask = 2\nwidth = 85mm\n[figure b]\ntask = 2\n"
+              "[figure c]\ntask = 2\nfont_size = 8\nlegend = top-left\nmarkers = off\n"
+              "grid = off\nxlim = 0, 12\nylim = -1, 4.5\nxlabel = x (m)\ncsv = on\n", &s, &d);
+    CHECK(rc == 0 && s.nitems == 3, "keys: %s", d.n ? d.msgs[0] : "");
+    if (rc == 0 && s.nitems == 3) {
+        const struct render_opts *c = &s.items[2].opts;
+        CHECK(scene_font_pt(&s.items[0].opts) == 10 && scene_font_pt(&s.items[1].opts) == 11.5 &&
+              scene_font_pt(c) == 8, "font defaults 10 / 11.5, set 8");
+        CHECK(c->legend == FIG_LEGEND_TOP_LEFT && c->markers == FIG_MARKERS_OFF && c->grid == 0 &&
+              c->csv == 1, "choice keys");
+        CHECK(c->has_xlim && c->xlim[0] == 0 && c->xlim[1] == 12 && c->has_ylim &&
+              c->ylim[0] == -1 && c->ylim[1] == 4.5 && !s.items[1].opts.has_xlim, "limits");
+        CHECK(strcmp(c->xlabel, "x (m)") == 0 && !*c->ylabel, "label override");
+    }
+    scene_free(&s);
+    ap_diag_free(&d);
+    /* Each bad value is an error at its line, naming the key. */
+    static const struct {
+        const char *line, *want;
+    } bad[] = {
+        {"height = 20", "height: 20px is too small"}, {"height = 20", "the key 'h'"},
+        {"width = 20mm", "width: 20mm (79 px at 100 dpi) is too small"},
+        {"width = 85 furlongs", "unknown unit 'furlongs'"}, {"width = mm", "width: '' is not"},
+        {"width = -5mm", "width: -5 is out of range"}, {"width = 85MM", "unknown unit 'MM'"},
+        {"width = 800.5", "not a whole number"}, {"width = 9000", "too large: at most 8192"},
+        {"height = 90in", "too large"}, {"font_size = 1", "font_size: 1 is out of range"},
+        {"legend = left", "legend: 'left' is not one of"}, {"markers = some", "markers:"},
+        {"grid = yes", "grid: 'yes' is not one of off,on"},
+        {"xlim = 1", "xlim: needs two numbers"}, {"xlim = 5, 1", "xlim: the high end"},
+        {"ylim = 1, 2, 3", "ylim: needs two numbers"}, {"ylim = 0, nan", "not a finite number"},
+        {"xlim = 1e300, 1e300", "the high end"}, {"csv = 1", "csv: '1' is not one of"},
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof *bad; i++) {
+        snprintf(text, sizeof text, "[figure a]\ntask = 2\n%s\n", bad[i].line);
+        rc = load(text, &s, &d);
+        CHECK(rc == -1 && d.n >= 1 && strstr(d.msgs[0], ":3: [figure a] ") &&
+                  strstr(d.msgs[0], bad[i].want),
+              "'%s': %s", bad[i].line, d.n ? d.msgs[0] : "(accepted)");
+        scene_free(&s);
+        ap_diag_free(&d);
+    }
+    /* [scene] sets the figure options too; a too-small width there is
+     * reported at its own line. */
+    rc = load("[scene]\nwidth = 20mm\nlegend = off\n[figure a]\ntask = 2\n", &s, &d);
+    CHECK(rc == -1 && d.n >= 1 && strstr(d.msgs[0], ":2: [figure a] width:"), "[scene] width: %s",
+          d.n ? d.msgs[0] : "(accepted)");
     scene_free(&s);
     ap_diag_free(&d);
 

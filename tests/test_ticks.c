@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "check.h"
+#include "figure/plot.h"
 #include "figure/ticks.h"
 
 static int nice_step(double step)
@@ -48,5 +49,59 @@ int main(void)
     ticks_extended(0, 1, 5, &t);
     ticks_label(&t, 0, buf, sizeof buf);
     CHECK(t.decimals == 2 && strcmp(buf, "0.00") == 0, "zero in steps of 0.25 is '%s'", buf);
+    /* Large values: a power of ten on the axis label, not 8-digit labels. */
+    ticks_extended(0, 1.2e6, 6, &t);
+    ticks_label(&t, t.n - 1, buf, sizeof buf);
+    char lab[256];
+    ticks_axis_label(&t, "Horizontal distance x (m)", lab, sizeof lab);
+    CHECK(t.exp10 == 6 && strlen(buf) <= 4 && strstr(lab, "(\xC3\x97" "10\xE2\x81\xB6 m)"),
+          "[0, 1.2e6]: exp %d, label '%s', axis '%s'", t.exp10, buf, lab);
+    ticks_extended(0, 3e-5, 4, &t);
+    ticks_label(&t, 1, buf, sizeof buf);
+    CHECK(t.exp10 == -6 && strlen(buf) <= 4, "[0, 3e-5]: exp %d, label '%s'", t.exp10, buf);
+    /* A narrow range far from zero: an offset, labels of a few digits. */
+    ticks_extended(10000.2, 10000.9, 5, &t);
+    ticks_label(&t, 1, buf, sizeof buf);
+    ticks_axis_label(&t, "Height y (m)", lab, sizeof lab);
+    CHECK(t.offset == 10000 && strlen(buf) <= 4 && strcmp(lab, "Height y \xE2\x88\x92 10\xE2\x80\x89" "000 (m)") == 0,
+          "[10000.2, 10000.9]: offset %g, label '%s', axis '%s'", t.offset, buf, lab);
+    ticks_extended(0, 11.15, 6, &t);
+    ticks_axis_label(&t, "Height y (m)", lab, sizeof lab);
+    CHECK(t.offset == 0 && t.exp10 == 0 && strcmp(lab, "Height y (m)") == 0, "plain axis '%s'", lab);
+    /* Fixed ranges: 0..90 degrees ends at 90; a user's limits hold ticks inside. */
+    CHECK(ticks_exact(0, 90, 6, &t) == 0 && t.lo == 0 && t.hi == 90 && t.n >= 4 && t.n <= 8,
+          "0..90: %g..%g, %d ticks, step %g", t.lo, t.hi, t.n, t.step);
+    CHECK(ticks_exact(0, 6, 6, &t) == 0 && t.hi == 6, "0..6 ends at 6");
+    ticks_within(-0.3, 12.7, 6, &t);
+    CHECK(t.lo >= -0.3 && t.hi <= 12.7 && t.n >= 4 && nice_step(t.step), "within: %g..%g step %g",
+          t.lo, t.hi, t.step);
+    ticks_step(0, 1181, 500, &t);
+    CHECK(t.lo == 0 && t.hi == 1500 && t.n == 4, "plain step: %g..%g, %d", t.lo, t.hi, t.n);
+    /* A zero or denormal span never hangs or divides by zero. */
+    ticks_extended(5e-324, 5e-324, 6, &t);
+    CHECK(t.n >= 2 && t.n < 100, "denormal span: %d ticks", t.n);
+    ticks_extended(0, 5e-324, 6, &t);
+    CHECK(t.n >= 1 && t.n < 1000, "0..denormal: %d ticks", t.n);
+
+    /* Numbers as an author writes them: 4 significant figures. */
+    static const struct {
+        double v;
+        const char *want;
+    } fmt[] = {
+        {11.1478, "11.15"}, {5.06892, "5.069"}, {3.28204, "3.282"}, {0.0062, "0.006\xE2\x80\x89" "2"},
+        {30, "30"}, {1000, "1000"}, {12345, "12\xE2\x80\x89" "345"}, {2.5, "2.5"},
+        {-4.2, "\xE2\x88\x92" "4.2"}, {1.23456e7, "1.235\xC3\x97" "10\xE2\x81\xB7"},
+        {2e-5, "2\xC3\x97" "10\xE2\x81\xBB\xE2\x81\xB5"}, {0, "0"}, {2294.3, "2294"},
+        {0.1, "0.1"}, {99.996, "100"},
+    };
+    for (size_t i = 0; i < sizeof fmt / sizeof *fmt; i++) {
+        plot_format(buf, sizeof buf, fmt[i].v);
+        CHECK(strcmp(buf, fmt[i].want) == 0, "plot_format(%g) = '%s', want '%s'", fmt[i].v, buf,
+              fmt[i].want);
+    }
+    double angles[] = {30, 45, 60, 70.5, 78, 85};
+    int dec = plot_list_decimals(angles, 6);
+    plot_format_fixed(buf, sizeof buf, 30, dec);
+    CHECK(dec == 1 && strcmp(buf, "30.0") == 0, "a list shares its decimals: %d, '%s'", dec, buf);
     return check_report("test_ticks");
 }

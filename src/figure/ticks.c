@@ -77,9 +77,13 @@ void ticks_extended(double dmin, double dmax, int m, struct ticks *t)
 {
     if (m < 2)
         m = 2;
-    if (!(dmax > dmin)) {
-        /* A degenerate range: open it around the value. */
-        double c = dmin, w = fabs(c) > 0 ? fabs(c) * 0.1 : 1.0;
+    double mag = fmax(fabs(dmin), fabs(dmax));
+    if (!(dmax - dmin > 1e-12 * mag) || !(dmax - dmin > 1e-290)) {
+        /* A degenerate range (one value, or a span of a few ulps or
+         * denormals): open it around the value. */
+        double c = (dmin + dmax) / 2, w = fmax(fabs(c) * 0.1, 1e-290);
+        if (!(fabs(c) > 1e-290))
+            w = 1.0;
         dmin = c - w;
         dmax = c + w;
     }
