@@ -420,7 +420,8 @@ static void axis_ticks(struct ctx *c, int fixed, int exact, const double *lim, d
 
 /* Ticks for a data rectangle of len px: the most that fit the measured
  * labels (x: widths side by side, y: cap heights), from a density of one
- * tick per 4 ems (x) or 2.8 ems (y), a little sparser than matplotlib's. */
+ * tick per 5.5 ems (x) or 3.2 ems (y) and at most 9, about what matplotlib
+ * shows. */
 static void fit_ticks(struct ctx *c, struct pstate *s, int axis, double len)
 {
     int fixed = axis ? s->fixed_y : s->fixed_x;
@@ -429,14 +430,14 @@ static void fit_ticks(struct ctx *c, struct pstate *s, int axis, double len)
     double lo = axis ? s->b[2] : s->b[0], hi = axis ? s->b[3] : s->b[1];
     struct ticks *t = axis ? &s->ty : &s->tx;
     int *every = axis ? &s->every_y : &s->every_x;
-    int m = clampi((int)floor(len / (c->em * (axis ? 2.8 : 4.0))) + 1, 2, axis ? 9 : 11);
+    int m = clampi((int)floor(len / (c->em * (axis ? 3.2 : 5.5))) + 1, 2, 9);
     double need = 0;
     for (; m >= 2; m--) {
         axis_ticks(c, fixed, exact, lim, lo, hi, m, t);
         double span = fixed ? lim[1] - lim[0] : t->hi - t->lo;
         double spacing = t->n > 1 ? len * t->step / span : len;
         need = axis ? c->cap_tick + 0.35 * c->em : max_label_width(c, t, 1) + 0.7 * c->em;
-        if (spacing >= need || m == 2) {
+        if ((spacing >= need && t->n <= m + 2) || m == 2) {
             *every = spacing >= need ? 1 : (int)ceil(need / fmax(spacing, 1e-9));
             break;
         }

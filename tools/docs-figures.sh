@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# Re-render the README's figures into docs/figures/ with the current build:
+# each task's shipped figure, the 85 mm column versions (scenes/column.ini),
+# the same three drawn by matplotlib (bench/mpl_column.py, for the
+# comparison in the README), and four frames of the task 8 animation.
+#
+#   tools/docs-figures.sh        # after the README quick start
+#
+# Needs /usr/bin/python3 with matplotlib, numpy and PIL (bench/install-deps.sh
+# installs them).
+set -euo pipefail
+ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+cd "$ROOT"
+APOGEE=${APOGEE:-build/apogee}
+PY=/usr/bin/python3
+TMP=$(mktemp -d /tmp/apogee-docs.XXXXXX)
+trap 'rm -rf "$TMP"' EXIT
+
+"$APOGEE" -q -o "$TMP" scenes/*.ini
+names=(trajectory trajectory target maxrange envelope arclength rangetime bounce drag)
+for t in 1 2 3 4 5 6 7 8 9; do
+    cp "$TMP/task$t/${names[t-1]}.png" "docs/figures/task$t.png"
+done
+for t in 2 5 9; do
+    cp "$TMP/column/task$t.png" "docs/figures/column_task$t.png"
+done
+"$PY" bench/mpl_column.py "$TMP/mpl"
+for t in 2 5 9; do
+    cp "$TMP/mpl/task$t.png" "docs/figures/mpl_column_task$t.png"
+done
+# Four frames of the bouncing ball, side by side, at half size.
+"$PY" - "$TMP/task8/bouncing" docs/figures/task8_frames.png <<'PY'
+import sys, glob
+from PIL import Image
+frames = sorted(glob.glob(sys.argv[1] + "/frame_*.png"))
+pick = [frames[round(i * (len(frames) - 1) / 3)] for i in range(4)]
+ims = [Image.open(f).convert("RGB") for f in pick]
+w, h = ims[0].size[0] // 2, ims[0].size[1] // 2
+out = Image.new("RGB", (2 * w + 8, 2 * h + 8), (128, 128, 128))
+for i, im in enumerate(ims):
+    out.paste(im.resize((w, h), Image.LANCZOS), ((i % 2) * (w + 8), (i // 2) * (h + 8)))
+out.save(sys.argv[2], optimize=True)
+PY
+echo "docs-figures: docs/figures/ updated"
