@@ -1144,6 +1144,14 @@ static int place_annotation(struct ctx *c, const struct plot_point *pp, struct d
     return 1;
 }
 
+/* Whether a marked point lies inside its panel's axis ranges (a user's
+ * xlim or ylim can leave it out). */
+static int point_shown(const struct fig_panel *f, const struct plot_point *pp)
+{
+    return pp->x >= fmin(f->x0, f->x1) && pp->x <= fmax(f->x0, f->x1) &&
+           pp->y >= fmin(f->y0, f->y1) && pp->y <= fmax(f->y0, f->y1);
+}
+
 static void place_annotations(struct ctx *c)
 {
     c->ann_box.n = c->ann_ok.n = 0;
@@ -1151,8 +1159,9 @@ static void place_annotations(struct ctx *c)
     for (size_t k = 0; k < c->p->points.n; k++) {
         const struct plot_point *pp = &c->p->points.v[k];
         struct dl_rect b = {0, 0, 0, 0};
-        int far = 0, ok = pp->annotation && place_annotation(c, pp, &b, &far);
-        if (pp->annotation && !ok)
+        int far = 0, ok = pp->annotation && point_shown(&c->fp[pp->panel], pp) &&
+                               place_annotation(c, pp, &b, &far);
+        if (pp->annotation && !ok && point_shown(&c->fp[pp->panel], pp))
             dropped = 1;
         if (ok)
             ap_vec_push(&c->taken, b);
@@ -1590,8 +1599,7 @@ static void draw_points(struct ctx *c, int i)
         const struct plot_point *pp = &c->p->points.v[k];
         if (pp->panel != i)
             continue;
-        if (pp->x < fmin(f->x0, f->x1) || pp->x > fmax(f->x0, f->x1) ||
-            pp->y < fmin(f->y0, f->y1) || pp->y > fmax(f->y0, f->y1))
+        if (!point_shown(f, pp))
             continue; /* outside a user's axis range */
         struct dl_point q = fig_map(f, pp->x, pp->y);
         point_marker(c, q, &pp->style);

@@ -213,9 +213,10 @@ static int sig_decimals(double v)
     double a = fabs(v);
     if (a == 0)
         return 0;
-    if (a >= 1e6 || a < 1e-4)
-        return -1;
-    if (fabs(v - round(v)) <= 1e-9 * a)
+    int whole = fabs(v - round(v)) <= 1e-9 * a;
+    if ((a >= 1e5 && !(whole && a < 1e9)) || a < 1e-4)
+        return -1; /* 8.003×10⁵: no more digits than the figures it has */
+    if (whole)
         return 0; /* whole numbers as typed */
     char num[64];
     int d = PLOT_SIG - 1 - (int)floor(log10(a));
