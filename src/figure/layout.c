@@ -112,6 +112,7 @@ struct pstate {
     struct legend_box leg;
     struct occupancy occ;
     int has_occ;
+    double occ_key[9];     /* what occ was built for: rectangle, ranges, strides */
 };
 
 struct ctx {
@@ -448,10 +449,13 @@ static void fit_ticks(struct ctx *c, struct pstate *s, int axis, double len)
          * to 1181): the finest plain step (1, 2, 2.5 or 5 x 10^z) whose
          * labels fit wins when it spans at least 10% less. */
         static const double q[] = {1, 2, 2.5, 5};
-        double span = hi - lo, z = floor(log10(span > 0 ? span : 1)) - 2;
-        for (int k = 0; k < 16; k++) {
+        double span = hi - lo, z = floor(log10(span > 0 ? span / 12 : 1));
+        for (int k = 0; k < 12; k++) {
+            double step = q[k % 4] * pow(10, z + k / 4);
+            if (span / step > 12)
+                continue; /* too many ticks: do not even format them */
             struct ticks cand;
-            ticks_step(lo, hi, q[k % 4] * pow(10, z + k / 4), &cand);
+            ticks_step(lo, hi, step, &cand);
             if (cand.n < 3)
                 break;
             double spacing = len * cand.step / (cand.hi - cand.lo);
@@ -850,12 +854,29 @@ static void legend_measure(struct ctx *c, int i, int ncol, double size)
 
 /* ---- occupancy and placement ---- */
 
+/* Mark panel i's curves and markers, when it has a legend or annotation to
+ * place and its geometry changed since the last time. */
 static void build_occupancy(struct ctx *c, int i)
 {
     struct pstate *s = &c->ps[i];
     const struct fig_panel *f = &c->fp[i];
+    int needed = 0;
+    for (size_t e = 0; e < c->p->legend.n && !needed; e++)
+        needed = c->p->legend.v[e].panel == i;
+    for (size_t k = 0; k < c->p->points.n && !needed; k++)
+        needed = c->p->points.v[k].panel == i && c->p->points.v[k].annotation;
+    if (!needed)
+        return;
+    double key[9] = {f->left, f->top, f->right, f->bottom, f->x0, f->x1, f->y0, f->y1, 0};
+    for (size_t k = 0; k < c->p->series.n; k++)
+        key[8] = key[8] * 31 + (double)c->stride[k];
+    if (s->has_occ && memcmp(key, s->occ_key, sizeof key) == 0)
+        return;
+    if (s->has_occ)
+        occ_free(&s->occ);
+    memcpy(s->occ_key, key, sizeof key);
     struct dl_rect r = {f->left, f->top, f->right, f->bottom};
-    occ_init(&s->occ, r, fmax(1.0, c->em / 10));
+    occ_init(&s->occ, r, fmax(1.5, c->em / 6));
     s->has_occ = 1;
     const struct plot *p = c->p;
     struct dl_point *q = NULL;
@@ -1356,11 +1377,6 @@ static int plan_level(struct ctx *c)
     for (int i = 0; i < c->np; i++)
         c->ps[i].leg.where = LEG_NONE;
     for (int iter = 0; iter < 4; iter++) {
-        for (int i = 0; i < c->np; i++)
-            if (c->ps[i].has_occ) {
-                occ_free(&c->ps[i].occ);
-                c->ps[i].has_occ = 0;
-            }
         c->taken.n = 0;
         arrange(c, cols);
         for (size_t k = 0; k < c->p->series.n; k++)

@@ -1,8 +1,9 @@
 /* Occupancy grid with a summed-area table.
  *
- * A stroke is marked by walking it in steps of half a cell and marking the
- * cells whose centres lie within radius + half a cell diagonal of each
- * step, so no pixel the stroke touches is left unmarked.
+ * A stroke is marked segment by segment, row by row: each row gets the x
+ * extent of the segment's capsule there, widened to whole cells, so no
+ * pixel the stroke touches is left unmarked; a disc (a marker) marks the
+ * cells within its radius plus half a cell diagonal.
  */
 #include "figure/occupancy.h"
 
@@ -84,22 +85,57 @@ static int clip_segment(const struct occupancy *o, double m, struct dl_point *a,
     return 1;
 }
 
+/* Mark the cells of columns i0..i1 in row j (clamped). */
+static void mark_span(struct occupancy *o, int j, double x0, double x1)
+{
+    if (j < 0 || j >= o->h)
+        return;
+    int i0 = (int)floor((x0 - o->x0) / o->cell), i1 = (int)floor((x1 - o->x0) / o->cell);
+    if (i1 < 0 || i0 >= o->w)
+        return;
+    i0 = i0 < 0 ? 0 : i0;
+    i1 = i1 >= o->w ? o->w - 1 : i1;
+    memset(o->mark + (size_t)j * (size_t)o->w + (size_t)i0, 1, (size_t)(i1 - i0 + 1));
+}
+
+/* Mark every cell the capsule of radius r around a-b touches: row by row,
+ * the x extent of the part of the segment within r of the row's band,
+ * widened by r (a superset of the capsule's cells, never a subset). */
+static void mark_capsule(struct occupancy *o, struct dl_point a, struct dl_point b, double r)
+{
+    double ylo = fmin(a.y, b.y) - r, yhi = fmax(a.y, b.y) + r;
+    int j0 = (int)floor((ylo - o->y0) / o->cell), j1 = (int)floor((yhi - o->y0) / o->cell);
+    j0 = j0 < 0 ? 0 : j0;
+    j1 = j1 >= o->h ? o->h - 1 : j1;
+    double dy = b.y - a.y;
+    for (int j = j0; j <= j1; j++) {
+        double Y0 = o->y0 + j * o->cell - r, Y1 = o->y0 + (j + 1) * o->cell + r;
+        double t0 = 0, t1 = 1;
+        if (fabs(dy) > 1e-12) {
+            double ta = (Y0 - a.y) / dy, tb = (Y1 - a.y) / dy;
+            t0 = fmax(0, fmin(ta, tb));
+            t1 = fmin(1, fmax(ta, tb));
+            if (t0 > t1)
+                continue;
+        } else if (a.y < Y0 || a.y > Y1) {
+            continue;
+        }
+        double xa = a.x + t0 * (b.x - a.x), xb = a.x + t1 * (b.x - a.x);
+        mark_span(o, j, fmin(xa, xb) - r, fmax(xa, xb) + r);
+    }
+}
+
 void occ_stroke(struct occupancy *o, const struct dl_point *pts, size_t n, double radius)
 {
     if (n == 1)
         occ_disc(o, pts[0], radius);
-    double step = o->cell * 0.5;
     for (size_t k = 0; k + 1 < n; k++) {
         struct dl_point a = pts[k], b = pts[k + 1];
         if (!isfinite(a.x) || !isfinite(a.y) || !isfinite(b.x) || !isfinite(b.y))
             continue;
         if (!clip_segment(o, radius + o->cell, &a, &b))
             continue;
-        double steps = ceil(hypot(b.x - a.x, b.y - a.y) / step);
-        for (double s = 0; s <= steps; s++) {
-            double f = steps > 0 ? s / steps : 0;
-            mark_near(o, a.x + f * (b.x - a.x), a.y + f * (b.y - a.y), radius);
-        }
+        mark_capsule(o, a, b, radius);
     }
 }
 
