@@ -6,6 +6,14 @@ project('apogee', 'c',
                      'b_ndebug=if-release'])
 
 cc = meson.get_compiler('c')
+if get_option('fuzz')
+  if cc.get_id() != 'clang'
+    error('-Dfuzz=true needs clang: CC=clang meson setup build-fuzz -Dfuzz=true')
+  endif
+  # Everything the harnesses reach is instrumented for coverage and checked.
+  add_project_arguments('-fsanitize=fuzzer-no-link,address,undefined', language : 'c')
+  add_project_link_arguments('-fsanitize=address,undefined', language : 'c')
+endif
 add_project_arguments('-D_XOPEN_SOURCE=700', '-Wshadow', '-Wstrict-prototypes',
                       '-Wmissing-prototypes', '-Wno-unused-parameter',
                       language : 'c')
@@ -99,3 +107,4 @@ apogee = executable('apogee', 'src/main.c',
   install : true)
 
 subdir('tests')
+subdir('tests/fuzz')

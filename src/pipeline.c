@@ -87,6 +87,19 @@ static double now_ms(void)
     return ts.tv_sec * 1e3 + ts.tv_nsec / 1e6;
 }
 
+void pipeline_fig_opts(const struct render_opts *ro, struct text_font *font, int animated,
+                       struct fig_opts *fo)
+{
+    *fo = (struct fig_opts){
+        .width = ro->width, .height = ro->height, .dpi = ro->dpi, .font = font,
+        .font_pt = scene_font_pt(ro), .animated = animated,
+        .legend = (enum fig_legend)ro->legend, .markers = (enum fig_markers)ro->markers,
+        .grid = ro->grid, .has_xlim = ro->has_xlim, .has_ylim = ro->has_ylim,
+        .xlim = {ro->xlim[0], ro->xlim[1]}, .ylim = {ro->ylim[0], ro->ylim[1]},
+        .xlabel = ro->xlabel, .ylabel = ro->ylabel,
+    };
+}
+
 int pipeline_selected(const struct run_opts *o, const char *name)
 {
     if (!o->nonly)
@@ -166,15 +179,7 @@ static int lay_out(const struct scene *s, const struct item *it, struct run_stat
             fprintf(stderr, "%s:%d: [%s %s] warning: %s\n", s->path, it->line, kind, it->name,
                     plot->note);
     }
-    const struct render_opts *ro = &it->opts;
-    *fo = (struct fig_opts){
-        .width = ro->width, .height = ro->height, .dpi = ro->dpi, .font = font,
-        .font_pt = scene_font_pt(ro), .animated = animated,
-        .legend = (enum fig_legend)ro->legend, .markers = (enum fig_markers)ro->markers,
-        .grid = ro->grid, .has_xlim = ro->has_xlim, .has_ylim = ro->has_ylim,
-        .xlim = {ro->xlim[0], ro->xlim[1]}, .ylim = {ro->ylim[0], ro->ylim[1]},
-        .xlabel = ro->xlabel, .ylabel = ro->ylabel,
-    };
+    pipeline_fig_opts(&it->opts, font, animated, fo);
     if (fig_layout(plot, fo, dl, &res->report, err)) {
         plot_free(plot);
         return -1;

@@ -24,6 +24,13 @@ struct run_opts {
     int strict;           /* any warning makes the run fail */
 };
 
+struct fig_opts;
+struct text_font;
+
+/* The layout options of an item's render options, with its font. */
+void pipeline_fig_opts(const struct render_opts *ro, struct text_font *font, int animated,
+                       struct fig_opts *fo);
+
 /* Whether item `name` is selected by opts' --only list. */
 int pipeline_selected(const struct run_opts *o, const char *name);
 

@@ -25,13 +25,25 @@ void occ_init(struct occupancy *o, struct dl_rect r, double cell)
     o->mark = ap_calloc((size_t)o->w * (size_t)o->h, 1);
 }
 
+/* floor(v) as a cell index, clamped to [-1, n]: points far off the grid
+ * (a curve mapped through a user's tiny xlim) must not overflow an int. */
+static int cell_floor(double v, int n)
+{
+    return !(v >= -1) ? -1 : v > n ? n : (int)floor(v); /* NaN too */
+}
+
+static int cell_ceil(double v, int n)
+{
+    return !(v >= -1) ? -1 : v > n ? n : (int)ceil(v);
+}
+
 static void mark_near(struct occupancy *o, double x, double y, double radius)
 {
     double r = radius + o->cell * 0.7072;
     double gx = (x - o->x0) / o->cell - 0.5, gy = (y - o->y0) / o->cell - 0.5;
     double rc = r / o->cell;
-    int i0 = (int)floor(gx - rc), i1 = (int)ceil(gx + rc);
-    int j0 = (int)floor(gy - rc), j1 = (int)ceil(gy + rc);
+    int i0 = cell_floor(gx - rc, o->w), i1 = cell_ceil(gx + rc, o->w);
+    int j0 = cell_floor(gy - rc, o->h), j1 = cell_ceil(gy + rc, o->h);
     if (i1 < 0 || j1 < 0 || i0 >= o->w || j0 >= o->h)
         return;
     i0 = i0 < 0 ? 0 : i0;
@@ -90,7 +102,8 @@ static void mark_span(struct occupancy *o, int j, double x0, double x1)
 {
     if (j < 0 || j >= o->h)
         return;
-    int i0 = (int)floor((x0 - o->x0) / o->cell), i1 = (int)floor((x1 - o->x0) / o->cell);
+    int i0 = cell_floor((x0 - o->x0) / o->cell, o->w);
+    int i1 = cell_floor((x1 - o->x0) / o->cell, o->w);
     if (i1 < 0 || i0 >= o->w)
         return;
     i0 = i0 < 0 ? 0 : i0;
@@ -104,7 +117,8 @@ static void mark_span(struct occupancy *o, int j, double x0, double x1)
 static void mark_capsule(struct occupancy *o, struct dl_point a, struct dl_point b, double r)
 {
     double ylo = fmin(a.y, b.y) - r, yhi = fmax(a.y, b.y) + r;
-    int j0 = (int)floor((ylo - o->y0) / o->cell), j1 = (int)floor((yhi - o->y0) / o->cell);
+    int j0 = cell_floor((ylo - o->y0) / o->cell, o->h);
+    int j1 = cell_floor((yhi - o->y0) / o->cell, o->h);
     j0 = j0 < 0 ? 0 : j0;
     j1 = j1 >= o->h ? o->h - 1 : j1;
     double dy = b.y - a.y;
@@ -154,8 +168,10 @@ void occ_finish(struct occupancy *o)
 
 unsigned occ_count(const struct occupancy *o, struct dl_rect r)
 {
-    int i0 = (int)floor((r.x0 - o->x0) / o->cell), i1 = (int)ceil((r.x1 - o->x0) / o->cell);
-    int j0 = (int)floor((r.y0 - o->y0) / o->cell), j1 = (int)ceil((r.y1 - o->y0) / o->cell);
+    int i0 = cell_floor((r.x0 - o->x0) / o->cell, o->w);
+    int i1 = cell_ceil((r.x1 - o->x0) / o->cell, o->w);
+    int j0 = cell_floor((r.y0 - o->y0) / o->cell, o->h);
+    int j1 = cell_ceil((r.y1 - o->y0) / o->cell, o->h);
     i0 = i0 < 0 ? 0 : i0 > o->w ? o->w : i0;
     i1 = i1 < 0 ? 0 : i1 > o->w ? o->w : i1;
     j0 = j0 < 0 ? 0 : j0 > o->h ? o->h : j0;
