@@ -116,7 +116,22 @@ static int parse_jobs(const char *s, int *out)
     return 0;
 }
 
+static int run(int argc, char **argv, char **only);
+
 int main(int argc, char **argv)
+{
+    /* The --only names; freed here whatever way run() returns. */
+    char **only = calloc((size_t)argc + 1, sizeof *only);
+    if (!only) {
+        fprintf(stderr, "apogee: out of memory\n");
+        return EXIT_RENDER;
+    }
+    int status = run(argc, argv, only);
+    free(only);
+    return status;
+}
+
+static int run(int argc, char **argv, char **only)
 {
     enum { OPT_ONLY = 256, OPT_CHECK, OPT_VIDEO, OPT_STRICT };
     static const struct option longopts[] = {
@@ -129,7 +144,6 @@ int main(int argc, char **argv)
     };
     long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
     struct run_opts o = {.out = "out", .jobs = ncpu > 0 ? (int)ncpu : 1};
-    char **only = calloc((size_t)argc, sizeof *only);
     int check = 0, c;
     while ((c = getopt_long(argc, argv, "o:j:qvhV", longopts, NULL)) != -1) {
         switch (c) {
@@ -208,6 +222,5 @@ int main(int argc, char **argv)
     for (size_t i = 0; i < n; i++)
         scene_free(&scenes[i]);
     free(scenes);
-    free(only);
     return status;
 }

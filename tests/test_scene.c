@@ -63,8 +63,37 @@ int main(void)
     char text[600];
     snprintf(text, sizeof text, "[figure a]\ntask = 2\n%s\n", longline);
     rc = load(text, &s, &d);
-    CHECK(rc == -1 && d.n >= 1 && strstr(d.msgs[0], ":3: line is too long"), "long line: %s",
+    CHECK(rc == -1 && d.n == 1 && strstr(d.msgs[0], ":3: [figure a] title: text is too long"),
+          "long line: %s", d.n ? d.msgs[0] : "");
+    scene_free(&s);
+    ap_diag_free(&d);
+    /* A title longer than inih's line buffer but within 255 bytes is whole,
+     * multibyte characters and a trailing comment included. */
+    char title[300] = "title = ";
+    for (int i = 0; i < 110; i++)
+        strcat(title, "\xCE\xB8"); /* θ */
+    snprintf(text, sizeof text, "[figure a]\ntask = 2\n%s ; why\n", title);
+    rc = load(text, &s, &d);
+    CHECK(rc == 0 && s.nitems == 1 && strlen(s.items[0].title) == 220, "228-byte title: %s (%zu)",
+          d.n ? d.msgs[0] : "", s.nitems ? strlen(s.items[0].title) : 0);
+    scene_free(&s);
+    ap_diag_free(&d);
+    /* Lines longer than 4096 bytes are an error at their line. */
+    static char huge[5100];
+    memset(huge, 'x', 5000);
+    memcpy(huge, "title = ", 8);
+    huge[5000] = 0;
+    static char htext[5200];
+    snprintf(htext, sizeof htext, "[figure a]\ntask = 2\n%s\n", huge);
+    rc = load(htext, &s, &d);
+    CHECK(rc == -1 && d.n >= 1 && strstr(d.msgs[0], ":3: line is too long"), "huge line: %s",
           d.n ? d.msgs[0] : "");
+    scene_free(&s);
+    ap_diag_free(&d);
+    /* Old Mac line ends (a lone CR) are line ends. */
+    rc = load("[figure a]\rtask = 2\ru = 12\r", &s, &d);
+    CHECK(rc == 0 && s.nitems == 1 && params_get(s.items[0].model, &s.items[0].params, "u") == 12,
+          "CR-only lines: %s", d.n ? d.msgs[0] : "");
     scene_free(&s);
     ap_diag_free(&d);
 

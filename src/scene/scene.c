@@ -46,7 +46,14 @@ struct parse_ctx {
     AP_VEC(struct raw_section) sections;
     struct ap_diag *diag;
     int errors;
+    /* A key line longer than inih's buffer: inih sees it cut short, the
+     * handler takes the whole value from here. */
+    int long_line;
+    char *long_value;
 };
+
+/* Lines longer than this are an error; up to it, long values are whole. */
+#define SCENE_LINE_MAX 4096
 
 #define ERR(ctx, line, ...)                                                   \
     do {                                                                      \
@@ -105,8 +112,12 @@ static char *reader(char *str, int num, void *stream)
     if (c->pos >= c->len)
         return NULL;
     const char *start = c->buf + c->pos;
-    const char *nl = memchr(start, '\n', c->len - c->pos);
-    size_t n = nl ? (size_t)(nl - start) + 1 : c->len - c->pos;
+    /* A line ends at LF, CRLF or a lone CR (old Mac files). */
+    size_t n = 0, left = c->len - c->pos;
+    while (n < left && start[n] != '\n' && start[n] != '\r')
+        n++;
+    if (n < left)
+        n += (start[n] == '\r' && n + 1 < left && start[n + 1] == '\n') ? 2 : 1;
     c->pos += n;
     c->lineno++;
     if (c->lineno == 1 && n >= 3 && memcmp(start, "\xEF\xBB\xBF", 3) == 0) {
@@ -118,9 +129,34 @@ static char *reader(char *str, int num, void *stream)
         n = (size_t)((const char *)memchr(start, 0, n) - start);
     }
     if (n >= (size_t)num) {
-        size_t chars = n - (start[n - 1] == '\n') - (n > 1 && start[n - 2] == '\r');
-        ERR(c, c->lineno, "line is too long (%zu characters, at most %d)", chars, num - 2);
+        size_t chars = n;
+        while (chars > 0 && (start[chars - 1] == '\n' || start[chars - 1] == '\r'))
+            chars--;
+        const char *eq = memchr(start, '=', chars);
+        if (chars > SCENE_LINE_MAX || !eq || eq - start > num / 2) {
+            ERR(c, c->lineno, "line is too long (%zu characters, at most %d)", chars,
+                SCENE_LINE_MAX);
+        } else {
+            /* The value as inih would give it: trimmed, without a ';' comment. */
+            size_t vl = chars - (size_t)(eq + 1 - start);
+            char *v = ap_malloc(vl + 1);
+            memcpy(v, eq + 1, vl);
+            v[vl] = 0;
+            for (char *q = v; *q; q++)
+                if (*q == ';' && (q == v || isspace((unsigned char)q[-1]))) {
+                    *q = 0;
+                    break;
+                }
+            char *t = v;
+            trim(&t);
+            memmove(v, t, strlen(t) + 1);
+            free(c->long_value);
+            c->long_value = v;
+            c->long_line = c->lineno;
+        }
         n = (size_t)num - 1;
+        while (n > 0 && ((unsigned char)start[n] & 0xC0) == 0x80)
+            n--; /* cut on a character boundary */
     }
     memcpy(str, start, n);
     str[n] = 0;
@@ -151,6 +187,8 @@ static int handler(void *user, const char *section, const char *name, const char
             return 1;
         }
     }
+    if (c->long_line == c->lineno && c->long_value)
+        value = c->long_value;
     struct raw_key k = {ap_strdup(name), ap_strdup(value), c->lineno};
     ap_vec_push(&sec->keys, k);
     return 1;
@@ -899,6 +937,7 @@ int scene_load(const char *path, struct scene *s, struct ap_diag *diag)
         free(sec->raw);
     }
     ap_vec_free(&c.sections);
+    free(c.long_value);
     free(buf);
     if (!*s->stem || strcmp(s->stem, ".") == 0 || strcmp(s->stem, "..") == 0)
         ERR(&c, 0, "the file name '%s' cannot name an output folder; rename the scene",
