@@ -51,6 +51,7 @@ configure_file(output : 'apogee_config.h', configuration : conf)
 core_src = files(
   'src/core/err.c',
   'src/core/vec.c',
+  'src/core/utf8.c',
   'src/scene/scene.c',
   'src/scene/suggest.c',
   'src/model/registry.c',

@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "apogee_config.h"
+#include "core/utf8.h"
 #include "figure/layout.h"
 #include "figure/recipe.h"
 #include "output/atomic.h"
@@ -116,7 +117,7 @@ static struct png_job frame_job(const struct scene *s, const struct item *it, ch
     char source[1024];
     snprintf(source, sizeof source, "%s [%s %s]", s->path, what, it->name);
     struct png_job job = {&res->files, path, rgba, it->opts.width, it->opts.height,
-                          it->opts.dpi, ap_strdup(source), it->opts.png_level};
+                          it->opts.dpi, ap_utf8_sanitize(source), it->opts.png_level};
     return job;
 }
 

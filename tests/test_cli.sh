@@ -291,5 +291,33 @@ PY
 [ $rc -eq 0 ] && [ "$b" -gt 0 ] && [ "$b" -lt "$a" ] && [ "$same" = 1 ] && ok ||
     bad "png_level = 9: rc=$rc sizes $a vs $b, same pixels: $same"
 
+# A scene file name that is not UTF-8 still gives valid JSON, saying so; a
+# UTF-8 name goes into the PNG as iTXt, never as Latin-1 tEXt.
+mkdir -p "$T/names"
+printf '[figure f]\ntask = 2\n' > "$T/names/$(printf 'bad\xff')-name.ini"
+printf '[figure f]\ntask = 2\n' > "$T/names/θ-scène.ini"
+"$APOGEE" -q -o "$T/names/out" "$T/names/"*.ini
+rc=$?
+python3 - "$T/names/out" <<'PY' && [ $rc -eq 0 ] && ok || bad "non-UTF-8 and UTF-8 scene names: rc=$rc"
+import sys, json, glob, struct
+root = sys.argv[1]
+notes = 0
+for f in glob.glob(root + "/*/summary.json"):
+    d = json.loads(open(f, "rb").read().decode("utf-8"))  # strict: raises on bad bytes
+    notes += "scene_note" in d
+chunks = []
+for png in glob.glob(root + "/*/f.png"):
+    b = open(png, "rb").read(); i = 8
+    while i < len(b):
+        n, t = struct.unpack(">I4s", b[i:i + 8])
+        if t in (b"tEXt", b"iTXt") and b[i + 8:i + 8 + n].startswith(b"Source\0"):
+            chunks.append((t, b[i + 8:i + 8 + n]))
+        i += n + 12
+itxt = [c for t, c in chunks if t == b"iTXt"]
+ok = notes == 1 and any("θ-scène".encode() in c for c in itxt) and all(
+    t == b"iTXt" or all(x < 128 for x in c) for t, c in chunks)
+sys.exit(0 if ok else 1)
+PY
+
 echo "test_cli: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "apogee_config.h"
+#include "core/utf8.h"
 #include "output/atomic.h"
 
 static cJSON *params_json(const struct item *it)
@@ -140,7 +141,13 @@ int summary_write(const char *dir, const struct scene *s, const struct item_resu
 {
     cJSON *root = cJSON_CreateObject();
     cJSON_AddStringToObject(root, "version", APOGEE_VERSION);
-    cJSON_AddStringToObject(root, "scene", s->path);
+    /* A file name need not be UTF-8; JSON must be. */
+    char *scene = ap_utf8_sanitize(s->path);
+    cJSON_AddStringToObject(root, "scene", scene);
+    if (strcmp(scene, s->path) != 0)
+        cJSON_AddStringToObject(root, "scene_note",
+                                "the scene's file name is not UTF-8: invalid bytes are U+FFFD");
+    free(scene);
     cJSON *items = cJSON_AddArrayToObject(root, "items");
     for (size_t i = 0; i < n; i++)
         cJSON_AddItemToArray(items, item_json(&res[i]));

@@ -18,6 +18,8 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "core/utf8.h"
+
 struct png_err_ctx {
     char msg[256];
 };
@@ -75,9 +77,13 @@ static int encode(FILE *f, const struct png_pixels *px, const struct png_meta *m
     text[0].compression = PNG_TEXT_COMPRESSION_NONE;
     text[0].key = (png_charp) "Software";
     text[0].text = (png_charp)m->software;
-    text[1].compression = PNG_TEXT_COMPRESSION_NONE;
+    /* tEXt is Latin-1: a UTF-8 file name goes in iTXt. */
+    text[1].compression = ap_ascii(m->source) ? PNG_TEXT_COMPRESSION_NONE
+                                              : PNG_ITXT_COMPRESSION_NONE;
     text[1].key = (png_charp) "Source";
     text[1].text = (png_charp)m->source;
+    text[1].lang = (png_charp) "";
+    text[1].lang_key = (png_charp) "";
     png_set_text(png, info, text, 2);
     png_set_compression_level(png, m->level);
     /* UP suits plots: mostly rows like the row above, which it turns into

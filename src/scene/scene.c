@@ -19,6 +19,7 @@
 #include <strings.h>
 
 #include "apogee_config.h"
+#include "core/utf8.h"
 #include "core/vec.h"
 #include "figure/layout.h"
 #include "scene/suggest.h"
@@ -420,22 +421,6 @@ int scene_length_px(const struct scene_length *l, double dpi)
     return px > 1e9 ? 1000000000 : (int)lround(px);
 }
 
-static int valid_utf8(const char *s)
-{
-    const unsigned char *p = (const unsigned char *)s;
-    while (*p) {
-        int n = *p < 0x80 ? 0 : (*p & 0xE0) == 0xC0 ? 1 : (*p & 0xF0) == 0xE0 ? 2
-              : (*p & 0xF8) == 0xF0 ? 3 : -1;
-        if (n < 0 || (n == 1 && *p < 0xC2))
-            return 0;
-        p++;
-        for (int i = 0; i < n; i++, p++)
-            if ((*p & 0xC0) != 0x80)
-                return 0;
-    }
-    return 1;
-}
-
 static int value_text(struct parse_ctx *c, const char *sec, const char *key, const char *text,
                       int line, char *out, size_t cap)
 {
@@ -443,7 +428,7 @@ static int value_text(struct parse_ctx *c, const char *sec, const char *key, con
         ERR(c, line, "[%s] %s: text is too long (at most %zu bytes)", sec, key, cap - 1);
         return -1;
     }
-    if (!valid_utf8(text)) {
+    if (!ap_utf8_valid(text)) {
         ERR(c, line, "[%s] %s: text is not valid UTF-8", sec, key);
         return -1;
     }
