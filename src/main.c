@@ -203,6 +203,8 @@ static int run(int argc, char **argv, char **only)
             bad = 1;
         }
     }
+    if (!bad && pipeline_check(scenes, n, &diag))
+        bad = 1;
     int status = 0;
     if (bad) {
         status = EXIT_USAGE;

@@ -101,6 +101,34 @@ void pipeline_fig_opts(const struct render_opts *ro, struct text_font *font, int
     };
 }
 
+int pipeline_check(const struct scene *scenes, size_t n, struct ap_diag *diag)
+{
+    int bad = 0;
+    for (size_t si = 0; si < n; si++)
+        for (size_t i = 0; i < scenes[si].nitems; i++) {
+            const struct item *it = &scenes[si].items[i];
+            int seen = 0; /* each pattern once per scene */
+            for (size_t j = 0; j < i && !seen; j++)
+                seen = strcmp(scenes[si].items[j].opts.font, it->opts.font) == 0;
+            if (seen)
+                continue;
+            struct text_font *f;
+            char *sub = NULL;
+            struct ap_err err;
+            if (text_font_open(it->opts.font, &f, &sub, &err)) {
+                ap_diag_add(diag, "%s:%d: [%s %s] font: %s", scenes[si].path,
+                            it->opts.font_line ? it->opts.font_line : it->line,
+                            it->kind == ITEM_ANIMATION ? "animation" : "figure", it->name,
+                            err.msg);
+                bad = 1;
+                continue;
+            }
+            free(sub);
+            text_font_close(f);
+        }
+    return bad ? -1 : 0;
+}
+
 int pipeline_selected(const struct run_opts *o, const char *name)
 {
     if (!o->nonly)

@@ -31,6 +31,13 @@ expect_error unknown_key "\\[figure f\\] colour: unknown key" <<'EOF2'
 task = 2
 colour = red
 EOF2
+# A font file that does not exist is found by validation (and --check), at
+# the font key's line, before anything is rendered.
+expect_error missing_font ":3: \\[figure f\\] font: cannot load font file" <<'EOF2'
+[figure f]
+task = 2
+font = /nonexistent/apogee-font.ttf
+EOF2
 expect_error misspelt_key "thta: unknown key; did you mean 'theta'\\?" <<'EOF2'
 [figure f]
 task = 2

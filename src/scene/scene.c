@@ -515,6 +515,7 @@ static int apply_opt(struct parse_ctx *c, const char *sec, int ck, const struct 
             ERR(c, k->line, "[%s] font: needs a font name, e.g. 'DejaVu Serif'", sec);
             return -1;
         }
+        o->font_line = k->line;
         return value_text(c, sec, "font", k->value, k->line, o->font, sizeof o->font);
     case CK_XLABEL:
         return value_text(c, sec, "xlabel", k->value, k->line, o->xlabel, sizeof o->xlabel);

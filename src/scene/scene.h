@@ -48,6 +48,7 @@ struct render_opts {
     double tolerance;         /* RDP tolerance, pixels */
     int png_level;            /* zlib level 1..9; 0 picks the kind's default */
     char font[SCENE_TEXT_MAX]; /* fontconfig pattern */
+    int font_line;            /* scene line that set it; 0 for the default */
     double font_size;         /* base text size, pt; 0: 10 for print units, 11.5 for px */
     int markers;              /* enum fig_markers (figure/layout.h) */
     int legend;               /* enum fig_legend */
