@@ -18,6 +18,9 @@
 
 enum { EXIT_RENDER = 1, EXIT_USAGE = 2 };
 
+/* The longest path apogee writes (the buffers it builds them in are 4096). */
+#define PATH_BUDGET 4000
+
 static void usage(FILE *f)
 {
     fprintf(f,
@@ -191,6 +194,18 @@ static int run(int argc, char **argv, char **only)
                             scenes[j].path);
                 bad = 1;
             }
+    }
+    /* Every path apogee builds is OUT/STEM/NAME plus at most
+     * "/frame_00000.png" or a temporary suffix: refuse a root that would
+     * make one longer than the system allows, rather than cut it. */
+    for (size_t i = 0; i < n && !bad; i++) {
+        size_t len = strlen(o.out) + 1 + strlen(scenes[i].stem) + 1 + SCENE_NAME_MAX + 48;
+        if (len >= PATH_BUDGET) {
+            ap_diag_add(&diag, "apogee: --out %.60s...: the output paths would be %zu bytes "
+                        "long, more than apogee's limit of %d (PATH_MAX is 4096); use a shorter folder",
+                        o.out, len, PATH_BUDGET);
+            bad = 1;
+        }
     }
     for (size_t i = 0; i < o.nonly && !bad; i++) {
         int found = 0;

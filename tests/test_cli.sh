@@ -326,5 +326,12 @@ ok = notes == 1 and any("θ-scène".encode() in c for c in itxt) and all(
 sys.exit(0 if ok else 1)
 PY
 
+# An output root so long that its paths would pass PATH_MAX is refused up
+# front, naming the option, not cut into another folder's name.
+long="$T/$(printf 'd%.0s' $(seq 1 4000))"
+"$APOGEE" -o "$long" "$ROOT/scenes/task2.ini" > /dev/null 2> "$T/stderr"; rc=$?
+[ $rc -eq 2 ] && grep -q "^apogee: --out .*output paths would be" "$T/stderr" &&
+    [ -z "$(ls "$T" | grep '^ddd')" ] && ok || bad "long --out: rc=$rc $(head -c 300 "$T/stderr")"
+
 echo "test_cli: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
