@@ -196,15 +196,34 @@ static struct dl_rect ink_box(struct ctx *c, double size, const char *s, int x, 
     return (struct dl_rect){x + r.ink_top, y - r.ink_right, x + r.ink_bottom, y - r.ink_left};
 }
 
-static void record_text(struct ctx *c, const char *s, enum fig_text_role role,
-                        struct dl_rect b)
+static void drop(struct ctx *c, const char *what);
+
+/* Draw s with its baseline starting at (bx, by) and record it, unless its
+ * ink would leave the image (2 px margin) or overlap a text already drawn:
+ * the last guard of "nothing clipped, nothing overlaps", for sizes where
+ * even the least figure does not fit. */
+static int emit_text(struct ctx *c, double size, const char *s, int bx, int by, int vertical,
+                     struct rgba color, enum fig_text_role role)
 {
-    if (!c->dl || b.x1 <= b.x0)
-        return;
-    struct fig_text t = {ap_strdup(s), role,
-                         {(int)floor(b.x0), (int)floor(b.y0), (int)ceil(b.x1),
-                          (int)ceil(b.y1)}};
+    if (!c->dl)
+        return 0;
+    struct dl_rect b = ink_box(c, size, s, bx, by, vertical, NULL);
+    if (b.x1 <= b.x0)
+        return 0;
+    int box[4] = {(int)floor(b.x0), (int)floor(b.y0), (int)ceil(b.x1), (int)ceil(b.y1)};
+    int fits = box[0] >= 2 && box[1] >= 2 && box[2] <= c->W - 2 && box[3] <= c->H - 2;
+    for (size_t i = 0; fits && i < c->rep->texts.n; i++) {
+        const int *o = c->rep->texts.v[i].box;
+        fits = !(box[0] < o[2] && o[0] < box[2] && box[1] < o[3] && o[1] < box[3]);
+    }
+    if (!fits) {
+        drop(c, "texts that did not fit");
+        return 0;
+    }
+    dl_text(c->dl, c->o->font, size, s, bx, by, vertical, color);
+    struct fig_text t = {ap_strdup(s), role, {box[0], box[1], box[2], box[3]}};
     ap_vec_push(&c->rep->texts, t);
+    return 1;
 }
 
 /* Draw s with its anchor at (x, y): halign 0 left, 0.5 centre, 1 right; y
@@ -219,10 +238,7 @@ static struct dl_rect put_text(struct ctx *c, double size, const char *s, double
     int bx = (int)lround(x - halign * w);
     int by = (int)lround(vcentre ? y + cap / 2.0 : y);
     struct dl_rect b = ink_box(c, size, s, bx, by, 0, NULL);
-    if (c->dl) {
-        dl_text(c->dl, c->o->font, size, s, bx, by, 0, color);
-        record_text(c, s, role, b);
-    }
+    emit_text(c, size, s, bx, by, 0, color, role);
     return b;
 }
 
@@ -1085,6 +1101,9 @@ static int place_legends(struct ctx *c)
         } else if (c->o->legend >= FIG_LEGEND_TOP_LEFT) {
             L->where = LEG_INSIDE;
             L->box = legend_corner(c, i, L->w, L->h);
+            /* A corner the legend is larger than: outside, never clipped. */
+            if (!rect_inside(L->box, &c->fp[i], 0))
+                legend_outside(c, i);
         } else if (c->o->legend == FIG_LEGEND_OUTSIDE) {
             if (before == LEG_RIGHT || before == LEG_BELOW) {
                 L->where = before; /* keep the side; re-measure its columns */
@@ -1097,7 +1116,8 @@ static int place_legends(struct ctx *c)
             struct dl_rect b = legend_inside(c, i, L->w, L->h, &cost);
             if (cost > 0 && c->o->legend == FIG_LEGEND_AUTO && legend_in_cell(c, i)) {
                 /* placed in the grid's free cell */
-            } else if (cost == 0 || c->o->legend == FIG_LEGEND_INSIDE) {
+            } else if ((cost == 0 || c->o->legend == FIG_LEGEND_INSIDE) &&
+                       rect_inside(b, &c->fp[i], 0)) {
                 if (before == LEG_RIGHT || before == LEG_BELOW) {
                     /* Inside became free only because the plot shrank; stay. */
                     legend_outside(c, i);
@@ -1520,9 +1540,7 @@ static void draw_frame(struct ctx *c, int i)
         int w2 = text_width(c->o->font, s->yl_size, s->ylabel);
         double mid = clampd((f->top + f->bottom) / 2.0, yr.y0 + w2 / 2.0, yr.y1 - w2 / 2.0);
         int bx = (int)lround(x), by = (int)lround(mid + w2 / 2.0);
-        dl_text(c->dl, c->o->font, s->yl_size, s->ylabel, bx, by, 1, ink);
-        record_text(c, s->ylabel, TEXT_AXIS_LABEL,
-                    ink_box(c, s->yl_size, s->ylabel, bx, by, 1, NULL));
+        emit_text(c, s->yl_size, s->ylabel, bx, by, 1, ink, TEXT_AXIS_LABEL);
     }
     if (s->title.n) {
         int lh = line_height(c, s->title.size), a, d;
@@ -1683,10 +1701,8 @@ static void draw_annotations(struct ctx *c)
         int w;
         struct dl_rect ink0 = ink_box(c, c->fs_annot, pp->annotation, 0, 0, 0, &w);
         int bx = (int)lround(b.x0 - ink0.x0), by = (int)lround(b.y0 - ink0.y0);
-        dl_text(c->dl, c->o->font, c->fs_annot, pp->annotation, bx, by, 0, ink);
-        record_text(c, pp->annotation, TEXT_ANNOTATION,
-                    ink_box(c, c->fs_annot, pp->annotation, bx, by, 0, NULL));
-        if (c->ann_ok.v[k] == 2) {
+        if (emit_text(c, c->fs_annot, pp->annotation, bx, by, 0, ink, TEXT_ANNOTATION) &&
+            c->ann_ok.v[k] == 2) {
             /* A leader from the marker's edge to the box's nearest point. */
             struct dl_point q = fig_map(f, pp->x, pp->y);
             double nx = clampd(q.x, b.x0, b.x1), ny = clampd(q.y, b.y0, b.y1);

@@ -490,7 +490,8 @@ static int value_range(struct parse_ctx *c, const char *sec, const struct key_sp
         ERR(c, line, "[%s] %s: the high end must be above the low end (%g, %g)", sec,
             k->name, pv.list[0], pv.list[1]);
         rc = -1;
-    } else if ((pv.list[1] - pv.list[0]) < 1e-9 * fmax(fabs(pv.list[0]), fabs(pv.list[1]))) {
+    } else if ((pv.list[1] - pv.list[0]) < 1e-9 * fmax(fabs(pv.list[0]), fabs(pv.list[1])) ||
+               pv.list[1] - pv.list[0] < 1e-200) {
         ERR(c, line, "[%s] %s: the range %g .. %g is too narrow to draw", sec, k->name,
             pv.list[0], pv.list[1]);
         rc = -1;
