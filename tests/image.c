@@ -31,7 +31,7 @@ void image_free(struct image *im)
     im->rgb = NULL;
 }
 
-cJSON *json_load(const char *path)
+char *file_text(const char *path)
 {
     FILE *f = fopen(path, "rb");
     if (!f)
@@ -39,10 +39,19 @@ cJSON *json_load(const char *path)
     fseek(f, 0, SEEK_END);
     long n = ftell(f);
     fseek(f, 0, SEEK_SET);
-    char *buf = malloc((size_t)n + 1);
-    size_t got = fread(buf, 1, (size_t)n, f);
-    buf[got] = 0;
+    char *buf = malloc((size_t)(n > 0 ? n : 0) + 1);
+    size_t got = buf ? fread(buf, 1, (size_t)(n > 0 ? n : 0), f) : 0;
+    if (buf)
+        buf[got] = 0;
     fclose(f);
+    return buf;
+}
+
+cJSON *json_load(const char *path)
+{
+    char *buf = file_text(path);
+    if (!buf)
+        return NULL;
     cJSON *j = cJSON_Parse(buf);
     free(buf);
     return j;

@@ -21,6 +21,9 @@ static inline int px(const struct image *im, int x, int y, int c)
     return im->rgb[((size_t)y * (size_t)im->width + (size_t)x) * 3 + (size_t)c];
 }
 
+/* A whole file as a NUL-terminated string (caller frees), or NULL. */
+char *file_text(const char *path);
+
 /* Parse a JSON file (caller cJSON_Delete's it), or NULL. */
 cJSON *json_load(const char *path);
 

@@ -220,21 +220,6 @@ static int write_scene(const char *dir, struct scene *s)
     return 0;
 }
 
-static char *slurp(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *buf = malloc((size_t)n + 1);
-    size_t got = fread(buf, 1, (size_t)n, f);
-    buf[got] = 0;
-    fclose(f);
-    return buf;
-}
-
 static int file_exists(const char *path)
 {
     struct stat st;
@@ -304,7 +289,7 @@ static void validate_scene(const char *dir, struct scene *s)
         int rc = run_apogee(args);
         if (rc == 0)
             return;
-        char *text = slurp(err);
+        char *text = file_text(err);
         int d = rc == 2 && text ? drop_rejected(s, text) : -1;
         if (rc != 2)
             printf("     %s: --check exit %d: %s\n", s->id, rc, text ? text : "");
@@ -478,7 +463,7 @@ static void csv_field(const char **p, char *out, size_t cap)
 
 static int load_csv(struct fig *f, const char *path)
 {
-    char *text = slurp(path);
+    char *text = file_text(path);
     if (!text) {
         verdict(0, "[csv] %s: no %s", f->where, path);
         return -1;
@@ -1404,7 +1389,7 @@ static void cli_checks(const char *dir)
     snprintf(args, sizeof args, "--strict -o '%s/strict' '%s' > /dev/null 2> '%s'", dir, scene,
              err);
     int rc = run_apogee(args);
-    char *text = slurp(err);
+    char *text = file_text(err);
     verdict(rc == 1, "[strict] 320x200 px task 9 with --strict: exit %d, expected 1", rc);
     verdict(text && strstr(text, "too small"), "[strict] --strict stderr lacks \"too small\": %s",
             text ? text : "(none)");
@@ -1429,7 +1414,7 @@ static void cli_checks(const char *dir)
     snprintf(err, sizeof err, "%s/plain.err", dir);
     snprintf(args, sizeof args, "-o '%s/plain' '%s' > /dev/null 2> '%s'", dir, scene, err);
     rc = run_apogee(args);
-    text = slurp(err);
+    text = file_text(err);
     verdict(rc == 0, "[strict] 320x200 px task 9 without --strict: exit %d, expected 0", rc);
     verdict(text && strstr(text, "too small"), "[strict] plain run stderr lacks \"too small\": %s",
             text ? text : "(none)");
@@ -1458,7 +1443,7 @@ static void cli_checks(const char *dir)
         snprintf(err, sizeof err, "%s/%s.err", dir, bad[i].file);
         snprintf(args, sizeof args, "-o '%s/bad' '%s' > /dev/null 2> '%s'", dir, scene, err);
         rc = run_apogee(args);
-        text = slurp(err);
+        text = file_text(err);
         char at[64];
         snprintf(at, sizeof at, "%s.ini:%d:", bad[i].file, bad[i].line);
         const char *l = text ? strstr(text, at) : NULL;
@@ -1510,7 +1495,7 @@ int main(void)
     int rc = nrun ? run_apogee(args) : 0;
     printf("     render: %d scenes, exit %d\n", nrun, rc);
     if (rc != 0) {
-        char *text = slurp(err);
+        char *text = file_text(err);
         printf("     render stderr:\n%s", text ? text : "");
         free(text);
     }

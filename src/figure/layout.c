@@ -168,6 +168,19 @@ struct dl_point fig_map(const struct fig_panel *pn, double x, double y)
     return q;
 }
 
+/* The finite points of a series mapped to pixels (*m of them; caller frees):
+ * what is drawn, what markers are spaced along, what legends avoid. */
+static struct dl_point *map_series(const struct fig_panel *f, const struct plot_series *s,
+                                   size_t *m)
+{
+    struct dl_point *q = ap_malloc((s->n ? s->n : 1) * sizeof *q);
+    *m = 0;
+    for (size_t j = 0; j < s->n; j++)
+        if (isfinite(s->x[j]) && isfinite(s->y[j]))
+            q[(*m)++] = fig_map(f, s->x[j], s->y[j]);
+    return q;
+}
+
 static void drop(struct ctx *c, const char *what)
 {
     for (size_t i = 0; i < c->dropped.n; i++)
@@ -787,21 +800,20 @@ static size_t marker_stride(struct ctx *c, size_t i)
         return 0;
     const struct fig_panel *f = &c->fp[s->panel];
     double need = 4 * marker_px(c, &s->style); /* two diameters */
-    struct dl_point *q = ap_malloc(s->n * sizeof *q);
-    for (size_t k = 0; k < s->n; k++)
-        q[k] = fig_map(f, s->x[k], s->y[k]);
+    size_t n;
+    struct dl_point *q = map_series(f, s, &n);
     size_t stride = 1;
     for (;;) {
         int ok = 1;
-        for (size_t k = 0; k + stride < s->n && ok; k += stride)
+        for (size_t k = 0; k + stride < n && ok; k += stride)
             ok = hypot(q[k + stride].x - q[k].x, q[k + stride].y - q[k].y) >= need;
-        if (ok || stride >= s->n)
+        if (ok || stride >= n)
             break;
         stride = stride < 8 ? stride + 1 : stride + stride / 8;
     }
     free(q);
     /* Fewer than three markers say nothing about the steps. */
-    return (s->n - 1) / stride + 1 >= 3 ? stride : 0;
+    return n && (n - 1) / stride + 1 >= 3 ? stride : 0;
 }
 
 static const char *ordinal(size_t n)
@@ -895,27 +907,19 @@ static void build_occupancy(struct ctx *c, int i)
     occ_init(&s->occ, r, fmax(1.5, c->em / 6));
     s->has_occ = 1;
     const struct plot *p = c->p;
-    struct dl_point *q = NULL;
-    size_t cap = 0;
     for (size_t k = 0; k < p->series.n; k++) {
         const struct plot_series *se = &p->series.v[k];
         if (se->panel != i || !se->n)
             continue;
-        if (se->n > cap) {
-            cap = se->n;
-            q = ap_realloc(q, cap * sizeof *q);
-        }
-        size_t m = 0;
-        for (size_t j = 0; j < se->n; j++)
-            if (isfinite(se->x[j]) && isfinite(se->y[j]))
-                q[m++] = fig_map(f, se->x[j], se->y[j]);
+        size_t m;
+        struct dl_point *q = map_series(f, se, &m);
         if (se->style.width_pt > 0)
             occ_stroke(&s->occ, q, m, se->style.width_pt * c->sp / 2 + 1.5);
         size_t st = c->stride[k];
         for (size_t j = 0; st && j < m; j += st)
             occ_disc(&s->occ, q[j], marker_px(c, &se->style) + 1.5);
+        free(q);
     }
-    free(q);
     for (size_t k = 0; k < p->points.n; k++)
         if (p->points.v[k].panel == i) {
             struct dl_point pt = fig_map(f, p->points.v[k].x, p->points.v[k].y);
@@ -1591,11 +1595,8 @@ static void draw_series(struct ctx *c, int i)
         const struct plot_series *s = &c->p->series.v[k];
         if (s->panel != i)
             continue;
-        struct dl_point *q = ap_malloc((s->n ? s->n : 1) * sizeof *q);
-        size_t m = 0;
-        for (size_t j = 0; j < s->n; j++)
-            if (isfinite(s->x[j]) && isfinite(s->y[j]))
-                q[m++] = fig_map(f, s->x[j], s->y[j]);
+        size_t m;
+        struct dl_point *q = map_series(f, s, &m);
         struct fig_series fs = {ap_strdup(s->name), i, m, m, 0, s->style.color,
                                 s->style.width_pt * c->sp, s->style.dash_on_pt * c->sp,
                                 s->style.dash_off_pt * c->sp, c->stride[k],
