@@ -1,7 +1,9 @@
 /* Running the stages for every item, in order, on one GL context. */
 #include "pipeline.h"
 
+#include <dirent.h>
 #include <errno.h>
+#include <signal.h>
 #include <math.h>
 #include <spawn.h>
 #include <stdio.h>
@@ -158,15 +160,32 @@ static void verbose_series(const struct item_result *res)
     }
 }
 
-/* Delete frame_N.png for N >= from: what a longer earlier run left. */
+/* Delete frame_N.png for every N >= from (what a longer earlier run left,
+ * gaps and all), and the hidden temporary files of runs whose process no
+ * longer exists (a killed run's in-flight frames). */
 static void remove_stale_frames(const char *dir, int from)
 {
-    char path[4200];
-    for (int i = from;; i++) {
-        snprintf(path, sizeof path, "%s/frame_%05d.png", dir, i);
-        if (unlink(path) != 0)
-            break;
+    DIR *d = opendir(dir);
+    if (!d)
+        return;
+    struct dirent *e;
+    while ((e = readdir(d))) {
+        int n, len = 0;
+        char path[4400];
+        if (sscanf(e->d_name, "frame_%d.png%n", &n, &len) == 1 && e->d_name[len] == 0 &&
+            n >= from) {
+            snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
+            unlink(path);
+            continue;
+        }
+        const char *t = e->d_name[0] == '.' ? strstr(e->d_name, ".tmp-") : NULL;
+        long pid = t ? strtol(t + 5, NULL, 10) : 0;
+        if (pid > 0 && pid != (long)getpid() && kill((pid_t)pid, 0) != 0 && errno == ESRCH) {
+            snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
+            unlink(path);
+        }
     }
+    closedir(d);
 }
 
 struct progress {

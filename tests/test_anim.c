@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "check.h"
 #include "image.h"
@@ -152,6 +153,41 @@ int main(void)
     CHECK(run_apogee(args) == 0, "shorter rerun");
     snprintf(a, sizeof a, "%s/re/short/bounce", dir);
     CHECK(frame_count(a) == 2, "stale frames removed: %d left", frame_count(a));
+
+    /* Stale frames beyond a gap go too (a killed run renames frames out of
+     * order), and so do a dead run's hidden temporary files; a live
+     * process's are kept. Render 20, delete frame 15, plant leftovers,
+     * render 10. */
+    f = fopen(scene, "w");
+    fputs("[scene]\nwidth = 320\nheight = 200\n[animation bounce]\ntask = bounce\nframes = 20\n",
+          f);
+    fclose(f);
+    CHECK(run_apogee(args) == 0, "20 frames");
+    char p15[4400], dead[4400], live[4400];
+    snprintf(p15, sizeof p15, "%s/frame_00015.png", a);
+    CHECK(unlink(p15) == 0, "delete frame 15");
+    /* PID 2^22 + 1 is above Linux's pid_max limit: no process has it. */
+    snprintf(dead, sizeof dead, "%s/.frame_00003.png.tmp-4194305-7", a);
+    snprintf(live, sizeof live, "%s/.frame_00004.png.tmp-%ld-1", a, (long)getpid());
+    fclose(fopen(dead, "w"));
+    fclose(fopen(live, "w"));
+    f = fopen(scene, "w");
+    fputs("[scene]\nwidth = 320\nheight = 200\n[animation bounce]\ntask = bounce\nframes = 10\n",
+          f);
+    fclose(f);
+    CHECK(run_apogee(args) == 0, "10 frames after a gap");
+    struct stat st;
+    int beyond = 0;
+    for (int k = 10; k < 20; k++) {
+        char pk[4400];
+        snprintf(pk, sizeof pk, "%s/frame_%05d.png", a, k);
+        beyond += stat(pk, &st) == 0;
+    }
+    CHECK(frame_count(a) == 10 && beyond == 0, "frames beyond the gap removed: %d left, %d "
+          "beyond frame 9", frame_count(a), beyond);
+    CHECK(stat(dead, &st) != 0, "a dead run's temporary file is removed");
+    CHECK(stat(live, &st) == 0, "a live process's temporary file is kept");
+    unlink(live);
 
     snprintf(args, sizeof args, "rm -rf '%s'", dir);
     if (system(args) != 0)
