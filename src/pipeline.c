@@ -165,6 +165,8 @@ static void verbose_series(const struct item_result *res)
  * longer exists (a killed run's in-flight frames). */
 static void remove_stale_frames(const char *dir, int from)
 {
+    if (from < 0)
+        from = 0x7fffffff; /* temporary files only */
     DIR *d = opendir(dir);
     if (!d)
         return;
@@ -462,6 +464,7 @@ int pipeline_run(const struct scene *scenes, size_t n, const struct run_opts *o,
             failed = 1;
             continue;
         }
+        remove_stale_frames(dirs[si], -1); /* a killed run's temporary figures */
         for (size_t i = 0; i < s->nitems; i++) {
             const struct item *it = &s->items[i];
             if (!pipeline_selected(o, it->name))

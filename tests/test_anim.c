@@ -186,6 +186,11 @@ int main(void)
     CHECK(frame_count(a) == 10 && beyond == 0, "frames beyond the gap removed: %d left, %d "
           "beyond frame 9", frame_count(a), beyond);
     CHECK(stat(dead, &st) != 0, "a dead run's temporary file is removed");
+    char deadfig[4400];
+    snprintf(deadfig, sizeof deadfig, "%s/re/short/.still.png.tmp-4194305-2", dir);
+    fclose(fopen(deadfig, "w"));
+    CHECK(run_apogee(args) == 0, "a rerun");
+    CHECK(stat(deadfig, &st) != 0, "a dead run's temporary figure is removed");
     CHECK(stat(live, &st) == 0, "a live process's temporary file is kept");
     unlink(live);
 
