@@ -31,6 +31,20 @@ expect_error unknown_key "\\[figure f\\] colour: unknown key" <<'EOF2'
 task = 2
 colour = red
 EOF2
+# A gravity so weak that the flight overflows is refused at g, for the
+# flight tasks and the target ones alike (it used to render an empty
+# figure with infinite quantities).
+expect_error tiny_g ":3: \\[figure f\\] g: g = 4.94066e-324 m/s\\^2 is too weak" <<'EOF2'
+[figure f]
+task = 2
+g = 5e-324
+EOF2
+expect_error tiny_g_envelope ":4: \\[figure f\\] g: .* is too weak" <<'EOF2'
+[figure f]
+task = envelope
+u = 150
+g = 1e-320
+EOF2
 # A font file that does not exist is found by validation (and --check), at
 # the font key's line, before anything is rendered.
 expect_error missing_font ":3: \\[figure f\\] font: cannot load font file" <<'EOF2'

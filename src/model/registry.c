@@ -33,6 +33,24 @@ static struct launch launch_of(const struct model_desc *m, const struct params *
     return l;
 }
 
+/* Flights the numbers can hold: a gravity so weak (g = 5e-324) that the
+ * flight time, range or the maximum range overflow is refused at g, not
+ * drawn as an empty figure with infinite quantities. */
+static int check_finite_flight(const struct model_desc *m, const struct params *p,
+                               size_t *key, struct ap_err *err)
+{
+    double u = params_get(m, p, "u"), h = params_get(m, p, "h"), g = params_get(m, p, "g");
+    double R_max = (u / g) * sqrt(u * u + 2 * g * h), y_max = h + u * u / (2 * g);
+    double T = model_key_index(m, "theta") >= 0 ? ballistic_flight_time(&(struct launch){
+                   u, deg2rad(params_get(m, p, "theta")), h, g}) : 0;
+    if (isfinite(R_max) && isfinite(y_max) && isfinite(T) && R_max < 1e100 && T < 1e100)
+        return 0;
+    *key = (size_t)model_key_index(m, "g");
+    return ap_fail(err, "g = %g m/s^2 is too weak for u = %g m/s: the flight's reach "
+                        "(%g m) or time (%g s) is not a number a figure can show", g, u, R_max,
+                   T);
+}
+
 /* With h = 0 a launch at or below the horizontal lands at once: no figure. */
 static int check_takes_off(const struct model_desc *m, const struct params *p, size_t *key,
                            struct ap_err *err)
@@ -42,7 +60,7 @@ static int check_takes_off(const struct model_desc *m, const struct params *p, s
         return ap_fail(err, "with h = 0 the ball must be launched upwards (theta > 0); "
                             "it lands the moment it leaves otherwise");
     }
-    return 0;
+    return check_finite_flight(m, p, key, err);
 }
 
 static const struct key_spec simple_keys[] = {
@@ -93,7 +111,7 @@ static const struct key_spec target_keys[] = {
 
 static const struct model_desc target_desc = {
     3, "target", "through a fixed point (X, Y)", target_keys,
-    sizeof target_keys / sizeof *target_keys, NULL,
+    sizeof target_keys / sizeof *target_keys, check_finite_flight,
 };
 
 /* ---- task 4: maxrange ---- */
@@ -112,7 +130,7 @@ static const struct key_spec envelope_keys[] = {
 
 static const struct model_desc envelope_desc = {
     5, "envelope", "the bounding parabola", envelope_keys,
-    sizeof envelope_keys / sizeof *envelope_keys, NULL,
+    sizeof envelope_keys / sizeof *envelope_keys, check_finite_flight,
 };
 
 /* ---- task 6: arclength ---- */
