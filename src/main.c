@@ -39,6 +39,8 @@ static void usage(FILE *f)
         "      --strict      exit 1 when there is any warning (a figure too small for\n"
         "                    its text, an unreachable target, a missing font ...); the\n"
         "                    files are still written\n"
+        "      --no-wait     fail at once when another apogee run is writing a scene's\n"
+        "                    output folder (by default the run waits for it)\n"
         "  -q, --quiet       print errors only\n"
         "  -v, --verbose     print per-item timings and RDP statistics\n"
         "  -h, --help        this help, with every scene key\n"
@@ -136,11 +138,12 @@ int main(int argc, char **argv)
 
 static int run(int argc, char **argv, char **only)
 {
-    enum { OPT_ONLY = 256, OPT_CHECK, OPT_VIDEO, OPT_STRICT };
+    enum { OPT_ONLY = 256, OPT_CHECK, OPT_VIDEO, OPT_STRICT, OPT_NO_WAIT };
     static const struct option longopts[] = {
         {"out", required_argument, NULL, 'o'},  {"jobs", required_argument, NULL, 'j'},
         {"only", required_argument, NULL, OPT_ONLY}, {"check", no_argument, NULL, OPT_CHECK},
         {"video", no_argument, NULL, OPT_VIDEO}, {"strict", no_argument, NULL, OPT_STRICT},
+        {"no-wait", no_argument, NULL, OPT_NO_WAIT},
         {"quiet", no_argument, NULL, 'q'},      {"verbose", no_argument, NULL, 'v'},
         {"help", no_argument, NULL, 'h'},       {"version", no_argument, NULL, 'V'},
         {NULL, 0, NULL, 0},
@@ -162,6 +165,7 @@ static int run(int argc, char **argv, char **only)
         case OPT_CHECK: check = 1; break;
         case OPT_VIDEO: o.video = 1; break;
         case OPT_STRICT: o.strict = 1; break;
+        case OPT_NO_WAIT: o.no_wait = 1; break;
         case 'q': o.quiet = 1; break;
         case 'v': o.verbose = 1; break;
         case 'h': usage(stdout); help_keys(); return 0;

@@ -9,6 +9,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <time.h>
@@ -382,6 +384,39 @@ static void result_free(struct item_result *r)
     free(r->csv);
 }
 
+/* Lock a scene's output folder for this run (flock on the folder itself,
+ * so no lock file is left behind): a second run on the same folder waits,
+ * or with --no-wait fails at once. Returns the descriptor, or -1. */
+static int lock_folder(const char *dir, const struct run_opts *o, struct ap_err *err)
+{
+    int fd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (fd < 0) {
+        ap_fail(err, "%s: cannot open the folder: %s", dir, strerror(errno));
+        return -1;
+    }
+    if (flock(fd, LOCK_EX | LOCK_NB) == 0)
+        return fd;
+    if (errno != EWOULDBLOCK) {
+        ap_fail(err, "%s: cannot lock the folder: %s", dir, strerror(errno));
+        close(fd);
+        return -1;
+    }
+    if (o->no_wait) {
+        ap_fail(err, "%s: another apogee run is writing this folder (--no-wait: not waiting)",
+                dir);
+        close(fd);
+        return -1;
+    }
+    if (!o->quiet)
+        fprintf(stderr, "apogee: %s: another apogee run is writing this folder; waiting\n", dir);
+    if (flock(fd, LOCK_EX) != 0) {
+        ap_fail(err, "%s: cannot lock the folder: %s", dir, strerror(errno));
+        close(fd);
+        return -1;
+    }
+    return fd;
+}
+
 /* Where ffmpeg is on PATH, or NULL. */
 static char *find_program(const char *name)
 {
@@ -450,6 +485,9 @@ int pipeline_run(const struct scene *scenes, size_t n, const struct run_opts *o,
     struct item_result **results = ap_calloc(n ? n : 1, sizeof *results);
     size_t *counts = ap_calloc(n ? n : 1, sizeof *counts);
     char (*dirs)[4096] = ap_calloc(n ? n : 1, sizeof *dirs);
+    int *locks = ap_calloc(n ? n : 1, sizeof *locks);
+    for (size_t si = 0; si < n; si++)
+        locks[si] = -1;
     for (size_t si = 0; si < n; si++) {
         const struct scene *s = &scenes[si];
         snprintf(dirs[si], sizeof dirs[si], "%s/%s", o->out, s->stem);
@@ -460,6 +498,11 @@ int pipeline_run(const struct scene *scenes, size_t n, const struct run_opts *o,
         if (!any)
             continue;
         if (mkdir_p(dirs[si], &err)) {
+            ap_diag_add(diag, "apogee: %s", err.msg);
+            failed = 1;
+            continue;
+        }
+        if ((locks[si] = lock_folder(dirs[si], o, &err)) < 0) {
             ap_diag_add(diag, "apogee: %s", err.msg);
             failed = 1;
             continue;
@@ -557,6 +600,10 @@ int pipeline_run(const struct scene *scenes, size_t n, const struct run_opts *o,
     free(results);
     free(counts);
     free(dirs);
+    for (size_t si = 0; si < n; si++)
+        if (locks[si] >= 0)
+            close(locks[si]); /* releases the lock */
+    free(locks);
     for (int i = 0; i < fc.n; i++) {
         text_font_close(fc.font[i]);
         free(fc.pattern[i]);

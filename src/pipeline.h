@@ -22,6 +22,7 @@ struct run_opts {
     int video;            /* also assemble each animation into an MP4 with ffmpeg */
     int progress;         /* show progress on stderr (a terminal) */
     int strict;           /* any warning makes the run fail */
+    int no_wait;          /* fail at once when another run holds a scene's folder */
 };
 
 struct fig_opts;

@@ -347,5 +347,19 @@ long="$T/$(printf 'd%.0s' $(seq 1 4000))"
 [ $rc -eq 2 ] && grep -q "^apogee: --out .*output paths would be" "$T/stderr" &&
     [ -z "$(ls "$T" | grep '^ddd')" ] && ok || bad "long --out: rc=$rc $(head -c 300 "$T/stderr")"
 
+# Two runs on one scene folder never mix: the second waits for the first,
+# or with --no-wait fails at once, naming the folder.
+printf '[scene]\nwidth = 160\nheight = 100\n[animation a]\ntask = bounce\nframes = 6000\n' > "$T/lock.ini"
+"$APOGEE" -q -j 1 -o "$T/lk" "$T/lock.ini" & first=$!
+for _ in $(seq 1 200); do [ -e "$T/lk/lock/a/frame_00002.png" ] && break; sleep 0.05; done
+"$APOGEE" --no-wait -q -o "$T/lk" "$T/lock.ini" > /dev/null 2> "$T/stderr"; rc=$?
+grep -q "lk/lock: another apogee run is writing this folder" "$T/stderr" && [ $rc -eq 1 ] && ok ||
+    bad "--no-wait while another run writes: rc=$rc $(cat "$T/stderr")"
+"$APOGEE" -o "$T/lk" "$T/lock.ini" > /dev/null 2> "$T/stderr"; rc=$?
+wait $first; rc1=$?
+[ $rc -eq 0 ] && [ $rc1 -eq 0 ] && grep -q "waiting" "$T/stderr" &&
+    [ "$(ls "$T/lk/lock/a" | wc -l)" -eq 6000 ] && ok ||
+    bad "a second run waits: rc=$rc first=$rc1 $(cat "$T/stderr")"
+
 echo "test_cli: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
