@@ -1009,7 +1009,9 @@ static void legend_outside(struct ctx *c, int i)
     struct legend_box *L = &c->ps[i].leg;
     double cw = c->W - 2 * c->em * EM_PAD;
     int right_first = c->np == 1 && c->W >= 1.25 * c->H;
-    for (double size = c->fs_legend; size >= c->em * 0.7; size *= 0.9) {
+    /* Long entries (task 1's step count) may need a smaller font than the
+     * base before an 85 mm column holds them on one line. */
+    for (double size = c->fs_legend; size >= c->em * 0.6; size *= 0.92) {
         for (int side = 0; side < 2; side++) {
             int right = side == 0 ? right_first : !right_first;
             if (right && c->np > 1)
@@ -1310,7 +1312,7 @@ static void ctx_init(struct ctx *c, const struct plot *p, const struct fig_opts 
         data_bounds(p, i, s->b);
         s->xsrc = pn->xlabel;
         s->ysrc = pn->ylabel;
-        if (i == 0) {
+        if (i == p->main_panel) {
             if (o->xlabel && *o->xlabel)
                 s->xsrc = o->xlabel;
             if (o->ylabel && *o->ylabel)

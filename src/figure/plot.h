@@ -83,6 +83,7 @@ struct plot {
     char *title;
     char *note;  /* a warning shown on the figure, e.g. an unreachable target */
     int cols;    /* panels per row */
+    int main_panel; /* the trajectory panel: xlim, ylim, xlabel, ylabel apply to it */
     AP_VEC(struct plot_panel) panels;
     AP_VEC(struct plot_series) series;
     AP_VEC(struct plot_point) points;

@@ -29,6 +29,7 @@ int recipe_rangetime(const struct item *it, struct plot *p, struct quantities *q
     int p2 = plot_panel(p, RECIPE_X_LABEL, RECIPE_Y_LABEL);
     p->panels.v[p2].title = ap_strdup("Trajectories, continued below the launch height");
     plot_include(p, p2, 0, 0);
+    p->main_panel = p2; /* the user's xlim/ylim/labels mean the trajectories */
 
     static const struct rgba *const colours[] = {&palette_blue, &palette_vermillion,
                                                  &palette_green, &palette_orange,
