@@ -1398,10 +1398,11 @@ static int plan_level(struct ctx *c)
     c->dropped.n = 0;
     c->use_info = c->p->info.n && c->level < 1;
     header_fit(c);
-    double best;
-    int cols = choose_cols(c, &best);
+    /* The grid is scored without the previous level's outside legends. */
     for (int i = 0; i < c->np; i++)
         c->ps[i].leg.where = LEG_NONE;
+    double best;
+    int cols = choose_cols(c, &best);
     for (int iter = 0; iter < 4; iter++) {
         c->taken.n = 0;
         arrange(c, cols);
