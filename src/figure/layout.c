@@ -964,6 +964,10 @@ static struct dl_rect legend_inside(struct ctx *c, int i, double w, double h, do
     struct dl_rect best = {L, T, L + w, T + h};
     double bc = DBL_MAX;
     size_t npref = sizeof pref / sizeof *pref;
+    if (R < L || B < T) { /* larger than the panel: no place inside */
+        *cost = DBL_MAX;
+        return best;
+    }
     for (size_t k = 0; k < npref + 81; k++) {
         double x, y;
         if (k < npref) {
@@ -975,8 +979,6 @@ static struct dl_rect legend_inside(struct ctx *c, int i, double w, double h, do
             y = T + (B - T) * gj / 8.0;
         }
         struct dl_rect b = {round(x), round(y), round(x) + w, round(y) + h};
-        if (R < L || B < T)
-            continue;
         double cst = box_cost(c, i, b);
         if (cst < bc) {
             bc = cst;
@@ -1111,12 +1113,7 @@ static int place_legends(struct ctx *c)
             if (!rect_inside(L->box, &c->fp[i], 0))
                 legend_outside(c, i);
         } else if (c->o->legend == FIG_LEGEND_OUTSIDE) {
-            if (before == LEG_RIGHT || before == LEG_BELOW) {
-                L->where = before; /* keep the side; re-measure its columns */
-                legend_outside(c, i);
-            } else {
-                legend_outside(c, i);
-            }
+            legend_outside(c, i);
         } else {
             double cost;
             struct dl_rect b = legend_inside(c, i, L->w, L->h, &cost);
