@@ -54,35 +54,13 @@ core_src = files(
   'src/core/utf8.c',
   'src/scene/scene.c',
   'src/scene/suggest.c',
-  'src/model/registry.c',
-  'src/model/quantity.c',
-  'src/model/ballistic.c',
-  'src/model/integrate.c',
-  'src/model/simple.c',
-  'src/model/analytic.c',
-  'src/model/target.c',
-  'src/model/maxrange.c',
-  'src/model/envelope.c',
-  'src/model/arclength.c',
-  'src/model/rangetime.c',
-  'src/model/bounce.c',
-  'src/model/drag.c',
-  'src/model/atmosphere.c',
   'src/figure/dlist.c',
   'src/figure/plot.c',
   'src/figure/ticks.c',
   'src/figure/layout.c',
   'src/figure/occupancy.c',
-  'src/figure/recipe.c',
-  'src/figure/recipe_simple.c',
-  'src/figure/recipe_analytic.c',
-  'src/figure/recipe_target.c',
-  'src/figure/recipe_maxrange.c',
-  'src/figure/recipe_envelope.c',
-  'src/figure/recipe_arclength.c',
-  'src/figure/recipe_rangetime.c',
-  'src/figure/recipe_bounce.c',
-  'src/figure/recipe_drag.c',
+  'src/task/task.c',
+  'src/task/common.c',
   'src/simplify/rdp.c',
   'src/text/font.c',
   'src/render/render.c',
@@ -95,11 +73,27 @@ core_src = files(
   'src/pipeline.c',
 )
 
+# The models and the tasks are every file of their folders: a new task is a
+# model (src/model/NAME.c and .h) and a task file (src/task/NN_NAME.c, task
+# number NN), and the table of tasks is written from the task files' names.
+# Run `meson setup --reconfigure build` after adding one.
+glob = 'import glob, sys; print(*sorted(glob.glob(sys.argv[1])), sep=chr(10))'
+model_src = files(run_command(python, '-c', glob,
+  meson.project_source_root() / 'src/model/*.c', check : true).stdout().strip().split('\n'))
+task_files = files(run_command(python, '-c', glob,
+  meson.project_source_root() / 'src/task/[0-9][0-9]_*.c',
+  check : true).stdout().strip().split('\n'))
+task_table_c = custom_target('task_table.c',
+  input : task_files,
+  output : 'task_table.c',
+  command : [python, files('tools/task_table.py'), '@OUTPUT@', '@INPUT@'])
+
 inc = include_directories('src', '.')
 core_deps = [m_dep, thread_dep, osmesa_dep, png_dep, zlib_dep, ft_dep, fc_dep, inih_dep,
              cjson_dep]
 
-core_lib = static_library('apogee_core', core_src, shaders_c,
+core_lib = static_library('apogee_core', core_src, model_src, task_files, task_table_c,
+  shaders_c,
   include_directories : inc,
   dependencies : core_deps)
 core_dep = declare_dependency(link_with : core_lib, include_directories : inc,

@@ -12,9 +12,9 @@
 
 #include "apogee_config.h"
 #include "core/err.h"
-#include "model/model.h"
 #include "pipeline.h"
 #include "scene/scene.h"
+#include "task/task.h"
 
 enum { EXIT_RENDER = 1, EXIT_USAGE = 2 };
 
@@ -96,10 +96,10 @@ static void help_keys(void)
            "  title = TEXT       the figure title (default: task and inputs)\n"
            "  png_level = N      zlib level 1..9 (default 2: fast; 9: smallest files)\n");
     size_t n;
-    const struct model_desc *const *all = model_all(&n);
+    const struct task *const *all = task_all(&n);
     for (size_t i = 0; i < n; i++) {
-        const struct model_desc *m = all[i];
-        printf("\ntask %d '%s': %s\n", m->task, m->name, m->title);
+        const struct task *m = all[i];
+        printf("\ntask %d '%s': %s\n", m->number, m->name, m->title);
         for (size_t k = 0; k < m->nkeys; k++) {
             const struct key_spec *s = &m->keys[k];
             char def[64];
@@ -136,6 +136,14 @@ int main(int argc, char **argv)
     char **only = calloc((size_t)argc + 1, sizeof *only);
     if (!only) {
         fprintf(stderr, "apogee: out of memory\n");
+        return EXIT_RENDER;
+    }
+    /* The task table is checked once at start-up: a key whose field is
+     * missing or of another type stops every run, not just one figure. */
+    struct ap_err e;
+    if (task_table_check(&e)) {
+        fprintf(stderr, "apogee: internal error in the task table: %s\n", e.msg);
+        free(only);
         return EXIT_RENDER;
     }
     int status = run(argc, argv, only);

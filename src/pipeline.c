@@ -11,13 +11,13 @@
 #include "apogee_config.h"
 #include "core/utf8.h"
 #include "figure/layout.h"
-#include "figure/recipe.h"
 #include "output/stage.h"
 #include "output/summary.h"
 #include "output/video.h"
 #include "output/writer.h"
 #include "render/render.h"
 #include "simplify/rdp.h"
+#include "task/task.h"
 #include "text/font.h"
 
 /* What a run keeps across items: its open fonts, and how many warnings it
@@ -127,9 +127,9 @@ static void show_progress(struct progress *p, const char *what, int done, int to
     p->shown = 1;
 }
 
-/* The stages every item shares: font, model and recipe (with its warning,
- * if any), layout and simplification of the still picture. On success the
- * caller owns plot and dl. */
+/* The stages every item shares: font, the task's run and figure content
+ * (with its warning, if any), layout and simplification of the still
+ * picture. On success the caller owns plot and dl. */
 static int lay_out(const struct scene *s, const struct item *it, struct run_state *fc,
                    const struct run_opts *o, int animated, struct plot *plot,
                    struct fig_opts *fo, struct dlist *dl, struct item_result *res,
@@ -138,7 +138,7 @@ static int lay_out(const struct scene *s, const struct item *it, struct run_stat
     struct text_font *font = font_for(fc, it->opts.font, o, err);
     if (!font)
         return -1;
-    if (recipe_build(it, plot, &res->quantities, err))
+    if (task_build(it->task, &it->params, &it->args, it->title, plot, &res->quantities, err))
         return -1;
     const char *kind = it->kind == ITEM_ANIMATION ? "animation" : "figure";
     if (plot->note) {

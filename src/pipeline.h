@@ -1,6 +1,6 @@
 /* The batch pipeline: validated scenes in, PNGs and summary.json out.
  *
- *   scene -> recipe (model + plot) -> layout -> simplify -> render -> png
+ *   scene -> task (model + plot content) -> layout -> simplify -> render -> png
  *
  * One renderer (one GL context) serves the whole run on the calling
  * thread; PNG encoding runs on `jobs` worker threads.

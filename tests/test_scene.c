@@ -22,6 +22,17 @@ static int load(const char *text, struct scene *s, struct ap_diag *d)
     return rc;
 }
 
+/* The scene's value of key `name` of its task; the key must exist. */
+static double value_of(const struct item *it, const char *name)
+{
+    int k = task_key_index(it->task, name);
+    if (k < 0) {
+        fprintf(stderr, "test_scene: task %s has no key %s\n", it->task->name, name);
+        exit(1);
+    }
+    return it->params.v[k].x;
+}
+
 int main(void)
 {
     struct scene s;
@@ -34,13 +45,13 @@ int main(void)
     CHECK(s.nitems == 2, "two items");
     if (s.nitems == 2) {
         const struct item *a = &s.items[0], *b = &s.items[1];
-        CHECK(a->model->task == 2 && b->model->task == 1, "tasks by name and number");
+        CHECK(a->task->number == 2 && b->task->number == 1, "tasks by name and number");
         CHECK(a->opts.width == 800 && a->opts.height == 1000 && a->opts.dpi == 200,
               "[scene] defaults apply: %d %d %g", a->opts.width, a->opts.height, a->opts.dpi);
         CHECK(b->opts.width == 800 && b->opts.height == 300, "item overrides");
-        CHECK(params_get(a->model, &a->params, "u") == 12, "u = 12 despite the comment");
-        CHECK(params_get(a->model, &a->params, "theta") == 42, "theta defaults to 42");
-        CHECK(params_get(b->model, &b->params, "dt") == 0.02, "dt defaults to 0.02");
+        CHECK(value_of(a, "u") == 12, "u = 12 despite the comment");
+        CHECK(value_of(a, "theta") == 42, "theta defaults to 42");
+        CHECK(value_of(b, "dt") == 0.02, "dt defaults to 0.02");
         CHECK(strcmp(b->title, "Fixed step: θ") == 0, "UTF-8 title kept");
         CHECK(strcmp(a->opts.font, "DejaVu Sans") == 0, "default font");
         CHECK(a->opts.tolerance == 0.25, "default tolerance");
@@ -92,7 +103,7 @@ int main(void)
     ap_diag_free(&d);
     /* Old Mac line ends (a lone CR) are line ends. */
     rc = load("[figure a]\rtask = 2\ru = 12\r", &s, &d);
-    CHECK(rc == 0 && s.nitems == 1 && params_get(s.items[0].model, &s.items[0].params, "u") == 12,
+    CHECK(rc == 0 && s.nitems == 1 && value_of(&s.items[0], "u") == 12,
           "CR-only lines: %s", d.n ? d.msgs[0] : "");
     scene_free(&s);
     ap_diag_free(&d);

@@ -26,12 +26,17 @@ void analytic_run(const struct launch *l, size_t n, struct analytic_result *r)
     }
     r->x[r->n - 1] = r->R;
     r->y[r->n - 1] = 0;
+    /* Equally spaced in x is equally spaced in time. */
+    r->t = ap_malloc(r->n * sizeof *r->t);
+    for (size_t i = 0; i < r->n; i++)
+        r->t[i] = r->x[i] / r->R * r->T;
 }
 
 void analytic_free(struct analytic_result *r)
 {
     free(r->x);
     free(r->y);
-    r->x = r->y = NULL;
+    free(r->t);
+    r->x = r->y = r->t = NULL;
     r->n = 0;
 }

@@ -8,7 +8,7 @@
 
 /* The curve y(x) on n equally spaced x in [0, R], with R, T and the apogee. */
 struct analytic_result {
-    double *x, *y;
+    double *x, *y, *t; /* t: the time of each sample, x / (u cos theta) */
     size_t n;
     double R, T;   /* range (m), flight time (s) */
     double xa, ya; /* apogee (m) */

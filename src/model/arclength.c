@@ -80,3 +80,15 @@ void arclength_solve(const struct launch *l, struct arclength_result *r)
     r->theta_s_max_deg = rad2deg(m.theta);
     r->s_max = arc_length(&m);
 }
+
+void arclength_sweep(const struct launch *l, size_t n, double *th, double *s, double *R)
+{
+    for (size_t i = 0; i < n; i++) {
+        th[i] = 90.0 * (double)i / (double)(n - 1);
+        struct launch li = *l;
+        li.theta = deg2rad(th[i]);
+        s[i] = arc_length(&li);
+        R[i] = ballistic_range(&li);
+    }
+    R[n - 1] = 0;
+}

@@ -8,6 +8,8 @@
 #ifndef AP_ARCLENGTH_H
 #define AP_ARCLENGTH_H
 
+#include <stddef.h>
+
 #include "model/ballistic.h"
 
 /* Path length (m) from launch to landing. */
@@ -20,5 +22,9 @@ struct arclength_result {
 };
 
 void arclength_solve(const struct launch *l, struct arclength_result *r);
+
+/* Path length s and range R of l's launch at n >= 2 equal angles from 0 to
+ * 90 degrees (th in degrees); straight up lands where it left, R = 0. */
+void arclength_sweep(const struct launch *l, size_t n, double *th, double *s, double *R);
 
 #endif

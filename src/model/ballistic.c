@@ -43,3 +43,17 @@ void ballistic_apogee(const struct launch *l, double *xa, double *ya)
     *xa = l->u * l->u * s * c / l->g;
     *ya = l->h + l->u * l->u * s * s / (2.0 * l->g);
 }
+
+void ballistic_sample(const struct launch *l, size_t n, struct trajectory *path)
+{
+    double T = ballistic_flight_time(l);
+    double vx = l->u * cos(l->theta), vy = l->u * sin(l->theta);
+    for (size_t i = 0; i < n; i++) {
+        double t = T * (double)i / (double)(n - 1);
+        struct integ_state s = {t, vx * t, l->h + vy * t - 0.5 * l->g * t * t, vx,
+                                vy - l->g * t};
+        if (i == n - 1)
+            s.y = 0;
+        trajectory_push(path, s);
+    }
+}

@@ -6,6 +6,10 @@
 #ifndef AP_BALLISTIC_H
 #define AP_BALLISTIC_H
 
+#include <stddef.h>
+
+#include "model/integrate.h"
+
 /* A launch: speed u (m/s), angle theta (rad), height h (m), gravity g (m/s^2). */
 struct launch {
     double u, theta, h, g;
@@ -23,6 +27,11 @@ double ballistic_y_at_x(const struct launch *l, double x);
 /* Apogee (x_a, y_a) = (u^2 s c / g, h + u^2 s^2 / 2g). For theta <= 0 the
  * highest point is the launch point itself, which is what is returned. */
 void ballistic_apogee(const struct launch *l, double *xa, double *ya);
+
+/* The flight from launch to landing sampled at n >= 2 equal times into
+ * path (appended; the last sample exactly on y = 0). Sampled in time, not
+ * x, so near-vertical launches keep their shape. */
+void ballistic_sample(const struct launch *l, size_t n, struct trajectory *path);
 
 /* Degrees to radians and back. */
 double deg2rad(double deg);

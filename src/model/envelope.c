@@ -20,3 +20,13 @@ void envelope_solve(const struct target_params *p, struct envelope_result *r)
     r->theta_max_deg = rad2deg(maxrange_theta(p->u, p->h, p->g));
     r->R_max = maxrange_range(p->u, p->h, p->g);
 }
+
+void envelope_sample(double u, double h, double g, double x_end, size_t n, double *x,
+                     double *y)
+{
+    for (size_t i = 0; i < n; i++) {
+        x[i] = x_end * (double)i / (double)(n - 1);
+        y[i] = envelope_y(u, h, g, x[i]);
+    }
+    y[n - 1] = 0;
+}

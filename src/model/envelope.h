@@ -6,6 +6,8 @@
 #ifndef AP_ENVELOPE_H
 #define AP_ENVELOPE_H
 
+#include <stddef.h>
+
 #include "model/target.h"
 
 /* Height of the bounding parabola at x. */
@@ -19,5 +21,10 @@ struct envelope_result {
 };
 
 void envelope_solve(const struct target_params *p, struct envelope_result *r);
+
+/* The bounding parabola at n >= 2 equal steps of x from 0 to x_end (where
+ * it meets the ground), the last point exactly on y = 0. */
+void envelope_sample(double u, double h, double g, double x_end, size_t n, double *x,
+                     double *y);
 
 #endif

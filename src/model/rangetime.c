@@ -29,3 +29,14 @@ int rangetime_extrema(double u, double theta, double g, struct rt_extremum *e)
     e->y_min = u * s * e->t_min - 0.5 * g * e->t_min * e->t_min;
     return 1;
 }
+
+void rangetime_sample(double u, double theta, double g, double h, double t_end, size_t n,
+                      double *t, double *r, double *x, double *y)
+{
+    for (size_t i = 0; i < n; i++) {
+        t[i] = t_end * (double)i / (double)(n - 1);
+        r[i] = rangetime_r(u, theta, g, t[i]);
+        x[i] = u * cos(theta) * t[i];
+        y[i] = h + u * sin(theta) * t[i] - 0.5 * g * t[i] * t[i];
+    }
+}

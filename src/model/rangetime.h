@@ -7,8 +7,16 @@
 #ifndef AP_RANGETIME_H
 #define AP_RANGETIME_H
 
+#include <stddef.h>
+
 /* Distance from the launch point at time t (theta in radians). */
 double rangetime_r(double u, double theta, double g, double t);
+
+/* The flight at angle theta from (0, h), at n >= 2 equal times from 0 to
+ * t_end, continued below the launch height: time t, distance r from the
+ * launch point, and position (x, y). */
+void rangetime_sample(double u, double theta, double g, double h, double t_end, size_t n,
+                      double *t, double *r, double *x, double *y);
 
 /* The extrema of r(t) for one angle: times (s), distances (m) and the
  * positions (m, relative to the launch point) where they happen. */

@@ -20,7 +20,7 @@
 static cJSON *params_json(const struct item *it)
 {
     cJSON *o = cJSON_CreateObject();
-    const struct model_desc *m = it->model;
+    const struct task *m = it->task;
     for (size_t i = 0; i < m->nkeys; i++) {
         const struct param_value *v = &it->params.v[i];
         if (m->keys[i].kind == KEY_LIST)
@@ -44,8 +44,8 @@ static cJSON *item_json(const struct item_result *r)
     cJSON *o = cJSON_CreateObject();
     cJSON_AddStringToObject(o, "name", it->name);
     cJSON_AddStringToObject(o, "kind", it->kind == ITEM_FIGURE ? "figure" : "animation");
-    cJSON_AddNumberToObject(o, "task", it->model->task);
-    cJSON_AddStringToObject(o, "model", it->model->name);
+    cJSON_AddNumberToObject(o, "task", it->task->number);
+    cJSON_AddStringToObject(o, "model", it->task->name);
     cJSON *files = cJSON_AddArrayToObject(o, "files");
     cJSON_AddItemToArray(files, cJSON_CreateString(r->file));
     if (r->csv)

@@ -9,6 +9,7 @@
  */
 #include "scene/scene.h"
 
+#include <assert.h>
 #include <ctype.h>
 #include <errno.h>
 #include <ini.h>
@@ -627,11 +628,11 @@ static int is_opt_key(int ck)
 
 /* The task a value names: "2" or "analytic", from the task registry (the
  * one place that lists them). Reports and returns NULL if none. */
-static const struct model_desc *resolve_task(struct parse_ctx *c, const char *sec,
+static const struct task *resolve_task(struct parse_ctx *c, const char *sec,
                                              const struct raw_key *k)
 {
     size_t nm;
-    const struct model_desc *const *all = model_all(&nm);
+    const struct task *const *all = task_all(&nm);
     const char *names[64];
     char list[1024] = "";
     size_t len = 0;
@@ -640,19 +641,19 @@ static const struct model_desc *resolve_task(struct parse_ctx *c, const char *se
         len += (size_t)snprintf(list + len, len < sizeof list ? sizeof list - len : 0, "%s%s",
                                 i ? ", " : "", all[i]->name);
     }
-    int last = all[nm - 1]->task;
+    int last = all[nm - 1]->number;
     const char *v = k->value;
     char *end;
     long t = strtol(v, &end, 10);
-    const struct model_desc *m = NULL;
+    const struct task *m = NULL;
     if (*v && !*end) {
-        m = t >= 1 && t <= last ? model_by_task((int)t) : NULL;
+        m = t >= 1 && t <= last ? task_by_number((int)t) : NULL;
         if (!m)
             ERR(c, k->line, "[%s] task: %s is out of range; tasks are numbered 1..%d", sec, v,
                 last);
         return m;
     }
-    m = model_by_name(v);
+    m = task_by_name(v);
     if (m)
         return m;
     const char *sug = suggest_nearest(v, names, nm < 64 ? nm : 64);
@@ -665,20 +666,20 @@ static const struct model_desc *resolve_task(struct parse_ctx *c, const char *se
 }
 
 /* Which other tasks have a key of this name, for "it belongs to task N". */
-static const struct model_desc *owner_of(const char *key)
+static const struct task *owner_of(const char *key)
 {
     size_t n;
-    const struct model_desc *const *all = model_all(&n);
+    const struct task *const *all = task_all(&n);
     for (size_t i = 0; i < n; i++)
-        if (model_key_index(all[i], key) >= 0)
+        if (task_key_index(all[i], key) >= 0)
             return all[i];
     return NULL;
 }
 
 static void unknown_key(struct parse_ctx *c, const char *sec, const struct raw_key *k,
-                        const struct model_desc *m, int is_scene, int is_anim)
+                        const struct task *m, int is_scene, int is_anim)
 {
-    const char *cands[CK_COUNT + MODEL_MAX_KEYS];
+    const char *cands[CK_COUNT + TASK_MAX_KEYS];
     size_t n = 0;
     for (int i = 0; i < CK_COUNT; i++) {
         if (is_scene && !is_opt_key(i))
@@ -690,7 +691,7 @@ static void unknown_key(struct parse_ctx *c, const char *sec, const struct raw_k
     for (size_t i = 0; m && i < m->nkeys; i++)
         cands[n++] = m->keys[i].name;
     const char *s = suggest_nearest(k->name, cands, n);
-    const struct model_desc *owner = owner_of(k->name);
+    const struct task *owner = owner_of(k->name);
     int ck = common_index(k->name);
     if (!is_scene && !is_anim && (ck == CK_FPS || ck == CK_FRAMES))
         ERR(c, k->line, "[%s] %s: only animations have this key; did you mean "
@@ -703,7 +704,7 @@ static void unknown_key(struct parse_ctx *c, const char *sec, const struct raw_k
             "'%s' in each item", sec, k->name, k->name);
     else if (owner && m)
         ERR(c, k->line, "[%s] %s: task %d (%s) has no such key; it is a key of task %d (%s)",
-            sec, k->name, m->task, m->name, owner->task, owner->name);
+            sec, k->name, m->number, m->name, owner->number, owner->name);
     else
         ERR(c, k->line, "[%s] %s: unknown key", sec, k->name);
 }
@@ -738,23 +739,23 @@ static int build_item(struct parse_ctx *c, const struct raw_section *sec, enum i
             task = &sec->keys.v[i];
     if (!task) {
         size_t nm;
-        const struct model_desc *const *all = model_all(&nm);
+        const struct task *const *all = task_all(&nm);
         ERR(c, sec->line, "[%s] task: missing; every item names its task (1..%d or a name "
-            "such as 'analytic')", sec->name, all[nm - 1]->task);
+            "such as 'analytic')", sec->name, all[nm - 1]->number);
         return -1;
     }
-    it->model = resolve_task(c, sec->name, task);
-    if (it->model)
-        model_defaults(it->model, &it->params);
+    it->task = resolve_task(c, sec->name, task);
+    if (it->task)
+        task_defaults(it->task, &it->params);
 
     for (size_t i = 0; i < sec->keys.n; i++) {
         const struct raw_key *k = &sec->keys.v[i];
         int ck = common_index(k->name);
-        int mk = it->model ? model_key_index(it->model, k->name) : -1;
+        int mk = it->task ? task_key_index(it->task, k->name) : -1;
         if (ck == CK_TASK)
             continue;
         if (mk >= 0) {
-            const struct key_spec *spec = &it->model->keys[mk];
+            const struct key_spec *spec = &it->task->keys[mk];
             struct param_value *pv = &it->params.v[mk];
             if (spec->kind == KEY_LIST)
                 value_list(c, sec->name, spec, k->value, k->line, pv);
@@ -774,9 +775,9 @@ static int build_item(struct parse_ctx *c, const struct raw_section *sec, enum i
             if (!value_number(c, sec->name, &common_specs[CK_FRAMES], k->value, k->line, &v))
                 it->frames = (int)v;
             frames_line = k->line;
-        } else if (it->model || (ck < 0 && !owner_of(k->name))) {
+        } else if (it->task || (ck < 0 && !owner_of(k->name))) {
             /* Without a valid task a task key cannot be judged: skip it. */
-            unknown_key(c, sec->name, k, it->model, 0, kind == ITEM_ANIMATION);
+            unknown_key(c, sec->name, k, it->task, 0, kind == ITEM_ANIMATION);
         }
     }
     if (c->errors == before && resolve_size(c, sec->name, sec->line, &it->opts) == 0)
@@ -784,12 +785,16 @@ static int build_item(struct parse_ctx *c, const struct raw_section *sec, enum i
     if (!it->opts.png_level)
         it->opts.png_level = kind == ITEM_ANIMATION ? SCENE_PNG_LEVEL_FRAMES
                                                     : SCENE_PNG_LEVEL_FIGURE;
-    if (c->errors == before && it->model && it->model->check) {
-        size_t bad = 0;
+    if (c->errors == before && it->task) {
+        task_fill(it->task, &it->params, &it->args);
+        const void *bad = NULL;
         struct ap_err e;
-        if (it->model->check(it->model, &it->params, &bad, &e)) {
-            int line = it->params.v[bad].line ? it->params.v[bad].line : sec->line;
-            ERR(c, line, "[%s] %s: %s", sec->name, it->model->keys[bad].name, e.msg);
+        if (it->task->check && it->task->check(it->args.bytes, &bad, &e)) {
+            int k = task_key_at(it->task, it->args.bytes, bad);
+            assert(k >= 0 && "a task's check blames a field that is no key");
+            int line = k >= 0 && it->params.v[k].line ? it->params.v[k].line : sec->line;
+            ERR(c, line, "[%s] %s: %s", sec->name, k >= 0 ? it->task->keys[k].name : "task",
+                e.msg);
         }
     }
     return c->errors == before ? 0 : -1;

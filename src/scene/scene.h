@@ -12,7 +12,7 @@
 #include <stddef.h>
 
 #include "core/err.h"
-#include "model/model.h"
+#include "task/task.h"
 
 #define SCENE_NAME_MAX 40 /* a name and "animation " fit inih's 49-character header */
 #define SCENE_TEXT_MAX 256
@@ -69,8 +69,9 @@ struct item {
     enum item_kind kind;
     char name[SCENE_NAME_MAX];
     int line;                       /* line of its section header */
-    const struct model_desc *model;
-    struct params params;
+    const struct task *task;
+    struct params params;           /* the task's keys as written, defaults filled in */
+    struct task_args args;          /* the same, typed, for the task's run */
     struct render_opts opts;
     char title[SCENE_TEXT_MAX];     /* "" for the task's default title */
     double fps;                     /* animations only */

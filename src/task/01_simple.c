@@ -1,0 +1,85 @@
+/* Task 1 `simple`: the fixed-step model; its figure shows the stepped
+ * points joined by the curve, launch and landing marked, T and R in the
+ * legend. */
+#include <stdio.h>
+
+#include "model/simple.h"
+#include "task/common.h"
+
+static const struct key_spec keys[] = {
+    KEYS_LAUNCH(20, 45, 2, struct simple_params, launch),
+    KEY_DT(0.02, "time step of the fixed-step model", struct simple_params, dt),
+};
+
+static const char *const title_keys[] = {"u", "theta", "h", "g", "dt", NULL};
+
+/* A launch that takes off, in at most INTEG_BUDGET_STEPS steps of dt. */
+static int check(const void *args, const void **bad, struct ap_err *err)
+{
+    const struct simple_params *sp = args;
+    if (task_check_takes_off(&sp->launch, bad, err))
+        return -1;
+    return task_steps_fit(ballistic_flight_time(&sp->launch), &sp->dt, "flight", bad, err);
+}
+
+static int run(const void *args, void *results, struct quantities *q, struct ap_err *err)
+{
+    struct simple_result *r = results;
+    if (simple_run(args, r, err))
+        return -1;
+    quantities_add(q, "T", r->T);
+    quantities_add(q, "R", r->R);
+    quantities_add(q, "steps", (double)r->steps);
+    return 0;
+}
+
+static void describe(const void *args, const void *results, const char *title, struct plot *p)
+{
+    const struct simple_params *sp = args;
+    const struct simple_result *r = results;
+    char text[256], a[32], b[32];
+    plot_init(p, title);
+    int pn = task_ground_panel(p);
+
+    struct plot_style st = plot_line(palette_blue, TASK_LINE_PT * 0.8);
+    st.marker = 1;
+    st.shape = DL_MARKER_CIRCLE;
+    st.marker_pt = TASK_STEP_PT;
+    plot_format(a, sizeof a, sp->dt);
+    snprintf(text, sizeof text, "Fixed-step model: \xCE\x94t = %s s, %zu steps", a, r->steps);
+    int id = task_path(p, pn, "trajectory", &r->path, st, text);
+    p->series.v[id].steps = 1;
+
+    plot_format(a, sizeof a, sp->launch.h);
+    snprintf(text, sizeof text, "Launch (0, %s) m", a);
+    plot_point(p, pn, 0, sp->launch.h,
+               plot_marker(palette_green, DL_MARKER_SQUARE, TASK_POINT_PT), NULL, text);
+
+    plot_format(a, sizeof a, r->R);
+    plot_format(b, sizeof b, r->T);
+    snprintf(text, sizeof text, "Landing: R = %s m, T = %s s", a, b);
+    char ann[64];
+    snprintf(ann, sizeof ann, "R = %s m", a);
+    plot_point(p, pn, r->R, 0, plot_marker(palette_vermillion, DL_MARKER_DIAMOND,
+                                           TASK_POINT_PT * 1.15), ann, text);
+}
+
+static void release(void *results)
+{
+    simple_free(results);
+}
+
+const struct task task_simple = {
+    .number = 1,
+    .name = "simple",
+    .title = "fixed-step model",
+    .keys = keys,
+    .nkeys = TASK_NKEYS(keys),
+    .title_keys = title_keys,
+    .args_size = sizeof(struct simple_params),
+    .results_size = sizeof(struct simple_result),
+    .check = check,
+    .run = run,
+    .describe = describe,
+    .release = release,
+};

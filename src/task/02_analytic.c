@@ -1,0 +1,85 @@
+/* Task 2 `analytic`: the exact trajectory from an equally spaced x array;
+ * its figure marks the apogee, labelled with its coordinates, and the
+ * range. */
+#include <stdio.h>
+
+#include "model/analytic.h"
+#include "task/common.h"
+
+struct analytic_args {
+    struct launch launch;
+    int points;
+};
+
+static const struct key_spec keys[] = {
+    KEYS_LAUNCH(10, 42, 1, struct analytic_args, launch),
+    {"points", KEY_INT, 2000, NULL, 2, 1e6, 0, "", "samples of the equally spaced x array",
+     NULL, TASK_FIELD(struct analytic_args, points)},
+};
+
+static const char *const title_keys[] = {"u", "theta", "h", "g", NULL};
+
+static int check(const void *args, const void **bad, struct ap_err *err)
+{
+    return task_check_takes_off(&((const struct analytic_args *)args)->launch, bad, err);
+}
+
+static int run(const void *args, void *results, struct quantities *q, struct ap_err *err)
+{
+    const struct analytic_args *a = args;
+    struct analytic_result *r = results;
+    analytic_run(&a->launch, (size_t)a->points, r);
+    quantities_add(q, "R", r->R);
+    quantities_add(q, "T", r->T);
+    quantities_add(q, "x_apogee", r->xa);
+    quantities_add(q, "y_apogee", r->ya);
+    (void)err;
+    return 0;
+}
+
+static void describe(const void *args, const void *results, const char *title, struct plot *p)
+{
+    const struct analytic_result *r = results;
+    char text[256], ann[128], a[32], b[32];
+    plot_init(p, title);
+    int pn = task_ground_panel(p);
+
+    int id = plot_series(p, pn, "trajectory", r->x, r->y, r->n,
+                         plot_line(palette_blue, TASK_LINE_PT), "Trajectory");
+    plot_series_time(p, id, r->t);
+
+    plot_format(a, sizeof a, r->xa);
+    plot_format(b, sizeof b, r->ya);
+    snprintf(text, sizeof text, "Apogee (%s, %s) m", a, b);
+    snprintf(ann, sizeof ann, "(%s, %s) m", a, b);
+    plot_point(p, pn, r->xa, r->ya,
+               plot_marker(palette_vermillion, DL_MARKER_CIRCLE, TASK_POINT_PT), ann, text);
+
+    plot_format(a, sizeof a, r->R);
+    plot_format(b, sizeof b, r->T);
+    snprintf(text, sizeof text, "Range R = %s m (T = %s s)", a, b);
+    snprintf(ann, sizeof ann, "R = %s m", a);
+    plot_point(p, pn, r->R, 0,
+               plot_marker(palette_green, DL_MARKER_DIAMOND, TASK_POINT_PT * 1.15), ann, text);
+    (void)args;
+}
+
+static void release(void *results)
+{
+    analytic_free(results);
+}
+
+const struct task task_analytic = {
+    .number = 2,
+    .name = "analytic",
+    .title = "exact trajectory and apogee",
+    .keys = keys,
+    .nkeys = TASK_NKEYS(keys),
+    .title_keys = title_keys,
+    .args_size = sizeof(struct analytic_args),
+    .results_size = sizeof(struct analytic_result),
+    .check = check,
+    .run = run,
+    .describe = describe,
+    .release = release,
+};

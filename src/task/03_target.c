@@ -1,0 +1,118 @@
+/* Task 3 `target`: the launch angles through a fixed point (X, Y); its
+ * figure draws the low ball, the high ball and the minimum-speed curve
+ * through the target, each angle and speed in the legend. An unreachable
+ * target gets a note and still its minimum-speed curve. */
+#include <stdio.h>
+
+#include "model/target.h"
+#include "task/common.h"
+
+#define T struct target_params
+static const struct key_spec keys[] = {
+    {"X", KEY_REAL, 1000, NULL, 0, 1e7, KEY_MIN_OPEN, "m", "target distance", NULL,
+     TASK_FIELD(T, X)},
+    {"Y", KEY_REAL, 300, NULL, 0, 1e7, 0, "m", "target height", NULL, TASK_FIELD(T, Y)},
+    KEY_U(150, T, u), KEY_G(9.81, T, g), KEY_H(0, T, h),
+};
+#undef T
+
+static const char *const title_keys[] = {"X", "Y", "u", "h", "g", NULL};
+
+/* The samples of each drawn flight. */
+#define FLIGHT_SAMPLES 1200
+
+struct results {
+    struct target_result r;
+    struct trajectory low, high, min_speed;
+};
+
+static int check(const void *args, const void **bad, struct ap_err *err)
+{
+    const struct target_params *tp = args;
+    return task_check_reach(tp->u, tp->h, &tp->g, NULL, bad, err);
+}
+
+static int run(const void *args, void *results, struct quantities *q, struct ap_err *err)
+{
+    const struct target_params *tp = args;
+    struct results *res = results;
+    struct target_result *r = &res->r;
+    target_solve(tp, r);
+    quantities_add(q, "u_min", r->u_min);
+    quantities_add(q, "theta_min", r->theta_min_deg);
+    quantities_add(q, "T_min", r->T_min);
+    quantities_add(q, "reachable", r->reachable);
+    if (r->reachable) {
+        quantities_add(q, "theta_low", r->theta_low_deg);
+        quantities_add(q, "theta_high", r->theta_high_deg);
+        quantities_add(q, "T_low", r->T_low);
+        quantities_add(q, "T_high", r->T_high);
+        ballistic_sample(&(struct launch){tp->u, deg2rad(r->theta_low_deg), tp->h, tp->g},
+                         FLIGHT_SAMPLES, &res->low);
+        ballistic_sample(&(struct launch){tp->u, deg2rad(r->theta_high_deg), tp->h, tp->g},
+                         FLIGHT_SAMPLES, &res->high);
+    }
+    ballistic_sample(&(struct launch){r->u_min, deg2rad(r->theta_min_deg), tp->h, tp->g},
+                     FLIGHT_SAMPLES, &res->min_speed);
+    (void)err;
+    return 0;
+}
+
+static void describe(const void *args, const void *results, const char *title, struct plot *p)
+{
+    const struct target_params *tp = args;
+    const struct results *res = results;
+    const struct target_result *r = &res->r;
+    char text[256], a[32], b[32], c[32];
+    plot_init(p, title);
+    int pn = task_ground_panel(p);
+
+    if (r->reachable) {
+        plot_format(a, sizeof a, r->theta_low_deg);
+        plot_format(b, sizeof b, r->T_low);
+        snprintf(text, sizeof text, "Low ball: " TASK_THETA " = %s" TASK_DEG ", T = %s s", a, b);
+        task_path(p, pn, "low", &res->low, plot_line(palette_blue, TASK_LINE_PT), text);
+        plot_format(a, sizeof a, r->theta_high_deg);
+        plot_format(b, sizeof b, r->T_high);
+        snprintf(text, sizeof text, "High ball: " TASK_THETA " = %s" TASK_DEG ", T = %s s", a,
+                 b);
+        task_path(p, pn, "high", &res->high, plot_line(palette_vermillion, TASK_LINE_PT), text);
+    } else {
+        task_unreachable(p, tp->u, r->u_min);
+    }
+    plot_format(a, sizeof a, r->theta_min_deg);
+    plot_format(b, sizeof b, r->u_min);
+    plot_format(c, sizeof c, r->T_min);
+    snprintf(text, sizeof text,
+             "Minimum speed: " TASK_THETA " = %s" TASK_DEG ", u = %s m/s, T = %s s", a, b, c);
+    task_path(p, pn, "min_speed", &res->min_speed, task_dashed(palette_green, TASK_LINE_PT),
+              text);
+
+    plot_format(a, sizeof a, tp->X);
+    plot_format(b, sizeof b, tp->Y);
+    snprintf(text, sizeof text, "Target (%s, %s) m", a, b);
+    plot_point(p, pn, tp->X, tp->Y, plot_marker(palette_black, DL_MARKER_STAR, 6.0), NULL, text);
+}
+
+static void release(void *results)
+{
+    struct results *res = results;
+    trajectory_free(&res->low);
+    trajectory_free(&res->high);
+    trajectory_free(&res->min_speed);
+}
+
+const struct task task_target = {
+    .number = 3,
+    .name = "target",
+    .title = "through a fixed point (X, Y)",
+    .keys = keys,
+    .nkeys = TASK_NKEYS(keys),
+    .title_keys = title_keys,
+    .args_size = sizeof(struct target_params),
+    .results_size = sizeof(struct results),
+    .check = check,
+    .run = run,
+    .describe = describe,
+    .release = release,
+};

@@ -1,0 +1,101 @@
+/* Task 4 `maxrange`: a trajectory against the maximum-range one; both
+ * angles in the legend, both landings marked. */
+#include <stdio.h>
+
+#include "model/maxrange.h"
+#include "task/common.h"
+
+struct args {
+    struct launch launch;
+};
+
+static const struct key_spec keys[] = {KEYS_LAUNCH(10, 60, 2, struct args, launch)};
+
+static const char *const title_keys[] = {"u", "theta", "h", "g", NULL};
+
+#define FLIGHT_SAMPLES 1200
+
+struct results {
+    struct maxrange_result r;
+    struct trajectory given, max_range;
+};
+
+static int check(const void *args, const void **bad, struct ap_err *err)
+{
+    return task_check_takes_off(&((const struct args *)args)->launch, bad, err);
+}
+
+static int run(const void *args, void *results, struct quantities *q, struct ap_err *err)
+{
+    const struct launch *l = &((const struct args *)args)->launch;
+    struct results *res = results;
+    struct maxrange_result *r = &res->r;
+    maxrange_solve(l, r);
+    quantities_add(q, "R", r->R);
+    quantities_add(q, "T", r->T);
+    quantities_add(q, "x_apogee", r->x_apogee);
+    quantities_add(q, "y_apogee", r->y_apogee);
+    quantities_add(q, "theta_max", r->theta_max_deg);
+    quantities_add(q, "R_max", r->R_max);
+    quantities_add(q, "T_max", r->T_max);
+    ballistic_sample(l, FLIGHT_SAMPLES, &res->given);
+    struct launch lm = *l;
+    lm.theta = deg2rad(r->theta_max_deg);
+    ballistic_sample(&lm, FLIGHT_SAMPLES, &res->max_range);
+    (void)err;
+    return 0;
+}
+
+static void describe(const void *args, const void *results, const char *title, struct plot *p)
+{
+    const struct launch *l = &((const struct args *)args)->launch;
+    const struct results *res = results;
+    const struct maxrange_result *r = &res->r;
+    char text[256], a[32], b[32], ann[64];
+    plot_init(p, title);
+    int pn = task_ground_panel(p);
+
+    plot_format(a, sizeof a, rad2deg(l->theta));
+    plot_format(b, sizeof b, r->R);
+    snprintf(text, sizeof text, TASK_THETA " = %s" TASK_DEG ": R = %s m", a, b);
+    task_path(p, pn, "trajectory", &res->given, plot_line(palette_blue, TASK_LINE_PT), text);
+
+    plot_format(a, sizeof a, r->theta_max_deg);
+    plot_format(b, sizeof b, r->R_max);
+    snprintf(text, sizeof text,
+             "Maximum range: " TASK_THETA " = %s" TASK_DEG
+             ", R\xE2\x82\x98\xE2\x82\x90\xE2\x82\x93 = %s m", a, b);
+    task_path(p, pn, "max_range", &res->max_range,
+              task_dashed(palette_vermillion, TASK_LINE_PT), text);
+
+    snprintf(ann, sizeof ann, "R\xE2\x82\x98\xE2\x82\x90\xE2\x82\x93 = %s m", b);
+    plot_point(p, pn, r->R_max, 0,
+               plot_marker(palette_vermillion, DL_MARKER_DIAMOND, TASK_POINT_PT * 1.15), ann,
+               NULL);
+    plot_format(a, sizeof a, r->R);
+    snprintf(ann, sizeof ann, "R = %s m", a);
+    plot_point(p, pn, r->R, 0, plot_marker(palette_blue, DL_MARKER_CIRCLE, TASK_POINT_PT), ann,
+               NULL);
+}
+
+static void release(void *results)
+{
+    struct results *res = results;
+    trajectory_free(&res->given);
+    trajectory_free(&res->max_range);
+}
+
+const struct task task_maxrange = {
+    .number = 4,
+    .name = "maxrange",
+    .title = "a trajectory against the maximum-range one",
+    .keys = keys,
+    .nkeys = TASK_NKEYS(keys),
+    .title_keys = title_keys,
+    .args_size = sizeof(struct args),
+    .results_size = sizeof(struct results),
+    .check = check,
+    .run = run,
+    .describe = describe,
+    .release = release,
+};

@@ -1,0 +1,112 @@
+/* Task 6 `arclength`: the distance travelled along the path. Panel 1 shows
+ * the trajectory and the maximum-range one with their path lengths; panel
+ * 2 s(theta) and R(theta) from 0 to 90 degrees, the longest path marked. */
+#include <stdio.h>
+
+#include "model/arclength.h"
+#include "model/maxrange.h"
+#include "task/common.h"
+
+struct args {
+    struct launch launch;
+};
+
+static const struct key_spec keys[] = {KEYS_LAUNCH(10, 60, 2, struct args, launch)};
+
+static const char *const title_keys[] = {"u", "theta", "h", "g", NULL};
+
+#define FLIGHT_SAMPLES 1200
+#define SWEEP_ANGLES 901 /* every 0.1 degree */
+
+struct results {
+    struct arclength_result r;
+    double theta_max; /* rad, of the maximum range */
+    struct trajectory given, max_range;
+    double th[SWEEP_ANGLES], s[SWEEP_ANGLES], R[SWEEP_ANGLES];
+};
+
+static int check(const void *args, const void **bad, struct ap_err *err)
+{
+    return task_check_takes_off(&((const struct args *)args)->launch, bad, err);
+}
+
+static int run(const void *args, void *results, struct quantities *q, struct ap_err *err)
+{
+    const struct launch *l = &((const struct args *)args)->launch;
+    struct results *res = results;
+    struct arclength_result *r = &res->r;
+    arclength_solve(l, r);
+    quantities_add(q, "s", r->s);
+    quantities_add(q, "s_max_range", r->s_max_range);
+    quantities_add(q, "theta_s_max", r->theta_s_max_deg);
+    quantities_add(q, "s_max", r->s_max);
+    ballistic_sample(l, FLIGHT_SAMPLES, &res->given);
+    struct launch lm = *l;
+    lm.theta = res->theta_max = maxrange_theta(l->u, l->h, l->g);
+    ballistic_sample(&lm, FLIGHT_SAMPLES, &res->max_range);
+    arclength_sweep(l, SWEEP_ANGLES, res->th, res->s, res->R);
+    (void)err;
+    return 0;
+}
+
+static void describe(const void *args, const void *results, const char *title, struct plot *p)
+{
+    const struct launch *l = &((const struct args *)args)->launch;
+    const struct results *res = results;
+    const struct arclength_result *r = &res->r;
+    char text[256], a[32], b[32];
+    plot_init(p, title);
+    p->cols = 2;
+    int p1 = task_ground_panel(p);
+    p->panels.v[p1].title = ap_strdup("Trajectories and their path lengths s");
+    int p2 = plot_panel(p, "Launch angle " TASK_THETA " (" TASK_DEG ")", "Distance (m)");
+    plot_include(p, p2, 1, 0);
+    p->panels.v[p2].exact_x = 1; /* 0..90 degrees, ending at 90 */
+    p->panels.v[p2].title = ap_strdup("Path length and range against launch angle");
+
+    plot_format(a, sizeof a, rad2deg(l->theta));
+    plot_format(b, sizeof b, r->s);
+    snprintf(text, sizeof text, TASK_THETA " = %s" TASK_DEG ": s = %s m", a, b);
+    task_path(p, p1, "trajectory", &res->given, plot_line(palette_blue, TASK_LINE_PT), text);
+    plot_format(a, sizeof a, rad2deg(res->theta_max));
+    plot_format(b, sizeof b, r->s_max_range);
+    snprintf(text, sizeof text, "Maximum range, " TASK_THETA " = %s" TASK_DEG ": s = %s m", a,
+             b);
+    task_path(p, p1, "max_range", &res->max_range,
+              task_dashed(palette_vermillion, TASK_LINE_PT), text);
+
+    plot_series(p, p2, "s_theta", res->th, res->s, SWEEP_ANGLES,
+                plot_line(palette_blue, TASK_LINE_PT), "Path length s(" TASK_THETA ")");
+    plot_series(p, p2, "R_theta", res->th, res->R, SWEEP_ANGLES,
+                plot_line(palette_orange, TASK_LINE_PT), "Range R(" TASK_THETA ")");
+    plot_format(a, sizeof a, r->theta_s_max_deg);
+    plot_format(b, sizeof b, r->s_max);
+    snprintf(text, sizeof text, "Longest path: " TASK_THETA " = %s" TASK_DEG ", s = %s m", a,
+             b);
+    char ann[96];
+    snprintf(ann, sizeof ann, "s\xE2\x82\x98\xE2\x82\x90\xE2\x82\x93 = %s m", b);
+    plot_point(p, p2, r->theta_s_max_deg, r->s_max,
+               plot_marker(palette_vermillion, DL_MARKER_CIRCLE, TASK_POINT_PT), ann, text);
+}
+
+static void release(void *results)
+{
+    struct results *res = results;
+    trajectory_free(&res->given);
+    trajectory_free(&res->max_range);
+}
+
+const struct task task_arclength = {
+    .number = 6,
+    .name = "arclength",
+    .title = "distance travelled along the path",
+    .keys = keys,
+    .nkeys = TASK_NKEYS(keys),
+    .title_keys = title_keys,
+    .args_size = sizeof(struct args),
+    .results_size = sizeof(struct results),
+    .check = check,
+    .run = run,
+    .describe = describe,
+    .release = release,
+};

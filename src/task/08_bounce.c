@@ -1,0 +1,94 @@
+/* Task 8 `bounce`: the bouncing ball; its figure draws the path with every
+ * contact marked. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "model/bounce.h"
+#include "task/common.h"
+
+#define T struct bounce_params
+static const struct key_spec keys[] = {
+    KEYS_LAUNCH(5, 45, 10, T, launch),
+    {"e", KEY_REAL, 0.7, NULL, 0, 1, KEY_MAX_OPEN, "", "coefficient of restitution", NULL,
+     TASK_FIELD(T, e)},
+    {"bounces", KEY_INT, 6, NULL, 0, 10000, 0, "", "rebounds before the run stops", NULL,
+     TASK_FIELD(T, bounces)},
+    KEY_DT(0.01, "time step", T, dt),
+};
+#undef T
+
+static const char *const title_keys[] = {"u", "theta", "h", "e", "dt", NULL};
+
+static int check(const void *args, const void **bad, struct ap_err *err)
+{
+    const struct bounce_params *bp = args;
+    const struct launch *l = &bp->launch;
+    if (task_check_takes_off(l, bad, err))
+        return -1;
+    /* Total time: the first flight plus the rebounds, 2 e^n v1 / g each
+     * for n = 1..bounces (a finite geometric sum: e close to 1 with few
+     * bounces is short). Each leg ends with one partial step. */
+    double e = bp->e, g = l->g, n = bp->bounces;
+    double v1 = sqrt(pow(l->u * sin(l->theta), 2) + 2 * g * l->h);
+    double rebounds = e > 0 ? 2 * v1 / g * e * (1 - pow(e, n)) / (1 - e) : 0;
+    double legs = e > 0 ? n + 1 : 1;
+    return task_steps_fit(ballistic_flight_time(l) + rebounds + legs * bp->dt, &bp->dt,
+                          "bouncing", bad, err);
+}
+
+static int run(const void *args, void *results, struct quantities *q, struct ap_err *err)
+{
+    struct bounce_result *r = results;
+    if (bounce_run(args, r, err))
+        return -1;
+    quantities_add_list(q, "contacts", r->contacts, r->ncontacts);
+    quantities_add(q, "x_end", r->x_end);
+    quantities_add(q, "t_end", r->t_end);
+    return 0;
+}
+
+static void describe(const void *args, const void *results, const char *title, struct plot *p)
+{
+    const struct bounce_params *bp = args;
+    const struct bounce_result *r = results;
+    char text[256], a[32], b[32];
+    plot_init(p, title);
+    int pn = task_ground_panel(p);
+    snprintf(text, sizeof text, "Path: e = %g, %zu rebound%s", bp->e, r->ncontacts - 1,
+             r->ncontacts == 2 ? "" : "s");
+    task_path(p, pn, "path", &r->path, plot_line(palette_blue, TASK_LINE_PT), text);
+    plot_format(a, sizeof a, r->t_end);
+    plot_format(b, sizeof b, r->x_end);
+    snprintf(text, sizeof text, "Contacts: %zu, the last at t = %s s, x = %s m", r->ncontacts,
+             a, b);
+    /* The contacts as a marker-only series: thinned like per-step markers
+     * when many bounces crowd them. */
+    struct plot_style st = plot_marker(palette_vermillion, DL_MARKER_CIRCLE, TASK_POINT_PT);
+    double *zero = ap_calloc(r->ncontacts, sizeof *zero);
+    int cid = plot_series(p, pn, "contacts", r->contact_x, zero, r->ncontacts, st, text);
+    p->series.v[cid].steps = 1;
+    free(zero);
+    if (bp->e == 0)
+        p->note = ap_strdup("e = 0: the ball does not rebound; it stops at its first contact");
+}
+
+static void release(void *results)
+{
+    bounce_free(results);
+}
+
+const struct task task_bounce = {
+    .number = 8,
+    .name = "bounce",
+    .title = "bouncing ball",
+    .keys = keys,
+    .nkeys = TASK_NKEYS(keys),
+    .title_keys = title_keys,
+    .args_size = sizeof(struct bounce_params),
+    .results_size = sizeof(struct bounce_result),
+    .check = check,
+    .run = run,
+    .describe = describe,
+    .release = release,
+};

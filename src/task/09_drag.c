@@ -1,0 +1,167 @@
+/* Task 9 `drag`: quadratic air resistance against the drag-free flight;
+ * five panels, each with and without drag: y(x), y(t), v_x(t), v_y(t) and
+ * v(t). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "model/drag.h"
+#include "task/common.h"
+
+#define T struct drag_params
+static const struct key_spec keys[] = {
+    KEYS_LAUNCH(20, 30, 2, T, launch),
+    {"cd", KEY_REAL, 1, NULL, 0, 1e6, 0, "", "drag coefficient", NULL, TASK_FIELD(T, cd)},
+    {"rho", KEY_REAL, 1, NULL, 0, 1e5, 0, "kg/m^3", "air density", NULL, TASK_FIELD(T, rho)},
+    {"A", KEY_REAL, 0.007854, NULL, 0, 1e6, 0, "m^2", "cross-sectional area", NULL,
+     TASK_FIELD(T, A)},
+    {"m", KEY_REAL, 0.1, NULL, 0, 1e9, KEY_MIN_OPEN, "kg", "mass", NULL, TASK_FIELD(T, m)},
+    KEY_DT(0.01, "time step", T, dt),
+    KEY_METHOD(T, method),
+};
+#undef T
+
+static const char *const title_keys[] = {"u", "theta", "h", "cd", "rho", "A", "m", NULL};
+
+/* Drag can make a flight much longer than the drag-free one (a light ball
+ * sinking at its terminal speed), so the step budget is checked by flying
+ * it: milliseconds for sensible inputs, and the error names dt either way. */
+static int check(const void *args, const void **bad, struct ap_err *err)
+{
+    const struct drag_params *dp = args;
+    if (task_check_takes_off(&dp->launch, bad, err) ||
+        task_steps_fit(ballistic_flight_time(&dp->launch), &dp->dt, "flight", bad, err))
+        return -1;
+    /* k near DBL_MAX overflows k |v|^2 at the first step. */
+    if (!(drag_k(dp) * dp->launch.u * dp->launch.u < 1e300)) {
+        *bad = &dp->m;
+        return ap_fail(err, "the drag constant k = cd rho A / (2 m) is too large (%g 1/m) for "
+                       "numbers to hold: use a heavier ball (m) or less drag (cd, rho, A)",
+                       drag_k(dp));
+    }
+    struct drag_result r;
+    if (drag_run(dp, &r, err)) {
+        *bad = r.over_budget_by_drag ? &dp->cd : &dp->dt;
+        return -1;
+    }
+    drag_free(&r);
+    return 0;
+}
+
+static int run(const void *args, void *results, struct quantities *q, struct ap_err *err)
+{
+    struct drag_result *r = results;
+    if (drag_run(args, r, err))
+        return -1;
+    quantities_add(q, "k", r->k);
+    quantities_add(q, "R_drag", r->R_drag);
+    quantities_add(q, "T_drag", r->T_drag);
+    quantities_add(q, "x_apogee_drag", r->x_apogee_drag);
+    quantities_add(q, "y_apogee_drag", r->y_apogee_drag);
+    quantities_add(q, "R_free", r->R_free);
+    quantities_add(q, "T_free", r->T_free);
+    return 0;
+}
+
+struct panel_spec {
+    const char *title, *xlabel, *ylabel;
+};
+
+static const struct panel_spec panels[5] = {
+    {"Trajectory", TASK_X_LABEL, TASK_Y_LABEL},
+    {"Height against time", "Time t (s)", TASK_Y_LABEL},
+    {"Horizontal velocity", "Time t (s)", "vx (m/s)"},
+    {"Vertical velocity", "Time t (s)", "vy (m/s)"},
+    {"Speed", "Time t (s)", "|v| (m/s)"},
+};
+
+/* Component c of a trajectory: 0 y(x), 1 y(t), 2 vx(t), 3 vy(t), 4 v(t). */
+static void component(const struct trajectory *tr, int c, double *x, double *y)
+{
+    for (size_t i = 0; i < tr->n; i++) {
+        x[i] = c == 0 ? tr->x[i] : tr->t[i];
+        y[i] = c <= 1 ? tr->y[i] : c == 2 ? tr->vx[i] : c == 3 ? tr->vy[i]
+             : hypot(tr->vx[i], tr->vy[i]);
+    }
+}
+
+static void describe(const void *args, const void *results, const char *title, struct plot *p)
+{
+    const struct drag_params *dp = args;
+    const struct drag_result *r = results;
+    char a[32], b[32];
+    plot_init(p, title);
+    p->cols = 3;
+    char line[160], c3[32], c4[32];
+    plot_format(a, sizeof a, r->k);
+    snprintf(line, sizeof line, "k = cd \xCF\x81 A / 2m = %s m\xE2\x81\xBB\xC2\xB9", a);
+    plot_info(p, line);
+    plot_format(a, sizeof a, r->R_drag);
+    plot_format(b, sizeof b, r->T_drag);
+    snprintf(line, sizeof line, "With drag: R = %s m, T = %s s", a, b);
+    plot_info(p, line);
+    plot_format(a, sizeof a, r->x_apogee_drag);
+    plot_format(b, sizeof b, r->y_apogee_drag);
+    snprintf(line, sizeof line, "    apogee (%s, %s) m", a, b);
+    plot_info(p, line);
+    plot_format(a, sizeof a, r->R_free);
+    plot_format(b, sizeof b, r->T_free);
+    snprintf(line, sizeof line, "Without drag: R = %s m, T = %s s", a, b);
+    plot_info(p, line);
+    plot_format(c3, sizeof c3, 100.0 * (1 - r->R_drag / r->R_free));
+    snprintf(line, sizeof line, "Drag shortens the range by %s%%", c3);
+    plot_info(p, line);
+    plot_format(c4, sizeof c4, dp->dt);
+    snprintf(line, sizeof line, "Integrator: %s, \xCE\x94t = %s s",
+             task_method_name(dp->method), c4);
+    plot_info(p, line);
+    if (r->shortened) {
+        snprintf(line, sizeof line, "(%zu steps shortened: strong drag, k|v|\xCE\x94t > %g)",
+                 r->shortened, INTEG_MAX_RATE_STEP);
+        plot_info(p, line);
+    }
+
+    size_t n = r->drag.n > r->free.n ? r->drag.n : r->free.n;
+    double *x = ap_malloc(n * sizeof *x), *y = ap_malloc(n * sizeof *y);
+    for (int c = 0; c < 5; c++) {
+        int pn = plot_panel(p, panels[c].xlabel, panels[c].ylabel);
+        p->panels.v[pn].title = ap_strdup(panels[c].title);
+        plot_include(p, pn, 0, 0);
+        plot_include(p, pn, 1, 0);
+        char name[32];
+        component(&r->free, c, x, y);
+        snprintf(name, sizeof name, "free_%d", c);
+        /* One legend for the five panels, on the first. */
+        int id = plot_series(p, pn, name, x, y, r->free.n,
+                             task_dashed(palette_orange, TASK_LINE_PT),
+                             c == 0 ? "Without drag" : NULL);
+        plot_series_time(p, id, r->free.t);
+        component(&r->drag, c, x, y);
+        snprintf(name, sizeof name, "drag_%d", c);
+        id = plot_series(p, pn, name, x, y, r->drag.n, plot_line(palette_blue, TASK_LINE_PT),
+                         c == 0 ? "With drag" : NULL);
+        plot_series_time(p, id, r->drag.t);
+    }
+    free(x);
+    free(y);
+}
+
+static void release(void *results)
+{
+    drag_free(results);
+}
+
+const struct task task_drag = {
+    .number = 9,
+    .name = "drag",
+    .title = "quadratic air resistance",
+    .keys = keys,
+    .nkeys = TASK_NKEYS(keys),
+    .title_keys = title_keys,
+    .args_size = sizeof(struct drag_params),
+    .results_size = sizeof(struct drag_result),
+    .check = check,
+    .run = run,
+    .describe = describe,
+    .release = release,
+};

@@ -1,0 +1,80 @@
+/* The checks and figure pieces the task files share. */
+#include "task/common.h"
+
+#include <math.h>
+#include <stdio.h>
+
+int task_check_reach(double u, double h, const double *g, const double *theta,
+                     const void **bad, struct ap_err *err)
+{
+    double R_max = (u / *g) * sqrt(u * u + 2 * *g * h), y_max = h + u * u / (2 * *g);
+    double T = theta ? ballistic_flight_time(&(struct launch){u, *theta, h, *g}) : 0;
+    if (isfinite(R_max) && isfinite(y_max) && isfinite(T) && R_max < 1e100 && T < 1e100)
+        return 0;
+    *bad = g;
+    return ap_fail(err, "g = %g m/s^2 is too weak for u = %g m/s: the flight's reach "
+                        "(%g m) or time (%g s) is not a number a figure can show", *g, u, R_max,
+                   T);
+}
+
+int task_check_takes_off(const struct launch *l, const void **bad, struct ap_err *err)
+{
+    if (l->h == 0 && l->theta <= 0) {
+        *bad = &l->theta;
+        return ap_fail(err, "with h = 0 the ball must be launched upwards (theta > 0); "
+                            "it lands the moment it leaves otherwise");
+    }
+    return task_check_reach(l->u, l->h, &l->g, &l->theta, bad, err);
+}
+
+int task_steps_fit(double span, const double *dt, const char *what, const void **bad,
+                   struct ap_err *err)
+{
+    double steps = ceil(span / *dt);
+    if (steps <= INTEG_BUDGET_STEPS)
+        return 0;
+    *bad = dt;
+    return ap_fail(err, "dt = %g s takes %.3g million steps for %.4g s of %s, more than the "
+                   "%u million an item may take: use dt >= %.2g s", *dt, steps / 1e6, span,
+                   what, INTEG_BUDGET_STEPS / 1000000u, span / INTEG_BUDGET_STEPS * 1.005);
+}
+
+const char *task_method_name(enum integ_method m)
+{
+    return m == INTEG_RK4 ? "rk4" : "verlet";
+}
+
+int task_ground_panel(struct plot *p)
+{
+    int pn = plot_panel(p, TASK_X_LABEL, TASK_Y_LABEL);
+    plot_include(p, pn, 0, 0);
+    plot_include(p, pn, 1, 0);
+    return pn;
+}
+
+struct plot_style task_dashed(struct rgba color, double width_pt)
+{
+    struct plot_style s = plot_line(color, width_pt);
+    s.dash_on_pt = 5.5;
+    s.dash_off_pt = 3.5;
+    return s;
+}
+
+int task_path(struct plot *p, int panel, const char *name, const struct trajectory *path,
+              struct plot_style style, const char *legend)
+{
+    int id = plot_series(p, panel, name, path->x, path->y, path->n, style, legend);
+    plot_series_time(p, id, path->t);
+    return id;
+}
+
+void task_unreachable(struct plot *p, double u, double u_min)
+{
+    char a[32], b[32], note[256];
+    plot_format(a, sizeof a, u);
+    plot_format(b, sizeof b, u_min);
+    snprintf(note, sizeof note,
+             "Target out of reach: u = %s m/s is below u\xE2\x82\x98\xE1\xB5\xA2\xE2\x82\x99 = "
+             "%s m/s; the minimum-speed path is shown", a, b);
+    p->note = ap_strdup(note);
+}

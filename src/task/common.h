@@ -1,0 +1,79 @@
+/* What the task files share: the launch keys, the checks on a launch, and
+ * the figure pieces every flight figure has. Only src/task/ includes it. */
+#ifndef AP_TASK_COMMON_H
+#define AP_TASK_COMMON_H
+
+#include "figure/plot.h"
+#include "model/ballistic.h"
+#include "model/integrate.h"
+#include "task/task.h"
+
+/* The launch keys, filling fields of the argument struct T. */
+#define KEY_U(d, T, f)     {"u", KEY_REAL, d, NULL, 0, 1e6, KEY_MIN_OPEN, "m/s", \
+                            "launch speed", NULL, TASK_FIELD(T, f)}
+#define KEY_THETA(d, T, f) {"theta", KEY_REAL, d, NULL, -90, 90, \
+                            KEY_MIN_OPEN | KEY_MAX_OPEN | KEY_ANGLE, "deg", \
+                            "launch angle above the horizontal", NULL, TASK_FIELD(T, f)}
+#define KEY_H(d, T, f)     {"h", KEY_REAL, d, NULL, 0, 1e7, 0, "m", "launch height", NULL, \
+                            TASK_FIELD(T, f)}
+#define KEY_G(d, T, f)     {"g", KEY_REAL, d, NULL, 0, 1e4, KEY_MIN_OPEN, "m/s^2", \
+                            "gravitational acceleration", NULL, TASK_FIELD(T, f)}
+#define KEY_DT(d, help, T, f) {"dt", KEY_REAL, d, NULL, 0, 1e3, KEY_MIN_OPEN, "s", help, \
+                               NULL, TASK_FIELD(T, f)}
+/* The integrator of tasks that step a flight (enum integ_method). */
+#define KEY_METHOD(T, f) {"method", KEY_CHOICE, 0, NULL, 0, 0, 0, "", \
+                          "integrator: verlet or rk4", "verlet,rk4", TASK_FIELD(T, f)}
+/* u, theta, h and g of a struct launch member `f` of T. */
+#define KEYS_LAUNCH(u0, theta0, h0, T, f) \
+    KEY_U(u0, T, f.u), KEY_THETA(theta0, T, f.theta), KEY_H(h0, T, f.h), KEY_G(9.81, T, f.g)
+
+#define TASK_NKEYS(keys) (sizeof keys / sizeof *keys)
+
+/* A flight the numbers can hold: a gravity so weak (g = 5e-324) that the
+ * reach or flight time overflow is refused at g. theta is NULL for tasks
+ * that have no launch angle. */
+int task_check_reach(double u, double h, const double *g, const double *theta,
+                     const void **bad, struct ap_err *err);
+
+/* A launch that leaves the ground (with h = 0, theta > 0) and that the
+ * numbers can hold. */
+int task_check_takes_off(const struct launch *l, const void **bad, struct ap_err *err);
+
+/* The step budget (integrate.h): `span` seconds of `what` in steps of *dt
+ * fit in INTEG_BUDGET_STEPS, or the error blames dt and names the smallest
+ * dt that fits. */
+int task_steps_fit(double span, const double *dt, const char *what, const void **bad,
+                   struct ap_err *err);
+
+/* The word a scene writes for integrator m ("verlet", "rk4"). */
+const char *task_method_name(enum integ_method m);
+
+/* UTF-8 for the degree sign and theta, for legends. */
+#define TASK_DEG "\xC2\xB0"
+#define TASK_THETA "\xCE\xB8"
+
+/* The x and y axis labels every trajectory panel uses. */
+#define TASK_X_LABEL "Horizontal distance x (m)"
+#define TASK_Y_LABEL "Height y (m)"
+
+/* Line widths and marker sizes shared by every figure, in points. */
+#define TASK_LINE_PT 1.9
+#define TASK_POINT_PT 4.2
+#define TASK_STEP_PT 2.3
+
+/* The trajectory panel every flight figure has: distance and height axes
+ * that include the launch line x = 0 and the ground y = 0. */
+int task_ground_panel(struct plot *p);
+
+/* A dashed line style. */
+struct plot_style task_dashed(struct rgba color, double width_pt);
+
+/* A sampled path as a series of y against x, with its times for the
+ * animation; returns the series index. */
+int task_path(struct plot *p, int panel, const char *name, const struct trajectory *path,
+              struct plot_style style, const char *legend);
+
+/* Note on the figure (and stderr) that a target at u_min is out of reach at u. */
+void task_unreachable(struct plot *p, double u, double u_min);
+
+#endif

@@ -1,0 +1,257 @@
+/* The task table's lookups and checks, typed arguments from scene values,
+ * and task_build: run, then describe under the default or given title. */
+#include "task/task.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "model/ballistic.h"
+#include "task/table.h"
+
+const struct task *const *task_all(size_t *n)
+{
+    *n = task_table_count;
+    return task_table;
+}
+
+const struct task *task_by_number(int number)
+{
+    for (size_t i = 0; i < task_table_count; i++)
+        if (task_table[i]->number == number)
+            return task_table[i];
+    return NULL;
+}
+
+const struct task *task_by_name(const char *name)
+{
+    for (size_t i = 0; i < task_table_count; i++)
+        if (strcmp(task_table[i]->name, name) == 0)
+            return task_table[i];
+    return NULL;
+}
+
+int task_key_index(const struct task *t, const char *name)
+{
+    for (size_t i = 0; i < t->nkeys; i++)
+        if (strcmp(t->keys[i].name, name) == 0)
+            return (int)i;
+    return -1;
+}
+
+int task_key_at(const struct task *t, const void *args, const void *field)
+{
+    const unsigned char *base = args, *f = field;
+    if (f < base || f >= base + t->args_size)
+        return -1;
+    for (size_t i = 0; i < t->nkeys; i++)
+        if (t->keys[i].offset == (size_t)(f - base))
+            return (int)i;
+    return -1;
+}
+
+const char *key_choice(const struct key_spec *k, int i, char buf[KEY_WORD_MAX])
+{
+    const char *c = k->choices;
+    for (int w = 0; c && *c; w++) {
+        size_t len = strcspn(c, ",");
+        if (w == i) {
+            snprintf(buf, KEY_WORD_MAX, "%.*s", (int)len, c);
+            return buf;
+        }
+        c += len + (c[len] == ',');
+    }
+    return NULL;
+}
+
+static size_t field_size(enum key_kind kind)
+{
+    switch (kind) {
+    case KEY_REAL: return sizeof(double);
+    case KEY_INT:
+    case KEY_CHOICE: return sizeof(int);
+    case KEY_LIST: return sizeof(struct key_list);
+    }
+    return 0;
+}
+
+static int in_range(const struct key_spec *k, double v)
+{
+    int lo = (k->flags & KEY_MIN_OPEN) ? v > k->min : v >= k->min;
+    int hi = (k->flags & KEY_MAX_OPEN) ? v < k->max : v <= k->max;
+    return lo && hi;
+}
+
+static int check_keys(const struct task *t, struct ap_err *err)
+{
+    if (t->nkeys > TASK_MAX_KEYS || t->args_size > TASK_ARGS_MAX)
+        return ap_fail(err, "task %s: %zu keys or %zu bytes of arguments is too many",
+                       t->name, t->nkeys, t->args_size);
+    for (size_t i = 0; i < t->nkeys; i++) {
+        const struct key_spec *k = &t->keys[i];
+        char word[KEY_WORD_MAX];
+        if (k->size != field_size(k->kind) || k->offset + k->size > t->args_size)
+            return ap_fail(err, "task %s: key %s fills %zu bytes at %zu, not a field of its "
+                           "kind in the %zu-byte arguments", t->name, k->name, k->size,
+                           k->offset, t->args_size);
+        if (k->kind == KEY_CHOICE ? !key_choice(k, (int)k->def, word)
+                                  : k->kind != KEY_LIST && !in_range(k, k->def))
+            return ap_fail(err, "task %s: key %s has its default outside its range", t->name,
+                           k->name);
+        for (size_t j = 0; j < i; j++)
+            if (strcmp(t->keys[j].name, k->name) == 0 ||
+                (k->offset < t->keys[j].offset + t->keys[j].size &&
+                 t->keys[j].offset < k->offset + k->size))
+                return ap_fail(err, "task %s: keys %s and %s share a name or a field", t->name,
+                               t->keys[j].name, k->name);
+    }
+    for (size_t i = 0; t->title_keys && t->title_keys[i]; i++)
+        if (task_key_index(t, t->title_keys[i]) < 0)
+            return ap_fail(err, "task %s: its title lists '%s', which is not one of its keys",
+                           t->name, t->title_keys[i]);
+    return 0;
+}
+
+int task_table_check(struct ap_err *err)
+{
+    for (size_t i = 0; i < task_table_count; i++) {
+        const struct task *t = task_table[i];
+        if (t->number != (int)i + 1 || task_table_numbers[i] != t->number)
+            return ap_fail(err, "task %s is number %d in a file numbered %d, at place %zu of "
+                           "the table: tasks are numbered 1..%zu in order", t->name, t->number,
+                           task_table_numbers[i], i + 1, task_table_count);
+        if (!t->run || !t->describe || !t->name || !t->title)
+            return ap_fail(err, "task %d has no name, title, run or describe", t->number);
+        for (size_t j = 0; j < i; j++)
+            if (strcmp(task_table[j]->name, t->name) == 0)
+                return ap_fail(err, "tasks %d and %d are both named '%s'", task_table[j]->number,
+                               t->number, t->name);
+        if (check_keys(t, err))
+            return -1;
+    }
+    return 0;
+}
+
+static void parse_default_list(const char *s, struct param_value *v)
+{
+    v->n = 0;
+    v->list = NULL;
+    if (!s)
+        return;
+    size_t cap = 1;
+    for (const char *c = s; *c; c++)
+        cap += *c == ',';
+    v->list = ap_malloc(cap * sizeof *v->list);
+    char *end;
+    for (const char *c = s; *c;) {
+        v->list[v->n++] = strtod(c, &end);
+        c = *end == ',' ? end + 1 : end + strlen(end);
+    }
+}
+
+void task_defaults(const struct task *t, struct params *p)
+{
+    memset(p, 0, sizeof *p);
+    for (size_t i = 0; i < t->nkeys; i++) {
+        p->v[i].x = t->keys[i].def;
+        if (t->keys[i].kind == KEY_LIST)
+            parse_default_list(t->keys[i].def_list, &p->v[i]);
+    }
+}
+
+void task_fill(const struct task *t, const struct params *p, struct task_args *a)
+{
+    memset(a, 0, sizeof *a);
+    for (size_t i = 0; i < t->nkeys; i++) {
+        const struct key_spec *k = &t->keys[i];
+        unsigned char *f = a->bytes + k->offset;
+        const struct param_value *v = &p->v[i];
+        if (k->kind == KEY_REAL) {
+            double x = (k->flags & KEY_ANGLE) ? deg2rad(v->x) : v->x;
+            memcpy(f, &x, sizeof x);
+        } else if (k->kind == KEY_LIST) {
+            struct key_list l = {v->list, v->n};
+            memcpy(f, &l, sizeof l);
+        } else {
+            int n = (int)v->x;
+            memcpy(f, &n, sizeof n);
+        }
+    }
+}
+
+void params_free(struct params *p)
+{
+    for (size_t i = 0; i < TASK_MAX_KEYS; i++) {
+        free(p->v[i].list);
+        p->v[i].list = NULL;
+        p->v[i].n = 0;
+    }
+}
+
+/* Keys and units as a figure title writes them: θ, Δt, ρ; °, m/s². */
+static const char *symbol_of(const char *key)
+{
+    static const char *const symbols[][2] = {
+        {"theta", "\xCE\xB8"}, {"dt", "\xCE\x94t"}, {"rho", "\xCF\x81"},
+        {"rho0", "\xCF\x81\xE2\x82\x80"}, {"T0", "T\xE2\x82\x80"},
+    };
+    for (size_t i = 0; i < sizeof symbols / sizeof *symbols; i++)
+        if (strcmp(key, symbols[i][0]) == 0)
+            return symbols[i][1];
+    return key;
+}
+
+static const char *unit_of(const char *unit)
+{
+    static const char *const units[][2] = {
+        {"deg", "\xC2\xB0"}, {"m/s^2", " m/s\xC2\xB2"}, {"m^2", " m\xC2\xB2"},
+        {"kg/m^3", " kg/m\xC2\xB3"},
+    };
+    for (size_t i = 0; i < sizeof units / sizeof *units; i++)
+        if (strcmp(unit, units[i][0]) == 0)
+            return units[i][1];
+    return NULL;
+}
+
+/* "Task N: title — u = 10 m/s, θ = 42°, ..." over t's title keys. */
+static void default_title(const struct task *t, const struct params *values, char *buf,
+                          size_t n)
+{
+    size_t len = (size_t)snprintf(buf, n, "Task %d: %s", t->number, t->title);
+    for (size_t i = 0; t->title_keys && t->title_keys[i] && len < n; i++) {
+        int k = task_key_index(t, t->title_keys[i]);
+        const char *u = unit_of(t->keys[k].unit);
+        char unit[32];
+        if (u)
+            snprintf(unit, sizeof unit, "%s", u);
+        else
+            snprintf(unit, sizeof unit, "%s%s", *t->keys[k].unit ? " " : "", t->keys[k].unit);
+        char num[64];
+        if (t->keys[k].kind == KEY_CHOICE)
+            key_choice(&t->keys[k], (int)values->v[k].x, num);
+        else
+            plot_format(num, sizeof num, values->v[k].x);
+        len += (size_t)snprintf(buf + len, n - len, "%s%s = %s%s", i ? ", " : "  \xE2\x80\x94  ",
+                                symbol_of(t->title_keys[i]), num, unit);
+    }
+}
+
+int task_build(const struct task *t, const struct params *values, const struct task_args *a,
+               const char *title, struct plot *p, struct quantities *q, struct ap_err *err)
+{
+    void *results = ap_calloc(1, t->results_size ? t->results_size : 1);
+    int rc = t->run(a->bytes, results, q, err);
+    if (rc == 0) {
+        char buf[512];
+        if (title && *title)
+            snprintf(buf, sizeof buf, "%s", title);
+        else
+            default_title(t, values, buf, sizeof buf);
+        t->describe(a->bytes, results, buf, p);
+    }
+    if (t->release)
+        t->release(results);
+    free(results);
+    return rc;
+}

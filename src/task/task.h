@@ -1,0 +1,146 @@
+/* Tasks: the one table of what apogee can compute and draw.
+ *
+ * A task is one `struct task` in its own file under src/task/: its number,
+ * name and title, its scene keys (default, range, unit, help, and the field
+ * of the task's typed argument struct each key fills), a check across keys,
+ * `run`, which calls the model (src/model/, pure physics) and reports the
+ * quantities of TASKS.md, and `describe`, which turns the results into plot
+ * content (src/figure/plot.h). The scene parser validates against the keys,
+ * --help and the README's key tables are printed from them, and the task
+ * list is generated at build time from the files in src/task/ (meson.build),
+ * so a new task is a model and one task file.
+ */
+#ifndef AP_TASK_H
+#define AP_TASK_H
+
+#include <stddef.h>
+
+#include "core/err.h"
+#include "figure/plot.h"
+#include "model/quantity.h"
+
+#define TASK_MAX_KEYS 16
+
+enum key_kind {
+    KEY_REAL,   /* a finite real number; fills a double */
+    KEY_INT,    /* a whole number; fills an int */
+    KEY_LIST,   /* a comma-separated list of finite reals; fills a struct key_list */
+    KEY_CHOICE, /* one word of `choices`; fills an int (or enum) with its index */
+};
+
+/* Range flags: by default min <= v <= max; these make a bound strict. */
+#define KEY_MIN_OPEN 1u
+#define KEY_MAX_OPEN 2u
+/* Degrees in a scene, radians in the argument struct. */
+#define KEY_ANGLE 4u
+
+/* A KEY_LIST value in an argument struct; it points into the item's params. */
+struct key_list {
+    const double *v;
+    size_t n;
+};
+
+/* Where a key's value goes in its task's argument struct: offset and size,
+ * so the compiler checks the field exists and the table checks its type. */
+#define TASK_FIELD(type, member) offsetof(type, member), sizeof(((type *)0)->member)
+
+/* One scene key: name, kind, default, accepted range, unit, help, field. */
+struct key_spec {
+    const char *name;
+    enum key_kind kind;
+    double def;           /* default; unused for lists */
+    const char *def_list; /* default of a list key, as written in a scene */
+    double min, max;
+    unsigned flags;
+    const char *unit;     /* SI unit as printed in help and errors, "" if none */
+    const char *help;     /* one line for --help and the README */
+    const char *choices;  /* KEY_CHOICE: the words, comma-separated; def is an index */
+    size_t offset, size;  /* TASK_FIELD of the argument struct; unused outside tasks */
+};
+
+/* A key's value as written in the scene: a number, or a list of numbers. */
+struct param_value {
+    double x;
+    double *list; /* KEY_LIST only; owned */
+    size_t n;
+    int line;     /* scene line that set it; 0 when it is the default */
+};
+
+/* The values of one item, indexed like its task's keys[]. */
+struct params {
+    struct param_value v[TASK_MAX_KEYS];
+};
+
+/* The largest argument struct; the table check enforces it. */
+#define TASK_ARGS_MAX 256
+
+/* A task's typed arguments, filled once from the scene's values. */
+struct task_args {
+    _Alignas(double) unsigned char bytes[TASK_ARGS_MAX];
+};
+
+struct task {
+    int number;
+    const char *name;  /* TASKS.md's short name, usable as `task = NAME` */
+    const char *title; /* for the default figure title */
+    const struct key_spec *keys;
+    size_t nkeys;
+    const char *const *title_keys; /* keys listed in the default title, NULL-ended */
+    size_t args_size, results_size;
+    /* Checks across keys, on filled arguments. On failure returns -1, fills
+     * err (without file or line) and points *bad at the field to blame.
+     * NULL when every key is independent. */
+    int (*check)(const void *args, const void **bad, struct ap_err *err);
+    /* Run the model into results (results_size zeroed bytes) and append
+     * the task's quantities to q. Returns 0, or -1 with err. */
+    int (*run)(const void *args, void *results, struct quantities *q, struct ap_err *err);
+    /* The figure's content: panels, series, points, legend and notes. */
+    void (*describe)(const void *args, const void *results, const char *title,
+                     struct plot *p);
+    /* Release what run allocated in results; NULL if nothing. */
+    void (*release)(void *results);
+};
+
+/* All tasks, in number order (1, 2, ...); *n receives their count. */
+const struct task *const *task_all(size_t *n);
+
+/* The task numbered `number`, or NULL. */
+const struct task *task_by_number(int number);
+
+/* The task named `name` (e.g. "analytic"), or NULL. */
+const struct task *task_by_name(const char *name);
+
+/* Check the table: numbers 1..N in order, unique names, every key's field
+ * inside the argument struct with the size of its kind, no two keys on one
+ * field, defaults in range, title keys that exist, argument structs that
+ * fit. Returns 0, or -1 with the first problem in err. */
+int task_table_check(struct ap_err *err);
+
+/* Index of key `name` in t->keys, or -1. */
+int task_key_index(const struct task *t, const char *name);
+
+/* The key whose field `field` points at inside args, or -1. */
+int task_key_at(const struct task *t, const void *args, const void *field);
+
+/* Fill p with t's defaults (lists are parsed from def_list). */
+void task_defaults(const struct task *t, struct params *p);
+
+/* Fill the typed arguments from the values (angles to radians). */
+void task_fill(const struct task *t, const struct params *p, struct task_args *a);
+
+/* Release the lists held by p. */
+void params_free(struct params *p);
+
+#define KEY_WORD_MAX 32
+
+/* The i-th word of a choice key's list (e.g. "rk4") copied into buf, or NULL
+ * when there is no such word. */
+const char *key_choice(const struct key_spec *k, int i, char buf[KEY_WORD_MAX]);
+
+/* Run t on args and describe the figure into p: the quantities go to q and
+ * `title` (the scene's, or "" for "Task N: title — key = value, ...") heads
+ * the figure. Returns 0, or -1 with err. */
+int task_build(const struct task *t, const struct params *values, const struct task_args *a,
+               const char *title, struct plot *p, struct quantities *q, struct ap_err *err);
+
+#endif
