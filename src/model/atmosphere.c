@@ -155,3 +155,18 @@ void atmo_free(struct atmo_result *r)
     trajectory_free(&r->cnst);
     trajectory_free(&r->alt);
 }
+
+void atmo_density_along(const struct atmo_params *p, const struct trajectory *path,
+                        double *rho)
+{
+    for (size_t i = 0; i < path->n; i++)
+        rho[i] = atmo_density(p, path->y[i]);
+}
+
+double atmo_escape_speed(const struct atmo_params *p)
+{
+    if (p->gravity != ATMO_G_INVERSE_SQUARE)
+        return INFINITY;
+    double R = p->R_planet;
+    return sqrt(2 * p->launch.g * R * (R / (R + p->launch.h)));
+}

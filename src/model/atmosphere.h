@@ -59,6 +59,15 @@ double atmo_isa_density(double y);
 /* The density of p's atmosphere at altitude y (m). */
 double atmo_density(const struct atmo_params *p, double y);
 
+/* The density of p's atmosphere at each point of path, into rho (path->n). */
+void atmo_density_along(const struct atmo_params *p, const struct trajectory *path,
+                        double *rho);
+
+/* The escape speed (m/s) from height h with inverse-square gravity: a
+ * drag-free ball launched at least this fast never lands. Infinite for
+ * uniform gravity. */
+double atmo_escape_speed(const struct atmo_params *p);
+
 /* Gravity (m/s^2, downwards) at altitude y. */
 double atmo_gravity_at(const struct atmo_params *p, double y);
 

@@ -1,0 +1,243 @@
+/* Task 10 `atmosphere` (the challenge's first extension): quadratic drag in
+ * air that thins with height. Three flights from one launch: no drag, drag
+ * at the constant density rho0, drag in the thinning atmosphere. Panels:
+ * the three trajectories; the density along the two drag paths against
+ * altitude, their apogees marked; speed against time. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "model/atmosphere.h"
+#include "task/common.h"
+
+#define T struct atmo_params
+static const struct key_spec keys[] = {
+    KEYS_LAUNCH(300, 45, 0, T, launch),
+    {"cd", KEY_REAL, 0.5, NULL, 0, 1e6, 0, "", "drag coefficient", NULL, TASK_FIELD(T, cd)},
+    {"A", KEY_REAL, 0.01, NULL, 0, 1e6, 0, "m^2", "cross-sectional area", NULL,
+     TASK_FIELD(T, A)},
+    {"m", KEY_REAL, 10, NULL, 0, 1e9, KEY_MIN_OPEN, "kg", "mass", NULL, TASK_FIELD(T, m)},
+    KEY_DT(0.01, "time step", T, dt),
+    KEY_METHOD(T, method),
+    {"rho0", KEY_REAL, 1.225, NULL, 0, 1e5, 0, "kg/m^3", "air density at the ground (y = 0)",
+     NULL, TASK_FIELD(T, rho0)},
+    {"atmosphere", KEY_CHOICE, 0, NULL, 0, 0, 0, "",
+     "density model: isothermal (rho0 exp(-y/H)) or isa (U.S. Standard Atmosphere 1976)",
+     "isothermal,isa", TASK_FIELD(T, model)},
+    {"T0", KEY_REAL, 288.15, NULL, 0, 1e12, KEY_MIN_OPEN, "K",
+     "temperature of the isothermal atmosphere", NULL, TASK_FIELD(T, T0)},
+    {"gravity", KEY_CHOICE, 0, NULL, 0, 0, 0, "",
+     "uniform, or inverse_square: g R_planet^2 / (R_planet + y)^2", "uniform,inverse_square",
+     TASK_FIELD(T, gravity)},
+    {"R_planet", KEY_REAL, 6.371e6, NULL, 0, 1e12, KEY_MIN_OPEN, "m",
+     "planet radius, for inverse-square gravity", NULL, TASK_FIELD(T, R_planet)},
+};
+#undef T
+
+static const char *const title_keys[] = {"u", "theta", "h", "cd", "A", "m", "rho0",
+                                         "atmosphere", NULL};
+
+/* As task 9, with the three flights on one step budget. */
+static int check(const void *args, const void **bad, struct ap_err *err)
+{
+    const struct atmo_params *ap = args;
+    const struct launch *l = &ap->launch;
+    if (task_check_takes_off(l, bad, err) ||
+        task_steps_fit(ballistic_flight_time(l), &ap->dt, "flight", bad, err))
+        return -1;
+    double v_esc = atmo_escape_speed(ap);
+    if (!(l->u < v_esc)) {
+        *bad = &l->u;
+        return ap_fail(err, "u = %g m/s reaches the escape speed, %.6g m/s from h = %g m with "
+                       "inverse-square gravity (g = %g m/s^2, R_planet = %g m): the drag-free "
+                       "ball never comes down", l->u, v_esc, l->h, l->g, ap->R_planet);
+    }
+    double k0 = ap->cd * ap->rho0 * ap->A / (2 * ap->m);
+    if (!(k0 * l->u * l->u < 1e300)) {
+        *bad = &ap->m;
+        return ap_fail(err, "the drag constant k = cd rho0 A / (2 m) is too large (%g 1/m) "
+                       "for numbers to hold: use a heavier ball (m) or less drag (cd, rho0, A)",
+                       k0);
+    }
+    struct atmo_result r;
+    if (atmo_run(ap, &r, err)) {
+        *bad = r.over_budget_by_drag ? &ap->cd : &ap->dt;
+        return -1;
+    }
+    atmo_free(&r);
+    return 0;
+}
+
+struct results {
+    struct atmo_result r;
+    /* The density at every step of the two drag paths. */
+    double *rho_const, *rho_alt;
+    double rho_apogee_alt;
+};
+
+static int run(const void *args, void *results, struct quantities *q, struct ap_err *err)
+{
+    const struct atmo_params *ap = args;
+    struct results *res = results;
+    struct atmo_result *r = &res->r;
+    if (atmo_run(ap, r, err))
+        return -1;
+    quantities_add(q, "R_free", r->R_free);
+    quantities_add(q, "R_const", r->R_const);
+    quantities_add(q, "R_alt", r->R_alt);
+    quantities_add(q, "T_free", r->T_free);
+    quantities_add(q, "T_const", r->T_const);
+    quantities_add(q, "T_alt", r->T_alt);
+    quantities_add(q, "y_apogee_const", r->y_apogee_const);
+    quantities_add(q, "y_apogee_alt", r->y_apogee_alt);
+    if (ap->model == ATMO_ISOTHERMAL)
+        quantities_add(q, "H", r->H);
+    res->rho_const = ap_malloc(r->cnst.n * sizeof *res->rho_const);
+    for (size_t i = 0; i < r->cnst.n; i++)
+        res->rho_const[i] = ap->rho0;
+    res->rho_alt = ap_malloc(r->alt.n * sizeof *res->rho_alt);
+    atmo_density_along(ap, &r->alt, res->rho_alt);
+    res->rho_apogee_alt = atmo_density(ap, r->y_apogee_alt);
+    return 0;
+}
+
+/* Speed against time of a path, into x and y (path->n each). */
+static void speed(const struct trajectory *path, double *x, double *y)
+{
+    for (size_t i = 0; i < path->n; i++) {
+        x[i] = path->t[i];
+        y[i] = hypot(path->vx[i], path->vy[i]);
+    }
+}
+
+static void info(const struct atmo_params *ap, const struct results *res, struct plot *p)
+{
+    const struct atmo_result *r = &res->r;
+    char line[200], a[32], b[32], c[32];
+    if (ap->model == ATMO_ISOTHERMAL) {
+        plot_format(a, sizeof a, r->H);
+        snprintf(line, sizeof line, "\xCF\x81(y) = \xCF\x81\xE2\x82\x80 exp(\xE2\x88\x92y/H), "
+                 "H = %s m (T\xE2\x82\x80 = %g K)", a, ap->T0);
+    } else {
+        snprintf(line, sizeof line, "\xCF\x81(y): US Standard Atmosphere 1976 \xC3\x97 "
+                 "\xCF\x81\xE2\x82\x80 / 1.225");
+    }
+    plot_info(p, line);
+    const double R[3] = {r->R_free, r->R_const, r->R_alt}, Tf[3] = {r->T_free, r->T_const,
+                                                                    r->T_alt};
+    const double ya[3] = {NAN, r->y_apogee_const, r->y_apogee_alt};
+    static const char *const what[3] = {"No drag", "Constant \xCF\x81\xE2\x82\x80",
+                                        "Thinning air"};
+    for (int i = 0; i < 3; i++) {
+        plot_format(a, sizeof a, R[i]);
+        plot_format(b, sizeof b, Tf[i]);
+        int n = snprintf(line, sizeof line, "%s: R = %s m, T = %s s", what[i], a, b);
+        if (i) {
+            plot_format(c, sizeof c, ya[i]);
+            snprintf(line + n, sizeof line - (size_t)n, ", apogee %s m", c);
+        }
+        plot_info(p, line);
+    }
+    plot_format(a, sizeof a, 100.0 * (r->R_alt / r->R_const - 1));
+    snprintf(line, sizeof line, "Thinning air adds %s%% to the range", a);
+    plot_info(p, line);
+    plot_format(a, sizeof a, ap->dt);
+    snprintf(line, sizeof line, "Integrator: %s, \xCE\x94t = %s s",
+             task_method_name(ap->method), a);
+    plot_info(p, line);
+    if (ap->gravity == ATMO_G_INVERSE_SQUARE) {
+        plot_format(a, sizeof a, ap->R_planet / 1e3);
+        snprintf(line, sizeof line, "g(y) = g R\xC2\xB2 / (R + y)\xC2\xB2, R = %s km", a);
+        plot_info(p, line);
+    }
+    if (r->shortened) {
+        snprintf(line, sizeof line, "(%zu steps shortened: strong drag, k|v|\xCE\x94t > %g)",
+                 r->shortened, INTEG_MAX_RATE_STEP);
+        plot_info(p, line);
+    }
+}
+
+static void describe(const void *args, const void *results, const char *title, struct plot *p)
+{
+    const struct atmo_params *ap = args;
+    const struct results *res = results;
+    const struct atmo_result *r = &res->r;
+    plot_init(p, title);
+    p->cols = 2;
+    info(ap, res, p);
+
+    const struct trajectory *paths[3] = {&r->free, &r->cnst, &r->alt};
+    static const char *const names[3] = {"free", "const", "alt"};
+    static const char *const legends[3] = {"No drag", "Drag, constant \xCF\x81\xE2\x82\x80",
+                                           "Drag, thinning air"};
+    const struct plot_style styles[3] = {task_dashed(palette_orange, TASK_LINE_PT),
+                                         plot_line(palette_blue, TASK_LINE_PT),
+                                         plot_line(palette_vermillion, TASK_LINE_PT)};
+    int p1 = task_ground_panel(p);
+    p->panels.v[p1].title = ap_strdup("Trajectories");
+    for (int i = 0; i < 3; i++)
+        task_path(p, p1, names[i], paths[i], styles[i], legends[i]);
+
+    int p2 = plot_panel(p, "Altitude y (m)", "Air density \xCF\x81 (kg/m\xC2\xB3)");
+    p->panels.v[p2].title = ap_strdup("Density along the drag paths");
+    plot_include(p, p2, 0, 0);
+    plot_include(p, p2, 1, 0);
+    /* Up to the apogee and back down the same curve: the balls of the
+     * animation climb and fall along it. */
+    int id = plot_series(p, p2, "rho_const", r->cnst.y, res->rho_const, r->cnst.n, styles[1],
+                         NULL);
+    plot_series_time(p, id, r->cnst.t);
+    id = plot_series(p, p2, "rho_alt", r->alt.y, res->rho_alt, r->alt.n, styles[2], NULL);
+    plot_series_time(p, id, r->alt.t);
+    char text[96], a[32];
+    plot_format(a, sizeof a, r->y_apogee_const);
+    snprintf(text, sizeof text, "apogee %s m", a);
+    plot_point(p, p2, r->y_apogee_const, ap->rho0,
+               plot_marker(palette_blue, DL_MARKER_CIRCLE, TASK_POINT_PT), text, NULL);
+    plot_format(a, sizeof a, r->y_apogee_alt);
+    snprintf(text, sizeof text, "apogee %s m", a);
+    plot_point(p, p2, r->y_apogee_alt, res->rho_apogee_alt,
+               plot_marker(palette_vermillion, DL_MARKER_DIAMOND, TASK_POINT_PT * 1.15), text,
+               NULL);
+
+    int p3 = plot_panel(p, "Time t (s)", "Speed |v| (m/s)");
+    p->panels.v[p3].title = ap_strdup("Speed against time");
+    plot_include(p, p3, 0, 0);
+    plot_include(p, p3, 1, 0);
+    size_t n = 0;
+    for (int i = 0; i < 3; i++)
+        n = paths[i]->n > n ? paths[i]->n : n;
+    double *x = ap_malloc(n * sizeof *x), *y = ap_malloc(n * sizeof *y);
+    for (int i = 0; i < 3; i++) {
+        char name[32];
+        snprintf(name, sizeof name, "speed_%s", names[i]);
+        speed(paths[i], x, y);
+        plot_series_time(p, plot_series(p, p3, name, x, y, paths[i]->n, styles[i], NULL),
+                         paths[i]->t);
+    }
+    free(x);
+    free(y);
+}
+
+static void release(void *results)
+{
+    struct results *res = results;
+    atmo_free(&res->r);
+    free(res->rho_const);
+    free(res->rho_alt);
+}
+
+const struct task task_atmosphere = {
+    .number = 10,
+    .name = "atmosphere",
+    .title = "drag in air that thins with height",
+    .keys = keys,
+    .nkeys = TASK_NKEYS(keys),
+    .title_keys = title_keys,
+    .args_size = sizeof(struct atmo_params),
+    .results_size = sizeof(struct results),
+    .check = check,
+    .run = run,
+    .describe = describe,
+    .release = release,
+};
