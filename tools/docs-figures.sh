@@ -2,7 +2,8 @@
 # Re-render the README's figures into docs/figures/ with the current build:
 # each task's shipped figure, the 85 mm column versions (scenes/column.ini),
 # the same three drawn by matplotlib (bench/mpl_column.py, for the
-# comparison in the README), and four frames of the task 8 animation.
+# comparison in the README), four frames of the task 8 animation, and task
+# 10's Paris gun.
 #
 #   tools/docs-figures.sh        # after the README quick start
 #
@@ -17,10 +18,13 @@ TMP=$(mktemp -d /tmp/apogee-docs.XXXXXX)
 trap 'rm -rf "$TMP"' EXIT
 
 "$APOGEE" -q -o "$TMP" scenes/*.ini
-names=(trajectory trajectory target maxrange envelope arclength rangetime bounce drag)
-for t in 1 2 3 4 5 6 7 8 9; do
+names=(trajectory trajectory target maxrange envelope arclength rangetime bounce drag
+       atmosphere)
+for t in "${!names[@]}"; do
+    t=$((t + 1))
     cp "$TMP/task$t/${names[t-1]}.png" "docs/figures/task$t.png"
 done
+cp "$TMP/task10/paris-gun.png" docs/figures/task10_paris_gun.png
 for t in 2 5 9; do
     cp "$TMP/column/task$t.png" "docs/figures/column_task$t.png"
 done
