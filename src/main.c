@@ -5,6 +5,7 @@
  * to the pipeline. It is the only place that prints errors or exits.
  */
 #include <getopt.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -44,6 +45,8 @@ static void usage(FILE *f)
         "  -q, --quiet       print errors only\n"
         "  -v, --verbose     print per-item timings and RDP statistics\n"
         "  -h, --help        this help, with every scene key\n"
+        "      --keys        every task's keys, defaults and ranges as Markdown tables\n"
+        "                    (the README's)\n"
         "  -V, --version     version\n"
         "\n"
         "exit status: 0 all rendered; 1 a render or I/O failure; 2 a usage or scene\n"
@@ -59,6 +62,44 @@ static void usage(FILE *f)
         "\n"
         "limits (checked at validation): 4 million integration steps an item, a figure\n"
         "8192x8192 px, an animation frame 40 Mpx and 2e10 pixels in all its frames.\n");
+}
+
+/* The longest default, range or meaning the key tables print. */
+#define KEY_TEXT_MAX 256
+
+/* Append to the string in buf (n bytes), truncating; buf stays terminated. */
+static void append(char *buf, size_t n, const char *a, const char *b, const char *c)
+{
+    size_t len = strlen(buf);
+    snprintf(buf + len, n - len, "%s%s%s", a, b, c);
+}
+
+/* A key's default as a scene writes it: the number, the list's values with
+ * `sep` between them, or the choice word between two `quote`s. */
+static void key_default(const struct key_spec *k, const char *sep, const char *quote,
+                        char *buf, size_t n)
+{
+    char word[KEY_WORD_MAX];
+    if (k->kind == KEY_CHOICE) {
+        const char *w = key_choice(k, (int)k->def, word);
+        snprintf(buf, n, "%s%s%s", quote, w ? w : "", quote);
+    } else if (k->kind != KEY_LIST) {
+        snprintf(buf, n, "%g", k->def);
+    } else {
+        buf[0] = '\0';
+        for (const char *c = k->def_list ? k->def_list : ""; *c;) {
+            size_t len = strcspn(c, ",");
+            snprintf(word, sizeof word, "%.*s", (int)len, c);
+            append(buf, n, c == k->def_list ? "" : sep, word, "");
+            c += len + (c[len] == ',');
+        }
+    }
+}
+
+/* A key's help line, with `unit` in parentheses when there is one. */
+static void key_meaning(const struct key_spec *k, const char *unit, char *buf, size_t n)
+{
+    snprintf(buf, n, "%s%s%s%s", k->help, *unit ? " (" : "", unit, *unit ? ")" : "");
 }
 
 static void help_keys(void)
@@ -102,20 +143,93 @@ static void help_keys(void)
         printf("\ntask %d '%s': %s\n", m->number, m->name, m->title);
         for (size_t k = 0; k < m->nkeys; k++) {
             const struct key_spec *s = &m->keys[k];
-            char def[64];
-            char word[KEY_WORD_MAX];
-            if (s->kind == KEY_LIST)
-                snprintf(def, sizeof def, "%s = %s", s->name, s->def_list);
-            else if (s->kind == KEY_CHOICE)
-                snprintf(def, sizeof def, "%s = %s", s->name, key_choice(s, (int)s->def, word));
-            else
-                snprintf(def, sizeof def, "%s = %g", s->name, s->def);
-            printf("  %-18s %s%s%s%s\n", def, s->help, *s->unit ? " (" : "", s->unit,
-                   *s->unit ? ")" : "");
+            char val[KEY_TEXT_MAX], def[KEY_TEXT_MAX + 40], meaning[KEY_TEXT_MAX];
+            key_default(s, ",", "", val, sizeof val);
+            snprintf(def, sizeof def, "%s = %s", s->name, val);
+            key_meaning(s, s->unit, meaning, sizeof meaning);
+            printf("  %-18s %s\n", def, meaning);
         }
     }
     printf("\nangles are in degrees, everything else in SI units. Example:\n"
            "  [figure trajectory]\n  task = analytic\n  u = 10\n  theta = 42\n");
+}
+
+/* UTF-8 for the less-than-or-equal sign of the key ranges. */
+#define LESS_EQ "\xE2\x89\xA4"
+
+/* The unit in words for the README: angles are in degrees. */
+static const char *key_unit_words(const struct key_spec *k)
+{
+    return (k->flags & KEY_ANGLE) || strcmp(k->unit, "deg") == 0 ? "degrees" : k->unit;
+}
+
+/* A choice key's words: `a`, `b` or `c`. */
+static void choice_words(const struct key_spec *k, char *buf, size_t n)
+{
+    char w[KEY_WORD_MAX], next[KEY_WORD_MAX];
+    buf[0] = '\0';
+    for (int i = 0; key_choice(k, i, w); i++) {
+        append(buf, n, i == 0 ? "" : key_choice(k, i + 1, next) ? ", " : " or ", "`", w);
+        append(buf, n, "`", "", "");
+    }
+}
+
+/* The accepted values: `lo < key <= hi` with the table's bounds (a bound
+ * that is infinite is left out), for a list each of its values. */
+static void key_range(const struct key_spec *k, char *buf, size_t n)
+{
+    char lo[40] = "", hi[40] = "";
+    if (k->kind == KEY_CHOICE) {
+        choice_words(k, buf, n);
+        return;
+    }
+    if (isfinite(k->min))
+        snprintf(lo, sizeof lo, "%g %s ", k->min, (k->flags & KEY_MIN_OPEN) ? "<" : LESS_EQ);
+    if (isfinite(k->max))
+        snprintf(hi, sizeof hi, " %s %g", (k->flags & KEY_MAX_OPEN) ? "<" : LESS_EQ, k->max);
+    snprintf(buf, n, "%s%s`%s`%s%s", k->kind == KEY_LIST ? "each value: " : "", lo, k->name,
+             hi, k->kind == KEY_INT ? ", a whole number" : "");
+}
+
+/* One Markdown table cell; a '|' in the text is escaped. */
+static void md_cell(const char *s)
+{
+    fputs("| ", stdout);
+    for (; *s; s++) {
+        if (*s == '|')
+            putchar('\\');
+        putchar(*s);
+    }
+    putchar(' ');
+}
+
+/* One key's row: name, default, range, and meaning with its unit. */
+static void keys_row(const struct key_spec *k)
+{
+    char cell[KEY_TEXT_MAX];
+    snprintf(cell, sizeof cell, "`%s`", k->name);
+    md_cell(cell);
+    key_default(k, ", ", "`", cell, sizeof cell);
+    md_cell(cell);
+    key_range(k, cell, sizeof cell);
+    md_cell(cell);
+    key_meaning(k, key_unit_words(k), cell, sizeof cell);
+    md_cell(cell);
+    puts("|");
+}
+
+/* --keys: every task's keys as the README's Markdown tables. */
+static void print_keys_markdown(void)
+{
+    size_t n;
+    const struct task *const *all = task_all(&n);
+    for (size_t i = 0; i < n; i++) {
+        const struct task *t = all[i];
+        printf("%s#### Task %d `%s`: %s\n\n", i ? "\n" : "", t->number, t->name, t->title);
+        puts("| key | default | range | meaning |\n| --- | --- | --- | --- |");
+        for (size_t k = 0; k < t->nkeys; k++)
+            keys_row(&t->keys[k]);
+    }
 }
 
 static int parse_jobs(const char *s, int *out)
@@ -153,12 +267,12 @@ int main(int argc, char **argv)
 
 static int run(int argc, char **argv, char **only)
 {
-    enum { OPT_ONLY = 256, OPT_CHECK, OPT_VIDEO, OPT_STRICT, OPT_NO_WAIT };
+    enum { OPT_ONLY = 256, OPT_CHECK, OPT_VIDEO, OPT_STRICT, OPT_NO_WAIT, OPT_KEYS };
     static const struct option longopts[] = {
         {"out", required_argument, NULL, 'o'},  {"jobs", required_argument, NULL, 'j'},
         {"only", required_argument, NULL, OPT_ONLY}, {"check", no_argument, NULL, OPT_CHECK},
         {"video", no_argument, NULL, OPT_VIDEO}, {"strict", no_argument, NULL, OPT_STRICT},
-        {"no-wait", no_argument, NULL, OPT_NO_WAIT},
+        {"no-wait", no_argument, NULL, OPT_NO_WAIT}, {"keys", no_argument, NULL, OPT_KEYS},
         {"quiet", no_argument, NULL, 'q'},      {"verbose", no_argument, NULL, 'v'},
         {"help", no_argument, NULL, 'h'},       {"version", no_argument, NULL, 'V'},
         {NULL, 0, NULL, 0},
@@ -184,6 +298,7 @@ static int run(int argc, char **argv, char **only)
         case 'q': o.quiet = 1; break;
         case 'v': o.verbose = 1; break;
         case 'h': usage(stdout); help_keys(); return 0;
+        case OPT_KEYS: print_keys_markdown(); return 0;
         case 'V': printf("apogee %s\n", APOGEE_VERSION); return 0;
         default: fprintf(stderr, "apogee: try 'apogee --help'\n"); return EXIT_USAGE;
         }

@@ -63,3 +63,6 @@ test('safety', bash, args : [files('test_safety.sh')], env : test_env, timeout :
 test_layout = executable('test_layout', 'test_layout.c',
   link_with : [placement_lib, image_lib], dependencies : [core_dep])
 test('layout', test_layout, env : test_env, timeout : 600)
+
+# The README's task-key tables are `apogee --keys` (tools/readme-keys.sh).
+test('readme-keys', bash, args : [files('test_readme_keys.sh')], env : test_env)
