@@ -29,10 +29,12 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "check.h"
 #include "model/atmosphere.h"
 #include "model/ballistic.h"
+#include "task/task.h"
 
 #define N(a) (sizeof a / sizeof *a)
 
@@ -600,8 +602,32 @@ static void check_extremes(void)
     printf("   extremes: %d runs finished, %d refused\n", ok, refused);
 }
 
+/* The defaults these checks use are task 10's: the scene's defaults, filled
+ * into the model's arguments as a run gets them. */
+static void check_task_defaults(void)
+{
+    const struct task *t = task_by_name("atmosphere");
+    CHECK(t != NULL, "task 10 is in the table");
+    if (!t)
+        return;
+    struct params v;
+    task_defaults(t, &v);
+    struct task_args a;
+    task_fill(t, &v, &a);
+    struct atmo_params d, mine = defaults(ATMO_ISOTHERMAL, INTEG_VERLET);
+    memcpy(&d, a.bytes, sizeof d);
+    CHECK(d.launch.u == mine.launch.u && d.launch.theta == mine.launch.theta &&
+          d.launch.h == mine.launch.h && d.launch.g == mine.launch.g && d.cd == mine.cd &&
+          d.A == mine.A && d.m == mine.m && d.rho0 == mine.rho0 && d.T0 == mine.T0 &&
+          d.R_planet == mine.R_planet && d.dt == mine.dt && d.model == mine.model &&
+          d.gravity == mine.gravity && d.method == mine.method,
+          "the task's defaults are the ones checked here");
+    params_free(&v);
+}
+
 int main(void)
 {
+    check_task_defaults();
     check_vacuum();
     check_huge_H();
     check_convergence();

@@ -1,9 +1,9 @@
-/* What a figure shows, in data units: the recipe's output, layout's input.
+/* What a figure shows, in data units: a task's description, layout's input.
  *
- * A recipe (one a task) turns model results into a struct plot: panels with
- * axis labels, curves, marked points, filled regions and legend entries. It
- * decides what is shown and in which style, never where in pixels; that is
- * layout's job. Sizes in styles are points (1/72 in), so a figure keeps its
+ * A task's `describe` (src/task/) turns model results into a struct plot:
+ * panels with axis labels, curves, marked points, filled regions and legend
+ * entries. It decides what is shown and in which style, never where in
+ * pixels; that is layout's job. Sizes in styles are points (1/72 in), so a figure keeps its
  * proportions at any dpi.
  */
 #ifndef AP_PLOT_H

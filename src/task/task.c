@@ -83,7 +83,7 @@ static int in_range(const struct key_spec *k, double v)
     return lo && hi;
 }
 
-static int check_keys(const struct task *t, struct ap_err *err)
+int task_check_keys(const struct task *t, struct ap_err *err)
 {
     if (t->nkeys > TASK_MAX_KEYS || t->args_size > TASK_ARGS_MAX)
         return ap_fail(err, "task %s: %zu keys or %zu bytes of arguments is too many",
@@ -127,7 +127,7 @@ int task_table_check(struct ap_err *err)
             if (strcmp(task_table[j]->name, t->name) == 0)
                 return ap_fail(err, "tasks %d and %d are both named '%s'", task_table[j]->number,
                                t->number, t->name);
-        if (check_keys(t, err))
+        if (task_check_keys(t, err))
             return -1;
     }
     return 0;

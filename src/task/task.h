@@ -116,6 +116,9 @@ const struct task *task_by_name(const char *name);
  * fit. Returns 0, or -1 with the first problem in err. */
 int task_table_check(struct ap_err *err);
 
+/* The per-task part of task_table_check: t's keys and title keys. */
+int task_check_keys(const struct task *t, struct ap_err *err);
+
 /* Index of key `name` in t->keys, or -1. */
 int task_key_index(const struct task *t, const char *name);
 
