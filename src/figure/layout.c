@@ -1196,8 +1196,92 @@ static int place_legends(struct ctx *c)
     return changed;
 }
 
+/* Whether a marked point lies inside its panel's axis ranges (a user's
+ * xlim or ylim can leave it out). */
+static int point_shown(const struct fig_panel *f, const struct plot_point *pp)
+{
+    return pp->x >= fmin(f->x0, f->x1) && pp->x <= fmax(f->x0, f->x1) &&
+           pp->y >= fmin(f->y0, f->y1) && pp->y <= fmax(f->y0, f->y1);
+}
+
+/* Whether the segment a-b passes through r (Liang-Barsky clipping). */
+static int segment_hits(struct dl_rect r, struct dl_point a, struct dl_point b)
+{
+    double t0 = 0, t1 = 1, d[2] = {b.x - a.x, b.y - a.y};
+    const double lo[2] = {r.x0 - a.x, r.y0 - a.y}, hi[2] = {r.x1 - a.x, r.y1 - a.y};
+    for (int k = 0; k < 2; k++) {
+        if (d[k] == 0) {
+            if (lo[k] > 0 || hi[k] < 0)
+                return 0;
+            continue;
+        }
+        double ta = lo[k] / d[k], tb = hi[k] / d[k];
+        t0 = fmax(t0, fmin(ta, tb));
+        t1 = fmin(t1, fmax(ta, tb));
+    }
+    return t0 < t1;
+}
+
+/* The leader a label at b would need from q (its marker's centre) to the
+ * box's nearest point: whether it crosses a legend or another label. */
+static int leader_blocked(const struct ctx *c, struct dl_point q, struct dl_rect b)
+{
+    struct dl_point n = {clampd(q.x, b.x0, b.x1), clampd(q.y, b.y0, b.y1)};
+    for (size_t k = 0; k < c->taken.n; k++)
+        if (segment_hits(c->taken.v[k], q, n))
+            return 1;
+    return 0;
+}
+
+/* Distance from q to the nearest point of r. */
+static double rect_dist(struct dl_rect r, struct dl_point q)
+{
+    return hypot(fmax(fmax(r.x0 - q.x, q.x - r.x1), 0), fmax(fmax(r.y0 - q.y, q.y - r.y1), 0));
+}
+
+/* Whether a label of point pp at b would read as another point's: nearer
+ * another marked point of its panel than its own, or (far) with a leader
+ * that passes over another marker. */
+static int label_ambiguous(const struct ctx *c, const struct plot_point *pp, struct dl_rect b,
+                           int far)
+{
+    const struct fig_panel *f = &c->fp[pp->panel];
+    struct dl_point q = fig_map(f, pp->x, pp->y);
+    struct dl_point n = {clampd(q.x, b.x0, b.x1), clampd(q.y, b.y0, b.y1)};
+    double own = rect_dist(b, q);
+    for (size_t k = 0; k < c->p->points.n; k++) {
+        const struct plot_point *o = &c->p->points.v[k];
+        if (o == pp || o->panel != pp->panel || !point_shown(f, o))
+            continue;
+        struct dl_point qo = fig_map(f, o->x, o->y);
+        if (rect_dist(b, qo) <= own)
+            return 1;
+        double r = marker_px(c, &o->style) + c->em * 0.15;
+        struct dl_rect around = {qo.x - r, qo.y - r, qo.x + r, qo.y + r};
+        if (far && segment_hits(around, q, n))
+            return 1;
+    }
+    return 0;
+}
+
+/* The leaders placed so far, as thin boxes along them, so that a later
+ * label does not sit on one. */
+static void take_leader(struct ctx *c, struct dl_point q, struct dl_rect b)
+{
+    struct dl_point n = {clampd(q.x, b.x0, b.x1), clampd(q.y, b.y0, b.y1)};
+    double len = hypot(n.x - q.x, n.y - q.y), w = c->em * 0.15;
+    int steps = (int)ceil(len / w);
+    for (int i = 0; i <= steps && i <= 4096; i++) {
+        double t = steps ? (double)i / steps : 0;
+        double x = q.x + (n.x - q.x) * t, y = q.y + (n.y - q.y) * t;
+        ap_vec_push(&c->taken, ((struct dl_rect){x - w / 2, y - w / 2, x + w / 2, y + w / 2}));
+    }
+}
+
 /* The annotation of point k: the nearest free place around it, inside the
- * frame, covering no curve, marker, legend or other annotation. */
+ * frame, covering no curve, marker, legend, other annotation or leader, and
+ * with a leader (when it sits away from its point) that crosses no legend
+ * or other annotation. */
 static int place_annotation(struct ctx *c, const struct plot_point *pp, struct dl_rect *out,
                             int *far)
 {
@@ -1228,6 +1312,9 @@ static int place_annotation(struct ctx *c, const struct plot_point *pp, struct d
                 continue;
             if (!rect_inside(b, f, c->em * 0.2) || box_cost(c, pp->panel, b) > 0)
                 continue;
+            int far_here = d > r + c->em * 0.9;
+            if ((far_here && leader_blocked(c, q, b)) || label_ambiguous(c, pp, b, far_here))
+                continue;
             best_d = score;
             best = b;
         }
@@ -1238,14 +1325,6 @@ static int place_annotation(struct ctx *c, const struct plot_point *pp, struct d
     double dy = fmax(fmax(best.y0 - q.y, q.y - best.y1), 0);
     *far = hypot(dx, dy) > r + c->em * 0.9;
     return 1;
-}
-
-/* Whether a marked point lies inside its panel's axis ranges (a user's
- * xlim or ylim can leave it out). */
-static int point_shown(const struct fig_panel *f, const struct plot_point *pp)
-{
-    return pp->x >= fmin(f->x0, f->x1) && pp->x <= fmax(f->x0, f->x1) &&
-           pp->y >= fmin(f->y0, f->y1) && pp->y <= fmax(f->y0, f->y1);
 }
 
 static void place_annotations(struct ctx *c)
@@ -1261,6 +1340,8 @@ static void place_annotations(struct ctx *c)
             dropped = 1;
         if (ok)
             ap_vec_push(&c->taken, b);
+        if (ok && far)
+            take_leader(c, fig_map(&c->fp[pp->panel], pp->x, pp->y), b);
         ap_vec_push(&c->ann_box, b);
         ap_vec_push(&c->ann_ok, ok ? 1 + far : 0);
     }
