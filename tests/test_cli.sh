@@ -201,6 +201,77 @@ cd = 1e6
 rho = 1e5
 A = 1e6
 EOF2
+# Task 10 (atmosphere): a choice that is not one names both words; ranges
+# name their key; the escape speed blames u; the step budget blames dt.
+expect_error atmo_choice ":3: \\[figure f\\] atmosphere: 'vacuum' is not one of isothermal,isa" <<'EOF2'
+[figure f]
+task = atmosphere
+atmosphere = vacuum
+EOF2
+expect_error atmo_gravity ":3: \\[figure f\\] gravity: 'sideways' is not one of uniform,inverse_square" <<'EOF2'
+[figure f]
+task = atmosphere
+gravity = sideways
+EOF2
+expect_error atmo_T0 ":4: \\[figure f\\] T0: 0 is out of range; it must lie in \\(0\\.\\." <<'EOF2'
+[figure f]
+task = atmosphere
+atmosphere = isothermal
+T0 = 0
+EOF2
+expect_error atmo_rho0 ":3: \\[figure f\\] rho0: -1 is out of range; it must lie in \\[0\\.\\." <<'EOF2'
+[figure f]
+task = atmosphere
+rho0 = -1
+EOF2
+expect_error atmo_R_planet ":4: \\[figure f\\] R_planet: 0 is out of range; it must lie in \\(0\\.\\." <<'EOF2'
+[figure f]
+task = atmosphere
+gravity = inverse_square
+R_planet = 0
+EOF2
+# Escape: near-vertical, so that the vertical speed alone (gravity acts
+# along y only) passes the 11.18 km/s escape speed; at u's line, not
+# gravity's.
+expect_error atmo_escape ":5: \\[figure f\\] u: u = 12000 m/s reaches the escape speed, 11180.3 m/s" <<'EOF2'
+[figure f]
+task = atmosphere
+gravity = inverse_square
+theta = 89
+u = 12000
+EOF2
+expect_error atmo_tiny_dt ":4: \\[figure f\\] dt: dt = 1e-06 s takes 43.2 million steps for 43.25 s of flight, more than the 4 million an item may take: use dt >= " <<'EOF2'
+[figure f]
+task = atmosphere
+u = 300
+dt = 1e-6
+EOF2
+# Under the budget for one flight, over it for the three together.
+expect_error atmo_three_flights_dt ":3: \\[figure f\\] dt: dt = 2e-05 s takes more than the 4 million steps .*three flights" <<'EOF2'
+[figure f]
+task = atmosphere
+dt = 2e-5
+EOF2
+expect_error atmo_drag_overflow ":7: \\[figure f\\] m: the drag constant k = cd rho0 A / .2 m. is too large" <<'EOF2'
+[figure f]
+task = atmosphere
+cd = 1e6
+rho0 = 1e5
+A = 1e6
+dt = 1e-3
+m = 1e-300
+EOF2
+# From h = 1 m (at h = 0 the ball lands at once): shortened steps break the
+# budget, which dt cannot help.
+expect_error atmo_strong_drag_budget ":5: \\[figure f\\] cd: drag is so strong .k = 5e\\+19 1/m at the ground. .* a larger dt does not help" <<'EOF2'
+[figure f]
+task = atmosphere
+h = 1
+m = 1e-3
+cd = 1e6
+rho0 = 1e5
+A = 1e6
+EOF2
 # The bounce budget sums the bounces asked for: e close to 1 with 6
 # bounces is short and accepted; 9999 bounces at dt = 1e-4 is not.
 printf '[figure f]\ntask = 8\ne = 0.9999\n' > "$T/e1.ini"

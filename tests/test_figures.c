@@ -1,4 +1,4 @@
-/* Image tests for tasks 3, 5, 7 and 9: render the shipped scenes, decode
+/* Image tests for tasks 3, 5, 7, 9 and 10: render the shipped scenes, decode
  * the PNGs, and check that curves and markers are where the numbers put
  * them, within 1 px, using each panel's mapping from summary.json. The
  * expected curves are computed here from the parameters (closed forms, and
@@ -310,14 +310,54 @@ static void task7(const char *dir)
     free_fig(&f);
 }
 
-/* Our own RK4 of the drag equations with a small step. */
-static size_t drag_reference(double u, double th, double h, double g, double k, double *t,
-                             double *x, double *y, double *vx, double *vy, size_t cap)
+/* The air of task 10, from TASKS.md: rho(y) / rho0 is exp(-y / H)
+ * (isothermal), or the U.S. Standard Atmosphere 1976 over 1.225 (isa); NULL
+ * air is constant. */
+struct air {
+    int isa;
+    double H;
+};
+
+/* The 1976 standard's density at geometric height y, from its own
+ * constants: seven layers in geopotential height, the barometric formula in
+ * each (exponential where the lapse rate is 0), 0 above 86 km. */
+static double isa_density(double y)
+{
+    static const double zb[7] = {0, 11e3, 20e3, 32e3, 47e3, 51e3, 71e3},
+                        L[7] = {-6.5e-3, 0, 1e-3, 2.8e-3, 0, -2.8e-3, -2e-3};
+    const double r0 = 6356.766e3, g0 = 9.80665, Rs = 8.31432, M = 0.0289644;
+    if (y > 86e3)
+        return 0;
+    double z = r0 * fmax(y, 0) / (r0 + fmax(y, 0)), T = 288.15, p = 101325;
+    for (int i = 0; i < 7; i++) {
+        double top = i < 6 ? zb[i + 1] : INFINITY, dz = fmin(z, top) - zb[i];
+        double Tn = T + L[i] * dz;
+        p = L[i] == 0 ? p * exp(-g0 * M * dz / (Rs * T)) : p * pow(T / Tn, g0 * M / (Rs * L[i]));
+        T = Tn;
+        if (z <= top)
+            break;
+    }
+    return p * M / (Rs * T);
+}
+
+static double air_ratio(const struct air *a, double y)
+{
+    if (!a)
+        return 1;
+    return a->isa ? isa_density(y) / 1.225 : exp(-fmax(y, 0) / a->H);
+}
+
+/* Our own RK4 of the drag equations with a small step; the drag constant
+ * is k rho(y) / rho0. */
+static size_t drag_reference(double u, double th, double h, double g, double k,
+                             const struct air *air, double *t, double *x, double *y, double *vx,
+                             double *vy, size_t cap)
 {
     double dt = 1e-4, s[4] = {0, h, u * cos(th), u * sin(th)};
     size_t n = 0, stride = 5;
     for (long i = 0; n < cap; i++) {
-        if (i % (long)stride == 0) {
+        /* Every stride-th step, and the first below ground (the last). */
+        if (i % (long)stride == 0 || s[1] < 0) {
             t[n] = i * dt;
             x[n] = s[0];
             y[n] = s[1];
@@ -334,11 +374,11 @@ static size_t drag_reference(double u, double th, double h, double g, double k, 
             double f = st == 0 ? 0 : st == 3 ? 1 : 0.5;
             for (int j = 0; j < 4; j++)
                 tmp[j] = base[j] + (st ? f * dt * ks[st - 1][j] : 0);
-            double v = hypot(tmp[2], tmp[3]);
+            double kv = k * air_ratio(air, tmp[1]) * hypot(tmp[2], tmp[3]);
             ks[st][0] = tmp[2];
             ks[st][1] = tmp[3];
-            ks[st][2] = -k * v * tmp[2];
-            ks[st][3] = -g - k * v * tmp[3];
+            ks[st][2] = -kv * tmp[2];
+            ks[st][3] = -g - kv * tmp[3];
         }
         for (int j = 0; j < 4; j++)
             s[j] += dt / 6 * (k1[j] + 2 * k2[j] + 2 * k3[j] + k4[j]);
@@ -361,8 +401,8 @@ static void task9(const char *dir)
     double *t = buf, *x = buf + cap, *y = buf + 2 * cap, *vx = buf + 3 * cap, *vy = buf + 4 * cap;
     double *ft = buf + 5 * cap, *fx = buf + 6 * cap, *fy = buf + 7 * cap, *fvx = buf + 8 * cap,
            *fvy = buf + 9 * cap;
-    size_t n = drag_reference(u, th, h, g, k, t, x, y, vx, vy, cap);
-    size_t nf = drag_reference(u, th, h, g, 0, ft, fx, fy, fvx, fvy, cap);
+    size_t n = drag_reference(u, th, h, g, k, NULL, t, x, y, vx, vy, cap);
+    size_t nf = drag_reference(u, th, h, g, 0, NULL, ft, fx, fy, fvx, fvy, cap);
     /* Trim the last sample below ground to keep curves within the data. */
     n--;
     nf--;
@@ -394,6 +434,203 @@ static void task9(const char *dir)
     free_fig(&f);
 }
 
+/* Our task 10 drag flights: at constant rho0 (c*), in thinning air (a*),
+ * and their apogees. */
+struct t10_ref {
+    double *buf, *ct, *cx, *cy, *at, *ax, *ay;
+    size_t nc, na;
+    double ya_c, ya_a;
+};
+
+/* Keep about `keep` of n samples (every k-th, and the last): sub-pixel
+ * spacing still, and the curve checks stay fast. */
+static size_t thin_out(double *t, double *x, double *y, size_t n, size_t keep)
+{
+    size_t k = n / keep + 1, m = 0;
+    for (size_t i = 0; i < n; i += k, m++) {
+        t[m] = t[i];
+        x[m] = x[i];
+        y[m] = y[i];
+    }
+    if ((n - 1) % k) {
+        t[m] = t[n - 1];
+        x[m] = x[n - 1];
+        y[m++] = y[n - 1];
+    }
+    return m;
+}
+
+/* Where the polyline's last segment, which ends below ground, crosses y = 0. */
+static double landing_x(const double *x, const double *y, size_t n)
+{
+    double x0 = x[n - 2], y0 = y[n - 2], x1 = x[n - 1], y1 = y[n - 1];
+    return x0 + (x1 - x0) * y0 / (y0 - y1);
+}
+
+/* Task 10's drag flights for an item of the shipped scene, with our RK4,
+ * checked against the item's ranges, then thinned to curves without the
+ * sample below ground. r->buf is allocated (the caller frees it). */
+static int t10_reference(const cJSON *item, const struct air *air, struct t10_ref *r)
+{
+    double u = item_param(item, "u"), th = item_param(item, "theta") * D2R;
+    double h = item_param(item, "h"), g = item_param(item, "g");
+    double k = item_param(item, "cd") * item_param(item, "rho0") * item_param(item, "A") /
+               (2 * item_param(item, "m"));
+    size_t cap = 400000;
+    double *b = r->buf = malloc(10 * cap * sizeof *b);
+    r->ct = b, r->cx = b + cap, r->cy = b + 2 * cap, r->at = b + 5 * cap, r->ax = b + 6 * cap;
+    r->ay = b + 7 * cap;
+    r->nc = drag_reference(u, th, h, g, k, NULL, r->ct, r->cx, r->cy, b + 3 * cap, b + 4 * cap,
+                           cap);
+    r->na = drag_reference(u, th, h, g, k, air, r->at, r->ax, r->ay, b + 8 * cap, b + 9 * cap,
+                           cap);
+    int ok = r->cy[r->nc - 1] < 0 && r->ay[r->na - 1] < 0;
+    CHECK(ok, "task 10 reference flights land within %zu samples", cap);
+    if (!ok)
+        return -1;
+    /* The ranges against ours, landing between the last two samples
+     * (0.5 ms apart): within a metre. */
+    double Rc = item_quantity(item, "R_const"), Ra = item_quantity(item, "R_alt");
+    double xc = landing_x(r->cx, r->cy, r->nc), xa = landing_x(r->ax, r->ay, r->na);
+    CHECK(fabs(Rc - xc) < 1 && fabs(Ra - xa) < 1, "task 10 ranges %g, %g against ours %g, %g",
+          Rc, Ra, xc, xa);
+    printf("%-28s R_const off by %.2g m, R_alt by %.2g m\n", "task 10 ranges", fabs(Rc - xc),
+           fabs(Ra - xa));
+    r->ya_c = r->ya_a = -INFINITY;
+    for (size_t i = 0; i < r->nc; i++)
+        r->ya_c = fmax(r->ya_c, r->cy[i]);
+    for (size_t i = 0; i < r->na; i++)
+        r->ya_a = fmax(r->ya_a, r->ay[i]);
+    /* The curves: without the sample below ground. */
+    r->nc = thin_out(r->ct, r->cx, r->cy, r->nc - 1, 20000);
+    r->na = thin_out(r->at, r->ax, r->ay, r->na - 1, 20000);
+    return 0;
+}
+
+/* The density panel: rho0 along the constant path, rho0 air_ratio(y) along
+ * the thinning one, each to its apogee, marked there. */
+static void t10_density(const char *tag, struct fig *f, const struct air *air,
+                        const struct t10_ref *r)
+{
+    struct mapping m;
+    CHECK(panel_mapping(f->item, 1, &m) == 0, "%s: panel 2", tag);
+    double rho0 = item_param(f->item, "rho0");
+    enum { ND = 2000 };
+    double dy[ND], dr[ND], cyc[2] = {0, r->ya_c}, cr[2] = {rho0, rho0};
+    for (int i = 0; i < ND; i++) {
+        dy[i] = r->ya_a * i / (ND - 1);
+        dr[i] = rho0 * air_ratio(air, dy[i]);
+    }
+    struct curve_px dens, flat;
+    curve_map(&dens, &m, dy, dr, ND);
+    curve_map(&flat, &m, cyc, cr, 2);
+    double marks[2][2] = {{map_x(&m, r->ya_c), map_y(&m, rho0)},
+                          {map_x(&m, r->ya_a), map_y(&m, rho0 * air_ratio(air, r->ya_a))}};
+    char what[64];
+    struct placement_opts o = hue(VERMILLION, m.left, marks[1][0]);
+    o.others = &flat;
+    o.nothers = 1;
+    o.marks = marks;
+    o.nmarks = 2;
+    snprintf(what, sizeof what, "%s density, thinning", tag);
+    report(what, check_curve(&f->im, &m, &dens, &o), 300);
+    o = hue(BLUE, m.left, marks[0][0]);
+    o.others = &dens;
+    o.nothers = 1;
+    o.marks = marks;
+    o.nmarks = 2;
+    snprintf(what, sizeof what, "%s density, constant", tag);
+    report(what, check_curve(&f->im, &m, &flat, &o), 300);
+    snprintf(what, sizeof what, "%s apogee, constant", tag);
+    check_marker(what, &f->im, COLOUR_HUE, BLUE, marks[0][0], marks[0][1], 9);
+    snprintf(what, sizeof what, "%s apogee, thinning", tag);
+    check_marker(what, &f->im, COLOUR_HUE, VERMILLION, marks[1][0], marks[1][1], 9);
+    curve_free(&dens);
+    curve_free(&flat);
+}
+
+/* Task 10's trajectories panel: no drag (dashed), drag at rho0, drag in
+ * thinning air; `solid` 0 checks the dashed drag-free curve alone (where
+ * the drag curves run within a few pixels of each other, no column of
+ * theirs is clear of the other). */
+static void t10_trajectories(const char *tag, struct fig *f, const struct t10_ref *r,
+                             int solid)
+{
+    struct mapping m;
+    CHECK(panel_mapping(f->item, 0, &m) == 0, "%s: panel 1", tag);
+    double u = item_param(f->item, "u"), th = item_param(f->item, "theta") * D2R;
+    double h = item_param(f->item, "h"), g = item_param(f->item, "g");
+    struct curve_px c[3];
+    flight(&m, u, th, h, g, 0, &c[0]);
+    curve_map(&c[1], &m, r->cx, r->cy, r->nc);
+    curve_map(&c[2], &m, r->ax, r->ay, r->na);
+    const int *colours[3] = {ORANGE, BLUE, VERMILLION};
+    const char *names[3] = {"no drag", "rho0", "thinning"};
+    for (int j = 0; j < (solid ? 3 : 1); j++) {
+        struct curve_px others[2];
+        size_t no = 0;
+        for (int i = 0; i < 3; i++)
+            if (i != j)
+                others[no++] = c[i];
+        struct placement_opts o = hue(colours[j], m.left, m.right);
+        o.others = others;
+        o.nothers = no;
+        if (j == 0) { /* dashed */
+            o.require_coverage = 0;
+            o.centre_limit = 1.5;
+        }
+        char what[64];
+        snprintf(what, sizeof what, "%s %s", tag, names[j]);
+        /* The constant-density path is short and shares its climb with
+         * the others: few of its columns are clear of them. */
+        report(what, check_curve(&f->im, &m, &c[j], &o), j == 0 ? 300 : j == 1 ? 20 : 100);
+    }
+    if (solid) {
+        /* The same check against the thinning-air curve moved 2 px down
+         * must fail. */
+        struct curve_px others[2] = {c[0], c[1]};
+        struct placement_opts o = hue(VERMILLION, m.left, m.right);
+        o.others = others;
+        o.nothers = 2;
+        for (size_t i = 0; i < c[2].n; i++)
+            c[2].y[i] += 2;
+        struct placement shifted = check_curve(&f->im, &m, &c[2], &o);
+        CHECK(shifted.centre_off > shifted.columns / 2, "%s: a 2 px shift goes unnoticed "
+              "(%d of %d)", tag, shifted.centre_off, shifted.columns);
+    }
+    for (int i = 0; i < 3; i++)
+        curve_free(&c[i]);
+}
+
+/* Task 10: the isothermal shell (H = R T0 / (M g) with TASKS.md's
+ * constants) and the Paris gun in the 1976 standard atmosphere. */
+static void task10(const char *dir)
+{
+    struct fig f;
+    struct t10_ref r;
+    if (load_fig(dir, "task10", "atmosphere", &f) == 0) {
+        double H = 8.314462618 * item_param(f.item, "T0") / (0.0289644 * item_param(f.item, "g"));
+        CHECK(fabs(item_quantity(f.item, "H") - H) < 1e-9 * H, "task 10 H");
+        struct air air = {0, H};
+        if (t10_reference(f.item, &air, &r) == 0) {
+            t10_trajectories("task 10", &f, &r, 0);
+            t10_density("task 10", &f, &air, &r);
+        }
+        free(r.buf);
+        free_fig(&f);
+    }
+    if (load_fig(dir, "task10", "paris-gun", &f) == 0) {
+        CHECK(fabs(isa_density(0) - 1.2249992) < 1e-7, "our ISA at 0: %.9f", isa_density(0));
+        struct air air = {1, 0};
+        if (t10_reference(f.item, &air, &r) == 0) {
+            t10_trajectories("task 10 isa", &f, &r, 1);
+            t10_density("task 10 isa", &f, &air, &r);
+        }
+        free(r.buf);
+        free_fig(&f);
+    }
+}
+
 int main(void)
 {
     const char *root = getenv("SOURCE_ROOT");
@@ -402,12 +639,14 @@ int main(void)
     if (!root)
         return check_report("test_figures");
     snprintf(args, sizeof args, "-q -o '%s' '%s/scenes/task3.ini' '%s/scenes/task5.ini' "
-             "'%s/scenes/task7.ini' '%s/scenes/task9.ini'", dir, root, root, root, root);
+             "'%s/scenes/task7.ini' '%s/scenes/task9.ini' '%s/scenes/task10.ini'", dir, root,
+             root, root, root, root);
     CHECK(run_apogee(args) == 0, "apogee renders the scenes");
     task3(dir);
     task5(dir);
     task7(dir);
     task9(dir);
+    task10(dir);
     snprintf(args, sizeof args, "rm -rf '%s'", dir);
     if (system(args) != 0)
         fprintf(stderr, "could not remove %s\n", dir);

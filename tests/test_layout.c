@@ -2,7 +2,8 @@
  *
  * Renders every task at print sizes (85x60, 120x80 and 170x110 mm at
  * 300 dpi, 8 and 10 pt) and screen sizes (640x400 and 1600x1000 px at
- * 100 dpi, 4000x2500 px at 300 dpi), and extreme inputs at two sizes, then
+ * 100 dpi, 4000x2500 px at 300 dpi), and extreme inputs at two sizes
+ * (those of task 10 also at 85x60 mm/10 pt), then
  * checks each figure from its PNG, its summary.json entry and its CSV:
  *  - size:    the PNG has the requested pixel size and font_px is
  *             font_size * dpi / 72;
@@ -41,6 +42,7 @@
 
 #include "image.h"
 #include "placement.h"
+#include "task/task.h"
 
 /* ---- Counting ---------------------------------------------------------- */
 
@@ -101,7 +103,7 @@ static const struct size_cfg SIZES[] = {
     {"p1600", "1600x1000px/100dpi", 1600, 1000, "", 100, 0},
     {"p4000", "4000x2500px/300dpi", 4000, 2500, "px", 300, 0},
 };
-enum { NSIZES = sizeof SIZES / sizeof SIZES[0], SIZE_85_8 = 0, SIZE_1600 = 7 };
+enum { NSIZES = sizeof SIZES / sizeof SIZES[0], SIZE_85_8 = 0, SIZE_85_10 = 1, SIZE_1600 = 7 };
 
 static int side_px(const struct size_cfg *s, double v)
 {
@@ -130,7 +132,7 @@ struct item {
 struct scene {
     char id[16];
     const struct size_cfg *size;
-    struct item items[48];
+    struct item items[64];
     int n;
     int rejected;
     char path[4200];
@@ -139,6 +141,10 @@ struct scene {
 static void add_item(struct scene *s, enum item_kind kind, int task, const char *suffix,
                      const char *keys, const char *desc)
 {
+    if (s->n == (int)(sizeof s->items / sizeof s->items[0])) {
+        verdict(0, "[render] scene %s: more than %d items; %s not added", s->id, s->n, desc);
+        return;
+    }
     struct item *it = &s->items[s->n++];
     memset(it, 0, sizeof *it);
     it->kind = kind;
@@ -148,37 +154,69 @@ static void add_item(struct scene *s, enum item_kind kind, int task, const char 
     snprintf(it->desc, sizeof it->desc, "%s", desc[0] ? desc : "defaults");
 }
 
-static const int HAS_THETA[10] = {0, 1, 1, 0, 1, 0, 1, 0, 1, 1};
+/* The tasks come from apogee's own table (task_all): a new task joins the
+ * matrix and the extreme inputs without an edit here. */
+static int has_key(const struct task *t, const char *key)
+{
+    return task_key_index(t, key) >= 0;
+}
 
 static void matrix_scene(struct scene *s, const struct size_cfg *size)
 {
     memset(s, 0, sizeof *s);
     snprintf(s->id, sizeof s->id, "%s", size->id);
     s->size = size;
-    for (int t = 1; t <= 9; t++)
-        add_item(s, MATRIX, t, "", "", "");
+    size_t nt;
+    const struct task *const *all = task_all(&nt);
+    for (size_t i = 0; i < nt; i++)
+        add_item(s, MATRIX, all[i]->number, "", "", "");
 }
 
-static void extreme_scene(struct scene *s, const struct size_cfg *size, int with_probe)
+/* Task 10 (atmosphere): a fast shell in the 1976 standard atmosphere, fine
+ * and coarse steps, a ball so light that its drag steps are shortened,
+ * inverse-square gravity, and an isothermal atmosphere so hot it hardly
+ * thins. */
+static void extreme_task10(struct scene *s)
+{
+    add_item(s, EXTREME, 10, "u3000_isa", "u = 3000\natmosphere = isa\n",
+             "u = 3000, atmosphere = isa");
+    add_item(s, EXTREME, 10, "dt0001", "dt = 0.001\n", "dt = 0.001");
+    add_item(s, EXTREME, 10, "dt05", "dt = 0.5\n", "dt = 0.5");
+    add_item(s, EXTREME, 10, "m_tiny", "m = 1e-3\n", "m = 1e-3 (strong drag: shortened steps)");
+    add_item(s, EXTREME, 10, "inverse_square", "gravity = inverse_square\n",
+             "gravity = inverse_square");
+    add_item(s, EXTREME, 10, "T0_1e9", "T0 = 1e9\n", "T0 = 1e9");
+}
+
+/* The extreme inputs of every task, or only task `only`'s (0: all). */
+static void extreme_scene(struct scene *s, const struct size_cfg *size, int with_probe, int only)
 {
     memset(s, 0, sizeof *s);
-    snprintf(s->id, sizeof s->id, "x%s", size->id + 1);
+    snprintf(s->id, sizeof s->id, "x%s%s", size->id + 1, only ? "_only" : "");
     s->size = size;
-    for (int t = 1; t <= 9; t++)
-        add_item(s, EXTREME, t, "u3000", "u = 3000\n", "u = 3000");
-    for (int t = 1; t <= 9; t++)
-        if (HAS_THETA[t]) {
-            add_item(s, EXTREME, t, "theta1", "theta = 1\n", "theta = 1");
-            add_item(s, EXTREME, t, "theta89", "theta = 89\n", "theta = 89");
-        }
-    for (int t = 1; t <= 9; t++)
-        add_item(s, EXTREME, t, "h1e4", "h = 1e4\n", "h = 1e4");
-    add_item(s, EXTREME, 9, "football",
-             "m = 0.45\ncd = 0.47\nA = 0.038\nu = 30\ntheta = 45\nh = 5\n",
-             "football (m 0.45, cd 0.47, A 0.038, u 30, theta 45, h 5)");
-    add_item(s, EXTREME, 1, "dt0001", "dt = 0.001\n", "dt = 0.001");
-    add_item(s, EXTREME, 1, "dt00001", "dt = 0.0001\n", "dt = 0.0001");
-    add_item(s, EXTREME, 1, "dt005", "dt = 0.05\n", "dt = 0.05");
+    size_t nt;
+    const struct task *const *all = task_all(&nt);
+#define EACH(i) for (size_t i = 0; i < nt; i++) if (!only || all[i]->number == only)
+    EACH(i) if (has_key(all[i], "u"))
+        add_item(s, EXTREME, all[i]->number, "u3000", "u = 3000\n", "u = 3000");
+    EACH(i) if (has_key(all[i], "theta")) {
+        add_item(s, EXTREME, all[i]->number, "theta1", "theta = 1\n", "theta = 1");
+        add_item(s, EXTREME, all[i]->number, "theta89", "theta = 89\n", "theta = 89");
+    }
+    EACH(i) if (has_key(all[i], "h"))
+        add_item(s, EXTREME, all[i]->number, "h1e4", "h = 1e4\n", "h = 1e4");
+#undef EACH
+    if (!only || only == 9)
+        add_item(s, EXTREME, 9, "football",
+                 "m = 0.45\ncd = 0.47\nA = 0.038\nu = 30\ntheta = 45\nh = 5\n",
+                 "football (m 0.45, cd 0.47, A 0.038, u 30, theta 45, h 5)");
+    if (!only || only == 1) {
+        add_item(s, EXTREME, 1, "dt0001", "dt = 0.001\n", "dt = 0.001");
+        add_item(s, EXTREME, 1, "dt00001", "dt = 0.0001\n", "dt = 0.0001");
+        add_item(s, EXTREME, 1, "dt005", "dt = 0.05\n", "dt = 0.05");
+    }
+    if (!only || only == 10)
+        extreme_task10(s);
     if (with_probe)
         add_item(s, PROBE, 2, "legend_bl", "legend = bottom-left\n",
                  "legend = bottom-left (sensitivity probe)");
@@ -1249,6 +1287,20 @@ static void check_task2_placement(struct fig *f)
     free(y);
 }
 
+/* Task 10 with a very light ball: the input is extreme as meant only if the
+ * drag steps were shortened, which the Results box says (at 1600 px, where
+ * it is drawn). */
+static void check_shortened(const struct fig *f)
+{
+    const char *found = NULL;
+    for (int i = 0; i < f->ntexts && !found; i++)
+        if (strstr(f->texts[i].text, "steps shortened"))
+            found = f->texts[i].text;
+    verdict(found != NULL, "[t10-shortened] %s: no text says \"steps shortened\"", f->where);
+    if (found)
+        printf("     t10-shortened: %s: \"%s\"\n", f->where, found);
+}
+
 /* Sensitivity of the visibility check: the curve moved off its stroke. */
 static void check_visibility_can_fail(struct fig *f)
 {
@@ -1472,12 +1524,14 @@ int main(void)
         return 1;
     }
     setvbuf(stdout, NULL, _IOLBF, 0);
-    enum { NSCENES = NSIZES + 2 };
+    enum { NSCENES = NSIZES + 3 };
     static struct scene scenes[NSCENES];
     for (int i = 0; i < NSIZES; i++)
         matrix_scene(&scenes[i], &SIZES[i]);
-    extreme_scene(&scenes[NSIZES], &SIZES[SIZE_85_8], 1);
-    extreme_scene(&scenes[NSIZES + 1], &SIZES[SIZE_1600], 0);
+    extreme_scene(&scenes[NSIZES], &SIZES[SIZE_85_8], 1, 0);
+    extreme_scene(&scenes[NSIZES + 1], &SIZES[SIZE_1600], 0, 0);
+    /* Task 10's extremes at 85 mm with 10 pt as well. */
+    extreme_scene(&scenes[NSIZES + 2], &SIZES[SIZE_85_10], 0, 10);
     for (int i = 0; i < NSCENES; i++)
         validate_scene(dir, &scenes[i]);
 
@@ -1516,6 +1570,8 @@ int main(void)
                 check_figure(&f);
                 if (strncmp(it->name, "t1_dt", 5) == 0)
                     check_dt(&f);
+                if (strcmp(it->name, "t10_m_tiny") == 0 && sc->size == &SIZES[SIZE_1600])
+                    check_shortened(&f);
                 if (sc->size == &SIZES[SIZE_85_8] && it->kind == MATRIX && it->task == 2) {
                     check_task2_placement(&f);
                     check_visibility_can_fail(&f);

@@ -38,6 +38,8 @@ legend task6 arclength "^θ = 60°: s = [0-9.]+ m$" "^Maximum range, θ = [0-9.]
 legend task7 rangetime "^θ = 30.0°$" "^θ = 45.0°$" "^θ = 60.0°$" "^θ = 70.5°$" "^θ = 78.0°$" "^θ = 85.0°$" "^Local maximum of r$" "^Local minimum of r$"
 legend task8 bounce "^Path: e = 0.7, 6 rebounds$" "^Contacts: 7, the last at t = [0-9.]+ s"
 legend task9 drag "^With drag$" "^Without drag$"
+legend task10 atmosphere "^No drag$" "^Drag, constant ρ₀$" "^Drag, thinning air$"
+legend task10 paris-gun "^No drag$" "^Drag, constant ρ₀$" "^Drag, thinning air$"
 
 # Quantities under the names of TASKS.md.
 python3 - "$T/out" <<'PY' && ok || bad "quantity names"
@@ -52,6 +54,8 @@ want = {
     "task7": ["extrema"],
     "task8": ["contacts", "x_end", "t_end"],
     "task9": ["k", "R_drag", "T_drag", "x_apogee_drag", "y_apogee_drag", "R_free", "T_free"],
+    "task10": ["R_free", "R_const", "R_alt", "T_const", "T_alt", "y_apogee_const",
+               "y_apogee_alt", "H"],
 }
 bad = []
 for scene, names in want.items():
@@ -62,6 +66,23 @@ if sorted(round(e["theta"], 6) for e in ex) != [78, 85]:
     bad.append("task7 extrema at %s" % [e["theta"] for e in ex])
 if len(json.load(open("%s/task8/summary.json" % sys.argv[1]))["items"][0]["quantities"]["contacts"]) != 7:
     bad.append("task8 contacts")
+# Task 10: H only for the isothermal atmosphere (R T0 / (M g), TASKS.md's
+# constants); thinner air never shortens the range.
+for it in json.load(open("%s/task10/summary.json" % sys.argv[1]))["items"]:
+    p, q = it["params"], it["quantities"]
+    for n in want["task10"][:-1]:
+        if n not in q:
+            bad.append("task10/%s.%s" % (it["name"], n))
+    if p["atmosphere"] == "isothermal":
+        H = 8.314462618 * p["T0"] / (0.0289644 * p["g"])
+        if not abs(q.get("H", 0) - H) <= 1e-12 * H:
+            bad.append("task10/%s: H = %s, expected %.12g" % (it["name"], q.get("H"), H))
+    elif "H" in q:
+        bad.append("task10/%s: H reported for atmosphere = %s" % (it["name"], p["atmosphere"]))
+    if not q.get("R_alt", 0) >= q.get("R_const", 1):
+        bad.append("task10/%s: R_alt %s < R_const %s" % (it["name"], q.get("R_alt"), q.get("R_const")))
+if {i["params"]["atmosphere"] for i in json.load(open("%s/task10/summary.json" % sys.argv[1]))["items"]} != {"isothermal", "isa"}:
+    bad.append("task10: the scene lacks an isothermal or an isa item")
 if bad:
     print("missing:", bad, file=sys.stderr)
     sys.exit(1)
@@ -129,12 +150,38 @@ method = rk4
 [figure t1_big_dt]
 task = 1
 dt = 100
+[figure t10_h]
+task = 10
+h = 500
+[figure t10_flat]
+task = 10
+theta = 0
+h = 20
+[figure t10_nearflat]
+task = 10
+theta = 0.01
+h = 20
+[figure t10_vacuum]
+task = 10
+rho0 = 0
+[figure t10_vacuum_isa]
+task = 10
+rho0 = 0
+atmosphere = isa
+[figure t10_inverse]
+task = 10
+gravity = inverse_square
+[figure t10_above_isa]
+task = 10
+atmosphere = isa
+h = 1e5
+u = 100
 EOF2
 "$APOGEE" -o "$T/edges" "$T/edges.ini" > /dev/null 2> "$T/stderr"; rc=$?
 [ $rc -eq 0 ] && ! grep -v "warning:" "$T/stderr" | grep -q . && ok ||
     bad "edge cases: exit $rc: $(cat "$T/stderr")"
 grep -q "warning: Target out of reach" "$T/stderr" && ok || bad "out-of-reach warning on stderr"
-python3 - "$T/edges/edges/summary.json" <<'PY' && ok || bad "edge cases: non-finite numbers"
+python3 - "$T/edges/edges/summary.json" <<'PY' && ok || bad "edge cases: non-finite numbers or a wrong value"
 import json, math, sys
 text = open(sys.argv[1]).read()
 if "null" in text or "NaN" in text or "Infinity" in text:
@@ -157,6 +204,41 @@ assert q["t3_far"]["reachable"] == 0 and "theta_low" not in q["t3_far"], q["t3_f
 assert q["t8_e0"]["contacts"] == [q["t8_e0"]["t_end"]], q["t8_e0"]
 assert abs(q["t9_nodrag"]["R_drag"] - q["t9_nodrag"]["R_free"]) < 1e-9 * q["t9_nodrag"]["R_free"]
 assert abs(q["t9_strong"]["R_drag"] - 0.0016) < 0.0002, q["t9_strong"]
+# Task 10, only what holds whatever the integrator: thinner air never
+# shortens the range; drag lowers the apogee, which is never below the
+# launch (with uniform gravity the drag-free one, h + (u sin theta)^2 / 2g,
+# bounds it); the drag-free flight with uniform gravity is the parabola;
+# with no air (rho0 = 0) all three flights are that parabola; inverse-square
+# gravity, weaker at every height, carries the drag-free ball further.
+p = {i["name"]: i["params"] for i in s["items"]}
+def parabola(p):
+    u, th, h, g = p["u"], math.radians(p["theta"]), p["h"], p["g"]
+    T = (u * math.sin(th) + math.sqrt((u * math.sin(th)) ** 2 + 2 * g * h)) / g
+    return u * math.cos(th) * T, T, h + (u * math.sin(th)) ** 2 / (2 * g)
+def near(a, b, rel=1e-9):
+    return abs(a - b) <= rel * abs(b)
+for n in [n for n in q if n.startswith("t10_")]:
+    Q, P = q[n], p[n]
+    R, T, ya = parabola(P)
+    assert Q["R_alt"] >= Q["R_const"], (n, Q)
+    for k in ("y_apogee_const", "y_apogee_alt"):
+        assert Q[k] >= P["h"], (n, k, Q)
+        assert P["gravity"] != "uniform" or Q[k] <= ya * (1 + 1e-12), (n, k, Q, ya)
+    if P["gravity"] == "uniform":
+        assert near(Q["R_free"], R) and near(Q["T_free"], T), (n, Q, R, T)
+    assert ("H" in Q) == (P["atmosphere"] == "isothermal"), (n, Q)
+assert q["t10_flat"]["y_apogee_const"] == 20 and q["t10_flat"]["y_apogee_alt"] == 20, q["t10_flat"]
+for n in ("t10_vacuum", "t10_vacuum_isa"):
+    Q = q[n]
+    R, T, ya = parabola(p[n])
+    for k in ("R_const", "R_alt"):
+        assert near(Q[k], Q["R_free"]), (n, k, Q)
+    for k in ("T_const", "T_alt"):
+        assert near(Q[k], Q["T_free"]), (n, k, Q)
+    for k in ("y_apogee_const", "y_apogee_alt"):
+        assert near(Q[k], ya), (n, k, Q, ya)
+R, T, _ = parabola(p["t10_inverse"])
+assert q["t10_inverse"]["R_free"] > R and q["t10_inverse"]["T_free"] > T, (q["t10_inverse"], R, T)
 PY
 for f in "$T"/edges/edges/*.png; do
     pngcheck -q "$f" > /dev/null && ok || bad "pngcheck $(basename "$f")"
