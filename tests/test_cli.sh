@@ -233,25 +233,39 @@ EOF2
 # Escape: near-vertical, so that the vertical speed alone (gravity acts
 # along y only) passes the 11.18 km/s escape speed; at u's line, not
 # gravity's.
-expect_error atmo_escape ":5: \\[figure f\\] u: u = 12000 m/s reaches the escape speed, 11180.3 m/s" <<'EOF2'
+expect_error atmo_escape ":5: \\[figure f\\] u: the vertical launch speed u sin\\(theta\\) = 11998.2 m/s reaches the escape speed, 11180.3 m/s" <<'EOF2'
 [figure f]
 task = atmosphere
 gravity = inverse_square
 theta = 89
 u = 12000
 EOF2
-expect_error atmo_tiny_dt ":4: \\[figure f\\] dt: dt = 1e-06 s takes 43.2 million steps for 43.25 s of flight, more than the 4 million an item may take: use dt >= " <<'EOF2'
+expect_error atmo_tiny_dt ":4: \\[figure f\\] dt: dt = 1e-06 s takes 130 million steps for 129.7 s of the three flights, more than the 4 million an item may take: use dt >= 3.3e-05 s" <<'EOF2'
 [figure f]
 task = atmosphere
 u = 300
 dt = 1e-6
 EOF2
 # Under the budget for one flight, over it for the three together.
-expect_error atmo_three_flights_dt ":3: \\[figure f\\] dt: dt = 2e-05 s takes more than the 4 million steps .*three flights" <<'EOF2'
+expect_error atmo_three_flights_dt ":3: \\[figure f\\] dt: dt = 2e-05 s takes 6.49 million steps for 129.7 s of the three flights" <<'EOF2'
 [figure f]
 task = atmosphere
 dt = 2e-5
 EOF2
+# Longer than three drag-free flights under uniform gravity (near escape
+# speed, inverse-square gravity): the flights are measured at a coarser
+# step and the dt that fits is named.
+expect_error atmo_near_escape_dt ":1: \\[figure f\\] dt: dt = 0.01 s takes more than the 4 million steps an item may take for the three flights \\(3.081e\\+05 s in all\\): use dt >= 0.081 s" <<'EOF2'
+[figure f]
+task = atmosphere
+gravity = inverse_square
+theta = 89
+u = 11000
+EOF2
+# Escape depends on the vertical speed only: at 45 degrees 12 km/s lands.
+printf '[figure f]\ntask = atmosphere\ngravity = inverse_square\nu = 12000\n' > "$T/atmo_lands.ini"
+if "$APOGEE" --check "$T/atmo_lands.ini" 2> "$T/stderr"; then ok
+else bad "atmo_lands: u = 12000 m/s at 45 degrees refused: $(head -n 1 "$T/stderr")"; fi
 expect_error atmo_drag_overflow ":7: \\[figure f\\] m: the drag constant k = cd rho0 A / .2 m. is too large" <<'EOF2'
 [figure f]
 task = atmosphere

@@ -620,15 +620,15 @@ static int axis_scaled(const struct pstate *s, int axis)
  * the scale alone, "(×10⁻¹² m)": without it the numbers would be wrong. */
 static void share_labels(struct ctx *c)
 {
+    int dropped = 0, kept_scale = 0;
     for (int i = 0; i < c->np; i++) {
         struct pstate *s = &c->ps[i];
         s->x_scale_only = s->xsrc && c->level >= 5 && axis_scaled(s, 0);
         s->y_scale_only = s->ysrc && c->level >= 5 && axis_scaled(s, 1);
         s->show_xlabel = s->xsrc != NULL && (c->level < 5 || s->x_scale_only);
         s->show_ylabel = s->ysrc != NULL && (c->level < 5 || s->y_scale_only);
-        if ((s->xsrc || s->ysrc) && c->level >= 5)
-            drop(c, s->x_scale_only || s->y_scale_only ? "axis labels (but their scale)"
-                                                       : "axis labels");
+        dropped |= (s->xsrc || s->ysrc) && c->level >= 5;
+        kept_scale |= s->x_scale_only || s->y_scale_only;
         for (int j = 0; j < c->np; j++) {
             const struct pstate *o = &c->ps[j];
             if (s->xsrc && o->xsrc && o->col == s->col && o->row == s->row + 1 &&
@@ -641,6 +641,8 @@ static void share_labels(struct ctx *c)
                 s->show_ylabel = 0;
         }
     }
+    if (dropped)
+        drop(c, kept_scale ? "axis labels (but their scale)" : "axis labels");
 }
 
 static struct dl_rect cell_rect(const struct ctx *c, int row, int col);
@@ -685,8 +687,10 @@ static void label_rooms(struct ctx *c, int i, struct dl_rect *xr, struct dl_rect
 
 /* Fit an axis label to `room` px: first by dropping leading words of its
  * name ("Horizontal distance x (m)" -> "Distance x (m)" -> "X (m)" is not
- * done: the symbol and unit stay), then by shrinking to 0.8 em, then by an
- * ellipsis. Returns the font size. */
+ * done: the symbol and unit stay), then by shrinking to 0.8 em, then by the
+ * symbol and unit alone, "x (×10⁶ m)", then by an ellipsis inside the name,
+ * so that the unit and the ticks' scale stay; then by the unit alone; then
+ * by an ellipsis. Returns the font size. */
 static double fit_label(struct ctx *c, char *label, double room)
 {
     double size = c->fs_label;
@@ -706,6 +710,45 @@ static double fit_label(struct ctx *c, char *label, double room)
     }
     while (size > 0.8 * c->em && text_width(c->o->font, size, label) > room)
         size *= 0.95;
+    unit = strrchr(label, '(');
+    if (unit && unit > label && text_width(c->o->font, size, label) > room) {
+        /* The last word before the unit is the symbol. */
+        size_t end = (size_t)(unit - label);
+        while (end > 0 && label[end - 1] == ' ')
+            end--;
+        size_t start = end;
+        while (start > 0 && label[start - 1] != ' ')
+            start--;
+        if (start > 0 && end > start) {
+            char sym[600];
+            snprintf(sym, sizeof sym, "%.*s %s", (int)(end - start), label + start, unit);
+            snprintf(label, 600, "%s", sym);
+            unit = strrchr(label, '(');
+            /* Shorter now: at the full size again if it fits there. */
+            size = c->fs_label;
+            while (size > 0.8 * c->em && text_width(c->o->font, size, label) > room)
+                size *= 0.95;
+        }
+    }
+    if (unit && unit > label && text_width(c->o->font, size, label) > room) {
+        char tail[300];
+        snprintf(tail, sizeof tail, "%s", unit);
+        size_t name = (size_t)(unit - label);
+        while (name > 0 && label[name - 1] == ' ')
+            name--;
+        for (;;) {
+            snprintf(label + name, 600 - name, "\xE2\x80\xA6 %s", tail);
+            if (name == 0 || text_width(c->o->font, size, label) <= room)
+                break;
+            do
+                name--;
+            while (name > 0 && ((unsigned char)label[name] & 0xC0) == 0x80);
+            while (name > 0 && label[name - 1] == ' ')
+                name--;
+        }
+        if (text_width(c->o->font, size, label) > room)
+            snprintf(label, 600, "%s", tail);
+    }
     size_t len = strlen(label);
     while (len > 0 && text_width(c->o->font, size, label) > room) {
         do

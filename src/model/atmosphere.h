@@ -63,9 +63,9 @@ double atmo_density(const struct atmo_params *p, double y);
 void atmo_density_along(const struct atmo_params *p, const struct trajectory *path,
                         double *rho);
 
-/* The escape speed (m/s) from height h with inverse-square gravity: a
- * drag-free ball launched at least this fast never lands. Infinite for
- * uniform gravity. */
+/* The escape speed (m/s) from height h with inverse-square gravity: gravity
+ * acts along y only, so a drag-free ball whose vertical launch speed
+ * u sin(theta) is at least this never lands. Infinite for uniform gravity. */
 double atmo_escape_speed(const struct atmo_params *p);
 
 /* Gravity (m/s^2, downwards) at altitude y. */

@@ -37,20 +37,48 @@ static const struct key_spec keys[] = {
 static const char *const title_keys[] = {"u", "theta", "h", "cd", "A", "m", "rho0",
                                          "atmosphere", NULL};
 
+/* The three flights took more than the step budget at dt, and not
+ * because drag shortened the steps: fly them with a coarser step to learn
+ * how long they are, and name the dt that fits. */
+static int name_dt(const struct atmo_params *ap, const void **bad, struct ap_err *err)
+{
+    *bad = &ap->dt;
+    struct atmo_params probe = *ap;
+    struct atmo_result r;
+    struct ap_err e;
+    for (int i = 0; i < 6; i++) {
+        probe.dt *= 16;
+        if (atmo_run(&probe, &r, &e) == 0) {
+            double span = r.T_free + r.T_const + r.T_alt;
+            atmo_free(&r);
+            return ap_fail(err, "dt = %g s takes more than the %u million steps an item may "
+                           "take for the three flights (%.4g s in all): use dt >= %.2g s",
+                           ap->dt, INTEG_BUDGET_STEPS / 1000000u, span,
+                           span / INTEG_BUDGET_STEPS * 1.05);
+        }
+    }
+    return ap_fail(err, "dt = %g s takes more than the %u million steps an item may take for "
+                   "the three flights; even dt = %g s does not fit", ap->dt,
+                   INTEG_BUDGET_STEPS / 1000000u, probe.dt);
+}
+
 /* As task 9, with the three flights on one step budget. */
 static int check(const void *args, const void **bad, struct ap_err *err)
 {
     const struct atmo_params *ap = args;
     const struct launch *l = &ap->launch;
+    /* Drag makes a flight shorter, save a light ball sinking from h, so
+     * three drag-free flights are the first estimate of the steps. */
     if (task_check_takes_off(l, bad, err) ||
-        task_steps_fit(ballistic_flight_time(l), &ap->dt, "flight", bad, err))
+        task_steps_fit(3 * ballistic_flight_time(l), &ap->dt, "the three flights", bad, err))
         return -1;
-    double v_esc = atmo_escape_speed(ap);
-    if (!(l->u < v_esc)) {
+    double v_esc = atmo_escape_speed(ap), vy = l->u * sin(l->theta);
+    if (!(vy < v_esc)) {
         *bad = &l->u;
-        return ap_fail(err, "u = %g m/s reaches the escape speed, %.6g m/s from h = %g m with "
-                       "inverse-square gravity (g = %g m/s^2, R_planet = %g m): the drag-free "
-                       "ball never comes down", l->u, v_esc, l->h, l->g, ap->R_planet);
+        return ap_fail(err, "the vertical launch speed u sin(theta) = %g m/s reaches the escape "
+                       "speed, %.6g m/s from h = %g m with inverse-square gravity (g = %g "
+                       "m/s^2, R_planet = %g m): the drag-free ball never comes down", vy,
+                       v_esc, l->h, l->g, ap->R_planet);
     }
     double k0 = ap->cd * ap->rho0 * ap->A / (2 * ap->m);
     if (!(k0 * l->u * l->u < 1e300)) {
@@ -61,7 +89,9 @@ static int check(const void *args, const void **bad, struct ap_err *err)
     }
     struct atmo_result r;
     if (atmo_run(ap, &r, err)) {
-        *bad = r.over_budget_by_drag ? &ap->cd : &ap->dt;
+        if (!r.over_budget_by_drag)
+            return name_dt(ap, bad, err);
+        *bad = &ap->cd;
         return -1;
     }
     atmo_free(&r);
@@ -116,8 +146,13 @@ static void info(const struct atmo_params *ap, const struct results *res, struct
     char line[200], a[32], b[32], c[32];
     if (ap->model == ATMO_ISOTHERMAL) {
         plot_format(a, sizeof a, r->H);
+        /* T0 as typed (288.15 K), unless it needs a power of ten. */
+        if (ap->T0 < 1e5)
+            snprintf(b, sizeof b, "%g", ap->T0);
+        else
+            plot_format(b, sizeof b, ap->T0);
         snprintf(line, sizeof line, "\xCF\x81(y) = \xCF\x81\xE2\x82\x80 exp(\xE2\x88\x92y/H), "
-                 "H = %s m (T\xE2\x82\x80 = %g K)", a, ap->T0);
+                 "H = %s m (T\xE2\x82\x80 = %s K)", a, b);
     } else {
         snprintf(line, sizeof line, "\xCF\x81(y): US Standard Atmosphere 1976 \xC3\x97 "
                  "\xCF\x81\xE2\x82\x80 / 1.225");
