@@ -52,13 +52,13 @@ static void usage(FILE *f)
         "exit status: 0 all rendered; 1 a render or I/O failure; 2 a usage or scene\n"
         "error (then nothing is rendered).\n"
         "\n"
-        "output: OUT/SCENE/NAME.png for [figure NAME], OUT/SCENE/NAME/frame_00000.png ...\n"
-        "for [animation NAME], and OUT/SCENE/summary.json; SCENE is the scene file's\n"
-        "name without its extension. A run writes OUT/SCENE in a private folder beside it\n"
-        "and swaps it in whole when every file is written, so OUT/SCENE always holds one\n"
-        "complete run (a failed run leaves the old one); files put there by hand do not\n"
-        "survive a run, and a folder no run made is refused. With --only, the other\n"
-        "items are kept from the previous run.\n"
+        "output: OUT/SCENE/NAME.png for [figure NAME], OUT/SCENE/NAME/frame_00000.png\n"
+        "... for [animation NAME], and OUT/SCENE/summary.json; SCENE is the scene\n"
+        "file's name without its extension. A run writes OUT/SCENE in a private folder\n"
+        "beside it and swaps it in whole when every file is written, so OUT/SCENE\n"
+        "always holds one complete run (a failed run leaves the old one); files put\n"
+        "there by hand do not survive a run, and a folder no run made is refused. With\n"
+        "--only, the other items are kept from the previous run.\n"
         "\n"
         "limits (checked at validation): 4 million integration steps an item, a figure\n"
         "8192x8192 px, an animation frame 40 Mpx and 2e10 pixels in all its frames.\n");
@@ -100,6 +100,29 @@ static void key_default(const struct key_spec *k, const char *sep, const char *q
 static void key_meaning(const struct key_spec *k, const char *unit, char *buf, size_t n)
 {
     snprintf(buf, n, "%s%s%s%s", k->help, *unit ? " (" : "", unit, *unit ? ")" : "");
+}
+
+/* "  key = default      meaning", the meaning wrapped at 79 columns under
+ * its own column; a long "key = default" puts the meaning on the next line. */
+static void help_line(const char *def, const char *meaning)
+{
+    enum { COL = 21, WIDTH = 79 };
+    int col = printf("  %-18s", def);
+    if (col > COL - 1) {
+        printf("\n%*s", COL - 1, "");
+        col = COL - 1;
+    }
+    for (const char *w = meaning; *w;) {
+        size_t len = strcspn(w, " ");
+        if (col + 1 + (int)len > WIDTH && col > COL - 1) {
+            printf("\n%*s", COL - 1, "");
+            col = COL - 1;
+        }
+        col += printf(" %.*s", (int)len, w);
+        w += len;
+        w += strspn(w, " ");
+    }
+    putchar('\n');
 }
 
 static void help_keys(void)
@@ -147,7 +170,7 @@ static void help_keys(void)
             key_default(s, ",", "", val, sizeof val);
             snprintf(def, sizeof def, "%s = %s", s->name, val);
             key_meaning(s, s->unit, meaning, sizeof meaning);
-            printf("  %-18s %s\n", def, meaning);
+            help_line(def, meaning);
         }
     }
     printf("\nangles are in degrees, everything else in SI units. Example:\n"

@@ -27,7 +27,7 @@ static const struct key_spec keys[] = {
     {"T0", KEY_REAL, 288.15, NULL, 0, 1e12, KEY_MIN_OPEN, "K",
      "temperature of the isothermal atmosphere", NULL, TASK_FIELD(T, T0)},
     {"gravity", KEY_CHOICE, 0, NULL, 0, 0, 0, "",
-     "uniform, or inverse_square: g R_planet^2 / (R_planet + y)^2", "uniform,inverse_square",
+     "uniform, or inverse_square: g R^2/(R+y)^2, R = R_planet", "uniform,inverse_square",
      TASK_FIELD(T, gravity)},
     {"R_planet", KEY_REAL, 6.371e6, NULL, 0, 1e12, KEY_MIN_OPEN, "m",
      "planet radius, for inverse-square gravity", NULL, TASK_FIELD(T, R_planet)},
