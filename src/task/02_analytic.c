@@ -10,6 +10,7 @@ struct analytic_args {
     struct launch launch;
     int points;
 };
+_Static_assert(offsetof(struct analytic_args, launch) == 0, "task_check_launch reads the launch first");
 
 static const struct key_spec keys[] = {
     KEYS_LAUNCH(10, 42, 1, struct analytic_args, launch),
@@ -18,11 +19,6 @@ static const struct key_spec keys[] = {
 };
 
 static const char *const title_keys[] = {"u", "theta", "h", "g", NULL};
-
-static int check(const void *args, const void **bad, struct ap_err *err)
-{
-    return task_check_takes_off(&((const struct analytic_args *)args)->launch, bad, err);
-}
 
 static int run(const void *args, void *results, struct quantities *q, struct ap_err *err)
 {
@@ -78,7 +74,7 @@ const struct task task_analytic = {
     .title_keys = title_keys,
     .args_size = sizeof(struct analytic_args),
     .results_size = sizeof(struct analytic_result),
-    .check = check,
+    .check = task_check_launch,
     .run = run,
     .describe = describe,
     .release = release,

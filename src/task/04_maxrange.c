@@ -8,6 +8,7 @@
 struct args {
     struct launch launch;
 };
+_Static_assert(offsetof(struct args, launch) == 0, "task_check_launch reads the launch first");
 
 static const struct key_spec keys[] = {KEYS_LAUNCH(10, 60, 2, struct args, launch)};
 
@@ -19,11 +20,6 @@ struct results {
     struct maxrange_result r;
     struct trajectory given, max_range;
 };
-
-static int check(const void *args, const void **bad, struct ap_err *err)
-{
-    return task_check_takes_off(&((const struct args *)args)->launch, bad, err);
-}
 
 static int run(const void *args, void *results, struct quantities *q, struct ap_err *err)
 {
@@ -94,7 +90,7 @@ const struct task task_maxrange = {
     .title_keys = title_keys,
     .args_size = sizeof(struct args),
     .results_size = sizeof(struct results),
-    .check = check,
+    .check = task_check_launch,
     .run = run,
     .describe = describe,
     .release = release,

@@ -11,9 +11,7 @@
 
 #define T struct target_params
 static const struct key_spec keys[] = {
-    {"X", KEY_REAL, 1000, NULL, 0, 1e7, KEY_MIN_OPEN, "m", "target distance", NULL,
-     TASK_FIELD(T, X)},
-    {"Y", KEY_REAL, 300, NULL, 0, 1e7, 0, "m", "target height", NULL, TASK_FIELD(T, Y)},
+    KEY_X(T, X), KEY_Y(T, Y),
     KEY_U(150, T, u), KEY_H(0, T, h), KEY_G(9.81, T, g),
 };
 #undef T
@@ -30,12 +28,6 @@ struct results {
     double x[PARABOLA_SAMPLES + 1], y[PARABOLA_SAMPLES + 1];
     struct trajectory max_range, high, low, min_speed;
 };
-
-static int check(const void *args, const void **bad, struct ap_err *err)
-{
-    const struct target_params *tp = args;
-    return task_check_reach(tp->u, tp->h, &tp->g, NULL, bad, err);
-}
 
 static int run(const void *args, void *results, struct quantities *q, struct ap_err *err)
 {
@@ -115,10 +107,7 @@ static void describe(const void *args, const void *results, const char *title, s
     snprintf(text, sizeof text, "Launch (0, %s) m", a);
     plot_point(p, pn, 0, tp->h, plot_marker(palette_black, DL_MARKER_CIRCLE, TASK_POINT_PT),
                NULL, text);
-    plot_format(a, sizeof a, tp->X);
-    plot_format(b, sizeof b, tp->Y);
-    snprintf(text, sizeof text, "Target (%s, %s) m", a, b);
-    plot_point(p, pn, tp->X, tp->Y, plot_marker(palette_black, DL_MARKER_STAR, 6.0), NULL, text);
+    task_target_point(p, pn, tp->X, tp->Y);
 }
 
 static void release(void *results)
@@ -139,7 +128,7 @@ const struct task task_envelope = {
     .title_keys = title_keys,
     .args_size = sizeof(struct target_params),
     .results_size = sizeof(struct results),
-    .check = check,
+    .check = task_check_target,
     .run = run,
     .describe = describe,
     .release = release,

@@ -27,6 +27,17 @@ int task_check_takes_off(const struct launch *l, const void **bad, struct ap_err
     return task_check_reach(l->u, l->h, &l->g, &l->theta, bad, err);
 }
 
+int task_check_launch(const void *args, const void **bad, struct ap_err *err)
+{
+    return task_check_takes_off(args, bad, err);
+}
+
+int task_check_target(const void *args, const void **bad, struct ap_err *err)
+{
+    const struct target_params *tp = args;
+    return task_check_reach(tp->u, tp->h, &tp->g, NULL, bad, err);
+}
+
 int task_steps_fit(double span, const double *dt, const char *what, const void **bad,
                    struct ap_err *err)
 {
@@ -66,6 +77,15 @@ int task_path(struct plot *p, int panel, const char *name, const struct trajecto
     int id = plot_series(p, panel, name, path->x, path->y, path->n, style, legend);
     plot_series_time(p, id, path->t);
     return id;
+}
+
+void task_target_point(struct plot *p, int panel, double X, double Y)
+{
+    char a[32], b[32], text[96];
+    plot_format(a, sizeof a, X);
+    plot_format(b, sizeof b, Y);
+    snprintf(text, sizeof text, "Target (%s, %s) m", a, b);
+    plot_point(p, panel, X, Y, plot_marker(palette_black, DL_MARKER_STAR, 6.0), NULL, text);
 }
 
 void task_unreachable(struct plot *p, double u, double u_min)

@@ -6,6 +6,7 @@
 #include "figure/plot.h"
 #include "model/ballistic.h"
 #include "model/integrate.h"
+#include "model/target.h"
 #include "task/task.h"
 
 /* The launch keys, filling fields of the argument struct T. */
@@ -27,6 +28,12 @@
 #define KEYS_LAUNCH(u0, theta0, h0, T, f) \
     KEY_U(u0, T, f.u), KEY_THETA(theta0, T, f.theta), KEY_H(h0, T, f.h), KEY_G(9.81, T, f.g)
 
+/* The target point (X, Y) of tasks 3 and 5. */
+#define KEY_X(T, f) {"X", KEY_REAL, 1000, NULL, 0, 1e7, KEY_MIN_OPEN, "m", "target distance", \
+                     NULL, TASK_FIELD(T, f)}
+#define KEY_Y(T, f) {"Y", KEY_REAL, 300, NULL, 0, 1e7, 0, "m", "target height", NULL, \
+                     TASK_FIELD(T, f)}
+
 #define TASK_NKEYS(keys) (sizeof keys / sizeof *keys)
 
 /* A flight the numbers can hold: a gravity so weak (g = 5e-324) that the
@@ -38,6 +45,12 @@ int task_check_reach(double u, double h, const double *g, const double *theta,
 /* A launch that leaves the ground (with h = 0, theta > 0) and that the
  * numbers can hold. */
 int task_check_takes_off(const struct launch *l, const void **bad, struct ap_err *err);
+
+/* The check of a task whose arguments start with a struct launch. */
+int task_check_launch(const void *args, const void **bad, struct ap_err *err);
+
+/* The check of a task whose arguments are a struct target_params. */
+int task_check_target(const void *args, const void **bad, struct ap_err *err);
 
 /* The step budget (integrate.h): `span` seconds of `what` in steps of *dt
  * fit in INTEG_BUDGET_STEPS, or the error blames dt and names the smallest
@@ -72,6 +85,9 @@ struct plot_style task_dashed(struct rgba color, double width_pt);
  * animation; returns the series index. */
 int task_path(struct plot *p, int panel, const char *name, const struct trajectory *path,
               struct plot_style style, const char *legend);
+
+/* The target (X, Y) as a star, "Target (X, Y) m" in the legend. */
+void task_target_point(struct plot *p, int panel, double X, double Y);
 
 /* Note on the figure (and stderr) that a target at u_min is out of reach at u. */
 void task_unreachable(struct plot *p, double u, double u_min);
