@@ -1,0 +1,302 @@
+/* Task 11: a launch from a rotating spherical planet (planet.h).
+ *
+ * The flight is the inertial two-body problem from r0 with the launch
+ * velocity plus the surface's, stepped by RK4 or velocity Verlet at a fixed
+ * dt. Events (the landing, |r| = R; an apoapsis, r . v = 0) are located on
+ * the method's own sub-step from the start of the step that contains them,
+ * by safeguarded secant iterations, so the landing lies on the surface to
+ * rounding whatever dt is. Fates are told in advance from the orbit's
+ * energy and periapsis (planet_predict), which also gives the flight time
+ * from Kepler's equation for the step budget.
+ */
+#include "model/planet.h"
+
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+static struct vec3 v3(double x, double y, double z) { return (struct vec3){x, y, z}; }
+static struct vec3 add(struct vec3 a, struct vec3 b) { return v3(a.x + b.x, a.y + b.y, a.z + b.z); }
+static struct vec3 scale(struct vec3 a, double s) { return v3(a.x * s, a.y * s, a.z * s); }
+static double dot(struct vec3 a, struct vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+static double norm(struct vec3 a) { return sqrt(dot(a, a)); }
+
+static struct vec3 cross(struct vec3 a, struct vec3 b)
+{
+    return v3(a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x);
+}
+
+/* The angle between a and b, accurate near 0 and pi. */
+static double angle(struct vec3 a, struct vec3 b)
+{
+    return atan2(norm(cross(a, b)), dot(a, b));
+}
+
+double planet_omega(double period)
+{
+    return period == 0 ? 0 : 2 * M_PI / period;
+}
+
+void planet_launch(const struct planet_params *p, struct vec3 *r0, struct vec3 *v0)
+{
+    double cl = cos(p->lat), sl = sin(p->lat), co = cos(p->lon), so = sin(p->lon);
+    struct vec3 up = v3(cl * co, cl * so, sl);
+    struct vec3 e = v3(-so, co, 0), n = v3(-sl * co, -sl * so, cl);
+    *r0 = scale(up, p->R + p->h);
+    double ch = cos(p->theta), sh = sin(p->theta);
+    struct vec3 v = add(add(scale(e, p->u * ch * sin(p->azimuth)),
+                            scale(n, p->u * ch * cos(p->azimuth))), scale(up, p->u * sh));
+    struct vec3 omega = v3(0, 0, planet_omega(p->period));
+    *v0 = add(v, cross(omega, *r0));
+}
+
+/* Mean anomaly of eccentric anomaly E. */
+static double mean_anomaly(double E, double e)
+{
+    return E - e * sin(E);
+}
+
+enum planet_fate planet_predict(const struct planet_params *p, double *span)
+{
+    struct vec3 r0, v0;
+    planet_launch(p, &r0, &v0);
+    double r = norm(r0), v2 = dot(v0, v0), energy = v2 / 2 - p->GM / r;
+    *span = p->t_max;
+    if (!(energy < 0))
+        return PLANET_ESCAPES;
+    double a = -p->GM / (2 * energy);
+    struct vec3 hv = cross(r0, v0);
+    struct vec3 ev = add(scale(cross(v0, hv), 1 / p->GM), scale(r0, -1 / r));
+    double e = norm(ev), rp = a * (1 - e), n = sqrt(p->GM / (a * a * a));
+    if (rp >= p->R) {
+        *span = fmin(p->t_max, 2 * M_PI / n);
+        return PLANET_ORBITS;
+    }
+    /* r = a (1 - e cos E): from the launch (E0 in [0, pi] moving out, else
+     * in (pi, 2 pi)) to the surface on the way down (E1 in (pi, 2 pi)). */
+    double c0 = fmax(-1, fmin(1, (1 - r / a) / e)), c1 = fmax(-1, fmin(1, (1 - p->R / a) / e));
+    double E0 = dot(r0, v0) >= 0 ? acos(c0) : 2 * M_PI - acos(c0);
+    double E1 = 2 * M_PI - acos(c1);
+    double T = (mean_anomaly(E1, e) - mean_anomaly(E0, e)) / n;
+    if (!(T >= 0 && T < p->t_max)) {
+        *span = p->t_max;
+        return isfinite(T) ? PLANET_T_MAX : PLANET_LANDS;
+    }
+    *span = T;
+    return PLANET_LANDS;
+}
+
+struct state {
+    struct vec3 r, v;
+};
+
+static struct vec3 accel(const struct planet_params *p, struct vec3 r)
+{
+    double d = norm(r);
+    return scale(r, -p->GM / (d * d * d));
+}
+
+/* One step of length s from x by p's method. */
+static struct state step(const struct planet_params *p, struct state x, double s)
+{
+    if (p->method == INTEG_VERLET) {
+        struct vec3 a0 = accel(p, x.r);
+        struct state y;
+        y.r = add(add(x.r, scale(x.v, s)), scale(a0, 0.5 * s * s));
+        y.v = add(x.v, scale(add(a0, accel(p, y.r)), 0.5 * s));
+        return y;
+    }
+    struct vec3 k1r = x.v, k1v = accel(p, x.r);
+    struct vec3 k2r = add(x.v, scale(k1v, s / 2)), k2v = accel(p, add(x.r, scale(k1r, s / 2)));
+    struct vec3 k3r = add(x.v, scale(k2v, s / 2)), k3v = accel(p, add(x.r, scale(k2r, s / 2)));
+    struct vec3 k4r = add(x.v, scale(k3v, s)), k4v = accel(p, add(x.r, scale(k3r, s)));
+    struct state y;
+    y.r = add(x.r, scale(add(add(k1r, scale(add(k2r, k3r), 2)), k4r), s / 6));
+    y.v = add(x.v, scale(add(add(k1v, scale(add(k2v, k3v), 2)), k4v), s / 6));
+    return y;
+}
+
+enum event { EV_SURFACE, EV_APSIS };
+
+static double event_value(const struct planet_params *p, enum event ev, struct state x)
+{
+    return ev == EV_SURFACE ? norm(x.r) - p->R : dot(x.r, x.v);
+}
+
+/* The sub-step s in (0, dt] at which the event function, positive at x and
+ * not at the end of the step, crosses zero: Illinois false position on the
+ * method's own sub-step, bracketed, at most 100 evaluations. */
+static double locate(const struct planet_params *p, enum event ev, struct state x, double dt,
+                     struct state *at)
+{
+    double a = 0, b = dt, fa = event_value(p, ev, x);
+    struct state yb = step(p, x, b);
+    double fb = event_value(p, ev, yb);
+    int side = 0;
+    *at = yb;
+    for (int i = 0; i < 100 && b - a > 1e-15 * dt; i++) {
+        double s = fa - fb != 0 ? b - fb * (b - a) / (fb - fa) : (a + b) / 2;
+        if (!(s > a && s < b))
+            s = (a + b) / 2;
+        struct state y = step(p, x, s);
+        double fs = event_value(p, ev, y);
+        if (fs == 0) {
+            *at = y;
+            return s;
+        }
+        if ((fs > 0) == (fa > 0)) {
+            a = s;
+            fa = fs;
+            if (side == -1)
+                fb /= 2;
+            side = -1;
+        } else {
+            b = s;
+            fb = fs;
+            *at = y;
+            if (side == 1)
+                fa /= 2;
+            side = 1;
+        }
+    }
+    return b;
+}
+
+static void path_push(struct planet_path *path, double t, struct vec3 r, double omega)
+{
+    if (path->n == path->cap) {
+        path->cap = path->cap ? path->cap * 2 : 1024;
+        path->t = ap_realloc(path->t, path->cap * sizeof *path->t);
+        path->inertial = ap_realloc(path->inertial, path->cap * sizeof *path->inertial);
+        path->fixed = ap_realloc(path->fixed, path->cap * sizeof *path->fixed);
+    }
+    /* Planet-fixed: rotated back by the angle the planet has turned. */
+    double c = cos(omega * t), s = sin(omega * t);
+    path->t[path->n] = t;
+    path->inertial[path->n] = r;
+    path->fixed[path->n] = v3(c * r.x + s * r.y, -s * r.x + c * r.y, r.z);
+    path->n++;
+}
+
+/* What one flight found. */
+struct flight {
+    int landed;
+    double T, y_max;
+    struct vec3 landing_fixed;
+    size_t steps;
+};
+
+/* Fly p from its launch until the surface or t_end; record into path when
+ * it is not NULL. Returns -1 with err past the step budget. */
+static int fly(const struct planet_params *p, double t_end, struct planet_path *path,
+               struct flight *f, struct ap_err *err)
+{
+    struct state x;
+    planet_launch(p, &x.r, &x.v);
+    double omega = planet_omega(p->period), t = 0;
+    memset(f, 0, sizeof *f);
+    f->y_max = norm(x.r) - p->R;
+    if (path)
+        path_push(path, 0, x.r, omega);
+    double total = ceil(t_end / p->dt);
+    size_t nsteps = total < (double)SIZE_MAX / 2 ? (size_t)total : SIZE_MAX / 2;
+    for (size_t i = 0; i < nsteps; i++) {
+        if (f->steps >= INTEG_BUDGET_STEPS)
+            return ap_fail(err, "dt = %g s takes more than the %u million steps an item may "
+                           "take (%.4g s of flight followed so far)", p->dt,
+                           INTEG_BUDGET_STEPS / 1000000u, t);
+        double t1 = i + 1 == nsteps ? t_end : (double)(i + 1) * p->dt, s = t1 - t;
+        struct state y = step(p, x, s);
+        f->steps++;
+        if (event_value(p, EV_APSIS, x) > 0 && event_value(p, EV_APSIS, y) <= 0) {
+            struct state top;
+            locate(p, EV_APSIS, x, s, &top);
+            f->y_max = fmax(f->y_max, norm(top.r) - p->R);
+        }
+        if (norm(y.r) < p->R) {
+            struct state land;
+            double sl = locate(p, EV_SURFACE, x, s, &land);
+            /* On the surface exactly: the located point, rescaled by the
+             * last rounding's worth. */
+            land.r = scale(land.r, p->R / norm(land.r));
+            f->landed = 1;
+            f->T = t + sl;
+            double c = cos(omega * f->T), sn = sin(omega * f->T);
+            f->landing_fixed = v3(c * land.r.x + sn * land.r.y, -sn * land.r.x + c * land.r.y,
+                                  land.r.z);
+            if (path)
+                path_push(path, f->T, land.r, omega);
+            return 0;
+        }
+        x = y;
+        t = t1;
+        f->y_max = fmax(f->y_max, norm(x.r) - p->R);
+        if (path)
+            path_push(path, t, x.r, omega);
+    }
+    f->T = t_end;
+    return 0;
+}
+
+static double wrap_pi(double a)
+{
+    return a - 2 * M_PI * floor((a + M_PI) / (2 * M_PI));
+}
+
+int planet_run(const struct planet_params *p, struct planet_result *r, struct ap_err *err)
+{
+    memset(r, 0, sizeof *r);
+    double span;
+    enum planet_fate fate = planet_predict(p, &span);
+    double t_end = fate == PLANET_ORBITS ? span : p->t_max;
+    struct flight f;
+    if (fly(p, t_end, &r->path, &f, err)) {
+        planet_free(r);
+        return -1;
+    }
+    r->steps = f.steps;
+    r->fate = f.landed ? PLANET_LANDS : fate == PLANET_LANDS ? PLANET_T_MAX : fate;
+    r->T = f.T;
+    r->y_max = f.y_max;
+    double g0 = p->GM / (p->R * p->R);
+    r->R_flat = p->u * p->u * sin(2 * p->theta) / g0;
+    struct vec3 r0 = r->path.fixed[0];
+    r->altitude = ap_malloc(r->path.n * sizeof *r->altitude);
+    r->ground = ap_malloc(r->path.n * sizeof *r->ground);
+    for (size_t i = 0; i < r->path.n; i++) {
+        r->altitude[i] = norm(r->path.fixed[i]) - p->R;
+        r->ground[i] = p->R * angle(r0, r->path.fixed[i]);
+    }
+    r->lat_land = r->lon_land = r->downrange = NAN;
+    r->east_offset = r->north_offset = NAN;
+    if (!f.landed)
+        return 0;
+    struct vec3 L = f.landing_fixed;
+    r->lat_land = asin(fmax(-1, fmin(1, L.z / norm(L))));
+    r->lon_land = atan2(L.y, L.x);
+    r->downrange = p->R * angle(r0, L);
+    /* Against the same launch on a planet that does not turn. */
+    struct planet_params still = *p;
+    still.period = 0;
+    struct flight f0;
+    double span0;
+    enum planet_fate fate0 = planet_predict(&still, &span0);
+    if (fate0 == PLANET_LANDS && fly(&still, p->t_max, NULL, &f0, err) == 0 && f0.landed) {
+        struct vec3 L0 = f0.landing_fixed;
+        double lat0 = asin(fmax(-1, fmin(1, L0.z / norm(L0)))), lon0 = atan2(L0.y, L0.x);
+        r->north_offset = p->R * (r->lat_land - lat0);
+        r->east_offset = p->R * cos(lat0) * wrap_pi(r->lon_land - lon0);
+    }
+    return 0;
+}
+
+void planet_free(struct planet_result *r)
+{
+    free(r->path.t);
+    free(r->path.inertial);
+    free(r->path.fixed);
+    free(r->altitude);
+    free(r->ground);
+    memset(r, 0, sizeof *r);
+}
