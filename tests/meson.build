@@ -25,6 +25,9 @@ test('model', test_model, timeout : 120)
 test_atmosphere = executable('test_atmosphere', 'test_atmosphere.c', dependencies : core_dep)
 test('atmosphere', test_atmosphere, timeout : 120)
 
+test_planet = executable('test_planet', 'test_planet.c', dependencies : core_dep)
+test('planet', test_planet, timeout : 120)
+
 test_table = executable('test_table', 'test_table.c', dependencies : core_dep)
 test('table', test_table, timeout : 60)
 
