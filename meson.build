@@ -44,6 +44,14 @@ shaders_c = custom_target('shaders.c',
   output : 'shaders.c',
   command : [python, files('tools/embed_shaders.py'), '@OUTPUT@', '@INPUT@'])
 
+# The coastlines (data/land-110m.txt, from Natural Earth by
+# tools/coastlines.py), embedded the same way.
+data_c = custom_target('data.c',
+  input : files('data/land-110m.txt'),
+  output : 'data.c',
+  command : [python, files('tools/embed_shaders.py'), '--prefix', 'apogee_data_', '@OUTPUT@',
+             '@INPUT@'])
+
 conf = configuration_data()
 conf.set_quoted('APOGEE_VERSION', meson.project_version())
 configure_file(output : 'apogee_config.h', configuration : conf)
@@ -59,6 +67,7 @@ core_src = files(
   'src/figure/ticks.c',
   'src/figure/layout.c',
   'src/figure/occupancy.c',
+  'src/geo/coast.c',
   'src/task/task.c',
   'src/task/common.c',
   'src/simplify/rdp.c',
@@ -80,9 +89,11 @@ core_src = files(
 glob = 'import glob, sys; print(*sorted(glob.glob(sys.argv[1])), sep=chr(10))'
 model_src = files(run_command(python, '-c', glob,
   meson.project_source_root() / 'src/model/*.c', check : true).stdout().strip().split('\n'))
-task_files = files(run_command(python, '-c', glob,
-  meson.project_source_root() / 'src/task/[0-9][0-9]_*.c',
-  check : true).stdout().strip().split('\n'))
+# Every other file of src/task/ is a task: tools/task_table.py refuses one
+# not named NN_NAME.c rather than leave it out.
+task_glob = 'import glob, os, sys; print(*sorted(f for f in glob.glob(sys.argv[1]) if os.path.basename(f) not in ("task.c", "common.c")), sep=chr(10))'
+task_files = files(run_command(python, '-c', task_glob,
+  meson.project_source_root() / 'src/task/*.c', check : true).stdout().strip().split('\n'))
 task_table_c = custom_target('task_table.c',
   input : task_files,
   output : 'task_table.c',
@@ -93,7 +104,7 @@ core_deps = [m_dep, thread_dep, osmesa_dep, png_dep, zlib_dep, ft_dep, fc_dep, i
              cjson_dep]
 
 core_lib = static_library('apogee_core', core_src, model_src, task_files, task_table_c,
-  shaders_c,
+  shaders_c, data_c,
   include_directories : inc,
   dependencies : core_deps)
 core_dep = declare_dependency(link_with : core_lib, include_directories : inc,

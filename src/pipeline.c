@@ -138,7 +138,7 @@ static int lay_out(const struct scene *s, const struct item *it, struct run_stat
     struct text_font *font = font_for(fc, it->opts.font, o, err);
     if (!font)
         return -1;
-    if (task_build(it->task, &it->params, &it->args, it->title, plot, &res->quantities, err))
+    if (task_build(it->task, &it->params, it->args, it->title, plot, &res->quantities, err))
         return -1;
     const char *kind = it->kind == ITEM_ANIMATION ? "animation" : "figure";
     if (plot->note) {

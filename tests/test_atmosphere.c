@@ -612,10 +612,10 @@ static void check_task_defaults(void)
         return;
     struct params v;
     task_defaults(t, &v);
-    struct task_args a;
-    task_fill(t, &v, &a);
+    void *a = task_fill(t, &v);
     struct atmo_params d, mine = defaults(ATMO_ISOTHERMAL, INTEG_VERLET);
-    memcpy(&d, a.bytes, sizeof d);
+    memcpy(&d, a, sizeof d);
+    free(a);
     CHECK(d.launch.u == mine.launch.u && d.launch.theta == mine.launch.theta &&
           d.launch.h == mine.launch.h && d.launch.g == mine.launch.g && d.cd == mine.cd &&
           d.A == mine.A && d.m == mine.m && d.rho0 == mine.rho0 && d.T0 == mine.T0 &&

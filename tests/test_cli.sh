@@ -262,6 +262,35 @@ gravity = inverse_square
 theta = 89
 u = 11000
 EOF2
+# A temperature so low that the scale height underflows is refused at T0.
+expect_error atmo_tiny_T0 ":4: \\[figure f\\] T0: T0 = 4.94066e-324 K gives a scale height" <<'EOF2'
+[figure f]
+task = atmosphere
+g = 1e4
+T0 = 5e-324
+EOF2
+# Task 11: a latitude past the pole, a period that is no number, and a
+# launch along the surface from the surface, each at its line.
+expect_error planet_lat ":3: \\[figure f\\] lat: 91 is out of range" <<'EOF2'
+[figure f]
+task = planet
+lat = 91
+EOF2
+expect_error planet_period_nan ":3: \\[figure f\\] period: " <<'EOF2'
+[figure f]
+task = planet
+period = nan
+EOF2
+expect_error planet_sideways ":3: \\[figure f\\] theta: with h = 0 the ball must be launched above the horizontal" <<'EOF2'
+[figure f]
+task = planet
+theta = 0
+EOF2
+expect_error planet_dt ":3: \\[figure f\\] dt: dt = 1e-05 s takes .* use dt >= " <<'EOF2'
+[figure f]
+task = planet
+dt = 1e-5
+EOF2
 # Escape depends on the vertical speed only: at 45 degrees 12 km/s lands.
 printf '[figure f]\ntask = atmosphere\ngravity = inverse_square\nu = 12000\n' > "$T/atmo_lands.ini"
 if "$APOGEE" --check "$T/atmo_lands.ini" 2> "$T/stderr"; then ok

@@ -2,6 +2,7 @@
  * values, and every check's blame landing on a key of its task. */
 #include <math.h>
 #include <stddef.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "check.h"
@@ -21,14 +22,16 @@ static int set(const struct task *t, struct params *p, const char *name, double 
  * the blame is no key. */
 static const char *blamed(const struct task *t, const struct params *p)
 {
-    struct task_args a;
-    task_fill(t, p, &a);
+    void *a = task_fill(t, p);
     const void *bad = NULL;
     struct ap_err e;
-    if (!t->check || t->check(a.bytes, &bad, &e) == 0)
-        return "";
-    int k = task_key_at(t, a.bytes, bad);
-    return k >= 0 ? t->keys[k].name : "?";
+    const char *name = "";
+    if (t->check && t->check(a, &bad, &e) != 0) {
+        int k = task_key_at(t, a, bad);
+        name = k >= 0 ? t->keys[k].name : "?";
+    }
+    free(a);
+    return name;
 }
 
 static void check_blame(const struct task *t)
@@ -36,8 +39,8 @@ static void check_blame(const struct task *t)
     struct params p;
     task_defaults(t, &p);
     CHECK(strcmp(blamed(t, &p), "") == 0, "task %s passes its check at its defaults", t->name);
-    if (set(t, &p, "h", 0) && set(t, &p, "theta", -10))
-        CHECK(strcmp(blamed(t, &p), "theta") == 0, "task %s: h = 0, theta < 0 blames theta, "
+    if (set(t, &p, "h", 0) && set(t, &p, "theta", 0))
+        CHECK(strcmp(blamed(t, &p), "theta") == 0, "task %s: h = 0, theta = 0 blames theta, "
               "not %s", t->name, blamed(t, &p));
     params_free(&p);
     task_defaults(t, &p);
@@ -63,11 +66,10 @@ static void check_fill(const struct task *t)
 {
     struct params p;
     task_defaults(t, &p);
-    struct task_args a;
-    task_fill(t, &p, &a);
+    unsigned char *a = task_fill(t, &p);
     for (size_t i = 0; i < t->nkeys; i++) {
         const struct key_spec *k = &t->keys[i];
-        const unsigned char *f = a.bytes + k->offset;
+        const unsigned char *f = a + k->offset;
         if (k->kind == KEY_REAL) {
             double x;
             memcpy(&x, f, sizeof x);
@@ -89,6 +91,7 @@ static void check_fill(const struct task *t)
                                                                  KEY_ANGLE : 0u),
               "task %s key %s: in degrees exactly when it is an angle", t->name, k->name);
     }
+    free(a);
     params_free(&p);
 }
 

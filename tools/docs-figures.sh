@@ -19,7 +19,7 @@ trap 'rm -rf "$TMP"' EXIT
 
 "$APOGEE" -q -o "$TMP" scenes/*.ini
 names=(trajectory trajectory target maxrange envelope arclength rangetime bounce drag
-       atmosphere)
+       atmosphere planet)
 for t in "${!names[@]}"; do
     t=$((t + 1))
     cp "$TMP/task$t/${names[t-1]}.png" "docs/figures/task$t.png"

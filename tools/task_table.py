@@ -10,7 +10,7 @@ import os
 import re
 import sys
 
-PATTERN = re.compile(r'^(\d\d)_([a-z][a-z0-9_]*)\.c$')
+PATTERN = re.compile(r'^(\d\d+)_([a-z][a-z0-9_]*)\.c$')
 
 
 def main():

@@ -418,9 +418,10 @@ static void data_bounds(const struct plot *p, int panel, double b[4])
         }
     /* Headroom of 3% above and below the data, except at 0: the ground and
      * the launch line are physical limits, and an axis reads best from
-     * there. The x axis ends at the first nice tick at or beyond the data. */
+     * there; none on an exact axis. The x axis ends at the first nice tick
+     * at or beyond the data. */
     double r = b[3] - b[2];
-    if (r > 0) {
+    if (r > 0 && !pn->exact_y) {
         if (b[2] != 0)
             b[2] -= 0.03 * r;
         if (b[3] != 0)
@@ -457,7 +458,8 @@ static void axis_ticks(int fixed, int exact, const double *lim, double lo, doubl
 static void fit_ticks(struct ctx *c, struct pstate *s, int axis, double len)
 {
     int fixed = axis ? s->fixed_y : s->fixed_x;
-    int exact = !axis && c->p->panels.v[s - c->ps].exact_x && !fixed;
+    const struct plot_panel *pn = &c->p->panels.v[s - c->ps];
+    int exact = (axis ? pn->exact_y : pn->exact_x) && !fixed;
     const double *lim = axis ? s->lim + 2 : s->lim;
     double lo = axis ? s->b[2] : s->b[0], hi = axis ? s->b[3] : s->b[1];
     struct ticks *t = axis ? &s->ty : &s->tx;
@@ -1297,6 +1299,9 @@ static int label_ambiguous(const struct ctx *c, const struct plot_point *pp, str
         if (o == pp || o->panel != pp->panel || !point_shown(f, o))
             continue;
         struct dl_point qo = fig_map(f, o->x, o->y);
+        /* Points under one another's markers read as one place. */
+        if (hypot(qo.x - q.x, qo.y - q.y) <= marker_px(c, &pp->style) + marker_px(c, &o->style))
+            continue;
         if (rect_dist(b, qo) <= own)
             return 1;
         double r = marker_px(c, &o->style) + c->em * 0.15;
@@ -1312,9 +1317,9 @@ static int label_ambiguous(const struct ctx *c, const struct plot_point *pp, str
 static void take_leader(struct ctx *c, struct dl_point q, struct dl_rect b)
 {
     struct dl_point n = {clampd(q.x, b.x0, b.x1), clampd(q.y, b.y0, b.y1)};
-    double len = hypot(n.x - q.x, n.y - q.y), w = c->em * 0.15;
+    double len = hypot(n.x - q.x, n.y - q.y), w = fmax(c->em * 0.15, len / 4096);
     int steps = (int)ceil(len / w);
-    for (int i = 0; i <= steps && i <= 4096; i++) {
+    for (int i = 0; i <= steps; i++) {
         double t = steps ? (double)i / steps : 0;
         double x = q.x + (n.x - q.x) * t, y = q.y + (n.y - q.y) * t;
         ap_vec_push(&c->taken, ((struct dl_rect){x - w / 2, y - w / 2, x + w / 2, y + w / 2}));
@@ -1764,6 +1769,25 @@ static void step_markers(struct dlist *dl, const struct dl_point *q, size_t n, s
     free(mq);
 }
 
+/* The backdrop lines of panel i, under the data, clipped to the panel. */
+static void draw_backdrops(struct ctx *c, int i)
+{
+    const struct fig_panel *f = &c->fp[i];
+    for (size_t k = 0; k < c->p->backdrops.n; k++) {
+        const struct plot_backdrop *b = &c->p->backdrops.v[k];
+        if (b->panel != i || b->n < 2)
+            continue;
+        struct dl_point *q = ap_malloc(b->n * sizeof *q);
+        size_t m = 0;
+        for (size_t j = 0; j < b->n; j++)
+            if (isfinite(b->x[j]) && isfinite(b->y[j]))
+                q[m++] = fig_map(f, b->x[j], b->y[j]);
+        if (m >= 2)
+            dl_clip(stroke(c->dl, q, m, &b->style, c->sp), panel_rect(f));
+        free(q);
+    }
+}
+
 static void draw_series(struct ctx *c, int i)
 {
     const struct fig_panel *f = &c->fp[i];
@@ -1998,6 +2022,7 @@ int fig_layout(const struct plot *p, const struct fig_opts *o, struct dlist *dl,
         if (o->grid)
             draw_grid(&c, i);
         draw_fills(&c, i);
+        draw_backdrops(&c, i);
         draw_series(&c, i);
         draw_points(&c, i);
         draw_frame(&c, i);

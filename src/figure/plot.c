@@ -57,6 +57,11 @@ void plot_free(struct plot *p)
         free(p->fills.v[i].x);
         free(p->fills.v[i].y);
     }
+    for (size_t i = 0; i < p->backdrops.n; i++) {
+        free(p->backdrops.v[i].x);
+        free(p->backdrops.v[i].y);
+    }
+    ap_vec_free(&p->backdrops);
     for (size_t i = 0; i < p->legend.n; i++)
         free(p->legend.v[i].text);
     ap_vec_free(&p->panels);
@@ -134,6 +139,13 @@ void plot_fill(struct plot *p, int panel, const double *x, const double *y, size
     ap_vec_push(&p->fills, f);
     struct plot_style st = {.color = color};
     plot_legend_entry(p, panel, legend, LEGEND_FILL, st);
+}
+
+void plot_backdrop(struct plot *p, int panel, const double *x, const double *y, size_t n,
+                   struct plot_style style)
+{
+    struct plot_backdrop b = {panel, dup_doubles(x, n), dup_doubles(y, n), n, style};
+    ap_vec_push(&p->backdrops, b);
 }
 
 struct plot_style plot_line(struct rgba color, double width_pt)

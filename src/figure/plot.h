@@ -58,6 +58,16 @@ struct plot_fill {
 
 enum legend_kind { LEGEND_LINE, LEGEND_MARKER, LEGEND_FILL };
 
+/* A line behind the data (a map's coastlines): drawn under the series and
+ * clipped to its panel; not an axis extent, not reported in summary.json or
+ * the CSV, and no obstacle for the legend (like the grid). */
+struct plot_backdrop {
+    int panel;
+    double *x, *y; /* owned */
+    size_t n;
+    struct plot_style style;
+};
+
 /* A legend entry: its text and a sample drawn in the entry's style;
  * `series` is the curve it names, or -1. */
 struct plot_legend {
@@ -76,6 +86,7 @@ struct plot_panel {
     double include_x[4], include_y[4];
     int n_include_x, n_include_y;
     int exact_x;          /* 1: the x axis spans exactly the data (0..90 degrees) */
+    int exact_y;          /* 1: likewise the y axis (latitudes -90..90) */
 };
 
 /* A whole figure. */
@@ -88,6 +99,7 @@ struct plot {
     AP_VEC(struct plot_series) series;
     AP_VEC(struct plot_point) points;
     AP_VEC(struct plot_fill) fills;
+    AP_VEC(struct plot_backdrop) backdrops;
     AP_VEC(struct plot_legend) legend;
     AP_VEC(char *) info; /* result lines, shown in a free cell of the panel grid */
 };
@@ -119,6 +131,10 @@ void plot_point(struct plot *p, int panel, double x, double y, struct plot_style
 /* Add a filled polygon (arrays copied); legend may be NULL. */
 void plot_fill(struct plot *p, int panel, const double *x, const double *y, size_t n,
                struct rgba color, const char *legend);
+
+/* Add a backdrop line (copied). */
+void plot_backdrop(struct plot *p, int panel, const double *x, const double *y, size_t n,
+                   struct plot_style style);
 
 /* Add a legend entry of its own (not tied to a curve or point). */
 void plot_legend_entry(struct plot *p, int panel, const char *text, enum legend_kind kind,

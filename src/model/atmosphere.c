@@ -62,7 +62,9 @@ double atmo_density(const struct atmo_params *p, double y)
 {
     if (p->model == ATMO_ISA)
         return p->rho0 / 1.225 * atmo_isa_density(y); /* the standard at rho0 = 1.225 */
-    return p->rho0 * exp(-fmax(y, 0) / atmo_scale_height(p->T0, p->launch.g));
+    if (y <= 0)
+        return p->rho0; /* also when H underflows to 0 */
+    return p->rho0 * exp(-y / atmo_scale_height(p->T0, p->launch.g));
 }
 
 double atmo_gravity_at(const struct atmo_params *p, double y)

@@ -11,6 +11,7 @@
  */
 #include "model/planet.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -126,11 +127,13 @@ static double event_value(const struct planet_params *p, enum event ev, struct s
 
 /* The sub-step s in (0, dt] at which the event function, positive at x and
  * not at the end of the step, crosses zero: Illinois false position on the
- * method's own sub-step, bracketed, at most 100 evaluations. */
+ * method's own sub-step, bracketed, at most 100 evaluations. A start on the
+ * surface itself (a launch from h = 0, whose |r| - R rounds to 0 or just
+ * below) counts as above it: the step is the flight's first. */
 static double locate(const struct planet_params *p, enum event ev, struct state x, double dt,
                      struct state *at)
 {
-    double a = 0, b = dt, fa = event_value(p, ev, x);
+    double a = 0, b = dt, fa = fmax(event_value(p, ev, x), DBL_MIN);
     struct state yb = step(p, x, b);
     double fb = event_value(p, ev, yb);
     int side = 0;

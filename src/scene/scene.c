@@ -719,6 +719,13 @@ static int valid_name(const char *s)
     return 1;
 }
 
+static void item_free(struct item *it)
+{
+    params_free(&it->params);
+    free(it->args);
+    it->args = NULL;
+}
+
 /* Validate one item section into it. */
 static int build_item(struct parse_ctx *c, const struct raw_section *sec, enum item_kind kind,
                       const char *name, const struct render_opts *defaults, struct item *it)
@@ -786,11 +793,11 @@ static int build_item(struct parse_ctx *c, const struct raw_section *sec, enum i
         it->opts.png_level = kind == ITEM_ANIMATION ? SCENE_PNG_LEVEL_FRAMES
                                                     : SCENE_PNG_LEVEL_FIGURE;
     if (c->errors == before && it->task) {
-        task_fill(it->task, &it->params, &it->args);
+        it->args = task_fill(it->task, &it->params);
         const void *bad = NULL;
         struct ap_err e;
-        if (it->task->check && it->task->check(it->args.bytes, &bad, &e)) {
-            int k = task_key_at(it->task, it->args.bytes, bad);
+        if (it->task->check && it->task->check(it->args, &bad, &e)) {
+            int k = task_key_at(it->task, it->args, bad);
             assert(k >= 0 && "a task's check blames a field that is no key");
             int line = k >= 0 && it->params.v[k].line ? it->params.v[k].line : sec->line;
             ERR(c, line, "[%s] %s: %s", sec->name, k >= 0 ? it->task->keys[k].name : "task",
@@ -882,7 +889,7 @@ static void validate(struct parse_ctx *c, struct scene *s)
         if (build_item(c, sec, kind, rest, &defaults, &s->items[s->nitems]) == 0)
             s->nitems++;
         else
-            params_free(&s->items[s->nitems].params);
+            item_free(&s->items[s->nitems]);
     }
     if (c->errors == 0 && s->nitems == 0)
         ERR(c, c->lineno ? 1 : 0, "the scene has no [figure NAME] or [animation NAME] items");
@@ -975,7 +982,7 @@ int scene_load(const char *path, struct scene *s, struct ap_diag *diag)
 void scene_free(struct scene *s)
 {
     for (size_t i = 0; i < s->nitems; i++)
-        params_free(&s->items[i].params);
+        item_free(&s->items[i]);
     free(s->items);
     free(s->path);
     free(s->stem);

@@ -71,7 +71,7 @@ struct item {
     int line;                       /* line of its section header */
     const struct task *task;
     struct params params;           /* the task's keys as written, defaults filled in */
-    struct task_args args;          /* the same, typed, for the task's run */
+    void *args;                     /* the same, typed, for the task's run; owned */
     struct render_opts opts;
     char title[SCENE_TEXT_MAX];     /* "" for the task's default title */
     double fps;                     /* animations only */

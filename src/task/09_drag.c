@@ -108,9 +108,11 @@ static void describe(const void *args, const void *results, const char *title, s
     plot_format(b, sizeof b, r->T_free);
     snprintf(line, sizeof line, "Without drag: R = %s m, T = %s s", a, b);
     plot_info(p, line);
-    plot_format(c3, sizeof c3, 100.0 * (1 - r->R_drag / r->R_free));
-    snprintf(line, sizeof line, "Drag shortens the range by %s%%", c3);
-    plot_info(p, line);
+    if (r->R_free > 0) {
+        plot_format(c3, sizeof c3, 100.0 * (1 - r->R_drag / r->R_free));
+        snprintf(line, sizeof line, "Drag shortens the range by %s%%", c3);
+        plot_info(p, line);
+    }
     plot_format(c4, sizeof c4, dp->dt);
     snprintf(line, sizeof line, "Integrator: %s, \xCE\x94t = %s s",
              task_method_name(dp->method), c4);

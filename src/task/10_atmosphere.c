@@ -33,6 +33,8 @@ static const struct key_spec keys[] = {
      "planet radius, for inverse-square gravity", NULL, TASK_FIELD(T, R_planet)},
 };
 #undef T
+_Static_assert(sizeof(enum atmo_model) == sizeof(int) && sizeof(enum atmo_gravity) == sizeof(int),
+               "choice keys fill ints");
 
 static const char *const title_keys[] = {"u", "theta", "h", "cd", "A", "m", "rho0",
                                          "atmosphere", NULL};
@@ -48,14 +50,26 @@ static int name_dt(const struct atmo_params *ap, const void **bad, struct ap_err
     struct ap_err e;
     for (int i = 0; i < 6; i++) {
         probe.dt *= 16;
-        if (atmo_run(&probe, &r, &e) == 0) {
-            double span = r.T_free + r.T_const + r.T_alt;
-            atmo_free(&r);
-            return ap_fail(err, "dt = %g s takes more than the %u million steps an item may "
-                           "take for the three flights (%.4g s in all): use dt >= %.2g s",
-                           ap->dt, INTEG_BUDGET_STEPS / 1000000u, span,
-                           span / INTEG_BUDGET_STEPS * 1.05);
+        if (atmo_run(&probe, &r, &e) != 0)
+            continue;
+        double span = r.T_free + r.T_const + r.T_alt;
+        atmo_free(&r);
+        /* The flights' length depends on dt near escape: a suggestion is
+         * only made once it has been flown within the budget. */
+        struct atmo_params try = *ap;
+        try.dt = fmax(span / INTEG_BUDGET_STEPS * 1.05, ap->dt * 1.5);
+        for (int j = 0; j < 8 && try.dt < probe.dt; j++, try.dt *= 1.5) {
+            if (atmo_run(&try, &r, &e) == 0) {
+                atmo_free(&r);
+                return ap_fail(err, "dt = %g s takes more than the %u million steps an item "
+                               "may take for the three flights (%.4g s in all): use dt >= "
+                               "%.2g s", ap->dt, INTEG_BUDGET_STEPS / 1000000u, span,
+                               try.dt * 1.005);
+            }
         }
+        return ap_fail(err, "dt = %g s takes more than the %u million steps an item may take "
+                       "for the three flights; dt = %g s fits", ap->dt,
+                       INTEG_BUDGET_STEPS / 1000000u, probe.dt);
     }
     return ap_fail(err, "dt = %g s takes more than the %u million steps an item may take for "
                    "the three flights; even dt = %g s does not fit", ap->dt,
@@ -79,6 +93,11 @@ static int check(const void *args, const void **bad, struct ap_err *err)
                        "speed, %.6g m/s from h = %g m with inverse-square gravity (g = %g "
                        "m/s^2, R_planet = %g m): the drag-free ball never comes down", vy,
                        v_esc, l->h, l->g, ap->R_planet);
+    }
+    if (ap->model == ATMO_ISOTHERMAL && !(atmo_scale_height(ap->T0, l->g) > 0)) {
+        *bad = &ap->T0;
+        return ap_fail(err, "T0 = %g K gives a scale height H = R T0 / (M g) of %g m: the air "
+                       "would vanish at the ground", ap->T0, atmo_scale_height(ap->T0, l->g));
     }
     double k0 = ap->cd * ap->rho0 * ap->A / (2 * ap->m);
     if (!(k0 * l->u * l->u < 1e300)) {
@@ -173,9 +192,11 @@ static void info(const struct atmo_params *ap, const struct results *res, struct
         }
         plot_info(p, line);
     }
-    plot_format(a, sizeof a, 100.0 * (r->R_alt / r->R_const - 1));
-    snprintf(line, sizeof line, "Thinning air adds %s%% to the range", a);
-    plot_info(p, line);
+    if (r->R_const > 0) {
+        plot_format(a, sizeof a, 100.0 * (r->R_alt / r->R_const - 1));
+        snprintf(line, sizeof line, "Thinning air adds %s%% to the range", a);
+        plot_info(p, line);
+    }
     plot_format(a, sizeof a, ap->dt);
     snprintf(line, sizeof line, "Integrator: %s, \xCE\x94t = %s s",
              task_method_name(ap->method), a);

@@ -58,6 +58,9 @@ int task_check_target(const void *args, const void **bad, struct ap_err *err);
 int task_steps_fit(double span, const double *dt, const char *what, const void **bad,
                    struct ap_err *err);
 
+/* KEY_CHOICE fills an int: the enums it fills must be one. */
+_Static_assert(sizeof(enum integ_method) == sizeof(int), "an integrator is an int");
+
 /* The word a scene writes for integrator m ("verlet", "rk4"). */
 const char *task_method_name(enum integ_method m);
 

@@ -2,7 +2,9 @@
  * and task_build: run, then describe under the default or given title. */
 #include "task/task.h"
 
+#include <limits.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -42,11 +44,11 @@ int task_key_index(const struct task *t, const char *name)
 
 int task_key_at(const struct task *t, const void *args, const void *field)
 {
-    const unsigned char *base = args, *f = field;
-    if (f < base || f >= base + t->args_size)
+    uintptr_t base = (uintptr_t)args, f = (uintptr_t)field;
+    if (!field || f < base || f - base >= t->args_size)
         return -1;
     for (size_t i = 0; i < t->nkeys; i++)
-        if (t->keys[i].offset == (size_t)(f - base))
+        if (t->keys[i].offset == f - base)
             return (int)i;
     return -1;
 }
@@ -63,6 +65,23 @@ const char *key_choice(const struct key_spec *k, int i, char buf[KEY_WORD_MAX])
         c += len + (c[len] == ',');
     }
     return NULL;
+}
+
+static void parse_default_list(const char *s, struct param_value *v)
+{
+    v->n = 0;
+    v->list = NULL;
+    if (!s)
+        return;
+    size_t cap = 1;
+    for (const char *c = s; *c; c++)
+        cap += *c == ',';
+    v->list = ap_malloc(cap * sizeof *v->list);
+    char *end;
+    for (const char *c = s; *c;) {
+        v->list[v->n++] = strtod(c, &end);
+        c = *end == ',' ? end + 1 : end + strlen(end);
+    }
 }
 
 static size_t field_size(enum key_kind kind)
@@ -83,6 +102,31 @@ static int in_range(const struct key_spec *k, double v)
     return lo && hi;
 }
 
+/* A scene's choice key offers at most this many words (scene.c). */
+#define CHOICE_MAX 16
+
+static int choices_fit(const struct key_spec *k)
+{
+    for (const char *c = k->choices; c && *c;) {
+        size_t len = strcspn(c, ",");
+        if (len == 0 || len >= KEY_WORD_MAX)
+            return 0;
+        c += len + (c[len] == ',');
+    }
+    return k->choices != NULL;
+}
+
+static int list_default_ok(const struct key_spec *k)
+{
+    struct param_value v;
+    parse_default_list(k->def_list, &v);
+    int ok = v.n > 0;
+    for (size_t i = 0; i < v.n; i++)
+        ok &= in_range(k, v.list[i]);
+    free(v.list);
+    return ok;
+}
+
 int task_check_keys(const struct task *t, struct ap_err *err)
 {
     if (t->nkeys > TASK_MAX_KEYS || t->args_size > TASK_ARGS_MAX)
@@ -99,6 +143,15 @@ int task_check_keys(const struct task *t, struct ap_err *err)
                                   : k->kind != KEY_LIST && !in_range(k, k->def))
             return ap_fail(err, "task %s: key %s has its default outside its range", t->name,
                            k->name);
+        if (k->kind == KEY_INT && !(k->min >= INT_MIN && k->max <= INT_MAX))
+            return ap_fail(err, "task %s: whole-number key %s has a range beyond an int",
+                           t->name, k->name);
+        if (k->kind == KEY_CHOICE && (key_choice(k, CHOICE_MAX, word) || !choices_fit(k)))
+            return ap_fail(err, "task %s: choice key %s has more than %d words or one of "
+                           "%d bytes or more", t->name, k->name, CHOICE_MAX, KEY_WORD_MAX);
+        if (k->kind == KEY_LIST && !list_default_ok(k))
+            return ap_fail(err, "task %s: list key %s has an empty default or a value outside "
+                           "its range", t->name, k->name);
         for (size_t j = 0; j < i; j++)
             if (strcmp(t->keys[j].name, k->name) == 0 ||
                 (k->offset < t->keys[j].offset + t->keys[j].size &&
@@ -133,23 +186,6 @@ int task_table_check(struct ap_err *err)
     return 0;
 }
 
-static void parse_default_list(const char *s, struct param_value *v)
-{
-    v->n = 0;
-    v->list = NULL;
-    if (!s)
-        return;
-    size_t cap = 1;
-    for (const char *c = s; *c; c++)
-        cap += *c == ',';
-    v->list = ap_malloc(cap * sizeof *v->list);
-    char *end;
-    for (const char *c = s; *c;) {
-        v->list[v->n++] = strtod(c, &end);
-        c = *end == ',' ? end + 1 : end + strlen(end);
-    }
-}
-
 void task_defaults(const struct task *t, struct params *p)
 {
     memset(p, 0, sizeof *p);
@@ -160,12 +196,12 @@ void task_defaults(const struct task *t, struct params *p)
     }
 }
 
-void task_fill(const struct task *t, const struct params *p, struct task_args *a)
+void *task_fill(const struct task *t, const struct params *p)
 {
-    memset(a, 0, sizeof *a);
+    unsigned char *a = ap_calloc(1, t->args_size ? t->args_size : 1);
     for (size_t i = 0; i < t->nkeys; i++) {
         const struct key_spec *k = &t->keys[i];
-        unsigned char *f = a->bytes + k->offset;
+        unsigned char *f = a + k->offset;
         const struct param_value *v = &p->v[i];
         if (k->kind == KEY_REAL) {
             double x = (k->flags & KEY_ANGLE) ? deg2rad(v->x) : v->x;
@@ -178,6 +214,7 @@ void task_fill(const struct task *t, const struct params *p, struct task_args *a
             memcpy(f, &n, sizeof n);
         }
     }
+    return a;
 }
 
 void params_free(struct params *p)
@@ -237,18 +274,18 @@ static void default_title(const struct task *t, const struct params *values, cha
     }
 }
 
-int task_build(const struct task *t, const struct params *values, const struct task_args *a,
+int task_build(const struct task *t, const struct params *values, const void *args,
                const char *title, struct plot *p, struct quantities *q, struct ap_err *err)
 {
     void *results = ap_calloc(1, t->results_size ? t->results_size : 1);
-    int rc = t->run(a->bytes, results, q, err);
+    int rc = t->run(args, results, q, err);
     if (rc == 0) {
         char buf[512];
         if (title && *title)
             snprintf(buf, sizeof buf, "%s", title);
         else
             default_title(t, values, buf, sizeof buf);
-        t->describe(a->bytes, results, buf, p);
+        t->describe(args, results, buf, p);
     }
     if (t->release)
         t->release(results);

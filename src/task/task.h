@@ -72,12 +72,7 @@ struct params {
 };
 
 /* The largest argument struct; the table check enforces it. */
-#define TASK_ARGS_MAX 256
-
-/* A task's typed arguments, filled once from the scene's values. */
-struct task_args {
-    _Alignas(double) unsigned char bytes[TASK_ARGS_MAX];
-};
+#define TASK_ARGS_MAX 4096
 
 struct task {
     int number;
@@ -128,8 +123,9 @@ int task_key_at(const struct task *t, const void *args, const void *field);
 /* Fill p with t's defaults (lists are parsed from def_list). */
 void task_defaults(const struct task *t, struct params *p);
 
-/* Fill the typed arguments from the values (angles to radians). */
-void task_fill(const struct task *t, const struct params *p, struct task_args *a);
+/* The typed arguments from the values (angles to radians), in storage of
+ * their own (so they take the types of the fields stored): free() them. */
+void *task_fill(const struct task *t, const struct params *p);
 
 /* Release the lists held by p. */
 void params_free(struct params *p);
@@ -143,7 +139,7 @@ const char *key_choice(const struct key_spec *k, int i, char buf[KEY_WORD_MAX]);
 /* Run t on args and describe the figure into p: the quantities go to q and
  * `title` (the scene's, or "" for "Task N: title — key = value, ...") heads
  * the figure. Returns 0, or -1 with err. */
-int task_build(const struct task *t, const struct params *values, const struct task_args *a,
+int task_build(const struct task *t, const struct params *values, const void *args,
                const char *title, struct plot *p, struct quantities *q, struct ap_err *err);
 
 #endif

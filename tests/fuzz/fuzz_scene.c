@@ -61,7 +61,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         struct quantities q;
         struct ap_err err;
         memset(&q, 0, sizeof q);
-        if (task_build(it->task, &it->params, &it->args, it->title, &plot, &q, &err) == 0) {
+        if (task_build(it->task, &it->params, it->args, it->title, &plot, &q, &err) == 0) {
             const struct render_opts *ro = &it->opts;
             struct fig_opts fo;
             pipeline_fig_opts(ro, font, it->kind == ITEM_ANIMATION, &fo);

@@ -1,0 +1,267 @@
+/* Task 11 `planet` (the challenge's second extension): a launch from a
+ * rotating spherical planet. Panels: the ground track on a map of the
+ * coastlines (planet-fixed, and the inertial path dashed), launch and
+ * landing marked with their latitude and longitude; altitude against
+ * downrange with the flat-ground parabola. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "geo/coast.h"
+#include "model/planet.h"
+#include "task/common.h"
+
+#define T struct planet_params
+static const struct key_spec keys[] = {
+    {"u", KEY_REAL, 4000, NULL, 0, 1e6, KEY_MIN_OPEN, "m/s", "launch speed relative to the ground",
+     NULL, TASK_FIELD(T, u)},
+    {"theta", KEY_REAL, 45, NULL, 0, 90, KEY_ANGLE, "deg",
+     "elevation above the local horizontal", NULL, TASK_FIELD(T, theta)},
+    {"azimuth", KEY_REAL, 90, NULL, -360, 360, KEY_ANGLE, "deg",
+     "direction, clockwise from north (90: east)", NULL, TASK_FIELD(T, azimuth)},
+    {"lat", KEY_REAL, 51.5, NULL, -90, 90, KEY_ANGLE, "deg", "launch latitude", NULL,
+     TASK_FIELD(T, lat)},
+    {"lon", KEY_REAL, 0, NULL, -180, 180, KEY_ANGLE, "deg", "launch longitude", NULL,
+     TASK_FIELD(T, lon)},
+    KEY_H(0, T, h),
+    {"R_planet", KEY_REAL, 6.371e6, NULL, 0, 1e12, KEY_MIN_OPEN, "m", "planet radius", NULL,
+     TASK_FIELD(T, R)},
+    {"GM", KEY_REAL, 3.986004418e14, NULL, 0, 1e30, KEY_MIN_OPEN, "m^3/s^2",
+     "gravitational parameter G M of the planet", NULL, TASK_FIELD(T, GM)},
+    {"period", KEY_REAL, 86164.0905, NULL, -1e12, 1e12, 0, "s",
+     "sidereal rotation period (0: not rotating; negative: retrograde)", NULL,
+     TASK_FIELD(T, period)},
+    KEY_DT(0.1, "time step", T, dt),
+    {"method", KEY_CHOICE, 1, NULL, 0, 0, 0, "", "integrator: verlet or rk4", "verlet,rk4",
+     TASK_FIELD(T, method)},
+    {"t_max", KEY_REAL, 86400, NULL, 0, 1e9, KEY_MIN_OPEN, "s", "the flight is followed no longer",
+     NULL, TASK_FIELD(T, t_max)},
+};
+#undef T
+
+static const char *const title_keys[] = {"u", "theta", "azimuth", "lat", "lon", "period",
+                                         NULL};
+
+static int check(const void *args, const void **bad, struct ap_err *err)
+{
+    const struct planet_params *pp = args;
+    if (pp->h == 0 && pp->theta == 0) {
+        *bad = &pp->theta;
+        return ap_fail(err, "with h = 0 the ball must be launched above the horizontal (theta "
+                       "> 0): at theta = 0 it starts on the surface moving along it, and below "
+                       "orbital speed it is under the ground at once");
+    }
+    /* The flight and the same launch on a planet that does not turn, each
+     * followed for its predicted span, in steps of dt. */
+    struct planet_params still = *pp;
+    still.period = 0;
+    double span, span0;
+    planet_predict(pp, &span);
+    planet_predict(&still, &span0);
+    return task_steps_fit(span + span0, &pp->dt, "the flight and its non-rotating twin", bad,
+                          err);
+}
+
+struct results {
+    struct planet_result r;
+    double *lon, *lat;         /* planet-fixed ground track (deg) */
+    double *ilon, *ilat;       /* the inertial path's (deg) */
+    struct trajectory flat;    /* the flat-ground parabola */
+};
+
+static double deg(double rad)
+{
+    return rad * (180.0 / M_PI);
+}
+
+/* Latitude and longitude (deg) of the points of path. */
+static void lat_lon(const struct vec3 *v, size_t n, double *lat, double *lon)
+{
+    for (size_t i = 0; i < n; i++) {
+        double d = sqrt(v[i].x * v[i].x + v[i].y * v[i].y + v[i].z * v[i].z);
+        lat[i] = deg(asin(fmax(-1, fmin(1, v[i].z / d))));
+        lon[i] = deg(atan2(v[i].y, v[i].x));
+    }
+}
+
+static int run(const void *args, void *results, struct quantities *q, struct ap_err *err)
+{
+    const struct planet_params *pp = args;
+    struct results *res = results;
+    struct planet_result *r = &res->r;
+    if (planet_run(pp, r, err))
+        return -1;
+    int lands = r->fate == PLANET_LANDS;
+    quantities_add(q, "lands", lands);
+    quantities_add(q, "T", r->T);
+    if (lands) {
+        quantities_add(q, "lat_land", deg(r->lat_land));
+        quantities_add(q, "lon_land", deg(r->lon_land));
+        quantities_add(q, "downrange", r->downrange);
+    }
+    quantities_add(q, "y_max", r->y_max);
+    if (isfinite(r->east_offset)) {
+        quantities_add(q, "east_offset", r->east_offset);
+        quantities_add(q, "north_offset", r->north_offset);
+    }
+    quantities_add(q, "R_flat", r->R_flat);
+    size_t n = r->path.n;
+    res->lon = ap_malloc(n * sizeof *res->lon);
+    res->lat = ap_malloc(n * sizeof *res->lat);
+    res->ilon = ap_malloc(n * sizeof *res->ilon);
+    res->ilat = ap_malloc(n * sizeof *res->ilat);
+    lat_lon(r->path.fixed, n, res->lat, res->lon);
+    lat_lon(r->path.inertial, n, res->ilat, res->ilon);
+    if (pp->theta < M_PI / 2) {
+        struct launch flat = {pp->u, pp->theta, pp->h, pp->GM / (pp->R * pp->R)};
+        ballistic_sample(&flat, 600, &res->flat);
+    }
+    return 0;
+}
+
+/* "(lat°, lon°)" to 0.01 degree (about 1 km). */
+static void place_text(char *buf, size_t n, const char *what, double lat, double lon)
+{
+    char a[32], b[32];
+    plot_format(a, sizeof a, round(deg(lat) * 100) / 100);
+    plot_format(b, sizeof b, round(deg(lon) * 100) / 100);
+    snprintf(buf, n, "%s (%s" TASK_DEG ", %s" TASK_DEG ")", what, a, b);
+}
+
+/* A track in degrees as series, split where it crosses the antimeridian. */
+static void track(struct plot *p, int pn, const char *name, const double *lon,
+                  const double *lat, const double *t, size_t n, struct plot_style st,
+                  const char *legend)
+{
+    size_t start = 0;
+    for (size_t i = 1; i <= n; i++) {
+        if (i < n && fabs(lon[i] - lon[i - 1]) <= 180)
+            continue;
+        if (i - start >= 2) {
+            char id[48];
+            snprintf(id, sizeof id, start ? "%s_%zu" : "%s", name, start);
+            int s = plot_series(p, pn, id, lon + start, lat + start, i - start, st,
+                                start ? NULL : legend);
+            plot_series_time(p, s, t + start);
+        }
+        start = i;
+    }
+}
+
+static const char *fate_note(enum planet_fate f)
+{
+    switch (f) {
+    case PLANET_ESCAPES: return "at or above escape speed: the ball never comes down; "
+                                "its path is drawn to t_max";
+    case PLANET_ORBITS: return "the ball goes into orbit (its periapsis is above the surface); "
+                               "one revolution is drawn";
+    case PLANET_T_MAX: return "still flying at t_max; the path is drawn to t_max";
+    default: return NULL;
+    }
+}
+
+static void describe(const void *args, const void *results, const char *title, struct plot *p)
+{
+    const struct planet_params *pp = args;
+    const struct results *res = results;
+    const struct planet_result *r = &res->r;
+    char text[160], a[32], b[32];
+    plot_init(p, title);
+    p->cols = 2;
+    if (fate_note(r->fate))
+        p->note = ap_strdup(fate_note(r->fate));
+
+    int p1 = plot_panel(p, "Longitude (" TASK_DEG ")", "Latitude (" TASK_DEG ")");
+    p->panels.v[p1].title = ap_strdup("Ground track");
+    plot_include(p, p1, 0, -180);
+    plot_include(p, p1, 0, 180);
+    plot_include(p, p1, 1, -90);
+    plot_include(p, p1, 1, 90);
+    p->panels.v[p1].exact_x = p->panels.v[p1].exact_y = 1;
+    size_t nc;
+    const struct coast_line *coast = coast_lines(&nc);
+    struct plot_style land = plot_line(palette_grey, TASK_LINE_PT * 0.35);
+    for (size_t i = 0; i < nc; i++)
+        plot_backdrop(p, p1, coast[i].lon, coast[i].lat, coast[i].n, land);
+    plot_legend_entry(p, p1, "Coastlines (Natural Earth)", LEGEND_LINE, land);
+    size_t n = r->path.n;
+    track(p, p1, "inertial", res->ilon, res->ilat, r->path.t, n,
+          task_dashed(palette_orange, TASK_LINE_PT * 0.8), "Inertial path");
+    track(p, p1, "track", res->lon, res->lat, r->path.t, n,
+          plot_line(palette_blue, TASK_LINE_PT), "Ground track (planet-fixed)");
+    place_text(text, sizeof text, "Launch", pp->lat, pp->lon);
+    plot_point(p, p1, deg(pp->lon), deg(pp->lat),
+               plot_marker(palette_green, DL_MARKER_SQUARE, TASK_POINT_PT), NULL, text);
+    if (r->fate == PLANET_LANDS) {
+        place_text(text, sizeof text, "Landing", r->lat_land, r->lon_land);
+        plot_point(p, p1, deg(r->lon_land), deg(r->lat_land),
+                   plot_marker(palette_vermillion, DL_MARKER_DIAMOND, TASK_POINT_PT * 1.15),
+                   NULL, text);
+    }
+
+    int p2 = plot_panel(p, "Downrange distance (m)", "Altitude (m)");
+    p->panels.v[p2].title = ap_strdup("Altitude against downrange");
+    plot_include(p, p2, 0, 0);
+    plot_include(p, p2, 1, 0);
+    int s = plot_series(p, p2, "altitude", r->ground, r->altitude, n,
+                        plot_line(palette_blue, TASK_LINE_PT), "On the rotating sphere");
+    plot_series_time(p, s, r->path.t);
+    if (res->flat.n)
+        task_path(p, p2, "flat", &res->flat, task_dashed(palette_black, TASK_LINE_PT * 0.9),
+                  "Flat ground, g\xE2\x82\x80 = GM/R\xC2\xB2");
+
+    if (r->fate == PLANET_LANDS) {
+        plot_format(a, sizeof a, r->T);
+        plot_format(b, sizeof b, r->downrange);
+        snprintf(text, sizeof text, "T = %s s, downrange %s m", a, b);
+        plot_info(p, text);
+    } else {
+        plot_format(a, sizeof a, r->T);
+        snprintf(text, sizeof text, "Followed for %s s: no landing", a);
+        plot_info(p, text);
+    }
+    plot_format(a, sizeof a, r->y_max);
+    snprintf(text, sizeof text, "Highest: %s m above the surface", a);
+    plot_info(p, text);
+    if (isfinite(r->east_offset)) {
+        plot_format(a, sizeof a, r->east_offset);
+        plot_format(b, sizeof b, r->north_offset);
+        snprintf(text, sizeof text, "Against a planet that does not turn: %s m east, %s m "
+                 "north", a, b);
+        plot_info(p, text);
+    }
+    plot_format(a, sizeof a, r->R_flat);
+    snprintf(text, sizeof text, "Flat-ground range u\xC2\xB2 sin 2" TASK_THETA " / g\xE2\x82\x80 = %s m",
+             a);
+    plot_info(p, text);
+    plot_format(a, sizeof a, pp->dt);
+    snprintf(text, sizeof text, "Integrator: %s, \xCE\x94t = %s s", task_method_name(pp->method),
+             a);
+    plot_info(p, text);
+}
+
+static void release(void *results)
+{
+    struct results *res = results;
+    planet_free(&res->r);
+    free(res->lon);
+    free(res->lat);
+    free(res->ilon);
+    free(res->ilat);
+    trajectory_free(&res->flat);
+}
+
+const struct task task_planet = {
+    .number = 11,
+    .name = "planet",
+    .title = "a launch from a rotating planet",
+    .keys = keys,
+    .nkeys = TASK_NKEYS(keys),
+    .title_keys = title_keys,
+    .args_size = sizeof(struct planet_params),
+    .results_size = sizeof(struct results),
+    .check = check,
+    .run = run,
+    .describe = describe,
+    .release = release,
+};
