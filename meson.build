@@ -68,6 +68,7 @@ core_src = files(
   'src/figure/layout.c',
   'src/figure/occupancy.c',
   'src/geo/coast.c',
+  'src/geo/globe.c',
   'src/task/task.c',
   'src/task/common.c',
   'src/simplify/rdp.c',

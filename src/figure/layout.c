@@ -532,6 +532,16 @@ static int panel_line_height(struct ctx *c)
 static void panel_gutters(struct ctx *c, int i)
 {
     struct pstate *s = &c->ps[i];
+    if (c->p->panels.v[i].bare) {
+        /* No ticks or labels: room for the title only. */
+        s->gl = s->gr = s->gb = 2;
+        s->gt = s->title.n ? s->title.h + c->em * 0.35 : 2;
+        s->gr_base = s->gr;
+        s->gb_base = s->gb;
+        if (s->leg.where == LEG_RIGHT)
+            s->gr += c->em * 0.6 + s->leg.w;
+        return;
+    }
     double ticks = c->em * (EM_TICK_LEN + EM_TICK_PAD);
     char buf[96];
     s->gl = ticks + max_label_width(c, &s->ty, s->every_y);
@@ -629,6 +639,8 @@ static void share_labels(struct ctx *c)
         s->y_scale_only = s->ysrc && c->level >= 5 && axis_scaled(s, 1);
         s->show_xlabel = s->xsrc != NULL && (c->level < 5 || s->x_scale_only);
         s->show_ylabel = s->ysrc != NULL && (c->level < 5 || s->y_scale_only);
+        if (c->p->panels.v[i].bare)
+            s->show_xlabel = s->show_ylabel = 0;
         dropped |= (s->xsrc || s->ysrc) && c->level >= 5;
         kept_scale |= s->x_scale_only || s->y_scale_only;
         for (int j = 0; j < c->np; j++) {
@@ -761,6 +773,22 @@ static double fit_label(struct ctx *c, char *label, double room)
     return size;
 }
 
+/* Shrink f's rectangle about its centre so that a data unit is as long on
+ * x as on y. */
+static void equal_aspect(struct fig_panel *f)
+{
+    double w = f->right - f->left, h = f->bottom - f->top;
+    double sx = fabs(f->x1 - f->x0), sy = fabs(f->y1 - f->y0);
+    if (!(w > 0 && h > 0 && sx > 0 && sy > 0))
+        return;
+    double k = fmin(w / sx, h / sy), nw = k * sx, nh = k * sy;
+    double cx = (f->left + f->right) / 2.0, cy = (f->top + f->bottom) / 2.0;
+    f->left = (int)lround(cx - nw / 2);
+    f->right = (int)lround(cx + nw / 2);
+    f->top = (int)lround(cy - nh / 2);
+    f->bottom = (int)lround(cy + nh / 2);
+}
+
 /* Lay the panels out in `cols` columns: gutters, rectangles and ticks, three
  * passes (ticks depend on the rectangles, gutters on the tick labels).
  * Returns a score (higher is better), or -1 when a rectangle is too small. */
@@ -839,6 +867,8 @@ static double arrange(struct ctx *c, int cols)
         f->x1 = s->x1;
         f->y0 = s->y0;
         f->y1 = s->y1;
+        if (c->p->panels.v[i].equal)
+            equal_aspect(f);
         axis_label(&s->tx, s->xsrc, s->x_scale_only, s->xlabel, sizeof s->xlabel);
         axis_label(&s->ty, s->ysrc, s->y_scale_only, s->ylabel, sizeof s->ylabel);
         struct dl_rect xr, yr;
@@ -1490,17 +1520,26 @@ static void ctx_init(struct ctx *c, const struct plot *p, const struct fig_opts 
         data_bounds(p, i, s->b);
         s->xsrc = pn->xlabel;
         s->ysrc = pn->ylabel;
+        if (pn->has_lim) {
+            s->fixed_x = s->fixed_y = 1;
+            for (int k = 0; k < 4; k++)
+                s->lim[k] = pn->lim[k];
+        }
         if (i == p->main_panel) {
             if (o->xlabel && *o->xlabel)
                 s->xsrc = o->xlabel;
             if (o->ylabel && *o->ylabel)
                 s->ysrc = o->ylabel;
-            s->fixed_x = o->has_xlim;
-            s->fixed_y = o->has_ylim;
-            s->lim[0] = o->xlim[0];
-            s->lim[1] = o->xlim[1];
-            s->lim[2] = o->ylim[0];
-            s->lim[3] = o->ylim[1];
+            if (o->has_xlim) {
+                s->fixed_x = 1;
+                s->lim[0] = o->xlim[0];
+                s->lim[1] = o->xlim[1];
+            }
+            if (o->has_ylim) {
+                s->fixed_y = 1;
+                s->lim[2] = o->ylim[0];
+                s->lim[3] = o->ylim[1];
+            }
         }
         s->every_x = s->every_y = 1;
         ticks_extended(s->b[0], s->b[1], 6, &s->tx);
@@ -1660,6 +1699,8 @@ static struct dl_rect panel_rect(const struct fig_panel *fp)
 
 static void draw_grid(struct ctx *c, int i)
 {
+    if (c->p->panels.v[i].bare)
+        return;
     const struct fig_panel *f = &c->fp[i];
     const struct pstate *s = &c->ps[i];
     double w = snap_width(PT_GRID * c->sp);
@@ -1675,8 +1716,29 @@ static void draw_grid(struct ctx *c, int i)
     }
 }
 
+/* The title above panel i, centred on its rectangle, kept in its cell. */
+static void draw_panel_title(struct ctx *c, int i)
+{
+    const struct fig_panel *f = &c->fp[i];
+    const struct pstate *s = &c->ps[i];
+    if (!s->title.n)
+        return;
+    struct dl_rect cell = cell_rect(c, s->row, s->col);
+    int lh = line_height(c, s->title.size), a, d;
+    text_metrics(c->o->font, s->title.size, &a, &d);
+    double y = f->top - c->em * 0.35 - s->title.h + a;
+    double mid = clampd((f->left + f->right) / 2.0, cell.x0 + s->title.w / 2.0,
+                        cell.x1 - s->title.w / 2.0);
+    for (int k = 0; k < s->title.n; k++, y += lh)
+        put_text(c, s->title.size, s->title.line[k], mid, y, 0.5, 0, ink, TEXT_PANEL_TITLE);
+}
+
 static void draw_frame(struct ctx *c, int i)
 {
+    if (c->p->panels.v[i].bare) {
+        draw_panel_title(c, i);
+        return;
+    }
     const struct fig_panel *f = &c->fp[i];
     const struct pstate *s = &c->ps[i];
     double w = snap_width(PT_FRAME * c->sp), h = w / 2;
@@ -1711,7 +1773,7 @@ static void draw_frame(struct ctx *c, int i)
     int la, ld;
     text_metrics(c->o->font, c->fs_label, &la, &ld);
     /* Axis labels centre on the data rectangle, kept to their rooms. */
-    struct dl_rect cell = cell_rect(c, s->row, s->col), xr, yr;
+    struct dl_rect xr, yr;
     label_rooms(c, i, &xr, &yr);
     if (s->show_xlabel && *s->xlabel) {
         double y = f->bottom + tl + tp + c->cap_tick + 0.25 * c->em + c->em * EM_LABEL_PAD + la;
@@ -1727,15 +1789,7 @@ static void draw_frame(struct ctx *c, int i)
         int bx = (int)lround(x), by = (int)lround(mid + w2 / 2.0);
         emit_text(c, s->yl_size, s->ylabel, bx, by, 1, ink, TEXT_AXIS_LABEL);
     }
-    if (s->title.n) {
-        int lh = line_height(c, s->title.size), a, d;
-        text_metrics(c->o->font, s->title.size, &a, &d);
-        double y = f->top - c->em * 0.35 - s->title.h + a;
-        double mid = clampd((f->left + f->right) / 2.0, cell.x0 + s->title.w / 2.0,
-                            cell.x1 - s->title.w / 2.0);
-        for (int k = 0; k < s->title.n; k++, y += lh)
-            put_text(c, s->title.size, s->title.line[k], mid, y, 0.5, 0, ink, TEXT_PANEL_TITLE);
-    }
+    draw_panel_title(c, i);
 }
 
 static void draw_fills(struct ctx *c, int i)

@@ -87,6 +87,12 @@ struct plot_panel {
     int n_include_x, n_include_y;
     int exact_x;          /* 1: the x axis spans exactly the data (0..90 degrees) */
     int exact_y;          /* 1: likewise the y axis (latitudes -90..90) */
+    int has_lim;          /* 1: the axes span lim exactly (x0, x1, y0, y1), as a user's
+                           * xlim and ylim would; what lies outside is clipped */
+    double lim[4];
+    int bare;             /* 1: no frame, ticks, grid or axis labels (a globe's view) */
+    int equal;            /* 1: a data unit is as long on x as on y, the rectangle
+                           * centred in its cell */
 };
 
 /* A whole figure. */

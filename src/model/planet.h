@@ -20,11 +20,8 @@
 #include <stddef.h>
 
 #include "core/err.h"
+#include "core/vec3.h"
 #include "model/integrate.h"
-
-struct vec3 {
-    double x, y, z;
-};
 
 struct planet_params {
     double u;       /* launch speed relative to the ground (m/s) */

@@ -8,6 +8,7 @@
 #include <stdlib.h>
 
 #include "geo/coast.h"
+#include "geo/globe.h"
 #include "model/planet.h"
 #include "task/common.h"
 
@@ -148,6 +149,134 @@ static void track(struct plot *p, int pn, const char *name, const double *lon,
     }
 }
 
+/* What globe_runs hands on: each run becomes a backdrop line, or a series
+ * (with its times, so the animation's ball flies along it). */
+struct run_sink {
+    struct plot *p;
+    int panel;
+    struct plot_style style;
+    const char *name, *legend; /* name NULL: backdrop */
+    const double *t;
+    int count;
+};
+
+static void add_run(void *ctx, const double *u, const double *v, size_t i0, size_t m)
+{
+    struct run_sink *k = ctx;
+    if (!k->name) {
+        plot_backdrop(k->p, k->panel, u, v, m, k->style);
+        return;
+    }
+    char id[48];
+    snprintf(id, sizeof id, k->count ? "%s_%d" : "%s", k->name, k->count);
+    int s = plot_series(k->p, k->panel, id, u, v, m, k->style, k->count ? NULL : k->legend);
+    if (k->t)
+        plot_series_time(k->p, s, k->t + i0);
+    k->count++;
+}
+
+/* Points on the sphere along a line of latitude or longitude (deg), every
+ * 2 degrees, into pts (up to 181). */
+static size_t graticule_line(double R, int is_lat, double at, struct vec3 *pts)
+{
+    size_t n = 0;
+    for (int a = is_lat ? -180 : -90; a <= (is_lat ? 180 : 90); a += 2) {
+        double lat = is_lat ? at : a, lon = is_lat ? a : at;
+        pts[n++] = globe_point(R, lat * (M_PI / 180), lon * (M_PI / 180));
+    }
+    return n;
+}
+
+/* The view: from above the middle of the flight, wide enough for the whole
+ * path and never much wider than the globe. */
+static void frame_view(const struct planet_params *pp, const struct planet_result *r,
+                       struct globe_view *v)
+{
+    size_t mid = 0;
+    while (mid + 1 < r->path.n && r->path.t[mid] < r->T / 2)
+        mid++;
+    struct vec3 c = r->path.fixed[mid];
+    double d = sqrt(c.x * c.x + c.y * c.y + c.z * c.z);
+    double lat = asin(fmax(-1, fmin(1, c.z / d))), lon = atan2(c.y, c.x);
+    globe_view_at(v, pp->R, lat, lon, 1);
+    double ext = 0;
+    for (size_t i = 0; i < r->path.n; i++) {
+        double u, w, depth;
+        globe_project(v, r->path.fixed[i], &u, &w, &depth);
+        ext = fmax(ext, fmax(fabs(u), fabs(w)));
+    }
+    v->half = fmin(fmax(ext * 1.3, 0.2 * pp->R), 1.08 * (pp->R + fmax(r->y_max, 0)));
+}
+
+/* Panel: the globe seen from outside, the ground track over the
+ * coastlines and a graticule every 15 degrees, the inertial path dashed. */
+static void globe_panel(struct plot *p, const struct planet_params *pp,
+                        const struct planet_result *r)
+{
+    int pn = plot_panel(p, NULL, NULL);
+    struct plot_panel *panel = &p->panels.v[pn];
+    panel->title = ap_strdup("The flight over the planet");
+    panel->bare = panel->equal = panel->has_lim = 1;
+    panel->lim[0] = panel->lim[2] = -1;
+    panel->lim[1] = panel->lim[3] = 1;
+    struct globe_view v;
+    frame_view(pp, r, &v);
+
+    /* The disc, then its limb. */
+    enum { LIMB = 361 };
+    double du[LIMB], dv[LIMB], rad = pp->R / v.half;
+    for (int i = 0; i < LIMB; i++) {
+        du[i] = rad * cos(2 * M_PI * i / (LIMB - 1));
+        dv[i] = rad * sin(2 * M_PI * i / (LIMB - 1));
+    }
+    struct rgba ocean = {0.87f, 0.93f, 0.98f, 1};
+    plot_fill(p, pn, du, dv, LIMB, ocean, NULL);
+    struct vec3 pts[200];
+    struct run_sink grid = {p, pn, plot_line(palette_grey, TASK_LINE_PT * 0.25), NULL, NULL,
+                            NULL, 0};
+    grid.style.color.a = 0.6f;
+    for (int lat = -75; lat <= 75; lat += 15)
+        globe_runs(&v, pts, graticule_line(pp->R, 1, lat, pts), add_run, &grid);
+    for (int lon = -180; lon < 180; lon += 15)
+        globe_runs(&v, pts, graticule_line(pp->R, 0, lon, pts), add_run, &grid);
+    size_t nc;
+    const struct coast_line *coast = coast_lines(&nc);
+    struct run_sink land = {p, pn, plot_line(palette_black, TASK_LINE_PT * 0.35), NULL, NULL,
+                            NULL, 0};
+    land.style.color.a = 0.7f;
+    struct vec3 *cp = NULL;
+    size_t cap = 0;
+    for (size_t i = 0; i < nc; i++) {
+        if (coast[i].n > cap)
+            cp = ap_realloc(cp, (cap = coast[i].n) * sizeof *cp);
+        for (size_t k = 0; k < coast[i].n; k++)
+            cp[k] = globe_point(pp->R, coast[i].lat[k] * (M_PI / 180),
+                                coast[i].lon[k] * (M_PI / 180));
+        globe_runs(&v, cp, coast[i].n, add_run, &land);
+    }
+    free(cp);
+    plot_backdrop(p, pn, du, dv, LIMB, plot_line(palette_grey, TASK_LINE_PT * 0.5));
+
+    struct run_sink inertial = {p, pn, task_dashed(palette_orange, TASK_LINE_PT * 0.8),
+                                "globe_inertial", NULL, r->path.t, 0};
+    globe_runs(&v, r->path.inertial, r->path.n, add_run, &inertial);
+    struct run_sink track = {p, pn, plot_line(palette_blue, TASK_LINE_PT),
+                             "globe_track", NULL, r->path.t, 0};
+    globe_runs(&v, r->path.fixed, r->path.n, add_run, &track);
+    double u, w, depth;
+    if (globe_visible(&v, r->path.fixed[0])) {
+        globe_project(&v, r->path.fixed[0], &u, &w, &depth);
+        plot_point(p, pn, u, w, plot_marker(palette_green, DL_MARKER_SQUARE, TASK_POINT_PT),
+                   NULL, NULL);
+    }
+    if (r->fate == PLANET_LANDS && globe_visible(&v, r->path.fixed[r->path.n - 1])) {
+        globe_project(&v, r->path.fixed[r->path.n - 1], &u, &w, &depth);
+        plot_point(p, pn, u, w,
+                   plot_marker(palette_vermillion, DL_MARKER_DIAMOND, TASK_POINT_PT * 1.15),
+                   NULL, NULL);
+    }
+}
+
 static const char *fate_note(enum planet_fate f)
 {
     switch (f) {
@@ -171,6 +300,7 @@ static void describe(const void *args, const void *results, const char *title, s
     if (fate_note(r->fate))
         p->note = ap_strdup(fate_note(r->fate));
 
+    globe_panel(p, pp, r);
     int p1 = plot_panel(p, "Longitude (" TASK_DEG ")", "Latitude (" TASK_DEG ")");
     p->panels.v[p1].title = ap_strdup("Ground track");
     plot_include(p, p1, 0, -180);
@@ -200,6 +330,7 @@ static void describe(const void *args, const void *results, const char *title, s
     }
 
     int p2 = plot_panel(p, "Downrange distance (m)", "Altitude (m)");
+    p->main_panel = p2; /* the user's xlim/ylim/labels mean this one */
     p->panels.v[p2].title = ap_strdup("Altitude against downrange");
     plot_include(p, p2, 0, 0);
     plot_include(p, p2, 1, 0);
