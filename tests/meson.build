@@ -31,6 +31,9 @@ test('planet', test_planet, timeout : 120)
 test_table = executable('test_table', 'test_table.c', dependencies : core_dep)
 test('table', test_table, timeout : 60)
 
+test_globe = executable('test_globe', 'test_globe.c', dependencies : core_dep)
+test('globe', test_globe, timeout : 60)
+
 test_rdp = executable('test_rdp', 'test_rdp.c', dependencies : core_dep)
 test('rdp', test_rdp, timeout : 120)
 
