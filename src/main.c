@@ -83,6 +83,8 @@ static void key_default(const struct key_spec *k, const char *sep, const char *q
     if (k->kind == KEY_CHOICE) {
         const char *w = key_choice(k, (int)k->def, word);
         snprintf(buf, n, "%s%s%s", quote, w ? w : "", quote);
+    } else if (k->flags & KEY_AUTO) {
+        snprintf(buf, n, "%sauto%s", quote, quote);
     } else if (k->kind != KEY_LIST) {
         snprintf(buf, n, "%g", k->def);
     } else {

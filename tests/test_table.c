@@ -74,8 +74,12 @@ static void check_fill(const struct task *t)
             double x;
             memcpy(&x, f, sizeof x);
             double want = (k->flags & KEY_ANGLE) ? k->def * M_PI / 180 : k->def;
-            CHECK(check_close(x, want, 1e-15, 0), "task %s key %s: %g in its field, not %g",
-                  t->name, k->name, x, want);
+            if (k->flags & KEY_AUTO)
+                CHECK(isnan(x), "task %s key %s: auto unless set, NaN in its field", t->name,
+                      k->name);
+            else
+                CHECK(check_close(x, want, 1e-15, 0), "task %s key %s: %g in its field, not %g",
+                      t->name, k->name, x, want);
         } else if (k->kind == KEY_LIST) {
             struct key_list l;
             memcpy(&l, f, sizeof l);

@@ -32,6 +32,8 @@ static cJSON *params_json(const struct item *it)
             cJSON_AddStringToObject(o, m->keys[i].name,
                                     key_choice(&m->keys[i], (int)v->x, word));
         }
+        else if ((m->keys[i].flags & KEY_AUTO) && v->line == 0)
+            cJSON_AddStringToObject(o, m->keys[i].name, "auto");
         else
             cJSON_AddNumberToObject(o, m->keys[i].name, v->x);
     }

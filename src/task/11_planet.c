@@ -12,31 +12,47 @@
 #include "model/planet.h"
 #include "task/common.h"
 
-#define T struct planet_params
+/* The model's inputs, and how the globe is seen. */
+struct args {
+    struct planet_params p;
+    double view_lat, view_lon, view_distance; /* NaN: chosen from the flight */
+};
+_Static_assert(offsetof(struct args, p) == 0, "the model reads its inputs first");
+
+#define T struct args
 static const struct key_spec keys[] = {
     {"u", KEY_REAL, 4000, NULL, 0, 1e6, KEY_MIN_OPEN, "m/s", "launch speed relative to the ground",
-     NULL, TASK_FIELD(T, u)},
+     NULL, TASK_FIELD(T, p.u)},
     {"theta", KEY_REAL, 45, NULL, 0, 90, KEY_ANGLE, "deg",
-     "elevation above the local horizontal", NULL, TASK_FIELD(T, theta)},
+     "elevation above the local horizontal", NULL, TASK_FIELD(T, p.theta)},
     {"azimuth", KEY_REAL, 90, NULL, -360, 360, KEY_ANGLE, "deg",
-     "direction, clockwise from north (90: east)", NULL, TASK_FIELD(T, azimuth)},
+     "direction, clockwise from north (90: east)", NULL, TASK_FIELD(T, p.azimuth)},
     {"lat", KEY_REAL, 51.5, NULL, -90, 90, KEY_ANGLE, "deg", "launch latitude", NULL,
-     TASK_FIELD(T, lat)},
+     TASK_FIELD(T, p.lat)},
     {"lon", KEY_REAL, 0, NULL, -180, 180, KEY_ANGLE, "deg", "launch longitude", NULL,
-     TASK_FIELD(T, lon)},
-    KEY_H(0, T, h),
+     TASK_FIELD(T, p.lon)},
+    KEY_H(0, T, p.h),
     {"R_planet", KEY_REAL, 6.371e6, NULL, 0, 1e12, KEY_MIN_OPEN, "m", "planet radius", NULL,
-     TASK_FIELD(T, R)},
+     TASK_FIELD(T, p.R)},
     {"GM", KEY_REAL, 3.986004418e14, NULL, 0, 1e30, KEY_MIN_OPEN, "m^3/s^2",
-     "gravitational parameter G M of the planet", NULL, TASK_FIELD(T, GM)},
+     "gravitational parameter G M of the planet", NULL, TASK_FIELD(T, p.GM)},
     {"period", KEY_REAL, 86164.0905, NULL, -1e12, 1e12, 0, "s",
      "sidereal rotation period (0: not rotating; negative: retrograde)", NULL,
-     TASK_FIELD(T, period)},
-    KEY_DT(0.1, "time step", T, dt),
+     TASK_FIELD(T, p.period)},
+    KEY_DT(0.1, "time step", T, p.dt),
     {"method", KEY_CHOICE, 1, NULL, 0, 0, 0, "", "integrator: verlet or rk4", "verlet,rk4",
-     TASK_FIELD(T, method)},
+     TASK_FIELD(T, p.method)},
     {"t_max", KEY_REAL, 86400, NULL, 0, 1e9, KEY_MIN_OPEN, "s", "the flight is followed no longer",
-     NULL, TASK_FIELD(T, t_max)},
+     NULL, TASK_FIELD(T, p.t_max)},
+    {"view_lat", KEY_REAL, 0, NULL, -90, 90, KEY_ANGLE | KEY_AUTO, "deg",
+     "latitude the globe is seen from (auto: above the middle of the flight)", NULL,
+     TASK_FIELD(T, view_lat)},
+    {"view_lon", KEY_REAL, 0, NULL, -180, 180, KEY_ANGLE | KEY_AUTO, "deg",
+     "longitude the globe is seen from (auto: above the middle of the flight)", NULL,
+     TASK_FIELD(T, view_lon)},
+    {"view_distance", KEY_REAL, 0, NULL, 0, 1e15, KEY_MIN_OPEN | KEY_AUTO, "m",
+     "the camera's distance from the planet's centre (auto: the whole path in view)", NULL,
+     TASK_FIELD(T, view_distance)},
 };
 #undef T
 
@@ -45,7 +61,14 @@ static const char *const title_keys[] = {"u", "theta", "azimuth", "lat", "lon", 
 
 static int check(const void *args, const void **bad, struct ap_err *err)
 {
-    const struct planet_params *pp = args;
+    const struct args *a = args;
+    const struct planet_params *pp = &a->p;
+    if (!(a->view_distance > pp->R) && !isnan(a->view_distance)) {
+        *bad = &a->view_distance;
+        return ap_fail(err, "view_distance = %g m puts the camera inside the planet "
+                       "(R_planet = %g m); it is measured from the centre", a->view_distance,
+                       pp->R);
+    }
     if (pp->h == 0 && pp->theta == 0) {
         *bad = &pp->theta;
         return ap_fail(err, "with h = 0 the ball must be launched above the horizontal (theta "
@@ -68,6 +91,7 @@ struct results {
     double *lon, *lat;         /* planet-fixed ground track (deg) */
     double *ilon, *ilat;       /* the inertial path's (deg) */
     struct trajectory flat;    /* the flat-ground parabola */
+    struct globe_view view;    /* the globe panel's camera */
 };
 
 static double deg(double rad)
@@ -84,6 +108,9 @@ static void lat_lon(const struct vec3 *v, size_t n, double *lat, double *lon)
         lon[i] = deg(atan2(v[i].y, v[i].x));
     }
 }
+
+static void frame_view(const struct args *a, const struct planet_result *r,
+                       struct globe_view *v);
 
 static int run(const void *args, void *results, struct quantities *q, struct ap_err *err)
 {
@@ -117,6 +144,13 @@ static int run(const void *args, void *results, struct quantities *q, struct ap_
         struct launch flat = {pp->u, pp->theta, pp->h, pp->GM / (pp->R * pp->R)};
         ballistic_sample(&flat, 600, &res->flat);
     }
+    /* The globe's camera: its view-projection matrix (row-major, planet-
+     * fixed metres to clip coordinates) maps a point to the globe panel's
+     * -1..1 square, which summary.json's panel plot_px puts on the image. */
+    frame_view(args, r, &res->view);
+    double m[16];
+    globe_matrix(&res->view, m);
+    quantities_add_list(q, "camera", m, 16);
     return 0;
 }
 
@@ -187,31 +221,54 @@ static size_t graticule_line(double R, int is_lat, double at, struct vec3 *pts)
     return n;
 }
 
-/* The view: from above the middle of the flight, wide enough for the whole
- * path and never much wider than the globe. */
-static void frame_view(const struct planet_params *pp, const struct planet_result *r,
+/* The largest |u| or |v| of the path in view v. */
+static double path_extent(const struct globe_view *v, const struct planet_result *r)
+{
+    double ext = 0, u, w;
+    for (size_t i = 0; i < r->path.n; i++)
+        if (globe_project(v, r->path.fixed[i], &u, &w) > 0)
+            ext = fmax(ext, fmax(fabs(u), fabs(w)));
+        else
+            return INFINITY; /* behind the camera */
+    return ext;
+}
+
+/* The view: from above the middle of the flight (or view_lat, view_lon),
+ * at a distance (or view_distance) that shows the whole path, and never
+ * farther than shows the whole globe, unless the path needs it. */
+static void frame_view(const struct args *a, const struct planet_result *r,
                        struct globe_view *v)
 {
+    const struct planet_params *pp = &a->p;
     size_t mid = 0;
     while (mid + 1 < r->path.n && r->path.t[mid] < r->T / 2)
         mid++;
     struct vec3 c = r->path.fixed[mid];
     double d = sqrt(c.x * c.x + c.y * c.y + c.z * c.z);
-    double lat = asin(fmax(-1, fmin(1, c.z / d))), lon = atan2(c.y, c.x);
-    globe_view_at(v, pp->R, lat, lon, 1);
-    double ext = 0;
-    for (size_t i = 0; i < r->path.n; i++) {
-        double u, w, depth;
-        globe_project(v, r->path.fixed[i], &u, &w, &depth);
-        ext = fmax(ext, fmax(fabs(u), fabs(w)));
+    double lat = isnan(a->view_lat) ? asin(fmax(-1, fmin(1, c.z / d))) : a->view_lat;
+    double lon = isnan(a->view_lon) ? atan2(c.y, c.x) : a->view_lon;
+    double R = pp->R;
+    if (!isnan(a->view_distance)) {
+        globe_view_at(v, R, lat, lon, a->view_distance);
+        return;
     }
-    v->half = fmin(fmax(ext * 1.3, 0.2 * pp->R), 1.08 * (pp->R + fmax(r->y_max, 0)));
+    /* The globe fills 92% of the view at D_globe. */
+    double k = 0.92 * GLOBE_SCALE, D_globe = R * sqrt(1 + 1 / (k * k));
+    double D = R * 1.05 + 2 * fmax(r->y_max, 0);
+    globe_view_at(v, R, lat, lon, D);
+    for (int i = 0; i < 400 && D < D_globe && path_extent(v, r) > 0.8; i++)
+        globe_view_at(v, R, lat, lon, D *= 1.05);
+    if (D >= D_globe) {
+        globe_view_at(v, R, lat, lon, D = D_globe);
+        for (int i = 0; i < 400 && path_extent(v, r) > 0.92; i++)
+            globe_view_at(v, R, lat, lon, D *= 1.05);
+    }
 }
 
 /* Panel: the globe seen from outside, the ground track over the
  * coastlines and a graticule every 15 degrees, the inertial path dashed. */
 static void globe_panel(struct plot *p, const struct planet_params *pp,
-                        const struct planet_result *r)
+                        const struct planet_result *r, const struct globe_view *view)
 {
     int pn = plot_panel(p, NULL, NULL);
     struct plot_panel *panel = &p->panels.v[pn];
@@ -219,12 +276,11 @@ static void globe_panel(struct plot *p, const struct planet_params *pp,
     panel->bare = panel->equal = panel->has_lim = 1;
     panel->lim[0] = panel->lim[2] = -1;
     panel->lim[1] = panel->lim[3] = 1;
-    struct globe_view v;
-    frame_view(pp, r, &v);
+    struct globe_view v = *view;
 
     /* The disc, then its limb. */
     enum { LIMB = 361 };
-    double du[LIMB], dv[LIMB], rad = pp->R / v.half;
+    double du[LIMB], dv[LIMB], rad = globe_limb(&v);
     for (int i = 0; i < LIMB; i++) {
         du[i] = rad * cos(2 * M_PI * i / (LIMB - 1));
         dv[i] = rad * sin(2 * M_PI * i / (LIMB - 1));
@@ -263,14 +319,14 @@ static void globe_panel(struct plot *p, const struct planet_params *pp,
     struct run_sink track = {p, pn, plot_line(palette_blue, TASK_LINE_PT),
                              "globe_track", NULL, r->path.t, 0};
     globe_runs(&v, r->path.fixed, r->path.n, add_run, &track);
-    double u, w, depth;
+    double u, w;
     if (globe_visible(&v, r->path.fixed[0])) {
-        globe_project(&v, r->path.fixed[0], &u, &w, &depth);
+        globe_project(&v, r->path.fixed[0], &u, &w);
         plot_point(p, pn, u, w, plot_marker(palette_green, DL_MARKER_SQUARE, TASK_POINT_PT),
                    NULL, NULL);
     }
     if (r->fate == PLANET_LANDS && globe_visible(&v, r->path.fixed[r->path.n - 1])) {
-        globe_project(&v, r->path.fixed[r->path.n - 1], &u, &w, &depth);
+        globe_project(&v, r->path.fixed[r->path.n - 1], &u, &w);
         plot_point(p, pn, u, w,
                    plot_marker(palette_vermillion, DL_MARKER_DIAMOND, TASK_POINT_PT * 1.15),
                    NULL, NULL);
@@ -300,7 +356,7 @@ static void describe(const void *args, const void *results, const char *title, s
     if (fate_note(r->fate))
         p->note = ap_strdup(fate_note(r->fate));
 
-    globe_panel(p, pp, r);
+    globe_panel(p, pp, r, &res->view);
     int p1 = plot_panel(p, "Longitude (" TASK_DEG ")", "Latitude (" TASK_DEG ")");
     p->panels.v[p1].title = ap_strdup("Ground track");
     plot_include(p, p1, 0, -180);
@@ -389,7 +445,7 @@ const struct task task_planet = {
     .keys = keys,
     .nkeys = TASK_NKEYS(keys),
     .title_keys = title_keys,
-    .args_size = sizeof(struct planet_params),
+    .args_size = sizeof(struct args),
     .results_size = sizeof(struct results),
     .check = check,
     .run = run,

@@ -139,8 +139,11 @@ int task_check_keys(const struct task *t, struct ap_err *err)
             return ap_fail(err, "task %s: key %s fills %zu bytes at %zu, not a field of its "
                            "kind in the %zu-byte arguments", t->name, k->name, k->size,
                            k->offset, t->args_size);
+        if ((k->flags & KEY_AUTO) && k->kind != KEY_REAL)
+            return ap_fail(err, "task %s: key %s is auto but not a real", t->name, k->name);
         if (k->kind == KEY_CHOICE ? !key_choice(k, (int)k->def, word)
-                                  : k->kind != KEY_LIST && !in_range(k, k->def))
+                                  : k->kind != KEY_LIST && !(k->flags & KEY_AUTO) &&
+                                        !in_range(k, k->def))
             return ap_fail(err, "task %s: key %s has its default outside its range", t->name,
                            k->name);
         if (k->kind == KEY_INT && !(k->min >= INT_MIN && k->max <= INT_MAX))
@@ -205,6 +208,8 @@ void *task_fill(const struct task *t, const struct params *p)
         const struct param_value *v = &p->v[i];
         if (k->kind == KEY_REAL) {
             double x = (k->flags & KEY_ANGLE) ? deg2rad(v->x) : v->x;
+            if ((k->flags & KEY_AUTO) && v->line == 0)
+                x = NAN;
             memcpy(f, &x, sizeof x);
         } else if (k->kind == KEY_LIST) {
             struct key_list l = {v->list, v->n};

@@ -33,6 +33,9 @@ enum key_kind {
 #define KEY_MAX_OPEN 2u
 /* Degrees in a scene, radians in the argument struct. */
 #define KEY_ANGLE 4u
+/* Chosen by the task unless the scene sets it: "auto" in help, NaN in the
+ * argument struct when unset (a KEY_REAL only; def is unused). */
+#define KEY_AUTO 8u
 
 /* A KEY_LIST value in an argument struct; it points into the item's params. */
 struct key_list {
