@@ -38,6 +38,7 @@ shader_files = files(
   'shaders/solid.frag',
   'shaders/composite.frag',
   'shaders/text.frag',
+  'shaders/sphere.frag',
 )
 shaders_c = custom_target('shaders.c',
   input : shader_files,

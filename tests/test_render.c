@@ -1,8 +1,9 @@
 /* Renderer test: draw a display list with every primitive kind straight
  * through OSMesa and check the pixels: markers of all five shapes centred
  * where asked, dashes with gaps at the pattern's period, a translucent fill
- * blended to the expected value, round caps, and text (horizontal and
- * vertical) whose ink lies where the layout said. Writes the image to
+ * blended to the expected value, round caps, text (horizontal and
+ * vertical) whose ink lies where the layout said, and a lit sphere whose
+ * limb is the circle it should be. Writes the image to
  * $TEST_OUT (if set) for a person to look at. */
 #include <fcntl.h>
 #include <math.h>
@@ -47,6 +48,42 @@ static void centroid(int x0, int y0, int x1, int y1, double *cx, double *cy, dou
     *cx = sx / sw;
     *cy = sy / sw;
     *area = sw;
+}
+
+/* A lit sphere seen from 3 radii with tan(half fov) = 0.5 at 100 px a view
+ * unit: its limb has radius 100 / (sqrt 8 * 0.5) = 70.71 px. The disc holds
+ * pi r^2 of coverage, nothing past the limb, full cover inside it, and the
+ * sun (upper left, towards the viewer) lights that side. */
+static void check_sphere(struct renderer *r)
+{
+    struct dlist dl;
+    struct rgba white = {1, 1, 1, 1}, grey = {0.5f, 0.5f, 0.5f, 1};
+    dl_init(&dl, W, H, white);
+    struct dl_point c = {320.3, 200.6};
+    dl_sphere(&dl, c, 100, 3, 0.5, grey);
+    struct ap_err err;
+    CHECK(render_dlist(r, &dl, rgb, &err) == 0, "render sphere: %s", err.msg);
+    double radius = 100 / (sqrt(8) * 0.5), cover = 0;
+    int outside = 0, inside = 1;
+    for (int y = 0; y < H; y++)
+        for (int x = 0; x < W; x++) {
+            double d = hypot(x + 0.5 - c.x, y + 0.5 - c.y);
+            int bg = at(x, y, 0) == 255 && at(x, y, 1) == 255 && at(x, y, 2) == 255;
+            if (d > radius + 1)
+                outside += !bg;
+            if (d < radius - 1)
+                inside &= !bg;
+            cover += !bg; /* painted pixels: the disc's area within its edge */
+        }
+    CHECK(outside == 0, "sphere: %d pixels painted past the limb", outside);
+    CHECK(inside, "sphere: every pixel inside the limb painted");
+    CHECK(fabs(cover - M_PI * radius * radius) < 2 * M_PI * radius,
+          "sphere: %.0f px painted, disc %.0f", cover, M_PI * radius * radius);
+    int lit = at((int)(c.x - 0.5 * radius), (int)(c.y - 0.5 * radius), 0);
+    int dark = at((int)(c.x + 0.5 * radius), (int)(c.y + 0.5 * radius), 0);
+    CHECK(lit > dark + 30, "sphere: the sunlit side (%d) brighter than the far one (%d)", lit,
+          dark);
+    dl_free(&dl);
 }
 
 int main(void)
@@ -143,6 +180,8 @@ int main(void)
 
     /* Clipped line: drawn before x = 100, nothing after. */
     CHECK(ink(90, 360) > 0.99 && ink(101, 360) < 0.01, "clip at x = 100");
+
+    check_sphere(r);
 
     const char *out = getenv("TEST_OUT");
     if (out) {

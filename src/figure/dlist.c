@@ -75,6 +75,16 @@ struct dl_item *dl_rect(struct dlist *dl, struct dl_rect r, struct rgba color)
     return it;
 }
 
+struct dl_item *dl_sphere(struct dlist *dl, struct dl_point c, double px_per_unit,
+                          double distance, double scale, struct rgba color)
+{
+    struct dl_item *it = push(dl, DL_SPHERE, color, &c, 1);
+    it->u.sphere.px_per_unit = px_per_unit;
+    it->u.sphere.distance = distance;
+    it->u.sphere.scale = scale;
+    return it;
+}
+
 struct dl_item *dl_text(struct dlist *dl, struct text_font *font, double size_px,
                         const char *utf8, int x, int y, int vertical, struct rgba color)
 {

@@ -35,6 +35,7 @@ enum dl_kind {
     DL_FILL,     /* a filled polygon (any shape; even-odd rule), antialiased edge */
     DL_RECT,     /* a filled axis-aligned rectangle */
     DL_TEXT,     /* a run of text */
+    DL_SPHERE,   /* a lit sphere through a pinhole camera, its centre at pts[0] */
 };
 
 enum dl_marker {
@@ -67,6 +68,11 @@ struct dl_item {
             double edge_width;      /* px; 0 for none */
         } marker;
         struct dl_rect rect;
+        struct {
+            double px_per_unit; /* px a view unit (the view spans -1..1) */
+            double distance;    /* the camera's distance from the centre, in radii */
+            double scale;       /* tan of half the field of view */
+        } sphere;
         struct {
             char *utf8;
             struct text_font *font;
@@ -105,6 +111,12 @@ struct dl_item *dl_fill(struct dlist *dl, const struct dl_point *pts, size_t n,
 
 /* Append a filled rectangle. */
 struct dl_item *dl_rect(struct dlist *dl, struct dl_rect r, struct rgba color);
+
+/* Append a sphere centred at c seen from `distance` radii with field of
+ * view scale; its limb has radius px_per_unit / (sqrt(distance^2 - 1)
+ * scale) px. */
+struct dl_item *dl_sphere(struct dlist *dl, struct dl_point c, double px_per_unit,
+                          double distance, double scale, struct rgba color);
 
 /* Append a text run starting at baseline (x, y). */
 struct dl_item *dl_text(struct dlist *dl, struct text_font *font, double size_px,

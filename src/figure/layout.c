@@ -1823,6 +1823,20 @@ static void step_markers(struct dlist *dl, const struct dl_point *q, size_t n, s
     free(mq);
 }
 
+/* The spheres of panel i, under everything, clipped to the panel. */
+static void draw_spheres(struct ctx *c, int i)
+{
+    const struct fig_panel *f = &c->fp[i];
+    for (size_t k = 0; k < c->p->spheres.n; k++) {
+        const struct plot_sphere *s = &c->p->spheres.v[k];
+        if (s->panel != i || !(f->x1 != f->x0))
+            continue;
+        double ppu = (f->right - f->left) / fabs(f->x1 - f->x0);
+        dl_clip(dl_sphere(c->dl, fig_map(f, 0, 0), ppu, s->distance, s->scale, s->color),
+                panel_rect(f));
+    }
+}
+
 /* The backdrop lines of panel i, under the data, clipped to the panel. */
 static void draw_backdrops(struct ctx *c, int i)
 {
@@ -2075,6 +2089,7 @@ int fig_layout(const struct plot *p, const struct fig_opts *o, struct dlist *dl,
     for (int i = 0; i < c.np; i++) {
         if (o->grid)
             draw_grid(&c, i);
+        draw_spheres(&c, i);
         draw_fills(&c, i);
         draw_backdrops(&c, i);
         draw_series(&c, i);

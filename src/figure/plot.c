@@ -62,6 +62,7 @@ void plot_free(struct plot *p)
         free(p->backdrops.v[i].y);
     }
     ap_vec_free(&p->backdrops);
+    ap_vec_free(&p->spheres);
     for (size_t i = 0; i < p->legend.n; i++)
         free(p->legend.v[i].text);
     ap_vec_free(&p->panels);
@@ -146,6 +147,12 @@ void plot_backdrop(struct plot *p, int panel, const double *x, const double *y, 
 {
     struct plot_backdrop b = {panel, dup_doubles(x, n), dup_doubles(y, n), n, style};
     ap_vec_push(&p->backdrops, b);
+}
+
+void plot_sphere(struct plot *p, int panel, double distance, double scale, struct rgba color)
+{
+    struct plot_sphere s = {panel, distance, scale, color};
+    ap_vec_push(&p->spheres, s);
 }
 
 struct plot_style plot_line(struct rgba color, double width_pt)

@@ -68,6 +68,16 @@ struct plot_backdrop {
     struct plot_style style;
 };
 
+/* A lit sphere in a panel's view: centred at the data origin, seen through
+ * a pinhole camera at `distance` radii with field of view `scale` (tan of
+ * half of it) such that the panel's data units are the view's; drawn under
+ * everything else of the panel. */
+struct plot_sphere {
+    int panel;
+    double distance, scale;
+    struct rgba color;
+};
+
 /* A legend entry: its text and a sample drawn in the entry's style;
  * `series` is the curve it names, or -1. */
 struct plot_legend {
@@ -106,6 +116,7 @@ struct plot {
     AP_VEC(struct plot_point) points;
     AP_VEC(struct plot_fill) fills;
     AP_VEC(struct plot_backdrop) backdrops;
+    AP_VEC(struct plot_sphere) spheres;
     AP_VEC(struct plot_legend) legend;
     AP_VEC(char *) info; /* result lines, shown in a free cell of the panel grid */
 };
@@ -141,6 +152,9 @@ void plot_fill(struct plot *p, int panel, const double *x, const double *y, size
 /* Add a backdrop line (copied). */
 void plot_backdrop(struct plot *p, int panel, const double *x, const double *y, size_t n,
                    struct plot_style style);
+
+/* Add a lit sphere (see struct plot_sphere). */
+void plot_sphere(struct plot *p, int panel, double distance, double scale, struct rgba color);
 
 /* Add a legend entry of its own (not tied to a curve or point). */
 void plot_legend_entry(struct plot *p, int panel, const char *text, enum legend_kind kind,

@@ -42,7 +42,7 @@
 
 extern const char apogee_shader_common_vert[], apogee_shader_line_frag[],
     apogee_shader_marker_frag[], apogee_shader_solid_frag[], apogee_shader_composite_frag[],
-    apogee_shader_text_frag[];
+    apogee_shader_text_frag[], apogee_shader_sphere_frag[];
 
 #define ATLAS_SIZE 2048
 #define ATLAS_SLOTS 8192 /* hash slots for cached glyphs; a power of two */
@@ -67,7 +67,7 @@ struct glyph_slot {
 
 struct renderer {
     struct glctx *ctx;
-    struct program line, marker, solid, composite, text;
+    struct program line, marker, solid, composite, text, sphere;
     GLuint vao, vbo;
     GLuint fbo, color_rb;               /* the image */
     GLuint base_fbo, base_rb;           /* an animation's still layer */
@@ -148,7 +148,8 @@ int render_create(struct renderer **out, struct ap_err *err)
         link_program(&r->marker, apogee_shader_marker_frag, "marker.frag", err) ||
         link_program(&r->solid, apogee_shader_solid_frag, "solid.frag", err) ||
         link_program(&r->composite, apogee_shader_composite_frag, "composite.frag", err) ||
-        link_program(&r->text, apogee_shader_text_frag, "text.frag", err)) {
+        link_program(&r->text, apogee_shader_text_frag, "text.frag", err) ||
+        link_program(&r->sphere, apogee_shader_sphere_frag, "sphere.frag", err)) {
         render_destroy(r);
         return -1;
     }
@@ -581,6 +582,28 @@ static void draw_markers(struct renderer *r, const struct dl_item *it)
     }
 }
 
+static void draw_sphere(struct renderer *r, const struct dl_item *it)
+{
+    double ppu = it->u.sphere.px_per_unit, d = it->u.sphere.distance, s = it->u.sphere.scale;
+    if (!(d > 1 && s > 0 && ppu > 0))
+        return;
+    double limb = ppu / (sqrt(d * d - 1) * s) + 1.5;
+    struct dl_point c = it->pts[0];
+    struct irect b = {0, 0, r->width, r->height};
+    static const struct rgba none = {0, 0, 0, 0};
+    if (!batch(r, &r->sphere, it->color, none, 0, clip_to(b, it)))
+        return;
+    /* The disc's box, no larger than the image (a near camera's limb is
+     * far outside it). */
+    double x0 = fmax(c.x - limb, 0), y0 = fmax(c.y - limb, 0);
+    double x1 = fmin(c.x + limb, r->width), y1 = fmin(c.y + limb, r->height);
+    if (x1 <= x0 || y1 <= y0)
+        return;
+    float d0[4] = {(float)c.x, (float)c.y, (float)ppu, (float)d};
+    float d1[4] = {(float)s, 0, 0, 0};
+    push_rect(r, x0, y0, x1, y1, d0, d1);
+}
+
 static void draw_rect(struct renderer *r, const struct dl_item *it)
 {
     struct irect b = {0, 0, r->width, r->height};
@@ -726,6 +749,7 @@ static void draw_items(struct renderer *r, const struct dlist *dl)
         case DL_FILL: draw_fill(r, it); break;
         case DL_MARKERS: draw_markers(r, it); break;
         case DL_RECT: draw_rect(r, it); break;
+        case DL_SPHERE: draw_sphere(r, it); break;
         case DL_TEXT: draw_text(r, it); break;
         }
     }

@@ -285,8 +285,8 @@ static void globe_panel(struct plot *p, const struct planet_params *pp,
         du[i] = rad * cos(2 * M_PI * i / (LIMB - 1));
         dv[i] = rad * sin(2 * M_PI * i / (LIMB - 1));
     }
-    struct rgba ocean = {0.87f, 0.93f, 0.98f, 1};
-    plot_fill(p, pn, du, dv, LIMB, ocean, NULL);
+    struct rgba ocean = {0.80f, 0.89f, 0.97f, 1};
+    plot_sphere(p, pn, v.D / v.R, v.scale, ocean);
     struct vec3 pts[200];
     struct run_sink grid = {p, pn, plot_line(palette_grey, TASK_LINE_PT * 0.25), NULL, NULL,
                             NULL, 0};
