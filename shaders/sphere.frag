@@ -31,7 +31,7 @@ void main()
     float b = -ray.z * d, disc = max(b * b - (d * d - 1.0), 0.0);
     vec3 n = normalize(ray * (b - sqrt(disc)) - vec3(0.0, 0.0, -d));
     const vec3 sun = normalize(vec3(-0.45, 0.55, 0.70));
-    float light = 0.45 + 0.55 * max(dot(n, sun), 0.0);
+    float light = 0.6 + 0.4 * max(dot(n, sun), 0.0);
     float a = u_color.a * cover;
     o_color = vec4(u_color.rgb * light * a, a);
 }

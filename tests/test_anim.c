@@ -53,6 +53,53 @@ static int blue_outside(const struct image *im, const struct mapping *m, double 
     return n;
 }
 
+/* Dark (text) pixels of im in [x0, x1) x [y0, y1), and how many differ
+ * from im2's. */
+static int dark_in(const struct image *im, const struct image *im2, int x0, int y0, int x1,
+                   int y1, int *differ)
+{
+    int dark = 0;
+    *differ = 0;
+    for (int y = y0; y < y1 && y < im->height; y++)
+        for (int x = x0; x < x1 && x < im->width; x++) {
+            dark += px(im, x, y, 0) < 100 && px(im, x, y, 1) < 100 && px(im, x, y, 2) < 100;
+            *differ += px(im, x, y, 0) != px(im2, x, y, 0);
+        }
+    return dark;
+}
+
+/* Task 11's frames carry a clock in the globe panel's top-left corner: text
+ * there in every frame, a different time in the first and the last. */
+static void check_clock(const cJSON *sum, const char *dir)
+{
+    const cJSON *item = summary_item(sum, "planet");
+    CHECK(item != NULL, "summary lists the planet animation");
+    if (!item)
+        return;
+    const cJSON *box = cJSON_GetObjectItem(cJSON_GetArrayItem(cJSON_GetObjectItem(item,
+                                                                                   "panels"), 0),
+                                           "plot_px");
+    double em = cJSON_GetObjectItem(item, "font_px")->valuedouble;
+    int x0 = cJSON_GetArrayItem(box, 0)->valueint, y0 = cJSON_GetArrayItem(box, 1)->valueint;
+    struct image first, last;
+    char a[4300];
+    snprintf(a, sizeof a, "%s/j1/anim/planet/frame_00000.png", dir);
+    int ok = image_load(a, &first) == 0;
+    snprintf(a, sizeof a, "%s/j1/anim/planet/frame_00002.png", dir);
+    ok = ok && image_load(a, &last) == 0;
+    CHECK(ok, "planet frames decode");
+    if (!ok)
+        return;
+    int differ, x1 = x0 + (int)(8 * em), y1 = y0 + (int)(2 * em);
+    int d0 = dark_in(&first, &last, x0, y0, x1, y1, &differ);
+    int d1 = dark_in(&last, &first, x0, y0, x1, y1, &differ);
+    CHECK(d0 > 10 && d1 > 10, "the clock's text in the corner: %d and %d dark px", d0, d1);
+    CHECK(differ > 10, "the clock shows another time in the last frame (%d px differ)",
+          differ);
+    image_free(&first);
+    image_free(&last);
+}
+
 int main(void)
 {
     const char *root = getenv("SOURCE_ROOT");
@@ -67,7 +114,7 @@ int main(void)
 
     static const struct { const char *name; int frames; } anims[] = {
         {"bounce", 12}, {"simple", 5}, {"analytic", 4}, {"drag", 6}, {"rangetime", 7},
-        {"one", 1},
+        {"one", 1}, {"planet", 3},
     };
     for (size_t i = 0; i < sizeof anims / sizeof *anims; i++) {
         snprintf(a, sizeof a, "%s/j1/anim/%s", dir, anims[i].name);
@@ -137,6 +184,7 @@ int main(void)
         CHECK(seen >= 0.85, "last frame: the trail covers the first apogee (%.2f)", seen);
         image_free(&im);
     }
+    check_clock(sum, dir);
     cJSON_Delete(sum);
 
     /* A shorter rerun leaves exactly its own frames. */

@@ -2132,6 +2132,22 @@ double fig_time_end(const struct plot *p)
     return end;
 }
 
+/* "t = 12.5 s" in the top-left corner of panel f, on a white box. */
+static void frame_clock(const struct fig_report *rep, const struct fig_opts *o, double tau,
+                        const struct fig_panel *f, struct dlist *dl)
+{
+    char num[32], text[48];
+    plot_format(num, sizeof num, tau);
+    snprintf(text, sizeof text, "t = %s s", num);
+    double size = rep->font_px, pad = 0.3 * size;
+    int a, d;
+    text_metrics(o->font, size, &a, &d);
+    int w = text_width(o->font, size, text);
+    double x0 = f->left + 0.4 * size, y0 = f->top + 0.4 * size;
+    dl_rect(dl, (struct dl_rect){x0, y0, x0 + w + 2 * pad, y0 + a + d + 2 * pad}, white);
+    dl_text(dl, o->font, size, text, (int)lround(x0 + pad), (int)lround(y0 + pad + a), 0, ink);
+}
+
 void fig_frame(const struct plot *p, const struct fig_report *rep, const struct fig_opts *o,
                double tau, struct dlist *dl)
 {
@@ -2166,6 +2182,8 @@ void fig_frame(const struct plot *p, const struct fig_report *rep, const struct 
                    1.2 * sp);
         free(q);
     }
+    if (p->clock && p->clock_panel >= 0 && (size_t)p->clock_panel < rep->panels.n)
+        frame_clock(rep, o, tau, &rep->panels.v[p->clock_panel], dl);
 }
 
 void fig_report_free(struct fig_report *rep)

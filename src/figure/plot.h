@@ -111,6 +111,8 @@ struct plot {
     char *note;  /* a warning shown on the figure, e.g. an unreachable target */
     int cols;    /* panels per row */
     int main_panel; /* the trajectory panel: xlim, ylim, xlabel, ylabel apply to it */
+    int clock;      /* 1: each animation frame shows "t = ... s" in clock_panel's corner */
+    int clock_panel;
     AP_VEC(struct plot_panel) panels;
     AP_VEC(struct plot_series) series;
     AP_VEC(struct plot_point) points;

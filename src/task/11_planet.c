@@ -285,7 +285,7 @@ static void globe_panel(struct plot *p, const struct planet_params *pp,
         du[i] = rad * cos(2 * M_PI * i / (LIMB - 1));
         dv[i] = rad * sin(2 * M_PI * i / (LIMB - 1));
     }
-    struct rgba ocean = {0.80f, 0.89f, 0.97f, 1};
+    struct rgba ocean = {0.84f, 0.91f, 0.99f, 1};
     plot_sphere(p, pn, v.D / v.R, v.scale, ocean);
     struct vec3 pts[200];
     struct run_sink grid = {p, pn, plot_line(palette_grey, TASK_LINE_PT * 0.25), NULL, NULL,
@@ -353,6 +353,7 @@ static void describe(const void *args, const void *results, const char *title, s
     char text[160], a[32], b[32];
     plot_init(p, title);
     p->cols = 2;
+    p->clock = 1; /* on the globe, panel 0 */
     if (fate_note(r->fate))
         p->note = ap_strdup(fate_note(r->fate));
 
