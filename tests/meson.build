@@ -75,3 +75,9 @@ test('layout', test_layout, env : test_env, timeout : 600)
 
 # The README's task-key tables are `apogee --keys` (tools/readme-keys.sh).
 test('readme-keys', bash, args : [files('test_readme_keys.sh')], env : test_env)
+
+# Task 11's globe panel decoded: markers, the hidden far side, the
+# silhouette and the coastlines where the camera matrix puts them.
+test_globe_image = executable('test_globe_image', 'test_globe_image.c', link_with : image_lib,
+  dependencies : [core_dep])
+test('globe-image', test_globe_image, env : test_env, timeout : 60)
