@@ -20,6 +20,9 @@
 #   (c) the encode floor: libpng alone through apogee's pngout_write()
 #       encoding apogee's 300 frames (bench/encode_floor.c), divided by nproc
 #   (d) peak RSS (GNU time -v) of apogee for 300 and 3000 frames
+#   (f) a 300-frame 1600x1000 globe animation (bench/scenes/globe300.ini,
+#       task 11 defaults) against (a): issue 10 asks for at least half the
+#       bouncing ball's frame rate
 #
 # Timing: wall clock; each measurement runs once as a warm-up, then three
 # times, and the best of the three is reported. A command whose warm-up took
@@ -58,8 +61,9 @@ cd "$ROOT"
 S300=bench/scenes/anim300.ini
 S3000=bench/scenes/anim3000.ini
 S20=bench/scenes/static20.ini
-"$APOGEE" --check -q "$S300" "$S3000" "$S20" ||
-    die "apogee rejects the bench scenes (apogee --check $S300 $S3000 $S20)"
+SGLOBE=bench/scenes/globe300.ini
+"$APOGEE" --check -q "$S300" "$S3000" "$S20" "$SGLOBE" ||
+    die "apogee rejects the bench scenes (apogee --check $S300 $S3000 $S20 $SGLOBE)"
 
 # ---------------------------------------------------------------- helpers
 # fresh DIR: an empty output folder (not timed)
@@ -206,6 +210,10 @@ count_png "$TMP/rss3000" 3000 "apogee (3000 frames)"
 rm -rf "$TMP/rss3000"
 mib() { awk -v k="$1" 'BEGIN { printf "%.1f", k / 1024 }'; }
 
+# ---------------------------------------------------------------- (f) globe
+echo "bench: (f) 300-frame globe animation" >&2
+bench_cmd apogee_globe "$TMP/apo_globe" 300 "$APOGEE" -q -o "$TMP/apo_globe" "$SGLOBE"
+
 # ---------------------------------------------------------------- the table
 runs_of() { [ "${RUNS[$1]}" -eq 1 ] && echo "1 run" || echo "best of ${RUNS[$1]}"; }
 A=${T[apogee_anim]}; G=${T[gnuplot_anim]}; M=${T[mpl_anim]}
@@ -254,6 +262,14 @@ echo "| ---: | ---: | ---: |"
 echo "| 300 | $(mib "$RSS300") | $W300 |"
 echo "| 3000 | $(mib "$RSS3000") | $W3000 |"
 echo "| ratio 3000/300 | $(ratio2 "$RSS3000" "$RSS300") | $(ratio2 "$W3000" "$W300") |"
+echo
+GL=${T[apogee_globe]}
+echo "## (f) 300-frame 1600x1000 globe animation (task 11 defaults) against (a)"
+echo
+echo "| animation | wall time (s) | frames/s | frame rate / (a)'s |"
+echo "| --- | ---: | ---: | ---: |"
+echo "| (a) bouncing ball ($(runs_of apogee_anim)) | $A | $FPS_A | 1.00 |"
+echo "| globe, task 11 ($(runs_of apogee_globe)) | $GL | $(awk -v t="$GL" 'BEGIN { printf "%.0f", 300 / t }') | $(ratio2 "$A" "$GL") |"
 echo
 echo "## Machine"
 echo

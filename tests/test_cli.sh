@@ -286,6 +286,11 @@ expect_error planet_sideways ":3: \\[figure f\\] theta: with h = 0 the ball must
 task = planet
 theta = 0
 EOF2
+expect_error planet_view_inside ":3: \\[figure f\\] view_distance: view_distance = 6e\\+06 m puts the camera inside the planet" <<'EOF2'
+[figure f]
+task = planet
+view_distance = 6e6
+EOF2
 expect_error planet_dt ":3: \\[figure f\\] dt: dt = 1e-05 s takes .* use dt >= " <<'EOF2'
 [figure f]
 task = planet
