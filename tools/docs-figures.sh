@@ -25,6 +25,7 @@ for t in "${!names[@]}"; do
     cp "$TMP/task$t/${names[t-1]}.png" "docs/figures/task$t.png"
 done
 cp "$TMP/task10/paris-gun.png" docs/figures/task10_paris_gun.png
+cp "$TMP/task11/orbit.png" docs/figures/task11_orbit.png
 for t in 2 5 9; do
     cp "$TMP/column/task$t.png" "docs/figures/column_task$t.png"
 done
