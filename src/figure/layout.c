@@ -702,7 +702,8 @@ static void label_rooms(struct ctx *c, int i, struct dl_rect *xr, struct dl_rect
 /* Fit an axis label to `room` px: first by dropping leading words of its
  * name ("Horizontal distance x (m)" -> "Distance x (m)" -> "X (m)" is not
  * done: the symbol and unit stay), then by shrinking to 0.8 em, then by the
- * symbol and unit alone, "x (×10⁶ m)", then by an ellipsis inside the name,
+ * symbol and unit alone, "x (×10⁶ m)" (or the last word, "Distance (m)"),
+ * then by an ellipsis inside the name,
  * so that the unit and the ticks' scale stay; then by the unit alone; then
  * by an ellipsis. Returns the font size. */
 static double fit_label(struct ctx *c, char *label, double room)
@@ -736,6 +737,10 @@ static double fit_label(struct ctx *c, char *label, double room)
         if (start > 0 && end > start) {
             char sym[600];
             snprintf(sym, sizeof sym, "%.*s %s", (int)(end - start), label + start, unit);
+            /* A word rather than a symbol ("Downrange distance" ends in
+             * one) starts the label now: capitalised. */
+            if (end - start > 4 && sym[0] >= 'a' && sym[0] <= 'z')
+                sym[0] = (char)(sym[0] - 'a' + 'A');
             snprintf(label, 600, "%s", sym);
             unit = strrchr(label, '(');
             /* Shorter now: at the full size again if it fits there. */

@@ -6,19 +6,6 @@
 
 #include "core/err.h"
 
-static double dot(struct vec3 a, struct vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-
-static struct vec3 unit(struct vec3 a)
-{
-    double n = sqrt(dot(a, a));
-    return (struct vec3){a.x / n, a.y / n, a.z / n};
-}
-
-static struct vec3 cross(struct vec3 a, struct vec3 b)
-{
-    return (struct vec3){a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-
 struct vec3 globe_point(double r, double lat, double lon)
 {
     return (struct vec3){r * cos(lat) * cos(lon), r * cos(lat) * sin(lon), r * sin(lat)};
@@ -32,17 +19,17 @@ void globe_view_at(struct globe_view *v, double R, double lat, double lon, doubl
     v->toward = globe_point(1, lat, lon);
     /* East is right and north up; over a pole, the lon meridian is up. */
     struct vec3 east = {-sin(lon), cos(lon), 0};
-    v->right = fabs(cos(lat)) > 1e-9 ? unit(cross((struct vec3){0, 0, 1}, v->toward)) : east;
-    v->up = cross(v->toward, v->right);
+    v->right = fabs(cos(lat)) > 1e-9 ? v3_unit(v3_cross((struct vec3){0, 0, 1}, v->toward)) : east;
+    v->up = v3_cross(v->toward, v->right);
 }
 
 double globe_project(const struct globe_view *v, struct vec3 p, double *u, double *w)
 {
     struct vec3 rel = {p.x - v->D * v->toward.x, p.y - v->D * v->toward.y,
                        p.z - v->D * v->toward.z};
-    double z = -dot(rel, v->toward);
-    *u = dot(rel, v->right) / (z * v->scale);
-    *w = dot(rel, v->up) / (z * v->scale);
+    double z = -v3_dot(rel, v->toward);
+    *u = v3_dot(rel, v->right) / (z * v->scale);
+    *w = v3_dot(rel, v->up) / (z * v->scale);
     return z;
 }
 
@@ -55,7 +42,7 @@ int globe_visible(const struct globe_view *v, struct vec3 p)
      * t < 1 (rounding allowed for points on the sphere). */
     struct vec3 c = {v->D * v->toward.x, v->D * v->toward.y, v->D * v->toward.z};
     struct vec3 d = {p.x - c.x, p.y - c.y, p.z - c.z};
-    double a = dot(d, d), b = 2 * dot(c, d), cc = dot(c, c) - v->R * v->R;
+    double a = v3_dot(d, d), b = 2 * v3_dot(c, d), cc = v3_dot(c, c) - v->R * v->R;
     double disc = b * b - 4 * a * cc;
     if (disc <= 0)
         return 1;

@@ -18,21 +18,6 @@
 #include <string.h>
 
 static struct vec3 v3(double x, double y, double z) { return (struct vec3){x, y, z}; }
-static struct vec3 add(struct vec3 a, struct vec3 b) { return v3(a.x + b.x, a.y + b.y, a.z + b.z); }
-static struct vec3 scale(struct vec3 a, double s) { return v3(a.x * s, a.y * s, a.z * s); }
-static double dot(struct vec3 a, struct vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-static double norm(struct vec3 a) { return sqrt(dot(a, a)); }
-
-static struct vec3 cross(struct vec3 a, struct vec3 b)
-{
-    return v3(a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x);
-}
-
-/* The angle between a and b, accurate near 0 and pi. */
-static double angle(struct vec3 a, struct vec3 b)
-{
-    return atan2(norm(cross(a, b)), dot(a, b));
-}
 
 double planet_omega(double period)
 {
@@ -44,12 +29,13 @@ void planet_launch(const struct planet_params *p, struct vec3 *r0, struct vec3 *
     double cl = cos(p->lat), sl = sin(p->lat), co = cos(p->lon), so = sin(p->lon);
     struct vec3 up = v3(cl * co, cl * so, sl);
     struct vec3 e = v3(-so, co, 0), n = v3(-sl * co, -sl * so, cl);
-    *r0 = scale(up, p->R + p->h);
+    *r0 = v3_scale(up, p->R + p->h);
     double ch = cos(p->theta), sh = sin(p->theta);
-    struct vec3 v = add(add(scale(e, p->u * ch * sin(p->azimuth)),
-                            scale(n, p->u * ch * cos(p->azimuth))), scale(up, p->u * sh));
+    struct vec3 v = v3_add(v3_add(v3_scale(e, p->u * ch * sin(p->azimuth)),
+                                  v3_scale(n, p->u * ch * cos(p->azimuth))),
+                           v3_scale(up, p->u * sh));
     struct vec3 omega = v3(0, 0, planet_omega(p->period));
-    *v0 = add(v, cross(omega, *r0));
+    *v0 = v3_add(v, v3_cross(omega, *r0));
 }
 
 /* Mean anomaly of eccentric anomaly E. */
@@ -62,14 +48,14 @@ enum planet_fate planet_predict(const struct planet_params *p, double *span)
 {
     struct vec3 r0, v0;
     planet_launch(p, &r0, &v0);
-    double r = norm(r0), v2 = dot(v0, v0), energy = v2 / 2 - p->GM / r;
+    double r = v3_norm(r0), v2 = v3_dot(v0, v0), energy = v2 / 2 - p->GM / r;
     *span = p->t_max;
     if (!(energy < 0))
         return PLANET_ESCAPES;
     double a = -p->GM / (2 * energy);
-    struct vec3 hv = cross(r0, v0);
-    struct vec3 ev = add(scale(cross(v0, hv), 1 / p->GM), scale(r0, -1 / r));
-    double e = norm(ev), rp = a * (1 - e), n = sqrt(p->GM / (a * a * a));
+    struct vec3 hv = v3_cross(r0, v0);
+    struct vec3 ev = v3_add(v3_scale(v3_cross(v0, hv), 1 / p->GM), v3_scale(r0, -1 / r));
+    double e = v3_norm(ev), rp = a * (1 - e), n = sqrt(p->GM / (a * a * a));
     if (rp >= p->R) {
         *span = fmin(p->t_max, 2 * M_PI / n);
         return PLANET_ORBITS;
@@ -77,7 +63,7 @@ enum planet_fate planet_predict(const struct planet_params *p, double *span)
     /* r = a (1 - e cos E): from the launch (E0 in [0, pi] moving out, else
      * in (pi, 2 pi)) to the surface on the way down (E1 in (pi, 2 pi)). */
     double c0 = fmax(-1, fmin(1, (1 - r / a) / e)), c1 = fmax(-1, fmin(1, (1 - p->R / a) / e));
-    double E0 = dot(r0, v0) >= 0 ? acos(c0) : 2 * M_PI - acos(c0);
+    double E0 = v3_dot(r0, v0) >= 0 ? acos(c0) : 2 * M_PI - acos(c0);
     double E1 = 2 * M_PI - acos(c1);
     double T = (mean_anomaly(E1, e) - mean_anomaly(E0, e)) / n;
     if (!(T >= 0 && T < p->t_max)) {
@@ -94,8 +80,8 @@ struct state {
 
 static struct vec3 accel(const struct planet_params *p, struct vec3 r)
 {
-    double d = norm(r);
-    return scale(r, -p->GM / (d * d * d));
+    double d = v3_norm(r);
+    return v3_scale(r, -p->GM / (d * d * d));
 }
 
 /* One step of length s from x by p's method. */
@@ -104,17 +90,17 @@ static struct state step(const struct planet_params *p, struct state x, double s
     if (p->method == INTEG_VERLET) {
         struct vec3 a0 = accel(p, x.r);
         struct state y;
-        y.r = add(add(x.r, scale(x.v, s)), scale(a0, 0.5 * s * s));
-        y.v = add(x.v, scale(add(a0, accel(p, y.r)), 0.5 * s));
+        y.r = v3_add(v3_add(x.r, v3_scale(x.v, s)), v3_scale(a0, 0.5 * s * s));
+        y.v = v3_add(x.v, v3_scale(v3_add(a0, accel(p, y.r)), 0.5 * s));
         return y;
     }
     struct vec3 k1r = x.v, k1v = accel(p, x.r);
-    struct vec3 k2r = add(x.v, scale(k1v, s / 2)), k2v = accel(p, add(x.r, scale(k1r, s / 2)));
-    struct vec3 k3r = add(x.v, scale(k2v, s / 2)), k3v = accel(p, add(x.r, scale(k2r, s / 2)));
-    struct vec3 k4r = add(x.v, scale(k3v, s)), k4v = accel(p, add(x.r, scale(k3r, s)));
+    struct vec3 k2r = v3_add(x.v, v3_scale(k1v, s / 2)), k2v = accel(p, v3_add(x.r, v3_scale(k1r, s / 2)));
+    struct vec3 k3r = v3_add(x.v, v3_scale(k2v, s / 2)), k3v = accel(p, v3_add(x.r, v3_scale(k2r, s / 2)));
+    struct vec3 k4r = v3_add(x.v, v3_scale(k3v, s)), k4v = accel(p, v3_add(x.r, v3_scale(k3r, s)));
     struct state y;
-    y.r = add(x.r, scale(add(add(k1r, scale(add(k2r, k3r), 2)), k4r), s / 6));
-    y.v = add(x.v, scale(add(add(k1v, scale(add(k2v, k3v), 2)), k4v), s / 6));
+    y.r = v3_add(x.r, v3_scale(v3_add(v3_add(k1r, v3_scale(v3_add(k2r, k3r), 2)), k4r), s / 6));
+    y.v = v3_add(x.v, v3_scale(v3_add(v3_add(k1v, v3_scale(v3_add(k2v, k3v), 2)), k4v), s / 6));
     return y;
 }
 
@@ -122,7 +108,7 @@ enum event { EV_SURFACE, EV_APSIS };
 
 static double event_value(const struct planet_params *p, enum event ev, struct state x)
 {
-    return ev == EV_SURFACE ? norm(x.r) - p->R : dot(x.r, x.v);
+    return ev == EV_SURFACE ? v3_norm(x.r) - p->R : v3_dot(x.r, x.v);
 }
 
 /* The sub-step s in (0, dt] at which the event function, positive at x and
@@ -199,7 +185,7 @@ static int fly(const struct planet_params *p, double t_end, struct planet_path *
     planet_launch(p, &x.r, &x.v);
     double omega = planet_omega(p->period), t = 0;
     memset(f, 0, sizeof *f);
-    f->y_max = norm(x.r) - p->R;
+    f->y_max = v3_norm(x.r) - p->R;
     if (path)
         path_push(path, 0, x.r, omega);
     double total = ceil(t_end / p->dt);
@@ -215,14 +201,14 @@ static int fly(const struct planet_params *p, double t_end, struct planet_path *
         if (event_value(p, EV_APSIS, x) > 0 && event_value(p, EV_APSIS, y) <= 0) {
             struct state top;
             locate(p, EV_APSIS, x, s, &top);
-            f->y_max = fmax(f->y_max, norm(top.r) - p->R);
+            f->y_max = fmax(f->y_max, v3_norm(top.r) - p->R);
         }
-        if (norm(y.r) < p->R) {
+        if (v3_norm(y.r) < p->R) {
             struct state land;
             double sl = locate(p, EV_SURFACE, x, s, &land);
             /* On the surface exactly: the located point, rescaled by the
              * last rounding's worth. */
-            land.r = scale(land.r, p->R / norm(land.r));
+            land.r = v3_scale(land.r, p->R / v3_norm(land.r));
             f->landed = 1;
             f->T = t + sl;
             double c = cos(omega * f->T), sn = sin(omega * f->T);
@@ -234,7 +220,7 @@ static int fly(const struct planet_params *p, double t_end, struct planet_path *
         }
         x = y;
         t = t1;
-        f->y_max = fmax(f->y_max, norm(x.r) - p->R);
+        f->y_max = fmax(f->y_max, v3_norm(x.r) - p->R);
         if (path)
             path_push(path, t, x.r, omega);
     }
@@ -268,17 +254,17 @@ int planet_run(const struct planet_params *p, struct planet_result *r, struct ap
     r->altitude = ap_malloc(r->path.n * sizeof *r->altitude);
     r->ground = ap_malloc(r->path.n * sizeof *r->ground);
     for (size_t i = 0; i < r->path.n; i++) {
-        r->altitude[i] = norm(r->path.fixed[i]) - p->R;
-        r->ground[i] = p->R * angle(r0, r->path.fixed[i]);
+        r->altitude[i] = v3_norm(r->path.fixed[i]) - p->R;
+        r->ground[i] = p->R * v3_angle(r0, r->path.fixed[i]);
     }
     r->lat_land = r->lon_land = r->downrange = NAN;
     r->east_offset = r->north_offset = NAN;
     if (!f.landed)
         return 0;
     struct vec3 L = f.landing_fixed;
-    r->lat_land = asin(fmax(-1, fmin(1, L.z / norm(L))));
-    r->lon_land = atan2(L.y, L.x);
-    r->downrange = p->R * angle(r0, L);
+    r->lat_land = v3_lat(L);
+    r->lon_land = v3_lon(L);
+    r->downrange = p->R * v3_angle(r0, L);
     /* Against the same launch on a planet that does not turn. */
     struct planet_params still = *p;
     still.period = 0;
@@ -287,7 +273,7 @@ int planet_run(const struct planet_params *p, struct planet_result *r, struct ap
     enum planet_fate fate0 = planet_predict(&still, &span0);
     if (fate0 == PLANET_LANDS && fly(&still, p->t_max, NULL, &f0, err) == 0 && f0.landed) {
         struct vec3 L0 = f0.landing_fixed;
-        double lat0 = asin(fmax(-1, fmin(1, L0.z / norm(L0)))), lon0 = atan2(L0.y, L0.x);
+        double lat0 = v3_lat(L0), lon0 = v3_lon(L0);
         r->north_offset = p->R * (r->lat_land - lat0);
         r->east_offset = p->R * cos(lat0) * wrap_pi(r->lon_land - lon0);
     }

@@ -94,18 +94,12 @@ struct results {
     struct globe_view view;    /* the globe panel's camera */
 };
 
-static double deg(double rad)
-{
-    return rad * (180.0 / M_PI);
-}
-
 /* Latitude and longitude (deg) of the points of path. */
 static void lat_lon(const struct vec3 *v, size_t n, double *lat, double *lon)
 {
     for (size_t i = 0; i < n; i++) {
-        double d = sqrt(v[i].x * v[i].x + v[i].y * v[i].y + v[i].z * v[i].z);
-        lat[i] = deg(asin(fmax(-1, fmin(1, v[i].z / d))));
-        lon[i] = deg(atan2(v[i].y, v[i].x));
+        lat[i] = rad2deg(v3_lat(v[i]));
+        lon[i] = rad2deg(v3_lon(v[i]));
     }
 }
 
@@ -123,8 +117,8 @@ static int run(const void *args, void *results, struct quantities *q, struct ap_
     quantities_add(q, "lands", lands);
     quantities_add(q, "T", r->T);
     if (lands) {
-        quantities_add(q, "lat_land", deg(r->lat_land));
-        quantities_add(q, "lon_land", deg(r->lon_land));
+        quantities_add(q, "lat_land", rad2deg(r->lat_land));
+        quantities_add(q, "lon_land", rad2deg(r->lon_land));
         quantities_add(q, "downrange", r->downrange);
     }
     quantities_add(q, "y_max", r->y_max);
@@ -158,8 +152,8 @@ static int run(const void *args, void *results, struct quantities *q, struct ap_
 static void place_text(char *buf, size_t n, const char *what, double lat, double lon)
 {
     char a[32], b[32];
-    plot_format(a, sizeof a, round(deg(lat) * 100) / 100);
-    plot_format(b, sizeof b, round(deg(lon) * 100) / 100);
+    plot_format(a, sizeof a, round(rad2deg(lat) * 100) / 100);
+    plot_format(b, sizeof b, round(rad2deg(lon) * 100) / 100);
     snprintf(buf, n, "%s (%s" TASK_DEG ", %s" TASK_DEG ")", what, a, b);
 }
 
@@ -233,36 +227,59 @@ static double path_extent(const struct globe_view *v, const struct planet_result
     return ext;
 }
 
+/* Whether the path's extent seen from distance D is at most fit. */
+static int fits_at(struct globe_view *v, double lat, double lon, double D,
+                   const struct planet_result *r, double fit)
+{
+    globe_view_at(v, v->R, lat, lon, D);
+    return path_extent(v, r) <= fit;
+}
+
+/* The nearest camera distance in [lo, hi] from which the path's extent is
+ * at most fit, by bisection (the extent only shrinks as the camera backs
+ * away): lo when it fits already, hi when even hi does not. */
+static double nearest_fit(struct globe_view *v, double lat, double lon,
+                          const struct planet_result *r, double fit, double lo, double hi)
+{
+    if (fits_at(v, lat, lon, lo, r, fit))
+        return lo;
+    if (!fits_at(v, lat, lon, hi, r, fit))
+        return hi;
+    for (int i = 0; i < 60 && hi - lo > 1e-9 * hi; i++) {
+        double mid = sqrt(lo * hi);
+        *(fits_at(v, lat, lon, mid, r, fit) ? &hi : &lo) = mid;
+    }
+    return hi;
+}
+
 /* The view: from above the middle of the flight (or view_lat, view_lon),
  * at a distance (or view_distance) that shows the whole path, and never
  * farther than shows the whole globe, unless the path needs it. */
 static void frame_view(const struct args *a, const struct planet_result *r,
                        struct globe_view *v)
 {
-    const struct planet_params *pp = &a->p;
+    double R = a->p.R;
     size_t mid = 0;
     while (mid + 1 < r->path.n && r->path.t[mid] < r->T / 2)
         mid++;
-    struct vec3 c = r->path.fixed[mid];
-    double d = sqrt(c.x * c.x + c.y * c.y + c.z * c.z);
-    double lat = isnan(a->view_lat) ? asin(fmax(-1, fmin(1, c.z / d))) : a->view_lat;
-    double lon = isnan(a->view_lon) ? atan2(c.y, c.x) : a->view_lon;
-    double R = pp->R;
-    if (!isnan(a->view_distance)) {
-        globe_view_at(v, R, lat, lon, a->view_distance);
-        return;
+    double lat = isnan(a->view_lat) ? v3_lat(r->path.fixed[mid]) : a->view_lat;
+    double lon = isnan(a->view_lon) ? v3_lon(r->path.fixed[mid]) : a->view_lon;
+    v->R = R;
+    double D = a->view_distance;
+    if (isnan(D)) {
+        /* The path in 80% of the view, the nearest first; from D_globe on
+         * (the globe in 92% of it) in 92%, backing away as far as needed. */
+        double k = 0.92 * GLOBE_SCALE, D_globe = R * sqrt(1 + 1 / (k * k));
+        double D0 = R * 1.05 + 2 * fmax(r->y_max, 0);
+        D = nearest_fit(v, lat, lon, r, 0.8, D0, fmax(D0, D_globe));
+        if (D >= D_globe) {
+            double hi = D;
+            while (!fits_at(v, lat, lon, hi, r, 0.92) && hi < 1e12 * R)
+                hi *= 4;
+            D = nearest_fit(v, lat, lon, r, 0.92, D, hi);
+        }
     }
-    /* The globe fills 92% of the view at D_globe. */
-    double k = 0.92 * GLOBE_SCALE, D_globe = R * sqrt(1 + 1 / (k * k));
-    double D = R * 1.05 + 2 * fmax(r->y_max, 0);
     globe_view_at(v, R, lat, lon, D);
-    for (int i = 0; i < 400 && D < D_globe && path_extent(v, r) > 0.8; i++)
-        globe_view_at(v, R, lat, lon, D *= 1.05);
-    if (D >= D_globe) {
-        globe_view_at(v, R, lat, lon, D = D_globe);
-        for (int i = 0; i < 400 && path_extent(v, r) > 0.92; i++)
-            globe_view_at(v, R, lat, lon, D *= 1.05);
-    }
 }
 
 /* Panel: the globe seen from outside, the ground track over the
@@ -377,11 +394,11 @@ static void describe(const void *args, const void *results, const char *title, s
     track(p, p1, "track", res->lon, res->lat, r->path.t, n,
           plot_line(palette_blue, TASK_LINE_PT), "Ground track (planet-fixed)");
     place_text(text, sizeof text, "Launch", pp->lat, pp->lon);
-    plot_point(p, p1, deg(pp->lon), deg(pp->lat),
+    plot_point(p, p1, rad2deg(pp->lon), rad2deg(pp->lat),
                plot_marker(palette_green, DL_MARKER_SQUARE, TASK_POINT_PT), NULL, text);
     if (r->fate == PLANET_LANDS) {
         place_text(text, sizeof text, "Landing", r->lat_land, r->lon_land);
-        plot_point(p, p1, deg(r->lon_land), deg(r->lat_land),
+        plot_point(p, p1, rad2deg(r->lon_land), rad2deg(r->lat_land),
                    plot_marker(palette_vermillion, DL_MARKER_DIAMOND, TASK_POINT_PT * 1.15),
                    NULL, text);
     }
