@@ -45,6 +45,9 @@ test('cli', bash, args : [files('test_cli.sh')], env : test_env, timeout : 300)
 test_render = executable('test_render', 'test_render.c', dependencies : core_dep)
 test('render', test_render, timeout : 120)
 
+test_frame = executable('test_frame', 'test_frame.c', dependencies : core_dep)
+test('frame', test_frame, timeout : 120)
+
 test_tasks = executable('test_tasks', 'test_tasks.c', dependencies : core_dep)
 test('tasks', test_tasks, timeout : 120)
 

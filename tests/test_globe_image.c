@@ -22,6 +22,15 @@
  *      across the panel, none within 3 px of 36 N 12 W in the open
  *      Atlantic, and none further than 2 px from the projected coastline.
  *
+ *   5. An animation on a fast-turning planet (period 20000 s), seen by
+ *      a camera fixed in space: in
+ *      each of 7 frames at t = T k / 6 the launch marker lies within 1.5
+ *      px of the launch point turned by 2 pi t / period about the axis
+ *      (through the same camera matrix); in the last one the landing
+ *      marker lies on the landing point turned by 2 pi T / period. There,
+ *      both markers must be 10 px or more from where they would be on a
+ *      planet that did not turn.
+ *
  * Where a scene sets all three view keys, the camera matrix is also checked
  * against our own pinhole camera built from them, so the picture is where
  * the keys say, not only where the matrix says. The silhouette and the
@@ -240,6 +249,70 @@ static void check_hidden(const struct shot *s)
         printf("%-12s %-7s colour in the globe panel: %.2f (faint), %.2f (alpha >= 0.5)\n",
                s->name, what[k], faint, w);
     }
+}
+
+/* Check 5: the planet turns under a camera fixed in space. */
+static void check_turning(const char *dir, const cJSON *summary)
+{
+    const cJSON *item = summary_item(summary, "turning");
+    CHECK(item != NULL, "turning: its summary item");
+    if (!item)
+        return;
+    int frames = cJSON_GetObjectItem(item, "frames")->valueint;
+    double T = item_quantity(item, "T"), R = item_param(item, "R_planet");
+    double omega = 2 * M_PI / item_param(item, "period");
+    double worst = 0, unturned = INFINITY;
+    CHECK(frames == 7 && T > 0, "turning: 7 frames of a flight that lands (T = %g s)", T);
+    for (int k = 0; k < frames; k++) {
+        char path[4200];
+        snprintf(path, sizeof path, "%s/globe/turning/frame_%05d.png", dir, k);
+        struct shot s;
+        memset(&s, 0, sizeof s);
+        s.name = "turning";
+        s.item = item;
+        int ok = image_load(path, &s.im) == 0;
+        CHECK(ok, "%s decodes", path);
+        const cJSON *cam = cJSON_GetObjectItem(cJSON_GetObjectItem(item, "quantities"), "camera");
+        struct mapping m;
+        ok = ok && cJSON_GetArraySize(cam) == 16 && panel_mapping(item, 0, &m) == 0;
+        CHECK(ok, "turning: camera and globe panel reported");
+        if (!ok) {
+            image_free(&s.im);
+            continue;
+        }
+        for (int i = 0; i < 16; i++)
+            s.cam[i] = cJSON_GetArrayItem(cam, i)->valuedouble;
+        s.left = m.left;
+        s.top = m.top;
+        s.right = m.right;
+        s.bottom = m.bottom;
+        double t = T * k / (frames - 1), turn = omega * t;
+        /* (lat, lon) on a planet turned by `turn` is (lat, lon + turn). */
+        const char *what[2] = {"launch", "landing"};
+        const int *colour[2] = {GREEN, VERMILLION};
+        double lat[2] = {item_param(item, "lat"), item_quantity(item, "lat_land")};
+        double lon[2] = {item_param(item, "lon"), item_quantity(item, "lon_land")};
+        double r[2] = {R + item_param(item, "h"), R};
+        for (int j = 0; j < (k == frames - 1 ? 2 : 1); j++) {
+            double ex, ey, ux, uy, x, y;
+            project_ll(&s, lat[j], lon[j] + turn / D2R, r[j], &ex, &ey);
+            project_ll(&s, lat[j], lon[j], r[j], &ux, &uy);
+            double w = colour_blob(&s, colour[j], &x, &y, NULL);
+            double d = hypot(x - ex, y - ey);
+            CHECK(w > 10 && d <= 1.5, "turning frame %d (t = %.1f s): %s marker at (%.2f, "
+                  "%.2f), expected (%.2f, %.2f) on the turned planet: %.2f px off", k, t,
+                  what[j], x, y, ex, ey, d);
+            worst = fmax(worst, d);
+            if (k == frames - 1)
+                unturned = fmin(unturned, hypot(x - ux, y - uy));
+        }
+        image_free(&s.im);
+    }
+    CHECK(unturned >= 10, "turning: the markers must move with the planet: %.2f px from "
+          "where a planet that does not turn has them", unturned);
+    printf("turning: markers on the turned planet within %.3f px over %d frames; %.1f px or "
+           "more from the unturned places at the end\n", worst, frames, unturned);
+    worst_marker = fmax(worst_marker, worst);
 }
 
 /* Bilinear sample of 255 - (darkest channel) at continuous (x, y): 0 on
@@ -646,7 +719,9 @@ int main(void)
           /* The Strait of Gibraltar from 2000 km up; the flight on the far
            * side. */
           "\n[figure gibraltar]\ntask = planet\nlat = -36\nlon = 174.4\nview_lat = 36\n"
-          "view_lon = -5.6\nview_distance = 8371000\n",
+          "view_lon = -5.6\nview_distance = 8371000\n"
+          "\n[animation turning]\ntask = planet\nperiod = 20000\nview_distance = 3e7\n"
+          "frames = 7\n",
           f);
     fclose(f);
     snprintf(args, sizeof args, "-q -o '%s' '%s'", dir, path);
@@ -698,6 +773,8 @@ int main(void)
         }
         free_coast(&c);
     }
+    if (summary)
+        check_turning(dir, summary);
     char atl[32] = "none within 12";
     if (isfinite(nearest_atlantic_ink))
         snprintf(atl, sizeof atl, "%.2f", nearest_atlantic_ink);

@@ -103,7 +103,13 @@ static const struct size_cfg SIZES[] = {
     {"p1600", "1600x1000px/100dpi", 1600, 1000, "", 100, 0},
     {"p4000", "4000x2500px/300dpi", 4000, 2500, "px", 300, 0},
 };
-enum { NSIZES = sizeof SIZES / sizeof SIZES[0], SIZE_85_8 = 0, SIZE_85_10 = 1, SIZE_1600 = 7 };
+enum {
+    NSIZES = sizeof SIZES / sizeof SIZES[0],
+    SIZE_85_8 = 0,
+    SIZE_85_10 = 1,
+    SIZE_120_8 = 2,
+    SIZE_1600 = 7
+};
 
 static int side_px(const struct size_cfg *s, double v)
 {
@@ -1301,6 +1307,41 @@ static void check_shortened(const struct fig *f)
         printf("     t10-shortened: %s: \"%s\"\n", f->where, found);
 }
 
+/* Task 11 at 85x60 and 120x80 mm (8 pt): the map's and the altitude
+ * panel's legends have no room inside their plots, and both go to the
+ * grid's free cell (the Results box given up for them), stacked there:
+ * neither below the plots, the two apart, both right of the altitude
+ * panel's plot and below the map's. */
+static void check_cell_legends(const struct fig *f)
+{
+    const cJSON *panels = cJSON_GetObjectItem(f->item, "panels");
+    int box[2][4], ok = cJSON_GetArraySize(panels) == 3;
+    int map[4] = {0}, alt[4] = {0};
+    for (int k = 0; ok && k < 2; k++) {
+        const cJSON *pn = cJSON_GetArrayItem(panels, k + 1);
+        const cJSON *lp = cJSON_GetObjectItem(pn, "legend_px");
+        const cJSON *pp = cJSON_GetObjectItem(pn, "plot_px");
+        ok = cJSON_GetArraySize(lp) == 4 && cJSON_GetArraySize(pp) == 4;
+        for (int j = 0; ok && j < 4; j++) {
+            box[k][j] = json_int(lp, j);
+            (k ? alt : map)[j] = json_int(pp, j);
+        }
+    }
+    verdict(ok, "[t11-cell] %s: the map and altitude panels both report a legend", f->where);
+    if (!ok)
+        return;
+    int H = f->have_image ? f->im.height : 0;
+    for (int k = 0; k < 2; k++)
+        verdict(box[k][0] > alt[2] && box[k][1] > map[3] && box[k][3] < H,
+                "[t11-cell] %s: legend %d at (%d, %d)-(%d, %d) is not in the free cell right "
+                "of x = %d and below y = %d", f->where, k + 1, box[k][0], box[k][1], box[k][2],
+                box[k][3], alt[2], map[3]);
+    verdict(box[0][3] <= box[1][1] || box[1][3] <= box[0][1],
+            "[t11-cell] %s: the two legends overlap", f->where);
+    printf("     t11-cell: %s: legends at y %d-%d and %d-%d, right of x = %d\n", f->where,
+           box[0][1], box[0][3], box[1][1], box[1][3], alt[2]);
+}
+
 /* Sensitivity of the visibility check: the curve moved off its stroke. */
 static void check_visibility_can_fail(struct fig *f)
 {
@@ -1572,6 +1613,9 @@ int main(void)
                     check_dt(&f);
                 if (strcmp(it->name, "t10_m_tiny") == 0 && sc->size == &SIZES[SIZE_1600])
                     check_shortened(&f);
+                if ((sc->size == &SIZES[SIZE_85_8] || sc->size == &SIZES[SIZE_120_8]) &&
+                    it->kind == MATRIX && it->task == 11)
+                    check_cell_legends(&f);
                 if (sc->size == &SIZES[SIZE_85_8] && it->kind == MATRIX && it->task == 2) {
                     check_task2_placement(&f);
                     check_visibility_can_fail(&f);

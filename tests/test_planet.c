@@ -401,8 +401,10 @@ static double path_vs_kepler(const struct planet_result *r, const struct ref *re
 }
 
 /* The derived arrays against the inertial path: fixed = Rz(-omega t)
- * inertial, altitude = |r| - R, ground = R times the planet-fixed angle
- * from the launch. Returns the number of bad samples. */
+ * inertial, altitude = |r| - R, ground = R times the sum of the planet-
+ * fixed angles between consecutive samples (the distance along the ground
+ * track), never less than the great-circle distance from the launch.
+ * Returns the number of bad samples. */
 static size_t path_consistency(const struct planet_params *p, const struct planet_result *r,
                                struct vec3 r0)
 {
@@ -416,8 +418,13 @@ static size_t path_consistency(const struct planet_params *p, const struct plane
             bad++;
         if (r->altitude && !(fabs(r->altitude[i] - (rn - p->R)) <= 1e-6))
             bad++;
-        if (r->ground && !(fabs(r->ground[i] - p->R * angle(r0, fx)) <= 1e-6 + 1e-12 * p->R))
-            bad++;
+        if (r->ground) {
+            double along = i ? r->ground[i - 1] + p->R * angle(r->path.fixed[i - 1], fx) : 0;
+            if (!(fabs(r->ground[i] - along) <= 1e-6 + 1e-12 * p->R))
+                bad++;
+            if (!(r->ground[i] >= p->R * angle(r0, fx) - 1e-6 - 1e-12 * p->R))
+                bad++;
+        }
     }
     return bad;
 }

@@ -72,6 +72,20 @@ int main(void)
     CHECK(ticks_exact(0, 90, 6, &t) == 0 && t.lo == 0 && t.hi == 90 && t.n >= 4 && t.n <= 8,
           "0..90: %g..%g, %d ticks, step %g", t.lo, t.hi, t.n, t.step);
     CHECK(ticks_exact(0, 6, 6, &t) == 0 && t.hi == 6, "0..6 ends at 6");
+    /* Degrees: a longitude axis with room for 3 to 5 labels takes 180 or 90
+     * (the usual steps give 9 ticks of 45 or none), 0..360 takes 120;
+     * latitude likewise;
+     * where a usual step is near m (0..90 with m = 6: 15), it still wins. */
+    static const struct { double lo, hi; int m; double step; } deg[] = {
+        {-180, 180, 3, 180}, {-180, 180, 4, 180}, {-180, 180, 5, 90}, {-180, 180, 9, 45},
+        {-90, 90, 2, 90},    {-90, 90, 3, 90},   {-90, 90, 7, 30},   {0, 90, 6, 15},
+        {0, 90, 4, 30},      {0, 360, 4, 120},
+    };
+    for (size_t i = 0; i < sizeof deg / sizeof *deg; i++)
+        CHECK(ticks_exact(deg[i].lo, deg[i].hi, deg[i].m, &t) == 0 && t.lo == deg[i].lo &&
+                  t.hi == deg[i].hi && fabs(t.step - deg[i].step) < 1e-9,
+              "%g..%g with about %d ticks: step %g, expected %g", deg[i].lo, deg[i].hi,
+              deg[i].m, t.step, deg[i].step);
     ticks_within(-0.3, 12.7, 6, &t);
     CHECK(t.lo >= -0.3 && t.hi <= 12.7 && t.n >= 4 && nice_step(t.step), "within: %g..%g step %g",
           t.lo, t.hi, t.step);

@@ -2,8 +2,8 @@
 # Re-render the README's figures into docs/figures/ with the current build:
 # each task's shipped figure, the 85 mm column versions (scenes/column.ini),
 # the same three drawn by matplotlib (bench/mpl_column.py, for the
-# comparison in the README), four frames of the task 8 animation, and task
-# 10's Paris gun.
+# comparison in the README), four frames of the task 8 animation, task
+# 10's Paris gun, and the globe of four frames of task 11's Atlantic flight.
 #
 #   tools/docs-figures.sh        # after the README quick start
 #
@@ -44,6 +44,23 @@ w, h = ims[0].size[0] // 2, ims[0].size[1] // 2
 out = Image.new("RGB", (2 * w + 8, 2 * h + 8), (128, 128, 128))
 for i, im in enumerate(ims):
     out.paste(im.resize((w, h), Image.LANCZOS), ((i % 2) * (w + 8), (i // 2) * (h + 8)))
+out.save(sys.argv[2], optimize=True)
+PY
+# The globe panel of four frames of task 11's flight across the Atlantic.
+"$PY" - "$TMP/task11" docs/figures/task11_frames.png <<'PY'
+import sys, glob, json
+from PIL import Image
+d = json.load(open(sys.argv[1] + "/summary.json"))
+item = [i for i in d["items"] if i["name"] == "atlantic"][0]
+x0, y0, x1, y1 = item["panels"][0]["plot_px"]
+frames = sorted(glob.glob(sys.argv[1] + "/atlantic/frame_*.png"))
+pick = [frames[round(i * (len(frames) - 1) / 3)] for i in range(4)]
+m = 6
+ims = [Image.open(f).convert("RGB").crop((x0 - m, y0 - m, x1 + m, y1 + m)) for f in pick]
+w, h = ims[0].size
+out = Image.new("RGB", (4 * w + 24, h), (128, 128, 128))
+for i, im in enumerate(ims):
+    out.paste(im, (i * (w + 8), 0))
 out.save(sys.argv[2], optimize=True)
 PY
 echo "docs-figures: docs/figures/ updated"

@@ -45,6 +45,13 @@ static inline double v3_angle(struct vec3 a, struct vec3 b)
     return atan2(v3_norm(v3_cross(a, b)), v3_dot(a, b));
 }
 
+/* v turned by angle (rad) about +z, counter-clockwise seen from +z. */
+static inline struct vec3 v3_rot_z(struct vec3 v, double angle)
+{
+    double c = cos(angle), s = sin(angle);
+    return (struct vec3){c * v.x - s * v.y, s * v.x + c * v.y, v.z};
+}
+
 /* Latitude and longitude (rad) of the direction of p, z the polar axis. */
 static inline double v3_lat(struct vec3 p)
 {

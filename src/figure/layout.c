@@ -1199,42 +1199,89 @@ static void fit_info(struct ctx *c);
 static double info_height(struct ctx *c);
 static double info_left(const struct ctx *c);
 
-/* The free cell of the grid (the info box's, or an empty one), for a
- * legend that has no room inside its panel: below the info box, if it
- * fits there. */
-static int legend_in_cell(struct ctx *c, int i)
+/* The free cell of the grid (the info box's, or an empty one), for the
+ * legends of panels ids[0..n) that have no room inside their panels:
+ * stacked in panel order under the info box, or in the middle of an empty
+ * cell, all at one size: the legend font's, or a little smaller before
+ * they go outside (an 85 mm figure's free cell is narrow), to 6 pt. Each takes one
+ * column, or two when one is wider than the cell. Returns 1 when all fit. */
+static int legends_in_cell(struct ctx *c, const int *ids, int n)
 {
-    struct legend_box *L = &c->ps[i].leg;
-    if (c->rows * c->cols <= c->np)
+    if (c->rows * c->cols <= c->np || n == 0)
         return 0;
-    int row = c->np / c->cols, col = c->np % c->cols;
-    struct dl_rect cell = cell_rect(c, row, col);
-    for (int ncol = 1; ncol <= 2; ncol++) {
-        legend_measure(c, i, ncol, c->fs_legend);
-        /* Under the info box, or in the middle of an empty cell. */
+    struct dl_rect cell = cell_rect(c, c->np / c->cols, c->np % c->cols);
+    double gap = c->em * 0.5, cw = cell.x1 - cell.x0;
+    /* Down to 0.7 of the font, never below 6 pt (the smallest print text
+     * journals take) unless the font itself is. */
+    double least = fmin(c->fs_legend, fmax(0.7 * c->em, fmin(c->em, 6 * c->px)));
+    for (double size = c->fs_legend;; size = size * 0.92 > least ? size * 0.92 : least) {
+        double total = 0, widest = 0;
+        int ok = 1;
+        for (int k = 0; k < n && ok; k++) {
+            struct legend_box *L = &c->ps[ids[k]].leg;
+            legend_measure(c, ids[k], 1, size);
+            if (L->w > cw)
+                legend_measure(c, ids[k], 2, size);
+            ok = L->w <= cw;
+            total += L->h + (k ? gap : 0);
+            widest = fmax(widest, L->w);
+        }
         double top = c->info_ok ? cell.y0 + info_height(c) + c->em * 0.8
-                                : (cell.y0 + cell.y1 - L->h) / 2;
-        double x0 = c->info_ok ? info_left(c) : (cell.x0 + cell.x1 - L->w) / 2;
-        if (x0 >= cell.x0 && x0 + L->w <= cell.x1 && top >= cell.y0 && top + L->h <= cell.y1) {
+                                : (cell.y0 + cell.y1 - total) / 2;
+        double x0 = c->info_ok ? info_left(c) : (cell.x0 + cell.x1 - widest) / 2;
+        if (!ok || top < cell.y0 || top + total > cell.y1 || x0 + widest > cell.x1) {
+            if (size <= least)
+                break;
+            continue;
+        }
+        for (int k = 0; k < n; k++) {
+            struct legend_box *L = &c->ps[ids[k]].leg;
             L->where = LEG_CELL;
             L->box = (struct dl_rect){round(x0), round(top), round(x0) + L->w,
                                       round(top) + L->h};
-            return 1;
+            top += L->h + gap;
         }
+        return 1;
     }
-    legend_measure(c, i, 1, c->fs_legend);
+    for (int k = 0; k < n; k++)
+        legend_measure(c, ids[k], 1, c->fs_legend);
     return 0;
 }
 
+/* What a legend's decision means for the grid: *changed is set when it
+ * changes the grid's gutters (an outside legend appeared, went or changed
+ * size); an outside legend's box is found when nothing has changed yet,
+ * and an inside one's is taken. */
+static void legend_decided(struct ctx *c, int i, enum legend_where before, double bw, double bh,
+                           int *changed)
+{
+    struct legend_box *L = &c->ps[i].leg;
+    int outside = L->where == LEG_RIGHT || L->where == LEG_BELOW;
+    int was_out = before == LEG_RIGHT || before == LEG_BELOW;
+    if (outside != was_out || (outside && (L->where != before || L->w > bw || L->h > bh)))
+        *changed = 1;
+    if (outside && !*changed)
+        L->box = legend_outside_box(c, i);
+    if (L->where == LEG_INSIDE || L->where == LEG_CELL)
+        ap_vec_push(&c->taken, L->box);
+}
+
 /* Decide every legend; returns 1 when a decision changes the grid's gutters
- * (an outside legend appeared, went or changed size). */
+ * (an outside legend appeared, went or changed size). Legends that would
+ * hide data inside their panels go to the grid's free cell together, as
+ * many as fit there in panel order; the rest outside. */
 static int place_legends(struct ctx *c)
 {
-    int changed = 0;
+    int changed = 0, ncell = 0;
+    int *cell = ap_malloc((size_t)c->np * sizeof *cell);
+    enum legend_where *before = ap_malloc((size_t)c->np * sizeof *before);
+    double *bw = ap_malloc((size_t)c->np * 2 * sizeof *bw), *bh = bw + c->np;
     for (int i = 0; i < c->np; i++) {
         struct legend_box *L = &c->ps[i].leg;
-        enum legend_where before = L->where;
-        double bw = L->w, bh = L->h;
+        before[i] = L->where;
+        bw[i] = L->w;
+        bh[i] = L->h;
+        int was_outside = before[i] == LEG_RIGHT || before[i] == LEG_BELOW;
         legend_measure(c, i, 1, c->fs_legend);
         if (!L->n || c->o->legend == FIG_LEGEND_OFF || c->level >= 6) {
             L->where = LEG_NONE;
@@ -1249,11 +1296,14 @@ static int place_legends(struct ctx *c)
         } else {
             double cost;
             struct dl_rect b = legend_inside(c, i, L->w, L->h, &cost);
-            if (cost > 0 && c->o->legend == FIG_LEGEND_AUTO && legend_in_cell(c, i)) {
-                /* placed in the grid's free cell */
+            if (cost > 0 && c->o->legend == FIG_LEGEND_AUTO && !was_outside &&
+                c->rows * c->cols > c->np) {
+                cell[ncell++] = i; /* decided below, with the others */
+                L->where = LEG_NONE;
+                continue;
             } else if ((cost == 0 || c->o->legend == FIG_LEGEND_INSIDE) &&
                        rect_inside(b, &c->fp[i], 0)) {
-                if (before == LEG_RIGHT || before == LEG_BELOW) {
+                if (was_outside) {
                     /* Inside became free only because the plot shrank; stay. */
                     legend_outside(c, i);
                 } else {
@@ -1264,15 +1314,20 @@ static int place_legends(struct ctx *c)
                 legend_outside(c, i);
             }
         }
-        int outside = L->where == LEG_RIGHT || L->where == LEG_BELOW;
-        int was_out = before == LEG_RIGHT || before == LEG_BELOW;
-        if (outside != was_out || (outside && (L->where != before || L->w > bw || L->h > bh)))
-            changed = 1;
-        if (outside && !changed)
-            L->box = legend_outside_box(c, i);
-        if (L->where == LEG_INSIDE || L->where == LEG_CELL)
-            ap_vec_push(&c->taken, L->box);
+        legend_decided(c, i, before[i], bw[i], bh[i], &changed);
     }
+    int fit = ncell;
+    while (fit > 0 && !legends_in_cell(c, cell, fit))
+        fit--;
+    for (int k = 0; k < ncell; k++) {
+        int i = cell[k];
+        if (k >= fit)
+            legend_outside(c, i);
+        legend_decided(c, i, before[i], bw[i], bh[i], &changed);
+    }
+    free(cell);
+    free(before);
+    free(bw);
     return changed;
 }
 
@@ -1624,7 +1679,7 @@ static int plan_level(struct ctx *c)
     for (int i = 0; i < c->np; i++)
         c->ps[i].leg.where = LEG_NONE;
     double best;
-    int cols = choose_cols(c, &best);
+    int cols = choose_cols(c, &best), changed = 1;
     for (int iter = 0; iter < 4; iter++) {
         c->taken.n = 0;
         arrange(c, cols);
@@ -1634,10 +1689,19 @@ static int plan_level(struct ctx *c)
         for (int i = 0; i < c->np; i++)
             build_occupancy(c, i);
         fit_info(c);
-        if (!place_legends(c))
+        if (!(changed = place_legends(c)))
             break;
     }
-    return plots_fit(c);
+    if (changed) {
+        /* Still moving after four rounds: the grid of the last decisions,
+         * and the outside legends' boxes in it. */
+        arrange(c, cols);
+        for (int i = 0; i < c->np; i++)
+            if (c->ps[i].leg.where == LEG_RIGHT || c->ps[i].leg.where == LEG_BELOW)
+                c->ps[i].leg.box = legend_outside_box(c, i);
+    }
+    /* A Results box with no room means the layout without one. */
+    return plots_fit(c) && (c->info_ok || !c->use_info);
 }
 
 /* Give up the least important elements until the plots have room. */
@@ -1842,23 +1906,37 @@ static void draw_spheres(struct ctx *c, int i)
     }
 }
 
+/* Whether panel i's content other than spheres and trails is drawn frame
+ * by frame (plot_motion), not in the still layer. */
+static int moves(const struct ctx *c, int i)
+{
+    return c->o->animated && c->p->motion.draw && c->p->motion.panel == i;
+}
+
+/* Backdrop line b in panel f, clipped to it. */
+static void backdrop(struct dlist *dl, const struct fig_panel *f, const struct plot_backdrop *b,
+                     double sp)
+{
+    if (b->n < 2)
+        return;
+    struct dl_point *q = ap_malloc(b->n * sizeof *q);
+    size_t m = 0;
+    for (size_t j = 0; j < b->n; j++)
+        if (isfinite(b->x[j]) && isfinite(b->y[j]))
+            q[m++] = fig_map(f, b->x[j], b->y[j]);
+    if (m >= 2)
+        dl_clip(stroke(dl, q, m, &b->style, sp), panel_rect(f));
+    free(q);
+}
+
 /* The backdrop lines of panel i, under the data, clipped to the panel. */
 static void draw_backdrops(struct ctx *c, int i)
 {
-    const struct fig_panel *f = &c->fp[i];
-    for (size_t k = 0; k < c->p->backdrops.n; k++) {
-        const struct plot_backdrop *b = &c->p->backdrops.v[k];
-        if (b->panel != i || b->n < 2)
-            continue;
-        struct dl_point *q = ap_malloc(b->n * sizeof *q);
-        size_t m = 0;
-        for (size_t j = 0; j < b->n; j++)
-            if (isfinite(b->x[j]) && isfinite(b->y[j]))
-                q[m++] = fig_map(f, b->x[j], b->y[j]);
-        if (m >= 2)
-            dl_clip(stroke(c->dl, q, m, &b->style, c->sp), panel_rect(f));
-        free(q);
-    }
+    if (moves(c, i))
+        return;
+    for (size_t k = 0; k < c->p->backdrops.n; k++)
+        if (c->p->backdrops.v[k].panel == i)
+            backdrop(c->dl, &c->fp[i], &c->p->backdrops.v[k], c->sp);
 }
 
 static void draw_series(struct ctx *c, int i)
@@ -1876,6 +1954,10 @@ static void draw_series(struct ctx *c, int i)
                                 s->style.marker ? marker_px(c, &s->style) : 0};
         ap_vec_push(&c->rep->series, fs);
         int id = (int)c->rep->series.n - 1;
+        if (moves(c, i) && !s->t) {
+            free(q); /* the frames draw it */
+            continue;
+        }
         struct plot_style st = s->style;
         if (c->o->animated && s->t) {
             /* The whole path, faint: the frames draw the trail over it. */
@@ -1903,7 +1985,7 @@ static void draw_points(struct ctx *c, int i)
     const struct fig_panel *f = &c->fp[i];
     for (size_t k = 0; k < c->p->points.n; k++) {
         const struct plot_point *pp = &c->p->points.v[k];
-        if (pp->panel != i)
+        if (pp->panel != i || moves(c, i))
             continue;
         if (!point_shown(f, pp))
             continue; /* outside a user's axis range */
@@ -2153,16 +2235,56 @@ static void frame_clock(const struct fig_report *rep, const struct fig_opts *o, 
     dl_text(dl, o->font, size, text, (int)lround(x0 + pad), (int)lround(y0 + pad + a), 0, ink);
 }
 
+/* The moving content of a frame (plot_motion), drawn into dl: with
+ * points 0, its backdrops and series (simplified like data); with points
+ * 1, its points. */
+static void frame_motion(const struct plot *p, const struct plot *fr,
+                         const struct fig_report *rep, int points, struct dlist *dl)
+{
+    int pn = p->motion.panel;
+    if (!p->motion.draw || pn < 0 || (size_t)pn >= rep->panels.n)
+        return;
+    const struct fig_panel *f = &rep->panels.v[pn];
+    double sp = rep->style_px;
+    for (size_t k = 0; !points && k < fr->backdrops.n; k++)
+        if (fr->backdrops.v[k].panel == pn)
+            backdrop(dl, f, &fr->backdrops.v[k], sp);
+    for (size_t k = 0; !points && k < fr->series.n; k++) {
+        const struct plot_series *s = &fr->series.v[k];
+        size_t m;
+        struct dl_point *q = map_series(f, s, &m);
+        if (s->panel == pn && s->style.width_pt > 0 && m >= 2) {
+            struct dl_item *it = stroke(dl, q, m, &s->style, sp);
+            it->series = (int)(p->series.n + k); /* data, though not the report's */
+            dl_clip(it, panel_rect(f));
+        }
+        free(q);
+    }
+    for (size_t k = 0; points && k < fr->points.n; k++) {
+        const struct plot_point *pt = &fr->points.v[k];
+        if (pt->panel != pn || !point_shown(f, pt))
+            continue;
+        struct dl_point q = fig_map(f, pt->x, pt->y);
+        dl_clip(dl_markers(dl, &q, 1, pt->style.shape, pt->style.marker_pt * sp,
+                           pt->style.color, white, 0.8 * sp), panel_rect(f));
+    }
+}
+
 void fig_frame(const struct plot *p, const struct fig_report *rep, const struct fig_opts *o,
                double tau, struct dlist *dl)
 {
     static const struct rgba none = {0, 0, 0, 0};
     dl_init(dl, o->width, o->height, none);
     double sp = rep->style_px;
+    struct plot fr; /* what moves besides the trails: under them, its points over */
+    plot_init(&fr, NULL);
+    if (p->motion.draw)
+        p->motion.draw(p->motion.ctx, p->motion.panel, tau, &fr);
+    frame_motion(p, &fr, rep, 0, dl);
     for (size_t i = 0; i < p->series.n; i++) {
         const struct plot_series *s = &p->series.v[i];
-        if (!s->t || s->n == 0)
-            continue;
+        if (!s->t || s->n == 0 || tau < s->t[0])
+            continue; /* not started yet */
         const struct fig_panel *fp = &rep->panels.v[s->panel];
         struct dl_rect clip = panel_rect(fp);
         size_t k = tau >= s->t[s->n - 1] ? s->n - 1 : sample_before(s->t, s->n, tau);
@@ -2183,10 +2305,13 @@ void fig_frame(const struct plot *p, const struct fig_report *rep, const struct 
         }
         if (s->style.marker && i < rep->series.n)
             step_markers(dl, q, k + 1, rep->series.v[i].marker_stride, &s->style, sp, clip);
-        dl_markers(dl, &q[m - 1], 1, DL_MARKER_CIRCLE, PT_BALL * sp, s->style.color, white,
-                   1.2 * sp);
+        if (!s->piece || tau <= s->t[s->n - 1])
+            dl_markers(dl, &q[m - 1], 1, DL_MARKER_CIRCLE, PT_BALL * sp, s->style.color,
+                       white, 1.2 * sp);
         free(q);
     }
+    frame_motion(p, &fr, rep, 1, dl);
+    plot_free(&fr);
     if (p->clock && p->clock_panel >= 0 && (size_t)p->clock_panel < rep->panels.n)
         frame_clock(rep, o, tau, &rep->panels.v[p->clock_panel], dl);
 }

@@ -38,6 +38,8 @@ void plot_init(struct plot *p, const char *title)
 
 void plot_free(struct plot *p)
 {
+    if (p->motion.release)
+        p->motion.release(p->motion.ctx);
     free(p->title);
     free(p->note);
     for (size_t i = 0; i < p->panels.n; i++) {
@@ -107,7 +109,7 @@ int plot_series(struct plot *p, int panel, const char *name, const double *x, co
                 size_t n, struct plot_style style, const char *legend)
 {
     struct plot_series s = {ap_strdup(name), panel, dup_doubles(x, n), dup_doubles(y, n), NULL,
-                            n, style, 0};
+                            n, style, 0, 0};
     ap_vec_push(&p->series, s);
     int id = (int)p->series.n - 1;
     if (legend) {
@@ -153,6 +155,15 @@ void plot_sphere(struct plot *p, int panel, double distance, double scale, struc
 {
     struct plot_sphere s = {panel, distance, scale, color};
     ap_vec_push(&p->spheres, s);
+}
+
+void plot_motion(struct plot *p, int panel,
+                 void (*draw)(const void *ctx, int panel, double t, struct plot *frame),
+                 void (*release)(void *ctx), void *ctx)
+{
+    if (p->motion.release)
+        p->motion.release(p->motion.ctx);
+    p->motion = (struct plot_motion){panel, draw, release, ctx};
 }
 
 struct plot_style plot_line(struct rgba color, double width_pt)

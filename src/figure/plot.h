@@ -38,6 +38,9 @@ struct plot_series {
     size_t n;
     struct plot_style style;
     int steps;     /* 1: its markers are per-step and may be thinned (markers = auto) */
+    int piece;     /* 1: a piece of a longer path (split where it crosses a map's edge or
+                    * goes out of view): an animation's ball is on it only during its
+                    * own span of time */
 };
 
 /* One marked point, with optional text beside it. */
@@ -76,6 +79,22 @@ struct plot_sphere {
     int panel;
     double distance, scale;
     struct rgba color;
+};
+
+struct plot;
+
+/* Content of one panel that changes from frame to frame of an animation
+ * (a planet turning under the flight). In an animation, the panel's still
+ * layer keeps only its spheres and timed series (those are drawn in the
+ * frame of the panel's axes); for each frame, `draw` adds to `frame` (an
+ * empty plot) the backdrops, untimed series and points of time t, for
+ * this panel, and those are drawn under the trails. A figure ignores it
+ * and draws the panel's own content. `release` frees ctx with the plot. */
+struct plot_motion {
+    int panel;
+    void (*draw)(const void *ctx, int panel, double t, struct plot *frame);
+    void (*release)(void *ctx);
+    void *ctx;
 };
 
 /* A legend entry: its text and a sample drawn in the entry's style;
@@ -121,6 +140,7 @@ struct plot {
     AP_VEC(struct plot_sphere) spheres;
     AP_VEC(struct plot_legend) legend;
     AP_VEC(char *) info; /* result lines, shown in a free cell of the panel grid */
+    struct plot_motion motion; /* draw NULL: nothing moves but the trails */
 };
 
 /* An empty plot with the given title (copied). */
@@ -161,6 +181,11 @@ void plot_sphere(struct plot *p, int panel, double distance, double scale, struc
 /* Add a legend entry of its own (not tied to a curve or point). */
 void plot_legend_entry(struct plot *p, int panel, const char *text, enum legend_kind kind,
                        struct plot_style style);
+
+/* Give panel a plot_motion (ctx is owned by the plot from now on). */
+void plot_motion(struct plot *p, int panel,
+                 void (*draw)(const void *ctx, int panel, double t, struct plot *frame),
+                 void (*release)(void *ctx), void *ctx);
 
 /* A solid line style. */
 struct plot_style plot_line(struct rgba color, double width_pt);

@@ -200,12 +200,16 @@ void ticks_within(double lo, double hi, int m, struct ticks *t)
 
 int ticks_exact(double lo, double hi, int m, struct ticks *t)
 {
-    static const double q[] = {1, 1.5, 2, 2.5, 3, 4.5, 5};
+    /* The steps after the first seven fit degrees (60, 90, 120, 180); they
+     * win only where the usual ones give far from m ticks (a longitude
+     * axis -180..180 with room for three labels). */
+    static const double q[] = {1, 1.5, 2, 2.5, 3, 4.5, 5, 6, 9, 1.2, 1.8};
+    enum { USUAL = 7 };
     double span = hi - lo;
     if (!(span > 0))
         return -1;
     int best_n = 0;
-    double best_step = 0;
+    double best_step = 0, best_cost = 0;
     double z0 = floor(log10(span));
     for (int dz = -2; dz <= 0; dz++)
         for (size_t i = 0; i < sizeof q / sizeof *q; i++) {
@@ -217,11 +221,11 @@ int ticks_exact(double lo, double hi, int m, struct ticks *t)
             if (n < 2 || n > 2 * m + 1)
                 continue;
             /* Nearest to m ticks, and not above it when there is a choice. */
-            double cost = n > m ? 2.0 * (n - m) : m - n;
-            double bcost = best_n > m ? 2.0 * (best_n - m) : m - best_n;
-            if (!best_n || cost < bcost) {
+            double cost = (n > m ? 2.0 * (n - m) : m - n) + (i >= USUAL ? 2.5 : 0);
+            if (!best_n || cost < best_cost) {
                 best_n = n;
                 best_step = st;
+                best_cost = cost;
             }
         }
     if (!best_n)

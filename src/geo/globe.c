@@ -23,6 +23,14 @@ void globe_view_at(struct globe_view *v, double R, double lat, double lon, doubl
     v->up = v3_cross(v->toward, v->right);
 }
 
+void globe_view_turn(struct globe_view *v, double angle)
+{
+    /* The planet turning by angle is the camera turning by -angle. */
+    v->toward = v3_rot_z(v->toward, -angle);
+    v->right = v3_rot_z(v->right, -angle);
+    v->up = v3_rot_z(v->up, -angle);
+}
+
 double globe_project(const struct globe_view *v, struct vec3 p, double *u, double *w)
 {
     struct vec3 rel = {p.x - v->D * v->toward.x, p.y - v->D * v->toward.y,

@@ -24,6 +24,10 @@ struct globe_view {
  * with the field of view of GLOBE_SCALE. */
 void globe_view_at(struct globe_view *v, double R, double lat, double lon, double D);
 
+/* The same camera once the planet has turned by angle (rad, about +z) under
+ * it: planet-fixed points then look as the fixed camera sees them. */
+void globe_view_turn(struct globe_view *v, double angle);
+
 #define GLOBE_SCALE 0.5 /* tan(26.6 degrees) */
 
 /* The point on a sphere of radius r at lat, lon (rad), planet-fixed. */

@@ -161,10 +161,9 @@ static void path_push(struct planet_path *path, double t, struct vec3 r, double 
         path->fixed = ap_realloc(path->fixed, path->cap * sizeof *path->fixed);
     }
     /* Planet-fixed: rotated back by the angle the planet has turned. */
-    double c = cos(omega * t), s = sin(omega * t);
     path->t[path->n] = t;
     path->inertial[path->n] = r;
-    path->fixed[path->n] = v3(c * r.x + s * r.y, -s * r.x + c * r.y, r.z);
+    path->fixed[path->n] = v3_rot_z(r, -omega * t);
     path->n++;
 }
 
@@ -211,9 +210,7 @@ static int fly(const struct planet_params *p, double t_end, struct planet_path *
             land.r = v3_scale(land.r, p->R / v3_norm(land.r));
             f->landed = 1;
             f->T = t + sl;
-            double c = cos(omega * f->T), sn = sin(omega * f->T);
-            f->landing_fixed = v3(c * land.r.x + sn * land.r.y, -sn * land.r.x + c * land.r.y,
-                                  land.r.z);
+            f->landing_fixed = v3_rot_z(land.r, -omega * f->T);
             if (path)
                 path_push(path, f->T, land.r, omega);
             return 0;
@@ -250,12 +247,13 @@ int planet_run(const struct planet_params *p, struct planet_result *r, struct ap
     r->y_max = f.y_max;
     double g0 = p->GM / (p->R * p->R);
     r->R_flat = p->u * p->u * sin(2 * p->theta) / g0;
-    struct vec3 r0 = r->path.fixed[0];
     r->altitude = ap_malloc(r->path.n * sizeof *r->altitude);
     r->ground = ap_malloc(r->path.n * sizeof *r->ground);
     for (size_t i = 0; i < r->path.n; i++) {
         r->altitude[i] = v3_norm(r->path.fixed[i]) - p->R;
-        r->ground[i] = p->R * v3_angle(r0, r->path.fixed[i]);
+        r->ground[i] = i ? r->ground[i - 1] + p->R * v3_angle(r->path.fixed[i - 1],
+                                                              r->path.fixed[i])
+                         : 0;
     }
     r->lat_land = r->lon_land = r->downrange = NAN;
     r->east_offset = r->north_offset = NAN;
@@ -264,7 +262,7 @@ int planet_run(const struct planet_params *p, struct planet_result *r, struct ap
     struct vec3 L = f.landing_fixed;
     r->lat_land = v3_lat(L);
     r->lon_land = v3_lon(L);
-    r->downrange = p->R * v3_angle(r0, L);
+    r->downrange = p->R * v3_angle(r->path.fixed[0], L);
     /* Against the same launch on a planet that does not turn. */
     struct planet_params still = *p;
     still.period = 0;

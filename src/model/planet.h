@@ -60,8 +60,9 @@ struct planet_result {
     double y_max;              /* greatest altitude above the surface (m) */
     double east_offset, north_offset; /* landing against the non-rotating planet's (m) */
     double R_flat;             /* u^2 sin 2 theta / g0, g0 = GM / R^2 (m) */
-    double *altitude, *ground; /* along path: |r| - R, and the planet-fixed great-circle
-                                * distance of the point below from the launch (m) */
+    double *altitude, *ground; /* along path: |r| - R, and the distance along the
+                                * ground track from the launch (m; an orbit's keeps
+                                * growing past the antipode) */
     size_t steps;
 };
 

@@ -479,10 +479,26 @@ static void queue_segments(struct renderer *r, const struct dl_point *pts, size_
     }
 }
 
-static void draw_polyline(struct renderer *r, const struct dl_item *it)
+/* Whether polylines a and b are drawn alike: colour, width, dashes, clip. */
+static int same_stroke(const struct dl_item *a, const struct dl_item *b)
+{
+    return b->kind == DL_POLYLINE && b->n > 2 && same_rgba(a->color, b->color) &&
+           a->u.line.width == b->u.line.width && a->u.line.dash_on == b->u.line.dash_on &&
+           a->u.line.dash_off == b->u.line.dash_off && a->clipped == b->clipped &&
+           (!a->clipped || (a->clip.x0 == b->clip.x0 && a->clip.y0 == b->clip.y0 &&
+                            a->clip.x1 == b->clip.x1 && a->clip.y1 == b->clip.y1));
+}
+
+/* Polylines it[0..n), drawn alike (same_stroke): their joins and crossings
+ * take the most coverage of any, never coverage twice, so a line's own
+ * overlaps and a map's touching coastlines show no darker knots; and one
+ * set of passes serves them all (an animation redraws a globe's 200
+ * coastlines every frame). Returns how many items it drew: the first, and
+ * the ones after it that are drawn alike. */
+static size_t draw_polylines(struct renderer *r, const struct dl_item *it, size_t avail)
 {
     if (it->n < 2)
-        return;
+        return 1;
     double hw = it->u.line.width / 2;
     if (it->n == 2) {
         /* One segment (grid lines, ticks): no joins, straight into the image. */
@@ -491,13 +507,26 @@ static void draw_polyline(struct renderer *r, const struct dl_item *it)
         if (batch(r, &r->line, it->color, none, 2, clip_to(full, it)))
             queue_segments(r, it->pts, it->n, hw, it->u.line.dash_on, it->u.line.dash_off,
                            0);
-        return;
+        return 1;
     }
+    size_t n = 1;
+    while (n < avail && same_stroke(it, &it[n]))
+        n++;
     flush(r);
-    struct irect b = clip_to(bounds_of(it->pts, it->n, hw + 2, r->width, r->height), it);
-    if (!scissor(r, b))
-        return;
-    queue_segments(r, it->pts, it->n, hw, it->u.line.dash_on, it->u.line.dash_off, 0);
+    struct irect b = {r->width, r->height, 0, 0};
+    for (size_t k = 0; k < n; k++) {
+        struct irect e = clip_to(bounds_of(it[k].pts, it[k].n, hw + 2, r->width, r->height),
+                                 &it[k]);
+        if (e.x1 <= e.x0 || e.y1 <= e.y0)
+            continue;
+        b = (struct irect){e.x0 < b.x0 ? e.x0 : b.x0, e.y0 < b.y0 ? e.y0 : b.y0,
+                           e.x1 > b.x1 ? e.x1 : b.x1, e.y1 > b.y1 ? e.y1 : b.y1};
+        queue_segments(r, it[k].pts, it[k].n, hw, it->u.line.dash_on, it->u.line.dash_off, 0);
+    }
+    if (!scissor(r, b)) {
+        r->verts.n = 0;
+        return n;
+    }
     GLsizei count = (GLsizei)r->verts.n;
     upload(r);
     r->verts.n = 0;
@@ -523,6 +552,7 @@ static void draw_polyline(struct renderer *r, const struct dl_item *it)
     glDrawArrays(GL_TRIANGLES, 0, count);
     glEnable(GL_BLEND);
     glBindFramebuffer(GL_FRAMEBUFFER, r->fbo);
+    return n;
 }
 
 static void draw_fill(struct renderer *r, const struct dl_item *it)
@@ -745,7 +775,7 @@ static void draw_items(struct renderer *r, const struct dlist *dl)
     for (size_t i = 0; i < dl->items.n; i++) {
         const struct dl_item *it = &dl->items.v[i];
         switch (it->kind) {
-        case DL_POLYLINE: draw_polyline(r, it); break;
+        case DL_POLYLINE: i += draw_polylines(r, it, dl->items.n - i) - 1; break;
         case DL_FILL: draw_fill(r, it); break;
         case DL_MARKERS: draw_markers(r, it); break;
         case DL_RECT: draw_rect(r, it); break;

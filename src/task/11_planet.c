@@ -6,6 +6,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "geo/coast.h"
 #include "geo/globe.h"
@@ -172,6 +173,7 @@ static void track(struct plot *p, int pn, const char *name, const double *lon,
             int s = plot_series(p, pn, id, lon + start, lat + start, i - start, st,
                                 start ? NULL : legend);
             plot_series_time(p, s, t + start);
+            p->series.v[s].piece = start > 0 || i < n;
         }
         start = i;
     }
@@ -192,7 +194,20 @@ static void add_run(void *ctx, const double *u, const double *v, size_t i0, size
 {
     struct run_sink *k = ctx;
     if (!k->name) {
-        plot_backdrop(k->p, k->panel, u, v, m, k->style);
+        /* Only the stretches near the panel (its view spans -1..1): a close
+         * view sees a small part of the hemisphere it could draw, and an
+         * animation draws these every frame. */
+        const double in = 1.05;
+        size_t start = 0;
+        for (size_t j = 1; j <= m; j++) {
+            int near = j < m && fmin(u[j - 1], u[j]) <= in && fmax(u[j - 1], u[j]) >= -in &&
+                       fmin(v[j - 1], v[j]) <= in && fmax(v[j - 1], v[j]) >= -in;
+            if (near)
+                continue;
+            if (j - start >= 2)
+                plot_backdrop(k->p, k->panel, u + start, v + start, j - start, k->style);
+            start = j;
+        }
         return;
     }
     char id[48];
@@ -200,30 +215,75 @@ static void add_run(void *ctx, const double *u, const double *v, size_t i0, size
     int s = plot_series(k->p, k->panel, id, u, v, m, k->style, k->count ? NULL : k->legend);
     if (k->t)
         plot_series_time(k->p, s, k->t + i0);
+    k->p->series.v[s].piece = 1; /* the path may go on out of view */
     k->count++;
 }
 
-/* Points on the sphere along a line of latitude or longitude (deg), every
- * 2 degrees, into pts (up to 181). */
-static size_t graticule_line(double R, int is_lat, double at, struct vec3 *pts)
+/* The planet's surface as 3D polylines (planet-fixed, m): the graticule
+ * every 15 degrees (points every 2 degrees), then the coastlines. Built
+ * once; a view only projects them. */
+struct surface {
+    struct vec3 *pts;
+    size_t *start; /* line k is pts[start[k] .. start[k + 1]) */
+    size_t nlines, ngrid; /* the first ngrid lines are the graticule */
+};
+
+static void surface_line(struct surface *s, size_t *cap, size_t *lcap, size_t n)
 {
-    size_t n = 0;
-    for (int a = is_lat ? -180 : -90; a <= (is_lat ? 180 : 90); a += 2) {
-        double lat = is_lat ? at : a, lon = is_lat ? a : at;
-        pts[n++] = globe_point(R, lat * (M_PI / 180), lon * (M_PI / 180));
-    }
-    return n;
+    if (s->nlines + 2 > *lcap)
+        s->start = ap_realloc(s->start, (*lcap = 2 * *lcap + 64) * sizeof *s->start);
+    if (s->nlines == 0)
+        s->start[0] = 0;
+    size_t end = s->start[s->nlines] + n;
+    if (end > *cap)
+        s->pts = ap_realloc(s->pts, (*cap = 2 * end) * sizeof *s->pts);
+    s->start[++s->nlines] = end;
 }
 
-/* The largest |u| or |v| of the path in view v. */
+static void surface_build(struct surface *s, double R)
+{
+    memset(s, 0, sizeof *s);
+    size_t cap = 0, lcap = 0;
+    for (int is_lat = 1; is_lat >= 0; is_lat--)
+        for (int at = is_lat ? -75 : -180; at <= (is_lat ? 75 : 165); at += 15) {
+            size_t n = is_lat ? 181 : 91;
+            surface_line(s, &cap, &lcap, n);
+            struct vec3 *q = s->pts + s->start[s->nlines - 1];
+            for (size_t i = 0; i < n; i++) {
+                double a = (is_lat ? -180.0 : -90.0) + 2.0 * (double)i;
+                q[i] = globe_point(R, (is_lat ? at : a) * (M_PI / 180),
+                                   (is_lat ? a : at) * (M_PI / 180));
+            }
+        }
+    s->ngrid = s->nlines;
+    size_t nc;
+    const struct coast_line *coast = coast_lines(&nc);
+    for (size_t i = 0; i < nc; i++) {
+        surface_line(s, &cap, &lcap, coast[i].n);
+        struct vec3 *q = s->pts + s->start[s->nlines - 1];
+        for (size_t k = 0; k < coast[i].n; k++)
+            q[k] = globe_point(R, coast[i].lat[k] * (M_PI / 180),
+                               coast[i].lon[k] * (M_PI / 180));
+    }
+}
+
+static void surface_free(struct surface *s)
+{
+    free(s->pts);
+    free(s->start);
+}
+
+/* The largest |u| or |v| of the path in view v, relative to the ground
+ * and inertial (the figure draws both; an animation flies the latter). */
 static double path_extent(const struct globe_view *v, const struct planet_result *r)
 {
     double ext = 0, u, w;
-    for (size_t i = 0; i < r->path.n; i++)
-        if (globe_project(v, r->path.fixed[i], &u, &w) > 0)
-            ext = fmax(ext, fmax(fabs(u), fabs(w)));
-        else
+    for (size_t i = 0; i < 2 * r->path.n; i++) {
+        struct vec3 at = i % 2 ? r->path.inertial[i / 2] : r->path.fixed[i / 2];
+        if (!(globe_project(v, at, &u, &w) > 0))
             return INFINITY; /* behind the camera */
+        ext = fmax(ext, fmax(fabs(u), fabs(w)));
+    }
     return ext;
 }
 
@@ -262,8 +322,20 @@ static void frame_view(const struct args *a, const struct planet_result *r,
     size_t mid = 0;
     while (mid + 1 < r->path.n && r->path.t[mid] < r->T / 2)
         mid++;
-    double lat = isnan(a->view_lat) ? v3_lat(r->path.fixed[mid]) : a->view_lat;
-    double lon = isnan(a->view_lon) ? v3_lon(r->path.fixed[mid]) : a->view_lon;
+    struct vec3 at = r->path.fixed[mid];
+    double wide = 0; /* the path's greatest angle from the launch */
+    for (size_t i = 0; i < r->path.n; i++)
+        wide = fmax(wide, v3_angle(r->path.fixed[0], r->path.fixed[i]));
+    if (wide > M_PI / 2) {
+        /* Seen from above its middle, a path that goes far round (an
+         * orbit) would be edge-on: look from half-way between the launch
+         * site and the pole of the flight's plane instead. */
+        struct vec3 n = v3_cross(r->path.inertial[0], r->path.inertial[r->path.n / 4]);
+        if (v3_norm(n) > 0)
+            at = v3_add(v3_unit(n), v3_unit(r->path.fixed[0]));
+    }
+    double lat = isnan(a->view_lat) ? v3_lat(at) : a->view_lat;
+    double lon = isnan(a->view_lon) ? v3_lon(at) : a->view_lon;
     v->R = R;
     double D = a->view_distance;
     if (isnan(D)) {
@@ -282,8 +354,107 @@ static void frame_view(const struct args *a, const struct planet_result *r,
     globe_view_at(v, R, lat, lon, D);
 }
 
-/* Panel: the globe seen from outside, the ground track over the
- * coastlines and a graticule every 15 degrees, the inertial path dashed. */
+/* Surface s in view v, as backdrops of panel pn: the graticule, the
+ * coastlines and the limb. */
+static void globe_surface(struct plot *p, int pn, const struct globe_view *v,
+                          const struct surface *s)
+{
+    enum { LIMB = 361 };
+    double du[LIMB], dv[LIMB], rad = globe_limb(v);
+    for (int i = 0; i < LIMB; i++) {
+        du[i] = rad * cos(2 * M_PI * i / (LIMB - 1));
+        dv[i] = rad * sin(2 * M_PI * i / (LIMB - 1));
+    }
+    struct run_sink grid = {p, pn, plot_line(palette_grey, TASK_LINE_PT * 0.25), NULL, NULL,
+                            NULL, 0};
+    grid.style.color.a = 0.6f;
+    struct run_sink land = {p, pn, plot_line(palette_black, TASK_LINE_PT * 0.35), NULL, NULL,
+                            NULL, 0};
+    land.style.color.a = 0.7f;
+    for (size_t k = 0; k < s->nlines; k++)
+        globe_runs(v, s->pts + s->start[k], s->start[k + 1] - s->start[k], add_run,
+                   k < s->ngrid ? &grid : &land);
+    plot_backdrop(p, pn, du, dv, LIMB, plot_line(palette_grey, TASK_LINE_PT * 0.5));
+}
+
+/* A planet-fixed point as a marker of panel pn, when view v sees it. */
+static void globe_mark(struct plot *p, int pn, const struct globe_view *v, struct vec3 at,
+                       struct plot_style st)
+{
+    double u, w;
+    if (globe_visible(v, at)) {
+        globe_project(v, at, &u, &w);
+        plot_point(p, pn, u, w, st, NULL, NULL);
+    }
+}
+
+static struct plot_style launch_marker(void)
+{
+    return plot_marker(palette_green, DL_MARKER_SQUARE, TASK_POINT_PT);
+}
+
+static struct plot_style landing_marker(void)
+{
+    return plot_marker(palette_vermillion, DL_MARKER_DIAMOND, TASK_POINT_PT * 1.15);
+}
+
+/* What an animation's globe needs after the results are gone: the view at
+ * t = 0, the planet's turn rate, and the path relative to the ground. */
+struct turning {
+    struct globe_view view;
+    struct surface surface;
+    double omega;    /* rad/s */
+    size_t n;
+    struct vec3 *fixed;
+    double *t;
+    int lands;
+};
+
+/* The globe at time t, seen by a camera fixed in space: the planet (its
+ * surface, the launch site, the path relative to the ground, faint ahead
+ * of the ball, and the landing point once it lands) turned by omega t.
+ * The path's head is the ball: R(omega t) fixed(t) = inertial(t). */
+static void turning_draw(const void *ctx, int pn, double t, struct plot *p)
+{
+    const struct turning *g = ctx;
+    struct globe_view v = g->view;
+    globe_view_turn(&v, g->omega * t);
+    globe_surface(p, pn, &v, &g->surface);
+    struct run_sink ahead = {p, pn, plot_line(palette_blue, TASK_LINE_PT), "ahead", NULL, NULL, 0};
+    ahead.style.color.a *= 0.3f;
+    globe_runs(&v, g->fixed, g->n, add_run, &ahead);
+    size_t k = 0;
+    while (k + 1 < g->n && g->t[k + 1] <= t)
+        k++;
+    struct vec3 *pre = ap_malloc((k + 2) * sizeof *pre);
+    memcpy(pre, g->fixed, (k + 1) * sizeof *pre);
+    size_t m = k + 1;
+    if (k + 1 < g->n && g->t[k + 1] > g->t[k] && t > g->t[k]) {
+        double f = (t - g->t[k]) / (g->t[k + 1] - g->t[k]);
+        pre[m++] = v3_add(g->fixed[k], v3_scale(v3_add(g->fixed[k + 1],
+                                                       v3_scale(g->fixed[k], -1)), f));
+    }
+    struct run_sink done = {p, pn, plot_line(palette_blue, TASK_LINE_PT), "track", NULL, NULL, 0};
+    globe_runs(&v, pre, m, add_run, &done);
+    free(pre);
+    globe_mark(p, pn, &v, g->fixed[0], launch_marker());
+    if (g->lands && t >= g->t[g->n - 1])
+        globe_mark(p, pn, &v, g->fixed[g->n - 1], landing_marker());
+}
+
+static void turning_free(void *ctx)
+{
+    struct turning *g = ctx;
+    surface_free(&g->surface);
+    free(g->fixed);
+    free(g->t);
+    free(g);
+}
+
+/* Panel: the globe seen from outside, the path relative to the ground
+ * over the coastlines and a graticule, the inertial path dashed. In an
+ * animation the camera stays fixed in space and the planet turns under
+ * the flight (turning_draw); the ball flies the inertial path. */
 static void globe_panel(struct plot *p, const struct planet_params *pp,
                         const struct planet_result *r, const struct globe_view *view)
 {
@@ -293,61 +464,27 @@ static void globe_panel(struct plot *p, const struct planet_params *pp,
     panel->bare = panel->equal = panel->has_lim = 1;
     panel->lim[0] = panel->lim[2] = -1;
     panel->lim[1] = panel->lim[3] = 1;
-    struct globe_view v = *view;
-
-    /* The disc, then its limb. */
-    enum { LIMB = 361 };
-    double du[LIMB], dv[LIMB], rad = globe_limb(&v);
-    for (int i = 0; i < LIMB; i++) {
-        du[i] = rad * cos(2 * M_PI * i / (LIMB - 1));
-        dv[i] = rad * sin(2 * M_PI * i / (LIMB - 1));
-    }
     struct rgba ocean = {0.84f, 0.91f, 0.99f, 1};
-    plot_sphere(p, pn, v.D / v.R, v.scale, ocean);
-    struct vec3 pts[200];
-    struct run_sink grid = {p, pn, plot_line(palette_grey, TASK_LINE_PT * 0.25), NULL, NULL,
-                            NULL, 0};
-    grid.style.color.a = 0.6f;
-    for (int lat = -75; lat <= 75; lat += 15)
-        globe_runs(&v, pts, graticule_line(pp->R, 1, lat, pts), add_run, &grid);
-    for (int lon = -180; lon < 180; lon += 15)
-        globe_runs(&v, pts, graticule_line(pp->R, 0, lon, pts), add_run, &grid);
-    size_t nc;
-    const struct coast_line *coast = coast_lines(&nc);
-    struct run_sink land = {p, pn, plot_line(palette_black, TASK_LINE_PT * 0.35), NULL, NULL,
-                            NULL, 0};
-    land.style.color.a = 0.7f;
-    struct vec3 *cp = NULL;
-    size_t cap = 0;
-    for (size_t i = 0; i < nc; i++) {
-        if (coast[i].n > cap)
-            cp = ap_realloc(cp, (cap = coast[i].n) * sizeof *cp);
-        for (size_t k = 0; k < coast[i].n; k++)
-            cp[k] = globe_point(pp->R, coast[i].lat[k] * (M_PI / 180),
-                                coast[i].lon[k] * (M_PI / 180));
-        globe_runs(&v, cp, coast[i].n, add_run, &land);
-    }
-    free(cp);
-    plot_backdrop(p, pn, du, dv, LIMB, plot_line(palette_grey, TASK_LINE_PT * 0.5));
+    plot_sphere(p, pn, view->D / view->R, view->scale, ocean);
+    struct turning *g = ap_malloc(sizeof *g);
+    *g = (struct turning){*view, {0}, planet_omega(pp->period), r->path.n,
+                          ap_malloc(r->path.n * sizeof *g->fixed),
+                          ap_malloc(r->path.n * sizeof *g->t), r->fate == PLANET_LANDS};
+    surface_build(&g->surface, pp->R);
+    globe_surface(p, pn, view, &g->surface);
 
     struct run_sink inertial = {p, pn, task_dashed(palette_orange, TASK_LINE_PT * 0.8),
                                 "globe_inertial", NULL, r->path.t, 0};
-    globe_runs(&v, r->path.inertial, r->path.n, add_run, &inertial);
-    struct run_sink track = {p, pn, plot_line(palette_blue, TASK_LINE_PT),
-                             "globe_track", NULL, r->path.t, 0};
-    globe_runs(&v, r->path.fixed, r->path.n, add_run, &track);
-    double u, w;
-    if (globe_visible(&v, r->path.fixed[0])) {
-        globe_project(&v, r->path.fixed[0], &u, &w);
-        plot_point(p, pn, u, w, plot_marker(palette_green, DL_MARKER_SQUARE, TASK_POINT_PT),
-                   NULL, NULL);
-    }
-    if (r->fate == PLANET_LANDS && globe_visible(&v, r->path.fixed[r->path.n - 1])) {
-        globe_project(&v, r->path.fixed[r->path.n - 1], &u, &w);
-        plot_point(p, pn, u, w,
-                   plot_marker(palette_vermillion, DL_MARKER_DIAMOND, TASK_POINT_PT * 1.15),
-                   NULL, NULL);
-    }
+    globe_runs(view, r->path.inertial, r->path.n, add_run, &inertial);
+    struct run_sink track = {p, pn, plot_line(palette_blue, TASK_LINE_PT), "globe_track", NULL, NULL, 0};
+    globe_runs(view, r->path.fixed, r->path.n, add_run, &track);
+    globe_mark(p, pn, view, r->path.fixed[0], launch_marker());
+    if (r->fate == PLANET_LANDS)
+        globe_mark(p, pn, view, r->path.fixed[r->path.n - 1], landing_marker());
+
+    memcpy(g->fixed, r->path.fixed, r->path.n * sizeof *g->fixed);
+    memcpy(g->t, r->path.t, r->path.n * sizeof *g->t);
+    plot_motion(p, pn, turning_draw, turning_free, g);
 }
 
 static const char *fate_note(enum planet_fate f)
@@ -387,25 +524,22 @@ static void describe(const void *args, const void *results, const char *title, s
     struct plot_style land = plot_line(palette_grey, TASK_LINE_PT * 0.35);
     for (size_t i = 0; i < nc; i++)
         plot_backdrop(p, p1, coast[i].lon, coast[i].lat, coast[i].n, land);
-    plot_legend_entry(p, p1, "Coastlines (Natural Earth)", LEGEND_LINE, land);
     size_t n = r->path.n;
     track(p, p1, "inertial", res->ilon, res->ilat, r->path.t, n,
           task_dashed(palette_orange, TASK_LINE_PT * 0.8), "Inertial path");
     track(p, p1, "track", res->lon, res->lat, r->path.t, n,
           plot_line(palette_blue, TASK_LINE_PT), "Ground track (planet-fixed)");
     place_text(text, sizeof text, "Launch", pp->lat, pp->lon);
-    plot_point(p, p1, rad2deg(pp->lon), rad2deg(pp->lat),
-               plot_marker(palette_green, DL_MARKER_SQUARE, TASK_POINT_PT), NULL, text);
+    plot_point(p, p1, rad2deg(pp->lon), rad2deg(pp->lat), launch_marker(), NULL, text);
     if (r->fate == PLANET_LANDS) {
         place_text(text, sizeof text, "Landing", r->lat_land, r->lon_land);
-        plot_point(p, p1, rad2deg(r->lon_land), rad2deg(r->lat_land),
-                   plot_marker(palette_vermillion, DL_MARKER_DIAMOND, TASK_POINT_PT * 1.15),
-                   NULL, text);
+        plot_point(p, p1, rad2deg(r->lon_land), rad2deg(r->lat_land), landing_marker(), NULL,
+                   text);
     }
 
-    int p2 = plot_panel(p, "Downrange distance (m)", "Altitude (m)");
+    int p2 = plot_panel(p, "Ground distance (m)", "Altitude (m)");
     p->main_panel = p2; /* the user's xlim/ylim/labels mean this one */
-    p->panels.v[p2].title = ap_strdup("Altitude against downrange");
+    p->panels.v[p2].title = ap_strdup("Altitude along the flight");
     plot_include(p, p2, 0, 0);
     plot_include(p, p2, 1, 0);
     int s = plot_series(p, p2, "altitude", r->ground, r->altitude, n,
