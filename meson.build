@@ -68,6 +68,8 @@ core_src = files(
   'src/figure/ticks.c',
   'src/figure/layout.c',
   'src/figure/occupancy.c',
+  'src/figure/colormap.c',
+  'src/figure/overlay.c',
   'src/geo/coast.c',
   'src/geo/globe.c',
   'src/task/task.c',
@@ -82,6 +84,7 @@ core_src = files(
   'src/output/video.c',
   'src/output/stage.c',
   'src/pipeline.c',
+  'src/sweep/sweep.c',
 )
 
 # The models and the tasks are every file of their folders: a new task is a

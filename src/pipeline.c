@@ -17,6 +17,7 @@
 #include "output/writer.h"
 #include "render/render.h"
 #include "simplify/rdp.h"
+#include "sweep/sweep.h"
 #include "task/task.h"
 #include "text/font.h"
 
@@ -127,6 +128,76 @@ static void show_progress(struct progress *p, const char *what, int done, int to
     p->shown = 1;
 }
 
+static void warn(const struct scene *s, const struct item *it, struct run_state *fc,
+                 const struct run_opts *o, const char *what)
+{
+    fc->warnings++;
+    if (!o->quiet)
+        fprintf(stderr, "%s:%d: [%s %s] warning: %s\n", s->path, it->line,
+                it->kind == ITEM_ANIMATION ? "animation" : "figure", it->name, what);
+}
+
+/* The sweep's figures of it, one a combination, their quantities kept in
+ * res; with shared 1 their panels span the same ranges. */
+static struct plot *sweep_plots(const struct item *it, int shared, struct item_result *res,
+                                struct ap_err *err)
+{
+    size_t n = it->sweep.count;
+    struct plot *plots = ap_calloc(n, sizeof *plots);
+    res->swept = ap_calloc(n, sizeof *res->swept);
+    if (sweep_build(it, shared, plots, res->swept, err)) {
+        free(plots);
+        free(res->swept);
+        res->swept = NULL;
+        return NULL;
+    }
+    res->nswept = n;
+    return plots;
+}
+
+static void plots_free(struct plot *plots, size_t n)
+{
+    for (size_t i = 0; i < n; i++)
+        plot_free(&plots[i]);
+    free(plots);
+}
+
+/* The content of it's one figure: its task's, or its sweep's overlay or
+ * panels. */
+static int item_plot(const struct item *it, struct plot *plot, struct item_result *res,
+                     struct ap_err *err)
+{
+    if (!it->sweep.nkeys)
+        return task_build(it->task, &it->params, it->args, it->title, plot, &res->quantities,
+                          err);
+    struct plot *plots = sweep_plots(it, 0, res, err);
+    if (!plots)
+        return -1;
+    sweep_combine(it, plots, plot);
+    plots_free(plots, it->sweep.count);
+    return 0;
+}
+
+/* Layout of plot (its warnings printed) and simplification of the picture;
+ * on failure plot is released. */
+static int lay_out_plot(const struct scene *s, const struct item *it, struct run_state *fc,
+                        const struct run_opts *o, struct text_font *font, int animated,
+                        struct plot *plot, struct fig_opts *fo, struct dlist *dl,
+                        struct fig_report *rep, struct ap_err *err)
+{
+    if (plot->note)
+        warn(s, it, fc, o, plot->note);
+    pipeline_fig_opts(&it->opts, font, animated, fo);
+    if (fig_layout(plot, fo, dl, rep, err)) {
+        plot_free(plot);
+        return -1;
+    }
+    for (size_t i = 0; i < rep->warnings.n; i++)
+        warn(s, it, fc, o, rep->warnings.v[i]);
+    simplify_dlist(dl, it->opts.tolerance, rep);
+    return 0;
+}
+
 /* The stages every item shares: font, the task's run and figure content
  * (with its warning, if any), layout and simplification of the still
  * picture. On success the caller owns plot and dl. */
@@ -136,30 +207,68 @@ static int lay_out(const struct scene *s, const struct item *it, struct run_stat
                    struct ap_err *err)
 {
     struct text_font *font = font_for(fc, it->opts.font, o, err);
+    if (!font || item_plot(it, plot, res, err))
+        return -1;
+    return lay_out_plot(s, it, fc, o, font, animated, plot, fo, dl, &res->report, err);
+}
+
+/* One figure a combination of a sweep, with the same axes: separate PNGs
+ * (NAME_theta-30.png), or an animation's frames with the values boxed in
+ * a corner (NAME/frame_00000.png ...). The first combination's layout is
+ * the one summary.json reports. */
+static int render_each(const struct scene *s, const struct item *it, struct stage *st,
+                       struct renderer *rd, struct writer *wr, struct run_state *fc,
+                       const struct run_opts *o, struct item_result *res, struct ap_err *err)
+{
+    struct text_font *font = font_for(fc, it->opts.font, o, err);
     if (!font)
         return -1;
-    if (task_build(it->task, &it->params, it->args, it->title, plot, &res->quantities, err))
+    int frames = it->kind == ITEM_ANIMATION;
+    if (frames && stage_mkdir(st, it->name, err))
         return -1;
-    const char *kind = it->kind == ITEM_ANIMATION ? "animation" : "figure";
-    if (plot->note) {
-        fc->warnings++;
-        if (!o->quiet)
-            fprintf(stderr, "%s:%d: [%s %s] warning: %s\n", s->path, it->line, kind, it->name,
-                    plot->note);
-    }
-    pipeline_fig_opts(&it->opts, font, animated, fo);
-    if (fig_layout(plot, fo, dl, &res->report, err)) {
-        plot_free(plot);
+    struct plot *plots = sweep_plots(it, 1, res, err);
+    if (!plots)
         return -1;
+    size_t n = it->sweep.count, bytes = (size_t)it->opts.width * (size_t)it->opts.height * 4;
+    int rc = 0;
+    for (size_t i = 0; i < n && !rc; i++) {
+        char label[160], part[160], rel[SCENE_NAME_MAX + 200];
+        if (frames) {
+            sweep_label(it, i, label, sizeof label);
+            plots[i].stamp = ap_strdup(label);
+            snprintf(rel, sizeof rel, "%s/frame_%05zu.png", it->name, i);
+        } else {
+            sweep_file_part(it, i, part, sizeof part);
+            snprintf(rel, sizeof rel, "%s_%s.png", it->name, part);
+        }
+        struct fig_opts fo;
+        struct dlist dl;
+        struct fig_report rep, *r = i == 0 ? &res->report : &rep;
+        if (lay_out_plot(s, it, fc, o, font, 0, &plots[i], &fo, &dl, r, err)) {
+            rc = -1;
+            break;
+        }
+        unsigned char *rgba = writer_buffer(wr, bytes);
+        rc = render_dlist(rd, &dl, rgba, err);
+        dl_free(&dl);
+        if (i > 0)
+            fig_report_free(&rep);
+        if (rc) {
+            writer_release(wr, rgba);
+            break;
+        }
+        writer_submit(wr, writer_job(s, it, st, rel, rgba, res));
+        if (frames)
+            continue;
+        if (i == 0)
+            res->file = ap_strdup(rel);
+        else
+            ap_vec_push(&res->more, ap_strdup(rel));
     }
-    for (size_t i = 0; i < res->report.warnings.n; i++) {
-        fc->warnings++;
-        if (!o->quiet)
-            fprintf(stderr, "%s:%d: [%s %s] warning: %s\n", s->path, it->line, kind, it->name,
-                    res->report.warnings.v[i]);
-    }
-    simplify_dlist(dl, it->opts.tolerance, &res->report);
-    return 0;
+    plots_free(plots, n);
+    if (!rc && frames)
+        res->file = ap_strdup(it->name);
+    return rc;
 }
 
 /* An animation: the still layer is laid out and drawn once; each frame
@@ -301,6 +410,12 @@ static int render_figure(const struct scene *s, const struct item *it, struct st
 static void result_free(struct item_result *r)
 {
     quantities_free(&r->quantities);
+    for (size_t i = 0; i < r->nswept; i++)
+        quantities_free(&r->swept[i]);
+    free(r->swept);
+    for (size_t i = 0; i < r->more.n; i++)
+        free(r->more.v[i]);
+    ap_vec_free(&r->more);
     fig_report_free(&r->report);
     free(r->file);
     free(r->video);
@@ -410,7 +525,10 @@ static int run_scene(struct run_ctx *rc, const struct scene *s, struct ap_diag *
             continue;
         struct item_result *r = &res[n++];
         r->item = it;
-        int bad = it->kind == ITEM_ANIMATION
+        int each = it->sweep.nkeys && (it->sweep.mode == SWEEP_SEPARATE ||
+                                       it->sweep.mode == SWEEP_FRAMES);
+        int bad = each ? render_each(s, it, &st, rc->rd, rc->wr, &rc->fc, o, r, &err)
+                  : it->kind == ITEM_ANIMATION
                       ? render_animation(s, it, &st, rc->rd, rc->wr, &rc->fc, o, r, &err)
                       : render_figure(s, it, &st, rc->rd, rc->wr, &rc->fc, o, r, &err);
         if (bad) {
@@ -467,6 +585,8 @@ static int run_scene(struct run_ctx *rc, const struct scene *s, struct ap_diag *
     for (size_t i = 0; i < n; i++) {
         if (!failed && !o->quiet && !o->verbose) {
             printf("%s/%s\n", st.real, res[i].file);
+            for (size_t k = 0; k < res[i].more.n; k++)
+                printf("%s/%s\n", st.real, res[i].more.v[k]);
             if (res[i].video)
                 printf("%s/%s\n", st.real, res[i].video);
         }

@@ -30,6 +30,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "figure/colormap.h"
 #include "figure/occupancy.h"
 #include "figure/ticks.h"
 #include "text/font.h"
@@ -110,6 +111,7 @@ struct pstate {
     int row, col;
     double gl, gr, gt, gb;  /* gutters the panel needs, px */
     double gr_base, gb_base; /* the same without an outside legend */
+    double cb_x;             /* a colour bar's left edge, from the data's right edge */
     struct legend_box leg;
     struct occupancy occ;
     int has_occ;
@@ -367,50 +369,10 @@ static int fit_text(struct ctx *c, const char *s, double size, double min_size, 
 
 /* ---- data ranges and ticks ---- */
 
-static void grow(double v, double *lo, double *hi)
-{
-    if (!isfinite(v))
-        return;
-    if (v < *lo)
-        *lo = v;
-    if (v > *hi)
-        *hi = v;
-}
-
 static void data_bounds(const struct plot *p, int panel, double b[4])
 {
-    b[0] = b[2] = DBL_MAX;
-    b[1] = b[3] = -DBL_MAX;
-    for (size_t i = 0; i < p->series.n; i++) {
-        const struct plot_series *s = &p->series.v[i];
-        if (s->panel != panel)
-            continue;
-        for (size_t k = 0; k < s->n; k++) {
-            if (!isfinite(s->x[k]) || !isfinite(s->y[k]))
-                continue;
-            grow(s->x[k], &b[0], &b[1]);
-            grow(s->y[k], &b[2], &b[3]);
-        }
-    }
-    for (size_t i = 0; i < p->points.n; i++)
-        if (p->points.v[i].panel == panel) {
-            grow(p->points.v[i].x, &b[0], &b[1]);
-            grow(p->points.v[i].y, &b[2], &b[3]);
-        }
-    for (size_t i = 0; i < p->fills.n; i++) {
-        const struct plot_fill *f = &p->fills.v[i];
-        if (f->panel != panel)
-            continue;
-        for (size_t k = 0; k < f->n; k++) {
-            grow(f->x[k], &b[0], &b[1]);
-            grow(f->y[k], &b[2], &b[3]);
-        }
-    }
+    plot_bounds(p, panel, b);
     const struct plot_panel *pn = &p->panels.v[panel];
-    for (int i = 0; i < pn->n_include_x; i++)
-        grow(pn->include_x[i], &b[0], &b[1]);
-    for (int i = 0; i < pn->n_include_y; i++)
-        grow(pn->include_y[i], &b[2], &b[3]);
     for (int a = 0; a < 4; a += 2)
         if (b[a] > b[a + 1]) { /* no data at all */
             b[a] = 0;
@@ -528,6 +490,38 @@ static int panel_line_height(struct ctx *c)
     return line_height(c, c->fs_label);
 }
 
+#define SCENE_LABEL_MAX 600
+
+/* Ticks of a colour bar len px tall. */
+static void colorbar_ticks(struct ctx *c, double len, struct ticks *t)
+{
+    const struct plot_colorbar *b = &c->p->colorbar;
+    int m = clampi((int)floor(len / (c->em * 3.2)) + 1, 2, 6);
+    ticks_within(b->lo, b->hi, m, t);
+}
+
+static int has_colorbar(const struct ctx *c, int i)
+{
+    const struct plot_colorbar *b = &c->p->colorbar;
+    return b->label && b->panel == i && b->hi > b->lo;
+}
+
+/* The room a colour bar takes right of panel i's data: a gap, the bar,
+ * ticks and their widest labels (of any count it may get), its label. */
+static double colorbar_room(struct ctx *c, int i)
+{
+    if (!has_colorbar(c, i))
+        return 0;
+    double w = 0;
+    for (int m = 2; m <= 6; m++) {
+        struct ticks t;
+        ticks_within(c->p->colorbar.lo, c->p->colorbar.hi, m, &t);
+        w = fmax(w, max_label_width(c, &t, 1));
+    }
+    return c->em * (0.9 + 0.9 + EM_TICK_LEN + EM_TICK_PAD + EM_LABEL_PAD) + w +
+           panel_line_height(c);
+}
+
 /* The gutters panel i needs around its data rectangle. */
 static void panel_gutters(struct ctx *c, int i)
 {
@@ -561,6 +555,8 @@ static void panel_gutters(struct ctx *c, int i)
     s->gt = c->cap_tick * 0.5 + 2;
     if (s->title.n)
         s->gt = fmax(s->gt, s->title.h + c->em * 0.35);
+    s->cb_x = s->gr + c->em * 0.9;
+    s->gr += colorbar_room(c, i);
     s->gr_base = s->gr;
     s->gb_base = s->gb;
     if (s->leg.where == LEG_RIGHT)
@@ -1861,6 +1857,51 @@ static void draw_frame(struct ctx *c, int i)
     draw_panel_title(c, i);
 }
 
+/* Panel i's colour bar: viridis in thin bands from lo (bottom) to hi,
+ * outlined, ticks and labels on its right, its label beyond them. */
+static void draw_colorbar(struct ctx *c, int i)
+{
+    if (!has_colorbar(c, i))
+        return;
+    const struct plot_colorbar *b = &c->p->colorbar;
+    const struct fig_panel *f = &c->fp[i];
+    double x0 = round(f->right + c->ps[i].cb_x), x1 = round(x0 + c->em * 0.9);
+    double top = f->top, bottom = f->bottom, h = bottom - top;
+    int bands = clampi((int)h, 2, 256);
+    for (int k = 0; k < bands; k++) {
+        double y1 = bottom - h * k / bands, y0 = bottom - h * (k + 1) / bands;
+        dl_rect(c->dl, (struct dl_rect){x0, floor(y0), x1, ceil(y1)},
+                colormap_viridis((k + 0.5) / bands));
+    }
+    double w = snap_width(PT_FRAME * c->sp);
+    box_outline(c, x0, top, x1, bottom, w, ink);
+    struct ticks t;
+    colorbar_ticks(c, h, &t);
+    double tl = c->em * EM_TICK_LEN, tp = c->em * EM_TICK_PAD;
+    char buf[96];
+    int widest = 0;
+    for (int k = 0; k < t.n; k++) {
+        double v = ticks_value(&t, k);
+        if (v < b->lo - 1e-9 * (b->hi - b->lo) || v > b->hi + 1e-9 * (b->hi - b->lo))
+            continue;
+        double y = bottom - (v - b->lo) / (b->hi - b->lo) * h;
+        double sy = fmin(fmax(snap(y, w), top + w / 2), bottom - w / 2);
+        segment(c, x1, sy, x1 + tl, sy, w, ink);
+        ticks_label(&t, k, buf, sizeof buf);
+        widest = (int)fmax(widest, text_width(c->o->font, c->fs_tick, buf));
+        put_text(c, c->fs_tick, buf, x1 + tl + tp, y, 0, 1, ink, TEXT_TICK);
+    }
+    int la, ld;
+    text_metrics(c->o->font, c->fs_label, &la, &ld);
+    char label[SCENE_LABEL_MAX];
+    snprintf(label, sizeof label, "%s", b->label);
+    double size = fit_label(c, label, h);
+    int tw = text_width(c->o->font, size, label);
+    int bx = (int)lround(x1 + tl + tp + widest + c->em * EM_LABEL_PAD + la);
+    int by = (int)lround((top + bottom) / 2.0 + tw / 2.0);
+    emit_text(c, size, label, bx, by, 1, ink, TEXT_AXIS_LABEL);
+}
+
 static void draw_fills(struct ctx *c, int i)
 {
     const struct fig_panel *f = &c->fp[i];
@@ -2158,6 +2199,9 @@ static void warn_dropped(const struct ctx *c, const struct plot *p, const struct
     ap_vec_push(&c->rep->warnings, ap_strdup(msg));
 }
 
+static void corner_text(const struct fig_opts *o, double size, const char *text,
+                        const struct fig_panel *f, struct dlist *dl);
+
 int fig_layout(const struct plot *p, const struct fig_opts *o, struct dlist *dl,
                struct fig_report *rep, struct ap_err *err)
 {
@@ -2182,12 +2226,15 @@ int fig_layout(const struct plot *p, const struct fig_opts *o, struct dlist *dl,
         draw_series(&c, i);
         draw_points(&c, i);
         draw_frame(&c, i);
+        draw_colorbar(&c, i);
     }
     for (int i = 0; i < c.np; i++)
         draw_legend(&c, i);
     draw_annotations(&c);
     draw_header(&c);
     draw_info(&c);
+    if (p->stamp && p->main_panel >= 0 && p->main_panel < c.np)
+        corner_text(o, c.em, p->stamp, &c.fp[p->main_panel], dl);
     for (int i = 0; i < c.np; i++)
         ap_vec_push(&rep->panels, c.fp[i]);
     if (c.dropped.n)
@@ -2219,20 +2266,27 @@ double fig_time_end(const struct plot *p)
     return end;
 }
 
-/* "t = 12.5 s" in the top-left corner of panel f, on a white box. */
-static void frame_clock(const struct fig_report *rep, const struct fig_opts *o, double tau,
+/* text in the top-left corner of panel f, on a white box, at size px. */
+static void corner_text(const struct fig_opts *o, double size, const char *text,
                         const struct fig_panel *f, struct dlist *dl)
 {
-    char num[32], text[48];
-    plot_format(num, sizeof num, tau);
-    snprintf(text, sizeof text, "t = %s s", num);
-    double size = rep->font_px, pad = 0.3 * size;
+    double pad = 0.3 * size;
     int a, d;
     text_metrics(o->font, size, &a, &d);
     int w = text_width(o->font, size, text);
     double x0 = f->left + 0.4 * size, y0 = f->top + 0.4 * size;
     dl_rect(dl, (struct dl_rect){x0, y0, x0 + w + 2 * pad, y0 + a + d + 2 * pad}, white);
     dl_text(dl, o->font, size, text, (int)lround(x0 + pad), (int)lround(y0 + pad + a), 0, ink);
+}
+
+/* "t = 12.5 s" in the top-left corner of panel f. */
+static void frame_clock(const struct fig_report *rep, const struct fig_opts *o, double tau,
+                        const struct fig_panel *f, struct dlist *dl)
+{
+    char num[32], text[48];
+    plot_format(num, sizeof num, tau);
+    snprintf(text, sizeof text, "t = %s s", num);
+    corner_text(o, rep->font_px, text, f, dl);
 }
 
 /* The moving content of a frame (plot_motion), drawn into dl: with

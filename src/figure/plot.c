@@ -1,6 +1,7 @@
 /* Building a plot description. */
 #include "figure/plot.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -42,6 +43,8 @@ void plot_free(struct plot *p)
         p->motion.release(p->motion.ctx);
     free(p->title);
     free(p->note);
+    free(p->colorbar.label);
+    free(p->stamp);
     for (size_t i = 0; i < p->panels.n; i++) {
         free(p->panels.v[i].title);
         free(p->panels.v[i].xlabel);
@@ -90,10 +93,56 @@ int plot_panel(struct plot *p, const char *xlabel, const char *ylabel)
 void plot_include(struct plot *p, int panel, int axis, double v)
 {
     struct plot_panel *pn = &p->panels.v[panel];
-    if (axis == 0 && pn->n_include_x < 4)
+    if (axis == 0 && pn->n_include_x < PLOT_INCLUDE_MAX)
         pn->include_x[pn->n_include_x++] = v;
-    else if (axis == 1 && pn->n_include_y < 4)
+    else if (axis == 1 && pn->n_include_y < PLOT_INCLUDE_MAX)
         pn->include_y[pn->n_include_y++] = v;
+}
+
+static void grow(double v, double *lo, double *hi)
+{
+    if (!isfinite(v))
+        return;
+    if (v < *lo)
+        *lo = v;
+    if (v > *hi)
+        *hi = v;
+}
+
+void plot_bounds(const struct plot *p, int panel, double b[4])
+{
+    b[0] = b[2] = DBL_MAX;
+    b[1] = b[3] = -DBL_MAX;
+    for (size_t i = 0; i < p->series.n; i++) {
+        const struct plot_series *s = &p->series.v[i];
+        if (s->panel != panel)
+            continue;
+        for (size_t k = 0; k < s->n; k++) {
+            if (!isfinite(s->x[k]) || !isfinite(s->y[k]))
+                continue;
+            grow(s->x[k], &b[0], &b[1]);
+            grow(s->y[k], &b[2], &b[3]);
+        }
+    }
+    for (size_t i = 0; i < p->points.n; i++)
+        if (p->points.v[i].panel == panel) {
+            grow(p->points.v[i].x, &b[0], &b[1]);
+            grow(p->points.v[i].y, &b[2], &b[3]);
+        }
+    for (size_t i = 0; i < p->fills.n; i++) {
+        const struct plot_fill *f = &p->fills.v[i];
+        if (f->panel != panel)
+            continue;
+        for (size_t k = 0; k < f->n; k++) {
+            grow(f->x[k], &b[0], &b[1]);
+            grow(f->y[k], &b[2], &b[3]);
+        }
+    }
+    const struct plot_panel *pn = &p->panels.v[panel];
+    for (int i = 0; i < pn->n_include_x; i++)
+        grow(pn->include_x[i], &b[0], &b[1]);
+    for (int i = 0; i < pn->n_include_y; i++)
+        grow(pn->include_y[i], &b[2], &b[3]);
 }
 
 void plot_legend_entry(struct plot *p, int panel, const char *text, enum legend_kind kind,
@@ -297,6 +346,20 @@ int plot_list_decimals(const double *v, size_t n)
             d = di;
     }
     return d;
+}
+
+char *plot_kind_text(const char *text)
+{
+    size_t n = strlen(text);
+    const char *a = strstr(text, " ("), *b = strstr(text, " =");
+    if (a && (size_t)(a - text) < n)
+        n = (size_t)(a - text);
+    if (b && (size_t)(b - text) < n)
+        n = (size_t)(b - text);
+    char *s = ap_malloc(n + 1);
+    memcpy(s, text, n);
+    s[n] = 0;
+    return s;
 }
 
 void plot_info(struct plot *p, const char *line)

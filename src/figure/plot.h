@@ -97,6 +97,14 @@ struct plot_motion {
     void *ctx;
 };
 
+/* A colour bar beside a panel: viridis from the value lo (bottom) to hi
+ * (top), with nice ticks and a label; label NULL for none. */
+struct plot_colorbar {
+    char *label; /* owned */
+    int panel;
+    double lo, hi;
+};
+
 /* A legend entry: its text and a sample drawn in the entry's style;
  * `series` is the curve it names, or -1. */
 struct plot_legend {
@@ -107,12 +115,14 @@ struct plot_legend {
     int series;
 };
 
+#define PLOT_INCLUDE_MAX 8
+
 /* One set of axes. */
 struct plot_panel {
     char *title;          /* NULL for none */
     char *xlabel, *ylabel;
     /* Ranges the axes must include besides the data (e.g. y = 0). */
-    double include_x[4], include_y[4];
+    double include_x[PLOT_INCLUDE_MAX], include_y[PLOT_INCLUDE_MAX];
     int n_include_x, n_include_y;
     int exact_x;          /* 1: the x axis spans exactly the data (0..90 degrees) */
     int exact_y;          /* 1: likewise the y axis (latitudes -90..90) */
@@ -130,6 +140,8 @@ struct plot {
     char *note;  /* a warning shown on the figure, e.g. an unreachable target */
     int cols;    /* panels per row */
     int main_panel; /* the trajectory panel: xlim, ylim, xlabel, ylabel apply to it */
+    char *stamp;    /* a text boxed in the main panel's top-left corner (a sweep frame's
+                     * "θ = 30°"), or NULL */
     int clock;      /* 1: each animation frame shows "t = ... s" in clock_panel's corner */
     int clock_panel;
     AP_VEC(struct plot_panel) panels;
@@ -141,6 +153,7 @@ struct plot {
     AP_VEC(struct plot_legend) legend;
     AP_VEC(char *) info; /* result lines, shown in a free cell of the panel grid */
     struct plot_motion motion; /* draw NULL: nothing moves but the trails */
+    struct plot_colorbar colorbar;
 };
 
 /* An empty plot with the given title (copied). */
@@ -154,6 +167,11 @@ int plot_panel(struct plot *p, const char *xlabel, const char *ylabel);
 
 /* Make panel's axes include the value v on x (axis 0) or y (axis 1). */
 void plot_include(struct plot *p, int panel, int axis, double v);
+
+/* What panel's content spans, before any headroom: x0, x1, y0, y1 (finite
+ * values of series, points and fills, and the included values); DBL_MAX
+ * and -DBL_MAX on an axis with nothing. */
+void plot_bounds(const struct plot *p, int panel, double b[4]);
 
 /* Add a curve (arrays copied); legend text may be NULL. Returns its index. */
 int plot_series(struct plot *p, int panel, const char *name, const double *x, const double *y,
@@ -211,6 +229,10 @@ int plot_list_decimals(const double *v, size_t n);
 
 /* e as superscript digits, e.g. -3 as "⁻³". */
 void plot_superscript(char *buf, size_t n, int e);
+
+/* What a legend text names, without its numbers (malloc'd): "Apogee
+ * (5.069, 3.282) m" is "Apogee", "Range R = 11.15 m" is "Range R". */
+char *plot_kind_text(const char *text);
 
 /* Add a line of results to the figure's info box (copied). */
 void plot_info(struct plot *p, const char *line);

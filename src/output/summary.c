@@ -23,7 +23,7 @@ static cJSON *params_json(const struct item *it)
     const struct task *m = it->task;
     for (size_t i = 0; i < m->nkeys; i++) {
         const struct param_value *v = &it->params.v[i];
-        if (m->keys[i].kind == KEY_LIST)
+        if (m->keys[i].kind == KEY_LIST || (m->keys[i].kind == KEY_REAL && v->list))
             cJSON_AddItemToObject(o, m->keys[i].name,
                                   cJSON_CreateDoubleArray(v->list, (int)v->n));
         else if (m->keys[i].kind == KEY_CHOICE)
@@ -40,6 +40,44 @@ static cJSON *params_json(const struct item *it)
     return o;
 }
 
+static cJSON *quantity_json(const struct quantity *e)
+{
+    if (e->kind == Q_NUMBER)
+        return cJSON_CreateNumber(e->value);
+    if (e->kind == Q_LIST)
+        return cJSON_CreateDoubleArray(e->list, (int)e->n);
+    cJSON *list = cJSON_CreateArray();
+    for (size_t k = 0; k < e->n; k++) {
+        cJSON *rec = cJSON_CreateObject();
+        for (int f = 0; f < e->records[k].n; f++)
+            cJSON_AddNumberToObject(rec, e->records[k].names[f], e->records[k].values[f]);
+        cJSON_AddItemToArray(list, rec);
+    }
+    return list;
+}
+
+/* "sweep": the mode, the swept keys, and each combination's values in the
+ * order of the quantities' arrays. */
+static cJSON *sweep_json(const struct item *it)
+{
+    static const char *const modes[] = {"overlay", "panels", "separate", "frames"};
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddStringToObject(o, "mode", modes[it->sweep.mode]);
+    cJSON *keys = cJSON_AddArrayToObject(o, "keys");
+    for (int j = 0; j < it->sweep.nkeys; j++)
+        cJSON_AddItemToArray(keys, cJSON_CreateString(it->task->keys[it->sweep.key[j]].name));
+    cJSON *vals = cJSON_AddArrayToObject(o, "values");
+    for (size_t i = 0; i < it->sweep.count; i++) {
+        double v[SWEEP_MAX_KEYS];
+        for (int j = 0; j < it->sweep.nkeys; j++)
+            v[j] = sweep_value(it, i, j);
+        cJSON_AddItemToArray(vals, it->sweep.nkeys == 1
+                                       ? cJSON_CreateNumber(v[0])
+                                       : cJSON_CreateDoubleArray(v, it->sweep.nkeys));
+    }
+    return o;
+}
+
 static cJSON *item_json(const struct item_result *r)
 {
     const struct item *it = r->item;
@@ -50,32 +88,43 @@ static cJSON *item_json(const struct item_result *r)
     cJSON_AddStringToObject(o, "model", it->task->name);
     cJSON *files = cJSON_AddArrayToObject(o, "files");
     cJSON_AddItemToArray(files, cJSON_CreateString(r->file));
+    for (size_t i = 0; i < r->more.n; i++)
+        cJSON_AddItemToArray(files, cJSON_CreateString(r->more.v[i]));
     if (r->csv)
         cJSON_AddItemToArray(files, cJSON_CreateString(r->csv));
     if (r->video)
         cJSON_AddItemToArray(files, cJSON_CreateString(r->video));
     if (it->kind == ITEM_ANIMATION) {
-        cJSON_AddNumberToObject(o, "frames", it->frames);
+        int frames = it->sweep.nkeys && it->sweep.mode == SWEEP_FRAMES ? (int)it->sweep.count
+                                                                       : it->frames;
+        cJSON_AddNumberToObject(o, "frames", frames);
         cJSON_AddNumberToObject(o, "fps", it->fps);
     }
     cJSON_AddItemToObject(o, "params", params_json(it));
-    cJSON *q = cJSON_AddObjectToObject(o, "quantities");
-    for (size_t i = 0; i < r->quantities.v.n; i++) {
-        const struct quantity *e = &r->quantities.v.v[i];
-        if (e->kind == Q_NUMBER) {
-            cJSON_AddNumberToObject(q, e->name, e->value);
-        } else if (e->kind == Q_LIST) {
-            cJSON_AddItemToObject(q, e->name, cJSON_CreateDoubleArray(e->list, (int)e->n));
-        } else {
-            cJSON *list = cJSON_AddArrayToObject(q, e->name);
-            for (size_t k = 0; k < e->n; k++) {
-                cJSON *rec = cJSON_CreateObject();
-                for (int f = 0; f < e->records[k].n; f++)
-                    cJSON_AddNumberToObject(rec, e->records[k].names[f],
-                                            e->records[k].values[f]);
-                cJSON_AddItemToArray(list, rec);
+    if (r->nswept) {
+        /* Each quantity an array, one entry a combination (null where a
+         * combination has none: a flight that does not land). */
+        cJSON *q = cJSON_AddObjectToObject(o, "quantities");
+        for (size_t c = 0; c < r->nswept; c++)
+            for (size_t i = 0; i < r->swept[c].v.n; i++) {
+                const char *name = r->swept[c].v.v[i].name;
+                if (cJSON_GetObjectItemCaseSensitive(q, name))
+                    continue;
+                cJSON *arr = cJSON_AddArrayToObject(q, name);
+                for (size_t d = 0; d < r->nswept; d++) {
+                    const struct quantity *e = NULL;
+                    for (size_t k = 0; k < r->swept[d].v.n && !e; k++)
+                        if (strcmp(r->swept[d].v.v[k].name, name) == 0)
+                            e = &r->swept[d].v.v[k];
+                    cJSON_AddItemToArray(arr, e ? quantity_json(e) : cJSON_CreateNull());
+                }
             }
-        }
+        cJSON_AddItemToObject(o, "sweep", sweep_json(it));
+    } else {
+        cJSON *q = cJSON_AddObjectToObject(o, "quantities");
+        for (size_t i = 0; i < r->quantities.v.n; i++)
+            cJSON_AddItemToObject(q, r->quantities.v.v[i].name,
+                                  quantity_json(&r->quantities.v.v[i]));
     }
     cJSON *panels = cJSON_AddArrayToObject(o, "panels");
     for (size_t i = 0; i < r->report.panels.n; i++) {

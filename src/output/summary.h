@@ -18,6 +18,9 @@ struct item_result {
     char *file; /* relative to the summary's folder: "NAME.png" or "NAME" */
     char *video; /* "NAME.mp4" when --video made one, else NULL */
     char *csv;   /* "NAME.csv" when csv = on, else NULL */
+    AP_VEC(char *) more; /* a separate sweep's other files, in order */
+    struct quantities *swept; /* a sweep's quantities, one set a combination */
+    size_t nswept;
     struct job_status files; /* how writing its PNGs went */
     int render_failed;       /* the item failed before all its files were queued */
 };

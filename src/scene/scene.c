@@ -322,6 +322,130 @@ static int value_list(struct parse_ctx *c, const char *sec, const struct key_spe
     return 0;
 }
 
+/* Whether a value is written as a sweep: a list or a range. */
+static int is_sweep_text(const char *text)
+{
+    return strchr(text, ',') || strchr(text, ':');
+}
+
+/* Digits after the decimal point of a plain decimal number ("0.25": 2),
+ * or -1 when it has an exponent or is not plain. */
+static int decimals_of(const char *t)
+{
+    const char *dot = strchr(t, '.');
+    if (strpbrk(t, "eE"))
+        return -1;
+    return dot ? (int)strlen(dot + 1) : 0;
+}
+
+/* start:stop:step, inclusive, into pv->list. Plain decimals step exactly:
+ * each value is (A + i S) / 10^d with A and S whole, so 0.1:0.3:0.1 gives
+ * 0.1, 0.2 and 0.3 as typed. */
+static int value_sweep_range(struct parse_ctx *c, const char *sec, const struct key_spec *k,
+                             const char *text, int line, struct param_value *pv)
+{
+    char *copy = ap_strdup(text), *part[3] = {NULL, NULL, NULL};
+    int np = 0, ok = 1;
+    for (char *p = copy, *save = NULL, *tok; (tok = strtok_r(p, ":", &save)); p = NULL)
+        if (np < 3)
+            part[np++] = tok;
+        else
+            np = 4;
+    double v[3] = {0, 0, 0};
+    if (np != 3 || text[0] == ':' || text[strlen(text) - 1] == ':' || strstr(text, "::")) {
+        ERR(c, line, "[%s] %s: a range is start:stop:step, e.g. %s = 10:80:5; '%s' is not",
+            sec, k->name, k->name, text);
+        ok = 0;
+    }
+    static const char *const what[3] = {"start", "stop", "step"};
+    int dec = 0;
+    for (int i = 0; ok && i < 3; i++) {
+        trim(&part[i]);
+        char name[64];
+        snprintf(name, sizeof name, "%s (the range's %s)", k->name, what[i]);
+        struct key_spec ek = *k;
+        ek.name = name;
+        ek.kind = KEY_REAL;
+        ek.min = -1e300;
+        ek.max = 1e300;
+        ek.flags = 0;
+        if (value_number_in(c, sec, &ek, part[i], line, &v[i]))
+            ok = 0;
+        int d = decimals_of(part[i]);
+        dec = d < 0 || dec < 0 ? -1 : d > dec ? d : dec;
+    }
+    size_t n = 0;
+    if (ok && !(v[2] != 0)) {
+        ERR(c, line, "[%s] %s: the range's step is 0; it must move from %g towards %g", sec,
+            k->name, v[0], v[1]);
+        ok = 0;
+    } else if (ok && (v[1] - v[0]) * v[2] < 0) {
+        ERR(c, line, "[%s] %s: from %g to %g the step must be %s, not %g", sec, k->name,
+            v[0], v[1], v[1] > v[0] ? "positive" : "negative", v[2]);
+        ok = 0;
+    } else if (ok) {
+        double span = (v[1] - v[0]) / v[2];
+        if (!(span <= SWEEP_MAX_VALUES)) {
+            ERR(c, line, "[%s] %s: %s gives more than %d values", sec, k->name, text,
+                SWEEP_MAX_VALUES);
+            ok = 0;
+        } else {
+            n = (size_t)floor(span + 1e-9 * fmax(1, span)) + 1;
+        }
+    }
+    if (ok && dec > 15)
+        dec = -1; /* too many digits to scale exactly */
+    double *list = ok ? ap_malloc(n * sizeof *list) : NULL;
+    double scale = dec >= 0 ? pow(10, dec) : 1;
+    double A = round(v[0] * scale), S = round(v[2] * scale);
+    for (size_t i = 0; ok && i < n; i++) {
+        list[i] = dec >= 0 ? (A + (double)i * S) / scale : v[0] + (double)i * v[2];
+        if (!range_ok(k, list[i])) {
+            char r[96], num[32];
+            describe_range(k, r, sizeof r);
+            snprintf(num, sizeof num, "%.15g", list[i]);
+            ERR(c, line, "[%s] %s: the range's value %s is out of range; every value must lie "
+                "in %s", sec, k->name, num, r);
+            ok = 0;
+        }
+    }
+    free(copy);
+    if (!ok) {
+        free(list);
+        return -1;
+    }
+    free(pv->list);
+    pv->list = list;
+    pv->n = n;
+    pv->x = list[0];
+    pv->step = v[2];
+    return 0;
+}
+
+/* A swept key's values: a list or a range, each value in the key's range.
+ * A whole-number key does not sweep: it counts something the figure is
+ * built of (samples, bounces). */
+static int value_sweep(struct parse_ctx *c, const char *sec, const struct key_spec *k,
+                       const char *text, int line, struct param_value *pv)
+{
+    if (k->kind != KEY_REAL) {
+        ERR(c, line, "[%s] %s: a whole-number key cannot sweep (it sets how the figure is "
+            "built); give it one value, and sweep a key with real values", sec, k->name);
+        return -1;
+    }
+    if (strchr(text, ':'))
+        return value_sweep_range(c, sec, k, text, line, pv);
+    if (value_list(c, sec, k, text, line, pv))
+        return -1;
+    if (pv->n > SWEEP_MAX_VALUES) {
+        ERR(c, line, "[%s] %s: %zu values; a sweep has at most %d", sec, k->name, pv->n,
+            SWEEP_MAX_VALUES);
+        return -1;
+    }
+    pv->step = 0;
+    return 0;
+}
+
 static int value_choice(struct parse_ctx *c, const char *sec, const struct key_spec *k,
                         const char *text, int line, struct param_value *pv)
 {
@@ -348,12 +472,13 @@ static int value_choice(struct parse_ctx *c, const char *sec, const struct key_s
 
 enum common_key { CK_TASK, CK_WIDTH, CK_HEIGHT, CK_DPI, CK_TOLERANCE, CK_FONT, CK_TITLE,
                   CK_FPS, CK_FRAMES, CK_PNG_LEVEL, CK_FONT_SIZE, CK_MARKERS, CK_LEGEND,
-                  CK_GRID, CK_XLIM, CK_YLIM, CK_XLABEL, CK_YLABEL, CK_CSV, CK_COUNT };
+                  CK_GRID, CK_XLIM, CK_YLIM, CK_XLABEL, CK_YLABEL, CK_CSV, CK_SWEEP,
+                  CK_COUNT };
 
 const char *const scene_item_keys[] = {"task", "width", "height", "dpi", "tolerance",
                                        "font", "title", "fps", "frames", "png_level",
                                        "font_size", "markers", "legend", "grid", "xlim",
-                                       "ylim", "xlabel", "ylabel", "csv"};
+                                       "ylim", "xlabel", "ylabel", "csv", "sweep"};
 const size_t scene_item_nkeys = CK_COUNT;
 
 #define ONOFF_WORDS "off,on"
@@ -382,6 +507,8 @@ static const struct key_spec common_specs[CK_COUNT] = {
     [CK_XLIM] = {"xlim", KEY_LIST, 0, NULL, -1e300, 1e300, 0, "", "x axis range", NULL},
     [CK_YLIM] = {"ylim", KEY_LIST, 0, NULL, -1e300, 1e300, 0, "", "y axis range", NULL},
     [CK_CSV] = {"csv", KEY_CHOICE, 0, NULL, 0, 0, 0, "", "write NAME.csv", ONOFF_WORDS},
+    [CK_SWEEP] = {"sweep", KEY_CHOICE, 0, NULL, 0, 0, 0, "",
+                  "how a swept key's values are shown", SWEEP_MODE_WORDS},
 };
 
 static int common_index(const char *name)
@@ -623,7 +750,8 @@ static int check_pictures(struct parse_ctx *c, const char *sec, int sec_line,
 
 static int is_opt_key(int ck)
 {
-    return ck != CK_TASK && ck != CK_TITLE && ck != CK_FPS && ck != CK_FRAMES;
+    return ck != CK_TASK && ck != CK_TITLE && ck != CK_FPS && ck != CK_FRAMES &&
+           ck != CK_SWEEP;
 }
 
 /* The task a value names: "2" or "analytic", from the task registry (the
@@ -700,7 +828,7 @@ static void unknown_key(struct parse_ctx *c, const char *sec, const struct raw_k
         ERR(c, k->line, "[%s] %s: unknown key; did you mean '%s'?", sec, k->name, s);
     else if (is_scene && (owner || ck >= 0))
         ERR(c, k->line, "[%s] %s: not a [scene] key; [scene] sets the figure options "
-            "(width, height, dpi, font, legend ...), not task, title, fps or frames; put "
+            "(width, height, dpi, font, legend ...), not task, title, fps, frames or sweep; put "
             "'%s' in each item", sec, k->name, k->name);
     else if (owner && m)
         ERR(c, k->line, "[%s] %s: task %d (%s) has no such key; it is a key of task %d (%s)",
@@ -724,6 +852,101 @@ static void item_free(struct item *it)
     params_free(&it->params);
     free(it->args);
     it->args = NULL;
+    for (size_t i = 0; it->sweep.args && i < it->sweep.count; i++)
+        free(it->sweep.args[i]);
+    free(it->sweep.args);
+    it->sweep.args = NULL;
+}
+
+double sweep_value(const struct item *it, size_t i, int j)
+{
+    size_t stride = 1;
+    for (int k = it->sweep.nkeys - 1; k > j; k--)
+        stride *= it->params.v[it->sweep.key[k]].n;
+    const struct param_value *pv = &it->params.v[it->sweep.key[j]];
+    return pv->list[(i / stride) % pv->n];
+}
+
+/* The item's params with combination i of its sweep (the lists shared). */
+static struct params combination(const struct item *it, size_t i)
+{
+    struct params p = it->params;
+    for (int j = 0; j < it->sweep.nkeys; j++)
+        p.v[it->sweep.key[j]].x = sweep_value(it, i, j);
+    return p;
+}
+
+/* The task's check of args (combination i of a sweep); an error names the
+ * key it blames, at its line, and the swept values of the combination. */
+static void check_args(struct parse_ctx *c, const struct raw_section *sec,
+                       const struct item *it, const void *args, size_t i)
+{
+    const void *bad = NULL;
+    struct ap_err e;
+    if (!it->task->check || !it->task->check(args, &bad, &e))
+        return;
+    int k = task_key_at(it->task, args, bad);
+    assert(k >= 0 && "a task's check blames a field that is no key");
+    int line = k >= 0 && it->params.v[k].line ? it->params.v[k].line : sec->line;
+    char where[160] = "";
+    size_t len = 0;
+    for (int j = 0; j < it->sweep.nkeys; j++)
+        len += (size_t)snprintf(where + len, len < sizeof where ? sizeof where - len : 0,
+                                "%s%s = %.15g", j ? ", " : " (in the sweep, at ",
+                                it->task->keys[it->sweep.key[j]].name, sweep_value(it, i, j));
+    if (it->sweep.nkeys && len < sizeof where)
+        snprintf(where + len, sizeof where - len, ")");
+    ERR(c, line, "[%s] %s%s: %s", sec->name, k >= 0 ? it->task->keys[k].name : "task", where,
+        e.msg);
+}
+
+/* The item's swept keys (at most two), how they are shown, and room for
+ * the arguments of every combination. */
+static void find_sweep(struct parse_ctx *c, const struct raw_section *sec, struct item *it)
+{
+    struct item_sweep *sw = &it->sweep;
+    sw->count = 1;
+    for (size_t k = 0; k < it->task->nkeys; k++) {
+        const struct param_value *pv = &it->params.v[k];
+        if (it->task->keys[k].kind != KEY_REAL || !pv->list)
+            continue;
+        if (sw->nkeys == SWEEP_MAX_KEYS) {
+            ERR(c, pv->line, "[%s] %s: at most %d keys of an item sweep; %s (line %d) and %s "
+                "(line %d) already do", sec->name, it->task->keys[k].name, SWEEP_MAX_KEYS,
+                it->task->keys[sw->key[0]].name, it->params.v[sw->key[0]].line,
+                it->task->keys[sw->key[1]].name, it->params.v[sw->key[1]].line);
+            return;
+        }
+        sw->key[sw->nkeys++] = (int)k;
+        sw->count *= pv->n;
+        if (sw->count > SWEEP_MAX_VALUES) {
+            ERR(c, pv->line, "[%s] %s: the sweep has %zu combinations; at most %d", sec->name,
+                it->task->keys[k].name, sw->count, SWEEP_MAX_VALUES);
+            return;
+        }
+    }
+    int ml = sw->mode_line ? sw->mode_line : sec->line;
+    if (!sw->nkeys) {
+        sw->count = 0;
+        if (sw->mode_line)
+            ERR(c, ml, "[%s] sweep: no key of this item has several values; write them as a "
+                "list or a range, e.g. theta = 15, 30, 45 or theta = 10:80:5", sec->name);
+        return;
+    }
+    if (it->kind == ITEM_FIGURE && sw->mode == SWEEP_FRAMES)
+        ERR(c, ml, "[%s] sweep: frames (one frame a value) is for [animation ...] items; a "
+            "figure shows a sweep as overlay, panels or separate", sec->name);
+    else if (it->kind == ITEM_ANIMATION && (sw->mode == SWEEP_PANELS ||
+                                            sw->mode == SWEEP_SEPARATE))
+        ERR(c, ml, "[%s] sweep: an animation shows a sweep as frames (one frame a value) or "
+            "overlay (every value's ball flies at once), not %s", sec->name,
+            sw->mode == SWEEP_PANELS ? "panels" : "separate");
+    else if (sw->nkeys == 2 && sw->mode == SWEEP_OVERLAY && sw->count > 8)
+        ERR(c, ml, "[%s] sweep: an overlay of two swept keys tells its %zu curves apart by "
+            "legend colours, of which there are 8; use sweep = panels or separate, or "
+            "fewer values", sec->name, sw->count);
+    else
+        sw->args = ap_calloc(sw->count, sizeof *sw->args);
 }
 
 /* Validate one item section into it. */
@@ -768,11 +991,18 @@ static int build_item(struct parse_ctx *c, const struct raw_section *sec, enum i
                 value_list(c, sec->name, spec, k->value, k->line, pv);
             else if (spec->kind == KEY_CHOICE)
                 value_choice(c, sec->name, spec, k->value, k->line, pv);
+            else if (is_sweep_text(k->value))
+                value_sweep(c, sec->name, spec, k->value, k->line, pv);
             else
                 value_number(c, sec->name, spec, k->value, k->line, &pv->x);
             pv->line = k->line;
         } else if (ck >= 0 && is_opt_key(ck)) {
             apply_opt(c, sec->name, ck, k, &it->opts);
+        } else if (ck == CK_SWEEP) {
+            struct param_value pv = {0};
+            if (!value_choice(c, sec->name, &common_specs[CK_SWEEP], k->value, k->line, &pv))
+                it->sweep.mode = (enum sweep_mode)(int)pv.x;
+            it->sweep.mode_line = k->line;
         } else if (ck == CK_TITLE) {
             value_text(c, sec->name, "title", k->value, k->line, it->title, sizeof it->title);
         } else if (kind == ITEM_ANIMATION && ck == CK_FPS) {
@@ -792,16 +1022,16 @@ static int build_item(struct parse_ctx *c, const struct raw_section *sec, enum i
     if (!it->opts.png_level)
         it->opts.png_level = kind == ITEM_ANIMATION ? SCENE_PNG_LEVEL_FRAMES
                                                     : SCENE_PNG_LEVEL_FIGURE;
+    if (c->errors == before && it->task)
+        find_sweep(c, sec, it);
     if (c->errors == before && it->task) {
         it->args = task_fill(it->task, &it->params);
-        const void *bad = NULL;
-        struct ap_err e;
-        if (it->task->check && it->task->check(it->args, &bad, &e)) {
-            int k = task_key_at(it->task, it->args, bad);
-            assert(k >= 0 && "a task's check blames a field that is no key");
-            int line = k >= 0 && it->params.v[k].line ? it->params.v[k].line : sec->line;
-            ERR(c, line, "[%s] %s: %s", sec->name, k >= 0 ? it->task->keys[k].name : "task",
-                e.msg);
+        if (!it->sweep.nkeys)
+            check_args(c, sec, it, it->args, 0);
+        for (size_t i = 0; i < it->sweep.count && c->errors == before; i++) {
+            struct params pc = combination(it, i);
+            it->sweep.args[i] = task_fill(it->task, &pc);
+            check_args(c, sec, it, it->sweep.args[i], i);
         }
     }
     return c->errors == before ? 0 : -1;

@@ -64,6 +64,23 @@ struct render_opts {
     char xlabel[SCENE_TEXT_MAX], ylabel[SCENE_TEXT_MAX]; /* "" keeps the task's */
 };
 
+/* A sweep: at most two keys of an item given several values (their
+ * params hold the lists); the item is rendered for every combination, the
+ * first key's values varying slowest. */
+#define SWEEP_MAX_KEYS 2
+#define SWEEP_MAX_VALUES 1000
+enum sweep_mode { SWEEP_OVERLAY, SWEEP_PANELS, SWEEP_SEPARATE, SWEEP_FRAMES };
+#define SWEEP_MODE_WORDS "overlay,panels,separate,frames"
+
+struct item_sweep {
+    int nkeys;                 /* 0: no sweep */
+    int key[SWEEP_MAX_KEYS];   /* indices into the task's keys */
+    enum sweep_mode mode;
+    int mode_line;             /* scene line of `sweep`, 0 for the default */
+    size_t count;              /* combinations: the product of the keys' values */
+    void **args;               /* typed arguments of each combination; owned */
+};
+
 /* One [figure NAME] or [animation NAME] section. */
 struct item {
     enum item_kind kind;
@@ -76,7 +93,12 @@ struct item {
     char title[SCENE_TEXT_MAX];     /* "" for the task's default title */
     double fps;                     /* animations only */
     int frames;                     /* animations only */
+    struct item_sweep sweep;
 };
+
+/* The value (as written: degrees for angles) of swept key j of it in
+ * combination i. */
+double sweep_value(const struct item *it, size_t i, int j);
 
 /* A parsed scene file. */
 struct scene {

@@ -256,26 +256,107 @@ static const char *unit_of(const char *unit)
     return NULL;
 }
 
-/* "Task N: title — u = 10 m/s, θ = 42°, ..." over t's title keys. */
-static void default_title(const struct task *t, const struct params *values, char *buf,
-                          size_t n)
+/* key's unit as a title writes it after a number: "°", " m/s²", " kg". */
+static void unit_text(const struct key_spec *k, char *buf, size_t n)
+{
+    const char *u = unit_of(k->unit);
+    if (u)
+        snprintf(buf, n, "%s", u);
+    else
+        snprintf(buf, n, "%s%s", *k->unit ? " " : "", k->unit);
+}
+
+/* A swept key's values as a title writes them: "10 … 80° (step 5°)" for a
+ * range, "15, 30, 45°" for a list (at most 6 shown). */
+static void sweep_text(const struct key_spec *k, const struct param_value *v, char *buf,
+                       size_t n)
+{
+    char unit[32], a[32], b[32];
+    unit_text(k, unit, sizeof unit);
+    if (v->step != 0 && v->n > 1) {
+        plot_format(a, sizeof a, v->list[0]);
+        plot_format(b, sizeof b, v->list[v->n - 1]);
+        char st[32];
+        plot_format(st, sizeof st, fabs(v->step));
+        snprintf(buf, n, "%s \xE2\x80\xA6 %s%s (step %s%s)", a, b, unit, st, unit);
+        return;
+    }
+    int dec = plot_list_decimals(v->list, v->n);
+    size_t len = 0;
+    buf[0] = 0;
+    for (size_t i = 0; i < v->n && len < n; i++) {
+        if (i == 5 && v->n > 6) {
+            plot_format_fixed(a, sizeof a, v->list[v->n - 1], dec);
+            len += (size_t)snprintf(buf + len, n - len, ", \xE2\x80\xA6, %s", a);
+            break;
+        }
+        plot_format_fixed(a, sizeof a, v->list[i], dec);
+        len += (size_t)snprintf(buf + len, n - len, "%s%s", i ? ", " : "", a);
+    }
+    if (len < n)
+        snprintf(buf + len, n - len, "%s", unit);
+}
+
+void task_value_label(const struct task *t, int key, double v, int decimals, char *buf,
+                      size_t n)
+{
+    char unit[32], num[32];
+    unit_text(&t->keys[key], unit, sizeof unit);
+    if (decimals >= 0)
+        plot_format_fixed(num, sizeof num, v, decimals);
+    else
+        plot_format(num, sizeof num, v);
+    snprintf(buf, n, "%s = %s%s", symbol_of(t->keys[key].name), num, unit);
+}
+
+void task_key_label(const struct task *t, int key, char *buf, size_t n)
+{
+    const struct key_spec *k = &t->keys[key];
+    const char *u = unit_of(k->unit);
+    char unit[32];
+    snprintf(unit, sizeof unit, "%s", u ? (u[0] == ' ' ? u + 1 : u) : k->unit);
+    if (*unit)
+        snprintf(buf, n, "%s (%s)", symbol_of(k->name), unit);
+    else
+        snprintf(buf, n, "%s", symbol_of(k->name));
+}
+
+/* One "key = value" of a title at buf + *len. */
+static void title_key(const struct task *t, const struct params *values, int k, int first,
+                      char *buf, size_t n, size_t *len)
+{
+    char unit[32], num[256];
+    unit_text(&t->keys[k], unit, sizeof unit);
+    const struct param_value *v = &values->v[k];
+    if (t->keys[k].kind == KEY_REAL && v->list) {
+        sweep_text(&t->keys[k], v, num, sizeof num);
+        unit[0] = 0;
+    } else if (t->keys[k].kind == KEY_CHOICE) {
+        key_choice(&t->keys[k], (int)v->x, num);
+    } else {
+        plot_format(num, sizeof num, v->x);
+    }
+    if (*len < n)
+        *len += (size_t)snprintf(buf + *len, n - *len, "%s%s = %s%s",
+                                 first ? "  \xE2\x80\x94  " : ", ", symbol_of(t->keys[k].name),
+                                 num, unit);
+}
+
+void task_title(const struct task *t, const struct params *values, char *buf, size_t n)
 {
     size_t len = (size_t)snprintf(buf, n, "Task %d: %s", t->number, t->title);
-    for (size_t i = 0; t->title_keys && t->title_keys[i] && len < n; i++) {
-        int k = task_key_index(t, t->title_keys[i]);
-        const char *u = unit_of(t->keys[k].unit);
-        char unit[32];
-        if (u)
-            snprintf(unit, sizeof unit, "%s", u);
-        else
-            snprintf(unit, sizeof unit, "%s%s", *t->keys[k].unit ? " " : "", t->keys[k].unit);
-        char num[64];
-        if (t->keys[k].kind == KEY_CHOICE)
-            key_choice(&t->keys[k], (int)values->v[k].x, num);
-        else
-            plot_format(num, sizeof num, values->v[k].x);
-        len += (size_t)snprintf(buf + len, n - len, "%s%s = %s%s", i ? ", " : "  \xE2\x80\x94  ",
-                                symbol_of(t->title_keys[i]), num, unit);
+    int first = 1;
+    for (size_t i = 0; t->title_keys && t->title_keys[i]; i++, first = 0)
+        title_key(t, values, task_key_index(t, t->title_keys[i]), first, buf, n, &len);
+    /* A swept key the title does not list. */
+    for (size_t k = 0; k < t->nkeys; k++) {
+        int listed = 0;
+        for (size_t i = 0; t->title_keys && t->title_keys[i] && !listed; i++)
+            listed = strcmp(t->title_keys[i], t->keys[k].name) == 0;
+        if (!listed && t->keys[k].kind == KEY_REAL && values->v[k].list) {
+            title_key(t, values, (int)k, first, buf, n, &len);
+            first = 0;
+        }
     }
 }
 
@@ -289,7 +370,7 @@ int task_build(const struct task *t, const struct params *values, const void *ar
         if (title && *title)
             snprintf(buf, sizeof buf, "%s", title);
         else
-            default_title(t, values, buf, sizeof buf);
+            task_title(t, values, buf, sizeof buf);
         t->describe(args, results, buf, p);
     }
     if (t->release)

@@ -61,11 +61,14 @@ struct key_spec {
     size_t offset, size;  /* TASK_FIELD of the argument struct; unused outside tasks */
 };
 
-/* A key's value as written in the scene: a number, or a list of numbers. */
+/* A key's value as written in the scene: a number, or a list of numbers.
+ * A KEY_REAL key with a list is swept ("theta = 15, 30, 45" or "theta =
+ * 10:80:5"): x is then its first value. */
 struct param_value {
     double x;
-    double *list; /* KEY_LIST only; owned */
+    double *list; /* KEY_LIST, or a swept KEY_REAL: its values; owned */
     size_t n;
+    double step;  /* a sweep written start:stop:step: the step; else 0 */
     int line;     /* scene line that set it; 0 when it is the default */
 };
 
@@ -142,6 +145,18 @@ const char *key_choice(const struct key_spec *k, int i, char buf[KEY_WORD_MAX]);
 /* Run t on args and describe the figure into p: the quantities go to q and
  * `title` (the scene's, or "" for "Task N: title — key = value, ...") heads
  * the figure. Returns 0, or -1 with err. */
+/* The default figure title: "Task N: title — u = 10 m/s, θ = 42°, ..."
+ * over t's title keys, a swept key's values as a range or list. */
+void task_title(const struct task *t, const struct params *values, char *buf, size_t n);
+
+/* "θ = 30°": key (an index) at value v (as written: degrees for angles),
+ * with that many decimals (a list's shared ones), or -1 for plot_format's. */
+void task_value_label(const struct task *t, int key, double v, int decimals, char *buf,
+                      size_t n);
+
+/* "θ (°)": key as an axis or colour bar labels it. */
+void task_key_label(const struct task *t, int key, char *buf, size_t n);
+
 int task_build(const struct task *t, const struct params *values, const void *args,
                const char *title, struct plot *p, struct quantities *q, struct ap_err *err);
 

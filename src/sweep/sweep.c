@@ -1,0 +1,212 @@
+/* A sweep's runs and figures (sweep.h). */
+#include "sweep/sweep.h"
+
+#include <float.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "figure/overlay.h"
+#include "task/task.h"
+
+void sweep_label(const struct item *it, size_t i, char *buf, size_t n)
+{
+    size_t len = 0;
+    buf[0] = 0;
+    for (int j = 0; j < it->sweep.nkeys && len < n; j++) {
+        char one[96];
+        const struct param_value *pv = &it->params.v[it->sweep.key[j]];
+        task_value_label(it->task, it->sweep.key[j], sweep_value(it, i, j),
+                         plot_list_decimals(pv->list, pv->n), one, sizeof one);
+        len += (size_t)snprintf(buf + len, n - len, "%s%s", j ? ", " : "", one);
+    }
+}
+
+void sweep_file_part(const struct item *it, size_t i, char *buf, size_t n)
+{
+    size_t len = 0;
+    buf[0] = 0;
+    for (int j = 0; j < it->sweep.nkeys && len < n; j++)
+        len += (size_t)snprintf(buf + len, n - len, "%s%s-%.10g", j ? "_" : "",
+                                it->task->keys[it->sweep.key[j]].name, sweep_value(it, i, j));
+}
+
+/* The item's params at combination i, each swept key a single value (so
+ * the default title shows it). */
+static struct params single(const struct item *it, size_t i)
+{
+    struct params p = it->params;
+    for (int j = 0; j < it->sweep.nkeys; j++) {
+        struct param_value *v = &p.v[it->sweep.key[j]];
+        v->x = sweep_value(it, i, j);
+        v->list = NULL;
+        v->n = 0;
+        v->step = 0;
+    }
+    return p;
+}
+
+int sweep_build(const struct item *it, int shared, struct plot *plots, struct quantities *q,
+                struct ap_err *err)
+{
+    size_t n = it->sweep.count;
+    for (size_t i = 0; i < n; i++) {
+        struct params p = single(it, i);
+        memset(&q[i], 0, sizeof q[i]);
+        if (task_build(it->task, &p, it->sweep.args[i], it->title, &plots[i], &q[i], err)) {
+            char what[160];
+            sweep_label(it, i, what, sizeof what);
+            char msg[sizeof err->msg];
+            snprintf(msg, sizeof msg, "%.*s (at %s)", (int)(sizeof msg - sizeof what - 8),
+                     err->msg, what);
+            snprintf(err->msg, sizeof err->msg, "%s", msg);
+            quantities_free(&q[i]);
+            for (size_t k = 0; k < i; k++) {
+                plot_free(&plots[k]);
+                quantities_free(&q[k]);
+            }
+            return -1;
+        }
+    }
+    if (!shared)
+        return 0;
+    /* Each panel spans, in every figure, what it spans in any. */
+    for (size_t pn = 0; pn < plots[0].panels.n; pn++) {
+        double u[4] = {DBL_MAX, -DBL_MAX, DBL_MAX, -DBL_MAX};
+        for (size_t i = 0; i < n; i++) {
+            if (pn >= plots[i].panels.n)
+                continue;
+            double b[4];
+            plot_bounds(&plots[i], (int)pn, b);
+            u[0] = fmin(u[0], b[0]);
+            u[1] = fmax(u[1], b[1]);
+            u[2] = fmin(u[2], b[2]);
+            u[3] = fmax(u[3], b[3]);
+        }
+        for (size_t i = 0; i < n; i++) {
+            if (pn >= plots[i].panels.n)
+                continue;
+            for (int a = 0; a < 2; a++)
+                if (u[2 * a] <= u[2 * a + 1]) {
+                    plot_include(&plots[i], (int)pn, a, u[2 * a]);
+                    plot_include(&plots[i], (int)pn, a, u[2 * a + 1]);
+                }
+        }
+    }
+    return 0;
+}
+
+/* panels: each value's main panel, side by side with the same axes, each
+ * titled with its value; the legend of the first. */
+static void combine_panels(const struct item *it, const struct plot *plots, const char *title,
+                           struct plot *out)
+{
+    size_t n = it->sweep.count;
+    plot_init(out, title);
+    out->cols = n <= 3 ? (int)n : n <= 4 ? 2 : n <= 9 ? 3 : (int)ceil(sqrt((double)n));
+    double u[4] = {DBL_MAX, -DBL_MAX, DBL_MAX, -DBL_MAX};
+    for (size_t i = 0; i < n; i++) {
+        double b[4];
+        plot_bounds(&plots[i], plots[i].main_panel, b);
+        u[0] = fmin(u[0], b[0]);
+        u[1] = fmax(u[1], b[1]);
+        u[2] = fmin(u[2], b[2]);
+        u[3] = fmax(u[3], b[3]);
+    }
+    for (size_t i = 0; i < n; i++) {
+        const struct plot *p = &plots[i];
+        int m = p->main_panel;
+        const struct plot_panel *src = &p->panels.v[m];
+        int k = plot_panel(out, src->xlabel, src->ylabel);
+        struct plot_panel *dst = &out->panels.v[k];
+        dst->exact_x = src->exact_x;
+        dst->exact_y = src->exact_y;
+        dst->equal = src->equal;
+        char label[160];
+        sweep_label(it, i, label, sizeof label);
+        dst->title = ap_strdup(label);
+        for (int a = 0; a < 2; a++)
+            if (u[2 * a] <= u[2 * a + 1]) {
+                plot_include(out, k, a, u[2 * a]);
+                plot_include(out, k, a, u[2 * a + 1]);
+            }
+        for (size_t s = 0; s < p->series.n; s++) {
+            const struct plot_series *se = &p->series.v[s];
+            if (se->panel != m)
+                continue;
+            int id = plot_series(out, k, se->name, se->x, se->y, se->n, se->style, NULL);
+            if (se->t)
+                plot_series_time(out, id, se->t);
+            out->series.v[id].steps = se->steps;
+            for (size_t e = 0; i == 0 && e < p->legend.n; e++)
+                if (p->legend.v[e].series == (int)s) {
+                    plot_legend_entry(out, k, p->legend.v[e].text, p->legend.v[e].kind,
+                                      p->legend.v[e].style);
+                    out->legend.v[out->legend.n - 1].series = id;
+                }
+        }
+        for (size_t j = 0; j < p->points.n; j++)
+            if (p->points.v[j].panel == m)
+                plot_point(out, k, p->points.v[j].x, p->points.v[j].y, p->points.v[j].style,
+                           NULL, NULL);
+        /* The first panel's legend names the kinds of points too. */
+        for (size_t e = 0; i == 0 && e < p->legend.n; e++) {
+            const struct plot_legend *le = &p->legend.v[e];
+            if (le->panel != m || le->series >= 0)
+                continue;
+            char *kind = plot_kind_text(le->text);
+            plot_legend_entry(out, k, kind, le->kind, le->style);
+            free(kind);
+        }
+        for (size_t b = 0; b < p->backdrops.n; b++)
+            if (p->backdrops.v[b].panel == m)
+                plot_backdrop(out, k, p->backdrops.v[b].x, p->backdrops.v[b].y,
+                              p->backdrops.v[b].n, p->backdrops.v[b].style);
+        if (p->note && !out->note)
+            out->note = ap_strdup(p->note);
+    }
+    out->main_panel = 0;
+}
+
+void sweep_combine(const struct item *it, const struct plot *plots, struct plot *out)
+{
+    size_t n = it->sweep.count;
+    char title[512];
+    if (*it->title)
+        snprintf(title, sizeof title, "%s", it->title);
+    else
+        task_title(it->task, &it->params, title, sizeof title);
+    if (it->sweep.mode == SWEEP_PANELS) {
+        combine_panels(it, plots, title, out);
+        return;
+    }
+    char **labels = ap_malloc(n * sizeof *labels), **ids = ap_malloc(n * sizeof *ids);
+    double *pos = ap_malloc(n * sizeof *pos);
+    const struct param_value *v0 = &it->params.v[it->sweep.key[0]];
+    double lo = v0->list[0], hi = v0->list[0];
+    for (size_t k = 1; k < v0->n; k++) {
+        lo = fmin(lo, v0->list[k]);
+        hi = fmax(hi, v0->list[k]);
+    }
+    for (size_t i = 0; i < n; i++) {
+        char buf[160];
+        sweep_label(it, i, buf, sizeof buf);
+        labels[i] = ap_strdup(buf);
+        sweep_file_part(it, i, buf, sizeof buf);
+        ids[i] = ap_strdup(buf);
+        pos[i] = hi > lo ? (sweep_value(it, i, 0) - lo) / (hi - lo) : 0;
+    }
+    char bar[96];
+    task_key_label(it->task, it->sweep.key[0], bar, sizeof bar);
+    struct overlay_spec o = {n, plots, labels, ids, it->sweep.nkeys == 1 ? pos : NULL, bar,
+                             lo, hi, title};
+    plot_overlay(out, &o);
+    for (size_t i = 0; i < n; i++) {
+        free(labels[i]);
+        free(ids[i]);
+    }
+    free(labels);
+    free(ids);
+    free(pos);
+}
