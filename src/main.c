@@ -37,6 +37,7 @@ static void usage(FILE *f)
         "      --check       parse and validate the scenes, render nothing\n"
         "      --video       also assemble each animation into OUT/SCENE/NAME.mp4\n"
         "                    (H.264, yuv420p, at its fps) with ffmpeg (must be on PATH)\n"
+        "      --csv         also write NAME.csv of every figure's series (as csv = on)\n"
         "      --strict      exit 1 when there is any warning (a figure too small for\n"
         "                    its text, an unreachable target, a missing font ...); the\n"
         "                    files are still written\n"
@@ -156,7 +157,7 @@ static void help_keys(void)
            "  ylim = LO, HI      y axis range of the (main) panel\n"
            "  xlabel = TEXT      x axis label of the (main) panel\n"
            "  ylabel = TEXT      y axis label of the (main) panel\n"
-           "  csv = off          on: also write NAME.csv (series,panel,x,y per point)\n"
+           "  csv = off          on: also write NAME.csv (series,panel,t,x,y per point)\n"
            "  tolerance = 0.25   RDP simplification tolerance, px\n"
            "  font = DejaVu Sans a fontconfig pattern or a font file\n"
            "  title = TEXT       the figure title (default: task and inputs)\n"
@@ -292,12 +293,13 @@ int main(int argc, char **argv)
 
 static int run(int argc, char **argv, char **only)
 {
-    enum { OPT_ONLY = 256, OPT_CHECK, OPT_VIDEO, OPT_STRICT, OPT_NO_WAIT, OPT_KEYS };
+    enum { OPT_ONLY = 256, OPT_CHECK, OPT_VIDEO, OPT_STRICT, OPT_NO_WAIT, OPT_KEYS, OPT_CSV };
     static const struct option longopts[] = {
         {"out", required_argument, NULL, 'o'},  {"jobs", required_argument, NULL, 'j'},
         {"only", required_argument, NULL, OPT_ONLY}, {"check", no_argument, NULL, OPT_CHECK},
         {"video", no_argument, NULL, OPT_VIDEO}, {"strict", no_argument, NULL, OPT_STRICT},
         {"no-wait", no_argument, NULL, OPT_NO_WAIT}, {"keys", no_argument, NULL, OPT_KEYS},
+        {"csv", no_argument, NULL, OPT_CSV},
         {"quiet", no_argument, NULL, 'q'},      {"verbose", no_argument, NULL, 'v'},
         {"help", no_argument, NULL, 'h'},       {"version", no_argument, NULL, 'V'},
         {NULL, 0, NULL, 0},
@@ -319,6 +321,7 @@ static int run(int argc, char **argv, char **only)
         case OPT_CHECK: check = 1; break;
         case OPT_VIDEO: o.video = 1; break;
         case OPT_STRICT: o.strict = 1; break;
+        case OPT_CSV: o.csv = 1; break;
         case OPT_NO_WAIT: o.no_wait = 1; break;
         case 'q': o.quiet = 1; break;
         case 'v': o.verbose = 1; break;

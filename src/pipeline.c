@@ -344,19 +344,49 @@ static void buf_printf(char **buf, size_t *len, size_t *cap, const char *fmt, ..
     }
 }
 
-/* NAME.csv: every series' points in data units, one row a point. */
+/* A CSV field: as it is, or quoted when it holds a comma, quote or line
+ * break (RFC 4180). */
+static void csv_field(char **buf, size_t *len, size_t *cap, const char *s)
+{
+    if (!strpbrk(s, ",\"\r\n")) {
+        buf_printf(buf, len, cap, "%s", s);
+        return;
+    }
+    buf_printf(buf, len, cap, "\"");
+    for (; *s; s++)
+        buf_printf(buf, len, cap, *s == '"' ? "\"\"" : "%c", *s);
+    buf_printf(buf, len, cap, "\"");
+}
+
+/* NAME.csv: every series' full model samples (before simplification), in
+ * long form, one row a point: series,panel,t,x,y, t empty where a series
+ * has no time. '#' lines first say what the columns of each panel are, in
+ * which units (the axis labels). pandas (comment='#'), gnuplot and
+ * pgfplots (comment chars={\#}) read it as it is. */
 static int write_csv(struct stage *st, const struct item *it, const struct plot *p,
                      struct item_result *res, struct ap_err *err)
 {
     size_t cap = 1 << 16, len = 0;
     char *buf = ap_malloc(cap);
-    buf_printf(&buf, &len, &cap, "series,panel,x,y\n");
+    buf_printf(&buf, &len, &cap, "# apogee %s: %s [%s]; every series, SI units (angles in "
+               "degrees)\n", APOGEE_VERSION, it->name, it->task->name);
+    for (size_t i = 0; i < p->panels.n; i++) {
+        const struct plot_panel *pn = &p->panels.v[i];
+        buf_printf(&buf, &len, &cap, "# panel %zu: x = %s, y = %s\n", i,
+                   pn->xlabel ? pn->xlabel : "u (view)", pn->ylabel ? pn->ylabel : "v (view)");
+    }
+    buf_printf(&buf, &len, &cap, "series,panel,t,x,y\n");
     for (size_t i = 0; i < p->series.n; i++) {
         const struct plot_series *se = &p->series.v[i];
-        for (size_t k = 0; k < se->n; k++)
-            if (isfinite(se->x[k]) && isfinite(se->y[k]))
-                buf_printf(&buf, &len, &cap, "%s,%d,%.17g,%.17g\n", se->name, se->panel,
-                           se->x[k], se->y[k]);
+        for (size_t k = 0; k < se->n; k++) {
+            if (!isfinite(se->x[k]) || !isfinite(se->y[k]))
+                continue;
+            csv_field(&buf, &len, &cap, se->name);
+            buf_printf(&buf, &len, &cap, ",%d,", se->panel);
+            if (se->t)
+                buf_printf(&buf, &len, &cap, "%.17g", se->t[k]);
+            buf_printf(&buf, &len, &cap, ",%.17g,%.17g\n", se->x[k], se->y[k]);
+        }
     }
     char rel[SCENE_NAME_MAX + 8];
     snprintf(rel, sizeof rel, "%s.csv", it->name);
@@ -379,7 +409,7 @@ static int render_figure(const struct scene *s, const struct item *it, struct st
     struct dlist dl;
     if (lay_out(s, it, fc, o, 0, &plot, &fo, &dl, res, err))
         return -1;
-    if (it->opts.csv && write_csv(st, it, &plot, res, err)) {
+    if ((it->opts.csv || o->csv) && write_csv(st, it, &plot, res, err)) {
         plot_free(&plot);
         dl_free(&dl);
         return -1;

@@ -23,6 +23,7 @@ struct run_opts {
     int progress;         /* show progress on stderr (a terminal) */
     int strict;           /* any warning makes the run fail */
     int no_wait;          /* fail at once when another run holds a scene's folder */
+    int csv;              /* --csv: every figure writes NAME.csv, as with csv = on */
 };
 
 struct fig_opts;

@@ -84,3 +84,9 @@ test('readme-keys', bash, args : [files('test_readme_keys.sh')], env : test_env)
 test_globe_image = executable('test_globe_image', 'test_globe_image.c', link_with : image_lib,
   dependencies : [core_dep])
 test('globe-image', test_globe_image, env : test_env, timeout : 60)
+
+# Sweeps: overlay curves in their colours, the colour bar, separate figures'
+# shared axes, frames, and each value's quantities as if rendered alone.
+test_sweep = executable('test_sweep', 'test_sweep.c', link_with : [placement_lib, image_lib],
+  dependencies : [core_dep])
+test('sweep', test_sweep, env : test_env, timeout : 300)

@@ -296,6 +296,124 @@ expect_error planet_dt ":3: \\[figure f\\] dt: dt = 1e-05 s takes .* use dt >= "
 task = planet
 dt = 1e-5
 EOF2
+# The CSV: '#' lines, then series,panel,t,x,y; task 2's trajectory ends at
+# (R, 0) at t = T, to the last bit of summary.json's numbers; --csv writes it
+# without the key.
+printf '[figure f]\ntask = 2\ntheta = 37\n' > "$T/csv.ini"
+if "$APOGEE" -q --csv -o "$T/csv" "$T/csv.ini"; then
+    header=$(grep -v '^#' "$T/csv/csv/f.csv" | head -n 1)
+    last=$(grep -v '^#' "$T/csv/csv/f.csv" | awk -F, '$1 == "trajectory"' | tail -n 1)
+    R=$(sed -n 's/^[[:space:]]*"R":[[:space:]]*\([^,]*\),*$/\1/p' "$T/csv/csv/summary.json")
+    Tq=$(sed -n 's/^[[:space:]]*"T":[[:space:]]*\([^,]*\),*$/\1/p' "$T/csv/csv/summary.json")
+    if [ "$header" = "series,panel,t,x,y" ] &&
+       awk -F, -v R="$R" -v T="$Tq" '{ exit !($4 == R + 0 && $5 == 0 && $3 == T + 0) }' <<< "$last" &&
+       grep -q '"f.csv"' "$T/csv/csv/summary.json"; then
+        ok
+    else
+        bad "csv: header '$header', last trajectory row '$last', R = $R, T = $Tq"
+    fi
+else
+    bad "csv: apogee --csv failed"
+fi
+
+# Sweeps: each bad list or range is an error at its line.
+expect_error sweep_wrong_sign ":3: \\[figure f\\] theta: from 80 to 10 the step must be negative, not 5" <<'EOF2'
+[figure f]
+task = 2
+theta = 80:10:5
+EOF2
+expect_error sweep_zero_step ":3: \\[figure f\\] theta: the range's step is 0" <<'EOF2'
+[figure f]
+task = 2
+theta = 10:80:0
+EOF2
+expect_error sweep_too_many ":3: \\[figure f\\] theta: 0:80:0.01 gives more than 1000 values" <<'EOF2'
+[figure f]
+task = 2
+theta = 0:80:0.01
+EOF2
+expect_error sweep_list_too_long ":3: \\[figure f\\] u: 1001 values; a sweep has at most 1000" <<EOF2
+[figure f]
+task = 2
+u = $(seq -s, 1 1001)
+EOF2
+expect_error sweep_repeated ":3: \\[figure f\\] theta: the value 30 is in the sweep twice" <<'EOF2'
+[figure f]
+task = 2
+theta = 30, 45, 30
+sweep = separate
+EOF2
+expect_error sweep_int_key ":3: \\[figure f\\] points: a whole-number key cannot sweep" <<'EOF2'
+[figure f]
+task = 2
+points = 100, 200
+EOF2
+expect_error sweep_bounce_count ":3: \\[figure f\\] bounces: a whole-number key cannot sweep" <<'EOF2'
+[figure f]
+task = bounce
+bounces = 1:5:1
+EOF2
+expect_error sweep_three_keys ":5: \\[figure f\\] g: at most 2 keys of an item sweep" <<'EOF2'
+[figure f]
+task = 2
+u = 5, 10
+theta = 30, 60
+g = 1.62, 9.81
+EOF2
+expect_error sweep_value_out_of_range ":3: \\[figure f\\] theta: the range's value 90 is out of range" <<'EOF2'
+[figure f]
+task = 2
+theta = 10:95:5
+EOF2
+expect_error sweep_list_element ":3: \\[figure f\\] theta \\(element 2\\): 95 is out of range" <<'EOF2'
+[figure f]
+task = 2
+theta = 10, 95
+EOF2
+expect_error sweep_bad_range ":3: \\[figure f\\] theta: a range is start:stop:step" <<'EOF2'
+[figure f]
+task = 2
+theta = 10:80
+EOF2
+expect_error sweep_not_number ":3: \\[figure f\\] theta \\(the range's step\\): 'x' is not a number" <<'EOF2'
+[figure f]
+task = 2
+theta = 10:80:x
+EOF2
+expect_error sweep_mode_without ":3: \\[figure f\\] sweep: no key of this item has several values" <<'EOF2'
+[figure f]
+task = 2
+sweep = panels
+EOF2
+expect_error sweep_frames_figure ":4: \\[figure f\\] sweep: frames .* is for \\[animation" <<'EOF2'
+[figure f]
+task = 2
+theta = 30, 60
+sweep = frames
+EOF2
+expect_error sweep_separate_anim ":4: \\[animation f\\] sweep: an animation shows a sweep as frames" <<'EOF2'
+[animation f]
+task = 2
+theta = 30, 60
+sweep = separate
+EOF2
+expect_error sweep_bad_mode ":3: \\[figure f\\] sweep: " <<'EOF2'
+[figure f]
+task = 2
+sweep = overlays
+theta = 30, 60
+EOF2
+expect_error sweep_two_key_overlay ":4: \\[figure f\\] sweep: an overlay of two swept keys" <<'EOF2'
+[figure f]
+task = 2
+u = 5, 10, 15
+theta = 20, 40, 60
+EOF2
+expect_error sweep_check_names_value ":3: \\[figure f\\] theta \\(in the sweep, at theta = 0\\): " <<'EOF2'
+[figure f]
+task = planet
+theta = 0, 30
+EOF2
 # Escape depends on the vertical speed only: at 45 degrees 12 km/s lands.
 printf '[figure f]\ntask = atmosphere\ngravity = inverse_square\nu = 12000\n' > "$T/atmo_lands.ini"
 if "$APOGEE" --check "$T/atmo_lands.ini" 2> "$T/stderr"; then ok

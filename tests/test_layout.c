@@ -471,7 +471,8 @@ static double seg_box(const struct seg *s, const int b[4])
     return d;
 }
 
-/* The CSV: header "series,panel,x,y", then one row a point. */
+/* The CSV: '#' comment lines, the header "series,panel,t,x,y", then one
+ * row a point (t may be empty). */
 struct csv_row {
     int label, panel;
     double x, y;
@@ -512,13 +513,19 @@ static int load_csv(struct fig *f, const char *path)
         verdict(0, "[csv] %s: no %s", f->where, path);
         return -1;
     }
-    char *nl = strchr(text, '\n');
-    size_t hl = nl ? (size_t)(nl - text) : strlen(text);
-    if (hl && text[hl - 1] == '\r')
+    const char *head = text;
+    while (*head == '#') {
+        const char *e = strchr(head, '\n');
+        head = e ? e + 1 : head + strlen(head);
+    }
+    const char *nl = strchr(head, '\n');
+    size_t hl = nl ? (size_t)(nl - head) : strlen(head);
+    if (hl && head[hl - 1] == '\r')
         hl--;
-    if (hl != strlen("series,panel,x,y") || strncmp(text, "series,panel,x,y", hl) != 0) {
-        verdict(0, "[csv] %s: header is '%.*s', not 'series,panel,x,y'", f->where,
-                (int)(hl < 80 ? hl : 80), text);
+    static const char want[] = "series,panel,t,x,y";
+    if (hl != strlen(want) || strncmp(head, want, hl) != 0) {
+        verdict(0, "[csv] %s: header is '%.*s', not '%s'", f->where, (int)(hl < 80 ? hl : 80),
+                head, want);
         free(text);
         return -1;
     }
@@ -532,9 +539,10 @@ static int load_csv(struct fig *f, const char *path)
             p++;
             continue;
         }
-        char lab[64], pan[32], xs[64], ys[64];
+        char lab[64], pan[32], ts[64], xs[64], ys[64];
         csv_field(&p, lab, sizeof lab);
         csv_field(&p, pan, sizeof pan);
+        csv_field(&p, ts, sizeof ts);
         csv_field(&p, xs, sizeof xs);
         csv_field(&p, ys, sizeof ys);
         while (*p && *p != '\n')

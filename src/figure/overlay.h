@@ -23,7 +23,7 @@ struct overlay_spec {
     size_t n;                 /* values */
     const struct plot *plots; /* their figures */
     char *const *labels;      /* legend text of each: "θ = 30°" */
-    char *const *ids;         /* plain text of each for series names: "theta=30" */
+    char *const *ids;         /* each one's part of series names: "theta=30" */
     const double *pos;        /* each value's place 0..1 on the colour bar, or NULL */
     const char *bar_label;    /* the colour bar's label: "θ (°)" */
     double bar_lo, bar_hi;    /* the values at its ends */

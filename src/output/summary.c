@@ -17,6 +17,35 @@
 #include "core/utf8.h"
 #include "output/stage.h"
 
+/* v as JSON: the shortest decimal that reads back as the same double
+ * (cJSON's own printing accepts one that is an ulp off), null when not
+ * finite. */
+static cJSON *json_number(double v)
+{
+    if (!isfinite(v))
+        return cJSON_CreateNull();
+    char buf[40];
+    for (int digits = 15; digits <= 17; digits++) {
+        snprintf(buf, sizeof buf, "%.*g", digits, v);
+        if (strtod(buf, NULL) == v)
+            break;
+    }
+    return cJSON_CreateRaw(buf);
+}
+
+static cJSON *json_numbers(const double *v, int n)
+{
+    cJSON *a = cJSON_CreateArray();
+    for (int i = 0; i < n; i++)
+        cJSON_AddItemToArray(a, json_number(v[i]));
+    return a;
+}
+
+static void json_add_number(cJSON *o, const char *name, double v)
+{
+    cJSON_AddItemToObject(o, name, json_number(v));
+}
+
 static cJSON *params_json(const struct item *it)
 {
     cJSON *o = cJSON_CreateObject();
@@ -25,7 +54,7 @@ static cJSON *params_json(const struct item *it)
         const struct param_value *v = &it->params.v[i];
         if (m->keys[i].kind == KEY_LIST || (m->keys[i].kind == KEY_REAL && v->list))
             cJSON_AddItemToObject(o, m->keys[i].name,
-                                  cJSON_CreateDoubleArray(v->list, (int)v->n));
+                                  json_numbers(v->list, (int)v->n));
         else if (m->keys[i].kind == KEY_CHOICE)
         {
             char word[KEY_WORD_MAX];
@@ -35,7 +64,7 @@ static cJSON *params_json(const struct item *it)
         else if ((m->keys[i].flags & KEY_AUTO) && v->line == 0)
             cJSON_AddStringToObject(o, m->keys[i].name, "auto");
         else
-            cJSON_AddNumberToObject(o, m->keys[i].name, v->x);
+            json_add_number(o, m->keys[i].name, v->x);
     }
     return o;
 }
@@ -43,14 +72,14 @@ static cJSON *params_json(const struct item *it)
 static cJSON *quantity_json(const struct quantity *e)
 {
     if (e->kind == Q_NUMBER)
-        return cJSON_CreateNumber(e->value);
+        return json_number(e->value);
     if (e->kind == Q_LIST)
-        return cJSON_CreateDoubleArray(e->list, (int)e->n);
+        return json_numbers(e->list, (int)e->n);
     cJSON *list = cJSON_CreateArray();
     for (size_t k = 0; k < e->n; k++) {
         cJSON *rec = cJSON_CreateObject();
         for (int f = 0; f < e->records[k].n; f++)
-            cJSON_AddNumberToObject(rec, e->records[k].names[f], e->records[k].values[f]);
+            json_add_number(rec, e->records[k].names[f], e->records[k].values[f]);
         cJSON_AddItemToArray(list, rec);
     }
     return list;
@@ -72,8 +101,8 @@ static cJSON *sweep_json(const struct item *it)
         for (int j = 0; j < it->sweep.nkeys; j++)
             v[j] = sweep_value(it, i, j);
         cJSON_AddItemToArray(vals, it->sweep.nkeys == 1
-                                       ? cJSON_CreateNumber(v[0])
-                                       : cJSON_CreateDoubleArray(v, it->sweep.nkeys));
+                                       ? json_number(v[0])
+                                       : json_numbers(v, it->sweep.nkeys));
     }
     return o;
 }
@@ -84,7 +113,7 @@ static cJSON *item_json(const struct item_result *r)
     cJSON *o = cJSON_CreateObject();
     cJSON_AddStringToObject(o, "name", it->name);
     cJSON_AddStringToObject(o, "kind", it->kind == ITEM_FIGURE ? "figure" : "animation");
-    cJSON_AddNumberToObject(o, "task", it->task->number);
+    json_add_number(o, "task", it->task->number);
     cJSON_AddStringToObject(o, "model", it->task->name);
     cJSON *files = cJSON_AddArrayToObject(o, "files");
     cJSON_AddItemToArray(files, cJSON_CreateString(r->file));
@@ -97,8 +126,8 @@ static cJSON *item_json(const struct item_result *r)
     if (it->kind == ITEM_ANIMATION) {
         int frames = it->sweep.nkeys && it->sweep.mode == SWEEP_FRAMES ? (int)it->sweep.count
                                                                        : it->frames;
-        cJSON_AddNumberToObject(o, "frames", frames);
-        cJSON_AddNumberToObject(o, "fps", it->fps);
+        json_add_number(o, "frames", frames);
+        json_add_number(o, "fps", it->fps);
     }
     cJSON_AddItemToObject(o, "params", params_json(it));
     if (r->nswept) {
@@ -132,8 +161,8 @@ static cJSON *item_json(const struct item_result *r)
         cJSON *pj = cJSON_CreateObject();
         double x[2] = {p->x0, p->x1}, y[2] = {p->y0, p->y1};
         int px[4] = {p->left, p->top, p->right, p->bottom};
-        cJSON_AddItemToObject(pj, "x", cJSON_CreateDoubleArray(x, 2));
-        cJSON_AddItemToObject(pj, "y", cJSON_CreateDoubleArray(y, 2));
+        cJSON_AddItemToObject(pj, "x", json_numbers(x, 2));
+        cJSON_AddItemToObject(pj, "y", json_numbers(y, 2));
         cJSON_AddItemToObject(pj, "plot_px", cJSON_CreateIntArray(px, 4));
         if (p->has_legend)
             cJSON_AddItemToObject(pj, "legend_px", cJSON_CreateIntArray(p->legend_px, 4));
@@ -147,21 +176,21 @@ static cJSON *item_json(const struct item_result *r)
         const struct fig_series *s = &r->report.series.v[i];
         cJSON *sj = cJSON_CreateObject();
         cJSON_AddStringToObject(sj, "label", s->name);
-        cJSON_AddNumberToObject(sj, "panel", s->panel);
-        cJSON_AddNumberToObject(sj, "points", (double)s->points);
-        cJSON_AddNumberToObject(sj, "kept", (double)s->kept);
-        cJSON_AddNumberToObject(sj, "max_dev_px", s->max_dev_px);
+        json_add_number(sj, "panel", s->panel);
+        json_add_number(sj, "points", (double)s->points);
+        json_add_number(sj, "kept", (double)s->kept);
+        json_add_number(sj, "max_dev_px", s->max_dev_px);
         int rgb[3] = {(int)lround(s->color.r * 255), (int)lround(s->color.g * 255),
                       (int)lround(s->color.b * 255)};
         cJSON_AddItemToObject(sj, "color", cJSON_CreateIntArray(rgb, 3));
-        cJSON_AddNumberToObject(sj, "width_px", s->width_px);
+        json_add_number(sj, "width_px", s->width_px);
         double dash[2] = {s->dash_on_px, s->dash_off_px};
-        cJSON_AddItemToObject(sj, "dash_px", cJSON_CreateDoubleArray(dash, 2));
-        cJSON_AddNumberToObject(sj, "marker_stride", (double)s->marker_stride);
-        cJSON_AddNumberToObject(sj, "marker_px", s->marker_px);
+        cJSON_AddItemToObject(sj, "dash_px", json_numbers(dash, 2));
+        json_add_number(sj, "marker_stride", (double)s->marker_stride);
+        json_add_number(sj, "marker_px", s->marker_px);
         cJSON_AddItemToArray(series, sj);
     }
-    cJSON_AddNumberToObject(o, "font_px", r->report.font_px);
+    json_add_number(o, "font_px", r->report.font_px);
     cJSON *texts = cJSON_AddArrayToObject(o, "texts");
     for (size_t i = 0; i < r->report.texts.n; i++) {
         const struct fig_text *t = &r->report.texts.v[i];
@@ -175,10 +204,10 @@ static cJSON *item_json(const struct item_result *r)
     for (size_t i = 0; i < r->report.marks.n; i++) {
         const struct fig_mark *m = &r->report.marks.v[i];
         cJSON *mj = cJSON_CreateObject();
-        cJSON_AddNumberToObject(mj, "panel", m->panel);
+        json_add_number(mj, "panel", m->panel);
         double xy[2] = {m->x, m->y};
-        cJSON_AddItemToObject(mj, "px", cJSON_CreateDoubleArray(xy, 2));
-        cJSON_AddNumberToObject(mj, "r", m->r);
+        cJSON_AddItemToObject(mj, "px", json_numbers(xy, 2));
+        json_add_number(mj, "r", m->r);
         cJSON_AddItemToArray(marks, mj);
     }
     cJSON *warn = cJSON_AddArrayToObject(o, "warnings");

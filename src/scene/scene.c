@@ -925,6 +925,23 @@ static void find_sweep(struct parse_ctx *c, const struct raw_section *sec, struc
             return;
         }
     }
+    /* In the scene's order: the key written first varies slowest. */
+    if (sw->nkeys == 2 && it->params.v[sw->key[1]].line < it->params.v[sw->key[0]].line) {
+        int t = sw->key[0];
+        sw->key[0] = sw->key[1];
+        sw->key[1] = t;
+    }
+    for (int j = 0; j < sw->nkeys; j++) {
+        const struct param_value *pv = &it->params.v[sw->key[j]];
+        for (size_t a = 0; a < pv->n; a++)
+            for (size_t b = a + 1; b < pv->n; b++)
+                if (pv->list[a] == pv->list[b]) {
+                    ERR(c, pv->line, "[%s] %s: the value %.15g is in the sweep twice (values "
+                        "%zu and %zu); each value once", sec->name,
+                        it->task->keys[sw->key[j]].name, pv->list[a], a + 1, b + 1);
+                    return;
+                }
+    }
     int ml = sw->mode_line ? sw->mode_line : sec->line;
     if (!sw->nkeys) {
         sw->count = 0;
@@ -942,7 +959,7 @@ static void find_sweep(struct parse_ctx *c, const struct raw_section *sec, struc
             "overlay (every value's ball flies at once), not %s", sec->name,
             sw->mode == SWEEP_PANELS ? "panels" : "separate");
     else if (sw->nkeys == 2 && sw->mode == SWEEP_OVERLAY && sw->count > 8)
-        ERR(c, ml, "[%s] sweep: an overlay of two swept keys tells its %zu curves apart by "
+        ERR(c, sw->mode_line ? ml : it->params.v[sw->key[1]].line, "[%s] sweep: an overlay of two swept keys tells its %zu curves apart by "
             "legend colours, of which there are 8; use sweep = panels or separate, or "
             "fewer values", sec->name, sw->count);
     else

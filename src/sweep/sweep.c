@@ -23,13 +23,39 @@ void sweep_label(const struct item *it, size_t i, char *buf, size_t n)
     }
 }
 
-void sweep_file_part(const struct item *it, size_t i, char *buf, size_t n)
+/* v in 15 significant digits, or 16 or 17 when those are needed to read
+ * back as v (so two values have two names). */
+static void exact_number(char *buf, size_t n, double v)
+{
+    for (int digits = 15; digits <= 17; digits++) {
+        snprintf(buf, n, "%.*g", digits, v);
+        if (strtod(buf, NULL) == v)
+            return;
+    }
+}
+
+/* key<sep>value for each swept key, joined by join. */
+static void key_values(const struct item *it, size_t i, const char *sep, const char *join,
+                       char *buf, size_t n)
 {
     size_t len = 0;
     buf[0] = 0;
-    for (int j = 0; j < it->sweep.nkeys && len < n; j++)
-        len += (size_t)snprintf(buf + len, n - len, "%s%s-%.10g", j ? "_" : "",
-                                it->task->keys[it->sweep.key[j]].name, sweep_value(it, i, j));
+    for (int j = 0; j < it->sweep.nkeys && len < n; j++) {
+        char num[40];
+        exact_number(num, sizeof num, sweep_value(it, i, j));
+        len += (size_t)snprintf(buf + len, n - len, "%s%s%s%s", j ? join : "",
+                                it->task->keys[it->sweep.key[j]].name, sep, num);
+    }
+}
+
+void sweep_file_part(const struct item *it, size_t i, char *buf, size_t n)
+{
+    key_values(it, i, "-", "_", buf, n);
+}
+
+void sweep_id(const struct item *it, size_t i, char *buf, size_t n)
+{
+    key_values(it, i, "=", ",", buf, n);
 }
 
 /* The item's params at combination i, each swept key a single value (so
@@ -193,7 +219,7 @@ void sweep_combine(const struct item *it, const struct plot *plots, struct plot 
         char buf[160];
         sweep_label(it, i, buf, sizeof buf);
         labels[i] = ap_strdup(buf);
-        sweep_file_part(it, i, buf, sizeof buf);
+        sweep_id(it, i, buf, sizeof buf);
         ids[i] = ap_strdup(buf);
         pos[i] = hi > lo ? (sweep_value(it, i, 0) - lo) / (hi - lo) : 0;
     }

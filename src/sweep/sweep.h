@@ -33,7 +33,12 @@ void sweep_combine(const struct item *it, const struct plot *plots, struct plot 
 void sweep_label(const struct item *it, size_t i, char *buf, size_t n);
 
 /* Combination i's part of a file name, with nothing a shell needs quoted:
- * "theta-30" or "theta-30_u-10". */
+ * "theta-30" or "theta-30_u-10"; each value in 15 significant digits, or
+ * the 16 or 17 that read back as it, so distinct values give distinct
+ * names. */
 void sweep_file_part(const struct item *it, size_t i, char *buf, size_t n);
+
+/* Combination i as a series name's suffix: "theta=30" or "theta=30,u=10". */
+void sweep_id(const struct item *it, size_t i, char *buf, size_t n);
 
 #endif

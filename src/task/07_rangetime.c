@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 
+#include "figure/colormap.h"
 #include "model/rangetime.h"
 #include "task/common.h"
 
@@ -96,7 +97,10 @@ static void describe(const void *args, const void *results, const char *title, s
     int any = 0;
     int decimals = plot_list_decimals(a->angles.v, a->angles.n);
     for (size_t k = 0; k < a->angles.n; k++) {
-        struct plot_style st = plot_line(*colours[k % 8], TASK_LINE_PT * 0.9);
+        /* More angles than colours: viridis along the list, never a repeat. */
+        struct rgba col = a->angles.n <= 8 ? *colours[k]
+                          : colormap_viridis((double)k / (double)(a->angles.n - 1));
+        struct plot_style st = plot_line(col, TASK_LINE_PT * 0.9);
         plot_format_fixed(num, sizeof num, a->angles.v[k], decimals);
         snprintf(text, sizeof text, TASK_THETA " = %s" TASK_DEG, num);
         char name[32];
