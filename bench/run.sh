@@ -23,6 +23,9 @@
 #   (f) a 300-frame 1600x1000 globe animation (bench/scenes/globe300.ini,
 #       task 11 defaults) against (a): issue 10 asks for at least half the
 #       bouncing ball's frame rate
+#   (g) a 15-value overlay (bench/scenes/sweep15.ini, task 2 over theta =
+#       10:80:5) against the same figure for one value (single1.ini): issue
+#       11 asks for at most 3x; each is one apogee process, start-up included
 #
 # Timing: wall clock; each measurement runs once as a warm-up, then three
 # times, and the best of the three is reported. A command whose warm-up took
@@ -62,8 +65,10 @@ S300=bench/scenes/anim300.ini
 S3000=bench/scenes/anim3000.ini
 S20=bench/scenes/static20.ini
 SGLOBE=bench/scenes/globe300.ini
-"$APOGEE" --check -q "$S300" "$S3000" "$S20" "$SGLOBE" ||
-    die "apogee rejects the bench scenes (apogee --check $S300 $S3000 $S20 $SGLOBE)"
+SSWEEP=bench/scenes/sweep15.ini
+SONE=bench/scenes/single1.ini
+"$APOGEE" --check -q "$S300" "$S3000" "$S20" "$SGLOBE" "$SSWEEP" "$SONE" ||
+    die "apogee rejects the bench scenes (apogee --check $S300 $S3000 $S20 $SGLOBE $SSWEEP $SONE)"
 
 # ---------------------------------------------------------------- helpers
 # fresh DIR: an empty output folder (not timed)
@@ -214,6 +219,11 @@ mib() { awk -v k="$1" 'BEGIN { printf "%.1f", k / 1024 }'; }
 echo "bench: (f) 300-frame globe animation" >&2
 bench_cmd apogee_globe "$TMP/apo_globe" 300 "$APOGEE" -q -o "$TMP/apo_globe" "$SGLOBE"
 
+# ---------------------------------------------------------------- (g) sweep
+echo "bench: (g) a 15-value overlay against one value" >&2
+bench_cmd apogee_one "$TMP/apo_one" 1 "$APOGEE" -q -o "$TMP/apo_one" "$SONE"
+bench_cmd apogee_sweep "$TMP/apo_sweep" 1 "$APOGEE" -q -o "$TMP/apo_sweep" "$SSWEEP"
+
 # ---------------------------------------------------------------- the table
 runs_of() { [ "${RUNS[$1]}" -eq 1 ] && echo "1 run" || echo "best of ${RUNS[$1]}"; }
 A=${T[apogee_anim]}; G=${T[gnuplot_anim]}; M=${T[mpl_anim]}
@@ -270,6 +280,14 @@ echo "| animation | wall time (s) | frames/s | frame rate / (a)'s |"
 echo "| --- | ---: | ---: | ---: |"
 echo "| (a) bouncing ball ($(runs_of apogee_anim)) | $A | $FPS_A | 1.00 |"
 echo "| globe, task 11 ($(runs_of apogee_globe)) | $GL | $(awk -v t="$GL" 'BEGIN { printf "%.0f", 300 / t }') | $(ratio2 "$A" "$GL") |"
+echo
+ON=${T[apogee_one]}; SW=${T[apogee_sweep]}
+echo "## (g) a 15-value overlay (task 2, theta = 10:80:5) against one value, 1600x1000"
+echo
+echo "| figure | wall time (s) | vs one value |"
+echo "| --- | ---: | ---: |"
+echo "| one value, theta = 45 ($(runs_of apogee_one)) | $ON | 1.00 |"
+echo "| 15 values, overlay with colour bar ($(runs_of apogee_sweep)) | $SW | $(ratio2 "$SW" "$ON") |"
 echo
 echo "## Machine"
 echo

@@ -161,7 +161,12 @@ static void help_keys(void)
            "  tolerance = 0.25   RDP simplification tolerance, px\n"
            "  font = DejaVu Sans a fontconfig pattern or a font file\n"
            "  title = TEXT       the figure title (default: task and inputs)\n"
-           "  png_level = N      zlib level 1..9 (default 2: fast; 9: smallest files)\n");
+           "  png_level = N      zlib level 1..9 (default 2: fast; 9: smallest files)\n"
+           "  sweep = overlay    how a swept key is shown: overlay, panels, separate\n"
+           "                     (one PNG a value, NAME_theta-30.png), frames (animations)\n"
+           "\n"
+           "sweeps: any real-valued task key takes a list or an inclusive range,\n"
+           "  theta = 15, 30, 45   or   theta = 10:80:5   (at most two keys, 1000 values)\n");
     size_t n;
     const struct task *const *all = task_all(&n);
     for (size_t i = 0; i < n; i++) {

@@ -223,6 +223,19 @@ static void extreme_scene(struct scene *s, const struct size_cfg *size, int with
     }
     if (!only || only == 10)
         extreme_task10(s);
+    if (!only) {
+        /* Sweeps as scenes/sweeps.ini has them: an overlay with a legend
+         * entry a value, one with a colour bar, masses with drag, and
+         * small multiples. */
+        add_item(s, EXTREME, 2, "sweep_angles", "h = 0\ntheta = 15, 30, 45, 60, 75\n",
+                 "theta = 15, 30, 45, 60, 75 (overlay)");
+        add_item(s, EXTREME, 2, "sweep_fan", "h = 0\ntheta = 10:80:5\n",
+                 "theta = 10:80:5 (overlay, colour bar)");
+        add_item(s, EXTREME, 9, "sweep_masses", "m = 0.05, 0.1, 0.45\n",
+                 "m = 0.05, 0.1, 0.45 (overlay)");
+        add_item(s, EXTREME, 2, "sweep_panels", "g = 1.62, 3.71, 9.81, 24.79\nsweep = panels\n",
+                 "g = 1.62, 3.71, 9.81, 24.79 (panels)");
+    }
     if (with_probe)
         add_item(s, PROBE, 2, "legend_bl", "legend = bottom-left\n",
                  "legend = bottom-left (sensitivity probe)");

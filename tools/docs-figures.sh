@@ -3,7 +3,8 @@
 # each task's shipped figure, the 85 mm column versions (scenes/column.ini),
 # the same three drawn by matplotlib (bench/mpl_column.py, for the
 # comparison in the README), four frames of the task 8 animation, task
-# 10's Paris gun, and the globe of four frames of task 11's Atlantic flight.
+# 10's Paris gun, the globe of four frames of task 11's Atlantic flight, and
+# the sweeps of scenes/sweeps.ini.
 #
 #   tools/docs-figures.sh        # after the README quick start
 #
@@ -26,6 +27,10 @@ for t in "${!names[@]}"; do
 done
 cp "$TMP/task10/paris-gun.png" docs/figures/task10_paris_gun.png
 cp "$TMP/task11/orbit.png" docs/figures/task11_orbit.png
+cp "$TMP/sweeps/angles.png" docs/figures/sweep_angles.png
+cp "$TMP/sweeps/fan.png" docs/figures/sweep_fan.png
+cp "$TMP/sweeps/masses.png" docs/figures/sweep_masses.png
+cp "$TMP/sweeps/planets-panels.png" docs/figures/sweep_planets.png
 for t in 2 5 9; do
     cp "$TMP/column/task$t.png" "docs/figures/column_task$t.png"
 done

@@ -39,6 +39,22 @@ static int series_invariant(const struct overlay_spec *o, const struct plot_seri
     return 1;
 }
 
+static int own_view(const struct plot *p, int panel)
+{
+    return panel >= 0 && (size_t)panel < p->panels.n && p->panels.v[panel].own_view;
+}
+
+/* Whether legend entry e of the first plot reads the same in every plot
+ * (then it is kept whole: "θ = 60°" of a sweep of u). */
+static int legend_invariant(const struct overlay_spec *o, size_t e)
+{
+    const char *t = o->plots[0].legend.v[e].text;
+    for (size_t v = 1; v < o->n; v++)
+        if (e >= o->plots[v].legend.n || strcmp(o->plots[v].legend.v[e].text, t) != 0)
+            return 0;
+    return 1;
+}
+
 static int same_point(const struct plot_point *a, const struct plot_point *b)
 {
     return a->panel == b->panel && a->x == b->x && a->y == b->y &&
@@ -177,7 +193,7 @@ void plot_overlay(struct plot *out, const struct overlay_spec *o)
         for (size_t i = 0; i < pv->series.n; i++) {
             const struct plot_series *s = &pv->series.v[i];
             const struct plot_series *s0 = find_series(p0, s->name);
-            if (s0 && inv[s0 - p0->series.v])
+            if ((s0 && inv[s0 - p0->series.v]) || (v > 0 && own_view(p0, s->panel)))
                 continue;
             struct plot_style st = s->style;
             float a = st.color.a;
@@ -204,7 +220,7 @@ void plot_overlay(struct plot *out, const struct overlay_spec *o)
     for (size_t v = 0; v < o->n; v++) {
         const struct plot *pv = &o->plots[v];
         for (size_t j = 0; marks_value(o, v) && j < pv->points.n; j++) {
-            if (j < np0 && pinv[j])
+            if ((j < np0 && pinv[j]) || (v > 0 && own_view(p0, pv->points.v[j].panel)))
                 continue;
             struct plot_style st = pv->points.v[j].style;
             st.color = overlay_color(o, v);
@@ -232,7 +248,8 @@ void plot_overlay(struct plot *out, const struct overlay_spec *o)
             } else if (own_kinds >= 2) {
                 struct plot_style st = le->style;
                 st.color = palette_grey;
-                char *k = plot_kind_text(le->text);
+                char *k = legend_invariant(o, e) ? ap_strdup(le->text)
+                                                 : plot_kind_text(le->text);
                 plot_legend_entry(out, le->panel, k, le->kind, st);
                 free(k);
             }
@@ -249,7 +266,7 @@ void plot_overlay(struct plot *out, const struct overlay_spec *o)
             char *k = NULL;
             if (j < np0 && !pinv[j]) {
                 st.color = palette_grey;
-                k = plot_kind_text(le->text);
+                k = legend_invariant(o, e) ? ap_strdup(le->text) : plot_kind_text(le->text);
             }
             plot_legend_entry(out, le->panel, k ? k : le->text, le->kind, st);
             free(k);
@@ -269,6 +286,7 @@ void plot_overlay(struct plot *out, const struct overlay_spec *o)
         if (!(st.width_pt > 0))
             st.width_pt = 1.5;
         st.marker = 0;
+        st.dash_on_pt = st.dash_off_pt = 0; /* a colour swatch, whatever the curve's dashes */
         for (size_t v = 0; v < o->n; v++) {
             st.color = overlay_color(o, v);
             plot_legend_entry(out, out->main_panel, o->labels[v], LEGEND_LINE, st);

@@ -10,8 +10,11 @@
  * first, middle and last value's). Up to COLORMAP_CYCLE values get a legend
  * entry each in the colour-blind-safe cycle; more get viridis and a colour
  * bar. When the values' curves are of several kinds (task 10's two drag
- * paths) each kind gets a grey legend entry in its style. Result lines
- * shared by every value are kept; the others are summary.json's. */
+ * paths) each kind gets a grey legend entry in its style, its text
+ * without numbers unless every value's reads the same. A panel drawn
+ * through the figure's own camera (plot_panel.own_view: task 11's globe)
+ * shows the first value only. Result lines shared by every value are
+ * kept; the others are summary.json's. */
 #ifndef AP_OVERLAY_H
 #define AP_OVERLAY_H
 

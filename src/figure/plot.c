@@ -351,11 +351,12 @@ int plot_list_decimals(const double *v, size_t n)
 char *plot_kind_text(const char *text)
 {
     size_t n = strlen(text);
-    const char *a = strstr(text, " ("), *b = strstr(text, " =");
-    if (a && (size_t)(a - text) < n)
-        n = (size_t)(a - text);
-    if (b && (size_t)(b - text) < n)
-        n = (size_t)(b - text);
+    static const char *const cuts[] = {" (", " =", ": "};
+    for (size_t k = 0; k < sizeof cuts / sizeof *cuts; k++) {
+        const char *c = strstr(text, cuts[k]);
+        if (c && c > text && (size_t)(c - text) < n)
+            n = (size_t)(c - text);
+    }
     char *s = ap_malloc(n + 1);
     memcpy(s, text, n);
     s[n] = 0;

@@ -132,6 +132,9 @@ struct plot_panel {
     int bare;             /* 1: no frame, ticks, grid or axis labels (a globe's view) */
     int equal;            /* 1: a data unit is as long on x as on y, the rectangle
                            * centred in its cell */
+    int own_view;         /* 1: its coordinates are the figure's own camera's (a
+                           * globe), so an overlay of several figures keeps only
+                           * the first one's curves and points there */
 };
 
 /* A whole figure. */
@@ -231,7 +234,8 @@ int plot_list_decimals(const double *v, size_t n);
 void plot_superscript(char *buf, size_t n, int e);
 
 /* What a legend text names, without its numbers (malloc'd): "Apogee
- * (5.069, 3.282) m" is "Apogee", "Range R = 11.15 m" is "Range R". */
+ * (5.069, 3.282) m" is "Apogee", "Range R = 11.15 m" is "Range R", "Path:
+ * e = 0.7" is "Path". */
 char *plot_kind_text(const char *text);
 
 /* Add a line of results to the figure's info box (copied). */

@@ -161,7 +161,10 @@ static void combine_panels(const struct item *it, const struct plot *plots, cons
             const struct plot_series *se = &p->series.v[s];
             if (se->panel != m)
                 continue;
-            int id = plot_series(out, k, se->name, se->x, se->y, se->n, se->style, NULL);
+            char name[200], idv[160];
+            sweep_id(it, i, idv, sizeof idv);
+            snprintf(name, sizeof name, "%s[%s]", se->name, idv);
+            int id = plot_series(out, k, name, se->x, se->y, se->n, se->style, NULL);
             if (se->t)
                 plot_series_time(out, id, se->t);
             out->series.v[id].steps = se->steps;

@@ -461,7 +461,7 @@ static void globe_panel(struct plot *p, const struct planet_params *pp,
     int pn = plot_panel(p, NULL, NULL);
     struct plot_panel *panel = &p->panels.v[pn];
     panel->title = ap_strdup("The flight over the planet");
-    panel->bare = panel->equal = panel->has_lim = 1;
+    panel->bare = panel->equal = panel->has_lim = panel->own_view = 1;
     panel->lim[0] = panel->lim[2] = -1;
     panel->lim[1] = panel->lim[3] = 1;
     struct rgba ocean = {0.84f, 0.91f, 0.99f, 1};
