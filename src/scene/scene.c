@@ -278,6 +278,21 @@ static int value_number(struct parse_ctx *c, const char *sec, const struct key_s
     return rc;
 }
 
+/* Give pv the n values of list (ok), or free them (not ok: -1). */
+static int take_list(struct param_value *pv, double *list, size_t n, double step, int ok)
+{
+    if (!ok) {
+        free(list);
+        return -1;
+    }
+    free(pv->list);
+    pv->list = list;
+    pv->n = n;
+    pv->x = list[0];
+    pv->step = step;
+    return 0;
+}
+
 static int value_list(struct parse_ctx *c, const char *sec, const struct key_spec *k,
                       const char *text, int line, struct param_value *pv)
 {
@@ -311,15 +326,7 @@ static int value_list(struct parse_ctx *c, const char *sec, const struct key_spe
         ERR(c, line, "[%s] %s: the list is empty", sec, k->name);
         ok = 0;
     }
-    if (!ok) {
-        free(list);
-        return -1;
-    }
-    free(pv->list);
-    pv->list = list;
-    pv->n = n;
-    pv->x = list[0];
-    return 0;
+    return take_list(pv, list, n, 0, ok);
 }
 
 /* Whether a value is written as a sweep: a list or a range. */
@@ -410,16 +417,7 @@ static int value_sweep_range(struct parse_ctx *c, const char *sec, const struct 
         }
     }
     free(copy);
-    if (!ok) {
-        free(list);
-        return -1;
-    }
-    free(pv->list);
-    pv->list = list;
-    pv->n = n;
-    pv->x = list[0];
-    pv->step = v[2];
-    return 0;
+    return take_list(pv, list, n, v[2], ok);
 }
 
 /* A swept key's values: a list or a range, each value in the key's range.
