@@ -424,6 +424,8 @@ static size_t path_consistency(const struct planet_params *p, const struct plane
                 bad++;
             if (!(r->ground[i] >= p->R * angle(r0, fx) - 1e-6 - 1e-12 * p->R))
                 bad++;
+            if (i && !(r->ground[i] >= r->ground[i - 1]))
+                bad++;
         }
     }
     return bad;
@@ -554,6 +556,12 @@ static void test_kepler(void)
             CHECK(r.path.n >= 2 && r.path.t[r.path.n - 1] == r.T,
                   "path ends at T: t = %.15g, T = %.15g: %s", r.path.t[r.path.n - 1], r.T, d);
             CHECK(path_consistency(&p, &r, o.r0) == 0, "fixed/altitude/ground arrays: %s", d);
+            /* Not turning, the ground track is one great circle: the distance
+             * along it ends at the Kepler downrange (below half way round). */
+            if (dr_ref < 3 * p.R && r.ground)
+                CHECK(fabs(r.ground[r.path.n - 1] - dr_ref) <= 1e-7 * fmax(dr_ref, 1),
+                      "ground distance at landing %.15g, Kepler downrange %.15g: %s",
+                      r.ground[r.path.n - 1], dr_ref, d);
             if (p.u >= 1000) {
                 double dE, dL;
                 size_t used = conservation(&r, dt, p.GM, m, &o, &dE, &dL);

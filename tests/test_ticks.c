@@ -69,9 +69,9 @@ int main(void)
     ticks_axis_label(&t, "Height y (m)", lab, sizeof lab);
     CHECK(t.offset == 0 && t.exp10 == 0 && strcmp(lab, "Height y (m)") == 0, "plain axis '%s'", lab);
     /* Fixed ranges: 0..90 degrees ends at 90; a user's limits hold ticks inside. */
-    CHECK(ticks_exact(0, 90, 6, &t) == 0 && t.lo == 0 && t.hi == 90 && t.n >= 4 && t.n <= 8,
+    CHECK(ticks_exact(0, 90, 6, 0, &t) == 0 && t.lo == 0 && t.hi == 90 && t.n >= 4 && t.n <= 8,
           "0..90: %g..%g, %d ticks, step %g", t.lo, t.hi, t.n, t.step);
-    CHECK(ticks_exact(0, 6, 6, &t) == 0 && t.hi == 6, "0..6 ends at 6");
+    CHECK(ticks_exact(0, 6, 6, 0, &t) == 0 && t.hi == 6, "0..6 ends at 6");
     /* Degrees: a longitude axis with room for 3 to 5 labels takes 180 or 90
      * (the usual steps give 9 ticks of 45 or none), 0..360 takes 120;
      * latitude likewise;
@@ -81,8 +81,13 @@ int main(void)
         {-90, 90, 2, 90},    {-90, 90, 3, 90},   {-90, 90, 7, 30},   {0, 90, 6, 15},
         {0, 90, 4, 30},      {0, 360, 4, 120},
     };
+    /* Not a degree axis: task 7's 0..7.2 s keeps whole seconds' steps. */
+    CHECK(ticks_exact(0, 7.2, 9, 0, &t) != 0 || fabs(t.step - 1.2) > 1e-9,
+          "0..7.2 s takes a degree step (%g)", t.step);
+    CHECK(ticks_exact(-180, 180, 3, 0, &t) != 0 || t.n > 3,
+          "-180..180 off a degree axis takes a degree step (%g)", t.step);
     for (size_t i = 0; i < sizeof deg / sizeof *deg; i++)
-        CHECK(ticks_exact(deg[i].lo, deg[i].hi, deg[i].m, &t) == 0 && t.lo == deg[i].lo &&
+        CHECK(ticks_exact(deg[i].lo, deg[i].hi, deg[i].m, 1, &t) == 0 && t.lo == deg[i].lo &&
                   t.hi == deg[i].hi && fabs(t.step - deg[i].step) < 1e-9,
               "%g..%g with about %d ticks: step %g, expected %g", deg[i].lo, deg[i].hi,
               deg[i].m, t.step, deg[i].step);

@@ -404,12 +404,12 @@ static int max_label_width(struct ctx *c, const struct ticks *t, int every)
     return w;
 }
 
-static void axis_ticks(int fixed, int exact, const double *lim, double lo, double hi, int m,
-                       struct ticks *t)
+static void axis_ticks(int fixed, int exact, int degrees, const double *lim, double lo,
+                       double hi, int m, struct ticks *t)
 {
     if (fixed)
         ticks_within(lim[0], lim[1], m, t);
-    else if (!exact || ticks_exact(lo, hi, m, t))
+    else if (!exact || ticks_exact(lo, hi, m, degrees, t))
         ticks_extended(lo, hi, m, t);
 }
 
@@ -429,7 +429,7 @@ static void fit_ticks(struct ctx *c, struct pstate *s, int axis, double len)
     int m = clampi((int)floor(len / (c->em * (axis ? 3.2 : 5.5))) + 1, 2, 9);
     double need = 0;
     for (; m >= 2; m--) {
-        axis_ticks(fixed, exact, lim, lo, hi, m, t);
+        axis_ticks(fixed, exact, pn->degrees, lim, lo, hi, m, t);
         double span = fixed ? lim[1] - lim[0] : t->hi - t->lo;
         double spacing = t->n > 1 ? len * t->step / span : len;
         need = axis ? c->cap_tick + 0.35 * c->em : max_label_width(c, t, 1) + 0.7 * c->em;
@@ -1206,7 +1206,8 @@ static int legends_in_cell(struct ctx *c, const int *ids, int n)
     if (c->rows * c->cols <= c->np || n == 0)
         return 0;
     struct dl_rect cell = cell_rect(c, c->np / c->cols, c->np % c->cols);
-    double gap = c->em * 0.5, cw = cell.x1 - cell.x0;
+    /* Under the info box the legends start where its text does. */
+    double gap = c->em * 0.5, cw = cell.x1 - (c->info_ok ? info_left(c) : cell.x0);
     /* Down to 0.7 of the font, never below 6 pt (the smallest print text
      * journals take) unless the font itself is. */
     double least = fmin(c->fs_legend, fmax(0.7 * c->em, fmin(c->em, 6 * c->px)));
@@ -1676,7 +1677,7 @@ static int plan_level(struct ctx *c)
         c->ps[i].leg.where = LEG_NONE;
     double best;
     int cols = choose_cols(c, &best), changed = 1;
-    for (int iter = 0; iter < 4; iter++) {
+    for (int iter = 0; iter < 8; iter++) {
         c->taken.n = 0;
         arrange(c, cols);
         for (size_t k = 0; k < c->p->series.n; k++)
@@ -1689,25 +1690,58 @@ static int plan_level(struct ctx *c)
             break;
     }
     if (changed) {
-        /* Still moving after four rounds: the grid of the last decisions,
-         * and the outside legends' boxes in it. */
+        /* Still moving after eight rounds: the grid of the last decisions,
+         * and the outside legends' boxes in it; only the last level takes
+         * it (inside boxes may be those of the grid before). */
         arrange(c, cols);
         for (int i = 0; i < c->np; i++)
             if (c->ps[i].leg.where == LEG_RIGHT || c->ps[i].leg.where == LEG_BELOW)
                 c->ps[i].leg.box = legend_outside_box(c, i);
+        return c->level >= 6 && plots_fit(c);
     }
-    /* A Results box with no room means the layout without one. */
-    return plots_fit(c) && (c->info_ok || !c->use_info);
+    return plots_fit(c);
 }
 
-/* Give up the least important elements until the plots have room. */
+/* What a plan that fits left out, to compare two: the levels given up
+ * (panel titles, the title's inputs, the title, axis labels), titles that
+ * did not fit, legends with no place, thinned tick labels. */
+static int plan_losses(const struct ctx *c)
+{
+    int n = c->level >= 2 ? c->level - 1 : 0;
+    n += c->titles_dropped;
+    for (int i = 0; i < c->np; i++) {
+        const struct pstate *s = &c->ps[i];
+        n += s->leg.n && s->leg.where == LEG_NONE && c->o->legend != FIG_LEGEND_OFF;
+        n += s->every_x > 1 || s->every_y > 1;
+    }
+    return n;
+}
+
+/* Give up the least important elements until the plots have room. A
+ * first plan that fits but has no room for the Results box is weighed
+ * against the best plan without one (whose free cell may hold the
+ * legends): the one that leaves out less wins, then the larger plots. */
 static void plan(struct ctx *c)
 {
-    for (c->level = 0; c->level < 6; c->level++)
-        if (plan_level(c))
-            break;
-    if (c->level == 6)
+    int soft = -1;
+    double soft_area = 0;
+    for (c->level = 0; c->level < 6; c->level++) {
+        if (!plan_level(c))
+            continue;
+        if (c->level == 0 && c->use_info && !c->info_ok) {
+            soft = plan_losses(c);
+            soft_area = c->dw * c->dh;
+            continue;
+        }
+        break;
+    }
+    if (soft >= 0 && (c->level == 6 || soft < plan_losses(c) ||
+                      (soft == plan_losses(c) && soft_area >= c->dw * c->dh))) {
+        c->level = 0;
+        plan_level(c);
+    } else if (c->level == 6) {
         plan_level(c); /* the least that can be shown, as large as it goes */
+    }
     if (!plots_fit(c))
         drop(c, "room for the plots");
     if (c->titles_dropped)

@@ -126,6 +126,8 @@ struct plot_panel {
     int n_include_x, n_include_y;
     int exact_x;          /* 1: the x axis spans exactly the data (0..90 degrees) */
     int exact_y;          /* 1: likewise the y axis (latitudes -90..90) */
+    int degrees;          /* 1: its exact axes are in degrees: ticks may step by 30,
+                           * 45, 60, 90 or 180 (a map's -180..180) */
     int has_lim;          /* 1: the axes span lim exactly (x0, x1, y0, y1), as a user's
                            * xlim and ylim would; what lies outside is clipped */
     double lim[4];

@@ -198,11 +198,11 @@ void ticks_within(double lo, double hi, int m, struct ticks *t)
     ticks_format(t);
 }
 
-int ticks_exact(double lo, double hi, int m, struct ticks *t)
+int ticks_exact(double lo, double hi, int m, int degrees, struct ticks *t)
 {
-    /* The steps after the first seven fit degrees (60, 90, 120, 180); they
-     * win only where the usual ones give far from m ticks (a longitude
-     * axis -180..180 with room for three labels). */
+    /* The steps after the first seven fit degrees (60, 90, 120, 180): on a
+     * degree axis they win where the usual ones give far from m ticks (a
+     * longitude axis -180..180 with room for three labels). */
     static const double q[] = {1, 1.5, 2, 2.5, 3, 4.5, 5, 6, 9, 1.2, 1.8};
     enum { USUAL = 7 };
     double span = hi - lo;
@@ -212,7 +212,7 @@ int ticks_exact(double lo, double hi, int m, struct ticks *t)
     double best_step = 0, best_cost = 0;
     double z0 = floor(log10(span));
     for (int dz = -2; dz <= 0; dz++)
-        for (size_t i = 0; i < sizeof q / sizeof *q; i++) {
+        for (size_t i = 0; i < (degrees ? sizeof q / sizeof *q : (size_t)USUAL); i++) {
             double st = q[i] * pow(10, z0 + dz);
             double k = span / st, s0 = lo / st;
             if (fabs(k - round(k)) > 1e-9 * k || fabs(s0 - round(s0)) > 1e-9 * fmax(1, fabs(s0)))

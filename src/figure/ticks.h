@@ -36,9 +36,10 @@ void ticks_within(double lo, double hi, int m, struct ticks *t);
 
 /* Ticks that start at lo and end at hi exactly (a range such as 0..90
  * degrees), with a step that divides it (1, 1.5, 2, 2.5, 3, 4.5 or 5 times a
- * power of ten; 6, 9, 12 or 18 when those are far from m ticks) and about m
- * ticks. Returns 0, or -1 when no step divides. */
-int ticks_exact(double lo, double hi, int m, struct ticks *t);
+ * power of ten; on a degree axis also 6, 9, 12 or 18, when the others are
+ * far from m ticks) and about m ticks. Returns 0, or -1 when no step
+ * divides. */
+int ticks_exact(double lo, double hi, int m, int degrees, struct ticks *t);
 
 /* The axis label with the ticks' offset and power of ten written into it:
  * "Height y (m)" becomes "Height y (×10³ m)" or "Height y − 10 000 (m)". */

@@ -173,7 +173,7 @@ static void track(struct plot *p, int pn, const char *name, const double *lon,
             int s = plot_series(p, pn, id, lon + start, lat + start, i - start, st,
                                 start ? NULL : legend);
             plot_series_time(p, s, t + start);
-            p->series.v[s].piece = start > 0 || i < n;
+            p->series.v[s].piece = i < n; /* the last piece keeps its ball at the end */
         }
         start = i;
     }
@@ -188,6 +188,7 @@ struct run_sink {
     const char *name, *legend; /* name NULL: backdrop */
     const double *t;
     int count;
+    size_t n; /* the whole path's points */
 };
 
 static void add_run(void *ctx, const double *u, const double *v, size_t i0, size_t m)
@@ -215,7 +216,9 @@ static void add_run(void *ctx, const double *u, const double *v, size_t i0, size
     int s = plot_series(k->p, k->panel, id, u, v, m, k->style, k->count ? NULL : k->legend);
     if (k->t)
         plot_series_time(k->p, s, k->t + i0);
-    k->p->series.v[s].piece = 1; /* the path may go on out of view */
+    /* A run that stops before the path's end: the path goes on out of
+     * view, and so does its ball; the last one keeps it where it ends. */
+    k->p->series.v[s].piece = i0 + m < k->n;
     k->count++;
 }
 
@@ -366,10 +369,10 @@ static void globe_surface(struct plot *p, int pn, const struct globe_view *v,
         dv[i] = rad * sin(2 * M_PI * i / (LIMB - 1));
     }
     struct run_sink grid = {p, pn, plot_line(palette_grey, TASK_LINE_PT * 0.25), NULL, NULL,
-                            NULL, 0};
+                            NULL, 0, 0};
     grid.style.color.a = 0.6f;
     struct run_sink land = {p, pn, plot_line(palette_black, TASK_LINE_PT * 0.35), NULL, NULL,
-                            NULL, 0};
+                            NULL, 0, 0};
     land.style.color.a = 0.7f;
     for (size_t k = 0; k < s->nlines; k++)
         globe_runs(v, s->pts + s->start[k], s->start[k + 1] - s->start[k], add_run,
@@ -417,10 +420,14 @@ struct turning {
 static void turning_draw(const void *ctx, int pn, double t, struct plot *p)
 {
     const struct turning *g = ctx;
+    /* After the flight (another panel's curve may run longer) the planet
+     * stays as it was at the end. */
+    if (t > g->t[g->n - 1])
+        t = g->t[g->n - 1];
     struct globe_view v = g->view;
     globe_view_turn(&v, g->omega * t);
     globe_surface(p, pn, &v, &g->surface);
-    struct run_sink ahead = {p, pn, plot_line(palette_blue, TASK_LINE_PT), "ahead", NULL, NULL, 0};
+    struct run_sink ahead = {p, pn, plot_line(palette_blue, TASK_LINE_PT), "ahead", NULL, NULL, 0, 0};
     ahead.style.color.a *= 0.3f;
     globe_runs(&v, g->fixed, g->n, add_run, &ahead);
     size_t k = 0;
@@ -434,7 +441,7 @@ static void turning_draw(const void *ctx, int pn, double t, struct plot *p)
         pre[m++] = v3_add(g->fixed[k], v3_scale(v3_add(g->fixed[k + 1],
                                                        v3_scale(g->fixed[k], -1)), f));
     }
-    struct run_sink done = {p, pn, plot_line(palette_blue, TASK_LINE_PT), "track", NULL, NULL, 0};
+    struct run_sink done = {p, pn, plot_line(palette_blue, TASK_LINE_PT), "track", NULL, NULL, 0, 0};
     globe_runs(&v, pre, m, add_run, &done);
     free(pre);
     globe_mark(p, pn, &v, g->fixed[0], launch_marker());
@@ -474,9 +481,9 @@ static void globe_panel(struct plot *p, const struct planet_params *pp,
     globe_surface(p, pn, view, &g->surface);
 
     struct run_sink inertial = {p, pn, task_dashed(palette_orange, TASK_LINE_PT * 0.8),
-                                "globe_inertial", NULL, r->path.t, 0};
+                                "globe_inertial", NULL, r->path.t, 0, r->path.n};
     globe_runs(view, r->path.inertial, r->path.n, add_run, &inertial);
-    struct run_sink track = {p, pn, plot_line(palette_blue, TASK_LINE_PT), "globe_track", NULL, NULL, 0};
+    struct run_sink track = {p, pn, plot_line(palette_blue, TASK_LINE_PT), "globe_track", NULL, NULL, 0, 0};
     globe_runs(view, r->path.fixed, r->path.n, add_run, &track);
     globe_mark(p, pn, view, r->path.fixed[0], launch_marker());
     if (r->fate == PLANET_LANDS)
@@ -518,7 +525,7 @@ static void describe(const void *args, const void *results, const char *title, s
     plot_include(p, p1, 0, 180);
     plot_include(p, p1, 1, -90);
     plot_include(p, p1, 1, 90);
-    p->panels.v[p1].exact_x = p->panels.v[p1].exact_y = 1;
+    p->panels.v[p1].exact_x = p->panels.v[p1].exact_y = p->panels.v[p1].degrees = 1;
     size_t nc;
     const struct coast_line *coast = coast_lines(&nc);
     struct plot_style land = plot_line(palette_grey, TASK_LINE_PT * 0.35);
