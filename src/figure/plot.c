@@ -78,6 +78,7 @@ void plot_free(struct plot *p)
     for (size_t i = 0; i < p->info.n; i++)
         free(p->info.v[i]);
     ap_vec_free(&p->info);
+    memset(p, 0, sizeof *p); /* freeing it again is harmless */
 }
 
 int plot_panel(struct plot *p, const char *xlabel, const char *ylabel)
