@@ -490,8 +490,6 @@ static int panel_line_height(struct ctx *c)
     return line_height(c, c->fs_label);
 }
 
-#define SCENE_LABEL_MAX 600
-
 /* Ticks of a colour bar len px tall. */
 static void colorbar_ticks(struct ctx *c, double len, struct ticks *t)
 {
@@ -1927,7 +1925,7 @@ static void draw_colorbar(struct ctx *c, int i)
     }
     int la, ld;
     text_metrics(c->o->font, c->fs_label, &la, &ld);
-    char label[SCENE_LABEL_MAX];
+    char label[sizeof c->ps[i].ylabel]; /* fit_label shortens it in place */
     snprintf(label, sizeof label, "%s", b->label);
     double size = fit_label(c, label, h);
     int tw = text_width(c->o->font, size, label);

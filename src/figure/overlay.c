@@ -55,11 +55,15 @@ static int legend_invariant(const struct overlay_spec *o, size_t e)
     return 1;
 }
 
+static int same_rgb(struct rgba a, struct rgba b)
+{
+    return a.r == b.r && a.g == b.g && a.b == b.b;
+}
+
 static int same_point(const struct plot_point *a, const struct plot_point *b)
 {
     return a->panel == b->panel && a->x == b->x && a->y == b->y &&
-           a->style.shape == b->style.shape && a->style.color.r == b->style.color.r &&
-           a->style.color.g == b->style.color.g && a->style.color.b == b->style.color.b;
+           a->style.shape == b->style.shape && same_rgb(a->style.color, b->style.color);
 }
 
 static int point_invariant(const struct overlay_spec *o, size_t j)
@@ -86,8 +90,8 @@ static int fill_invariant(const struct overlay_spec *o, size_t j)
 
 static int same_style(struct plot_style a, struct plot_style b)
 {
-    return a.color.r == b.color.r && a.color.g == b.color.g && a.color.b == b.color.b &&
-           a.shape == b.shape && a.marker == b.marker && a.width_pt == b.width_pt;
+    return same_rgb(a.color, b.color) && a.shape == b.shape && a.marker == b.marker &&
+           a.width_pt == b.width_pt;
 }
 
 static int line_seen(const struct overlay_spec *o, const char *line)
@@ -274,9 +278,7 @@ void plot_overlay(struct plot *out, const struct overlay_spec *o)
         }
         int keep = 1;
         for (size_t j = 0; le->kind == LEGEND_FILL && j < p0->fills.n; j++)
-            if (p0->fills.v[j].color.r == le->style.color.r &&
-                p0->fills.v[j].color.g == le->style.color.g &&
-                p0->fills.v[j].color.b == le->style.color.b && !fill_invariant(o, j))
+            if (same_rgb(p0->fills.v[j].color, le->style.color) && !fill_invariant(o, j))
                 keep = 0;
         if (keep)
             plot_legend_entry(out, le->panel, le->text, le->kind, le->style);

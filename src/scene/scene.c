@@ -440,7 +440,6 @@ static int value_sweep(struct parse_ctx *c, const char *sec, const struct key_sp
             SWEEP_MAX_VALUES);
         return -1;
     }
-    pv->step = 0;
     return 0;
 }
 

@@ -73,6 +73,34 @@ static struct params single(const struct item *it, size_t i)
     return p;
 }
 
+/* What panel (-1: each plot's main panel) spans in any of plots[0..n). */
+static void union_bounds(const struct plot *plots, size_t n, int panel, double u[4])
+{
+    u[0] = u[2] = DBL_MAX;
+    u[1] = u[3] = -DBL_MAX;
+    for (size_t i = 0; i < n; i++) {
+        int pn = panel < 0 ? plots[i].main_panel : panel;
+        if ((size_t)pn >= plots[i].panels.n)
+            continue;
+        double b[4];
+        plot_bounds(&plots[i], pn, b);
+        u[0] = fmin(u[0], b[0]);
+        u[1] = fmax(u[1], b[1]);
+        u[2] = fmin(u[2], b[2]);
+        u[3] = fmax(u[3], b[3]);
+    }
+}
+
+/* Make panel of p span u on each axis that has anything. */
+static void include_bounds(struct plot *p, int panel, const double u[4])
+{
+    for (int a = 0; a < 2; a++)
+        if (u[2 * a] <= u[2 * a + 1]) {
+            plot_include(p, panel, a, u[2 * a]);
+            plot_include(p, panel, a, u[2 * a + 1]);
+        }
+}
+
 int sweep_build(const struct item *it, int shared, struct plot *plots, struct quantities *q,
                 struct ap_err *err)
 {
@@ -99,26 +127,11 @@ int sweep_build(const struct item *it, int shared, struct plot *plots, struct qu
         return 0;
     /* Each panel spans, in every figure, what it spans in any. */
     for (size_t pn = 0; pn < plots[0].panels.n; pn++) {
-        double u[4] = {DBL_MAX, -DBL_MAX, DBL_MAX, -DBL_MAX};
-        for (size_t i = 0; i < n; i++) {
-            if (pn >= plots[i].panels.n)
-                continue;
-            double b[4];
-            plot_bounds(&plots[i], (int)pn, b);
-            u[0] = fmin(u[0], b[0]);
-            u[1] = fmax(u[1], b[1]);
-            u[2] = fmin(u[2], b[2]);
-            u[3] = fmax(u[3], b[3]);
-        }
-        for (size_t i = 0; i < n; i++) {
-            if (pn >= plots[i].panels.n)
-                continue;
-            for (int a = 0; a < 2; a++)
-                if (u[2 * a] <= u[2 * a + 1]) {
-                    plot_include(&plots[i], (int)pn, a, u[2 * a]);
-                    plot_include(&plots[i], (int)pn, a, u[2 * a + 1]);
-                }
-        }
+        double u[4];
+        union_bounds(plots, n, (int)pn, u);
+        for (size_t i = 0; i < n; i++)
+            if (pn < plots[i].panels.n)
+                include_bounds(&plots[i], (int)pn, u);
     }
     return 0;
 }
@@ -131,15 +144,8 @@ static void combine_panels(const struct item *it, const struct plot *plots, cons
     size_t n = it->sweep.count;
     plot_init(out, title);
     out->cols = n <= 3 ? (int)n : n <= 4 ? 2 : n <= 9 ? 3 : (int)ceil(sqrt((double)n));
-    double u[4] = {DBL_MAX, -DBL_MAX, DBL_MAX, -DBL_MAX};
-    for (size_t i = 0; i < n; i++) {
-        double b[4];
-        plot_bounds(&plots[i], plots[i].main_panel, b);
-        u[0] = fmin(u[0], b[0]);
-        u[1] = fmax(u[1], b[1]);
-        u[2] = fmin(u[2], b[2]);
-        u[3] = fmax(u[3], b[3]);
-    }
+    double u[4];
+    union_bounds(plots, n, -1, u);
     for (size_t i = 0; i < n; i++) {
         const struct plot *p = &plots[i];
         int m = p->main_panel;
@@ -152,11 +158,7 @@ static void combine_panels(const struct item *it, const struct plot *plots, cons
         char label[160];
         sweep_label(it, i, label, sizeof label);
         dst->title = ap_strdup(label);
-        for (int a = 0; a < 2; a++)
-            if (u[2 * a] <= u[2 * a + 1]) {
-                plot_include(out, k, a, u[2 * a]);
-                plot_include(out, k, a, u[2 * a + 1]);
-            }
+        include_bounds(out, k, u);
         for (size_t s = 0; s < p->series.n; s++) {
             const struct plot_series *se = &p->series.v[s];
             if (se->panel != m)
