@@ -26,6 +26,7 @@ ft_dep      = dependency('freetype2')
 fc_dep      = dependency('fontconfig')
 inih_dep    = dependency('inih')
 cjson_dep   = dependency('libcjson')
+cairo_dep   = dependency('cairo', version : '>= 1.16')   # PDF and EPS (src/vector)
 zlib_dep    = dependency('zlib')
 
 python = find_program('python3')
@@ -78,6 +79,9 @@ core_src = files(
   'src/text/font.c',
   'src/render/render.c',
   'src/render/glctx_osmesa.c',
+  'src/vector/vector.c',
+  'src/vector/cairo.c',
+  'src/vector/svg.c',
   'src/png/png_write.c',
   'src/output/writer.c',
   'src/output/summary.c',
@@ -106,7 +110,7 @@ task_table_c = custom_target('task_table.c',
 
 inc = include_directories('src', '.')
 core_deps = [m_dep, thread_dep, osmesa_dep, png_dep, zlib_dep, ft_dep, fc_dep, inih_dep,
-             cjson_dep]
+             cjson_dep, cairo_dep]
 
 core_lib = static_library('apogee_core', core_src, model_src, task_files, task_table_c,
   shaders_c, data_c,

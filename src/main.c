@@ -27,8 +27,8 @@ static void usage(FILE *f)
     fprintf(f,
         "usage: apogee [OPTIONS] SCENE...\n"
         "\n"
-        "Render the figures of projectile-motion scene files (INI) to PNG, with a\n"
-        "summary.json of every number shown, under OUT/SCENE/.\n"
+        "Render the figures of projectile-motion scene files (INI) to PNG (and PDF,\n"
+        "SVG or EPS), with a summary.json of every number shown, under OUT/SCENE/.\n"
         "\n"
         "options:\n"
         "  -o, --out DIR     output root (default: out)\n"
@@ -38,6 +38,9 @@ static void usage(FILE *f)
         "      --video       also assemble each animation into OUT/SCENE/NAME.mp4\n"
         "                    (H.264, yuv420p, at its fps) with ffmpeg (must be on PATH)\n"
         "      --csv         also write NAME.csv of every figure's series (as csv = on)\n"
+        "      --format LIST every figure in these formats, whatever its format key:\n"
+        "                    png, pdf, svg, eps, e.g. --format png,pdf (animations stay\n"
+        "                    PNG sequences)\n"
         "      --strict      exit 1 when there is any warning (a figure too small for\n"
         "                    its text, an unreachable target, a missing font ...); the\n"
         "                    files are still written\n"
@@ -53,9 +56,13 @@ static void usage(FILE *f)
         "exit status: 0 all rendered; 1 a render or I/O failure; 2 a usage or scene\n"
         "error (then nothing is rendered).\n"
         "\n"
-        "output: OUT/SCENE/NAME.png for [figure NAME], OUT/SCENE/NAME/frame_00000.png\n"
-        "... for [animation NAME], and OUT/SCENE/summary.json; SCENE is the scene\n"
-        "file's name without its extension. A run writes OUT/SCENE in a private folder\n"
+        "output: OUT/SCENE/NAME.png (and .pdf, .svg, .eps) for [figure NAME],\n"
+        "OUT/SCENE/NAME/frame_00000.png ... for [animation NAME], and\n"
+        "OUT/SCENE/summary.json; SCENE is the scene file's name without its\n"
+        "extension. PDF, SVG and EPS pages have the figure's size (85mm is 240.9 pt),\n"
+        "with fonts embedded (SVG names DejaVu Sans) and task 11's globe as an image\n"
+        "at dpi; set SOURCE_DATE_EPOCH to date them (by default they carry no date).\n"
+        "A run writes OUT/SCENE in a private folder\n"
         "beside it and swaps it in whole when every file is written, so OUT/SCENE\n"
         "always holds one complete run (a failed run leaves the old one); files put\n"
         "there by hand do not survive a run, and a folder no run made is refused. With\n"
@@ -158,6 +165,10 @@ static void help_keys(void)
            "  xlabel = TEXT      x axis label of the (main) panel\n"
            "  ylabel = TEXT      y axis label of the (main) panel\n"
            "  csv = off          on: also write NAME.csv (series,panel,t,x,y per point)\n"
+           "  format = png       a figure's files, a list of png, pdf, svg, eps (e.g.\n"
+           "                     format = png, pdf): vector files have the figure's\n"
+           "                     physical size, real text and the same drawing as the PNG;\n"
+           "                     in [scene] it sets the figures' (animations are PNG)\n"
            "  tolerance = 0.25   RDP simplification tolerance, px\n"
            "  font = DejaVu Sans a fontconfig pattern or a font file\n"
            "  title = TEXT       the figure title (default: task and inputs)\n"
@@ -298,13 +309,14 @@ int main(int argc, char **argv)
 
 static int run(int argc, char **argv, char **only)
 {
-    enum { OPT_ONLY = 256, OPT_CHECK, OPT_VIDEO, OPT_STRICT, OPT_NO_WAIT, OPT_KEYS, OPT_CSV };
+    enum { OPT_ONLY = 256, OPT_CHECK, OPT_VIDEO, OPT_STRICT, OPT_NO_WAIT, OPT_KEYS, OPT_CSV,
+           OPT_FORMAT };
     static const struct option longopts[] = {
         {"out", required_argument, NULL, 'o'},  {"jobs", required_argument, NULL, 'j'},
         {"only", required_argument, NULL, OPT_ONLY}, {"check", no_argument, NULL, OPT_CHECK},
         {"video", no_argument, NULL, OPT_VIDEO}, {"strict", no_argument, NULL, OPT_STRICT},
         {"no-wait", no_argument, NULL, OPT_NO_WAIT}, {"keys", no_argument, NULL, OPT_KEYS},
-        {"csv", no_argument, NULL, OPT_CSV},
+        {"csv", no_argument, NULL, OPT_CSV},    {"format", required_argument, NULL, OPT_FORMAT},
         {"quiet", no_argument, NULL, 'q'},      {"verbose", no_argument, NULL, 'v'},
         {"help", no_argument, NULL, 'h'},       {"version", no_argument, NULL, 'V'},
         {NULL, 0, NULL, 0},
@@ -327,6 +339,14 @@ static int run(int argc, char **argv, char **only)
         case OPT_VIDEO: o.video = 1; break;
         case OPT_STRICT: o.strict = 1; break;
         case OPT_CSV: o.csv = 1; break;
+        case OPT_FORMAT: {
+            struct ap_err e;
+            if (scene_parse_formats(optarg, &o.formats, &e)) {
+                fprintf(stderr, "apogee: --format: %s\n", e.msg);
+                return EXIT_USAGE;
+            }
+            break;
+        }
         case OPT_NO_WAIT: o.no_wait = 1; break;
         case 'q': o.quiet = 1; break;
         case 'v': o.verbose = 1; break;
@@ -337,6 +357,18 @@ static int run(int argc, char **argv, char **only)
         }
     }
     o.only = only;
+    o.epoch = -1;
+    const char *sde = getenv("SOURCE_DATE_EPOCH");
+    if (sde && *sde) {
+        char *end;
+        long long v = strtoll(sde, &end, 10);
+        if (*end || v < 0 || v > 253402300799LL) {
+            fprintf(stderr, "apogee: SOURCE_DATE_EPOCH='%s' is not a date: it takes whole "
+                    "seconds since 1970-01-01 UTC, e.g. $(git log -1 --format=%%ct)\n", sde);
+            return EXIT_USAGE;
+        }
+        o.epoch = v;
+    }
     o.progress = !o.quiet && isatty(STDERR_FILENO);
     if (optind >= argc) {
         usage(stderr);

@@ -20,6 +20,7 @@
 #include "sweep/sweep.h"
 #include "task/task.h"
 #include "text/font.h"
+#include "vector/vector.h"
 
 /* What a run keeps across items: its open fonts, and how many warnings it
  * printed (with --strict, any makes the run fail). */
@@ -98,6 +99,62 @@ static struct writer_job writer_job(const struct scene *s, const struct item *it
                           it->opts.width, it->opts.height, it->opts.dpi,
                           ap_utf8_sanitize(source), it->opts.png_level};
     return job;
+}
+
+/* The formats a figure of it is written in: --format's, or its own. */
+static unsigned figure_formats(const struct item *it, const struct run_opts *o)
+{
+    return o->formats ? o->formats : it->opts.formats;
+}
+
+/* A figure's files STEM.png, STEM.pdf, ... in its formats, from one laid
+ * out and simplified list: the PNG rendered and queued to the encoders,
+ * the vector files written whole into the stage. Each name goes to res
+ * (the first as its file). */
+static int write_figure(const struct scene *s, const struct item *it, struct stage *st,
+                        struct renderer *rd, struct writer *wr, const struct run_opts *o,
+                        const struct dlist *dl, const char *title, const char *stem,
+                        struct item_result *res, struct ap_err *err)
+{
+    unsigned formats = figure_formats(it, o);
+    for (int f = 0; f < FORMAT_COUNT; f++) {
+        if (!(formats & (1u << f)))
+            continue;
+        char rel[SCENE_NAME_MAX + 200];
+        snprintf(rel, sizeof rel, "%s.%s", stem, scene_format_ext[f]);
+        if (f == FORMAT_PNG) {
+            size_t bytes = (size_t)it->opts.width * (size_t)it->opts.height * 4;
+            unsigned char *rgba = writer_buffer(wr, bytes);
+            if (render_dlist(rd, dl, rgba, err)) {
+                writer_release(wr, rgba);
+                return -1;
+            }
+            writer_submit(wr, writer_job(s, it, st, rel, rgba, res));
+        } else {
+            char source[1024];
+            snprintf(source, sizeof source, "%s [figure %s]", s->path, it->name);
+            char *subject = ap_utf8_sanitize(source);
+            double page[2];
+            scene_page_pt(&it->opts, page);
+            struct vector_doc doc = {page[0], page[1], it->opts.dpi, title, subject,
+                                     "apogee " APOGEE_VERSION, o->epoch};
+            struct vector_buf buf = {0};
+            enum vector_format vf = f == FORMAT_PDF ? VECTOR_PDF
+                                    : f == FORMAT_SVG ? VECTOR_SVG : VECTOR_EPS;
+            int rc = vector_write(dl, vf, &doc, &buf, err);
+            free(subject);
+            if (!rc)
+                rc = stage_write(st, rel, buf.data, buf.len, err);
+            free(buf.data);
+            if (rc)
+                return -1;
+        }
+        if (!res->file)
+            res->file = ap_strdup(rel);
+        else
+            ap_vec_push(&res->more, ap_strdup(rel));
+    }
+    return 0;
 }
 
 static void verbose_series(const struct item_result *res)
@@ -239,7 +296,7 @@ static int render_each(const struct scene *s, const struct item *it, struct stag
             snprintf(rel, sizeof rel, "%s/frame_%05zu.png", it->name, i);
         } else {
             sweep_file_part(it, i, part, sizeof part);
-            snprintf(rel, sizeof rel, "%s_%s.png", it->name, part);
+            snprintf(rel, sizeof rel, "%s_%s", it->name, part);
         }
         struct fig_opts fo;
         struct dlist dl;
@@ -248,22 +305,19 @@ static int render_each(const struct scene *s, const struct item *it, struct stag
             rc = -1;
             break;
         }
-        unsigned char *rgba = writer_buffer(wr, bytes);
-        rc = render_dlist(rd, &dl, rgba, err);
+        if (frames) {
+            unsigned char *rgba = writer_buffer(wr, bytes);
+            rc = render_dlist(rd, &dl, rgba, err);
+            if (rc)
+                writer_release(wr, rgba);
+            else
+                writer_submit(wr, writer_job(s, it, st, rel, rgba, res));
+        } else {
+            rc = write_figure(s, it, st, rd, wr, o, &dl, plots[i].title, rel, res, err);
+        }
         dl_free(&dl);
         if (i > 0)
             fig_report_free(&rep);
-        if (rc) {
-            writer_release(wr, rgba);
-            break;
-        }
-        writer_submit(wr, writer_job(s, it, st, rel, rgba, res));
-        if (frames)
-            continue;
-        if (i == 0)
-            res->file = ap_strdup(rel);
-        else
-            ap_vec_push(&res->more, ap_strdup(rel));
     }
     plots_free(plots, n);
     if (!rc && frames)
@@ -414,24 +468,16 @@ static int render_figure(const struct scene *s, const struct item *it, struct st
         dl_free(&dl);
         return -1;
     }
-    plot_free(&plot);
     double t2 = now_ms();
-    size_t bytes = (size_t)it->opts.width * (size_t)it->opts.height * 4;
-    unsigned char *rgba = writer_buffer(wr, bytes);
-    int rc = render_dlist(rd, &dl, rgba, err);
+    int rc = write_figure(s, it, st, rd, wr, o, &dl, plot.title, it->name, res, err);
+    plot_free(&plot);
     dl_free(&dl);
-    if (rc) {
-        writer_release(wr, rgba);
+    if (rc)
         return -1;
-    }
     double t3 = now_ms();
-    char rel[SCENE_NAME_MAX + 8];
-    snprintf(rel, sizeof rel, "%s.png", it->name);
-    writer_submit(wr, writer_job(s, it, st, rel, rgba, res));
-    res->file = ap_strdup(rel);
     if (o->verbose) {
-        fprintf(stderr, "%s: %s: model and layout %.1f ms, render %.1f ms\n", s->stem, rel,
-                t2 - t0, t3 - t2);
+        fprintf(stderr, "%s: %s: model and layout %.1f ms, render %.1f ms\n", s->stem,
+                res->file, t2 - t0, t3 - t2);
         verbose_series(res);
     }
     return 0;

@@ -24,6 +24,8 @@ struct run_opts {
     int strict;           /* any warning makes the run fail */
     int no_wait;          /* fail at once when another run holds a scene's folder */
     int csv;              /* --csv: every figure writes NAME.csv, as with csv = on */
+    unsigned formats;     /* --format: every figure's formats (enum scene_format set); 0: its own */
+    long long epoch;      /* SOURCE_DATE_EPOCH: vector files' creation date; -1: none */
 };
 
 struct fig_opts;

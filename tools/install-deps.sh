@@ -6,8 +6,10 @@ set -euo pipefail
 packages=(
     build-essential meson ninja-build pkg-config python3   # build
     libosmesa6-dev libpng-dev libfreetype-dev libfontconfig-dev libinih-dev libcjson-dev
+    libcairo2-dev                                          # PDF and EPS figures
     fonts-dejavu-core                                      # the default font
     pngcheck ffmpeg                                        # tests (ffmpeg: --video)
+    poppler-utils librsvg2-bin ghostscript                 # tests: PDF, SVG, EPS to pixels
     clang libclang-rt-14-dev                               # tests/fuzz/ci.sh (libFuzzer, ASan)
 )
 

@@ -103,3 +103,17 @@ void dl_clip(struct dl_item *it, struct dl_rect r)
     it->clipped = 1;
     it->clip = r;
 }
+
+int dl_same_rgba(struct rgba a, struct rgba b)
+{
+    return a.r == b.r && a.g == b.g && a.b == b.b && a.a == b.a;
+}
+
+int dl_same_stroke(const struct dl_item *a, const struct dl_item *b)
+{
+    return b->kind == DL_POLYLINE && a->kind == DL_POLYLINE && dl_same_rgba(a->color, b->color) &&
+           a->u.line.width == b->u.line.width && a->u.line.dash_on == b->u.line.dash_on &&
+           a->u.line.dash_off == b->u.line.dash_off && a->clipped == b->clipped &&
+           (!a->clipped || (a->clip.x0 == b->clip.x0 && a->clip.y0 == b->clip.y0 &&
+                            a->clip.x1 == b->clip.x1 && a->clip.y1 == b->clip.y1));
+}

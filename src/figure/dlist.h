@@ -122,6 +122,14 @@ struct dl_item *dl_sphere(struct dlist *dl, struct dl_point c, double px_per_uni
 struct dl_item *dl_text(struct dlist *dl, struct text_font *font, double size_px,
                         const char *utf8, int x, int y, int vertical, struct rgba color);
 
+/* Whether two colours are the same, channel for channel. */
+int dl_same_rgba(struct rgba a, struct rgba b);
+
+/* Whether b is a polyline drawn like polyline a: colour, width, dashes and
+ * clip. A backend draws a run of them as one stroke, which paints each
+ * pixel once where they overlap, however translucent. */
+int dl_same_stroke(const struct dl_item *a, const struct dl_item *b);
+
 /* Clip an item to r. */
 void dl_clip(struct dl_item *it, struct dl_rect r);
 

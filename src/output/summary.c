@@ -123,6 +123,12 @@ static cJSON *item_json(const struct item_result *r)
         cJSON_AddItemToArray(files, cJSON_CreateString(r->csv));
     if (r->video)
         cJSON_AddItemToArray(files, cJSON_CreateString(r->video));
+    /* The picture: pixels, their resolution and the page of a vector file. */
+    double size[2] = {it->opts.width, it->opts.height}, page[2];
+    scene_page_pt(&it->opts, page);
+    cJSON_AddItemToObject(o, "size_px", json_numbers(size, 2));
+    json_add_number(o, "dpi", it->opts.dpi);
+    cJSON_AddItemToObject(o, "page_pt", json_numbers(page, 2));
     if (it->kind == ITEM_ANIMATION) {
         int frames = it->sweep.nkeys && it->sweep.mode == SWEEP_FRAMES ? (int)it->sweep.count
                                                                        : it->frames;

@@ -390,11 +390,6 @@ static int scissor(struct renderer *r, struct irect b)
     return 1;
 }
 
-static int same_rgba(struct rgba a, struct rgba b)
-{
-    return a.r == b.r && a.g == b.g && a.b == b.b && a.a == b.a;
-}
-
 /* Draw what the batch holds. Every draw that is not batched flushes first,
  * so the order of items is kept. */
 static void flush(struct renderer *r)
@@ -427,7 +422,7 @@ static int batch(struct renderer *r, const struct program *p, struct rgba color,
         return 0;
     struct batch *b = &r->batch;
     int sx = c.x0, sy = r->height - c.y1, sw = c.x1 - c.x0, sh = c.y1 - c.y0;
-    if (b->prog == p && same_rgba(b->color, color) && same_rgba(b->edge, edge) &&
+    if (b->prog == p && dl_same_rgba(b->color, color) && dl_same_rgba(b->edge, edge) &&
         b->mode == mode && b->sx == sx && b->sy == sy && b->sw == sw && b->sh == sh)
         return 1;
     flush(r);
@@ -479,17 +474,7 @@ static void queue_segments(struct renderer *r, const struct dl_point *pts, size_
     }
 }
 
-/* Whether polylines a and b are drawn alike: colour, width, dashes, clip. */
-static int same_stroke(const struct dl_item *a, const struct dl_item *b)
-{
-    return b->kind == DL_POLYLINE && b->n > 2 && same_rgba(a->color, b->color) &&
-           a->u.line.width == b->u.line.width && a->u.line.dash_on == b->u.line.dash_on &&
-           a->u.line.dash_off == b->u.line.dash_off && a->clipped == b->clipped &&
-           (!a->clipped || (a->clip.x0 == b->clip.x0 && a->clip.y0 == b->clip.y0 &&
-                            a->clip.x1 == b->clip.x1 && a->clip.y1 == b->clip.y1));
-}
-
-/* Polylines it[0..n), drawn alike (same_stroke): their joins and crossings
+/* Polylines it[0..n), drawn alike (dl_same_stroke): their joins and crossings
  * take the most coverage of any, never coverage twice, so a line's own
  * overlaps and a map's touching coastlines show no darker knots; and one
  * set of passes serves them all (an animation redraws a globe's 200
@@ -510,7 +495,7 @@ static size_t draw_polylines(struct renderer *r, const struct dl_item *it, size_
         return 1;
     }
     size_t n = 1;
-    while (n < avail && same_stroke(it, &it[n]))
+    while (n < avail && it[n].n > 2 && dl_same_stroke(it, &it[n]))
         n++;
     flush(r);
     struct irect b = {r->width, r->height, 0, 0};

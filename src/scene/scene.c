@@ -470,12 +470,13 @@ static int value_choice(struct parse_ctx *c, const char *sec, const struct key_s
 enum common_key { CK_TASK, CK_WIDTH, CK_HEIGHT, CK_DPI, CK_TOLERANCE, CK_FONT, CK_TITLE,
                   CK_FPS, CK_FRAMES, CK_PNG_LEVEL, CK_FONT_SIZE, CK_MARKERS, CK_LEGEND,
                   CK_GRID, CK_XLIM, CK_YLIM, CK_XLABEL, CK_YLABEL, CK_CSV, CK_SWEEP,
-                  CK_COUNT };
+                  CK_FORMAT, CK_COUNT };
 
 const char *const scene_item_keys[] = {"task", "width", "height", "dpi", "tolerance",
                                        "font", "title", "fps", "frames", "png_level",
                                        "font_size", "markers", "legend", "grid", "xlim",
-                                       "ylim", "xlabel", "ylabel", "csv", "sweep"};
+                                       "ylim", "xlabel", "ylabel", "csv", "sweep",
+                                       "format"};
 const size_t scene_item_nkeys = CK_COUNT;
 
 #define ONOFF_WORDS "off,on"
@@ -506,6 +507,8 @@ static const struct key_spec common_specs[CK_COUNT] = {
     [CK_CSV] = {"csv", KEY_CHOICE, 0, NULL, 0, 0, 0, "", "write NAME.csv", ONOFF_WORDS},
     [CK_SWEEP] = {"sweep", KEY_CHOICE, 0, NULL, 0, 0, 0, "",
                   "how a swept key's values are shown", SWEEP_MODE_WORDS},
+    [CK_FORMAT] = {"format", KEY_CHOICE, 0, NULL, 0, 0, 0, "",
+                   "a figure's file formats (a list)", SCENE_FORMAT_WORDS},
 };
 
 static int common_index(const char *name)
@@ -528,6 +531,7 @@ static void scene_default_opts(struct render_opts *o)
     o->tolerance = common_specs[CK_TOLERANCE].def;
     o->png_level = 0;
     o->grid = 1;
+    o->formats = 1u << FORMAT_PNG;
     snprintf(o->font, sizeof o->font, "DejaVu Sans");
 }
 
@@ -545,6 +549,17 @@ static int scene_length_px(const struct scene_length *l, double dpi)
                                       [UNIT_IN] = 1};
     double px = l->unit == UNIT_PX ? l->value : l->value / per_inch[l->unit] * dpi;
     return px > 1e9 ? 1000000000 : (int)lround(px);
+}
+
+void scene_page_pt(const struct render_opts *o, double page[2])
+{
+    static const double pt_per[] = {[UNIT_PX] = 0, [UNIT_MM] = 72 / 25.4,
+                                    [UNIT_CM] = 72 / 2.54, [UNIT_IN] = 72};
+    for (int side = 0; side < 2; side++) {
+        const struct scene_length *l = side ? &o->height_len : &o->width_len;
+        int px = side ? o->height : o->width;
+        page[side] = l->unit == UNIT_PX ? px * 72.0 / o->dpi : l->value * pt_per[l->unit];
+    }
 }
 
 static int value_text(struct parse_ctx *c, const char *sec, const char *key, const char *text,
@@ -662,6 +677,15 @@ static int apply_opt(struct parse_ctx *c, const char *sec, int ck, const struct 
             return -1;
         o->has_ylim = 1;
         return 0;
+    case CK_FORMAT: {
+        struct ap_err e;
+        if (scene_parse_formats(k->value, &o->formats, &e)) {
+            ERR(c, k->line, "[%s] format: %s", sec, e.msg);
+            return -1;
+        }
+        o->format_line = k->line;
+        return 0;
+    }
     case CK_MARKERS: case CK_LEGEND: case CK_GRID: case CK_CSV:
         if (value_choice(c, sec, spec, k->value, k->line, &pv))
             return -1;
@@ -680,6 +704,39 @@ static int apply_opt(struct parse_ctx *c, const char *sec, int ck, const struct 
     case CK_FONT_SIZE: o->font_size = v; break;
     default: break;
     }
+    return 0;
+}
+
+const char *const scene_format_ext[FORMAT_COUNT] = {"png", "pdf", "svg", "eps"};
+
+int scene_parse_formats(const char *text, unsigned *set, struct ap_err *err)
+{
+    unsigned got = 0;
+    const char *p = text;
+    for (;;) {
+        while (*p == ' ' || *p == '\t')
+            p++;
+        size_t len = strcspn(p, ",");
+        while (len && (p[len - 1] == ' ' || p[len - 1] == '\t'))
+            len--;
+        if (!len)
+            return ap_fail(err, "'%s' needs one or more of png, pdf, svg, eps, separated by "
+                           "commas (e.g. png, pdf)", text);
+        int f = -1;
+        for (int i = 0; i < FORMAT_COUNT; i++)
+            if (strlen(scene_format_ext[i]) == len && strncasecmp(p, scene_format_ext[i], len) == 0)
+                f = i;
+        if (f < 0)
+            return ap_fail(err, "'%.*s' is not a format: use png, pdf, svg or eps", (int)len, p);
+        if (got & (1u << f))
+            return ap_fail(err, "'%s' names %s twice", text, scene_format_ext[f]);
+        got |= 1u << f;
+        p += strcspn(p, ",");
+        if (!*p)
+            break;
+        p++;
+    }
+    *set = got;
     return 0;
 }
 
@@ -977,7 +1034,7 @@ static int build_item(struct parse_ctx *c, const struct raw_section *sec, enum i
     it->frames = (int)common_specs[CK_FRAMES].def;
 
     const struct raw_key *task = NULL;
-    int frames_line = 0;
+    int frames_line = 0, format_line = 0;
     for (size_t i = 0; i < sec->keys.n; i++)
         if (strcmp(sec->keys.v[i].name, "task") == 0)
             task = &sec->keys.v[i];
@@ -1012,6 +1069,8 @@ static int build_item(struct parse_ctx *c, const struct raw_section *sec, enum i
             pv->line = k->line;
         } else if (ck >= 0 && is_opt_key(ck)) {
             apply_opt(c, sec->name, ck, k, &it->opts);
+            if (ck == CK_FORMAT)
+                format_line = k->line;
         } else if (ck == CK_SWEEP) {
             struct param_value pv = {0};
             if (!value_choice(c, sec->name, &common_specs[CK_SWEEP], k->value, k->line, &pv))
@@ -1030,6 +1089,13 @@ static int build_item(struct parse_ctx *c, const struct raw_section *sec, enum i
             /* Without a valid task a task key cannot be judged: skip it. */
             unknown_key(c, sec->name, k, it->task, 0, kind == ITEM_ANIMATION);
         }
+    }
+    if (kind == ITEM_ANIMATION && it->opts.formats != 1u << FORMAT_PNG) {
+        /* Frames are PNGs; a [scene] format list is for the file's figures. */
+        if (format_line)
+            ERR(c, format_line, "[%s] format: an animation is a PNG sequence; pdf, svg and "
+                "eps are for figures (remove the key, or make this a [figure])", sec->name);
+        it->opts.formats = 1u << FORMAT_PNG;
     }
     if (c->errors == before && resolve_size(c, sec->name, sec->line, &it->opts) == 0)
         check_pictures(c, sec->name, sec->line, it, frames_line);

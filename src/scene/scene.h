@@ -43,6 +43,17 @@ struct scene_length {
 #define SCENE_MAX_FRAME_PX 40e6
 #define SCENE_MAX_ANIM_PX 2e10
 
+/* A figure's file formats: bits (1 << enum scene_format) of a set. */
+enum scene_format { FORMAT_PNG, FORMAT_PDF, FORMAT_SVG, FORMAT_EPS, FORMAT_COUNT };
+#define SCENE_FORMAT_WORDS "png,pdf,svg,eps"
+
+/* Each format's file extension, "png" ... */
+extern const char *const scene_format_ext[FORMAT_COUNT];
+
+/* Parse a format list ("png, pdf"; case is ignored) into *set. Returns 0,
+ * or -1 with a message (without file or key) in err. */
+int scene_parse_formats(const char *text, unsigned *set, struct ap_err *err);
+
 /* How an item is drawn: size, resolution, simplification and the figure
  * options a user may set (legend, grid, markers, axis ranges and labels). */
 struct render_opts {
@@ -59,6 +70,8 @@ struct render_opts {
     int legend;               /* enum fig_legend */
     int grid;                 /* 1: grid lines at the ticks */
     int csv;                  /* 1: also write NAME.csv of every series */
+    unsigned formats;         /* a figure's files: a set of enum scene_format (PNG) */
+    int format_line;          /* scene line of `format`, 0 for the default */
     int has_xlim, has_ylim;
     double xlim[2], ylim[2];  /* the main panel's axis ranges, data units */
     char xlabel[SCENE_TEXT_MAX], ylabel[SCENE_TEXT_MAX]; /* "" keeps the task's */
@@ -107,6 +120,11 @@ struct scene {
     struct item *items;
     size_t nitems;
 };
+
+/* The page of a vector file of o, points: its physical size where width
+ * or height was given in mm, cm or in (85mm is 240.94 pt, whatever the
+ * pixels round to), else its pixels at dpi. */
+void scene_page_pt(const struct render_opts *o, double page[2]);
 
 /* The base text size of o in points: font_size, or its default. */
 double scene_font_pt(const struct render_opts *o);

@@ -4,7 +4,10 @@
  * kerning, and each glyph is snapped to a whole pixel: spacing stays true to
  * the design while every glyph bitmap lands on the pixel grid, which keeps
  * text crisp and makes a run's rendering independent of where it starts.
- * Light hinting fits stems vertically only, as most desktop text does.
+ * Light hinting fits stems vertically only, as most desktop text does, and
+ * only where it helps: below HINT_MAX_PX. Larger text (a 300 dpi figure's)
+ * keeps its true outlines, as PDF viewers draw them, so a figure's PNG and
+ * its PDF agree.
  */
 #include "text/font.h"
 
@@ -28,10 +31,19 @@ struct glyph_info {
 
 #define GLYPH_CACHE 2048 /* a power of two */
 
+/* Text at least this large (px) is not hinted: 7 pt at 250 dpi. */
+#define HINT_MAX_PX 24.0
+
+static FT_Int32 load_flags(double size_px)
+{
+    return size_px < HINT_MAX_PX ? FT_LOAD_TARGET_LIGHT : FT_LOAD_NO_HINTING;
+}
+
 struct text_font {
     FT_Library lib;
     FT_Face face;
     char *path;
+    int index;     /* face index in the file */
     long size_key; /* size currently set on face, 1/64 px; 0 for none */
     struct glyph_info cache[GLYPH_CACHE];
 };
@@ -117,6 +129,7 @@ int text_font_open(const char *pattern, struct text_font **out, char **substitut
         return -1;
     }
     FT_Select_Charmap(f->face, FT_ENCODING_UNICODE);
+    f->index = index;
     *out = f;
     return 0;
 }
@@ -134,6 +147,18 @@ void text_font_close(struct text_font *f)
 const char *text_font_path(const struct text_font *f)
 {
     return f->path;
+}
+
+int text_font_index(const struct text_font *f)
+{
+    return f->index;
+}
+
+const char *text_font_family(const struct text_font *f, int *bold, int *italic)
+{
+    *bold = (f->face->style_flags & FT_STYLE_FLAG_BOLD) != 0;
+    *italic = (f->face->style_flags & FT_STYLE_FLAG_ITALIC) != 0;
+    return f->face->family_name ? f->face->family_name : "sans-serif";
 }
 
 /* Decode one UTF-8 code point at *s and advance; invalid bytes give U+FFFD. */
@@ -167,7 +192,7 @@ static const struct glyph_info *glyph_of(struct text_font *f, long key, unsigned
     g->size_key = key;
     g->cp = cp;
     g->index = FT_Get_Char_Index(f->face, cp);
-    if (!FT_Load_Glyph(f->face, g->index, FT_LOAD_TARGET_LIGHT)) {
+    if (!FT_Load_Glyph(f->face, g->index, load_flags(key / 64.0))) {
         const FT_Glyph_Metrics *m = &f->face->glyph->metrics;
         g->advance = f->face->glyph->linearHoriAdvance / 65536.0;
         if (m->width > 0 && m->height > 0) {
@@ -247,7 +272,7 @@ int text_glyph_bitmap(struct text_font *f, double size_px, unsigned index,
 {
     if (set_size(f, size_px))
         return -1;
-    if (FT_Load_Glyph(f->face, index, FT_LOAD_TARGET_LIGHT))
+    if (FT_Load_Glyph(f->face, index, load_flags(size_px)))
         return -1;
     FT_GlyphSlot slot = f->face->glyph;
     if (FT_Render_Glyph(slot, FT_RENDER_MODE_NORMAL))
@@ -265,7 +290,7 @@ int text_cap_height(struct text_font *f, double size_px)
 {
     set_size(f, size_px);
     unsigned gi = FT_Get_Char_Index(f->face, 'H');
-    if (gi && !FT_Load_Glyph(f->face, gi, FT_LOAD_TARGET_LIGHT))
+    if (gi && !FT_Load_Glyph(f->face, gi, load_flags(size_px)))
         return (int)((f->face->glyph->metrics.horiBearingY + 32) >> 6);
     return (int)lround(0.72 * size_px);
 }

@@ -53,6 +53,13 @@ void text_font_close(struct text_font *f);
 /* The file the font was loaded from. */
 const char *text_font_path(const struct text_font *f);
 
+/* The face's index in that file (0 but in a font collection). */
+int text_font_index(const struct text_font *f);
+
+/* The face's family name ("DejaVu Sans"), and whether it is bold or italic:
+ * what an SVG names for its text. */
+const char *text_font_family(const struct text_font *f, int *bold, int *italic);
+
 /* Shape UTF-8 text at size_px into run (free with text_run_free). */
 void text_shape(struct text_font *f, double size_px, const char *utf8, struct text_run *run);
 

@@ -1,0 +1,64 @@
+/* What the vector backends share: the buffer, the geometry of markers,
+ * the clipping of far-off lines, and the sphere as an image. Private to
+ * src/vector. */
+#ifndef AP_VECTOR_BACKEND_H
+#define AP_VECTOR_BACKEND_H
+
+#include <stdint.h>
+
+#include "vector/vector.h"
+
+/* Append n bytes, or a printf-formatted string, to b. */
+void vbuf_append(struct vector_buf *b, const void *data, size_t n);
+void vbuf_printf(struct vector_buf *b, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+
+/* Whether a point has finite coordinates. */
+static inline int vector_finite(struct dl_point p)
+{
+    return p.x - p.x == 0 && p.y - p.y == 0;
+}
+
+/* A marker's outline as a polygon around its centre, px, y down, the
+ * shapes of shaders/marker.frag: returns the vertex count (at most
+ * VECTOR_MARKER_MAX), or 0 for a circle, which is drawn as one. */
+#define VECTOR_MARKER_MAX 10
+int vector_marker_shape(enum dl_marker shape, double radius, struct dl_point out[]);
+
+/* The polyline pts[0..n) cut to a guard box around the w x h image (a
+ * narrow xlim maps data to 1e12 px, where cairo's fixed point overflows
+ * and no viewer draws right) and broken at non-finite points: calls move
+ * for the first point of each piece and line for the others. */
+struct vector_path_sink {
+    void (*move)(void *ctx, double x, double y);
+    void (*line)(void *ctx, double x, double y);
+    void *ctx;
+};
+void vector_guarded_path(const struct dl_point *pts, size_t n, int w, int h,
+                         const struct vector_path_sink *sink);
+
+/* The polygon pts[0..n) cut to the same guard box (Sutherland-Hodgman):
+ * a malloc'd array of *out_n vertices, or NULL when none are left. */
+struct dl_point *vector_guarded_polygon(const struct dl_point *pts, size_t n, int w, int h,
+                                        size_t *out_n);
+
+/* A sphere item drawn as the renderer's shader draws it, over the pixels
+ * of its limb's box inside the w x h image and its clip: premultiplied
+ * ARGB in native 32-bit words (cairo's CAIRO_FORMAT_ARGB32), rows of
+ * `w` words. Returns 0, or -1 when nothing of it is visible (img empty). */
+struct vector_image {
+    int x, y, w, h; /* its box in image pixels */
+    uint32_t *argb; /* malloc'd, w * h words */
+};
+int vector_sphere_image(const struct dl_item *it, int w, int h, struct vector_image *img);
+
+/* Paint img over an opaque colour: every pixel opaque (for PostScript,
+ * which has no transparency). */
+void vector_image_flatten(struct vector_image *img, struct rgba bg);
+
+/* The two backends of vector_write. */
+int vector_cairo(const struct dlist *dl, enum vector_format fmt, const struct vector_doc *doc,
+                 struct vector_buf *out, struct ap_err *err);
+int vector_svg(const struct dlist *dl, const struct vector_doc *doc, struct vector_buf *out,
+               struct ap_err *err);
+
+#endif

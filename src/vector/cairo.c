@@ -1,0 +1,401 @@
+/* PDF and EPS through cairo.
+ *
+ * The page is the figure's physical size and user space is scaled to the
+ * display list's pixels (72 / dpi points each), so every coordinate goes
+ * in as the list has it. Text is shown as the glyphs our own shaping
+ * placed (the same indices and pen positions as the PNG's), together with
+ * its UTF-8 and one cluster a character: cairo embeds a subset of the
+ * font file with a ToUnicode map, and pdftotext reads the labels back.
+ *
+ * cairo 1.16 dates every file with the clock. A PDF's /CreationDate is set
+ * from the document's epoch or, without one, overwritten with spaces in
+ * the finished file (the cross-reference offsets stay true); an EPS's
+ * %%CreationDate comment is rewritten or dropped.
+ */
+#include "vector/backend.h"
+
+#include <cairo-ft.h>
+#include <cairo-pdf.h>
+#include <cairo-ps.h>
+#include <cairo.h>
+#include <fontconfig/fontconfig.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "core/utf8.h"
+#include "text/font.h"
+
+#define FACES_MAX 16
+
+/* The cairo faces of a document's fonts, opened from the same files. */
+struct faces {
+    const struct text_font *font[FACES_MAX];
+    cairo_font_face_t *face[FACES_MAX];
+    int n;
+};
+
+struct painter {
+    cairo_t *cr;
+    const struct dlist *dl;
+    struct faces faces;
+    int opaque; /* PostScript: no translucency, colours mixed with the background */
+};
+
+static cairo_status_t to_buf(void *closure, const unsigned char *data, unsigned int length)
+{
+    vbuf_append(closure, data, length);
+    return CAIRO_STATUS_SUCCESS;
+}
+
+/* A cairo face for f: from its file and face index, not its FT_Face, whose
+ * size the layout keeps set for its own measuring. */
+static cairo_font_face_t *face_for(struct faces *fs, struct text_font *f)
+{
+    for (int i = 0; i < fs->n; i++)
+        if (fs->font[i] == f)
+            return fs->face[i];
+    if (fs->n == FACES_MAX)
+        return NULL;
+    FcPattern *pat = FcPatternCreate();
+    FcPatternAddString(pat, FC_FILE, (const FcChar8 *)text_font_path(f));
+    FcPatternAddInteger(pat, FC_INDEX, text_font_index(f));
+    cairo_font_face_t *face = cairo_ft_font_face_create_for_pattern(pat);
+    FcPatternDestroy(pat);
+    fs->font[fs->n] = f;
+    fs->face[fs->n++] = face;
+    return face;
+}
+
+/* PostScript cannot blend: cairo would paint every region with a
+ * translucent colour as an image (at a grid of its own, a blurred and
+ * shifted raster of all it covers). So for EPS a colour is mixed with the
+ * background: exact over the background, and where a faint line crosses
+ * a grid line the line hides it. */
+static void set_rgba(const struct painter *p, struct rgba c)
+{
+    if (!p->opaque || c.a >= 1) {
+        cairo_set_source_rgba(p->cr, c.r, c.g, c.b, c.a);
+        return;
+    }
+    struct rgba bg = p->dl->background;
+    double a = c.a > 0 ? c.a : 0;
+    cairo_set_source_rgb(p->cr, c.r * a + bg.r * (1 - a), c.g * a + bg.g * (1 - a),
+                         c.b * a + bg.b * (1 - a));
+}
+
+static void move_cb(void *cr, double x, double y)
+{
+    cairo_move_to(cr, x, y);
+}
+
+static void line_cb(void *cr, double x, double y)
+{
+    cairo_line_to(cr, x, y);
+}
+
+/* Polylines it[0..avail) drawn alike (dl_same_stroke) as one stroke:
+ * where they overlap a pixel is painted once, as the renderer's coverage
+ * buffer does. Returns how many items it took. */
+static size_t paint_polylines(struct painter *p, const struct dl_item *it, size_t avail)
+{
+    size_t n = 1;
+    while (n < avail && dl_same_stroke(it, &it[n]))
+        n++;
+    cairo_t *cr = p->cr;
+    struct vector_path_sink sink = {move_cb, line_cb, cr};
+    for (size_t k = 0; k < n; k++)
+        vector_guarded_path(it[k].pts, it[k].n, p->dl->width, p->dl->height, &sink);
+    cairo_set_line_width(cr, it->u.line.width);
+    cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+    cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+    if (it->u.line.dash_off > 0) {
+        double dash[2] = {it->u.line.dash_on, it->u.line.dash_off};
+        cairo_set_dash(cr, dash, 2, 0);
+    }
+    set_rgba(p, it->color);
+    cairo_stroke(cr);
+    cairo_set_dash(cr, NULL, 0, 0);
+    return n;
+}
+
+static void shape_path(cairo_t *cr, enum dl_marker shape, double r, struct dl_point c)
+{
+    struct dl_point v[VECTOR_MARKER_MAX];
+    int m = vector_marker_shape(shape, r, v);
+    if (!m) {
+        cairo_new_sub_path(cr);
+        cairo_arc(cr, c.x, c.y, r, 0, 2 * M_PI);
+        cairo_close_path(cr);
+        return;
+    }
+    for (int i = 0; i < m; i++)
+        (i ? cairo_line_to : cairo_move_to)(cr, c.x + v[i].x, c.y + v[i].y);
+    cairo_close_path(cr);
+}
+
+/* Each marker filled, its outline ring (the shape grown by edge_width)
+ * under it: the ring is a stroke twice as wide, whose inner half the
+ * opaque fill covers, as the shader's ring lies outside the shape. */
+static void paint_markers(struct painter *p, const struct dl_item *it)
+{
+    cairo_t *cr = p->cr;
+    double r = it->u.marker.radius, ew = it->u.marker.edge_width;
+    int edged = ew > 0 && it->u.marker.edge.a > 0;
+    cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+    for (size_t i = 0; i < it->n; i++) {
+        if (!vector_finite(it->pts[i]))
+            continue;
+        shape_path(cr, it->u.marker.shape, r, it->pts[i]);
+        if (edged) {
+            set_rgba(p, it->u.marker.edge);
+            cairo_set_line_width(cr, 2 * ew);
+            cairo_stroke_preserve(cr);
+        }
+        set_rgba(p, it->color);
+        cairo_fill(cr);
+    }
+}
+
+static void paint_fill(struct painter *p, const struct dl_item *it)
+{
+    size_t m;
+    struct dl_point *q = vector_guarded_polygon(it->pts, it->n, p->dl->width, p->dl->height, &m);
+    if (!q)
+        return;
+    cairo_t *cr = p->cr;
+    for (size_t i = 0; i < m; i++)
+        (i ? cairo_line_to : cairo_move_to)(cr, q[i].x, q[i].y);
+    cairo_close_path(cr);
+    free(q);
+    cairo_set_fill_rule(cr, CAIRO_FILL_RULE_EVEN_ODD);
+    set_rgba(p, it->color);
+    cairo_fill(cr);
+}
+
+static void paint_rect(struct painter *p, const struct dl_item *it)
+{
+    const struct dl_rect *r = &it->u.rect;
+    cairo_rectangle(p->cr, r->x0, r->y0, r->x1 - r->x0, r->y1 - r->y0);
+    set_rgba(p, it->color);
+    cairo_fill(p->cr);
+}
+
+/* The sphere as an image of the list's pixels, placed on them. */
+static void paint_sphere(struct painter *p, const struct dl_item *it)
+{
+    struct vector_image img;
+    if (vector_sphere_image(it, p->dl->width, p->dl->height, &img))
+        return;
+    if (p->opaque)
+        vector_image_flatten(&img, p->dl->background);
+    /* cairo's own pixels: the document is written at finish, long after
+     * this returns, and the surface is read then. */
+    cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, img.w, img.h);
+    unsigned char *data = cairo_image_surface_get_data(s);
+    int stride = cairo_image_surface_get_stride(s);
+    for (int j = 0; data && j < img.h; j++)
+        memcpy(data + (size_t)j * stride, img.argb + (size_t)j * img.w, (size_t)img.w * 4);
+    cairo_surface_mark_dirty(s);
+    cairo_set_source_surface(p->cr, s, img.x, img.y);
+    cairo_pattern_set_filter(cairo_get_source(p->cr), CAIRO_FILTER_FAST);
+    cairo_rectangle(p->cr, img.x, img.y, img.w, img.h);
+    cairo_fill(p->cr);
+    cairo_surface_destroy(s);
+    free(img.argb);
+}
+
+/* Bytes of the UTF-8 character at s (valid UTF-8: its lead byte says). */
+static int char_bytes(const unsigned char *s)
+{
+    return *s >= 0xF0 ? 4 : *s >= 0xE0 ? 3 : *s >= 0xC0 ? 2 : 1;
+}
+
+static void paint_text(struct painter *p, const struct dl_item *it)
+{
+    cairo_t *cr = p->cr;
+    cairo_font_face_t *face = face_for(&p->faces, it->u.text.font);
+    if (!face)
+        return;
+    struct text_run run;
+    text_shape(it->u.text.font, it->u.text.size, it->u.text.utf8, &run);
+    cairo_glyph_t *g = cairo_glyph_allocate(run.n ? (int)run.n : 1);
+    cairo_text_cluster_t *cl = cairo_text_cluster_allocate(run.n ? (int)run.n : 1);
+    const char *utf8 = it->u.text.utf8;
+    int whole = ap_utf8_valid(utf8);
+    const unsigned char *s = (const unsigned char *)utf8;
+    for (size_t i = 0; i < run.n; i++) {
+        g[i] = (cairo_glyph_t){run.glyphs[i].index, run.glyphs[i].x, run.glyphs[i].y};
+        int nb = *s ? char_bytes(s) : 0;
+        cl[i] = (cairo_text_cluster_t){nb, 1};
+        for (int k = 0; k < nb && *s; k++)
+            s++;
+    }
+    whole = whole && !*s; /* one glyph a character, as text_shape makes them */
+    cairo_save(cr);
+    cairo_translate(cr, it->u.text.x, it->u.text.y);
+    if (it->u.text.vertical)
+        cairo_rotate(cr, -M_PI / 2);
+    cairo_set_font_face(cr, face);
+    cairo_set_font_size(cr, it->u.text.size);
+    set_rgba(p, it->color);
+    if (whole)
+        cairo_show_text_glyphs(cr, utf8, -1, g, (int)run.n, cl, (int)run.n, 0);
+    else
+        cairo_show_glyphs(cr, g, (int)run.n);
+    cairo_restore(cr);
+    cairo_glyph_free(g);
+    cairo_text_cluster_free(cl);
+    text_run_free(&run);
+}
+
+static void paint_items(struct painter *p)
+{
+    const struct dlist *dl = p->dl;
+    cairo_t *cr = p->cr;
+    for (size_t i = 0; i < dl->items.n; i++) {
+        const struct dl_item *it = &dl->items.v[i];
+        cairo_save(cr);
+        if (it->clipped) {
+            cairo_rectangle(cr, it->clip.x0, it->clip.y0, it->clip.x1 - it->clip.x0,
+                            it->clip.y1 - it->clip.y0);
+            cairo_clip(cr);
+        }
+        switch (it->kind) {
+        case DL_POLYLINE: i += paint_polylines(p, it, dl->items.n - i) - 1; break;
+        case DL_MARKERS: paint_markers(p, it); break;
+        case DL_FILL: paint_fill(p, it); break;
+        case DL_RECT: paint_rect(p, it); break;
+        case DL_SPHERE: paint_sphere(p, it); break;
+        case DL_TEXT: paint_text(p, it); break;
+        }
+        cairo_restore(cr);
+    }
+}
+
+/* Replace the first `key` field (up to and including `end`) in b with
+ * spaces, keeping every byte offset. */
+static void blank_field(struct vector_buf *b, const char *key, char end)
+{
+    size_t kl = strlen(key);
+    for (size_t i = 0; i + kl <= b->len; i++) {
+        if (memcmp(b->data + i, key, kl) != 0)
+            continue;
+        size_t j = i + kl;
+        while (j < b->len && b->data[j] != (unsigned char)end && b->data[j] != '\n')
+            j++;
+        if (j < b->len && b->data[j] == (unsigned char)end)
+            memset(b->data + i, ' ', j + 1 - i);
+        return;
+    }
+}
+
+/* The EPS's %%CreationDate line rewritten from the epoch, or dropped. */
+static void eps_date(struct vector_buf *b, long long epoch)
+{
+    static const char key[] = "%%CreationDate:";
+    size_t kl = sizeof key - 1;
+    for (size_t i = 0; i + kl <= b->len; i++) {
+        if ((i && b->data[i - 1] != '\n') || memcmp(b->data + i, key, kl) != 0)
+            continue;
+        size_t j = i;
+        while (j < b->len && b->data[j] != '\n')
+            j++;
+        j += j < b->len;
+        char line[96] = "";
+        if (epoch >= 0) {
+            time_t t = (time_t)epoch;
+            struct tm tm;
+            gmtime_r(&t, &tm);
+            strftime(line, sizeof line, "%%%%CreationDate: %Y-%m-%dT%H:%M:%SZ\n", &tm);
+        }
+        size_t nl = strlen(line), tail = b->len - j;
+        if (nl > j - i)
+            vbuf_append(b, line, nl - (j - i)); /* room at the end for the longer line */
+        memmove(b->data + i + nl, b->data + j, tail);
+        memcpy(b->data + i, line, nl);
+        b->len = i + nl + tail;
+        return;
+    }
+}
+
+static cairo_surface_t *make_surface(enum vector_format fmt, const struct vector_doc *doc,
+                                     struct vector_buf *out)
+{
+    if (fmt == VECTOR_PDF) {
+        cairo_surface_t *s =
+            cairo_pdf_surface_create_for_stream(to_buf, out, doc->width_pt, doc->height_pt);
+        if (doc->title)
+            cairo_pdf_surface_set_metadata(s, CAIRO_PDF_METADATA_TITLE, doc->title);
+        if (doc->subject)
+            cairo_pdf_surface_set_metadata(s, CAIRO_PDF_METADATA_SUBJECT, doc->subject);
+        cairo_pdf_surface_set_metadata(s, CAIRO_PDF_METADATA_CREATOR, doc->creator);
+        if (doc->epoch >= 0) {
+            time_t t = (time_t)doc->epoch;
+            struct tm tm;
+            char date[40];
+            gmtime_r(&t, &tm);
+            strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", &tm);
+            cairo_pdf_surface_set_metadata(s, CAIRO_PDF_METADATA_CREATE_DATE, date);
+        }
+        return s;
+    }
+    /* An EPS bounding box is in whole points: the page is rounded up and
+     * the figure hangs from its top-left corner, so it starts where the box
+     * does; %%HiResBoundingBox gives its exact extent. */
+    double w = ceil(doc->width_pt - 1e-9), h = ceil(doc->height_pt - 1e-9);
+    cairo_surface_t *s = cairo_ps_surface_create_for_stream(to_buf, out, w, h);
+    cairo_ps_surface_set_eps(s, 1);
+    char box[160];
+    snprintf(box, sizeof box, "%%%%HiResBoundingBox: 0 %.3f %.3f %.3f", h - doc->height_pt,
+             doc->width_pt, h);
+    cairo_ps_surface_dsc_comment(s, box);
+    cairo_ps_surface_restrict_to_level(s, CAIRO_PS_LEVEL_3);
+    char title[600];
+    if (doc->title && ap_ascii(doc->title) && !strpbrk(doc->title, "\r\n")) {
+        snprintf(title, sizeof title, "%%%%Title: %s", doc->title);
+        cairo_ps_surface_dsc_comment(s, title);
+    }
+    return s;
+}
+
+int vector_cairo(const struct dlist *dl, enum vector_format fmt, const struct vector_doc *doc,
+                 struct vector_buf *out, struct ap_err *err)
+{
+    cairo_surface_t *s = make_surface(fmt, doc, out);
+    /* Should anything still need cairo's raster fallback, at the
+     * figure's own resolution, like the globe. */
+    cairo_surface_set_fallback_resolution(s, doc->dpi, doc->dpi);
+    cairo_t *cr = cairo_create(s);
+    struct painter p = {cr, dl, {{0}, {0}, 0}, fmt == VECTOR_EPS};
+    cairo_set_source_rgb(cr, dl->background.r, dl->background.g, dl->background.b);
+    cairo_rectangle(cr, 0, 0, doc->width_pt, doc->height_pt);
+    cairo_fill(cr);
+    cairo_scale(cr, 72.0 / doc->dpi, 72.0 / doc->dpi);
+    cairo_font_options_t *fo = cairo_font_options_create();
+    cairo_font_options_set_hint_style(fo, CAIRO_HINT_STYLE_NONE);
+    cairo_font_options_set_hint_metrics(fo, CAIRO_HINT_METRICS_OFF);
+    cairo_set_font_options(cr, fo);
+    cairo_font_options_destroy(fo);
+    paint_items(&p);
+    cairo_status_t st = cairo_status(cr);
+    cairo_destroy(cr);
+    cairo_surface_finish(s);
+    if (st == CAIRO_STATUS_SUCCESS)
+        st = cairo_surface_status(s);
+    cairo_surface_destroy(s);
+    for (int i = 0; i < p.faces.n; i++)
+        cairo_font_face_destroy(p.faces.face[i]);
+    if (st != CAIRO_STATUS_SUCCESS) {
+        out->len = 0;
+        return ap_fail(err, "cairo cannot write the %s: %s", fmt == VECTOR_PDF ? "PDF" : "EPS",
+                       cairo_status_to_string(st));
+    }
+    if (fmt == VECTOR_PDF && doc->epoch < 0)
+        blank_field(out, "/CreationDate (", ')');
+    else if (fmt == VECTOR_EPS)
+        eps_date(out, doc->epoch);
+    return 0;
+}

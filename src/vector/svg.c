@@ -1,0 +1,399 @@
+/* SVG, written directly.
+ *
+ * cairo's SVG surface draws text as glyph outlines; a figure for the web
+ * or an editor wants strings. So the list becomes plain SVG 1.1: a path
+ * a stroke, a path or circle a marker, <text> a label, pinned glyph by
+ * glyph to the pen positions our shaping chose (an x list), so the text
+ * sits where the PNG has it whatever the viewer's own shaping would do.
+ * The font is named, not embedded (as matplotlib's svg.fonttype = none
+ * does): DejaVu Sans is on every Linux and most other systems, and any
+ * viewer falls back to a sans-serif.
+ *
+ * User units are the list's pixels: the viewBox is the figure's size in
+ * them and width/height its physical size, so a pixel is 1/dpi inch.
+ * Numbers have three decimals at most (1/1000 px), in the C locale.
+ */
+#include "vector/backend.h"
+
+#include <cairo.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "text/font.h"
+
+#define CLIPS_MAX 64
+
+struct svg {
+    struct vector_buf *out;
+    const struct dlist *dl;
+    struct dl_rect clip[CLIPS_MAX]; /* the latest clip paths: id "cN" at N % CLIPS_MAX */
+    int nclip;                      /* ids handed out */
+    struct vector_buf d;            /* a path's d attribute, being built */
+};
+
+/* v with at most three decimals, no trailing zeros, no "-0". */
+static void num(struct vector_buf *b, double v)
+{
+    char s[48];
+    if (!isfinite(v))
+        v = 0;
+    snprintf(s, sizeof s, "%.3f", v);
+    char *e = s + strlen(s);
+    while (e[-1] == '0')
+        *--e = 0;
+    if (e[-1] == '.')
+        *--e = 0;
+    vbuf_printf(b, "%s", strcmp(s, "-0") == 0 ? "0" : s);
+}
+
+/* " name="v"" with v a number. */
+static void num_attr(struct vector_buf *b, const char *name, double v)
+{
+    vbuf_printf(b, " %s=\"", name);
+    num(b, v);
+    vbuf_append(b, "\"", 1);
+}
+
+static unsigned byte_of(float v)
+{
+    return (unsigned)lround(fmin(fmax(v, 0.0), 1.0) * 255.0);
+}
+
+/* A paint attribute ("fill" or "stroke") with its opacity when not 1. */
+static void paint_attr(struct vector_buf *b, const char *what, struct rgba c)
+{
+    vbuf_printf(b, " %s=\"#%02x%02x%02x\"", what, byte_of(c.r), byte_of(c.g), byte_of(c.b));
+    if (c.a < 1) {
+        char name[24];
+        snprintf(name, sizeof name, "%s-opacity", what);
+        num_attr(b, name, c.a);
+    }
+}
+
+/* Text as XML character data or an attribute value. Characters XML 1.0
+ * cannot hold (controls) become spaces. */
+static void escaped(struct vector_buf *b, const char *s)
+{
+    for (; *s; s++) {
+        unsigned char ch = (unsigned char)*s;
+        switch (ch) {
+        case '&': vbuf_printf(b, "&amp;"); break;
+        case '<': vbuf_printf(b, "&lt;"); break;
+        case '>': vbuf_printf(b, "&gt;"); break;
+        case '"': vbuf_printf(b, "&quot;"); break;
+        default: vbuf_append(b, ch < 0x20 ? " " : s, 1);
+        }
+    }
+}
+
+static int same_rect(const struct dl_rect *a, const struct dl_rect *b)
+{
+    return a->x0 == b->x0 && a->y0 == b->y0 && a->x1 == b->x1 && a->y1 == b->y1;
+}
+
+/* The id of the item's clip path, defining it (before the element that
+ * uses it, which the caller has not begun) when it is new. The last
+ * CLIPS_MAX are remembered: a figure has a few panels. */
+static int clip_id(struct svg *g, const struct dl_item *it)
+{
+    int first = g->nclip > CLIPS_MAX ? g->nclip - CLIPS_MAX : 0;
+    for (int i = g->nclip - 1; i >= first; i--)
+        if (same_rect(&g->clip[i % CLIPS_MAX], &it->clip))
+            return i;
+    const struct dl_rect *r = &it->clip;
+    int id = g->nclip++;
+    g->clip[id % CLIPS_MAX] = *r;
+    vbuf_printf(g->out, "<clipPath id=\"c%d\"><rect", id);
+    num_attr(g->out, "x", r->x0);
+    num_attr(g->out, "y", r->y0);
+    num_attr(g->out, "width", r->x1 - r->x0);
+    num_attr(g->out, "height", r->y1 - r->y0);
+    vbuf_printf(g->out, "/></clipPath>\n");
+    return id;
+}
+
+/* Open element `tag` for item it, with its clip path (defined first when
+ * new). */
+static void open_tag(struct svg *g, const char *tag, const struct dl_item *it)
+{
+    int id = it->clipped ? clip_id(g, it) : -1;
+    vbuf_printf(g->out, "<%s", tag);
+    if (id >= 0)
+        vbuf_printf(g->out, " clip-path=\"url(#c%d)\"", id);
+}
+
+static void d_point(struct svg *g, const char *op, double x, double y)
+{
+    vbuf_append(&g->d, op, 1);
+    num(&g->d, x);
+    vbuf_append(&g->d, " ", 1);
+    num(&g->d, y);
+}
+
+static void d_move(void *ctx, double x, double y)
+{
+    d_point(ctx, "M", x, y);
+}
+
+static void d_line(void *ctx, double x, double y)
+{
+    d_point(ctx, "L", x, y);
+}
+
+/* Open a <path> for it with the d attribute built in g->d (then emptied);
+ * nothing when d is empty: returns 0 then. */
+static int open_path(struct svg *g, const struct dl_item *it, const char *close)
+{
+    if (!g->d.len)
+        return 0;
+    open_tag(g, "path", it);
+    vbuf_printf(g->out, " d=\"");
+    vbuf_append(g->out, g->d.data, g->d.len);
+    vbuf_printf(g->out, "%s\"", close);
+    g->d.len = 0;
+    return 1;
+}
+
+/* Polylines drawn alike (dl_same_stroke) as one path: one stroke paints
+ * each pixel once where they overlap, as the renderer does. */
+static size_t svg_polylines(struct svg *g, const struct dl_item *it, size_t avail)
+{
+    size_t n = 1;
+    while (n < avail && dl_same_stroke(it, &it[n]))
+        n++;
+    struct vector_buf *b = g->out;
+    struct vector_path_sink sink = {d_move, d_line, g};
+    for (size_t k = 0; k < n; k++)
+        vector_guarded_path(it[k].pts, it[k].n, g->dl->width, g->dl->height, &sink);
+    if (!open_path(g, it, ""))
+        return n; /* nothing of it inside */
+    vbuf_printf(b, " fill=\"none\"");
+    paint_attr(b, "stroke", it->color);
+    num_attr(b, "stroke-width", it->u.line.width);
+    vbuf_printf(b, " stroke-linecap=\"round\" stroke-linejoin=\"round\"");
+    if (it->u.line.dash_off > 0) {
+        vbuf_printf(b, " stroke-dasharray=\"");
+        num(b, it->u.line.dash_on);
+        vbuf_append(b, " ", 1);
+        num(b, it->u.line.dash_off);
+        vbuf_append(b, "\"", 1);
+    }
+    vbuf_printf(b, "/>\n");
+    return n;
+}
+
+/* One marker's outline: a circle element or a closed path. */
+static void marker_shape(struct vector_buf *b, enum dl_marker shape, double r, struct dl_point c)
+{
+    struct dl_point v[VECTOR_MARKER_MAX];
+    int m = vector_marker_shape(shape, r, v);
+    if (!m) {
+        vbuf_printf(b, "<circle");
+        num_attr(b, "cx", c.x);
+        num_attr(b, "cy", c.y);
+        num_attr(b, "r", r);
+        return;
+    }
+    vbuf_printf(b, "<path d=\"");
+    for (int i = 0; i < m; i++) {
+        vbuf_append(b, i ? "L" : "M", 1);
+        num(b, c.x + v[i].x);
+        vbuf_append(b, " ", 1);
+        num(b, c.y + v[i].y);
+    }
+    vbuf_printf(b, "Z\"");
+}
+
+/* Markers as the cairo backend draws them: the outline ring a stroke of
+ * twice the edge width under the opaque fill. */
+static void svg_markers(struct svg *g, const struct dl_item *it)
+{
+    struct vector_buf *b = g->out;
+    double r = it->u.marker.radius, ew = it->u.marker.edge_width;
+    int edged = ew > 0 && it->u.marker.edge.a > 0;
+    open_tag(g, "g", it);
+    vbuf_printf(b, ">\n");
+    for (size_t i = 0; i < it->n; i++) {
+        if (!vector_finite(it->pts[i]))
+            continue;
+        if (edged) {
+            marker_shape(b, it->u.marker.shape, r, it->pts[i]);
+            paint_attr(b, "fill", it->u.marker.edge);
+            paint_attr(b, "stroke", it->u.marker.edge);
+            num_attr(b, "stroke-width", 2 * ew);
+            vbuf_printf(b, " stroke-linejoin=\"round\"/>\n");
+        }
+        marker_shape(b, it->u.marker.shape, r, it->pts[i]);
+        paint_attr(b, "fill", it->color);
+        vbuf_printf(b, "/>\n");
+    }
+    vbuf_printf(b, "</g>\n");
+}
+
+static void svg_fill(struct svg *g, const struct dl_item *it)
+{
+    size_t m;
+    struct dl_point *q = vector_guarded_polygon(it->pts, it->n, g->dl->width, g->dl->height, &m);
+    if (!q)
+        return;
+    for (size_t i = 0; i < m; i++)
+        (i ? d_line : d_move)(g, q[i].x, q[i].y);
+    free(q);
+    if (!open_path(g, it, "Z"))
+        return;
+    vbuf_printf(g->out, " fill-rule=\"evenodd\"");
+    paint_attr(g->out, "fill", it->color);
+    vbuf_printf(g->out, "/>\n");
+}
+
+static void svg_rect(struct svg *g, const struct dl_item *it)
+{
+    const struct dl_rect *r = &it->u.rect;
+    struct vector_buf *b = g->out;
+    open_tag(g, "rect", it);
+    num_attr(b, "x", r->x0);
+    num_attr(b, "y", r->y0);
+    num_attr(b, "width", r->x1 - r->x0);
+    num_attr(b, "height", r->y1 - r->y0);
+    paint_attr(b, "fill", it->color);
+    vbuf_printf(b, "/>\n");
+}
+
+static cairo_status_t png_to_buf(void *closure, const unsigned char *data, unsigned int length)
+{
+    vbuf_append(closure, data, length);
+    return CAIRO_STATUS_SUCCESS;
+}
+
+/* base64 of data[0..n), RFC 4648, no line breaks. */
+static void base64(struct vector_buf *b, const unsigned char *data, size_t n)
+{
+    static const char abc[] =
+        "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    for (size_t i = 0; i < n; i += 3) {
+        unsigned v = (unsigned)data[i] << 16 | (i + 1 < n ? (unsigned)data[i + 1] << 8 : 0) |
+                     (i + 2 < n ? data[i + 2] : 0);
+        char q[4] = {abc[v >> 18 & 63], abc[v >> 12 & 63],
+                     i + 1 < n ? abc[v >> 6 & 63] : '=', i + 2 < n ? abc[v & 63] : '='};
+        vbuf_append(b, q, 4);
+    }
+}
+
+/* The sphere as an embedded PNG of the list's pixels. */
+static void svg_sphere(struct svg *g, const struct dl_item *it)
+{
+    struct vector_image img;
+    if (vector_sphere_image(it, g->dl->width, g->dl->height, &img))
+        return;
+    cairo_surface_t *s = cairo_image_surface_create_for_data(
+        (unsigned char *)img.argb, CAIRO_FORMAT_ARGB32, img.w, img.h, img.w * 4);
+    struct vector_buf png = {0};
+    cairo_status_t st = cairo_surface_write_to_png_stream(s, png_to_buf, &png);
+    cairo_surface_destroy(s);
+    free(img.argb);
+    if (st == CAIRO_STATUS_SUCCESS) {
+        struct vector_buf *b = g->out;
+        open_tag(g, "image", it);
+        vbuf_printf(b, " x=\"%d\" y=\"%d\" width=\"%d\" height=\"%d\" "
+                    "xlink:href=\"data:image/png;base64,", img.x, img.y, img.w, img.h);
+        base64(b, png.data, png.len);
+        vbuf_printf(b, "\"/>\n");
+    }
+    free(png.data);
+}
+
+static void svg_text(struct svg *g, const struct dl_item *it)
+{
+    struct vector_buf *b = g->out;
+    struct text_run run;
+    text_shape(it->u.text.font, it->u.text.size, it->u.text.utf8, &run);
+    int bold, italic;
+    const char *family = text_font_family(it->u.text.font, &bold, &italic);
+    open_tag(g, "text", it);
+    if (it->u.text.vertical)
+        vbuf_printf(b, " transform=\"translate(%d %d) rotate(-90)\" y=\"0\"", it->u.text.x,
+                    it->u.text.y);
+    else
+        vbuf_printf(b, " y=\"%d\"", it->u.text.y);
+    int ox = it->u.text.vertical ? 0 : it->u.text.x;
+    vbuf_printf(b, " x=\"");
+    for (size_t i = 0; i < run.n; i++)
+        vbuf_printf(b, i ? " %d" : "%d", ox + run.glyphs[i].x);
+    if (!run.n)
+        vbuf_printf(b, "%d", ox);
+    vbuf_printf(b, "\" font-family=\"'");
+    escaped(b, family);
+    vbuf_printf(b, "', sans-serif\"");
+    num_attr(b, "font-size", it->u.text.size);
+    if (bold)
+        vbuf_printf(b, " font-weight=\"bold\"");
+    if (italic)
+        vbuf_printf(b, " font-style=\"italic\"");
+    paint_attr(b, "fill", it->color);
+    vbuf_printf(b, ">");
+    escaped(b, it->u.text.utf8);
+    vbuf_printf(b, "</text>\n");
+    text_run_free(&run);
+}
+
+int vector_svg(const struct dlist *dl, const struct vector_doc *doc, struct vector_buf *out,
+               struct ap_err *err)
+{
+    (void)err;
+    struct svg g = {.out = out, .dl = dl};
+    double vw = doc->width_pt * doc->dpi / 72, vh = doc->height_pt * doc->dpi / 72;
+    vbuf_printf(out, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+                "<svg xmlns=\"http://www.w3.org/2000/svg\" "
+                "xmlns:xlink=\"http://www.w3.org/1999/xlink\" version=\"1.1\"");
+    vbuf_printf(out, " width=\"");
+    num(out, doc->width_pt);
+    vbuf_printf(out, "pt\" height=\"");
+    num(out, doc->height_pt);
+    vbuf_printf(out, "pt\" viewBox=\"0 0 ");
+    num(out, vw);
+    vbuf_append(out, " ", 1);
+    num(out, vh);
+    vbuf_printf(out, "\" xml:space=\"preserve\">\n");
+    if (doc->title) {
+        vbuf_printf(out, "<title>");
+        escaped(out, doc->title);
+        vbuf_printf(out, "</title>\n");
+    }
+    vbuf_printf(out, "<desc>");
+    if (doc->subject) {
+        escaped(out, doc->subject);
+        vbuf_printf(out, "; ");
+    }
+    escaped(out, doc->creator);
+    if (doc->epoch >= 0) {
+        time_t t = (time_t)doc->epoch;
+        struct tm tm;
+        char date[40];
+        gmtime_r(&t, &tm);
+        strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", &tm);
+        vbuf_printf(out, "; %s", date);
+    }
+    vbuf_printf(out, "</desc>\n<rect x=\"0\" y=\"0\"");
+    num_attr(out, "width", vw);
+    num_attr(out, "height", vh);
+    paint_attr(out, "fill", (struct rgba){dl->background.r, dl->background.g,
+                                          dl->background.b, 1});
+    vbuf_printf(out, "/>\n");
+    for (size_t i = 0; i < dl->items.n; i++) {
+        const struct dl_item *it = &dl->items.v[i];
+        switch (it->kind) {
+        case DL_POLYLINE: i += svg_polylines(&g, it, dl->items.n - i) - 1; break;
+        case DL_MARKERS: svg_markers(&g, it); break;
+        case DL_FILL: svg_fill(&g, it); break;
+        case DL_RECT: svg_rect(&g, it); break;
+        case DL_SPHERE: svg_sphere(&g, it); break;
+        case DL_TEXT: svg_text(&g, it); break;
+        }
+    }
+    vbuf_printf(out, "</svg>\n");
+    free(g.d.data);
+    return 0;
+}

@@ -1,0 +1,265 @@
+/* Vector output: the backends' dispatch and what they share. */
+#include "vector/backend.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+int vector_write(const struct dlist *dl, enum vector_format fmt, const struct vector_doc *doc,
+                 struct vector_buf *out, struct ap_err *err)
+{
+    if (!(doc->width_pt > 0 && doc->height_pt > 0 && doc->dpi > 0))
+        return ap_fail(err, "internal: a %gx%g pt page at %g dpi", doc->width_pt,
+                       doc->height_pt, doc->dpi);
+    return fmt == VECTOR_SVG ? vector_svg(dl, doc, out, err)
+                             : vector_cairo(dl, fmt, doc, out, err);
+}
+
+/* ---- the buffer ---- */
+
+void vbuf_append(struct vector_buf *b, const void *data, size_t n)
+{
+    if (b->len + n > b->cap) {
+        size_t cap = b->cap ? b->cap : 1 << 16;
+        while (cap < b->len + n)
+            cap *= 2;
+        b->data = ap_realloc(b->data, cap);
+        b->cap = cap;
+    }
+    memcpy(b->data + b->len, data, n);
+    b->len += n;
+}
+
+void vbuf_printf(struct vector_buf *b, const char *fmt, ...)
+{
+    char small[512];
+    va_list ap;
+    va_start(ap, fmt);
+    int k = vsnprintf(small, sizeof small, fmt, ap);
+    va_end(ap);
+    if (k < 0)
+        return;
+    if ((size_t)k < sizeof small) {
+        vbuf_append(b, small, (size_t)k);
+        return;
+    }
+    char *big = ap_malloc((size_t)k + 1);
+    va_start(ap, fmt);
+    vsnprintf(big, (size_t)k + 1, fmt, ap);
+    va_end(ap);
+    vbuf_append(b, big, (size_t)k);
+    free(big);
+}
+
+/* ---- markers ---- */
+
+/* A star polygon as shaders/marker.frag's sd_star walks it: `points` outer
+ * vertices at radius r and as many inner ones at r * inner, the first
+ * point straight up (y down). */
+static int star(int points, double r, double inner, struct dl_point out[])
+{
+    for (int i = 1; i <= 2 * points; i++) {
+        double ang = M_PI * i / points - M_PI / 2, rad = i % 2 == 0 ? r : r * inner;
+        out[i - 1] = (struct dl_point){rad * cos(ang), rad * sin(ang)};
+    }
+    return 2 * points;
+}
+
+int vector_marker_shape(enum dl_marker shape, double r, struct dl_point out[])
+{
+    switch (shape) {
+    case DL_MARKER_SQUARE: {
+        double h = 0.80 * r;
+        out[0] = (struct dl_point){-h, -h};
+        out[1] = (struct dl_point){h, -h};
+        out[2] = (struct dl_point){h, h};
+        out[3] = (struct dl_point){-h, h};
+        return 4;
+    }
+    case DL_MARKER_DIAMOND:
+        out[0] = (struct dl_point){0, -r};
+        out[1] = (struct dl_point){r, 0};
+        out[2] = (struct dl_point){0, r};
+        out[3] = (struct dl_point){-r, 0};
+        return 4;
+    case DL_MARKER_TRIANGLE: return star(3, r * 1.2, 0.5, out); /* inner = cos 60 degrees */
+    case DL_MARKER_STAR: return star(5, r * 1.25, 0.42, out);
+    default: return 0;
+    }
+}
+
+/* ---- far-off geometry ---- */
+
+struct guard {
+    double x0, y0, x1, y1;
+};
+
+/* The image and as much again around it: anything a stroke there can
+ * reach into the image, and well inside every format's number range. */
+static struct guard guard_box(int w, int h)
+{
+    double g = (w > h ? w : h) + 64.0;
+    return (struct guard){-g, -g, w + g, h + g};
+}
+
+/* Liang-Barsky: the part [*t0, *t1] of a + t (b - a) inside g; 0 if none. */
+static int clip_segment(struct guard g, struct dl_point a, struct dl_point b, double *t0,
+                        double *t1)
+{
+    double dx = b.x - a.x, dy = b.y - a.y;
+    double p[4] = {-dx, dx, -dy, dy};
+    double q[4] = {a.x - g.x0, g.x1 - a.x, a.y - g.y0, g.y1 - a.y};
+    *t0 = 0;
+    *t1 = 1;
+    for (int i = 0; i < 4; i++) {
+        if (p[i] == 0) {
+            if (q[i] < 0)
+                return 0;
+            continue;
+        }
+        double r = q[i] / p[i];
+        if (p[i] < 0 && r > *t0)
+            *t0 = r;
+        else if (p[i] > 0 && r < *t1)
+            *t1 = r;
+    }
+    return *t0 <= *t1;
+}
+
+void vector_guarded_path(const struct dl_point *pts, size_t n, int w, int h,
+                         const struct vector_path_sink *sink)
+{
+    struct guard g = guard_box(w, h);
+    int open = 0; /* a piece is open and ends at pts[i] */
+    for (size_t i = 0; i + 1 < n; i++) {
+        struct dl_point a = pts[i], b = pts[i + 1];
+        double t0, t1;
+        if (!vector_finite(a) || !vector_finite(b) || !clip_segment(g, a, b, &t0, &t1)) {
+            open = 0;
+            continue;
+        }
+        if (!open || t0 > 0)
+            sink->move(sink->ctx, a.x + t0 * (b.x - a.x), a.y + t0 * (b.y - a.y));
+        sink->line(sink->ctx, a.x + t1 * (b.x - a.x), a.y + t1 * (b.y - a.y));
+        open = t1 == 1;
+    }
+}
+
+/* One Sutherland-Hodgman pass: the part of in[0..n) on the inside of the
+ * line coordinate `axis` (0 x, 1 y) = v, inside being >= when keep_above. */
+static size_t clip_polygon_edge(const struct dl_point *in, size_t n, int axis, double v,
+                                int keep_above, struct dl_point *out)
+{
+    size_t m = 0;
+    for (size_t i = 0; i < n; i++) {
+        struct dl_point a = in[i], b = in[(i + 1) % n];
+        double ca = axis ? a.y : a.x, cb = axis ? b.y : b.x;
+        int ia = keep_above ? ca >= v : ca <= v, ib = keep_above ? cb >= v : cb <= v;
+        if (ia)
+            out[m++] = a;
+        if (ia != ib) {
+            double t = (v - ca) / (cb - ca);
+            out[m++] = (struct dl_point){a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)};
+        }
+    }
+    return m;
+}
+
+struct dl_point *vector_guarded_polygon(const struct dl_point *pts, size_t n, int w, int h,
+                                        size_t *out_n)
+{
+    struct guard g = guard_box(w, h);
+    /* Each pass adds at most one vertex an edge it cuts: 2n bounds all four. */
+    size_t cap = 2 * n + 8, m = 0;
+    struct dl_point *a = ap_malloc(cap * sizeof *a), *b = ap_malloc(cap * sizeof *b);
+    for (size_t i = 0; i < n; i++)
+        if (vector_finite(pts[i]))
+            a[m++] = pts[i];
+    m = clip_polygon_edge(a, m, 0, g.x0, 1, b);
+    m = clip_polygon_edge(b, m, 0, g.x1, 0, a);
+    m = clip_polygon_edge(a, m, 1, g.y0, 1, b);
+    m = clip_polygon_edge(b, m, 1, g.y1, 0, a);
+    free(b);
+    if (m < 3) {
+        free(a);
+        *out_n = 0;
+        return NULL;
+    }
+    *out_n = m;
+    return a;
+}
+
+/* ---- the sphere ---- */
+
+/* A straight 0..1 channel as 8 bits, rounded as OpenGL stores it. */
+static uint32_t unorm8(double v)
+{
+    return (uint32_t)lround(fmin(fmax(v, 0.0), 1.0) * 255.0);
+}
+
+int vector_sphere_image(const struct dl_item *it, int w, int h, struct vector_image *img)
+{
+    memset(img, 0, sizeof *img);
+    double ppu = it->u.sphere.px_per_unit, d = it->u.sphere.distance, s = it->u.sphere.scale;
+    if (!(d > 1 && s > 0 && ppu > 0) || !it->n)
+        return -1;
+    double limb = 1.0 / (sqrt(d * d - 1.0) * s), reach = ppu * limb + 1.5;
+    struct dl_point c = it->pts[0];
+    double x0 = fmax(c.x - reach, 0), y0 = fmax(c.y - reach, 0);
+    double x1 = fmin(c.x + reach, w), y1 = fmin(c.y + reach, h);
+    if (it->clipped) {
+        x0 = fmax(x0, it->clip.x0);
+        y0 = fmax(y0, it->clip.y0);
+        x1 = fmin(x1, it->clip.x1);
+        y1 = fmin(y1, it->clip.y1);
+    }
+    if (!(x1 > x0 && y1 > y0))
+        return -1;
+    img->x = (int)floor(x0);
+    img->y = (int)floor(y0);
+    img->w = (int)ceil(x1) - img->x;
+    img->h = (int)ceil(y1) - img->y;
+    img->argb = ap_calloc((size_t)img->w * (size_t)img->h, sizeof *img->argb);
+    /* shaders/sphere.frag, pixel by pixel: the ray through the pixel's
+     * centre meets the sphere, the fixed sun lights the normal there, and
+     * the distance to the limb gives the edge its coverage. */
+    const double sl = sqrt(0.45 * 0.45 + 0.55 * 0.55 + 0.70 * 0.70);
+    const double sun[3] = {-0.45 / sl, 0.55 / sl, 0.70 / sl};
+    struct rgba col = it->color;
+    for (int j = 0; j < img->h; j++)
+        for (int i = 0; i < img->w; i++) {
+            double u = (img->x + i + 0.5 - c.x) / ppu, v = (c.y - (img->y + j + 0.5)) / ppu;
+            double cover = fmin(fmax((limb - hypot(u, v)) * ppu + 0.5, 0.0), 1.0);
+            if (cover <= 0)
+                continue;
+            double ray[3] = {u * s, v * s, -1.0};
+            double rl = sqrt(ray[0] * ray[0] + ray[1] * ray[1] + 1.0);
+            for (int k = 0; k < 3; k++)
+                ray[k] /= rl;
+            double b = -ray[2] * d, disc = fmax(b * b - (d * d - 1.0), 0.0), t = b - sqrt(disc);
+            double nrm[3] = {ray[0] * t, ray[1] * t, ray[2] * t + d};
+            double nl = sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
+            double lit = nl > 0 ? (nrm[0] * sun[0] + nrm[1] * sun[1] + nrm[2] * sun[2]) / nl : 0;
+            double light = 0.6 + 0.4 * fmax(lit, 0.0), a = col.a * cover;
+            img->argb[(size_t)j * img->w + i] = unorm8(a) << 24 |
+                                                 unorm8(col.r * light * a) << 16 |
+                                                 unorm8(col.g * light * a) << 8 |
+                                                 unorm8(col.b * light * a);
+        }
+    return 0;
+}
+
+void vector_image_flatten(struct vector_image *img, struct rgba bg)
+{
+    uint32_t b[3] = {unorm8(bg.r), unorm8(bg.g), unorm8(bg.b)};
+    for (size_t i = 0; i < (size_t)img->w * (size_t)img->h; i++) {
+        uint32_t v = img->argb[i], a = v >> 24, out = 0xFFu << 24;
+        for (int k = 0; k < 3; k++) {
+            uint32_t c = (v >> (16 - 8 * k)) & 0xFF; /* premultiplied */
+            out |= (c + (b[k] * (255 - a) + 127) / 255) << (16 - 8 * k);
+        }
+        img->argb[i] = out;
+    }
+}
