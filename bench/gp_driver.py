@@ -2,8 +2,9 @@
 """Turns a bench scene file into gnuplot input (not timed: run.sh calls it
 before the clock starts), so gnuplot draws what apogee draws from the same file.
 
-  gp_driver.py static SCENE.ini OUTDIR   prints one gnuplot script that draws
-      every [figure NAME] to OUTDIR/NAME.png: per figure, `reset`, the item's
+  gp_driver.py static SCENE.ini OUTDIR [png|pdf]   prints one gnuplot script that
+      draws every [figure NAME] to OUTDIR/NAME.png (pngcairo; or NAME.pdf with
+      pdfcairo, the page the figure's size at its dpi): per figure, `reset`, the item's
       keys as variables, and `load` of bench/gp/TASK.gp. One gnuplot process
       runs it, as a user batching figures would (one driver script).
   gp_driver.py anim SCENE.ini OUTDIR     prints the -e assignments for gp/anim.gp
@@ -32,13 +33,15 @@ def assigns(p, out):
 
 def main():
     mode, scene, outdir = sys.argv[1:4]
+    ext = sys.argv[4] if len(sys.argv) > 4 else "png"
     items = C.load_items(scene)
     if mode == "static":
         for p in items:
             if p["kind"] != "figure":
                 continue
             print("reset")
-            print("; ".join(assigns(p, os.path.join(outdir, p["name"] + ".png"))))
+            print("; ".join(assigns(p, os.path.join(outdir, p["name"] + "." + ext)) +
+                            [f"fmt = '{ext}'", f"DPI = {float(p['dpi'])!r}"]))
             print(f"load dir.'/{p['task']}.gp'")
     else:
         p = next(it for it in items if it["kind"] == "animation")

@@ -5,7 +5,8 @@ Approximately apogee's content: the same curves, markers, legends, titles
 and panels; the trajectories from the closed forms in TASKS.md (tasks 1, 8
 and 9 stepped like the models).
 
-usage: mpl_static.py SCENE.ini OUTDIR   -> OUTDIR/NAME.png for every [figure NAME]
+usage: mpl_static.py SCENE.ini OUTDIR [EXT]   -> OUTDIR/NAME.EXT for every [figure NAME]
+       (EXT png, the default, or pdf, svg, eps: savefig's vector backends)
 """
 import math
 import os
@@ -339,12 +340,13 @@ FIGS = {"simple": fig_simple, "analytic": fig_analytic, "target": fig_target,
 
 def main():
     scene, outdir = sys.argv[1], sys.argv[2]
+    ext = sys.argv[3] if len(sys.argv) > 3 else "png"
     os.makedirs(outdir, exist_ok=True)
     for p in C.load_items(scene):
         if p["kind"] != "figure":
             continue
         fig = FIGS[p["task"]](p)
-        fig.savefig(os.path.join(outdir, p["name"] + ".png"), dpi=p["dpi"])
+        fig.savefig(os.path.join(outdir, p["name"] + "." + ext), dpi=p["dpi"])
         plt.close(fig)
 
 

@@ -26,6 +26,9 @@
 #   (g) a 15-value overlay (bench/scenes/sweep15.ini, task 2 over theta =
 #       10:80:5) against the same figure for one value (single1.ini): issue
 #       11 asks for at most 3x; each is one apogee process, start-up included
+#   (h) vector files: (b)'s 20 figures as PDF, SVG and EPS against PNG, in
+#       apogee (--format), matplotlib (savefig .pdf/.svg) and gnuplot
+#       (pdfcairo): issue 12 asks that a PDF cost at most 2x the PNG
 #
 # Timing: wall clock; each measurement runs once as a warm-up, then three
 # times, and the best of the three is reported. A command whose warm-up took
@@ -74,16 +77,18 @@ SONE=bench/scenes/single1.ini
 # fresh DIR: an empty output folder (not timed)
 fresh() { rm -rf "$1"; mkdir -p "$1"; }
 
-# count_png DIR N WHAT: fail unless DIR holds exactly N PNGs
+# count_png DIR N WHAT: fail unless DIR holds exactly N files *.$EXT
+# (EXT: png unless set for a measurement)
+EXT=png
 count_png() {
     local n
-    n=$(find "$1" -name '*.png' -type f | wc -l)
-    [ "$n" -eq "$2" ] || die "$3 wrote $n PNGs, not $2 (in $1)"
+    n=$(find "$1" -name "*.$EXT" -type f | wc -l)
+    [ "$n" -eq "$2" ] || die "$3 wrote $n .$EXT files, not $2 (in $1)"
 }
 
 # bench_cmd NAME OUTDIR NPNG CMD...: warm-up + best of 3 (or the warm-up
 # alone when it took longer than LONG s); sets T[NAME] and RUNS[NAME].
-declare -A T RUNS
+declare -A T RUNS KB
 bench_cmd() {
     local name=$1 out=$2 npng=$3
     shift 3
@@ -224,6 +229,22 @@ echo "bench: (g) a 15-value overlay against one value" >&2
 bench_cmd apogee_one "$TMP/apo_one" 1 "$APOGEE" -q -o "$TMP/apo_one" "$SONE"
 bench_cmd apogee_sweep "$TMP/apo_sweep" 1 "$APOGEE" -q -o "$TMP/apo_sweep" "$SSWEEP"
 
+# ---------------------------------------------------------------- (h) vector
+echo "bench: (h) 20 static figures as PDF, SVG, EPS" >&2
+for f in pdf svg eps; do
+    EXT=$f bench_cmd "apogee_$f" "$TMP/apo_$f" 20 "$APOGEE" -q --format "$f" -o "$TMP/apo_$f" "$S20"
+done
+for f in pdf svg; do
+    EXT=$f bench_cmd "mpl_$f" "$TMP/mpl_$f" 20 "$PY" "$B/mpl_static.py" "$S20" "$TMP/mpl_$f" "$f"
+done
+"$PY" "$B/gp_driver.py" static "$S20" "$TMP/gp_pdf" pdf >"$TMP/static20pdf.gp"
+EXT=pdf bench_cmd gnuplot_pdf "$TMP/gp_pdf" 20 gnuplot "$TMP/static20pdf.gp"
+size_of() { du -sk --apparent-size "$1" | cut -f1; }
+# Sizes of one run's files (the last run of each measurement is left in place).
+for d in apo_static apo_pdf apo_svg apo_eps mpl_static mpl_pdf mpl_svg gp_static gp_pdf; do
+    KB[$d]=$(find "$TMP/$d" -type f \( -name '*.png' -o -name '*.pdf' -o -name '*.svg' -o -name '*.eps' \) -printf '%s\n' | awk '{ s += $1 } END { printf "%.0f", s / 1024 }')
+done
+
 # ---------------------------------------------------------------- the table
 runs_of() { [ "${RUNS[$1]}" -eq 1 ] && echo "1 run" || echo "best of ${RUNS[$1]}"; }
 A=${T[apogee_anim]}; G=${T[gnuplot_anim]}; M=${T[mpl_anim]}
@@ -288,6 +309,19 @@ echo "| figure | wall time (s) | vs one value |"
 echo "| --- | ---: | ---: |"
 echo "| one value, theta = 45 ($(runs_of apogee_one)) | $ON | 1.00 |"
 echo "| 15 values, overlay with colour bar ($(runs_of apogee_sweep)) | $SW | $(ratio2 "$SW" "$ON") |"
+echo
+echo "## (h) the 20 figures of (b) as vector files"
+echo
+echo "| tool and format | wall time (s) | per figure (ms) | vs its PNG | files (KiB) |"
+echo "| --- | ---: | ---: | ---: | ---: |"
+for row in "apogee PNG:apogee_static:apogee_static:apo_static" "apogee PDF:apogee_pdf:apogee_static:apo_pdf" \
+           "apogee SVG:apogee_svg:apogee_static:apo_svg" "apogee EPS:apogee_eps:apogee_static:apo_eps" \
+           "matplotlib PNG (Agg):mpl_static:mpl_static:mpl_static" "matplotlib PDF:mpl_pdf:mpl_static:mpl_pdf" \
+           "matplotlib SVG:mpl_svg:mpl_static:mpl_svg" \
+           "gnuplot PNG (pngcairo):gnuplot_static:gnuplot_static:gp_static" "gnuplot PDF (pdfcairo):gnuplot_pdf:gnuplot_static:gp_pdf"; do
+    IFS=: read -r label key base dir <<<"$row"
+    echo "| $label ($(runs_of "$key")) | ${T[$key]} | $(awk -v t="${T[$key]}" 'BEGIN { printf "%.0f", t * 50 }') | $(ratio2 "${T[$key]}" "${T[$base]}") | ${KB[$dir]} |"
+done
 echo
 echo "## Machine"
 echo

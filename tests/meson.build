@@ -90,3 +90,6 @@ test('globe-image', test_globe_image, env : test_env, timeout : 60)
 test_sweep = executable('test_sweep', 'test_sweep.c', link_with : [placement_lib, image_lib],
   dependencies : [core_dep])
 test('sweep', test_sweep, env : test_env, timeout : 300)
+
+# The LaTeX example of docs/latex built with pdflatex (skips without it).
+test('latex', bash, args : [files('test_latex.sh')], env : test_env, timeout : 300)

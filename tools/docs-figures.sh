@@ -3,8 +3,8 @@
 # each task's shipped figure, the 85 mm column versions (scenes/column.ini),
 # the same three drawn by matplotlib (bench/mpl_column.py, for the
 # comparison in the README), four frames of the task 8 animation, task
-# 10's Paris gun, the globe of four frames of task 11's Atlantic flight, and
-# the sweeps of scenes/sweeps.ini.
+# 10's Paris gun, the globe of four frames of task 11's Atlantic flight, the
+# sweeps of scenes/sweeps.ini, and the first page of the LaTeX example.
 #
 #   tools/docs-figures.sh        # after the README quick start
 #
@@ -68,4 +68,11 @@ for i, im in enumerate(ims):
     out.paste(im, (i * (w + 8), 0))
 out.save(sys.argv[2], optimize=True)
 PY
+# The first page of the LaTeX example (docs/latex), when pdflatex is there.
+if command -v pdflatex >/dev/null; then
+    APOGEE="$APOGEE" docs/latex/build.sh "$TMP/latex" >/dev/null
+    pdftoppm -r 90 -png -f 1 -singlefile "$TMP/latex/paper.pdf" docs/figures/latex_page
+else
+    echo "docs-figures: pdflatex missing (texlive-latex-base): docs/figures/latex_page.png kept" >&2
+fi
 echo "docs-figures: docs/figures/ updated"

@@ -10,6 +10,7 @@ packages=(
     fonts-dejavu-core                                      # the default font
     pngcheck ffmpeg                                        # tests (ffmpeg: --video)
     poppler-utils librsvg2-bin ghostscript                 # tests: PDF, SVG, EPS to pixels
+    texlive-latex-base                                     # tests: docs/latex with pdflatex
     clang libclang-rt-14-dev                               # tests/fuzz/ci.sh (libFuzzer, ASan)
 )
 

@@ -1,6 +1,11 @@
 # Shared by the static task scripts: terminal, look, styles. Loaded after
-# `reset` with `out`, `W`, `H` set; each script then draws one figure.
-set terminal pngcairo size W,H font "DejaVu Sans,12" linewidth 1 enhanced
+# `reset` with `out`, `W`, `H` (and `fmt`, `DPI`) set; each script then
+# draws one figure: pngcairo, or pdfcairo on a page of W x H px at DPI.
+if (exists("fmt") && fmt eq "pdf") {
+    set terminal pdfcairo size W / DPI, H / DPI font "DejaVu Sans,12" linewidth 1 enhanced
+} else {
+    set terminal pngcairo size W,H font "DejaVu Sans,12" linewidth 1 enhanced
+}
 set encoding utf8
 set output out
 set grid back linecolor rgb "#d8d8d8" linewidth 1 dashtype solid

@@ -1,7 +1,8 @@
 /* libFuzzer harness: scene text -> parse -> validate -> model -> layout ->
- * simplification, everything a run does before OpenGL. Any crash, hang,
- * leak or sanitizer report on an input is a bug; so is a valid scene whose
- * layout fails.
+ * simplification, everything a run does before OpenGL, and the vector
+ * files (into memory) of a figure whose `format` asks for them. Any crash,
+ * hang, leak or sanitizer report on an input is a bug; so is a valid scene
+ * whose layout or vector file fails.
  *
  *   meson setup build-fuzz -Dfuzz=true && ninja -C build-fuzz
  *   build-fuzz/tests/fuzz/fuzz_scene -max_total_time=60 tests/fuzz/corpus/scene
@@ -18,6 +19,7 @@
 #include "simplify/rdp.h"
 #include "task/task.h"
 #include "text/font.h"
+#include "vector/vector.h"
 
 /* A harness run must stay fast: items larger than this are validated but
  * not laid out. */
@@ -26,6 +28,35 @@
 static struct text_font *font;
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+
+/* The PDF, SVG and EPS the item's format names, into memory: each must be
+ * written, and an SVG must be one whole document. */
+static void vector_files(const struct dlist *dl, const struct render_opts *ro)
+{
+    static const enum vector_format fmt[] = {[FORMAT_PDF] = VECTOR_PDF,
+                                             [FORMAT_SVG] = VECTOR_SVG,
+                                             [FORMAT_EPS] = VECTOR_EPS};
+    for (int f = FORMAT_PDF; f < FORMAT_COUNT; f++) {
+        if (!(ro->formats & (1u << f)))
+            continue;
+        double page[2];
+        scene_page_pt(ro, page);
+        struct vector_doc doc = {page[0], page[1], ro->dpi, "fuzz", "fuzz", "apogee", -1};
+        struct vector_buf buf = {0};
+        struct ap_err err;
+        if (vector_write(dl, fmt[f], &doc, &buf, &err)) {
+            fprintf(stderr, "fuzz_scene: %s failed: %s\n", scene_format_ext[f], err.msg);
+            abort();
+        }
+        static const char end[] = "</svg>\n";
+        if (f == FORMAT_SVG && (buf.len < 40 || memcmp(buf.data, "<?xml", 5) != 0 ||
+                                memcmp(buf.data + buf.len - 7, end, 7) != 0)) {
+            fprintf(stderr, "fuzz_scene: the SVG is not one whole document\n");
+            abort();
+        }
+        free(buf.data);
+    }
+}
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
@@ -69,6 +100,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             struct fig_report rep;
             if (fig_layout(&plot, &fo, &dl, &rep, &err) == 0) {
                 simplify_dlist(&dl, ro->tolerance, &rep);
+                vector_files(&dl, ro);
                 dl_free(&dl);
             } else {
                 fprintf(stderr, "fuzz_scene: layout failed on a valid scene: %s\n", err.msg);

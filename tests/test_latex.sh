@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# The LaTeX example (docs/latex): its figures render as PDF, pdflatex
+# builds the two-column article from them, the figures go in at their
+# natural size (85 mm: 241.848 TeX points), and their text is text in the
+# article (pdftotext finds it) set in embedded DejaVu Sans subsets.
+# Skips (77) when pdflatex is missing: Debian texlive-latex-base, which
+# tools/install-deps.sh installs.
+set -euo pipefail
+root="${SOURCE_ROOT:?}"
+if ! command -v pdflatex >/dev/null; then
+    echo "SKIP: pdflatex is not installed (apt-get install texlive-latex-base)"
+    exit 77
+fi
+out="$(mktemp -d)"
+trap 'rm -rf "$out"' EXIT
+fail=0
+check() { # description, then a command that must succeed
+    local what="$1"; shift
+    if "$@"; then echo "ok: $what"; else echo "FAIL: $what"; fail=1; fi
+}
+
+APOGEE="${APOGEE:?}" "$root/docs/latex/build.sh" "$out" >/dev/null
+pdf="$out/paper.pdf"
+check "paper.pdf is built" test -s "$pdf"
+check "both figures are PDFs of their scene" test -s "$out/figures/trajectory.pdf" -a -s "$out/figures/drag.pdf"
+log="$out/paper.log"
+# pdfTeX logs each included PDF with its size in TeX points (72.27 per in).
+for name in trajectory drag; do
+    size=$(grep -o "<figures//$name.pdf, id=[0-9]*, [0-9.]*pt" "$log" | grep -o '[0-9.]*pt$' | tr -d pt)
+    check "$name.pdf goes in at 85 mm (241.848 TeX pt), found '$size'" \
+        awk -v s="$size" 'BEGIN { exit !(s != "" && s > 241.748 && s < 241.948) }'
+done
+text="$(pdftotext "$pdf" - | tr -s ' \n' ' ')"
+for s in "Exact trajectory and apogee" "Horizontal distance x (m)" "Apogee (5.069, 3.282) m" \
+         "Range R = 11.15 m (T = 1.5 s)" "Quadratic drag against no drag" "With drag"; do
+    check "the article's text holds '$s'" grep -qF -- "$s" <<<"$text"
+done
+fonts="$(pdffonts "$pdf")"
+check "DejaVu Sans is embedded as subsets" \
+    awk '/DejaVuSans/ { n++; if ($(NF-4) != "yes" || $(NF-3) != "yes") bad = 1 }
+         END { exit !(n > 0 && !bad) }' <<<"$fonts"
+check "the article is one page" grep -q '^Pages: *1$' <<<"$(pdfinfo "$pdf")"
+exit $fail
