@@ -362,7 +362,7 @@ static int run(int argc, char **argv, char **only)
     if (sde && *sde) {
         char *end;
         long long v = strtoll(sde, &end, 10);
-        if (*end || v < 0 || v > 253402300799LL) {
+        if (*end || !(*sde >= '0' && *sde <= '9') || v < 0 || v > 253402300799LL) {
             fprintf(stderr, "apogee: SOURCE_DATE_EPOCH='%s' is not a date: it takes whole "
                     "seconds since 1970-01-01 UTC, e.g. $(git log -1 --format=%%ct)\n", sde);
             return EXIT_USAGE;

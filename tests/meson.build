@@ -93,3 +93,12 @@ test('sweep', test_sweep, env : test_env, timeout : 300)
 
 # The LaTeX example of docs/latex built with pdflatex (skips without it).
 test('latex', bash, args : [files('test_latex.sh')], env : test_env, timeout : 300)
+
+# Vector figures: every shipped figure's PDF, SVG and EPS rasterised by
+# pdftoppm, rsvg-convert and Ghostscript against apogee's own PNG (curve
+# centres, mean difference); fonts, text, page sizes, the SVG's structure,
+# reproducible bytes and the format key's errors from the command line.
+test_vector = executable('test_vector', 'test_vector.c', link_with : image_lib,
+  dependencies : [core_dep, png_dep, cjson_dep, m_dep])
+test('vector', test_vector, env : test_env, timeout : 240)
+test('vector-cli', bash, args : [files('test_vector.sh')], env : test_env, timeout : 240)

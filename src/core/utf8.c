@@ -5,17 +5,32 @@
 
 #include "core/err.h"
 
-/* Length of the valid UTF-8 sequence at p, or 0 when it is not one. */
-static int sequence(const unsigned char *p)
+/* Length of the valid UTF-8 sequence at p, or 0 when it is not one
+ * (RFC 3629: no overlong forms, no surrogates, nothing above U+10FFFF);
+ * its code point in *cp. */
+static int decode(const unsigned char *p, unsigned long *cp)
 {
     int n = *p < 0x80 ? 1 : (*p & 0xE0) == 0xC0 ? 2 : (*p & 0xF0) == 0xE0 ? 3
           : (*p & 0xF8) == 0xF0 ? 4 : 0;
-    if (n == 2 && *p < 0xC2)
+    if (!n)
         return 0;
-    for (int i = 1; i < n; i++)
+    unsigned long c = n == 1 ? *p : *p & (0x7F >> n);
+    for (int i = 1; i < n; i++) {
         if ((p[i] & 0xC0) != 0x80)
             return 0;
+        c = c << 6 | (p[i] & 0x3F);
+    }
+    static const unsigned long least[] = {0, 0, 0x80, 0x800, 0x10000};
+    if (c < least[n] || (c >= 0xD800 && c <= 0xDFFF) || c > 0x10FFFF)
+        return 0;
+    *cp = c;
     return n;
+}
+
+static int sequence(const unsigned char *p)
+{
+    unsigned long c;
+    return decode(p, &c);
 }
 
 int ap_utf8_valid(const char *s)
@@ -53,5 +68,36 @@ char *ap_utf8_sanitize(const char *s)
         }
     }
     *o = 0;
+    return out;
+}
+
+/* What no document format may hold as text: C0 controls and DEL, and
+ * the noncharacters (U+FDD0..U+FDEF and the last two of every plane),
+ * which XML forbids and cairo refuses. */
+static int unprintable(unsigned long c)
+{
+    return c < 0x20 || c == 0x7F || (c >= 0xFDD0 && c <= 0xFDEF) || (c & 0xFFFE) == 0xFFFE;
+}
+
+char *ap_utf8_printable(const char *s, size_t *chars)
+{
+    char *out = ap_malloc(strlen(s) * 3 + 1), *o = out;
+    size_t n = 0;
+    for (const unsigned char *p = (const unsigned char *)s; *p; n++) {
+        unsigned long c;
+        int k = decode(p, &c);
+        if (k && !unprintable(c)) {
+            memcpy(o, p, (size_t)k);
+            o += k;
+            p += k;
+        } else {
+            memcpy(o, "\xEF\xBF\xBD", 3);
+            o += 3;
+            p += k ? k : 1;
+        }
+    }
+    *o = 0;
+    if (chars)
+        *chars = n;
     return out;
 }

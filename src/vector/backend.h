@@ -36,6 +36,16 @@ struct vector_path_sink {
 void vector_guarded_path(const struct dl_point *pts, size_t n, int w, int h,
                          const struct vector_path_sink *sink);
 
+/* The centres of a markers item worth drawing (malloc'd, *n of them):
+ * those in the guard box, less each opaque marker within 0.1 px of the
+ * one before it, which adds nothing a viewer could see (task 1 at
+ * dt = 1e-5 with markers = on puts 300 000 on one curve). */
+struct dl_point *vector_marker_points(const struct dl_item *it, int w, int h, size_t *n);
+
+/* Whether an item's dash pattern is one to draw: a gap, and finite
+ * non-negative lengths (0 on: dots, as round caps make them). */
+int vector_dashed(const struct dl_item *it);
+
 /* The polygon pts[0..n) cut to the same guard box (Sutherland-Hodgman):
  * a malloc'd array of *out_n vertices, or NULL when none are left. */
 struct dl_point *vector_guarded_polygon(const struct dl_point *pts, size_t n, int w, int h,

@@ -111,7 +111,7 @@ static size_t paint_polylines(struct painter *p, const struct dl_item *it, size_
     cairo_set_line_width(cr, it->u.line.width);
     cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
     cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
-    if (it->u.line.dash_off > 0) {
+    if (vector_dashed(it)) {
         double dash[2] = {it->u.line.dash_on, it->u.line.dash_off};
         cairo_set_dash(cr, dash, 2, 0);
     }
@@ -145,10 +145,10 @@ static void paint_markers(struct painter *p, const struct dl_item *it)
     double r = it->u.marker.radius, ew = it->u.marker.edge_width;
     int edged = ew > 0 && it->u.marker.edge.a > 0;
     cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
-    for (size_t i = 0; i < it->n; i++) {
-        if (!vector_finite(it->pts[i]))
-            continue;
-        shape_path(cr, it->u.marker.shape, r, it->pts[i]);
+    size_t n;
+    struct dl_point *c = vector_marker_points(it, p->dl->width, p->dl->height, &n);
+    for (size_t i = 0; i < n; i++) {
+        shape_path(cr, it->u.marker.shape, r, c[i]);
         if (edged) {
             set_rgba(p, it->u.marker.edge);
             cairo_set_line_width(cr, 2 * ew);
@@ -157,6 +157,7 @@ static void paint_markers(struct painter *p, const struct dl_item *it)
         set_rgba(p, it->color);
         cairo_fill(cr);
     }
+    free(c);
 }
 
 static void paint_fill(struct painter *p, const struct dl_item *it)
@@ -207,7 +208,8 @@ static void paint_sphere(struct painter *p, const struct dl_item *it)
     free(img.argb);
 }
 
-/* Bytes of the UTF-8 character at s (valid UTF-8: its lead byte says). */
+/* Bytes of the UTF-8 character at s (valid UTF-8, as ap_utf8_printable
+ * makes it: its lead byte says). */
 static int char_bytes(const unsigned char *s)
 {
     return *s >= 0xF0 ? 4 : *s >= 0xE0 ? 3 : *s >= 0xC0 ? 2 : 1;
@@ -223,17 +225,18 @@ static void paint_text(struct painter *p, const struct dl_item *it)
     text_shape(it->u.text.font, it->u.text.size, it->u.text.utf8, &run);
     cairo_glyph_t *g = cairo_glyph_allocate(run.n ? (int)run.n : 1);
     cairo_text_cluster_t *cl = cairo_text_cluster_allocate(run.n ? (int)run.n : 1);
-    const char *utf8 = it->u.text.utf8;
-    int whole = ap_utf8_valid(utf8);
+    /* The text that goes with the glyphs, one character a glyph as
+     * text_shape makes them; cairo refuses controls and noncharacters. */
+    size_t chars;
+    char *utf8 = ap_utf8_printable(it->u.text.utf8, &chars);
+    int whole = chars == run.n;
     const unsigned char *s = (const unsigned char *)utf8;
     for (size_t i = 0; i < run.n; i++) {
         g[i] = (cairo_glyph_t){run.glyphs[i].index, run.glyphs[i].x, run.glyphs[i].y};
         int nb = *s ? char_bytes(s) : 0;
         cl[i] = (cairo_text_cluster_t){nb, 1};
-        for (int k = 0; k < nb && *s; k++)
-            s++;
+        s += nb;
     }
-    whole = whole && !*s; /* one glyph a character, as text_shape makes them */
     cairo_save(cr);
     cairo_translate(cr, it->u.text.x, it->u.text.y);
     if (it->u.text.vertical)
@@ -248,6 +251,7 @@ static void paint_text(struct painter *p, const struct dl_item *it)
     cairo_restore(cr);
     cairo_glyph_free(g);
     cairo_text_cluster_free(cl);
+    free(utf8);
     text_run_free(&run);
 }
 
@@ -275,19 +279,34 @@ static void paint_items(struct painter *p)
     }
 }
 
-/* Replace the first `key` field (up to and including `end`) in b with
- * spaces, keeping every byte offset. */
-static void blank_field(struct vector_buf *b, const char *key, char end)
+/* The PDF's /CreationDate, which cairo 1.16 always writes from the clock
+ * (its own form of a date set through the metadata API lacks the "D:"
+ * the standard asks for): rewritten in place from the epoch, or blanked,
+ * spaces filling what is left, so every byte offset stays true. */
+static void pdf_date(struct vector_buf *b, long long epoch)
 {
-    size_t kl = strlen(key);
+    static const char key[] = "/CreationDate (";
+    size_t kl = sizeof key - 1;
     for (size_t i = 0; i + kl <= b->len; i++) {
         if (memcmp(b->data + i, key, kl) != 0)
             continue;
         size_t j = i + kl;
-        while (j < b->len && b->data[j] != (unsigned char)end && b->data[j] != '\n')
+        while (j < b->len && b->data[j] != ')' && b->data[j] != '\n')
             j++;
-        if (j < b->len && b->data[j] == (unsigned char)end)
-            memset(b->data + i, ' ', j + 1 - i);
+        if (j >= b->len || b->data[j] != ')')
+            return;
+        char field[64] = "";
+        if (epoch >= 0) {
+            time_t t = (time_t)epoch;
+            struct tm tm;
+            gmtime_r(&t, &tm);
+            strftime(field, sizeof field, "/CreationDate (D:%Y%m%d%H%M%SZ)", &tm);
+        }
+        size_t n = strlen(field), room = j + 1 - i;
+        if (n > room)
+            n = 0; /* cannot happen: cairo's own date is as long */
+        memset(b->data + i, ' ', room);
+        memcpy(b->data + i, field, n);
         return;
     }
 }
@@ -321,36 +340,36 @@ static void eps_date(struct vector_buf *b, long long epoch)
     }
 }
 
-static cairo_surface_t *make_surface(enum vector_format fmt, const struct vector_doc *doc,
-                                     struct vector_buf *out)
+static cairo_surface_t *make_surface(const struct dlist *dl, enum vector_format fmt,
+                                     const struct vector_doc *doc, struct vector_buf *out)
 {
     if (fmt == VECTOR_PDF) {
         cairo_surface_t *s =
             cairo_pdf_surface_create_for_stream(to_buf, out, doc->width_pt, doc->height_pt);
-        if (doc->title)
-            cairo_pdf_surface_set_metadata(s, CAIRO_PDF_METADATA_TITLE, doc->title);
-        if (doc->subject)
-            cairo_pdf_surface_set_metadata(s, CAIRO_PDF_METADATA_SUBJECT, doc->subject);
-        cairo_pdf_surface_set_metadata(s, CAIRO_PDF_METADATA_CREATOR, doc->creator);
-        if (doc->epoch >= 0) {
-            time_t t = (time_t)doc->epoch;
-            struct tm tm;
-            char date[40];
-            gmtime_r(&t, &tm);
-            strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", &tm);
-            cairo_pdf_surface_set_metadata(s, CAIRO_PDF_METADATA_CREATE_DATE, date);
+        static const cairo_pdf_metadata_t key[] = {
+            CAIRO_PDF_METADATA_TITLE, CAIRO_PDF_METADATA_SUBJECT, CAIRO_PDF_METADATA_CREATOR};
+        const char *value[] = {doc->title, doc->subject, doc->creator};
+        for (int i = 0; i < 3; i++) {
+            if (!value[i])
+                continue;
+            char *clean = ap_utf8_printable(value[i], NULL); /* cairo refuses the rest */
+            cairo_pdf_surface_set_metadata(s, key[i], clean);
+            free(clean);
         }
         return s;
     }
     /* An EPS bounding box is in whole points: the page is rounded up and
      * the figure hangs from its top-left corner, so it starts where the box
-     * does; %%HiResBoundingBox gives its exact extent. */
+     * does. %%HiResBoundingBox is the list's pixels at dpi (within a pixel
+     * of the page; nothing is drawn beyond them), so a viewer cropping to
+     * it at dpi, as Ghostscript's -dEPSCrop does from the box's bottom,
+     * puts the pixels where the PNG has them. */
     double w = ceil(doc->width_pt - 1e-9), h = ceil(doc->height_pt - 1e-9);
     cairo_surface_t *s = cairo_ps_surface_create_for_stream(to_buf, out, w, h);
     cairo_ps_surface_set_eps(s, 1);
     char box[160];
-    snprintf(box, sizeof box, "%%%%HiResBoundingBox: 0 %.3f %.3f %.3f", h - doc->height_pt,
-             doc->width_pt, h);
+    double pw = fmin(dl->width * 72.0 / doc->dpi, w), ph = fmin(dl->height * 72.0 / doc->dpi, h);
+    snprintf(box, sizeof box, "%%%%HiResBoundingBox: 0 %.4f %.4f %.4f", h - ph, pw, h);
     cairo_ps_surface_dsc_comment(s, box);
     cairo_ps_surface_restrict_to_level(s, CAIRO_PS_LEVEL_3);
     char title[600];
@@ -364,7 +383,7 @@ static cairo_surface_t *make_surface(enum vector_format fmt, const struct vector
 int vector_cairo(const struct dlist *dl, enum vector_format fmt, const struct vector_doc *doc,
                  struct vector_buf *out, struct ap_err *err)
 {
-    cairo_surface_t *s = make_surface(fmt, doc, out);
+    cairo_surface_t *s = make_surface(dl, fmt, doc, out);
     /* Should anything still need cairo's raster fallback, at the
      * figure's own resolution, like the globe. */
     cairo_surface_set_fallback_resolution(s, doc->dpi, doc->dpi);
@@ -393,8 +412,8 @@ int vector_cairo(const struct dlist *dl, enum vector_format fmt, const struct ve
         return ap_fail(err, "cairo cannot write the %s: %s", fmt == VECTOR_PDF ? "PDF" : "EPS",
                        cairo_status_to_string(st));
     }
-    if (fmt == VECTOR_PDF && doc->epoch < 0)
-        blank_field(out, "/CreationDate (", ')');
+    if (fmt == VECTOR_PDF)
+        pdf_date(out, doc->epoch);
     else if (fmt == VECTOR_EPS)
         eps_date(out, doc->epoch);
     return 0;

@@ -22,6 +22,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "core/utf8.h"
 #include "text/font.h"
 
 #define CLIPS_MAX 64
@@ -73,20 +74,21 @@ static void paint_attr(struct vector_buf *b, const char *what, struct rgba c)
     }
 }
 
-/* Text as XML character data or an attribute value. Characters XML 1.0
- * cannot hold (controls) become spaces. */
-static void escaped(struct vector_buf *b, const char *s)
+/* Text as XML character data or an attribute value. What XML 1.0 cannot
+ * hold (controls, noncharacters, invalid bytes) becomes U+FFFD. */
+static void escaped(struct vector_buf *b, const char *text)
 {
-    for (; *s; s++) {
-        unsigned char ch = (unsigned char)*s;
-        switch (ch) {
+    char *clean = ap_utf8_printable(text, NULL);
+    for (const char *s = clean; *s; s++) {
+        switch (*s) {
         case '&': vbuf_printf(b, "&amp;"); break;
         case '<': vbuf_printf(b, "&lt;"); break;
         case '>': vbuf_printf(b, "&gt;"); break;
         case '"': vbuf_printf(b, "&quot;"); break;
-        default: vbuf_append(b, ch < 0x20 ? " " : s, 1);
+        default: vbuf_append(b, s, 1);
         }
     }
+    free(clean);
 }
 
 static int same_rect(const struct dl_rect *a, const struct dl_rect *b)
@@ -174,7 +176,7 @@ static size_t svg_polylines(struct svg *g, const struct dl_item *it, size_t avai
     paint_attr(b, "stroke", it->color);
     num_attr(b, "stroke-width", it->u.line.width);
     vbuf_printf(b, " stroke-linecap=\"round\" stroke-linejoin=\"round\"");
-    if (it->u.line.dash_off > 0) {
+    if (vector_dashed(it)) {
         vbuf_printf(b, " stroke-dasharray=\"");
         num(b, it->u.line.dash_on);
         vbuf_append(b, " ", 1);
@@ -216,20 +218,21 @@ static void svg_markers(struct svg *g, const struct dl_item *it)
     int edged = ew > 0 && it->u.marker.edge.a > 0;
     open_tag(g, "g", it);
     vbuf_printf(b, ">\n");
-    for (size_t i = 0; i < it->n; i++) {
-        if (!vector_finite(it->pts[i]))
-            continue;
+    size_t n;
+    struct dl_point *c = vector_marker_points(it, g->dl->width, g->dl->height, &n);
+    for (size_t i = 0; i < n; i++) {
         if (edged) {
-            marker_shape(b, it->u.marker.shape, r, it->pts[i]);
+            marker_shape(b, it->u.marker.shape, r, c[i]);
             paint_attr(b, "fill", it->u.marker.edge);
             paint_attr(b, "stroke", it->u.marker.edge);
             num_attr(b, "stroke-width", 2 * ew);
             vbuf_printf(b, " stroke-linejoin=\"round\"/>\n");
         }
-        marker_shape(b, it->u.marker.shape, r, it->pts[i]);
+        marker_shape(b, it->u.marker.shape, r, c[i]);
         paint_attr(b, "fill", it->color);
         vbuf_printf(b, "/>\n");
     }
+    free(c);
     vbuf_printf(b, "</g>\n");
 }
 
@@ -252,6 +255,8 @@ static void svg_fill(struct svg *g, const struct dl_item *it)
 static void svg_rect(struct svg *g, const struct dl_item *it)
 {
     const struct dl_rect *r = &it->u.rect;
+    if (!(r->x1 > r->x0 && r->y1 > r->y0))
+        return; /* SVG refuses a negative size; an empty one shows nothing */
     struct vector_buf *b = g->out;
     open_tag(g, "rect", it);
     num_attr(b, "x", r->x0);

@@ -104,6 +104,36 @@ static struct guard guard_box(int w, int h)
     return (struct guard){-g, -g, w + g, h + g};
 }
 
+static int near_image(struct guard g, struct dl_point p)
+{
+    return vector_finite(p) && p.x >= g.x0 && p.x <= g.x1 && p.y >= g.y0 && p.y <= g.y1;
+}
+
+struct dl_point *vector_marker_points(const struct dl_item *it, int w, int h, size_t *n)
+{
+    struct guard g = guard_box(w, h);
+    int opaque = it->color.a >= 1 && (it->u.marker.edge_width <= 0 || it->u.marker.edge.a >= 1 ||
+                                      it->u.marker.edge.a <= 0);
+    struct dl_point *out = ap_malloc((it->n ? it->n : 1) * sizeof *out);
+    size_t m = 0;
+    for (size_t i = 0; i < it->n; i++) {
+        struct dl_point p = it->pts[i];
+        if (!near_image(g, p))
+            continue;
+        if (opaque && m && fabs(p.x - out[m - 1].x) < 0.1 && fabs(p.y - out[m - 1].y) < 0.1)
+            continue;
+        out[m++] = p;
+    }
+    *n = m;
+    return out;
+}
+
+int vector_dashed(const struct dl_item *it)
+{
+    double on = it->u.line.dash_on, off = it->u.line.dash_off;
+    return off > 0 && on >= 0 && isfinite(on) && isfinite(off);
+}
+
 /* Liang-Barsky: the part [*t0, *t1] of a + t (b - a) inside g; 0 if none. */
 static int clip_segment(struct guard g, struct dl_point a, struct dl_point b, double *t0,
                         double *t1)
