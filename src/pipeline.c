@@ -269,8 +269,8 @@ static int lay_out(const struct scene *s, const struct item *it, struct run_stat
     return lay_out_plot(s, it, fc, o, font, animated, plot, fo, dl, &res->report, err);
 }
 
-/* One figure a combination of a sweep, with the same axes: separate PNGs
- * (NAME_theta-30.png), or an animation's frames with the values boxed in
+/* One figure a combination of a sweep, with the same axes: separate
+ * figures (NAME_theta-30.png, and .pdf ... in its formats), or an animation's frames with the values boxed in
  * a corner (NAME/frame_00000.png ...). The first combination's layout is
  * the one summary.json reports. */
 static int render_each(const struct scene *s, const struct item *it, struct stage *st,

@@ -102,3 +102,8 @@ test_vector = executable('test_vector', 'test_vector.c', link_with : image_lib,
   dependencies : [core_dep, png_dep, cjson_dep, m_dep])
 test('vector', test_vector, env : test_env, timeout : 240)
 test('vector-cli', bash, args : [files('test_vector.sh')], env : test_env, timeout : 240)
+
+# The vector backends' geometry: polygons and paths cut to the guard box,
+# marker outlines and culling.
+test_vector_geom = executable('test_vector_geom', 'test_vector_geom.c', dependencies : core_dep)
+test('vector-geom', test_vector_geom, timeout : 60)

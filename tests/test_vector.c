@@ -562,7 +562,10 @@ static void check_images(const struct shot *sh_, const char *base)
     n = count_in_file(path, "<image");
     CHECK(n == (globe ? 1 : 0), "%s: %d <image> elements, want %d", path, n, globe ? 1 : 0);
     snprintf(path, sizeof path, "%s.eps", base);
-    n = count_in_file(path, "/ImageType");
+    /* A masked image (the globe, clear outside its limb) is one
+     * /ImageType 3 dictionary holding an /ImageType 1 for its data and
+     * one for its mask. */
+    n = count_in_file(path, "/ImageType") - 2 * count_in_file(path, "/ImageType 3");
     CHECK(n == (globe ? 1 : 0), "%s: %d images (/ImageType), want %d", path, n, globe ? 1 : 0);
 }
 

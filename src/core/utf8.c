@@ -71,9 +71,9 @@ char *ap_utf8_sanitize(const char *s)
     return out;
 }
 
-/* What no document format may hold as text: C0 controls and DEL, and
- * the noncharacters (U+FDD0..U+FDEF and the last two of every plane),
- * which XML forbids and cairo refuses. */
+/* What apogee keeps out of a document's text: C0 controls and DEL, and
+ * the noncharacters (U+FDD0..U+FDEF and the last two of every plane):
+ * XML 1.0 forbids the controls, U+FFFE and U+FFFF, cairo refuses them all. */
 static int unprintable(unsigned long c)
 {
     return c < 0x20 || c == 0x7F || (c >= 0xFDD0 && c <= 0xFDEF) || (c & 0xFFFE) == 0xFFFE;

@@ -111,7 +111,8 @@ int dl_same_rgba(struct rgba a, struct rgba b)
 
 int dl_same_stroke(const struct dl_item *a, const struct dl_item *b)
 {
-    return b->kind == DL_POLYLINE && a->kind == DL_POLYLINE && dl_same_rgba(a->color, b->color) &&
+    return b->kind == DL_POLYLINE && a->kind == DL_POLYLINE && a->n > 2 && b->n > 2 &&
+           dl_same_rgba(a->color, b->color) &&
            a->u.line.width == b->u.line.width && a->u.line.dash_on == b->u.line.dash_on &&
            a->u.line.dash_off == b->u.line.dash_off && a->clipped == b->clipped &&
            (!a->clipped || (a->clip.x0 == b->clip.x0 && a->clip.y0 == b->clip.y0 &&

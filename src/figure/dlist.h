@@ -1,5 +1,10 @@
 /* The display list: everything a figure draws, in image pixels.
  *
+ * Three backends draw it: the OpenGL renderer (src/render/render.c and
+ * shaders/) and the vector ones (src/vector/cairo.c, src/vector/svg.c);
+ * a new kind of item needs all three, and tests/test_vector.c shows
+ * whether they agree.
+ *
  * The figure stage decides where everything goes and records it here; a
  * renderer draws the list and knows nothing of axes or data. Coordinates
  * are pixels, origin at the top-left corner, y down; a pixel's centre is at
@@ -125,9 +130,11 @@ struct dl_item *dl_text(struct dlist *dl, struct text_font *font, double size_px
 /* Whether two colours are the same, channel for channel. */
 int dl_same_rgba(struct rgba a, struct rgba b);
 
-/* Whether b is a polyline drawn like polyline a: colour, width, dashes and
- * clip. A backend draws a run of them as one stroke, which paints each
- * pixel once where they overlap, however translucent. */
+/* Whether polylines a and b, both of more than two points, are drawn
+ * alike: colour, width, dashes and clip. Every backend draws a run of
+ * them as one stroke, which paints each pixel once where they overlap,
+ * however translucent; lone segments (grid lines, ticks) are each their
+ * own stroke, so a grid's crossings are darker, in every format alike. */
 int dl_same_stroke(const struct dl_item *a, const struct dl_item *b);
 
 /* Clip an item to r. */

@@ -495,7 +495,7 @@ static size_t draw_polylines(struct renderer *r, const struct dl_item *it, size_
         return 1;
     }
     size_t n = 1;
-    while (n < avail && it[n].n > 2 && dl_same_stroke(it, &it[n]))
+    while (n < avail && dl_same_stroke(it, &it[n]))
         n++;
     flush(r);
     struct irect b = {r->width, r->height, 0, 0};

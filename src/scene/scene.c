@@ -683,7 +683,6 @@ static int apply_opt(struct parse_ctx *c, const char *sec, int ck, const struct 
             ERR(c, k->line, "[%s] format: %s", sec, e.msg);
             return -1;
         }
-        o->format_line = k->line;
         return 0;
     }
     case CK_MARKERS: case CK_LEGEND: case CK_GRID: case CK_CSV:

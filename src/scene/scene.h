@@ -71,7 +71,6 @@ struct render_opts {
     int grid;                 /* 1: grid lines at the ticks */
     int csv;                  /* 1: also write NAME.csv of every series */
     unsigned formats;         /* a figure's files: a set of enum scene_format (PNG) */
-    int format_line;          /* scene line of `format`, 0 for the default */
     int has_xlim, has_ylim;
     double xlim[2], ylim[2];  /* the main panel's axis ranges, data units */
     char xlabel[SCENE_TEXT_MAX], ylabel[SCENE_TEXT_MAX]; /* "" keeps the task's */

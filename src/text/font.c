@@ -14,6 +14,7 @@
 #include <fontconfig/fontconfig.h>
 #include <ft2build.h>
 #include FT_FREETYPE_H
+#include FT_TRUETYPE_TABLES_H
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -32,11 +33,13 @@ struct glyph_info {
 #define GLYPH_CACHE 2048 /* a power of two */
 
 /* Text at least this large (px) is not hinted: 7 pt at 250 dpi. */
-#define HINT_MAX_PX 24.0
+#define HINT_MAX_PX 24
 
-static FT_Int32 load_flags(double size_px)
+/* The load flags of a size, decided on its key (1/64 px) as every cache
+ * is, so the metrics and the bitmaps of one size always agree. */
+static FT_Int32 load_flags(long size_key)
 {
-    return size_px < HINT_MAX_PX ? FT_LOAD_TARGET_LIGHT : FT_LOAD_NO_HINTING;
+    return size_key < HINT_MAX_PX * 64 ? FT_LOAD_TARGET_LIGHT : FT_LOAD_NO_HINTING;
 }
 
 struct text_font {
@@ -154,11 +157,19 @@ int text_font_index(const struct text_font *f)
     return f->index;
 }
 
-const char *text_font_family(const struct text_font *f, int *bold, int *italic)
+const char *text_font_family(const struct text_font *f, struct text_style *st)
 {
-    *bold = (f->face->style_flags & FT_STYLE_FLAG_BOLD) != 0;
-    *italic = (f->face->style_flags & FT_STYLE_FLAG_ITALIC) != 0;
-    return f->face->family_name ? f->face->family_name : "sans-serif";
+    const FT_Face face = f->face;
+    const TT_OS2 *os2 = FT_Get_Sfnt_Table(face, FT_SFNT_OS2);
+    int bold = (face->style_flags & FT_STYLE_FLAG_BOLD) != 0;
+    st->weight = os2 && os2->usWeightClass >= 100 && os2->usWeightClass <= 900
+                     ? os2->usWeightClass / 100 * 100 : bold ? 700 : 400;
+    st->width = os2 && os2->usWidthClass >= 1 && os2->usWidthClass <= 9 ? os2->usWidthClass : 5;
+    st->italic = (face->style_flags & FT_STYLE_FLAG_ITALIC) != 0;
+    const char *family = face->family_name ? face->family_name : "";
+    st->generic = FT_IS_FIXED_WIDTH(face) ? "monospace"
+                  : strstr(family, "Serif") && !strstr(family, "Sans") ? "serif" : "sans-serif";
+    return *family ? family : st->generic;
 }
 
 /* Decode one UTF-8 code point at *s and advance; invalid bytes give U+FFFD. */
@@ -192,7 +203,7 @@ static const struct glyph_info *glyph_of(struct text_font *f, long key, unsigned
     g->size_key = key;
     g->cp = cp;
     g->index = FT_Get_Char_Index(f->face, cp);
-    if (!FT_Load_Glyph(f->face, g->index, load_flags(key / 64.0))) {
+    if (!FT_Load_Glyph(f->face, g->index, load_flags(key))) {
         const FT_Glyph_Metrics *m = &f->face->glyph->metrics;
         g->advance = f->face->glyph->linearHoriAdvance / 65536.0;
         if (m->width > 0 && m->height > 0) {
@@ -272,7 +283,7 @@ int text_glyph_bitmap(struct text_font *f, double size_px, unsigned index,
 {
     if (set_size(f, size_px))
         return -1;
-    if (FT_Load_Glyph(f->face, index, load_flags(size_px)))
+    if (FT_Load_Glyph(f->face, index, load_flags(text_size_key(size_px))))
         return -1;
     FT_GlyphSlot slot = f->face->glyph;
     if (FT_Render_Glyph(slot, FT_RENDER_MODE_NORMAL))
@@ -290,7 +301,7 @@ int text_cap_height(struct text_font *f, double size_px)
 {
     set_size(f, size_px);
     unsigned gi = FT_Get_Char_Index(f->face, 'H');
-    if (gi && !FT_Load_Glyph(f->face, gi, load_flags(size_px)))
+    if (gi && !FT_Load_Glyph(f->face, gi, load_flags(text_size_key(size_px))))
         return (int)((f->face->glyph->metrics.horiBearingY + 32) >> 6);
     return (int)lround(0.72 * size_px);
 }

@@ -56,9 +56,17 @@ const char *text_font_path(const struct text_font *f);
 /* The face's index in that file (0 but in a font collection). */
 int text_font_index(const struct text_font *f);
 
-/* The face's family name ("DejaVu Sans"), and whether it is bold or italic:
- * what an SVG names for its text. */
-const char *text_font_family(const struct text_font *f, int *bold, int *italic);
+/* How a face differs from the regular one of its family: what an SVG names
+ * for its text, so a viewer picks the same face. */
+struct text_style {
+    int weight;          /* 100..900, 400 regular, 700 bold (OS/2 usWeightClass) */
+    int width;           /* 1..9, 5 normal, 3 condensed (OS/2 usWidthClass) */
+    int italic;          /* 1: italic or oblique */
+    const char *generic; /* "sans-serif", "serif" or "monospace": the fallback */
+};
+
+/* The face's family name ("DejaVu Sans") and its style. */
+const char *text_font_family(const struct text_font *f, struct text_style *st);
 
 /* Shape UTF-8 text at size_px into run (free with text_run_free). */
 void text_shape(struct text_font *f, double size_px, const char *utf8, struct text_run *run);

@@ -23,7 +23,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "core/utf8.h"
 #include "text/font.h"
@@ -44,12 +43,6 @@ struct painter {
     int opaque; /* PostScript: no translucency, colours mixed with the background */
 };
 
-static cairo_status_t to_buf(void *closure, const unsigned char *data, unsigned int length)
-{
-    vbuf_append(closure, data, length);
-    return CAIRO_STATUS_SUCCESS;
-}
-
 /* A cairo face for f: from its file and face index, not its FT_Face, whose
  * size the layout keeps set for its own measuring. */
 static cairo_font_face_t *face_for(struct faces *fs, struct text_font *f)
@@ -58,7 +51,7 @@ static cairo_font_face_t *face_for(struct faces *fs, struct text_font *f)
         if (fs->font[i] == f)
             return fs->face[i];
     if (fs->n == FACES_MAX)
-        return NULL;
+        return NULL; /* unreachable: a run opens at most 16 fonts (pipeline.c) */
     FcPattern *pat = FcPatternCreate();
     FcPatternAddString(pat, FC_FILE, (const FcChar8 *)text_font_path(f));
     FcPatternAddInteger(pat, FC_INDEX, text_font_index(f));
@@ -144,7 +137,10 @@ static void paint_markers(struct painter *p, const struct dl_item *it)
     cairo_t *cr = p->cr;
     double r = it->u.marker.radius, ew = it->u.marker.edge_width;
     int edged = ew > 0 && it->u.marker.edge.a > 0;
-    cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+    /* The shader's diamond ring is at a distance from its edge lines, so
+     * its corners are sharp; the other shapes' rings are round. */
+    cairo_set_line_join(cr, it->u.marker.shape == DL_MARKER_DIAMOND ? CAIRO_LINE_JOIN_MITER
+                                                                     : CAIRO_LINE_JOIN_ROUND);
     size_t n;
     struct dl_point *c = vector_marker_points(it, p->dl->width, p->dl->height, &n);
     for (size_t i = 0; i < n; i++) {
@@ -178,8 +174,8 @@ static void paint_fill(struct painter *p, const struct dl_item *it)
 
 static void paint_rect(struct painter *p, const struct dl_item *it)
 {
-    const struct dl_rect *r = &it->u.rect;
-    cairo_rectangle(p->cr, r->x0, r->y0, r->x1 - r->x0, r->y1 - r->y0);
+    struct dl_rect r = vector_rect(it->u.rect);
+    cairo_rectangle(p->cr, r.x0, r.y0, r.x1 - r.x0, r.y1 - r.y0);
     set_rgba(p, it->color);
     cairo_fill(p->cr);
 }
@@ -261,6 +257,8 @@ static void paint_items(struct painter *p)
     cairo_t *cr = p->cr;
     for (size_t i = 0; i < dl->items.n; i++) {
         const struct dl_item *it = &dl->items.v[i];
+        if (!vector_visible(it))
+            continue;
         cairo_save(cr);
         if (it->clipped) {
             cairo_rectangle(cr, it->clip.x0, it->clip.y0, it->clip.x1 - it->clip.x0,
@@ -279,10 +277,11 @@ static void paint_items(struct painter *p)
     }
 }
 
-/* The PDF's /CreationDate, which cairo 1.16 always writes from the clock
- * (its own form of a date set through the metadata API lacks the "D:"
- * the standard asks for): rewritten in place from the epoch, or blanked,
- * spaces filling what is left, so every byte offset stays true. */
+/* The PDF's /CreationDate, which cairo 1.16 always writes (from the clock
+ * unless set, and without the "D:" the standard asks for when set; here
+ * it is set to a placeholder of fixed length): rewritten in place from the
+ * epoch, or blanked, spaces filling what is left, so every byte offset
+ * stays true. */
 static void pdf_date(struct vector_buf *b, long long epoch)
 {
     static const char key[] = "/CreationDate (";
@@ -295,16 +294,11 @@ static void pdf_date(struct vector_buf *b, long long epoch)
             j++;
         if (j >= b->len || b->data[j] != ')')
             return;
-        char field[64] = "";
-        if (epoch >= 0) {
-            time_t t = (time_t)epoch;
-            struct tm tm;
-            gmtime_r(&t, &tm);
-            strftime(field, sizeof field, "/CreationDate (D:%Y%m%d%H%M%SZ)", &tm);
-        }
+        char field[64];
+        vector_date(epoch, "/CreationDate (D:%Y%m%d%H%M%SZ)", field, sizeof field);
         size_t n = strlen(field), room = j + 1 - i;
         if (n > room)
-            n = 0; /* cannot happen: cairo's own date is as long */
+            n = 0; /* cannot happen: the placeholder is longer */
         memset(b->data + i, ' ', room);
         memcpy(b->data + i, field, n);
         return;
@@ -323,13 +317,8 @@ static void eps_date(struct vector_buf *b, long long epoch)
         while (j < b->len && b->data[j] != '\n')
             j++;
         j += j < b->len;
-        char line[96] = "";
-        if (epoch >= 0) {
-            time_t t = (time_t)epoch;
-            struct tm tm;
-            gmtime_r(&t, &tm);
-            strftime(line, sizeof line, "%%%%CreationDate: %Y-%m-%dT%H:%M:%SZ\n", &tm);
-        }
+        char line[96];
+        vector_date(epoch, "%%%%CreationDate: %Y-%m-%dT%H:%M:%SZ\n", line, sizeof line);
         size_t nl = strlen(line), tail = b->len - j;
         if (nl > j - i)
             vbuf_append(b, line, nl - (j - i)); /* room at the end for the longer line */
@@ -345,7 +334,7 @@ static cairo_surface_t *make_surface(const struct dlist *dl, enum vector_format 
 {
     if (fmt == VECTOR_PDF) {
         cairo_surface_t *s =
-            cairo_pdf_surface_create_for_stream(to_buf, out, doc->width_pt, doc->height_pt);
+            cairo_pdf_surface_create_for_stream((cairo_write_func_t)vector_buf_write, out, doc->width_pt, doc->height_pt);
         static const cairo_pdf_metadata_t key[] = {
             CAIRO_PDF_METADATA_TITLE, CAIRO_PDF_METADATA_SUBJECT, CAIRO_PDF_METADATA_CREATOR};
         const char *value[] = {doc->title, doc->subject, doc->creator};
@@ -356,6 +345,11 @@ static cairo_surface_t *make_surface(const struct dlist *dl, enum vector_format 
             cairo_pdf_surface_set_metadata(s, key[i], clean);
             free(clean);
         }
+        /* A date of cairo's longest form, not the clock's in the local
+         * time zone (whose length varies): pdf_date writes the real one,
+         * or none, over it. */
+        cairo_pdf_surface_set_metadata(s, CAIRO_PDF_METADATA_CREATE_DATE,
+                                       "1970-01-01T00:00:00+00:00");
         return s;
     }
     /* An EPS bounding box is in whole points: the page is rounded up and
@@ -365,15 +359,20 @@ static cairo_surface_t *make_surface(const struct dlist *dl, enum vector_format 
      * it at dpi, as Ghostscript's -dEPSCrop does from the box's bottom,
      * puts the pixels where the PNG has them. */
     double w = ceil(doc->width_pt - 1e-9), h = ceil(doc->height_pt - 1e-9);
-    cairo_surface_t *s = cairo_ps_surface_create_for_stream(to_buf, out, w, h);
+    cairo_surface_t *s = cairo_ps_surface_create_for_stream((cairo_write_func_t)vector_buf_write, out, w, h);
     cairo_ps_surface_set_eps(s, 1);
     char box[160];
     double pw = fmin(dl->width * 72.0 / doc->dpi, w), ph = fmin(dl->height * 72.0 / doc->dpi, h);
     snprintf(box, sizeof box, "%%%%HiResBoundingBox: 0 %.4f %.4f %.4f", h - ph, pw, h);
     cairo_ps_surface_dsc_comment(s, box);
     cairo_ps_surface_restrict_to_level(s, CAIRO_PS_LEVEL_3);
-    char title[600];
-    if (doc->title && ap_ascii(doc->title) && !strpbrk(doc->title, "\r\n")) {
+    /* DSC comments are printable ASCII of at most 255 bytes (cairo fails
+     * the whole file on a longer one): a title that is not is left out. */
+    char title[256];
+    int printable = doc->title != NULL;
+    for (const char *c = doc->title; printable && *c; c++)
+        printable = *c >= 0x20 && *c <= 0x7E;
+    if (printable && strlen(doc->title) <= sizeof title - 10) {
         snprintf(title, sizeof title, "%%%%Title: %s", doc->title);
         cairo_ps_surface_dsc_comment(s, title);
     }

@@ -20,7 +20,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "core/utf8.h"
 #include "text/font.h"
@@ -41,6 +40,7 @@ static void num(struct vector_buf *b, double v)
     char s[48];
     if (!isfinite(v))
         v = 0;
+    v = fmin(fmax(v, -1e15), 1e15); /* far outside any picture; keeps s whole */
     snprintf(s, sizeof s, "%.3f", v);
     char *e = s + strlen(s);
     while (e[-1] == '0')
@@ -74,20 +74,26 @@ static void paint_attr(struct vector_buf *b, const char *what, struct rgba c)
     }
 }
 
+/* One byte of text in XML, escaped where XML needs it. */
+static void escaped_char(struct vector_buf *b, char c)
+{
+    switch (c) {
+    case '&': vbuf_printf(b, "&amp;"); break;
+    case '<': vbuf_printf(b, "&lt;"); break;
+    case '>': vbuf_printf(b, "&gt;"); break;
+    case '"': vbuf_printf(b, "&quot;"); break;
+    default: vbuf_append(b, &c, 1);
+    }
+}
+
 /* Text as XML character data or an attribute value. What XML 1.0 cannot
- * hold (controls, noncharacters, invalid bytes) becomes U+FFFD. */
+ * hold (controls, U+FFFE, U+FFFF, invalid bytes) becomes U+FFFD, and so
+ * do the other noncharacters, for all of apogee's formats alike. */
 static void escaped(struct vector_buf *b, const char *text)
 {
     char *clean = ap_utf8_printable(text, NULL);
-    for (const char *s = clean; *s; s++) {
-        switch (*s) {
-        case '&': vbuf_printf(b, "&amp;"); break;
-        case '<': vbuf_printf(b, "&lt;"); break;
-        case '>': vbuf_printf(b, "&gt;"); break;
-        case '"': vbuf_printf(b, "&quot;"); break;
-        default: vbuf_append(b, s, 1);
-        }
-    }
+    for (const char *s = clean; *s; s++)
+        escaped_char(b, *s);
     free(clean);
 }
 
@@ -216,17 +222,23 @@ static void svg_markers(struct svg *g, const struct dl_item *it)
     struct vector_buf *b = g->out;
     double r = it->u.marker.radius, ew = it->u.marker.edge_width;
     int edged = ew > 0 && it->u.marker.edge.a > 0;
-    open_tag(g, "g", it);
-    vbuf_printf(b, ">\n");
     size_t n;
     struct dl_point *c = vector_marker_points(it, g->dl->width, g->dl->height, &n);
+    if (!n) {
+        free(c);
+        return;
+    }
+    open_tag(g, "g", it);
+    vbuf_printf(b, ">\n");
     for (size_t i = 0; i < n; i++) {
         if (edged) {
             marker_shape(b, it->u.marker.shape, r, c[i]);
             paint_attr(b, "fill", it->u.marker.edge);
             paint_attr(b, "stroke", it->u.marker.edge);
             num_attr(b, "stroke-width", 2 * ew);
-            vbuf_printf(b, " stroke-linejoin=\"round\"/>\n");
+            /* sharp corners for the diamond, as the shader's ring has */
+            vbuf_printf(b, " stroke-linejoin=\"%s\"/>\n",
+                        it->u.marker.shape == DL_MARKER_DIAMOND ? "miter" : "round");
         }
         marker_shape(b, it->u.marker.shape, r, c[i]);
         paint_attr(b, "fill", it->color);
@@ -254,23 +266,17 @@ static void svg_fill(struct svg *g, const struct dl_item *it)
 
 static void svg_rect(struct svg *g, const struct dl_item *it)
 {
-    const struct dl_rect *r = &it->u.rect;
-    if (!(r->x1 > r->x0 && r->y1 > r->y0))
-        return; /* SVG refuses a negative size; an empty one shows nothing */
+    struct dl_rect r = vector_rect(it->u.rect);
+    if (!(r.x1 > r.x0 && r.y1 > r.y0))
+        return; /* empty: shows nothing */
     struct vector_buf *b = g->out;
     open_tag(g, "rect", it);
-    num_attr(b, "x", r->x0);
-    num_attr(b, "y", r->y0);
-    num_attr(b, "width", r->x1 - r->x0);
-    num_attr(b, "height", r->y1 - r->y0);
+    num_attr(b, "x", r.x0);
+    num_attr(b, "y", r.y0);
+    num_attr(b, "width", r.x1 - r.x0);
+    num_attr(b, "height", r.y1 - r.y0);
     paint_attr(b, "fill", it->color);
     vbuf_printf(b, "/>\n");
-}
-
-static cairo_status_t png_to_buf(void *closure, const unsigned char *data, unsigned int length)
-{
-    vbuf_append(closure, data, length);
-    return CAIRO_STATUS_SUCCESS;
 }
 
 /* base64 of data[0..n), RFC 4648, no line breaks. */
@@ -287,27 +293,30 @@ static void base64(struct vector_buf *b, const unsigned char *data, size_t n)
     }
 }
 
-/* The sphere as an embedded PNG of the list's pixels. */
-static void svg_sphere(struct svg *g, const struct dl_item *it)
+/* The sphere as an embedded PNG of the list's pixels (cairo encodes it).
+ * Returns 0, or -1 with err. */
+static int svg_sphere(struct svg *g, const struct dl_item *it, struct ap_err *err)
 {
     struct vector_image img;
     if (vector_sphere_image(it, g->dl->width, g->dl->height, &img))
-        return;
+        return 0; /* nothing of it in view */
     cairo_surface_t *s = cairo_image_surface_create_for_data(
         (unsigned char *)img.argb, CAIRO_FORMAT_ARGB32, img.w, img.h, img.w * 4);
     struct vector_buf png = {0};
-    cairo_status_t st = cairo_surface_write_to_png_stream(s, png_to_buf, &png);
+    cairo_status_t st = cairo_surface_write_to_png_stream(s, (cairo_write_func_t)vector_buf_write, &png);
     cairo_surface_destroy(s);
     free(img.argb);
     if (st == CAIRO_STATUS_SUCCESS) {
         struct vector_buf *b = g->out;
         open_tag(g, "image", it);
         vbuf_printf(b, " x=\"%d\" y=\"%d\" width=\"%d\" height=\"%d\" "
-                    "xlink:href=\"data:image/png;base64,", img.x, img.y, img.w, img.h);
+                    "image-rendering=\"optimizeSpeed\" xlink:href=\"data:image/png;base64,", img.x, img.y, img.w, img.h);
         base64(b, png.data, png.len);
         vbuf_printf(b, "\"/>\n");
     }
     free(png.data);
+    return st == CAIRO_STATUS_SUCCESS
+               ? 0 : ap_fail(err, "cannot encode the globe's image: %s", cairo_status_to_string(st));
 }
 
 static void svg_text(struct svg *g, const struct dl_item *it)
@@ -315,9 +324,18 @@ static void svg_text(struct svg *g, const struct dl_item *it)
     struct vector_buf *b = g->out;
     struct text_run run;
     text_shape(it->u.text.font, it->u.text.size, it->u.text.utf8, &run);
-    int bold, italic;
-    const char *family = text_font_family(it->u.text.font, &bold, &italic);
-    open_tag(g, "text", it);
+    struct text_style st;
+    const char *family = text_font_family(it->u.text.font, &st);
+    /* A clip on a rotated <text> would be taken in its rotated space: the
+     * clip goes on a group around it. */
+    int group = it->clipped && it->u.text.vertical;
+    if (group) {
+        open_tag(g, "g", it);
+        vbuf_printf(b, ">");
+        vbuf_printf(b, "<text");
+    } else {
+        open_tag(g, "text", it);
+    }
     if (it->u.text.vertical)
         vbuf_printf(b, " transform=\"translate(%d %d) rotate(-90)\" y=\"0\"", it->u.text.x,
                     it->u.text.y);
@@ -330,24 +348,30 @@ static void svg_text(struct svg *g, const struct dl_item *it)
     if (!run.n)
         vbuf_printf(b, "%d", ox);
     vbuf_printf(b, "\" font-family=\"'");
-    escaped(b, family);
-    vbuf_printf(b, "', sans-serif\"");
+    for (const char *c = family; *c; c++) /* a CSS string: no quote or backslash in it */
+        if (*c != '\'' && *c != '\\')
+            escaped_char(b, *c);
+    vbuf_printf(b, "', %s\"", st.generic);
     num_attr(b, "font-size", it->u.text.size);
-    if (bold)
-        vbuf_printf(b, " font-weight=\"bold\"");
-    if (italic)
+    static const char *const stretch[] = {"", "ultra-condensed", "extra-condensed", "condensed",
+                                          "semi-condensed", "normal", "semi-expanded",
+                                          "expanded", "extra-expanded", "ultra-expanded"};
+    if (st.weight != 400)
+        vbuf_printf(b, " font-weight=\"%d\"", st.weight);
+    if (st.width != 5)
+        vbuf_printf(b, " font-stretch=\"%s\"", stretch[st.width]);
+    if (st.italic)
         vbuf_printf(b, " font-style=\"italic\"");
     paint_attr(b, "fill", it->color);
     vbuf_printf(b, ">");
     escaped(b, it->u.text.utf8);
-    vbuf_printf(b, "</text>\n");
+    vbuf_printf(b, group ? "</text></g>\n" : "</text>\n");
     text_run_free(&run);
 }
 
 int vector_svg(const struct dlist *dl, const struct vector_doc *doc, struct vector_buf *out,
                struct ap_err *err)
 {
-    (void)err;
     struct svg g = {.out = out, .dl = dl};
     double vw = doc->width_pt * doc->dpi / 72, vh = doc->height_pt * doc->dpi / 72;
     vbuf_printf(out, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
@@ -373,14 +397,9 @@ int vector_svg(const struct dlist *dl, const struct vector_doc *doc, struct vect
         vbuf_printf(out, "; ");
     }
     escaped(out, doc->creator);
-    if (doc->epoch >= 0) {
-        time_t t = (time_t)doc->epoch;
-        struct tm tm;
-        char date[40];
-        gmtime_r(&t, &tm);
-        strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", &tm);
-        vbuf_printf(out, "; %s", date);
-    }
+    char date[40];
+    vector_date(doc->epoch, "; %Y-%m-%dT%H:%M:%SZ", date, sizeof date);
+    vbuf_printf(out, "%s", date);
     vbuf_printf(out, "</desc>\n<rect x=\"0\" y=\"0\"");
     num_attr(out, "width", vw);
     num_attr(out, "height", vh);
@@ -389,12 +408,19 @@ int vector_svg(const struct dlist *dl, const struct vector_doc *doc, struct vect
     vbuf_printf(out, "/>\n");
     for (size_t i = 0; i < dl->items.n; i++) {
         const struct dl_item *it = &dl->items.v[i];
+        if (!vector_visible(it))
+            continue;
         switch (it->kind) {
         case DL_POLYLINE: i += svg_polylines(&g, it, dl->items.n - i) - 1; break;
         case DL_MARKERS: svg_markers(&g, it); break;
         case DL_FILL: svg_fill(&g, it); break;
         case DL_RECT: svg_rect(&g, it); break;
-        case DL_SPHERE: svg_sphere(&g, it); break;
+        case DL_SPHERE:
+            if (svg_sphere(&g, it, err)) {
+                free(g.d.data);
+                return -1;
+            }
+            break;
         case DL_TEXT: svg_text(&g, it); break;
         }
     }

@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 int vector_write(const struct dlist *dl, enum vector_format fmt, const struct vector_doc *doc,
                  struct vector_buf *out, struct ap_err *err)
@@ -18,6 +19,12 @@ int vector_write(const struct dlist *dl, enum vector_format fmt, const struct ve
 }
 
 /* ---- the buffer ---- */
+
+int vector_buf_write(void *closure, const unsigned char *data, unsigned int length)
+{
+    vbuf_append(closure, data, length);
+    return 0; /* CAIRO_STATUS_SUCCESS */
+}
 
 void vbuf_append(struct vector_buf *b, const void *data, size_t n)
 {
@@ -51,6 +58,17 @@ void vbuf_printf(struct vector_buf *b, const char *fmt, ...)
     va_end(ap);
     vbuf_append(b, big, (size_t)k);
     free(big);
+}
+
+void vector_date(long long epoch, const char *fmt, char *out, size_t n)
+{
+    out[0] = 0;
+    if (epoch < 0)
+        return;
+    time_t t = (time_t)epoch;
+    struct tm tm;
+    if (gmtime_r(&t, &tm) && !strftime(out, n, fmt, &tm))
+        out[0] = 0;
 }
 
 /* ---- markers ---- */
@@ -128,6 +146,21 @@ struct dl_point *vector_marker_points(const struct dl_item *it, int w, int h, si
     return out;
 }
 
+int vector_visible(const struct dl_item *it)
+{
+    if (it->kind == DL_POLYLINE && !(it->u.line.width > 0 && isfinite(it->u.line.width)))
+        return 0;
+    if (it->kind == DL_MARKERS && it->u.marker.edge_width > 0 && it->u.marker.edge.a > 0)
+        return 1;
+    return it->color.a > 0;
+}
+
+struct dl_rect vector_rect(struct dl_rect r)
+{
+    return (struct dl_rect){fmin(r.x0, r.x1), fmin(r.y0, r.y1), fmax(r.x0, r.x1),
+                            fmax(r.y0, r.y1)};
+}
+
 int vector_dashed(const struct dl_item *it)
 {
     double on = it->u.line.dash_on, off = it->u.line.dash_off;
@@ -139,6 +172,8 @@ static int clip_segment(struct guard g, struct dl_point a, struct dl_point b, do
                         double *t1)
 {
     double dx = b.x - a.x, dy = b.y - a.y;
+    if (!isfinite(dx) || !isfinite(dy))
+        return 0; /* ends near DBL_MAX apart: nothing of it can be in view */
     double p[4] = {-dx, dx, -dy, dy};
     double q[4] = {a.x - g.x0, g.x1 - a.x, a.y - g.y0, g.y1 - a.y};
     *t0 = 0;
@@ -201,17 +236,23 @@ struct dl_point *vector_guarded_polygon(const struct dl_point *pts, size_t n, in
                                         size_t *out_n)
 {
     struct guard g = guard_box(w, h);
-    /* Each pass adds at most one vertex an edge it cuts: 2n bounds all four. */
-    size_t cap = 2 * n + 8, m = 0;
-    struct dl_point *a = ap_malloc(cap * sizeof *a), *b = ap_malloc(cap * sizeof *b);
+    size_t m = 0;
+    struct dl_point *a = ap_malloc((n ? n : 1) * sizeof *a);
     for (size_t i = 0; i < n; i++)
         if (vector_finite(pts[i]))
             a[m++] = pts[i];
-    m = clip_polygon_edge(a, m, 0, g.x0, 1, b);
-    m = clip_polygon_edge(b, m, 0, g.x1, 0, a);
-    m = clip_polygon_edge(a, m, 1, g.y0, 1, b);
-    m = clip_polygon_edge(b, m, 1, g.y1, 0, a);
-    free(b);
+    /* A pass gives each input edge at most two vertices (its start and a
+     * crossing), so its output is at most twice its input. */
+    const struct {
+        int axis, keep_above;
+        double v;
+    } pass[4] = {{0, 1, g.x0}, {0, 0, g.x1}, {1, 1, g.y0}, {1, 0, g.y1}};
+    for (int k = 0; k < 4 && m; k++) {
+        struct dl_point *b = ap_malloc(2 * m * sizeof *b);
+        m = clip_polygon_edge(a, m, pass[k].axis, pass[k].v, pass[k].keep_above, b);
+        free(a);
+        a = b;
+    }
     if (m < 3) {
         free(a);
         *out_n = 0;
@@ -286,6 +327,8 @@ void vector_image_flatten(struct vector_image *img, struct rgba bg)
     uint32_t b[3] = {unorm8(bg.r), unorm8(bg.g), unorm8(bg.b)};
     for (size_t i = 0; i < (size_t)img->w * (size_t)img->h; i++) {
         uint32_t v = img->argb[i], a = v >> 24, out = 0xFFu << 24;
+        if (!a)
+            continue; /* outside the limb: left clear (cairo masks it, no blending) */
         for (int k = 0; k < 3; k++) {
             uint32_t c = (v >> (16 - 8 * k)) & 0xFF; /* premultiplied */
             out |= (c + (b[k] * (255 - a) + 127) / 255) << (16 - 8 * k);
