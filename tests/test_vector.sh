@@ -407,12 +407,22 @@ for f in "$T"/r-a/*/*.eps; do
         bash -c "! grep -aq '^%%CreationDate' '$f'"
 done
 
+# The time zone changes nothing (cairo dates a PDF in local time, whose
+# form is longer east or west of UTC): undated, and dated (e2 runs in
+# another zone than e1).
+env -u SOURCE_DATE_EPOCH TZ=Asia/Kolkata "$APOGEE" -q -o "$T/r-tz" --format pdf,svg,eps "${repro[@]}"
+for f in "$T"/r-tz/column/*.pdf "$T"/r-tz/column/*.eps "$T"/r-tz/column/*.svg; do
+    check "TZ=Asia/Kolkata gives the same ${f#"$T/r-tz/"}" cmp -s "$f" "$T/r-a/${f#"$T/r-tz/"}"
+done
 for run in e1 e2; do
-    SOURCE_DATE_EPOCH=1700000000 "$APOGEE" -q -o "$T/$run" --format pdf,svg,eps "${repro[@]}"
-    check "SOURCE_DATE_EPOCH=1700000000 renders" test $? -eq 0
+    tz=UTC
+    [ "$run" = e2 ] && tz=America/St_Johns
+    SOURCE_DATE_EPOCH=1700000000 TZ=$tz "$APOGEE" -q -o "$T/$run" --format pdf,svg,eps "${repro[@]}"
+    check "SOURCE_DATE_EPOCH=1700000000 renders (TZ=$tz)" test $? -eq 0
 done
 for f in "$T"/e1/column/*; do
-    check "two SOURCE_DATE_EPOCH runs give the same ${f#"$T/e1/"}" cmp -s "$f" "$T/e2/${f#"$T/e1/"}"
+    check "two SOURCE_DATE_EPOCH runs in two time zones give the same ${f#"$T/e1/"}" \
+        cmp -s "$f" "$T/e2/${f#"$T/e1/"}"
 done
 pdf="$T/e1/column/task2.pdf"
 date=$(pdfinfo -isodates "$pdf" | awk '/^CreationDate:/ { print $2 }')
