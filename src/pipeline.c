@@ -92,7 +92,7 @@ static struct writer_job writer_job(const struct scene *s, const struct item *it
                               const char *rel, unsigned char *rgba, struct item_result *res)
 {
     char source[1024], shown[4400];
-    snprintf(source, sizeof source, "%s [%s %s]", s->path,
+    snprintf(source, sizeof source, "%s [%s %s]", s->source,
              it->kind == ITEM_ANIMATION ? "animation" : "figure", it->name);
     struct writer_job job = {&res->files, st->fd, ap_strdup(rel),
                           ap_strdup(stage_shown(st, rel, shown, sizeof shown)), rgba,
@@ -132,7 +132,7 @@ static int write_figure(const struct scene *s, const struct item *it, struct sta
             writer_submit(wr, writer_job(s, it, st, rel, rgba, res));
         } else {
             char source[1024];
-            snprintf(source, sizeof source, "%s [figure %s]", s->path, it->name);
+            snprintf(source, sizeof source, "%s [figure %s]", s->source, it->name);
             char *subject = ap_utf8_sanitize(source);
             double page[2];
             scene_page_pt(&it->opts, page);

@@ -107,3 +107,6 @@ test('vector-cli', bash, args : [files('test_vector.sh')], env : test_env, timeo
 # marker outlines and culling.
 test_vector_geom = executable('test_vector_geom', 'test_vector_geom.c', dependencies : core_dep)
 test('vector-geom', test_vector_geom, timeout : 60)
+
+# One scene, every spelling of its path: the same bytes (issue 13).
+test('stable-bytes', bash, args : [files('test_stable.sh')], env : test_env, timeout : 120)

@@ -244,9 +244,9 @@ int summary_write(struct stage *st, const struct scene *s, const struct item_res
     cJSON *root = cJSON_CreateObject();
     cJSON_AddStringToObject(root, "version", APOGEE_VERSION);
     /* A file name need not be UTF-8; JSON must be. */
-    char *scene = ap_utf8_sanitize(s->path);
+    char *scene = ap_utf8_sanitize(s->source);
     cJSON_AddStringToObject(root, "scene", scene);
-    if (strcmp(scene, s->path) != 0)
+    if (strcmp(scene, s->source) != 0)
         cJSON_AddStringToObject(root, "scene_note",
                                 "the scene's file name is not UTF-8: invalid bytes are U+FFFD");
     free(scene);

@@ -1247,10 +1247,32 @@ static char *read_file(const char *path, size_t *len, struct ap_err *err)
     return buf;
 }
 
+/* The scene's name in its outputs: its real path relative to the real
+ * current folder when it lies below it (no "./", "//", "..", symlinks
+ * resolved), else its file name. */
+static char *source_name(const char *path)
+{
+    char *file = realpath(path, NULL), *cwd = realpath(".", NULL);
+    char *out;
+    size_t cl = cwd ? strlen(cwd) : 0;
+    size_t skip = cl + (cl > 1); /* the folder and its '/' ("/" is both) */
+    if (file && cwd && strncmp(file, cwd, cl) == 0 && (cl == 1 || file[cl] == '/') &&
+        file[skip])
+        out = ap_strdup(file + skip);
+    else {
+        const char *p = file ? file : path, *slash = strrchr(p, '/');
+        out = ap_strdup(slash && slash[1] ? slash + 1 : p);
+    }
+    free(file);
+    free(cwd);
+    return out;
+}
+
 int scene_load(const char *path, struct scene *s, struct ap_diag *diag)
 {
     memset(s, 0, sizeof *s);
     s->path = ap_strdup(path);
+    s->source = source_name(path);
     s->stem = stem_of(path);
 
     struct parse_ctx c = {.path = path, .diag = diag};
@@ -1294,6 +1316,7 @@ void scene_free(struct scene *s)
         item_free(&s->items[i]);
     free(s->items);
     free(s->path);
+    free(s->source);
     free(s->stem);
     memset(s, 0, sizeof *s);
 }

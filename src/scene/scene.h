@@ -114,7 +114,10 @@ double sweep_value(const struct item *it, size_t i, int j);
 
 /* A parsed scene file. */
 struct scene {
-    char *path;   /* as given on the command line */
+    char *path;   /* as given on the command line: what messages name */
+    char *source; /* what the outputs name (PNG Source, summary.json "scene"): the
+                   * path relative to the current folder when the file is below
+                   * it, else its file name, so every spelling gives one bytes */
     char *stem;   /* file name without folder and extension: the output folder */
     struct item *items;
     size_t nitems;
