@@ -122,6 +122,8 @@ core_dep = declare_dependency(link_with : core_lib, include_directories : inc,
 apogee = executable('apogee', 'src/main.c',
   dependencies : core_dep,
   install : true)
+# The manual page, checked against --help by tests/test_man.sh.
+install_man('docs/apogee.1')
 
 subdir('tests')
 subdir('tests/fuzz')

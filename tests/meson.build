@@ -4,6 +4,7 @@
 test_env = environment()
 test_env.set('APOGEE', apogee.full_path())
 test_env.set('SOURCE_ROOT', meson.project_source_root())
+test_env.set('BUILD_ROOT', meson.project_build_root())
 
 # Under -Db_sanitize every test, and each apogee a test runs, reports leaks
 # (less tests/fuzz/lsan.supp's) and stops at the first UB report; options
@@ -110,3 +111,8 @@ test('vector-geom', test_vector_geom, timeout : 60)
 
 # One scene, every spelling of its path: the same bytes (issue 13).
 test('stable-bytes', bash, args : [files('test_stable.sh')], env : test_env, timeout : 120)
+
+# The manual page against --help (every option, key and task), rendered by
+# man(1) without warnings; `meson install --destdir` puts the binary and
+# the page where `man` finds them.
+test('man', bash, args : [files('test_man.sh')], env : test_env, timeout : 120)

@@ -11,6 +11,7 @@ packages=(
     pngcheck ffmpeg                                        # tests (ffmpeg: --video)
     poppler-utils librsvg2-bin ghostscript                 # tests: PDF, SVG, EPS to pixels
     texlive-latex-base                                     # tests: docs/latex with pdflatex
+    man-db                                                 # tests: the manual page
     clang libclang-rt-14-dev                               # tests/fuzz/ci.sh (libFuzzer, ASan)
 )
 
