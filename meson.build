@@ -20,7 +20,20 @@ add_project_arguments('-D_XOPEN_SOURCE=700', '-Wshadow', '-Wstrict-prototypes',
 
 m_dep       = cc.find_library('m')
 thread_dep  = dependency('threads')
-osmesa_dep  = dependency('osmesa')
+# The GL context: OSMesa where it exists (Mesa before 25.1), else EGL with
+# no surface (src/render/glctx_egl.c); -Dgl picks one.
+gl_choice = get_option('gl')
+osmesa_dep = dependency('osmesa', required : gl_choice == 'osmesa')
+if gl_choice == 'egl' or (gl_choice == 'auto' and not osmesa_dep.found())
+  gl_deps = [dependency('egl'), dependency('opengl')]
+  glctx_src = files('src/render/glctx_egl.c')
+  gl_backend = 'egl'
+else
+  gl_deps = [osmesa_dep]
+  glctx_src = files('src/render/glctx_osmesa.c')
+  gl_backend = 'osmesa'
+endif
+message('OpenGL context: ' + gl_backend)
 png_dep     = dependency('libpng')
 ft_dep      = dependency('freetype2')
 fc_dep      = dependency('fontconfig')
@@ -78,7 +91,6 @@ core_src = files(
   'src/simplify/rdp.c',
   'src/text/font.c',
   'src/render/render.c',
-  'src/render/glctx_osmesa.c',
   'src/vector/vector.c',
   'src/vector/cairo.c',
   'src/vector/svg.c',
@@ -109,10 +121,10 @@ task_table_c = custom_target('task_table.c',
   command : [python, files('tools/task_table.py'), '@OUTPUT@', '@INPUT@'])
 
 inc = include_directories('src', '.')
-core_deps = [m_dep, thread_dep, osmesa_dep, png_dep, zlib_dep, ft_dep, fc_dep, inih_dep,
-             cjson_dep, cairo_dep]
+core_deps = [m_dep, thread_dep, png_dep, zlib_dep, ft_dep, fc_dep, inih_dep,
+             cjson_dep, cairo_dep] + gl_deps
 
-core_lib = static_library('apogee_core', core_src, model_src, task_files, task_table_c,
+core_lib = static_library('apogee_core', core_src, glctx_src, model_src, task_files, task_table_c,
   shaders_c, data_c,
   include_directories : inc,
   dependencies : core_deps)

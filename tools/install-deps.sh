@@ -7,6 +7,7 @@ packages=(
     build-essential meson ninja-build pkg-config python3   # build
     libosmesa6-dev libpng-dev libfreetype-dev libfontconfig-dev libinih-dev libcjson-dev
     libcairo2-dev                                          # PDF and EPS figures
+    libegl-dev libegl-mesa0 libopengl-dev                  # -Dgl=egl (CI's sanitize build)
     fonts-dejavu-core                                      # the default font
     pngcheck ffmpeg                                        # tests (ffmpeg: --video)
     poppler-utils librsvg2-bin ghostscript                 # tests: PDF, SVG, EPS to pixels

@@ -2,9 +2,10 @@
  *
  * The renderer draws into its own framebuffer objects and reads pixels
  * back, so all it needs from a platform is an OpenGL 3.3 core context made
- * current on the calling thread. Mesa 25.1 removed OSMesa; when a
- * distribution drops it, an EGL surfaceless backend is one new file that
- * implements these three functions.
+ * current on the calling thread. Two files implement these three
+ * functions: glctx_osmesa.c (OSMesa, which Mesa 25.1 removed) and
+ * glctx_egl.c (EGL with no surface); meson's -Dgl picks one, OSMesa where
+ * it exists. A third platform would be a third file.
  */
 #ifndef AP_GLCTX_H
 #define AP_GLCTX_H

@@ -8,10 +8,14 @@
 #           each for FUZZ_SECONDS (60) on a copy of its corpus, FUZZ_JOBS (2)
 #           at a time; fails on any crash, timeout, leak, out-of-memory or
 #           sanitizer report, and prints executions and cov/ft per harness.
-# sanitize  builds everything with -Db_sanitize=address,undefined and runs the
-#           whole suite; fails on a failing test or on any ASan, LSan or UBSan
-#           report, also one from an apogee a test ran and whose stderr or
-#           exit status the test does not look at.
+# sanitize  builds everything with -Db_sanitize=address,undefined and the
+#           other OpenGL context, -Dgl=egl (the quick start's build has
+#           OSMesa where it exists), and runs the whole suite; fails on a
+#           failing test or on any ASan, LSan or UBSan report, also one from
+#           an apogee a test ran and whose stderr or exit status the test
+#           does not look at. Then renders every shipped scene with both
+#           contexts (that build and build/, when it exists) and fails unless
+#           every file is byte-identical.
 #
 # Needs clang and libclang-rt-14-dev (tools/install-deps.sh). On failure the
 # temp folder (logs, crash inputs in artifacts-*/) is kept and named.
@@ -111,7 +115,7 @@ run_sanitize() {
     log "sanitize: building with -Db_sanitize=address,undefined in $b"
     # gcc's -fsanitize=undefined leaves out float-cast-overflow (a double
     # beyond INT_MAX converted to int); clang's includes it.
-    meson setup "$b" "$ROOT" -Db_sanitize=address,undefined -Db_lundef=false \
+    meson setup "$b" "$ROOT" -Dgl=egl -Db_sanitize=address,undefined -Db_lundef=false \
         -Dc_args=-fsanitize=float-cast-overflow -Dc_link_args=-fsanitize=float-cast-overflow \
         > "$WORK/asan-setup.log" 2>&1 ||
         { cat "$WORK/asan-setup.log"; return 1; }
@@ -136,6 +140,20 @@ run_sanitize() {
     if [ $rc -ne 0 ] || [ "$reports" -ne 0 ]; then
         [ $rc -eq 0 ] || sed -n '/^Summary of Failures/q; /^ *[0-9]*\/[0-9]* /!p' "$WORK/asan-test.log" | grep -v '^ninja: ' | tail -n 80 || true
         return 1
+    fi
+    if [ -x "$ROOT/build/apogee" ]; then
+        local other
+        other=$(grep -o "OpenGL context: [a-z]*" "$ROOT/build/meson-logs/meson-log.txt" 2>/dev/null |
+                tail -n 1 || true)
+        (cd "$ROOT" && LSAN_OPTIONS=suppressions=$SUPP:print_suppressions=0 \
+            "$b/apogee" -q -o "$WORK/out-egl" scenes/*.ini &&
+            build/apogee -q -o "$WORK/out-build" scenes/*.ini) > "$WORK/backends.log" 2>&1 ||
+            { cat "$WORK/backends.log"; return 1; }
+        if ! diff -r "$WORK/out-egl" "$WORK/out-build" > "$WORK/backends.diff"; then
+            echo "sanitize: EGL and build/ (${other:-?}) differ:"; head -n 20 "$WORK/backends.diff"
+            return 1
+        fi
+        log "sanitize: every shipped scene byte-identical from EGL and build/ (${other:-?})"
     fi
     log "sanitize: passed in $((SECONDS - t0)) s"
 }
