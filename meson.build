@@ -97,6 +97,7 @@ core_src = files(
   'src/png/png_write.c',
   'src/output/writer.c',
   'src/output/summary.c',
+  'src/output/sha256.c',
   'src/output/video.c',
   'src/output/stage.c',
   'src/pipeline.c',

@@ -44,6 +44,33 @@ scene=$(/usr/bin/python3 -c 'import json, sys; print(json.load(open(sys.argv[1])
         "$T/outside/bpho/summary.json")
 [ "$scene" = "bpho.ini" ] && ok "a scene outside the current folder is named bpho.ini" ||
     bad "a scene outside the current folder is named '$scene'"
+# summary.json's sha256 of each file (a folder: `sha256sum *` in it, hashed)
+# is what sha256sum says, for figures, vector files and an animation.
+"$APOGEE" -q -o "$T/hashes" --format png,pdf "$T/work/sub/bpho.ini" || bad "apogee failed"
+sums=$(/usr/bin/python3 - "$T/hashes/bpho" <<'PY'
+import hashlib, json, os, sys
+d = sys.argv[1]
+bad = n = 0
+for it in json.load(open(os.path.join(d, "summary.json")))["items"]:
+    for f in it["files"]:
+        p = os.path.join(d, f)
+        if os.path.isdir(p):
+            lines = "".join("%s  %s\n" % (hashlib.sha256(open(os.path.join(p, x), "rb").read()).hexdigest(), x)
+                            for x in sorted(os.listdir(p)))
+            want = hashlib.sha256(lines.encode()).hexdigest()
+        else:
+            want = hashlib.sha256(open(p, "rb").read()).hexdigest()
+        n += 1
+        if it.get("sha256", {}).get(f) != want:
+            bad += 1
+            print("mismatch:", f)
+print("checked", n, "bad", bad)
+PY
+)
+case $sums in
+    "checked "*" bad 0") ok "summary.json's sha256 of every file is right ($sums)" ;;
+    *) bad "summary.json's sha256: $sums" ;;
+esac
 # Messages still name the file as typed.
 printf '[figure f]\ntask = 2\nthta = 3\n' >"$T/work/sub/bad.ini"
 msg=$(cd "$T/work" && "$APOGEE" -q -o "$T/bad" ./sub//bad.ini 2>&1)

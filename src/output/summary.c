@@ -6,7 +6,9 @@
 #include "output/summary.h"
 
 #include <cjson/cJSON.h>
+#include <dirent.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -15,6 +17,7 @@
 
 #include "apogee_config.h"
 #include "core/utf8.h"
+#include "output/sha256.h"
 #include "output/stage.h"
 
 /* v as JSON: the shortest decimal that reads back as the same double
@@ -107,7 +110,88 @@ static cJSON *sweep_json(const struct item *it)
     return o;
 }
 
-static cJSON *item_json(const struct item_result *r)
+/* SHA-256 of the regular file rel in folder dir, as hex; 0, or -1. */
+static int hash_file(int dir, const char *rel, char hex[65])
+{
+    int fd = openat(dir, rel, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+    if (fd < 0)
+        return -1;
+    struct sha256 s;
+    sha256_init(&s);
+    unsigned char buf[1 << 16];
+    ssize_t k;
+    while ((k = read(fd, buf, sizeof buf)) > 0 || (k < 0 && errno == EINTR))
+        if (k > 0)
+            sha256_update(&s, buf, (size_t)k);
+    close(fd);
+    if (k < 0)
+        return -1;
+    unsigned char d[32];
+    sha256_final(&s, d);
+    sha256_hex(d, hex);
+    return 0;
+}
+
+static int by_name(const void *a, const void *b)
+{
+    return strcmp(*(char *const *)a, *(char *const *)b);
+}
+
+/* A folder's hash: SHA-256 of what `sha256sum *` prints in it (its files
+ * in name order, "HEX  NAME" a line), so `cd NAME && sha256sum * |
+ * sha256sum` checks it. */
+static int hash_folder(int dir, const char *rel, char hex[65])
+{
+    int fd = openat(dir, rel, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+    DIR *d = fd < 0 ? NULL : fdopendir(fd);
+    if (!d) {
+        if (fd >= 0)
+            close(fd);
+        return -1;
+    }
+    AP_VEC(char *) names = {0};
+    for (struct dirent *e; (e = readdir(d));)
+        if (e->d_name[0] != '.')
+            ap_vec_push(&names, ap_strdup(e->d_name));
+    qsort(names.v, names.n, sizeof *names.v, by_name);
+    struct sha256 s;
+    sha256_init(&s);
+    int rc = 0;
+    for (size_t i = 0; i < names.n; i++) {
+        char h[65];
+        if (!rc && hash_file(dirfd(d), names.v[i], h) == 0) {
+            sha256_update(&s, h, 64);
+            sha256_update(&s, "  ", 2);
+            sha256_update(&s, names.v[i], strlen(names.v[i]));
+            sha256_update(&s, "\n", 1);
+        } else {
+            rc = -1;
+        }
+        free(names.v[i]);
+    }
+    ap_vec_free(&names);
+    closedir(d);
+    unsigned char dg[32];
+    sha256_final(&s, dg);
+    sha256_hex(dg, hex);
+    return rc;
+}
+
+/* "sha256": each of the item's files (a folder: see hash_folder) by its
+ * name, read back from the stage as written. */
+static void add_hashes(cJSON *o, const cJSON *files, const struct stage *st)
+{
+    cJSON *h = cJSON_AddObjectToObject(o, "sha256");
+    const cJSON *f;
+    cJSON_ArrayForEach(f, files) {
+        char hex[65];
+        const char *rel = f->valuestring;
+        if (hash_file(st->fd, rel, hex) == 0 || hash_folder(st->fd, rel, hex) == 0)
+            cJSON_AddStringToObject(h, rel, hex);
+    }
+}
+
+static cJSON *item_json(const struct item_result *r, const struct stage *st)
 {
     const struct item *it = r->item;
     cJSON *o = cJSON_CreateObject();
@@ -123,6 +207,7 @@ static cJSON *item_json(const struct item_result *r)
         cJSON_AddItemToArray(files, cJSON_CreateString(r->csv));
     if (r->video)
         cJSON_AddItemToArray(files, cJSON_CreateString(r->video));
+    add_hashes(o, files, st);
     /* The picture: pixels, their resolution and the page of a vector file. */
     double size[2] = {it->opts.width, it->opts.height}, page[2];
     scene_page_pt(&it->opts, page);
@@ -259,7 +344,7 @@ int summary_write(struct stage *st, const struct scene *s, const struct item_res
         for (size_t i = 0; i < n && !r; i++)
             if (res[i].item == &s->items[k])
                 r = &res[i];
-        cJSON *e = r ? item_json(r) : old ? old_entry(old, s->items[k].name) : NULL;
+        cJSON *e = r ? item_json(r, st) : old ? old_entry(old, s->items[k].name) : NULL;
         if (e)
             cJSON_AddItemToArray(items, e);
     }
