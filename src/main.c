@@ -13,6 +13,8 @@
 
 #include "apogee_config.h"
 #include "core/err.h"
+#include "output/compare.h"
+#include "output/gallery.h"
 #include "pipeline.h"
 #include "scene/scene.h"
 #include "task/task.h"
@@ -284,6 +286,17 @@ static int parse_jobs(const char *s, int *out)
     return 0;
 }
 
+/* A tolerance: a finite number from 0 to max. */
+static int parse_tolerance(const char *s, double max, double *out)
+{
+    char *end;
+    double v = strtod(s, &end);
+    if (!*s || *end || !(v >= 0 && v <= max))
+        return -1;
+    *out = v;
+    return 0;
+}
+
 static int run(int argc, char **argv, char **only);
 
 int main(int argc, char **argv)
@@ -310,20 +323,25 @@ int main(int argc, char **argv)
 static int run(int argc, char **argv, char **only)
 {
     enum { OPT_ONLY = 256, OPT_CHECK, OPT_VIDEO, OPT_STRICT, OPT_NO_WAIT, OPT_KEYS, OPT_CSV,
-           OPT_FORMAT };
+           OPT_FORMAT, OPT_COMPARE, OPT_RTOL, OPT_IMAGE_TOL, OPT_GALLERY };
     static const struct option longopts[] = {
         {"out", required_argument, NULL, 'o'},  {"jobs", required_argument, NULL, 'j'},
         {"only", required_argument, NULL, OPT_ONLY}, {"check", no_argument, NULL, OPT_CHECK},
         {"video", no_argument, NULL, OPT_VIDEO}, {"strict", no_argument, NULL, OPT_STRICT},
         {"no-wait", no_argument, NULL, OPT_NO_WAIT}, {"keys", no_argument, NULL, OPT_KEYS},
         {"csv", no_argument, NULL, OPT_CSV},    {"format", required_argument, NULL, OPT_FORMAT},
+        {"compare", required_argument, NULL, OPT_COMPARE},
+        {"rtol", required_argument, NULL, OPT_RTOL},
+        {"image-tol", required_argument, NULL, OPT_IMAGE_TOL},
+        {"gallery", no_argument, NULL, OPT_GALLERY},
         {"quiet", no_argument, NULL, 'q'},      {"verbose", no_argument, NULL, 'v'},
         {"help", no_argument, NULL, 'h'},       {"version", no_argument, NULL, 'V'},
         {NULL, 0, NULL, 0},
     };
     long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
     struct run_opts o = {.out = "out", .jobs = ncpu > 0 ? (int)ncpu : 1};
-    int check = 0, c;
+    struct compare_opts cmp = {.rtol = 1e-9};
+    int check = 0, gallery = 0, c;
     while ((c = getopt_long(argc, argv, "o:j:qvhV", longopts, NULL)) != -1) {
         switch (c) {
         case 'o': o.out = optarg; break;
@@ -348,6 +366,19 @@ static int run(int argc, char **argv, char **only)
             break;
         }
         case OPT_NO_WAIT: o.no_wait = 1; break;
+        case OPT_COMPARE: cmp.base = optarg; break;
+        case OPT_RTOL:
+        case OPT_IMAGE_TOL: {
+            double *v = c == OPT_RTOL ? &cmp.rtol : &cmp.image_tol;
+            if (parse_tolerance(optarg, c == OPT_RTOL ? 1 : 255, v)) {
+                fprintf(stderr, "apogee: %s takes a number from 0 to %s, not '%s'\n",
+                        c == OPT_RTOL ? "--rtol" : "--image-tol",
+                        c == OPT_RTOL ? "1" : "255", optarg);
+                return EXIT_USAGE;
+            }
+            break;
+        }
+        case OPT_GALLERY: gallery = 1; break;
         case 'q': o.quiet = 1; break;
         case 'v': o.verbose = 1; break;
         case 'h': usage(stdout); help_keys(); return 0;
@@ -417,6 +448,13 @@ static int run(int argc, char **argv, char **only)
             bad = 1;
         }
     }
+    for (size_t i = 0; i < n && !bad && (cmp.base || gallery); i++)
+        if (strcmp(scenes[i].stem, COMPARE_DIR) == 0) {
+            ap_diag_add(&diag, "%s:0: --compare and --gallery write %s/%s/, the folder this "
+                        "scene renders into; rename the scene", scenes[i].path, o.out,
+                        COMPARE_DIR);
+            bad = 1;
+        }
     if (!bad && pipeline_check(scenes, n, &o, &diag))
         bad = 1;
     int status = 0;
@@ -425,6 +463,23 @@ static int run(int argc, char **argv, char **only)
     } else if (!check) {
         if (pipeline_run(scenes, n, &o, &diag))
             status = EXIT_RENDER;
+        const char **stems = calloc(n, sizeof *stems);
+        for (size_t i = 0; i < n; i++)
+            stems[i] = scenes[i].stem;
+        struct ap_err e;
+        if (!status && cmp.base) {
+            cmp.quiet = o.quiet;
+            int r = compare_run(o.out, stems, n, &cmp, &e);
+            if (r < 0)
+                ap_diag_add(&diag, "apogee: --compare %s: %s", cmp.base, e.msg);
+            if (r)
+                status = EXIT_RENDER;
+        }
+        if (gallery && gallery_write(o.out, stems, n, cmp.base != NULL, &e)) {
+            ap_diag_add(&diag, "apogee: --gallery: %s", e.msg);
+            status = EXIT_RENDER;
+        }
+        free(stems);
     } else if (!o.quiet) {
         size_t items = 0;
         for (size_t i = 0; i < n; i++)

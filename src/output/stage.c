@@ -137,11 +137,14 @@ static void clean_leftovers(struct stage *st, int locked)
     closedir(d);
 }
 
-/* Whether folder fd is one a run may replace: empty, or with a summary.json. */
+/* Whether folder fd is one a run may replace: empty, or with a summary.json
+ * (a scene's) or a compare.json (--compare's OUT/compare). */
 static int replaceable(int fd)
 {
     struct stat sb;
     if (fstatat(fd, "summary.json", &sb, AT_SYMLINK_NOFOLLOW) == 0 && S_ISREG(sb.st_mode))
+        return 1;
+    if (fstatat(fd, "compare.json", &sb, AT_SYMLINK_NOFOLLOW) == 0 && S_ISREG(sb.st_mode))
         return 1;
     DIR *d = open_dir(fd, ".");
     if (!d)

@@ -1,0 +1,60 @@
+/* PNG decoding with libpng's simplified (png_image) API, which keeps the
+ * longjmp inside libpng. */
+#include "png/png_read.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <png.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+int pngin_read(int dirfd, const char *rel, const char *shown, struct pngin_image *img,
+               struct ap_err *err)
+{
+    *img = (struct pngin_image){0};
+    int fd = openat(dirfd, rel, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+    FILE *f = fd >= 0 ? fdopen(fd, "rb") : NULL;
+    if (!f) {
+        int e = errno;
+        if (fd >= 0)
+            close(fd);
+        return ap_fail(err, "%s: cannot open: %s", shown, strerror(e));
+    }
+    png_image im;
+    memset(&im, 0, sizeof im);
+    im.version = PNG_IMAGE_VERSION;
+    int rc = 0;
+    if (!png_image_begin_read_from_stdio(&im, f)) {
+        rc = ap_fail(err, "%s: not a PNG apogee can read: %s", shown, im.message);
+    } else if ((double)im.width * im.height > PNGIN_MAX_PIXELS || !im.width || !im.height) {
+        rc = ap_fail(err, "%s: %ux%u pixels, more than apogee reads (8192x8192)", shown,
+                     im.width, im.height);
+        png_image_free(&im);
+    } else {
+        im.format = PNG_FORMAT_RGBA;
+        size_t bytes = (size_t)im.width * im.height * 4;
+        img->rgba = malloc(bytes);
+        if (!img->rgba) {
+            rc = ap_fail(err, "%s: out of memory for %ux%u pixels", shown, im.width, im.height);
+            png_image_free(&im);
+        } else if (!png_image_finish_read(&im, NULL, img->rgba, (png_int_32)im.width * 4,
+                                          NULL)) {
+            rc = ap_fail(err, "%s: cannot decode: %s", shown, im.message);
+            free(img->rgba);
+            img->rgba = NULL;
+        } else {
+            img->width = (int)im.width;
+            img->height = (int)im.height;
+        }
+    }
+    fclose(f);
+    return rc;
+}
+
+void pngin_free(struct pngin_image *img)
+{
+    free(img->rgba);
+    *img = (struct pngin_image){0};
+}

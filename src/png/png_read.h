@@ -1,0 +1,25 @@
+/* PNG input through libpng's simplified API: any PNG (palette, grey,
+ * 16-bit, interlaced) decoded to 8-bit RGBA, rows top first. Used where
+ * apogee reads images back: comparing a run with a baseline, thumbnails.
+ */
+#ifndef AP_PNG_READ_H
+#define AP_PNG_READ_H
+
+#include "core/err.h"
+
+/* The largest image read: apogee's own limit for a figure (8192 x 8192). */
+#define PNGIN_MAX_PIXELS (8192.0 * 8192.0)
+
+struct pngin_image {
+    unsigned char *rgba; /* width * height * 4 bytes; malloc'd */
+    int width, height;
+};
+
+/* Decode the PNG dirfd/rel (never through a symlink) into img. `shown`
+ * names the file in messages. Returns 0, or -1 with err. */
+int pngin_read(int dirfd, const char *rel, const char *shown, struct pngin_image *img,
+               struct ap_err *err);
+
+void pngin_free(struct pngin_image *img);
+
+#endif
