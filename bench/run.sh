@@ -29,6 +29,9 @@
 #   (h) vector files: (b)'s 20 figures as PDF, SVG and EPS against PNG, in
 #       apogee (--format), matplotlib (savefig .pdf/.svg) and gnuplot
 #       (pdfcairo): issue 12 asks that a PDF cost at most 2x the PNG
+#   (i) incremental runs: every shipped scene rendered into an empty folder,
+#       then again unchanged (issue 13 asks under 10% of the first), and
+#       make with apogee's --depfile on the unchanged tree
 #
 # Timing: wall clock; each measurement runs once as a warm-up, then three
 # times, and the best of the three is reported. A command whose warm-up took
@@ -239,6 +242,31 @@ for f in pdf svg; do
 done
 "$PY" "$B/gp_driver.py" static "$S20" "$TMP/gp_pdf" pdf >"$TMP/static20pdf.gp"
 EXT=pdf bench_cmd gnuplot_pdf "$TMP/gp_pdf" 20 gnuplot "$TMP/static20pdf.gp"
+# ---------------------------------------------------------------- (i) incremental
+echo "bench: (i) incremental runs of every shipped scene" >&2
+best_of() { # best_of NAME SETUP CMD...: best wall time of 3 after SETUP, into T[NAME]
+    local name=$1 setup=$2 best="" t0 t1 dt
+    shift 2
+    for i in 1 2 3; do
+        eval "$setup"
+        t0=$EPOCHREALTIME
+        "$@" >"$TMP/$name.log" 2>&1 || { cat "$TMP/$name.log" >&2; die "$name failed: $*"; }
+        t1=$EPOCHREALTIME
+        dt=$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.3f", b - a }')
+        printf '  %-22s run %d   %8.2f s\n' "$name" "$i" "$dt" >&2
+        if [ -z "$best" ] || awk -v d="$dt" -v b="$best" 'BEGIN { exit !(d < b) }'; then best=$dt; fi
+    done
+    T[$name]=$best
+    RUNS[$name]=3
+}
+SHIPPED=(scenes/*.ini)
+best_of incr_first 'fresh "$TMP/incr"' "$APOGEE" -q -o "$TMP/incr" "${SHIPPED[@]}"
+best_of incr_second ':' "$APOGEE" -q -o "$TMP/incr" "${SHIPPED[@]}"
+printf 'all: %s/incr\n%s/incr: %s\n\t%s -q -o %s/incr --depfile %s/incr.d %s\n-include %s/incr.d\n' \
+    "$TMP" "$TMP" "${SHIPPED[*]}" "$APOGEE" "$TMP" "$TMP" "${SHIPPED[*]}" "$TMP" >"$TMP/incr.mk"
+make -s -f "$TMP/incr.mk" >/dev/null 2>&1 || die "make with --depfile failed"
+best_of incr_make ':' make -s -f "$TMP/incr.mk"
+
 size_of() { du -sk --apparent-size "$1" | cut -f1; }
 # Sizes of one run's files (the last run of each measurement is left in place).
 for d in apo_static apo_pdf apo_svg apo_eps mpl_static mpl_pdf mpl_svg gp_static gp_pdf; do
@@ -322,6 +350,15 @@ for row in "apogee PNG:apogee_static:apogee_static:apo_static" "apogee PDF:apoge
     IFS=: read -r label key base dir <<<"$row"
     echo "| $label ($(runs_of "$key")) | ${T[$key]} | $(awk -v t="${T[$key]}" 'BEGIN { printf "%.0f", t * 50 }') | $(ratio2 "${T[$key]}" "${T[$base]}") | ${KB[$dir]} |"
 done
+echo
+IF=${T[incr_first]}; IS=${T[incr_second]}; IM=${T[incr_make]}
+echo "## (i) incremental runs: every shipped scene (${#SHIPPED[@]} files), first run and unchanged rerun"
+echo
+echo "| run | wall time (s) | vs the first |"
+echo "| --- | ---: | ---: |"
+echo "| apogee, into an empty folder (best of 3) | $IF | 1.00 |"
+echo "| apogee again, nothing changed: every item up to date (best of 3) | $IS | $(ratio2 "$IS" "$IF") |"
+echo "| make with apogee's --depfile, nothing changed (best of 3) | $IM | $(ratio2 "$IM" "$IF") |"
 echo
 echo "## Machine"
 echo

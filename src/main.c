@@ -15,6 +15,8 @@
 #include "core/err.h"
 #include "output/compare.h"
 #include "output/gallery.h"
+#include "output/merge.h"
+#include "output/video.h"
 #include "pipeline.h"
 #include "scene/scene.h"
 #include "task/task.h"
@@ -48,6 +50,24 @@ static void usage(FILE *f)
         "                    files are still written\n"
         "      --no-wait     fail at once when another apogee run is writing a scene's\n"
         "                    output folder (by default the run waits for it)\n"
+        "      --force       render every item, also those that are up to date (by\n"
+        "                    default an item whose keys, scene path, font file and\n"
+        "                    apogee version are those its summary.json records, and\n"
+        "                    whose files are there with their recorded SHA-256, is not\n"
+        "                    rendered again; -v says 'up to date')\n"
+        "      --depfile FILE  write a make/ninja depfile: OUT and each\n"
+        "                    OUT/SCENE/summary.json depend on the scene files and the\n"
+        "                    font files they use (docs/meson/ is a meson example)\n"
+        "      --compare DIR compare the outputs with DIR, an earlier run's OUT: per\n"
+        "                    item identical, within tolerance, changed, new or missing;\n"
+        "                    OUT/compare/compare.json and NAME.diff.png for changed\n"
+        "                    PNGs; exit 1 unless everything is within tolerance\n"
+        "      --rtol X      relative tolerance of quantities for --compare (1e-9)\n"
+        "      --image-tol X largest RMS difference (0..255) of a PNG that is still\n"
+        "                    within tolerance for --compare (default 0: equal pixels)\n"
+        "      --gallery     write OUT/index.html: every item's thumbnail, keys,\n"
+        "                    quantities and files on one self-contained page (with\n"
+        "                    --compare, the changed items first, with their diffs)\n"
         "  -q, --quiet       print errors only\n"
         "  -v, --verbose     print per-item timings and RDP statistics\n"
         "  -h, --help        this help, with every scene key\n"
@@ -66,9 +86,10 @@ static void usage(FILE *f)
         "at dpi; set SOURCE_DATE_EPOCH to date them (by default they carry no date).\n"
         "A run writes OUT/SCENE in a private folder\n"
         "beside it and swaps it in whole when every file is written, so OUT/SCENE\n"
-        "always holds one complete run (a failed run leaves the old one); files put\n"
-        "there by hand do not survive a run, and a folder no run made is refused. With\n"
-        "--only, the other items are kept from the previous run.\n"
+        "always holds one complete run (a failed run leaves the old one). summary.json\n"
+        "is the folder's manifest: a run removes the files of items the scene no longer\n"
+        "has and keeps everything else (with --only, the other items; files put there\n"
+        "by hand); a folder with files but no summary.json is refused.\n"
         "\n"
         "limits (checked at validation): 4 million integration steps an item, a figure\n"
         "8192x8192 px, an animation frame 40 Mpx and 2e10 pixels in all its frames.\n");
@@ -286,6 +307,21 @@ static int parse_jobs(const char *s, int *out)
     return 0;
 }
 
+/* --shard K/N: 1 <= K <= N <= 100000. */
+static int parse_shard(const char *s, int *k, int *n)
+{
+    char *end, *end2;
+    long a = strtol(s, &end, 10);
+    if (end == s || *end != '/' || !(end[1] >= '0' && end[1] <= '9'))
+        return -1;
+    long b = strtol(end + 1, &end2, 10);
+    if (*end2 || a < 1 || b < a || b > 100000)
+        return -1;
+    *k = (int)a;
+    *n = (int)b;
+    return 0;
+}
+
 /* A tolerance: a finite number from 0 to max. */
 static int parse_tolerance(const char *s, double max, double *out)
 {
@@ -295,6 +331,24 @@ static int parse_tolerance(const char *s, double max, double *out)
         return -1;
     *out = v;
     return 0;
+}
+
+/* --merge OUT: join the shards in OUT (with --video, their animations'
+ * videos too). */
+static int merge_run(const char *out, const struct run_opts *o)
+{
+    char *ffmpeg = o->video ? video_find_ffmpeg() : NULL;
+    if (o->video && !ffmpeg) {
+        fprintf(stderr, "apogee: --video: ffmpeg is not on PATH (apt-get install ffmpeg)\n");
+        return EXIT_USAGE;
+    }
+    struct ap_diag diag = {0};
+    int r = merge_all(out, ffmpeg, o->quiet, &diag);
+    for (size_t i = 0; i < diag.n; i++)
+        fprintf(stderr, "%s\n", diag.msgs[i]);
+    ap_diag_free(&diag);
+    free(ffmpeg);
+    return r < 0 ? EXIT_RENDER : 0;
 }
 
 static int run(int argc, char **argv, char **only);
@@ -323,7 +377,8 @@ int main(int argc, char **argv)
 static int run(int argc, char **argv, char **only)
 {
     enum { OPT_ONLY = 256, OPT_CHECK, OPT_VIDEO, OPT_STRICT, OPT_NO_WAIT, OPT_KEYS, OPT_CSV,
-           OPT_FORMAT, OPT_COMPARE, OPT_RTOL, OPT_IMAGE_TOL, OPT_GALLERY };
+           OPT_FORMAT, OPT_COMPARE, OPT_RTOL, OPT_IMAGE_TOL, OPT_GALLERY,
+           OPT_FORCE, OPT_DEPFILE, OPT_SHARD, OPT_MERGE };
     static const struct option longopts[] = {
         {"out", required_argument, NULL, 'o'},  {"jobs", required_argument, NULL, 'j'},
         {"only", required_argument, NULL, OPT_ONLY}, {"check", no_argument, NULL, OPT_CHECK},
@@ -334,6 +389,10 @@ static int run(int argc, char **argv, char **only)
         {"rtol", required_argument, NULL, OPT_RTOL},
         {"image-tol", required_argument, NULL, OPT_IMAGE_TOL},
         {"gallery", no_argument, NULL, OPT_GALLERY},
+        {"force", no_argument, NULL, OPT_FORCE},
+        {"depfile", required_argument, NULL, OPT_DEPFILE},
+        {"shard", required_argument, NULL, OPT_SHARD},
+        {"merge", required_argument, NULL, OPT_MERGE},
         {"quiet", no_argument, NULL, 'q'},      {"verbose", no_argument, NULL, 'v'},
         {"help", no_argument, NULL, 'h'},       {"version", no_argument, NULL, 'V'},
         {NULL, 0, NULL, 0},
@@ -342,6 +401,7 @@ static int run(int argc, char **argv, char **only)
     struct run_opts o = {.out = "out", .jobs = ncpu > 0 ? (int)ncpu : 1};
     struct compare_opts cmp = {.rtol = 1e-9};
     int check = 0, gallery = 0, c;
+    const char *depfile = NULL, *merge = NULL;
     while ((c = getopt_long(argc, argv, "o:j:qvhV", longopts, NULL)) != -1) {
         switch (c) {
         case 'o': o.out = optarg; break;
@@ -379,6 +439,16 @@ static int run(int argc, char **argv, char **only)
             break;
         }
         case OPT_GALLERY: gallery = 1; break;
+        case OPT_FORCE: o.force = 1; break;
+        case OPT_DEPFILE: depfile = optarg; break;
+        case OPT_SHARD:
+            if (parse_shard(optarg, &o.shard_k, &o.shard_n)) {
+                fprintf(stderr, "apogee: --shard takes K/N, this shard's number K from 1 to N "
+                        "of N shards (N at most 100000), e.g. --shard 2/8; not '%s'\n", optarg);
+                return EXIT_USAGE;
+            }
+            break;
+        case OPT_MERGE: merge = optarg; break;
         case 'q': o.quiet = 1; break;
         case 'v': o.verbose = 1; break;
         case 'h': usage(stdout); help_keys(); return 0;
@@ -401,6 +471,19 @@ static int run(int argc, char **argv, char **only)
         o.epoch = v;
     }
     o.progress = !o.quiet && isatty(STDERR_FILENO);
+    if (merge) {
+        if (optind < argc || o.shard_n || cmp.base || gallery) {
+            fprintf(stderr, "apogee: --merge OUT takes no scene files and no --shard, "
+                    "--compare or --gallery: it joins the shard folders in OUT\n");
+            return EXIT_USAGE;
+        }
+        return merge_run(merge, &o);
+    }
+    if (o.shard_n && (o.nonly || depfile)) {
+        fprintf(stderr, "apogee: --shard renders its share of every item: it cannot be "
+                "combined with --only or --depfile\n");
+        return EXIT_USAGE;
+    }
     if (optind >= argc) {
         usage(stderr);
         return EXIT_USAGE;
@@ -463,6 +546,11 @@ static int run(int argc, char **argv, char **only)
     } else if (!check) {
         if (pipeline_run(scenes, n, &o, &diag))
             status = EXIT_RENDER;
+        struct ap_err de;
+        if (!status && depfile && pipeline_depfile(scenes, n, &o, depfile, &de)) {
+            ap_diag_add(&diag, "apogee: --depfile: %s", de.msg);
+            status = EXIT_RENDER;
+        }
         const char **stems = calloc(n, sizeof *stems);
         for (size_t i = 0; i < n; i++)
             stems[i] = scenes[i].stem;

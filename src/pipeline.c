@@ -1,16 +1,21 @@
 /* Running the stages for every item, in order, on one GL context. */
 #include "pipeline.h"
 
+#include <errno.h>
+#include <fcntl.h>
 #include <stdarg.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "apogee_config.h"
+#include "core/sha256.h"
 #include "core/utf8.h"
 #include "figure/layout.h"
+#include "output/merge.h"
 #include "output/stage.h"
 #include "output/summary.h"
 #include "output/video.h"
@@ -27,6 +32,7 @@
 struct run_state {
     char *pattern[16];
     struct text_font *font[16];
+    char font_sha[16][65]; /* each font file's SHA-256 ("" until asked) */
     int n;
     int warnings;
 };
@@ -53,8 +59,26 @@ static struct text_font *font_for(struct run_state *fc, const char *pattern,
     }
     free(sub);
     fc->pattern[fc->n] = ap_strdup(pattern);
+    fc->font_sha[fc->n][0] = 0;
     fc->font[fc->n++] = f;
     return f;
+}
+
+/* The SHA-256 of the file of font f (opened by font_for), or "unknown". */
+static const char *font_digest(struct run_state *fc, const struct text_font *f)
+{
+    int i = 0;
+    while (i < fc->n && fc->font[i] != f)
+        i++;
+    if (i == fc->n)
+        return "unknown";
+    if (!fc->font_sha[i][0]) {
+        char *real = realpath(text_font_path(f), NULL);
+        if (!real || summary_hash(AT_FDCWD, real, fc->font_sha[i]) != 0)
+            snprintf(fc->font_sha[i], sizeof fc->font_sha[i], "unknown");
+        free(real);
+    }
+    return fc->font_sha[i];
 }
 
 static double now_ms(void)
@@ -289,6 +313,11 @@ static int render_each(const struct scene *s, const struct item *it, struct stag
     size_t n = it->sweep.count, bytes = (size_t)it->opts.width * (size_t)it->opts.height * 4;
     int rc = 0;
     for (size_t i = 0; i < n && !rc; i++) {
+        /* A shard draws its frames only, but lays out the first for the
+         * report every shard's summary gives. */
+        int draw = !frames || (i >= res->first && i < res->last);
+        if (!draw && i != 0)
+            continue;
         char label[160], part[160], rel[SCENE_NAME_MAX + 200];
         if (frames) {
             sweep_label(it, i, label, sizeof label);
@@ -304,6 +333,10 @@ static int render_each(const struct scene *s, const struct item *it, struct stag
         if (lay_out_plot(s, it, fc, o, font, 0, &plots[i], &fo, &dl, r, err)) {
             rc = -1;
             break;
+        }
+        if (!draw) {
+            dl_free(&dl);
+            continue;
         }
         if (frames) {
             unsigned char *rgba = writer_buffer(wr, bytes);
@@ -348,7 +381,7 @@ static int render_animation(const struct scene *s, const struct item *it, struct
     snprintf(what, sizeof what, "%s/%s", s->stem, it->name);
     struct progress pr = {t0, 0, 0};
     size_t bytes = (size_t)it->opts.width * (size_t)it->opts.height * 4;
-    for (int i = 0; i < it->frames; i++) {
+    for (int i = (int)res->first; i < (int)res->last; i++) {
         /* Evenly over the flight: the first frame is the launch, the last
          * the final state. */
         double tau = it->frames == 1 ? t_end : t_end * i / (it->frames - 1);
@@ -365,15 +398,17 @@ static int render_animation(const struct scene *s, const struct item *it, struct
         char rel[SCENE_NAME_MAX + 32];
         snprintf(rel, sizeof rel, "%s/frame_%05d.png", it->name, i);
         writer_submit(wr, writer_job(s, it, st, rel, rgba, res));
+        int done = i + 1 - (int)res->first, total = (int)(res->last - res->first);
         if (o->progress)
-            show_progress(&pr, what, i + 1, it->frames, i + 1 == it->frames);
+            show_progress(&pr, what, done, total, done == total);
     }
     plot_free(&plot);
     res->file = ap_strdup(it->name);
     if (o->verbose) {
         double ms = now_ms() - t0;
         fprintf(stderr, "%s: %d frames in %.0f ms (%.1f frames/s rendered; encoding "
-                "continues on %d threads)\n", what, it->frames, ms, it->frames / (ms / 1e3),
+                "continues on %d threads)\n", what, (int)(res->last - res->first), ms,
+                (double)(res->last - res->first) / (ms / 1e3),
                 o->jobs);
         verbose_series(res);
     }
@@ -566,6 +601,7 @@ struct run_ctx {
     struct writer *wr;
     struct run_state fc;
     char *ffmpeg;
+    char plan[65]; /* --shard: the digest of the plan every shard computes */
 };
 
 static const char *kind_of(const struct item *it)
@@ -573,10 +609,180 @@ static const char *kind_of(const struct item *it)
     return it->kind == ITEM_ANIMATION ? "animation" : "figure";
 }
 
-/* Render the selected items of one scene into a stage, and swap it in only
- * when every file is written: any failure leaves OUT/SCENE as it was. The
- * items --only leaves out keep their files and summary entries. */
-static int run_scene(struct run_ctx *rc, const struct scene *s, struct ap_diag *diag)
+/* The frames of an animation item (its own, or a frames sweep's). */
+static size_t item_frames(const struct item *it)
+{
+    if (it->kind != ITEM_ANIMATION)
+        return 0;
+    return it->sweep.nkeys && it->sweep.mode == SWEEP_FRAMES ? it->sweep.count
+                                                             : (size_t)it->frames;
+}
+
+/* What one run (or one shard of it) renders of an item: all of a figure
+ * or none, an animation's frames [first, last). */
+struct share {
+    int mine;
+    size_t first, last;
+};
+
+/* The cost of a figure's files: its pixels for each format (a separate
+ * sweep: for each combination); of an animation: its pixels a frame. */
+static double item_cost(const struct item *it, const struct run_opts *o)
+{
+    double px = (double)it->opts.width * it->opts.height;
+    if (it->kind == ITEM_ANIMATION)
+        return px;
+    int files = __builtin_popcount(figure_formats(it, o));
+    size_t each = it->sweep.nkeys && it->sweep.mode == SWEEP_SEPARATE ? it->sweep.count : 1;
+    return px * (files ? files : 1) * (double)each;
+}
+
+/* --shard K/N: lay the run's work (every figure whole, every frame of
+ * every animation) end to end in scene order, each piece as long as its
+ * cost, cut the line into N equal lengths, and give each piece to the
+ * length its middle falls in. Shards agree without talking: each computes
+ * the same line. An animation's frames stay contiguous, so one long
+ * animation spreads over many shards; a figure never splits. */
+static struct share **plan_shares(const struct scene *scenes, size_t n, const struct run_opts *o)
+{
+    struct share **sh = ap_calloc(n ? n : 1, sizeof *sh);
+    double total = 0;
+    for (size_t si = 0; si < n; si++) {
+        sh[si] = ap_calloc(scenes[si].nitems ? scenes[si].nitems : 1, sizeof **sh);
+        for (size_t i = 0; i < scenes[si].nitems; i++) {
+            const struct item *it = &scenes[si].items[i];
+            size_t frames = item_frames(it);
+            total += item_cost(it, o) * (double)(frames ? frames : 1);
+        }
+    }
+    int k = o->shard_k - 1, nshard = o->shard_n;
+    double at = 0;
+    for (size_t si = 0; si < n; si++)
+        for (size_t i = 0; i < scenes[si].nitems; i++) {
+            const struct item *it = &scenes[si].items[i];
+            struct share *s = &sh[si][i];
+            size_t frames = item_frames(it);
+            double c = item_cost(it, o);
+            if (!nshard) {
+                *s = (struct share){1, 0, frames};
+                continue;
+            }
+            /* The shard whose length holds the middle of a piece. */
+            #define SHARD_OF(mid) ((int)fmin(nshard - 1, floor((mid) / total * nshard)))
+            if (!frames) {
+                s->mine = SHARD_OF(at + c / 2) == k;
+                at += c;
+                continue;
+            }
+            s->first = s->last = 0;
+            int found = 0;
+            for (size_t f = 0; f < frames; f++) {
+                int mine = SHARD_OF(at + ((double)f + 0.5) * c) == k;
+                if (mine && !found)
+                    s->first = f, found = 1;
+                if (mine)
+                    s->last = f + 1;
+            }
+            #undef SHARD_OF
+            s->mine = found;
+            at += c * (double)frames;
+        }
+    return sh;
+}
+
+static void shares_free(struct share **sh, size_t n)
+{
+    for (size_t i = 0; i < n; i++)
+        free(sh[i]);
+    free(sh);
+}
+
+/* The digest of everything item it's files depend on: what the scene file
+ * says of it (it->inputs), where the file is (the PNG Source and the
+ * summary name it), apogee's version, the font file's bytes, the GL
+ * renderer that draws the pixels, and the options of this run that change
+ * a figure's files. */
+static void item_inputs(const struct scene *s, const struct item *it, const struct run_opts *o,
+                        const char *font_sha, const char *gl, char hex[65])
+{
+    char buf[1024];
+    int n = snprintf(buf, sizeof buf, "%s\n%s\n%s\n%s\n", it->inputs, APOGEE_VERSION, font_sha,
+                     gl);
+    if (it->kind == ITEM_FIGURE && n > 0 && (size_t)n < sizeof buf)
+        snprintf(buf + n, sizeof buf - (size_t)n, "formats %u csv %d epoch %lld\n",
+                 figure_formats(it, o), it->opts.csv || o->csv, o->epoch);
+    struct sha256 h;
+    sha256_init(&h);
+    sha256_update(&h, buf, strlen(buf));
+    sha256_update(&h, s->source, strlen(s->source) + 1);
+    unsigned char d[32];
+    sha256_final(&h, d);
+    sha256_hex(d, hex);
+}
+
+/* Whether the old run's files of it are what this run would write: the
+ * inputs it recorded are r's, and every file is there as it recorded it.
+ * With --video an animation also needs its video. Its recorded warnings
+ * count as this run's, for --strict. */
+static int up_to_date(const struct scene *s, const struct item *it, struct run_ctx *rc,
+                      const struct summary_old *old, int old_dir, const char *inputs)
+{
+    const struct run_opts *o = rc->o;
+    if (o->force || old_dir < 0 || !summary_old_current(old, it->name, inputs, old_dir))
+        return 0;
+    char video[SCENE_NAME_MAX + 8];
+    snprintf(video, sizeof video, "%s.mp4", it->name);
+    const char *owner = summary_old_owner(old, video);
+    if (rc->ffmpeg && it->kind == ITEM_ANIMATION && !(owner && !strcmp(owner, it->name)))
+        return 0;
+    const char *w[8];
+    size_t nw = summary_old_warnings(old, it->name, w, 8);
+    for (size_t i = 0; i < nw && i < 8; i++)
+        warn(s, it, &rc->fc, o, w[i]);
+    rc->fc.warnings += nw > 8 ? (int)(nw - 8) : 0;
+    if (o->verbose)
+        fprintf(stderr, "%s/%s: up to date\n", s->stem, it->name);
+    return 1;
+}
+
+/* What stage_carry asks of a run: which of the old folder's entries stay. */
+struct carry {
+    const struct scene *s;
+    const struct summary_old *old;
+    const unsigned char *rendered; /* by item index: this run wrote its files */
+    struct run_state *fc;
+    const struct run_opts *o;
+    const char *real;
+};
+
+/* An entry of the old folder stays unless apogee wrote it (the old summary
+ * lists it) for an item this run rendered again or that the scene no
+ * longer has. Everything else stays: other items' files (--only, up to
+ * date) and whatever somebody put in the folder. */
+static int carry_entry(const char *name, int taken, void *ctx)
+{
+    struct carry *c = ctx;
+    const char *owner = summary_old_owner(c->old, name);
+    if (!owner) {
+        if (taken) {
+            c->fc->warnings++;
+            if (!c->o->quiet)
+                fprintf(stderr, "apogee: warning: %s/%s was not written by apogee; this "
+                        "run's file of that name replaces it\n", c->real, name);
+        }
+        return 1;
+    }
+    for (size_t i = 0; i < c->s->nitems; i++)
+        if (strcmp(c->s->items[i].name, owner) == 0)
+            return !c->rendered[i];
+    return 0;
+}
+
+/* Render the selected items of one scene that are not up to date into a
+ * stage, carry over the rest of the folder, and swap it in only when every
+ * file is written: any failure leaves OUT/SCENE as it was. */
+static int run_scene(struct run_ctx *rc, const struct scene *s, const struct share *sh,
+                     struct ap_diag *diag)
 {
     const struct run_opts *o = rc->o;
     int any = 0;
@@ -584,26 +790,53 @@ static int run_scene(struct run_ctx *rc, const struct scene *s, struct ap_diag *
         any |= pipeline_selected(o, s->items[i].name);
     if (!any)
         return 0;
+    /* A shard writes a folder of its own, with its part of the summary;
+     * the last to finish joins them all into OUT/SCENE (output/merge.h). */
+    char stem[STAGE_STEM_MAX + 64], part[STAGE_STEM_MAX + 64];
+    int sharded = o->shard_n > 0;
+    snprintf(stem, sizeof stem, "%s", s->stem);
+    if (sharded) {
+        snprintf(stem, sizeof stem, "%s.shard-%d-of-%d", s->stem, o->shard_k, o->shard_n);
+        snprintf(part, sizeof part, "summary.shard-%d-of-%d.json", o->shard_k, o->shard_n);
+    }
     struct stage st;
     struct ap_err err;
-    if (stage_open(&st, o->out, s->stem, o->no_wait, o->quiet, &err)) {
+    if (stage_open(&st, o->out, stem, o->no_wait, o->quiet, &err)) {
         ap_diag_add(diag, "%s:0: %s", s->path, err.msg);
         stage_abort(&st);
         stage_close(&st);
         return -1;
     }
+    char *old_text = sharded ? NULL : stage_old_summary(&st);
+    struct summary_old *old = summary_old_parse(old_text);
+    free(old_text);
     struct item_result *res = ap_calloc(s->nitems, sizeof *res);
+    unsigned char *rendered = ap_calloc(s->nitems ? s->nitems : 1, 1);
     size_t n = 0;
     int failed = 0;
     for (size_t i = 0; i < s->nitems; i++) {
         const struct item *it = &s->items[i];
-        if (!pipeline_selected(o, it->name))
+        if (!pipeline_selected(o, it->name) || !sh[i].mine)
             continue;
-        struct item_result *r = &res[n++];
+        struct item_result *r = &res[n];
         r->item = it;
+        r->first = sh[i].first;
+        r->last = sh[i].last;
+        const struct text_font *font = font_for(&rc->fc, it->opts.font, o, &err);
+        if (font) {
+            item_inputs(s, it, o, font_digest(&rc->fc, font), render_describe(rc->rd),
+                        r->inputs);
+            if (!sharded && up_to_date(s, it, rc, old, st.old_fd, r->inputs)) {
+                r->item = NULL;
+                continue;
+            }
+        }
+        n++;
+        rendered[i] = 1;
         int each = it->sweep.nkeys && (it->sweep.mode == SWEEP_SEPARATE ||
                                        it->sweep.mode == SWEEP_FRAMES);
-        int bad = each ? render_each(s, it, &st, rc->rd, rc->wr, &rc->fc, o, r, &err)
+        int bad = !font ? -1
+                  : each ? render_each(s, it, &st, rc->rd, rc->wr, &rc->fc, o, r, &err)
                   : it->kind == ITEM_ANIMATION
                       ? render_animation(s, it, &st, rc->rd, rc->wr, &rc->fc, o, r, &err)
                       : render_figure(s, it, &st, rc->rd, rc->wr, &rc->fc, o, r, &err);
@@ -626,7 +859,7 @@ static int run_scene(struct run_ctx *rc, const struct scene *s, struct ap_diag *
                         r->item->name, r->files.first);
         failed |= r->files.failed > 0;
     }
-    for (size_t i = 0; i < n && !failed && rc->ffmpeg; i++) {
+    for (size_t i = 0; i < n && !failed && rc->ffmpeg && !sharded; i++) {
         struct item_result *r = &res[i];
         if (r->item->kind != ITEM_ANIMATION)
             continue;
@@ -640,18 +873,20 @@ static int run_scene(struct run_ctx *rc, const struct scene *s, struct ap_diag *
         r->video = ap_malloc(len);
         snprintf(r->video, len, "%s.mp4", r->item->name);
     }
-    for (size_t i = 0; i < s->nitems && !failed; i++)
-        if (!pipeline_selected(o, s->items[i].name) && stage_keep(&st, s->items[i].name, &err)) {
-            ap_diag_add(diag, "%s:0: %s", s->path, err.msg);
-            failed = 1;
-        }
-    if (!failed) {
-        char *old = o->nonly ? stage_old_summary(&st) : NULL;
-        if (summary_write(&st, s, res, n, old, &err) || stage_commit(&st, &err)) {
-            ap_diag_add(diag, "%s:0: %s", s->path, err.msg);
-            failed = 1;
-        }
-        free(old);
+    struct carry carry = {s, old, rendered, &rc->fc, o, st.real};
+    if (!failed && !sharded && stage_carry(&st, carry_entry, &carry, &err)) {
+        ap_diag_add(diag, "%s:0: %s", s->path, err.msg);
+        failed = 1;
+    }
+    if (!failed && (sharded ? summary_write_part(&st, part, s, res, n, o->shard_k, o->shard_n,
+                                                 rc->plan, &err)
+                            : summary_write(&st, s, res, n, old, &err))) {
+        ap_diag_add(diag, "%s:0: %s", s->path, err.msg);
+        failed = 1;
+    }
+    if (!failed && stage_commit(&st, &err)) {
+        ap_diag_add(diag, "%s:0: %s", s->path, err.msg);
+        failed = 1;
     }
     if (failed) {
         stage_abort(&st);
@@ -669,7 +904,18 @@ static int run_scene(struct run_ctx *rc, const struct scene *s, struct ap_diag *
         result_free(&res[i]);
     }
     free(res);
+    free(rendered);
+    summary_old_free(old);
     stage_close(&st);
+    if (!failed && sharded) {
+        int m = merge_scene(o->out, s->stem, o->shard_n, rc->ffmpeg, o->quiet, &err);
+        if (m < 0) {
+            ap_diag_add(diag, "%s:0: %s", s->path, err.msg);
+            failed = 1;
+        } else if (m > 0 && !o->quiet) {
+            printf("%s/%s: joined the %d shards\n", o->out, s->stem, o->shard_n);
+        }
+    }
     return failed ? -1 : 0;
 }
 
@@ -691,8 +937,22 @@ int pipeline_run(const struct scene *scenes, size_t n, const struct run_opts *o,
     }
     rc.ffmpeg = o->video ? video_find_ffmpeg() : NULL;
     int failed = 0;
+    struct share **sh = plan_shares(scenes, n, o);
+    /* The plan's digest: shards join only when they cut the same line. */
+    struct sha256 h;
+    sha256_init(&h);
+    char buf[64];
+    snprintf(buf, sizeof buf, "%d shards formats %u", o->shard_n, o->formats);
+    sha256_update(&h, buf, strlen(buf) + 1);
     for (size_t si = 0; si < n; si++)
-        failed |= run_scene(&rc, &scenes[si], diag) != 0;
+        for (size_t i = 0; i < scenes[si].nitems; i++)
+            sha256_update(&h, scenes[si].items[i].inputs, 64);
+    unsigned char d[32];
+    sha256_final(&h, d);
+    sha256_hex(d, rc.plan);
+    for (size_t si = 0; si < n; si++)
+        failed |= run_scene(&rc, &scenes[si], sh[si], diag) != 0;
+    shares_free(sh, n);
     writer_finish(rc.wr);
     free(rc.ffmpeg);
     for (int i = 0; i < rc.fc.n; i++) {
@@ -707,4 +967,80 @@ int pipeline_run(const struct scene *scenes, size_t n, const struct run_opts *o,
         failed = 1;
     }
     return failed ? -1 : 0;
+}
+
+/* A path in a depfile: make and ninja read a space as the end of a name
+ * unless escaped, '$' as a variable and '#' as a comment. */
+static void dep_path(FILE *f, const char *path)
+{
+    for (const char *c = path; *c; c++) {
+        if (*c == ' ' || *c == '#' || *c == '\\')
+            fputc('\\', f);
+        if (*c == '$')
+            fputc('$', f);
+        fputc(*c, f);
+    }
+}
+
+int pipeline_depfile(const struct scene *scenes, size_t n, const struct run_opts *o,
+                     const char *file, struct ap_err *err)
+{
+    char tmp[4200];
+    snprintf(tmp, sizeof tmp, "%s.tmp-%ld", file, (long)getpid());
+    int fd = open(tmp, O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+    FILE *f = fd >= 0 ? fdopen(fd, "w") : NULL;
+    if (!f) {
+        if (fd >= 0)
+            close(fd);
+        return ap_fail(err, "%s: cannot create: %s", tmp, strerror(errno));
+    }
+    /* The targets: the output root (what a build system's rule names) and
+     * each scene's summary.json; the prerequisites: the scene files and
+     * the font files their items use. */
+    dep_path(f, o->out);
+    for (size_t i = 0; i < n; i++) {
+        fputc(' ', f);
+        char path[4400];
+        snprintf(path, sizeof path, "%s/%s/summary.json", o->out, scenes[i].stem);
+        dep_path(f, path);
+    }
+    fputc(':', f);
+    AP_VEC(char *) seen = {0};
+    int rc = 0;
+    for (size_t i = 0; i < n && !rc; i++) {
+        fputs(" \\\n  ", f);
+        dep_path(f, scenes[i].path);
+        for (size_t k = 0; k < scenes[i].nitems && !rc; k++) {
+            const char *pattern = scenes[i].items[k].opts.font;
+            int dup = 0;
+            for (size_t j = 0; j < seen.n && !dup; j++)
+                dup = strcmp(seen.v[j], pattern) == 0;
+            if (dup)
+                continue;
+            ap_vec_push(&seen, ap_strdup(pattern));
+            struct text_font *font;
+            char *sub = NULL;
+            if (text_font_open(pattern, &font, &sub, err)) {
+                rc = -1;
+                break;
+            }
+            fputs(" \\\n  ", f);
+            dep_path(f, text_font_path(font));
+            free(sub);
+            text_font_close(font);
+        }
+    }
+    fputc('\n', f);
+    for (size_t j = 0; j < seen.n; j++)
+        free(seen.v[j]);
+    ap_vec_free(&seen);
+    if (fflush(f) != 0 || ferror(f))
+        rc = rc ? rc : ap_fail(err, "%s: cannot write: %s", tmp, strerror(errno));
+    if (fclose(f) != 0 && !rc)
+        rc = ap_fail(err, "%s: cannot write: %s", tmp, strerror(errno));
+    if (!rc && rename(tmp, file) != 0)
+        rc = ap_fail(err, "%s: cannot put the depfile in place: %s", file, strerror(errno));
+    if (rc)
+        unlink(tmp);
+    return rc;
 }

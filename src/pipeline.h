@@ -26,6 +26,8 @@ struct run_opts {
     int csv;              /* --csv: every figure writes NAME.csv, as with csv = on */
     unsigned formats;     /* --format: every figure's formats (enum scene_format set); 0: its own */
     long long epoch;      /* SOURCE_DATE_EPOCH: vector files' creation date; -1: none */
+    int force;            /* --force: render even the items that are up to date */
+    int shard_k, shard_n; /* --shard K/N: render the K-th of N shares (n = 0: all) */
 };
 
 struct fig_opts;
@@ -49,5 +51,11 @@ int pipeline_check(const struct scene *scenes, size_t n, const struct run_opts *
  * returns 0 when everything was written, -1 otherwise. */
 int pipeline_run(const struct scene *scenes, size_t n, const struct run_opts *o,
                  struct ap_diag *diag);
+
+/* --depfile FILE: a make/ninja depfile saying that the outputs (the root
+ * and each scene's summary.json) depend on the scene files and the font
+ * files their items use; written to a temporary name and renamed. */
+int pipeline_depfile(const struct scene *scenes, size_t n, const struct run_opts *o,
+                     const char *file, struct ap_err *err);
 
 #endif

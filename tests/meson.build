@@ -35,6 +35,12 @@ test('table', test_table, timeout : 60)
 test_globe = executable('test_globe', 'test_globe.c', dependencies : core_dep)
 test('globe', test_globe, timeout : 60)
 
+test_sha256 = executable('test_sha256', 'test_sha256.c', dependencies : core_dep)
+test('sha256', test_sha256)
+portable_env = environment()
+portable_env.set('APOGEE_SHA256_PORTABLE', '1')
+test('sha256-portable', test_sha256, env : portable_env)
+
 test_rdp = executable('test_rdp', 'test_rdp.c', dependencies : core_dep)
 test('rdp', test_rdp, timeout : 120)
 
@@ -116,3 +122,5 @@ test('stable-bytes', bash, args : [files('test_stable.sh')], env : test_env, tim
 # man(1) without warnings; `meson install --destdir` puts the binary and
 # the page where `man` finds them.
 test('man', bash, args : [files('test_man.sh')], env : test_env, timeout : 120)
+test('incremental', bash, args : [files('test_incremental.sh')], env : test_env, timeout : 300)
+test('shard', bash, args : [files('test_shard.sh')], env : test_env, timeout : 900)

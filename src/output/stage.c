@@ -149,12 +149,23 @@ static int replaceable(int fd)
     DIR *d = open_dir(fd, ".");
     if (!d)
         return 0;
-    int empty = 1;
+    int empty = 1, part = 0;
     struct dirent *e;
-    while (empty && (e = readdir(d)))
-        empty = is_dot(e->d_name);
+    while (!part && (e = readdir(d))) {
+        /* A shard's folder holds summary.shard-K-of-N.json instead. */
+        part = strncmp(e->d_name, "summary.shard-", 14) == 0 &&
+               fstatat(fd, e->d_name, &sb, AT_SYMLINK_NOFOLLOW) == 0 && S_ISREG(sb.st_mode);
+        empty &= is_dot(e->d_name);
+    }
     closedir(d);
-    return empty;
+    return empty || part;
+}
+
+void stage_remove_beside(struct stage *st, const char *name)
+{
+    size_t sl = strlen(st->stem);
+    if (strncmp(name, st->stem, sl) == 0 && strncmp(name + sl, ".shard-", 7) == 0)
+        remove_tree(st->root_fd, name, 0);
 }
 
 /* Open OUT/SCENE as it is now (-1 when absent), refusing what is not ours. */
@@ -438,23 +449,28 @@ static int keep_tree(int src_dir, int dst_dir, const char *name, int depth)
     return rc;
 }
 
-int stage_keep(struct stage *st, const char *name, struct ap_err *err)
+int stage_carry(struct stage *st, int (*keep)(const char *name, int taken, void *ctx),
+                void *ctx, struct ap_err *err)
 {
     if (st->old_fd < 0)
         return 0;
     DIR *d = open_dir(st->old_fd, ".");
     if (!d)
         return ap_fail(err, "%s: cannot read the folder: %s", st->real, strerror(errno));
-    size_t nl = strlen(name);
     int rc = 0;
     struct dirent *e;
-    while (!rc && (e = readdir(d)))
-        if (strncmp(e->d_name, name, nl) == 0 && (e->d_name[nl] == 0 || e->d_name[nl] == '.') &&
+    while (!rc && (e = readdir(d))) {
+        if (is_dot(e->d_name) || strcmp(e->d_name, "summary.json") == 0)
+            continue;
+        struct stat sb;
+        int taken = fstatat(st->fd, e->d_name, &sb, AT_SYMLINK_NOFOLLOW) == 0;
+        if (keep(e->d_name, taken, ctx) && !taken &&
             keep_tree(st->old_fd, st->fd, e->d_name, 0)) {
             char shown[4400];
             rc = ap_fail(err, "%s: cannot keep it in the new run: %s",
                          stage_shown(st, e->d_name, shown, sizeof shown), strerror(errno));
         }
+    }
     closedir(d);
     return rc;
 }

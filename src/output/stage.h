@@ -54,11 +54,13 @@ int stage_mkdir(struct stage *st, const char *rel, struct ap_err *err);
 int stage_write(struct stage *st, const char *rel, const void *data, size_t len,
                 struct ap_err *err);
 
-/* Carry over from the old folder every entry named NAME or NAME.EXT (an
- * item this run does not render), as hard links: nothing is copied, and
- * the old folder stays whole until the swap. Returns 0 (also when the old
- * folder has none), -1 with err. */
-int stage_keep(struct stage *st, const char *name, struct ap_err *err);
+/* Carry over from the old folder the entries `keep` accepts, as hard links
+ * (folders and all): nothing is copied, and the old folder stays whole
+ * until the swap. keep is asked about every entry but summary.json, with
+ * `taken` set when this run wrote one of that name (which is never
+ * carried). Returns 0 (also without an old folder), -1 with err. */
+int stage_carry(struct stage *st, int (*keep)(const char *name, int taken, void *ctx),
+                void *ctx, struct ap_err *err);
 
 /* The old folder's summary.json, NUL-terminated (malloc'd), or NULL. */
 char *stage_old_summary(struct stage *st);
@@ -71,6 +73,10 @@ const char *stage_path(const struct stage *st, const char *rel, char *buf, size_
 
 /* Swap the private folder in as OUT/SCENE and delete the old one. */
 int stage_commit(struct stage *st, struct ap_err *err);
+
+/* Delete OUT/name, a shard's folder of this scene (OUT/SCENE.shard-...),
+ * once it is joined into OUT/SCENE; any other name is left alone. */
+void stage_remove_beside(struct stage *st, const char *name);
 
 /* Delete the private folder (after a failure: OUT/SCENE stays as it was). */
 void stage_abort(struct stage *st);

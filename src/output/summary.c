@@ -13,11 +13,12 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "apogee_config.h"
 #include "core/utf8.h"
-#include "output/sha256.h"
+#include "core/sha256.h"
 #include "output/stage.h"
 
 /* v as JSON: the shortest decimal that reads back as the same double
@@ -177,6 +178,16 @@ static int hash_folder(int dir, const char *rel, char hex[65])
     return rc;
 }
 
+int summary_hash(int dir, const char *rel, char hex[65])
+{
+    struct stat sb;
+    if (fstatat(dir, rel, &sb, AT_SYMLINK_NOFOLLOW) != 0)
+        return -1;
+    if (S_ISREG(sb.st_mode))
+        return hash_file(dir, rel, hex);
+    return S_ISDIR(sb.st_mode) ? hash_folder(dir, rel, hex) : -1;
+}
+
 /* "sha256": each of the item's files (a folder: see hash_folder) by its
  * name, read back from the stage as written. */
 static void add_hashes(cJSON *o, const cJSON *files, const struct stage *st)
@@ -186,7 +197,7 @@ static void add_hashes(cJSON *o, const cJSON *files, const struct stage *st)
     cJSON_ArrayForEach(f, files) {
         char hex[65];
         const char *rel = f->valuestring;
-        if (hash_file(st->fd, rel, hex) == 0 || hash_folder(st->fd, rel, hex) == 0)
+        if (summary_hash(st->fd, rel, hex) == 0)
             cJSON_AddStringToObject(h, rel, hex);
     }
 }
@@ -199,6 +210,7 @@ static cJSON *item_json(const struct item_result *r, const struct stage *st)
     cJSON_AddStringToObject(o, "kind", it->kind == ITEM_FIGURE ? "figure" : "animation");
     json_add_number(o, "task", it->task->number);
     cJSON_AddStringToObject(o, "model", it->task->name);
+    cJSON_AddStringToObject(o, "inputs", r->inputs);
     cJSON *files = cJSON_AddArrayToObject(o, "files");
     cJSON_AddItemToArray(files, cJSON_CreateString(r->file));
     for (size_t i = 0; i < r->more.n; i++)
@@ -307,24 +319,127 @@ static cJSON *item_json(const struct item_result *r, const struct stage *st)
     return o;
 }
 
-/* The old summary's entry for item `name`, detached from old, or NULL. */
-static cJSON *old_entry(cJSON *old, const char *name)
+struct summary_old {
+    cJSON *root; /* NULL: no summary, or not one apogee can read */
+};
+
+/* Every number below o made raw again, printed as item_json prints it: an
+ * entry carried over is then written back byte for byte (cJSON's printer
+ * would give other digits). */
+static void numbers_raw(cJSON *o)
 {
-    cJSON *items = cJSON_GetObjectItemCaseSensitive(old, "items");
+    for (cJSON *c = o->child, *next; c; c = next) {
+        next = c->next;
+        if (cJSON_IsNumber(c)) {
+            cJSON *raw = json_number(c->valuedouble);
+            raw->string = c->string; /* the member's name moves over */
+            c->string = NULL;
+            cJSON_ReplaceItemViaPointer(o, c, raw);
+        } else {
+            numbers_raw(c);
+        }
+    }
+}
+
+struct summary_old *summary_old_parse(const char *text)
+{
+    struct summary_old *old = ap_calloc(1, sizeof *old);
+    old->root = text ? cJSON_Parse(text) : NULL;
+    if (old->root && !cJSON_IsArray(cJSON_GetObjectItemCaseSensitive(old->root, "items"))) {
+        cJSON_Delete(old->root);
+        old->root = NULL;
+    }
+    if (old->root)
+        numbers_raw(old->root);
+    return old;
+}
+
+void summary_old_free(struct summary_old *old)
+{
+    if (old)
+        cJSON_Delete(old->root);
+    free(old);
+}
+
+/* The old summary's entry for item `name` and its index, or NULL. */
+static cJSON *find_entry(const struct summary_old *old, const char *name, int *index)
+{
+    if (!old || !old->root)
+        return NULL;
     int k = 0;
     cJSON *e;
-    cJSON_ArrayForEach(e, items)
+    cJSON_ArrayForEach(e, cJSON_GetObjectItemCaseSensitive(old->root, "items"))
     {
         const cJSON *nm = cJSON_GetObjectItemCaseSensitive(e, "name");
-        if (cJSON_IsString(nm) && strcmp(nm->valuestring, name) == 0)
-            return cJSON_DetachItemFromArray(items, k);
+        if (cJSON_IsString(nm) && strcmp(nm->valuestring, name) == 0) {
+            if (index)
+                *index = k;
+            return e;
+        }
         k++;
     }
     return NULL;
 }
 
-int summary_write(struct stage *st, const struct scene *s, const struct item_result *res,
-                  size_t n, const char *old_text, struct ap_err *err)
+/* The old summary's entry for item `name`, detached from old, or NULL. */
+static cJSON *old_entry(struct summary_old *old, const char *name)
+{
+    int k;
+    if (!find_entry(old, name, &k))
+        return NULL;
+    return cJSON_DetachItemFromArray(cJSON_GetObjectItemCaseSensitive(old->root, "items"), k);
+}
+
+int summary_old_current(const struct summary_old *old, const char *name, const char *inputs,
+                        int dir)
+{
+    const cJSON *e = find_entry(old, name, NULL);
+    const cJSON *in = cJSON_GetObjectItemCaseSensitive(e, "inputs");
+    const cJSON *files = cJSON_GetObjectItemCaseSensitive(e, "files");
+    const cJSON *sums = cJSON_GetObjectItemCaseSensitive(e, "sha256");
+    if (!cJSON_IsString(in) || strcmp(in->valuestring, inputs) != 0 || !cJSON_IsArray(files) ||
+        !cJSON_GetArraySize(files))
+        return 0;
+    const cJSON *f;
+    cJSON_ArrayForEach(f, files) {
+        const cJSON *want = cJSON_GetObjectItemCaseSensitive(sums, cJSON_GetStringValue(f));
+        char hex[65];
+        if (!cJSON_IsString(f) || !cJSON_IsString(want) ||
+            summary_hash(dir, f->valuestring, hex) != 0 || strcmp(hex, want->valuestring) != 0)
+            return 0;
+    }
+    return 1;
+}
+
+const char *summary_old_owner(const struct summary_old *old, const char *rel)
+{
+    if (!old || !old->root)
+        return NULL;
+    const cJSON *e;
+    cJSON_ArrayForEach(e, cJSON_GetObjectItemCaseSensitive(old->root, "items"))
+    {
+        const cJSON *nm = cJSON_GetObjectItemCaseSensitive(e, "name"), *f;
+        cJSON_ArrayForEach(f, cJSON_GetObjectItemCaseSensitive(e, "files"))
+            if (cJSON_IsString(nm) && cJSON_IsString(f) && strcmp(f->valuestring, rel) == 0)
+                return nm->valuestring;
+    }
+    return NULL;
+}
+
+size_t summary_old_warnings(const struct summary_old *old, const char *name, const char **out,
+                            size_t max)
+{
+    size_t n = 0;
+    const cJSON *w;
+    cJSON_ArrayForEach(w, cJSON_GetObjectItemCaseSensitive(find_entry(old, name, NULL),
+                                                           "warnings"))
+        if (cJSON_IsString(w) && n++ < max)
+            out[n - 1] = w->valuestring;
+    return n;
+}
+
+/* A summary's first members: the version and the scene. */
+static cJSON *summary_root(const struct scene *s)
 {
     cJSON *root = cJSON_CreateObject();
     cJSON_AddStringToObject(root, "version", APOGEE_VERSION);
@@ -335,29 +450,69 @@ int summary_write(struct stage *st, const struct scene *s, const struct item_res
         cJSON_AddStringToObject(root, "scene_note",
                                 "the scene's file name is not UTF-8: invalid bytes are U+FFFD");
     free(scene);
+    return root;
+}
+
+int summary_write_json(struct stage *st, const char *rel, cJSON *root, struct ap_err *err)
+{
+    char *text = cJSON_Print(root);
+    cJSON_Delete(root);
+    char shown[4400];
+    if (!text)
+        return ap_fail(err, "%s: out of memory", stage_shown(st, rel, shown, sizeof shown));
+    size_t len = strlen(text);
+    text[len] = '\n'; /* cJSON_Print leaves room: its buffer ends in the NUL */
+    int rc = stage_write(st, rel, text, len + 1, err);
+    free(text);
+    return rc;
+}
+
+int summary_write(struct stage *st, const struct scene *s, const struct item_result *res,
+                  size_t n, struct summary_old *old, struct ap_err *err)
+{
+    cJSON *root = summary_root(s);
     /* In scene order: what this run rendered, and for the items it did not
-     * (--only), what the folder keeps of the last run that did. */
-    cJSON *old = old_text ? cJSON_Parse(old_text) : NULL;
+     * (--only, up to date), what the folder keeps of the last run that did. */
     cJSON *items = cJSON_AddArrayToObject(root, "items");
     for (size_t k = 0; k < s->nitems; k++) {
         const struct item_result *r = NULL;
         for (size_t i = 0; i < n && !r; i++)
             if (res[i].item == &s->items[k])
                 r = &res[i];
-        cJSON *e = r ? item_json(r, st) : old ? old_entry(old, s->items[k].name) : NULL;
+        cJSON *e = r ? item_json(r, st) : old_entry(old, s->items[k].name);
         if (e)
             cJSON_AddItemToArray(items, e);
     }
-    cJSON_Delete(old);
-    char *text = cJSON_Print(root);
-    cJSON_Delete(root);
-    char shown[4400];
-    if (!text)
-        return ap_fail(err, "%s: out of memory", stage_shown(st, "summary.json", shown,
-                                                             sizeof shown));
-    size_t len = strlen(text);
-    text[len] = '\n'; /* cJSON_Print leaves room: its buffer ends in the NUL */
-    int rc = stage_write(st, "summary.json", text, len + 1, err);
-    free(text);
-    return rc;
+    return summary_write_json(st, "summary.json", root, err);
+}
+
+int summary_write_part(struct stage *st, const char *rel, const struct scene *s,
+                       const struct item_result *res, size_t n, int k, int nshards,
+                       const char *plan, struct ap_err *err)
+{
+    cJSON *root = summary_root(s);
+    int shard[2] = {k, nshards};
+    cJSON_AddItemToObject(root, "shard", cJSON_CreateIntArray(shard, 2));
+    cJSON_AddStringToObject(root, "plan", plan);
+    cJSON *order = cJSON_AddArrayToObject(root, "order");
+    for (size_t i = 0; i < s->nitems; i++)
+        cJSON_AddItemToArray(order, cJSON_CreateString(s->items[i].name));
+    cJSON *ranges = cJSON_AddObjectToObject(root, "ranges");
+    cJSON *items = cJSON_AddArrayToObject(root, "items");
+    for (size_t i = 0; i < n; i++) {
+        cJSON_AddItemToArray(items, item_json(&res[i], st));
+        if (res[i].item->kind == ITEM_ANIMATION) {
+            double r[2] = {(double)res[i].first, (double)res[i].last};
+            cJSON_AddItemToObject(ranges, res[i].item->name, json_numbers(r, 2));
+        }
+    }
+    return summary_write_json(st, rel, root, err);
+}
+
+cJSON *summary_parse(const char *text)
+{
+    cJSON *root = text ? cJSON_Parse(text) : NULL;
+    if (root)
+        numbers_raw(root);
+    return root;
 }

@@ -23,14 +23,59 @@ struct item_result {
     size_t nswept;
     struct job_status files; /* how writing its PNGs went */
     int render_failed;       /* the item failed before all its files were queued */
+    char inputs[65];         /* the digest of what the outputs depend on (pipeline.c) */
+    size_t first, last;      /* an animation's frames this run renders: [first, last) */
 };
 
 struct stage;
 
+/* The summary.json a folder had: what a run carries over from it. */
+struct summary_old;
+
+/* Parse an old summary's text (NULL or unreadable: an empty one). */
+struct summary_old *summary_old_parse(const char *text);
+void summary_old_free(struct summary_old *old);
+
+/* Whether old's entry for item `name` records `inputs`, and every file it
+ * lists is in folder dir with the SHA-256 it records: then the files are
+ * what a render would write, and the item need not be rendered. */
+int summary_old_current(const struct summary_old *old, const char *name, const char *inputs,
+                        int dir);
+
+/* The item whose entry in old lists file (or folder) `rel`, or NULL: a
+ * file apogee wrote, not one somebody put in the folder. */
+const char *summary_old_owner(const struct summary_old *old, const char *rel);
+
+/* The warnings old's entry for `name` records: their number, the first
+ * `max` into out (pointers into old). */
+size_t summary_old_warnings(const struct summary_old *old, const char *name, const char **out,
+                            size_t max);
+
+/* SHA-256 of dir/rel as summary.json records it: a file's bytes, or for a
+ * folder the digest of what `sha256sum *` prints in it. 0, or -1. */
+int summary_hash(int dir, const char *rel, char hex[65]);
+
 /* Write summary.json for scene s into the stage: the n results, and for
- * each item of s without one, its entry in old_text (the summary the folder
- * had; may be NULL), whose files the stage kept. */
+ * each item of s without one, its entry in old (may be NULL), whose files
+ * the stage kept. Takes old's entries: free it after. */
 int summary_write(struct stage *st, const struct scene *s, const struct item_result *res,
-                  size_t n, const char *old_text, struct ap_err *err);
+                  size_t n, struct summary_old *old, struct ap_err *err);
+
+/* A shard's part of the summary (rel: summary.shard-K-of-N.json): the
+ * entries of the items it rendered, as summary_write gives them, and
+ * besides them the shard, the plan's digest (the same in every shard of
+ * one run), every item's name in scene order and each
+ * animation's frames [first, last) in this shard. */
+int summary_write_part(struct stage *st, const char *rel, const struct scene *s,
+                       const struct item_result *res, size_t n, int k, int nshards,
+                       const char *plan, struct ap_err *err);
+
+/* For joining parts (output/merge.c): a summary's text parsed so that it
+ * prints back byte for byte, and a tree written as summary_write writes
+ * (taking it). */
+struct cJSON;
+struct cJSON *summary_parse(const char *text);
+int summary_write_json(struct stage *st, const char *rel, struct cJSON *root,
+                       struct ap_err *err);
 
 #endif

@@ -19,6 +19,7 @@
 #include <string.h>
 #include <strings.h>
 
+#include "core/sha256.h"
 #include "core/utf8.h"
 #include "core/vec.h"
 #include "figure/layout.h"
@@ -1020,6 +1021,40 @@ static void find_sweep(struct parse_ctx *c, const struct raw_section *sec, struc
 }
 
 /* Validate one item section into it. */
+/* Feed a section's pairs to a digest, each "name\0value\n" (a NUL cannot
+ * be in a value: the reader refuses it). */
+static void digest_keys(struct sha256 *h, const struct raw_section *sec)
+{
+    for (size_t i = 0; i < sec->keys.n; i++) {
+        const struct raw_key *k = &sec->keys.v[i];
+        sha256_update(h, k->name, strlen(k->name) + 1);
+        sha256_update(h, k->value, strlen(k->value));
+        sha256_update(h, "\n", 1);
+    }
+}
+
+/* it->inputs: the digest of what the file says about the item. */
+static void item_digest(const struct parse_ctx *c, const struct raw_section *sec,
+                        struct item *it)
+{
+    struct sha256 h;
+    sha256_init(&h);
+    static const char tag[] = "apogee item inputs 1";
+    sha256_update(&h, tag, sizeof tag);
+    sha256_update(&h, it->kind == ITEM_ANIMATION ? "animation" : "figure", 10);
+    sha256_update(&h, it->name, strlen(it->name) + 1);
+    for (size_t i = 0; i < c->sections.n; i++)
+        if (strcmp(c->sections.v[i].name, "scene") == 0) {
+            digest_keys(&h, &c->sections.v[i]);
+            break;
+        }
+    sha256_update(&h, "[item]", 7);
+    digest_keys(&h, sec);
+    unsigned char d[32];
+    sha256_final(&h, d);
+    sha256_hex(d, it->inputs);
+}
+
 static int build_item(struct parse_ctx *c, const struct raw_section *sec, enum item_kind kind,
                       const char *name, const struct render_opts *defaults, struct item *it)
 {
@@ -1113,6 +1148,7 @@ static int build_item(struct parse_ctx *c, const struct raw_section *sec, enum i
             check_args(c, sec, it, it->sweep.args[i], i);
         }
     }
+    item_digest(c, sec, it);
     return c->errors == before ? 0 : -1;
 }
 

@@ -106,6 +106,10 @@ struct item {
     double fps;                     /* animations only */
     int frames;                     /* animations only */
     struct item_sweep sweep;
+    /* SHA-256 (hex) of everything in the file that defines the item: its
+     * kind, name and key = value pairs, and those of [scene], in order;
+     * not line numbers or comments. An incremental run compares it. */
+    char inputs[65];
 };
 
 /* The value (as written: degrees for angles) of swept key j of it in

@@ -1,0 +1,371 @@
+/* Joining shard folders into the folder of an unsharded run. */
+#include "output/merge.h"
+
+#include <cjson/cJSON.h>
+#include <dirent.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "core/vec.h"
+#include "output/stage.h"
+#include "output/summary.h"
+#include "output/video.h"
+
+/* The largest part read: a summary of thousands of items is a few MB. */
+#define PART_MAX (256u << 20)
+
+/* Folder dirfd/name, never through a symlink; -1 when missing. */
+static int open_folder(int dirfd, const char *name)
+{
+    return openat(dirfd, name, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+}
+
+/* The whole regular file dirfd/name, NUL-terminated, or NULL. */
+static char *read_text(int dirfd, const char *name)
+{
+    int fd = openat(dirfd, name, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+    if (fd < 0)
+        return NULL;
+    size_t cap = 1 << 16, len = 0;
+    char *buf = ap_malloc(cap);
+    ssize_t k;
+    while ((k = read(fd, buf + len, cap - len - 1)) > 0) {
+        len += (size_t)k;
+        if (cap - len < 2 && cap < PART_MAX)
+            buf = ap_realloc(buf, cap *= 2);
+        else if (cap - len < 2)
+            break;
+    }
+    close(fd);
+    buf[len] = 0;
+    return buf;
+}
+
+/* One shard's folder and its parsed part. */
+struct part {
+    int fd;
+    char folder[STAGE_STEM_MAX + 64];
+    cJSON *root;
+};
+
+static const char *str_of(const cJSON *o, const char *name)
+{
+    return cJSON_GetStringValue(cJSON_GetObjectItemCaseSensitive(o, name));
+}
+
+/* Link every entry of shard folder p (its part excepted) into the stage:
+ * files as they are, an animation's folder frame by frame. A name two
+ * shards both wrote is an error: the shards did not come from one plan. */
+static int link_part(struct stage *st, const struct part *p, const char *part_name,
+                     struct ap_err *err)
+{
+    DIR *d = fdopendir(dup(p->fd));
+    if (!d)
+        return ap_fail(err, "%s/%s: cannot read: %s", st->real, p->folder, strerror(errno));
+    int rc = 0;
+    for (struct dirent *e; !rc && (e = readdir(d));) {
+        const char *name = e->d_name;
+        if (name[0] == '.' && (!name[1] || (name[1] == '.' && !name[2])))
+            continue;
+        if (!strcmp(name, part_name))
+            continue;
+        struct stat sb;
+        if (fstatat(p->fd, name, &sb, AT_SYMLINK_NOFOLLOW) != 0)
+            continue;
+        if (S_ISREG(sb.st_mode)) {
+            if (linkat(p->fd, name, st->fd, name, 0) != 0)
+                rc = ap_fail(err, "%s/%s/%s: cannot join it: %s", st->real, p->folder, name,
+                             errno == EEXIST ? "another shard wrote it too" : strerror(errno));
+            continue;
+        }
+        if (!S_ISDIR(sb.st_mode))
+            continue;
+        if (mkdirat(st->fd, name, 0777) != 0 && errno != EEXIST) {
+            rc = ap_fail(err, "%s/%s: cannot create: %s", st->real, name, strerror(errno));
+            break;
+        }
+        int from = open_folder(p->fd, name), to = open_folder(st->fd, name);
+        DIR *sub = from >= 0 ? fdopendir(from) : NULL;
+        if (!sub || to < 0) {
+            rc = ap_fail(err, "%s/%s/%s: cannot read: %s", st->real, p->folder, name,
+                         strerror(errno));
+        } else {
+            for (struct dirent *f; !rc && (f = readdir(sub));)
+                if (f->d_name[0] != '.' && linkat(dirfd(sub), f->d_name, to, f->d_name, 0) != 0)
+                    rc = ap_fail(err, "%s/%s/%s/%s: cannot join it: %s", st->real, p->folder,
+                                 name, f->d_name,
+                                 errno == EEXIST ? "another shard wrote it too"
+                                                 : strerror(errno));
+        }
+        if (sub)
+            closedir(sub);
+        else if (from >= 0)
+            close(from);
+        if (to >= 0)
+            close(to);
+    }
+    closedir(d);
+    return rc;
+}
+
+/* Whether the animation's frames [0, frames) are each in exactly one
+ * part's range. */
+static int frames_covered(struct part *parts, int n, const char *name, double frames)
+{
+    double next = 0;
+    for (int pass = 0; pass < n; pass++) { /* ranges come in shard order */
+        const cJSON *r = cJSON_GetObjectItemCaseSensitive(
+            cJSON_GetObjectItemCaseSensitive(parts[pass].root, "ranges"), name);
+        if (!r)
+            continue;
+        const cJSON *a = cJSON_GetArrayItem(r, 0), *b = cJSON_GetArrayItem(r, 1);
+        if (!cJSON_IsNumber(a) && !cJSON_IsRaw(a))
+            return 0;
+        double lo = strtod(cJSON_IsRaw(a) ? a->valuestring : "nan", NULL);
+        double hi = strtod(cJSON_IsRaw(b) ? b->valuestring : "nan", NULL);
+        if (lo != next || !(hi > lo))
+            return 0;
+        next = hi;
+    }
+    return next == frames;
+}
+
+/* A raw number's value (summary_parse makes numbers raw), or NaN. */
+static double raw_number(const cJSON *o)
+{
+    return cJSON_IsRaw(o) ? strtod(o->valuestring, NULL) : cJSON_IsNumber(o) ? o->valuedouble
+                                                                             : NAN;
+}
+
+/* The joined entry of item `name`: the first part's that has it, with
+ * each folder's SHA-256 taken over the joined folder, and with ffmpeg its
+ * video. NULL with err when no part has it or its frames are not all
+ * there. */
+static cJSON *joined_entry(struct stage *st, struct part *parts, int n, const char *name,
+                           const char *ffmpeg, struct ap_err *err)
+{
+    cJSON *e = NULL;
+    for (int k = 0; k < n && !e; k++) {
+        cJSON *it;
+        cJSON_ArrayForEach(it, cJSON_GetObjectItemCaseSensitive(parts[k].root, "items"))
+            if (str_of(it, "name") && !strcmp(str_of(it, "name"), name)) {
+                e = cJSON_Duplicate(it, 1);
+                break;
+            }
+    }
+    if (!e) {
+        ap_fail(err, "%s: no shard rendered item %s", st->real, name);
+        return NULL;
+    }
+    int anim = str_of(e, "kind") && !strcmp(str_of(e, "kind"), "animation");
+    if (anim && !frames_covered(parts, n, name,
+                                raw_number(cJSON_GetObjectItemCaseSensitive(e, "frames")))) {
+        cJSON_Delete(e);
+        ap_fail(err, "%s: the shards' frames of animation %s do not join up", st->real, name);
+        return NULL;
+    }
+    cJSON *files = cJSON_GetObjectItemCaseSensitive(e, "files");
+    cJSON *sums = cJSON_GetObjectItemCaseSensitive(e, "sha256");
+    if (anim && ffmpeg && cJSON_IsArray(files) && cJSON_IsObject(sums)) {
+        char rel[300], in[4400], outp[4400], shown[4400];
+        snprintf(rel, sizeof rel, "%s/frame_%%05d.png", name);
+        stage_path(st, rel, in, sizeof in);
+        snprintf(rel, sizeof rel, "%s.mp4", name);
+        stage_path(st, rel, outp, sizeof outp);
+        if (video_assemble(ffmpeg, in, raw_number(cJSON_GetObjectItemCaseSensitive(e, "fps")),
+                           outp, stage_shown(st, rel, shown, sizeof shown), err)) {
+            cJSON_Delete(e);
+            return NULL;
+        }
+        cJSON_AddItemToArray(files, cJSON_CreateString(rel));
+        cJSON_AddItemToObject(sums, rel, cJSON_CreateString(""));
+    }
+    const cJSON *f;
+    cJSON_ArrayForEach(f, files) {
+        char hex[65];
+        struct stat sb;
+        if (!cJSON_IsString(f) || !cJSON_IsObject(sums) ||
+            fstatat(st->fd, f->valuestring, &sb, AT_SYMLINK_NOFOLLOW) != 0) {
+            cJSON_Delete(e);
+            ap_fail(err, "%s: item %s: its file %s is in no shard", st->real, name,
+                    cJSON_IsString(f) ? f->valuestring : "?");
+            return NULL;
+        }
+        if (summary_hash(st->fd, f->valuestring, hex) == 0 &&
+            cJSON_GetObjectItemCaseSensitive(sums, f->valuestring))
+            cJSON_ReplaceItemInObjectCaseSensitive(sums, f->valuestring,
+                                                   cJSON_CreateString(hex));
+    }
+    return e;
+}
+
+/* What the join keeps of the old OUT/SCENE: what apogee did not write. */
+static int keep_unowned(const char *name, int taken, void *ctx)
+{
+    (void)taken;
+    return !summary_old_owner(ctx, name);
+}
+
+/* The parts of shards 1..n, or -1 when one is missing (0: all there). */
+static int open_parts(struct stage *st, const char *stem, int n, struct part *parts)
+{
+    for (int k = 0; k < n; k++) {
+        struct part *p = &parts[k];
+        snprintf(p->folder, sizeof p->folder, "%s.shard-%d-of-%d", stem, k + 1, n);
+        p->fd = open_folder(st->root_fd, p->folder);
+        char name[96];
+        snprintf(name, sizeof name, "summary.shard-%d-of-%d.json", k + 1, n);
+        char *text = p->fd >= 0 ? read_text(p->fd, name) : NULL;
+        p->root = summary_parse(text);
+        free(text);
+        if (!p->root)
+            return -1;
+    }
+    return 0;
+}
+
+int merge_scene(const char *out, const char *stem, int n, const char *ffmpeg, int quiet,
+                struct ap_err *err)
+{
+    struct stage st;
+    if (stage_open(&st, out, stem, 0, quiet, err)) {
+        stage_abort(&st);
+        stage_close(&st);
+        return -1;
+    }
+    struct part *parts = ap_calloc((size_t)n, sizeof *parts);
+    for (int k = 0; k < n; k++)
+        parts[k].fd = -1;
+    int rc = 0;
+    if (open_parts(&st, stem, n, parts) != 0) {
+        rc = 0; /* not all there (or joined already by another shard) */
+        stage_abort(&st);
+        goto done;
+    }
+    /* All parts must be of one run: one version, one scene, one list. */
+    const cJSON *order = cJSON_GetObjectItemCaseSensitive(parts[0].root, "order");
+    char *order0 = cJSON_PrintUnformatted(order);
+    for (int k = 1; k < n && !rc; k++) {
+        char *o = cJSON_PrintUnformatted(cJSON_GetObjectItemCaseSensitive(parts[k].root, "order"));
+        const char *v0 = str_of(parts[0].root, "version"), *vk = str_of(parts[k].root, "version");
+        const char *s0 = str_of(parts[0].root, "scene"), *sk = str_of(parts[k].root, "scene");
+        const char *p0 = str_of(parts[0].root, "plan"), *pk = str_of(parts[k].root, "plan");
+        if (!o || !order0 || strcmp(o, order0) || !v0 || !vk || strcmp(v0, vk) || !s0 || !sk ||
+            strcmp(s0, sk) || !p0 || !pk || strcmp(p0, pk))
+            rc = ap_fail(err, "%s/%s and %s/%s are not shards of one run (other scene "
+                         "files, keys, options or apogee version); render them again", out,
+                         parts[0].folder, out, parts[k].folder);
+        free(o);
+    }
+    free(order0);
+    char name[96];
+    for (int k = 0; k < n && !rc; k++) {
+        snprintf(name, sizeof name, "summary.shard-%d-of-%d.json", k + 1, n);
+        rc = link_part(&st, &parts[k], name, err);
+    }
+    cJSON *root = NULL;
+    if (!rc) {
+        root = cJSON_CreateObject();
+        static const char *const head[] = {"version", "scene", "scene_note"};
+        for (int i = 0; i < 3; i++)
+            if (str_of(parts[0].root, head[i]))
+                cJSON_AddStringToObject(root, head[i], str_of(parts[0].root, head[i]));
+        cJSON *items = cJSON_AddArrayToObject(root, "items");
+        const cJSON *nm;
+        cJSON_ArrayForEach(nm, order) {
+            cJSON *e = cJSON_IsString(nm) ? joined_entry(&st, parts, n, nm->valuestring, ffmpeg,
+                                                         err)
+                                          : NULL;
+            if (!e) {
+                rc = -1;
+                break;
+            }
+            cJSON_AddItemToArray(items, e);
+        }
+    }
+    if (!rc) {
+        char *old_text = stage_old_summary(&st);
+        struct summary_old *old = summary_old_parse(old_text);
+        free(old_text);
+        rc = stage_carry(&st, keep_unowned, old, err);
+        summary_old_free(old);
+    }
+    if (!rc) {
+        rc = summary_write_json(&st, "summary.json", root, err);
+        root = NULL;
+    }
+    cJSON_Delete(root);
+    if (!rc)
+        rc = stage_commit(&st, err);
+    if (rc) {
+        stage_abort(&st);
+    } else {
+        for (int k = 0; k < n; k++)
+            stage_remove_beside(&st, parts[k].folder);
+        rc = 1;
+    }
+done:
+    for (int k = 0; k < n; k++) {
+        if (parts[k].fd >= 0)
+            close(parts[k].fd);
+        cJSON_Delete(parts[k].root);
+    }
+    free(parts);
+    stage_close(&st);
+    return rc;
+}
+
+int merge_all(const char *out, const char *ffmpeg, int quiet, struct ap_diag *diag)
+{
+    DIR *d = opendir(out);
+    if (!d) {
+        ap_diag_add(diag, "apogee: --merge %s: %s", out, strerror(errno));
+        return -1;
+    }
+    /* Every STEM.shard-1-of-N names a set to join. */
+    AP_VEC(char *) stems = {0};
+    AP_VEC(int) counts = {0};
+    for (struct dirent *e; (e = readdir(d));) {
+        const char *p = strstr(e->d_name, ".shard-1-of-");
+        char *end;
+        long nn = p ? strtol(p + 12, &end, 10) : 0;
+        if (!p || p == e->d_name || *end || nn < 1 || nn > 100000)
+            continue;
+        char *stem = ap_strdup(e->d_name);
+        stem[p - e->d_name] = 0;
+        ap_vec_push(&stems, stem);
+        ap_vec_push(&counts, (int)nn);
+    }
+    closedir(d);
+    int joined = 0, failed = 0;
+    for (size_t i = 0; i < stems.n; i++) {
+        struct ap_err err;
+        int r = merge_scene(out, stems.v[i], counts.v[i], ffmpeg, quiet, &err);
+        if (r < 0) {
+            ap_diag_add(diag, "apogee: --merge: %s", err.msg);
+            failed = 1;
+        } else if (r == 0) {
+            ap_diag_add(diag, "apogee: --merge: %s/%s: not every one of its %d shards has "
+                        "finished (each writes %s/%s.shard-K-of-%d/)", out, stems.v[i],
+                        counts.v[i], out, stems.v[i], counts.v[i]);
+            failed = 1;
+        } else {
+            joined++;
+            if (!quiet)
+                printf("%s/%s: joined the %d shards\n", out, stems.v[i], counts.v[i]);
+        }
+        free(stems.v[i]);
+    }
+    ap_vec_free(&stems);
+    ap_vec_free(&counts);
+    if (!joined && !failed)
+        ap_diag_add(diag, "apogee: --merge %s: no shard folders (SCENE.shard-K-of-N) to join",
+                    out);
+    return failed || !joined ? -1 : joined;
+}

@@ -1,0 +1,28 @@
+/* Joining a sharded run: OUT/SCENE.shard-K-of-N (K = 1..N), each with its
+ * files and summary.shard-K-of-N.json, become OUT/SCENE with the files and
+ * the summary.json an unsharded run writes, byte for byte.
+ *
+ * The files are hard-linked (an animation's frames from every shard into
+ * one folder), the entries taken from the parts, and a folder's SHA-256
+ * computed over the joined folder. It runs under the scene's lock and
+ * through a stage like any run, so OUT/SCENE is replaced whole, files put
+ * there by hand survive, and of several shards finishing at once exactly
+ * one joins. The shard folders are removed once the join is in place.
+ */
+#ifndef AP_MERGE_H
+#define AP_MERGE_H
+
+#include "core/err.h"
+
+/* Join the n shards of scene `stem` in out when all n parts are there.
+ * With ffmpeg, each animation's frames also become NAME.mp4. Returns 1
+ * joined, 0 some part is not there yet (nothing done), -1 with err. */
+int merge_scene(const char *out, const char *stem, int n, const char *ffmpeg, int quiet,
+                struct ap_err *err);
+
+/* --merge OUT: join every complete set of shard folders in out. Prints
+ * what it joined unless quiet; errors go to diag. Returns the number of
+ * scenes joined, or -1 when one failed or there was nothing to join. */
+int merge_all(const char *out, const char *ffmpeg, int quiet, struct ap_diag *diag);
+
+#endif

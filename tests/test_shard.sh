@@ -1,0 +1,149 @@
+#!/usr/bin/env bash
+# Sharded runs (issue 13, part 5): --shard K/N renders a deterministic 1/N
+# of the work (whole figures; an animation's frames in contiguous ranges),
+# each shard into OUT/SCENE.shard-K-of-N/ with summary.shard-K-of-N.json,
+# and the last shard to finish (or --merge OUT) joins them into the folder
+# an unsharded run writes, byte for byte: every file and summary.json. Run
+# as users run them: one after another, 4 at once under GNU parallel, as a
+# Slurm job array would (SLURM_ARRAY_TASK_ID), and on "machines" of their
+# own whose folders are copied together and joined with --merge.
+set -u
+APOGEE=${APOGEE:?}
+ROOT=${SOURCE_ROOT:?}
+T=$(mktemp -d /tmp/apogee-shard-XXXXXX)
+trap 'rm -rf "$T"' EXIT
+fail=0
+ok() { echo "ok: $1"; }
+bad() { echo "FAIL: $1"; fail=1; }
+cd "$T" || exit 1
+
+cp "$ROOT"/scenes/*.ini .
+# Under the sanitizers (CI's second pass, several times slower) the
+# shipped scenes are cut to three; the normal pass runs them all.
+if [ -n "${ASAN_OPTIONS:-}" ]; then
+    rm -f $(ls "$ROOT"/scenes/*.ini | xargs -n1 basename | grep -vx 'task2.ini\|task8.ini\|sweeps.ini')
+fi
+cat >long.ini <<'INI'
+; a 1000-frame animation, to be spread over every shard
+[animation flight]
+task = analytic
+dpi = 72
+width = 96
+height = 72
+frames = 1000
+[figure still]
+task = analytic
+dpi = 72
+width = 96
+height = 72
+INI
+scenes=(*.ini)
+"$APOGEE" -q -o ref "${scenes[@]}" || bad "the unsharded run failed"
+
+same() { # same REF OUT WHAT
+    if diff -r "$1" "$2" >"$T/diff.txt" 2>&1; then ok "$3: byte-identical to the unsharded run"
+    else bad "$3 differs: $(head -5 "$T/diff.txt" | tr '\n' ' ')"; fi
+}
+
+for n in 1 2 3 7; do
+    for ((k = 1; k <= n; k++)); do
+        "$APOGEE" -q -o "s$n" --shard "$k/$n" "${scenes[@]}" || bad "--shard $k/$n failed"
+        if [ "$k" -lt "$n" ] && [ "$n" -gt 1 ]; then
+            [ -f "s$n/long.shard-$k-of-$n/summary.shard-$k-of-$n.json" ] ||
+                bad "--shard $k/$n wrote no s$n/long.shard-$k-of-$n/summary.shard-$k-of-$n.json"
+        fi
+    done
+    same ref "s$n" "--shard K/$n, one after another"
+    left=$(ls -d "s$n"/*.shard-* 2>/dev/null | wc -l)
+    [ "$left" = 0 ] && ok "N=$n: the shard folders are gone once joined" || bad "N=$n: $left shard folders left"
+done
+
+# The frames of the 1000-frame animation are spread evenly, contiguously.
+for ((k = 1; k <= 7; k++)); do "$APOGEE" -q -o part --shard "$k/7" long.ini ||
+    bad "long.ini --shard $k/7"; [ "$k" = 6 ] && cp -r part part6; done
+/usr/bin/python3 - part6 <<'PYEOF' && ok "the 1000 frames go to the shards in contiguous, balanced ranges" || bad "frame ranges"
+import json, os, sys
+d = sys.argv[1]
+ranges = []
+for k in range(1, 7):
+    p = json.load(open(os.path.join(d, "long.shard-%d-of-7" % k, "summary.shard-%d-of-7.json" % k)))
+    r = p["ranges"].get("flight")
+    frames = sorted(os.listdir(os.path.join(d, "long.shard-%d-of-7" % k, "flight")))
+    assert frames == ["frame_%05d.png" % i for i in range(*r)], (k, r, frames[:3])
+    ranges.append(r)
+for a, b in zip(ranges, ranges[1:]):
+    assert a[1] == b[0], ranges
+sizes = [b - a for a, b in ranges]
+assert max(sizes) - min(sizes) <= 2 and 1000 - ranges[-1][1] >= 100, ranges
+PYEOF
+
+# The concurrent and multi-machine cases on three scenes of them.
+few=(long.ini task2.ini sweeps.ini)
+"$APOGEE" -q -o reff "${few[@]}" || bad "the unsharded run of ${few[*]} failed"
+
+# Four shards at once under GNU parallel: they finish together, one joins.
+if command -v parallel >/dev/null; then
+    parallel --will-cite -j4 "$APOGEE" -q -o par --shard {}/4 "${few[@]}" ::: 1 2 3 4 ||
+        bad "GNU parallel: a shard failed"
+    same reff par "GNU parallel, 4 shards at once"
+else
+    bad "GNU parallel is not installed (tools/install-deps.sh installs it)"
+fi
+
+# A Slurm job array: every task sees its SLURM_ARRAY_TASK_ID (1..3 here).
+for id in 1 2 3; do
+    SLURM_ARRAY_TASK_ID=$id bash -c '"$0" -q -o slurm --shard "$SLURM_ARRAY_TASK_ID/3" "${@}"' \
+        "$APOGEE" "${few[@]}" &
+done
+wait
+same reff slurm "a Slurm-like array of 3 tasks at once"
+
+# Machines without a shared folder: each its own OUT; the folders are
+# copied together and joined with --merge.
+for k in 1 2 3; do "$APOGEE" -q -o "m$k" --shard "$k/3" "${few[@]}" || bad "machine $k"; done
+mkdir joined
+for k in 1 2 3; do cp -r "m$k"/*.shard-"$k"-of-3 joined/; done
+out=$("$APOGEE" --merge joined 2>&1) || bad "--merge failed: $out"
+grep -q 'joined/long: joined the 3 shards' <<<"$out" && ok "--merge says what it joined" ||
+    bad "--merge printed: $out"
+same reff joined "--merge of shard folders copied from 3 machines"
+echo x >joined/notes.txt
+
+# A missing shard: --merge says which set is not complete and exits 1.
+mkdir half && cp -r m1/long.shard-1-of-3 half/
+out=$("$APOGEE" --merge half 2>&1) && bad "--merge with a shard missing exited 0"
+grep -q 'half/long: not every one of its 3 shards has finished' <<<"$out" &&
+    ok "--merge with a shard missing names the scene" || bad "--merge, a shard missing: $out"
+[ -e half/long ] && bad "--merge with a shard missing made half/long"
+# Shards of different scenes do not join.
+cp -r m2/long.shard-2-of-3 half/
+sed -i 's/^frames = 1000$/frames = 999/' long.ini
+"$APOGEE" -q -o half --shard 3/3 long.ini 2>"$T/err.txt"
+grep -q 'do not join up\|not shards of one run' "$T/err.txt" && [ ! -e half/long ] &&
+    ok "shards of two versions of a scene are refused" || bad "mixed shards: $(cat "$T/err.txt")"
+sed -i 's/^frames = 999$/frames = 1000/' long.ini
+
+# After a sharded run an unsharded one finds everything up to date.
+out=$("$APOGEE" -v -o s3 long.ini 2>&1)
+[ "$(grep -c ': up to date$' <<<"$out")" = 2 ] && ok "after the join, an unsharded run is up to date" ||
+    bad "after the join: $out"
+
+# Bad --shard values.
+for v in 0/3 4/3 3 a/b 1/0 -1/2 1/100001; do
+    "$APOGEE" -q -o bad --shard "$v" long.ini 2>/dev/null; rc=$?
+    [ "$rc" = 2 ] || bad "--shard $v exits $rc, not 2"
+done
+ok "--shard refuses 0/3, 4/3, 3, a/b, 1/0, -1/2, 1/100001"
+
+# --video: the joining shard assembles the joined frames.
+if command -v ffmpeg >/dev/null; then
+    printf '[animation f]\ntask = analytic\nwidth = 160\nheight = 120\nframes = 30\n' >v.ini
+    for k in 1 2; do "$APOGEE" -q -o vid --video --shard "$k/2" v.ini || bad "--video --shard $k/2"; done
+    [ -s vid/v/f.mp4 ] && /usr/bin/python3 -c '
+import json; e = json.load(open("vid/v/summary.json"))["items"][0]
+assert e["files"] == ["f", "f.mp4"] and len(e["sha256"]["f.mp4"]) == 64, e["files"]' &&
+        ok "--video with shards: the join assembles f.mp4 from all 30 frames" || bad "--video with shards"
+fi
+
+[ "$fail" = 0 ] && echo "shard: all passed"
+exit "$fail"
