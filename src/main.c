@@ -4,11 +4,13 @@
  * drawn (one bad scene renders nothing and exits 2), then hands the scenes
  * to the pipeline. It is the only place that prints errors or exits.
  */
+#include <errno.h>
 #include <getopt.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "apogee_config.h"
@@ -307,6 +309,28 @@ static int parse_jobs(const char *s, int *out)
     return 0;
 }
 
+/* --compare DIR must name a folder, and not OUT itself (the run would
+ * replace the baseline before comparing with it). */
+static int compare_check(const char *base, const char *out, struct ap_diag *diag)
+{
+    struct stat b, o;
+    if (stat(base, &b) != 0) {
+        ap_diag_add(diag, "apogee: --compare %s: %s", base, strerror(errno));
+        return -1;
+    }
+    if (!S_ISDIR(b.st_mode)) {
+        ap_diag_add(diag, "apogee: --compare %s: not a folder (give an earlier run's -o folder)",
+                    base);
+        return -1;
+    }
+    if (stat(out, &o) == 0 && o.st_dev == b.st_dev && o.st_ino == b.st_ino) {
+        ap_diag_add(diag, "apogee: --compare %s: is the output folder itself (-o %s); compare "
+                    "with a copy of an earlier run, e.g. cp -al %s baseline", base, out, out);
+        return -1;
+    }
+    return 0;
+}
+
 /* --shard K/N: 1 <= K <= N <= 100000. */
 static int parse_shard(const char *s, int *k, int *n)
 {
@@ -479,9 +503,10 @@ static int run(int argc, char **argv, char **only)
         }
         return merge_run(merge, &o);
     }
-    if (o.shard_n && (o.nonly || depfile)) {
+    if (o.shard_n && (o.nonly || depfile || cmp.base || gallery)) {
         fprintf(stderr, "apogee: --shard renders its share of every item: it cannot be "
-                "combined with --only or --depfile\n");
+                "combined with --only, --depfile, --compare or --gallery (run those on the "
+                "joined folder)\n");
         return EXIT_USAGE;
     }
     if (optind >= argc) {
@@ -538,6 +563,8 @@ static int run(int argc, char **argv, char **only)
                         COMPARE_DIR);
             bad = 1;
         }
+    if (!bad && cmp.base && compare_check(cmp.base, o.out, &diag))
+        bad = 1;
     if (!bad && pipeline_check(scenes, n, &o, &diag))
         bad = 1;
     int status = 0;
@@ -557,6 +584,7 @@ static int run(int argc, char **argv, char **only)
         struct ap_err e;
         if (!status && cmp.base) {
             cmp.quiet = o.quiet;
+            cmp.no_wait = o.no_wait;
             int r = compare_run(o.out, stems, n, &cmp, &e);
             if (r < 0)
                 ap_diag_add(&diag, "apogee: --compare %s: %s", cmp.base, e.msg);

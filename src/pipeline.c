@@ -668,7 +668,8 @@ static struct share **plan_shares(const struct scene *scenes, size_t n, const st
                 continue;
             }
             /* The shard whose length holds the middle of a piece. */
-            #define SHARD_OF(mid) ((int)fmin(nshard - 1, floor((mid) / total * nshard)))
+            #define SHARD_OF(mid) \
+                (total > 0 ? (int)fmin(nshard - 1, floor((mid) / total * nshard)) : 0)
             if (!frames) {
                 s->mine = SHARD_OF(at + c / 2) == k;
                 at += c;
@@ -718,6 +719,14 @@ static void item_inputs(const struct scene *s, const struct item *it, const stru
     unsigned char d[32];
     sha256_final(&h, d);
     sha256_hex(d, hex);
+}
+
+/* What draws the pixels: the renderer and its version, without the
+ * context's API ("OSMesa: " or "EGL: "), which gives the same pixels. */
+static const char *gl_pixels(const struct renderer *rd)
+{
+    const char *d = render_describe(rd), *colon = strstr(d, ": ");
+    return colon ? colon + 2 : d;
 }
 
 /* Whether the old run's files of it are what this run would write: the
@@ -824,8 +833,7 @@ static int run_scene(struct run_ctx *rc, const struct scene *s, const struct sha
         r->last = sh[i].last;
         const struct text_font *font = font_for(&rc->fc, it->opts.font, o, &err);
         if (font) {
-            item_inputs(s, it, o, font_digest(&rc->fc, font), render_describe(rc->rd),
-                        r->inputs);
+            item_inputs(s, it, o, font_digest(&rc->fc, font), gl_pixels(rc->rd), r->inputs);
             if (!sharded && up_to_date(s, it, rc, old, st.old_fd, r->inputs)) {
                 r->item = NULL;
                 continue;

@@ -124,3 +124,8 @@ test('stable-bytes', bash, args : [files('test_stable.sh')], env : test_env, tim
 test('man', bash, args : [files('test_man.sh')], env : test_env, timeout : 120)
 test('incremental', bash, args : [files('test_incremental.sh')], env : test_env, timeout : 300)
 test('shard', bash, args : [files('test_shard.sh')], env : test_env, timeout : 900)
+
+# --compare against a baseline run: statuses, rtol and --image-tol, diff
+# images whose highlight is exactly where the PNGs differ, frame diffs,
+# new and missing items, broken baselines (test_compare.sh).
+test('compare', bash, args : [files('test_compare.sh')], env : test_env, timeout : 300)

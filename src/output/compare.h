@@ -10,6 +10,24 @@
  *
  * Everything goes into OUT/compare/ (compare.json, SCENE/NAME.diff.png),
  * written in a private folder and swapped in whole, as a scene's folder is.
+ *
+ * compare.json: {"version", "baseline", "out", "rtol", "image_tol",
+ * "diff_threshold", "diff_frames_max", "ok" (the exit status is 0),
+ * "counts": {"identical", "within", "changed", "new", "missing"},
+ * "items": [{"scene", "name", "kind", "status",
+ *   "files": [{"file", "status", "by" ("sha256", "bytes", "image data",
+ *     "pixels", "frames", "fields"), PNG: "rms", "max", "pixels" (how many
+ *     differ), "diff" (relative to OUT/compare); folder: "frames",
+ *     "frames_within|changed|new|missing", the worst "rms" and "max",
+ *     "diffs", "diffs_capped", "diff" (the worst frame's), "frame_files"
+ *     (every frame not identical, as a PNG's entry); CSV: "rows",
+ *     "fields_differ", "max_rel", "at"; "note" when something could not be
+ *     read}],
+ *   "quantities": [{"name", "status", "base", "new", "rel", "at"}] (those
+ *     that differ; "at" the first element that does, "R[3]"),
+ *   "params": [{"name", "base", "new"}] (reported, not judged),
+ *   "notes": [...] (fields of an unexpected type: the item is changed)}]}
+ * Numbers are printed to read back as the same double, as in summary.json.
  */
 #ifndef AP_COMPARE_H
 #define AP_COMPARE_H
@@ -26,6 +44,7 @@ struct compare_opts {
     double rtol;      /* relative tolerance of quantities (--rtol, default 1e-9) */
     double image_tol; /* largest RMS difference of a PNG, 0..255, that is within (--image-tol, 0) */
     int quiet;        /* no table on stdout */
+    int no_wait;      /* fail at once when another run holds OUT/compare (--no-wait) */
 };
 
 /* Compare the n scenes (their stems: OUT/STEM) of out with o->base.

@@ -328,17 +328,26 @@ int merge_all(const char *out, const char *ffmpeg, int quiet, struct ap_diag *di
         ap_diag_add(diag, "apogee: --merge %s: %s", out, strerror(errno));
         return -1;
     }
-    /* Every STEM.shard-1-of-N names a set to join. */
+    /* Every STEM.shard-K-of-N names a set (STEM, N) to join. */
     AP_VEC(char *) stems = {0};
     AP_VEC(int) counts = {0};
     for (struct dirent *e; (e = readdir(d));) {
-        const char *p = strstr(e->d_name, ".shard-1-of-");
-        char *end;
-        long nn = p ? strtol(p + 12, &end, 10) : 0;
-        if (!p || p == e->d_name || *end || nn < 1 || nn > 100000)
+        const char *p = strstr(e->d_name, ".shard-");
+        char *end = NULL, *end2 = NULL;
+        long k = p ? strtol(p + 7, &end, 10) : 0, nn = 0;
+        if (end && strncmp(end, "-of-", 4) == 0)
+            nn = strtol(end + 4, &end2, 10);
+        if (!p || p == e->d_name || !end2 || *end2 || k < 1 || nn < k || nn > 100000)
+            continue;
+        size_t len = (size_t)(p - e->d_name);
+        int seen = 0;
+        for (size_t i = 0; i < stems.n && !seen; i++)
+            seen = counts.v[i] == nn && strlen(stems.v[i]) == len &&
+                   strncmp(stems.v[i], e->d_name, len) == 0;
+        if (seen)
             continue;
         char *stem = ap_strdup(e->d_name);
-        stem[p - e->d_name] = 0;
+        stem[len] = 0;
         ap_vec_push(&stems, stem);
         ap_vec_push(&counts, (int)nn);
     }
@@ -351,9 +360,23 @@ int merge_all(const char *out, const char *ffmpeg, int quiet, struct ap_diag *di
             ap_diag_add(diag, "apogee: --merge: %s", err.msg);
             failed = 1;
         } else if (r == 0) {
+            char missing[256] = "";
+            int nmiss = 0;
+            for (int k = 1; k <= counts.v[i]; k++) {
+                char part[STAGE_STEM_MAX + 128];
+                snprintf(part, sizeof part, "%s/%s.shard-%d-of-%d/summary.shard-%d-of-%d.json",
+                         out, stems.v[i], k, counts.v[i], k, counts.v[i]);
+                struct stat sb;
+                if (stat(part, &sb) == 0)
+                    continue;
+                size_t len = strlen(missing);
+                if (nmiss++ < 20 && len < sizeof missing - 16)
+                    snprintf(missing + len, sizeof missing - len, "%s%d", len ? ", " : "", k);
+            }
             ap_diag_add(diag, "apogee: --merge: %s/%s: not every one of its %d shards has "
-                        "finished (each writes %s/%s.shard-K-of-%d/)", out, stems.v[i],
-                        counts.v[i], out, stems.v[i], counts.v[i]);
+                        "finished: %d missing (%s%s), each writes %s/%s.shard-K-of-%d/", out,
+                        stems.v[i], counts.v[i], nmiss, missing, nmiss > 20 ? ", ..." : "",
+                        out, stems.v[i], counts.v[i]);
             failed = 1;
         } else {
             joined++;

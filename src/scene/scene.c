@@ -1041,7 +1041,8 @@ static void item_digest(const struct parse_ctx *c, const struct raw_section *sec
     sha256_init(&h);
     static const char tag[] = "apogee item inputs 1";
     sha256_update(&h, tag, sizeof tag);
-    sha256_update(&h, it->kind == ITEM_ANIMATION ? "animation" : "figure", 10);
+    const char *kind = it->kind == ITEM_ANIMATION ? "animation" : "figure";
+    sha256_update(&h, kind, strlen(kind) + 1);
     sha256_update(&h, it->name, strlen(it->name) + 1);
     for (size_t i = 0; i < c->sections.n; i++)
         if (strcmp(c->sections.v[i].name, "scene") == 0) {
