@@ -32,6 +32,7 @@ static void usage(FILE *f)
 {
     fprintf(f,
         "usage: apogee [OPTIONS] SCENE...\n"
+        "       apogee --merge OUT [--video]\n"
         "\n"
         "Render the figures of projectile-motion scene files (INI) to PNG (and PDF,\n"
         "SVG or EPS), with a summary.json of every number shown, under OUT/SCENE/.\n"
@@ -60,6 +61,12 @@ static void usage(FILE *f)
         "      --depfile FILE  write a make/ninja depfile: OUT and each\n"
         "                    OUT/SCENE/summary.json depend on the scene files and the\n"
         "                    font files they use (docs/meson/ is a meson example)\n"
+        "      --shard K/N   render the K-th of N shares of the work (figures whole,\n"
+        "                    animations' frames in contiguous ranges, balanced by\n"
+        "                    pixels) into OUT/SCENE.shard-K-of-N/; the last shard to\n"
+        "                    finish joins them into OUT/SCENE as one run would write it\n"
+        "      --merge OUT   join the finished shard folders in OUT (copied together\n"
+        "                    from several machines); with --video, also the videos\n"
         "      --compare DIR compare the outputs with DIR, an earlier run's OUT: per\n"
         "                    item identical, within tolerance, changed, new or missing;\n"
         "                    OUT/compare/compare.json and NAME.diff.png for changed\n"
@@ -76,7 +83,8 @@ static void usage(FILE *f)
         "      --keys        every task's keys, defaults and ranges as Markdown tables\n"
         "                    (the README's)\n"
         "  -V, --version     version\n"
-        "\n"
+        "\n");
+    fprintf(f,
         "exit status: 0 all rendered; 1 a render or I/O failure; 2 a usage or scene\n"
         "error (then nothing is rendered).\n"
         "\n"
@@ -582,6 +590,7 @@ static int run(int argc, char **argv, char **only)
         for (size_t i = 0; i < n; i++)
             stems[i] = scenes[i].stem;
         struct ap_err e;
+        int compared = 0;
         if (!status && cmp.base) {
             cmp.quiet = o.quiet;
             cmp.no_wait = o.no_wait;
@@ -590,10 +599,13 @@ static int run(int argc, char **argv, char **only)
                 ap_diag_add(&diag, "apogee: --compare %s: %s", cmp.base, e.msg);
             if (r)
                 status = EXIT_RENDER;
+            compared = r >= 0;
         }
-        if (gallery && gallery_write(o.out, stems, n, cmp.base != NULL, &e)) {
+        if (gallery && gallery_write(o.out, stems, n, compared, &e)) {
             ap_diag_add(&diag, "apogee: --gallery: %s", e.msg);
             status = EXIT_RENDER;
+        } else if (gallery && !o.quiet) {
+            printf("%s/index.html\n", o.out);
         }
         free(stems);
     } else if (!o.quiet) {

@@ -129,3 +129,9 @@ test('shard', bash, args : [files('test_shard.sh')], env : test_env, timeout : 9
 # images whose highlight is exactly where the PNGs differ, frame diffs,
 # new and missing items, broken baselines (test_compare.sh).
 test('compare', bash, args : [files('test_compare.sh')], env : test_env, timeout : 300)
+
+# --gallery: OUT/index.html checked as HTML (self-contained, escaped, every
+# file linked, every thumbnail the image shrunk by area) and in headless
+# Chromium, whose screenshot must show every thumbnail pixel for pixel;
+# with --compare the changed items first with their diff images.
+test('gallery', bash, args : [files('test_gallery.sh')], env : test_env, timeout : 300)

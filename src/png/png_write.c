@@ -38,8 +38,37 @@ static void on_warning(png_structp png, png_const_charp msg)
     (void)msg;
 }
 
-static int encode(FILE *f, const struct pngout_pixels *px, const struct pngout_meta *m,
-                  struct encode_err *e)
+/* An in-memory destination for encode(): a buffer that grows. */
+struct mem_sink {
+    unsigned char *data;
+    size_t size, cap;
+};
+
+static void mem_write(png_structp png, png_bytep bytes, size_t n)
+{
+    struct mem_sink *s = png_get_io_ptr(png);
+    if (n > s->cap - s->size) {
+        size_t cap = s->cap ? s->cap : 4096;
+        while (n > cap - s->size)
+            cap *= 2;
+        unsigned char *p = realloc(s->data, cap);
+        if (!p)
+            png_error(png, "out of memory");
+        s->data = p;
+        s->cap = cap;
+    }
+    memcpy(s->data + s->size, bytes, n);
+    s->size += n;
+}
+
+static void mem_flush(png_structp png)
+{
+    (void)png;
+}
+
+/* Encode px into the file f or, when f is NULL, into mem. */
+static int encode(FILE *f, struct mem_sink *mem, const struct pngout_pixels *px,
+                  const struct pngout_meta *m, struct encode_err *e)
 {
     int w = px->width, h = px->height;
     png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, e, on_error, on_warning);
@@ -64,7 +93,10 @@ static int encode(FILE *f, const struct pngout_pixels *px, const struct pngout_m
         free(rows);
         return -1;
     }
-    png_init_io(png, f);
+    if (f)
+        png_init_io(png, f);
+    else
+        png_set_write_fn(png, mem, mem_write, mem_flush);
     png_set_IHDR(png, info, (png_uint_32)w, (png_uint_32)h, 8, PNG_COLOR_TYPE_RGB,
                  PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
     png_uint_32 ppm = (png_uint_32)lround(m->dpi / 0.0254);
@@ -128,7 +160,7 @@ int pngout_write(int dirfd, const char *rel, const char *shown, const struct png
     }
     struct encode_err e = {""};
     errno = 0;
-    int rc = encode(f, px, meta, &e);
+    int rc = encode(f, NULL, px, meta, &e);
     if (fclose(f) != 0 && rc == 0) {
         snprintf(e.msg, sizeof e.msg, "cannot write: %s", strerror(errno));
         rc = -1;
@@ -137,5 +169,21 @@ int pngout_write(int dirfd, const char *rel, const char *shown, const struct png
         unlinkat(dirfd, rel, 0);
         return ap_fail(err, "%s: %s", shown, e.msg[0] ? e.msg : "PNG encoding failed");
     }
+    return 0;
+}
+
+int pngout_encode_mem(const struct pngout_pixels *px, const struct pngout_meta *meta,
+                      unsigned char **data, size_t *size, struct ap_err *err)
+{
+    struct mem_sink mem = {0};
+    struct encode_err e = {""};
+    *data = NULL;
+    *size = 0;
+    if (encode(NULL, &mem, px, meta, &e)) {
+        free(mem.data);
+        return ap_fail(err, "%s", e.msg[0] ? e.msg : "PNG encoding failed");
+    }
+    *data = mem.data;
+    *size = mem.size;
     return 0;
 }

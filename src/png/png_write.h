@@ -34,4 +34,10 @@ struct pngout_pixels {
 int pngout_write(int dirfd, const char *rel, const char *shown, const struct pngout_pixels *px,
                  const struct pngout_meta *meta, struct ap_err *err);
 
+/* Encode px as pngout_write does (the same bytes), into memory: *data
+ * (malloc'd; the caller frees it) of *size bytes. Returns 0, or -1 with err
+ * (which names no file: the caller says what was being encoded). */
+int pngout_encode_mem(const struct pngout_pixels *px, const struct pngout_meta *meta,
+                      unsigned char **data, size_t *size, struct ap_err *err);
+
 #endif
