@@ -144,7 +144,11 @@ write_scene "$T/gal.ini" 42 1
 ODD="$T/odd né #1.ini"
 cp "$T/gal.ini" "$ODD"
 start=$(date +%s)
-"$APOGEE" -q -o "$T/out" --gallery "$T/gal.ini" "$ODD" "$ROOT"/scenes/*.ini 2> "$T/stderr1"
+# Every shipped scene; under the sanitizers (CI's second, slower pass) three.
+shipped=("$ROOT"/scenes/*.ini)
+[ -n "${ASAN_OPTIONS:-}" ] &&
+    shipped=("$ROOT/scenes/task2.ini" "$ROOT/scenes/task11.ini" "$ROOT/scenes/sweeps.ini")
+"$APOGEE" -q -o "$T/out" --gallery "$T/gal.ini" "$ODD" "${shipped[@]}" 2> "$T/stderr1"
 rc=$?
 check "--gallery run: exit $rc, expected 0 ($(head -c 300 "$T/stderr1"))" test $rc -eq 0
 check "OUT/index.html written" test -s "$T/out/index.html"
