@@ -101,6 +101,32 @@ same reff slurm "a Slurm-like array of 3 tasks at once"
 # Machines without a shared folder: each its own OUT; the folders are
 # copied together and joined with --merge.
 for k in 1 2 3; do "$APOGEE" -q -o "m$k" --shard "$k/3" "${few[@]}" || bad "machine $k"; done
+/usr/bin/python3 - reff m1 m2 m3 <<'PYEOF' && ok "the union of the 3 shards' files is the unsharded run's files, byte for byte" || bad "the union of the shards' files"
+import hashlib, os, re, sys
+def files(root, shard):
+    out = {}
+    for d, _, names in os.walk(root):
+        for n in names:
+            p = os.path.join(d, n)
+            rel = os.path.relpath(p, root).split(os.sep)
+            if shard:
+                if n.startswith("summary.shard-"):
+                    continue
+                rel[0] = re.sub(r"\.shard-\d+-of-\d+$", "", rel[0])
+            elif n == "summary.json":
+                continue
+            key = "/".join(rel)
+            assert key not in out, "two shards wrote " + key
+            out[key] = hashlib.sha256(open(p, "rb").read()).hexdigest()
+    return out
+ref = files(sys.argv[1], False)
+union = {}
+for m in sys.argv[2:]:
+    for k, v in files(m, True).items():
+        assert k not in union, "two shards wrote " + k
+        union[k] = v
+assert union == ref, (len(union), len(ref), sorted(set(union) ^ set(ref))[:5])
+PYEOF
 mkdir joined
 for k in 1 2 3; do cp -r "m$k"/*.shard-"$k"-of-3 joined/; done
 out=$("$APOGEE" --merge joined 2>&1) || bad "--merge failed: $out"
