@@ -149,6 +149,34 @@ grep -q 'do not join up\|not shards of one run' "$T/err.txt" && [ ! -e half/long
     ok "shards of two versions of a scene are refused" || bad "mixed shards: $(cat "$T/err.txt")"
 sed -i 's/^frames = 999$/frames = 1000/' long.ini
 
+# Hostile parts (edited, truncated, or from something else): a message and
+# exit 1, never a crash, and nothing read or written outside the folders.
+"$APOGEE" -q -o hsrc/a --shard 1/2 long.ini && "$APOGEE" -q -o hsrc/b --shard 2/2 long.ini ||
+    bad "hostile: the two shards failed"
+for mut in 'files=["../../../etc/passwd"]' 'order=["../x"]' 'ranges={"flight":["a",null]}' \
+           'items=5' 'sha256=[]' 'files=[1,2]' 'frames=-1' 'plan=null' 'truncate'; do
+    rm -rf h && mkdir h && cp -r hsrc/a/* hsrc/b/* h/
+    /usr/bin/python3 - "$mut" h <<'PYEOF'
+import glob, json, sys
+mut, d = sys.argv[1], sys.argv[2]
+for p in glob.glob(d + "/long.shard-*/summary.shard-*.json"):
+    if mut == "truncate":
+        t = open(p).read(); open(p, "w").write(t[: len(t) // 2]); continue
+    k, v = mut.split("=", 1); v = json.loads(v)
+    j = json.load(open(p))
+    if k in ("order", "ranges", "items", "plan"):
+        j[k] = v
+    else:
+        for it in j["items"]:
+            it[k] = v
+    json.dump(j, open(p, "w"))
+PYEOF
+    out=$("$APOGEE" --merge h 2>&1); rc=$?
+    { [ "$rc" = 1 ] && grep -q 'apogee: --merge' <<<"$out" && [ ! -e h/long ]; } ||
+        bad "hostile part ($mut): exit $rc, $out"
+done
+ok "hostile parts (../ names, wrong types, broken ranges, truncated JSON): exit 1 with a message, nothing joined"
+
 # After a sharded run an unsharded one finds everything up to date.
 out=$("$APOGEE" -v -o s3 long.ini 2>&1)
 [ "$(grep -c ': up to date$' <<<"$out")" = 2 ] && ok "after the join, an unsharded run is up to date" ||

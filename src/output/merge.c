@@ -150,6 +150,11 @@ static double raw_number(const cJSON *o)
 static cJSON *joined_entry(struct stage *st, struct part *parts, int n, const char *name,
                            const char *ffmpeg, struct ap_err *err)
 {
+    if (!summary_plain_name(name)) {
+        ap_fail(err, "%s: the shards name an item '%s', which is not a plain name", st->real,
+                name);
+        return NULL;
+    }
     cJSON *e = NULL;
     for (int k = 0; k < n && !e; k++) {
         cJSON *it;
@@ -172,29 +177,37 @@ static cJSON *joined_entry(struct stage *st, struct part *parts, int n, const ch
     }
     cJSON *files = cJSON_GetObjectItemCaseSensitive(e, "files");
     cJSON *sums = cJSON_GetObjectItemCaseSensitive(e, "sha256");
-    if (anim && ffmpeg && cJSON_IsArray(files) && cJSON_IsObject(sums)) {
+    double fps = raw_number(cJSON_GetObjectItemCaseSensitive(e, "fps"));
+    if (anim && ffmpeg && cJSON_IsArray(files) && cJSON_IsObject(sums) && fps > 0 &&
+        fps <= 1000) {
         char rel[300], in[4400], outp[4400], shown[4400];
         snprintf(rel, sizeof rel, "%s/frame_%%05d.png", name);
         stage_path(st, rel, in, sizeof in);
         snprintf(rel, sizeof rel, "%s.mp4", name);
         stage_path(st, rel, outp, sizeof outp);
-        if (video_assemble(ffmpeg, in, raw_number(cJSON_GetObjectItemCaseSensitive(e, "fps")),
-                           outp, stage_shown(st, rel, shown, sizeof shown), err)) {
+        if (video_assemble(ffmpeg, in, fps, outp, stage_shown(st, rel, shown, sizeof shown),
+                           err)) {
             cJSON_Delete(e);
             return NULL;
         }
         cJSON_AddItemToArray(files, cJSON_CreateString(rel));
         cJSON_AddItemToObject(sums, rel, cJSON_CreateString(""));
     }
+    if (!cJSON_IsArray(files) || !cJSON_IsObject(sums)) {
+        cJSON_Delete(e);
+        ap_fail(err, "%s: item %s: its entry in the shards' summaries has no files or no "
+                "sha256; render the shards again", st->real, name);
+        return NULL;
+    }
     const cJSON *f;
     cJSON_ArrayForEach(f, files) {
         char hex[65];
         struct stat sb;
-        if (!cJSON_IsString(f) || !cJSON_IsObject(sums) ||
+        if (!cJSON_IsString(f) || !summary_plain_name(f->valuestring) ||
             fstatat(st->fd, f->valuestring, &sb, AT_SYMLINK_NOFOLLOW) != 0) {
-            cJSON_Delete(e);
-            ap_fail(err, "%s: item %s: its file %s is in no shard", st->real, name,
+            ap_fail(err, "%s: item %s: its file %.200s is in no shard", st->real, name,
                     cJSON_IsString(f) ? f->valuestring : "?");
+            cJSON_Delete(e); /* after the message: f is e's */
             return NULL;
         }
         if (summary_hash(st->fd, f->valuestring, hex) == 0 &&

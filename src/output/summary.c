@@ -390,6 +390,11 @@ static cJSON *old_entry(struct summary_old *old, const char *name)
     return cJSON_DetachItemFromArray(cJSON_GetObjectItemCaseSensitive(old->root, "items"), k);
 }
 
+int summary_plain_name(const char *rel)
+{
+    return rel && *rel && !strchr(rel, '/') && strcmp(rel, ".") != 0 && strcmp(rel, "..") != 0;
+}
+
 int summary_old_current(const struct summary_old *old, const char *name, const char *inputs,
                         int dir)
 {
@@ -404,7 +409,7 @@ int summary_old_current(const struct summary_old *old, const char *name, const c
     cJSON_ArrayForEach(f, files) {
         const cJSON *want = cJSON_GetObjectItemCaseSensitive(sums, cJSON_GetStringValue(f));
         char hex[65];
-        if (!cJSON_IsString(f) || !cJSON_IsString(want) ||
+        if (!cJSON_IsString(f) || !cJSON_IsString(want) || !summary_plain_name(f->valuestring) ||
             summary_hash(dir, f->valuestring, hex) != 0 || strcmp(hex, want->valuestring) != 0)
             return 0;
     }

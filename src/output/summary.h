@@ -42,6 +42,10 @@ void summary_old_free(struct summary_old *old);
 int summary_old_current(const struct summary_old *old, const char *name, const char *inputs,
                         int dir);
 
+/* Whether rel names an entry of the folder itself: not empty, no '/', not
+ * "." or "..". A summary's names are checked before any is opened. */
+int summary_plain_name(const char *rel);
+
 /* The item whose entry in old lists file (or folder) `rel`, or NULL: a
  * file apogee wrote, not one somebody put in the folder. */
 const char *summary_old_owner(const struct summary_old *old, const char *rel);
