@@ -921,7 +921,8 @@ static int run_scene(struct run_ctx *rc, const struct scene *s, const struct sha
             ap_diag_add(diag, "%s:0: %s", s->path, err.msg);
             failed = 1;
         } else if (m > 0 && !o->quiet) {
-            printf("%s/%s: joined the %d shards\n", o->out, s->stem, o->shard_n);
+            printf("%s/%s: joined %d shard%s\n", o->out, s->stem, o->shard_n,
+                   o->shard_n == 1 ? "" : "s");
         }
     }
     return failed ? -1 : 0;

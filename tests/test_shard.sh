@@ -130,7 +130,7 @@ PYEOF
 mkdir joined
 for k in 1 2 3; do cp -r "m$k"/*.shard-"$k"-of-3 joined/; done
 out=$("$APOGEE" --merge joined 2>&1) || bad "--merge failed: $out"
-grep -q 'joined/long: joined the 3 shards' <<<"$out" && ok "--merge says what it joined" ||
+grep -q 'joined/long: joined 3 shards' <<<"$out" && ok "--merge says what it joined" ||
     bad "--merge printed: $out"
 same reff joined "--merge of shard folders copied from 3 machines"
 echo x >joined/notes.txt

@@ -394,7 +394,8 @@ int merge_all(const char *out, const char *ffmpeg, int quiet, struct ap_diag *di
         } else {
             joined++;
             if (!quiet)
-                printf("%s/%s: joined the %d shards\n", out, stems.v[i], counts.v[i]);
+                printf("%s/%s: joined %d shard%s\n", out, stems.v[i], counts.v[i],
+                       counts.v[i] == 1 ? "" : "s");
         }
         free(stems.v[i]);
     }

@@ -44,6 +44,7 @@ log() { printf '[ci %s] %s\n' "$(date +%T)" "$*"; }
 fuzz_harnesses=(
     "fuzz_scene:$ROOT/tests/fuzz/corpus/scene:$ROOT/scenes"
     "fuzz_png:$ROOT/tests/fuzz/corpus/png"
+    "fuzz_summary:$ROOT/tests/fuzz/corpus/summary"
 )
 
 run_fuzz() {
@@ -55,7 +56,7 @@ run_fuzz() {
     log "fuzz: building the harnesses with clang in $b"
     CC=clang meson setup "$b" "$ROOT" -Dfuzz=true -Dbuildtype=debugoptimized > "$WORK/fuzz-setup.log" 2>&1 ||
         { cat "$WORK/fuzz-setup.log"; return 1; }
-    ninja -C "$b" tests/fuzz/fuzz_scene tests/fuzz/fuzz_png > "$WORK/fuzz-build.log" 2>&1 ||
+    ninja -C "$b" tests/fuzz/fuzz_scene tests/fuzz/fuzz_png tests/fuzz/fuzz_summary > "$WORK/fuzz-build.log" 2>&1 ||
         { tail -n 50 "$WORK/fuzz-build.log"; return 1; }
     log "fuzz: built in $((SECONDS - t0)) s; running each harness for $FUZZ_SECONDS s, $FUZZ_JOBS at a time"
     local entry name dirs pids=() names=()

@@ -12,11 +12,18 @@ fuzz_png_replay = executable('fuzz_png_replay', 'fuzz_png.c', 'replay.c',
 test('fuzz-png-corpus', fuzz_png_replay,
   args : [meson.current_source_dir() / 'corpus' / 'png'],
   timeout : 120)
+fuzz_summary_replay = executable('fuzz_summary_replay', 'fuzz_summary.c', 'replay.c',
+  dependencies : core_dep)
+test('fuzz-summary-corpus', fuzz_summary_replay,
+  args : [meson.current_source_dir() / 'corpus' / 'summary'],
+  timeout : 120)
 
 if get_option('fuzz')
   fuzz_flags = ['-fsanitize=fuzzer,address,undefined']
   executable('fuzz_scene', 'fuzz_scene.c', dependencies : core_dep,
     c_args : fuzz_flags, link_args : fuzz_flags)
   executable('fuzz_png', 'fuzz_png.c', dependencies : core_dep,
+    c_args : fuzz_flags, link_args : fuzz_flags)
+  executable('fuzz_summary', 'fuzz_summary.c', dependencies : core_dep,
     c_args : fuzz_flags, link_args : fuzz_flags)
 endif
