@@ -5,6 +5,7 @@
 #include <fcntl.h>
 #include <stdarg.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -627,14 +628,29 @@ struct share {
 
 /* The cost of a figure's files: its pixels for each format (a separate
  * sweep: for each combination); of an animation: its pixels a frame. */
-static double item_cost(const struct item *it, const struct run_opts *o)
+/* A length on the plan's line: costs are exact integers (pixels x files
+ * or frames), and products of them and of N need more than 64 bits. */
+__extension__ typedef unsigned __int128 plan_len;
+
+static uint64_t item_cost(const struct item *it, const struct run_opts *o)
 {
-    double px = (double)it->opts.width * it->opts.height;
+    uint64_t px = (uint64_t)it->opts.width * (uint64_t)it->opts.height;
     if (it->kind == ITEM_ANIMATION)
         return px;
-    int files = __builtin_popcount(figure_formats(it, o));
+    unsigned files = (unsigned)__builtin_popcount(figure_formats(it, o));
     size_t each = it->sweep.nkeys && it->sweep.mode == SWEEP_SEPARATE ? it->sweep.count : 1;
-    return px * (files ? files : 1) * (double)each;
+    return px * (files ? files : 1) * (uint64_t)each;
+}
+
+/* The shard (0-based) of n whose length of the line [0, total) holds the
+ * point mid2 / 2: exact in integers, so every shard, on any machine and
+ * compiler, computes the same plan. */
+static int shard_of(plan_len mid2, plan_len total, int n)
+{
+    if (!total)
+        return 0;
+    plan_len k = mid2 * (unsigned)n / (2 * total);
+    return k >= (unsigned)n ? n - 1 : (int)k;
 }
 
 /* --shard K/N: lay the run's work (every figure whole, every frame of
@@ -646,47 +662,44 @@ static double item_cost(const struct item *it, const struct run_opts *o)
 static struct share **plan_shares(const struct scene *scenes, size_t n, const struct run_opts *o)
 {
     struct share **sh = ap_calloc(n ? n : 1, sizeof *sh);
-    double total = 0;
+    plan_len total = 0;
     for (size_t si = 0; si < n; si++) {
         sh[si] = ap_calloc(scenes[si].nitems ? scenes[si].nitems : 1, sizeof **sh);
         for (size_t i = 0; i < scenes[si].nitems; i++) {
             const struct item *it = &scenes[si].items[i];
             size_t frames = item_frames(it);
-            total += item_cost(it, o) * (double)(frames ? frames : 1);
+            total += (plan_len)item_cost(it, o) * (frames ? frames : 1);
         }
     }
     int k = o->shard_k - 1, nshard = o->shard_n;
-    double at = 0;
+    plan_len at = 0;
     for (size_t si = 0; si < n; si++)
         for (size_t i = 0; i < scenes[si].nitems; i++) {
             const struct item *it = &scenes[si].items[i];
             struct share *s = &sh[si][i];
             size_t frames = item_frames(it);
-            double c = item_cost(it, o);
+            uint64_t c = item_cost(it, o);
             if (!nshard) {
                 *s = (struct share){1, 0, frames};
                 continue;
             }
-            /* The shard whose length holds the middle of a piece. */
-            #define SHARD_OF(mid) \
-                (total > 0 ? (int)fmin(nshard - 1, floor((mid) / total * nshard)) : 0)
             if (!frames) {
-                s->mine = SHARD_OF(at + c / 2) == k;
+                s->mine = shard_of(2 * at + c, total, nshard) == k;
                 at += c;
                 continue;
             }
             s->first = s->last = 0;
             int found = 0;
             for (size_t f = 0; f < frames; f++) {
-                int mine = SHARD_OF(at + ((double)f + 0.5) * c) == k;
+                int mine = shard_of(2 * at + (plan_len)(2 * f + 1) * c, total,
+                                    nshard) == k;
                 if (mine && !found)
                     s->first = f, found = 1;
                 if (mine)
                     s->last = f + 1;
             }
-            #undef SHARD_OF
             s->mine = found;
-            at += c * (double)frames;
+            at += (plan_len)c * frames;
         }
     return sh;
 }
@@ -916,7 +929,7 @@ static int run_scene(struct run_ctx *rc, const struct scene *s, const struct sha
     summary_old_free(old);
     stage_close(&st);
     if (!failed && sharded) {
-        int m = merge_scene(o->out, s->stem, o->shard_n, rc->ffmpeg, o->quiet, &err);
+        int m = merge_scene(o->out, s->stem, o->shard_n, rc->ffmpeg, o->quiet, 1, &err);
         if (m < 0) {
             ap_diag_add(diag, "%s:0: %s", s->path, err.msg);
             failed = 1;

@@ -141,13 +141,37 @@ out=$("$APOGEE" --merge half 2>&1) && bad "--merge with a shard missing exited 0
 grep -q 'half/long: not every one of its 3 shards has finished' <<<"$out" &&
     ok "--merge with a shard missing names the scene" || bad "--merge, a shard missing: $out"
 [ -e half/long ] && bad "--merge with a shard missing made half/long"
-# Shards of different scenes do not join.
+# Shards of different scenes do not join: the last shard, finding a
+# leftover of another version, leaves it for the shard that replaces it;
+# --merge says why.
 cp -r m2/long.shard-2-of-3 half/
 sed -i 's/^frames = 1000$/frames = 999/' long.ini
-"$APOGEE" -q -o half --shard 3/3 long.ini 2>"$T/err.txt"
-grep -q 'do not join up\|not shards of one run' "$T/err.txt" && [ ! -e half/long ] &&
-    ok "shards of two versions of a scene are refused" || bad "mixed shards: $(cat "$T/err.txt")"
+"$APOGEE" -q -o half --shard 3/3 long.ini 2>"$T/err.txt" && [ ! -e half/long ] &&
+    ok "a shard finding a leftover shard of another version does not join it" ||
+    bad "a shard beside a leftover: $(cat "$T/err.txt")"
+"$APOGEE" --merge half 2>"$T/err.txt" && bad "--merge of mixed versions exited 0"
+grep -q 'not shards of one run' "$T/err.txt" && [ ! -e half/long ] &&
+    ok "--merge refuses shards of two versions of a scene" || bad "mixed shards: $(cat "$T/err.txt")"
 sed -i 's/^frames = 999$/frames = 1000/' long.ini
+
+# A shard folder copied short (a frame lost) or damaged is refused, not
+# joined and then taken as up to date.
+rm -rf short && mkdir short && for k in 1 2 3; do cp -r "m$k"/long.shard-"$k"-of-3 short/; done
+victim=$(find short -path '*/long.shard-*/flight/frame_*.png' | sort | tail -1)
+[ -n "$victim" ] && rm "$victim" || bad "no frame of flight in the shards of the 3 machines"
+"$APOGEE" --merge short 2>"$T/err.txt" && bad "--merge of a shard copied short exited 0"
+grep -q "flight: missing, or not what its shard wrote" "$T/err.txt" && [ ! -e short/long ] &&
+    ok "a shard folder missing a frame is refused" || bad "short copy: $(cat "$T/err.txt")"
+
+# Shards whose font file differs (another machine) do not join.
+cp "$(fc-match -f '%{file}' 'DejaVu Sans')" f.ttf
+printf '[animation g]\ntask = analytic\ndpi = 72\nwidth = 96\nheight = 72\nframes = 20\nfont = %s/f.ttf\n' "$T" >font.ini
+"$APOGEE" -q -o fa --shard 1/2 font.ini && printf '\0\0\0\0' >>f.ttf &&
+    "$APOGEE" -q -o fb --shard 2/2 font.ini || bad "font shards failed"
+rm -rf fj && mkdir fj && cp -r fa/font.shard-1-of-2 fb/font.shard-2-of-2 fj/
+"$APOGEE" --merge fj 2>"$T/err.txt" && bad "--merge of shards with two font files exited 0"
+grep -q 'rendered item g from other inputs' "$T/err.txt" && ok "shards rendered with two font files are refused" ||
+    bad "font mix: $(cat "$T/err.txt")"
 
 # Hostile parts (edited, truncated, or from something else): a message and
 # exit 1, never a crash, and nothing read or written outside the folders.

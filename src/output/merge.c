@@ -225,6 +225,53 @@ static int keep_unowned(const char *name, int taken, void *ctx)
     return !summary_old_owner(ctx, name);
 }
 
+/* Every file part p's entries list is in its folder with the SHA-256 the
+ * shard recorded (an animation's folder: over the frames it wrote), so a
+ * part copied short or damaged is refused, not joined and then taken as
+ * up to date. */
+static int check_part(struct stage *st, const struct part *p, struct ap_err *err)
+{
+    const cJSON *it;
+    cJSON_ArrayForEach(it, cJSON_GetObjectItemCaseSensitive(p->root, "items")) {
+        const cJSON *sums = cJSON_GetObjectItemCaseSensitive(it, "sha256"), *f;
+        cJSON_ArrayForEach(f, cJSON_GetObjectItemCaseSensitive(it, "files")) {
+            const char *want = cJSON_GetStringValue(
+                cJSON_GetObjectItemCaseSensitive(sums, cJSON_GetStringValue(f)));
+            char hex[65];
+            if (!cJSON_IsString(f) || !summary_plain_name(f->valuestring) || !want ||
+                summary_hash(p->fd, f->valuestring, hex) != 0 || strcmp(hex, want) != 0)
+                return ap_fail(err, "%s/../%s/%.200s: missing, or not what its shard wrote "
+                               "(its SHA-256 differs): copy the shard folder again or render "
+                               "that shard again", st->real, p->folder,
+                               cJSON_IsString(f) ? f->valuestring : "?");
+        }
+    }
+    return 0;
+}
+
+/* Every item part k shares with the parts after it has the same inputs:
+ * shards on machines with another font file, renderer or options do not
+ * join (their frames would differ). */
+static int same_inputs(struct stage *st, struct part *parts, int k, int n, struct ap_err *err)
+{
+    const cJSON *it;
+    cJSON_ArrayForEach(it, cJSON_GetObjectItemCaseSensitive(parts[k].root, "items")) {
+        const char *name = str_of(it, "name"), *in = str_of(it, "inputs");
+        for (int j = k + 1; j < n && name; j++) {
+            const cJSON *other;
+            cJSON_ArrayForEach(other, cJSON_GetObjectItemCaseSensitive(parts[j].root, "items")) {
+                const char *on = str_of(other, "name"), *oi = str_of(other, "inputs");
+                if (on && !strcmp(on, name) && (!in || !oi || strcmp(in, oi)))
+                    return ap_fail(err, "%s and %s rendered item %s from other inputs (font "
+                                   "file, renderer, options or scene): render them again "
+                                   "alike", parts[k].folder, parts[j].folder, name);
+            }
+        }
+    }
+    (void)st;
+    return 0;
+}
+
 /* The parts of shards 1..n, or -1 when one is missing (0: all there). */
 static int open_parts(struct stage *st, const char *stem, int n, struct part *parts)
 {
@@ -237,6 +284,11 @@ static int open_parts(struct stage *st, const char *stem, int n, struct part *pa
         char *text = p->fd >= 0 ? read_text(p->fd, name) : NULL;
         p->root = summary_parse(text);
         free(text);
+        /* Reopened for each use: N may be more than the descriptors a
+         * process may hold. */
+        if (p->fd >= 0)
+            close(p->fd);
+        p->fd = -1;
         if (!p->root)
             return -1;
     }
@@ -244,7 +296,7 @@ static int open_parts(struct stage *st, const char *stem, int n, struct part *pa
 }
 
 int merge_scene(const char *out, const char *stem, int n, const char *ffmpeg, int quiet,
-                struct ap_err *err)
+                int lenient, struct ap_err *err)
 {
     struct stage st;
     if (stage_open(&st, out, stem, 0, quiet, err)) {
@@ -277,10 +329,28 @@ int merge_scene(const char *out, const char *stem, int n, const char *ffmpeg, in
         free(o);
     }
     free(order0);
+    for (int k = 0; k < n && !rc; k++)
+        rc = same_inputs(&st, parts, k, n, err);
+    if (rc && lenient) {
+        /* A shard finding parts of another run (a leftover folder): not
+         * yet; the shard that replaces the leftover joins. */
+        rc = 0;
+        stage_abort(&st);
+        goto done;
+    }
     char name[96];
     for (int k = 0; k < n && !rc; k++) {
         snprintf(name, sizeof name, "summary.shard-%d-of-%d.json", k + 1, n);
-        rc = link_part(&st, &parts[k], name, err);
+        parts[k].fd = open_folder(st.root_fd, parts[k].folder);
+        if (parts[k].fd < 0)
+            rc = ap_fail(err, "%s/%s: cannot open: %s", out, parts[k].folder, strerror(errno));
+        if (!rc)
+            rc = check_part(&st, &parts[k], err);
+        if (!rc)
+            rc = link_part(&st, &parts[k], name, err);
+        if (parts[k].fd >= 0)
+            close(parts[k].fd);
+        parts[k].fd = -1;
     }
     cJSON *root = NULL;
     if (!rc) {
@@ -368,7 +438,7 @@ int merge_all(const char *out, const char *ffmpeg, int quiet, struct ap_diag *di
     int joined = 0, failed = 0;
     for (size_t i = 0; i < stems.n; i++) {
         struct ap_err err;
-        int r = merge_scene(out, stems.v[i], counts.v[i], ffmpeg, quiet, &err);
+        int r = merge_scene(out, stems.v[i], counts.v[i], ffmpeg, quiet, 0, &err);
         if (r < 0) {
             ap_diag_add(diag, "apogee: --merge: %s", err.msg);
             failed = 1;

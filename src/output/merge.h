@@ -16,9 +16,13 @@
 
 /* Join the n shards of scene `stem` in out when all n parts are there.
  * With ffmpeg, each animation's frames also become NAME.mp4. Returns 1
- * joined, 0 some part is not there yet (nothing done), -1 with err. */
+ * joined, 0 some part is not there yet (nothing done), -1 with err. A
+ * part's file that is not what its shard recorded is an error; parts of
+ * different runs (plan, scene, version, an item's inputs) are an error
+ * unless `lenient` (a shard's own attempt: a leftover folder of an older
+ * run is then "not there yet"). */
 int merge_scene(const char *out, const char *stem, int n, const char *ffmpeg, int quiet,
-                struct ap_err *err);
+                int lenient, struct ap_err *err);
 
 /* --merge OUT: join every complete set of shard folders in out. Prints
  * what it joined unless quiet; errors go to diag. Returns the number of

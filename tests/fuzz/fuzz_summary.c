@@ -120,7 +120,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     snprintf(path, sizeof path, "%s/s.shard-1-of-1/summary.shard-1-of-1.json", out);
     write_file(path, data, size);
     struct ap_err err;
-    int r = merge_scene(out, "s", 1, NULL, 1, &err);
+    int r = merge_scene(out, "s", 1, NULL, 1, 0, &err);
     if (r == 1) {
         snprintf(path, sizeof path, "%s/s/summary.json", out);
         FILE *f = fopen(path, "rb");
