@@ -31,6 +31,7 @@
 #include "apogee_config.h"
 #include "core/vec.h"
 #include "output/stage.h"
+#include "output/summary.h"
 #include "png/png_read.h"
 #include "png/png_write.h"
 
@@ -118,27 +119,11 @@ static void sb_putc(struct sbuf *b, char ch)
     b->s[b->n] = 0;
 }
 
-/* v as JSON: the shortest decimal that reads back as the same double, as
- * summary.json prints them (cJSON's own printing can be an ulp off), null
- * when not finite. */
-static cJSON *json_number(double v)
-{
-    if (!isfinite(v))
-        return cJSON_CreateNull();
-    char buf[40];
-    for (int digits = 15; digits <= 17; digits++) {
-        snprintf(buf, sizeof buf, "%.*g", digits, v);
-        if (strtod(buf, NULL) == v)
-            break;
-    }
-    return cJSON_CreateRaw(buf);
-}
-
 /* A deep copy of a parsed value whose numbers print round-trippably. */
 static cJSON *json_copy(const cJSON *v)
 {
     if (cJSON_IsNumber(v))
-        return json_number(v->valuedouble);
+        return summary_json_number(v->valuedouble);
     if (cJSON_IsArray(v) || cJSON_IsObject(v)) {
         cJSON *c = cJSON_IsArray(v) ? cJSON_CreateArray() : cJSON_CreateObject();
         const cJSON *e;
@@ -495,7 +480,7 @@ static int png_compare(struct cmp *c, int new_dir, int base_dir, const char *nam
 static void add_pixdiff(cJSON *o, const struct pixdiff *d)
 {
     if (d->decoded) {
-        cJSON_AddItemToObject(o, "rms", json_number(d->rms));
+        cJSON_AddItemToObject(o, "rms", summary_json_number(d->rms));
         cJSON_AddNumberToObject(o, "max", d->max);
         cJSON_AddNumberToObject(o, "pixels", (double)d->pixels);
     }
@@ -659,7 +644,7 @@ static enum status csv_compare(const char *a, size_t na, const char *b, size_t n
     free(y.field.s);
     cJSON_AddNumberToObject(fo, "rows", (double)rows);
     cJSON_AddNumberToObject(fo, "fields_differ", (double)differ);
-    cJSON_AddItemToObject(fo, "max_rel", json_number(worst));
+    cJSON_AddItemToObject(fo, "max_rel", summary_json_number(worst));
     if (at[0])
         cJSON_AddStringToObject(fo, "at", at);
     /* The bytes differ, so equal fields are at best within. */
@@ -841,7 +826,7 @@ static int compare_folder(struct cmp *c, const char *name, cJSON *fo, enum statu
         snprintf(key, sizeof key, "frames_%s", status_name[k]);
         cJSON_AddNumberToObject(fo, key, (double)counts[k]);
     }
-    cJSON_AddItemToObject(fo, "rms", json_number(rms));
+    cJSON_AddItemToObject(fo, "rms", summary_json_number(rms));
     cJSON_AddNumberToObject(fo, "max", max);
     cJSON_AddNumberToObject(fo, "diffs", (double)ndiff);
     cJSON_AddBoolToObject(fo, "diffs_capped", nw > ndiff);
@@ -1045,7 +1030,7 @@ static enum status compare_values(const cJSON *a, const cJSON *b, double rtol, c
             if (nw)
                 cJSON_AddItemToObject(o, "new", json_copy(nw));
             if (with_status) {
-                cJSON_AddItemToObject(o, "rel", json_number(d.rel));
+                cJSON_AddItemToObject(o, "rel", summary_json_number(d.rel));
                 cJSON_AddStringToObject(o, "at", d.at);
             }
             cJSON_AddItemToArray(list, o);
@@ -1404,8 +1389,8 @@ static int write_report(struct cmp *c, struct ap_err *err)
     cJSON_AddStringToObject(root, "version", APOGEE_VERSION);
     cJSON_AddStringToObject(root, "baseline", c->base);
     cJSON_AddStringToObject(root, "out", c->out);
-    cJSON_AddItemToObject(root, "rtol", json_number(c->o->rtol));
-    cJSON_AddItemToObject(root, "image_tol", json_number(c->o->image_tol));
+    cJSON_AddItemToObject(root, "rtol", summary_json_number(c->o->rtol));
+    cJSON_AddItemToObject(root, "image_tol", summary_json_number(c->o->image_tol));
     cJSON_AddNumberToObject(root, "diff_threshold", DIFF_THRESHOLD);
     cJSON_AddNumberToObject(root, "diff_frames_max", DIFF_FRAMES_MAX);
     cJSON_AddBoolToObject(root, "ok", c->count[ST_CHANGED] + c->count[ST_NEW] +

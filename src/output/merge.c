@@ -249,27 +249,41 @@ static int check_part(struct stage *st, const struct part *p, struct ap_err *err
     return 0;
 }
 
-/* Every item part k shares with the parts after it has the same inputs:
- * shards on machines with another font file, renderer or options do not
- * join (their frames would differ). */
-static int same_inputs(struct stage *st, struct part *parts, int k, int n, struct ap_err *err)
+/* Every item the parts share has the same inputs in each: shards on
+ * machines with another font file, renderer or options do not join (their
+ * frames would differ). One pass, each part against the first that had
+ * the item. */
+static int same_inputs(const struct part *parts, int n, struct ap_err *err)
 {
-    const cJSON *it;
-    cJSON_ArrayForEach(it, cJSON_GetObjectItemCaseSensitive(parts[k].root, "items")) {
-        const char *name = str_of(it, "name"), *in = str_of(it, "inputs");
-        for (int j = k + 1; j < n && name; j++) {
-            const cJSON *other;
-            cJSON_ArrayForEach(other, cJSON_GetObjectItemCaseSensitive(parts[j].root, "items")) {
-                const char *on = str_of(other, "name"), *oi = str_of(other, "inputs");
-                if (on && !strcmp(on, name) && (!in || !oi || strcmp(in, oi)))
-                    return ap_fail(err, "%s and %s rendered item %s from other inputs (font "
-                                   "file, renderer, options or scene): render them again "
-                                   "alike", parts[k].folder, parts[j].folder, name);
+    AP_VEC(const cJSON *) seen = {0}; /* the first entry of each item name */
+    AP_VEC(int) from = {0};
+    int rc = 0;
+    for (int k = 0; k < n && !rc; k++) {
+        const cJSON *it;
+        cJSON_ArrayForEach(it, cJSON_GetObjectItemCaseSensitive(parts[k].root, "items")) {
+            const char *name = str_of(it, "name"), *in = str_of(it, "inputs");
+            size_t i = 0;
+            while (name && i < seen.n && strcmp(str_of(seen.v[i], "name"), name) != 0)
+                i++;
+            if (!name)
+                continue;
+            if (i == seen.n) {
+                ap_vec_push(&seen, it);
+                ap_vec_push(&from, k);
+                continue;
+            }
+            const char *first = str_of(seen.v[i], "inputs");
+            if (!in || !first || strcmp(in, first) != 0) {
+                rc = ap_fail(err, "%s and %s rendered item %s from other inputs (font file, "
+                             "renderer, options or scene): render them again alike",
+                             parts[from.v[i]].folder, parts[k].folder, name);
+                break;
             }
         }
     }
-    (void)st;
-    return 0;
+    ap_vec_free(&seen);
+    ap_vec_free(&from);
+    return rc;
 }
 
 /* The parts of shards 1..n, or -1 when one is missing (0: all there). */
@@ -329,8 +343,8 @@ int merge_scene(const char *out, const char *stem, int n, const char *ffmpeg, in
         free(o);
     }
     free(order0);
-    for (int k = 0; k < n && !rc; k++)
-        rc = same_inputs(&st, parts, k, n, err);
+    if (!rc)
+        rc = same_inputs(parts, n, err);
     if (rc && lenient) {
         /* A shard finding parts of another run (a leftover folder): not
          * yet; the shard that replaces the leftover joins. */

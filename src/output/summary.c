@@ -24,7 +24,7 @@
 /* v as JSON: the shortest decimal that reads back as the same double
  * (cJSON's own printing accepts one that is an ulp off), null when not
  * finite. */
-static cJSON *json_number(double v)
+cJSON *summary_json_number(double v)
 {
     if (!isfinite(v))
         return cJSON_CreateNull();
@@ -41,13 +41,13 @@ static cJSON *json_numbers(const double *v, int n)
 {
     cJSON *a = cJSON_CreateArray();
     for (int i = 0; i < n; i++)
-        cJSON_AddItemToArray(a, json_number(v[i]));
+        cJSON_AddItemToArray(a, summary_json_number(v[i]));
     return a;
 }
 
 static void json_add_number(cJSON *o, const char *name, double v)
 {
-    cJSON_AddItemToObject(o, name, json_number(v));
+    cJSON_AddItemToObject(o, name, summary_json_number(v));
 }
 
 static cJSON *params_json(const struct item *it)
@@ -76,7 +76,7 @@ static cJSON *params_json(const struct item *it)
 static cJSON *quantity_json(const struct quantity *e)
 {
     if (e->kind == Q_NUMBER)
-        return json_number(e->value);
+        return summary_json_number(e->value);
     if (e->kind == Q_LIST)
         return json_numbers(e->list, (int)e->n);
     cJSON *list = cJSON_CreateArray();
@@ -105,7 +105,7 @@ static cJSON *sweep_json(const struct item *it)
         for (int j = 0; j < it->sweep.nkeys; j++)
             v[j] = sweep_value(it, i, j);
         cJSON_AddItemToArray(vals, it->sweep.nkeys == 1
-                                       ? json_number(v[0])
+                                       ? summary_json_number(v[0])
                                        : json_numbers(v, it->sweep.nkeys));
     }
     return o;
@@ -331,7 +331,7 @@ static void numbers_raw(cJSON *o)
     for (cJSON *c = o->child, *next; c; c = next) {
         next = c->next;
         if (cJSON_IsNumber(c)) {
-            cJSON *raw = json_number(c->valuedouble);
+            cJSON *raw = summary_json_number(c->valuedouble);
             raw->string = c->string; /* the member's name moves over */
             c->string = NULL;
             cJSON_ReplaceItemViaPointer(o, c, raw);

@@ -79,6 +79,11 @@ int summary_write_part(struct stage *st, const char *rel, const struct scene *s,
  * (taking it). */
 struct cJSON;
 struct cJSON *summary_parse(const char *text);
+
+/* v as summary.json prints a number: the shortest decimal that reads back
+ * as the same double (cJSON's own printing can be an ulp off), null when
+ * not finite. */
+struct cJSON *summary_json_number(double v);
 int summary_write_json(struct stage *st, const char *rel, struct cJSON *root,
                        struct ap_err *err);
 
