@@ -95,6 +95,7 @@ core_src = files(
   'src/vector/cairo.c',
   'src/vector/svg.c',
   'src/png/png_write.c',
+  'src/png/png_frames.c',
   'src/png/png_read.c',
   'src/output/writer.c',
   'src/output/summary.c',

@@ -573,6 +573,8 @@ static int run(int argc, char **argv, char **only)
         }
     if (!bad && cmp.base && compare_check(cmp.base, o.out, &diag))
         bad = 1;
+    if (!bad && pipeline_resolve(scenes, n, &diag))
+        bad = 1;
     if (!bad && pipeline_check(scenes, n, &o, &diag))
         bad = 1;
     int status = 0;

@@ -122,7 +122,19 @@ static struct writer_job writer_job(const struct scene *s, const struct item *it
     struct writer_job job = {&res->files, st->fd, ap_strdup(rel),
                           ap_strdup(stage_shown(st, rel, shown, sizeof shown)), rgba,
                           it->opts.width, it->opts.height, it->opts.dpi,
-                          ap_utf8_sanitize(source), it->opts.png_level};
+                          ap_utf8_sanitize(source), it->opts.png_level, NULL};
+    return job;
+}
+
+/* A job for an animation frame: with zlib's fast levels (png_level 1 to
+ * 3, the frames' default) it reuses the bands the cache holds. */
+static struct writer_job frame_job(const struct scene *s, const struct item *it,
+                                   struct stage *st, const char *rel, unsigned char *rgba,
+                                   struct item_result *res, struct pngf_cache *cache)
+{
+    struct writer_job job = writer_job(s, it, st, rel, rgba, res);
+    if (cache && it->opts.png_level <= 3)
+        job.frames = pngf_cache_hold(cache);
     return job;
 }
 
@@ -312,6 +324,7 @@ static int render_each(const struct scene *s, const struct item *it, struct stag
     if (!plots)
         return -1;
     size_t n = it->sweep.count, bytes = (size_t)it->opts.width * (size_t)it->opts.height * 4;
+    struct pngf_cache *cache = frames ? pngf_cache_new(it->opts.width, it->opts.height) : NULL;
     int rc = 0;
     for (size_t i = 0; i < n && !rc; i++) {
         /* A shard draws its frames only, but lays out the first for the
@@ -345,7 +358,7 @@ static int render_each(const struct scene *s, const struct item *it, struct stag
             if (rc)
                 writer_release(wr, rgba);
             else
-                writer_submit(wr, writer_job(s, it, st, rel, rgba, res));
+                writer_submit(wr, frame_job(s, it, st, rel, rgba, res, cache));
         } else {
             rc = write_figure(s, it, st, rd, wr, o, &dl, plots[i].title, rel, res, err);
         }
@@ -354,9 +367,73 @@ static int render_each(const struct scene *s, const struct item *it, struct stag
             fig_report_free(&rep);
     }
     plots_free(plots, n);
+    pngf_cache_release(cache);
     if (!rc && frames)
         res->file = ap_strdup(it->name);
     return rc;
+}
+
+static void result_free(struct item_result *r);
+
+/* Whether the frames of it are paced by speed: seconds of motion a
+ * second of video (neither frames nor duration given). */
+static int paced(const struct item *it)
+{
+    return it->kind == ITEM_ANIMATION && it->speed > 0 && !it->frames_line &&
+           !(it->duration > 0) && it->sweep.mode != SWEEP_FRAMES;
+}
+
+/* The time of frame i of it, whose flight ends at t_end: every speed / fps
+ * seconds when paced, the last frame at t_end (the landing); else evenly
+ * over the flight, the first frame the launch and the last the end. */
+static double frame_time(const struct item *it, double t_end, int i)
+{
+    if (i >= it->frames - 1)
+        return t_end;
+    if (paced(it))
+        return fmin(i * it->speed / it->fps, t_end);
+    return t_end * i / (it->frames - 1);
+}
+
+int pipeline_resolve(struct scene *scenes, size_t n, struct ap_diag *diag)
+{
+    int bad = 0;
+    for (size_t si = 0; si < n; si++)
+        for (size_t i = 0; i < scenes[si].nitems; i++) {
+            struct item *it = &scenes[si].items[i];
+            if (!paced(it))
+                continue;
+            struct plot plot;
+            struct item_result res;
+            struct ap_err err;
+            memset(&res, 0, sizeof res);
+            if (item_plot(it, &plot, &res, &err)) {
+                ap_diag_add(diag, "%s:%d: [animation %s] %s", scenes[si].path, it->line,
+                            it->name, err.msg);
+                result_free(&res);
+                bad = 1;
+                continue;
+            }
+            double t_end = fig_time_end(&plot);
+            plot_free(&plot);
+            result_free(&res);
+            /* A frame every speed / fps seconds; the last shows the landing
+             * (less than a step after its slot), so the video lasts the
+             * flight time to within one frame. */
+            double frames = floor(t_end * it->fps / it->speed + 1e-9) + 1;
+            double px = (double)it->opts.width * it->opts.height;
+            if (frames > 100000 || px * frames > SCENE_MAX_ANIM_PX) {
+                ap_diag_add(diag, "%s:%d: [animation %s] speed: %g at %g fps makes %.0f frames "
+                            "of the %.4g s flight, more than %s; raise speed or lower fps",
+                            scenes[si].path, it->speed_line, it->name, it->speed, it->fps,
+                            frames, t_end, frames > 100000 ? "100000"
+                            : "an animation may take (README, Limits)");
+                bad = 1;
+                continue;
+            }
+            it->frames = (int)frames;
+        }
+    return bad ? -1 : 0;
 }
 
 /* An animation: the still layer is laid out and drawn once; each frame
@@ -377,32 +454,38 @@ static int render_animation(const struct scene *s, const struct item *it, struct
         plot_free(&plot);
         return -1;
     }
+    struct fig_trails trails;
+    fig_trails_map(&plot, &res->report, &trails);
+    simplify_trails(&trails, it->opts.tolerance);
     double t_end = fig_time_end(&plot), t0 = now_ms();
     char what[256];
     snprintf(what, sizeof what, "%s/%s", s->stem, it->name);
     struct progress pr = {t0, 0, 0};
     size_t bytes = (size_t)it->opts.width * (size_t)it->opts.height * 4;
+    struct pngf_cache *cache = pngf_cache_new(it->opts.width, it->opts.height);
     for (int i = (int)res->first; i < (int)res->last; i++) {
-        /* Evenly over the flight: the first frame is the launch, the last
-         * the final state. */
-        double tau = it->frames == 1 ? t_end : t_end * i / (it->frames - 1);
-        fig_frame(&plot, &res->report, &fo, tau, &dl);
+        double tau = frame_time(it, t_end, i);
+        fig_frame(&plot, &res->report, &fo, &trails, tau, &dl);
         simplify_dlist(&dl, it->opts.tolerance, NULL);
         unsigned char *rgba = writer_buffer(wr, bytes);
         rc = render_over_base(rd, &dl, rgba, err);
         dl_free(&dl);
         if (rc) {
             writer_release(wr, rgba);
+            fig_trails_free(&trails);
+            pngf_cache_release(cache);
             plot_free(&plot);
             return -1;
         }
         char rel[SCENE_NAME_MAX + 32];
         snprintf(rel, sizeof rel, "%s/frame_%05d.png", it->name, i);
-        writer_submit(wr, writer_job(s, it, st, rel, rgba, res));
+        writer_submit(wr, frame_job(s, it, st, rel, rgba, res, cache));
         int done = i + 1 - (int)res->first, total = (int)(res->last - res->first);
         if (o->progress)
             show_progress(&pr, what, done, total, done == total);
     }
+    fig_trails_free(&trails);
+    pngf_cache_release(cache);
     plot_free(&plot);
     res->file = ap_strdup(it->name);
     if (o->verbose) {
@@ -879,6 +962,9 @@ static int run_scene(struct run_ctx *rc, const struct scene *s, const struct sha
             ap_diag_add(diag, "%s:%d: [%s %s] %s", s->path, r->item->line, kind_of(r->item),
                         r->item->name, r->files.first);
         failed |= r->files.failed > 0;
+        if (o->verbose && r->item->kind == ITEM_ANIMATION && r->files.encoded)
+            fprintf(stderr, "%s/%s: %d frames encoded in %.1f ms of CPU a frame\n", s->stem,
+                    r->item->name, r->files.encoded, r->files.encode_ms / r->files.encoded);
     }
     for (size_t i = 0; i < n && !failed && rc->ffmpeg && !sharded; i++) {
         struct item_result *r = &res[i];

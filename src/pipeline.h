@@ -40,6 +40,11 @@ void pipeline_fig_opts(const struct render_opts *ro, struct text_font *font, int
 /* Whether item `name` is selected by opts' --only list. */
 int pipeline_selected(const struct run_opts *o, const char *name);
 
+/* What an item's frames need of its model before anything is planned: an
+ * animation paced by `speed` gets its frame count from its flight time
+ * (checked against the limits, naming the key). Returns 0 or -1. */
+int pipeline_resolve(struct scene *scenes, size_t n, struct ap_diag *diag);
+
 /* Checks that need no rendering but can fail: every selected item's font
  * opens, each scene's output folder may be replaced and its root written,
  * and ffmpeg is on PATH for --video. Errors (FILE:LINE: naming the key)

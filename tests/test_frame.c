@@ -123,7 +123,7 @@ static void frame_checks(struct text_font *font)
         {3.5, 1, 0, 1}, /* after its span: trail, no ball */
     };
     for (size_t i = 0; i < sizeof want / sizeof *want; i++) {
-        fig_frame(&p, &rep, &o, want[i].tau, &dl);
+        fig_frame(&p, &rep, &o, NULL, want[i].tau, &dl);
         int rb = count(&dl, DL_MARKERS, red), bb = count(&dl, DL_MARKERS, blue);
         int bl = count(&dl, DL_POLYLINE, blue);
         CHECK(rb == want[i].red_ball && bb == want[i].blue_ball && bl == want[i].blue_line,
@@ -152,7 +152,7 @@ static void frame_checks(struct text_font *font)
     CHECK(count(&dl, DL_POLYLINE, red) == 1 && count(&dl, DL_POLYLINE, blue) == 1,
           "the still layer keeps the timed series, faint");
     dl_free(&dl);
-    fig_frame(&p, &rep, &o, 2.5, &dl);
+    fig_frame(&p, &rep, &o, NULL, 2.5, &dl);
     long line = first(&dl, DL_POLYLINE, green), trail = first(&dl, DL_POLYLINE, red);
     long mark = first(&dl, DL_MARKERS, green), ball = first(&dl, DL_MARKERS, red);
     CHECK(last_tau == 2.5, "the motion callback sees the frame's time (%g)", last_tau);

@@ -2356,8 +2356,73 @@ static void frame_motion(const struct plot *p, const struct plot *fr,
     }
 }
 
+void fig_trails_map(const struct plot *p, const struct fig_report *rep, struct fig_trails *tr)
+{
+    tr->n = p->series.n;
+    tr->v = ap_calloc(tr->n ? tr->n : 1, sizeof *tr->v);
+    for (size_t i = 0; i < p->series.n; i++) {
+        const struct plot_series *s = &p->series.v[i];
+        if (!s->t || !s->n || (size_t)s->panel >= rep->panels.n)
+            continue;
+        const struct fig_panel *fp = &rep->panels.v[s->panel];
+        struct fig_trail *t = &tr->v[i];
+        t->q = ap_malloc(s->n * sizeof *t->q);
+        for (size_t j = 0; j < s->n; j++)
+            t->q[j] = fig_map(fp, s->x[j], s->y[j]);
+        t->n = s->n;
+    }
+}
+
+void fig_trails_free(struct fig_trails *tr)
+{
+    for (size_t i = 0; i < tr->n; i++) {
+        free(tr->v[i].q);
+        free(tr->v[i].kept);
+    }
+    free(tr->v);
+    memset(tr, 0, sizeof *tr);
+}
+
+/* The number of kept indices of t at or before sample k. */
+static size_t kept_through(const struct fig_trail *t, size_t k)
+{
+    size_t lo = 0, hi = t->nkept; /* kept[0, lo) <= k < kept[hi, ...) */
+    while (lo < hi) {
+        size_t mid = lo + (hi - lo) / 2;
+        if (t->kept[mid] <= k)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return lo;
+}
+
+/* Series i's trail at sample k with its head h into q (room for k + 2
+ * points); returns the count. With a simplified trail t it is the kept
+ * points through k and the head, so a frame's trail is a prefix of the
+ * next one's and its pixels stay put; else every sample through k. */
+static size_t trail_points(const struct plot_series *s, const struct fig_panel *fp,
+                           const struct fig_trail *t, size_t k, struct dl_point h,
+                           int has_head, struct dl_point *q)
+{
+    size_t m = 0;
+    if (t && t->kept) {
+        size_t nk = kept_through(t, k);
+        for (size_t j = 0; j < nk; j++)
+            q[m++] = t->q[t->kept[j]];
+        if (!has_head && (m == 0 || t->kept[nk - 1] != k))
+            q[m++] = t->q[k];
+    } else {
+        for (size_t j = 0; j <= k; j++)
+            q[m++] = t && t->q ? t->q[j] : fig_map(fp, s->x[j], s->y[j]);
+    }
+    if (has_head)
+        q[m++] = h;
+    return m;
+}
+
 void fig_frame(const struct plot *p, const struct fig_report *rep, const struct fig_opts *o,
-               double tau, struct dlist *dl)
+               const struct fig_trails *tr, double tau, struct dlist *dl)
 {
     static const struct rgba none = {0, 0, 0, 0};
     dl_init(dl, o->width, o->height, none);
@@ -2372,25 +2437,33 @@ void fig_frame(const struct plot *p, const struct fig_report *rep, const struct 
         if (!s->t || s->n == 0 || tau < s->t[0])
             continue; /* not started yet */
         const struct fig_panel *fp = &rep->panels.v[s->panel];
+        const struct fig_trail *t = tr && i < tr->n && tr->v[i].q ? &tr->v[i] : NULL;
         struct dl_rect clip = panel_rect(fp);
         size_t k = tau >= s->t[s->n - 1] ? s->n - 1 : sample_before(s->t, s->n, tau);
-        struct dl_point *q = ap_malloc((k + 2) * sizeof *q);
-        for (size_t j = 0; j <= k; j++)
-            q[j] = fig_map(fp, s->x[j], s->y[j]);
-        size_t m = k + 1;
-        if (k + 1 < s->n && s->t[k + 1] > s->t[k]) {
+        struct dl_point head = {0, 0};
+        int has_head = k + 1 < s->n && s->t[k + 1] > s->t[k] && tau > s->t[k];
+        if (has_head) {
             /* The head, between two samples. */
             double f = (tau - s->t[k]) / (s->t[k + 1] - s->t[k]);
-            q[m++] = fig_map(fp, s->x[k] + f * (s->x[k + 1] - s->x[k]),
-                             s->y[k] + f * (s->y[k + 1] - s->y[k]));
+            head = fig_map(fp, s->x[k] + f * (s->x[k + 1] - s->x[k]),
+                           s->y[k] + f * (s->y[k + 1] - s->y[k]));
         }
+        struct dl_point *q = ap_malloc((k + 2) * sizeof *q);
+        size_t m = trail_points(s, fp, t, k, head, has_head, q);
         if (s->style.width_pt > 0 && m >= 2) {
             struct dl_item *it = stroke(dl, q, m, &s->style, sp);
-            it->series = (int)i; /* data: simplified like a figure's curves */
+            /* Data: simplified like a figure's curves, unless it already is. */
+            it->series = t && t->kept ? -1 : (int)i;
             dl_clip(it, clip);
         }
-        if (s->style.marker && i < rep->series.n)
-            step_markers(dl, q, k + 1, rep->series.v[i].marker_stride, &s->style, sp, clip);
+        if (s->style.marker && i < rep->series.n) {
+            if (t)
+                step_markers(dl, t->q, k + 1, rep->series.v[i].marker_stride, &s->style, sp,
+                             clip);
+            else
+                step_markers(dl, q, k + 1, rep->series.v[i].marker_stride, &s->style, sp,
+                             clip);
+        }
         if (!s->piece || tau <= s->t[s->n - 1])
             dl_markers(dl, &q[m - 1], 1, DL_MARKER_CIRCLE, PT_BALL * sp, s->style.color,
                        white, 1.2 * sp);

@@ -106,11 +106,32 @@ struct fig_report {
 int fig_layout(const struct plot *p, const struct fig_opts *o, struct dlist *dl,
                struct fig_report *rep, struct ap_err *err);
 
+/* An animation's timed curves in pixels, once for all its frames: v[i]
+ * is series i's (q NULL for an untimed one), with the indices of the
+ * points simplification keeps (kept, ascending; NULL until simplified,
+ * src/simplify). */
+struct fig_trail {
+    struct dl_point *q;
+    size_t n;
+    size_t *kept, nkept;
+};
+struct fig_trails {
+    struct fig_trail *v;
+    size_t n;
+};
+
+/* Map each timed series of p, laid out in rep, to pixels. */
+void fig_trails_map(const struct plot *p, const struct fig_report *rep, struct fig_trails *tr);
+void fig_trails_free(struct fig_trails *tr);
+
 /* The moving parts of an animation frame at time t (s), to draw over the
  * still layer fig_layout made with o->animated: each timed curve's trail up
- * to t, and a ball at its head. dl is initialised here. */
+ * to t, and a ball at its head. dl is initialised here. With trails
+ * (simplified, or NULL), a trail is the kept points up to t and the
+ * exact segment to the ball: a prefix of the next frame's, so what one
+ * frame drew stays as it is in the next. */
 void fig_frame(const struct plot *p, const struct fig_report *rep, const struct fig_opts *o,
-               double t, struct dlist *dl);
+               const struct fig_trails *trails, double t, struct dlist *dl);
 
 /* The end of the plot's time span: the latest time of any timed curve (s),
  * or 0 when nothing moves. */

@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 struct writer {
     pthread_mutex_t lock;
@@ -75,17 +76,30 @@ void writer_release(struct writer *w, unsigned char *buf)
     free(buf);
 }
 
+static double cpu_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return ts.tv_sec * 1e3 + ts.tv_nsec / 1e6;
+}
+
 static void run_job(struct writer *w, struct writer_job *j)
 {
     struct pngout_meta meta = {j->dpi, w->software, j->source, j->level};
     struct pngout_pixels px = {j->rgba, j->width, j->height, 4, 1};
     struct ap_err err;
-    int rc = pngout_write(j->dirfd, j->rel, j->shown, &px, &meta, &err);
+    double t0 = cpu_ms();
+    int rc = j->frames ? pngf_write(j->frames, j->dirfd, j->rel, j->shown, &px, &meta, &err)
+                       : pngout_write(j->dirfd, j->rel, j->shown, &px, &meta, &err);
+    double ms = cpu_ms() - t0;
+    pngf_cache_release(j->frames);
     recycle(w, j->rgba, (size_t)j->width * (size_t)j->height * 4);
     free(j->rel);
     free(j->shown);
     free(j->source);
     pthread_mutex_lock(&w->lock);
+    j->status->encoded += !rc;
+    j->status->encode_ms += ms;
     if (rc) {
         if (!j->status->failed++)
             snprintf(j->status->first, sizeof j->status->first, "%s", err.msg);

@@ -8,6 +8,7 @@
 #define AP_WRITER_H
 
 #include "core/err.h"
+#include "png/png_frames.h"
 #include "png/png_write.h"
 
 struct writer;
@@ -17,6 +18,8 @@ struct writer;
 struct job_status {
     int failed;                /* files that could not be written */
     char first[AP_ERR_MSG];    /* the first failure's message */
+    int encoded;               /* files written */
+    double encode_ms;          /* CPU time the workers took to encode and write them */
 };
 
 /* One image to write; the writer takes ownership of the pixels (malloc'd,
@@ -31,6 +34,7 @@ struct writer_job {
     double dpi;
     char *source;
     int level;
+    struct pngf_cache *frames; /* an animation's band cache (held by the job), or NULL */
 };
 
 /* Start a pool of `threads` workers (0: encode in writer_submit itself). */

@@ -471,13 +471,15 @@ static int value_choice(struct parse_ctx *c, const char *sec, const struct key_s
 enum common_key { CK_TASK, CK_WIDTH, CK_HEIGHT, CK_DPI, CK_TOLERANCE, CK_FONT, CK_TITLE,
                   CK_FPS, CK_FRAMES, CK_PNG_LEVEL, CK_FONT_SIZE, CK_MARKERS, CK_LEGEND,
                   CK_GRID, CK_XLIM, CK_YLIM, CK_XLABEL, CK_YLABEL, CK_CSV, CK_SWEEP,
-                  CK_FORMAT, CK_COUNT };
+                  CK_FORMAT, CK_CLOCK, CK_SPEED, CK_DURATION, CK_REVEAL, CK_VIDEO,
+                  CK_KEEP_FRAMES, CK_CRF, CK_COUNT };
 
 const char *const scene_item_keys[] = {"task", "width", "height", "dpi", "tolerance",
                                        "font", "title", "fps", "frames", "png_level",
                                        "font_size", "markers", "legend", "grid", "xlim",
                                        "ylim", "xlabel", "ylabel", "csv", "sweep",
-                                       "format"};
+                                       "format", "clock", "speed", "duration", "reveal",
+                                       "video", "keep_frames", "crf"};
 const size_t scene_item_nkeys = CK_COUNT;
 
 #define ONOFF_WORDS "off,on"
@@ -510,6 +512,22 @@ static const struct key_spec common_specs[CK_COUNT] = {
                   "how a swept key's values are shown", SWEEP_MODE_WORDS},
     [CK_FORMAT] = {"format", KEY_CHOICE, 0, NULL, 0, 0, 0, "",
                    "a figure's file formats (a list)", SCENE_FORMAT_WORDS},
+    [CK_CLOCK] = {"clock", KEY_CHOICE, 1, NULL, 0, 0, 0, "",
+                  "\"t = 1.25 s\" in a corner of every frame", ONOFF_WORDS},
+    [CK_SPEED] = {"speed", KEY_REAL, 0, NULL, 0, 1e9, KEY_MIN_OPEN, "",
+                  "seconds of motion a second of video: 1 real time, 0.5 slow motion", NULL},
+    [CK_DURATION] = {"duration", KEY_REAL, 0, NULL, 0, 86400, KEY_MIN_OPEN, "s",
+                     "seconds of video (frames = duration x fps)", NULL},
+    [CK_REVEAL] = {"reveal", KEY_CHOICE, 1, NULL, 0, 0, 0, "",
+                   "markers and results appear when the motion reaches them", ONOFF_WORDS},
+    [CK_VIDEO] = {"video", KEY_CHOICE, 0, NULL, 0, 0, 0, "",
+                  "videos made of the frames (a list; needs ffmpeg)", SCENE_VIDEO_WORDS},
+    [CK_KEEP_FRAMES] = {"keep_frames", KEY_CHOICE, 1, NULL, 0, 0, 0, "",
+                        "no: delete the PNG frames once the videos are made",
+                        "no,yes,off,on"},
+    [CK_CRF] = {"crf", KEY_INT, -1, NULL, 0, 63, 0, "",
+                "video quality: lower is better (x264 0..51, default 23; VP9 0..63, "
+                "default 32)", NULL},
 };
 
 static int common_index(const char *name)
@@ -709,8 +727,19 @@ static int apply_opt(struct parse_ctx *c, const char *sec, int ck, const struct 
 
 const char *const scene_format_ext[FORMAT_COUNT] = {"png", "pdf", "svg", "eps"};
 
-int scene_parse_formats(const char *text, unsigned *set, struct ap_err *err)
+const char *const scene_video_ext[VIDEO_COUNT] = {"mp4", "webm", "gif"};
+
+/* A comma-separated list of words (case ignored) into a set of their
+ * indices; what names the kind of word in messages. */
+static int parse_word_set(const char *text, const char *const *words, int n, const char *what,
+                          unsigned *set, struct ap_err *err)
 {
+    char all[64] = "", alt[64] = "";
+    for (int i = 0; i < n; i++) {
+        snprintf(all + strlen(all), sizeof all - strlen(all), "%s%s", i ? ", " : "", words[i]);
+        snprintf(alt + strlen(alt), sizeof alt - strlen(alt), "%s%s",
+                 i == 0 ? "" : i == n - 1 ? " or " : ", ", words[i]);
+    }
     unsigned got = 0;
     const char *p = text;
     for (;;) {
@@ -720,16 +749,16 @@ int scene_parse_formats(const char *text, unsigned *set, struct ap_err *err)
         while (len && (p[len - 1] == ' ' || p[len - 1] == '\t'))
             len--;
         if (!len)
-            return ap_fail(err, "'%s' needs one or more of png, pdf, svg, eps, separated by "
-                           "commas (e.g. png, pdf)", text);
+            return ap_fail(err, "'%s' needs one or more of %s, separated by commas (e.g. %s, "
+                           "%s)", text, all, words[0], words[1]);
         int f = -1;
-        for (int i = 0; i < FORMAT_COUNT; i++)
-            if (strlen(scene_format_ext[i]) == len && strncasecmp(p, scene_format_ext[i], len) == 0)
+        for (int i = 0; i < n; i++)
+            if (strlen(words[i]) == len && strncasecmp(p, words[i], len) == 0)
                 f = i;
         if (f < 0)
-            return ap_fail(err, "'%.*s' is not a format: use png, pdf, svg or eps", (int)len, p);
+            return ap_fail(err, "'%.*s' is not a %s: use %s", (int)len, p, what, alt);
         if (got & (1u << f))
-            return ap_fail(err, "'%s' names %s twice", text, scene_format_ext[f]);
+            return ap_fail(err, "'%s' names %s twice", text, words[f]);
         got |= 1u << f;
         p += strcspn(p, ",");
         if (!*p)
@@ -738,6 +767,16 @@ int scene_parse_formats(const char *text, unsigned *set, struct ap_err *err)
     }
     *set = got;
     return 0;
+}
+
+int scene_parse_formats(const char *text, unsigned *set, struct ap_err *err)
+{
+    return parse_word_set(text, scene_format_ext, FORMAT_COUNT, "format", set, err);
+}
+
+int scene_parse_videos(const char *text, unsigned *set, struct ap_err *err)
+{
+    return parse_word_set(text, scene_video_ext, VIDEO_COUNT, "video format", set, err);
 }
 
 /* Resolve width and height in pixels at the item's dpi, and check that the
@@ -802,10 +841,15 @@ static int check_pictures(struct parse_ctx *c, const char *sec, int sec_line,
     return 0;
 }
 
+/* The keys of [animation] sections alone. */
+static int is_anim_key(int ck)
+{
+    return ck == CK_FPS || ck == CK_FRAMES || (ck >= CK_CLOCK && ck <= CK_CRF);
+}
+
 static int is_opt_key(int ck)
 {
-    return ck != CK_TASK && ck != CK_TITLE && ck != CK_FPS && ck != CK_FRAMES &&
-           ck != CK_SWEEP;
+    return ck != CK_TASK && ck != CK_TITLE && ck != CK_SWEEP && !is_anim_key(ck);
 }
 
 /* The task a value names: "2" or "analytic", from the task registry (the
@@ -866,7 +910,7 @@ static void unknown_key(struct parse_ctx *c, const char *sec, const struct raw_k
     for (int i = 0; i < CK_COUNT; i++) {
         if (is_scene && !is_opt_key(i))
             continue;
-        if (!is_anim && (i == CK_FPS || i == CK_FRAMES))
+        if (!is_anim && is_anim_key(i))
             continue;
         cands[n++] = scene_item_keys[i];
     }
@@ -875,14 +919,15 @@ static void unknown_key(struct parse_ctx *c, const char *sec, const struct raw_k
     const char *s = suggest_nearest(k->name, cands, n);
     const struct task *owner = owner_of(k->name);
     int ck = common_index(k->name);
-    if (!is_scene && !is_anim && (ck == CK_FPS || ck == CK_FRAMES))
+    if (!is_scene && !is_anim && ck >= 0 && is_anim_key(ck))
         ERR(c, k->line, "[%s] %s: only animations have this key; did you mean "
             "[animation ...]?", sec, k->name);
     else if (s)
         ERR(c, k->line, "[%s] %s: unknown key; did you mean '%s'?", sec, k->name, s);
     else if (is_scene && (owner || ck >= 0))
         ERR(c, k->line, "[%s] %s: not a [scene] key; [scene] sets the figure options "
-            "(width, height, dpi, font, legend ...), not task, title, fps, frames or sweep; put "
+            "(width, height, dpi, font, legend ...), not task, title, sweep or an animation's "
+            "keys (fps, frames, clock, video ...); put "
             "'%s' in each item", sec, k->name, k->name);
     else if (owner && m)
         ERR(c, k->line, "[%s] %s: task %d (%s) has no such key; it is a key of task %d (%s)",
@@ -1056,6 +1101,48 @@ static void item_digest(const struct parse_ctx *c, const struct raw_section *sec
     sha256_hex(d, it->inputs);
 }
 
+/* An animation's key other than fps and frames, into it. */
+static int anim_key(struct parse_ctx *c, const char *sec, int ck, const struct raw_key *k,
+                    struct item *it)
+{
+    const struct key_spec *spec = &common_specs[ck];
+    struct param_value pv = {0};
+    double v;
+    switch (ck) {
+    case CK_CLOCK: case CK_REVEAL: case CK_KEEP_FRAMES:
+        if (value_choice(c, sec, spec, k->value, k->line, &pv))
+            return -1;
+        *(ck == CK_CLOCK ? &it->clock : ck == CK_REVEAL ? &it->reveal : &it->keep_frames) =
+            (int)pv.x % 2;
+        return 0;
+    case CK_VIDEO: {
+        struct ap_err e;
+        if (!strcasecmp(k->value, "none") || !strcasecmp(k->value, "off")) {
+            it->videos = 0;
+        } else if (scene_parse_videos(k->value, &it->videos, &e)) {
+            ERR(c, k->line, "[%s] video: %s (or none)", sec, e.msg);
+            return -1;
+        }
+        it->video_line = k->line;
+        return 0;
+    }
+    default:
+        break;
+    }
+    if (value_number(c, sec, spec, k->value, k->line, &v))
+        return -1;
+    if (ck == CK_SPEED) {
+        it->speed = v;
+        it->speed_line = k->line;
+    } else if (ck == CK_DURATION) {
+        it->duration = v;
+        it->duration_line = k->line;
+    } else {
+        it->crf = (int)v;
+    }
+    return 0;
+}
+
 static int build_item(struct parse_ctx *c, const struct raw_section *sec, enum item_kind kind,
                       const char *name, const struct render_opts *defaults, struct item *it)
 {
@@ -1067,6 +1154,10 @@ static int build_item(struct parse_ctx *c, const struct raw_section *sec, enum i
     it->opts = *defaults;
     it->fps = common_specs[CK_FPS].def;
     it->frames = (int)common_specs[CK_FRAMES].def;
+    it->clock = (int)common_specs[CK_CLOCK].def;
+    it->reveal = (int)common_specs[CK_REVEAL].def;
+    it->keep_frames = 1;
+    it->crf = -1;
 
     const struct raw_key *task = NULL;
     int frames_line = 0, format_line = 0;
@@ -1120,6 +1211,8 @@ static int build_item(struct parse_ctx *c, const struct raw_section *sec, enum i
             if (!value_number(c, sec->name, &common_specs[CK_FRAMES], k->value, k->line, &v))
                 it->frames = (int)v;
             frames_line = k->line;
+        } else if (kind == ITEM_ANIMATION && ck >= 0 && is_anim_key(ck)) {
+            anim_key(c, sec->name, ck, k, it);
         } else if (it->task || (ck < 0 && !owner_of(k->name))) {
             /* Without a valid task a task key cannot be judged: skip it. */
             unknown_key(c, sec->name, k, it->task, 0, kind == ITEM_ANIMATION);
@@ -1131,6 +1224,17 @@ static int build_item(struct parse_ctx *c, const struct raw_section *sec, enum i
             ERR(c, format_line, "[%s] format: an animation is a PNG sequence; pdf, svg and "
                 "eps are for figures (remove the key, or make this a [figure])", sec->name);
         it->opts.formats = 1u << FORMAT_PNG;
+    }
+    it->frames_line = frames_line;
+    if (kind == ITEM_ANIMATION && !frames_line && it->duration > 0) {
+        /* frames wins when given; else duration sets it, and speed is
+         * resolved from the flight time when the item runs. */
+        double n = round(it->duration * it->fps);
+        if (n > common_specs[CK_FRAMES].max)
+            ERR(c, it->duration_line, "[%s] duration: %g s at %g fps is %.0f frames, more than "
+                "%.0f", sec->name, it->duration, it->fps, n, common_specs[CK_FRAMES].max);
+        it->frames = n < 1 ? 1 : n > common_specs[CK_FRAMES].max ? 1 : (int)n;
+        frames_line = it->duration_line;
     }
     if (c->errors == before && resolve_size(c, sec->name, sec->line, &it->opts) == 0)
         check_pictures(c, sec->name, sec->line, it, frames_line);

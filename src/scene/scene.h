@@ -54,6 +54,16 @@ extern const char *const scene_format_ext[FORMAT_COUNT];
  * or -1 with a message (without file or key) in err. */
 int scene_parse_formats(const char *text, unsigned *set, struct ap_err *err);
 
+/* An animation's videos: bits (1 << enum scene_video) of a set. */
+enum scene_video { VIDEO_MP4, VIDEO_WEBM, VIDEO_GIF, VIDEO_COUNT };
+#define SCENE_VIDEO_WORDS "mp4,webm,gif"
+
+/* Each video's file extension, "mp4" ... */
+extern const char *const scene_video_ext[VIDEO_COUNT];
+
+/* Parse a video list ("mp4, gif") into *set, like scene_parse_formats. */
+int scene_parse_videos(const char *text, unsigned *set, struct ap_err *err);
+
 /* How an item is drawn: size, resolution, simplification and the figure
  * options a user may set (legend, grid, markers, axis ranges and labels). */
 struct render_opts {
@@ -105,6 +115,18 @@ struct item {
     char title[SCENE_TEXT_MAX];     /* "" for the task's default title */
     double fps;                     /* animations only */
     int frames;                     /* animations only */
+    int frames_line;                /* its line; 0: not given */
+    /* Animations only: the frames' clock and reveal (1 = on, the default);
+     * speed (seconds of motion a second of video) or duration (seconds of
+     * video), 0 where not given: frames wins, then duration, then speed;
+     * the videos to make (0: none but --video's mp4), whether the frames
+     * stay after them, and the encoder's crf (-1: its default). */
+    int clock, reveal;
+    double speed, duration;
+    int speed_line, duration_line;
+    unsigned videos;
+    int video_line;
+    int keep_frames, crf;
     struct item_sweep sweep;
     /* SHA-256 (hex) of everything in the file that defines the item: its
      * kind, name and key = value pairs, and those of [scene], in order;

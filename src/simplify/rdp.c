@@ -10,6 +10,7 @@
 
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "core/err.h"
 
@@ -90,5 +91,26 @@ void simplify_dlist(struct dlist *dl, double tolerance, struct fig_report *rep)
         s->points = it->n;
         it->n = rdp_simplify(it->pts, it->n, tolerance, &s->max_dev_px);
         s->kept = it->n;
+    }
+}
+
+void simplify_trails(struct fig_trails *tr, double tolerance)
+{
+    for (size_t i = 0; i < tr->n; i++) {
+        struct fig_trail *t = &tr->v[i];
+        if (!t->q || !t->n)
+            continue;
+        struct dl_point *pts = ap_malloc(t->n * sizeof *pts);
+        memcpy(pts, t->q, t->n * sizeof *pts);
+        size_t m = rdp_simplify(pts, t->n, tolerance, NULL);
+        /* The kept points are a subsequence of the path, bit for bit: walk
+         * the two together for their indices. */
+        t->kept = ap_malloc(m * sizeof *t->kept);
+        size_t j = 0;
+        for (size_t k = 0; k < t->n && j < m; k++)
+            if (memcmp(&t->q[k], &pts[j], sizeof *pts) == 0)
+                t->kept[j++] = k;
+        t->nkept = j;
+        free(pts);
     }
 }

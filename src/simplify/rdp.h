@@ -28,4 +28,8 @@ double rdp_segment_distance(struct dl_point p, struct dl_point a, struct dl_poin
  * frame's trails are simplified without being reported). */
 void simplify_dlist(struct dlist *dl, double tolerance, struct fig_report *rep);
 
+/* Simplify an animation's trails once, at the still layer's tolerance:
+ * each trail's kept indices (fig_trails). */
+void simplify_trails(struct fig_trails *tr, double tolerance);
+
 #endif

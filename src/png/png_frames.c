@@ -1,0 +1,474 @@
+/* PNG frames from reused compressed bands (png_frames.h). */
+#include "png/png_frames.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <pthread.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+#include <zlib.h>
+
+#include "core/utf8.h"
+
+/* Versions of a band kept: the still layer's, the last frames'. */
+#define KEEP 4
+
+struct band {
+    uint64_t key[2];
+    unsigned char *z; /* its deflate bytes, ending in a sync flush */
+    size_t zlen;
+    uint32_t adler;   /* Adler-32 of its filtered rows */
+    int used;
+};
+
+struct pngf_cache {
+    pthread_mutex_t lock;
+    int width, height, nbands;
+    struct band (*bands)[KEEP];
+    unsigned *next;    /* each band's slot to replace next */
+    z_stream **idle;   /* deflaters not in use */
+    size_t nidle, capidle;
+    int refs;
+    uint64_t hits, misses;
+};
+
+/* ---- the hash: four lanes of 64-bit multiply-rotate rounds ---- */
+
+static const uint64_t P1 = 0x9E3779B185EBCA87u, P2 = 0xC2B2AE3D27D4EB4Fu,
+                      P3 = 0x165667B19E3779F9u, P4 = 0x85EBCA77C2B2AE63u;
+
+static inline uint64_t rotl(uint64_t x, int r)
+{
+    return (x << r) | (x >> (64 - r));
+}
+
+static inline uint64_t load64(const unsigned char *p)
+{
+    uint64_t v;
+    memcpy(&v, p, sizeof v);
+    return v;
+}
+
+static inline uint64_t lane(uint64_t acc, uint64_t in)
+{
+    return rotl(acc + in * P2, 31) * P1;
+}
+
+static inline uint64_t fold(uint64_t h)
+{
+    h ^= h >> 33;
+    h *= P2;
+    h ^= h >> 29;
+    h *= P3;
+    return h ^ (h >> 32);
+}
+
+void pngf_hash(const void *data, size_t n, uint64_t out[2])
+{
+    const unsigned char *p = data;
+    uint64_t v[4] = {P1 + P2, P2, 0, (uint64_t)0 - P1};
+    size_t i = 0;
+    for (; i + 32 <= n; i += 32)
+        for (int k = 0; k < 4; k++)
+            v[k] = lane(v[k], load64(p + i + 8 * k));
+    unsigned char tail[32] = {0};
+    memcpy(tail, p + i, n - i);
+    for (int k = 0; k < 4; k++)
+        v[k] = lane(v[k], load64(tail + 8 * k) ^ (uint64_t)n);
+    out[0] = fold(rotl(v[0], 1) + rotl(v[1], 7) + rotl(v[2], 12) + rotl(v[3], 18) + n * P4);
+    out[1] = fold((v[0] * P3) ^ rotl(v[1] * P4, 17) ^ rotl(v[2] * P1, 29) ^
+                  rotl(v[3] * P2, 41) ^ n);
+}
+
+/* ---- the cache ---- */
+
+struct pngf_cache *pngf_cache_new(int width, int height)
+{
+    struct pngf_cache *c = ap_calloc(1, sizeof *c);
+    pthread_mutex_init(&c->lock, NULL);
+    c->width = width;
+    c->height = height;
+    c->nbands = (height + PNGF_BAND_ROWS - 1) / PNGF_BAND_ROWS;
+    c->bands = ap_calloc((size_t)c->nbands, sizeof *c->bands);
+    c->next = ap_calloc((size_t)c->nbands, sizeof *c->next);
+    c->refs = 1;
+    return c;
+}
+
+struct pngf_cache *pngf_cache_hold(struct pngf_cache *c)
+{
+    pthread_mutex_lock(&c->lock);
+    c->refs++;
+    pthread_mutex_unlock(&c->lock);
+    return c;
+}
+
+void pngf_cache_release(struct pngf_cache *c)
+{
+    if (!c)
+        return;
+    pthread_mutex_lock(&c->lock);
+    int last = --c->refs == 0;
+    pthread_mutex_unlock(&c->lock);
+    if (!last)
+        return;
+    for (int b = 0; b < c->nbands; b++)
+        for (int k = 0; k < KEEP; k++)
+            free(c->bands[b][k].z);
+    for (size_t i = 0; i < c->nidle; i++) {
+        deflateEnd(c->idle[i]);
+        free(c->idle[i]);
+    }
+    free(c->idle);
+    free(c->bands);
+    free(c->next);
+    pthread_mutex_destroy(&c->lock);
+    free(c);
+}
+
+void pngf_cache_stats(struct pngf_cache *c, uint64_t *hits, uint64_t *misses)
+{
+    pthread_mutex_lock(&c->lock);
+    *hits = c->hits;
+    *misses = c->misses;
+    pthread_mutex_unlock(&c->lock);
+}
+
+/* A raw deflater with zlib's RLE strategy: from the idle ones, or new. */
+static z_stream *deflater_get(struct pngf_cache *c)
+{
+    z_stream *z = NULL;
+    pthread_mutex_lock(&c->lock);
+    if (c->nidle)
+        z = c->idle[--c->nidle];
+    pthread_mutex_unlock(&c->lock);
+    if (z) {
+        deflateReset(z);
+        return z;
+    }
+    z = ap_calloc(1, sizeof *z);
+    /* Raw (no zlib header: the file has one for all bands); RLE finds only
+     * runs of the byte before, so no band reaches into another. */
+    if (deflateInit2(z, 1, Z_DEFLATED, -15, 8, Z_RLE) != Z_OK) {
+        free(z);
+        return NULL;
+    }
+    return z;
+}
+
+static void deflater_put(struct pngf_cache *c, z_stream *z)
+{
+    pthread_mutex_lock(&c->lock);
+    if (c->nidle == c->capidle) {
+        size_t cap = c->capidle ? 2 * c->capidle : 4;
+        z_stream **v = realloc(c->idle, cap * sizeof *v);
+        if (!v) {
+            pthread_mutex_unlock(&c->lock);
+            deflateEnd(z);
+            free(z);
+            return;
+        }
+        c->idle = v;
+        c->capidle = cap;
+    }
+    c->idle[c->nidle++] = z;
+    pthread_mutex_unlock(&c->lock);
+}
+
+/* ---- the file ---- */
+
+struct out {
+    unsigned char *v;
+    size_t n, cap;
+    int oom;
+};
+
+static void put(struct out *o, const void *p, size_t n)
+{
+    if (o->oom)
+        return;
+    if (n > o->cap - o->n) {
+        size_t cap = o->cap ? o->cap : 1 << 16;
+        while (n > cap - o->n)
+            cap *= 2;
+        unsigned char *v = realloc(o->v, cap);
+        if (!v) {
+            o->oom = 1;
+            return;
+        }
+        o->v = v;
+        o->cap = cap;
+    }
+    memcpy(o->v + o->n, p, n);
+    o->n += n;
+}
+
+static void put32(struct out *o, uint32_t x)
+{
+    unsigned char b[4] = {(unsigned char)(x >> 24), (unsigned char)(x >> 16),
+                          (unsigned char)(x >> 8), (unsigned char)x};
+    put(o, b, 4);
+}
+
+/* A chunk of type `type` whose data are the last `len` bytes of o, after
+ * a 4-byte gap left for the length: fill the length and append the CRC. */
+static void end_chunk(struct out *o, size_t start)
+{
+    if (o->oom)
+        return;
+    size_t len = o->n - start - 8;
+    unsigned char *p = o->v + start;
+    p[0] = (unsigned char)(len >> 24);
+    p[1] = (unsigned char)(len >> 16);
+    p[2] = (unsigned char)(len >> 8);
+    p[3] = (unsigned char)len;
+    uLong crc = crc32(0, p + 4, (uInt)(len + 4));
+    put32(o, (uint32_t)crc);
+}
+
+static size_t begin_chunk(struct out *o, const char type[4])
+{
+    size_t start = o->n;
+    put32(o, 0);
+    put(o, type, 4);
+    return start;
+}
+
+/* Software as tEXt; Source as tEXt when ASCII, else uncompressed iTXt. */
+static void text_chunk(struct out *o, const char *key, const char *text)
+{
+    int latin = ap_ascii(text);
+    size_t at = begin_chunk(o, latin ? "tEXt" : "iTXt");
+    put(o, key, strlen(key) + 1);
+    if (!latin)
+        put(o, "\0\0\0\0", 4); /* not compressed, method 0, no language, no translation */
+    put(o, text, strlen(text));
+    end_chunk(o, at);
+}
+
+/* Row y (0 top) of px, as RGB into dst (w pixels). */
+static void row_rgb(const struct pngout_pixels *px, int y, unsigned char *dst)
+{
+    int w = px->width, h = px->height;
+    size_t stride = (size_t)w * (size_t)px->channels;
+    const unsigned char *src = px->data + (size_t)(px->bottom_up ? h - 1 - y : y) * stride;
+    if (px->channels == 3) {
+        memcpy(dst, src, (size_t)w * 3);
+        return;
+    }
+    for (int x = 0; x < w; x++) {
+        dst[3 * x] = src[4 * x];
+        dst[3 * x + 1] = src[4 * x + 1];
+        dst[3 * x + 2] = src[4 * x + 2];
+    }
+}
+
+/* The key of band b: its rows and the row above, which UP filters against.
+ * In memory those rows are one span whichever way up the image is. */
+static void band_key(const struct pngout_pixels *px, int b, uint64_t key[2])
+{
+    int y0 = b * PNGF_BAND_ROWS, y1 = y0 + PNGF_BAND_ROWS;
+    if (y1 > px->height)
+        y1 = px->height;
+    int top = y0 > 0 ? y0 - 1 : 0;
+    size_t stride = (size_t)px->width * (size_t)px->channels;
+    int first = px->bottom_up ? px->height - y1 : top;
+    size_t rows = (size_t)(y1 - top);
+    pngf_hash(px->data + (size_t)first * stride, rows * stride, key);
+    key[1] ^= (uint64_t)y0; /* the first band has no row above */
+}
+
+/* Filter and deflate band b of px into *z, *zlen; *adler of its raw bytes. */
+static int band_compress(struct pngf_cache *c, const struct pngout_pixels *px, int b,
+                         unsigned char **zout, size_t *zlen, uint32_t *adler)
+{
+    int w = px->width;
+    int y0 = b * PNGF_BAND_ROWS, y1 = y0 + PNGF_BAND_ROWS;
+    if (y1 > px->height)
+        y1 = px->height;
+    size_t rowlen = (size_t)w * 3 + 1, rawlen = rowlen * (size_t)(y1 - y0);
+    unsigned char *raw = malloc(rawlen + 2 * (size_t)w * 3);
+    z_stream *z = raw ? deflater_get(c) : NULL;
+    if (!z) {
+        free(raw);
+        return -1;
+    }
+    unsigned char *prev = raw + rawlen, *cur = prev + (size_t)w * 3;
+    if (y0 > 0)
+        row_rgb(px, y0 - 1, prev);
+    else
+        memset(prev, 0, (size_t)w * 3);
+    for (int y = y0; y < y1; y++) {
+        unsigned char *dst = raw + (size_t)(y - y0) * rowlen;
+        row_rgb(px, y, cur);
+        dst[0] = 2; /* UP: mostly rows like the one above, so runs of zeros */
+        for (size_t i = 0; i < (size_t)w * 3; i++)
+            dst[1 + i] = (unsigned char)(cur[i] - prev[i]);
+        unsigned char *t = prev;
+        prev = cur;
+        cur = t;
+    }
+    *adler = (uint32_t)adler32(adler32(0, NULL, 0), raw, (uInt)rawlen);
+    size_t cap = deflateBound(z, rawlen) + 16;
+    unsigned char *out = malloc(cap);
+    int rc = -1;
+    if (out) {
+        z->next_in = raw;
+        z->avail_in = (uInt)rawlen;
+        z->next_out = out;
+        z->avail_out = (uInt)cap;
+        /* A sync flush ends the band on a byte with an empty stored block,
+         * so the next band's bytes can follow it as they are. */
+        if (deflate(z, Z_SYNC_FLUSH) == Z_OK && z->avail_in == 0) {
+            *zlen = cap - z->avail_out;
+            rc = 0;
+        }
+    }
+    deflater_put(c, z);
+    free(raw);
+    if (rc) {
+        free(out);
+        return -1;
+    }
+    *zout = out;
+    return 0;
+}
+
+/* Band b's bytes appended to o: the cache's when it has them, else made
+ * and kept. *adler gets its Adler-32, *rawlen its filtered length. */
+static int band_put(struct pngf_cache *c, const struct pngout_pixels *px, int b, struct out *o,
+                    uint32_t *adler)
+{
+    uint64_t key[2];
+    band_key(px, b, key);
+    pthread_mutex_lock(&c->lock);
+    for (int k = 0; k < KEEP; k++) {
+        struct band *e = &c->bands[b][k];
+        if (e->used && e->key[0] == key[0] && e->key[1] == key[1]) {
+            put(o, e->z, e->zlen);
+            *adler = e->adler;
+            c->hits++;
+            pthread_mutex_unlock(&c->lock);
+            return 0;
+        }
+    }
+    c->misses++;
+    pthread_mutex_unlock(&c->lock);
+    unsigned char *z;
+    size_t zlen;
+    if (band_compress(c, px, b, &z, &zlen, adler))
+        return -1;
+    put(o, z, zlen);
+    pthread_mutex_lock(&c->lock);
+    int have = 0; /* another thread may have made it meanwhile */
+    for (int k = 0; k < KEEP && !have; k++)
+        have = c->bands[b][k].used && c->bands[b][k].key[0] == key[0] &&
+               c->bands[b][k].key[1] == key[1];
+    if (!have) {
+        struct band *e = &c->bands[b][c->next[b]];
+        c->next[b] = (c->next[b] + 1) % KEEP;
+        free(e->z);
+        *e = (struct band){{key[0], key[1]}, z, zlen, *adler, 1};
+        z = NULL;
+    }
+    pthread_mutex_unlock(&c->lock);
+    free(z);
+    return 0;
+}
+
+static int encode(struct pngf_cache *c, const struct pngout_pixels *px,
+                  const struct pngout_meta *m, struct out *o, struct ap_err *err)
+{
+    if (px->width != c->width || px->height != c->height)
+        return ap_fail(err, "internal: a %dx%d frame for a cache of %dx%d", px->width,
+                       px->height, c->width, c->height);
+    static const unsigned char sig[8] = {137, 'P', 'N', 'G', '\r', '\n', 26, '\n'};
+    put(o, sig, 8);
+    size_t at = begin_chunk(o, "IHDR");
+    put32(o, (uint32_t)px->width);
+    put32(o, (uint32_t)px->height);
+    put(o, "\x08\x02\x00\x00\x00", 5); /* 8-bit RGB, deflate, adaptive filters, no interlace */
+    end_chunk(o, at);
+    at = begin_chunk(o, "pHYs");
+    uint32_t ppm = (uint32_t)lround(m->dpi / 0.0254);
+    put32(o, ppm);
+    put32(o, ppm);
+    put(o, "\x01", 1); /* per metre */
+    end_chunk(o, at);
+    text_chunk(o, "Software", m->software);
+    text_chunk(o, "Source", m->source);
+    at = begin_chunk(o, "IDAT");
+    put(o, "\x78\x01", 2); /* deflate, 32 KiB window, fastest; 0x7801 % 31 == 0 */
+    uLong adler = adler32(0, NULL, 0);
+    size_t rowlen = (size_t)px->width * 3 + 1;
+    for (int b = 0; b < c->nbands; b++) {
+        uint32_t a;
+        if (band_put(c, px, b, o, &a))
+            return ap_fail(err, "out of memory");
+        int rows = b == c->nbands - 1 ? px->height - b * PNGF_BAND_ROWS : PNGF_BAND_ROWS;
+        adler = adler32_combine(adler, a, (z_off_t)(rowlen * (size_t)rows));
+    }
+    put(o, "\x03\x00", 2); /* the last block: empty, fixed codes, final */
+    put32(o, (uint32_t)adler);
+    end_chunk(o, at);
+    at = begin_chunk(o, "IEND");
+    end_chunk(o, at);
+    if (o->oom)
+        return ap_fail(err, "out of memory");
+    return 0;
+}
+
+int pngf_encode_mem(struct pngf_cache *c, const struct pngout_pixels *px,
+                    const struct pngout_meta *meta, unsigned char **data, size_t *size,
+                    struct ap_err *err)
+{
+    struct out o = {0};
+    if (encode(c, px, meta, &o, err)) {
+        free(o.v);
+        return -1;
+    }
+    *data = o.v;
+    *size = o.n;
+    return 0;
+}
+
+int pngf_write(struct pngf_cache *c, int dirfd, const char *rel, const char *shown,
+               const struct pngout_pixels *px, const struct pngout_meta *meta,
+               struct ap_err *err)
+{
+    struct out o = {0};
+    struct ap_err e;
+    if (encode(c, px, meta, &o, &e)) {
+        free(o.v);
+        return ap_fail(err, "%s: %s", shown, e.msg);
+    }
+    int fd = openat(dirfd, rel, O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+    if (fd < 0) {
+        free(o.v);
+        return ap_fail(err, "%s: cannot create: %s", shown, strerror(errno));
+    }
+    size_t done = 0;
+    while (done < o.n) {
+        ssize_t k = write(fd, o.v + done, o.n - done);
+        if (k < 0 && errno == EINTR)
+            continue;
+        if (k <= 0) {
+            int saved = k < 0 ? errno : ENOSPC;
+            close(fd);
+            unlinkat(dirfd, rel, 0);
+            free(o.v);
+            return ap_fail(err, "%s: cannot write: %s", shown, strerror(saved));
+        }
+        done += (size_t)k;
+    }
+    free(o.v);
+    if (close(fd) != 0) {
+        int saved = errno;
+        unlinkat(dirfd, rel, 0);
+        return ap_fail(err, "%s: cannot write: %s", shown, strerror(saved));
+    }
+    return 0;
+}
