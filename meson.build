@@ -25,11 +25,12 @@ thread_dep  = dependency('threads')
 gl_choice = get_option('gl')
 osmesa_dep = dependency('osmesa', required : gl_choice == 'osmesa')
 if gl_choice == 'egl' or (gl_choice == 'auto' and not osmesa_dep.found())
-  gl_deps = [dependency('egl'), dependency('opengl')]
+  gl_deps = [dependency('egl')]
   glctx_src = files('src/render/glctx_egl.c')
   gl_backend = 'egl'
 else
-  gl_deps = [osmesa_dep]
+  # Headers only: libOSMesa is opened at run time (src/render/glctx_osmesa.c).
+  gl_deps = [osmesa_dep.partial_dependency(compile_args : true), cc.find_library('dl')]
   glctx_src = files('src/render/glctx_osmesa.c')
   gl_backend = 'osmesa'
 endif
@@ -96,6 +97,7 @@ core_src = files(
   'src/vector/svg.c',
   'src/png/png_write.c',
   'src/png/png_frames.c',
+  'src/render/gl_api.c',
   'src/png/png_read.c',
   'src/output/writer.c',
   'src/output/summary.c',

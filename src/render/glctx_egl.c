@@ -4,25 +4,34 @@
  * surfaceless platform (EGL_MESA_platform_surfaceless: no display server,
  * no GPU needed, llvmpipe as with OSMesa) and EGL_KHR_surfaceless_context
  * are all it takes; where the surfaceless platform is missing, the
- * default display is tried. GL entry points come from libOpenGL (glvnd).
+ * default display is tried. GL entry points come from eglGetProcAddress
+ * (glvnd's libEGL is linked: it loads Mesa, and libLLVM, only when a
+ * display is opened, so --version and --help never do).
  */
 #include "render/glctx.h"
 
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
-#define GL_GLEXT_PROTOTYPES 1
-#include <GL/gl.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "core/err.h"
+#include "render/gl_load.h"
 
 struct glctx {
     EGLDisplay display;
     EGLContext context;
     char describe[256];
 };
+
+static void *getproc(const char *name)
+{
+    void (*p)(void) = eglGetProcAddress(name);
+    void *v;
+    *(void (**)(void)) & v = p; /* POSIX: function and object pointers convert */
+    return v;
+}
 
 /* The surfaceless platform's display, or the default one. */
 static EGLDisplay open_display(void)
@@ -81,8 +90,13 @@ int glctx_create(struct glctx **out, struct ap_err *err)
     struct glctx *c = ap_calloc(1, sizeof *c);
     c->display = d;
     c->context = ctx;
-    snprintf(c->describe, sizeof c->describe, "EGL: %s, OpenGL %s",
-             (const char *)glGetString(GL_RENDERER), (const char *)glGetString(GL_VERSION));
+    if (gl_api_load(getproc, err)) {
+        glctx_destroy(c);
+        return -1;
+    }
+    char gl[200];
+    gl_api_describe(gl, sizeof gl);
+    snprintf(c->describe, sizeof c->describe, "EGL: %s", gl);
     *out = c;
     return 0;
 }

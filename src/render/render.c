@@ -26,17 +26,17 @@
  */
 #include "render/render.h"
 
-#define GL_GLEXT_PROTOTYPES 1
-#include <GL/gl.h>
-#include <GL/glext.h>
+#include <errno.h>
 #include <limits.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "core/vec.h"
+#include "render/gl_api.h"
 #include "render/glctx.h"
 #include "text/font.h"
 
@@ -137,9 +137,47 @@ static int link_program(struct program *p, const char *frag, const char *name,
     return 0;
 }
 
+/* mkdir -p of path (a copy is cut up); 0 when it is a folder at the end. */
+static int make_dirs(const char *path)
+{
+    char buf[PATH_MAX];
+    if (snprintf(buf, sizeof buf, "%s", path) >= (int)sizeof buf)
+        return -1;
+    for (char *p = buf + 1; *p; p++)
+        if (*p == '/') {
+            *p = 0;
+            if (mkdir(buf, 0700) != 0 && errno != EEXIST)
+                return -1;
+            *p = '/';
+        }
+    return mkdir(buf, 0700) != 0 && errno != EEXIST ? -1 : 0;
+}
+
+/* Mesa compiles apogee's shaders with LLVM on every start (0.3 s of CPU)
+ * unless its disk cache has them: point the cache at apogee's own folder,
+ * $XDG_CACHE_HOME/apogee/mesa (~/.cache/apogee/mesa), unless the user
+ * chose one. Called before any thread starts: setenv is not thread-safe. */
+static void shader_cache(void)
+{
+    if (getenv("MESA_SHADER_CACHE_DIR") || getenv("MESA_GLSL_CACHE_DIR"))
+        return;
+    const char *xdg = getenv("XDG_CACHE_HOME"), *home = getenv("HOME");
+    char dir[PATH_MAX];
+    int n;
+    if (xdg && xdg[0] == '/')
+        n = snprintf(dir, sizeof dir, "%s/apogee/mesa", xdg);
+    else if (home && home[0] == '/')
+        n = snprintf(dir, sizeof dir, "%s/.cache/apogee/mesa", home);
+    else
+        return;
+    if (n < (int)sizeof dir && make_dirs(dir) == 0)
+        setenv("MESA_SHADER_CACHE_DIR", dir, 0);
+}
+
 int render_create(struct renderer **out, struct ap_err *err)
 {
     struct renderer *r = ap_calloc(1, sizeof *r);
+    shader_cache();
     if (glctx_create(&r->ctx, err)) {
         free(r);
         return -1;
