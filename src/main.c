@@ -19,6 +19,7 @@
 #include "output/gallery.h"
 #include "output/merge.h"
 #include "output/video.h"
+#include "render/render.h"
 #include "pipeline.h"
 #include "scene/scene.h"
 #include "task/task.h"
@@ -43,7 +44,9 @@ static void usage(FILE *f)
         "      --only NAME   render only the items named NAME (repeatable)\n"
         "      --check       parse and validate the scenes, render nothing\n"
         "      --video       also assemble each animation into OUT/SCENE/NAME.mp4\n"
-        "                    (H.264, yuv420p, at its fps) with ffmpeg (must be on PATH)\n"
+        "                    (H.264, yuv420p, at its fps) with ffmpeg (must be on PATH);\n"
+        "                    an animation's own video key (video = mp4, webm, gif)\n"
+        "                    takes its place, and makes its videos without --video\n"
         "      --csv         also write NAME.csv of every figure's series (as csv = on)\n"
         "      --format LIST every figure in these formats, whatever its format key:\n"
         "                    png, pdf, svg, eps, e.g. --format png,pdf (animations stay\n"
@@ -526,6 +529,10 @@ static int run(int argc, char **argv, char **only)
         return EXIT_USAGE;
     }
 
+    /* The GL context (libLLVM, the shaders) starts now, on a thread of its
+     * own, while fonts and scenes are read; --check draws nothing. */
+    if (!check)
+        o.gl_start = render_start_async();
     size_t n = (size_t)(argc - optind);
     struct scene *scenes = calloc(n, sizeof *scenes);
     struct ap_diag diag = {0};
@@ -616,6 +623,12 @@ static int run(int argc, char **argv, char **only)
             items += scenes[i].nitems;
         printf("%zu scene%s, %zu item%s: valid\n", n, n == 1 ? "" : "s", items,
                items == 1 ? "" : "s");
+    }
+    if (o.gl_start) { /* never used: the run stopped before it drew */
+        struct renderer *rd;
+        struct ap_err e;
+        if (!render_start_finish(o.gl_start, &rd, &e))
+            render_destroy(rd);
     }
     for (size_t i = 0; i < diag.n; i++)
         fprintf(stderr, "%s\n", diag.msgs[i]);

@@ -272,6 +272,8 @@ static int item_plot(const struct item *it, struct plot *plot, struct item_resul
     return 0;
 }
 
+static int paced(const struct item *it);
+
 /* Layout of plot (its warnings printed) and simplification of the picture;
  * on failure plot is released. */
 static int lay_out_plot(const struct scene *s, const struct item *it, struct run_state *fc,
@@ -281,7 +283,18 @@ static int lay_out_plot(const struct scene *s, const struct item *it, struct run
 {
     if (plot->note)
         warn(s, it, fc, o, plot->note);
+    if (animated) {
+        /* The clock: where the task put it (a globe's corner), else in
+         * the main panel's; clock = off takes it away. */
+        if (!plot->clock)
+            plot->clock_panel = plot->main_panel;
+        plot->clock = it->clock;
+        double t_end = fig_time_end(plot);
+        plot->clock_step = paced(it) ? it->speed / it->fps
+                           : it->frames > 1 ? t_end / (it->frames - 1) : 0;
+    }
     pipeline_fig_opts(&it->opts, font, animated, fo);
+    fo->reveal = animated && it->reveal;
     if (fig_layout(plot, fo, dl, rep, err)) {
         plot_free(plot);
         return -1;
@@ -617,24 +630,101 @@ static void result_free(struct item_result *r)
     free(r->csv);
 }
 
-/* Assemble the stage's NAME/frame_*.png into NAME.mp4 inside the stage: a
- * failed ffmpeg leaves nothing in the real folder. */
-static int make_video(const char *ffmpeg, struct stage *st, const struct item *it,
-                      struct ap_err *err)
+/* The frames of an unsharded run's animation r, NAME/frame_*.png in the
+ * stage, into the videos it asks for (video_wanted), NAME.mp4 ... beside
+ * them in the stage: a failed ffmpeg leaves nothing in the real folder.
+ * Each video goes to r's files; with keep_frames = no the frames then go,
+ * and the videos are all its files. Without a video the frames stay, with
+ * a warning that summary.json records (an up-to-date rerun repeats it). */
+static int make_videos(const struct scene *s, struct stage *st, const char *ffmpeg,
+                       struct run_state *fc, const struct run_opts *o, struct item_result *r,
+                       struct ap_err *err)
 {
-    char rel[SCENE_NAME_MAX + 32], in[4400], out[4400], shown[4400];
-    snprintf(rel, sizeof rel, "%s/frame_%%05d.png", it->name);
-    stage_path(st, rel, in, sizeof in);
-    snprintf(rel, sizeof rel, "%s.mp4", it->name);
-    stage_path(st, rel, out, sizeof out);
-    stage_shown(st, rel, shown, sizeof shown);
-    return video_assemble(ffmpeg, in, it->fps, out, shown, err);
+    const struct item *it = r->item;
+    unsigned want = ffmpeg ? video_wanted(it, o->video) : 0;
+    if (!want) {
+        if (!it->keep_frames) {
+            const char *msg = "keep_frames = no needs a video (a video key or --video); "
+                              "the frames are kept";
+            warn(s, it, fc, o, msg);
+            ap_vec_push(&r->report.warnings, ap_strdup(msg));
+        }
+        return 0;
+    }
+    char frames[4400], out[4400], shown[4400], what[STAGE_STEM_MAX + SCENE_NAME_MAX + 16];
+    char rel[SCENE_NAME_MAX + 16];
+    stage_path(st, it->name, frames, sizeof frames);
+    for (int v = 0; v < VIDEO_COUNT; v++) {
+        if (!(want & (1u << v)))
+            continue;
+        snprintf(rel, sizeof rel, "%s.%s", it->name, scene_video_ext[v]);
+        snprintf(what, sizeof what, "%s/%s", s->stem, rel);
+        struct video_job job = {ffmpeg, frames, (int)r->last, it->fps, (enum scene_video)v,
+                                it->crf, stage_path(st, rel, out, sizeof out),
+                                stage_shown(st, rel, shown, sizeof shown),
+                                o->progress ? what : NULL};
+        if (video_encode(&job, err))
+            return -1;
+        ap_vec_push(&r->more, ap_strdup(rel));
+    }
+    if (it->keep_frames)
+        return 0;
+    if (video_remove_frames(st->fd, it->name, stage_shown(st, it->name, shown, sizeof shown),
+                            err))
+        return -1;
+    /* The first video in the folder's place: r's files are the videos. */
+    free(r->file);
+    r->file = r->more.v[0];
+    memmove(r->more.v, r->more.v + 1, --r->more.n * sizeof *r->more.v);
+    return 0;
+}
+
+/* ffmpeg for every selected animation that makes a video (one message for
+ * --video's, one naming the line of each video key), and an MP4's crf
+ * within x264's range. */
+static int check_videos(const struct scene *scenes, size_t n, const struct run_opts *o,
+                        struct ap_diag *diag)
+{
+    int bad = 0, by_flag = 0, looked = 0;
+    char *ffmpeg = NULL;
+    for (size_t si = 0; si < n; si++)
+        for (size_t i = 0; i < scenes[si].nitems; i++) {
+            const struct item *it = &scenes[si].items[i];
+            unsigned want = pipeline_selected(o, it->name) ? video_wanted(it, o->video) : 0;
+            if (!want)
+                continue;
+            if ((want & (1u << VIDEO_MP4)) && it->crf > VIDEO_CRF_MAX_MP4) {
+                ap_diag_add(diag, "%s:%d: [animation %s] crf: %d is more than %d, the most "
+                            "x264 takes for an mp4 (webm takes up to 63)", scenes[si].path,
+                            it->line, it->name, it->crf, VIDEO_CRF_MAX_MP4);
+                bad = 1;
+            }
+            if (!looked++)
+                ffmpeg = video_find_ffmpeg();
+            if (ffmpeg)
+                continue;
+            if (it->video_line) {
+                ap_diag_add(diag, "%s:%d: [animation %s] video: ffmpeg is not on PATH "
+                            "(apt-get install ffmpeg); with video = none the frames are "
+                            "written alone", scenes[si].path, it->video_line, it->name);
+                bad = 1;
+            } else {
+                by_flag = 1;
+            }
+        }
+    if (by_flag) {
+        ap_diag_add(diag, "apogee: --video: ffmpeg is not on PATH (apt-get install ffmpeg); "
+                    "without --video the frames are written alone");
+        bad = 1;
+    }
+    free(ffmpeg);
+    return bad;
 }
 
 int pipeline_check(const struct scene *scenes, size_t n, const struct run_opts *o,
                    struct ap_diag *diag)
 {
-    int bad = 0, anim = 0;
+    int bad = 0;
     for (size_t si = 0; si < n; si++) {
         int any = 0;
         for (size_t i = 0; i < scenes[si].nitems; i++) {
@@ -642,7 +732,6 @@ int pipeline_check(const struct scene *scenes, size_t n, const struct run_opts *
             if (!pipeline_selected(o, it->name))
                 continue;
             any = 1;
-            anim |= it->kind == ITEM_ANIMATION;
             int seen = 0; /* each pattern once per scene */
             for (size_t j = 0; j < i && !seen; j++)
                 seen = strcmp(scenes[si].items[j].opts.font, it->opts.font) == 0;
@@ -668,13 +757,7 @@ int pipeline_check(const struct scene *scenes, size_t n, const struct run_opts *
             bad = 1;
         }
     }
-    char *ffmpeg = o->video && anim ? video_find_ffmpeg() : NULL;
-    if (o->video && anim && !ffmpeg) {
-        ap_diag_add(diag, "apogee: --video: ffmpeg is not on PATH (apt-get install ffmpeg); "
-                    "without --video the frames are written alone");
-        bad = 1;
-    }
-    free(ffmpeg);
+    bad |= check_videos(scenes, n, o, diag);
     return bad ? -1 : 0;
 }
 
@@ -835,11 +918,16 @@ static int up_to_date(const struct scene *s, const struct item *it, struct run_c
     const struct run_opts *o = rc->o;
     if (o->force || old_dir < 0 || !summary_old_current(old, it->name, inputs, old_dir))
         return 0;
-    char video[SCENE_NAME_MAX + 8];
-    snprintf(video, sizeof video, "%s.mp4", it->name);
-    const char *owner = summary_old_owner(old, video);
-    if (rc->ffmpeg && it->kind == ITEM_ANIMATION && !(owner && !strcmp(owner, it->name)))
-        return 0;
+    /* A video this run makes must be one the old run made for it (--video
+     * is not among the inputs). */
+    unsigned want = rc->ffmpeg ? video_wanted(it, o->video) : 0;
+    for (int v = 0; v < VIDEO_COUNT; v++) {
+        char video[SCENE_NAME_MAX + 8];
+        snprintf(video, sizeof video, "%s.%s", it->name, scene_video_ext[v]);
+        const char *owner = (want & (1u << v)) ? summary_old_owner(old, video) : it->name;
+        if (!owner || strcmp(owner, it->name) != 0)
+            return 0;
+    }
     const char *w[8];
     size_t nw = summary_old_warnings(old, it->name, w, 8);
     for (size_t i = 0; i < nw && i < 8; i++)
@@ -966,19 +1054,17 @@ static int run_scene(struct run_ctx *rc, const struct scene *s, const struct sha
             fprintf(stderr, "%s/%s: %d frames encoded in %.1f ms of CPU a frame\n", s->stem,
                     r->item->name, r->files.encoded, r->files.encode_ms / r->files.encoded);
     }
-    for (size_t i = 0; i < n && !failed && rc->ffmpeg && !sharded; i++) {
+    /* A shard makes no video: the join does, from all the frames. */
+    for (size_t i = 0; i < n && !failed && !sharded; i++) {
         struct item_result *r = &res[i];
         if (r->item->kind != ITEM_ANIMATION)
             continue;
-        if (make_video(rc->ffmpeg, &st, r->item, &err)) {
+        if (make_videos(s, &st, rc->ffmpeg, &rc->fc, o, r, &err)) {
             ap_diag_add(diag, "%s:%d: [animation %s] %s", s->path, r->item->line,
                         r->item->name, err.msg);
             failed = 1;
             break;
         }
-        size_t len = strlen(r->item->name) + 5;
-        r->video = ap_malloc(len);
-        snprintf(r->video, len, "%s.mp4", r->item->name);
     }
     struct carry carry = {s, old, rendered, &rc->fc, o, st.real};
     if (!failed && !sharded && stage_carry(&st, carry_entry, &carry, &err)) {
@@ -1015,7 +1101,8 @@ static int run_scene(struct run_ctx *rc, const struct scene *s, const struct sha
     summary_old_free(old);
     stage_close(&st);
     if (!failed && sharded) {
-        int m = merge_scene(o->out, s->stem, o->shard_n, rc->ffmpeg, o->quiet, 1, &err);
+        int m = merge_scene(o->out, s->stem, o->shard_n, o->video ? rc->ffmpeg : NULL,
+                            o->quiet, 1, &err);
         if (m < 0) {
             ap_diag_add(diag, "%s:0: %s", s->path, err.msg);
             failed = 1;
@@ -1027,12 +1114,14 @@ static int run_scene(struct run_ctx *rc, const struct scene *s, const struct sha
     return failed ? -1 : 0;
 }
 
-int pipeline_run(const struct scene *scenes, size_t n, const struct run_opts *o,
+int pipeline_run(const struct scene *scenes, size_t n, struct run_opts *o,
                  struct ap_diag *diag)
 {
     struct ap_err err;
     struct run_ctx rc = {.o = o};
-    if (render_create(&rc.rd, &err)) {
+    struct render_start *gl = o->gl_start;
+    o->gl_start = NULL;
+    if (gl ? render_start_finish(gl, &rc.rd, &err) : render_create(&rc.rd, &err)) {
         ap_diag_add(diag, "apogee: %s", err.msg);
         return -1;
     }
@@ -1043,7 +1132,14 @@ int pipeline_run(const struct scene *scenes, size_t n, const struct run_opts *o,
         render_destroy(rc.rd);
         return -1;
     }
-    rc.ffmpeg = o->video ? video_find_ffmpeg() : NULL;
+    /* ffmpeg when a selected animation makes a video (pipeline_check has
+     * made sure it is there). */
+    int videos = 0;
+    for (size_t si = 0; si < n; si++)
+        for (size_t i = 0; i < scenes[si].nitems; i++)
+            videos |= pipeline_selected(o, scenes[si].items[i].name) &&
+                      video_wanted(&scenes[si].items[i], o->video);
+    rc.ffmpeg = videos ? video_find_ffmpeg() : NULL;
     int failed = 0;
     struct share **sh = plan_shares(scenes, n, o);
     /* The plan's digest: shards join only when they cut the same line. */

@@ -28,6 +28,9 @@ struct run_opts {
     long long epoch;      /* SOURCE_DATE_EPOCH: vector files' creation date; -1: none */
     int force;            /* --force: render even the items that are up to date */
     int shard_k, shard_n; /* --shard K/N: render the K-th of N shares (n = 0: all) */
+    /* The renderer being made (render_start_async), or NULL: pipeline_run
+     * takes it (and sets this to NULL), else makes its own. */
+    struct render_start *gl_start;
 };
 
 struct fig_opts;
@@ -54,7 +57,7 @@ int pipeline_check(const struct scene *scenes, size_t n, const struct run_opts *
 
 /* Render every selected item of the scenes. Errors are appended to diag;
  * returns 0 when everything was written, -1 otherwise. */
-int pipeline_run(const struct scene *scenes, size_t n, const struct run_opts *o,
+int pipeline_run(const struct scene *scenes, size_t n, struct run_opts *o,
                  struct ap_diag *diag);
 
 /* --depfile FILE: a make/ninja depfile saying that the outputs (the root

@@ -25,6 +25,23 @@ void dl_free(struct dlist *dl)
     ap_vec_free(&dl->items);
 }
 
+void dl_append(struct dlist *dl, const struct dlist *src)
+{
+    for (size_t i = 0; i < src->items.n; i++) {
+        struct dl_item it = src->items.v[i];
+        if (it.n) {
+            struct dl_point *q = ap_malloc(it.n * sizeof *q);
+            memcpy(q, it.pts, it.n * sizeof *q);
+            it.pts = q;
+        } else {
+            it.pts = NULL;
+        }
+        if (it.kind == DL_TEXT)
+            it.u.text.utf8 = ap_strdup(it.u.text.utf8);
+        ap_vec_push(&dl->items, it);
+    }
+}
+
 static struct dl_item *push(struct dlist *dl, enum dl_kind kind, struct rgba color,
                             const struct dl_point *pts, size_t n)
 {

@@ -101,6 +101,9 @@ void dl_init(struct dlist *dl, int width, int height, struct rgba background);
 /* Release the list and every item's points and text. */
 void dl_free(struct dlist *dl);
 
+/* Append copies of src's items to dl. */
+void dl_append(struct dlist *dl, const struct dlist *src);
+
 /* Append a polyline of n points (copied); returns the item for clipping. */
 struct dl_item *dl_polyline(struct dlist *dl, const struct dl_point *pts, size_t n,
                             struct rgba color, double width_px);

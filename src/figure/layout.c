@@ -1661,6 +1661,47 @@ static int plots_fit(const struct ctx *c)
     return c->dw >= c->em * EM_MIN_W && c->dh >= c->em * EM_MIN_H;
 }
 
+/* The box of text boxed in the top-left corner of panel f at size px. */
+static struct dl_rect corner_box(const struct fig_opts *o, double size, const char *text,
+                                 const struct fig_panel *f)
+{
+    double pad = 0.3 * size;
+    int a, d;
+    text_metrics(o->font, size, &a, &d);
+    int w = text_width(o->font, size, text);
+    double x0 = f->left + 0.4 * size, y0 = f->top + 0.4 * size;
+    return (struct dl_rect){x0, y0, x0 + w + 2 * pad, y0 + a + d + 2 * pad};
+}
+
+void fig_clock_text(const struct plot *p, double t, char *buf, size_t size)
+{
+    /* As many decimals as tell one frame from the next, at most three. */
+    double step = p->clock_step;
+    int d = !(step > 0) ? 2 : step >= 1 ? 0 : (int)fmin(3, ceil(-log10(step) - 1e-9));
+    snprintf(buf, size, "t = %.*f s", d, t);
+}
+
+/* The clock's widest text: at the end of the flight (digits are equally
+ * wide), so its box, fixed for every frame, holds every reading. */
+static void clock_widest(const struct plot *p, char *buf, size_t size)
+{
+    fig_clock_text(p, fig_time_end(p), buf, size);
+}
+
+/* Keep the legends out of the corners a sweep frame's stamp and an
+ * animation's clock take. */
+static void reserve_corners(struct ctx *c)
+{
+    const struct plot *p = c->p;
+    if (p->stamp && p->main_panel >= 0 && p->main_panel < c->np)
+        ap_vec_push(&c->taken, corner_box(c->o, c->em, p->stamp, &c->fp[p->main_panel]));
+    if (c->o->animated && p->clock && p->clock_panel >= 0 && p->clock_panel < c->np) {
+        char text[64];
+        clock_widest(p, text, sizeof text);
+        ap_vec_push(&c->taken, corner_box(c->o, c->em, text, &c->fp[p->clock_panel]));
+    }
+}
+
 /* One attempt at the current level: grid, legends (which may reflow the
  * grid), then the checks. Returns 1 when the plots have room. */
 static int plan_level(struct ctx *c)
@@ -1678,6 +1719,7 @@ static int plan_level(struct ctx *c)
     for (int iter = 0; iter < 8; iter++) {
         c->taken.n = 0;
         arrange(c, cols);
+        reserve_corners(c);
         for (size_t k = 0; k < c->p->series.n; k++)
             c->stride[k] = marker_stride(c, k);
         legend_texts(c);
@@ -1951,6 +1993,25 @@ static void draw_fills(struct ctx *c, int i)
 
 /* Markers every stride-th point of q[0..n), without an outline: an outline
  * would paint the line under dense markers white. */
+/* Whether an animation keeps what happens at time t for the frames. */
+static int revealed(const struct ctx *c, double t)
+{
+    return c->o->animated && c->o->reveal && isfinite(t);
+}
+
+/* The list of what the frames show from time t on. */
+static struct dlist *reveal_at(struct ctx *c, double t)
+{
+    for (size_t i = 0; i < c->rep->reveals.n; i++)
+        if (c->rep->reveals.v[i].t == t)
+            return &c->rep->reveals.v[i].dl;
+    static const struct rgba none = {0, 0, 0, 0};
+    struct fig_reveal r = {t, {0}};
+    dl_init(&r.dl, c->dl->width, c->dl->height, none);
+    ap_vec_push(&c->rep->reveals, r);
+    return &c->rep->reveals.v[c->rep->reveals.n - 1].dl;
+}
+
 static void step_markers(struct dlist *dl, const struct dl_point *q, size_t n, size_t stride,
                          const struct plot_style *st, double sp, struct dl_rect clip)
 {
@@ -2032,7 +2093,15 @@ static void draw_series(struct ctx *c, int i)
             continue;
         }
         struct plot_style st = s->style;
-        if (c->o->animated && s->t) {
+        if (s->marks && s->t && revealed(c, 0)) {
+            /* Each mark from its time on; thinned as in a figure. */
+            size_t stride = c->stride[k] ? c->stride[k] : 1;
+            for (size_t j = 0; j < m && j < s->n; j += stride)
+                step_markers(reveal_at(c, s->t[j]), &q[j], 1, 1, &st, c->sp, panel_rect(f));
+            free(q);
+            continue;
+        }
+        if (c->o->animated && s->t && !s->marks) {
             /* The whole path, faint: the frames draw the trail over it. */
             st.color.a *= FAINT;
             st.marker = 0;
@@ -2063,7 +2132,11 @@ static void draw_points(struct ctx *c, int i)
         if (!point_shown(f, pp))
             continue; /* outside a user's axis range */
         struct dl_point q = fig_map(f, pp->x, pp->y);
+        struct dlist *still = c->dl;
+        if (revealed(c, pp->t))
+            c->dl = reveal_at(c, pp->t);
         point_marker(c, q, &pp->style);
+        c->dl = still;
         struct fig_mark mk = {i, q.x, q.y, marker_px(c, &pp->style) + 0.8 * c->sp};
         ap_vec_push(&c->rep->marks, mk);
     }
@@ -2121,6 +2194,9 @@ static void draw_annotations(struct ctx *c)
             continue;
         struct dl_rect b = c->ann_box.v[k];
         const struct fig_panel *f = &c->fp[pp->panel];
+        struct dlist *still = c->dl;
+        if (revealed(c, pp->t))
+            c->dl = reveal_at(c, pp->t);
         int w;
         struct dl_rect ink0 = ink_box(c, c->fs_annot, pp->annotation, 0, 0, 0, &w);
         int bx = (int)lround(b.x0 - ink0.x0), by = (int)lround(b.y0 - ink0.y0);
@@ -2136,6 +2212,7 @@ static void draw_annotations(struct ctx *c)
                 segment(c, q.x + dx / d * r, q.y + dy / d * r, nx - dx / d * gap,
                         ny - dy / d * gap, PT_LEADER * c->sp, leader_ink);
         }
+        c->dl = still;
     }
 }
 
@@ -2144,6 +2221,10 @@ static void draw_info(struct ctx *c)
 {
     if (!c->info_ok)
         return;
+    /* An animation's results, when the motion has ended. */
+    struct dlist *still = c->dl;
+    if (revealed(c, fig_time_end(c->p)))
+        c->dl = reveal_at(c, fig_time_end(c->p));
     struct dl_rect cell = cell_rect(c, c->info_cell / c->cols, c->info_cell % c->cols);
     double head = c->fs_info * EM_LABEL;
     int a, d;
@@ -2154,6 +2235,7 @@ static void draw_info(struct ctx *c)
     y += line_height(c, head) * 0.3 + line_height(c, c->fs_info) * 1.2;
     for (size_t i = 0; i < c->info_lines.n; i++, y += line_height(c, c->fs_info) * 1.2)
         put_text(c, c->fs_info, c->info_lines.v[i], x0, y, 0, 0, ink, TEXT_INFO);
+    c->dl = still;
 }
 
 static void draw_lines(struct ctx *c, const struct lines *l, double *y, struct rgba col,
@@ -2184,29 +2266,49 @@ static void draw_header(struct ctx *c)
 
 /* ---- the public entry ---- */
 
+/* Whether p at W x H leaves nothing out. */
+static int fits_at(const struct plot *p, const struct fig_opts *o, int W, int H)
+{
+    struct fig_report scratch;
+    memset(&scratch, 0, sizeof scratch);
+    struct ctx c;
+    ctx_init(&c, p, o, W, H, &scratch);
+    plan(&c);
+    int ok = c.dropped.n == 0;
+    ctx_free(&c);
+    return ok;
+}
+
 /* The smallest size, in steps of 10% of the given one, at which nothing is
- * left out. */
+ * left out: found by bisection over the steps up to 8192 px (a larger
+ * figure only has more room), six layouts instead of up to forty. */
 static void smallest_fit(const struct plot *p, const struct fig_opts *o, int *w, int *h)
 {
     *w = *h = 0;
+    int hi = 0;
     for (int k = 1; k <= 40; k++) {
         double f = pow(1.1, k);
-        int W = (int)ceil(o->width * f), H = (int)ceil(o->height * f);
-        if (W > 8192 || H > 8192)
-            return;
-        struct fig_report scratch;
-        memset(&scratch, 0, sizeof scratch);
-        struct ctx c;
-        ctx_init(&c, p, o, W, H, &scratch);
-        plan(&c);
-        int ok = c.dropped.n == 0;
-        ctx_free(&c);
-        if (ok) {
-            *w = W;
-            *h = H;
-            return;
-        }
+        if (ceil(o->width * f) > 8192 || ceil(o->height * f) > 8192)
+            break;
+        hi = k;
     }
+    if (!hi)
+        return;
+    double fh = pow(1.1, hi);
+    if (!fits_at(p, o, (int)ceil(o->width * fh), (int)ceil(o->height * fh)))
+        return;
+    int lo = 0; /* lo does not fit (the given size), hi does */
+    while (hi - lo > 1) {
+        int mid = (lo + hi) / 2;
+        double f = pow(1.1, mid);
+        if (fits_at(p, o, (int)ceil(o->width * f), (int)ceil(o->height * f)))
+            hi = mid;
+        else
+            lo = mid;
+    }
+    double f = pow(1.1, hi);
+    *w = (int)ceil(o->width * f);
+    *h = (int)ceil(o->height * f);
 }
 
 static void warn_dropped(const struct ctx *c, const struct plot *p, const struct fig_opts *o)
@@ -2232,7 +2334,7 @@ static void warn_dropped(const struct ctx *c, const struct plot *p, const struct
 }
 
 static void corner_text(const struct fig_opts *o, double size, const char *text,
-                        const struct fig_panel *f, struct dlist *dl);
+                        const char *widest, const struct fig_panel *f, struct dlist *dl);
 
 int fig_layout(const struct plot *p, const struct fig_opts *o, struct dlist *dl,
                struct fig_report *rep, struct ap_err *err)
@@ -2266,7 +2368,7 @@ int fig_layout(const struct plot *p, const struct fig_opts *o, struct dlist *dl,
     draw_header(&c);
     draw_info(&c);
     if (p->stamp && p->main_panel >= 0 && p->main_panel < c.np)
-        corner_text(o, c.em, p->stamp, &c.fp[p->main_panel], dl);
+        corner_text(o, c.em, p->stamp, NULL, &c.fp[p->main_panel], dl);
     for (int i = 0; i < c.np; i++)
         ap_vec_push(&rep->panels, c.fp[i]);
     if (c.dropped.n)
@@ -2298,27 +2400,30 @@ double fig_time_end(const struct plot *p)
     return end;
 }
 
-/* text in the top-left corner of panel f, on a white box, at size px. */
+/* text in the top-left corner of panel f, on a white box, at size px;
+ * the box is that of `widest` (NULL: of text), so a reading that changes
+ * from frame to frame does not make it jitter. */
 static void corner_text(const struct fig_opts *o, double size, const char *text,
-                        const struct fig_panel *f, struct dlist *dl)
+                        const char *widest, const struct fig_panel *f, struct dlist *dl)
 {
+    struct dl_rect b = corner_box(o, size, widest ? widest : text, f);
     double pad = 0.3 * size;
     int a, d;
     text_metrics(o->font, size, &a, &d);
-    int w = text_width(o->font, size, text);
-    double x0 = f->left + 0.4 * size, y0 = f->top + 0.4 * size;
-    dl_rect(dl, (struct dl_rect){x0, y0, x0 + w + 2 * pad, y0 + a + d + 2 * pad}, white);
-    dl_text(dl, o->font, size, text, (int)lround(x0 + pad), (int)lround(y0 + pad + a), 0, ink);
+    dl_rect(dl, b, white);
+    dl_text(dl, o->font, size, text, (int)lround(b.x0 + pad), (int)lround(b.y0 + pad + a), 0,
+            ink);
 }
 
-/* "t = 12.5 s" in the top-left corner of panel f. */
-static void frame_clock(const struct fig_report *rep, const struct fig_opts *o, double tau,
-                        const struct fig_panel *f, struct dlist *dl)
+/* "t = 1.25 s" in the top-left corner of panel f. */
+static void frame_clock(const struct plot *p, const struct fig_report *rep,
+                        const struct fig_opts *o, double tau, const struct fig_panel *f,
+                        struct dlist *dl)
 {
-    char num[32], text[48];
-    plot_format(num, sizeof num, tau);
-    snprintf(text, sizeof text, "t = %s s", num);
-    corner_text(o, rep->font_px, text, f, dl);
+    char text[64], widest[64];
+    fig_clock_text(p, tau, text, sizeof text);
+    clock_widest(p, widest, sizeof widest);
+    corner_text(o, rep->font_px, text, widest, f, dl);
 }
 
 /* The moving content of a frame (plot_motion), drawn into dl: with
@@ -2362,7 +2467,7 @@ void fig_trails_map(const struct plot *p, const struct fig_report *rep, struct f
     tr->v = ap_calloc(tr->n ? tr->n : 1, sizeof *tr->v);
     for (size_t i = 0; i < p->series.n; i++) {
         const struct plot_series *s = &p->series.v[i];
-        if (!s->t || !s->n || (size_t)s->panel >= rep->panels.n)
+        if (!s->t || !s->n || s->marks || (size_t)s->panel >= rep->panels.n)
             continue;
         const struct fig_panel *fp = &rep->panels.v[s->panel];
         struct fig_trail *t = &tr->v[i];
@@ -2432,10 +2537,15 @@ void fig_frame(const struct plot *p, const struct fig_report *rep, const struct 
     if (p->motion.draw)
         p->motion.draw(p->motion.ctx, p->motion.panel, tau, &fr);
     frame_motion(p, &fr, rep, 0, dl);
+    /* The balls go over everything else of the frame: kept until then. */
+    struct dl_point *balls = ap_malloc((p->series.n ? p->series.n : 1) * sizeof *balls);
+    const struct plot_series **ball_of = ap_malloc((p->series.n ? p->series.n : 1) *
+                                                   sizeof *ball_of);
+    size_t nballs = 0;
     for (size_t i = 0; i < p->series.n; i++) {
         const struct plot_series *s = &p->series.v[i];
-        if (!s->t || s->n == 0 || tau < s->t[0])
-            continue; /* not started yet */
+        if (!s->t || s->n == 0 || tau < s->t[0] || s->marks)
+            continue; /* not started yet, or marks (the still layer's, or revealed) */
         const struct fig_panel *fp = &rep->panels.v[s->panel];
         const struct fig_trail *t = tr && i < tr->n && tr->v[i].q ? &tr->v[i] : NULL;
         struct dl_rect clip = panel_rect(fp);
@@ -2464,15 +2574,24 @@ void fig_frame(const struct plot *p, const struct fig_report *rep, const struct 
                 step_markers(dl, q, k + 1, rep->series.v[i].marker_stride, &s->style, sp,
                              clip);
         }
-        if (!s->piece || tau <= s->t[s->n - 1])
-            dl_markers(dl, &q[m - 1], 1, DL_MARKER_CIRCLE, PT_BALL * sp, s->style.color,
-                       white, 1.2 * sp);
+        if (!s->piece || tau <= s->t[s->n - 1]) {
+            ball_of[nballs] = s;
+            balls[nballs++] = q[m - 1];
+        }
         free(q);
     }
+    for (size_t i = 0; i < rep->reveals.n; i++)
+        if (tau >= rep->reveals.v[i].t)
+            dl_append(dl, &rep->reveals.v[i].dl);
+    for (size_t i = 0; i < nballs; i++)
+        dl_markers(dl, &balls[i], 1, DL_MARKER_CIRCLE, PT_BALL * sp, ball_of[i]->style.color,
+                   white, 1.2 * sp);
+    free(balls);
+    free(ball_of);
     frame_motion(p, &fr, rep, 1, dl);
     plot_free(&fr);
     if (p->clock && p->clock_panel >= 0 && (size_t)p->clock_panel < rep->panels.n)
-        frame_clock(rep, o, tau, &rep->panels.v[p->clock_panel], dl);
+        frame_clock(p, rep, o, tau, &rep->panels.v[p->clock_panel], dl);
 }
 
 void fig_report_free(struct fig_report *rep)
@@ -2491,4 +2610,7 @@ void fig_report_free(struct fig_report *rep)
     ap_vec_free(&rep->texts);
     ap_vec_free(&rep->warnings);
     ap_vec_free(&rep->marks);
+    for (size_t i = 0; i < rep->reveals.n; i++)
+        dl_free(&rep->reveals.v[i].dl);
+    ap_vec_free(&rep->reveals);
 }

@@ -37,12 +37,20 @@ struct fig_opts {
     struct text_font *font;
     double font_pt;    /* base text size, pt: ticks and legend; the rest derive from it */
     int animated;      /* 1: the still layer of an animation (timed curves faint) */
+    int reveal;        /* with animated: timed points, marks and the Results box go to
+                        * rep->reveals, for the frames from their time on */
     enum fig_legend legend;
     enum fig_markers markers;
     int grid;          /* 1: grid lines at the ticks */
     int has_xlim, has_ylim;
     double xlim[2], ylim[2]; /* the main panel's axis ranges */
     const char *xlabel, *ylabel; /* the main panel's axis labels; NULL keeps the plot's */
+};
+
+/* What an animation shows from time t on (fig_report.reveals). */
+struct fig_reveal {
+    double t;
+    struct dlist dl;
 };
 
 /* Where a panel ended up: its data ranges and its data rectangle in pixels
@@ -95,6 +103,9 @@ struct fig_report {
     AP_VEC(struct fig_text) texts;
     AP_VEC(char *) warnings; /* e.g. the figure is too small for its text */
     AP_VEC(struct fig_mark) marks;
+    /* An animation's parts that appear when the motion reaches them: each
+     * a time and what to draw from then on (fig_frame adds it). */
+    AP_VEC(struct fig_reveal) reveals;
     double font_px;          /* base text size, px */
     double style_px;         /* px per point of a plot_style size (lines, markers) */
 };
@@ -132,6 +143,11 @@ void fig_trails_free(struct fig_trails *tr);
  * frame drew stays as it is in the next. */
 void fig_frame(const struct plot *p, const struct fig_report *rep, const struct fig_opts *o,
                const struct fig_trails *trails, double t, struct dlist *dl);
+
+/* The clock's reading at time t, as an animation frame shows it
+ * ("t = 1.25 s": as many decimals as the frame step p->clock_step needs,
+ * at most three). */
+void fig_clock_text(const struct plot *p, double t, char *buf, size_t size);
 
 /* The end of the plot's time span: the latest time of any timed curve (s),
  * or 0 when nothing moves. */

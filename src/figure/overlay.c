@@ -143,6 +143,7 @@ static int copy_series(struct plot *out, const struct plot_series *s, const char
         plot_series_time(out, k, s->t);
     out->series.v[k].steps = s->steps;
     out->series.v[k].piece = s->piece;
+    out->series.v[k].marks = s->marks;
     return k;
 }
 
@@ -219,6 +220,7 @@ void plot_overlay(struct plot *out, const struct overlay_spec *o)
         if (pinv[j]) {
             const struct plot_point *pt = &p0->points.v[j];
             plot_point(out, pt->panel, pt->x, pt->y, pt->style, pt->annotation, NULL);
+            plot_point_time(out, pt->t);
         }
     }
     for (size_t v = 0; v < o->n; v++) {
@@ -230,6 +232,7 @@ void plot_overlay(struct plot *out, const struct overlay_spec *o)
             st.color = overlay_color(o, v);
             plot_point(out, pv->points.v[j].panel, pv->points.v[j].x, pv->points.v[j].y, st,
                        NULL, NULL);
+            plot_point_time(out, pv->points.v[j].t);
         }
     }
 

@@ -159,7 +159,7 @@ int plot_series(struct plot *p, int panel, const char *name, const double *x, co
                 size_t n, struct plot_style style, const char *legend)
 {
     struct plot_series s = {ap_strdup(name), panel, dup_doubles(x, n), dup_doubles(y, n), NULL,
-                            n, style, 0, 0};
+                            n, style, 0, 0, 0};
     ap_vec_push(&p->series, s);
     int id = (int)p->series.n - 1;
     if (legend) {
@@ -180,9 +180,15 @@ void plot_series_time(struct plot *p, int id, const double *t)
 void plot_point(struct plot *p, int panel, double x, double y, struct plot_style style,
                 const char *annotation, const char *legend)
 {
-    struct plot_point pt = {panel, x, y, style, dup_or_null(annotation)};
+    struct plot_point pt = {panel, x, y, style, dup_or_null(annotation), NAN};
     ap_vec_push(&p->points, pt);
     plot_legend_entry(p, panel, legend, LEGEND_MARKER, style);
+}
+
+void plot_point_time(struct plot *p, double t)
+{
+    if (p->points.n)
+        p->points.v[p->points.n - 1].t = t;
 }
 
 void plot_fill(struct plot *p, int panel, const double *x, const double *y, size_t n,

@@ -38,6 +38,8 @@ struct plot_series {
     size_t n;
     struct plot_style style;
     int steps;     /* 1: its markers are per-step and may be thinned (markers = auto) */
+    int marks;     /* 1: its points are marks with times (a bounce's contacts): an
+                    * animation shows each from its time on, with no trail or ball */
     int piece;     /* 1: a piece of a longer path (split where it crosses a map's edge or
                     * goes out of view): an animation's ball is on it only during its
                     * own span of time */
@@ -49,6 +51,8 @@ struct plot_point {
     double x, y;
     struct plot_style style;
     char *annotation; /* drawn next to the point; NULL for none */
+    double t;         /* when the motion reaches it (s), NAN for always: an animation
+                       * with reveal shows it, and its annotation, from then on */
 };
 
 /* A filled region (polygon in data units). */
@@ -149,6 +153,7 @@ struct plot {
                      * "θ = 30°"), or NULL */
     int clock;      /* 1: each animation frame shows "t = ... s" in clock_panel's corner */
     int clock_panel;
+    double clock_step; /* seconds between frames: the clock's decimals (0: two) */
     AP_VEC(struct plot_panel) panels;
     AP_VEC(struct plot_series) series;
     AP_VEC(struct plot_point) points;
@@ -189,6 +194,9 @@ void plot_series_time(struct plot *p, int id, const double *t);
 /* Add a marked point; annotation and legend may be NULL. */
 void plot_point(struct plot *p, int panel, double x, double y, struct plot_style style,
                 const char *annotation, const char *legend);
+
+/* When the motion reaches the point added last: t (s). */
+void plot_point_time(struct plot *p, double t);
 
 /* Add a filled polygon (arrays copied); legend may be NULL. */
 void plot_fill(struct plot *p, int panel, const double *x, const double *y, size_t n,

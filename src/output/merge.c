@@ -143,12 +143,133 @@ static double raw_number(const cJSON *o)
                                                                              : NAN;
 }
 
+/* The videos joined animation entry e asks for, a set of 1 << enum
+ * scene_video: its "video" list (the scene's video key), or without one
+ * an MP4 with --video. -1 with err for a word apogee does not know. */
+static int entry_videos(struct stage *st, const cJSON *e, const char *name, int flag,
+                        unsigned *want, struct ap_err *err)
+{
+    const cJSON *list = cJSON_GetObjectItemCaseSensitive(e, "video"), *v;
+    *want = !list && flag ? 1u << VIDEO_MP4 : 0;
+    if (!list)
+        return 0;
+    if (!cJSON_IsArray(list))
+        return ap_fail(err, "%s: animation %s: its \"video\" in the shards' summaries is not "
+                       "a list; render the shards again", st->real, name);
+    cJSON_ArrayForEach(v, list) {
+        int k = 0;
+        while (k < VIDEO_COUNT && !(cJSON_IsString(v) && !strcmp(v->valuestring,
+                                                                 scene_video_ext[k])))
+            k++;
+        if (k == VIDEO_COUNT)
+            return ap_fail(err, "%s: animation %s: the shards' summaries name a video "
+                           "format '%.40s' this apogee does not make", st->real, name,
+                           cJSON_IsString(v) ? v->valuestring : "?");
+        *want |= 1u << k;
+    }
+    return 0;
+}
+
+/* What a joined animation's videos are made from: its fps, frames and
+ * crf as the entry records them, checked (a part is not trusted). */
+static int entry_encoding(struct stage *st, const cJSON *e, const char *name, double *fps,
+                          int *frames, int *crf, struct ap_err *err)
+{
+    *fps = raw_number(cJSON_GetObjectItemCaseSensitive(e, "fps"));
+    double nf = raw_number(cJSON_GetObjectItemCaseSensitive(e, "frames"));
+    const cJSON *c = cJSON_GetObjectItemCaseSensitive(e, "crf");
+    double q = c ? raw_number(c) : -1;
+    if (!(*fps > 0 && *fps <= 1000) || !(nf >= 1 && nf <= 100000) || nf != floor(nf) ||
+        !(q >= -1 && q <= 63) || q != floor(q))
+        return ap_fail(err, "%s: animation %s: its fps (0 to 1000), frames (1 to 100000) or "
+                       "crf (0 to 63) in the shards' summaries is out of range; render the "
+                       "shards again", st->real, name);
+    *frames = (int)nf;
+    *crf = (int)q;
+    return 0;
+}
+
+/* The entry's files without `rel`, and its sha256 without rel's. */
+static void entry_drop_file(cJSON *e, const char *rel)
+{
+    cJSON *files = cJSON_GetObjectItemCaseSensitive(e, "files"), *f;
+    int i = 0;
+    cJSON_ArrayForEach(f, files) {
+        if (cJSON_IsString(f) && !strcmp(f->valuestring, rel))
+            break;
+        i++;
+    }
+    if (f)
+        cJSON_DeleteItemFromArray(files, i);
+    cJSON_DeleteItemFromObjectCaseSensitive(cJSON_GetObjectItemCaseSensitive(e, "sha256"), rel);
+}
+
+/* Make joined animation e's videos from its joined frames, as an
+ * unsharded run makes them (pipeline.c's make_videos): each is added to
+ * its files and, with keep_frames false, the frames then go from the
+ * stage and the entry; without a video that is a warning in the entry.
+ * flag_ffmpeg: --video's ffmpeg, or NULL; a video key's videos find
+ * their own. */
+static int join_videos(struct stage *st, cJSON *e, const char *name, const char *flag_ffmpeg,
+                       int quiet, struct ap_err *err)
+{
+    unsigned want;
+    if (entry_videos(st, e, name, flag_ffmpeg != NULL, &want, err))
+        return -1;
+    int keep = !cJSON_IsFalse(cJSON_GetObjectItemCaseSensitive(e, "keep_frames"));
+    if (!want) {
+        static const char msg[] = "keep_frames = no needs a video (a video key or --video); "
+                                  "the frames are kept";
+        cJSON *w = cJSON_GetObjectItemCaseSensitive(e, "warnings");
+        if (!keep && cJSON_IsArray(w)) {
+            cJSON_AddItemToArray(w, cJSON_CreateString(msg));
+            if (!quiet)
+                fprintf(stderr, "%s: [animation %s] warning: %s\n", st->real, name, msg);
+        }
+        return 0;
+    }
+    double fps;
+    int frames = 0, crf = -1;
+    if (entry_encoding(st, e, name, &fps, &frames, &crf, err))
+        return -1;
+    char *found = flag_ffmpeg ? NULL : video_find_ffmpeg();
+    const char *ffmpeg = flag_ffmpeg ? flag_ffmpeg : found;
+    if (!ffmpeg)
+        return ap_fail(err, "%s: animation %s: video: ffmpeg is not on PATH (apt-get install "
+                       "ffmpeg), and its video key asks for a video", st->real, name);
+    char rel[300], folder[4400], outp[4400], shown[4400];
+    stage_path(st, name, folder, sizeof folder);
+    cJSON *files = cJSON_GetObjectItemCaseSensitive(e, "files");
+    cJSON *sums = cJSON_GetObjectItemCaseSensitive(e, "sha256");
+    int rc = 0;
+    for (int k = 0; k < VIDEO_COUNT && !rc; k++) {
+        if (!(want & (1u << k)))
+            continue;
+        snprintf(rel, sizeof rel, "%s.%s", name, scene_video_ext[k]);
+        struct video_job job = {ffmpeg, folder, frames, fps, (enum scene_video)k, crf,
+                                stage_path(st, rel, outp, sizeof outp),
+                                stage_shown(st, rel, shown, sizeof shown), NULL};
+        rc = video_encode(&job, err);
+        if (!rc) {
+            cJSON_AddItemToArray(files, cJSON_CreateString(rel));
+            cJSON_AddItemToObject(sums, rel, cJSON_CreateString(""));
+        }
+    }
+    free(found);
+    if (rc || keep)
+        return rc;
+    if (video_remove_frames(st->fd, name, stage_shown(st, name, shown, sizeof shown), err))
+        return -1;
+    entry_drop_file(e, name);
+    return 0;
+}
+
 /* The joined entry of item `name`: the first part's that has it, with
- * each folder's SHA-256 taken over the joined folder, and with ffmpeg its
- * video. NULL with err when no part has it or its frames are not all
- * there. */
+ * each folder's SHA-256 taken over the joined folder, and an animation's
+ * videos (join_videos). NULL with err when no part has it or its frames
+ * are not all there. */
 static cJSON *joined_entry(struct stage *st, struct part *parts, int n, const char *name,
-                           const char *ffmpeg, struct ap_err *err)
+                           const char *ffmpeg, int quiet, struct ap_err *err)
 {
     if (!summary_plain_name(name)) {
         ap_fail(err, "%s: the shards name an item '%s', which is not a plain name", st->real,
@@ -177,21 +298,10 @@ static cJSON *joined_entry(struct stage *st, struct part *parts, int n, const ch
     }
     cJSON *files = cJSON_GetObjectItemCaseSensitive(e, "files");
     cJSON *sums = cJSON_GetObjectItemCaseSensitive(e, "sha256");
-    double fps = raw_number(cJSON_GetObjectItemCaseSensitive(e, "fps"));
-    if (anim && ffmpeg && cJSON_IsArray(files) && cJSON_IsObject(sums) && fps > 0 &&
-        fps <= 1000) {
-        char rel[300], in[4400], outp[4400], shown[4400];
-        snprintf(rel, sizeof rel, "%s/frame_%%05d.png", name);
-        stage_path(st, rel, in, sizeof in);
-        snprintf(rel, sizeof rel, "%s.mp4", name);
-        stage_path(st, rel, outp, sizeof outp);
-        if (video_assemble(ffmpeg, in, fps, outp, stage_shown(st, rel, shown, sizeof shown),
-                           err)) {
-            cJSON_Delete(e);
-            return NULL;
-        }
-        cJSON_AddItemToArray(files, cJSON_CreateString(rel));
-        cJSON_AddItemToObject(sums, rel, cJSON_CreateString(""));
+    if (anim && cJSON_IsArray(files) && cJSON_IsObject(sums) &&
+        join_videos(st, e, name, ffmpeg, quiet, err)) {
+        cJSON_Delete(e);
+        return NULL;
     }
     if (!cJSON_IsArray(files) || !cJSON_IsObject(sums)) {
         cJSON_Delete(e);
@@ -377,7 +487,7 @@ int merge_scene(const char *out, const char *stem, int n, const char *ffmpeg, in
         const cJSON *nm;
         cJSON_ArrayForEach(nm, order) {
             cJSON *e = cJSON_IsString(nm) ? joined_entry(&st, parts, n, nm->valuestring, ffmpeg,
-                                                         err)
+                                                         quiet, err)
                                           : NULL;
             if (!e) {
                 rc = -1;

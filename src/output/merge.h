@@ -15,7 +15,9 @@
 #include "core/err.h"
 
 /* Join the n shards of scene `stem` in out when all n parts are there.
- * With ffmpeg, each animation's frames also become NAME.mp4. Returns 1
+ * Each animation's joined frames become the videos its video key names
+ * (found on PATH), or without the key, with ffmpeg (--video's), NAME.mp4;
+ * keep_frames = no then deletes the frames. Returns 1
  * joined, 0 some part is not there yet (nothing done), -1 with err. A
  * part's file that is not what its shard recorded is an error; parts of
  * different runs (plan, scene, version, an item's inputs) are an error

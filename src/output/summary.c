@@ -231,6 +231,18 @@ static cJSON *item_json(const struct item_result *r, const struct stage *st)
                                                                        : it->frames;
         json_add_number(o, "frames", frames);
         json_add_number(o, "fps", it->fps);
+        /* The video keys, where given: what a shard's join needs to make
+         * the videos (without a video key, --merge --video makes MP4s). */
+        if (it->video_line) {
+            cJSON *v = cJSON_AddArrayToObject(o, "video");
+            for (int k = 0; k < VIDEO_COUNT; k++)
+                if (it->videos & (1u << k))
+                    cJSON_AddItemToArray(v, cJSON_CreateString(scene_video_ext[k]));
+        }
+        if (it->crf >= 0)
+            json_add_number(o, "crf", it->crf);
+        if (!it->keep_frames)
+            cJSON_AddFalseToObject(o, "keep_frames");
     }
     cJSON_AddItemToObject(o, "params", params_json(it));
     if (r->nswept) {

@@ -15,10 +15,12 @@ struct item_result {
     const struct item *item;
     struct quantities quantities;
     struct fig_report report;
-    char *file; /* relative to the summary's folder: "NAME.png" or "NAME" */
-    char *video; /* "NAME.mp4" when --video made one, else NULL */
+    char *file; /* relative to the summary's folder: "NAME.png" or "NAME"
+                 * (keep_frames = no: its first video) */
+    char *video; /* unused: an animation's videos are in `more` */
     char *csv;   /* "NAME.csv" when csv = on, else NULL */
-    AP_VEC(char *) more; /* a separate sweep's other files, in order */
+    AP_VEC(char *) more; /* a separate sweep's other files, or an animation's
+                          * videos (NAME.mp4, NAME.webm, NAME.gif), in order */
     struct quantities *swept; /* a sweep's quantities, one set a combination */
     size_t nswept;
     struct job_status files; /* how writing its PNGs went */

@@ -17,6 +17,11 @@ struct glctx;
 /* Create a GL 3.3 core context and make it current on this thread. */
 int glctx_create(struct glctx **out, struct ap_err *err);
 
+/* Make the context current on no thread / on this one (0, or -1 with
+ * err): how a context made on one thread moves to another. */
+void glctx_unbind(struct glctx *ctx);
+int glctx_bind(struct glctx *ctx, struct ap_err *err);
+
 /* Release the context (current on this thread). */
 void glctx_destroy(struct glctx *ctx);
 

@@ -101,6 +101,19 @@ int glctx_create(struct glctx **out, struct ap_err *err)
     return 0;
 }
 
+void glctx_unbind(struct glctx *c)
+{
+    eglMakeCurrent(c->display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+}
+
+int glctx_bind(struct glctx *c, struct ap_err *err)
+{
+    if (!eglMakeCurrent(c->display, EGL_NO_SURFACE, EGL_NO_SURFACE, c->context))
+        return ap_fail(err, "EGL could not make its context current (error 0x%04x)",
+                       (unsigned)eglGetError());
+    return 0;
+}
+
 void glctx_destroy(struct glctx *c)
 {
     if (!c)

@@ -98,6 +98,19 @@ int glctx_create(struct glctx **out, struct ap_err *err)
     return 0;
 }
 
+void glctx_unbind(struct glctx *c)
+{
+    (void)c;
+    osm.make_current(NULL, NULL, 0, 0, 0);
+}
+
+int glctx_bind(struct glctx *c, struct ap_err *err)
+{
+    if (!osm.make_current(c->osmesa, c->dummy, GL_UNSIGNED_BYTE, 16, 16))
+        return ap_fail(err, "OSMesa could not make its context current");
+    return 0;
+}
+
 void glctx_destroy(struct glctx *c)
 {
     if (!c)

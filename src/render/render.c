@@ -28,6 +28,7 @@
 
 #include <errno.h>
 #include <limits.h>
+#include <pthread.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -174,10 +175,60 @@ static void shader_cache(void)
         setenv("MESA_SHADER_CACHE_DIR", dir, 0);
 }
 
+static int create(struct renderer **out, struct ap_err *err);
+
 int render_create(struct renderer **out, struct ap_err *err)
 {
-    struct renderer *r = ap_calloc(1, sizeof *r);
     shader_cache();
+    return create(out, err);
+}
+
+struct render_start {
+    pthread_t thread;
+    int started, rc;
+    struct renderer *r;
+    struct ap_err err;
+};
+
+static void *start_main(void *arg)
+{
+    struct render_start *s = arg;
+    s->rc = create(&s->r, &s->err);
+    if (!s->rc)
+        glctx_unbind(s->r->ctx);
+    return NULL;
+}
+
+struct render_start *render_start_async(void)
+{
+    struct render_start *s = ap_calloc(1, sizeof *s);
+    shader_cache(); /* its setenv, before the thread */
+    s->started = pthread_create(&s->thread, NULL, start_main, s) == 0;
+    return s;
+}
+
+int render_start_finish(struct render_start *s, struct renderer **out, struct ap_err *err)
+{
+    int rc;
+    if (!s->started) { /* no thread to be had: here, then */
+        rc = create(out, err);
+    } else {
+        pthread_join(s->thread, NULL);
+        rc = s->rc;
+        if (rc)
+            *err = s->err;
+        else if ((rc = glctx_bind(s->r->ctx, err)) != 0)
+            render_destroy(s->r);
+        else
+            *out = s->r;
+    }
+    free(s);
+    return rc;
+}
+
+static int create(struct renderer **out, struct ap_err *err)
+{
+    struct renderer *r = ap_calloc(1, sizeof *r);
     if (glctx_create(&r->ctx, err)) {
         free(r);
         return -1;

@@ -15,6 +15,14 @@ struct renderer;
 /* Create the GL context and compile the shaders. Returns 0 or -1 with err. */
 int render_create(struct renderer **out, struct ap_err *err);
 
+/* render_create on a thread of its own, started now, so that loading
+ * libLLVM and compiling the shaders overlap the caller's other start-up
+ * work (fonts, scenes); the thread that calls render_start_finish gets
+ * the renderer, its context current there. */
+struct render_start;
+struct render_start *render_start_async(void);
+int render_start_finish(struct render_start *s, struct renderer **out, struct ap_err *err);
+
 /* Destroy the renderer and its context. */
 void render_destroy(struct renderer *r);
 

@@ -170,6 +170,7 @@ static void combine_panels(const struct item *it, const struct plot *plots, cons
             if (se->t)
                 plot_series_time(out, id, se->t);
             out->series.v[id].steps = se->steps;
+            out->series.v[id].marks = se->marks;
             for (size_t e = 0; i == 0 && e < p->legend.n; e++)
                 if (p->legend.v[e].series == (int)s) {
                     plot_legend_entry(out, k, p->legend.v[e].text, p->legend.v[e].kind,
@@ -179,8 +180,11 @@ static void combine_panels(const struct item *it, const struct plot *plots, cons
         }
         for (size_t j = 0; j < p->points.n; j++)
             if (p->points.v[j].panel == m)
+            {
                 plot_point(out, k, p->points.v[j].x, p->points.v[j].y, p->points.v[j].style,
                            NULL, NULL);
+                plot_point_time(out, p->points.v[j].t);
+            }
         /* The first panel's legend names the kinds of points too. */
         for (size_t e = 0; i == 0 && e < p->legend.n; e++) {
             const struct plot_legend *le = &p->legend.v[e];

@@ -62,6 +62,7 @@ static void describe(const void *args, const void *results, const char *title, s
     snprintf(ann, sizeof ann, "R = %s m", a);
     plot_point(p, pn, r->R, 0, plot_marker(palette_vermillion, DL_MARKER_DIAMOND,
                                            TASK_POINT_PT * 1.15), ann, text);
+    plot_point_time(p, r->T);
 }
 
 static void release(void *results)

@@ -50,6 +50,8 @@ static void describe(const void *args, const void *results, const char *title, s
     snprintf(ann, sizeof ann, "(%s, %s) m", a, b);
     plot_point(p, pn, r->xa, r->ya,
                plot_marker(palette_vermillion, DL_MARKER_CIRCLE, TASK_POINT_PT), ann, text);
+    /* x grows evenly with time: the apogee is reached at T xa / R. */
+    plot_point_time(p, r->R > 0 ? r->T * r->xa / r->R : 0);
 
     plot_format(a, sizeof a, r->R);
     plot_format(b, sizeof b, r->T);
@@ -57,6 +59,7 @@ static void describe(const void *args, const void *results, const char *title, s
     snprintf(ann, sizeof ann, "R = %s m", a);
     plot_point(p, pn, r->R, 0,
                plot_marker(palette_green, DL_MARKER_DIAMOND, TASK_POINT_PT * 1.15), ann, text);
+    plot_point_time(p, r->T);
     (void)args;
 }
 

@@ -68,10 +68,14 @@ static void describe(const void *args, const void *results, const char *title, s
     plot_point(p, pn, r->R_max, 0,
                plot_marker(palette_vermillion, DL_MARKER_DIAMOND, TASK_POINT_PT * 1.15), ann,
                NULL);
+    if (res->max_range.n)
+        plot_point_time(p, res->max_range.t[res->max_range.n - 1]);
     plot_format(a, sizeof a, r->R);
     snprintf(ann, sizeof ann, "R = %s m", a);
     plot_point(p, pn, r->R, 0, plot_marker(palette_blue, DL_MARKER_CIRCLE, TASK_POINT_PT), ann,
                NULL);
+    if (res->given.n)
+        plot_point_time(p, res->given.t[res->given.n - 1]);
 }
 
 static void release(void *results)

@@ -68,6 +68,8 @@ static void describe(const void *args, const void *results, const char *title, s
     double *zero = ap_calloc(r->ncontacts, sizeof *zero);
     int cid = plot_series(p, pn, "contacts", r->contact_x, zero, r->ncontacts, st, text);
     p->series.v[cid].steps = 1;
+    plot_series_time(p, cid, r->contacts);
+    p->series.v[cid].marks = 1;
     free(zero);
     if (bp->e == 0)
         p->note = ap_strdup("e = 0: the ball does not rebound; it stops at its first contact");

@@ -542,6 +542,8 @@ static void describe(const void *args, const void *results, const char *title, s
         place_text(text, sizeof text, "Landing", r->lat_land, r->lon_land);
         plot_point(p, p1, rad2deg(r->lon_land), rad2deg(r->lat_land), landing_marker(), NULL,
                    text);
+        if (r->path.n)
+            plot_point_time(p, r->path.t[r->path.n - 1]);
     }
 
     int p2 = plot_panel(p, "Ground distance (m)", "Altitude (m)");
