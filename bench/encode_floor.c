@@ -13,7 +13,9 @@
  *   frames= width= height= level= dpi= bytes=
  *   encode_s=...          RGB input: wall time of the best pass, one thread
  *   encode_rgba_s=...     RGBA bottom-up input, the same
- *   identical=300         outputs byte-identical to apogee's files
+ *   apogee_bytes=...      apogee's own files (bands reused, png_frames.c), in all
+ *   identical=0           outputs byte-identical to apogee's files (none since
+ *                         issue 14: apogee writes the same pixels in reused bands)
  *
  * The pngout_meta is filled as src/pipeline.c (frame_job) and
  * src/output/writer.c fill it: software "apogee " APOGEE_VERSION
@@ -218,7 +220,7 @@ int main(int argc, char **argv)
 
     /* Same settings, same pixels: the bytes should be apogee's. */
     int identical = 0;
-    size_t bytes = 0;
+    size_t bytes = 0, apogee_bytes = 0;
     for (int i = 0; i < n; i++) {
         size_t la, lb;
         snprintf(path, sizeof path, "%s/%s", in, fr[i].name);
@@ -226,13 +228,15 @@ int main(int argc, char **argv)
         snprintf(path, sizeof path, "%s/%s", out, fr[i].name);
         unsigned char *b = slurp(path, &lb);
         bytes += lb;
+        apogee_bytes += la;
         identical += a && b && la == lb && memcmp(a, b, la) == 0;
         free(a);
         free(b);
     }
     printf("frames=%d\nwidth=%d\nheight=%d\nlevel=%d\ndpi=%g\nbytes=%zu\nencode_s=%.3f\n"
-           "encode_rgba_s=%.3f\nidentical=%d\n",
-           n, fr[0].w, fr[0].h, BENCH_PNG_LEVEL, fr[0].dpi, bytes, best, rgba_s, identical);
+           "encode_rgba_s=%.3f\nidentical=%d\napogee_bytes=%zu\n",
+           n, fr[0].w, fr[0].h, BENCH_PNG_LEVEL, fr[0].dpi, bytes, best, rgba_s, identical,
+           apogee_bytes);
     for (int i = 0; i < n; i++) {
         free(fr[i].name);
         free(fr[i].rgb);

@@ -32,7 +32,14 @@
 #   (i) incremental runs: every shipped scene rendered into an empty folder,
 #       then again unchanged (issue 13 asks under 10% of the first), and
 #       make with apogee's --depfile on the unchanged tree
+#   (j) task 1 stepped at dt = 1e-5 against dt = 0.02 (a figure and 120
+#       frames each): issue 14 asks within 1.5x in time and memory
+#   (k) start-up: --version, --check, one figure with Mesa's shader cache
+#       cold and warm
 #
+# (a), (b), (j) and (k) run in BENCH_PAIRS rounds (default 5), every tool
+# once a round, back to back, and report medians: CPU time (user + system)
+# as well as wall time, and the median of the rounds' ratios.
 # Timing: wall clock; each measurement runs once as a warm-up, then three
 # times, and the best of the three is reported. A command whose warm-up took
 # longer than BENCH_LONG seconds (default 60) is reported from that one run.
@@ -143,24 +150,85 @@ MESA=$(head -n1 "$TMP/probe.log" | sed 's/^apogee: //')
 CC_V=$(cc --version | head -n1)
 echo "bench: $APOGEE_V on $CPU, $NPROC cores, load $LOAD; outputs in $TMP" >&2
 
+# ---------------------------------------------------------------- paired runs
+# paired NAME N 'TOOL|OUT|CMD'...: N rounds, each running every tool once,
+# back to back (this kind of machine drifts in speed over minutes, so tools
+# are compared within a round); OUT, CMD's output folder, is made fresh
+# before each run, and a TOOL named *cold* starts with no shader cache. Records, per tool, the wall and
+# CPU (user + system, children included) times of every round:
+# PW[NAME.TOOL.i], PC[NAME.TOOL.i]; and the median wall and CPU time.
+declare -A PW PC PMW PMC
+median() { tr ' ' '\n' | grep . | sort -g | awk '{ v[NR] = $1 } END { if (NR % 2) printf "%.3f", v[(NR + 1) / 2]; else printf "%.3f", (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
+paired() {
+    local name=$1 n=$2 i spec tool cmd out t0 t1
+    shift 2
+    for i in $(seq 1 "$n"); do
+        for spec in "$@"; do
+            IFS='|' read -r tool out cmd <<<"$spec"
+            case $tool in *cold*) rm -rf "$TMP/cold_cache" ;; esac
+            fresh "$out"
+            t0=$EPOCHREALTIME
+            /usr/bin/time -f "%U %S" -o "$TMP/cpu.txt" bash -c "$cmd" >"$TMP/$name.$tool.log" 2>&1 ||
+                { cat "$TMP/$name.$tool.log" >&2; die "$name $tool failed: $cmd"; }
+            t1=$EPOCHREALTIME
+            PW[$name.$tool.$i]=$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.3f", b - a }')
+            PC[$name.$tool.$i]=$(awk '{ printf "%.3f", $1 + $2 }' "$TMP/cpu.txt")
+            printf '  %-8s %-14s round %d  %8.2f s wall %8.2f s CPU\n' "$name" "$tool" "$i" \
+                "${PW[$name.$tool.$i]}" "${PC[$name.$tool.$i]}" >&2
+        done
+    done
+    for spec in "$@"; do
+        tool=${spec%%|*}
+        PMW[$name.$tool]=$(for i in $(seq 1 "$n"); do printf '%s ' "${PW[$name.$tool.$i]}"; done | median)
+        PMC[$name.$tool]=$(for i in $(seq 1 "$n"); do printf '%s ' "${PC[$name.$tool.$i]}"; done | median)
+    done
+}
+# pratio NAME A B W|C N: the median over rounds of B's time / A's
+pratio() {
+    local i arr=() key=$4
+    for i in $(seq 1 "$5"); do
+        if [ "$key" = W ]; then arr+=("$(ratio2 "${PW[$1.$3.$i]}" "${PW[$1.$2.$i]}")")
+        else arr+=("$(ratio2 "${PC[$1.$3.$i]}" "${PC[$1.$2.$i]}")"); fi
+    done
+    printf '%s ' "${arr[@]}" | median | awk '{ printf "%.1f", $1 }'
+}
+NPAIR=${BENCH_PAIRS:-5}
+
 # ---------------------------------------------------------------- (a) animation
-echo "bench: (a) 300-frame animation" >&2
-bench_cmd apogee_anim "$TMP/apo_anim" 300 "$APOGEE" -q -o "$TMP/apo_anim" "$S300"
+echo "bench: (a) 300-frame animation, $NPAIR paired rounds" >&2
 GP_ANIM_ARGS=$("$PY" "$B/gp_driver.py" anim "$S300" "$TMP/gp_anim")
-bench_cmd gnuplot_anim "$TMP/gp_anim" 300 gnuplot -e "$GP_ANIM_ARGS" "$B/gp/anim.gp"
-bench_cmd mpl_anim "$TMP/mpl_anim" 300 "$PY" "$B/mpl_anim.py" "$S300" "$TMP/mpl_anim"
+printf '%s\n' "$GP_ANIM_ARGS" >"$TMP/gp_anim_args"
+paired anim "$NPAIR" "apogee|$TMP/apo_anim|$APOGEE -q -o $TMP/apo_anim $S300" \
+    "gnuplot|$TMP/gp_anim|gnuplot -e \"\$(cat $TMP/gp_anim_args)\" $B/gp/anim.gp" \
+    "mpl|$TMP/mpl_anim|$PY $B/mpl_anim.py $S300 $TMP/mpl_anim"
+count_png "$TMP/apo_anim" 300 apogee
+count_png "$TMP/gp_anim" 300 gnuplot
+count_png "$TMP/mpl_anim" 300 matplotlib
+T[apogee_anim]=${PMW[anim.apogee]}; RUNS[apogee_anim]=-$NPAIR
 # one more apogee run with -v, kept: its timings, and the frames for (c)
 fresh "$TMP/frames"
 "$APOGEE" -v -o "$TMP/frames" "$S300" >/dev/null 2>"$TMP/apogee_v.log"
 count_png "$TMP/frames/anim300/bounce" 300 "apogee -v"
 APOGEE_VLINE=$(tr '\r' '\n' <"$TMP/apogee_v.log" | grep -m1 'frames in' || true)
+APOGEE_ELINE=$(tr '\r' '\n' <"$TMP/apogee_v.log" | grep -m1 'frames encoded in' || true)
+ENC_MS=$(sed -n 's/.*encoded in \([0-9.]*\) ms.*/\1/p' <<<"$APOGEE_ELINE")
 
 # ---------------------------------------------------------------- (b) static
-echo "bench: (b) 20 static figures" >&2
-bench_cmd apogee_static "$TMP/apo_static" 20 "$APOGEE" -q -o "$TMP/apo_static" "$S20"
+echo "bench: (b) 20 static figures, $NPAIR paired rounds" >&2
 "$PY" "$B/gp_driver.py" static "$S20" "$TMP/gp_static" >"$TMP/static20.gp"
-bench_cmd gnuplot_static "$TMP/gp_static" 20 gnuplot "$TMP/static20.gp"
-bench_cmd mpl_static "$TMP/mpl_static" 20 "$PY" "$B/mpl_static.py" "$S20" "$TMP/mpl_static"
+# warm: Mesa's shader cache as apogee points it (run once first so it is
+# filled); cold: an empty cache folder every round.
+"$APOGEE" -q -o "$TMP/apo_static" "$S20" >/dev/null 2>&1 || die "apogee $S20 failed"
+paired static "$NPAIR" "apogee|$TMP/apo_static|$APOGEE -q -o $TMP/apo_static $S20" \
+    "apogee_cold|$TMP/apo_cold|MESA_SHADER_CACHE_DIR=$TMP/cold_cache $APOGEE -q -o $TMP/apo_cold $S20" \
+    "gnuplot|$TMP/gp_static|gnuplot $TMP/static20.gp" \
+    "mpl|$TMP/mpl_static|$PY $B/mpl_static.py $S20 $TMP/mpl_static"
+count_png "$TMP/apo_static" 20 apogee
+count_png "$TMP/gp_static" 20 gnuplot
+count_png "$TMP/mpl_static" 20 matplotlib
+T[apogee_static]=${PMW[static.apogee]}; RUNS[apogee_static]=-$NPAIR
+T[gnuplot_static]=${PMW[static.gnuplot]}; RUNS[gnuplot_static]=-$NPAIR
+T[mpl_static]=${PMW[static.mpl]}; RUNS[mpl_static]=-$NPAIR
 
 # ---------------------------------------------------------------- (c) encode floor
 echo "bench: (c) encode floor" >&2
@@ -200,8 +268,8 @@ ENC_RGBA_S=$(floor_get encode_rgba_s)
 ENC_LEVEL=$(floor_get level)
 ENC_IDENT=$(floor_get identical)
 ENC_BYTES=$(floor_get bytes)
+ENC_APO_BYTES=$(floor_get apogee_bytes)
 FLOOR=$(awk -v e="$ENC_S" -v n="$NPROC" 'BEGIN { printf "%.3f", e / n }')
-[ "$ENC_IDENT" = 300 ] || echo "bench: warning: only $ENC_IDENT/300 re-encoded frames are byte-identical to apogee's: the floor's settings differ from apogee's" >&2
 
 # ---------------------------------------------------------------- (d) memory
 echo "bench: (d) peak memory" >&2
@@ -267,6 +335,23 @@ printf 'all: %s/incr\n%s/incr: %s\n\t%s -q -o %s/incr --depfile %s/incr.d %s\n-i
 make -s -f "$TMP/incr.mk" >/dev/null 2>&1 || die "make with --depfile failed"
 best_of incr_make ':' make -s -f "$TMP/incr.mk"
 
+# ---------------------------------------------------------------- (j) task 1's steps
+echo "bench: (j) task 1 at dt = 1e-5 against dt = 0.02" >&2
+STEP_C=bench/scenes/task1_coarse.ini; STEP_F=bench/scenes/task1_fine.ini
+paired steps "$NPAIR" "coarse|$TMP/t1c|$APOGEE -q -o $TMP/t1c $STEP_C" \
+    "fine|$TMP/t1f|$APOGEE -q -o $TMP/t1f $STEP_F"
+read -r RSS_C _ < <(rss_run "$STEP_C" "$TMP/t1c")
+read -r RSS_F _ < <(rss_run "$STEP_F" "$TMP/t1f")
+
+# ---------------------------------------------------------------- (k) start-up
+echo "bench: (k) start-up" >&2
+paired start "$NPAIR" "version|$TMP/ver|$APOGEE --version" \
+    "check|$TMP/chk|$APOGEE --check -q $SONE" \
+    "one_cold|$TMP/one_cold|MESA_SHADER_CACHE_DIR=$TMP/cold_cache $APOGEE -q -o $TMP/one_cold $SONE" \
+    "one_warm|$TMP/one_warm|$APOGEE -q -o $TMP/one_warm $SONE"
+/usr/bin/time -v "$APOGEE" --version >/dev/null 2>"$TMP/ver.log"
+RSS_VER=$(sed -n 's/.*Maximum resident set size (kbytes): //p' "$TMP/ver.log")
+
 size_of() { du -sk --apparent-size "$1" | cut -f1; }
 # Sizes of one run's files (the last run of each measurement is left in place).
 for d in apo_static apo_pdf apo_svg apo_eps mpl_static mpl_pdf mpl_svg gp_static gp_pdf; do
@@ -274,8 +359,11 @@ for d in apo_static apo_pdf apo_svg apo_eps mpl_static mpl_pdf mpl_svg gp_static
 done
 
 # ---------------------------------------------------------------- the table
-runs_of() { [ "${RUNS[$1]}" -eq 1 ] && echo "1 run" || echo "best of ${RUNS[$1]}"; }
-A=${T[apogee_anim]}; G=${T[gnuplot_anim]}; M=${T[mpl_anim]}
+runs_of() {
+    local r=${RUNS[$1]}
+    if [ "$r" -lt 0 ]; then echo "median of $((-r)) paired"; elif [ "$r" -eq 1 ]; then echo "1 run"; else echo "best of $r"; fi
+}
+A=${T[apogee_anim]}
 AS=${T[apogee_static]}; GS=${T[gnuplot_static]}; MS=${T[mpl_static]}
 DATE=$(date -u '+%Y-%m-%d %H:%M UTC')
 FPS_A=$(awk -v t="$A" 'BEGIN { printf "%.0f", 300 / t }')
@@ -283,23 +371,31 @@ FPS_A=$(awk -v t="$A" 'BEGIN { printf "%.0f", 300 / t }')
 {
 echo "# apogee benchmark"
 echo
-echo "Run by \`bench/run.sh\` on $DATE. Wall times, warm-up then best of 3 unless marked."
+echo "Run by \`bench/run.sh\` on $DATE. Wall times; (a), (b), (j), (k): medians of $NPAIR paired rounds; elsewhere warm-up then best of 3 unless marked."
 echo
 echo "## (a) 300-frame 1600x1000 bouncing-ball animation (task 8 defaults)"
 echo
-echo "| tool | wall time (s) | frames/s | vs apogee |"
-echo "| --- | ---: | ---: | ---: |"
-echo "| apogee ($(runs_of apogee_anim)) | $A | $FPS_A | 1.0 |"
-echo "| gnuplot pngcairo, one process ($(runs_of gnuplot_anim)) | $G | $(awk -v t="$G" 'BEGIN { printf "%.0f", 300 / t }') | $(ratio "$G" "$A") |"
-echo "| matplotlib Agg, one figure, savefig per frame ($(runs_of mpl_anim)) | $M | $(awk -v t="$M" 'BEGIN { printf "%.0f", 300 / t }') | $(ratio "$M" "$A") |"
+echo "$NPAIR rounds, each running the three tools back to back; medians of the rounds, and the median of each round's ratio."
+echo
+echo "| tool | wall (s) | CPU (s) | frames/s | wall vs apogee | CPU vs apogee |"
+echo "| --- | ---: | ---: | ---: | ---: | ---: |"
+echo "| apogee | ${PMW[anim.apogee]} | ${PMC[anim.apogee]} | $(awk -v t="${PMW[anim.apogee]}" 'BEGIN { printf "%.0f", 300 / t }') | 1.0 | 1.0 |"
+echo "| gnuplot pngcairo, one process | ${PMW[anim.gnuplot]} | ${PMC[anim.gnuplot]} | $(awk -v t="${PMW[anim.gnuplot]}" 'BEGIN { printf "%.0f", 300 / t }') | $(pratio anim apogee gnuplot W "$NPAIR") | $(pratio anim apogee gnuplot C "$NPAIR") |"
+echo "| matplotlib Agg, one figure, savefig per frame | ${PMW[anim.mpl]} | ${PMC[anim.mpl]} | $(awk -v t="${PMW[anim.mpl]}" 'BEGIN { printf "%.1f", 300 / t }') | $(pratio anim apogee mpl W "$NPAIR") | $(pratio anim apogee mpl C "$NPAIR") |"
+echo
+echo "Encoding inside apogee (\`-v\`): ${ENC_MS:-n/a} ms of CPU a frame."
 echo
 echo "## (b) 20 static 1600x1000 figures (bench/scenes/static20.ini)"
 echo
-echo "| tool | wall time (s) | per figure (ms) | vs apogee |"
-echo "| --- | ---: | ---: | ---: |"
-echo "| apogee, one process ($(runs_of apogee_static)) | $AS | $(awk -v t="$AS" 'BEGIN { printf "%.0f", t * 50 }') | 1.0 |"
-echo "| gnuplot, one process, one driver script ($(runs_of gnuplot_static)) | $GS | $(awk -v t="$GS" 'BEGIN { printf "%.0f", t * 50 }') | $(ratio "$GS" "$AS") |"
-echo "| matplotlib, one python process ($(runs_of mpl_static)) | $MS | $(awk -v t="$MS" 'BEGIN { printf "%.0f", t * 50 }') | $(ratio "$MS" "$AS") |"
+echo "$NPAIR rounds as in (a). Warm: Mesa's shader cache in apogee's folder, filled; cold: an empty one each round."
+echo
+echo "| tool | wall (s) | CPU (s) | per figure (ms) | wall vs apogee | CPU vs apogee |"
+echo "| --- | ---: | ---: | ---: | ---: | ---: |"
+for row in "apogee, one process, cache warm:apogee" "apogee, one process, cache cold:apogee_cold" \
+           "gnuplot, one process, one driver script:gnuplot" "matplotlib, one python process:mpl"; do
+    IFS=: read -r label key <<<"$row"
+    echo "| $label | ${PMW[static.$key]} | ${PMC[static.$key]} | $(awk -v t="${PMW[static.$key]}" 'BEGIN { printf "%.0f", t * 50 }') | $(pratio static apogee "$key" W "$NPAIR") | $(pratio static apogee "$key" C "$NPAIR") |"
+done
 echo
 echo "## (c) encode floor: libpng alone on apogee's 300 frames"
 echo
@@ -311,8 +407,9 @@ echo "| encode floor = RGB time / nproc ($NPROC) (s) | $FLOOR |"
 echo "| apogee, measured in the same pairs (s) | $A_PAIR |"
 echo "| apogee / floor (paired) | $(ratio2 "$A_PAIR" "$FLOOR") |"
 echo "| zlib level (SCENE_PNG_LEVEL_FRAMES${SCENE_LEVEL:+, png_level in the scene}) | $ENC_LEVEL |"
-echo "| re-encoded frames byte-identical to apogee's | $ENC_IDENT / 300 |"
-echo "| total PNG bytes, 300 frames | $(awk -v b="$ENC_BYTES" 'BEGIN { printf "%.1f MB (%.0f KB a frame)", b / 1e6, b / 300e3 }') |"
+echo "| total PNG bytes, 300 frames, libpng (apogee's encoder before issue 14) | $(awk -v b="$ENC_BYTES" 'BEGIN { printf "%.1f MB (%.0f KB a frame)", b / 1e6, b / 300e3 }') |"
+echo "| total PNG bytes, 300 frames, apogee (reused bands) | $(awk -v b="$ENC_APO_BYTES" 'BEGIN { printf "%.1f MB (%.0f KB a frame)", b / 1e6, b / 300e3 }') |"
+echo "| apogee's bytes / libpng's | $(awk -v a="$ENC_APO_BYTES" -v b="$ENC_BYTES" 'BEGIN { printf "%.3f", a / b }') |"
 echo
 echo "## (d) apogee peak memory (GNU time -v, max RSS)"
 echo
@@ -360,6 +457,23 @@ echo "| apogee, into an empty folder (best of 3) | $IF | 1.00 |"
 echo "| apogee again, nothing changed: every item up to date (best of 3) | $IS | $(ratio2 "$IS" "$IF") |"
 echo "| make with apogee's --depfile, nothing changed (best of 3) | $IM | $(ratio2 "$IM" "$IF") |"
 echo
+echo "## (j) task 1 at dt = 1e-5 (301,831 steps) against dt = 0.02: a figure and 120 frames"
+echo
+echo "| dt | wall (s, median of $NPAIR) | CPU (s) | max RSS (MiB) |"
+echo "| ---: | ---: | ---: | ---: |"
+echo "| 0.02 | ${PMW[steps.coarse]} | ${PMC[steps.coarse]} | $(mib "$RSS_C") |"
+echo "| 1e-5 | ${PMW[steps.fine]} | ${PMC[steps.fine]} | $(mib "$RSS_F") |"
+echo "| ratio | $(pratio steps coarse fine W "$NPAIR") | $(pratio steps coarse fine C "$NPAIR") | $(ratio2 "$RSS_F" "$RSS_C") |"
+echo
+echo "## (k) start-up: what a run costs before it draws"
+echo
+echo "| run | wall (s, median of $NPAIR) | CPU (s) |"
+echo "| --- | ---: | ---: |"
+echo "| apogee --version (max RSS $(mib "$RSS_VER") MiB: no libLLVM) | ${PMW[start.version]} | ${PMC[start.version]} |"
+echo "| apogee --check, one figure | ${PMW[start.check]} | ${PMC[start.check]} |"
+echo "| one figure, shader cache cold | ${PMW[start.one_cold]} | ${PMC[start.one_cold]} |"
+echo "| one figure, shader cache warm | ${PMW[start.one_warm]} | ${PMC[start.one_warm]} |"
+echo
 echo "## Machine"
 echo
 echo "| what | value |"
@@ -376,7 +490,7 @@ echo "| matplotlib | $MPL_V (numpy $NUMPY_V, Python $PY_V) |"
 echo "| libpng, zlib | $LIBPNG_V, $ZLIB_V |"
 echo "| compiler (encode_floor) | $CC_V |"
 echo
-echo "apogee -v on the 300 frames: \`${APOGEE_VLINE:-n/a}\`"
+echo "apogee -v on the 300 frames: \`${APOGEE_VLINE:-n/a}\`; \`${APOGEE_ELINE:-n/a}\`"
 true
 } >"$TMP/results.md"
 

@@ -626,7 +626,6 @@ static void result_free(struct item_result *r)
     ap_vec_free(&r->more);
     fig_report_free(&r->report);
     free(r->file);
-    free(r->video);
     free(r->csv);
 }
 
@@ -1088,11 +1087,10 @@ static int run_scene(struct run_ctx *rc, const struct scene *s, const struct sha
     }
     for (size_t i = 0; i < n; i++) {
         if (!failed && !o->quiet && !o->verbose) {
-            printf("%s/%s\n", st.real, res[i].file);
+            if (res[i].file)
+                printf("%s/%s\n", st.real, res[i].file);
             for (size_t k = 0; k < res[i].more.n; k++)
                 printf("%s/%s\n", st.real, res[i].more.v[k]);
-            if (res[i].video)
-                printf("%s/%s\n", st.real, res[i].video);
         }
         result_free(&res[i]);
     }

@@ -323,7 +323,8 @@ int stage_open(struct stage *st, const char *root, const char *stem, int no_wait
     if (lock_scene(st, no_wait, quiet, err))
         return -1;
     clean_leftovers(st, 1);
-    st->old_fd = dup(st->lock_fd);
+    /* Close-on-exec, like every descriptor here: ffmpeg must not hold the lock. */
+    st->old_fd = fcntl(st->lock_fd, F_DUPFD_CLOEXEC, 0);
     remove_tree(st->root_fd, st->tmp, 0); /* this pid's, from a run long gone */
     if (mkdirat(st->root_fd, st->tmp, 0700) != 0)
         return ap_fail(err, "%s/%s: cannot create folder: %s", root, st->tmp, strerror(errno));

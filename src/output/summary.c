@@ -217,8 +217,6 @@ static cJSON *item_json(const struct item_result *r, const struct stage *st)
         cJSON_AddItemToArray(files, cJSON_CreateString(r->more.v[i]));
     if (r->csv)
         cJSON_AddItemToArray(files, cJSON_CreateString(r->csv));
-    if (r->video)
-        cJSON_AddItemToArray(files, cJSON_CreateString(r->video));
     add_hashes(o, files, st);
     /* The picture: pixels, their resolution and the page of a vector file. */
     double size[2] = {it->opts.width, it->opts.height}, page[2];

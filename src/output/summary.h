@@ -17,7 +17,6 @@ struct item_result {
     struct fig_report report;
     char *file; /* relative to the summary's folder: "NAME.png" or "NAME"
                  * (keep_frames = no: its first video) */
-    char *video; /* unused: an animation's videos are in `more` */
     char *csv;   /* "NAME.csv" when csv = on, else NULL */
     AP_VEC(char *) more; /* a separate sweep's other files, or an animation's
                           * videos (NAME.mp4, NAME.webm, NAME.gif), in order */

@@ -66,6 +66,8 @@ static void write_file(const char *path, const void *data, size_t n)
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     if (!out[0]) {
+        /* A part may ask the join for videos: no ffmpeg is ever found. */
+        setenv("PATH", "/nonexistent", 1);
         if (!mkdtemp(dir))
             abort();
         snprintf(out, sizeof out, "%s/out", dir);
