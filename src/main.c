@@ -6,6 +6,7 @@
  */
 #include <errno.h>
 #include <getopt.h>
+#include <malloc.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -390,8 +391,41 @@ static int merge_run(const char *out, const struct run_opts *o)
 
 static int run(int argc, char **argv, char **only);
 
+/* Page faults are dear on a virtual machine (a 1600x1000 image is 1,600
+ * of them, a few ms), and a run touches hundreds of MB: its images, and
+ * Mesa's targets and textures. glibc backs the heap with 2 MB pages when
+ * its tunable glibc.malloc.hugetlb=1 is set, which only the environment
+ * at start-up can do: set it and start again (before anything is loaded
+ * or any thread runs), unless it is set already or APOGEE_HUGEPAGES=0.
+ * Measured: 20 figures 0.66 s against 0.80 s, half the page faults. */
+static void prefer_huge_pages(char **argv)
+{
+    const char *t = getenv("GLIBC_TUNABLES"), *opt = getenv("APOGEE_HUGEPAGES");
+    if ((t && strstr(t, "glibc.malloc.hugetlb")) || (opt && strcmp(opt, "0") == 0))
+        return;
+    char buf[1024];
+    int n = snprintf(buf, sizeof buf, "%s%sglibc.malloc.hugetlb=1", t ? t : "",
+                     t && *t ? ":" : "");
+    if (n < 0 || n >= (int)sizeof buf || setenv("GLIBC_TUNABLES", buf, 1) != 0)
+        return;
+    execv("/proc/self/exe", argv);
+    /* No /proc, or no exec: run as we are, without the tunable in children. */
+    if (t)
+        setenv("GLIBC_TUNABLES", t, 1);
+    else
+        unsetenv("GLIBC_TUNABLES");
+}
+
 int main(int argc, char **argv)
 {
+    prefer_huge_pages(argv);
+    /* Images of a few MB are allocated and freed again for every figure
+     * and frame: glibc would map and unmap each (and trim its heap), and
+     * the kernel fault every page in anew, a fifth of a figure's time.
+     * Keep them in the heap instead; the largest images (over 64 MB) are
+     * still mapped on their own. */
+    mallopt(M_MMAP_THRESHOLD, 64 << 20);
+    mallopt(M_TRIM_THRESHOLD, 256 << 20);
     /* The --only names; freed here whatever way run() returns. */
     char **only = calloc((size_t)argc + 1, sizeof *only);
     if (!only) {

@@ -151,6 +151,9 @@ struct ctx {
     AP_VEC(struct dl_rect) ann_box;   /* per annotated point, if placed */
     AP_VEC(int) ann_ok;
     AP_VEC(char *) dropped;  /* what was left out */
+    double occ_scale;        /* the occupancy grid's cells, in em / 6 (1; larger for the
+                              * trial layouts of smallest_fit, which need no finer grid
+                              * than the figure's own) */
 };
 
 static double clampd(double v, double lo, double hi)
@@ -1030,7 +1033,7 @@ static void build_occupancy(struct ctx *c, int i)
         occ_free(&s->occ);
     memcpy(s->occ_key, key, sizeof key);
     struct dl_rect r = {f->left, f->top, f->right, f->bottom};
-    occ_init(&s->occ, r, fmax(1.5, c->em / 6));
+    occ_init(&s->occ, r, fmax(1.5, c->em / 6) * (c->occ_scale > 0 ? c->occ_scale : 1));
     s->has_occ = 1;
     const struct plot *p = c->p;
     for (size_t k = 0; k < p->series.n; k++) {
@@ -2266,13 +2269,15 @@ static void draw_header(struct ctx *c)
 
 /* ---- the public entry ---- */
 
-/* Whether p at W x H leaves nothing out. */
+/* Whether p at W x H leaves nothing out; its occupancy grid has as many
+ * cells as at the given size, so a trial at 5x costs what one at 1x does. */
 static int fits_at(const struct plot *p, const struct fig_opts *o, int W, int H)
 {
     struct fig_report scratch;
     memset(&scratch, 0, sizeof scratch);
     struct ctx c;
     ctx_init(&c, p, o, W, H, &scratch);
+    c.occ_scale = fmax(1, fmin((double)W / o->width, (double)H / o->height));
     plan(&c);
     int ok = c.dropped.n == 0;
     ctx_free(&c);

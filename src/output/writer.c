@@ -89,6 +89,10 @@ static void run_job(struct writer *w, struct writer_job *j)
     struct pngout_pixels px = {j->rgba, j->width, j->height, 4, 1};
     struct ap_err err;
     double t0 = cpu_ms();
+    /* At zlib's fast levels (the default) a figure goes through the band
+     * encoder too, for its fast deflate; levels 4 to 9 are libpng's. */
+    if (!j->frames && j->level <= 3)
+        j->frames = pngf_cache_new(j->width, j->height);
     int rc = j->frames ? pngf_write(j->frames, j->dirfd, j->rel, j->shown, &px, &meta, &err)
                        : pngout_write(j->dirfd, j->rel, j->shown, &px, &meta, &err);
     double ms = cpu_ms() - t0;

@@ -12,6 +12,7 @@
 #include <zlib.h>
 
 #include "core/utf8.h"
+#include "png/deflate_rle.h"
 
 /* Versions of a band kept: the still layer's, the last frames'. */
 #define KEEP 4
@@ -29,8 +30,6 @@ struct pngf_cache {
     int width, height, nbands;
     struct band (*bands)[KEEP];
     unsigned *next;    /* each band's slot to replace next */
-    z_stream **idle;   /* deflaters not in use */
-    size_t nidle, capidle;
     int refs;
     uint64_t hits, misses;
 };
@@ -118,11 +117,6 @@ void pngf_cache_release(struct pngf_cache *c)
     for (int b = 0; b < c->nbands; b++)
         for (int k = 0; k < KEEP; k++)
             free(c->bands[b][k].z);
-    for (size_t i = 0; i < c->nidle; i++) {
-        deflateEnd(c->idle[i]);
-        free(c->idle[i]);
-    }
-    free(c->idle);
     free(c->bands);
     free(c->next);
     pthread_mutex_destroy(&c->lock);
@@ -134,47 +128,6 @@ void pngf_cache_stats(struct pngf_cache *c, uint64_t *hits, uint64_t *misses)
     pthread_mutex_lock(&c->lock);
     *hits = c->hits;
     *misses = c->misses;
-    pthread_mutex_unlock(&c->lock);
-}
-
-/* A raw deflater with zlib's RLE strategy: from the idle ones, or new. */
-static z_stream *deflater_get(struct pngf_cache *c)
-{
-    z_stream *z = NULL;
-    pthread_mutex_lock(&c->lock);
-    if (c->nidle)
-        z = c->idle[--c->nidle];
-    pthread_mutex_unlock(&c->lock);
-    if (z) {
-        deflateReset(z);
-        return z;
-    }
-    z = ap_calloc(1, sizeof *z);
-    /* Raw (no zlib header: the file has one for all bands); RLE finds only
-     * runs of the byte before, so no band reaches into another. */
-    if (deflateInit2(z, 1, Z_DEFLATED, -15, 8, Z_RLE) != Z_OK) {
-        free(z);
-        return NULL;
-    }
-    return z;
-}
-
-static void deflater_put(struct pngf_cache *c, z_stream *z)
-{
-    pthread_mutex_lock(&c->lock);
-    if (c->nidle == c->capidle) {
-        size_t cap = c->capidle ? 2 * c->capidle : 4;
-        z_stream **v = realloc(c->idle, cap * sizeof *v);
-        if (!v) {
-            pthread_mutex_unlock(&c->lock);
-            deflateEnd(z);
-            free(z);
-            return;
-        }
-        c->idle = v;
-        c->capidle = cap;
-    }
-    c->idle[c->nidle++] = z;
     pthread_mutex_unlock(&c->lock);
 }
 
@@ -278,7 +231,9 @@ static void band_key(const struct pngout_pixels *px, int b, uint64_t key[2])
     int first = px->bottom_up ? px->height - y1 : top;
     size_t rows = (size_t)(y1 - top);
     pngf_hash(px->data + (size_t)first * stride, rows * stride, key);
-    key[1] ^= (uint64_t)y0; /* the first band has no row above */
+    /* The first band has no row above; the same bytes read the other way
+     * up, or as RGB instead of RGBA, are other pixels. */
+    key[1] ^= (uint64_t)y0 | (uint64_t)px->bottom_up << 40 | (uint64_t)px->channels << 48;
 }
 
 /* Filter and deflate band b of px into *z, *zlen; *adler of its raw bytes. */
@@ -290,12 +245,10 @@ static int band_compress(struct pngf_cache *c, const struct pngout_pixels *px, i
     if (y1 > px->height)
         y1 = px->height;
     size_t rowlen = (size_t)w * 3 + 1, rawlen = rowlen * (size_t)(y1 - y0);
+    (void)c;
     unsigned char *raw = malloc(rawlen + 2 * (size_t)w * 3);
-    z_stream *z = raw ? deflater_get(c) : NULL;
-    if (!z) {
-        free(raw);
+    if (!raw)
         return -1;
-    }
     unsigned char *prev = raw + rawlen, *cur = prev + (size_t)w * 3;
     if (y0 > 0)
         row_rgb(px, y0 - 1, prev);
@@ -312,28 +265,18 @@ static int band_compress(struct pngf_cache *c, const struct pngout_pixels *px, i
         cur = t;
     }
     *adler = (uint32_t)adler32(adler32(0, NULL, 0), raw, (uInt)rawlen);
-    size_t cap = deflateBound(z, rawlen) + 16;
-    unsigned char *out = malloc(cap);
-    int rc = -1;
-    if (out) {
-        z->next_in = raw;
-        z->avail_in = (uInt)rawlen;
-        z->next_out = out;
-        z->avail_out = (uInt)cap;
-        /* A sync flush ends the band on a byte with an empty stored block,
-         * so the next band's bytes can follow it as they are. */
-        if (deflate(z, Z_SYNC_FLUSH) == Z_OK && z->avail_in == 0) {
-            *zlen = cap - z->avail_out;
-            rc = 0;
-        }
-    }
-    deflater_put(c, z);
+    /* Ends on a byte with an empty stored block, as zlib's sync flush, so
+     * the next band's bytes can follow it as they are. */
+    unsigned char *out = malloc(rle_deflate_bound(rawlen));
+    size_t len = out ? rle_deflate(raw, rawlen, out) : 0;
     free(raw);
-    if (rc) {
+    if (!len) {
         free(out);
         return -1;
     }
-    *zout = out;
+    unsigned char *fit = realloc(out, len);
+    *zout = fit ? fit : out;
+    *zlen = len;
     return 0;
 }
 
