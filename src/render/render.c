@@ -190,12 +190,45 @@ struct render_start {
     struct ap_err err;
 };
 
+/* Draw a little of everything once (strokes solid, translucent and
+ * dashed, lone segments, every marker, a fill, clipped items, the base
+ * layer and a frame over it), so that llvmpipe compiles or loads the
+ * shader variants now, on the start thread, and not when the first
+ * figure waits for them. */
+static void warm_up(struct renderer *r)
+{
+    static const struct rgba white = {1, 1, 1, 1}, ink = {0.1f, 0.3f, 0.7f, 1},
+                             faint = {0.1f, 0.3f, 0.7f, 0.35f};
+    struct dlist dl;
+    dl_init(&dl, 128, 96, white);
+    struct dl_point path[4] = {{8, 80}, {40, 20}, {80, 30}, {120, 85}};
+    struct dl_point seg[2] = {{4, 4}, {124, 4}};
+    dl_rect(&dl, (struct dl_rect){10, 10, 60, 40}, faint);
+    dl_fill(&dl, path, 4, faint);
+    dl_polyline(&dl, seg, 2, ink, 1);
+    dl_polyline(&dl, path, 4, ink, 2.5);
+    dl_clip(dl_polyline(&dl, path, 4, faint, 1.5), (struct dl_rect){0, 0, 64, 96});
+    struct dl_item *dash = dl_polyline(&dl, path, 4, ink, 1.5);
+    dash->u.line.dash_on = 5;
+    dash->u.line.dash_off = 3;
+    for (int m = 0; m < DL_MARKER_COUNT; m++)
+        dl_markers(&dl, &path[m % 4], 1, (enum dl_marker)m, 4, ink, white, 1);
+    unsigned char *px = malloc((size_t)dl.width * (size_t)dl.height * 4);
+    struct ap_err err;
+    if (px && render_dlist(r, &dl, px, &err) == 0 && render_base(r, &dl, &err) == 0)
+        render_over_base(r, &dl, px, &err);
+    free(px);
+    dl_free(&dl);
+}
+
 static void *start_main(void *arg)
 {
     struct render_start *s = arg;
     s->rc = create(&s->r, &s->err);
-    if (!s->rc)
+    if (!s->rc) {
+        warm_up(s->r);
         glctx_unbind(s->r->ctx);
+    }
     return NULL;
 }
 
