@@ -149,3 +149,16 @@ test('png-frames', test_png_frames, timeout : 120)
 test_deflate_rle = executable('test_deflate_rle', 'test_deflate_rle.c',
   dependencies : [core_dep, zlib_dep])
 test('deflate-rle', test_deflate_rle, timeout : 120)
+
+# The animation clock (issue 14): every frame's box drawn here through the
+# renderer with the reading the keys give (frames, duration, speed; the
+# decimals the step needs), pixel for pixel; clock = off changes the box
+# alone; a 64x64 animation.
+test_clock = executable('test_clock', 'test_clock.c', link_with : image_lib,
+  dependencies : [core_dep, cjson_dep])
+test('clock', test_clock, env : test_env, timeout : 120)
+
+# Animation frames (issue 14) decoded with PIL (tests/frames_check.py):
+# every task's 120 frames from the band encoder and from libpng alike, the
+# same bytes for -j 1, 2, 4 and a rerun, a steady trail, reveal, hostile keys.
+test('frames', bash, args : [files('test_frames.sh')], env : test_env, timeout : 300)
