@@ -21,7 +21,9 @@ APOGEE=${APOGEE:?}
 ROOT=${SOURCE_ROOT:?}
 PY=/usr/bin/python3
 CHECK="$ROOT/tests/frames_check.py"
-$PY -c 'import PIL, numpy' 2> /dev/null || { echo "no PIL or numpy for $PY: skipped"; exit 77; }
+$PY -c 'import PIL, numpy' 2> /dev/null || {
+    echo "FAIL: python3 with numpy and PIL is needed: install the Debian packages python3-numpy" \
+        "and python3-pil (tools/install-deps.sh does)" >&2; exit 1; }
 T=$(mktemp -d /tmp/apogee-frames-XXXXXX)
 trap 'rm -rf "$T"' EXIT
 pass=0 fail=0

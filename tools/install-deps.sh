@@ -10,6 +10,7 @@ packages=(
     libegl-dev libegl-mesa0 libopengl-dev                  # -Dgl=egl (CI's sanitize build)
     fonts-dejavu-core                                      # the default font
     pngcheck ffmpeg                                        # tests (ffmpeg: --video)
+    python3-numpy python3-pil                              # tests: decode and compare pixels
     poppler-utils librsvg2-bin ghostscript                 # tests: PDF, SVG, EPS to pixels
     texlive-latex-base                                     # tests: docs/latex with pdflatex
     man-db                                                 # tests: the manual page
