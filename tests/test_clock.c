@@ -37,6 +37,7 @@ static const struct anim {
     double value, fps; /* frames, duration (s) or speed, and fps */
     int decimals;      /* the clock's, as the issue gives them */
     const char *extra; /* more keys */
+    int panel;         /* the clock's panel: the main one (0) unless given */
 } anims[] = {
     /* speed = 1 at 30 fps: a step of 1/30 s, 2 decimals; T = 1.5 s: 46 frames. */
     {"speed30", 2, 480, 300, BY_SPEED, 1, 30, 2, "ylim = 0, 1.05\n"},
@@ -59,9 +60,11 @@ static const struct anim {
     {"speed_frames", 2, 480, 300, BY_FRAMES, 12, 30, 1, "speed = 0.01\nylim = 0, 1.05\n"},
     /* Task 11: the clock in the globe panel's corner (panel 0); 5 frames
      * over T, a step of more than 1 s: 0 decimals. "t = 0 s" is narrower
-     * than "t = 750 s": a box sized to the reading shows the globe. (At
-     * 800x500 the globe panel is narrower than the box.) */
+     * than "t = 750 s": a box sized to the reading shows the globe. */
     {"planet", 11, 1600, 1000, BY_FRAMES, 5, 30, 0, ""},
+    /* At 800x500 the globe panel is too small for the box: the clock goes
+     * to the main panel (2, the altitude), the legends keep out of it. */
+    {"planet_small", 11, 800, 500, BY_FRAMES, 5, 30, 0, "", 2},
     /* Task 9 (five panels): the main panel's corner; 9 frames over the
      * free path's 2.22 s, a step of 0.28 s: 1 decimal. */
     {"drag", 9, 800, 500, BY_FRAMES, 9, 30, 1, ""},
@@ -262,10 +265,10 @@ static void check_anim(struct renderer *r, struct text_font *font, const cJSON *
           fr ? fr->valueint : -1, n);
     if (got != n)
         return;
-    /* The clock's panel: the globe (panel 0) for task 11, else the main
-     * panel (panel 0 of these tasks). */
+    /* The clock's panel: the globe (panel 0) for task 11 where it fits,
+     * else the main panel. */
     const cJSON *pp = cJSON_GetObjectItem(cJSON_GetArrayItem(cJSON_GetObjectItem(item, "panels"),
-                                                             0),
+                                                             a->panel),
                                           "plot_px");
     double em = cJSON_GetObjectItem(item, "font_px")->valuedouble;
     int left = cJSON_GetArrayItem(pp, 0)->valueint, top = cJSON_GetArrayItem(pp, 1)->valueint;

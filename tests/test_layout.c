@@ -1543,13 +1543,14 @@ static void cli_checks(const char *dir)
     verdict(found, "[strict] summary.json warnings of 'small' lack \"too small\"");
     cJSON_Delete(sum);
 
-    /* Sides under 64 px or 1 inch: exit 2 at the key's line, naming h. */
+    /* Sides under 64 px or 1 inch: exit 2 at the key's line; a height's
+     * message names h (the launch height), a width's does not. */
     static const struct {
         const char *file, *text, *key;
-        int line;
+        int line, names_h;
     } bad[] = {
-        {"tiny", "[figure tiny]\ntask = 2\nheight = 20\n", "height", 3},
-        {"narrow", "[figure narrow]\ntask = 2\ndpi = 300\nwidth = 20mm\n", "width", 4},
+        {"tiny", "[figure tiny]\ntask = 2\nheight = 20\n", "height", 3, 1},
+        {"narrow", "[figure narrow]\ntask = 2\ndpi = 300\nwidth = 20mm\n", "width", 4, 0},
     };
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         snprintf(scene, sizeof scene, "%s/%s.ini", dir, bad[i].file);
@@ -1568,8 +1569,9 @@ static void cli_checks(const char *dir)
         verdict(rc == 2, "[minsize] %s: exit %d, expected 2", bad[i].text, rc);
         verdict(l != NULL, "[minsize] '%s' in %s.ini: no message at %s: %s", bad[i].key,
                 bad[i].file, at, text ? text : "(none)");
-        verdict(rest && has_word_h(rest + strlen(bad[i].key)),
-                "[minsize] '%s' message does not name the key and 'h': %s", bad[i].key, msg);
+        verdict(rest && has_word_h(rest + strlen(bad[i].key)) == bad[i].names_h,
+                "[minsize] '%s' message does not name the key%s 'h': %s", bad[i].key,
+                bad[i].names_h ? " and" : ", or names", msg);
         printf("     minsize: exit %d: %s", rc, text ? text : "(none)\n");
         free(text);
     }

@@ -1691,6 +1691,24 @@ static void clock_widest(const struct plot *p, char *buf, size_t size)
     fig_clock_text(p, fig_time_end(p), buf, size);
 }
 
+/* The panel that shows the clock, or -1 for none: the one the task chose
+ * (a globe's) where the clock's widest box fits inside it with room to
+ * spare, else the main panel. The layout reserves and the frames draw
+ * the same box. */
+static int clock_panel(const struct plot *p, const struct fig_opts *o, double size,
+                       const struct fig_panel *fp, int np)
+{
+    int k = p->clock_panel;
+    if (k >= 0 && k < np && k != p->main_panel) {
+        char text[64];
+        clock_widest(p, text, sizeof text);
+        struct dl_rect b = corner_box(o, size, text, &fp[k]);
+        if (!(b.x1 + 0.4 * size <= fp[k].right && b.y1 - fp[k].top <= (fp[k].bottom - fp[k].top) / 4.0))
+            k = p->main_panel;
+    }
+    return k >= 0 && k < np ? k : -1;
+}
+
 /* Keep the legends out of the corners a sweep frame's stamp and an
  * animation's clock take. */
 static void reserve_corners(struct ctx *c)
@@ -1698,10 +1716,11 @@ static void reserve_corners(struct ctx *c)
     const struct plot *p = c->p;
     if (p->stamp && p->main_panel >= 0 && p->main_panel < c->np)
         ap_vec_push(&c->taken, corner_box(c->o, c->em, p->stamp, &c->fp[p->main_panel]));
-    if (c->o->animated && p->clock && p->clock_panel >= 0 && p->clock_panel < c->np) {
+    int k = c->o->animated && p->clock ? clock_panel(p, c->o, c->em, c->fp, c->np) : -1;
+    if (k >= 0) {
         char text[64];
         clock_widest(p, text, sizeof text);
-        ap_vec_push(&c->taken, corner_box(c->o, c->em, text, &c->fp[p->clock_panel]));
+        ap_vec_push(&c->taken, corner_box(c->o, c->em, text, &c->fp[k]));
     }
 }
 
@@ -2595,8 +2614,9 @@ void fig_frame(const struct plot *p, const struct fig_report *rep, const struct 
     free(ball_of);
     frame_motion(p, &fr, rep, 1, dl);
     plot_free(&fr);
-    if (p->clock && p->clock_panel >= 0 && (size_t)p->clock_panel < rep->panels.n)
-        frame_clock(p, rep, o, tau, &rep->panels.v[p->clock_panel], dl);
+    int k = p->clock ? clock_panel(p, o, rep->font_px, rep->panels.v, (int)rep->panels.n) : -1;
+    if (k >= 0)
+        frame_clock(p, rep, o, tau, &rep->panels.v[k], dl);
 }
 
 void fig_report_free(struct fig_report *rep)

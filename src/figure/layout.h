@@ -139,8 +139,10 @@ void fig_trails_free(struct fig_trails *tr);
  * still layer fig_layout made with o->animated: each timed curve's trail up
  * to t, and a ball at its head. dl is initialised here. With trails
  * (simplified, or NULL), a trail is the kept points up to t and the
- * exact segment to the ball: a prefix of the next frame's, so what one
- * frame drew stays as it is in the next. */
+ * exact segment to the ball. The kept points up to t are a prefix of the
+ * next frame's, so the pixels they drew stay as they are; only the last
+ * segment, from the last kept point to the ball, is redrawn (it becomes
+ * the segment between two kept points when the ball passes one). */
 void fig_frame(const struct plot *p, const struct fig_report *rep, const struct fig_opts *o,
                const struct fig_trails *trails, double t, struct dlist *dl);
 

@@ -798,7 +798,7 @@ static int resolve_size(struct parse_ctx *c, const char *sec, int sec_line,
             ERR(c, line, "[%s] %s: %g%s%s is too small for a figure: a side needs at least "
                 "64 px and 1 inch (%d px at %g dpi)%s", sec, key, l->value,
                 (const char *[]){"px", "mm", "cm", "in"}[l->unit], as, least, o->dpi,
-                "; the launch height is the key 'h'");
+                side ? "; the launch height is the key 'h'" : "");
             rc = -1;
         } else if (px > SCENE_MAX_PX) {
             ERR(c, line, "[%s] %s: %g%s%s is too large: at most %d px a side", sec, key,
