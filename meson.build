@@ -98,6 +98,7 @@ core_src = files(
   'src/png/png_write.c',
   'src/png/png_frames.c',
   'src/png/deflate_rle.c',
+  'src/png/adler32.c',
   'src/render/gl_api.c',
   'src/png/png_read.c',
   'src/output/writer.c',

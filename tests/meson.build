@@ -150,6 +150,12 @@ test_deflate_rle = executable('test_deflate_rle', 'test_deflate_rle.c',
   dependencies : [core_dep, zlib_dep])
 test('deflate-rle', test_deflate_rle, timeout : 120)
 
+# The bands' Adler-32 (src/png/adler32.c, AVX2) against zlib's: every
+# length to 20000 at every alignment, all 0xff, megabytes, continued sums.
+test_adler32 = executable('test_adler32', 'test_adler32.c',
+  dependencies : [core_dep, zlib_dep])
+test('adler32', test_adler32, timeout : 60)
+
 # The animation clock (issue 14): every frame's box drawn here through the
 # renderer with the reading the keys give (frames, duration, speed; the
 # decimals the step needs), pixel for pixel; clock = off changes the box

@@ -12,6 +12,7 @@
 #include <zlib.h>
 
 #include "core/utf8.h"
+#include "png/adler32.h"
 #include "png/deflate_rle.h"
 
 /* Versions of a band kept: the still layer's, the last frames'. */
@@ -264,7 +265,7 @@ static int band_compress(struct pngf_cache *c, const struct pngout_pixels *px, i
         prev = cur;
         cur = t;
     }
-    *adler = (uint32_t)adler32(adler32(0, NULL, 0), raw, (uInt)rawlen);
+    *adler = ap_adler32(1, raw, rawlen);
     /* Ends on a byte with an empty stored block, as zlib's sync flush, so
      * the next band's bytes can follow it as they are. */
     unsigned char *out = malloc(rle_deflate_bound(rawlen));
