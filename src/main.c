@@ -6,6 +6,7 @@
  */
 #include <errno.h>
 #include <getopt.h>
+#include <limits.h>
 #include <malloc.h>
 #include <math.h>
 #include <stdio.h>
@@ -408,6 +409,13 @@ static void prefer_huge_pages(char **argv)
                      t && *t ? ":" : "");
     if (n < 0 || n >= (int)sizeof buf || setenv("GLIBC_TUNABLES", buf, 1) != 0)
         return;
+    /* By its own path, so that ps and top name it apogee, not exe. */
+    char self[PATH_MAX];
+    ssize_t len = readlink("/proc/self/exe", self, sizeof self - 1);
+    if (len > 0) {
+        self[len] = 0;
+        execv(self, argv);
+    }
     execv("/proc/self/exe", argv);
     /* No /proc, or no exec: run as we are, without the tunable in children. */
     if (t)
