@@ -283,12 +283,22 @@ rss_run() {   # rss_run SCENE OUT -> "maxrss_kB wall_s"
            awk -F: '{ s = 0; for (i = 1; i <= NF; i++) s = s * 60 + $i; printf "%.2f", s }')
     echo "$kb $wall"
 }
-read -r RSS300 W300 < <(rss_run "$S300" "$TMP/rss300")
-count_png "$TMP/rss300" 300 "apogee (300 frames)"
-rm -rf "$TMP/rss300"
-read -r RSS3000 W3000 < <(rss_run "$S3000" "$TMP/rss3000")
-count_png "$TMP/rss3000" 3000 "apogee (3000 frames)"
-rm -rf "$TMP/rss3000"
+# Peak RSS drifts by about 10 MiB from run to run (where glibc's and
+# llvmpipe's heaps settle): three runs each, interleaved, and the medians.
+r300=() w300=() r3000=() w3000=()
+for i in 1 2 3; do
+    read -r kb w < <(rss_run "$S300" "$TMP/rss300")
+    count_png "$TMP/rss300" 300 "apogee (300 frames)"
+    r300+=("$kb"); w300+=("$w")
+    read -r kb w < <(rss_run "$S3000" "$TMP/rss3000")
+    count_png "$TMP/rss3000" 3000 "apogee (3000 frames)"
+    r3000+=("$kb"); w3000+=("$w")
+    printf '  rss      round %d  300 frames %s kB, 3000 frames %s kB\n' "$i" "${r300[-1]}" \
+        "${r3000[-1]}" >&2
+done
+rm -rf "$TMP/rss300" "$TMP/rss3000"
+RSS300=$(printf '%s ' "${r300[@]}" | median); W300=$(printf '%s ' "${w300[@]}" | median)
+RSS3000=$(printf '%s ' "${r3000[@]}" | median); W3000=$(printf '%s ' "${w3000[@]}" | median)
 mib() { awk -v k="$1" 'BEGIN { printf "%.1f", k / 1024 }'; }
 
 # ---------------------------------------------------------------- (f) globe

@@ -159,13 +159,13 @@ def mapper(it, panel=0):
 
 
 def clock_bound(it):
-    """A box that holds the clock: 0.4 em in from the main panel's corner,
-    0.3 em of padding, text under 0.62 em a character and 1.3 em high."""
-    em = it['font_px']
-    left, top = it['panels'][0]['plot_px'][:2]
-    x0, y0 = left + 0.4 * em, top + 0.4 * em
-    return (int(x0) - 1, int(y0) - 1, int(x0 + 0.6 * em + 0.62 * em * 10) + 2,
-            int(y0 + 0.6 * em + 1.3 * em) + 2)
+    """The clock's box as summary.json gives it (clock.box_px), 1 px more
+    on each side; None when the animation has no clock."""
+    c = it.get('clock')
+    if not c:
+        return None
+    x0, y0, x1, y1 = c['box_px']
+    return (int(x0) - 1, int(y0) - 1, int(x1) + 2, int(y1) + 2)
 
 
 def reveals(it, pos, cts):
@@ -234,7 +234,8 @@ def steady_item(out, scene, name):
             cur = load(frame(out, scene, name, k + 1), np.uint8)
             d = np.any(cur != prev, axis=2)
             rows.append(np.any(d, axis=1).sum())
-            d[cb[1]:cb[3], cb[0]:cb[2]] = False
+            if cb:
+                d[cb[1]:cb[3], cb[0]:cb[2]] = False
             ys, xs = np.nonzero(d)
             fx, fy = xs + 0.5, ys + 0.5
             ok = np.zeros(len(xs), bool)

@@ -40,34 +40,37 @@ static const struct anim {
     int panel;         /* the clock's panel: the main one (0) unless given */
 } anims[] = {
     /* speed = 1 at 30 fps: a step of 1/30 s, 2 decimals; T = 1.5 s: 46 frames. */
-    {"speed30", 2, 480, 300, BY_SPEED, 1, 30, 2, "ylim = 0, 1.05\n"},
+    {"speed30", 2, 480, 300, BY_SPEED, 1, 30, 2, "ylim = 0, 1.05\n", 0},
     /* 200 fps: a step of 0.005 s, 3 decimals; 301 frames, all readings differ. */
-    {"speed200", 2, 480, 300, BY_SPEED, 1, 200, 3, "ylim = 0, 1.05\n"},
+    {"speed200", 2, 480, 300, BY_SPEED, 1, 200, 3, "ylim = 0, 1.05\n", 0},
     /* 0.1 / 10 = a step of 0.01 s exactly: 2 decimals (not 3). */
-    {"speed_step001", 2, 480, 300, BY_SPEED, 0.1, 10, 2, "ylim = 0, 1.05\n"},
+    {"speed_step001", 2, 480, 300, BY_SPEED, 0.1, 10, 2, "ylim = 0, 1.05\n", 0},
     /* Task 8 at speed 2, 1 fps: t = 0, 2, 4, 6 and the landing at 7.897 s;
      * a step of 2 s: 0 decimals. */
-    {"speed2_bounce", 8, 480, 300, BY_SPEED, 2, 1, 0, ""},
+    {"speed2_bounce", 8, 480, 300, BY_SPEED, 2, 1, 0, "", 0},
     /* 7 frames over 1.5 s: a step of 0.25 s, 1 decimal. */
-    {"frames7", 2, 480, 300, BY_FRAMES, 7, 30, 1, "ylim = 0, 1.05\n"},
+    {"frames7", 2, 480, 300, BY_FRAMES, 7, 30, 1, "ylim = 0, 1.05\n", 0},
     /* 120 frames: a step of 0.0126 s, 2 decimals. */
-    {"frames120", 2, 640, 400, BY_FRAMES, 120, 30, 2, "ylim = 0, 1.05\n"},
+    {"frames120", 2, 640, 400, BY_FRAMES, 120, 30, 2, "ylim = 0, 1.05\n", 0},
     /* One frame: no step, 2 decimals; it shows the end. */
-    {"frames1", 2, 480, 300, BY_FRAMES, 1, 30, 2, "ylim = 0, 1.05\n"},
+    {"frames1", 2, 480, 300, BY_FRAMES, 1, 30, 2, "ylim = 0, 1.05\n", 0},
     /* duration 1 s at 10 fps: 10 frames, a step of T / 9 = 0.167 s, 1 decimal. */
-    {"duration1", 2, 480, 300, BY_DURATION, 1, 10, 1, "ylim = 0, 1.05\n"},
+    {"duration1", 2, 480, 300, BY_DURATION, 1, 10, 1, "ylim = 0, 1.05\n", 0},
     /* speed with frames: frames wins (12 frames, step T / 11 = 0.136 s, 1 decimal). */
-    {"speed_frames", 2, 480, 300, BY_FRAMES, 12, 30, 1, "speed = 0.01\nylim = 0, 1.05\n"},
+    {"speed_frames", 2, 480, 300, BY_FRAMES, 12, 30, 1, "speed = 0.01\nylim = 0, 1.05\n", 0},
     /* Task 11: the clock in the globe panel's corner (panel 0); 5 frames
      * over T, a step of more than 1 s: 0 decimals. "t = 0 s" is narrower
      * than "t = 750 s": a box sized to the reading shows the globe. */
-    {"planet", 11, 1600, 1000, BY_FRAMES, 5, 30, 0, ""},
+    {"planet", 11, 1600, 1000, BY_FRAMES, 5, 30, 0, "", 0},
     /* At 800x500 the globe panel is too small for the box: the clock goes
      * to the main panel (2, the altitude), the legends keep out of it. */
     {"planet_small", 11, 800, 500, BY_FRAMES, 5, 30, 0, "", 2},
+    /* Task 8 in a paper's column (85 x 60 mm at 300 dpi): the path starts
+     * in the top-left corner, so the clock takes another. */
+    {"bounce_column", 8, 1004, 709, BY_FRAMES, 6, 30, 0, "dpi = 300\n", 0},
     /* Task 9 (five panels): the main panel's corner; 9 frames over the
      * free path's 2.22 s, a step of 0.28 s: 1 decimal. */
-    {"drag", 9, 800, 500, BY_FRAMES, 9, 30, 1, ""},
+    {"drag", 9, 800, 500, BY_FRAMES, 9, 30, 1, "", 0},
 };
 
 static const struct rgba white = {1, 1, 1, 1}, ink = {0.13f, 0.13f, 0.13f, 1};
@@ -143,18 +146,44 @@ struct box {
     double bx0, by0;    /* its corner, px */
 };
 
-/* The box of corner text at size em for the widest reading, in panel
- * (left, top): 0.4 em in from the corner, 0.3 em of padding. */
-static struct box clock_box(struct text_font *font, double em, int left, int top,
-                            const char *widest)
+/* The clock's box as summary.json gives it (clock.box_px), checked: in
+ * the given panel, in one of its corners 0.4 em in, as wide as the widest
+ * reading and 0.3 em of padding. *where gets the corner's name. */
+static int clock_box(const cJSON *item, int panel, struct text_font *font, double em,
+                     const char *widest, struct box *b, double *x1, double *y1,
+                     const char **where)
 {
+    const cJSON *c = cJSON_GetObjectItem(item, "clock");
+    const cJSON *bp = c ? cJSON_GetObjectItem(c, "box_px") : NULL;
+    const cJSON *pn = c ? cJSON_GetObjectItem(c, "panel") : NULL;
+    if (!cJSON_IsArray(bp) || cJSON_GetArraySize(bp) != 4 || !cJSON_IsNumber(pn))
+        return -1;
+    double v[4];
+    for (int i = 0; i < 4; i++)
+        v[i] = cJSON_GetArrayItem(bp, i)->valuedouble;
+    const cJSON *pp = cJSON_GetObjectItem(cJSON_GetArrayItem(cJSON_GetObjectItem(item, "panels"),
+                                                             panel),
+                                          "plot_px");
+    double l = cJSON_GetArrayItem(pp, 0)->valuedouble, t = cJSON_GetArrayItem(pp, 1)->valuedouble,
+           r = cJSON_GetArrayItem(pp, 2)->valuedouble, bo = cJSON_GetArrayItem(pp, 3)->valuedouble;
     int asc, desc;
     text_metrics(font, em, &asc, &desc);
-    int w = text_width(font, em, widest);
-    double x0 = left + 0.4 * em, y0 = top + 0.4 * em;
-    double x1 = x0 + w + 0.6 * em, y1 = y0 + asc + desc + 0.6 * em;
-    struct box b = {(int)ceil(x0), (int)ceil(y0), (int)floor(x1), (int)floor(y1), x0, y0};
-    return b;
+    double w = text_width(font, em, widest) + 0.6 * em, h = asc + desc + 0.6 * em;
+    int left = fabs(v[0] - (l + 0.4 * em)) < 1e-6, right = fabs(v[2] - (r - 0.4 * em)) < 1e-6;
+    int top = fabs(v[1] - (t + 0.4 * em)) < 1e-6, bottom = fabs(v[3] - (bo - 0.4 * em)) < 1e-6;
+    CHECK(pn->valueint == panel, "the clock is in panel %d, want %d", pn->valueint, panel);
+    CHECK((left || right) && (top || bottom),
+          "the clock's box (%.2f, %.2f, %.2f, %.2f) is in no corner of (%g, %g, %g, %g)", v[0],
+          v[1], v[2], v[3], l, t, r, bo);
+    CHECK(fabs(v[2] - v[0] - w) < 1e-6 && fabs(v[3] - v[1] - h) < 1e-6,
+          "the clock's box is %.3f x %.3f, want %.3f x %.3f for \"%s\"", v[2] - v[0],
+          v[3] - v[1], w, h, widest);
+    *where = top ? (left ? "top left" : "top right") : (left ? "bottom left" : "bottom right");
+    *b = (struct box){(int)ceil(v[0]), (int)ceil(v[1]), (int)floor(v[2]), (int)floor(v[3]),
+                      v[0], v[1]};
+    *x1 = v[2];
+    *y1 = v[3];
+    return pn->valueint == panel ? 0 : -1;
 }
 
 /* Draw the clock reading text in box b over white into rgba (w x h, bottom
@@ -220,12 +249,18 @@ static int diff_outside(const struct image *a, const struct image *b, const stru
 }
 
 /* Non-white pixels of im in b: what the box hides when it is there. */
-static int nonwhite_in_box(const struct image *im, const struct box *b)
+/* Pixels of a colour (a curve, its faint path, a marker: not white, grey
+ * or black) in box b. */
+static int coloured_in_box(const struct image *im, const struct box *b)
 {
     int n = 0;
     for (int y = b->y0; y < b->y1; y++)
-        for (int x = b->x0; x < b->x1; x++)
-            n += px(im, x, y, 0) != 255 || px(im, x, y, 1) != 255 || px(im, x, y, 2) != 255;
+        for (int x = b->x0; x < b->x1; x++) {
+            int r = px(im, x, y, 0), g = px(im, x, y, 1), bl = px(im, x, y, 2);
+            int hi = r > g ? (r > bl ? r : bl) : (g > bl ? g : bl);
+            int lo = r < g ? (r < bl ? r : bl) : (g < bl ? g : bl);
+            n += hi - lo > 12;
+        }
     return n;
 }
 
@@ -267,18 +302,16 @@ static void check_anim(struct renderer *r, struct text_font *font, const cJSON *
         return;
     /* The clock's panel: the globe (panel 0) for task 11 where it fits,
      * else the main panel. */
-    const cJSON *pp = cJSON_GetObjectItem(cJSON_GetArrayItem(cJSON_GetObjectItem(item, "panels"),
-                                                             a->panel),
-                                          "plot_px");
     double em = cJSON_GetObjectItem(item, "font_px")->valuedouble;
-    int left = cJSON_GetArrayItem(pp, 0)->valueint, top = cJSON_GetArrayItem(pp, 1)->valueint;
     char widest[64], text[64], prev_text[64] = "";
     snprintf(widest, sizeof widest, "t = %.*f s", a->decimals, t_end);
-    struct box b = clock_box(font, em, left, top, widest);
-    int asc, desc;
-    text_metrics(font, em, &asc, &desc);
-    double bx1 = b.bx0 + text_width(font, em, widest) + 0.6 * em,
-           by1 = b.by0 + asc + desc + 0.6 * em;
+    struct box b;
+    double bx1, by1;
+    const char *corner = "";
+    if (clock_box(item, a->panel, font, em, widest, &b, &bx1, &by1, &corner)) {
+        CHECK(0, "%s: summary.json has no clock in panel %d", a->name, a->panel);
+        return;
+    }
     int w = cJSON_GetArrayItem(cJSON_GetObjectItem(item, "size_px"), 0)->valueint;
     int h = cJSON_GetArrayItem(cJSON_GetObjectItem(item, "size_px"), 1)->valueint;
     unsigned char *rgba = malloc((size_t)w * h * 4);
@@ -315,7 +348,9 @@ static void check_anim(struct renderer *r, struct text_font *font, const cJSON *
                   a->name, k);
         CHECK(box_diff(&off, rgba, &b) > 0, "%s frame %d: clock = off shows the clock",
               a->name, k);
-        hidden += nonwhite_in_box(&off, &b) > 0;
+        /* Tasks 2 and 8 have a corner free of the path: the clock takes
+         * one, so it hides nothing of the motion. */
+        hidden += coloured_in_box(&off, &b) > 0;
         /* Equal readings: equal boxes; other readings: other pixels. */
         if (prev.rgb) {
             int differs = 0;
@@ -334,15 +369,16 @@ static void check_anim(struct renderer *r, struct text_font *font, const cJSON *
         snprintf(prev_text, sizeof prev_text, "%s", text);
     }
     CHECK(bad == 0, "%s: %d of %d frames' clock boxes differ", a->name, bad, n);
-    /* The box hides something in most of these (a fixed box over the faint
-     * path): where it does, a box sized to the reading would show. */
-    if (a->task == 2)
-        CHECK(hidden == n, "%s: the faint path under the clock box in %d of %d frames", a->name,
-              hidden, n);
+    if (same_layout && (a->task == 2 || a->task == 8))
+        CHECK(hidden == 0, "%s: the clock's box (%s) covers a curve in %d of %d frames",
+              a->name, corner, hidden, n);
+    if (strcmp(a->name, "bounce_column") == 0)
+        CHECK(strcmp(corner, "top left") != 0, "%s: the clock in the top left, over the path's "
+              "start", a->name);
     char first[64];
     snprintf(first, sizeof first, "t = %.*f s", a->decimals, frame_t(a, t_end, n, 0));
-    printf("%s: %d frames, %d reading changes, clock \"%s\" .. \"%s\"\n", a->name, n, changed,
-           first, widest);
+    printf("%s: %d frames, %d reading changes, clock \"%s\" .. \"%s\" in the %s corner\n",
+           a->name, n, changed, first, widest, corner);
     image_free(&prev);
     free(rgba);
 }

@@ -25,6 +25,7 @@
 #include "figure/layout.h"
 
 #include <float.h>
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -151,6 +152,8 @@ struct ctx {
     AP_VEC(struct dl_rect) ann_box;   /* per annotated point, if placed */
     AP_VEC(int) ann_ok;
     AP_VEC(char *) dropped;  /* what was left out */
+    int clock_k;             /* an animation's clock: its panel (-1 none) and box */
+    struct dl_rect clock_box;
     double occ_scale;        /* the occupancy grid's cells, in em / 6 (1; larger for the
                               * trial layouts of smallest_fit, which need no finer grid
                               * than the figure's own) */
@@ -1013,6 +1016,8 @@ static void legend_measure(struct ctx *c, int i, int ncol, double size)
 
 /* Mark panel i's curves and markers, when it has a legend or annotation to
  * place and its geometry changed since the last time. */
+static int clock_of(const struct ctx *c);
+
 static void build_occupancy(struct ctx *c, int i)
 {
     struct pstate *s = &c->ps[i];
@@ -1022,7 +1027,7 @@ static void build_occupancy(struct ctx *c, int i)
         needed = c->p->legend.v[e].panel == i;
     for (size_t k = 0; k < c->p->points.n && !needed; k++)
         needed = c->p->points.v[k].panel == i && c->p->points.v[k].annotation;
-    if (!needed)
+    if (!needed && clock_of(c) != i)
         return;
     double key[9] = {f->left, f->top, f->right, f->bottom, f->x0, f->x1, f->y0, f->y1, 0};
     for (size_t k = 0; k < c->p->series.n; k++)
@@ -1042,8 +1047,12 @@ static void build_occupancy(struct ctx *c, int i)
             continue;
         size_t m;
         struct dl_point *q = map_series(f, se, &m);
-        if (se->style.width_pt > 0)
-            occ_stroke(&s->occ, q, m, se->style.width_pt * c->sp / 2 + 1.5);
+        double rad = se->style.width_pt > 0 ? se->style.width_pt * c->sp / 2 + 1.5 : 0;
+        /* An animation's ball runs along a timed curve: keep its room. */
+        if (c->o->animated && se->t)
+            rad = fmax(rad, (PT_BALL + 1.2) * c->sp + 1.5);
+        if (rad > 0)
+            occ_stroke(&s->occ, q, m, rad);
         size_t st = c->stride[k];
         for (size_t j = 0; st && j < m; j += st)
             occ_disc(&s->occ, q[j], marker_px(c, &se->style) + 1.5);
@@ -1549,6 +1558,7 @@ static void ctx_init(struct ctx *c, const struct plot *p, const struct fig_opts 
     c->p = p;
     c->o = o;
     c->rep = rep;
+    c->clock_k = -1;
     c->W = W;
     c->H = H;
     c->px = o->dpi / 72.0;
@@ -1709,19 +1719,49 @@ static int clock_panel(const struct plot *p, const struct fig_opts *o, double si
     return k >= 0 && k < np ? k : -1;
 }
 
-/* Keep the legends out of the corners a sweep frame's stamp and an
- * animation's clock take. */
-static void reserve_corners(struct ctx *c)
+/* Keep the legends out of the corner a sweep frame's stamp takes. */
+static void reserve_stamp(struct ctx *c)
 {
     const struct plot *p = c->p;
     if (p->stamp && p->main_panel >= 0 && p->main_panel < c->np)
         ap_vec_push(&c->taken, corner_box(c->o, c->em, p->stamp, &c->fp[p->main_panel]));
-    int k = c->o->animated && p->clock ? clock_panel(p, c->o, c->em, c->fp, c->np) : -1;
-    if (k >= 0) {
-        char text[64];
-        clock_widest(p, text, sizeof text);
-        ap_vec_push(&c->taken, corner_box(c->o, c->em, text, &c->fp[k]));
+}
+
+/* The panel an animated figure's clock goes in, or -1. */
+static int clock_of(const struct ctx *c)
+{
+    return c->o->animated && c->p->clock ? clock_panel(c->p, c->o, c->em, c->fp, c->np) : -1;
+}
+
+/* The clock's box: of the clock panel's four corners (0.4 em in), the
+ * one whose box covers the fewest cells of curves and markers (the
+ * whole path, which the trail will draw), the top-left first among
+ * equals; not the stamp's corner. The legends keep out of it. */
+static void place_clock(struct ctx *c)
+{
+    int k = c->clock_k = clock_of(c);
+    if (k < 0)
+        return;
+    char text[64];
+    clock_widest(c->p, text, sizeof text);
+    const struct fig_panel *f = &c->fp[k];
+    struct dl_rect tl = corner_box(c->o, c->em, text, f);
+    double w = tl.x1 - tl.x0, h = tl.y1 - tl.y0, in = tl.x0 - f->left;
+    const struct pstate *s = &c->ps[k];
+    unsigned best = UINT_MAX;
+    for (int corner = 0; corner < 4; corner++) {
+        if (corner == 0 && c->p->stamp && k == c->p->main_panel)
+            continue;
+        double x0 = corner & 1 ? f->right - in - w : tl.x0;
+        double y0 = corner & 2 ? f->bottom - in - h : tl.y0;
+        struct dl_rect b = {x0, y0, x0 + w, y0 + h};
+        unsigned cost = s->has_occ ? occ_count(&s->occ, b) : 0;
+        if (cost < best) {
+            best = cost;
+            c->clock_box = b;
+        }
     }
+    ap_vec_push(&c->taken, c->clock_box);
 }
 
 /* One attempt at the current level: grid, legends (which may reflow the
@@ -1741,12 +1781,13 @@ static int plan_level(struct ctx *c)
     for (int iter = 0; iter < 8; iter++) {
         c->taken.n = 0;
         arrange(c, cols);
-        reserve_corners(c);
+        reserve_stamp(c);
         for (size_t k = 0; k < c->p->series.n; k++)
             c->stride[k] = marker_stride(c, k);
         legend_texts(c);
         for (int i = 0; i < c->np; i++)
             build_occupancy(c, i);
+        place_clock(c);
         fit_info(c);
         if (!(changed = place_legends(c)))
             break;
@@ -2358,7 +2399,7 @@ static void warn_dropped(const struct ctx *c, const struct plot *p, const struct
 }
 
 static void corner_text(const struct fig_opts *o, double size, const char *text,
-                        const char *widest, const struct fig_panel *f, struct dlist *dl);
+                        const struct fig_panel *f, struct dlist *dl);
 
 int fig_layout(const struct plot *p, const struct fig_opts *o, struct dlist *dl,
                struct fig_report *rep, struct ap_err *err)
@@ -2373,6 +2414,8 @@ int fig_layout(const struct plot *p, const struct fig_opts *o, struct dlist *dl,
     plan(&c);
     rep->font_px = c.em;
     rep->style_px = c.sp;
+    rep->clock_panel = c.clock_k;
+    rep->clock_box = c.clock_box;
     dl_init(dl, o->width, o->height, white);
     c.dl = dl;
     for (int i = 0; i < c.np; i++) {
@@ -2392,7 +2435,7 @@ int fig_layout(const struct plot *p, const struct fig_opts *o, struct dlist *dl,
     draw_header(&c);
     draw_info(&c);
     if (p->stamp && p->main_panel >= 0 && p->main_panel < c.np)
-        corner_text(o, c.em, p->stamp, NULL, &c.fp[p->main_panel], dl);
+        corner_text(o, c.em, p->stamp, &c.fp[p->main_panel], dl);
     for (int i = 0; i < c.np; i++)
         ap_vec_push(&rep->panels, c.fp[i]);
     if (c.dropped.n)
@@ -2424,13 +2467,10 @@ double fig_time_end(const struct plot *p)
     return end;
 }
 
-/* text in the top-left corner of panel f, on a white box, at size px;
- * the box is that of `widest` (NULL: of text), so a reading that changes
- * from frame to frame does not make it jitter. */
-static void corner_text(const struct fig_opts *o, double size, const char *text,
-                        const char *widest, const struct fig_panel *f, struct dlist *dl)
+/* text on a white box b, at size px, 0.3 em in from its top-left. */
+static void boxed_text(const struct fig_opts *o, double size, const char *text,
+                       struct dl_rect b, struct dlist *dl)
 {
-    struct dl_rect b = corner_box(o, size, widest ? widest : text, f);
     double pad = 0.3 * size;
     int a, d;
     text_metrics(o->font, size, &a, &d);
@@ -2439,15 +2479,20 @@ static void corner_text(const struct fig_opts *o, double size, const char *text,
             ink);
 }
 
-/* "t = 1.25 s" in the top-left corner of panel f. */
-static void frame_clock(const struct plot *p, const struct fig_report *rep,
-                        const struct fig_opts *o, double tau, const struct fig_panel *f,
-                        struct dlist *dl)
+/* text boxed in the top-left corner of panel f, at size px. */
+static void corner_text(const struct fig_opts *o, double size, const char *text,
+                        const struct fig_panel *f, struct dlist *dl)
 {
-    char text[64], widest[64];
+    boxed_text(o, size, text, corner_box(o, size, text, f), dl);
+}
+
+/* "t = 1.25 s" in the clock's box (fig_report). */
+static void frame_clock(const struct plot *p, const struct fig_report *rep,
+                        const struct fig_opts *o, double tau, struct dlist *dl)
+{
+    char text[64];
     fig_clock_text(p, tau, text, sizeof text);
-    clock_widest(p, widest, sizeof widest);
-    corner_text(o, rep->font_px, text, widest, f, dl);
+    boxed_text(o, rep->font_px, text, rep->clock_box, dl);
 }
 
 /* The moving content of a frame (plot_motion), drawn into dl: with
@@ -2614,9 +2659,8 @@ void fig_frame(const struct plot *p, const struct fig_report *rep, const struct 
     free(ball_of);
     frame_motion(p, &fr, rep, 1, dl);
     plot_free(&fr);
-    int k = p->clock ? clock_panel(p, o, rep->font_px, rep->panels.v, (int)rep->panels.n) : -1;
-    if (k >= 0)
-        frame_clock(p, rep, o, tau, &rep->panels.v[k], dl);
+    if (p->clock && rep->clock_panel >= 0)
+        frame_clock(p, rep, o, tau, dl);
 }
 
 void fig_report_free(struct fig_report *rep)

@@ -108,6 +108,11 @@ struct fig_report {
     AP_VEC(struct fig_reveal) reveals;
     double font_px;          /* base text size, px */
     double style_px;         /* px per point of a plot_style size (lines, markers) */
+    /* An animation's clock: its panel (-1: none) and its box, fixed for
+     * every frame (the widest reading fits), in the panel's corner that
+     * covers the least of the curves. */
+    int clock_panel;
+    struct dl_rect clock_box;
 };
 
 /* Lay out p at o into dl (initialised here) and fill rep. Nothing drawn

@@ -304,6 +304,13 @@ static cJSON *item_json(const struct item_result *r, const struct stage *st)
         cJSON_AddItemToArray(series, sj);
     }
     json_add_number(o, "font_px", r->report.font_px);
+    if (r->report.clock_panel >= 0) {
+        const struct dl_rect *b = &r->report.clock_box;
+        cJSON *cj = cJSON_AddObjectToObject(o, "clock");
+        json_add_number(cj, "panel", r->report.clock_panel);
+        double box[4] = {b->x0, b->y0, b->x1, b->y1};
+        cJSON_AddItemToObject(cj, "box_px", json_numbers(box, 4));
+    }
     cJSON *texts = cJSON_AddArrayToObject(o, "texts");
     for (size_t i = 0; i < r->report.texts.n; i++) {
         const struct fig_text *t = &r->report.texts.v[i];
