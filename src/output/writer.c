@@ -27,8 +27,13 @@ struct writer {
 /* The most pixel buffers alive at once for images of `bytes`. */
 static size_t writer_max_buffers(int threads, size_t bytes)
 {
-    /* Queued, encoding, being drawn: every slot busy when memory allows. */
-    size_t all = (threads > 0 ? (size_t)threads * 3 : 1) + 1;
+    /* One a thread encoding and one being drawn (or queued): the encoders
+     * are faster than the drawing, so a deeper queue only holds more
+     * memory (6.4 MB a 1600x1000 frame) and gains nothing (measured: the
+     * same time for 300 frames and 20 figures with 7 buffers as with 3).
+     * It also keeps a long animation's peak memory that of a short one,
+     * which does not fill a deep queue in its time (bench/run.sh (d)). */
+    size_t all = (threads > 0 ? (size_t)threads : 1) + 1;
     size_t fit = WRITER_MEMORY / (bytes ? bytes : 1);
     return fit < 2 ? 2 : fit < all ? fit : all;
 }

@@ -43,8 +43,9 @@ int writer_start(struct writer **out, int threads, const char *software, struct 
 /* A pixel buffer of `bytes` for a job: a recycled one when a finished job
  * left one of that size, else a new one. Recycling keeps the pages mapped,
  * which saves the kernel a page fault for every 4 KiB of every image.
- * Buffers alive at once (being drawn, queued, encoding) are bounded by
- * WRITER_MEMORY, and by two for the largest images: this waits for one. */
+ * Buffers alive at once (being drawn, queued, encoding) are one more than
+ * the threads, fewer where WRITER_MEMORY does not hold that many, and at
+ * least two (the largest images): this waits for one. */
 unsigned char *writer_buffer(struct writer *w, size_t bytes);
 
 /* Give back a buffer that will not be submitted (a render that failed). */
