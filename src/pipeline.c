@@ -1119,17 +1119,29 @@ int pipeline_run(const struct scene *scenes, size_t n, struct run_opts *o,
     struct run_ctx rc = {.o = o};
     struct render_start *gl = o->gl_start;
     o->gl_start = NULL;
+    if (writer_start(&rc.wr, o->jobs, "apogee " APOGEE_VERSION, &err)) {
+        ap_diag_add(diag, "apogee: %s", err.msg);
+        if (gl && !render_start_finish(gl, &rc.rd, &err))
+            render_destroy(rc.rd);
+        return -1;
+    }
+    /* While the context starts on its thread: the first PNG's buffers. */
+    for (size_t si = 0, done = 0; si < n && !done; si++)
+        for (size_t i = 0; i < scenes[si].nitems && !done; i++) {
+            const struct item *it = &scenes[si].items[i];
+            if (pipeline_selected(o, it->name) &&
+                (it->kind == ITEM_ANIMATION || (figure_formats(it, o) & (1u << FORMAT_PNG)))) {
+                writer_reserve(rc.wr, (size_t)it->opts.width * (size_t)it->opts.height * 4);
+                done = 1;
+            }
+        }
     if (gl ? render_start_finish(gl, &rc.rd, &err) : render_create(&rc.rd, &err)) {
         ap_diag_add(diag, "apogee: %s", err.msg);
+        writer_finish(rc.wr);
         return -1;
     }
     if (o->verbose)
         fprintf(stderr, "apogee: %s\n", render_describe(rc.rd));
-    if (writer_start(&rc.wr, o->jobs, "apogee " APOGEE_VERSION, &err)) {
-        ap_diag_add(diag, "apogee: %s", err.msg);
-        render_destroy(rc.rd);
-        return -1;
-    }
     /* ffmpeg when a selected animation makes a video (pipeline_check has
      * made sure it is there). */
     int videos = 0;

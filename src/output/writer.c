@@ -72,6 +72,33 @@ unsigned char *writer_buffer(struct writer *w, size_t bytes)
     return buf ? buf : ap_malloc(bytes);
 }
 
+void writer_reserve(struct writer *w, size_t bytes)
+{
+    size_t n = writer_max_buffers(w->nthreads, bytes);
+    if (n > w->pool_cap)
+        n = w->pool_cap;
+    pthread_mutex_lock(&w->lock);
+    if (w->pool_n || w->live) {
+        pthread_mutex_unlock(&w->lock);
+        return;
+    }
+    w->pool_bytes = bytes;
+    pthread_mutex_unlock(&w->lock);
+    for (size_t i = 0; i < n; i++) {
+        unsigned char *buf = malloc(bytes);
+        if (!buf)
+            break;
+        memset(buf, 0, bytes); /* the page faults, now */
+        pthread_mutex_lock(&w->lock);
+        if (w->pool_bytes == bytes && w->pool_n < w->pool_cap) {
+            w->pool[w->pool_n++] = buf;
+            buf = NULL;
+        }
+        pthread_mutex_unlock(&w->lock);
+        free(buf);
+    }
+}
+
 void writer_release(struct writer *w, unsigned char *buf)
 {
     pthread_mutex_lock(&w->lock);

@@ -48,6 +48,12 @@ int writer_start(struct writer **out, int threads, const char *software, struct 
  * least two (the largest images): this waits for one. */
 unsigned char *writer_buffer(struct writer *w, size_t bytes);
 
+/* Fill the pool with as many buffers of `bytes` as can be in flight,
+ * their pages touched: a new page costs a fault (on a virtual machine,
+ * about 2 ms a MB), so this is done while the GL context starts rather
+ * than when the first figures wait. Does nothing once buffers are used. */
+void writer_reserve(struct writer *w, size_t bytes);
+
 /* Give back a buffer that will not be submitted (a render that failed). */
 void writer_release(struct writer *w, unsigned char *buf);
 
