@@ -423,7 +423,7 @@ echo "| apogee's bytes / libpng's | $(awk -v a="$ENC_APO_BYTES" -v b="$ENC_BYTES
 echo
 echo "## (d) apogee peak memory (GNU time -v, max RSS)"
 echo
-echo "| frames | max RSS (MiB) | wall time (s, one run) |"
+echo "| frames | max RSS (MiB, median of 3) | wall time (s, median of 3) |"
 echo "| ---: | ---: | ---: |"
 echo "| 300 | $(mib "$RSS300") | $W300 |"
 echo "| 3000 | $(mib "$RSS3000") | $W3000 |"
