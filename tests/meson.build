@@ -11,7 +11,12 @@ test_env.set('BUILD_ROOT', meson.project_build_root())
 # already in the environment are kept and win.
 if get_option('b_sanitize') != 'none'
   san_env = environment()
-  san_env.prepend('ASAN_OPTIONS', 'detect_leaks=1', separator : ':')
+  # intercept_tls_get_addr=0: GCC 12's runtime (and LLVM's before 17)
+  # mistakes a dynamic TLS block that lands at one offset in its page for
+  # a pre-2.25 glibc one and reads past it, and LSan's tracer dies at exit
+  # ("Tracer caught signal 11", about one run in a few hundred, seen in
+  # CI): libOSMesa and libLLVM are dlopen'd, so their TLS is dynamic.
+  san_env.prepend('ASAN_OPTIONS', 'detect_leaks=1:intercept_tls_get_addr=0', separator : ':')
   # print_suppressions=0: tests read apogee's stderr, and LSan's table of
   # suppressed leaks would be on it.
   san_env.prepend('LSAN_OPTIONS', 'suppressions=' + meson.project_source_root()

@@ -37,7 +37,8 @@ static const struct anim {
     double value, fps; /* frames, duration (s) or speed, and fps */
     int decimals;      /* the clock's, as the issue gives them */
     const char *extra; /* more keys */
-    int panel;         /* the clock's panel: the main one (0) unless given */
+    int panel;         /* the clock's panel: the main one (0) unless given; -1 any (the
+                        * main panel has no free corner: another one's) */
 } anims[] = {
     /* speed = 1 at 30 fps: a step of 1/30 s, 2 decimals; T = 1.5 s: 46 frames. */
     {"speed30", 2, 480, 300, BY_SPEED, 1, 30, 2, "ylim = 0, 1.05\n", 0},
@@ -62,15 +63,15 @@ static const struct anim {
      * over T, a step of more than 1 s: 0 decimals. "t = 0 s" is narrower
      * than "t = 750 s": a box sized to the reading shows the globe. */
     {"planet", 11, 1600, 1000, BY_FRAMES, 5, 30, 0, "", 0},
-    /* At 800x500 the globe panel is too small for the box: the clock goes
-     * to the main panel (2, the altitude), the legends keep out of it. */
-    {"planet_small", 11, 800, 500, BY_FRAMES, 5, 30, 0, "", 2},
+    /* At 800x500 the globe panel is too small for the box: not there
+     * (the altitude panel's corners hold the path, the map's one is free). */
+    {"planet_small", 11, 800, 500, BY_FRAMES, 5, 30, 0, "", -1},
     /* Task 8 in a paper's column (85 x 60 mm at 300 dpi): the path starts
      * in the top-left corner, so the clock takes another. */
     {"bounce_column", 8, 1004, 709, BY_FRAMES, 6, 30, 0, "dpi = 300\n", 0},
-    /* Task 9 (five panels): the main panel's corner; 9 frames over the
-     * free path's 2.22 s, a step of 0.28 s: 1 decimal. */
-    {"drag", 9, 800, 500, BY_FRAMES, 9, 30, 1, "", 0},
+    /* Task 9 (five panels): a free corner of one of them; 9 frames over
+     * the free path's 2.22 s, a step of 0.28 s: 1 decimal. */
+    {"drag", 9, 800, 500, BY_FRAMES, 9, 30, 1, "", -1},
 };
 
 static const struct rgba white = {1, 1, 1, 1}, ink = {0.13f, 0.13f, 0.13f, 1};
@@ -158,6 +159,8 @@ static int clock_box(const cJSON *item, int panel, struct text_font *font, doubl
     const cJSON *pn = c ? cJSON_GetObjectItem(c, "panel") : NULL;
     if (!cJSON_IsArray(bp) || cJSON_GetArraySize(bp) != 4 || !cJSON_IsNumber(pn))
         return -1;
+    if (panel < 0) /* any panel with a free corner */
+        panel = pn->valueint;
     double v[4];
     for (int i = 0; i < 4; i++)
         v[i] = cJSON_GetArrayItem(bp, i)->valuedouble;
@@ -372,13 +375,16 @@ static void check_anim(struct renderer *r, struct text_font *font, const cJSON *
     if (same_layout && (a->task == 2 || a->task == 8))
         CHECK(hidden == 0, "%s: the clock's box (%s) covers a curve in %d of %d frames",
               a->name, corner, hidden, n);
+    int in_panel = cJSON_GetObjectItem(cJSON_GetObjectItem(item, "clock"), "panel")->valueint;
+    if (strcmp(a->name, "planet_small") == 0)
+        CHECK(in_panel != 0, "%s: the clock in the globe's panel, too small for it", a->name);
     if (strcmp(a->name, "bounce_column") == 0)
         CHECK(strcmp(corner, "top left") != 0, "%s: the clock in the top left, over the path's "
               "start", a->name);
     char first[64];
     snprintf(first, sizeof first, "t = %.*f s", a->decimals, frame_t(a, t_end, n, 0));
-    printf("%s: %d frames, %d reading changes, clock \"%s\" .. \"%s\" in the %s corner\n",
-           a->name, n, changed, first, widest, corner);
+    printf("%s: %d frames, %d reading changes, clock \"%s\" .. \"%s\" in the %s corner of "
+           "panel %d\n", a->name, n, changed, first, widest, corner, in_panel);
     image_free(&prev);
     free(rgba);
 }

@@ -1027,7 +1027,8 @@ static void build_occupancy(struct ctx *c, int i)
         needed = c->p->legend.v[e].panel == i;
     for (size_t k = 0; k < c->p->points.n && !needed; k++)
         needed = c->p->points.v[k].panel == i && c->p->points.v[k].annotation;
-    if (!needed && clock_of(c) != i)
+    /* An animation's clock looks for a free corner in every panel. */
+    if (!needed && clock_of(c) < 0)
         return;
     double key[9] = {f->left, f->top, f->right, f->bottom, f->x0, f->x1, f->y0, f->y1, 0};
     for (size_t k = 0; k < c->p->series.n; k++)
@@ -1734,33 +1735,44 @@ static int clock_of(const struct ctx *c)
 }
 
 /* The clock's box: of the clock panel's four corners (0.4 em in), the
- * one whose box covers the fewest cells of curves and markers (the
- * whole path, which the trail will draw), the top-left first among
- * equals; not the stamp's corner. The legends keep out of it. */
+ * one whose box covers the fewest occupancy cells of curves and markers
+ * (the whole path, which the trail will draw, a ball's radius wide), the
+ * top-left first among equals; not the stamp's corner. Where each of
+ * them covers some, a free corner of another panel that holds the box
+ * (a small figure's trajectory panel is full; a neighbour's corner often
+ * is not). The legends keep out of it. */
 static void place_clock(struct ctx *c)
 {
-    int k = c->clock_k = clock_of(c);
-    if (k < 0)
+    int k0 = c->clock_k = clock_of(c);
+    if (k0 < 0)
         return;
     char text[64];
     clock_widest(c->p, text, sizeof text);
-    const struct fig_panel *f = &c->fp[k];
-    struct dl_rect tl = corner_box(c->o, c->em, text, f);
-    double w = tl.x1 - tl.x0, h = tl.y1 - tl.y0, in = tl.x0 - f->left;
-    const struct pstate *s = &c->ps[k];
+    struct dl_rect tl = corner_box(c->o, c->em, text, &c->fp[k0]);
+    double w = tl.x1 - tl.x0, h = tl.y1 - tl.y0, in = tl.x0 - c->fp[k0].left;
     unsigned best = UINT_MAX;
-    for (int corner = 0; corner < 4; corner++) {
-        if (corner == 0 && c->p->stamp && k == c->p->main_panel)
-            continue;
-        double x0 = corner & 1 ? f->right - in - w : tl.x0;
-        double y0 = corner & 2 ? f->bottom - in - h : tl.y0;
-        struct dl_rect b = {x0, y0, x0 + w, y0 + h};
-        unsigned cost = s->has_occ ? occ_count(&s->occ, b) : 0;
-        if (cost < best) {
-            best = cost;
-            c->clock_box = b;
+    for (int pass = 0; pass < 2 && best > 0; pass++)
+        for (int k = pass ? 0 : k0; k < (pass ? c->np : k0 + 1) && best > 0; k++) {
+            const struct fig_panel *f = &c->fp[k];
+            const struct pstate *s = &c->ps[k];
+            if (pass && (k == k0 || !s->has_occ || f->right - f->left < w + 2 * in ||
+                         f->bottom - f->top < h + 2 * in))
+                continue;
+            for (int corner = 0; corner < 4; corner++) {
+                if (corner == 0 && c->p->stamp && k == c->p->main_panel)
+                    continue;
+                double x0 = corner & 1 ? f->right - in - w : f->left + in;
+                double y0 = corner & 2 ? f->bottom - in - h : f->top + in;
+                struct dl_rect b = {x0, y0, x0 + w, y0 + h};
+                unsigned cost = s->has_occ ? occ_count(&s->occ, b) : 0;
+                /* Another panel only for a free corner. */
+                if (cost < best && (!pass || cost == 0)) {
+                    best = cost;
+                    c->clock_k = k;
+                    c->clock_box = b;
+                }
+            }
         }
-    }
     ap_vec_push(&c->taken, c->clock_box);
 }
 
