@@ -1015,9 +1015,8 @@ static void legend_measure(struct ctx *c, int i, int ncol, double size)
 /* ---- occupancy and placement ---- */
 
 /* Mark panel i's curves and markers, when it has a legend or annotation to
- * place and its geometry changed since the last time. */
-static int clock_of(const struct ctx *c);
-
+ * place (or the figure an animation's clock, which looks for a free corner
+ * in every panel) and its geometry changed since the last time. */
 static void build_occupancy(struct ctx *c, int i)
 {
     struct pstate *s = &c->ps[i];
@@ -1027,8 +1026,7 @@ static void build_occupancy(struct ctx *c, int i)
         needed = c->p->legend.v[e].panel == i;
     for (size_t k = 0; k < c->p->points.n && !needed; k++)
         needed = c->p->points.v[k].panel == i && c->p->points.v[k].annotation;
-    /* An animation's clock looks for a free corner in every panel. */
-    if (!needed && clock_of(c) < 0)
+    if (!needed && !(c->o->animated && c->p->clock))
         return;
     double key[9] = {f->left, f->top, f->right, f->bottom, f->x0, f->x1, f->y0, f->y1, 0};
     for (size_t k = 0; k < c->p->series.n; k++)
@@ -1714,7 +1712,9 @@ static int clock_panel(const struct plot *p, const struct fig_opts *o, double si
         char text[64];
         clock_widest(p, text, sizeof text);
         struct dl_rect b = corner_box(o, size, text, &fp[k]);
-        if (!(b.x1 + 0.4 * size <= fp[k].right && b.y1 - fp[k].top <= (fp[k].bottom - fp[k].top) / 4.0))
+        int fits = b.x1 + 0.4 * size <= fp[k].right &&
+                   b.y1 - fp[k].top <= (fp[k].bottom - fp[k].top) / 4.0;
+        if (!fits)
             k = p->main_panel;
     }
     return k >= 0 && k < np ? k : -1;

@@ -74,7 +74,6 @@ struct renderer {
     GLuint base_fbo, base_rb;           /* an animation's still layer */
     int base_w, base_h;
     GLuint cov_fbo, cov_tex, cov_depth; /* coverage buffer + stencil */
-    int stencil_kind;                   /* cov_depth: 0 stencil alone, 1 with depth */
     GLuint atlas;
     int width, height;                  /* current target size */
     struct glyph_slot *slots;
@@ -338,20 +337,21 @@ static int make_targets(struct renderer *r, int w, int h, struct ap_err *err)
      * alone (llvmpipe does), else depth and stencil together (32 bits). */
     static const GLenum formats[2] = {GL_STENCIL_INDEX8, GL_DEPTH24_STENCIL8};
     static const GLenum points[2] = {GL_STENCIL_ATTACHMENT, GL_DEPTH_STENCIL_ATTACHMENT};
-    for (r->stencil_kind = 0; r->stencil_kind < 2; r->stencil_kind++) {
+    int kind;
+    for (kind = 0; kind < 2; kind++) {
         glGenRenderbuffers(1, &r->cov_depth);
         glBindRenderbuffer(GL_RENDERBUFFER, r->cov_depth);
-        glRenderbufferStorage(GL_RENDERBUFFER, formats[r->stencil_kind], w, h);
-        glFramebufferRenderbuffer(GL_FRAMEBUFFER, points[r->stencil_kind], GL_RENDERBUFFER,
+        glRenderbufferStorage(GL_RENDERBUFFER, formats[kind], w, h);
+        glFramebufferRenderbuffer(GL_FRAMEBUFFER, points[kind], GL_RENDERBUFFER,
                                   r->cov_depth);
         if (glGetError() == GL_NO_ERROR &&
             glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE)
             break;
-        glFramebufferRenderbuffer(GL_FRAMEBUFFER, points[r->stencil_kind], GL_RENDERBUFFER, 0);
+        glFramebufferRenderbuffer(GL_FRAMEBUFFER, points[kind], GL_RENDERBUFFER, 0);
         glDeleteRenderbuffers(1, &r->cov_depth);
         r->cov_depth = 0;
     }
-    if (r->stencil_kind == 2)
+    if (kind == 2)
         return ap_fail(err, "OpenGL cannot make a %dx%d image target", w, h);
 
     glGenFramebuffers(1, &r->cov_fbo);
@@ -360,7 +360,7 @@ static int make_targets(struct renderer *r, int w, int h, struct ap_err *err)
     glBindTexture(GL_TEXTURE_2D, r->cov_tex);
     glTexStorage2D(GL_TEXTURE_2D, 1, GL_R8, w, h);
     glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, r->cov_tex, 0);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, points[r->stencil_kind], GL_RENDERBUFFER,
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, points[kind], GL_RENDERBUFFER,
                               r->cov_depth);
     if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
         return ap_fail(err, "OpenGL cannot make a %dx%d coverage buffer", w, h);
