@@ -1,4 +1,4 @@
-/* What an animation frame holds (figure/layout.c's fig_frame), and what
+/* What an animation frame holds (figure/layout/frame.c's fig_frame), and what
  * its still layer leaves to the frames, from display lists, without GL:
  *
  *   1. A timed series not started yet draws nothing: no trail, no ball

@@ -108,7 +108,7 @@ static void point(double lat, double lon, double r, double p[3])
 
 /* p through the camera to image pixels (continuous: pixel (i, j) covers
  * [i, i + 1) x [j, j + 1), its centre at i + 0.5, as the renderer's vertex
- * shader and layout.c's fig_map have it). Returns clip w (> 0 in front). */
+ * shader and layout/internal.h's fig_map have it). Returns clip w (> 0 in front). */
 static double project(const struct shot *s, const double p[3], double *x, double *y)
 {
     double c[4];

@@ -1,0 +1,230 @@
+/* An animation's frames: over the still layer fig_layout drew, each frame
+ * draws every timed curve's trail up to its time, a ball at its head, the
+ * panel's moving content (plot_motion), what has been revealed, and the
+ * clock.
+ */
+#include "figure/layout/internal.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#include "text/font.h"
+
+/* Index of the last sample at or before t (t[] ascending). */
+static size_t sample_before(const double *t, size_t n, double tau)
+{
+    size_t lo = 0, hi = n; /* t[lo] <= tau < t[hi] */
+    while (hi - lo > 1) {
+        size_t mid = lo + (hi - lo) / 2;
+        if (t[mid] <= tau)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    return lo;
+}
+
+double fig_time_end(const struct plot *p)
+{
+    double end = 0;
+    for (size_t i = 0; i < p->series.n; i++)
+        if (p->series.v[i].t && p->series.v[i].n)
+            end = fmax(end, p->series.v[i].t[p->series.v[i].n - 1]);
+    return end;
+}
+
+/* text on a white box b, at size px, 0.3 em in from its top-left. */
+static void boxed_text(const struct fig_opts *o, double size, const char *text,
+                       struct dl_rect b, struct dlist *dl)
+{
+    double pad = 0.3 * size;
+    int a, d;
+    text_metrics(o->font, size, &a, &d);
+    dl_rect(dl, b, layout_white);
+    dl_text(dl, o->font, size, text, (int)lround(b.x0 + pad), (int)lround(b.y0 + pad + a), 0,
+            layout_ink);
+}
+
+/* text boxed in the top-left corner of panel f, at size px. */
+void layout_corner_text(const struct fig_opts *o, double size, const char *text,
+                        const struct fig_panel *f, struct dlist *dl)
+{
+    boxed_text(o, size, text, layout_corner_box(o, size, text, f), dl);
+}
+
+/* "t = 1.25 s" in the clock's box (fig_report). */
+static void frame_clock(const struct plot *p, const struct fig_report *rep,
+                        const struct fig_opts *o, double tau, struct dlist *dl)
+{
+    char text[64];
+    fig_clock_text(p, tau, text, sizeof text);
+    boxed_text(o, rep->font_px, text, rep->clock_box, dl);
+}
+
+/* The moving content of a frame (plot_motion), drawn into dl: with
+ * points 0, its backdrops and series (simplified like data); with points
+ * 1, its points. */
+static void frame_motion(const struct plot *p, const struct plot *fr,
+                         const struct fig_report *rep, int points, struct dlist *dl)
+{
+    int pn = p->motion.panel;
+    if (!p->motion.draw || pn < 0 || (size_t)pn >= rep->panels.n)
+        return;
+    const struct fig_panel *f = &rep->panels.v[pn];
+    double sp = rep->style_px;
+    for (size_t k = 0; !points && k < fr->backdrops.n; k++)
+        if (fr->backdrops.v[k].panel == pn)
+            layout_backdrop(dl, f, &fr->backdrops.v[k], sp);
+    for (size_t k = 0; !points && k < fr->series.n; k++) {
+        const struct plot_series *s = &fr->series.v[k];
+        size_t m;
+        struct dl_point *q = layout_map_series(f, s, &m);
+        if (s->panel == pn && s->style.width_pt > 0 && m >= 2) {
+            struct dl_item *it = layout_stroke(dl, q, m, &s->style, sp);
+            it->series = (int)(p->series.n + k); /* data, though not the report's */
+            dl_clip(it, panel_rect(f));
+        }
+        free(q);
+    }
+    for (size_t k = 0; points && k < fr->points.n; k++) {
+        const struct plot_point *pt = &fr->points.v[k];
+        if (pt->panel != pn || !layout_point_shown(f, pt))
+            continue;
+        struct dl_point q = fig_map(f, pt->x, pt->y);
+        dl_clip(dl_markers(dl, &q, 1, pt->style.shape, pt->style.marker_pt * sp,
+                           pt->style.color, layout_white, 0.8 * sp), panel_rect(f));
+    }
+}
+
+void fig_trails_map(const struct plot *p, const struct fig_report *rep, struct fig_trails *tr)
+{
+    tr->n = p->series.n;
+    tr->v = ap_calloc(tr->n ? tr->n : 1, sizeof *tr->v);
+    for (size_t i = 0; i < p->series.n; i++) {
+        const struct plot_series *s = &p->series.v[i];
+        if (!s->t || !s->n || s->marks || (size_t)s->panel >= rep->panels.n)
+            continue;
+        const struct fig_panel *fp = &rep->panels.v[s->panel];
+        struct fig_trail *t = &tr->v[i];
+        t->q = ap_malloc(s->n * sizeof *t->q);
+        for (size_t j = 0; j < s->n; j++)
+            t->q[j] = fig_map(fp, s->x[j], s->y[j]);
+        t->n = s->n;
+    }
+}
+
+void fig_trails_free(struct fig_trails *tr)
+{
+    for (size_t i = 0; i < tr->n; i++) {
+        free(tr->v[i].q);
+        free(tr->v[i].kept);
+    }
+    free(tr->v);
+    memset(tr, 0, sizeof *tr);
+}
+
+/* The number of kept indices of t at or before sample k. */
+static size_t kept_through(const struct fig_trail *t, size_t k)
+{
+    size_t lo = 0, hi = t->nkept; /* kept[0, lo) <= k < kept[hi, ...) */
+    while (lo < hi) {
+        size_t mid = lo + (hi - lo) / 2;
+        if (t->kept[mid] <= k)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return lo;
+}
+
+/* Series i's trail at sample k with its head h into q (room for k + 2
+ * points); returns the count. With a simplified trail t it is the kept
+ * points through k and the head, so a frame's trail is a prefix of the
+ * next one's and its pixels stay put; else every sample through k. */
+static size_t trail_points(const struct plot_series *s, const struct fig_panel *fp,
+                           const struct fig_trail *t, size_t k, struct dl_point h,
+                           int has_head, struct dl_point *q)
+{
+    size_t m = 0;
+    if (t && t->kept) {
+        size_t nk = kept_through(t, k);
+        for (size_t j = 0; j < nk; j++)
+            q[m++] = t->q[t->kept[j]];
+        if (!has_head && (m == 0 || t->kept[nk - 1] != k))
+            q[m++] = t->q[k];
+    } else {
+        for (size_t j = 0; j <= k; j++)
+            q[m++] = t && t->q ? t->q[j] : fig_map(fp, s->x[j], s->y[j]);
+    }
+    if (has_head)
+        q[m++] = h;
+    return m;
+}
+
+void fig_frame(const struct plot *p, const struct fig_report *rep, const struct fig_opts *o,
+               const struct fig_trails *tr, double tau, struct dlist *dl)
+{
+    static const struct rgba none = {0, 0, 0, 0};
+    dl_init(dl, o->width, o->height, none);
+    double sp = rep->style_px;
+    struct plot fr; /* what moves besides the trails: under them, its points over */
+    plot_init(&fr, NULL);
+    if (p->motion.draw)
+        p->motion.draw(p->motion.ctx, p->motion.panel, tau, &fr);
+    frame_motion(p, &fr, rep, 0, dl);
+    /* The balls go over everything else of the frame: kept until then. */
+    struct dl_point *balls = ap_malloc((p->series.n ? p->series.n : 1) * sizeof *balls);
+    const struct plot_series **ball_of = ap_malloc((p->series.n ? p->series.n : 1) *
+                                                   sizeof *ball_of);
+    size_t nballs = 0;
+    for (size_t i = 0; i < p->series.n; i++) {
+        const struct plot_series *s = &p->series.v[i];
+        if (!s->t || s->n == 0 || tau < s->t[0] || s->marks)
+            continue; /* not started yet, or marks (the still layer's, or revealed) */
+        const struct fig_panel *fp = &rep->panels.v[s->panel];
+        const struct fig_trail *t = tr && i < tr->n && tr->v[i].q ? &tr->v[i] : NULL;
+        struct dl_rect clip = panel_rect(fp);
+        size_t k = tau >= s->t[s->n - 1] ? s->n - 1 : sample_before(s->t, s->n, tau);
+        struct dl_point head = {0, 0};
+        int has_head = k + 1 < s->n && s->t[k + 1] > s->t[k] && tau > s->t[k];
+        if (has_head) {
+            /* The head, between two samples. */
+            double f = (tau - s->t[k]) / (s->t[k + 1] - s->t[k]);
+            head = fig_map(fp, s->x[k] + f * (s->x[k + 1] - s->x[k]),
+                           s->y[k] + f * (s->y[k + 1] - s->y[k]));
+        }
+        struct dl_point *q = ap_malloc((k + 2) * sizeof *q);
+        size_t m = trail_points(s, fp, t, k, head, has_head, q);
+        if (s->style.width_pt > 0 && m >= 2) {
+            struct dl_item *it = layout_stroke(dl, q, m, &s->style, sp);
+            /* Data: simplified like a figure's curves, unless it already is. */
+            it->series = t && t->kept ? -1 : (int)i;
+            dl_clip(it, clip);
+        }
+        if (s->style.marker && i < rep->series.n) {
+            if (t)
+                layout_step_markers(dl, t->q, k + 1, rep->series.v[i].marker_stride, &s->style, sp,
+                             clip);
+            else
+                layout_step_markers(dl, q, k + 1, rep->series.v[i].marker_stride, &s->style, sp,
+                             clip);
+        }
+        if (!s->piece || tau <= s->t[s->n - 1]) {
+            ball_of[nballs] = s;
+            balls[nballs++] = q[m - 1];
+        }
+        free(q);
+    }
+    for (size_t i = 0; i < rep->reveals.n; i++)
+        if (tau >= rep->reveals.v[i].t)
+            dl_append(dl, &rep->reveals.v[i].dl);
+    for (size_t i = 0; i < nballs; i++)
+        dl_markers(dl, &balls[i], 1, DL_MARKER_CIRCLE, PT_BALL * sp, ball_of[i]->style.color,
+                   layout_white, 1.2 * sp);
+    free(balls);
+    free(ball_of);
+    frame_motion(p, &fr, rep, 1, dl);
+    plot_free(&fr);
+    if (p->clock && rep->clock_panel >= 0)
+        frame_clock(p, rep, o, tau, dl);
+}

@@ -1,0 +1,389 @@
+/* The layout's private header: the state every stage of the plan shares.
+ *
+ * fig_layout (plan.c) lays a figure out in stages, each in its own file:
+ * text.c measures and wraps text, axes.c chooses ticks and the gutters
+ * they need, grid.c arranges the panels, legend.c places the legends and
+ * thins per-step markers, annotate.c places the annotations and the
+ * Results box, plan.c decides what is given up when the size cannot hold
+ * everything, draw.c turns the plan into a display list, and frame.c
+ * draws an animation's moving parts over it. struct ctx carries what the
+ * stages decide; a stage reads what earlier stages wrote and writes its
+ * own fields, so the phase of each field is that of the file that sets it.
+ */
+#ifndef AP_LAYOUT_INTERNAL_H
+#define AP_LAYOUT_INTERNAL_H
+
+#include <math.h>
+
+#include "figure/layout.h"
+#include "figure/occupancy.h"
+#include "figure/ticks.h"
+
+/* Text sizes and spacing in ems of the base font. */
+#define EM_TITLE 1.3
+#define EM_LABEL 1.1
+#define EM_PANEL_TITLE 1.1
+#define EM_ANNOT 0.95
+#define EM_NOTE 1.0
+#define EM_MIN_TEXT 0.75   /* titles and notes shrink no further */
+#define EM_PAD 0.6         /* outer margin */
+#define EM_TICK_LEN 0.35
+#define EM_TICK_PAD 0.3
+#define EM_LABEL_PAD 0.45
+#define EM_GAP_X 1.0       /* between grid columns, beyond their gutters */
+#define EM_GAP_Y 0.7
+#define EM_TITLE_GAP 0.45
+#define EM_INSET 0.4       /* legend and annotations keep this far inside the frame */
+#define EM_MIN_W 3.0       /* the smallest useful data rectangle */
+#define EM_MIN_H 2.0
+
+/* plot_style sizes are points at this base size, and scale with the font:
+ * at 11.5 pt a figure looks as apogee 0.1 drew it. */
+#define STYLE_BASE_PT 11.5
+#define PT_GRID 0.7
+#define PT_FRAME 0.9
+#define PT_LEADER 0.6
+#define PT_BALL 5.5    /* radius of an animation's moving ball */
+#define FAINT 0.22f    /* opacity of a path still to be travelled */
+#define MAX_LINES 3
+
+/* Colours of the figure's furniture (layout/plan.c). */
+extern const struct rgba layout_ink, layout_grid_ink, layout_leader_ink, layout_white;
+
+/* A text wrapped onto lines at one size. */
+struct lines {
+    char *line[MAX_LINES];
+    int n;
+    double size; /* px */
+    int w, h;    /* widest line, total height, px */
+};
+
+enum legend_where { LEG_NONE, LEG_INSIDE, LEG_RIGHT, LEG_BELOW, LEG_CELL };
+
+struct legend_box {
+    int n, ncol;
+    double size, row, sample, gap, padx, pady, colgap;
+    double colw[16];
+    double w, h;
+    enum legend_where where;
+    struct dl_rect box;
+};
+
+/* Everything layout works out about one panel. */
+struct pstate {
+    double b[4];           /* data bounds, y with headroom */
+    int fixed_x, fixed_y;  /* user limits */
+    double lim[4];
+    struct ticks tx, ty;
+    int every_x, every_y;  /* label every n-th tick */
+    double x0, x1, y0, y1; /* axis ranges */
+    const char *xsrc, *ysrc; /* axis labels as the plot (or user) gives them */
+    char xlabel[600], ylabel[600];
+    double xl_size, yl_size; /* their font, px: smaller when the cell is narrow */
+    int show_xlabel, show_ylabel;
+    int x_scale_only, y_scale_only; /* the label is left out but for its ×10ⁿ */
+    struct lines title;
+    int row, col;
+    double gl, gr, gt, gb;  /* gutters the panel needs, px */
+    double gr_base, gb_base; /* the same without an outside legend */
+    double cb_x;             /* a colour bar's left edge, from the data's right edge */
+    struct legend_box leg;
+    struct occupancy occ;
+    int has_occ;
+    double occ_key[9];     /* what occ was built for: rectangle, ranges, strides */
+};
+
+struct ctx {
+    const struct plot *p;
+    const struct fig_opts *o;
+    struct dlist *dl;        /* NULL while planning */
+    struct fig_report *rep;
+    double W, H;
+    double px;               /* pixels per point */
+    double em, sp;           /* base font, px; px per plot_style point */
+    double fs_title, fs_label, fs_ptitle, fs_tick, fs_legend, fs_annot, fs_note;
+    int cap_tick;
+    int np;
+    struct pstate *ps;
+    struct fig_panel *fp;    /* the rectangles, as reported */
+    int cols, rows, info_cell;
+    /* How much was given up to make room: 0 nothing; 1 the info box's cell;
+     * 2 also the panel titles; 3 also the title's line of inputs; 4 the
+     * whole title; 5 the axis labels; 6 the legend. */
+    int level;
+    int use_info;
+    int titles_dropped;      /* the last arrange had no room for a panel title */
+    struct lines title, subtitle, note;
+    double header_h;
+    double footer_h;         /* legends below the grid */
+    double *colL, *colR, *rowT, *rowB, dw, dh;
+    double fs_info;
+    int info_ok;
+    AP_VEC(char *) info_lines; /* the info box's lines as drawn: long ones wrapped */
+    char **legend_text;      /* per legend entry, as drawn */
+    size_t *stride;          /* per series: markers every stride-th point, 0 none */
+    AP_VEC(struct dl_rect) taken;
+    AP_VEC(struct dl_rect) ann_box;   /* per annotated point, if placed */
+    AP_VEC(int) ann_ok;
+    AP_VEC(char *) dropped;  /* what was left out */
+    int clock_k;             /* an animation's clock: its panel (-1 none) and box */
+    struct dl_rect clock_box;
+    double occ_scale;        /* the occupancy grid's cells, in em / 6 (1; larger for the
+                              * trial layouts of smallest_fit, which need no finer grid
+                              * than the figure's own) */
+};
+
+static inline double clampd(double v, double lo, double hi)
+{
+    return v < lo ? lo : v > hi ? hi : v;
+}
+
+static inline int clampi(int v, int lo, int hi)
+{
+    return v < lo ? lo : v > hi ? hi : v;
+}
+
+/* Data to pixel coordinates within a laid-out panel. */
+static inline struct dl_point fig_map(const struct fig_panel *pn, double x, double y)
+{
+    struct dl_point q;
+    q.x = pn->left + (x - pn->x0) / (pn->x1 - pn->x0) * (pn->right - pn->left);
+    q.y = pn->bottom - (y - pn->y0) / (pn->y1 - pn->y0) * (pn->bottom - pn->top);
+    return q;
+}
+
+static inline double marker_px(const struct ctx *c, const struct plot_style *st)
+{
+    return st->marker_pt * c->sp;
+}
+
+static inline int rects_overlap(struct dl_rect a, struct dl_rect b)
+{
+    return a.x0 < b.x1 && b.x0 < a.x1 && a.y0 < b.y1 && b.y0 < a.y1;
+}
+
+static inline int rect_inside(struct dl_rect b, const struct fig_panel *f, double inset)
+{
+    return b.x0 >= f->left + inset && b.x1 <= f->right - inset && b.y0 >= f->top + inset &&
+           b.y1 <= f->bottom - inset;
+}
+
+static inline struct dl_rect panel_rect(const struct fig_panel *fp)
+{
+    struct dl_rect r = {fp->left, fp->top, fp->right, fp->bottom};
+    return r;
+}
+
+/* ---- text.c: measuring, wrapping and drawing text ---- */
+
+/* Ink box of s at size with its baseline starting at (x, y). */
+struct dl_rect layout_ink_box(struct ctx *c, double size, const char *s, int x, int y,
+                              int vertical, int *width);
+
+/* Draw s with its baseline starting at (bx, by) and record it, unless its
+ * ink would leave the image (2 px margin) or overlap a text already drawn:
+ * the last guard of "nothing clipped, nothing overlaps", for sizes where
+ * even the least figure does not fit. */
+int layout_emit_text(struct ctx *c, double size, const char *s, int bx, int by, int vertical,
+                     struct rgba color, enum fig_text_role role);
+
+/* Draw s with its anchor at (x, y): halign 0 left, 0.5 centre, 1 right; y
+ * is the baseline, or the middle of the capitals when vcentre. Returns the
+ * ink box. */
+struct dl_rect layout_put_text(struct ctx *c, double size, const char *s, double x, double y,
+                               double halign, int vcentre, struct rgba color,
+                               enum fig_text_role role);
+
+int layout_line_height(struct ctx *c, double size);
+
+void layout_lines_free(struct lines *l);
+
+/* Wrap s to wmax in at most max lines, shrinking from size to min_size
+ * when it does not fit. Returns 1 if it fits; otherwise out holds nothing. */
+int layout_fit_text(struct ctx *c, const char *s, double size, double min_size, double wmax,
+                    int max, struct lines *out);
+
+/* The title, and the default title's inputs ("Task N: name  —  u = ...")
+ * as a line of their own at the base size. */
+void layout_header_fit(struct ctx *c);
+
+/* Fit an axis label to `room` px: first by dropping leading words of its
+ * name ("Horizontal distance x (m)" -> "Distance x (m)" -> "X (m)" is not
+ * done: the symbol and unit stay), then by shrinking to 0.8 em, then by the
+ * symbol and unit alone, "x (×10⁶ m)" (or the last word, "Distance (m)"),
+ * then by an ellipsis inside the name,
+ * so that the unit and the ticks' scale stay; then by the unit alone; then
+ * by an ellipsis. Returns the font size. */
+double layout_fit_label(struct ctx *c, char *label, double room);
+
+/* ---- axes.c: data ranges, ticks, gutters and axis labels ---- */
+
+void layout_data_bounds(const struct plot *p, int panel, double b[4]);
+
+/* The widest tick label of t, px, and the labels' cap height. */
+int layout_max_label_width(struct ctx *c, const struct ticks *t, int every);
+
+/* Ticks for a data rectangle of len px: the most that fit the measured
+ * labels (x: widths side by side, y: cap heights), from a density of one
+ * tick per 5.5 ems (x) or 3.2 ems (y) and at most 9, about what matplotlib
+ * shows. */
+void layout_fit_ticks(struct ctx *c, struct pstate *s, int axis, double len);
+
+int layout_tick_labelled(const struct ticks *t, int every, int i);
+
+/* Ticks of a colour bar len px tall. */
+void layout_colorbar_ticks(struct ctx *c, double len, struct ticks *t);
+
+int layout_has_colorbar(const struct ctx *c, int i);
+
+/* The gutters panel i needs around its data rectangle. */
+void layout_panel_gutters(struct ctx *c, int i);
+
+/* Which panels show their axis labels: a label is shared with the panel
+ * below (x) or to the left (y) when both have the same label and range.
+ * When the size leaves labels out, an axis whose ticks are scaled keeps
+ * the scale alone, "(×10⁻¹² m)": without it the numbers would be wrong. */
+void layout_share_labels(struct ctx *c);
+
+/* An axis label with its ticks' scale; with scale_only just the scale and
+ * unit, "(×10⁻¹² m)" (empty when the ticks need none). */
+void layout_axis_label(const struct ticks *t, const char *src, int scale_only, char *buf,
+                       size_t n);
+
+/* Where panel i's axis labels may run: the x label along the bottom band,
+ * right of the y label's column; the y label up the left band, above the
+ * x label's line. Both stay inside the panel's cell. */
+void layout_label_rooms(struct ctx *c, int i, struct dl_rect *xr, struct dl_rect *yr);
+
+/* Shrink f's rectangle about its centre so that a data unit is as long on
+ * x as on y. */
+void layout_equal_aspect(struct fig_panel *f);
+
+/* ---- grid.c: the grid of panels ---- */
+
+/* Lay the panels out in `cols` columns: gutters, rectangles and ticks, three
+ * passes (ticks depend on the rectangles, gutters on the tick labels).
+ * Returns a score (higher is better), or -1 when a rectangle is too small. */
+double layout_arrange(struct ctx *c, int cols);
+
+/* The rectangle of grid cell (row, col) including its gutters. */
+struct dl_rect layout_cell_rect(const struct ctx *c, int row, int col);
+
+/* The grid with the best score for the figure's aspect. */
+int layout_choose_cols(struct ctx *c, double *score);
+
+int layout_plots_fit(const struct ctx *c);
+
+/* ---- legend.c: per-step markers and legend placement ---- */
+
+/* The stride that keeps consecutive markers of series i two marker sizes
+ * apart on screen (markers = auto), 1 for all (on), 0 for none. */
+size_t layout_marker_stride(struct ctx *c, size_t i);
+
+/* Legend texts as drawn: a per-step series says how its markers were thinned. */
+void layout_legend_texts(struct ctx *c);
+
+/* Mark panel i's curves and markers, when it has a legend or annotation to
+ * place (or the figure an animation's clock, which looks for a free corner
+ * in every panel) and its geometry changed since the last time. */
+void layout_build_occupancy(struct ctx *c, int i);
+
+/* How much a box in panel i would hide: marked cells, plus a large cost for
+ * every box already placed that it overlaps. */
+double layout_box_cost(struct ctx *c, int i, struct dl_rect b);
+
+/* Where the legend of an outside kind goes, once the grid is final. */
+struct dl_rect layout_legend_outside_box(struct ctx *c, int i);
+
+/* Decide every legend; returns 1 when a decision changes the grid's gutters
+ * (an outside legend appeared, went or changed size). Legends that would
+ * hide data inside their panels go to the grid's free cell together, as
+ * many as fit there in panel order; the rest outside. */
+int layout_place_legends(struct ctx *c);
+
+/* ---- annotate.c: annotations beside marked points, and the Results box ---- */
+
+/* Whether a marked point lies inside its panel's axis ranges (a user's
+ * xlim or ylim can leave it out). */
+int layout_point_shown(const struct fig_panel *f, const struct plot_point *pp);
+
+void layout_place_annotations(struct ctx *c);
+
+/* Where the info box's lines start: a little into its cell's left gutter. */
+double layout_info_left(const struct ctx *c);
+
+void layout_info_clear(struct ctx *c);
+
+double layout_info_height(struct ctx *c);
+
+/* The info box's font in its cell: the legend size, smaller if needed. */
+void layout_fit_info(struct ctx *c);
+
+/* ---- plan.c: the plan (what is shown, what is given up), the clock, the entry point ---- */
+
+/* The finite points of a series mapped to pixels (*m of them; caller frees):
+ * what is drawn, what markers are spaced along, what legends avoid. */
+struct dl_point *layout_map_series(const struct fig_panel *f, const struct plot_series *s,
+                                   size_t *m);
+
+void layout_drop(struct ctx *c, const char *what);
+
+/* The box of text boxed in the top-left corner of panel f at size px. */
+struct dl_rect layout_corner_box(const struct fig_opts *o, double size, const char *text,
+                                 const struct fig_panel *f);
+
+/* Give up the least important elements until the plots have room. A
+ * first plan that fits but has no room for the Results box is weighed
+ * against the best plan without one (whose free cell may hold the
+ * legends): the one that leaves out less wins, then the larger plots. */
+void layout_plan(struct ctx *c);
+
+/* ---- draw.c: the display list of a planned figure ---- */
+
+/* A polyline in style st (its colour, width and dashes; pt scaled by sp). */
+struct dl_item *layout_stroke(struct dlist *dl, const struct dl_point *q, size_t n,
+                              const struct plot_style *st, double sp);
+
+void layout_draw_grid(struct ctx *c, int i);
+
+void layout_draw_frame(struct ctx *c, int i);
+
+/* Panel i's colour bar: viridis in thin bands from lo (bottom) to hi,
+ * outlined, ticks and labels on its right, its label beyond them. */
+void layout_draw_colorbar(struct ctx *c, int i);
+
+void layout_draw_fills(struct ctx *c, int i);
+
+void layout_step_markers(struct dlist *dl, const struct dl_point *q, size_t n, size_t stride,
+                         const struct plot_style *st, double sp, struct dl_rect clip);
+
+/* The spheres of panel i, under everything, clipped to the panel. */
+void layout_draw_spheres(struct ctx *c, int i);
+
+/* Backdrop line b in panel f, clipped to it. */
+void layout_backdrop(struct dlist *dl, const struct fig_panel *f, const struct plot_backdrop *b,
+                     double sp);
+
+/* The backdrop lines of panel i, under the data, clipped to the panel. */
+void layout_draw_backdrops(struct ctx *c, int i);
+
+void layout_draw_series(struct ctx *c, int i);
+
+void layout_draw_points(struct ctx *c, int i);
+
+void layout_draw_legend(struct ctx *c, int i);
+
+void layout_draw_annotations(struct ctx *c);
+
+/* The info box: result lines in the free cell of the panel grid. */
+void layout_draw_info(struct ctx *c);
+
+void layout_draw_header(struct ctx *c);
+
+/* ---- frame.c: an animation's moving parts, frame by frame ---- */
+
+/* text boxed in the top-left corner of panel f, at size px. */
+void layout_corner_text(const struct fig_opts *o, double size, const char *text,
+                        const struct fig_panel *f, struct dlist *dl);
+
+#endif

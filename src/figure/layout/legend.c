@@ -1,0 +1,414 @@
+/* Legends and per-step markers: the stride that keeps markers apart, the
+ * legend's texts and box, the occupancy grid of what a legend must not
+ * cover, and where each legend goes (inside, in a free grid cell, or
+ * outside the plots).
+ */
+#include "figure/layout/internal.h"
+
+#include <float.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "text/font.h"
+
+/* The stride that keeps consecutive markers of series i two marker sizes
+ * apart on screen (markers = auto), 1 for all (on), 0 for none. */
+size_t layout_marker_stride(struct ctx *c, size_t i)
+{
+    const struct plot_series *s = &c->p->series.v[i];
+    if (!s->style.marker || s->n == 0)
+        return 0;
+    if (!s->steps || c->o->markers == FIG_MARKERS_ON)
+        return 1;
+    if (c->o->markers == FIG_MARKERS_OFF)
+        return 0;
+    const struct fig_panel *f = &c->fp[s->panel];
+    double need = 4 * marker_px(c, &s->style); /* two diameters */
+    size_t n;
+    struct dl_point *q = layout_map_series(f, s, &n);
+    size_t stride = 1;
+    for (;;) {
+        int ok = 1;
+        for (size_t k = 0; k + stride < n && ok; k += stride)
+            ok = hypot(q[k + stride].x - q[k].x, q[k + stride].y - q[k].y) >= need;
+        if (ok || stride >= n)
+            break;
+        stride = stride < 8 ? stride + 1 : stride + stride / 8;
+    }
+    free(q);
+    /* Fewer than three markers say nothing about the steps. */
+    return n && (n - 1) / stride + 1 >= 3 ? stride : 0;
+}
+
+static const char *ordinal(size_t n)
+{
+    if (n % 100 >= 11 && n % 100 <= 13)
+        return "th";
+    return n % 10 == 1 ? "st" : n % 10 == 2 ? "nd" : n % 10 == 3 ? "rd" : "th";
+}
+
+/* Legend texts as drawn: a per-step series says how its markers were thinned. */
+void layout_legend_texts(struct ctx *c)
+{
+    for (size_t e = 0; e < c->p->legend.n; e++) {
+        const struct plot_legend *l = &c->p->legend.v[e];
+        free(c->legend_text[e]);
+        char buf[640];
+        snprintf(buf, sizeof buf, "%s", l->text);
+        if (l->series >= 0 && c->p->series.v[l->series].steps &&
+            c->p->series.v[l->series].style.marker && c->o->markers == FIG_MARKERS_AUTO) {
+            size_t st = c->stride[l->series];
+            size_t len = strlen(buf);
+            if (st == 0)
+                snprintf(buf + len, sizeof buf - len, " (too dense to mark)");
+            else if (st > 1)
+                snprintf(buf + len, sizeof buf - len, " (every %zu%s marked)", st, ordinal(st));
+        }
+        c->legend_text[e] = ap_strdup(buf);
+    }
+}
+
+/* Size panel i's legend box for ncol columns at the legend font size. */
+static void legend_measure(struct ctx *c, int i, int ncol, double size)
+{
+    struct legend_box *L = &c->ps[i].leg;
+    L->n = 0;
+    L->size = size;
+    double k = size / c->em;
+    L->row = layout_line_height(c, size) * 1.25;
+    L->sample = c->em * 2.2 * k;
+    L->gap = c->em * 0.55 * k;
+    L->padx = c->em * 0.55 * k;
+    L->pady = c->em * 0.4 * k;
+    L->colgap = c->em * 1.0 * k;
+    for (size_t e = 0; e < c->p->legend.n; e++)
+        L->n += c->p->legend.v[e].panel == i;
+    L->ncol = clampi(ncol, 1, L->n > 16 ? 16 : (L->n ? L->n : 1));
+    int rows = (L->n + L->ncol - 1) / L->ncol;
+    for (int k2 = 0; k2 < 16; k2++)
+        L->colw[k2] = 0;
+    int idx = 0;
+    for (size_t e = 0; e < c->p->legend.n; e++) {
+        if (c->p->legend.v[e].panel != i)
+            continue;
+        int col = idx / (rows ? rows : 1);
+        int w = text_width(c->o->font, size, c->legend_text[e]);
+        L->colw[col] = fmax(L->colw[col], w);
+        idx++;
+    }
+    L->w = 2 * L->padx + (L->ncol - 1) * L->colgap;
+    for (int k2 = 0; k2 < L->ncol; k2++)
+        L->w += L->sample + L->gap + L->colw[k2];
+    L->h = 2 * L->pady + rows * L->row;
+    L->w = ceil(L->w);
+    L->h = ceil(L->h);
+}
+
+/* Mark panel i's curves and markers, when it has a legend or annotation to
+ * place (or the figure an animation's clock, which looks for a free corner
+ * in every panel) and its geometry changed since the last time. */
+void layout_build_occupancy(struct ctx *c, int i)
+{
+    struct pstate *s = &c->ps[i];
+    const struct fig_panel *f = &c->fp[i];
+    int needed = 0;
+    for (size_t e = 0; e < c->p->legend.n && !needed; e++)
+        needed = c->p->legend.v[e].panel == i;
+    for (size_t k = 0; k < c->p->points.n && !needed; k++)
+        needed = c->p->points.v[k].panel == i && c->p->points.v[k].annotation;
+    if (!needed && !(c->o->animated && c->p->clock))
+        return;
+    double key[9] = {f->left, f->top, f->right, f->bottom, f->x0, f->x1, f->y0, f->y1, 0};
+    for (size_t k = 0; k < c->p->series.n; k++)
+        key[8] = key[8] * 31 + (double)c->stride[k];
+    if (s->has_occ && memcmp(key, s->occ_key, sizeof key) == 0)
+        return;
+    if (s->has_occ)
+        occ_free(&s->occ);
+    memcpy(s->occ_key, key, sizeof key);
+    struct dl_rect r = {f->left, f->top, f->right, f->bottom};
+    occ_init(&s->occ, r, fmax(1.5, c->em / 6) * (c->occ_scale > 0 ? c->occ_scale : 1));
+    s->has_occ = 1;
+    const struct plot *p = c->p;
+    for (size_t k = 0; k < p->series.n; k++) {
+        const struct plot_series *se = &p->series.v[k];
+        if (se->panel != i || !se->n)
+            continue;
+        size_t m;
+        struct dl_point *q = layout_map_series(f, se, &m);
+        double rad = se->style.width_pt > 0 ? se->style.width_pt * c->sp / 2 + 1.5 : 0;
+        /* An animation's ball runs along a timed curve: keep its room. */
+        if (c->o->animated && se->t)
+            rad = fmax(rad, (PT_BALL + 1.2) * c->sp + 1.5);
+        if (rad > 0)
+            occ_stroke(&s->occ, q, m, rad);
+        size_t st = c->stride[k];
+        for (size_t j = 0; st && j < m; j += st)
+            occ_disc(&s->occ, q[j], marker_px(c, &se->style) + 1.5);
+        free(q);
+    }
+    for (size_t k = 0; k < p->points.n; k++)
+        if (p->points.v[k].panel == i) {
+            struct dl_point pt = fig_map(f, p->points.v[k].x, p->points.v[k].y);
+            occ_disc(&s->occ, pt, marker_px(c, &p->points.v[k].style) + 1.5);
+        }
+    occ_finish(&s->occ);
+}
+
+/* How much a box in panel i would hide: marked cells, plus a large cost for
+ * every box already placed that it overlaps. */
+double layout_box_cost(struct ctx *c, int i, struct dl_rect b)
+{
+    double cost = occ_count(&c->ps[i].occ, b);
+    for (size_t k = 0; k < c->taken.n; k++)
+        if (rects_overlap(c->taken.v[k], b))
+            cost += 1e6;
+    return cost;
+}
+
+/* The best place inside panel i for a w x h legend: the first free one in
+ * matplotlib's order of preference, then a finer search; *cost gets what
+ * the chosen place hides (0: nothing). */
+static struct dl_rect legend_inside(struct ctx *c, int i, double w, double h, double *cost)
+{
+    const struct fig_panel *f = &c->fp[i];
+    double in = c->em * EM_INSET;
+    double L = f->left + in, R = f->right - in - w, T = f->top + in, B = f->bottom - in - h;
+    double MX = (L + R) / 2, MY = (T + B) / 2;
+    double pref[][2] = {{R, T}, {L, T}, {L, B}, {R, B}, {R, MY}, {L, MY}, {MX, B}, {MX, T},
+                        {MX, MY}};
+    struct dl_rect best = {L, T, L + w, T + h};
+    double bc = DBL_MAX;
+    size_t npref = sizeof pref / sizeof *pref;
+    if (R < L || B < T) { /* larger than the panel: no place inside */
+        *cost = DBL_MAX;
+        return best;
+    }
+    for (size_t k = 0; k < npref + 81; k++) {
+        double x, y;
+        if (k < npref) {
+            x = pref[k][0];
+            y = pref[k][1];
+        } else {
+            int gi = (int)(k - npref) % 9, gj = (int)(k - npref) / 9;
+            x = L + (R - L) * gi / 8.0;
+            y = T + (B - T) * gj / 8.0;
+        }
+        struct dl_rect b = {round(x), round(y), round(x) + w, round(y) + h};
+        double cst = layout_box_cost(c, i, b);
+        if (cst < bc) {
+            bc = cst;
+            best = b;
+            if (cst == 0)
+                break;
+        }
+    }
+    *cost = bc;
+    return best;
+}
+
+static struct dl_rect legend_corner(struct ctx *c, int i, double w, double h)
+{
+    const struct fig_panel *f = &c->fp[i];
+    double in = c->em * EM_INSET;
+    enum fig_legend m = c->o->legend;
+    double x = (m == FIG_LEGEND_TOP_LEFT || m == FIG_LEGEND_BOTTOM_LEFT) ? f->left + in
+                                                                         : f->right - in - w;
+    double y = (m == FIG_LEGEND_TOP_LEFT || m == FIG_LEGEND_TOP_RIGHT) ? f->top + in
+                                                                       : f->bottom - in - h;
+    return (struct dl_rect){round(x), round(y), round(x) + w, round(y) + h};
+}
+
+/* Choose where panel i's legend goes outside, and its columns: right of
+ * the plot in a wide figure, below it in a tall one, whichever fits. A
+ * multi-panel figure puts it below the whole grid. */
+static void legend_outside(struct ctx *c, int i)
+{
+    struct legend_box *L = &c->ps[i].leg;
+    double cw = c->W - 2 * c->em * EM_PAD;
+    int right_first = c->np == 1 && c->W >= 1.25 * c->H;
+    /* Long entries (task 1's step count) may need a smaller font than the
+     * base before an 85 mm column holds them on one line. */
+    for (double size = c->fs_legend; size >= c->em * 0.6; size *= 0.92) {
+        for (int side = 0; side < 2; side++) {
+            int right = side == 0 ? right_first : !right_first;
+            if (right && c->np > 1)
+                continue;
+            if (right) {
+                legend_measure(c, i, 1, size);
+                if (L->w <= 0.45 * (c->W - 2 * c->em) && L->h <= c->H - 2 * c->em - c->header_h) {
+                    L->where = LEG_RIGHT;
+                    return;
+                }
+            } else {
+                for (int ncol = L->n; ncol >= 1; ncol--) {
+                    legend_measure(c, i, ncol, size);
+                    if (L->w <= cw && L->h <= 0.45 * c->H) {
+                        L->where = LEG_BELOW;
+                        return;
+                    }
+                }
+            }
+        }
+    }
+    legend_measure(c, i, 1, c->fs_legend);
+    L->where = LEG_NONE; /* no room anywhere: layout_plan() reports it */
+}
+
+/* Where the legend of an outside kind goes, once the grid is final. */
+struct dl_rect layout_legend_outside_box(struct ctx *c, int i)
+{
+    const struct pstate *s = &c->ps[i];
+    const struct fig_panel *f = &c->fp[i];
+    const struct legend_box *L = &s->leg;
+    double x, y;
+    if (L->where == LEG_RIGHT) {
+        x = f->right + s->gr_base + c->em * 0.6;
+        y = f->top;
+    } else {
+        /* In the footer, stacked in panel order, under the data when there
+         * is one panel, under the figure's middle when there are more. */
+        double pad = c->em * EM_PAD;
+        y = c->H - pad - c->footer_h + c->em * 0.5;
+        for (int k = 0; k < i; k++)
+            if (c->ps[k].leg.where == LEG_BELOW)
+                y += c->ps[k].leg.h + c->em * 0.5;
+        double mid = c->np == 1 ? (f->left + f->right) / 2.0 : c->W / 2.0;
+        x = clampd(mid - L->w / 2, pad, c->W - pad - L->w);
+    }
+    return (struct dl_rect){round(x), round(y), round(x) + L->w, round(y) + L->h};
+}
+
+/* The free cell of the grid (the info box's, or an empty one), for the
+ * legends of panels ids[0..n) that have no room inside their panels:
+ * stacked in panel order under the info box, or in the middle of an empty
+ * cell, all at one size: the legend font's, or a little smaller before
+ * they go outside (an 85 mm figure's free cell is narrow), to 6 pt. Each takes one
+ * column, or two when one is wider than the cell. Returns 1 when all fit. */
+static int legends_in_cell(struct ctx *c, const int *ids, int n)
+{
+    if (c->rows * c->cols <= c->np || n == 0)
+        return 0;
+    struct dl_rect cell = layout_cell_rect(c, c->np / c->cols, c->np % c->cols);
+    /* Under the info box the legends start where its text does. */
+    double gap = c->em * 0.5, cw = cell.x1 - (c->info_ok ? layout_info_left(c) : cell.x0);
+    /* Down to 0.7 of the font, never below 6 pt (the smallest print text
+     * journals take) unless the font itself is. */
+    double least = fmin(c->fs_legend, fmax(0.7 * c->em, fmin(c->em, 6 * c->px)));
+    for (double size = c->fs_legend;; size = size * 0.92 > least ? size * 0.92 : least) {
+        double total = 0, widest = 0;
+        int ok = 1;
+        for (int k = 0; k < n && ok; k++) {
+            struct legend_box *L = &c->ps[ids[k]].leg;
+            legend_measure(c, ids[k], 1, size);
+            if (L->w > cw)
+                legend_measure(c, ids[k], 2, size);
+            ok = L->w <= cw;
+            total += L->h + (k ? gap : 0);
+            widest = fmax(widest, L->w);
+        }
+        double top = c->info_ok ? cell.y0 + layout_info_height(c) + c->em * 0.8
+                                : (cell.y0 + cell.y1 - total) / 2;
+        double x0 = c->info_ok ? layout_info_left(c) : (cell.x0 + cell.x1 - widest) / 2;
+        if (!ok || top < cell.y0 || top + total > cell.y1 || x0 + widest > cell.x1) {
+            if (size <= least)
+                break;
+            continue;
+        }
+        for (int k = 0; k < n; k++) {
+            struct legend_box *L = &c->ps[ids[k]].leg;
+            L->where = LEG_CELL;
+            L->box = (struct dl_rect){round(x0), round(top), round(x0) + L->w,
+                                      round(top) + L->h};
+            top += L->h + gap;
+        }
+        return 1;
+    }
+    for (int k = 0; k < n; k++)
+        legend_measure(c, ids[k], 1, c->fs_legend);
+    return 0;
+}
+
+/* What a legend's decision means for the grid: *changed is set when it
+ * changes the grid's gutters (an outside legend appeared, went or changed
+ * size); an outside legend's box is found when nothing has changed yet,
+ * and an inside one's is taken. */
+static void legend_decided(struct ctx *c, int i, enum legend_where before, double bw, double bh,
+                           int *changed)
+{
+    struct legend_box *L = &c->ps[i].leg;
+    int outside = L->where == LEG_RIGHT || L->where == LEG_BELOW;
+    int was_out = before == LEG_RIGHT || before == LEG_BELOW;
+    if (outside != was_out || (outside && (L->where != before || L->w > bw || L->h > bh)))
+        *changed = 1;
+    if (outside && !*changed)
+        L->box = layout_legend_outside_box(c, i);
+    if (L->where == LEG_INSIDE || L->where == LEG_CELL)
+        ap_vec_push(&c->taken, L->box);
+}
+
+/* Decide every legend; returns 1 when a decision changes the grid's gutters
+ * (an outside legend appeared, went or changed size). Legends that would
+ * hide data inside their panels go to the grid's free cell together, as
+ * many as fit there in panel order; the rest outside. */
+int layout_place_legends(struct ctx *c)
+{
+    int changed = 0, ncell = 0;
+    int *cell = ap_malloc((size_t)c->np * sizeof *cell);
+    enum legend_where *before = ap_malloc((size_t)c->np * sizeof *before);
+    double *bw = ap_malloc((size_t)c->np * 2 * sizeof *bw), *bh = bw + c->np;
+    for (int i = 0; i < c->np; i++) {
+        struct legend_box *L = &c->ps[i].leg;
+        before[i] = L->where;
+        bw[i] = L->w;
+        bh[i] = L->h;
+        int was_outside = before[i] == LEG_RIGHT || before[i] == LEG_BELOW;
+        legend_measure(c, i, 1, c->fs_legend);
+        if (!L->n || c->o->legend == FIG_LEGEND_OFF || c->level >= 6) {
+            L->where = LEG_NONE;
+        } else if (c->o->legend >= FIG_LEGEND_TOP_LEFT) {
+            L->where = LEG_INSIDE;
+            L->box = legend_corner(c, i, L->w, L->h);
+            /* A corner the legend is larger than: outside, never clipped. */
+            if (!rect_inside(L->box, &c->fp[i], 0))
+                legend_outside(c, i);
+        } else if (c->o->legend == FIG_LEGEND_OUTSIDE) {
+            legend_outside(c, i);
+        } else {
+            double cost;
+            struct dl_rect b = legend_inside(c, i, L->w, L->h, &cost);
+            if (cost > 0 && c->o->legend == FIG_LEGEND_AUTO && !was_outside &&
+                c->rows * c->cols > c->np) {
+                cell[ncell++] = i; /* decided below, with the others */
+                L->where = LEG_NONE;
+                continue;
+            } else if ((cost == 0 || c->o->legend == FIG_LEGEND_INSIDE) &&
+                       rect_inside(b, &c->fp[i], 0)) {
+                if (was_outside) {
+                    /* Inside became free only because the plot shrank; stay. */
+                    legend_outside(c, i);
+                } else {
+                    L->where = LEG_INSIDE;
+                    L->box = b;
+                }
+            } else {
+                legend_outside(c, i);
+            }
+        }
+        legend_decided(c, i, before[i], bw[i], bh[i], &changed);
+    }
+    int fit = ncell;
+    while (fit > 0 && !legends_in_cell(c, cell, fit))
+        fit--;
+    for (int k = 0; k < ncell; k++) {
+        int i = cell[k];
+        if (k >= fit)
+            legend_outside(c, i);
+        legend_decided(c, i, before[i], bw[i], bh[i], &changed);
+    }
+    free(cell);
+    free(before);
+    free(bw);
+    return changed;
+}

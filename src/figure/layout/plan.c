@@ -1,0 +1,494 @@
+/* Figure layout: a constrained layout, from a plot in data units to a
+ * display list in pixels. This file holds the plan and the entry point;
+ * the stages are the other files of this folder (internal.h says which).
+ *
+ * Every size derives from the base font (font_pt, in ems), so a figure
+ * looks the same at 8 pt in an 85 mm column as at 11.5 pt on a 1600 px
+ * screen, and only the arrangement reflows. Nothing is placed before it is
+ * measured:
+ *
+ *   1. the title and note are wrapped (then shrunk) to the figure's width;
+ *   2. the panels go in the grid (cols x rows) whose data rectangles are
+ *      largest for the figure's aspect; each column and row gets the gutters
+ *      its tick labels, axis labels, titles and outside legends need, so
+ *      axes line up; tick counts come from measured label sizes;
+ *   3. curves and markers are marked on an occupancy grid, and the legend
+ *      goes where it covers none of them, else outside the plot (which
+ *      reflows the grid once more);
+ *   4. annotations go to the nearest free place around their point, with a
+ *      leader when they had to move away;
+ *   5. whatever still cannot fit (annotations, the info box, panel titles)
+ *      is left out, and the report says so with the smallest size that fits.
+ *
+ * Lines that must be crisp (grid, frame, ticks) are snapped to the pixel
+ * grid; data curves are not: they go exactly where the numbers put them.
+ */
+#include "figure/layout/internal.h"
+
+#include <limits.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "text/font.h"
+
+const struct rgba layout_ink = {0.13f, 0.13f, 0.13f, 1.0f};
+const struct rgba layout_grid_ink = {0.0f, 0.0f, 0.0f, 0.11f};
+const struct rgba layout_leader_ink = {0.35f, 0.35f, 0.35f, 1.0f};
+const struct rgba layout_white = {1, 1, 1, 1};
+
+const char *fig_text_role_name(enum fig_text_role r)
+{
+    static const char *const names[] = {"title", "panel_title", "tick", "axis_label",
+                                        "legend", "annotation", "note", "info"};
+    return names[r];
+}
+
+/* The finite points of a series mapped to pixels (*m of them; caller frees):
+ * what is drawn, what markers are spaced along, what legends avoid. */
+struct dl_point *layout_map_series(const struct fig_panel *f, const struct plot_series *s,
+                                   size_t *m)
+{
+    struct dl_point *q = ap_malloc((s->n ? s->n : 1) * sizeof *q);
+    *m = 0;
+    for (size_t j = 0; j < s->n; j++)
+        if (isfinite(s->x[j]) && isfinite(s->y[j]))
+            q[(*m)++] = fig_map(f, s->x[j], s->y[j]);
+    return q;
+}
+
+void layout_drop(struct ctx *c, const char *what)
+{
+    for (size_t i = 0; i < c->dropped.n; i++)
+        if (strcmp(c->dropped.v[i], what) == 0)
+            return;
+    ap_vec_push(&c->dropped, ap_strdup(what));
+}
+
+static void ctx_init(struct ctx *c, const struct plot *p, const struct fig_opts *o, int W,
+                     int H, struct fig_report *rep)
+{
+    memset(c, 0, sizeof *c);
+    c->p = p;
+    c->o = o;
+    c->rep = rep;
+    c->clock_k = -1;
+    c->W = W;
+    c->H = H;
+    c->px = o->dpi / 72.0;
+    c->em = o->font_pt * c->px;
+    c->sp = c->px * o->font_pt / STYLE_BASE_PT;
+    c->fs_tick = c->em;
+    c->fs_legend = c->em;
+    c->fs_title = c->em * EM_TITLE;
+    c->fs_label = c->em * EM_LABEL;
+    c->fs_ptitle = c->em * EM_PANEL_TITLE;
+    c->fs_annot = c->em * EM_ANNOT;
+    c->fs_note = c->em * EM_NOTE;
+    c->cap_tick = text_cap_height(o->font, c->fs_tick);
+    c->np = (int)p->panels.n;
+    c->ps = ap_calloc((size_t)c->np, sizeof *c->ps);
+    c->fp = ap_calloc((size_t)c->np, sizeof *c->fp);
+    int ncell = c->np + 1;
+    c->colL = ap_calloc((size_t)ncell, sizeof *c->colL);
+    c->colR = ap_calloc((size_t)ncell, sizeof *c->colR);
+    c->rowT = ap_calloc((size_t)ncell, sizeof *c->rowT);
+    c->rowB = ap_calloc((size_t)ncell, sizeof *c->rowB);
+    c->legend_text = ap_calloc(p->legend.n + 1, sizeof *c->legend_text);
+    c->stride = ap_calloc(p->series.n + 1, sizeof *c->stride);
+    for (int i = 0; i < c->np; i++) {
+        struct pstate *s = &c->ps[i];
+        const struct plot_panel *pn = &p->panels.v[i];
+        layout_data_bounds(p, i, s->b);
+        s->xsrc = pn->xlabel;
+        s->ysrc = pn->ylabel;
+        if (pn->has_lim) {
+            s->fixed_x = s->fixed_y = 1;
+            for (int k = 0; k < 4; k++)
+                s->lim[k] = pn->lim[k];
+        }
+        if (i == p->main_panel) {
+            if (o->xlabel && *o->xlabel)
+                s->xsrc = o->xlabel;
+            if (o->ylabel && *o->ylabel)
+                s->ysrc = o->ylabel;
+            if (o->has_xlim) {
+                s->fixed_x = 1;
+                s->lim[0] = o->xlim[0];
+                s->lim[1] = o->xlim[1];
+            }
+            if (o->has_ylim) {
+                s->fixed_y = 1;
+                s->lim[2] = o->ylim[0];
+                s->lim[3] = o->ylim[1];
+            }
+        }
+        s->every_x = s->every_y = 1;
+        ticks_extended(s->b[0], s->b[1], 6, &s->tx);
+        ticks_extended(s->b[2], s->b[3], 5, &s->ty);
+    }
+}
+
+static void ctx_free(struct ctx *c)
+{
+    for (int i = 0; i < c->np; i++) {
+        layout_lines_free(&c->ps[i].title);
+        if (c->ps[i].has_occ)
+            occ_free(&c->ps[i].occ);
+    }
+    layout_lines_free(&c->title);
+    layout_lines_free(&c->subtitle);
+    layout_lines_free(&c->note);
+    for (size_t e = 0; e < c->p->legend.n; e++)
+        free(c->legend_text[e]);
+    for (size_t i = 0; i < c->dropped.n; i++)
+        free(c->dropped.v[i]);
+    free(c->legend_text);
+    free(c->stride);
+    free(c->ps);
+    free(c->fp);
+    free(c->colL);
+    free(c->colR);
+    free(c->rowT);
+    free(c->rowB);
+    layout_info_clear(c);
+    ap_vec_free(&c->info_lines);
+    ap_vec_free(&c->taken);
+    ap_vec_free(&c->ann_box);
+    ap_vec_free(&c->ann_ok);
+    ap_vec_free(&c->dropped);
+}
+
+/* The box of text boxed in the top-left corner of panel f at size px. */
+struct dl_rect layout_corner_box(const struct fig_opts *o, double size, const char *text,
+                                 const struct fig_panel *f)
+{
+    double pad = 0.3 * size;
+    int a, d;
+    text_metrics(o->font, size, &a, &d);
+    int w = text_width(o->font, size, text);
+    double x0 = f->left + 0.4 * size, y0 = f->top + 0.4 * size;
+    return (struct dl_rect){x0, y0, x0 + w + 2 * pad, y0 + a + d + 2 * pad};
+}
+
+void fig_clock_text(const struct plot *p, double t, char *buf, size_t size)
+{
+    /* As many decimals as tell one frame from the next, at most three. */
+    double step = p->clock_step;
+    int d = !(step > 0) ? 2 : step >= 1 ? 0 : (int)fmin(3, ceil(-log10(step) - 1e-9));
+    snprintf(buf, size, "t = %.*f s", d, t);
+}
+
+/* The clock's widest text: at the end of the flight (digits are equally
+ * wide), so its box, fixed for every frame, holds every reading. */
+static void clock_widest(const struct plot *p, char *buf, size_t size)
+{
+    fig_clock_text(p, fig_time_end(p), buf, size);
+}
+
+/* The panel that shows the clock, or -1 for none: the one the task chose
+ * (a globe's) where the clock's widest box fits inside it with room to
+ * spare, else the main panel. The layout reserves and the frames draw
+ * the same box. */
+static int clock_panel(const struct plot *p, const struct fig_opts *o, double size,
+                       const struct fig_panel *fp, int np)
+{
+    int k = p->clock_panel;
+    if (k >= 0 && k < np && k != p->main_panel) {
+        char text[64];
+        clock_widest(p, text, sizeof text);
+        struct dl_rect b = layout_corner_box(o, size, text, &fp[k]);
+        int fits = b.x1 + 0.4 * size <= fp[k].right &&
+                   b.y1 - fp[k].top <= (fp[k].bottom - fp[k].top) / 4.0;
+        if (!fits)
+            k = p->main_panel;
+    }
+    return k >= 0 && k < np ? k : -1;
+}
+
+/* Keep the legends out of the corner a sweep frame's stamp takes. */
+static void reserve_stamp(struct ctx *c)
+{
+    const struct plot *p = c->p;
+    if (p->stamp && p->main_panel >= 0 && p->main_panel < c->np)
+        ap_vec_push(&c->taken, layout_corner_box(c->o, c->em, p->stamp, &c->fp[p->main_panel]));
+}
+
+/* The panel an animated figure's clock goes in, or -1. */
+static int clock_of(const struct ctx *c)
+{
+    return c->o->animated && c->p->clock ? clock_panel(c->p, c->o, c->em, c->fp, c->np) : -1;
+}
+
+/* The clock's box: of the clock panel's four corners (0.4 em in), the
+ * one whose box covers the fewest occupancy cells of curves and markers
+ * (the whole path, which the trail will draw, a ball's radius wide), the
+ * top-left first among equals; not the stamp's corner. Where each of
+ * them covers some, a free corner of another panel that holds the box
+ * (a small figure's trajectory panel is full; a neighbour's corner often
+ * is not). The legends keep out of it. */
+static void place_clock(struct ctx *c)
+{
+    int k0 = c->clock_k = clock_of(c);
+    if (k0 < 0)
+        return;
+    char text[64];
+    clock_widest(c->p, text, sizeof text);
+    struct dl_rect tl = layout_corner_box(c->o, c->em, text, &c->fp[k0]);
+    double w = tl.x1 - tl.x0, h = tl.y1 - tl.y0, in = tl.x0 - c->fp[k0].left;
+    unsigned best = UINT_MAX;
+    for (int pass = 0; pass < 2 && best > 0; pass++)
+        for (int k = pass ? 0 : k0; k < (pass ? c->np : k0 + 1) && best > 0; k++) {
+            const struct fig_panel *f = &c->fp[k];
+            const struct pstate *s = &c->ps[k];
+            if (pass && (k == k0 || !s->has_occ || f->right - f->left < w + 2 * in ||
+                         f->bottom - f->top < h + 2 * in))
+                continue;
+            for (int corner = 0; corner < 4; corner++) {
+                if (corner == 0 && c->p->stamp && k == c->p->main_panel)
+                    continue;
+                double x0 = corner & 1 ? f->right - in - w : f->left + in;
+                double y0 = corner & 2 ? f->bottom - in - h : f->top + in;
+                struct dl_rect b = {x0, y0, x0 + w, y0 + h};
+                unsigned cost = s->has_occ ? occ_count(&s->occ, b) : 0;
+                /* Another panel only for a free corner. */
+                if (cost < best && (!pass || cost == 0)) {
+                    best = cost;
+                    c->clock_k = k;
+                    c->clock_box = b;
+                }
+            }
+        }
+    ap_vec_push(&c->taken, c->clock_box);
+}
+
+/* One attempt at the current level: grid, legends (which may reflow the
+ * grid), then the checks. Returns 1 when the plots have room. */
+static int plan_level(struct ctx *c)
+{
+    for (size_t i = 0; i < c->dropped.n; i++)
+        free(c->dropped.v[i]);
+    c->dropped.n = 0;
+    c->use_info = c->p->info.n && c->level < 1;
+    layout_header_fit(c);
+    /* The grid is scored without the previous level's outside legends. */
+    for (int i = 0; i < c->np; i++)
+        c->ps[i].leg.where = LEG_NONE;
+    double best;
+    int cols = layout_choose_cols(c, &best), changed = 1;
+    for (int iter = 0; iter < 8; iter++) {
+        c->taken.n = 0;
+        layout_arrange(c, cols);
+        reserve_stamp(c);
+        for (size_t k = 0; k < c->p->series.n; k++)
+            c->stride[k] = layout_marker_stride(c, k);
+        layout_legend_texts(c);
+        for (int i = 0; i < c->np; i++)
+            layout_build_occupancy(c, i);
+        place_clock(c);
+        layout_fit_info(c);
+        if (!(changed = layout_place_legends(c)))
+            break;
+    }
+    if (changed) {
+        /* Still moving after eight rounds: the grid of the last decisions,
+         * and the outside legends' boxes in it; only the last level takes
+         * it (inside boxes may be those of the grid before). */
+        layout_arrange(c, cols);
+        for (int i = 0; i < c->np; i++)
+            if (c->ps[i].leg.where == LEG_RIGHT || c->ps[i].leg.where == LEG_BELOW)
+                c->ps[i].leg.box = layout_legend_outside_box(c, i);
+        return c->level >= 6 && layout_plots_fit(c);
+    }
+    return layout_plots_fit(c);
+}
+
+/* What a plan that fits left out, to compare two: the levels given up
+ * (panel titles, the title's inputs, the title, axis labels), titles that
+ * did not fit, legends with no place, thinned tick labels. */
+static int plan_losses(const struct ctx *c)
+{
+    int n = c->level >= 2 ? c->level - 1 : 0;
+    n += c->titles_dropped;
+    for (int i = 0; i < c->np; i++) {
+        const struct pstate *s = &c->ps[i];
+        n += s->leg.n && s->leg.where == LEG_NONE && c->o->legend != FIG_LEGEND_OFF;
+        n += s->every_x > 1 || s->every_y > 1;
+    }
+    return n;
+}
+
+/* Give up the least important elements until the plots have room. A
+ * first plan that fits but has no room for the Results box is weighed
+ * against the best plan without one (whose free cell may hold the
+ * legends): the one that leaves out less wins, then the larger plots. */
+void layout_plan(struct ctx *c)
+{
+    int soft = -1;
+    double soft_area = 0;
+    for (c->level = 0; c->level < 6; c->level++) {
+        if (!plan_level(c))
+            continue;
+        if (c->level == 0 && c->use_info && !c->info_ok) {
+            soft = plan_losses(c);
+            soft_area = c->dw * c->dh;
+            continue;
+        }
+        break;
+    }
+    if (soft >= 0 && (c->level == 6 || soft < plan_losses(c) ||
+                      (soft == plan_losses(c) && soft_area >= c->dw * c->dh))) {
+        c->level = 0;
+        plan_level(c);
+    } else if (c->level == 6) {
+        plan_level(c); /* the least that can be shown, as large as it goes */
+    }
+    if (!layout_plots_fit(c))
+        layout_drop(c, "room for the plots");
+    if (c->titles_dropped)
+        layout_drop(c, "panel titles");
+    if (c->p->info.n && !c->info_ok)
+        layout_drop(c, "the Results box");
+    for (int i = 0; i < c->np; i++)
+        if (c->ps[i].leg.n && c->ps[i].leg.where == LEG_NONE && c->o->legend != FIG_LEGEND_OFF)
+            layout_drop(c, "the legend");
+    for (int i = 0; i < c->np; i++) {
+        const struct pstate *s = &c->ps[i];
+        if (s->every_x > 1 || s->every_y > 1)
+            layout_drop(c, "tick labels");
+    }
+    layout_place_annotations(c);
+}
+
+/* Whether p at W x H leaves nothing out; its occupancy grid has as many
+ * cells as at the given size, so a trial at 5x costs what one at 1x does. */
+static int fits_at(const struct plot *p, const struct fig_opts *o, int W, int H)
+{
+    struct fig_report scratch;
+    memset(&scratch, 0, sizeof scratch);
+    struct ctx c;
+    ctx_init(&c, p, o, W, H, &scratch);
+    c.occ_scale = fmax(1, fmin((double)W / o->width, (double)H / o->height));
+    layout_plan(&c);
+    int ok = c.dropped.n == 0;
+    ctx_free(&c);
+    return ok;
+}
+
+/* The smallest size, in steps of 10% of the given one, at which nothing is
+ * left out: found by bisection over the steps up to 8192 px (a larger
+ * figure only has more room), six layouts instead of up to forty. */
+static void smallest_fit(const struct plot *p, const struct fig_opts *o, int *w, int *h)
+{
+    *w = *h = 0;
+    int hi = 0;
+    for (int k = 1; k <= 40; k++) {
+        double f = pow(1.1, k);
+        if (ceil(o->width * f) > 8192 || ceil(o->height * f) > 8192)
+            break;
+        hi = k;
+    }
+    if (!hi)
+        return;
+    double fh = pow(1.1, hi);
+    if (!fits_at(p, o, (int)ceil(o->width * fh), (int)ceil(o->height * fh)))
+        return;
+    int lo = 0; /* lo does not fit (the given size), hi does */
+    while (hi - lo > 1) {
+        int mid = (lo + hi) / 2;
+        double f = pow(1.1, mid);
+        if (fits_at(p, o, (int)ceil(o->width * f), (int)ceil(o->height * f)))
+            hi = mid;
+        else
+            lo = mid;
+    }
+    double f = pow(1.1, hi);
+    *w = (int)ceil(o->width * f);
+    *h = (int)ceil(o->height * f);
+}
+
+static void warn_dropped(const struct ctx *c, const struct plot *p, const struct fig_opts *o)
+{
+    char what[512] = "";
+    size_t len = 0;
+    for (size_t i = 0; i < c->dropped.n; i++)
+        len += (size_t)snprintf(what + len, len < sizeof what ? sizeof what - len : 0, "%s%s",
+                                i == 0 ? "" : i + 1 == c->dropped.n ? " and " : ", ",
+                                c->dropped.v[i]);
+    int w, h;
+    smallest_fit(p, o, &w, &h);
+    char fits[160];
+    if (w)
+        snprintf(fits, sizeof fits, "%dx%d px (%.0fx%.0f mm at %g dpi) fits", w, h,
+                 w / o->dpi * 25.4, h / o->dpi * 25.4, o->dpi);
+    else
+        snprintf(fits, sizeof fits, "a smaller font_size would help");
+    char msg[900];
+    snprintf(msg, sizeof msg, "%dx%d px is too small for this figure at %g pt: left out %s; %s",
+             o->width, o->height, o->font_pt, what, fits);
+    ap_vec_push(&c->rep->warnings, ap_strdup(msg));
+}
+
+int fig_layout(const struct plot *p, const struct fig_opts *o, struct dlist *dl,
+               struct fig_report *rep, struct ap_err *err)
+{
+    memset(rep, 0, sizeof *rep);
+    if (p->panels.n == 0)
+        return ap_fail(err, "internal: a figure without panels");
+    if (!(o->font_pt > 0) || !(o->dpi > 0))
+        return ap_fail(err, "internal: font size and dpi must be positive");
+    struct ctx c;
+    ctx_init(&c, p, o, o->width, o->height, rep);
+    layout_plan(&c);
+    rep->font_px = c.em;
+    rep->style_px = c.sp;
+    rep->clock_panel = c.clock_k;
+    rep->clock_box = c.clock_box;
+    dl_init(dl, o->width, o->height, layout_white);
+    c.dl = dl;
+    for (int i = 0; i < c.np; i++) {
+        if (o->grid)
+            layout_draw_grid(&c, i);
+        layout_draw_spheres(&c, i);
+        layout_draw_fills(&c, i);
+        layout_draw_backdrops(&c, i);
+        layout_draw_series(&c, i);
+        layout_draw_points(&c, i);
+        layout_draw_frame(&c, i);
+        layout_draw_colorbar(&c, i);
+    }
+    for (int i = 0; i < c.np; i++)
+        layout_draw_legend(&c, i);
+    layout_draw_annotations(&c);
+    layout_draw_header(&c);
+    layout_draw_info(&c);
+    if (p->stamp && p->main_panel >= 0 && p->main_panel < c.np)
+        layout_corner_text(o, c.em, p->stamp, &c.fp[p->main_panel], dl);
+    for (int i = 0; i < c.np; i++)
+        ap_vec_push(&rep->panels, c.fp[i]);
+    if (c.dropped.n)
+        warn_dropped(&c, p, o);
+    ctx_free(&c);
+    return 0;
+}
+
+void fig_report_free(struct fig_report *rep)
+{
+    for (size_t i = 0; i < rep->legend.n; i++)
+        free(rep->legend.v[i]);
+    for (size_t i = 0; i < rep->series.n; i++)
+        free(rep->series.v[i].name);
+    for (size_t i = 0; i < rep->texts.n; i++)
+        free(rep->texts.v[i].text);
+    for (size_t i = 0; i < rep->warnings.n; i++)
+        free(rep->warnings.v[i]);
+    ap_vec_free(&rep->panels);
+    ap_vec_free(&rep->legend);
+    ap_vec_free(&rep->series);
+    ap_vec_free(&rep->texts);
+    ap_vec_free(&rep->warnings);
+    ap_vec_free(&rep->marks);
+    for (size_t i = 0; i < rep->reveals.n; i++)
+        dl_free(&rep->reveals.v[i].dl);
+    ap_vec_free(&rep->reveals);
+}

@@ -1,0 +1,308 @@
+/* Text for the layout: ink boxes, drawing with the overlap guard, word
+ * wrap, the title block and the fitting of axis labels to their rooms.
+ *
+ * Every text is measured with the font it is drawn with (text/font.h), so
+ * a box here is the ink a reader sees; emit_text is the last guard of
+ * "nothing clipped, nothing overlaps".
+ */
+#include "figure/layout/internal.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "text/font.h"
+
+/* Ink box of s at size with its baseline starting at (x, y). */
+struct dl_rect layout_ink_box(struct ctx *c, double size, const char *s, int x, int y,
+                              int vertical, int *width)
+{
+    struct text_run r;
+    text_shape(c->o->font, size, s, &r);
+    text_run_free(&r);
+    if (width)
+        *width = r.width;
+    if (r.ink_right <= r.ink_left) /* no layout_ink: a zero box at the pen */
+        return (struct dl_rect){x, y, x, y};
+    if (!vertical)
+        return (struct dl_rect){x + r.ink_left, y + r.ink_top, x + r.ink_right,
+                                y + r.ink_bottom};
+    /* Reading upwards: run (u, v) goes to image (x + v, y - u). */
+    return (struct dl_rect){x + r.ink_top, y - r.ink_right, x + r.ink_bottom, y - r.ink_left};
+}
+
+/* Draw s with its baseline starting at (bx, by) and record it, unless its
+ * ink would leave the image (2 px margin) or overlap a text already drawn:
+ * the last guard of "nothing clipped, nothing overlaps", for sizes where
+ * even the least figure does not fit. */
+int layout_emit_text(struct ctx *c, double size, const char *s, int bx, int by, int vertical,
+                     struct rgba color, enum fig_text_role role)
+{
+    if (!c->dl)
+        return 0;
+    struct dl_rect b = layout_ink_box(c, size, s, bx, by, vertical, NULL);
+    if (b.x1 <= b.x0)
+        return 0;
+    int box[4] = {(int)floor(b.x0), (int)floor(b.y0), (int)ceil(b.x1), (int)ceil(b.y1)};
+    int fits = box[0] >= 2 && box[1] >= 2 && box[2] <= c->W - 2 && box[3] <= c->H - 2;
+    for (size_t i = 0; fits && i < c->rep->texts.n; i++) {
+        const int *o = c->rep->texts.v[i].box;
+        fits = !(box[0] < o[2] && o[0] < box[2] && box[1] < o[3] && o[1] < box[3]);
+    }
+    if (!fits) {
+        layout_drop(c, "texts that did not fit");
+        return 0;
+    }
+    dl_text(c->dl, c->o->font, size, s, bx, by, vertical, color);
+    struct fig_text t = {ap_strdup(s), role, {box[0], box[1], box[2], box[3]}};
+    ap_vec_push(&c->rep->texts, t);
+    return 1;
+}
+
+/* Draw s with its anchor at (x, y): halign 0 left, 0.5 centre, 1 right; y
+ * is the baseline, or the middle of the capitals when vcentre. Returns the
+ * ink box. */
+struct dl_rect layout_put_text(struct ctx *c, double size, const char *s, double x, double y,
+                               double halign, int vcentre, struct rgba color,
+                               enum fig_text_role role)
+{
+    int w = text_width(c->o->font, size, s);
+    int cap = text_cap_height(c->o->font, size);
+    int bx = (int)lround(x - halign * w);
+    int by = (int)lround(vcentre ? y + cap / 2.0 : y);
+    struct dl_rect b = layout_ink_box(c, size, s, bx, by, 0, NULL);
+    layout_emit_text(c, size, s, bx, by, 0, color, role);
+    return b;
+}
+
+int layout_line_height(struct ctx *c, double size)
+{
+    int a, d;
+    text_metrics(c->o->font, size, &a, &d);
+    return a + d;
+}
+
+void layout_lines_free(struct lines *l)
+{
+    for (int i = 0; i < l->n; i++)
+        free(l->line[i]);
+    memset(l, 0, sizeof *l);
+}
+
+/* Greedy word wrap of s into at most max lines of width <= wmax at size;
+ * a break after the title's em dash drops the dash. Returns 1 if it fits. */
+static int wrap(struct ctx *c, const char *s, double size, double wmax, int max,
+                int by_commas, struct lines *out)
+{
+    layout_lines_free(out);
+    out->size = size;
+    if (max >= 1 && text_width(c->o->font, size, s) <= wmax) {
+        out->line[out->n++] = ap_strdup(s);
+        out->w = text_width(c->o->font, size, s);
+        out->h = layout_line_height(c, size);
+        return 1;
+    }
+    const char *dash = strstr(s, "  \xE2\x80\x94  ");
+    char *buf = ap_strdup(s);
+    char *words[256];
+    int nw = 0;
+    /* A list of inputs ("u = 20 m/s, θ = 30°, ...") breaks only after its
+     * commas, so no "key = value unit" is split; other text at spaces. */
+    if (by_commas && !dash) {
+        for (char *t = buf; t && *t && nw < 256;) {
+            words[nw++] = t;
+            char *cm = strstr(t, ", ");
+            if (cm) {
+                cm[1] = 0;
+                t = cm + 2;
+            } else {
+                t = NULL;
+            }
+        }
+    } else {
+        for (char *t = strtok(buf, " "); t && nw < 256; t = strtok(NULL, " "))
+            words[nw++] = t;
+    }
+    int fits = 1, i = 0;
+    if (dash && text_width(c->o->font, size, s) > wmax) {
+        /* "Task N: title" on a line of its own, the inputs after it. */
+        out->line[out->n++] = ap_strdup("");
+        size_t head = (size_t)(dash - s);
+        free(out->line[0]);
+        out->line[0] = ap_malloc(head + 1);
+        memcpy(out->line[0], s, head);
+        out->line[0][head] = 0;
+        if (text_width(c->o->font, size, out->line[0]) > wmax)
+            fits = 0;
+        while (i < nw && strcmp(words[i], "\xE2\x80\x94") != 0)
+            i++;
+        i++;
+    }
+    char cur[2048];
+    while (i < nw) {
+        cur[0] = 0;
+        int k = 0;
+        while (i < nw) {
+            char next[2048];
+            snprintf(next, sizeof next, "%s%s%s", cur, *cur ? " " : "", words[i]);
+            if (k > 0 && text_width(c->o->font, size, next) > wmax)
+                break;
+            snprintf(cur, sizeof cur, "%s", next);
+            i++;
+            k++;
+        }
+        if (text_width(c->o->font, size, cur) > wmax)
+            fits = 0;
+        if (out->n == max) {
+            fits = 0;
+            break;
+        }
+        out->line[out->n++] = ap_strdup(cur);
+    }
+    free(buf);
+    out->w = 0;
+    for (int k = 0; k < out->n; k++) {
+        int w = text_width(c->o->font, size, out->line[k]);
+        out->w = w > out->w ? w : out->w;
+    }
+    out->h = out->n * layout_line_height(c, size);
+    return fits && out->n > 0;
+}
+
+/* Wrap s to wmax in at most max lines, shrinking from size to min_size
+ * when it does not fit. Returns 1 if it fits; otherwise out holds nothing. */
+int layout_fit_text(struct ctx *c, const char *s, double size, double min_size, double wmax,
+                    int max, struct lines *out)
+{
+    for (double sz = size; sz >= min_size - 1e-9; sz *= 0.93)
+        for (int n = 1; n <= max; n++)
+            for (int commas = strstr(s, ", ") != NULL; commas >= 0; commas--)
+                if (wrap(c, s, sz, wmax, n, commas, out))
+                    return 1;
+    layout_lines_free(out);
+    return 0;
+}
+
+/* The title, and the default title's inputs ("Task N: name  —  u = ...")
+ * as a line of their own at the base size. */
+void layout_header_fit(struct ctx *c)
+{
+    double wmax = c->W - 2 * c->em * EM_PAD;
+    c->header_h = 0;
+    layout_lines_free(&c->title);
+    layout_lines_free(&c->subtitle);
+    layout_lines_free(&c->note);
+    const char *t = c->p->title;
+    const char *dash = t ? strstr(t, "  \xE2\x80\x94  ") : NULL;
+    if (t && c->level < 4) {
+        char *head = ap_strdup(t);
+        if (dash && text_width(c->o->font, c->fs_title, t) > wmax)
+            head[dash - t] = 0;
+        else
+            dash = NULL;
+        if (!layout_fit_text(c, head, c->fs_title, c->em * EM_MIN_TEXT, wmax, 2, &c->title))
+            layout_drop(c, "the title");
+        else
+            c->header_h += c->title.h;
+        free(head);
+        if (dash && c->level < 3) {
+            const char *rest = dash + strlen("  \xE2\x80\x94  ");
+            if (layout_fit_text(c, rest, c->em, c->em * EM_MIN_TEXT, wmax, 2, &c->subtitle))
+                c->header_h += c->subtitle.h + c->em * 0.1;
+            else
+                layout_drop(c, "the title's inputs");
+        } else if (dash) {
+            layout_drop(c, "the title's inputs");
+        }
+        if (c->title.n)
+            c->header_h += c->em * EM_TITLE_GAP;
+    } else if (t) {
+        layout_drop(c, "the title");
+    }
+    if (c->p->note) {
+        if (!layout_fit_text(c, c->p->note, c->fs_note, c->em * EM_MIN_TEXT, wmax, MAX_LINES,
+                      &c->note))
+            layout_drop(c, "the note");
+        else
+            c->header_h += c->note.h + c->em * EM_TITLE_GAP;
+    }
+}
+
+/* Fit an axis label to `room` px: first by dropping leading words of its
+ * name ("Horizontal distance x (m)" -> "Distance x (m)" -> "X (m)" is not
+ * done: the symbol and unit stay), then by shrinking to 0.8 em, then by the
+ * symbol and unit alone, "x (×10⁶ m)" (or the last word, "Distance (m)"),
+ * then by an ellipsis inside the name,
+ * so that the unit and the ticks' scale stay; then by the unit alone; then
+ * by an ellipsis. Returns the font size. */
+double layout_fit_label(struct ctx *c, char *label, double room)
+{
+    double size = c->fs_label;
+    const char *unit = strrchr(label, '(');
+    for (;;) {
+        if (text_width(c->o->font, size, label) <= room)
+            return size;
+        const char *sp = strchr(label, ' ');
+        /* Keep at least "symbol (unit)": two words before the unit. */
+        if (!sp || !unit || sp + 1 >= unit || !strchr(sp + 1, ' ') ||
+            strchr(sp + 1, ' ') + 1 >= unit)
+            break;
+        memmove(label, sp + 1, strlen(sp + 1) + 1);
+        if (*label >= 'a' && *label <= 'z')
+            *label = (char)(*label - 'a' + 'A');
+        unit = strrchr(label, '(');
+    }
+    while (size > 0.8 * c->em && text_width(c->o->font, size, label) > room)
+        size *= 0.95;
+    unit = strrchr(label, '(');
+    if (unit && unit > label && text_width(c->o->font, size, label) > room) {
+        /* The last word before the unit is the symbol. */
+        size_t end = (size_t)(unit - label);
+        while (end > 0 && label[end - 1] == ' ')
+            end--;
+        size_t start = end;
+        while (start > 0 && label[start - 1] != ' ')
+            start--;
+        if (start > 0 && end > start) {
+            char sym[600];
+            snprintf(sym, sizeof sym, "%.*s %s", (int)(end - start), label + start, unit);
+            /* A word rather than a symbol ("Downrange distance" ends in
+             * one) starts the label now: capitalised. */
+            if (end - start > 4 && sym[0] >= 'a' && sym[0] <= 'z')
+                sym[0] = (char)(sym[0] - 'a' + 'A');
+            snprintf(label, 600, "%s", sym);
+            unit = strrchr(label, '(');
+            /* Shorter now: at the full size again if it fits there. */
+            size = c->fs_label;
+            while (size > 0.8 * c->em && text_width(c->o->font, size, label) > room)
+                size *= 0.95;
+        }
+    }
+    if (unit && unit > label && text_width(c->o->font, size, label) > room) {
+        char tail[300];
+        snprintf(tail, sizeof tail, "%s", unit);
+        size_t name = (size_t)(unit - label);
+        while (name > 0 && label[name - 1] == ' ')
+            name--;
+        for (;;) {
+            snprintf(label + name, 600 - name, "\xE2\x80\xA6 %s", tail);
+            if (name == 0 || text_width(c->o->font, size, label) <= room)
+                break;
+            do
+                name--;
+            while (name > 0 && ((unsigned char)label[name] & 0xC0) == 0x80);
+            while (name > 0 && label[name - 1] == ' ')
+                name--;
+        }
+        if (text_width(c->o->font, size, label) > room)
+            snprintf(label, 600, "%s", tail);
+    }
+    size_t len = strlen(label);
+    while (len > 0 && text_width(c->o->font, size, label) > room) {
+        do
+            len--;
+        while (len > 0 && ((unsigned char)label[len] & 0xC0) == 0x80);
+        snprintf(label + len, 600 - len, "\xE2\x80\xA6");
+    }
+    return size;
+}
