@@ -3,6 +3,7 @@
 
 #include <errno.h>
 #include <fcntl.h>
+#include <float.h>
 #include <stdarg.h>
 #include <math.h>
 #include <stdint.h>
@@ -54,7 +55,7 @@ static struct text_font *font_for(struct run_state *fc, const char *pattern,
         return NULL;
     if (sub) {
         fc->warnings++;
-        if (!o->quiet)
+        if (!o->quiet || o->strict) /* with --strict a warning is an error */
             fprintf(stderr, "apogee: warning: font '%s' is not installed; using '%s' (%s)\n",
                     pattern, sub, text_font_path(f));
     }
@@ -226,7 +227,7 @@ static void warn(const struct scene *s, const struct item *it, struct run_state 
                  const struct run_opts *o, const char *what)
 {
     fc->warnings++;
-    if (!o->quiet)
+    if (!o->quiet || o->strict) /* with --strict a warning is an error */
         fprintf(stderr, "%s:%d: [%s %s] warning: %s\n", s->path, it->line,
                 it->kind == ITEM_ANIMATION ? "animation" : "figure", it->name, what);
 }
@@ -273,6 +274,49 @@ static int item_plot(const struct item *it, struct plot *plot, struct item_resul
 }
 
 static int paced(const struct item *it);
+
+/* The figures of a separate sweep with the same axes, to flip through:
+ * each is laid out once, and every panel then spans the union of what
+ * its layouts chose (a legend's headroom included) exactly. */
+static void same_axes(const struct item *it, struct text_font *font, struct plot *plots,
+                      size_t n)
+{
+    size_t np = plots[0].panels.n;
+    double *u = ap_malloc((np ? np : 1) * 4 * sizeof *u);
+    for (size_t pn = 0; pn < np; pn++) {
+        u[4 * pn] = u[4 * pn + 2] = DBL_MAX;
+        u[4 * pn + 1] = u[4 * pn + 3] = -DBL_MAX;
+    }
+    for (size_t i = 0; i < n; i++) {
+        struct fig_opts fo;
+        struct dlist dl;
+        struct fig_report rep;
+        struct ap_err e;
+        pipeline_fig_opts(&it->opts, font, 0, &fo);
+        if (fig_layout(&plots[i], &fo, &dl, &rep, &e) == 0) {
+            for (size_t pn = 0; pn < np && pn < rep.panels.n; pn++) {
+                const struct fig_panel *f = &rep.panels.v[pn];
+                double *b = &u[4 * pn];
+                b[0] = fmin(b[0], fmin(f->x0, f->x1));
+                b[1] = fmax(b[1], fmax(f->x0, f->x1));
+                b[2] = fmin(b[2], fmin(f->y0, f->y1));
+                b[3] = fmax(b[3], fmax(f->y0, f->y1));
+            }
+            dl_free(&dl);
+        }
+        fig_report_free(&rep);
+    }
+    for (size_t i = 0; i < n; i++)
+        for (size_t pn = 0; pn < np && pn < plots[i].panels.n; pn++) {
+            struct plot_panel *pp = &plots[i].panels.v[pn];
+            const double *b = &u[4 * pn];
+            if (pp->bare || pp->own_view || !(b[1] > b[0]) || !(b[3] > b[2]))
+                continue;
+            pp->has_lim = 1;
+            memcpy(pp->lim, b, sizeof pp->lim);
+        }
+    free(u);
+}
 
 /* Layout of plot (its warnings printed) and simplification of the picture;
  * on failure plot is released. */
@@ -337,6 +381,12 @@ static int render_each(const struct scene *s, const struct item *it, struct stag
     if (!plots)
         return -1;
     size_t n = it->sweep.count, bytes = (size_t)it->opts.width * (size_t)it->opts.height * 4;
+    if (frames)
+        for (size_t i = 0; i < n; i++)
+            for (size_t pn = 0; pn < plots[i].panels.n; pn++)
+                plots[i].panels.v[pn].no_headroom = 1; /* the axes stay still */
+    else
+        same_axes(it, font, plots, n);
     struct pngf_cache *cache = frames ? pngf_cache_new(it->opts.width, it->opts.height) : NULL;
     int rc = 0;
     for (size_t i = 0; i < n && !rc; i++) {
@@ -958,7 +1008,7 @@ static int carry_entry(const char *name, int taken, void *ctx)
     if (!owner) {
         if (taken) {
             c->fc->warnings++;
-            if (!c->o->quiet)
+            if (!c->o->quiet || c->o->strict)
                 fprintf(stderr, "apogee: warning: %s/%s was not written by apogee; this "
                         "run's file of that name replaces it\n", c->real, name);
         }

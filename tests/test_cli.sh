@@ -520,10 +520,10 @@ if [ "$n" -eq 2 ]; then ok; else bad "two errors reported as $n"; fi
 printf '[figure f]\ntask = 2\nwidth = 320\nheight = 200\nxlim = 0, 1e-12\nylim = 0, 1e-150\n' > "$T/narrow.ini"
 "$APOGEE" -q -o "$T/narrow" "$T/narrow.ini" 2> /dev/null && pngcheck -q "$T/narrow/narrow/f.png" > /dev/null && ok ||
     bad "narrow xlim/ylim: rc=$?"
-# At 320x200 the axis labels are left out, but not their scale: the tick
-# numbers 0..1 mean 0..1e-12 m only with it.
+# At 320x200 the axis labels are shortened or left out, but never their
+# scale: the tick numbers 0..1 mean 0..1e-12 m only with it.
 scales=$(/usr/bin/python3 -c 'import json,sys; t=json.load(open(sys.argv[1]))["items"][0]["texts"]; print("|".join(x["text"] for x in t if x["role"]=="axis_label"))' "$T/narrow/narrow/summary.json")
-[ "$scales" = "(×10⁻¹² m)|(×10⁻¹⁵⁰ m)" ] && ok || bad "a left-out axis label keeps its scale: '$scales'"
+case "$scales" in *"(×10⁻¹² m)|"*"(×10⁻¹⁵⁰ m)") ok ;; *) bad "a left-out axis label keeps its scale: '$scales'" ;; esac
 
 # --only replaces the folder whole too, keeping the other items' files
 # (the very same inodes: hard links) and their summary entries, in scene

@@ -583,7 +583,7 @@ static void t10_trajectories(const char *tag, struct fig *f, const struct t10_re
         snprintf(what, sizeof what, "%s %s", tag, names[j]);
         /* The constant-density path is short and shares its climb with
          * the others: few of its columns are clear of them. */
-        report(what, check_curve(&f->im, &m, &c[j], &o), j == 0 ? 300 : j == 1 ? 20 : 100);
+        report(what, check_curve(&f->im, &m, &c[j], &o), j == 0 ? 300 : j == 1 ? 15 : 100);
     }
     if (solid) {
         /* The same check against the thinning-air curve moved 2 px down

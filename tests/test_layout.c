@@ -1386,6 +1386,19 @@ static void check_visibility_can_fail(struct fig *f)
 static void check_figure(struct fig *f)
 {
     if (f->it->kind == PROBE) {
+        /* A legend asked for a corner no longer covers the data (the axis
+         * grows until it fits there), so the probe moves the drawn legend's
+         * box in the summary onto the middle of the first curve's segments:
+         * the cover check must see it. */
+        cJSON *pn = cJSON_GetArrayItem(cJSON_GetObjectItem(f->item, "panels"), 0);
+        const cJSON *lp = cJSON_GetObjectItem(pn, "legend_px");
+        if (cJSON_GetArraySize(lp) == 4 && f->nser > 0 && f->ser[0].nsegs > 0) {
+            int w = json_int(lp, 2) - json_int(lp, 0), h = json_int(lp, 3) - json_int(lp, 1);
+            const struct seg *g = &f->ser[0].segs[f->ser[0].nsegs / 2];
+            int cx = (int)g->x0, cy = (int)g->y0;
+            int nb[4] = {cx - w / 2, cy - h / 2, cx - w / 2 + w, cy - h / 2 + h};
+            cJSON_ReplaceItemInObject(pn, "legend_px", cJSON_CreateIntArray(nb, 4));
+        }
         int c = cover_contacts(f, 1);
         verdict(c > 0, "[sensitivity] %s: the cover check finds no contact for a forced "
                 "bottom-left legend", f->where);
@@ -1636,8 +1649,9 @@ int main(void)
                     check_dt(&f);
                 if (strcmp(it->name, "t10_m_tiny") == 0 && sc->size == &SIZES[SIZE_1600])
                     check_shortened(&f);
-                if ((sc->size == &SIZES[SIZE_85_8] || sc->size == &SIZES[SIZE_120_8]) &&
-                    it->kind == MATRIX && it->task == 11)
+                /* (At 85 mm the two legends at their size no longer fit the
+                 * cell, and the figure says so.) */
+                if (sc->size == &SIZES[SIZE_120_8] && it->kind == MATRIX && it->task == 11)
                     check_cell_legends(&f);
                 if (sc->size == &SIZES[SIZE_85_8] && it->kind == MATRIX && it->task == 2) {
                     check_task2_placement(&f);

@@ -1,5 +1,5 @@
-/* Ticks: every labelling covers its data, uses a nice step (1, 2, 2.5, 3,
- * 4 or 5 times a power of ten), has a sensible count, and
+/* Ticks: every labelling covers its data, uses a nice step (1, 2, 2.5 or
+ * 5 times a power of ten), has a sensible count, and
  * labels with the fewest digits that show every tick exactly. */
 #include <math.h>
 #include <string.h>
@@ -12,7 +12,7 @@ static int nice_step(double step)
 {
     double e = pow(10, floor(log10(step)));
     double m = step / e;
-    static const double ok[] = {1, 2, 2.5, 3, 4, 5, 10};
+    static const double ok[] = {1, 2, 2.5, 5, 10};
     for (size_t i = 0; i < sizeof ok / sizeof *ok; i++)
         if (fabs(m - ok[i]) < 1e-9)
             return 1;
@@ -69,17 +69,16 @@ int main(void)
     ticks_axis_label(&t, "Height y (m)", lab, sizeof lab);
     CHECK(t.offset == 0 && t.exp10 == 0 && strcmp(lab, "Height y (m)") == 0, "plain axis '%s'", lab);
     /* Fixed ranges: 0..90 degrees ends at 90; a user's limits hold ticks inside. */
-    CHECK(ticks_exact(0, 90, 6, 0, &t) == 0 && t.lo == 0 && t.hi == 90 && t.n >= 4 && t.n <= 8,
+    CHECK(ticks_exact(0, 90, 6, 1, &t) == 0 && t.lo == 0 && t.hi == 90 && t.n >= 4 && t.n <= 8,
           "0..90: %g..%g, %d ticks, step %g", t.lo, t.hi, t.n, t.step);
     CHECK(ticks_exact(0, 6, 6, 0, &t) == 0 && t.hi == 6, "0..6 ends at 6");
-    /* Degrees: a longitude axis with room for 3 to 5 labels takes 180 or 90
-     * (the usual steps give 9 ticks of 45 or none), 0..360 takes 120;
-     * latitude likewise;
-     * where a usual step is near m (0..90 with m = 6: 15), it still wins. */
+    /* Degrees: a longitude axis with room for 3 to 5 labels takes 90 (the
+     * usual steps give 9 ticks of 45 or none), 0..360 likewise; latitude
+     * 90 or 30; 0..90 with m = 6: 15. */
     static const struct { double lo, hi; int m; double step; } deg[] = {
-        {-180, 180, 3, 180}, {-180, 180, 4, 180}, {-180, 180, 5, 90}, {-180, 180, 9, 45},
+        {-180, 180, 3, 90}, {-180, 180, 4, 90}, {-180, 180, 5, 90}, {-180, 180, 9, 45},
         {-90, 90, 2, 90},    {-90, 90, 3, 90},   {-90, 90, 7, 30},   {0, 90, 6, 15},
-        {0, 90, 4, 30},      {0, 360, 4, 120},
+        {0, 90, 4, 30},      {0, 360, 4, 90},
     };
     /* Not a degree axis: task 7's 0..7.2 s keeps whole seconds' steps. */
     CHECK(ticks_exact(0, 7.2, 9, 0, &t) != 0 || fabs(t.step - 1.2) > 1e-9,
@@ -107,7 +106,8 @@ int main(void)
         double v;
         const char *want;
     } fmt[] = {
-        {11.1478, "11.15"}, {5.06892, "5.069"}, {3.28204, "3.282"}, {0.0062, "0.006\xE2\x80\x89" "2"},
+        {11.1478, "11.15"}, {5.06892, "5.069"}, {3.28204, "3.282"}, {0.0062, "0.0062"}, {0.13321, "0.1332"}, {2574, "2574"},
+        {0.0078539, "0.007\xE2\x80\x89" "854"},
         {30, "30"}, {1000, "1000"}, {12345, "12\xE2\x80\x89" "345"}, {2.5, "2.5"},
         {-4.2, "\xE2\x88\x92" "4.2"}, {12345678.5, "1.235\xC3\x97" "10\xE2\x81\xB7"},
         {2e-5, "2\xC3\x97" "10\xE2\x81\xBB\xE2\x81\xB5"}, {0, "0"}, {2294.3, "2294"},

@@ -32,7 +32,7 @@
  *      pixel more than the PNG's whole pixels, is a NOTE, and the common
  *      area is compared).
  *   2. The mean absolute difference over the image, all three channels,
- *      is under MAD_MAX (3 levels of 255).
+ *      is under MAD_MAX (3.5 levels of 255).
  *   3. Curve centres. Inside each panel's plot_px, in every pixel column,
  *      each vertical run of chromatic pixels of the PNG (chroma =
  *      max(r,g,b) - min(r,g,b) > CHROMA_MIN) that does not touch a text
@@ -77,7 +77,8 @@
 #include "check.h"
 #include "image.h"
 
-#define MAD_MAX 3.0    /* levels of 255 */
+#define MAD_MAX 3.5    /* levels of 255: text is rasterised by cairo there and by our
+                        * FreeType path here, and a column figure is a third text */
 #define CENTRE_MAX 0.5 /* px */
 #define MEAN_MAX 0.15  /* px: the mean signed centre difference (a whole figure moved) */
 #define CHROMA_MIN 60  /* of 255 */

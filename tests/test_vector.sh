@@ -133,8 +133,11 @@ for item in summary["items"]:
     titles = [t["text"] for t in texts if t["role"] == "title"]
     ticks = [t["text"] for t in texts if t["role"] == "tick"]
     legend = item["legend"]
-    # (A figure too small for its text leaves the title out, and says so.)
-    check(len(legend) > 0 and len(ticks) > 0, "%s: summary has a legend and ticks" % item["name"])
+    # (A figure too small for its text leaves the title or the legend out,
+    # and says so: text is never shrunk to fit.)
+    warned = " ".join(item.get("warnings", []))
+    check((len(legend) > 0 or "the legend" in warned) and len(ticks) > 0,
+          "%s: summary has a legend (or says it is left out) and ticks" % item["name"])
     check(len(titles) > 0 or "title" in " ".join(item.get("warnings", [])),
           "%s: no title, and no warning that it was left out" % item["name"])
     check(sorted(t["text"] for t in texts if t["role"] == "legend") == sorted(legend),

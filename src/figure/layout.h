@@ -25,6 +25,8 @@ enum fig_legend {
     FIG_LEGEND_TOP_LEFT, FIG_LEGEND_TOP_RIGHT, FIG_LEGEND_BOTTOM_LEFT, FIG_LEGEND_BOTTOM_RIGHT,
 };
 #define FIG_LEGEND_WORDS "auto,off,inside,outside,top-left,top-right,bottom-left,bottom-right"
+#define FIG_LEGEND_WORDS_LIST "auto", "off", "inside", "outside", "top-left", "top-right", \
+                              "bottom-left", "bottom-right"
 
 /* Per-step markers: thinned to stay apart, all of them, or none. */
 enum fig_markers { FIG_MARKERS_AUTO, FIG_MARKERS_ON, FIG_MARKERS_OFF };
@@ -45,6 +47,8 @@ struct fig_opts {
     int has_xlim, has_ylim;
     double xlim[2], ylim[2]; /* the main panel's axis ranges */
     const char *xlabel, *ylabel; /* the main panel's axis labels; NULL keeps the plot's */
+    const char *const *legend_labels; /* the legend's texts in order ("-": the plot's) */
+    size_t n_legend_labels;
 };
 
 /* What an animation shows from time t on (fig_report.reveals). */
@@ -77,7 +81,7 @@ struct fig_series {
 
 /* What a drawn text is, for summary.json's `texts`. */
 enum fig_text_role { TEXT_TITLE, TEXT_PANEL_TITLE, TEXT_TICK, TEXT_AXIS_LABEL, TEXT_LEGEND,
-                     TEXT_ANNOTATION, TEXT_NOTE, TEXT_INFO };
+                     TEXT_ANNOTATION, TEXT_NOTE, TEXT_INFO, TEXT_SUBTITLE };
 
 /* The role's name in summary.json ("panel_title"). */
 const char *fig_text_role_name(enum fig_text_role r);

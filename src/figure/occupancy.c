@@ -183,6 +183,22 @@ unsigned occ_count(const struct occupancy *o, struct dl_rect r)
            o->sat[(size_t)j1 * W + (size_t)i0] + o->sat[(size_t)j0 * W + (size_t)i0];
 }
 
+int occ_extent(const struct occupancy *o, double x0, double x1, int top, double *y)
+{
+    double row = o->cell;
+    for (int k = 0; k < o->h; k++) {
+        int j = top ? k : o->h - 1 - k;
+        double y0 = o->y0 + j * row;
+        /* A band inside row j: occ_count takes the cells r touches. */
+        struct dl_rect r = {x0, y0 + 0.25 * row, x1, y0 + 0.75 * row};
+        if (occ_count(o, r)) {
+            *y = top ? y0 : y0 + row;
+            return 1;
+        }
+    }
+    return 0;
+}
+
 void occ_free(struct occupancy *o)
 {
     free(o->mark);

@@ -36,6 +36,12 @@ void occ_finish(struct occupancy *o);
 /* Marked cells that r touches (r clamped to the grid). */
 unsigned occ_count(const struct occupancy *o, struct dl_rect r);
 
+/* The highest (top = 1: the top edge of its topmost cell) or lowest (the
+ * bottom edge of its lowest cell) marked ink in the columns that [x0, x1)
+ * touches, px, into *y; returns 0 when those columns hold none. After
+ * occ_finish. */
+int occ_extent(const struct occupancy *o, double x0, double x1, int top, double *y);
+
 /* Release the grid. */
 void occ_free(struct occupancy *o);
 

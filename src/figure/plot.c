@@ -250,8 +250,9 @@ void plot_superscript(char *buf, size_t n, int e)
 }
 
 /* Copy the plain digits in `num` ("-12345.00621") to buf with the true
- * minus and thin spaces between groups of three: integers of five digits
- * or more, and decimals of four or more. */
+ * minus and thin spaces between groups of three, as the SI brochure has
+ * it: runs of five digits or more are grouped (12 345, 0.007 854), runs
+ * of four are not (2574, 0.1332). */
 static void group_digits(char *buf, size_t n, const char *num)
 {
     size_t len = 0;
@@ -273,7 +274,7 @@ static void group_digits(char *buf, size_t n, const char *num)
         if (len < n)
             len += (size_t)snprintf(buf + len, n - len, ".");
         for (size_t i = 0; i < nd && len < n; i++) {
-            if (nd >= 4 && i > 0 && i % 3 == 0)
+            if (nd >= 5 && i > 0 && i % 3 == 0)
                 len += (size_t)snprintf(buf + len, n - len, THIN);
             if (len < n)
                 len += (size_t)snprintf(buf + len, n - len, "%c", d[i]);

@@ -138,6 +138,8 @@ struct plot_panel {
     int bare;             /* 1: no frame, ticks, grid or axis labels (a globe's view) */
     int equal;            /* 1: a data unit is as long on x as on y, the rectangle
                            * centred in its cell */
+    int no_headroom;      /* 1: the axes never grow for a legend (a sweep's frames,
+                           * whose axes stay still from frame to frame) */
     int own_view;         /* 1: its coordinates are the figure's own camera's (a
                            * globe), so an overlay of several figures keeps only
                            * the first one's curves and points there */
@@ -226,7 +228,7 @@ struct plot_style plot_marker(struct rgba color, enum dl_marker shape, double ra
 
 /* Format v for a legend, annotation or title as a careful author writes
  * it: PLOT_SIG significant figures (trailing zeros dropped), whole numbers
- * as typed, digits grouped in threes by thin spaces (12 345, 0.006 2),
+ * as typed, digits grouped in threes by thin spaces (12 345, 0.007 854; four digits stay whole: 2574, 0.1332),
  * ×10ⁿ from 10^5 (whole numbers from 10^9) and below 10^-4, and the true
  * minus sign. */
 #define PLOT_SIG 4

@@ -15,7 +15,9 @@
 
 static void ticks_format(struct ticks *t);
 
-static const double Q[] = {1, 5, 2, 2.5, 4, 3};
+/* The nice numbers, simplest first: the steps people write (matplotlib's
+ * MaxNLocator takes the same); the paper's 4 and 3 give 0, 3, 6, 9 m. */
+static const double Q[] = {1, 5, 2, 2.5};
 #define NQ ((int)(sizeof Q / sizeof *Q))
 static const double W[4] = {0.25, 0.2, 0.5, 0.05}; /* simplicity, coverage, density, legibility */
 
@@ -200,34 +202,40 @@ void ticks_within(double lo, double hi, int m, struct ticks *t)
 
 int ticks_exact(double lo, double hi, int m, int degrees, struct ticks *t)
 {
-    /* The steps after the first seven fit degrees (60, 90, 120, 180): on a
-     * degree axis they win where the usual ones give far from m ticks (a
-     * longitude axis -180..180 with room for three labels). */
-    static const double q[] = {1, 1.5, 2, 2.5, 3, 4.5, 5, 6, 9, 1.2, 1.8};
-    enum { USUAL = 7 };
+    /* The usual steps times a power of ten; a degree axis also takes the
+     * steps of a protractor, 15, 30, 45 and 90 degrees (a map's -180..180
+     * with room for three labels: 90, labels thinned). */
+    static const double q[] = {1, 2, 2.5, 5};
+    static const double deg[] = {15, 30, 45, 90};
+    enum { USUAL = 4 };
     double span = hi - lo;
     if (!(span > 0))
         return -1;
-    int best_n = 0;
-    double best_step = 0, best_cost = 0;
+    double cand[3 * USUAL + 4];
+    int nc = 0;
     double z0 = floor(log10(span));
     for (int dz = -2; dz <= 0; dz++)
-        for (size_t i = 0; i < (degrees ? sizeof q / sizeof *q : (size_t)USUAL); i++) {
-            double st = q[i] * pow(10, z0 + dz);
-            double k = span / st, s0 = lo / st;
-            if (fabs(k - round(k)) > 1e-9 * k || fabs(s0 - round(s0)) > 1e-9 * fmax(1, fabs(s0)))
-                continue;
-            int n = (int)lround(k) + 1;
-            if (n < 2 || n > 2 * m + 1)
-                continue;
-            /* Nearest to m ticks, and not above it when there is a choice. */
-            double cost = (n > m ? 2.0 * (n - m) : m - n) + (i >= USUAL ? 2.5 : 0);
-            if (!best_n || cost < best_cost) {
-                best_n = n;
-                best_step = st;
-                best_cost = cost;
-            }
+        for (int i = 0; i < USUAL; i++)
+            cand[nc++] = q[i] * pow(10, z0 + dz);
+    for (int i = 0; degrees && i < 4; i++)
+        cand[nc++] = deg[i];
+    int best_n = 0;
+    double best_step = 0, best_cost = 0;
+    for (int i = 0; i < nc; i++) {
+        double st = cand[i], k = span / st, s0 = lo / st;
+        if (fabs(k - round(k)) > 1e-9 * k || fabs(s0 - round(s0)) > 1e-9 * fmax(1, fabs(s0)))
+            continue;
+        int n = (int)lround(k) + 1;
+        if (n < 3 || n > 2 * m + 1)
+            continue; /* three ticks at least: never an end alone */
+        /* Nearest to m ticks, and not above it when there is a choice. */
+        double cost = n > m ? 2.0 * (n - m) : m - n;
+        if (!best_n || cost < best_cost) {
+            best_n = n;
+            best_step = st;
+            best_cost = cost;
         }
+    }
     if (!best_n)
         return -1;
     t->lo = lo;

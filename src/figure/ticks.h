@@ -2,10 +2,12 @@
  *
  * "An Extension of Wilkinson's Algorithm for Positioning Tick Labels on
  * Axes" (InfoVis 2010) scores every candidate labelling for simplicity
- * (nice steps 1, 5, 2, 2.5, 4, 3 and including zero), coverage of the data,
- * density against a target count, and picks the best. Only labellings that
- * cover the data are accepted here, so the axis limits are the outer ticks,
- * and steps do not skip (step = q x 10^z, q in {1, 2, 2.5, 3, 4, 5}).
+ * (nice steps and including zero), coverage of the data, density against a
+ * target count, and picks the best. Only labellings that cover the data are
+ * accepted here, so the axis limits are the outer ticks, and steps do not
+ * skip. The nice steps are those people write, 1, 2, 2.5 and 5 x 10^n (the
+ * paper's 3 and 4 give 0, 3, 6, 9 m); a degree axis also takes 15, 30, 45
+ * and 90.
  */
 #ifndef AP_TICKS_H
 #define AP_TICKS_H
@@ -35,10 +37,9 @@ void ticks_step(double dmin, double dmax, double step, struct ticks *t);
 void ticks_within(double lo, double hi, int m, struct ticks *t);
 
 /* Ticks that start at lo and end at hi exactly (a range such as 0..90
- * degrees), with a step that divides it (1, 1.5, 2, 2.5, 3, 4.5 or 5 times a
- * power of ten; on a degree axis also 6, 9, 12 or 18, when the others are
- * far from m ticks) and about m ticks. Returns 0, or -1 when no step
- * divides. */
+ * degrees), at least three, with a step that divides it (1, 2, 2.5 or 5
+ * times a power of ten; on a degree axis also 15, 30, 45 or 90) and about m
+ * ticks. Returns 0, or -1 when no step divides. */
 int ticks_exact(double lo, double hi, int m, int degrees, struct ticks *t);
 
 /* The axis label with the ticks' offset and power of ten written into it:

@@ -693,7 +693,7 @@ static void put_meta(struct page *p, const cJSON *item)
     put(p, "</p>");
 }
 
-/* The title as drawn: its lines (texts of role "title") joined. */
+/* The title as drawn: its lines (texts of role "title", then "subtitle") joined. */
 static void put_title(struct page *p, const cJSON *item)
 {
     const cJSON *texts = cJSON_GetObjectItemCaseSensitive(item, "texts"), *t;
@@ -703,7 +703,8 @@ static void put_title(struct page *p, const cJSON *item)
         if (i++ >= 1000)
             break;
         const char *role = json_str(t, "role"), *text = json_str(t, "text");
-        if (role && text && strcmp(role, "title") == 0 && line.n < MAX_TEXT) {
+        if (role && text && (strcmp(role, "title") == 0 || strcmp(role, "subtitle") == 0) &&
+            line.n < MAX_TEXT) {
             if (line.n)
                 put(&line, " ");
             put_n(&line, text, strnlen(text, MAX_TEXT + 1));

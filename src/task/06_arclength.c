@@ -57,7 +57,7 @@ static void describe(const void *args, const void *results, const char *title, s
     p->panels.v[p1].title = ap_strdup("Trajectories and their path lengths s");
     int p2 = plot_panel(p, "Launch angle " TASK_THETA " (" TASK_DEG ")", "Distance (m)");
     plot_include(p, p2, 1, 0);
-    p->panels.v[p2].exact_x = 1; /* 0..90 degrees, ending at 90 */
+    p->panels.v[p2].exact_x = p->panels.v[p2].degrees = 1; /* 0..90 degrees, ending at 90 */
     p->panels.v[p2].title = ap_strdup("Path length and range against launch angle");
 
     plot_format(a, sizeof a, rad2deg(l->theta));

@@ -190,7 +190,9 @@ double layout_info_height(struct ctx *c)
     return c->info_ok ? info_height_at(c, c->fs_info, c->info_lines.n) : 0;
 }
 
-/* The info box's font in its cell: the legend size, smaller if needed. */
+/* The Results box in its cell, at the legend's size (its heading at the
+ * axis labels'): each line as it is, or wrapped onto two; info_ok 0 when
+ * the cell cannot hold it. */
 void layout_fit_info(struct ctx *c)
 {
     c->info_ok = 0;
@@ -198,23 +200,19 @@ void layout_fit_info(struct ctx *c)
     if (!c->p->info.n || c->info_cell < 0)
         return;
     struct dl_rect cell = layout_cell_rect(c, c->info_cell / c->cols, c->info_cell % c->cols);
-    double cw = cell.x1 - layout_info_left(c), ch = cell.y1 - cell.y0;
-    for (double size = c->fs_legend; size >= c->em * 0.75; size *= 0.93) {
-        /* Each line as it is, or wrapped onto two. */
-        int ok = text_width(c->o->font, size * EM_LABEL, "Results") <= cw;
-        layout_info_clear(c);
-        for (size_t i = 0; ok && i < c->p->info.n; i++) {
-            struct lines l = {0};
-            ok = layout_fit_text(c, c->p->info.v[i], size, size, cw, 2, &l);
-            for (int k = 0; k < l.n; k++)
-                ap_vec_push(&c->info_lines, ap_strdup(l.line[k]));
-            layout_lines_free(&l);
-        }
-        if (ok && info_height_at(c, size, c->info_lines.n) <= ch) {
-            c->fs_info = size;
-            c->info_ok = 1;
-            return;
-        }
+    double cw = cell.x1 - layout_info_left(c), ch = cell.y1 - cell.y0, size = c->fs_legend;
+    int ok = text_width(c->o->font, size * EM_LABEL, "Results") <= cw;
+    for (size_t i = 0; ok && i < c->p->info.n; i++) {
+        struct lines l = {0};
+        ok = layout_fit_text(c, c->p->info.v[i], size, cw, 2, &l);
+        for (int k = 0; k < l.n; k++)
+            ap_vec_push(&c->info_lines, ap_strdup(l.line[k]));
+        layout_lines_free(&l);
+    }
+    if (ok && info_height_at(c, size, c->info_lines.n) <= ch) {
+        c->fs_info = size;
+        c->info_ok = 1;
+        return;
     }
     layout_info_clear(c);
 }

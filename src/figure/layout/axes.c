@@ -229,9 +229,19 @@ void layout_share_labels(struct ctx *c)
             s->show_xlabel = s->show_ylabel = 0;
         dropped |= (s->xsrc || s->ysrc) && c->level >= 5;
         kept_scale |= s->x_scale_only || s->y_scale_only;
+        /* A label hidden under a panel whose own x label differs would
+         * read as that one's (task 9's horizontal velocity under the
+         * trajectory): shared only where the panel above agrees. */
+        int above_differs = 0;
         for (int j = 0; j < c->np; j++) {
             const struct pstate *o = &c->ps[j];
-            if (s->xsrc && o->xsrc && o->col == s->col && o->row == s->row + 1 &&
+            if (o->col == s->col && o->row == s->row - 1 && s->xsrc &&
+                (!o->xsrc || strcmp(o->xsrc, s->xsrc) != 0))
+                above_differs = 1;
+        }
+        for (int j = 0; j < c->np; j++) {
+            const struct pstate *o = &c->ps[j];
+            if (s->xsrc && o->xsrc && !above_differs && o->col == s->col && o->row == s->row + 1 &&
                 strcmp(o->xsrc, s->xsrc) == 0 && o->b[0] == s->b[0] && o->b[1] == s->b[1] &&
                 !s->fixed_x && !o->fixed_x)
                 s->show_xlabel = 0;

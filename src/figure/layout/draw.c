@@ -475,7 +475,7 @@ void layout_draw_header(struct ctx *c)
         draw_lines(c, &c->title, &y, layout_ink, TEXT_TITLE);
         if (c->subtitle.n) {
             y += c->em * 0.1;
-            draw_lines(c, &c->subtitle, &y, layout_ink, TEXT_TITLE);
+            draw_lines(c, &c->subtitle, &y, layout_ink, TEXT_SUBTITLE);
         }
         y += c->em * EM_TITLE_GAP;
     }

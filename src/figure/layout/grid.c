@@ -21,7 +21,7 @@ double layout_arrange(struct ctx *c, int cols)
     }
     layout_share_labels(c);
     double pad = c->em * EM_PAD, gx = c->em * EM_GAP_X, gy = c->em * EM_GAP_Y;
-    c->titles_dropped = 0;
+    c->titles_dropped = c->titles_shortened = c->labels_cut = 0;
     for (int pass = 0; pass < 3; pass++) {
         for (int k = 0; k < c->cols; k++)
             c->colL[k] = c->colR[k] = 0;
@@ -38,10 +38,13 @@ double layout_arrange(struct ctx *c, int cols)
                 tw = cr.x1 - cr.x0;
             }
             layout_lines_free(&s->title);
-            if (pn->title && (c->level >= 2 ||
-                              !layout_fit_text(c, pn->title, c->fs_ptitle, c->em * 0.8, tw, 2,
-                                        &s->title)))
+            if (pn->title && c->level >= CONCEDE_PANEL_TITLES)
                 c->titles_dropped = pass == 2 ? 1 : c->titles_dropped;
+            else if (pn->title && !layout_fit_text(c, pn->title, c->fs_ptitle, tw, MAX_LINES,
+                                                   &s->title))
+                c->titles_shortened |= pass == 2 &&
+                                       layout_shorten(c, pn->title, c->fs_ptitle, tw, MAX_LINES,
+                                                      &s->title);
             layout_panel_gutters(c, i);
             c->colL[s->col] = fmax(c->colL[s->col], s->gl);
             c->colR[s->col] = fmax(c->colR[s->col], s->gr);

@@ -23,9 +23,8 @@
 #define EM_TITLE 1.3
 #define EM_LABEL 1.1
 #define EM_PANEL_TITLE 1.1
-#define EM_ANNOT 0.95
+#define EM_ANNOT 1.0
 #define EM_NOTE 1.0
-#define EM_MIN_TEXT 0.75   /* titles and notes shrink no further */
 #define EM_PAD 0.6         /* outer margin */
 #define EM_TICK_LEN 0.35
 #define EM_TICK_PAD 0.3
@@ -50,6 +49,22 @@
 /* Colours of the figure's furniture (layout/plan.c). */
 extern const struct rgba layout_ink, layout_grid_ink, layout_leader_ink, layout_white;
 
+/* What the plan gives up to make room, in this order: a level gives up
+ * its own element and every one before it (plan.c). Text is never shrunk:
+ * before any of these, the legend moves inside into headroom or into a
+ * free grid cell, and its entries lose their numbers (compact), which
+ * summary.json and the annotations keep. */
+enum concession {
+    CONCEDE_NOTHING,
+    CONCEDE_RESULTS_CELL,  /* the Results box's grid cell goes to the panels */
+    CONCEDE_TITLE_INPUTS,  /* the default title's line of inputs */
+    CONCEDE_TITLE,         /* the whole title */
+    CONCEDE_AXIS_LABELS,   /* the axis labels, but for their ticks' scale */
+    CONCEDE_LEGEND,        /* the legend */
+    CONCEDE_PANEL_TITLES,  /* last: what tells panels apart */
+};
+#define CONCEDE_LAST CONCEDE_PANEL_TITLES
+
 /* A text wrapped onto lines at one size. */
 struct lines {
     char *line[MAX_LINES];
@@ -71,7 +86,8 @@ struct legend_box {
 
 /* Everything layout works out about one panel. */
 struct pstate {
-    double b[4];           /* data bounds, y with headroom */
+    double b0[4];          /* data bounds, y with headroom (axes.c) */
+    double b[4];           /* the same with a legend's headroom (legend.c) */
     int fixed_x, fixed_y;  /* user limits */
     double lim[4];
     struct ticks tx, ty;
@@ -107,12 +123,13 @@ struct ctx {
     struct pstate *ps;
     struct fig_panel *fp;    /* the rectangles, as reported */
     int cols, rows, info_cell;
-    /* How much was given up to make room: 0 nothing; 1 the info box's cell;
-     * 2 also the panel titles; 3 also the title's line of inputs; 4 the
-     * whole title; 5 the axis labels; 6 the legend. */
-    int level;
+    enum concession level;   /* what is given up (plan.c), this and all before it */
+    int compact;             /* 1: legend entries without their numbers (plan.c) */
+    int corner_unmet;        /* the legend's corner could not be freed (legend.c) */
     int use_info;
     int titles_dropped;      /* the last arrange had no room for a panel title */
+    int titles_shortened;    /* ... or had to shorten one (grid.c) */
+    int labels_cut;          /* the last arrange cut an axis label's name (text.c) */
     struct lines title, subtitle, note;
     double header_h;
     double footer_h;         /* legends below the grid */
@@ -198,10 +215,15 @@ int layout_line_height(struct ctx *c, double size);
 
 void layout_lines_free(struct lines *l);
 
-/* Wrap s to wmax in at most max lines, shrinking from size to min_size
- * when it does not fit. Returns 1 if it fits; otherwise out holds nothing. */
-int layout_fit_text(struct ctx *c, const char *s, double size, double min_size, double wmax,
-                    int max, struct lines *out);
+/* Wrap s to wmax in at most max lines at size (never smaller). Returns 1
+ * if it fits; otherwise out holds nothing. */
+int layout_fit_text(struct ctx *c, const char *s, double size, double wmax, int max,
+                    struct lines *out);
+
+/* s shortened with an ellipsis at its end until it fits wmax in max lines
+ * at size. Returns 1 when it had to be shortened. */
+int layout_shorten(struct ctx *c, const char *s, double size, double wmax, int max,
+                   struct lines *out);
 
 /* The title, and the default title's inputs ("Task N: name  —  u = ...")
  * as a line of their own at the base size. */

@@ -48,14 +48,45 @@ static const char *ordinal(size_t n)
     return n % 10 == 1 ? "st" : n % 10 == 2 ? "nd" : n % 10 == 3 ? "rd" : "th";
 }
 
-/* Legend texts as drawn: a per-step series says how its markers were thinned. */
+/* A legend text without its numbers, as the plan's compact entries show
+ * it: the name before ": " ("Low ball: θ = 30.76°" is "Low ball"; "θ =
+ * 60°: R = 9.862 m" is "θ = 60°"), else before " (" ("Apogee (5.069,
+ * 3.282) m" is "Apogee") and then before " = " ("Range R = 11.15 m" is
+ * "Range R"). */
+static void compact_text(const char *text, char *buf, size_t n)
+{
+    size_t len = strlen(text);
+    const char *colon = strstr(text, ": ");
+    if (colon && colon > text) {
+        len = (size_t)(colon - text);
+    } else {
+        const char *cuts[] = {" (", " = "};
+        for (int k = 0; k < 2; k++) {
+            const char *at = strstr(text, cuts[k]);
+            if (at && at > text && (size_t)(at - text) < len)
+                len = (size_t)(at - text);
+        }
+    }
+    snprintf(buf, n, "%.*s", (int)len, text);
+}
+
+/* Legend texts as drawn: the user's (legend_labels), or the plot's, compact
+ * (without their numbers) when the plan asks; a per-step series says how
+ * its markers were thinned. */
 void layout_legend_texts(struct ctx *c)
 {
     for (size_t e = 0; e < c->p->legend.n; e++) {
         const struct plot_legend *l = &c->p->legend.v[e];
         free(c->legend_text[e]);
         char buf[640];
-        snprintf(buf, sizeof buf, "%s", l->text);
+        const char *own = e < c->o->n_legend_labels ? c->o->legend_labels[e] : NULL;
+        if (own && strcmp(own, "-") != 0) {
+            snprintf(buf, sizeof buf, "%s", own);
+        } else if (c->compact) {
+            compact_text(l->text, buf, sizeof buf);
+        } else {
+            snprintf(buf, sizeof buf, "%s", l->text);
+        }
         if (l->series >= 0 && c->p->series.v[l->series].steps &&
             c->p->series.v[l->series].style.marker && c->o->markers == FIG_MARKERS_AUTO) {
             size_t st = c->stride[l->series];
@@ -208,51 +239,177 @@ static struct dl_rect legend_inside(struct ctx *c, int i, double w, double h, do
     return best;
 }
 
-static struct dl_rect legend_corner(struct ctx *c, int i, double w, double h)
+/* The legends laid out in columns: one, two or three, as many as fit. */
+#define LEGEND_MAX_COLS 3
+
+/* The best place inside panel i for its legend in one to three columns
+ * (L is measured for the winner): the fewest columns with a free place,
+ * else the place that hides least. */
+static struct dl_rect legend_inside_cols(struct ctx *c, int i, double *cost)
 {
-    const struct fig_panel *f = &c->fp[i];
+    struct legend_box *L = &c->ps[i].leg;
+    struct dl_rect best = {0, 0, 0, 0};
+    double bc = DBL_MAX;
+    int bn = 1;
+    for (int ncol = 1; ncol <= LEGEND_MAX_COLS && ncol <= L->n; ncol++) {
+        legend_measure(c, i, ncol, c->fs_legend);
+        double cst;
+        struct dl_rect b = legend_inside(c, i, L->w, L->h, &cst);
+        if (cst < bc) {
+            bc = cst;
+            best = b;
+            bn = ncol;
+        }
+        if (cst == 0)
+            break;
+    }
+    legend_measure(c, i, bn, c->fs_legend);
+    *cost = bc;
+    return best;
+}
+
+/* A w x h box in corner k of panel f, EM_INSET in: 0 top-right, 1
+ * top-left, 2 bottom-left, 3 bottom-right (matplotlib's order). */
+static struct dl_rect corner_rect(const struct ctx *c, const struct fig_panel *f, int k,
+                                  double w, double h)
+{
     double in = c->em * EM_INSET;
-    enum fig_legend m = c->o->legend;
-    double x = (m == FIG_LEGEND_TOP_LEFT || m == FIG_LEGEND_BOTTOM_LEFT) ? f->left + in
-                                                                         : f->right - in - w;
-    double y = (m == FIG_LEGEND_TOP_LEFT || m == FIG_LEGEND_TOP_RIGHT) ? f->top + in
-                                                                       : f->bottom - in - h;
+    double x = k == 1 || k == 2 ? f->left + in : f->right - in - w;
+    double y = k < 2 ? f->top + in : f->bottom - in - h;
     return (struct dl_rect){round(x), round(y), round(x) + w, round(y) + h};
 }
 
+/* The corner a legend = top-left ... asks for (corner_rect's k), or -1. */
+static int asked_corner(enum fig_legend m)
+{
+    return m == FIG_LEGEND_TOP_RIGHT ? 0 : m == FIG_LEGEND_TOP_LEFT ? 1
+         : m == FIG_LEGEND_BOTTOM_LEFT ? 2 : m == FIG_LEGEND_BOTTOM_RIGHT ? 3 : -1;
+}
+
+/* The largest share of an axis a legend's band may take: the data keep
+ * the rest. */
+#define HEADROOM_MAX 0.5
+
+/* The axis end (data units) that frees box b at panel i's top (top = 1)
+ * or bottom edge of every curve, marker and annotation in the box's
+ * columns, with a small gap: the range grows as a careful author adds headroom for a
+ * legend. The present end when the band is free already; NAN when the
+ * axis is the user's or exact, or the band would take more than
+ * HEADROOM_MAX of it. */
+static double headroom_end(const struct ctx *c, int i, struct dl_rect b, int top)
+{
+    const struct fig_panel *f = &c->fp[i];
+    const struct pstate *s = &c->ps[i];
+    double H = f->bottom - f->top, span = f->y1 - f->y0;
+    const struct plot_panel *pn = &c->p->panels.v[i];
+    if (s->fixed_y || pn->exact_y || pn->no_headroom || !s->has_occ || !(H > 0) || !(span > 0))
+        return NAN;
+    double gap = c->em * 0.3, yk;
+    int any = occ_extent(&s->occ, b.x0, b.x1, top, &yk);
+    /* What is taken in the panel (annotations, the clock) counts as ink. */
+    struct dl_rect pr = panel_rect(f);
+    for (size_t k = 0; k < c->taken.n; k++) {
+        struct dl_rect r = c->taken.v[k];
+        if (!rects_overlap(r, pr) || r.x1 <= b.x0 || r.x0 >= b.x1)
+            continue;
+        yk = !any ? (top ? r.y0 : r.y1) : top ? fmin(yk, r.y0) : fmax(yk, r.y1);
+        any = 1;
+    }
+    if (!any)
+        return top ? f->y1 : f->y0;
+    if (top ? yk >= b.y1 + gap : yk <= b.y0 - gap)
+        return top ? f->y1 : f->y0;
+    double frac = (top ? b.y1 + gap - f->top : f->bottom - (b.y0 - gap)) / H;
+    if (frac > HEADROOM_MAX)
+        return NAN;
+    /* v: the data value of the marked ink's edge; the new end puts it at
+     * frac of the axis from the legend's edge. */
+    double v = f->y1 - (yk - f->top) / H * span;
+    return top ? (v - frac * f->y0) / (1 - frac) : (v - frac * f->y1) / (1 - frac);
+}
+
+/* Room for panel i's legend by headroom: in the corner asked for (k >= 0)
+ * or, for any, the top corner and column count that need the least
+ * growth of the axis. Returns 0 when none can be freed so; 1 when the
+ * legend sits there now (L->box; cost 0), 2 when the axis grows for it
+ * (s->b: the grid changes, and the next round places it). */
+static int legend_headroom(struct ctx *c, int i, int k)
+{
+    struct pstate *s = &c->ps[i];
+    struct legend_box *L = &s->leg;
+    const struct fig_panel *f = &c->fp[i];
+    double best = DBL_MAX, end = NAN;
+    int bcorner = 0, bcols = 1;
+    for (int ncol = 1; ncol <= LEGEND_MAX_COLS && ncol <= L->n; ncol++) {
+        legend_measure(c, i, ncol, c->fs_legend);
+        for (int corner = 0; corner < 4; corner++) {
+            if (k >= 0 ? corner != k : corner >= 2)
+                continue;
+            struct dl_rect b = corner_rect(c, f, corner, L->w, L->h);
+            if (!rect_inside(b, f, 0))
+                continue;
+            int top = corner < 2;
+            double e = headroom_end(c, i, b, top);
+            if (isnan(e))
+                continue;
+            double grow = (top ? e - f->y1 : f->y0 - e) / (f->y1 - f->y0);
+            /* A free band that another box takes (the clock) is no room. */
+            if (grow <= 0 && layout_box_cost(c, i, b) > 0)
+                continue;
+            if (grow < best - 1e-9) {
+                best = grow;
+                end = e;
+                bcorner = corner;
+                bcols = ncol;
+            }
+        }
+    }
+    legend_measure(c, i, bcols, c->fs_legend);
+    if (isnan(end))
+        return 0;
+    L->where = LEG_INSIDE;
+    L->box = corner_rect(c, f, bcorner, L->w, L->h);
+    if (best <= 0)
+        return 1;
+    /* Past the end, so that the ticks' rounding adds to it, never takes. */
+    double pad = 1e-6 * (f->y1 - f->y0);
+    if (bcorner < 2)
+        s->b[3] = fmax(s->b[3], end + pad);
+    else
+        s->b[2] = fmin(s->b[2], end - pad);
+    return 2;
+}
+
 /* Choose where panel i's legend goes outside, and its columns: right of
- * the plot in a wide figure, below it in a tall one, whichever fits. A
- * multi-panel figure puts it below the whole grid. */
+ * the plot in a wide figure, below it in a tall one, whichever fits, at
+ * the legend's size (text is never shrunk). A multi-panel figure puts it
+ * below the whole grid. */
 static void legend_outside(struct ctx *c, int i)
 {
     struct legend_box *L = &c->ps[i].leg;
-    double cw = c->W - 2 * c->em * EM_PAD;
+    double cw = c->W - 2 * c->em * EM_PAD, size = c->fs_legend;
     int right_first = c->np == 1 && c->W >= 1.25 * c->H;
-    /* Long entries (task 1's step count) may need a smaller font than the
-     * base before an 85 mm column holds them on one line. */
-    for (double size = c->fs_legend; size >= c->em * 0.6; size *= 0.92) {
-        for (int side = 0; side < 2; side++) {
-            int right = side == 0 ? right_first : !right_first;
-            if (right && c->np > 1)
-                continue;
-            if (right) {
-                legend_measure(c, i, 1, size);
-                if (L->w <= 0.45 * (c->W - 2 * c->em) && L->h <= c->H - 2 * c->em - c->header_h) {
-                    L->where = LEG_RIGHT;
+    for (int side = 0; side < 2; side++) {
+        int right = side == 0 ? right_first : !right_first;
+        if (right && c->np > 1)
+            continue;
+        if (right) {
+            legend_measure(c, i, 1, size);
+            if (L->w <= 0.45 * (c->W - 2 * c->em) && L->h <= c->H - 2 * c->em - c->header_h) {
+                L->where = LEG_RIGHT;
+                return;
+            }
+        } else {
+            for (int ncol = L->n; ncol >= 1; ncol--) {
+                legend_measure(c, i, ncol, size);
+                if (L->w <= cw && L->h <= 0.45 * c->H) {
+                    L->where = LEG_BELOW;
                     return;
-                }
-            } else {
-                for (int ncol = L->n; ncol >= 1; ncol--) {
-                    legend_measure(c, i, ncol, size);
-                    if (L->w <= cw && L->h <= 0.45 * c->H) {
-                        L->where = LEG_BELOW;
-                        return;
-                    }
                 }
             }
         }
     }
-    legend_measure(c, i, 1, c->fs_legend);
+    legend_measure(c, i, 1, size);
     L->where = LEG_NONE; /* no room anywhere: layout_plan() reports it */
 }
 
@@ -283,9 +440,8 @@ struct dl_rect layout_legend_outside_box(struct ctx *c, int i)
 /* The free cell of the grid (the info box's, or an empty one), for the
  * legends of panels ids[0..n) that have no room inside their panels:
  * stacked in panel order under the info box, or in the middle of an empty
- * cell, all at one size: the legend font's, or a little smaller before
- * they go outside (an 85 mm figure's free cell is narrow), to 6 pt. Each takes one
- * column, or two when one is wider than the cell. Returns 1 when all fit. */
+ * cell, at the legend's size. Each takes one column, or two when one is
+ * wider than the cell. Returns 1 when all fit. */
 static int legends_in_cell(struct ctx *c, const int *ids, int n)
 {
     if (c->rows * c->cols <= c->np || n == 0)
@@ -293,41 +449,32 @@ static int legends_in_cell(struct ctx *c, const int *ids, int n)
     struct dl_rect cell = layout_cell_rect(c, c->np / c->cols, c->np % c->cols);
     /* Under the info box the legends start where its text does. */
     double gap = c->em * 0.5, cw = cell.x1 - (c->info_ok ? layout_info_left(c) : cell.x0);
-    /* Down to 0.7 of the font, never below 6 pt (the smallest print text
-     * journals take) unless the font itself is. */
-    double least = fmin(c->fs_legend, fmax(0.7 * c->em, fmin(c->em, 6 * c->px)));
-    for (double size = c->fs_legend;; size = size * 0.92 > least ? size * 0.92 : least) {
-        double total = 0, widest = 0;
-        int ok = 1;
-        for (int k = 0; k < n && ok; k++) {
-            struct legend_box *L = &c->ps[ids[k]].leg;
-            legend_measure(c, ids[k], 1, size);
-            if (L->w > cw)
-                legend_measure(c, ids[k], 2, size);
-            ok = L->w <= cw;
-            total += L->h + (k ? gap : 0);
-            widest = fmax(widest, L->w);
-        }
-        double top = c->info_ok ? cell.y0 + layout_info_height(c) + c->em * 0.8
-                                : (cell.y0 + cell.y1 - total) / 2;
-        double x0 = c->info_ok ? layout_info_left(c) : (cell.x0 + cell.x1 - widest) / 2;
-        if (!ok || top < cell.y0 || top + total > cell.y1 || x0 + widest > cell.x1) {
-            if (size <= least)
-                break;
-            continue;
-        }
-        for (int k = 0; k < n; k++) {
-            struct legend_box *L = &c->ps[ids[k]].leg;
-            L->where = LEG_CELL;
-            L->box = (struct dl_rect){round(x0), round(top), round(x0) + L->w,
-                                      round(top) + L->h};
-            top += L->h + gap;
-        }
-        return 1;
-    }
-    for (int k = 0; k < n; k++)
+    double total = 0, widest = 0;
+    int ok = 1;
+    for (int k = 0; k < n && ok; k++) {
+        struct legend_box *L = &c->ps[ids[k]].leg;
         legend_measure(c, ids[k], 1, c->fs_legend);
-    return 0;
+        if (L->w > cw)
+            legend_measure(c, ids[k], 2, c->fs_legend);
+        ok = L->w <= cw;
+        total += L->h + (k ? gap : 0);
+        widest = fmax(widest, L->w);
+    }
+    double top = c->info_ok ? cell.y0 + layout_info_height(c) + c->em * 0.8
+                            : (cell.y0 + cell.y1 - total) / 2;
+    double x0 = c->info_ok ? layout_info_left(c) : (cell.x0 + cell.x1 - widest) / 2;
+    if (!ok || top < cell.y0 || top + total > cell.y1 || x0 + widest > cell.x1) {
+        for (int k = 0; k < n; k++)
+            legend_measure(c, ids[k], 1, c->fs_legend);
+        return 0;
+    }
+    for (int k = 0; k < n; k++) {
+        struct legend_box *L = &c->ps[ids[k]].leg;
+        L->where = LEG_CELL;
+        L->box = (struct dl_rect){round(x0), round(top), round(x0) + L->w, round(top) + L->h};
+        top += L->h + gap;
+    }
+    return 1;
 }
 
 /* What a legend's decision means for the grid: *changed is set when it
@@ -348,53 +495,85 @@ static void legend_decided(struct ctx *c, int i, enum legend_where before, doubl
         ap_vec_push(&c->taken, L->box);
 }
 
-/* Decide every legend; returns 1 when a decision changes the grid's gutters
- * (an outside legend appeared, went or changed size). Legends that would
- * hide data inside their panels go to the grid's free cell together, as
- * many as fit there in panel order; the rest outside. */
+/* Inside panel i with nothing hidden, by headroom if need be, else
+ * outside (stays outside once there: inside became free only because an
+ * outside legend shrank the plot). Sets *changed when the axis grew. */
+static void legend_inside_or_out(struct ctx *c, int i, int was_outside, int *changed)
+{
+    if (!was_outside) {
+        int r = legend_headroom(c, i, -1);
+        if (r) {
+            *changed |= r == 2;
+            return;
+        }
+    }
+    legend_outside(c, i);
+}
+
+/* Decide panel i's legend (alone; a legend for the free grid cell
+ * returns 1 and is decided with the others). */
+static int legend_decide(struct ctx *c, int i, int was_outside, int *changed)
+{
+    struct legend_box *L = &c->ps[i].leg;
+    enum fig_legend m = c->o->legend;
+    legend_measure(c, i, 1, c->fs_legend);
+    if (!L->n || m == FIG_LEGEND_OFF || c->level >= CONCEDE_LEGEND) {
+        L->where = LEG_NONE;
+        return 0;
+    }
+    if (m == FIG_LEGEND_OUTSIDE) {
+        legend_outside(c, i);
+        return 0;
+    }
+    int k = asked_corner(m);
+    if (k >= 0) {
+        /* The corner asked for, with headroom; else as auto, and say so. */
+        int r = legend_headroom(c, i, k);
+        if (r) {
+            *changed |= r == 2;
+            return 0;
+        }
+        c->corner_unmet = 1;
+    }
+    double cost;
+    struct dl_rect b = legend_inside_cols(c, i, &cost);
+    if (cost == 0 && !was_outside) {
+        L->where = LEG_INSIDE;
+        L->box = b;
+        return 0;
+    }
+    if (cost > 0 && m != FIG_LEGEND_INSIDE && k < 0 && !was_outside && c->rows * c->cols > c->np) {
+        L->where = LEG_NONE;
+        return 1;
+    }
+    legend_inside_or_out(c, i, was_outside, changed);
+    return 0;
+}
+
+/* Decide every legend; returns 1 when a decision changes the grid (an
+ * outside legend appeared, went or changed size, or an axis grew for a
+ * legend's headroom). Each goes inside its panel where it hides nothing,
+ * in up to three columns; else, in a figure with a free grid cell, to
+ * that cell, together with the others, as many as fit there in panel
+ * order; else inside with headroom (the axis grows until a top corner is
+ * free); else outside. A corner asked for is that corner with headroom,
+ * else as auto. */
 int layout_place_legends(struct ctx *c)
 {
     int changed = 0, ncell = 0;
     int *cell = ap_malloc((size_t)c->np * sizeof *cell);
     enum legend_where *before = ap_malloc((size_t)c->np * sizeof *before);
     double *bw = ap_malloc((size_t)c->np * 2 * sizeof *bw), *bh = bw + c->np;
+    c->corner_unmet = 0;
     for (int i = 0; i < c->np; i++) {
         struct legend_box *L = &c->ps[i].leg;
         before[i] = L->where;
         bw[i] = L->w;
         bh[i] = L->h;
         int was_outside = before[i] == LEG_RIGHT || before[i] == LEG_BELOW;
-        legend_measure(c, i, 1, c->fs_legend);
-        if (!L->n || c->o->legend == FIG_LEGEND_OFF || c->level >= 6) {
-            L->where = LEG_NONE;
-        } else if (c->o->legend >= FIG_LEGEND_TOP_LEFT) {
-            L->where = LEG_INSIDE;
-            L->box = legend_corner(c, i, L->w, L->h);
-            /* A corner the legend is larger than: outside, never clipped. */
-            if (!rect_inside(L->box, &c->fp[i], 0))
-                legend_outside(c, i);
-        } else if (c->o->legend == FIG_LEGEND_OUTSIDE) {
-            legend_outside(c, i);
-        } else {
-            double cost;
-            struct dl_rect b = legend_inside(c, i, L->w, L->h, &cost);
-            if (cost > 0 && c->o->legend == FIG_LEGEND_AUTO && !was_outside &&
-                c->rows * c->cols > c->np) {
-                cell[ncell++] = i; /* decided below, with the others */
-                L->where = LEG_NONE;
-                continue;
-            } else if ((cost == 0 || c->o->legend == FIG_LEGEND_INSIDE) &&
-                       rect_inside(b, &c->fp[i], 0)) {
-                if (was_outside) {
-                    /* Inside became free only because the plot shrank; stay. */
-                    legend_outside(c, i);
-                } else {
-                    L->where = LEG_INSIDE;
-                    L->box = b;
-                }
-            } else {
-                legend_outside(c, i);
-            }
+        if (legend_decide(c, i, was_outside, &changed)) {
+            cell[ncell++] = i;
+            continue;
         }
         legend_decided(c, i, before[i], bw[i], bh[i], &changed);
     }
@@ -404,7 +583,7 @@ int layout_place_legends(struct ctx *c)
     for (int k = 0; k < ncell; k++) {
         int i = cell[k];
         if (k >= fit)
-            legend_outside(c, i);
+            legend_inside_or_out(c, i, 0, &changed);
         legend_decided(c, i, before[i], bw[i], bh[i], &changed);
     }
     free(cell);

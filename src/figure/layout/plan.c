@@ -39,8 +39,9 @@ const struct rgba layout_white = {1, 1, 1, 1};
 
 const char *fig_text_role_name(enum fig_text_role r)
 {
-    static const char *const names[] = {"title", "panel_title", "tick", "axis_label",
-                                        "legend", "annotation", "note", "info"};
+    static const char *const names[] = {"title", "panel_title", "tick",       "axis_label",
+                                        "legend", "annotation",  "note",       "info",
+                                        "subtitle"};
     return names[r];
 }
 
@@ -99,7 +100,8 @@ static void ctx_init(struct ctx *c, const struct plot *p, const struct fig_opts 
     for (int i = 0; i < c->np; i++) {
         struct pstate *s = &c->ps[i];
         const struct plot_panel *pn = &p->panels.v[i];
-        layout_data_bounds(p, i, s->b);
+        layout_data_bounds(p, i, s->b0);
+        memcpy(s->b, s->b0, sizeof s->b);
         s->xsrc = pn->xlabel;
         s->ysrc = pn->ylabel;
         if (pn->has_lim) {
@@ -263,17 +265,21 @@ static void place_clock(struct ctx *c)
 }
 
 /* One attempt at the current level: grid, legends (which may reflow the
- * grid), then the checks. Returns 1 when the plots have room. */
+ * grid, or grow an axis for a legend's headroom), then the checks.
+ * Returns 1 when the plots have room. */
 static int plan_level(struct ctx *c)
 {
     for (size_t i = 0; i < c->dropped.n; i++)
         free(c->dropped.v[i]);
     c->dropped.n = 0;
-    c->use_info = c->p->info.n && c->level < 1;
+    c->use_info = c->p->info.n && c->level < CONCEDE_RESULTS_CELL;
     layout_header_fit(c);
-    /* The grid is scored without the previous level's outside legends. */
-    for (int i = 0; i < c->np; i++)
+    /* The grid is scored without the previous level's outside legends or
+     * headroom. */
+    for (int i = 0; i < c->np; i++) {
         c->ps[i].leg.where = LEG_NONE;
+        memcpy(c->ps[i].b, c->ps[i].b0, sizeof c->ps[i].b);
+    }
     double best;
     int cols = layout_choose_cols(c, &best), changed = 1;
     for (int iter = 0; iter < 8; iter++) {
@@ -287,6 +293,8 @@ static int plan_level(struct ctx *c)
             layout_build_occupancy(c, i);
         place_clock(c);
         layout_fit_info(c);
+        /* Annotations first: a legend keeps off them as off the data. */
+        layout_place_annotations(c);
         if (!(changed = layout_place_legends(c)))
             break;
     }
@@ -298,17 +306,82 @@ static int plan_level(struct ctx *c)
         for (int i = 0; i < c->np; i++)
             if (c->ps[i].leg.where == LEG_RIGHT || c->ps[i].leg.where == LEG_BELOW)
                 c->ps[i].leg.box = layout_legend_outside_box(c, i);
-        return c->level >= 6 && layout_plots_fit(c);
+        return c->level == CONCEDE_LAST && layout_plots_fit(c);
     }
     return layout_plots_fit(c);
 }
 
-/* What a plan that fits left out, to compare two: the levels given up
- * (panel titles, the title's inputs, the title, axis labels), titles that
- * did not fit, legends with no place, thinned tick labels. */
+/* How far the legends are from where they belong, though not asked to go
+ * outside: 1 for each outside the plots, 2 for each with no place. */
+static int legends_out(const struct ctx *c)
+{
+    int n = 0;
+    for (int i = 0; i < c->np; i++) {
+        const struct legend_box *L = &c->ps[i].leg;
+        if (L->n && L->where != LEG_INSIDE && L->where != LEG_CELL)
+            n += L->where == LEG_NONE ? 2 : 1;
+    }
+    return c->o->legend == FIG_LEGEND_OFF || c->o->legend == FIG_LEGEND_OUTSIDE ? 0 : n;
+}
+
+/* Whether a legend has no place at all. */
+static int legends_unplaced(const struct ctx *c)
+{
+    for (int i = 0; i < c->np; i++)
+        if (c->ps[i].leg.n && c->ps[i].leg.where == LEG_NONE && c->o->legend != FIG_LEGEND_OFF &&
+            c->level < CONCEDE_LEGEND)
+            return 1;
+    return 0;
+}
+
+/* The share of the figure that is data rectangles. */
+static double plot_share(const struct ctx *c)
+{
+    double a = 0;
+    for (int i = 0; i < c->np; i++)
+        a += (double)(c->fp[i].right - c->fp[i].left) * (c->fp[i].bottom - c->fp[i].top);
+    return a / (c->W * c->H);
+}
+
+/* Whether compact legend entries would say less: some entry has numbers
+ * to leave out (legend.c's compact_text). */
+static int compact_differs(const struct ctx *c)
+{
+    for (size_t e = 0; e < c->p->legend.n; e++) {
+        const char *s = c->p->legend.v[e].text;
+        if (strstr(s, ": ") || strstr(s, " (") || strstr(s, " = "))
+            return 1;
+    }
+    return 0;
+}
+
+/* plan_level, then, where a legend ended outside and took so much room
+ * that the data keep less than half the figure (a third with several
+ * panels) or had no place, the same with compact legend entries, kept
+ * when it brings a legend inside: the numbers stay in the annotations and
+ * summary.json. */
+static int plan_level_data_first(struct ctx *c)
+{
+    c->compact = 0;
+    int ok = plan_level(c), out = legends_out(c);
+    double want = c->np > 1 ? 0.35 : 0.5;
+    if (ok && out && (plot_share(c) < want || legends_unplaced(c)) && compact_differs(c)) {
+        c->compact = 1;
+        if (!plan_level(c) || legends_out(c) >= out) {
+            c->compact = 0;
+            ok = plan_level(c);
+        }
+    }
+    /* A legend with no place is given up only at its own level. */
+    return ok && !(legends_unplaced(c) && c->level < CONCEDE_LEGEND);
+}
+
+/* What a plan that fits left out, to compare two: the concessions made
+ * beyond the Results box's cell, titles that did not fit, legends with no
+ * place, thinned tick labels. */
 static int plan_losses(const struct ctx *c)
 {
-    int n = c->level >= 2 ? c->level - 1 : 0;
+    int n = c->level > CONCEDE_RESULTS_CELL ? (int)c->level - CONCEDE_RESULTS_CELL : 0;
     n += c->titles_dropped;
     for (int i = 0; i < c->np; i++) {
         const struct pstate *s = &c->ps[i];
@@ -318,35 +391,46 @@ static int plan_losses(const struct ctx *c)
     return n;
 }
 
-/* Give up the least important elements until the plots have room. A
- * first plan that fits but has no room for the Results box is weighed
- * against the best plan without one (whose free cell may hold the
- * legends): the one that leaves out less wins, then the larger plots. */
+/* Give up the least important elements, in the order of enum concession,
+ * until the plots have room. A first plan that fits but has no room for
+ * the Results box is weighed against the best plan without one (whose
+ * free cell may hold the legends): the one that leaves out less wins,
+ * then the larger plots.
+ *
+ * Why it ends: the levels are finite and each plan_level is bounded
+ * (eight rounds of arrange and legends at most). Within a level, an
+ * outside legend stays outside once there, and headroom only grows, so
+ * the legends' decisions move one way and settle; a level whose rounds
+ * still move is taken only as the last resort. */
 void layout_plan(struct ctx *c)
 {
     int soft = -1;
     double soft_area = 0;
-    for (c->level = 0; c->level < 6; c->level++) {
-        if (!plan_level(c))
+    for (c->level = CONCEDE_NOTHING; c->level < CONCEDE_LAST; c->level++) {
+        if (!plan_level_data_first(c))
             continue;
-        if (c->level == 0 && c->use_info && !c->info_ok) {
+        if (c->level == CONCEDE_NOTHING && c->use_info && !c->info_ok) {
             soft = plan_losses(c);
             soft_area = c->dw * c->dh;
             continue;
         }
         break;
     }
-    if (soft >= 0 && (c->level == 6 || soft < plan_losses(c) ||
+    if (soft >= 0 && (c->level == CONCEDE_LAST || soft < plan_losses(c) ||
                       (soft == plan_losses(c) && soft_area >= c->dw * c->dh))) {
-        c->level = 0;
-        plan_level(c);
-    } else if (c->level == 6) {
-        plan_level(c); /* the least that can be shown, as large as it goes */
+        c->level = CONCEDE_NOTHING;
+        plan_level_data_first(c);
+    } else if (c->level == CONCEDE_LAST) {
+        plan_level_data_first(c); /* the least that can be shown, as large as it goes */
     }
     if (!layout_plots_fit(c))
         layout_drop(c, "room for the plots");
     if (c->titles_dropped)
         layout_drop(c, "panel titles");
+    if (c->titles_shortened)
+        layout_drop(c, "the end of long panel titles");
+    if (c->labels_cut)
+        layout_drop(c, "words of long axis labels");
     if (c->p->info.n && !c->info_ok)
         layout_drop(c, "the Results box");
     for (int i = 0; i < c->np; i++)
@@ -357,6 +441,15 @@ void layout_plan(struct ctx *c)
         if (s->every_x > 1 || s->every_y > 1)
             layout_drop(c, "tick labels");
     }
+    /* The annotations again, in the final grid, around what is taken:
+     * where the grid settled they land where the legends avoided. */
+    c->taken.n = 0;
+    reserve_stamp(c);
+    if (c->clock_k >= 0)
+        ap_vec_push(&c->taken, c->clock_box);
+    for (int i = 0; i < c->np; i++)
+        if (c->ps[i].leg.where == LEG_INSIDE || c->ps[i].leg.where == LEG_CELL)
+            ap_vec_push(&c->taken, c->ps[i].leg.box);
     layout_place_annotations(c);
 }
 
@@ -468,6 +561,14 @@ int fig_layout(const struct plot *p, const struct fig_opts *o, struct dlist *dl,
         ap_vec_push(&rep->panels, c.fp[i]);
     if (c.dropped.n)
         warn_dropped(&c, p, o);
+    if (c.corner_unmet) {
+        static const char *const words[] = {FIG_LEGEND_WORDS_LIST};
+        char msg[300];
+        snprintf(msg, sizeof msg, "legend = %s: that corner cannot be freed of the data (the "
+                 "y axis is fixed, or the legend would take more than half of it); placed as "
+                 "legend = auto places it", words[o->legend]);
+        ap_vec_push(&rep->warnings, ap_strdup(msg));
+    }
     ctx_free(&c);
     return 0;
 }

@@ -169,18 +169,43 @@ static int wrap(struct ctx *c, const char *s, double size, double wmax, int max,
     return fits && out->n > 0;
 }
 
-/* Wrap s to wmax in at most max lines, shrinking from size to min_size
- * when it does not fit. Returns 1 if it fits; otherwise out holds nothing. */
-int layout_fit_text(struct ctx *c, const char *s, double size, double min_size, double wmax,
-                    int max, struct lines *out)
+/* Wrap s to wmax in at most max lines at size (never smaller: text is
+ * drawn at its role's size or not at all). Returns 1 if it fits;
+ * otherwise out holds nothing. */
+int layout_fit_text(struct ctx *c, const char *s, double size, double wmax, int max,
+                    struct lines *out)
 {
-    for (double sz = size; sz >= min_size - 1e-9; sz *= 0.93)
-        for (int n = 1; n <= max; n++)
-            for (int commas = strstr(s, ", ") != NULL; commas >= 0; commas--)
-                if (wrap(c, s, sz, wmax, n, commas, out))
-                    return 1;
+    for (int n = 1; n <= max; n++)
+        for (int commas = strstr(s, ", ") != NULL; commas >= 0; commas--)
+            if (wrap(c, s, size, wmax, n, commas, out))
+                return 1;
     layout_lines_free(out);
     return 0;
+}
+
+/* s shortened with an ellipsis at its end until it fits wmax in max lines
+ * at size (a panel title too long for its cell: it stays, shortened).
+ * Returns 1 when it had to be shortened. */
+int layout_shorten(struct ctx *c, const char *s, double size, double wmax, int max,
+                   struct lines *out)
+{
+    if (layout_fit_text(c, s, size, wmax, max, out))
+        return 0;
+    char *buf = ap_malloc(strlen(s) + 4);
+    size_t len = strlen(s);
+    while (len > 0) {
+        do
+            len--;
+        while (len > 0 && ((unsigned char)s[len] & 0xC0) == 0x80);
+        while (len > 0 && s[len - 1] == ' ')
+            len--;
+        memcpy(buf, s, len);
+        memcpy(buf + len, "\xE2\x80\xA6", 4); /* … and the terminator */
+        if (layout_fit_text(c, buf, size, wmax, max, out))
+            break;
+    }
+    free(buf);
+    return 1;
 }
 
 /* The title, and the default title's inputs ("Task N: name  —  u = ...")
@@ -194,20 +219,20 @@ void layout_header_fit(struct ctx *c)
     layout_lines_free(&c->note);
     const char *t = c->p->title;
     const char *dash = t ? strstr(t, "  \xE2\x80\x94  ") : NULL;
-    if (t && c->level < 4) {
+    if (t && c->level < CONCEDE_TITLE) {
         char *head = ap_strdup(t);
         if (dash && text_width(c->o->font, c->fs_title, t) > wmax)
             head[dash - t] = 0;
         else
             dash = NULL;
-        if (!layout_fit_text(c, head, c->fs_title, c->em * EM_MIN_TEXT, wmax, 2, &c->title))
+        if (!layout_fit_text(c, head, c->fs_title, wmax, MAX_LINES, &c->title))
             layout_drop(c, "the title");
         else
             c->header_h += c->title.h;
         free(head);
-        if (dash && c->level < 3) {
+        if (dash && c->level < CONCEDE_TITLE_INPUTS) {
             const char *rest = dash + strlen("  \xE2\x80\x94  ");
-            if (layout_fit_text(c, rest, c->em, c->em * EM_MIN_TEXT, wmax, 2, &c->subtitle))
+            if (layout_fit_text(c, rest, c->em, wmax, MAX_LINES, &c->subtitle))
                 c->header_h += c->subtitle.h + c->em * 0.1;
             else
                 layout_drop(c, "the title's inputs");
@@ -220,21 +245,19 @@ void layout_header_fit(struct ctx *c)
         layout_drop(c, "the title");
     }
     if (c->p->note) {
-        if (!layout_fit_text(c, c->p->note, c->fs_note, c->em * EM_MIN_TEXT, wmax, MAX_LINES,
-                      &c->note))
+        if (!layout_fit_text(c, c->p->note, c->fs_note, wmax, MAX_LINES, &c->note))
             layout_drop(c, "the note");
         else
             c->header_h += c->note.h + c->em * EM_TITLE_GAP;
     }
 }
 
-/* Fit an axis label to `room` px: first by dropping leading words of its
- * name ("Horizontal distance x (m)" -> "Distance x (m)" -> "X (m)" is not
- * done: the symbol and unit stay), then by shrinking to 0.8 em, then by the
- * symbol and unit alone, "x (×10⁶ m)" (or the last word, "Distance (m)"),
- * then by an ellipsis inside the name,
- * so that the unit and the ticks' scale stay; then by the unit alone; then
- * by an ellipsis. Returns the font size. */
+/* Fit an axis label to `room` px at its size (never smaller): first by
+ * dropping leading words of its name ("Horizontal distance x (m)" ->
+ * "Distance x (m)"; the symbol and unit stay), then by the symbol and unit
+ * alone, "x (×10⁶ m)" (or the last word, "Distance (m)"), then by an
+ * ellipsis inside the name, so that the unit and the ticks' scale stay;
+ * then by the unit alone; then by an ellipsis. Returns the font size. */
 double layout_fit_label(struct ctx *c, char *label, double room)
 {
     double size = c->fs_label;
@@ -252,8 +275,6 @@ double layout_fit_label(struct ctx *c, char *label, double room)
             *label = (char)(*label - 'a' + 'A');
         unit = strrchr(label, '(');
     }
-    while (size > 0.8 * c->em && text_width(c->o->font, size, label) > room)
-        size *= 0.95;
     unit = strrchr(label, '(');
     if (unit && unit > label && text_width(c->o->font, size, label) > room) {
         /* The last word before the unit is the symbol. */
@@ -272,10 +293,6 @@ double layout_fit_label(struct ctx *c, char *label, double room)
                 sym[0] = (char)(sym[0] - 'a' + 'A');
             snprintf(label, 600, "%s", sym);
             unit = strrchr(label, '(');
-            /* Shorter now: at the full size again if it fits there. */
-            size = c->fs_label;
-            while (size > 0.8 * c->em && text_width(c->o->font, size, label) > room)
-                size *= 0.95;
         }
     }
     if (unit && unit > label && text_width(c->o->font, size, label) > room) {
@@ -296,8 +313,16 @@ double layout_fit_label(struct ctx *c, char *label, double room)
         }
         if (text_width(c->o->font, size, label) > room)
             snprintf(label, 600, "%s", tail);
+        c->labels_cut = 1;
     }
+    /* The unit and the ticks' scale stay whole, room or not: the numbers
+     * mean nothing without them (the guard of emit_text still keeps them
+     * off other text). */
+    if (unit)
+        return size;
     size_t len = strlen(label);
+    if (text_width(c->o->font, size, label) > room)
+        c->labels_cut = 1;
     while (len > 0 && text_width(c->o->font, size, label) > room) {
         do
             len--;
