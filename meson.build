@@ -116,6 +116,9 @@ core_src = files(
   'src/output/merge.c',
   'src/output/compare.c',
   'src/output/gallery.c',
+  'src/output/csv.c',
+  'src/output/depfile.c',
+  'src/output/shares.c',
   'src/pipeline.c',
   'src/sweep/sweep.c',
 )

@@ -1,5 +1,5 @@
 """Shared by the matplotlib and gnuplot halves of the benchmark: the task
-defaults (TASKS.md), the bench scene files (read with configparser, the same
+defaults (docs/tasks.md), the bench scene files (read with configparser, the same
 files apogee renders) and the bouncing-ball path of task 8 in closed form.
 
 Nothing here is timed except what the matplotlib scripts call while they run.
@@ -9,7 +9,7 @@ import math
 
 import numpy as np
 
-# Task keys and defaults, as in TASKS.md / `apogee --help`.
+# Task keys and defaults, as in docs/tasks.md / `apogee --help`.
 DEFAULTS = {
     "simple": dict(u=20, theta=45, h=2, g=9.81, dt=0.02),
     "analytic": dict(u=10, theta=42, h=1, g=9.81, points=2000),

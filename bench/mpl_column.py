@@ -3,8 +3,8 @@
 an 85 mm journal column: figsize 85 mm wide (85x60 mm for tasks 2 and 5,
 85x110 mm for the five panels of task 9), 300 dpi, 8 pt DejaVu Sans,
 constrained_layout, matplotlib's default line widths and marker sizes. The
-content is that of apogee's figures (TASKS.md "Figure:" lines); the physics
-is computed here with numpy from TASKS.md, independently of apogee. Used to
+content is that of apogee's figures (docs/tasks.md "Figure:" lines); the physics
+is computed here with numpy from docs/tasks.md, independently of apogee. Used to
 compare how apogee's small-format layout looks against matplotlib's.
 
 usage: /usr/bin/python3 bench/mpl_column.py OUTDIR

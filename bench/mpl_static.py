@@ -2,7 +2,7 @@
 """The static task figures of a scene file drawn with matplotlib (Agg), one
 python process writing every PNG: what a student would script by hand.
 Approximately apogee's content: the same curves, markers, legends, titles
-and panels; the trajectories from the closed forms in TASKS.md (tasks 1, 8
+and panels; the trajectories from the closed forms in docs/tasks.md (tasks 1, 8
 and 9 stepped like the models).
 
 usage: mpl_static.py SCENE.ini OUTDIR [EXT]   -> OUTDIR/NAME.EXT for every [figure NAME]

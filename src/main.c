@@ -22,6 +22,7 @@
 #include "output/merge.h"
 #include "output/video.h"
 #include "render/render.h"
+#include "output/depfile.h"
 #include "pipeline.h"
 #include "scene/scene.h"
 #include "task/task.h"
@@ -636,7 +637,7 @@ static int run(int argc, char **argv, char **only)
         if (pipeline_run(scenes, n, &o, &diag))
             status = EXIT_RENDER;
         struct ap_err de;
-        if (!status && depfile && pipeline_depfile(scenes, n, &o, depfile, &de)) {
+        if (!status && depfile && depfile_write(scenes, n, o.out, depfile, &de)) {
             ap_diag_add(&diag, "apogee: --depfile: %s", de.msg);
             status = EXIT_RENDER;
         }

@@ -17,7 +17,10 @@
 #include "core/sha256.h"
 #include "core/utf8.h"
 #include "figure/layout.h"
+#include "output/csv.h"
+#include "output/depfile.h"
 #include "output/merge.h"
+#include "output/shares.h"
 #include "output/stage.h"
 #include "output/summary.h"
 #include "output/video.h"
@@ -39,6 +42,13 @@ struct run_state {
     int warnings;
 };
 
+/* Whether warnings are printed: not with -q, unless --strict makes them
+ * the errors that fail the run. */
+static int loud(const struct run_opts *o)
+{
+    return !o->quiet || o->strict;
+}
+
 static struct text_font *font_for(struct run_state *fc, const char *pattern,
                                   const struct run_opts *o, struct ap_err *err)
 {
@@ -55,7 +65,7 @@ static struct text_font *font_for(struct run_state *fc, const char *pattern,
         return NULL;
     if (sub) {
         fc->warnings++;
-        if (!o->quiet || o->strict) /* with --strict a warning is an error */
+        if (loud(o))
             fprintf(stderr, "apogee: warning: font '%s' is not installed; using '%s' (%s)\n",
                     pattern, sub, text_font_path(f));
     }
@@ -227,7 +237,7 @@ static void warn(const struct scene *s, const struct item *it, struct run_state 
                  const struct run_opts *o, const char *what)
 {
     fc->warnings++;
-    if (!o->quiet || o->strict) /* with --strict a warning is an error */
+    if (loud(o))
         fprintf(stderr, "%s:%d: [%s %s] warning: %s\n", s->path, it->line,
                 it->kind == ITEM_ANIMATION ? "animation" : "figure", it->name, what);
 }
@@ -276,8 +286,8 @@ static int item_plot(const struct item *it, struct plot *plot, struct item_resul
 static int paced(const struct item *it);
 
 /* The figures of a separate sweep with the same axes, to flip through:
- * each is laid out once, and every panel then spans the union of what
- * its layouts chose (a legend's headroom included) exactly. */
+ * each is planned once (nothing drawn), and every panel then spans the
+ * union of what its plans chose (a legend's headroom included) exactly. */
 static void same_axes(const struct item *it, struct text_font *font, struct plot *plots,
                       size_t n)
 {
@@ -289,11 +299,10 @@ static void same_axes(const struct item *it, struct text_font *font, struct plot
     }
     for (size_t i = 0; i < n; i++) {
         struct fig_opts fo;
-        struct dlist dl;
         struct fig_report rep;
         struct ap_err e;
         pipeline_fig_opts(&it->opts, font, 0, &fo);
-        if (fig_layout(&plots[i], &fo, &dl, &rep, &e) == 0) {
+        if (fig_layout(&plots[i], &fo, NULL, &rep, &e) == 0) {
             for (size_t pn = 0; pn < np && pn < rep.panels.n; pn++) {
                 const struct fig_panel *f = &rep.panels.v[pn];
                 double *b = &u[4 * pn];
@@ -302,7 +311,6 @@ static void same_axes(const struct item *it, struct text_font *font, struct plot
                 b[2] = fmin(b[2], fmin(f->y0, f->y1));
                 b[3] = fmax(b[3], fmax(f->y0, f->y1));
             }
-            dl_free(&dl);
         }
         fig_report_free(&rep);
     }
@@ -562,77 +570,6 @@ static int render_animation(const struct scene *s, const struct item *it, struct
     return 0;
 }
 
-/* Append to a growing buffer, printf-style. */
-static void buf_printf(char **buf, size_t *len, size_t *cap, const char *fmt, ...)
-    __attribute__((format(printf, 4, 5)));
-static void buf_printf(char **buf, size_t *len, size_t *cap, const char *fmt, ...)
-{
-    for (;;) {
-        va_list ap;
-        va_start(ap, fmt);
-        int k = vsnprintf(*buf + *len, *cap - *len, fmt, ap);
-        va_end(ap);
-        if (k >= 0 && (size_t)k < *cap - *len) {
-            *len += (size_t)k;
-            return;
-        }
-        *buf = ap_realloc(*buf, *cap *= 2);
-    }
-}
-
-/* A CSV field: as it is, or quoted when it holds a comma, quote or line
- * break (RFC 4180). */
-static void csv_field(char **buf, size_t *len, size_t *cap, const char *s)
-{
-    if (!strpbrk(s, ",\"\r\n")) {
-        buf_printf(buf, len, cap, "%s", s);
-        return;
-    }
-    buf_printf(buf, len, cap, "\"");
-    for (; *s; s++)
-        buf_printf(buf, len, cap, *s == '"' ? "\"\"" : "%c", *s);
-    buf_printf(buf, len, cap, "\"");
-}
-
-/* NAME.csv: every series' full model samples (before simplification), in
- * long form, one row a point: series,panel,t,x,y, t empty where a series
- * has no time. '#' lines first say what the columns of each panel are, in
- * which units (the axis labels). pandas (comment='#'), gnuplot and
- * pgfplots (comment chars={\#}) read it as it is. */
-static int write_csv(struct stage *st, const struct item *it, const struct plot *p,
-                     struct item_result *res, struct ap_err *err)
-{
-    size_t cap = 1 << 16, len = 0;
-    char *buf = ap_malloc(cap);
-    buf_printf(&buf, &len, &cap, "# apogee %s: %s [%s]; every series, SI units (angles in "
-               "degrees)\n", APOGEE_VERSION, it->name, it->task->name);
-    for (size_t i = 0; i < p->panels.n; i++) {
-        const struct plot_panel *pn = &p->panels.v[i];
-        buf_printf(&buf, &len, &cap, "# panel %zu: x = %s, y = %s\n", i,
-                   pn->xlabel ? pn->xlabel : "u (view)", pn->ylabel ? pn->ylabel : "v (view)");
-    }
-    buf_printf(&buf, &len, &cap, "series,panel,t,x,y\n");
-    for (size_t i = 0; i < p->series.n; i++) {
-        const struct plot_series *se = &p->series.v[i];
-        for (size_t k = 0; k < se->n; k++) {
-            if (!isfinite(se->x[k]) || !isfinite(se->y[k]))
-                continue;
-            csv_field(&buf, &len, &cap, se->name);
-            buf_printf(&buf, &len, &cap, ",%d,", se->panel);
-            if (se->t)
-                buf_printf(&buf, &len, &cap, "%.17g", se->t[k]);
-            buf_printf(&buf, &len, &cap, ",%.17g,%.17g\n", se->x[k], se->y[k]);
-        }
-    }
-    char rel[SCENE_NAME_MAX + 8];
-    snprintf(rel, sizeof rel, "%s.csv", it->name);
-    int rc = stage_write(st, rel, buf, len, err);
-    free(buf);
-    if (!rc)
-        res->csv = ap_strdup(rel);
-    return rc;
-}
-
 /* Model, layout, simplification and rendering of one figure; the PNG goes
  * to the writer. */
 static int render_figure(const struct scene *s, const struct item *it, struct stage *st,
@@ -645,10 +582,15 @@ static int render_figure(const struct scene *s, const struct item *it, struct st
     struct dlist dl;
     if (lay_out(s, it, fc, o, 0, &plot, &fo, &dl, res, err))
         return -1;
-    if ((it->opts.csv || o->csv) && write_csv(st, it, &plot, res, err)) {
+    if ((it->opts.csv || o->csv) && csv_write(st, it->name, it->task->name, &plot, err)) {
         plot_free(&plot);
         dl_free(&dl);
         return -1;
+    }
+    if (it->opts.csv || o->csv) {
+        char rel[SCENE_NAME_MAX + 8];
+        snprintf(rel, sizeof rel, "%s.csv", it->name);
+        res->csv = ap_strdup(rel);
     }
     double t2 = now_ms();
     int rc = write_figure(s, it, st, rd, wr, o, &dl, plot.title, it->name, res, err);
@@ -825,107 +767,6 @@ static const char *kind_of(const struct item *it)
     return it->kind == ITEM_ANIMATION ? "animation" : "figure";
 }
 
-/* The frames of an animation item (its own, or a frames sweep's). */
-static size_t item_frames(const struct item *it)
-{
-    if (it->kind != ITEM_ANIMATION)
-        return 0;
-    return it->sweep.nkeys && it->sweep.mode == SWEEP_FRAMES ? it->sweep.count
-                                                             : (size_t)it->frames;
-}
-
-/* What one run (or one shard of it) renders of an item: all of a figure
- * or none, an animation's frames [first, last). */
-struct share {
-    int mine;
-    size_t first, last;
-};
-
-/* The cost of a figure's files: its pixels for each format (a separate
- * sweep: for each combination); of an animation: its pixels a frame. */
-/* A length on the plan's line: costs are exact integers (pixels x files
- * or frames), and products of them and of N need more than 64 bits. */
-__extension__ typedef unsigned __int128 plan_len;
-
-static uint64_t item_cost(const struct item *it, const struct run_opts *o)
-{
-    uint64_t px = (uint64_t)it->opts.width * (uint64_t)it->opts.height;
-    if (it->kind == ITEM_ANIMATION)
-        return px;
-    unsigned files = (unsigned)__builtin_popcount(figure_formats(it, o));
-    size_t each = it->sweep.nkeys && it->sweep.mode == SWEEP_SEPARATE ? it->sweep.count : 1;
-    return px * (files ? files : 1) * (uint64_t)each;
-}
-
-/* The shard (0-based) of n whose length of the line [0, total) holds the
- * point mid2 / 2: exact in integers, so every shard, on any machine and
- * compiler, computes the same plan. */
-static int shard_of(plan_len mid2, plan_len total, int n)
-{
-    if (!total)
-        return 0;
-    plan_len k = mid2 * (unsigned)n / (2 * total);
-    return k >= (unsigned)n ? n - 1 : (int)k;
-}
-
-/* --shard K/N: lay the run's work (every figure whole, every frame of
- * every animation) end to end in scene order, each piece as long as its
- * cost, cut the line into N equal lengths, and give each piece to the
- * length its middle falls in. Shards agree without talking: each computes
- * the same line. An animation's frames stay contiguous, so one long
- * animation spreads over many shards; a figure never splits. */
-static struct share **plan_shares(const struct scene *scenes, size_t n, const struct run_opts *o)
-{
-    struct share **sh = ap_calloc(n ? n : 1, sizeof *sh);
-    plan_len total = 0;
-    for (size_t si = 0; si < n; si++) {
-        sh[si] = ap_calloc(scenes[si].nitems ? scenes[si].nitems : 1, sizeof **sh);
-        for (size_t i = 0; i < scenes[si].nitems; i++) {
-            const struct item *it = &scenes[si].items[i];
-            size_t frames = item_frames(it);
-            total += (plan_len)item_cost(it, o) * (frames ? frames : 1);
-        }
-    }
-    int k = o->shard_k - 1, nshard = o->shard_n;
-    plan_len at = 0;
-    for (size_t si = 0; si < n; si++)
-        for (size_t i = 0; i < scenes[si].nitems; i++) {
-            const struct item *it = &scenes[si].items[i];
-            struct share *s = &sh[si][i];
-            size_t frames = item_frames(it);
-            uint64_t c = item_cost(it, o);
-            if (!nshard) {
-                *s = (struct share){1, 0, frames};
-                continue;
-            }
-            if (!frames) {
-                s->mine = shard_of(2 * at + c, total, nshard) == k;
-                at += c;
-                continue;
-            }
-            s->first = s->last = 0;
-            int found = 0;
-            for (size_t f = 0; f < frames; f++) {
-                int mine = shard_of(2 * at + (plan_len)(2 * f + 1) * c, total,
-                                    nshard) == k;
-                if (mine && !found)
-                    s->first = f, found = 1;
-                if (mine)
-                    s->last = f + 1;
-            }
-            s->mine = found;
-            at += (plan_len)c * frames;
-        }
-    return sh;
-}
-
-static void shares_free(struct share **sh, size_t n)
-{
-    for (size_t i = 0; i < n; i++)
-        free(sh[i]);
-    free(sh);
-}
-
 /* The digest of everything item it's files depend on: what the scene file
  * says of it (it->inputs), where the file is (the PNG Source and the
  * summary name it), apogee's version, the font file's bytes, the GL
@@ -1008,7 +849,7 @@ static int carry_entry(const char *name, int taken, void *ctx)
     if (!owner) {
         if (taken) {
             c->fc->warnings++;
-            if (!c->o->quiet || c->o->strict)
+            if (loud(c->o))
                 fprintf(stderr, "apogee: warning: %s/%s was not written by apogee; this "
                         "run's file of that name replaces it\n", c->real, name);
         }
@@ -1201,7 +1042,7 @@ int pipeline_run(const struct scene *scenes, size_t n, struct run_opts *o,
                       video_wanted(&scenes[si].items[i], o->video);
     rc.ffmpeg = videos ? video_find_ffmpeg() : NULL;
     int failed = 0;
-    struct share **sh = plan_shares(scenes, n, o);
+    struct share **sh = shares_plan(scenes, n, o->shard_k, o->shard_n, o->formats);
     /* The plan's digest: shards join only when they cut the same line. */
     struct sha256 h;
     sha256_init(&h);
@@ -1231,80 +1072,4 @@ int pipeline_run(const struct scene *scenes, size_t n, struct run_opts *o,
         failed = 1;
     }
     return failed ? -1 : 0;
-}
-
-/* A path in a depfile: make and ninja read a space as the end of a name
- * unless escaped, '$' as a variable and '#' as a comment. */
-static void dep_path(FILE *f, const char *path)
-{
-    for (const char *c = path; *c; c++) {
-        if (*c == ' ' || *c == '#' || *c == '\\')
-            fputc('\\', f);
-        if (*c == '$')
-            fputc('$', f);
-        fputc(*c, f);
-    }
-}
-
-int pipeline_depfile(const struct scene *scenes, size_t n, const struct run_opts *o,
-                     const char *file, struct ap_err *err)
-{
-    char tmp[4200];
-    snprintf(tmp, sizeof tmp, "%s.tmp-%ld", file, (long)getpid());
-    int fd = open(tmp, O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
-    FILE *f = fd >= 0 ? fdopen(fd, "w") : NULL;
-    if (!f) {
-        if (fd >= 0)
-            close(fd);
-        return ap_fail(err, "%s: cannot create: %s", tmp, strerror(errno));
-    }
-    /* The targets: the output root (what a build system's rule names) and
-     * each scene's summary.json; the prerequisites: the scene files and
-     * the font files their items use. */
-    dep_path(f, o->out);
-    for (size_t i = 0; i < n; i++) {
-        fputc(' ', f);
-        char path[4400];
-        snprintf(path, sizeof path, "%s/%s/summary.json", o->out, scenes[i].stem);
-        dep_path(f, path);
-    }
-    fputc(':', f);
-    AP_VEC(char *) seen = {0};
-    int rc = 0;
-    for (size_t i = 0; i < n && !rc; i++) {
-        fputs(" \\\n  ", f);
-        dep_path(f, scenes[i].path);
-        for (size_t k = 0; k < scenes[i].nitems && !rc; k++) {
-            const char *pattern = scenes[i].items[k].opts.font;
-            int dup = 0;
-            for (size_t j = 0; j < seen.n && !dup; j++)
-                dup = strcmp(seen.v[j], pattern) == 0;
-            if (dup)
-                continue;
-            ap_vec_push(&seen, ap_strdup(pattern));
-            struct text_font *font;
-            char *sub = NULL;
-            if (text_font_open(pattern, &font, &sub, err)) {
-                rc = -1;
-                break;
-            }
-            fputs(" \\\n  ", f);
-            dep_path(f, text_font_path(font));
-            free(sub);
-            text_font_close(font);
-        }
-    }
-    fputc('\n', f);
-    for (size_t j = 0; j < seen.n; j++)
-        free(seen.v[j]);
-    ap_vec_free(&seen);
-    if (fflush(f) != 0 || ferror(f))
-        rc = rc ? rc : ap_fail(err, "%s: cannot write: %s", tmp, strerror(errno));
-    if (fclose(f) != 0 && !rc)
-        rc = ap_fail(err, "%s: cannot write: %s", tmp, strerror(errno));
-    if (!rc && rename(tmp, file) != 0)
-        rc = ap_fail(err, "%s: cannot put the depfile in place: %s", file, strerror(errno));
-    if (rc)
-        unlink(tmp);
-    return rc;
 }

@@ -60,10 +60,4 @@ int pipeline_check(const struct scene *scenes, size_t n, const struct run_opts *
 int pipeline_run(const struct scene *scenes, size_t n, struct run_opts *o,
                  struct ap_diag *diag);
 
-/* --depfile FILE: a make/ninja depfile saying that the outputs (the root
- * and each scene's summary.json) depend on the scene files and the font
- * files their items use; written to a temporary name and renamed. */
-int pipeline_depfile(const struct scene *scenes, size_t n, const struct run_opts *o,
-                     const char *file, struct ap_err *err);
-
 #endif

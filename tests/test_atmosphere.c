@@ -1,4 +1,4 @@
-/* The task 10 model (atmosphere) against the TASKS.md physics, computed
+/* The task 10 model (atmosphere) against the docs/tasks.md physics, computed
  * here independently of src/model/atmosphere.c.
  *
  * The reference integrates x' = vx, y' = vy, vx' = -k(y) v vx,
@@ -23,7 +23,7 @@
  *    6.958e-6 at 86 km (checked 1 cm below: at exactly 86 km the standard
  *    still tabulates it, "above 86 km" is where rho = 0).
  *
- * TASKS.md scales the standard by rho0 / 1.225, so that at the default
+ * docs/tasks.md scales the standard by rho0 / 1.225, so that at the default
  * rho0 = 1.225 the "isa" air IS the 1976 standard; the reference does that.
  */
 #include <math.h>
@@ -393,7 +393,7 @@ static void check_isa_table(void)
         CHECK(e <= 1e-3, "rho0=2.45 at %g m: %.6e vs 2 x table %.5e", y, atmo_density(&p, y),
               2 * table5[i]);
     }
-    /* The scaling is rho0 / 1.225 (TASKS.md), not rho0 / atmo_isa_density(0):
+    /* The scaling is rho0 / 1.225 (docs/tasks.md), not rho0 / atmo_isa_density(0):
      * at rho0 = 1.225 the air is the standard itself. */
     static const double rho0s[] = {1.225, 2.45, 0.1};
     for (size_t j = 0; j < N(rho0s); j++) {

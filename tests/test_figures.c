@@ -310,7 +310,7 @@ static void task7(const char *dir)
     free_fig(&f);
 }
 
-/* The air of task 10, from TASKS.md: rho(y) / rho0 is exp(-y / H)
+/* The air of task 10, from docs/tasks.md: rho(y) / rho0 is exp(-y / H)
  * (isothermal), or the U.S. Standard Atmosphere 1976 over 1.225 (isa); NULL
  * air is constant. */
 struct air {
@@ -602,7 +602,7 @@ static void t10_trajectories(const char *tag, struct fig *f, const struct t10_re
         curve_free(&c[i]);
 }
 
-/* Task 10: the isothermal shell (H = R T0 / (M g) with TASKS.md's
+/* Task 10: the isothermal shell (H = R T0 / (M g) with docs/tasks.md's
  * constants) and the Paris gun in the 1976 standard atmosphere. */
 static void task10(const char *dir)
 {

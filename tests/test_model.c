@@ -122,7 +122,7 @@ static void grid_analytic(void)
                           "x_a u=%g theta=%g h=%g: %.17g vs %.17g", u, th, h, r.xa, ref.xa);
                     CHECK(check_close(r.ya, ref.ya, 1e-9, 1e-12 * len),
                           "y_a u=%g theta=%g h=%g: %.17g vs %.17g", u, th, h, r.ya, ref.ya);
-                    /* The TASKS.md range formula, evaluated as written. */
+                    /* The docs/tasks.md range formula, evaluated as written. */
                     double s = sin(l.theta), co = cos(l.theta);
                     double R2 = u * u / g * (s * co + co * sqrt(s * s + 2 * g * h / (u * u)));
                     CHECK(check_close(r.R, R2, 1e-9, 1e-9 * len), "R formula: %.17g vs %.17g",
@@ -207,7 +207,7 @@ int main(void)
 {
     grid_analytic();
     grid_simple();
-    /* The challenge's numbers for task 2's defaults (TASKS.md check). */
+    /* The challenge's numbers for task 2's defaults (docs/tasks.md check). */
     struct launch l = {10, deg2rad(42), 1, 9.81};
     struct analytic_result r;
     analytic_run(&l, 2000, &r);

@@ -1,9 +1,9 @@
 /* The task 11 model (planet) against the two-body problem, computed here
- * independently of src/model/planet.c (written from planet.h, TASKS.md
+ * independently of src/model/planet.c (written from planet.h, docs/tasks.md
  * section 11 and issue 10's "Acceptance 1" only).
  *
  * The reference is closed-form Kepler motion, no integrator:
- *  - the launch state r0, v0 = v_rel + omega x r0 from the TASKS.md
+ *  - the launch state r0, v0 = v_rel + omega x r0 from the docs/tasks.md
  *    formulas, written out again here;
  *  - the energy E = v^2/2 - mu/r gives a = -mu/(2E), n = sqrt(mu/a^3); the
  *    launch's eccentric anomaly from e cos E0 = 1 - r0/a and

@@ -1,5 +1,5 @@
 /* Models of tasks 3 to 9, and the shared integrator, against independent
- * computations over grids of inputs that include the TASKS.md defaults.
+ * computations over grids of inputs that include the docs/tasks.md defaults.
  *
  * No check re-evaluates the closed form a model uses. The references are
  * built here from the equations of motion alone:
@@ -10,7 +10,7 @@
  *   - path lengths by adaptive Simpson quadrature of the speed;
  *   - flight with drag by classical RK4 with small steps, landing and apogee
  *     by bisection on partial RK4 steps.
- * Numbers quoted in TASKS.md appear only as sanity checks.
+ * Numbers quoted in docs/tasks.md appear only as sanity checks.
  *
  * Tolerances are the issue's (1e-9 and so on). Where double precision alone
  * cannot reach them, because the quantity is ill-conditioned (an angle near

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Every shipped scene renders, and each item's legend in summary.json has
-# the entries TASKS.md lists for its task; edge-case inputs give clear
+# the entries docs/tasks.md lists for its task; edge-case inputs give clear
 # errors or figures, never NaN in summary.json.
 set -u
 APOGEE=${APOGEE:?set APOGEE to the apogee binary}
@@ -41,7 +41,7 @@ legend task9 drag "^With drag$" "^Without drag$"
 legend task10 atmosphere "^No drag$" "^Drag, constant ρ₀$" "^Drag, thinning air$"
 legend task10 paris-gun "^No drag$" "^Drag, constant ρ₀$" "^Drag, thinning air$"
 
-# Quantities under the names of TASKS.md.
+# Quantities under the names of docs/tasks.md.
 python3 - "$T/out" <<'PY' && ok || bad "quantity names"
 import json, sys
 want = {
@@ -66,7 +66,7 @@ if sorted(round(e["theta"], 6) for e in ex) != [78, 85]:
     bad.append("task7 extrema at %s" % [e["theta"] for e in ex])
 if len(json.load(open("%s/task8/summary.json" % sys.argv[1]))["items"][0]["quantities"]["contacts"]) != 7:
     bad.append("task8 contacts")
-# Task 10: H only for the isothermal atmosphere (R T0 / (M g), TASKS.md's
+# Task 10: H only for the isothermal atmosphere (R T0 / (M g), docs/tasks.md's
 # constants); thinner air never shortens the range.
 for it in json.load(open("%s/task10/summary.json" % sys.argv[1]))["items"]:
     p, q = it["params"], it["quantities"]

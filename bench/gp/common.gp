@@ -28,7 +28,7 @@ set style line 13 lc rgb "#009E73" lw 2.6 dt 2
 set style line 17 lc rgb "#000000" lw 2.0 dt 2
 set style line 14 lc rgb "#E69F00" lw 2.6 dt 2
 deg = pi / 180.0
-# closed forms (TASKS.md): flight time, range, height along x
+# closed forms (docs/tasks.md): flight time, range, height along x
 Tof(u, th, h, g) = (u * sin(th) + sqrt((u * sin(th))**2 + 2.0 * g * h)) / g
 Rof(u, th, h, g) = u * cos(th) * Tof(u, th, h, g)
 yof(x, u, th, h, g) = h + x * tan(th) - g * x * x / (2.0 * u * u * cos(th)**2)

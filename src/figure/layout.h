@@ -122,7 +122,8 @@ struct fig_report {
 /* Lay out p at o into dl (initialised here) and fill rep. Nothing drawn
  * overlaps: where the size cannot hold everything, the least important
  * elements are left out and rep->warnings says so, with the smallest size
- * that fits. Returns 0 or -1. */
+ * that fits. With dl NULL only the plan is made: rep gets the panels, the
+ * sizes and the warnings, but no texts, legend or series. Returns 0 or -1. */
 int fig_layout(const struct plot *p, const struct fig_opts *o, struct dlist *dl,
                struct fig_report *rep, struct ap_err *err);
 

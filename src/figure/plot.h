@@ -228,7 +228,8 @@ struct plot_style plot_marker(struct rgba color, enum dl_marker shape, double ra
 
 /* Format v for a legend, annotation or title as a careful author writes
  * it: PLOT_SIG significant figures (trailing zeros dropped), whole numbers
- * as typed, digits grouped in threes by thin spaces (12 345, 0.007 854; four digits stay whole: 2574, 0.1332),
+ * as typed, runs of five digits or more grouped in threes by thin spaces
+ * (12 345, 0.007 854; runs of four stay whole: 2574, 0.1332),
  * ×10ⁿ from 10^5 (whole numbers from 10^9) and below 10^-4, and the true
  * minus sign. */
 #define PLOT_SIG 4

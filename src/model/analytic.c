@@ -1,6 +1,6 @@
 /* Task 2: the exact trajectory, sampled on an equally spaced x array.
  *
- * R uses the flight-time form (range = u c T), which is the TASKS.md formula
+ * R uses the flight-time form (range = u c T), which is the docs/tasks.md formula
  * R = (u^2/g)(s c + c sqrt(s^2 + 2gh/u^2)) rearranged to avoid cancellation
  * when theta < 0. The last sample is put on y = 0 exactly rather than
  * trusting y(R) to round to zero.

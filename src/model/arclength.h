@@ -2,7 +2,7 @@
  *
  * s = (1/g) [G(u s_th) - G(v_land)], G(w) = (w sqrt(vx^2 + w^2) + vx^2 asinh(w/vx)) / 2,
  * with vx = u cos(theta) and v_land the (negative) vertical speed at landing:
- * the TASKS.md form (u^2 c^2 / g)(F(tan theta) - F(z2)) written in velocities,
+ * the docs/tasks.md form (u^2 c^2 / g)(F(tan theta) - F(z2)) written in velocities,
  * which stays accurate as theta approaches 90 degrees.
  */
 #ifndef AP_ARCLENGTH_H

@@ -22,7 +22,7 @@
 enum atmo_model { ATMO_ISOTHERMAL, ATMO_ISA };
 enum atmo_gravity { ATMO_G_UNIFORM, ATMO_G_INVERSE_SQUARE };
 
-/* The molar gas constant and the molar mass of dry air (TASKS.md). */
+/* The molar gas constant and the molar mass of dry air (docs/tasks.md). */
 #define ATMO_R 8.314462618
 #define ATMO_M 0.0289644
 

@@ -1,4 +1,4 @@
-/* Quantities: the numbers a task reports, by the names of TASKS.md. */
+/* Quantities: the numbers a task reports, by the names of docs/tasks.md. */
 #ifndef AP_QUANTITY_H
 #define AP_QUANTITY_H
 

@@ -1,4 +1,4 @@
-/* summary.json: what a run rendered, with its numbers (SPEC.md). */
+/* summary.json: what a run rendered, with its numbers (the README's summary.json section). */
 #ifndef AP_SUMMARY_H
 #define AP_SUMMARY_H
 

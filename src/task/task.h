@@ -4,7 +4,7 @@
  * name and title, its scene keys (default, range, unit, help, and the field
  * of the task's typed argument struct each key fills), a check across keys,
  * `run`, which calls the model (src/model/, pure physics) and reports the
- * quantities of TASKS.md, and `describe`, which turns the results into plot
+ * quantities of docs/tasks.md, and `describe`, which turns the results into plot
  * content (src/figure/plot.h). The scene parser validates against the keys,
  * --help and the README's key tables are printed from them, and the task
  * list is generated at build time from the files in src/task/ (meson.build),
@@ -82,7 +82,7 @@ struct params {
 
 struct task {
     int number;
-    const char *name;  /* TASKS.md's short name, usable as `task = NAME` */
+    const char *name;  /* docs/tasks.md's short name, usable as `task = NAME` */
     const char *title; /* for the default figure title */
     const struct key_spec *keys;
     size_t nkeys;

@@ -187,7 +187,7 @@ void layout_info_clear(struct ctx *c)
 
 double layout_info_height(struct ctx *c)
 {
-    return c->info_ok ? info_height_at(c, c->fs_info, c->info_lines.n) : 0;
+    return c->info_ok ? info_height_at(c, c->fs_legend, c->info_lines.n) : 0;
 }
 
 /* The Results box in its cell, at the legend's size (its heading at the
@@ -210,7 +210,6 @@ void layout_fit_info(struct ctx *c)
         layout_lines_free(&l);
     }
     if (ok && info_height_at(c, size, c->info_lines.n) <= ch) {
-        c->fs_info = size;
         c->info_ok = 1;
         return;
     }

@@ -133,17 +133,17 @@ void layout_draw_frame(struct ctx *c, int i)
     layout_label_rooms(c, i, &xr, &yr);
     if (s->show_xlabel && *s->xlabel) {
         double y = f->bottom + tl + tp + c->cap_tick + 0.25 * c->em + c->em * EM_LABEL_PAD + la;
-        double w2 = text_width(c->o->font, s->xl_size, s->xlabel) / 2.0;
+        double w2 = text_width(c->o->font, c->fs_label, s->xlabel) / 2.0;
         double x = clampd((f->left + f->right) / 2.0, xr.x0 + w2, xr.x1 - w2);
-        layout_put_text(c, s->xl_size, s->xlabel, x, y, 0.5, 0, layout_ink, TEXT_AXIS_LABEL);
+        layout_put_text(c, c->fs_label, s->xlabel, x, y, 0.5, 0, layout_ink, TEXT_AXIS_LABEL);
     }
     if (s->show_ylabel && *s->ylabel) {
         int yw = layout_max_label_width(c, &s->ty, s->every_y);
         double x = f->left - tl - tp - yw - c->em * EM_LABEL_PAD - ld;
-        int w2 = text_width(c->o->font, s->yl_size, s->ylabel);
+        int w2 = text_width(c->o->font, c->fs_label, s->ylabel);
         double mid = clampd((f->top + f->bottom) / 2.0, yr.y0 + w2 / 2.0, yr.y1 - w2 / 2.0);
         int bx = (int)lround(x), by = (int)lround(mid + w2 / 2.0);
-        layout_emit_text(c, s->yl_size, s->ylabel, bx, by, 1, layout_ink, TEXT_AXIS_LABEL);
+        layout_emit_text(c, c->fs_label, s->ylabel, bx, by, 1, layout_ink, TEXT_AXIS_LABEL);
     }
     draw_panel_title(c, i);
 }
@@ -186,7 +186,8 @@ void layout_draw_colorbar(struct ctx *c, int i)
     text_metrics(c->o->font, c->fs_label, &la, &ld);
     char label[sizeof c->ps[i].ylabel]; /* fit_label shortens it in place */
     snprintf(label, sizeof label, "%s", b->label);
-    double size = layout_fit_label(c, label, h);
+    double size = c->fs_label;
+    layout_fit_label(c, label, h);
     int tw = text_width(c->o->font, size, label);
     int bx = (int)lround(x1 + tl + tp + widest + c->em * EM_LABEL_PAD + la);
     int by = (int)lround((top + bottom) / 2.0 + tw / 2.0);
@@ -445,15 +446,15 @@ void layout_draw_info(struct ctx *c)
     if (revealed(c, fig_time_end(c->p)))
         c->dl = reveal_at(c, fig_time_end(c->p));
     struct dl_rect cell = layout_cell_rect(c, c->info_cell / c->cols, c->info_cell % c->cols);
-    double head = c->fs_info * EM_LABEL;
+    double head = c->fs_legend * EM_LABEL;
     int a, d;
     text_metrics(c->o->font, head, &a, &d);
     double x0 = layout_info_left(c);
     double y = cell.y0 + a;
     layout_put_text(c, head, "Results", x0, y, 0, 0, layout_ink, TEXT_INFO);
-    y += layout_line_height(c, head) * 0.3 + layout_line_height(c, c->fs_info) * 1.2;
-    for (size_t i = 0; i < c->info_lines.n; i++, y += layout_line_height(c, c->fs_info) * 1.2)
-        layout_put_text(c, c->fs_info, c->info_lines.v[i], x0, y, 0, 0, layout_ink, TEXT_INFO);
+    y += layout_line_height(c, head) * 0.3 + layout_line_height(c, c->fs_legend) * 1.2;
+    for (size_t i = 0; i < c->info_lines.n; i++, y += layout_line_height(c, c->fs_legend) * 1.2)
+        layout_put_text(c, c->fs_legend, c->info_lines.v[i], x0, y, 0, 0, layout_ink, TEXT_INFO);
     c->dl = still;
 }
 

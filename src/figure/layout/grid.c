@@ -93,8 +93,8 @@ double layout_arrange(struct ctx *c, int cols)
         layout_axis_label(&s->ty, s->ysrc, s->y_scale_only, s->ylabel, sizeof s->ylabel);
         struct dl_rect xr, yr;
         layout_label_rooms(c, i, &xr, &yr);
-        s->xl_size = layout_fit_label(c, s->xlabel, xr.x1 - xr.x0);
-        s->yl_size = layout_fit_label(c, s->ylabel, yr.y1 - yr.y0);
+        layout_fit_label(c, s->xlabel, xr.x1 - xr.x0);
+        layout_fit_label(c, s->ylabel, yr.y1 - yr.y0);
     }
     if (c->dw < c->em * EM_MIN_W || c->dh < c->em * EM_MIN_H)
         return fmin(c->dw / (c->em * EM_MIN_W), c->dh / (c->em * EM_MIN_H)) - 1e9;

@@ -95,7 +95,6 @@ struct pstate {
     double x0, x1, y0, y1; /* axis ranges */
     const char *xsrc, *ysrc; /* axis labels as the plot (or user) gives them */
     char xlabel[600], ylabel[600];
-    double xl_size, yl_size; /* their font, px: smaller when the cell is narrow */
     int show_xlabel, show_ylabel;
     int x_scale_only, y_scale_only; /* the label is left out but for its ×10ⁿ */
     struct lines title;
@@ -125,7 +124,7 @@ struct ctx {
     int cols, rows, info_cell;
     enum concession level;   /* what is given up (plan.c), this and all before it */
     int compact;             /* 1: legend entries without their numbers (plan.c) */
-    int corner_unmet;        /* the legend's corner could not be freed (legend.c) */
+    int corner_unmet;        /* the legend's corner, or inside, could not be freed (legend.c) */
     int use_info;
     int titles_dropped;      /* the last arrange had no room for a panel title */
     int titles_shortened;    /* ... or had to shorten one (grid.c) */
@@ -134,7 +133,6 @@ struct ctx {
     double header_h;
     double footer_h;         /* legends below the grid */
     double *colL, *colR, *rowT, *rowB, dw, dh;
-    double fs_info;
     int info_ok;
     AP_VEC(char *) info_lines; /* the info box's lines as drawn: long ones wrapped */
     char **legend_text;      /* per legend entry, as drawn */
@@ -236,7 +234,7 @@ void layout_header_fit(struct ctx *c);
  * then by an ellipsis inside the name,
  * so that the unit and the ticks' scale stay; then by the unit alone; then
  * by an ellipsis. Returns the font size. */
-double layout_fit_label(struct ctx *c, char *label, double room);
+void layout_fit_label(struct ctx *c, char *label, double room);
 
 /* ---- axes.c: data ranges, ticks, gutters and axis labels ---- */
 
@@ -304,6 +302,10 @@ size_t layout_marker_stride(struct ctx *c, size_t i);
 
 /* Legend texts as drawn: a per-step series says how its markers were thinned. */
 void layout_legend_texts(struct ctx *c);
+
+/* text without its numbers, as compact legend entries show it ("Apogee
+ * (5.069, 3.282) m" is "Apogee"), into buf. */
+void layout_compact_text(const char *text, char *buf, size_t n);
 
 /* Mark panel i's curves and markers, when it has a legend or annotation to
  * place (or the figure an animation's clock, which looks for a free corner

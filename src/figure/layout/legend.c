@@ -53,7 +53,7 @@ static const char *ordinal(size_t n)
  * 60°: R = 9.862 m" is "θ = 60°"), else before " (" ("Apogee (5.069,
  * 3.282) m" is "Apogee") and then before " = " ("Range R = 11.15 m" is
  * "Range R"). */
-static void compact_text(const char *text, char *buf, size_t n)
+void layout_compact_text(const char *text, char *buf, size_t n)
 {
     size_t len = strlen(text);
     const char *colon = strstr(text, ": ");
@@ -83,7 +83,7 @@ void layout_legend_texts(struct ctx *c)
         if (own && strcmp(own, "-") != 0) {
             snprintf(buf, sizeof buf, "%s", own);
         } else if (c->compact) {
-            compact_text(l->text, buf, sizeof buf);
+            layout_compact_text(l->text, buf, sizeof buf);
         } else {
             snprintf(buf, sizeof buf, "%s", l->text);
         }
@@ -547,6 +547,8 @@ static int legend_decide(struct ctx *c, int i, int was_outside, int *changed)
         return 1;
     }
     legend_inside_or_out(c, i, was_outside, changed);
+    if (m == FIG_LEGEND_INSIDE && L->where != LEG_INSIDE)
+        c->corner_unmet = 1;
     return 0;
 }
 

@@ -344,12 +344,13 @@ static double plot_share(const struct ctx *c)
 }
 
 /* Whether compact legend entries would say less: some entry has numbers
- * to leave out (legend.c's compact_text). */
+ * to leave out. */
 static int compact_differs(const struct ctx *c)
 {
     for (size_t e = 0; e < c->p->legend.n; e++) {
-        const char *s = c->p->legend.v[e].text;
-        if (strstr(s, ": ") || strstr(s, " (") || strstr(s, " = "))
+        char buf[640];
+        layout_compact_text(c->p->legend.v[e].text, buf, sizeof buf);
+        if (strcmp(buf, c->p->legend.v[e].text) != 0)
             return 1;
     }
     return 0;
@@ -522,6 +523,33 @@ static void warn_dropped(const struct ctx *c, const struct plot *p, const struct
     ap_vec_push(&c->rep->warnings, ap_strdup(msg));
 }
 
+/* Draw the planned figure into dl (initialised here). */
+static void draw(struct ctx *c, struct dlist *dl)
+{
+    const struct plot *p = c->p;
+    const struct fig_opts *o = c->o;
+    dl_init(dl, o->width, o->height, layout_white);
+    c->dl = dl;
+    for (int i = 0; i < c->np; i++) {
+        if (o->grid)
+            layout_draw_grid(c, i);
+        layout_draw_spheres(c, i);
+        layout_draw_fills(c, i);
+        layout_draw_backdrops(c, i);
+        layout_draw_series(c, i);
+        layout_draw_points(c, i);
+        layout_draw_frame(c, i);
+        layout_draw_colorbar(c, i);
+    }
+    for (int i = 0; i < c->np; i++)
+        layout_draw_legend(c, i);
+    layout_draw_annotations(c);
+    layout_draw_header(c);
+    layout_draw_info(c);
+    if (p->stamp && p->main_panel >= 0 && p->main_panel < c->np)
+        layout_corner_text(o, c->em, p->stamp, &c->fp[p->main_panel], dl);
+}
+
 int fig_layout(const struct plot *p, const struct fig_opts *o, struct dlist *dl,
                struct fig_report *rep, struct ap_err *err)
 {
@@ -537,26 +565,8 @@ int fig_layout(const struct plot *p, const struct fig_opts *o, struct dlist *dl,
     rep->style_px = c.sp;
     rep->clock_panel = c.clock_k;
     rep->clock_box = c.clock_box;
-    dl_init(dl, o->width, o->height, layout_white);
-    c.dl = dl;
-    for (int i = 0; i < c.np; i++) {
-        if (o->grid)
-            layout_draw_grid(&c, i);
-        layout_draw_spheres(&c, i);
-        layout_draw_fills(&c, i);
-        layout_draw_backdrops(&c, i);
-        layout_draw_series(&c, i);
-        layout_draw_points(&c, i);
-        layout_draw_frame(&c, i);
-        layout_draw_colorbar(&c, i);
-    }
-    for (int i = 0; i < c.np; i++)
-        layout_draw_legend(&c, i);
-    layout_draw_annotations(&c);
-    layout_draw_header(&c);
-    layout_draw_info(&c);
-    if (p->stamp && p->main_panel >= 0 && p->main_panel < c.np)
-        layout_corner_text(o, c.em, p->stamp, &c.fp[p->main_panel], dl);
+    if (dl)
+        draw(&c, dl);
     for (int i = 0; i < c.np; i++)
         ap_vec_push(&rep->panels, c.fp[i]);
     if (c.dropped.n)
@@ -564,8 +574,8 @@ int fig_layout(const struct plot *p, const struct fig_opts *o, struct dlist *dl,
     if (c.corner_unmet) {
         static const char *const words[] = {FIG_LEGEND_WORDS_LIST};
         char msg[300];
-        snprintf(msg, sizeof msg, "legend = %s: that corner cannot be freed of the data (the "
-                 "y axis is fixed, or the legend would take more than half of it); placed as "
+        snprintf(msg, sizeof msg, "legend = %s: no room there free of the data (the y "
+                 "axis is fixed, or the legend would take more than half of it); placed as "
                  "legend = auto places it", words[o->legend]);
         ap_vec_push(&rep->warnings, ap_strdup(msg));
     }

@@ -257,14 +257,14 @@ void layout_header_fit(struct ctx *c)
  * "Distance x (m)"; the symbol and unit stay), then by the symbol and unit
  * alone, "x (×10⁶ m)" (or the last word, "Distance (m)"), then by an
  * ellipsis inside the name, so that the unit and the ticks' scale stay;
- * then by the unit alone; then by an ellipsis. Returns the font size. */
-double layout_fit_label(struct ctx *c, char *label, double room)
+ * then by the unit alone; then by an ellipsis. */
+void layout_fit_label(struct ctx *c, char *label, double room)
 {
     double size = c->fs_label;
     const char *unit = strrchr(label, '(');
     for (;;) {
         if (text_width(c->o->font, size, label) <= room)
-            return size;
+            return;
         const char *sp = strchr(label, ' ');
         /* Keep at least "symbol (unit)": two words before the unit. */
         if (!sp || !unit || sp + 1 >= unit || !strchr(sp + 1, ' ') ||
@@ -319,7 +319,7 @@ double layout_fit_label(struct ctx *c, char *label, double room)
      * mean nothing without them (the guard of emit_text still keeps them
      * off other text). */
     if (unit)
-        return size;
+        return;
     size_t len = strlen(label);
     if (text_width(c->o->font, size, label) > room)
         c->labels_cut = 1;
@@ -329,5 +329,4 @@ double layout_fit_label(struct ctx *c, char *label, double room)
         while (len > 0 && ((unsigned char)label[len] & 0xC0) == 0x80);
         snprintf(label + len, 600 - len, "\xE2\x80\xA6");
     }
-    return size;
 }
