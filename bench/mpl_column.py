@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Tasks 2, 5 and 9 drawn with matplotlib the way a careful author would for
+"""Tasks 2, 3, 5, 8 and 9 drawn with matplotlib the way a careful author would for
 an 85 mm journal column: figsize 85 mm wide (85x60 mm for tasks 2 and 5,
 85x110 mm for the five panels of task 9), 300 dpi, 8 pt DejaVu Sans,
 constrained_layout, matplotlib's default line widths and marker sizes. The
@@ -7,8 +7,9 @@ content is that of apogee's figures (docs/tasks.md "Figure:" lines); the physics
 is computed here with numpy from docs/tasks.md, independently of apogee. Used to
 compare how apogee's small-format layout looks against matplotlib's.
 
-usage: /usr/bin/python3 bench/mpl_column.py OUTDIR
-       -> OUTDIR/task2.png, OUTDIR/task5.png, OUTDIR/task9.png
+usage: /usr/bin/python3 bench/mpl_column.py OUTDIR [HEIGHT_MM]
+       -> OUTDIR/task2.png, task3.png, task5.png, task8.png, task9.png
+       (HEIGHT_MM: every figure that tall, e.g. 60 for bench/column_share.py)
 """
 import math
 import os
@@ -33,8 +34,11 @@ plt.rcParams.update({"font.size": 8, "font.family": "DejaVu Sans",
 XL, YL = "Horizontal distance $x$ (m)", "Height $y$ (m)"
 
 
+HEIGHT = None   # mm: every figure this tall (the command line's HEIGHT_MM)
+
+
 def new_fig(height_mm):
-    return plt.figure(figsize=(WIDTH, height_mm * MM), dpi=DPI)
+    return plt.figure(figsize=(WIDTH, (HEIGHT or height_mm) * MM), dpi=DPI)
 
 
 def title(fig, head, *params, ax=None):
@@ -82,7 +86,53 @@ def task2():
     ax.set(xlabel=XL, ylabel=YL, xlim=(0, None), ylim=(0, ya * 1.65))   # headroom for the legend
     title(fig, "Task 2: exact trajectory and apogee",
           f"$u$ = {u:g} m/s, $\\theta$ = {p['theta']:g}°, $h$ = {h:g} m, $g$ = {g:g} m/s²", ax=ax)
-    ax.legend(loc="best", fontsize="small")
+    ax.legend(loc="best")
+    return fig
+
+
+# ------------------------------------------------------------------ task 3
+def task3():
+    p = C.DEFAULTS["target"]
+    X, Y, u, h, g = p["X"], p["Y"], p["u"], p["h"], p["g"]
+    Yp = Y - h
+    umin = math.sqrt(g * (Yp + math.sqrt(X * X + Yp * Yp)))
+    tmin = math.atan(umin * umin / (g * X))
+    disc = u ** 4 - g * (g * X * X + 2 * Yp * u * u)
+    fig = new_fig(60)
+    ax = fig.add_subplot()
+    if disc >= 0:
+        lo = math.atan((g * X * X + 2 * Yp * u * u) / (X * (u * u + math.sqrt(disc))))
+        hi = math.atan((u * u + math.sqrt(disc)) / (g * X))
+        for th, col, name in ((lo, C.BLUE, "Low ball"), (hi, C.VERMILLION, "High ball")):
+            T = X / (u * math.cos(th))
+            ax.plot(*parabola(u, th, h, g), color=col,
+                    label=f"{name}: $\\theta$ = {math.degrees(th):.2f}°, $T$ = {T:.2f} s")
+    Tm = X / (umin * math.cos(tmin))
+    ax.plot(*parabola(umin, tmin, h, g), "--", color=C.GREEN,
+            label=f"Min speed: {math.degrees(tmin):.2f}°, {umin:.1f} m/s, $T$ = {Tm:.2f} s")
+    ax.plot([X], [Y], "*", color=C.BLACK, ms=9, label=f"Target ({X:g}, {Y:g}) m")
+    ax.set(xlabel=XL, ylabel=YL, xlim=(0, None), ylim=(0, None))
+    title(fig, "Task 3: through a fixed point (X, Y)",
+          f"$X$ = {X:g} m, $Y$ = {Y:g} m, $u$ = {u:g} m/s, $h$ = {h:g} m", ax=ax)
+    ax.legend(loc="best")
+    return fig
+
+
+# ------------------------------------------------------------------ task 8
+def task8():
+    p = C.DEFAULTS["bounce"]
+    t, x, y, ct, cx = C.bounce_path(p["u"], p["theta"], p["h"], p["g"], p["e"],
+                                    int(p["bounces"]), p["dt"])
+    fig = new_fig(60)
+    ax = fig.add_subplot()
+    ax.plot(x, y, color=C.BLUE, label=f"Path: $e$ = {p['e']:g}, {int(p['bounces'])} rebounds")
+    ax.plot(cx, np.zeros_like(cx), "o", color=C.VERMILLION, clip_on=False,
+            label=f"Contacts: {len(ct)}, the last at $t$ = {ct[-1]:.3f} s")
+    ax.set(xlabel=XL, ylabel=YL, xlim=(0, None), ylim=(0, None))
+    title(fig, "Task 8: bouncing ball",
+          f"$u$ = {p['u']:g} m/s, $\\theta$ = {p['theta']:g}°, $h$ = {p['h']:g} m, "
+          f"$e$ = {p['e']:g}", ax=ax)
+    ax.legend(loc="best")
     return fig
 
 
@@ -122,7 +172,7 @@ def task5():
     # Seven entries have no free corner in a 60 mm plot, so 'best' lays them
     # over curves; a legend outside the axes (bbox_to_anchor) is not fitted by
     # matplotlib 3.6's constrained_layout and gets cut off at the bottom.
-    ax.legend(loc="best", fontsize="small")
+    ax.legend(loc="best")
     return fig
 
 
@@ -209,7 +259,7 @@ def task9():
     # one row: a three-row legend is over half the height of a panel this
     # short, and 'best' then finds no free corner
     axs["yx"].set_ylim(0, 1.45 * F[2].max())     # headroom for the legend
-    axs["yx"].legend(loc="best", fontsize="small", ncols=3, handlelength=1.6, columnspacing=1.0)
+    axs["yx"].legend(loc="best", ncols=3, handlelength=1.6, columnspacing=1.0)
     title(fig, "Task 9: quadratic air resistance",
           f"$u$ = {u:g} m/s, $\\theta$ = {p['theta']:g}°, $h$ = {h:g} m, $g$ = {g:g} m/s²",
           f"$k = c_d \\rho A / 2m$ = {k:.4g} m$^{{-1}}$, Verlet, $\\Delta t$ = {dt:g} s")
@@ -217,11 +267,14 @@ def task9():
 
 
 def main():
-    if len(sys.argv) != 2:
-        sys.exit("usage: mpl_column.py OUTDIR")
+    global HEIGHT
+    if len(sys.argv) not in (2, 3):
+        sys.exit("usage: mpl_column.py OUTDIR [HEIGHT_MM]")
     out = sys.argv[1]
+    HEIGHT = float(sys.argv[2]) if len(sys.argv) == 3 else None
     os.makedirs(out, exist_ok=True)
-    for name, make in (("task2", task2), ("task5", task5), ("task9", task9)):
+    for name, make in (("task2", task2), ("task3", task3), ("task5", task5),
+                       ("task8", task8), ("task9", task9)):
         fig = make()
         fig.savefig(os.path.join(out, name + ".png"))
         plt.close(fig)

@@ -46,7 +46,7 @@
 # APOGEE=path picks another apogee binary (default build/apogee).
 #
 # See also bench/layout_speed.sh (an old apogee binary against build/apogee on
-# the static batch, interleaved) and bench/mpl_column.py (tasks 2, 5 and 9 in
+# the static batch, interleaved) and bench/mpl_column.py (tasks 2, 3, 5, 8 and 9 in
 # matplotlib at 85 mm column width, to compare looks; not timed).
 set -euo pipefail
 

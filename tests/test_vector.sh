@@ -248,11 +248,12 @@ inch() { awk -v v="$1" 'BEGIN { printf "%.6f", v * 72 }'; }
 px() { awk -v v="$1" -v d="$2" 'BEGIN { printf "%.6f", v * 72 / d }'; }
 
 # The shipped column: 85 mm wide figures (240.945 pt) with 8 pt text.
-"$APOGEE" -q -o "$T/ship" --format pdf,svg --only task2 --only task5 --only task9 \
-    "$ROOT/scenes/column.ini"
+"$APOGEE" -q -o "$T/ship" --format pdf,svg --only task2 --only task3 --only task5 --only task8 \
+    --only task9 "$ROOT/scenes/column.ini"
 check "column.ini renders as pdf, svg" test $? -eq 0
 check "column.ini's figures: text, fonts, page size, SVG" "$PY" "$T/check.py" "$T/ship/column" \
-    "task2=$(mm 85),$(mm 60),8" "task5=$(mm 85),$(mm 65),8" "task9=$(mm 85),$(mm 140),8"
+    "task2=$(mm 85),$(mm 60),8" "task3=$(mm 85),$(mm 60),8" "task5=$(mm 85),$(mm 65),8" \
+    "task8=$(mm 85),$(mm 60),8" "task9=$(mm 85),$(mm 170),8"
 w=$(pdfinfo "$T/ship/column/task2.pdf" | awk '/^Page size:/ { print $3 }')
 check "column.ini task2.pdf is 240.9 pt wide (85 mm), pdfinfo says '$w'" \
     awk -v w="$w" 'BEGIN { exit !(w > 240.85 && w < 241.05) }'

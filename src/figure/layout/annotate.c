@@ -175,7 +175,7 @@ double layout_info_left(const struct ctx *c)
 static double info_height_at(struct ctx *c, double size, size_t nlines)
 {
     double head = size * EM_LABEL;
-    return layout_line_height(c, head) * 1.3 + nlines * layout_line_height(c, size) * 1.2;
+    return layout_line_height(c, head) * 1.3 + nlines * layout_line_height(c, size) * INFO_LEADING;
 }
 
 void layout_info_clear(struct ctx *c)
@@ -204,7 +204,7 @@ void layout_fit_info(struct ctx *c)
     int ok = text_width(c->o->font, size * EM_LABEL, "Results") <= cw;
     for (size_t i = 0; ok && i < c->p->info.n; i++) {
         struct lines l = {0};
-        ok = layout_fit_text(c, c->p->info.v[i], size, cw, 2, &l);
+        ok = layout_fit_text(c, c->p->info.v[i], size, cw, MAX_LINES, &l);
         for (int k = 0; k < l.n; k++)
             ap_vec_push(&c->info_lines, ap_strdup(l.line[k]));
         layout_lines_free(&l);

@@ -452,8 +452,9 @@ void layout_draw_info(struct ctx *c)
     double x0 = layout_info_left(c);
     double y = cell.y0 + a;
     layout_put_text(c, head, "Results", x0, y, 0, 0, layout_ink, TEXT_INFO);
-    y += layout_line_height(c, head) * 0.3 + layout_line_height(c, c->fs_legend) * 1.2;
-    for (size_t i = 0; i < c->info_lines.n; i++, y += layout_line_height(c, c->fs_legend) * 1.2)
+    double lead = layout_line_height(c, c->fs_legend) * INFO_LEADING;
+    y += layout_line_height(c, head) * 0.3 + lead;
+    for (size_t i = 0; i < c->info_lines.n; i++, y += lead)
         layout_put_text(c, c->fs_legend, c->info_lines.v[i], x0, y, 0, 0, layout_ink, TEXT_INFO);
     c->dl = still;
 }

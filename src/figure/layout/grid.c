@@ -132,6 +132,14 @@ int layout_choose_cols(struct ctx *c, double *score)
         if (rows * cols - ncell >= cols || (cols > 1 && (ncell + cols - 2) / (cols - 1) == rows))
             continue; /* an empty row, or the same rows with fewer columns */
         double s = layout_arrange(c, cols);
+        /* A grid whose free cell cannot hold the Results box counts half:
+         * the plan would have to give the box up. */
+        if (c->use_info && s > 0) {
+            layout_fit_info(c);
+            s *= c->info_ok ? 1 : 0.5;
+            layout_info_clear(c);
+            c->info_ok = 0;
+        }
         if (s > bs) {
             bs = s;
             best = cols;

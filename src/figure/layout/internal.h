@@ -32,6 +32,7 @@
 #define EM_GAP_X 1.0       /* between grid columns, beyond their gutters */
 #define EM_GAP_Y 0.7
 #define EM_TITLE_GAP 0.45
+#define INFO_LEADING 1.05  /* the Results box's lines, in line heights (matplotlib's 1.2 em) */
 #define EM_INSET 0.4       /* legend and annotations keep this far inside the frame */
 #define EM_MIN_W 3.0       /* the smallest useful data rectangle */
 #define EM_MIN_H 2.0

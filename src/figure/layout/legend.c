@@ -381,36 +381,42 @@ static int legend_headroom(struct ctx *c, int i, int k)
 }
 
 /* Choose where panel i's legend goes outside, and its columns: right of
- * the plot in a wide figure, below it in a tall one, whichever fits, at
- * the legend's size (text is never shrunk). A multi-panel figure puts it
- * below the whole grid. */
+ * the plot (one panel only) or below it, in as many columns as fit,
+ * whichever leaves the data rectangle the larger area, at the legend's
+ * size (text is never shrunk). A multi-panel figure puts it below the
+ * whole grid. */
 static void legend_outside(struct ctx *c, int i)
 {
     struct legend_box *L = &c->ps[i].leg;
     double cw = c->W - 2 * c->em * EM_PAD, size = c->fs_legend;
-    int right_first = c->np == 1 && c->W >= 1.25 * c->H;
-    for (int side = 0; side < 2; side++) {
-        int right = side == 0 ? right_first : !right_first;
-        if (right && c->np > 1)
-            continue;
-        if (right) {
-            legend_measure(c, i, 1, size);
-            if (L->w <= 0.45 * (c->W - 2 * c->em) && L->h <= c->H - 2 * c->em - c->header_h) {
-                L->where = LEG_RIGHT;
-                return;
-            }
-        } else {
-            for (int ncol = L->n; ncol >= 1; ncol--) {
-                legend_measure(c, i, ncol, size);
-                if (L->w <= cw && L->h <= 0.45 * c->H) {
-                    L->where = LEG_BELOW;
-                    return;
-                }
-            }
+    /* The data rectangle as it is without an outside legend of panel i. */
+    double dw = c->fp[i].right - c->fp[i].left, dh = c->fp[i].bottom - c->fp[i].top;
+    if (L->where == LEG_RIGHT)
+        dw += L->w + c->em * 0.6;
+    if (L->where == LEG_BELOW)
+        dh += L->h + c->em * 0.5;
+    double right_area = -1, below_area = -1;
+    int below_cols = 0;
+    if (c->np == 1) {
+        legend_measure(c, i, 1, size);
+        if (L->w <= 0.5 * (c->W - 2 * c->em) && L->h <= c->H - 2 * c->em - c->header_h)
+            right_area = fmax(dw - L->w - c->em * 0.6, 0) * dh;
+    }
+    for (int ncol = L->n; ncol >= 1 && !below_cols; ncol--) {
+        legend_measure(c, i, ncol, size);
+        if (L->w <= cw && L->h <= 0.45 * c->H) {
+            below_cols = ncol;
+            below_area = dw * fmax(dh - L->h - c->em * 0.5, 0);
         }
     }
-    legend_measure(c, i, 1, size);
-    L->where = LEG_NONE; /* no room anywhere: layout_plan() reports it */
+    if (right_area < 0 && below_area < 0) {
+        legend_measure(c, i, 1, size);
+        L->where = LEG_NONE; /* no room anywhere: layout_plan() reports it */
+        return;
+    }
+    int right = right_area > below_area;
+    legend_measure(c, i, right ? 1 : below_cols, size);
+    L->where = right ? LEG_RIGHT : LEG_BELOW;
 }
 
 /* Where the legend of an outside kind goes, once the grid is final. */

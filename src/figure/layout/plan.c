@@ -469,38 +469,59 @@ static int fits_at(const struct plot *p, const struct fig_opts *o, int W, int H)
     return ok;
 }
 
-/* The smallest size, in steps of 10% of the given one, at which nothing is
- * left out: found by bisection over the steps up to 8192 px (a larger
- * figure only has more room), six layouts instead of up to forty. */
-static void smallest_fit(const struct plot *p, const struct fig_opts *o, int *w, int *h)
+/* Which sides smallest_fit may grow. */
+enum grow { GROW_HEIGHT = 1, GROW_WIDTH = 2, GROW_BOTH = 3 };
+
+/* The figure's size at step k of 10%: the sides in `which` grown by 1.1^k. */
+static void grown(const struct fig_opts *o, enum grow which, int k, int *w, int *h)
 {
-    *w = *h = 0;
-    int hi = 0;
+    double f = pow(1.1, k);
+    *w = which & GROW_WIDTH ? (int)ceil(o->width * f) : o->width;
+    *h = which & GROW_HEIGHT ? (int)ceil(o->height * f) : o->height;
+}
+
+/* The smallest size, in steps of 10% of the given sides in `which`, at
+ * which nothing is left out: found by bisection over the steps up to
+ * 8192 px (a larger figure only has more room), six layouts instead of up
+ * to forty. *w = 0 when none fits. */
+static void smallest_fit(const struct plot *p, const struct fig_opts *o, enum grow which,
+                         int *w, int *h)
+{
+    int hi = 0, gw, gh;
     for (int k = 1; k <= 40; k++) {
-        double f = pow(1.1, k);
-        if (ceil(o->width * f) > 8192 || ceil(o->height * f) > 8192)
+        grown(o, which, k, &gw, &gh);
+        if (gw > 8192 || gh > 8192)
             break;
         hi = k;
     }
-    if (!hi)
-        return;
-    double fh = pow(1.1, hi);
-    if (!fits_at(p, o, (int)ceil(o->width * fh), (int)ceil(o->height * fh)))
+    *w = *h = 0;
+    grown(o, which, hi, &gw, &gh);
+    if (!hi || !fits_at(p, o, gw, gh))
         return;
     int lo = 0; /* lo does not fit (the given size), hi does */
     while (hi - lo > 1) {
         int mid = (lo + hi) / 2;
-        double f = pow(1.1, mid);
-        if (fits_at(p, o, (int)ceil(o->width * f), (int)ceil(o->height * f)))
+        grown(o, which, mid, &gw, &gh);
+        if (fits_at(p, o, gw, gh))
             hi = mid;
         else
             lo = mid;
     }
-    double f = pow(1.1, hi);
-    *w = (int)ceil(o->width * f);
-    *h = (int)ceil(o->height * f);
+    grown(o, which, hi, w, h);
 }
 
+/* "85x73 mm (1004x862 px)" of a size at o's dpi, after `lead`. */
+static size_t put_size(char *buf, size_t n, const char *lead, const struct fig_opts *o, int w,
+                       int h)
+{
+    int k = snprintf(buf, n, "%s%.0fx%.0f mm (%dx%d px)", lead, w / o->dpi * 25.4,
+                     h / o->dpi * 25.4, w, h);
+    return k > 0 ? (size_t)k : 0;
+}
+
+/* The warning of a plan that left something out: what, and the smallest
+ * size that holds everything at the figure's own width (a column's), at
+ * its own height, or, where neither side alone is enough, both grown. */
 static void warn_dropped(const struct ctx *c, const struct plot *p, const struct fig_opts *o)
 {
     char what[512] = "";
@@ -510,12 +531,23 @@ static void warn_dropped(const struct ctx *c, const struct plot *p, const struct
                                 i == 0 ? "" : i + 1 == c->dropped.n ? " and " : ", ",
                                 c->dropped.v[i]);
     int w, h;
-    smallest_fit(p, o, &w, &h);
-    char fits[160];
+    char fits[320];
+    size_t n = 0;
+    smallest_fit(p, o, GROW_HEIGHT, &w, &h);
     if (w)
-        snprintf(fits, sizeof fits, "%dx%d px (%.0fx%.0f mm at %g dpi) fits", w, h,
-                 w / o->dpi * 25.4, h / o->dpi * 25.4, o->dpi);
-    else
+        n += put_size(fits + n, sizeof fits - n, "at this width ", o, w, h);
+    smallest_fit(p, o, GROW_WIDTH, &w, &h);
+    if (w && n < sizeof fits)
+        n += put_size(fits + n, sizeof fits - n, n ? ", at this height " : "at this height ",
+                      o, w, h);
+    if (!n) {
+        smallest_fit(p, o, GROW_BOTH, &w, &h);
+        if (w)
+            n += put_size(fits, sizeof fits, "", o, w, h);
+    }
+    if (n && n < sizeof fits)
+        snprintf(fits + n, sizeof fits - n, " fits");
+    else if (!n)
         snprintf(fits, sizeof fits, "a smaller font_size would help");
     char msg[900];
     snprintf(msg, sizeof msg, "%dx%d px is too small for this figure at %g pt: left out %s; %s",
