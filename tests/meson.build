@@ -173,3 +173,14 @@ test('clock', test_clock, env : test_env, timeout : 120)
 # every task's 120 frames from the band encoder and from libpng alike, the
 # same bytes for -j 1, 2, 4 and a rerun, a steady trail, reveal, hostile keys.
 test('frames', bash, args : [files('test_frames.sh')], env : test_env, timeout : 300)
+
+# Random figures (issue 23): 300 seeded figures over every task, size,
+# font size, legend value, sweeps and titles, each checked from its PNG
+# and summary.json: text inside, apart, inked and at its role's size
+# against FreeType's own setting (never shrunk), no legend on a curve or
+# marker, ticks by 1, 2, 2.5 or 5 x 10^n with three labels.
+sys_python = find_program('/usr/bin/python3', required : false)
+if sys_python.found()
+  test('property', sys_python, args : [files('test_property.py')], env : test_env,
+       timeout : 600)
+endif

@@ -65,14 +65,15 @@ void layout_fit_ticks(struct ctx *c, struct pstate *s, int axis, double len)
     double lo = axis ? s->b[2] : s->b[0], hi = axis ? s->b[3] : s->b[1];
     struct ticks *t = axis ? &s->ty : &s->tx;
     int *every = axis ? &s->every_y : &s->every_x;
-    int m = clampi((int)floor(len / (c->em * (axis ? 3.2 : 5.5))) + 1, 2, 9);
+    /* Three ticks at least: an axis with two labels says little. */
+    int m = clampi((int)floor(len / (c->em * (axis ? 3.2 : 5.5))) + 1, 3, 9);
     double need = 0;
-    for (; m >= 2; m--) {
+    for (; m >= 3; m--) {
         axis_ticks(fixed, exact, pn->degrees, lim, lo, hi, m, t);
         double span = fixed ? lim[1] - lim[0] : t->hi - t->lo;
         double spacing = t->n > 1 ? len * t->step / span : len;
         need = axis ? c->cap_tick + 0.35 * c->em : layout_max_label_width(c, t, 1) + 0.7 * c->em;
-        if ((spacing >= need && t->n <= m + 2) || m == 2) {
+        if ((spacing >= need && t->n <= m + 2) || m == 3) {
             *every = spacing >= need ? 1 : (int)ceil(need / fmax(spacing, 1e-9));
             break;
         }
@@ -101,6 +102,24 @@ void layout_fit_ticks(struct ctx *c, struct pstate *s, int axis, double len)
                     *every = 1;
                 }
                 break;
+            }
+        }
+    }
+    if (t->n < 3 && !fixed && !exact) {
+        /* Still two ticks (a short axis): the coarsest plain step that
+         * gives three, labels thinned where they do not fit (and the plan
+         * says so). */
+        static const double q[] = {5, 2.5, 2, 1};
+        double span = hi - lo, z = floor(log10(span > 0 ? span : 1));
+        for (int k = 0; k < 8 && t->n < 3; k++) {
+            struct ticks cand;
+            ticks_step(lo, hi, q[k % 4] * pow(10, z - k / 4), &cand);
+            if (cand.n >= 3) {
+                *t = cand;
+                double spacing = len * t->step / (t->hi - t->lo);
+                double nd = axis ? c->cap_tick + 0.35 * c->em
+                                 : layout_max_label_width(c, t, 1) + 0.7 * c->em;
+                *every = spacing >= nd ? 1 : (int)ceil(nd / fmax(spacing, 1e-9));
             }
         }
     }
