@@ -119,6 +119,13 @@ int main(void)
         CHECK(strcmp(buf, fmt[i].want) == 0, "plot_format(%g) = '%s', want '%s'", fmt[i].v, buf,
               fmt[i].want);
     }
+    /* Below 1e-9 of its scale a value is rounding: 0. */
+    plot_format_scaled(buf, sizeof buf, 1.247e-13, 5.0);
+    CHECK(strcmp(buf, "0") == 0, "1.247e-13 against 5 is '%s'", buf);
+    plot_format_scaled(buf, sizeof buf, 2.643e-32, 2.0e5);
+    CHECK(strcmp(buf, "0") == 0, "2.643e-32 against 2e5 is '%s'", buf);
+    plot_format_scaled(buf, sizeof buf, 1.247e-3, 5.0);
+    CHECK(strcmp(buf, "0.001\xE2\x80\x89" "247") == 0, "1.247e-3 against 5 is '%s'", buf);
     double angles[] = {30, 45, 60, 70.5, 78, 85};
     int dec = plot_list_decimals(angles, 6);
     plot_format_fixed(buf, sizeof buf, 30, dec);

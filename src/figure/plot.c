@@ -345,6 +345,11 @@ void plot_format(char *buf, size_t n, double v)
     snprintf(buf, n, "%s\xC3\x97" "10%s", mant, sup);
 }
 
+void plot_format_scaled(char *buf, size_t n, double v, double scale)
+{
+    plot_format(buf, n, isfinite(v) && isfinite(scale) && fabs(v) <= 1e-9 * fabs(scale) ? 0 : v);
+}
+
 int plot_list_decimals(const double *v, size_t n)
 {
     int d = 0;

@@ -235,6 +235,12 @@ struct plot_style plot_marker(struct rgba color, enum dl_marker shape, double ra
 #define PLOT_SIG 4
 void plot_format(char *buf, size_t n, double v);
 
+/* v as plot_format writes it, but 0 when it is below 1e-9 of `scale` (the
+ * size of what it is compared with: the other coordinate of a point, the
+ * distance an offset is part of), where it is rounding, not a result:
+ * "(0, 3.28) m", not "(1.247×10⁻¹³, 3.28) m". */
+void plot_format_scaled(char *buf, size_t n, double v, double scale);
+
 /* v with exactly `decimals` digits after the point, grouped and signed as
  * plot_format does (tick labels, lists that share their decimals). */
 void plot_format_fixed(char *buf, size_t n, double v, int decimals);

@@ -1,6 +1,7 @@
 /* Task 2 `analytic`: the exact trajectory from an equally spaced x array;
  * its figure marks the apogee, labelled with its coordinates, and the
  * range. */
+#include <math.h>
 #include <stdio.h>
 
 #include "model/analytic.h"
@@ -44,8 +45,9 @@ static void describe(const void *args, const void *results, const char *title, s
                          plot_line(palette_blue, TASK_LINE_PT), "Trajectory");
     plot_series_time(p, id, r->t);
 
-    plot_format(a, sizeof a, r->xa);
-    plot_format(b, sizeof b, r->ya);
+    double scale = fmax(fabs(r->xa), fabs(r->ya));
+    plot_format_scaled(a, sizeof a, r->xa, scale);
+    plot_format_scaled(b, sizeof b, r->ya, scale);
     snprintf(text, sizeof text, "Apogee (%s, %s) m", a, b);
     snprintf(ann, sizeof ann, "(%s, %s) m", a, b);
     plot_point(p, pn, r->xa, r->ya,

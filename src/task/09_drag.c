@@ -100,8 +100,9 @@ static void describe(const void *args, const void *results, const char *title, s
     plot_format(b, sizeof b, r->T_drag);
     snprintf(line, sizeof line, "With drag: R = %s m, T = %s s", a, b);
     plot_info(p, line);
-    plot_format(a, sizeof a, r->x_apogee_drag);
-    plot_format(b, sizeof b, r->y_apogee_drag);
+    double scale = fmax(fabs(r->x_apogee_drag), fabs(r->y_apogee_drag));
+    plot_format_scaled(a, sizeof a, r->x_apogee_drag, scale);
+    plot_format_scaled(b, sizeof b, r->y_apogee_drag, scale);
     snprintf(line, sizeof line, "    apogee (%s, %s) m", a, b);
     plot_info(p, line);
     plot_format(a, sizeof a, r->R_free);

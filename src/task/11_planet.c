@@ -572,8 +572,11 @@ static void describe(const void *args, const void *results, const char *title, s
     snprintf(text, sizeof text, "Highest: %s m above the surface", a);
     plot_info(p, text);
     if (isfinite(r->east_offset)) {
-        plot_format(a, sizeof a, r->east_offset);
-        plot_format(b, sizeof b, r->north_offset);
+        /* Offsets are parts of the flight's own length: what is 1e-9 of it
+         * is the integrator's rounding (a planet that does not turn). */
+        double scale = fmax(fmax(fabs(r->east_offset), fabs(r->north_offset)), r->downrange);
+        plot_format_scaled(a, sizeof a, r->east_offset, scale);
+        plot_format_scaled(b, sizeof b, r->north_offset, scale);
         snprintf(text, sizeof text, "Against a planet that does not turn: %s m east, %s m "
                  "north", a, b);
         plot_info(p, text);
