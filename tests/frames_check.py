@@ -352,10 +352,10 @@ def cmd_reveal(out, scene, name_on, name_off):
         return
     if on['task'] == 8:
         series = [s for s in on['series'] if s['label'] == 'contacts'][0]
-        stride = series['marker_stride'] or 1
+        marked = series.get('markers_at') or range(series['marker_count'])
         r = series['marker_px'] + 1
         checked = 0
-        for i in range(0, len(cts), stride):
+        for i in (i for i in marked if i < len(cts)):
             c = cts[i]
             cx, cy = m(*pos(c))
             before = [k for k in range(n) if times[k] < c]

@@ -383,7 +383,8 @@ struct series {
     size_t nsegs;
     double visible;       /* fraction of spanned columns, -1 unknown */
     double marker_r;      /* radius of its own markers, px (a marker-only series) */
-    size_t stride;        /* markers at every stride-th point, 0 none */
+    size_t nmk;           /* per-step markers: how many (summary.json marker_count) */
+    size_t *mk;           /* their points (markers_at), NULL: the first nmk */
 };
 
 /* A marked point as summary.json reports it. */
@@ -687,7 +688,14 @@ static int load_fig(struct fig *f, const struct scene *sc, const struct item *it
         q->neutral = mx - mn <= 16;
         q->visible = -1;
         q->marker_r = json_num(s, "marker_px", 0);
-        q->stride = (size_t)json_num(s, "marker_stride", 0);
+        q->nmk = (size_t)json_num(s, "marker_count", 0);
+        const cJSON *at = cJSON_GetObjectItem(s, "markers_at");
+        q->mk = NULL;
+        if (cJSON_IsArray(at) && (size_t)cJSON_GetArraySize(at) == q->nmk && q->nmk) {
+            q->mk = calloc(q->nmk, sizeof *q->mk);
+            for (size_t j = 0; j < q->nmk; j++)
+                q->mk[j] = (size_t)cJSON_GetArrayItem(at, (int)j)->valuedouble;
+        }
         if (panel_mapping(f->item, q->panel, &q->m))
             memset(&q->m, 0, sizeof q->m);
     }
@@ -718,6 +726,7 @@ static void free_fig(struct fig *f)
         free(f->ser[i].x);
         free(f->ser[i].y);
         free(f->ser[i].segs);
+        free(f->ser[i].mk);
     }
     free(f->ser);
     free(f->marks);
@@ -902,11 +911,13 @@ static int excused(const struct fig *f, const struct series *s, int X)
         }
         if (o->panel != s->panel)
             continue;
-        if (o->width == 0 && o->stride) {
-            for (size_t j = 0; j < o->n; j += o->stride)
-                if (fabs(map_x(&o->m, o->x[j]) - cx) <= o->marker_r + rad &&
+        if (o->width == 0 && o->nmk) {
+            for (size_t k2 = 0; k2 < o->nmk; k2++) {
+                size_t j = o->mk ? o->mk[k2] : k2;
+                if (j < o->n && fabs(map_x(&o->m, o->x[j]) - cx) <= o->marker_r + rad &&
                     fabs(map_y(&o->m, o->y[j]) - y) <= o->marker_r + rad)
                     return 1;
+            }
         }
         if (after && o->width > 0 && memcmp(o->colour, s->colour, sizeof o->colour) != 0 &&
             series_distance(o, cx, y, rad + o->width) <= rad + o->width / 2)
@@ -1256,7 +1267,7 @@ static void check_dt(struct fig *f)
     if (strcmp(f->it->name, "t1_dt005") == 0)
         return;
     const char *e = legend_entry(f->item, "Fixed-step model");
-    verdict(e && (contains_ci(e, "every") || contains_ci(e, "marker")),
+    verdict(e && (contains_ci(e, " marked)") || contains_ci(e, "too dense to mark")),
             "[dt-legend] %s: fixed-step legend entry %s%s%s does not say how markers were "
             "thinned", f->where, e ? "\"" : "", e ? e : "missing", e ? "\"" : "");
     if (e)

@@ -75,7 +75,8 @@ struct fig_series {
     double max_dev_px;
     struct rgba color;
     double width_px, dash_on_px, dash_off_px;
-    size_t marker_stride; /* markers at every stride-th point; 0: none drawn */
+    size_t n_markers;     /* per-step markers drawn; 0: none */
+    size_t *marker_at;    /* their points' indices, ascending; NULL: the first n_markers */
     double marker_px;     /* their radius */
 };
 

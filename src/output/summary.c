@@ -299,7 +299,14 @@ static cJSON *item_json(const struct item_result *r, const struct stage *st)
         json_add_number(sj, "width_px", s->width_px);
         double dash[2] = {s->dash_on_px, s->dash_off_px};
         cJSON_AddItemToObject(sj, "dash_px", json_numbers(dash, 2));
-        json_add_number(sj, "marker_stride", (double)s->marker_stride);
+        /* Per-step markers: how many, and which points where some are left
+         * out to keep them apart (every point's marker otherwise). */
+        json_add_number(sj, "marker_count", (double)s->n_markers);
+        if (s->marker_at) {
+            cJSON *at = cJSON_AddArrayToObject(sj, "markers_at");
+            for (size_t j = 0; j < s->n_markers; j++)
+                cJSON_AddItemToArray(at, cJSON_CreateNumber((double)s->marker_at[j]));
+        }
         json_add_number(sj, "marker_px", s->marker_px);
         cJSON_AddItemToArray(series, sj);
     }

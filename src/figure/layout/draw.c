@@ -8,6 +8,7 @@
 
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "text/font.h"
 #include "figure/colormap.h"
@@ -228,17 +229,20 @@ static struct dlist *reveal_at(struct ctx *c, double t)
     return &c->rep->reveals.v[c->rep->reveals.n - 1].dl;
 }
 
-/* Markers every stride-th point of q[0..n), without an outline: an outline
+/* The markers mk of q[0..n) (those with indices below n), without an outline: an outline
  * would paint the line under dense markers white. */
-void layout_step_markers(struct dlist *dl, const struct dl_point *q, size_t n, size_t stride,
-                         const struct plot_style *st, double sp, struct dl_rect clip)
+void layout_step_markers(struct dlist *dl, const struct dl_point *q, size_t n,
+                         const struct layout_marks *mk, const struct plot_style *st, double sp,
+                         struct dl_rect clip)
 {
-    if (!stride || !n)
+    size_t m = 0;
+    while (m < mk->n && (mk->at ? mk->at[m] : m) < n)
+        m++;
+    if (!m)
         return;
-    size_t m = (n - 1) / stride + 1;
     struct dl_point *mq = ap_malloc(m * sizeof *mq);
     for (size_t j = 0; j < m; j++)
-        mq[j] = q[j * stride];
+        mq[j] = q[mk->at ? mk->at[j] : j];
     static const struct rgba none = {0, 0, 0, 0};
     dl_clip(dl_markers(dl, mq, m, st->shape, st->marker_pt * sp, st->color, none, 0), clip);
     free(mq);
@@ -302,8 +306,12 @@ void layout_draw_series(struct ctx *c, int i)
         struct dl_point *q = layout_map_series(f, s, &m);
         struct fig_series fs = {ap_strdup(s->name), i, m, m, 0, s->style.color,
                                 s->style.width_pt * c->sp, s->style.dash_on_pt * c->sp,
-                                s->style.dash_off_pt * c->sp, c->stride[k],
+                                s->style.dash_off_pt * c->sp, c->marks[k].n, NULL,
                                 s->style.marker ? marker_px(c, &s->style) : 0};
+        if (c->marks[k].at) {
+            fs.marker_at = ap_malloc(c->marks[k].n * sizeof *fs.marker_at);
+            memcpy(fs.marker_at, c->marks[k].at, c->marks[k].n * sizeof *fs.marker_at);
+        }
         ap_vec_push(&c->rep->series, fs);
         int id = (int)c->rep->series.n - 1;
         if (moves(c, i) && !s->t) {
@@ -313,9 +321,14 @@ void layout_draw_series(struct ctx *c, int i)
         struct plot_style st = s->style;
         if (s->marks && s->t && revealed(c, 0)) {
             /* Each mark from its time on; thinned as in a figure. */
-            size_t stride = c->stride[k] ? c->stride[k] : 1;
-            for (size_t j = 0; j < m && j < s->n; j += stride)
-                layout_step_markers(reveal_at(c, s->t[j]), &q[j], 1, 1, &st, c->sp, panel_rect(f));
+            static const struct layout_marks one = {NULL, 1};
+            const struct layout_marks *mk = &c->marks[k];
+            for (size_t u = 0; u < mk->n; u++) {
+                size_t j = mk->at ? mk->at[u] : u;
+                if (j < m && j < s->n)
+                    layout_step_markers(reveal_at(c, s->t[j]), &q[j], 1, &one, &st, c->sp,
+                                        panel_rect(f));
+            }
             free(q);
             continue;
         }
@@ -330,7 +343,7 @@ void layout_draw_series(struct ctx *c, int i)
             dl_clip(it, panel_rect(f));
         }
         if (st.marker)
-            layout_step_markers(c->dl, q, m, c->stride[k], &st, c->sp, panel_rect(f));
+            layout_step_markers(c->dl, q, m, &c->marks[k], &st, c->sp, panel_rect(f));
         free(q);
     }
 }
@@ -394,9 +407,10 @@ void layout_draw_legend(struct ctx *c, int i)
                                             round(y + L->row * 0.3)}, st.color);
         if (le->kind == LEGEND_LINE)
             layout_stroke(c->dl, (struct dl_point[2]){{sx0, y}, {sx1, y}}, 2, &st, c->sp);
-        int marked = st.marker && (le->series < 0 || c->stride[le->series]);
+        int marked = st.marker && (le->series < 0 || c->marks[le->series].n);
         if (marked && le->series >= 0)
-            layout_step_markers(c->dl, &(struct dl_point){sc, y}, 1, 1, &st, c->sp, b);
+            layout_step_markers(c->dl, &(struct dl_point){sc, y}, 1,
+                                &(struct layout_marks){NULL, 1}, &st, c->sp, b);
         else if (marked)
             point_marker(c, (struct dl_point){sc, y}, &st);
         layout_put_text(c, L->size, c->legend_text[e], sx1 + L->gap, y, 0, 1, layout_ink,

@@ -202,12 +202,8 @@ void fig_frame(const struct plot *p, const struct fig_report *rep, const struct 
             dl_clip(it, clip);
         }
         if (s->style.marker && i < rep->series.n) {
-            if (t)
-                layout_step_markers(dl, t->q, k + 1, rep->series.v[i].marker_stride, &s->style, sp,
-                             clip);
-            else
-                layout_step_markers(dl, q, k + 1, rep->series.v[i].marker_stride, &s->style, sp,
-                             clip);
+            struct layout_marks mk = {rep->series.v[i].marker_at, rep->series.v[i].n_markers};
+            layout_step_markers(dl, t ? t->q : q, k + 1, &mk, &s->style, sp, clip);
         }
         if (!s->piece || tau <= s->t[s->n - 1]) {
             ball_of[nballs] = s;

@@ -66,6 +66,13 @@ enum concession {
 };
 #define CONCEDE_LAST CONCEDE_PANEL_TITLES
 
+/* The per-step markers of a series: at[0..n) its point indices, ascending,
+ * or, with at NULL, its first n points. */
+struct layout_marks {
+    size_t *at;
+    size_t n;
+};
+
 /* A text wrapped onto lines at one size. */
 struct lines {
     char *line[MAX_LINES];
@@ -137,7 +144,7 @@ struct ctx {
     int info_ok;
     AP_VEC(char *) info_lines; /* the info box's lines as drawn: long ones wrapped */
     char **legend_text;      /* per legend entry, as drawn */
-    size_t *stride;          /* per series: markers every stride-th point, 0 none */
+    struct layout_marks *marks; /* per series: the per-step markers drawn (legend.c) */
     AP_VEC(struct dl_rect) taken;
     AP_VEC(struct dl_rect) ann_box;   /* per annotated point, if placed */
     AP_VEC(int) ann_ok;
@@ -297,9 +304,10 @@ int layout_plots_fit(const struct ctx *c);
 
 /* ---- legend.c: per-step markers and legend placement ---- */
 
-/* The stride that keeps consecutive markers of series i two marker sizes
- * apart on screen (markers = auto), 1 for all (on), 0 for none. */
-size_t layout_marker_stride(struct ctx *c, size_t i);
+/* Series i's per-step markers into *mk (its old list freed): with markers
+ * = auto every point whose marker would not touch the last one kept, on
+ * screen; all with on; none with off. */
+void layout_marker_picks(struct ctx *c, size_t i, struct layout_marks *mk);
 
 /* Legend texts as drawn: a per-step series says how its markers were thinned. */
 void layout_legend_texts(struct ctx *c);
@@ -379,8 +387,9 @@ void layout_draw_colorbar(struct ctx *c, int i);
 
 void layout_draw_fills(struct ctx *c, int i);
 
-void layout_step_markers(struct dlist *dl, const struct dl_point *q, size_t n, size_t stride,
-                         const struct plot_style *st, double sp, struct dl_rect clip);
+void layout_step_markers(struct dlist *dl, const struct dl_point *q, size_t n,
+                         const struct layout_marks *mk, const struct plot_style *st, double sp,
+                         struct dl_rect clip);
 
 /* The spheres of panel i, under everything, clipped to the panel. */
 void layout_draw_spheres(struct ctx *c, int i);

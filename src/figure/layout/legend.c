@@ -1,4 +1,4 @@
-/* Legends and per-step markers: the stride that keeps markers apart, the
+/* Legends and per-step markers: which markers stay apart, the
  * legend's texts and box, the occupancy grid of what a legend must not
  * cover, and where each legend goes (inside, in a free grid cell, or
  * outside the plots).
@@ -12,40 +12,38 @@
 
 #include "text/font.h"
 
-/* The stride that keeps consecutive markers of series i two marker sizes
- * apart on screen (markers = auto), 1 for all (on), 0 for none. */
-size_t layout_marker_stride(struct ctx *c, size_t i)
+void layout_marker_picks(struct ctx *c, size_t i, struct layout_marks *mk)
 {
     const struct plot_series *s = &c->p->series.v[i];
-    if (!s->style.marker || s->n == 0)
-        return 0;
-    if (!s->steps || c->o->markers == FIG_MARKERS_ON)
-        return 1;
-    if (c->o->markers == FIG_MARKERS_OFF)
-        return 0;
+    free(mk->at);
+    mk->at = NULL;
+    mk->n = 0;
+    if (!s->style.marker || s->n == 0 || (s->steps && c->o->markers == FIG_MARKERS_OFF))
+        return;
+    if (!s->steps || c->o->markers == FIG_MARKERS_ON) {
+        mk->n = s->n;
+        return;
+    }
+    /* Apart by their diameter and a gap of a third of it: they never touch. */
     const struct fig_panel *f = &c->fp[s->panel];
-    double need = 4 * marker_px(c, &s->style); /* two diameters */
+    double r = marker_px(c, &s->style), need = 2 * r + fmax(1.5, 0.6 * r);
     size_t n;
     struct dl_point *q = layout_map_series(f, s, &n);
-    size_t stride = 1;
-    for (;;) {
-        int ok = 1;
-        for (size_t k = 0; k + stride < n && ok; k += stride)
-            ok = hypot(q[k + stride].x - q[k].x, q[k + stride].y - q[k].y) >= need;
-        if (ok || stride >= n)
-            break;
-        stride = stride < 8 ? stride + 1 : stride + stride / 8;
-    }
+    mk->at = ap_malloc((n ? n : 1) * sizeof *mk->at);
+    for (size_t j = 0; j < n; j++)
+        if (!mk->n || hypot(q[j].x - q[mk->at[mk->n - 1]].x,
+                            q[j].y - q[mk->at[mk->n - 1]].y) >= need)
+            mk->at[mk->n++] = j;
     free(q);
-    /* Fewer than three markers say nothing about the steps. */
-    return n && (n - 1) / stride + 1 >= 3 ? stride : 0;
-}
-
-static const char *ordinal(size_t n)
-{
-    if (n % 100 >= 11 && n % 100 <= 13)
-        return "th";
-    return n % 10 == 1 ? "st" : n % 10 == 2 ? "nd" : n % 10 == 3 ? "rd" : "th";
+    if (mk->n == n) { /* every one: no list */
+        free(mk->at);
+        mk->at = NULL;
+    } else if (mk->n < 3 && n >= 3) {
+        /* Fewer than three markers say nothing about the steps. */
+        free(mk->at);
+        mk->at = NULL;
+        mk->n = 0;
+    }
 }
 
 /* A legend text without its numbers, as the plan's compact entries show
@@ -89,12 +87,12 @@ void layout_legend_texts(struct ctx *c)
         }
         if (l->series >= 0 && c->p->series.v[l->series].steps &&
             c->p->series.v[l->series].style.marker && c->o->markers == FIG_MARKERS_AUTO) {
-            size_t st = c->stride[l->series];
+            size_t shown = c->marks[l->series].n, all = c->p->series.v[l->series].n;
             size_t len = strlen(buf);
-            if (st == 0)
+            if (shown == 0)
                 snprintf(buf + len, sizeof buf - len, " (too dense to mark)");
-            else if (st > 1)
-                snprintf(buf + len, sizeof buf - len, " (every %zu%s marked)", st, ordinal(st));
+            else if (shown < all)
+                snprintf(buf + len, sizeof buf - len, " (%zu of %zu marked)", shown, all);
         }
         c->legend_text[e] = ap_strdup(buf);
     }
@@ -152,7 +150,7 @@ void layout_build_occupancy(struct ctx *c, int i)
         return;
     double key[9] = {f->left, f->top, f->right, f->bottom, f->x0, f->x1, f->y0, f->y1, 0};
     for (size_t k = 0; k < c->p->series.n; k++)
-        key[8] = key[8] * 31 + (double)c->stride[k];
+        key[8] = key[8] * 31 + (double)c->marks[k].n;
     if (s->has_occ && memcmp(key, s->occ_key, sizeof key) == 0)
         return;
     if (s->has_occ)
@@ -174,9 +172,12 @@ void layout_build_occupancy(struct ctx *c, int i)
             rad = fmax(rad, (PT_BALL + 1.2) * c->sp + 1.5);
         if (rad > 0)
             occ_stroke(&s->occ, q, m, rad);
-        size_t st = c->stride[k];
-        for (size_t j = 0; st && j < m; j += st)
-            occ_disc(&s->occ, q[j], marker_px(c, &se->style) + 1.5);
+        const struct layout_marks *mk = &c->marks[k];
+        for (size_t j = 0; j < mk->n; j++) {
+            size_t at = mk->at ? mk->at[j] : j;
+            if (at < m)
+                occ_disc(&s->occ, q[at], marker_px(c, &se->style) + 1.5);
+        }
         free(q);
     }
     for (size_t k = 0; k < p->points.n; k++)

@@ -96,7 +96,7 @@ static void ctx_init(struct ctx *c, const struct plot *p, const struct fig_opts 
     c->rowT = ap_calloc((size_t)ncell, sizeof *c->rowT);
     c->rowB = ap_calloc((size_t)ncell, sizeof *c->rowB);
     c->legend_text = ap_calloc(p->legend.n + 1, sizeof *c->legend_text);
-    c->stride = ap_calloc(p->series.n + 1, sizeof *c->stride);
+    c->marks = ap_calloc(p->series.n + 1, sizeof *c->marks);
     for (int i = 0; i < c->np; i++) {
         struct pstate *s = &c->ps[i];
         const struct plot_panel *pn = &p->panels.v[i];
@@ -146,7 +146,9 @@ static void ctx_free(struct ctx *c)
     for (size_t i = 0; i < c->dropped.n; i++)
         free(c->dropped.v[i]);
     free(c->legend_text);
-    free(c->stride);
+    for (size_t k = 0; k < c->p->series.n; k++)
+        free(c->marks[k].at);
+    free(c->marks);
     free(c->ps);
     free(c->fp);
     free(c->colL);
@@ -287,7 +289,7 @@ static int plan_level(struct ctx *c)
         layout_arrange(c, cols);
         reserve_stamp(c);
         for (size_t k = 0; k < c->p->series.n; k++)
-            c->stride[k] = layout_marker_stride(c, k);
+            layout_marker_picks(c, k, &c->marks[k]);
         layout_legend_texts(c);
         for (int i = 0; i < c->np; i++)
             layout_build_occupancy(c, i);
@@ -619,8 +621,10 @@ void fig_report_free(struct fig_report *rep)
 {
     for (size_t i = 0; i < rep->legend.n; i++)
         free(rep->legend.v[i]);
-    for (size_t i = 0; i < rep->series.n; i++)
+    for (size_t i = 0; i < rep->series.n; i++) {
         free(rep->series.v[i].name);
+        free(rep->series.v[i].marker_at);
+    }
     for (size_t i = 0; i < rep->texts.n; i++)
         free(rep->texts.v[i].text);
     for (size_t i = 0; i < rep->warnings.n; i++)
