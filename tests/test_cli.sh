@@ -520,6 +520,12 @@ if [ "$n" -eq 2 ]; then ok; else bad "two errors reported as $n"; fi
 printf '[figure f]\ntask = 2\nwidth = 320\nheight = 200\nxlim = 0, 1e-12\nylim = 0, 1e-150\n' > "$T/narrow.ini"
 "$APOGEE" -q -o "$T/narrow" "$T/narrow.ini" 2> /dev/null && pngcheck -q "$T/narrow/narrow/f.png" > /dev/null && ok ||
     bad "narrow xlim/ylim: rc=$?"
+# A marked point a user's xlim leaves out of view has no legend entry:
+# task 2's apogee (5.07 m) and range (11.15 m) beyond xlim = 0, 4.
+printf '[figure f]\ntask = 2\nxlim = 0, 4\n' > "$T/xlim.ini"
+"$APOGEE" -q -o "$T/xlim" "$T/xlim.ini" 2> /dev/null
+legend=$(/usr/bin/python3 -c 'import json,sys; print("|".join(json.load(open(sys.argv[1]))["items"][0]["legend"]))' "$T/xlim/xlim/summary.json")
+[ "$legend" = "Trajectory" ] && ok || bad "points out of xlim keep their legend entries: '$legend'"
 # At 320x200 the axis labels are shortened or left out, but never their
 # scale: the tick numbers 0..1 mean 0..1e-12 m only with it.
 scales=$(/usr/bin/python3 -c 'import json,sys; t=json.load(open(sys.argv[1]))["items"][0]["texts"]; print("|".join(x["text"] for x in t if x["role"]=="axis_label"))' "$T/narrow/narrow/summary.json")

@@ -151,7 +151,7 @@ void plot_legend_entry(struct plot *p, int panel, const char *text, enum legend_
 {
     if (!text)
         return;
-    struct plot_legend e = {panel, ap_strdup(text), kind, style, -1};
+    struct plot_legend e = {panel, ap_strdup(text), kind, style, -1, -1};
     ap_vec_push(&p->legend, e);
 }
 
@@ -182,7 +182,10 @@ void plot_point(struct plot *p, int panel, double x, double y, struct plot_style
 {
     struct plot_point pt = {panel, x, y, style, dup_or_null(annotation), NAN};
     ap_vec_push(&p->points, pt);
+    size_t before = p->legend.n;
     plot_legend_entry(p, panel, legend, LEGEND_MARKER, style);
+    if (p->legend.n > before)
+        p->legend.v[before].point = (int)p->points.n - 1;
 }
 
 void plot_point_time(struct plot *p, double t)

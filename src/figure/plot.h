@@ -117,6 +117,7 @@ struct plot_legend {
     enum legend_kind kind;
     struct plot_style style;
     int series;
+    int point; /* the marked point it names (plot_point's), or -1 */
 };
 
 #define PLOT_INCLUDE_MAX 8

@@ -392,7 +392,7 @@ void layout_draw_legend(struct ctx *c, int i)
     int rows = (L->n + L->ncol - 1) / L->ncol, idx = 0;
     for (size_t e = 0; e < c->p->legend.n; e++) {
         const struct plot_legend *le = &c->p->legend.v[e];
-        if (le->panel != i)
+        if (le->panel != i || !layout_legend_shown(c, e))
             continue;
         int col = idx / rows, row = idx % rows;
         idx++;

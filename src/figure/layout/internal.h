@@ -312,6 +312,10 @@ void layout_marker_picks(struct ctx *c, size_t i, struct layout_marks *mk);
 /* Legend texts as drawn: a per-step series says how its markers were thinned. */
 void layout_legend_texts(struct ctx *c);
 
+/* Whether legend entry e is drawn: not when it names a marked point that
+ * a user's xlim or ylim leaves out of view. */
+int layout_legend_shown(const struct ctx *c, size_t e);
+
 /* text without its numbers, as compact legend entries show it ("Apogee
  * (5.069, 3.282) m" is "Apogee"), into buf. */
 void layout_compact_text(const char *text, char *buf, size_t n);

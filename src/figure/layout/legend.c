@@ -46,6 +46,13 @@ void layout_marker_picks(struct ctx *c, size_t i, struct layout_marks *mk)
     }
 }
 
+int layout_legend_shown(const struct ctx *c, size_t e)
+{
+    int k = c->p->legend.v[e].point;
+    return k < 0 || (size_t)k >= c->p->points.n ||
+           layout_point_shown(&c->fp[c->p->points.v[k].panel], &c->p->points.v[k]);
+}
+
 /* A legend text without its numbers, as the plan's compact entries show
  * it: the name before ": " ("Low ball: θ = 30.76°" is "Low ball"; "θ =
  * 60°: R = 9.862 m" is "θ = 60°"), else before " (" ("Apogee (5.069,
@@ -112,14 +119,14 @@ static void legend_measure(struct ctx *c, int i, int ncol, double size)
     L->pady = c->em * 0.4 * k;
     L->colgap = c->em * 1.0 * k;
     for (size_t e = 0; e < c->p->legend.n; e++)
-        L->n += c->p->legend.v[e].panel == i;
+        L->n += c->p->legend.v[e].panel == i && layout_legend_shown(c, e);
     L->ncol = clampi(ncol, 1, L->n > 16 ? 16 : (L->n ? L->n : 1));
     int rows = (L->n + L->ncol - 1) / L->ncol;
     for (int k2 = 0; k2 < 16; k2++)
         L->colw[k2] = 0;
     int idx = 0;
     for (size_t e = 0; e < c->p->legend.n; e++) {
-        if (c->p->legend.v[e].panel != i)
+        if (c->p->legend.v[e].panel != i || !layout_legend_shown(c, e))
             continue;
         int col = idx / (rows ? rows : 1);
         int w = text_width(c->o->font, size, c->legend_text[e]);
