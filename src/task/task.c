@@ -102,7 +102,7 @@ static int in_range(const struct key_spec *k, double v)
     return lo && hi;
 }
 
-/* A scene's choice key offers at most this many words (scene.c). */
+/* A scene's choice key offers at most this many words (scene/values.c). */
 #define CHOICE_MAX 16
 
 static int choices_fit(const struct key_spec *k)

@@ -1,0 +1,232 @@
+/* The keys every item and [scene] accept: their table (defaults, ranges,
+ * words), the render options they set, and the animation keys. A new
+ * common key is a line in enum common_key (internal.h), scene_item_keys and
+ * scene_common_specs, and its case in scene_apply_opt or scene_anim_key.
+ */
+#include "scene/internal.h"
+
+#include <math.h>
+#include <string.h>
+#include <strings.h>
+
+#include "figure/layout.h"
+
+const char *const scene_item_keys[] = {"task", "width", "height", "dpi", "tolerance",
+                                       "font", "title", "fps", "frames", "png_level",
+                                       "font_size", "markers", "legend", "grid", "xlim",
+                                       "ylim", "xlabel", "ylabel", "csv", "sweep",
+                                       "format", "clock", "speed", "duration", "reveal",
+                                       "video", "keep_frames", "crf"};
+const size_t scene_item_nkeys = CK_COUNT;
+
+const struct key_spec scene_common_specs[CK_COUNT] = {
+    [CK_WIDTH] = {"width", KEY_REAL, 1600, NULL, 0, 1e6, KEY_MIN_OPEN, "px",
+                  "image width, with a unit px, mm, cm or in", NULL},
+    [CK_HEIGHT] = {"height", KEY_REAL, 1000, NULL, 0, 1e6, KEY_MIN_OPEN, "px",
+                   "image height, with a unit px, mm, cm or in", NULL},
+    [CK_DPI] = {"dpi", KEY_REAL, 100, NULL, 10, 2400, 0, "",
+                "pixels per inch: stored in the PNG, scales text and lines", NULL},
+    [CK_TOLERANCE] = {"tolerance", KEY_REAL, 0.25, NULL, 0, 100, 0, "px",
+                      "RDP simplification tolerance", NULL},
+    [CK_FPS] = {"fps", KEY_REAL, 30, NULL, 0, 1000, KEY_MIN_OPEN, "",
+                "frames per second of the intended video", NULL},
+    [CK_FRAMES] = {"frames", KEY_INT, 120, NULL, 1, 100000, 0, "", "number of frames", NULL},
+    [CK_PNG_LEVEL] = {"png_level", KEY_INT, 0, NULL, 1, 9, 0, "",
+                      "zlib level: 1 fastest, 9 smallest files", NULL},
+    [CK_FONT_SIZE] = {"font_size", KEY_REAL, 0, NULL, 2, 144, 0, "pt",
+                      "base text size", NULL},
+    [CK_MARKERS] = {"markers", KEY_CHOICE, 0, NULL, 0, 0, 0, "", "per-step markers",
+                    FIG_MARKERS_WORDS},
+    [CK_LEGEND] = {"legend", KEY_CHOICE, 0, NULL, 0, 0, 0, "", "legend placement",
+                   FIG_LEGEND_WORDS},
+    [CK_GRID] = {"grid", KEY_CHOICE, 1, NULL, 0, 0, 0, "", "grid lines", ONOFF_WORDS},
+    [CK_XLIM] = {"xlim", KEY_LIST, 0, NULL, -1e300, 1e300, 0, "", "x axis range", NULL},
+    [CK_YLIM] = {"ylim", KEY_LIST, 0, NULL, -1e300, 1e300, 0, "", "y axis range", NULL},
+    [CK_CSV] = {"csv", KEY_CHOICE, 0, NULL, 0, 0, 0, "", "write NAME.csv", ONOFF_WORDS},
+    [CK_SWEEP] = {"sweep", KEY_CHOICE, 0, NULL, 0, 0, 0, "",
+                  "how a swept key's values are shown", SWEEP_MODE_WORDS},
+    [CK_FORMAT] = {"format", KEY_CHOICE, 0, NULL, 0, 0, 0, "",
+                   "a figure's file formats (a list)", SCENE_FORMAT_WORDS},
+    [CK_CLOCK] = {"clock", KEY_CHOICE, 1, NULL, 0, 0, 0, "",
+                  "\"t = 1.25 s\" in a corner of every frame", ONOFF_WORDS},
+    [CK_SPEED] = {"speed", KEY_REAL, 0, NULL, 0, 1e9, KEY_MIN_OPEN, "",
+                  "seconds of motion a second of video: 1 real time, 0.5 slow motion", NULL},
+    [CK_DURATION] = {"duration", KEY_REAL, 0, NULL, 0, 86400, KEY_MIN_OPEN, "s",
+                     "seconds of video (frames = duration x fps)", NULL},
+    [CK_REVEAL] = {"reveal", KEY_CHOICE, 1, NULL, 0, 0, 0, "",
+                   "markers and results appear when the motion reaches them", ONOFF_WORDS},
+    [CK_VIDEO] = {"video", KEY_CHOICE, 0, NULL, 0, 0, 0, "",
+                  "videos made of the frames (a list; needs ffmpeg)", SCENE_VIDEO_WORDS},
+    [CK_KEEP_FRAMES] = {"keep_frames", KEY_CHOICE, 1, NULL, 0, 0, 0, "",
+                        "no: delete the PNG frames once the videos are made",
+                        "no,yes,off,on"},
+    [CK_CRF] = {"crf", KEY_INT, -1, NULL, 0, 63, 0, "",
+                "video quality: lower is better (x264 0..51, default 23; VP9 0..63, "
+                "default 32)", NULL},
+};
+
+int scene_common_index(const char *name)
+{
+    for (int i = 0; i < CK_COUNT; i++)
+        if (strcmp(scene_item_keys[i], name) == 0)
+            return i;
+    return -1;
+}
+
+/* The defaults of every render option (1600x1000 at 100 dpi, 0.25 px). */
+void scene_default_opts(struct render_opts *o)
+{
+    memset(o, 0, sizeof *o);
+    o->width_len = (struct scene_length){scene_common_specs[CK_WIDTH].def, UNIT_PX, 0};
+    o->height_len = (struct scene_length){scene_common_specs[CK_HEIGHT].def, UNIT_PX, 0};
+    o->width = (int)scene_common_specs[CK_WIDTH].def;
+    o->height = (int)scene_common_specs[CK_HEIGHT].def;
+    o->dpi = scene_common_specs[CK_DPI].def;
+    o->tolerance = scene_common_specs[CK_TOLERANCE].def;
+    o->png_level = 0;
+    o->grid = 1;
+    o->formats = 1u << FORMAT_PNG;
+    snprintf(o->font, sizeof o->font, "DejaVu Sans");
+}
+
+double scene_font_pt(const struct render_opts *o)
+{
+    if (o->font_size > 0)
+        return o->font_size;
+    return (o->width_len.unit != UNIT_PX || o->height_len.unit != UNIT_PX) ? 10.0 : 11.5;
+}
+
+/* Pixels of a length at dpi (rounded), e.g. 85 mm at 300 dpi is 1004. */
+int scene_length_px(const struct scene_length *l, double dpi)
+{
+    static const double per_inch[] = {[UNIT_PX] = 0, [UNIT_MM] = 25.4, [UNIT_CM] = 2.54,
+                                      [UNIT_IN] = 1};
+    double px = l->unit == UNIT_PX ? l->value : l->value / per_inch[l->unit] * dpi;
+    return px > 1e9 ? 1000000000 : (int)lround(px);
+}
+
+void scene_page_pt(const struct render_opts *o, double page[2])
+{
+    static const double pt_per[] = {[UNIT_PX] = 0, [UNIT_MM] = 72 / 25.4,
+                                    [UNIT_CM] = 72 / 2.54, [UNIT_IN] = 72};
+    for (int side = 0; side < 2; side++) {
+        const struct scene_length *l = side ? &o->height_len : &o->width_len;
+        int px = side ? o->height : o->width;
+        page[side] = l->unit == UNIT_PX ? px * 72.0 / o->dpi : l->value * pt_per[l->unit];
+    }
+}
+
+/* Apply a render option key to o. */
+int scene_apply_opt(struct parse_ctx *c, const char *sec, int ck, const struct raw_key *k,
+                     struct render_opts *o)
+{
+    double v;
+    struct param_value pv = {0};
+    const struct key_spec *spec = &scene_common_specs[ck];
+    switch (ck) {
+    case CK_FONT:
+        if (!*k->value) {
+            ERR(c, k->line, "[%s] font: needs a font name, e.g. 'DejaVu Serif'", sec);
+            return -1;
+        }
+        o->font_line = k->line;
+        return scene_value_text(c, sec, "font", k->value, k->line, o->font, sizeof o->font);
+    case CK_XLABEL:
+        return scene_value_text(c, sec, "xlabel", k->value, k->line, o->xlabel, sizeof o->xlabel);
+    case CK_YLABEL:
+        return scene_value_text(c, sec, "ylabel", k->value, k->line, o->ylabel, sizeof o->ylabel);
+    case CK_WIDTH:
+        return scene_value_length(c, sec, spec, k->value, k->line, &o->width_len);
+    case CK_HEIGHT:
+        return scene_value_length(c, sec, spec, k->value, k->line, &o->height_len);
+    case CK_XLIM:
+        if (scene_value_range(c, sec, spec, k->value, k->line, o->xlim))
+            return -1;
+        o->has_xlim = 1;
+        return 0;
+    case CK_YLIM:
+        if (scene_value_range(c, sec, spec, k->value, k->line, o->ylim))
+            return -1;
+        o->has_ylim = 1;
+        return 0;
+    case CK_FORMAT: {
+        struct ap_err e;
+        if (scene_parse_formats(k->value, &o->formats, &e)) {
+            ERR(c, k->line, "[%s] format: %s", sec, e.msg);
+            return -1;
+        }
+        return 0;
+    }
+    case CK_MARKERS: case CK_LEGEND: case CK_GRID: case CK_CSV:
+        if (scene_value_choice(c, sec, spec, k->value, k->line, &pv))
+            return -1;
+        *(ck == CK_MARKERS ? &o->markers : ck == CK_LEGEND ? &o->legend
+          : ck == CK_GRID ? &o->grid : &o->csv) = (int)pv.x;
+        return 0;
+    default:
+        break;
+    }
+    if (scene_value_number(c, sec, spec, k->value, k->line, &v))
+        return -1;
+    switch (ck) {
+    case CK_DPI: o->dpi = v; o->dpi_line = k->line; break;
+    case CK_TOLERANCE: o->tolerance = v; break;
+    case CK_PNG_LEVEL: o->png_level = (int)v; break;
+    case CK_FONT_SIZE: o->font_size = v; break;
+    default: break;
+    }
+    return 0;
+}
+
+/* The keys of [animation] sections alone. */
+int scene_is_anim_key(int ck)
+{
+    return ck == CK_FPS || ck == CK_FRAMES || (ck >= CK_CLOCK && ck <= CK_CRF);
+}
+
+int scene_is_opt_key(int ck)
+{
+    return ck != CK_TASK && ck != CK_TITLE && ck != CK_SWEEP && !scene_is_anim_key(ck);
+}
+
+/* An animation's key other than fps and frames, into it. */
+int scene_anim_key(struct parse_ctx *c, const char *sec, int ck, const struct raw_key *k,
+                    struct item *it)
+{
+    const struct key_spec *spec = &scene_common_specs[ck];
+    struct param_value pv = {0};
+    double v;
+    switch (ck) {
+    case CK_CLOCK: case CK_REVEAL: case CK_KEEP_FRAMES:
+        if (scene_value_choice(c, sec, spec, k->value, k->line, &pv))
+            return -1;
+        *(ck == CK_CLOCK ? &it->clock : ck == CK_REVEAL ? &it->reveal : &it->keep_frames) =
+            (int)pv.x % 2;
+        return 0;
+    case CK_VIDEO: {
+        struct ap_err e;
+        if (!strcasecmp(k->value, "none") || !strcasecmp(k->value, "off")) {
+            it->videos = 0;
+        } else if (scene_parse_videos(k->value, &it->videos, &e)) {
+            ERR(c, k->line, "[%s] video: %s (or none)", sec, e.msg);
+            return -1;
+        }
+        it->video_line = k->line;
+        return 0;
+    }
+    default:
+        break;
+    }
+    if (scene_value_number(c, sec, spec, k->value, k->line, &v))
+        return -1;
+    if (ck == CK_SPEED) {
+        it->speed = v;
+        it->speed_line = k->line;
+    } else if (ck == CK_DURATION) {
+        it->duration = v;
+        it->duration_line = k->line;
+    } else {
+        it->crf = (int)v;
+    }
+    return 0;
+}
