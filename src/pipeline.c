@@ -109,8 +109,10 @@ void pipeline_fig_opts(const struct render_opts *ro, struct text_font *font, int
         .legend = (enum fig_legend)ro->legend, .markers = (enum fig_markers)ro->markers,
         .grid = ro->grid, .has_xlim = ro->has_xlim, .has_ylim = ro->has_ylim,
         .xlim = {ro->xlim[0], ro->xlim[1]}, .ylim = {ro->ylim[0], ro->ylim[1]},
-        .xlabel = ro->xlabel, .ylabel = ro->ylabel,
+        .xlabel = ro->xlabel, .ylabel = ro->ylabel, .no_title = ro->no_title,
     };
+    for (int i = 0; i < ro->nlabels && i < FIG_LABELS_MAX; i++)
+        fo->legend_labels[fo->n_legend_labels++] = ro->labels + ro->label_at[i];
 }
 
 int pipeline_selected(const struct run_opts *o, const char *name)
@@ -712,6 +714,52 @@ static int check_videos(const struct scene *scenes, size_t n, const struct run_o
     return bad;
 }
 
+/* legend_labels gives one text for each legend entry of the item's
+ * figure (the plot's entries, in order: a sweep's combined figure, or a
+ * separate sweep's first): any other count is an error at its line that
+ * lists the entries. Builds the item's content, so only for items with the
+ * key. Returns 1 when it reported an error. */
+static int check_labels(const struct scene *s, const struct item *it, struct ap_diag *diag)
+{
+    if (!it->opts.nlabels)
+        return 0;
+    struct item_result res = {0};
+    struct plot plot;
+    struct ap_err err;
+    int split = it->sweep.nkeys &&
+                (it->sweep.mode == SWEEP_SEPARATE || it->sweep.mode == SWEEP_FRAMES);
+    if (split) {
+        struct plot *plots = sweep_plots(it, 0, &res, &err);
+        if (!plots) {
+            result_free(&res);
+            return 0; /* the render reports it */
+        }
+        plot = plots[0];
+        for (size_t i = 1; i < it->sweep.count; i++)
+            plot_free(&plots[i]);
+        free(plots);
+    } else if (item_plot(it, &plot, &res, &err)) {
+        result_free(&res);
+        return 0;
+    }
+    int bad = (size_t)it->opts.nlabels != plot.legend.n;
+    if (bad) {
+        char list[1024] = "";
+        size_t len = 0;
+        for (size_t e = 0; e < plot.legend.n && len < sizeof list; e++)
+            len += (size_t)snprintf(list + len, sizeof list - len, "%s%s", e ? " | " : "",
+                                    plot.legend.v[e].text);
+        ap_diag_add(diag, "%s:%d: [%s %s] legend_labels: %d label%s for %zu legend entr%s: %s",
+                    s->path, it->opts.labels_line,
+                    it->kind == ITEM_ANIMATION ? "animation" : "figure", it->name, it->opts.nlabels,
+                    it->opts.nlabels == 1 ? "" : "s", plot.legend.n,
+                    plot.legend.n == 1 ? "y" : "ies", plot.legend.n ? list : "(none)");
+    }
+    plot_free(&plot);
+    result_free(&res);
+    return bad;
+}
+
 int pipeline_check(const struct scene *scenes, size_t n, const struct run_opts *o,
                    struct ap_diag *diag)
 {
@@ -723,6 +771,7 @@ int pipeline_check(const struct scene *scenes, size_t n, const struct run_opts *
             if (!pipeline_selected(o, it->name))
                 continue;
             any = 1;
+            bad |= check_labels(&scenes[si], it, diag);
             int seen = 0; /* each pattern once per scene */
             for (size_t j = 0; j < i && !seen; j++)
                 seen = strcmp(scenes[si].items[j].opts.font, it->opts.font) == 0;

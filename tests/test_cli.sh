@@ -520,6 +520,17 @@ if [ "$n" -eq 2 ]; then ok; else bad "two errors reported as $n"; fi
 printf '[figure f]\ntask = 2\nwidth = 320\nheight = 200\nxlim = 0, 1e-12\nylim = 0, 1e-150\n' > "$T/narrow.ini"
 "$APOGEE" -q -o "$T/narrow" "$T/narrow.ini" 2> /dev/null && pngcheck -q "$T/narrow/narrow/f.png" > /dev/null && ok ||
     bad "narrow xlim/ylim: rc=$?"
+# title = none leaves the title block out; legend_labels replaces the
+# legend's texts in order ('-' keeps one); another count is an error at
+# its line (exit 2, nothing rendered) that lists the entries.
+printf '[figure f]\ntask = 2\ntitle = none\nlegend_labels = Path | - | Range\n' > "$T/labels.ini"
+"$APOGEE" -q -o "$T/labels" "$T/labels.ini" 2> /dev/null
+got=$(/usr/bin/python3 -c 'import json,sys; it=json.load(open(sys.argv[1]))["items"][0]; print("|".join(it["legend"]) + "#" + ",".join(t["text"] for t in it["texts"] if t["role"] in ("title", "subtitle")))' "$T/labels/labels/summary.json")
+[ "$got" = "Path|Apogee (5.069, 3.282) m|Range#" ] && ok || bad "title = none, legend_labels: '$got'"
+printf '[figure f]\ntask = 2\n\nlegend_labels = a | b\n' > "$T/labels2.ini"
+"$APOGEE" -q -o "$T/labels2" "$T/labels2.ini" 2> "$T/stderr"; rc=$?
+if [ $rc -eq 2 ] && grep -q "labels2.ini:4: \[figure f\] legend_labels: 2 labels for 3 legend entries: Trajectory | Apogee" "$T/stderr" &&
+   [ ! -e "$T/labels2/labels2" ]; then ok; else bad "legend_labels count: rc=$rc $(cat "$T/stderr")"; fi
 # A marked point a user's xlim leaves out of view has no legend entry:
 # task 2's apogee (5.07 m) and range (11.15 m) beyond xlim = 0, 4.
 printf '[figure f]\ntask = 2\nxlim = 0, 4\n' > "$T/xlim.ini"

@@ -32,6 +32,8 @@ enum fig_legend {
 enum fig_markers { FIG_MARKERS_AUTO, FIG_MARKERS_ON, FIG_MARKERS_OFF };
 #define FIG_MARKERS_WORDS "auto,on,off"
 
+#define FIG_LABELS_MAX 32
+
 /* Image size, resolution, font and the user's figure options. */
 struct fig_opts {
     int width, height; /* px */
@@ -47,7 +49,9 @@ struct fig_opts {
     int has_xlim, has_ylim;
     double xlim[2], ylim[2]; /* the main panel's axis ranges */
     const char *xlabel, *ylabel; /* the main panel's axis labels; NULL keeps the plot's */
-    const char *const *legend_labels; /* the legend's texts in order ("-": the plot's) */
+    int no_title;      /* 1: no title block (title = none) */
+    const char *legend_labels[FIG_LABELS_MAX]; /* the legend's texts in order ("-": the
+                                                * plot's); the first n_legend_labels */
     size_t n_legend_labels;
 };
 

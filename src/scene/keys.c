@@ -16,7 +16,7 @@ const char *const scene_item_keys[] = {"task", "width", "height", "dpi", "tolera
                                        "font_size", "markers", "legend", "grid", "xlim",
                                        "ylim", "xlabel", "ylabel", "csv", "sweep",
                                        "format", "clock", "speed", "duration", "reveal",
-                                       "video", "keep_frames", "crf"};
+                                       "video", "keep_frames", "crf", "legend_labels"};
 const size_t scene_item_nkeys = CK_COUNT;
 
 const struct key_spec scene_common_specs[CK_COUNT] = {
@@ -116,6 +116,37 @@ void scene_page_pt(const struct render_opts *o, double page[2])
     }
 }
 
+/* legend_labels = Path | - | Range: the texts split at '|' and trimmed
+ * into o->labels; an empty one is an error (write "-" to keep one). */
+static int legend_labels(struct parse_ctx *c, const char *sec, const struct raw_key *k,
+                         struct render_opts *o)
+{
+    if (scene_value_text(c, sec, "legend_labels", k->value, k->line, o->labels,
+                         sizeof o->labels))
+        return -1;
+    o->nlabels = 0;
+    o->labels_line = k->line;
+    for (char *s = o->labels;;) {
+        char *bar = strchr(s, '|');
+        if (bar)
+            *bar = 0;
+        scene_trim(&s);
+        if (!*s) {
+            ERR(c, k->line, "[%s] legend_labels: label %d is empty; '-' keeps the plot's own",
+                sec, o->nlabels + 1);
+            return -1;
+        }
+        if (o->nlabels == SCENE_LABELS_MAX) {
+            ERR(c, k->line, "[%s] legend_labels: more than %d labels", sec, SCENE_LABELS_MAX);
+            return -1;
+        }
+        o->label_at[o->nlabels++] = (unsigned short)(s - o->labels);
+        if (!bar)
+            return 0;
+        s = bar + 1;
+    }
+}
+
 /* Apply a render option key to o. */
 int scene_apply_opt(struct parse_ctx *c, const char *sec, int ck, const struct raw_key *k,
                      struct render_opts *o)
@@ -133,6 +164,8 @@ int scene_apply_opt(struct parse_ctx *c, const char *sec, int ck, const struct r
         return scene_value_text(c, sec, "font", k->value, k->line, o->font, sizeof o->font);
     case CK_XLABEL:
         return scene_value_text(c, sec, "xlabel", k->value, k->line, o->xlabel, sizeof o->xlabel);
+    case CK_LEGEND_LABELS:
+        return legend_labels(c, sec, k, o);
     case CK_YLABEL:
         return scene_value_text(c, sec, "ylabel", k->value, k->line, o->ylabel, sizeof o->ylabel);
     case CK_WIDTH:

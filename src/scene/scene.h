@@ -16,6 +16,7 @@
 
 #define SCENE_NAME_MAX 40 /* a name and "animation " fit inih's 49-character header */
 #define SCENE_TEXT_MAX 256
+#define SCENE_LABELS_MAX 32 /* legend_labels entries */
 
 enum item_kind { ITEM_FIGURE, ITEM_ANIMATION };
 
@@ -84,6 +85,12 @@ struct render_opts {
     int has_xlim, has_ylim;
     double xlim[2], ylim[2];  /* the main panel's axis ranges, data units */
     char xlabel[SCENE_TEXT_MAX], ylabel[SCENE_TEXT_MAX]; /* "" keeps the task's */
+    int no_title;             /* title = none: no title block at all */
+    /* legend_labels = A | - | C: the texts one after another, each ended by
+     * a 0 ("-" keeps the plot's), at label_at[0..nlabels) in labels. */
+    char labels[SCENE_TEXT_MAX];
+    unsigned short label_at[SCENE_LABELS_MAX];
+    int nlabels, labels_line;
 };
 
 /* A sweep: at most two keys of an item given several values (their

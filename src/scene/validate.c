@@ -385,8 +385,11 @@ static int build_item(struct parse_ctx *c, const struct raw_section *sec, enum i
             if (!scene_value_choice(c, sec->name, &scene_common_specs[CK_SWEEP], k->value, k->line, &pv))
                 it->sweep.mode = (enum sweep_mode)(int)pv.x;
             it->sweep.mode_line = k->line;
+        } else if (ck == CK_TITLE && strcmp(k->value, "none") == 0) {
+            it->opts.no_title = 1; /* for a caption in the paper instead */
         } else if (ck == CK_TITLE) {
-            scene_value_text(c, sec->name, "title", k->value, k->line, it->title, sizeof it->title);
+            scene_value_text(c, sec->name, "title", k->value, k->line, it->title,
+                             sizeof it->title);
         } else if (kind == ITEM_ANIMATION && ck == CK_FPS) {
             scene_value_number(c, sec->name, &scene_common_specs[CK_FPS], k->value, k->line, &it->fps);
         } else if (kind == ITEM_ANIMATION && ck == CK_FRAMES) {

@@ -217,7 +217,7 @@ void layout_header_fit(struct ctx *c)
     layout_lines_free(&c->title);
     layout_lines_free(&c->subtitle);
     layout_lines_free(&c->note);
-    const char *t = c->p->title;
+    const char *t = c->o->no_title ? NULL : c->p->title;
     const char *dash = t ? strstr(t, "  \xE2\x80\x94  ") : NULL;
     if (t && c->level < CONCEDE_TITLE) {
         char *head = ap_strdup(t);
