@@ -123,6 +123,7 @@ core_src = files(
   'src/output/depfile.c',
   'src/output/shares.c',
   'src/pipeline.c',
+  'src/pipeline_check.c',
   'src/sweep/sweep.c',
 )
 

@@ -1,5 +1,6 @@
 /* Running the stages for every item, in order, on one GL context. */
 #include "pipeline.h"
+#include "pipeline_internal.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -246,8 +247,8 @@ static void warn(const struct scene *s, const struct item *it, struct run_state 
 
 /* The sweep's figures of it, one a combination, their quantities kept in
  * res; with shared 1 their panels span the same ranges. */
-static struct plot *sweep_plots(const struct item *it, int shared, struct item_result *res,
-                                struct ap_err *err)
+struct plot *pipeline_sweep_plots(const struct item *it, int shared, struct item_result *res,
+                                  struct ap_err *err)
 {
     size_t n = it->sweep.count;
     struct plot *plots = ap_calloc(n, sizeof *plots);
@@ -271,13 +272,13 @@ static void plots_free(struct plot *plots, size_t n)
 
 /* The content of it's one figure: its task's, or its sweep's overlay or
  * panels. */
-static int item_plot(const struct item *it, struct plot *plot, struct item_result *res,
-                     struct ap_err *err)
+int pipeline_item_plot(const struct item *it, struct plot *plot, struct item_result *res,
+                       struct ap_err *err)
 {
     if (!it->sweep.nkeys)
         return task_build(it->task, &it->params, it->args, it->title, plot, &res->quantities,
                           err);
-    struct plot *plots = sweep_plots(it, 0, res, err);
+    struct plot *plots = pipeline_sweep_plots(it, 0, res, err);
     if (!plots)
         return -1;
     sweep_combine(it, plots, plot);
@@ -368,7 +369,7 @@ static int lay_out(const struct scene *s, const struct item *it, struct run_stat
                    struct ap_err *err)
 {
     struct text_font *font = font_for(fc, it->opts.font, o, err);
-    if (!font || item_plot(it, plot, res, err))
+    if (!font || pipeline_item_plot(it, plot, res, err))
         return -1;
     return lay_out_plot(s, it, fc, o, font, animated, plot, fo, dl, &res->report, err);
 }
@@ -387,7 +388,7 @@ static int render_each(const struct scene *s, const struct item *it, struct stag
     int frames = it->kind == ITEM_ANIMATION;
     if (frames && stage_mkdir(st, it->name, err))
         return -1;
-    struct plot *plots = sweep_plots(it, 1, res, err);
+    struct plot *plots = pipeline_sweep_plots(it, 1, res, err);
     if (!plots)
         return -1;
     size_t n = it->sweep.count, bytes = (size_t)it->opts.width * (size_t)it->opts.height * 4;
@@ -446,7 +447,6 @@ static int render_each(const struct scene *s, const struct item *it, struct stag
     return rc;
 }
 
-static void result_free(struct item_result *r);
 
 /* Whether the frames of it are paced by speed: seconds of motion a
  * second of video (neither frames nor duration given). */
@@ -480,16 +480,16 @@ int pipeline_resolve(struct scene *scenes, size_t n, struct ap_diag *diag)
             struct item_result res;
             struct ap_err err;
             memset(&res, 0, sizeof res);
-            if (item_plot(it, &plot, &res, &err)) {
+            if (pipeline_item_plot(it, &plot, &res, &err)) {
                 ap_diag_add(diag, "%s:%d: [animation %s] %s", scenes[si].path, it->line,
                             it->name, err.msg);
-                result_free(&res);
+                pipeline_result_free(&res);
                 bad = 1;
                 continue;
             }
             double t_end = fig_time_end(&plot);
             plot_free(&plot);
-            result_free(&res);
+            pipeline_result_free(&res);
             /* A frame every speed / fps seconds; the last shows the landing
              * (less than a step after its slot), so the video lasts the
              * flight time to within one frame. */
@@ -609,7 +609,7 @@ static int render_figure(const struct scene *s, const struct item *it, struct st
     return 0;
 }
 
-static void result_free(struct item_result *r)
+void pipeline_result_free(struct item_result *r)
 {
     quantities_free(&r->quantities);
     for (size_t i = 0; i < r->nswept; i++)
@@ -670,135 +670,6 @@ static int make_videos(const struct scene *s, struct stage *st, const char *ffmp
     r->file = r->more.v[0];
     memmove(r->more.v, r->more.v + 1, --r->more.n * sizeof *r->more.v);
     return 0;
-}
-
-/* ffmpeg for every selected animation that makes a video (one message for
- * --video's, one naming the line of each video key), and an MP4's crf
- * within x264's range. */
-static int check_videos(const struct scene *scenes, size_t n, const struct run_opts *o,
-                        struct ap_diag *diag)
-{
-    int bad = 0, by_flag = 0, looked = 0;
-    char *ffmpeg = NULL;
-    for (size_t si = 0; si < n; si++)
-        for (size_t i = 0; i < scenes[si].nitems; i++) {
-            const struct item *it = &scenes[si].items[i];
-            unsigned want = pipeline_selected(o, it->name) ? video_wanted(it, o->video) : 0;
-            if (!want)
-                continue;
-            if ((want & (1u << VIDEO_MP4)) && it->crf > VIDEO_CRF_MAX_MP4) {
-                ap_diag_add(diag, "%s:%d: [animation %s] crf: %d is more than %d, the most "
-                            "x264 takes for an mp4 (webm takes up to 63)", scenes[si].path,
-                            it->line, it->name, it->crf, VIDEO_CRF_MAX_MP4);
-                bad = 1;
-            }
-            if (!looked++)
-                ffmpeg = video_find_ffmpeg();
-            if (ffmpeg)
-                continue;
-            if (it->video_line) {
-                ap_diag_add(diag, "%s:%d: [animation %s] video: ffmpeg is not on PATH "
-                            "(apt-get install ffmpeg); with video = none the frames are "
-                            "written alone", scenes[si].path, it->video_line, it->name);
-                bad = 1;
-            } else {
-                by_flag = 1;
-            }
-        }
-    if (by_flag) {
-        ap_diag_add(diag, "apogee: --video: ffmpeg is not on PATH (apt-get install ffmpeg); "
-                    "without --video the frames are written alone");
-        bad = 1;
-    }
-    free(ffmpeg);
-    return bad;
-}
-
-/* legend_labels gives one text for each legend entry of the item's
- * figure (the plot's entries, in order: a sweep's combined figure, or a
- * separate sweep's first): any other count is an error at its line that
- * lists the entries. Builds the item's content, so only for items with the
- * key. Returns 1 when it reported an error. */
-static int check_labels(const struct scene *s, const struct item *it, struct ap_diag *diag)
-{
-    if (!it->opts.nlabels)
-        return 0;
-    struct item_result res = {0};
-    struct plot plot;
-    struct ap_err err;
-    int split = it->sweep.nkeys &&
-                (it->sweep.mode == SWEEP_SEPARATE || it->sweep.mode == SWEEP_FRAMES);
-    if (split) {
-        struct plot *plots = sweep_plots(it, 0, &res, &err);
-        if (!plots) {
-            result_free(&res);
-            return 0; /* the render reports it */
-        }
-        plot = plots[0];
-        for (size_t i = 1; i < it->sweep.count; i++)
-            plot_free(&plots[i]);
-        free(plots);
-    } else if (item_plot(it, &plot, &res, &err)) {
-        result_free(&res);
-        return 0;
-    }
-    int bad = (size_t)it->opts.nlabels != plot.legend.n;
-    if (bad) {
-        char list[1024] = "";
-        size_t len = 0;
-        for (size_t e = 0; e < plot.legend.n && len < sizeof list; e++)
-            len += (size_t)snprintf(list + len, sizeof list - len, "%s%s", e ? " | " : "",
-                                    plot.legend.v[e].text);
-        ap_diag_add(diag, "%s:%d: [%s %s] legend_labels: %d label%s for %zu legend entr%s: %s",
-                    s->path, it->opts.labels_line,
-                    it->kind == ITEM_ANIMATION ? "animation" : "figure", it->name, it->opts.nlabels,
-                    it->opts.nlabels == 1 ? "" : "s", plot.legend.n,
-                    plot.legend.n == 1 ? "y" : "ies", plot.legend.n ? list : "(none)");
-    }
-    plot_free(&plot);
-    result_free(&res);
-    return bad;
-}
-
-int pipeline_check(const struct scene *scenes, size_t n, const struct run_opts *o,
-                   struct ap_diag *diag)
-{
-    int bad = 0;
-    for (size_t si = 0; si < n; si++) {
-        int any = 0;
-        for (size_t i = 0; i < scenes[si].nitems; i++) {
-            const struct item *it = &scenes[si].items[i];
-            if (!pipeline_selected(o, it->name))
-                continue;
-            any = 1;
-            bad |= check_labels(&scenes[si], it, diag);
-            int seen = 0; /* each pattern once per scene */
-            for (size_t j = 0; j < i && !seen; j++)
-                seen = strcmp(scenes[si].items[j].opts.font, it->opts.font) == 0;
-            if (seen)
-                continue;
-            struct text_font *f;
-            char *sub = NULL;
-            struct ap_err err;
-            if (text_font_open(it->opts.font, &f, &sub, &err)) {
-                ap_diag_add(diag, "%s:%d: [%s %s] font: %s", scenes[si].path,
-                            it->opts.font_line ? it->opts.font_line : it->line,
-                            it->kind == ITEM_ANIMATION ? "animation" : "figure", it->name,
-                            err.msg);
-                bad = 1;
-                continue;
-            }
-            free(sub);
-            text_font_close(f);
-        }
-        struct ap_err err;
-        if (any && stage_check(o->out, scenes[si].stem, &err)) {
-            ap_diag_add(diag, "%s:0: %s", scenes[si].path, err.msg);
-            bad = 1;
-        }
-    }
-    bad |= check_videos(scenes, n, o, diag);
-    return bad ? -1 : 0;
 }
 
 /* What a run shares across its scenes. */
@@ -1032,7 +903,7 @@ static int run_scene(struct run_ctx *rc, const struct scene *s, const struct sha
             for (size_t k = 0; k < res[i].more.n; k++)
                 printf("%s/%s\n", st.real, res[i].more.v[k]);
         }
-        result_free(&res[i]);
+        pipeline_result_free(&res[i]);
     }
     free(res);
     free(rendered);

@@ -283,8 +283,9 @@ static void find_sweep(struct parse_ctx *c, const struct raw_section *sec, struc
             "overlay (every value's ball flies at once), not %s", sec->name,
             sw->mode == SWEEP_PANELS ? "panels" : "separate");
     else if (sw->nkeys == 2 && sw->mode == SWEEP_OVERLAY && sw->count > 8)
-        ERR(c, sw->mode_line ? ml : it->params.v[sw->key[1]].line, "[%s] sweep: an overlay of two swept keys tells its %zu curves apart by "
-            "legend colours, of which there are 8; use sweep = panels or separate, or "
+        ERR(c, sw->mode_line ? ml : it->params.v[sw->key[1]].line,
+            "[%s] sweep: an overlay of two swept keys tells its %zu curves apart by legend "
+            "colours, of which there are 8; use sweep = panels or separate, or "
             "fewer values", sec->name, sw->count);
     else
         sw->args = ap_calloc(sw->count, sizeof *sw->args);
@@ -382,7 +383,8 @@ static int build_item(struct parse_ctx *c, const struct raw_section *sec, enum i
                 format_line = k->line;
         } else if (ck == CK_SWEEP) {
             struct param_value pv = {0};
-            if (!scene_value_choice(c, sec->name, &scene_common_specs[CK_SWEEP], k->value, k->line, &pv))
+            if (!scene_value_choice(c, sec->name, &scene_common_specs[CK_SWEEP], k->value,
+                                    k->line, &pv))
                 it->sweep.mode = (enum sweep_mode)(int)pv.x;
             it->sweep.mode_line = k->line;
         } else if (ck == CK_TITLE && strcmp(k->value, "none") == 0) {
@@ -391,10 +393,12 @@ static int build_item(struct parse_ctx *c, const struct raw_section *sec, enum i
             scene_value_text(c, sec->name, "title", k->value, k->line, it->title,
                              sizeof it->title);
         } else if (kind == ITEM_ANIMATION && ck == CK_FPS) {
-            scene_value_number(c, sec->name, &scene_common_specs[CK_FPS], k->value, k->line, &it->fps);
+            scene_value_number(c, sec->name, &scene_common_specs[CK_FPS], k->value, k->line,
+                               &it->fps);
         } else if (kind == ITEM_ANIMATION && ck == CK_FRAMES) {
             double v;
-            if (!scene_value_number(c, sec->name, &scene_common_specs[CK_FRAMES], k->value, k->line, &v))
+            if (!scene_value_number(c, sec->name, &scene_common_specs[CK_FRAMES], k->value,
+                                    k->line, &v))
                 it->frames = (int)v;
             frames_line = k->line;
         } else if (kind == ITEM_ANIMATION && ck >= 0 && scene_is_anim_key(ck)) {
