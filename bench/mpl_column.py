@@ -90,19 +90,30 @@ def task2():
     return fig
 
 
-# ------------------------------------------------------------------ task 3
-def task3():
-    p = C.DEFAULTS["target"]
-    X, Y, u, h, g = p["X"], p["Y"], p["u"], p["h"], p["g"]
+def through(X, Y, u, h, g):
+    """Launches from (0, h) through (X, Y): the least speed and its angle,
+    and at speed u the low and high angles (None, None when out of reach);
+    tan(theta) = (u^2 -/+ sqrt(disc)) / (g X), the low root without
+    cancellation."""
     Yp = Y - h
     umin = math.sqrt(g * (Yp + math.sqrt(X * X + Yp * Yp)))
     tmin = math.atan(umin * umin / (g * X))
     disc = u ** 4 - g * (g * X * X + 2 * Yp * u * u)
+    if disc < 0:
+        return umin, tmin, None, None
+    lo = math.atan((g * X * X + 2 * Yp * u * u) / (X * (u * u + math.sqrt(disc))))
+    hi = math.atan((u * u + math.sqrt(disc)) / (g * X))
+    return umin, tmin, lo, hi
+
+
+# ------------------------------------------------------------------ task 3
+def task3():
+    p = C.DEFAULTS["target"]
+    X, Y, u, h, g = p["X"], p["Y"], p["u"], p["h"], p["g"]
+    umin, tmin, lo, hi = through(X, Y, u, h, g)
     fig = new_fig(60)
     ax = fig.add_subplot()
-    if disc >= 0:
-        lo = math.atan((g * X * X + 2 * Yp * u * u) / (X * (u * u + math.sqrt(disc))))
-        hi = math.atan((u * u + math.sqrt(disc)) / (g * X))
+    if lo is not None:
         for th, col, name in ((lo, C.BLUE, "Low ball"), (hi, C.VERMILLION, "High ball")):
             T = X / (u * math.cos(th))
             ax.plot(*parabola(u, th, h, g), color=col,
@@ -140,10 +151,7 @@ def task8():
 def task5():
     p = C.DEFAULTS["envelope"]
     X, Y, u, h, g = p["X"], p["Y"], p["u"], p["h"], p["g"]
-    Yp = Y - h
-    umin = math.sqrt(g * (Yp + math.sqrt(X * X + Yp * Yp)))
-    tmin = math.atan(umin * umin / (g * X))
-    disc = u ** 4 - g * (g * X * X + 2 * Yp * u * u)
+    umin, tmin, lo, hi = through(X, Y, u, h, g)
     tmax = math.asin(1 / math.sqrt(2 + 2 * g * h / (u * u)))
     Rmax = u / g * math.sqrt(u * u + 2 * g * h)
     xb = np.linspace(0, Rmax, 600)
@@ -155,10 +163,7 @@ def task5():
     ax.plot(xb, yb, "--", color=C.BLACK, label="Bounding parabola")
     ax.plot(*parabola(u, tmax, h, g), color=C.GREEN,
             label=f"Max range: {math.degrees(tmax):.4g}°, {Rmax:.0f} m")
-    if disc >= 0:
-        # tan(theta) = (u^2 -/+ sqrt(disc)) / (g X); the low root without cancellation
-        hi = math.atan((u * u + math.sqrt(disc)) / (g * X))
-        lo = math.atan((g * X * X + 2 * Yp * u * u) / (X * (u * u + math.sqrt(disc))))
+    if lo is not None:
         ax.plot(*parabola(u, hi, h, g), color=C.VERMILLION, label=f"High ball: {math.degrees(hi):.2f}°")
         ax.plot(*parabola(u, lo, h, g), color=C.BLUE, label=f"Low ball: {math.degrees(lo):.2f}°")
     ax.plot(*parabola(umin, tmin, h, g), color=C.ORANGE,
