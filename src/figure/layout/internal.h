@@ -25,7 +25,7 @@
 #define EM_PANEL_TITLE 1.1
 #define EM_ANNOT 1.0
 #define EM_NOTE 1.0
-#define EM_PAD 0.6         /* outer margin */
+#define EM_PAD 0.5         /* outer margin */
 #define EM_TICK_LEN 0.35
 #define EM_TICK_PAD 0.3
 #define EM_LABEL_PAD 0.45
@@ -34,8 +34,8 @@
 #define EM_TITLE_GAP 0.45
 #define INFO_LEADING 1.05  /* the Results box's lines, in line heights (matplotlib's 1.2 em) */
 #define EM_INSET 0.4       /* legend and annotations keep this far inside the frame */
-#define EM_MIN_W 3.0       /* the smallest useful data rectangle */
-#define EM_MIN_H 2.0
+#define EM_MIN_W 5.0       /* the smallest useful data rectangle */
+#define EM_MIN_H 3.5
 
 /* plot_style sizes are points at this base size, and scale with the font:
  * at 11.5 pt a figure looks as apogee 0.1 drew it. */
