@@ -68,7 +68,7 @@ static struct text_font *font_for(struct run_state *fc, const char *pattern,
         fc->warnings++;
         if (loud(o))
             fprintf(stderr, "apogee: warning: font '%s' is not installed; using '%s' (%s)\n",
-                    pattern, sub, text_font_path(f));
+                    pattern, sub, text_font_path(f, 0));
     }
     free(sub);
     fc->pattern[fc->n] = ap_strdup(pattern);
@@ -86,7 +86,7 @@ static const char *font_digest(struct run_state *fc, const struct text_font *f)
     if (i == fc->n)
         return "unknown";
     if (!fc->font_sha[i][0]) {
-        char *real = realpath(text_font_path(f), NULL);
+        char *real = realpath(text_font_path(f, 0), NULL);
         if (!real || summary_hash(AT_FDCWD, real, fc->font_sha[i]) != 0)
             snprintf(fc->font_sha[i], sizeof fc->font_sha[i], "unknown");
         free(real);

@@ -4,8 +4,8 @@
 Draws N figures (default 300) from a seeded generator. They cover every
 task, widths of 55 to 180 mm at 150 to 600 dpi and 480 to 3000 px,
 heights at an aspect of 0.45 to 1.2, text of 6 to 14 pt, every legend
-value, sweeps of one and two keys (overlay and panels), and long, Greek
-and Cyrillic titles. apogee renders them with csv = on. Each figure is then
+value, sweeps of one and two keys (overlay and panels), and long, Greek,
+Cyrillic and Japanese titles. apogee renders them with csv = on. Each figure is then
 checked:
 
   inside    every text box lies in the image, 2 px clear of the edge;
@@ -57,7 +57,11 @@ LEGENDS = ["auto", "inside", "outside", "off", "top-left", "top-right", "bottom-
 ONE_PANEL = {1, 2, 3, 4, 5, 8}
 TITLES = ["A trajectory with a title long enough that it cannot fit on one line of a "
           "narrow column figure, so it wraps",
-          "Τροχιά βλήματος", "Траектория полёта мяча"]
+          "Τροχιά βλήματος", "Траектория полёта мяча", "放物線の軌道"]
+# DejaVu Sans has no kana or kanji: apogee draws the Japanese title from
+# fontconfig's fallback, the font fc-match gives for its characters.
+CJK = subprocess.run(["fc-match", "-f", "%{file}\n%{index}", ":charset=653e 8ecc"],
+                     capture_output=True, text=True).stdout.split("\n")
 
 failures = 0
 checks = 0
@@ -115,9 +119,15 @@ _fonts = {}
 
 
 def expected_box(text, px):
-    """The ink box, w x h px, of text set by FreeType at px."""
+    """The ink box, w x h px, of text set by FreeType at px (in the CJK
+    fallback when the text is Japanese)."""
     size = max(1, int(round(px)))
-    font = _fonts.setdefault(size, ImageFont.truetype(FONT, size=size))
+    cjk = any(ord(ch) >= 0x3000 for ch in text)
+    key = (size, cjk)
+    if key not in _fonts:
+        _fonts[key] = (ImageFont.truetype(CJK[0], size=size, index=int(CJK[1] or 0)) if cjk
+                       else ImageFont.truetype(FONT, size=size))
+    font = _fonts[key]
     box = font.getmask(text).getbbox()
     return (box[2] - box[0], box[3] - box[1]) if box else (0, 0)
 

@@ -9,6 +9,7 @@ packages=(
     libcairo2-dev                                          # PDF and EPS figures
     libegl-dev libegl-mesa0 libopengl-dev                  # -Dgl=egl (CI's sanitize build)
     fonts-dejavu-core                                      # the default font
+    fonts-noto-cjk                                         # tests: the fallback for CJK text
     pngcheck ffmpeg                                        # tests (ffmpeg: --video)
     python3-numpy python3-pil                              # tests: decode and compare pixels
     poppler-utils librsvg2-bin ghostscript                 # tests: PDF, SVG, EPS to pixels

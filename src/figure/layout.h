@@ -115,6 +115,9 @@ struct fig_report {
     /* An animation's parts that appear when the motion reaches them: each
      * a time and what to draw from then on (fig_frame adds it). */
     AP_VEC(struct fig_reveal) reveals;
+    /* The font files the texts draw from, the chosen font's first, then
+     * the fallbacks of characters it lacks (src/text/font.h). */
+    AP_VEC(char *) fonts;
     double font_px;          /* base text size, px */
     double style_px;         /* px per point of a plot_style size (lines, markers) */
     /* An animation's clock: its panel (-1: none) and its box, fixed for

@@ -71,7 +71,7 @@ int depfile_write(const struct scene *scenes, size_t n, const char *out, const c
                 break;
             }
             fputs(" \\\n  ", f);
-            dep_path(f, text_font_path(font));
+            dep_path(f, text_font_path(font, 0));
             free(sub);
             text_font_close(font);
         }

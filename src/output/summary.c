@@ -311,6 +311,9 @@ static cJSON *item_json(const struct item_result *r, const struct stage *st)
         cJSON_AddItemToArray(series, sj);
     }
     json_add_number(o, "font_px", r->report.font_px);
+    cJSON *fonts = cJSON_AddArrayToObject(o, "fonts");
+    for (size_t i = 0; i < r->report.fonts.n; i++)
+        cJSON_AddItemToArray(fonts, cJSON_CreateString(r->report.fonts.v[i]));
     if (r->report.clock_panel >= 0) {
         const struct dl_rect *b = &r->report.clock_box;
         cJSON *cj = cJSON_AddObjectToObject(o, "clock");

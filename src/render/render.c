@@ -61,7 +61,7 @@ struct program {
 struct glyph_slot {
     const struct text_font *font;
     long size_key;
-    unsigned index;
+    unsigned face, index; /* the glyph: its face in font, its index there */
     int used;
     int ax, ay, w, h, left, top; /* atlas position and bitmap metrics */
 };
@@ -740,31 +740,32 @@ static void atlas_reset(struct renderer *r)
     r->atlas_generation++;
 }
 
-static size_t slot_hash(const struct text_font *f, long size_key, unsigned index)
+static size_t slot_hash(const struct text_font *f, long size_key, unsigned face, unsigned index)
 {
     uint64_t h = (uint64_t)(uintptr_t)f * 0x9E3779B97F4A7C15ull;
     h ^= (uint64_t)size_key * 0xC2B2AE3D27D4EB4Full;
-    h ^= (uint64_t)index * 0x165667B19E3779F9ull;
+    h ^= ((uint64_t)face << 32 | index) * 0x165667B19E3779F9ull;
     h ^= h >> 29;
     return (size_t)h & (ATLAS_SLOTS - 1);
 }
 
 /* The atlas entry of a glyph, rasterising and uploading it on first use. */
 static const struct glyph_slot *glyph(struct renderer *r, struct text_font *f, double size,
-                                      unsigned index)
+                                      struct text_glyph tg)
 {
     long key = text_size_key(size);
+    unsigned face = tg.face, index = tg.index;
     for (int attempt = 0; attempt < 2; attempt++) {
-        size_t h = slot_hash(f, key, index), probes = 0;
+        size_t h = slot_hash(f, key, face, index), probes = 0;
         while (r->slots[h].used && probes < ATLAS_SLOTS / 2) {
             struct glyph_slot *s = &r->slots[h];
-            if (s->font == f && s->size_key == key && s->index == index)
+            if (s->font == f && s->size_key == key && s->face == face && s->index == index)
                 return s;
             h = (h + 1) & (ATLAS_SLOTS - 1);
             probes++;
         }
         struct text_bitmap bm;
-        if (text_glyph_bitmap(f, size, index, &bm))
+        if (text_glyph_bitmap(f, size, face, index, &bm))
             return NULL;
         if (r->shelf_x + bm.width + 1 > ATLAS_SIZE) {
             r->shelf_x = 0;
@@ -777,8 +778,8 @@ static const struct glyph_slot *glyph(struct renderer *r, struct text_font *f, d
             continue;
         }
         struct glyph_slot *s = &r->slots[h];
-        *s = (struct glyph_slot){f, key, index, 1, r->shelf_x, r->shelf_y, bm.width, bm.rows,
-                                 bm.left, bm.top};
+        *s = (struct glyph_slot){f, key, face, index, 1, r->shelf_x, r->shelf_y, bm.width,
+                                 bm.rows, bm.left, bm.top};
         if (bm.width > 0 && bm.rows > 0) {
             glBindTexture(GL_TEXTURE_2D, r->atlas);
             glPixelStorei(GL_UNPACK_ROW_LENGTH, bm.pitch);
@@ -807,7 +808,7 @@ static void draw_text(struct renderer *r, const struct dl_item *it)
     for (int attempt = 0; attempt < 2; attempt++) {
         unsigned gen = r->atlas_generation;
         for (size_t i = 0; i < run.n; i++)
-            gs[i] = glyph(r, it->u.text.font, it->u.text.size, run.glyphs[i].index);
+            gs[i] = glyph(r, it->u.text.font, it->u.text.size, run.glyphs[i]);
         if (gen == r->atlas_generation)
             break;
     }

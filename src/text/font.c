@@ -8,6 +8,12 @@
  * only where it helps: below HINT_MAX_PX. Larger text (a 300 dpi figure's)
  * keeps its true outlines, as PDF viewers draw them, so a figure's PNG and
  * its PDF agree.
+ *
+ * A character the chosen face lacks (a Japanese title in DejaVu Sans) is
+ * drawn from a fallback face: the first of fontconfig's FcFontSort list for
+ * the chosen font whose character set holds it, as desktop text stacks do.
+ * A font thus has faces 0 (the chosen one) to nfaces - 1, opened as the
+ * text needs them, and each shaped glyph names its face.
  */
 #include "text/font.h"
 
@@ -26,6 +32,7 @@ struct glyph_info {
     long size_key;
     unsigned long cp;
     unsigned index;
+    unsigned face;           /* which of the font's faces has the glyph */
     double advance;          /* px, unhinted */
     int x0, y0, x1, y1;      /* ink box relative to the pen, px, y down; x0 == x1: none */
 };
@@ -42,12 +49,21 @@ static FT_Int32 load_flags(long size_key)
     return size_key < HINT_MAX_PX * 64 ? FT_LOAD_TARGET_LIGHT : FT_LOAD_NO_HINTING;
 }
 
-struct text_font {
-    FT_Library lib;
-    FT_Face face;
+/* One face of a font: the chosen one or a fallback. */
+struct face {
+    FT_Face ft;
     char *path;
     int index;     /* face index in the file */
-    long size_key; /* size currently set on face, 1/64 px; 0 for none */
+    long size_key; /* size currently set on ft, 1/64 px; 0 for none */
+};
+
+struct text_font {
+    FT_Library lib;
+    struct face face[TEXT_FACES_MAX];
+    unsigned nfaces;
+    char *pattern;        /* what the font was opened for: the fallbacks' order */
+    FcFontSet *fallbacks; /* FcFontSort's list for pattern, made on first need */
+    int sorted;           /* fallbacks was asked for (it may be NULL) */
     struct glyph_info cache[GLYPH_CACHE];
 };
 
@@ -56,14 +72,26 @@ long text_size_key(double size_px)
     return lround(size_px * 64.0);
 }
 
-static int set_size(struct text_font *f, double size_px)
+static int set_size(struct face *fc, double size_px)
 {
     long key = text_size_key(size_px);
-    if (key == f->size_key)
+    if (key == fc->size_key)
         return 0;
-    if (FT_Set_Char_Size(f->face, 0, (FT_F26Dot6)key, 72, 72))
+    if (FT_Set_Char_Size(fc->ft, 0, (FT_F26Dot6)key, 72, 72))
         return -1;
-    f->size_key = key;
+    fc->size_key = key;
+    return 0;
+}
+
+/* Load face `index` of file path into fc (its charmap Unicode). */
+static int open_face(FT_Library lib, const char *path, int index, struct face *fc)
+{
+    memset(fc, 0, sizeof *fc);
+    if (FT_New_Face(lib, path, index, &fc->ft))
+        return -1;
+    FT_Select_Charmap(fc->ft, FT_ENCODING_UNICODE);
+    fc->path = ap_strdup(path);
+    fc->index = index;
     return 0;
 }
 
@@ -118,21 +146,22 @@ int text_font_open(const char *pattern, struct text_font **out, char **substitut
     if (!path)
         return -1;
     struct text_font *f = ap_calloc(1, sizeof *f);
-    f->path = path;
     if (FT_Init_FreeType(&f->lib)) {
         free(path);
         free(f);
         return ap_fail(err, "FreeType failed to initialise");
     }
-    if (FT_New_Face(f->lib, path, index, &f->face)) {
+    if (open_face(f->lib, path, index, &f->face[0])) {
         FT_Done_FreeType(f->lib);
         free(f);
         ap_fail(err, "cannot load font file '%s' (for font '%s')", path, pattern);
         free(path);
         return -1;
     }
-    FT_Select_Charmap(f->face, FT_ENCODING_UNICODE);
-    f->index = index;
+    free(path);
+    f->nfaces = 1;
+    /* A file's fallbacks are those of the default sans-serif font. */
+    f->pattern = ap_strdup(strchr(pattern, '/') ? "sans-serif" : pattern);
     *out = f;
     return 0;
 }
@@ -141,25 +170,35 @@ void text_font_close(struct text_font *f)
 {
     if (!f)
         return;
-    FT_Done_Face(f->face);
+    for (unsigned k = 0; k < f->nfaces; k++) {
+        FT_Done_Face(f->face[k].ft);
+        free(f->face[k].path);
+    }
     FT_Done_FreeType(f->lib);
-    free(f->path);
+    if (f->fallbacks)
+        FcFontSetDestroy(f->fallbacks);
+    free(f->pattern);
     free(f);
 }
 
-const char *text_font_path(const struct text_font *f)
+unsigned text_font_faces(const struct text_font *f)
 {
-    return f->path;
+    return f->nfaces;
 }
 
-int text_font_index(const struct text_font *f)
+const char *text_font_path(const struct text_font *f, unsigned face)
 {
-    return f->index;
+    return f->face[face < f->nfaces ? face : 0].path;
 }
 
-const char *text_font_family(const struct text_font *f, struct text_style *st)
+int text_font_index(const struct text_font *f, unsigned face)
 {
-    const FT_Face face = f->face;
+    return f->face[face < f->nfaces ? face : 0].index;
+}
+
+const char *text_font_family(const struct text_font *f, unsigned k, struct text_style *st)
+{
+    const FT_Face face = f->face[k < f->nfaces ? k : 0].ft;
     const TT_OS2 *os2 = FT_Get_Sfnt_Table(face, FT_SFNT_OS2);
     int bold = (face->style_flags & FT_STYLE_FLAG_BOLD) != 0;
     st->weight = os2 && os2->usWeightClass >= 100 && os2->usWeightClass <= 900
@@ -193,6 +232,68 @@ static unsigned long next_codepoint(const unsigned char **s)
     return c;
 }
 
+/* Whether a missing cp is worth a fallback: not a control, a space or a
+ * noncharacter, which no font draws. */
+static int drawable(unsigned long cp)
+{
+    return cp > 0x20 && !(cp >= 0x7F && cp <= 0xA0) && cp != 0xFFFD && cp != 0xFFFE &&
+           cp != 0xFFFF && cp <= 0x10FFFF;
+}
+
+/* The face that has cp when face 0 does not: an open fallback, else the
+ * first font of FcFontSort's list with cp in its character set, opened now
+ * (at most TEXT_FACES_MAX faces). 0 (the chosen face's missing glyph) when
+ * no installed font has cp. */
+static unsigned fallback_face(struct text_font *f, unsigned long cp)
+{
+    if (!drawable(cp))
+        return 0;
+    for (unsigned k = 1; k < f->nfaces; k++)
+        if (FT_Get_Char_Index(f->face[k].ft, cp))
+            return k;
+    if (f->nfaces == TEXT_FACES_MAX)
+        return 0;
+    if (!f->sorted) {
+        f->sorted = 1;
+        FcPattern *pat = FcInit() ? FcNameParse((const FcChar8 *)f->pattern) : NULL;
+        if (pat) {
+            FcConfigSubstitute(NULL, pat, FcMatchPattern);
+            FcDefaultSubstitute(pat);
+            FcResult res;
+            f->fallbacks = FcFontSort(NULL, pat, FcFalse, NULL, &res);
+            FcPatternDestroy(pat);
+        }
+    }
+    for (int i = 0; f->fallbacks && i < f->fallbacks->nfont; i++) {
+        FcPattern *m = f->fallbacks->fonts[i];
+        FcCharSet *cs;
+        FcChar8 *file;
+        FcBool scalable = FcTrue, color = FcFalse;
+        int index = 0;
+        if (FcPatternGetCharSet(m, FC_CHARSET, 0, &cs) != FcResultMatch ||
+            !FcCharSetHasChar(cs, (FcChar32)cp) ||
+            FcPatternGetString(m, FC_FILE, 0, &file) != FcResultMatch)
+            continue;
+        /* Outlines only: colour and bitmap faces do not scale with the text
+         * or go into a PDF as the rest does. */
+        FcPatternGetBool(m, FC_SCALABLE, 0, &scalable);
+        FcPatternGetBool(m, FC_COLOR, 0, &color);
+        if (!scalable || color)
+            continue;
+        FcPatternGetInteger(m, FC_INDEX, 0, &index);
+        struct face *fc = &f->face[f->nfaces];
+        if (open_face(f->lib, (const char *)file, index, fc))
+            continue;
+        if (!FT_Get_Char_Index(fc->ft, cp)) { /* fontconfig's set promised more */
+            FT_Done_Face(fc->ft);
+            free(fc->path);
+            continue;
+        }
+        return f->nfaces++;
+    }
+    return 0;
+}
+
 static const struct glyph_info *glyph_of(struct text_font *f, long key, unsigned long cp)
 {
     size_t h = ((size_t)cp * 2654435761u ^ (size_t)key * 40503u) & (GLYPH_CACHE - 1);
@@ -202,10 +303,13 @@ static const struct glyph_info *glyph_of(struct text_font *f, long key, unsigned
     memset(g, 0, sizeof *g);
     g->size_key = key;
     g->cp = cp;
-    g->index = FT_Get_Char_Index(f->face, cp);
-    if (!FT_Load_Glyph(f->face, g->index, load_flags(key))) {
-        const FT_Glyph_Metrics *m = &f->face->glyph->metrics;
-        g->advance = f->face->glyph->linearHoriAdvance / 65536.0;
+    g->index = FT_Get_Char_Index(f->face[0].ft, cp);
+    if (!g->index && (g->face = fallback_face(f, cp)) != 0)
+        g->index = FT_Get_Char_Index(f->face[g->face].ft, cp);
+    struct face *fc = &f->face[g->face];
+    if (!set_size(fc, key / 64.0) && !FT_Load_Glyph(fc->ft, g->index, load_flags(key))) {
+        const FT_Glyph_Metrics *m = &fc->ft->glyph->metrics;
+        g->advance = fc->ft->glyph->linearHoriAdvance / 65536.0;
         if (m->width > 0 && m->height > 0) {
             g->x0 = (int)floor(m->horiBearingX / 64.0);
             g->x1 = (int)ceil((m->horiBearingX + m->width) / 64.0);
@@ -224,19 +328,22 @@ void text_shape(struct text_font *f, double size_px, const char *utf8, struct te
     size_t cap = strlen(utf8) + 1;
     run->glyphs = ap_malloc(cap * sizeof *run->glyphs);
     double pen = 0; /* px */
-    unsigned prev = 0;
-    int kern = FT_HAS_KERNING(f->face), inked = 0;
+    unsigned prev = 0, prev_face = 0;
+    int inked = 0;
     for (const unsigned char *s = (const unsigned char *)utf8; *s;) {
         unsigned long cp = next_codepoint(&s);
         const struct glyph_info *g = glyph_of(f, key, cp);
-        if (kern && prev && g->index) {
+        FT_Face ft = f->face[g->face].ft;
+        if (prev && g->index && g->face == prev_face && FT_HAS_KERNING(ft)) {
             FT_Vector k;
-            if (!FT_Get_Kerning(f->face, prev, g->index, FT_KERNING_UNFITTED, &k))
+            set_size(&f->face[g->face], size_px);
+            if (!FT_Get_Kerning(ft, prev, g->index, FT_KERNING_UNFITTED, &k))
                 pen += k.x / 64.0;
         }
         int gx = (int)lround(pen);
-        struct text_glyph tg = {g->index, gx, 0};
+        struct text_glyph tg = {g->index, g->face, gx, 0};
         run->glyphs[run->n++] = tg;
+        run->faces |= 1u << g->face;
         if (g->x1 > g->x0) {
             if (!inked || gx + g->x0 < run->ink_left)
                 run->ink_left = gx + g->x0;
@@ -250,6 +357,7 @@ void text_shape(struct text_font *f, double size_px, const char *utf8, struct te
         }
         pen += g->advance;
         prev = g->index;
+        prev_face = g->face;
     }
     run->width = (int)lround(pen);
 }
@@ -272,20 +380,23 @@ int text_width(struct text_font *f, double size_px, const char *utf8)
 
 void text_metrics(struct text_font *f, double size_px, int *ascent, int *descent)
 {
-    set_size(f, size_px);
-    const FT_Size_Metrics *m = &f->face->size->metrics;
+    set_size(&f->face[0], size_px);
+    const FT_Size_Metrics *m = &f->face[0].ft->size->metrics;
     *ascent = (int)((m->ascender + 32) >> 6);
     *descent = (int)((-m->descender + 32) >> 6);
 }
 
-int text_glyph_bitmap(struct text_font *f, double size_px, unsigned index,
+int text_glyph_bitmap(struct text_font *f, double size_px, unsigned face, unsigned index,
                       struct text_bitmap *bm)
 {
-    if (set_size(f, size_px))
+    if (face >= f->nfaces)
         return -1;
-    if (FT_Load_Glyph(f->face, index, load_flags(text_size_key(size_px))))
+    struct face *fc = &f->face[face];
+    if (set_size(fc, size_px))
         return -1;
-    FT_GlyphSlot slot = f->face->glyph;
+    if (FT_Load_Glyph(fc->ft, index, load_flags(text_size_key(size_px))))
+        return -1;
+    FT_GlyphSlot slot = fc->ft->glyph;
     if (FT_Render_Glyph(slot, FT_RENDER_MODE_NORMAL))
         return -1;
     bm->width = (int)slot->bitmap.width;
@@ -299,9 +410,10 @@ int text_glyph_bitmap(struct text_font *f, double size_px, unsigned index,
 
 int text_cap_height(struct text_font *f, double size_px)
 {
-    set_size(f, size_px);
-    unsigned gi = FT_Get_Char_Index(f->face, 'H');
-    if (gi && !FT_Load_Glyph(f->face, gi, load_flags(text_size_key(size_px))))
-        return (int)((f->face->glyph->metrics.horiBearingY + 32) >> 6);
+    struct face *fc = &f->face[0];
+    set_size(fc, size_px);
+    unsigned gi = FT_Get_Char_Index(fc->ft, 'H');
+    if (gi && !FT_Load_Glyph(fc->ft, gi, load_flags(text_size_key(size_px))))
+        return (int)((fc->ft->glyph->metrics.horiBearingY + 32) >> 6);
     return (int)lround(0.72 * size_px);
 }

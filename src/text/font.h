@@ -15,9 +15,15 @@
 
 struct text_font;
 
-/* A glyph placed in a run: font glyph index and pen position (px). */
+/* The most faces a font draws from: the chosen one and its fallbacks. */
+#define TEXT_FACES_MAX 8
+
+/* A glyph placed in a run: which of the font's faces draws it (0: the
+ * chosen one, else a fallback for a character it lacks), the glyph's index
+ * in that face and its pen position (px). */
 struct text_glyph {
     unsigned index;
+    unsigned face;
     int x, y;
 };
 
@@ -31,6 +37,7 @@ struct text_run {
     /* The ink's bounding box relative to the start of the baseline, px, y
      * down (ink_top < 0 above the baseline); all 0 for a run without ink. */
     int ink_left, ink_top, ink_right, ink_bottom;
+    unsigned faces; /* bit k set: some glyph is face k's */
 };
 
 /* A glyph's coverage bitmap: rows of `pitch` bytes, 0..255; left/top place
@@ -43,18 +50,23 @@ struct text_bitmap {
 /* Open the font that fontconfig matches for pattern (e.g. "DejaVu Sans",
  * "DejaVu Serif:bold"), or a font file when pattern is a path. When the
  * match is another family than asked for, *substituted receives that
- * family's name (caller frees); otherwise NULL. */
+ * family's name (caller frees); otherwise NULL. Characters the font lacks
+ * are drawn from fallback faces, found as text needs them: the fonts of
+ * fontconfig's FcFontSort list for pattern (sans-serif's for a file). */
 int text_font_open(const char *pattern, struct text_font **out, char **substituted,
                    struct ap_err *err);
 
 /* Close a font opened with text_font_open. */
 void text_font_close(struct text_font *f);
 
-/* The file the font was loaded from. */
-const char *text_font_path(const struct text_font *f);
+/* How many faces the font has opened so far (1 until a fallback is used). */
+unsigned text_font_faces(const struct text_font *f);
 
-/* The face's index in that file (0 but in a font collection). */
-int text_font_index(const struct text_font *f);
+/* The file face k (0: the chosen one) was loaded from. */
+const char *text_font_path(const struct text_font *f, unsigned face);
+
+/* Face k's index in that file (0 but in a font collection). */
+int text_font_index(const struct text_font *f, unsigned face);
 
 /* How a face differs from the regular one of its family: what an SVG names
  * for its text, so a viewer picks the same face. */
@@ -65,8 +77,8 @@ struct text_style {
     const char *generic; /* "sans-serif", "serif" or "monospace": the fallback */
 };
 
-/* The face's family name ("DejaVu Sans") and its style. */
-const char *text_font_family(const struct text_font *f, struct text_style *st);
+/* Face k's family name ("DejaVu Sans") and its style. */
+const char *text_font_family(const struct text_font *f, unsigned face, struct text_style *st);
 
 /* Shape UTF-8 text at size_px into run (free with text_run_free). */
 void text_shape(struct text_font *f, double size_px, const char *utf8, struct text_run *run);
@@ -80,15 +92,14 @@ int text_width(struct text_font *f, double size_px, const char *utf8);
 /* Line metrics at size_px: ascent and descent, px, both positive. */
 void text_metrics(struct text_font *f, double size_px, int *ascent, int *descent);
 
-/* Rasterise glyph `index` at size_px; the bitmap stays valid until the next
- * call on f. Returns 0, or -1 when FreeType fails on the glyph. */
-int text_glyph_bitmap(struct text_font *f, double size_px, unsigned index,
+/* Rasterise glyph `index` of face `face` at size_px; the bitmap stays
+ * valid until the next call on f. Returns 0, or -1 when FreeType fails on
+ * the glyph. */
+int text_glyph_bitmap(struct text_font *f, double size_px, unsigned face, unsigned index,
                       struct text_bitmap *bm);
 
 /* Size in 1/64 px as the font uses it: glyph caches key on this. */
 long text_size_key(double size_px);
-
-
 
 /* Height of capital letters and digits above the baseline at size_px (px). */
 int text_cap_height(struct text_font *f, double size_px);

@@ -27,11 +27,14 @@
 #include "core/utf8.h"
 #include "text/font.h"
 
-#define FACES_MAX 16
+/* A run opens at most 16 fonts (pipeline.c), each with its fallbacks. */
+#define FACES_MAX (16 * TEXT_FACES_MAX)
 
-/* The cairo faces of a document's fonts, opened from the same files. */
+/* The cairo faces of a document's fonts, opened from the same files: face
+ * k of font[i] is face[i]. */
 struct faces {
     const struct text_font *font[FACES_MAX];
+    unsigned k[FACES_MAX];
     cairo_font_face_t *face[FACES_MAX];
     int n;
 };
@@ -43,21 +46,22 @@ struct painter {
     int opaque; /* PostScript: no translucency, colours mixed with the background */
 };
 
-/* A cairo face for f: from its file and face index, not its FT_Face, whose
- * size the layout keeps set for its own measuring. */
-static cairo_font_face_t *face_for(struct faces *fs, struct text_font *f)
+/* A cairo face for face k of f: from its file and face index, not its
+ * FT_Face, whose size the layout keeps set for its own measuring. */
+static cairo_font_face_t *face_for(struct faces *fs, const struct text_font *f, unsigned k)
 {
     for (int i = 0; i < fs->n; i++)
-        if (fs->font[i] == f)
+        if (fs->font[i] == f && fs->k[i] == k)
             return fs->face[i];
     if (fs->n == FACES_MAX)
-        return NULL; /* unreachable: a run opens at most 16 fonts (pipeline.c) */
+        return NULL; /* unreachable: see FACES_MAX */
     FcPattern *pat = FcPatternCreate();
-    FcPatternAddString(pat, FC_FILE, (const FcChar8 *)text_font_path(f));
-    FcPatternAddInteger(pat, FC_INDEX, text_font_index(f));
+    FcPatternAddString(pat, FC_FILE, (const FcChar8 *)text_font_path(f, k));
+    FcPatternAddInteger(pat, FC_INDEX, text_font_index(f, k));
     cairo_font_face_t *face = cairo_ft_font_face_create_for_pattern(pat);
     FcPatternDestroy(pat);
     fs->font[fs->n] = f;
+    fs->k[fs->n] = k;
     fs->face[fs->n++] = face;
     return face;
 }
@@ -211,42 +215,70 @@ static int char_bytes(const unsigned char *s)
     return *s >= 0xF0 ? 4 : *s >= 0xE0 ? 3 : *s >= 0xC0 ? 2 : 1;
 }
 
+/* Glyphs [i, j) of run, one face's, with the text they stand for
+ * (utf8, chars bytes[i..j)) when it is whole. */
+static void show_glyphs(struct painter *p, const struct dl_item *it, const struct text_run *run,
+                        size_t i, size_t j, const char *utf8, const int *bytes)
+{
+    cairo_font_face_t *face = face_for(&p->faces, it->u.text.font, run->glyphs[i].face);
+    if (!face)
+        return;
+    size_t n = j - i;
+    cairo_glyph_t *g = cairo_glyph_allocate((int)n);
+    cairo_text_cluster_t *cl = cairo_text_cluster_allocate((int)n);
+    int len = 0;
+    for (size_t q = 0; q < n; q++) {
+        const struct text_glyph *tg = &run->glyphs[i + q];
+        g[q] = (cairo_glyph_t){tg->index, tg->x, tg->y};
+        if (utf8) {
+            cl[q] = (cairo_text_cluster_t){bytes[i + q], 1};
+            len += bytes[i + q];
+        }
+    }
+    cairo_set_font_face(p->cr, face);
+    cairo_set_font_size(p->cr, it->u.text.size);
+    if (utf8)
+        cairo_show_text_glyphs(p->cr, utf8, len, g, (int)n, cl, (int)n, 0);
+    else
+        cairo_show_glyphs(p->cr, g, (int)n);
+    cairo_glyph_free(g);
+    cairo_text_cluster_free(cl);
+}
+
+/* A text item: its glyphs in runs of one face each (the chosen face and
+ * the fallbacks of characters it lacks), each with the text it shows so
+ * that a PDF's text can be searched and copied. */
 static void paint_text(struct painter *p, const struct dl_item *it)
 {
     cairo_t *cr = p->cr;
-    cairo_font_face_t *face = face_for(&p->faces, it->u.text.font);
-    if (!face)
-        return;
     struct text_run run;
     text_shape(it->u.text.font, it->u.text.size, it->u.text.utf8, &run);
-    cairo_glyph_t *g = cairo_glyph_allocate(run.n ? (int)run.n : 1);
-    cairo_text_cluster_t *cl = cairo_text_cluster_allocate(run.n ? (int)run.n : 1);
     /* The text that goes with the glyphs, one character a glyph as
      * text_shape makes them; cairo refuses controls and noncharacters. */
     size_t chars;
     char *utf8 = ap_utf8_printable(it->u.text.utf8, &chars);
     int whole = chars == run.n;
+    int *bytes = ap_malloc((run.n ? run.n : 1) * sizeof *bytes);
+    size_t *at = ap_malloc((run.n ? run.n : 1) * sizeof *at);
     const unsigned char *s = (const unsigned char *)utf8;
     for (size_t i = 0; i < run.n; i++) {
-        g[i] = (cairo_glyph_t){run.glyphs[i].index, run.glyphs[i].x, run.glyphs[i].y};
-        int nb = *s ? char_bytes(s) : 0;
-        cl[i] = (cairo_text_cluster_t){nb, 1};
-        s += nb;
+        at[i] = (size_t)(s - (const unsigned char *)utf8);
+        bytes[i] = *s ? char_bytes(s) : 0;
+        s += bytes[i];
     }
     cairo_save(cr);
     cairo_translate(cr, it->u.text.x, it->u.text.y);
     if (it->u.text.vertical)
         cairo_rotate(cr, -M_PI / 2);
-    cairo_set_font_face(cr, face);
-    cairo_set_font_size(cr, it->u.text.size);
     set_rgba(p, it->color);
-    if (whole)
-        cairo_show_text_glyphs(cr, utf8, -1, g, (int)run.n, cl, (int)run.n, 0);
-    else
-        cairo_show_glyphs(cr, g, (int)run.n);
+    for (size_t i = 0, j; i < run.n; i = j) {
+        for (j = i + 1; j < run.n && run.glyphs[j].face == run.glyphs[i].face; j++)
+            ;
+        show_glyphs(p, it, &run, i, j, whole ? utf8 + at[i] : NULL, bytes);
+    }
     cairo_restore(cr);
-    cairo_glyph_free(g);
-    cairo_text_cluster_free(cl);
+    free(bytes);
+    free(at);
     free(utf8);
     text_run_free(&run);
 }
@@ -387,7 +419,7 @@ int vector_cairo(const struct dlist *dl, enum vector_format fmt, const struct ve
      * figure's own resolution, like the globe. */
     cairo_surface_set_fallback_resolution(s, doc->dpi, doc->dpi);
     cairo_t *cr = cairo_create(s);
-    struct painter p = {cr, dl, {{0}, {0}, 0}, fmt == VECTOR_EPS};
+    struct painter p = {.cr = cr, .dl = dl, .opaque = fmt == VECTOR_EPS};
     cairo_set_source_rgb(cr, dl->background.r, dl->background.g, dl->background.b);
     cairo_rectangle(cr, 0, 0, doc->width_pt, doc->height_pt);
     cairo_fill(cr);

@@ -319,13 +319,23 @@ static int svg_sphere(struct svg *g, const struct dl_item *it, struct ap_err *er
                ? 0 : ap_fail(err, "cannot encode the globe's image: %s", cairo_status_to_string(st));
 }
 
+/* A family name as a CSS string (no quote or backslash in it). */
+static void font_name(struct vector_buf *b, const char *family)
+{
+    vbuf_printf(b, "'");
+    for (const char *c = family; *c; c++)
+        if (*c != '\'' && *c != '\\')
+            escaped_char(b, *c);
+    vbuf_printf(b, "'");
+}
+
 static void svg_text(struct svg *g, const struct dl_item *it)
 {
     struct vector_buf *b = g->out;
     struct text_run run;
     text_shape(it->u.text.font, it->u.text.size, it->u.text.utf8, &run);
     struct text_style st;
-    const char *family = text_font_family(it->u.text.font, &st);
+    const char *family = text_font_family(it->u.text.font, 0, &st);
     /* A clip on a rotated <text> would be taken in its rotated space: the
      * clip goes on a group around it. */
     int group = it->clipped && it->u.text.vertical;
@@ -347,11 +357,17 @@ static void svg_text(struct svg *g, const struct dl_item *it)
         vbuf_printf(b, i ? " %d" : "%d", ox + run.glyphs[i].x);
     if (!run.n)
         vbuf_printf(b, "%d", ox);
-    vbuf_printf(b, "\" font-family=\"'");
-    for (const char *c = family; *c; c++) /* a CSS string: no quote or backslash in it */
-        if (*c != '\'' && *c != '\\')
-            escaped_char(b, *c);
-    vbuf_printf(b, "', %s\"", st.generic);
+    vbuf_printf(b, "\" font-family=\"");
+    font_name(b, family);
+    /* The fallbacks the run draws characters from, in the order it uses
+     * them: a viewer with those fonts draws the same glyphs. */
+    for (unsigned k = 1; k < TEXT_FACES_MAX; k++)
+        if (run.faces & 1u << k) {
+            struct text_style fst;
+            vbuf_printf(b, ", ");
+            font_name(b, text_font_family(it->u.text.font, k, &fst));
+        }
+    vbuf_printf(b, ", %s\"", st.generic);
     num_attr(b, "font-size", it->u.text.size);
     static const char *const stretch[] = {"", "ultra-condensed", "extra-condensed", "condensed",
                                           "semi-condensed", "normal", "semi-expanded",

@@ -584,6 +584,29 @@ static void draw(struct ctx *c, struct dlist *dl)
         layout_corner_text(o, c->em, p->stamp, &c->fp[p->main_panel], dl);
 }
 
+/* Add the files of the faces dl's texts draw from to rep->fonts. */
+static void fonts_used(const struct dlist *dl, struct fig_report *rep)
+{
+    for (size_t i = 0; i < dl->items.n; i++) {
+        const struct dl_item *it = &dl->items.v[i];
+        if (it->kind != DL_TEXT)
+            continue;
+        struct text_run run;
+        text_shape(it->u.text.font, it->u.text.size, it->u.text.utf8, &run);
+        for (unsigned k = 0; k < TEXT_FACES_MAX; k++) {
+            if (!(run.faces & 1u << k))
+                continue;
+            const char *path = text_font_path(it->u.text.font, k);
+            size_t j = 0;
+            while (j < rep->fonts.n && strcmp(rep->fonts.v[j], path) != 0)
+                j++;
+            if (j == rep->fonts.n)
+                ap_vec_push(&rep->fonts, ap_strdup(path));
+        }
+        text_run_free(&run);
+    }
+}
+
 int fig_layout(const struct plot *p, const struct fig_opts *o, struct dlist *dl,
                struct fig_report *rep, struct ap_err *err)
 {
@@ -599,8 +622,12 @@ int fig_layout(const struct plot *p, const struct fig_opts *o, struct dlist *dl,
     rep->style_px = c.sp;
     rep->clock_panel = c.clock_k;
     rep->clock_box = c.clock_box;
-    if (dl)
+    if (dl) {
         draw(&c, dl);
+        fonts_used(dl, rep);
+        for (size_t i = 0; i < rep->reveals.n; i++)
+            fonts_used(&rep->reveals.v[i].dl, rep);
+    }
     for (int i = 0; i < c.np; i++)
         ap_vec_push(&rep->panels, c.fp[i]);
     if (c.dropped.n)
@@ -629,6 +656,9 @@ void fig_report_free(struct fig_report *rep)
         free(rep->texts.v[i].text);
     for (size_t i = 0; i < rep->warnings.n; i++)
         free(rep->warnings.v[i]);
+    for (size_t i = 0; i < rep->fonts.n; i++)
+        free(rep->fonts.v[i]);
+    ap_vec_free(&rep->fonts);
     ap_vec_free(&rep->panels);
     ap_vec_free(&rep->legend);
     ap_vec_free(&rep->series);
