@@ -21,11 +21,15 @@ checked:
             touches a marked point's disc;
   ticks     each axis's labelled ticks step by 1, 2, 2.5 or 5 x 10^n (15,
             30, 45 or 90 on a degree axis), with at least three labels,
-            unless the warning says tick labels were left out.
+            unless the warning says tick labels were left out;
+  room      a one-panel figure with at least the room of 60x45 mm at 7 pt
+            (width and height per point of font_size at least 60/7 and
+            45/7 mm: 120x90 mm at 14 pt is as crowded as 60x45 mm at 7)
+            has no warning, but the one item 3 of issue 23 asks for: a
+            legend corner that has no room free of the data.
 
-It also prints, without asserting them, two targets of issue 23 that are
-not met yet: one-panel figures at 60x45 mm and 7 pt or more that still
-warn, and the plot share of one-panel figures near 85x60 mm.
+It also prints, without asserting it, the plot share of one-panel figures
+near 85x60 mm.
 
 usage: APOGEE=build/apogee tests/test_property.py [N] [SEED]
 Exit status 0 when every check passes.
@@ -330,18 +334,21 @@ def main():
             wmm, hmm = W / item["dpi"] * 25.4, H / item["dpi"] * 25.4
             pt = item["font_px"] * 72 / item["dpi"]
             if item["task"] in ONE_PANEL and len(item["panels"]) == 1:
-                if wmm >= 60 and hmm >= 45 and pt >= 7 and item.get("warnings"):
-                    warned_small.append("%s (%.0fx%.0f mm, %.1f pt, task %d)"
-                                        % (name, wmm, hmm, pt, item["task"]))
+                if wmm / pt >= 60 / 7 and hmm / pt >= 45 / 7:
+                    warns = [w for w in item.get("warnings", [])
+                             if not re.match(r"legend = [a-z-]+: no room there", w)]
+                    check(not warns, "%s (%.0fx%.0f mm, %.1f pt, task %d) has room for "
+                          "everything but warns: %s" % (name, wmm, hmm, pt, item["task"],
+                                                        " / ".join(warns)))
+                    if warns:
+                        warned_small.append(name)
                 if 75 <= wmm <= 95 and 0.6 <= hmm / wmm <= 0.8 and 7 <= pt <= 9:
                     l, t, r, b = item["panels"][0]["plot_px"]
                     shares.append(((r - l) * (b - t) / (W * H), (b - t) / H))
     sensitivity(out, scenes)
     print("property: %d figures checked, %d checks, %d failed" % (nfig, checks, failures))
-    print("property (target, not asserted): %d one-panel figures at 60x45 mm and 7 pt or more "
-          "warn" % len(warned_small))
-    for w in warned_small[:10]:
-        print("    " + w)
+    print("property: %d one-panel figures with the room of 60x45 mm at 7 pt warn"
+          % len(warned_small))
     if shares:
         print("property (target, not asserted): one-panel figures near 85x60 mm at 7-9 pt: "
               "plot share %.0f%% of the area, %.0f%% of the height (median of %d)"

@@ -51,9 +51,10 @@ static double rect_dist(struct dl_rect r, struct dl_point q)
     return hypot(fmax(fmax(r.x0 - q.x, q.x - r.x1), 0), fmax(fmax(r.y0 - q.y, q.y - r.y1), 0));
 }
 
-/* Whether a label of point pp at b would read as another point's: nearer
- * another marked point of its panel than its own, or (far) with a leader
- * that passes over another marker. */
+/* Whether a label of point pp at b would read as another point's: beside
+ * it (no leader) but nearer another marked point of its panel than its
+ * own, or (far, with a leader, which says whose it is) with a leader that
+ * passes over another marker. */
 static int label_ambiguous(const struct ctx *c, const struct plot_point *pp, struct dl_rect b,
                            int far)
 {
@@ -69,7 +70,7 @@ static int label_ambiguous(const struct ctx *c, const struct plot_point *pp, str
         /* Points under one another's markers read as one place. */
         if (hypot(qo.x - q.x, qo.y - q.y) <= marker_px(c, &pp->style) + marker_px(c, &o->style))
             continue;
-        if (rect_dist(b, qo) <= own)
+        if (!far && rect_dist(b, qo) <= own)
             return 1;
         double r = marker_px(c, &o->style) + c->em * 0.15;
         struct dl_rect around = {qo.x - r, qo.y - r, qo.x + r, qo.y + r};
@@ -107,32 +108,39 @@ static int place_annotation(struct ctx *c, const struct plot_point *pp, struct d
     double bw = ib.x1 - ib.x0, bh = ib.y1 - ib.y0;
     double r = marker_px(c, &pp->style);
     /* Candidate boxes on a grid of offsets around the point, nearest first:
-     * the box is feasible when it lies inside the frame and covers nothing. */
-    double step = c->em * 0.25;
-    int reach = 48; /* 12 ems each way */
+     * the box is feasible when it lies inside the frame and covers nothing.
+     * The grid reaches 12 ems each way; where nothing is free that near, a
+     * coarser one reaches across the whole plot (a label with a leader). */
+    const double steps[2] = {c->em * 0.25, fmax(f->right - f->left, f->bottom - f->top) / 48};
+    const int reach = 48;
     double best_d = DBL_MAX;
     struct dl_rect best = {0, 0, 0, 0};
-    for (int j = -reach; j <= reach; j++)
-        for (int i = -reach; i <= reach; i++) {
-            double cx = q.x + i * step, cy = q.y + j * step;
-            struct dl_rect b = {round(cx - bw / 2), round(cy - bh / 2), 0, 0};
-            b.x1 = b.x0 + bw;
-            b.y1 = b.y0 + bh;
-            double dx = fmax(fmax(b.x0 - q.x, q.x - b.x1), 0);
-            double dy = fmax(fmax(b.y0 - q.y, q.y - b.y1), 0);
-            double d = hypot(dx, dy);
-            /* Above and to the right read first, as a label usually sits. */
-            double score = d + (cy > q.y ? 0.3 * c->em : 0) + (cx < q.x ? 0.15 * c->em : 0);
-            if (d < r + c->em * 0.2 || score >= best_d)
-                continue;
-            if (!rect_inside(b, f, c->em * 0.2) || layout_box_cost(c, pp->panel, b) > 0)
-                continue;
-            int far_here = d > r + c->em * 0.9;
-            if ((far_here && leader_blocked(c, q, b)) || label_ambiguous(c, pp, b, far_here))
-                continue;
-            best_d = score;
-            best = b;
-        }
+    for (int pass = 0; pass < 2 && best_d == DBL_MAX; pass++) {
+        double step = steps[pass];
+        if (pass == 1 && !(step > steps[0]))
+            break; /* the first grid covered the plot already */
+        for (int j = -reach; j <= reach; j++)
+            for (int i = -reach; i <= reach; i++) {
+                double cx = q.x + i * step, cy = q.y + j * step;
+                struct dl_rect b = {round(cx - bw / 2), round(cy - bh / 2), 0, 0};
+                b.x1 = b.x0 + bw;
+                b.y1 = b.y0 + bh;
+                double dx = fmax(fmax(b.x0 - q.x, q.x - b.x1), 0);
+                double dy = fmax(fmax(b.y0 - q.y, q.y - b.y1), 0);
+                double d = hypot(dx, dy);
+                /* Above and to the right read first, as a label usually sits. */
+                double score = d + (cy > q.y ? 0.3 * c->em : 0) + (cx < q.x ? 0.15 * c->em : 0);
+                if (d < r + c->em * 0.2 || score >= best_d)
+                    continue;
+                if (!rect_inside(b, f, c->em * 0.2) || layout_box_cost(c, pp->panel, b) > 0)
+                    continue;
+                int far_here = d > r + c->em * 0.9;
+                if ((far_here && leader_blocked(c, q, b)) || label_ambiguous(c, pp, b, far_here))
+                    continue;
+                best_d = score;
+                best = b;
+            }
+    }
     if (best_d == DBL_MAX)
         return 0;
     *out = best;
