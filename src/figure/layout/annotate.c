@@ -98,8 +98,8 @@ static void take_leader(struct ctx *c, struct dl_point q, struct dl_rect b)
  * frame, covering no curve, marker, legend, other annotation or leader, and
  * with a leader (when it sits away from its point) that crosses no legend
  * or other annotation. */
-static int place_annotation(struct ctx *c, const struct plot_point *pp, struct dl_rect *out,
-                            int *far)
+static int place_annotation(struct ctx *c, const struct plot_point *pp, int allow_far,
+                            struct dl_rect *out, int *far)
 {
     const struct fig_panel *f = &c->fp[pp->panel];
     struct dl_point q = fig_map(f, pp->x, pp->y);
@@ -115,7 +115,7 @@ static int place_annotation(struct ctx *c, const struct plot_point *pp, struct d
     const int reach = 48;
     double best_d = DBL_MAX;
     struct dl_rect best = {0, 0, 0, 0};
-    for (int pass = 0; pass < 2 && best_d == DBL_MAX; pass++) {
+    for (int pass = 0; pass < (allow_far ? 2 : 1) && best_d == DBL_MAX; pass++) {
         double step = steps[pass];
         if (pass == 1 && !(step > steps[0]))
             break; /* the first grid covered the plot already */
@@ -135,7 +135,8 @@ static int place_annotation(struct ctx *c, const struct plot_point *pp, struct d
                 if (!rect_inside(b, f, c->em * 0.2) || layout_box_cost(c, pp->panel, b) > 0)
                     continue;
                 int far_here = d > r + c->em * 0.9;
-                if ((far_here && leader_blocked(c, q, b)) || label_ambiguous(c, pp, b, far_here))
+                if ((far_here && (!allow_far || leader_blocked(c, q, b))) ||
+                    label_ambiguous(c, pp, b, far_here))
                     continue;
                 best_d = score;
                 best = b;
@@ -150,24 +151,35 @@ static int place_annotation(struct ctx *c, const struct plot_point *pp, struct d
     return 1;
 }
 
+/* Every label that fits beside its point first, then, for those left,
+ * places away from it with a leader: a label that could sit by its point
+ * is not pushed away by another's leader. */
 void layout_place_annotations(struct ctx *c)
 {
     c->ann_box.n = c->ann_ok.n = 0;
-    int dropped = 0;
     for (size_t k = 0; k < c->p->points.n; k++) {
-        const struct plot_point *pp = &c->p->points.v[k];
-        struct dl_rect b = {0, 0, 0, 0};
-        int far = 0, ok = pp->annotation && layout_point_shown(&c->fp[pp->panel], pp) &&
-                               place_annotation(c, pp, &b, &far);
-        if (pp->annotation && !ok && layout_point_shown(&c->fp[pp->panel], pp))
-            dropped = 1;
-        if (ok)
-            ap_vec_push(&c->taken, b);
-        if (ok && far)
-            take_leader(c, fig_map(&c->fp[pp->panel], pp->x, pp->y), b);
-        ap_vec_push(&c->ann_box, b);
-        ap_vec_push(&c->ann_ok, ok ? 1 + far : 0);
+        struct dl_rect none = {0, 0, 0, 0};
+        ap_vec_push(&c->ann_box, none);
+        ap_vec_push(&c->ann_ok, 0);
     }
+    int dropped = 0;
+    for (int allow_far = 0; allow_far < 2; allow_far++)
+        for (size_t k = 0; k < c->p->points.n; k++) {
+            const struct plot_point *pp = &c->p->points.v[k];
+            if (c->ann_ok.v[k] || !pp->annotation || !layout_point_shown(&c->fp[pp->panel], pp))
+                continue;
+            struct dl_rect b = {0, 0, 0, 0};
+            int far = 0;
+            if (!place_annotation(c, pp, allow_far, &b, &far)) {
+                dropped |= allow_far;
+                continue;
+            }
+            ap_vec_push(&c->taken, b);
+            if (far)
+                take_leader(c, fig_map(&c->fp[pp->panel], pp->x, pp->y), b);
+            c->ann_box.v[k] = b;
+            c->ann_ok.v[k] = 1 + far;
+        }
     if (dropped)
         layout_drop(c, "annotations");
 }

@@ -57,7 +57,7 @@ int layout_legend_shown(const struct ctx *c, size_t e)
  * it: the name before ": " ("Low ball: θ = 30.76°" is "Low ball"; "θ =
  * 60°: R = 9.862 m" is "θ = 60°"), else before " (" ("Apogee (5.069,
  * 3.282) m" is "Apogee") and then before " = " ("Range R = 11.15 m" is
- * "Range R"). */
+ * "Range R"; a swept value, "u = 120 m/s", stays whole). */
 void layout_compact_text(const char *text, char *buf, size_t n)
 {
     size_t len = strlen(text);
@@ -68,6 +68,10 @@ void layout_compact_text(const char *text, char *buf, size_t n)
         const char *cuts[] = {" (", " = "};
         for (int k = 0; k < 2; k++) {
             const char *at = strstr(text, cuts[k]);
+            /* A name of one word before " = " is the symbol of a swept
+             * value ("u = 120 m/s"): the value is what it says. */
+            if (k == 1 && at && !memchr(text, ' ', (size_t)(at - text)))
+                continue;
             if (at && at > text && (size_t)(at - text) < len)
                 len = (size_t)(at - text);
         }
@@ -389,7 +393,8 @@ static int legend_headroom(struct ctx *c, int i, int k)
 }
 
 /* Choose where panel i's legend goes outside, and its columns: right of
- * the plot (one panel only) or below it, in as many columns as fit,
+ * the plot (one panel only) in one to three columns, or below it in as
+ * many columns as fit,
  * whichever leaves the data rectangle the larger area, at the legend's
  * size (text is never shrunk). A multi-panel figure puts it below the
  * whole grid. */
@@ -404,11 +409,15 @@ static void legend_outside(struct ctx *c, int i)
     if (L->where == LEG_BELOW)
         dh += L->h + c->em * 0.5;
     double right_area = -1, below_area = -1;
-    int below_cols = 0;
-    if (c->np == 1) {
-        legend_measure(c, i, 1, size);
-        if (L->w <= 0.5 * (c->W - 2 * c->em) && L->h <= c->H - 2 * c->em - c->header_h)
+    int below_cols = 0, right_cols = 0;
+    /* Right: in one column, or two or three where one is too tall. */
+    for (int ncol = 1; c->np == 1 && ncol <= 3 && ncol <= L->n; ncol++) {
+        legend_measure(c, i, ncol, size);
+        if (L->w <= 0.5 * (c->W - 2 * c->em) && L->h <= c->H - 2 * c->em - c->header_h &&
+            fmax(dw - L->w - c->em * 0.6, 0) * dh > right_area) {
             right_area = fmax(dw - L->w - c->em * 0.6, 0) * dh;
+            right_cols = ncol;
+        }
     }
     for (int ncol = L->n; ncol >= 1 && !below_cols; ncol--) {
         legend_measure(c, i, ncol, size);
@@ -423,7 +432,7 @@ static void legend_outside(struct ctx *c, int i)
         return;
     }
     int right = right_area > below_area;
-    legend_measure(c, i, right ? 1 : below_cols, size);
+    legend_measure(c, i, right ? right_cols : below_cols, size);
     L->where = right ? LEG_RIGHT : LEG_BELOW;
 }
 

@@ -359,18 +359,19 @@ static int compact_differs(const struct ctx *c)
 }
 
 /* plan_level, then, where a legend ended outside and took so much room
- * that the data keep less than half the figure (a third with several
- * panels) or had no place, the same with compact legend entries, kept
- * when it brings a legend inside: the numbers stay in the annotations and
- * summary.json. */
+ * that the data keep less than half the figure (35% with several
+ * panels), or had no place (also with legend = outside), the same with
+ * compact legend entries, kept when it brings a legend inside or gives it
+ * a place: the numbers stay in the annotations and summary.json. */
 static int plan_level_data_first(struct ctx *c)
 {
     c->compact = 0;
-    int ok = plan_level(c), out = legends_out(c);
+    int ok = plan_level(c), out = legends_out(c), unplaced = legends_unplaced(c);
     double want = c->np > 1 ? 0.35 : 0.5;
-    if (ok && out && (plot_share(c) < want || legends_unplaced(c)) && compact_differs(c)) {
+    if (ok && ((out && plot_share(c) < want) || unplaced) && compact_differs(c)) {
         c->compact = 1;
-        if (!plan_level(c) || legends_out(c) >= out) {
+        int better = plan_level(c) && (unplaced ? !legends_unplaced(c) : legends_out(c) < out);
+        if (!better) {
             c->compact = 0;
             ok = plan_level(c);
         }

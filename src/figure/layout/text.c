@@ -89,6 +89,28 @@ void layout_lines_free(struct lines *l)
     memset(l, 0, sizeof *l);
 }
 
+/* A byte that stands for a space no line may break at. */
+#define KEEP '\x01'
+
+/* Mark the spaces of s that hold a quantity together: after a number
+ * ("38.49 m", "0.039 27") and around "=" and "/" ("R = 20.88 m",
+ * "A / 2m"), so that a
+ * wrapped line never leaves a unit or a value alone at a line's start. */
+static void keep_together(char *s)
+{
+    for (char *p = s; *p; p++) {
+        if (*p != ' ' || p == s || p[-1] == ' ' || p[-1] == KEEP || !p[1] || p[1] == ' ')
+            continue;
+        char *next_end = strchr(p + 1, ' ');
+        size_t next_len = next_end ? (size_t)(next_end - p - 1) : strlen(p + 1);
+        int after_eq = (p[-1] == '=' || p[-1] == '/') &&
+                       (p - s == 1 || p[-2] == ' ' || p[-2] == KEEP);
+        int before_eq = (p[1] == '=' || p[1] == '/') && next_len == 1;
+        if ((p[-1] >= '0' && p[-1] <= '9') || after_eq || before_eq)
+            *p = KEEP;
+    }
+}
+
 /* Greedy word wrap of s into at most max lines of width <= wmax at size;
  * a break after the title's em dash drops the dash. Returns 1 if it fits. */
 static int wrap(struct ctx *c, const char *s, double size, double wmax, int max,
@@ -120,8 +142,13 @@ static int wrap(struct ctx *c, const char *s, double size, double wmax, int max,
             }
         }
     } else {
-        for (char *t = strtok(buf, " "); t && nw < 256; t = strtok(NULL, " "))
+        keep_together(buf);
+        for (char *t = strtok(buf, " "); t && nw < 256; t = strtok(NULL, " ")) {
+            for (char *q = t; *q; q++)
+                if (*q == KEEP)
+                    *q = ' ';
             words[nw++] = t;
+        }
     }
     int fits = 1, i = 0;
     if (dash && text_width(c->o->font, size, s) > wmax) {
