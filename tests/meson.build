@@ -185,6 +185,11 @@ if sys_python.found()
   # fallback in PNG, PDF, EPS and SVG, measured against FreeType's own.
   test('font-fallback', sys_python, args : [files('test_fallback.py')], env : test_env,
        timeout : 120)
+  # Small figures keep their plot: shares at 85x60 mm, the short title,
+  # axes that end past the data, a grid that settles, the legend given up
+  # alone.
+  test('column-fit', sys_python, args : [files('test_column_fit.py')], env : test_env,
+       timeout : 120)
   test('property', sys_python, args : [files('test_property.py')], env : test_env,
        timeout : 600)
 endif

@@ -82,6 +82,7 @@
 #define CENTRE_MAX 0.5 /* px */
 #define MEAN_MAX 0.15  /* px: the mean signed centre difference (a whole figure moved) */
 #define CHROMA_MIN 60  /* of 255 */
+#define DARK_MAX 96    /* of 255: every channel below it, unchromatic, is black ink */
 #define TEXT_GROW 2    /* px around text and legend boxes */
 #define RUN_GROW 3     /* px above and below a run */
 #define MISSING_SHARE 0.25
@@ -303,8 +304,10 @@ static int ink_near(const struct image *r, int x, int g0, int g1)
  *     row off the stroke), and its centroid is that fringe's coverage,
  *     which renderers round differently.
  *   OVERLAP: the run's window holds other ink: chromatic pixels of
- *     another hue than its strongest pixel's (colour_alpha 0), or of
- *     another run within the 3 px it is grown by: two strokes touch, one
+ *     another hue than its strongest pixel's (colour_alpha 0), dark grey
+ *     or black ones (a black dashed curve across it, whose dash hides a
+ *     part of it that depends on where the dash ends), or chromatic pixels
+ *     of another run within the 3 px it is grown by: two strokes touch, one
  *     runs half hidden under the other (a drag-free dashed curve under
  *     the drag curve at launch), or a marker's corner sits a pale row off
  *     the curve. The centroid then mixes both, and where the hidden one's
@@ -348,10 +351,16 @@ static int edge_case(const struct image *a, const int plot[4], int x, int y0, in
     if (peak < FRINGE_SHARE * around)
         return EDGE_FRINGE;
     int c[3] = {px(a, x, best, 0), px(a, x, best, 1), px(a, x, best, 2)};
-    for (int j = y0 - RUN_GROW; j <= y1 + RUN_GROW; j++)
-        if (j >= 0 && j < a->height && chroma_at(a, x, j) > CHROMA_MIN &&
+    for (int j = y0 - RUN_GROW; j <= y1 + RUN_GROW; j++) {
+        if (j < 0 || j >= a->height)
+            continue;
+        if (chroma_at(a, x, j) > CHROMA_MIN &&
             (j < y0 || j > y1 || colour_alpha(a, x, j, c[0], c[1], c[2]) == 0))
             return EDGE_OVERLAP;
+        if (chroma_at(a, x, j) <= CHROMA_MIN && px(a, x, j, 0) < DARK_MAX &&
+            px(a, x, j, 1) < DARK_MAX && px(a, x, j, 2) < DARK_MAX)
+            return EDGE_OVERLAP;
+    }
     double rr = maxw + 1, sw = 0, sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
     for (int j = (int)floor(yc - rr); j <= (int)ceil(yc + rr); j++)
         for (int i = (int)floor(x - rr); i <= (int)ceil(x + rr); i++) {

@@ -42,6 +42,7 @@ void plot_free(struct plot *p)
     if (p->motion.release)
         p->motion.release(p->motion.ctx);
     free(p->title);
+    free(p->title_short);
     free(p->note);
     free(p->colorbar.label);
     free(p->stamp);

@@ -149,6 +149,7 @@ struct plot_panel {
 /* A whole figure. */
 struct plot {
     char *title;
+    char *title_short; /* the default title without its shared defaults (g, h = 0), or NULL */
     char *note;  /* a warning shown on the figure, e.g. an unreachable target */
     int cols;    /* panels per row */
     int main_panel; /* the trajectory panel: xlim, ylim, xlabel, ylabel apply to it */

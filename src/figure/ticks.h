@@ -4,8 +4,10 @@
  * Axes" (InfoVis 2010) scores every candidate labelling for simplicity
  * (nice steps and including zero), coverage of the data, density against a
  * target count, and picks the best. Only labellings that cover the data are
- * accepted here, so the axis limits are the outer ticks, and steps do not
- * skip. The nice steps are those people write, 1, 2, 2.5 and 5 x 10^n (the
+ * accepted here, so the outer ticks can be the axis limits (the layout
+ * ends an axis past the data instead, ticks within, where the outer tick
+ * would leave much of it empty: layout/axes.c), and steps do not skip.
+ * The nice steps are those people write, 1, 2, 2.5 and 5 x 10^n (the
  * paper's 3 and 4 give 0, 3, 6, 9 m); a degree axis also takes 15, 30, 45
  * and 90.
  */

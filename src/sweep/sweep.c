@@ -214,6 +214,7 @@ void sweep_combine(const struct item *it, const struct plot *plots, struct plot 
         task_title(it->task, &it->params, title, sizeof title);
     if (it->sweep.mode == SWEEP_PANELS) {
         combine_panels(it, plots, title, out);
+        task_set_title_short(it->task, &it->params, out);
         return;
     }
     char **labels = ap_malloc(n * sizeof *labels), **ids = ap_malloc(n * sizeof *ids);
@@ -237,6 +238,7 @@ void sweep_combine(const struct item *it, const struct plot *plots, struct plot 
     struct overlay_spec o = {n, plots, labels, ids, it->sweep.nkeys == 1 ? pos : NULL, bar,
                              lo, hi, title};
     plot_overlay(out, &o);
+    task_set_title_short(it->task, &it->params, out);
     for (size_t i = 0; i < n; i++) {
         free(labels[i]);
         free(ids[i]);

@@ -342,12 +342,30 @@ static void title_key(const struct task *t, const struct params *values, int k, 
                                  num, unit);
 }
 
-void task_title(const struct task *t, const struct params *values, char *buf, size_t n)
+/* Whether key k is one the short title leaves out: Earth's gravity and
+ * level ground (g and h = 0) as the defaults give them, not written in the
+ * scene and not swept. */
+static int ambient_default(const struct task *t, const struct params *values, size_t k)
+{
+    const struct param_value *v = &values->v[k];
+    const char *name = t->keys[k].name;
+    if (v->line != 0 || v->list || t->keys[k].kind != KEY_REAL)
+        return 0;
+    return strcmp(name, "g") == 0 || (strcmp(name, "h") == 0 && v->x == 0);
+}
+
+static void title_of(const struct task *t, const struct params *values, int brief, char *buf,
+                     size_t n)
 {
     size_t len = (size_t)snprintf(buf, n, "Task %d: %s", t->number, t->title);
     int first = 1;
-    for (size_t i = 0; t->title_keys && t->title_keys[i]; i++, first = 0)
-        title_key(t, values, task_key_index(t, t->title_keys[i]), first, buf, n, &len);
+    for (size_t i = 0; t->title_keys && t->title_keys[i]; i++) {
+        int k = task_key_index(t, t->title_keys[i]);
+        if (brief && ambient_default(t, values, (size_t)k))
+            continue;
+        title_key(t, values, k, first, buf, n, &len);
+        first = 0;
+    }
     /* A swept key the title does not list. */
     for (size_t k = 0; k < t->nkeys; k++) {
         int listed = 0;
@@ -358,6 +376,22 @@ void task_title(const struct task *t, const struct params *values, char *buf, si
             first = 0;
         }
     }
+}
+
+void task_title(const struct task *t, const struct params *values, char *buf, size_t n)
+{
+    title_of(t, values, 0, buf, n);
+}
+
+void task_set_title_short(const struct task *t, const struct params *values, struct plot *p)
+{
+    char full[512], brief[512];
+    title_of(t, values, 0, full, sizeof full);
+    title_of(t, values, 1, brief, sizeof brief);
+    free(p->title_short);
+    p->title_short = NULL;
+    if (p->title && strcmp(p->title, full) == 0 && strcmp(brief, full) != 0)
+        p->title_short = ap_strdup(brief);
 }
 
 int task_build(const struct task *t, const struct params *values, const void *args,
@@ -372,6 +406,7 @@ int task_build(const struct task *t, const struct params *values, const void *ar
         else
             task_title(t, values, buf, sizeof buf);
         t->describe(args, results, buf, p);
+        task_set_title_short(t, values, p);
     }
     if (t->release)
         t->release(results);

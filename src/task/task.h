@@ -142,12 +142,15 @@ void params_free(struct params *p);
  * when there is no such word. */
 const char *key_choice(const struct key_spec *k, int i, char buf[KEY_WORD_MAX]);
 
-/* Run t on args and describe the figure into p: the quantities go to q and
- * `title` (the scene's, or "" for "Task N: title — key = value, ...") heads
- * the figure. Returns 0, or -1 with err. */
 /* The default figure title: "Task N: title — u = 10 m/s, θ = 42°, ..."
  * over t's title keys, a swept key's values as a range or list. */
 void task_title(const struct task *t, const struct params *values, char *buf, size_t n);
+
+/* p->title_short: p's default title without the inputs every task shares
+ * at their defaults (g = 9.81 m/s² and h = 0 m, neither written in the
+ * scene), for the layout to use when the full inputs need more lines;
+ * NULL when p's title is the user's or has no such input. */
+void task_set_title_short(const struct task *t, const struct params *values, struct plot *p);
 
 /* "θ = 30°": key (an index) at value v (as written: degrees for angles),
  * with that many decimals (a list's shared ones), or -1 for plot_format's. */
@@ -157,6 +160,9 @@ void task_value_label(const struct task *t, int key, double v, int decimals, cha
 /* "θ (°)": key as an axis or colour bar labels it. */
 void task_key_label(const struct task *t, int key, char *buf, size_t n);
 
+/* Run t on args and describe the figure into p: the quantities go to q and
+ * `title` (the scene's, or "" for "Task N: title — key = value, ...") heads
+ * the figure. Returns 0, or -1 with err. */
 int task_build(const struct task *t, const struct params *values, const void *args,
                const char *title, struct plot *p, struct quantities *q, struct ap_err *err);
 

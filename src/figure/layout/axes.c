@@ -19,8 +19,8 @@ void layout_data_bounds(const struct plot *p, int panel, double b[4])
         }
     /* Headroom of 3% above and below the data, except at 0: the ground and
      * the launch line are physical limits, and an axis reads best from
-     * there; none on an exact axis. The x axis ends at the first nice tick
-     * at or beyond the data. */
+     * there; none on an exact axis. The x axis gets its margin when its
+     * ticks are fitted (tight_axis). */
     double r = b[3] - b[2];
     if (r > 0 && !pn->exact_y) {
         if (b[2] != 0)
@@ -50,6 +50,40 @@ static void axis_ticks(int fixed, int exact, int degrees, const double *lim, dou
         ticks_within(lim[0], lim[1], m, t);
     else if (!exact || ticks_exact(lo, hi, m, degrees, t))
         ticks_extended(lo, hi, m, t);
+}
+
+/* An axis ends past the data by a margin (x: 5%, as matplotlib's; y: the data's
+ * headroom; at least half an em, for a marker at the end; none at 0, where the
+ * ground, a launch or a clock starts) rather than at the next nice tick,
+ * when that tick would leave more than 5% of the axis empty (0..2500 for a
+ * range of 2020 m): the ticks then lie inside, as matplotlib's margins put
+ * them, and the data keep the room. Kept only with at least three ticks,
+ * every one labelled. */
+static void tight_axis(struct ctx *c, struct pstate *s, int axis, double len, double *a0,
+                       double *a1)
+{
+    double lo = s->b[2 * axis], hi = s->b[2 * axis + 1], span = hi - lo;
+    if (!(span > 0) || !(len > c->em * 4))
+        return;
+    double k = fmax(axis ? 0 : 0.05, 0.5 * c->em / len) * span;
+    double e0 = lo == 0 ? lo : lo - k, e1 = hi == 0 ? hi : hi + k;
+    if (*a1 - *a0 <= 1.05 * (e1 - e0))
+        return;
+    int m = clampi((int)floor(len / (c->em * (axis ? 3.2 : 5.5))) + 1, 3, 9);
+    for (; m >= 3; m--) {
+        struct ticks t;
+        ticks_within(e0, e1, m, &t);
+        double spacing = t.n > 1 ? len * t.step / (e1 - e0) : len;
+        double need = axis ? c->cap_tick + 0.35 * c->em
+                           : layout_max_label_width(c, &t, 1) + 0.7 * c->em;
+        if (t.n >= 3 && t.n <= m && spacing >= need) {
+            *(axis ? &s->ty : &s->tx) = t;
+            *(axis ? &s->every_y : &s->every_x) = 1;
+            *a0 = e0;
+            *a1 = e1;
+            return;
+        }
+    }
 }
 
 /* Ticks for a data rectangle of len px: the most that fit the measured
@@ -126,6 +160,8 @@ void layout_fit_ticks(struct ctx *c, struct pstate *s, int axis, double len)
     if (*every > t->n)
         *every = t->n;
     double a0 = fixed ? lim[0] : t->lo, a1 = fixed ? lim[1] : t->hi;
+    if (!fixed && !exact && !pn->degrees)
+        tight_axis(c, s, axis, len, &a0, &a1);
     if (axis) {
         s->y0 = a0;
         s->y1 = a1;
@@ -195,18 +231,35 @@ void layout_panel_gutters(struct ctx *c, int i)
     s->gl = ticks + layout_max_label_width(c, &s->ty, s->every_y);
     if (s->show_ylabel)
         s->gl += c->em * EM_LABEL_PAD + panel_line_height(c);
-    /* The first and last x labels hang half out of the rectangle. */
+    /* The first and last x labels hang half out of the rectangle, less
+     * how far inside its ends they are (at the rectangle's last width). */
+    const struct fig_panel *f = &c->fp[i];
+    double fw = f->right - f->left, xspan = s->x1 - s->x0;
+    double in0 = 0, in1 = 0;
+    if (fw > 0 && xspan > 0) {
+        in0 = fmax(0, (ticks_value(&s->tx, 0) - s->x0) / xspan * fw);
+        in1 = fmax(0, (s->x1 - ticks_value(&s->tx, s->tx.n - 1)) / xspan * fw);
+    }
     ticks_label(&s->tx, 0, buf, sizeof buf);
-    double half0 = text_width(c->o->font, c->fs_tick, buf) / 2.0;
+    double half0 = fmax(0, text_width(c->o->font, c->fs_tick, buf) / 2.0 - in0);
     ticks_label(&s->tx, s->tx.n - 1, buf, sizeof buf);
-    double half1 = text_width(c->o->font, c->fs_tick, buf) / 2.0;
+    double half1 = fmax(0, text_width(c->o->font, c->fs_tick, buf) / 2.0 - in1);
     int last_labelled = layout_tick_labelled(&s->tx, s->every_x, s->tx.n - 1);
     s->gl = fmax(s->gl, half0 + 1);
     s->gb = ticks + c->cap_tick + 0.25 * c->em;
     if (s->show_xlabel)
         s->gb += c->em * EM_LABEL_PAD + panel_line_height(c);
-    s->gr = fmax(last_labelled ? half1 : 0, c->cap_tick * 0.5) + 1;
-    s->gt = c->cap_tick * 0.5 + 2;
+    s->gr = fmax(last_labelled ? half1 : 0, 1) + 1;
+    /* The top y label hangs half its cap height above, less how far
+     * below the top it is. */
+    double fh = f->bottom - f->top, yspan = s->y1 - s->y0, in_top = 0;
+    if (fh > 0 && yspan > 0)
+        in_top = fmax(0, (s->y1 - ticks_value(&s->ty, s->ty.n - 1)) / yspan * fh);
+    s->gt = fmax(0, c->cap_tick * 0.5 - in_top) + 2;
+    /* Under the title, the top label may reach 0.3 em into the title's
+     * gap: its ink keeps 0.15 em and the line's descent from the title's. */
+    if (s->row == 0 && c->header_h > 0)
+        s->gt = fmax(2, s->gt - 0.3 * c->em);
     if (s->title.n)
         s->gt = fmax(s->gt, s->title.h + c->em * 0.35);
     s->cb_x = s->gr + c->em * 0.9;

@@ -5,10 +5,36 @@
 #include "figure/layout/internal.h"
 
 #include <float.h>
+#include <stdlib.h>
 
-/* Lay the panels out in `cols` columns: gutters, rectangles and ticks, three
- * passes (ticks depend on the rectangles, gutters on the tick labels).
- * Returns a score (higher is better), or -1 when a rectangle is too small. */
+/* The passes of layout_arrange: three, and more while the gutters change
+ * (an axis that ends past its data at one width and at a tick at another);
+ * from the fourth on gutters only grow, so that they settle. */
+#define ARRANGE_PASSES 3
+#define ARRANGE_PASSES_MAX 8
+
+/* The gutters of the last pass, to compare the next one's with; 1 when
+ * they are the same (the rectangles and ticks are then those of the last
+ * pass). From pass ARRANGE_PASSES on, each is at least its last value. */
+static int gutters_settled(struct ctx *c, double *last, int pass)
+{
+    int n = c->cols + c->rows, same = pass > 0;
+    for (int k = 0; k < 2 * n; k++) {
+        double *g = k < c->cols ? &c->colL[k] : k < 2 * c->cols ? &c->colR[k - c->cols]
+                  : k < 2 * c->cols + c->rows ? &c->rowT[k - 2 * c->cols]
+                  : &c->rowB[k - 2 * c->cols - c->rows];
+        if (pass >= ARRANGE_PASSES)
+            *g = fmax(*g, last[k]);
+        same &= fabs(*g - last[k]) < 0.5;
+        last[k] = *g;
+    }
+    return same;
+}
+
+/* Lay the panels out in `cols` columns: gutters, rectangles and ticks, in
+ * passes until they agree (ticks depend on the rectangles, gutters on the
+ * tick labels). Returns a score (higher is better), or -1 when a rectangle
+ * is too small. */
 double layout_arrange(struct ctx *c, int cols)
 {
     int ncell = c->np + c->use_info;
@@ -21,8 +47,10 @@ double layout_arrange(struct ctx *c, int cols)
     }
     layout_share_labels(c);
     double pad = c->em * EM_PAD, gx = c->em * EM_GAP_X, gy = c->em * EM_GAP_Y;
-    c->titles_dropped = c->titles_shortened = c->labels_cut = 0;
-    for (int pass = 0; pass < 3; pass++) {
+    c->labels_cut = 0;
+    double *last = ap_calloc((size_t)(2 * (c->cols + c->rows)), sizeof *last);
+    for (int pass = 0; pass < ARRANGE_PASSES_MAX; pass++) {
+        c->titles_dropped = c->titles_shortened = 0;
         for (int k = 0; k < c->cols; k++)
             c->colL[k] = c->colR[k] = 0;
         for (int r = 0; r < c->rows; r++)
@@ -39,10 +67,10 @@ double layout_arrange(struct ctx *c, int cols)
             }
             layout_lines_free(&s->title);
             if (pn->title && c->level >= CONCEDE_PANEL_TITLES)
-                c->titles_dropped = pass == 2 ? 1 : c->titles_dropped;
+                c->titles_dropped = 1;
             else if (pn->title && !layout_fit_text(c, pn->title, c->fs_ptitle, tw, MAX_LINES,
                                                    &s->title))
-                c->titles_shortened |= pass == 2 &&
+                c->titles_shortened |= pass >= ARRANGE_PASSES - 1 &&
                                        layout_shorten(c, pn->title, c->fs_ptitle, tw, MAX_LINES,
                                                       &s->title);
             layout_panel_gutters(c, i);
@@ -51,6 +79,8 @@ double layout_arrange(struct ctx *c, int cols)
             c->rowT[s->row] = fmax(c->rowT[s->row], s->gt);
             c->rowB[s->row] = fmax(c->rowB[s->row], s->gb);
         }
+        if (gutters_settled(c, last, pass) && pass >= ARRANGE_PASSES - 1)
+            break;
         double sw = 0, sh = 0;
         for (int k = 0; k < c->cols; k++)
             sw += c->colL[k] + c->colR[k];
@@ -80,6 +110,7 @@ double layout_arrange(struct ctx *c, int cols)
             layout_fit_ticks(c, s, 1, f->bottom - f->top);
         }
     }
+    free(last);
     for (int i = 0; i < c->np; i++) {
         struct pstate *s = &c->ps[i];
         struct fig_panel *f = &c->fp[i];

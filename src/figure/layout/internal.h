@@ -54,7 +54,8 @@ extern const struct rgba layout_ink, layout_grid_ink, layout_leader_ink, layout_
  * its own element and every one before it (plan.c). Text is never shrunk:
  * before any of these, the legend moves inside into headroom or into a
  * free grid cell, and its entries lose their numbers (compact), which
- * summary.json and the annotations keep. */
+ * summary.json and the annotations keep. A legend with no place at any
+ * level is given up alone where that leaves out less (legend_off). */
 enum concession {
     CONCEDE_NOTHING,
     CONCEDE_RESULTS_CELL,  /* the Results box's grid cell goes to the panels */
@@ -131,6 +132,7 @@ struct ctx {
     struct fig_panel *fp;    /* the rectangles, as reported */
     int cols, rows, info_cell;
     enum concession level;   /* what is given up (plan.c), this and all before it */
+    int legend_off;          /* 1: the legend alone is given up, at any level (plan.c) */
     int compact;             /* 1: legend entries without their numbers (plan.c) */
     int corner_unmet;        /* the legend's corner, or inside, could not be freed (legend.c) */
     int use_info;

@@ -299,16 +299,19 @@ static int asked_corner(enum fig_legend m)
 }
 
 /* The largest share of an axis a legend's band may take: the data keep
- * the rest. */
+ * the rest. Up to HEADROOM_FAR when the data keep more room so than with
+ * the legend outside (eight entries at 85x60 mm). */
 #define HEADROOM_MAX 0.5
+#define HEADROOM_FAR 0.65
 
 /* The axis end (data units) that frees box b at panel i's top (top = 1)
  * or bottom edge of every curve, marker and annotation in the box's
  * columns, with a small gap: the range grows as a careful author adds headroom for a
  * legend. The present end when the band is free already; NAN when the
- * axis is the user's or exact, or the band would take more than
- * HEADROOM_MAX of it. */
-static double headroom_end(const struct ctx *c, int i, struct dl_rect b, int top)
+ * axis is the user's or exact, or the band would take more than max of
+ * it. *frac gets the share it takes (0 when free already). */
+static double headroom_end(const struct ctx *c, int i, struct dl_rect b, int top, double max,
+                           double *frac_out)
 {
     const struct fig_panel *f = &c->fp[i];
     const struct pstate *s = &c->ps[i];
@@ -327,12 +330,14 @@ static double headroom_end(const struct ctx *c, int i, struct dl_rect b, int top
         yk = !any ? (top ? r.y0 : r.y1) : top ? fmin(yk, r.y0) : fmax(yk, r.y1);
         any = 1;
     }
+    *frac_out = 0;
     if (!any)
         return top ? f->y1 : f->y0;
     if (top ? yk >= b.y1 + gap : yk <= b.y0 - gap)
         return top ? f->y1 : f->y0;
     double frac = (top ? b.y1 + gap - f->top : f->bottom - (b.y0 - gap)) / H;
-    if (frac > HEADROOM_MAX)
+    *frac_out = frac;
+    if (frac > max)
         return NAN;
     /* v: the data value of the marked ink's edge; the new end puts it at
      * frac of the axis from the legend's edge. */
@@ -342,10 +347,11 @@ static double headroom_end(const struct ctx *c, int i, struct dl_rect b, int top
 
 /* Room for panel i's legend by headroom: in the corner asked for (k >= 0)
  * or, for any, the top corner and column count that need the least
- * growth of the axis. Returns 0 when none can be freed so; 1 when the
- * legend sits there now (L->box; cost 0), 2 when the axis grows for it
- * (s->b: the grid changes, and the next round places it). */
-static int legend_headroom(struct ctx *c, int i, int k)
+ * growth of the axis, its band no more than max of the axis and the data
+ * under it more than min_area px². Returns 0 when none can be freed so; 1
+ * when the legend sits there now (L->box; cost 0), 2 when the axis grows
+ * for it (s->b: the grid changes, and the next round places it). */
+static int legend_headroom(struct ctx *c, int i, int k, double max, double min_area)
 {
     struct pstate *s = &c->ps[i];
     struct legend_box *L = &s->leg;
@@ -361,8 +367,9 @@ static int legend_headroom(struct ctx *c, int i, int k)
             if (!rect_inside(b, f, 0))
                 continue;
             int top = corner < 2;
-            double e = headroom_end(c, i, b, top);
-            if (isnan(e))
+            double frac;
+            double e = headroom_end(c, i, b, top, max, &frac);
+            if (isnan(e) || (1 - frac) * (f->right - f->left) * (f->bottom - f->top) <= min_area)
                 continue;
             double grow = (top ? e - f->y1 : f->y0 - e) / (f->y1 - f->y0);
             /* A free band that another box takes (the clock) is no room. */
@@ -392,13 +399,12 @@ static int legend_headroom(struct ctx *c, int i, int k)
     return 2;
 }
 
-/* Choose where panel i's legend goes outside, and its columns: right of
- * the plot (one panel only) in one to three columns, or below it in as
- * many columns as fit,
- * whichever leaves the data rectangle the larger area, at the legend's
- * size (text is never shrunk). A multi-panel figure puts it below the
- * whole grid. */
-static void legend_outside(struct ctx *c, int i)
+/* Where panel i's legend would go outside, and in how many columns: right
+ * of the plot (one panel only) in one to three columns, or below it in as
+ * many columns as fit, whichever leaves the data rectangle the larger
+ * area (returned, px²; -1 when neither has room), at the legend's size
+ * (text is never shrunk). L is left measured for one column. */
+static double outside_choice(struct ctx *c, int i, int *right, int *cols)
 {
     struct legend_box *L = &c->ps[i].leg;
     double cw = c->W - 2 * c->em * EM_PAD, size = c->fs_legend;
@@ -426,13 +432,24 @@ static void legend_outside(struct ctx *c, int i)
             below_area = dw * fmax(dh - L->h - c->em * 0.5, 0);
         }
     }
-    if (right_area < 0 && below_area < 0) {
-        legend_measure(c, i, 1, size);
-        L->where = LEG_NONE; /* no room anywhere: layout_plan() reports it */
+    legend_measure(c, i, 1, size);
+    *right = right_area > below_area;
+    *cols = *right ? right_cols : below_cols;
+    return fmax(right_area, below_area);
+}
+
+/* Put panel i's legend outside, as outside_choice() chooses; LEG_NONE
+ * when there is no room anywhere (layout_plan() reports it). A
+ * multi-panel figure puts it below the whole grid. */
+static void legend_outside(struct ctx *c, int i)
+{
+    struct legend_box *L = &c->ps[i].leg;
+    int right, cols;
+    if (outside_choice(c, i, &right, &cols) < 0) {
+        L->where = LEG_NONE;
         return;
     }
-    int right = right_area > below_area;
-    legend_measure(c, i, right ? right_cols : below_cols, size);
+    legend_measure(c, i, cols, c->fs_legend);
     L->where = right ? LEG_RIGHT : LEG_BELOW;
 }
 
@@ -524,7 +541,12 @@ static void legend_decided(struct ctx *c, int i, enum legend_where before, doubl
 static void legend_inside_or_out(struct ctx *c, int i, int was_outside, int *changed)
 {
     if (!was_outside) {
-        int r = legend_headroom(c, i, -1);
+        int r = legend_headroom(c, i, -1, HEADROOM_MAX, 0);
+        if (!r) {
+            int right, cols;
+            double out = outside_choice(c, i, &right, &cols);
+            r = legend_headroom(c, i, -1, HEADROOM_FAR, out);
+        }
         if (r) {
             *changed |= r == 2;
             return;
@@ -540,7 +562,7 @@ static int legend_decide(struct ctx *c, int i, int was_outside, int *changed)
     struct legend_box *L = &c->ps[i].leg;
     enum fig_legend m = c->o->legend;
     legend_measure(c, i, 1, c->fs_legend);
-    if (!L->n || m == FIG_LEGEND_OFF || c->level >= CONCEDE_LEGEND) {
+    if (!L->n || m == FIG_LEGEND_OFF || c->level >= CONCEDE_LEGEND || c->legend_off) {
         L->where = LEG_NONE;
         return 0;
     }
@@ -551,7 +573,7 @@ static int legend_decide(struct ctx *c, int i, int was_outside, int *changed)
     int k = asked_corner(m);
     if (k >= 0) {
         /* The corner asked for, with headroom; else as auto, and say so. */
-        int r = legend_headroom(c, i, k);
+        int r = legend_headroom(c, i, k, HEADROOM_MAX, 0);
         if (r) {
             *changed |= r == 2;
             return 0;

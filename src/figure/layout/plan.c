@@ -331,7 +331,7 @@ static int legends_unplaced(const struct ctx *c)
 {
     for (int i = 0; i < c->np; i++)
         if (c->ps[i].leg.n && c->ps[i].leg.where == LEG_NONE && c->o->legend != FIG_LEGEND_OFF &&
-            c->level < CONCEDE_LEGEND)
+            c->level < CONCEDE_LEGEND && !c->legend_off)
             return 1;
     return 0;
 }
@@ -395,14 +395,39 @@ static int plan_losses(const struct ctx *c)
     return n;
 }
 
+/* A plan that reached the legend's level, or gave up, because a legend
+ * had no place anywhere, also gave up the title and axis labels, to no
+ * avail when they were not what the legend lacked: the plan that gives up
+ * the legend alone, and from the levels before `at` only what the figure
+ * then still needs, where it leaves out less. Returns 1 when it is taken
+ * (c holds it); else c->level is back at `at`, planned again unless it is
+ * the last. */
+static int plan_legend_alone(struct ctx *c, enum concession at)
+{
+    int losses = at < CONCEDE_LAST ? plan_losses(c) : INT_MAX;
+    c->legend_off = 1;
+    for (c->level = CONCEDE_NOTHING; c->level < at; c->level++)
+        if (plan_level_data_first(c) && plan_losses(c) < losses)
+            return 1;
+    c->legend_off = 0;
+    c->level = at;
+    if (at < CONCEDE_LAST)
+        plan_level_data_first(c);
+    return 0;
+}
+
 /* Give up the least important elements, in the order of enum concession,
  * until the plots have room. A first plan that fits but has no room for
  * the Results box is weighed against the best plan without one (whose
  * free cell may hold the legends): the one that leaves out less wins,
  * then the larger plots.
  *
- * Why it ends: the levels are finite and each plan_level is bounded
- * (eight rounds of arrange and legends at most). Within a level, an
+ * A plan that had to give up the legend is weighed against the plans
+ * that give up the legend alone (plan_legend_alone).
+ *
+ * Why it ends: the levels are finite, tried at most twice, and each
+ * plan_level is bounded (eight rounds of arrange and legends at most, each
+ * arrange at most ARRANGE_PASSES_MAX passes). Within a level, an
  * outside legend stays outside once there, and headroom only grows, so
  * the legends' decisions move one way and settle; a level whose rounds
  * still move is taken only as the last resort. */
@@ -420,7 +445,10 @@ void layout_plan(struct ctx *c)
         }
         break;
     }
-    if (soft >= 0 && (c->level == CONCEDE_LAST || soft < plan_losses(c) ||
+    if (soft < 0 && c->p->legend.n && c->o->legend != FIG_LEGEND_OFF &&
+        c->level >= CONCEDE_LEGEND && plan_legend_alone(c, c->level)) {
+        /* the legend alone is left out, and what the figure still needs */
+    } else if (soft >= 0 && (c->level == CONCEDE_LAST || soft < plan_losses(c) ||
                       (soft == plan_losses(c) && soft_area >= c->dw * c->dh))) {
         c->level = CONCEDE_NOTHING;
         plan_level_data_first(c);

@@ -235,8 +235,32 @@ int layout_shorten(struct ctx *c, const char *s, double size, double wmax, int m
     return 1;
 }
 
+#define TITLE_DASH "  \xE2\x80\x94  "
+
+/* The inputs line of the default title at the base size into c->subtitle:
+ * the full one, or the short title's (without g and h = 0 at their
+ * defaults) where that takes fewer lines. Returns 0 when neither fits. */
+static int inputs_fit(struct ctx *c, const char *full, const char *brief, double wmax)
+{
+    int ok = layout_fit_text(c, full, c->em, wmax, MAX_LINES, &c->subtitle);
+    if (!brief || (ok && c->subtitle.n == 1))
+        return ok;
+    struct lines b = {0};
+    if (!layout_fit_text(c, brief, c->em, wmax, MAX_LINES, &b))
+        return ok;
+    if (ok && b.n >= c->subtitle.n) {
+        layout_lines_free(&b);
+        return ok;
+    }
+    layout_lines_free(&c->subtitle);
+    c->subtitle = b;
+    return 1;
+}
+
 /* The title, and the default title's inputs ("Task N: name  —  u = ...")
- * as a line of their own at the base size. */
+ * as a line of their own at the base size; on a line or lines of their
+ * own, the inputs drop g and h = 0 at their defaults when that saves a
+ * line (the short title; summary.json keeps every input). */
 void layout_header_fit(struct ctx *c)
 {
     double wmax = c->W - 2 * c->em * EM_PAD;
@@ -245,8 +269,16 @@ void layout_header_fit(struct ctx *c)
     layout_lines_free(&c->subtitle);
     layout_lines_free(&c->note);
     const char *t = c->o->no_title ? NULL : c->p->title;
-    const char *dash = t ? strstr(t, "  \xE2\x80\x94  ") : NULL;
+    const char *brief = t ? c->p->title_short : NULL;
+    const char *dash = t ? strstr(t, TITLE_DASH) : NULL;
+    const char *bdash = brief ? strstr(brief, TITLE_DASH) : NULL;
     if (t && c->level < CONCEDE_TITLE) {
+        /* The short title on one line, where the full one needs two. */
+        if (dash && bdash && text_width(c->o->font, c->fs_title, t) > wmax &&
+            text_width(c->o->font, c->fs_title, brief) <= wmax) {
+            t = brief;
+            dash = NULL;
+        }
         char *head = ap_strdup(t);
         if (dash && text_width(c->o->font, c->fs_title, t) > wmax)
             head[dash - t] = 0;
@@ -258,8 +290,8 @@ void layout_header_fit(struct ctx *c)
             c->header_h += c->title.h;
         free(head);
         if (dash && c->level < CONCEDE_TITLE_INPUTS) {
-            const char *rest = dash + strlen("  \xE2\x80\x94  ");
-            if (layout_fit_text(c, rest, c->em, wmax, MAX_LINES, &c->subtitle))
+            if (inputs_fit(c, dash + strlen(TITLE_DASH),
+                           bdash ? bdash + strlen(TITLE_DASH) : NULL, wmax))
                 c->header_h += c->subtitle.h + c->em * 0.1;
             else
                 layout_drop(c, "the title's inputs");
