@@ -76,7 +76,7 @@ static void tight_axis(struct ctx *c, struct pstate *s, int axis, double len, do
         double spacing = t.n > 1 ? len * t.step / (e1 - e0) : len;
         double need = axis ? c->cap_tick + 0.35 * c->em
                            : layout_max_label_width(c, &t, 1) + 0.7 * c->em;
-        if (t.n >= 3 && t.n <= m && spacing >= need) {
+        if (t.n >= 3 && t.n <= m + 1 && spacing >= need) {
             *(axis ? &s->ty : &s->tx) = t;
             *(axis ? &s->every_y : &s->every_x) = 1;
             *a0 = e0;
@@ -100,7 +100,7 @@ void layout_fit_ticks(struct ctx *c, struct pstate *s, int axis, double len)
     struct ticks *t = axis ? &s->ty : &s->tx;
     int *every = axis ? &s->every_y : &s->every_x;
     /* Three ticks at least: an axis with two labels says little. */
-    int m = clampi((int)floor(len / (c->em * (axis ? 3.2 : 5.5))) + 1, 3, 9);
+    int m = clampi((int)floor(len / (c->em * (axis ? 3.2 : 5.5))) + 1, 3, 9), m_max = m;
     double need = 0;
     for (; m >= 3; m--) {
         axis_ticks(fixed, exact, pn->degrees, lim, lo, hi, m, t);
@@ -130,7 +130,7 @@ void layout_fit_ticks(struct ctx *c, struct pstate *s, int axis, double len)
             double spacing = len * cand.step / (cand.hi - cand.lo);
             double nd = axis ? c->cap_tick + 0.35 * c->em
                              : layout_max_label_width(c, &cand, 1) + 0.7 * c->em;
-            if (spacing >= nd && cand.n <= 12) {
+            if (spacing >= nd && cand.n <= m_max + 2) {
                 if (t->n < 3 || *every > 1 || cand.hi - cand.lo < 0.9 * (t->hi - t->lo)) {
                     *t = cand;
                     *every = 1;

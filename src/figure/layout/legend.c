@@ -298,25 +298,29 @@ static int asked_corner(enum fig_legend m)
          : m == FIG_LEGEND_BOTTOM_LEFT ? 2 : m == FIG_LEGEND_BOTTOM_RIGHT ? 3 : -1;
 }
 
-/* The largest share of an axis a legend's band may take: the data keep
- * the rest. Up to HEADROOM_FAR when the data keep more room so than with
- * the legend outside (eight entries at 85x60 mm). */
-#define HEADROOM_MAX 0.5
-#define HEADROOM_FAR 0.65
+/* The least share of the grown axis the data's old range keeps: half;
+ * down to HEADROOM_KEEP_FAR where the data keep more room so than beside
+ * or under the legend outside (eight entries at 120x60 mm). */
+#define HEADROOM_KEEP 0.5
+#define HEADROOM_KEEP_FAR 0.35
 
 /* The axis end (data units) that frees box b at panel i's top (top = 1)
  * or bottom edge of every curve, marker and annotation in the box's
- * columns, with a small gap: the range grows as a careful author adds headroom for a
- * legend. The present end when the band is free already; NAN when the
- * axis is the user's or exact, or the band would take more than max of
- * it. *frac gets the share it takes (0 when free already). */
-static double headroom_end(const struct ctx *c, int i, struct dl_rect b, int top, double max,
-                           double *frac_out)
+ * columns, with a small gap: the range grows as a careful author adds
+ * headroom for a legend. The band may be deep where the data under it are
+ * low (a legend beside a high ball's descent, over the low ball): what
+ * counts is how much the axis grows. The present end when the band is
+ * free already; NAN when the axis is the user's or exact, or the old
+ * range would keep less than min_keep of the new one. *keep gets that
+ * share (1 when free already). */
+static double headroom_end(const struct ctx *c, int i, struct dl_rect b, int top,
+                           double min_keep, double *keep)
 {
     const struct fig_panel *f = &c->fp[i];
     const struct pstate *s = &c->ps[i];
     double H = f->bottom - f->top, span = f->y1 - f->y0;
     const struct plot_panel *pn = &c->p->panels.v[i];
+    *keep = 1;
     if (s->fixed_y || pn->exact_y || pn->no_headroom || !s->has_occ || !(H > 0) || !(span > 0))
         return NAN;
     double gap = c->em * 0.3, yk;
@@ -330,28 +334,30 @@ static double headroom_end(const struct ctx *c, int i, struct dl_rect b, int top
         yk = !any ? (top ? r.y0 : r.y1) : top ? fmin(yk, r.y0) : fmax(yk, r.y1);
         any = 1;
     }
-    *frac_out = 0;
     if (!any)
         return top ? f->y1 : f->y0;
     if (top ? yk >= b.y1 + gap : yk <= b.y0 - gap)
         return top ? f->y1 : f->y0;
     double frac = (top ? b.y1 + gap - f->top : f->bottom - (b.y0 - gap)) / H;
-    *frac_out = frac;
-    if (frac > max)
+    if (!(frac < 0.95))
         return NAN;
     /* v: the data value of the marked ink's edge; the new end puts it at
      * frac of the axis from the legend's edge. */
     double v = f->y1 - (yk - f->top) / H * span;
-    return top ? (v - frac * f->y0) / (1 - frac) : (v - frac * f->y1) / (1 - frac);
+    double e = top ? (v - frac * f->y0) / (1 - frac) : (v - frac * f->y1) / (1 - frac);
+    double grown = top ? e - f->y0 : f->y1 - e;
+    *keep = grown > span ? span / grown : 1;
+    return *keep >= min_keep ? e : NAN;
 }
 
 /* Room for panel i's legend by headroom: in the corner asked for (k >= 0)
  * or, for any, the top corner and column count that need the least
- * growth of the axis, its band no more than max of the axis and the data
- * under it more than min_area px². Returns 0 when none can be freed so; 1
- * when the legend sits there now (L->box; cost 0), 2 when the axis grows
- * for it (s->b: the grid changes, and the next round places it). */
-static int legend_headroom(struct ctx *c, int i, int k, double max, double min_area)
+ * growth of the axis, the data's old range keeping at least min_keep of
+ * it and more than min_area px² of the panel. Returns 0 when none can be
+ * freed so; 1 when the legend sits there now (L->box; cost 0), 2 when the
+ * axis grows for it (s->b: the grid changes, and the next round places
+ * it). */
+static int legend_headroom(struct ctx *c, int i, int k, double min_keep, double min_area)
 {
     struct pstate *s = &c->ps[i];
     struct legend_box *L = &s->leg;
@@ -367,9 +373,9 @@ static int legend_headroom(struct ctx *c, int i, int k, double max, double min_a
             if (!rect_inside(b, f, 0))
                 continue;
             int top = corner < 2;
-            double frac;
-            double e = headroom_end(c, i, b, top, max, &frac);
-            if (isnan(e) || (1 - frac) * (f->right - f->left) * (f->bottom - f->top) <= min_area)
+            double keep;
+            double e = headroom_end(c, i, b, top, min_keep, &keep);
+            if (isnan(e) || keep * (f->right - f->left) * (f->bottom - f->top) <= min_area)
                 continue;
             double grow = (top ? e - f->y1 : f->y0 - e) / (f->y1 - f->y0);
             /* A free band that another box takes (the clock) is no room. */
@@ -541,11 +547,11 @@ static void legend_decided(struct ctx *c, int i, enum legend_where before, doubl
 static void legend_inside_or_out(struct ctx *c, int i, int was_outside, int *changed)
 {
     if (!was_outside) {
-        int r = legend_headroom(c, i, -1, HEADROOM_MAX, 0);
+        int r = legend_headroom(c, i, -1, HEADROOM_KEEP, 0);
         if (!r) {
             int right, cols;
             double out = outside_choice(c, i, &right, &cols);
-            r = legend_headroom(c, i, -1, HEADROOM_FAR, out);
+            r = legend_headroom(c, i, -1, HEADROOM_KEEP_FAR, out);
         }
         if (r) {
             *changed |= r == 2;
@@ -573,7 +579,7 @@ static int legend_decide(struct ctx *c, int i, int was_outside, int *changed)
     int k = asked_corner(m);
     if (k >= 0) {
         /* The corner asked for, with headroom; else as auto, and say so. */
-        int r = legend_headroom(c, i, k, HEADROOM_MAX, 0);
+        int r = legend_headroom(c, i, k, HEADROOM_KEEP, 0);
         if (r) {
             *changed |= r == 2;
             return 0;
