@@ -83,6 +83,9 @@ test_anim = executable('test_anim', 'test_anim.c', link_with : [placement_lib, i
 test('animation', test_anim, env : test_env, timeout : 300)
 test('video', bash, args : [files('test_video.sh')], env : test_env, timeout : 300)
 test('safety', bash, args : [files('test_safety.sh')], env : test_env, timeout : 600)
+# Scene names apogee reserves are refused; a user's deep folders are carried
+# over or refused by name, never lost (issue 24, points 1 and 2).
+test('reserved', bash, args : [files('test_reserved.sh')], env : test_env, timeout : 120)
 
 test_layout = executable('test_layout', 'test_layout.c',
   link_with : [placement_lib, image_lib], dependencies : [core_dep])

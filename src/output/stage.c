@@ -13,8 +13,10 @@
 #include <unistd.h>
 
 /* Folders apogee itself writes are two deep (OUT/SCENE/NAME/frame); a
- * deeper tree is somebody else's, and is not walked further. */
-#define TREE_DEPTH 8
+ * user's folders inside OUT/SCENE are carried over to this depth, walked
+ * without recursion, a descriptor a level. A run refuses a deeper tree at
+ * its start, naming it, rather than lose what lies below. */
+#define TREE_DEPTH 128
 
 /* Create every missing folder of path, like mkdir -p. */
 static int mkdir_p(const char *path, struct ap_err *err)
@@ -61,20 +63,115 @@ static int is_dot(const char *name)
     return strcmp(name, ".") == 0 || strcmp(name, "..") == 0;
 }
 
-/* unlink a tree below dirfd/name without following any symlink. */
-static void remove_tree(int parent, const char *name, int depth)
+/* The folders open on the way down a tree, without recursion: each
+ * level's listing, its name in the level above, and (for keep_tree) the
+ * folder it is copied to. */
+struct walk {
+    DIR *d[TREE_DEPTH + 1];
+    int to[TREE_DEPTH + 1];
+    char *name[TREE_DEPTH + 1];
+    int n;
+};
+
+/* Push listing d (and copy target to, or -1) of folder `name`; 0, or -1
+ * (d and to closed) when the walk is already TREE_DEPTH deep. */
+static int walk_push(struct walk *w, DIR *d, int to, const char *name)
+{
+    if (w->n > TREE_DEPTH) {
+        closedir(d);
+        if (to >= 0)
+            close(to);
+        errno = ELOOP;
+        return -1;
+    }
+    w->d[w->n] = d;
+    w->to[w->n] = to;
+    w->name[w->n] = ap_strdup(name);
+    w->n++;
+    return 0;
+}
+
+static void walk_pop(struct walk *w)
+{
+    w->n--;
+    closedir(w->d[w->n]);
+    if (w->to[w->n] >= 0)
+        close(w->to[w->n]);
+    free(w->name[w->n]);
+}
+
+/* unlink a tree below parent/name without following any symlink, at any
+ * depth up to TREE_DEPTH (one descriptor a level). */
+static void remove_tree(int parent, const char *name)
 {
     if (unlinkat(parent, name, 0) == 0 || (errno != EISDIR && errno != EPERM))
         return;
+    struct walk w = {.n = 0};
     DIR *d = open_dir(parent, name);
-    if (!d)
+    if (!d || walk_push(&w, d, -1, name))
         return;
-    struct dirent *e;
-    while ((e = readdir(d)))
-        if (!is_dot(e->d_name) && unlinkat(dirfd(d), e->d_name, 0) != 0 && depth < TREE_DEPTH)
-            remove_tree(dirfd(d), e->d_name, depth + 1);
-    closedir(d);
-    unlinkat(parent, name, AT_REMOVEDIR);
+    while (w.n) {
+        DIR *top = w.d[w.n - 1];
+        struct dirent *e = readdir(top);
+        if (!e) {
+            char *done = ap_strdup(w.name[w.n - 1]);
+            walk_pop(&w);
+            unlinkat(w.n ? dirfd(w.d[w.n - 1]) : parent, done, AT_REMOVEDIR);
+            free(done);
+            continue;
+        }
+        if (is_dot(e->d_name) || unlinkat(dirfd(top), e->d_name, 0) == 0 ||
+            (errno != EISDIR && errno != EPERM))
+            continue;
+        DIR *c = open_dir(dirfd(top), e->d_name);
+        if (c)
+            walk_push(&w, c, -1, e->d_name);
+    }
+}
+
+/* Whether the tree below folder fd goes deeper than TREE_DEPTH: 1, with
+ * the first too deep folder's path (relative to fd) in buf; 0; -1 when a
+ * folder cannot be read (errno). */
+static int tree_too_deep(int fd, char *buf, size_t n)
+{
+    struct walk w = {.n = 0};
+    DIR *d = open_dir(fd, ".");
+    if (!d)
+        return -1;
+    walk_push(&w, d, -1, ".");
+    int rc = 0;
+    while (w.n && !rc) {
+        struct dirent *e = readdir(w.d[w.n - 1]);
+        if (!e) {
+            walk_pop(&w);
+            continue;
+        }
+        struct stat sb;
+        if (is_dot(e->d_name) ||
+            fstatat(dirfd(w.d[w.n - 1]), e->d_name, &sb, AT_SYMLINK_NOFOLLOW) != 0 ||
+            !S_ISDIR(sb.st_mode))
+            continue;
+        if (w.n > TREE_DEPTH) {
+            size_t len = 0;
+            buf[0] = 0;
+            for (int k = 1; k < w.n && len < n; k++)
+                len += (size_t)snprintf(buf + len, n - len, "%s/", w.name[k]);
+            if (len < n)
+                snprintf(buf + len, n - len, "%s", e->d_name);
+            rc = 1;
+            break;
+        }
+        DIR *c = open_dir(dirfd(w.d[w.n - 1]), e->d_name);
+        if (!c)
+            rc = -1;
+        else
+            walk_push(&w, c, -1, e->d_name);
+    }
+    int saved = errno;
+    while (w.n)
+        walk_pop(&w);
+    errno = saved;
+    return rc;
 }
 
 /* The process id of a hidden leftover ".STEM.tmp-PID" or ".STEM.old-PID"
@@ -125,12 +222,17 @@ static void clean_leftovers(struct stage *st, int locked)
         int fd = openat(st->root_fd, e->d_name, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
         if (fd < 0)
             continue;
-        if (flock(fd, LOCK_EX | LOCK_NB) == 0) {
+        /* A run's private folder is 0700 until it is committed: one with
+         * another mode was put there by somebody else (a finished folder
+         * of a scene named like a leftover, from before such names were
+         * refused), and stays. */
+        int ours = old || (sb.st_mode & 0777) == 0700;
+        if (ours && flock(fd, LOCK_EX | LOCK_NB) == 0) {
             if (old && fstatat(st->root_fd, st->stem, &sb, AT_SYMLINK_NOFOLLOW) != 0 &&
                 errno == ENOENT && renameat(st->root_fd, e->d_name, st->root_fd, st->stem) == 0)
                 ; /* put back */
             else if (locked)
-                remove_tree(st->root_fd, e->d_name, 0);
+                remove_tree(st->root_fd, e->d_name);
         }
         close(fd);
     }
@@ -165,7 +267,23 @@ void stage_remove_beside(struct stage *st, const char *name)
 {
     size_t sl = strlen(st->stem);
     if (strncmp(name, st->stem, sl) == 0 && strncmp(name + sl, ".shard-", 7) == 0)
-        remove_tree(st->root_fd, name, 0);
+        remove_tree(st->root_fd, name);
+}
+
+/* Refuse folder fd (OUT/SCENE, shown) when it holds folders deeper than
+ * a run carries over. */
+static int check_depth(int fd, const char *shown, struct ap_err *err)
+{
+    char deep[4096];
+    int r = tree_too_deep(fd, deep, sizeof deep);
+    if (r < 0)
+        return ap_fail(err, "%s: cannot read the folder: %s", shown, strerror(errno));
+    if (r > 0)
+        return ap_fail(err, "%s/%.200s%s: folders more than %d deep; a run carries over the "
+                       "files kept in %s to %d folders deep and would lose these: move them "
+                       "out", shown, deep, strlen(deep) > 200 ? "..." : "", TREE_DEPTH, shown,
+                       TREE_DEPTH);
+    return 0;
 }
 
 /* Open OUT/SCENE as it is now (-1 when absent), refusing what is not ours. */
@@ -254,6 +372,8 @@ int stage_check(const char *root, const char *stem, struct ap_err *err)
                                                  : ap_fail(err, "%s: %s", root, strerror(errno));
     } else {
         rc = open_real(dirfd, stem, shown, &fd, err);
+        if (!rc && fd >= 0)
+            rc = check_depth(fd, shown, err);
         if (!rc && faccessat(dirfd, ".", W_OK | X_OK, AT_EACCESS) != 0)
             rc = ap_fail(err, "%s: cannot write into the folder: %s", root, strerror(errno));
         if (fd >= 0)
@@ -323,9 +443,11 @@ int stage_open(struct stage *st, const char *root, const char *stem, int no_wait
     if (lock_scene(st, no_wait, quiet, err))
         return -1;
     clean_leftovers(st, 1);
+    if (check_depth(st->lock_fd, st->real, err))
+        return -1;
     /* Close-on-exec, like every descriptor here: ffmpeg must not hold the lock. */
     st->old_fd = fcntl(st->lock_fd, F_DUPFD_CLOEXEC, 0);
-    remove_tree(st->root_fd, st->tmp, 0); /* this pid's, from a run long gone */
+    remove_tree(st->root_fd, st->tmp); /* this pid's, from a run long gone */
     if (mkdirat(st->root_fd, st->tmp, 0700) != 0)
         return ap_fail(err, "%s/%s: cannot create folder: %s", root, st->tmp, strerror(errno));
     st->fd = openat(st->root_fd, st->tmp, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
@@ -422,31 +544,69 @@ static int copy_file(int src_dir, int dst_dir, const char *name)
     return rc;
 }
 
-/* Hard-link (or copy) src_dir/name into dst_dir, folders and all; symlinks
- * are not carried. */
-static int keep_tree(int src_dir, int dst_dir, const char *name, int depth)
+/* src_dir/name into dst_dir/name: a hard link, or a copy where links fail. */
+static int keep_file(int src_dir, int dst_dir, const char *name)
+{
+    return linkat(src_dir, name, dst_dir, name, 0) == 0 ? 0 : copy_file(src_dir, dst_dir, name);
+}
+
+/* Hard-link (or copy) src_dir/name into dst_dir, folders and all, at any
+ * depth up to TREE_DEPTH (stage_open refuses deeper trees); symlinks are
+ * not carried. */
+static int keep_tree(int src_dir, int dst_dir, const char *name)
 {
     struct stat sb;
     if (fstatat(src_dir, name, &sb, AT_SYMLINK_NOFOLLOW) != 0)
         return -1;
     if (S_ISREG(sb.st_mode))
-        return linkat(src_dir, name, dst_dir, name, 0) == 0 ? 0
-                                                             : copy_file(src_dir, dst_dir, name);
-    if (!S_ISDIR(sb.st_mode) || depth >= TREE_DEPTH)
+        return keep_file(src_dir, dst_dir, name);
+    if (!S_ISDIR(sb.st_mode))
         return 0;
-    if (mkdirat(dst_dir, name, 0777) != 0)
-        return -1;
-    DIR *d = open_dir(src_dir, name);
-    int to = openat(dst_dir, name, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
-    int rc = d && to >= 0 ? 0 : -1;
-    struct dirent *e;
-    while (!rc && (e = readdir(d)))
-        if (!is_dot(e->d_name))
-            rc = keep_tree(dirfd(d), to, e->d_name, depth + 1);
-    if (d)
-        closedir(d);
-    if (to >= 0)
-        close(to);
+    struct walk w = {.n = 0};
+    int rc = 0;
+    const char *at = name;
+    int from = src_dir, into = dst_dir;
+    do {
+        if (mkdirat(into, at, 0777) != 0) {
+            rc = -1;
+            break;
+        }
+        DIR *d = open_dir(from, at);
+        int to = openat(into, at, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+        if (!d || to < 0) {
+            if (d)
+                closedir(d);
+            if (to >= 0)
+                close(to);
+            rc = -1;
+            break;
+        }
+        if (walk_push(&w, d, to, at)) {
+            rc = -1;
+            break;
+        }
+        /* The next folder down, files on the way linked. */
+        at = NULL;
+        while (w.n && !at && !rc) {
+            struct dirent *e = readdir(w.d[w.n - 1]);
+            if (!e) {
+                walk_pop(&w);
+                continue;
+            }
+            from = dirfd(w.d[w.n - 1]);
+            into = w.to[w.n - 1];
+            if (is_dot(e->d_name) || fstatat(from, e->d_name, &sb, AT_SYMLINK_NOFOLLOW) != 0)
+                continue;
+            if (S_ISREG(sb.st_mode))
+                rc = keep_file(from, into, e->d_name);
+            else if (S_ISDIR(sb.st_mode))
+                at = e->d_name;
+        }
+    } while (at && !rc);
+    int saved = errno;
+    while (w.n)
+        walk_pop(&w);
+    errno = saved;
     return rc;
 }
 
@@ -466,7 +626,7 @@ int stage_carry(struct stage *st, int (*keep)(const char *name, int taken, void 
         struct stat sb;
         int taken = fstatat(st->fd, e->d_name, &sb, AT_SYMLINK_NOFOLLOW) == 0;
         if (keep(e->d_name, taken, ctx) && !taken &&
-            keep_tree(st->old_fd, st->fd, e->d_name, 0)) {
+            keep_tree(st->old_fd, st->fd, e->d_name)) {
             char shown[4400];
             rc = ap_fail(err, "%s: cannot keep it in the new run: %s",
                          stage_shown(st, e->d_name, shown, sizeof shown), strerror(errno));
@@ -524,7 +684,7 @@ int stage_commit(struct stage *st, struct ap_err *err)
     if (renameat2(st->root_fd, st->tmp, st->root_fd, st->stem,
                   exists ? RENAME_EXCHANGE : RENAME_NOREPLACE) == 0) {
         if (exists)
-            remove_tree(st->root_fd, st->tmp, 0); /* now the old run */
+            remove_tree(st->root_fd, st->tmp); /* now the old run */
         return 0;
     }
     if (errno != EINVAL && errno != ENOSYS)
@@ -544,14 +704,14 @@ int stage_commit(struct stage *st, struct ap_err *err)
         return ap_fail(err, "%s: cannot put the new run in place: %s", st->real, strerror(e));
     }
     if (exists)
-        remove_tree(st->root_fd, old, 0);
+        remove_tree(st->root_fd, old);
     return 0;
 }
 
 void stage_abort(struct stage *st)
 {
     if (st->root_fd >= 0 && st->fd >= 0)
-        remove_tree(st->root_fd, st->tmp, 0);
+        remove_tree(st->root_fd, st->tmp);
     if (st->created && st->root_fd >= 0)
         unlinkat(st->root_fd, st->stem, AT_REMOVEDIR); /* the empty folder it locked */
 }

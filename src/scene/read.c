@@ -151,6 +151,15 @@ static char *stem_of(const char *path)
     return s;
 }
 
+/* Whether stem is one of the names apogee gives its own entries in OUT: a
+ * hidden name (a run's .NAME.tmp-PID and .NAME.old-PID), a shard's
+ * NAME.shard-..., --compare's compare, --gallery's index.html. */
+static int reserved_stem(const char *stem)
+{
+    return stem[0] == '.' || strstr(stem, ".shard-") != NULL || strcmp(stem, "compare") == 0 ||
+           strcmp(stem, "index.html") == 0;
+}
+
 static char *read_file(const char *path, size_t *len, struct ap_err *err)
 {
     FILE *f = fopen(path, "rb");
@@ -243,6 +252,11 @@ int scene_load(const char *path, struct scene *s, struct ap_diag *diag)
     if (!*s->stem || strcmp(s->stem, ".") == 0 || strcmp(s->stem, "..") == 0)
         ERR(&c, 0, "the file name '%s' cannot name an output folder; rename the scene",
             s->stem);
+    else if (reserved_stem(s->stem))
+        ERR(&c, 0, "the name '%s' is reserved for apogee's own folders and files in OUT "
+            "(.NAME.tmp-PID and .NAME.old-PID of a run in progress, NAME.shard-K-of-N of a "
+            "shard, compare of --compare, index.html of --gallery): a run of another scene "
+            "would replace or delete its folder; rename the scene", s->stem);
     return c.errors ? -1 : 0;
 }
 
