@@ -86,6 +86,8 @@ test('safety', bash, args : [files('test_safety.sh')], env : test_env, timeout :
 # Scene names apogee reserves are refused; a user's deep folders are carried
 # over or refused by name, never lost (issue 24, points 1 and 2).
 test('reserved', bash, args : [files('test_reserved.sh')], env : test_env, timeout : 120)
+# Input and messages hardened (issue 24, points 14, 16, 18, 19, 20).
+test('hardening', bash, args : [files('test_hardening.sh')], env : test_env, timeout : 120)
 
 test_layout = executable('test_layout', 'test_layout.c',
   link_with : [placement_lib, image_lib], dependencies : [core_dep])

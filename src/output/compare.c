@@ -1417,7 +1417,14 @@ static int write_report(struct cmp *c, struct ap_err *err)
 }
 
 /* The table: one line per item that is not identical, then the counts. */
-static void print_table(const struct cmp *c)
+/* Whether a row is a reason for exit 1: shown even with -q. */
+static int row_fails(const struct row *r)
+{
+    return r->s == ST_CHANGED || r->s == ST_NEW || r->s == ST_MISSING;
+}
+
+/* The table of rows; with quiet only the rows that fail the comparison. */
+static void print_table(const struct cmp *c, int quiet)
 {
     size_t w = 4;
     for (size_t i = 0; i < c->rows.n; i++)
@@ -1425,7 +1432,12 @@ static void print_table(const struct cmp *c)
     w = w > 40 ? 40 : w;
     for (size_t i = 0; i < c->rows.n; i++) {
         const struct row *r = &c->rows.v[i];
-        printf("%-9s %-*s  %.300s\n", status_name[r->s], (int)w, r->what, r->detail);
+        if (!quiet || row_fails(r))
+            printf("%-9s %-*s  %.300s\n", status_name[r->s], (int)w, r->what, r->detail);
+    }
+    if (quiet) {
+        fflush(stdout);
+        return;
     }
     if (c->count[ST_CHANGED] + c->count[ST_WITHIN])
         printf("compare: report %s/%s/compare.json, diff images beside it\n", c->out,
@@ -1476,8 +1488,8 @@ int compare_run(const char *out, const char *const *stems, size_t n,
     close(base_root);
     close(out_fd);
     cJSON_Delete(c.items);
-    if (!rc && !o->quiet)
-        print_table(&c);
+    if (!rc)
+        print_table(&c, o->quiet);
     for (size_t i = 0; i < c.rows.n; i++) {
         free(c.rows.v[i].what);
         free(c.rows.v[i].detail);

@@ -528,6 +528,33 @@ done:
     return rc;
 }
 
+/* The scene folders of out (a folder with a summary.json, not a shard's),
+ * their names listed in buf ("a, b, ..."); returns how many. */
+static int joined_scenes(const char *out, char *buf, size_t n)
+{
+    DIR *d = opendir(out);
+    int count = 0;
+    size_t len = 0;
+    buf[0] = 0;
+    for (struct dirent *e; d && (e = readdir(d));) {
+        if (e->d_name[0] == '.' || strstr(e->d_name, ".shard-"))
+            continue;
+        char path[4400];
+        struct stat sb;
+        snprintf(path, sizeof path, "%s/%s/summary.json", out, e->d_name);
+        if (lstat(path, &sb) != 0 || !S_ISREG(sb.st_mode))
+            continue;
+        if (count < 8 && len < n)
+            len += (size_t)snprintf(buf + len, n - len, "%s%s", count ? ", " : "", e->d_name);
+        else if (count == 8 && len < n)
+            len += (size_t)snprintf(buf + len, n - len, ", ...");
+        count++;
+    }
+    if (d)
+        closedir(d);
+    return count;
+}
+
 int merge_all(const char *out, const char *ffmpeg, int quiet, struct ap_diag *diag)
 {
     DIR *d = opendir(out);
@@ -538,6 +565,7 @@ int merge_all(const char *out, const char *ffmpeg, int quiet, struct ap_diag *di
     /* Every STEM.shard-K-of-N names a set (STEM, N) to join. */
     AP_VEC(char *) stems = {0};
     AP_VEC(int) counts = {0};
+    int refused = 0;
     for (struct dirent *e; (e = readdir(d));) {
         const char *p = strstr(e->d_name, ".shard-");
         char *end = NULL, *end2 = NULL;
@@ -555,6 +583,15 @@ int merge_all(const char *out, const char *ffmpeg, int quiet, struct ap_diag *di
             continue;
         char *stem = ap_strdup(e->d_name);
         stem[len] = 0;
+        if (stem[0] == '.' || strstr(stem, ".shard-")) {
+            /* "..shard-1-of-3" would make the scene "." (OUT itself). */
+            ap_diag_add(diag, "apogee: --merge %s: %s is not a shard folder of a scene (a scene's "
+                        "name does not start with '.' or hold '.shard-'): left alone", out,
+                        e->d_name);
+            free(stem);
+            refused = 1;
+            continue;
+        }
         ap_vec_push(&stems, stem);
         ap_vec_push(&counts, (int)nn);
     }
@@ -595,8 +632,20 @@ int merge_all(const char *out, const char *ffmpeg, int quiet, struct ap_diag *di
     }
     ap_vec_free(&stems);
     ap_vec_free(&counts);
-    if (!joined && !failed)
+    if (refused)
+        return -1;
+    if (!joined && !failed) {
+        /* A join job that runs after the last shard joined them: done. */
+        char scenes[512];
+        int n = joined_scenes(out, scenes, sizeof scenes);
+        if (n > 0) {
+            if (!quiet)
+                printf("apogee: --merge %s: nothing to join: %s %s joined\n", out, scenes,
+                       n == 1 ? "is" : "are");
+            return 0;
+        }
         ap_diag_add(diag, "apogee: --merge %s: no shard folders (SCENE.shard-K-of-N) to join",
                     out);
+    }
     return failed || !joined ? -1 : joined;
 }

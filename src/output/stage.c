@@ -193,6 +193,42 @@ static long leftover_pid(const char *entry, const char *stem, int *old)
     return *end == 0 && pid > 0 ? pid : 0;
 }
 
+/* Whether leftover folder fd is one a run of stem made: it has no
+ * summary.json yet (a run killed while writing), or its summary.json
+ * names a scene of that stem. A finished folder of another scene (one
+ * named like a leftover, ".s.tmp-424242.ini", from before such names were
+ * refused) is not, and stays. The scene's name is the summary's second
+ * member; one written with JSON escapes is not compared, and stays. */
+static int leftover_ours(int fd, const char *stem)
+{
+    int in = openat(fd, "summary.json", O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+    if (in < 0)
+        return errno == ENOENT;
+    char buf[8192];
+    ssize_t n = read(in, buf, sizeof buf - 1);
+    close(in);
+    if (n <= 0)
+        return 1; /* empty: not a finished run's */
+    buf[n] = 0;
+    char *p = strstr(buf, "\"scene\"");
+    if (!p)
+        return 0;
+    p += 7;
+    while (*p == ' ' || *p == '\t' || *p == '\n' || *p == '\r' || *p == ':')
+        p++;
+    if (*p++ != '"')
+        return 0;
+    char *end = strchr(p, '"');
+    if (!end || memchr(p, '\\', (size_t)(end - p)))
+        return 0;
+    *end = 0;
+    const char *base = strrchr(p, '/');
+    base = base ? base + 1 : p;
+    const char *dot = strrchr(base, '.');
+    size_t len = dot && dot != base ? (size_t)(dot - base) : strlen(base);
+    return len == strlen(stem) && strncmp(base, stem, len) == 0;
+}
+
 /* What killed runs left beside OUT/SCENE. A run holds a flock on its
  * private folder, and (through the scene lock) on the old folder it swaps
  * out, for as long as it lives, so a leftover whose flock can be taken is
@@ -222,12 +258,7 @@ static void clean_leftovers(struct stage *st, int locked)
         int fd = openat(st->root_fd, e->d_name, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
         if (fd < 0)
             continue;
-        /* A run's private folder is 0700 until it is committed: one with
-         * another mode was put there by somebody else (a finished folder
-         * of a scene named like a leftover, from before such names were
-         * refused), and stays. */
-        int ours = old || (sb.st_mode & 0777) == 0700;
-        if (ours && flock(fd, LOCK_EX | LOCK_NB) == 0) {
+        if (leftover_ours(fd, st->stem) && flock(fd, LOCK_EX | LOCK_NB) == 0) {
             if (old && fstatat(st->root_fd, st->stem, &sb, AT_SYMLINK_NOFOLLOW) != 0 &&
                 errno == ENOENT && renameat(st->root_fd, e->d_name, st->root_fd, st->stem) == 0)
                 ; /* put back */

@@ -115,9 +115,42 @@ static int take_list(struct param_value *pv, double *list, size_t n, double step
     return 0;
 }
 
+/* Whether text is two runs of digits joined by a comma, "45,5": a number
+ * with a decimal comma as much as a list of two (a longer list, or one
+ * with a space or a point, cannot be a decimal comma). */
+static int decimal_comma(const char *text)
+{
+    const char *p = text;
+    while (*p == ' ')
+        p++;
+    if (*p == '-' || *p == '+')
+        p++;
+    const char *a = p;
+    while (*p >= '0' && *p <= '9')
+        p++;
+    if (p == a || *p != ',')
+        return 0;
+    const char *b = ++p;
+    while (*p >= '0' && *p <= '9')
+        p++;
+    if (p == b)
+        return 0;
+    while (*p == ' ')
+        p++;
+    return *p == 0;
+}
+
 int scene_value_list(struct parse_ctx *c, const char *sec, const struct key_spec *k,
                       const char *text, int line, struct param_value *pv)
 {
+    if (decimal_comma(text)) {
+        const char *a = text + strspn(text, " "), *comma = strchr(a, ',');
+        int la = (int)(comma - a), lb = (int)strspn(comma + 1, "0123456789");
+        ERR(c, line, "[%s] %s = %s: a decimal comma, or a list of two? Write %.*s.%.*s for "
+            "the number, or %.*s, %.*s (a space after the comma) for two values", sec, k->name,
+            text, la, a, lb, comma + 1, la, a, lb, comma + 1);
+        return -1;
+    }
     size_t cap = 1;
     for (const char *p = text; *p; p++)
         cap += *p == ',';

@@ -4,11 +4,20 @@
 #include <math.h>
 #include <stdio.h>
 
-int task_check_reach(double u, double h, const double *g, const double *theta,
+int task_check_reach(const double *u_key, double h, const double *g, const double *theta,
                      const void **bad, struct ap_err *err)
 {
+    double u = *u_key;
     double R_max = (u / *g) * sqrt(u * u + 2 * *g * h), y_max = h + u * u / (2 * *g);
     double T = theta ? ballistic_flight_time(&(struct launch){u, *theta, h, *g}) : 0;
+    /* A speed so small (u = 1e-320) that the reach is below any scale an
+     * axis can label, or not a normal number at all. */
+    if (!(u >= 1e-100) || !(R_max >= 1e-100)) {
+        *bad = u_key;
+        return ap_fail(err, "u = %g m/s is too slow: the flight's reach (%g m) is below any "
+                            "length a figure can show; use u >= 1e-100 m/s (speeds in m/s: "
+                            "0.5 is a gentle toss)", u, R_max);
+    }
     if (isfinite(R_max) && isfinite(y_max) && isfinite(T) && R_max < 1e100 && T < 1e100)
         return 0;
     *bad = g;
@@ -24,7 +33,7 @@ int task_check_takes_off(const struct launch *l, const void **bad, struct ap_err
         return ap_fail(err, "with h = 0 the ball must be launched upwards (theta > 0); "
                             "it lands the moment it leaves otherwise");
     }
-    return task_check_reach(l->u, l->h, &l->g, &l->theta, bad, err);
+    return task_check_reach(&l->u, l->h, &l->g, &l->theta, bad, err);
 }
 
 int task_check_launch(const void *args, const void **bad, struct ap_err *err)
@@ -35,7 +44,7 @@ int task_check_launch(const void *args, const void **bad, struct ap_err *err)
 int task_check_target(const void *args, const void **bad, struct ap_err *err)
 {
     const struct target_params *tp = args;
-    return task_check_reach(tp->u, tp->h, &tp->g, NULL, bad, err);
+    return task_check_reach(&tp->u, tp->h, &tp->g, NULL, bad, err);
 }
 
 int task_steps_fit(double span, const double *dt, const char *what, const void **bad,

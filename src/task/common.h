@@ -37,9 +37,10 @@
 #define TASK_NKEYS(keys) (sizeof keys / sizeof *keys)
 
 /* A flight the numbers can hold: a gravity so weak (g = 5e-324) that the
- * reach or flight time overflow is refused at g. theta is NULL for tasks
+ * reach or flight time overflow is refused at g, a speed so small (u =
+ * 1e-320) that the reach is below 1e-100 m at u. theta is NULL for tasks
  * that have no launch angle. */
-int task_check_reach(double u, double h, const double *g, const double *theta,
+int task_check_reach(const double *u, double h, const double *g, const double *theta,
                      const void **bad, struct ap_err *err);
 
 /* A launch that leaves the ground (with h = 0, theta > 0) and that the

@@ -1,0 +1,96 @@
+#!/usr/bin/env bash
+# Issue 24, the points of input and messages:
+#  14. --merge OUT with a folder "..shard-1-of-3" leaves it (and OUT)
+#      alone, naming it, and exits 1;
+#  16. u = 1e-320 (and u = 5e-324 with theta = -0, h = 1e7, g = 10000) is
+#      refused at its line (exit 2), for every task with a launch speed
+#      that a figure plots against distance;
+#  18. -q --compare that finds a change prints the changed item's line
+#      (exit 1), and nothing for an identical rerun (exit 0);
+#  19. --merge OUT after the last shard has joined: exit 0, "nothing to
+#      join: s is joined";
+#  20. theta = 45,5 is refused at its line naming both readings; 45, 5
+#      and 30,45,60 (TASKS.md's way) are lists.
+# Needs $APOGEE.
+set -u
+APOGEE=${APOGEE:?set APOGEE to the apogee binary}
+T=$(mktemp -d /tmp/apogee-hardening-XXXXXX)
+trap 'rm -rf "$T"' EXIT
+pass=0 fail=0
+ok() { pass=$((pass + 1)); }
+bad() { fail=$((fail + 1)); echo "FAIL: $*" >&2; }
+is() { local what=$1; shift; if "$@"; then ok; else bad "$what"; fi; }
+cd "$T" || exit 1
+small='[scene]\nwidth = 320\nheight = 240\n\n'
+
+# 16. Speeds too small for any figure.
+for task in 1 2 3 4 5 6 8 9 10; do
+    printf "${small}[figure f]\ntask = $task\nu = 1e-320\n" > u$task.ini
+    "$APOGEE" -q -o o16 u$task.ini 2> err.txt
+    rc=$?
+    is "16: task $task, u = 1e-320: exit 2 (got $rc)" [ "$rc" -eq 2 ]
+    is "16: task $task: the error is at u's line: $(head -c 200 err.txt)" \
+        grep -q "^u$task.ini:7: \[figure f\] u: .*too slow" err.txt
+done
+printf "${small}[figure f]\ntask = 2\nu = 5e-324\ntheta = -0\nh = 1e7\ng = 10000\n" > tiny.ini
+"$APOGEE" -q -o o16 tiny.ini 2> err.txt
+rc=$?
+is "16: u = 5e-324, theta = -0, h = 1e7, g = 1e4: exit 2 (got $rc): $(head -c 200 err.txt)" \
+    [ "$rc" -eq 2 ]
+printf "${small}[figure f]\ntask = 2\nu = 0.5\n" > slow.ini
+is "16: u = 0.5 still draws" "$APOGEE" -q -o o16 slow.ini
+
+# 20. A decimal comma.
+printf "${small}[figure f]\ntask = 2\ntheta = 45,5\n" > comma.ini
+"$APOGEE" -q -o o20 comma.ini 2> err.txt
+rc=$?
+is "20: theta = 45,5: exit 2 (got $rc)" [ "$rc" -eq 2 ]
+is "20: the error names the line and both readings: $(cat err.txt)" \
+    grep -q "^comma.ini:7: .*theta = 45,5: .*Write 45\.5 for the number, or 45, 5" err.txt
+printf "${small}[figure f]\ntask = 2\ntheta = 45, 5\n" > two.ini
+is "20: theta = 45, 5 is a sweep of two" "$APOGEE" -q -o o20 two.ini
+printf "${small}[figure f]\ntask = 2\ntheta = 30,45,60\n" > three.ini
+is "20: theta = 30,45,60 is a sweep of three" "$APOGEE" -q -o o20 three.ini
+
+# 18. -q --compare.
+printf "${small}[figure f]\ntask = 2\n" > c.ini
+"$APOGEE" -q -o base c.ini
+"$APOGEE" -q -o run c.ini
+out=$("$APOGEE" -q --compare base -o run c.ini 2>&1)
+rc=$?
+is "18: an identical rerun: exit 0 (got $rc)" [ "$rc" -eq 0 ]
+is "18: and -q prints nothing: '$out'" [ -z "$out" ]
+printf "${small}[figure f]\ntask = 2\nu = 12\n" > c.ini
+out=$("$APOGEE" -q --compare base -o run c.ini 2>&1)
+rc=$?
+is "18: a change: exit 1 (got $rc)" [ "$rc" -eq 1 ]
+is "18: -q prints the changed item: '$out'" grep -q "^changed .*c/f" <<< "$out"
+
+# 19. --merge after the join.
+printf "${small}[figure f]\ntask = 2\n\n[figure g]\ntask = 3\n" > s.ini
+"$APOGEE" -q --shard 1/2 -o o19 s.ini
+"$APOGEE" -q --shard 2/2 -o o19 s.ini
+is "19: the shards joined" [ -f o19/s/summary.json ]
+out=$("$APOGEE" --merge o19 2>&1)
+rc=$?
+is "19: --merge after the join: exit 0 (got $rc): $out" [ "$rc" -eq 0 ]
+is "19: it says nothing is left to join: '$out'" grep -q "nothing to join: s is joined" <<< "$out"
+mkdir empty
+"$APOGEE" --merge empty 2> /dev/null
+rc=$?
+is "19: --merge of a folder with no scenes still fails (got $rc)" [ "$rc" -ne 0 ]
+
+# 14. A shard folder with no scene name.
+mkdir -p o14/..shard-1-of-3
+echo '{}' > o14/..shard-1-of-3/summary.shard-1-of-3.json
+"$APOGEE" --merge o14 2> err.txt
+rc=$?
+is "14: --merge of ..shard-1-of-3: exit 1 (got $rc)" [ "$rc" -eq 1 ]
+is "14: it names the folder and leaves it: $(cat err.txt)" \
+    grep -q "\.\.shard-1-of-3 is not a shard folder of a scene" err.txt
+is "14: the folder stays" [ -f o14/..shard-1-of-3/summary.shard-1-of-3.json ]
+left=$(find o14 -mindepth 1 -maxdepth 1 | wc -l)
+is "14: nothing else appears in OUT ($left entries)" [ "$left" -eq 1 ]
+
+echo "hardening: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]
