@@ -1,5 +1,9 @@
 #!/usr/bin/env bash
 # Issue 24, the points of input and messages:
+#   3-5. work budgets over the whole item: task 2's points over a sweep
+#      (and a CSV), task 9's steps over a sweep, an animation's curves
+#      times frames, task 11's turns of the planet: refused by --check
+#      with exit 2 at the key's line, naming the value that fits;
 #  14. --merge OUT with a folder "..shard-1-of-3" leaves it (and OUT)
 #      alone, naming it, and exits 1;
 #  16. u = 1e-320 (and u = 5e-324 with theta = -0, h = 1e7, g = 10000) is
@@ -39,6 +43,27 @@ is "16: u = 5e-324, theta = -0, h = 1e7, g = 1e4: exit 2 (got $rc): $(head -c 20
     [ "$rc" -eq 2 ]
 printf "${small}[figure f]\ntask = 2\nu = 0.5\n" > slow.ini
 is "16: u = 0.5 still draws" "$APOGEE" -q -o o16 slow.ini
+
+# 3-5. Work budgets over the whole item: refused at validation, in no time.
+budget() { # WHAT FILE LINE PATTERN: exit 2 from --check, the error at LINE matching PATTERN
+    local what=$1 file=$2 line=$3 pat=$4 rc
+    "$APOGEE" -q --check -o o3 "$file" 2> err.txt
+    rc=$?
+    is "$what: --check exits 2 (got $rc)" [ "$rc" -eq 2 ]
+    is "$what: the error: $(head -c 300 err.txt)" grep -q "^$file:$line: .*$pat" err.txt
+}
+printf "${small}[figure f]\ntask = 2\npoints = 1000000\ntheta = 10:80:1\n" > p3.ini
+budget "3: 71 angles of 10^6 points" p3.ini 7 "points: the item's 71 curves take 71 million samples.*use points <= 112676"
+printf "${small}[figure f]\ntask = 2\npoints = 1000000\ntheta = 10, 20, 30, 40, 50, 60, 70\ncsv = on\n" > p3c.ini
+budget "3: seven angles with a CSV" p3c.ini 7 "14 million samples with the CSV's rows"
+printf "${small}[figure f]\ntask = 9\ndt = 0.00001\ntheta = 10:80:1\n" > p3d.ini
+budget "3: task 9's steps over a sweep" p3d.ini 7 "dt: .*use dt >= "
+printf "[animation a]\ntask = 2\ntheta = 10:80:0.1\nwidth = 100\nheight = 100\nframes = 2000\n" > p4.ini
+budget "4: 701 curves over 2000 frames" p4.ini 6 "frames: 2000 frames of 701 curves.*at most 285"
+printf "[figure f]\ntask = 11\nperiod = 1\n" > p5.ini
+budget "5: a planet turning once a second" p5.ini 3 "period: period = 1 s turns the planet .*at most 1000 turns"
+printf "${small}[figure f]\ntask = 2\ntheta = 10:80:1\n" > p3ok.ini
+is "3: 71 angles of the default points still draw" "$APOGEE" -q -o o3 p3ok.ini
 
 # 20. A decimal comma.
 printf "${small}[figure f]\ntask = 2\ntheta = 45,5\n" > comma.ini

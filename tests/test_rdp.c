@@ -89,7 +89,7 @@ int main(void)
         free(p);
     }
     /* Smooth curves: a parabola, a spiral, a curve that doubles back. */
-    size_t n = 5000;
+    size_t n = 5000, m;
     struct dl_point *p = malloc(n * sizeof *p);
     for (size_t i = 0; i < n; i++) {
         double t = (double)i / (n - 1);
@@ -115,6 +115,41 @@ int main(void)
     CHECK(rdp_simplify(p, 2, 0.25, NULL) == 2, "two points stay two");
     free(p);
 
+    /* Longer than a piece (4096 points): pieces share their ends, every
+     * dropped point still within the tolerance, the kept points in order,
+     * nothing kept twice (the brute force of check_curve), for lengths
+     * round the pieces' seams. */
+    size_t lens[] = {4096, 4097, 8191, 8192, 12289};
+    for (size_t L = 0; L < sizeof lens / sizeof *lens; L++) {
+        n = lens[L];
+        p = malloc(n * sizeof *p);
+        double wx = 0, wy = 0;
+        for (size_t i = 0; i < n; i++) {
+            wx += uniform() * 2;
+            wy += uniform() * 4 - 2;
+            p[i] = (struct dl_point){wx, wy};
+        }
+        check_curve("random walk across pieces", p, n, 1.0);
+        for (size_t i = 0; i < n; i++) {
+            double t = 400.0 * i / (n - 1); /* 64 turns */
+            p[i] = (struct dl_point){800 + 300 * cos(t), 500 + 300 * sin(t) + 0.01 * t};
+        }
+        check_curve("wound spiral across pieces", p, n, 0.25);
+        free(p);
+    }
+    /* A path wound a thousand times round one circle (task 11's ground
+     * track on a globe that turns fast), 860 001 points: every turn keeps
+     * its own points; in pieces this takes linear time. */
+    n = 860001;
+    p = malloc(n * sizeof *p);
+    for (size_t i = 0; i < n; i++) {
+        double t = 6283.0 * i / (n - 1);
+        p[i] = (struct dl_point){800 + 300 * cos(t), 500 + 300 * sin(t) + 1e-4 * t};
+    }
+    m = rdp_simplify(p, n, 0.25, NULL);
+    CHECK(m > 1000 && m <= n, "a thousand turns kept %zu of %zu", m, n);
+    free(p);
+
     /* A smooth 2000-point trajectory at 0.25 px keeps at most 20%. */
     n = 2000;
     p = malloc(n * sizeof *p);
@@ -122,7 +157,7 @@ int main(void)
         double t = (double)i / (n - 1);
         p[i] = (struct dl_point){82 + 1400 * t, 930 - 790 * 4 * t * (1 - t)};
     }
-    size_t m = rdp_simplify(p, n, 0.25, NULL);
+    m = rdp_simplify(p, n, 0.25, NULL);
     CHECK(m * 5 <= n, "trajectory: kept %zu of %zu", m, n);
     free(p);
 

@@ -224,6 +224,56 @@ static void check_args(struct parse_ctx *c, const struct raw_section *sec,
         e.msg);
 }
 
+/* The most curves times frames an animation draws: a sweep of 700
+ * angles over 2000 frames ran for minutes at 100 x 100 px. */
+#define ANIM_CURVE_FRAMES_MAX 2e5
+
+/* The work of the whole item, over every combination of its sweep: the
+ * samples of its curves (points, or steps of dt), a CSV's rows counted
+ * again, within TASK_WORK_MAX; an animation's curves times frames within
+ * ANIM_CURVE_FRAMES_MAX. Each a single combination passes on its own
+ * (check_args), so the error names the sweep's size. */
+static void check_work(struct parse_ctx *c, const struct raw_section *sec, const struct item *it,
+                       int frames_line)
+{
+    size_t n = it->sweep.nkeys ? it->sweep.count : 1;
+    int sweep_line = it->sweep.nkeys ? it->params.v[it->sweep.key[0]].line : 0;
+    if (it->task->work) {
+        double total = 0;
+        const void *key = NULL, *args = it->args;
+        for (size_t i = 0; i < n; i++) {
+            args = it->sweep.nkeys ? it->sweep.args[i] : it->args;
+            total += it->task->work(args, &key);
+        }
+        total *= it->opts.csv ? 2 : 1;
+        if (total > TASK_WORK_MAX) {
+            int k = task_key_at(it->task, args, key);
+            int line = k >= 0 && it->params.v[k].line ? it->params.v[k].line
+                     : sweep_line ? sweep_line : sec->line;
+            /* The work is linear in points and in 1 / dt. */
+            char fix[96] = "fewer samples";
+            double over = total / TASK_WORK_MAX, v = key ? *(const double *)key : 0;
+            if (k >= 0 && strcmp(it->task->keys[k].name, "dt") == 0)
+                snprintf(fix, sizeof fix, "dt >= %.3g s", v * over * 1.001);
+            else if (k >= 0 && strcmp(it->task->keys[k].name, "points") == 0)
+                snprintf(fix, sizeof fix, "points <= %.0f",
+                         floor(*(const int *)key / over));
+            ERR(c, line, "[%s] %s: the item's %zu curve%s take %.3g million samples%s, more "
+                "than the %.0f million an item may take: use %s, or fewer values in the "
+                "sweep", sec->name, k >= 0 ? it->task->keys[k].name : "task", n,
+                n == 1 ? "" : "s", total / 1e6, it->opts.csv ? " with the CSV's rows" : "",
+                TASK_WORK_MAX / 1e6, fix);
+            return;
+        }
+    }
+    if (it->kind == ITEM_ANIMATION && (double)n * it->frames > ANIM_CURVE_FRAMES_MAX)
+        ERR(c, frames_line ? frames_line : sweep_line ? sweep_line : sec->line,
+            "[%s] frames: %d frames of %zu curves are %.3g curve frames to draw, more than "
+            "%.0f: fewer frames (at most %.0f), or fewer values in the sweep", sec->name,
+            it->frames, n, (double)n * it->frames, ANIM_CURVE_FRAMES_MAX,
+            floor(ANIM_CURVE_FRAMES_MAX / (double)n));
+}
+
 /* The item's swept keys (at most two), how they are shown, and room for
  * the arguments of every combination. */
 static void find_sweep(struct parse_ctx *c, const struct raw_section *sec, struct item *it)
@@ -442,6 +492,8 @@ static int build_item(struct parse_ctx *c, const struct raw_section *sec, enum i
             it->sweep.args[i] = task_fill(it->task, &pc);
             check_args(c, sec, it, it->sweep.args[i], i);
         }
+        if (c->errors == before)
+            check_work(c, sec, it, frames_line);
     }
     item_digest(c, sec, it);
     return c->errors == before ? 0 : -1;

@@ -28,7 +28,8 @@ struct range {
     size_t first, last;
 };
 
-size_t rdp_simplify(struct dl_point *pts, size_t n, double tolerance, double *max_dev)
+/* RDP of pts[0..n) in place, one piece (rdp_simplify's). */
+static size_t rdp_piece(struct dl_point *pts, size_t n, double tolerance, double *max_dev)
 {
     double dev = 0;
     if (n < 3) {
@@ -70,6 +71,37 @@ size_t rdp_simplify(struct dl_point *pts, size_t n, double tolerance, double *ma
             pts[m++] = pts[i];
     free(stack);
     free(keep);
+    if (max_dev)
+        *max_dev = dev;
+    return m;
+}
+
+/* RDP's split is quadratic when the farthest point keeps falling next to
+ * an end (a path that spirals round a globe a thousand times: 860 000
+ * points took 30 s). A longer curve is simplified in pieces of this many
+ * points, each keeping its ends: linear in the curve's length, each piece
+ * within the tolerance, a few more points kept where pieces meet. */
+#define RDP_PIECE 4096
+
+size_t rdp_simplify(struct dl_point *pts, size_t n, double tolerance, double *max_dev)
+{
+    if (n <= RDP_PIECE)
+        return rdp_piece(pts, n, tolerance, max_dev);
+    size_t m = 0;
+    double dev = 0;
+    for (size_t start = 0; start + 1 < n; start += RDP_PIECE - 1) {
+        size_t len = n - start < RDP_PIECE ? n - start : RDP_PIECE;
+        double d;
+        /* Pieces share their end points; the compaction below never
+         * reaches the next piece's first point (pts[start + len - 1])
+         * before it is read, but where every point is kept, and then it
+         * writes the same point. */
+        size_t kept = rdp_piece(pts + start, len, tolerance, &d);
+        dev = d > dev ? d : dev;
+        size_t from = start == 0 ? 0 : 1; /* the shared point, once */
+        memmove(pts + m, pts + start + from, (kept - from) * sizeof *pts);
+        m += kept - from;
+    }
     if (max_dev)
         *max_dev = dev;
     return m;

@@ -70,6 +70,13 @@ static void release(void *results)
     simple_free(results);
 }
 
+static double work(const void *args, const void **key)
+{
+    const struct simple_params *sp = args;
+    *key = &sp->dt;
+    return ballistic_flight_time(&sp->launch) / sp->dt;
+}
+
 const struct task task_simple = {
     .number = 1,
     .name = "simple",
@@ -80,6 +87,7 @@ const struct task task_simple = {
     .args_size = sizeof(struct simple_params),
     .results_size = sizeof(struct simple_result),
     .check = check,
+    .work = work,
     .run = run,
     .describe = describe,
     .release = release,

@@ -70,6 +70,13 @@ static void release(void *results)
     analytic_free(results);
 }
 
+static double work(const void *args, const void **key)
+{
+    const struct analytic_args *a = args;
+    *key = &a->points;
+    return a->points;
+}
+
 const struct task task_analytic = {
     .number = 2,
     .name = "analytic",
@@ -80,6 +87,7 @@ const struct task task_analytic = {
     .args_size = sizeof(struct analytic_args),
     .results_size = sizeof(struct analytic_result),
     .check = task_check_launch,
+    .work = work,
     .run = run,
     .describe = describe,
     .release = release,

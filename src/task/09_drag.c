@@ -154,6 +154,14 @@ static void release(void *results)
     drag_free(results);
 }
 
+/* The drag-free flight and the (shorter) drag flight. */
+static double work(const void *args, const void **key)
+{
+    const struct drag_params *dp = args;
+    *key = &dp->dt;
+    return 2 * ballistic_flight_time(&dp->launch) / dp->dt;
+}
+
 const struct task task_drag = {
     .number = 9,
     .name = "drag",
@@ -164,6 +172,7 @@ const struct task task_drag = {
     .args_size = sizeof(struct drag_params),
     .results_size = sizeof(struct drag_result),
     .check = check,
+    .work = work,
     .run = run,
     .describe = describe,
     .release = release,

@@ -60,6 +60,9 @@ static const struct key_spec keys[] = {
 static const char *const title_keys[] = {"u", "theta", "azimuth", "lat", "lon", "period",
                                          NULL};
 
+/* The most turns of the planet under one flight that a figure shows. */
+#define PLANET_TURNS_MAX 1000
+
 static int check(const void *args, const void **bad, struct ap_err *err)
 {
     const struct args *a = args;
@@ -83,6 +86,17 @@ static int check(const void *args, const void **bad, struct ap_err *err)
     double span, span0;
     planet_predict(pp, &span);
     planet_predict(&still, &span0);
+    /* A planet that turns a thousand times under the flight winds its
+     * ground track round the globe as often: hundreds of thousands of
+     * points to draw for a blot of ink (period = 1 s: 86 400 turns). */
+    if (pp->period != 0 && span / fabs(pp->period) > PLANET_TURNS_MAX) {
+        *bad = &pp->period;
+        return ap_fail(err, "period = %g s turns the planet %.3g times in the %.4g s the "
+                       "flight is followed, winding its ground track round the globe as "
+                       "often; at most %d turns: use |period| >= %.3g s, or a shorter t_max",
+                       pp->period, span / fabs(pp->period), span, PLANET_TURNS_MAX,
+                       span / PLANET_TURNS_MAX * 1.001);
+    }
     return task_steps_fit(span + span0, &pp->dt, "the flight and its non-rotating twin", bad,
                           err);
 }

@@ -100,7 +100,16 @@ struct task {
                      struct plot *p);
     /* Release what run allocated in results; NULL if nothing. */
     void (*release)(void *results);
+    /* The samples its curves take (points, or steps of dt over the
+     * predicted flights), for the work budget of an item over all its
+     * sweep's combinations; *key gets the field to blame. NULL: the step
+     * checks of `check` bound it. */
+    double (*work)(const void *args, const void **key);
 };
+
+/* The samples an item may take over all its curves and combinations,
+ * counting a CSV's rows again: what INTEG_BUDGET_STEPS is to one flight. */
+#define TASK_WORK_MAX 8e6
 
 /* All tasks, in number order (1, 2, ...); *n receives their count. */
 const struct task *const *task_all(size_t *n);
