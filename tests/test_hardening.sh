@@ -13,6 +13,10 @@
 #      (exit 1), and nothing for an identical rerun (exit 0);
 #  19. --merge OUT after the last shard has joined: exit 0, "nothing to
 #      join: s is joined";
+#   8. an item whose files list one name 5000 times is rendered again;
+#  12. so is one whose quantity was edited by hand (entry_sha256);
+#  13. --compare against a baseline with escape sequences in its names
+#      prints no control character;
 #  20. theta = 45,5 is refused at its line naming both readings; 45, 5
 #      and 30,45,60 (TASKS.md's way) are lists.
 # Needs $APOGEE.
@@ -116,6 +120,47 @@ is "14: it names the folder and leaves it: $(cat err.txt)" \
 is "14: the folder stays" [ -f o14/..shard-1-of-3/summary.shard-1-of-3.json ]
 left=$(find o14 -mindepth 1 -maxdepth 1 | wc -l)
 is "14: nothing else appears in OUT ($left entries)" [ "$left" -eq 1 ]
+
+# 8 and 12. A tampered summary: an item whose files list one name 5000
+# times, or whose quantity was edited, is rendered again (not "up to
+# date"), and the new summary is apogee's own.
+printf "${small}[figure f]\ntask = 2\n\n[figure g]\ntask = 3\n" > t.ini
+"$APOGEE" -q -o o8 t.ini
+PYBIN=/usr/bin/python3
+$PYBIN - o8/t/summary.json <<'PY'
+import json, sys
+p = sys.argv[1]
+s = json.load(open(p))
+s["items"][0]["files"] = s["items"][0]["files"] * 5000
+s["items"][1]["quantities"]["theta_low"] = 99999
+json.dump(s, open(p, "w"), indent=1)
+PY
+"$APOGEE" -v -o o8 t.ini 2> err.txt
+is "8: an item listing a file 5000 times is rendered again: $(grep 'up to date' err.txt)" \
+    sh -c '! grep -q "t/f: up to date" err.txt'
+is "12: an item whose quantity was edited is rendered again" sh -c '! grep -q "t/g: up to date" err.txt'
+is "8, 12: the new summary lists each file once and the true quantity" $PYBIN -c '
+import json, sys
+s = json.load(open("o8/t/summary.json"))
+f, g = s["items"]
+sys.exit(not (len(f["files"]) == len(set(f["files"])) and g["quantities"]["theta_low"] != 99999))'
+"$APOGEE" -v -o o8 t.ini 2> err.txt
+is "12: then both are up to date" sh -c 'grep -q "t/f: up to date" err.txt && grep -q "t/g: up to date" err.txt'
+
+# 13. A baseline's strings reach the terminal escaped.
+cp -r o8 base13
+$PYBIN - base13/t/summary.json <<'PY'
+import json, sys
+p = sys.argv[1]
+s = json.load(open(p))
+s["items"][0]["kind"] = "\u001b[2J\u001b]0;pwned\u0007"
+s["items"][0]["name"] = "f\u001b[31m"
+json.dump(s, open(p, "w"))
+PY
+"$APOGEE" --compare base13 -o o8 t.ini > cmp.txt 2>&1
+is "13: --compare prints no control character: $(od -c cmp.txt | grep -m1 '033')" \
+    sh -c "! LC_ALL=C grep -q \"\$(printf '[\\001-\\010\\013-\\037\\177]')\" cmp.txt"
+is "13: the escape shows as \\x1b: $(grep -m1 missing cmp.txt)" grep -q 'x1b' cmp.txt
 
 echo "hardening: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -1417,6 +1417,28 @@ static int write_report(struct cmp *c, struct ap_err *err)
 }
 
 /* The table: one line per item that is not identical, then the counts. */
+/* s (at most max bytes of it) for a terminal or a CI log: control
+ * characters, C0 and C1 and DEL, as \xNN, so that a baseline's names
+ * cannot move the cursor or rewrite lines (an ESC in a "kind"). */
+static void put_safe(const char *s, size_t max, int width)
+{
+    int shown = 0;
+    for (size_t i = 0; s[i] && i < max; i++) {
+        unsigned char ch = (unsigned char)s[i];
+        if (ch < 0x20 || ch == 0x7f) {
+            shown += printf("\\x%02x", ch);
+        } else if (ch == 0xc2 && (unsigned char)s[i + 1] >= 0x80 &&
+                   (unsigned char)s[i + 1] <= 0x9f) {
+            shown += printf("\\u%04x", (unsigned char)s[++i]);
+        } else {
+            putchar(ch);
+            shown += (ch & 0xc0) != 0x80;
+        }
+    }
+    for (; shown < width; shown++)
+        putchar(' ');
+}
+
 /* Whether a row is a reason for exit 1: shown even with -q. */
 static int row_fails(const struct row *r)
 {
@@ -1432,8 +1454,13 @@ static void print_table(const struct cmp *c, int quiet)
     w = w > 40 ? 40 : w;
     for (size_t i = 0; i < c->rows.n; i++) {
         const struct row *r = &c->rows.v[i];
-        if (!quiet || row_fails(r))
-            printf("%-9s %-*s  %.300s\n", status_name[r->s], (int)w, r->what, r->detail);
+        if (!quiet || row_fails(r)) {
+            printf("%-9s ", status_name[r->s]);
+            put_safe(r->what, 4096, (int)w);
+            printf("  ");
+            put_safe(r->detail, 300, 0);
+            putchar('\n');
+        }
     }
     if (quiet) {
         fflush(stdout);

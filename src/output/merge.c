@@ -493,7 +493,7 @@ int merge_scene(const char *out, const char *stem, int n, const char *ffmpeg, in
                 rc = -1;
                 break;
             }
-            cJSON_AddItemToArray(items, e);
+            cJSON_AddItemToArray(items, summary_entry_digest(e));
         }
     }
     if (!rc) {

@@ -417,6 +417,65 @@ static cJSON *old_entry(struct summary_old *old, const char *name)
     return cJSON_DetachItemFromArray(cJSON_GetObjectItemCaseSensitive(old->root, "items"), k);
 }
 
+/* The SHA-256 of entry e as written, less its own "entry_sha256": a
+ * summary's check of its items' entries, so that an entry edited by hand
+ * (a quantity, a warning) is not taken for this run's. 0, or -1 when it
+ * cannot be printed. */
+static int entry_digest(const cJSON *e, char hex[65])
+{
+    cJSON *copy = cJSON_Duplicate(e, 1);
+    if (!copy)
+        return -1;
+    cJSON_DeleteItemFromObjectCaseSensitive(copy, "entry_sha256");
+    char *text = cJSON_PrintUnformatted(copy);
+    cJSON_Delete(copy);
+    if (!text)
+        return -1;
+    struct sha256 sh;
+    unsigned char d[32];
+    sha256_init(&sh);
+    sha256_update(&sh, text, strlen(text));
+    sha256_final(&sh, d);
+    sha256_hex(d, hex);
+    free(text);
+    return 0;
+}
+
+cJSON *summary_entry_digest(cJSON *e)
+{
+    char hex[65];
+    cJSON_DeleteItemFromObjectCaseSensitive(e, "entry_sha256");
+    if (entry_digest(e, hex) == 0)
+        cJSON_AddStringToObject(e, "entry_sha256", hex);
+    return e;
+}
+
+static int cmp_strp(const void *a, const void *b)
+{
+    return strcmp(*(const char *const *)a, *(const char *const *)b);
+}
+
+/* Whether the names in files are all different (a run never lists a file
+ * twice; 5000 copies of one name made a run hash it 5000 times). */
+static int names_distinct(const cJSON *files)
+{
+    int n = cJSON_GetArraySize(files), k = 0, ok = 1;
+    const char **v = ap_malloc((size_t)(n ? n : 1) * sizeof *v);
+    const cJSON *f;
+    cJSON_ArrayForEach(f, files) {
+        if (!cJSON_IsString(f)) {
+            free(v);
+            return 0;
+        }
+        v[k++] = f->valuestring;
+    }
+    qsort(v, (size_t)k, sizeof *v, cmp_strp);
+    for (int i = 1; i < k && ok; i++)
+        ok = strcmp(v[i - 1], v[i]) != 0;
+    free(v);
+    return ok;
+}
+
 int summary_plain_name(const char *rel)
 {
     return rel && *rel && !strchr(rel, '/') && strcmp(rel, ".") != 0 && strcmp(rel, "..") != 0;
@@ -429,8 +488,11 @@ int summary_old_current(const struct summary_old *old, const char *name, const c
     const cJSON *in = cJSON_GetObjectItemCaseSensitive(e, "inputs");
     const cJSON *files = cJSON_GetObjectItemCaseSensitive(e, "files");
     const cJSON *sums = cJSON_GetObjectItemCaseSensitive(e, "sha256");
+    const cJSON *dg = cJSON_GetObjectItemCaseSensitive(e, "entry_sha256");
+    char hex0[65];
     if (!cJSON_IsString(in) || strcmp(in->valuestring, inputs) != 0 || !cJSON_IsArray(files) ||
-        !cJSON_GetArraySize(files))
+        !cJSON_GetArraySize(files) || !names_distinct(files) || !cJSON_IsString(dg) ||
+        entry_digest(e, hex0) != 0 || strcmp(hex0, dg->valuestring) != 0)
         return 0;
     const cJSON *f;
     cJSON_ArrayForEach(f, files) {
@@ -513,7 +575,7 @@ int summary_write(struct stage *st, const struct scene *s, const struct item_res
                 r = &res[i];
         cJSON *e = r ? item_json(r, st) : old_entry(old, s->items[k].name);
         if (e)
-            cJSON_AddItemToArray(items, e);
+            cJSON_AddItemToArray(items, summary_entry_digest(e));
     }
     return summary_write_json(st, "summary.json", root, err);
 }
@@ -532,7 +594,7 @@ int summary_write_part(struct stage *st, const char *rel, const struct scene *s,
     cJSON *ranges = cJSON_AddObjectToObject(root, "ranges");
     cJSON *items = cJSON_AddArrayToObject(root, "items");
     for (size_t i = 0; i < n; i++) {
-        cJSON_AddItemToArray(items, item_json(&res[i], st));
+        cJSON_AddItemToArray(items, summary_entry_digest(item_json(&res[i], st)));
         if (res[i].item->kind == ITEM_ANIMATION) {
             double r[2] = {(double)res[i].first, (double)res[i].last};
             cJSON_AddItemToObject(ranges, res[i].item->name, json_numbers(r, 2));

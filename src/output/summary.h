@@ -85,6 +85,12 @@ struct cJSON *summary_parse(const char *text);
  * as the same double (cJSON's own printing can be an ulp off), null when
  * not finite. */
 struct cJSON *summary_json_number(double v);
+/* Item entry e with its "entry_sha256" (re)computed, as its last member:
+ * the SHA-256 of the entry printed without it, which a later run checks
+ * before it takes the entry as up to date (an entry edited by hand is
+ * not). Returns e. */
+struct cJSON *summary_entry_digest(struct cJSON *e);
+
 int summary_write_json(struct stage *st, const char *rel, struct cJSON *root,
                        struct ap_err *err);
 
