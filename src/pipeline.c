@@ -50,9 +50,13 @@ static int loud(const struct run_opts *o)
     return !o->quiet || o->strict;
 }
 
-static struct text_font *font_for(struct run_state *fc, const char *pattern,
-                                  const struct run_opts *o, struct ap_err *err)
+/* Item it's font, opened once a run; a font not installed warns at the
+ * line that names it (or the item's). */
+static struct text_font *font_for(struct run_state *fc, const struct scene *s,
+                                  const struct item *it, const struct run_opts *o,
+                                  struct ap_err *err)
 {
+    const char *pattern = it->opts.font;
     for (int i = 0; i < fc->n; i++)
         if (strcmp(fc->pattern[i], pattern) == 0)
             return fc->font[i];
@@ -67,8 +71,10 @@ static struct text_font *font_for(struct run_state *fc, const char *pattern,
     if (sub) {
         fc->warnings++;
         if (loud(o))
-            fprintf(stderr, "apogee: warning: font '%s' is not installed; using '%s' (%s)\n",
-                    pattern, sub, text_font_path(f, 0));
+            fprintf(stderr, "%s:%d: [%s %s] warning: font '%s' is not installed; using '%s' "
+                    "(%s)\n", s->path, it->opts.font_line ? it->opts.font_line : it->line,
+                    it->kind == ITEM_ANIMATION ? "animation" : "figure", it->name, pattern, sub,
+                    text_font_path(f, 0));
     }
     free(sub);
     fc->pattern[fc->n] = ap_strdup(pattern);
@@ -368,7 +374,7 @@ static int lay_out(const struct scene *s, const struct item *it, struct run_stat
                    struct fig_opts *fo, struct dlist *dl, struct item_result *res,
                    struct ap_err *err)
 {
-    struct text_font *font = font_for(fc, it->opts.font, o, err);
+    struct text_font *font = font_for(fc, s, it, o, err);
     if (!font || pipeline_item_plot(it, plot, res, err))
         return -1;
     return lay_out_plot(s, it, fc, o, font, animated, plot, fo, dl, &res->report, err);
@@ -382,7 +388,7 @@ static int render_each(const struct scene *s, const struct item *it, struct stag
                        struct renderer *rd, struct writer *wr, struct run_state *fc,
                        const struct run_opts *o, struct item_result *res, struct ap_err *err)
 {
-    struct text_font *font = font_for(fc, it->opts.font, o, err);
+    struct text_font *font = font_for(fc, s, it, o, err);
     if (!font)
         return -1;
     int frames = it->kind == ITEM_ANIMATION;
@@ -584,7 +590,8 @@ static int render_figure(const struct scene *s, const struct item *it, struct st
     struct dlist dl;
     if (lay_out(s, it, fc, o, 0, &plot, &fo, &dl, res, err))
         return -1;
-    if ((it->opts.csv || o->csv) && csv_write(st, it->name, it->task->name, &plot, err)) {
+    if ((it->opts.csv || o->csv) && csv_write(st, it->name, it->task->name, &plot,
+                                              it->opts.xlabel, it->opts.ylabel, err)) {
         plot_free(&plot);
         dl_free(&dl);
         return -1;
@@ -825,7 +832,7 @@ static int run_scene(struct run_ctx *rc, const struct scene *s, const struct sha
         r->item = it;
         r->first = sh[i].first;
         r->last = sh[i].last;
-        const struct text_font *font = font_for(&rc->fc, it->opts.font, o, &err);
+        const struct text_font *font = font_for(&rc->fc, s, it, o, &err);
         if (font) {
             item_inputs(s, it, o, font_digest(&rc->fc, font), gl_pixels(rc->rd), r->inputs);
             if (!sharded && up_to_date(s, it, rc, old, st.old_fd, r->inputs)) {

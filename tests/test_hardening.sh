@@ -17,6 +17,9 @@
 #  12. so is one whose quantity was edited by hand (entry_sha256);
 #  13. --compare against a baseline with escape sequences in its names
 #      prints no control character;
+#  17. the CSV's panel lines name the user's xlabel and ylabel;
+#  21. -o /proc/x and --check say that /proc makes no folders; a missing
+#      font warns at the line that names it;
 #  20. theta = 45,5 is refused at its line naming both readings; 45, 5
 #      and 30,45,60 (TASKS.md's way) are lists.
 # Needs $APOGEE.
@@ -161,6 +164,25 @@ PY
 is "13: --compare prints no control character: $(od -c cmp.txt | grep -m1 '033')" \
     sh -c "! LC_ALL=C grep -q \"\$(printf '[\\001-\\010\\013-\\037\\177]')\" cmp.txt"
 is "13: the escape shows as \\x1b: $(grep -m1 missing cmp.txt)" grep -q 'x1b' cmp.txt
+
+# 17. The CSV names the user's axis labels.
+printf "${small}[figure f]\ntask = 2\ncsv = on\nxlabel = Weite s (m)\nylabel = Hoehe z (m)\n" > l.ini
+"$APOGEE" -q -o o17 l.ini
+is "17: the CSV's panel line has the user's labels: $(sed -n 2p o17/l/f.csv)" \
+    grep -q "^# panel 0: x = Weite s (m), y = Hoehe z (m)$" o17/l/f.csv
+
+# 21. Where a folder cannot be made, the real reason; a missing font's
+# warning at its line.
+"$APOGEE" -q -o /proc/apogee-x l.ini 2> err.txt
+rc=$?
+is "21: -o /proc/x fails (exit $rc)" [ "$rc" -ne 0 ]
+is "21: and says why: $(cat err.txt)" grep -q "/proc is a proc file system, where no folder can be made" err.txt
+"$APOGEE" -q --check -o /proc/apogee-x l.ini 2> err.txt
+is "21: --check says so too: $(cat err.txt)" grep -q "/proc is a proc file system" err.txt
+printf "[scene]\nwidth = 320\nheight = 240\nfont = NoSuchFontAtAll\n\n[figure f]\ntask = 2\n" > nf.ini
+"$APOGEE" -o o21 nf.ini 2> err.txt > /dev/null
+is "21: a missing font's warning names its line: $(grep -m1 font err.txt)" \
+    grep -q "^nf.ini:4: \[figure f\] warning: font 'NoSuchFontAtAll' is not installed" err.txt
 
 echo "hardening: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

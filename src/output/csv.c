@@ -54,7 +54,7 @@ static void csv_field(char **buf, size_t *len, size_t *cap, const char *s)
  * which units (the axis labels). pandas (comment='#'), gnuplot and
  * pgfplots (comment chars={\#}) read it as it is. */
 int csv_write(struct stage *st, const char *name, const char *task, const struct plot *p,
-              struct ap_err *err)
+              const char *xlabel, const char *ylabel, struct ap_err *err)
 {
     size_t cap = 1 << 16, len = 0;
     char *buf = ap_malloc(cap);
@@ -62,8 +62,13 @@ int csv_write(struct stage *st, const char *name, const char *task, const struct
                "degrees)\n", APOGEE_VERSION, name, task);
     for (size_t i = 0; i < p->panels.n; i++) {
         const struct plot_panel *pn = &p->panels.v[i];
-        buf_printf(&buf, &len, &cap, "# panel %zu: x = %s, y = %s\n", i,
-                   pn->xlabel ? pn->xlabel : "u (view)", pn->ylabel ? pn->ylabel : "v (view)");
+        const char *xl = pn->xlabel ? pn->xlabel : "u (view)";
+        const char *yl = pn->ylabel ? pn->ylabel : "v (view)";
+        if ((int)i == p->main_panel && xlabel && *xlabel)
+            xl = xlabel;
+        if ((int)i == p->main_panel && ylabel && *ylabel)
+            yl = ylabel;
+        buf_printf(&buf, &len, &cap, "# panel %zu: x = %s, y = %s\n", i, xl, yl);
     }
     buf_printf(&buf, &len, &cap, "series,panel,t,x,y\n");
     for (size_t i = 0; i < p->series.n; i++) {

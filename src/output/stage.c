@@ -9,7 +9,9 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/file.h>
+#include <linux/magic.h>
 #include <sys/stat.h>
+#include <sys/statfs.h>
 #include <unistd.h>
 
 /* Folders apogee itself writes are two deep (OUT/SCENE/NAME/frame); a
@@ -17,6 +19,43 @@
  * without recursion, a descriptor a level. A run refuses a deeper tree at
  * its start, naming it, rather than lose what lies below. */
 #define TREE_DEPTH 128
+
+/* "a proc file system" (or sysfs) when folder dir is on one, where no
+ * folder can be made; else NULL. */
+static const char *no_folders_fs(const char *dir)
+{
+    struct statfs fs;
+    if (statfs(dir, &fs) != 0)
+        return NULL;
+    return fs.f_type == PROC_SUPER_MAGIC ? "a proc file system"
+         : fs.f_type == SYSFS_MAGIC      ? "a sysfs file system"
+                                         : NULL;
+}
+
+/* Why folder path could not be made (mkdir said e): a parent that exists
+ * but whose file system makes no folders (/proc, /sys: mkdir says "No
+ * such file or directory") is named as such. */
+static int mkdir_failed(const char *path, int e, struct ap_err *err)
+{
+    char *parent = ap_strdup(path);
+    char *slash = strrchr(parent, '/');
+    if (slash)
+        slash[slash == parent] = 0;
+    else
+        snprintf(parent, strlen(path) + 1, ".");
+    struct stat sb;
+    int rc;
+    if (e == ENOENT && stat(parent, &sb) == 0 && S_ISDIR(sb.st_mode)) {
+        const char *kind = no_folders_fs(parent);
+        rc = ap_fail(err, "%s: cannot create folder: %s is %s, where no folder can be made; "
+                     "choose another --out", path, parent,
+                     kind ? kind : "on a file system that refuses new folders");
+    } else {
+        rc = ap_fail(err, "%s: cannot create folder: %s", path, strerror(e));
+    }
+    free(parent);
+    return rc;
+}
 
 /* Create every missing folder of path, like mkdir -p. */
 static int mkdir_p(const char *path, struct ap_err *err)
@@ -32,7 +71,7 @@ static int mkdir_p(const char *path, struct ap_err *err)
         *p = 0;
         struct stat st;
         if (mkdir(buf, 0777) != 0 && errno != EEXIST) {
-            rc = ap_fail(err, "%s: cannot create folder: %s", buf, strerror(errno));
+            rc = mkdir_failed(buf, errno, err);
             break;
         }
         if (stat(buf, &st) != 0 || !S_ISDIR(st.st_mode)) {
@@ -381,6 +420,9 @@ static int can_make(const char *path, struct ap_err *err)
             else if (access(buf, W_OK | X_OK) != 0)
                 rc = ap_fail(err, "%s: cannot create folder: %s: %s", path, buf,
                              strerror(errno));
+            else if (no_folders_fs(buf))
+                rc = ap_fail(err, "%s: cannot create folder: %s is %s, where no folder can be "
+                             "made; choose another --out", path, buf, no_folders_fs(buf));
             break;
         }
         if (errno != ENOENT && errno != ENOTDIR) {
