@@ -819,7 +819,25 @@ static int run_scene(struct run_ctx *rc, const struct scene *s, const struct sha
     }
     char *old_text = sharded ? NULL : stage_old_summary(&st);
     struct summary_old *old = summary_old_parse(old_text);
+    int unreadable = old_text && !summary_old_readable(old);
     free(old_text);
+    if (unreadable && o->nonly) {
+        /* The items --only leaves out would lose their entries. */
+        ap_diag_add(diag, "%s:0: %s/summary.json cannot be read (not a summary apogee "
+                    "wrote: invalid JSON, a NUL or a lone surrogate), so the items --only "
+                    "leaves out cannot keep their entries; run without --only to render "
+                    "them all", s->path, st.real);
+        summary_old_free(old);
+        stage_abort(&st);
+        stage_close(&st);
+        return -1;
+    }
+    if (unreadable) {
+        rc->fc.warnings++;
+        if (loud(o))
+            fprintf(stderr, "%s:0: warning: %s/summary.json cannot be read (not a summary "
+                    "apogee wrote); every item is rendered again\n", s->path, st.real);
+    }
     struct item_result *res = ap_calloc(s->nitems, sizeof *res);
     unsigned char *rendered = ap_calloc(s->nitems ? s->nitems : 1, 1);
     size_t n = 0;

@@ -17,6 +17,8 @@
 #  12. so is one whose quantity was edited by hand (entry_sha256);
 #  13. --compare against a baseline with escape sequences in its names
 #      prints no control character;
+#  15. --only with an old summary holding \u0000 or a lone surrogate
+#      fails saying so, the folder as it was; a whole run lists all items;
 #  17. the CSV's panel lines name the user's xlabel and ylabel;
 #  21. -o /proc/x and --check say that /proc makes no folders; a missing
 #      font warns at the line that names it;
@@ -183,6 +185,31 @@ printf "[scene]\nwidth = 320\nheight = 240\nfont = NoSuchFontAtAll\n\n[figure f]
 "$APOGEE" -o o21 nf.ini 2> err.txt > /dev/null
 is "21: a missing font's warning names its line: $(grep -m1 font err.txt)" \
     grep -q "^nf.ini:4: \[figure f\] warning: font 'NoSuchFontAtAll' is not installed" err.txt
+
+# 15. --only with an old summary that cannot be read: said, nothing lost.
+for bad in '\u0000' '\ud800'; do
+    rm -rf o15
+    printf "${small}[figure f]\ntask = 2\n\n[figure g]\ntask = 3\n" > s15.ini
+    "$APOGEE" -q -o o15 s15.ini
+    $PYBIN - o15/s15/summary.json "$bad" <<'PY'
+import sys
+p, bad = sys.argv[1], sys.argv[2]
+t = open(p).read().replace('"task":', '"odd": "x%sy", "task":' % bad, 1)
+open(p, "w").write(t)
+PY
+    cp o15/s15/summary.json before.json
+    "$APOGEE" -q --only f -o o15 s15.ini 2> err.txt
+    rc=$?
+    is "15 ($bad): --only fails (exit $rc)" [ "$rc" -eq 1 ]
+    is "15 ($bad): it says the summary cannot be read: $(head -c 200 err.txt)" \
+        grep -q "summary.json cannot be read.*run without --only" err.txt
+    is "15 ($bad): the folder is as it was" cmp -s before.json o15/s15/summary.json
+    "$APOGEE" -q -o o15 s15.ini 2> /dev/null
+    is "15 ($bad): a whole run lists both items again" $PYBIN -c '
+import json, sys
+s = json.load(open("o15/s15/summary.json"))
+sys.exit(sorted(i["name"] for i in s["items"]) != ["f", "g"])'
+done
 
 echo "hardening: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -371,7 +371,8 @@ static void numbers_raw(cJSON *o)
 struct summary_old *summary_old_parse(const char *text)
 {
     struct summary_old *old = ap_calloc(1, sizeof *old);
-    old->root = text ? cJSON_Parse(text) : NULL;
+    /* A NUL inside a string (\u0000) cuts it short in C: never apogee's. */
+    old->root = text && !strstr(text, "\\u0000") ? cJSON_Parse(text) : NULL;
     if (old->root && !cJSON_IsArray(cJSON_GetObjectItemCaseSensitive(old->root, "items"))) {
         cJSON_Delete(old->root);
         old->root = NULL;
@@ -379,6 +380,11 @@ struct summary_old *summary_old_parse(const char *text)
     if (old->root)
         numbers_raw(old->root);
     return old;
+}
+
+int summary_old_readable(const struct summary_old *old)
+{
+    return old && old->root;
 }
 
 void summary_old_free(struct summary_old *old)

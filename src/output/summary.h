@@ -35,6 +35,10 @@ struct summary_old;
 
 /* Parse an old summary's text (NULL or unreadable: an empty one). */
 struct summary_old *summary_old_parse(const char *text);
+/* Whether the old summary was read: 0 when its text is not JSON with an
+ * "items" array (or there was none). */
+int summary_old_readable(const struct summary_old *old);
+
 void summary_old_free(struct summary_old *old);
 
 /* Whether old's entry for item `name` records `inputs`, and every file it
