@@ -788,6 +788,19 @@ static int carry_entry(const char *name, int taken, void *ctx)
     return 0;
 }
 
+/* The most bytes a summary.json of scene s holds: some kB an item and an
+ * item's combination, with room to spare (16 MB more: a real one is a few
+ * hundred kB; a 60 MB array appended to one cost 3.6 GB to parse, and a
+ * larger file is not read; the parse is bounded by SUMMARY_NODES_MAX
+ * too). */
+static size_t summary_cap(const struct scene *s)
+{
+    size_t cap = 16u << 20;
+    for (size_t i = 0; i < s->nitems; i++)
+        cap += 64u * 1024 + (s->items[i].sweep.count + 1) * 8u * 1024;
+    return cap;
+}
+
 /* Render the selected items of one scene that are not up to date into a
  * stage, carry over the rest of the folder, and swap it in only when every
  * file is written: any failure leaves OUT/SCENE as it was. */
@@ -817,7 +830,7 @@ static int run_scene(struct run_ctx *rc, const struct scene *s, const struct sha
         stage_close(&st);
         return -1;
     }
-    char *old_text = sharded ? NULL : stage_old_summary(&st);
+    char *old_text = sharded ? NULL : stage_old_summary(&st, summary_cap(s));
     struct summary_old *old = summary_old_parse(old_text);
     int unreadable = old_text && !summary_old_readable(old);
     free(old_text);

@@ -14,6 +14,11 @@
 #  19. --merge OUT after the last shard has joined: exit 0, "nothing to
 #      join: s is joined";
 #   8. an item whose files list one name 5000 times is rendered again;
+#   9. a summary with 60 MB appended is not parsed: warned, bounded memory;
+#  10. --compare names a baseline frame's size from its PNG header;
+#  11. a frames folder whose frame was removed behind a file name with a
+#      newline (forging the sha256sum lines) is not up to date, nor one
+#      with a hidden file;
 #  12. so is one whose quantity was edited by hand (entry_sha256);
 #  13. --compare against a baseline with escape sequences in its names
 #      prints no control character;
@@ -210,6 +215,67 @@ import json, sys
 s = json.load(open("o15/s15/summary.json"))
 sys.exit(sorted(i["name"] for i in s["items"]) != ["f", "g"])'
 done
+
+# 9. A summary with a 60 MB array appended is not parsed (bounded memory):
+# the run warns that it cannot be read and renders every item again.
+printf "${small}[figure f]\ntask = 2\n" > big.ini
+"$APOGEE" -q -o o9 big.ini
+$PYBIN - o9/big/summary.json <<'PY'
+import sys
+p = sys.argv[1]
+t = open(p).read().rstrip()
+assert t.endswith("}")
+open(p, "w").write(t[:-1] + ', "zeros": [' + ",".join(["0"] * 30000000) + "]}\n")
+PY
+/usr/bin/time -f "%M" -o mem.txt "$APOGEE" -o o9 big.ini 2> err.txt > /dev/null
+is "9: the run says the big summary cannot be read: $(grep -m1 summary err.txt)" \
+    grep -q "summary.json cannot be read" err.txt
+kb=$(tail -1 mem.txt)
+is "9: in bounded memory ($kb kB, at most 400 MB)" [ "$kb" -lt 400000 ]
+
+# 10. --compare reads a PNG's size from its header: a baseline frame that
+# claims 8192 x 8192 (and holds nothing more) is "size ..., the
+# baseline's 8192x8192", not a decoding error.
+printf "${small}[animation a]\ntask = 2\nframes = 3\n" > an10.ini
+"$APOGEE" -q -o o10 an10.ini
+cp -r o10 base10
+$PYBIN - base10/an10/a/frame_00001.png <<'PY'
+import struct, sys, zlib
+def chunk(t, d):
+    return struct.pack(">I", len(d)) + t + d + struct.pack(">I", zlib.crc32(t + d))
+open(sys.argv[1], "wb").write(b"\x89PNG\r\n\x1a\n" +
+    chunk(b"IHDR", struct.pack(">IIBBBBB", 8192, 8192, 8, 6, 0, 0, 0)) + chunk(b"IEND", b""))
+PY
+$PYBIN - base10/an10/summary.json <<'PY'
+import json, sys
+p = sys.argv[1]
+s = json.load(open(p))
+s["items"][0]["sha256"]["a"] = "0" * 64   # the folder differs: frames are compared
+json.dump(s, open(p, "w"))
+PY
+"$APOGEE" --compare base10 -o o10 an10.ini > cmp10.txt 2>&1
+is "10: a frame of another size is named by its header's size: $(grep -m1 -i size o10/compare/compare.json | head -c 200)" \
+    grep -q "the baseline's 8192x8192" o10/compare/compare.json
+
+# 11. A frames folder's hash cannot be forged by a newline in a name, and
+# a hidden file in it is a change.
+"$APOGEE" -q -o o11 an10.ini
+$PYBIN - o11/an10/a <<'PY'
+import hashlib, os, sys
+d = sys.argv[1]
+h2 = hashlib.sha256(open(os.path.join(d, "frame_00002.png"), "rb").read()).hexdigest()
+data1 = open(os.path.join(d, "frame_00001.png"), "rb").read()
+os.remove(os.path.join(d, "frame_00001.png"))
+os.remove(os.path.join(d, "frame_00002.png"))
+# One file whose name makes the line of frame 1 and the line of frame 2.
+open(os.path.join(d, "frame_00001.png\n%s  frame_00002.png" % h2), "wb").write(data1)
+PY
+"$APOGEE" -v -o o11 an10.ini 2> err.txt
+is "11: a frame removed behind a forged name is rendered again" sh -c '! grep -q "an10/a: up to date" err.txt'
+is "11: and the folder has its frames back" [ -f o11/an10/a/frame_00002.png ]
+touch o11/an10/a/.planted
+"$APOGEE" -v -o o11 an10.ini 2> err.txt
+is "11: a hidden file in the frames folder is a change" sh -c '! grep -q "an10/a: up to date" err.txt'
 
 echo "hardening: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -418,6 +418,19 @@ static int png_compare(struct cmp *c, int new_dir, int base_dir, const char *nam
     memset(d, 0, sizeof *d);
     *s = ST_CHANGED;
     struct ap_err e;
+    /* The sizes first, from the headers: a pair of other sizes is changed
+     * without reading either whole (200 frames of 8192 x 8192 took 104 s). */
+    int wa, ha, wb, hb;
+    if (pngin_size(new_dir, name, shown_n, &wa, &ha, &e) ||
+        pngin_size(base_dir, name, shown_b, &wb, &hb, &e)) {
+        snprintf(d->note, sizeof d->note, "%s", e.msg);
+        return 0;
+    }
+    if (wa != wb || ha != hb) {
+        d->by = "pixels";
+        snprintf(d->note, sizeof d->note, "size %dx%d, the baseline's %dx%d", wa, ha, wb, hb);
+        return 0;
+    }
     /* Read whole first: most pairs are the same bytes, or differ only in
      * their text (a scene file at another path), and need no decoding. */
     char *fa, *fb = NULL;
@@ -1262,6 +1275,11 @@ static int load_summary(int dir, const char *shown, cJSON **out, struct ap_err *
     size_t len;
     if (slurp(dir, "summary.json", shown, &text, &len, err))
         return errno == ENOENT ? 0 : -1;
+    if (!summary_json_small(text, len)) {
+        free(text);
+        return ap_fail(err, "%s: more than %d values: not a summary.json that apogee wrote",
+                       shown, SUMMARY_NODES_MAX);
+    }
     const char *end = NULL;
     cJSON *root = cJSON_ParseWithLengthOpts(text, len, &end, 0);
     if (!root) {

@@ -27,6 +27,7 @@
 #include "apogee_config.h"
 #include "core/utf8.h"
 #include "output/compare.h"
+#include "output/summary.h"
 #include "png/png_read.h"
 #include "png/png_write.h"
 
@@ -235,6 +236,12 @@ static cJSON *read_json(int dir, const char *rel, const char *shown, struct ap_e
     char *text = read_file(dir, rel, shown, MAX_JSON_BYTES, err);
     if (!text)
         return NULL;
+    if (!summary_json_small(text, strlen(text))) {
+        free(text);
+        ap_fail(err, "%s: more than %d values: not a file that apogee wrote", shown,
+                SUMMARY_NODES_MAX);
+        return NULL;
+    }
     cJSON *root = cJSON_Parse(text);
     free(text);
     if (!root) {

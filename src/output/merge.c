@@ -419,6 +419,10 @@ static int open_parts(struct stage *st, const char *stem, int n, struct part *pa
     return 0;
 }
 
+/* The largest old summary a join reads (the joined folder's): its
+ * entries are carried only where no shard wrote the item. */
+#define MERGE_SUMMARY_MAX (64u << 20)
+
 int merge_scene(const char *out, const char *stem, int n, const char *ffmpeg, int quiet,
                 int lenient, struct ap_err *err)
 {
@@ -497,7 +501,7 @@ int merge_scene(const char *out, const char *stem, int n, const char *ffmpeg, in
         }
     }
     if (!rc) {
-        char *old_text = stage_old_summary(&st);
+        char *old_text = stage_old_summary(&st, MERGE_SUMMARY_MAX);
         struct summary_old *old = summary_old_parse(old_text);
         free(old_text);
         rc = stage_carry(&st, keep_unowned, old, err);

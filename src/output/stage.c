@@ -709,23 +709,30 @@ int stage_carry(struct stage *st, int (*keep)(const char *name, int taken, void 
     return rc;
 }
 
-char *stage_old_summary(struct stage *st)
+char *stage_old_summary(struct stage *st, size_t max)
 {
     if (st->old_fd < 0)
         return NULL;
     int fd = openat(st->old_fd, "summary.json", O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
     if (fd < 0)
         return NULL;
+    struct stat sb;
+    if (fstat(fd, &sb) != 0 || !S_ISREG(sb.st_mode) || (size_t)sb.st_size > max) {
+        close(fd);
+        return ap_strdup(""); /* not a summary this scene writes */
+    }
     size_t cap = 65536, len = 0;
     char *buf = ap_malloc(cap);
     ssize_t k;
     while ((k = read(fd, buf + len, cap - len - 1)) > 0) {
         len += (size_t)k;
-        if (cap - len < 2) {
-            if (cap >= (256u << 20))
-                break;
-            buf = ap_realloc(buf, cap *= 2);
+        if (len > max) { /* grew while read */
+            close(fd);
+            buf[0] = 0;
+            return buf;
         }
+        if (cap - len < 2)
+            buf = ap_realloc(buf, cap *= 2);
     }
     close(fd);
     buf[len] = 0;

@@ -62,8 +62,10 @@ int stage_write(struct stage *st, const char *rel, const void *data, size_t len,
 int stage_carry(struct stage *st, int (*keep)(const char *name, int taken, void *ctx),
                 void *ctx, struct ap_err *err);
 
-/* The old folder's summary.json, NUL-terminated (malloc'd), or NULL. */
-char *stage_old_summary(struct stage *st);
+/* The old folder's summary.json, NUL-terminated (malloc'd), or NULL when
+ * there is none; "" when it is larger than max bytes (what a summary of
+ * the scene can hold: a larger one is not apogee's, and is not parsed). */
+char *stage_old_summary(struct stage *st, size_t max);
 
 /* The real path of `rel` once committed ("OUT/SCENE/rel") into buf. */
 const char *stage_shown(const struct stage *st, const char *rel, char *buf, size_t n);

@@ -138,9 +138,32 @@ static int by_name(const void *a, const void *b)
     return strcmp(*(char *const *)a, *(char *const *)b);
 }
 
+/* One line of `sha256sum` for file name with hash h: "HEX  NAME\n", or,
+ * for a name with a backslash, newline or carriage return, GNU's escaped
+ * form "\HEX  NAME" with those as \\, \n and \r: unambiguous, so a newline
+ * in a name cannot forge the lines of two files. */
+static void hash_line(struct sha256 *s, const char h[64], const char *name)
+{
+    int esc = strpbrk(name, "\\\n\r") != NULL;
+    if (esc)
+        sha256_update(s, "\\", 1);
+    sha256_update(s, h, 64);
+    sha256_update(s, "  ", 2);
+    for (const char *p = name; *p; p++) {
+        const char *e = *p == '\\' ? "\\\\" : *p == '\n' ? "\\n" : *p == '\r' ? "\\r" : NULL;
+        if (esc && e)
+            sha256_update(s, e, 2);
+        else
+            sha256_update(s, p, 1);
+    }
+    sha256_update(s, "\n", 1);
+}
+
 /* A folder's hash: SHA-256 of what `sha256sum *` prints in it (its files
- * in name order, "HEX  NAME" a line), so `cd NAME && sha256sum * |
- * sha256sum` checks it. */
+ * in name order, "HEX  NAME" a line, names escaped as GNU's), so `cd NAME
+ * && sha256sum * | sha256sum` checks it. A hidden file, which `*` leaves
+ * out, is never apogee's: the folder has no hash (-1), and an item that
+ * lists it is not up to date. */
 static int hash_folder(int dir, const char *rel, char hex[65])
 {
     int fd = openat(dir, rel, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
@@ -151,23 +174,24 @@ static int hash_folder(int dir, const char *rel, char hex[65])
         return -1;
     }
     AP_VEC(char *) names = {0};
-    for (struct dirent *e; (e = readdir(d));)
-        if (e->d_name[0] != '.')
+    int rc = 0;
+    for (struct dirent *e; (e = readdir(d));) {
+        if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
+            continue;
+        if (e->d_name[0] == '.')
+            rc = -1;
+        else
             ap_vec_push(&names, ap_strdup(e->d_name));
+    }
     qsort(names.v, names.n, sizeof *names.v, by_name);
     struct sha256 s;
     sha256_init(&s);
-    int rc = 0;
     for (size_t i = 0; i < names.n; i++) {
         char h[65];
-        if (!rc && hash_file(dirfd(d), names.v[i], h) == 0) {
-            sha256_update(&s, h, 64);
-            sha256_update(&s, "  ", 2);
-            sha256_update(&s, names.v[i], strlen(names.v[i]));
-            sha256_update(&s, "\n", 1);
-        } else {
+        if (!rc && hash_file(dirfd(d), names.v[i], h) == 0)
+            hash_line(&s, h, names.v[i]);
+        else
             rc = -1;
-        }
         free(names.v[i]);
     }
     ap_vec_free(&names);
@@ -368,11 +392,34 @@ static void numbers_raw(cJSON *o)
     }
 }
 
+int summary_json_small(const char *text, size_t len)
+{
+    size_t nodes = 0;
+    int in_str = 0;
+    for (size_t i = 0; i < len && text[i]; i++) {
+        char ch = text[i];
+        if (in_str) {
+            if (ch == '\\')
+                i++;
+            else if (ch == '"')
+                in_str = 0;
+        } else if (ch == '"') {
+            in_str = 1;
+        } else if (ch == ',' || ch == '[' || ch == '{') {
+            if (++nodes > SUMMARY_NODES_MAX)
+                return 0;
+        }
+    }
+    return 1;
+}
+
 struct summary_old *summary_old_parse(const char *text)
 {
     struct summary_old *old = ap_calloc(1, sizeof *old);
     /* A NUL inside a string (\u0000) cuts it short in C: never apogee's. */
-    old->root = text && !strstr(text, "\\u0000") ? cJSON_Parse(text) : NULL;
+    old->root = text && !strstr(text, "\\u0000") && summary_json_small(text, strlen(text))
+                    ? cJSON_Parse(text)
+                    : NULL;
     if (old->root && !cJSON_IsArray(cJSON_GetObjectItemCaseSensitive(old->root, "items"))) {
         cJSON_Delete(old->root);
         old->root = NULL;
@@ -611,7 +658,7 @@ int summary_write_part(struct stage *st, const char *rel, const struct scene *s,
 
 cJSON *summary_parse(const char *text)
 {
-    cJSON *root = text ? cJSON_Parse(text) : NULL;
+    cJSON *root = text && summary_json_small(text, strlen(text)) ? cJSON_Parse(text) : NULL;
     if (root)
         numbers_raw(root);
     return root;

@@ -35,6 +35,17 @@ struct summary_old;
 
 /* Parse an old summary's text (NULL or unreadable: an empty one). */
 struct summary_old *summary_old_parse(const char *text);
+/* The most values (JSON nodes) a summary apogee reads may hold: about 64
+ * bytes of memory each once parsed; a real summary of a thousand-value
+ * sweep holds some tens of thousands. */
+#define SUMMARY_NODES_MAX 2000000
+
+/* Whether JSON text (len bytes) has at most SUMMARY_NODES_MAX values,
+ * counted from its commas and brackets outside strings without parsing:
+ * a 60 MB array of zeros appended to a summary (3.6 GB parsed) is not
+ * read. */
+int summary_json_small(const char *text, size_t len);
+
 /* Whether the old summary was read: 0 when its text is not JSON with an
  * "items" array (or there was none). */
 int summary_old_readable(const struct summary_old *old);

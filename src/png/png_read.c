@@ -53,6 +53,37 @@ int pngin_read(int dirfd, const char *rel, const char *shown, struct pngin_image
     return rc;
 }
 
+int pngin_size(int dirfd, const char *rel, const char *shown, int *width, int *height,
+               struct ap_err *err)
+{
+    static const unsigned char sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    int fd = openat(dirfd, rel, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+    if (fd < 0)
+        return ap_fail(err, "%s: cannot open: %s", shown, strerror(errno));
+    unsigned char h[24];
+    size_t got = 0;
+    while (got < sizeof h) {
+        ssize_t k = read(fd, h + got, sizeof h - got);
+        if (k < 0 && errno == EINTR)
+            continue;
+        if (k <= 0)
+            break;
+        got += (size_t)k;
+    }
+    close(fd);
+    if (got < sizeof h || memcmp(h, sig, 8) != 0 || memcmp(h + 12, "IHDR", 4) != 0)
+        return ap_fail(err, "%s: not a PNG apogee can read: no PNG header", shown);
+    unsigned long w = (unsigned long)h[16] << 24 | (unsigned long)h[17] << 16 |
+                      (unsigned long)h[18] << 8 | h[19];
+    unsigned long hh = (unsigned long)h[20] << 24 | (unsigned long)h[21] << 16 |
+                       (unsigned long)h[22] << 8 | h[23];
+    if (w == 0 || hh == 0 || w > 0x7fffffffUL || hh > 0x7fffffffUL)
+        return ap_fail(err, "%s: not a PNG apogee can read: a size of %lux%lu", shown, w, hh);
+    *width = (int)w;
+    *height = (int)hh;
+    return 0;
+}
+
 void pngin_free(struct pngin_image *img)
 {
     free(img->rgba);

@@ -20,6 +20,12 @@ struct pngin_image {
 int pngin_read(int dirfd, const char *rel, const char *shown, struct pngin_image *img,
                struct ap_err *err);
 
+/* The width and height a PNG dirfd/rel declares in its IHDR chunk (the
+ * first after the signature), read from its first 24 bytes without
+ * decoding it. Returns 0, or -1 when it is not a PNG (err). */
+int pngin_size(int dirfd, const char *rel, const char *shown, int *width, int *height,
+               struct ap_err *err);
+
 void pngin_free(struct pngin_image *img);
 
 #endif
