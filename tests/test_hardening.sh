@@ -1,34 +1,37 @@
 #!/usr/bin/env bash
-# Issue 24, the points of input and messages:
+# Issue 24: what apogee reads and refuses, and what it says (points 1-2
+# are tests/test_reserved.sh, 6 is test_video.sh's):
 #   3-5. work budgets over the whole item: task 2's points over a sweep
 #      (and a CSV), task 9's steps over a sweep, an animation's curves
 #      times frames, task 11's turns of the planet: refused by --check
 #      with exit 2 at the key's line, naming the value that fits;
-#  14. --merge OUT with a folder "..shard-1-of-3" leaves it (and OUT)
-#      alone, naming it, and exits 1;
-#  16. u = 1e-320 (and u = 5e-324 with theta = -0, h = 1e7, g = 10000) is
-#      refused at its line (exit 2), for every task with a launch speed
-#      that a figure plots against distance;
-#  18. -q --compare that finds a change prints the changed item's line
-#      (exit 1), and nothing for an identical rerun (exit 0);
-#  19. --merge OUT after the last shard has joined: exit 0, "nothing to
-#      join: s is joined";
+#   7. a drag whose terminal fall alone is over the step budget is refused
+#      by an estimate, in little memory;
 #   8. an item whose files list one name 5000 times is rendered again;
 #   9. a summary with 60 MB appended is not parsed: warned, bounded memory;
 #  10. --compare names a baseline frame's size from its PNG header;
 #  11. a frames folder whose frame was removed behind a file name with a
 #      newline (forging the sha256sum lines) is not up to date, nor one
 #      with a hidden file;
-#  12. so is one whose quantity was edited by hand (entry_sha256);
+#  12. nor an item whose quantity was edited by hand (entry_sha256);
 #  13. --compare against a baseline with escape sequences in its names
 #      prints no control character;
+#  14. --merge OUT with a folder "..shard-1-of-3" leaves it (and OUT)
+#      alone, naming it, and exits 1;
 #  15. --only with an old summary holding \u0000 or a lone surrogate
 #      fails saying so, the folder as it was; a whole run lists all items;
+#  16. u = 1e-320 (and u = 5e-324 with theta = -0, h = 1e7, g = 10000) is
+#      refused at its line (exit 2), for every task with a launch speed
+#      that a figure plots against distance;
 #  17. the CSV's panel lines name the user's xlabel and ylabel;
-#  21. -o /proc/x and --check say that /proc makes no folders; a missing
-#      font warns at the line that names it;
+#  18. -q --compare that finds a change prints the changed item's line
+#      (exit 1), and nothing for an identical rerun (exit 0);
+#  19. --merge OUT after the last shard has joined: exit 0, "nothing to
+#      join: s is joined";
 #  20. theta = 45,5 is refused at its line naming both readings; 45, 5
-#      and 30,45,60 (TASKS.md's way) are lists.
+#      and 30,45,60 (TASKS.md's way) are lists;
+#  21. -o /proc/x and --check say that /proc makes no folders; a missing
+#      font warns at the line that names it.
 # Needs $APOGEE.
 set -u
 APOGEE=${APOGEE:?set APOGEE to the apogee binary}
@@ -78,6 +81,18 @@ printf "[figure f]\ntask = 11\nperiod = 1\n" > p5.ini
 budget "5: a planet turning once a second" p5.ini 3 "period: period = 1 s turns the planet .*at most 1000 turns"
 printf "${small}[figure f]\ntask = 2\ntheta = 10:80:1\n" > p3ok.ini
 is "3: 71 angles of the default points still draw" "$APOGEE" -q -o o3 p3ok.ini
+
+# 7. A refusal is estimated, not flown: task 9's drag so strong that the
+# fall alone needs 10^11 steps is refused by --check in little memory
+# (flying it took 300 MB).
+ROOTDIR=${SOURCE_ROOT:-$(cd "$(dirname "$0")/.." && pwd)}
+/usr/bin/time -f "%M" -o mem7.txt "$APOGEE" -q --check -o o7 \
+    "$ROOTDIR/tests/fuzz/corpus/scene/strong_drag_budget.ini" 2> err.txt
+rc=$?
+is "7: strong drag refused (exit $rc): $(head -c 200 err.txt)" \
+    sh -c "[ $rc -eq 2 ] && grep -q 'cd: drag is so strong.*falls at its terminal speed' err.txt"
+kb=$(tail -1 mem7.txt)
+is "7: without flying it ($kb kB, at most 50 MB)" [ "$kb" -lt 50000 ]
 
 # 20. A decimal comma.
 printf "${small}[figure f]\ntask = 2\ntheta = 45,5\n" > comma.ini

@@ -26,6 +26,25 @@ static const char *const title_keys[] = {"u", "theta", "h", "cd", "rho", "A", "m
 /* Drag can make a flight much longer than the drag-free one (a light ball
  * sinking at its terminal speed), so the step budget is checked by flying
  * it: milliseconds for sensible inputs, and the error names dt either way. */
+/* A floor on the drag flight's steps, found without flying it. Above
+ * twice the terminal speed v_t = sqrt(g / k) drag slows the ball at least
+ * as fast as d|v|/ds = -3/4 k |v|, so it is below 2 v_t after ln(u / 2 v_t)
+ * 4 / (3 k) metres at most; the rest of the fall from h takes at least
+ * (h - that) / (2 v_t) seconds, in steps of dt at most. A drag that needs
+ * billions of steps is refused at once (flying it to find out took 0.8 s
+ * and 300 MB, 6 s under ASan). 0 when nothing is known. */
+static double drag_steps_floor(const struct drag_params *dp)
+{
+    double k = drag_k(dp), g = dp->launch.g, u = dp->launch.u, h = dp->launch.h;
+    if (!(k > 0) || !(h > 0) || !(g > 0))
+        return 0;
+    double vt = sqrt(g / k);
+    double slowing = u > 2 * vt ? log(u / (2 * vt)) * 4 / (3 * k) : 0;
+    if (!(h > slowing))
+        return 0;
+    return (h - slowing) / (2 * vt) / dp->dt;
+}
+
 static int check(const void *args, const void **bad, struct ap_err *err)
 {
     const struct drag_params *dp = args;
@@ -38,6 +57,16 @@ static int check(const void *args, const void **bad, struct ap_err *err)
         return ap_fail(err, "the drag constant k = cd rho A / (2 m) is too large (%g 1/m) for "
                        "numbers to hold: use a heavier ball (m) or less drag (cd, rho, A)",
                        drag_k(dp));
+    }
+    if (drag_steps_floor(dp) > INTEG_BUDGET_STEPS) {
+        *bad = &dp->cd;
+        return ap_fail(err, "drag is so strong (k = %.3g 1/m) that the ball falls at its "
+                       "terminal speed, %.3g m/s: the fall from h = %g m alone takes at least "
+                       "%.3g steps, more than the %u million an item may take (and drag "
+                       "shrinks the steps to %g/(k |v|), so a larger dt does not help): less "
+                       "drag (cd, rho or A) or a heavier ball (m) does", drag_k(dp),
+                       sqrt(dp->launch.g / drag_k(dp)), dp->launch.h, drag_steps_floor(dp),
+                       INTEG_BUDGET_STEPS / 1000000u, INTEG_MAX_RATE_STEP);
     }
     struct drag_result r;
     if (drag_run(dp, &r, err)) {
