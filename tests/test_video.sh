@@ -78,6 +78,16 @@ for how in 'exit 1' 'kill -9 $$'; do
         bad "ffmpeg '$how': rc=$rc, $(cat "$T/err")"
 done
 
+# ffmpeg that hangs (issue 24, point 6): ended after the stall limit
+# (APOGEE_FFMPEG_STALL, 2 s here; 60 s by default), exit 1, the previous
+# run's folder as it was, no process left.
+printf '#!/bin/sh\nexec sleep 1000\n' > "$T/fake/ffmpeg"; chmod +x "$T/fake/ffmpeg"
+APOGEE_FFMPEG_STALL=2 PATH="$T/fake:$PATH" "$APOGEE" --force -o "$T/v" --only gif --only only "$V" \
+    > /dev/null 2> "$T/err"; rc=$?
+[ $rc = 1 ] && grep -q "ffmpeg made no progress for 2 s and was stopped" "$T/err" &&
+    grep -q "is left as it was" "$T/err" && [ "$(snap)" = "$before" ] &&
+    ! pgrep -f "sleep 1000" > /dev/null && ok || bad "ffmpeg that hangs: rc=$rc, $(cat "$T/err")"
+
 # keep_frames = no without a video keeps the frames, with a warning
 # (--strict: exit 1); video = none makes none, even with --video.
 "$APOGEE" -o "$T/k" --only kept "$V" > /dev/null 2> "$T/err"; rc=$?

@@ -11,6 +11,8 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>
+#include <poll.h>
+#include <signal.h>
 #include <spawn.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -127,6 +129,8 @@ struct progress {
 
 static void progress_show(struct progress *p, int final)
 {
+    if (!p->what)
+        return; /* no line: ffmpeg's reports only show that it is alive */
     double now = now_s();
     if (!final && p->first < 0) {
         p->first = now;
@@ -145,18 +149,40 @@ static void progress_show(struct progress *p, int final)
     p->shown = 1;
 }
 
+/* How long ffmpeg may go without a word on its -progress pipe (it reports
+ * twice a second while it works) before it is taken for hung and ended:
+ * FFMPEG_STALL_S, or APOGEE_FFMPEG_STALL seconds (for the tests). */
+#define FFMPEG_STALL_S 60
+
+static int stall_ms(void)
+{
+    const char *e = getenv("APOGEE_FFMPEG_STALL");
+    double s = e && *e ? strtod(e, NULL) : FFMPEG_STALL_S;
+    return s > 0 && s < 86400 ? (int)(s * 1000) : FFMPEG_STALL_S * 1000;
+}
+
 /* ffmpeg's -progress report from fd, to its end: blocks of key=value
- * lines, of which "frame=N" counts the frames encoded. */
-static void read_progress(int fd, struct progress *p)
+ * lines, of which "frame=N" counts the frames encoded. Returns 1 when
+ * nothing came for stall_ms(): ffmpeg (pid) is then killed. */
+static int read_progress(int fd, struct progress *p, pid_t pid)
 {
     char buf[4096];
     size_t len = 0;
+    int wait_ms = stall_ms();
     for (;;) {
+        struct pollfd pf = {fd, POLLIN, 0};
+        int r = poll(&pf, 1, wait_ms);
+        if (r < 0 && errno == EINTR)
+            continue;
+        if (r == 0) {
+            kill(pid, SIGKILL);
+            return 1;
+        }
         ssize_t k = read(fd, buf + len, sizeof buf - 1 - len);
         if (k < 0 && errno == EINTR)
             continue;
         if (k <= 0)
-            return;
+            return 0;
         len += (size_t)k;
         buf[len] = 0;
         char *line = buf, *nl;
@@ -176,12 +202,14 @@ static void read_progress(int fd, struct progress *p)
     }
 }
 
-/* Run ffmpeg with argv (NULL-terminated) and wait for it; with p, its
- * -progress report (its stdout, a pipe) drives p's line. */
+/* Run ffmpeg with argv (NULL-terminated, with -progress pipe:1) and wait
+ * for it; its report (its stdout, a pipe) drives p's line (none without
+ * p->what) and shows that it is alive: one silent for stall_ms() is
+ * ended, and the encode fails. */
 static int run_ffmpeg(const struct video_job *job, char **argv, struct progress *p,
                       struct ap_err *err)
 {
-    int fds[2] = {-1, -1};
+    int fds[2] = {-1, -1}, stalled = 0;
     if (p && (pipe(fds) != 0 || fcntl(fds[0], F_SETFD, FD_CLOEXEC) != 0 ||
               fcntl(fds[1], F_SETFD, FD_CLOEXEC) != 0)) {
         int e = errno;
@@ -203,7 +231,7 @@ static int run_ffmpeg(const struct video_job *job, char **argv, struct progress 
         if (rc == 0) {
             p->spawn = now_s();
             p->first = -1;
-            read_progress(fds[0], p);
+            stalled = read_progress(fds[0], p, pid);
         }
         close(fds[0]);
     }
@@ -215,6 +243,9 @@ static int run_ffmpeg(const struct video_job *job, char **argv, struct progress 
             return ap_fail(err, "%s: ffmpeg: %s", job->shown, strerror(errno));
     if (p && p->shown && !(WIFEXITED(status) && WEXITSTATUS(status) == 0))
         fputc('\n', stderr);
+    if (stalled)
+        return ap_fail(err, "%s: ffmpeg made no progress for %.0f s and was stopped",
+                       job->shown, stall_ms() / 1000.0);
     if (WIFSIGNALED(status))
         return ap_fail(err, "%s: ffmpeg was killed by signal %d", job->shown,
                        WTERMSIG(status));
@@ -224,12 +255,16 @@ static int run_ffmpeg(const struct video_job *job, char **argv, struct progress 
     return 0;
 }
 
+/* Every ffmpeg run reports its progress on its stdout (run_ffmpeg). */
 static void args_start(struct args *a, const struct video_job *job)
 {
     arg(a, job->ffmpeg);
     arg(a, "-nostdin");
     arg(a, "-loglevel");
     arg(a, "error");
+    arg(a, "-nostats");
+    arg(a, "-progress");
+    arg(a, "pipe:1");
 }
 
 /* The GIF's palette (16 x 16 pixels) from PALETTE_SAMPLES frames spread
@@ -259,7 +294,8 @@ static int make_palette(const struct video_job *job, const char *palette, struct
     for (size_t i = 0; i < sizeof tail / sizeof *tail; i++)
         arg(&a, tail[i]);
     ap_vec_push(&a.v, NULL);
-    int rc = run_ffmpeg(job, a.v.v, NULL, err);
+    struct progress p = {NULL, 1, 0, 0, -1, 0, 0, 0}; /* no line: the watchdog */
+    int rc = run_ffmpeg(job, a.v.v, &p, err);
     args_free(&a);
     return rc;
 }
@@ -332,11 +368,6 @@ int video_encode(const struct video_job *job, struct ap_err *err)
     }
     struct args a = {0};
     args_start(&a, job);
-    if (job->what) {
-        arg(&a, "-nostats");
-        arg(&a, "-progress");
-        arg(&a, "pipe:1");
-    }
     char *pattern = frame_pattern(job->frames);
     const char *in[] = {"-framerate", rate, "-i", pattern};
     for (size_t i = 0; i < sizeof in / sizeof *in; i++)
@@ -354,7 +385,7 @@ int video_encode(const struct video_job *job, struct ap_err *err)
     arg(&a, job->out);
     ap_vec_push(&a.v, NULL);
     struct progress p = {job->what, job->nframes, 0, 0, -1, 0, 0, 0};
-    int rc = run_ffmpeg(job, a.v.v, job->what ? &p : NULL, err);
+    int rc = run_ffmpeg(job, a.v.v, &p, err);
     if (!rc && job->what) {
         p.done = p.total;
         progress_show(&p, 1);
