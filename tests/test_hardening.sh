@@ -13,7 +13,8 @@
 #  11. a frames folder whose frame was removed behind a file name with a
 #      newline (forging the sha256sum lines) is not up to date, nor one
 #      with a hidden file;
-#  12. nor an item whose quantity was edited by hand (entry_sha256);
+#  12. nor an item whose quantity was edited by hand (entry_sha256); a
+#      shard's part edited after it was written is not joined;
 #  13. --compare against a baseline with escape sequences in its names
 #      prints no control character;
 #  14. --merge OUT with a folder "..shard-1-of-3" leaves it (and OUT)
@@ -43,6 +44,7 @@ bad() { fail=$((fail + 1)); echo "FAIL: $*" >&2; }
 is() { local what=$1; shift; if "$@"; then ok; else bad "$what"; fi; }
 cd "$T" || exit 1
 small='[scene]\nwidth = 320\nheight = 240\n\n'
+PYBIN=/usr/bin/python3
 
 # 16. Speeds too small for any figure.
 for task in 1 2 3 4 5 6 8 9 10; do
@@ -134,6 +136,23 @@ mkdir empty
 rc=$?
 is "19: --merge of a folder with no scenes still fails (got $rc)" [ "$rc" -ne 0 ]
 
+# 12. A shard's part edited after the shard wrote it is not joined.
+printf "${small}[figure f]\ntask = 2\n\n[figure g]\ntask = 3\n" > j.ini
+"$APOGEE" -q --shard 1/2 -o o12 j.ini
+part=$(ls o12/j.shard-1-of-2/summary.shard-1-of-2.json)
+$PYBIN - "$part" <<'PY'
+import json, sys
+p = sys.argv[1]
+s = json.load(open(p))
+s["items"][0]["title"] = "x" * 100000   # a member no run wrote
+json.dump(s, open(p, "w"))
+PY
+"$APOGEE" -q --shard 2/2 -o o12 j.ini 2> err.txt
+rc=$?
+is "12: the join of an edited part fails (exit $rc): $(head -c 300 err.txt)" \
+    sh -c "[ $rc -ne 0 ] && grep -q 'not as the shard wrote it' err.txt"
+is "12: and writes no joined folder" [ ! -e o12/j/summary.json ]
+
 # 14. A shard folder with no scene name.
 mkdir -p o14/..shard-1-of-3
 echo '{}' > o14/..shard-1-of-3/summary.shard-1-of-3.json
@@ -151,7 +170,7 @@ is "14: nothing else appears in OUT ($left entries)" [ "$left" -eq 1 ]
 # date"), and the new summary is apogee's own.
 printf "${small}[figure f]\ntask = 2\n\n[figure g]\ntask = 3\n" > t.ini
 "$APOGEE" -q -o o8 t.ini
-PYBIN=/usr/bin/python3
+
 $PYBIN - o8/t/summary.json <<'PY'
 import json, sys
 p = sys.argv[1]

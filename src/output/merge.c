@@ -289,6 +289,16 @@ static cJSON *joined_entry(struct stage *st, struct part *parts, int n, const ch
         ap_fail(err, "%s: no shard rendered item %s", st->real, name);
         return NULL;
     }
+    /* The entry as its shard wrote it, or nothing: a part edited since
+     * (an extra member, another quantity) would carry into the joined
+     * summary what no run wrote. */
+    if (!summary_entry_intact(e)) {
+        cJSON_Delete(e);
+        ap_fail(err, "%s: item %s: its entry in a shard's summary is not as the shard wrote "
+                "it (its entry_sha256 does not match); render the shards again", st->real,
+                name);
+        return NULL;
+    }
     int anim = str_of(e, "kind") && !strcmp(str_of(e, "kind"), "animation");
     if (anim && !frames_covered(parts, n, name,
                                 raw_number(cJSON_GetObjectItemCaseSensitive(e, "frames")))) {

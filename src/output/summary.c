@@ -494,6 +494,13 @@ static int entry_digest(const cJSON *e, char hex[65])
     return 0;
 }
 
+int summary_entry_intact(const cJSON *e)
+{
+    const cJSON *dg = cJSON_GetObjectItemCaseSensitive(e, "entry_sha256");
+    char hex[65];
+    return cJSON_IsString(dg) && entry_digest(e, hex) == 0 && strcmp(hex, dg->valuestring) == 0;
+}
+
 cJSON *summary_entry_digest(cJSON *e)
 {
     char hex[65];
@@ -541,11 +548,8 @@ int summary_old_current(const struct summary_old *old, const char *name, const c
     const cJSON *in = cJSON_GetObjectItemCaseSensitive(e, "inputs");
     const cJSON *files = cJSON_GetObjectItemCaseSensitive(e, "files");
     const cJSON *sums = cJSON_GetObjectItemCaseSensitive(e, "sha256");
-    const cJSON *dg = cJSON_GetObjectItemCaseSensitive(e, "entry_sha256");
-    char hex0[65];
     if (!cJSON_IsString(in) || strcmp(in->valuestring, inputs) != 0 || !cJSON_IsArray(files) ||
-        !cJSON_GetArraySize(files) || !names_distinct(files) || !cJSON_IsString(dg) ||
-        entry_digest(e, hex0) != 0 || strcmp(hex0, dg->valuestring) != 0)
+        !cJSON_GetArraySize(files) || !names_distinct(files) || !summary_entry_intact(e))
         return 0;
     const cJSON *f;
     cJSON_ArrayForEach(f, files) {

@@ -106,6 +106,10 @@ struct cJSON *summary_json_number(double v);
  * not). Returns e. */
 struct cJSON *summary_entry_digest(struct cJSON *e);
 
+/* Whether entry e's "entry_sha256" is the digest of the rest of it: the
+ * entry is as apogee wrote it. */
+int summary_entry_intact(const struct cJSON *e);
+
 int summary_write_json(struct stage *st, const char *rel, struct cJSON *root,
                        struct ap_err *err);
 
