@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The work budget, measured: every input of the fuzz corpus and every
 # shipped scene either renders within 10 s and 1 GB (wall time and peak
-# RSS, from /usr/bin/time) or is refused at validation (exit 2).
+# RSS, from /usr/bin/time) or is refused at validation (exit 2), and a
+# refusal costs at most 0.1 s and 100 MB (it is estimated, not run).
 #
 #   bench/corpus_budget.sh [BUILD_DIR] [INPUT ...]
 #
@@ -19,7 +20,7 @@ inputs=("$@")
 
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
-broke=0 refused=0 rendered=0 worst_s=0 worst_mb=0
+broke=0 refused=0 rendered=0 worst_s=0 worst_mb=0 worst_rs=0 worst_rmb=0
 printf '%-48s %4s %8s %8s\n' input exit seconds MB
 for f in "${inputs[@]}"; do
     # Each input is copied under a fixed stem, so odd file names cannot
@@ -34,6 +35,12 @@ for f in "${inputs[@]}"; do
     verdict=""
     if [ $rc -eq 2 ]; then
         refused=$((refused + 1))
+        if awk -v s="$s" 'BEGIN { exit !(s > 0.1) }' || [ "$mb" -gt 100 ]; then
+            verdict="  DEAR REFUSAL"
+            broke=$((broke + 1))
+        fi
+        awk -v s="$s" -v w="$worst_rs" 'BEGIN { exit !(s > w) }' && worst_rs=$s
+        [ "$mb" -gt "$worst_rmb" ] && worst_rmb=$mb
     else
         rendered=$((rendered + 1))
         if awk -v s="$s" 'BEGIN { exit !(s >= 10) }' || [ "$mb" -ge 1024 ]; then
@@ -46,5 +53,5 @@ for f in "${inputs[@]}"; do
     name=$f; [ ${#name} -gt 48 ] && name=...${name: -45}
     printf '%-48s %4d %8s %8d%s\n' "$name" "$rc" "$s" "$mb" "$verdict"
 done
-echo "corpus_budget: ${#inputs[@]} inputs: $rendered rendered (slowest ${worst_s} s, largest ${worst_mb} MB), $refused refused at validation, $broke over the budget of 10 s and 1 GB"
+echo "corpus_budget: ${#inputs[@]} inputs: $rendered rendered (slowest ${worst_s} s, largest ${worst_mb} MB), $refused refused at validation (slowest ${worst_rs} s, largest ${worst_rmb} MB), $broke over the budget of 10 s and 1 GB, or of 0.1 s and 100 MB for a refusal"
 [ $broke -eq 0 ]

@@ -583,10 +583,6 @@ static int run(int argc, char **argv, char **only)
         return EXIT_USAGE;
     }
 
-    /* The GL context (libLLVM, the shaders) starts now, on a thread of its
-     * own, while fonts and scenes are read; --check draws nothing. */
-    if (!check)
-        o.gl_start = render_start_async();
     size_t n = (size_t)(argc - optind);
     struct scene *scenes = calloc(n, sizeof *scenes);
     struct ap_diag diag = {0};
@@ -602,6 +598,12 @@ static int run(int argc, char **argv, char **only)
                 bad = 1;
             }
     }
+    /* The GL context (libLLVM, the shaders: 0.1 s and 70 MB) starts now,
+     * on a thread of its own, while the fonts are read and the folders
+     * checked; not before the scenes are valid, so that a refusal at
+     * validation costs nothing of it. --check draws nothing. */
+    if (!check && !bad)
+        o.gl_start = render_start_async();
     /* Every path apogee builds is OUT/STEM/NAME plus at most
      * "/frame_00000.png" or a temporary suffix: refuse a root that would
      * make one longer than the system allows, rather than cut it. */
