@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Safety tests of how a run replaces OUT/SCENE (src/output/stage.c): a
-# SIGKILL at any moment, a full disk, planted symlinks and concurrent runs
+# SIGKILL at any moment (also during --compare and --gallery), a full disk, planted symlinks and concurrent runs
 # only ever leave one complete run under the real names, never a mix or a
 # partial file, never a write through a link, and no hidden leftovers once
 # a later run has finished.
@@ -292,6 +292,50 @@ is "put back: the kept f.png is not the old one" cmp -s "$O2/s/f.png" "$T/f.png"
 vok "put back" verify "$O2/s"
 vok "put back" no_leftovers "$O2" s
 echo "crash part: $((SECONDS - t_start)) s"
+
+# SIGKILL during --compare and --gallery (issue 24): OUT/compare is one
+# whole report or none, index.html one whole page or none, never a part;
+# the next run leaves nothing hidden. OUT/s holds the 1000 frames, the
+# baseline the 900 of ref-r900, so the comparison has every frame to do.
+t_start=$SECONDS
+report_ok() { # OUT: compare.json parses and every PNG in OUT/compare is whole
+    [ -e "$1/compare" ] || return 0
+    "$PY" -c 'import json, sys; json.load(open(sys.argv[1]))' "$1/compare/compare.json" \
+        2> /dev/null || return 1
+    local f
+    while IFS= read -r -d '' f; do pngcheck -q "$f" > /dev/null 2>&1 || return 1; done \
+        < <(find "$1/compare" -name '*.png' -print0)
+}
+# (tail's newline: the $() drops it; the page ends "</html>\n")
+page_ok() { [ ! -e "$1/index.html" ] || [ "$(tail -c 8 "$1/index.html" | od -An -c | tr -d ' ')" = '</html>\n' ]; }
+"$APOGEE" -q -o "$OUT" "$V1" 2> /dev/null
+for i in 1 2 3 4 5 6 7 8; do
+    "$APOGEE" -q -o "$OUT" --compare "$T/ref-r900" "$V1" > /dev/null 2>&1 &
+    pid=$!
+    sleep "0.$((i * 11))"
+    { kill -KILL "$pid"; wait "$pid"; } 2> /dev/null
+    is "compare kill $i: OUT/compare is one whole report or none" report_ok "$OUT"
+    others=$(ls -A "$OUT" | grep -vxE 's|compare|\.(s|compare)\.(tmp|old)-[0-9]+')
+    is "compare kill $i: unexpected entries in OUT: $others" [ -z "$others" ]
+    "$APOGEE" -q -o "$OUT" --compare "$T/ref-r900" "$V1" > /dev/null 2>&1; rc=$?
+    is "compare kill $i: the next comparison: exit $rc, expected 1 (changed)" [ $rc -eq 1 ]
+    is "compare kill $i: after it, a whole report" report_ok "$OUT"
+    hidden=$(ls -A "$OUT" | grep '^\.' | head -3)
+    is "compare kill $i: after it, leftovers in OUT: $hidden" [ -z "$hidden" ]
+done
+for i in 1 2 3 4 5 6; do
+    "$APOGEE" -q -o "$OUT" --gallery "$V1" > /dev/null 2>&1 &
+    pid=$!
+    sleep "0.0$((i * 3))"
+    { kill -KILL "$pid"; wait "$pid"; } 2> /dev/null
+    is "gallery kill $i: index.html is one whole page or none" page_ok "$OUT"
+    "$APOGEE" -q -o "$OUT" --gallery "$V1" > /dev/null 2>&1; rc=$?
+    is "gallery kill $i: the next page: exit $rc" [ $rc -eq 0 ]
+    is "gallery kill $i: after it, a whole page" sh -c "[ -s '$OUT/index.html' ]" && page_ok "$OUT"
+    hidden=$(ls -A "$OUT" | grep '^\.' | head -3)
+    is "gallery kill $i: after it, leftovers in OUT: $hidden" [ -z "$hidden" ]
+done
+echo "compare and gallery kills: $((SECONDS - t_start)) s"
 
 # ------------------------------------------------------------ 2. disk full
 # On a 2 MB tmpfs: a rerun that does not fit fails with exit 1, naming the
