@@ -124,6 +124,7 @@ core_src = files(
   'src/output/shares.c',
   'src/pipeline.c',
   'src/pipeline_check.c',
+  'src/pipeline_fonts.c',
   'src/sweep/sweep.c',
 )
 

@@ -33,73 +33,6 @@
 #include "text/font.h"
 #include "vector/vector.h"
 
-/* What a run keeps across items: its open fonts, and how many warnings it
- * printed (with --strict, any makes the run fail). */
-struct run_state {
-    char *pattern[16];
-    struct text_font *font[16];
-    char font_sha[16][65]; /* each font file's SHA-256 ("" until asked) */
-    int n;
-    int warnings;
-};
-
-/* Whether warnings are printed: not with -q, unless --strict makes them
- * the errors that fail the run. */
-static int loud(const struct run_opts *o)
-{
-    return !o->quiet || o->strict;
-}
-
-/* Item it's font, opened once a run; a font not installed warns at the
- * line that names it (or the item's). */
-static struct text_font *font_for(struct run_state *fc, const struct scene *s,
-                                  const struct item *it, const struct run_opts *o,
-                                  struct ap_err *err)
-{
-    const char *pattern = it->opts.font;
-    for (int i = 0; i < fc->n; i++)
-        if (strcmp(fc->pattern[i], pattern) == 0)
-            return fc->font[i];
-    if (fc->n == 16) {
-        ap_fail(err, "more than 16 different fonts in one run");
-        return NULL;
-    }
-    struct text_font *f;
-    char *sub = NULL;
-    if (text_font_open(pattern, &f, &sub, err))
-        return NULL;
-    if (sub) {
-        fc->warnings++;
-        if (loud(o))
-            fprintf(stderr, "%s:%d: [%s %s] warning: font '%s' is not installed; using '%s' "
-                    "(%s)\n", s->path, it->opts.font_line ? it->opts.font_line : it->line,
-                    it->kind == ITEM_ANIMATION ? "animation" : "figure", it->name, pattern, sub,
-                    text_font_path(f, 0));
-    }
-    free(sub);
-    fc->pattern[fc->n] = ap_strdup(pattern);
-    fc->font_sha[fc->n][0] = 0;
-    fc->font[fc->n++] = f;
-    return f;
-}
-
-/* The SHA-256 of the file of font f (opened by font_for), or "unknown". */
-static const char *font_digest(struct run_state *fc, const struct text_font *f)
-{
-    int i = 0;
-    while (i < fc->n && fc->font[i] != f)
-        i++;
-    if (i == fc->n)
-        return "unknown";
-    if (!fc->font_sha[i][0]) {
-        char *real = realpath(text_font_path(f, 0), NULL);
-        if (!real || summary_hash(AT_FDCWD, real, fc->font_sha[i]) != 0)
-            snprintf(fc->font_sha[i], sizeof fc->font_sha[i], "unknown");
-        free(real);
-    }
-    return fc->font_sha[i];
-}
-
 static double now_ms(void)
 {
     struct timespec ts;
@@ -246,7 +179,7 @@ static void warn(const struct scene *s, const struct item *it, struct run_state 
                  const struct run_opts *o, const char *what)
 {
     fc->warnings++;
-    if (loud(o))
+    if (pipeline_loud(o))
         fprintf(stderr, "%s:%d: [%s %s] warning: %s\n", s->path, it->line,
                 it->kind == ITEM_ANIMATION ? "animation" : "figure", it->name, what);
 }
@@ -374,7 +307,7 @@ static int lay_out(const struct scene *s, const struct item *it, struct run_stat
                    struct fig_opts *fo, struct dlist *dl, struct item_result *res,
                    struct ap_err *err)
 {
-    struct text_font *font = font_for(fc, s, it, o, err);
+    struct text_font *font = pipeline_font(fc, s, it, o, err);
     if (!font || pipeline_item_plot(it, plot, res, err))
         return -1;
     return lay_out_plot(s, it, fc, o, font, animated, plot, fo, dl, &res->report, err);
@@ -388,7 +321,7 @@ static int render_each(const struct scene *s, const struct item *it, struct stag
                        struct renderer *rd, struct writer *wr, struct run_state *fc,
                        const struct run_opts *o, struct item_result *res, struct ap_err *err)
 {
-    struct text_font *font = font_for(fc, s, it, o, err);
+    struct text_font *font = pipeline_font(fc, s, it, o, err);
     if (!font)
         return -1;
     int frames = it->kind == ITEM_ANIMATION;
@@ -776,7 +709,7 @@ static int carry_entry(const char *name, int taken, void *ctx)
     if (!owner) {
         if (taken) {
             c->fc->warnings++;
-            if (loud(c->o))
+            if (pipeline_loud(c->o))
                 fprintf(stderr, "apogee: warning: %s/%s was not written by apogee; this "
                         "run's file of that name replaces it\n", c->real, name);
         }
@@ -847,7 +780,7 @@ static int run_scene(struct run_ctx *rc, const struct scene *s, const struct sha
     }
     if (unreadable) {
         rc->fc.warnings++;
-        if (loud(o))
+        if (pipeline_loud(o))
             fprintf(stderr, "%s:0: warning: %s/summary.json cannot be read (not a summary "
                     "apogee wrote); every item is rendered again\n", s->path, st.real);
     }
@@ -863,9 +796,9 @@ static int run_scene(struct run_ctx *rc, const struct scene *s, const struct sha
         r->item = it;
         r->first = sh[i].first;
         r->last = sh[i].last;
-        const struct text_font *font = font_for(&rc->fc, s, it, o, &err);
+        const struct text_font *font = pipeline_font(&rc->fc, s, it, o, &err);
         if (font) {
-            item_inputs(s, it, o, font_digest(&rc->fc, font), gl_pixels(rc->rd), r->inputs);
+            item_inputs(s, it, o, pipeline_font_digest(&rc->fc, font), gl_pixels(rc->rd), r->inputs);
             if (!sharded && up_to_date(s, it, rc, old, st.old_fd, r->inputs)) {
                 r->item = NULL;
                 continue;

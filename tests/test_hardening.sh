@@ -77,6 +77,10 @@ printf "${small}[figure f]\ntask = 2\npoints = 1000000\ntheta = 10, 20, 30, 40, 
 budget "3: seven angles with a CSV" p3c.ini 7 "14 million samples with the CSV's rows"
 printf "${small}[figure f]\ntask = 9\ndt = 0.00001\ntheta = 10:80:1\n" > p3d.ini
 budget "3: task 9's steps over a sweep" p3d.ini 7 "dt: .*use dt >= "
+printf "${small}[figure f]\ntask = 8\ndt = 0.0001\ne = 0.9\ntheta = 10:80:1\n" > p3e.ini
+budget "3: task 8's steps over a sweep" p3e.ini 7 "dt: the item's 71 curves .*use dt >= "
+printf "${small}[figure f]\ntask = 10\ndt = 0.001\ntheta = 10:80:1\n" > p3f.ini
+budget "3: task 10's three flights over a sweep" p3f.ini 7 "dt: the item's 71 curves .*use dt >= "
 printf "[animation a]\ntask = 2\ntheta = 10:80:0.1\nwidth = 100\nheight = 100\nframes = 2000\n" > p4.ini
 budget "4: 701 curves over 2000 frames" p4.ini 6 "frames: 2000 frames of 701 curves.*at most 285"
 printf "[figure f]\ntask = 11\nperiod = 1\n" > p5.ini

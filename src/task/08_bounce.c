@@ -20,21 +20,32 @@ static const struct key_spec keys[] = {
 
 static const char *const title_keys[] = {"u", "theta", "h", "e", "dt", NULL};
 
-static int check(const void *args, const void **bad, struct ap_err *err)
+/* The time of the whole run: the first flight plus the rebounds, 2 e^n
+ * v1 / g each for n = 1..bounces (a finite geometric sum: e close to 1
+ * with few bounces is short). Each leg ends with one partial step. */
+static double bouncing_time(const struct bounce_params *bp)
 {
-    const struct bounce_params *bp = args;
     const struct launch *l = &bp->launch;
-    if (task_check_takes_off(l, bad, err))
-        return -1;
-    /* Total time: the first flight plus the rebounds, 2 e^n v1 / g each
-     * for n = 1..bounces (a finite geometric sum: e close to 1 with few
-     * bounces is short). Each leg ends with one partial step. */
     double e = bp->e, g = l->g, n = bp->bounces;
     double v1 = sqrt(pow(l->u * sin(l->theta), 2) + 2 * g * l->h);
     double rebounds = e > 0 ? 2 * v1 / g * e * (1 - pow(e, n)) / (1 - e) : 0;
     double legs = e > 0 ? n + 1 : 1;
-    return task_steps_fit(ballistic_flight_time(l) + rebounds + legs * bp->dt, &bp->dt,
-                          "bouncing", bad, err);
+    return ballistic_flight_time(l) + rebounds + legs * bp->dt;
+}
+
+static int check(const void *args, const void **bad, struct ap_err *err)
+{
+    const struct bounce_params *bp = args;
+    if (task_check_takes_off(&bp->launch, bad, err))
+        return -1;
+    return task_steps_fit(bouncing_time(bp), &bp->dt, "bouncing", bad, err);
+}
+
+static double work(const void *args, const void **key)
+{
+    const struct bounce_params *bp = args;
+    *key = &bp->dt;
+    return bouncing_time(bp) / bp->dt;
 }
 
 static int run(const void *args, void *results, struct quantities *q, struct ap_err *err)
@@ -90,6 +101,7 @@ const struct task task_bounce = {
     .args_size = sizeof(struct bounce_params),
     .results_size = sizeof(struct bounce_result),
     .check = check,
+    .work = work,
     .run = run,
     .describe = describe,
     .release = release,

@@ -283,6 +283,15 @@ static void release(void *results)
     free(res->rho_alt);
 }
 
+/* The three flights, each at most a drag-free one's length (the check's
+ * first estimate too). */
+static double work(const void *args, const void **key)
+{
+    const struct atmo_params *ap = args;
+    *key = &ap->dt;
+    return 3 * ballistic_flight_time(&ap->launch) / ap->dt;
+}
+
 const struct task task_atmosphere = {
     .number = 10,
     .name = "atmosphere",
@@ -293,6 +302,7 @@ const struct task task_atmosphere = {
     .args_size = sizeof(struct atmo_params),
     .results_size = sizeof(struct results),
     .check = check,
+    .work = work,
     .run = run,
     .describe = describe,
     .release = release,
