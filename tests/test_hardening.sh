@@ -30,7 +30,7 @@
 #  19. --merge OUT after the last shard has joined: exit 0, "nothing to
 #      join: s is joined";
 #  20. theta = 45,5 is refused at its line naming both readings; 45, 5
-#      and 30,45,60 (TASKS.md's way) are lists;
+#      and 30,45,60 (a list written without spaces) are lists;
 #  21. -o /proc/x and --check say that /proc makes no folders; a missing
 #      font warns at the line that names it.
 # Needs $APOGEE.

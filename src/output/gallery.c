@@ -12,6 +12,7 @@
  * bytes, and the folder can be moved or published as it is.
  */
 #include "output/gallery.h"
+#include "output/gallery_page.h"
 
 #include <cjson/cJSON.h>
 #include <errno.h>
@@ -31,488 +32,6 @@
 #include "png/png_read.h"
 #include "png/png_write.h"
 
-/* A thumbnail fits this box; three cards side by side on a laptop screen. */
-enum { THUMB_W = 360, THUMB_H = 260 };
-
-/* What one summary can put on the page. apogee's own summaries stay far
- * below these; they bound what a damaged or hostile one costs. */
-#define MAX_JSON_BYTES ((size_t)64 << 20)
-enum {
-    MAX_ITEMS = 500,    /* cards of one scene, items of the comparison */
-    MAX_FILES = 200,    /* file links of one card */
-    MAX_ROWS = 40,      /* parameters or quantities of one card */
-    MAX_WARNINGS = 20,  /* warnings of one card */
-    MAX_TEXT = 300,     /* bytes of one string shown */
-    MAX_VALUE = 240,    /* bytes of one value shown */
-    MAX_DIFFS = 4,      /* diff thumbnails of one changed item */
-    MAX_DIFF_ROWS = 20, /* rows of one changed item's table of files */
-};
-
-/* ---- the page: a string that grows ---- */
-
-struct page {
-    char *s;
-    size_t n, cap;
-};
-
-static void put_n(struct page *p, const char *s, size_t n)
-{
-    if (n >= p->cap - p->n) {
-        size_t cap = p->cap ? p->cap : 1 << 16;
-        while (n >= cap - p->n)
-            cap *= 2;
-        p->s = ap_realloc(p->s, cap);
-        p->cap = cap;
-    }
-    memcpy(p->s + p->n, s, n);
-    p->n += n;
-    p->s[p->n] = '\0';
-}
-
-static void put(struct page *p, const char *s)
-{
-    put_n(p, s, strlen(s));
-}
-
-static void putf(struct page *p, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-static void putf(struct page *p, const char *fmt, ...)
-{
-    char buf[512];
-    va_list ap;
-    va_start(ap, fmt);
-    int k = vsnprintf(buf, sizeof buf, fmt, ap);
-    va_end(ap);
-    /* Only short, program-made strings come through here. */
-    if (k > 0)
-        put_n(p, buf, (size_t)k < sizeof buf ? (size_t)k : sizeof buf - 1);
-}
-
-/* The length of the longest start of s, at most max bytes, that does not
- * cut a UTF-8 sequence. */
-static size_t utf8_cut(const char *s, size_t len, size_t max)
-{
-    if (len <= max)
-        return len;
-    size_t k = max;
-    while (k > 0 && ((unsigned char)s[k] & 0xC0) == 0x80)
-        k--;
-    return k;
-}
-
-/* Text from JSON (or a file name) as HTML: invalid UTF-8, control
- * characters and noncharacters replaced (HTML allows none of them), cut to
- * max bytes with an ellipsis, and <>&"' escaped, so it is safe in element
- * content and in a quoted attribute alike. */
-static void put_text(struct page *p, const char *s, size_t max)
-{
-    size_t len = strnlen(s, max + 8);
-    char *raw = ap_malloc(len + 1);
-    memcpy(raw, s, len);
-    raw[len] = '\0';
-    for (char *c = raw; *c; c++)
-        if (*c == '\n' || *c == '\t' || *c == '\r')
-            *c = ' '; /* a wrapped title's lines join with a space */
-    char *t = ap_utf8_printable(raw, NULL);
-    free(raw);
-    size_t tl = strlen(t), keep = utf8_cut(t, tl, max);
-    const char *c = t;
-    for (size_t i = 0; i < keep; i++) {
-        const char *rep = NULL;
-        switch (c[i]) {
-        case '&': rep = "&amp;"; break;
-        case '<': rep = "&lt;"; break;
-        case '>': rep = "&gt;"; break;
-        case '"': rep = "&quot;"; break;
-        case '\'': rep = "&#39;"; break;
-        }
-        if (rep)
-            put(p, rep);
-        else
-            put_n(p, &c[i], 1);
-    }
-    if (keep < tl || len > max)
-        put(p, "\xE2\x80\xA6"); /* … */
-    free(t);
-}
-
-/* A path segment in a URL: every byte but the unreserved ones as %XX, so a
- * name with spaces, '#', '?', ':' or non-ASCII bytes links to itself and
- * can never become a scheme, a query or another folder. The result needs
- * no HTML escaping. */
-static void put_url_segment(struct page *p, const char *s)
-{
-    static const char hex[] = "0123456789ABCDEF";
-    for (const unsigned char *c = (const unsigned char *)s; *c; c++) {
-        if ((*c >= 'a' && *c <= 'z') || (*c >= 'A' && *c <= 'Z') || (*c >= '0' && *c <= '9') ||
-            *c == '-' || *c == '.' || *c == '_' || *c == '~') {
-            put_n(p, (const char *)c, 1);
-        } else {
-            char e[3] = {'%', hex[*c >> 4], hex[*c & 15]};
-            put_n(p, e, 3);
-        }
-    }
-}
-
-/* A relative path (segments joined by '/') as a URL. */
-static void put_url_path(struct page *p, const char *path)
-{
-    char seg[1024];
-    for (const char *s = path;;) {
-        size_t k = strcspn(s, "/");
-        snprintf(seg, sizeof seg, "%.*s", (int)(k < sizeof seg ? k : sizeof seg - 1), s);
-        put_url_segment(p, seg);
-        if (!s[k])
-            break;
-        put(p, "/");
-        s += k + 1;
-    }
-}
-
-static void put_base64(struct page *p, const unsigned char *d, size_t n)
-{
-    static const char a[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    char q[4];
-    for (size_t i = 0; i < n; i += 3) {
-        unsigned v = (unsigned)d[i] << 16;
-        if (i + 1 < n)
-            v |= (unsigned)d[i + 1] << 8;
-        if (i + 2 < n)
-            v |= d[i + 2];
-        q[0] = a[v >> 18 & 63];
-        q[1] = a[v >> 12 & 63];
-        q[2] = i + 1 < n ? a[v >> 6 & 63] : '=';
-        q[3] = i + 2 < n ? a[v & 63] : '=';
-        put_n(p, q, 4);
-    }
-}
-
-/* ---- reading: files, JSON ---- */
-
-/* The whole regular file dir/rel, NUL-terminated, if it is at most max
- * bytes; NULL with err (errno kept for a caller that asks about ENOENT). */
-static char *read_file(int dir, const char *rel, const char *shown, size_t max,
-                       struct ap_err *err)
-{
-    int fd = openat(dir, rel, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
-    if (fd < 0) {
-        int e = errno;
-        ap_fail(err, "%s: cannot open: %s", shown, strerror(e));
-        errno = e;
-        return NULL;
-    }
-    struct stat sb;
-    if (fstat(fd, &sb) || !S_ISREG(sb.st_mode) || (size_t)sb.st_size > max) {
-        if (S_ISREG(sb.st_mode) && (size_t)sb.st_size > max)
-            ap_fail(err, "%s: %lld bytes, more than the gallery reads (%zu MiB)", shown,
-                    (long long)sb.st_size, max >> 20);
-        else
-            ap_fail(err, "%s: not a regular file", shown);
-        close(fd);
-        errno = EINVAL;
-        return NULL;
-    }
-    size_t size = (size_t)sb.st_size, got = 0;
-    char *text = ap_malloc(size + 1);
-    while (got < size) {
-        ssize_t k = read(fd, text + got, size - got);
-        if (k < 0 && errno == EINTR)
-            continue;
-        if (k <= 0) {
-            ap_fail(err, "%s: cannot read: %s", shown, k < 0 ? strerror(errno) : "it shrank");
-            free(text);
-            close(fd);
-            errno = EIO;
-            return NULL;
-        }
-        got += (size_t)k;
-    }
-    close(fd);
-    text[size] = '\0';
-    return text;
-}
-
-static cJSON *read_json(int dir, const char *rel, const char *shown, struct ap_err *err)
-{
-    char *text = read_file(dir, rel, shown, MAX_JSON_BYTES, err);
-    if (!text)
-        return NULL;
-    if (!summary_json_small(text, strlen(text))) {
-        free(text);
-        ap_fail(err, "%s: more than %d values: not a file that apogee wrote", shown,
-                SUMMARY_NODES_MAX);
-        return NULL;
-    }
-    cJSON *root = cJSON_Parse(text);
-    free(text);
-    if (!root) {
-        errno = EINVAL;
-        ap_fail(err, "%s: not valid JSON", shown);
-    }
-    return root;
-}
-
-static const char *json_str(const cJSON *o, const char *key)
-{
-    const cJSON *v = cJSON_GetObjectItemCaseSensitive(o, key);
-    return cJSON_IsString(v) ? v->valuestring : NULL;
-}
-
-/* A name that is one entry of its folder: no '/', not "." or "..", no
- * hidden file. Anything else in a summary's "files" is shown, not linked. */
-static int plain_name(const char *s)
-{
-    return s && s[0] && s[0] != '.' && !strchr(s, '/') && strlen(s) < 256;
-}
-
-/* A relative path of plain names, as compare.json's diff images are. */
-static int plain_path(const char *s)
-{
-    if (!s || !*s || strlen(s) >= 1024)
-        return 0;
-    char seg[1024];
-    for (;;) {
-        size_t k = strcspn(s, "/");
-        snprintf(seg, sizeof seg, "%.*s", (int)k, s);
-        if (!plain_name(seg))
-            return 0;
-        if (!s[k])
-            return 1;
-        s += k + 1;
-    }
-}
-
-/* S_IFREG or S_IFDIR for dir/rel (never through a symlink), else 0. */
-static int entry_type(int dir, const char *rel)
-{
-    struct stat sb;
-    if (fstatat(dir, rel, &sb, AT_SYMLINK_NOFOLLOW))
-        return 0;
-    return S_ISREG(sb.st_mode) ? S_IFREG : S_ISDIR(sb.st_mode) ? S_IFDIR : 0;
-}
-
-static int ends_with(const char *s, const char *tail)
-{
-    size_t a = strlen(s), b = strlen(tail);
-    return a >= b && strcmp(s + a - b, tail) == 0;
-}
-
-/* ---- thumbnails ---- */
-
-/* img shrunk to fit THUMB_W x THUMB_H (never enlarged) as RGB, each
- * thumbnail pixel the mean of the source area it covers (a box filter:
- * a one-pixel plot line fades to a lighter line rather than vanishing or
- * aliasing into dashes), over white where the PNG is transparent. */
-static unsigned char *shrink(const struct pngin_image *img, int *tw_out, int *th_out)
-{
-    int w = img->width, h = img->height;
-    double s = fmin(1.0, fmin((double)THUMB_W / w, (double)THUMB_H / h));
-    int tw = (int)lround(w * s), th = (int)lround(h * s);
-    tw = tw < 1 ? 1 : tw;
-    th = th < 1 ? 1 : th;
-    /* Source pixel x covers [x * tw / w, (x + 1) * tw / w) of the
-     * thumbnail's columns, at most two of them: col[x] the first, wx[x]
-     * its share there, the rest going to col[x] + 1. Likewise rows. */
-    int *col = ap_malloc((size_t)w * sizeof *col);
-    float *wx = ap_malloc((size_t)w * sizeof *wx), *full = ap_malloc((size_t)w * sizeof *full);
-    for (int x = 0; x < w; x++) {
-        double a = (double)x * tw / w, b = (double)(x + 1) * tw / w;
-        int c = (int)a < tw ? (int)a : tw - 1;
-        col[x] = c;
-        full[x] = (float)(b - a);
-        wx[x] = c + 1 < tw && b > c + 1 ? (float)(c + 1 - a) : full[x];
-    }
-    float *acc = ap_calloc((size_t)tw * (size_t)th * 3, sizeof *acc);
-    float *rgb = ap_malloc((size_t)w * 3 * sizeof *rgb);
-    for (int y = 0; y < h; y++) {
-        double a = (double)y * th / h, b = (double)(y + 1) * th / h;
-        int r0 = (int)a < th ? (int)a : th - 1;
-        float wy0 = r0 + 1 < th && b > r0 + 1 ? (float)(r0 + 1 - a) : (float)(b - a);
-        float wy1 = (float)(b - a) - wy0;
-        const unsigned char *src = img->rgba + (size_t)y * (size_t)w * 4;
-        for (int x = 0; x < w; x++) {
-            float al = src[4 * x + 3] / 255.0f;
-            for (int k = 0; k < 3; k++)
-                rgb[3 * x + k] = src[4 * x + k] * al + 255.0f * (1.0f - al);
-        }
-        for (int r = 0; r < 2; r++) {
-            float wy = r ? wy1 : wy0;
-            if (wy <= 0)
-                continue;
-            float *dst = acc + (size_t)(r0 + r) * (size_t)tw * 3;
-            for (int x = 0; x < w; x++) {
-                float w0 = wx[x] * wy, w1 = (full[x] - wx[x]) * wy;
-                float *d = dst + 3 * col[x];
-                for (int k = 0; k < 3; k++)
-                    d[k] += rgb[3 * x + k] * w0;
-                if (w1 > 0)
-                    for (int k = 0; k < 3; k++)
-                        d[3 + k] += rgb[3 * x + k] * w1;
-            }
-        }
-    }
-    unsigned char *out = ap_malloc((size_t)tw * (size_t)th * 3);
-    for (size_t i = 0; i < (size_t)tw * (size_t)th * 3; i++) {
-        long v = lroundf(acc[i]);
-        out[i] = (unsigned char)(v < 0 ? 0 : v > 255 ? 255 : v);
-    }
-    free(col);
-    free(wx);
-    free(full);
-    free(acc);
-    free(rgb);
-    *tw_out = tw;
-    *th_out = th;
-    return out;
-}
-
-/* The thumbnail of the PNG dir/rel, encoded as a PNG in memory. */
-static int thumb_png(int dir, const char *rel, const char *shown, unsigned char **png,
-                     size_t *size, int *w, int *h, struct ap_err *err)
-{
-    struct pngin_image img;
-    if (pngin_read(dir, rel, shown, &img, err))
-        return -1;
-    unsigned char *rgb = shrink(&img, w, h);
-    pngin_free(&img);
-    struct pngout_pixels px = {rgb, *w, *h, 3, 0};
-    struct pngout_meta meta = {96, "apogee " APOGEE_VERSION, shown, 9};
-    struct ap_err e;
-    int rc = pngout_encode_mem(&px, &meta, png, size, &e);
-    free(rgb);
-    if (rc)
-        return ap_fail(err, "%s: encoding its thumbnail: %s", shown, e.msg);
-    return 0;
-}
-
-/* A box where a thumbnail would be, saying why there is none. */
-static void put_placeholder(struct page *p, const char *why)
-{
-    put(p, "<div class=\"ph\">");
-    put_text(p, why, MAX_TEXT * 2);
-    put(p, "</div>");
-}
-
-/* The thumbnail of dir/rel as an <img> inside a link to href (a URL
- * already encoded) or, when the image cannot be read, a placeholder with
- * the reason: never an <img> a browser would show broken. */
-static void put_thumb(struct page *p, int dir, const char *rel, const char *shown,
-                      const char *href, const char *alt)
-{
-    unsigned char *png;
-    size_t size;
-    int w, h;
-    struct ap_err err;
-    if (thumb_png(dir, rel, shown, &png, &size, &w, &h, &err)) {
-        char why[AP_ERR_MSG + 32];
-        snprintf(why, sizeof why, "No thumbnail: %s", err.msg);
-        put_placeholder(p, why);
-        return;
-    }
-    put(p, "<a href=\"");
-    put(p, href);
-    putf(p, "\"><img width=\"%d\" height=\"%d\" alt=\"", w, h);
-    put_text(p, alt, MAX_TEXT);
-    put(p, "\" src=\"data:image/png;base64,");
-    put_base64(p, png, size);
-    put(p, "\"></a>");
-    free(png);
-}
-
-/* ---- values ---- */
-
-/* v as short plain text into t (escaped later): numbers to 6 significant
- * digits, a list as its first few entries and its length, a record as its
- * first few fields. Depth and counts are capped, so any JSON gives a few
- * hundred bytes at most. */
-static void value_text(struct page *t, const cJSON *v, int depth)
-{
-    if (cJSON_IsNumber(v)) {
-        putf(t, "%.6g", v->valuedouble);
-    } else if (cJSON_IsNull(v)) {
-        put(t, "\xE2\x80\x94"); /* —: none, e.g. a flight that never lands */
-    } else if (cJSON_IsBool(v)) {
-        put(t, cJSON_IsTrue(v) ? "true" : "false");
-    } else if (cJSON_IsString(v)) {
-        size_t len = strlen(v->valuestring), keep = utf8_cut(v->valuestring, len, 60);
-        put_n(t, v->valuestring, keep);
-        if (keep < len)
-            put(t, "\xE2\x80\xA6");
-    } else if (cJSON_IsArray(v) || cJSON_IsObject(v)) {
-        int obj = cJSON_IsObject(v), n = cJSON_GetArraySize(v);
-        /* Records show fewer entries: each is long. */
-        int first = cJSON_IsObject(v->child) ? 2 : depth ? 3 : 6;
-        if (obj)
-            first = depth ? 4 : 8;
-        if (depth >= 2) {
-            putf(t, obj ? "{%d field%s}" : "[%d value%s]", n, n == 1 ? "" : "s");
-            return;
-        }
-        put(t, obj ? "{" : "[");
-        int i = 0;
-        for (const cJSON *e = v->child; e && i < first; e = e->next, i++) {
-            if (i)
-                put(t, ", ");
-            if (obj && e->string) {
-                size_t len = strlen(e->string);
-                put_n(t, e->string, utf8_cut(e->string, len, 30));
-                put(t, " ");
-            }
-            value_text(t, e, depth + 1);
-        }
-        if (n > first)
-            put(t, ", \xE2\x80\xA6");
-        put(t, obj ? "}" : "]");
-        if (n > first)
-            putf(t, " (%d %s)", n,
-                 obj ? "fields" : cJSON_IsObject(v->child) ? "records" : "values");
-    } else {
-        put(t, "?");
-    }
-}
-
-/* A caption and a table of an object's members, or a note when it is not
- * an object. Short entries go two to a row, so a task of fifteen keys does
- * not make a card twice as tall as the rest. */
-static void put_table(struct page *p, const char *caption, const cJSON *o)
-{
-    if (!o)
-        return;
-    if (!cJSON_IsObject(o)) {
-        putf(p, "<p class=\"note\">%s: not an object in summary.json</p>", caption);
-        return;
-    }
-    int n = cJSON_GetArraySize(o), shown = n < MAX_ROWS ? n : MAX_ROWS;
-    if (!n)
-        return;
-    struct page *val = ap_calloc((size_t)shown, sizeof *val);
-    const cJSON *e = o->child;
-    int pairs = 2;
-    for (int i = 0; i < shown && e; i++, e = e->next) {
-        value_text(&val[i], e, 0);
-        if (val[i].n > 12 || !e->string || strlen(e->string) > 12)
-            pairs = 1;
-    }
-    putf(p, "<table class=\"kv\"><caption>%s</caption>", caption);
-    e = o->child;
-    for (int i = 0; i < shown && e; i++, e = e->next) {
-        if (i % pairs == 0)
-            put(p, "<tr>");
-        put(p, "<th>");
-        put_text(p, e->string ? e->string : "?", 60);
-        put(p, "</th><td>");
-        put_text(p, val[i].s ? val[i].s : "", MAX_VALUE);
-        put(p, "</td>");
-        if (i % pairs == pairs - 1 || i == shown - 1)
-            put(p, "</tr>");
-    }
-    if (n > shown)
-        putf(p, "<tr><th></th><td colspan=\"%d\">\xE2\x80\xA6 and %d more</td></tr>",
-             2 * pairs - 1, n - shown);
-    put(p, "</table>");
-    for (int i = 0; i < shown; i++)
-        free(val[i].s);
-    free(val);
-}
 
 /* ---- the comparison ---- */
 
@@ -536,7 +55,7 @@ static const cJSON *compare_find(const struct compare *c, const char *stem, cons
     cJSON_ArrayForEach(e, items) {
         if (i++ >= 4 * MAX_ITEMS)
             break;
-        const char *s = json_str(e, "scene"), *nm = json_str(e, "name");
+        const char *s = page_json_str(e, "scene"), *nm = page_json_str(e, "name");
         if (s && nm && strcmp(s, stem) == 0 && strcmp(nm, name) == 0)
             return e;
     }
@@ -551,9 +70,9 @@ static void put_badge(struct page *p, const char *status)
     for (size_t i = 0; i < sizeof known / sizeof *known; i++)
         if (strcmp(status, known[i]) == 0)
             cls = known[i];
-    putf(p, " <span class=\"badge %s\">", cls);
-    put_text(p, strcmp(status, "within") == 0 ? "within tolerance" : status, 40);
-    put(p, "</span>");
+    page_putf(p, " <span class=\"badge %s\">", cls);
+    page_put_text(p, strcmp(status, "within") == 0 ? "within tolerance" : status, 40);
+    page_put(p, "</span>");
 }
 
 /* ---- cards ---- */
@@ -569,16 +88,16 @@ static int item_png(int dir, const cJSON *files, char *rel, size_t size)
         if (i++ >= MAX_FILES)
             break;
         const char *name = cJSON_IsString(f) ? f->valuestring : NULL;
-        if (!plain_name(name))
+        if (!page_plain_name(name))
             continue;
-        int type = entry_type(dir, name);
-        if (type == S_IFREG && ends_with(name, ".png")) {
+        int type = page_entry_type(dir, name);
+        if (type == S_IFREG && page_ends_with(name, ".png")) {
             snprintf(rel, size, "%s", name);
             return 0;
         }
         if (type == S_IFDIR) {
             snprintf(rel, size, "%s/frame_00000.png", name);
-            if (entry_type(dir, rel) == S_IFREG)
+            if (page_entry_type(dir, rel) == S_IFREG)
                 return 0;
         }
     }
@@ -589,16 +108,16 @@ static int item_png(int dir, const cJSON *files, char *rel, size_t size)
  * folder (where the frames are). */
 static void thumb_href(struct page *h, const char *stem, const char *rel)
 {
-    put_url_segment(h, stem);
-    put(h, "/");
+    page_put_url_segment(h, stem);
+    page_put(h, "/");
     const char *frame = strstr(rel, "/frame_00000.png");
     if (frame) {
         char folder[512];
         snprintf(folder, sizeof folder, "%.*s", (int)(frame - rel), rel);
-        put_url_segment(h, folder);
-        put(h, "/");
+        page_put_url_segment(h, folder);
+        page_put(h, "/");
     } else {
-        put_url_segment(h, rel);
+        page_put_url_segment(h, rel);
     }
 }
 
@@ -606,24 +125,24 @@ static void thumb_href(struct page *h, const char *stem, const char *rel)
 static void put_item_thumb(struct page *p, int dir, const char *stem, const cJSON *item)
 {
     const cJSON *files = cJSON_GetObjectItemCaseSensitive(item, "files");
-    const char *name = json_str(item, "name");
+    const char *name = page_json_str(item, "name");
     char rel[600];
     if (!cJSON_IsArray(files) || item_png(dir, files, rel, sizeof rel)) {
         struct page t = {0};
-        put(&t, "No PNG");
+        page_put(&t, "No PNG");
         const cJSON *f;
         int i = 0;
         cJSON_ArrayForEach(f, files) {
             if (!cJSON_IsString(f))
                 continue;
-            put(&t, i ? ", " : ": ");
+            page_put(&t, i ? ", " : ": ");
             if (i++ == 5) {
-                put(&t, "\xE2\x80\xA6");
+                page_put(&t, "\xE2\x80\xA6");
                 break;
             }
-            put_n(&t, f->valuestring, utf8_cut(f->valuestring, strlen(f->valuestring), 80));
+            page_put_n(&t, f->valuestring, page_utf8_cut(f->valuestring, strlen(f->valuestring), 80));
         }
-        put_placeholder(p, t.s);
+        page_put_placeholder(p, t.s);
         free(t.s);
         return;
     }
@@ -632,7 +151,7 @@ static void put_item_thumb(struct page *p, int dir, const char *stem, const cJSO
     snprintf(alt, sizeof alt, "%s: %s", name ? name : "item", rel);
     struct page h = {0};
     thumb_href(&h, stem, rel);
-    put_thumb(p, dir, rel, shown, h.s, alt);
+    page_put_thumb(p, dir, rel, shown, h.s, alt);
     free(h.s);
 }
 
@@ -640,42 +159,42 @@ static void put_item_thumb(struct page *p, int dir, const char *stem, const cJSO
  * frames; a sweep's keys and number of values. */
 static void put_meta(struct page *p, const cJSON *item)
 {
-    const char *kind = json_str(item, "kind"), *model = json_str(item, "model");
+    const char *kind = page_json_str(item, "kind"), *model = page_json_str(item, "model");
     const cJSON *task = cJSON_GetObjectItemCaseSensitive(item, "task");
     const cJSON *size = cJSON_GetObjectItemCaseSensitive(item, "size_px");
     const cJSON *dpi = cJSON_GetObjectItemCaseSensitive(item, "dpi");
     const cJSON *frames = cJSON_GetObjectItemCaseSensitive(item, "frames");
     const cJSON *fps = cJSON_GetObjectItemCaseSensitive(item, "fps");
-    put(p, "<p class=\"meta\">");
-    put_text(p, kind ? kind : "item", 40);
+    page_put(p, "<p class=\"meta\">");
+    page_put_text(p, kind ? kind : "item", 40);
     if (cJSON_IsNumber(task))
-        putf(p, " \xC2\xB7 task %.6g", task->valuedouble);
+        page_putf(p, " \xC2\xB7 task %.6g", task->valuedouble);
     if (model) {
-        put(p, " (");
-        put_text(p, model, 60);
-        put(p, ")");
+        page_put(p, " (");
+        page_put_text(p, model, 60);
+        page_put(p, ")");
     }
     if (cJSON_GetArraySize(size) == 2 && cJSON_IsNumber(size->child) &&
         cJSON_IsNumber(size->child->next))
-        putf(p, " \xC2\xB7 %.6g\xC3\x97%.6g px", size->child->valuedouble,
+        page_putf(p, " \xC2\xB7 %.6g\xC3\x97%.6g px", size->child->valuedouble,
              size->child->next->valuedouble);
     if (cJSON_IsNumber(dpi))
-        putf(p, " \xC2\xB7 %.6g dpi", dpi->valuedouble);
+        page_putf(p, " \xC2\xB7 %.6g dpi", dpi->valuedouble);
     if (cJSON_IsNumber(frames)) {
-        putf(p, " \xC2\xB7 %.6g frames", frames->valuedouble);
+        page_putf(p, " \xC2\xB7 %.6g frames", frames->valuedouble);
         if (cJSON_IsNumber(fps))
-            putf(p, " at %.6g fps", fps->valuedouble);
+            page_putf(p, " at %.6g fps", fps->valuedouble);
     }
     const cJSON *sweep = cJSON_GetObjectItemCaseSensitive(item, "sweep");
     if (cJSON_IsObject(sweep)) {
-        const char *mode = json_str(sweep, "mode");
+        const char *mode = page_json_str(sweep, "mode");
         const cJSON *keys = cJSON_GetObjectItemCaseSensitive(sweep, "keys");
         const cJSON *values = cJSON_GetObjectItemCaseSensitive(sweep, "values");
-        put(p, "<br>sweep");
+        page_put(p, "<br>sweep");
         if (mode) {
-            put(p, " (");
-            put_text(p, mode, 20);
-            put(p, ")");
+            page_put(p, " (");
+            page_put_text(p, mode, 20);
+            page_put(p, ")");
         }
         const cJSON *k;
         int i = 0;
@@ -683,21 +202,21 @@ static void put_meta(struct page *p, const cJSON *item)
             if (!cJSON_IsString(k))
                 continue;
             if (i == 8) {
-                put(p, ", \xE2\x80\xA6");
+                page_put(p, ", \xE2\x80\xA6");
                 break;
             }
-            put(p, i++ ? ", " : " of ");
-            put_text(p, k->valuestring, 40);
+            page_put(p, i++ ? ", " : " of ");
+            page_put_text(p, k->valuestring, 40);
         }
         if (cJSON_IsArray(values)) {
             struct page t = {0};
-            value_text(&t, values, 0);
-            put(p, ": ");
-            put_text(p, t.s ? t.s : "", MAX_VALUE);
+            page_value_text(&t, values, 0);
+            page_put(p, ": ");
+            page_put_text(p, t.s ? t.s : "", MAX_VALUE);
             free(t.s);
         }
     }
-    put(p, "</p>");
+    page_put(p, "</p>");
 }
 
 /* The title as drawn: its lines (texts of role "title", then "subtitle") joined. */
@@ -709,18 +228,18 @@ static void put_title(struct page *p, const cJSON *item)
     cJSON_ArrayForEach(t, texts) {
         if (i++ >= 1000)
             break;
-        const char *role = json_str(t, "role"), *text = json_str(t, "text");
+        const char *role = page_json_str(t, "role"), *text = page_json_str(t, "text");
         if (role && text && (strcmp(role, "title") == 0 || strcmp(role, "subtitle") == 0) &&
             line.n < MAX_TEXT) {
             if (line.n)
-                put(&line, " ");
-            put_n(&line, text, strnlen(text, MAX_TEXT + 1));
+                page_put(&line, " ");
+            page_put_n(&line, text, strnlen(text, MAX_TEXT + 1));
         }
     }
     if (line.n) {
-        put(p, "<p class=\"title\">");
-        put_text(p, line.s, MAX_TEXT);
-        put(p, "</p>");
+        page_put(p, "<p class=\"title\">");
+        page_put_text(p, line.s, MAX_TEXT);
+        page_put(p, "</p>");
     }
     free(line.s);
 }
@@ -731,17 +250,17 @@ static void put_warnings(struct page *p, const cJSON *item)
     int n = cJSON_IsArray(w) ? cJSON_GetArraySize(w) : 0, i = 0;
     if (!n)
         return;
-    put(p, "<ul class=\"warn\">");
+    page_put(p, "<ul class=\"warn\">");
     cJSON_ArrayForEach(e, w) {
         if (i++ >= MAX_WARNINGS)
             break;
-        put(p, "<li>");
-        put_text(p, cJSON_IsString(e) ? e->valuestring : "(not a string)", MAX_TEXT);
-        put(p, "</li>");
+        page_put(p, "<li>");
+        page_put_text(p, cJSON_IsString(e) ? e->valuestring : "(not a string)", MAX_TEXT);
+        page_put(p, "</li>");
     }
     if (n > MAX_WARNINGS)
-        putf(p, "<li>\xE2\x80\xA6 and %d more</li>", n - MAX_WARNINGS);
-    put(p, "</ul>");
+        page_putf(p, "<li>\xE2\x80\xA6 and %d more</li>", n - MAX_WARNINGS);
+    page_put(p, "</ul>");
 }
 
 /* A link to every file the item lists that is there; the others named,
@@ -752,79 +271,79 @@ static void put_files(struct page *p, int dir, const char *stem, const cJSON *it
     if (!cJSON_IsArray(files))
         return;
     int n = cJSON_GetArraySize(files), i = 0;
-    put(p, "<p class=\"files\">");
+    page_put(p, "<p class=\"files\">");
     cJSON_ArrayForEach(f, files) {
         if (i++ >= MAX_FILES)
             break;
         const char *name = cJSON_IsString(f) ? f->valuestring : NULL;
-        int type = plain_name(name) ? entry_type(dir, name) : 0;
+        int type = page_plain_name(name) ? page_entry_type(dir, name) : 0;
         if (type) {
-            put(p, "<a href=\"");
-            put_url_segment(p, stem);
-            put(p, "/");
-            put_url_segment(p, name);
-            put(p, type == S_IFDIR ? "/\">" : "\">");
-            put_text(p, name, MAX_TEXT);
-            put(p, type == S_IFDIR ? "/</a> " : "</a> ");
+            page_put(p, "<a href=\"");
+            page_put_url_segment(p, stem);
+            page_put(p, "/");
+            page_put_url_segment(p, name);
+            page_put(p, type == S_IFDIR ? "/\">" : "\">");
+            page_put_text(p, name, MAX_TEXT);
+            page_put(p, type == S_IFDIR ? "/</a> " : "</a> ");
         } else {
-            put(p, "<span class=\"missing\">");
-            put_text(p, name ? name : "(not a string)", 80);
-            put(p, !name ? "" : plain_name(name) ? " (missing)" : " (not a file name)");
-            put(p, "</span> ");
+            page_put(p, "<span class=\"missing\">");
+            page_put_text(p, name ? name : "(not a string)", 80);
+            page_put(p, !name ? "" : page_plain_name(name) ? " (missing)" : " (not a file name)");
+            page_put(p, "</span> ");
         }
     }
     if (n > MAX_FILES)
-        putf(p, "\xE2\x80\xA6 and %d more", n - MAX_FILES);
-    put(p, "</p>");
+        page_putf(p, "\xE2\x80\xA6 and %d more", n - MAX_FILES);
+    page_put(p, "</p>");
 }
 
 /* The anchor of an item's card: its scene and name, URL-encoded (no
  * spaces, so a valid id whatever the names). */
 static void put_card_id(struct page *p, const char *prefix, const char *stem, const char *name)
 {
-    put(p, prefix);
-    put_url_segment(p, stem);
-    put(p, "/");
-    put_url_segment(p, name);
+    page_put(p, prefix);
+    page_put_url_segment(p, stem);
+    page_put(p, "/");
+    page_put_url_segment(p, name);
 }
 
 static void put_card(struct page *p, int dir, const char *stem, const cJSON *item,
                      const struct compare *cmp)
 {
-    const char *name = json_str(item, "name");
+    const char *name = page_json_str(item, "name");
     if (!name)
         name = "(no name)";
-    put(p, "<article class=\"card\" id=\"");
+    page_put(p, "<article class=\"card\" id=\"");
     put_card_id(p, "", stem, name);
-    put(p, "\" data-scene=\"");
-    put_text(p, stem, 1000);
-    put(p, "\" data-name=\"");
-    put_text(p, name, 1000);
-    put(p, "\"><div class=\"thumb\">");
+    page_put(p, "\" data-scene=\"");
+    page_put_text(p, stem, 1000);
+    page_put(p, "\" data-name=\"");
+    page_put_text(p, name, 1000);
+    page_put(p, "\"><div class=\"thumb\">");
     put_item_thumb(p, dir, stem, item);
-    put(p, "</div><h3>");
-    put_text(p, name, 120);
+    page_put(p, "</div><h3>");
+    page_put_text(p, name, 120);
     const cJSON *c = cmp->root ? compare_find(cmp, stem, name) : NULL;
-    const char *status = json_str(c, "status");
+    const char *status = page_json_str(c, "status");
     if (status) {
         int listed = strcmp(status, "changed") == 0 || strcmp(status, "new") == 0;
         if (listed) {
-            put(p, " <a href=\"#");
+            page_put(p, " <a href=\"#");
             put_card_id(p, "changed/", stem, name);
-            put(p, "\">");
+            page_put(p, "\">");
         }
         put_badge(p, status);
         if (listed)
-            put(p, "</a>");
+            page_put(p, "</a>");
     }
-    put(p, "</h3>");
+    page_put(p, "</h3>");
     put_meta(p, item);
     put_title(p, item);
-    put_table(p, "parameters", cJSON_GetObjectItemCaseSensitive(item, "params"));
-    put_table(p, "quantities", cJSON_GetObjectItemCaseSensitive(item, "quantities"));
+    page_put_table(p, "parameters", cJSON_GetObjectItemCaseSensitive(item, "params"));
+    page_put_table(p, "quantities", cJSON_GetObjectItemCaseSensitive(item, "quantities"));
     put_warnings(p, item);
     put_files(p, dir, stem, item);
-    put(p, "</article>\n");
+    page_put(p, "</article>\n");
 }
 
 /* ---- scenes ---- */
@@ -849,7 +368,7 @@ static const cJSON *scene_item(const struct scene_page *s, const char *name)
     cJSON_ArrayForEach(e, scene_items(s)) {
         if (i++ >= MAX_ITEMS)
             break;
-        const char *nm = json_str(e, "name");
+        const char *nm = page_json_str(e, "name");
         if (nm && strcmp(nm, name) == 0)
             return e;
     }
@@ -868,7 +387,7 @@ static void scene_open(struct scene_page *s, int out, const char *out_shown, con
     if (s->dir < 0) {
         ap_fail(&s->note, "%s/%s: cannot open: %s", out_shown, stem,
                  strerror(errno));
-    } else if (!(s->root = read_json(s->dir, "summary.json", shown, &err))) {
+    } else if (!(s->root = page_read_json(s->dir, "summary.json", shown, &err))) {
         ap_fail(&s->note, "%s", err.msg);
     } else if (!scene_items(s)) {
         ap_fail(&s->note, "%s: no \"items\" list", shown);
@@ -885,42 +404,42 @@ static void scene_close(struct scene_page *s)
 static void put_scene(struct page *p, const struct scene_page *s, size_t index,
                       const struct compare *cmp)
 {
-    putf(p, "<section class=\"scene\" id=\"scene-%zu\"><h2>", index);
-    put_text(p, s->stem, MAX_TEXT);
-    const char *path = json_str(s->root, "scene");
+    page_putf(p, "<section class=\"scene\" id=\"scene-%zu\"><h2>", index);
+    page_put_text(p, s->stem, MAX_TEXT);
+    const char *path = page_json_str(s->root, "scene");
     if (path) {
-        put(p, " <small>");
-        put_text(p, path, MAX_TEXT);
-        put(p, "</small>");
+        page_put(p, " <small>");
+        page_put_text(p, path, MAX_TEXT);
+        page_put(p, "</small>");
     }
-    put(p, "</h2>\n");
-    const char *note = json_str(s->root, "scene_note");
+    page_put(p, "</h2>\n");
+    const char *note = page_json_str(s->root, "scene_note");
     if (note) {
-        put(p, "<p class=\"note\">");
-        put_text(p, note, MAX_TEXT);
-        put(p, "</p>");
+        page_put(p, "<p class=\"note\">");
+        page_put_text(p, note, MAX_TEXT);
+        page_put(p, "</p>");
     }
     if (s->note.msg[0]) {
-        put(p, "<p class=\"note\">");
-        put_text(p, s->note.msg, AP_ERR_MSG);
-        put(p, "</p>");
+        page_put(p, "<p class=\"note\">");
+        page_put_text(p, s->note.msg, AP_ERR_MSG);
+        page_put(p, "</p>");
     }
     const cJSON *items = scene_items(s), *e;
     int n = cJSON_GetArraySize(items), i = 0;
     if (items && !n)
-        put(p, "<p class=\"note\">No items.</p>");
-    put(p, "<div class=\"grid\">\n");
+        page_put(p, "<p class=\"note\">No items.</p>");
+    page_put(p, "<div class=\"grid\">\n");
     cJSON_ArrayForEach(e, items) {
         if (i++ >= MAX_ITEMS)
             break;
         if (cJSON_IsObject(e))
             put_card(p, s->dir, s->stem, e, cmp);
     }
-    put(p, "</div>");
+    page_put(p, "</div>");
     if (n > MAX_ITEMS)
-        putf(p, "<p class=\"note\">\xE2\x80\xA6 and %d more items, not shown.</p>",
+        page_putf(p, "<p class=\"note\">\xE2\x80\xA6 and %d more items, not shown.</p>",
              n - MAX_ITEMS);
-    put(p, "</section>\n");
+    page_put(p, "</section>\n");
 }
 
 /* ---- the comparison's section ---- */
@@ -934,26 +453,26 @@ static void put_diff_thumbs(struct page *p, const struct compare *cmp, const cJS
     cJSON_ArrayForEach(f, files) {
         if (shown >= MAX_DIFFS || i++ >= MAX_FILES)
             break;
-        const char *diff = json_str(f, "diff"), *file = json_str(f, "file");
+        const char *diff = page_json_str(f, "diff"), *file = page_json_str(f, "file");
         if (!diff)
             continue;
-        put(p, "<figure><div class=\"thumb\">");
-        if (!plain_path(diff)) {
-            put_placeholder(p, "No thumbnail: the diff image's path is not a relative path");
+        page_put(p, "<figure><div class=\"thumb\">");
+        if (!page_plain_path(diff)) {
+            page_put_placeholder(p, "No thumbnail: the diff image's path is not a relative path");
         } else if (cmp->dir < 0) {
-            put_placeholder(p, "No thumbnail: cannot open the folder " COMPARE_DIR);
+            page_put_placeholder(p, "No thumbnail: cannot open the folder " COMPARE_DIR);
         } else {
             char shown_path[1100];
             snprintf(shown_path, sizeof shown_path, COMPARE_DIR "/%s", diff);
             struct page h = {0};
-            put(&h, COMPARE_DIR "/");
-            put_url_path(&h, diff);
-            put_thumb(p, cmp->dir, diff, shown_path, h.s, shown_path);
+            page_put(&h, COMPARE_DIR "/");
+            page_put_url_path(&h, diff);
+            page_put_thumb(p, cmp->dir, diff, shown_path, h.s, shown_path);
             free(h.s);
         }
-        put(p, "</div><figcaption>difference: ");
-        put_text(p, file ? file : diff, 120);
-        put(p, "</figcaption></figure>");
+        page_put(p, "</div><figcaption>difference: ");
+        page_put_text(p, file ? file : diff, 120);
+        page_put(p, "</figcaption></figure>");
         shown++;
     }
 }
@@ -964,37 +483,37 @@ static void put_diff_table(struct page *p, const cJSON *files)
     int n = cJSON_GetArraySize(files), rows = 0;
     if (!n)
         return;
-    put(p, "<table class=\"kv\"><caption>files</caption>");
+    page_put(p, "<table class=\"kv\"><caption>files</caption>");
     const cJSON *f;
     cJSON_ArrayForEach(f, files) {
         if (rows++ >= MAX_DIFF_ROWS)
             break;
-        const char *file = json_str(f, "file"), *status = json_str(f, "status");
-        const char *note = json_str(f, "note");
+        const char *file = page_json_str(f, "file"), *status = page_json_str(f, "status");
+        const char *note = page_json_str(f, "note");
         const cJSON *rms = cJSON_GetObjectItemCaseSensitive(f, "rms");
         const cJSON *max = cJSON_GetObjectItemCaseSensitive(f, "max");
         const cJSON *frames = cJSON_GetObjectItemCaseSensitive(f, "frames");
         const cJSON *fch = cJSON_GetObjectItemCaseSensitive(f, "frames_changed");
-        put(p, "<tr><th>");
-        put_text(p, file ? file : "?", 80);
-        put(p, "</th><td>");
-        put_text(p, status ? status : "", 40);
+        page_put(p, "<tr><th>");
+        page_put_text(p, file ? file : "?", 80);
+        page_put(p, "</th><td>");
+        page_put_text(p, status ? status : "", 40);
         if (cJSON_IsNumber(fch) && cJSON_IsNumber(frames))
-            putf(p, " \xC2\xB7 %.0f of %.0f frames changed", fch->valuedouble,
+            page_putf(p, " \xC2\xB7 %.0f of %.0f frames changed", fch->valuedouble,
                  frames->valuedouble);
         if (cJSON_IsNumber(rms))
-            putf(p, " \xC2\xB7 RMS %.4g", rms->valuedouble);
+            page_putf(p, " \xC2\xB7 RMS %.4g", rms->valuedouble);
         if (cJSON_IsNumber(max))
-            putf(p, " \xC2\xB7 max %.4g", max->valuedouble);
+            page_putf(p, " \xC2\xB7 max %.4g", max->valuedouble);
         if (note) {
-            put(p, " \xC2\xB7 ");
-            put_text(p, note, MAX_TEXT);
+            page_put(p, " \xC2\xB7 ");
+            page_put_text(p, note, MAX_TEXT);
         }
-        put(p, "</td></tr>");
+        page_put(p, "</td></tr>");
     }
     if (n > MAX_DIFF_ROWS)
-        putf(p, "<tr><th></th><td>\xE2\x80\xA6 and %d more</td></tr>", n - MAX_DIFF_ROWS);
-    put(p, "</table>");
+        page_putf(p, "<tr><th></th><td>\xE2\x80\xA6 and %d more</td></tr>", n - MAX_DIFF_ROWS);
+    page_put(p, "</table>");
 }
 
 /* What changed in an item's parameters or quantities: a row each,
@@ -1005,37 +524,37 @@ static void put_value_changes(struct page *p, const char *caption, const cJSON *
     int n = cJSON_IsArray(list) ? cJSON_GetArraySize(list) : 0, rows = 0;
     if (!n)
         return;
-    putf(p, "<table class=\"kv\"><caption>%s</caption>", caption);
+    page_putf(p, "<table class=\"kv\"><caption>%s</caption>", caption);
     const cJSON *e;
     cJSON_ArrayForEach(e, list) {
         if (rows++ >= MAX_ROWS)
             break;
-        const char *name = json_str(e, "name");
+        const char *name = page_json_str(e, "name");
         const cJSON *base = cJSON_GetObjectItemCaseSensitive(e, "base");
         const cJSON *now = cJSON_GetObjectItemCaseSensitive(e, "new");
         const cJSON *rel = cJSON_GetObjectItemCaseSensitive(e, "rel");
         struct page t = {0};
         if (base)
-            value_text(&t, base, 1);
+            page_value_text(&t, base, 1);
         else
-            put(&t, "(none)");
-        put(&t, " \xE2\x86\x92 "); /* → */
+            page_put(&t, "(none)");
+        page_put(&t, " \xE2\x86\x92 "); /* → */
         if (now)
-            value_text(&t, now, 1);
+            page_value_text(&t, now, 1);
         else
-            put(&t, "(none)");
+            page_put(&t, "(none)");
         if (cJSON_IsNumber(rel))
-            putf(&t, " (relative %.3g)", rel->valuedouble);
-        put(p, "<tr><th>");
-        put_text(p, name ? name : "?", 60);
-        put(p, "</th><td>");
-        put_text(p, t.s, MAX_VALUE);
-        put(p, "</td></tr>");
+            page_putf(&t, " (relative %.3g)", rel->valuedouble);
+        page_put(p, "<tr><th>");
+        page_put_text(p, name ? name : "?", 60);
+        page_put(p, "</th><td>");
+        page_put_text(p, t.s, MAX_VALUE);
+        page_put(p, "</td></tr>");
         free(t.s);
     }
     if (n > MAX_ROWS)
-        putf(p, "<tr><th></th><td>\xE2\x80\xA6 and %d more</td></tr>", n - MAX_ROWS);
-    put(p, "</table>");
+        page_putf(p, "<tr><th></th><td>\xE2\x80\xA6 and %d more</td></tr>", n - MAX_ROWS);
+    page_put(p, "</table>");
 }
 
 static void put_notes(struct page *p, const cJSON *notes)
@@ -1044,24 +563,24 @@ static void put_notes(struct page *p, const cJSON *notes)
     int i = 0;
     if (!cJSON_IsArray(notes) || !cJSON_GetArraySize(notes))
         return;
-    put(p, "<ul class=\"warn\">");
+    page_put(p, "<ul class=\"warn\">");
     cJSON_ArrayForEach(e, notes) {
         if (i++ >= MAX_WARNINGS)
             break;
         if (cJSON_IsString(e)) {
-            put(p, "<li>");
-            put_text(p, e->valuestring, MAX_TEXT);
-            put(p, "</li>");
+            page_put(p, "<li>");
+            page_put_text(p, e->valuestring, MAX_TEXT);
+            page_put(p, "</li>");
         }
     }
-    put(p, "</ul>");
+    page_put(p, "</ul>");
 }
 
 static void put_change(struct page *p, const struct compare *cmp, const cJSON *e,
                        const struct scene_page *scenes, size_t n)
 {
-    const char *stem = json_str(e, "scene"), *name = json_str(e, "name");
-    const char *status = json_str(e, "status"), *kind = json_str(e, "kind");
+    const char *stem = page_json_str(e, "scene"), *name = page_json_str(e, "name");
+    const char *status = page_json_str(e, "status"), *kind = page_json_str(e, "kind");
     if (!stem || !name || !status)
         return;
     const struct scene_page *s = NULL;
@@ -1069,51 +588,51 @@ static void put_change(struct page *p, const struct compare *cmp, const cJSON *e
         if (strcmp(scenes[i].stem, stem) == 0)
             s = &scenes[i];
     const cJSON *item = s ? scene_item(s, name) : NULL;
-    put(p, "<article class=\"card change\" id=\"");
+    page_put(p, "<article class=\"card change\" id=\"");
     put_card_id(p, "changed/", stem, name);
-    put(p, "\" data-scene=\"");
-    put_text(p, stem, 1000);
-    put(p, "\" data-name=\"");
-    put_text(p, name, 1000);
-    put(p, "\"><h3>");
+    page_put(p, "\" data-scene=\"");
+    page_put_text(p, stem, 1000);
+    page_put(p, "\" data-name=\"");
+    page_put_text(p, name, 1000);
+    page_put(p, "\"><h3>");
     if (item) {
-        put(p, "<a href=\"#");
+        page_put(p, "<a href=\"#");
         put_card_id(p, "", stem, name);
-        put(p, "\">");
+        page_put(p, "\">");
     }
-    put_text(p, stem, 120);
-    put(p, " / ");
-    put_text(p, name, 120);
+    page_put_text(p, stem, 120);
+    page_put(p, " / ");
+    page_put_text(p, name, 120);
     if (item)
-        put(p, "</a>");
+        page_put(p, "</a>");
     put_badge(p, status);
-    put(p, "</h3>");
+    page_put(p, "</h3>");
     if (kind) {
-        put(p, "<p class=\"meta\">");
-        put_text(p, kind, 40);
-        put(p, "</p>");
+        page_put(p, "<p class=\"meta\">");
+        page_put_text(p, kind, 40);
+        page_put(p, "</p>");
     }
-    put(p, "<div class=\"body\"><div class=\"pair\"><figure><div class=\"thumb\">");
+    page_put(p, "<div class=\"body\"><div class=\"pair\"><figure><div class=\"thumb\">");
     if (item)
         put_item_thumb(p, s->dir, stem, item);
     else
-        put_placeholder(p, strcmp(status, "missing") == 0
+        page_put_placeholder(p, strcmp(status, "missing") == 0
                                ? "Only in the baseline: this run has no such item"
                                : "Not in this run's summary.json");
-    put(p, "</div><figcaption>");
-    put(p, strcmp(status, "missing") == 0 ? "baseline only" : "this run");
-    put(p, "</figcaption></figure>");
+    page_put(p, "</div><figcaption>");
+    page_put(p, strcmp(status, "missing") == 0 ? "baseline only" : "this run");
+    page_put(p, "</figcaption></figure>");
     const cJSON *files = cJSON_GetObjectItemCaseSensitive(e, "files");
     if (!cJSON_IsArray(files))
         files = NULL;
     put_diff_thumbs(p, cmp, files);
-    put(p, "</div><div class=\"details\">");
+    page_put(p, "</div><div class=\"details\">");
     put_value_changes(p, "parameters changed", cJSON_GetObjectItemCaseSensitive(e, "params"));
     put_value_changes(p, "quantities changed",
                       cJSON_GetObjectItemCaseSensitive(e, "quantities"));
     put_diff_table(p, files);
     put_notes(p, cJSON_GetObjectItemCaseSensitive(e, "notes"));
-    put(p, "</div></div></article>\n");
+    page_put(p, "</div></div></article>\n");
 }
 
 /* "Changed since the baseline": the changed items, then the new, then the
@@ -1121,21 +640,21 @@ static void put_change(struct page *p, const struct compare *cmp, const cJSON *e
 static void put_changes(struct page *p, const struct compare *cmp,
                         const struct scene_page *scenes, size_t n)
 {
-    put(p, "<section class=\"changes\" id=\"changes\"><h2>Changed since the baseline");
-    const char *base = json_str(cmp->root, "baseline");
+    page_put(p, "<section class=\"changes\" id=\"changes\"><h2>Changed since the baseline");
+    const char *base = page_json_str(cmp->root, "baseline");
     if (base) {
-        put(p, " <small>");
-        put_text(p, base, MAX_TEXT);
-        put(p, "</small>");
+        page_put(p, " <small>");
+        page_put_text(p, base, MAX_TEXT);
+        page_put(p, "</small>");
     }
-    put(p, "</h2>\n");
+    page_put(p, "</h2>\n");
     if (cmp->note.msg[0]) {
-        put(p, "<p class=\"note\">");
-        put_text(p, cmp->note.msg, AP_ERR_MSG);
-        put(p, "</p></section>\n");
+        page_put(p, "<p class=\"note\">");
+        page_put_text(p, cmp->note.msg, AP_ERR_MSG);
+        page_put(p, "</p></section>\n");
         return;
     }
-    put(p, "<p class=\"meta\">");
+    page_put(p, "<p class=\"meta\">");
     const cJSON *counts = cJSON_GetObjectItemCaseSensitive(cmp->root, "counts"), *c;
     if (!cJSON_IsObject(counts))
         counts = NULL;
@@ -1143,17 +662,17 @@ static void put_changes(struct page *p, const struct compare *cmp,
     cJSON_ArrayForEach(c, counts) {
         if (i >= 10 || !cJSON_IsNumber(c) || !c->string)
             continue;
-        put(p, i++ ? " \xC2\xB7 " : "");
-        putf(p, "%.6g ", c->valuedouble);
-        put_text(p, c->string, 30);
+        page_put(p, i++ ? " \xC2\xB7 " : "");
+        page_putf(p, "%.6g ", c->valuedouble);
+        page_put_text(p, c->string, 30);
     }
     const cJSON *rtol = cJSON_GetObjectItemCaseSensitive(cmp->root, "rtol");
     const cJSON *itol = cJSON_GetObjectItemCaseSensitive(cmp->root, "image_tol");
     if (cJSON_IsNumber(rtol))
-        putf(p, "%srtol %.3g", i++ ? " \xC2\xB7 " : "", rtol->valuedouble);
+        page_putf(p, "%srtol %.3g", i++ ? " \xC2\xB7 " : "", rtol->valuedouble);
     if (cJSON_IsNumber(itol))
-        putf(p, "%simage tolerance %.3g RMS", i++ ? " \xC2\xB7 " : "", itol->valuedouble);
-    put(p, "</p><div class=\"grid\">\n");
+        page_putf(p, "%simage tolerance %.3g RMS", i++ ? " \xC2\xB7 " : "", itol->valuedouble);
+    page_put(p, "</p><div class=\"grid\">\n");
     static const char *const order[] = {"changed", "new", "missing"};
     int listed = 0;
     for (int k = 0; k < 3; k++) {
@@ -1162,18 +681,18 @@ static void put_changes(struct page *p, const struct compare *cmp,
         cJSON_ArrayForEach(e, compare_items(cmp)) {
             if (j++ >= 4 * MAX_ITEMS || listed >= MAX_ITEMS)
                 break;
-            const char *status = json_str(e, "status");
+            const char *status = page_json_str(e, "status");
             if (status && strcmp(status, order[k]) == 0) {
                 put_change(p, cmp, e, scenes, n);
                 listed++;
             }
         }
     }
-    put(p, "</div>");
+    page_put(p, "</div>");
     if (!listed)
-        put(p, "<p class=\"note\">Nothing changed: every item is identical or within "
+        page_put(p, "<p class=\"note\">Nothing changed: every item is identical or within "
                "tolerance.</p>");
-    put(p, "</section>\n");
+    page_put(p, "</section>\n");
 }
 
 /* The modification time of dir/rel in nanoseconds, or -1. */
@@ -1200,7 +719,7 @@ static void compare_open(struct compare *c, int out, const char *out_shown,
     char shown[4200];
     snprintf(shown, sizeof shown, "%s/" COMPARE_DIR "/compare.json", out_shown);
     struct ap_err err;
-    c->root = read_json(c->dir, "compare.json", shown, &err);
+    c->root = page_read_json(c->dir, "compare.json", shown, &err);
     if (!c->root && errno == ENOENT)
         return;
     long long newest = -1, at = mtime_ns(c->dir, "compare.json");
@@ -1276,27 +795,27 @@ static void put_page(struct page *p, const struct scene_page *scenes, size_t n,
     size_t items = 0;
     for (size_t i = 0; i < n; i++)
         items += (size_t)cJSON_GetArraySize(scene_items(&scenes[i]));
-    put(p, "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+    page_put(p, "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
            "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
            "<meta name=\"generator\" content=\"apogee " APOGEE_VERSION "\">\n"
            "<title>apogee gallery</title>\n<style>\n");
-    put(p, css);
-    put(p, "</style>\n</head>\n<body>\n<header><h1>apogee gallery</h1>");
-    putf(p, "<p>%zu scene%s, %zu item%s \xC2\xB7 apogee " APOGEE_VERSION "</p><nav>", n,
+    page_put(p, css);
+    page_put(p, "</style>\n</head>\n<body>\n<header><h1>apogee gallery</h1>");
+    page_putf(p, "<p>%zu scene%s, %zu item%s \xC2\xB7 apogee " APOGEE_VERSION "</p><nav>", n,
          n == 1 ? "" : "s", items, items == 1 ? "" : "s");
     if (cmp->root)
-        put(p, "<a href=\"#changes\">Changed since the baseline</a>");
+        page_put(p, "<a href=\"#changes\">Changed since the baseline</a>");
     for (size_t i = 0; i < n; i++) {
-        putf(p, "<a href=\"#scene-%zu\">", i);
-        put_text(p, scenes[i].stem, 80);
-        put(p, "</a>");
+        page_putf(p, "<a href=\"#scene-%zu\">", i);
+        page_put_text(p, scenes[i].stem, 80);
+        page_put(p, "</a>");
     }
-    put(p, "</nav></header>\n");
+    page_put(p, "</nav></header>\n");
     if (cmp->root)
         put_changes(p, cmp, scenes, n);
     for (size_t i = 0; i < n; i++)
         put_scene(p, &scenes[i], i, cmp);
-    put(p, "</body>\n</html>\n");
+    page_put(p, "</body>\n</html>\n");
 }
 
 /* p as out/index.html: a new temporary file beside it (never through a

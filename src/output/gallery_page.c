@@ -1,0 +1,484 @@
+/* The gallery's page as it is built: the growing string and its escapes,
+ * bounded reading of untrusted files and JSON, thumbnails, value tables
+ * (gallery_page.h).
+ */
+#include "output/gallery_page.h"
+
+#include <cjson/cJSON.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "apogee_config.h"
+#include "core/utf8.h"
+#include "output/summary.h"
+#include "png/png_read.h"
+#include "png/png_write.h"
+
+/* ---- the page: a string that grows ---- */
+
+
+void page_put_n(struct page *p, const char *s, size_t n)
+{
+    if (n >= p->cap - p->n) {
+        size_t cap = p->cap ? p->cap : 1 << 16;
+        while (n >= cap - p->n)
+            cap *= 2;
+        p->s = ap_realloc(p->s, cap);
+        p->cap = cap;
+    }
+    memcpy(p->s + p->n, s, n);
+    p->n += n;
+    p->s[p->n] = '\0';
+}
+
+void page_put(struct page *p, const char *s)
+{
+    page_put_n(p, s, strlen(s));
+}
+
+void page_putf(struct page *p, const char *fmt, ...)
+{
+    char buf[512];
+    va_list ap;
+    va_start(ap, fmt);
+    int k = vsnprintf(buf, sizeof buf, fmt, ap);
+    va_end(ap);
+    /* Only short, program-made strings come through here. */
+    if (k > 0)
+        page_put_n(p, buf, (size_t)k < sizeof buf ? (size_t)k : sizeof buf - 1);
+}
+
+/* The length of the longest start of s, at most max bytes, that does not
+ * cut a UTF-8 sequence. */
+size_t page_utf8_cut(const char *s, size_t len, size_t max)
+{
+    if (len <= max)
+        return len;
+    size_t k = max;
+    while (k > 0 && ((unsigned char)s[k] & 0xC0) == 0x80)
+        k--;
+    return k;
+}
+
+/* Text from JSON (or a file name) as HTML: invalid UTF-8, control
+ * characters and noncharacters replaced (HTML allows none of them), cut to
+ * max bytes with an ellipsis, and <>&"' escaped, so it is safe in element
+ * content and in a quoted attribute alike. */
+void page_put_text(struct page *p, const char *s, size_t max)
+{
+    size_t len = strnlen(s, max + 8);
+    char *raw = ap_malloc(len + 1);
+    memcpy(raw, s, len);
+    raw[len] = '\0';
+    for (char *c = raw; *c; c++)
+        if (*c == '\n' || *c == '\t' || *c == '\r')
+            *c = ' '; /* a wrapped title's lines join with a space */
+    char *t = ap_utf8_printable(raw, NULL);
+    free(raw);
+    size_t tl = strlen(t), keep = page_utf8_cut(t, tl, max);
+    const char *c = t;
+    for (size_t i = 0; i < keep; i++) {
+        const char *rep = NULL;
+        switch (c[i]) {
+        case '&': rep = "&amp;"; break;
+        case '<': rep = "&lt;"; break;
+        case '>': rep = "&gt;"; break;
+        case '"': rep = "&quot;"; break;
+        case '\'': rep = "&#39;"; break;
+        }
+        if (rep)
+            page_put(p, rep);
+        else
+            page_put_n(p, &c[i], 1);
+    }
+    if (keep < tl || len > max)
+        page_put(p, "\xE2\x80\xA6"); /* … */
+    free(t);
+}
+
+/* A path segment in a URL: every byte but the unreserved ones as %XX, so a
+ * name with spaces, '#', '?', ':' or non-ASCII bytes links to itself and
+ * can never become a scheme, a query or another folder. The result needs
+ * no HTML escaping. */
+void page_put_url_segment(struct page *p, const char *s)
+{
+    static const char hex[] = "0123456789ABCDEF";
+    for (const unsigned char *c = (const unsigned char *)s; *c; c++) {
+        if ((*c >= 'a' && *c <= 'z') || (*c >= 'A' && *c <= 'Z') || (*c >= '0' && *c <= '9') ||
+            *c == '-' || *c == '.' || *c == '_' || *c == '~') {
+            page_put_n(p, (const char *)c, 1);
+        } else {
+            char e[3] = {'%', hex[*c >> 4], hex[*c & 15]};
+            page_put_n(p, e, 3);
+        }
+    }
+}
+
+/* A relative path (segments joined by '/') as a URL. */
+void page_put_url_path(struct page *p, const char *path)
+{
+    char seg[1024];
+    for (const char *s = path;;) {
+        size_t k = strcspn(s, "/");
+        snprintf(seg, sizeof seg, "%.*s", (int)(k < sizeof seg ? k : sizeof seg - 1), s);
+        page_put_url_segment(p, seg);
+        if (!s[k])
+            break;
+        page_put(p, "/");
+        s += k + 1;
+    }
+}
+
+static void put_base64(struct page *p, const unsigned char *d, size_t n)
+{
+    static const char a[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    char q[4];
+    for (size_t i = 0; i < n; i += 3) {
+        unsigned v = (unsigned)d[i] << 16;
+        if (i + 1 < n)
+            v |= (unsigned)d[i + 1] << 8;
+        if (i + 2 < n)
+            v |= d[i + 2];
+        q[0] = a[v >> 18 & 63];
+        q[1] = a[v >> 12 & 63];
+        q[2] = i + 1 < n ? a[v >> 6 & 63] : '=';
+        q[3] = i + 2 < n ? a[v & 63] : '=';
+        page_put_n(p, q, 4);
+    }
+}
+
+/* ---- reading: files, JSON ---- */
+
+/* The whole regular file dir/rel, NUL-terminated, if it is at most max
+ * bytes; NULL with err (errno kept for a caller that asks about ENOENT). */
+static char *read_file(int dir, const char *rel, const char *shown, size_t max,
+                       struct ap_err *err)
+{
+    int fd = openat(dir, rel, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+    if (fd < 0) {
+        int e = errno;
+        ap_fail(err, "%s: cannot open: %s", shown, strerror(e));
+        errno = e;
+        return NULL;
+    }
+    struct stat sb;
+    if (fstat(fd, &sb) || !S_ISREG(sb.st_mode) || (size_t)sb.st_size > max) {
+        if (S_ISREG(sb.st_mode) && (size_t)sb.st_size > max)
+            ap_fail(err, "%s: %lld bytes, more than the gallery reads (%zu MiB)", shown,
+                    (long long)sb.st_size, max >> 20);
+        else
+            ap_fail(err, "%s: not a regular file", shown);
+        close(fd);
+        errno = EINVAL;
+        return NULL;
+    }
+    size_t size = (size_t)sb.st_size, got = 0;
+    char *text = ap_malloc(size + 1);
+    while (got < size) {
+        ssize_t k = read(fd, text + got, size - got);
+        if (k < 0 && errno == EINTR)
+            continue;
+        if (k <= 0) {
+            ap_fail(err, "%s: cannot read: %s", shown, k < 0 ? strerror(errno) : "it shrank");
+            free(text);
+            close(fd);
+            errno = EIO;
+            return NULL;
+        }
+        got += (size_t)k;
+    }
+    close(fd);
+    text[size] = '\0';
+    return text;
+}
+
+cJSON *page_read_json(int dir, const char *rel, const char *shown, struct ap_err *err)
+{
+    char *text = read_file(dir, rel, shown, MAX_JSON_BYTES, err);
+    if (!text)
+        return NULL;
+    if (!summary_json_small(text, strlen(text))) {
+        free(text);
+        ap_fail(err, "%s: more than %d values: not a file that apogee wrote", shown,
+                SUMMARY_NODES_MAX);
+        return NULL;
+    }
+    cJSON *root = cJSON_Parse(text);
+    free(text);
+    if (!root) {
+        errno = EINVAL;
+        ap_fail(err, "%s: not valid JSON", shown);
+    }
+    return root;
+}
+
+const char *page_json_str(const cJSON *o, const char *key)
+{
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(o, key);
+    return cJSON_IsString(v) ? v->valuestring : NULL;
+}
+
+/* A name that is one entry of its folder: no '/', not "." or "..", no
+ * hidden file. Anything else in a summary's "files" is shown, not linked. */
+int page_plain_name(const char *s)
+{
+    return s && s[0] && s[0] != '.' && !strchr(s, '/') && strlen(s) < 256;
+}
+
+/* A relative path of plain names, as compare.json's diff images are. */
+int page_plain_path(const char *s)
+{
+    if (!s || !*s || strlen(s) >= 1024)
+        return 0;
+    char seg[1024];
+    for (;;) {
+        size_t k = strcspn(s, "/");
+        snprintf(seg, sizeof seg, "%.*s", (int)k, s);
+        if (!page_plain_name(seg))
+            return 0;
+        if (!s[k])
+            return 1;
+        s += k + 1;
+    }
+}
+
+/* S_IFREG or S_IFDIR for dir/rel (never through a symlink), else 0. */
+int page_entry_type(int dir, const char *rel)
+{
+    struct stat sb;
+    if (fstatat(dir, rel, &sb, AT_SYMLINK_NOFOLLOW))
+        return 0;
+    return S_ISREG(sb.st_mode) ? S_IFREG : S_ISDIR(sb.st_mode) ? S_IFDIR : 0;
+}
+
+int page_ends_with(const char *s, const char *tail)
+{
+    size_t a = strlen(s), b = strlen(tail);
+    return a >= b && strcmp(s + a - b, tail) == 0;
+}
+
+/* ---- thumbnails ---- */
+
+/* img shrunk to fit THUMB_W x THUMB_H (never enlarged) as RGB, each
+ * thumbnail pixel the mean of the source area it covers (a box filter:
+ * a one-pixel plot line fades to a lighter line rather than vanishing or
+ * aliasing into dashes), over white where the PNG is transparent. */
+static unsigned char *shrink(const struct pngin_image *img, int *tw_out, int *th_out)
+{
+    int w = img->width, h = img->height;
+    double s = fmin(1.0, fmin((double)THUMB_W / w, (double)THUMB_H / h));
+    int tw = (int)lround(w * s), th = (int)lround(h * s);
+    tw = tw < 1 ? 1 : tw;
+    th = th < 1 ? 1 : th;
+    /* Source pixel x covers [x * tw / w, (x + 1) * tw / w) of the
+     * thumbnail's columns, at most two of them: col[x] the first, wx[x]
+     * its share there, the rest going to col[x] + 1. Likewise rows. */
+    int *col = ap_malloc((size_t)w * sizeof *col);
+    float *wx = ap_malloc((size_t)w * sizeof *wx), *full = ap_malloc((size_t)w * sizeof *full);
+    for (int x = 0; x < w; x++) {
+        double a = (double)x * tw / w, b = (double)(x + 1) * tw / w;
+        int c = (int)a < tw ? (int)a : tw - 1;
+        col[x] = c;
+        full[x] = (float)(b - a);
+        wx[x] = c + 1 < tw && b > c + 1 ? (float)(c + 1 - a) : full[x];
+    }
+    float *acc = ap_calloc((size_t)tw * (size_t)th * 3, sizeof *acc);
+    float *rgb = ap_malloc((size_t)w * 3 * sizeof *rgb);
+    for (int y = 0; y < h; y++) {
+        double a = (double)y * th / h, b = (double)(y + 1) * th / h;
+        int r0 = (int)a < th ? (int)a : th - 1;
+        float wy0 = r0 + 1 < th && b > r0 + 1 ? (float)(r0 + 1 - a) : (float)(b - a);
+        float wy1 = (float)(b - a) - wy0;
+        const unsigned char *src = img->rgba + (size_t)y * (size_t)w * 4;
+        for (int x = 0; x < w; x++) {
+            float al = src[4 * x + 3] / 255.0f;
+            for (int k = 0; k < 3; k++)
+                rgb[3 * x + k] = src[4 * x + k] * al + 255.0f * (1.0f - al);
+        }
+        for (int r = 0; r < 2; r++) {
+            float wy = r ? wy1 : wy0;
+            if (wy <= 0)
+                continue;
+            float *dst = acc + (size_t)(r0 + r) * (size_t)tw * 3;
+            for (int x = 0; x < w; x++) {
+                float w0 = wx[x] * wy, w1 = (full[x] - wx[x]) * wy;
+                float *d = dst + 3 * col[x];
+                for (int k = 0; k < 3; k++)
+                    d[k] += rgb[3 * x + k] * w0;
+                if (w1 > 0)
+                    for (int k = 0; k < 3; k++)
+                        d[3 + k] += rgb[3 * x + k] * w1;
+            }
+        }
+    }
+    unsigned char *out = ap_malloc((size_t)tw * (size_t)th * 3);
+    for (size_t i = 0; i < (size_t)tw * (size_t)th * 3; i++) {
+        long v = lroundf(acc[i]);
+        out[i] = (unsigned char)(v < 0 ? 0 : v > 255 ? 255 : v);
+    }
+    free(col);
+    free(wx);
+    free(full);
+    free(acc);
+    free(rgb);
+    *tw_out = tw;
+    *th_out = th;
+    return out;
+}
+
+/* The thumbnail of the PNG dir/rel, encoded as a PNG in memory. */
+static int thumb_png(int dir, const char *rel, const char *shown, unsigned char **png,
+                     size_t *size, int *w, int *h, struct ap_err *err)
+{
+    struct pngin_image img;
+    if (pngin_read(dir, rel, shown, &img, err))
+        return -1;
+    unsigned char *rgb = shrink(&img, w, h);
+    pngin_free(&img);
+    struct pngout_pixels px = {rgb, *w, *h, 3, 0};
+    struct pngout_meta meta = {96, "apogee " APOGEE_VERSION, shown, 9};
+    struct ap_err e;
+    int rc = pngout_encode_mem(&px, &meta, png, size, &e);
+    free(rgb);
+    if (rc)
+        return ap_fail(err, "%s: encoding its thumbnail: %s", shown, e.msg);
+    return 0;
+}
+
+/* A box where a thumbnail would be, saying why there is none. */
+void page_put_placeholder(struct page *p, const char *why)
+{
+    page_put(p, "<div class=\"ph\">");
+    page_put_text(p, why, MAX_TEXT * 2);
+    page_put(p, "</div>");
+}
+
+/* The thumbnail of dir/rel as an <img> inside a link to href (a URL
+ * already encoded) or, when the image cannot be read, a placeholder with
+ * the reason: never an <img> a browser would show broken. */
+void page_put_thumb(struct page *p, int dir, const char *rel, const char *shown,
+                      const char *href, const char *alt)
+{
+    unsigned char *png;
+    size_t size;
+    int w, h;
+    struct ap_err err;
+    if (thumb_png(dir, rel, shown, &png, &size, &w, &h, &err)) {
+        char why[AP_ERR_MSG + 32];
+        snprintf(why, sizeof why, "No thumbnail: %s", err.msg);
+        page_put_placeholder(p, why);
+        return;
+    }
+    page_put(p, "<a href=\"");
+    page_put(p, href);
+    page_putf(p, "\"><img width=\"%d\" height=\"%d\" alt=\"", w, h);
+    page_put_text(p, alt, MAX_TEXT);
+    page_put(p, "\" src=\"data:image/png;base64,");
+    put_base64(p, png, size);
+    page_put(p, "\"></a>");
+    free(png);
+}
+
+/* ---- values ---- */
+
+/* v as short plain text into t (escaped later): numbers to 6 significant
+ * digits, a list as its first few entries and its length, a record as its
+ * first few fields. Depth and counts are capped, so any JSON gives a few
+ * hundred bytes at most. */
+void page_value_text(struct page *t, const cJSON *v, int depth)
+{
+    if (cJSON_IsNumber(v)) {
+        page_putf(t, "%.6g", v->valuedouble);
+    } else if (cJSON_IsNull(v)) {
+        page_put(t, "\xE2\x80\x94"); /* —: none, e.g. a flight that never lands */
+    } else if (cJSON_IsBool(v)) {
+        page_put(t, cJSON_IsTrue(v) ? "true" : "false");
+    } else if (cJSON_IsString(v)) {
+        size_t len = strlen(v->valuestring), keep = page_utf8_cut(v->valuestring, len, 60);
+        page_put_n(t, v->valuestring, keep);
+        if (keep < len)
+            page_put(t, "\xE2\x80\xA6");
+    } else if (cJSON_IsArray(v) || cJSON_IsObject(v)) {
+        int obj = cJSON_IsObject(v), n = cJSON_GetArraySize(v);
+        /* Records show fewer entries: each is long. */
+        int first = cJSON_IsObject(v->child) ? 2 : depth ? 3 : 6;
+        if (obj)
+            first = depth ? 4 : 8;
+        if (depth >= 2) {
+            page_putf(t, obj ? "{%d field%s}" : "[%d value%s]", n, n == 1 ? "" : "s");
+            return;
+        }
+        page_put(t, obj ? "{" : "[");
+        int i = 0;
+        for (const cJSON *e = v->child; e && i < first; e = e->next, i++) {
+            if (i)
+                page_put(t, ", ");
+            if (obj && e->string) {
+                size_t len = strlen(e->string);
+                page_put_n(t, e->string, page_utf8_cut(e->string, len, 30));
+                page_put(t, " ");
+            }
+            page_value_text(t, e, depth + 1);
+        }
+        if (n > first)
+            page_put(t, ", \xE2\x80\xA6");
+        page_put(t, obj ? "}" : "]");
+        if (n > first)
+            page_putf(t, " (%d %s)", n,
+                 obj ? "fields" : cJSON_IsObject(v->child) ? "records" : "values");
+    } else {
+        page_put(t, "?");
+    }
+}
+
+/* A caption and a table of an object's members, or a note when it is not
+ * an object. Short entries go two to a row, so a task of fifteen keys does
+ * not make a card twice as tall as the rest. */
+void page_put_table(struct page *p, const char *caption, const cJSON *o)
+{
+    if (!o)
+        return;
+    if (!cJSON_IsObject(o)) {
+        page_putf(p, "<p class=\"note\">%s: not an object in summary.json</p>", caption);
+        return;
+    }
+    int n = cJSON_GetArraySize(o), shown = n < MAX_ROWS ? n : MAX_ROWS;
+    if (!n)
+        return;
+    struct page *val = ap_calloc((size_t)shown, sizeof *val);
+    const cJSON *e = o->child;
+    int pairs = 2;
+    for (int i = 0; i < shown && e; i++, e = e->next) {
+        page_value_text(&val[i], e, 0);
+        if (val[i].n > 12 || !e->string || strlen(e->string) > 12)
+            pairs = 1;
+    }
+    page_putf(p, "<table class=\"kv\"><caption>%s</caption>", caption);
+    e = o->child;
+    for (int i = 0; i < shown && e; i++, e = e->next) {
+        if (i % pairs == 0)
+            page_put(p, "<tr>");
+        page_put(p, "<th>");
+        page_put_text(p, e->string ? e->string : "?", 60);
+        page_put(p, "</th><td>");
+        page_put_text(p, val[i].s ? val[i].s : "", MAX_VALUE);
+        page_put(p, "</td>");
+        if (i % pairs == pairs - 1 || i == shown - 1)
+            page_put(p, "</tr>");
+    }
+    if (n > shown)
+        page_putf(p, "<tr><th></th><td colspan=\"%d\">\xE2\x80\xA6 and %d more</td></tr>",
+             2 * pairs - 1, n - shown);
+    page_put(p, "</table>");
+    for (int i = 0; i < shown; i++)
+        free(val[i].s);
+    free(val);
+}
+
