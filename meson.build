@@ -94,6 +94,7 @@ core_src = files(
   'src/figure/layout/draw.c',
   'src/figure/layout/frame.c',
   'src/figure/layout/readout.c',
+  'src/figure/layout/arrows.c',
   'src/figure/occupancy.c',
   'src/figure/colormap.c',
   'src/figure/overlay.c',
@@ -101,6 +102,7 @@ core_src = files(
   'src/geo/globe.c',
   'src/task/task.c',
   'src/task/common.c',
+  'src/task/energy.c',
   'src/simplify/rdp.c',
   'src/text/font.c',
   'src/render/render.c',
@@ -142,7 +144,7 @@ model_src = files(run_command(python, '-c', glob,
   meson.project_source_root() / 'src/model/*.c', check : true).stdout().strip().split('\n'))
 # Every other file of src/task/ is a task: tools/task_table.py refuses one
 # not named NN_NAME.c rather than leave it out.
-task_glob = 'import glob, os, sys; print(*sorted(f for f in glob.glob(sys.argv[1]) if os.path.basename(f) not in ("task.c", "common.c")), sep=chr(10))'
+task_glob = 'import glob, os, sys; print(*sorted(f for f in glob.glob(sys.argv[1]) if os.path.basename(f) not in ("task.c", "common.c", "energy.c")), sep=chr(10))'
 task_files = files(run_command(python, '-c', task_glob,
   meson.project_source_root() / 'src/task/*.c', check : true).stdout().strip().split('\n'))
 task_table_c = custom_target('task_table.c',

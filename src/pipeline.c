@@ -245,6 +245,7 @@ static void same_axes(const struct item *it, struct text_font *font, struct plot
         struct ap_err e;
         pipeline_fig_opts(&it->opts, font, 0, &fo);
         plot_time_marks(&plots[i], it->opts.time_marks);
+        plot_vectors(&plots[i], it->opts.vectors, it->opts.vector_labels);
         if (fig_layout(&plots[i], &fo, NULL, &rep, &e) == 0) {
             for (size_t pn = 0; pn < np && pn < rep.panels.n; pn++) {
                 const struct fig_panel *f = &rep.panels.v[pn];
@@ -279,6 +280,20 @@ static int lay_out_plot(const struct scene *s, const struct item *it, struct run
     if (plot->note)
         warn(s, it, fc, o, plot->note);
     plot_time_marks(plot, it->opts.time_marks);
+    unsigned drawn = plot_vectors(plot, it->opts.vectors, it->opts.vector_labels);
+    if (it->opts.vectors & ~drawn) {
+        /* Say which words drew nothing, and why. */
+        static const char *const words[] = {"velocity", "components", "acceleration", "forces"};
+        char msg[256] = "", list[128] = "";
+        for (int b = 0; b < 4; b++)
+            if (it->opts.vectors & ~drawn & (1u << b))
+                snprintf(list + strlen(list), sizeof list - strlen(list), "%s%s",
+                         *list ? ", " : "", words[b]);
+        snprintf(msg, sizeof msg, "vectors = %s: task %d draws none of these (%s)", list,
+                 it->task->number, drawn ? "its paths have no forces, or no acceleration"
+                 : "its curves are not flights with velocities");
+        warn(s, it, fc, o, msg);
+    }
     if (animated) {
         /* The clock: where the task put it (a globe's corner), else in
          * the main panel's; clock = off takes it away. */

@@ -121,6 +121,15 @@ def figure_keys(rng, k):
     if task in (9, 10) and extra.random() < 0.4:
         keys["object"] = extra.choice(["baseball", "golf_ball", "football", "shot_put",
                                        "raindrop", "skydiver", "table_tennis_ball"])
+    # Arrows and the energy panel, from a third stream (not task 5 either).
+    more = random.Random(SEED * 104729 + k)
+    if more.random() < 0.25 and task != 5:
+        keys["vectors"] = more.choice(["velocity", "velocity, components", "acceleration",
+                                       "velocity, forces"])
+        if more.random() < 0.3:
+            keys["vector_labels"] = "on"
+    if task in (1, 2, 4, 6, 8, 9, 10, 11) and more.random() < 0.2:
+        keys["energy"] = "on"
     return "[figure f%03d]\n" % k + "".join("%s = %s\n" % kv for kv in keys.items())
 
 
@@ -207,6 +216,18 @@ def check_cover(name, item, folder):
             held = [q for q in s["time_marks"]["px"] if l < q[0] < r and t < q[1] < b]
             check(not held, "%s: the legend %s holds %d time marks of '%s'" % (
                 name, boxes[s["panel"]], len(held), s["label"]))
+    for a in item.get("vectors", {}).get("arrows", []):
+        pn = next((s["panel"] for s in item["series"] if s["label"] == a["series"]), None)
+        if pn not in boxes:
+            continue
+        l, t, r, b = boxes[pn]
+        (x0, y0), (x1, y1) = a["from_px"], a["to_px"]
+        pl, pt, pr, pb = panels[pn]["plot_px"]
+        held = [u for u in np.linspace(0, 1, 9)
+                if l + 1 < x0 + u * (x1 - x0) < r - 1 and t + 1 < y0 + u * (y1 - y0) < b - 1
+                and pl <= x0 + u * (x1 - x0) <= pr and pt <= y0 + u * (y1 - y0) <= pb]
+        check(not held, "%s: the legend %s covers the %s arrow of '%s' at t = %.3g s" % (
+            name, boxes[pn], a["kind"], a["series"], a["t"]))
     for mk in item.get("markers", []):
         if mk["panel"] not in boxes:
             continue
@@ -351,9 +372,12 @@ def main():
             wmm, hmm = W / item["dpi"] * 25.4, H / item["dpi"] * 25.4
             pt = item["font_px"] * 72 / item["dpi"]
             if item["task"] in ONE_PANEL and len(item["panels"]) == 1:
-                if wmm / pt >= 60 / 7 and hmm / pt >= 45 / 7:
+                # The room a figure's own content needs: arrows add legend
+                # entries (scale bars) beyond it, and may not fit.
+                if wmm / pt >= 60 / 7 and hmm / pt >= 45 / 7 and "vectors" not in item:
                     warns = [w for w in item.get("warnings", [])
-                             if not re.match(r"legend = [a-z-]+: no room there", w)]
+                             if not re.match(r"legend = [a-z-]+: no room there", w)
+                             and not w.startswith("vector_labels: ")]
                     check(not warns, "%s (%.0fx%.0f mm, %.1f pt, task %d) has room for "
                           "everything but warns: %s" % (name, wmm, hmm, pt, item["task"],
                                                         " / ".join(warns)))

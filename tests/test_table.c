@@ -54,9 +54,9 @@ static void check_blame(const struct task *t)
               t->name, blamed(t, &p));
     params_free(&p);
     task_defaults(t, &p);
-    if (set(t, &p, "m", 1e-300))
+    if (task_key_index(t, "cd") >= 0 && set(t, &p, "m", 1e-300))
         CHECK(strcmp(blamed(t, &p), "m") == 0 || strcmp(blamed(t, &p), "cd") == 0,
-              "task %s: m = 1e-300 blames m or cd, not %s", t->name, blamed(t, &p));
+              "task %s (drag): m = 1e-300 blames m or cd, not %s", t->name, blamed(t, &p));
     params_free(&p);
 }
 

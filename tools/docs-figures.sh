@@ -58,6 +58,31 @@ four_frames "$TMP/task8/bouncing" docs/figures/task8_frames.png
 # The lesson: the baseball figure and four frames of its video.
 cp "$TMP/lesson/baseball.png" docs/figures/lesson_baseball.png
 four_frames "$TMP/lesson/baseball-flight" docs/figures/lesson_frames.png
+# Arrows and energy: task 2 with every arrow and task 8's energy panel.
+cat > "$TMP/energy.ini" <<'INI'
+[figure energy]
+task = 8
+energy = on
+width = 1200
+height = 600
+
+[figure arrows]
+task = 2
+vectors = velocity, components, acceleration
+vector_labels = on
+width = 1200
+height = 600
+INI
+"$APOGEE" -q -o "$TMP" "$TMP/energy.ini"
+"$PY" - "$TMP/energy" docs/figures/lesson_energy.png <<'PY'
+import sys
+from PIL import Image
+a, b = (Image.open(sys.argv[1] + "/" + n + ".png") for n in ("arrows", "energy"))
+out = Image.new("RGB", (a.width, a.height + b.height), "white")
+out.paste(a, (0, 0))
+out.paste(b, (0, a.height))
+out.save(sys.argv[2], optimize=True)
+PY
 # The globe panel of four frames of task 11's flight across the Atlantic.
 "$PY" - "$TMP/task11" docs/figures/task11_frames.png <<'PY'
 import sys, glob, json

@@ -90,7 +90,8 @@ struct fig_series {
 
 /* What a drawn text is, for summary.json's `texts`. */
 enum fig_text_role { TEXT_TITLE, TEXT_PANEL_TITLE, TEXT_TICK, TEXT_AXIS_LABEL, TEXT_LEGEND,
-                     TEXT_ANNOTATION, TEXT_NOTE, TEXT_INFO, TEXT_SUBTITLE };
+                     TEXT_ANNOTATION, TEXT_NOTE, TEXT_INFO, TEXT_SUBTITLE,
+                     TEXT_VECTOR_LABEL };
 
 /* The role's name in summary.json ("panel_title"). */
 const char *fig_text_role_name(enum fig_text_role r);
@@ -108,6 +109,14 @@ struct fig_mark {
     int panel;
     double x, y, r;
     double t; /* shown from this time on in an animation with reveal (s); NaN: always */
+};
+
+/* An arrow of a figure (`vectors`): its path, kind and time, from its base
+ * to its tip (px), and the magnitude it stands for (its scale's unit). */
+struct fig_arrow {
+    char *series;
+    int kind; /* enum plot_arrow */
+    double t, x0, y0, x1, y1, magnitude;
 };
 
 /* What layout decided, for summary.json. */
@@ -131,6 +140,10 @@ struct fig_report {
      * covers the least of the curves. */
     int clock_panel;
     struct dl_rect clock_box;
+    /* `vectors`: each scale's (enum plot_arrow_scale) legend value (0: no
+     * arrows of it) and pixels per unit, and a figure's arrows. */
+    double arrow_value[SCALE_COUNT], arrow_px[SCALE_COUNT];
+    AP_VEC(struct fig_arrow) arrows;
 };
 
 /* Lay out p at o into dl (initialised here) and fill rep. Nothing drawn

@@ -146,6 +146,8 @@ static int copy_series(struct plot *out, const struct plot_series *s, const char
     out->series.v[k].marks = s->marks;
     if (s->path)
         plot_series_path(out, k, s->vx, s->vy);
+    if (s->gx)
+        plot_series_accel(out, k, s->gx, s->gy, s->dx, s->dy, s->mass);
     return k;
 }
 

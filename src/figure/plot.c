@@ -58,6 +58,10 @@ void plot_free(struct plot *p)
         free(p->series.v[i].t);
         free(p->series.v[i].vx);
         free(p->series.v[i].vy);
+        free(p->series.v[i].gx);
+        free(p->series.v[i].gy);
+        free(p->series.v[i].dx);
+        free(p->series.v[i].dy);
     }
     for (size_t i = 0; i < p->points.n; i++)
         free(p->points.v[i].annotation);
@@ -154,15 +158,15 @@ void plot_legend_entry(struct plot *p, int panel, const char *text, enum legend_
 {
     if (!text)
         return;
-    struct plot_legend e = {panel, ap_strdup(text), kind, style, -1, -1};
+    struct plot_legend e = {panel, ap_strdup(text), kind, style, -1, -1, 0};
     ap_vec_push(&p->legend, e);
 }
 
 int plot_series(struct plot *p, int panel, const char *name, const double *x, const double *y,
                 size_t n, struct plot_style style, const char *legend)
 {
-    struct plot_series s = {ap_strdup(name), panel, dup_doubles(x, n), dup_doubles(y, n), NULL,
-                            n, style, 0, 0, 0, 0, NULL, NULL};
+    struct plot_series s = {.name = ap_strdup(name), .panel = panel, .x = dup_doubles(x, n),
+                            .y = dup_doubles(y, n), .n = n, .style = style, .mass = NAN};
     ap_vec_push(&p->series, s);
     int id = (int)p->series.n - 1;
     if (legend) {
@@ -188,6 +192,103 @@ void plot_series_path(struct plot *p, int id, const double *vx, const double *vy
     free(s->vy);
     s->vx = vx && vy ? dup_doubles(vx, s->n) : NULL;
     s->vy = vx && vy ? dup_doubles(vy, s->n) : NULL;
+}
+
+/* Tol's wine and green, and grey: 3:1 and more against white. */
+const struct plot_arrow_kind plot_arrow_kinds[ARROW_COUNT] = {
+    [ARROW_VELOCITY] = {"velocity", "Velocity", PLOT_VEC_VELOCITY, SCALE_VELOCITY,
+                        RGB(0, 0, 0)},
+    [ARROW_VX] = {"vx", "Components v\xE2\x82\x93, v\xE1\xB5\xA7", PLOT_VEC_COMPONENTS,
+                  SCALE_VELOCITY, RGB(100, 100, 100)},
+    [ARROW_VY] = {"vy", NULL, PLOT_VEC_COMPONENTS, SCALE_VELOCITY, RGB(100, 100, 100)},
+    [ARROW_ACCELERATION] = {"acceleration", "Acceleration", PLOT_VEC_ACCELERATION,
+                            SCALE_ACCELERATION, RGB(136, 34, 85)},
+    [ARROW_WEIGHT] = {"weight", "Weight", PLOT_VEC_FORCES, SCALE_FORCE, RGB(17, 119, 51)},
+    [ARROW_DRAG] = {"drag", "Drag", PLOT_VEC_FORCES, SCALE_FORCE, RGB(213, 94, 0)},
+};
+const char *const plot_scale_unit[SCALE_COUNT] = {"m/s", "m/s\xC2\xB2", "N"};
+const char *const plot_scale_unit_ascii[SCALE_COUNT] = {"m/s", "m/s^2", "N"};
+
+void plot_arrow_vector(const struct plot_series *s, enum plot_arrow k, const double st[8],
+                       double v[2])
+{
+    double m = s->mass;
+    switch (k) {
+    case ARROW_VELOCITY: v[0] = st[2]; v[1] = st[3]; return;
+    case ARROW_VX: v[0] = st[2]; v[1] = 0; return;
+    case ARROW_VY: v[0] = 0; v[1] = st[3]; return;
+    case ARROW_ACCELERATION: v[0] = st[4] + st[6]; v[1] = st[5] + st[7]; return;
+    case ARROW_WEIGHT: v[0] = m * st[4]; v[1] = m * st[5]; return;
+    case ARROW_DRAG: v[0] = m * st[6]; v[1] = m * st[7]; return;
+    default: v[0] = v[1] = 0; return;
+    }
+}
+
+void plot_series_accel(struct plot *p, int id, const double *gx, const double *gy,
+                       const double *dx, const double *dy, double m)
+{
+    struct plot_series *s = &p->series.v[id];
+    free(s->gx);
+    free(s->gy);
+    free(s->dx);
+    free(s->dy);
+    s->gx = gx && gy ? dup_doubles(gx, s->n) : NULL;
+    s->gy = gx && gy ? dup_doubles(gy, s->n) : NULL;
+    s->dx = s->gx && dx && dy ? dup_doubles(dx, s->n) : NULL;
+    s->dy = s->gx && dx && dy ? dup_doubles(dy, s->n) : NULL;
+    s->mass = m;
+}
+
+void plot_series_gravity(struct plot *p, int id, double g, double m)
+{
+    size_t n = p->series.v[id].n;
+    double *gx = ap_calloc(n ? n : 1, sizeof *gx), *gy = ap_malloc((n ? n : 1) * sizeof *gy);
+    for (size_t i = 0; i < n; i++)
+        gy[i] = -g;
+    plot_series_accel(p, id, gx, gy, NULL, NULL, m);
+    free(gx);
+    free(gy);
+}
+
+/* Whether series s can draw arrow k. */
+static int draws_arrow(const struct plot_series *s, enum plot_arrow k)
+{
+    if (!s->path || !s->t || !s->vx || s->n < 2)
+        return 0;
+    if (k == ARROW_ACCELERATION)
+        return s->gx != NULL;
+    if (k == ARROW_WEIGHT)
+        return s->gx && s->mass > 0;
+    if (k == ARROW_DRAG)
+        return s->dx && s->mass > 0;
+    return 1;
+}
+
+unsigned plot_vectors(struct plot *p, unsigned set, int labels)
+{
+    if (p->vectors)
+        return p->vectors; /* planned already */
+    unsigned drawn = 0;
+    int panel = -1;
+    for (int k = 0; k < ARROW_COUNT; k++) {
+        const struct plot_arrow_kind *a = &plot_arrow_kinds[k];
+        for (size_t i = 0; i < p->series.n; i++) {
+            if (!(set & a->set) || !draws_arrow(&p->series.v[i], (enum plot_arrow)k))
+                continue;
+            if (panel < 0)
+                panel = p->series.v[i].panel;
+            drawn |= a->set;
+            if (a->legend) {
+                struct plot_style st = plot_line(a->color, 1.1);
+                plot_legend_entry(p, panel, a->legend, LEGEND_ARROW, st);
+                p->legend.v[p->legend.n - 1].arrow = k;
+            }
+            break;
+        }
+    }
+    p->vectors = drawn;
+    p->vector_labels = labels && drawn;
+    return drawn;
 }
 
 double plot_time_marks(struct plot *p, double step)

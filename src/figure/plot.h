@@ -46,6 +46,11 @@ struct plot_series {
     int path;      /* 1: a path in space over time: time marks go on it */
     double *vx, *vy; /* with path: dx/dt and dy/dt at each point (data units per s), for
                       * time marks between the points exactly; NULL: straight lines */
+    /* With path and velocities: the acceleration at each point (data units
+     * per s^2) in two parts, gravity (gx, gy) and drag (dx, dy; NULL for
+     * none), and the body's mass (kg): what `vectors` draws as arrows. */
+    double *gx, *gy, *dx, *dy;
+    double mass;
 };
 
 /* One marked point, with optional text beside it. */
@@ -66,7 +71,38 @@ struct plot_fill {
     struct rgba color;
 };
 
-enum legend_kind { LEGEND_LINE, LEGEND_MARKER, LEGEND_FILL };
+enum legend_kind { LEGEND_LINE, LEGEND_MARKER, LEGEND_FILL, LEGEND_ARROW };
+
+/* The arrows `vectors` draws on paths (a set of these bits), each kind of
+ * arrow its own entry in plot_vector_kinds. */
+enum plot_vector {
+    PLOT_VEC_VELOCITY = 1,
+    PLOT_VEC_COMPONENTS = 2,   /* v_x and v_y, along the axes */
+    PLOT_VEC_ACCELERATION = 4, /* the total */
+    PLOT_VEC_FORCES = 8,       /* weight and drag, apart */
+};
+#define PLOT_VECTOR_WORDS "velocity,components,acceleration,forces"
+
+/* The arrows, one kind each: what they show and the scale they share
+ * (velocity and its components one scale, the forces another). */
+enum plot_arrow { ARROW_VELOCITY, ARROW_VX, ARROW_VY, ARROW_ACCELERATION, ARROW_WEIGHT,
+                  ARROW_DRAG, ARROW_COUNT };
+enum plot_arrow_scale { SCALE_VELOCITY, SCALE_ACCELERATION, SCALE_FORCE, SCALE_COUNT };
+struct plot_arrow_kind {
+    const char *name;   /* summary.json's and the legend's word: "velocity" */
+    const char *legend; /* "Velocity"; NULL: no entry of its own (v_y shares v_x's) */
+    enum plot_vector set; /* the `vectors` word that draws it */
+    enum plot_arrow_scale scale;
+    struct rgba color;
+};
+extern const struct plot_arrow_kind plot_arrow_kinds[ARROW_COUNT];
+/* The unit of each scale ("m/s", "m/s²", "N"), and its plain ASCII form. */
+extern const char *const plot_scale_unit[SCALE_COUNT], *const plot_scale_unit_ascii[SCALE_COUNT];
+
+/* Arrow k of series s at a state (x, y, vx, vy, gx, gy, dx, dy) of it:
+ * the vector in data units (per second, or per second squared, or N). */
+void plot_arrow_vector(const struct plot_series *s, enum plot_arrow k, const double st[8],
+                       double v[2]);
 
 /* A line behind the data (a map's coastlines): drawn under the series and
  * clipped to its panel; not an axis extent, not reported in summary.json or
@@ -121,6 +157,7 @@ struct plot_legend {
     struct plot_style style;
     int series;
     int point; /* the marked point it names (plot_point's), or -1 */
+    int arrow; /* LEGEND_ARROW: its enum plot_arrow; the sample is its scale bar */
 };
 
 #define PLOT_INCLUDE_MAX 8
@@ -170,6 +207,8 @@ struct plot {
     AP_VEC(struct plot_backdrop) backdrops;
     AP_VEC(struct plot_sphere) spheres;
     AP_VEC(struct plot_legend) legend;
+    unsigned vectors;     /* enum plot_vector bits: arrows on the paths (plot_vectors) */
+    int vector_labels;    /* 1: each arrow's magnitude written beside it */
     double time_step;     /* s between time marks on paths; 0: none (plot_time_marks) */
     AP_VEC(char *) info; /* result lines, shown in a free cell of the panel grid */
     struct plot_motion motion; /* draw NULL: nothing moves but the trails */
@@ -206,6 +245,20 @@ void plot_series_time(struct plot *p, int id, const double *t);
  * second, which puts a mark between two points on the cubic through them
  * (exact for a parabola) instead of the chord. */
 void plot_series_path(struct plot *p, int id, const double *vx, const double *vy);
+
+/* Series id's acceleration (copied): gravity gx, gy and drag dx, dy (NULL
+ * for none) at each point, and its mass m (kg), for `vectors`. */
+void plot_series_accel(struct plot *p, int id, const double *gx, const double *gy,
+                       const double *dx, const double *dy, double m);
+
+/* The same under uniform gravity g (m/s^2, downwards) alone. */
+void plot_series_gravity(struct plot *p, int id, double g, double m);
+
+/* Arrows on every path with velocities (set: enum plot_vector bits), with
+ * their magnitudes written beside them if labels: a legend entry for each
+ * kind drawn, whose sample is the scale bar (layout adds its value).
+ * Returns the bits that some path can draw (forces need an acceleration). */
+unsigned plot_vectors(struct plot *p, unsigned set, int labels);
 
 /* Time marks every `step` seconds on every path, the first at its start
  * (once: a plot that has them keeps its step):

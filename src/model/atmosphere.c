@@ -99,6 +99,25 @@ static void accel(const struct integ_state *s, const void *ctx, double *ax, doub
     *ay = -atmo_gravity_at(c->p, s->y) - kv * s->vy;
 }
 
+static void drag_only(const struct integ_state *s, const void *ctx, double *ax, double *ay)
+{
+    const struct flight_ctx *c = ctx;
+    double kv = k_at(c, s->y) * hypot(s->vx, s->vy);
+    *ax = -kv * s->vx;
+    *ay = -kv * s->vy;
+}
+
+void atmo_accel_along(const struct atmo_params *p, int flight, const struct trajectory *path,
+                      double *gy, double *dx, double *dy)
+{
+    struct flight_ctx c = {p, p->cd * p->A / (2 * p->m), flight};
+    for (size_t i = 0; i < path->n; i++) {
+        struct integ_state s = {path->t[i], path->x[i], path->y[i], path->vx[i], path->vy[i]};
+        drag_only(&s, &c, &dx[i], &dy[i]);
+        gy[i] = -atmo_gravity_at(p, path->y[i]);
+    }
+}
+
 static double rate(const struct integ_state *s, const void *ctx)
 {
     return k_at(ctx, s->y) * hypot(s->vx, s->vy);
@@ -119,7 +138,7 @@ int atmo_run(const struct atmo_params *p, struct atmo_result *r, struct ap_err *
     for (int i = 0; i < 3; i++) {
         struct integ_opts o = {.method = p->method, .dt = p->dt,
                                .max_steps = INTEG_BUDGET_STEPS - used, .accel = accel,
-                               .accel_ctx = &ctx[i],
+                               .accel_ctx = &ctx[i], .drag = drag_only,
                                .rate = i && p->method != INTEG_RK45 ? rate : NULL,
                                .rtol = p->rtol};
         if (integ_fly(&o, start, path[i], &f[i], err)) {

@@ -82,4 +82,10 @@ int atmo_run(const struct atmo_params *p, struct atmo_result *r, struct ap_err *
 
 void atmo_free(struct atmo_result *r);
 
+/* Gravity (gy, downwards negative) and the drag part of the acceleration
+ * (dx, dy) at each point of path (m/s^2; path->n each), for flight 0 (no
+ * drag: 0), 1 (constant density) or 2 (thinning air). */
+void atmo_accel_along(const struct atmo_params *p, int flight, const struct trajectory *path,
+                      double *gy, double *dx, double *dy);
+
 #endif

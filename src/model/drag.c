@@ -16,6 +16,25 @@ static void drag_accel(const struct integ_state *s, const void *ctx, double *ax,
     *ay = -c->g - c->k * v * s->vy;
 }
 
+/* The drag part alone: -k |v| v. */
+static void drag_only(const struct integ_state *s, const void *ctx, double *ax, double *ay)
+{
+    const struct drag_ctx *c = ctx;
+    double v = hypot(s->vx, s->vy);
+    *ax = -c->k * v * s->vx;
+    *ay = -c->k * v * s->vy;
+}
+
+void drag_accel_along(const struct drag_params *p, const struct trajectory *path, double *dx,
+                      double *dy)
+{
+    struct drag_ctx c = {p->launch.g, drag_k(p)};
+    for (size_t i = 0; i < path->n; i++) {
+        struct integ_state s = {path->t[i], path->x[i], path->y[i], path->vx[i], path->vy[i]};
+        drag_only(&s, &c, &dx[i], &dy[i]);
+    }
+}
+
 /* Quadratic drag relaxes the speed at a rate of about k |v| (1/s). */
 static double drag_rate(const struct integ_state *s, const void *ctx)
 {
@@ -38,7 +57,8 @@ int drag_run(const struct drag_params *p, struct drag_result *r, struct ap_err *
     /* One budget for both curves: the drag-free one first, its length
      * known, then the drag one with what is left. */
     struct integ_opts o = {.method = p->method, .dt = p->dt, .max_steps = INTEG_BUDGET_STEPS,
-                           .accel = drag_accel, .accel_ctx = &without, .rtol = p->rtol};
+                           .accel = drag_accel, .accel_ctx = &without, .rtol = p->rtol,
+                           .drag = drag_only};
     struct integ_flight f;
     if (integ_fly(&o, start, &r->free, &f, err) ||
         integ_flight_error(&o, start, &f, &r->e_free, err))

@@ -39,4 +39,9 @@ int drag_run(const struct drag_params *p, struct drag_result *r, struct ap_err *
 
 void drag_free(struct drag_result *r);
 
+/* The drag part of the acceleration, -k |v| v, at each point of path
+ * (m/s^2), into dx and dy (path->n each). */
+void drag_accel_along(const struct drag_params *p, const struct trajectory *path, double *dx,
+                      double *dy);
+
 #endif

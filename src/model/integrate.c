@@ -45,6 +45,8 @@ void trajectory_push(struct trajectory *p, struct integ_state s)
         p->y = ap_realloc(p->y, p->cap * sizeof *p->y);
         p->vx = ap_realloc(p->vx, p->cap * sizeof *p->vx);
         p->vy = ap_realloc(p->vy, p->cap * sizeof *p->vy);
+        if (p->w)
+            p->w = ap_realloc(p->w, p->cap * sizeof *p->w);
     }
     p->t[p->n] = s.t;
     p->x[p->n] = s.x;
@@ -61,7 +63,8 @@ void trajectory_free(struct trajectory *p)
     free(p->y);
     free(p->vx);
     free(p->vy);
-    p->t = p->x = p->y = p->vx = p->vy = NULL;
+    free(p->w);
+    p->t = p->x = p->y = p->vx = p->vy = p->w = NULL;
     p->n = p->cap = 0;
 }
 
@@ -114,6 +117,36 @@ static struct integ_state interpolate(const struct integ_opts *o, const struct s
     s.vx = h00 * a->vx + h10 * h * st->ax0 + h01 * b->vx + h11 * h * st->ax1;
     s.vy = h00 * a->vy + h10 * h * st->ay0 + h01 * b->vy + h11 * h * st->ay1;
     return s;
+}
+
+/* Drag work: the power drag takes from the motion at s, per kg. */
+static double drag_power(const struct integ_opts *o, const struct integ_state *s)
+{
+    double dx, dy;
+    o->drag(s, o->accel_ctx, &dx, &dy);
+    return -(dx * s->vx + dy * s->vy);
+}
+
+/* Gauss-Legendre's three nodes on [0, 1] and their weights. */
+static const double gl_node[3] = {0.11270166537925831, 0.5, 0.88729833462074169};
+static const double gl_weight[3] = {5.0 / 18, 8.0 / 18, 5.0 / 18};
+
+/* Start path->w at 0 when drag work is kept. */
+static void work_begin(const struct integ_opts *o, struct trajectory *path)
+{
+    if (!o->drag || !path)
+        return;
+    free(path->w);
+    path->w = ap_malloc((path->cap ? path->cap : 1) * sizeof *path->w);
+    if (path->n)
+        path->w[path->n - 1] = 0;
+}
+
+/* Record w at the last point of path. */
+static void work_put(const struct integ_opts *o, struct trajectory *path, double w)
+{
+    if (o->drag && path && path->n && path->w)
+        path->w[path->n - 1] = w;
 }
 
 /* The smallest root in (0, h] of A t^2 + B t + C (C >= 0), or -1. */
@@ -254,6 +287,8 @@ static int fly_rk45(const struct integ_opts *o, struct integ_state start,
     int apogee_found = start.vy <= 0;
     out->apogee = start;
     trajectory_push(path, start);
+    work_begin(o, path);
+    struct ksum work = {0, 0};
     for (;;) {
         if (d.steps >= o->max_steps)
             return ap_fail(err, "dt = %g s would take more than %zu steps", o->dt,
@@ -274,16 +309,27 @@ static int fly_rk45(const struct integ_opts *o, struct integ_state start,
             out->apogee.vy = 0;
             apogee_found = 1;
         }
-        if (b.y <= 0 && (ya[1] > 0 || b.vy < 0)) {
-            double tau = locate_substep(&d, ta, ya, d.y, h, 1, at);
+        int lands = b.y <= 0 && (ya[1] > 0 || b.vy < 0);
+        double tau = lands ? locate_substep(&d, ta, ya, d.y, h, 1, at) : h;
+        if (o->drag && path) {
+            for (int j = 0; j < 3; j++) {
+                double y[4];
+                dopri_substep(&d, ta, ya, gl_node[j] * tau, y);
+                struct integ_state s = state_of(ta + gl_node[j] * tau, y);
+                kadd(&work, tau * gl_weight[j] * drag_power(o, &s));
+            }
+        }
+        if (lands) {
             struct integ_state land = state_of(ta + tau, at);
             land.y = 0;
             out->landing = land;
             out->steps = d.steps;
             trajectory_push(path, land);
+            work_put(o, path, work.v);
             return 0;
         }
         trajectory_push(path, b);
+        work_put(o, path, work.v);
     }
 }
 
@@ -300,6 +346,8 @@ int integ_fly(const struct integ_opts *o, struct integ_state start, struct traje
     int apogee_found = start.vy <= 0;
     out->apogee = start;
     trajectory_push(path, start);
+    work_begin(o, path);
+    struct ksum work = {0, 0};
     struct step st;
     st.a = start;
     accel(o, &st.a, &st.ax0, &st.ay0);
@@ -341,16 +389,24 @@ int integ_fly(const struct integ_opts *o, struct integ_state start, struct traje
             out->apogee = interpolate(o, &st, locate(o, &st, 1));
             apogee_found = 1;
         }
-        if (st.b.y <= 0 && (st.a.y > 0 || st.b.vy < 0)) {
-            double tau = locate(o, &st, 0);
+        int lands = st.b.y <= 0 && (st.a.y > 0 || st.b.vy < 0);
+        double tau = lands ? locate(o, &st, 0) : h;
+        if (o->drag && path)
+            for (int j = 0; j < 3; j++) {
+                struct integ_state s = interpolate(o, &st, gl_node[j] * tau);
+                kadd(&work, tau * gl_weight[j] * drag_power(o, &s));
+            }
+        if (lands) {
             struct integ_state land = interpolate(o, &st, tau);
             land.y = 0;
             out->landing = land;
             out->steps = k;
             trajectory_push(path, land);
+            work_put(o, path, work.v);
             return 0;
         }
         trajectory_push(path, st.b);
+        work_put(o, path, work.v);
         st.a = st.b;
         st.ax0 = st.ax1;
         st.ay0 = st.ay1;

@@ -54,11 +54,18 @@ struct integ_opts {
     integ_rate rate;      /* NULL: every step is dt (fixed-step methods only) */
     double rate_step;     /* the limit on rate * step; 0: INTEG_MAX_RATE_STEP */
     double rtol;          /* INTEG_RK45's tolerance (dopri.h) */
+    /* The part of accel that is drag, or NULL. With it, integ_fly keeps the
+     * work drag has done on the path (path->w), by three-point Gauss-Legendre
+     * quadrature of its power over each step, on the method's own in-step
+     * states: as accurate as the flight itself. */
+    integ_accel drag;
 };
 
 /* A sampled path: parallel arrays of n states. */
 struct trajectory {
     double *t, *x, *y, *vx, *vy;
+    double *w;  /* with integ_opts.drag: the work done against drag since the
+                 * start, per kg (J/kg, >= 0), at each point; else NULL */
     size_t n, cap;
 };
 

@@ -182,17 +182,20 @@ static double locate(const struct planet_params *p, enum event ev, struct state 
     return b;
 }
 
-static void path_push(struct planet_path *path, double t, struct vec3 r, double omega)
+static void path_push(struct planet_path *path, double t, struct vec3 r, struct vec3 v,
+                      double omega)
 {
     if (path->n == path->cap) {
         path->cap = path->cap ? path->cap * 2 : 1024;
         path->t = ap_realloc(path->t, path->cap * sizeof *path->t);
         path->inertial = ap_realloc(path->inertial, path->cap * sizeof *path->inertial);
+        path->velocity = ap_realloc(path->velocity, path->cap * sizeof *path->velocity);
         path->fixed = ap_realloc(path->fixed, path->cap * sizeof *path->fixed);
     }
     /* Planet-fixed: rotated back by the angle the planet has turned. */
     path->t[path->n] = t;
     path->inertial[path->n] = r;
+    path->velocity[path->n] = v;
     path->fixed[path->n] = v3_rot_z(r, -omega * t);
     path->n++;
 }
@@ -217,7 +220,7 @@ static int fly(const struct planet_params *p, double t_end, size_t max_steps,
     memset(f, 0, sizeof *f);
     f->y_max = v3_norm(x.r) - p->R;
     if (path)
-        path_push(path, 0, x.r, omega);
+        path_push(path, 0, x.r, x.v, omega);
     if (!max_steps)
         max_steps = INTEG_BUDGET_STEPS;
     struct dopri d = dopri_of(p);
@@ -262,14 +265,14 @@ static int fly(const struct planet_params *p, double t_end, size_t max_steps,
             f->T = t + sl;
             f->landing_fixed = v3_rot_z(land.r, -omega * f->T);
             if (path)
-                path_push(path, f->T, land.r, omega);
+                path_push(path, f->T, land.r, land.v, omega);
             return 0;
         }
         x = y;
         t = t1;
         f->y_max = fmax(f->y_max, v3_norm(x.r) - p->R);
         if (path)
-            path_push(path, t, x.r, omega);
+            path_push(path, t, x.r, x.v, omega);
     }
     f->T = t_end;
     return 0;
@@ -392,6 +395,7 @@ void planet_free(struct planet_result *r)
 {
     free(r->path.t);
     free(r->path.inertial);
+    free(r->path.velocity);
     free(r->path.fixed);
     free(r->altitude);
     free(r->ground);

@@ -52,10 +52,11 @@ struct planet_errors {
     double T, y_max, lat, lon, downrange, east, north;
 };
 
-/* A sampled 3D path: time, inertial and planet-fixed positions. */
+/* A sampled 3D path: time, inertial and planet-fixed positions, and the
+ * inertial velocity. */
 struct planet_path {
     double *t;
-    struct vec3 *inertial, *fixed;
+    struct vec3 *inertial, *fixed, *velocity;
     size_t n, cap;
 };
 

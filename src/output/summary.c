@@ -244,6 +244,41 @@ static void add_hashes(cJSON *o, const cJSON *files, const struct stage *st)
     }
 }
 
+/* `vectors`: each scale drawn (its legend value, px per unit, unit) and a
+ * figure's arrows (path, kind, time, base and tip in px, magnitude). */
+static void add_vectors(cJSON *o, const struct fig_report *rep)
+{
+    static const char *const names[SCALE_COUNT] = {"velocity", "acceleration", "force"};
+    cJSON *v = NULL, *scales = NULL;
+    for (int k = 0; k < SCALE_COUNT; k++) {
+        if (!(rep->arrow_value[k] > 0))
+            continue;
+        if (!v) {
+            v = cJSON_AddObjectToObject(o, "vectors");
+            scales = cJSON_AddObjectToObject(v, "scales");
+        }
+        cJSON *s = cJSON_AddObjectToObject(scales, names[k]);
+        json_add_number(s, "value", rep->arrow_value[k]);
+        json_add_number(s, "px_per_unit", rep->arrow_px[k]);
+        cJSON_AddStringToObject(s, "unit", plot_scale_unit_ascii[k]);
+    }
+    if (!v)
+        return;
+    cJSON *arrows = cJSON_AddArrayToObject(v, "arrows");
+    for (size_t i = 0; i < rep->arrows.n; i++) {
+        const struct fig_arrow *a = &rep->arrows.v[i];
+        cJSON *aj = cJSON_CreateObject();
+        cJSON_AddStringToObject(aj, "series", a->series);
+        cJSON_AddStringToObject(aj, "kind", plot_arrow_kinds[a->kind].name);
+        json_add_number(aj, "t", a->t);
+        double from[2] = {a->x0, a->y0}, to[2] = {a->x1, a->y1};
+        cJSON_AddItemToObject(aj, "from_px", json_numbers(from, 2));
+        cJSON_AddItemToObject(aj, "to_px", json_numbers(to, 2));
+        json_add_number(aj, "magnitude", a->magnitude);
+        cJSON_AddItemToArray(arrows, aj);
+    }
+}
+
 static cJSON *item_json(const struct item_result *r, const struct stage *st)
 {
     const struct item *it = r->item;
@@ -391,6 +426,7 @@ static cJSON *item_json(const struct item_result *r, const struct stage *st)
         double box[4] = {b->x0, b->y0, b->x1, b->y1};
         cJSON_AddItemToObject(cj, "box_px", json_numbers(box, 4));
     }
+    add_vectors(o, &r->report);
     cJSON *texts = cJSON_AddArrayToObject(o, "texts");
     for (size_t i = 0; i < r->report.texts.n; i++) {
         const struct fig_text *t = &r->report.texts.v[i];

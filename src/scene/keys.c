@@ -17,7 +17,7 @@ const char *const scene_item_keys[] = {"task", "width", "height", "dpi", "tolera
                                        "ylim", "xlabel", "ylabel", "csv", "sweep",
                                        "format", "clock", "speed", "duration", "reveal",
                                        "readout", "video", "keep_frames", "crf", "legend_labels",
-                                       "time_marks"};
+                                       "time_marks", "vectors", "vector_labels"};
 const size_t scene_item_nkeys = CK_COUNT;
 
 const struct key_spec scene_common_specs[CK_COUNT] = {
@@ -67,6 +67,11 @@ const struct key_spec scene_common_specs[CK_COUNT] = {
     [CK_TIME_MARKS] = {"time_marks", KEY_REAL, 0, NULL, 0, 1e9, KEY_MIN_OPEN, "s",
                        "a dot on every path every this many seconds; auto: 1, 2 or 5 x 10^n "
                        "for 8 to 25 dots; off", NULL},
+    [CK_VECTORS] = {"vectors", KEY_CHOICE, 0, NULL, 0, 0, 0, "",
+                     "arrows on the paths (a list): velocity, components (vx, vy), "
+                     "acceleration, forces (weight and drag); off", "off," PLOT_VECTOR_WORDS},
+    [CK_VECTOR_LABELS] = {"vector_labels", KEY_CHOICE, 0, NULL, 0, 0, 0, "",
+                          "each arrow's magnitude written beside it", ONOFF_WORDS},
     [CK_CRF] = {"crf", KEY_INT, -1, NULL, 0, 63, 0, "",
                 "video quality: lower is better (x264 0..51, default 23; VP9 0..63, "
                 "default 32)", NULL},
@@ -197,6 +202,17 @@ int scene_apply_opt(struct parse_ctx *c, const char *sec, int ck, const struct r
         }
         return 0;
     }
+    case CK_VECTORS: {
+        struct ap_err e;
+        if (strcasecmp(k->value, "off") == 0 || strcasecmp(k->value, "none") == 0) {
+            o->vectors = 0;
+        } else if (scene_parse_vectors(k->value, &o->vectors, &e)) {
+            ERR(c, k->line, "[%s] vectors: %s (or off)", sec, e.msg);
+            return -1;
+        }
+        o->vectors_line = k->line;
+        return 0;
+    }
     case CK_TIME_MARKS:
         if (strcasecmp(k->value, "off") == 0) {
             o->time_marks = 0;
@@ -210,11 +226,11 @@ int scene_apply_opt(struct parse_ctx *c, const char *sec, int ck, const struct r
             return -1;
         o->time_marks = v;
         return 0;
-    case CK_MARKERS: case CK_LEGEND: case CK_GRID: case CK_CSV:
+    case CK_MARKERS: case CK_LEGEND: case CK_GRID: case CK_CSV: case CK_VECTOR_LABELS:
         if (scene_value_choice(c, sec, spec, k->value, k->line, &pv))
             return -1;
         *(ck == CK_MARKERS ? &o->markers : ck == CK_LEGEND ? &o->legend
-          : ck == CK_GRID ? &o->grid : &o->csv) = (int)pv.x;
+          : ck == CK_GRID ? &o->grid : ck == CK_CSV ? &o->csv : &o->vector_labels) = (int)pv.x;
         return 0;
     default:
         break;

@@ -62,6 +62,10 @@ enum scene_video { VIDEO_MP4, VIDEO_WEBM, VIDEO_GIF, VIDEO_COUNT };
 /* Each video's file extension, "mp4" ... */
 extern const char *const scene_video_ext[VIDEO_COUNT];
 
+/* Parse a `vectors` list ("velocity, forces") into *set (enum plot_vector
+ * bits), like scene_parse_formats. */
+int scene_parse_vectors(const char *text, unsigned *set, struct ap_err *err);
+
 /* Parse a video list ("mp4, gif") into *set, like scene_parse_formats. */
 int scene_parse_videos(const char *text, unsigned *set, struct ap_err *err);
 
@@ -79,6 +83,9 @@ struct render_opts {
     double font_size;         /* base text size, pt; 0: 10 for print units, 11.5 for px */
     int markers;              /* enum fig_markers (figure/layout.h) */
     double time_marks;        /* s between dots on paths; 0: off; < 0: auto */
+    unsigned vectors;         /* arrows on the paths: enum plot_vector bits (plot.h) */
+    int vectors_line;         /* the scene line that set them; 0 for none */
+    int vector_labels;        /* 1: their magnitudes beside them */
     int legend;               /* enum fig_legend */
     int grid;                 /* 1: grid lines at the ticks */
     int csv;                  /* 1: also write NAME.csv of every series */

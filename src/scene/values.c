@@ -447,6 +447,12 @@ int scene_parse_formats(const char *text, unsigned *set, struct ap_err *err)
     return parse_word_set(text, scene_format_ext, FORMAT_COUNT, "format", set, err);
 }
 
+int scene_parse_vectors(const char *text, unsigned *set, struct ap_err *err)
+{
+    static const char *const words[] = {"velocity", "components", "acceleration", "forces"};
+    return parse_word_set(text, words, 4, "vector", set, err);
+}
+
 int scene_parse_videos(const char *text, unsigned *set, struct ap_err *err)
 {
     return parse_word_set(text, scene_video_ext, VIDEO_COUNT, "video format", set, err);

@@ -5,11 +5,24 @@
 
 #include "model/simple.h"
 #include "task/common.h"
+#include "task/energy.h"
 
-static const struct key_spec keys[] = {
-    KEYS_LAUNCH(20, 45, 2, struct simple_params, launch),
-    KEY_DT(0.02, "time step of the fixed-step model", struct simple_params, dt),
+/* The model's inputs, then what the figure alone uses. */
+struct args {
+    struct simple_params p;
+    double m; /* kg: energy and forces */
+    int energy;
 };
+_Static_assert(offsetof(struct args, p) == 0, "the model reads its inputs first");
+
+#define T struct args
+static const struct key_spec keys[] = {
+    KEYS_LAUNCH(20, 45, 2, T, p.launch),
+    KEY_DT(0.02, "time step of the fixed-step model", T, p.dt),
+    KEY_M(T, m),
+    KEY_ENERGY(T, energy),
+};
+#undef T
 
 static const char *const title_keys[] = {"u", "theta", "h", "g", "dt", NULL};
 
@@ -30,6 +43,11 @@ static int run(const void *args, void *results, struct quantities *q, struct ap_
     quantities_add(q, "T", r->T);
     quantities_add(q, "R", r->R);
     quantities_add(q, "steps", (double)r->steps);
+    if (((const struct args *)args)->energy) {
+        struct energy_flight f = energy_flight_of(&r->path, ((const struct args *)args)->m,
+                                                  ((const struct args *)args)->p.launch.g);
+        energy_add(&f, q, NULL);
+    }
     return 0;
 }
 
@@ -37,6 +55,7 @@ static void describe(const void *args, const void *results, const char *title, s
 {
     const struct simple_params *sp = args;
     const struct simple_result *r = results;
+    double m = ((const struct args *)args)->m;
     char text[256], a[32], b[32];
     plot_init(p, title);
     int pn = task_ground_panel(p);
@@ -47,7 +66,7 @@ static void describe(const void *args, const void *results, const char *title, s
     st.marker_pt = TASK_STEP_PT;
     plot_format_input(a, sizeof a, sp->dt);
     snprintf(text, sizeof text, "Fixed-step model: \xCE\x94t = %s s, %zu steps", a, r->steps);
-    int id = task_path(p, pn, "trajectory", &r->path, st, text);
+    int id = task_path(p, pn, "trajectory", &r->path, sp->launch.g, m, st, text);
     p->series.v[id].steps = 1;
 
     plot_format_input(a, sizeof a, sp->launch.h);
@@ -63,6 +82,10 @@ static void describe(const void *args, const void *results, const char *title, s
     plot_point(p, pn, r->R, 0, plot_marker(palette_vermillion, DL_MARKER_DIAMOND,
                                            TASK_POINT_PT * 1.15), ann, text);
     plot_point_time(p, r->T);
+    if (((const struct args *)args)->energy) {
+        struct energy_flight f = energy_flight_of(&r->path, m, sp->launch.g);
+        energy_add(&f, NULL, p);
+    }
 }
 
 static void release(void *results)
@@ -84,7 +107,7 @@ const struct task task_simple = {
     .keys = keys,
     .nkeys = TASK_NKEYS(keys),
     .title_keys = title_keys,
-    .args_size = sizeof(struct simple_params),
+    .args_size = sizeof(struct args),
     .results_size = sizeof(struct simple_result),
     .check = check,
     .work = work,

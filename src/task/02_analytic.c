@@ -7,10 +7,13 @@
 
 #include "model/analytic.h"
 #include "task/common.h"
+#include "task/energy.h"
 
 struct analytic_args {
     struct launch launch;
     int points;
+    double m; /* kg: energy and forces */
+    int energy;
 };
 _Static_assert(offsetof(struct analytic_args, launch) == 0, "task_check_launch reads the launch first");
 
@@ -18,9 +21,36 @@ static const struct key_spec keys[] = {
     KEYS_LAUNCH(10, 42, 1, struct analytic_args, launch),
     {"points", KEY_INT, 2000, NULL, 2, 1e6, 0, "", "samples of the equally spaced x array",
      NULL, TASK_FIELD(struct analytic_args, points)},
+    KEY_M(struct analytic_args, m),
+    KEY_ENERGY(struct analytic_args, energy),
 };
 
 static const char *const title_keys[] = {"u", "theta", "h", "g", NULL};
+
+/* The velocity at each sample (malloc'd into *vx, *vy). */
+static void velocities(const struct launch *l, const struct analytic_result *r, double **vx,
+                       double **vy)
+{
+    *vx = ap_malloc((r->n ? r->n : 1) * sizeof **vx);
+    *vy = ap_malloc((r->n ? r->n : 1) * sizeof **vy);
+    for (size_t i = 0; i < r->n; i++) {
+        (*vx)[i] = l->u * cos(l->theta);
+        (*vy)[i] = l->u * sin(l->theta) - l->g * r->t[i];
+    }
+}
+
+/* energy = on: into q or p (energy_add). */
+static void energy(const struct analytic_args *a, const struct analytic_result *r,
+                   struct quantities *q, struct plot *p)
+{
+    double *vx, *vy;
+    velocities(&a->launch, r, &vx, &vy);
+    struct energy_flight f = {.t = r->t, .y = r->y, .vx = vx, .vy = vy, .n = r->n, .m = a->m,
+                              .g = a->launch.g};
+    energy_add(&f, q, p);
+    free(vx);
+    free(vy);
+}
 
 static int run(const void *args, void *results, struct quantities *q, struct ap_err *err)
 {
@@ -31,6 +61,8 @@ static int run(const void *args, void *results, struct quantities *q, struct ap_
     quantities_add(q, "T", r->T);
     quantities_add(q, "x_apogee", r->xa);
     quantities_add(q, "y_apogee", r->ya);
+    if (a->energy)
+        energy(a, r, q, NULL);
     (void)err;
     return 0;
 }
@@ -46,12 +78,10 @@ static void describe(const void *args, const void *results, const char *title, s
                          plot_line(palette_blue, TASK_LINE_PT), "Trajectory");
     plot_series_time(p, id, r->t);
     const struct launch *l = &((const struct analytic_args *)args)->launch;
-    double *vx = ap_malloc(r->n * sizeof *vx), *vy = ap_malloc(r->n * sizeof *vy);
-    for (size_t i = 0; i < r->n; i++) {
-        vx[i] = l->u * cos(l->theta);
-        vy[i] = l->u * sin(l->theta) - l->g * r->t[i];
-    }
+    double *vx, *vy;
+    velocities(l, r, &vx, &vy);
     plot_series_path(p, id, vx, vy);
+    plot_series_gravity(p, id, l->g, ((const struct analytic_args *)args)->m);
     free(vx);
     free(vy);
 
@@ -72,7 +102,8 @@ static void describe(const void *args, const void *results, const char *title, s
     plot_point(p, pn, r->R, 0,
                plot_marker(palette_green, DL_MARKER_DIAMOND, TASK_POINT_PT * 1.15), ann, text);
     plot_point_time(p, r->T);
-    (void)args;
+    if (((const struct analytic_args *)args)->energy)
+        energy(args, r, NULL, p);
 }
 
 static void release(void *results)

@@ -2,6 +2,7 @@
  * figure draws the low ball, the high ball and the minimum-speed curve
  * through the target, each angle and speed in the legend. An unreachable
  * target gets a note and still its minimum-speed curve. */
+#include <math.h>
 #include <stdio.h>
 
 #include "model/target.h"
@@ -63,12 +64,14 @@ static void describe(const void *args, const void *results, const char *title, s
         plot_format(a, sizeof a, r->theta_low_deg);
         plot_format(b, sizeof b, r->T_low);
         snprintf(text, sizeof text, "Low ball: " TASK_THETA " = %s" TASK_DEG ", T = %s s", a, b);
-        task_path(p, pn, "low", &res->low, plot_line(palette_blue, TASK_LINE_PT), text);
+        task_path(p, pn, "low", &res->low, tp->g, NAN,
+                  plot_line(palette_blue, TASK_LINE_PT), text);
         plot_format(a, sizeof a, r->theta_high_deg);
         plot_format(b, sizeof b, r->T_high);
         snprintf(text, sizeof text, "High ball: " TASK_THETA " = %s" TASK_DEG ", T = %s s", a,
                  b);
-        task_path(p, pn, "high", &res->high, plot_line(palette_vermillion, TASK_LINE_PT), text);
+        task_path(p, pn, "high", &res->high, tp->g, NAN,
+                  plot_line(palette_vermillion, TASK_LINE_PT), text);
     } else {
         task_unreachable(p, tp->u, r->u_min);
     }
@@ -77,7 +80,8 @@ static void describe(const void *args, const void *results, const char *title, s
     plot_format(c, sizeof c, r->T_min);
     snprintf(text, sizeof text,
              "Minimum speed: " TASK_THETA " = %s" TASK_DEG ", u = %s m/s, T = %s s", a, b, c);
-    task_path(p, pn, "min_speed", &res->min_speed, task_dashed(palette_green, TASK_LINE_PT),
+    task_path(p, pn, "min_speed", &res->min_speed, tp->g, NAN,
+              task_dashed(palette_green, TASK_LINE_PT),
               text);
 
     task_target_point(p, pn, tp->X, tp->Y);

@@ -4,13 +4,22 @@
 
 #include "model/maxrange.h"
 #include "task/common.h"
+#include "task/energy.h"
 
 struct args {
     struct launch launch;
+    double m; /* kg: energy and forces */
+    int energy;
 };
 _Static_assert(offsetof(struct args, launch) == 0, "task_check_launch reads the launch first");
 
-static const struct key_spec keys[] = {KEYS_LAUNCH(10, 60, 2, struct args, launch)};
+#define T struct args
+static const struct key_spec keys[] = {
+    KEYS_LAUNCH(10, 60, 2, T, launch),
+    KEY_M(T, m),
+    KEY_ENERGY(T, energy),
+};
+#undef T
 
 static const char *const title_keys[] = {"u", "theta", "h", "g", NULL};
 
@@ -39,12 +48,18 @@ static int run(const void *args, void *results, struct quantities *q, struct ap_
     lm.theta = deg2rad(r->theta_max_deg);
     ballistic_sample(&lm, FLIGHT_SAMPLES, &res->max_range);
     (void)err;
+    if (((const struct args *)args)->energy) {
+        struct energy_flight f = energy_flight_of(&res->given, ((const struct args *)args)->m,
+                                                  l->g);
+        energy_add(&f, q, NULL);
+    }
     return 0;
 }
 
 static void describe(const void *args, const void *results, const char *title, struct plot *p)
 {
     const struct launch *l = &((const struct args *)args)->launch;
+    double m = ((const struct args *)args)->m;
     const struct results *res = results;
     const struct maxrange_result *r = &res->r;
     char text[256], a[32], b[32], ann[64];
@@ -54,14 +69,15 @@ static void describe(const void *args, const void *results, const char *title, s
     plot_format(a, sizeof a, rad2deg(l->theta));
     plot_format(b, sizeof b, r->R);
     snprintf(text, sizeof text, TASK_THETA " = %s" TASK_DEG ": R = %s m", a, b);
-    task_path(p, pn, "trajectory", &res->given, plot_line(palette_blue, TASK_LINE_PT), text);
+    task_path(p, pn, "trajectory", &res->given, l->g, m,
+              plot_line(palette_blue, TASK_LINE_PT), text);
 
     plot_format(a, sizeof a, r->theta_max_deg);
     plot_format(b, sizeof b, r->R_max);
     snprintf(text, sizeof text,
              "Maximum range: " TASK_THETA " = %s" TASK_DEG
              ", R\xE2\x82\x98\xE2\x82\x90\xE2\x82\x93 = %s m", a, b);
-    task_path(p, pn, "max_range", &res->max_range,
+    task_path(p, pn, "max_range", &res->max_range, l->g, m,
               task_dashed(palette_vermillion, TASK_LINE_PT), text);
 
     snprintf(ann, sizeof ann, "R\xE2\x82\x98\xE2\x82\x90\xE2\x82\x93 = %s m", b);
@@ -76,6 +92,10 @@ static void describe(const void *args, const void *results, const char *title, s
                NULL);
     if (res->given.n)
         plot_point_time(p, res->given.t[res->given.n - 1]);
+    if (((const struct args *)args)->energy) {
+        struct energy_flight f = energy_flight_of(&res->given, m, l->g);
+        energy_add(&f, NULL, p);
+    }
 }
 
 static void release(void *results)

@@ -1,6 +1,7 @@
 /* Task 5 `envelope`: the bounding parabola. Its figure draws it dashed over
  * the shaded reachable region, with the maximum-range, high-ball, low-ball
  * and minimum-speed curves, the launch point and the target. */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 
@@ -84,15 +85,18 @@ static void describe(const void *args, const void *results, const char *title, s
     plot_format(b, sizeof b, r->R_max);
     snprintf(text, sizeof text, "Maximum range: " TASK_THETA " = %s" TASK_DEG ", R = %s m", a,
              b);
-    task_path(p, pn, "max_range", &res->max_range, plot_line(palette_green, TASK_LINE_PT),
+    task_path(p, pn, "max_range", &res->max_range, tp->g, NAN,
+              plot_line(palette_green, TASK_LINE_PT),
               text);
     if (r->reachable) {
         plot_format(a, sizeof a, r->theta_high_deg);
         snprintf(text, sizeof text, "High ball: " TASK_THETA " = %s" TASK_DEG, a);
-        task_path(p, pn, "high", &res->high, plot_line(palette_vermillion, TASK_LINE_PT), text);
+        task_path(p, pn, "high", &res->high, tp->g, NAN,
+                  plot_line(palette_vermillion, TASK_LINE_PT), text);
         plot_format(a, sizeof a, r->theta_low_deg);
         snprintf(text, sizeof text, "Low ball: " TASK_THETA " = %s" TASK_DEG, a);
-        task_path(p, pn, "low", &res->low, plot_line(palette_blue, TASK_LINE_PT), text);
+        task_path(p, pn, "low", &res->low, tp->g, NAN,
+                  plot_line(palette_blue, TASK_LINE_PT), text);
     } else {
         task_unreachable(p, tp->u, r->u_min);
     }
@@ -100,7 +104,7 @@ static void describe(const void *args, const void *results, const char *title, s
     plot_format(b, sizeof b, r->u_min);
     snprintf(text, sizeof text, "Minimum speed: " TASK_THETA " = %s" TASK_DEG ", u = %s m/s", a,
              b);
-    task_path(p, pn, "min_speed", &res->min_speed,
+    task_path(p, pn, "min_speed", &res->min_speed, tp->g, NAN,
               plot_line(palette_orange, TASK_LINE_PT * 0.8), text);
 
     plot_format_input(a, sizeof a, tp->h);

@@ -6,13 +6,22 @@
 #include "model/arclength.h"
 #include "model/maxrange.h"
 #include "task/common.h"
+#include "task/energy.h"
 
 struct args {
     struct launch launch;
+    double m; /* kg: energy and forces */
+    int energy;
 };
 _Static_assert(offsetof(struct args, launch) == 0, "task_check_launch reads the launch first");
 
-static const struct key_spec keys[] = {KEYS_LAUNCH(10, 60, 2, struct args, launch)};
+#define T struct args
+static const struct key_spec keys[] = {
+    KEYS_LAUNCH(10, 60, 2, T, launch),
+    KEY_M(T, m),
+    KEY_ENERGY(T, energy),
+};
+#undef T
 
 static const char *const title_keys[] = {"u", "theta", "h", "g", NULL};
 
@@ -42,12 +51,18 @@ static int run(const void *args, void *results, struct quantities *q, struct ap_
     ballistic_sample(&lm, FLIGHT_SAMPLES, &res->max_range);
     arclength_sweep(l, SWEEP_ANGLES, res->th, res->s, res->R);
     (void)err;
+    if (((const struct args *)args)->energy) {
+        struct energy_flight f = energy_flight_of(&res->given, ((const struct args *)args)->m,
+                                                  l->g);
+        energy_add(&f, q, NULL);
+    }
     return 0;
 }
 
 static void describe(const void *args, const void *results, const char *title, struct plot *p)
 {
     const struct launch *l = &((const struct args *)args)->launch;
+    double m = ((const struct args *)args)->m;
     const struct results *res = results;
     const struct arclength_result *r = &res->r;
     char text[256], a[32], b[32];
@@ -63,12 +78,13 @@ static void describe(const void *args, const void *results, const char *title, s
     plot_format(a, sizeof a, rad2deg(l->theta));
     plot_format(b, sizeof b, r->s);
     snprintf(text, sizeof text, TASK_THETA " = %s" TASK_DEG ": s = %s m", a, b);
-    task_path(p, p1, "trajectory", &res->given, plot_line(palette_blue, TASK_LINE_PT), text);
+    task_path(p, p1, "trajectory", &res->given, l->g, m,
+              plot_line(palette_blue, TASK_LINE_PT), text);
     plot_format(a, sizeof a, rad2deg(res->theta_max));
     plot_format(b, sizeof b, r->s_max_range);
     snprintf(text, sizeof text, "Maximum range, " TASK_THETA " = %s" TASK_DEG ": s = %s m", a,
              b);
-    task_path(p, p1, "max_range", &res->max_range,
+    task_path(p, p1, "max_range", &res->max_range, l->g, m,
               task_dashed(palette_vermillion, TASK_LINE_PT), text);
 
     plot_series(p, p2, "s_theta", res->th, res->s, SWEEP_ANGLES,
@@ -83,6 +99,10 @@ static void describe(const void *args, const void *results, const char *title, s
     snprintf(ann, sizeof ann, "s\xE2\x82\x98\xE2\x82\x90\xE2\x82\x93 = %s m", b);
     plot_point(p, p2, r->theta_s_max_deg, r->s_max,
                plot_marker(palette_vermillion, DL_MARKER_CIRCLE, TASK_POINT_PT), ann, text);
+    if (((const struct args *)args)->energy) {
+        struct energy_flight f = energy_flight_of(&res->given, m, l->g);
+        energy_add(&f, NULL, p);
+    }
 }
 
 static void release(void *results)

@@ -121,6 +121,7 @@ static void describe(const void *args, const void *results, const char *title, s
             vy[i] = a->u * sin(th) - a->g * res->t[i];
         }
         plot_series_path(p, id, vx, vy);
+        plot_series_gravity(p, id, a->g, NAN);
         if (!res->has_ext[k])
             continue;
         /* Marked where they fall inside the plotted time span. */

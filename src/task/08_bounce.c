@@ -3,18 +3,30 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "model/bounce.h"
 #include "task/common.h"
+#include "task/energy.h"
 
-#define T struct bounce_params
+/* The model's inputs, then what the figure alone uses. */
+struct args {
+    struct bounce_params p;
+    double m; /* kg: energy and forces */
+    int energy;
+};
+_Static_assert(offsetof(struct args, p) == 0, "the model reads its inputs first");
+
+#define T struct args
 static const struct key_spec keys[] = {
-    KEYS_LAUNCH(5, 45, 10, T, launch),
+    KEYS_LAUNCH(5, 45, 10, T, p.launch),
     {"e", KEY_REAL, 0.7, NULL, 0, 1, KEY_MAX_OPEN, "", "coefficient of restitution", NULL,
-     TASK_FIELD(T, e)},
+     TASK_FIELD(T, p.e)},
     {"bounces", KEY_INT, 6, NULL, 0, 10000, 0, "", "rebounds before the run stops", NULL,
-     TASK_FIELD(T, bounces)},
-    KEY_DT(0.01, "time step", T, dt),
+     TASK_FIELD(T, p.bounces)},
+    KEY_DT(0.01, "time step", T, p.dt),
+    KEY_M(T, m),
+    KEY_ENERGY(T, energy),
 };
 #undef T
 
@@ -48,6 +60,47 @@ static double work(const void *args, const void **key)
     return bouncing_time(bp) / bp->dt;
 }
 
+/* The path with each contact twice, arriving and leaving (v_y turned
+ * round and scaled by e), so that what lies between two points (time
+ * marks, arrows) is always on one parabola. */
+static void path_twice(const struct bounce_params *bp, const struct bounce_result *r,
+                       struct trajectory *twice)
+{
+    memset(twice, 0, sizeof *twice);
+    for (size_t i = 0, n = 0; i < r->path.n; i++) {
+        struct integ_state s = {r->path.t[i], r->path.x[i], r->path.y[i], r->path.vx[i],
+                                r->path.vy[i]};
+        trajectory_push(twice, s);
+        if (n < r->ncontacts && s.t == r->contacts[n] && ++n < r->ncontacts) {
+            s.vy = -s.vy * bp->e;
+            trajectory_push(twice, s);
+        }
+    }
+}
+
+/* energy = on: into q or p (energy_add), with each bounce's loss. */
+static void energy(const struct args *a, const struct bounce_result *r, struct quantities *q,
+                   struct plot *p)
+{
+    struct trajectory twice;
+    path_twice(&a->p, r, &twice);
+    struct energy_flight f = energy_flight_of(&twice, a->m, a->p.launch.g);
+    f.e = a->p.e > 0 ? a->p.e : 1e-300; /* a stop at the first contact loses nothing after */
+    energy_add(&f, q, p);
+    if (q) {
+        /* Each contact's loss, (1 - e^2) of its vertical kinetic energy. */
+        double *loss = ap_malloc((r->ncontacts ? r->ncontacts : 1) * sizeof *loss);
+        size_t n = 0;
+        for (size_t i = 1; i < twice.n; i++)
+            if (twice.t[i] == twice.t[i - 1])
+                loss[n++] = 0.5 * a->m * twice.vy[i - 1] * twice.vy[i - 1] *
+                            (1 - a->p.e * a->p.e);
+        quantities_add_list(q, "bounce_losses", loss, n);
+        free(loss);
+    }
+    trajectory_free(&twice);
+}
+
 static int run(const void *args, void *results, struct quantities *q, struct ap_err *err)
 {
     struct bounce_result *r = results;
@@ -56,6 +109,8 @@ static int run(const void *args, void *results, struct quantities *q, struct ap_
     quantities_add_list(q, "contacts", r->contacts, r->ncontacts);
     quantities_add(q, "x_end", r->x_end);
     quantities_add(q, "t_end", r->t_end);
+    if (((const struct args *)args)->energy)
+        energy(args, r, q, NULL);
     return 0;
 }
 
@@ -68,10 +123,11 @@ static void describe(const void *args, const void *results, const char *title, s
     int pn = task_ground_panel(p);
     snprintf(text, sizeof text, "Path: e = %g, %zu rebound%s", bp->e, r->ncontacts - 1,
              r->ncontacts == 2 ? "" : "s");
-    int path = task_path(p, pn, "path", &r->path, plot_line(palette_blue, TASK_LINE_PT), text);
-    /* A contact turns v_y round inside one point: time marks on chords
-     * (within g dt^2 / 8 of the path), not on cubics through it. */
-    plot_series_path(p, path, NULL, NULL);
+    struct trajectory twice;
+    path_twice(bp, r, &twice);
+    task_path(p, pn, "path", &twice, bp->launch.g, ((const struct args *)args)->m,
+              plot_line(palette_blue, TASK_LINE_PT), text);
+    trajectory_free(&twice);
     plot_format(a, sizeof a, r->t_end);
     plot_format(b, sizeof b, r->x_end);
     snprintf(text, sizeof text, "Contacts: %zu, the last at t = %s s, x = %s m", r->ncontacts,
@@ -87,6 +143,8 @@ static void describe(const void *args, const void *results, const char *title, s
     free(zero);
     if (bp->e == 0)
         p->note = ap_strdup("e = 0: the ball does not rebound; it stops at its first contact");
+    if (((const struct args *)args)->energy)
+        energy(args, r, NULL, p);
 }
 
 static void release(void *results)
@@ -101,7 +159,7 @@ const struct task task_bounce = {
     .keys = keys,
     .nkeys = TASK_NKEYS(keys),
     .title_keys = title_keys,
-    .args_size = sizeof(struct bounce_params),
+    .args_size = sizeof(struct args),
     .results_size = sizeof(struct bounce_result),
     .check = check,
     .work = work,

@@ -7,19 +7,28 @@
 
 #include "model/drag.h"
 #include "task/common.h"
+#include "task/energy.h"
 
-#define T struct drag_params
+/* The model's inputs, then what the figure alone uses. */
+struct args {
+    struct drag_params p;
+    int energy;
+};
+_Static_assert(offsetof(struct args, p) == 0, "the model reads its inputs first");
+
+#define T struct args
 static const struct key_spec keys[] = {
-    KEYS_LAUNCH(20, 30, 2, T, launch),
-    {"cd", KEY_REAL, 1, NULL, 0, 1e6, 0, "", "drag coefficient", NULL, TASK_FIELD(T, cd)},
-    {"rho", KEY_REAL, 1, NULL, 0, 1e5, 0, "kg/m^3", "air density", NULL, TASK_FIELD(T, rho)},
+    KEYS_LAUNCH(20, 30, 2, T, p.launch),
+    {"cd", KEY_REAL, 1, NULL, 0, 1e6, 0, "", "drag coefficient", NULL, TASK_FIELD(T, p.cd)},
+    {"rho", KEY_REAL, 1, NULL, 0, 1e5, 0, "kg/m^3", "air density", NULL, TASK_FIELD(T, p.rho)},
     {"A", KEY_REAL, 0.007854, NULL, 0, 1e6, 0, "m^2", "cross-sectional area", NULL,
-     TASK_FIELD(T, A)},
-    {"m", KEY_REAL, 0.1, NULL, 0, 1e9, KEY_MIN_OPEN, "kg", "mass", NULL, TASK_FIELD(T, m)},
-    KEY_DT_METHOD(0.01, T, dt),
-    KEY_METHOD(T, method),
-    KEY_RTOL(T, rtol),
-    KEY_OBJECT(T, object),
+     TASK_FIELD(T, p.A)},
+    {"m", KEY_REAL, 0.1, NULL, 0, 1e9, KEY_MIN_OPEN, "kg", "mass", NULL, TASK_FIELD(T, p.m)},
+    KEY_DT_METHOD(0.01, T, p.dt),
+    KEY_METHOD(T, p.method),
+    KEY_RTOL(T, p.rtol),
+    KEY_OBJECT(T, p.object),
+    KEY_ENERGY(T, energy),
 };
 #undef T
 
@@ -92,6 +101,11 @@ static int run(const void *args, void *results, struct quantities *q, struct ap_
     quantities_add_error(q, "y_apogee_drag", r->y_apogee_drag, r->e_drag.y_apogee);
     quantities_add_error(q, "R_free", r->R_free, r->e_free.x_land);
     quantities_add_error(q, "T_free", r->T_free, r->e_free.t_land);
+    if (((const struct args *)args)->energy) {
+        const struct drag_params *dp = args;
+        struct energy_flight f = energy_flight_of(&r->drag, dp->m, dp->launch.g);
+        energy_add(&f, q, NULL);
+    }
     return 0;
 }
 
@@ -115,6 +129,23 @@ static void component(const struct trajectory *tr, int c, double *x, double *y)
         y[i] = c <= 1 ? tr->y[i] : c == 2 ? tr->vx[i] : c == 3 ? tr->vy[i]
              : hypot(tr->vx[i], tr->vy[i]);
     }
+}
+
+/* Series id's gravity and drag, for `vectors`. */
+static void drag_forces(struct plot *p, int id, const struct drag_params *dp,
+                        const struct trajectory *tr)
+{
+    size_t n = tr->n ? tr->n : 1;
+    double *gx = ap_calloc(n, sizeof *gx), *gy = ap_malloc(n * sizeof *gy);
+    double *dx = ap_malloc(n * sizeof *dx), *dy = ap_malloc(n * sizeof *dy);
+    for (size_t i = 0; i < tr->n; i++)
+        gy[i] = -dp->launch.g;
+    drag_accel_along(dp, tr, dx, dy);
+    plot_series_accel(p, id, gx, gy, dx, dy, dp->m);
+    free(gx);
+    free(gy);
+    free(dx);
+    free(dy);
 }
 
 static void describe(const void *args, const void *results, const char *title, struct plot *p)
@@ -176,18 +207,26 @@ static void describe(const void *args, const void *results, const char *title, s
                              task_dashed(palette_orange, TASK_LINE_PT),
                              c == 0 ? "Without drag" : NULL);
         plot_series_time(p, id, r->free.t);
-        if (c == 0)
+        if (c == 0) {
             plot_series_path(p, id, r->free.vx, r->free.vy);
+            plot_series_gravity(p, id, dp->launch.g, dp->m);
+        }
         component(&r->drag, c, x, y);
         snprintf(name, sizeof name, "drag_%d", c);
         id = plot_series(p, pn, name, x, y, r->drag.n, plot_line(palette_blue, TASK_LINE_PT),
                          c == 0 ? "With drag" : NULL);
         plot_series_time(p, id, r->drag.t);
-        if (c == 0)
+        if (c == 0) {
             plot_series_path(p, id, r->drag.vx, r->drag.vy);
+            drag_forces(p, id, dp, &r->drag);
+        }
     }
     free(x);
     free(y);
+    if (((const struct args *)args)->energy) {
+        struct energy_flight f = energy_flight_of(&r->drag, dp->m, dp->launch.g);
+        energy_add(&f, NULL, p);
+    }
 }
 
 static void release(void *results)
@@ -210,7 +249,7 @@ const struct task task_drag = {
     .keys = keys,
     .nkeys = TASK_NKEYS(keys),
     .title_keys = title_keys,
-    .args_size = sizeof(struct drag_params),
+    .args_size = sizeof(struct args),
     .results_size = sizeof(struct drag_result),
     .check = check,
     .work = work,

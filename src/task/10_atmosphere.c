@@ -9,33 +9,42 @@
 
 #include "model/atmosphere.h"
 #include "task/common.h"
+#include "task/energy.h"
 
-#define T struct atmo_params
+/* The model's inputs, then what the figure alone uses. */
+struct args {
+    struct atmo_params p;
+    int energy;
+};
+_Static_assert(offsetof(struct args, p) == 0, "the model reads its inputs first");
+
+#define T struct args
 static const struct key_spec keys[] = {
-    KEYS_LAUNCH(300, 45, 0, T, launch),
-    {"cd", KEY_REAL, 0.5, NULL, 0, 1e6, 0, "", "drag coefficient", NULL, TASK_FIELD(T, cd)},
+    KEYS_LAUNCH(300, 45, 0, T, p.launch),
+    {"cd", KEY_REAL, 0.5, NULL, 0, 1e6, 0, "", "drag coefficient", NULL, TASK_FIELD(T, p.cd)},
     {"A", KEY_REAL, 0.01, NULL, 0, 1e6, 0, "m^2", "cross-sectional area", NULL,
-     TASK_FIELD(T, A)},
-    {"m", KEY_REAL, 10, NULL, 0, 1e9, KEY_MIN_OPEN, "kg", "mass", NULL, TASK_FIELD(T, m)},
-    KEY_DT_METHOD(0.01, T, dt),
-    KEY_METHOD(T, method),
-    KEY_RTOL(T, rtol),
-    KEY_OBJECT(T, object),
+     TASK_FIELD(T, p.A)},
+    {"m", KEY_REAL, 10, NULL, 0, 1e9, KEY_MIN_OPEN, "kg", "mass", NULL, TASK_FIELD(T, p.m)},
+    KEY_DT_METHOD(0.01, T, p.dt),
+    KEY_METHOD(T, p.method),
+    KEY_RTOL(T, p.rtol),
+    KEY_OBJECT(T, p.object),
     {"rho0", KEY_REAL, 1.225, NULL, 0, 1e5, 0, "kg/m^3",
      "air density at the ground (y = 0); isa scales the standard to it", NULL,
-     TASK_FIELD(T, rho0)},
+     TASK_FIELD(T, p.rho0)},
     {"atmosphere", KEY_CHOICE, 0, NULL, 0, 0, 0, "",
      "density model: isothermal (rho0 exp(-y/H)) or isa (U.S. Standard Atmosphere 1976 by "
      "geometric height, 0 above 86 km, with its own g0 = 9.80665)",
-     "isothermal,isa", TASK_FIELD(T, model)},
+     "isothermal,isa", TASK_FIELD(T, p.model)},
     {"T0", KEY_REAL, 288.15, NULL, 0, 1e12, KEY_MIN_OPEN, "K",
-     "temperature of the isothermal atmosphere (isa ignores it)", NULL, TASK_FIELD(T, T0)},
+     "temperature of the isothermal atmosphere (isa ignores it)", NULL, TASK_FIELD(T, p.T0)},
     {"gravity", KEY_CHOICE, 0, NULL, 0, 0, 0, "",
      "uniform, or inverse_square: g R^2/(R+y)^2, R = R_planet, over flat ground",
      "uniform,inverse_square",
-     TASK_FIELD(T, gravity)},
+     TASK_FIELD(T, p.gravity)},
     {"R_planet", KEY_REAL, 6.371e6, NULL, 0, 1e12, KEY_MIN_OPEN, "m",
-     "planet radius, for inverse-square gravity", NULL, TASK_FIELD(T, R_planet)},
+     "planet radius, for inverse-square gravity", NULL, TASK_FIELD(T, p.R_planet)},
+    KEY_ENERGY(T, energy),
 };
 #undef T
 _Static_assert(sizeof(enum atmo_model) == sizeof(int) && sizeof(enum atmo_gravity) == sizeof(int),
@@ -129,6 +138,16 @@ struct results {
     double rho_apogee_alt;
 };
 
+/* energy = on: the thinning air's flight, into q or p (energy_add). */
+static void energy(const struct atmo_params *ap, const struct atmo_result *r,
+                   struct quantities *q, struct plot *p)
+{
+    struct energy_flight f = energy_flight_of(&r->alt, ap->m, ap->launch.g);
+    if (ap->gravity == ATMO_G_INVERSE_SQUARE)
+        f.R = ap->R_planet;
+    energy_add(&f, q, p);
+}
+
 static int run(const void *args, void *results, struct quantities *q, struct ap_err *err)
 {
     const struct atmo_params *ap = args;
@@ -152,6 +171,8 @@ static int run(const void *args, void *results, struct quantities *q, struct ap_
     res->rho_alt = ap_malloc(r->alt.n * sizeof *res->rho_alt);
     atmo_density_along(ap, &r->alt, res->rho_alt);
     res->rho_apogee_alt = atmo_density(ap, r->y_apogee_alt);
+    if (((const struct args *)args)->energy)
+        energy(args, r, q, NULL);
     return 0;
 }
 
@@ -248,8 +269,19 @@ static void describe(const void *args, const void *results, const char *title, s
                                          plot_line(palette_vermillion, TASK_LINE_PT)};
     int p1 = task_ground_panel(p);
     p->panels.v[p1].title = ap_strdup("Trajectories");
-    for (int i = 0; i < 3; i++)
-        task_path(p, p1, names[i], paths[i], styles[i], legends[i]);
+    for (int i = 0; i < 3; i++) {
+        int id = task_path(p, p1, names[i], paths[i], ap->launch.g, ap->m, styles[i],
+                           legends[i]);
+        size_t n = paths[i]->n ? paths[i]->n : 1;
+        double *gx = ap_calloc(n, sizeof *gx), *gy = ap_malloc(n * sizeof *gy);
+        double *dx = ap_malloc(n * sizeof *dx), *dy = ap_malloc(n * sizeof *dy);
+        atmo_accel_along(ap, i, paths[i], gy, dx, dy);
+        plot_series_accel(p, id, gx, gy, i ? dx : NULL, i ? dy : NULL, ap->m);
+        free(gx);
+        free(gy);
+        free(dx);
+        free(dy);
+    }
 
     int p2 = plot_panel(p, "Altitude y (m)", "Air density \xCF\x81 (kg/m\xC2\xB3)");
     p->panels.v[p2].title = ap_strdup("Density along the drag paths");
@@ -292,6 +324,8 @@ static void describe(const void *args, const void *results, const char *title, s
     }
     free(x);
     free(y);
+    if (((const struct args *)args)->energy)
+        energy(ap, r, NULL, p);
 }
 
 static void release(void *results)
@@ -318,7 +352,7 @@ const struct task task_atmosphere = {
     .keys = keys,
     .nkeys = TASK_NKEYS(keys),
     .title_keys = title_keys,
-    .args_size = sizeof(struct atmo_params),
+    .args_size = sizeof(struct args),
     .results_size = sizeof(struct results),
     .check = check,
     .work = work,

@@ -12,11 +12,14 @@
 #include "geo/globe.h"
 #include "model/planet.h"
 #include "task/common.h"
+#include "task/energy.h"
 
 /* The model's inputs, and how the globe is seen. */
 struct args {
     struct planet_params p;
     double view_lat, view_lon, view_distance; /* NaN: chosen from the flight */
+    double m; /* kg: energy and forces */
+    int energy;
 };
 _Static_assert(offsetof(struct args, p) == 0, "the model reads its inputs first");
 
@@ -55,6 +58,8 @@ static const struct key_spec keys[] = {
     {"view_distance", KEY_REAL, 0, NULL, 0, 1e15, KEY_MIN_OPEN | KEY_AUTO, "m",
      "the camera's distance from the planet's centre (auto: the whole path in view)", NULL,
      TASK_FIELD(T, view_distance)},
+    KEY_M(T, m),
+    KEY_ENERGY(T, energy),
 };
 #undef T
 
@@ -122,6 +127,25 @@ static void lat_lon(const struct vec3 *v, size_t n, double *lat, double *lon)
 static void frame_view(const struct args *a, const struct planet_result *r,
                        struct globe_view *v);
 
+/* energy = on: the inertial flight, kinetic m |v|^2 / 2 and potential
+ * G M m (1/R - 1/r), into q or p (energy_add). */
+static void energy(const struct args *a, const struct planet_result *r, struct quantities *q,
+                   struct plot *p)
+{
+    size_t n = r->path.n ? r->path.n : 1;
+    double *v = ap_malloc(3 * n * sizeof *v);
+    for (size_t i = 0; i < r->path.n; i++) {
+        v[i] = r->path.velocity[i].x;
+        v[n + i] = r->path.velocity[i].y;
+        v[2 * n + i] = r->path.velocity[i].z;
+    }
+    struct energy_flight f = {.t = r->path.t, .y = r->altitude, .vx = v, .vy = v + n,
+                              .vz = v + 2 * n, .n = r->path.n, .m = a->m,
+                              .g = a->p.GM / (a->p.R * a->p.R), .R = a->p.R};
+    energy_add(&f, q, p);
+    free(v);
+}
+
 static int run(const void *args, void *results, struct quantities *q, struct ap_err *err)
 {
     const struct planet_params *pp = args;
@@ -165,6 +189,8 @@ static int run(const void *args, void *results, struct quantities *q, struct ap_
     double m[16];
     globe_matrix(&res->view, m);
     quantities_add_list(q, "camera", m, 16);
+    if (((const struct args *)args)->energy)
+        energy(args, r, q, NULL);
     return 0;
 }
 
@@ -536,6 +562,35 @@ static const char *fate_note(enum planet_fate f)
     }
 }
 
+/* The altitude series s moves at (d ground / dt, d altitude / dt): the
+ * speed over the ground, scaled from |r| down to R, and the climb, from
+ * the velocity relative to the turning planet; its acceleration is
+ * gravity, GM / r^2 down the local vertical. For `vectors`. */
+static void altitude_motion(struct plot *p, int s, const struct planet_params *pp,
+                            const struct planet_result *r, double m)
+{
+    size_t n = r->path.n ? r->path.n : 1;
+    double *vx = ap_malloc(n * sizeof *vx), *vy = ap_malloc(n * sizeof *vy);
+    double *gx = ap_calloc(n, sizeof *gx), *gy = ap_malloc(n * sizeof *gy);
+    struct vec3 w = {0, 0, planet_omega(pp->period)};
+    for (size_t i = 0; i < r->path.n; i++) {
+        struct vec3 x = r->path.inertial[i];
+        double d = v3_norm(x);
+        struct vec3 up = v3_scale(x, 1 / d);
+        struct vec3 rel = v3_add(r->path.velocity[i], v3_scale(v3_cross(w, x), -1));
+        double climb = v3_dot(rel, up);
+        vx[i] = pp->R / d * v3_norm(v3_add(rel, v3_scale(up, -climb)));
+        vy[i] = climb;
+        gy[i] = -pp->GM / (d * d);
+    }
+    plot_series_path(p, s, vx, vy);
+    plot_series_accel(p, s, gx, gy, NULL, NULL, m);
+    free(vx);
+    free(vy);
+    free(gx);
+    free(gy);
+}
+
 static void describe(const void *args, const void *results, const char *title, struct plot *p)
 {
     const struct planet_params *pp = args;
@@ -584,9 +639,10 @@ static void describe(const void *args, const void *results, const char *title, s
     int s = plot_series(p, p2, "altitude", r->ground, r->altitude, n,
                         plot_line(palette_blue, TASK_LINE_PT), "On the rotating sphere");
     plot_series_time(p, s, r->path.t);
-    plot_series_path(p, s, NULL, NULL); /* steps of dt at most: chords */
+    altitude_motion(p, s, pp, r, ((const struct args *)args)->m);
     if (res->flat.n)
-        task_path(p, p2, "flat", &res->flat, task_dashed(palette_black, TASK_LINE_PT * 0.9),
+        task_path(p, p2, "flat", &res->flat, pp->GM / (pp->R * pp->R), ((const struct args *)args)->m,
+                  task_dashed(palette_black, TASK_LINE_PT * 0.9),
                   "Flat ground, g\xE2\x82\x80 = GM/R\xC2\xB2");
 
     const struct planet_errors *e = &r->error;
@@ -619,6 +675,8 @@ static void describe(const void *args, const void *results, const char *title, s
     plot_info(p, text);
     task_method_line(text, sizeof text, pp->method, pp->dt, pp->rtol);
     plot_info(p, text);
+    if (((const struct args *)args)->energy)
+        energy(args, r, NULL, p);
 }
 
 static void release(void *results)

@@ -89,11 +89,12 @@ struct plot_style task_dashed(struct rgba color, double width_pt)
 }
 
 int task_path(struct plot *p, int panel, const char *name, const struct trajectory *path,
-              struct plot_style style, const char *legend)
+              double g, double m, struct plot_style style, const char *legend)
 {
     int id = plot_series(p, panel, name, path->x, path->y, path->n, style, legend);
     plot_series_time(p, id, path->t);
     plot_series_path(p, id, path->vx, path->vy);
+    plot_series_gravity(p, id, g, m);
     return id;
 }
 

@@ -39,6 +39,14 @@
 #define KEYS_LAUNCH(u0, theta0, h0, T, f) \
     KEY_U(u0, T, f.u), KEY_THETA(theta0, T, f.theta), KEY_H(h0, T, f.h), KEY_G(9.81, T, f.g)
 
+/* The mass of a task whose model needs none, for its energy and forces. */
+#define KEY_M(T, f) {"m", KEY_REAL, 1, NULL, 0, 1e9, KEY_MIN_OPEN, "kg", \
+                     "mass, for the energy panel and the forces", NULL, TASK_FIELD(T, f)}
+/* `energy = on`: the energy panel (task_energy_panel). */
+#define KEY_ENERGY(T, f) {"energy", KEY_CHOICE, 0, NULL, 0, 0, 0, "", \
+                          "a panel of kinetic, potential and total energy against time " \
+                          "(and the work done by drag)", "off,on", TASK_FIELD(T, f)}
+
 /* The target point (X, Y) of tasks 3 and 5. */
 #define KEY_X(T, f) {"X", KEY_REAL, 1000, NULL, 0, 1e7, KEY_MIN_OPEN, "m", "target distance", \
                      NULL, TASK_FIELD(T, f)}
@@ -110,9 +118,10 @@ int task_ground_panel(struct plot *p);
 struct plot_style task_dashed(struct rgba color, double width_pt);
 
 /* A sampled path as a series of y against x, with its times for the
- * animation; returns the series index. */
+ * animation, under uniform gravity g of a body of mass m (kg; NaN: none,
+ * no forces drawn); returns the series index. */
 int task_path(struct plot *p, int panel, const char *name, const struct trajectory *path,
-              struct plot_style style, const char *legend);
+              double g, double m, struct plot_style style, const char *legend);
 
 /* The target (X, Y) as a star, "Target (X, Y) m" in the legend. */
 void task_target_point(struct plot *p, int panel, double X, double Y);

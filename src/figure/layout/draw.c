@@ -491,6 +491,13 @@ void layout_draw_legend(struct ctx *c, int i)
                                             round(y + L->row * 0.3)}, st.color);
         if (le->kind == LEGEND_LINE)
             layout_stroke(c->dl, (struct dl_point[2]){{sx0, y}, {sx1, y}}, 2, &st, c->sp);
+        if (le->kind == LEGEND_ARROW) {
+            /* The scale bar: as long as its value, at the arrows' scale. */
+            enum plot_arrow_scale k = plot_arrow_kinds[le->arrow].scale;
+            double d[2] = {c->rep->arrow_value[k] * c->rep->arrow_px[k], 0};
+            layout_arrow(c->dl, (struct dl_point){sx0, y}, d, st.color,
+                         layout_arrow_width((enum plot_arrow)le->arrow, c->sp), c->sp, b);
+        }
         int marked = st.marker && (le->series < 0 || c->marks[le->series].n);
         if (marked && le->series >= 0)
             layout_step_markers(c->dl, &(struct dl_point){sc, y}, 1,

@@ -224,6 +224,8 @@ void fig_frame(const struct plot *p, const struct fig_report *rep, const struct 
     for (size_t i = 0; i < nballs; i++)
         dl_markers(dl, &balls[i], 1, DL_MARKER_CIRCLE, PT_BALL * sp, ball_of[i]->style.color,
                    layout_white, 1.2 * sp);
+    for (size_t i = 0; i < nballs; i++)
+        layout_frame_arrows(p, rep, o, (size_t)(ball_of[i] - p->series.v), tau, balls[i], dl);
     free(balls);
     free(ball_of);
     frame_motion(p, &fr, rep, 1, dl);

@@ -117,6 +117,14 @@ struct pstate {
     double occ_key[9];     /* what occ was built for: rectangle, ranges, strides */
 };
 
+/* A `vector_labels` text waiting for the end of the drawing (arrows.c). */
+struct arrow_label {
+    char text[48];
+    int bx[2], by[2]; /* its two places, either side of the arrow */
+    int panel;
+    struct rgba color;
+};
+
 struct ctx {
     double text_t;           /* the reveal time of the texts drawn now (NaN: always) */
     const struct plot *p;
@@ -152,6 +160,7 @@ struct ctx {
     AP_VEC(struct dl_rect) ann_box;   /* per annotated point, if placed */
     AP_VEC(int) ann_ok;
     AP_VEC(char *) dropped;  /* what was left out */
+    AP_VEC(struct arrow_label) arrow_labels; /* drawn last, where they fit (arrows.c) */
     int clock_k;             /* an animation's clock: its panel (-1 none) and box */
     struct dl_rect clock_box;
     double occ_scale;        /* the occupancy grid's cells, in em / 6 (1; larger for the
@@ -370,10 +379,71 @@ void layout_fit_info(struct ctx *c);
  * velocities, else on their chord. */
 void layout_path_state(const struct plot_series *s, double tau, double st[4]);
 
+/* The last sample of s (timed, n >= 1) at or before tau, and never its
+ * last when it has two or more: the interval [lo, lo + 1] holds tau. */
+size_t layout_path_index(const struct plot_series *s, double tau);
+
 /* Append the readout's lines ("\nx = 1.23 m" ... "|v| = 12.3 m/s") of p's
  * main path at time tau to buf; widest 1: the widest text they take over
  * the flight, for the box. Nothing without a path. */
 void layout_readout_text(const struct plot *p, double tau, int widest, char *buf, size_t n);
+
+/* ---- arrows.c: `vectors`, arrows on the paths ---- */
+
+/* Each scale's value and pixels per unit (rep->arrow_value, arrow_px), from
+ * the largest magnitude of its arrows and the plot's size: plot_wh (w, h
+ * px, as a first plan made it), or NULL for an estimate from the grid. */
+void layout_arrow_scales(struct ctx *c, const double *plot_wh);
+
+/* The panel of the first path with arrows, or -1. */
+int layout_arrow_panel(const struct plot *p);
+
+/* " (10 m/s)" for the legend entry l of an arrow, into buf, on the first
+ * entry of its scale; NULL for the others. */
+const char *layout_arrow_scale_text(const struct ctx *c, const struct plot_legend *l,
+                                    char *buf, size_t n);
+
+/* Path s at tau (x, y, vx, vy as layout_path_state, then gx, gy, dx, dy
+ * between its samples). */
+void layout_arrow_state(const struct plot_series *s, double tau, double st[8]);
+
+/* Arrow k of s at state st in panel f, in pixels (d), and its magnitude;
+ * 0 when it is shorter than a pixel or has no direction. */
+int layout_arrow_px(const struct fig_report *rep, const struct fig_panel *f,
+                    const struct plot_series *s, enum plot_arrow k, const double st[8],
+                    double d[2], double *magnitude);
+
+/* An arrow from base along d (px), its shaft `width` px, clipped. */
+void layout_arrow(struct dlist *dl, struct dl_point base, const double d[2], struct rgba color,
+                  double width, double sp, struct dl_rect clip);
+
+/* The shaft width of arrow k, px. */
+double layout_arrow_width(enum plot_arrow k, double sp);
+
+/* The times a path's arrows are drawn at (malloc'd into *out; the count):
+ * a figure's time marks or five, an animation's (for the legend to avoid)
+ * 41 over the flight. */
+size_t layout_arrow_times(const struct plot *p, const struct plot_series *s, int animated,
+                          double **out);
+
+/* A figure's arrows in panel i, recorded in rep->arrows. */
+void layout_draw_arrows(struct ctx *c, int i);
+
+/* The arrows of series si riding its ball at (px) in an animation frame. */
+void layout_frame_arrows(const struct plot *p, const struct fig_report *rep,
+                         const struct fig_opts *o, size_t si, double tau, struct dl_point ball,
+                         struct dlist *dl);
+
+/* Grow the data bounds b (x0, x1, y0, y1) of panel i to hold its arrows'
+ * tips, mapped through f (a first plan's panel) at c's scales. */
+void layout_arrow_extent(const struct ctx *c, int i, const struct fig_panel *f, double b[4]);
+
+/* The arrows' labels, over everything else, each where it overlaps no
+ * text and stays in its plot; a warning counts those left out. */
+void layout_draw_arrow_labels(struct ctx *c);
+
+/* Panel i's arrows marked in occ, for the legend and annotations to avoid. */
+void layout_occupy_arrows(const struct ctx *c, int i, struct occupancy *occ);
 
 /* ---- plan.c: the plan (what is shown, what is given up), the clock, the entry point ---- */
 

@@ -96,6 +96,11 @@ void layout_legend_texts(struct ctx *c)
         } else {
             snprintf(buf, sizeof buf, "%s", l->text);
         }
+        char scale[64];
+        if (l->kind == LEGEND_ARROW && layout_arrow_scale_text(c, l, scale, sizeof scale)) {
+            size_t len = strlen(buf);
+            snprintf(buf + len, sizeof buf - len, "%s", scale);
+        }
         if (l->series >= 0 && c->p->series.v[l->series].steps &&
             c->p->series.v[l->series].style.marker && c->o->markers == FIG_MARKERS_AUTO) {
             size_t shown = c->marks[l->series].n, all = c->p->series.v[l->series].n;
@@ -196,6 +201,7 @@ void layout_build_occupancy(struct ctx *c, int i)
             struct dl_point pt = fig_map(f, p->points.v[k].x, p->points.v[k].y);
             occ_disc(&s->occ, pt, marker_px(c, &p->points.v[k].style) + 1.5);
         }
+    layout_occupy_arrows(c, i, &s->occ);
     occ_finish(&s->occ);
 }
 

@@ -41,7 +41,7 @@ const char *fig_text_role_name(enum fig_text_role r)
 {
     static const char *const names[] = {"title", "panel_title", "tick",       "axis_label",
                                         "legend", "annotation",  "note",       "info",
-                                        "subtitle"};
+                                        "subtitle", "vector_label"};
     return names[r];
 }
 
@@ -130,6 +130,7 @@ static void ctx_init(struct ctx *c, const struct plot *p, const struct fig_opts 
         ticks_extended(s->b[0], s->b[1], 6, &s->tx);
         ticks_extended(s->b[2], s->b[3], 5, &s->ty);
     }
+    layout_arrow_scales(c, NULL);
 }
 
 static void ctx_free(struct ctx *c)
@@ -162,6 +163,7 @@ static void ctx_free(struct ctx *c)
     ap_vec_free(&c->ann_box);
     ap_vec_free(&c->ann_ok);
     ap_vec_free(&c->dropped);
+    ap_vec_free(&c->arrow_labels);
 }
 
 /* The box of text boxed in the top-left corner of panel f at size px. */
@@ -616,6 +618,7 @@ static void draw(struct ctx *c, struct dlist *dl)
         layout_draw_fills(c, i);
         layout_draw_backdrops(c, i);
         layout_draw_series(c, i);
+        layout_draw_arrows(c, i);
         layout_draw_points(c, i);
         layout_draw_frame(c, i);
         layout_draw_colorbar(c, i);
@@ -625,6 +628,7 @@ static void draw(struct ctx *c, struct dlist *dl)
     layout_draw_annotations(c);
     layout_draw_header(c);
     layout_draw_info(c);
+    layout_draw_arrow_labels(c);
     if (p->stamp && p->main_panel >= 0 && p->main_panel < c->np)
         layout_corner_text(o, c->em, p->stamp, &c->fp[p->main_panel], dl);
 }
@@ -662,6 +666,30 @@ int fig_layout(const struct plot *p, const struct fig_opts *o, struct dlist *dl,
         return ap_fail(err, "internal: font size and dpi must be positive");
     struct ctx c;
     ctx_init(&c, p, o, o->width, o->height, rep);
+    int ap = layout_arrow_panel(p);
+    if (ap >= 0 && ap < c.np) {
+        /* Arrows: their scales from the plot's size in a first plan (its
+         * legend says the estimate's values; the real one may differ). */
+        struct fig_report scratch;
+        memset(&scratch, 0, sizeof scratch);
+        struct ctx t;
+        ctx_init(&t, p, o, o->width, o->height, &scratch);
+        layout_plan(&t);
+        double wh[2] = {t.fp[ap].right - t.fp[ap].left, t.fp[ap].bottom - t.fp[ap].top};
+        layout_arrow_scales(&c, wh);
+        /* ... and the axes hold their tips, as the first plan maps them. */
+        for (int i = 0; i < c.np; i++) {
+            struct pstate *s = &c.ps[i];
+            if (p->panels.v[i].exact_x || p->panels.v[i].exact_y || p->panels.v[i].bare)
+                continue;
+            layout_arrow_extent(&c, i, &t.fp[i], s->b0);
+            memcpy(s->b, s->b0, sizeof s->b);
+            ticks_extended(s->b[0], s->b[1], 6, &s->tx);
+            ticks_extended(s->b[2], s->b[3], 5, &s->ty);
+        }
+        ctx_free(&t);
+        fig_report_free(&scratch);
+    }
     layout_plan(&c);
     rep->font_px = c.em;
     rep->style_px = c.sp;
@@ -698,6 +726,9 @@ void fig_report_free(struct fig_report *rep)
         free(rep->series.v[i].marker_at);
         free(rep->series.v[i].time_marks);
     }
+    for (size_t i = 0; i < rep->arrows.n; i++)
+        free(rep->arrows.v[i].series);
+    ap_vec_free(&rep->arrows);
     for (size_t i = 0; i < rep->texts.n; i++)
         free(rep->texts.v[i].text);
     for (size_t i = 0; i < rep->warnings.n; i++)

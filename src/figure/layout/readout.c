@@ -9,7 +9,7 @@
 #include <stdio.h>
 #include <string.h>
 
-void layout_path_state(const struct plot_series *s, double tau, double st[4])
+size_t layout_path_index(const struct plot_series *s, double tau)
 {
     size_t lo = 0, hi = s->n - 1;
     while (hi - lo > 1) {
@@ -19,6 +19,12 @@ void layout_path_state(const struct plot_series *s, double tau, double st[4])
         else
             hi = mid;
     }
+    return lo;
+}
+
+void layout_path_state(const struct plot_series *s, double tau, double st[4])
+{
+    size_t lo = layout_path_index(s, tau), hi = s->n > 1 ? lo + 1 : lo;
     double h = s->t[hi] - s->t[lo], u = h > 0 ? (tau - s->t[lo]) / h : 0;
     if (u < 0)
         u = 0;
