@@ -280,20 +280,7 @@ static int lay_out_plot(const struct scene *s, const struct item *it, struct run
     if (plot->note)
         warn(s, it, fc, o, plot->note);
     plot_time_marks(plot, it->opts.time_marks);
-    unsigned drawn = plot_vectors(plot, it->opts.vectors, it->opts.vector_labels);
-    if (it->opts.vectors & ~drawn) {
-        /* Say which words drew nothing, and why. */
-        static const char *const words[] = {"velocity", "components", "acceleration", "forces"};
-        char msg[256] = "", list[128] = "";
-        for (int b = 0; b < 4; b++)
-            if (it->opts.vectors & ~drawn & (1u << b))
-                snprintf(list + strlen(list), sizeof list - strlen(list), "%s%s",
-                         *list ? ", " : "", words[b]);
-        snprintf(msg, sizeof msg, "vectors = %s: task %d draws none of these (%s)", list,
-                 it->task->number, drawn ? "its paths have no forces, or no acceleration"
-                 : "its curves are not flights with velocities");
-        warn(s, it, fc, o, msg);
-    }
+    plot_vectors(plot, it->opts.vectors, it->opts.vector_labels);
     if (animated) {
         /* The clock: where the task put it (a globe's corner), else in
          * the main panel's; clock = off takes it away. */

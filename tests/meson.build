@@ -213,6 +213,21 @@ if sys_python.found()
   # counts, auto steps, the cap with its warning, errors.
   test('time-marks', sys_python, args : [files('test_time_marks.py')], env : test_env,
        timeout : 300)
+  # vectors: every arrow of tasks 2, 9 and 11 (figures at five times and at
+  # time marks, animation frames) where the equations put it, at 85 mm and
+  # 1600 px: base, direction within 1 degree and length within 1 px of
+  # px_per_unit x |v|, |a|, m g, m k |v| v, in summary.json and measured in
+  # the PNG's pixels; the scales against sqrt(w h)/6 at extremes, the
+  # legend's scale bar, labels, errors and the no-mass warning.
+  test('vectors', sys_python, args : [files('test_vectors.py')], env : test_env,
+       timeout : 300)
+  # energy = on: the Energy panel's kinetic, potential, total, drag_work and
+  # bounce_loss from the CSV against the closed form (tasks 1, 2, 4, 6),
+  # SciPy's DOP853 with the drag's work integrated (tasks 9, 10), the
+  # bounces' (1 - e^2) m v_y^2 / 2 (task 8), v^2/2 - G M / r (task 11);
+  # verlet's second order; the launch, apogee and landing records.
+  test('energy', sys_python, args : [files('test_energy.py')], env : test_env,
+       timeout : 300)
   # Issue 26: object = baseball ... against the rule books' ranges and the
   # papers' drag coefficients, overrides, sweeps, titles and a typo.
   test('objects', sys_python, args : [files('test_objects.py')], env : test_env,

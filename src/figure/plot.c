@@ -287,6 +287,7 @@ unsigned plot_vectors(struct plot *p, unsigned set, int labels)
         }
     }
     p->vectors = drawn;
+    p->vectors_asked = set;
     p->vector_labels = labels && drawn;
     return drawn;
 }

@@ -208,6 +208,7 @@ struct plot {
     AP_VEC(struct plot_sphere) spheres;
     AP_VEC(struct plot_legend) legend;
     unsigned vectors;     /* enum plot_vector bits: arrows on the paths (plot_vectors) */
+    unsigned vectors_asked; /* ... and those the scene asked for */
     int vector_labels;    /* 1: each arrow's magnitude written beside it */
     double time_step;     /* s between time marks on paths; 0: none (plot_time_marks) */
     AP_VEC(char *) info; /* result lines, shown in a free cell of the panel grid */

@@ -16,7 +16,8 @@ static double potential(const struct energy_flight *f, double y)
     return f->R > 0 ? f->m * f->g * f->R * y / (f->R + y) : f->m * f->g * y;
 }
 
-/* The first apogee: the vertex of the parabola through the highest of the
+/* The first apogee of a flight in space (task 11, whose velocity is not
+ * along its height): the vertex of the parabola through the highest of the
  * first rise's samples and its neighbours (its time), or the launch. */
 static double apogee_time(const struct energy_flight *f)
 {
@@ -51,6 +52,58 @@ static void values_at(const struct energy_flight *f, const struct energy *e, dou
         out[1 + i] = v[i] ? v[i][k] + (v[i][j] - v[i][k]) * u : 0;
 }
 
+/* v at time tau on the parabola through samples j0 < j0 + 1 < j0 + 2 of t
+ * (Lagrange), or on the chord of the first two when there are only two. */
+static double quadratic_at(const double *t, const double *v, size_t j0, size_t n, double tau)
+{
+    if (j0 + 2 >= n || !(t[j0 + 2] > t[j0 + 1]) || !(t[j0 + 1] > t[j0])) {
+        double h = t[j0 + 1] - t[j0];
+        return v[j0] + (h > 0 ? (v[j0 + 1] - v[j0]) * (tau - t[j0]) / h : 0);
+    }
+    double a = t[j0], b = t[j0 + 1], c = t[j0 + 2];
+    return v[j0] * (tau - b) * (tau - c) / ((a - b) * (a - c)) +
+           v[j0 + 1] * (tau - a) * (tau - c) / ((b - a) * (b - c)) +
+           v[j0 + 2] * (tau - a) * (tau - b) / ((c - a) * (c - b));
+}
+
+/* A planar flight's first apogee, where v_y turns from up to down: on the
+ * cubic Hermite of y through both samples' heights and v_y (exact for a
+ * parabola), v_x and what was lost on the parabola through them and the
+ * next sample. 0 when it has none inside (it starts going down: the launch
+ * is its highest point). */
+static int planar_apogee(const struct energy_flight *f, const struct energy *e, double out[5])
+{
+    size_t k = 0;
+    while (k + 1 < f->n && !(f->vy[k] > 0 && f->vy[k + 1] <= 0 && f->t[k + 1] > f->t[k]))
+        k++;
+    if (k + 1 >= f->n)
+        return 0;
+    double h = f->t[k + 1] - f->t[k], y0 = f->y[k], y1 = f->y[k + 1];
+    double m0 = h * f->vy[k], m1 = h * f->vy[k + 1];
+    /* y'(u) = A u^2 + B u + m0, positive at 0 and not at 1: bisected. */
+    double A = 6 * y0 + 3 * m0 - 6 * y1 + 3 * m1, B = -6 * y0 - 4 * m0 + 6 * y1 - 2 * m1;
+    double lo = 0, hi = 1;
+    for (int i = 0; i < 60; i++) {
+        double mid = 0.5 * (lo + hi);
+        if ((A * mid + B) * mid + m0 > 0)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    double u = 0.5 * (lo + hi), u2 = u * u, u3 = u2 * u;
+    double y = (2 * u3 - 3 * u2 + 1) * y0 + (u3 - 2 * u2 + u) * m0 + (-2 * u3 + 3 * u2) * y1 +
+               (u3 - u2) * m1;
+    double tau = f->t[k] + u * h;
+    size_t j0 = k > 0 && k + 2 >= f->n ? k - 1 : k;
+    double vx = quadratic_at(f->t, f->vx, j0, f->n, tau);
+    out[0] = tau;
+    out[1] = 0.5 * f->m * vx * vx;
+    out[2] = potential(f, y);
+    out[3] = out[1] + out[2];
+    out[4] = e->lost ? quadratic_at(f->t, e->lost, j0, f->n, tau) : 0;
+    return 1;
+}
+
 void energy_of(const struct energy_flight *f, struct energy *e)
 {
     size_t n = f->n ? f->n : 1;
@@ -79,7 +132,8 @@ void energy_of(const struct energy_flight *f, struct energy *e)
     if (f->n == 0)
         return;
     values_at(f, e, f->t[0], e->at[0]);
-    values_at(f, e, apogee_time(f), e->at[1]);
+    if (f->vz || !planar_apogee(f, e, e->at[1]))
+        values_at(f, e, apogee_time(f), e->at[1]);
     values_at(f, e, f->t[f->n - 1], e->at[2]);
 }
 

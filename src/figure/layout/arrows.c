@@ -58,6 +58,24 @@ void layout_arrow_state(const struct plot_series *s, double tau, double st[8])
     for (int j = 0; j < 4; j++)
         if (a[j])
             st[4 + j] = a[j][lo] + (a[j][hi] - a[j][lo]) * u;
+    if (!(h > 0) || !s->vx)
+        return;
+    /* The velocity on the cubic Hermite through both ends' velocities and
+     * accelerations (fourth order, as RK4's interpolant), and the
+     * acceleration its derivative: drag is what it adds to gravity. */
+    double u2 = u * u, u3 = u2 * u;
+    double h00 = 2 * u3 - 3 * u2 + 1, h10 = u3 - 2 * u2 + u, h01 = -2 * u3 + 3 * u2,
+           h11 = u3 - u2;
+    double d00 = (6 * u2 - 6 * u) / h, d10 = 3 * u2 - 4 * u + 1, d01 = (-6 * u2 + 6 * u) / h,
+           d11 = 3 * u2 - 2 * u;
+    const double *v[2] = {s->vx, s->vy}, *g[2] = {s->gx, s->gy}, *dr[2] = {s->dx, s->dy};
+    for (int c = 0; c < 2; c++) {
+        double a0 = g[c][lo] + (dr[c] ? dr[c][lo] : 0), a1 = g[c][hi] + (dr[c] ? dr[c][hi] : 0);
+        st[2 + c] = h00 * v[c][lo] + h10 * h * a0 + h01 * v[c][hi] + h11 * h * a1;
+        double acc = d00 * v[c][lo] + d10 * a0 + d01 * v[c][hi] + d11 * a1;
+        if (dr[c])
+            st[6 + c] = acc - st[4 + c];
+    }
 }
 
 /* Whether series s draws arrow k in plot p. */
@@ -115,6 +133,31 @@ void layout_arrow_scales(struct ctx *c, const double *plot_wh)
             continue;
         rep->arrow_value[k] = nice_at_least(most[k] * sample_px(c) / want);
         rep->arrow_px[k] = sample_px(c) / rep->arrow_value[k];
+    }
+}
+
+void layout_arrow_warnings(const struct plot *p, struct fig_report *rep)
+{
+    static const char *const words[] = {"velocity", "components", "acceleration", "forces"};
+    int paths = 0, accel = 0, mass = 0;
+    for (size_t i = 0; i < p->series.n; i++) {
+        const struct plot_series *s = &p->series.v[i];
+        if (!s->path || !s->t || !s->vx || s->n < 2)
+            continue;
+        paths = 1;
+        accel |= s->gx != NULL;
+        mass |= s->gx && s->mass > 0;
+    }
+    for (int b = 0; b < 4; b++) {
+        if (!(p->vectors_asked & ~p->vectors & (1u << b)))
+            continue;
+        const char *why = !paths ? "no curve of this figure is a flight with velocities"
+                          : b == 3 && accel && !mass
+                              ? "forces need a mass, and this task has none (no key m)"
+                              : "no path of this figure has an acceleration";
+        char msg[200];
+        snprintf(msg, sizeof msg, "vectors = %s: nothing drawn, %s", words[b], why);
+        ap_vec_push(&rep->warnings, ap_strdup(msg));
     }
 }
 
@@ -176,9 +219,11 @@ void layout_arrow(struct dlist *dl, struct dl_point base, const double d[2], str
     double hl = fmin(fmax(PT_HEAD * sp, HEAD_MIN_PX), 0.6 * len), hw = fmax(0.42 * hl, width);
     struct dl_point tip = {base.x + d[0], base.y + d[1]};
     struct dl_point neck = {tip.x - ux * hl * 0.85, tip.y - uy * hl * 0.85};
-    if (len - hl * 0.85 > 0.5) {
+    /* The shaft's round cap ends at the base, not half a width behind it. */
+    struct dl_point tail = {base.x + ux * width / 2, base.y + uy * width / 2};
+    if (len - hl * 0.85 - width / 2 > 0.5) {
         struct plot_style st = plot_line(color, width / sp);
-        dl_clip(layout_stroke(dl, (struct dl_point[2]){base, neck}, 2, &st, sp), clip);
+        dl_clip(layout_stroke(dl, (struct dl_point[2]){tail, neck}, 2, &st, sp), clip);
     }
     struct dl_point head[3] = {
         tip,

@@ -395,6 +395,9 @@ void layout_readout_text(const struct plot *p, double tau, int widest, char *buf
  * px, as a first plan made it), or NULL for an estimate from the grid. */
 void layout_arrow_scales(struct ctx *c, const double *plot_wh);
 
+/* A warning for each `vectors` word the scene asked that drew nothing. */
+void layout_arrow_warnings(const struct plot *p, struct fig_report *rep);
+
 /* The panel of the first path with arrows, or -1. */
 int layout_arrow_panel(const struct plot *p);
 

@@ -666,6 +666,7 @@ int fig_layout(const struct plot *p, const struct fig_opts *o, struct dlist *dl,
         return ap_fail(err, "internal: font size and dpi must be positive");
     struct ctx c;
     ctx_init(&c, p, o, o->width, o->height, rep);
+    layout_arrow_warnings(p, rep);
     int ap = layout_arrow_panel(p);
     if (ap >= 0 && ap < c.np) {
         /* Arrows: their scales from the plot's size in a first plan (its
