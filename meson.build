@@ -74,6 +74,7 @@ configure_file(output : 'apogee_config.h', configuration : conf)
 
 core_src = files(
   'src/core/err.c',
+  'src/core/strbuf.c',
   'src/core/vec.c',
   'src/core/utf8.c',
   'src/core/shortest.c',
@@ -98,6 +99,7 @@ core_src = files(
   'src/figure/occupancy.c',
   'src/figure/colormap.c',
   'src/figure/overlay.c',
+  'src/figure/alt.c',
   'src/geo/coast.c',
   'src/geo/globe.c',
   'src/task/task.c',

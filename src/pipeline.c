@@ -75,7 +75,7 @@ static struct writer_job writer_job(const struct scene *s, const struct item *it
     struct writer_job job = {&res->files, st->fd, ap_strdup(rel),
                           ap_strdup(stage_shown(st, rel, shown, sizeof shown)), rgba,
                           it->opts.width, it->opts.height, it->opts.dpi,
-                          ap_utf8_sanitize(source), it->opts.png_level, NULL};
+                          ap_utf8_sanitize(source), it->opts.png_level, NULL, NULL};
     return job;
 }
 
@@ -103,8 +103,8 @@ static unsigned figure_formats(const struct item *it, const struct run_opts *o)
  * (the first as its file). */
 static int write_figure(const struct scene *s, const struct item *it, struct stage *st,
                         struct renderer *rd, struct writer *wr, const struct run_opts *o,
-                        const struct dlist *dl, const char *title, const char *stem,
-                        struct item_result *res, struct ap_err *err)
+                        const struct dlist *dl, const char *title, const char *alt,
+                        const char *stem, struct item_result *res, struct ap_err *err)
 {
     unsigned formats = figure_formats(it, o);
     for (int f = 0; f < FORMAT_COUNT; f++) {
@@ -119,7 +119,9 @@ static int write_figure(const struct scene *s, const struct item *it, struct sta
                 writer_release(wr, rgba);
                 return -1;
             }
-            writer_submit(wr, writer_job(s, it, st, rel, rgba, res));
+            struct writer_job job = writer_job(s, it, st, rel, rgba, res);
+            job.description = alt ? ap_utf8_sanitize(alt) : NULL;
+            writer_submit(wr, job);
         } else {
             char source[1024];
             snprintf(source, sizeof source, "%s [figure %s]", s->source, it->name);
@@ -127,7 +129,7 @@ static int write_figure(const struct scene *s, const struct item *it, struct sta
             double page[2];
             scene_page_pt(&it->opts, page);
             struct vector_doc doc = {page[0], page[1], it->opts.dpi, title, subject,
-                                     "apogee " APOGEE_VERSION, o->epoch};
+                                     "apogee " APOGEE_VERSION, o->epoch, alt};
             struct vector_buf buf = {0};
             enum vector_format vf = f == FORMAT_PDF ? VECTOR_PDF
                                     : f == FORMAT_SVG ? VECTOR_SVG : VECTOR_EPS;
@@ -304,6 +306,13 @@ static int lay_out_plot(const struct scene *s, const struct item *it, struct run
     return 0;
 }
 
+/* The alternative text of it's figure plot: the scene's `alt`, or one
+ * from what the plot shows (after layout: its arrows' legend entries). */
+static char *item_alt(const struct item *it, const struct plot *plot)
+{
+    return *it->opts.alt ? ap_strdup(it->opts.alt) : plot_alt_text(plot);
+}
+
 /* The stages every item shares: font, the task's run and figure content
  * (with its warning, if any), layout and simplification of the still
  * picture. On success the caller owns plot and dl. */
@@ -315,7 +324,11 @@ static int lay_out(const struct scene *s, const struct item *it, struct run_stat
     struct text_font *font = pipeline_font(fc, s, it, o, err);
     if (!font || pipeline_item_plot(it, plot, res, err))
         return -1;
-    return lay_out_plot(s, it, fc, o, font, animated, plot, fo, dl, &res->report, err);
+    if (lay_out_plot(s, it, fc, o, font, animated, plot, fo, dl, &res->report, err))
+        return -1;
+    free(res->alt);
+    res->alt = item_alt(it, plot);
+    return 0;
 }
 
 /* One figure a combination of a sweep, with the same axes: separate
@@ -366,7 +379,13 @@ static int render_each(const struct scene *s, const struct item *it, struct stag
             rc = -1;
             break;
         }
+        char *alt = item_alt(it, &plots[i]);
+        if (i == 0) {
+            free(res->alt);
+            res->alt = ap_strdup(alt);
+        }
         if (!draw) {
+            free(alt);
             dl_free(&dl);
             continue;
         }
@@ -378,8 +397,9 @@ static int render_each(const struct scene *s, const struct item *it, struct stag
             else
                 writer_submit(wr, frame_job(s, it, st, rel, rgba, res, cache));
         } else {
-            rc = write_figure(s, it, st, rd, wr, o, &dl, plots[i].title, rel, res, err);
+            rc = write_figure(s, it, st, rd, wr, o, &dl, plots[i].title, alt, rel, res, err);
         }
+        free(alt);
         dl_free(&dl);
         if (i > 0)
             fig_report_free(&rep);
@@ -544,7 +564,7 @@ static int render_figure(const struct scene *s, const struct item *it, struct st
         res->csv = ap_strdup(rel);
     }
     double t2 = now_ms();
-    int rc = write_figure(s, it, st, rd, wr, o, &dl, plot.title, it->name, res, err);
+    int rc = write_figure(s, it, st, rd, wr, o, &dl, plot.title, res->alt, it->name, res, err);
     plot_free(&plot);
     dl_free(&dl);
     if (rc)
@@ -570,6 +590,7 @@ void pipeline_result_free(struct item_result *r)
     fig_report_free(&r->report);
     free(r->file);
     free(r->csv);
+    free(r->alt);
 }
 
 /* The frames of an unsharded run's animation r, NAME/frame_*.png in the

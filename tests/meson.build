@@ -211,6 +211,13 @@ if sys_python.found()
   # Issue 26: dots every 0.1 s on every path, where the equations put the
   # ball (task 2's closed form, task 9 by SciPy), at 85 mm and 1600 px;
   # counts, auto steps, the cap with its warning, errors.
+  # Issue 27: every series, marker and arrow colour of the shipped scenes
+  # and of sweeps, arrows and energy panels drawn here at 3:1 or more
+  # against white; sweeps ordered by value in greyscale, two keys as colour
+  # and line style; the alternative text in the SVG, PDF, PNG, summary.json
+  # and gallery, with the results it must name, and alt = ... replacing it.
+  test('access', sys_python, args : [files('test_access.py')], env : test_env,
+       timeout : 300)
   test('time-marks', sys_python, args : [files('test_time_marks.py')], env : test_env,
        timeout : 300)
   # vectors: every arrow of tasks 2, 9 and 11 (figures at five times and at

@@ -407,7 +407,7 @@ expect_error sweep_two_key_overlay ":4: \\[figure f\\] sweep: an overlay of two 
 [figure f]
 task = 2
 u = 5, 10, 15
-theta = 20, 40, 60
+theta = 20, 30, 40, 50, 60, 70
 EOF2
 expect_error sweep_check_names_value ":3: \\[figure f\\] theta \\(in the sweep, at theta = 0\\): " <<'EOF2'
 [figure f]

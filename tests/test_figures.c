@@ -13,8 +13,7 @@
 #include "placement.h"
 
 static const int BLUE[3] = {0, 114, 178}, VERMILLION[3] = {213, 94, 0},
-                 GREEN[3] = {0, 158, 115}, ORANGE[3] = {230, 159, 0}, SKY[3] = {86, 180, 233},
-                 PURPLE[3] = {204, 121, 167};
+                 GREEN[3] = {0, 158, 115}, ORANGE[3] = {192, 132, 0};
 static const double D2R = M_PI / 180;
 
 #define NS 4000
@@ -140,6 +139,8 @@ static void task3(const char *dir)
     o.nothers = 2;
     o.marks = marks;
     o.nmarks = 1;
+    o.require_coverage = 0; /* long dashes */
+    o.centre_limit = 1.5;
     report("task 3 high ball", check_curve(&f.im, &m, &high, &o), 300);
 
     o = hue(GREEN, m.left, m.right);
@@ -201,6 +202,10 @@ static void task5(const char *dir)
         o.marks = marks;
         o.nmarks = 2;
         o.min_alpha = 0.25; /* the shaded region tints the background */
+        if (k == 1 || k == 3) { /* long dashes, dots */
+            o.require_coverage = 0;
+            o.centre_limit = 1.5;
+        }
         report(names[k], check_curve(&f.im, &m, &c[k], &o), 150);
     }
     /* The dashed bounding parabola, in black, clear of the ground line. */
@@ -237,7 +242,23 @@ static void task7(const char *dir)
         free_fig(&f);
         return;
     }
-    const int *colours[6] = {BLUE, VERMILLION, GREEN, ORANGE, SKY, PURPLE};
+    /* Ordered angles: the sequential map's colours, as summary.json gives
+     * them (the curves' places are what is checked). */
+    int colour_of[6][3];
+    const int *colours[6];
+    for (int k = 0; k < n && k < 6; k++) {
+        char label[16];
+        snprintf(label, sizeof label, "y_%d", k);
+        const cJSON *s, *series = cJSON_GetObjectItemCaseSensitive(f.item, "series");
+        cJSON_ArrayForEach(s, series) {
+            const cJSON *l = cJSON_GetObjectItemCaseSensitive(s, "label");
+            if (cJSON_IsString(l) && strcmp(l->valuestring, label) == 0)
+                for (int c = 0; c < 3; c++)
+                    colour_of[k][c] = cJSON_GetArrayItem(
+                        cJSON_GetObjectItemCaseSensitive(s, "color"), c)->valueint;
+        }
+        colours[k] = colour_of[k];
+    }
     struct curve_px yx[6], rt[6];
     for (int k = 0; k < n; k++) {
         double th = cJSON_GetArrayItem(angles, k)->valuedouble * D2R;
@@ -532,6 +553,8 @@ static void t10_density(const char *tag, struct fig *f, const struct air *air,
     o.nothers = 1;
     o.marks = marks;
     o.nmarks = 2;
+    o.require_coverage = 0; /* long dashes */
+    o.centre_limit = 1.5;
     snprintf(what, sizeof what, "%s density, thinning", tag);
     report(what, check_curve(&f->im, &m, &dens, &o), 300);
     o = hue(BLUE, m.left, marks[0][0]);
@@ -575,7 +598,7 @@ static void t10_trajectories(const char *tag, struct fig *f, const struct t10_re
         struct placement_opts o = hue(colours[j], m.left, m.right);
         o.others = others;
         o.nothers = no;
-        if (j == 0) { /* dashed */
+        if (j == 0 || j == 2) { /* dashed, long dashes */
             o.require_coverage = 0;
             o.centre_limit = 1.5;
         }

@@ -124,9 +124,9 @@ static struct pngout_pixels pixels_of(const struct img *m)
 }
 
 static const struct pngout_meta META = {100, "apogee test", "tests/scenes/x.ini [animation a]",
-                                        2};
+                                        2, NULL};
 static const struct pngout_meta META_UTF8 = {72, "apogee test", "sc\xc3\xa8ne.ini [animation b]",
-                                             1};
+                                             1, NULL};
 
 /* ---- decoding ---- */
 

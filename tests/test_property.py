@@ -238,6 +238,25 @@ def check_cover(name, item, folder):
               "(%.0f, %.0f)" % (name, boxes[mk["panel"]], x, y))
 
 
+def contrast(rgb):
+    """WCAG 2.1's contrast ratio of an sRGB colour against white."""
+    def lin(c):
+        c /= 255
+        return c / 12.92 if c <= 0.04045 else ((c + 0.055) / 1.055) ** 2.4
+    r, g, b = (lin(c) for c in rgb)
+    return 1.05 / (0.2126 * r + 0.7152 * g + 0.0722 * b + 0.05)
+
+
+def check_contrast(name, item):
+    """Every series, marker and arrow colour at 3:1 or more against white."""
+    colours = [("series " + s["label"], s["color"]) for s in item.get("series", [])]
+    colours += [("marker", m["color"]) for m in item.get("markers", [])]
+    v = item.get("vectors", {})
+    colours += [("arrow " + k, v["colors"][k]) for k in {a["kind"] for a in v.get("arrows", [])}]
+    low = [(w, c, contrast(c)) for w, c in colours if contrast(c) < 3]
+    check(not low, "%s: colours below 3:1 against white: %s" % (name, low[:3]))
+
+
 def tick_value(text):
     t = text.replace("\u2212", "-").replace("\u2009", "").replace(" ", "")
     return float(t) if re.fullmatch(r"-?\d+(\.\d+)?", t) else None
@@ -366,6 +385,7 @@ def main():
                           "%s: '%s' %s overlaps '%s' %s" % (name, item["texts"][i]["text"], a,
                                                             item["texts"][j]["text"], b))
             check_sizes(name, item)
+            check_contrast(name, item)
             check_cover(name, item, folder)
             check_ticks(name, item)
             # The targets not asserted yet.

@@ -185,7 +185,7 @@ int main(void)
 
     const char *out = getenv("TEST_OUT");
     if (out) {
-        struct pngout_meta meta = {100, "apogee test", "test_render", 6};
+        struct pngout_meta meta = {100, "apogee test", "test_render", 6, NULL};
         struct pngout_pixels pxs = {rgb, W, H, 4, 1};
         unlink(out);
         CHECK(pngout_write(AT_FDCWD, out, out, &pxs, &meta, &err) == 0, "png: %s", err.msg);

@@ -411,7 +411,8 @@ static void check_colorbar(const cJSON *item, const struct image *im, const stru
     }
     CHECK(drops == 0, "the colour bar's L* drops %d times going up (worst %.2f)", drops,
           worst_bar_ldrop);
-    CHECK(prev[0] - first[0] > 50, "the colour bar rises only from L* %.1f to %.1f", first[0],
+    /* viridis to 0.56, where it keeps 3:1 against white: L* 15 to 59. */
+    CHECK(prev[0] - first[0] > 40, "the colour bar rises only from L* %.1f to %.1f", first[0],
           prev[0]);
     /* Its ticks: texts right of the bar. */
     double tv[32], ty[32];

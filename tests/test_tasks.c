@@ -1283,7 +1283,7 @@ static void test_bounce(void)
 
 static struct drag_params drag_defaults(void)
 {
-    struct drag_params p = {{20, rad(30), 2, 9.81}, 1, 1, 0.007854, 0.1, 0.01, INTEG_VERLET, 1e-9, 0};
+    struct drag_params p = {{20, rad(30), 2, 9.81}, 1, 1, 0.007854, 0.1, 0.01, INTEG_VERLET, 1e-9, 0, 0};
     return p;
 }
 

@@ -357,6 +357,11 @@ static int edge_case(const struct image *a, const int plot[4], int x, int y0, in
         if (chroma_at(a, x, j) > CHROMA_MIN &&
             (j < y0 || j > y1 || colour_alpha(a, x, j, c[0], c[1], c[2]) == 0))
             return EDGE_OVERLAP;
+        /* Beside the run, the faint edge of another colour (a dash's end):
+         * it weighs in the run's centre too. */
+        if ((j < y0 || j > y1) && chroma_at(a, x, j) > CHROMA_MIN / 3 &&
+            colour_alpha(a, x, j, c[0], c[1], c[2]) == 0)
+            return EDGE_OVERLAP;
         if (chroma_at(a, x, j) <= CHROMA_MIN && px(a, x, j, 0) < DARK_MAX &&
             px(a, x, j, 1) < DARK_MAX && px(a, x, j, 2) < DARK_MAX)
             return EDGE_OVERLAP;

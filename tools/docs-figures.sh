@@ -58,6 +58,19 @@ four_frames "$TMP/task8/bouncing" docs/figures/task8_frames.png
 # The lesson: the baseball figure and four frames of its video.
 cp "$TMP/lesson/baseball.png" docs/figures/lesson_baseball.png
 four_frames "$TMP/lesson/baseball-flight" docs/figures/lesson_frames.png
+# A sweep and its greyscale print (luminance), side by side.
+"$PY" - "$TMP/sweeps" docs/figures/sweep_greyscale.png <<'PY'
+import sys
+from PIL import Image
+src = sys.argv[1] + "/angles.png"
+a = Image.open(src).convert("RGB")
+a = a.resize((a.width // 2, a.height // 2), Image.LANCZOS)
+g = a.convert("L").convert("RGB")
+out = Image.new("RGB", (a.width * 2 + 8, a.height), "white")
+out.paste(a, (0, 0))
+out.paste(g, (a.width + 8, 0))
+out.save(sys.argv[2], optimize=True)
+PY
 # Arrows and energy: task 2 with every arrow and task 8's energy panel.
 cat > "$TMP/energy.ini" <<'INI'
 [figure energy]

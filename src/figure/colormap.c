@@ -56,6 +56,11 @@ struct rgba colormap_viridis(double t)
                          (float)(a[2] + f * (b[2] - a[2])), 1};
 }
 
+struct rgba colormap_sequential(double t)
+{
+    return colormap_viridis((t > 0 ? (t < 1 ? t : 1) : 0) * COLORMAP_SEQUENTIAL_END);
+}
+
 struct rgba colormap_cycle(int i)
 {
     /* Okabe-Ito, ordered so that neighbours differ most in hue and

@@ -109,6 +109,7 @@ struct fig_mark {
     int panel;
     double x, y, r;
     double t; /* shown from this time on in an animation with reveal (s); NaN: always */
+    struct rgba color; /* its fill */
 };
 
 /* An arrow of a figure (`vectors`): its path, kind and time, from its base

@@ -108,9 +108,33 @@ static int line_seen(const struct overlay_spec *o, const char *line)
 
 struct rgba overlay_color(const struct overlay_spec *o, size_t v)
 {
-    if (o->n > COLORMAP_CYCLE && o->pos)
-        return colormap_viridis(o->pos[v]);
+    if (o->pos)
+        return colormap_sequential(o->pos[v]);
     return colormap_cycle((int)v);
+}
+
+void overlay_dash(int k, double *on_pt, double *off_pt)
+{
+    static const double dash[][2] = {{0, 0}, {6, 3}, {1.5, 2.5}, {10, 3}, {3, 4.5}};
+    const double *d = dash[k % (int)(sizeof dash / sizeof *dash)];
+    *on_pt = d[0];
+    *off_pt = d[1];
+}
+
+/* A curve of a second kind (dashed in a figure of one value, as the
+ * drag-free flight) in an overlay of two keys, whose dashes are the second
+ * key's: this much thinner instead. */
+#define OTHER_KIND_WIDTH 0.5
+
+/* Value v's line style on st: the second swept key's dash; a curve with a
+ * dash of its own (another kind) is drawn thinner instead. */
+static void value_dash(const struct overlay_spec *o, size_t v, struct plot_style *st)
+{
+    if (!o->dash || !(st->width_pt > 0))
+        return;
+    if (st->dash_on_pt > 0)
+        st->width_pt *= OTHER_KIND_WIDTH;
+    overlay_dash(o->dash[v], &st->dash_on_pt, &st->dash_off_pt);
 }
 
 /* Whether value v's markers are drawn: all of them for a few values, the
@@ -208,6 +232,7 @@ void plot_overlay(struct plot *out, const struct overlay_spec *o)
             float a = st.color.a;
             st.color = overlay_color(o, v);
             st.color.a = a;
+            value_dash(o, v, &st);
             char name[160];
             snprintf(name, sizeof name, "%s[%s]", s->name, o->ids[v]);
             copy_series(out, s, name, st);
@@ -259,6 +284,11 @@ void plot_overlay(struct plot *out, const struct overlay_spec *o)
             } else if (own_kinds >= 2) {
                 struct plot_style st = le->style;
                 st.color = palette_grey;
+                if (o->dash && st.dash_on_pt > 0) {
+                    /* Thin and solid: the dashes are the second key's. */
+                    st.width_pt *= OTHER_KIND_WIDTH;
+                    st.dash_on_pt = st.dash_off_pt = 0;
+                }
                 char *k = legend_invariant(o, e) ? ap_strdup(le->text)
                                                  : plot_kind_text(le->text);
                 plot_legend_entry(out, le->panel, k, le->kind, st);
@@ -290,13 +320,16 @@ void plot_overlay(struct plot *out, const struct overlay_spec *o)
         if (keep)
             plot_legend_entry(out, le->panel, le->text, le->kind, le->style);
     }
-    if (o->n <= COLORMAP_CYCLE || !o->pos) {
+    if (o->n <= COLORMAP_CYCLE || !o->pos || o->dash) {
         struct plot_style st = first_own ? first_own->style : plot_line(palette_black, 1.5);
         if (!(st.width_pt > 0))
             st.width_pt = 1.5;
         st.marker = 0;
-        st.dash_on_pt = st.dash_off_pt = 0; /* a colour swatch, whatever the curve's dashes */
         for (size_t v = 0; v < o->n; v++) {
+            /* A colour swatch, whatever the curve's dashes, but for the
+             * line style of a second swept key. */
+            st.dash_on_pt = st.dash_off_pt = 0;
+            value_dash(o, v, &st);
             st.color = overlay_color(o, v);
             plot_legend_entry(out, out->main_panel, o->labels[v], LEGEND_LINE, st);
         }

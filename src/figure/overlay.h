@@ -27,7 +27,10 @@ struct overlay_spec {
     const struct plot *plots; /* their figures */
     char *const *labels;      /* legend text of each: "θ = 30°" */
     char *const *ids;         /* each one's part of series names: "theta=30" */
-    const double *pos;        /* each value's place 0..1 on the colour bar, or NULL */
+    const double *pos;        /* each value's place 0..1 on the colour bar (of the first
+                               * swept key), or NULL: not ordered numbers */
+    const int *dash;          /* with a second swept key: each value's index of it, drawn
+                               * as a line style (overlay_dash); NULL for none */
     const char *bar_label;    /* the colour bar's label: "θ (°)" */
     double bar_lo, bar_hi;    /* the values at its ends */
     const char *title;
@@ -36,7 +39,15 @@ struct overlay_spec {
 /* The one figure (see above) into out, which plot_free releases. */
 void plot_overlay(struct plot *out, const struct overlay_spec *o);
 
-/* The colour of value v's curves. */
+/* The colour of value v's curves: the sequential map at its place when the
+ * values are ordered numbers, else the categorical cycle. */
 struct rgba overlay_color(const struct overlay_spec *o, size_t v);
+
+/* The line styles of a second swept key: at most this many values. */
+#define OVERLAY_DASHES 5
+
+/* Line style k of a second swept key (solid, dashed, dotted, ...), its
+ * dash and gap lengths in points (0, 0: solid). */
+void overlay_dash(int k, double *on_pt, double *off_pt);
 
 #endif

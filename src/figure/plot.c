@@ -13,10 +13,14 @@
 const struct rgba palette_blue = RGB(0, 114, 178);
 const struct rgba palette_vermillion = RGB(213, 94, 0);
 const struct rgba palette_green = RGB(0, 158, 115);
-const struct rgba palette_orange = RGB(230, 159, 0);
-const struct rgba palette_sky = RGB(86, 180, 233);
-const struct rgba palette_purple = RGB(204, 121, 167);
-const struct rgba palette_yellow = RGB(240, 228, 66);
+/* Okabe-Ito's orange, sky blue, reddish purple and yellow darkened (their
+ * linear RGB scaled, the hue kept) to 3.2:1 against white, WCAG 2.1's
+ * 1.4.11 asks 3:1 of graphics a reader needs (230, 159, 0 was 2.25:1, 240,
+ * 228, 66 1.3:1); the other five have it as they are (README, "Colours"). */
+const struct rgba palette_orange = RGB(192, 132, 0);
+const struct rgba palette_sky = RGB(71, 151, 197);
+const struct rgba palette_purple = RGB(199, 118, 163);
+const struct rgba palette_yellow = RGB(154, 146, 39);
 const struct rgba palette_black = RGB(0, 0, 0);
 const struct rgba palette_grey = RGB(110, 110, 110);
 

@@ -14,8 +14,8 @@
 #include "core/vec.h"
 #include "figure/dlist.h"
 
-/* The Okabe-Ito palette: distinguishable with every common colour-vision
- * deficiency, and in greyscale print by lightness. */
+/* The Okabe-Ito palette, its light four darkened to 3:1 against white:
+ * distinguishable with every common colour-vision deficiency. */
 extern const struct rgba palette_blue, palette_vermillion, palette_green, palette_orange,
     palette_sky, palette_purple, palette_yellow, palette_black, palette_grey;
 
@@ -344,6 +344,10 @@ void plot_superscript(char *buf, size_t n, int e);
  * (5.069, 3.282) m" is "Apogee", "Range R = 11.15 m" is "Range R", "Path:
  * e = 0.7" is "Path". */
 char *plot_kind_text(const char *text);
+
+/* The figure's alternative text (malloc'd), from what it shows: its title,
+ * panels and axes, legend entries, colour bar, Results box and note. */
+char *plot_alt_text(const struct plot *p);
 
 /* Add a line of results to the figure's info box (copied). */
 void plot_info(struct plot *p, const char *line);

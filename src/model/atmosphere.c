@@ -138,7 +138,7 @@ int atmo_run(const struct atmo_params *p, struct atmo_result *r, struct ap_err *
     for (int i = 0; i < 3; i++) {
         struct integ_opts o = {.method = p->method, .dt = p->dt,
                                .max_steps = INTEG_BUDGET_STEPS - used, .accel = accel,
-                               .accel_ctx = &ctx[i], .drag = drag_only,
+                               .accel_ctx = &ctx[i], .drag = p->work ? drag_only : NULL,
                                .rate = i && p->method != INTEG_RK45 ? rate : NULL,
                                .rtol = p->rtol};
         if (integ_fly(&o, start, path[i], &f[i], err)) {

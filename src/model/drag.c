@@ -58,7 +58,7 @@ int drag_run(const struct drag_params *p, struct drag_result *r, struct ap_err *
      * known, then the drag one with what is left. */
     struct integ_opts o = {.method = p->method, .dt = p->dt, .max_steps = INTEG_BUDGET_STEPS,
                            .accel = drag_accel, .accel_ctx = &without, .rtol = p->rtol,
-                           .drag = drag_only};
+                           .drag = p->work ? drag_only : NULL};
     struct integ_flight f;
     if (integ_fly(&o, start, &r->free, &f, err) ||
         integ_flight_error(&o, start, &f, &r->e_free, err))

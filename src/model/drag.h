@@ -20,6 +20,7 @@ struct drag_params {
     enum integ_method method;
     double rtol;  /* rk45 */
     int object;   /* the task's `object` (objects.h): m, A and cd are filled already */
+    int work;     /* 1: the paths keep drag's work (trajectory.w), for the energy panel */
 };
 
 struct drag_result {

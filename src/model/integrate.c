@@ -92,6 +92,24 @@ static void accel(const struct integ_opts *o, const struct integ_state *s, doubl
     o->accel(s, o->accel_ctx, ax, ay);
 }
 
+/* The state at a + tau on the cubic Hermite through both ends' positions
+ * and velocities (and velocities and accelerations for v). */
+static struct integ_state hermite(const struct step *st, double tau)
+{
+    const struct integ_state *a = &st->a, *b = &st->b;
+    double h = b->t - a->t;
+    struct integ_state s;
+    s.t = a->t + tau;
+    double u = h > 0 ? tau / h : 0, u2 = u * u, u3 = u2 * u;
+    double h00 = 2 * u3 - 3 * u2 + 1, h10 = u3 - 2 * u2 + u, h01 = -2 * u3 + 3 * u2,
+           h11 = u3 - u2;
+    s.x = h00 * a->x + h10 * h * a->vx + h01 * b->x + h11 * h * b->vx;
+    s.y = h00 * a->y + h10 * h * a->vy + h01 * b->y + h11 * h * b->vy;
+    s.vx = h00 * a->vx + h10 * h * st->ax0 + h01 * b->vx + h11 * h * st->ax1;
+    s.vy = h00 * a->vy + h10 * h * st->ay0 + h01 * b->vy + h11 * h * st->ay1;
+    return s;
+}
+
 /* State inside the step at a + tau. */
 static struct integ_state interpolate(const struct integ_opts *o, const struct step *st,
                                       double tau)
@@ -108,15 +126,7 @@ static struct integ_state interpolate(const struct integ_opts *o, const struct s
         s.vy = a->vy + (b->vy - a->vy) * f;
         return s;
     }
-    /* Cubic Hermite basis on [0, h]. */
-    double u = h > 0 ? tau / h : 0, u2 = u * u, u3 = u2 * u;
-    double h00 = 2 * u3 - 3 * u2 + 1, h10 = u3 - 2 * u2 + u, h01 = -2 * u3 + 3 * u2,
-           h11 = u3 - u2;
-    s.x = h00 * a->x + h10 * h * a->vx + h01 * b->x + h11 * h * b->vx;
-    s.y = h00 * a->y + h10 * h * a->vy + h01 * b->y + h11 * h * b->vy;
-    s.vx = h00 * a->vx + h10 * h * st->ax0 + h01 * b->vx + h11 * h * st->ax1;
-    s.vy = h00 * a->vy + h10 * h * st->ay0 + h01 * b->vy + h11 * h * st->ay1;
-    return s;
+    return hermite(st, tau);
 }
 
 /* Drag work: the power drag takes from the motion at s, per kg. */
@@ -312,6 +322,10 @@ static int fly_rk45(const struct integ_opts *o, struct integ_state start,
         int lands = b.y <= 0 && (ya[1] > 0 || b.vy < 0);
         double tau = lands ? locate_substep(&d, ta, ya, d.y, h, 1, at) : h;
         if (o->drag && path) {
+            /* The nodes' states on the method's own sub-steps: fifth order,
+             * as the flight (the cubic Hermite through the ends costs
+             * nothing but is fourth order: 7e-8 of strong drag's work, and
+             * Simpson's rule 1e-7, against 1e-10 so). */
             for (int j = 0; j < 3; j++) {
                 double y[4];
                 dopri_substep(&d, ta, ya, gl_node[j] * tau, y);

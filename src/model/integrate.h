@@ -56,8 +56,9 @@ struct integ_opts {
     double rtol;          /* INTEG_RK45's tolerance (dopri.h) */
     /* The part of accel that is drag, or NULL. With it, integ_fly keeps the
      * work drag has done on the path (path->w), by three-point Gauss-Legendre
-     * quadrature of its power over each step, on the method's own in-step
-     * states: as accurate as the flight itself. */
+     * quadrature of its power over each step, on the method's in-step states
+     * (Verlet's quadratic, RK4's cubic Hermite, rk45's own sub-steps: three
+     * more steps' work each step, so only when asked). */
     integ_accel drag;
 };
 

@@ -127,7 +127,7 @@ static int write_diff(struct cmp *c, const struct pngin_image *nw, const struct 
     stage_shown(&c->st, diff_rel, shown, sizeof shown);
     char *source = cmp_strf("compare: %s/%s against %s", c->out, c->stem, c->base);
     struct pngout_pixels px = {rgb, nw->width, nw->height, 3, 0};
-    struct pngout_meta meta = {c->dpi, "apogee " APOGEE_VERSION, source, 6};
+    struct pngout_meta meta = {c->dpi, "apogee " APOGEE_VERSION, source, 6, NULL};
     int rc = pngout_write(c->st.fd, diff_rel, shown, &px, &meta, err);
     free(source);
     free(rgb);

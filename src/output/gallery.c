@@ -146,9 +146,14 @@ static void put_item_thumb(struct page *p, int dir, const char *stem, const cJSO
         free(t.s);
         return;
     }
-    char shown[1200], alt[700];
+    char shown[1200], alt[MAX_ALT + 700];
     snprintf(shown, sizeof shown, "%s/%s", stem, rel);
-    snprintf(alt, sizeof alt, "%s: %s", name ? name : "item", rel);
+    /* The figure's own alternative text (summary.json's), else its name. */
+    const char *own = page_json_str(item, "alt");
+    if (own)
+        snprintf(alt, sizeof alt, "%s", own);
+    else
+        snprintf(alt, sizeof alt, "%s: %s", name ? name : "item", rel);
     struct page h = {0};
     thumb_href(&h, stem, rel);
     page_put_thumb(p, dir, rel, shown, h.s, alt);

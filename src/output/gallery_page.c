@@ -343,7 +343,7 @@ static int thumb_png(int dir, const char *rel, const char *shown, unsigned char 
     unsigned char *rgb = shrink(&img, w, h);
     pngin_free(&img);
     struct pngout_pixels px = {rgb, *w, *h, 3, 0};
-    struct pngout_meta meta = {96, "apogee " APOGEE_VERSION, shown, 9};
+    struct pngout_meta meta = {96, "apogee " APOGEE_VERSION, shown, 9, NULL};
     struct ap_err e;
     int rc = pngout_encode_mem(&px, &meta, png, size, &e);
     free(rgb);
@@ -379,7 +379,7 @@ void page_put_thumb(struct page *p, int dir, const char *rel, const char *shown,
     page_put(p, "<a href=\"");
     page_put(p, href);
     page_putf(p, "\"><img width=\"%d\" height=\"%d\" alt=\"", w, h);
-    page_put_text(p, alt, MAX_TEXT);
+    page_put_text(p, alt, MAX_ALT);
     page_put(p, "\" src=\"data:image/png;base64,");
     put_base64(p, png, size);
     page_put(p, "\"></a>");

@@ -23,6 +23,7 @@ enum {
     MAX_ROWS = 40,      /* parameters or quantities of one card */
     MAX_WARNINGS = 20,  /* warnings of one card */
     MAX_TEXT = 300,     /* bytes of one string shown */
+    MAX_ALT = 2048,     /* ... and of an image's alternative text */
     MAX_VALUE = 240,    /* bytes of one value shown */
     MAX_DIFFS = 4,      /* diff thumbnails of one changed item */
     MAX_DIFF_ROWS = 20, /* rows of one changed item's table of files */

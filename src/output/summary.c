@@ -264,6 +264,13 @@ static void add_vectors(cJSON *o, const struct fig_report *rep)
     }
     if (!v)
         return;
+    /* Each kind's colour. */
+    cJSON *colors = cJSON_AddObjectToObject(v, "colors");
+    for (int k = 0; k < ARROW_COUNT; k++) {
+        const struct rgba *c = &plot_arrow_kinds[k].color;
+        int rgb[3] = {(int)lround(c->r * 255), (int)lround(c->g * 255), (int)lround(c->b * 255)};
+        cJSON_AddItemToObject(colors, plot_arrow_kinds[k].name, cJSON_CreateIntArray(rgb, 3));
+    }
     cJSON *arrows = cJSON_AddArrayToObject(v, "arrows");
     for (size_t i = 0; i < rep->arrows.n; i++) {
         const struct fig_arrow *a = &rep->arrows.v[i];
@@ -295,6 +302,8 @@ static cJSON *item_json(const struct item_result *r, const struct stage *st)
     if (r->csv)
         cJSON_AddItemToArray(files, cJSON_CreateString(r->csv));
     add_hashes(o, files, st);
+    if (r->alt)
+        cJSON_AddStringToObject(o, "alt", r->alt);
     /* The picture: pixels, their resolution and the page of a vector file. */
     double size[2] = {it->opts.width, it->opts.height}, page[2];
     scene_page_pt(&it->opts, page);
@@ -446,6 +455,9 @@ static cJSON *item_json(const struct item_result *r, const struct stage *st)
         double xy[2] = {m->x, m->y};
         cJSON_AddItemToObject(mj, "px", json_numbers(xy, 2));
         json_add_number(mj, "r", m->r);
+        int rgb[3] = {(int)lround(m->color.r * 255), (int)lround(m->color.g * 255),
+                      (int)lround(m->color.b * 255)};
+        cJSON_AddItemToObject(mj, "color", cJSON_CreateIntArray(rgb, 3));
         if (isfinite(m->t))
             json_add_number(mj, "t", m->t);
         cJSON_AddItemToArray(marks, mj);

@@ -18,6 +18,7 @@ struct item_result {
     char *file; /* relative to the summary's folder: "NAME.png" or "NAME"
                  * (keep_frames = no: its first video) */
     char *csv;   /* "NAME.csv" when csv = on, else NULL */
+    char *alt;   /* its alternative text (plot_alt_text, or the scene's `alt`) */
     AP_VEC(char *) more; /* a separate sweep's other files, or an animation's
                           * videos (NAME.mp4, NAME.webm, NAME.gif), in order */
     struct quantities *swept; /* a sweep's quantities, one set a combination */

@@ -117,7 +117,7 @@ static double cpu_ms(void)
 
 static void run_job(struct writer *w, struct writer_job *j)
 {
-    struct pngout_meta meta = {j->dpi, w->software, j->source, j->level};
+    struct pngout_meta meta = {j->dpi, w->software, j->source, j->level, j->description};
     struct pngout_pixels px = {j->rgba, j->width, j->height, 4, 1};
     struct ap_err err;
     double t0 = cpu_ms();
@@ -133,6 +133,7 @@ static void run_job(struct writer *w, struct writer_job *j)
     free(j->rel);
     free(j->shown);
     free(j->source);
+    free(j->description);
     pthread_mutex_lock(&w->lock);
     j->status->encoded += !rc;
     j->status->encode_ms += ms;

@@ -35,6 +35,7 @@ struct writer_job {
     char *source;
     int level;
     struct pngf_cache *frames; /* an animation's band cache (held by the job), or NULL */
+    char *description;         /* iTXt Description (a figure's alt text), or NULL; owned */
 };
 
 /* Start a pool of `threads` workers (0: encode in writer_submit itself). */

@@ -191,14 +191,18 @@ static size_t begin_chunk(struct out *o, const char type[4])
     return start;
 }
 
-/* Software as tEXt; Source as tEXt when ASCII, else uncompressed iTXt. */
-static void text_chunk(struct out *o, const char *key, const char *text)
+/* Software as tEXt; Source as tEXt when ASCII, else uncompressed iTXt;
+ * with lang (the Description's "en"), iTXt in that language. */
+static void text_chunk(struct out *o, const char *key, const char *text, const char *lang)
 {
-    int latin = ap_ascii(text);
+    int latin = !lang && ap_ascii(text);
     size_t at = begin_chunk(o, latin ? "tEXt" : "iTXt");
     put(o, key, strlen(key) + 1);
-    if (!latin)
-        put(o, "\0\0\0\0", 4); /* not compressed, method 0, no language, no translation */
+    if (!latin) {
+        put(o, "\0\0", 2); /* not compressed, method 0 */
+        put(o, lang ? lang : "", strlen(lang ? lang : "") + 1);
+        put(o, "", 1);       /* no translated keyword */
+    }
     put(o, text, strlen(text));
     end_chunk(o, at);
 }
@@ -342,8 +346,10 @@ static int encode(struct pngf_cache *c, const struct pngout_pixels *px,
     put32(o, ppm);
     put(o, "\x01", 1); /* per metre */
     end_chunk(o, at);
-    text_chunk(o, "Software", m->software);
-    text_chunk(o, "Source", m->source);
+    text_chunk(o, "Software", m->software, NULL);
+    text_chunk(o, "Source", m->source, NULL);
+    if (m->description)
+        text_chunk(o, "Description", m->description, "en");
     at = begin_chunk(o, "IDAT");
     put(o, "\x78\x01", 2); /* deflate, 32 KiB window, fastest; 0x7801 % 31 == 0 */
     uLong adler = adler32(0, NULL, 0);

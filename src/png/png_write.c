@@ -101,7 +101,7 @@ static int encode(FILE *f, struct mem_sink *mem, const struct pngout_pixels *px,
                  PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
     png_uint_32 ppm = (png_uint_32)lround(m->dpi / 0.0254);
     png_set_pHYs(png, info, ppm, ppm, PNG_RESOLUTION_METER);
-    png_text text[2];
+    png_text text[3];
     memset(text, 0, sizeof text);
     text[0].compression = PNG_TEXT_COMPRESSION_NONE;
     text[0].key = (png_charp) "Software";
@@ -113,7 +113,17 @@ static int encode(FILE *f, struct mem_sink *mem, const struct pngout_pixels *px,
     text[1].text = (png_charp)m->source;
     text[1].lang = (png_charp) "";
     text[1].lang_key = (png_charp) "";
-    png_set_text(png, info, text, 2);
+    int ntext = 2;
+    if (m->description) {
+        /* iTXt, UTF-8, uncompressed: what a screen reader's tool reads. */
+        text[2].compression = PNG_ITXT_COMPRESSION_NONE;
+        text[2].key = (png_charp) "Description";
+        text[2].text = (png_charp)m->description;
+        text[2].lang = (png_charp) "en";
+        text[2].lang_key = (png_charp) "";
+        ntext = 3;
+    }
+    png_set_text(png, info, text, ntext);
     png_set_compression_level(png, m->level);
     /* UP suits plots: mostly rows like the row above, which it turns into
      * runs of zeros. At the fast levels zlib's run-length strategy is as

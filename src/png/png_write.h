@@ -17,6 +17,7 @@ struct pngout_meta {
     const char *software; /* tEXt Software */
     const char *source;   /* tEXt Source: scene file and item */
     int level;            /* zlib level, 1..9; 1-3 also use zlib's RLE strategy */
+    const char *description; /* iTXt Description: the alternative text, UTF-8; NULL: none */
 };
 
 /* Pixels to encode: 3 (RGB) or 4 (RGBA, alpha dropped) bytes a pixel, rows

@@ -17,7 +17,7 @@ const char *const scene_item_keys[] = {"task", "width", "height", "dpi", "tolera
                                        "ylim", "xlabel", "ylabel", "csv", "sweep",
                                        "format", "clock", "speed", "duration", "reveal",
                                        "readout", "video", "keep_frames", "crf", "legend_labels",
-                                       "time_marks", "vectors", "vector_labels"};
+                                       "time_marks", "vectors", "vector_labels", "alt"};
 const size_t scene_item_nkeys = CK_COUNT;
 
 const struct key_spec scene_common_specs[CK_COUNT] = {
@@ -176,6 +176,13 @@ int scene_apply_opt(struct parse_ctx *c, const char *sec, int ck, const struct r
         return scene_value_text(c, sec, "font", k->value, k->line, o->font, sizeof o->font);
     case CK_XLABEL:
         return scene_value_text(c, sec, "xlabel", k->value, k->line, o->xlabel, sizeof o->xlabel);
+    case CK_ALT:
+        if (!*k->value) {
+            ERR(c, k->line, "[%s] alt: needs a text (leave the key out for the generated one)",
+                sec);
+            return -1;
+        }
+        return scene_value_text(c, sec, "alt", k->value, k->line, o->alt, sizeof o->alt);
     case CK_LEGEND_LABELS:
         return legend_labels(c, sec, k, o);
     case CK_YLABEL:

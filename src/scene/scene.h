@@ -16,6 +16,7 @@
 
 #define SCENE_NAME_MAX 40 /* a name and "animation " fit inih's 49-character header */
 #define SCENE_TEXT_MAX 256
+#define SCENE_ALT_MAX 2048 /* an alternative text is a paragraph */
 #define SCENE_LABELS_MAX 32 /* legend_labels entries */
 
 enum item_kind { ITEM_FIGURE, ITEM_ANIMATION };
@@ -93,6 +94,7 @@ struct render_opts {
     int has_xlim, has_ylim;
     double xlim[2], ylim[2];  /* the main panel's axis ranges, data units */
     char xlabel[SCENE_TEXT_MAX], ylabel[SCENE_TEXT_MAX]; /* "" keeps the task's */
+    char alt[SCENE_ALT_MAX];  /* the alternative text; "" for the one plot_alt_text writes */
     int no_title;             /* title = none: no title block at all */
     /* legend_labels = A | - | C: the texts one after another, each ended by
      * a 0 ("-" keeps the plot's), at label_at[0..nlabels) in labels. */
@@ -106,6 +108,9 @@ struct render_opts {
  * first key's values varying slowest. */
 #define SWEEP_MAX_KEYS 2
 #define SWEEP_MAX_VALUES 1000
+/* An overlay of two keys: the second's values as line styles, of which
+ * there are this many (figure/overlay.h's OVERLAY_DASHES). */
+#define SWEEP_LINE_STYLES 5
 enum sweep_mode { SWEEP_OVERLAY, SWEEP_PANELS, SWEEP_SEPARATE, SWEEP_FRAMES };
 #define SWEEP_MODE_WORDS "overlay,panels,separate,frames"
 

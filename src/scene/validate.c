@@ -332,11 +332,14 @@ static void find_sweep(struct parse_ctx *c, const struct raw_section *sec, struc
         ERR(c, ml, "[%s] sweep: an animation shows a sweep as frames (one frame a value) or "
             "overlay (every value's ball flies at once), not %s", sec->name,
             sw->mode == SWEEP_PANELS ? "panels" : "separate");
-    else if (sw->nkeys == 2 && sw->mode == SWEEP_OVERLAY && sw->count > 8)
+    else if (sw->nkeys == 2 && sw->mode == SWEEP_OVERLAY &&
+             (it->params.v[sw->key[1]].n > SWEEP_LINE_STYLES || sw->count > 40))
         ERR(c, sw->mode_line ? ml : it->params.v[sw->key[1]].line,
-            "[%s] sweep: an overlay of two swept keys tells its %zu curves apart by legend "
-            "colours, of which there are 8; use sweep = panels or separate, or "
-            "fewer values", sec->name, sw->count);
+            "[%s] sweep: an overlay of two swept keys draws the first's values in colour and "
+            "the second's in line styles, of which there are %d, one legend entry a pair (40 "
+            "at most); %s has %zu values and there are %zu pairs: swap the keys, use sweep = "
+            "panels or separate, or fewer values", sec->name, SWEEP_LINE_STYLES,
+            it->task->keys[sw->key[1]].name, it->params.v[sw->key[1]].n, sw->count);
     else
         sw->args = ap_calloc(sw->count, sizeof *sw->args);
 }

@@ -235,8 +235,13 @@ void sweep_combine(const struct item *it, const struct plot *plots, struct plot 
     }
     char bar[96];
     task_key_label(it->task, it->sweep.key[0], bar, sizeof bar);
-    struct overlay_spec o = {n, plots, labels, ids, it->sweep.nkeys == 1 ? pos : NULL, bar,
-                             lo, hi, title};
+    _Static_assert(SWEEP_LINE_STYLES == OVERLAY_DASHES, "validation knows the line styles");
+    /* A second key: its value's index, as a line style. */
+    int *dash = it->sweep.nkeys == 2 ? ap_malloc(n * sizeof *dash) : NULL;
+    const struct param_value *v1 = dash ? &it->params.v[it->sweep.key[1]] : NULL;
+    for (size_t i = 0; dash && i < n; i++)
+        dash[i] = (int)(i % v1->n); /* the second key varies fastest */
+    struct overlay_spec o = {n, plots, labels, ids, pos, dash, bar, lo, hi, title};
     plot_overlay(out, &o);
     task_set_title_short(it->task, &it->params, out);
     for (size_t i = 0; i < n; i++) {
@@ -246,4 +251,5 @@ void sweep_combine(const struct item *it, const struct plot *plots, struct plot 
     free(labels);
     free(ids);
     free(pos);
+    free(dash);
 }

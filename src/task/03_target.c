@@ -71,7 +71,7 @@ static void describe(const void *args, const void *results, const char *title, s
         snprintf(text, sizeof text, "High ball: " TASK_THETA " = %s" TASK_DEG ", T = %s s", a,
                  b);
         task_path(p, pn, "high", &res->high, tp->g, NAN,
-                  plot_line(palette_vermillion, TASK_LINE_PT), text);
+                  task_long_dashed(palette_vermillion, TASK_LINE_PT), text);
     } else {
         task_unreachable(p, tp->u, r->u_min);
     }
@@ -81,7 +81,7 @@ static void describe(const void *args, const void *results, const char *title, s
     snprintf(text, sizeof text,
              "Minimum speed: " TASK_THETA " = %s" TASK_DEG ", u = %s m/s, T = %s s", a, b, c);
     task_path(p, pn, "min_speed", &res->min_speed, tp->g, NAN,
-              task_dashed(palette_green, TASK_LINE_PT),
+              task_dotted(palette_green, TASK_LINE_PT),
               text);
 
     task_target_point(p, pn, tp->X, tp->Y);

@@ -92,7 +92,7 @@ static void describe(const void *args, const void *results, const char *title, s
         plot_format(a, sizeof a, r->theta_high_deg);
         snprintf(text, sizeof text, "High ball: " TASK_THETA " = %s" TASK_DEG, a);
         task_path(p, pn, "high", &res->high, tp->g, NAN,
-                  plot_line(palette_vermillion, TASK_LINE_PT), text);
+                  task_long_dashed(palette_vermillion, TASK_LINE_PT), text);
         plot_format(a, sizeof a, r->theta_low_deg);
         snprintf(text, sizeof text, "Low ball: " TASK_THETA " = %s" TASK_DEG, a);
         task_path(p, pn, "low", &res->low, tp->g, NAN,
@@ -105,7 +105,7 @@ static void describe(const void *args, const void *results, const char *title, s
     snprintf(text, sizeof text, "Minimum speed: " TASK_THETA " = %s" TASK_DEG ", u = %s m/s", a,
              b);
     task_path(p, pn, "min_speed", &res->min_speed, tp->g, NAN,
-              plot_line(palette_orange, TASK_LINE_PT * 0.8), text);
+              task_dotted(palette_orange, TASK_LINE_PT), text);
 
     plot_format_input(a, sizeof a, tp->h);
     snprintf(text, sizeof text, "Launch (0, %s) m", a);

@@ -92,18 +92,19 @@ static void describe(const void *args, const void *results, const char *title, s
     plot_include(p, p2, 0, 0);
     p->main_panel = p2; /* the user's xlim/ylim/labels mean the trajectories */
 
-    static const struct rgba *const colours[] = {&palette_blue, &palette_vermillion,
-                                                 &palette_green, &palette_orange,
-                                                 &palette_sky, &palette_purple, &palette_black,
-                                                 &palette_grey};
     struct plot_style maxs = plot_marker(palette_black, DL_MARKER_TRIANGLE, TASK_POINT_PT);
     struct plot_style mins = plot_marker(palette_black, DL_MARKER_SQUARE, TASK_POINT_PT * 0.9);
     int any = 0;
     int decimals = plot_list_decimals(a->angles.v, a->angles.n);
+    double lo = a->angles.v[0], hi = a->angles.v[0];
+    for (size_t k = 1; k < a->angles.n; k++) {
+        lo = fmin(lo, a->angles.v[k]);
+        hi = fmax(hi, a->angles.v[k]);
+    }
     for (size_t k = 0; k < a->angles.n; k++) {
-        /* More angles than colours: viridis along the list, never a repeat. */
-        struct rgba col = a->angles.n <= 8 ? *colours[k]
-                          : colormap_viridis((double)k / (double)(a->angles.n - 1));
+        /* Ordered values: the sequential map by angle, darkest the lowest,
+         * so a greyscale print keeps their order. */
+        struct rgba col = colormap_sequential(hi > lo ? (a->angles.v[k] - lo) / (hi - lo) : 0);
         struct plot_style st = plot_line(col, TASK_LINE_PT * 0.9);
         plot_format_fixed(num, sizeof num, a->angles.v[k], decimals);
         snprintf(text, sizeof text, TASK_THETA " = %s" TASK_DEG, num);

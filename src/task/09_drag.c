@@ -92,7 +92,9 @@ static int check(const void *args, const void **bad, struct ap_err *err)
 static int run(const void *args, void *results, struct quantities *q, struct ap_err *err)
 {
     struct drag_result *r = results;
-    if (drag_run(args, r, err))
+    struct drag_params dp = ((const struct args *)args)->p;
+    dp.work = ((const struct args *)args)->energy; /* the panel's drag work */
+    if (drag_run(&dp, r, err))
         return -1;
     quantities_add(q, "k", r->k);
     quantities_add_error(q, "R_drag", r->R_drag, r->e_drag.x_land);
@@ -102,8 +104,7 @@ static int run(const void *args, void *results, struct quantities *q, struct ap_
     quantities_add_error(q, "R_free", r->R_free, r->e_free.x_land);
     quantities_add_error(q, "T_free", r->T_free, r->e_free.t_land);
     if (((const struct args *)args)->energy) {
-        const struct drag_params *dp = args;
-        struct energy_flight f = energy_flight_of(&r->drag, dp->m, dp->launch.g);
+        struct energy_flight f = energy_flight_of(&r->drag, dp.m, dp.launch.g);
         energy_add(&f, q, NULL);
     }
     return 0;

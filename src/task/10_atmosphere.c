@@ -153,7 +153,9 @@ static int run(const void *args, void *results, struct quantities *q, struct ap_
     const struct atmo_params *ap = args;
     struct results *res = results;
     struct atmo_result *r = &res->r;
-    if (atmo_run(ap, r, err))
+    struct atmo_params with = *ap;
+    with.work = ((const struct args *)args)->energy; /* the panel's drag work */
+    if (atmo_run(&with, r, err))
         return -1;
     quantities_add_error(q, "R_free", r->R_free, r->e[0].x_land);
     quantities_add_error(q, "R_const", r->R_const, r->e[1].x_land);
@@ -266,7 +268,7 @@ static void describe(const void *args, const void *results, const char *title, s
                                            "Drag, thinning air"};
     const struct plot_style styles[3] = {task_dashed(palette_orange, TASK_LINE_PT),
                                          plot_line(palette_blue, TASK_LINE_PT),
-                                         plot_line(palette_vermillion, TASK_LINE_PT)};
+                                         task_long_dashed(palette_vermillion, TASK_LINE_PT)};
     int p1 = task_ground_panel(p);
     p->panels.v[p1].title = ap_strdup("Trajectories");
     for (int i = 0; i < 3; i++) {

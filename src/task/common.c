@@ -88,6 +88,22 @@ struct plot_style task_dashed(struct rgba color, double width_pt)
     return s;
 }
 
+struct plot_style task_long_dashed(struct rgba color, double width_pt)
+{
+    struct plot_style s = plot_line(color, width_pt);
+    s.dash_on_pt = 10;
+    s.dash_off_pt = 3.5;
+    return s;
+}
+
+struct plot_style task_dotted(struct rgba color, double width_pt)
+{
+    struct plot_style s = plot_line(color, width_pt);
+    s.dash_on_pt = 0.1; /* a round cap's dot */
+    s.dash_off_pt = 2.4 + width_pt;
+    return s;
+}
+
 int task_path(struct plot *p, int panel, const char *name, const struct trajectory *path,
               double g, double m, struct plot_style style, const char *legend)
 {

@@ -114,8 +114,12 @@ void task_method_line(char *buf, size_t n, enum integ_method m, double dt, doubl
  * that include the launch line x = 0 and the ground y = 0. */
 int task_ground_panel(struct plot *p);
 
-/* A dashed line style. */
+/* A dashed line style. Curves of different kinds in one panel differ in
+ * line style as well as colour, so a greyscale print tells them apart:
+ * solid, dashed, long-dashed, dotted. */
 struct plot_style task_dashed(struct rgba color, double width_pt);
+struct plot_style task_long_dashed(struct rgba color, double width_pt);
+struct plot_style task_dotted(struct rgba color, double width_pt);
 
 /* A sampled path as a series of y against x, with its times for the
  * animation, under uniform gravity g of a body of mass m (kg; NaN: none,

@@ -192,11 +192,11 @@ int energy_panel(struct plot *p, const struct energy_flight *f, const struct ene
         {"kinetic", "Kinetic \xC2\xBD" "mv\xC2\xB2", e->kinetic,
          plot_line(palette_vermillion, TASK_LINE_PT * 0.9)},
         {"potential", f->R > 0 ? "Potential GMm(1/R \xE2\x88\x92 1/r)" : "Potential mgy",
-         e->potential, plot_line(palette_blue, TASK_LINE_PT * 0.9)},
+         e->potential, task_long_dashed(palette_blue, TASK_LINE_PT * 0.9)},
         {"total", "Total", e->total, plot_line(palette_black, TASK_LINE_PT)},
         {e->bounces ? "bounce_loss" : "drag_work",
          e->bounces ? "Lost in the bounces" : "Work done by drag", e->lost,
-         task_dashed(palette_green, TASK_LINE_PT * 0.9)},
+         task_dotted(palette_green, TASK_LINE_PT)},
     };
     for (int k = 0; k < 4; k++) {
         if (!s[k].v || !f->n)

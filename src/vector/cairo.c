@@ -367,10 +367,14 @@ static cairo_surface_t *make_surface(const struct dlist *dl, enum vector_format 
     if (fmt == VECTOR_PDF) {
         cairo_surface_t *s =
             cairo_pdf_surface_create_for_stream((cairo_write_func_t)vector_buf_write, out, doc->width_pt, doc->height_pt);
+        /* The Subject is the alternative text (cairo 1.16 tags no /Alt on
+         * a figure); where it came from goes in the Keywords. */
         static const cairo_pdf_metadata_t key[] = {
-            CAIRO_PDF_METADATA_TITLE, CAIRO_PDF_METADATA_SUBJECT, CAIRO_PDF_METADATA_CREATOR};
-        const char *value[] = {doc->title, doc->subject, doc->creator};
-        for (int i = 0; i < 3; i++) {
+            CAIRO_PDF_METADATA_TITLE, CAIRO_PDF_METADATA_SUBJECT, CAIRO_PDF_METADATA_CREATOR,
+            CAIRO_PDF_METADATA_KEYWORDS};
+        const char *value[] = {doc->title, doc->alt ? doc->alt : doc->subject, doc->creator,
+                               doc->alt ? doc->subject : NULL};
+        for (int i = 0; i < 4; i++) {
             if (!value[i])
                 continue;
             char *clean = ap_utf8_printable(value[i], NULL); /* cairo refuses the rest */

@@ -401,13 +401,24 @@ int vector_svg(const struct dlist *dl, const struct vector_doc *doc, struct vect
     num(out, vw);
     vbuf_append(out, " ", 1);
     num(out, vh);
-    vbuf_printf(out, "\" xml:space=\"preserve\">\n");
+    vbuf_printf(out, "\" xml:space=\"preserve\"");
+    /* An image to a screen reader, named by its title and described by
+     * the alternative text; where it came from is metadata. */
+    if (doc->alt)
+        vbuf_printf(out, " role=\"img\" aria-labelledby=\"%s\"",
+                    doc->title ? "apogee-title apogee-desc" : "apogee-desc");
+    vbuf_printf(out, ">\n");
     if (doc->title) {
-        vbuf_printf(out, "<title>");
+        vbuf_printf(out, "<title id=\"apogee-title\">");
         escaped(out, doc->title);
         vbuf_printf(out, "</title>\n");
     }
-    vbuf_printf(out, "<desc>");
+    if (doc->alt) {
+        vbuf_printf(out, "<desc id=\"apogee-desc\">");
+        escaped(out, doc->alt);
+        vbuf_printf(out, "</desc>\n");
+    }
+    vbuf_printf(out, doc->alt ? "<metadata>" : "<desc>");
     if (doc->subject) {
         escaped(out, doc->subject);
         vbuf_printf(out, "; ");
@@ -416,7 +427,8 @@ int vector_svg(const struct dlist *dl, const struct vector_doc *doc, struct vect
     char date[40];
     vector_date(doc->epoch, "; %Y-%m-%dT%H:%M:%SZ", date, sizeof date);
     vbuf_printf(out, "%s", date);
-    vbuf_printf(out, "</desc>\n<rect x=\"0\" y=\"0\"");
+    vbuf_printf(out, doc->alt ? "</metadata>\n" : "</desc>\n");
+    vbuf_printf(out, "<rect x=\"0\" y=\"0\"");
     num_attr(out, "width", vw);
     num_attr(out, "height", vh);
     paint_attr(out, "fill", (struct rgba){dl->background.r, dl->background.g,

@@ -32,6 +32,7 @@ struct vector_doc {
     const char *subject;        /* where it came from ("scene [figure NAME]"); may be NULL */
     const char *creator;        /* "apogee 0.1.0" */
     long long epoch;            /* creation date, s since 1970 UTC; < 0: none */
+    const char *alt;            /* the figure's alternative text, UTF-8; may be NULL */
 };
 
 /* A growing byte buffer: a whole file, written out once it is complete. */

@@ -191,7 +191,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 
     unlinkat(dirfd_, FILE_NAME, 0);
     struct pngout_pixels pp = {px, width, height, channels, bottom_up};
-    struct pngout_meta meta = {dpi, SOFTWARE, source, level};
+    struct pngout_meta meta = {dpi, SOFTWARE, source, level, NULL};
     struct ap_err err;
     if (pngout_write(dirfd_, FILE_NAME, FILE_NAME, &pp, &meta, &err) != 0) {
         fprintf(stderr, "fuzz_png: pngout_write: %s\n", err.msg);

@@ -41,7 +41,7 @@ static void vector_files(const struct dlist *dl, const struct render_opts *ro)
             continue;
         double page[2];
         scene_page_pt(ro, page);
-        struct vector_doc doc = {page[0], page[1], ro->dpi, "fuzz", "fuzz", "apogee", -1};
+        struct vector_doc doc = {page[0], page[1], ro->dpi, "fuzz", "fuzz", "apogee", -1, NULL};
         struct vector_buf buf = {0};
         struct ap_err err;
         if (vector_write(dl, fmt[f], &doc, &buf, &err)) {

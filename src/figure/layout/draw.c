@@ -163,7 +163,7 @@ void layout_draw_colorbar(struct ctx *c, int i)
     for (int k = 0; k < bands; k++) {
         double y1 = bottom - h * k / bands, y0 = bottom - h * (k + 1) / bands;
         dl_rect(c->dl, (struct dl_rect){x0, floor(y0), x1, ceil(y1)},
-                colormap_viridis((k + 0.5) / bands));
+                colormap_sequential((k + 0.5) / bands));
     }
     double w = snap_width(PT_FRAME * c->sp);
     box_outline(c, x0, top, x1, bottom, w, layout_ink);
@@ -408,7 +408,7 @@ static void panel_lines(struct ctx *c, int i)
                                         c->sp, panel_rect(f));
                     /* summary.json's markers: each revealed one, with its time. */
                     struct fig_mark rm = {i, q[j].x, q[j].y,
-                                          marker_px(c, &st) + 0.8 * c->sp, shown};
+                                          marker_px(c, &st) + 0.8 * c->sp, shown, st.color};
                     if (isfinite(shown))
                         ap_vec_push(&c->rep->marks, rm);
                 }
@@ -452,7 +452,8 @@ void layout_draw_points(struct ctx *c, int i)
         c->dl = layer_of(c, pp->t, &shown);
         point_marker(c, q, &pp->style);
         c->dl = still;
-        struct fig_mark mk = {i, q.x, q.y, marker_px(c, &pp->style) + 0.8 * c->sp, shown};
+        struct fig_mark mk = {i, q.x, q.y, marker_px(c, &pp->style) + 0.8 * c->sp, shown,
+                              pp->style.color};
         ap_vec_push(&c->rep->marks, mk);
     }
 }
