@@ -5,7 +5,10 @@
      shipped scenes, and of figures drawn here with every arrow kind, every
      task's energy panel and sweeps of 3 to 40 values, has at least 3:1
      against the white background (WCAG 2.1's relative luminance and
-     contrast ratio, computed here).
+     contrast ratio, computed here); task 5's curves also against its
+     reachable region's colour, read from the PNG inside the region; task
+     11's globe curves have a white casing (white pixels beside the curve
+     on the shaded sphere).
   2. Greyscale: in every overlay sweep (scenes/sweeps.ini's and ones drawn
      here, one key and two), each kind of curve's copies, ordered by the
      first key's value, run one way in luminance; with two keys, each value
@@ -48,17 +51,17 @@ def contrast(rgb, bg=(255, 255, 255)):
     return (max(a, b) + 0.05) / (min(a, b) + 0.05)
 
 
-def check_contrast(where, item):
+def check_contrast(where, item, bg=(255, 255, 255)):
     worst = []
     for s in item.get("series", []):
-        worst.append((contrast(s["color"]), "series " + s["label"], s["color"]))
+        worst.append((contrast(s["color"], bg), "series " + s["label"], s["color"]))
     for m in item.get("markers", []):
-        worst.append((contrast(m["color"]), "marker at %s" % m["px"], m["color"]))
+        worst.append((contrast(m["color"], bg), "marker at %s" % m["px"], m["color"]))
     v = item.get("vectors")
     if v:
         drawn = {a["kind"] for a in v.get("arrows", [])} or set(v["colors"])
         for kind in drawn:
-            worst.append((contrast(v["colors"][kind]), "arrow " + kind, v["colors"][kind]))
+            worst.append((contrast(v["colors"][kind], bg), "arrow " + kind, v["colors"][kind]))
     low = [w for w in worst if w[0] < 3]
     check(not low, "%s: %d colours, the lowest %.2f:1%s" % (
         where, len(worst), min(w[0] for w in worst) if worst else 21,
@@ -252,6 +255,34 @@ def body(tmp):
     for name, it in extra.items():
         check_contrast("extra/" + name, it)
         check_greyscale("extra/" + name, it)
+    # Task 5's curves over its reachable region: its colour from the PNG,
+    # just above the ground halfway to the maximum range.
+    t5 = items["task5/envelope"]
+    pn = t5["panels"][0]
+    (x0, x1), (y0, y1), (l, t, r, b) = pn["x"], pn["y"], pn["plot_px"]
+    img = Image.open(os.path.join(tmp, "shipped", "task5", "envelope.png")).convert("RGB")
+    xr = t5["quantities"]["R_max"] * 0.93
+    px = (round(l + (xr - x0) / (x1 - x0) * (r - l)), round(b - 0.02 * (b - t)))
+    region = img.getpixel(px)
+    check(region != (255, 255, 255) and contrast(region) < 1.3,
+          "task 5's region is pale, %s at %s" % (region, px))
+    check_contrast("task5/envelope over its region", t5, region)
+    # Task 11's globe: a white casing beside the ground track on the sphere.
+    t11 = items["task11/planet"]
+    img = Image.open(os.path.join(tmp, "shipped", "task11", "planet.png")).convert("RGB")
+    l, t, r, b = t11["panels"][0]["plot_px"]
+    cased = 0
+    blue = (0, 114, 178)
+    for x in range(l + 5, r - 5):
+        col = [img.getpixel((x, y)) for y in range(t, b)]
+        ys = [y for y, c in enumerate(col) if max(abs(c[k] - blue[k]) for k in range(3)) < 12]
+        if not ys:
+            continue
+        above = [col[y] for y in range(max(ys[0] - 4, 0), ys[0])]
+        if any(min(c) > 245 for c in above):
+            cased += 1
+    check(cased >= 50, "task 11: the ground track has a white casing on the globe in %d "
+          "columns" % cased)
     seven = extra["range7"]["series"]
     lum = [luminance(s["color"]) for s in seven if s["label"].startswith("r_")]
     check(all(b > a for a, b in zip(lum, lum[1:])), "task 7's angles in order by lightness: %s"

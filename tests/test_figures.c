@@ -13,7 +13,7 @@
 #include "placement.h"
 
 static const int BLUE[3] = {0, 114, 178}, VERMILLION[3] = {213, 94, 0},
-                 GREEN[3] = {0, 158, 115}, ORANGE[3] = {192, 132, 0};
+                 GREEN[3] = {0, 151, 110}, ORANGE[3] = {177, 122, 0};
 static const double D2R = M_PI / 180;
 
 #define NS 4000

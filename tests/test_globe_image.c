@@ -46,7 +46,7 @@
 #include "check.h"
 #include "image.h"
 
-static const int GREEN[3] = {0, 158, 115}, VERMILLION[3] = {213, 94, 0};
+static const int GREEN[3] = {0, 151, 110}, VERMILLION[3] = {213, 94, 0};
 static const double D2R = M_PI / 180;
 
 /* Worst deviations over each check, for the report. */

@@ -54,7 +54,7 @@ from testlib import check, render as run, run_main
 
 ORDER = ["velocity", "vx", "vy", "acceleration", "weight", "drag"]
 COLOUR = {"velocity": (0, 0, 0), "vx": (100, 100, 100), "vy": (100, 100, 100),
-          "acceleration": (136, 34, 85), "weight": (17, 119, 51), "drag": (213, 94, 0)}
+          "acceleration": (136, 34, 85), "weight": (17, 119, 51), "drag": (51, 34, 136)}
 SCALE = {"velocity": "velocity", "vx": "velocity", "vy": "velocity",
          "acceleration": "acceleration", "weight": "force", "drag": "force"}
 WORDS = {"velocity": ["velocity"], "components": ["vx", "vy"],

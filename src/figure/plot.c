@@ -10,17 +10,19 @@
 #include "core/err.h"
 
 #define RGB(r, g, b) {(r) / 255.0f, (g) / 255.0f, (b) / 255.0f, 1.0f}
+/* Okabe-Ito's bluish green, orange, sky blue, reddish purple and yellow
+ * darkened (their linear RGB scaled, the hue kept) to 3.7:1 against white,
+ * so that over a pale fill (task 5's region) they keep the 3:1 WCAG 2.1's
+ * 1.4.11 asks of graphics a reader needs (230, 159, 0 was 2.25:1, 240,
+ * 228, 66 1.3:1); blue, vermillion and black have it as they are (README,
+ * "Figures everyone can read"). */
 const struct rgba palette_blue = RGB(0, 114, 178);
 const struct rgba palette_vermillion = RGB(213, 94, 0);
-const struct rgba palette_green = RGB(0, 158, 115);
-/* Okabe-Ito's orange, sky blue, reddish purple and yellow darkened (their
- * linear RGB scaled, the hue kept) to 3.2:1 against white, WCAG 2.1's
- * 1.4.11 asks 3:1 of graphics a reader needs (230, 159, 0 was 2.25:1, 240,
- * 228, 66 1.3:1); the other five have it as they are (README, "Colours"). */
-const struct rgba palette_orange = RGB(192, 132, 0);
-const struct rgba palette_sky = RGB(71, 151, 197);
-const struct rgba palette_purple = RGB(199, 118, 163);
-const struct rgba palette_yellow = RGB(154, 146, 39);
+const struct rgba palette_green = RGB(0, 151, 110);
+const struct rgba palette_orange = RGB(177, 122, 0);
+const struct rgba palette_sky = RGB(66, 140, 183);
+const struct rgba palette_purple = RGB(184, 109, 151);
+const struct rgba palette_yellow = RGB(143, 135, 35);
 const struct rgba palette_black = RGB(0, 0, 0);
 const struct rgba palette_grey = RGB(110, 110, 110);
 
@@ -198,7 +200,8 @@ void plot_series_path(struct plot *p, int id, const double *vx, const double *vy
     s->vy = vx && vy ? dup_doubles(vy, s->n) : NULL;
 }
 
-/* Tol's wine and green, and grey: 3:1 and more against white. */
+/* Black, grey and Tol's wine, green and indigo: 5.6:1 and more against white, and
+ * apart from the curves' palette (the drag-free flight's orange). */
 const struct plot_arrow_kind plot_arrow_kinds[ARROW_COUNT] = {
     [ARROW_VELOCITY] = {"velocity", "Velocity", PLOT_VEC_VELOCITY, SCALE_VELOCITY,
                         RGB(0, 0, 0)},
@@ -208,7 +211,7 @@ const struct plot_arrow_kind plot_arrow_kinds[ARROW_COUNT] = {
     [ARROW_ACCELERATION] = {"acceleration", "Acceleration", PLOT_VEC_ACCELERATION,
                             SCALE_ACCELERATION, RGB(136, 34, 85)},
     [ARROW_WEIGHT] = {"weight", "Weight", PLOT_VEC_FORCES, SCALE_FORCE, RGB(17, 119, 51)},
-    [ARROW_DRAG] = {"drag", "Drag", PLOT_VEC_FORCES, SCALE_FORCE, RGB(213, 94, 0)},
+    [ARROW_DRAG] = {"drag", "Drag", PLOT_VEC_FORCES, SCALE_FORCE, RGB(51, 34, 136)},
 };
 const char *const plot_scale_unit[SCALE_COUNT] = {"m/s", "m/s\xC2\xB2", "N"};
 const char *const plot_scale_unit_ascii[SCALE_COUNT] = {"m/s", "m/s^2", "N"};

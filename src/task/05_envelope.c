@@ -74,7 +74,7 @@ static void describe(const void *args, const void *results, const char *title, s
     int pn = task_ground_panel(p);
 
     struct rgba shade = palette_sky;
-    shade.a = 0.16f;
+    shade.a = 0.12f; /* pale enough that every curve over it keeps 3:1 */
     plot_format_input(a, sizeof a, tp->u);
     snprintf(text, sizeof text, "Reachable at u = %s m/s", a);
     plot_fill(p, pn, res->x, res->y, PARABOLA_SAMPLES + 1, shade, text);

@@ -54,7 +54,14 @@ static double drag_steps_floor(const struct drag_params *dp)
     double slowing = u > 2 * vt ? log(u / (2 * vt)) * 4 / (3 * k) : 0;
     if (!(h > slowing))
         return 0;
-    return (h - slowing) / (2 * vt) / dp->dt;
+    /* Falling, the speed passes vt / 2 within 0.55 / (k vt) s of the top
+     * (v = vt tanh(g t / vt)) and stays above it, where drag's rate 2 k |v|
+     * holds a step below stability's: rk45's 3.3 / (2 k |v|) (Dormand-
+     * Prince's real stability interval), or a fixed step's rate limit
+     * INTEG_MAX_RATE_STEP / (k |v|). */
+    double fall = (h - slowing) / (2 * vt) - 1 / (k * vt);
+    double stable = (dp->method == INTEG_RK45 ? 4.0 : 2 * INTEG_MAX_RATE_STEP) / (k * vt);
+    return fmax(fall, 0) / fmin(dp->dt, stable);
 }
 
 static int check(const void *args, const void **bad, struct ap_err *err)

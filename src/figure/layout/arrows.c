@@ -416,14 +416,14 @@ void layout_frame_arrows(const struct plot *p, const struct fig_report *rep,
     }
 }
 
-void layout_arrow_extent(const struct ctx *c, int i, const struct fig_panel *f, double b[4])
+/* fn(u, st, d) for each arrow k of panel i's paths at their times (a
+ * figure's, or an animation's 41), st the path's state, d the arrow in the
+ * pixels of panel f (which may be a first plan's). */
+static void each_arrow(const struct ctx *c, int i, const struct fig_panel *f,
+                       void (*fn)(void *u, const double st[8], const double d[2]), void *u)
 {
-    /* The ground and the launch line stay the axes' ends: an arrow into
-     * the ground is cut there, as the ball is. */
-    double keep[4] = {b[0], b[1], b[2], b[3]};
     const struct plot *p = c->p;
-    double sx = (f->right - f->left) / (f->x1 - f->x0), sy = (f->bottom - f->top) / (f->y1 - f->y0);
-    if (!(sx > 0) || !(sy > 0) || !isfinite(sx) || !isfinite(sy))
+    if (!p->vectors)
         return;
     for (size_t si = 0; si < p->series.n; si++) {
         const struct plot_series *s = &p->series.v[si];
@@ -434,49 +434,61 @@ void layout_arrow_extent(const struct ctx *c, int i, const struct fig_panel *f, 
         for (size_t j = 0; j < n; j++) {
             double st[8];
             layout_arrow_state(s, times[j], st);
-            if (!(st[0] >= b[0] && st[0] <= b[1] && st[1] >= b[2] && st[1] <= b[3]))
-                continue; /* its base is not shown */
             for (int k = 0; k < ARROW_COUNT; k++) {
                 double d[2], mag;
-                if (!draws(p, s, (enum plot_arrow)k) ||
-                    !layout_arrow_px(c->rep, f, s, (enum plot_arrow)k, st, d, &mag))
-                    continue;
-                double x = st[0] + d[0] / sx, y = st[1] - d[1] / sy;
-                b[0] = keep[0] == 0 ? 0 : fmin(b[0], x);
-                b[1] = fmax(b[1], x);
-                b[2] = keep[2] == 0 ? 0 : fmin(b[2], y);
-                b[3] = fmax(b[3], y);
+                if (draws(p, s, (enum plot_arrow)k) &&
+                    layout_arrow_px(c->rep, f, s, (enum plot_arrow)k, st, d, &mag))
+                    fn(u, st, d);
             }
         }
         free(times);
     }
 }
 
+struct extent {
+    double *b, keep[4], sx, sy;
+};
+
+static void extend(void *u, const double st[8], const double d[2])
+{
+    struct extent *e = u;
+    double *b = e->b;
+    if (!(st[0] >= e->keep[0] && st[0] <= e->keep[1] && st[1] >= e->keep[2] &&
+          st[1] <= e->keep[3]))
+        return; /* its base is not shown */
+    double x = st[0] + d[0] / e->sx, y = st[1] - d[1] / e->sy;
+    /* The ground and the launch line stay the axes' ends: an arrow into
+     * the ground is cut there, as the ball is. */
+    b[0] = e->keep[0] == 0 ? 0 : fmin(b[0], x);
+    b[1] = fmax(b[1], x);
+    b[2] = e->keep[2] == 0 ? 0 : fmin(b[2], y);
+    b[3] = fmax(b[3], y);
+}
+
+void layout_arrow_extent(const struct ctx *c, int i, const struct fig_panel *f, double b[4])
+{
+    struct extent e = {b, {b[0], b[1], b[2], b[3]}, (f->right - f->left) / (f->x1 - f->x0),
+                       (f->bottom - f->top) / (f->y1 - f->y0)};
+    if (e.sx > 0 && e.sy > 0 && isfinite(e.sx) && isfinite(e.sy))
+        each_arrow(c, i, f, extend, &e);
+}
+
+struct occupy {
+    const struct fig_panel *f;
+    struct occupancy *occ;
+    double r;
+};
+
+static void occupy(void *u, const double st[8], const double d[2])
+{
+    const struct occupy *o = u;
+    struct dl_point base = fig_map(o->f, st[0], st[1]);
+    struct dl_point seg[2] = {base, {base.x + d[0], base.y + d[1]}};
+    occ_stroke(o->occ, seg, 2, o->r);
+}
+
 void layout_occupy_arrows(const struct ctx *c, int i, struct occupancy *occ)
 {
-    const struct plot *p = c->p;
-    if (!p->vectors)
-        return;
-    const struct fig_panel *f = &c->fp[i];
-    for (size_t si = 0; si < p->series.n; si++) {
-        const struct plot_series *s = &p->series.v[si];
-        if (s->panel != i || !s->vx || !s->t || s->n < 2)
-            continue;
-        double *times;
-        size_t n = layout_arrow_times(p, s, c->o->animated, &times);
-        for (size_t j = 0; j < n; j++) {
-            double st[8];
-            layout_arrow_state(s, times[j], st);
-            struct dl_point base = fig_map(f, st[0], st[1]);
-            for (int k = 0; k < ARROW_COUNT; k++) {
-                double d[2], mag;
-                if (!draws(p, s, (enum plot_arrow)k) ||
-                    !layout_arrow_px(c->rep, f, s, (enum plot_arrow)k, st, d, &mag))
-                    continue;
-                struct dl_point seg[2] = {base, {base.x + d[0], base.y + d[1]}};
-                occ_stroke(occ, seg, 2, PT_HEAD * c->sp * 0.4 + 1.5);
-            }
-        }
-        free(times);
-    }
+    struct occupy o = {&c->fp[i], occ, PT_HEAD * c->sp * 0.4 + 1.5};
+    each_arrow(c, i, &c->fp[i], occupy, &o);
 }

@@ -286,6 +286,19 @@ static int moves(const struct ctx *c, int i)
     return c->o->animated && c->p->motion.draw && c->p->motion.panel == i;
 }
 
+void layout_casing(const struct plot *p, int panel, struct dlist *dl, const struct dl_point *q,
+                   size_t n, const struct plot_style *st, double sp, struct dl_rect clip)
+{
+    int on_sphere = 0;
+    for (size_t k = 0; k < p->spheres.n && !on_sphere; k++)
+        on_sphere = p->spheres.v[k].panel == panel;
+    if (!on_sphere || !(st->width_pt > 0) || n < 2)
+        return;
+    struct plot_style w = plot_line(layout_white, st->width_pt + 2 * PT_CASING);
+    w.color.a = st->color.a;
+    dl_clip(layout_stroke(dl, q, n, &w, sp), clip);
+}
+
 /* Backdrop line b in panel f, clipped to it. */
 void layout_backdrop(struct dlist *dl, const struct fig_panel *f, const struct plot_backdrop *b,
                      double sp)
@@ -422,6 +435,7 @@ static void panel_lines(struct ctx *c, int i)
             st.marker = 0;
         }
         if (st.width_pt > 0 && m >= 2) {
+            layout_casing(c->p, i, c->dl, q, m, &st, c->sp, panel_rect(f));
             struct dl_item *it = layout_stroke(c->dl, q, m, &st, c->sp);
             it->series = id;
             dl_clip(it, panel_rect(f));

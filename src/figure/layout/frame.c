@@ -87,6 +87,7 @@ static void frame_motion(const struct plot *p, const struct plot *fr,
         size_t m;
         struct dl_point *q = layout_map_series(f, s, &m);
         if (s->panel == pn && s->style.width_pt > 0 && m >= 2) {
+            layout_casing(p, pn, dl, q, m, &s->style, sp, panel_rect(f));
             struct dl_item *it = layout_stroke(dl, q, m, &s->style, sp);
             it->series = (int)(p->series.n + k); /* data, though not the report's */
             dl_clip(it, panel_rect(f));
@@ -203,6 +204,7 @@ void fig_frame(const struct plot *p, const struct fig_report *rep, const struct 
         struct dl_point *q = ap_malloc((k + 2) * sizeof *q);
         size_t m = trail_points(s, fp, t, k, head, has_head, q);
         if (s->style.width_pt > 0 && m >= 2) {
+            layout_casing(p, s->panel, dl, q, m, &s->style, sp, clip);
             struct dl_item *it = layout_stroke(dl, q, m, &s->style, sp);
             /* Data: simplified like a figure's curves, unless it already is. */
             it->series = t && t->kept ? -1 : (int)i;

@@ -473,6 +473,13 @@ void layout_plan(struct ctx *c);
 struct dl_item *layout_stroke(struct dlist *dl, const struct dl_point *q, size_t n,
                               const struct plot_style *st, double sp);
 
+/* A white casing under a curve of style st in a panel with a sphere (a
+ * globe): the curve then has its contrast against white, whatever the
+ * shading under it. Nothing elsewhere. */
+#define PT_CASING 0.9
+void layout_casing(const struct plot *p, int panel, struct dlist *dl, const struct dl_point *q,
+                   size_t n, const struct plot_style *st, double sp, struct dl_rect clip);
+
 void layout_draw_grid(struct ctx *c, int i);
 
 void layout_draw_frame(struct ctx *c, int i);
