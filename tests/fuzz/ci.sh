@@ -128,7 +128,7 @@ run_sanitize() {
     # and halt_on_error; reports also go to files, so that one from a
     # subprocess whose stderr a test discards is seen too.
     ASAN_OPTIONS=log_path=$logs/asan UBSAN_OPTIONS=log_path=$logs/ubsan \
-        meson test -C "$b" --print-errorlogs --num-processes 2 > "$WORK/asan-test.log" 2>&1 || rc=$?
+        meson test -C "$b" --print-errorlogs --num-processes 2 --timeout-multiplier 3 > "$WORK/asan-test.log" 2>&1 || rc=$?
     # Each test's result line once, then the counts.
     sed -n '/^Summary of Failures/q; /^ *[0-9]*\/[0-9]* /p' "$WORK/asan-test.log"
     sed -n '/^Ok: /,/^Timeout: /p' "$WORK/asan-test.log" | tr -s ' ' | paste -sd ' '
