@@ -1,30 +1,30 @@
 /* The encode floor: how long libpng alone takes to encode the frames apogee
- * wrote, through apogee's own pngout_write() with apogee's pngout_meta.
+ * wrote, through apogee's own pngout_write() with apogee's pngwrite_meta.
  *
  *   encode_floor FRAMES_DIR OUT_DIR [REPEATS]
  *
  * Decodes every FRAMES_DIR/frame_*.png to 8-bit RGB in memory (not timed),
  * then times encoding all of them, one after the other on one thread, into
- * OUT_DIR with pngout_write(); best of REPEATS (default 1) passes. Then the
+ * OUT_DIR with pngwrite_file(); best of REPEATS (default 1) passes. Then the
  * same again from RGBA rows stored bottom up, the layout apogee's renderer
- * reads back from OpenGL and hands to pngout_write (libpng strips the
+ * reads back from OpenGL and hands to pngwrite_file (libpng strips the
  * filler byte). Prints key=value lines for bench/run.sh:
  *
  *   frames= width= height= level= dpi= bytes=
  *   encode_s=...          RGB input: wall time of the best pass, one thread
  *   encode_rgba_s=...     RGBA bottom-up input, the same
- *   apogee_bytes=...      apogee's own files (bands reused, png_frames.c), in all
+ *   apogee_bytes=...      apogee's own files (bands reused, pngframes.c), in all
  *   identical=0           outputs byte-identical to apogee's files (none since
  *                         issue 14: apogee writes the same pixels in reused bands)
  *
- * The pngout_meta is filled as src/pipeline.c (frame_job) and
+ * The pngwrite_meta is filled as src/pipeline.c (frame_job) and
  * src/output/writer.c fill it: software "apogee " APOGEE_VERSION
  * (apogee_config.h in the build folder); level: the frames' default zlib
  * level, SCENE_PNG_LEVEL_FRAMES from src/scene/scene.h, unless run.sh passes
  * -DBENCH_PNG_LEVEL=N (when the bench scene sets png_level); dpi and source
  * as the item had them, read back from each frame's pHYs and tEXt Source.
  * Everything else (filter, zlib strategy, any environment variable it reads)
- * is inside pngout_write itself, linked from build/libapogee_core.a. The
+ * is inside pngwrite_file itself, linked from build/libapogee_core.a. The
  * byte-identity count checks all of that: it is 300/300 only when the
  * settings really are apogee's.
  */
@@ -40,7 +40,7 @@
 #include <unistd.h>
 
 #include "apogee_config.h"
-#include "png/png_write.h"
+#include "png/pngwrite.h"
 #include "scene/scene.h"
 
 #ifndef BENCH_PNG_LEVEL
@@ -152,13 +152,13 @@ static double encode_all(const struct frame *fr, int n, const char *out, int rep
     for (int r = 0; r < repeats; r++) {
         double t0 = now_s();
         for (int i = 0; i < n; i++) {
-            struct pngout_meta meta = {fr[i].dpi, software, fr[i].source, BENCH_PNG_LEVEL};
-            struct pngout_pixels px = {rgba ? fr[i].rgba : fr[i].rgb, fr[i].w, fr[i].h,
+            struct pngwrite_meta meta = {fr[i].dpi, software, fr[i].source, BENCH_PNG_LEVEL};
+            struct pngwrite_pixels px = {rgba ? fr[i].rgba : fr[i].rgb, fr[i].w, fr[i].h,
                                     rgba ? 4 : 3, rgba ? 1 : 0};
             struct ap_err err;
             snprintf(path, sizeof path, "%s/%s", out, fr[i].name);
             unlink(path);
-            if (pngout_write(AT_FDCWD, path, path, &px, &meta, &err)) {
+            if (pngwrite_file(AT_FDCWD, path, path, &px, &meta, &err)) {
                 fprintf(stderr, "encode_floor: %s\n", err.msg);
                 return -1;
             }

@@ -17,7 +17,7 @@
 #       gnuplot, one process running one driver script that loads a script a
 #       task (bench/gp/TASK.gp) per figure, as a user batching figures would;
 #       matplotlib, one python process (bench/mpl_static.py)
-#   (c) the encode floor: libpng alone through apogee's pngout_write()
+#   (c) the encode floor: libpng alone through apogee's pngwrite_file()
 #       encoding apogee's 300 frames (bench/encode_floor.c), divided by nproc
 #   (d) peak RSS (GNU time -v) of apogee for 300 and 3000 frames
 #   (f) a 300-frame 1600x1000 globe animation (bench/scenes/globe300.ini,
@@ -411,8 +411,8 @@ echo "## (c) encode floor: libpng alone on apogee's 300 frames"
 echo
 echo "| measurement | value |"
 echo "| --- | ---: |"
-echo "| pngout_write, RGB rows, one thread, best of 3 paired runs (s) | $ENC_S |"
-echo "| pngout_write, RGBA bottom-up rows as apogee passes them, one thread (s) | $ENC_RGBA_S |"
+echo "| pngwrite_file, RGB rows, one thread, best of 3 paired runs (s) | $ENC_S |"
+echo "| pngwrite_file, RGBA bottom-up rows as apogee passes them, one thread (s) | $ENC_RGBA_S |"
 echo "| encode floor = RGB time / nproc ($NPROC) (s) | $FLOOR |"
 echo "| apogee, measured in the same pairs (s) | $A_PAIR |"
 echo "| apogee / floor (paired) | $(ratio2 "$A_PAIR" "$FLOOR") |"

@@ -132,7 +132,7 @@ static void key_default(const struct key_spec *k, const char *sep, const char *q
 {
     char word[KEY_WORD_MAX];
     if (k->kind == KEY_CHOICE) {
-        const char *w = key_choice(k, (int)k->def, word);
+        const char *w = task_key_choice(k, (int)k->def, word);
         snprintf(buf, n, "%s%s%s", quote, w ? w : "", quote);
     } else if (k->flags & KEY_AUTO) {
         snprintf(buf, n, "%sauto%s", quote, quote);
@@ -272,8 +272,8 @@ static void choice_words(const struct key_spec *k, char *buf, size_t n)
 {
     char w[KEY_WORD_MAX], next[KEY_WORD_MAX];
     buf[0] = '\0';
-    for (int i = 0; key_choice(k, i, w); i++) {
-        append(buf, n, i == 0 ? "" : key_choice(k, i + 1, next) ? ", " : " or ", "`", w);
+    for (int i = 0; task_key_choice(k, i, w); i++) {
+        append(buf, n, i == 0 ? "" : task_key_choice(k, i + 1, next) ? ", " : " or ", "`", w);
         append(buf, n, "`", "", "");
     }
 }
@@ -356,16 +356,16 @@ static int compare_check(const char *base, const char *out, struct ap_diag *diag
 {
     struct stat b, o;
     if (stat(base, &b) != 0) {
-        ap_diag_add(diag, "apogee: --compare %s: %s", base, strerror(errno));
+        err_diag_add(diag, "apogee: --compare %s: %s", base, strerror(errno));
         return -1;
     }
     if (!S_ISDIR(b.st_mode)) {
-        ap_diag_add(diag, "apogee: --compare %s: not a folder (give an earlier run's -o folder)",
+        err_diag_add(diag, "apogee: --compare %s: not a folder (give an earlier run's -o folder)",
                     base);
         return -1;
     }
     if (stat(out, &o) == 0 && o.st_dev == b.st_dev && o.st_ino == b.st_ino) {
-        ap_diag_add(diag, "apogee: --compare %s: is the output folder itself (-o %s); compare "
+        err_diag_add(diag, "apogee: --compare %s: is the output folder itself (-o %s); compare "
                     "with a copy of an earlier run, e.g. cp -al %s baseline", base, out, out);
         return -1;
     }
@@ -411,7 +411,7 @@ static int merge_run(const char *out, const struct run_opts *o)
     int r = merge_all(out, ffmpeg, o->quiet, &diag);
     for (size_t i = 0; i < diag.n; i++)
         fprintf(stderr, "%s\n", diag.msgs[i]);
-    ap_diag_free(&diag);
+    err_diag_free(&diag);
     free(ffmpeg);
     return r < 0 ? EXIT_RENDER : 0;
 }
@@ -608,7 +608,7 @@ static int run(int argc, char **argv, char **only)
             bad = 1;
         for (size_t j = 0; j < i && !bad; j++)
             if (strcmp(scenes[i].stem, scenes[j].stem) == 0) {
-                ap_diag_add(&diag, "%s:0: renders into the same folder '%s/%s' as %s; "
+                err_diag_add(&diag, "%s:0: renders into the same folder '%s/%s' as %s; "
                             "rename one of them", scenes[i].path, o.out, scenes[i].stem,
                             scenes[j].path);
                 bad = 1;
@@ -626,7 +626,7 @@ static int run(int argc, char **argv, char **only)
     for (size_t i = 0; i < n && !bad; i++) {
         size_t len = strlen(o.out) + 1 + strlen(scenes[i].stem) + 1 + SCENE_NAME_MAX + 48;
         if (len >= PATH_BUDGET) {
-            ap_diag_add(&diag, "apogee: --out %.60s...: the output paths would be %zu bytes "
+            err_diag_add(&diag, "apogee: --out %.60s...: the output paths would be %zu bytes "
                         "long, more than apogee's limit of %d (PATH_MAX is 4096); use a shorter folder",
                         o.out, len, PATH_BUDGET);
             bad = 1;
@@ -638,14 +638,14 @@ static int run(int argc, char **argv, char **only)
             for (size_t k = 0; k < scenes[s].nitems; k++)
                 found |= strcmp(scenes[s].items[k].name, o.only[i]) == 0;
         if (!found) {
-            ap_diag_add(&diag, "apogee: --only %s: no item of that name in the scenes given",
+            err_diag_add(&diag, "apogee: --only %s: no item of that name in the scenes given",
                         o.only[i]);
             bad = 1;
         }
     }
     for (size_t i = 0; i < n && !bad && (cmp.base || gallery); i++)
         if (strcmp(scenes[i].stem, COMPARE_DIR) == 0) {
-            ap_diag_add(&diag, "%s:0: --compare and --gallery write %s/%s/, the folder this "
+            err_diag_add(&diag, "%s:0: --compare and --gallery write %s/%s/, the folder this "
                         "scene renders into; rename the scene", scenes[i].path, o.out,
                         COMPARE_DIR);
             bad = 1;
@@ -664,7 +664,7 @@ static int run(int argc, char **argv, char **only)
             status = EXIT_RENDER;
         struct ap_err de;
         if (!status && depfile && depfile_write(scenes, n, o.out, depfile, &de)) {
-            ap_diag_add(&diag, "apogee: --depfile: %s", de.msg);
+            err_diag_add(&diag, "apogee: --depfile: %s", de.msg);
             status = EXIT_RENDER;
         }
         const char **stems = calloc(n, sizeof *stems);
@@ -677,13 +677,13 @@ static int run(int argc, char **argv, char **only)
             cmp.no_wait = o.no_wait;
             int r = compare_run(o.out, stems, n, &cmp, &e);
             if (r < 0)
-                ap_diag_add(&diag, "apogee: --compare %s: %s", cmp.base, e.msg);
+                err_diag_add(&diag, "apogee: --compare %s: %s", cmp.base, e.msg);
             if (r)
                 status = EXIT_RENDER;
             compared = r >= 0;
         }
         if (gallery && gallery_write(o.out, stems, n, compared, &e)) {
-            ap_diag_add(&diag, "apogee: --gallery: %s", e.msg);
+            err_diag_add(&diag, "apogee: --gallery: %s", e.msg);
             status = EXIT_RENDER;
         } else if (gallery && !o.quiet) {
             printf("%s/index.html\n", o.out);
@@ -704,7 +704,7 @@ static int run(int argc, char **argv, char **only)
     }
     for (size_t i = 0; i < diag.n; i++)
         fprintf(stderr, "%s\n", diag.msgs[i]);
-    ap_diag_free(&diag);
+    err_diag_free(&diag);
     for (size_t i = 0; i < n; i++)
         scene_free(&scenes[i]);
     free(scenes);

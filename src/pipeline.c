@@ -32,6 +32,7 @@
 #include "task/task.h"
 #include "text/font.h"
 #include "vector/vector.h"
+#include "core/mem.h"
 
 static double now_ms(void)
 {
@@ -40,18 +41,18 @@ static double now_ms(void)
     return ts.tv_sec * 1e3 + ts.tv_nsec / 1e6;
 }
 
-void pipeline_fig_opts(const struct render_opts *ro, struct text_font *font, int animated,
-                       struct fig_opts *fo)
+void pipeline_fig_opts(const struct render_opts *ro, struct font *font, int animated,
+                       struct layout_opts *fo)
 {
-    *fo = (struct fig_opts){
+    *fo = (struct layout_opts){
         .width = ro->width, .height = ro->height, .dpi = ro->dpi, .font = font,
         .font_pt = scene_font_pt(ro), .animated = animated,
-        .legend = (enum fig_legend)ro->legend, .markers = (enum fig_markers)ro->markers,
+        .legend = (enum layout_legend)ro->legend, .markers = (enum layout_markers)ro->markers,
         .grid = ro->grid, .has_xlim = ro->has_xlim, .has_ylim = ro->has_ylim,
         .xlim = {ro->xlim[0], ro->xlim[1]}, .ylim = {ro->ylim[0], ro->ylim[1]},
         .xlabel = ro->xlabel, .ylabel = ro->ylabel, .no_title = ro->no_title,
     };
-    for (int i = 0; i < ro->nlabels && i < FIG_LABELS_MAX; i++)
+    for (int i = 0; i < ro->nlabels && i < LAYOUT_LABELS_MAX; i++)
         fo->legend_labels[fo->n_legend_labels++] = ro->labels + ro->label_at[i];
 }
 
@@ -72,10 +73,10 @@ static struct writer_job writer_job(const struct scene *s, const struct item *it
     char source[1024], shown[4400];
     snprintf(source, sizeof source, "%s [%s %s]", s->source,
              it->kind == ITEM_ANIMATION ? "animation" : "figure", it->name);
-    struct writer_job job = {&res->files, st->fd, ap_strdup(rel),
-                          ap_strdup(stage_shown(st, rel, shown, sizeof shown)), rgba,
+    struct writer_job job = {&res->files, st->fd, mem_strdup(rel),
+                          mem_strdup(stage_shown(st, rel, shown, sizeof shown)), rgba,
                           it->opts.width, it->opts.height, it->opts.dpi,
-                          ap_utf8_sanitize(source), it->opts.png_level, NULL, NULL};
+                          utf8_sanitize(source), it->opts.png_level, NULL, NULL};
     return job;
 }
 
@@ -83,11 +84,11 @@ static struct writer_job writer_job(const struct scene *s, const struct item *it
  * 3, the frames' default) it reuses the bands the cache holds. */
 static struct writer_job frame_job(const struct scene *s, const struct item *it,
                                    struct stage *st, const char *rel, unsigned char *rgba,
-                                   struct item_result *res, struct pngf_cache *cache)
+                                   struct item_result *res, struct pngframes_cache *cache)
 {
     struct writer_job job = writer_job(s, it, st, rel, rgba, res);
     if (cache && it->opts.png_level <= 3)
-        job.frames = pngf_cache_hold(cache);
+        job.frames = pngframes_cache_hold(cache);
     return job;
 }
 
@@ -120,12 +121,12 @@ static int write_figure(const struct scene *s, const struct item *it, struct sta
                 return -1;
             }
             struct writer_job job = writer_job(s, it, st, rel, rgba, res);
-            job.description = alt ? ap_utf8_sanitize(alt) : NULL;
+            job.description = alt ? utf8_sanitize(alt) : NULL;
             writer_submit(wr, job);
         } else {
             char source[1024];
             snprintf(source, sizeof source, "%s [figure %s]", s->source, it->name);
-            char *subject = ap_utf8_sanitize(source);
+            char *subject = utf8_sanitize(source);
             double page[2];
             scene_page_pt(&it->opts, page);
             struct vector_doc doc = {page[0], page[1], it->opts.dpi, title, subject,
@@ -142,9 +143,9 @@ static int write_figure(const struct scene *s, const struct item *it, struct sta
                 return -1;
         }
         if (!res->file)
-            res->file = ap_strdup(rel);
+            res->file = mem_strdup(rel);
         else
-            ap_vec_push(&res->more, ap_strdup(rel));
+            vec_push(&res->more, mem_strdup(rel));
     }
     return 0;
 }
@@ -152,7 +153,7 @@ static int write_figure(const struct scene *s, const struct item *it, struct sta
 static void verbose_series(const struct item_result *res)
 {
     for (size_t i = 0; i < res->report.series.n; i++) {
-        const struct fig_series *fs = &res->report.series.v[i];
+        const struct layout_series *fs = &res->report.series.v[i];
         fprintf(stderr, "  series %-12s %7zu -> %5zu points (max deviation %.3f px)\n",
                 fs->name, fs->points, fs->kept, fs->max_dev_px);
     }
@@ -192,8 +193,8 @@ struct plot *pipeline_sweep_plots(const struct item *it, int shared, struct item
                                   struct ap_err *err)
 {
     size_t n = it->sweep.count;
-    struct plot *plots = ap_calloc(n, sizeof *plots);
-    res->swept = ap_calloc(n, sizeof *res->swept);
+    struct plot *plots = mem_calloc(n, sizeof *plots);
+    res->swept = mem_calloc(n, sizeof *res->swept);
     if (sweep_build(it, shared, plots, res->swept, err)) {
         free(plots);
         free(res->swept);
@@ -232,25 +233,25 @@ static int paced(const struct item *it);
 /* The figures of a separate sweep with the same axes, to flip through:
  * each is planned once (nothing drawn), and every panel then spans the
  * union of what its plans chose (a legend's headroom included) exactly. */
-static void same_axes(const struct item *it, struct text_font *font, struct plot *plots,
+static void same_axes(const struct item *it, struct font *font, struct plot *plots,
                       size_t n)
 {
     size_t np = plots[0].panels.n;
-    double *u = ap_malloc((np ? np : 1) * 4 * sizeof *u);
+    double *u = mem_malloc((np ? np : 1) * 4 * sizeof *u);
     for (size_t pn = 0; pn < np; pn++) {
         u[4 * pn] = u[4 * pn + 2] = DBL_MAX;
         u[4 * pn + 1] = u[4 * pn + 3] = -DBL_MAX;
     }
     for (size_t i = 0; i < n; i++) {
-        struct fig_opts fo;
-        struct fig_report rep;
+        struct layout_opts fo;
+        struct layout_report rep;
         struct ap_err e;
         pipeline_fig_opts(&it->opts, font, 0, &fo);
         plot_time_marks(&plots[i], it->opts.time_marks);
         plot_vectors(&plots[i], it->opts.vectors, it->opts.vector_labels);
-        if (fig_layout(&plots[i], &fo, NULL, &rep, &e) == 0) {
+        if (layout_figure(&plots[i], &fo, NULL, &rep, &e) == 0) {
             for (size_t pn = 0; pn < np && pn < rep.panels.n; pn++) {
-                const struct fig_panel *f = &rep.panels.v[pn];
+                const struct layout_panel *f = &rep.panels.v[pn];
                 double *b = &u[4 * pn];
                 b[0] = fmin(b[0], fmin(f->x0, f->x1));
                 b[1] = fmax(b[1], fmax(f->x0, f->x1));
@@ -258,7 +259,7 @@ static void same_axes(const struct item *it, struct text_font *font, struct plot
                 b[3] = fmax(b[3], fmax(f->y0, f->y1));
             }
         }
-        fig_report_free(&rep);
+        layout_report_free(&rep);
     }
     for (size_t i = 0; i < n; i++)
         for (size_t pn = 0; pn < np && pn < plots[i].panels.n; pn++) {
@@ -275,9 +276,9 @@ static void same_axes(const struct item *it, struct text_font *font, struct plot
 /* Layout of plot (its warnings printed) and simplification of the picture;
  * on failure plot is released. */
 static int lay_out_plot(const struct scene *s, const struct item *it, struct run_state *fc,
-                        const struct run_opts *o, struct text_font *font, int animated,
-                        struct plot *plot, struct fig_opts *fo, struct dlist *dl,
-                        struct fig_report *rep, struct ap_err *err)
+                        const struct run_opts *o, struct font *font, int animated,
+                        struct plot *plot, struct layout_opts *fo, struct dlist *dl,
+                        struct layout_report *rep, struct ap_err *err)
 {
     if (plot->note)
         warn(s, it, fc, o, plot->note);
@@ -290,19 +291,19 @@ static int lay_out_plot(const struct scene *s, const struct item *it, struct run
             plot->clock_panel = plot->main_panel;
         plot->clock = it->clock || it->readout;
         plot->readout = it->readout;
-        double t_end = fig_time_end(plot);
+        double t_end = layout_time_end(plot);
         plot->clock_step = paced(it) ? it->speed / it->fps
                            : it->frames > 1 ? t_end / (it->frames - 1) : 0;
     }
     pipeline_fig_opts(&it->opts, font, animated, fo);
     fo->reveal = animated && it->reveal;
-    if (fig_layout(plot, fo, dl, rep, err)) {
+    if (layout_figure(plot, fo, dl, rep, err)) {
         plot_free(plot);
         return -1;
     }
     for (size_t i = 0; i < rep->warnings.n; i++)
         warn(s, it, fc, o, rep->warnings.v[i]);
-    simplify_dlist(dl, it->opts.tolerance, rep);
+    rdp_dlist(dl, it->opts.tolerance, rep);
     return 0;
 }
 
@@ -310,7 +311,7 @@ static int lay_out_plot(const struct scene *s, const struct item *it, struct run
  * from what the plot shows (after layout: its arrows' legend entries). */
 static char *item_alt(const struct item *it, const struct plot *plot)
 {
-    return *it->opts.alt ? ap_strdup(it->opts.alt) : plot_alt_text(plot);
+    return *it->opts.alt ? mem_strdup(it->opts.alt) : plot_alt_text(plot);
 }
 
 /* The stages every item shares: font, the task's run and figure content
@@ -318,10 +319,10 @@ static char *item_alt(const struct item *it, const struct plot *plot)
  * picture. On success the caller owns plot and dl. */
 static int lay_out(const struct scene *s, const struct item *it, struct run_state *fc,
                    const struct run_opts *o, int animated, struct plot *plot,
-                   struct fig_opts *fo, struct dlist *dl, struct item_result *res,
+                   struct layout_opts *fo, struct dlist *dl, struct item_result *res,
                    struct ap_err *err)
 {
-    struct text_font *font = pipeline_font(fc, s, it, o, err);
+    struct font *font = pipeline_font(fc, s, it, o, err);
     if (!font || pipeline_item_plot(it, plot, res, err))
         return -1;
     if (lay_out_plot(s, it, fc, o, font, animated, plot, fo, dl, &res->report, err))
@@ -339,7 +340,7 @@ static int render_each(const struct scene *s, const struct item *it, struct stag
                        struct renderer *rd, struct writer *wr, struct run_state *fc,
                        const struct run_opts *o, struct item_result *res, struct ap_err *err)
 {
-    struct text_font *font = pipeline_font(fc, s, it, o, err);
+    struct font *font = pipeline_font(fc, s, it, o, err);
     if (!font)
         return -1;
     int frames = it->kind == ITEM_ANIMATION;
@@ -355,7 +356,7 @@ static int render_each(const struct scene *s, const struct item *it, struct stag
                 plots[i].panels.v[pn].no_headroom = 1; /* the axes stay still */
     else
         same_axes(it, font, plots, n);
-    struct pngf_cache *cache = frames ? pngf_cache_new(it->opts.width, it->opts.height) : NULL;
+    struct pngframes_cache *cache = frames ? pngframes_cache_new(it->opts.width, it->opts.height) : NULL;
     int rc = 0;
     for (size_t i = 0; i < n && !rc; i++) {
         /* A shard draws its frames only, but lays out the first for the
@@ -366,15 +367,15 @@ static int render_each(const struct scene *s, const struct item *it, struct stag
         char label[160], part[160], rel[SCENE_NAME_MAX + 200];
         if (frames) {
             sweep_label(it, i, label, sizeof label);
-            plots[i].stamp = ap_strdup(label);
+            plots[i].stamp = mem_strdup(label);
             snprintf(rel, sizeof rel, "%s/frame_%05zu.png", it->name, i);
         } else {
             sweep_file_part(it, i, part, sizeof part);
             snprintf(rel, sizeof rel, "%s_%s", it->name, part);
         }
-        struct fig_opts fo;
+        struct layout_opts fo;
         struct dlist dl;
-        struct fig_report rep, *r = i == 0 ? &res->report : &rep;
+        struct layout_report rep, *r = i == 0 ? &res->report : &rep;
         if (lay_out_plot(s, it, fc, o, font, 0, &plots[i], &fo, &dl, r, err)) {
             rc = -1;
             break;
@@ -382,11 +383,11 @@ static int render_each(const struct scene *s, const struct item *it, struct stag
         char *alt = item_alt(it, &plots[i]);
         if (i == 0) {
             free(res->alt);
-            res->alt = ap_strdup(alt);
+            res->alt = mem_strdup(alt);
         }
         if (!draw) {
             free(alt);
-            dl_free(&dl);
+            dlist_free(&dl);
             continue;
         }
         if (frames) {
@@ -400,14 +401,14 @@ static int render_each(const struct scene *s, const struct item *it, struct stag
             rc = write_figure(s, it, st, rd, wr, o, &dl, plots[i].title, alt, rel, res, err);
         }
         free(alt);
-        dl_free(&dl);
+        dlist_free(&dl);
         if (i > 0)
-            fig_report_free(&rep);
+            layout_report_free(&rep);
     }
     plots_free(plots, n);
-    pngf_cache_release(cache);
+    pngframes_cache_release(cache);
     if (!rc && frames)
-        res->file = ap_strdup(it->name);
+        res->file = mem_strdup(it->name);
     return rc;
 }
 
@@ -445,13 +446,13 @@ int pipeline_resolve(struct scene *scenes, size_t n, struct ap_diag *diag)
             struct ap_err err;
             memset(&res, 0, sizeof res);
             if (pipeline_item_plot(it, &plot, &res, &err)) {
-                ap_diag_add(diag, "%s:%d: [animation %s] %s", scenes[si].path, it->line,
+                err_diag_add(diag, "%s:%d: [animation %s] %s", scenes[si].path, it->line,
                             it->name, err.msg);
                 pipeline_result_free(&res);
                 bad = 1;
                 continue;
             }
-            double t_end = fig_time_end(&plot);
+            double t_end = layout_time_end(&plot);
             plot_free(&plot);
             pipeline_result_free(&res);
             /* A frame every speed / fps seconds; the last shows the landing
@@ -460,7 +461,7 @@ int pipeline_resolve(struct scene *scenes, size_t n, struct ap_diag *diag)
             double frames = floor(t_end * it->fps / it->speed + 1e-9) + 1;
             double px = (double)it->opts.width * it->opts.height;
             if (frames > 100000 || px * frames > SCENE_MAX_ANIM_PX) {
-                ap_diag_add(diag, "%s:%d: [animation %s] speed: %g at %g fps makes %.0f frames "
+                err_diag_add(diag, "%s:%d: [animation %s] speed: %g at %g fps makes %.0f frames "
                             "of the %.4g s flight, more than %s; raise speed or lower fps",
                             scenes[si].path, it->speed_line, it->name, it->speed, it->fps,
                             frames, t_end, frames > 100000 ? "100000"
@@ -481,20 +482,20 @@ static int render_animation(const struct scene *s, const struct item *it, struct
                             struct ap_err *err)
 {
     struct plot plot;
-    struct fig_opts fo;
+    struct layout_opts fo;
     struct dlist dl;
     if (lay_out(s, it, fc, o, 1, &plot, &fo, &dl, res, err))
         return -1;
     int rc = render_base(rd, &dl, err);
-    dl_free(&dl);
+    dlist_free(&dl);
     if (rc || stage_mkdir(st, it->name, err)) {
         plot_free(&plot);
         return -1;
     }
-    struct fig_trails trails;
-    fig_trails_map(&plot, &res->report, &trails);
-    simplify_trails(&trails, it->opts.tolerance);
-    double t_end = fig_time_end(&plot), t0 = now_ms();
+    struct layout_trails trails;
+    layout_trails_map(&plot, &res->report, &trails);
+    rdp_trails(&trails, it->opts.tolerance);
+    double t_end = layout_time_end(&plot), t0 = now_ms();
     /* A sweep's frames are its combinations, not times. */
     res->t_end = it->sweep.mode == SWEEP_FRAMES ? NAN : t_end;
     res->frame_dt = paced(it) ? it->speed / it->fps
@@ -503,18 +504,18 @@ static int render_animation(const struct scene *s, const struct item *it, struct
     snprintf(what, sizeof what, "%s/%s", s->stem, it->name);
     struct progress pr = {t0, 0, 0};
     size_t bytes = (size_t)it->opts.width * (size_t)it->opts.height * 4;
-    struct pngf_cache *cache = pngf_cache_new(it->opts.width, it->opts.height);
+    struct pngframes_cache *cache = pngframes_cache_new(it->opts.width, it->opts.height);
     for (int i = (int)res->first; i < (int)res->last; i++) {
         double tau = frame_time(it, t_end, i);
-        fig_frame(&plot, &res->report, &fo, &trails, tau, &dl);
-        simplify_dlist(&dl, it->opts.tolerance, NULL);
+        layout_frame(&plot, &res->report, &fo, &trails, tau, &dl);
+        rdp_dlist(&dl, it->opts.tolerance, NULL);
         unsigned char *rgba = writer_buffer(wr, bytes);
         rc = render_over_base(rd, &dl, rgba, err);
-        dl_free(&dl);
+        dlist_free(&dl);
         if (rc) {
             writer_release(wr, rgba);
-            fig_trails_free(&trails);
-            pngf_cache_release(cache);
+            layout_trails_free(&trails);
+            pngframes_cache_release(cache);
             plot_free(&plot);
             return -1;
         }
@@ -525,10 +526,10 @@ static int render_animation(const struct scene *s, const struct item *it, struct
         if (o->progress)
             show_progress(&pr, what, done, total, done == total);
     }
-    fig_trails_free(&trails);
-    pngf_cache_release(cache);
+    layout_trails_free(&trails);
+    pngframes_cache_release(cache);
     plot_free(&plot);
-    res->file = ap_strdup(it->name);
+    res->file = mem_strdup(it->name);
     if (o->verbose) {
         double ms = now_ms() - t0;
         fprintf(stderr, "%s: %d frames in %.0f ms (%.1f frames/s rendered; encoding "
@@ -548,25 +549,25 @@ static int render_figure(const struct scene *s, const struct item *it, struct st
 {
     double t0 = now_ms();
     struct plot plot;
-    struct fig_opts fo;
+    struct layout_opts fo;
     struct dlist dl;
     if (lay_out(s, it, fc, o, 0, &plot, &fo, &dl, res, err))
         return -1;
     if ((it->opts.csv || o->csv) && csv_write(st, it->name, it->task->name, &plot,
                                               it->opts.xlabel, it->opts.ylabel, err)) {
         plot_free(&plot);
-        dl_free(&dl);
+        dlist_free(&dl);
         return -1;
     }
     if (it->opts.csv || o->csv) {
         char rel[SCENE_NAME_MAX + 8];
         snprintf(rel, sizeof rel, "%s.csv", it->name);
-        res->csv = ap_strdup(rel);
+        res->csv = mem_strdup(rel);
     }
     double t2 = now_ms();
     int rc = write_figure(s, it, st, rd, wr, o, &dl, plot.title, res->alt, it->name, res, err);
     plot_free(&plot);
-    dl_free(&dl);
+    dlist_free(&dl);
     if (rc)
         return -1;
     double t3 = now_ms();
@@ -580,14 +581,14 @@ static int render_figure(const struct scene *s, const struct item *it, struct st
 
 void pipeline_result_free(struct item_result *r)
 {
-    quantities_free(&r->quantities);
+    quantity_free(&r->quantities);
     for (size_t i = 0; i < r->nswept; i++)
-        quantities_free(&r->swept[i]);
+        quantity_free(&r->swept[i]);
     free(r->swept);
     for (size_t i = 0; i < r->more.n; i++)
         free(r->more.v[i]);
-    ap_vec_free(&r->more);
-    fig_report_free(&r->report);
+    vec_free(&r->more);
+    layout_report_free(&r->report);
     free(r->file);
     free(r->csv);
     free(r->alt);
@@ -610,7 +611,7 @@ static int make_videos(const struct scene *s, struct stage *st, const char *ffmp
             const char *msg = "keep_frames = no needs a video (a video key or --video); "
                               "the frames are kept";
             warn(s, it, fc, o, msg);
-            ap_vec_push(&r->report.warnings, ap_strdup(msg));
+            vec_push(&r->report.warnings, mem_strdup(msg));
         }
         return 0;
     }
@@ -628,7 +629,7 @@ static int make_videos(const struct scene *s, struct stage *st, const char *ffmp
                                 o->progress ? what : NULL};
         if (video_encode(&job, err))
             return -1;
-        ap_vec_push(&r->more, ap_strdup(rel));
+        vec_push(&r->more, mem_strdup(rel));
     }
     if (it->keep_frames)
         return 0;
@@ -788,7 +789,7 @@ static int run_scene(struct run_ctx *rc, const struct scene *s, const struct sha
     struct stage st;
     struct ap_err err;
     if (stage_open(&st, o->out, stem, o->no_wait, o->quiet, &err)) {
-        ap_diag_add(diag, "%s:0: %s", s->path, err.msg);
+        err_diag_add(diag, "%s:0: %s", s->path, err.msg);
         stage_abort(&st);
         stage_close(&st);
         return -1;
@@ -799,7 +800,7 @@ static int run_scene(struct run_ctx *rc, const struct scene *s, const struct sha
     free(old_text);
     if (unreadable && o->nonly) {
         /* The items --only leaves out would lose their entries. */
-        ap_diag_add(diag, "%s:0: %s/summary.json cannot be read (not a summary apogee "
+        err_diag_add(diag, "%s:0: %s/summary.json cannot be read (not a summary apogee "
                     "wrote: invalid JSON, a NUL or a lone surrogate), so the items --only "
                     "leaves out cannot keep their entries; run without --only to render "
                     "them all", s->path, st.real);
@@ -814,8 +815,8 @@ static int run_scene(struct run_ctx *rc, const struct scene *s, const struct sha
             fprintf(stderr, "%s:0: warning: %s/summary.json cannot be read (not a summary "
                     "apogee wrote); every item is rendered again\n", s->path, st.real);
     }
-    struct item_result *res = ap_calloc(s->nitems, sizeof *res);
-    unsigned char *rendered = ap_calloc(s->nitems ? s->nitems : 1, 1);
+    struct item_result *res = mem_calloc(s->nitems, sizeof *res);
+    unsigned char *rendered = mem_calloc(s->nitems ? s->nitems : 1, 1);
     size_t n = 0;
     int failed = 0;
     for (size_t i = 0; i < s->nitems; i++) {
@@ -826,7 +827,7 @@ static int run_scene(struct run_ctx *rc, const struct scene *s, const struct sha
         r->item = it;
         r->first = sh[i].first;
         r->last = sh[i].last;
-        const struct text_font *font = pipeline_font(&rc->fc, s, it, o, &err);
+        const struct font *font = pipeline_font(&rc->fc, s, it, o, &err);
         if (font) {
             item_inputs(s, it, o, pipeline_font_digest(&rc->fc, font), gl_pixels(rc->rd), r->inputs);
             if (!sharded && up_to_date(s, it, rc, old, st.old_fd, r->inputs)) {
@@ -844,7 +845,7 @@ static int run_scene(struct run_ctx *rc, const struct scene *s, const struct sha
                       ? render_animation(s, it, &st, rc->rd, rc->wr, &rc->fc, o, r, &err)
                       : render_figure(s, it, &st, rc->rd, rc->wr, &rc->fc, o, r, &err);
         if (bad) {
-            ap_diag_add(diag, "%s:%d: [%s %s] %s", s->path, it->line, kind_of(it), it->name,
+            err_diag_add(diag, "%s:%d: [%s %s] %s", s->path, it->line, kind_of(it), it->name,
                         err.msg);
             /* Its slot stays: queued frames still point at its status. */
             r->render_failed = 1;
@@ -855,10 +856,10 @@ static int run_scene(struct run_ctx *rc, const struct scene *s, const struct sha
     for (size_t i = 0; i < n; i++) {
         const struct item_result *r = &res[i];
         if (r->files.failed > 1)
-            ap_diag_add(diag, "%s:%d: [%s %s] %s (and %d more files)", s->path, r->item->line,
+            err_diag_add(diag, "%s:%d: [%s %s] %s (and %d more files)", s->path, r->item->line,
                         kind_of(r->item), r->item->name, r->files.first, r->files.failed - 1);
         else if (r->files.failed)
-            ap_diag_add(diag, "%s:%d: [%s %s] %s", s->path, r->item->line, kind_of(r->item),
+            err_diag_add(diag, "%s:%d: [%s %s] %s", s->path, r->item->line, kind_of(r->item),
                         r->item->name, r->files.first);
         failed |= r->files.failed > 0;
         if (o->verbose && r->item->kind == ITEM_ANIMATION && r->files.encoded)
@@ -871,7 +872,7 @@ static int run_scene(struct run_ctx *rc, const struct scene *s, const struct sha
         if (r->item->kind != ITEM_ANIMATION)
             continue;
         if (make_videos(s, &st, rc->ffmpeg, &rc->fc, o, r, &err)) {
-            ap_diag_add(diag, "%s:%d: [animation %s] %s", s->path, r->item->line,
+            err_diag_add(diag, "%s:%d: [animation %s] %s", s->path, r->item->line,
                         r->item->name, err.msg);
             failed = 1;
             break;
@@ -879,22 +880,22 @@ static int run_scene(struct run_ctx *rc, const struct scene *s, const struct sha
     }
     struct carry carry = {s, old, rendered, &rc->fc, o, st.real};
     if (!failed && !sharded && stage_carry(&st, carry_entry, &carry, &err)) {
-        ap_diag_add(diag, "%s:0: %s", s->path, err.msg);
+        err_diag_add(diag, "%s:0: %s", s->path, err.msg);
         failed = 1;
     }
     if (!failed && (sharded ? summary_write_part(&st, part, s, res, n, o->shard_k, o->shard_n,
                                                  rc->plan, &err)
                             : summary_write(&st, s, res, n, old, &err))) {
-        ap_diag_add(diag, "%s:0: %s", s->path, err.msg);
+        err_diag_add(diag, "%s:0: %s", s->path, err.msg);
         failed = 1;
     }
     if (!failed && stage_commit(&st, &err)) {
-        ap_diag_add(diag, "%s:0: %s", s->path, err.msg);
+        err_diag_add(diag, "%s:0: %s", s->path, err.msg);
         failed = 1;
     }
     if (failed) {
         stage_abort(&st);
-        ap_diag_add(diag, "%s:0: %s is left as it was: nothing of this run was put in place",
+        err_diag_add(diag, "%s:0: %s is left as it was: nothing of this run was put in place",
                     s->path, st.real);
     }
     for (size_t i = 0; i < n; i++) {
@@ -914,7 +915,7 @@ static int run_scene(struct run_ctx *rc, const struct scene *s, const struct sha
         int m = merge_scene(o->out, s->stem, o->shard_n, o->video ? rc->ffmpeg : NULL,
                             o->quiet, 1, &err);
         if (m < 0) {
-            ap_diag_add(diag, "%s:0: %s", s->path, err.msg);
+            err_diag_add(diag, "%s:0: %s", s->path, err.msg);
             failed = 1;
         } else if (m > 0 && !o->quiet) {
             printf("%s/%s: joined %d shard%s\n", o->out, s->stem, o->shard_n,
@@ -932,7 +933,7 @@ int pipeline_run(const struct scene *scenes, size_t n, struct run_opts *o,
     struct render_start *gl = o->gl_start;
     o->gl_start = NULL;
     if (writer_start(&rc.wr, o->jobs, "apogee " APOGEE_VERSION, &err)) {
-        ap_diag_add(diag, "apogee: %s", err.msg);
+        err_diag_add(diag, "apogee: %s", err.msg);
         if (gl && !render_start_finish(gl, &rc.rd, &err))
             render_destroy(rc.rd);
         return -1;
@@ -948,7 +949,7 @@ int pipeline_run(const struct scene *scenes, size_t n, struct run_opts *o,
             }
         }
     if (gl ? render_start_finish(gl, &rc.rd, &err) : render_create(&rc.rd, &err)) {
-        ap_diag_add(diag, "apogee: %s", err.msg);
+        err_diag_add(diag, "apogee: %s", err.msg);
         writer_finish(rc.wr);
         return -1;
     }
@@ -982,12 +983,12 @@ int pipeline_run(const struct scene *scenes, size_t n, struct run_opts *o,
     writer_finish(rc.wr);
     free(rc.ffmpeg);
     for (int i = 0; i < rc.fc.n; i++) {
-        text_font_close(rc.fc.font[i]);
+        font_close(rc.fc.font[i]);
         free(rc.fc.pattern[i]);
     }
     render_destroy(rc.rd);
     if (rc.fc.warnings && o->strict) {
-        ap_diag_add(diag, "apogee: --strict: %d warning%s (above) make%s this run fail",
+        err_diag_add(diag, "apogee: --strict: %d warning%s (above) make%s this run fail",
                     rc.fc.warnings, rc.fc.warnings == 1 ? "" : "s",
                     rc.fc.warnings == 1 ? "s" : "");
         failed = 1;

@@ -33,12 +33,12 @@ struct run_opts {
     struct render_start *gl_start;
 };
 
-struct fig_opts;
-struct text_font;
+struct layout_opts;
+struct font;
 
 /* The layout options of an item's render options, with its font. */
-void pipeline_fig_opts(const struct render_opts *ro, struct text_font *font, int animated,
-                       struct fig_opts *fo);
+void pipeline_fig_opts(const struct render_opts *ro, struct font *font, int animated,
+                       struct layout_opts *fo);
 
 /* Whether item `name` is selected by opts' --only list. */
 int pipeline_selected(const struct run_opts *o, const char *name);

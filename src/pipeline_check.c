@@ -32,7 +32,7 @@ static int check_videos(const struct scene *scenes, size_t n, const struct run_o
             if (!want)
                 continue;
             if ((want & (1u << VIDEO_MP4)) && it->crf > VIDEO_CRF_MAX_MP4) {
-                ap_diag_add(diag, "%s:%d: [animation %s] crf: %d is more than %d, the most "
+                err_diag_add(diag, "%s:%d: [animation %s] crf: %d is more than %d, the most "
                             "x264 takes for an mp4 (webm takes up to 63)", scenes[si].path,
                             it->line, it->name, it->crf, VIDEO_CRF_MAX_MP4);
                 bad = 1;
@@ -42,7 +42,7 @@ static int check_videos(const struct scene *scenes, size_t n, const struct run_o
             if (ffmpeg)
                 continue;
             if (it->video_line) {
-                ap_diag_add(diag, "%s:%d: [animation %s] video: ffmpeg is not on PATH "
+                err_diag_add(diag, "%s:%d: [animation %s] video: ffmpeg is not on PATH "
                             "(apt-get install ffmpeg); with video = none the frames are "
                             "written alone", scenes[si].path, it->video_line, it->name);
                 bad = 1;
@@ -51,7 +51,7 @@ static int check_videos(const struct scene *scenes, size_t n, const struct run_o
             }
         }
     if (by_flag) {
-        ap_diag_add(diag, "apogee: --video: ffmpeg is not on PATH (apt-get install ffmpeg); "
+        err_diag_add(diag, "apogee: --video: ffmpeg is not on PATH (apt-get install ffmpeg); "
                     "without --video the frames are written alone");
         bad = 1;
     }
@@ -94,7 +94,7 @@ static int check_labels(const struct scene *s, const struct item *it, struct ap_
         for (size_t e = 0; e < plot.legend.n && len < sizeof list; e++)
             len += (size_t)snprintf(list + len, sizeof list - len, "%s%s", e ? " | " : "",
                                     plot.legend.v[e].text);
-        ap_diag_add(diag, "%s:%d: [%s %s] legend_labels: %d label%s for %zu legend entr%s: %s",
+        err_diag_add(diag, "%s:%d: [%s %s] legend_labels: %d label%s for %zu legend entr%s: %s",
                     s->path, it->opts.labels_line,
                     it->kind == ITEM_ANIMATION ? "animation" : "figure", it->name, it->opts.nlabels,
                     it->opts.nlabels == 1 ? "" : "s", plot.legend.n,
@@ -122,11 +122,11 @@ int pipeline_check(const struct scene *scenes, size_t n, const struct run_opts *
                 seen = strcmp(scenes[si].items[j].opts.font, it->opts.font) == 0;
             if (seen)
                 continue;
-            struct text_font *f;
+            struct font *f;
             char *sub = NULL;
             struct ap_err err;
-            if (text_font_open(it->opts.font, &f, &sub, &err)) {
-                ap_diag_add(diag, "%s:%d: [%s %s] font: %s", scenes[si].path,
+            if (font_open(it->opts.font, &f, &sub, &err)) {
+                err_diag_add(diag, "%s:%d: [%s %s] font: %s", scenes[si].path,
                             it->opts.font_line ? it->opts.font_line : it->line,
                             it->kind == ITEM_ANIMATION ? "animation" : "figure", it->name,
                             err.msg);
@@ -134,11 +134,11 @@ int pipeline_check(const struct scene *scenes, size_t n, const struct run_opts *
                 continue;
             }
             free(sub);
-            text_font_close(f);
+            font_close(f);
         }
         struct ap_err err;
         if (any && stage_check(o->out, scenes[si].stem, &err)) {
-            ap_diag_add(diag, "%s:0: %s", scenes[si].path, err.msg);
+            err_diag_add(diag, "%s:0: %s", scenes[si].path, err.msg);
             bad = 1;
         }
     }

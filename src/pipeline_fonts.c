@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "core/err.h"
+#include "core/mem.h"
 #include "text/font.h"
 
 /* Whether warnings are printed: not with -q, unless --strict makes them
@@ -20,7 +21,7 @@ int pipeline_loud(const struct run_opts *o)
 
 /* Item it's font, opened once a run; a font not installed warns at the
  * line that names it (or the item's). */
-struct text_font *pipeline_font(struct run_state *fc, const struct scene *s,
+struct font *pipeline_font(struct run_state *fc, const struct scene *s,
                                   const struct item *it, const struct run_opts *o,
                                   struct ap_err *err)
 {
@@ -29,12 +30,12 @@ struct text_font *pipeline_font(struct run_state *fc, const struct scene *s,
         if (strcmp(fc->pattern[i], pattern) == 0)
             return fc->font[i];
     if (fc->n == 16) {
-        ap_fail(err, "more than 16 different fonts in one run");
+        err_fail(err, "more than 16 different fonts in one run");
         return NULL;
     }
-    struct text_font *f;
+    struct font *f;
     char *sub = NULL;
-    if (text_font_open(pattern, &f, &sub, err))
+    if (font_open(pattern, &f, &sub, err))
         return NULL;
     if (sub) {
         fc->warnings++;
@@ -42,17 +43,17 @@ struct text_font *pipeline_font(struct run_state *fc, const struct scene *s,
             fprintf(stderr, "%s:%d: [%s %s] warning: font '%s' is not installed; using '%s' "
                     "(%s)\n", s->path, it->opts.font_line ? it->opts.font_line : it->line,
                     it->kind == ITEM_ANIMATION ? "animation" : "figure", it->name, pattern, sub,
-                    text_font_path(f, 0));
+                    font_path(f, 0));
     }
     free(sub);
-    fc->pattern[fc->n] = ap_strdup(pattern);
+    fc->pattern[fc->n] = mem_strdup(pattern);
     fc->font_sha[fc->n][0] = 0;
     fc->font[fc->n++] = f;
     return f;
 }
 
 /* The SHA-256 of the file of font f (opened by pipeline_font), or "unknown". */
-const char *pipeline_font_digest(struct run_state *fc, const struct text_font *f)
+const char *pipeline_font_digest(struct run_state *fc, const struct font *f)
 {
     int i = 0;
     while (i < fc->n && fc->font[i] != f)
@@ -60,7 +61,7 @@ const char *pipeline_font_digest(struct run_state *fc, const struct text_font *f
     if (i == fc->n)
         return "unknown";
     if (!fc->font_sha[i][0]) {
-        char *real = realpath(text_font_path(f, 0), NULL);
+        char *real = realpath(font_path(f, 0), NULL);
         if (!real || summary_hash(AT_FDCWD, real, fc->font_sha[i]) != 0)
             snprintf(fc->font_sha[i], sizeof fc->font_sha[i], "unknown");
         free(real);

@@ -11,13 +11,13 @@
 
 struct plot;
 struct run_opts;
-struct text_font;
+struct font;
 
 /* What a run keeps across items: its open fonts, and how many warnings it
  * printed (with --strict, any makes the run fail). */
 struct run_state {
     char *pattern[16];
-    struct text_font *font[16];
+    struct font *font[16];
     char font_sha[16][65]; /* each font file's SHA-256 ("" until asked) */
     int n;
     int warnings;
@@ -29,12 +29,12 @@ int pipeline_loud(const struct run_opts *o);
 
 /* Item it's font (its pattern opened once a run, in fc); a font that is
  * not installed warns at the line of its font key. NULL with err. */
-struct text_font *pipeline_font(struct run_state *fc, const struct scene *s,
+struct font *pipeline_font(struct run_state *fc, const struct scene *s,
                                 const struct item *it, const struct run_opts *o,
                                 struct ap_err *err);
 
 /* The SHA-256 of font f's file (f from pipeline_font), or "unknown". */
-const char *pipeline_font_digest(struct run_state *fc, const struct text_font *f);
+const char *pipeline_font_digest(struct run_state *fc, const struct font *f);
 
 
 /* The figures of it's sweep, one a combination, their quantities kept in

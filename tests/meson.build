@@ -149,10 +149,10 @@ test('compare', bash, args : [files('test_compare.sh')], env : test_env, timeout
 # with --compare the changed items first with their diff images.
 test('gallery', bash, args : [files('test_gallery.sh')], env : test_env, timeout : 300)
 
-# Animation frames' band encoder (src/png/png_frames.c) against libpng: the
+# Animation frames' band encoder (src/png/pngframes.c) against libpng: the
 # same pixels for every size, orientation and change, the same bytes from a
 # fresh or a warm cache and from 2 threads, pngcheck, the band hash.
-test_png_frames = executable('test_png_frames', 'test_png_frames.c',
+test_png_frames = executable('test_png_frames', 'test_pngframes.c',
   dependencies : [core_dep, png_dep, zlib_dep, thread_dep])
 test('png-frames', test_png_frames, timeout : 120)
 

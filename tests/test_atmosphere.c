@@ -177,35 +177,35 @@ static struct ref_out ref_fly(const struct ref_cfg *c, double u, double theta_de
 
 /* ---- the model -------------------------------------------------------- */
 
-static struct atmo_params defaults(enum atmo_model model, enum integ_method method)
+static struct atmosphere_params defaults(enum atmosphere_model model, enum integrate_method method)
 {
-    struct atmo_params p = {
-        .launch = {300, deg2rad(45), 0, 9.81},
+    struct atmosphere_params p = {
+        .launch = {300, ballistic_deg2rad(45), 0, 9.81},
         .cd = 0.5, .A = 0.01, .m = 10,
         .rho0 = 1.225, .T0 = 288.15, .R_planet = 6.371e6,
-        .model = model, .gravity = ATMO_G_UNIFORM,
+        .model = model, .gravity = ATMOSPHERE_G_UNIFORM,
         .dt = 0.01, .method = method, .rtol = 1e-9,
     };
     return p;
 }
 
-static struct ref_cfg cfg_of(const struct atmo_params *p, enum ref_air air)
+static struct ref_cfg cfg_of(const struct atmosphere_params *p, enum ref_air air)
 {
     struct ref_cfg c = {
-        p->launch.g, p->R_planet, p->gravity == ATMO_G_INVERSE_SQUARE, air, p->rho0,
+        p->launch.g, p->R_planet, p->gravity == ATMOSPHERE_G_INVERSE_SQUARE, air, p->rho0,
         8.314462618 * p->T0 / (0.0289644 * p->launch.g), p->cd, p->A, p->m,
     };
-    if (air == AIR_ISO && p->model == ATMO_ISA)
+    if (air == AIR_ISO && p->model == ATMOSPHERE_ISA)
         c.air = AIR_ISA;
     return c;
 }
 
-static int run(const struct atmo_params *p, struct atmo_result *r)
+static int run(const struct atmosphere_params *p, struct atmosphere_result *r)
 {
     struct ap_err err = {{0}};
-    int rc = atmo_run(p, r, &err);
+    int rc = atmosphere_run(p, r, &err);
     if (rc != 0)
-        fprintf(stderr, "atmo_run: %s\n", err.msg);
+        fprintf(stderr, "atmosphere_run: %s\n", err.msg);
     return rc;
 }
 
@@ -214,9 +214,9 @@ static double rel(double a, double b)
     return fabs(a - b) / fabs(b);
 }
 
-static const char *mname(enum atmo_model m)
+static const char *mname(enum atmosphere_model m)
 {
-    return m == ATMO_ISA ? "isa" : "isothermal";
+    return m == ATMOSPHERE_ISA ? "isa" : "isothermal";
 }
 
 /* 1. A vanishing atmosphere: all three flights are the drag-free one. */
@@ -224,9 +224,9 @@ static void check_vacuum(void)
 {
     for (int model = 0; model < 2; model++)
         for (int meth = 0; meth < 2; meth++) {
-            struct atmo_params p = defaults(model, meth);
+            struct atmosphere_params p = defaults(model, meth);
             p.rho0 = 1e-12;
-            struct atmo_result r;
+            struct atmosphere_result r;
             if (run(&p, &r) != 0) {
                 CHECK(0, "vacuum run failed");
                 continue;
@@ -239,7 +239,7 @@ static void check_vacuum(void)
             /* and R_free is the closed form */
             CHECK(rel(r.R_free, ballistic_range(&p.launch)) <= 1e-9, "R_free %.17g vs %.17g",
                   r.R_free, ballistic_range(&p.launch));
-            atmo_free(&r);
+            atmosphere_free(&r);
         }
 }
 
@@ -247,9 +247,9 @@ static void check_vacuum(void)
 static void check_huge_H(void)
 {
     for (int meth = 0; meth < 2; meth++) {
-        struct atmo_params p = defaults(ATMO_ISOTHERMAL, meth);
+        struct atmosphere_params p = defaults(ATMOSPHERE_ISOTHERMAL, meth);
         p.T0 = 1e9;
-        struct atmo_result r;
+        struct atmosphere_result r;
         if (run(&p, &r) != 0) {
             CHECK(0, "huge-H run failed");
             continue;
@@ -259,19 +259,19 @@ static void check_huge_H(void)
                meth ? "rk4" : "verlet", e);
         CHECK(e <= 1e-7, "R_alt %.17g vs R_const %.17g", r.R_alt, r.R_const);
         CHECK(r.R_alt >= r.R_const, "R_alt below R_const");
-        atmo_free(&r);
+        atmosphere_free(&r);
     }
 }
 
 /* 3. Order of convergence and agreement with the reference. */
-static double R_alt_at(struct atmo_params p, double dt)
+static double R_alt_at(struct atmosphere_params p, double dt)
 {
     p.dt = dt;
-    struct atmo_result r;
+    struct atmosphere_result r;
     if (run(&p, &r) != 0)
         return NAN;
     double R = r.R_alt;
-    atmo_free(&r);
+    atmosphere_free(&r);
     return R;
 }
 
@@ -279,16 +279,16 @@ static void check_convergence(void)
 {
     for (int model = 0; model < 2; model++)
         for (int meth = 0; meth < 2; meth++) {
-            struct atmo_params p = defaults(model, meth);
+            struct atmosphere_params p = defaults(model, meth);
             /* RK4 at dt = 0.01 is already at rounding level; measure its
              * order on coarser steps (all below the drag stability limit
              * k v dt <= 0.1, so no step is shortened). */
-            double dt0 = meth == INTEG_RK4 ? 0.8 : 0.04;
+            double dt0 = meth == INTEGRATE_RK4 ? 0.8 : 0.04;
             double R[4];
             for (int i = 0; i < 4; i++)
                 R[i] = R_alt_at(p, dt0 / (1 << i));
             double q1 = (R[0] - R[1]) / (R[1] - R[2]), q2 = (R[1] - R[2]) / (R[2] - R[3]);
-            double lo = meth == INTEG_RK4 ? 13 : 3.5, hi = meth == INTEG_RK4 ? 19 : 4.5;
+            double lo = meth == INTEGRATE_RK4 ? 13 : 3.5, hi = meth == INTEGRATE_RK4 ? 19 : 4.5;
             printf("3. order %s %s: dt %g..%g R_alt %.10f %.10f %.10f %.10f, ratios %.4f %.4f\n",
                    mname(model), meth ? "rk4" : "verlet", dt0, dt0 / 8, R[0], R[1], R[2], R[3],
                    q1, q2);
@@ -296,8 +296,8 @@ static void check_convergence(void)
             CHECK(q2 >= lo && q2 <= hi, "ratio %g not in [%g, %g]", q2, lo, hi);
         }
     for (int model = 0; model < 2; model++) {
-        struct atmo_params p = defaults(model, INTEG_RK4);
-        struct atmo_result r;
+        struct atmosphere_params p = defaults(model, INTEGRATE_RK4);
+        struct atmosphere_result r;
         if (run(&p, &r) != 0) {
             CHECK(0, "rk4 run failed");
             continue;
@@ -318,7 +318,7 @@ static void check_convergence(void)
         CHECK(rel(r.T_const, c.T) <= 1e-6, "T_const %.17g vs ref %.17g", r.T_const, c.T);
         CHECK(rel(r.y_apogee_const, c.ya) <= 1e-6, "y_apogee_const %.17g vs ref %.17g",
               r.y_apogee_const, c.ya);
-        atmo_free(&r);
+        atmosphere_free(&r);
     }
 }
 
@@ -338,7 +338,7 @@ static void check_isa_table(void)
                                 8.6160e-4, 6.4211e-5, 6.958e-6};
     double worst = 0, worst_ref = 0;
     for (size_t i = 0; i < N(table5); i++) {
-        double y = 5000.0 * i, d = atmo_isa_density(y);
+        double y = 5000.0 * i, d = atmosphere_isa_density(y);
         double e = rel(d, table5[i]), eref = rel(ref_isa(y), table5[i]);
         worst = fmax(worst, e);
         worst_ref = fmax(worst_ref, eref);
@@ -352,7 +352,7 @@ static void check_isa_table(void)
         double y = ISA_R0 * Hb[i] / (ISA_R0 - Hb[i]);
         if (i == N(Hb) - 1)
             y = 86000 - 0.01; /* tabulated at 86 km (H = 84.852 km) */
-        double d = atmo_isa_density(y);
+        double d = atmosphere_isa_density(y);
         double e = rel(d, rb[i]), eref = rel(ref_isa(y), rb[i]);
         printf("4.   Z = %9.1f m (H = %5.0f m): %.6e vs table %.5e, rel %.2e\n", y, Hb[i], d,
                rb[i], e);
@@ -361,7 +361,7 @@ static void check_isa_table(void)
         CHECK(e <= 1e-3, "isa at %g m: %.6e vs table %.5e (%.2e)", y, d, rb[i], e);
         CHECK(eref <= 1e-3, "reference isa at %g m: %.6e vs %.5e", y, ref_isa(y), rb[i]);
         /* just below and just above a boundary: no jump */
-        double dm = atmo_isa_density(y - 1e-3), dp = atmo_isa_density(y + 1e-3);
+        double dm = atmosphere_isa_density(y - 1e-3), dp = atmosphere_isa_density(y + 1e-3);
         if (i < N(Hb) - 1)
             CHECK(rel(dm, d) < 1e-6 && rel(dp, d) < 1e-6, "isa jumps at %g m: %.9e %.9e %.9e",
                   y, dm, d, dp);
@@ -371,51 +371,51 @@ static void check_isa_table(void)
     /* Everywhere 0..86 km the model's ISA is the standard's equations. */
     double wf = 0;
     for (double y = 0; y < 86000; y += 25)
-        wf = fmax(wf, rel(atmo_isa_density(y), ref_isa(y)));
+        wf = fmax(wf, rel(atmosphere_isa_density(y), ref_isa(y)));
     printf("4. isa vs the test's own ISA every 25 m, 0..86 km: worst rel %.2e; at 86 km - 1 mm "
-           "%.5e, at 86 km %.5e\n", wf, atmo_isa_density(86000 - 1e-3), atmo_isa_density(86000));
+           "%.5e, at 86 km %.5e\n", wf, atmosphere_isa_density(86000 - 1e-3), atmosphere_isa_density(86000));
     CHECK(wf <= 1e-6, "isa differs from the standard's equations by %.2e", wf);
     /* Above 86 km: nothing. */
     static const double above[] = {86000.001, 86001, 90000, 100000, 1e6, 1e9};
     for (size_t i = 0; i < N(above); i++)
-        CHECK(atmo_isa_density(above[i]) == 0, "isa at %.17g m: %g", above[i],
-              atmo_isa_density(above[i]));
+        CHECK(atmosphere_isa_density(above[i]) == 0, "isa at %.17g m: %g", above[i],
+              atmosphere_isa_density(above[i]));
     /* Sea level exactly, and the scaling by rho0. */
-    CHECK(fabs(atmo_isa_density(0) - 1.225) <= 1.225 * 1e-4, "isa(0) %.17g",
-          atmo_isa_density(0));
-    struct atmo_params p = defaults(ATMO_ISA, INTEG_RK4);
+    CHECK(fabs(atmosphere_isa_density(0) - 1.225) <= 1.225 * 1e-4, "isa(0) %.17g",
+          atmosphere_isa_density(0));
+    struct atmosphere_params p = defaults(ATMOSPHERE_ISA, INTEGRATE_RK4);
     p.rho0 = 2.45;
     double w2 = 0;
     for (size_t i = 0; i < N(table5); i++) {
         double y = 5000.0 * i;
-        double e = rel(atmo_density(&p, y), 2 * table5[i]);
+        double e = rel(atmosphere_density(&p, y), 2 * table5[i]);
         w2 = fmax(w2, e);
-        CHECK(e <= 1e-3, "rho0=2.45 at %g m: %.6e vs 2 x table %.5e", y, atmo_density(&p, y),
+        CHECK(e <= 1e-3, "rho0=2.45 at %g m: %.6e vs 2 x table %.5e", y, atmosphere_density(&p, y),
               2 * table5[i]);
     }
-    /* The scaling is rho0 / atmo_isa_density(0) (docs/tasks.md): rho(0) is
+    /* The scaling is rho0 / atmosphere_isa_density(0) (docs/tasks.md): rho(0) is
      * rho0 itself, the key's meaning. */
     static const double rho0s[] = {1.225, 2.45, 0.1};
     for (size_t j = 0; j < N(rho0s); j++) {
-        struct atmo_params q = defaults(ATMO_ISA, INTEG_RK4);
+        struct atmosphere_params q = defaults(ATMOSPHERE_ISA, INTEGRATE_RK4);
         q.rho0 = rho0s[j];
         double ws = 0;
         for (double y = 0; y < 86000; y += 500)
-            ws = fmax(ws, rel(atmo_density(&q, y),
-                              rho0s[j] * atmo_isa_density(y) / atmo_isa_density(0)));
-        printf("4. atmo_density isa rho0=%g vs rho0 x isa(y)/isa(0): worst rel %.2e\n",
+            ws = fmax(ws, rel(atmosphere_density(&q, y),
+                              rho0s[j] * atmosphere_isa_density(y) / atmosphere_isa_density(0)));
+        printf("4. atmosphere_density isa rho0=%g vs rho0 x isa(y)/isa(0): worst rel %.2e\n",
                rho0s[j], ws);
-        CHECK(ws <= 1e-12 && rel(atmo_density(&q, 0), rho0s[j]) <= 1e-15,
-              "isa rho0=%g: atmo_density is not rho0 x isa(y) / isa(0) (off by %.3e; rho(0) = "
-              "%.17g)", rho0s[j], ws, atmo_density(&q, 0));
+        CHECK(ws <= 1e-12 && rel(atmosphere_density(&q, 0), rho0s[j]) <= 1e-15,
+              "isa rho0=%g: atmosphere_density is not rho0 x isa(y) / isa(0) (off by %.3e; rho(0) = "
+              "%.17g)", rho0s[j], ws, atmosphere_density(&q, 0));
     }
-    CHECK(atmo_density(&p, 87000) == 0, "rho0=2.45 at 87 km: %g", atmo_density(&p, 87000));
-    printf("4. atmo_density isa rho0=2.45 vs twice Table I: worst rel %.2e\n", w2);
+    CHECK(atmosphere_density(&p, 87000) == 0, "rho0=2.45 at 87 km: %g", atmosphere_density(&p, 87000));
+    printf("4. atmosphere_density isa rho0=2.45 vs twice Table I: worst rel %.2e\n", w2);
     /* the isothermal density, for completeness */
-    struct atmo_params q = defaults(ATMO_ISOTHERMAL, INTEG_RK4);
+    struct atmosphere_params q = defaults(ATMOSPHERE_ISOTHERMAL, INTEGRATE_RK4);
     double H = 8.314462618 * 288.15 / (0.0289644 * 9.81), wi = 0;
     for (double y = 0; y <= 1e5; y += 1000)
-        wi = fmax(wi, rel(atmo_density(&q, y), 1.225 * exp(-y / H)));
+        wi = fmax(wi, rel(atmosphere_density(&q, y), 1.225 * exp(-y / H)));
     printf("4. isothermal density vs rho0 exp(-y/H), 0..100 km: worst rel %.2e\n", wi);
     CHECK(wi <= 1e-12, "isothermal density off by %.2e", wi);
 }
@@ -428,9 +428,9 @@ static void check_monotone(void)
             double margin = INFINITY;
             int worst = 0;
             for (int th = 5; th <= 85; th += 5) {
-                struct atmo_params p = defaults(model, meth);
-                p.launch.theta = deg2rad(th);
-                struct atmo_result r;
+                struct atmosphere_params p = defaults(model, meth);
+                p.launch.theta = ballistic_deg2rad(th);
+                struct atmosphere_result r;
                 if (run(&p, &r) != 0) {
                     CHECK(0, "run failed at theta %d", th);
                     continue;
@@ -444,7 +444,7 @@ static void check_monotone(void)
                     margin = m;
                     worst = th;
                 }
-                atmo_free(&r);
+                atmosphere_free(&r);
             }
             printf("5. %s %s: min (R_alt-R_const)/R_const over theta 5..85 = %.3e (theta %d)\n",
                    mname(model), meth ? "rk4" : "verlet", margin, worst);
@@ -454,39 +454,39 @@ static void check_monotone(void)
 /* 6. Scale height; inverse-square gravity against the reference. */
 static void check_H_gravity(void)
 {
-    double H = atmo_scale_height(288.15, 9.81);
+    double H = atmosphere_scale_height(288.15, 9.81);
     printf("6. H(288.15 K, 9.81) = %.4f m\n", H);
     CHECK(fabs(H - 8432) <= 1, "H = %.6f", H);
     CHECK(rel(H, 8.314462618 * 288.15 / (0.0289644 * 9.81)) <= 1e-12, "H = %.17g", H);
-    struct atmo_params p = defaults(ATMO_ISOTHERMAL, INTEG_RK4);
-    struct atmo_result r;
+    struct atmosphere_params p = defaults(ATMOSPHERE_ISOTHERMAL, INTEGRATE_RK4);
+    struct atmosphere_result r;
     if (run(&p, &r) == 0) {
         CHECK(fabs(r.H - 8432) <= 1, "result H = %.6f", r.H);
-        atmo_free(&r);
+        atmosphere_free(&r);
     }
-    p = defaults(ATMO_ISA, INTEG_RK4);
+    p = defaults(ATMOSPHERE_ISA, INTEGRATE_RK4);
     if (run(&p, &r) == 0) {
         CHECK(r.H == 0, "isa result H = %g, should be 0", r.H);
-        atmo_free(&r);
+        atmosphere_free(&r);
     }
     /* gravity_at */
-    p.gravity = ATMO_G_INVERSE_SQUARE;
+    p.gravity = ATMOSPHERE_G_INVERSE_SQUARE;
     static const double ys[] = {0, 1000, 1e5, 6.371e6};
     for (size_t i = 0; i < N(ys); i++) {
         double gw = 9.81 * 6.371e6 * 6.371e6 / ((6.371e6 + ys[i]) * (6.371e6 + ys[i]));
-        CHECK(rel(atmo_gravity_at(&p, ys[i]), gw) <= 1e-14, "g(%g) = %.17g vs %.17g", ys[i],
-              atmo_gravity_at(&p, ys[i]), gw);
+        CHECK(rel(atmosphere_gravity_at(&p, ys[i]), gw) <= 1e-14, "g(%g) = %.17g vs %.17g", ys[i],
+              atmosphere_gravity_at(&p, ys[i]), gw);
     }
-    p.gravity = ATMO_G_UNIFORM;
-    CHECK(atmo_gravity_at(&p, 1e5) == 9.81, "uniform g(1e5) = %.17g", atmo_gravity_at(&p, 1e5));
+    p.gravity = ATMOSPHERE_G_UNIFORM;
+    CHECK(atmosphere_gravity_at(&p, 1e5) == 9.81, "uniform g(1e5) = %.17g", atmosphere_gravity_at(&p, 1e5));
 
     /* A steep shot at 3000 m/s: no drag (rho0 tiny), then full drag. */
     for (int meth = 0; meth < 2; meth++) {
-        struct atmo_params q = defaults(ATMO_ISOTHERMAL, meth);
+        struct atmosphere_params q = defaults(ATMOSPHERE_ISOTHERMAL, meth);
         q.launch.u = 3000;
-        q.launch.theta = deg2rad(80);
+        q.launch.theta = ballistic_deg2rad(80);
         q.rho0 = 1e-12;
-        q.gravity = ATMO_G_INVERSE_SQUARE;
+        q.gravity = ATMOSPHERE_G_INVERSE_SQUARE;
         if (run(&q, &r) != 0) {
             CHECK(0, "inverse-square run failed");
             continue;
@@ -501,13 +501,13 @@ static void check_H_gravity(void)
         CHECK(rel(r.R_free, f.R) <= 1e-6, "R_free %.17g vs ref %.17g", r.R_free, f.R);
         CHECK(rel(r.T_free, f.T) <= 1e-6, "T_free %.17g vs ref %.17g", r.T_free, f.T);
         CHECK(rel(r.R_alt, f.R) <= 1e-6, "R_alt %.17g vs ref %.17g", r.R_alt, f.R);
-        atmo_free(&r);
+        atmosphere_free(&r);
     }
     for (int model = 0; model < 2; model++) {
-        struct atmo_params q = defaults(model, INTEG_RK4);
+        struct atmosphere_params q = defaults(model, INTEGRATE_RK4);
         q.launch.u = 3000;
-        q.launch.theta = deg2rad(60);
-        q.gravity = ATMO_G_INVERSE_SQUARE;
+        q.launch.theta = ballistic_deg2rad(60);
+        q.gravity = ATMOSPHERE_G_INVERSE_SQUARE;
         if (run(&q, &r) != 0) {
             CHECK(0, "inverse-square drag run failed");
             continue;
@@ -525,7 +525,7 @@ static void check_H_gravity(void)
               a.ya);
         CHECK(rel(r.R_const, c.R) <= 1e-6, "R_const %.17g vs ref %.17g", r.R_const, c.R);
         CHECK(r.R_alt >= r.R_const, "R_alt < R_const");
-        atmo_free(&r);
+        atmosphere_free(&r);
     }
 }
 
@@ -546,13 +546,13 @@ static void check_extremes(void)
                         if (dts[b] == 1e-4 && (model != meth ||
                                                (us[a] == 3000 && (ms[c] != 10 || model))))
                             continue;
-                        struct atmo_params p = defaults(model, meth);
+                        struct atmosphere_params p = defaults(model, meth);
                         p.launch.u = us[a];
                         p.dt = dts[b];
                         p.m = ms[c];
-                        struct atmo_result r;
+                        struct atmosphere_result r;
                         struct ap_err err = {{0}};
-                        int rc = atmo_run(&p, &r, &err);
+                        int rc = atmosphere_run(&p, &r, &err);
                         if (rc != 0) {
                             refused++;
                             CHECK(err.msg[0] != 0, "refused without a message");
@@ -588,7 +588,7 @@ static void check_extremes(void)
                               ms[c], below);
                         /* Strong drag: compare with the reference too. */
                         if (us[a] >= 300 && ms[c] == 0.01 && dts[b] == 0.01 &&
-                            meth == INTEG_RK4) {
+                            meth == INTEGRATE_RK4) {
                             struct ref_cfg ca = cfg_of(&p, AIR_ISO);
                             struct ref_out o = ref_fly(&ca, us[a], 45, 0, 1e-5);
                             printf("   extreme u=%g m=0.01 %s rk4: R_alt %.9g ref %.9g rel "
@@ -598,7 +598,7 @@ static void check_extremes(void)
                             CHECK(rel(r.R_alt, o.R) <= 1e-5, "R_alt %.17g vs ref %.17g",
                                   r.R_alt, o.R);
                         }
-                        atmo_free(&r);
+                        atmosphere_free(&r);
                     }
     printf("   extremes: %d runs finished, %d refused\n", ok, refused);
 }
@@ -614,7 +614,7 @@ static void check_task_defaults(void)
     struct params v;
     task_defaults(t, &v);
     void *a = task_fill(t, &v);
-    struct atmo_params d, mine = defaults(ATMO_ISOTHERMAL, INTEG_RK45);
+    struct atmosphere_params d, mine = defaults(ATMOSPHERE_ISOTHERMAL, INTEGRATE_RK45);
     memcpy(&d, a, sizeof d);
     free(a);
     CHECK(d.launch.u == mine.launch.u && d.launch.theta == mine.launch.theta &&
@@ -623,7 +623,7 @@ static void check_task_defaults(void)
           d.R_planet == mine.R_planet && d.dt == mine.dt && d.model == mine.model &&
           d.gravity == mine.gravity && d.method == mine.method && d.rtol == mine.rtol,
           "the task's defaults are the ones checked here");
-    params_free(&v);
+    task_params_free(&v);
 }
 
 int main(void)

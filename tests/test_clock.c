@@ -150,7 +150,7 @@ struct box {
 /* The clock's box as summary.json gives it (clock.box_px), checked: in
  * the given panel, in one of its corners 0.4 em in, as wide as the widest
  * reading and 0.3 em of padding. *where gets the corner's name. */
-static int clock_box(const cJSON *item, int panel, struct text_font *font, double em,
+static int clock_box(const cJSON *item, int panel, struct font *font, double em,
                      const char *widest, struct box *b, double *x1, double *y1,
                      const char **where)
 {
@@ -170,8 +170,8 @@ static int clock_box(const cJSON *item, int panel, struct text_font *font, doubl
     double l = cJSON_GetArrayItem(pp, 0)->valuedouble, t = cJSON_GetArrayItem(pp, 1)->valuedouble,
            r = cJSON_GetArrayItem(pp, 2)->valuedouble, bo = cJSON_GetArrayItem(pp, 3)->valuedouble;
     int asc, desc;
-    text_metrics(font, em, &asc, &desc);
-    double w = text_width(font, em, widest) + 0.6 * em, h = asc + desc + 0.6 * em;
+    font_metrics(font, em, &asc, &desc);
+    double w = font_width(font, em, widest) + 0.6 * em, h = asc + desc + 0.6 * em;
     int left = fabs(v[0] - (l + 0.4 * em)) < 1e-6, right = fabs(v[2] - (r - 0.4 * em)) < 1e-6;
     int top = fabs(v[1] - (t + 0.4 * em)) < 1e-6, bottom = fabs(v[3] - (bo - 0.4 * em)) < 1e-6;
     CHECK(pn->valueint == panel, "the clock is in panel %d, want %d", pn->valueint, panel);
@@ -191,23 +191,23 @@ static int clock_box(const cJSON *item, int panel, struct text_font *font, doubl
 
 /* Draw the clock reading text in box b over white into rgba (w x h, bottom
  * row first). */
-static int draw_clock(struct renderer *r, struct text_font *font, double em, int w, int h,
+static int draw_clock(struct renderer *r, struct font *font, double em, int w, int h,
                       const struct box *b, double bx1, double by1, const char *text,
                       unsigned char *rgba)
 {
     struct dlist dl;
-    dl_init(&dl, w, h, white);
-    dl_rect(&dl, (struct dl_rect){b->bx0, b->by0, bx1, by1}, white);
+    dlist_init(&dl, w, h, white);
+    dlist_rect(&dl, (struct dlist_rect){b->bx0, b->by0, bx1, by1}, white);
     int asc, desc;
-    text_metrics(font, em, &asc, &desc);
+    font_metrics(font, em, &asc, &desc);
     double pad = 0.3 * em;
-    dl_text(&dl, font, em, text, (int)lround(b->bx0 + pad), (int)lround(b->by0 + pad + asc), 0,
+    dlist_text(&dl, font, em, text, (int)lround(b->bx0 + pad), (int)lround(b->by0 + pad + asc), 0,
             ink);
     struct ap_err err;
     int rc = render_dlist(r, &dl, rgba, &err);
     if (rc)
         fprintf(stderr, "render: %s\n", err.msg);
-    dl_free(&dl);
+    dlist_free(&dl);
     return rc;
 }
 
@@ -275,7 +275,7 @@ static char *layout_of(const cJSON *item)
     return p ? cJSON_PrintUnformatted(p) : NULL;
 }
 
-static void check_anim(struct renderer *r, struct text_font *font, const cJSON *sum_on,
+static void check_anim(struct renderer *r, struct font *font, const cJSON *sum_on,
                        const cJSON *sum_off, const struct anim *a)
 {
     const cJSON *item = summary_item(sum_on, a->name);
@@ -412,9 +412,9 @@ int main(void)
         CHECK(0, "render_create: %s", err.msg);
         return check_report("clock");
     }
-    struct text_font *font;
+    struct font *font;
     char *sub = NULL;
-    CHECK(text_font_open("DejaVu Sans", &font, &sub, &err) == 0, "font: %s", err.msg);
+    CHECK(font_open("DejaVu Sans", &font, &sub, &err) == 0, "font: %s", err.msg);
     free(sub);
     snprintf(scene, sizeof scene, "%s/on/clock/summary.json", dir);
     cJSON *sum = json_load(scene);
@@ -426,7 +426,7 @@ int main(void)
             check_anim(r, font, sum, sum_off, &anims[i]);
     cJSON_Delete(sum);
     cJSON_Delete(sum_off);
-    text_font_close(font);
+    font_close(font);
     render_destroy(r);
     if (check_failures == 0) {
         snprintf(args, sizeof args, "rm -rf '%s'", dir);

@@ -21,11 +21,11 @@ static uint32_t rnd(void)
  * inflate it; 1 when it gives in back. *size gets the deflated bytes. */
 static int round_trip(const unsigned char *in, size_t n, int k, size_t *size)
 {
-    unsigned char *z = malloc(rle_deflate_bound(n) * (size_t)k + 16);
+    unsigned char *z = malloc(deflate_rle_bound(n) * (size_t)k + 16);
     size_t at = 0;
     for (int i = 0; i < k; i++) {
         size_t a = n * (size_t)i / (size_t)k, b = n * (size_t)(i + 1) / (size_t)k;
-        size_t len = rle_deflate(in + a, b - a, z + at);
+        size_t len = deflate_rle_encode(in + a, b - a, z + at);
         if (!len) {
             free(z);
             return 0;

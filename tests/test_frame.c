@@ -1,4 +1,4 @@
-/* What an animation frame holds (figure/layout/frame.c's fig_frame), and what
+/* What an animation frame holds (figure/layout/frame.c's layout_frame), and what
  * its still layer leaves to the frames, from display lists, without GL:
  *
  *   1. A timed series not started yet draws nothing: no trail, no ball
@@ -30,11 +30,11 @@
 static const struct rgba red = {1, 0, 0, 1}, blue = {0, 0, 1, 1}, green = {0, 0.6f, 0, 1};
 
 /* Items of dl of this kind and colour. */
-static int count(const struct dlist *dl, enum dl_kind kind, struct rgba c)
+static int count(const struct dlist *dl, enum dlist_kind kind, struct rgba c)
 {
     int n = 0;
     for (size_t i = 0; i < dl->items.n; i++) {
-        const struct dl_item *it = &dl->items.v[i];
+        const struct dlist_item *it = &dl->items.v[i];
         n += it->kind == kind && it->color.r == c.r && it->color.g == c.g &&
              it->color.b == c.b;
     }
@@ -42,10 +42,10 @@ static int count(const struct dlist *dl, enum dl_kind kind, struct rgba c)
 }
 
 /* The index of the first item of this kind and colour, or -1. */
-static long first(const struct dlist *dl, enum dl_kind kind, struct rgba c)
+static long first(const struct dlist *dl, enum dlist_kind kind, struct rgba c)
 {
     for (size_t i = 0; i < dl->items.n; i++) {
-        const struct dl_item *it = &dl->items.v[i];
+        const struct dlist_item *it = &dl->items.v[i];
         if (it->kind == kind && it->color.r == c.r && it->color.g == c.g &&
             it->color.b == c.b)
             return (long)i;
@@ -65,7 +65,7 @@ static void motion(const void *ctx, int panel, double t, struct plot *fr)
     plot_backdrop(fr, panel, x, y, 2, plot_line(green, 1));
     double sx[3] = {1, 2, 3}, sy[3] = {1, 5, 1};
     plot_series(fr, panel, "moving", sx, sy, 3, plot_line(green, 1), NULL);
-    plot_point(fr, panel, 5, 5, plot_marker(green, DL_MARKER_SQUARE, 3), NULL, NULL);
+    plot_point(fr, panel, 5, 5, plot_marker(green, DLIST_MARKER_SQUARE, 3), NULL, NULL);
 }
 
 static int freed;
@@ -95,22 +95,22 @@ static void build(struct plot *p, int with_motion)
         plot_backdrop(p, pn, gx, gy, 2, plot_line(green, 1));
         double sx[3] = {1, 2, 3}, sy[3] = {8, 9, 8};
         plot_series(p, pn, "still-untimed", sx, sy, 3, plot_line(green, 1), NULL);
-        plot_point(p, pn, 5, 5, plot_marker(green, DL_MARKER_SQUARE, 3), NULL, NULL);
+        plot_point(p, pn, 5, 5, plot_marker(green, DLIST_MARKER_SQUARE, 3), NULL, NULL);
         plot_motion(p, pn, motion, release, &freed);
     }
 }
 
-static void frame_checks(struct text_font *font)
+static void frame_checks(struct font *font)
 {
-    struct fig_opts o = {.width = 400, .height = 300, .dpi = 100, .font = font,
+    struct layout_opts o = {.width = 400, .height = 300, .dpi = 100, .font = font,
                          .font_pt = 10, .animated = 1};
     struct plot p;
     build(&p, 0);
     struct dlist dl;
-    struct fig_report rep;
+    struct layout_report rep;
     struct ap_err err;
-    CHECK(fig_layout(&p, &o, &dl, &rep, &err) == 0, "layout: %s", err.msg);
-    dl_free(&dl);
+    CHECK(layout_figure(&p, &o, &dl, &rep, &err) == 0, "layout: %s", err.msg);
+    dlist_free(&dl);
     static const struct {
         double tau;
         int red_ball, blue_ball, blue_line;
@@ -123,53 +123,53 @@ static void frame_checks(struct text_font *font)
         {3.5, 1, 0, 1}, /* after its span: trail, no ball */
     };
     for (size_t i = 0; i < sizeof want / sizeof *want; i++) {
-        fig_frame(&p, &rep, &o, NULL, want[i].tau, &dl);
-        int rb = count(&dl, DL_MARKERS, red), bb = count(&dl, DL_MARKERS, blue);
-        int bl = count(&dl, DL_POLYLINE, blue);
+        layout_frame(&p, &rep, &o, NULL, want[i].tau, &dl);
+        int rb = count(&dl, DLIST_MARKERS, red), bb = count(&dl, DLIST_MARKERS, blue);
+        int bl = count(&dl, DLIST_POLYLINE, blue);
         CHECK(rb == want[i].red_ball && bb == want[i].blue_ball && bl == want[i].blue_line,
               "t = %g: red balls %d (want %d), blue balls %d (want %d), blue trails %d "
               "(want %d)", want[i].tau, rb, want[i].red_ball, bb, want[i].blue_ball, bl,
               want[i].blue_line);
-        dl_free(&dl);
+        dlist_free(&dl);
     }
-    fig_report_free(&rep);
+    layout_report_free(&rep);
     plot_free(&p);
 
     /* 3: motion. */
     build(&p, 1);
     o.animated = 0;
-    CHECK(fig_layout(&p, &o, &dl, &rep, &err) == 0, "figure layout: %s", err.msg);
-    CHECK(count(&dl, DL_POLYLINE, green) == 2 && count(&dl, DL_MARKERS, green) == 1,
+    CHECK(layout_figure(&p, &o, &dl, &rep, &err) == 0, "figure layout: %s", err.msg);
+    CHECK(count(&dl, DLIST_POLYLINE, green) == 2 && count(&dl, DLIST_MARKERS, green) == 1,
           "a figure draws the moving panel's backdrop, untimed series and point (%d lines, "
-          "%d markers)", count(&dl, DL_POLYLINE, green), count(&dl, DL_MARKERS, green));
-    dl_free(&dl);
-    fig_report_free(&rep);
+          "%d markers)", count(&dl, DLIST_POLYLINE, green), count(&dl, DLIST_MARKERS, green));
+    dlist_free(&dl);
+    layout_report_free(&rep);
     o.animated = 1;
-    CHECK(fig_layout(&p, &o, &dl, &rep, &err) == 0, "animation layout: %s", err.msg);
-    CHECK(count(&dl, DL_POLYLINE, green) == 0 && count(&dl, DL_MARKERS, green) == 0,
+    CHECK(layout_figure(&p, &o, &dl, &rep, &err) == 0, "animation layout: %s", err.msg);
+    CHECK(count(&dl, DLIST_POLYLINE, green) == 0 && count(&dl, DLIST_MARKERS, green) == 0,
           "the still layer leaves them to the frames (%d lines, %d markers)",
-          count(&dl, DL_POLYLINE, green), count(&dl, DL_MARKERS, green));
-    CHECK(count(&dl, DL_POLYLINE, red) == 1 && count(&dl, DL_POLYLINE, blue) == 1,
+          count(&dl, DLIST_POLYLINE, green), count(&dl, DLIST_MARKERS, green));
+    CHECK(count(&dl, DLIST_POLYLINE, red) == 1 && count(&dl, DLIST_POLYLINE, blue) == 1,
           "the still layer keeps the timed series, faint");
-    dl_free(&dl);
-    fig_frame(&p, &rep, &o, NULL, 2.5, &dl);
-    long line = first(&dl, DL_POLYLINE, green), trail = first(&dl, DL_POLYLINE, red);
-    long mark = first(&dl, DL_MARKERS, green), ball = first(&dl, DL_MARKERS, red);
+    dlist_free(&dl);
+    layout_frame(&p, &rep, &o, NULL, 2.5, &dl);
+    long line = first(&dl, DLIST_POLYLINE, green), trail = first(&dl, DLIST_POLYLINE, red);
+    long mark = first(&dl, DLIST_MARKERS, green), ball = first(&dl, DLIST_MARKERS, red);
     CHECK(last_tau == 2.5, "the motion callback sees the frame's time (%g)", last_tau);
-    CHECK(count(&dl, DL_POLYLINE, green) == 2 && count(&dl, DL_MARKERS, green) == 1,
+    CHECK(count(&dl, DLIST_POLYLINE, green) == 2 && count(&dl, DLIST_MARKERS, green) == 1,
           "the frame draws the callback's backdrop and series (%d) and point (%d)",
-          count(&dl, DL_POLYLINE, green), count(&dl, DL_MARKERS, green));
+          count(&dl, DLIST_POLYLINE, green), count(&dl, DLIST_MARKERS, green));
     CHECK(line >= 0 && trail > line && ball >= 0 && mark > ball,
           "lines under the trails (%ld < %ld), points over the balls (%ld > %ld)", line, trail,
           mark, ball);
     /* The backdrop's x is the time: 2.5 of 0..10 across the plot. */
-    const struct fig_panel *f = &rep.panels.v[0];
+    const struct layout_panel *f = &rep.panels.v[0];
     double want_x = f->left + 0.25 * (f->right - f->left);
     CHECK(line >= 0 && fabs(dl.items.v[line].pts[0].x - want_x) < 1e-9,
           "the moving backdrop at x = %.3f px, expected %.3f", line >= 0 ?
           dl.items.v[line].pts[0].x : NAN, want_x);
-    dl_free(&dl);
-    fig_report_free(&rep);
+    dlist_free(&dl);
+    layout_report_free(&rep);
     plot_free(&p);
     CHECK(freed == 1, "plot_free releases the motion's context once (%d)", freed);
 }
@@ -185,12 +185,12 @@ static void merged_strokes(void)
     }
     enum { W = 200, H = 100 };
     struct dlist dl;
-    dl_init(&dl, W, H, (struct rgba){1, 1, 1, 1});
+    dlist_init(&dl, W, H, (struct rgba){1, 1, 1, 1});
     struct rgba half = {0, 0, 0, 0.5f};
-    struct dl_point a[3] = {{20, 50}, {100, 50}, {180, 50}};
-    struct dl_point b[3] = {{100, 10}, {100, 50}, {100, 90}};
-    dl_polyline(&dl, a, 3, half, 10);
-    dl_polyline(&dl, b, 3, half, 10);
+    struct dlist_point a[3] = {{20, 50}, {100, 50}, {180, 50}};
+    struct dlist_point b[3] = {{100, 10}, {100, 50}, {100, 90}};
+    dlist_polyline(&dl, a, 3, half, 10);
+    dlist_polyline(&dl, b, 3, half, 10);
     unsigned char *px = malloc((size_t)W * H * 4);
     CHECK(render_dlist(r, &dl, px, &err) == 0, "render: %s", err.msg);
     /* Rows come bottom first. */
@@ -201,19 +201,19 @@ static void merged_strokes(void)
           "expected, 64 if drawn twice)", cross, one);
     printf("merged strokes: one stroke %d, crossing %d\n", one, cross);
     free(px);
-    dl_free(&dl);
+    dlist_free(&dl);
     render_destroy(r);
 }
 
 int main(void)
 {
-    struct text_font *font;
+    struct font *font;
     char *sub = NULL;
     struct ap_err err;
-    CHECK(text_font_open("DejaVu Sans", &font, &sub, &err) == 0, "font: %s", err.msg);
+    CHECK(font_open("DejaVu Sans", &font, &sub, &err) == 0, "font: %s", err.msg);
     free(sub);
     frame_checks(font);
-    text_font_close(font);
+    font_close(font);
     merged_strokes();
     return check_report("test_frame");
 }

@@ -108,7 +108,7 @@ static void point(double lat, double lon, double r, double p[3])
 
 /* p through the camera to image pixels (continuous: pixel (i, j) covers
  * [i, i + 1) x [j, j + 1), its centre at i + 0.5, as the renderer's vertex
- * shader and layout/internal.h's fig_map have it). Returns clip w (> 0 in front). */
+ * shader and layout/internal.h's layout_map have it). Returns clip w (> 0 in front). */
 static double project(const struct shot *s, const double p[3], double *x, double *y)
 {
     double c[4];
@@ -335,7 +335,7 @@ static double nonwhite(const struct image *im, double x, double y)
     return v;
 }
 
-static int cmp_double(const void *a, const void *b)
+static int compare_double(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;
     return (x > y) - (x < y);
@@ -364,7 +364,7 @@ static int silhouette(const struct shot *s, double cx, double cy, double expect,
         }
         sorted[k] = peak[k];
     }
-    qsort(sorted, (size_t)rays, sizeof *sorted, cmp_double);
+    qsort(sorted, (size_t)rays, sizeof *sorted, compare_double);
     double half = sorted[rays / 2] / 2;
     int off = 0;
     *worst = 0;

@@ -110,7 +110,7 @@ static void grid_analytic(void)
                     if (h == 0 && th <= 0)
                         continue; /* rejected by the scene check: no flight */
                     struct reference ref = integrate(u, th, h, g);
-                    struct launch l = {u, deg2rad(th), h, g};
+                    struct launch l = {u, ballistic_deg2rad(th), h, g};
                     struct analytic_result r;
                     analytic_run(&l, 101, &r);
                     double len = u * u / g + h; /* length scale for zero values */
@@ -153,7 +153,7 @@ static void grid_simple(void)
                     double u = us[a], th = thetas[b], h = hs[c], g = 9.81;
                     if (h == 0 && th <= 0)
                         continue;
-                    struct simple_params p = {{u, deg2rad(th), h, g}, dts[e]};
+                    struct simple_params p = {{u, ballistic_deg2rad(th), h, g}, dts[e]};
                     if (simple_step_count(&p) > 2e5)
                         continue; /* keep the test quick; large counts below */
                     struct reference ref = integrate(u, th, h, g);
@@ -191,11 +191,11 @@ static void grid_simple(void)
                     simple_free(&r);
                 }
     /* Four million steps, the budget: no drift, no overflow. */
-    struct simple_params p = {{20, deg2rad(45), 2, 9.81}, 7.6e-7};
+    struct simple_params p = {{20, ballistic_deg2rad(45), 2, 9.81}, 7.6e-7};
     struct simple_result r;
     struct ap_err err;
     CHECK(simple_run(&p, &r, &err) == 0, "4M-step run: %s", err.msg);
-    CHECK(r.steps > 3900000 && r.steps <= INTEG_BUDGET_STEPS, "4M-step run: %zu steps",
+    CHECK(r.steps > 3900000 && r.steps <= INTEGRATE_BUDGET_STEPS, "4M-step run: %zu steps",
           r.steps);
     CHECK(check_close(r.T, ballistic_flight_time(&p.launch), 1e-12, 0), "4M-step T");
     simple_free(&r);
@@ -208,7 +208,7 @@ int main(void)
     grid_analytic();
     grid_simple();
     /* The challenge's numbers for task 2's defaults (docs/tasks.md check). */
-    struct launch l = {10, deg2rad(42), 1, 9.81};
+    struct launch l = {10, ballistic_deg2rad(42), 1, 9.81};
     struct analytic_result r;
     analytic_run(&l, 2000, &r);
     CHECK(fabs(r.R - 11.15) < 0.005 && fabs(r.xa - 5.07) < 0.005 && fabs(r.ya - 3.28) < 0.005 &&

@@ -249,7 +249,7 @@ static struct ref ref_solve(const struct planet_params *p)
 /* ---- the model ---------------------------------------------------------- */
 
 static struct planet_params params(double u, double th, double az, double lat, double lon,
-                                   double h, double period, double dt, enum integ_method m)
+                                   double h, double period, double dt, enum integrate_method m)
 {
     struct planet_params p = {
         .u = u, .theta = th * DEG, .azimuth = az * DEG, .lat = lat * DEG, .lon = lon * DEG,
@@ -259,7 +259,7 @@ static struct planet_params params(double u, double th, double az, double lat, d
     return p;
 }
 
-static const char *mname(enum integ_method m) { return m == INTEG_RK4 ? "rk4" : "verlet"; }
+static const char *mname(enum integrate_method m) { return m == INTEGRATE_RK4 ? "rk4" : "verlet"; }
 
 static void describe(char *buf, size_t n, const struct planet_params *p)
 {
@@ -344,7 +344,7 @@ static void note(int i, double e)
 /* Max relative energy and angular-momentum error over the interior samples,
  * velocities by the 7-point difference (see the head comment). */
 static size_t conservation(const struct planet_result *r, double dt, double mu,
-                           enum integ_method m, const struct ref *ref, double *dE, double *dL)
+                           enum integrate_method m, const struct ref *ref, double *dE, double *dL)
 {
     const struct planet_path *P = &r->path;
     size_t used = 0;
@@ -374,7 +374,7 @@ static size_t conservation(const struct planet_result *r, double dt, double mu,
          * floor is ~ulp(|r|) |r| / dt: 1e-9 of |L| at theta = 89 and
          * dt = 0.01, so the caller measures it at dt = 0.1 (it is exact at
          * any dt). */
-        if (m == INTEG_VERLET)
+        if (m == INTEGRATE_VERLET)
             L = cross(x[0], scl(1 / dt, sub(x[1], x[0])));
         double eE = fabs(E - ref->E) / fabs(ref->E), eL = norm(sub(L, ref->L)) / Ln;
         if (!(eE <= *dE))
@@ -444,7 +444,7 @@ static void test_reference_self(void)
     };
     for (size_t i = 0; i < N(cases); i++) {
         const double *c = cases[i];
-        struct planet_params p = params(c[0], c[1], c[2], c[3], c[4], c[5], 0, 0.1, INTEG_RK4);
+        struct planet_params p = params(c[0], c[1], c[2], c[3], c[4], c[5], 0, 0.1, INTEGRATE_RK4);
         struct ref o = ref_solve(&p);
         CHECK(o.lands, "reference case %zu lands", i);
         double er = fabs(norm(o.land_in) - p.R);
@@ -457,7 +457,7 @@ static void test_reference_self(void)
         CHECK(norm(sub(kep_at(&o.k, 0), o.r0)) < 1e-9, "reference: r(0) = r0 (case %zu)", i);
     }
     /* u = 10 m/s: Kepler reduces to the flat formulas to O(u^2/(g R)). */
-    struct planet_params p = params(10, 45, 90, 0, 0, 0, 0, 0.1, INTEG_RK4);
+    struct planet_params p = params(10, 45, 90, 0, 0, 0, 0, 0.1, INTEGRATE_RK4);
     struct ref o = ref_solve(&p);
     double g0 = MU_E / (R_E * R_E);
     CHECK(check_close(o.T, 2 * 10 * sin(45 * DEG) / g0, 1e-5, 0), "reference T vs flat: %.12g",
@@ -482,7 +482,7 @@ static void test_api_basics(void)
     for (size_t i = 0; i < N(cases); i++) {
         const double *c = cases[i];
         struct planet_params p =
-            params(c[0], c[1], c[2], c[3], c[4], c[5], c[6], 0.1, INTEG_RK4);
+            params(c[0], c[1], c[2], c[3], c[4], c[5], c[6], 0.1, INTEGRATE_RK4);
         struct vec3 r0, v0, mr, mv;
         ref_launch(&p, &r0, &v0);
         planet_launch(&p, &mr, &mv);
@@ -513,7 +513,7 @@ static void test_kepler(void)
         {7500, 89, 10, -20, -170, 0},
     };
     for (int mi = 0; mi < 2; mi++) {
-        enum integ_method m = mi ? INTEG_VERLET : INTEG_RK4;
+        enum integrate_method m = mi ? INTEGRATE_VERLET : INTEGRATE_RK4;
         double dt = mi ? 0.01 : 0.1;
         for (size_t i = 0; i < N(cases); i++) {
             const double *c = cases[i];
@@ -565,7 +565,7 @@ static void test_kepler(void)
             if (p.u >= 1000) {
                 double dE, dL;
                 size_t used = conservation(&r, dt, p.GM, m, &o, &dE, &dL);
-                if (m == INTEG_VERLET) {
+                if (m == INTEGRATE_VERLET) {
                     struct planet_params q = p;
                     q.dt = 0.1;
                     struct planet_result rq;
@@ -612,7 +612,7 @@ static void test_flat_limit(void)
                 const double *c = cases[i];
                 struct planet_params p =
                     params(10, c[0], c[1], c[2], c[3], 0, 0, mi ? 0.001 : 0.01,
-                           mi ? INTEG_VERLET : INTEG_RK4);
+                           mi ? INTEGRATE_VERLET : INTEGRATE_RK4);
                 p.R = planets[pl].R;
                 p.GM = planets[pl].GM;
                 char d[512];
@@ -665,7 +665,7 @@ static void test_rotating(void)
         {1000, 89, 33.3, 75, -150, 0, -P_MARS, R_MARS, MU_MARS},
     };
     for (int mi = 0; mi < 2; mi++) {
-        enum integ_method m = mi ? INTEG_VERLET : INTEG_RK4;
+        enum integrate_method m = mi ? INTEGRATE_VERLET : INTEGRATE_RK4;
         double dt = mi ? 0.01 : 0.1;
         for (size_t i = 0; i < N(cases); i++) {
             const double *c = cases[i];
@@ -744,7 +744,7 @@ static void test_vertical(void)
     for (size_t i = 0; i < N(lats); i++)
         for (int mi = 0; mi < 2; mi++) {
             struct planet_params p = params(u, 90, 0, lats[i], 20.0 * i - 40, 0, P_E, 0.01,
-                                            mi ? INTEG_VERLET : INTEG_RK4);
+                                            mi ? INTEGRATE_VERLET : INTEGRATE_RK4);
             char d[512];
             describe(d, sizeof d, &p);
             struct planet_result r;
@@ -801,8 +801,8 @@ static void test_vertical(void)
         }
     /* lat 60: the west offset is cos 60 of the equator's */
     {
-        struct planet_params p0 = params(u, 90, 0, 0, 0, 0, P_E, 0.01, INTEG_RK4);
-        struct planet_params p6 = params(u, 90, 0, 60, 0, 0, P_E, 0.01, INTEG_RK4);
+        struct planet_params p0 = params(u, 90, 0, 0, 0, 0, P_E, 0.01, INTEGRATE_RK4);
+        struct planet_params p6 = params(u, 90, 0, 60, 0, 0, P_E, 0.01, INTEGRATE_RK4);
         struct planet_result a, b;
         if (run(&p0, &a) == 0 && run(&p6, &b) == 0) {
             double ratio = b.east_offset / a.east_offset;
@@ -826,7 +826,7 @@ static void test_vertical(void)
     };
     for (size_t i = 0; i < N(ew); i++) {
         struct planet_params pe = params(ew[i][0], ew[i][1], 90, ew[i][2], 0, 0, ew[i][3], 0.1,
-                                         INTEG_RK4);
+                                         INTEGRATE_RK4);
         struct planet_params pw = pe;
         pw.azimuth = 270 * DEG;
         char d[512];
@@ -879,7 +879,7 @@ static void test_surface(void)
             struct ref o;
             for (size_t k = 0; k < N(dts); k++) {
                 struct planet_params p = params(c[0], c[1], c[2], c[3], c[4], c[5], c[6],
-                                                dts[k], mi ? INTEG_VERLET : INTEG_RK4);
+                                                dts[k], mi ? INTEGRATE_VERLET : INTEGRATE_RK4);
                 char d[512];
                 describe(d, sizeof d, &p);
                 o = ref_solve(&p);
@@ -947,7 +947,7 @@ static void test_fates(void)
     for (size_t i = 0; i < N(esc); i++) {
         struct planet_params p =
             params(esc[i][0], esc[i][1], esc[i][2], esc[i][3], 0, esc[i][4], esc[i][5], 0.1,
-                   i % 2 ? INTEG_VERLET : INTEG_RK4);
+                   i % 2 ? INTEGRATE_VERLET : INTEGRATE_RK4);
         p.t_max = esc[i][6];
         char d[512];
         describe(d, sizeof d, &p);
@@ -984,7 +984,7 @@ static void test_fates(void)
          * az is 90/270; for other azimuths the rotation case is not used */
         double u = orb[i][0] * vc - w * r0 * cos(lat) * sin(az);
         struct planet_params p = params(u, 0, orb[i][1], orb[i][2], 30, 1000, orb[i][3], 1,
-                                        i % 2 ? INTEG_VERLET : INTEG_RK4);
+                                        i % 2 ? INTEGRATE_VERLET : INTEGRATE_RK4);
         char d[512];
         describe(d, sizeof d, &p);
         struct ref o = ref_solve(&p);
@@ -1009,7 +1009,7 @@ static void test_fates(void)
     /* just below circular speed the periapsis is under the surface: lands */
     {
         double r0 = R_E + 1000, vc = sqrt(MU_E / r0);
-        struct planet_params p = params(0.99 * vc, 0, 90, 0, 0, 1000, 0, 0.1, INTEG_RK4);
+        struct planet_params p = params(0.99 * vc, 0, 90, 0, 0, 1000, 0, 0.1, INTEGRATE_RK4);
         char d[512];
         describe(d, sizeof d, &p);
         struct ref o = ref_solve(&p);
@@ -1023,7 +1023,7 @@ static void test_fates(void)
     }
     /* a long bound flight (0.95 v_esc straight up: ~16 h) lands on time */
     {
-        struct planet_params p = params(0.95 * v_esc, 90, 0, 0, 0, 0, 0, 1, INTEG_RK4);
+        struct planet_params p = params(0.95 * v_esc, 90, 0, 0, 0, 0, 0, 1, INTEGRATE_RK4);
         char d[512];
         describe(d, sizeof d, &p);
         struct ref o = ref_solve(&p);
@@ -1040,7 +1040,7 @@ static void test_fates(void)
     static const double tm[][3] = {{10, 0.1, 0}, {10.05, 0.1, 0}, {123.4, 1, 1}, {0.5, 0.01, 1}};
     for (size_t i = 0; i < N(tm); i++) {
         struct planet_params p = params(4000, 45, 90, 51.5, 0, 0, i < 2 ? 0 : P_E, tm[i][1],
-                                        tm[i][2] ? INTEG_VERLET : INTEG_RK4);
+                                        tm[i][2] ? INTEGRATE_VERLET : INTEGRATE_RK4);
         p.t_max = tm[i][0];
         char d[512];
         describe(d, sizeof d, &p);
@@ -1071,7 +1071,7 @@ static void test_fates(void)
     /* just under escape speed: bound, but the flight is far longer than
      * t_max (~1e7 s): T_MAX */
     {
-        struct planet_params p = params(0.999 * v_esc, 90, 0, 0, 0, 0, 0, 1, INTEG_RK4);
+        struct planet_params p = params(0.999 * v_esc, 90, 0, 0, 0, 0, 0, 1, INTEGRATE_RK4);
         p.t_max = 20000;
         struct planet_result r;
         if (run(&p, &r) == 0) {

@@ -16,7 +16,7 @@ static double uniform(void)
 }
 
 /* Brute force: distance from every original point to the kept polyline. */
-static double max_distance(const struct dl_point *orig, size_t n, const struct dl_point *kept,
+static double max_distance(const struct dlist_point *orig, size_t n, const struct dlist_point *kept,
                            size_t m)
 {
     double worst = 0;
@@ -36,7 +36,7 @@ static double max_distance(const struct dl_point *orig, size_t n, const struct d
 }
 
 /* kept must be a subsequence of orig, in order. */
-static int is_subsequence(const struct dl_point *orig, size_t n, const struct dl_point *kept,
+static int is_subsequence(const struct dlist_point *orig, size_t n, const struct dlist_point *kept,
                           size_t m)
 {
     size_t j = 0;
@@ -46,9 +46,9 @@ static int is_subsequence(const struct dl_point *orig, size_t n, const struct dl
     return j == m;
 }
 
-static void check_curve(const char *what, struct dl_point *pts, size_t n, double tol)
+static void check_curve(const char *what, struct dlist_point *pts, size_t n, double tol)
 {
-    struct dl_point *orig = malloc(n * sizeof *orig);
+    struct dlist_point *orig = malloc(n * sizeof *orig);
     memcpy(orig, pts, n * sizeof *orig);
     double dev;
     size_t m = rdp_simplify(pts, n, tol, &dev);
@@ -72,7 +72,7 @@ int main(void)
     /* Random walks and random clouds at several tolerances. */
     for (int trial = 0; trial < 40; trial++) {
         size_t n = 2 + (size_t)(uniform() * 600);
-        struct dl_point *p = malloc(n * sizeof *p);
+        struct dlist_point *p = malloc(n * sizeof *p);
         double x = 0, y = 0;
         for (size_t i = 0; i < n; i++) {
             if (trial % 2) {
@@ -82,7 +82,7 @@ int main(void)
                 x = uniform() * 100;
                 y = uniform() * 100;
             }
-            p[i] = (struct dl_point){x, y};
+            p[i] = (struct dlist_point){x, y};
         }
         double tol = trial % 4 == 0 ? 0.0 : 0.05 + uniform() * 3;
         check_curve(trial % 2 ? "random walk" : "random cloud", p, n, tol);
@@ -90,28 +90,28 @@ int main(void)
     }
     /* Smooth curves: a parabola, a spiral, a curve that doubles back. */
     size_t n = 5000, m;
-    struct dl_point *p = malloc(n * sizeof *p);
+    struct dlist_point *p = malloc(n * sizeof *p);
     for (size_t i = 0; i < n; i++) {
         double t = (double)i / (n - 1);
-        p[i] = (struct dl_point){100 + 1400 * t, 900 - 3200 * t * (1 - t)};
+        p[i] = (struct dlist_point){100 + 1400 * t, 900 - 3200 * t * (1 - t)};
     }
     check_curve("parabola", p, n, 0.25);
     for (size_t i = 0; i < n; i++) {
         double t = 20.0 * i / (n - 1);
-        p[i] = (struct dl_point){800 + 30 * t * cos(t), 500 + 30 * t * sin(t)};
+        p[i] = (struct dlist_point){800 + 30 * t * cos(t), 500 + 30 * t * sin(t)};
     }
     check_curve("spiral", p, n, 0.25);
     for (size_t i = 0; i < n; i++) {
         double t = (double)i / (n - 1);
-        p[i] = (struct dl_point){500 + 400 * sin(6.283 * t), 500 + 300 * t};
+        p[i] = (struct dlist_point){500 + 400 * sin(6.283 * t), 500 + 300 * t};
     }
     check_curve("doubling back", p, n, 0.5);
     /* Degenerate input: repeated points and 2-point lines. */
     for (size_t i = 0; i < 100; i++)
-        p[i] = (struct dl_point){7, 7};
+        p[i] = (struct dlist_point){7, 7};
     check_curve("repeated point", p, 100, 0.25);
-    p[0] = (struct dl_point){0, 0};
-    p[1] = (struct dl_point){1, 1};
+    p[0] = (struct dlist_point){0, 0};
+    p[1] = (struct dlist_point){1, 1};
     CHECK(rdp_simplify(p, 2, 0.25, NULL) == 2, "two points stay two");
     free(p);
 
@@ -127,12 +127,12 @@ int main(void)
         for (size_t i = 0; i < n; i++) {
             wx += uniform() * 2;
             wy += uniform() * 4 - 2;
-            p[i] = (struct dl_point){wx, wy};
+            p[i] = (struct dlist_point){wx, wy};
         }
         check_curve("random walk across pieces", p, n, 1.0);
         for (size_t i = 0; i < n; i++) {
             double t = 400.0 * i / (n - 1); /* 64 turns */
-            p[i] = (struct dl_point){800 + 300 * cos(t), 500 + 300 * sin(t) + 0.01 * t};
+            p[i] = (struct dlist_point){800 + 300 * cos(t), 500 + 300 * sin(t) + 0.01 * t};
         }
         check_curve("wound spiral across pieces", p, n, 0.25);
         free(p);
@@ -144,7 +144,7 @@ int main(void)
     p = malloc(n * sizeof *p);
     for (size_t i = 0; i < n; i++) {
         double t = 6283.0 * i / (n - 1);
-        p[i] = (struct dl_point){800 + 300 * cos(t), 500 + 300 * sin(t) + 1e-4 * t};
+        p[i] = (struct dlist_point){800 + 300 * cos(t), 500 + 300 * sin(t) + 1e-4 * t};
     }
     m = rdp_simplify(p, n, 0.25, NULL);
     CHECK(m > 1000 && m <= n, "a thousand turns kept %zu of %zu", m, n);
@@ -155,7 +155,7 @@ int main(void)
     p = malloc(n * sizeof *p);
     for (size_t i = 0; i < n; i++) {
         double t = (double)i / (n - 1);
-        p[i] = (struct dl_point){82 + 1400 * t, 930 - 790 * 4 * t * (1 - t)};
+        p[i] = (struct dlist_point){82 + 1400 * t, 930 - 790 * 4 * t * (1 - t)};
     }
     m = rdp_simplify(p, n, 0.25, NULL);
     CHECK(m * 5 <= n, "trajectory: kept %zu of %zu", m, n);
@@ -169,13 +169,13 @@ int main(void)
     for (size_t i = 0; i < n; i++) {
         wx += uniform() * 2;
         wy += uniform() * 4 - 2;
-        p[i] = (struct dl_point){wx, wy};
+        p[i] = (struct dlist_point){wx, wy};
     }
     m = rdp_simplify(p, n, 0.25, NULL);
     CHECK(m > n / 4 && m <= n, "1M-point random walk kept %zu", m);
     for (size_t i = 0; i < n; i++) {
         double t = (double)i / (n - 1);
-        p[i] = (struct dl_point){1600 * t, 500 + 400 * sin(12 * t)};
+        p[i] = (struct dlist_point){1600 * t, 500 + 400 * sin(12 * t)};
     }
     m = rdp_simplify(p, n, 0.25, NULL);
     CHECK(m > 10 && m < 2000, "1M-point sine kept %zu", m);

@@ -1,4 +1,4 @@
-/* An animation's readout (issue 26, item 5): fig_clock_text with readout
+/* An animation's readout (issue 26, item 5): layout_clock_text with readout
  * on gives t, x, y, vx, vy and |v| of the main path at the frame's time,
  * checked against the closed form of a drag-free flight written here, at
  * times between the path's samples (the cubic between them is exact for a
@@ -77,7 +77,7 @@ int main(void)
     for (int k = 0; k <= 97; k++) {
         double tau = T * k / 97.0 * 0.999 + T * 0.0005; /* between samples */
         char text[512];
-        fig_clock_text(&p, tau, text, sizeof text);
+        layout_clock_text(&p, tau, text, sizeof text);
         double want[5] = {vx0 * tau, h + vy0 * tau - g * tau * tau / 2, vx0, vy0 - g * tau, 0};
         want[4] = hypot(want[2], want[3]);
         for (int j = 0; j < 5; j++) {
@@ -95,7 +95,7 @@ int main(void)
     }
     /* Decimals: three significant figures of the largest size. */
     char text[512];
-    fig_clock_text(&p, T / 2, text, sizeof text);
+    layout_clock_text(&p, T / 2, text, sizeof text);
     double big[5] = {vx0 * T, h + vy0 * vy0 / (2 * g), vx0, fabs(vy0 - g * T), 0};
     big[4] = hypot(vx0, vy0 - g * T);
     for (int j = 0; j < 5; j++) {

@@ -14,7 +14,7 @@
 
 #include "check.h"
 #include "figure/dlist.h"
-#include "png/png_write.h"
+#include "png/pngwrite.h"
 #include "render/render.h"
 #include "text/font.h"
 
@@ -58,9 +58,9 @@ static void check_sphere(struct renderer *r)
 {
     struct dlist dl;
     struct rgba white = {1, 1, 1, 1}, grey = {0.5f, 0.5f, 0.5f, 1};
-    dl_init(&dl, W, H, white);
-    struct dl_point c = {320.3, 200.6};
-    dl_sphere(&dl, c, 100, 3, 0.5, grey);
+    dlist_init(&dl, W, H, white);
+    struct dlist_point c = {320.3, 200.6};
+    dlist_sphere(&dl, c, 100, 3, 0.5, grey);
     struct ap_err err;
     CHECK(render_dlist(r, &dl, rgb, &err) == 0, "render sphere: %s", err.msg);
     double radius = 100 / (sqrt(8) * 0.5), cover = 0;
@@ -83,7 +83,7 @@ static void check_sphere(struct renderer *r)
     int dark = at((int)(c.x + 0.5 * radius), (int)(c.y + 0.5 * radius), 0);
     CHECK(lit > dark + 30, "sphere: the sunlit side (%d) brighter than the far one (%d)", lit,
           dark);
-    dl_free(&dl);
+    dlist_free(&dl);
 }
 
 int main(void)
@@ -94,37 +94,37 @@ int main(void)
         fprintf(stderr, "render_create: %s\n", err.msg);
         return 1;
     }
-    struct text_font *font;
+    struct font *font;
     char *sub = NULL;
-    CHECK(text_font_open("DejaVu Sans", &font, &sub, &err) == 0, "font: %s", err.msg);
+    CHECK(font_open("DejaVu Sans", &font, &sub, &err) == 0, "font: %s", err.msg);
     CHECK(sub == NULL, "DejaVu Sans is installed (got %s)", sub ? sub : "");
 
     struct dlist dl;
     struct rgba white = {1, 1, 1, 1}, black = {0, 0, 0, 1};
-    dl_init(&dl, W, H, white);
+    dlist_init(&dl, W, H, white);
     /* Five markers, radius 10 px, centres at fractional positions. */
     double mx[5] = {60.3, 160.5, 260.7, 360.25, 460.9}, my = 60.4;
     for (int k = 0; k < 5; k++) {
-        struct dl_point c = {mx[k], my};
-        dl_markers(&dl, &c, 1, (enum dl_marker)k, 10, black, white, 0);
+        struct dlist_point c = {mx[k], my};
+        dlist_markers(&dl, &c, 1, (enum dlist_marker)k, 10, black, white, 0);
     }
     /* A dashed line: 4 px wide, 10 on, 10 off, from x = 40 to 600 at y = 150. */
-    struct dl_point dash[2] = {{40, 150}, {600, 150}};
-    struct dl_item *it = dl_polyline(&dl, dash, 2, black, 4);
+    struct dlist_point dash[2] = {{40, 150}, {600, 150}};
+    struct dlist_item *it = dlist_polyline(&dl, dash, 2, black, 4);
     it->u.line.dash_on = 10;
     it->u.line.dash_off = 10;
     /* A solid line with round caps, 8 px wide, ending at x = 300. */
-    struct dl_point solid[3] = {{40, 200}, {200, 200}, {300, 200}};
-    dl_polyline(&dl, solid, 3, black, 8);
+    struct dlist_point solid[3] = {{40, 200}, {200, 200}, {300, 200}};
+    dlist_polyline(&dl, solid, 3, black, 8);
     /* A 50% black square fill. */
-    struct dl_point sq[4] = {{400, 180}, {560, 180}, {560, 260}, {400, 260}};
-    dl_fill(&dl, sq, 4, (struct rgba){0, 0, 0, 0.5f});
+    struct dlist_point sq[4] = {{400, 180}, {560, 180}, {560, 260}, {400, 260}};
+    dlist_fill(&dl, sq, 4, (struct rgba){0, 0, 0, 0.5f});
     /* Text. */
-    dl_text(&dl, font, 24, "Height y (m) θ = 42°, v₀², Δt", 40, 320, 0, black);
-    dl_text(&dl, font, 20, "vertical", 610, 380, 1, black);
+    dlist_text(&dl, font, 24, "Height y (m) θ = 42°, v₀², Δt", 40, 320, 0, black);
+    dlist_text(&dl, font, 20, "vertical", 610, 380, 1, black);
     /* Clipping: a line clipped to x < 100. */
-    struct dl_point cl[2] = {{40, 360}, {300, 360}};
-    dl_clip(dl_polyline(&dl, cl, 2, black, 6), (struct dl_rect){0, 0, 100, H});
+    struct dlist_point cl[2] = {{40, 360}, {300, 360}};
+    dlist_clip(dlist_polyline(&dl, cl, 2, black, 6), (struct dlist_rect){0, 0, 100, H});
 
     rgb = malloc((size_t)W * H * 4);
     CHECK(render_dlist(r, &dl, rgb, &err) == 0, "render: %s", err.msg);
@@ -185,14 +185,14 @@ int main(void)
 
     const char *out = getenv("TEST_OUT");
     if (out) {
-        struct pngout_meta meta = {100, "apogee test", "test_render", 6, NULL};
-        struct pngout_pixels pxs = {rgb, W, H, 4, 1};
+        struct pngwrite_meta meta = {100, "apogee test", "test_render", 6, NULL};
+        struct pngwrite_pixels pxs = {rgb, W, H, 4, 1};
         unlink(out);
-        CHECK(pngout_write(AT_FDCWD, out, out, &pxs, &meta, &err) == 0, "png: %s", err.msg);
+        CHECK(pngwrite_file(AT_FDCWD, out, out, &pxs, &meta, &err) == 0, "png: %s", err.msg);
     }
     free(rgb);
-    dl_free(&dl);
-    text_font_close(font);
+    dlist_free(&dl);
+    font_close(font);
     render_destroy(r);
     return check_report("test_render");
 }

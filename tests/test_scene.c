@@ -64,7 +64,7 @@ int main(void)
     CHECK(rc == -1 && d.n == 1 && strstr(d.msgs[0], ":4: [figure a] u: given twice"),
           "continuation: %s", d.n ? d.msgs[0] : "");
     scene_free(&s);
-    ap_diag_free(&d);
+    err_diag_free(&d);
 
     /* An over-long line is an error at its line, not a silent split. */
     char longline[400];
@@ -77,7 +77,7 @@ int main(void)
     CHECK(rc == -1 && d.n == 1 && strstr(d.msgs[0], ":3: [figure a] title: text is too long"),
           "long line: %s", d.n ? d.msgs[0] : "");
     scene_free(&s);
-    ap_diag_free(&d);
+    err_diag_free(&d);
     /* A title longer than inih's line buffer but within 255 bytes is whole,
      * multibyte characters and a trailing comment included. */
     char title[300] = "title = ";
@@ -88,7 +88,7 @@ int main(void)
     CHECK(rc == 0 && s.nitems == 1 && strlen(s.items[0].title) == 220, "228-byte title: %s (%zu)",
           d.n ? d.msgs[0] : "", s.nitems ? strlen(s.items[0].title) : 0);
     scene_free(&s);
-    ap_diag_free(&d);
+    err_diag_free(&d);
     /* Lines longer than 4096 bytes are an error at their line. */
     static char huge[5100];
     memset(huge, 'x', 5000);
@@ -100,13 +100,13 @@ int main(void)
     CHECK(rc == -1 && d.n >= 1 && strstr(d.msgs[0], ":3: line is too long"), "huge line: %s",
           d.n ? d.msgs[0] : "");
     scene_free(&s);
-    ap_diag_free(&d);
+    err_diag_free(&d);
     /* Old Mac line ends (a lone CR) are line ends. */
     rc = load("[figure a]\rtask = 2\ru = 12\r", &s, &d);
     CHECK(rc == 0 && s.nitems == 1 && value_of(&s.items[0], "u") == 12,
           "CR-only lines: %s", d.n ? d.msgs[0] : "");
     scene_free(&s);
-    ap_diag_free(&d);
+    err_diag_free(&d);
 
     /* Sizes with units: resolved at the item's dpi, whichever comes first. */
     static const struct {
@@ -128,7 +128,7 @@ int main(void)
               s.nitems ? s.items[0].opts.width : -1, s.nitems ? s.items[0].opts.height : -1,
               d.n ? d.msgs[0] : "");
         scene_free(&s);
-        ap_diag_free(&d);
+        err_diag_free(&d);
     }
     /* The base font: 10 pt for print units, 11.5 pt for pixels, or as set. */
     rc = load("[figure a]\ntask = 2\nwidth = 85mm\n[figure b]\ntask = 2\n"
@@ -139,14 +139,14 @@ int main(void)
         const struct render_opts *c = &s.items[2].opts;
         CHECK(scene_font_pt(&s.items[0].opts) == 10 && scene_font_pt(&s.items[1].opts) == 11.5 &&
               scene_font_pt(c) == 8, "font defaults 10 / 11.5, set 8");
-        CHECK(c->legend == FIG_LEGEND_TOP_LEFT && c->markers == FIG_MARKERS_OFF && c->grid == 0 &&
+        CHECK(c->legend == LAYOUT_LEGEND_TOP_LEFT && c->markers == LAYOUT_MARKERS_OFF && c->grid == 0 &&
               c->csv == 1, "choice keys");
         CHECK(c->has_xlim && c->xlim[0] == 0 && c->xlim[1] == 12 && c->has_ylim &&
               c->ylim[0] == -1 && c->ylim[1] == 4.5 && !s.items[1].opts.has_xlim, "limits");
         CHECK(strcmp(c->xlabel, "x (m)") == 0 && !*c->ylabel, "label override");
     }
     scene_free(&s);
-    ap_diag_free(&d);
+    err_diag_free(&d);
     /* Each bad value is an error at its line, naming the key. */
     static const struct {
         const char *line, *want;
@@ -170,7 +170,7 @@ int main(void)
                   strstr(d.msgs[0], bad[i].want),
               "'%s': %s", bad[i].line, d.n ? d.msgs[0] : "(accepted)");
         scene_free(&s);
-        ap_diag_free(&d);
+        err_diag_free(&d);
     }
     /* [scene] sets the figure options too; a too-small width there is
      * reported at its own line. */
@@ -178,7 +178,7 @@ int main(void)
     CHECK(rc == -1 && d.n >= 1 && strstr(d.msgs[0], ":2: [figure a] width:"), "[scene] width: %s",
           d.n ? d.msgs[0] : "(accepted)");
     scene_free(&s);
-    ap_diag_free(&d);
+    err_diag_free(&d);
 
     CHECK(suggest_distance("theta", "theta") == 0, "distance 0");
     CHECK(suggest_distance("thta", "theta") == 1, "deletion");

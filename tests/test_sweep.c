@@ -57,7 +57,7 @@ static int spec_strict, noted;
 /* Worst numbers, for the report. */
 static double worst_colour_dist, worst_bar_tick_px, worst_bar_colour_de, min_de_cycle = INFINITY,
     min_de_viridis = INFINITY, worst_bar_ldrop;
-static int sep_diff_pixels, sep_compared, quantities_compared, quantities_mismatched;
+static int sep_diff_pixels, sep_compared, quantity_compared, quantity_mismatched;
 
 /* ---- colour ---- */
 
@@ -808,8 +808,8 @@ static void check5_one(const cJSON *summary, const char *swept, const char *sing
             const cJSON *arr = get(q, e->string);
             const cJSON *entry = arr ? cJSON_GetArrayItem(arr, i) : NULL;
             int numbers = 0, same = entry && same_json(e, entry, &numbers);
-            quantities_compared += numbers;
-            quantities_mismatched += !same;
+            quantity_compared += numbers;
+            quantity_mismatched += !same;
             char *want = cJSON_PrintUnformatted(e), *got = entry ? cJSON_PrintUnformatted(entry)
                                                                   : NULL;
             CHECK(same, "%s[%d].%s is %.200s; %s alone gives %.200s", swept, i, e->string,
@@ -943,7 +943,7 @@ int main(void)
         check5_one(summary, "many", "one_theta_%d", 15);
         check5_one(summary, "drag", "one_m_%d", 3);
         printf("quantities: %d numbers compared with the single-value items, %d quantities "
-               "differ\n", quantities_compared, quantities_mismatched);
+               "differ\n", quantity_compared, quantity_mismatched);
         check6(summary);
     }
     printf("worst: curve colour %.0f/255 per channel; colour bar ticks %.2f px, bar colour dE "

@@ -42,22 +42,22 @@ static void check_blame(const struct task *t)
     if (set(t, &p, "h", 0) && set(t, &p, "theta", 0))
         CHECK(strcmp(blamed(t, &p), "theta") == 0, "task %s: h = 0, theta = 0 blames theta, "
               "not %s", t->name, blamed(t, &p));
-    params_free(&p);
+    task_params_free(&p);
     task_defaults(t, &p);
     if (t->check && set(t, &p, "g", 5e-324))
         CHECK(strcmp(blamed(t, &p), "g") == 0, "task %s: g = 5e-324 blames g, not %s", t->name,
               blamed(t, &p));
-    params_free(&p);
+    task_params_free(&p);
     task_defaults(t, &p);
     if (set(t, &p, "dt", 1e-9))
         CHECK(strcmp(blamed(t, &p), "dt") == 0, "task %s: dt = 1e-9 blames dt, not %s",
               t->name, blamed(t, &p));
-    params_free(&p);
+    task_params_free(&p);
     task_defaults(t, &p);
     if (task_key_index(t, "cd") >= 0 && set(t, &p, "m", 1e-300))
         CHECK(strcmp(blamed(t, &p), "m") == 0 || strcmp(blamed(t, &p), "cd") == 0,
               "task %s (drag): m = 1e-300 blames m or cd, not %s", t->name, blamed(t, &p));
-    params_free(&p);
+    task_params_free(&p);
 }
 
 /* Every key's value reaches its field: reals (angles in radians), whole
@@ -96,7 +96,7 @@ static void check_fill(const struct task *t)
               "task %s key %s: in degrees exactly when it is an angle", t->name, k->name);
     }
     free(a);
-    params_free(&p);
+    task_params_free(&p);
 }
 
 struct bad_args {
@@ -157,10 +157,10 @@ int main(void)
         int mk = task_key_index(t, "method");
         if (mk >= 0) {
             char word[KEY_WORD_MAX];
-            CHECK(strcmp(key_choice(&t->keys[mk], INTEG_RK4, word),
-                         task_method_name(INTEG_RK4)) == 0 &&
-                  strcmp(key_choice(&t->keys[mk], INTEG_VERLET, word),
-                         task_method_name(INTEG_VERLET)) == 0,
+            CHECK(strcmp(task_key_choice(&t->keys[mk], INTEGRATE_RK4, word),
+                         task_method_name(INTEGRATE_RK4)) == 0 &&
+                  strcmp(task_key_choice(&t->keys[mk], INTEGRATE_VERLET, word),
+                         task_method_name(INTEGRATE_VERLET)) == 0,
                   "task %s: the method words are the enum's", t->name);
         }
     }

@@ -370,7 +370,7 @@ static struct ref_flight ref_free(const struct launch *l)
 
 static void test_integrator(void)
 {
-    static const struct integ_state starts[] = {
+    static const struct integrate_state starts[] = {
         {0, 0, 2, 17.32, 10},    /* up from a height */
         {1.5, 3, 0, 5, 8},       /* up from the ground, clock not at 0 */
         {0, 0, 100, 3, -20},     /* thrown down */
@@ -381,18 +381,18 @@ static void test_integrator(void)
     for (int m = 0; m < 2; m++)
         for (size_t a = 0; a < N(starts); a++)
             for (size_t b = 0; b < N(dts); b++) {
-                struct integ_state s0 = starts[a];
+                struct integrate_state s0 = starts[a];
                 double dt = dts[b];
                 const char *mn = m ? "RK4" : "Verlet";
-                struct integ_opts o = {.method = m ? INTEG_RK4 : INTEG_VERLET, .dt = dt,
-                                       .max_steps = 100000000u, .accel = integ_gravity,
+                struct integrate_opts o = {.method = m ? INTEGRATE_RK4 : INTEGRATE_VERLET, .dt = dt,
+                                       .max_steps = 100000000u, .accel = integrate_gravity,
                                        .accel_ctx = &g};
                 struct trajectory path;
                 memset(&path, 0, sizeof path);
-                struct integ_flight fl;
+                struct integrate_flight fl;
                 struct ap_err err;
-                int rc = integ_fly(&o, s0, &path, &fl, &err);
-                CHECK(rc == 0, "integ_fly %s start %zu dt=%g: rc=%d", mn, a, dt, rc);
+                int rc = integrate_fly(&o, s0, &path, &fl, &err);
+                CHECK(rc == 0, "integrate_fly %s start %zu dt=%g: rc=%d", mn, a, dt, rc);
                 if (rc != 0 || path.n == 0)
                     continue;
                 /* Closed-form landing time, the root of y0 + vy t - g t^2/2
@@ -401,18 +401,18 @@ static void test_integrator(void)
                 double T = s0.vy >= 0 ? (s0.vy + root) / g : 2 * s0.y / (root - s0.vy);
                 double len = s0.y + (s0.vx * s0.vx + s0.vy * s0.vy) / g;
                 CHECK(check_close(fl.landing.t - s0.t, T, 1e-12, 0),
-                      "integ_fly %s start %zu dt=%g: flight time %.17g vs closed form %.17g", mn,
+                      "integrate_fly %s start %zu dt=%g: flight time %.17g vs closed form %.17g", mn,
                       a, dt, fl.landing.t - s0.t, T);
-                CHECK(fl.landing.y == 0, "integ_fly %s start %zu dt=%g: landing y = %.3g", mn, a,
+                CHECK(fl.landing.y == 0, "integrate_fly %s start %zu dt=%g: landing y = %.3g", mn, a,
                       dt, fl.landing.y);
                 CHECK(check_close(fl.landing.x, s0.x + s0.vx * T, 1e-12, 1e-12 * len),
-                      "integ_fly %s start %zu dt=%g: landing x %.17g vs %.17g", mn, a, dt,
+                      "integrate_fly %s start %zu dt=%g: landing x %.17g vs %.17g", mn, a, dt,
                       fl.landing.x, s0.x + s0.vx * T);
                 CHECK(check_close(fl.landing.vy, s0.vy - g * T, 1e-12, 1e-12 * (g * T)),
-                      "integ_fly %s start %zu dt=%g: landing vy %.17g vs %.17g", mn, a, dt,
+                      "integrate_fly %s start %zu dt=%g: landing vy %.17g vs %.17g", mn, a, dt,
                       fl.landing.vy, s0.vy - g * T);
                 CHECK(check_close(fl.landing.vx, s0.vx, 1e-12, 1e-12),
-                      "integ_fly %s start %zu dt=%g: landing vx %.17g, launched with %.17g", mn, a,
+                      "integrate_fly %s start %zu dt=%g: landing vx %.17g, launched with %.17g", mn, a,
                       dt, fl.landing.vx, s0.vx);
                 /* Apogee: v_y = vy - g t = 0, or the start. */
                 if (s0.vy > 0) {
@@ -421,13 +421,13 @@ static void test_integrator(void)
                               check_close(fl.apogee.y, s0.y + s0.vy * ta - 0.5 * g * ta * ta,
                                           1e-12, 0) &&
                               check_close(fl.apogee.x, s0.x + s0.vx * ta, 1e-12, 1e-12 * len),
-                          "integ_fly %s start %zu dt=%g: apogee (t %.17g, x %.17g, y %.17g) vs "
+                          "integrate_fly %s start %zu dt=%g: apogee (t %.17g, x %.17g, y %.17g) vs "
                           "(%.17g, %.17g, %.17g)",
                           mn, a, dt, fl.apogee.t, fl.apogee.x, fl.apogee.y, s0.t + ta,
                           s0.x + s0.vx * ta, s0.y + s0.vy * ta - 0.5 * g * ta * ta);
                 } else {
                     CHECK(fl.apogee.t == s0.t && fl.apogee.x == s0.x && fl.apogee.y == s0.y,
-                          "integ_fly %s start %zu dt=%g: apogee (%g, %g, %g) not the start", mn,
+                          "integrate_fly %s start %zu dt=%g: apogee (%g, %g, %g) not the start", mn,
                           a, dt, fl.apogee.t, fl.apogee.x, fl.apogee.y);
                 }
                 /* The path: start first, landing last, every state on the
@@ -436,15 +436,15 @@ static void test_integrator(void)
                 size_t n = path.n;
                 CHECK(path.t[0] == s0.t && path.x[0] == s0.x && path.y[0] == s0.y &&
                           path.vx[0] == s0.vx && path.vy[0] == s0.vy,
-                      "integ_fly %s start %zu dt=%g: path starts at (%g, %g, %g), not the start",
+                      "integrate_fly %s start %zu dt=%g: path starts at (%g, %g, %g), not the start",
                       mn, a, dt, path.t[0], path.x[0], path.y[0]);
                 CHECK(path.y[n - 1] == 0 && path.t[n - 1] == fl.landing.t &&
                           path.x[n - 1] == fl.landing.x,
-                      "integ_fly %s start %zu dt=%g: path ends at (t %.17g, x %.17g, y %.3g), "
+                      "integrate_fly %s start %zu dt=%g: path ends at (t %.17g, x %.17g, y %.3g), "
                       "landing (t %.17g, x %.17g)",
                       mn, a, dt, path.t[n - 1], path.x[n - 1], path.y[n - 1], fl.landing.t,
                       fl.landing.x);
-                CHECK(fl.steps == n - 1, "integ_fly %s start %zu dt=%g: steps %zu, %zu points",
+                CHECK(fl.steps == n - 1, "integrate_fly %s start %zu dt=%g: steps %zu, %zu points",
                       mn, a, dt, fl.steps, n);
                 size_t off = 0, below = 0;
                 for (size_t i = 0; i < n; i++) {
@@ -455,47 +455,47 @@ static void test_integrator(void)
                         off++;
                     below += path.y[i] < 0;
                 }
-                CHECK(off == 0, "integ_fly %s start %zu dt=%g: %zu of %zu states off the parabola",
+                CHECK(off == 0, "integrate_fly %s start %zu dt=%g: %zu of %zu states off the parabola",
                       mn, a, dt, off, n);
-                CHECK(below == 0, "integ_fly %s start %zu dt=%g: %zu states below ground", mn, a,
+                CHECK(below == 0, "integrate_fly %s start %zu dt=%g: %zu states below ground", mn, a,
                       dt, below);
                 /* steps counts the final partial step: ceil(T / dt). */
                 double q = T / dt;
                 if (fabs(q - round(q)) > 1e-6)
                     CHECK(fl.steps == (size_t)ceil(q),
-                          "integ_fly %s start %zu dt=%g: %zu steps, expected ceil(%.6f)", mn, a,
+                          "integrate_fly %s start %zu dt=%g: %zu steps, expected ceil(%.6f)", mn, a,
                           dt, fl.steps, q);
                 /* max_steps: exactly enough succeeds, one fewer is refused. */
                 size_t need = fl.steps;
-                trajectory_free(&path);
+                integrate_trajectory_free(&path);
                 o.max_steps = need;
                 memset(&path, 0, sizeof path);
-                rc = integ_fly(&o, s0, &path, &fl, &err);
-                CHECK(rc == 0, "integ_fly %s start %zu dt=%g: max_steps = %zu (enough) gives %d",
+                rc = integrate_fly(&o, s0, &path, &fl, &err);
+                CHECK(rc == 0, "integrate_fly %s start %zu dt=%g: max_steps = %zu (enough) gives %d",
                       mn, a, dt, need, rc);
-                trajectory_free(&path);
+                integrate_trajectory_free(&path);
                 if (need > 1) {
                     o.max_steps = need - 1;
                     memset(&path, 0, sizeof path);
                     err.msg[0] = 0;
-                    rc = integ_fly(&o, s0, &path, &fl, &err);
+                    rc = integrate_fly(&o, s0, &path, &fl, &err);
                     CHECK(rc == -1 && err.msg[0] != 0,
-                          "integ_fly %s start %zu dt=%g: max_steps = %zu < %zu gives %d (msg '%s')",
+                          "integrate_fly %s start %zu dt=%g: max_steps = %zu < %zu gives %d (msg '%s')",
                           mn, a, dt, need - 1, need, rc, rc ? err.msg : "");
-                    trajectory_free(&path);
+                    integrate_trajectory_free(&path);
                 }
             }
     /* A flight of ~2000 steps against a limit of 5. */
-    struct integ_opts o = {.method = INTEG_VERLET, .dt = 0.001, .max_steps = 5,
-                           .accel = integ_gravity, .accel_ctx = &g};
-    struct integ_state s0 = {0, 0, 2, 17.32, 10};
+    struct integrate_opts o = {.method = INTEGRATE_VERLET, .dt = 0.001, .max_steps = 5,
+                           .accel = integrate_gravity, .accel_ctx = &g};
+    struct integrate_state s0 = {0, 0, 2, 17.32, 10};
     struct trajectory path;
     memset(&path, 0, sizeof path);
-    struct integ_flight fl;
+    struct integrate_flight fl;
     struct ap_err err;
-    CHECK(integ_fly(&o, s0, &path, &fl, &err) == -1, "max_steps = 5 for a 2200-step flight "
+    CHECK(integrate_fly(&o, s0, &path, &fl, &err) == -1, "max_steps = 5 for a 2200-step flight "
                                                       "is not refused");
-    trajectory_free(&path);
+    integrate_trajectory_free(&path);
 }
 
 /* ------------------------------------------------------------------------ */
@@ -926,7 +926,7 @@ static double model_arc_fn(double th, const void *ctx)
 {
     const struct uhg *c = ctx;
     struct launch l = {c->u, th, c->h, c->g};
-    return arc_length(&l);
+    return arclength_of(&l);
 }
 
 static double peak_eq(double th, const void *ctx)
@@ -952,21 +952,21 @@ static void test_arclength(void)
                     continue;
                 for (size_t d = 0; d < N(thetas); d++) {
                     struct launch l = {u, rad(thetas[d]), h, g};
-                    double s = arc_length(&l), sn = arc_numeric(&l, 1e-13);
+                    double s = arclength_of(&l), sn = arc_numeric(&l, 1e-13);
                     CHECK(check_close(s, sn, 1e-9, 0),
-                          "arc_length u=%g theta=%g h=%g g=%g: %.17g vs quadrature %.17g", u,
+                          "arclength_of u=%g theta=%g h=%g g=%g: %.17g vs quadrature %.17g", u,
                           thetas[d], h, g, s, sn);
                     if (h == 0) {
                         double si = sin(l.theta), co = cos(l.theta);
                         double s0 = u * u / g * (si + co * co * log((1 + si) / co));
                         CHECK(check_close(s, s0, 1e-9, 0),
-                              "arc_length u=%g theta=%g h=0 g=%g: %.17g vs h = 0 form %.17g", u,
+                              "arclength_of u=%g theta=%g h=0 g=%g: %.17g vs h = 0 form %.17g", u,
                               thetas[d], g, s, s0);
                     }
                     struct arclength_result r;
                     arclength_solve(&l, &r);
                     CHECK(check_close(r.s, s, 1e-12, 0),
-                          "arclength_solve u=%g theta=%g h=%g: s %.17g vs arc_length %.17g", u,
+                          "arclength_solve u=%g theta=%g h=%g: s %.17g vs arclength_of %.17g", u,
                           thetas[d], h, r.s, s);
                 }
                 /* The longest path, at the default theta = 60. */
@@ -983,7 +983,7 @@ static void test_arclength(void)
                       "s(-1e-4) = %.17g",
                       u, h, g, r.theta_s_max_deg, sm, sp, sq);
                 CHECK(check_close(r.s_max, sm, 1e-12, 0),
-                      "s_max u=%g h=%g g=%g: %.17g vs arc_length at theta_s_max %.17g", u, h, g,
+                      "s_max u=%g h=%g g=%g: %.17g vs arclength_of at theta_s_max %.17g", u, h, g,
                       r.s_max, sm);
                 double smn = arc_numeric(&(struct launch){u, ts, h, g}, 1e-13);
                 CHECK(check_close(r.s_max, smn, 1e-9, 0),
@@ -1006,7 +1006,7 @@ static void test_arclength(void)
                 double sRn = arc_numeric(&(struct launch){u, thm, h, g}, 1e-13);
                 CHECK(check_close(r.s_max_range, sR, 1e-12, 0) &&
                           check_close(r.s_max_range, sRn, 1e-9, 0),
-                      "s_max_range u=%g h=%g g=%g: %.17g vs arc_length at theta_max %.17g, "
+                      "s_max_range u=%g h=%g g=%g: %.17g vs arclength_of at theta_max %.17g, "
                       "quadrature at the numerical maximum-range angle %.17g",
                       u, h, g, r.s_max_range, sR, sRn);
                 CHECK(r.s_max >= r.s_max_range * (1 - 4 * EPS) && r.s_max >= r.s * (1 - 4 * EPS),
@@ -1283,7 +1283,7 @@ static void test_bounce(void)
 
 static struct drag_params drag_defaults(void)
 {
-    struct drag_params p = {{20, rad(30), 2, 9.81}, 1, 1, 0.007854, 0.1, 0.01, INTEG_VERLET, 1e-9, 0, 0};
+    struct drag_params p = {{20, rad(30), 2, 9.81}, 1, 1, 0.007854, 0.1, 0.01, INTEGRATE_VERLET, 1e-9, 0, 0};
     return p;
 }
 
@@ -1327,7 +1327,7 @@ static void test_drag(void)
             double errs[N(cdts)];
             for (size_t i = 0; i < N(cdts); i++) {
                 struct drag_params p = conv[c];
-                p.method = m ? INTEG_RK4 : INTEG_VERLET;
+                p.method = m ? INTEGRATE_RK4 : INTEGRATE_VERLET;
                 p.dt = cdts[i];
                 struct drag_result r;
                 struct ap_err err;
@@ -1364,7 +1364,7 @@ static void test_drag(void)
             p.launch.theta = rad(cases[a].th);
             p.launch.h = cases[a].h;
             p.cd = cases[a].cd;
-            p.method = m ? INTEG_RK4 : INTEG_VERLET;
+            p.method = m ? INTEGRATE_RK4 : INTEGRATE_VERLET;
             const struct launch *l = &p.launch;
             double k = p.cd * p.rho * p.A / (2 * p.m);
             CHECK(check_close(drag_k(&p), k, 1e-15, 0), "drag_k cd=%g: %.17g vs %.17g", p.cd,
@@ -1429,7 +1429,7 @@ static void test_drag(void)
         struct drag_params p = drag_defaults();
         p.cd = 1000;
         p.m = 0.001;
-        p.method = m ? INTEG_RK4 : INTEG_VERLET;
+        p.method = m ? INTEGRATE_RK4 : INTEGRATE_VERLET;
         struct drag_result r;
         struct ap_err err;
         memset(&r, 0, sizeof r);

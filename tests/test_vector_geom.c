@@ -30,7 +30,7 @@ static double uniform(double lo, double hi)
     return lo + (hi - lo) * (double)(rng >> 11) / 9007199254740992.0;
 }
 
-static int inside(const struct dl_point *p, size_t n, double x, double y)
+static int inside(const struct dlist_point *p, size_t n, double x, double y)
 {
     int in = 0;
     for (size_t i = 0, j = n - 1; i < n; j = i++)
@@ -47,12 +47,12 @@ static void box(int w, int h, double b[4])
     b[0] = -g, b[1] = -g, b[2] = w + g, b[3] = h + g;
 }
 
-static void check_polygon(const struct dl_point *p, size_t n, int w, int h, const char *what)
+static void check_polygon(const struct dlist_point *p, size_t n, int w, int h, const char *what)
 {
     double b[4];
     box(w, h, b);
     size_t m;
-    struct dl_point *q = vector_guarded_polygon(p, n, w, h, &m);
+    struct dlist_point *q = vector_guarded_polygon(p, n, w, h, &m);
     int outside = 0, differ = 0;
     for (size_t i = 0; q && i < m; i++)
         outside += q[i].x < b[0] - 1e-6 || q[i].x > b[2] + 1e-6 || q[i].y < b[1] - 1e-6 ||
@@ -74,9 +74,9 @@ static void polygons(void)
                                      {20011, 16106}};
     for (size_t reps = 10; reps <= 50; reps += 40) {
         size_t n = 4 * reps;
-        struct dl_point *p = malloc(n * sizeof *p);
+        struct dlist_point *p = malloc(n * sizeof *p);
         for (size_t i = 0; i < n; i++)
-            p[i] = (struct dl_point){pat[i % 4][0] + uniform(-1, 1), pat[i % 4][1] + uniform(-1, 1)};
+            p[i] = (struct dlist_point){pat[i % 4][0] + uniform(-1, 1), pat[i % 4][1] + uniform(-1, 1)};
         check_polygon(p, n, 1000, 1000, "the growing pattern");
         free(p);
     }
@@ -84,27 +84,27 @@ static void polygons(void)
         size_t n = 3 + (size_t)uniform(0, 60);
         double spread = t % 3 == 0 ? 2 : t % 3 == 1 ? 10 : 40;
         int w = 64 + (int)uniform(0, 2000), h = 64 + (int)uniform(0, 2000);
-        struct dl_point *p = malloc(n * sizeof *p);
+        struct dlist_point *p = malloc(n * sizeof *p);
         if (t % 2) { /* convex: a star-shaped regular-ish polygon */
             double cx = uniform(-spread, spread) * w, cy = uniform(-spread, spread) * h;
             double r = uniform(0.1, spread) * w;
             for (size_t i = 0; i < n; i++)
-                p[i] = (struct dl_point){cx + r * cos(2 * M_PI * i / n), cy + r * sin(2 * M_PI * i / n)};
+                p[i] = (struct dlist_point){cx + r * cos(2 * M_PI * i / n), cy + r * sin(2 * M_PI * i / n)};
         } else { /* anything, crossing itself */
             for (size_t i = 0; i < n; i++)
-                p[i] = (struct dl_point){uniform(-spread, spread) * w, uniform(-spread, spread) * h};
+                p[i] = (struct dlist_point){uniform(-spread, spread) * w, uniform(-spread, spread) * h};
         }
         check_polygon(p, n, w, h, t % 2 ? "a convex polygon" : "a random polygon");
         free(p);
     }
     size_t m = 7;
-    struct dl_point tiny[2] = {{0, 0}, {1, 1}};
+    struct dlist_point tiny[2] = {{0, 0}, {1, 1}};
     CHECK(vector_guarded_polygon(tiny, 2, 100, 100, &m) == NULL && m == 0,
           "two points are no polygon");
 }
 
 struct pieces {
-    struct dl_point p[4096];
+    struct dlist_point p[4096];
     int start[4096];
     size_t n;
 };
@@ -113,14 +113,14 @@ static void sink_move(void *ctx, double x, double y)
 {
     struct pieces *s = ctx;
     if (s->n < 4096)
-        s->start[s->n] = 1, s->p[s->n++] = (struct dl_point){x, y};
+        s->start[s->n] = 1, s->p[s->n++] = (struct dlist_point){x, y};
 }
 
 static void sink_line(void *ctx, double x, double y)
 {
     struct pieces *s = ctx;
     if (s->n < 4096)
-        s->start[s->n] = 0, s->p[s->n++] = (struct dl_point){x, y};
+        s->start[s->n] = 0, s->p[s->n++] = (struct dlist_point){x, y};
 }
 
 static void paths(void)
@@ -130,9 +130,9 @@ static void paths(void)
     double b[4];
     box(800, 600, b);
     for (int t = 0; t < 200; t++) {
-        struct dl_point p[40];
+        struct dlist_point p[40];
         for (int i = 0; i < 40; i++)
-            p[i] = (struct dl_point){uniform(-30, 30) * 800, uniform(-30, 30) * 600};
+            p[i] = (struct dlist_point){uniform(-30, 30) * 800, uniform(-30, 30) * 600};
         if (t % 4 == 0)
             p[20].x = NAN;
         s.n = 0;
@@ -154,7 +154,7 @@ static void paths(void)
             for (size_t k = 1; k < s.n; k++) {
                 if (s.start[k])
                     continue;
-                struct dl_point a = s.p[k - 1], c = s.p[k];
+                struct dlist_point a = s.p[k - 1], c = s.p[k];
                 double dx = c.x - a.x, dy = c.y - a.y, l2 = dx * dx + dy * dy;
                 double u = l2 > 0 ? fmax(0, fmin(1, ((mx - a.x) * dx + (my - a.y) * dy) / l2)) : 0;
                 best = fmin(best, hypot(a.x + u * dx - mx, a.y + u * dy - my));
@@ -167,19 +167,19 @@ static void paths(void)
 
 static void markers(void)
 {
-    struct dl_point v[VECTOR_MARKER_MAX];
-    int n = vector_marker_shape(DL_MARKER_STAR, 10, v);
+    struct dlist_point v[VECTOR_MARKER_MAX];
+    int n = vector_marker_shape(DLIST_MARKER_STAR, 10, v);
     CHECK(n == 10 && fabs(v[n - 1].x) < 1e-9 && fabs(v[n - 1].y + 12.5) < 1e-9,
           "the star's outer point straight up at 1.25 r (%d vertices)", n);
-    n = vector_marker_shape(DL_MARKER_TRIANGLE, 10, v);
+    n = vector_marker_shape(DLIST_MARKER_TRIANGLE, 10, v);
     CHECK(n == 6 && fabs(hypot(v[1].x, v[1].y) - 12) < 1e-9,
           "the triangle's corners at 1.2 r (%d vertices)", n);
-    CHECK(vector_marker_shape(DL_MARKER_CIRCLE, 10, v) == 0, "a circle is no polygon");
+    CHECK(vector_marker_shape(DLIST_MARKER_CIRCLE, 10, v) == 0, "a circle is no polygon");
 
-    struct dl_point pts[6] = {{10, 10}, {10.05, 10.02}, {30, 10}, {1e9, 5}, {NAN, 1}, {30.2, 10}};
-    struct dl_item it = {.kind = DL_MARKERS, .color = {1, 0, 0, 1}, .pts = pts, .n = 6};
+    struct dlist_point pts[6] = {{10, 10}, {10.05, 10.02}, {30, 10}, {1e9, 5}, {NAN, 1}, {30.2, 10}};
+    struct dlist_item it = {.kind = DLIST_MARKERS, .color = {1, 0, 0, 1}, .pts = pts, .n = 6};
     size_t m;
-    struct dl_point *c = vector_marker_points(&it, 100, 100, &m);
+    struct dlist_point *c = vector_marker_points(&it, 100, 100, &m);
     CHECK(m == 3, "opaque: the near duplicate, the far and the NaN one dropped (%zu kept)", m);
     free(c);
     it.color.a = 0.5;

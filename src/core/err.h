@@ -16,16 +16,9 @@ struct ap_err {
     char msg[AP_ERR_MSG];
 };
 
-/* Format a message into err (may be NULL) and return -1, for `return ap_fail(...)`. */
-int ap_fail(struct ap_err *err, const char *fmt, ...)
+/* Format a message into err (may be NULL) and return -1, for `return err_fail(...)`. */
+int err_fail(struct ap_err *err, const char *fmt, ...)
     __attribute__((format(printf, 2, 3)));
-
-/* malloc/calloc/realloc that abort with a message when memory runs out: an
- * out-of-memory plot is not a condition this program can recover from. */
-void *ap_malloc(size_t n);
-void *ap_calloc(size_t n, size_t size);
-void *ap_realloc(void *p, size_t n);
-char *ap_strdup(const char *s);
 
 #endif
 
@@ -39,8 +32,8 @@ struct ap_diag {
 };
 
 /* Append a formatted message to d. */
-void ap_diag_add(struct ap_diag *d, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+void err_diag_add(struct ap_diag *d, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
 /* Release every message of d. */
-void ap_diag_free(struct ap_diag *d);
+void err_diag_free(struct ap_diag *d);
 #endif

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "core/err.h"
+#include "core/mem.h"
 
 void strbuf_printf(struct strbuf *b, const char *fmt, ...)
 {
@@ -17,7 +18,7 @@ void strbuf_printf(struct strbuf *b, const char *fmt, ...)
         return;
     if (!b->s || b->n + (size_t)k >= b->cap) {
         b->cap = (b->n + (size_t)k + 1) * 2;
-        b->s = ap_realloc(b->s, b->cap);
+        b->s = mem_realloc(b->s, b->cap);
         va_start(ap, fmt);
         vsnprintf(b->s + b->n, b->cap - b->n, fmt, ap);
         va_end(ap);
@@ -27,7 +28,7 @@ void strbuf_printf(struct strbuf *b, const char *fmt, ...)
 
 char *strbuf_take(struct strbuf *b)
 {
-    char *s = b->s ? b->s : ap_strdup("");
+    char *s = b->s ? b->s : mem_strdup("");
     b->s = NULL;
     b->n = b->cap = 0;
     return s;

@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "core/err.h"
+#include "core/mem.h"
 
 /* Length of the valid UTF-8 sequence at p, or 0 when it is not one
  * (RFC 3629: no overlong forms, no surrogates, nothing above U+10FFFF);
@@ -33,7 +34,7 @@ static int sequence(const unsigned char *p)
     return decode(p, &c);
 }
 
-int ap_utf8_valid(const char *s)
+int utf8_valid(const char *s)
 {
     for (const unsigned char *p = (const unsigned char *)s; *p;) {
         int n = sequence(p);
@@ -44,7 +45,7 @@ int ap_utf8_valid(const char *s)
     return 1;
 }
 
-int ap_ascii(const char *s)
+int utf8_ascii(const char *s)
 {
     for (const unsigned char *p = (const unsigned char *)s; *p; p++)
         if (*p >= 0x80)
@@ -52,9 +53,9 @@ int ap_ascii(const char *s)
     return 1;
 }
 
-char *ap_utf8_sanitize(const char *s)
+char *utf8_sanitize(const char *s)
 {
-    char *out = ap_malloc(strlen(s) * 3 + 1), *o = out;
+    char *out = mem_malloc(strlen(s) * 3 + 1), *o = out;
     for (const unsigned char *p = (const unsigned char *)s; *p;) {
         int n = sequence(p);
         if (n) {
@@ -79,9 +80,9 @@ static int unprintable(unsigned long c)
     return c < 0x20 || c == 0x7F || (c >= 0xFDD0 && c <= 0xFDEF) || (c & 0xFFFE) == 0xFFFE;
 }
 
-char *ap_utf8_printable(const char *s, size_t *chars)
+char *utf8_printable(const char *s, size_t *chars)
 {
-    char *out = ap_malloc(strlen(s) * 3 + 1), *o = out;
+    char *out = mem_malloc(strlen(s) * 3 + 1), *o = out;
     size_t n = 0;
     for (const unsigned char *p = (const unsigned char *)s; *p; n++) {
         unsigned long c;

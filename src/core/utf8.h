@@ -7,18 +7,18 @@
 
 /* 1 when s is valid UTF-8 (RFC 3629: no overlong forms, no stray
  * continuation, no surrogates, nothing above U+10FFFF). */
-int ap_utf8_valid(const char *s);
+int utf8_valid(const char *s);
 
 /* 1 when s is plain ASCII. */
-int ap_ascii(const char *s);
+int utf8_ascii(const char *s);
 
 /* A copy of s (caller frees) with each invalid byte replaced by U+FFFD. */
-char *ap_utf8_sanitize(const char *s);
+char *utf8_sanitize(const char *s);
 
 /* A copy of s for a document's text (caller frees): each invalid byte,
  * control character and Unicode noncharacter (which XML and PDF text
  * cannot hold) replaced by U+FFFD. *chars (when not NULL) receives its
  * number of characters. */
-char *ap_utf8_printable(const char *s, size_t *chars);
+char *utf8_printable(const char *s, size_t *chars);
 
 #endif

@@ -9,56 +9,56 @@ struct vec3 {
     double x, y, z;
 };
 
-static inline struct vec3 v3_add(struct vec3 a, struct vec3 b)
+static inline struct vec3 vec3_add(struct vec3 a, struct vec3 b)
 {
     return (struct vec3){a.x + b.x, a.y + b.y, a.z + b.z};
 }
 
-static inline struct vec3 v3_scale(struct vec3 a, double s)
+static inline struct vec3 vec3_scale(struct vec3 a, double s)
 {
     return (struct vec3){a.x * s, a.y * s, a.z * s};
 }
 
-static inline double v3_dot(struct vec3 a, struct vec3 b)
+static inline double vec3_dot(struct vec3 a, struct vec3 b)
 {
     return a.x * b.x + a.y * b.y + a.z * b.z;
 }
 
-static inline double v3_norm(struct vec3 a)
+static inline double vec3_norm(struct vec3 a)
 {
-    return sqrt(v3_dot(a, a));
+    return sqrt(vec3_dot(a, a));
 }
 
-static inline struct vec3 v3_unit(struct vec3 a)
+static inline struct vec3 vec3_unit(struct vec3 a)
 {
-    return v3_scale(a, 1 / v3_norm(a));
+    return vec3_scale(a, 1 / vec3_norm(a));
 }
 
-static inline struct vec3 v3_cross(struct vec3 a, struct vec3 b)
+static inline struct vec3 vec3_cross(struct vec3 a, struct vec3 b)
 {
     return (struct vec3){a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
 
 /* The angle between a and b, accurate near 0 and pi. */
-static inline double v3_angle(struct vec3 a, struct vec3 b)
+static inline double vec3_angle(struct vec3 a, struct vec3 b)
 {
-    return atan2(v3_norm(v3_cross(a, b)), v3_dot(a, b));
+    return atan2(vec3_norm(vec3_cross(a, b)), vec3_dot(a, b));
 }
 
 /* v turned by angle (rad) about +z, counter-clockwise seen from +z. */
-static inline struct vec3 v3_rot_z(struct vec3 v, double angle)
+static inline struct vec3 vec3_rot_z(struct vec3 v, double angle)
 {
     double c = cos(angle), s = sin(angle);
     return (struct vec3){c * v.x - s * v.y, s * v.x + c * v.y, v.z};
 }
 
 /* Latitude and longitude (rad) of the direction of p, z the polar axis. */
-static inline double v3_lat(struct vec3 p)
+static inline double vec3_lat(struct vec3 p)
 {
-    return asin(fmax(-1, fmin(1, p.z / v3_norm(p))));
+    return asin(fmax(-1, fmin(1, p.z / vec3_norm(p))));
 }
 
-static inline double v3_lon(struct vec3 p)
+static inline double vec3_lon(struct vec3 p)
 {
     return atan2(p.y, p.x);
 }

@@ -12,8 +12,9 @@
 #include <string.h>
 
 #include "core/err.h"
+#include "core/mem.h"
 
-void occ_init(struct occupancy *o, struct dl_rect r, double cell)
+void occupancy_init(struct occupancy *o, struct dlist_rect r, double cell)
 {
     memset(o, 0, sizeof *o);
     o->cell = cell > 0.5 ? cell : 0.5;
@@ -22,7 +23,7 @@ void occ_init(struct occupancy *o, struct dl_rect r, double cell)
     double w = (r.x1 - r.x0) / o->cell, h = (r.y1 - r.y0) / o->cell;
     o->w = w > 1 ? (int)ceil(w) : 1;
     o->h = h > 1 ? (int)ceil(h) : 1;
-    o->mark = ap_calloc((size_t)o->w * (size_t)o->h, 1);
+    o->mark = mem_calloc((size_t)o->w * (size_t)o->h, 1);
 }
 
 /* floor(v) as a cell index, clamped to [-1, n]: points far off the grid
@@ -56,7 +57,7 @@ static void mark_near(struct occupancy *o, double x, double y, double radius)
                 o->mark[(size_t)j * (size_t)o->w + (size_t)i] = 1;
 }
 
-void occ_disc(struct occupancy *o, struct dl_point c, double radius)
+void occupancy_disc(struct occupancy *o, struct dlist_point c, double radius)
 {
     if (isfinite(c.x) && isfinite(c.y))
         mark_near(o, c.x, c.y, radius);
@@ -64,8 +65,8 @@ void occ_disc(struct occupancy *o, struct dl_point c, double radius)
 
 /* Clip the segment a-b to the grid grown by m on every side (Liang-Barsky);
  * returns 0 when nothing of it is left. */
-static int clip_segment(const struct occupancy *o, double m, struct dl_point *a,
-                        struct dl_point *b)
+static int clip_segment(const struct occupancy *o, double m, struct dlist_point *a,
+                        struct dlist_point *b)
 {
     double xmin = o->x0 - m, ymin = o->y0 - m;
     double xmax = o->x0 + o->w * o->cell + m, ymax = o->y0 + o->h * o->cell + m;
@@ -91,7 +92,7 @@ static int clip_segment(const struct occupancy *o, double m, struct dl_point *a,
                 t1 = t;
         }
     }
-    struct dl_point a2 = {a->x + t0 * dx, a->y + t0 * dy}, b2 = {a->x + t1 * dx, a->y + t1 * dy};
+    struct dlist_point a2 = {a->x + t0 * dx, a->y + t0 * dy}, b2 = {a->x + t1 * dx, a->y + t1 * dy};
     *a = a2;
     *b = b2;
     return 1;
@@ -114,7 +115,7 @@ static void mark_span(struct occupancy *o, int j, double x0, double x1)
 /* Mark every cell the capsule of radius r around a-b touches: row by row,
  * the x extent of the part of the segment within r of the row's band,
  * widened by r (a superset of the capsule's cells, never a subset). */
-static void mark_capsule(struct occupancy *o, struct dl_point a, struct dl_point b, double r)
+static void mark_capsule(struct occupancy *o, struct dlist_point a, struct dlist_point b, double r)
 {
     double ylo = fmin(a.y, b.y) - r, yhi = fmax(a.y, b.y) + r;
     int j0 = cell_floor((ylo - o->y0) / o->cell, o->h);
@@ -139,12 +140,12 @@ static void mark_capsule(struct occupancy *o, struct dl_point a, struct dl_point
     }
 }
 
-void occ_stroke(struct occupancy *o, const struct dl_point *pts, size_t n, double radius)
+void occupancy_stroke(struct occupancy *o, const struct dlist_point *pts, size_t n, double radius)
 {
     if (n == 1)
-        occ_disc(o, pts[0], radius);
+        occupancy_disc(o, pts[0], radius);
     for (size_t k = 0; k + 1 < n; k++) {
-        struct dl_point a = pts[k], b = pts[k + 1];
+        struct dlist_point a = pts[k], b = pts[k + 1];
         if (!isfinite(a.x) || !isfinite(a.y) || !isfinite(b.x) || !isfinite(b.y))
             continue;
         if (!clip_segment(o, radius + o->cell, &a, &b))
@@ -153,10 +154,10 @@ void occ_stroke(struct occupancy *o, const struct dl_point *pts, size_t n, doubl
     }
 }
 
-void occ_finish(struct occupancy *o)
+void occupancy_finish(struct occupancy *o)
 {
     size_t W = (size_t)o->w + 1;
-    o->sat = ap_calloc(W * ((size_t)o->h + 1), sizeof *o->sat);
+    o->sat = mem_calloc(W * ((size_t)o->h + 1), sizeof *o->sat);
     for (int j = 0; j < o->h; j++) {
         unsigned row = 0;
         for (int i = 0; i < o->w; i++) {
@@ -166,7 +167,7 @@ void occ_finish(struct occupancy *o)
     }
 }
 
-unsigned occ_count(const struct occupancy *o, struct dl_rect r)
+unsigned occupancy_count(const struct occupancy *o, struct dlist_rect r)
 {
     int i0 = cell_floor((r.x0 - o->x0) / o->cell, o->w);
     int i1 = cell_ceil((r.x1 - o->x0) / o->cell, o->w);
@@ -183,15 +184,15 @@ unsigned occ_count(const struct occupancy *o, struct dl_rect r)
            o->sat[(size_t)j1 * W + (size_t)i0] + o->sat[(size_t)j0 * W + (size_t)i0];
 }
 
-int occ_extent(const struct occupancy *o, double x0, double x1, int top, double *y)
+int occupancy_extent(const struct occupancy *o, double x0, double x1, int top, double *y)
 {
     double row = o->cell;
     for (int k = 0; k < o->h; k++) {
         int j = top ? k : o->h - 1 - k;
         double y0 = o->y0 + j * row;
-        /* A band inside row j: occ_count takes the cells r touches. */
-        struct dl_rect r = {x0, y0 + 0.25 * row, x1, y0 + 0.75 * row};
-        if (occ_count(o, r)) {
+        /* A band inside row j: occupancy_count takes the cells r touches. */
+        struct dlist_rect r = {x0, y0 + 0.25 * row, x1, y0 + 0.75 * row};
+        if (occupancy_count(o, r)) {
             *y = top ? y0 : y0 + row;
             return 1;
         }
@@ -199,7 +200,7 @@ int occ_extent(const struct occupancy *o, double x0, double x1, int top, double 
     return 0;
 }
 
-void occ_free(struct occupancy *o)
+void occupancy_free(struct occupancy *o)
 {
     free(o->mark);
     free(o->sat);

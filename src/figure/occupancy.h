@@ -18,31 +18,31 @@ struct occupancy {
     double x0, y0, cell; /* image px of the grid's corner; cell size, px */
     int w, h;            /* cells */
     unsigned char *mark;
-    unsigned *sat;       /* (w + 1) x (h + 1) prefix sums, after occ_finish */
+    unsigned *sat;       /* (w + 1) x (h + 1) prefix sums, after occupancy_finish */
 };
 
 /* A grid covering r with cells of about `cell` px. */
-void occ_init(struct occupancy *o, struct dl_rect r, double cell);
+void occupancy_init(struct occupancy *o, struct dlist_rect r, double cell);
 
 /* Mark every cell within radius px of the polyline pts[0..n). */
-void occ_stroke(struct occupancy *o, const struct dl_point *pts, size_t n, double radius);
+void occupancy_stroke(struct occupancy *o, const struct dlist_point *pts, size_t n, double radius);
 
 /* Mark every cell within radius px of c. */
-void occ_disc(struct occupancy *o, struct dl_point c, double radius);
+void occupancy_disc(struct occupancy *o, struct dlist_point c, double radius);
 
 /* Build the summed-area table; no marking after this. */
-void occ_finish(struct occupancy *o);
+void occupancy_finish(struct occupancy *o);
 
 /* Marked cells that r touches (r clamped to the grid). */
-unsigned occ_count(const struct occupancy *o, struct dl_rect r);
+unsigned occupancy_count(const struct occupancy *o, struct dlist_rect r);
 
 /* The highest (top = 1: the top edge of its topmost cell) or lowest (the
  * bottom edge of its lowest cell) marked ink in the columns that [x0, x1)
  * touches, px, into *y; returns 0 when those columns hold none. After
- * occ_finish. */
-int occ_extent(const struct occupancy *o, double x0, double x1, int top, double *y);
+ * occupancy_finish. */
+int occupancy_extent(const struct occupancy *o, double x0, double x1, int top, double *y);
 
 /* Release the grid. */
-void occ_free(struct occupancy *o);
+void occupancy_free(struct occupancy *o);
 
 #endif

@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "core/err.h"
+#include "core/mem.h"
 #include "figure/colormap.h"
 
 static const struct plot_series *find_series(const struct plot *p, const char *name)
@@ -154,7 +155,7 @@ static void copy_panels(struct plot *out, const struct plot *in)
         *b = *a;
         b->xlabel = xl;
         b->ylabel = yl;
-        b->title = a->title ? ap_strdup(a->title) : NULL;
+        b->title = a->title ? mem_strdup(a->title) : NULL;
     }
 }
 
@@ -175,7 +176,7 @@ static int copy_series(struct plot *out, const struct plot_series *s, const char
     return k;
 }
 
-void plot_overlay(struct plot *out, const struct overlay_spec *o)
+void overlay_plot(struct plot *out, const struct overlay_spec *o)
 {
     const struct plot *p0 = &o->plots[0];
     plot_init(out, o->title);
@@ -190,7 +191,7 @@ void plot_overlay(struct plot *out, const struct overlay_spec *o)
         if (!nt || (out->note && strstr(out->note, nt)))
             continue;
         size_t len = (out->note ? strlen(out->note) + 2 : 0) + strlen(nt) + 1;
-        char *s = ap_malloc(len);
+        char *s = mem_malloc(len);
         snprintf(s, len, "%s%s%s", out->note ? out->note : "", out->note ? "; " : "", nt);
         free(out->note);
         out->note = s;
@@ -212,8 +213,8 @@ void plot_overlay(struct plot *out, const struct overlay_spec *o)
     /* Series: the ones every value shares once, as they are, with their
      * legend; then each value's own in its colour. */
     size_t n0 = p0->series.n;
-    char *inv = ap_calloc(n0 ? n0 : 1, 1);
-    int *moved = ap_malloc((n0 ? n0 : 1) * sizeof *moved);
+    char *inv = mem_calloc(n0 ? n0 : 1, 1);
+    int *moved = mem_malloc((n0 ? n0 : 1) * sizeof *moved);
     for (size_t i = 0; i < n0; i++) {
         inv[i] = (char)series_invariant(o, &p0->series.v[i]);
         moved[i] = inv[i] ? copy_series(out, &p0->series.v[i], p0->series.v[i].name,
@@ -243,7 +244,7 @@ void plot_overlay(struct plot *out, const struct overlay_spec *o)
     /* Points: shared ones once with their annotation; each value's own
      * in its colour, unannotated (the first, middle and last of many). */
     size_t np0 = p0->points.n;
-    char *pinv = ap_calloc(np0 ? np0 : 1, 1);
+    char *pinv = mem_calloc(np0 ? np0 : 1, 1);
     for (size_t j = 0; j < np0; j++) {
         pinv[j] = (char)point_invariant(o, j);
         if (pinv[j]) {
@@ -274,7 +275,7 @@ void plot_overlay(struct plot *out, const struct overlay_spec *o)
         const struct plot_legend *le = &p0->legend.v[e];
         own_kinds += le->series >= 0 && !inv[le->series];
     }
-    char *used = ap_calloc(np0 ? np0 : 1, 1);
+    char *used = mem_calloc(np0 ? np0 : 1, 1);
     for (size_t e = 0; e < p0->legend.n; e++) {
         const struct plot_legend *le = &p0->legend.v[e];
         if (le->series >= 0) {
@@ -289,7 +290,7 @@ void plot_overlay(struct plot *out, const struct overlay_spec *o)
                     st.width_pt *= OTHER_KIND_WIDTH;
                     st.dash_on_pt = st.dash_off_pt = 0;
                 }
-                char *k = legend_invariant(o, e) ? ap_strdup(le->text)
+                char *k = legend_invariant(o, e) ? mem_strdup(le->text)
                                                  : plot_kind_text(le->text);
                 plot_legend_entry(out, le->panel, k, le->kind, st);
                 free(k);
@@ -307,7 +308,7 @@ void plot_overlay(struct plot *out, const struct overlay_spec *o)
             char *k = NULL;
             if (j < np0 && !pinv[j]) {
                 st.color = palette_grey;
-                k = legend_invariant(o, e) ? ap_strdup(le->text) : plot_kind_text(le->text);
+                k = legend_invariant(o, e) ? mem_strdup(le->text) : plot_kind_text(le->text);
             }
             plot_legend_entry(out, le->panel, k ? k : le->text, le->kind, st);
             free(k);
@@ -334,7 +335,7 @@ void plot_overlay(struct plot *out, const struct overlay_spec *o)
             plot_legend_entry(out, out->main_panel, o->labels[v], LEGEND_LINE, st);
         }
     } else {
-        out->colorbar.label = ap_strdup(o->bar_label);
+        out->colorbar.label = mem_strdup(o->bar_label);
         out->colorbar.panel = out->main_panel;
         out->colorbar.lo = o->bar_lo;
         out->colorbar.hi = o->bar_hi;

@@ -37,7 +37,7 @@ struct overlay_spec {
 };
 
 /* The one figure (see above) into out, which plot_free releases. */
-void plot_overlay(struct plot *out, const struct overlay_spec *o);
+void overlay_plot(struct plot *out, const struct overlay_spec *o);
 
 /* The colour of value v's curves: the sequential map at its place when the
  * values are ordered numbers, else the categorical cycle. */

@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "core/err.h"
+#include "core/mem.h"
 
 #define RGB(r, g, b) {(r) / 255.0f, (g) / 255.0f, (b) / 255.0f, 1.0f}
 /* Okabe-Ito's bluish green, orange, sky blue, reddish purple and yellow
@@ -28,12 +29,12 @@ const struct rgba palette_grey = RGB(110, 110, 110);
 
 static char *dup_or_null(const char *s)
 {
-    return s ? ap_strdup(s) : NULL;
+    return s ? mem_strdup(s) : NULL;
 }
 
 static double *dup_doubles(const double *v, size_t n)
 {
-    return memcpy(ap_malloc(n * sizeof *v), v, n * sizeof *v);
+    return memcpy(mem_malloc(n * sizeof *v), v, n * sizeof *v);
 }
 
 void plot_init(struct plot *p, const char *title)
@@ -79,18 +80,18 @@ void plot_free(struct plot *p)
         free(p->backdrops.v[i].x);
         free(p->backdrops.v[i].y);
     }
-    ap_vec_free(&p->backdrops);
-    ap_vec_free(&p->spheres);
+    vec_free(&p->backdrops);
+    vec_free(&p->spheres);
     for (size_t i = 0; i < p->legend.n; i++)
         free(p->legend.v[i].text);
-    ap_vec_free(&p->panels);
-    ap_vec_free(&p->series);
-    ap_vec_free(&p->points);
-    ap_vec_free(&p->fills);
-    ap_vec_free(&p->legend);
+    vec_free(&p->panels);
+    vec_free(&p->series);
+    vec_free(&p->points);
+    vec_free(&p->fills);
+    vec_free(&p->legend);
     for (size_t i = 0; i < p->info.n; i++)
         free(p->info.v[i]);
-    ap_vec_free(&p->info);
+    vec_free(&p->info);
     memset(p, 0, sizeof *p); /* freeing it again is harmless */
 }
 
@@ -100,7 +101,7 @@ int plot_panel(struct plot *p, const char *xlabel, const char *ylabel)
     memset(&pn, 0, sizeof pn);
     pn.xlabel = dup_or_null(xlabel);
     pn.ylabel = dup_or_null(ylabel);
-    ap_vec_push(&p->panels, pn);
+    vec_push(&p->panels, pn);
     return (int)p->panels.n - 1;
 }
 
@@ -164,16 +165,16 @@ void plot_legend_entry(struct plot *p, int panel, const char *text, enum legend_
 {
     if (!text)
         return;
-    struct plot_legend e = {panel, ap_strdup(text), kind, style, -1, -1, 0};
-    ap_vec_push(&p->legend, e);
+    struct plot_legend e = {panel, mem_strdup(text), kind, style, -1, -1, 0};
+    vec_push(&p->legend, e);
 }
 
 int plot_series(struct plot *p, int panel, const char *name, const double *x, const double *y,
                 size_t n, struct plot_style style, const char *legend)
 {
-    struct plot_series s = {.name = ap_strdup(name), .panel = panel, .x = dup_doubles(x, n),
+    struct plot_series s = {.name = mem_strdup(name), .panel = panel, .x = dup_doubles(x, n),
                             .y = dup_doubles(y, n), .n = n, .style = style, .mass = NAN};
-    ap_vec_push(&p->series, s);
+    vec_push(&p->series, s);
     int id = (int)p->series.n - 1;
     if (legend) {
         plot_legend_entry(p, panel, legend, style.width_pt > 0 ? LEGEND_LINE : LEGEND_MARKER,
@@ -249,7 +250,7 @@ void plot_series_accel(struct plot *p, int id, const double *gx, const double *g
 void plot_series_gravity(struct plot *p, int id, double g, double m)
 {
     size_t n = p->series.v[id].n;
-    double *gx = ap_calloc(n ? n : 1, sizeof *gx), *gy = ap_malloc((n ? n : 1) * sizeof *gy);
+    double *gx = mem_calloc(n ? n : 1, sizeof *gx), *gy = mem_malloc((n ? n : 1) * sizeof *gy);
     for (size_t i = 0; i < n; i++)
         gy[i] = -g;
     plot_series_accel(p, id, gx, gy, NULL, NULL, m);
@@ -334,7 +335,7 @@ double plot_time_marks(struct plot *p, double step)
     char num[32], text[64];
     plot_format_input(num, sizeof num, step);
     snprintf(text, sizeof text, "Dots every %s s", num);
-    struct plot_style dot = plot_marker(palette_black, DL_MARKER_CIRCLE, PLOT_TIME_MARK_PT);
+    struct plot_style dot = plot_marker(palette_black, DLIST_MARKER_CIRCLE, PLOT_TIME_MARK_PT);
     plot_legend_entry(p, p->series.v[first].panel, text, LEGEND_MARKER, dot);
     return step;
 }
@@ -343,7 +344,7 @@ void plot_point(struct plot *p, int panel, double x, double y, struct plot_style
                 const char *annotation, const char *legend)
 {
     struct plot_point pt = {panel, x, y, style, dup_or_null(annotation), NAN};
-    ap_vec_push(&p->points, pt);
+    vec_push(&p->points, pt);
     size_t before = p->legend.n;
     plot_legend_entry(p, panel, legend, LEGEND_MARKER, style);
     if (p->legend.n > before)
@@ -360,7 +361,7 @@ void plot_fill(struct plot *p, int panel, const double *x, const double *y, size
                struct rgba color, const char *legend)
 {
     struct plot_fill f = {panel, dup_doubles(x, n), dup_doubles(y, n), n, color};
-    ap_vec_push(&p->fills, f);
+    vec_push(&p->fills, f);
     struct plot_style st = {.color = color};
     plot_legend_entry(p, panel, legend, LEGEND_FILL, st);
 }
@@ -369,13 +370,13 @@ void plot_backdrop(struct plot *p, int panel, const double *x, const double *y, 
                    struct plot_style style)
 {
     struct plot_backdrop b = {panel, dup_doubles(x, n), dup_doubles(y, n), n, style};
-    ap_vec_push(&p->backdrops, b);
+    vec_push(&p->backdrops, b);
 }
 
 void plot_sphere(struct plot *p, int panel, double distance, double scale, struct rgba color)
 {
     struct plot_sphere s = {panel, distance, scale, color};
-    ap_vec_push(&p->spheres, s);
+    vec_push(&p->spheres, s);
 }
 
 void plot_motion(struct plot *p, int panel,
@@ -393,7 +394,7 @@ struct plot_style plot_line(struct rgba color, double width_pt)
     return s;
 }
 
-struct plot_style plot_marker(struct rgba color, enum dl_marker shape, double radius_pt)
+struct plot_style plot_marker(struct rgba color, enum dlist_marker shape, double radius_pt)
 {
     struct plot_style s = {.color = color, .marker = 1, .shape = shape, .marker_pt = radius_pt};
     return s;
@@ -576,7 +577,7 @@ char *plot_kind_text(const char *text)
         if (c && c > text && (size_t)(c - text) < n)
             n = (size_t)(c - text);
     }
-    char *s = ap_malloc(n + 1);
+    char *s = mem_malloc(n + 1);
     memcpy(s, text, n);
     s[n] = 0;
     return s;
@@ -584,5 +585,5 @@ char *plot_kind_text(const char *text)
 
 void plot_info(struct plot *p, const char *line)
 {
-    ap_vec_push(&p->info, ap_strdup(line));
+    vec_push(&p->info, mem_strdup(line));
 }

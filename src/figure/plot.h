@@ -25,7 +25,7 @@ struct plot_style {
     double width_pt;           /* line width; 0 for no line */
     double dash_on_pt, dash_off_pt; /* 0, 0: solid */
     int marker;                /* 1 to draw a marker at the point(s) */
-    enum dl_marker shape;
+    enum dlist_marker shape;
     double marker_pt;          /* marker radius */
 };
 
@@ -197,7 +197,7 @@ struct plot {
                      * "θ = 30°"), or NULL */
     int clock;      /* 1: each animation frame shows "t = ... s" in clock_panel's corner */
     int readout;    /* 1: the clock's box also shows x, y, v_x, v_y and |v| of the main
-                     * path (fig_clock_text), clock or not */
+                     * path (layout_clock_text), clock or not */
     int clock_panel;
     double clock_step; /* seconds between frames: the clock's decimals (0: two) */
     AP_VEC(struct plot_panel) panels;
@@ -302,7 +302,7 @@ void plot_motion(struct plot *p, int panel,
 struct plot_style plot_line(struct rgba color, double width_pt);
 
 /* A marker style (no line). */
-struct plot_style plot_marker(struct rgba color, enum dl_marker shape, double radius_pt);
+struct plot_style plot_marker(struct rgba color, enum dlist_marker shape, double radius_pt);
 
 /* Format v for a legend, annotation or title as a careful author writes
  * it: PLOT_SIG significant figures (trailing zeros dropped), exactly whole

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "core/err.h"
+#include "core/mem.h"
 
 extern const char apogee_data_land_110m_txt[];
 
@@ -21,8 +22,8 @@ static void parse(void)
     size_t points = 0, blocks = 1;
     for (const char *c = s; *c; c++)
         points += *c == '\n', blocks += *c == '\n' && c[1] == '\n';
-    coords = ap_malloc((2 * points + 2) * sizeof *coords);
-    lines = ap_calloc(blocks + 1, sizeof *lines);
+    coords = mem_malloc((2 * points + 2) * sizeof *coords);
+    lines = mem_calloc(blocks + 1, sizeof *lines);
     double *lon = coords, *lat = coords + points + 1;
     size_t start = 0, k = 0;
     while (*s) {

@@ -5,6 +5,7 @@
 #include <stdlib.h>
 
 #include "core/err.h"
+#include "core/mem.h"
 
 struct vec3 globe_point(double r, double lat, double lon)
 {
@@ -19,25 +20,25 @@ void globe_view_at(struct globe_view *v, double R, double lat, double lon, doubl
     v->toward = globe_point(1, lat, lon);
     /* East is right and north up; over a pole, the lon meridian is up. */
     struct vec3 east = {-sin(lon), cos(lon), 0};
-    v->right = fabs(cos(lat)) > 1e-9 ? v3_unit(v3_cross((struct vec3){0, 0, 1}, v->toward)) : east;
-    v->up = v3_cross(v->toward, v->right);
+    v->right = fabs(cos(lat)) > 1e-9 ? vec3_unit(vec3_cross((struct vec3){0, 0, 1}, v->toward)) : east;
+    v->up = vec3_cross(v->toward, v->right);
 }
 
 void globe_view_turn(struct globe_view *v, double angle)
 {
     /* The planet turning by angle is the camera turning by -angle. */
-    v->toward = v3_rot_z(v->toward, -angle);
-    v->right = v3_rot_z(v->right, -angle);
-    v->up = v3_rot_z(v->up, -angle);
+    v->toward = vec3_rot_z(v->toward, -angle);
+    v->right = vec3_rot_z(v->right, -angle);
+    v->up = vec3_rot_z(v->up, -angle);
 }
 
 double globe_project(const struct globe_view *v, struct vec3 p, double *u, double *w)
 {
     struct vec3 rel = {p.x - v->D * v->toward.x, p.y - v->D * v->toward.y,
                        p.z - v->D * v->toward.z};
-    double z = -v3_dot(rel, v->toward);
-    *u = v3_dot(rel, v->right) / (z * v->scale);
-    *w = v3_dot(rel, v->up) / (z * v->scale);
+    double z = -vec3_dot(rel, v->toward);
+    *u = vec3_dot(rel, v->right) / (z * v->scale);
+    *w = vec3_dot(rel, v->up) / (z * v->scale);
     return z;
 }
 
@@ -50,7 +51,7 @@ int globe_visible(const struct globe_view *v, struct vec3 p)
      * t < 1 (rounding allowed for points on the sphere). */
     struct vec3 c = {v->D * v->toward.x, v->D * v->toward.y, v->D * v->toward.z};
     struct vec3 d = {p.x - c.x, p.y - c.y, p.z - c.z};
-    double a = v3_dot(d, d), b = 2 * v3_dot(c, d), cc = v3_dot(c, c) - v->R * v->R;
+    double a = vec3_dot(d, d), b = 2 * vec3_dot(c, d), cc = vec3_dot(c, c) - v->R * v->R;
     double disc = b * b - 4 * a * cc;
     if (disc <= 0)
         return 1;
@@ -85,7 +86,7 @@ void globe_matrix(const struct globe_view *v, double m[16])
 void globe_runs(const struct globe_view *v, const struct vec3 *pts, size_t n, globe_run_fn fn,
                 void *ctx)
 {
-    double *u = ap_malloc((n ? n : 1) * sizeof *u), *w = ap_malloc((n ? n : 1) * sizeof *w);
+    double *u = mem_malloc((n ? n : 1) * sizeof *u), *w = mem_malloc((n ? n : 1) * sizeof *w);
     size_t start = 0;
     for (size_t i = 0; i <= n; i++) {
         if (i < n && globe_visible(v, pts[i])) {

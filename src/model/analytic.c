@@ -10,6 +10,7 @@
 #include <stdlib.h>
 
 #include "core/err.h"
+#include "core/mem.h"
 
 void analytic_run(const struct launch *l, size_t n, struct analytic_result *r)
 {
@@ -17,8 +18,8 @@ void analytic_run(const struct launch *l, size_t n, struct analytic_result *r)
     r->R = ballistic_range(l);
     ballistic_apogee(l, &r->xa, &r->ya);
     r->n = n < 2 ? 2 : n;
-    r->x = ap_malloc(r->n * sizeof *r->x);
-    r->y = ap_malloc(r->n * sizeof *r->y);
+    r->x = mem_malloc(r->n * sizeof *r->x);
+    r->y = mem_malloc(r->n * sizeof *r->y);
     for (size_t i = 0; i < r->n; i++) {
         double x = r->R * (double)i / (double)(r->n - 1);
         r->x[i] = x;
@@ -27,7 +28,7 @@ void analytic_run(const struct launch *l, size_t n, struct analytic_result *r)
     r->x[r->n - 1] = r->R;
     r->y[r->n - 1] = 0;
     /* Equally spaced in x is equally spaced in time. */
-    r->t = ap_malloc(r->n * sizeof *r->t);
+    r->t = mem_malloc(r->n * sizeof *r->t);
     for (size_t i = 0; i < r->n; i++)
         r->t[i] = r->x[i] / r->R * r->T;
 }

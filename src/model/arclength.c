@@ -31,7 +31,7 @@ static double G(double w, double vx)
     return copysign(0.5 * r, w);
 }
 
-double arc_length(const struct launch *l)
+double arclength_of(const struct launch *l)
 {
     double vx = l->u * cos(l->theta), w0 = l->u * sin(l->theta);
     double w1 = -sqrt(w0 * w0 + 2 * l->g * l->h);
@@ -66,14 +66,14 @@ double arclength_best_theta(double u, double h, double g)
 
 void arclength_solve(const struct launch *l, struct arclength_result *r)
 {
-    r->s = arc_length(l);
+    r->s = arclength_of(l);
     struct launch m = *l;
     m.theta = maxrange_theta(l->u, l->h, l->g);
-    r->s_max_range = arc_length(&m);
+    r->s_max_range = arclength_of(&m);
 
     m.theta = arclength_best_theta(l->u, l->h, l->g);
-    r->theta_s_max_deg = rad2deg(m.theta);
-    r->s_max = arc_length(&m);
+    r->theta_s_max_deg = ballistic_rad2deg(m.theta);
+    r->s_max = arclength_of(&m);
 }
 
 void arclength_sweep(const struct launch *l, size_t n, double *th, double *s, double *R)
@@ -81,8 +81,8 @@ void arclength_sweep(const struct launch *l, size_t n, double *th, double *s, do
     for (size_t i = 0; i < n; i++) {
         th[i] = 90.0 * (double)i / (double)(n - 1);
         struct launch li = *l;
-        li.theta = deg2rad(th[i]);
-        s[i] = arc_length(&li);
+        li.theta = ballistic_deg2rad(th[i]);
+        s[i] = arclength_of(&li);
         R[i] = ballistic_range(&li);
     }
     R[n - 1] = 0;

@@ -13,7 +13,7 @@
 #include "model/ballistic.h"
 
 /* Path length (m) from launch to landing. */
-double arc_length(const struct launch *l);
+double arclength_of(const struct launch *l);
 
 /* s of the launch, s of the maximum-range trajectory, and the angle
  * (degrees) and value of the longest path at this u, h, g. */

@@ -33,7 +33,7 @@ static void isa_layer_base(int i, double *T, double *p)
     *p = pb;
 }
 
-double atmo_isa_density(double y)
+double atmosphere_isa_density(double y)
 {
     if (!(y >= 0))
         y = 0; /* the launch ground is sea level; nothing flies below it */
@@ -53,23 +53,23 @@ double atmo_isa_density(double y)
 
 /* ---- the model ---- */
 
-double atmo_scale_height(double T0, double g)
+double atmosphere_scale_height(double T0, double g)
 {
-    return ATMO_R * T0 / (ATMO_M * g);
+    return ATMOSPHERE_R * T0 / (ATMOSPHERE_M * g);
 }
 
-double atmo_density(const struct atmo_params *p, double y)
+double atmosphere_density(const struct atmosphere_params *p, double y)
 {
-    if (p->model == ATMO_ISA)
-        return p->rho0 * (atmo_isa_density(y) / atmo_isa_density(0)); /* rho(0) = rho0 */
+    if (p->model == ATMOSPHERE_ISA)
+        return p->rho0 * (atmosphere_isa_density(y) / atmosphere_isa_density(0)); /* rho(0) = rho0 */
     if (y <= 0)
         return p->rho0; /* also when H underflows to 0 */
-    return p->rho0 * exp(-y / atmo_scale_height(p->T0, p->launch.g));
+    return p->rho0 * exp(-y / atmosphere_scale_height(p->T0, p->launch.g));
 }
 
-double atmo_gravity_at(const struct atmo_params *p, double y)
+double atmosphere_gravity_at(const struct atmosphere_params *p, double y)
 {
-    if (p->gravity == ATMO_G_UNIFORM)
+    if (p->gravity == ATMOSPHERE_G_UNIFORM)
         return p->launch.g;
     double R = p->R_planet, r = R + fmax(y, 0);
     return p->launch.g * (R / r) * (R / r);
@@ -77,7 +77,7 @@ double atmo_gravity_at(const struct atmo_params *p, double y)
 
 /* What the acceleration needs: the parameters, and which flight. */
 struct flight_ctx {
-    const struct atmo_params *p;
+    const struct atmosphere_params *p;
     double k0; /* cd A / (2 m): k = k0 rho */
     enum { FLY_FREE, FLY_CONST, FLY_ALT } kind;
 };
@@ -87,19 +87,19 @@ static double k_at(const struct flight_ctx *c, double y)
     switch (c->kind) {
     case FLY_FREE: return 0;
     case FLY_CONST: return c->k0 * c->p->rho0;
-    default: return c->k0 * atmo_density(c->p, y);
+    default: return c->k0 * atmosphere_density(c->p, y);
     }
 }
 
-static void accel(const struct integ_state *s, const void *ctx, double *ax, double *ay)
+static void accel(const struct integrate_state *s, const void *ctx, double *ax, double *ay)
 {
     const struct flight_ctx *c = ctx;
     double kv = k_at(c, s->y) * hypot(s->vx, s->vy);
     *ax = -kv * s->vx;
-    *ay = -atmo_gravity_at(c->p, s->y) - kv * s->vy;
+    *ay = -atmosphere_gravity_at(c->p, s->y) - kv * s->vy;
 }
 
-static void drag_only(const struct integ_state *s, const void *ctx, double *ax, double *ay)
+static void drag_only(const struct integrate_state *s, const void *ctx, double *ax, double *ay)
 {
     const struct flight_ctx *c = ctx;
     double kv = k_at(c, s->y) * hypot(s->vx, s->vy);
@@ -107,60 +107,60 @@ static void drag_only(const struct integ_state *s, const void *ctx, double *ax, 
     *ay = -kv * s->vy;
 }
 
-void atmo_accel_along(const struct atmo_params *p, int flight, const struct trajectory *path,
+void atmosphere_accel_along(const struct atmosphere_params *p, int flight, const struct trajectory *path,
                       double *gy, double *dx, double *dy)
 {
     struct flight_ctx c = {p, p->cd * p->A / (2 * p->m), flight};
     for (size_t i = 0; i < path->n; i++) {
-        struct integ_state s = {path->t[i], path->x[i], path->y[i], path->vx[i], path->vy[i]};
+        struct integrate_state s = {path->t[i], path->x[i], path->y[i], path->vx[i], path->vy[i]};
         drag_only(&s, &c, &dx[i], &dy[i]);
-        gy[i] = -atmo_gravity_at(p, path->y[i]);
+        gy[i] = -atmosphere_gravity_at(p, path->y[i]);
     }
 }
 
-static double rate(const struct integ_state *s, const void *ctx)
+static double rate(const struct integrate_state *s, const void *ctx)
 {
     return k_at(ctx, s->y) * hypot(s->vx, s->vy);
 }
 
-int atmo_run(const struct atmo_params *p, struct atmo_result *r, struct ap_err *err)
+int atmosphere_run(const struct atmosphere_params *p, struct atmosphere_result *r, struct ap_err *err)
 {
     const struct launch *l = &p->launch;
     memset(r, 0, sizeof *r);
-    r->H = p->model == ATMO_ISOTHERMAL ? atmo_scale_height(p->T0, l->g) : 0;
-    struct integ_state start = {0, 0, l->h, l->u * cos(l->theta), l->u * sin(l->theta)};
+    r->H = p->model == ATMOSPHERE_ISOTHERMAL ? atmosphere_scale_height(p->T0, l->g) : 0;
+    struct integrate_state start = {0, 0, l->h, l->u * cos(l->theta), l->u * sin(l->theta)};
     struct flight_ctx ctx[3] = {{p, p->cd * p->A / (2 * p->m), FLY_FREE},
                                 {p, p->cd * p->A / (2 * p->m), FLY_CONST},
                                 {p, p->cd * p->A / (2 * p->m), FLY_ALT}};
     struct trajectory *path[3] = {&r->free, &r->cnst, &r->alt};
-    struct integ_flight f[3];
+    struct integrate_flight f[3];
     size_t used = 0;
     for (int i = 0; i < 3; i++) {
-        struct integ_opts o = {.method = p->method, .dt = p->dt,
-                               .max_steps = INTEG_BUDGET_STEPS - used, .accel = accel,
+        struct integrate_opts o = {.method = p->method, .dt = p->dt,
+                               .max_steps = INTEGRATE_BUDGET_STEPS - used, .accel = accel,
                                .accel_ctx = &ctx[i], .drag = p->work ? drag_only : NULL,
-                               .rate = i && p->method != INTEG_RK45 ? rate : NULL,
+                               .rate = i && p->method != INTEGRATE_RK45 ? rate : NULL,
                                .rtol = p->rtol};
-        if (integ_fly(&o, start, path[i], &f[i], err)) {
+        if (integrate_fly(&o, start, path[i], &f[i], err)) {
             if (f[i].shortened) {
                 r->over_budget_by_drag = 1;
-                ap_fail(err, "drag is so strong (k = %.3g 1/m at the ground) that %s and the "
+                err_fail(err, "drag is so strong (k = %.3g 1/m at the ground) that %s and the "
                         "flights take more than the %u million steps an item may take; a "
                         "larger dt does not help: less drag (cd, rho0 or A) or a heavier ball "
-                        "(m) does", ctx[i].k0 * p->rho0, integ_shrink_text(p->method),
-                        INTEG_BUDGET_STEPS / 1000000u);
+                        "(m) does", ctx[i].k0 * p->rho0, integrate_shrink_text(p->method),
+                        INTEGRATE_BUDGET_STEPS / 1000000u);
             } else {
-                ap_fail(err, "dt = %g s takes more than the %u million steps an item may take "
+                err_fail(err, "dt = %g s takes more than the %u million steps an item may take "
                         "for the three flights; use a larger dt", p->dt,
-                        INTEG_BUDGET_STEPS / 1000000u);
+                        INTEGRATE_BUDGET_STEPS / 1000000u);
             }
-            atmo_free(r);
+            atmosphere_free(r);
             return -1;
         }
         used += f[i].steps;
         r->shortened += f[i].shortened;
-        if (integ_flight_error(&o, start, &f[i], &r->e[i], err)) {
-            atmo_free(r);
+        if (integrate_flight_error(&o, start, &f[i], &r->e[i], err)) {
+            atmosphere_free(r);
             return -1;
         }
     }
@@ -179,23 +179,23 @@ int atmo_run(const struct atmo_params *p, struct atmo_result *r, struct ap_err *
     return 0;
 }
 
-void atmo_free(struct atmo_result *r)
+void atmosphere_free(struct atmosphere_result *r)
 {
-    trajectory_free(&r->free);
-    trajectory_free(&r->cnst);
-    trajectory_free(&r->alt);
+    integrate_trajectory_free(&r->free);
+    integrate_trajectory_free(&r->cnst);
+    integrate_trajectory_free(&r->alt);
 }
 
-void atmo_density_along(const struct atmo_params *p, const struct trajectory *path,
+void atmosphere_density_along(const struct atmosphere_params *p, const struct trajectory *path,
                         double *rho)
 {
     for (size_t i = 0; i < path->n; i++)
-        rho[i] = atmo_density(p, path->y[i]);
+        rho[i] = atmosphere_density(p, path->y[i]);
 }
 
-double atmo_escape_speed(const struct atmo_params *p)
+double atmosphere_escape_speed(const struct atmosphere_params *p)
 {
-    if (p->gravity != ATMO_G_INVERSE_SQUARE)
+    if (p->gravity != ATMOSPHERE_G_INVERSE_SQUARE)
         return INFINITY;
     double R = p->R_planet;
     return sqrt(2 * p->launch.g * R * (R / (R + p->launch.h)));

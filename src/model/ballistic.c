@@ -8,8 +8,8 @@
 
 #include <math.h>
 
-double deg2rad(double deg) { return deg * (M_PI / 180.0); }
-double rad2deg(double rad) { return rad * (180.0 / M_PI); }
+double ballistic_deg2rad(double deg) { return deg * (M_PI / 180.0); }
+double ballistic_rad2deg(double rad) { return rad * (180.0 / M_PI); }
 
 double ballistic_flight_time(const struct launch *l)
 {
@@ -50,10 +50,10 @@ void ballistic_sample(const struct launch *l, size_t n, struct trajectory *path)
     double vx = l->u * cos(l->theta), vy = l->u * sin(l->theta);
     for (size_t i = 0; i < n; i++) {
         double t = T * (double)i / (double)(n - 1);
-        struct integ_state s = {t, vx * t, l->h + vy * t - 0.5 * l->g * t * t, vx,
+        struct integrate_state s = {t, vx * t, l->h + vy * t - 0.5 * l->g * t * t, vx,
                                 vy - l->g * t};
         if (i == n - 1)
             s.y = 0;
-        trajectory_push(path, s);
+        integrate_trajectory_push(path, s);
     }
 }

@@ -34,7 +34,7 @@ void ballistic_apogee(const struct launch *l, double *xa, double *ya);
 void ballistic_sample(const struct launch *l, size_t n, struct trajectory *path);
 
 /* Degrees to radians and back. */
-double deg2rad(double deg);
-double rad2deg(double rad);
+double ballistic_deg2rad(double deg);
+double ballistic_rad2deg(double rad);
 
 #endif

@@ -12,6 +12,7 @@
  * and n in the thousands. Each leg between contacts is sampled by the
  * integrator from its closed-form start. */
 #include "model/bounce.h"
+#include "core/mem.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -31,39 +32,39 @@ int bounce_run(const struct bounce_params *p, struct bounce_result *r, struct ap
     const struct launch *l = &p->launch;
     memset(r, 0, sizeof *r);
     size_t want = p->e > 0 ? (size_t)p->bounces + 1 : 1;
-    r->contacts = ap_malloc(want * sizeof *r->contacts);
-    r->contact_x = ap_malloc(want * sizeof *r->contact_x);
-    struct integ_opts o = {.method = INTEG_VERLET, .dt = p->dt, .max_steps = INTEG_BUDGET_STEPS,
-                          .accel = integ_gravity, .accel_ctx = &l->g};
+    r->contacts = mem_malloc(want * sizeof *r->contacts);
+    r->contact_x = mem_malloc(want * sizeof *r->contact_x);
+    struct integrate_opts o = {.method = INTEGRATE_VERLET, .dt = p->dt, .max_steps = INTEGRATE_BUDGET_STEPS,
+                          .accel = integrate_gravity, .accel_ctx = &l->g};
     double vx = l->u * cos(l->theta), w0 = l->u * sin(l->theta);
     double V = sqrt(w0 * w0 + 2 * l->g * l->h);
     for (size_t n = 0; n < want; n++) {
         r->contacts[n] = bounce_contact_time(w0, V, l->g, p->e, n);
         r->contact_x[n] = vx * r->contacts[n];
     }
-    struct integ_state s = {0, 0, l->h, vx, w0};
+    struct integrate_state s = {0, 0, l->h, vx, w0};
     size_t steps = 0;
     while (r->ncontacts < want) {
         struct trajectory leg = {0};
-        struct integ_flight f;
-        o.max_steps = INTEG_BUDGET_STEPS - steps;
-        if (integ_fly(&o, s, &leg, &f, err)) {
-            trajectory_free(&leg);
+        struct integrate_flight f;
+        o.max_steps = INTEGRATE_BUDGET_STEPS - steps;
+        if (integrate_fly(&o, s, &leg, &f, err)) {
+            integrate_trajectory_free(&leg);
             bounce_free(r);
             return -1;
         }
         steps += f.steps;
         /* Append the leg; its first state repeats the previous contact. */
         for (size_t i = r->path.n ? 1 : 0; i < leg.n; i++)
-            trajectory_push(&r->path, (struct integ_state){leg.t[i], leg.x[i], leg.y[i],
+            integrate_trajectory_push(&r->path, (struct integrate_state){leg.t[i], leg.x[i], leg.y[i],
                                                            leg.vx[i], leg.vy[i]});
-        trajectory_free(&leg);
+        integrate_trajectory_free(&leg);
         /* The leg lands where the closed form says, within rounding. */
         size_t n = r->ncontacts++;
         r->path.t[r->path.n - 1] = r->contacts[n];
         r->path.x[r->path.n - 1] = r->contact_x[n];
         r->path.vy[r->path.n - 1] = -V * pow(p->e, (double)n);
-        s = (struct integ_state){r->contacts[n], r->contact_x[n], 0, vx,
+        s = (struct integrate_state){r->contacts[n], r->contact_x[n], 0, vx,
                                  V * pow(p->e, (double)(n + 1))};
     }
     r->t_end = r->contacts[r->ncontacts - 1];
@@ -73,7 +74,7 @@ int bounce_run(const struct bounce_params *p, struct bounce_result *r, struct ap
 
 void bounce_free(struct bounce_result *r)
 {
-    trajectory_free(&r->path);
+    integrate_trajectory_free(&r->path);
     free(r->contacts);
     free(r->contact_x);
     r->contacts = r->contact_x = NULL;

@@ -8,7 +8,7 @@ struct drag_ctx {
     double g, k;
 };
 
-static void drag_accel(const struct integ_state *s, const void *ctx, double *ax, double *ay)
+static void drag_accel(const struct integrate_state *s, const void *ctx, double *ax, double *ay)
 {
     const struct drag_ctx *c = ctx;
     double v = hypot(s->vx, s->vy);
@@ -17,7 +17,7 @@ static void drag_accel(const struct integ_state *s, const void *ctx, double *ax,
 }
 
 /* The drag part alone: -k |v| v. */
-static void drag_only(const struct integ_state *s, const void *ctx, double *ax, double *ay)
+static void drag_only(const struct integrate_state *s, const void *ctx, double *ax, double *ay)
 {
     const struct drag_ctx *c = ctx;
     double v = hypot(s->vx, s->vy);
@@ -30,13 +30,13 @@ void drag_accel_along(const struct drag_params *p, const struct trajectory *path
 {
     struct drag_ctx c = {p->launch.g, drag_k(p)};
     for (size_t i = 0; i < path->n; i++) {
-        struct integ_state s = {path->t[i], path->x[i], path->y[i], path->vx[i], path->vy[i]};
+        struct integrate_state s = {path->t[i], path->x[i], path->y[i], path->vx[i], path->vy[i]};
         drag_only(&s, &c, &dx[i], &dy[i]);
     }
 }
 
 /* Quadratic drag relaxes the speed at a rate of about k |v| (1/s). */
-static double drag_rate(const struct integ_state *s, const void *ctx)
+static double drag_rate(const struct integrate_state *s, const void *ctx)
 {
     const struct drag_ctx *c = ctx;
     return c->k * hypot(s->vx, s->vy);
@@ -52,38 +52,38 @@ int drag_run(const struct drag_params *p, struct drag_result *r, struct ap_err *
     const struct launch *l = &p->launch;
     memset(r, 0, sizeof *r);
     r->k = drag_k(p);
-    struct integ_state start = {0, 0, l->h, l->u * cos(l->theta), l->u * sin(l->theta)};
+    struct integrate_state start = {0, 0, l->h, l->u * cos(l->theta), l->u * sin(l->theta)};
     struct drag_ctx with = {l->g, r->k}, without = {l->g, 0};
     /* One budget for both curves: the drag-free one first, its length
      * known, then the drag one with what is left. */
-    struct integ_opts o = {.method = p->method, .dt = p->dt, .max_steps = INTEG_BUDGET_STEPS,
+    struct integrate_opts o = {.method = p->method, .dt = p->dt, .max_steps = INTEGRATE_BUDGET_STEPS,
                            .accel = drag_accel, .accel_ctx = &without, .rtol = p->rtol,
                            .drag = p->work ? drag_only : NULL};
-    struct integ_flight f;
-    if (integ_fly(&o, start, &r->free, &f, err) ||
-        integ_flight_error(&o, start, &f, &r->e_free, err))
+    struct integrate_flight f;
+    if (integrate_fly(&o, start, &r->free, &f, err) ||
+        integrate_flight_error(&o, start, &f, &r->e_free, err))
         goto fail;
     r->R_free = f.landing.x;
     r->T_free = f.landing.t;
-    o.max_steps = INTEG_BUDGET_STEPS - f.steps;
+    o.max_steps = INTEGRATE_BUDGET_STEPS - f.steps;
     o.accel_ctx = &with;
-    o.rate = p->method == INTEG_RK45 ? NULL : drag_rate;
-    if (integ_fly(&o, start, &r->drag, &f, err)) {
+    o.rate = p->method == INTEGRATE_RK45 ? NULL : drag_rate;
+    if (integrate_fly(&o, start, &r->drag, &f, err)) {
         if (f.shortened) {
             r->over_budget_by_drag = 1;
-            ap_fail(err, "drag is so strong (k = %.3g 1/m) that %s and the flight takes more "
+            err_fail(err, "drag is so strong (k = %.3g 1/m) that %s and the flight takes more "
                     "than the %u million steps an item may take; a larger dt does not help: "
                     "less drag (cd, rho or A) or a heavier ball (m) does", r->k,
-                    integ_shrink_text(p->method), INTEG_BUDGET_STEPS / 1000000u);
+                    integrate_shrink_text(p->method), INTEGRATE_BUDGET_STEPS / 1000000u);
         } else {
-            ap_fail(err, "dt = %g s takes more than the %u million steps an item may take for "
+            err_fail(err, "dt = %g s takes more than the %u million steps an item may take for "
                     "the two curves (the drag-free one alone: %.3g million for %.4g s); use a "
-                    "larger dt", p->dt, INTEG_BUDGET_STEPS / 1000000u,
-                    (double)(INTEG_BUDGET_STEPS - o.max_steps) / 1e6, r->T_free);
+                    "larger dt", p->dt, INTEGRATE_BUDGET_STEPS / 1000000u,
+                    (double)(INTEGRATE_BUDGET_STEPS - o.max_steps) / 1e6, r->T_free);
         }
         goto fail;
     }
-    if (integ_flight_error(&o, start, &f, &r->e_drag, err))
+    if (integrate_flight_error(&o, start, &f, &r->e_drag, err))
         goto fail;
     r->shortened = f.shortened;
     r->R_drag = f.landing.x;
@@ -98,6 +98,6 @@ fail:
 
 void drag_free(struct drag_result *r)
 {
-    trajectory_free(&r->drag);
-    trajectory_free(&r->free);
+    integrate_trajectory_free(&r->drag);
+    integrate_trajectory_free(&r->free);
 }

@@ -17,7 +17,7 @@ struct drag_params {
     struct launch launch;
     double cd, rho, A, m; /* drag coefficient, air density (kg/m^3), area (m^2), mass (kg) */
     double dt;    /* fixed-step methods: the step; rk45: the longest step */
-    enum integ_method method;
+    enum integrate_method method;
     double rtol;  /* rk45 */
     int object;   /* the task's `object` (objects.h): m, A and cd are filled already */
     int work;     /* 1: the paths keep drag's work (trajectory.w), for the energy panel */
@@ -28,7 +28,7 @@ struct drag_result {
     struct trajectory drag, free;
     double R_drag, T_drag, x_apogee_drag, y_apogee_drag;
     double R_free, T_free;
-    struct integ_errors e_drag, e_free; /* estimated errors (integrate.h) */
+    struct integrate_errors e_drag, e_free; /* estimated errors (integrate.h) */
     size_t shortened; /* drag steps shortened for stability (see integrate.h) */
     int over_budget_by_drag; /* a failed run: the shortened steps broke the budget */
 };

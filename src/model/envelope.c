@@ -17,7 +17,7 @@ void envelope_solve(const struct target_params *p, struct envelope_result *r)
     r->theta_low_deg = t.theta_low_deg;
     r->theta_high_deg = t.theta_high_deg;
     r->reachable = t.reachable;
-    r->theta_max_deg = rad2deg(maxrange_theta(p->u, p->h, p->g));
+    r->theta_max_deg = ballistic_rad2deg(maxrange_theta(p->u, p->h, p->g));
     r->R_max = maxrange_range(p->u, p->h, p->g);
 }
 

@@ -25,28 +25,29 @@
 #include <string.h>
 
 #include "core/err.h"
+#include "core/mem.h"
 #include "model/dopri.h"
 
-void integ_gravity(const struct integ_state *s, const void *ctx, double *ax, double *ay)
+void integrate_gravity(const struct integrate_state *s, const void *ctx, double *ax, double *ay)
 {
     (void)s;
     *ax = 0;
     *ay = -*(const double *)ctx;
 }
 
-void trajectory_push(struct trajectory *p, struct integ_state s)
+void integrate_trajectory_push(struct trajectory *p, struct integrate_state s)
 {
     if (!p)
         return; /* a flight flown for its numbers only */
     if (p->n == p->cap) {
         p->cap = p->cap ? 2 * p->cap : 256;
-        p->t = ap_realloc(p->t, p->cap * sizeof *p->t);
-        p->x = ap_realloc(p->x, p->cap * sizeof *p->x);
-        p->y = ap_realloc(p->y, p->cap * sizeof *p->y);
-        p->vx = ap_realloc(p->vx, p->cap * sizeof *p->vx);
-        p->vy = ap_realloc(p->vy, p->cap * sizeof *p->vy);
+        p->t = mem_realloc(p->t, p->cap * sizeof *p->t);
+        p->x = mem_realloc(p->x, p->cap * sizeof *p->x);
+        p->y = mem_realloc(p->y, p->cap * sizeof *p->y);
+        p->vx = mem_realloc(p->vx, p->cap * sizeof *p->vx);
+        p->vy = mem_realloc(p->vy, p->cap * sizeof *p->vy);
         if (p->w)
-            p->w = ap_realloc(p->w, p->cap * sizeof *p->w);
+            p->w = mem_realloc(p->w, p->cap * sizeof *p->w);
     }
     p->t[p->n] = s.t;
     p->x[p->n] = s.x;
@@ -56,7 +57,7 @@ void trajectory_push(struct trajectory *p, struct integ_state s)
     p->n++;
 }
 
-void trajectory_free(struct trajectory *p)
+void integrate_trajectory_free(struct trajectory *p)
 {
     free(p->t);
     free(p->x);
@@ -82,11 +83,11 @@ static void kadd(struct ksum *s, double d)
 
 /* One step's two ends and what the interpolants need. */
 struct step {
-    struct integ_state a, b;
+    struct integrate_state a, b;
     double ax0, ay0, ax1, ay1; /* accelerations at both ends */
 };
 
-static void accel(const struct integ_opts *o, const struct integ_state *s, double *ax,
+static void accel(const struct integrate_opts *o, const struct integrate_state *s, double *ax,
                   double *ay)
 {
     o->accel(s, o->accel_ctx, ax, ay);
@@ -94,11 +95,11 @@ static void accel(const struct integ_opts *o, const struct integ_state *s, doubl
 
 /* The state at a + tau on the cubic Hermite through both ends' positions
  * and velocities (and velocities and accelerations for v). */
-static struct integ_state hermite(const struct step *st, double tau)
+static struct integrate_state hermite(const struct step *st, double tau)
 {
-    const struct integ_state *a = &st->a, *b = &st->b;
+    const struct integrate_state *a = &st->a, *b = &st->b;
     double h = b->t - a->t;
-    struct integ_state s;
+    struct integrate_state s;
     s.t = a->t + tau;
     double u = h > 0 ? tau / h : 0, u2 = u * u, u3 = u2 * u;
     double h00 = 2 * u3 - 3 * u2 + 1, h10 = u3 - 2 * u2 + u, h01 = -2 * u3 + 3 * u2,
@@ -111,14 +112,14 @@ static struct integ_state hermite(const struct step *st, double tau)
 }
 
 /* State inside the step at a + tau. */
-static struct integ_state interpolate(const struct integ_opts *o, const struct step *st,
+static struct integrate_state interpolate(const struct integrate_opts *o, const struct step *st,
                                       double tau)
 {
-    const struct integ_state *a = &st->a, *b = &st->b;
+    const struct integrate_state *a = &st->a, *b = &st->b;
     double h = b->t - a->t;
-    struct integ_state s;
+    struct integrate_state s;
     s.t = a->t + tau;
-    if (o->method == INTEG_VERLET) {
+    if (o->method == INTEGRATE_VERLET) {
         s.x = a->x + a->vx * tau + 0.5 * st->ax0 * tau * tau;
         s.y = a->y + a->vy * tau + 0.5 * st->ay0 * tau * tau;
         double f = h > 0 ? tau / h : 0;
@@ -130,7 +131,7 @@ static struct integ_state interpolate(const struct integ_opts *o, const struct s
 }
 
 /* Drag work: the power drag takes from the motion at s, per kg. */
-static double drag_power(const struct integ_opts *o, const struct integ_state *s)
+static double drag_power(const struct integrate_opts *o, const struct integrate_state *s)
 {
     double dx, dy;
     o->drag(s, o->accel_ctx, &dx, &dy);
@@ -142,18 +143,18 @@ static const double gl_node[3] = {0.11270166537925831, 0.5, 0.88729833462074169}
 static const double gl_weight[3] = {5.0 / 18, 8.0 / 18, 5.0 / 18};
 
 /* Start path->w at 0 when drag work is kept. */
-static void work_begin(const struct integ_opts *o, struct trajectory *path)
+static void work_begin(const struct integrate_opts *o, struct trajectory *path)
 {
     if (!o->drag || !path)
         return;
     free(path->w);
-    path->w = ap_malloc((path->cap ? path->cap : 1) * sizeof *path->w);
+    path->w = mem_malloc((path->cap ? path->cap : 1) * sizeof *path->w);
     if (path->n)
         path->w[path->n - 1] = 0;
 }
 
 /* Record w at the last point of path. */
-static void work_put(const struct integ_opts *o, struct trajectory *path, double w)
+static void work_put(const struct integrate_opts *o, struct trajectory *path, double w)
 {
     if (o->drag && path && path->n && path->w)
         path->w[path->n - 1] = w;
@@ -184,10 +185,10 @@ static double quadratic_first_root(double A, double B, double C, double h)
 }
 
 /* Where in the step does component f (0: y, 1: v_y) fall through zero? */
-static double locate(const struct integ_opts *o, const struct step *st, int f)
+static double locate(const struct integrate_opts *o, const struct step *st, int f)
 {
     double h = st->b.t - st->a.t;
-    if (o->method == INTEG_VERLET) {
+    if (o->method == INTEGRATE_VERLET) {
         if (f == 0) {
             double t = quadratic_first_root(0.5 * st->ay0, st->a.vy, st->a.y, h);
             return t < 0 ? h : t;
@@ -201,7 +202,7 @@ static double locate(const struct integ_opts *o, const struct step *st, int f)
         double mid = 0.5 * (lo + hi);
         if (mid <= lo || mid >= hi)
             break;
-        struct integ_state s = interpolate(o, st, mid);
+        struct integrate_state s = interpolate(o, st, mid);
         double v = f == 0 ? s.y : s.vy;
         if (v > 0)
             lo = mid;
@@ -211,20 +212,20 @@ static double locate(const struct integ_opts *o, const struct step *st, int f)
     return hi;
 }
 
-static void rk4(const struct integ_opts *o, const struct integ_state *s, double h,
+static void rk4(const struct integrate_opts *o, const struct integrate_state *s, double h,
                 double *dx, double *dy, double *dvx, double *dvy)
 {
     double k1x = s->vx, k1y = s->vy, k1vx, k1vy;
     accel(o, s, &k1vx, &k1vy);
-    struct integ_state s2 = {s->t + h / 2, s->x + h / 2 * k1x, s->y + h / 2 * k1y,
+    struct integrate_state s2 = {s->t + h / 2, s->x + h / 2 * k1x, s->y + h / 2 * k1y,
                              s->vx + h / 2 * k1vx, s->vy + h / 2 * k1vy};
     double k2x = s2.vx, k2y = s2.vy, k2vx, k2vy;
     accel(o, &s2, &k2vx, &k2vy);
-    struct integ_state s3 = {s->t + h / 2, s->x + h / 2 * k2x, s->y + h / 2 * k2y,
+    struct integrate_state s3 = {s->t + h / 2, s->x + h / 2 * k2x, s->y + h / 2 * k2y,
                              s->vx + h / 2 * k2vx, s->vy + h / 2 * k2vy};
     double k3x = s3.vx, k3y = s3.vy, k3vx, k3vy;
     accel(o, &s3, &k3vx, &k3vy);
-    struct integ_state s4 = {s->t + h, s->x + h * k3x, s->y + h * k3y, s->vx + h * k3vx,
+    struct integrate_state s4 = {s->t + h, s->x + h * k3x, s->y + h * k3y, s->vx + h * k3vx,
                              s->vy + h * k3vy};
     double k4x = s4.vx, k4y = s4.vy, k4vx, k4vy;
     accel(o, &s4, &k4vx, &k4vy);
@@ -238,14 +239,14 @@ static void rk4(const struct integ_opts *o, const struct integ_state *s, double 
 
 static void accel_of_dopri(double t, const double *x, const double *v, double *a, const void *ctx)
 {
-    const struct integ_opts *o = ctx;
-    struct integ_state s = {t, x[0], x[1], v[0], v[1]};
+    const struct integrate_opts *o = ctx;
+    struct integrate_state s = {t, x[0], x[1], v[0], v[1]};
     accel(o, &s, &a[0], &a[1]);
 }
 
-static struct integ_state state_of(double t, const double *y)
+static struct integrate_state state_of(double t, const double *y)
 {
-    return (struct integ_state){t, y[0], y[1], y[2], y[3]};
+    return (struct integrate_state){t, y[0], y[1], y[2], y[3]};
 }
 
 /* Where in (0, h] component c of the state (1: y, 3: v_y), positive at
@@ -286,8 +287,8 @@ static double locate_substep(const struct dopri *d, double t0, const double *y0,
     return b;
 }
 
-static int fly_rk45(const struct integ_opts *o, struct integ_state start,
-                    struct trajectory *path, struct integ_flight *out, struct ap_err *err)
+static int fly_rk45(const struct integrate_opts *o, struct integrate_state start,
+                    struct trajectory *path, struct integrate_flight *out, struct ap_err *err)
 {
     struct dopri d = {.accel = accel_of_dopri, .ctx = o, .dim = 2, .rtol = o->rtol,
                       .h_max = o->dt};
@@ -296,22 +297,22 @@ static int fly_rk45(const struct integ_opts *o, struct integ_state start,
     out->shortened = 0;
     int apogee_found = start.vy <= 0;
     out->apogee = start;
-    trajectory_push(path, start);
+    integrate_trajectory_push(path, start);
     work_begin(o, path);
     struct ksum work = {0, 0};
     for (;;) {
         if (d.steps >= o->max_steps)
-            return ap_fail(err, "dt = %g s would take more than %zu steps", o->dt,
+            return err_fail(err, "dt = %g s would take more than %zu steps", o->dt,
                            o->max_steps);
         double ta = d.t, ya[4];
         memcpy(ya, d.y, sizeof ya);
         double h = dopri_advance(&d, INFINITY);
         if (h == 0)
-            return ap_fail(err, "rtol = %g asks for steps below the rounding of t = %g s",
+            return err_fail(err, "rtol = %g asks for steps below the rounding of t = %g s",
                            o->rtol, d.t);
         if (h < 0.5 * o->dt)
             out->shortened++; /* the control, not dt, sets the step */
-        struct integ_state b = state_of(d.t, d.y);
+        struct integrate_state b = state_of(d.t, d.y);
         double at[4];
         if (!apogee_found && b.vy <= 0) {
             double tau = locate_substep(&d, ta, ya, d.y, h, 3, at);
@@ -329,37 +330,37 @@ static int fly_rk45(const struct integ_opts *o, struct integ_state start,
             for (int j = 0; j < 3; j++) {
                 double y[4];
                 dopri_substep(&d, ta, ya, gl_node[j] * tau, y);
-                struct integ_state s = state_of(ta + gl_node[j] * tau, y);
+                struct integrate_state s = state_of(ta + gl_node[j] * tau, y);
                 kadd(&work, tau * gl_weight[j] * drag_power(o, &s));
             }
         }
         if (lands) {
-            struct integ_state land = state_of(ta + tau, at);
+            struct integrate_state land = state_of(ta + tau, at);
             land.y = 0;
             out->landing = land;
             out->steps = d.steps;
-            trajectory_push(path, land);
+            integrate_trajectory_push(path, land);
             work_put(o, path, work.v);
             return 0;
         }
-        trajectory_push(path, b);
+        integrate_trajectory_push(path, b);
         work_put(o, path, work.v);
     }
 }
 
 /* ---- fixed steps ---- */
 
-int integ_fly(const struct integ_opts *o, struct integ_state start, struct trajectory *path,
-              struct integ_flight *out, struct ap_err *err)
+int integrate_fly(const struct integrate_opts *o, struct integrate_state start, struct trajectory *path,
+              struct integrate_flight *out, struct ap_err *err)
 {
-    if (o->method == INTEG_RK45)
+    if (o->method == INTEGRATE_RK45)
         return fly_rk45(o, start, path, out, err);
     struct ksum x = {start.x, 0}, y = {start.y, 0}, vx = {start.vx, 0}, vy = {start.vy, 0};
     struct ksum t = {start.t, 0};
     out->shortened = 0;
     int apogee_found = start.vy <= 0;
     out->apogee = start;
-    trajectory_push(path, start);
+    integrate_trajectory_push(path, start);
     work_begin(o, path);
     struct ksum work = {0, 0};
     struct step st;
@@ -367,11 +368,11 @@ int integ_fly(const struct integ_opts *o, struct integ_state start, struct traje
     accel(o, &st.a, &st.ax0, &st.ay0);
     for (size_t k = 1;; k++) {
         if (k > o->max_steps)
-            return ap_fail(err, "dt = %g s would take more than %zu steps", o->dt,
+            return err_fail(err, "dt = %g s would take more than %zu steps", o->dt,
                            o->max_steps);
         double h = o->dt;
         if (o->rate) {
-            double lim = (o->rate_step > 0 ? o->rate_step : INTEG_MAX_RATE_STEP) /
+            double lim = (o->rate_step > 0 ? o->rate_step : INTEGRATE_MAX_RATE_STEP) /
                          o->rate(&st.a, o->accel_ctx);
             if (lim < h) {
                 h = lim;
@@ -379,10 +380,10 @@ int integ_fly(const struct integ_opts *o, struct integ_state start, struct traje
             }
         }
         double dx, dy, dvx, dvy;
-        if (o->method == INTEG_VERLET) {
+        if (o->method == INTEGRATE_VERLET) {
             dx = st.a.vx * h + 0.5 * st.ax0 * h * h;
             dy = st.a.vy * h + 0.5 * st.ay0 * h * h;
-            struct integ_state pred = {st.a.t + h, st.a.x + dx, st.a.y + dy,
+            struct integrate_state pred = {st.a.t + h, st.a.x + dx, st.a.y + dy,
                                        st.a.vx + st.ax0 * h, st.a.vy + st.ay0 * h};
             double ax1, ay1;
             accel(o, &pred, &ax1, &ay1);
@@ -396,7 +397,7 @@ int integ_fly(const struct integ_opts *o, struct integ_state start, struct traje
         kadd(&vx, dvx);
         kadd(&vy, dvy);
         kadd(&t, h);
-        st.b = (struct integ_state){t.v, x.v, y.v, vx.v, vy.v};
+        st.b = (struct integrate_state){t.v, x.v, y.v, vx.v, vy.v};
         accel(o, &st.b, &st.ax1, &st.ay1);
 
         if (!apogee_found && st.b.vy <= 0) {
@@ -407,19 +408,19 @@ int integ_fly(const struct integ_opts *o, struct integ_state start, struct traje
         double tau = lands ? locate(o, &st, 0) : h;
         if (o->drag && path)
             for (int j = 0; j < 3; j++) {
-                struct integ_state s = interpolate(o, &st, gl_node[j] * tau);
+                struct integrate_state s = interpolate(o, &st, gl_node[j] * tau);
                 kadd(&work, tau * gl_weight[j] * drag_power(o, &s));
             }
         if (lands) {
-            struct integ_state land = interpolate(o, &st, tau);
+            struct integrate_state land = interpolate(o, &st, tau);
             land.y = 0;
             out->landing = land;
             out->steps = k;
-            trajectory_push(path, land);
+            integrate_trajectory_push(path, land);
             work_put(o, path, work.v);
             return 0;
         }
-        trajectory_push(path, st.b);
+        integrate_trajectory_push(path, st.b);
         work_put(o, path, work.v);
         st.a = st.b;
         st.ax0 = st.ax1;
@@ -427,17 +428,17 @@ int integ_fly(const struct integ_opts *o, struct integ_state start, struct traje
     }
 }
 
-double integ_refine(enum integ_method m, double *dt, double *rtol)
+double integrate_refine(enum integrate_method m, double *dt, double *rtol)
 {
     /* rk45 finer in both: a step capped by dt is often more accurate than
      * rtol asks, and crossing a kink of the air (the 1976 layers) is an
      * error the controller does not see. */
     *dt /= 2;
-    if (m == INTEG_RK45) {
+    if (m == INTEGRATE_RK45) {
         *rtol = fmax(*rtol * 1e-3, 1e-15);
         return 1;
     }
-    return m == INTEG_VERLET ? 4.0 / 3 : 16.0 / 15;
+    return m == INTEGRATE_VERLET ? 4.0 / 3 : 16.0 / 15;
 }
 
 /* q's error from a finer ref: the difference times factor, never below q's
@@ -447,17 +448,17 @@ static double error_of(double q, double ref, double factor)
     return fmax(fabs(q - ref) * factor, 2 * DBL_EPSILON * fabs(q));
 }
 
-int integ_flight_error(const struct integ_opts *o, struct integ_state start,
-                       const struct integ_flight *f, struct integ_errors *e,
+int integrate_flight_error(const struct integrate_opts *o, struct integrate_state start,
+                       const struct integrate_flight *f, struct integrate_errors *e,
                        struct ap_err *err)
 {
-    struct integ_opts fine = *o;
-    double factor = integ_refine(o->method, &fine.dt, &fine.rtol);
-    if (o->method != INTEG_RK45)
-        fine.rate_step = (o->rate_step > 0 ? o->rate_step : INTEG_MAX_RATE_STEP) / 2;
+    struct integrate_opts fine = *o;
+    double factor = integrate_refine(o->method, &fine.dt, &fine.rtol);
+    if (o->method != INTEGRATE_RK45)
+        fine.rate_step = (o->rate_step > 0 ? o->rate_step : INTEGRATE_MAX_RATE_STEP) / 2;
     fine.max_steps = o->max_steps < SIZE_MAX / 4 ? 2 * o->max_steps + 16 : SIZE_MAX / 2;
-    struct integ_flight g;
-    if (integ_fly(&fine, start, NULL, &g, err))
+    struct integrate_flight g;
+    if (integrate_fly(&fine, start, NULL, &g, err))
         return -1;
     e->t_land = error_of(f->landing.t, g.landing.t, factor);
     e->x_land = error_of(f->landing.x, g.landing.x, factor);
@@ -466,8 +467,8 @@ int integ_flight_error(const struct integ_opts *o, struct integ_state start,
     return 0;
 }
 
-const char *integ_shrink_text(enum integ_method m)
+const char *integrate_shrink_text(enum integrate_method m)
 {
-    return m == INTEG_RK45 ? "rk45's step control shrinks its steps"
+    return m == INTEGRATE_RK45 ? "rk45's step control shrinks its steps"
                            : "its steps shrink to 0.1/(k |v|)";
 }

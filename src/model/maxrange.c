@@ -20,7 +20,7 @@ void maxrange_solve(const struct launch *l, struct maxrange_result *r)
     ballistic_apogee(l, &r->x_apogee, &r->y_apogee);
     struct launch m = *l;
     m.theta = maxrange_theta(l->u, l->h, l->g);
-    r->theta_max_deg = rad2deg(m.theta);
+    r->theta_max_deg = ballistic_rad2deg(m.theta);
     r->R_max = maxrange_range(l->u, l->h, l->g);
     r->T_max = ballistic_flight_time(&m);
 }

@@ -12,6 +12,7 @@
 #include "model/planet.h"
 
 #include "model/dopri.h"
+#include "core/mem.h"
 
 #include <float.h>
 #include <math.h>
@@ -31,13 +32,13 @@ void planet_launch(const struct planet_params *p, struct vec3 *r0, struct vec3 *
     double cl = cos(p->lat), sl = sin(p->lat), co = cos(p->lon), so = sin(p->lon);
     struct vec3 up = v3(cl * co, cl * so, sl);
     struct vec3 e = v3(-so, co, 0), n = v3(-sl * co, -sl * so, cl);
-    *r0 = v3_scale(up, p->R + p->h);
+    *r0 = vec3_scale(up, p->R + p->h);
     double ch = cos(p->theta), sh = sin(p->theta);
-    struct vec3 v = v3_add(v3_add(v3_scale(e, p->u * ch * sin(p->azimuth)),
-                                  v3_scale(n, p->u * ch * cos(p->azimuth))),
-                           v3_scale(up, p->u * sh));
+    struct vec3 v = vec3_add(vec3_add(vec3_scale(e, p->u * ch * sin(p->azimuth)),
+                                  vec3_scale(n, p->u * ch * cos(p->azimuth))),
+                           vec3_scale(up, p->u * sh));
     struct vec3 omega = v3(0, 0, planet_omega(p->period));
-    *v0 = v3_add(v, v3_cross(omega, *r0));
+    *v0 = vec3_add(v, vec3_cross(omega, *r0));
 }
 
 /* Mean anomaly of eccentric anomaly E. */
@@ -50,14 +51,14 @@ enum planet_fate planet_predict(const struct planet_params *p, double *span)
 {
     struct vec3 r0, v0;
     planet_launch(p, &r0, &v0);
-    double r = v3_norm(r0), v2 = v3_dot(v0, v0), energy = v2 / 2 - p->GM / r;
+    double r = vec3_norm(r0), v2 = vec3_dot(v0, v0), energy = v2 / 2 - p->GM / r;
     *span = p->t_max;
     if (!(energy < 0))
         return PLANET_ESCAPES;
     double a = -p->GM / (2 * energy);
-    struct vec3 hv = v3_cross(r0, v0);
-    struct vec3 ev = v3_add(v3_scale(v3_cross(v0, hv), 1 / p->GM), v3_scale(r0, -1 / r));
-    double e = v3_norm(ev), rp = a * (1 - e), n = sqrt(p->GM / (a * a * a));
+    struct vec3 hv = vec3_cross(r0, v0);
+    struct vec3 ev = vec3_add(vec3_scale(vec3_cross(v0, hv), 1 / p->GM), vec3_scale(r0, -1 / r));
+    double e = vec3_norm(ev), rp = a * (1 - e), n = sqrt(p->GM / (a * a * a));
     if (rp >= p->R) {
         *span = fmin(p->t_max, 2 * M_PI / n);
         return PLANET_ORBITS;
@@ -65,7 +66,7 @@ enum planet_fate planet_predict(const struct planet_params *p, double *span)
     /* r = a (1 - e cos E): from the launch (E0 in [0, pi] moving out, else
      * in (pi, 2 pi)) to the surface on the way down (E1 in (pi, 2 pi)). */
     double c0 = fmax(-1, fmin(1, (1 - r / a) / e)), c1 = fmax(-1, fmin(1, (1 - p->R / a) / e));
-    double E0 = v3_dot(r0, v0) >= 0 ? acos(c0) : 2 * M_PI - acos(c0);
+    double E0 = vec3_dot(r0, v0) >= 0 ? acos(c0) : 2 * M_PI - acos(c0);
     double E1 = 2 * M_PI - acos(c1);
     double T = (mean_anomaly(E1, e) - mean_anomaly(E0, e)) / n;
     if (!(T >= 0 && T < p->t_max)) {
@@ -82,8 +83,8 @@ struct state {
 
 static struct vec3 accel(const struct planet_params *p, struct vec3 r)
 {
-    double d = v3_norm(r);
-    return v3_scale(r, -p->GM / (d * d * d));
+    double d = vec3_norm(r);
+    return vec3_scale(r, -p->GM / (d * d * d));
 }
 
 static void accel_of_dopri(double t, const double *x, const double *v, double *a,
@@ -111,26 +112,26 @@ static struct state state_of(const double *y)
 /* One step of length s from x by p's method. */
 static struct state step(const struct planet_params *p, struct state x, double s)
 {
-    if (p->method == INTEG_RK45) {
+    if (p->method == INTEGRATE_RK45) {
         struct dopri d = dopri_of(p);
         double y0[6] = {x.r.x, x.r.y, x.r.z, x.v.x, x.v.y, x.v.z}, y1[6];
         dopri_substep(&d, 0, y0, s, y1);
         return state_of(y1);
     }
-    if (p->method == INTEG_VERLET) {
+    if (p->method == INTEGRATE_VERLET) {
         struct vec3 a0 = accel(p, x.r);
         struct state y;
-        y.r = v3_add(v3_add(x.r, v3_scale(x.v, s)), v3_scale(a0, 0.5 * s * s));
-        y.v = v3_add(x.v, v3_scale(v3_add(a0, accel(p, y.r)), 0.5 * s));
+        y.r = vec3_add(vec3_add(x.r, vec3_scale(x.v, s)), vec3_scale(a0, 0.5 * s * s));
+        y.v = vec3_add(x.v, vec3_scale(vec3_add(a0, accel(p, y.r)), 0.5 * s));
         return y;
     }
     struct vec3 k1r = x.v, k1v = accel(p, x.r);
-    struct vec3 k2r = v3_add(x.v, v3_scale(k1v, s / 2)), k2v = accel(p, v3_add(x.r, v3_scale(k1r, s / 2)));
-    struct vec3 k3r = v3_add(x.v, v3_scale(k2v, s / 2)), k3v = accel(p, v3_add(x.r, v3_scale(k2r, s / 2)));
-    struct vec3 k4r = v3_add(x.v, v3_scale(k3v, s)), k4v = accel(p, v3_add(x.r, v3_scale(k3r, s)));
+    struct vec3 k2r = vec3_add(x.v, vec3_scale(k1v, s / 2)), k2v = accel(p, vec3_add(x.r, vec3_scale(k1r, s / 2)));
+    struct vec3 k3r = vec3_add(x.v, vec3_scale(k2v, s / 2)), k3v = accel(p, vec3_add(x.r, vec3_scale(k2r, s / 2)));
+    struct vec3 k4r = vec3_add(x.v, vec3_scale(k3v, s)), k4v = accel(p, vec3_add(x.r, vec3_scale(k3r, s)));
     struct state y;
-    y.r = v3_add(x.r, v3_scale(v3_add(v3_add(k1r, v3_scale(v3_add(k2r, k3r), 2)), k4r), s / 6));
-    y.v = v3_add(x.v, v3_scale(v3_add(v3_add(k1v, v3_scale(v3_add(k2v, k3v), 2)), k4v), s / 6));
+    y.r = vec3_add(x.r, vec3_scale(vec3_add(vec3_add(k1r, vec3_scale(vec3_add(k2r, k3r), 2)), k4r), s / 6));
+    y.v = vec3_add(x.v, vec3_scale(vec3_add(vec3_add(k1v, vec3_scale(vec3_add(k2v, k3v), 2)), k4v), s / 6));
     return y;
 }
 
@@ -138,7 +139,7 @@ enum event { EV_SURFACE, EV_APSIS };
 
 static double event_value(const struct planet_params *p, enum event ev, struct state x)
 {
-    return ev == EV_SURFACE ? v3_norm(x.r) - p->R : v3_dot(x.r, x.v);
+    return ev == EV_SURFACE ? vec3_norm(x.r) - p->R : vec3_dot(x.r, x.v);
 }
 
 /* The sub-step s in (0, dt] at which the event function, positive at x and
@@ -187,16 +188,16 @@ static void path_push(struct planet_path *path, double t, struct vec3 r, struct 
 {
     if (path->n == path->cap) {
         path->cap = path->cap ? path->cap * 2 : 1024;
-        path->t = ap_realloc(path->t, path->cap * sizeof *path->t);
-        path->inertial = ap_realloc(path->inertial, path->cap * sizeof *path->inertial);
-        path->velocity = ap_realloc(path->velocity, path->cap * sizeof *path->velocity);
-        path->fixed = ap_realloc(path->fixed, path->cap * sizeof *path->fixed);
+        path->t = mem_realloc(path->t, path->cap * sizeof *path->t);
+        path->inertial = mem_realloc(path->inertial, path->cap * sizeof *path->inertial);
+        path->velocity = mem_realloc(path->velocity, path->cap * sizeof *path->velocity);
+        path->fixed = mem_realloc(path->fixed, path->cap * sizeof *path->fixed);
     }
     /* Planet-fixed: rotated back by the angle the planet has turned. */
     path->t[path->n] = t;
     path->inertial[path->n] = r;
     path->velocity[path->n] = v;
-    path->fixed[path->n] = v3_rot_z(r, -omega * t);
+    path->fixed[path->n] = vec3_rot_z(r, -omega * t);
     path->n++;
 }
 
@@ -210,7 +211,7 @@ struct flight {
 
 /* Fly p from its launch until the surface or t_end; record into path when
  * it is not NULL. Returns -1 with err past the step budget (max_steps, 0:
- * INTEG_BUDGET_STEPS). */
+ * INTEGRATE_BUDGET_STEPS). */
 static int fly(const struct planet_params *p, double t_end, size_t max_steps,
                struct planet_path *path, struct flight *f, struct ap_err *err)
 {
@@ -218,29 +219,29 @@ static int fly(const struct planet_params *p, double t_end, size_t max_steps,
     planet_launch(p, &x.r, &x.v);
     double omega = planet_omega(p->period), t = 0;
     memset(f, 0, sizeof *f);
-    f->y_max = v3_norm(x.r) - p->R;
+    f->y_max = vec3_norm(x.r) - p->R;
     if (path)
         path_push(path, 0, x.r, x.v, omega);
     if (!max_steps)
-        max_steps = INTEG_BUDGET_STEPS;
+        max_steps = INTEGRATE_BUDGET_STEPS;
     struct dopri d = dopri_of(p);
-    if (p->method == INTEG_RK45) {
+    if (p->method == INTEGRATE_RK45) {
         double y0[6] = {x.r.x, x.r.y, x.r.z, x.v.x, x.v.y, x.v.z};
         dopri_begin(&d, 0, y0);
     }
     double total = ceil(t_end / p->dt);
     size_t nsteps = total < (double)SIZE_MAX / 2 ? (size_t)total : SIZE_MAX / 2;
-    for (size_t i = 0; t < t_end && (p->method == INTEG_RK45 || i < nsteps); i++) {
+    for (size_t i = 0; t < t_end && (p->method == INTEGRATE_RK45 || i < nsteps); i++) {
         if (f->steps >= max_steps)
-            return ap_fail(err, "dt = %g s takes more than the %zu million steps an item may "
+            return err_fail(err, "dt = %g s takes more than the %zu million steps an item may "
                            "take (%.4g s of flight followed so far)", p->dt,
                            max_steps / 1000000u, t);
         double t1, s;
         struct state y;
-        if (p->method == INTEG_RK45) {
+        if (p->method == INTEGRATE_RK45) {
             s = dopri_advance(&d, t_end - t);
             if (s == 0)
-                return ap_fail(err, "rtol = %g asks for steps below the rounding of t = %g s",
+                return err_fail(err, "rtol = %g asks for steps below the rounding of t = %g s",
                                p->rtol, t);
             t1 = d.t;
             y = state_of(d.y);
@@ -253,24 +254,24 @@ static int fly(const struct planet_params *p, double t_end, size_t max_steps,
         if (event_value(p, EV_APSIS, x) > 0 && event_value(p, EV_APSIS, y) <= 0) {
             struct state top;
             locate(p, EV_APSIS, x, s, &top);
-            f->y_max = fmax(f->y_max, v3_norm(top.r) - p->R);
+            f->y_max = fmax(f->y_max, vec3_norm(top.r) - p->R);
         }
-        if (v3_norm(y.r) < p->R) {
+        if (vec3_norm(y.r) < p->R) {
             struct state land;
             double sl = locate(p, EV_SURFACE, x, s, &land);
             /* On the surface exactly: the located point, rescaled by the
              * last rounding's worth. */
-            land.r = v3_scale(land.r, p->R / v3_norm(land.r));
+            land.r = vec3_scale(land.r, p->R / vec3_norm(land.r));
             f->landed = 1;
             f->T = t + sl;
-            f->landing_fixed = v3_rot_z(land.r, -omega * f->T);
+            f->landing_fixed = vec3_rot_z(land.r, -omega * f->T);
             if (path)
                 path_push(path, f->T, land.r, land.v, omega);
             return 0;
         }
         x = y;
         t = t1;
-        f->y_max = fmax(f->y_max, v3_norm(x.r) - p->R);
+        f->y_max = fmax(f->y_max, vec3_norm(x.r) - p->R);
         if (path)
             path_push(path, t, x.r, x.v, omega);
     }
@@ -309,9 +310,9 @@ static int numbers_of(const struct planet_params *p, size_t max_steps, struct pl
         return 0;
     struct vec3 r0, v0, L = f.landing_fixed;
     planet_launch(p, &r0, &v0);
-    n->lat = v3_lat(L);
-    n->lon = v3_lon(L);
-    n->downrange = p->R * v3_angle(r0, L);
+    n->lat = vec3_lat(L);
+    n->lon = vec3_lon(L);
+    n->downrange = p->R * vec3_angle(r0, L);
     /* Against the same launch on a planet that does not turn. */
     struct planet_params still = *p;
     still.period = 0;
@@ -321,7 +322,7 @@ static int numbers_of(const struct planet_params *p, size_t max_steps, struct pl
     if (fate0 == PLANET_LANDS && fly(&still, p->t_max, max_steps, NULL, &f0, err) == 0 &&
         f0.landed) {
         struct vec3 L0 = f0.landing_fixed;
-        double lat0 = v3_lat(L0), lon0 = v3_lon(L0);
+        double lat0 = vec3_lat(L0), lon0 = vec3_lon(L0);
         n->north = p->R * (n->lat - lat0);
         n->east = p->R * cos(lat0) * wrap_pi(n->lon - lon0);
     }
@@ -342,9 +343,9 @@ static int errors_of(const struct planet_params *p, const struct numbers *n,
                      struct planet_errors *e, struct ap_err *err)
 {
     struct planet_params fine = *p;
-    double factor = integ_refine(p->method, &fine.dt, &fine.rtol);
+    double factor = integrate_refine(p->method, &fine.dt, &fine.rtol);
     struct numbers m;
-    if (numbers_of(&fine, 2 * INTEG_BUDGET_STEPS + 16, NULL, &m, err))
+    if (numbers_of(&fine, 2 * INTEGRATE_BUDGET_STEPS + 16, NULL, &m, err))
         return -1;
     /* Positions are held 6371 km from the centre: a metre's rounding there
      * is 1e-9 m, whatever the hop, and the time it takes to fly that. */
@@ -380,11 +381,11 @@ int planet_run(const struct planet_params *p, struct planet_result *r, struct ap
     r->north_offset = n.north;
     double g0 = p->GM / (p->R * p->R);
     r->R_flat = p->u * p->u * sin(2 * p->theta) / g0;
-    r->altitude = ap_malloc(r->path.n * sizeof *r->altitude);
-    r->ground = ap_malloc(r->path.n * sizeof *r->ground);
+    r->altitude = mem_malloc(r->path.n * sizeof *r->altitude);
+    r->ground = mem_malloc(r->path.n * sizeof *r->ground);
     for (size_t i = 0; i < r->path.n; i++) {
-        r->altitude[i] = v3_norm(r->path.fixed[i]) - p->R;
-        r->ground[i] = i ? r->ground[i - 1] + p->R * v3_angle(r->path.fixed[i - 1],
+        r->altitude[i] = vec3_norm(r->path.fixed[i]) - p->R;
+        r->ground[i] = i ? r->ground[i - 1] + p->R * vec3_angle(r->path.fixed[i - 1],
                                                               r->path.fixed[i])
                          : 0;
     }

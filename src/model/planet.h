@@ -32,7 +32,7 @@ struct planet_params {
     double R, GM;   /* planet radius (m), gravitational parameter (m^3/s^2) */
     double period;  /* sidereal rotation period (s); 0: not rotating; < 0 retrograde */
     double dt;      /* s: fixed-step methods' step, rk45's longest */
-    enum integ_method method;
+    enum integrate_method method;
     double rtol;    /* rk45 (dopri.h) */
     double t_max;   /* s: the flight is followed no longer */
 };
@@ -88,7 +88,7 @@ void planet_launch(const struct planet_params *p, struct vec3 *r0, struct vec3 *
 enum planet_fate planet_predict(const struct planet_params *p, double *span);
 
 /* Fly the launch. Returns 0, or -1 with err when the steps exceed
- * INTEG_BUDGET_STEPS. */
+ * INTEGRATE_BUDGET_STEPS. */
 int planet_run(const struct planet_params *p, struct planet_result *r, struct ap_err *err);
 
 void planet_free(struct planet_result *r);

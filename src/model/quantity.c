@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "core/err.h"
+#include "core/mem.h"
 
 static struct quantity *add(struct quantities *q, const char *name, enum quantity_kind kind)
 {
@@ -16,26 +17,26 @@ static struct quantity *add(struct quantities *q, const char *name, enum quantit
     snprintf(e.name, sizeof e.name, "%s", name);
     e.kind = kind;
     e.error = NAN;
-    ap_vec_push(&q->v, e);
+    vec_push(&q->v, e);
     return &q->v.v[q->v.n - 1];
 }
 
-void quantities_add(struct quantities *q, const char *name, double value)
+void quantity_add(struct quantities *q, const char *name, double value)
 {
     add(q, name, Q_NUMBER)->value = value;
 }
 
-void quantities_add_error(struct quantities *q, const char *name, double value, double error)
+void quantity_add_error(struct quantities *q, const char *name, double value, double error)
 {
     struct quantity *e = add(q, name, Q_NUMBER);
     e->value = value;
     e->error = error;
 }
 
-void quantities_add_list(struct quantities *q, const char *name, const double *v, size_t n)
+void quantity_add_list(struct quantities *q, const char *name, const double *v, size_t n)
 {
     struct quantity *e = add(q, name, Q_LIST);
-    e->list = ap_malloc((n ? n : 1) * sizeof *v);
+    e->list = mem_malloc((n ? n : 1) * sizeof *v);
     if (n)
         memcpy(e->list, v, n * sizeof *v);
     e->n = n;
@@ -49,36 +50,36 @@ static struct quantity *find(struct quantities *q, const char *name)
     return NULL;
 }
 
-void quantities_add_records(struct quantities *q, const char *name)
+void quantity_add_records(struct quantities *q, const char *name)
 {
     if (!find(q, name))
         add(q, name, Q_RECORDS);
 }
 
-struct qrecord *quantities_add_record(struct quantities *q, const char *name)
+struct quantity_record *quantity_add_record(struct quantities *q, const char *name)
 {
     struct quantity *e = find(q, name);
     if (!e)
         e = add(q, name, Q_RECORDS);
-    e->records = ap_realloc(e->records, (e->n + 1) * sizeof *e->records);
-    struct qrecord *r = &e->records[e->n++];
+    e->records = mem_realloc(e->records, (e->n + 1) * sizeof *e->records);
+    struct quantity_record *r = &e->records[e->n++];
     memset(r, 0, sizeof *r);
     return r;
 }
 
-void qrecord_set(struct qrecord *r, const char *name, double value)
+void quantity_record_set(struct quantity_record *r, const char *name, double value)
 {
-    if (r->n == QRECORD_MAX_FIELDS)
+    if (r->n == QUANTITY_RECORD_MAX_FIELDS)
         return;
     snprintf(r->names[r->n], sizeof r->names[r->n], "%s", name);
     r->values[r->n++] = value;
 }
 
-void quantities_free(struct quantities *q)
+void quantity_free(struct quantities *q)
 {
     for (size_t i = 0; i < q->v.n; i++) {
         free(q->v.v[i].list);
         free(q->v.v[i].records);
     }
-    ap_vec_free(&q->v);
+    vec_free(&q->v);
 }

@@ -6,12 +6,12 @@
 
 #define QUANTITY_NAME_MAX 32
 
-#define QRECORD_MAX_FIELDS 12
+#define QUANTITY_RECORD_MAX_FIELDS 12
 
 /* One record of a list of records (task 7's extrema, say). */
-struct qrecord {
-    char names[QRECORD_MAX_FIELDS][QUANTITY_NAME_MAX];
-    double values[QRECORD_MAX_FIELDS];
+struct quantity_record {
+    char names[QUANTITY_RECORD_MAX_FIELDS][QUANTITY_NAME_MAX];
+    double values[QUANTITY_RECORD_MAX_FIELDS];
     int n;
 };
 
@@ -25,7 +25,7 @@ struct quantity {
     double value;
     double error; /* estimated absolute error of an integrated number; NaN: none */
     double *list;
-    struct qrecord *records;
+    struct quantity_record *records;
     size_t n; /* list or records length */
 };
 
@@ -34,25 +34,25 @@ struct quantities {
 };
 
 /* Append name = value. */
-void quantities_add(struct quantities *q, const char *name, double value);
+void quantity_add(struct quantities *q, const char *name, double value);
 
 /* Append name = value with its estimated absolute error (an integrated
  * quantity: summary.json's `error`). */
-void quantities_add_error(struct quantities *q, const char *name, double value, double error);
+void quantity_add_error(struct quantities *q, const char *name, double value, double error);
 
 /* Append name = [v[0], ..., v[n-1]]. */
-void quantities_add_list(struct quantities *q, const char *name, const double *v, size_t n);
+void quantity_add_list(struct quantities *q, const char *name, const double *v, size_t n);
 
 /* Make sure a (possibly empty) list of records called name exists. */
-void quantities_add_records(struct quantities *q, const char *name);
+void quantity_add_records(struct quantities *q, const char *name);
 
 /* Append a record to the list called name (created if needed). */
-struct qrecord *quantities_add_record(struct quantities *q, const char *name);
+struct quantity_record *quantity_add_record(struct quantities *q, const char *name);
 
 /* Set a field of a record. */
-void qrecord_set(struct qrecord *r, const char *name, double value);
+void quantity_record_set(struct quantity_record *r, const char *name, double value);
 
 /* Release the list. */
-void quantities_free(struct quantities *q);
+void quantity_free(struct quantities *q);
 
 #endif

@@ -18,7 +18,7 @@ int rangetime_extrema(double u, double theta, double g, double h, struct rt_extr
     if (!(s > 0 && disc > 0))
         return 0; /* a downward launch only ever moves away */
     double root = sqrt(disc), k = 1.5 * u / g;
-    e->theta_deg = rad2deg(theta);
+    e->theta_deg = ballistic_rad2deg(theta);
     e->t_max = k * (s - root);
     e->t_min = k * (s + root);
     e->r_max = rangetime_r(u, theta, g, e->t_max);

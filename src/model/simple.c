@@ -2,7 +2,7 @@
  *
  * The challenge's update x += vx dt, y += vy dt - g dt^2/2, vy -= g dt is
  * velocity Verlet under constant gravity, so this is the shared integrator
- * with integ_gravity: the last step is cut where the ball meets y = 0, so
+ * with integrate_gravity: the last step is cut where the ball meets y = 0, so
  * the final point lies on the ground, never below it, and T is exact.
  */
 #include "model/simple.h"
@@ -19,12 +19,12 @@ int simple_run(const struct simple_params *p, struct simple_result *r, struct ap
 {
     const struct launch *l = &p->launch;
     memset(r, 0, sizeof *r);
-    struct integ_opts o = {.method = INTEG_VERLET, .dt = p->dt, .max_steps = INTEG_BUDGET_STEPS,
-                          .accel = integ_gravity, .accel_ctx = &l->g};
-    struct integ_state start = {0, 0, l->h, l->u * cos(l->theta), l->u * sin(l->theta)};
-    struct integ_flight f;
-    if (integ_fly(&o, start, &r->path, &f, err)) {
-        trajectory_free(&r->path);
+    struct integrate_opts o = {.method = INTEGRATE_VERLET, .dt = p->dt, .max_steps = INTEGRATE_BUDGET_STEPS,
+                          .accel = integrate_gravity, .accel_ctx = &l->g};
+    struct integrate_state start = {0, 0, l->h, l->u * cos(l->theta), l->u * sin(l->theta)};
+    struct integrate_flight f;
+    if (integrate_fly(&o, start, &r->path, &f, err)) {
+        integrate_trajectory_free(&r->path);
         return -1;
     }
     r->steps = f.steps;
@@ -35,5 +35,5 @@ int simple_run(const struct simple_params *p, struct simple_result *r, struct ap
 
 void simple_free(struct simple_result *r)
 {
-    trajectory_free(&r->path);
+    integrate_trajectory_free(&r->path);
 }

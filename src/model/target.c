@@ -19,7 +19,7 @@ void target_solve(const struct target_params *p, struct target_result *r)
     double hyp = hypot(X, Yp);
     r->u_min = sqrt(g * (Yp >= 0 ? Yp + hyp : X * X / (hyp - Yp)));
     double tmin = atan(r->u_min * r->u_min / (g * X));
-    r->theta_min_deg = rad2deg(tmin);
+    r->theta_min_deg = ballistic_rad2deg(tmin);
     r->T_min = X / (r->u_min * cos(tmin));
 
     double u2 = u * u;
@@ -33,8 +33,8 @@ void target_solve(const struct target_params *p, struct target_result *r)
     double tan_high = (u2 + root) / (g * X);
     double tan_low = (2 * u2 * Yp + g * X * X) / (g * X * X * tan_high);
     double th = atan(tan_high), tl = atan(tan_low);
-    r->theta_high_deg = rad2deg(th);
-    r->theta_low_deg = rad2deg(tl);
+    r->theta_high_deg = ballistic_rad2deg(th);
+    r->theta_low_deg = ballistic_rad2deg(tl);
     r->T_high = X / (u * cos(th));
     r->T_low = X / (u * cos(tl));
 }

@@ -33,8 +33,9 @@
 #include "core/vec.h"
 #include "output/stage.h"
 #include "output/summary.h"
-#include "png/png_read.h"
-#include "png/png_write.h"
+#include "png/pngread.h"
+#include "png/pngwrite.h"
+#include "core/mem.h"
 
 
 const char *const status_name[ST_COUNT] = {"identical", "within", "changed", "new",
@@ -43,13 +44,13 @@ const char *const status_name[ST_COUNT] = {"identical", "within", "changed", "ne
 /* ---- small helpers ---- */
 
 /* printf into a new malloc'd string. */
-char *cmp_strf(const char *fmt, ...)
+char *compare_strf(const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
     int n = vsnprintf(NULL, 0, fmt, ap);
     va_end(ap);
-    char *s = ap_malloc((size_t)(n < 0 ? 0 : n) + 1);
+    char *s = mem_malloc((size_t)(n < 0 ? 0 : n) + 1);
     va_start(ap, fmt);
     vsnprintf(s, (size_t)(n < 0 ? 0 : n) + 1, fmt, ap);
     va_end(ap);
@@ -57,7 +58,7 @@ char *cmp_strf(const char *fmt, ...)
 }
 
 
-void cmp_sb_printf(struct sbuf *b, const char *fmt, ...)
+void compare_sb_printf(struct sbuf *b, const char *fmt, ...)
 {
     for (;;) {
         va_list ap;
@@ -71,22 +72,22 @@ void cmp_sb_printf(struct sbuf *b, const char *fmt, ...)
             return;
         }
         b->cap = (b->cap + (size_t)k + 1) * 2;
-        b->s = ap_realloc(b->s, b->cap);
+        b->s = mem_realloc(b->s, b->cap);
     }
 }
 
-void cmp_sb_putc(struct sbuf *b, char ch)
+void compare_sb_putc(struct sbuf *b, char ch)
 {
     if (b->n + 2 > b->cap) {
         b->cap = (b->cap + 2) * 2;
-        b->s = ap_realloc(b->s, b->cap);
+        b->s = mem_realloc(b->s, b->cap);
     }
     b->s[b->n++] = ch;
     b->s[b->n] = 0;
 }
 
 /* A deep copy of a parsed value whose numbers print round-trippably. */
-cJSON *cmp_json_copy(const cJSON *v)
+cJSON *compare_json_copy(const cJSON *v)
 {
     if (cJSON_IsNumber(v))
         return summary_json_number(v->valuedouble);
@@ -95,9 +96,9 @@ cJSON *cmp_json_copy(const cJSON *v)
         const cJSON *e;
         cJSON_ArrayForEach(e, v) {
             if (cJSON_IsArray(v))
-                cJSON_AddItemToArray(c, cmp_json_copy(e));
+                cJSON_AddItemToArray(c, compare_json_copy(e));
             else
-                cJSON_AddItemToObject(c, e->string, cmp_json_copy(e));
+                cJSON_AddItemToObject(c, e->string, compare_json_copy(e));
         }
         return c;
     }
@@ -112,7 +113,7 @@ static int plain_name(const char *s)
     return n > 0 && n < NAME_MAX && s[0] != '.' && !strchr(s, '/');
 }
 
-int cmp_ends_with(const char *s, const char *suffix)
+int compare_ends_with(const char *s, const char *suffix)
 {
     size_t n = strlen(s), k = strlen(suffix);
     return n >= k && strcasecmp(s + n - k, suffix) == 0;
@@ -121,7 +122,7 @@ int cmp_ends_with(const char *s, const char *suffix)
 /* The whole regular file dirfd/rel (never through a symlink), NUL
  * terminated, into *out (malloc'd). 0, or -1 with err naming `shown` and
  * errno kept (ENOENT: there is none). */
-int cmp_slurp(int dirfd, const char *rel, const char *shown, char **out, size_t *len,
+int compare_slurp(int dirfd, const char *rel, const char *shown, char **out, size_t *len,
                  struct ap_err *err)
 {
     *out = NULL;
@@ -129,7 +130,7 @@ int cmp_slurp(int dirfd, const char *rel, const char *shown, char **out, size_t 
     int fd = openat(dirfd, rel, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
     if (fd < 0) {
         int e = errno;
-        ap_fail(err, "%s: cannot open: %s", shown,
+        err_fail(err, "%s: cannot open: %s", shown,
                 e == ELOOP ? "is a symbolic link, which is not followed" : strerror(e));
         errno = e;
         return -1;
@@ -144,19 +145,19 @@ int cmp_slurp(int dirfd, const char *rel, const char *shown, char **out, size_t 
         e = EFBIG;
     if (e) {
         close(fd);
-        ap_fail(err, "%s: %s", shown,
+        err_fail(err, "%s: %s", shown,
                 e == EINVAL ? "not a regular file"
                 : e == EFBIG ? "larger than the 512 MiB apogee reads" : strerror(e));
         errno = e;
         return -1;
     }
     size_t cap = (size_t)sb.st_size + 1, n = 0;
-    char *buf = ap_malloc(cap);
+    char *buf = mem_malloc(cap);
     for (;;) {
         if (n + 1 >= cap) { /* the file grew while it was read */
             if (cap > READ_MAX)
                 break;
-            buf = ap_realloc(buf, cap *= 2);
+            buf = mem_realloc(buf, cap *= 2);
         }
         ssize_t k = read(fd, buf + n, cap - n - 1);
         if (k < 0 && errno == EINTR)
@@ -172,7 +173,7 @@ int cmp_slurp(int dirfd, const char *rel, const char *shown, char **out, size_t 
     close(fd);
     if (e) {
         free(buf);
-        ap_fail(err, "%s: cannot read: %s", shown, strerror(e));
+        err_fail(err, "%s: cannot read: %s", shown, strerror(e));
         errno = e;
         return -1;
     }
@@ -184,7 +185,7 @@ int cmp_slurp(int dirfd, const char *rel, const char *shown, char **out, size_t 
 
 /* Whether regular files a/name and b/name hold the same bytes: 1, 0, or -1
  * when either cannot be read (note says why). */
-int cmp_same_bytes(int a, int b, const char *name, char *note, size_t nn)
+int compare_same_bytes(int a, int b, const char *name, char *note, size_t nn)
 {
     int fa = openat(a, name, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
     int fb = fa < 0 ? -1 : openat(b, name, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
@@ -221,14 +222,14 @@ int cmp_same_bytes(int a, int b, const char *name, char *note, size_t nn)
 
 
 /* "OUT/STEM/rel" or "BASE/STEM/rel", for messages (malloc'd). */
-char *cmp_shown_new(const struct cmp *c, const char *rel)
+char *compare_shown_new(const struct cmp *c, const char *rel)
 {
-    return cmp_strf("%s/%s/%s", c->out, c->stem, rel);
+    return compare_strf("%s/%s/%s", c->out, c->stem, rel);
 }
 
-char *cmp_shown_base(const struct cmp *c, const char *rel)
+char *compare_shown_base(const struct cmp *c, const char *rel)
 {
-    return cmp_strf("%s/%s/%s", c->base, c->stem, rel);
+    return compare_strf("%s/%s/%s", c->base, c->stem, rel);
 }
 
 /* ---- items ---- */
@@ -246,7 +247,7 @@ static void files_of(const cJSON *e, names_t *out, cJSON *notes, const char *sid
     if (!f)
         return;
     if (!cJSON_IsArray(f)) {
-        char *n = cmp_strf("%s's files: not a list", side);
+        char *n = compare_strf("%s's files: not a list", side);
         cJSON_AddItemToArray(notes, cJSON_CreateString(n));
         free(n);
         return;
@@ -258,10 +259,10 @@ static void files_of(const cJSON *e, names_t *out, cJSON *notes, const char *sid
             for (size_t i = 0; i < out->n && !dup; i++)
                 dup = strcmp(out->v[i], x->valuestring) == 0;
             if (!dup)
-                ap_vec_push(out, ap_strdup(x->valuestring));
+                vec_push(out, mem_strdup(x->valuestring));
             continue;
         }
-        char *n = cmp_strf("%s's files: an entry that is not a plain file name is ignored", side);
+        char *n = compare_strf("%s's files: an entry that is not a plain file name is ignored", side);
         cJSON_AddItemToArray(notes, cJSON_CreateString(n));
         free(n);
     }
@@ -282,9 +283,9 @@ static void file_detail(struct sbuf *b, const char *name, const cJSON *fo)
     const cJSON *rms = cJSON_GetObjectItemCaseSensitive(fo, "rms");
     const cJSON *max = cJSON_GetObjectItemCaseSensitive(fo, "max");
     const cJSON *frames = cJSON_GetObjectItemCaseSensitive(fo, "frames");
-    cmp_sb_printf(b, "%s%s", b->n ? "; " : "", name);
+    compare_sb_printf(b, "%s%s", b->n ? "; " : "", name);
     if (strcmp(st, "new") == 0 || strcmp(st, "missing") == 0) {
-        cmp_sb_printf(b, " %s", strcmp(st, "new") == 0 ? "only in this run" : "only in the baseline");
+        compare_sb_printf(b, " %s", strcmp(st, "new") == 0 ? "only in this run" : "only in the baseline");
         return;
     }
     if (cJSON_IsNumber(frames)) {
@@ -296,29 +297,29 @@ static void file_detail(struct sbuf *b, const char *name, const cJSON *fo)
         }
         const cJSON *w = cJSON_GetObjectItemCaseSensitive(fo, "frames_within");
         if (k)
-            cmp_sb_printf(b, " %d of %d frames changed,", k, frames->valueint);
+            compare_sb_printf(b, " %d of %d frames changed,", k, frames->valueint);
         else
-            cmp_sb_printf(b, " %d of %d frames within%s", cJSON_IsNumber(w) ? w->valueint : 0,
+            compare_sb_printf(b, " %d of %d frames within%s", cJSON_IsNumber(w) ? w->valueint : 0,
                       frames->valueint, cJSON_IsNumber(max) && max->valueint ? "," : "");
         if (!k && cJSON_IsNumber(max) && max->valueint == 0)
-            cmp_sb_printf(b, ", same pixels");
+            compare_sb_printf(b, ", same pixels");
         else if (cJSON_IsRaw(rms) && cJSON_IsNumber(max))
-            cmp_sb_printf(b, " rms %.3g max %d", strtod(rms->valuestring, NULL), max->valueint);
+            compare_sb_printf(b, " rms %.3g max %d", strtod(rms->valuestring, NULL), max->valueint);
     } else if (cJSON_IsNumber(max) && max->valueint == 0) {
-        cmp_sb_printf(b, " same pixels, other bytes");
+        compare_sb_printf(b, " same pixels, other bytes");
     } else if (cJSON_IsRaw(rms) && cJSON_IsNumber(max)) {
-        cmp_sb_printf(b, " rms %.3g max %d", strtod(rms->valuestring, NULL), max->valueint);
+        compare_sb_printf(b, " rms %.3g max %d", strtod(rms->valuestring, NULL), max->valueint);
     } else if (strcmp(string_of(fo, "by", ""), "fields") == 0 && strcmp(st, "within")) {
-        cmp_sb_printf(b, " at %s", string_of(fo, "at", "?"));
+        compare_sb_printf(b, " at %s", string_of(fo, "at", "?"));
     } else if (strcmp(string_of(fo, "by", ""), "fields") == 0) {
         const cJSON *rel = cJSON_GetObjectItemCaseSensitive(fo, "max_rel");
-        cmp_sb_printf(b, " within (rel %.2g)", cJSON_IsRaw(rel) ? strtod(rel->valuestring, NULL) : 0);
+        compare_sb_printf(b, " within (rel %.2g)", cJSON_IsRaw(rel) ? strtod(rel->valuestring, NULL) : 0);
     } else {
-        cmp_sb_printf(b, " %s", strcmp(st, "within") == 0 ? "within" : "differs");
+        compare_sb_printf(b, " %s", strcmp(st, "within") == 0 ? "within" : "differs");
     }
     const char *note = string_of(fo, "note", NULL);
     if (note)
-        cmp_sb_printf(b, " (%.80s)", note);
+        compare_sb_printf(b, " (%.80s)", note);
 }
 
 /* Compare entry nw (this run's, may be NULL: missing) with bs (the
@@ -365,7 +366,7 @@ static int compare_item(struct cmp *c, const cJSON *nw, const cJSON *bs, struct 
             cJSON *fst = cJSON_AddStringToObject(fo, "status", ""); /* first; set below */
             enum status fs = pass ? ST_MISSING : !has_name(&fb, f) ? ST_NEW : ST_IDENTICAL;
             if (fs == ST_IDENTICAL)
-                rc = compare_file(c, f, cmp_hash_of(nw, f), cmp_hash_of(bs, f), fo, &fs, err);
+                rc = compare_file(c, f, compare_hash_of(nw, f), compare_hash_of(bs, f), fo, &fs, err);
             cJSON_SetValuestring(fst, status_name[fs]);
             cJSON_AddItemToArray(files, fo);
             if (nw && bs) {
@@ -374,48 +375,48 @@ static int compare_item(struct cmp *c, const cJSON *nw, const cJSON *bs, struct 
                     file_detail(&detail, f, fo);
             }
         }
-    cmp_free_names(&fn);
-    cmp_free_names(&fb);
+    compare_free_names(&fn);
+    compare_free_names(&fb);
     if (nw && bs) {
         const char *kn = string_of(nw, "kind", "?"), *kb = string_of(bs, "kind", "?");
         if (strcmp(kn, kb) != 0) {
-            char *n = cmp_strf("kind: %s, the baseline's %s", kn, kb);
+            char *n = compare_strf("kind: %s, the baseline's %s", kn, kb);
             cJSON_AddItemToArray(notes, cJSON_CreateString(n));
-            cmp_sb_printf(&detail, "%s%s", detail.n ? "; " : "", n);
+            compare_sb_printf(&detail, "%s%s", detail.n ? "; " : "", n);
             free(n);
             s = ST_CHANGED;
         }
         cJSON *empty = cJSON_CreateObject();
         int bad = 0;
-        const cJSON *qn = cmp_object_of(nw, "quantities", empty, &bad);
-        const cJSON *qb = cmp_object_of(bs, "quantities", empty, &bad);
+        const cJSON *qn = compare_object_of(nw, "quantities", empty, &bad);
+        const cJSON *qb = compare_object_of(bs, "quantities", empty, &bad);
         struct sbuf qnames = {0};
         if (bad) { /* compared with nothing, every quantity would be listed */
             cJSON_AddItemToArray(notes, cJSON_CreateString("quantities: not an object"));
-            cmp_sb_printf(&detail, "%squantities unreadable", detail.n ? "; " : "");
+            compare_sb_printf(&detail, "%squantities unreadable", detail.n ? "; " : "");
             s = ST_CHANGED;
         } else {
             s = worse(s, compare_values(qn, qb, c->o->rtol, quant, 1, &qnames));
         }
         if (qnames.n)
-            cmp_sb_printf(&detail, "%squantities %s", detail.n ? "; " : "", qnames.s);
+            compare_sb_printf(&detail, "%squantities %s", detail.n ? "; " : "", qnames.s);
         free(qnames.s);
         /* Params are reported, not judged: the files and quantities say
          * whether a different input made a different figure. */
         bad = 0;
-        const cJSON *pn = cmp_object_of(nw, "params", empty, &bad);
-        const cJSON *pb = cmp_object_of(bs, "params", empty, &bad);
+        const cJSON *pn = compare_object_of(nw, "params", empty, &bad);
+        const cJSON *pb = compare_object_of(bs, "params", empty, &bad);
         struct sbuf pnames = {0};
         if (bad)
             cJSON_AddItemToArray(notes, cJSON_CreateString("params: not an object"));
         else
             compare_values(pn, pb, 0, params, 0, &pnames);
         if (pnames.n)
-            cmp_sb_printf(&detail, "%sparams %s", detail.n ? "; " : "", pnames.s);
+            compare_sb_printf(&detail, "%sparams %s", detail.n ? "; " : "", pnames.s);
         free(pnames.s);
         cJSON_Delete(empty);
     } else {
-        cmp_sb_printf(&detail, "%s", nw ? "only in this run" : "only in the baseline");
+        compare_sb_printf(&detail, "%s", nw ? "only in this run" : "only in the baseline");
     }
     /* A field of the wrong type (noted) is a change, whatever else agrees. */
     if (cJSON_GetArraySize(notes) && s < ST_CHANGED)
@@ -428,8 +429,8 @@ static int compare_item(struct cmp *c, const cJSON *nw, const cJSON *bs, struct 
     cJSON_AddItemToArray(c->items, io);
     c->count[s]++;
     if (s != ST_IDENTICAL)
-        ap_vec_push(&c->rows, (struct row){s, cmp_strf("%s/%s", c->stem, name),
-                                           detail.s ? detail.s : ap_strdup("")});
+        vec_push(&c->rows, (struct row){s, compare_strf("%s/%s", c->stem, name),
+                                           detail.s ? detail.s : mem_strdup("")});
     else
         free(detail.s);
     return rc;
@@ -445,11 +446,11 @@ static int load_summary(int dir, const char *shown, cJSON **out, struct ap_err *
     *out = NULL;
     char *text;
     size_t len;
-    if (cmp_slurp(dir, "summary.json", shown, &text, &len, err))
+    if (compare_slurp(dir, "summary.json", shown, &text, &len, err))
         return errno == ENOENT ? 0 : -1;
     if (!summary_json_small(text, len)) {
         free(text);
-        return ap_fail(err, "%s: more than %d values: not a summary.json that apogee wrote",
+        return err_fail(err, "%s: more than %d values: not a summary.json that apogee wrote",
                        shown, SUMMARY_NODES_MAX);
     }
     const char *end = NULL;
@@ -460,20 +461,20 @@ static int load_summary(int dir, const char *shown, cJSON **out, struct ap_err *
         for (size_t i = 0; i < at; i++)
             line += text[i] == '\n';
         free(text);
-        return ap_fail(err, "%s: not valid JSON (line %d, byte %zu): not a summary.json that "
+        return err_fail(err, "%s: not valid JSON (line %d, byte %zu): not a summary.json that "
                        "apogee wrote, or damaged", shown, line, at);
     }
     free(text);
     const cJSON *items = cJSON_GetObjectItemCaseSensitive(root, "items");
     int rc = 0;
     if (!cJSON_IsObject(root) || !cJSON_IsArray(items)) {
-        rc = ap_fail(err, "%s: not an apogee summary (no \"items\" list)", shown);
+        rc = err_fail(err, "%s: not an apogee summary (no \"items\" list)", shown);
     } else {
         int i = 0;
         const cJSON *it;
         cJSON_ArrayForEach(it, items) {
             if (!cJSON_IsObject(it) || !cJSON_IsString(cJSON_GetObjectItemCaseSensitive(it, "name"))) {
-                rc = ap_fail(err, "%s: item %d of \"items\" has no \"name\": not an apogee "
+                rc = err_fail(err, "%s: item %d of \"items\" has no \"name\": not an apogee "
                              "summary, or damaged", shown, i);
                 break;
             }
@@ -494,7 +495,7 @@ static int compare_items(struct cmp *c, const cJSON *nj, const cJSON *bj, struct
     const cJSON *ni = cJSON_GetObjectItemCaseSensitive(nj, "items");
     const cJSON *bi = bj ? cJSON_GetObjectItemCaseSensitive(bj, "items") : NULL;
     int nb = bi ? cJSON_GetArraySize(bi) : 0, rc = 0;
-    char *used = ap_calloc((size_t)nb + 1, 1); /* a baseline entry matches once */
+    char *used = mem_calloc((size_t)nb + 1, 1); /* a baseline entry matches once */
     const cJSON *it;
     cJSON_ArrayForEach(it, ni) {
         const char *name = string_of(it, "name", "");
@@ -527,26 +528,26 @@ static int open_folder(int dir, const char *stem)
 static int open_scene(struct cmp *c, int out_fd, int base_root, cJSON **nj, cJSON **bj,
                       struct ap_err *err)
 {
-    char *sn = cmp_shown_new(c, "summary.json"), *sb = cmp_shown_base(c, "summary.json");
+    char *sn = compare_shown_new(c, "summary.json"), *sb = compare_shown_base(c, "summary.json");
     int rc = -1;
     struct stat a, b;
     c->new_fd = open_folder(out_fd, c->stem);
     c->base_fd = c->new_fd < 0 ? -1 : open_folder(base_root, c->stem);
     if (c->new_fd < 0)
-        ap_fail(err, "%s/%s: cannot open this run's folder: %s", c->out, c->stem,
+        err_fail(err, "%s/%s: cannot open this run's folder: %s", c->out, c->stem,
                 strerror(errno));
     else if (c->base_fd < 0 && errno != ENOENT)
-        ap_fail(err, "%s/%s: cannot open the baseline's folder: %s", c->base, c->stem,
+        err_fail(err, "%s/%s: cannot open the baseline's folder: %s", c->base, c->stem,
                 errno == ELOOP || errno == ENOTDIR
                     ? "not a folder (a symbolic link is not followed)" : strerror(errno));
     else if (c->base_fd >= 0 && fstat(c->base_fd, &b) == 0 && fstat(c->new_fd, &a) == 0 &&
              a.st_dev == b.st_dev && a.st_ino == b.st_ino)
-        ap_fail(err, "%s/%s is this run's own folder %s/%s: compare with a copy of an "
+        err_fail(err, "%s/%s is this run's own folder %s/%s: compare with a copy of an "
                 "earlier run", c->base, c->stem, c->out, c->stem);
     else if (load_summary(c->new_fd, sn, nj, err))
         ;
     else if (!*nj)
-        ap_fail(err, "%s: this run wrote no summary", sn);
+        err_fail(err, "%s: this run wrote no summary", sn);
     else if (c->base_fd < 0 || !load_summary(c->base_fd, sb, bj, err))
         rc = 0;
     free(sn);
@@ -594,10 +595,10 @@ static int write_report(struct cmp *c, struct ap_err *err)
     cJSON_Delete(root);
     char shown[4400];
     if (!text)
-        return ap_fail(err, "%s: out of memory", stage_shown(&c->st, "compare.json", shown,
+        return err_fail(err, "%s: out of memory", stage_shown(&c->st, "compare.json", shown,
                                                              sizeof shown));
     size_t len = strlen(text);
-    char *file = ap_malloc(len + 1);
+    char *file = mem_malloc(len + 1);
     memcpy(file, text, len);
     file[len] = '\n';
     free(text);
@@ -669,25 +670,25 @@ int compare_run(const char *out, const char *const *stems, size_t n,
                 const struct compare_opts *o, struct ap_err *err)
 {
     if (!o->base || !*o->base)
-        return ap_fail(err, "no baseline folder given");
+        return err_fail(err, "no baseline folder given");
     int base_root = open(o->base, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
     if (base_root < 0)
-        return ap_fail(err, "%s: cannot open the baseline folder: %s", o->base, strerror(errno));
+        return err_fail(err, "%s: cannot open the baseline folder: %s", o->base, strerror(errno));
     int out_fd = open(out, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
     if (out_fd < 0) {
         close(base_root);
-        return ap_fail(err, "%s: cannot open the folder: %s", out, strerror(errno));
+        return err_fail(err, "%s: cannot open the folder: %s", out, strerror(errno));
     }
     struct stat a, b;
     if (fstat(base_root, &b) == 0 && fstat(out_fd, &a) == 0 && a.st_dev == b.st_dev &&
         a.st_ino == b.st_ino) {
         close(base_root);
         close(out_fd);
-        return ap_fail(err, "%s: is this run's output folder (-o %s), whose files the run has "
+        return err_fail(err, "%s: is this run's output folder (-o %s), whose files the run has "
                        "just replaced; compare with a copy of an earlier run", o->base, out);
     }
     struct cmp c = {.o = o, .out = out, .items = cJSON_CreateArray(), .new_fd = -1,
-                    .base_fd = -1, .base = ap_strdup(o->base)};
+                    .base_fd = -1, .base = mem_strdup(o->base)};
     for (size_t k = strlen(c.base); k > 1 && c.base[k - 1] == '/'; k--)
         c.base[k - 1] = 0;
     int rc = stage_open(&c.st, out, COMPARE_DIR, o->no_wait, o->quiet, err);
@@ -711,7 +712,7 @@ int compare_run(const char *out, const char *const *stems, size_t n,
         free(c.rows.v[i].what);
         free(c.rows.v[i].detail);
     }
-    ap_vec_free(&c.rows);
+    vec_free(&c.rows);
     free(c.base);
     if (rc)
         return -1;

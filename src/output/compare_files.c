@@ -22,7 +22,8 @@
 
 #include "apogee_config.h"
 #include "output/summary.h"
-#include "png/png_write.h"
+#include "png/pngwrite.h"
+#include "core/mem.h"
 
 /* ---- pixels ---- */
 
@@ -96,7 +97,7 @@ static int diff_folder(struct cmp *c, const char *sub, struct ap_err *err)
     }
     if (!sub)
         return 0;
-    char *rel = cmp_strf("%s/%s", c->stem, sub);
+    char *rel = compare_strf("%s/%s", c->stem, sub);
     int rc = stage_mkdir(&c->st, rel, err);
     free(rel);
     return rc;
@@ -105,11 +106,11 @@ static int diff_folder(struct cmp *c, const char *sub, struct ap_err *err)
 /* The diff image: changed pixels in HIGHLIGHT, the rest a grey copy of the
  * new image faded 75% toward white, so the highlight stands out and the
  * plot's shapes still say where it is. */
-static int write_diff(struct cmp *c, const struct pngin_image *nw, const struct pngin_image *bs,
+static int write_diff(struct cmp *c, const struct pngread_image *nw, const struct pngread_image *bs,
                       const char *diff_rel, struct ap_err *err)
 {
     size_t npx = (size_t)nw->width * (size_t)nw->height;
-    unsigned char *rgb = ap_malloc(npx * 3);
+    unsigned char *rgb = mem_malloc(npx * 3);
     for (size_t i = 0; i < npx; i++) {
         const unsigned char *a = nw->rgba + 4 * i, *b = bs->rgba + 4 * i;
         int d = 0;
@@ -125,10 +126,10 @@ static int write_diff(struct cmp *c, const struct pngin_image *nw, const struct 
     }
     char shown[4400];
     stage_shown(&c->st, diff_rel, shown, sizeof shown);
-    char *source = cmp_strf("compare: %s/%s against %s", c->out, c->stem, c->base);
-    struct pngout_pixels px = {rgb, nw->width, nw->height, 3, 0};
-    struct pngout_meta meta = {c->dpi, "apogee " APOGEE_VERSION, source, 6, NULL};
-    int rc = pngout_write(c->st.fd, diff_rel, shown, &px, &meta, err);
+    char *source = compare_strf("compare: %s/%s against %s", c->out, c->stem, c->base);
+    struct pngwrite_pixels px = {rgb, nw->width, nw->height, 3, 0};
+    struct pngwrite_meta meta = {c->dpi, "apogee " APOGEE_VERSION, source, 6, NULL};
+    int rc = pngwrite_file(c->st.fd, diff_rel, shown, &px, &meta, err);
     free(source);
     free(rgb);
     return rc;
@@ -149,8 +150,8 @@ static int png_compare(struct cmp *c, int new_dir, int base_dir, const char *nam
     /* The sizes first, from the headers: a pair of other sizes is changed
      * without reading either whole (200 frames of 8192 x 8192 took 104 s). */
     int wa, ha, wb, hb;
-    if (pngin_size(new_dir, name, shown_n, &wa, &ha, &e) ||
-        pngin_size(base_dir, name, shown_b, &wb, &hb, &e)) {
+    if (pngread_size(new_dir, name, shown_n, &wa, &ha, &e) ||
+        pngread_size(base_dir, name, shown_b, &wb, &hb, &e)) {
         snprintf(d->note, sizeof d->note, "%s", e.msg);
         return 0;
     }
@@ -163,8 +164,8 @@ static int png_compare(struct cmp *c, int new_dir, int base_dir, const char *nam
      * their text (a scene file at another path), and need no decoding. */
     char *fa, *fb = NULL;
     size_t la, lb;
-    if (cmp_slurp(new_dir, name, shown_n, &fa, &la, &e) ||
-        cmp_slurp(base_dir, name, shown_b, &fb, &lb, &e)) {
+    if (compare_slurp(new_dir, name, shown_n, &fa, &la, &e) ||
+        compare_slurp(base_dir, name, shown_b, &fb, &lb, &e)) {
         snprintf(d->note, sizeof d->note, "%s", e.msg);
         free(fa);
         return 0;
@@ -180,14 +181,14 @@ static int png_compare(struct cmp *c, int new_dir, int base_dir, const char *nam
         return 0;
     }
     d->by = "pixels";
-    struct pngin_image a, b;
-    if (pngin_read(new_dir, name, shown_n, &a, &e)) {
+    struct pngread_image a, b;
+    if (pngread_file(new_dir, name, shown_n, &a, &e)) {
         snprintf(d->note, sizeof d->note, "%s", e.msg);
         return 0;
     }
-    if (pngin_read(base_dir, name, shown_b, &b, &e)) {
+    if (pngread_file(base_dir, name, shown_b, &b, &e)) {
         snprintf(d->note, sizeof d->note, "%s", e.msg);
-        pngin_free(&a);
+        pngread_free(&a);
         return 0;
     }
     int rc = 0;
@@ -213,8 +214,8 @@ static int png_compare(struct cmp *c, int new_dir, int base_dir, const char *nam
         if (*s == ST_CHANGED && diff_rel)
             rc = diff_folder(c, NULL, err) ? -1 : write_diff(c, &a, &b, diff_rel, err);
     }
-    pngin_free(&a);
-    pngin_free(&b);
+    pngread_free(&a);
+    pngread_free(&b);
     return rc;
 }
 
@@ -247,13 +248,13 @@ enum { CSV_END, CSV_FIELD, CSV_LAST, CSV_COMMENT };
 static int csv_next(struct csv *cur)
 {
     cur->field.n = 0;
-    cmp_sb_printf(&cur->field, "%s", ""); /* an empty field, NUL-terminated */
+    compare_sb_printf(&cur->field, "%s", ""); /* an empty field, NUL-terminated */
     if (cur->p >= cur->end)
         return CSV_END;
     if (cur->fresh && *cur->p == '#') {
         const char *nl = memchr(cur->p, '\n', (size_t)(cur->end - cur->p));
         const char *stop = nl ? nl : cur->end;
-        cmp_sb_printf(&cur->field, "%.*s", (int)(stop - cur->p), cur->p);
+        compare_sb_printf(&cur->field, "%.*s", (int)(stop - cur->p), cur->p);
         cur->p = nl ? nl + 1 : cur->end;
         cur->line++;
         return CSV_COMMENT;
@@ -266,7 +267,7 @@ static int csv_next(struct csv *cur)
         char ch = *cur->p;
         if (quoted && ch == '"') {
             if (cur->p + 1 < cur->end && cur->p[1] == '"') {
-                cmp_sb_putc(&cur->field, '"');
+                compare_sb_putc(&cur->field, '"');
                 cur->p += 2;
                 continue;
             }
@@ -278,7 +279,7 @@ static int csv_next(struct csv *cur)
             break;
         if (ch == '\n')
             cur->line++;
-        cmp_sb_putc(&cur->field, ch);
+        compare_sb_putc(&cur->field, ch);
         cur->p++;
     }
     if (cur->p < cur->end && *cur->p == ',') {
@@ -317,7 +318,7 @@ static const char *unversioned(const char *s)
 
 /* |a - b| <= rtol * max(|a|, |b|): the relative difference into *rel (0
  * when equal, infinity when one is not finite). */
-enum status cmp_num_cmp(double a, double b, double rtol, double *rel)
+enum status compare_num_cmp(double a, double b, double rtol, double *rel)
 {
     *rel = 0;
     if (a == b || (isnan(a) && isnan(b)))
@@ -357,7 +358,7 @@ static enum status csv_compare(const char *a, size_t na, const char *b, size_t n
             f = strcmp(unversioned(x.field.s), unversioned(y.field.s)) ? ST_CHANGED
                                                                        : ST_IDENTICAL;
         } else if (csv_number(x.field.s, &vx) && csv_number(y.field.s, &vy)) {
-            f = cmp_num_cmp(vx, vy, rtol, &rel);
+            f = compare_num_cmp(vx, vy, rtol, &rel);
         } else if (strcmp(x.field.s, y.field.s) != 0) {
             f = ST_CHANGED;
         }
@@ -395,7 +396,7 @@ static enum status csv_compare(const char *a, size_t na, const char *b, size_t n
 /* ---- one file of an item ---- */
 
 /* A recorded SHA-256 of item entry e for file name, when it looks like one. */
-const char *cmp_hash_of(const cJSON *e, const char *name)
+const char *compare_hash_of(const cJSON *e, const char *name)
 {
     const cJSON *h = cJSON_GetObjectItemCaseSensitive(cJSON_GetObjectItemCaseSensitive(e,
                                                                                     "sha256"),
@@ -428,7 +429,7 @@ static int list_folder(int dir, const char *name, names_t *out, int *fd_out)
     }
     for (struct dirent *e; (e = readdir(d));)
         if (e->d_name[0] != '.')
-            ap_vec_push(out, ap_strdup(e->d_name));
+            vec_push(out, mem_strdup(e->d_name));
     closedir(d);
     if (out->n)
         qsort(out->v, out->n, sizeof *out->v, by_name);
@@ -436,11 +437,11 @@ static int list_folder(int dir, const char *name, names_t *out, int *fd_out)
     return 0;
 }
 
-void cmp_free_names(names_t *v)
+void compare_free_names(names_t *v)
 {
     for (size_t i = 0; i < v->n; i++)
         free(v->v[i]);
-    ap_vec_free(v);
+    vec_free(v);
 }
 
 /* A frame of an animation that is not identical. */
@@ -471,13 +472,13 @@ static int compare_folder(struct cmp *c, const char *name, cJSON *fo, enum statu
     *out = ST_CHANGED;
     cJSON_AddStringToObject(fo, "by", "frames");
     if (list_folder(c->new_fd, name, &na, &fa) || list_folder(c->base_fd, name, &nb, &fb)) {
-        char *note = cmp_strf("cannot read %s's folder: %s", fa < 0 ? "this run" : "the baseline",
+        char *note = compare_strf("cannot read %s's folder: %s", fa < 0 ? "this run" : "the baseline",
                           errno == ELOOP || errno == ENOTDIR ? "not a folder (or a link)"
                                                              : strerror(errno));
         cJSON_AddStringToObject(fo, "note", note);
         free(note);
-        cmp_free_names(&na);
-        cmp_free_names(&nb);
+        compare_free_names(&na);
+        compare_free_names(&nb);
         if (fa >= 0)
             close(fa);
         return 0;
@@ -485,7 +486,7 @@ static int compare_folder(struct cmp *c, const char *name, cJSON *fo, enum statu
     AP_VEC(struct frame) fr = {0};
     size_t i = 0, j = 0, total = 0, counts[ST_COUNT] = {0};
     enum status s = ST_IDENTICAL;
-    char *sn = cmp_shown_new(c, name), *sb = cmp_shown_base(c, name);
+    char *sn = compare_shown_new(c, name), *sb = compare_shown_base(c, name);
     while (i < na.n || j < nb.n) {
         int k = i == na.n ? 1 : j == nb.n ? -1 : strcmp(na.v[i], nb.v[j]);
         struct frame f = {.name = k <= 0 ? na.v[i] : nb.v[j], .s = ST_IDENTICAL};
@@ -494,12 +495,12 @@ static int compare_folder(struct cmp *c, const char *name, cJSON *fo, enum statu
         } else if (k > 0) {
             f.s = ST_MISSING;
         } else {
-            if (cmp_ends_with(f.name, ".png")) {
-                char *a = cmp_strf("%s/%s", sn, f.name), *b = cmp_strf("%s/%s", sb, f.name);
+            if (compare_ends_with(f.name, ".png")) {
+                char *a = compare_strf("%s/%s", sn, f.name), *b = compare_strf("%s/%s", sb, f.name);
                 png_compare(c, fa, fb, f.name, a, b, NULL, &f.d, &f.s, err);
                 free(a);
                 free(b);
-            } else if (cmp_same_bytes(fa, fb, f.name, f.d.note, sizeof f.d.note) != 1) {
+            } else if (compare_same_bytes(fa, fb, f.name, f.d.note, sizeof f.d.note) != 1) {
                 f.s = ST_CHANGED;
             }
         }
@@ -509,12 +510,12 @@ static int compare_folder(struct cmp *c, const char *name, cJSON *fo, enum statu
         counts[f.s]++;
         s = worse(s, f.s);
         if (f.s != ST_IDENTICAL) {
-            f.name = ap_strdup(f.name);
-            ap_vec_push(&fr, f);
+            f.name = mem_strdup(f.name);
+            vec_push(&fr, f);
         }
     }
     /* Diff images for the worst changed frames. */
-    struct frame **worst = ap_calloc(fr.n, sizeof *worst);
+    struct frame **worst = mem_calloc(fr.n, sizeof *worst);
     size_t nw = 0;
     for (size_t k = 0; k < fr.n; k++)
         if (fr.v[k].s == ST_CHANGED && fr.v[k].d.decoded)
@@ -526,8 +527,8 @@ static int compare_folder(struct cmp *c, const char *name, cJSON *fo, enum statu
     for (size_t k = 0; k < ndiff && !rc; k++) {
         struct frame *f = worst[k];
         size_t stem_len = strlen(f->name) - 4; /* ".png" */
-        f->diff = cmp_strf("%s/%s/%.*s.diff.png", c->stem, name, (int)stem_len, f->name);
-        char *a = cmp_strf("%s/%s", sn, f->name), *b = cmp_strf("%s/%s", sb, f->name);
+        f->diff = compare_strf("%s/%s/%.*s.diff.png", c->stem, name, (int)stem_len, f->name);
+        char *a = compare_strf("%s/%s", sn, f->name), *b = compare_strf("%s/%s", sb, f->name);
         enum status again;
         rc = png_compare(c, fa, fb, f->name, a, b, f->diff, &f->d, &again, err);
         free(a);
@@ -569,11 +570,11 @@ static int compare_folder(struct cmp *c, const char *name, cJSON *fo, enum statu
     cJSON_AddNumberToObject(fo, "diffs", (double)ndiff);
     cJSON_AddBoolToObject(fo, "diffs_capped", nw > ndiff);
     cJSON_AddItemToObject(fo, "frame_files", list);
-    ap_vec_free(&fr);
+    vec_free(&fr);
     free(sn);
     free(sb);
-    cmp_free_names(&na);
-    cmp_free_names(&nb);
+    compare_free_names(&na);
+    compare_free_names(&nb);
     close(fa);
     close(fb);
     *out = s;
@@ -594,13 +595,13 @@ int compare_file(struct cmp *c, const char *name, const char *hn, const char *hb
     if (fstatat(c->new_fd, name, &sb, AT_SYMLINK_NOFOLLOW) == 0 && S_ISDIR(sb.st_mode))
         return compare_folder(c, name, fo, out, err);
     char note[AP_ERR_MSG] = "";
-    int same = -1, png = cmp_ends_with(name, ".png");
+    int same = -1, png = compare_ends_with(name, ".png");
     if (c->base_fd < 0)
         snprintf(note, sizeof note, "the baseline has no folder %s/%s", c->base, c->stem);
     else if ((hn && hb) || png) /* the hashes differ, or png_compare reads it */
         same = 0;
     else
-        same = cmp_same_bytes(c->new_fd, c->base_fd, name, note, sizeof note);
+        same = compare_same_bytes(c->new_fd, c->base_fd, name, note, sizeof note);
     int rc = 0;
     if (same == 1) {
         cJSON_AddStringToObject(fo, "by", "bytes");
@@ -610,8 +611,8 @@ int compare_file(struct cmp *c, const char *name, const char *hn, const char *hb
         cJSON_AddStringToObject(fo, "note", note);
     } else if (png) {
         struct pixdiff d;
-        char *sn = cmp_shown_new(c, name), *sbase = cmp_shown_base(c, name);
-        char *diff = cmp_strf("%s/%.*s.diff.png", c->stem, (int)strlen(name) - 4, name);
+        char *sn = compare_shown_new(c, name), *sbase = compare_shown_base(c, name);
+        char *diff = compare_strf("%s/%.*s.diff.png", c->stem, (int)strlen(name) - 4, name);
         rc = png_compare(c, c->new_fd, c->base_fd, name, sn, sbase, diff, &d, out, err);
         cJSON_AddStringToObject(fo, "by", d.by ? d.by : "pixels");
         add_pixdiff(fo, &d);
@@ -620,12 +621,12 @@ int compare_file(struct cmp *c, const char *name, const char *hn, const char *hb
         free(diff);
         free(sn);
         free(sbase);
-    } else if (cmp_ends_with(name, ".csv")) {
+    } else if (compare_ends_with(name, ".csv")) {
         cJSON_AddStringToObject(fo, "by", "fields");
-        char *a, *b, *sn = cmp_shown_new(c, name), *sbase = cmp_shown_base(c, name);
+        char *a, *b, *sn = compare_shown_new(c, name), *sbase = compare_shown_base(c, name);
         size_t la, lb;
         struct ap_err e;
-        if (cmp_slurp(c->new_fd, name, sn, &a, &la, &e) || cmp_slurp(c->base_fd, name, sbase, &b, &lb, &e)) {
+        if (compare_slurp(c->new_fd, name, sn, &a, &la, &e) || compare_slurp(c->base_fd, name, sbase, &b, &lb, &e)) {
             *out = ST_CHANGED;
             cJSON_AddStringToObject(fo, "note", e.msg);
         } else {

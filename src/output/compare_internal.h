@@ -14,7 +14,7 @@
 #include "core/vec.h"
 #include "output/compare.h"
 #include "output/stage.h"
-#include "png/png_read.h"
+#include "png/pngread.h"
 
 /* The largest summary.json or CSV read: far above what apogee writes, and
  * a bound on what a damaged baseline can make this process allocate. */
@@ -100,45 +100,45 @@ struct vdiff {
 /* Names the table lists of the quantities or params that differ. */
 #define TABLE_NAMES 4
 
-char *cmp_strf(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+char *compare_strf(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 
 /* printf into a new malloc'd string. */
-char *cmp_strf(const char *fmt, ...);
+char *compare_strf(const char *fmt, ...);
 
-void cmp_sb_printf(struct sbuf *b, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+void compare_sb_printf(struct sbuf *b, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
-void cmp_sb_printf(struct sbuf *b, const char *fmt, ...);
+void compare_sb_printf(struct sbuf *b, const char *fmt, ...);
 
-void cmp_sb_putc(struct sbuf *b, char ch);
+void compare_sb_putc(struct sbuf *b, char ch);
 
 /* A deep copy of a parsed value whose numbers print round-trippably. */
-cJSON *cmp_json_copy(const cJSON *v);
+cJSON *compare_json_copy(const cJSON *v);
 
-int cmp_ends_with(const char *s, const char *suffix);
+int compare_ends_with(const char *s, const char *suffix);
 
 /* The whole regular file dirfd/rel (never through a symlink), NUL
  * terminated, into *out (malloc'd). 0, or -1 with err naming `shown` and
  * errno kept (ENOENT: there is none). */
-int cmp_slurp(int dirfd, const char *rel, const char *shown, char **out, size_t *len,
+int compare_slurp(int dirfd, const char *rel, const char *shown, char **out, size_t *len,
                  struct ap_err *err);
 
 /* Whether regular files a/name and b/name hold the same bytes: 1, 0, or -1
  * when either cannot be read (note says why). */
-int cmp_same_bytes(int a, int b, const char *name, char *note, size_t nn);
+int compare_same_bytes(int a, int b, const char *name, char *note, size_t nn);
 
 /* "OUT/STEM/rel" or "BASE/STEM/rel", for messages (malloc'd). */
-char *cmp_shown_new(const struct cmp *c, const char *rel);
+char *compare_shown_new(const struct cmp *c, const char *rel);
 
-char *cmp_shown_base(const struct cmp *c, const char *rel);
+char *compare_shown_base(const struct cmp *c, const char *rel);
 
 /* |a - b| <= rtol * max(|a|, |b|): the relative difference into *rel (0
  * when equal, infinity when one is not finite). */
-enum status cmp_num_cmp(double a, double b, double rtol, double *rel);
+enum status compare_num_cmp(double a, double b, double rtol, double *rel);
 
 /* A recorded SHA-256 of item entry e for file name, when it looks like one. */
-const char *cmp_hash_of(const cJSON *e, const char *name);
+const char *compare_hash_of(const cJSON *e, const char *name);
 
-void cmp_free_names(names_t *v);
+void compare_free_names(names_t *v);
 
 /* File `name` that both runs list, into fo: identical by the recorded
  * hashes without reading it; else by its content. */
@@ -147,7 +147,7 @@ int compare_file(struct cmp *c, const char *name, const char *hn, const char *hb
 
 /* The object `key` of item entry e; an empty one when absent, and a note
  * (a change) when it is something else. */
-const cJSON *cmp_object_of(const cJSON *e, const char *key, const cJSON *empty, int *bad);
+const cJSON *compare_object_of(const cJSON *e, const char *key, const cJSON *empty, int *bad);
 
 /* Every quantity (with rtol) or param (exactly: rtol 0) of the two
  * entries that differs, into list; the worst status, and the first

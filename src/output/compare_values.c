@@ -21,7 +21,7 @@
 
 #include "apogee_config.h"
 #include "output/summary.h"
-#include "png/png_write.h"
+#include "png/pngwrite.h"
 
 /* ---- quantities and params ---- */
 
@@ -42,7 +42,7 @@ static void value_cmp(const cJSON *a, const cJSON *b, double rtol, const char *p
 {
     if (cJSON_IsNumber(a) && cJSON_IsNumber(b)) {
         double rel;
-        enum status s = cmp_num_cmp(a->valuedouble, b->valuedouble, rtol, &rel);
+        enum status s = compare_num_cmp(a->valuedouble, b->valuedouble, rtol, &rel);
         if (s != ST_IDENTICAL)
             d->rel = fmax(d->rel, rel);
         note_at(d, s, path);
@@ -91,7 +91,7 @@ static void value_cmp(const cJSON *a, const cJSON *b, double rtol, const char *p
 
 /* The object `key` of item entry e; an empty one when absent, and a note
  * (a change) when it is something else. */
-const cJSON *cmp_object_of(const cJSON *e, const char *key, const cJSON *empty, int *bad)
+const cJSON *compare_object_of(const cJSON *e, const char *key, const cJSON *empty, int *bad)
 {
     const cJSON *o = cJSON_GetObjectItemCaseSensitive(e, key);
     if (!o)
@@ -137,23 +137,23 @@ enum status compare_values(const cJSON *a, const cJSON *b, double rtol, cJSON *l
             if (with_status)
                 cJSON_AddStringToObject(o, "status", status_name[d.s]);
             if (bs)
-                cJSON_AddItemToObject(o, "base", cmp_json_copy(bs));
+                cJSON_AddItemToObject(o, "base", compare_json_copy(bs));
             if (nw)
-                cJSON_AddItemToObject(o, "new", cmp_json_copy(nw));
+                cJSON_AddItemToObject(o, "new", compare_json_copy(nw));
             if (with_status) {
                 cJSON_AddItemToObject(o, "rel", summary_json_number(d.rel));
                 cJSON_AddStringToObject(o, "at", d.at);
             }
             cJSON_AddItemToArray(list, o);
             if (listed++ < TABLE_NAMES) {
-                cmp_sb_printf(names, "%s%.40s", names->n ? ", " : "", x->string);
+                compare_sb_printf(names, "%s%.40s", names->n ? ", " : "", x->string);
                 if (with_status && isfinite(d.rel))
-                    cmp_sb_printf(names, " (rel %.2g)", d.rel);
+                    compare_sb_printf(names, " (rel %.2g)", d.rel);
             }
         }
     }
     if (listed > TABLE_NAMES)
-        cmp_sb_printf(names, " and %d more", listed - TABLE_NAMES);
+        compare_sb_printf(names, " and %d more", listed - TABLE_NAMES);
     return s;
 }
 

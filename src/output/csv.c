@@ -12,6 +12,7 @@
 
 #include "apogee_config.h"
 #include "core/err.h"
+#include "core/mem.h"
 #include "figure/plot.h"
 #include "output/stage.h"
 #include "scene/scene.h"
@@ -30,7 +31,7 @@ static void buf_printf(char **buf, size_t *len, size_t *cap, const char *fmt, ..
             *len += (size_t)k;
             return;
         }
-        *buf = ap_realloc(*buf, *cap *= 2);
+        *buf = mem_realloc(*buf, *cap *= 2);
     }
 }
 
@@ -57,7 +58,7 @@ int csv_write(struct stage *st, const char *name, const char *task, const struct
               const char *xlabel, const char *ylabel, struct ap_err *err)
 {
     size_t cap = 1 << 16, len = 0;
-    char *buf = ap_malloc(cap);
+    char *buf = mem_malloc(cap);
     buf_printf(&buf, &len, &cap, "# apogee %s: %s [%s]; every series, SI units (angles in "
                "degrees)\n", APOGEE_VERSION, name, task);
     for (size_t i = 0; i < p->panels.n; i++) {

@@ -14,6 +14,7 @@
 #include "core/vec.h"
 #include "scene/scene.h"
 #include "text/font.h"
+#include "core/mem.h"
 
 /* A path in a depfile: make and ninja read a space as the end of a name
  * unless escaped, '$' as a variable and '#' as a comment. */
@@ -38,7 +39,7 @@ int depfile_write(const struct scene *scenes, size_t n, const char *out, const c
     if (!f) {
         if (fd >= 0)
             close(fd);
-        return ap_fail(err, "%s: cannot create: %s", tmp, strerror(errno));
+        return err_fail(err, "%s: cannot create: %s", tmp, strerror(errno));
     }
     /* The targets: the output root (what a build system's rule names) and
      * each scene's summary.json; the prerequisites: the scene files and
@@ -63,29 +64,29 @@ int depfile_write(const struct scene *scenes, size_t n, const char *out, const c
                 dup = strcmp(seen.v[j], pattern) == 0;
             if (dup)
                 continue;
-            ap_vec_push(&seen, ap_strdup(pattern));
-            struct text_font *font;
+            vec_push(&seen, mem_strdup(pattern));
+            struct font *font;
             char *sub = NULL;
-            if (text_font_open(pattern, &font, &sub, err)) {
+            if (font_open(pattern, &font, &sub, err)) {
                 rc = -1;
                 break;
             }
             fputs(" \\\n  ", f);
-            dep_path(f, text_font_path(font, 0));
+            dep_path(f, font_path(font, 0));
             free(sub);
-            text_font_close(font);
+            font_close(font);
         }
     }
     fputc('\n', f);
     for (size_t j = 0; j < seen.n; j++)
         free(seen.v[j]);
-    ap_vec_free(&seen);
+    vec_free(&seen);
     if (fflush(f) != 0 || ferror(f))
-        rc = rc ? rc : ap_fail(err, "%s: cannot write: %s", tmp, strerror(errno));
+        rc = rc ? rc : err_fail(err, "%s: cannot write: %s", tmp, strerror(errno));
     if (fclose(f) != 0 && !rc)
-        rc = ap_fail(err, "%s: cannot write: %s", tmp, strerror(errno));
+        rc = err_fail(err, "%s: cannot write: %s", tmp, strerror(errno));
     if (!rc && rename(tmp, file) != 0)
-        rc = ap_fail(err, "%s: cannot put the depfile in place: %s", file, strerror(errno));
+        rc = err_fail(err, "%s: cannot put the depfile in place: %s", file, strerror(errno));
     if (rc)
         unlink(tmp);
     return rc;

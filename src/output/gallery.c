@@ -12,7 +12,7 @@
  * bytes, and the folder can be moved or published as it is.
  */
 #include "output/gallery.h"
-#include "output/gallery_page.h"
+#include "output/page.h"
 
 #include <cjson/cJSON.h>
 #include <errno.h>
@@ -29,8 +29,9 @@
 #include "core/utf8.h"
 #include "output/compare.h"
 #include "output/summary.h"
-#include "png/png_read.h"
-#include "png/png_write.h"
+#include "png/pngread.h"
+#include "png/pngwrite.h"
+#include "core/mem.h"
 
 
 /* ---- the comparison ---- */
@@ -390,12 +391,12 @@ static void scene_open(struct scene_page *s, int out, const char *out_shown, con
     snprintf(shown, sizeof shown, "%s/%s/summary.json", out_shown, stem);
     struct ap_err err;
     if (s->dir < 0) {
-        ap_fail(&s->note, "%s/%s: cannot open: %s", out_shown, stem,
+        err_fail(&s->note, "%s/%s: cannot open: %s", out_shown, stem,
                  strerror(errno));
     } else if (!(s->root = page_read_json(s->dir, "summary.json", shown, &err))) {
-        ap_fail(&s->note, "%s", err.msg);
+        err_fail(&s->note, "%s", err.msg);
     } else if (!scene_items(s)) {
-        ap_fail(&s->note, "%s: no \"items\" list", shown);
+        err_fail(&s->note, "%s: no \"items\" list", shown);
     }
 }
 
@@ -733,12 +734,12 @@ static void compare_open(struct compare *c, int out, const char *out_shown,
         newest = t > newest ? t : newest;
     }
     if (!c->root) {
-        ap_fail(&c->note, "%s", err.msg);
+        err_fail(&c->note, "%s", err.msg);
     } else if (at >= 0 && at < newest) {
-        ap_fail(&c->note, "%s is older than this run's summary.json files: it is an earlier "
+        err_fail(&c->note, "%s is older than this run's summary.json files: it is an earlier "
                 "run's comparison (this run's did not finish), so it is not shown", shown);
     } else if (!compare_items(c)) {
-        ap_fail(&c->note, "%s: no \"items\" list", shown);
+        err_fail(&c->note, "%s: no \"items\" list", shown);
     }
     if (c->note.msg[0]) {
         cJSON_Delete(c->root);
@@ -838,7 +839,7 @@ static int write_page(int out, const char *out_shown, const struct page *p, stru
         fd = openat(out, tmp, flags, 0666);
     }
     if (fd < 0)
-        return ap_fail(err, "%s/%s: cannot create: %s", out_shown, tmp, strerror(errno));
+        return err_fail(err, "%s/%s: cannot create: %s", out_shown, tmp, strerror(errno));
     size_t done = 0;
     while (done < p->n) {
         ssize_t k = write(fd, p->s + done, p->n - done);
@@ -848,19 +849,19 @@ static int write_page(int out, const char *out_shown, const struct page *p, stru
             int e = errno;
             close(fd);
             unlinkat(out, tmp, 0);
-            return ap_fail(err, "%s/%s: cannot write: %s", out_shown, tmp, strerror(e));
+            return err_fail(err, "%s/%s: cannot write: %s", out_shown, tmp, strerror(e));
         }
         done += (size_t)k;
     }
     if (close(fd)) {
         int e = errno;
         unlinkat(out, tmp, 0);
-        return ap_fail(err, "%s/%s: cannot write: %s", out_shown, tmp, strerror(e));
+        return err_fail(err, "%s/%s: cannot write: %s", out_shown, tmp, strerror(e));
     }
     if (renameat(out, tmp, out, "index.html")) {
         int e = errno;
         unlinkat(out, tmp, 0);
-        return ap_fail(err, "%s/index.html: cannot replace it: %s", out_shown, strerror(e));
+        return err_fail(err, "%s/index.html: cannot replace it: %s", out_shown, strerror(e));
     }
     return 0;
 }
@@ -870,8 +871,8 @@ int gallery_write(const char *out, const char *const *stems, size_t n, int with_
 {
     int dir = open(out, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
     if (dir < 0)
-        return ap_fail(err, "%s: cannot open the output folder: %s", out, strerror(errno));
-    struct scene_page *scenes = ap_calloc(n ? n : 1, sizeof *scenes);
+        return err_fail(err, "%s: cannot open the output folder: %s", out, strerror(errno));
+    struct scene_page *scenes = mem_calloc(n ? n : 1, sizeof *scenes);
     for (size_t i = 0; i < n; i++)
         scene_open(&scenes[i], dir, out, stems[i]);
     struct compare cmp = {NULL, -1, {""}};

@@ -16,6 +16,7 @@
 #include "output/stage.h"
 #include "output/summary.h"
 #include "output/video.h"
+#include "core/mem.h"
 
 /* The largest part read: a summary of thousands of items is a few MB. */
 #define PART_MAX (256u << 20)
@@ -33,12 +34,12 @@ static char *read_text(int dirfd, const char *name)
     if (fd < 0)
         return NULL;
     size_t cap = 1 << 16, len = 0;
-    char *buf = ap_malloc(cap);
+    char *buf = mem_malloc(cap);
     ssize_t k;
     while ((k = read(fd, buf + len, cap - len - 1)) > 0) {
         len += (size_t)k;
         if (cap - len < 2 && cap < PART_MAX)
-            buf = ap_realloc(buf, cap *= 2);
+            buf = mem_realloc(buf, cap *= 2);
         else if (cap - len < 2)
             break;
     }
@@ -67,7 +68,7 @@ static int link_part(struct stage *st, const struct part *p, const char *part_na
 {
     DIR *d = fdopendir(dup(p->fd));
     if (!d)
-        return ap_fail(err, "%s/%s: cannot read: %s", st->real, p->folder, strerror(errno));
+        return err_fail(err, "%s/%s: cannot read: %s", st->real, p->folder, strerror(errno));
     int rc = 0;
     for (struct dirent *e; !rc && (e = readdir(d));) {
         const char *name = e->d_name;
@@ -80,25 +81,25 @@ static int link_part(struct stage *st, const struct part *p, const char *part_na
             continue;
         if (S_ISREG(sb.st_mode)) {
             if (linkat(p->fd, name, st->fd, name, 0) != 0)
-                rc = ap_fail(err, "%s/%s/%s: cannot join it: %s", st->real, p->folder, name,
+                rc = err_fail(err, "%s/%s/%s: cannot join it: %s", st->real, p->folder, name,
                              errno == EEXIST ? "another shard wrote it too" : strerror(errno));
             continue;
         }
         if (!S_ISDIR(sb.st_mode))
             continue;
         if (mkdirat(st->fd, name, 0777) != 0 && errno != EEXIST) {
-            rc = ap_fail(err, "%s/%s: cannot create: %s", st->real, name, strerror(errno));
+            rc = err_fail(err, "%s/%s: cannot create: %s", st->real, name, strerror(errno));
             break;
         }
         int from = open_folder(p->fd, name), to = open_folder(st->fd, name);
         DIR *sub = from >= 0 ? fdopendir(from) : NULL;
         if (!sub || to < 0) {
-            rc = ap_fail(err, "%s/%s/%s: cannot read: %s", st->real, p->folder, name,
+            rc = err_fail(err, "%s/%s/%s: cannot read: %s", st->real, p->folder, name,
                          strerror(errno));
         } else {
             for (struct dirent *f; !rc && (f = readdir(sub));)
                 if (f->d_name[0] != '.' && linkat(dirfd(sub), f->d_name, to, f->d_name, 0) != 0)
-                    rc = ap_fail(err, "%s/%s/%s/%s: cannot join it: %s", st->real, p->folder,
+                    rc = err_fail(err, "%s/%s/%s/%s: cannot join it: %s", st->real, p->folder,
                                  name, f->d_name,
                                  errno == EEXIST ? "another shard wrote it too"
                                                  : strerror(errno));
@@ -154,7 +155,7 @@ static int entry_videos(struct stage *st, const cJSON *e, const char *name, int 
     if (!list)
         return 0;
     if (!cJSON_IsArray(list))
-        return ap_fail(err, "%s: animation %s: its \"video\" in the shards' summaries is not "
+        return err_fail(err, "%s: animation %s: its \"video\" in the shards' summaries is not "
                        "a list; render the shards again", st->real, name);
     cJSON_ArrayForEach(v, list) {
         int k = 0;
@@ -162,7 +163,7 @@ static int entry_videos(struct stage *st, const cJSON *e, const char *name, int 
                                                                  scene_video_ext[k])))
             k++;
         if (k == VIDEO_COUNT)
-            return ap_fail(err, "%s: animation %s: the shards' summaries name a video "
+            return err_fail(err, "%s: animation %s: the shards' summaries name a video "
                            "format '%.40s' this apogee does not make", st->real, name,
                            cJSON_IsString(v) ? v->valuestring : "?");
         *want |= 1u << k;
@@ -181,7 +182,7 @@ static int entry_encoding(struct stage *st, const cJSON *e, const char *name, do
     double q = c ? raw_number(c) : -1;
     if (!(*fps > 0 && *fps <= 1000) || !(nf >= 1 && nf <= 100000) || nf != floor(nf) ||
         !(q >= -1 && q <= 63) || q != floor(q))
-        return ap_fail(err, "%s: animation %s: its fps (0 to 1000), frames (1 to 100000) or "
+        return err_fail(err, "%s: animation %s: its fps (0 to 1000), frames (1 to 100000) or "
                        "crf (0 to 63) in the shards' summaries is out of range; render the "
                        "shards again", st->real, name);
     *frames = (int)nf;
@@ -235,7 +236,7 @@ static int join_videos(struct stage *st, cJSON *e, const char *name, const char 
     char *found = flag_ffmpeg ? NULL : video_find_ffmpeg();
     const char *ffmpeg = flag_ffmpeg ? flag_ffmpeg : found;
     if (!ffmpeg)
-        return ap_fail(err, "%s: animation %s: video: ffmpeg is not on PATH (apt-get install "
+        return err_fail(err, "%s: animation %s: video: ffmpeg is not on PATH (apt-get install "
                        "ffmpeg), and its video key asks for a video", st->real, name);
     char rel[300], folder[4400], outp[4400], shown[4400];
     stage_path(st, name, folder, sizeof folder);
@@ -272,7 +273,7 @@ static cJSON *joined_entry(struct stage *st, struct part *parts, int n, const ch
                            const char *ffmpeg, int quiet, struct ap_err *err)
 {
     if (!summary_plain_name(name)) {
-        ap_fail(err, "%s: the shards name an item '%s', which is not a plain name", st->real,
+        err_fail(err, "%s: the shards name an item '%s', which is not a plain name", st->real,
                 name);
         return NULL;
     }
@@ -286,7 +287,7 @@ static cJSON *joined_entry(struct stage *st, struct part *parts, int n, const ch
             }
     }
     if (!e) {
-        ap_fail(err, "%s: no shard rendered item %s", st->real, name);
+        err_fail(err, "%s: no shard rendered item %s", st->real, name);
         return NULL;
     }
     /* The entry as its shard wrote it, or nothing: a part edited since
@@ -294,7 +295,7 @@ static cJSON *joined_entry(struct stage *st, struct part *parts, int n, const ch
      * summary what no run wrote. */
     if (!summary_entry_intact(e)) {
         cJSON_Delete(e);
-        ap_fail(err, "%s: item %s: its entry in a shard's summary is not as the shard wrote "
+        err_fail(err, "%s: item %s: its entry in a shard's summary is not as the shard wrote "
                 "it (its entry_sha256 does not match); render the shards again", st->real,
                 name);
         return NULL;
@@ -303,7 +304,7 @@ static cJSON *joined_entry(struct stage *st, struct part *parts, int n, const ch
     if (anim && !frames_covered(parts, n, name,
                                 raw_number(cJSON_GetObjectItemCaseSensitive(e, "frames")))) {
         cJSON_Delete(e);
-        ap_fail(err, "%s: the shards' frames of animation %s do not join up", st->real, name);
+        err_fail(err, "%s: the shards' frames of animation %s do not join up", st->real, name);
         return NULL;
     }
     cJSON *files = cJSON_GetObjectItemCaseSensitive(e, "files");
@@ -315,7 +316,7 @@ static cJSON *joined_entry(struct stage *st, struct part *parts, int n, const ch
     }
     if (!cJSON_IsArray(files) || !cJSON_IsObject(sums)) {
         cJSON_Delete(e);
-        ap_fail(err, "%s: item %s: its entry in the shards' summaries has no files or no "
+        err_fail(err, "%s: item %s: its entry in the shards' summaries has no files or no "
                 "sha256; render the shards again", st->real, name);
         return NULL;
     }
@@ -325,7 +326,7 @@ static cJSON *joined_entry(struct stage *st, struct part *parts, int n, const ch
         struct stat sb;
         if (!cJSON_IsString(f) || !summary_plain_name(f->valuestring) ||
             fstatat(st->fd, f->valuestring, &sb, AT_SYMLINK_NOFOLLOW) != 0) {
-            ap_fail(err, "%s: item %s: its file %.200s is in no shard", st->real, name,
+            err_fail(err, "%s: item %s: its file %.200s is in no shard", st->real, name,
                     cJSON_IsString(f) ? f->valuestring : "?");
             cJSON_Delete(e); /* after the message: f is e's */
             return NULL;
@@ -360,7 +361,7 @@ static int check_part(struct stage *st, const struct part *p, struct ap_err *err
             char hex[65];
             if (!cJSON_IsString(f) || !summary_plain_name(f->valuestring) || !want ||
                 summary_hash(p->fd, f->valuestring, hex) != 0 || strcmp(hex, want) != 0)
-                return ap_fail(err, "%s/../%s/%.200s: missing, or not what its shard wrote "
+                return err_fail(err, "%s/../%s/%.200s: missing, or not what its shard wrote "
                                "(its SHA-256 differs): copy the shard folder again or render "
                                "that shard again", st->real, p->folder,
                                cJSON_IsString(f) ? f->valuestring : "?");
@@ -388,21 +389,21 @@ static int same_inputs(const struct part *parts, int n, struct ap_err *err)
             if (!name)
                 continue;
             if (i == seen.n) {
-                ap_vec_push(&seen, it);
-                ap_vec_push(&from, k);
+                vec_push(&seen, it);
+                vec_push(&from, k);
                 continue;
             }
             const char *first = str_of(seen.v[i], "inputs");
             if (!in || !first || strcmp(in, first) != 0) {
-                rc = ap_fail(err, "%s and %s rendered item %s from other inputs (font file, "
+                rc = err_fail(err, "%s and %s rendered item %s from other inputs (font file, "
                              "renderer, options or scene): render them again alike",
                              parts[from.v[i]].folder, parts[k].folder, name);
                 break;
             }
         }
     }
-    ap_vec_free(&seen);
-    ap_vec_free(&from);
+    vec_free(&seen);
+    vec_free(&from);
     return rc;
 }
 
@@ -442,7 +443,7 @@ int merge_scene(const char *out, const char *stem, int n, const char *ffmpeg, in
         stage_close(&st);
         return -1;
     }
-    struct part *parts = ap_calloc((size_t)n, sizeof *parts);
+    struct part *parts = mem_calloc((size_t)n, sizeof *parts);
     for (int k = 0; k < n; k++)
         parts[k].fd = -1;
     int rc = 0;
@@ -461,7 +462,7 @@ int merge_scene(const char *out, const char *stem, int n, const char *ffmpeg, in
         const char *p0 = str_of(parts[0].root, "plan"), *pk = str_of(parts[k].root, "plan");
         if (!o || !order0 || strcmp(o, order0) || !v0 || !vk || strcmp(v0, vk) || !s0 || !sk ||
             strcmp(s0, sk) || !p0 || !pk || strcmp(p0, pk))
-            rc = ap_fail(err, "%s/%s and %s/%s are not shards of one run (other scene "
+            rc = err_fail(err, "%s/%s and %s/%s are not shards of one run (other scene "
                          "files, keys, options or apogee version); render them again", out,
                          parts[0].folder, out, parts[k].folder);
         free(o);
@@ -481,7 +482,7 @@ int merge_scene(const char *out, const char *stem, int n, const char *ffmpeg, in
         snprintf(name, sizeof name, "summary.shard-%d-of-%d.json", k + 1, n);
         parts[k].fd = open_folder(st.root_fd, parts[k].folder);
         if (parts[k].fd < 0)
-            rc = ap_fail(err, "%s/%s: cannot open: %s", out, parts[k].folder, strerror(errno));
+            rc = err_fail(err, "%s/%s: cannot open: %s", out, parts[k].folder, strerror(errno));
         if (!rc)
             rc = check_part(&st, &parts[k], err);
         if (!rc)
@@ -573,7 +574,7 @@ int merge_all(const char *out, const char *ffmpeg, int quiet, struct ap_diag *di
 {
     DIR *d = opendir(out);
     if (!d) {
-        ap_diag_add(diag, "apogee: --merge %s: %s", out, strerror(errno));
+        err_diag_add(diag, "apogee: --merge %s: %s", out, strerror(errno));
         return -1;
     }
     /* Every STEM.shard-K-of-N names a set (STEM, N) to join. */
@@ -595,19 +596,19 @@ int merge_all(const char *out, const char *ffmpeg, int quiet, struct ap_diag *di
                    strncmp(stems.v[i], e->d_name, len) == 0;
         if (seen)
             continue;
-        char *stem = ap_strdup(e->d_name);
+        char *stem = mem_strdup(e->d_name);
         stem[len] = 0;
         if (stem[0] == '.' || strstr(stem, ".shard-")) {
             /* "..shard-1-of-3" would make the scene "." (OUT itself). */
-            ap_diag_add(diag, "apogee: --merge %s: %s is not a shard folder of a scene (a scene's "
+            err_diag_add(diag, "apogee: --merge %s: %s is not a shard folder of a scene (a scene's "
                         "name does not start with '.' or hold '.shard-'): left alone", out,
                         e->d_name);
             free(stem);
             refused = 1;
             continue;
         }
-        ap_vec_push(&stems, stem);
-        ap_vec_push(&counts, (int)nn);
+        vec_push(&stems, stem);
+        vec_push(&counts, (int)nn);
     }
     closedir(d);
     int joined = 0, failed = 0;
@@ -615,7 +616,7 @@ int merge_all(const char *out, const char *ffmpeg, int quiet, struct ap_diag *di
         struct ap_err err;
         int r = merge_scene(out, stems.v[i], counts.v[i], ffmpeg, quiet, 0, &err);
         if (r < 0) {
-            ap_diag_add(diag, "apogee: --merge: %s", err.msg);
+            err_diag_add(diag, "apogee: --merge: %s", err.msg);
             failed = 1;
         } else if (r == 0) {
             char missing[256] = "";
@@ -631,7 +632,7 @@ int merge_all(const char *out, const char *ffmpeg, int quiet, struct ap_diag *di
                 if (nmiss++ < 20 && len < sizeof missing - 16)
                     snprintf(missing + len, sizeof missing - len, "%s%d", len ? ", " : "", k);
             }
-            ap_diag_add(diag, "apogee: --merge: %s/%s: not every one of its %d shards has "
+            err_diag_add(diag, "apogee: --merge: %s/%s: not every one of its %d shards has "
                         "finished: %d missing (%s%s), each writes %s/%s.shard-K-of-%d/", out,
                         stems.v[i], counts.v[i], nmiss, missing, nmiss > 20 ? ", ..." : "",
                         out, stems.v[i], counts.v[i]);
@@ -644,8 +645,8 @@ int merge_all(const char *out, const char *ffmpeg, int quiet, struct ap_diag *di
         }
         free(stems.v[i]);
     }
-    ap_vec_free(&stems);
-    ap_vec_free(&counts);
+    vec_free(&stems);
+    vec_free(&counts);
     if (refused)
         return -1;
     if (!joined && !failed) {
@@ -658,7 +659,7 @@ int merge_all(const char *out, const char *ffmpeg, int quiet, struct ap_diag *di
                        n == 1 ? "is" : "are");
             return 0;
         }
-        ap_diag_add(diag, "apogee: --merge %s: no shard folders (SCENE.shard-K-of-N) to join",
+        err_diag_add(diag, "apogee: --merge %s: no shard folders (SCENE.shard-K-of-N) to join",
                     out);
     }
     return failed || !joined ? -1 : joined;

@@ -8,6 +8,7 @@
 #include <stdlib.h>
 
 #include "core/err.h"
+#include "core/mem.h"
 #include "scene/scene.h"
 
 /* The frames of an animation item (its own, or a frames sweep's). */
@@ -55,10 +56,10 @@ static int shard_of(plan_len mid2, plan_len total, int n)
 struct share **shares_plan(const struct scene *scenes, size_t n, int shard_k, int shard_n,
                            unsigned formats)
 {
-    struct share **sh = ap_calloc(n ? n : 1, sizeof *sh);
+    struct share **sh = mem_calloc(n ? n : 1, sizeof *sh);
     plan_len total = 0;
     for (size_t si = 0; si < n; si++) {
-        sh[si] = ap_calloc(scenes[si].nitems ? scenes[si].nitems : 1, sizeof **sh);
+        sh[si] = mem_calloc(scenes[si].nitems ? scenes[si].nitems : 1, sizeof **sh);
         for (size_t i = 0; i < scenes[si].nitems; i++) {
             const struct item *it = &scenes[si].items[i];
             size_t frames = shares_frames(it);

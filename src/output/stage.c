@@ -1,6 +1,7 @@
 /* A scene's output folder, written privately and swapped in whole. */
 #define _GNU_SOURCE /* renameat2, RENAME_EXCHANGE */
 #include "output/stage.h"
+#include "core/mem.h"
 
 #include <dirent.h>
 #include <errno.h>
@@ -37,7 +38,7 @@ static const char *no_folders_fs(const char *dir)
  * such file or directory") is named as such. */
 static int mkdir_failed(const char *path, int e, struct ap_err *err)
 {
-    char *parent = ap_strdup(path);
+    char *parent = mem_strdup(path);
     char *slash = strrchr(parent, '/');
     if (slash)
         slash[slash == parent] = 0;
@@ -47,11 +48,11 @@ static int mkdir_failed(const char *path, int e, struct ap_err *err)
     int rc;
     if (e == ENOENT && stat(parent, &sb) == 0 && S_ISDIR(sb.st_mode)) {
         const char *kind = no_folders_fs(parent);
-        rc = ap_fail(err, "%s: cannot create folder: %s is %s, where no folder can be made; "
+        rc = err_fail(err, "%s: cannot create folder: %s is %s, where no folder can be made; "
                      "choose another --out", path, parent,
                      kind ? kind : "on a file system that refuses new folders");
     } else {
-        rc = ap_fail(err, "%s: cannot create folder: %s", path, strerror(e));
+        rc = err_fail(err, "%s: cannot create folder: %s", path, strerror(e));
     }
     free(parent);
     return rc;
@@ -61,7 +62,7 @@ static int mkdir_failed(const char *path, int e, struct ap_err *err)
 static int mkdir_p(const char *path, struct ap_err *err)
 {
     size_t len = strlen(path);
-    char *buf = ap_malloc(len + 1);
+    char *buf = mem_malloc(len + 1);
     memcpy(buf, path, len + 1);
     int rc = 0;
     for (char *p = buf + 1;; p++) {
@@ -75,7 +76,7 @@ static int mkdir_p(const char *path, struct ap_err *err)
             break;
         }
         if (stat(buf, &st) != 0 || !S_ISDIR(st.st_mode)) {
-            rc = ap_fail(err, "%s: exists and is not a folder", buf);
+            rc = err_fail(err, "%s: exists and is not a folder", buf);
             break;
         }
         *p = c;
@@ -125,7 +126,7 @@ static int walk_push(struct walk *w, DIR *d, int to, const char *name)
     }
     w->d[w->n] = d;
     w->to[w->n] = to;
-    w->name[w->n] = ap_strdup(name);
+    w->name[w->n] = mem_strdup(name);
     w->n++;
     return 0;
 }
@@ -153,7 +154,7 @@ static void remove_tree(int parent, const char *name)
         DIR *top = w.d[w.n - 1];
         struct dirent *e = readdir(top);
         if (!e) {
-            char *done = ap_strdup(w.name[w.n - 1]);
+            char *done = mem_strdup(w.name[w.n - 1]);
             walk_pop(&w);
             unlinkat(w.n ? dirfd(w.d[w.n - 1]) : parent, done, AT_REMOVEDIR);
             free(done);
@@ -347,9 +348,9 @@ static int check_depth(int fd, const char *shown, struct ap_err *err)
     char deep[4096];
     int r = tree_too_deep(fd, deep, sizeof deep);
     if (r < 0)
-        return ap_fail(err, "%s: cannot read the folder: %s", shown, strerror(errno));
+        return err_fail(err, "%s: cannot read the folder: %s", shown, strerror(errno));
     if (r > 0)
-        return ap_fail(err, "%s/%.200s%s: folders more than %d deep; a run carries over the "
+        return err_fail(err, "%s/%.200s%s: folders more than %d deep; a run carries over the "
                        "files kept in %s to %d folders deep and would lose these: move them "
                        "out", shown, deep, strlen(deep) > 200 ? "..." : "", TREE_DEPTH, shown,
                        TREE_DEPTH);
@@ -365,21 +366,21 @@ static int open_real(int dirfd, const char *stem, const char *shown, int *out,
     if (fstatat(dirfd, stem, &sb, AT_SYMLINK_NOFOLLOW) != 0) {
         if (errno == ENOENT)
             return 0;
-        return ap_fail(err, "%s: %s", shown, strerror(errno));
+        return err_fail(err, "%s: %s", shown, strerror(errno));
     }
     if (S_ISLNK(sb.st_mode))
-        return ap_fail(err, "%s: is a symbolic link; a run replaces its output folder whole "
+        return err_fail(err, "%s: is a symbolic link; a run replaces its output folder whole "
                        "and does not follow or replace links: remove it or choose another "
                        "--out", shown);
     if (!S_ISDIR(sb.st_mode))
-        return ap_fail(err, "%s: exists and is not a folder; move it away or choose another "
+        return err_fail(err, "%s: exists and is not a folder; move it away or choose another "
                        "--out", shown);
     int fd = openat(dirfd, stem, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
     if (fd < 0)
-        return ap_fail(err, "%s: cannot open the folder: %s", shown, strerror(errno));
+        return err_fail(err, "%s: cannot open the folder: %s", shown, strerror(errno));
     if (!replaceable(fd)) {
         close(fd);
-        return ap_fail(err, "%s: holds files but no summary.json, so it is not an earlier "
+        return err_fail(err, "%s: holds files but no summary.json, so it is not an earlier "
                        "run's; a run replaces its output folder whole, so it leaves this one "
                        "alone: move it away or choose another --out", shown);
     }
@@ -390,7 +391,7 @@ static int open_real(int dirfd, const char *stem, const char *shown, int *out,
 static char *join(const char *a, const char *b)
 {
     size_t n = strlen(a) + strlen(b) + 2;
-    char *s = ap_malloc(n);
+    char *s = mem_malloc(n);
     snprintf(s, n, "%s/%s", a, b);
     return s;
 }
@@ -399,7 +400,7 @@ static char *join(const char *a, const char *b)
  * a folder this process may write into. */
 static int can_make(const char *path, struct ap_err *err)
 {
-    char *buf = ap_strdup(path);
+    char *buf = mem_strdup(path);
     int rc = 0;
     for (;;) {
         char *slash = strrchr(buf, '/');
@@ -415,18 +416,18 @@ static int can_make(const char *path, struct ap_err *err)
         struct stat sb;
         if (stat(buf, &sb) == 0) {
             if (!S_ISDIR(sb.st_mode))
-                rc = ap_fail(err, "%s: cannot create the folder: %s exists and is not a folder",
+                rc = err_fail(err, "%s: cannot create the folder: %s exists and is not a folder",
                              path, buf);
             else if (access(buf, W_OK | X_OK) != 0)
-                rc = ap_fail(err, "%s: cannot create folder: %s: %s", path, buf,
+                rc = err_fail(err, "%s: cannot create folder: %s: %s", path, buf,
                              strerror(errno));
             else if (no_folders_fs(buf))
-                rc = ap_fail(err, "%s: cannot create folder: %s is %s, where no folder can be "
+                rc = err_fail(err, "%s: cannot create folder: %s is %s, where no folder can be "
                              "made; choose another --out", path, buf, no_folders_fs(buf));
             break;
         }
         if (errno != ENOENT && errno != ENOTDIR) {
-            rc = ap_fail(err, "%s: %s", buf, strerror(errno));
+            rc = err_fail(err, "%s: %s", buf, strerror(errno));
             break;
         }
         if (!strcmp(buf, ".") || !strcmp(buf, "/"))
@@ -442,13 +443,13 @@ int stage_check(const char *root, const char *stem, struct ap_err *err)
     int dirfd = open(root, O_RDONLY | O_DIRECTORY | O_CLOEXEC), rc = 0, fd = -1;
     if (dirfd < 0) {
         rc = errno == ENOENT || errno == ENOTDIR ? can_make(root, err)
-                                                 : ap_fail(err, "%s: %s", root, strerror(errno));
+                                                 : err_fail(err, "%s: %s", root, strerror(errno));
     } else {
         rc = open_real(dirfd, stem, shown, &fd, err);
         if (!rc && fd >= 0)
             rc = check_depth(fd, shown, err);
         if (!rc && faccessat(dirfd, ".", W_OK | X_OK, AT_EACCESS) != 0)
-            rc = ap_fail(err, "%s: cannot write into the folder: %s", root, strerror(errno));
+            rc = err_fail(err, "%s: cannot write into the folder: %s", root, strerror(errno));
         if (fd >= 0)
             close(fd);
         close(dirfd);
@@ -467,22 +468,22 @@ static int lock_scene(struct stage *st, int no_wait, int quiet, struct ap_err *e
         if (mkdirat(st->root_fd, st->stem, 0777) == 0)
             st->created = 1;
         else if (errno != EEXIST)
-            return ap_fail(err, "%s: cannot create folder: %s", st->real, strerror(errno));
+            return err_fail(err, "%s: cannot create folder: %s", st->real, strerror(errno));
         if (open_real(st->root_fd, st->stem, st->real, &st->lock_fd, err))
             return -1;
         if (st->lock_fd < 0) /* removed between the two calls */
             continue;
         if (flock(st->lock_fd, LOCK_EX | LOCK_NB) != 0) {
             if (errno != EWOULDBLOCK)
-                return ap_fail(err, "%s: cannot lock: %s", st->real, strerror(errno));
+                return err_fail(err, "%s: cannot lock: %s", st->real, strerror(errno));
             if (no_wait)
-                return ap_fail(err, "%s: another apogee run is writing this folder (--no-wait: "
+                return err_fail(err, "%s: another apogee run is writing this folder (--no-wait: "
                                "not waiting)", st->real);
             if (!quiet && !tries)
                 fprintf(stderr, "apogee: %s: another apogee run is writing this folder; "
                         "waiting\n", st->real);
             if (flock(st->lock_fd, LOCK_EX) != 0)
-                return ap_fail(err, "%s: cannot lock: %s", st->real, strerror(errno));
+                return err_fail(err, "%s: cannot lock: %s", st->real, strerror(errno));
         }
         struct stat held, now;
         if (fstat(st->lock_fd, &held) == 0 &&
@@ -492,7 +493,7 @@ static int lock_scene(struct stage *st, int no_wait, int quiet, struct ap_err *e
         close(st->lock_fd); /* a finished run swapped a new folder in: lock that */
         st->lock_fd = -1;
         if (tries > 1000)
-            return ap_fail(err, "%s: the folder keeps being replaced; cannot lock it",
+            return err_fail(err, "%s: the folder keeps being replaced; cannot lock it",
                            st->real);
     }
 }
@@ -502,16 +503,16 @@ int stage_open(struct stage *st, const char *root, const char *stem, int no_wait
 {
     *st = (struct stage){.root_fd = -1, .lock_fd = -1, .fd = -1, .old_fd = -1};
     st->real = join(root, stem);
-    st->stem = ap_strdup(stem);
+    st->stem = mem_strdup(stem);
     if (strlen(stem) > STAGE_STEM_MAX)
-        return ap_fail(err, "%s: the scene's file name is longer than %d bytes, too long to "
+        return err_fail(err, "%s: the scene's file name is longer than %d bytes, too long to "
                        "name the temporary folder beside it", st->real, STAGE_STEM_MAX);
     snprintf(st->tmp, sizeof st->tmp, ".%s.tmp-%ld", stem, (long)getpid());
     if (mkdir_p(root, err))
         return -1;
     st->root_fd = open(root, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
     if (st->root_fd < 0)
-        return ap_fail(err, "%s: cannot open the folder: %s", root, strerror(errno));
+        return err_fail(err, "%s: cannot open the folder: %s", root, strerror(errno));
     clean_leftovers(st, 0); /* before the lock: may put OUT/SCENE back */
     if (lock_scene(st, no_wait, quiet, err))
         return -1;
@@ -522,10 +523,10 @@ int stage_open(struct stage *st, const char *root, const char *stem, int no_wait
     st->old_fd = fcntl(st->lock_fd, F_DUPFD_CLOEXEC, 0);
     remove_tree(st->root_fd, st->tmp); /* this pid's, from a run long gone */
     if (mkdirat(st->root_fd, st->tmp, 0700) != 0)
-        return ap_fail(err, "%s/%s: cannot create folder: %s", root, st->tmp, strerror(errno));
+        return err_fail(err, "%s/%s: cannot create folder: %s", root, st->tmp, strerror(errno));
     st->fd = openat(st->root_fd, st->tmp, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
     if (st->fd < 0)
-        return ap_fail(err, "%s/%s: cannot open the folder: %s", root, st->tmp,
+        return err_fail(err, "%s/%s: cannot open the folder: %s", root, st->tmp,
                        strerror(errno));
     /* Held until the run ends: a cleaner that can take it knows the run is
      * gone (clean_leftovers). Nobody else knows the folder yet. */
@@ -551,7 +552,7 @@ int stage_mkdir(struct stage *st, const char *rel, struct ap_err *err)
     if (mkdirat(st->fd, rel, 0777) == 0)
         return 0;
     char shown[4400];
-    return ap_fail(err, "%s: cannot create folder: %s", stage_shown(st, rel, shown, sizeof shown),
+    return err_fail(err, "%s: cannot create folder: %s", stage_shown(st, rel, shown, sizeof shown),
                    strerror(errno));
 }
 
@@ -562,7 +563,7 @@ static int stage_create(struct stage *st, const char *rel, struct ap_err *err)
     int fd = openat(st->fd, rel, O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
     if (fd < 0) {
         char shown[4400];
-        ap_fail(err, "%s: cannot create: %s", stage_shown(st, rel, shown, sizeof shown),
+        err_fail(err, "%s: cannot create: %s", stage_shown(st, rel, shown, sizeof shown),
                 strerror(errno));
     }
     return fd;
@@ -593,7 +594,7 @@ int stage_write(struct stage *st, const char *rel, const void *data, size_t len,
         return 0;
     unlinkat(st->fd, rel, 0);
     char shown[4400];
-    return ap_fail(err, "%s: cannot write: %s", stage_shown(st, rel, shown, sizeof shown),
+    return err_fail(err, "%s: cannot write: %s", stage_shown(st, rel, shown, sizeof shown),
                    strerror(e));
 }
 
@@ -690,7 +691,7 @@ int stage_carry(struct stage *st, int (*keep)(const char *name, int taken, void 
         return 0;
     DIR *d = open_dir(st->old_fd, ".");
     if (!d)
-        return ap_fail(err, "%s: cannot read the folder: %s", st->real, strerror(errno));
+        return err_fail(err, "%s: cannot read the folder: %s", st->real, strerror(errno));
     int rc = 0;
     struct dirent *e;
     while (!rc && (e = readdir(d))) {
@@ -701,7 +702,7 @@ int stage_carry(struct stage *st, int (*keep)(const char *name, int taken, void 
         if (keep(e->d_name, taken, ctx) && !taken &&
             keep_tree(st->old_fd, st->fd, e->d_name)) {
             char shown[4400];
-            rc = ap_fail(err, "%s: cannot keep it in the new run: %s",
+            rc = err_fail(err, "%s: cannot keep it in the new run: %s",
                          stage_shown(st, e->d_name, shown, sizeof shown), strerror(errno));
         }
     }
@@ -719,10 +720,10 @@ char *stage_old_summary(struct stage *st, size_t max)
     struct stat sb;
     if (fstat(fd, &sb) != 0 || !S_ISREG(sb.st_mode) || (size_t)sb.st_size > max) {
         close(fd);
-        return ap_strdup(""); /* not a summary this scene writes */
+        return mem_strdup(""); /* not a summary this scene writes */
     }
     size_t cap = 65536, len = 0;
-    char *buf = ap_malloc(cap);
+    char *buf = mem_malloc(cap);
     ssize_t k;
     while ((k = read(fd, buf + len, cap - len - 1)) > 0) {
         len += (size_t)k;
@@ -732,7 +733,7 @@ char *stage_old_summary(struct stage *st, size_t max)
             return buf;
         }
         if (cap - len < 2)
-            buf = ap_realloc(buf, cap *= 2);
+            buf = mem_realloc(buf, cap *= 2);
     }
     close(fd);
     buf[len] = 0;
@@ -759,7 +760,7 @@ int stage_commit(struct stage *st, struct ap_err *err)
      * new folder gets: 0777 less the umask, read without changing it (the
      * encoder threads may be creating files). */
     if (fchmod(st->fd, 0777 & ~process_umask()) != 0)
-        return ap_fail(err, "%s: cannot set the folder's mode: %s", st->real, strerror(errno));
+        return err_fail(err, "%s: cannot set the folder's mode: %s", st->real, strerror(errno));
     int exists = st->old_fd >= 0;
     if (renameat2(st->root_fd, st->tmp, st->root_fd, st->stem,
                   exists ? RENAME_EXCHANGE : RENAME_NOREPLACE) == 0) {
@@ -768,7 +769,7 @@ int stage_commit(struct stage *st, struct ap_err *err)
         return 0;
     }
     if (errno != EINVAL && errno != ENOSYS)
-        return ap_fail(err, "%s: cannot put the new run in place: %s", st->real,
+        return err_fail(err, "%s: cannot put the new run in place: %s", st->real,
                        strerror(errno));
     /* A file system without atomic exchange: move the old run aside first.
      * A crash between the two renames leaves OUT/SCENE missing and the old
@@ -776,12 +777,12 @@ int stage_commit(struct stage *st, struct ap_err *err)
     char old[STAGE_STEM_MAX + 32];
     snprintf(old, sizeof old, ".%s.old-%ld", st->stem, (long)getpid());
     if (exists && renameat(st->root_fd, st->stem, st->root_fd, old) != 0)
-        return ap_fail(err, "%s: cannot move the old run aside: %s", st->real, strerror(errno));
+        return err_fail(err, "%s: cannot move the old run aside: %s", st->real, strerror(errno));
     if (renameat(st->root_fd, st->tmp, st->root_fd, st->stem) != 0) {
         int e = errno;
         if (exists)
             renameat(st->root_fd, old, st->root_fd, st->stem);
-        return ap_fail(err, "%s: cannot put the new run in place: %s", st->real, strerror(e));
+        return err_fail(err, "%s: cannot put the new run in place: %s", st->real, strerror(e));
     }
     if (exists)
         remove_tree(st->root_fd, old);

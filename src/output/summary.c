@@ -20,6 +20,7 @@
 #include "core/utf8.h"
 #include "core/sha256.h"
 #include "output/stage.h"
+#include "core/mem.h"
 
 /* v as JSON: the shortest decimal that reads back as the same double
  * (cJSON's own printing accepts one that is an ulp off), null when not
@@ -63,7 +64,7 @@ static cJSON *params_json(const struct item *it)
         {
             char word[KEY_WORD_MAX];
             cJSON_AddStringToObject(o, m->keys[i].name,
-                                    key_choice(&m->keys[i], (int)v->x, word));
+                                    task_key_choice(&m->keys[i], (int)v->x, word));
         }
         else if ((m->keys[i].flags & KEY_AUTO) && v->line == 0)
             cJSON_AddStringToObject(o, m->keys[i].name, "auto");
@@ -121,7 +122,7 @@ static cJSON *sweep_json(const struct item *it)
     for (size_t i = 0; i < it->sweep.count; i++) {
         double v[SWEEP_MAX_KEYS];
         for (int j = 0; j < it->sweep.nkeys; j++)
-            v[j] = sweep_value(it, i, j);
+            v[j] = scene_sweep_value(it, i, j);
         cJSON_AddItemToArray(vals, it->sweep.nkeys == 1
                                        ? summary_json_number(v[0])
                                        : json_numbers(v, it->sweep.nkeys));
@@ -199,7 +200,7 @@ static int hash_folder(int dir, const char *rel, char hex[65])
         if (e->d_name[0] == '.')
             rc = -1;
         else
-            ap_vec_push(&names, ap_strdup(e->d_name));
+            vec_push(&names, mem_strdup(e->d_name));
     }
     qsort(names.v, names.n, sizeof *names.v, by_name);
     struct sha256 s;
@@ -212,7 +213,7 @@ static int hash_folder(int dir, const char *rel, char hex[65])
             rc = -1;
         free(names.v[i]);
     }
-    ap_vec_free(&names);
+    vec_free(&names);
     closedir(d);
     unsigned char dg[32];
     sha256_final(&s, dg);
@@ -246,7 +247,7 @@ static void add_hashes(cJSON *o, const cJSON *files, const struct stage *st)
 
 /* `vectors`: each scale drawn (its legend value, px per unit, unit) and a
  * figure's arrows (path, kind, time, base and tip in px, magnitude). */
-static void add_vectors(cJSON *o, const struct fig_report *rep)
+static void add_vectors(cJSON *o, const struct layout_report *rep)
 {
     static const char *const names[SCALE_COUNT] = {"velocity", "acceleration", "force"};
     cJSON *v = NULL, *scales = NULL;
@@ -273,7 +274,7 @@ static void add_vectors(cJSON *o, const struct fig_report *rep)
     }
     cJSON *arrows = cJSON_AddArrayToObject(v, "arrows");
     for (size_t i = 0; i < rep->arrows.n; i++) {
-        const struct fig_arrow *a = &rep->arrows.v[i];
+        const struct layout_arrow *a = &rep->arrows.v[i];
         cJSON *aj = cJSON_CreateObject();
         cJSON_AddStringToObject(aj, "series", a->series);
         cJSON_AddStringToObject(aj, "kind", plot_arrow_kinds[a->kind].name);
@@ -375,7 +376,7 @@ static cJSON *item_json(const struct item_result *r, const struct stage *st)
     }
     cJSON *panels = cJSON_AddArrayToObject(o, "panels");
     for (size_t i = 0; i < r->report.panels.n; i++) {
-        const struct fig_panel *p = &r->report.panels.v[i];
+        const struct layout_panel *p = &r->report.panels.v[i];
         cJSON *pj = cJSON_CreateObject();
         double x[2] = {p->x0, p->x1}, y[2] = {p->y0, p->y1};
         int px[4] = {p->left, p->top, p->right, p->bottom};
@@ -391,7 +392,7 @@ static cJSON *item_json(const struct item_result *r, const struct stage *st)
         cJSON_AddItemToArray(legend, cJSON_CreateString(r->report.legend.v[i]));
     cJSON *series = cJSON_AddArrayToObject(o, "series");
     for (size_t i = 0; i < r->report.series.n; i++) {
-        const struct fig_series *s = &r->report.series.v[i];
+        const struct layout_series *s = &r->report.series.v[i];
         cJSON *sj = cJSON_CreateObject();
         cJSON_AddStringToObject(sj, "label", s->name);
         json_add_number(sj, "panel", s->panel);
@@ -429,7 +430,7 @@ static cJSON *item_json(const struct item_result *r, const struct stage *st)
     for (size_t i = 0; i < r->report.fonts.n; i++)
         cJSON_AddItemToArray(fonts, cJSON_CreateString(r->report.fonts.v[i]));
     if (r->report.clock_panel >= 0) {
-        const struct dl_rect *b = &r->report.clock_box;
+        const struct dlist_rect *b = &r->report.clock_box;
         cJSON *cj = cJSON_AddObjectToObject(o, "clock");
         json_add_number(cj, "panel", r->report.clock_panel);
         double box[4] = {b->x0, b->y0, b->x1, b->y1};
@@ -438,10 +439,10 @@ static cJSON *item_json(const struct item_result *r, const struct stage *st)
     add_vectors(o, &r->report);
     cJSON *texts = cJSON_AddArrayToObject(o, "texts");
     for (size_t i = 0; i < r->report.texts.n; i++) {
-        const struct fig_text *t = &r->report.texts.v[i];
+        const struct layout_text *t = &r->report.texts.v[i];
         cJSON *tj = cJSON_CreateObject();
         cJSON_AddStringToObject(tj, "text", t->text);
-        cJSON_AddStringToObject(tj, "role", fig_text_role_name(t->role));
+        cJSON_AddStringToObject(tj, "role", layout_text_role_name(t->role));
         cJSON_AddItemToObject(tj, "box", cJSON_CreateIntArray(t->box, 4));
         if (isfinite(t->t))
             json_add_number(tj, "t", t->t);
@@ -449,7 +450,7 @@ static cJSON *item_json(const struct item_result *r, const struct stage *st)
     }
     cJSON *marks = cJSON_AddArrayToObject(o, "markers");
     for (size_t i = 0; i < r->report.marks.n; i++) {
-        const struct fig_mark *m = &r->report.marks.v[i];
+        const struct layout_mark *m = &r->report.marks.v[i];
         cJSON *mj = cJSON_CreateObject();
         json_add_number(mj, "panel", m->panel);
         double xy[2] = {m->x, m->y};
@@ -513,7 +514,7 @@ int summary_json_small(const char *text, size_t len)
 
 struct summary_old *summary_old_parse(const char *text)
 {
-    struct summary_old *old = ap_calloc(1, sizeof *old);
+    struct summary_old *old = mem_calloc(1, sizeof *old);
     /* A NUL inside a string (\u0000) cuts it short in C: never apogee's. */
     old->root = text && !strstr(text, "\\u0000") && summary_json_small(text, strlen(text))
                     ? cJSON_Parse(text)
@@ -608,7 +609,7 @@ cJSON *summary_entry_digest(cJSON *e)
     return e;
 }
 
-static int cmp_strp(const void *a, const void *b)
+static int compare_strp(const void *a, const void *b)
 {
     return strcmp(*(const char *const *)a, *(const char *const *)b);
 }
@@ -618,7 +619,7 @@ static int cmp_strp(const void *a, const void *b)
 static int names_distinct(const cJSON *files)
 {
     int n = cJSON_GetArraySize(files), k = 0, ok = 1;
-    const char **v = ap_malloc((size_t)(n ? n : 1) * sizeof *v);
+    const char **v = mem_malloc((size_t)(n ? n : 1) * sizeof *v);
     const cJSON *f;
     cJSON_ArrayForEach(f, files) {
         if (!cJSON_IsString(f)) {
@@ -627,7 +628,7 @@ static int names_distinct(const cJSON *files)
         }
         v[k++] = f->valuestring;
     }
-    qsort(v, (size_t)k, sizeof *v, cmp_strp);
+    qsort(v, (size_t)k, sizeof *v, compare_strp);
     for (int i = 1; i < k && ok; i++)
         ok = strcmp(v[i - 1], v[i]) != 0;
     free(v);
@@ -693,7 +694,7 @@ static cJSON *summary_root(const struct scene *s)
     cJSON *root = cJSON_CreateObject();
     cJSON_AddStringToObject(root, "version", APOGEE_VERSION);
     /* A file name need not be UTF-8; JSON must be. */
-    char *scene = ap_utf8_sanitize(s->source);
+    char *scene = utf8_sanitize(s->source);
     cJSON_AddStringToObject(root, "scene", scene);
     if (strcmp(scene, s->source) != 0)
         cJSON_AddStringToObject(root, "scene_note",
@@ -708,7 +709,7 @@ int summary_write_json(struct stage *st, const char *rel, cJSON *root, struct ap
     cJSON_Delete(root);
     char shown[4400];
     if (!text)
-        return ap_fail(err, "%s: out of memory", stage_shown(st, rel, shown, sizeof shown));
+        return err_fail(err, "%s: out of memory", stage_shown(st, rel, shown, sizeof shown));
     size_t len = strlen(text);
     text[len] = '\n'; /* cJSON_Print leaves room: its buffer ends in the NUL */
     int rc = stage_write(st, rel, text, len + 1, err);

@@ -14,7 +14,7 @@
 struct item_result {
     const struct item *item;
     struct quantities quantities;
-    struct fig_report report;
+    struct layout_report report;
     char *file; /* relative to the summary's folder: "NAME.png" or "NAME"
                  * (keep_frames = no: its first video) */
     char *csv;   /* "NAME.csv" when csv = on, else NULL */

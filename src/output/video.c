@@ -23,6 +23,7 @@
 #include <unistd.h>
 
 #include "core/vec.h"
+#include "core/mem.h"
 
 extern char **environ;
 
@@ -45,7 +46,7 @@ char *video_find_ffmpeg(void)
     for (const char *p = path; *p;) {
         size_t len = strcspn(p, ":");
         size_t n = len + sizeof "/ffmpeg";
-        char *buf = ap_malloc(n);
+        char *buf = mem_malloc(n);
         snprintf(buf, n, "%.*s/ffmpeg", (int)len, p);
         if (len && access(buf, X_OK) == 0)
             return buf;
@@ -71,7 +72,7 @@ struct args {
 
 static void arg(struct args *a, const char *s)
 {
-    ap_vec_push(&a->v, ap_strdup(s));
+    vec_push(&a->v, mem_strdup(s));
 }
 
 static void argf(struct args *a, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
@@ -81,25 +82,25 @@ static void argf(struct args *a, const char *fmt, ...)
     va_start(ap, fmt);
     int n = vsnprintf(NULL, 0, fmt, ap);
     va_end(ap);
-    char *s = ap_malloc((size_t)(n > 0 ? n : 0) + 1);
+    char *s = mem_malloc((size_t)(n > 0 ? n : 0) + 1);
     va_start(ap, fmt);
     vsnprintf(s, (size_t)(n > 0 ? n : 0) + 1, fmt, ap);
     va_end(ap);
-    ap_vec_push(&a->v, s);
+    vec_push(&a->v, s);
 }
 
 static void args_free(struct args *a)
 {
     for (size_t i = 0; i < a->v.n; i++)
         free(a->v.v[i]);
-    ap_vec_free(&a->v);
+    vec_free(&a->v);
 }
 
 /* The image2 pattern of the frames in `folder`: a '%' of the folder's path
  * doubled, so that only frame_%05d is read as one. */
 static char *frame_pattern(const char *folder)
 {
-    char *p = ap_malloc(2 * strlen(folder) + sizeof "/frame_%05d.png"), *q = p;
+    char *p = mem_malloc(2 * strlen(folder) + sizeof "/frame_%05d.png"), *q = p;
     for (const char *c = folder; *c; c++) {
         if (*c == '%')
             *q++ = '%';
@@ -217,7 +218,7 @@ static int run_ffmpeg(const struct video_job *job, char **argv, struct progress 
             close(fds[0]);
             close(fds[1]);
         }
-        return ap_fail(err, "%s: cannot make a pipe for ffmpeg: %s", job->shown, strerror(e));
+        return err_fail(err, "%s: cannot make a pipe for ffmpeg: %s", job->shown, strerror(e));
     }
     posix_spawn_file_actions_t fa;
     posix_spawn_file_actions_init(&fa);
@@ -236,21 +237,21 @@ static int run_ffmpeg(const struct video_job *job, char **argv, struct progress 
         close(fds[0]);
     }
     if (rc != 0)
-        return ap_fail(err, "%s: cannot run %s: %s", job->shown, job->ffmpeg, strerror(rc));
+        return err_fail(err, "%s: cannot run %s: %s", job->shown, job->ffmpeg, strerror(rc));
     int status;
     while (waitpid(pid, &status, 0) < 0)
         if (errno != EINTR)
-            return ap_fail(err, "%s: ffmpeg: %s", job->shown, strerror(errno));
+            return err_fail(err, "%s: ffmpeg: %s", job->shown, strerror(errno));
     if (p && p->shown && !(WIFEXITED(status) && WEXITSTATUS(status) == 0))
         fputc('\n', stderr);
     if (stalled)
-        return ap_fail(err, "%s: ffmpeg made no progress for %.0f s and was stopped",
+        return err_fail(err, "%s: ffmpeg made no progress for %.0f s and was stopped",
                        job->shown, stall_ms() / 1000.0);
     if (WIFSIGNALED(status))
-        return ap_fail(err, "%s: ffmpeg was killed by signal %d", job->shown,
+        return err_fail(err, "%s: ffmpeg was killed by signal %d", job->shown,
                        WTERMSIG(status));
     if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-        return ap_fail(err, "%s: ffmpeg failed (exit status %d; see its message above)",
+        return err_fail(err, "%s: ffmpeg failed (exit status %d; see its message above)",
                        job->shown, WEXITSTATUS(status));
     return 0;
 }
@@ -293,7 +294,7 @@ static int make_palette(const struct video_job *job, const char *palette, struct
     const char *tail[] = {"-frames:v", "1", "-update", "1", "-f", "image2", palette};
     for (size_t i = 0; i < sizeof tail / sizeof *tail; i++)
         arg(&a, tail[i]);
-    ap_vec_push(&a.v, NULL);
+    vec_push(&a.v, NULL);
     struct progress p = {NULL, 1, 0, 0, -1, 0, 0, 0}; /* no line: the watchdog */
     int rc = run_ffmpeg(job, a.v.v, &p, err);
     args_free(&a);
@@ -358,7 +359,7 @@ int video_encode(const struct video_job *job, struct ap_err *err)
     char *palette = NULL;
     if (job->kind == VIDEO_GIF) {
         size_t n = strlen(job->out) + sizeof ".palette.png";
-        palette = ap_malloc(n);
+        palette = mem_malloc(n);
         snprintf(palette, n, "%s.palette.png", job->out);
         if (make_palette(job, palette, err)) {
             unlink(palette);
@@ -383,7 +384,7 @@ int video_encode(const struct video_job *job, struct ap_err *err)
     arg(&a, "-fflags");
     arg(&a, "+bitexact");
     arg(&a, job->out);
-    ap_vec_push(&a.v, NULL);
+    vec_push(&a.v, NULL);
     struct progress p = {job->what, job->nframes, 0, 0, -1, 0, 0, 0};
     int rc = run_ffmpeg(job, a.v.v, &p, err);
     if (!rc && job->what) {
@@ -406,22 +407,22 @@ int video_remove_frames(int dir, const char *name, const char *shown, struct ap_
         int e = errno;
         if (fd >= 0)
             close(fd);
-        return ap_fail(err, "%s: cannot read: %s", shown, strerror(e));
+        return err_fail(err, "%s: cannot read: %s", shown, strerror(e));
     }
     /* The names first: what readdir returns once entries go is unspecified. */
     AP_VEC(char *) names = {0};
     for (struct dirent *e; (e = readdir(d));)
         if (strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0)
-            ap_vec_push(&names, ap_strdup(e->d_name));
+            vec_push(&names, mem_strdup(e->d_name));
     int rc = 0;
     for (size_t i = 0; i < names.n; i++) {
         if (!rc && unlinkat(dirfd(d), names.v[i], 0) != 0)
-            rc = ap_fail(err, "%s/%s: cannot delete: %s", shown, names.v[i], strerror(errno));
+            rc = err_fail(err, "%s/%s: cannot delete: %s", shown, names.v[i], strerror(errno));
         free(names.v[i]);
     }
-    ap_vec_free(&names);
+    vec_free(&names);
     closedir(d);
     if (!rc && unlinkat(dir, name, AT_REMOVEDIR) != 0)
-        rc = ap_fail(err, "%s: cannot delete: %s", shown, strerror(errno));
+        rc = err_fail(err, "%s: cannot delete: %s", shown, strerror(errno));
     return rc;
 }

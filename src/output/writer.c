@@ -1,5 +1,6 @@
 /* A bounded queue of PNG jobs and the threads that drain it. */
 #include "output/writer.h"
+#include "core/mem.h"
 
 #include <pthread.h>
 #include <stdio.h>
@@ -69,7 +70,7 @@ unsigned char *writer_buffer(struct writer *w, size_t bytes)
     if (w->pool_n && w->pool_bytes == bytes)
         buf = w->pool[--w->pool_n];
     pthread_mutex_unlock(&w->lock);
-    return buf ? buf : ap_malloc(bytes);
+    return buf ? buf : mem_malloc(bytes);
 }
 
 void writer_reserve(struct writer *w, size_t bytes)
@@ -117,18 +118,18 @@ static double cpu_ms(void)
 
 static void run_job(struct writer *w, struct writer_job *j)
 {
-    struct pngout_meta meta = {j->dpi, w->software, j->source, j->level, j->description};
-    struct pngout_pixels px = {j->rgba, j->width, j->height, 4, 1};
+    struct pngwrite_meta meta = {j->dpi, w->software, j->source, j->level, j->description};
+    struct pngwrite_pixels px = {j->rgba, j->width, j->height, 4, 1};
     struct ap_err err;
     double t0 = cpu_ms();
     /* At zlib's fast levels (the default) a figure goes through the band
      * encoder too, for its fast deflate; levels 4 to 9 are libpng's. */
     if (!j->frames && j->level <= 3)
-        j->frames = pngf_cache_new(j->width, j->height);
-    int rc = j->frames ? pngf_write(j->frames, j->dirfd, j->rel, j->shown, &px, &meta, &err)
-                       : pngout_write(j->dirfd, j->rel, j->shown, &px, &meta, &err);
+        j->frames = pngframes_cache_new(j->width, j->height);
+    int rc = j->frames ? pngframes_write(j->frames, j->dirfd, j->rel, j->shown, &px, &meta, &err)
+                       : pngwrite_file(j->dirfd, j->rel, j->shown, &px, &meta, &err);
     double ms = cpu_ms() - t0;
-    pngf_cache_release(j->frames);
+    pngframes_cache_release(j->frames);
     recycle(w, j->rgba, (size_t)j->width * (size_t)j->height * 4);
     free(j->rel);
     free(j->shown);
@@ -172,22 +173,22 @@ static void *worker(void *arg)
 
 int writer_start(struct writer **out, int threads, const char *software, struct ap_err *err)
 {
-    struct writer *w = ap_calloc(1, sizeof *w);
+    struct writer *w = mem_calloc(1, sizeof *w);
     pthread_mutex_init(&w->lock, NULL);
     pthread_cond_init(&w->not_empty, NULL);
     pthread_cond_init(&w->not_full, NULL);
     pthread_cond_init(&w->idle, NULL);
     pthread_cond_init(&w->freed, NULL);
-    w->software = ap_strdup(software);
+    w->software = mem_strdup(software);
     w->cap = threads > 0 ? (size_t)threads * 2 : 1;
-    w->queue = ap_calloc(w->cap, sizeof *w->queue);
+    w->queue = mem_calloc(w->cap, sizeof *w->queue);
     /* Enough for every buffer in flight: queued, encoding, being drawn. */
     w->pool_cap = w->cap + (size_t)(threads > 0 ? threads : 1) + 1;
-    w->pool = ap_calloc(w->pool_cap, sizeof *w->pool);
-    w->threads = ap_calloc(threads > 0 ? (size_t)threads : 1, sizeof *w->threads);
+    w->pool = mem_calloc(w->pool_cap, sizeof *w->pool);
+    w->threads = mem_calloc(threads > 0 ? (size_t)threads : 1, sizeof *w->threads);
     for (int i = 0; i < threads; i++) {
         if (pthread_create(&w->threads[i], NULL, worker, w) != 0) {
-            ap_fail(err, "cannot start encoder thread %d", i + 1);
+            err_fail(err, "cannot start encoder thread %d", i + 1);
             break;
         }
         w->nthreads++;

@@ -8,8 +8,8 @@
 #define AP_WRITER_H
 
 #include "core/err.h"
-#include "png/png_frames.h"
-#include "png/png_write.h"
+#include "png/pngframes.h"
+#include "png/pngwrite.h"
 
 struct writer;
 
@@ -34,7 +34,7 @@ struct writer_job {
     double dpi;
     char *source;
     int level;
-    struct pngf_cache *frames; /* an animation's band cache (held by the job), or NULL */
+    struct pngframes_cache *frames; /* an animation's band cache (held by the job), or NULL */
     char *description;         /* iTXt Description (a figure's alt text), or NULL; owned */
 };
 

@@ -74,7 +74,7 @@ __attribute__((target("avx2"))) static uint32_t vector(uint32_t adler, const uns
     return (uint32_t)((s2 % BASE) << 16 | (s1 % BASE));
 }
 
-int ap_adler32_vector(void)
+int adler32_vector(void)
 {
     static int have = -1; /* a race writes the same value */
     if (have < 0)
@@ -82,17 +82,17 @@ int ap_adler32_vector(void)
     return have;
 }
 
-uint32_t ap_adler32(uint32_t adler, const unsigned char *p, size_t n)
+uint32_t adler32_update(uint32_t adler, const unsigned char *p, size_t n)
 {
-    return ap_adler32_vector() ? vector(adler, p, n) : portable(adler, p, n);
+    return adler32_vector() ? vector(adler, p, n) : portable(adler, p, n);
 }
 #else
-int ap_adler32_vector(void)
+int adler32_vector(void)
 {
     return 0;
 }
 
-uint32_t ap_adler32(uint32_t adler, const unsigned char *p, size_t n)
+uint32_t adler32_update(uint32_t adler, const unsigned char *p, size_t n)
 {
     return portable(adler, p, n);
 }

@@ -12,9 +12,9 @@
 #include <stdint.h>
 
 /* The Adler-32 of p[0..n) continuing from adler (1 for a fresh start). */
-uint32_t ap_adler32(uint32_t adler, const unsigned char *p, size_t n);
+uint32_t adler32_update(uint32_t adler, const unsigned char *p, size_t n);
 
-/* Whether ap_adler32 takes the vector path on this machine. */
-int ap_adler32_vector(void);
+/* Whether adler32_update takes the vector path on this machine. */
+int adler32_vector(void);
 
 #endif

@@ -34,7 +34,7 @@ static int len_index(unsigned n)
     return lo;
 }
 
-size_t rle_deflate_bound(size_t n)
+size_t deflate_rle_bound(size_t n)
 {
     /* Literals take at most 15 bits; the header under 400 bytes. */
     return n * 2 + 1024;
@@ -203,7 +203,7 @@ static size_t run_of(const unsigned char *p, size_t max, unsigned char c)
     return k;
 }
 
-size_t rle_deflate(const unsigned char *in, size_t n, unsigned char *out)
+size_t deflate_rle_encode(const unsigned char *in, size_t n, unsigned char *out)
 {
     /* Tokens: a literal (< 256) or 256 + the length of a run at distance 1. */
     uint16_t *tok = malloc((n ? n : 1) * sizeof *tok);

@@ -12,14 +12,14 @@
 
 #include <stddef.h>
 
-/* The most bytes rle_deflate writes for n bytes of input. */
-size_t rle_deflate_bound(size_t n);
+/* The most bytes deflate_rle_encode writes for n bytes of input. */
+size_t deflate_rle_bound(size_t n);
 
 /* Deflate in[0, n) as one non-final block followed by an empty stored
  * block, so the output ends on a byte boundary (as zlib's sync flush) and
- * another call's output may follow it; out holds rle_deflate_bound(n)
+ * another call's output may follow it; out holds deflate_rle_bound(n)
  * bytes. The output refers to no byte before in. Returns the bytes
  * written, or 0 when out of memory. */
-size_t rle_deflate(const unsigned char *in, size_t n, unsigned char *out);
+size_t deflate_rle_encode(const unsigned char *in, size_t n, unsigned char *out);
 
 #endif

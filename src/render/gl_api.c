@@ -6,19 +6,19 @@
 
 struct ap_gl_api ap_gl;
 
-int gl_api_load(void *(*getproc)(const char *name), struct ap_err *err)
+int gl_load_api(void *(*getproc)(const char *name), struct ap_err *err)
 {
     struct ap_gl_api t;
 #define X(type, name)                                                                         \
     if (!(*(void **)&t.name = getproc(#name)))                                                \
-        return ap_fail(err, "the OpenGL library has no %s", #name);
+        return err_fail(err, "the OpenGL library has no %s", #name);
     AP_GL_FUNCTIONS
 #undef X
     ap_gl = t;
     return 0;
 }
 
-void gl_api_describe(char *buf, size_t size)
+void gl_load_describe(char *buf, size_t size)
 {
     snprintf(buf, size, "%s, OpenGL %s", (const char *)ap_gl.glGetString(GL_RENDERER),
              (const char *)ap_gl.glGetString(GL_VERSION));

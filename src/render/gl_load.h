@@ -8,9 +8,9 @@
 /* Fill the renderer's table of OpenGL functions through getproc (the
  * library's GetProcAddress, the context current): 0, or -1 naming the
  * first function it lacks. */
-int gl_api_load(void *(*getproc)(const char *name), struct ap_err *err);
+int gl_load_api(void *(*getproc)(const char *name), struct ap_err *err);
 
 /* "RENDERER, OpenGL VERSION" of the current context, into buf. */
-void gl_api_describe(char *buf, size_t size);
+void gl_load_describe(char *buf, size_t size);
 
 #endif

@@ -17,6 +17,7 @@
 #include <string.h>
 
 #include "core/err.h"
+#include "core/mem.h"
 #include "render/gl_load.h"
 
 struct glctx {
@@ -55,12 +56,12 @@ int glctx_create(struct glctx **out, struct ap_err *err)
 {
     EGLDisplay d = open_display();
     if (d == EGL_NO_DISPLAY)
-        return ap_fail(err, "EGL has no display (neither the surfaceless platform nor the "
+        return err_fail(err, "EGL has no display (neither the surfaceless platform nor the "
                             "default one; is libegl-mesa0 installed?)");
     const char *ext = eglQueryString(d, EGL_EXTENSIONS);
     if (!ext || !strstr(ext, "EGL_KHR_surfaceless_context")) {
         eglTerminate(d);
-        return ap_fail(err, "EGL lacks EGL_KHR_surfaceless_context, which apogee needs");
+        return err_fail(err, "EGL lacks EGL_KHR_surfaceless_context, which apogee needs");
     }
     /* Any surface type: there is no surface (the default asks for windows). */
     static const EGLint config_attribs[] = {EGL_SURFACE_TYPE, 0, EGL_RENDERABLE_TYPE,
@@ -70,7 +71,7 @@ int glctx_create(struct glctx **out, struct ap_err *err)
     if (!eglBindAPI(EGL_OPENGL_API) || !eglChooseConfig(d, config_attribs, &config, 1, &n) ||
         n < 1) {
         eglTerminate(d);
-        return ap_fail(err, "EGL offers no configuration for desktop OpenGL");
+        return err_fail(err, "EGL offers no configuration for desktop OpenGL");
     }
     static const EGLint context_attribs[] = {
         EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 3,
@@ -78,24 +79,24 @@ int glctx_create(struct glctx **out, struct ap_err *err)
     EGLContext ctx = eglCreateContext(d, config, EGL_NO_CONTEXT, context_attribs);
     if (ctx == EGL_NO_CONTEXT) {
         eglTerminate(d);
-        return ap_fail(err, "EGL could not create an OpenGL 3.3 core context (error 0x%04x)",
+        return err_fail(err, "EGL could not create an OpenGL 3.3 core context (error 0x%04x)",
                        (unsigned)eglGetError());
     }
     if (!eglMakeCurrent(d, EGL_NO_SURFACE, EGL_NO_SURFACE, ctx)) {
         eglDestroyContext(d, ctx);
         eglTerminate(d);
-        return ap_fail(err, "EGL could not make its context current (error 0x%04x)",
+        return err_fail(err, "EGL could not make its context current (error 0x%04x)",
                        (unsigned)eglGetError());
     }
-    struct glctx *c = ap_calloc(1, sizeof *c);
+    struct glctx *c = mem_calloc(1, sizeof *c);
     c->display = d;
     c->context = ctx;
-    if (gl_api_load(getproc, err)) {
+    if (gl_load_api(getproc, err)) {
         glctx_destroy(c);
         return -1;
     }
     char gl[200];
-    gl_api_describe(gl, sizeof gl);
+    gl_load_describe(gl, sizeof gl);
     snprintf(c->describe, sizeof c->describe, "EGL: %s", gl);
     *out = c;
     return 0;
@@ -109,7 +110,7 @@ void glctx_unbind(struct glctx *c)
 int glctx_bind(struct glctx *c, struct ap_err *err)
 {
     if (!eglMakeCurrent(c->display, EGL_NO_SURFACE, EGL_NO_SURFACE, c->context))
-        return ap_fail(err, "EGL could not make its context current (error 0x%04x)",
+        return err_fail(err, "EGL could not make its context current (error 0x%04x)",
                        (unsigned)eglGetError());
     return 0;
 }

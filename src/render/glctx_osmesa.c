@@ -13,6 +13,7 @@
 #include <stdlib.h>
 
 #include "core/err.h"
+#include "core/mem.h"
 #include "render/gl_load.h"
 
 /* The library's soname, as Debian's libosmesa6 installs it. */
@@ -46,7 +47,7 @@ static int open_library(struct ap_err *err)
         return 0;
     void *lib = dlopen(OSMESA_LIB, RTLD_NOW | RTLD_LOCAL);
     if (!lib)
-        return ap_fail(err, "cannot open %s (apt-get install libosmesa6): %s", OSMESA_LIB,
+        return err_fail(err, "cannot open %s (apt-get install libosmesa6): %s", OSMESA_LIB,
                        dlerror());
     *(void **)&osm.create = dlsym(lib, "OSMesaCreateContextAttribs");
     *(void **)&osm.make_current = dlsym(lib, "OSMesaMakeCurrent");
@@ -54,7 +55,7 @@ static int open_library(struct ap_err *err)
     *(void **)&osm.getproc = dlsym(lib, "OSMesaGetProcAddress");
     if (!osm.create || !osm.make_current || !osm.destroy || !osm.getproc) {
         dlclose(lib);
-        return ap_fail(err, "%s lacks OSMesaCreateContextAttribs (Mesa 11.2 or later is "
+        return err_fail(err, "%s lacks OSMesaCreateContextAttribs (Mesa 11.2 or later is "
                        "needed)", OSMESA_LIB);
     }
     osm.lib = lib; /* kept open: the process may make another context */
@@ -75,24 +76,24 @@ int glctx_create(struct glctx **out, struct ap_err *err)
     };
     if (open_library(err))
         return -1;
-    struct glctx *c = ap_calloc(1, sizeof *c);
+    struct glctx *c = mem_calloc(1, sizeof *c);
     c->osmesa = osm.create(attribs, NULL);
     if (!c->osmesa) {
         free(c);
-        return ap_fail(err, "OSMesa could not create an OpenGL 3.3 core context "
+        return err_fail(err, "OSMesa could not create an OpenGL 3.3 core context "
                             "(is libosmesa6 installed?)");
     }
     if (!osm.make_current(c->osmesa, c->dummy, GL_UNSIGNED_BYTE, 16, 16)) {
         osm.destroy(c->osmesa);
         free(c);
-        return ap_fail(err, "OSMesa could not make its context current");
+        return err_fail(err, "OSMesa could not make its context current");
     }
-    if (gl_api_load(getproc, err)) {
+    if (gl_load_api(getproc, err)) {
         glctx_destroy(c);
         return -1;
     }
     char gl[200];
-    gl_api_describe(gl, sizeof gl);
+    gl_load_describe(gl, sizeof gl);
     snprintf(c->describe, sizeof c->describe, "OSMesa: %s", gl);
     *out = c;
     return 0;
@@ -107,7 +108,7 @@ void glctx_unbind(struct glctx *c)
 int glctx_bind(struct glctx *c, struct ap_err *err)
 {
     if (!osm.make_current(c->osmesa, c->dummy, GL_UNSIGNED_BYTE, 16, 16))
-        return ap_fail(err, "OSMesa could not make its context current");
+        return err_fail(err, "OSMesa could not make its context current");
     return 0;
 }
 

@@ -40,6 +40,7 @@
 #include "render/gl_api.h"
 #include "render/glctx.h"
 #include "text/font.h"
+#include "core/mem.h"
 
 extern const char apogee_shader_common_vert[], apogee_shader_line_frag[],
     apogee_shader_marker_frag[], apogee_shader_solid_frag[], apogee_shader_composite_frag[],
@@ -59,7 +60,7 @@ struct program {
 };
 
 struct glyph_slot {
-    const struct text_font *font;
+    const struct font *font;
     long size_key;
     unsigned face, index; /* the glyph: its face in font, its index there */
     int used;
@@ -100,7 +101,7 @@ static GLuint compile(GLenum type, const char *src, const char *name, struct ap_
     if (!ok) {
         char log[1024];
         glGetShaderInfoLog(s, sizeof log, NULL, log);
-        ap_fail(err, "shader %s does not compile: %s", name, log);
+        err_fail(err, "shader %s does not compile: %s", name, log);
         glDeleteShader(s);
         return 0;
     }
@@ -127,7 +128,7 @@ static int link_program(struct program *p, const char *frag, const char *name,
     if (!ok) {
         char log[1024];
         glGetProgramInfoLog(p->id, sizeof log, NULL, log);
-        return ap_fail(err, "shader program %s does not link: %s", name, log);
+        return err_fail(err, "shader program %s does not link: %s", name, log);
     }
     p->u_size = glGetUniformLocation(p->id, "u_size");
     p->u_color = glGetUniformLocation(p->id, "u_color");
@@ -201,7 +202,7 @@ static void *start_main(void *arg)
 
 struct render_start *render_start_async(void)
 {
-    struct render_start *s = ap_calloc(1, sizeof *s);
+    struct render_start *s = mem_calloc(1, sizeof *s);
     shader_cache(); /* its setenv, before the thread */
     s->started = pthread_create(&s->thread, NULL, start_main, s) == 0;
     return s;
@@ -228,7 +229,7 @@ int render_start_finish(struct render_start *s, struct renderer **out, struct ap
 
 static int create(struct renderer **out, struct ap_err *err)
 {
-    struct renderer *r = ap_calloc(1, sizeof *r);
+    struct renderer *r = mem_calloc(1, sizeof *r);
     if (glctx_create(&r->ctx, err)) {
         free(r);
         return -1;
@@ -259,12 +260,12 @@ static int create(struct renderer **out, struct ap_err *err)
     glTexStorage2D(GL_TEXTURE_2D, 1, GL_R8, ATLAS_SIZE, ATLAS_SIZE);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    r->slots = ap_calloc(ATLAS_SLOTS, sizeof *r->slots);
+    r->slots = mem_calloc(ATLAS_SLOTS, sizeof *r->slots);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     if (glGetError() != GL_NO_ERROR) {
         render_destroy(r);
-        return ap_fail(err, "OpenGL setup failed");
+        return err_fail(err, "OpenGL setup failed");
     }
     *out = r;
     return 0;
@@ -297,7 +298,7 @@ void render_destroy(struct renderer *r)
         return;
     free_base(r);
     free_targets(r);
-    ap_vec_free(&r->verts);
+    vec_free(&r->verts);
     free(r->slots);
     glctx_destroy(r->ctx);
     free(r);
@@ -352,7 +353,7 @@ static int make_targets(struct renderer *r, int w, int h, struct ap_err *err)
         r->cov_depth = 0;
     }
     if (kind == 2)
-        return ap_fail(err, "OpenGL cannot make a %dx%d image target", w, h);
+        return err_fail(err, "OpenGL cannot make a %dx%d image target", w, h);
 
     glGenFramebuffers(1, &r->cov_fbo);
     glBindFramebuffer(GL_FRAMEBUFFER, r->cov_fbo);
@@ -363,7 +364,7 @@ static int make_targets(struct renderer *r, int w, int h, struct ap_err *err)
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, points[kind], GL_RENDERBUFFER,
                               r->cov_depth);
     if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-        return ap_fail(err, "OpenGL cannot make a %dx%d coverage buffer", w, h);
+        return err_fail(err, "OpenGL cannot make a %dx%d coverage buffer", w, h);
     /* The invariant every primitive keeps: coverage and stencil all zero. */
     glDisable(GL_SCISSOR_TEST);
     glClearColor(0, 0, 0, 0);
@@ -381,7 +382,7 @@ static void push_vtx(struct renderer *r, double x, double y, const float d0[4],
 {
     struct vtx v = {(float)x, (float)y, {d0[0], d0[1], d0[2], d0[3]},
                     {d1[0], d1[1], d1[2], d1[3]}};
-    ap_vec_push(&r->verts, v);
+    vec_push(&r->verts, v);
 }
 
 /* Two triangles covering the rectangle [x0, x1] x [y0, y1]. */
@@ -397,7 +398,7 @@ static void push_rect(struct renderer *r, double x0, double y0, double x1, doubl
 }
 
 /* An oriented quad around segment a-b, extended by `pad` px on every side. */
-static void push_segment(struct renderer *r, struct dl_point a, struct dl_point b, double pad,
+static void push_segment(struct renderer *r, struct dlist_point a, struct dlist_point b, double pad,
                          const float d1[4])
 {
     double dx = b.x - a.x, dy = b.y - a.y, len = sqrt(dx * dx + dy * dy);
@@ -406,8 +407,8 @@ static void push_segment(struct renderer *r, struct dl_point a, struct dl_point 
     ux *= pad;
     uy *= pad;
     float d0[4] = {(float)a.x, (float)a.y, (float)b.x, (float)b.y};
-    struct dl_point p0 = {a.x - ux + nx, a.y - uy + ny}, p1 = {b.x + ux + nx, b.y + uy + ny};
-    struct dl_point p2 = {b.x + ux - nx, b.y + uy - ny}, p3 = {a.x - ux - nx, a.y - uy - ny};
+    struct dlist_point p0 = {a.x - ux + nx, a.y - uy + ny}, p1 = {b.x + ux + nx, b.y + uy + ny};
+    struct dlist_point p2 = {b.x + ux - nx, b.y + uy - ny}, p3 = {a.x - ux - nx, a.y - uy - ny};
     push_vtx(r, p0.x, p0.y, d0, d1);
     push_vtx(r, p1.x, p1.y, d0, d1);
     push_vtx(r, p2.x, p2.y, d0, d1);
@@ -451,7 +452,7 @@ static int pixel_clamp(double v, int n)
     return v > 0 ? (v < n ? (int)v : n) : 0;
 }
 
-static struct irect bounds_of(const struct dl_point *pts, size_t n, double pad, int w, int h)
+static struct irect bounds_of(const struct dlist_point *pts, size_t n, double pad, int w, int h)
 {
     double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
     for (size_t i = 0; i < n; i++) {
@@ -467,7 +468,7 @@ static struct irect bounds_of(const struct dl_point *pts, size_t n, double pad, 
     return r;
 }
 
-static struct irect clip_to(struct irect b, const struct dl_item *it)
+static struct irect clip_to(struct irect b, const struct dlist_item *it)
 {
     if (!it->clipped)
         return b;
@@ -523,7 +524,7 @@ static int batch(struct renderer *r, const struct program *p, struct rgba color,
         return 0;
     struct batch *b = &r->batch;
     int sx = c.x0, sy = r->height - c.y1, sw = c.x1 - c.x0, sh = c.y1 - c.y0;
-    if (b->prog == p && dl_same_rgba(b->color, color) && dl_same_rgba(b->edge, edge) &&
+    if (b->prog == p && dlist_same_rgba(b->color, color) && dlist_same_rgba(b->edge, edge) &&
         b->mode == mode && b->sx == sx && b->sy == sy && b->sw == sw && b->sh == sh)
         return 1;
     flush(r);
@@ -561,27 +562,27 @@ static void composite(struct renderer *r, struct irect b, struct rgba color)
 }
 
 /* Queue one quad a segment (no draw yet). */
-static void queue_segments(struct renderer *r, const struct dl_point *pts, size_t n,
+static void queue_segments(struct renderer *r, const struct dlist_point *pts, size_t n,
                            double half_width, double on, double off, int closed)
 {
     double pad = half_width + 1.5;
     double s = 0;
     size_t segs = closed ? n : n - 1;
     for (size_t i = 0; i < segs; i++) {
-        struct dl_point a = pts[i], b = pts[(i + 1) % n];
+        struct dlist_point a = pts[i], b = pts[(i + 1) % n];
         float d1[4] = {(float)half_width, (float)s, (float)on, (float)off};
         push_segment(r, a, b, pad, d1);
         s += hypot(b.x - a.x, b.y - a.y);
     }
 }
 
-/* Polylines it[0..n), drawn alike (dl_same_stroke): their joins and crossings
+/* Polylines it[0..n), drawn alike (dlist_same_stroke): their joins and crossings
  * take the most coverage of any, never coverage twice, so a line's own
  * overlaps and a map's touching coastlines show no darker knots; and one
  * set of passes serves them all (an animation redraws a globe's 200
  * coastlines every frame). Returns how many items it drew: the first, and
  * the ones after it that are drawn alike. */
-static size_t draw_polylines(struct renderer *r, const struct dl_item *it, size_t avail)
+static size_t draw_polylines(struct renderer *r, const struct dlist_item *it, size_t avail)
 {
     if (it->n < 2)
         return 1;
@@ -596,7 +597,7 @@ static size_t draw_polylines(struct renderer *r, const struct dl_item *it, size_
         return 1;
     }
     size_t n = 1;
-    while (n < avail && dl_same_stroke(it, &it[n]))
+    while (n < avail && dlist_same_stroke(it, &it[n]))
         n++;
     flush(r);
     struct irect b = {r->width, r->height, 0, 0};
@@ -641,7 +642,7 @@ static size_t draw_polylines(struct renderer *r, const struct dl_item *it, size_
     return n;
 }
 
-static void draw_fill(struct renderer *r, const struct dl_item *it)
+static void draw_fill(struct renderer *r, const struct dlist_item *it)
 {
     if (it->n < 3)
         return;
@@ -683,7 +684,7 @@ static void draw_fill(struct renderer *r, const struct dl_item *it)
 
 /* ---- markers, rectangles ---- */
 
-static void draw_markers(struct renderer *r, const struct dl_item *it)
+static void draw_markers(struct renderer *r, const struct dlist_item *it)
 {
     double rad = it->u.marker.radius, ew = it->u.marker.edge_width;
     double pad = rad * 1.3 + ew + 1.5;
@@ -691,20 +692,20 @@ static void draw_markers(struct renderer *r, const struct dl_item *it)
     if (!batch(r, &r->marker, it->color, it->u.marker.edge, 0, clip_to(b, it)))
         return;
     for (size_t i = 0; i < it->n; i++) {
-        struct dl_point c = it->pts[i];
+        struct dlist_point c = it->pts[i];
         float d0[4] = {(float)c.x, (float)c.y, (float)rad, (float)it->u.marker.shape};
         float d1[4] = {(float)ew, 0, 0, 0};
         push_rect(r, c.x - pad, c.y - pad, c.x + pad, c.y + pad, d0, d1);
     }
 }
 
-static void draw_sphere(struct renderer *r, const struct dl_item *it)
+static void draw_sphere(struct renderer *r, const struct dlist_item *it)
 {
     double ppu = it->u.sphere.px_per_unit, d = it->u.sphere.distance, s = it->u.sphere.scale;
     if (!(d > 1 && s > 0 && ppu > 0))
         return;
     double limb = ppu / (sqrt(d * d - 1) * s) + 1.5;
-    struct dl_point c = it->pts[0];
+    struct dlist_point c = it->pts[0];
     struct irect b = {0, 0, r->width, r->height};
     static const struct rgba none = {0, 0, 0, 0};
     if (!batch(r, &r->sphere, it->color, none, 0, clip_to(b, it)))
@@ -720,7 +721,7 @@ static void draw_sphere(struct renderer *r, const struct dl_item *it)
     push_rect(r, x0, y0, x1, y1, d0, d1);
 }
 
-static void draw_rect(struct renderer *r, const struct dl_item *it)
+static void draw_rect(struct renderer *r, const struct dlist_item *it)
 {
     struct irect b = {0, 0, r->width, r->height};
     static const struct rgba none = {0, 0, 0, 0};
@@ -740,7 +741,7 @@ static void atlas_reset(struct renderer *r)
     r->atlas_generation++;
 }
 
-static size_t slot_hash(const struct text_font *f, long size_key, unsigned face, unsigned index)
+static size_t slot_hash(const struct font *f, long size_key, unsigned face, unsigned index)
 {
     uint64_t h = (uint64_t)(uintptr_t)f * 0x9E3779B97F4A7C15ull;
     h ^= (uint64_t)size_key * 0xC2B2AE3D27D4EB4Full;
@@ -750,10 +751,10 @@ static size_t slot_hash(const struct text_font *f, long size_key, unsigned face,
 }
 
 /* The atlas entry of a glyph, rasterising and uploading it on first use. */
-static const struct glyph_slot *glyph(struct renderer *r, struct text_font *f, double size,
-                                      struct text_glyph tg)
+static const struct glyph_slot *glyph(struct renderer *r, struct font *f, double size,
+                                      struct font_glyph tg)
 {
-    long key = text_size_key(size);
+    long key = font_size_key(size);
     unsigned face = tg.face, index = tg.index;
     for (int attempt = 0; attempt < 2; attempt++) {
         size_t h = slot_hash(f, key, face, index), probes = 0;
@@ -764,8 +765,8 @@ static const struct glyph_slot *glyph(struct renderer *r, struct text_font *f, d
             h = (h + 1) & (ATLAS_SLOTS - 1);
             probes++;
         }
-        struct text_bitmap bm;
-        if (text_glyph_bitmap(f, size, face, index, &bm))
+        struct font_bitmap bm;
+        if (font_glyph_bitmap(f, size, face, index, &bm))
             return NULL;
         if (r->shelf_x + bm.width + 1 > ATLAS_SIZE) {
             r->shelf_x = 0;
@@ -795,16 +796,16 @@ static const struct glyph_slot *glyph(struct renderer *r, struct text_font *f, d
     return NULL;
 }
 
-static void draw_text(struct renderer *r, const struct dl_item *it)
+static void draw_text(struct renderer *r, const struct dlist_item *it)
 {
     struct irect b = clip_to((struct irect){0, 0, r->width, r->height}, it);
     if (b.x1 <= b.x0 || b.y1 <= b.y0)
         return;
-    struct text_run run;
-    text_shape(it->u.text.font, it->u.text.size, it->u.text.utf8, &run);
+    struct font_run run;
+    font_shape(it->u.text.font, it->u.text.size, it->u.text.utf8, &run);
     /* Rasterise first: uploading may reset the atlas, which must not happen
      * between queuing a glyph's quad and drawing it. */
-    const struct glyph_slot **gs = ap_malloc((run.n ? run.n : 1) * sizeof *gs);
+    const struct glyph_slot **gs = mem_malloc((run.n ? run.n : 1) * sizeof *gs);
     for (int attempt = 0; attempt < 2; attempt++) {
         unsigned gen = r->atlas_generation;
         for (size_t i = 0; i < run.n; i++)
@@ -847,7 +848,7 @@ static void draw_text(struct renderer *r, const struct dl_item *it)
         }
     }
     free(gs);
-    text_run_free(&run);
+    font_run_free(&run);
 }
 
 /* ---- a whole list ---- */
@@ -860,7 +861,7 @@ static int need_programs(struct renderer *r, const struct dlist *dl, struct ap_e
     if (r->sphere.id)
         return 0;
     for (size_t i = 0; i < dl->items.n; i++)
-        if (dl->items.v[i].kind == DL_SPHERE)
+        if (dl->items.v[i].kind == DLIST_SPHERE)
             return link_program(&r->sphere, apogee_shader_sphere_frag, "sphere.frag", err);
     return 0;
 }
@@ -873,14 +874,14 @@ static void draw_list(struct renderer *r, const struct dlist *dl)
     glBlendEquation(GL_FUNC_ADD);
     glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
     for (size_t i = 0; i < dl->items.n; i++) {
-        const struct dl_item *it = &dl->items.v[i];
+        const struct dlist_item *it = &dl->items.v[i];
         switch (it->kind) {
-        case DL_POLYLINE: i += draw_polylines(r, it, dl->items.n - i) - 1; break;
-        case DL_FILL: draw_fill(r, it); break;
-        case DL_MARKERS: draw_markers(r, it); break;
-        case DL_RECT: draw_rect(r, it); break;
-        case DL_SPHERE: draw_sphere(r, it); break;
-        case DL_TEXT: draw_text(r, it); break;
+        case DLIST_POLYLINE: i += draw_polylines(r, it, dl->items.n - i) - 1; break;
+        case DLIST_FILL: draw_fill(r, it); break;
+        case DLIST_MARKERS: draw_markers(r, it); break;
+        case DLIST_RECT: draw_rect(r, it); break;
+        case DLIST_SPHERE: draw_sphere(r, it); break;
+        case DLIST_TEXT: draw_text(r, it); break;
         }
     }
     flush(r);
@@ -903,7 +904,7 @@ static int read_back(struct renderer *r, unsigned char *rgba, struct ap_err *err
     glReadPixels(0, 0, r->width, r->height, GL_RGBA, GL_UNSIGNED_BYTE, rgba);
     GLenum e = glGetError();
     if (e != GL_NO_ERROR)
-        return ap_fail(err, "OpenGL error 0x%04x while drawing", e);
+        return err_fail(err, "OpenGL error 0x%04x while drawing", e);
     return 0;
 }
 
@@ -933,7 +934,7 @@ int render_base(struct renderer *r, const struct dlist *dl, struct ap_err *err)
         glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
                                   r->base_rb);
         if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-            return ap_fail(err, "OpenGL cannot make a %dx%d base layer", dl->width,
+            return err_fail(err, "OpenGL cannot make a %dx%d base layer", dl->width,
                            dl->height);
         r->base_w = dl->width;
         r->base_h = dl->height;
@@ -948,14 +949,14 @@ int render_base(struct renderer *r, const struct dlist *dl, struct ap_err *err)
                       GL_COLOR_BUFFER_BIT, GL_NEAREST);
     glBindFramebuffer(GL_FRAMEBUFFER, r->fbo);
     GLenum e = glGetError();
-    return e == GL_NO_ERROR ? 0 : ap_fail(err, "OpenGL error 0x%04x in the base layer", e);
+    return e == GL_NO_ERROR ? 0 : err_fail(err, "OpenGL error 0x%04x in the base layer", e);
 }
 
 int render_over_base(struct renderer *r, const struct dlist *dl, unsigned char *rgba,
                      struct ap_err *err)
 {
     if (!r->base_fbo || r->base_w != dl->width || r->base_h != dl->height)
-        return ap_fail(err, "internal: no %dx%d base layer to draw over", dl->width,
+        return err_fail(err, "internal: no %dx%d base layer to draw over", dl->width,
                        dl->height);
     glDisable(GL_SCISSOR_TEST);
     glBindFramebuffer(GL_READ_FRAMEBUFFER, r->base_fbo);

@@ -55,7 +55,7 @@ struct parse_ctx {
     do {                                                                      \
         char msg_[2 * AP_ERR_MSG];                                                \
         snprintf(msg_, sizeof msg_, __VA_ARGS__);                             \
-        ap_diag_add((ctx)->diag, "%s:%d: %s", (ctx)->path, (line), msg_);     \
+        err_diag_add((ctx)->diag, "%s:%d: %s", (ctx)->path, (line), msg_);     \
         (ctx)->errors++;                                                      \
     } while (0)
 

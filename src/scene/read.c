@@ -4,6 +4,7 @@
  * (validate.c). Also the scene's stem and the name it is known by.
  */
 #include "scene/internal.h"
+#include "core/mem.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -42,14 +43,14 @@ static void note_section(struct parse_ctx *c, const char *line)
             "at most %d)", n, INIH_SECTION_MAX);
         n = INIH_SECTION_MAX;
     }
-    char *raw = ap_malloc(n + 1);
+    char *raw = mem_malloc(n + 1);
     memcpy(raw, line + 1, n);
     raw[n] = 0;
-    char *name = ap_strdup(raw), *t = name;
+    char *name = mem_strdup(raw), *t = name;
     scene_trim(&t);
     memmove(name, t, strlen(t) + 1);
     struct raw_section sec = {name, raw, c->lineno, {0}};
-    ap_vec_push(&c->sections, sec);
+    vec_push(&c->sections, sec);
 }
 
 static char *reader(char *str, int num, void *stream)
@@ -85,7 +86,7 @@ static char *reader(char *str, int num, void *stream)
         } else {
             /* The value as inih would give it: trimmed, without a ';' comment. */
             size_t vl = chars - (size_t)(eq + 1 - start);
-            char *v = ap_malloc(vl + 1);
+            char *v = mem_malloc(vl + 1);
             memcpy(v, eq + 1, vl);
             v[vl] = 0;
             for (char *q = v; *q; q++)
@@ -135,8 +136,8 @@ static int handler(void *user, const char *section, const char *name, const char
     }
     if (c->long_line == c->lineno && c->long_value)
         value = c->long_value;
-    struct raw_key k = {ap_strdup(name), ap_strdup(value), c->lineno};
-    ap_vec_push(&sec->keys, k);
+    struct raw_key k = {mem_strdup(name), mem_strdup(value), c->lineno};
+    vec_push(&sec->keys, k);
     return 1;
 }
 
@@ -144,7 +145,7 @@ static char *stem_of(const char *path)
 {
     const char *b = strrchr(path, '/');
     b = b ? b + 1 : path;
-    char *s = ap_strdup(b);
+    char *s = mem_strdup(b);
     char *dot = strrchr(s, '.');
     if (dot && dot != s)
         *dot = 0;
@@ -164,20 +165,20 @@ static char *read_file(const char *path, size_t *len, struct ap_err *err)
 {
     FILE *f = fopen(path, "rb");
     if (!f) {
-        ap_fail(err, "cannot open the scene file: %s", strerror(errno));
+        err_fail(err, "cannot open the scene file: %s", strerror(errno));
         return NULL;
     }
     size_t cap = 4096, n = 0;
-    char *buf = ap_malloc(cap);
+    char *buf = mem_malloc(cap);
     size_t got;
     while ((got = fread(buf + n, 1, cap - n, f)) > 0) {
         n += got;
         if (n == cap)
-            buf = ap_realloc(buf, cap *= 2);
+            buf = mem_realloc(buf, cap *= 2);
         if (n > (16u << 20)) {
             fclose(f);
             free(buf);
-            ap_fail(err, "the scene file is larger than 16 MiB");
+            err_fail(err, "the scene file is larger than 16 MiB");
             return NULL;
         }
     }
@@ -185,7 +186,7 @@ static char *read_file(const char *path, size_t *len, struct ap_err *err)
     fclose(f);
     if (bad) {
         free(buf);
-        ap_fail(err, "cannot read the scene file: %s", strerror(errno));
+        err_fail(err, "cannot read the scene file: %s", strerror(errno));
         return NULL;
     }
     *len = n;
@@ -203,10 +204,10 @@ static char *source_name(const char *path)
     size_t skip = cl + (cl > 1); /* the folder and its '/' ("/" is both) */
     if (file && cwd && strncmp(file, cwd, cl) == 0 && (cl == 1 || file[cl] == '/') &&
         file[skip])
-        out = ap_strdup(file + skip);
+        out = mem_strdup(file + skip);
     else {
         const char *p = file ? file : path, *slash = strrchr(p, '/');
-        out = ap_strdup(slash && slash[1] ? slash + 1 : p);
+        out = mem_strdup(slash && slash[1] ? slash + 1 : p);
     }
     free(file);
     free(cwd);
@@ -216,7 +217,7 @@ static char *source_name(const char *path)
 int scene_load(const char *path, struct scene *s, struct ap_diag *diag)
 {
     memset(s, 0, sizeof *s);
-    s->path = ap_strdup(path);
+    s->path = mem_strdup(path);
     s->source = source_name(path);
     s->stem = stem_of(path);
 
@@ -224,7 +225,7 @@ int scene_load(const char *path, struct scene *s, struct ap_diag *diag)
     struct ap_err err;
     char *buf = read_file(path, &c.len, &err);
     if (!buf) {
-        ap_diag_add(diag, "%s:0: %s", path, err.msg);
+        err_diag_add(diag, "%s:0: %s", path, err.msg);
         return -1;
     }
     c.buf = buf;
@@ -242,11 +243,11 @@ int scene_load(const char *path, struct scene *s, struct ap_diag *diag)
             free(sec->keys.v[j].name);
             free(sec->keys.v[j].value);
         }
-        ap_vec_free(&sec->keys);
+        vec_free(&sec->keys);
         free(sec->name);
         free(sec->raw);
     }
-    ap_vec_free(&c.sections);
+    vec_free(&c.sections);
     free(c.long_value);
     free(buf);
     if (!*s->stem || strcmp(s->stem, ".") == 0 || strcmp(s->stem, "..") == 0)

@@ -82,12 +82,12 @@ struct render_opts {
     char font[SCENE_TEXT_MAX]; /* fontconfig pattern */
     int font_line;            /* scene line that set it; 0 for the default */
     double font_size;         /* base text size, pt; 0: 10 for print units, 11.5 for px */
-    int markers;              /* enum fig_markers (figure/layout.h) */
+    int markers;              /* enum layout_markers (figure/layout.h) */
     double time_marks;        /* s between dots on paths; 0: off; < 0: auto */
     unsigned vectors;         /* arrows on the paths: enum plot_vector bits (plot.h) */
     int vectors_line;         /* the scene line that set them; 0 for none */
     int vector_labels;        /* 1: their magnitudes beside them */
-    int legend;               /* enum fig_legend */
+    int legend;               /* enum layout_legend */
     int grid;                 /* 1: grid lines at the ticks */
     int csv;                  /* 1: also write NAME.csv of every series */
     unsigned formats;         /* a figure's files: a set of enum scene_format (PNG) */
@@ -157,7 +157,7 @@ struct item {
 
 /* The value (as written: degrees for angles) of swept key j of it in
  * combination i. */
-double sweep_value(const struct item *it, size_t i, int j);
+double scene_sweep_value(const struct item *it, size_t i, int j);
 
 /* A parsed scene file. */
 struct scene {

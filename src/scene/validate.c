@@ -14,6 +14,7 @@
 
 #include "core/sha256.h"
 #include "scene/suggest.h"
+#include "core/mem.h"
 
 /* Resolve width and height in pixels at the item's dpi, and check that the
  * figure is at least 64 px and 1 inch on a side and at most 8192 px. */
@@ -173,7 +174,7 @@ static int valid_name(const char *s)
 
 void scene_item_free(struct item *it)
 {
-    params_free(&it->params);
+    task_params_free(&it->params);
     free(it->args);
     it->args = NULL;
     for (size_t i = 0; it->sweep.args && i < it->sweep.count; i++)
@@ -182,7 +183,7 @@ void scene_item_free(struct item *it)
     it->sweep.args = NULL;
 }
 
-double sweep_value(const struct item *it, size_t i, int j)
+double scene_sweep_value(const struct item *it, size_t i, int j)
 {
     size_t stride = 1;
     for (int k = it->sweep.nkeys - 1; k > j; k--)
@@ -196,7 +197,7 @@ static struct params combination(const struct item *it, size_t i)
 {
     struct params p = it->params;
     for (int j = 0; j < it->sweep.nkeys; j++)
-        p.v[it->sweep.key[j]].x = sweep_value(it, i, j);
+        p.v[it->sweep.key[j]].x = scene_sweep_value(it, i, j);
     return p;
 }
 
@@ -217,7 +218,7 @@ static void check_args(struct parse_ctx *c, const struct raw_section *sec,
     for (int j = 0; j < it->sweep.nkeys; j++)
         len += (size_t)snprintf(where + len, len < sizeof where ? sizeof where - len : 0,
                                 "%s%s = %.15g", j ? ", " : " (in the sweep, at ",
-                                it->task->keys[it->sweep.key[j]].name, sweep_value(it, i, j));
+                                it->task->keys[it->sweep.key[j]].name, scene_sweep_value(it, i, j));
     if (it->sweep.nkeys && len < sizeof where)
         snprintf(where + len, sizeof where - len, ")");
     ERR(c, line, "[%s] %s%s: %s", sec->name, k >= 0 ? it->task->keys[k].name : "task", where,
@@ -341,7 +342,7 @@ static void find_sweep(struct parse_ctx *c, const struct raw_section *sec, struc
             "panels or separate, or fewer values", sec->name, SWEEP_LINE_STYLES,
             it->task->keys[sw->key[1]].name, it->params.v[sw->key[1]].n, sw->count);
     else
-        sw->args = ap_calloc(sw->count, sizeof *sw->args);
+        sw->args = mem_calloc(sw->count, sizeof *sw->args);
 }
 
 /* Validate one item section into it. */
@@ -531,7 +532,7 @@ void scene_validate(struct parse_ctx *c, struct scene *s)
         }
     }
 
-    s->items = ap_calloc(c->sections.n ? c->sections.n : 1, sizeof *s->items);
+    s->items = mem_calloc(c->sections.n ? c->sections.n : 1, sizeof *s->items);
     for (size_t i = 0; i < c->sections.n; i++) {
         const struct raw_section *sec = &c->sections.v[i];
         if (strcmp(sec->name, "scene") == 0)

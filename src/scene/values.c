@@ -14,6 +14,7 @@
 
 #include "core/utf8.h"
 #include "scene/suggest.h"
+#include "core/mem.h"
 
 const char *const scene_format_ext[FORMAT_COUNT] = {"png", "pdf", "svg", "eps"};
 
@@ -93,7 +94,7 @@ static int value_number_in(struct parse_ctx *c, const char *sec, const struct ke
 int scene_value_number(struct parse_ctx *c, const char *sec, const struct key_spec *k,
                         const char *text, int line, double *out)
 {
-    char *vt = ap_strdup(text), *t = vt;
+    char *vt = mem_strdup(text), *t = vt;
     scene_trim(&t);
     int rc = value_number_in(c, sec, k, t, line, out);
     free(vt);
@@ -154,9 +155,9 @@ int scene_value_list(struct parse_ctx *c, const char *sec, const struct key_spec
     size_t cap = 1;
     for (const char *p = text; *p; p++)
         cap += *p == ',';
-    double *list = ap_malloc(cap * sizeof *list);
+    double *list = mem_malloc(cap * sizeof *list);
     size_t n = 0;
-    char *copy = ap_strdup(text), *save = NULL;
+    char *copy = mem_strdup(text), *save = NULL;
     int ok = 1;
     char *tok = strtok_r(copy, ",", &save);
     size_t pos = 1;
@@ -206,7 +207,7 @@ static int decimals_of(const char *t)
 static int value_sweep_range(struct parse_ctx *c, const char *sec, const struct key_spec *k,
                              const char *text, int line, struct param_value *pv)
 {
-    char *copy = ap_strdup(text), *part[3] = {NULL, NULL, NULL};
+    char *copy = mem_strdup(text), *part[3] = {NULL, NULL, NULL};
     int np = 0, ok = 1;
     for (char *p = copy, *save = NULL, *tok; (tok = strtok_r(p, ":", &save)); p = NULL)
         if (np < 3)
@@ -257,7 +258,7 @@ static int value_sweep_range(struct parse_ctx *c, const char *sec, const struct 
     }
     if (ok && dec > 15)
         dec = -1; /* too many digits to scale exactly */
-    double *list = ok ? ap_malloc(n * sizeof *list) : NULL;
+    double *list = ok ? mem_malloc(n * sizeof *list) : NULL;
     double scale = dec >= 0 ? pow(10, dec) : 1;
     double A = round(v[0] * scale), S = round(v[2] * scale);
     for (size_t i = 0; ok && i < n; i++) {
@@ -304,7 +305,7 @@ int scene_value_choice(struct parse_ctx *c, const char *sec, const struct key_sp
     char store[16][KEY_WORD_MAX];
     const char *words[16];
     int n = 0;
-    for (; n < 16 && key_choice(k, n, store[n]); n++)
+    for (; n < 16 && task_key_choice(k, n, store[n]); n++)
         words[n] = store[n];
     for (int i = 0; i < n; i++)
         if (strcmp(words[i], text) == 0) {
@@ -327,7 +328,7 @@ int scene_value_text(struct parse_ctx *c, const char *sec, const char *key, cons
         ERR(c, line, "[%s] %s: text is too long (at most %zu bytes)", sec, key, cap - 1);
         return -1;
     }
-    if (!ap_utf8_valid(text)) {
+    if (!utf8_valid(text)) {
         ERR(c, line, "[%s] %s: text is not valid UTF-8", sec, key);
         return -1;
     }
@@ -340,7 +341,7 @@ int scene_value_length(struct parse_ctx *c, const char *sec, const struct key_sp
                         const char *text, int line, struct scene_length *out)
 {
     static const char *const units[] = {"px", "mm", "cm", "in"};
-    char *vt = ap_strdup(text), *t = vt;
+    char *vt = mem_strdup(text), *t = vt;
     scene_trim(&t);
     size_t len = strlen(t), num = len;
     while (num > 0 && isalpha((unsigned char)t[num - 1]))
@@ -422,16 +423,16 @@ static int parse_word_set(const char *text, const char *const *words, int n, con
         while (len && (p[len - 1] == ' ' || p[len - 1] == '\t'))
             len--;
         if (!len)
-            return ap_fail(err, "'%s' needs one or more of %s, separated by commas (e.g. %s, "
+            return err_fail(err, "'%s' needs one or more of %s, separated by commas (e.g. %s, "
                            "%s)", text, all, words[0], words[1]);
         int f = -1;
         for (int i = 0; i < n; i++)
             if (strlen(words[i]) == len && strncasecmp(p, words[i], len) == 0)
                 f = i;
         if (f < 0)
-            return ap_fail(err, "'%.*s' is not a %s: use %s", (int)len, p, what, alt);
+            return err_fail(err, "'%.*s' is not a %s: use %s", (int)len, p, what, alt);
         if (got & (1u << f))
-            return ap_fail(err, "'%s' names %s twice", text, words[f]);
+            return err_fail(err, "'%s' names %s twice", text, words[f]);
         got |= 1u << f;
         p += strcspn(p, ",");
         if (!*p)

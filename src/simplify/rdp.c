@@ -13,8 +13,9 @@
 #include <string.h>
 
 #include "core/err.h"
+#include "core/mem.h"
 
-double rdp_segment_distance(struct dl_point p, struct dl_point a, struct dl_point b)
+double rdp_segment_distance(struct dlist_point p, struct dlist_point a, struct dlist_point b)
 {
     double dx = b.x - a.x, dy = b.y - a.y;
     double len2 = dx * dx + dy * dy;
@@ -29,7 +30,7 @@ struct range {
 };
 
 /* RDP of pts[0..n) in place, one piece (rdp_simplify's). */
-static size_t rdp_piece(struct dl_point *pts, size_t n, double tolerance, double *max_dev)
+static size_t rdp_piece(struct dlist_point *pts, size_t n, double tolerance, double *max_dev)
 {
     double dev = 0;
     if (n < 3) {
@@ -37,11 +38,11 @@ static size_t rdp_piece(struct dl_point *pts, size_t n, double tolerance, double
             *max_dev = 0;
         return n;
     }
-    unsigned char *keep = ap_calloc(n, 1);
+    unsigned char *keep = mem_calloc(n, 1);
     keep[0] = keep[n - 1] = 1;
     /* Each push splits a range into two disjoint ones, so the stack never
      * holds more ranges than there are points. */
-    struct range *stack = ap_malloc(n * sizeof *stack);
+    struct range *stack = mem_malloc(n * sizeof *stack);
     size_t top = 0;
     stack[top++] = (struct range){0, n - 1};
     while (top) {
@@ -83,7 +84,7 @@ static size_t rdp_piece(struct dl_point *pts, size_t n, double tolerance, double
  * within the tolerance, a few more points kept where pieces meet. */
 #define RDP_PIECE 4096
 
-size_t rdp_simplify(struct dl_point *pts, size_t n, double tolerance, double *max_dev)
+size_t rdp_simplify(struct dlist_point *pts, size_t n, double tolerance, double *max_dev)
 {
     if (n <= RDP_PIECE)
         return rdp_piece(pts, n, tolerance, max_dev);
@@ -107,11 +108,11 @@ size_t rdp_simplify(struct dl_point *pts, size_t n, double tolerance, double *ma
     return m;
 }
 
-void simplify_dlist(struct dlist *dl, double tolerance, struct fig_report *rep)
+void rdp_dlist(struct dlist *dl, double tolerance, struct layout_report *rep)
 {
     for (size_t i = 0; i < dl->items.n; i++) {
-        struct dl_item *it = &dl->items.v[i];
-        if (it->kind != DL_POLYLINE || it->series < 0)
+        struct dlist_item *it = &dl->items.v[i];
+        if (it->kind != DLIST_POLYLINE || it->series < 0)
             continue;
         if (!rep) {
             it->n = rdp_simplify(it->pts, it->n, tolerance, NULL);
@@ -119,25 +120,25 @@ void simplify_dlist(struct dlist *dl, double tolerance, struct fig_report *rep)
         }
         if ((size_t)it->series >= rep->series.n)
             continue;
-        struct fig_series *s = &rep->series.v[it->series];
+        struct layout_series *s = &rep->series.v[it->series];
         s->points = it->n;
         it->n = rdp_simplify(it->pts, it->n, tolerance, &s->max_dev_px);
         s->kept = it->n;
     }
 }
 
-void simplify_trails(struct fig_trails *tr, double tolerance)
+void rdp_trails(struct layout_trails *tr, double tolerance)
 {
     for (size_t i = 0; i < tr->n; i++) {
-        struct fig_trail *t = &tr->v[i];
+        struct layout_trail *t = &tr->v[i];
         if (!t->q || !t->n)
             continue;
-        struct dl_point *pts = ap_malloc(t->n * sizeof *pts);
+        struct dlist_point *pts = mem_malloc(t->n * sizeof *pts);
         memcpy(pts, t->q, t->n * sizeof *pts);
         size_t m = rdp_simplify(pts, t->n, tolerance, NULL);
         /* The kept points are a subsequence of the path, bit for bit: walk
          * the two together for their indices. */
-        t->kept = ap_malloc(m * sizeof *t->kept);
+        t->kept = mem_malloc(m * sizeof *t->kept);
         size_t j = 0;
         for (size_t k = 0; k < t->n && j < m; k++)
             if (memcmp(&t->q[k], &pts[j], sizeof *pts) == 0)

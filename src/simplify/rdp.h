@@ -18,18 +18,18 @@
  * order. Returns the number kept; *max_dev (may be NULL) receives the
  * largest distance, px, from a dropped point to the segment that replaced
  * it (0 when nothing is dropped). */
-size_t rdp_simplify(struct dl_point *pts, size_t n, double tolerance, double *max_dev);
+size_t rdp_simplify(struct dlist_point *pts, size_t n, double tolerance, double *max_dev);
 
 /* Distance from p to the segment [a, b], px. */
-double rdp_segment_distance(struct dl_point p, struct dl_point a, struct dl_point b);
+double rdp_segment_distance(struct dlist_point p, struct dlist_point a, struct dlist_point b);
 
 /* Simplify every data polyline of dl (items with a series) and record the
  * counts and deviations in rep->series (rep may be NULL: an animation
  * frame's trails are simplified without being reported). */
-void simplify_dlist(struct dlist *dl, double tolerance, struct fig_report *rep);
+void rdp_dlist(struct dlist *dl, double tolerance, struct layout_report *rep);
 
 /* Simplify an animation's trails once, at the still layer's tolerance:
- * each trail's kept indices (fig_trails). */
-void simplify_trails(struct fig_trails *tr, double tolerance);
+ * each trail's kept indices (layout_trails). */
+void rdp_trails(struct layout_trails *tr, double tolerance);
 
 #endif

@@ -9,6 +9,7 @@
 
 #include "figure/overlay.h"
 #include "task/task.h"
+#include "core/mem.h"
 
 void sweep_label(const struct item *it, size_t i, char *buf, size_t n)
 {
@@ -17,7 +18,7 @@ void sweep_label(const struct item *it, size_t i, char *buf, size_t n)
     for (int j = 0; j < it->sweep.nkeys && len < n; j++) {
         char one[96];
         const struct param_value *pv = &it->params.v[it->sweep.key[j]];
-        task_value_label(it->task, it->sweep.key[j], sweep_value(it, i, j),
+        task_value_label(it->task, it->sweep.key[j], scene_sweep_value(it, i, j),
                          plot_list_decimals(pv->list, pv->n), one, sizeof one);
         len += (size_t)snprintf(buf + len, n - len, "%s%s", j ? ", " : "", one);
     }
@@ -42,7 +43,7 @@ static void key_values(const struct item *it, size_t i, const char *sep, const c
     buf[0] = 0;
     for (int j = 0; j < it->sweep.nkeys && len < n; j++) {
         char num[40];
-        exact_number(num, sizeof num, sweep_value(it, i, j));
+        exact_number(num, sizeof num, scene_sweep_value(it, i, j));
         len += (size_t)snprintf(buf + len, n - len, "%s%s%s%s", j ? join : "",
                                 it->task->keys[it->sweep.key[j]].name, sep, num);
     }
@@ -65,7 +66,7 @@ static struct params single(const struct item *it, size_t i)
     struct params p = it->params;
     for (int j = 0; j < it->sweep.nkeys; j++) {
         struct param_value *v = &p.v[it->sweep.key[j]];
-        v->x = sweep_value(it, i, j);
+        v->x = scene_sweep_value(it, i, j);
         v->list = NULL;
         v->n = 0;
         v->step = 0;
@@ -115,10 +116,10 @@ int sweep_build(const struct item *it, int shared, struct plot *plots, struct qu
             snprintf(msg, sizeof msg, "%.*s (at %s)", (int)(sizeof msg - sizeof what - 8),
                      err->msg, what);
             snprintf(err->msg, sizeof err->msg, "%s", msg);
-            quantities_free(&q[i]);
+            quantity_free(&q[i]);
             for (size_t k = 0; k < i; k++) {
                 plot_free(&plots[k]);
-                quantities_free(&q[k]);
+                quantity_free(&q[k]);
             }
             return -1;
         }
@@ -157,7 +158,7 @@ static void combine_panels(const struct item *it, const struct plot *plots, cons
         dst->equal = src->equal;
         char label[160];
         sweep_label(it, i, label, sizeof label);
-        dst->title = ap_strdup(label);
+        dst->title = mem_strdup(label);
         include_bounds(out, k, u);
         for (size_t s = 0; s < p->series.n; s++) {
             const struct plot_series *se = &p->series.v[s];
@@ -199,7 +200,7 @@ static void combine_panels(const struct item *it, const struct plot *plots, cons
                 plot_backdrop(out, k, p->backdrops.v[b].x, p->backdrops.v[b].y,
                               p->backdrops.v[b].n, p->backdrops.v[b].style);
         if (p->note && !out->note)
-            out->note = ap_strdup(p->note);
+            out->note = mem_strdup(p->note);
     }
     out->main_panel = 0;
 }
@@ -217,8 +218,8 @@ void sweep_combine(const struct item *it, const struct plot *plots, struct plot 
         task_set_title_short(it->task, &it->params, out);
         return;
     }
-    char **labels = ap_malloc(n * sizeof *labels), **ids = ap_malloc(n * sizeof *ids);
-    double *pos = ap_malloc(n * sizeof *pos);
+    char **labels = mem_malloc(n * sizeof *labels), **ids = mem_malloc(n * sizeof *ids);
+    double *pos = mem_malloc(n * sizeof *pos);
     const struct param_value *v0 = &it->params.v[it->sweep.key[0]];
     double lo = v0->list[0], hi = v0->list[0];
     for (size_t k = 1; k < v0->n; k++) {
@@ -228,21 +229,21 @@ void sweep_combine(const struct item *it, const struct plot *plots, struct plot 
     for (size_t i = 0; i < n; i++) {
         char buf[160];
         sweep_label(it, i, buf, sizeof buf);
-        labels[i] = ap_strdup(buf);
+        labels[i] = mem_strdup(buf);
         sweep_id(it, i, buf, sizeof buf);
-        ids[i] = ap_strdup(buf);
-        pos[i] = hi > lo ? (sweep_value(it, i, 0) - lo) / (hi - lo) : 0;
+        ids[i] = mem_strdup(buf);
+        pos[i] = hi > lo ? (scene_sweep_value(it, i, 0) - lo) / (hi - lo) : 0;
     }
     char bar[96];
     task_key_label(it->task, it->sweep.key[0], bar, sizeof bar);
     _Static_assert(SWEEP_LINE_STYLES == OVERLAY_DASHES, "validation knows the line styles");
     /* A second key: its value's index, as a line style. */
-    int *dash = it->sweep.nkeys == 2 ? ap_malloc(n * sizeof *dash) : NULL;
+    int *dash = it->sweep.nkeys == 2 ? mem_malloc(n * sizeof *dash) : NULL;
     const struct param_value *v1 = dash ? &it->params.v[it->sweep.key[1]] : NULL;
     for (size_t i = 0; dash && i < n; i++)
         dash[i] = (int)(i % v1->n); /* the second key varies fastest */
     struct overlay_spec o = {n, plots, labels, ids, pos, dash, bar, lo, hi, title};
-    plot_overlay(out, &o);
+    overlay_plot(out, &o);
     task_set_title_short(it->task, &it->params, out);
     for (size_t i = 0; i < n; i++) {
         free(labels[i]);

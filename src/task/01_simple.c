@@ -26,7 +26,7 @@ static const struct key_spec keys[] = {
 
 static const char *const title_keys[] = {"u", "theta", "h", "g", "dt", NULL};
 
-/* A launch that takes off, in at most INTEG_BUDGET_STEPS steps of dt. */
+/* A launch that takes off, in at most INTEGRATE_BUDGET_STEPS steps of dt. */
 static int check(const void *args, const void **bad, struct ap_err *err)
 {
     const struct simple_params *sp = args;
@@ -40,9 +40,9 @@ static int run(const void *args, void *results, struct quantities *q, struct ap_
     struct simple_result *r = results;
     if (simple_run(args, r, err))
         return -1;
-    quantities_add(q, "T", r->T);
-    quantities_add(q, "R", r->R);
-    quantities_add(q, "steps", (double)r->steps);
+    quantity_add(q, "T", r->T);
+    quantity_add(q, "R", r->R);
+    quantity_add(q, "steps", (double)r->steps);
     if (((const struct args *)args)->energy) {
         struct energy_flight f = energy_flight_of(&r->path, ((const struct args *)args)->m,
                                                   ((const struct args *)args)->p.launch.g);
@@ -62,7 +62,7 @@ static void describe(const void *args, const void *results, const char *title, s
 
     struct plot_style st = plot_line(palette_blue, TASK_LINE_PT * 0.8);
     st.marker = 1;
-    st.shape = DL_MARKER_CIRCLE;
+    st.shape = DLIST_MARKER_CIRCLE;
     st.marker_pt = TASK_STEP_PT;
     plot_format_input(a, sizeof a, sp->dt);
     snprintf(text, sizeof text, "Fixed-step model: \xCE\x94t = %s s, %zu steps", a, r->steps);
@@ -72,14 +72,14 @@ static void describe(const void *args, const void *results, const char *title, s
     plot_format_input(a, sizeof a, sp->launch.h);
     snprintf(text, sizeof text, "Launch (0, %s) m", a);
     plot_point(p, pn, 0, sp->launch.h,
-               plot_marker(palette_green, DL_MARKER_SQUARE, TASK_POINT_PT), NULL, text);
+               plot_marker(palette_green, DLIST_MARKER_SQUARE, TASK_POINT_PT), NULL, text);
 
     plot_format(a, sizeof a, r->R);
     plot_format(b, sizeof b, r->T);
     snprintf(text, sizeof text, "Landing: R = %s m, T = %s s", a, b);
     char ann[64];
     snprintf(ann, sizeof ann, "R = %s m", a);
-    plot_point(p, pn, r->R, 0, plot_marker(palette_vermillion, DL_MARKER_DIAMOND,
+    plot_point(p, pn, r->R, 0, plot_marker(palette_vermillion, DLIST_MARKER_DIAMOND,
                                            TASK_POINT_PT * 1.15), ann, text);
     plot_point_time(p, r->T);
     if (((const struct args *)args)->energy) {

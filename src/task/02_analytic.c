@@ -8,6 +8,7 @@
 #include "model/analytic.h"
 #include "task/common.h"
 #include "task/energy.h"
+#include "core/mem.h"
 
 struct analytic_args {
     struct launch launch;
@@ -31,8 +32,8 @@ static const char *const title_keys[] = {"u", "theta", "h", "g", NULL};
 static void velocities(const struct launch *l, const struct analytic_result *r, double **vx,
                        double **vy)
 {
-    *vx = ap_malloc((r->n ? r->n : 1) * sizeof **vx);
-    *vy = ap_malloc((r->n ? r->n : 1) * sizeof **vy);
+    *vx = mem_malloc((r->n ? r->n : 1) * sizeof **vx);
+    *vy = mem_malloc((r->n ? r->n : 1) * sizeof **vy);
     for (size_t i = 0; i < r->n; i++) {
         (*vx)[i] = l->u * cos(l->theta);
         (*vy)[i] = l->u * sin(l->theta) - l->g * r->t[i];
@@ -57,10 +58,10 @@ static int run(const void *args, void *results, struct quantities *q, struct ap_
     const struct analytic_args *a = args;
     struct analytic_result *r = results;
     analytic_run(&a->launch, (size_t)a->points, r);
-    quantities_add(q, "R", r->R);
-    quantities_add(q, "T", r->T);
-    quantities_add(q, "x_apogee", r->xa);
-    quantities_add(q, "y_apogee", r->ya);
+    quantity_add(q, "R", r->R);
+    quantity_add(q, "T", r->T);
+    quantity_add(q, "x_apogee", r->xa);
+    quantity_add(q, "y_apogee", r->ya);
     if (a->energy)
         energy(a, r, q, NULL);
     (void)err;
@@ -91,7 +92,7 @@ static void describe(const void *args, const void *results, const char *title, s
     snprintf(text, sizeof text, "Apogee (%s, %s) m", a, b);
     snprintf(ann, sizeof ann, "(%s, %s) m", a, b);
     plot_point(p, pn, r->xa, r->ya,
-               plot_marker(palette_vermillion, DL_MARKER_CIRCLE, TASK_POINT_PT), ann, text);
+               plot_marker(palette_vermillion, DLIST_MARKER_CIRCLE, TASK_POINT_PT), ann, text);
     /* x grows evenly with time: the apogee is reached at T xa / R. */
     plot_point_time(p, r->R > 0 ? r->T * r->xa / r->R : 0);
 
@@ -100,7 +101,7 @@ static void describe(const void *args, const void *results, const char *title, s
     snprintf(text, sizeof text, "Range R = %s m (T = %s s)", a, b);
     snprintf(ann, sizeof ann, "R = %s m", a);
     plot_point(p, pn, r->R, 0,
-               plot_marker(palette_green, DL_MARKER_DIAMOND, TASK_POINT_PT * 1.15), ann, text);
+               plot_marker(palette_green, DLIST_MARKER_DIAMOND, TASK_POINT_PT * 1.15), ann, text);
     plot_point_time(p, r->T);
     if (((const struct analytic_args *)args)->energy)
         energy(args, r, NULL, p);

@@ -31,21 +31,21 @@ static int run(const void *args, void *results, struct quantities *q, struct ap_
     struct results *res = results;
     struct target_result *r = &res->r;
     target_solve(tp, r);
-    quantities_add(q, "u_min", r->u_min);
-    quantities_add(q, "theta_min", r->theta_min_deg);
-    quantities_add(q, "T_min", r->T_min);
-    quantities_add(q, "reachable", r->reachable);
+    quantity_add(q, "u_min", r->u_min);
+    quantity_add(q, "theta_min", r->theta_min_deg);
+    quantity_add(q, "T_min", r->T_min);
+    quantity_add(q, "reachable", r->reachable);
     if (r->reachable) {
-        quantities_add(q, "theta_low", r->theta_low_deg);
-        quantities_add(q, "theta_high", r->theta_high_deg);
-        quantities_add(q, "T_low", r->T_low);
-        quantities_add(q, "T_high", r->T_high);
-        ballistic_sample(&(struct launch){tp->u, deg2rad(r->theta_low_deg), tp->h, tp->g},
+        quantity_add(q, "theta_low", r->theta_low_deg);
+        quantity_add(q, "theta_high", r->theta_high_deg);
+        quantity_add(q, "T_low", r->T_low);
+        quantity_add(q, "T_high", r->T_high);
+        ballistic_sample(&(struct launch){tp->u, ballistic_deg2rad(r->theta_low_deg), tp->h, tp->g},
                          FLIGHT_SAMPLES, &res->low);
-        ballistic_sample(&(struct launch){tp->u, deg2rad(r->theta_high_deg), tp->h, tp->g},
+        ballistic_sample(&(struct launch){tp->u, ballistic_deg2rad(r->theta_high_deg), tp->h, tp->g},
                          FLIGHT_SAMPLES, &res->high);
     }
-    ballistic_sample(&(struct launch){r->u_min, deg2rad(r->theta_min_deg), tp->h, tp->g},
+    ballistic_sample(&(struct launch){r->u_min, ballistic_deg2rad(r->theta_min_deg), tp->h, tp->g},
                      FLIGHT_SAMPLES, &res->min_speed);
     (void)err;
     return 0;
@@ -90,9 +90,9 @@ static void describe(const void *args, const void *results, const char *title, s
 static void release(void *results)
 {
     struct results *res = results;
-    trajectory_free(&res->low);
-    trajectory_free(&res->high);
-    trajectory_free(&res->min_speed);
+    integrate_trajectory_free(&res->low);
+    integrate_trajectory_free(&res->high);
+    integrate_trajectory_free(&res->min_speed);
 }
 
 const struct task task_target = {

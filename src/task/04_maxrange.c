@@ -36,16 +36,16 @@ static int run(const void *args, void *results, struct quantities *q, struct ap_
     struct results *res = results;
     struct maxrange_result *r = &res->r;
     maxrange_solve(l, r);
-    quantities_add(q, "R", r->R);
-    quantities_add(q, "T", r->T);
-    quantities_add(q, "x_apogee", r->x_apogee);
-    quantities_add(q, "y_apogee", r->y_apogee);
-    quantities_add(q, "theta_max", r->theta_max_deg);
-    quantities_add(q, "R_max", r->R_max);
-    quantities_add(q, "T_max", r->T_max);
+    quantity_add(q, "R", r->R);
+    quantity_add(q, "T", r->T);
+    quantity_add(q, "x_apogee", r->x_apogee);
+    quantity_add(q, "y_apogee", r->y_apogee);
+    quantity_add(q, "theta_max", r->theta_max_deg);
+    quantity_add(q, "R_max", r->R_max);
+    quantity_add(q, "T_max", r->T_max);
     ballistic_sample(l, FLIGHT_SAMPLES, &res->given);
     struct launch lm = *l;
-    lm.theta = deg2rad(r->theta_max_deg);
+    lm.theta = ballistic_deg2rad(r->theta_max_deg);
     ballistic_sample(&lm, FLIGHT_SAMPLES, &res->max_range);
     (void)err;
     if (((const struct args *)args)->energy) {
@@ -66,7 +66,7 @@ static void describe(const void *args, const void *results, const char *title, s
     plot_init(p, title);
     int pn = task_ground_panel(p);
 
-    plot_format(a, sizeof a, rad2deg(l->theta));
+    plot_format(a, sizeof a, ballistic_rad2deg(l->theta));
     plot_format(b, sizeof b, r->R);
     snprintf(text, sizeof text, TASK_THETA " = %s" TASK_DEG ": R = %s m", a, b);
     task_path(p, pn, "trajectory", &res->given, l->g, m,
@@ -82,13 +82,13 @@ static void describe(const void *args, const void *results, const char *title, s
 
     snprintf(ann, sizeof ann, "R\xE2\x82\x98\xE2\x82\x90\xE2\x82\x93 = %s m", b);
     plot_point(p, pn, r->R_max, 0,
-               plot_marker(palette_vermillion, DL_MARKER_DIAMOND, TASK_POINT_PT * 1.15), ann,
+               plot_marker(palette_vermillion, DLIST_MARKER_DIAMOND, TASK_POINT_PT * 1.15), ann,
                NULL);
     if (res->max_range.n)
         plot_point_time(p, res->max_range.t[res->max_range.n - 1]);
     plot_format(a, sizeof a, r->R);
     snprintf(ann, sizeof ann, "R = %s m", a);
-    plot_point(p, pn, r->R, 0, plot_marker(palette_blue, DL_MARKER_CIRCLE, TASK_POINT_PT), ann,
+    plot_point(p, pn, r->R, 0, plot_marker(palette_blue, DLIST_MARKER_CIRCLE, TASK_POINT_PT), ann,
                NULL);
     if (res->given.n)
         plot_point_time(p, res->given.t[res->given.n - 1]);
@@ -101,8 +101,8 @@ static void describe(const void *args, const void *results, const char *title, s
 static void release(void *results)
 {
     struct results *res = results;
-    trajectory_free(&res->given);
-    trajectory_free(&res->max_range);
+    integrate_trajectory_free(&res->given);
+    integrate_trajectory_free(&res->max_range);
 }
 
 const struct task task_maxrange = {

@@ -37,28 +37,28 @@ static int run(const void *args, void *results, struct quantities *q, struct ap_
     struct envelope_result *r = &res->r;
     envelope_solve(tp, r);
     target_solve(tp, &res->t);
-    quantities_add(q, "u_min", r->u_min);
-    quantities_add(q, "reachable", r->reachable);
+    quantity_add(q, "u_min", r->u_min);
+    quantity_add(q, "reachable", r->reachable);
     if (r->reachable) {
-        quantities_add(q, "theta_low", r->theta_low_deg);
-        quantities_add(q, "theta_high", r->theta_high_deg);
+        quantity_add(q, "theta_low", r->theta_low_deg);
+        quantity_add(q, "theta_high", r->theta_high_deg);
     }
-    quantities_add(q, "theta_max", r->theta_max_deg);
-    quantities_add(q, "R_max", r->R_max);
+    quantity_add(q, "theta_max", r->theta_max_deg);
+    quantity_add(q, "R_max", r->R_max);
 
     envelope_sample(tp->u, tp->h, tp->g, r->R_max, PARABOLA_SAMPLES, res->x, res->y);
     res->x[PARABOLA_SAMPLES] = 0;
     res->y[PARABOLA_SAMPLES] = 0;
-    struct launch l = {tp->u, deg2rad(r->theta_max_deg), tp->h, tp->g};
+    struct launch l = {tp->u, ballistic_deg2rad(r->theta_max_deg), tp->h, tp->g};
     ballistic_sample(&l, FLIGHT_SAMPLES, &res->max_range);
     if (r->reachable) {
-        l.theta = deg2rad(r->theta_high_deg);
+        l.theta = ballistic_deg2rad(r->theta_high_deg);
         ballistic_sample(&l, FLIGHT_SAMPLES, &res->high);
-        l.theta = deg2rad(r->theta_low_deg);
+        l.theta = ballistic_deg2rad(r->theta_low_deg);
         ballistic_sample(&l, FLIGHT_SAMPLES, &res->low);
     }
     l.u = r->u_min;
-    l.theta = deg2rad(res->t.theta_min_deg);
+    l.theta = ballistic_deg2rad(res->t.theta_min_deg);
     ballistic_sample(&l, FLIGHT_SAMPLES, &res->min_speed);
     (void)err;
     return 0;
@@ -109,7 +109,7 @@ static void describe(const void *args, const void *results, const char *title, s
 
     plot_format_input(a, sizeof a, tp->h);
     snprintf(text, sizeof text, "Launch (0, %s) m", a);
-    plot_point(p, pn, 0, tp->h, plot_marker(palette_black, DL_MARKER_CIRCLE, TASK_POINT_PT),
+    plot_point(p, pn, 0, tp->h, plot_marker(palette_black, DLIST_MARKER_CIRCLE, TASK_POINT_PT),
                NULL, text);
     task_target_point(p, pn, tp->X, tp->Y);
 }
@@ -117,10 +117,10 @@ static void describe(const void *args, const void *results, const char *title, s
 static void release(void *results)
 {
     struct results *res = results;
-    trajectory_free(&res->max_range);
-    trajectory_free(&res->high);
-    trajectory_free(&res->low);
-    trajectory_free(&res->min_speed);
+    integrate_trajectory_free(&res->max_range);
+    integrate_trajectory_free(&res->high);
+    integrate_trajectory_free(&res->low);
+    integrate_trajectory_free(&res->min_speed);
 }
 
 const struct task task_envelope = {

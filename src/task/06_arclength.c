@@ -7,6 +7,7 @@
 #include "model/maxrange.h"
 #include "task/common.h"
 #include "task/energy.h"
+#include "core/mem.h"
 
 struct args {
     struct launch launch;
@@ -41,10 +42,10 @@ static int run(const void *args, void *results, struct quantities *q, struct ap_
     struct results *res = results;
     struct arclength_result *r = &res->r;
     arclength_solve(l, r);
-    quantities_add(q, "s", r->s);
-    quantities_add(q, "s_max_range", r->s_max_range);
-    quantities_add(q, "theta_s_max", r->theta_s_max_deg);
-    quantities_add(q, "s_max", r->s_max);
+    quantity_add(q, "s", r->s);
+    quantity_add(q, "s_max_range", r->s_max_range);
+    quantity_add(q, "theta_s_max", r->theta_s_max_deg);
+    quantity_add(q, "s_max", r->s_max);
     ballistic_sample(l, FLIGHT_SAMPLES, &res->given);
     struct launch lm = *l;
     lm.theta = res->theta_max = maxrange_theta(l->u, l->h, l->g);
@@ -69,18 +70,18 @@ static void describe(const void *args, const void *results, const char *title, s
     plot_init(p, title);
     p->cols = 2;
     int p1 = task_ground_panel(p);
-    p->panels.v[p1].title = ap_strdup("Trajectories and their path lengths s");
+    p->panels.v[p1].title = mem_strdup("Trajectories and their path lengths s");
     int p2 = plot_panel(p, "Launch angle " TASK_THETA " (" TASK_DEG ")", "Distance (m)");
     plot_include(p, p2, 1, 0);
     p->panels.v[p2].exact_x = p->panels.v[p2].degrees = 1; /* 0..90 degrees, ending at 90 */
-    p->panels.v[p2].title = ap_strdup("Path length and range against launch angle");
+    p->panels.v[p2].title = mem_strdup("Path length and range against launch angle");
 
-    plot_format(a, sizeof a, rad2deg(l->theta));
+    plot_format(a, sizeof a, ballistic_rad2deg(l->theta));
     plot_format(b, sizeof b, r->s);
     snprintf(text, sizeof text, TASK_THETA " = %s" TASK_DEG ": s = %s m", a, b);
     task_path(p, p1, "trajectory", &res->given, l->g, m,
               plot_line(palette_blue, TASK_LINE_PT), text);
-    plot_format(a, sizeof a, rad2deg(res->theta_max));
+    plot_format(a, sizeof a, ballistic_rad2deg(res->theta_max));
     plot_format(b, sizeof b, r->s_max_range);
     snprintf(text, sizeof text, "Maximum range, " TASK_THETA " = %s" TASK_DEG ": s = %s m", a,
              b);
@@ -98,7 +99,7 @@ static void describe(const void *args, const void *results, const char *title, s
     char ann[96];
     snprintf(ann, sizeof ann, "s\xE2\x82\x98\xE2\x82\x90\xE2\x82\x93 = %s m", b);
     plot_point(p, p2, r->theta_s_max_deg, r->s_max,
-               plot_marker(palette_vermillion, DL_MARKER_CIRCLE, TASK_POINT_PT), ann, text);
+               plot_marker(palette_vermillion, DLIST_MARKER_CIRCLE, TASK_POINT_PT), ann, text);
     if (((const struct args *)args)->energy) {
         struct energy_flight f = energy_flight_of(&res->given, m, l->g);
         energy_add(&f, NULL, p);
@@ -108,8 +109,8 @@ static void describe(const void *args, const void *results, const char *title, s
 static void release(void *results)
 {
     struct results *res = results;
-    trajectory_free(&res->given);
-    trajectory_free(&res->max_range);
+    integrate_trajectory_free(&res->given);
+    integrate_trajectory_free(&res->max_range);
 }
 
 const struct task task_arclength = {

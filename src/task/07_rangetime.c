@@ -9,6 +9,7 @@
 #include "figure/colormap.h"
 #include "model/rangetime.h"
 #include "task/common.h"
+#include "core/mem.h"
 
 struct args {
     double u, g, h;
@@ -44,31 +45,31 @@ static int run(const void *args, void *results, struct quantities *q, struct ap_
     const struct args *a = args;
     struct results *res = results;
     size_t na = a->angles.n;
-    res->r = ap_malloc(na * SAMPLES * sizeof *res->r);
-    res->x = ap_malloc(na * SAMPLES * sizeof *res->x);
-    res->y = ap_malloc(na * SAMPLES * sizeof *res->y);
-    res->ext = ap_calloc(na, sizeof *res->ext);
-    res->has_ext = ap_calloc(na, sizeof *res->has_ext);
-    quantities_add_records(q, "extrema");
+    res->r = mem_malloc(na * SAMPLES * sizeof *res->r);
+    res->x = mem_malloc(na * SAMPLES * sizeof *res->x);
+    res->y = mem_malloc(na * SAMPLES * sizeof *res->y);
+    res->ext = mem_calloc(na, sizeof *res->ext);
+    res->has_ext = mem_calloc(na, sizeof *res->has_ext);
+    quantity_add_records(q, "extrema");
     for (size_t k = 0; k < na; k++) {
-        double th = deg2rad(a->angles.v[k]);
+        double th = ballistic_deg2rad(a->angles.v[k]);
         rangetime_sample(a->u, th, a->g, a->h, a->t_end, SAMPLES, res->t, res->r + k * SAMPLES,
                          res->x + k * SAMPLES, res->y + k * SAMPLES);
         const struct rt_extremum *e = &res->ext[k];
         if (!(res->has_ext[k] = rangetime_extrema(a->u, th, a->g, a->h, &res->ext[k])))
             continue;
-        struct qrecord *rec = quantities_add_record(q, "extrema");
-        qrecord_set(rec, "theta", e->theta_deg);
-        qrecord_set(rec, "t_max", e->t_max);
-        qrecord_set(rec, "r_max", e->r_max);
-        qrecord_set(rec, "x_max", e->x_max);
-        qrecord_set(rec, "y_max", e->y_max);
-        qrecord_set(rec, "dy_max", e->dy_max);
-        qrecord_set(rec, "t_min", e->t_min);
-        qrecord_set(rec, "r_min", e->r_min);
-        qrecord_set(rec, "x_min", e->x_min);
-        qrecord_set(rec, "y_min", e->y_min);
-        qrecord_set(rec, "dy_min", e->dy_min);
+        struct quantity_record *rec = quantity_add_record(q, "extrema");
+        quantity_record_set(rec, "theta", e->theta_deg);
+        quantity_record_set(rec, "t_max", e->t_max);
+        quantity_record_set(rec, "r_max", e->r_max);
+        quantity_record_set(rec, "x_max", e->x_max);
+        quantity_record_set(rec, "y_max", e->y_max);
+        quantity_record_set(rec, "dy_max", e->dy_max);
+        quantity_record_set(rec, "t_min", e->t_min);
+        quantity_record_set(rec, "r_min", e->r_min);
+        quantity_record_set(rec, "x_min", e->x_min);
+        quantity_record_set(rec, "y_min", e->y_min);
+        quantity_record_set(rec, "dy_min", e->dy_min);
     }
     (void)err;
     return 0;
@@ -83,17 +84,17 @@ static void describe(const void *args, const void *results, const char *title, s
     plot_init(p, title);
     p->cols = 2;
     int p1 = plot_panel(p, "Time t (s)", "Distance r (m)");
-    p->panels.v[p1].title = ap_strdup("Distance from the launch point against time");
+    p->panels.v[p1].title = mem_strdup("Distance from the launch point against time");
     plot_include(p, p1, 0, 0);
     plot_include(p, p1, 1, 0);
     p->panels.v[p1].exact_x = 1; /* 0..t_end */
     int p2 = plot_panel(p, TASK_X_LABEL, TASK_Y_LABEL);
-    p->panels.v[p2].title = ap_strdup("Trajectories, continued below the launch height");
+    p->panels.v[p2].title = mem_strdup("Trajectories, continued below the launch height");
     plot_include(p, p2, 0, 0);
     p->main_panel = p2; /* the user's xlim/ylim/labels mean the trajectories */
 
-    struct plot_style maxs = plot_marker(palette_black, DL_MARKER_TRIANGLE, TASK_POINT_PT);
-    struct plot_style mins = plot_marker(palette_black, DL_MARKER_SQUARE, TASK_POINT_PT * 0.9);
+    struct plot_style maxs = plot_marker(palette_black, DLIST_MARKER_TRIANGLE, TASK_POINT_PT);
+    struct plot_style mins = plot_marker(palette_black, DLIST_MARKER_SQUARE, TASK_POINT_PT * 0.9);
     int any = 0;
     int decimals = plot_list_decimals(a->angles.v, a->angles.n);
     double lo = a->angles.v[0], hi = a->angles.v[0];
@@ -116,7 +117,7 @@ static void describe(const void *args, const void *results, const char *title, s
         int id = plot_series(p, p2, name, res->x + k * SAMPLES, res->y + k * SAMPLES, SAMPLES,
                              st, NULL);
         plot_series_time(p, id, res->t);
-        double th = deg2rad(a->angles.v[k]);
+        double th = ballistic_deg2rad(a->angles.v[k]);
         for (size_t i = 0; i < SAMPLES; i++) {
             vx[i] = a->u * cos(th);
             vy[i] = a->u * sin(th) - a->g * res->t[i];

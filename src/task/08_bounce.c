@@ -8,6 +8,7 @@
 #include "model/bounce.h"
 #include "task/common.h"
 #include "task/energy.h"
+#include "core/mem.h"
 
 /* The model's inputs, then what the figure alone uses. */
 struct args {
@@ -68,12 +69,12 @@ static void path_twice(const struct bounce_params *bp, const struct bounce_resul
 {
     memset(twice, 0, sizeof *twice);
     for (size_t i = 0, n = 0; i < r->path.n; i++) {
-        struct integ_state s = {r->path.t[i], r->path.x[i], r->path.y[i], r->path.vx[i],
+        struct integrate_state s = {r->path.t[i], r->path.x[i], r->path.y[i], r->path.vx[i],
                                 r->path.vy[i]};
-        trajectory_push(twice, s);
+        integrate_trajectory_push(twice, s);
         if (n < r->ncontacts && s.t == r->contacts[n] && ++n < r->ncontacts) {
             s.vy = -s.vy * bp->e;
-            trajectory_push(twice, s);
+            integrate_trajectory_push(twice, s);
         }
     }
 }
@@ -89,16 +90,16 @@ static void energy(const struct args *a, const struct bounce_result *r, struct q
     energy_add(&f, q, p);
     if (q) {
         /* Each contact's loss, (1 - e^2) of its vertical kinetic energy. */
-        double *loss = ap_malloc((r->ncontacts ? r->ncontacts : 1) * sizeof *loss);
+        double *loss = mem_malloc((r->ncontacts ? r->ncontacts : 1) * sizeof *loss);
         size_t n = 0;
         for (size_t i = 1; i < twice.n; i++)
             if (twice.t[i] == twice.t[i - 1])
                 loss[n++] = 0.5 * a->m * twice.vy[i - 1] * twice.vy[i - 1] *
                             (1 - a->p.e * a->p.e);
-        quantities_add_list(q, "bounce_losses", loss, n);
+        quantity_add_list(q, "bounce_losses", loss, n);
         free(loss);
     }
-    trajectory_free(&twice);
+    integrate_trajectory_free(&twice);
 }
 
 static int run(const void *args, void *results, struct quantities *q, struct ap_err *err)
@@ -106,9 +107,9 @@ static int run(const void *args, void *results, struct quantities *q, struct ap_
     struct bounce_result *r = results;
     if (bounce_run(args, r, err))
         return -1;
-    quantities_add_list(q, "contacts", r->contacts, r->ncontacts);
-    quantities_add(q, "x_end", r->x_end);
-    quantities_add(q, "t_end", r->t_end);
+    quantity_add_list(q, "contacts", r->contacts, r->ncontacts);
+    quantity_add(q, "x_end", r->x_end);
+    quantity_add(q, "t_end", r->t_end);
     if (((const struct args *)args)->energy)
         energy(args, r, q, NULL);
     return 0;
@@ -127,22 +128,22 @@ static void describe(const void *args, const void *results, const char *title, s
     path_twice(bp, r, &twice);
     task_path(p, pn, "path", &twice, bp->launch.g, ((const struct args *)args)->m,
               plot_line(palette_blue, TASK_LINE_PT), text);
-    trajectory_free(&twice);
+    integrate_trajectory_free(&twice);
     plot_format(a, sizeof a, r->t_end);
     plot_format(b, sizeof b, r->x_end);
     snprintf(text, sizeof text, "Contacts: %zu, the last at t = %s s, x = %s m", r->ncontacts,
              a, b);
     /* The contacts as a marker-only series: thinned like per-step markers
      * when many bounces crowd them. */
-    struct plot_style st = plot_marker(palette_vermillion, DL_MARKER_CIRCLE, TASK_POINT_PT);
-    double *zero = ap_calloc(r->ncontacts, sizeof *zero);
+    struct plot_style st = plot_marker(palette_vermillion, DLIST_MARKER_CIRCLE, TASK_POINT_PT);
+    double *zero = mem_calloc(r->ncontacts, sizeof *zero);
     int cid = plot_series(p, pn, "contacts", r->contact_x, zero, r->ncontacts, st, text);
     p->series.v[cid].steps = 1;
     plot_series_time(p, cid, r->contacts);
     p->series.v[cid].marks = 1;
     free(zero);
     if (bp->e == 0)
-        p->note = ap_strdup("e = 0: the ball does not rebound; it stops at its first contact");
+        p->note = mem_strdup("e = 0: the ball does not rebound; it stops at its first contact");
     if (((const struct args *)args)->energy)
         energy(args, r, NULL, p);
 }

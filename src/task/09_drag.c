@@ -8,6 +8,7 @@
 #include "model/drag.h"
 #include "task/common.h"
 #include "task/energy.h"
+#include "core/mem.h"
 
 /* The model's inputs, then what the figure alone uses. */
 struct args {
@@ -58,9 +59,9 @@ static double drag_steps_floor(const struct drag_params *dp)
      * (v = vt tanh(g t / vt)) and stays above it, where drag's rate 2 k |v|
      * holds a step below stability's: rk45's 3.3 / (2 k |v|) (Dormand-
      * Prince's real stability interval), or a fixed step's rate limit
-     * INTEG_MAX_RATE_STEP / (k |v|). */
+     * INTEGRATE_MAX_RATE_STEP / (k |v|). */
     double fall = (h - slowing) / (2 * vt) - 1 / (k * vt);
-    double stable = (dp->method == INTEG_RK45 ? 4.0 : 2 * INTEG_MAX_RATE_STEP) / (k * vt);
+    double stable = (dp->method == INTEGRATE_RK45 ? 4.0 : 2 * INTEGRATE_MAX_RATE_STEP) / (k * vt);
     return fmax(fall, 0) / fmin(dp->dt, stable);
 }
 
@@ -73,19 +74,19 @@ static int check(const void *args, const void **bad, struct ap_err *err)
     /* k near DBL_MAX overflows k |v|^2 at the first step. */
     if (!(drag_k(dp) * dp->launch.u * dp->launch.u < 1e300)) {
         *bad = &dp->m;
-        return ap_fail(err, "the drag constant k = cd rho A / (2 m) is too large (%g 1/m) for "
+        return err_fail(err, "the drag constant k = cd rho A / (2 m) is too large (%g 1/m) for "
                        "numbers to hold: use a heavier ball (m) or less drag (cd, rho, A)",
                        drag_k(dp));
     }
-    if (drag_steps_floor(dp) > INTEG_BUDGET_STEPS) {
+    if (drag_steps_floor(dp) > INTEGRATE_BUDGET_STEPS) {
         *bad = &dp->cd;
-        return ap_fail(err, "drag is so strong (k = %.3g 1/m) that the ball falls at its "
+        return err_fail(err, "drag is so strong (k = %.3g 1/m) that the ball falls at its "
                        "terminal speed, %.3g m/s: the fall from h = %g m alone takes at least "
                        "%.3g steps, more than the %u million an item may take (and drag "
                        "shrinks the steps to %g/(k |v|), so a larger dt does not help): less "
                        "drag (cd, rho or A) or a heavier ball (m) does", drag_k(dp),
                        sqrt(dp->launch.g / drag_k(dp)), dp->launch.h, drag_steps_floor(dp),
-                       INTEG_BUDGET_STEPS / 1000000u, INTEG_MAX_RATE_STEP);
+                       INTEGRATE_BUDGET_STEPS / 1000000u, INTEGRATE_MAX_RATE_STEP);
     }
     struct drag_result r;
     if (drag_run(dp, &r, err)) {
@@ -103,13 +104,13 @@ static int run(const void *args, void *results, struct quantities *q, struct ap_
     dp.work = ((const struct args *)args)->energy; /* the panel's drag work */
     if (drag_run(&dp, r, err))
         return -1;
-    quantities_add(q, "k", r->k);
-    quantities_add_error(q, "R_drag", r->R_drag, r->e_drag.x_land);
-    quantities_add_error(q, "T_drag", r->T_drag, r->e_drag.t_land);
-    quantities_add_error(q, "x_apogee_drag", r->x_apogee_drag, r->e_drag.x_apogee);
-    quantities_add_error(q, "y_apogee_drag", r->y_apogee_drag, r->e_drag.y_apogee);
-    quantities_add_error(q, "R_free", r->R_free, r->e_free.x_land);
-    quantities_add_error(q, "T_free", r->T_free, r->e_free.t_land);
+    quantity_add(q, "k", r->k);
+    quantity_add_error(q, "R_drag", r->R_drag, r->e_drag.x_land);
+    quantity_add_error(q, "T_drag", r->T_drag, r->e_drag.t_land);
+    quantity_add_error(q, "x_apogee_drag", r->x_apogee_drag, r->e_drag.x_apogee);
+    quantity_add_error(q, "y_apogee_drag", r->y_apogee_drag, r->e_drag.y_apogee);
+    quantity_add_error(q, "R_free", r->R_free, r->e_free.x_land);
+    quantity_add_error(q, "T_free", r->T_free, r->e_free.t_land);
     if (((const struct args *)args)->energy) {
         struct energy_flight f = energy_flight_of(&r->drag, dp.m, dp.launch.g);
         energy_add(&f, q, NULL);
@@ -144,8 +145,8 @@ static void drag_forces(struct plot *p, int id, const struct drag_params *dp,
                         const struct trajectory *tr)
 {
     size_t n = tr->n ? tr->n : 1;
-    double *gx = ap_calloc(n, sizeof *gx), *gy = ap_malloc(n * sizeof *gy);
-    double *dx = ap_malloc(n * sizeof *dx), *dy = ap_malloc(n * sizeof *dy);
+    double *gx = mem_calloc(n, sizeof *gx), *gy = mem_malloc(n * sizeof *gy);
+    double *dx = mem_malloc(n * sizeof *dx), *dy = mem_malloc(n * sizeof *dy);
     for (size_t i = 0; i < tr->n; i++)
         gy[i] = -dp->launch.g;
     drag_accel_along(dp, tr, dx, dy);
@@ -194,17 +195,17 @@ static void describe(const void *args, const void *results, const char *title, s
     }
     task_method_line(line, sizeof line, dp->method, dp->dt, dp->rtol);
     plot_info(p, line);
-    if (r->shortened && dp->method != INTEG_RK45) {
+    if (r->shortened && dp->method != INTEGRATE_RK45) {
         snprintf(line, sizeof line, "(%zu steps shortened: strong drag, k|v|\xCE\x94t > %g)",
-                 r->shortened, INTEG_MAX_RATE_STEP);
+                 r->shortened, INTEGRATE_MAX_RATE_STEP);
         plot_info(p, line);
     }
 
     size_t n = r->drag.n > r->free.n ? r->drag.n : r->free.n;
-    double *x = ap_malloc(n * sizeof *x), *y = ap_malloc(n * sizeof *y);
+    double *x = mem_malloc(n * sizeof *x), *y = mem_malloc(n * sizeof *y);
     for (int c = 0; c < 5; c++) {
         int pn = plot_panel(p, panels[c].xlabel, panels[c].ylabel);
-        p->panels.v[pn].title = ap_strdup(panels[c].title);
+        p->panels.v[pn].title = mem_strdup(panels[c].title);
         plot_include(p, pn, 0, 0);
         plot_include(p, pn, 1, 0);
         char name[32];

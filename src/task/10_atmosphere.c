@@ -10,10 +10,11 @@
 #include "model/atmosphere.h"
 #include "task/common.h"
 #include "task/energy.h"
+#include "core/mem.h"
 
 /* The model's inputs, then what the figure alone uses. */
 struct args {
-    struct atmo_params p;
+    struct atmosphere_params p;
     int energy;
 };
 _Static_assert(offsetof(struct args, p) == 0, "the model reads its inputs first");
@@ -47,7 +48,7 @@ static const struct key_spec keys[] = {
     KEY_ENERGY(T, energy),
 };
 #undef T
-_Static_assert(sizeof(enum atmo_model) == sizeof(int) && sizeof(enum atmo_gravity) == sizeof(int),
+_Static_assert(sizeof(enum atmosphere_model) == sizeof(int) && sizeof(enum atmosphere_gravity) == sizeof(int),
                "choice keys fill ints");
 
 static const char *const title_keys[] = {"u", "theta", "h", "object", "cd", "A", "m", "rho0",
@@ -56,123 +57,123 @@ static const char *const title_keys[] = {"u", "theta", "h", "object", "cd", "A",
 /* The three flights took more than the step budget at dt, and not
  * because drag shortened the steps: fly them with a coarser step to learn
  * how long they are, and name the dt that fits. */
-static int name_dt(const struct atmo_params *ap, const void **bad, struct ap_err *err)
+static int name_dt(const struct atmosphere_params *ap, const void **bad, struct ap_err *err)
 {
     *bad = &ap->dt;
-    struct atmo_params probe = *ap;
-    struct atmo_result r;
+    struct atmosphere_params probe = *ap;
+    struct atmosphere_result r;
     struct ap_err e;
     for (int i = 0; i < 6; i++) {
         probe.dt *= 16;
-        if (atmo_run(&probe, &r, &e) != 0)
+        if (atmosphere_run(&probe, &r, &e) != 0)
             continue;
         double span = r.T_free + r.T_const + r.T_alt;
-        atmo_free(&r);
+        atmosphere_free(&r);
         /* The flights' length depends on dt near escape: a suggestion is
          * only made once it has been flown within the budget. */
-        struct atmo_params try = *ap;
-        try.dt = fmax(span / INTEG_BUDGET_STEPS * 1.05, ap->dt * 1.5);
+        struct atmosphere_params try = *ap;
+        try.dt = fmax(span / INTEGRATE_BUDGET_STEPS * 1.05, ap->dt * 1.5);
         for (int j = 0; j < 8 && try.dt < probe.dt; j++, try.dt *= 1.5) {
-            if (atmo_run(&try, &r, &e) == 0) {
-                atmo_free(&r);
-                return ap_fail(err, "dt = %g s takes more than the %u million steps an item "
+            if (atmosphere_run(&try, &r, &e) == 0) {
+                atmosphere_free(&r);
+                return err_fail(err, "dt = %g s takes more than the %u million steps an item "
                                "may take for the three flights (%.4g s in all): use dt >= "
-                               "%.2g s", ap->dt, INTEG_BUDGET_STEPS / 1000000u, span,
+                               "%.2g s", ap->dt, INTEGRATE_BUDGET_STEPS / 1000000u, span,
                                try.dt * 1.005);
             }
         }
-        return ap_fail(err, "dt = %g s takes more than the %u million steps an item may take "
+        return err_fail(err, "dt = %g s takes more than the %u million steps an item may take "
                        "for the three flights; dt = %g s fits", ap->dt,
-                       INTEG_BUDGET_STEPS / 1000000u, probe.dt);
+                       INTEGRATE_BUDGET_STEPS / 1000000u, probe.dt);
     }
-    return ap_fail(err, "dt = %g s takes more than the %u million steps an item may take for "
+    return err_fail(err, "dt = %g s takes more than the %u million steps an item may take for "
                    "the three flights; even dt = %g s does not fit", ap->dt,
-                   INTEG_BUDGET_STEPS / 1000000u, probe.dt);
+                   INTEGRATE_BUDGET_STEPS / 1000000u, probe.dt);
 }
 
 /* As task 9, with the three flights on one step budget. */
 static int check(const void *args, const void **bad, struct ap_err *err)
 {
-    const struct atmo_params *ap = args;
+    const struct atmosphere_params *ap = args;
     const struct launch *l = &ap->launch;
     /* Drag makes a flight shorter, save a light ball sinking from h, so
      * three drag-free flights are the first estimate of the steps. */
     if (task_check_takes_off(l, bad, err) ||
         task_steps_fit(3 * ballistic_flight_time(l), &ap->dt, "the three flights", bad, err))
         return -1;
-    double v_esc = atmo_escape_speed(ap), vy = l->u * sin(l->theta);
+    double v_esc = atmosphere_escape_speed(ap), vy = l->u * sin(l->theta);
     if (!(vy < v_esc)) {
         *bad = &l->u;
-        return ap_fail(err, "the vertical launch speed u sin(theta) = %g m/s reaches the escape "
+        return err_fail(err, "the vertical launch speed u sin(theta) = %g m/s reaches the escape "
                        "speed, %.6g m/s from h = %g m with inverse-square gravity (g = %g "
                        "m/s^2, R_planet = %g m): the drag-free ball never comes down", vy,
                        v_esc, l->h, l->g, ap->R_planet);
     }
-    if (ap->model == ATMO_ISOTHERMAL && !(atmo_scale_height(ap->T0, l->g) > 0)) {
+    if (ap->model == ATMOSPHERE_ISOTHERMAL && !(atmosphere_scale_height(ap->T0, l->g) > 0)) {
         *bad = &ap->T0;
-        return ap_fail(err, "T0 = %g K gives a scale height H = R T0 / (M g) of %g m: the air "
-                       "would vanish at the ground", ap->T0, atmo_scale_height(ap->T0, l->g));
+        return err_fail(err, "T0 = %g K gives a scale height H = R T0 / (M g) of %g m: the air "
+                       "would vanish at the ground", ap->T0, atmosphere_scale_height(ap->T0, l->g));
     }
     double k0 = ap->cd * ap->rho0 * ap->A / (2 * ap->m);
     if (!(k0 * l->u * l->u < 1e300)) {
         *bad = &ap->m;
-        return ap_fail(err, "the drag constant k = cd rho0 A / (2 m) is too large (%g 1/m) "
+        return err_fail(err, "the drag constant k = cd rho0 A / (2 m) is too large (%g 1/m) "
                        "for numbers to hold: use a heavier ball (m) or less drag (cd, rho0, A)",
                        k0);
     }
-    struct atmo_result r;
-    if (atmo_run(ap, &r, err)) {
+    struct atmosphere_result r;
+    if (atmosphere_run(ap, &r, err)) {
         if (!r.over_budget_by_drag)
             return name_dt(ap, bad, err);
         *bad = &ap->cd;
         return -1;
     }
-    atmo_free(&r);
+    atmosphere_free(&r);
     return 0;
 }
 
 struct results {
-    struct atmo_result r;
+    struct atmosphere_result r;
     /* The density at every step of the two drag paths. */
     double *rho_const, *rho_alt;
     double rho_apogee_alt;
 };
 
 /* energy = on: the thinning air's flight, into q or p (energy_add). */
-static void energy(const struct atmo_params *ap, const struct atmo_result *r,
+static void energy(const struct atmosphere_params *ap, const struct atmosphere_result *r,
                    struct quantities *q, struct plot *p)
 {
     struct energy_flight f = energy_flight_of(&r->alt, ap->m, ap->launch.g);
-    if (ap->gravity == ATMO_G_INVERSE_SQUARE)
+    if (ap->gravity == ATMOSPHERE_G_INVERSE_SQUARE)
         f.R = ap->R_planet;
     energy_add(&f, q, p);
 }
 
 static int run(const void *args, void *results, struct quantities *q, struct ap_err *err)
 {
-    const struct atmo_params *ap = args;
+    const struct atmosphere_params *ap = args;
     struct results *res = results;
-    struct atmo_result *r = &res->r;
-    struct atmo_params with = *ap;
+    struct atmosphere_result *r = &res->r;
+    struct atmosphere_params with = *ap;
     with.work = ((const struct args *)args)->energy; /* the panel's drag work */
-    if (atmo_run(&with, r, err))
+    if (atmosphere_run(&with, r, err))
         return -1;
-    quantities_add_error(q, "R_free", r->R_free, r->e[0].x_land);
-    quantities_add_error(q, "R_const", r->R_const, r->e[1].x_land);
-    quantities_add_error(q, "R_alt", r->R_alt, r->e[2].x_land);
-    quantities_add_error(q, "T_free", r->T_free, r->e[0].t_land);
-    quantities_add_error(q, "T_const", r->T_const, r->e[1].t_land);
-    quantities_add_error(q, "T_alt", r->T_alt, r->e[2].t_land);
-    quantities_add_error(q, "y_apogee_const", r->y_apogee_const, r->e[1].y_apogee);
-    quantities_add_error(q, "y_apogee_alt", r->y_apogee_alt, r->e[2].y_apogee);
-    if (ap->model == ATMO_ISOTHERMAL)
-        quantities_add(q, "H", r->H);
-    res->rho_const = ap_malloc(r->cnst.n * sizeof *res->rho_const);
+    quantity_add_error(q, "R_free", r->R_free, r->e[0].x_land);
+    quantity_add_error(q, "R_const", r->R_const, r->e[1].x_land);
+    quantity_add_error(q, "R_alt", r->R_alt, r->e[2].x_land);
+    quantity_add_error(q, "T_free", r->T_free, r->e[0].t_land);
+    quantity_add_error(q, "T_const", r->T_const, r->e[1].t_land);
+    quantity_add_error(q, "T_alt", r->T_alt, r->e[2].t_land);
+    quantity_add_error(q, "y_apogee_const", r->y_apogee_const, r->e[1].y_apogee);
+    quantity_add_error(q, "y_apogee_alt", r->y_apogee_alt, r->e[2].y_apogee);
+    if (ap->model == ATMOSPHERE_ISOTHERMAL)
+        quantity_add(q, "H", r->H);
+    res->rho_const = mem_malloc(r->cnst.n * sizeof *res->rho_const);
     for (size_t i = 0; i < r->cnst.n; i++)
         res->rho_const[i] = ap->rho0;
-    res->rho_alt = ap_malloc(r->alt.n * sizeof *res->rho_alt);
-    atmo_density_along(ap, &r->alt, res->rho_alt);
-    res->rho_apogee_alt = atmo_density(ap, r->y_apogee_alt);
+    res->rho_alt = mem_malloc(r->alt.n * sizeof *res->rho_alt);
+    atmosphere_density_along(ap, &r->alt, res->rho_alt);
+    res->rho_apogee_alt = atmosphere_density(ap, r->y_apogee_alt);
     if (((const struct args *)args)->energy)
         energy(args, r, q, NULL);
     return 0;
@@ -187,11 +188,11 @@ static void speed(const struct trajectory *path, double *x, double *y)
     }
 }
 
-static void info(const struct atmo_params *ap, const struct results *res, struct plot *p)
+static void info(const struct atmosphere_params *ap, const struct results *res, struct plot *p)
 {
-    const struct atmo_result *r = &res->r;
+    const struct atmosphere_result *r = &res->r;
     char line[200], a[32], b[32], c[32];
-    if (ap->model == ATMO_ISOTHERMAL) {
+    if (ap->model == ATMOSPHERE_ISOTHERMAL) {
         plot_format(a, sizeof a, r->H);
         /* T0 as typed (288.15 K), unless it needs a power of ten. */
         if (ap->T0 < 1e5)
@@ -229,37 +230,37 @@ static void info(const struct atmo_params *ap, const struct results *res, struct
     }
     task_method_line(line, sizeof line, ap->method, ap->dt, ap->rtol);
     plot_info(p, line);
-    if (ap->gravity == ATMO_G_INVERSE_SQUARE) {
+    if (ap->gravity == ATMOSPHERE_G_INVERSE_SQUARE) {
         plot_format(a, sizeof a, ap->R_planet / 1e3);
         snprintf(line, sizeof line, "g(y) = g R\xC2\xB2 / (R + y)\xC2\xB2, R = %s km", a);
         plot_info(p, line);
     }
-    if (r->shortened && ap->method != INTEG_RK45) {
+    if (r->shortened && ap->method != INTEGRATE_RK45) {
         snprintf(line, sizeof line, "(%zu steps shortened: strong drag, k|v|\xCE\x94t > %g)",
-                 r->shortened, INTEG_MAX_RATE_STEP);
+                 r->shortened, INTEGRATE_MAX_RATE_STEP);
         plot_info(p, line);
     }
 }
 
 static void describe(const void *args, const void *results, const char *title, struct plot *p)
 {
-    const struct atmo_params *ap = args;
+    const struct atmosphere_params *ap = args;
     const struct results *res = results;
-    const struct atmo_result *r = &res->r;
+    const struct atmosphere_result *r = &res->r;
     plot_init(p, title);
     p->cols = 2;
     info(ap, res, p);
     /* Gravity falls off with height but the ground stays flat: a range past
      * the planet's circumference is no flight over it (task 11 is). */
     double around = 2 * M_PI * ap->R_planet;
-    if (ap->gravity == ATMO_G_INVERSE_SQUARE && r->R_free > around) {
+    if (ap->gravity == ATMOSPHERE_G_INVERSE_SQUARE && r->R_free > around) {
         char a[32], b[32], note[320];
         plot_format(a, sizeof a, r->R_free / 1e3);
         plot_format(b, sizeof b, around / 1e3);
         snprintf(note, sizeof note, "the drag-free range, %s km, passes the planet's "
                  "circumference, %s km: with gravity = inverse_square the ground is still "
                  "flat here, so this is no flight over a planet (task 11 flies one)", a, b);
-        p->note = ap_strdup(note);
+        p->note = mem_strdup(note);
     }
 
     const struct trajectory *paths[3] = {&r->free, &r->cnst, &r->alt};
@@ -270,14 +271,14 @@ static void describe(const void *args, const void *results, const char *title, s
                                          plot_line(palette_blue, TASK_LINE_PT),
                                          task_long_dashed(palette_vermillion, TASK_LINE_PT)};
     int p1 = task_ground_panel(p);
-    p->panels.v[p1].title = ap_strdup("Trajectories");
+    p->panels.v[p1].title = mem_strdup("Trajectories");
     for (int i = 0; i < 3; i++) {
         int id = task_path(p, p1, names[i], paths[i], ap->launch.g, ap->m, styles[i],
                            legends[i]);
         size_t n = paths[i]->n ? paths[i]->n : 1;
-        double *gx = ap_calloc(n, sizeof *gx), *gy = ap_malloc(n * sizeof *gy);
-        double *dx = ap_malloc(n * sizeof *dx), *dy = ap_malloc(n * sizeof *dy);
-        atmo_accel_along(ap, i, paths[i], gy, dx, dy);
+        double *gx = mem_calloc(n, sizeof *gx), *gy = mem_malloc(n * sizeof *gy);
+        double *dx = mem_malloc(n * sizeof *dx), *dy = mem_malloc(n * sizeof *dy);
+        atmosphere_accel_along(ap, i, paths[i], gy, dx, dy);
         plot_series_accel(p, id, gx, gy, i ? dx : NULL, i ? dy : NULL, ap->m);
         free(gx);
         free(gy);
@@ -286,7 +287,7 @@ static void describe(const void *args, const void *results, const char *title, s
     }
 
     int p2 = plot_panel(p, "Altitude y (m)", "Air density \xCF\x81 (kg/m\xC2\xB3)");
-    p->panels.v[p2].title = ap_strdup("Density along the drag paths");
+    p->panels.v[p2].title = mem_strdup("Density along the drag paths");
     plot_include(p, p2, 0, 0);
     plot_include(p, p2, 1, 0);
     /* Up to the apogee and back down the same curve: the balls of the
@@ -300,23 +301,23 @@ static void describe(const void *args, const void *results, const char *title, s
     plot_format_error(a, sizeof a, r->y_apogee_const, r->e[1].y_apogee);
     snprintf(text, sizeof text, "apogee %s m", a);
     plot_point(p, p2, r->y_apogee_const, ap->rho0,
-               plot_marker(palette_blue, DL_MARKER_CIRCLE, TASK_POINT_PT), text, NULL);
+               plot_marker(palette_blue, DLIST_MARKER_CIRCLE, TASK_POINT_PT), text, NULL);
     plot_point_time(p, r->t_apogee_const);
     plot_format_error(a, sizeof a, r->y_apogee_alt, r->e[2].y_apogee);
     snprintf(text, sizeof text, "apogee %s m", a);
     plot_point(p, p2, r->y_apogee_alt, res->rho_apogee_alt,
-               plot_marker(palette_vermillion, DL_MARKER_DIAMOND, TASK_POINT_PT * 1.15), text,
+               plot_marker(palette_vermillion, DLIST_MARKER_DIAMOND, TASK_POINT_PT * 1.15), text,
                NULL);
     plot_point_time(p, r->t_apogee_alt);
 
     int p3 = plot_panel(p, "Time t (s)", "Speed |v| (m/s)");
-    p->panels.v[p3].title = ap_strdup("Speed against time");
+    p->panels.v[p3].title = mem_strdup("Speed against time");
     plot_include(p, p3, 0, 0);
     plot_include(p, p3, 1, 0);
     size_t n = 0;
     for (int i = 0; i < 3; i++)
         n = paths[i]->n > n ? paths[i]->n : n;
-    double *x = ap_malloc(n * sizeof *x), *y = ap_malloc(n * sizeof *y);
+    double *x = mem_malloc(n * sizeof *x), *y = mem_malloc(n * sizeof *y);
     for (int i = 0; i < 3; i++) {
         char name[32];
         snprintf(name, sizeof name, "speed_%s", names[i]);
@@ -333,7 +334,7 @@ static void describe(const void *args, const void *results, const char *title, s
 static void release(void *results)
 {
     struct results *res = results;
-    atmo_free(&res->r);
+    atmosphere_free(&res->r);
     free(res->rho_const);
     free(res->rho_alt);
 }
@@ -342,7 +343,7 @@ static void release(void *results)
  * first estimate too). */
 static double work(const void *args, const void **key)
 {
-    const struct atmo_params *ap = args;
+    const struct atmosphere_params *ap = args;
     *key = &ap->dt;
     return 3 * ballistic_flight_time(&ap->launch) / ap->dt;
 }

@@ -13,6 +13,7 @@
 #include "model/planet.h"
 #include "task/common.h"
 #include "task/energy.h"
+#include "core/mem.h"
 
 /* The model's inputs, and how the globe is seen. */
 struct args {
@@ -75,13 +76,13 @@ static int check(const void *args, const void **bad, struct ap_err *err)
     const struct planet_params *pp = &a->p;
     if (!(a->view_distance > pp->R) && !isnan(a->view_distance)) {
         *bad = &a->view_distance;
-        return ap_fail(err, "view_distance = %g m puts the camera inside the planet "
+        return err_fail(err, "view_distance = %g m puts the camera inside the planet "
                        "(R_planet = %g m); it is measured from the centre", a->view_distance,
                        pp->R);
     }
     if (pp->h == 0 && pp->theta == 0) {
         *bad = &pp->theta;
-        return ap_fail(err, "with h = 0 the ball must be launched above the horizontal (theta "
+        return err_fail(err, "with h = 0 the ball must be launched above the horizontal (theta "
                        "> 0): at theta = 0 it starts on the surface moving along it, and below "
                        "orbital speed it is under the ground at once");
     }
@@ -97,7 +98,7 @@ static int check(const void *args, const void **bad, struct ap_err *err)
      * points to draw for a blot of ink (period = 1 s: 86 400 turns). */
     if (pp->period != 0 && span / fabs(pp->period) > PLANET_TURNS_MAX) {
         *bad = &pp->period;
-        return ap_fail(err, "period = %g s turns the planet %.3g times in the %.4g s the "
+        return err_fail(err, "period = %g s turns the planet %.3g times in the %.4g s the "
                        "flight is followed, winding its ground track round the globe as "
                        "often; at most %d turns: use |period| >= %.3g s, or a shorter t_max",
                        pp->period, span / fabs(pp->period), span, PLANET_TURNS_MAX,
@@ -119,8 +120,8 @@ struct results {
 static void lat_lon(const struct vec3 *v, size_t n, double *lat, double *lon)
 {
     for (size_t i = 0; i < n; i++) {
-        lat[i] = rad2deg(v3_lat(v[i]));
-        lon[i] = rad2deg(v3_lon(v[i]));
+        lat[i] = ballistic_rad2deg(vec3_lat(v[i]));
+        lon[i] = ballistic_rad2deg(vec3_lon(v[i]));
     }
 }
 
@@ -133,7 +134,7 @@ static void energy(const struct args *a, const struct planet_result *r, struct q
                    struct plot *p)
 {
     size_t n = r->path.n ? r->path.n : 1;
-    double *v = ap_malloc(3 * n * sizeof *v);
+    double *v = mem_malloc(3 * n * sizeof *v);
     for (size_t i = 0; i < r->path.n; i++) {
         v[i] = r->path.velocity[i].x;
         v[n + i] = r->path.velocity[i].y;
@@ -154,28 +155,28 @@ static int run(const void *args, void *results, struct quantities *q, struct ap_
     if (planet_run(pp, r, err))
         return -1;
     int lands = r->fate == PLANET_LANDS;
-    quantities_add(q, "lands", lands);
+    quantity_add(q, "lands", lands);
     const struct planet_errors *e = &r->error;
     if (lands)
-        quantities_add_error(q, "T", r->T, e->T);
+        quantity_add_error(q, "T", r->T, e->T);
     else
-        quantities_add(q, "T", r->T); /* the time followed: not a result */
+        quantity_add(q, "T", r->T); /* the time followed: not a result */
     if (lands) {
-        quantities_add_error(q, "lat_land", rad2deg(r->lat_land), rad2deg(e->lat));
-        quantities_add_error(q, "lon_land", rad2deg(r->lon_land), rad2deg(e->lon));
-        quantities_add_error(q, "downrange", r->downrange, e->downrange);
+        quantity_add_error(q, "lat_land", ballistic_rad2deg(r->lat_land), ballistic_rad2deg(e->lat));
+        quantity_add_error(q, "lon_land", ballistic_rad2deg(r->lon_land), ballistic_rad2deg(e->lon));
+        quantity_add_error(q, "downrange", r->downrange, e->downrange);
     }
-    quantities_add_error(q, "y_max", r->y_max, e->y_max);
+    quantity_add_error(q, "y_max", r->y_max, e->y_max);
     if (isfinite(r->east_offset)) {
-        quantities_add_error(q, "east_offset", r->east_offset, e->east);
-        quantities_add_error(q, "north_offset", r->north_offset, e->north);
+        quantity_add_error(q, "east_offset", r->east_offset, e->east);
+        quantity_add_error(q, "north_offset", r->north_offset, e->north);
     }
-    quantities_add(q, "R_flat", r->R_flat);
+    quantity_add(q, "R_flat", r->R_flat);
     size_t n = r->path.n;
-    res->lon = ap_malloc(n * sizeof *res->lon);
-    res->lat = ap_malloc(n * sizeof *res->lat);
-    res->ilon = ap_malloc(n * sizeof *res->ilon);
-    res->ilat = ap_malloc(n * sizeof *res->ilat);
+    res->lon = mem_malloc(n * sizeof *res->lon);
+    res->lat = mem_malloc(n * sizeof *res->lat);
+    res->ilon = mem_malloc(n * sizeof *res->ilon);
+    res->ilat = mem_malloc(n * sizeof *res->ilat);
     lat_lon(r->path.fixed, n, res->lat, res->lon);
     lat_lon(r->path.inertial, n, res->ilat, res->ilon);
     if (pp->theta < M_PI / 2) {
@@ -188,7 +189,7 @@ static int run(const void *args, void *results, struct quantities *q, struct ap_
     frame_view(args, r, &res->view);
     double m[16];
     globe_matrix(&res->view, m);
-    quantities_add_list(q, "camera", m, 16);
+    quantity_add_list(q, "camera", m, 16);
     if (((const struct args *)args)->energy)
         energy(args, r, q, NULL);
     return 0;
@@ -209,8 +210,8 @@ static void offset_text(char *buf, size_t n, double v, double error, double scal
 static void place_text(char *buf, size_t n, const char *what, double lat, double lon)
 {
     char a[32], b[32];
-    plot_format(a, sizeof a, round(rad2deg(lat) * 100) / 100);
-    plot_format(b, sizeof b, round(rad2deg(lon) * 100) / 100);
+    plot_format(a, sizeof a, round(ballistic_rad2deg(lat) * 100) / 100);
+    plot_format(b, sizeof b, round(ballistic_rad2deg(lon) * 100) / 100);
     snprintf(buf, n, "%s (%s" TASK_DEG ", %s" TASK_DEG ")", what, a, b);
 }
 
@@ -290,12 +291,12 @@ struct surface {
 static void surface_line(struct surface *s, size_t *cap, size_t *lcap, size_t n)
 {
     if (s->nlines + 2 > *lcap)
-        s->start = ap_realloc(s->start, (*lcap = 2 * *lcap + 64) * sizeof *s->start);
+        s->start = mem_realloc(s->start, (*lcap = 2 * *lcap + 64) * sizeof *s->start);
     if (s->nlines == 0)
         s->start[0] = 0;
     size_t end = s->start[s->nlines] + n;
     if (end > *cap)
-        s->pts = ap_realloc(s->pts, (*cap = 2 * end) * sizeof *s->pts);
+        s->pts = mem_realloc(s->pts, (*cap = 2 * end) * sizeof *s->pts);
     s->start[++s->nlines] = end;
 }
 
@@ -384,17 +385,17 @@ static void frame_view(const struct args *a, const struct planet_result *r,
     struct vec3 at = r->path.fixed[mid];
     double wide = 0; /* the path's greatest angle from the launch */
     for (size_t i = 0; i < r->path.n; i++)
-        wide = fmax(wide, v3_angle(r->path.fixed[0], r->path.fixed[i]));
+        wide = fmax(wide, vec3_angle(r->path.fixed[0], r->path.fixed[i]));
     if (wide > M_PI / 2) {
         /* Seen from above its middle, a path that goes far round (an
          * orbit) would be edge-on: look from half-way between the launch
          * site and the pole of the flight's plane instead. */
-        struct vec3 n = v3_cross(r->path.inertial[0], r->path.inertial[r->path.n / 4]);
-        if (v3_norm(n) > 0)
-            at = v3_add(v3_unit(n), v3_unit(r->path.fixed[0]));
+        struct vec3 n = vec3_cross(r->path.inertial[0], r->path.inertial[r->path.n / 4]);
+        if (vec3_norm(n) > 0)
+            at = vec3_add(vec3_unit(n), vec3_unit(r->path.fixed[0]));
     }
-    double lat = isnan(a->view_lat) ? v3_lat(at) : a->view_lat;
-    double lon = isnan(a->view_lon) ? v3_lon(at) : a->view_lon;
+    double lat = isnan(a->view_lat) ? vec3_lat(at) : a->view_lat;
+    double lon = isnan(a->view_lon) ? vec3_lon(at) : a->view_lon;
     v->R = R;
     double D = a->view_distance;
     if (isnan(D)) {
@@ -449,12 +450,12 @@ static void globe_mark(struct plot *p, int pn, const struct globe_view *v, struc
 
 static struct plot_style launch_marker(void)
 {
-    return plot_marker(palette_green, DL_MARKER_SQUARE, TASK_POINT_PT);
+    return plot_marker(palette_green, DLIST_MARKER_SQUARE, TASK_POINT_PT);
 }
 
 static struct plot_style landing_marker(void)
 {
-    return plot_marker(palette_vermillion, DL_MARKER_DIAMOND, TASK_POINT_PT * 1.15);
+    return plot_marker(palette_vermillion, DLIST_MARKER_DIAMOND, TASK_POINT_PT * 1.15);
 }
 
 /* What an animation's globe needs after the results are gone: the view at
@@ -489,13 +490,13 @@ static void turning_draw(const void *ctx, int pn, double t, struct plot *p)
     size_t k = 0;
     while (k + 1 < g->n && g->t[k + 1] <= t)
         k++;
-    struct vec3 *pre = ap_malloc((k + 2) * sizeof *pre);
+    struct vec3 *pre = mem_malloc((k + 2) * sizeof *pre);
     memcpy(pre, g->fixed, (k + 1) * sizeof *pre);
     size_t m = k + 1;
     if (k + 1 < g->n && g->t[k + 1] > g->t[k] && t > g->t[k]) {
         double f = (t - g->t[k]) / (g->t[k + 1] - g->t[k]);
-        pre[m++] = v3_add(g->fixed[k], v3_scale(v3_add(g->fixed[k + 1],
-                                                       v3_scale(g->fixed[k], -1)), f));
+        pre[m++] = vec3_add(g->fixed[k], vec3_scale(vec3_add(g->fixed[k + 1],
+                                                       vec3_scale(g->fixed[k], -1)), f));
     }
     struct run_sink done = {p, pn, plot_line(palette_blue, TASK_LINE_PT), "track", NULL, NULL, 0, 0};
     globe_runs(&v, pre, m, add_run, &done);
@@ -523,16 +524,16 @@ static void globe_panel(struct plot *p, const struct planet_params *pp,
 {
     int pn = plot_panel(p, NULL, NULL);
     struct plot_panel *panel = &p->panels.v[pn];
-    panel->title = ap_strdup("The flight over the planet");
+    panel->title = mem_strdup("The flight over the planet");
     panel->bare = panel->equal = panel->has_lim = panel->own_view = 1;
     panel->lim[0] = panel->lim[2] = -1;
     panel->lim[1] = panel->lim[3] = 1;
     struct rgba ocean = {0.84f, 0.91f, 0.99f, 1};
     plot_sphere(p, pn, view->D / view->R, view->scale, ocean);
-    struct turning *g = ap_malloc(sizeof *g);
+    struct turning *g = mem_malloc(sizeof *g);
     *g = (struct turning){*view, {0}, planet_omega(pp->period), r->path.n,
-                          ap_malloc(r->path.n * sizeof *g->fixed),
-                          ap_malloc(r->path.n * sizeof *g->t), r->fate == PLANET_LANDS};
+                          mem_malloc(r->path.n * sizeof *g->fixed),
+                          mem_malloc(r->path.n * sizeof *g->t), r->fate == PLANET_LANDS};
     surface_build(&g->surface, pp->R);
     globe_surface(p, pn, view, &g->surface);
 
@@ -570,16 +571,16 @@ static void altitude_motion(struct plot *p, int s, const struct planet_params *p
                             const struct planet_result *r, double m)
 {
     size_t n = r->path.n ? r->path.n : 1;
-    double *vx = ap_malloc(n * sizeof *vx), *vy = ap_malloc(n * sizeof *vy);
-    double *gx = ap_calloc(n, sizeof *gx), *gy = ap_malloc(n * sizeof *gy);
+    double *vx = mem_malloc(n * sizeof *vx), *vy = mem_malloc(n * sizeof *vy);
+    double *gx = mem_calloc(n, sizeof *gx), *gy = mem_malloc(n * sizeof *gy);
     struct vec3 w = {0, 0, planet_omega(pp->period)};
     for (size_t i = 0; i < r->path.n; i++) {
         struct vec3 x = r->path.inertial[i];
-        double d = v3_norm(x);
-        struct vec3 up = v3_scale(x, 1 / d);
-        struct vec3 rel = v3_add(r->path.velocity[i], v3_scale(v3_cross(w, x), -1));
-        double climb = v3_dot(rel, up);
-        vx[i] = pp->R / d * v3_norm(v3_add(rel, v3_scale(up, -climb)));
+        double d = vec3_norm(x);
+        struct vec3 up = vec3_scale(x, 1 / d);
+        struct vec3 rel = vec3_add(r->path.velocity[i], vec3_scale(vec3_cross(w, x), -1));
+        double climb = vec3_dot(rel, up);
+        vx[i] = pp->R / d * vec3_norm(vec3_add(rel, vec3_scale(up, -climb)));
         vy[i] = climb;
         gy[i] = -pp->GM / (d * d);
     }
@@ -601,11 +602,11 @@ static void describe(const void *args, const void *results, const char *title, s
     p->cols = 2;
     p->clock = 1; /* on the globe, panel 0 */
     if (fate_note(r->fate))
-        p->note = ap_strdup(fate_note(r->fate));
+        p->note = mem_strdup(fate_note(r->fate));
 
     globe_panel(p, pp, r, &res->view);
     int p1 = plot_panel(p, "Longitude (" TASK_DEG ")", "Latitude (" TASK_DEG ")");
-    p->panels.v[p1].title = ap_strdup("Ground track");
+    p->panels.v[p1].title = mem_strdup("Ground track");
     plot_include(p, p1, 0, -180);
     plot_include(p, p1, 0, 180);
     plot_include(p, p1, 1, -90);
@@ -622,10 +623,10 @@ static void describe(const void *args, const void *results, const char *title, s
     track(p, p1, "track", res->lon, res->lat, r->path.t, n,
           plot_line(palette_blue, TASK_LINE_PT), "Ground track (planet-fixed)");
     place_text(text, sizeof text, "Launch", pp->lat, pp->lon);
-    plot_point(p, p1, rad2deg(pp->lon), rad2deg(pp->lat), launch_marker(), NULL, text);
+    plot_point(p, p1, ballistic_rad2deg(pp->lon), ballistic_rad2deg(pp->lat), launch_marker(), NULL, text);
     if (r->fate == PLANET_LANDS) {
         place_text(text, sizeof text, "Landing", r->lat_land, r->lon_land);
-        plot_point(p, p1, rad2deg(r->lon_land), rad2deg(r->lat_land), landing_marker(), NULL,
+        plot_point(p, p1, ballistic_rad2deg(r->lon_land), ballistic_rad2deg(r->lat_land), landing_marker(), NULL,
                    text);
         if (r->path.n)
             plot_point_time(p, r->path.t[r->path.n - 1]);
@@ -633,7 +634,7 @@ static void describe(const void *args, const void *results, const char *title, s
 
     int p2 = plot_panel(p, "Ground distance (m)", "Altitude (m)");
     p->main_panel = p2; /* the user's xlim/ylim/labels mean this one */
-    p->panels.v[p2].title = ap_strdup("Altitude along the flight");
+    p->panels.v[p2].title = mem_strdup("Altitude along the flight");
     plot_include(p, p2, 0, 0);
     plot_include(p, p2, 1, 0);
     int s = plot_series(p, p2, "altitude", r->ground, r->altitude, n,
@@ -687,7 +688,7 @@ static void release(void *results)
     free(res->lat);
     free(res->ilon);
     free(res->ilat);
-    trajectory_free(&res->flat);
+    integrate_trajectory_free(&res->flat);
 }
 
 const struct task task_planet = {

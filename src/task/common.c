@@ -1,5 +1,6 @@
 /* The checks and figure pieces the task files share. */
 #include "task/common.h"
+#include "core/mem.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -14,14 +15,14 @@ int task_check_reach(const double *u_key, double h, const double *g, const doubl
      * axis can label, or not a normal number at all. */
     if (!(u >= 1e-100) || !(R_max >= 1e-100)) {
         *bad = u_key;
-        return ap_fail(err, "u = %g m/s is too slow: the flight's reach (%g m) is below any "
+        return err_fail(err, "u = %g m/s is too slow: the flight's reach (%g m) is below any "
                             "length a figure can show; use u >= 1e-100 m/s (speeds in m/s: "
                             "0.5 is a gentle toss)", u, R_max);
     }
     if (isfinite(R_max) && isfinite(y_max) && isfinite(T) && R_max < 1e100 && T < 1e100)
         return 0;
     *bad = g;
-    return ap_fail(err, "g = %g m/s^2 is too weak for u = %g m/s: the flight's reach "
+    return err_fail(err, "g = %g m/s^2 is too weak for u = %g m/s: the flight's reach "
                         "(%g m) or time (%g s) is not a number a figure can show", *g, u, R_max,
                    T);
 }
@@ -30,7 +31,7 @@ int task_check_takes_off(const struct launch *l, const void **bad, struct ap_err
 {
     if (l->h == 0 && l->theta <= 0) {
         *bad = &l->theta;
-        return ap_fail(err, "with h = 0 the ball must be launched upwards (theta > 0); "
+        return err_fail(err, "with h = 0 the ball must be launched upwards (theta > 0); "
                             "it lands the moment it leaves otherwise");
     }
     return task_check_reach(&l->u, l->h, &l->g, &l->theta, bad, err);
@@ -51,25 +52,25 @@ int task_steps_fit(double span, const double *dt, const char *what, const void *
                    struct ap_err *err)
 {
     double steps = ceil(span / *dt);
-    if (steps <= INTEG_BUDGET_STEPS)
+    if (steps <= INTEGRATE_BUDGET_STEPS)
         return 0;
     *bad = dt;
-    return ap_fail(err, "dt = %g s takes %.3g million steps for %.4g s of %s, more than the "
+    return err_fail(err, "dt = %g s takes %.3g million steps for %.4g s of %s, more than the "
                    "%u million an item may take: use dt >= %.2g s", *dt, steps / 1e6, span,
-                   what, INTEG_BUDGET_STEPS / 1000000u, span / INTEG_BUDGET_STEPS * 1.005);
+                   what, INTEGRATE_BUDGET_STEPS / 1000000u, span / INTEGRATE_BUDGET_STEPS * 1.005);
 }
 
-const char *task_method_name(enum integ_method m)
+const char *task_method_name(enum integrate_method m)
 {
-    return m == INTEG_RK4 ? "rk4" : m == INTEG_RK45 ? "rk45" : "verlet";
+    return m == INTEGRATE_RK4 ? "rk4" : m == INTEGRATE_RK45 ? "rk45" : "verlet";
 }
 
-void task_method_line(char *buf, size_t n, enum integ_method m, double dt, double rtol)
+void task_method_line(char *buf, size_t n, enum integrate_method m, double dt, double rtol)
 {
     char v[32];
-    plot_format_input(v, sizeof v, m == INTEG_RK45 ? rtol : dt);
+    plot_format_input(v, sizeof v, m == INTEGRATE_RK45 ? rtol : dt);
     snprintf(buf, n, "Integrator: %s, %s = %s%s", task_method_name(m),
-             m == INTEG_RK45 ? "rtol" : "\xCE\x94t", v, m == INTEG_RK45 ? "" : " s");
+             m == INTEGRATE_RK45 ? "rtol" : "\xCE\x94t", v, m == INTEGRATE_RK45 ? "" : " s");
 }
 
 int task_ground_panel(struct plot *p)
@@ -120,7 +121,7 @@ void task_target_point(struct plot *p, int panel, double X, double Y)
     plot_format(a, sizeof a, X);
     plot_format(b, sizeof b, Y);
     snprintf(text, sizeof text, "Target (%s, %s) m", a, b);
-    plot_point(p, panel, X, Y, plot_marker(palette_black, DL_MARKER_STAR, 6.0), NULL, text);
+    plot_point(p, panel, X, Y, plot_marker(palette_black, DLIST_MARKER_STAR, 6.0), NULL, text);
 }
 
 void task_unreachable(struct plot *p, double u, double u_min)
@@ -131,7 +132,7 @@ void task_unreachable(struct plot *p, double u, double u_min)
     snprintf(note, sizeof note,
              "Target out of reach: u = %s m/s is below u\xE2\x82\x98\xE1\xB5\xA2\xE2\x82\x99 = "
              "%s m/s; the minimum-speed path is shown", a, b);
-    p->note = ap_strdup(note);
+    p->note = mem_strdup(note);
 }
 
 const char *const task_object_keys[] = {"m", "A", "cd", NULL};

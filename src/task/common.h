@@ -23,9 +23,9 @@
                             "gravitational acceleration", NULL, TASK_FIELD(T, f)}
 #define KEY_DT(d, help, T, f) {"dt", KEY_REAL, d, NULL, 0, 1e3, KEY_MIN_OPEN, "s", help, \
                                NULL, TASK_FIELD(T, f)}
-/* The integrator of tasks that step a flight (enum integ_method), rk45 by
+/* The integrator of tasks that step a flight (enum integrate_method), rk45 by
  * default, and its tolerance. */
-#define KEY_METHOD(T, f) {"method", KEY_CHOICE, INTEG_RK45, NULL, 0, 0, 0, "", \
+#define KEY_METHOD(T, f) {"method", KEY_CHOICE, INTEGRATE_RK45, NULL, 0, 0, 0, "", \
                           "integrator: rk45 (step-controlled to rtol), or verlet or rk4 at " \
                           "the fixed step dt", "verlet,rk4,rk45", TASK_FIELD(T, f)}
 #define KEY_RTOL(T, f) {"rtol", KEY_REAL, DOPRI_RTOL_DEFAULT, NULL, DOPRI_RTOL_MIN, \
@@ -73,13 +73,13 @@ int task_check_launch(const void *args, const void **bad, struct ap_err *err);
 int task_check_target(const void *args, const void **bad, struct ap_err *err);
 
 /* The step budget (integrate.h): `span` seconds of `what` in steps of *dt
- * fit in INTEG_BUDGET_STEPS, or the error blames dt and names the smallest
+ * fit in INTEGRATE_BUDGET_STEPS, or the error blames dt and names the smallest
  * dt that fits. */
 int task_steps_fit(double span, const double *dt, const char *what, const void **bad,
                    struct ap_err *err);
 
 /* KEY_CHOICE fills an int: the enums it fills must be one. */
-_Static_assert(sizeof(enum integ_method) == sizeof(int), "an integrator is an int");
+_Static_assert(sizeof(enum integrate_method) == sizeof(int), "an integrator is an int");
 
 /* `object` (objects.h): m, A and cd of a real object, for tasks 9 and 10. */
 #define KEY_OBJECT(T, f) {"object", KEY_CHOICE, 0, NULL, 0, 0, 0, "", \
@@ -91,11 +91,11 @@ extern const char *const task_object_keys[]; /* m, A, cd */
 void task_object_preset(const struct task *t, struct params *p);
 
 /* The word a scene writes for integrator m ("verlet", "rk4", "rk45"). */
-const char *task_method_name(enum integ_method m);
+const char *task_method_name(enum integrate_method m);
 
 /* "Integrator: rk45, rtol = 1e-09" or "Integrator: verlet, Δt = 0.01 s",
  * for a figure's information lines. */
-void task_method_line(char *buf, size_t n, enum integ_method m, double dt, double rtol);
+void task_method_line(char *buf, size_t n, enum integrate_method m, double dt, double rtol);
 
 /* UTF-8 for the degree sign and theta, for legends. */
 #define TASK_DEG "\xC2\xB0"

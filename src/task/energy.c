@@ -9,6 +9,7 @@
 #include <stdlib.h>
 
 #include "core/err.h"
+#include "core/mem.h"
 #include "task/common.h"
 
 static double potential(const struct energy_flight *f, double y)
@@ -108,11 +109,11 @@ void energy_of(const struct energy_flight *f, struct energy *e)
 {
     size_t n = f->n ? f->n : 1;
     e->n = f->n;
-    e->kinetic = ap_malloc(n * sizeof *e->kinetic);
-    e->potential = ap_malloc(n * sizeof *e->potential);
-    e->total = ap_malloc(n * sizeof *e->total);
+    e->kinetic = mem_malloc(n * sizeof *e->kinetic);
+    e->potential = mem_malloc(n * sizeof *e->potential);
+    e->total = mem_malloc(n * sizeof *e->total);
     e->bounces = f->e > 0;
-    e->lost = f->w || e->bounces ? ap_malloc(n * sizeof *e->lost) : NULL;
+    e->lost = f->w || e->bounces ? mem_malloc(n * sizeof *e->lost) : NULL;
     double lost = 0;
     e->drift = 0;
     for (size_t i = 0; i < f->n; i++) {
@@ -165,23 +166,23 @@ void energy_free(struct energy *e)
 
 void energy_quantities(const struct energy *e, struct quantities *q)
 {
-    quantities_add_records(q, "energy");
+    quantity_add_records(q, "energy");
     for (int k = 0; k < 3 && e->n; k++) {
-        struct qrecord *r = quantities_add_record(q, "energy");
-        qrecord_set(r, "t", e->at[k][0]);
-        qrecord_set(r, "kinetic", e->at[k][1]);
-        qrecord_set(r, "potential", e->at[k][2]);
-        qrecord_set(r, "total", e->at[k][3]);
+        struct quantity_record *r = quantity_add_record(q, "energy");
+        quantity_record_set(r, "t", e->at[k][0]);
+        quantity_record_set(r, "kinetic", e->at[k][1]);
+        quantity_record_set(r, "potential", e->at[k][2]);
+        quantity_record_set(r, "total", e->at[k][3]);
         if (e->lost)
-            qrecord_set(r, e->bounces ? "bounce_loss" : "drag_work", e->at[k][4]);
+            quantity_record_set(r, e->bounces ? "bounce_loss" : "drag_work", e->at[k][4]);
     }
-    quantities_add(q, "energy_drift", e->drift);
+    quantity_add(q, "energy_drift", e->drift);
 }
 
 int energy_panel(struct plot *p, const struct energy_flight *f, const struct energy *e)
 {
     int pn = plot_panel(p, "Time t (s)", "Energy (J)");
-    p->panels.v[pn].title = ap_strdup("Energy");
+    p->panels.v[pn].title = mem_strdup("Energy");
     plot_include(p, pn, 0, 0);
     plot_include(p, pn, 1, 0);
     struct series {

@@ -11,6 +11,7 @@
 
 #include "model/ballistic.h"
 #include "task/table.h"
+#include "core/mem.h"
 
 const struct task *const *task_all(size_t *n)
 {
@@ -53,7 +54,7 @@ int task_key_at(const struct task *t, const void *args, const void *field)
     return -1;
 }
 
-const char *key_choice(const struct key_spec *k, int i, char buf[KEY_WORD_MAX])
+const char *task_key_choice(const struct key_spec *k, int i, char buf[KEY_WORD_MAX])
 {
     const char *c = k->choices;
     for (int w = 0; c && *c; w++) {
@@ -76,7 +77,7 @@ static void parse_default_list(const char *s, struct param_value *v)
     size_t cap = 1;
     for (const char *c = s; *c; c++)
         cap += *c == ',';
-    v->list = ap_malloc(cap * sizeof *v->list);
+    v->list = mem_malloc(cap * sizeof *v->list);
     char *end;
     for (const char *c = s; *c;) {
         v->list[v->n++] = strtod(c, &end);
@@ -130,41 +131,41 @@ static int list_default_ok(const struct key_spec *k)
 int task_check_keys(const struct task *t, struct ap_err *err)
 {
     if (t->nkeys > TASK_MAX_KEYS || t->args_size > TASK_ARGS_MAX)
-        return ap_fail(err, "task %s: %zu keys or %zu bytes of arguments is too many",
+        return err_fail(err, "task %s: %zu keys or %zu bytes of arguments is too many",
                        t->name, t->nkeys, t->args_size);
     for (size_t i = 0; i < t->nkeys; i++) {
         const struct key_spec *k = &t->keys[i];
         char word[KEY_WORD_MAX];
         if (k->size != field_size(k->kind) || k->offset + k->size > t->args_size)
-            return ap_fail(err, "task %s: key %s fills %zu bytes at %zu, not a field of its "
+            return err_fail(err, "task %s: key %s fills %zu bytes at %zu, not a field of its "
                            "kind in the %zu-byte arguments", t->name, k->name, k->size,
                            k->offset, t->args_size);
         if ((k->flags & KEY_AUTO) && k->kind != KEY_REAL)
-            return ap_fail(err, "task %s: key %s is auto but not a real", t->name, k->name);
-        if (k->kind == KEY_CHOICE ? !key_choice(k, (int)k->def, word)
+            return err_fail(err, "task %s: key %s is auto but not a real", t->name, k->name);
+        if (k->kind == KEY_CHOICE ? !task_key_choice(k, (int)k->def, word)
                                   : k->kind != KEY_LIST && !(k->flags & KEY_AUTO) &&
                                         !in_range(k, k->def))
-            return ap_fail(err, "task %s: key %s has its default outside its range", t->name,
+            return err_fail(err, "task %s: key %s has its default outside its range", t->name,
                            k->name);
         if (k->kind == KEY_INT && !(k->min >= INT_MIN && k->max <= INT_MAX))
-            return ap_fail(err, "task %s: whole-number key %s has a range beyond an int",
+            return err_fail(err, "task %s: whole-number key %s has a range beyond an int",
                            t->name, k->name);
-        if (k->kind == KEY_CHOICE && (key_choice(k, CHOICE_MAX, word) || !choices_fit(k)))
-            return ap_fail(err, "task %s: choice key %s has more than %d words or one of "
+        if (k->kind == KEY_CHOICE && (task_key_choice(k, CHOICE_MAX, word) || !choices_fit(k)))
+            return err_fail(err, "task %s: choice key %s has more than %d words or one of "
                            "%d bytes or more", t->name, k->name, CHOICE_MAX, KEY_WORD_MAX);
         if (k->kind == KEY_LIST && !list_default_ok(k))
-            return ap_fail(err, "task %s: list key %s has an empty default or a value outside "
+            return err_fail(err, "task %s: list key %s has an empty default or a value outside "
                            "its range", t->name, k->name);
         for (size_t j = 0; j < i; j++)
             if (strcmp(t->keys[j].name, k->name) == 0 ||
                 (k->offset < t->keys[j].offset + t->keys[j].size &&
                  t->keys[j].offset < k->offset + k->size))
-                return ap_fail(err, "task %s: keys %s and %s share a name or a field", t->name,
+                return err_fail(err, "task %s: keys %s and %s share a name or a field", t->name,
                                t->keys[j].name, k->name);
     }
     for (size_t i = 0; t->title_keys && t->title_keys[i]; i++)
         if (task_key_index(t, t->title_keys[i]) < 0)
-            return ap_fail(err, "task %s: its title lists '%s', which is not one of its keys",
+            return err_fail(err, "task %s: its title lists '%s', which is not one of its keys",
                            t->name, t->title_keys[i]);
     return 0;
 }
@@ -174,14 +175,14 @@ int task_table_check(struct ap_err *err)
     for (size_t i = 0; i < task_table_count; i++) {
         const struct task *t = task_table[i];
         if (t->number != (int)i + 1 || task_table_numbers[i] != t->number)
-            return ap_fail(err, "task %s is number %d in a file numbered %d, at place %zu of "
+            return err_fail(err, "task %s is number %d in a file numbered %d, at place %zu of "
                            "the table: tasks are numbered 1..%zu in order", t->name, t->number,
                            task_table_numbers[i], i + 1, task_table_count);
         if (!t->run || !t->describe || !t->name || !t->title)
-            return ap_fail(err, "task %d has no name, title, run or describe", t->number);
+            return err_fail(err, "task %d has no name, title, run or describe", t->number);
         for (size_t j = 0; j < i; j++)
             if (strcmp(task_table[j]->name, t->name) == 0)
-                return ap_fail(err, "tasks %d and %d are both named '%s'", task_table[j]->number,
+                return err_fail(err, "tasks %d and %d are both named '%s'", task_table[j]->number,
                                t->number, t->name);
         if (task_check_keys(t, err))
             return -1;
@@ -201,13 +202,13 @@ void task_defaults(const struct task *t, struct params *p)
 
 void *task_fill(const struct task *t, const struct params *p)
 {
-    unsigned char *a = ap_calloc(1, t->args_size ? t->args_size : 1);
+    unsigned char *a = mem_calloc(1, t->args_size ? t->args_size : 1);
     for (size_t i = 0; i < t->nkeys; i++) {
         const struct key_spec *k = &t->keys[i];
         unsigned char *f = a + k->offset;
         const struct param_value *v = &p->v[i];
         if (k->kind == KEY_REAL) {
-            double x = (k->flags & KEY_ANGLE) ? deg2rad(v->x) : v->x;
+            double x = (k->flags & KEY_ANGLE) ? ballistic_deg2rad(v->x) : v->x;
             if ((k->flags & KEY_AUTO) && v->line == 0)
                 x = NAN;
             memcpy(f, &x, sizeof x);
@@ -246,7 +247,7 @@ static int preset_hides(const struct task *t, const struct params *values, size_
     return 0;
 }
 
-void params_free(struct params *p)
+void task_params_free(struct params *p)
 {
     for (size_t i = 0; i < TASK_MAX_KEYS; i++) {
         free(p->v[i].list);
@@ -356,7 +357,7 @@ static void title_key(const struct task *t, const struct params *values, int k, 
         sweep_text(&t->keys[k], v, num, sizeof num);
         unit[0] = 0;
     } else if (t->keys[k].kind == KEY_CHOICE) {
-        key_choice(&t->keys[k], (int)v->x, num);
+        task_key_choice(&t->keys[k], (int)v->x, num);
     } else {
         plot_format_input(num, sizeof num, v->x);
     }
@@ -415,13 +416,13 @@ void task_set_title_short(const struct task *t, const struct params *values, str
     free(p->title_short);
     p->title_short = NULL;
     if (p->title && strcmp(p->title, full) == 0 && strcmp(brief, full) != 0)
-        p->title_short = ap_strdup(brief);
+        p->title_short = mem_strdup(brief);
 }
 
 int task_build(const struct task *t, const struct params *values, const void *args,
                const char *title, struct plot *p, struct quantities *q, struct ap_err *err)
 {
-    void *results = ap_calloc(1, t->results_size ? t->results_size : 1);
+    void *results = mem_calloc(1, t->results_size ? t->results_size : 1);
     int rc = t->run(args, results, q, err);
     if (rc == 0) {
         char buf[512];

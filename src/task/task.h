@@ -115,7 +115,7 @@ struct task {
 };
 
 /* The samples an item may take over all its curves and combinations,
- * counting a CSV's rows again: what INTEG_BUDGET_STEPS is to one flight. */
+ * counting a CSV's rows again: what INTEGRATE_BUDGET_STEPS is to one flight. */
 #define TASK_WORK_MAX 8e6
 
 /* All tasks, in number order (1, 2, ...); *n receives their count. */
@@ -153,13 +153,13 @@ void *task_fill(const struct task *t, const struct params *p);
 void task_preset(const struct task *t, struct params *p);
 
 /* Release the lists held by p. */
-void params_free(struct params *p);
+void task_params_free(struct params *p);
 
 #define KEY_WORD_MAX 32
 
 /* The i-th word of a choice key's list (e.g. "rk4") copied into buf, or NULL
  * when there is no such word. */
-const char *key_choice(const struct key_spec *k, int i, char buf[KEY_WORD_MAX]);
+const char *task_key_choice(const struct key_spec *k, int i, char buf[KEY_WORD_MAX]);
 
 /* The default figure title: "Task N: title — u = 10 m/s, θ = 42°, ..."
  * over t's title keys, a swept key's values as a range or list. */

@@ -16,6 +16,7 @@
  * text needs them, and each shaped glyph names its face.
  */
 #include "text/font.h"
+#include "core/mem.h"
 
 #include <fontconfig/fontconfig.h>
 #include <ft2build.h>
@@ -57,9 +58,9 @@ struct face {
     long size_key; /* size currently set on ft, 1/64 px; 0 for none */
 };
 
-struct text_font {
+struct font {
     FT_Library lib;
-    struct face face[TEXT_FACES_MAX];
+    struct face face[FONT_FACES_MAX];
     unsigned nfaces;
     char *pattern;        /* what the font was opened for: the fallbacks' order */
     FcFontSet *fallbacks; /* FcFontSort's list for pattern, made on first need */
@@ -67,14 +68,14 @@ struct text_font {
     struct glyph_info cache[GLYPH_CACHE];
 };
 
-long text_size_key(double size_px)
+long font_size_key(double size_px)
 {
     return lround(size_px * 64.0);
 }
 
 static int set_size(struct face *fc, double size_px)
 {
-    long key = text_size_key(size_px);
+    long key = font_size_key(size_px);
     if (key == fc->size_key)
         return 0;
     if (FT_Set_Char_Size(fc->ft, 0, (FT_F26Dot6)key, 72, 72))
@@ -90,7 +91,7 @@ static int open_face(FT_Library lib, const char *path, int index, struct face *f
     if (FT_New_Face(lib, path, index, &fc->ft))
         return -1;
     FT_Select_Charmap(fc->ft, FT_ENCODING_UNICODE);
-    fc->path = ap_strdup(path);
+    fc->path = mem_strdup(path);
     fc->index = index;
     return 0;
 }
@@ -101,15 +102,15 @@ static char *match_font(const char *pattern, int *index, char **substituted,
     *substituted = NULL;
     if (strchr(pattern, '/')) {
         *index = 0;
-        return ap_strdup(pattern);
+        return mem_strdup(pattern);
     }
     if (!FcInit()) {
-        ap_fail(err, "fontconfig failed to initialise");
+        err_fail(err, "fontconfig failed to initialise");
         return NULL;
     }
     FcPattern *pat = FcNameParse((const FcChar8 *)pattern);
     if (!pat) {
-        ap_fail(err, "'%s' is not a fontconfig font pattern", pattern);
+        err_fail(err, "'%s' is not a fontconfig font pattern", pattern);
         return NULL;
     }
     FcConfigSubstitute(NULL, pat, FcMatchPattern);
@@ -119,7 +120,7 @@ static char *match_font(const char *pattern, int *index, char **substituted,
     char *path = NULL;
     FcChar8 *file = NULL, *want = NULL, *got = NULL;
     if (m && FcPatternGetString(m, FC_FILE, 0, &file) == FcResultMatch) {
-        path = ap_strdup((const char *)file);
+        path = mem_strdup((const char *)file);
         if (FcPatternGetInteger(m, FC_INDEX, 0, index) != FcResultMatch)
             *index = 0;
         if (FcPatternGetString(pat, FC_FAMILY, 0, &want) == FcResultMatch &&
@@ -128,9 +129,9 @@ static char *match_font(const char *pattern, int *index, char **substituted,
             strcasecmp((const char *)want, "sans-serif") != 0 &&
             strcasecmp((const char *)want, "serif") != 0 &&
             strcasecmp((const char *)want, "monospace") != 0)
-            *substituted = ap_strdup((const char *)got);
+            *substituted = mem_strdup((const char *)got);
     } else {
-        ap_fail(err, "fontconfig found no font for '%s'; install fonts-dejavu-core", pattern);
+        err_fail(err, "fontconfig found no font for '%s'; install fonts-dejavu-core", pattern);
     }
     if (m)
         FcPatternDestroy(m);
@@ -138,35 +139,35 @@ static char *match_font(const char *pattern, int *index, char **substituted,
     return path;
 }
 
-int text_font_open(const char *pattern, struct text_font **out, char **substituted,
+int font_open(const char *pattern, struct font **out, char **substituted,
                    struct ap_err *err)
 {
     int index = 0;
     char *path = match_font(pattern, &index, substituted, err);
     if (!path)
         return -1;
-    struct text_font *f = ap_calloc(1, sizeof *f);
+    struct font *f = mem_calloc(1, sizeof *f);
     if (FT_Init_FreeType(&f->lib)) {
         free(path);
         free(f);
-        return ap_fail(err, "FreeType failed to initialise");
+        return err_fail(err, "FreeType failed to initialise");
     }
     if (open_face(f->lib, path, index, &f->face[0])) {
         FT_Done_FreeType(f->lib);
         free(f);
-        ap_fail(err, "cannot load font file '%s' (for font '%s')", path, pattern);
+        err_fail(err, "cannot load font file '%s' (for font '%s')", path, pattern);
         free(path);
         return -1;
     }
     free(path);
     f->nfaces = 1;
     /* A file's fallbacks are those of the default sans-serif font. */
-    f->pattern = ap_strdup(strchr(pattern, '/') ? "sans-serif" : pattern);
+    f->pattern = mem_strdup(strchr(pattern, '/') ? "sans-serif" : pattern);
     *out = f;
     return 0;
 }
 
-void text_font_close(struct text_font *f)
+void font_close(struct font *f)
 {
     if (!f)
         return;
@@ -181,22 +182,22 @@ void text_font_close(struct text_font *f)
     free(f);
 }
 
-unsigned text_font_faces(const struct text_font *f)
+unsigned font_faces(const struct font *f)
 {
     return f->nfaces;
 }
 
-const char *text_font_path(const struct text_font *f, unsigned face)
+const char *font_path(const struct font *f, unsigned face)
 {
     return f->face[face < f->nfaces ? face : 0].path;
 }
 
-int text_font_index(const struct text_font *f, unsigned face)
+int font_index(const struct font *f, unsigned face)
 {
     return f->face[face < f->nfaces ? face : 0].index;
 }
 
-const char *text_font_family(const struct text_font *f, unsigned k, struct text_style *st)
+const char *font_family(const struct font *f, unsigned k, struct font_style *st)
 {
     const FT_Face face = f->face[k < f->nfaces ? k : 0].ft;
     const TT_OS2 *os2 = FT_Get_Sfnt_Table(face, FT_SFNT_OS2);
@@ -242,16 +243,16 @@ static int drawable(unsigned long cp)
 
 /* The face that has cp when face 0 does not: an open fallback, else the
  * first font of FcFontSort's list with cp in its character set, opened now
- * (at most TEXT_FACES_MAX faces). 0 (the chosen face's missing glyph) when
+ * (at most FONT_FACES_MAX faces). 0 (the chosen face's missing glyph) when
  * no installed font has cp. */
-static unsigned fallback_face(struct text_font *f, unsigned long cp)
+static unsigned fallback_face(struct font *f, unsigned long cp)
 {
     if (!drawable(cp))
         return 0;
     for (unsigned k = 1; k < f->nfaces; k++)
         if (FT_Get_Char_Index(f->face[k].ft, cp))
             return k;
-    if (f->nfaces == TEXT_FACES_MAX)
+    if (f->nfaces == FONT_FACES_MAX)
         return 0;
     if (!f->sorted) {
         f->sorted = 1;
@@ -294,7 +295,7 @@ static unsigned fallback_face(struct text_font *f, unsigned long cp)
     return 0;
 }
 
-static const struct glyph_info *glyph_of(struct text_font *f, long key, unsigned long cp)
+static const struct glyph_info *glyph_of(struct font *f, long key, unsigned long cp)
 {
     size_t h = ((size_t)cp * 2654435761u ^ (size_t)key * 40503u) & (GLYPH_CACHE - 1);
     struct glyph_info *g = &f->cache[h];
@@ -320,13 +321,13 @@ static const struct glyph_info *glyph_of(struct text_font *f, long key, unsigned
     return g;
 }
 
-void text_shape(struct text_font *f, double size_px, const char *utf8, struct text_run *run)
+void font_shape(struct font *f, double size_px, const char *utf8, struct font_run *run)
 {
     memset(run, 0, sizeof *run);
-    text_metrics(f, size_px, &run->ascent, &run->descent);
-    long key = text_size_key(size_px);
+    font_metrics(f, size_px, &run->ascent, &run->descent);
+    long key = font_size_key(size_px);
     size_t cap = strlen(utf8) + 1;
-    run->glyphs = ap_malloc(cap * sizeof *run->glyphs);
+    run->glyphs = mem_malloc(cap * sizeof *run->glyphs);
     double pen = 0; /* px */
     unsigned prev = 0, prev_face = 0;
     int inked = 0;
@@ -341,7 +342,7 @@ void text_shape(struct text_font *f, double size_px, const char *utf8, struct te
                 pen += k.x / 64.0;
         }
         int gx = (int)lround(pen);
-        struct text_glyph tg = {g->index, g->face, gx, 0};
+        struct font_glyph tg = {g->index, g->face, gx, 0};
         run->glyphs[run->n++] = tg;
         run->faces |= 1u << g->face;
         if (g->x1 > g->x0) {
@@ -362,23 +363,23 @@ void text_shape(struct text_font *f, double size_px, const char *utf8, struct te
     run->width = (int)lround(pen);
 }
 
-void text_run_free(struct text_run *run)
+void font_run_free(struct font_run *run)
 {
     free(run->glyphs);
     run->glyphs = NULL;
     run->n = 0;
 }
 
-int text_width(struct text_font *f, double size_px, const char *utf8)
+int font_width(struct font *f, double size_px, const char *utf8)
 {
-    struct text_run r;
-    text_shape(f, size_px, utf8, &r);
+    struct font_run r;
+    font_shape(f, size_px, utf8, &r);
     int w = r.width;
-    text_run_free(&r);
+    font_run_free(&r);
     return w;
 }
 
-void text_metrics(struct text_font *f, double size_px, int *ascent, int *descent)
+void font_metrics(struct font *f, double size_px, int *ascent, int *descent)
 {
     set_size(&f->face[0], size_px);
     const FT_Size_Metrics *m = &f->face[0].ft->size->metrics;
@@ -386,15 +387,15 @@ void text_metrics(struct text_font *f, double size_px, int *ascent, int *descent
     *descent = (int)((-m->descender + 32) >> 6);
 }
 
-int text_glyph_bitmap(struct text_font *f, double size_px, unsigned face, unsigned index,
-                      struct text_bitmap *bm)
+int font_glyph_bitmap(struct font *f, double size_px, unsigned face, unsigned index,
+                      struct font_bitmap *bm)
 {
     if (face >= f->nfaces)
         return -1;
     struct face *fc = &f->face[face];
     if (set_size(fc, size_px))
         return -1;
-    if (FT_Load_Glyph(fc->ft, index, load_flags(text_size_key(size_px))))
+    if (FT_Load_Glyph(fc->ft, index, load_flags(font_size_key(size_px))))
         return -1;
     FT_GlyphSlot slot = fc->ft->glyph;
     if (FT_Render_Glyph(slot, FT_RENDER_MODE_NORMAL))
@@ -408,12 +409,12 @@ int text_glyph_bitmap(struct text_font *f, double size_px, unsigned face, unsign
     return 0;
 }
 
-int text_cap_height(struct text_font *f, double size_px)
+int font_cap_height(struct font *f, double size_px)
 {
     struct face *fc = &f->face[0];
     set_size(fc, size_px);
     unsigned gi = FT_Get_Char_Index(fc->ft, 'H');
-    if (gi && !FT_Load_Glyph(fc->ft, gi, load_flags(text_size_key(size_px))))
+    if (gi && !FT_Load_Glyph(fc->ft, gi, load_flags(font_size_key(size_px))))
         return (int)((fc->ft->glyph->metrics.horiBearingY + 32) >> 6);
     return (int)lround(0.72 * size_px);
 }

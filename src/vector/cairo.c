@@ -26,14 +26,15 @@
 
 #include "core/utf8.h"
 #include "text/font.h"
+#include "core/mem.h"
 
 /* A run opens at most 16 fonts (pipeline.c), each with its fallbacks. */
-#define FACES_MAX (16 * TEXT_FACES_MAX)
+#define FACES_MAX (16 * FONT_FACES_MAX)
 
 /* The cairo faces of a document's fonts, opened from the same files: face
  * k of font[i] is face[i]. */
 struct faces {
-    const struct text_font *font[FACES_MAX];
+    const struct font *font[FACES_MAX];
     unsigned k[FACES_MAX];
     cairo_font_face_t *face[FACES_MAX];
     int n;
@@ -48,7 +49,7 @@ struct painter {
 
 /* A cairo face for face k of f: from its file and face index, not its
  * FT_Face, whose size the layout keeps set for its own measuring. */
-static cairo_font_face_t *face_for(struct faces *fs, const struct text_font *f, unsigned k)
+static cairo_font_face_t *face_for(struct faces *fs, const struct font *f, unsigned k)
 {
     for (int i = 0; i < fs->n; i++)
         if (fs->font[i] == f && fs->k[i] == k)
@@ -56,8 +57,8 @@ static cairo_font_face_t *face_for(struct faces *fs, const struct text_font *f, 
     if (fs->n == FACES_MAX)
         return NULL; /* unreachable: see FACES_MAX */
     FcPattern *pat = FcPatternCreate();
-    FcPatternAddString(pat, FC_FILE, (const FcChar8 *)text_font_path(f, k));
-    FcPatternAddInteger(pat, FC_INDEX, text_font_index(f, k));
+    FcPatternAddString(pat, FC_FILE, (const FcChar8 *)font_path(f, k));
+    FcPatternAddInteger(pat, FC_INDEX, font_index(f, k));
     cairo_font_face_t *face = cairo_ft_font_face_create_for_pattern(pat);
     FcPatternDestroy(pat);
     fs->font[fs->n] = f;
@@ -93,13 +94,13 @@ static void line_cb(void *cr, double x, double y)
     cairo_line_to(cr, x, y);
 }
 
-/* Polylines it[0..avail) drawn alike (dl_same_stroke) as one stroke:
+/* Polylines it[0..avail) drawn alike (dlist_same_stroke) as one stroke:
  * where they overlap a pixel is painted once, as the renderer's coverage
  * buffer does. Returns how many items it took. */
-static size_t paint_polylines(struct painter *p, const struct dl_item *it, size_t avail)
+static size_t paint_polylines(struct painter *p, const struct dlist_item *it, size_t avail)
 {
     size_t n = 1;
-    while (n < avail && dl_same_stroke(it, &it[n]))
+    while (n < avail && dlist_same_stroke(it, &it[n]))
         n++;
     cairo_t *cr = p->cr;
     struct vector_path_sink sink = {move_cb, line_cb, cr};
@@ -118,9 +119,9 @@ static size_t paint_polylines(struct painter *p, const struct dl_item *it, size_
     return n;
 }
 
-static void shape_path(cairo_t *cr, enum dl_marker shape, double r, struct dl_point c)
+static void shape_path(cairo_t *cr, enum dlist_marker shape, double r, struct dlist_point c)
 {
-    struct dl_point v[VECTOR_MARKER_MAX];
+    struct dlist_point v[VECTOR_MARKER_MAX];
     int m = vector_marker_shape(shape, r, v);
     if (!m) {
         cairo_new_sub_path(cr);
@@ -136,17 +137,17 @@ static void shape_path(cairo_t *cr, enum dl_marker shape, double r, struct dl_po
 /* Each marker filled, its outline ring (the shape grown by edge_width)
  * under it: the ring is a stroke twice as wide, whose inner half the
  * opaque fill covers, as the shader's ring lies outside the shape. */
-static void paint_markers(struct painter *p, const struct dl_item *it)
+static void paint_markers(struct painter *p, const struct dlist_item *it)
 {
     cairo_t *cr = p->cr;
     double r = it->u.marker.radius, ew = it->u.marker.edge_width;
     int edged = ew > 0 && it->u.marker.edge.a > 0;
     /* The shader's diamond ring is at a distance from its edge lines, so
      * its corners are sharp; the other shapes' rings are round. */
-    cairo_set_line_join(cr, it->u.marker.shape == DL_MARKER_DIAMOND ? CAIRO_LINE_JOIN_MITER
+    cairo_set_line_join(cr, it->u.marker.shape == DLIST_MARKER_DIAMOND ? CAIRO_LINE_JOIN_MITER
                                                                      : CAIRO_LINE_JOIN_ROUND);
     size_t n;
-    struct dl_point *c = vector_marker_points(it, p->dl->width, p->dl->height, &n);
+    struct dlist_point *c = vector_marker_points(it, p->dl->width, p->dl->height, &n);
     for (size_t i = 0; i < n; i++) {
         shape_path(cr, it->u.marker.shape, r, c[i]);
         if (edged) {
@@ -160,10 +161,10 @@ static void paint_markers(struct painter *p, const struct dl_item *it)
     free(c);
 }
 
-static void paint_fill(struct painter *p, const struct dl_item *it)
+static void paint_fill(struct painter *p, const struct dlist_item *it)
 {
     size_t m;
-    struct dl_point *q = vector_guarded_polygon(it->pts, it->n, p->dl->width, p->dl->height, &m);
+    struct dlist_point *q = vector_guarded_polygon(it->pts, it->n, p->dl->width, p->dl->height, &m);
     if (!q)
         return;
     cairo_t *cr = p->cr;
@@ -176,16 +177,16 @@ static void paint_fill(struct painter *p, const struct dl_item *it)
     cairo_fill(cr);
 }
 
-static void paint_rect(struct painter *p, const struct dl_item *it)
+static void paint_rect(struct painter *p, const struct dlist_item *it)
 {
-    struct dl_rect r = vector_rect(it->u.rect);
+    struct dlist_rect r = vector_rect(it->u.rect);
     cairo_rectangle(p->cr, r.x0, r.y0, r.x1 - r.x0, r.y1 - r.y0);
     set_rgba(p, it->color);
     cairo_fill(p->cr);
 }
 
 /* The sphere as an image of the list's pixels, placed on them. */
-static void paint_sphere(struct painter *p, const struct dl_item *it)
+static void paint_sphere(struct painter *p, const struct dlist_item *it)
 {
     struct vector_image img;
     if (vector_sphere_image(it, p->dl->width, p->dl->height, &img))
@@ -208,7 +209,7 @@ static void paint_sphere(struct painter *p, const struct dl_item *it)
     free(img.argb);
 }
 
-/* Bytes of the UTF-8 character at s (valid UTF-8, as ap_utf8_printable
+/* Bytes of the UTF-8 character at s (valid UTF-8, as utf8_printable
  * makes it: its lead byte says). */
 static int char_bytes(const unsigned char *s)
 {
@@ -217,7 +218,7 @@ static int char_bytes(const unsigned char *s)
 
 /* Glyphs [i, j) of run, one face's, with the text they stand for
  * (utf8, chars bytes[i..j)) when it is whole. */
-static void show_glyphs(struct painter *p, const struct dl_item *it, const struct text_run *run,
+static void show_glyphs(struct painter *p, const struct dlist_item *it, const struct font_run *run,
                         size_t i, size_t j, const char *utf8, const int *bytes)
 {
     cairo_font_face_t *face = face_for(&p->faces, it->u.text.font, run->glyphs[i].face);
@@ -228,7 +229,7 @@ static void show_glyphs(struct painter *p, const struct dl_item *it, const struc
     cairo_text_cluster_t *cl = cairo_text_cluster_allocate((int)n);
     int len = 0;
     for (size_t q = 0; q < n; q++) {
-        const struct text_glyph *tg = &run->glyphs[i + q];
+        const struct font_glyph *tg = &run->glyphs[i + q];
         g[q] = (cairo_glyph_t){tg->index, tg->x, tg->y};
         if (utf8) {
             cl[q] = (cairo_text_cluster_t){bytes[i + q], 1};
@@ -248,18 +249,18 @@ static void show_glyphs(struct painter *p, const struct dl_item *it, const struc
 /* A text item: its glyphs in runs of one face each (the chosen face and
  * the fallbacks of characters it lacks), each with the text it shows so
  * that a PDF's text can be searched and copied. */
-static void paint_text(struct painter *p, const struct dl_item *it)
+static void paint_text(struct painter *p, const struct dlist_item *it)
 {
     cairo_t *cr = p->cr;
-    struct text_run run;
-    text_shape(it->u.text.font, it->u.text.size, it->u.text.utf8, &run);
+    struct font_run run;
+    font_shape(it->u.text.font, it->u.text.size, it->u.text.utf8, &run);
     /* The text that goes with the glyphs, one character a glyph as
-     * text_shape makes them; cairo refuses controls and noncharacters. */
+     * font_shape makes them; cairo refuses controls and noncharacters. */
     size_t chars;
-    char *utf8 = ap_utf8_printable(it->u.text.utf8, &chars);
+    char *utf8 = utf8_printable(it->u.text.utf8, &chars);
     int whole = chars == run.n;
-    int *bytes = ap_malloc((run.n ? run.n : 1) * sizeof *bytes);
-    size_t *at = ap_malloc((run.n ? run.n : 1) * sizeof *at);
+    int *bytes = mem_malloc((run.n ? run.n : 1) * sizeof *bytes);
+    size_t *at = mem_malloc((run.n ? run.n : 1) * sizeof *at);
     const unsigned char *s = (const unsigned char *)utf8;
     for (size_t i = 0; i < run.n; i++) {
         at[i] = (size_t)(s - (const unsigned char *)utf8);
@@ -280,7 +281,7 @@ static void paint_text(struct painter *p, const struct dl_item *it)
     free(bytes);
     free(at);
     free(utf8);
-    text_run_free(&run);
+    font_run_free(&run);
 }
 
 static void paint_items(struct painter *p)
@@ -288,7 +289,7 @@ static void paint_items(struct painter *p)
     const struct dlist *dl = p->dl;
     cairo_t *cr = p->cr;
     for (size_t i = 0; i < dl->items.n; i++) {
-        const struct dl_item *it = &dl->items.v[i];
+        const struct dlist_item *it = &dl->items.v[i];
         if (!vector_visible(it))
             continue;
         cairo_save(cr);
@@ -298,12 +299,12 @@ static void paint_items(struct painter *p)
             cairo_clip(cr);
         }
         switch (it->kind) {
-        case DL_POLYLINE: i += paint_polylines(p, it, dl->items.n - i) - 1; break;
-        case DL_MARKERS: paint_markers(p, it); break;
-        case DL_FILL: paint_fill(p, it); break;
-        case DL_RECT: paint_rect(p, it); break;
-        case DL_SPHERE: paint_sphere(p, it); break;
-        case DL_TEXT: paint_text(p, it); break;
+        case DLIST_POLYLINE: i += paint_polylines(p, it, dl->items.n - i) - 1; break;
+        case DLIST_MARKERS: paint_markers(p, it); break;
+        case DLIST_FILL: paint_fill(p, it); break;
+        case DLIST_RECT: paint_rect(p, it); break;
+        case DLIST_SPHERE: paint_sphere(p, it); break;
+        case DLIST_TEXT: paint_text(p, it); break;
         }
         cairo_restore(cr);
     }
@@ -353,7 +354,7 @@ static void eps_date(struct vector_buf *b, long long epoch)
         vector_date(epoch, "%%%%CreationDate: %Y-%m-%dT%H:%M:%SZ\n", line, sizeof line);
         size_t nl = strlen(line), tail = b->len - j;
         if (nl > j - i)
-            vbuf_append(b, line, nl - (j - i)); /* room at the end for the longer line */
+            vector_buf_append(b, line, nl - (j - i)); /* room at the end for the longer line */
         memmove(b->data + i + nl, b->data + j, tail);
         memcpy(b->data + i, line, nl);
         b->len = i + nl + tail;
@@ -377,7 +378,7 @@ static cairo_surface_t *make_surface(const struct dlist *dl, enum vector_format 
         for (int i = 0; i < 4; i++) {
             if (!value[i])
                 continue;
-            char *clean = ap_utf8_printable(value[i], NULL); /* cairo refuses the rest */
+            char *clean = utf8_printable(value[i], NULL); /* cairo refuses the rest */
             cairo_pdf_surface_set_metadata(s, key[i], clean);
             free(clean);
         }
@@ -444,7 +445,7 @@ int vector_cairo(const struct dlist *dl, enum vector_format fmt, const struct ve
         cairo_font_face_destroy(p.faces.face[i]);
     if (st != CAIRO_STATUS_SUCCESS) {
         out->len = 0;
-        return ap_fail(err, "cairo cannot write the %s: %s", fmt == VECTOR_PDF ? "PDF" : "EPS",
+        return err_fail(err, "cairo cannot write the %s: %s", fmt == VECTOR_PDF ? "PDF" : "EPS",
                        cairo_status_to_string(st));
     }
     if (fmt == VECTOR_PDF)

@@ -29,7 +29,7 @@
 struct svg {
     struct vector_buf *out;
     const struct dlist *dl;
-    struct dl_rect clip[CLIPS_MAX]; /* the latest clip paths: id "cN" at N % CLIPS_MAX */
+    struct dlist_rect clip[CLIPS_MAX]; /* the latest clip paths: id "cN" at N % CLIPS_MAX */
     int nclip;                      /* ids handed out */
     struct vector_buf d;            /* a path's d attribute, being built */
 };
@@ -47,15 +47,15 @@ static void num(struct vector_buf *b, double v)
         *--e = 0;
     if (e[-1] == '.')
         *--e = 0;
-    vbuf_printf(b, "%s", strcmp(s, "-0") == 0 ? "0" : s);
+    vector_buf_printf(b, "%s", strcmp(s, "-0") == 0 ? "0" : s);
 }
 
 /* " name="v"" with v a number. */
 static void num_attr(struct vector_buf *b, const char *name, double v)
 {
-    vbuf_printf(b, " %s=\"", name);
+    vector_buf_printf(b, " %s=\"", name);
     num(b, v);
-    vbuf_append(b, "\"", 1);
+    vector_buf_append(b, "\"", 1);
 }
 
 static unsigned byte_of(float v)
@@ -66,7 +66,7 @@ static unsigned byte_of(float v)
 /* A paint attribute ("fill" or "stroke") with its opacity when not 1. */
 static void paint_attr(struct vector_buf *b, const char *what, struct rgba c)
 {
-    vbuf_printf(b, " %s=\"#%02x%02x%02x\"", what, byte_of(c.r), byte_of(c.g), byte_of(c.b));
+    vector_buf_printf(b, " %s=\"#%02x%02x%02x\"", what, byte_of(c.r), byte_of(c.g), byte_of(c.b));
     if (c.a < 1) {
         char name[24];
         snprintf(name, sizeof name, "%s-opacity", what);
@@ -78,11 +78,11 @@ static void paint_attr(struct vector_buf *b, const char *what, struct rgba c)
 static void escaped_char(struct vector_buf *b, char c)
 {
     switch (c) {
-    case '&': vbuf_printf(b, "&amp;"); break;
-    case '<': vbuf_printf(b, "&lt;"); break;
-    case '>': vbuf_printf(b, "&gt;"); break;
-    case '"': vbuf_printf(b, "&quot;"); break;
-    default: vbuf_append(b, &c, 1);
+    case '&': vector_buf_printf(b, "&amp;"); break;
+    case '<': vector_buf_printf(b, "&lt;"); break;
+    case '>': vector_buf_printf(b, "&gt;"); break;
+    case '"': vector_buf_printf(b, "&quot;"); break;
+    default: vector_buf_append(b, &c, 1);
     }
 }
 
@@ -91,13 +91,13 @@ static void escaped_char(struct vector_buf *b, char c)
  * do the other noncharacters, for all of apogee's formats alike. */
 static void escaped(struct vector_buf *b, const char *text)
 {
-    char *clean = ap_utf8_printable(text, NULL);
+    char *clean = utf8_printable(text, NULL);
     for (const char *s = clean; *s; s++)
         escaped_char(b, *s);
     free(clean);
 }
 
-static int same_rect(const struct dl_rect *a, const struct dl_rect *b)
+static int same_rect(const struct dlist_rect *a, const struct dlist_rect *b)
 {
     return a->x0 == b->x0 && a->y0 == b->y0 && a->x1 == b->x1 && a->y1 == b->y1;
 }
@@ -105,39 +105,39 @@ static int same_rect(const struct dl_rect *a, const struct dl_rect *b)
 /* The id of the item's clip path, defining it (before the element that
  * uses it, which the caller has not begun) when it is new. The last
  * CLIPS_MAX are remembered: a figure has a few panels. */
-static int clip_id(struct svg *g, const struct dl_item *it)
+static int clip_id(struct svg *g, const struct dlist_item *it)
 {
     int first = g->nclip > CLIPS_MAX ? g->nclip - CLIPS_MAX : 0;
     for (int i = g->nclip - 1; i >= first; i--)
         if (same_rect(&g->clip[i % CLIPS_MAX], &it->clip))
             return i;
-    const struct dl_rect *r = &it->clip;
+    const struct dlist_rect *r = &it->clip;
     int id = g->nclip++;
     g->clip[id % CLIPS_MAX] = *r;
-    vbuf_printf(g->out, "<clipPath id=\"c%d\"><rect", id);
+    vector_buf_printf(g->out, "<clipPath id=\"c%d\"><rect", id);
     num_attr(g->out, "x", r->x0);
     num_attr(g->out, "y", r->y0);
     num_attr(g->out, "width", r->x1 - r->x0);
     num_attr(g->out, "height", r->y1 - r->y0);
-    vbuf_printf(g->out, "/></clipPath>\n");
+    vector_buf_printf(g->out, "/></clipPath>\n");
     return id;
 }
 
 /* Open element `tag` for item it, with its clip path (defined first when
  * new). */
-static void open_tag(struct svg *g, const char *tag, const struct dl_item *it)
+static void open_tag(struct svg *g, const char *tag, const struct dlist_item *it)
 {
     int id = it->clipped ? clip_id(g, it) : -1;
-    vbuf_printf(g->out, "<%s", tag);
+    vector_buf_printf(g->out, "<%s", tag);
     if (id >= 0)
-        vbuf_printf(g->out, " clip-path=\"url(#c%d)\"", id);
+        vector_buf_printf(g->out, " clip-path=\"url(#c%d)\"", id);
 }
 
 static void d_point(struct svg *g, const char *op, double x, double y)
 {
-    vbuf_append(&g->d, op, 1);
+    vector_buf_append(&g->d, op, 1);
     num(&g->d, x);
-    vbuf_append(&g->d, " ", 1);
+    vector_buf_append(&g->d, " ", 1);
     num(&g->d, y);
 }
 
@@ -153,24 +153,24 @@ static void d_line(void *ctx, double x, double y)
 
 /* Open a <path> for it with the d attribute built in g->d (then emptied);
  * nothing when d is empty: returns 0 then. */
-static int open_path(struct svg *g, const struct dl_item *it, const char *close)
+static int open_path(struct svg *g, const struct dlist_item *it, const char *close)
 {
     if (!g->d.len)
         return 0;
     open_tag(g, "path", it);
-    vbuf_printf(g->out, " d=\"");
-    vbuf_append(g->out, g->d.data, g->d.len);
-    vbuf_printf(g->out, "%s\"", close);
+    vector_buf_printf(g->out, " d=\"");
+    vector_buf_append(g->out, g->d.data, g->d.len);
+    vector_buf_printf(g->out, "%s\"", close);
     g->d.len = 0;
     return 1;
 }
 
-/* Polylines drawn alike (dl_same_stroke) as one path: one stroke paints
+/* Polylines drawn alike (dlist_same_stroke) as one path: one stroke paints
  * each pixel once where they overlap, as the renderer does. */
-static size_t svg_polylines(struct svg *g, const struct dl_item *it, size_t avail)
+static size_t svg_polylines(struct svg *g, const struct dlist_item *it, size_t avail)
 {
     size_t n = 1;
-    while (n < avail && dl_same_stroke(it, &it[n]))
+    while (n < avail && dlist_same_stroke(it, &it[n]))
         n++;
     struct vector_buf *b = g->out;
     struct vector_path_sink sink = {d_move, d_line, g};
@@ -178,58 +178,58 @@ static size_t svg_polylines(struct svg *g, const struct dl_item *it, size_t avai
         vector_guarded_path(it[k].pts, it[k].n, g->dl->width, g->dl->height, &sink);
     if (!open_path(g, it, ""))
         return n; /* nothing of it inside */
-    vbuf_printf(b, " fill=\"none\"");
+    vector_buf_printf(b, " fill=\"none\"");
     paint_attr(b, "stroke", it->color);
     num_attr(b, "stroke-width", it->u.line.width);
-    vbuf_printf(b, " stroke-linecap=\"round\" stroke-linejoin=\"round\"");
+    vector_buf_printf(b, " stroke-linecap=\"round\" stroke-linejoin=\"round\"");
     if (vector_dashed(it)) {
-        vbuf_printf(b, " stroke-dasharray=\"");
+        vector_buf_printf(b, " stroke-dasharray=\"");
         num(b, it->u.line.dash_on);
-        vbuf_append(b, " ", 1);
+        vector_buf_append(b, " ", 1);
         num(b, it->u.line.dash_off);
-        vbuf_append(b, "\"", 1);
+        vector_buf_append(b, "\"", 1);
     }
-    vbuf_printf(b, "/>\n");
+    vector_buf_printf(b, "/>\n");
     return n;
 }
 
 /* One marker's outline: a circle element or a closed path. */
-static void marker_shape(struct vector_buf *b, enum dl_marker shape, double r, struct dl_point c)
+static void marker_shape(struct vector_buf *b, enum dlist_marker shape, double r, struct dlist_point c)
 {
-    struct dl_point v[VECTOR_MARKER_MAX];
+    struct dlist_point v[VECTOR_MARKER_MAX];
     int m = vector_marker_shape(shape, r, v);
     if (!m) {
-        vbuf_printf(b, "<circle");
+        vector_buf_printf(b, "<circle");
         num_attr(b, "cx", c.x);
         num_attr(b, "cy", c.y);
         num_attr(b, "r", r);
         return;
     }
-    vbuf_printf(b, "<path d=\"");
+    vector_buf_printf(b, "<path d=\"");
     for (int i = 0; i < m; i++) {
-        vbuf_append(b, i ? "L" : "M", 1);
+        vector_buf_append(b, i ? "L" : "M", 1);
         num(b, c.x + v[i].x);
-        vbuf_append(b, " ", 1);
+        vector_buf_append(b, " ", 1);
         num(b, c.y + v[i].y);
     }
-    vbuf_printf(b, "Z\"");
+    vector_buf_printf(b, "Z\"");
 }
 
 /* Markers as the cairo backend draws them: the outline ring a stroke of
  * twice the edge width under the opaque fill. */
-static void svg_markers(struct svg *g, const struct dl_item *it)
+static void svg_markers(struct svg *g, const struct dlist_item *it)
 {
     struct vector_buf *b = g->out;
     double r = it->u.marker.radius, ew = it->u.marker.edge_width;
     int edged = ew > 0 && it->u.marker.edge.a > 0;
     size_t n;
-    struct dl_point *c = vector_marker_points(it, g->dl->width, g->dl->height, &n);
+    struct dlist_point *c = vector_marker_points(it, g->dl->width, g->dl->height, &n);
     if (!n) {
         free(c);
         return;
     }
     open_tag(g, "g", it);
-    vbuf_printf(b, ">\n");
+    vector_buf_printf(b, ">\n");
     for (size_t i = 0; i < n; i++) {
         if (edged) {
             marker_shape(b, it->u.marker.shape, r, c[i]);
@@ -237,21 +237,21 @@ static void svg_markers(struct svg *g, const struct dl_item *it)
             paint_attr(b, "stroke", it->u.marker.edge);
             num_attr(b, "stroke-width", 2 * ew);
             /* sharp corners for the diamond, as the shader's ring has */
-            vbuf_printf(b, " stroke-linejoin=\"%s\"/>\n",
-                        it->u.marker.shape == DL_MARKER_DIAMOND ? "miter" : "round");
+            vector_buf_printf(b, " stroke-linejoin=\"%s\"/>\n",
+                        it->u.marker.shape == DLIST_MARKER_DIAMOND ? "miter" : "round");
         }
         marker_shape(b, it->u.marker.shape, r, c[i]);
         paint_attr(b, "fill", it->color);
-        vbuf_printf(b, "/>\n");
+        vector_buf_printf(b, "/>\n");
     }
     free(c);
-    vbuf_printf(b, "</g>\n");
+    vector_buf_printf(b, "</g>\n");
 }
 
-static void svg_fill(struct svg *g, const struct dl_item *it)
+static void svg_fill(struct svg *g, const struct dlist_item *it)
 {
     size_t m;
-    struct dl_point *q = vector_guarded_polygon(it->pts, it->n, g->dl->width, g->dl->height, &m);
+    struct dlist_point *q = vector_guarded_polygon(it->pts, it->n, g->dl->width, g->dl->height, &m);
     if (!q)
         return;
     for (size_t i = 0; i < m; i++)
@@ -259,14 +259,14 @@ static void svg_fill(struct svg *g, const struct dl_item *it)
     free(q);
     if (!open_path(g, it, "Z"))
         return;
-    vbuf_printf(g->out, " fill-rule=\"evenodd\"");
+    vector_buf_printf(g->out, " fill-rule=\"evenodd\"");
     paint_attr(g->out, "fill", it->color);
-    vbuf_printf(g->out, "/>\n");
+    vector_buf_printf(g->out, "/>\n");
 }
 
-static void svg_rect(struct svg *g, const struct dl_item *it)
+static void svg_rect(struct svg *g, const struct dlist_item *it)
 {
-    struct dl_rect r = vector_rect(it->u.rect);
+    struct dlist_rect r = vector_rect(it->u.rect);
     if (!(r.x1 > r.x0 && r.y1 > r.y0))
         return; /* empty: shows nothing */
     struct vector_buf *b = g->out;
@@ -276,7 +276,7 @@ static void svg_rect(struct svg *g, const struct dl_item *it)
     num_attr(b, "width", r.x1 - r.x0);
     num_attr(b, "height", r.y1 - r.y0);
     paint_attr(b, "fill", it->color);
-    vbuf_printf(b, "/>\n");
+    vector_buf_printf(b, "/>\n");
 }
 
 /* base64 of data[0..n), RFC 4648, no line breaks. */
@@ -289,13 +289,13 @@ static void base64(struct vector_buf *b, const unsigned char *data, size_t n)
                      (i + 2 < n ? data[i + 2] : 0);
         char q[4] = {abc[v >> 18 & 63], abc[v >> 12 & 63],
                      i + 1 < n ? abc[v >> 6 & 63] : '=', i + 2 < n ? abc[v & 63] : '='};
-        vbuf_append(b, q, 4);
+        vector_buf_append(b, q, 4);
     }
 }
 
 /* The sphere as an embedded PNG of the list's pixels (cairo encodes it).
  * Returns 0, or -1 with err. */
-static int svg_sphere(struct svg *g, const struct dl_item *it, struct ap_err *err)
+static int svg_sphere(struct svg *g, const struct dlist_item *it, struct ap_err *err)
 {
     struct vector_image img;
     if (vector_sphere_image(it, g->dl->width, g->dl->height, &img))
@@ -309,80 +309,80 @@ static int svg_sphere(struct svg *g, const struct dl_item *it, struct ap_err *er
     if (st == CAIRO_STATUS_SUCCESS) {
         struct vector_buf *b = g->out;
         open_tag(g, "image", it);
-        vbuf_printf(b, " x=\"%d\" y=\"%d\" width=\"%d\" height=\"%d\" "
+        vector_buf_printf(b, " x=\"%d\" y=\"%d\" width=\"%d\" height=\"%d\" "
                     "image-rendering=\"optimizeSpeed\" xlink:href=\"data:image/png;base64,", img.x, img.y, img.w, img.h);
         base64(b, png.data, png.len);
-        vbuf_printf(b, "\"/>\n");
+        vector_buf_printf(b, "\"/>\n");
     }
     free(png.data);
     return st == CAIRO_STATUS_SUCCESS
-               ? 0 : ap_fail(err, "cannot encode the globe's image: %s", cairo_status_to_string(st));
+               ? 0 : err_fail(err, "cannot encode the globe's image: %s", cairo_status_to_string(st));
 }
 
 /* A family name as a CSS string (no quote or backslash in it). */
 static void font_name(struct vector_buf *b, const char *family)
 {
-    vbuf_printf(b, "'");
+    vector_buf_printf(b, "'");
     for (const char *c = family; *c; c++)
         if (*c != '\'' && *c != '\\')
             escaped_char(b, *c);
-    vbuf_printf(b, "'");
+    vector_buf_printf(b, "'");
 }
 
-static void svg_text(struct svg *g, const struct dl_item *it)
+static void svg_text(struct svg *g, const struct dlist_item *it)
 {
     struct vector_buf *b = g->out;
-    struct text_run run;
-    text_shape(it->u.text.font, it->u.text.size, it->u.text.utf8, &run);
-    struct text_style st;
-    const char *family = text_font_family(it->u.text.font, 0, &st);
+    struct font_run run;
+    font_shape(it->u.text.font, it->u.text.size, it->u.text.utf8, &run);
+    struct font_style st;
+    const char *family = font_family(it->u.text.font, 0, &st);
     /* A clip on a rotated <text> would be taken in its rotated space: the
      * clip goes on a group around it. */
     int group = it->clipped && it->u.text.vertical;
     if (group) {
         open_tag(g, "g", it);
-        vbuf_printf(b, ">");
-        vbuf_printf(b, "<text");
+        vector_buf_printf(b, ">");
+        vector_buf_printf(b, "<text");
     } else {
         open_tag(g, "text", it);
     }
     if (it->u.text.vertical)
-        vbuf_printf(b, " transform=\"translate(%d %d) rotate(-90)\" y=\"0\"", it->u.text.x,
+        vector_buf_printf(b, " transform=\"translate(%d %d) rotate(-90)\" y=\"0\"", it->u.text.x,
                     it->u.text.y);
     else
-        vbuf_printf(b, " y=\"%d\"", it->u.text.y);
+        vector_buf_printf(b, " y=\"%d\"", it->u.text.y);
     int ox = it->u.text.vertical ? 0 : it->u.text.x;
-    vbuf_printf(b, " x=\"");
+    vector_buf_printf(b, " x=\"");
     for (size_t i = 0; i < run.n; i++)
-        vbuf_printf(b, i ? " %d" : "%d", ox + run.glyphs[i].x);
+        vector_buf_printf(b, i ? " %d" : "%d", ox + run.glyphs[i].x);
     if (!run.n)
-        vbuf_printf(b, "%d", ox);
-    vbuf_printf(b, "\" font-family=\"");
+        vector_buf_printf(b, "%d", ox);
+    vector_buf_printf(b, "\" font-family=\"");
     font_name(b, family);
     /* The fallbacks the run draws characters from, in the order it uses
      * them: a viewer with those fonts draws the same glyphs. */
-    for (unsigned k = 1; k < TEXT_FACES_MAX; k++)
+    for (unsigned k = 1; k < FONT_FACES_MAX; k++)
         if (run.faces & 1u << k) {
-            struct text_style fst;
-            vbuf_printf(b, ", ");
-            font_name(b, text_font_family(it->u.text.font, k, &fst));
+            struct font_style fst;
+            vector_buf_printf(b, ", ");
+            font_name(b, font_family(it->u.text.font, k, &fst));
         }
-    vbuf_printf(b, ", %s\"", st.generic);
+    vector_buf_printf(b, ", %s\"", st.generic);
     num_attr(b, "font-size", it->u.text.size);
     static const char *const stretch[] = {"", "ultra-condensed", "extra-condensed", "condensed",
                                           "semi-condensed", "normal", "semi-expanded",
                                           "expanded", "extra-expanded", "ultra-expanded"};
     if (st.weight != 400)
-        vbuf_printf(b, " font-weight=\"%d\"", st.weight);
+        vector_buf_printf(b, " font-weight=\"%d\"", st.weight);
     if (st.width != 5)
-        vbuf_printf(b, " font-stretch=\"%s\"", stretch[st.width]);
+        vector_buf_printf(b, " font-stretch=\"%s\"", stretch[st.width]);
     if (st.italic)
-        vbuf_printf(b, " font-style=\"italic\"");
+        vector_buf_printf(b, " font-style=\"italic\"");
     paint_attr(b, "fill", it->color);
-    vbuf_printf(b, ">");
+    vector_buf_printf(b, ">");
     escaped(b, it->u.text.utf8);
-    vbuf_printf(b, group ? "</text></g>\n" : "</text>\n");
-    text_run_free(&run);
+    vector_buf_printf(b, group ? "</text></g>\n" : "</text>\n");
+    font_run_free(&run);
 }
 
 int vector_svg(const struct dlist *dl, const struct vector_doc *doc, struct vector_buf *out,
@@ -390,69 +390,69 @@ int vector_svg(const struct dlist *dl, const struct vector_doc *doc, struct vect
 {
     struct svg g = {.out = out, .dl = dl};
     double vw = doc->width_pt * doc->dpi / 72, vh = doc->height_pt * doc->dpi / 72;
-    vbuf_printf(out, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+    vector_buf_printf(out, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
                 "<svg xmlns=\"http://www.w3.org/2000/svg\" "
                 "xmlns:xlink=\"http://www.w3.org/1999/xlink\" version=\"1.1\"");
-    vbuf_printf(out, " width=\"");
+    vector_buf_printf(out, " width=\"");
     num(out, doc->width_pt);
-    vbuf_printf(out, "pt\" height=\"");
+    vector_buf_printf(out, "pt\" height=\"");
     num(out, doc->height_pt);
-    vbuf_printf(out, "pt\" viewBox=\"0 0 ");
+    vector_buf_printf(out, "pt\" viewBox=\"0 0 ");
     num(out, vw);
-    vbuf_append(out, " ", 1);
+    vector_buf_append(out, " ", 1);
     num(out, vh);
-    vbuf_printf(out, "\" xml:space=\"preserve\"");
+    vector_buf_printf(out, "\" xml:space=\"preserve\"");
     /* An image to a screen reader, named by its title and described by
      * the alternative text; where it came from is metadata. */
     if (doc->alt)
-        vbuf_printf(out, " role=\"img\" aria-labelledby=\"%s\"",
+        vector_buf_printf(out, " role=\"img\" aria-labelledby=\"%s\"",
                     doc->title ? "apogee-title apogee-desc" : "apogee-desc");
-    vbuf_printf(out, ">\n");
+    vector_buf_printf(out, ">\n");
     if (doc->title) {
-        vbuf_printf(out, "<title id=\"apogee-title\">");
+        vector_buf_printf(out, "<title id=\"apogee-title\">");
         escaped(out, doc->title);
-        vbuf_printf(out, "</title>\n");
+        vector_buf_printf(out, "</title>\n");
     }
     if (doc->alt) {
-        vbuf_printf(out, "<desc id=\"apogee-desc\">");
+        vector_buf_printf(out, "<desc id=\"apogee-desc\">");
         escaped(out, doc->alt);
-        vbuf_printf(out, "</desc>\n");
+        vector_buf_printf(out, "</desc>\n");
     }
-    vbuf_printf(out, doc->alt ? "<metadata>" : "<desc>");
+    vector_buf_printf(out, doc->alt ? "<metadata>" : "<desc>");
     if (doc->subject) {
         escaped(out, doc->subject);
-        vbuf_printf(out, "; ");
+        vector_buf_printf(out, "; ");
     }
     escaped(out, doc->creator);
     char date[40];
     vector_date(doc->epoch, "; %Y-%m-%dT%H:%M:%SZ", date, sizeof date);
-    vbuf_printf(out, "%s", date);
-    vbuf_printf(out, doc->alt ? "</metadata>\n" : "</desc>\n");
-    vbuf_printf(out, "<rect x=\"0\" y=\"0\"");
+    vector_buf_printf(out, "%s", date);
+    vector_buf_printf(out, doc->alt ? "</metadata>\n" : "</desc>\n");
+    vector_buf_printf(out, "<rect x=\"0\" y=\"0\"");
     num_attr(out, "width", vw);
     num_attr(out, "height", vh);
     paint_attr(out, "fill", (struct rgba){dl->background.r, dl->background.g,
                                           dl->background.b, 1});
-    vbuf_printf(out, "/>\n");
+    vector_buf_printf(out, "/>\n");
     for (size_t i = 0; i < dl->items.n; i++) {
-        const struct dl_item *it = &dl->items.v[i];
+        const struct dlist_item *it = &dl->items.v[i];
         if (!vector_visible(it))
             continue;
         switch (it->kind) {
-        case DL_POLYLINE: i += svg_polylines(&g, it, dl->items.n - i) - 1; break;
-        case DL_MARKERS: svg_markers(&g, it); break;
-        case DL_FILL: svg_fill(&g, it); break;
-        case DL_RECT: svg_rect(&g, it); break;
-        case DL_SPHERE:
+        case DLIST_POLYLINE: i += svg_polylines(&g, it, dl->items.n - i) - 1; break;
+        case DLIST_MARKERS: svg_markers(&g, it); break;
+        case DLIST_FILL: svg_fill(&g, it); break;
+        case DLIST_RECT: svg_rect(&g, it); break;
+        case DLIST_SPHERE:
             if (svg_sphere(&g, it, err)) {
                 free(g.d.data);
                 return -1;
             }
             break;
-        case DL_TEXT: svg_text(&g, it); break;
+        case DLIST_TEXT: svg_text(&g, it); break;
         }
     }
-    vbuf_printf(out, "</svg>\n");
+    vector_buf_printf(out, "</svg>\n");
     free(g.d.data);
     return 0;
 }

@@ -1,5 +1,6 @@
 /* Vector output: the backends' dispatch and what they share. */
 #include "vector/backend.h"
+#include "core/mem.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -12,7 +13,7 @@ int vector_write(const struct dlist *dl, enum vector_format fmt, const struct ve
                  struct vector_buf *out, struct ap_err *err)
 {
     if (!(doc->width_pt > 0 && doc->height_pt > 0 && doc->dpi > 0))
-        return ap_fail(err, "internal: a %gx%g pt page at %g dpi", doc->width_pt,
+        return err_fail(err, "internal: a %gx%g pt page at %g dpi", doc->width_pt,
                        doc->height_pt, doc->dpi);
     return fmt == VECTOR_SVG ? vector_svg(dl, doc, out, err)
                              : vector_cairo(dl, fmt, doc, out, err);
@@ -22,24 +23,24 @@ int vector_write(const struct dlist *dl, enum vector_format fmt, const struct ve
 
 int vector_buf_write(void *closure, const unsigned char *data, unsigned int length)
 {
-    vbuf_append(closure, data, length);
+    vector_buf_append(closure, data, length);
     return 0; /* CAIRO_STATUS_SUCCESS */
 }
 
-void vbuf_append(struct vector_buf *b, const void *data, size_t n)
+void vector_buf_append(struct vector_buf *b, const void *data, size_t n)
 {
     if (b->len + n > b->cap) {
         size_t cap = b->cap ? b->cap : 1 << 16;
         while (cap < b->len + n)
             cap *= 2;
-        b->data = ap_realloc(b->data, cap);
+        b->data = mem_realloc(b->data, cap);
         b->cap = cap;
     }
     memcpy(b->data + b->len, data, n);
     b->len += n;
 }
 
-void vbuf_printf(struct vector_buf *b, const char *fmt, ...)
+void vector_buf_printf(struct vector_buf *b, const char *fmt, ...)
 {
     char small[512];
     va_list ap;
@@ -49,14 +50,14 @@ void vbuf_printf(struct vector_buf *b, const char *fmt, ...)
     if (k < 0)
         return;
     if ((size_t)k < sizeof small) {
-        vbuf_append(b, small, (size_t)k);
+        vector_buf_append(b, small, (size_t)k);
         return;
     }
-    char *big = ap_malloc((size_t)k + 1);
+    char *big = mem_malloc((size_t)k + 1);
     va_start(ap, fmt);
     vsnprintf(big, (size_t)k + 1, fmt, ap);
     va_end(ap);
-    vbuf_append(b, big, (size_t)k);
+    vector_buf_append(b, big, (size_t)k);
     free(big);
 }
 
@@ -76,34 +77,34 @@ void vector_date(long long epoch, const char *fmt, char *out, size_t n)
 /* A star polygon as shaders/marker.frag's sd_star walks it: `points` outer
  * vertices at radius r and as many inner ones at r * inner, the first
  * point straight up (y down). */
-static int star(int points, double r, double inner, struct dl_point out[])
+static int star(int points, double r, double inner, struct dlist_point out[])
 {
     for (int i = 1; i <= 2 * points; i++) {
         double ang = M_PI * i / points - M_PI / 2, rad = i % 2 == 0 ? r : r * inner;
-        out[i - 1] = (struct dl_point){rad * cos(ang), rad * sin(ang)};
+        out[i - 1] = (struct dlist_point){rad * cos(ang), rad * sin(ang)};
     }
     return 2 * points;
 }
 
-int vector_marker_shape(enum dl_marker shape, double r, struct dl_point out[])
+int vector_marker_shape(enum dlist_marker shape, double r, struct dlist_point out[])
 {
     switch (shape) {
-    case DL_MARKER_SQUARE: {
+    case DLIST_MARKER_SQUARE: {
         double h = 0.80 * r;
-        out[0] = (struct dl_point){-h, -h};
-        out[1] = (struct dl_point){h, -h};
-        out[2] = (struct dl_point){h, h};
-        out[3] = (struct dl_point){-h, h};
+        out[0] = (struct dlist_point){-h, -h};
+        out[1] = (struct dlist_point){h, -h};
+        out[2] = (struct dlist_point){h, h};
+        out[3] = (struct dlist_point){-h, h};
         return 4;
     }
-    case DL_MARKER_DIAMOND:
-        out[0] = (struct dl_point){0, -r};
-        out[1] = (struct dl_point){r, 0};
-        out[2] = (struct dl_point){0, r};
-        out[3] = (struct dl_point){-r, 0};
+    case DLIST_MARKER_DIAMOND:
+        out[0] = (struct dlist_point){0, -r};
+        out[1] = (struct dlist_point){r, 0};
+        out[2] = (struct dlist_point){0, r};
+        out[3] = (struct dlist_point){-r, 0};
         return 4;
-    case DL_MARKER_TRIANGLE: return star(3, r * 1.2, 0.5, out); /* inner = cos 60 degrees */
-    case DL_MARKER_STAR: return star(5, r * 1.25, 0.42, out);
+    case DLIST_MARKER_TRIANGLE: return star(3, r * 1.2, 0.5, out); /* inner = cos 60 degrees */
+    case DLIST_MARKER_STAR: return star(5, r * 1.25, 0.42, out);
     default: return 0;
     }
 }
@@ -122,20 +123,20 @@ static struct guard guard_box(int w, int h)
     return (struct guard){-g, -g, w + g, h + g};
 }
 
-static int near_image(struct guard g, struct dl_point p)
+static int near_image(struct guard g, struct dlist_point p)
 {
     return vector_finite(p) && p.x >= g.x0 && p.x <= g.x1 && p.y >= g.y0 && p.y <= g.y1;
 }
 
-struct dl_point *vector_marker_points(const struct dl_item *it, int w, int h, size_t *n)
+struct dlist_point *vector_marker_points(const struct dlist_item *it, int w, int h, size_t *n)
 {
     struct guard g = guard_box(w, h);
     int opaque = it->color.a >= 1 && (it->u.marker.edge_width <= 0 || it->u.marker.edge.a >= 1 ||
                                       it->u.marker.edge.a <= 0);
-    struct dl_point *out = ap_malloc((it->n ? it->n : 1) * sizeof *out);
+    struct dlist_point *out = mem_malloc((it->n ? it->n : 1) * sizeof *out);
     size_t m = 0;
     for (size_t i = 0; i < it->n; i++) {
-        struct dl_point p = it->pts[i];
+        struct dlist_point p = it->pts[i];
         if (!near_image(g, p))
             continue;
         if (opaque && m && fabs(p.x - out[m - 1].x) < 0.1 && fabs(p.y - out[m - 1].y) < 0.1)
@@ -146,29 +147,29 @@ struct dl_point *vector_marker_points(const struct dl_item *it, int w, int h, si
     return out;
 }
 
-int vector_visible(const struct dl_item *it)
+int vector_visible(const struct dlist_item *it)
 {
-    if (it->kind == DL_POLYLINE && !(it->u.line.width > 0 && isfinite(it->u.line.width)))
+    if (it->kind == DLIST_POLYLINE && !(it->u.line.width > 0 && isfinite(it->u.line.width)))
         return 0;
-    if (it->kind == DL_MARKERS && it->u.marker.edge_width > 0 && it->u.marker.edge.a > 0)
+    if (it->kind == DLIST_MARKERS && it->u.marker.edge_width > 0 && it->u.marker.edge.a > 0)
         return 1;
     return it->color.a > 0;
 }
 
-struct dl_rect vector_rect(struct dl_rect r)
+struct dlist_rect vector_rect(struct dlist_rect r)
 {
-    return (struct dl_rect){fmin(r.x0, r.x1), fmin(r.y0, r.y1), fmax(r.x0, r.x1),
+    return (struct dlist_rect){fmin(r.x0, r.x1), fmin(r.y0, r.y1), fmax(r.x0, r.x1),
                             fmax(r.y0, r.y1)};
 }
 
-int vector_dashed(const struct dl_item *it)
+int vector_dashed(const struct dlist_item *it)
 {
     double on = it->u.line.dash_on, off = it->u.line.dash_off;
     return off > 0 && on >= 0 && isfinite(on) && isfinite(off);
 }
 
 /* Liang-Barsky: the part [*t0, *t1] of a + t (b - a) inside g; 0 if none. */
-static int clip_segment(struct guard g, struct dl_point a, struct dl_point b, double *t0,
+static int clip_segment(struct guard g, struct dlist_point a, struct dlist_point b, double *t0,
                         double *t1)
 {
     double dx = b.x - a.x, dy = b.y - a.y;
@@ -193,13 +194,13 @@ static int clip_segment(struct guard g, struct dl_point a, struct dl_point b, do
     return *t0 <= *t1;
 }
 
-void vector_guarded_path(const struct dl_point *pts, size_t n, int w, int h,
+void vector_guarded_path(const struct dlist_point *pts, size_t n, int w, int h,
                          const struct vector_path_sink *sink)
 {
     struct guard g = guard_box(w, h);
     int open = 0; /* a piece is open and ends at pts[i] */
     for (size_t i = 0; i + 1 < n; i++) {
-        struct dl_point a = pts[i], b = pts[i + 1];
+        struct dlist_point a = pts[i], b = pts[i + 1];
         double t0, t1;
         if (!vector_finite(a) || !vector_finite(b) || !clip_segment(g, a, b, &t0, &t1)) {
             open = 0;
@@ -214,30 +215,30 @@ void vector_guarded_path(const struct dl_point *pts, size_t n, int w, int h,
 
 /* One Sutherland-Hodgman pass: the part of in[0..n) on the inside of the
  * line coordinate `axis` (0 x, 1 y) = v, inside being >= when keep_above. */
-static size_t clip_polygon_edge(const struct dl_point *in, size_t n, int axis, double v,
-                                int keep_above, struct dl_point *out)
+static size_t clip_polygon_edge(const struct dlist_point *in, size_t n, int axis, double v,
+                                int keep_above, struct dlist_point *out)
 {
     size_t m = 0;
     for (size_t i = 0; i < n; i++) {
-        struct dl_point a = in[i], b = in[(i + 1) % n];
+        struct dlist_point a = in[i], b = in[(i + 1) % n];
         double ca = axis ? a.y : a.x, cb = axis ? b.y : b.x;
         int ia = keep_above ? ca >= v : ca <= v, ib = keep_above ? cb >= v : cb <= v;
         if (ia)
             out[m++] = a;
         if (ia != ib) {
             double t = (v - ca) / (cb - ca);
-            out[m++] = (struct dl_point){a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)};
+            out[m++] = (struct dlist_point){a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)};
         }
     }
     return m;
 }
 
-struct dl_point *vector_guarded_polygon(const struct dl_point *pts, size_t n, int w, int h,
+struct dlist_point *vector_guarded_polygon(const struct dlist_point *pts, size_t n, int w, int h,
                                         size_t *out_n)
 {
     struct guard g = guard_box(w, h);
     size_t m = 0;
-    struct dl_point *a = ap_malloc((n ? n : 1) * sizeof *a);
+    struct dlist_point *a = mem_malloc((n ? n : 1) * sizeof *a);
     for (size_t i = 0; i < n; i++)
         if (vector_finite(pts[i]))
             a[m++] = pts[i];
@@ -248,7 +249,7 @@ struct dl_point *vector_guarded_polygon(const struct dl_point *pts, size_t n, in
         double v;
     } pass[4] = {{0, 1, g.x0}, {0, 0, g.x1}, {1, 1, g.y0}, {1, 0, g.y1}};
     for (int k = 0; k < 4 && m; k++) {
-        struct dl_point *b = ap_malloc(2 * m * sizeof *b);
+        struct dlist_point *b = mem_malloc(2 * m * sizeof *b);
         m = clip_polygon_edge(a, m, pass[k].axis, pass[k].v, pass[k].keep_above, b);
         free(a);
         a = b;
@@ -270,14 +271,14 @@ static uint32_t unorm8(double v)
     return (uint32_t)lround(fmin(fmax(v, 0.0), 1.0) * 255.0);
 }
 
-int vector_sphere_image(const struct dl_item *it, int w, int h, struct vector_image *img)
+int vector_sphere_image(const struct dlist_item *it, int w, int h, struct vector_image *img)
 {
     memset(img, 0, sizeof *img);
     double ppu = it->u.sphere.px_per_unit, d = it->u.sphere.distance, s = it->u.sphere.scale;
     if (!(d > 1 && s > 0 && ppu > 0) || !it->n)
         return -1;
     double limb = 1.0 / (sqrt(d * d - 1.0) * s), reach = ppu * limb + 1.5;
-    struct dl_point c = it->pts[0];
+    struct dlist_point c = it->pts[0];
     double x0 = fmax(c.x - reach, 0), y0 = fmax(c.y - reach, 0);
     double x1 = fmin(c.x + reach, w), y1 = fmin(c.y + reach, h);
     if (it->clipped) {
@@ -292,7 +293,7 @@ int vector_sphere_image(const struct dl_item *it, int w, int h, struct vector_im
     img->y = (int)floor(y0);
     img->w = (int)ceil(x1) - img->x;
     img->h = (int)ceil(y1) - img->y;
-    img->argb = ap_calloc((size_t)img->w * (size_t)img->h, sizeof *img->argb);
+    img->argb = mem_calloc((size_t)img->w * (size_t)img->h, sizeof *img->argb);
     /* shaders/sphere.frag, pixel by pixel: the ray through the pixel's
      * centre meets the sphere, the fixed sun lights the normal there, and
      * the distance to the limb gives the edge its coverage. */

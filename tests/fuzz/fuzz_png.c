@@ -1,4 +1,4 @@
-/* libFuzzer harness: pngout_write round trip. Each input picks an image
+/* libFuzzer harness: pngwrite_file round trip. Each input picks an image
  * (size, RGB or RGBA, top-down or bottom-up rows, dpi, zlib level, a Source
  * text) and its pixels; the harness encodes it into a private temp folder,
  * decodes the file back with libpng's classic API and abort()s unless the
@@ -6,7 +6,7 @@
  * every pixel equals the input's RGB, pHYs is lround(dpi / 0.0254) per metre
  * and the text chunks read back as given: Software and Source, Source as
  * tEXt when it is ASCII and iTXt otherwise. It also checks
- * ap_utf8_sanitize, which the pipeline applies to every Source.
+ * utf8_sanitize, which the pipeline applies to every Source.
  *
  * Input layout (short inputs read as zeros past their end):
  *   0     width - 1              (1..256)
@@ -30,7 +30,7 @@
 #include <unistd.h>
 
 #include "core/utf8.h"
-#include "png/png_write.h"
+#include "png/pngwrite.h"
 
 #define HEADER 8
 #define MAX_SOURCE 1200
@@ -66,7 +66,7 @@ static void on_read_error(png_structp png, png_const_charp msg)
 static void on_read_warning(png_structp png, png_const_charp msg)
 {
     (void)png;
-    /* A file pngout_write made must read back clean. */
+    /* A file pngwrite_file made must read back clean. */
     fprintf(stderr, "fuzz_png: libpng read warning: %s\n", msg);
     abort();
 }
@@ -137,12 +137,12 @@ static int decode(FILE *f, unsigned char *rgb, const char *source, struct decode
 
 static void check_sanitize(const char *s)
 {
-    char *clean = ap_utf8_sanitize(s);
-    if (!ap_utf8_valid(clean))
-        fail("ap_utf8_sanitize returned invalid UTF-8");
-    if (ap_utf8_valid(s) && strcmp(clean, s) != 0)
-        fail("ap_utf8_sanitize changed valid UTF-8");
-    if (ap_ascii(s) && !ap_utf8_valid(s))
+    char *clean = utf8_sanitize(s);
+    if (!utf8_valid(clean))
+        fail("utf8_sanitize returned invalid UTF-8");
+    if (utf8_valid(s) && strcmp(clean, s) != 0)
+        fail("utf8_sanitize changed valid UTF-8");
+    if (utf8_ascii(s) && !utf8_valid(s))
         fail("ASCII text is not valid UTF-8");
     free(clean);
 }
@@ -190,11 +190,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     }
 
     unlinkat(dirfd_, FILE_NAME, 0);
-    struct pngout_pixels pp = {px, width, height, channels, bottom_up};
-    struct pngout_meta meta = {dpi, SOFTWARE, source, level, NULL};
+    struct pngwrite_pixels pp = {px, width, height, channels, bottom_up};
+    struct pngwrite_meta meta = {dpi, SOFTWARE, source, level, NULL};
     struct ap_err err;
-    if (pngout_write(dirfd_, FILE_NAME, FILE_NAME, &pp, &meta, &err) != 0) {
-        fprintf(stderr, "fuzz_png: pngout_write: %s\n", err.msg);
+    if (pngwrite_file(dirfd_, FILE_NAME, FILE_NAME, &pp, &meta, &err) != 0) {
+        fprintf(stderr, "fuzz_png: pngwrite_file: %s\n", err.msg);
         abort();
     }
 
@@ -231,9 +231,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         fail("the Software text differs");
     if (!d.source_ok)
         fail("the Source text differs");
-    int want = ap_ascii(source) ? PNG_TEXT_COMPRESSION_NONE : PNG_ITXT_COMPRESSION_NONE;
+    int want = utf8_ascii(source) ? PNG_TEXT_COMPRESSION_NONE : PNG_ITXT_COMPRESSION_NONE;
     if (d.source_compression != want)
-        fail(ap_ascii(source) ? "an ASCII Source is not tEXt" : "a non-ASCII Source is not iTXt");
+        fail(utf8_ascii(source) ? "an ASCII Source is not tEXt" : "a non-ASCII Source is not iTXt");
     if (d.trailing)
         fail("bytes after IEND");
     free(px);

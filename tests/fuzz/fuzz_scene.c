@@ -25,7 +25,7 @@
  * not laid out. */
 #define FUZZ_MAX_PX 2048
 
-static struct text_font *font;
+static struct font *font;
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
@@ -63,7 +63,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if (!font) {
         struct ap_err err;
         char *sub = NULL;
-        if (text_font_open("DejaVu Sans", &font, &sub, &err)) {
+        if (font_open("DejaVu Sans", &font, &sub, &err)) {
             fprintf(stderr, "fuzz_scene: %s\n", err.msg);
             abort();
         }
@@ -83,7 +83,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     struct ap_diag diag = {0};
     int rc = scene_load(path, &s, &diag);
     unlink(path);
-    ap_diag_free(&diag);
+    err_diag_free(&diag);
     for (size_t i = 0; rc == 0 && i < s.nitems; i++) {
         const struct item *it = &s.items[i];
         if (it->opts.width > FUZZ_MAX_PX || it->opts.height > FUZZ_MAX_PX)
@@ -94,22 +94,22 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         memset(&q, 0, sizeof q);
         if (task_build(it->task, &it->params, it->args, it->title, &plot, &q, &err) == 0) {
             const struct render_opts *ro = &it->opts;
-            struct fig_opts fo;
+            struct layout_opts fo;
             pipeline_fig_opts(ro, font, it->kind == ITEM_ANIMATION, &fo);
             struct dlist dl;
-            struct fig_report rep;
-            if (fig_layout(&plot, &fo, &dl, &rep, &err) == 0) {
-                simplify_dlist(&dl, ro->tolerance, &rep);
+            struct layout_report rep;
+            if (layout_figure(&plot, &fo, &dl, &rep, &err) == 0) {
+                rdp_dlist(&dl, ro->tolerance, &rep);
                 vector_files(&dl, ro);
-                dl_free(&dl);
+                dlist_free(&dl);
             } else {
                 fprintf(stderr, "fuzz_scene: layout failed on a valid scene: %s\n", err.msg);
                 abort();
             }
-            fig_report_free(&rep);
+            layout_report_free(&rep);
             plot_free(&plot);
         }
-        quantities_free(&q);
+        quantity_free(&q);
     }
     scene_free(&s);
     return 0;

@@ -19,6 +19,7 @@
 #include <string.h>
 
 #include "text/font.h"
+#include "core/mem.h"
 
 #define ARROW_TIMES 5        /* a figure's arrows per path without time marks */
 #define ARROW_OCC_TIMES 41   /* an animation's arrows, for what the legend avoids */
@@ -93,7 +94,7 @@ static int draws(const struct plot *p, const struct plot_series *s, enum plot_ar
 void layout_arrow_scales(struct ctx *c, const double *plot_wh)
 {
     const struct plot *p = c->p;
-    struct fig_report *rep = c->rep;
+    struct layout_report *rep = c->rep;
     double most[SCALE_COUNT] = {0};
     int panel = -1;
     for (size_t i = 0; i < p->series.n; i++) {
@@ -136,7 +137,7 @@ void layout_arrow_scales(struct ctx *c, const double *plot_wh)
     }
 }
 
-void layout_arrow_warnings(const struct plot *p, struct fig_report *rep)
+void layout_arrow_warnings(const struct plot *p, struct layout_report *rep)
 {
     static const char *const words[] = {"velocity", "components", "acceleration", "forces"};
     int paths = 0, accel = 0, mass = 0;
@@ -157,7 +158,7 @@ void layout_arrow_warnings(const struct plot *p, struct fig_report *rep)
                               : "no path of this figure has an acceleration";
         char msg[200];
         snprintf(msg, sizeof msg, "vectors = %s: nothing drawn, %s", words[b], why);
-        ap_vec_push(&rep->warnings, ap_strdup(msg));
+        vec_push(&rep->warnings, mem_strdup(msg));
     }
 }
 
@@ -189,7 +190,7 @@ const char *layout_arrow_scale_text(const struct ctx *c, const struct plot_legen
     return buf;
 }
 
-int layout_arrow_px(const struct fig_report *rep, const struct fig_panel *f,
+int layout_arrow_px(const struct layout_report *rep, const struct layout_panel *f,
                     const struct plot_series *s, enum plot_arrow k, const double st[8],
                     double d[2], double *magnitude)
 {
@@ -206,8 +207,8 @@ int layout_arrow_px(const struct fig_report *rep, const struct fig_panel *f,
     return 1;
 }
 
-void layout_arrow(struct dlist *dl, struct dl_point base, const double d[2], struct rgba color,
-                  double width, double sp, struct dl_rect clip)
+void layout_draw_arrow(struct dlist *dl, struct dlist_point base, const double d[2], struct rgba color,
+                  double width, double sp, struct dlist_rect clip)
 {
     double len = hypot(d[0], d[1]);
     if (!(len >= 1))
@@ -217,20 +218,20 @@ void layout_arrow(struct dlist *dl, struct dl_point base, const double d[2], str
      * screen), but never takes more than 0.6 of a short arrow; it is at
      * least twice the shaft wide. */
     double hl = fmin(fmax(PT_HEAD * sp, HEAD_MIN_PX), 0.6 * len), hw = fmax(0.42 * hl, width);
-    struct dl_point tip = {base.x + d[0], base.y + d[1]};
-    struct dl_point neck = {tip.x - ux * hl * 0.85, tip.y - uy * hl * 0.85};
+    struct dlist_point tip = {base.x + d[0], base.y + d[1]};
+    struct dlist_point neck = {tip.x - ux * hl * 0.85, tip.y - uy * hl * 0.85};
     /* The shaft's round cap ends at the base, not half a width behind it. */
-    struct dl_point tail = {base.x + ux * width / 2, base.y + uy * width / 2};
+    struct dlist_point tail = {base.x + ux * width / 2, base.y + uy * width / 2};
     if (len - hl * 0.85 - width / 2 > 0.5) {
         struct plot_style st = plot_line(color, width / sp);
-        dl_clip(layout_stroke(dl, (struct dl_point[2]){tail, neck}, 2, &st, sp), clip);
+        dlist_clip(layout_stroke(dl, (struct dlist_point[2]){tail, neck}, 2, &st, sp), clip);
     }
-    struct dl_point head[3] = {
+    struct dlist_point head[3] = {
         tip,
         {tip.x - ux * hl - uy * hw, tip.y - uy * hl + ux * hw},
         {tip.x - ux * hl + uy * hw, tip.y - uy * hl - ux * hw},
     };
-    dl_clip(dl_fill(dl, head, 3, color), clip);
+    dlist_clip(dlist_fill(dl, head, 3, color), clip);
 }
 
 double layout_arrow_width(enum plot_arrow k, double sp)
@@ -261,7 +262,7 @@ size_t layout_arrow_times(const struct plot *p, const struct plot_series *s, int
         step = span / n; /* the middles of five equal parts */
         t0 += step / 2;
     }
-    double *t = ap_malloc(n * sizeof *t);
+    double *t = mem_malloc(n * sizeof *t);
     for (size_t j = 0; j < n; j++)
         t[j] = fmin(t0 + (double)j * step, t1);
     *out = t;
@@ -271,7 +272,7 @@ size_t layout_arrow_times(const struct plot *p, const struct plot_series *s, int
 /* Where a label of width w (ascent a) goes beside the middle of an arrow
  * from base along d, on side (+1: the normal that points up on screen, or
  * right for an upright arrow; -1 the other): the baseline's start. */
-static void label_origin(struct dl_point base, const double d[2], int side, double w,
+static void label_origin(struct dlist_point base, const double d[2], int side, double w,
                          double a, double gap, int *bx, int *by)
 {
     double len = hypot(d[0], d[1]), ux = d[0] / len, uy = d[1] / len;
@@ -301,8 +302,8 @@ void layout_draw_arrows(struct ctx *c, int i)
     const struct plot *p = c->p;
     if (!p->vectors || c->o->animated)
         return;
-    const struct fig_panel *f = &c->fp[i];
-    struct dl_rect clip = panel_rect(f);
+    const struct layout_panel *f = &c->fp[i];
+    struct dlist_rect clip = layout_panel_rect(f);
     for (size_t si = 0; si < p->series.n; si++) {
         const struct plot_series *s = &p->series.v[si];
         if (s->panel != i || !s->vx)
@@ -312,7 +313,7 @@ void layout_draw_arrows(struct ctx *c, int i)
         for (size_t j = 0; j < n; j++) {
             double st[8];
             layout_arrow_state(s, times[j], st);
-            struct dl_point base = fig_map(f, st[0], st[1]);
+            struct dlist_point base = layout_map(f, st[0], st[1]);
             if (!(base.x >= clip.x0 && base.x <= clip.x1 && base.y >= clip.y0 &&
                   base.y <= clip.y1))
                 continue; /* outside a user's axis range */
@@ -322,21 +323,21 @@ void layout_draw_arrows(struct ctx *c, int i)
                     !layout_arrow_px(c->rep, f, s, (enum plot_arrow)k, st, d, &mag))
                     continue;
                 struct rgba col = plot_arrow_kinds[k].color;
-                layout_arrow(c->dl, base, d, col, layout_arrow_width((enum plot_arrow)k, c->sp),
+                layout_draw_arrow(c->dl, base, d, col, layout_arrow_width((enum plot_arrow)k, c->sp),
                              c->sp, clip);
-                struct fig_arrow a = {ap_strdup(s->name), k, times[j], base.x, base.y,
+                struct layout_arrow a = {mem_strdup(s->name), k, times[j], base.x, base.y,
                                       base.x + d[0], base.y + d[1], mag};
-                ap_vec_push(&c->rep->arrows, a);
+                vec_push(&c->rep->arrows, a);
                 if (!p->vector_labels)
                     continue;
                 struct arrow_label l = {.panel = i, .color = col};
                 label_text((enum plot_arrow)k, mag, l.text, sizeof l.text);
                 int w;
-                struct dl_rect ink = layout_ink_box(c, c->fs_annot, l.text, 0, 0, 0, &w);
+                struct dlist_rect ink = layout_ink_box(c, c->fs_annot, l.text, 0, 0, 0, &w);
                 for (int side = 0; side < 2; side++)
                     label_origin(base, d, side ? -1 : 1, w, -ink.y0, 0.45 * c->em,
                                  &l.bx[side], &l.by[side]);
-                ap_vec_push(&c->arrow_labels, l);
+                vec_push(&c->arrow_labels, l);
             }
         }
         free(times);
@@ -354,9 +355,9 @@ void layout_draw_arrow_labels(struct ctx *c)
         int best = -1;
         unsigned best_occ = LABEL_TOUCH + 1;
         for (int side = 0; side < 2; side++) {
-            struct dl_rect b = layout_ink_box(c, c->fs_annot, l->text, l->bx[side],
+            struct dlist_rect b = layout_ink_box(c, c->fs_annot, l->text, l->bx[side],
                                               l->by[side], 0, NULL);
-            const struct fig_panel *f = &c->fp[l->panel];
+            const struct layout_panel *f = &c->fp[l->panel];
             int ok = b.x0 >= f->left + 1 && b.x1 <= f->right - 1 && b.y0 >= f->top + 1 &&
                      b.y1 <= f->bottom - 1;
             for (size_t i = 0; ok && i < c->rep->texts.n; i++) {
@@ -367,7 +368,7 @@ void layout_draw_arrow_labels(struct ctx *c)
                 ok = !(b.x0 < f->legend_px[2] && f->legend_px[0] < b.x1 &&
                        b.y0 < f->legend_px[3] && f->legend_px[1] < b.y1);
             const struct pstate *s = &c->ps[l->panel];
-            unsigned occ = s->has_occ ? occ_count(&s->occ, b) : 0;
+            unsigned occ = s->has_occ ? occupancy_count(&s->occ, b) : 0;
             if (ok && occ < best_occ) {
                 best = side;
                 best_occ = occ;
@@ -381,18 +382,18 @@ void layout_draw_arrow_labels(struct ctx *c)
         char msg[160];
         snprintf(msg, sizeof msg, "vector_labels: %zu of %zu arrow labels left out, where "
                  "they would overlap text or data, or leave the plot", left, c->arrow_labels.n);
-        ap_vec_push(&c->rep->warnings, ap_strdup(msg));
+        vec_push(&c->rep->warnings, mem_strdup(msg));
     }
 }
 
-void layout_frame_arrows(const struct plot *p, const struct fig_report *rep,
-                         const struct fig_opts *o, size_t si, double tau, struct dl_point ball,
+void layout_frame_arrows(const struct plot *p, const struct layout_report *rep,
+                         const struct layout_opts *o, size_t si, double tau, struct dlist_point ball,
                          struct dlist *dl)
 {
     const struct plot_series *s = &p->series.v[si];
     if (!p->vectors || !s->vx || !s->t || s->n < 2 || (size_t)s->panel >= rep->panels.n)
         return;
-    const struct fig_panel *f = &rep->panels.v[s->panel];
+    const struct layout_panel *f = &rep->panels.v[s->panel];
     double st[8];
     layout_arrow_state(s, fmin(fmax(tau, s->t[0]), s->t[s->n - 1]), st);
     for (int k = 0; k < ARROW_COUNT; k++) {
@@ -401,25 +402,25 @@ void layout_frame_arrows(const struct plot *p, const struct fig_report *rep,
             !layout_arrow_px(rep, f, s, (enum plot_arrow)k, st, d, &mag))
             continue;
         struct rgba col = plot_arrow_kinds[k].color;
-        layout_arrow(dl, ball, d, col, layout_arrow_width((enum plot_arrow)k, rep->style_px),
-                     rep->style_px, panel_rect(f));
+        layout_draw_arrow(dl, ball, d, col, layout_arrow_width((enum plot_arrow)k, rep->style_px),
+                     rep->style_px, layout_panel_rect(f));
         if (!p->vector_labels)
             continue;
         char text[64];
         label_text((enum plot_arrow)k, mag, text, sizeof text);
         double size = rep->font_px * EM_ANNOT;
         int a, dsc, bx, by;
-        text_metrics(o->font, size, &a, &dsc);
-        label_origin(ball, d, 1, text_width(o->font, size, text), a, 0.45 * rep->font_px, &bx,
+        font_metrics(o->font, size, &a, &dsc);
+        label_origin(ball, d, 1, font_width(o->font, size, text), a, 0.45 * rep->font_px, &bx,
                      &by);
-        dl_text(dl, o->font, size, text, bx, by, 0, col);
+        dlist_text(dl, o->font, size, text, bx, by, 0, col);
     }
 }
 
 /* fn(u, st, d) for each arrow k of panel i's paths at their times (a
  * figure's, or an animation's 41), st the path's state, d the arrow in the
  * pixels of panel f (which may be a first plan's). */
-static void each_arrow(const struct ctx *c, int i, const struct fig_panel *f,
+static void each_arrow(const struct ctx *c, int i, const struct layout_panel *f,
                        void (*fn)(void *u, const double st[8], const double d[2]), void *u)
 {
     const struct plot *p = c->p;
@@ -465,7 +466,7 @@ static void extend(void *u, const double st[8], const double d[2])
     b[3] = fmax(b[3], y);
 }
 
-void layout_arrow_extent(const struct ctx *c, int i, const struct fig_panel *f, double b[4])
+void layout_arrow_extent(const struct ctx *c, int i, const struct layout_panel *f, double b[4])
 {
     struct extent e = {b, {b[0], b[1], b[2], b[3]}, (f->right - f->left) / (f->x1 - f->x0),
                        (f->bottom - f->top) / (f->y1 - f->y0)};
@@ -474,7 +475,7 @@ void layout_arrow_extent(const struct ctx *c, int i, const struct fig_panel *f, 
 }
 
 struct occupy {
-    const struct fig_panel *f;
+    const struct layout_panel *f;
     struct occupancy *occ;
     double r;
 };
@@ -482,9 +483,9 @@ struct occupy {
 static void occupy(void *u, const double st[8], const double d[2])
 {
     const struct occupy *o = u;
-    struct dl_point base = fig_map(o->f, st[0], st[1]);
-    struct dl_point seg[2] = {base, {base.x + d[0], base.y + d[1]}};
-    occ_stroke(o->occ, seg, 2, o->r);
+    struct dlist_point base = layout_map(o->f, st[0], st[1]);
+    struct dlist_point seg[2] = {base, {base.x + d[0], base.y + d[1]}};
+    occupancy_stroke(o->occ, seg, 2, o->r);
 }
 
 void layout_occupy_arrows(const struct ctx *c, int i, struct occupancy *occ)

@@ -37,7 +37,7 @@ int layout_max_label_width(struct ctx *c, const struct ticks *t, int every)
     char buf[96];
     for (int i = 0; i < t->n; i += every) {
         ticks_label(t, i, buf, sizeof buf);
-        int tw = text_width(c->o->font, c->fs_tick, buf);
+        int tw = font_width(c->o->font, c->fs_tick, buf);
         w = tw > w ? tw : w;
     }
     return w;
@@ -233,7 +233,7 @@ void layout_panel_gutters(struct ctx *c, int i)
         s->gl += c->em * EM_LABEL_PAD + panel_line_height(c);
     /* The first and last x labels hang half out of the rectangle, less
      * how far inside its ends they are (at the rectangle's last width). */
-    const struct fig_panel *f = &c->fp[i];
+    const struct layout_panel *f = &c->fp[i];
     double fw = f->right - f->left, xspan = s->x1 - s->x0;
     double in0 = 0, in1 = 0;
     if (fw > 0 && xspan > 0) {
@@ -241,9 +241,9 @@ void layout_panel_gutters(struct ctx *c, int i)
         in1 = fmax(0, (s->x1 - ticks_value(&s->tx, s->tx.n - 1)) / xspan * fw);
     }
     ticks_label(&s->tx, 0, buf, sizeof buf);
-    double half0 = fmax(0, text_width(c->o->font, c->fs_tick, buf) / 2.0 - in0);
+    double half0 = fmax(0, font_width(c->o->font, c->fs_tick, buf) / 2.0 - in0);
     ticks_label(&s->tx, s->tx.n - 1, buf, sizeof buf);
-    double half1 = fmax(0, text_width(c->o->font, c->fs_tick, buf) / 2.0 - in1);
+    double half1 = fmax(0, font_width(c->o->font, c->fs_tick, buf) / 2.0 - in1);
     int last_labelled = layout_tick_labelled(&s->tx, s->every_x, s->tx.n - 1);
     s->gl = fmax(s->gl, half0 + 1);
     s->gb = ticks + c->cap_tick + 0.25 * c->em;
@@ -351,23 +351,23 @@ void layout_axis_label(const struct ticks *t, const char *src, int scale_only, c
 /* Where panel i's axis labels may run: the x label along the bottom band,
  * right of the y label's column; the y label up the left band, above the
  * x label's line. Both stay inside the panel's cell. */
-void layout_label_rooms(struct ctx *c, int i, struct dl_rect *xr, struct dl_rect *yr)
+void layout_label_rooms(struct ctx *c, int i, struct dlist_rect *xr, struct dlist_rect *yr)
 {
     const struct pstate *s = &c->ps[i];
-    const struct fig_panel *f = &c->fp[i];
-    struct dl_rect cell = layout_cell_rect(c, s->row, s->col);
+    const struct layout_panel *f = &c->fp[i];
+    struct dlist_rect cell = layout_cell_rect(c, s->row, s->col);
     double tl = c->em * EM_TICK_LEN, tp = c->em * EM_TICK_PAD;
     double xl_top = f->bottom + tl + tp + c->cap_tick + 0.25 * c->em;
     double yl_right = f->left - tl - tp - layout_max_label_width(c, &s->ty, s->every_y) -
                       0.5 * c->em * EM_LABEL_PAD;
-    *xr = (struct dl_rect){s->show_ylabel ? fmax(cell.x0, yl_right) : cell.x0, xl_top,
+    *xr = (struct dlist_rect){s->show_ylabel ? fmax(cell.x0, yl_right) : cell.x0, xl_top,
                            cell.x1, cell.y1};
-    *yr = (struct dl_rect){cell.x0, cell.y0, yl_right, s->show_xlabel ? xl_top : cell.y1};
+    *yr = (struct dlist_rect){cell.x0, cell.y0, yl_right, s->show_xlabel ? xl_top : cell.y1};
 }
 
 /* Shrink f's rectangle about its centre so that a data unit is as long on
  * x as on y. */
-void layout_equal_aspect(struct fig_panel *f)
+void layout_equal_aspect(struct layout_panel *f)
 {
     double w = f->right - f->left, h = f->bottom - f->top;
     double sx = fabs(f->x1 - f->x0), sy = fabs(f->y1 - f->y0);

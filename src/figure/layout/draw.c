@@ -2,7 +2,7 @@
  * backdrops, curves, points, frames with ticks and labels, colour bars,
  * legends, annotations, the title block and the Results box. An animation's
  * still layer is drawn here too, with what appears later kept aside for
- * the frames (fig_report.reveals).
+ * the frames (layout_report.reveals).
  */
 #include "figure/layout/internal.h"
 
@@ -12,12 +12,13 @@
 
 #include "text/font.h"
 #include "figure/colormap.h"
+#include "core/mem.h"
 
 /* A polyline in style st (its colour, width and dashes; pt scaled by sp). */
-struct dl_item *layout_stroke(struct dlist *dl, const struct dl_point *q, size_t n,
+struct dlist_item *layout_stroke(struct dlist *dl, const struct dlist_point *q, size_t n,
                               const struct plot_style *st, double sp)
 {
-    struct dl_item *it = dl_polyline(dl, q, n, st->color, st->width_pt * sp);
+    struct dlist_item *it = dlist_polyline(dl, q, n, st->color, st->width_pt * sp);
     it->u.line.dash_on = st->dash_on_pt * sp;
     it->u.line.dash_off = st->dash_off_pt * sp;
     return it;
@@ -39,33 +40,33 @@ static double snap_width(double w)
 static void box_outline(struct ctx *c, double x0, double y0, double x1, double y1, double w,
                         struct rgba col)
 {
-    dl_rect(c->dl, (struct dl_rect){x0, y0, x1, y0 + w}, col);
-    dl_rect(c->dl, (struct dl_rect){x0, y1 - w, x1, y1}, col);
-    dl_rect(c->dl, (struct dl_rect){x0, y0 + w, x0 + w, y1 - w}, col);
-    dl_rect(c->dl, (struct dl_rect){x1 - w, y0 + w, x1, y1 - w}, col);
+    dlist_rect(c->dl, (struct dlist_rect){x0, y0, x1, y0 + w}, col);
+    dlist_rect(c->dl, (struct dlist_rect){x0, y1 - w, x1, y1}, col);
+    dlist_rect(c->dl, (struct dlist_rect){x0, y0 + w, x0 + w, y1 - w}, col);
+    dlist_rect(c->dl, (struct dlist_rect){x1 - w, y0 + w, x1, y1 - w}, col);
 }
 
 static void segment(struct ctx *c, double x0, double y0, double x1, double y1, double w,
                     struct rgba col)
 {
-    struct dl_point q[2] = {{x0, y0}, {x1, y1}};
-    dl_polyline(c->dl, q, 2, col, w);
+    struct dlist_point q[2] = {{x0, y0}, {x1, y1}};
+    dlist_polyline(c->dl, q, 2, col, w);
 }
 
 void layout_draw_grid(struct ctx *c, int i)
 {
     if (c->p->panels.v[i].bare)
         return;
-    const struct fig_panel *f = &c->fp[i];
+    const struct layout_panel *f = &c->fp[i];
     const struct pstate *s = &c->ps[i];
     double w = snap_width(PT_GRID * c->sp);
     for (int k = 0; k < s->tx.n; k++) {
-        double x = snap(fig_map(f, ticks_value(&s->tx, k), 0).x, w);
+        double x = snap(layout_map(f, ticks_value(&s->tx, k), 0).x, w);
         if (x > f->left + 1 && x < f->right - 1)
             segment(c, x, f->top, x, f->bottom, w, layout_grid_ink);
     }
     for (int k = 0; k < s->ty.n; k++) {
-        double y = snap(fig_map(f, 0, ticks_value(&s->ty, k)).y, w);
+        double y = snap(layout_map(f, 0, ticks_value(&s->ty, k)).y, w);
         if (y > f->top + 1 && y < f->bottom - 1)
             segment(c, f->left, y, f->right, y, w, layout_grid_ink);
     }
@@ -74,13 +75,13 @@ void layout_draw_grid(struct ctx *c, int i)
 /* The title above panel i, centred on its rectangle, kept in its cell. */
 static void draw_panel_title(struct ctx *c, int i)
 {
-    const struct fig_panel *f = &c->fp[i];
+    const struct layout_panel *f = &c->fp[i];
     const struct pstate *s = &c->ps[i];
     if (!s->title.n)
         return;
-    struct dl_rect cell = layout_cell_rect(c, s->row, s->col);
+    struct dlist_rect cell = layout_cell_rect(c, s->row, s->col);
     int lh = layout_line_height(c, s->title.size), a, d;
-    text_metrics(c->o->font, s->title.size, &a, &d);
+    font_metrics(c->o->font, s->title.size, &a, &d);
     double y = f->top - c->em * 0.35 - s->title.h + a;
     double mid = clampd((f->left + f->right) / 2.0, cell.x0 + s->title.w / 2.0,
                         cell.x1 - s->title.w / 2.0);
@@ -95,7 +96,7 @@ void layout_draw_frame(struct ctx *c, int i)
         draw_panel_title(c, i);
         return;
     }
-    const struct fig_panel *f = &c->fp[i];
+    const struct layout_panel *f = &c->fp[i];
     const struct pstate *s = &c->ps[i];
     double w = snap_width(PT_FRAME * c->sp), h = w / 2;
     box_outline(c, f->left, f->top, f->right, f->bottom, w, layout_ink);
@@ -105,7 +106,7 @@ void layout_draw_frame(struct ctx *c, int i)
         double v = ticks_value(&s->tx, k);
         if (v < f->x0 - 1e-9 * fabs(f->x1 - f->x0) || v > f->x1 + 1e-9 * fabs(f->x1 - f->x0))
             continue;
-        double x = fig_map(f, v, 0).x;
+        double x = layout_map(f, v, 0).x;
         double sx = fmin(fmax(snap(x, w), f->left + h), f->right - h);
         segment(c, sx, f->bottom, sx, f->bottom + tl, w, layout_ink);
         if (!layout_tick_labelled(&s->tx, s->every_x, k))
@@ -119,7 +120,7 @@ void layout_draw_frame(struct ctx *c, int i)
         double v = ticks_value(&s->ty, k);
         if (v < f->y0 - 1e-9 * fabs(f->y1 - f->y0) || v > f->y1 + 1e-9 * fabs(f->y1 - f->y0))
             continue;
-        double y = fig_map(f, 0, v).y;
+        double y = layout_map(f, 0, v).y;
         double sy = fmin(fmax(snap(y, w), f->top + h), f->bottom - h);
         segment(c, f->left - tl, sy, f->left, sy, w, layout_ink);
         if (!layout_tick_labelled(&s->ty, s->every_y, k))
@@ -128,20 +129,20 @@ void layout_draw_frame(struct ctx *c, int i)
         layout_put_text(c, c->fs_tick, buf, f->left - tl - tp, y, 1.0, 1, layout_ink, TEXT_TICK);
     }
     int la, ld;
-    text_metrics(c->o->font, c->fs_label, &la, &ld);
+    font_metrics(c->o->font, c->fs_label, &la, &ld);
     /* Axis labels centre on the data rectangle, kept to their rooms. */
-    struct dl_rect xr, yr;
+    struct dlist_rect xr, yr;
     layout_label_rooms(c, i, &xr, &yr);
     if (s->show_xlabel && *s->xlabel) {
         double y = f->bottom + tl + tp + c->cap_tick + 0.25 * c->em + c->em * EM_LABEL_PAD + la;
-        double w2 = text_width(c->o->font, c->fs_label, s->xlabel) / 2.0;
+        double w2 = font_width(c->o->font, c->fs_label, s->xlabel) / 2.0;
         double x = clampd((f->left + f->right) / 2.0, xr.x0 + w2, xr.x1 - w2);
         layout_put_text(c, c->fs_label, s->xlabel, x, y, 0.5, 0, layout_ink, TEXT_AXIS_LABEL);
     }
     if (s->show_ylabel && *s->ylabel) {
         int yw = layout_max_label_width(c, &s->ty, s->every_y);
         double x = f->left - tl - tp - yw - c->em * EM_LABEL_PAD - ld;
-        int w2 = text_width(c->o->font, c->fs_label, s->ylabel);
+        int w2 = font_width(c->o->font, c->fs_label, s->ylabel);
         double mid = clampd((f->top + f->bottom) / 2.0, yr.y0 + w2 / 2.0, yr.y1 - w2 / 2.0);
         int bx = (int)lround(x), by = (int)lround(mid + w2 / 2.0);
         layout_emit_text(c, c->fs_label, s->ylabel, bx, by, 1, layout_ink, TEXT_AXIS_LABEL);
@@ -156,13 +157,13 @@ void layout_draw_colorbar(struct ctx *c, int i)
     if (!layout_has_colorbar(c, i))
         return;
     const struct plot_colorbar *b = &c->p->colorbar;
-    const struct fig_panel *f = &c->fp[i];
+    const struct layout_panel *f = &c->fp[i];
     double x0 = round(f->right + c->ps[i].cb_x), x1 = round(x0 + c->em * 0.9);
     double top = f->top, bottom = f->bottom, h = bottom - top;
     int bands = clampi((int)h, 2, 256);
     for (int k = 0; k < bands; k++) {
         double y1 = bottom - h * k / bands, y0 = bottom - h * (k + 1) / bands;
-        dl_rect(c->dl, (struct dl_rect){x0, floor(y0), x1, ceil(y1)},
+        dlist_rect(c->dl, (struct dlist_rect){x0, floor(y0), x1, ceil(y1)},
                 colormap_sequential((k + 0.5) / bands));
     }
     double w = snap_width(PT_FRAME * c->sp);
@@ -180,16 +181,16 @@ void layout_draw_colorbar(struct ctx *c, int i)
         double sy = fmin(fmax(snap(y, w), top + w / 2), bottom - w / 2);
         segment(c, x1, sy, x1 + tl, sy, w, layout_ink);
         ticks_label(&t, k, buf, sizeof buf);
-        widest = (int)fmax(widest, text_width(c->o->font, c->fs_tick, buf));
+        widest = (int)fmax(widest, font_width(c->o->font, c->fs_tick, buf));
         layout_put_text(c, c->fs_tick, buf, x1 + tl + tp, y, 0, 1, layout_ink, TEXT_TICK);
     }
     int la, ld;
-    text_metrics(c->o->font, c->fs_label, &la, &ld);
+    font_metrics(c->o->font, c->fs_label, &la, &ld);
     char label[sizeof c->ps[i].ylabel]; /* fit_label shortens it in place */
     snprintf(label, sizeof label, "%s", b->label);
     double size = c->fs_label;
     layout_fit_label(c, label, h);
-    int tw = text_width(c->o->font, size, label);
+    int tw = font_width(c->o->font, size, label);
     int bx = (int)lround(x1 + tl + tp + widest + c->em * EM_LABEL_PAD + la);
     int by = (int)lround((top + bottom) / 2.0 + tw / 2.0);
     layout_emit_text(c, size, label, bx, by, 1, layout_ink, TEXT_AXIS_LABEL);
@@ -197,15 +198,15 @@ void layout_draw_colorbar(struct ctx *c, int i)
 
 void layout_draw_fills(struct ctx *c, int i)
 {
-    const struct fig_panel *f = &c->fp[i];
+    const struct layout_panel *f = &c->fp[i];
     for (size_t k = 0; k < c->p->fills.n; k++) {
         const struct plot_fill *fl = &c->p->fills.v[k];
         if (fl->panel != i)
             continue;
-        struct dl_point *q = ap_malloc((fl->n ? fl->n : 1) * sizeof *q);
+        struct dlist_point *q = mem_malloc((fl->n ? fl->n : 1) * sizeof *q);
         for (size_t j = 0; j < fl->n; j++)
-            q[j] = fig_map(f, fl->x[j], fl->y[j]);
-        dl_clip(dl_fill(c->dl, q, fl->n, fl->color), panel_rect(f));
+            q[j] = layout_map(f, fl->x[j], fl->y[j]);
+        dlist_clip(dlist_fill(c->dl, q, fl->n, fl->color), layout_panel_rect(f));
         free(q);
     }
 }
@@ -223,9 +224,9 @@ static struct dlist *reveal_at(struct ctx *c, double t)
         if (c->rep->reveals.v[i].t == t)
             return &c->rep->reveals.v[i].dl;
     static const struct rgba none = {0, 0, 0, 0};
-    struct fig_reveal r = {t, {0}};
-    dl_init(&r.dl, c->dl->width, c->dl->height, none);
-    ap_vec_push(&c->rep->reveals, r);
+    struct layout_reveal r = {t, {0}};
+    dlist_init(&r.dl, c->dl->width, c->dl->height, none);
+    vec_push(&c->rep->reveals, r);
     return &c->rep->reveals.v[c->rep->reveals.n - 1].dl;
 }
 
@@ -248,34 +249,34 @@ static struct dlist *layer_of(struct ctx *c, double t, double *shown)
 
 /* The markers mk of q[0..n) (those with indices below n), without an outline: an outline
  * would paint the line under dense markers white. */
-void layout_step_markers(struct dlist *dl, const struct dl_point *q, size_t n,
+void layout_step_markers(struct dlist *dl, const struct dlist_point *q, size_t n,
                          const struct layout_marks *mk, const struct plot_style *st, double sp,
-                         struct dl_rect clip)
+                         struct dlist_rect clip)
 {
     size_t m = 0;
     while (m < mk->n && (mk->at ? mk->at[m] : m) < n)
         m++;
     if (!m)
         return;
-    struct dl_point *mq = ap_malloc(m * sizeof *mq);
+    struct dlist_point *mq = mem_malloc(m * sizeof *mq);
     for (size_t j = 0; j < m; j++)
         mq[j] = q[mk->at ? mk->at[j] : j];
     static const struct rgba none = {0, 0, 0, 0};
-    dl_clip(dl_markers(dl, mq, m, st->shape, st->marker_pt * sp, st->color, none, 0), clip);
+    dlist_clip(dlist_markers(dl, mq, m, st->shape, st->marker_pt * sp, st->color, none, 0), clip);
     free(mq);
 }
 
 /* The spheres of panel i, under everything, clipped to the panel. */
 void layout_draw_spheres(struct ctx *c, int i)
 {
-    const struct fig_panel *f = &c->fp[i];
+    const struct layout_panel *f = &c->fp[i];
     for (size_t k = 0; k < c->p->spheres.n; k++) {
         const struct plot_sphere *s = &c->p->spheres.v[k];
         if (s->panel != i || !(f->x1 != f->x0))
             continue;
         double ppu = (f->right - f->left) / fabs(f->x1 - f->x0);
-        dl_clip(dl_sphere(c->dl, fig_map(f, 0, 0), ppu, s->distance, s->scale, s->color),
-                panel_rect(f));
+        dlist_clip(dlist_sphere(c->dl, layout_map(f, 0, 0), ppu, s->distance, s->scale, s->color),
+                layout_panel_rect(f));
     }
 }
 
@@ -286,8 +287,8 @@ static int moves(const struct ctx *c, int i)
     return c->o->animated && c->p->motion.draw && c->p->motion.panel == i;
 }
 
-void layout_casing(const struct plot *p, int panel, struct dlist *dl, const struct dl_point *q,
-                   size_t n, const struct plot_style *st, double sp, struct dl_rect clip)
+void layout_casing(const struct plot *p, int panel, struct dlist *dl, const struct dlist_point *q,
+                   size_t n, const struct plot_style *st, double sp, struct dlist_rect clip)
 {
     int on_sphere = 0;
     for (size_t k = 0; k < p->spheres.n && !on_sphere; k++)
@@ -296,22 +297,22 @@ void layout_casing(const struct plot *p, int panel, struct dlist *dl, const stru
         return;
     struct plot_style w = plot_line(layout_white, st->width_pt + 2 * PT_CASING);
     w.color.a = st->color.a;
-    dl_clip(layout_stroke(dl, q, n, &w, sp), clip);
+    dlist_clip(layout_stroke(dl, q, n, &w, sp), clip);
 }
 
 /* Backdrop line b in panel f, clipped to it. */
-void layout_backdrop(struct dlist *dl, const struct fig_panel *f, const struct plot_backdrop *b,
+void layout_backdrop(struct dlist *dl, const struct layout_panel *f, const struct plot_backdrop *b,
                      double sp)
 {
     if (b->n < 2)
         return;
-    struct dl_point *q = ap_malloc(b->n * sizeof *q);
+    struct dlist_point *q = mem_malloc(b->n * sizeof *q);
     size_t m = 0;
     for (size_t j = 0; j < b->n; j++)
         if (isfinite(b->x[j]) && isfinite(b->y[j]))
-            q[m++] = fig_map(f, b->x[j], b->y[j]);
+            q[m++] = layout_map(f, b->x[j], b->y[j]);
     if (m >= 2)
-        dl_clip(layout_stroke(dl, q, m, &b->style, sp), panel_rect(f));
+        dlist_clip(layout_stroke(dl, q, m, &b->style, sp), layout_panel_rect(f));
     free(q);
 }
 
@@ -333,7 +334,7 @@ void layout_draw_backdrops(struct ctx *c, int i)
 static void panel_lines(struct ctx *c, int i);
 
 static void draw_time_marks(struct ctx *c, int i, const struct plot_series *s,
-                            struct fig_series *fs)
+                            struct layout_series *fs)
 {
     double step = c->p->time_step;
     if (!(step > 0) || !s->path || !s->t || s->n < 2)
@@ -347,25 +348,25 @@ static void draw_time_marks(struct ctx *c, int i, const struct plot_series *s,
         char msg[256];
         snprintf(msg, sizeof msg, "time_marks = %g s puts %.0f dots on '%s': every %zu-th is "
                  "drawn (%g s apart)", step, count, s->name, every, step * (double)every);
-        ap_vec_push(&c->rep->warnings, ap_strdup(msg));
+        vec_push(&c->rep->warnings, mem_strdup(msg));
     }
-    const struct fig_panel *f = &c->fp[i];
-    struct dl_rect box = panel_rect(f);
-    struct plot_style dot = plot_marker(s->style.color, DL_MARKER_CIRCLE,
+    const struct layout_panel *f = &c->fp[i];
+    struct dlist_rect box = layout_panel_rect(f);
+    struct plot_style dot = plot_marker(s->style.color, DLIST_MARKER_CIRCLE,
                                         fmax(PLOT_TIME_MARK_PT, 1.2 * s->style.width_pt));
-    double r = marker_px(c, &dot);
+    double r = layout_marker_px(c, &dot);
     fs->time_step = step * (double)every;
-    fs->time_marks = ap_malloc(2 * (size_t)ceil(count / (double)every) * sizeof *fs->time_marks);
+    fs->time_marks = mem_malloc(2 * (size_t)ceil(count / (double)every) * sizeof *fs->time_marks);
     for (size_t k = 0; (double)k < count; k += every) {
         double tau = fmin(t0 + (double)k * step, t1), st[4];
         layout_path_state(s, tau, st);
-        struct dl_point q = fig_map(f, st[0], st[1]);
+        struct dlist_point q = layout_map(f, st[0], st[1]);
         if (!(q.x >= box.x0 - r && q.x <= box.x1 + r && q.y >= box.y0 - r &&
               q.y <= box.y1 + r))
             continue; /* outside a user's axis range */
         double shown;
         struct dlist *dl = layer_of(c, tau, &shown);
-        dl_markers(dl, &q, 1, DL_MARKER_CIRCLE, r, dot.color, layout_white, 0.6 * c->sp);
+        dlist_markers(dl, &q, 1, DLIST_MARKER_CIRCLE, r, dot.color, layout_white, 0.6 * c->sp);
         fs->time_marks[2 * fs->n_time_marks] = q.x;
         fs->time_marks[2 * fs->n_time_marks + 1] = q.y;
         fs->n_time_marks++;
@@ -386,22 +387,22 @@ void layout_draw_series(struct ctx *c, int i)
 /* Panel i's series, each reported in summary.json's order. */
 static void panel_lines(struct ctx *c, int i)
 {
-    const struct fig_panel *f = &c->fp[i];
+    const struct layout_panel *f = &c->fp[i];
     for (size_t k = 0; k < c->p->series.n; k++) {
         const struct plot_series *s = &c->p->series.v[k];
         if (s->panel != i)
             continue;
         size_t m;
-        struct dl_point *q = layout_map_series(f, s, &m);
-        struct fig_series fs = {ap_strdup(s->name), i, m, m, 0, s->style.color,
+        struct dlist_point *q = layout_map_series(f, s, &m);
+        struct layout_series fs = {mem_strdup(s->name), i, m, m, 0, s->style.color,
                                 s->style.width_pt * c->sp, s->style.dash_on_pt * c->sp,
                                 s->style.dash_off_pt * c->sp, c->marks[k].n, NULL,
-                                s->style.marker ? marker_px(c, &s->style) : 0, 0, NULL, 0, 0};
+                                s->style.marker ? layout_marker_px(c, &s->style) : 0, 0, NULL, 0, 0};
         if (c->marks[k].at) {
-            fs.marker_at = ap_malloc(c->marks[k].n * sizeof *fs.marker_at);
+            fs.marker_at = mem_malloc(c->marks[k].n * sizeof *fs.marker_at);
             memcpy(fs.marker_at, c->marks[k].at, c->marks[k].n * sizeof *fs.marker_at);
         }
-        ap_vec_push(&c->rep->series, fs);
+        vec_push(&c->rep->series, fs);
         int id = (int)c->rep->series.n - 1;
         if (moves(c, i) && !s->t) {
             free(q); /* the frames draw it */
@@ -418,12 +419,12 @@ static void panel_lines(struct ctx *c, int i)
                 if (j < m && j < s->n) {
                     double shown;
                     layout_step_markers(layer_of(c, s->t[j], &shown), &q[j], 1, &one, &st,
-                                        c->sp, panel_rect(f));
+                                        c->sp, layout_panel_rect(f));
                     /* summary.json's markers: each revealed one, with its time. */
-                    struct fig_mark rm = {i, q[j].x, q[j].y,
-                                          marker_px(c, &st) + 0.8 * c->sp, shown, st.color};
+                    struct layout_mark rm = {i, q[j].x, q[j].y,
+                                          layout_marker_px(c, &st) + 0.8 * c->sp, shown, st.color};
                     if (isfinite(shown))
-                        ap_vec_push(&c->rep->marks, rm);
+                        vec_push(&c->rep->marks, rm);
                 }
             }
             free(q);
@@ -435,40 +436,40 @@ static void panel_lines(struct ctx *c, int i)
             st.marker = 0;
         }
         if (st.width_pt > 0 && m >= 2) {
-            layout_casing(c->p, i, c->dl, q, m, &st, c->sp, panel_rect(f));
-            struct dl_item *it = layout_stroke(c->dl, q, m, &st, c->sp);
+            layout_casing(c->p, i, c->dl, q, m, &st, c->sp, layout_panel_rect(f));
+            struct dlist_item *it = layout_stroke(c->dl, q, m, &st, c->sp);
             it->series = id;
-            dl_clip(it, panel_rect(f));
+            dlist_clip(it, layout_panel_rect(f));
         }
         if (st.marker)
-            layout_step_markers(c->dl, q, m, &c->marks[k], &st, c->sp, panel_rect(f));
+            layout_step_markers(c->dl, q, m, &c->marks[k], &st, c->sp, layout_panel_rect(f));
         free(q);
     }
 }
 
-static void point_marker(struct ctx *c, struct dl_point q, const struct plot_style *st)
+static void point_marker(struct ctx *c, struct dlist_point q, const struct plot_style *st)
 {
-    dl_markers(c->dl, &q, 1, st->shape, marker_px(c, st), st->color, layout_white, 0.8 * c->sp);
+    dlist_markers(c->dl, &q, 1, st->shape, layout_marker_px(c, st), st->color, layout_white, 0.8 * c->sp);
 }
 
 void layout_draw_points(struct ctx *c, int i)
 {
-    const struct fig_panel *f = &c->fp[i];
+    const struct layout_panel *f = &c->fp[i];
     for (size_t k = 0; k < c->p->points.n; k++) {
         const struct plot_point *pp = &c->p->points.v[k];
         if (pp->panel != i || moves(c, i))
             continue;
         if (!layout_point_shown(f, pp))
             continue; /* outside a user's axis range */
-        struct dl_point q = fig_map(f, pp->x, pp->y);
+        struct dlist_point q = layout_map(f, pp->x, pp->y);
         struct dlist *still = c->dl;
         double shown;
         c->dl = layer_of(c, pp->t, &shown);
         point_marker(c, q, &pp->style);
         c->dl = still;
-        struct fig_mark mk = {i, q.x, q.y, marker_px(c, &pp->style) + 0.8 * c->sp, shown,
+        struct layout_mark mk = {i, q.x, q.y, layout_marker_px(c, &pp->style) + 0.8 * c->sp, shown,
                               pp->style.color};
-        ap_vec_push(&c->rep->marks, mk);
+        vec_push(&c->rep->marks, mk);
     }
 }
 
@@ -477,15 +478,15 @@ void layout_draw_legend(struct ctx *c, int i)
     const struct legend_box *L = &c->ps[i].leg;
     if (L->where == LEG_NONE)
         return;
-    struct fig_panel *rp = &c->fp[i];
-    struct dl_rect b = L->box;
+    struct layout_panel *rp = &c->fp[i];
+    struct dlist_rect b = L->box;
     rp->has_legend = 1;
     rp->legend_px[0] = (int)b.x0;
     rp->legend_px[1] = (int)b.y0;
     rp->legend_px[2] = (int)b.x1;
     rp->legend_px[3] = (int)b.y1;
     /* Opaque: nothing shows through a legend drawn over the data area. */
-    dl_rect(c->dl, b, layout_white);
+    dlist_rect(c->dl, b, layout_white);
     double fw = snap_width(0.8 * c->sp);
     box_outline(c, b.x0, b.y0, b.x1, b.y1, fw, (struct rgba){0.75f, 0.75f, 0.75f, 1});
     int rows = (L->n + L->ncol - 1) / L->ncol, idx = 0;
@@ -502,26 +503,26 @@ void layout_draw_legend(struct ctx *c, int i)
         double sx0 = x, sx1 = x + L->sample, sc = (sx0 + sx1) / 2;
         struct plot_style st = le->style;
         if (le->kind == LEGEND_FILL)
-            dl_rect(c->dl, (struct dl_rect){sx0, round(y - L->row * 0.3), sx1,
+            dlist_rect(c->dl, (struct dlist_rect){sx0, round(y - L->row * 0.3), sx1,
                                             round(y + L->row * 0.3)}, st.color);
         if (le->kind == LEGEND_LINE)
-            layout_stroke(c->dl, (struct dl_point[2]){{sx0, y}, {sx1, y}}, 2, &st, c->sp);
+            layout_stroke(c->dl, (struct dlist_point[2]){{sx0, y}, {sx1, y}}, 2, &st, c->sp);
         if (le->kind == LEGEND_ARROW) {
             /* The scale bar: as long as its value, at the arrows' scale. */
             enum plot_arrow_scale k = plot_arrow_kinds[le->arrow].scale;
             double d[2] = {c->rep->arrow_value[k] * c->rep->arrow_px[k], 0};
-            layout_arrow(c->dl, (struct dl_point){sx0, y}, d, st.color,
+            layout_draw_arrow(c->dl, (struct dlist_point){sx0, y}, d, st.color,
                          layout_arrow_width((enum plot_arrow)le->arrow, c->sp), c->sp, b);
         }
         int marked = st.marker && (le->series < 0 || c->marks[le->series].n);
         if (marked && le->series >= 0)
-            layout_step_markers(c->dl, &(struct dl_point){sc, y}, 1,
+            layout_step_markers(c->dl, &(struct dlist_point){sc, y}, 1,
                                 &(struct layout_marks){NULL, 1}, &st, c->sp, b);
         else if (marked)
-            point_marker(c, (struct dl_point){sc, y}, &st);
+            point_marker(c, (struct dlist_point){sc, y}, &st);
         layout_put_text(c, L->size, c->legend_text[e], sx1 + L->gap, y, 0, 1, layout_ink,
                         TEXT_LEGEND);
-        ap_vec_push(&c->rep->legend, ap_strdup(c->legend_text[e]));
+        vec_push(&c->rep->legend, mem_strdup(c->legend_text[e]));
     }
 }
 
@@ -531,21 +532,21 @@ void layout_draw_annotations(struct ctx *c)
         const struct plot_point *pp = &c->p->points.v[k];
         if (!c->ann_ok.v[k])
             continue;
-        struct dl_rect b = c->ann_box.v[k];
-        const struct fig_panel *f = &c->fp[pp->panel];
+        struct dlist_rect b = c->ann_box.v[k];
+        const struct layout_panel *f = &c->fp[pp->panel];
         struct dlist *still = c->dl;
         c->dl = layer_of(c, pp->t, &c->text_t);
         int w;
-        struct dl_rect ink0 = layout_ink_box(c, c->fs_annot, pp->annotation, 0, 0, 0, &w);
+        struct dlist_rect ink0 = layout_ink_box(c, c->fs_annot, pp->annotation, 0, 0, 0, &w);
         int bx = (int)lround(b.x0 - ink0.x0), by = (int)lround(b.y0 - ink0.y0);
         if (layout_emit_text(c, c->fs_annot, pp->annotation, bx, by, 0, layout_ink,
                              TEXT_ANNOTATION) &&
             c->ann_ok.v[k] == 2) {
             /* A leader from the marker's edge to the box's nearest point. */
-            struct dl_point q = fig_map(f, pp->x, pp->y);
+            struct dlist_point q = layout_map(f, pp->x, pp->y);
             double nx = clampd(q.x, b.x0, b.x1), ny = clampd(q.y, b.y0, b.y1);
             double dx = nx - q.x, dy = ny - q.y, d = hypot(dx, dy);
-            double r = marker_px(c, &pp->style) + 0.15 * c->em;
+            double r = layout_marker_px(c, &pp->style) + 0.15 * c->em;
             double gap = 0.15 * c->em;
             if (d > r + gap)
                 segment(c, q.x + dx / d * r, q.y + dy / d * r, nx - dx / d * gap,
@@ -563,14 +564,14 @@ void layout_draw_info(struct ctx *c)
         return;
     /* An animation's results, when the motion has ended. */
     struct dlist *still = c->dl;
-    if (revealed(c, fig_time_end(c->p))) {
-        c->dl = reveal_at(c, fig_time_end(c->p));
-        c->text_t = fig_time_end(c->p);
+    if (revealed(c, layout_time_end(c->p))) {
+        c->dl = reveal_at(c, layout_time_end(c->p));
+        c->text_t = layout_time_end(c->p);
     }
-    struct dl_rect cell = layout_cell_rect(c, c->info_cell / c->cols, c->info_cell % c->cols);
+    struct dlist_rect cell = layout_cell_rect(c, c->info_cell / c->cols, c->info_cell % c->cols);
     double head = c->fs_legend * EM_LABEL;
     int a, d;
-    text_metrics(c->o->font, head, &a, &d);
+    font_metrics(c->o->font, head, &a, &d);
     double x0 = layout_info_left(c);
     double y = cell.y0 + a;
     layout_put_text(c, head, "Results", x0, y, 0, 0, layout_ink, TEXT_INFO);
@@ -583,10 +584,10 @@ void layout_draw_info(struct ctx *c)
 }
 
 static void draw_lines(struct ctx *c, const struct lines *l, double *y, struct rgba col,
-                       enum fig_text_role role)
+                       enum layout_text_role role)
 {
     int a, d;
-    text_metrics(c->o->font, l->size, &a, &d);
+    font_metrics(c->o->font, l->size, &a, &d);
     for (int k = 0; k < l->n; k++) {
         layout_put_text(c, l->size, l->line[k], c->W / 2.0, *y + a, 0.5, 0, col, role);
         *y += a + d;

@@ -1,4 +1,4 @@
-/* An animation's frames: over the still layer fig_layout drew, each frame
+/* An animation's frames: over the still layer layout_figure drew, each frame
  * draws every timed curve's trail up to its time, a ball at its head, the
  * panel's moving content (plot_motion), what has been revealed, and the
  * clock.
@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "text/font.h"
+#include "core/mem.h"
 
 /* Index of the last sample at or before t (t[] ascending). */
 static size_t sample_before(const double *t, size_t n, double tau)
@@ -25,7 +26,7 @@ static size_t sample_before(const double *t, size_t n, double tau)
     return lo;
 }
 
-double fig_time_end(const struct plot *p)
+double layout_time_end(const struct plot *p)
 {
     double end = 0;
     for (size_t i = 0; i < p->series.n; i++)
@@ -35,36 +36,36 @@ double fig_time_end(const struct plot *p)
 }
 
 /* text on a white box b, at size px, 0.3 em in from its top-left. */
-static void boxed_text(const struct fig_opts *o, double size, const char *text,
-                       struct dl_rect b, struct dlist *dl)
+static void boxed_text(const struct layout_opts *o, double size, const char *text,
+                       struct dlist_rect b, struct dlist *dl)
 {
     double pad = 0.3 * size;
     int a, d;
-    text_metrics(o->font, size, &a, &d);
-    dl_rect(dl, b, layout_white);
+    font_metrics(o->font, size, &a, &d);
+    dlist_rect(dl, b, layout_white);
     double y = b.y0 + pad + a;
     for (const char *l = text; l; y += LAYOUT_BOX_LEADING * (a + d)) {
         const char *nl = strchr(l, '\n');
         char line[256];
         snprintf(line, sizeof line, "%.*s", nl ? (int)(nl - l) : (int)strlen(l), l);
-        dl_text(dl, o->font, size, line, (int)lround(b.x0 + pad), (int)lround(y), 0, layout_ink);
+        dlist_text(dl, o->font, size, line, (int)lround(b.x0 + pad), (int)lround(y), 0, layout_ink);
         l = nl ? nl + 1 : NULL;
     }
 }
 
 /* text boxed in the top-left corner of panel f, at size px. */
-void layout_corner_text(const struct fig_opts *o, double size, const char *text,
-                        const struct fig_panel *f, struct dlist *dl)
+void layout_corner_text(const struct layout_opts *o, double size, const char *text,
+                        const struct layout_panel *f, struct dlist *dl)
 {
     boxed_text(o, size, text, layout_corner_box(o, size, text, f), dl);
 }
 
-/* "t = 1.25 s" in the clock's box (fig_report). */
-static void frame_clock(const struct plot *p, const struct fig_report *rep,
-                        const struct fig_opts *o, double tau, struct dlist *dl)
+/* "t = 1.25 s" in the clock's box (layout_report). */
+static void frame_clock(const struct plot *p, const struct layout_report *rep,
+                        const struct layout_opts *o, double tau, struct dlist *dl)
 {
     char text[512];
-    fig_clock_text(p, tau, text, sizeof text);
+    layout_clock_text(p, tau, text, sizeof text);
     boxed_text(o, rep->font_px, text, rep->clock_box, dl);
 }
 
@@ -72,12 +73,12 @@ static void frame_clock(const struct plot *p, const struct fig_report *rep,
  * points 0, its backdrops and series (simplified like data); with points
  * 1, its points. */
 static void frame_motion(const struct plot *p, const struct plot *fr,
-                         const struct fig_report *rep, int points, struct dlist *dl)
+                         const struct layout_report *rep, int points, struct dlist *dl)
 {
     int pn = p->motion.panel;
     if (!p->motion.draw || pn < 0 || (size_t)pn >= rep->panels.n)
         return;
-    const struct fig_panel *f = &rep->panels.v[pn];
+    const struct layout_panel *f = &rep->panels.v[pn];
     double sp = rep->style_px;
     for (size_t k = 0; !points && k < fr->backdrops.n; k++)
         if (fr->backdrops.v[k].panel == pn)
@@ -85,12 +86,12 @@ static void frame_motion(const struct plot *p, const struct plot *fr,
     for (size_t k = 0; !points && k < fr->series.n; k++) {
         const struct plot_series *s = &fr->series.v[k];
         size_t m;
-        struct dl_point *q = layout_map_series(f, s, &m);
+        struct dlist_point *q = layout_map_series(f, s, &m);
         if (s->panel == pn && s->style.width_pt > 0 && m >= 2) {
-            layout_casing(p, pn, dl, q, m, &s->style, sp, panel_rect(f));
-            struct dl_item *it = layout_stroke(dl, q, m, &s->style, sp);
+            layout_casing(p, pn, dl, q, m, &s->style, sp, layout_panel_rect(f));
+            struct dlist_item *it = layout_stroke(dl, q, m, &s->style, sp);
             it->series = (int)(p->series.n + k); /* data, though not the report's */
-            dl_clip(it, panel_rect(f));
+            dlist_clip(it, layout_panel_rect(f));
         }
         free(q);
     }
@@ -98,30 +99,30 @@ static void frame_motion(const struct plot *p, const struct plot *fr,
         const struct plot_point *pt = &fr->points.v[k];
         if (pt->panel != pn || !layout_point_shown(f, pt))
             continue;
-        struct dl_point q = fig_map(f, pt->x, pt->y);
-        dl_clip(dl_markers(dl, &q, 1, pt->style.shape, pt->style.marker_pt * sp,
-                           pt->style.color, layout_white, 0.8 * sp), panel_rect(f));
+        struct dlist_point q = layout_map(f, pt->x, pt->y);
+        dlist_clip(dlist_markers(dl, &q, 1, pt->style.shape, pt->style.marker_pt * sp,
+                           pt->style.color, layout_white, 0.8 * sp), layout_panel_rect(f));
     }
 }
 
-void fig_trails_map(const struct plot *p, const struct fig_report *rep, struct fig_trails *tr)
+void layout_trails_map(const struct plot *p, const struct layout_report *rep, struct layout_trails *tr)
 {
     tr->n = p->series.n;
-    tr->v = ap_calloc(tr->n ? tr->n : 1, sizeof *tr->v);
+    tr->v = mem_calloc(tr->n ? tr->n : 1, sizeof *tr->v);
     for (size_t i = 0; i < p->series.n; i++) {
         const struct plot_series *s = &p->series.v[i];
         if (!s->t || !s->n || s->marks || (size_t)s->panel >= rep->panels.n)
             continue;
-        const struct fig_panel *fp = &rep->panels.v[s->panel];
-        struct fig_trail *t = &tr->v[i];
-        t->q = ap_malloc(s->n * sizeof *t->q);
+        const struct layout_panel *fp = &rep->panels.v[s->panel];
+        struct layout_trail *t = &tr->v[i];
+        t->q = mem_malloc(s->n * sizeof *t->q);
         for (size_t j = 0; j < s->n; j++)
-            t->q[j] = fig_map(fp, s->x[j], s->y[j]);
+            t->q[j] = layout_map(fp, s->x[j], s->y[j]);
         t->n = s->n;
     }
 }
 
-void fig_trails_free(struct fig_trails *tr)
+void layout_trails_free(struct layout_trails *tr)
 {
     for (size_t i = 0; i < tr->n; i++) {
         free(tr->v[i].q);
@@ -132,7 +133,7 @@ void fig_trails_free(struct fig_trails *tr)
 }
 
 /* The number of kept indices of t at or before sample k. */
-static size_t kept_through(const struct fig_trail *t, size_t k)
+static size_t kept_through(const struct layout_trail *t, size_t k)
 {
     size_t lo = 0, hi = t->nkept; /* kept[0, lo) <= k < kept[hi, ...) */
     while (lo < hi) {
@@ -149,9 +150,9 @@ static size_t kept_through(const struct fig_trail *t, size_t k)
  * points); returns the count. With a simplified trail t it is the kept
  * points through k and the head, so a frame's trail is a prefix of the
  * next one's and its pixels stay put; else every sample through k. */
-static size_t trail_points(const struct plot_series *s, const struct fig_panel *fp,
-                           const struct fig_trail *t, size_t k, struct dl_point h,
-                           int has_head, struct dl_point *q)
+static size_t trail_points(const struct plot_series *s, const struct layout_panel *fp,
+                           const struct layout_trail *t, size_t k, struct dlist_point h,
+                           int has_head, struct dlist_point *q)
 {
     size_t m = 0;
     if (t && t->kept) {
@@ -162,18 +163,18 @@ static size_t trail_points(const struct plot_series *s, const struct fig_panel *
             q[m++] = t->q[k];
     } else {
         for (size_t j = 0; j <= k; j++)
-            q[m++] = t && t->q ? t->q[j] : fig_map(fp, s->x[j], s->y[j]);
+            q[m++] = t && t->q ? t->q[j] : layout_map(fp, s->x[j], s->y[j]);
     }
     if (has_head)
         q[m++] = h;
     return m;
 }
 
-void fig_frame(const struct plot *p, const struct fig_report *rep, const struct fig_opts *o,
-               const struct fig_trails *tr, double tau, struct dlist *dl)
+void layout_frame(const struct plot *p, const struct layout_report *rep, const struct layout_opts *o,
+               const struct layout_trails *tr, double tau, struct dlist *dl)
 {
     static const struct rgba none = {0, 0, 0, 0};
-    dl_init(dl, o->width, o->height, none);
+    dlist_init(dl, o->width, o->height, none);
     double sp = rep->style_px;
     struct plot fr; /* what moves besides the trails: under them, its points over */
     plot_init(&fr, NULL);
@@ -181,34 +182,34 @@ void fig_frame(const struct plot *p, const struct fig_report *rep, const struct 
         p->motion.draw(p->motion.ctx, p->motion.panel, tau, &fr);
     frame_motion(p, &fr, rep, 0, dl);
     /* The balls go over everything else of the frame: kept until then. */
-    struct dl_point *balls = ap_malloc((p->series.n ? p->series.n : 1) * sizeof *balls);
-    const struct plot_series **ball_of = ap_malloc((p->series.n ? p->series.n : 1) *
+    struct dlist_point *balls = mem_malloc((p->series.n ? p->series.n : 1) * sizeof *balls);
+    const struct plot_series **ball_of = mem_malloc((p->series.n ? p->series.n : 1) *
                                                    sizeof *ball_of);
     size_t nballs = 0;
     for (size_t i = 0; i < p->series.n; i++) {
         const struct plot_series *s = &p->series.v[i];
         if (!s->t || s->n == 0 || tau < s->t[0] || s->marks)
             continue; /* not started yet, or marks (the still layer's, or revealed) */
-        const struct fig_panel *fp = &rep->panels.v[s->panel];
-        const struct fig_trail *t = tr && i < tr->n && tr->v[i].q ? &tr->v[i] : NULL;
-        struct dl_rect clip = panel_rect(fp);
+        const struct layout_panel *fp = &rep->panels.v[s->panel];
+        const struct layout_trail *t = tr && i < tr->n && tr->v[i].q ? &tr->v[i] : NULL;
+        struct dlist_rect clip = layout_panel_rect(fp);
         size_t k = tau >= s->t[s->n - 1] ? s->n - 1 : sample_before(s->t, s->n, tau);
-        struct dl_point head = {0, 0};
+        struct dlist_point head = {0, 0};
         int has_head = k + 1 < s->n && s->t[k + 1] > s->t[k] && tau > s->t[k];
         if (has_head) {
             /* The head, between two samples. */
             double f = (tau - s->t[k]) / (s->t[k + 1] - s->t[k]);
-            head = fig_map(fp, s->x[k] + f * (s->x[k + 1] - s->x[k]),
+            head = layout_map(fp, s->x[k] + f * (s->x[k + 1] - s->x[k]),
                            s->y[k] + f * (s->y[k + 1] - s->y[k]));
         }
-        struct dl_point *q = ap_malloc((k + 2) * sizeof *q);
+        struct dlist_point *q = mem_malloc((k + 2) * sizeof *q);
         size_t m = trail_points(s, fp, t, k, head, has_head, q);
         if (s->style.width_pt > 0 && m >= 2) {
             layout_casing(p, s->panel, dl, q, m, &s->style, sp, clip);
-            struct dl_item *it = layout_stroke(dl, q, m, &s->style, sp);
+            struct dlist_item *it = layout_stroke(dl, q, m, &s->style, sp);
             /* Data: simplified like a figure's curves, unless it already is. */
             it->series = t && t->kept ? -1 : (int)i;
-            dl_clip(it, clip);
+            dlist_clip(it, clip);
         }
         if (s->style.marker && i < rep->series.n) {
             struct layout_marks mk = {rep->series.v[i].marker_at, rep->series.v[i].n_markers};
@@ -222,9 +223,9 @@ void fig_frame(const struct plot *p, const struct fig_report *rep, const struct 
     }
     for (size_t i = 0; i < rep->reveals.n; i++)
         if (tau >= rep->reveals.v[i].t)
-            dl_append(dl, &rep->reveals.v[i].dl);
+            dlist_append(dl, &rep->reveals.v[i].dl);
     for (size_t i = 0; i < nballs; i++)
-        dl_markers(dl, &balls[i], 1, DL_MARKER_CIRCLE, PT_BALL * sp, ball_of[i]->style.color,
+        dlist_markers(dl, &balls[i], 1, DLIST_MARKER_CIRCLE, PT_BALL * sp, ball_of[i]->style.color,
                    layout_white, 1.2 * sp);
     for (size_t i = 0; i < nballs; i++)
         layout_frame_arrows(p, rep, o, (size_t)(ball_of[i] - p->series.v), tau, balls[i], dl);

@@ -3,6 +3,7 @@
  * the grid whose rectangles suit the figure's aspect best.
  */
 #include "figure/layout/internal.h"
+#include "core/mem.h"
 
 #include <float.h>
 #include <stdlib.h>
@@ -48,7 +49,7 @@ double layout_arrange(struct ctx *c, int cols)
     layout_share_labels(c);
     double pad = c->em * EM_PAD, gx = c->em * EM_GAP_X, gy = c->em * EM_GAP_Y;
     c->labels_cut = 0;
-    double *last = ap_calloc((size_t)(2 * (c->cols + c->rows)), sizeof *last);
+    double *last = mem_calloc((size_t)(2 * (c->cols + c->rows)), sizeof *last);
     for (int pass = 0; pass < ARRANGE_PASSES_MAX; pass++) {
         c->titles_dropped = c->titles_shortened = 0;
         for (int k = 0; k < c->cols; k++)
@@ -62,7 +63,7 @@ double layout_arrange(struct ctx *c, int cols)
             /* Titles wrap to the cell: estimated at first, then measured. */
             double tw = cellw;
             if (pass > 0) {
-                struct dl_rect cr = layout_cell_rect(c, s->row, s->col);
+                struct dlist_rect cr = layout_cell_rect(c, s->row, s->col);
                 tw = cr.x1 - cr.x0;
             }
             layout_lines_free(&s->title);
@@ -96,7 +97,7 @@ double layout_arrange(struct ctx *c, int cols)
         double dw = fmax(c->dw, 8), dh = fmax(c->dh, 8);
         for (int i = 0; i < c->np; i++) {
             struct pstate *s = &c->ps[i];
-            struct fig_panel *f = &c->fp[i];
+            struct layout_panel *f = &c->fp[i];
             double x = pad, y = pad + c->header_h;
             for (int k = 0; k < s->col; k++)
                 x += c->colL[k] + dw + c->colR[k] + gx;
@@ -113,7 +114,7 @@ double layout_arrange(struct ctx *c, int cols)
     free(last);
     for (int i = 0; i < c->np; i++) {
         struct pstate *s = &c->ps[i];
-        struct fig_panel *f = &c->fp[i];
+        struct layout_panel *f = &c->fp[i];
         f->x0 = s->x0;
         f->x1 = s->x1;
         f->y0 = s->y0;
@@ -122,7 +123,7 @@ double layout_arrange(struct ctx *c, int cols)
             layout_equal_aspect(f);
         layout_axis_label(&s->tx, s->xsrc, s->x_scale_only, s->xlabel, sizeof s->xlabel);
         layout_axis_label(&s->ty, s->ysrc, s->y_scale_only, s->ylabel, sizeof s->ylabel);
-        struct dl_rect xr, yr;
+        struct dlist_rect xr, yr;
         layout_label_rooms(c, i, &xr, &yr);
         layout_fit_label(c, s->xlabel, xr.x1 - xr.x0);
         layout_fit_label(c, s->ylabel, yr.y1 - yr.y0);
@@ -135,7 +136,7 @@ double layout_arrange(struct ctx *c, int cols)
 }
 
 /* The rectangle of grid cell (row, col) including its gutters. */
-struct dl_rect layout_cell_rect(const struct ctx *c, int row, int col)
+struct dlist_rect layout_cell_rect(const struct ctx *c, int row, int col)
 {
     double pad = c->em * EM_PAD, gx = c->em * EM_GAP_X, gy = c->em * EM_GAP_Y;
     double dw = fmax(c->dw, 8), dh = fmax(c->dh, 8);
@@ -144,7 +145,7 @@ struct dl_rect layout_cell_rect(const struct ctx *c, int row, int col)
         x += c->colL[k] + dw + c->colR[k] + gx;
     for (int r = 0; r < row; r++)
         y += c->rowT[r] + dh + c->rowB[r] + gy;
-    return (struct dl_rect){x, y, x + c->colL[col] + dw + c->colR[col],
+    return (struct dlist_rect){x, y, x + c->colL[col] + dw + c->colR[col],
                             y + c->rowT[row] + dh + c->rowB[row]};
 }
 

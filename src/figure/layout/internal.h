@@ -1,6 +1,6 @@
 /* The layout's private header: the state every stage of the plan shares.
  *
- * fig_layout (plan.c) lays a figure out in stages, each in its own file:
+ * layout_figure (plan.c) lays a figure out in stages, each in its own file:
  * text.c measures and wraps text, axes.c chooses ticks and the gutters
  * they need, grid.c arranges the panels, legend.c places the legends and
  * thins per-step markers, annotate.c places the annotations and the
@@ -90,7 +90,7 @@ struct legend_box {
     double colw[16];
     double w, h;
     enum legend_where where;
-    struct dl_rect box;
+    struct dlist_rect box;
 };
 
 /* Everything layout works out about one panel. */
@@ -114,7 +114,7 @@ struct pstate {
     struct legend_box leg;
     struct occupancy occ;
     int has_occ;
-    double occ_key[9];     /* what occ was built for: rectangle, ranges, strides */
+    double occupancy_key[9];     /* what occ was built for: rectangle, ranges, strides */
 };
 
 /* A `vector_labels` text waiting for the end of the drawing (arrows.c). */
@@ -128,9 +128,9 @@ struct arrow_label {
 struct ctx {
     double text_t;           /* the reveal time of the texts drawn now (NaN: always) */
     const struct plot *p;
-    const struct fig_opts *o;
+    const struct layout_opts *o;
     struct dlist *dl;        /* NULL while planning */
-    struct fig_report *rep;
+    struct layout_report *rep;
     double W, H;
     double px;               /* pixels per point */
     double em, sp;           /* base font, px; px per plot_style point */
@@ -138,7 +138,7 @@ struct ctx {
     int cap_tick;
     int np;
     struct pstate *ps;
-    struct fig_panel *fp;    /* the rectangles, as reported */
+    struct layout_panel *fp;    /* the rectangles, as reported */
     int cols, rows, info_cell;
     enum concession level;   /* what is given up (plan.c), this and all before it */
     int legend_off;          /* 1: the legend alone is given up, at any level (plan.c) */
@@ -156,14 +156,14 @@ struct ctx {
     AP_VEC(char *) info_lines; /* the info box's lines as drawn: long ones wrapped */
     char **legend_text;      /* per legend entry, as drawn */
     struct layout_marks *marks; /* per series: the per-step markers drawn (legend.c) */
-    AP_VEC(struct dl_rect) taken;
-    AP_VEC(struct dl_rect) ann_box;   /* per annotated point, if placed */
+    AP_VEC(struct dlist_rect) taken;
+    AP_VEC(struct dlist_rect) ann_box;   /* per annotated point, if placed */
     AP_VEC(int) ann_ok;
     AP_VEC(char *) dropped;  /* what was left out */
     AP_VEC(struct arrow_label) arrow_labels; /* drawn last, where they fit (arrows.c) */
     int clock_k;             /* an animation's clock: its panel (-1 none) and box */
-    struct dl_rect clock_box;
-    double occ_scale;        /* the occupancy grid's cells, in em / 6 (1; larger for the
+    struct dlist_rect clock_box;
+    double occupancy_scale;        /* the occupancy grid's cells, in em / 6 (1; larger for the
                               * trial layouts of smallest_fit, which need no finer grid
                               * than the figure's own) */
 };
@@ -179,40 +179,40 @@ static inline int clampi(int v, int lo, int hi)
 }
 
 /* Data to pixel coordinates within a laid-out panel. */
-static inline struct dl_point fig_map(const struct fig_panel *pn, double x, double y)
+static inline struct dlist_point layout_map(const struct layout_panel *pn, double x, double y)
 {
-    struct dl_point q;
+    struct dlist_point q;
     q.x = pn->left + (x - pn->x0) / (pn->x1 - pn->x0) * (pn->right - pn->left);
     q.y = pn->bottom - (y - pn->y0) / (pn->y1 - pn->y0) * (pn->bottom - pn->top);
     return q;
 }
 
-static inline double marker_px(const struct ctx *c, const struct plot_style *st)
+static inline double layout_marker_px(const struct ctx *c, const struct plot_style *st)
 {
     return st->marker_pt * c->sp;
 }
 
-static inline int rects_overlap(struct dl_rect a, struct dl_rect b)
+static inline int layout_rects_overlap(struct dlist_rect a, struct dlist_rect b)
 {
     return a.x0 < b.x1 && b.x0 < a.x1 && a.y0 < b.y1 && b.y0 < a.y1;
 }
 
-static inline int rect_inside(struct dl_rect b, const struct fig_panel *f, double inset)
+static inline int layout_rect_inside(struct dlist_rect b, const struct layout_panel *f, double inset)
 {
     return b.x0 >= f->left + inset && b.x1 <= f->right - inset && b.y0 >= f->top + inset &&
            b.y1 <= f->bottom - inset;
 }
 
-static inline struct dl_rect panel_rect(const struct fig_panel *fp)
+static inline struct dlist_rect layout_panel_rect(const struct layout_panel *fp)
 {
-    struct dl_rect r = {fp->left, fp->top, fp->right, fp->bottom};
+    struct dlist_rect r = {fp->left, fp->top, fp->right, fp->bottom};
     return r;
 }
 
 /* ---- text.c: measuring, wrapping and drawing text ---- */
 
 /* Ink box of s at size with its baseline starting at (x, y). */
-struct dl_rect layout_ink_box(struct ctx *c, double size, const char *s, int x, int y,
+struct dlist_rect layout_ink_box(struct ctx *c, double size, const char *s, int x, int y,
                               int vertical, int *width);
 
 /* Draw s with its baseline starting at (bx, by) and record it, unless its
@@ -220,14 +220,14 @@ struct dl_rect layout_ink_box(struct ctx *c, double size, const char *s, int x, 
  * the last guard of "nothing clipped, nothing overlaps", for sizes where
  * even the least figure does not fit. */
 int layout_emit_text(struct ctx *c, double size, const char *s, int bx, int by, int vertical,
-                     struct rgba color, enum fig_text_role role);
+                     struct rgba color, enum layout_text_role role);
 
 /* Draw s with its anchor at (x, y): halign 0 left, 0.5 centre, 1 right; y
  * is the baseline, or the middle of the capitals when vcentre. Returns the
  * ink box. */
-struct dl_rect layout_put_text(struct ctx *c, double size, const char *s, double x, double y,
+struct dlist_rect layout_put_text(struct ctx *c, double size, const char *s, double x, double y,
                                double halign, int vcentre, struct rgba color,
-                               enum fig_text_role role);
+                               enum layout_text_role role);
 
 int layout_line_height(struct ctx *c, double size);
 
@@ -293,11 +293,11 @@ void layout_axis_label(const struct ticks *t, const char *src, int scale_only, c
 /* Where panel i's axis labels may run: the x label along the bottom band,
  * right of the y label's column; the y label up the left band, above the
  * x label's line. Both stay inside the panel's cell. */
-void layout_label_rooms(struct ctx *c, int i, struct dl_rect *xr, struct dl_rect *yr);
+void layout_label_rooms(struct ctx *c, int i, struct dlist_rect *xr, struct dlist_rect *yr);
 
 /* Shrink f's rectangle about its centre so that a data unit is as long on
  * x as on y. */
-void layout_equal_aspect(struct fig_panel *f);
+void layout_equal_aspect(struct layout_panel *f);
 
 /* ---- grid.c: the grid of panels ---- */
 
@@ -307,7 +307,7 @@ void layout_equal_aspect(struct fig_panel *f);
 double layout_arrange(struct ctx *c, int cols);
 
 /* The rectangle of grid cell (row, col) including its gutters. */
-struct dl_rect layout_cell_rect(const struct ctx *c, int row, int col);
+struct dlist_rect layout_cell_rect(const struct ctx *c, int row, int col);
 
 /* The grid with the best score for the figure's aspect. */
 int layout_choose_cols(struct ctx *c, double *score);
@@ -339,10 +339,10 @@ void layout_build_occupancy(struct ctx *c, int i);
 
 /* How much a box in panel i would hide: marked cells, plus a large cost for
  * every box already placed that it overlaps. */
-double layout_box_cost(struct ctx *c, int i, struct dl_rect b);
+double layout_box_cost(struct ctx *c, int i, struct dlist_rect b);
 
 /* Where the legend of an outside kind goes, once the grid is final. */
-struct dl_rect layout_legend_outside_box(struct ctx *c, int i);
+struct dlist_rect layout_legend_outside_box(struct ctx *c, int i);
 
 /* Decide every legend; returns 1 when a decision changes the grid's gutters
  * (an outside legend appeared, went or changed size). Legends that would
@@ -354,7 +354,7 @@ int layout_place_legends(struct ctx *c);
 
 /* Whether a marked point lies inside its panel's axis ranges (a user's
  * xlim or ylim can leave it out). */
-int layout_point_shown(const struct fig_panel *f, const struct plot_point *pp);
+int layout_point_shown(const struct layout_panel *f, const struct plot_point *pp);
 
 void layout_place_annotations(struct ctx *c);
 
@@ -396,7 +396,7 @@ void layout_readout_text(const struct plot *p, double tau, int widest, char *buf
 void layout_arrow_scales(struct ctx *c, const double *plot_wh);
 
 /* A warning for each `vectors` word the scene asked that drew nothing. */
-void layout_arrow_warnings(const struct plot *p, struct fig_report *rep);
+void layout_arrow_warnings(const struct plot *p, struct layout_report *rep);
 
 /* The panel of the first path with arrows, or -1. */
 int layout_arrow_panel(const struct plot *p);
@@ -412,13 +412,13 @@ void layout_arrow_state(const struct plot_series *s, double tau, double st[8]);
 
 /* Arrow k of s at state st in panel f, in pixels (d), and its magnitude;
  * 0 when it is shorter than a pixel or has no direction. */
-int layout_arrow_px(const struct fig_report *rep, const struct fig_panel *f,
+int layout_arrow_px(const struct layout_report *rep, const struct layout_panel *f,
                     const struct plot_series *s, enum plot_arrow k, const double st[8],
                     double d[2], double *magnitude);
 
 /* An arrow from base along d (px), its shaft `width` px, clipped. */
-void layout_arrow(struct dlist *dl, struct dl_point base, const double d[2], struct rgba color,
-                  double width, double sp, struct dl_rect clip);
+void layout_draw_arrow(struct dlist *dl, struct dlist_point base, const double d[2], struct rgba color,
+                  double width, double sp, struct dlist_rect clip);
 
 /* The shaft width of arrow k, px. */
 double layout_arrow_width(enum plot_arrow k, double sp);
@@ -433,13 +433,13 @@ size_t layout_arrow_times(const struct plot *p, const struct plot_series *s, int
 void layout_draw_arrows(struct ctx *c, int i);
 
 /* The arrows of series si riding its ball at (px) in an animation frame. */
-void layout_frame_arrows(const struct plot *p, const struct fig_report *rep,
-                         const struct fig_opts *o, size_t si, double tau, struct dl_point ball,
+void layout_frame_arrows(const struct plot *p, const struct layout_report *rep,
+                         const struct layout_opts *o, size_t si, double tau, struct dlist_point ball,
                          struct dlist *dl);
 
 /* Grow the data bounds b (x0, x1, y0, y1) of panel i to hold its arrows'
  * tips, mapped through f (a first plan's panel) at c's scales. */
-void layout_arrow_extent(const struct ctx *c, int i, const struct fig_panel *f, double b[4]);
+void layout_arrow_extent(const struct ctx *c, int i, const struct layout_panel *f, double b[4]);
 
 /* The arrows' labels, over everything else, each where it overlaps no
  * text and stays in its plot; a warning counts those left out. */
@@ -452,14 +452,14 @@ void layout_occupy_arrows(const struct ctx *c, int i, struct occupancy *occ);
 
 /* The finite points of a series mapped to pixels (*m of them; caller frees):
  * what is drawn, what markers are spaced along, what legends avoid. */
-struct dl_point *layout_map_series(const struct fig_panel *f, const struct plot_series *s,
+struct dlist_point *layout_map_series(const struct layout_panel *f, const struct plot_series *s,
                                    size_t *m);
 
 void layout_drop(struct ctx *c, const char *what);
 
 /* The box of text boxed in the top-left corner of panel f at size px. */
-struct dl_rect layout_corner_box(const struct fig_opts *o, double size, const char *text,
-                                 const struct fig_panel *f);
+struct dlist_rect layout_corner_box(const struct layout_opts *o, double size, const char *text,
+                                 const struct layout_panel *f);
 
 /* Give up the least important elements until the plots have room. A
  * first plan that fits but has no room for the Results box is weighed
@@ -470,15 +470,15 @@ void layout_plan(struct ctx *c);
 /* ---- draw.c: the display list of a planned figure ---- */
 
 /* A polyline in style st (its colour, width and dashes; pt scaled by sp). */
-struct dl_item *layout_stroke(struct dlist *dl, const struct dl_point *q, size_t n,
+struct dlist_item *layout_stroke(struct dlist *dl, const struct dlist_point *q, size_t n,
                               const struct plot_style *st, double sp);
 
 /* A white casing under a curve of style st in a panel with a sphere (a
  * globe): the curve then has its contrast against white, whatever the
  * shading under it. Nothing elsewhere. */
 #define PT_CASING 0.9
-void layout_casing(const struct plot *p, int panel, struct dlist *dl, const struct dl_point *q,
-                   size_t n, const struct plot_style *st, double sp, struct dl_rect clip);
+void layout_casing(const struct plot *p, int panel, struct dlist *dl, const struct dlist_point *q,
+                   size_t n, const struct plot_style *st, double sp, struct dlist_rect clip);
 
 void layout_draw_grid(struct ctx *c, int i);
 
@@ -490,15 +490,15 @@ void layout_draw_colorbar(struct ctx *c, int i);
 
 void layout_draw_fills(struct ctx *c, int i);
 
-void layout_step_markers(struct dlist *dl, const struct dl_point *q, size_t n,
+void layout_step_markers(struct dlist *dl, const struct dlist_point *q, size_t n,
                          const struct layout_marks *mk, const struct plot_style *st, double sp,
-                         struct dl_rect clip);
+                         struct dlist_rect clip);
 
 /* The spheres of panel i, under everything, clipped to the panel. */
 void layout_draw_spheres(struct ctx *c, int i);
 
 /* Backdrop line b in panel f, clipped to it. */
-void layout_backdrop(struct dlist *dl, const struct fig_panel *f, const struct plot_backdrop *b,
+void layout_backdrop(struct dlist *dl, const struct layout_panel *f, const struct plot_backdrop *b,
                      double sp);
 
 /* The backdrop lines of panel i, under the data, clipped to the panel. */
@@ -520,7 +520,7 @@ void layout_draw_header(struct ctx *c);
 /* ---- frame.c: an animation's moving parts, frame by frame ---- */
 
 /* text boxed in the top-left corner of panel f, at size px. */
-void layout_corner_text(const struct fig_opts *o, double size, const char *text,
-                        const struct fig_panel *f, struct dlist *dl);
+void layout_corner_text(const struct layout_opts *o, double size, const char *text,
+                        const struct layout_panel *f, struct dlist *dl);
 
 #endif

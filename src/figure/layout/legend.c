@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "text/font.h"
+#include "core/mem.h"
 
 void layout_marker_picks(struct ctx *c, size_t i, struct layout_marks *mk)
 {
@@ -18,18 +19,18 @@ void layout_marker_picks(struct ctx *c, size_t i, struct layout_marks *mk)
     free(mk->at);
     mk->at = NULL;
     mk->n = 0;
-    if (!s->style.marker || s->n == 0 || (s->steps && c->o->markers == FIG_MARKERS_OFF))
+    if (!s->style.marker || s->n == 0 || (s->steps && c->o->markers == LAYOUT_MARKERS_OFF))
         return;
-    if (!s->steps || c->o->markers == FIG_MARKERS_ON) {
+    if (!s->steps || c->o->markers == LAYOUT_MARKERS_ON) {
         mk->n = s->n;
         return;
     }
     /* Apart by their diameter and a gap of a third of it: they never touch. */
-    const struct fig_panel *f = &c->fp[s->panel];
-    double r = marker_px(c, &s->style), need = 2 * r + fmax(1.5, 0.6 * r);
+    const struct layout_panel *f = &c->fp[s->panel];
+    double r = layout_marker_px(c, &s->style), need = 2 * r + fmax(1.5, 0.6 * r);
     size_t n;
-    struct dl_point *q = layout_map_series(f, s, &n);
-    mk->at = ap_malloc((n ? n : 1) * sizeof *mk->at);
+    struct dlist_point *q = layout_map_series(f, s, &n);
+    mk->at = mem_malloc((n ? n : 1) * sizeof *mk->at);
     for (size_t j = 0; j < n; j++)
         if (!mk->n || hypot(q[j].x - q[mk->at[mk->n - 1]].x,
                             q[j].y - q[mk->at[mk->n - 1]].y) >= need)
@@ -102,7 +103,7 @@ void layout_legend_texts(struct ctx *c)
             snprintf(buf + len, sizeof buf - len, "%s", scale);
         }
         if (l->series >= 0 && c->p->series.v[l->series].steps &&
-            c->p->series.v[l->series].style.marker && c->o->markers == FIG_MARKERS_AUTO) {
+            c->p->series.v[l->series].style.marker && c->o->markers == LAYOUT_MARKERS_AUTO) {
             size_t shown = c->marks[l->series].n, all = c->p->series.v[l->series].n;
             size_t len = strlen(buf);
             if (shown == 0)
@@ -110,7 +111,7 @@ void layout_legend_texts(struct ctx *c)
             else if (shown < all)
                 snprintf(buf + len, sizeof buf - len, " (%zu of %zu marked)", shown, all);
         }
-        c->legend_text[e] = ap_strdup(buf);
+        c->legend_text[e] = mem_strdup(buf);
     }
 }
 
@@ -138,7 +139,7 @@ static void legend_measure(struct ctx *c, int i, int ncol, double size)
         if (c->p->legend.v[e].panel != i || !layout_legend_shown(c, e))
             continue;
         int col = idx / (rows ? rows : 1);
-        int w = text_width(c->o->font, size, c->legend_text[e]);
+        int w = font_width(c->o->font, size, c->legend_text[e]);
         L->colw[col] = fmax(L->colw[col], w);
         idx++;
     }
@@ -156,7 +157,7 @@ static void legend_measure(struct ctx *c, int i, int ncol, double size)
 void layout_build_occupancy(struct ctx *c, int i)
 {
     struct pstate *s = &c->ps[i];
-    const struct fig_panel *f = &c->fp[i];
+    const struct layout_panel *f = &c->fp[i];
     int needed = 0;
     for (size_t e = 0; e < c->p->legend.n && !needed; e++)
         needed = c->p->legend.v[e].panel == i;
@@ -167,13 +168,13 @@ void layout_build_occupancy(struct ctx *c, int i)
     double key[9] = {f->left, f->top, f->right, f->bottom, f->x0, f->x1, f->y0, f->y1, 0};
     for (size_t k = 0; k < c->p->series.n; k++)
         key[8] = key[8] * 31 + (double)c->marks[k].n;
-    if (s->has_occ && memcmp(key, s->occ_key, sizeof key) == 0)
+    if (s->has_occ && memcmp(key, s->occupancy_key, sizeof key) == 0)
         return;
     if (s->has_occ)
-        occ_free(&s->occ);
-    memcpy(s->occ_key, key, sizeof key);
-    struct dl_rect r = {f->left, f->top, f->right, f->bottom};
-    occ_init(&s->occ, r, fmax(1.5, c->em / 6) * (c->occ_scale > 0 ? c->occ_scale : 1));
+        occupancy_free(&s->occ);
+    memcpy(s->occupancy_key, key, sizeof key);
+    struct dlist_rect r = {f->left, f->top, f->right, f->bottom};
+    occupancy_init(&s->occ, r, fmax(1.5, c->em / 6) * (c->occupancy_scale > 0 ? c->occupancy_scale : 1));
     s->has_occ = 1;
     const struct plot *p = c->p;
     for (size_t k = 0; k < p->series.n; k++) {
@@ -181,37 +182,37 @@ void layout_build_occupancy(struct ctx *c, int i)
         if (se->panel != i || !se->n)
             continue;
         size_t m;
-        struct dl_point *q = layout_map_series(f, se, &m);
+        struct dlist_point *q = layout_map_series(f, se, &m);
         double rad = se->style.width_pt > 0 ? se->style.width_pt * c->sp / 2 + 1.5 : 0;
         /* An animation's ball runs along a timed curve: keep its room. */
         if (c->o->animated && se->t)
             rad = fmax(rad, (PT_BALL + 1.2) * c->sp + 1.5);
         if (rad > 0)
-            occ_stroke(&s->occ, q, m, rad);
+            occupancy_stroke(&s->occ, q, m, rad);
         const struct layout_marks *mk = &c->marks[k];
         for (size_t j = 0; j < mk->n; j++) {
             size_t at = mk->at ? mk->at[j] : j;
             if (at < m)
-                occ_disc(&s->occ, q[at], marker_px(c, &se->style) + 1.5);
+                occupancy_disc(&s->occ, q[at], layout_marker_px(c, &se->style) + 1.5);
         }
         free(q);
     }
     for (size_t k = 0; k < p->points.n; k++)
         if (p->points.v[k].panel == i) {
-            struct dl_point pt = fig_map(f, p->points.v[k].x, p->points.v[k].y);
-            occ_disc(&s->occ, pt, marker_px(c, &p->points.v[k].style) + 1.5);
+            struct dlist_point pt = layout_map(f, p->points.v[k].x, p->points.v[k].y);
+            occupancy_disc(&s->occ, pt, layout_marker_px(c, &p->points.v[k].style) + 1.5);
         }
     layout_occupy_arrows(c, i, &s->occ);
-    occ_finish(&s->occ);
+    occupancy_finish(&s->occ);
 }
 
 /* How much a box in panel i would hide: marked cells, plus a large cost for
  * every box already placed that it overlaps. */
-double layout_box_cost(struct ctx *c, int i, struct dl_rect b)
+double layout_box_cost(struct ctx *c, int i, struct dlist_rect b)
 {
-    double cost = occ_count(&c->ps[i].occ, b);
+    double cost = occupancy_count(&c->ps[i].occ, b);
     for (size_t k = 0; k < c->taken.n; k++)
-        if (rects_overlap(c->taken.v[k], b))
+        if (layout_rects_overlap(c->taken.v[k], b))
             cost += 1e6;
     return cost;
 }
@@ -219,15 +220,15 @@ double layout_box_cost(struct ctx *c, int i, struct dl_rect b)
 /* The best place inside panel i for a w x h legend: the first free one in
  * matplotlib's order of preference, then a finer search; *cost gets what
  * the chosen place hides (0: nothing). */
-static struct dl_rect legend_inside(struct ctx *c, int i, double w, double h, double *cost)
+static struct dlist_rect legend_inside(struct ctx *c, int i, double w, double h, double *cost)
 {
-    const struct fig_panel *f = &c->fp[i];
+    const struct layout_panel *f = &c->fp[i];
     double in = c->em * EM_INSET;
     double L = f->left + in, R = f->right - in - w, T = f->top + in, B = f->bottom - in - h;
     double MX = (L + R) / 2, MY = (T + B) / 2;
     double pref[][2] = {{R, T}, {L, T}, {L, B}, {R, B}, {R, MY}, {L, MY}, {MX, B}, {MX, T},
                         {MX, MY}};
-    struct dl_rect best = {L, T, L + w, T + h};
+    struct dlist_rect best = {L, T, L + w, T + h};
     double bc = DBL_MAX;
     size_t npref = sizeof pref / sizeof *pref;
     if (R < L || B < T) { /* larger than the panel: no place inside */
@@ -244,7 +245,7 @@ static struct dl_rect legend_inside(struct ctx *c, int i, double w, double h, do
             x = L + (R - L) * gi / 8.0;
             y = T + (B - T) * gj / 8.0;
         }
-        struct dl_rect b = {round(x), round(y), round(x) + w, round(y) + h};
+        struct dlist_rect b = {round(x), round(y), round(x) + w, round(y) + h};
         double cst = layout_box_cost(c, i, b);
         if (cst < bc) {
             bc = cst;
@@ -263,16 +264,16 @@ static struct dl_rect legend_inside(struct ctx *c, int i, double w, double h, do
 /* The best place inside panel i for its legend in one to three columns
  * (L is measured for the winner): the fewest columns with a free place,
  * else the place that hides least. */
-static struct dl_rect legend_inside_cols(struct ctx *c, int i, double *cost)
+static struct dlist_rect legend_inside_cols(struct ctx *c, int i, double *cost)
 {
     struct legend_box *L = &c->ps[i].leg;
-    struct dl_rect best = {0, 0, 0, 0};
+    struct dlist_rect best = {0, 0, 0, 0};
     double bc = DBL_MAX;
     int bn = 1;
     for (int ncol = 1; ncol <= LEGEND_MAX_COLS && ncol <= L->n; ncol++) {
         legend_measure(c, i, ncol, c->fs_legend);
         double cst;
-        struct dl_rect b = legend_inside(c, i, L->w, L->h, &cst);
+        struct dlist_rect b = legend_inside(c, i, L->w, L->h, &cst);
         if (cst < bc) {
             bc = cst;
             best = b;
@@ -288,20 +289,20 @@ static struct dl_rect legend_inside_cols(struct ctx *c, int i, double *cost)
 
 /* A w x h box in corner k of panel f, EM_INSET in: 0 top-right, 1
  * top-left, 2 bottom-left, 3 bottom-right (matplotlib's order). */
-static struct dl_rect corner_rect(const struct ctx *c, const struct fig_panel *f, int k,
+static struct dlist_rect corner_rect(const struct ctx *c, const struct layout_panel *f, int k,
                                   double w, double h)
 {
     double in = c->em * EM_INSET;
     double x = k == 1 || k == 2 ? f->left + in : f->right - in - w;
     double y = k < 2 ? f->top + in : f->bottom - in - h;
-    return (struct dl_rect){round(x), round(y), round(x) + w, round(y) + h};
+    return (struct dlist_rect){round(x), round(y), round(x) + w, round(y) + h};
 }
 
 /* The corner a legend = top-left ... asks for (corner_rect's k), or -1. */
-static int asked_corner(enum fig_legend m)
+static int asked_corner(enum layout_legend m)
 {
-    return m == FIG_LEGEND_TOP_RIGHT ? 0 : m == FIG_LEGEND_TOP_LEFT ? 1
-         : m == FIG_LEGEND_BOTTOM_LEFT ? 2 : m == FIG_LEGEND_BOTTOM_RIGHT ? 3 : -1;
+    return m == LAYOUT_LEGEND_TOP_RIGHT ? 0 : m == LAYOUT_LEGEND_TOP_LEFT ? 1
+         : m == LAYOUT_LEGEND_BOTTOM_LEFT ? 2 : m == LAYOUT_LEGEND_BOTTOM_RIGHT ? 3 : -1;
 }
 
 /* The least share of the grown axis the data's old range keeps: half;
@@ -319,10 +320,10 @@ static int asked_corner(enum fig_legend m)
  * free already; NAN when the axis is the user's or exact, or the old
  * range would keep less than min_keep of the new one. *keep gets that
  * share (1 when free already). */
-static double headroom_end(const struct ctx *c, int i, struct dl_rect b, int top,
+static double headroom_end(const struct ctx *c, int i, struct dlist_rect b, int top,
                            double min_keep, double *keep)
 {
-    const struct fig_panel *f = &c->fp[i];
+    const struct layout_panel *f = &c->fp[i];
     const struct pstate *s = &c->ps[i];
     double H = f->bottom - f->top, span = f->y1 - f->y0;
     const struct plot_panel *pn = &c->p->panels.v[i];
@@ -330,12 +331,12 @@ static double headroom_end(const struct ctx *c, int i, struct dl_rect b, int top
     if (s->fixed_y || pn->exact_y || pn->no_headroom || !s->has_occ || !(H > 0) || !(span > 0))
         return NAN;
     double gap = c->em * 0.3, yk;
-    int any = occ_extent(&s->occ, b.x0, b.x1, top, &yk);
+    int any = occupancy_extent(&s->occ, b.x0, b.x1, top, &yk);
     /* What is taken in the panel (annotations, the clock) counts as ink. */
-    struct dl_rect pr = panel_rect(f);
+    struct dlist_rect pr = layout_panel_rect(f);
     for (size_t k = 0; k < c->taken.n; k++) {
-        struct dl_rect r = c->taken.v[k];
-        if (!rects_overlap(r, pr) || r.x1 <= b.x0 || r.x0 >= b.x1)
+        struct dlist_rect r = c->taken.v[k];
+        if (!layout_rects_overlap(r, pr) || r.x1 <= b.x0 || r.x0 >= b.x1)
             continue;
         yk = !any ? (top ? r.y0 : r.y1) : top ? fmin(yk, r.y0) : fmax(yk, r.y1);
         any = 1;
@@ -367,7 +368,7 @@ static int legend_headroom(struct ctx *c, int i, int k, double min_keep, double 
 {
     struct pstate *s = &c->ps[i];
     struct legend_box *L = &s->leg;
-    const struct fig_panel *f = &c->fp[i];
+    const struct layout_panel *f = &c->fp[i];
     double best = DBL_MAX, end = NAN;
     int bcorner = 0, bcols = 1;
     for (int ncol = 1; ncol <= LEGEND_MAX_COLS && ncol <= L->n; ncol++) {
@@ -375,8 +376,8 @@ static int legend_headroom(struct ctx *c, int i, int k, double min_keep, double 
         for (int corner = 0; corner < 4; corner++) {
             if (k >= 0 ? corner != k : corner >= 2)
                 continue;
-            struct dl_rect b = corner_rect(c, f, corner, L->w, L->h);
-            if (!rect_inside(b, f, 0))
+            struct dlist_rect b = corner_rect(c, f, corner, L->w, L->h);
+            if (!layout_rect_inside(b, f, 0))
                 continue;
             int top = corner < 2;
             double keep;
@@ -466,10 +467,10 @@ static void legend_outside(struct ctx *c, int i)
 }
 
 /* Where the legend of an outside kind goes, once the grid is final. */
-struct dl_rect layout_legend_outside_box(struct ctx *c, int i)
+struct dlist_rect layout_legend_outside_box(struct ctx *c, int i)
 {
     const struct pstate *s = &c->ps[i];
-    const struct fig_panel *f = &c->fp[i];
+    const struct layout_panel *f = &c->fp[i];
     const struct legend_box *L = &s->leg;
     double x, y;
     if (L->where == LEG_RIGHT) {
@@ -486,7 +487,7 @@ struct dl_rect layout_legend_outside_box(struct ctx *c, int i)
         double mid = c->np == 1 ? (f->left + f->right) / 2.0 : c->W / 2.0;
         x = clampd(mid - L->w / 2, pad, c->W - pad - L->w);
     }
-    return (struct dl_rect){round(x), round(y), round(x) + L->w, round(y) + L->h};
+    return (struct dlist_rect){round(x), round(y), round(x) + L->w, round(y) + L->h};
 }
 
 /* The free cell of the grid (the info box's, or an empty one), for the
@@ -498,7 +499,7 @@ static int legends_in_cell(struct ctx *c, const int *ids, int n)
 {
     if (c->rows * c->cols <= c->np || n == 0)
         return 0;
-    struct dl_rect cell = layout_cell_rect(c, c->np / c->cols, c->np % c->cols);
+    struct dlist_rect cell = layout_cell_rect(c, c->np / c->cols, c->np % c->cols);
     /* Under the info box the legends start where its text does. */
     double gap = c->em * 0.5, cw = cell.x1 - (c->info_ok ? layout_info_left(c) : cell.x0);
     double total = 0, widest = 0;
@@ -523,7 +524,7 @@ static int legends_in_cell(struct ctx *c, const int *ids, int n)
     for (int k = 0; k < n; k++) {
         struct legend_box *L = &c->ps[ids[k]].leg;
         L->where = LEG_CELL;
-        L->box = (struct dl_rect){round(x0), round(top), round(x0) + L->w, round(top) + L->h};
+        L->box = (struct dlist_rect){round(x0), round(top), round(x0) + L->w, round(top) + L->h};
         top += L->h + gap;
     }
     return 1;
@@ -544,7 +545,7 @@ static void legend_decided(struct ctx *c, int i, enum legend_where before, doubl
     if (outside && !*changed)
         L->box = layout_legend_outside_box(c, i);
     if (L->where == LEG_INSIDE || L->where == LEG_CELL)
-        ap_vec_push(&c->taken, L->box);
+        vec_push(&c->taken, L->box);
 }
 
 /* Inside panel i with nothing hidden, by headroom if need be, else
@@ -572,13 +573,13 @@ static void legend_inside_or_out(struct ctx *c, int i, int was_outside, int *cha
 static int legend_decide(struct ctx *c, int i, int was_outside, int *changed)
 {
     struct legend_box *L = &c->ps[i].leg;
-    enum fig_legend m = c->o->legend;
+    enum layout_legend m = c->o->legend;
     legend_measure(c, i, 1, c->fs_legend);
-    if (!L->n || m == FIG_LEGEND_OFF || c->level >= CONCEDE_LEGEND || c->legend_off) {
+    if (!L->n || m == LAYOUT_LEGEND_OFF || c->level >= CONCEDE_LEGEND || c->legend_off) {
         L->where = LEG_NONE;
         return 0;
     }
-    if (m == FIG_LEGEND_OUTSIDE) {
+    if (m == LAYOUT_LEGEND_OUTSIDE) {
         legend_outside(c, i);
         return 0;
     }
@@ -593,18 +594,18 @@ static int legend_decide(struct ctx *c, int i, int was_outside, int *changed)
         c->corner_unmet = 1;
     }
     double cost;
-    struct dl_rect b = legend_inside_cols(c, i, &cost);
+    struct dlist_rect b = legend_inside_cols(c, i, &cost);
     if (cost == 0 && !was_outside) {
         L->where = LEG_INSIDE;
         L->box = b;
         return 0;
     }
-    if (cost > 0 && m != FIG_LEGEND_INSIDE && k < 0 && !was_outside && c->rows * c->cols > c->np) {
+    if (cost > 0 && m != LAYOUT_LEGEND_INSIDE && k < 0 && !was_outside && c->rows * c->cols > c->np) {
         L->where = LEG_NONE;
         return 1;
     }
     legend_inside_or_out(c, i, was_outside, changed);
-    if (m == FIG_LEGEND_INSIDE && L->where != LEG_INSIDE)
+    if (m == LAYOUT_LEGEND_INSIDE && L->where != LEG_INSIDE)
         c->corner_unmet = 1;
     return 0;
 }
@@ -620,9 +621,9 @@ static int legend_decide(struct ctx *c, int i, int was_outside, int *changed)
 int layout_place_legends(struct ctx *c)
 {
     int changed = 0, ncell = 0;
-    int *cell = ap_malloc((size_t)c->np * sizeof *cell);
-    enum legend_where *before = ap_malloc((size_t)c->np * sizeof *before);
-    double *bw = ap_malloc((size_t)c->np * 2 * sizeof *bw), *bh = bw + c->np;
+    int *cell = mem_malloc((size_t)c->np * sizeof *cell);
+    enum legend_where *before = mem_malloc((size_t)c->np * sizeof *before);
+    double *bw = mem_malloc((size_t)c->np * 2 * sizeof *bw), *bh = bw + c->np;
     c->corner_unmet = 0;
     for (int i = 0; i < c->np; i++) {
         struct legend_box *L = &c->ps[i].leg;

@@ -31,13 +31,14 @@
 #include <string.h>
 
 #include "text/font.h"
+#include "core/mem.h"
 
 const struct rgba layout_ink = {0.13f, 0.13f, 0.13f, 1.0f};
 const struct rgba layout_grid_ink = {0.0f, 0.0f, 0.0f, 0.11f};
 const struct rgba layout_leader_ink = {0.35f, 0.35f, 0.35f, 1.0f};
 const struct rgba layout_white = {1, 1, 1, 1};
 
-const char *fig_text_role_name(enum fig_text_role r)
+const char *layout_text_role_name(enum layout_text_role r)
 {
     static const char *const names[] = {"title", "panel_title", "tick",       "axis_label",
                                         "legend", "annotation",  "note",       "info",
@@ -47,14 +48,14 @@ const char *fig_text_role_name(enum fig_text_role r)
 
 /* The finite points of a series mapped to pixels (*m of them; caller frees):
  * what is drawn, what markers are spaced along, what legends avoid. */
-struct dl_point *layout_map_series(const struct fig_panel *f, const struct plot_series *s,
+struct dlist_point *layout_map_series(const struct layout_panel *f, const struct plot_series *s,
                                    size_t *m)
 {
-    struct dl_point *q = ap_malloc((s->n ? s->n : 1) * sizeof *q);
+    struct dlist_point *q = mem_malloc((s->n ? s->n : 1) * sizeof *q);
     *m = 0;
     for (size_t j = 0; j < s->n; j++)
         if (isfinite(s->x[j]) && isfinite(s->y[j]))
-            q[(*m)++] = fig_map(f, s->x[j], s->y[j]);
+            q[(*m)++] = layout_map(f, s->x[j], s->y[j]);
     return q;
 }
 
@@ -63,11 +64,11 @@ void layout_drop(struct ctx *c, const char *what)
     for (size_t i = 0; i < c->dropped.n; i++)
         if (strcmp(c->dropped.v[i], what) == 0)
             return;
-    ap_vec_push(&c->dropped, ap_strdup(what));
+    vec_push(&c->dropped, mem_strdup(what));
 }
 
-static void ctx_init(struct ctx *c, const struct plot *p, const struct fig_opts *o, int W,
-                     int H, struct fig_report *rep)
+static void ctx_init(struct ctx *c, const struct plot *p, const struct layout_opts *o, int W,
+                     int H, struct layout_report *rep)
 {
     memset(c, 0, sizeof *c);
     c->text_t = NAN;
@@ -87,17 +88,17 @@ static void ctx_init(struct ctx *c, const struct plot *p, const struct fig_opts 
     c->fs_ptitle = c->em * EM_PANEL_TITLE;
     c->fs_annot = c->em * EM_ANNOT;
     c->fs_note = c->em * EM_NOTE;
-    c->cap_tick = text_cap_height(o->font, c->fs_tick);
+    c->cap_tick = font_cap_height(o->font, c->fs_tick);
     c->np = (int)p->panels.n;
-    c->ps = ap_calloc((size_t)c->np, sizeof *c->ps);
-    c->fp = ap_calloc((size_t)c->np, sizeof *c->fp);
+    c->ps = mem_calloc((size_t)c->np, sizeof *c->ps);
+    c->fp = mem_calloc((size_t)c->np, sizeof *c->fp);
     int ncell = c->np + 1;
-    c->colL = ap_calloc((size_t)ncell, sizeof *c->colL);
-    c->colR = ap_calloc((size_t)ncell, sizeof *c->colR);
-    c->rowT = ap_calloc((size_t)ncell, sizeof *c->rowT);
-    c->rowB = ap_calloc((size_t)ncell, sizeof *c->rowB);
-    c->legend_text = ap_calloc(p->legend.n + 1, sizeof *c->legend_text);
-    c->marks = ap_calloc(p->series.n + 1, sizeof *c->marks);
+    c->colL = mem_calloc((size_t)ncell, sizeof *c->colL);
+    c->colR = mem_calloc((size_t)ncell, sizeof *c->colR);
+    c->rowT = mem_calloc((size_t)ncell, sizeof *c->rowT);
+    c->rowB = mem_calloc((size_t)ncell, sizeof *c->rowB);
+    c->legend_text = mem_calloc(p->legend.n + 1, sizeof *c->legend_text);
+    c->marks = mem_calloc(p->series.n + 1, sizeof *c->marks);
     for (int i = 0; i < c->np; i++) {
         struct pstate *s = &c->ps[i];
         const struct plot_panel *pn = &p->panels.v[i];
@@ -138,7 +139,7 @@ static void ctx_free(struct ctx *c)
     for (int i = 0; i < c->np; i++) {
         layout_lines_free(&c->ps[i].title);
         if (c->ps[i].has_occ)
-            occ_free(&c->ps[i].occ);
+            occupancy_free(&c->ps[i].occ);
     }
     layout_lines_free(&c->title);
     layout_lines_free(&c->subtitle);
@@ -158,36 +159,36 @@ static void ctx_free(struct ctx *c)
     free(c->rowT);
     free(c->rowB);
     layout_info_clear(c);
-    ap_vec_free(&c->info_lines);
-    ap_vec_free(&c->taken);
-    ap_vec_free(&c->ann_box);
-    ap_vec_free(&c->ann_ok);
-    ap_vec_free(&c->dropped);
-    ap_vec_free(&c->arrow_labels);
+    vec_free(&c->info_lines);
+    vec_free(&c->taken);
+    vec_free(&c->ann_box);
+    vec_free(&c->ann_ok);
+    vec_free(&c->dropped);
+    vec_free(&c->arrow_labels);
 }
 
 /* The box of text boxed in the top-left corner of panel f at size px. */
-struct dl_rect layout_corner_box(const struct fig_opts *o, double size, const char *text,
-                                 const struct fig_panel *f)
+struct dlist_rect layout_corner_box(const struct layout_opts *o, double size, const char *text,
+                                 const struct layout_panel *f)
 {
     double pad = 0.3 * size;
     int a, d, w = 0, lines = 0;
-    text_metrics(o->font, size, &a, &d);
+    font_metrics(o->font, size, &a, &d);
     /* One line or several (a readout), each its own width. */
     for (const char *l = text; l; lines++) {
         const char *nl = strchr(l, '\n');
         char line[256];
         snprintf(line, sizeof line, "%.*s", nl ? (int)(nl - l) : (int)strlen(l), l);
-        int lw = text_width(o->font, size, line);
+        int lw = font_width(o->font, size, line);
         w = lw > w ? lw : w;
         l = nl ? nl + 1 : NULL;
     }
     double x0 = f->left + 0.4 * size, y0 = f->top + 0.4 * size;
     double h = a + d + (lines - 1) * LAYOUT_BOX_LEADING * (a + d);
-    return (struct dl_rect){x0, y0, x0 + w + 2 * pad, y0 + h + 2 * pad};
+    return (struct dlist_rect){x0, y0, x0 + w + 2 * pad, y0 + h + 2 * pad};
 }
 
-void fig_clock_text(const struct plot *p, double t, char *buf, size_t size)
+void layout_clock_text(const struct plot *p, double t, char *buf, size_t size)
 {
     /* As many decimals as tell one frame from the next, at most three. */
     double step = p->clock_step;
@@ -203,23 +204,23 @@ static void clock_widest(const struct plot *p, char *buf, size_t size)
 {
     struct plot bare = *p;
     bare.readout = 0;
-    fig_clock_text(&bare, fig_time_end(p), buf, size);
+    layout_clock_text(&bare, layout_time_end(p), buf, size);
     if (p->readout)
-        layout_readout_text(p, fig_time_end(p), 1, buf, size);
+        layout_readout_text(p, layout_time_end(p), 1, buf, size);
 }
 
 /* The panel that shows the clock, or -1 for none: the one the task chose
  * (a globe's) where the clock's widest box fits inside it with room to
  * spare, else the main panel. The layout reserves and the frames draw
  * the same box. */
-static int clock_panel(const struct plot *p, const struct fig_opts *o, double size,
-                       const struct fig_panel *fp, int np)
+static int clock_panel(const struct plot *p, const struct layout_opts *o, double size,
+                       const struct layout_panel *fp, int np)
 {
     int k = p->clock_panel;
     if (k >= 0 && k < np && k != p->main_panel) {
         char text[512];
         clock_widest(p, text, sizeof text);
-        struct dl_rect b = layout_corner_box(o, size, text, &fp[k]);
+        struct dlist_rect b = layout_corner_box(o, size, text, &fp[k]);
         int fits = b.x1 + 0.4 * size <= fp[k].right &&
                    b.y1 - fp[k].top <= (fp[k].bottom - fp[k].top) / 4.0;
         if (!fits)
@@ -233,7 +234,7 @@ static void reserve_stamp(struct ctx *c)
 {
     const struct plot *p = c->p;
     if (p->stamp && p->main_panel >= 0 && p->main_panel < c->np)
-        ap_vec_push(&c->taken, layout_corner_box(c->o, c->em, p->stamp, &c->fp[p->main_panel]));
+        vec_push(&c->taken, layout_corner_box(c->o, c->em, p->stamp, &c->fp[p->main_panel]));
 }
 
 /* The panel an animated figure's clock goes in, or -1. */
@@ -256,12 +257,12 @@ static void place_clock(struct ctx *c)
         return;
     char text[512];
     clock_widest(c->p, text, sizeof text);
-    struct dl_rect tl = layout_corner_box(c->o, c->em, text, &c->fp[k0]);
+    struct dlist_rect tl = layout_corner_box(c->o, c->em, text, &c->fp[k0]);
     double w = tl.x1 - tl.x0, h = tl.y1 - tl.y0, in = tl.x0 - c->fp[k0].left;
     unsigned best = UINT_MAX;
     for (int pass = 0; pass < 2 && best > 0; pass++)
         for (int k = pass ? 0 : k0; k < (pass ? c->np : k0 + 1) && best > 0; k++) {
-            const struct fig_panel *f = &c->fp[k];
+            const struct layout_panel *f = &c->fp[k];
             const struct pstate *s = &c->ps[k];
             if (pass && (k == k0 || !s->has_occ || f->right - f->left < w + 2 * in ||
                          f->bottom - f->top < h + 2 * in))
@@ -271,8 +272,8 @@ static void place_clock(struct ctx *c)
                     continue;
                 double x0 = corner & 1 ? f->right - in - w : f->left + in;
                 double y0 = corner & 2 ? f->bottom - in - h : f->top + in;
-                struct dl_rect b = {x0, y0, x0 + w, y0 + h};
-                unsigned cost = s->has_occ ? occ_count(&s->occ, b) : 0;
+                struct dlist_rect b = {x0, y0, x0 + w, y0 + h};
+                unsigned cost = s->has_occ ? occupancy_count(&s->occ, b) : 0;
                 /* Another panel only for a free corner. */
                 if (cost < best && (!pass || cost == 0)) {
                     best = cost;
@@ -281,7 +282,7 @@ static void place_clock(struct ctx *c)
                 }
             }
         }
-    ap_vec_push(&c->taken, c->clock_box);
+    vec_push(&c->taken, c->clock_box);
 }
 
 /* One attempt at the current level: grid, legends (which may reflow the
@@ -341,14 +342,14 @@ static int legends_out(const struct ctx *c)
         if (L->n && L->where != LEG_INSIDE && L->where != LEG_CELL)
             n += L->where == LEG_NONE ? 2 : 1;
     }
-    return c->o->legend == FIG_LEGEND_OFF || c->o->legend == FIG_LEGEND_OUTSIDE ? 0 : n;
+    return c->o->legend == LAYOUT_LEGEND_OFF || c->o->legend == LAYOUT_LEGEND_OUTSIDE ? 0 : n;
 }
 
 /* Whether a legend has no place at all. */
 static int legends_unplaced(const struct ctx *c)
 {
     for (int i = 0; i < c->np; i++)
-        if (c->ps[i].leg.n && c->ps[i].leg.where == LEG_NONE && c->o->legend != FIG_LEGEND_OFF &&
+        if (c->ps[i].leg.n && c->ps[i].leg.where == LEG_NONE && c->o->legend != LAYOUT_LEGEND_OFF &&
             c->level < CONCEDE_LEGEND && !c->legend_off)
             return 1;
     return 0;
@@ -407,7 +408,7 @@ static int plan_losses(const struct ctx *c)
     n += c->titles_dropped;
     for (int i = 0; i < c->np; i++) {
         const struct pstate *s = &c->ps[i];
-        n += s->leg.n && s->leg.where == LEG_NONE && c->o->legend != FIG_LEGEND_OFF;
+        n += s->leg.n && s->leg.where == LEG_NONE && c->o->legend != LAYOUT_LEGEND_OFF;
         n += s->every_x > 1 || s->every_y > 1;
     }
     return n;
@@ -463,7 +464,7 @@ void layout_plan(struct ctx *c)
         }
         break;
     }
-    if (soft < 0 && c->p->legend.n && c->o->legend != FIG_LEGEND_OFF &&
+    if (soft < 0 && c->p->legend.n && c->o->legend != LAYOUT_LEGEND_OFF &&
         c->level >= CONCEDE_LEGEND && plan_legend_alone(c, c->level)) {
         /* the legend alone is left out, and what the figure still needs */
     } else if (soft >= 0 && (c->level == CONCEDE_LAST || soft < plan_losses(c) ||
@@ -484,7 +485,7 @@ void layout_plan(struct ctx *c)
     if (c->p->info.n && !c->info_ok)
         layout_drop(c, "the Results box");
     for (int i = 0; i < c->np; i++)
-        if (c->ps[i].leg.n && c->ps[i].leg.where == LEG_NONE && c->o->legend != FIG_LEGEND_OFF)
+        if (c->ps[i].leg.n && c->ps[i].leg.where == LEG_NONE && c->o->legend != LAYOUT_LEGEND_OFF)
             layout_drop(c, "the legend");
     for (int i = 0; i < c->np; i++) {
         const struct pstate *s = &c->ps[i];
@@ -496,22 +497,22 @@ void layout_plan(struct ctx *c)
     c->taken.n = 0;
     reserve_stamp(c);
     if (c->clock_k >= 0)
-        ap_vec_push(&c->taken, c->clock_box);
+        vec_push(&c->taken, c->clock_box);
     for (int i = 0; i < c->np; i++)
         if (c->ps[i].leg.where == LEG_INSIDE || c->ps[i].leg.where == LEG_CELL)
-            ap_vec_push(&c->taken, c->ps[i].leg.box);
+            vec_push(&c->taken, c->ps[i].leg.box);
     layout_place_annotations(c);
 }
 
 /* Whether p at W x H leaves nothing out; its occupancy grid has as many
  * cells as at the given size, so a trial at 5x costs what one at 1x does. */
-static int fits_at(const struct plot *p, const struct fig_opts *o, int W, int H)
+static int fits_at(const struct plot *p, const struct layout_opts *o, int W, int H)
 {
-    struct fig_report scratch;
+    struct layout_report scratch;
     memset(&scratch, 0, sizeof scratch);
     struct ctx c;
     ctx_init(&c, p, o, W, H, &scratch);
-    c.occ_scale = fmax(1, fmin((double)W / o->width, (double)H / o->height));
+    c.occupancy_scale = fmax(1, fmin((double)W / o->width, (double)H / o->height));
     layout_plan(&c);
     int ok = c.dropped.n == 0;
     ctx_free(&c);
@@ -522,7 +523,7 @@ static int fits_at(const struct plot *p, const struct fig_opts *o, int W, int H)
 enum grow { GROW_HEIGHT = 1, GROW_WIDTH = 2, GROW_BOTH = 3 };
 
 /* The figure's size at step k of 10%: the sides in `which` grown by 1.1^k. */
-static void grown(const struct fig_opts *o, enum grow which, int k, int *w, int *h)
+static void grown(const struct layout_opts *o, enum grow which, int k, int *w, int *h)
 {
     double f = pow(1.1, k);
     *w = which & GROW_WIDTH ? (int)ceil(o->width * f) : o->width;
@@ -533,7 +534,7 @@ static void grown(const struct fig_opts *o, enum grow which, int k, int *w, int 
  * which nothing is left out: found by bisection over the steps up to
  * 8192 px (a larger figure only has more room), six layouts instead of up
  * to forty. *w = 0 when none fits. */
-static void smallest_fit(const struct plot *p, const struct fig_opts *o, enum grow which,
+static void smallest_fit(const struct plot *p, const struct layout_opts *o, enum grow which,
                          int *w, int *h)
 {
     int hi = 0, gw, gh;
@@ -560,7 +561,7 @@ static void smallest_fit(const struct plot *p, const struct fig_opts *o, enum gr
 }
 
 /* "85x73 mm (1004x862 px)" of a size at o's dpi, after `lead`. */
-static size_t put_size(char *buf, size_t n, const char *lead, const struct fig_opts *o, int w,
+static size_t put_size(char *buf, size_t n, const char *lead, const struct layout_opts *o, int w,
                        int h)
 {
     int k = snprintf(buf, n, "%s%.0fx%.0f mm (%dx%d px)", lead, w / o->dpi * 25.4,
@@ -571,7 +572,7 @@ static size_t put_size(char *buf, size_t n, const char *lead, const struct fig_o
 /* The warning of a plan that left something out: what, and the smallest
  * size that holds everything at the figure's own width (a column's), at
  * its own height, or, where neither side alone is enough, both grown. */
-static void warn_dropped(const struct ctx *c, const struct plot *p, const struct fig_opts *o)
+static void warn_dropped(const struct ctx *c, const struct plot *p, const struct layout_opts *o)
 {
     char what[512] = "";
     size_t len = 0;
@@ -601,15 +602,15 @@ static void warn_dropped(const struct ctx *c, const struct plot *p, const struct
     char msg[900];
     snprintf(msg, sizeof msg, "%dx%d px is too small for this figure at %g pt: left out %s; %s",
              o->width, o->height, o->font_pt, what, fits);
-    ap_vec_push(&c->rep->warnings, ap_strdup(msg));
+    vec_push(&c->rep->warnings, mem_strdup(msg));
 }
 
 /* Draw the planned figure into dl (initialised here). */
 static void draw(struct ctx *c, struct dlist *dl)
 {
     const struct plot *p = c->p;
-    const struct fig_opts *o = c->o;
-    dl_init(dl, o->width, o->height, layout_white);
+    const struct layout_opts *o = c->o;
+    dlist_init(dl, o->width, o->height, layout_white);
     c->dl = dl;
     for (int i = 0; i < c->np; i++) {
         if (o->grid)
@@ -634,36 +635,36 @@ static void draw(struct ctx *c, struct dlist *dl)
 }
 
 /* Add the files of the faces dl's texts draw from to rep->fonts. */
-static void fonts_used(const struct dlist *dl, struct fig_report *rep)
+static void fonts_used(const struct dlist *dl, struct layout_report *rep)
 {
     for (size_t i = 0; i < dl->items.n; i++) {
-        const struct dl_item *it = &dl->items.v[i];
-        if (it->kind != DL_TEXT)
+        const struct dlist_item *it = &dl->items.v[i];
+        if (it->kind != DLIST_TEXT)
             continue;
-        struct text_run run;
-        text_shape(it->u.text.font, it->u.text.size, it->u.text.utf8, &run);
-        for (unsigned k = 0; k < TEXT_FACES_MAX; k++) {
+        struct font_run run;
+        font_shape(it->u.text.font, it->u.text.size, it->u.text.utf8, &run);
+        for (unsigned k = 0; k < FONT_FACES_MAX; k++) {
             if (!(run.faces & 1u << k))
                 continue;
-            const char *path = text_font_path(it->u.text.font, k);
+            const char *path = font_path(it->u.text.font, k);
             size_t j = 0;
             while (j < rep->fonts.n && strcmp(rep->fonts.v[j], path) != 0)
                 j++;
             if (j == rep->fonts.n)
-                ap_vec_push(&rep->fonts, ap_strdup(path));
+                vec_push(&rep->fonts, mem_strdup(path));
         }
-        text_run_free(&run);
+        font_run_free(&run);
     }
 }
 
-int fig_layout(const struct plot *p, const struct fig_opts *o, struct dlist *dl,
-               struct fig_report *rep, struct ap_err *err)
+int layout_figure(const struct plot *p, const struct layout_opts *o, struct dlist *dl,
+               struct layout_report *rep, struct ap_err *err)
 {
     memset(rep, 0, sizeof *rep);
     if (p->panels.n == 0)
-        return ap_fail(err, "internal: a figure without panels");
+        return err_fail(err, "internal: a figure without panels");
     if (!(o->font_pt > 0) || !(o->dpi > 0))
-        return ap_fail(err, "internal: font size and dpi must be positive");
+        return err_fail(err, "internal: font size and dpi must be positive");
     struct ctx c;
     ctx_init(&c, p, o, o->width, o->height, rep);
     layout_arrow_warnings(p, rep);
@@ -671,7 +672,7 @@ int fig_layout(const struct plot *p, const struct fig_opts *o, struct dlist *dl,
     if (ap >= 0 && ap < c.np) {
         /* Arrows: their scales from the plot's size in a first plan (its
          * legend says the estimate's values; the real one may differ). */
-        struct fig_report scratch;
+        struct layout_report scratch;
         memset(&scratch, 0, sizeof scratch);
         struct ctx t;
         ctx_init(&t, p, o, o->width, o->height, &scratch);
@@ -689,7 +690,7 @@ int fig_layout(const struct plot *p, const struct fig_opts *o, struct dlist *dl,
             ticks_extended(s->b[2], s->b[3], 5, &s->ty);
         }
         ctx_free(&t);
-        fig_report_free(&scratch);
+        layout_report_free(&scratch);
     }
     layout_plan(&c);
     rep->font_px = c.em;
@@ -703,22 +704,22 @@ int fig_layout(const struct plot *p, const struct fig_opts *o, struct dlist *dl,
             fonts_used(&rep->reveals.v[i].dl, rep);
     }
     for (int i = 0; i < c.np; i++)
-        ap_vec_push(&rep->panels, c.fp[i]);
+        vec_push(&rep->panels, c.fp[i]);
     if (c.dropped.n)
         warn_dropped(&c, p, o);
     if (c.corner_unmet) {
-        static const char *const words[] = {FIG_LEGEND_WORDS_LIST};
+        static const char *const words[] = {LAYOUT_LEGEND_WORDS_LIST};
         char msg[300];
         snprintf(msg, sizeof msg, "legend = %s: no room there free of the data (the y "
                  "axis is fixed, or the legend would take more than half of it); placed as "
                  "legend = auto places it", words[o->legend]);
-        ap_vec_push(&rep->warnings, ap_strdup(msg));
+        vec_push(&rep->warnings, mem_strdup(msg));
     }
     ctx_free(&c);
     return 0;
 }
 
-void fig_report_free(struct fig_report *rep)
+void layout_report_free(struct layout_report *rep)
 {
     for (size_t i = 0; i < rep->legend.n; i++)
         free(rep->legend.v[i]);
@@ -729,21 +730,21 @@ void fig_report_free(struct fig_report *rep)
     }
     for (size_t i = 0; i < rep->arrows.n; i++)
         free(rep->arrows.v[i].series);
-    ap_vec_free(&rep->arrows);
+    vec_free(&rep->arrows);
     for (size_t i = 0; i < rep->texts.n; i++)
         free(rep->texts.v[i].text);
     for (size_t i = 0; i < rep->warnings.n; i++)
         free(rep->warnings.v[i]);
     for (size_t i = 0; i < rep->fonts.n; i++)
         free(rep->fonts.v[i]);
-    ap_vec_free(&rep->fonts);
-    ap_vec_free(&rep->panels);
-    ap_vec_free(&rep->legend);
-    ap_vec_free(&rep->series);
-    ap_vec_free(&rep->texts);
-    ap_vec_free(&rep->warnings);
-    ap_vec_free(&rep->marks);
+    vec_free(&rep->fonts);
+    vec_free(&rep->panels);
+    vec_free(&rep->legend);
+    vec_free(&rep->series);
+    vec_free(&rep->texts);
+    vec_free(&rep->warnings);
+    vec_free(&rep->marks);
     for (size_t i = 0; i < rep->reveals.n; i++)
-        dl_free(&rep->reveals.v[i].dl);
-    ap_vec_free(&rep->reveals);
+        dlist_free(&rep->reveals.v[i].dl);
+    vec_free(&rep->reveals);
 }

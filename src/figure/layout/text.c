@@ -12,23 +12,24 @@
 #include <string.h>
 
 #include "text/font.h"
+#include "core/mem.h"
 
 /* Ink box of s at size with its baseline starting at (x, y). */
-struct dl_rect layout_ink_box(struct ctx *c, double size, const char *s, int x, int y,
+struct dlist_rect layout_ink_box(struct ctx *c, double size, const char *s, int x, int y,
                               int vertical, int *width)
 {
-    struct text_run r;
-    text_shape(c->o->font, size, s, &r);
-    text_run_free(&r);
+    struct font_run r;
+    font_shape(c->o->font, size, s, &r);
+    font_run_free(&r);
     if (width)
         *width = r.width;
     if (r.ink_right <= r.ink_left) /* no layout_ink: a zero box at the pen */
-        return (struct dl_rect){x, y, x, y};
+        return (struct dlist_rect){x, y, x, y};
     if (!vertical)
-        return (struct dl_rect){x + r.ink_left, y + r.ink_top, x + r.ink_right,
+        return (struct dlist_rect){x + r.ink_left, y + r.ink_top, x + r.ink_right,
                                 y + r.ink_bottom};
     /* Reading upwards: run (u, v) goes to image (x + v, y - u). */
-    return (struct dl_rect){x + r.ink_top, y - r.ink_right, x + r.ink_bottom, y - r.ink_left};
+    return (struct dlist_rect){x + r.ink_top, y - r.ink_right, x + r.ink_bottom, y - r.ink_left};
 }
 
 /* Draw s with its baseline starting at (bx, by) and record it, unless its
@@ -36,11 +37,11 @@ struct dl_rect layout_ink_box(struct ctx *c, double size, const char *s, int x, 
  * the last guard of "nothing clipped, nothing overlaps", for sizes where
  * even the least figure does not fit. */
 int layout_emit_text(struct ctx *c, double size, const char *s, int bx, int by, int vertical,
-                     struct rgba color, enum fig_text_role role)
+                     struct rgba color, enum layout_text_role role)
 {
     if (!c->dl)
         return 0;
-    struct dl_rect b = layout_ink_box(c, size, s, bx, by, vertical, NULL);
+    struct dlist_rect b = layout_ink_box(c, size, s, bx, by, vertical, NULL);
     if (b.x1 <= b.x0)
         return 0;
     int box[4] = {(int)floor(b.x0), (int)floor(b.y0), (int)ceil(b.x1), (int)ceil(b.y1)};
@@ -53,24 +54,24 @@ int layout_emit_text(struct ctx *c, double size, const char *s, int bx, int by, 
         layout_drop(c, "texts that did not fit");
         return 0;
     }
-    dl_text(c->dl, c->o->font, size, s, bx, by, vertical, color);
-    struct fig_text t = {ap_strdup(s), role, {box[0], box[1], box[2], box[3]}, c->text_t};
-    ap_vec_push(&c->rep->texts, t);
+    dlist_text(c->dl, c->o->font, size, s, bx, by, vertical, color);
+    struct layout_text t = {mem_strdup(s), role, {box[0], box[1], box[2], box[3]}, c->text_t};
+    vec_push(&c->rep->texts, t);
     return 1;
 }
 
 /* Draw s with its anchor at (x, y): halign 0 left, 0.5 centre, 1 right; y
  * is the baseline, or the middle of the capitals when vcentre. Returns the
  * ink box. */
-struct dl_rect layout_put_text(struct ctx *c, double size, const char *s, double x, double y,
+struct dlist_rect layout_put_text(struct ctx *c, double size, const char *s, double x, double y,
                                double halign, int vcentre, struct rgba color,
-                               enum fig_text_role role)
+                               enum layout_text_role role)
 {
-    int w = text_width(c->o->font, size, s);
-    int cap = text_cap_height(c->o->font, size);
+    int w = font_width(c->o->font, size, s);
+    int cap = font_cap_height(c->o->font, size);
     int bx = (int)lround(x - halign * w);
     int by = (int)lround(vcentre ? y + cap / 2.0 : y);
-    struct dl_rect b = layout_ink_box(c, size, s, bx, by, 0, NULL);
+    struct dlist_rect b = layout_ink_box(c, size, s, bx, by, 0, NULL);
     layout_emit_text(c, size, s, bx, by, 0, color, role);
     return b;
 }
@@ -78,7 +79,7 @@ struct dl_rect layout_put_text(struct ctx *c, double size, const char *s, double
 int layout_line_height(struct ctx *c, double size)
 {
     int a, d;
-    text_metrics(c->o->font, size, &a, &d);
+    font_metrics(c->o->font, size, &a, &d);
     return a + d;
 }
 
@@ -118,14 +119,14 @@ static int wrap(struct ctx *c, const char *s, double size, double wmax, int max,
 {
     layout_lines_free(out);
     out->size = size;
-    if (max >= 1 && text_width(c->o->font, size, s) <= wmax) {
-        out->line[out->n++] = ap_strdup(s);
-        out->w = text_width(c->o->font, size, s);
+    if (max >= 1 && font_width(c->o->font, size, s) <= wmax) {
+        out->line[out->n++] = mem_strdup(s);
+        out->w = font_width(c->o->font, size, s);
         out->h = layout_line_height(c, size);
         return 1;
     }
     const char *dash = strstr(s, "  \xE2\x80\x94  ");
-    char *buf = ap_strdup(s);
+    char *buf = mem_strdup(s);
     char *words[256];
     int nw = 0;
     /* A list of inputs ("u = 20 m/s, θ = 30°, ...") breaks only after its
@@ -151,15 +152,15 @@ static int wrap(struct ctx *c, const char *s, double size, double wmax, int max,
         }
     }
     int fits = 1, i = 0;
-    if (dash && text_width(c->o->font, size, s) > wmax) {
+    if (dash && font_width(c->o->font, size, s) > wmax) {
         /* "Task N: title" on a line of its own, the inputs after it. */
-        out->line[out->n++] = ap_strdup("");
+        out->line[out->n++] = mem_strdup("");
         size_t head = (size_t)(dash - s);
         free(out->line[0]);
-        out->line[0] = ap_malloc(head + 1);
+        out->line[0] = mem_malloc(head + 1);
         memcpy(out->line[0], s, head);
         out->line[0][head] = 0;
-        if (text_width(c->o->font, size, out->line[0]) > wmax)
+        if (font_width(c->o->font, size, out->line[0]) > wmax)
             fits = 0;
         while (i < nw && strcmp(words[i], "\xE2\x80\x94") != 0)
             i++;
@@ -172,24 +173,24 @@ static int wrap(struct ctx *c, const char *s, double size, double wmax, int max,
         while (i < nw) {
             char next[2048];
             snprintf(next, sizeof next, "%s%s%s", cur, *cur ? " " : "", words[i]);
-            if (k > 0 && text_width(c->o->font, size, next) > wmax)
+            if (k > 0 && font_width(c->o->font, size, next) > wmax)
                 break;
             snprintf(cur, sizeof cur, "%s", next);
             i++;
             k++;
         }
-        if (text_width(c->o->font, size, cur) > wmax)
+        if (font_width(c->o->font, size, cur) > wmax)
             fits = 0;
         if (out->n == max) {
             fits = 0;
             break;
         }
-        out->line[out->n++] = ap_strdup(cur);
+        out->line[out->n++] = mem_strdup(cur);
     }
     free(buf);
     out->w = 0;
     for (int k = 0; k < out->n; k++) {
-        int w = text_width(c->o->font, size, out->line[k]);
+        int w = font_width(c->o->font, size, out->line[k]);
         out->w = w > out->w ? w : out->w;
     }
     out->h = out->n * layout_line_height(c, size);
@@ -218,7 +219,7 @@ int layout_shorten(struct ctx *c, const char *s, double size, double wmax, int m
 {
     if (layout_fit_text(c, s, size, wmax, max, out))
         return 0;
-    char *buf = ap_malloc(strlen(s) + 4);
+    char *buf = mem_malloc(strlen(s) + 4);
     size_t len = strlen(s);
     while (len > 0) {
         do
@@ -274,13 +275,13 @@ void layout_header_fit(struct ctx *c)
     const char *bdash = brief ? strstr(brief, TITLE_DASH) : NULL;
     if (t && c->level < CONCEDE_TITLE) {
         /* The short title on one line, where the full one needs two. */
-        if (dash && bdash && text_width(c->o->font, c->fs_title, t) > wmax &&
-            text_width(c->o->font, c->fs_title, brief) <= wmax) {
+        if (dash && bdash && font_width(c->o->font, c->fs_title, t) > wmax &&
+            font_width(c->o->font, c->fs_title, brief) <= wmax) {
             t = brief;
             dash = NULL;
         }
-        char *head = ap_strdup(t);
-        if (dash && text_width(c->o->font, c->fs_title, t) > wmax)
+        char *head = mem_strdup(t);
+        if (dash && font_width(c->o->font, c->fs_title, t) > wmax)
             head[dash - t] = 0;
         else
             dash = NULL;
@@ -322,7 +323,7 @@ void layout_fit_label(struct ctx *c, char *label, double room)
     double size = c->fs_label;
     const char *unit = strrchr(label, '(');
     for (;;) {
-        if (text_width(c->o->font, size, label) <= room)
+        if (font_width(c->o->font, size, label) <= room)
             return;
         const char *sp = strchr(label, ' ');
         /* Keep at least "symbol (unit)": two words before the unit. */
@@ -335,7 +336,7 @@ void layout_fit_label(struct ctx *c, char *label, double room)
         unit = strrchr(label, '(');
     }
     unit = strrchr(label, '(');
-    if (unit && unit > label && text_width(c->o->font, size, label) > room) {
+    if (unit && unit > label && font_width(c->o->font, size, label) > room) {
         /* The last word before the unit is the symbol. */
         size_t end = (size_t)(unit - label);
         while (end > 0 && label[end - 1] == ' ')
@@ -354,7 +355,7 @@ void layout_fit_label(struct ctx *c, char *label, double room)
             unit = strrchr(label, '(');
         }
     }
-    if (unit && unit > label && text_width(c->o->font, size, label) > room) {
+    if (unit && unit > label && font_width(c->o->font, size, label) > room) {
         char tail[300];
         snprintf(tail, sizeof tail, "%s", unit);
         size_t name = (size_t)(unit - label);
@@ -362,7 +363,7 @@ void layout_fit_label(struct ctx *c, char *label, double room)
             name--;
         for (;;) {
             snprintf(label + name, 600 - name, "\xE2\x80\xA6 %s", tail);
-            if (name == 0 || text_width(c->o->font, size, label) <= room)
+            if (name == 0 || font_width(c->o->font, size, label) <= room)
                 break;
             do
                 name--;
@@ -370,7 +371,7 @@ void layout_fit_label(struct ctx *c, char *label, double room)
             while (name > 0 && label[name - 1] == ' ')
                 name--;
         }
-        if (text_width(c->o->font, size, label) > room)
+        if (font_width(c->o->font, size, label) > room)
             snprintf(label, 600, "%s", tail);
         c->labels_cut = 1;
     }
@@ -380,9 +381,9 @@ void layout_fit_label(struct ctx *c, char *label, double room)
     if (unit)
         return;
     size_t len = strlen(label);
-    if (text_width(c->o->font, size, label) > room)
+    if (font_width(c->o->font, size, label) > room)
         c->labels_cut = 1;
-    while (len > 0 && text_width(c->o->font, size, label) > room) {
+    while (len > 0 && font_width(c->o->font, size, label) > room) {
         do
             len--;
         while (len > 0 && ((unsigned char)label[len] & 0xC0) == 0x80);

@@ -6,13 +6,13 @@
  * run writes them into its private folder (output/stage.h), which is what
  * keeps partial files from real names.
  */
-#ifndef AP_PNG_WRITE_H
-#define AP_PNG_WRITE_H
+#ifndef AP_PNGWRITE_H
+#define AP_PNGWRITE_H
 
 #include "core/err.h"
 
 /* What goes into a PNG besides its pixels, and how hard to compress. */
-struct pngout_meta {
+struct pngwrite_meta {
     double dpi;
     const char *software; /* tEXt Software */
     const char *source;   /* tEXt Source: scene file and item */
@@ -22,7 +22,7 @@ struct pngout_meta {
 
 /* Pixels to encode: 3 (RGB) or 4 (RGBA, alpha dropped) bytes a pixel, rows
  * top first, or bottom first as OpenGL reads them back. */
-struct pngout_pixels {
+struct pngwrite_pixels {
     const unsigned char *data;
     int width, height;
     int channels;  /* 3 or 4 */
@@ -32,13 +32,13 @@ struct pngout_pixels {
 /* Write px as an 8-bit RGB PNG to the new file dirfd/rel (O_EXCL,
  * O_NOFOLLOW: an existing file or link there is an error); a failure
  * removes it. `shown` names the file in messages. */
-int pngout_write(int dirfd, const char *rel, const char *shown, const struct pngout_pixels *px,
-                 const struct pngout_meta *meta, struct ap_err *err);
+int pngwrite_file(int dirfd, const char *rel, const char *shown, const struct pngwrite_pixels *px,
+                 const struct pngwrite_meta *meta, struct ap_err *err);
 
-/* Encode px as pngout_write does (the same bytes), into memory: *data
+/* Encode px as pngwrite_file does (the same bytes), into memory: *data
  * (malloc'd; the caller frees it) of *size bytes. Returns 0, or -1 with err
  * (which names no file: the caller says what was being encoded). */
-int pngout_encode_mem(const struct pngout_pixels *px, const struct pngout_meta *meta,
+int pngwrite_encode_mem(const struct pngwrite_pixels *px, const struct pngwrite_meta *meta,
                       unsigned char **data, size_t *size, struct ap_err *err);
 
 #endif

@@ -1,8 +1,8 @@
 /* The gallery's page as it is built: the growing string and its escapes,
  * bounded reading of untrusted files and JSON, thumbnails, value tables
- * (gallery_page.h).
+ * (page.h).
  */
-#include "output/gallery_page.h"
+#include "output/page.h"
 
 #include <cjson/cJSON.h>
 #include <errno.h>
@@ -18,8 +18,9 @@
 #include "apogee_config.h"
 #include "core/utf8.h"
 #include "output/summary.h"
-#include "png/png_read.h"
-#include "png/png_write.h"
+#include "png/pngread.h"
+#include "png/pngwrite.h"
+#include "core/mem.h"
 
 /* ---- the page: a string that grows ---- */
 
@@ -30,7 +31,7 @@ void page_put_n(struct page *p, const char *s, size_t n)
         size_t cap = p->cap ? p->cap : 1 << 16;
         while (n >= cap - p->n)
             cap *= 2;
-        p->s = ap_realloc(p->s, cap);
+        p->s = mem_realloc(p->s, cap);
         p->cap = cap;
     }
     memcpy(p->s + p->n, s, n);
@@ -74,13 +75,13 @@ size_t page_utf8_cut(const char *s, size_t len, size_t max)
 void page_put_text(struct page *p, const char *s, size_t max)
 {
     size_t len = strnlen(s, max + 8);
-    char *raw = ap_malloc(len + 1);
+    char *raw = mem_malloc(len + 1);
     memcpy(raw, s, len);
     raw[len] = '\0';
     for (char *c = raw; *c; c++)
         if (*c == '\n' || *c == '\t' || *c == '\r')
             *c = ' '; /* a wrapped title's lines join with a space */
-    char *t = ap_utf8_printable(raw, NULL);
+    char *t = utf8_printable(raw, NULL);
     free(raw);
     size_t tl = strlen(t), keep = page_utf8_cut(t, tl, max);
     const char *c = t;
@@ -164,29 +165,29 @@ static char *read_file(int dir, const char *rel, const char *shown, size_t max,
     int fd = openat(dir, rel, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
     if (fd < 0) {
         int e = errno;
-        ap_fail(err, "%s: cannot open: %s", shown, strerror(e));
+        err_fail(err, "%s: cannot open: %s", shown, strerror(e));
         errno = e;
         return NULL;
     }
     struct stat sb;
     if (fstat(fd, &sb) || !S_ISREG(sb.st_mode) || (size_t)sb.st_size > max) {
         if (S_ISREG(sb.st_mode) && (size_t)sb.st_size > max)
-            ap_fail(err, "%s: %lld bytes, more than the gallery reads (%zu MiB)", shown,
+            err_fail(err, "%s: %lld bytes, more than the gallery reads (%zu MiB)", shown,
                     (long long)sb.st_size, max >> 20);
         else
-            ap_fail(err, "%s: not a regular file", shown);
+            err_fail(err, "%s: not a regular file", shown);
         close(fd);
         errno = EINVAL;
         return NULL;
     }
     size_t size = (size_t)sb.st_size, got = 0;
-    char *text = ap_malloc(size + 1);
+    char *text = mem_malloc(size + 1);
     while (got < size) {
         ssize_t k = read(fd, text + got, size - got);
         if (k < 0 && errno == EINTR)
             continue;
         if (k <= 0) {
-            ap_fail(err, "%s: cannot read: %s", shown, k < 0 ? strerror(errno) : "it shrank");
+            err_fail(err, "%s: cannot read: %s", shown, k < 0 ? strerror(errno) : "it shrank");
             free(text);
             close(fd);
             errno = EIO;
@@ -206,7 +207,7 @@ cJSON *page_read_json(int dir, const char *rel, const char *shown, struct ap_err
         return NULL;
     if (!summary_json_small(text, strlen(text))) {
         free(text);
-        ap_fail(err, "%s: more than %d values: not a file that apogee wrote", shown,
+        err_fail(err, "%s: more than %d values: not a file that apogee wrote", shown,
                 SUMMARY_NODES_MAX);
         return NULL;
     }
@@ -214,7 +215,7 @@ cJSON *page_read_json(int dir, const char *rel, const char *shown, struct ap_err
     free(text);
     if (!root) {
         errno = EINVAL;
-        ap_fail(err, "%s: not valid JSON", shown);
+        err_fail(err, "%s: not valid JSON", shown);
     }
     return root;
 }
@@ -270,7 +271,7 @@ int page_ends_with(const char *s, const char *tail)
  * thumbnail pixel the mean of the source area it covers (a box filter:
  * a one-pixel plot line fades to a lighter line rather than vanishing or
  * aliasing into dashes), over white where the PNG is transparent. */
-static unsigned char *shrink(const struct pngin_image *img, int *tw_out, int *th_out)
+static unsigned char *shrink(const struct pngread_image *img, int *tw_out, int *th_out)
 {
     int w = img->width, h = img->height;
     double s = fmin(1.0, fmin((double)THUMB_W / w, (double)THUMB_H / h));
@@ -280,8 +281,8 @@ static unsigned char *shrink(const struct pngin_image *img, int *tw_out, int *th
     /* Source pixel x covers [x * tw / w, (x + 1) * tw / w) of the
      * thumbnail's columns, at most two of them: col[x] the first, wx[x]
      * its share there, the rest going to col[x] + 1. Likewise rows. */
-    int *col = ap_malloc((size_t)w * sizeof *col);
-    float *wx = ap_malloc((size_t)w * sizeof *wx), *full = ap_malloc((size_t)w * sizeof *full);
+    int *col = mem_malloc((size_t)w * sizeof *col);
+    float *wx = mem_malloc((size_t)w * sizeof *wx), *full = mem_malloc((size_t)w * sizeof *full);
     for (int x = 0; x < w; x++) {
         double a = (double)x * tw / w, b = (double)(x + 1) * tw / w;
         int c = (int)a < tw ? (int)a : tw - 1;
@@ -289,8 +290,8 @@ static unsigned char *shrink(const struct pngin_image *img, int *tw_out, int *th
         full[x] = (float)(b - a);
         wx[x] = c + 1 < tw && b > c + 1 ? (float)(c + 1 - a) : full[x];
     }
-    float *acc = ap_calloc((size_t)tw * (size_t)th * 3, sizeof *acc);
-    float *rgb = ap_malloc((size_t)w * 3 * sizeof *rgb);
+    float *acc = mem_calloc((size_t)tw * (size_t)th * 3, sizeof *acc);
+    float *rgb = mem_malloc((size_t)w * 3 * sizeof *rgb);
     for (int y = 0; y < h; y++) {
         double a = (double)y * th / h, b = (double)(y + 1) * th / h;
         int r0 = (int)a < th ? (int)a : th - 1;
@@ -318,7 +319,7 @@ static unsigned char *shrink(const struct pngin_image *img, int *tw_out, int *th
             }
         }
     }
-    unsigned char *out = ap_malloc((size_t)tw * (size_t)th * 3);
+    unsigned char *out = mem_malloc((size_t)tw * (size_t)th * 3);
     for (size_t i = 0; i < (size_t)tw * (size_t)th * 3; i++) {
         long v = lroundf(acc[i]);
         out[i] = (unsigned char)(v < 0 ? 0 : v > 255 ? 255 : v);
@@ -337,18 +338,18 @@ static unsigned char *shrink(const struct pngin_image *img, int *tw_out, int *th
 static int thumb_png(int dir, const char *rel, const char *shown, unsigned char **png,
                      size_t *size, int *w, int *h, struct ap_err *err)
 {
-    struct pngin_image img;
-    if (pngin_read(dir, rel, shown, &img, err))
+    struct pngread_image img;
+    if (pngread_file(dir, rel, shown, &img, err))
         return -1;
     unsigned char *rgb = shrink(&img, w, h);
-    pngin_free(&img);
-    struct pngout_pixels px = {rgb, *w, *h, 3, 0};
-    struct pngout_meta meta = {96, "apogee " APOGEE_VERSION, shown, 9, NULL};
+    pngread_free(&img);
+    struct pngwrite_pixels px = {rgb, *w, *h, 3, 0};
+    struct pngwrite_meta meta = {96, "apogee " APOGEE_VERSION, shown, 9, NULL};
     struct ap_err e;
-    int rc = pngout_encode_mem(&px, &meta, png, size, &e);
+    int rc = pngwrite_encode_mem(&px, &meta, png, size, &e);
     free(rgb);
     if (rc)
-        return ap_fail(err, "%s: encoding its thumbnail: %s", shown, e.msg);
+        return err_fail(err, "%s: encoding its thumbnail: %s", shown, e.msg);
     return 0;
 }
 
@@ -452,7 +453,7 @@ void page_put_table(struct page *p, const char *caption, const cJSON *o)
     int n = cJSON_GetArraySize(o), shown = n < MAX_ROWS ? n : MAX_ROWS;
     if (!n)
         return;
-    struct page *val = ap_calloc((size_t)shown, sizeof *val);
+    struct page *val = mem_calloc((size_t)shown, sizeof *val);
     const cJSON *e = o->child;
     int pairs = 2;
     for (int i = 0; i < shown && e; i++, e = e->next) {

@@ -14,43 +14,43 @@
  * for any number of encoder threads. The cache keeps the last few versions
  * of each band, so memory does not grow with the frame count.
  */
-#ifndef AP_PNG_FRAMES_H
-#define AP_PNG_FRAMES_H
+#ifndef AP_PNGFRAMES_H
+#define AP_PNGFRAMES_H
 
 #include <stdint.h>
 
 #include "core/err.h"
-#include "png/png_write.h"
+#include "png/pngwrite.h"
 
 /* Rows of a band: small enough that a moving ball dirties few rows beyond
  * its own, large enough that a band's Huffman table costs little. */
-#define PNGF_BAND_ROWS 16
+#define PNGFRAMES_BAND_ROWS 16
 
-struct pngf_cache;
+struct pngframes_cache;
 
 /* A cache for frames of width x height, shared by the threads that encode
  * them; it is freed when its owner and every frame holding it let go. */
-struct pngf_cache *pngf_cache_new(int width, int height);
-struct pngf_cache *pngf_cache_hold(struct pngf_cache *c);
-void pngf_cache_release(struct pngf_cache *c);
+struct pngframes_cache *pngframes_cache_new(int width, int height);
+struct pngframes_cache *pngframes_cache_hold(struct pngframes_cache *c);
+void pngframes_cache_release(struct pngframes_cache *c);
 
 /* What a cache saved: bands found, bands compressed. */
-void pngf_cache_stats(struct pngf_cache *c, uint64_t *hits, uint64_t *misses);
+void pngframes_cache_stats(struct pngframes_cache *c, uint64_t *hits, uint64_t *misses);
 
-/* Write px (of the cache's size) as pngout_write does (an 8-bit RGB PNG
+/* Write px (of the cache's size) as pngwrite_file does (an 8-bit RGB PNG
  * with pHYs, Software and Source; the same pixels, other bytes), to the
  * new file dirfd/rel; meta->level is not used. */
-int pngf_write(struct pngf_cache *c, int dirfd, const char *rel, const char *shown,
-               const struct pngout_pixels *px, const struct pngout_meta *meta,
+int pngframes_write(struct pngframes_cache *c, int dirfd, const char *rel, const char *shown,
+               const struct pngwrite_pixels *px, const struct pngwrite_meta *meta,
                struct ap_err *err);
 
-/* Encode px into memory (*data malloc'd, *size bytes), as pngf_write writes it. */
-int pngf_encode_mem(struct pngf_cache *c, const struct pngout_pixels *px,
-                    const struct pngout_meta *meta, unsigned char **data, size_t *size,
+/* Encode px into memory (*data malloc'd, *size bytes), as pngframes_write writes it. */
+int pngframes_encode_mem(struct pngframes_cache *c, const struct pngwrite_pixels *px,
+                    const struct pngwrite_meta *meta, unsigned char **data, size_t *size,
                     struct ap_err *err);
 
 /* The 128-bit hash the cache keys bands with, of n bytes (exported for
  * its test). */
-void pngf_hash(const void *data, size_t n, uint64_t out[2]);
+void pngframes_hash(const void *data, size_t n, uint64_t out[2]);
 
 #endif

@@ -1,5 +1,5 @@
-/* PNG frames from reused compressed bands (png_frames.h). */
-#include "png/png_frames.h"
+/* PNG frames from reused compressed bands (pngframes.h). */
+#include "png/pngframes.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -14,6 +14,7 @@
 #include "core/utf8.h"
 #include "png/adler32.h"
 #include "png/deflate_rle.h"
+#include "core/mem.h"
 
 /* Versions of a band kept: the still layer's, the last frames'. */
 #define KEEP 4
@@ -26,7 +27,7 @@ struct band {
     int used;
 };
 
-struct pngf_cache {
+struct pngframes_cache {
     pthread_mutex_t lock;
     int width, height, nbands;
     struct band (*bands)[KEEP];
@@ -66,7 +67,7 @@ static inline uint64_t fold(uint64_t h)
     return h ^ (h >> 32);
 }
 
-void pngf_hash(const void *data, size_t n, uint64_t out[2])
+void pngframes_hash(const void *data, size_t n, uint64_t out[2])
 {
     const unsigned char *p = data;
     uint64_t v[4] = {P1 + P2, P2, 0, (uint64_t)0 - P1};
@@ -85,20 +86,20 @@ void pngf_hash(const void *data, size_t n, uint64_t out[2])
 
 /* ---- the cache ---- */
 
-struct pngf_cache *pngf_cache_new(int width, int height)
+struct pngframes_cache *pngframes_cache_new(int width, int height)
 {
-    struct pngf_cache *c = ap_calloc(1, sizeof *c);
+    struct pngframes_cache *c = mem_calloc(1, sizeof *c);
     pthread_mutex_init(&c->lock, NULL);
     c->width = width;
     c->height = height;
-    c->nbands = (height + PNGF_BAND_ROWS - 1) / PNGF_BAND_ROWS;
-    c->bands = ap_calloc((size_t)c->nbands, sizeof *c->bands);
-    c->next = ap_calloc((size_t)c->nbands, sizeof *c->next);
+    c->nbands = (height + PNGFRAMES_BAND_ROWS - 1) / PNGFRAMES_BAND_ROWS;
+    c->bands = mem_calloc((size_t)c->nbands, sizeof *c->bands);
+    c->next = mem_calloc((size_t)c->nbands, sizeof *c->next);
     c->refs = 1;
     return c;
 }
 
-struct pngf_cache *pngf_cache_hold(struct pngf_cache *c)
+struct pngframes_cache *pngframes_cache_hold(struct pngframes_cache *c)
 {
     pthread_mutex_lock(&c->lock);
     c->refs++;
@@ -106,7 +107,7 @@ struct pngf_cache *pngf_cache_hold(struct pngf_cache *c)
     return c;
 }
 
-void pngf_cache_release(struct pngf_cache *c)
+void pngframes_cache_release(struct pngframes_cache *c)
 {
     if (!c)
         return;
@@ -124,7 +125,7 @@ void pngf_cache_release(struct pngf_cache *c)
     free(c);
 }
 
-void pngf_cache_stats(struct pngf_cache *c, uint64_t *hits, uint64_t *misses)
+void pngframes_cache_stats(struct pngframes_cache *c, uint64_t *hits, uint64_t *misses)
 {
     pthread_mutex_lock(&c->lock);
     *hits = c->hits;
@@ -195,7 +196,7 @@ static size_t begin_chunk(struct out *o, const char type[4])
  * with lang (the Description's "en"), iTXt in that language. */
 static void text_chunk(struct out *o, const char *key, const char *text, const char *lang)
 {
-    int latin = !lang && ap_ascii(text);
+    int latin = !lang && utf8_ascii(text);
     size_t at = begin_chunk(o, latin ? "tEXt" : "iTXt");
     put(o, key, strlen(key) + 1);
     if (!latin) {
@@ -208,7 +209,7 @@ static void text_chunk(struct out *o, const char *key, const char *text, const c
 }
 
 /* Row y (0 top) of px, as RGB into dst (w pixels). */
-static void row_rgb(const struct pngout_pixels *px, int y, unsigned char *dst)
+static void row_rgb(const struct pngwrite_pixels *px, int y, unsigned char *dst)
 {
     int w = px->width, h = px->height;
     size_t stride = (size_t)w * (size_t)px->channels;
@@ -226,27 +227,27 @@ static void row_rgb(const struct pngout_pixels *px, int y, unsigned char *dst)
 
 /* The key of band b: its rows and the row above, which UP filters against.
  * In memory those rows are one span whichever way up the image is. */
-static void band_key(const struct pngout_pixels *px, int b, uint64_t key[2])
+static void band_key(const struct pngwrite_pixels *px, int b, uint64_t key[2])
 {
-    int y0 = b * PNGF_BAND_ROWS, y1 = y0 + PNGF_BAND_ROWS;
+    int y0 = b * PNGFRAMES_BAND_ROWS, y1 = y0 + PNGFRAMES_BAND_ROWS;
     if (y1 > px->height)
         y1 = px->height;
     int top = y0 > 0 ? y0 - 1 : 0;
     size_t stride = (size_t)px->width * (size_t)px->channels;
     int first = px->bottom_up ? px->height - y1 : top;
     size_t rows = (size_t)(y1 - top);
-    pngf_hash(px->data + (size_t)first * stride, rows * stride, key);
+    pngframes_hash(px->data + (size_t)first * stride, rows * stride, key);
     /* The first band has no row above; the same bytes read the other way
      * up, or as RGB instead of RGBA, are other pixels. */
     key[1] ^= (uint64_t)y0 | (uint64_t)px->bottom_up << 40 | (uint64_t)px->channels << 48;
 }
 
 /* Filter and deflate band b of px into *z, *zlen; *adler of its raw bytes. */
-static int band_compress(struct pngf_cache *c, const struct pngout_pixels *px, int b,
+static int band_compress(struct pngframes_cache *c, const struct pngwrite_pixels *px, int b,
                          unsigned char **zout, size_t *zlen, uint32_t *adler)
 {
     int w = px->width;
-    int y0 = b * PNGF_BAND_ROWS, y1 = y0 + PNGF_BAND_ROWS;
+    int y0 = b * PNGFRAMES_BAND_ROWS, y1 = y0 + PNGFRAMES_BAND_ROWS;
     if (y1 > px->height)
         y1 = px->height;
     size_t rowlen = (size_t)w * 3 + 1, rawlen = rowlen * (size_t)(y1 - y0);
@@ -269,11 +270,11 @@ static int band_compress(struct pngf_cache *c, const struct pngout_pixels *px, i
         prev = cur;
         cur = t;
     }
-    *adler = ap_adler32(1, raw, rawlen);
+    *adler = adler32_update(1, raw, rawlen);
     /* Ends on a byte with an empty stored block, as zlib's sync flush, so
      * the next band's bytes can follow it as they are. */
-    unsigned char *out = malloc(rle_deflate_bound(rawlen));
-    size_t len = out ? rle_deflate(raw, rawlen, out) : 0;
+    unsigned char *out = malloc(deflate_rle_bound(rawlen));
+    size_t len = out ? deflate_rle_encode(raw, rawlen, out) : 0;
     free(raw);
     if (!len) {
         free(out);
@@ -287,7 +288,7 @@ static int band_compress(struct pngf_cache *c, const struct pngout_pixels *px, i
 
 /* Band b's bytes appended to o: the cache's when it has them, else made
  * and kept. *adler gets its Adler-32, *rawlen its filtered length. */
-static int band_put(struct pngf_cache *c, const struct pngout_pixels *px, int b, struct out *o,
+static int band_put(struct pngframes_cache *c, const struct pngwrite_pixels *px, int b, struct out *o,
                     uint32_t *adler)
 {
     uint64_t key[2];
@@ -327,11 +328,11 @@ static int band_put(struct pngf_cache *c, const struct pngout_pixels *px, int b,
     return 0;
 }
 
-static int encode(struct pngf_cache *c, const struct pngout_pixels *px,
-                  const struct pngout_meta *m, struct out *o, struct ap_err *err)
+static int encode(struct pngframes_cache *c, const struct pngwrite_pixels *px,
+                  const struct pngwrite_meta *m, struct out *o, struct ap_err *err)
 {
     if (px->width != c->width || px->height != c->height)
-        return ap_fail(err, "internal: a %dx%d frame for a cache of %dx%d", px->width,
+        return err_fail(err, "internal: a %dx%d frame for a cache of %dx%d", px->width,
                        px->height, c->width, c->height);
     static const unsigned char sig[8] = {137, 'P', 'N', 'G', '\r', '\n', 26, '\n'};
     put(o, sig, 8);
@@ -357,8 +358,8 @@ static int encode(struct pngf_cache *c, const struct pngout_pixels *px,
     for (int b = 0; b < c->nbands; b++) {
         uint32_t a;
         if (band_put(c, px, b, o, &a))
-            return ap_fail(err, "out of memory");
-        int rows = b == c->nbands - 1 ? px->height - b * PNGF_BAND_ROWS : PNGF_BAND_ROWS;
+            return err_fail(err, "out of memory");
+        int rows = b == c->nbands - 1 ? px->height - b * PNGFRAMES_BAND_ROWS : PNGFRAMES_BAND_ROWS;
         adler = adler32_combine(adler, a, (z_off_t)(rowlen * (size_t)rows));
     }
     put(o, "\x03\x00", 2); /* the last block: empty, fixed codes, final */
@@ -367,12 +368,12 @@ static int encode(struct pngf_cache *c, const struct pngout_pixels *px,
     at = begin_chunk(o, "IEND");
     end_chunk(o, at);
     if (o->oom)
-        return ap_fail(err, "out of memory");
+        return err_fail(err, "out of memory");
     return 0;
 }
 
-int pngf_encode_mem(struct pngf_cache *c, const struct pngout_pixels *px,
-                    const struct pngout_meta *meta, unsigned char **data, size_t *size,
+int pngframes_encode_mem(struct pngframes_cache *c, const struct pngwrite_pixels *px,
+                    const struct pngwrite_meta *meta, unsigned char **data, size_t *size,
                     struct ap_err *err)
 {
     struct out o = {0};
@@ -385,20 +386,20 @@ int pngf_encode_mem(struct pngf_cache *c, const struct pngout_pixels *px,
     return 0;
 }
 
-int pngf_write(struct pngf_cache *c, int dirfd, const char *rel, const char *shown,
-               const struct pngout_pixels *px, const struct pngout_meta *meta,
+int pngframes_write(struct pngframes_cache *c, int dirfd, const char *rel, const char *shown,
+               const struct pngwrite_pixels *px, const struct pngwrite_meta *meta,
                struct ap_err *err)
 {
     struct out o = {0};
     struct ap_err e;
     if (encode(c, px, meta, &o, &e)) {
         free(o.v);
-        return ap_fail(err, "%s: %s", shown, e.msg);
+        return err_fail(err, "%s: %s", shown, e.msg);
     }
     int fd = openat(dirfd, rel, O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
     if (fd < 0) {
         free(o.v);
-        return ap_fail(err, "%s: cannot create: %s", shown, strerror(errno));
+        return err_fail(err, "%s: cannot create: %s", shown, strerror(errno));
     }
     size_t done = 0;
     while (done < o.n) {
@@ -410,7 +411,7 @@ int pngf_write(struct pngf_cache *c, int dirfd, const char *rel, const char *sho
             close(fd);
             unlinkat(dirfd, rel, 0);
             free(o.v);
-            return ap_fail(err, "%s: cannot write: %s", shown, strerror(saved));
+            return err_fail(err, "%s: cannot write: %s", shown, strerror(saved));
         }
         done += (size_t)k;
     }
@@ -418,7 +419,7 @@ int pngf_write(struct pngf_cache *c, int dirfd, const char *rel, const char *sho
     if (close(fd) != 0) {
         int saved = errno;
         unlinkat(dirfd, rel, 0);
-        return ap_fail(err, "%s: cannot write: %s", shown, strerror(saved));
+        return err_fail(err, "%s: cannot write: %s", shown, strerror(saved));
     }
     return 0;
 }

@@ -3,7 +3,7 @@
  * libpng reports errors through longjmp; the setjmp lives in one small
  * function so no local state is live across it.
  */
-#include "png/png_write.h"
+#include "png/pngwrite.h"
 
 #include <errno.h>
 #include <math.h>
@@ -67,8 +67,8 @@ static void mem_flush(png_structp png)
 }
 
 /* Encode px into the file f or, when f is NULL, into mem. */
-static int encode(FILE *f, struct mem_sink *mem, const struct pngout_pixels *px,
-                  const struct pngout_meta *m, struct encode_err *e)
+static int encode(FILE *f, struct mem_sink *mem, const struct pngwrite_pixels *px,
+                  const struct pngwrite_meta *m, struct encode_err *e)
 {
     int w = px->width, h = px->height;
     png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, e, on_error, on_warning);
@@ -107,7 +107,7 @@ static int encode(FILE *f, struct mem_sink *mem, const struct pngout_pixels *px,
     text[0].key = (png_charp) "Software";
     text[0].text = (png_charp)m->software;
     /* tEXt is Latin-1: a UTF-8 file name goes in iTXt. */
-    text[1].compression = ap_ascii(m->source) ? PNG_TEXT_COMPRESSION_NONE
+    text[1].compression = utf8_ascii(m->source) ? PNG_TEXT_COMPRESSION_NONE
                                               : PNG_ITXT_COMPRESSION_NONE;
     text[1].key = (png_charp) "Source";
     text[1].text = (png_charp)m->source;
@@ -156,17 +156,17 @@ static int encode(FILE *f, struct mem_sink *mem, const struct pngout_pixels *px,
     return 0;
 }
 
-int pngout_write(int dirfd, const char *rel, const char *shown, const struct pngout_pixels *px,
-                 const struct pngout_meta *meta, struct ap_err *err)
+int pngwrite_file(int dirfd, const char *rel, const char *shown, const struct pngwrite_pixels *px,
+                 const struct pngwrite_meta *meta, struct ap_err *err)
 {
     int fd = openat(dirfd, rel, O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
     if (fd < 0)
-        return ap_fail(err, "%s: cannot create: %s", shown, strerror(errno));
+        return err_fail(err, "%s: cannot create: %s", shown, strerror(errno));
     FILE *f = fdopen(fd, "wb");
     if (!f) {
         close(fd);
         unlinkat(dirfd, rel, 0);
-        return ap_fail(err, "%s: cannot write: %s", shown, strerror(errno));
+        return err_fail(err, "%s: cannot write: %s", shown, strerror(errno));
     }
     struct encode_err e = {""};
     errno = 0;
@@ -177,12 +177,12 @@ int pngout_write(int dirfd, const char *rel, const char *shown, const struct png
     }
     if (rc) {
         unlinkat(dirfd, rel, 0);
-        return ap_fail(err, "%s: %s", shown, e.msg[0] ? e.msg : "PNG encoding failed");
+        return err_fail(err, "%s: %s", shown, e.msg[0] ? e.msg : "PNG encoding failed");
     }
     return 0;
 }
 
-int pngout_encode_mem(const struct pngout_pixels *px, const struct pngout_meta *meta,
+int pngwrite_encode_mem(const struct pngwrite_pixels *px, const struct pngwrite_meta *meta,
                       unsigned char **data, size_t *size, struct ap_err *err)
 {
     struct mem_sink mem = {0};
@@ -191,7 +191,7 @@ int pngout_encode_mem(const struct pngout_pixels *px, const struct pngout_meta *
     *size = 0;
     if (encode(NULL, &mem, px, meta, &e)) {
         free(mem.data);
-        return ap_fail(err, "%s", e.msg[0] ? e.msg : "PNG encoding failed");
+        return err_fail(err, "%s", e.msg[0] ? e.msg : "PNG encoding failed");
     }
     *data = mem.data;
     *size = mem.size;

@@ -3,8 +3,8 @@
  * bounds, thumbnails as data: PNGs, and values as tables. Private to
  * src/output/gallery*.c.
  */
-#ifndef AP_GALLERY_PAGE_H
-#define AP_GALLERY_PAGE_H
+#ifndef AP_PAGE_H
+#define AP_PAGE_H
 
 #include <cjson/cJSON.h>
 #include <stddef.h>

@@ -1,4 +1,4 @@
-/* The animation frames' PNG encoder (src/png/png_frames.c) against libpng.
+/* The animation frames' PNG encoder (src/png/pngframes.c) against libpng.
  *
  *   1. Every frame of a sequence through one warm cache (small rectangles
  *      changing, rows changing either side of a band edge, the first and
@@ -6,13 +6,13 @@
  *      that are and are not multiples of 16, widths 1 .. 4000; RGBA bottom
  *      up and RGB top down) decodes, with libpng and with an independent
  *      chunk walk + inflate + unfilter here, to exactly its pixels, as
- *      pngout_encode_mem's file does; the chunks other than IDAT are the
+ *      pngwrite_encode_mem's file does; the chunks other than IDAT are the
  *      same as libpng's file's.
  *   2. Determinism: a frame's bytes from a warm cache equal a fresh
  *      cache's, also when 2 threads share one cache and encode the frames
- *      in opposite orders; pngf_write writes those bytes.
+ *      in opposite orders; pngframes_write writes those bytes.
  *   3. pngcheck -q accepts a written frame (skipped without pngcheck).
- *   4. pngf_hash: one flipped bit anywhere changes it (lengths 0..100),
+ *   4. pngframes_hash: one flipped bit anywhere changes it (lengths 0..100),
  *      bytes past n are not read into it, and length counts.
  */
 #include <fcntl.h>
@@ -27,8 +27,8 @@
 #include <zlib.h>
 
 #include "check.h"
-#include "png/png_frames.h"
-#include "png/png_write.h"
+#include "png/pngframes.h"
+#include "png/pngwrite.h"
 
 /* ---- a deterministic generator (splitmix64) ---- */
 
@@ -117,15 +117,15 @@ static unsigned char *rgb_of(const struct img *m)
     return o;
 }
 
-static struct pngout_pixels pixels_of(const struct img *m)
+static struct pngwrite_pixels pixels_of(const struct img *m)
 {
-    struct pngout_pixels px = {m->v, m->w, m->h, m->ch, m->bottom_up};
+    struct pngwrite_pixels px = {m->v, m->w, m->h, m->ch, m->bottom_up};
     return px;
 }
 
-static const struct pngout_meta META = {100, "apogee test", "tests/scenes/x.ini [animation a]",
+static const struct pngwrite_meta META = {100, "apogee test", "tests/scenes/x.ini [animation a]",
                                         2, NULL};
-static const struct pngout_meta META_UTF8 = {72, "apogee test", "sc\xc3\xa8ne.ini [animation b]",
+static const struct pngwrite_meta META_UTF8 = {72, "apogee test", "sc\xc3\xa8ne.ini [animation b]",
                                              1, NULL};
 
 /* ---- decoding ---- */
@@ -323,21 +323,21 @@ static int frames_checked;
 
 /* Encode m with the warm cache, with a fresh one and with libpng; require
  * the decodings to be m's pixels and the two pngf files equal. */
-static void check_frame(struct pngf_cache *warm, const struct img *m,
-                        const struct pngout_meta *meta, const char *what, int k)
+static void check_frame(struct pngframes_cache *warm, const struct img *m,
+                        const struct pngwrite_meta *meta, const char *what, int k)
 {
-    struct pngout_pixels px = pixels_of(m);
+    struct pngwrite_pixels px = pixels_of(m);
     struct ap_err err;
     unsigned char *a = NULL, *b = NULL, *ref = NULL;
     size_t na = 0, nb = 0, nref = 0;
-    int ra = pngf_encode_mem(warm, &px, meta, &a, &na, &err);
-    CHECK(ra == 0, "%s frame %d: pngf_encode_mem failed: %s", what, k, err.msg);
-    struct pngf_cache *fresh = pngf_cache_new(m->w, m->h);
-    int rb = pngf_encode_mem(fresh, &px, meta, &b, &nb, &err);
-    pngf_cache_release(fresh);
-    CHECK(rb == 0, "%s frame %d: pngf_encode_mem (fresh cache) failed", what, k);
-    int rr = pngout_encode_mem(&px, meta, &ref, &nref, &err);
-    CHECK(rr == 0, "%s frame %d: pngout_encode_mem failed: %s", what, k, err.msg);
+    int ra = pngframes_encode_mem(warm, &px, meta, &a, &na, &err);
+    CHECK(ra == 0, "%s frame %d: pngframes_encode_mem failed: %s", what, k, err.msg);
+    struct pngframes_cache *fresh = pngframes_cache_new(m->w, m->h);
+    int rb = pngframes_encode_mem(fresh, &px, meta, &b, &nb, &err);
+    pngframes_cache_release(fresh);
+    CHECK(rb == 0, "%s frame %d: pngframes_encode_mem (fresh cache) failed", what, k);
+    int rr = pngwrite_encode_mem(&px, meta, &ref, &nref, &err);
+    CHECK(rr == 0, "%s frame %d: pngwrite_encode_mem failed: %s", what, k, err.msg);
     if (ra || rb || rr)
         goto out;
     frames_checked++;
@@ -375,12 +375,12 @@ out:
 
 /* A sequence of frames of w x h through one cache: what an animation's
  * frames do to bands, and what it never does. */
-static void check_sequence(int w, int h, int ch, int bottom_up, const struct pngout_meta *meta)
+static void check_sequence(int w, int h, int ch, int bottom_up, const struct pngwrite_meta *meta)
 {
     char what[64];
     snprintf(what, sizeof what, "%dx%d %s %s", w, h, ch == 4 ? "RGBA" : "RGB",
              bottom_up ? "bottom-up" : "top-down");
-    struct pngf_cache *c = pngf_cache_new(w, h);
+    struct pngframes_cache *c = pngframes_cache_new(w, h);
     struct img m = img_new(w, h, ch, bottom_up);
     paint_background(&m);
     int k = 0;
@@ -426,8 +426,8 @@ static void check_sequence(int w, int h, int ch, int bottom_up, const struct png
     paint_noise(&m);
     check_frame(c, &m, meta, what, k++);
     uint64_t hits, misses;
-    pngf_cache_stats(c, &hits, &misses);
-    int nb = (h + PNGF_BAND_ROWS - 1) / PNGF_BAND_ROWS;
+    pngframes_cache_stats(c, &hits, &misses);
+    int nb = (h + PNGFRAMES_BAND_ROWS - 1) / PNGFRAMES_BAND_ROWS;
     /* Frame 1 repeats frame 0, so at least its bands are found. */
     CHECK(hits >= (uint64_t)nb, "%s: %llu cache hits, want at least %d", what,
           (unsigned long long)hits, nb);
@@ -435,7 +435,7 @@ static void check_sequence(int w, int h, int ch, int bottom_up, const struct png
           (unsigned long long)(hits + misses), nb * k);
     free(keep.v);
     free(m.v);
-    pngf_cache_release(c);
+    pngframes_cache_release(c);
 }
 
 /* ---- two threads sharing one cache ---- */
@@ -443,7 +443,7 @@ static void check_sequence(int w, int h, int ch, int bottom_up, const struct png
 #define NT_FRAMES 24
 
 struct thread_job {
-    struct pngf_cache *cache;
+    struct pngframes_cache *cache;
     struct img *frames;
     unsigned char **ref;
     size_t *nref;
@@ -456,11 +456,11 @@ static void *thread_main(void *arg)
     for (int pass = 0; pass < 3; pass++)
         for (int i = 0; i < NT_FRAMES; i++) {
             int f = j->reverse ? NT_FRAMES - 1 - i : (i * 7 + pass) % NT_FRAMES;
-            struct pngout_pixels px = pixels_of(&j->frames[f]);
+            struct pngwrite_pixels px = pixels_of(&j->frames[f]);
             unsigned char *d;
             size_t n;
             struct ap_err err;
-            if (pngf_encode_mem(j->cache, &px, &META, &d, &n, &err)) {
+            if (pngframes_encode_mem(j->cache, &px, &META, &d, &n, &err)) {
                 j->bad++;
                 continue;
             }
@@ -484,17 +484,17 @@ static void check_threads(void)
         fill_rect(&m, 5 + 10 * f, 8 * f, 15 + 10 * f, 8 * f + 10, 0, 114, 178);
         fill_rect(&m, 2, 2, 40, 14, (unsigned char)(f * 10), 0, 0);
         frames[f] = img_copy(&m);
-        struct pngf_cache *fresh = pngf_cache_new(w, h);
-        struct pngout_pixels px = pixels_of(&frames[f]);
+        struct pngframes_cache *fresh = pngframes_cache_new(w, h);
+        struct pngwrite_pixels px = pixels_of(&frames[f]);
         struct ap_err err;
-        if (pngf_encode_mem(fresh, &px, &META, &ref[f], &nref[f], &err))
+        if (pngframes_encode_mem(fresh, &px, &META, &ref[f], &nref[f], &err))
             ref[f] = NULL, nref[f] = 0;
-        pngf_cache_release(fresh);
+        pngframes_cache_release(fresh);
     }
-    struct pngf_cache *c = pngf_cache_new(w, h);
-    struct thread_job j[2] = {{pngf_cache_hold(c), frames, ref, nref, 0, 0},
-                              {pngf_cache_hold(c), frames, ref, nref, 1, 0}};
-    pngf_cache_release(c); /* the threads hold it now */
+    struct pngframes_cache *c = pngframes_cache_new(w, h);
+    struct thread_job j[2] = {{pngframes_cache_hold(c), frames, ref, nref, 0, 0},
+                              {pngframes_cache_hold(c), frames, ref, nref, 1, 0}};
+    pngframes_cache_release(c); /* the threads hold it now */
     pthread_t t[2];
     for (int i = 0; i < 2; i++)
         pthread_create(&t[i], NULL, thread_main, &j[i]);
@@ -504,7 +504,7 @@ static void check_threads(void)
               j[i].reverse ? "reverse" : "shuffled", j[i].bad);
     }
     for (int i = 0; i < 2; i++)
-        pngf_cache_release(j[i].cache);
+        pngframes_cache_release(j[i].cache);
     for (int f = 0; f < NT_FRAMES; f++) {
         free(frames[f].v);
         free(ref[f]);
@@ -512,7 +512,7 @@ static void check_threads(void)
     free(m.v);
 }
 
-/* ---- a written frame: pngf_write's bytes, pngcheck ---- */
+/* ---- a written frame: pngframes_write's bytes, pngcheck ---- */
 
 static unsigned char *read_all(const char *path, size_t *n)
 {
@@ -542,30 +542,30 @@ static void check_write(void)
     static const int sizes[][2] = {{640, 400}, {1, 1}, {17, 33}, {1600, 1000}};
     for (size_t s = 0; s < sizeof sizes / sizeof *sizes; s++) {
         int w = sizes[s][0], h = sizes[s][1];
-        struct pngf_cache *c = pngf_cache_new(w, h);
+        struct pngframes_cache *c = pngframes_cache_new(w, h);
         struct img m = img_new(w, h, 4, 1);
         paint_background(&m);
         for (int f = 0; f < 3; f++) {
             fill_rect(&m, 10 * f, 10 * f, 10 * f + 8, 10 * f + 8, 0, 114, 178);
-            const struct pngout_meta *meta = f == 2 ? &META_UTF8 : &META;
+            const struct pngwrite_meta *meta = f == 2 ? &META_UTF8 : &META;
             char rel[64], path[256];
             snprintf(rel, sizeof rel, "frame_%zu_%d.png", s, f);
             snprintf(path, sizeof path, "%s/%s", dir, rel);
-            struct pngout_pixels px = pixels_of(&m);
+            struct pngwrite_pixels px = pixels_of(&m);
             struct ap_err err;
-            int rc = pngf_write(c, dfd, rel, rel, &px, meta, &err);
-            CHECK(rc == 0, "pngf_write %s: %s", rel, err.msg);
+            int rc = pngframes_write(c, dfd, rel, rel, &px, meta, &err);
+            CHECK(rc == 0, "pngframes_write %s: %s", rel, err.msg);
             unsigned char *mem;
             size_t nmem, nfile = 0;
-            struct pngf_cache *fresh = pngf_cache_new(w, h);
-            int rm = pngf_encode_mem(fresh, &px, meta, &mem, &nmem, &err);
-            pngf_cache_release(fresh);
+            struct pngframes_cache *fresh = pngframes_cache_new(w, h);
+            int rm = pngframes_encode_mem(fresh, &px, meta, &mem, &nmem, &err);
+            pngframes_cache_release(fresh);
             unsigned char *file = read_all(path, &nfile);
             CHECK(rm == 0 && file && nfile == nmem && !memcmp(file, mem, nmem),
-                  "%s: pngf_write's bytes are not pngf_encode_mem's", rel);
+                  "%s: pngframes_write's bytes are not pngframes_encode_mem's", rel);
             /* An existing file is not overwritten. */
-            CHECK(pngf_write(c, dfd, rel, rel, &px, meta, &err) != 0,
-                  "pngf_write over an existing %s succeeded", rel);
+            CHECK(pngframes_write(c, dfd, rel, rel, &px, meta, &err) != 0,
+                  "pngframes_write over an existing %s succeeded", rel);
             if (have_pngcheck) {
                 char cmd[512];
                 snprintf(cmd, sizeof cmd, "pngcheck -q '%s' >&2", path);
@@ -577,7 +577,7 @@ static void check_write(void)
             unlinkat(dfd, rel, 0);
         }
         free(m.v);
-        pngf_cache_release(c);
+        pngframes_cache_release(c);
     }
     close(dfd);
     rmdir(dir);
@@ -586,16 +586,16 @@ static void check_write(void)
 /* A cache is for one size: another size is an error, not a bad file. */
 static void check_wrong_size(void)
 {
-    struct pngf_cache *c = pngf_cache_new(32, 32);
+    struct pngframes_cache *c = pngframes_cache_new(32, 32);
     struct img m = img_new(32, 31, 3, 0);
-    struct pngout_pixels px = pixels_of(&m);
+    struct pngwrite_pixels px = pixels_of(&m);
     unsigned char *d = NULL;
     size_t n;
     struct ap_err err;
-    CHECK(pngf_encode_mem(c, &px, &META, &d, &n, &err) != 0,
+    CHECK(pngframes_encode_mem(c, &px, &META, &d, &n, &err) != 0,
           "a 32x31 frame through a 32x32 cache was encoded");
     free(m.v);
-    pngf_cache_release(c);
+    pngframes_cache_release(c);
 }
 
 /* One cache fed the same bytes in memory as a top-down and as a bottom-up
@@ -608,10 +608,10 @@ static void check_orientations(void)
     paint_noise(&a);
     struct img b = a;
     b.bottom_up = 1; /* the same memory, the picture upside down */
-    struct pngf_cache *c = pngf_cache_new(w, h);
+    struct pngframes_cache *c = pngframes_cache_new(w, h);
     check_frame(c, &a, &META, "47-row top-down then the same memory bottom-up", 0);
     check_frame(c, &b, &META, "47-row top-down then the same memory bottom-up", 1);
-    pngf_cache_release(c);
+    pngframes_cache_release(c);
     free(a.v);
 }
 
@@ -630,20 +630,20 @@ static void check_hash(void)
     for (size_t n = 0; n <= 100; n++) {
         for (size_t i = 0; i < sizeof buf; i++)
             buf[i] = (unsigned char)rnd();
-        pngf_hash(buf, n, base);
+        pngframes_hash(buf, n, base);
         /* Bytes past n are not part of it. */
         memcpy(buf2, buf, sizeof buf);
         for (size_t i = n; i < sizeof buf2; i++)
             buf2[i] ^= 0xA5;
-        pngf_hash(buf2, n, h);
-        CHECK(same_hash(base, h), "pngf_hash of %zu bytes depends on the bytes after them", n);
+        pngframes_hash(buf2, n, h);
+        CHECK(same_hash(base, h), "pngframes_hash of %zu bytes depends on the bytes after them", n);
         /* Deterministic. */
-        pngf_hash(buf, n, h);
-        CHECK(same_hash(base, h), "pngf_hash of %zu bytes differs between calls", n);
+        pngframes_hash(buf, n, h);
+        CHECK(same_hash(base, h), "pngframes_hash of %zu bytes differs between calls", n);
         for (size_t i = 0; i < n; i++)
             for (int bit = 0; bit < 8; bit++) {
                 buf[i] ^= (unsigned char)(1u << bit);
-                pngf_hash(buf, n, h);
+                pngframes_hash(buf, n, h);
                 buf[i] ^= (unsigned char)(1u << bit);
                 bits++;
                 /* Both halves must change: band_key xors y0 into the
@@ -652,54 +652,54 @@ static void check_hash(void)
                     collisions++;
             }
     }
-    CHECK(collisions == 0, "pngf_hash: %d of %d one-bit flips leave a half of it unchanged",
+    CHECK(collisions == 0, "pngframes_hash: %d of %d one-bit flips leave a half of it unchanged",
           collisions, bits);
     /* Zeros of every length 0..100, and all-0xFF: all different. */
     uint64_t seen[202][2];
     int dup = 0;
     memset(buf, 0, sizeof buf);
     for (int n = 0; n <= 100; n++)
-        pngf_hash(buf, (size_t)n, seen[n]);
+        pngframes_hash(buf, (size_t)n, seen[n]);
     memset(buf, 0xFF, sizeof buf);
     for (int n = 0; n <= 100; n++)
-        pngf_hash(buf, (size_t)n, seen[101 + n]);
+        pngframes_hash(buf, (size_t)n, seen[101 + n]);
     for (int i = 0; i < 202; i++)
         for (int j = i + 1; j < 202; j++)
             if (i != 101 && j != 101 && same_hash(seen[i], seen[j])) /* n = 0 twice */
                 dup++;
-    CHECK(dup == 0, "pngf_hash: %d equal hashes among runs of 0s and 1s of lengths 0..100", dup);
-    CHECK(same_hash(seen[0], seen[101]), "pngf_hash of 0 bytes depends on the pointer's bytes");
+    CHECK(dup == 0, "pngframes_hash: %d equal hashes among runs of 0s and 1s of lengths 0..100", dup);
+    CHECK(same_hash(seen[0], seen[101]), "pngframes_hash of 0 bytes depends on the pointer's bytes");
     /* Bands-sized input: a one-bit flip at many positions in a 17-row
      * band of a 1600-pixel RGBA frame. */
     size_t big = 17 * 1600 * 4;
     unsigned char *v = malloc(big);
     for (size_t i = 0; i < big; i++)
         v[i] = (unsigned char)(i % 251 ? 255 : 0);
-    pngf_hash(v, big, base);
+    pngframes_hash(v, big, base);
     int bad = 0;
     for (size_t i = 0; i < big; i += 997) {
         v[i] ^= 0x80;
-        pngf_hash(v, big, h);
+        pngframes_hash(v, big, h);
         v[i] ^= 0x80;
         bad += same_hash(base, h);
     }
-    CHECK(bad == 0, "pngf_hash of a band: %d one-bit flips not seen", bad);
+    CHECK(bad == 0, "pngframes_hash of a band: %d one-bit flips not seen", bad);
     /* Swapping two 8-byte words of one lane or of two lanes changes it. */
     unsigned char s[64];
     for (int i = 0; i < 64; i++)
         s[i] = (unsigned char)i;
-    pngf_hash(s, 64, base);
+    pngframes_hash(s, 64, base);
     unsigned char t[64];
     memcpy(t, s, 64);
     memcpy(t, s + 32, 8);
     memcpy(t + 32, s, 8);
-    pngf_hash(t, 64, h);
-    CHECK(!same_hash(base, h), "pngf_hash: swapping words 0 and 4 (one lane) is not seen");
+    pngframes_hash(t, 64, h);
+    CHECK(!same_hash(base, h), "pngframes_hash: swapping words 0 and 4 (one lane) is not seen");
     memcpy(t, s, 64);
     memcpy(t, s + 8, 8);
     memcpy(t + 8, s, 8);
-    pngf_hash(t, 64, h);
-    CHECK(!same_hash(base, h), "pngf_hash: swapping words 0 and 1 (two lanes) is not seen");
+    pngframes_hash(t, 64, h);
+    CHECK(!same_hash(base, h), "pngframes_hash: swapping words 0 and 1 (two lanes) is not seen");
     free(v);
 }
 
