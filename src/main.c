@@ -1,11 +1,10 @@
 /* apogee: projectile-motion figures from declarative scene files.
  *
- * main() parses the command line, validates every scene before anything is
+ * main() reads the command line (options.c), validates every scene before anything is
  * drawn (one bad scene renders nothing and exits 2), then hands the scenes
  * to the pipeline. It is the only place that prints errors or exits.
  */
 #include <errno.h>
-#include <getopt.h>
 #include <limits.h>
 #include <malloc.h>
 #include <math.h>
@@ -17,6 +16,7 @@
 
 #include "apogee_config.h"
 #include "core/err.h"
+#include "core/mem.h"
 #include "core/shortest.h"
 #include "output/compare.h"
 #include "output/gallery.h"
@@ -24,6 +24,7 @@
 #include "output/video.h"
 #include "render/render.h"
 #include "output/depfile.h"
+#include "options.h"
 #include "pipeline.h"
 #include "scene/scene.h"
 #include "task/task.h"
@@ -91,7 +92,7 @@ static void usage(FILE *f)
         "  -v, --verbose     print per-item timings and RDP statistics\n"
         "  -h, --help        this help, with every scene key\n"
         "      --keys        every task's keys, defaults and ranges as Markdown tables\n"
-        "                    (the README's)\n"
+        "                    (those of docs/tasks.md)\n"
         "  -V, --version     version\n"
         "\n");
     fprintf(f,
@@ -188,7 +189,7 @@ static void help_keys(void)
            "                     also fps = 30, frames = 120 (1..100000), duration (s of\n"
            "                     video), speed (1 = real time), clock = on, reveal = on,\n"
            "                     readout = off (on: t, x, y, vx, vy, |v| in the clock's box),\n"
-           "                     video = mp4, webm, gif, keep_frames = yes, crf (README)\n"
+           "                     video = mp4, webm, gif, keep_frames = yes, crf (docs/scene.md)\n"
            "\n"
            "keys of every item:\n"
            "  task = N|NAME      the task: its number or name, listed below (required)\n"
@@ -340,16 +341,6 @@ static void print_keys_markdown(void)
     }
 }
 
-static int parse_jobs(const char *s, int *out)
-{
-    char *end;
-    long v = strtol(s, &end, 10);
-    if (!*s || *end || v < 1 || v > 256)
-        return -1;
-    *out = (int)v;
-    return 0;
-}
-
 /* --compare DIR must name a folder, and not OUT itself (the run would
  * replace the baseline before comparing with it). */
 static int compare_check(const char *base, const char *out, struct ap_diag *diag)
@@ -372,32 +363,6 @@ static int compare_check(const char *base, const char *out, struct ap_diag *diag
     return 0;
 }
 
-/* --shard K/N: 1 <= K <= N <= 100000. */
-static int parse_shard(const char *s, int *k, int *n)
-{
-    char *end, *end2;
-    long a = strtol(s, &end, 10);
-    if (end == s || *end != '/' || !(end[1] >= '0' && end[1] <= '9'))
-        return -1;
-    long b = strtol(end + 1, &end2, 10);
-    if (*end2 || a < 1 || b < a || b > 100000)
-        return -1;
-    *k = (int)a;
-    *n = (int)b;
-    return 0;
-}
-
-/* A tolerance: a finite number from 0 to max. */
-static int parse_tolerance(const char *s, double max, double *out)
-{
-    char *end;
-    double v = strtod(s, &end);
-    if (!*s || *end || !(v >= 0 && v <= max))
-        return -1;
-    *out = v;
-    return 0;
-}
-
 /* --merge OUT: join the shards in OUT (with --video, their animations'
  * videos too). */
 static int merge_run(const char *out, const struct run_opts *o)
@@ -416,7 +381,7 @@ static int merge_run(const char *out, const struct run_opts *o)
     return r < 0 ? EXIT_RENDER : 0;
 }
 
-static int run(int argc, char **argv, char **only);
+static int run(const struct options *op);
 
 /* Page faults are dear on a virtual machine (a 1600x1000 image is 1,600
  * of them, a few ms), and a run touches hundreds of MB: its images, and
@@ -474,221 +439,148 @@ int main(int argc, char **argv)
         free(only);
         return EXIT_RENDER;
     }
-    int status = run(argc, argv, only);
+    struct options op;
+    int status;
+    if (options_parse(argc, argv, only, &op, &e)) {
+        fprintf(stderr, "apogee: %s\n", e.msg);
+        status = EXIT_USAGE;
+    } else {
+        status = run(&op);
+    }
     free(only);
     return status;
 }
 
-static int run(int argc, char **argv, char **only)
+/* The checks of a run that need the scenes loaded but nothing drawn: two
+ * scenes into one folder, paths too long, --only names that match
+ * nothing, a scene named like --compare's folder, the baseline. Appends
+ * to diag; returns 0 or -1. */
+static int run_validate(const struct options *op, const struct scene *scenes, size_t n,
+                        struct ap_diag *diag)
 {
-    enum { OPT_ONLY = 256, OPT_CHECK, OPT_VIDEO, OPT_STRICT, OPT_NO_WAIT, OPT_KEYS, OPT_CSV,
-           OPT_FORMAT, OPT_COMPARE, OPT_RTOL, OPT_IMAGE_TOL, OPT_GALLERY,
-           OPT_FORCE, OPT_DEPFILE, OPT_SHARD, OPT_MERGE };
-    static const struct option longopts[] = {
-        {"out", required_argument, NULL, 'o'},  {"jobs", required_argument, NULL, 'j'},
-        {"only", required_argument, NULL, OPT_ONLY}, {"check", no_argument, NULL, OPT_CHECK},
-        {"video", no_argument, NULL, OPT_VIDEO}, {"strict", no_argument, NULL, OPT_STRICT},
-        {"no-wait", no_argument, NULL, OPT_NO_WAIT}, {"keys", no_argument, NULL, OPT_KEYS},
-        {"csv", no_argument, NULL, OPT_CSV},    {"format", required_argument, NULL, OPT_FORMAT},
-        {"compare", required_argument, NULL, OPT_COMPARE},
-        {"rtol", required_argument, NULL, OPT_RTOL},
-        {"image-tol", required_argument, NULL, OPT_IMAGE_TOL},
-        {"gallery", no_argument, NULL, OPT_GALLERY},
-        {"force", no_argument, NULL, OPT_FORCE},
-        {"depfile", required_argument, NULL, OPT_DEPFILE},
-        {"shard", required_argument, NULL, OPT_SHARD},
-        {"merge", required_argument, NULL, OPT_MERGE},
-        {"quiet", no_argument, NULL, 'q'},      {"verbose", no_argument, NULL, 'v'},
-        {"help", no_argument, NULL, 'h'},       {"version", no_argument, NULL, 'V'},
-        {NULL, 0, NULL, 0},
-    };
-    long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
-    struct run_opts o = {.out = "out", .jobs = ncpu > 0 ? (int)ncpu : 1};
-    struct compare_opts cmp = {.rtol = 1e-9};
-    int check = 0, gallery = 0, c;
-    const char *depfile = NULL, *merge = NULL;
-    while ((c = getopt_long(argc, argv, "o:j:qvhV", longopts, NULL)) != -1) {
-        switch (c) {
-        case 'o': o.out = optarg; break;
-        case 'j':
-            if (parse_jobs(optarg, &o.jobs)) {
-                fprintf(stderr, "apogee: --jobs takes a whole number from 1 to 256, not '%s'\n",
-                        optarg);
-                return EXIT_USAGE;
-            }
-            break;
-        case OPT_ONLY: only[o.nonly++] = optarg; break;
-        case OPT_CHECK: check = 1; break;
-        case OPT_VIDEO: o.video = 1; break;
-        case OPT_STRICT: o.strict = 1; break;
-        case OPT_CSV: o.csv = 1; break;
-        case OPT_FORMAT: {
-            struct ap_err e;
-            if (scene_parse_formats(optarg, &o.formats, &e)) {
-                fprintf(stderr, "apogee: --format: %s\n", e.msg);
-                return EXIT_USAGE;
-            }
-            break;
-        }
-        case OPT_NO_WAIT: o.no_wait = 1; break;
-        case OPT_COMPARE: cmp.base = optarg; break;
-        case OPT_RTOL:
-        case OPT_IMAGE_TOL: {
-            double *v = c == OPT_RTOL ? &cmp.rtol : &cmp.image_tol;
-            if (parse_tolerance(optarg, c == OPT_RTOL ? 1 : 255, v)) {
-                fprintf(stderr, "apogee: %s takes a number from 0 to %s, not '%s'\n",
-                        c == OPT_RTOL ? "--rtol" : "--image-tol",
-                        c == OPT_RTOL ? "1" : "255", optarg);
-                return EXIT_USAGE;
-            }
-            break;
-        }
-        case OPT_GALLERY: gallery = 1; break;
-        case OPT_FORCE: o.force = 1; break;
-        case OPT_DEPFILE: depfile = optarg; break;
-        case OPT_SHARD:
-            if (parse_shard(optarg, &o.shard_k, &o.shard_n)) {
-                fprintf(stderr, "apogee: --shard takes K/N, this shard's number K from 1 to N "
-                        "of N shards (N at most 100000), e.g. --shard 2/8; not '%s'\n", optarg);
-                return EXIT_USAGE;
-            }
-            break;
-        case OPT_MERGE: merge = optarg; break;
-        case 'q': o.quiet = 1; break;
-        case 'v': o.verbose = 1; break;
-        case 'h': usage(stdout); help_keys(); return 0;
-        case OPT_KEYS: print_keys_markdown(); return 0;
-        case 'V': printf("apogee %s\n", APOGEE_VERSION); return 0;
-        default: fprintf(stderr, "apogee: try 'apogee --help'\n"); return EXIT_USAGE;
-        }
-    }
-    o.only = only;
-    o.epoch = -1;
-    const char *sde = getenv("SOURCE_DATE_EPOCH");
-    if (sde && *sde) {
-        char *end;
-        long long v = strtoll(sde, &end, 10);
-        if (*end || !(*sde >= '0' && *sde <= '9') || v < 0 || v > 253402300799LL) {
-            fprintf(stderr, "apogee: SOURCE_DATE_EPOCH='%s' is not a date: it takes whole "
-                    "seconds since 1970-01-01 UTC, e.g. $(git log -1 --format=%%ct)\n", sde);
-            return EXIT_USAGE;
-        }
-        o.epoch = v;
-    }
-    o.progress = !o.quiet && isatty(STDERR_FILENO);
-    if (merge) {
-        if (optind < argc || o.shard_n || cmp.base || gallery) {
-            fprintf(stderr, "apogee: --merge OUT takes no scene files and no --shard, "
-                    "--compare or --gallery: it joins the shard folders in OUT\n");
-            return EXIT_USAGE;
-        }
-        return merge_run(merge, &o);
-    }
-    if (o.shard_n && (o.nonly || depfile || cmp.base || gallery)) {
-        fprintf(stderr, "apogee: --shard renders its share of every item: it cannot be "
-                "combined with --only, --depfile, --compare or --gallery (run those on the "
-                "joined folder)\n");
-        return EXIT_USAGE;
-    }
-    if (optind >= argc) {
-        usage(stderr);
-        return EXIT_USAGE;
-    }
-    if (!*o.out) {
-        fprintf(stderr, "apogee: --out needs a folder name\n");
-        return EXIT_USAGE;
-    }
-
-    size_t n = (size_t)(argc - optind);
-    struct scene *scenes = calloc(n, sizeof *scenes);
-    struct ap_diag diag = {0};
-    int bad = 0;
+    const struct run_opts *o = &op->run;
+    /* Every path apogee builds is OUT/STEM/NAME plus at most
+     * "/frame_00000.png" or a temporary suffix: refuse a root that would
+     * make one longer than the system allows, rather than cut it. */
     for (size_t i = 0; i < n; i++) {
-        if (scene_load(argv[optind + (int)i], &scenes[i], &diag))
+        size_t len = strlen(o->out) + 1 + strlen(scenes[i].stem) + 1 + SCENE_NAME_MAX + 48;
+        if (len >= PATH_BUDGET) {
+            err_diag_add(diag, "apogee: --out %.60s...: the output paths would be %zu bytes "
+                         "long, more than apogee's limit of %d (PATH_MAX is 4096); use a shorter folder",
+                         o->out, len, PATH_BUDGET);
+            return -1;
+        }
+    }
+    for (size_t i = 0; i < o->nonly; i++) {
+        int found = 0;
+        for (size_t s = 0; s < n; s++)
+            for (size_t k = 0; k < scenes[s].nitems; k++)
+                found |= strcmp(scenes[s].items[k].name, o->only[i]) == 0;
+        if (!found) {
+            err_diag_add(diag, "apogee: --only %s: no item of that name in the scenes given",
+                         o->only[i]);
+            return -1;
+        }
+    }
+    for (size_t i = 0; i < n && (op->cmp.base || op->gallery); i++)
+        if (strcmp(scenes[i].stem, COMPARE_DIR) == 0) {
+            err_diag_add(diag, "%s:0: --compare and --gallery write %s/%s/, the folder this "
+                         "scene renders into; rename the scene", scenes[i].path, o->out,
+                         COMPARE_DIR);
+            return -1;
+        }
+    if (op->cmp.base && compare_check(op->cmp.base, o->out, diag))
+        return -1;
+    return 0;
+}
+
+/* Load every scene named; two that render into one folder are an error.
+ * Returns 0, or -1 with the errors in diag (every scene is still read, so
+ * that one run reports them all). */
+static int run_load(const struct options *op, struct scene *scenes, struct ap_diag *diag)
+{
+    int bad = 0;
+    for (size_t i = 0; i < op->nscenes; i++) {
+        if (scene_load(op->scenes[i], &scenes[i], diag))
             bad = 1;
         for (size_t j = 0; j < i && !bad; j++)
             if (strcmp(scenes[i].stem, scenes[j].stem) == 0) {
-                err_diag_add(&diag, "%s:0: renders into the same folder '%s/%s' as %s; "
-                            "rename one of them", scenes[i].path, o.out, scenes[i].stem,
-                            scenes[j].path);
+                err_diag_add(diag, "%s:0: renders into the same folder '%s/%s' as %s; "
+                             "rename one of them", scenes[i].path, op->run.out, scenes[i].stem,
+                             scenes[j].path);
                 bad = 1;
             }
     }
+    return bad ? -1 : 0;
+}
+
+/* Render the valid scenes, then what comes after: the depfile, the
+ * comparison with a baseline, the gallery. Returns the exit status. */
+static int run_render(const struct options *op, struct run_opts *o, const struct scene *scenes,
+                      size_t n, struct ap_diag *diag)
+{
+    int status = 0;
+    if (pipeline_run(scenes, n, o, diag))
+        status = EXIT_RENDER;
+    struct ap_err e;
+    if (!status && op->depfile && depfile_write(scenes, n, o->out, op->depfile, &e)) {
+        err_diag_add(diag, "apogee: --depfile: %s", e.msg);
+        status = EXIT_RENDER;
+    }
+    const char **stems = mem_calloc(n, sizeof *stems);
+    for (size_t i = 0; i < n; i++)
+        stems[i] = scenes[i].stem;
+    int compared = 0;
+    if (!status && op->cmp.base) {
+        struct compare_opts cmp = op->cmp;
+        cmp.quiet = o->quiet;
+        cmp.no_wait = o->no_wait;
+        int r = compare_run(o->out, stems, n, &cmp, &e);
+        if (r < 0)
+            err_diag_add(diag, "apogee: --compare %s: %s", cmp.base, e.msg);
+        if (r)
+            status = EXIT_RENDER;
+        compared = r >= 0;
+    }
+    if (op->gallery && gallery_write(o->out, stems, n, compared, &e)) {
+        err_diag_add(diag, "apogee: --gallery: %s", e.msg);
+        status = EXIT_RENDER;
+    } else if (op->gallery && !o->quiet) {
+        printf("%s/index.html\n", o->out);
+    }
+    free(stems);
+    return status;
+}
+
+static int run(const struct options *op)
+{
+    switch (op->action) {
+    case OPTIONS_HELP: usage(stdout); help_keys(); return 0;
+    case OPTIONS_KEYS: print_keys_markdown(); return 0;
+    case OPTIONS_VERSION: printf("apogee %s\n", APOGEE_VERSION); return 0;
+    case OPTIONS_USAGE: usage(stderr); return EXIT_USAGE;
+    case OPTIONS_RUN: break;
+    }
+    struct run_opts o = op->run;
+    if (op->merge)
+        return merge_run(op->merge, &o);
+    size_t n = op->nscenes;
+    struct scene *scenes = mem_calloc(n, sizeof *scenes);
+    struct ap_diag diag = {0};
+    int bad = run_load(op, scenes, &diag) != 0;
     /* The GL context (libLLVM, the shaders: 0.1 s and 70 MB) starts now,
      * on a thread of its own, while the fonts are read and the folders
      * checked; not before the scenes are valid, so that a refusal at
      * validation costs nothing of it. --check draws nothing. */
-    if (!check && !bad)
+    if (!op->check && !bad)
         o.gl_start = render_start_async();
-    /* Every path apogee builds is OUT/STEM/NAME plus at most
-     * "/frame_00000.png" or a temporary suffix: refuse a root that would
-     * make one longer than the system allows, rather than cut it. */
-    for (size_t i = 0; i < n && !bad; i++) {
-        size_t len = strlen(o.out) + 1 + strlen(scenes[i].stem) + 1 + SCENE_NAME_MAX + 48;
-        if (len >= PATH_BUDGET) {
-            err_diag_add(&diag, "apogee: --out %.60s...: the output paths would be %zu bytes "
-                        "long, more than apogee's limit of %d (PATH_MAX is 4096); use a shorter folder",
-                        o.out, len, PATH_BUDGET);
-            bad = 1;
-        }
-    }
-    for (size_t i = 0; i < o.nonly && !bad; i++) {
-        int found = 0;
-        for (size_t s = 0; s < n; s++)
-            for (size_t k = 0; k < scenes[s].nitems; k++)
-                found |= strcmp(scenes[s].items[k].name, o.only[i]) == 0;
-        if (!found) {
-            err_diag_add(&diag, "apogee: --only %s: no item of that name in the scenes given",
-                        o.only[i]);
-            bad = 1;
-        }
-    }
-    for (size_t i = 0; i < n && !bad && (cmp.base || gallery); i++)
-        if (strcmp(scenes[i].stem, COMPARE_DIR) == 0) {
-            err_diag_add(&diag, "%s:0: --compare and --gallery write %s/%s/, the folder this "
-                        "scene renders into; rename the scene", scenes[i].path, o.out,
-                        COMPARE_DIR);
-            bad = 1;
-        }
-    if (!bad && cmp.base && compare_check(cmp.base, o.out, &diag))
-        bad = 1;
-    if (!bad && pipeline_resolve(scenes, n, &diag))
-        bad = 1;
-    if (!bad && pipeline_check(scenes, n, &o, &diag))
-        bad = 1;
+    bad = bad || run_validate(op, scenes, n, &diag) || pipeline_resolve(scenes, n, &diag) ||
+          pipeline_check(scenes, n, &o, &diag);
     int status = 0;
     if (bad) {
         status = EXIT_USAGE;
-    } else if (!check) {
-        if (pipeline_run(scenes, n, &o, &diag))
-            status = EXIT_RENDER;
-        struct ap_err de;
-        if (!status && depfile && depfile_write(scenes, n, o.out, depfile, &de)) {
-            err_diag_add(&diag, "apogee: --depfile: %s", de.msg);
-            status = EXIT_RENDER;
-        }
-        const char **stems = calloc(n, sizeof *stems);
-        for (size_t i = 0; i < n; i++)
-            stems[i] = scenes[i].stem;
-        struct ap_err e;
-        int compared = 0;
-        if (!status && cmp.base) {
-            cmp.quiet = o.quiet;
-            cmp.no_wait = o.no_wait;
-            int r = compare_run(o.out, stems, n, &cmp, &e);
-            if (r < 0)
-                err_diag_add(&diag, "apogee: --compare %s: %s", cmp.base, e.msg);
-            if (r)
-                status = EXIT_RENDER;
-            compared = r >= 0;
-        }
-        if (gallery && gallery_write(o.out, stems, n, compared, &e)) {
-            err_diag_add(&diag, "apogee: --gallery: %s", e.msg);
-            status = EXIT_RENDER;
-        } else if (gallery && !o.quiet) {
-            printf("%s/index.html\n", o.out);
-        }
-        free(stems);
+    } else if (!op->check) {
+        status = run_render(op, &o, scenes, n, &diag);
     } else if (!o.quiet) {
         size_t items = 0;
         for (size_t i = 0; i < n; i++)

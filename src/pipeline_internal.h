@@ -1,4 +1,4 @@
-/* What pipeline.c shares with pipeline_check.c and pipeline_fonts.c: an
+/* What pipeline.c shares with pipeline_item.c, pipeline_check.c and pipeline_fonts.c: an
  * item's content, built as the render builds it, its result's release, and
  * the run's fonts.
  */
@@ -46,6 +46,38 @@ struct plot *pipeline_sweep_plots(const struct item *it, int shared, struct item
  * panels. Returns 0 or -1. */
 int pipeline_item_plot(const struct item *it, struct plot *plot, struct item_result *res,
                        struct ap_err *err);
+
+/* The formats a figure of it is written in: --format's, or its own. */
+unsigned pipeline_formats(const struct item *it, const struct run_opts *o);
+
+/* Count a warning about item it, and print it unless the run is quiet. */
+void pipeline_warn(const struct scene *s, const struct item *it, struct run_state *fc,
+                   const struct run_opts *o, const char *what);
+
+struct stage;
+struct renderer;
+struct writer;
+
+/* Item it of scene s, rendered into stage st: its figure's files
+ * (render_figure), each of a separate sweep's figures (render_each), or
+ * its animation's frames (render_animation), queued to the encoders of wr;
+ * res takes its file names and quantities. Returns 0 or -1 with err. */
+int pipeline_render_figure(const struct scene *s, const struct item *it, struct stage *st,
+                           struct renderer *rd, struct writer *wr, struct run_state *fc,
+                           const struct run_opts *o, struct item_result *res, struct ap_err *err);
+int pipeline_render_each(const struct scene *s, const struct item *it, struct stage *st,
+                         struct renderer *rd, struct writer *wr, struct run_state *fc,
+                         const struct run_opts *o, struct item_result *res, struct ap_err *err);
+int pipeline_render_animation(const struct scene *s, const struct item *it, struct stage *st,
+                              struct renderer *rd, struct writer *wr, struct run_state *fc,
+                              const struct run_opts *o, struct item_result *res,
+                              struct ap_err *err);
+
+/* The videos of an unsharded run's animation r from its frames in st,
+ * with ffmpeg (--video or the item's `video` key). Returns 0 or -1. */
+int pipeline_make_videos(const struct scene *s, struct stage *st, const char *ffmpeg,
+                         struct run_state *fc, const struct run_opts *o, struct item_result *r,
+                         struct ap_err *err);
 
 /* Release what a result holds. */
 void pipeline_result_free(struct item_result *r);

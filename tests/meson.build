@@ -189,6 +189,9 @@ test('frames', bash, args : [files('test_frames.sh')], env : test_env, timeout :
 # marker, ticks by 1, 2, 2.5 or 5 x 10^n with three labels.
 sys_python = find_program('/usr/bin/python3', required : false)
 if sys_python.found()
+  # The documents: every link and anchor resolves, the README's option
+  # table is --help's, docs/scene.md describes every key of every item.
+  test('docs', sys_python, args : [files('test_docs.py')], env : test_env)
   # A Japanese title in DejaVu Sans: its glyphs from fontconfig's CJK
   # fallback in PNG, PDF, EPS and SVG, measured against FreeType's own.
   test('font-fallback', sys_python, args : [files('test_fallback.py')], env : test_env,

@@ -16,6 +16,7 @@ packages=(
     poppler-utils librsvg2-bin ghostscript                 # tests: PDF, SVG, EPS to pixels
     texlive-latex-base                                     # tests: docs/latex with pdflatex
     man-db                                                 # tests: the manual page
+    universal-ctags                                        # tests: function sizes (test_shape.py)
     chromium                                               # tests: --gallery in a browser
     parallel                                               # tests: --shard with GNU parallel
     clang libclang-rt-14-dev                               # tests/fuzz/ci.sh (libFuzzer, ASan)

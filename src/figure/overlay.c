@@ -176,7 +176,9 @@ static int copy_series(struct plot *out, const struct plot_series *s, const char
     return k;
 }
 
-void overlay_plot(struct plot *out, const struct overlay_spec *o)
+/* What the first plot has that every value shares: panels, notes (each
+ * different one once), spheres, backdrops and the fills that do not vary. */
+static void overlay_shared(struct plot *out, const struct overlay_spec *o)
 {
     const struct plot *p0 = &o->plots[0];
     plot_init(out, o->title);
@@ -185,7 +187,6 @@ void overlay_plot(struct plot *out, const struct overlay_spec *o)
     out->clock = p0->clock;
     out->clock_panel = p0->clock_panel;
     copy_panels(out, p0);
-    /* Notes: each different one once. */
     for (size_t v = 0; v < o->n; v++) {
         const char *nt = o->plots[v].note;
         if (!nt || (out->note && strstr(out->note, nt)))
@@ -209,18 +210,14 @@ void overlay_plot(struct plot *out, const struct overlay_spec *o)
             const struct plot_fill *f = &p0->fills.v[i];
             plot_fill(out, f->panel, f->x, f->y, f->n, f->color, NULL);
         }
+}
 
-    /* Series: the ones every value shares once, as they are, with their
-     * legend; then each value's own in its colour. */
-    size_t n0 = p0->series.n;
-    char *inv = mem_calloc(n0 ? n0 : 1, 1);
-    int *moved = mem_malloc((n0 ? n0 : 1) * sizeof *moved);
-    for (size_t i = 0; i < n0; i++) {
-        inv[i] = (char)series_invariant(o, &p0->series.v[i]);
-        moved[i] = inv[i] ? copy_series(out, &p0->series.v[i], p0->series.v[i].name,
-                                        p0->series.v[i].style)
-                          : -1;
-    }
+/* Each value's own series, in its colour (and dashes); returns the first
+ * plot's first such series, whose style the value legend takes. */
+static const struct plot_series *overlay_own_series(struct plot *out, const struct overlay_spec *o,
+                                                    const char *inv)
+{
+    const struct plot *p0 = &o->plots[0];
     const struct plot_series *first_own = NULL;
     for (size_t v = 0; v < o->n; v++) {
         const struct plot *pv = &o->plots[v];
@@ -241,10 +238,16 @@ void overlay_plot(struct plot *out, const struct overlay_spec *o)
                 first_own = s;
         }
     }
-    /* Points: shared ones once with their annotation; each value's own
-     * in its colour, unannotated (the first, middle and last of many). */
+    return first_own;
+}
+
+/* Points: shared ones once with their annotation (pinv[j] set for them);
+ * each value's own in its colour, unannotated (the first, middle and
+ * last of many). */
+static void overlay_points(struct plot *out, const struct overlay_spec *o, char *pinv)
+{
+    const struct plot *p0 = &o->plots[0];
     size_t np0 = p0->points.n;
-    char *pinv = mem_calloc(np0 ? np0 : 1, 1);
     for (size_t j = 0; j < np0; j++) {
         pinv[j] = (char)point_invariant(o, j);
         if (pinv[j]) {
@@ -265,11 +268,17 @@ void overlay_plot(struct plot *out, const struct overlay_spec *o)
             plot_point_time(out, pv->points.v[j].t);
         }
     }
+}
 
-    /* The legend: the first plot's entries for what is shared (series,
-     * points, fills, its own lines); one grey entry for each kind of
-     * value-dependent curve or point when there are several kinds; then
-     * one entry a value, or a colour bar. */
+/* The legend of what is shared: the first plot's entries for the shared
+ * series (inv, moved: where copy_series put them), points (pinv), fills
+ * and its own lines; one grey entry for each kind of value-dependent
+ * curve or point when there are several kinds. */
+static void overlay_shared_legend(struct plot *out, const struct overlay_spec *o, const char *inv,
+                                  const int *moved, const char *pinv)
+{
+    const struct plot *p0 = &o->plots[0];
+    size_t np0 = p0->points.n;
     int own_kinds = 0;
     for (size_t e = 0; e < p0->legend.n; e++) {
         const struct plot_legend *le = &p0->legend.v[e];
@@ -321,6 +330,14 @@ void overlay_plot(struct plot *out, const struct overlay_spec *o)
         if (keep)
             plot_legend_entry(out, le->panel, le->text, le->kind, le->style);
     }
+    free(used);
+}
+
+/* One legend entry a value (a colour swatch, with the second key's line
+ * style), or a colour bar for many ordered values. */
+static void overlay_values_legend(struct plot *out, const struct overlay_spec *o,
+                                  const struct plot_series *first_own)
+{
     if (o->n <= COLORMAP_CYCLE || !o->pos || o->dash) {
         struct plot_style st = first_own ? first_own->style : plot_line(palette_black, 1.5);
         if (!(st.width_pt > 0))
@@ -340,11 +357,32 @@ void overlay_plot(struct plot *out, const struct overlay_spec *o)
         out->colorbar.lo = o->bar_lo;
         out->colorbar.hi = o->bar_hi;
     }
+}
+
+void overlay_plot(struct plot *out, const struct overlay_spec *o)
+{
+    const struct plot *p0 = &o->plots[0];
+    overlay_shared(out, o);
+    /* Series: the ones every value shares once, as they are, with their
+     * legend; then each value's own in its colour. */
+    size_t n0 = p0->series.n;
+    char *inv = mem_calloc(n0 ? n0 : 1, 1);
+    int *moved = mem_malloc((n0 ? n0 : 1) * sizeof *moved);
+    for (size_t i = 0; i < n0; i++) {
+        inv[i] = (char)series_invariant(o, &p0->series.v[i]);
+        moved[i] = inv[i] ? copy_series(out, &p0->series.v[i], p0->series.v[i].name,
+                                        p0->series.v[i].style)
+                          : -1;
+    }
+    const struct plot_series *first_own = overlay_own_series(out, o, inv);
+    char *pinv = mem_calloc(p0->points.n ? p0->points.n : 1, 1);
+    overlay_points(out, o, pinv);
+    overlay_shared_legend(out, o, inv, moved, pinv);
+    overlay_values_legend(out, o, first_own);
     for (size_t k = 0; k < p0->info.n; k++)
         if (line_seen(o, p0->info.v[k]))
             plot_info(out, p0->info.v[k]);
     free(inv);
     free(moved);
     free(pinv);
-    free(used);
 }

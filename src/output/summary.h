@@ -1,4 +1,4 @@
-/* summary.json: what a run rendered, with its numbers (the README's summary.json section). */
+/* summary.json: what a run rendered, with its numbers (docs/output.md). */
 #ifndef AP_SUMMARY_H
 #define AP_SUMMARY_H
 

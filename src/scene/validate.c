@@ -48,7 +48,7 @@ static int resolve_size(struct parse_ctx *c, const char *sec, int sec_line,
     return rc;
 }
 
-/* The picture budget (README, "Limits"): a frame's pixels bound the memory
+/* The picture budget (docs/cli.md, "Limits"): a frame's pixels bound the memory
  * (measured: about 15 bytes a pixel for a figure, 23 for an animation
  * frame with the encoders' buffers, so both stay under 1 GB), and frames x
  * pixels the time of an animation (about 100 Mpx/s on two cores). */
@@ -381,38 +381,13 @@ static void item_digest(const struct parse_ctx *c, const struct raw_section *sec
     sha256_hex(d, it->inputs);
 }
 
-static int build_item(struct parse_ctx *c, const struct raw_section *sec, enum item_kind kind,
-                      const char *name, const struct render_opts *defaults, struct item *it)
+/* Every key of item section sec but `task` into it: its task's keys into
+ * params, the render, sweep, title and animation keys into their fields,
+ * unknown keys reported. The lines of `frames` and `format`, when given,
+ * into *frames_line and *format_line. */
+static void item_keys(struct parse_ctx *c, const struct raw_section *sec, enum item_kind kind,
+                      struct item *it, int *frames_line, int *format_line)
 {
-    int before = c->errors;
-    memset(it, 0, sizeof *it);
-    it->kind = kind;
-    it->line = sec->line;
-    snprintf(it->name, sizeof it->name, "%s", name);
-    it->opts = *defaults;
-    it->fps = scene_common_specs[CK_FPS].def;
-    it->frames = (int)scene_common_specs[CK_FRAMES].def;
-    it->clock = (int)scene_common_specs[CK_CLOCK].def;
-    it->reveal = (int)scene_common_specs[CK_REVEAL].def;
-    it->keep_frames = 1;
-    it->crf = -1;
-
-    const struct raw_key *task = NULL;
-    int frames_line = 0, format_line = 0;
-    for (size_t i = 0; i < sec->keys.n; i++)
-        if (strcmp(sec->keys.v[i].name, "task") == 0)
-            task = &sec->keys.v[i];
-    if (!task) {
-        size_t nm;
-        const struct task *const *all = task_all(&nm);
-        ERR(c, sec->line, "[%s] task: missing; every item names its task (1..%d or a name "
-            "such as 'analytic')", sec->name, all[nm - 1]->number);
-        return -1;
-    }
-    it->task = resolve_task(c, sec->name, task);
-    if (it->task)
-        task_defaults(it->task, &it->params);
-
     for (size_t i = 0; i < sec->keys.n; i++) {
         const struct raw_key *k = &sec->keys.v[i];
         int ck = scene_common_index(k->name);
@@ -434,7 +409,7 @@ static int build_item(struct parse_ctx *c, const struct raw_section *sec, enum i
         } else if (ck >= 0 && scene_is_opt_key(ck)) {
             scene_apply_opt(c, sec->name, ck, k, &it->opts);
             if (ck == CK_FORMAT)
-                format_line = k->line;
+                *format_line = k->line;
         } else if (ck == CK_SWEEP) {
             struct param_value pv = {0};
             if (!scene_value_choice(c, sec->name, &scene_common_specs[CK_SWEEP], k->value,
@@ -454,7 +429,7 @@ static int build_item(struct parse_ctx *c, const struct raw_section *sec, enum i
             if (!scene_value_number(c, sec->name, &scene_common_specs[CK_FRAMES], k->value,
                                     k->line, &v))
                 it->frames = (int)v;
-            frames_line = k->line;
+            *frames_line = k->line;
         } else if (kind == ITEM_ANIMATION && ck >= 0 && scene_is_anim_key(ck)) {
             scene_anim_key(c, sec->name, ck, k, it);
         } else if (it->task || (ck < 0 && !owner_of(k->name))) {
@@ -462,6 +437,41 @@ static int build_item(struct parse_ctx *c, const struct raw_section *sec, enum i
             unknown_key(c, sec->name, k, it->task, 0, kind == ITEM_ANIMATION);
         }
     }
+}
+
+static int build_item(struct parse_ctx *c, const struct raw_section *sec, enum item_kind kind,
+                      const char *name, const struct render_opts *defaults, struct item *it)
+{
+    int before = c->errors;
+    memset(it, 0, sizeof *it);
+    it->kind = kind;
+    it->line = sec->line;
+    snprintf(it->name, sizeof it->name, "%s", name);
+    it->opts = *defaults;
+    it->fps = scene_common_specs[CK_FPS].def;
+    it->frames = (int)scene_common_specs[CK_FRAMES].def;
+    it->clock = (int)scene_common_specs[CK_CLOCK].def;
+    it->reveal = (int)scene_common_specs[CK_REVEAL].def;
+    it->keep_frames = 1;
+    it->crf = -1;
+
+    const struct raw_key *task = NULL;
+    for (size_t i = 0; i < sec->keys.n; i++)
+        if (strcmp(sec->keys.v[i].name, "task") == 0)
+            task = &sec->keys.v[i];
+    if (!task) {
+        size_t nm;
+        const struct task *const *all = task_all(&nm);
+        ERR(c, sec->line, "[%s] task: missing; every item names its task (1..%d or a name "
+            "such as 'analytic')", sec->name, all[nm - 1]->number);
+        return -1;
+    }
+    it->task = resolve_task(c, sec->name, task);
+    if (it->task)
+        task_defaults(it->task, &it->params);
+
+    int frames_line = 0, format_line = 0;
+    item_keys(c, sec, kind, it, &frames_line, &format_line);
     if (kind == ITEM_ANIMATION && it->opts.formats != 1u << FORMAT_PNG) {
         /* Frames are PNGs; a [scene] format list is for the file's figures. */
         if (format_line)
