@@ -100,12 +100,23 @@ static double work(const void *args, const void **key)
     return ballistic_flight_time(&sp->launch) / sp->dt;
 }
 
+/* What run reports (docs/tasks.md), in its order. */
+static const struct quantity_spec quantities[] = {
+    {.name = "T", .kind = Q_NUMBER, .unit = "s", .meaning = "flight time"},
+    {.name = "R", .kind = Q_NUMBER, .unit = "m", .meaning = "range"},
+    {.name = "steps", .kind = Q_NUMBER, .unit = "",
+     .meaning = "steps of dt taken (the last one cut at the ground)"},
+    ENERGY_QUANTITIES(ENERGY_FIELDS),
+};
+
 const struct task task_simple = {
     .number = 1,
     .name = "simple",
     .title = "fixed-step model",
     .keys = keys,
     .nkeys = TASK_NKEYS(keys),
+    .quantities = quantities,
+    .nquantities = TASK_NKEYS(quantities),
     .title_keys = title_keys,
     .args_size = sizeof(struct args),
     .results_size = sizeof(struct simple_result),

@@ -20,8 +20,9 @@ _Static_assert(offsetof(struct analytic_args, launch) == 0, "task_check_launch r
 
 static const struct key_spec keys[] = {
     KEYS_LAUNCH(10, 42, 1, struct analytic_args, launch),
-    {"points", KEY_INT, 2000, NULL, 2, 1e6, 0, "", "samples of the equally spaced x array",
-     NULL, TASK_FIELD(struct analytic_args, points)},
+    {.name = "points", .kind = KEY_INT, .def = 2000, .min = 2, .max = 1e6, .unit = "",
+         .help = "samples of the equally spaced x array",
+         TASK_FIELD(struct analytic_args, points)},
     KEY_M(struct analytic_args, m),
     KEY_ENERGY(struct analytic_args, energy),
 };
@@ -119,12 +120,23 @@ static double work(const void *args, const void **key)
     return a->points;
 }
 
+/* What run reports (docs/tasks.md), in its order. */
+static const struct quantity_spec quantities[] = {
+    {.name = "R", .kind = Q_NUMBER, .unit = "m", .meaning = "range"},
+    {.name = "T", .kind = Q_NUMBER, .unit = "s", .meaning = "flight time"},
+    {.name = "x_apogee", .kind = Q_NUMBER, .unit = "m", .meaning = "distance of the apogee"},
+    {.name = "y_apogee", .kind = Q_NUMBER, .unit = "m", .meaning = "height of the apogee"},
+    ENERGY_QUANTITIES(ENERGY_FIELDS),
+};
+
 const struct task task_analytic = {
     .number = 2,
     .name = "analytic",
     .title = "exact trajectory and apogee",
     .keys = keys,
     .nkeys = TASK_NKEYS(keys),
+    .quantities = quantities,
+    .nquantities = TASK_NKEYS(quantities),
     .title_keys = title_keys,
     .args_size = sizeof(struct analytic_args),
     .results_size = sizeof(struct analytic_result),

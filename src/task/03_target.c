@@ -95,12 +95,33 @@ static void release(void *results)
     integrate_trajectory_free(&res->min_speed);
 }
 
+/* What run reports (docs/tasks.md), in its order. */
+static const struct quantity_spec quantities[] = {
+    {.name = "u_min", .kind = Q_NUMBER, .unit = "m/s",
+     .meaning = "the least launch speed that reaches (X, Y)"},
+    {.name = "theta_min", .kind = Q_NUMBER, .unit = "deg", .meaning = "its launch angle"},
+    {.name = "T_min", .kind = Q_NUMBER, .unit = "s",
+     .meaning = "its time to the target"},
+    {.name = "reachable", .kind = Q_NUMBER, .unit = "",
+     .meaning = "1 when u reaches the target, else 0"},
+    {.name = "theta_low", .kind = Q_NUMBER, .unit = "deg", .when = "reachable = 1",
+     .meaning = "launch angle of the low ball through the target"},
+    {.name = "theta_high", .kind = Q_NUMBER, .unit = "deg", .when = "reachable = 1",
+     .meaning = "launch angle of the high ball"},
+    {.name = "T_low", .kind = Q_NUMBER, .unit = "s", .when = "reachable = 1",
+     .meaning = "the low ball's time to the target"},
+    {.name = "T_high", .kind = Q_NUMBER, .unit = "s", .when = "reachable = 1",
+     .meaning = "the high ball's time to the target"},
+};
+
 const struct task task_target = {
     .number = 3,
     .name = "target",
     .title = "through a fixed point (X, Y)",
     .keys = keys,
     .nkeys = TASK_NKEYS(keys),
+    .quantities = quantities,
+    .nquantities = TASK_NKEYS(quantities),
     .title_keys = title_keys,
     .args_size = sizeof(struct target_params),
     .results_size = sizeof(struct results),

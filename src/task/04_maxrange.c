@@ -105,12 +105,30 @@ static void release(void *results)
     integrate_trajectory_free(&res->max_range);
 }
 
+/* What run reports (docs/tasks.md), in its order. */
+static const struct quantity_spec quantities[] = {
+    {.name = "R", .kind = Q_NUMBER, .unit = "m", .meaning = "range at theta"},
+    {.name = "T", .kind = Q_NUMBER, .unit = "s", .meaning = "flight time at theta"},
+    {.name = "x_apogee", .kind = Q_NUMBER, .unit = "m",
+     .meaning = "distance of the apogee at theta"},
+    {.name = "y_apogee", .kind = Q_NUMBER, .unit = "m",
+     .meaning = "height of the apogee at theta"},
+    {.name = "theta_max", .kind = Q_NUMBER, .unit = "deg",
+     .meaning = "the launch angle of greatest range"},
+    {.name = "R_max", .kind = Q_NUMBER, .unit = "m", .meaning = "the greatest range"},
+    {.name = "T_max", .kind = Q_NUMBER, .unit = "s",
+     .meaning = "the flight time at theta_max"},
+    ENERGY_QUANTITIES(ENERGY_FIELDS),
+};
+
 const struct task task_maxrange = {
     .number = 4,
     .name = "maxrange",
     .title = "a trajectory against the maximum-range one",
     .keys = keys,
     .nkeys = TASK_NKEYS(keys),
+    .quantities = quantities,
+    .nquantities = TASK_NKEYS(quantities),
     .title_keys = title_keys,
     .args_size = sizeof(struct args),
     .results_size = sizeof(struct results),

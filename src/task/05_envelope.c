@@ -123,12 +123,30 @@ static void release(void *results)
     integrate_trajectory_free(&res->min_speed);
 }
 
+/* What run reports (docs/tasks.md), in its order. */
+static const struct quantity_spec quantities[] = {
+    {.name = "u_min", .kind = Q_NUMBER, .unit = "m/s",
+     .meaning = "the least launch speed that reaches (X, Y)"},
+    {.name = "reachable", .kind = Q_NUMBER, .unit = "",
+     .meaning = "1 when u reaches the target, else 0"},
+    {.name = "theta_low", .kind = Q_NUMBER, .unit = "deg", .when = "reachable = 1",
+     .meaning = "launch angle of the low ball through the target"},
+    {.name = "theta_high", .kind = Q_NUMBER, .unit = "deg", .when = "reachable = 1",
+     .meaning = "launch angle of the high ball"},
+    {.name = "theta_max", .kind = Q_NUMBER, .unit = "deg",
+     .meaning = "the launch angle of greatest range"},
+    {.name = "R_max", .kind = Q_NUMBER, .unit = "m",
+     .meaning = "the greatest range, where the bounding parabola meets the ground"},
+};
+
 const struct task task_envelope = {
     .number = 5,
     .name = "envelope",
     .title = "the bounding parabola",
     .keys = keys,
     .nkeys = TASK_NKEYS(keys),
+    .quantities = quantities,
+    .nquantities = TASK_NKEYS(quantities),
     .title_keys = title_keys,
     .args_size = sizeof(struct target_params),
     .results_size = sizeof(struct results),

@@ -113,12 +113,25 @@ static void release(void *results)
     integrate_trajectory_free(&res->max_range);
 }
 
+/* What run reports (docs/tasks.md), in its order. */
+static const struct quantity_spec quantities[] = {
+    {.name = "s", .kind = Q_NUMBER, .unit = "m", .meaning = "path length at theta"},
+    {.name = "s_max_range", .kind = Q_NUMBER, .unit = "m",
+     .meaning = "path length of the maximum-range trajectory"},
+    {.name = "theta_s_max", .kind = Q_NUMBER, .unit = "deg",
+     .meaning = "the launch angle of the longest path"},
+    {.name = "s_max", .kind = Q_NUMBER, .unit = "m", .meaning = "the longest path length"},
+    ENERGY_QUANTITIES(ENERGY_FIELDS),
+};
+
 const struct task task_arclength = {
     .number = 6,
     .name = "arclength",
     .title = "distance travelled along the path",
     .keys = keys,
     .nkeys = TASK_NKEYS(keys),
+    .quantities = quantities,
+    .nquantities = TASK_NKEYS(quantities),
     .title_keys = title_keys,
     .args_size = sizeof(struct args),
     .results_size = sizeof(struct results),

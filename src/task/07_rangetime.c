@@ -22,10 +22,11 @@ static const struct key_spec keys[] = {
     KEY_U(10, T, u),
     KEY_G(10, T, g),
     KEY_H(0, T, h),
-    {"angles", KEY_LIST, 0, "30,45,60,70.5,78,85", 0, 90, 0, "deg",
-     "launch angles, a comma-separated list", NULL, TASK_FIELD(T, angles)},
-    {"t_end", KEY_REAL, 2.5, NULL, 0, 1e6, KEY_MIN_OPEN, "s", "time span plotted", NULL,
-     TASK_FIELD(T, t_end)},
+    {.name = "angles", .kind = KEY_LIST, .def_list = "30,45,60,70.5,78,85", .min = 0, .max = 90,
+         .unit = "deg", .unit_symbol = TASK_DEG,
+         .help = "launch angles, a comma-separated list", TASK_FIELD(T, angles)},
+    {.name = "t_end", .kind = KEY_REAL, .def = 2.5, .min = 0, .max = 1e6, .flags = KEY_MIN_OPEN,
+         .unit = "s", .help = "time span plotted", TASK_FIELD(T, t_end)},
 };
 #undef T
 
@@ -159,12 +160,23 @@ static void release(void *results)
     free(res->has_ext);
 }
 
+/* What run reports (docs/tasks.md), in its order. */
+static const struct quantity_spec quantities[] = {
+    {.name = "extrema", .kind = Q_RECORDS, .unit = "deg (theta), s (t_), m",
+     .fields = "theta,t_max,r_max,x_max,y_max,dy_max,t_min,r_min,x_min,y_min,dy_min",
+     .meaning = "one record per angle whose r(t) has a local maximum and minimum: the "
+                "angle, and at each the time, r, x from the launch, y above the ground "
+                "and dy = y - h"},
+};
+
 const struct task task_rangetime = {
     .number = 7,
     .name = "rangetime",
     .title = "range against time",
     .keys = keys,
     .nkeys = TASK_NKEYS(keys),
+    .quantities = quantities,
+    .nquantities = TASK_NKEYS(quantities),
     .title_keys = title_keys,
     .args_size = sizeof(struct args),
     .results_size = sizeof(struct results),

@@ -21,10 +21,10 @@ _Static_assert(offsetof(struct args, p) == 0, "the model reads its inputs first"
 #define T struct args
 static const struct key_spec keys[] = {
     KEYS_LAUNCH(5, 45, 10, T, p.launch),
-    {"e", KEY_REAL, 0.7, NULL, 0, 1, KEY_MAX_OPEN, "", "coefficient of restitution", NULL,
-     TASK_FIELD(T, p.e)},
-    {"bounces", KEY_INT, 6, NULL, 0, 10000, 0, "", "rebounds before the run stops", NULL,
-     TASK_FIELD(T, p.bounces)},
+    {.name = "e", .kind = KEY_REAL, .def = 0.7, .min = 0, .max = 1, .flags = KEY_MAX_OPEN,
+         .unit = "", .help = "coefficient of restitution", TASK_FIELD(T, p.e)},
+    {.name = "bounces", .kind = KEY_INT, .def = 6, .min = 0, .max = 10000, .unit = "",
+         .help = "rebounds before the run stops", TASK_FIELD(T, p.bounces)},
     KEY_DT(0.01, "time step", T, p.dt),
     KEY_M(T, m),
     KEY_ENERGY(T, energy),
@@ -153,12 +153,25 @@ static void release(void *results)
     bounce_free(results);
 }
 
+/* What run reports (docs/tasks.md), in its order. */
+static const struct quantity_spec quantities[] = {
+    {.name = "contacts", .kind = Q_LIST, .unit = "s",
+     .meaning = "the times of the contacts with the ground"},
+    {.name = "x_end", .kind = Q_NUMBER, .unit = "m", .meaning = "distance at the last contact"},
+    {.name = "t_end", .kind = Q_NUMBER, .unit = "s", .meaning = "time of the last contact"},
+    ENERGY_QUANTITIES(ENERGY_FIELDS ",bounce_loss"),
+    {.name = "bounce_losses", .kind = Q_LIST, .unit = "J", .when = "energy = on",
+     .meaning = "the energy each contact takes, (1 - e^2) m v_y^2 / 2"},
+};
+
 const struct task task_bounce = {
     .number = 8,
     .name = "bounce",
     .title = "bouncing ball",
     .keys = keys,
     .nkeys = TASK_NKEYS(keys),
+    .quantities = quantities,
+    .nquantities = TASK_NKEYS(quantities),
     .title_keys = title_keys,
     .args_size = sizeof(struct args),
     .results_size = sizeof(struct bounce_result),

@@ -20,11 +20,15 @@ _Static_assert(offsetof(struct args, p) == 0, "the model reads its inputs first"
 #define T struct args
 static const struct key_spec keys[] = {
     KEYS_LAUNCH(20, 30, 2, T, p.launch),
-    {"cd", KEY_REAL, 1, NULL, 0, 1e6, 0, "", "drag coefficient", NULL, TASK_FIELD(T, p.cd)},
-    {"rho", KEY_REAL, 1, NULL, 0, 1e5, 0, "kg/m^3", "air density", NULL, TASK_FIELD(T, p.rho)},
-    {"A", KEY_REAL, 0.007854, NULL, 0, 1e6, 0, "m^2", "cross-sectional area", NULL,
-     TASK_FIELD(T, p.A)},
-    {"m", KEY_REAL, 0.1, NULL, 0, 1e9, KEY_MIN_OPEN, "kg", "mass", NULL, TASK_FIELD(T, p.m)},
+    {.name = "cd", .kind = KEY_REAL, .def = 1, .min = 0, .max = 1e6, .unit = "",
+         .help = "drag coefficient", TASK_FIELD(T, p.cd)},
+    {.name = "rho", .kind = KEY_REAL, .def = 1, .min = 0, .max = 1e5, .unit = "kg/m^3",
+         .unit_symbol = "kg/m\xC2\xB3", .symbol = "\xCF\x81", .help = "air density",
+         TASK_FIELD(T, p.rho)},
+    {.name = "A", .kind = KEY_REAL, .def = 0.007854, .min = 0, .max = 1e6, .unit = "m^2",
+         .unit_symbol = "m\xC2\xB2", .help = "cross-sectional area", TASK_FIELD(T, p.A)},
+    {.name = "m", .kind = KEY_REAL, .def = 0.1, .min = 0, .max = 1e9, .flags = KEY_MIN_OPEN,
+         .unit = "kg", .help = "mass", TASK_FIELD(T, p.m)},
     KEY_DT_METHOD(0.01, T, p.dt),
     KEY_METHOD(T, p.method),
     KEY_RTOL(T, p.rtol),
@@ -251,12 +255,29 @@ static double work(const void *args, const void **key)
     return 2 * ballistic_flight_time(&dp->launch) / dp->dt;
 }
 
+/* What run reports (docs/tasks.md), in its order. */
+static const struct quantity_spec quantities[] = {
+    {.name = "k", .kind = Q_NUMBER, .unit = "1/m",
+     .meaning = "the drag factor c_d rho A / 2m"},
+    {.name = "R_drag", .kind = Q_NUMBER, .unit = "m", .meaning = "range with drag"},
+    {.name = "T_drag", .kind = Q_NUMBER, .unit = "s", .meaning = "flight time with drag"},
+    {.name = "x_apogee_drag", .kind = Q_NUMBER, .unit = "m",
+     .meaning = "distance of the apogee with drag"},
+    {.name = "y_apogee_drag", .kind = Q_NUMBER, .unit = "m",
+     .meaning = "height of the apogee with drag"},
+    {.name = "R_free", .kind = Q_NUMBER, .unit = "m", .meaning = "range without drag"},
+    {.name = "T_free", .kind = Q_NUMBER, .unit = "s", .meaning = "flight time without drag"},
+    ENERGY_QUANTITIES(ENERGY_FIELDS ",drag_work"),
+};
+
 const struct task task_drag = {
     .number = 9,
     .name = "drag",
     .title = "quadratic air resistance",
     .keys = keys,
     .nkeys = TASK_NKEYS(keys),
+    .quantities = quantities,
+    .nquantities = TASK_NKEYS(quantities),
     .title_keys = title_keys,
     .args_size = sizeof(struct args),
     .results_size = sizeof(struct drag_result),

@@ -11,27 +11,41 @@
 #include "model/target.h"
 #include "task/task.h"
 
+/* UTF-8 for the degree sign and theta, for legends and key entries. */
+#define TASK_DEG "\xC2\xB0"
+#define TASK_THETA "\xCE\xB8"
+
 /* The launch keys, filling fields of the argument struct T. */
-#define KEY_U(d, T, f)     {"u", KEY_REAL, d, NULL, 0, 1e6, KEY_MIN_OPEN, "m/s", \
-                            "launch speed", NULL, TASK_FIELD(T, f)}
-#define KEY_THETA(d, T, f) {"theta", KEY_REAL, d, NULL, -90, 90, \
-                            KEY_MIN_OPEN | KEY_MAX_OPEN | KEY_ANGLE, "deg", \
-                            "launch angle above the horizontal", NULL, TASK_FIELD(T, f)}
-#define KEY_H(d, T, f)     {"h", KEY_REAL, d, NULL, 0, 1e7, 0, "m", "launch height", NULL, \
-                            TASK_FIELD(T, f)}
-#define KEY_G(d, T, f)     {"g", KEY_REAL, d, NULL, 0, 1e4, KEY_MIN_OPEN, "m/s^2", \
-                            "gravitational acceleration", NULL, TASK_FIELD(T, f)}
-#define KEY_DT(d, help, T, f) {"dt", KEY_REAL, d, NULL, 0, 1e3, KEY_MIN_OPEN, "s", help, \
-                               NULL, TASK_FIELD(T, f)}
+#define KEY_U(d, T, f)                                                                    \
+    {.name = "u", .kind = KEY_REAL, .def = d, .min = 0, .max = 1e6, .flags = KEY_MIN_OPEN, \
+     .unit = "m/s", .help = "launch speed", TASK_FIELD(T, f)}
+#define KEY_THETA(d, T, f)                                                                \
+    {.name = "theta", .kind = KEY_REAL, .def = d, .min = -90, .max = 90,                  \
+     .flags = KEY_MIN_OPEN | KEY_MAX_OPEN | KEY_ANGLE, .unit = "deg",                     \
+     .unit_symbol = TASK_DEG, .symbol = TASK_THETA,                                       \
+     .help = "launch angle above the horizontal", TASK_FIELD(T, f)}
+#define KEY_H(d, T, f)                                                                    \
+    {.name = "h", .kind = KEY_REAL, .def = d, .min = 0, .max = 1e7, .unit = "m",          \
+     .help = "launch height", TASK_FIELD(T, f)}
+#define KEY_G(d, T, f)                                                                    \
+    {.name = "g", .kind = KEY_REAL, .def = d, .min = 0, .max = 1e4, .flags = KEY_MIN_OPEN, \
+     .unit = "m/s^2", .unit_symbol = "m/s\xC2\xB2", .help = "gravitational acceleration", \
+     TASK_FIELD(T, f)}
+#define KEY_DT(d, helptext, T, f)                                                         \
+    {.name = "dt", .kind = KEY_REAL, .def = d, .min = 0, .max = 1e3, .flags = KEY_MIN_OPEN, \
+     .unit = "s", .symbol = "\xCE\x94t", .help = helptext, TASK_FIELD(T, f)}
 /* The integrator of tasks that step a flight (enum integrate_method), rk45 by
  * default, and its tolerance. */
-#define KEY_METHOD(T, f) {"method", KEY_CHOICE, INTEGRATE_RK45, NULL, 0, 0, 0, "", \
-                          "integrator: rk45 (step-controlled to rtol), or verlet or rk4 at " \
-                          "the fixed step dt", "verlet,rk4,rk45", TASK_FIELD(T, f)}
-#define KEY_RTOL(T, f) {"rtol", KEY_REAL, DOPRI_RTOL_DEFAULT, NULL, DOPRI_RTOL_MIN, \
-                        DOPRI_RTOL_MAX, 0, "", \
-                        "rk45's relative tolerance: each step's error against the flight's " \
-                        "size", NULL, TASK_FIELD(T, f)}
+#define KEY_METHOD(T, f)                                                                  \
+    {.name = "method", .kind = KEY_CHOICE, .def = INTEGRATE_RK45, .unit = "",             \
+     .help = "integrator: rk45 (step-controlled to rtol), or verlet or rk4 at the fixed " \
+             "step dt",                                                                   \
+     .choices = "verlet,rk4,rk45", TASK_FIELD(T, f)}
+#define KEY_RTOL(T, f)                                                                    \
+    {.name = "rtol", .kind = KEY_REAL, .def = DOPRI_RTOL_DEFAULT, .min = DOPRI_RTOL_MIN,  \
+     .max = DOPRI_RTOL_MAX, .unit = "",                                                   \
+     .help = "rk45's relative tolerance: each step's error against the flight's size",    \
+     TASK_FIELD(T, f)}
 /* dt of a task with a method key. */
 #define KEY_DT_METHOD(d, T, f) KEY_DT(d, "time step of verlet and rk4; rk45's longest step", \
                                       T, f)
@@ -40,18 +54,23 @@
     KEY_U(u0, T, f.u), KEY_THETA(theta0, T, f.theta), KEY_H(h0, T, f.h), KEY_G(9.81, T, f.g)
 
 /* The mass of a task whose model needs none, for its energy and forces. */
-#define KEY_M(T, f) {"m", KEY_REAL, 1, NULL, 0, 1e9, KEY_MIN_OPEN, "kg", \
-                     "mass, for the energy panel and the forces", NULL, TASK_FIELD(T, f)}
+#define KEY_M(T, f)                                                                       \
+    {.name = "m", .kind = KEY_REAL, .def = 1, .min = 0, .max = 1e9, .flags = KEY_MIN_OPEN, \
+     .unit = "kg", .help = "mass, for the energy panel and the forces", TASK_FIELD(T, f)}
 /* `energy = on`: the energy panel (task_energy_panel). */
-#define KEY_ENERGY(T, f) {"energy", KEY_CHOICE, 0, NULL, 0, 0, 0, "", \
-                          "a panel of kinetic, potential and total energy against time " \
-                          "(and the work done by drag)", "off,on", TASK_FIELD(T, f)}
+#define KEY_ENERGY(T, f)                                                                  \
+    {.name = "energy", .kind = KEY_CHOICE, .unit = "",                                    \
+     .help = "a panel of kinetic, potential and total energy against time (and the work " \
+             "done by drag)",                                                             \
+     .choices = "off,on", TASK_FIELD(T, f)}
 
 /* The target point (X, Y) of tasks 3 and 5. */
-#define KEY_X(T, f) {"X", KEY_REAL, 1000, NULL, 0, 1e7, KEY_MIN_OPEN, "m", "target distance", \
-                     NULL, TASK_FIELD(T, f)}
-#define KEY_Y(T, f) {"Y", KEY_REAL, 300, NULL, 0, 1e7, 0, "m", "target height", NULL, \
-                     TASK_FIELD(T, f)}
+#define KEY_X(T, f)                                                                       \
+    {.name = "X", .kind = KEY_REAL, .def = 1000, .min = 0, .max = 1e7,                    \
+     .flags = KEY_MIN_OPEN, .unit = "m", .help = "target distance", TASK_FIELD(T, f)}
+#define KEY_Y(T, f)                                                                       \
+    {.name = "Y", .kind = KEY_REAL, .def = 300, .min = 0, .max = 1e7, .unit = "m",        \
+     .help = "target height", TASK_FIELD(T, f)}
 
 #define TASK_NKEYS(keys) (sizeof keys / sizeof *keys)
 
@@ -82,9 +101,10 @@ int task_steps_fit(double span, const double *dt, const char *what, const void *
 _Static_assert(sizeof(enum integrate_method) == sizeof(int), "an integrator is an int");
 
 /* `object` (objects.h): m, A and cd of a real object, for tasks 9 and 10. */
-#define KEY_OBJECT(T, f) {"object", KEY_CHOICE, 0, NULL, 0, 0, 0, "", \
-                          "a real object, setting m, A and cd (those given beside it win)", \
-                          OBJECT_WORDS, TASK_FIELD(T, f)}
+#define KEY_OBJECT(T, f)                                                                  \
+    {.name = "object", .kind = KEY_CHOICE, .unit = "",                                    \
+     .help = "a real object, setting m, A and cd (those given beside it win)",            \
+     .choices = OBJECT_WORDS, TASK_FIELD(T, f)}
 extern const char *const task_object_keys[]; /* m, A, cd */
 
 /* The preset of `object`: the object's m, A and cd where not given. */
@@ -97,9 +117,6 @@ const char *task_method_name(enum integrate_method m);
  * for a figure's information lines. */
 void task_method_line(char *buf, size_t n, enum integrate_method m, double dt, double rtol);
 
-/* UTF-8 for the degree sign and theta, for legends. */
-#define TASK_DEG "\xC2\xB0"
-#define TASK_THETA "\xCE\xB8"
 
 /* The x and y axis labels every trajectory panel uses. */
 #define TASK_X_LABEL "Horizontal distance x (m)"

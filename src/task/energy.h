@@ -40,6 +40,17 @@ struct energy {
 
 struct trajectory;
 
+/* The quantities energy_add reports, for the table entry of a task with
+ * `energy = on`; fields: ENERGY_FIELDS and what is lost, if anything. */
+#define ENERGY_FIELDS "t,kinetic,potential,total"
+#define ENERGY_QUANTITIES(record_fields)                                                  \
+    {.name = "energy", .kind = Q_RECORDS, .unit = "s (t), J", .fields = record_fields,   \
+     .when = "energy = on",                                                               \
+     .meaning = "at launch, the first apogee and the landing: the time and the energies"}, \
+    {.name = "energy_drift", .kind = Q_NUMBER, .unit = "J", .when = "energy = on",        \
+     .meaning = "the largest departure of the total plus what was lost from its launch "  \
+                "value"}
+
 /* A planar path of the integrator (its drag work too, if kept) under
  * uniform gravity g, of a body of mass m. */
 struct energy_flight energy_flight_of(const struct trajectory *tr, double m, double g);

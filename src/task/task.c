@@ -170,6 +170,53 @@ int task_check_keys(const struct task *t, struct ap_err *err)
     return 0;
 }
 
+/* Whether `when` ("NAME = VALUE") names one of t's keys, with one of its
+ * words if a choice key, or another of t's quantities (not q). */
+static int when_ok(const struct task *t, const struct quantity_spec *q, const char *when)
+{
+    char name[KEY_WORD_MAX], value[KEY_WORD_MAX], word[KEY_WORD_MAX];
+    if (sscanf(when, "%31[A-Za-z0-9_] = %31s", name, value) != 2)
+        return 0;
+    int k = task_key_index(t, name);
+    if (k >= 0) {
+        if (t->keys[k].kind != KEY_CHOICE)
+            return 1;
+        for (int i = 0; task_key_choice(&t->keys[k], i, word); i++)
+            if (strcmp(word, value) == 0)
+                return 1;
+        return 0;
+    }
+    return strcmp(name, q->name) != 0 &&
+           quantity_spec_find(t->quantities, t->nquantities, name) != NULL;
+}
+
+int task_check_quantities(const struct task *t, struct ap_err *err)
+{
+    if (!t->quantities || t->nquantities == 0)
+        return err_fail(err, "task %s declares no quantities: every task reports what it "
+                        "computes (docs/tasks.md)", t->name);
+    for (size_t i = 0; i < t->nquantities; i++) {
+        const struct quantity_spec *q = &t->quantities[i];
+        if (!q->name || !*q->name || strlen(q->name) >= QUANTITY_NAME_MAX)
+            return err_fail(err, "task %s: quantity %zu has no name or one too long", t->name,
+                            i + 1);
+        if (!q->unit || !q->meaning || !*q->meaning)
+            return err_fail(err, "task %s: quantity %s has no unit or meaning", t->name,
+                            q->name);
+        if ((q->kind == Q_RECORDS) != (q->fields && *q->fields))
+            return err_fail(err, "task %s: quantity %s: a list of records, and only one, "
+                            "declares its fields", t->name, q->name);
+        if (q->when && !when_ok(t, q, q->when))
+            return err_fail(err, "task %s: quantity %s is reported when '%s', which names no "
+                            "key (and word) or other quantity of the task", t->name, q->name,
+                            q->when);
+        for (size_t j = 0; j < i; j++)
+            if (strcmp(t->quantities[j].name, q->name) == 0)
+                return err_fail(err, "task %s declares quantity %s twice", t->name, q->name);
+    }
+    return 0;
+}
+
 int task_table_check(struct ap_err *err)
 {
     for (size_t i = 0; i < task_table_count; i++) {
@@ -184,7 +231,7 @@ int task_table_check(struct ap_err *err)
             if (strcmp(task_table[j]->name, t->name) == 0)
                 return err_fail(err, "tasks %d and %d are both named '%s'", task_table[j]->number,
                                t->number, t->name);
-        if (task_check_keys(t, err))
+        if (task_check_keys(t, err) || task_check_quantities(t, err))
             return -1;
     }
     return 0;
@@ -256,39 +303,24 @@ void task_params_free(struct params *p)
     }
 }
 
-/* Keys and units as a figure title writes them: θ, Δt, ρ; °, m/s². */
-static const char *symbol_of(const char *key)
+/* key's symbol as a title writes it: θ, Δt, ρ; else its name. */
+static const char *symbol_of(const struct key_spec *k)
 {
-    static const char *const symbols[][2] = {
-        {"theta", "\xCE\xB8"}, {"dt", "\xCE\x94t"}, {"rho", "\xCF\x81"},
-        {"rho0", "\xCF\x81\xE2\x82\x80"}, {"T0", "T\xE2\x82\x80"},
-    };
-    for (size_t i = 0; i < sizeof symbols / sizeof *symbols; i++)
-        if (strcmp(key, symbols[i][0]) == 0)
-            return symbols[i][1];
-    return key;
+    return k->symbol ? k->symbol : k->name;
 }
 
-static const char *unit_of(const char *unit)
+/* key's unit as a figure writes it, without the space before it. */
+static const char *unit_of(const struct key_spec *k)
 {
-    static const char *const units[][2] = {
-        {"deg", "\xC2\xB0"}, {"m/s^2", " m/s\xC2\xB2"}, {"m^2", " m\xC2\xB2"},
-        {"kg/m^3", " kg/m\xC2\xB3"},
-    };
-    for (size_t i = 0; i < sizeof units / sizeof *units; i++)
-        if (strcmp(unit, units[i][0]) == 0)
-            return units[i][1];
-    return NULL;
+    return k->unit_symbol ? k->unit_symbol : k->unit;
 }
 
-/* key's unit as a title writes it after a number: "°", " m/s²", " kg". */
+/* key's unit as a title writes it after a number: "°", " m/s²", " kg"
+ * (a space before a unit but the degree sign). */
 static void unit_text(const struct key_spec *k, char *buf, size_t n)
 {
-    const char *u = unit_of(k->unit);
-    if (u)
-        snprintf(buf, n, "%s", u);
-    else
-        snprintf(buf, n, "%s%s", *k->unit ? " " : "", k->unit);
+    const char *u = unit_of(k);
+    snprintf(buf, n, "%s%s", *u && strcmp(u, "\xC2\xB0") != 0 ? " " : "", u);
 }
 
 /* A swept key's values as a title writes them: "10 … 80° (step 5°)" for a
@@ -331,19 +363,17 @@ void task_value_label(const struct task *t, int key, double v, int decimals, cha
         plot_format_fixed(num, sizeof num, v, decimals);
     else
         plot_format_input(num, sizeof num, v);
-    snprintf(buf, n, "%s = %s%s", symbol_of(t->keys[key].name), num, unit);
+    snprintf(buf, n, "%s = %s%s", symbol_of(&t->keys[key]), num, unit);
 }
 
 void task_key_label(const struct task *t, int key, char *buf, size_t n)
 {
     const struct key_spec *k = &t->keys[key];
-    const char *u = unit_of(k->unit);
-    char unit[32];
-    snprintf(unit, sizeof unit, "%s", u ? (u[0] == ' ' ? u + 1 : u) : k->unit);
+    const char *unit = unit_of(k);
     if (*unit)
-        snprintf(buf, n, "%s (%s)", symbol_of(k->name), unit);
+        snprintf(buf, n, "%s (%s)", symbol_of(k), unit);
     else
-        snprintf(buf, n, "%s", symbol_of(k->name));
+        snprintf(buf, n, "%s", symbol_of(k));
 }
 
 /* One "key = value" of a title at buf + *len. */
@@ -363,7 +393,7 @@ static void title_key(const struct task *t, const struct params *values, int k, 
     }
     if (*len < n)
         *len += (size_t)snprintf(buf + *len, n - *len, "%s%s = %s%s",
-                                 first ? "  \xE2\x80\x94  " : ", ", symbol_of(t->keys[k].name),
+                                 first ? "  \xE2\x80\x94  " : ", ", symbol_of(&t->keys[k]),
                                  num, unit);
 }
 
@@ -423,7 +453,14 @@ int task_build(const struct task *t, const struct params *values, const void *ar
                const char *title, struct plot *p, struct quantities *q, struct ap_err *err)
 {
     void *results = mem_calloc(1, t->results_size ? t->results_size : 1);
+    quantity_declare(q, t->quantities, t->nquantities);
     int rc = t->run(args, results, q, err);
+    if (rc == 0 && quantity_check(q, err)) {
+        char why[AP_ERR_MSG];
+        snprintf(why, sizeof why, "%s", err->msg);
+        rc = err_fail(err, "task %d '%s' %s (src/task/%02d_%s.c)", t->number, t->name, why,
+                      t->number, t->name);
+    }
     if (rc == 0) {
         char buf[512];
         if (title && *title)

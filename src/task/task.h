@@ -4,11 +4,12 @@
  * name and title, its scene keys (default, range, unit, help, and the field
  * of the task's typed argument struct each key fills), a check across keys,
  * `run`, which calls the model (src/model/, pure physics) and reports the
- * quantities of docs/tasks.md, and `describe`, which turns the results into plot
+ * quantities it declares (docs/tasks.md), and `describe`, which turns the results into plot
  * content (src/figure/plot.h). The scene parser validates against the keys,
- * --help and the README's key tables are printed from them, and the task
- * list is generated at build time from the files in src/task/ (meson.build),
- * so a new task is a model and one task file.
+ * --help and docs/tasks.md's key and quantity tables are printed from them
+ * (`apogee --keys`), and the task list is generated at build time from the
+ * files in src/task/ (meson.build), so a new task is a model, one task
+ * file, a scene and its docs.
  */
 #ifndef AP_TASK_H
 #define AP_TASK_H
@@ -45,9 +46,12 @@ struct key_list {
 
 /* Where a key's value goes in its task's argument struct: offset and size,
  * so the compiler checks the field exists and the table checks its type. */
-#define TASK_FIELD(type, member) offsetof(type, member), sizeof(((type *)0)->member)
+#define TASK_FIELD(type, member) \
+    .offset = offsetof(type, member), .size = sizeof(((type *)0)->member)
 
-/* One scene key: name, kind, default, accepted range, unit, help, field. */
+/* One scene key: name, kind, default, accepted range, unit, help, field,
+ * and how a figure's title and axes write it. Entries use designated
+ * initialisers (`.name = "u", ...`). */
 struct key_spec {
     const char *name;
     enum key_kind kind;
@@ -59,6 +63,10 @@ struct key_spec {
     const char *help;     /* one line for --help and the README */
     const char *choices;  /* KEY_CHOICE: the words, comma-separated; def is an index */
     size_t offset, size;  /* TASK_FIELD of the argument struct; unused outside tasks */
+    const char *symbol;   /* UTF-8, as a title writes the key ("\xCE\xB8" for theta);
+                           * NULL: its name */
+    const char *unit_symbol; /* UTF-8, as a title writes the unit after a number
+                              * ("\xC2\xB0", "m/s\xC2\xB2"); NULL: unit */
 };
 
 /* A key's value as written in the scene: a number, or a list of numbers.
@@ -86,6 +94,10 @@ struct task {
     const char *title; /* for the default figure title */
     const struct key_spec *keys;
     size_t nkeys;
+    /* What run reports (summary.json's `quantities`, `apogee --keys`):
+     * quantity_add refuses any other name, and task_build fails. */
+    const struct quantity_spec *quantities;
+    size_t nquantities;
     const char *const *title_keys; /* keys listed in the default title, NULL-ended */
     size_t args_size, results_size;
     /* Checks across keys, on filled arguments. On failure returns -1, fills
@@ -136,6 +148,11 @@ int task_table_check(struct ap_err *err);
 /* The per-task part of task_table_check: t's keys and title keys. */
 int task_check_keys(const struct task *t, struct ap_err *err);
 
+/* The rest of it: t declares quantities, each once, with a unit, a
+ * meaning, a record's fields, and a `when` naming a key (and one of its
+ * words) or another of its quantities. */
+int task_check_quantities(const struct task *t, struct ap_err *err);
+
 /* Index of key `name` in t->keys, or -1. */
 int task_key_index(const struct task *t, const char *name);
 
@@ -181,7 +198,8 @@ void task_key_label(const struct task *t, int key, char *buf, size_t n);
 
 /* Run t on args and describe the figure into p: the quantities go to q and
  * `title` (the scene's, or "" for "Task N: title — key = value, ...") heads
- * the figure. Returns 0, or -1 with err. */
+ * the figure. Returns 0, or -1 with err, also when run reported a quantity
+ * t does not declare. */
 int task_build(const struct task *t, const struct params *values, const void *args,
                const char *title, struct plot *p, struct quantities *q, struct ap_err *err);
 
