@@ -90,8 +90,9 @@ static void usage(FILE *f)
         "                    missing items)\n"
         "  -v, --verbose     print per-item timings and RDP statistics\n"
         "  -h, --help        this help, with every scene key\n"
-        "      --keys        every task's keys, defaults and ranges as Markdown tables\n"
-        "                    (the README's)\n"
+        "      --keys [TASK...]  every task's (or the TASKs': numbers or names) keys,\n"
+        "                    defaults and ranges, and the quantities it reports with\n"
+        "                    their units, as Markdown tables (docs/tasks.md's)\n"
         "  -V, --version     version\n"
         "\n");
     fprintf(f,
@@ -326,18 +327,85 @@ static void keys_row(const struct key_spec *k)
     puts("|");
 }
 
-/* --keys: every task's keys as the README's Markdown tables. */
-static void print_keys_markdown(void)
+/* The unit of a quantity in words: angles are in degrees. */
+static const char *quantity_unit_words(const struct quantity_spec *q)
+{
+    return strcmp(q->unit, "deg") == 0 ? "degrees" : q->unit;
+}
+
+/* One reported quantity's row: name, unit, when it is reported, meaning
+ * (with a list's or a record list's shape). */
+static void quantity_row(const struct quantity_spec *q)
+{
+    char cell[KEY_TEXT_MAX];
+    snprintf(cell, sizeof cell, "`%s`", q->name);
+    md_cell(cell);
+    md_cell(quantity_unit_words(q));
+    snprintf(cell, sizeof cell, q->when ? "when `%s`" : "always", q->when);
+    md_cell(cell);
+    if (q->kind == Q_LIST) {
+        snprintf(cell, sizeof cell, "%s (a list)", q->meaning);
+    } else if (q->kind == Q_RECORDS) {
+        snprintf(cell, sizeof cell, "%s; a list of records of", q->meaning);
+        for (const char *c = q->fields; *c;) {
+            size_t len = strcspn(c, ",");
+            char field[QUANTITY_NAME_MAX + 8];
+            snprintf(field, sizeof field, " `%.*s`", (int)len, c);
+            append(cell, sizeof cell, c == q->fields ? "" : ",", field, "");
+            c += len + (c[len] == ',');
+        }
+    } else {
+        snprintf(cell, sizeof cell, "%s", q->meaning);
+    }
+    md_cell(cell);
+    puts("|");
+}
+
+/* Task t's keys, then the quantities it reports, as Markdown tables. */
+static void print_task_tables(const struct task *t)
+{
+    puts("| key | default | range | meaning |\n| --- | --- | --- | --- |");
+    for (size_t k = 0; k < t->nkeys; k++)
+        keys_row(&t->keys[k]);
+    puts("\n| reports | unit | when | meaning |\n| --- | --- | --- | --- |");
+    for (size_t k = 0; k < t->nquantities; k++)
+        quantity_row(&t->quantities[k]);
+}
+
+/* The task a word names: its number or its name; NULL if none. */
+static const struct task *task_named(const char *word)
+{
+    char *end;
+    long number = strtol(word, &end, 10);
+    return *end || end == word ? task_by_name(word) : task_by_number((int)number);
+}
+
+/* --keys: every task's tables under its heading; --keys TASK...: those
+ * tasks' tables alone (docs/tasks.md has one a section). */
+static int print_keys_markdown(int argc, char **argv)
 {
     size_t n;
     const struct task *const *all = task_all(&n);
-    for (size_t i = 0; i < n; i++) {
-        const struct task *t = all[i];
-        printf("%s#### Task %d `%s`: %s\n\n", i ? "\n" : "", t->number, t->name, t->title);
-        puts("| key | default | range | meaning |\n| --- | --- | --- | --- |");
-        for (size_t k = 0; k < t->nkeys; k++)
-            keys_row(&t->keys[k]);
+    if (argc == 0) {
+        for (size_t i = 0; i < n; i++) {
+            const struct task *t = all[i];
+            printf("%s#### Task %d `%s`: %s\n\n", i ? "\n" : "", t->number, t->name, t->title);
+            print_task_tables(t);
+        }
+        return 0;
     }
+    for (int i = 0; i < argc; i++) {
+        if (!task_named(argv[i])) {
+            fprintf(stderr, "apogee: --keys: no task '%s' (a number from 1 to %zu, or a "
+                    "name: apogee --keys lists them)\n", argv[i], n);
+            return EXIT_USAGE;
+        }
+    }
+    for (int i = 0; i < argc; i++) {
+        printf("%s", i ? "\n" : "");
+        print_task_tables(task_named(argv[i]));
+    }
+    return 0;
 }
 
 static int parse_jobs(const char *s, int *out)
@@ -505,7 +573,7 @@ static int run(int argc, char **argv, char **only)
     long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
     struct run_opts o = {.out = "out", .jobs = ncpu > 0 ? (int)ncpu : 1};
     struct compare_opts cmp = {.rtol = 1e-9};
-    int check = 0, gallery = 0, c;
+    int check = 0, gallery = 0, keys = 0, c;
     const char *depfile = NULL, *merge = NULL;
     while ((c = getopt_long(argc, argv, "o:j:qvhV", longopts, NULL)) != -1) {
         switch (c) {
@@ -557,11 +625,13 @@ static int run(int argc, char **argv, char **only)
         case 'q': o.quiet = 1; break;
         case 'v': o.verbose = 1; break;
         case 'h': usage(stdout); help_keys(); return 0;
-        case OPT_KEYS: print_keys_markdown(); return 0;
+        case OPT_KEYS: keys = 1; break;
         case 'V': printf("apogee %s\n", APOGEE_VERSION); return 0;
         default: fprintf(stderr, "apogee: try 'apogee --help'\n"); return EXIT_USAGE;
         }
     }
+    if (keys)
+        return print_keys_markdown(argc - optind, argv + optind);
     o.only = only;
     o.epoch = -1;
     const char *sde = getenv("SOURCE_DATE_EPOCH");

@@ -37,6 +37,10 @@ test('planet', test_planet, timeout : 120)
 test_table = executable('test_table', 'test_table.c', dependencies : core_dep)
 test('table', test_table, timeout : 60)
 
+test_task_quantities = executable('test_task_quantities', 'test_task_quantities.c',
+                                  dependencies : core_dep)
+test('task-quantities', test_task_quantities, timeout : 300)
+
 test_globe = executable('test_globe', 'test_globe.c', dependencies : core_dep)
 test('globe', test_globe, timeout : 60)
 

@@ -107,7 +107,8 @@ struct bad_args {
 /* task_check_keys refuses each kind of broken entry. */
 static void check_refusals(void)
 {
-    static const struct key_spec ok = {"x", KEY_REAL, 1, NULL, 0, 2, 0, "", "", NULL,
+    static const struct key_spec ok = {.name = "x", .kind = KEY_REAL, .def = 1, .min = 0,
+                                       .max = 2, .unit = "", .help = "",
                                        TASK_FIELD(struct bad_args, x)};
     static const char *const no_title[] = {"y", NULL};
     struct key_spec keys[2] = {ok, ok};
@@ -127,16 +128,16 @@ static void check_refusals(void)
     keys[1].name = "y";
     t.nkeys = 2; /* two keys on one field */
     CHECK(task_check_keys(&t, &e) != 0, "two keys on one field are refused");
-    keys[1] = (struct key_spec){"x", KEY_INT, 1, NULL, 0, 2, 0, "", "", NULL,
-                                TASK_FIELD(struct bad_args, n)};
+    keys[1] = (struct key_spec){.name = "x", .kind = KEY_INT, .def = 1, .min = 0, .max = 2,
+                                .unit = "", .help = "", TASK_FIELD(struct bad_args, n)};
     CHECK(task_check_keys(&t, &e) != 0, "two keys of one name are refused");
     t.nkeys = 1;
     t.title_keys = no_title;
     CHECK(task_check_keys(&t, &e) != 0 && strstr(e.msg, "'y'"),
           "a title key that is no key is refused");
     t.title_keys = NULL;
-    keys[0] = (struct key_spec){"c", KEY_CHOICE, 2, NULL, 0, 0, 0, "", "", "a,b",
-                                TASK_FIELD(struct bad_args, n)};
+    keys[0] = (struct key_spec){.name = "c", .kind = KEY_CHOICE, .def = 2, .unit = "",
+                                .help = "", .choices = "a,b", TASK_FIELD(struct bad_args, n)};
     CHECK(task_check_keys(&t, &e) != 0, "a choice default past its words is refused");
 }
 
