@@ -262,7 +262,7 @@ static void help_keys(void)
 /* UTF-8 for the less-than-or-equal sign of the key ranges. */
 #define LESS_EQ "\xE2\x89\xA4"
 
-/* The unit in words for the README: angles are in degrees. */
+/* The unit in words for docs/tasks.md: angles are in degrees. */
 static const char *key_unit_words(const struct key_spec *k)
 {
     return (k->flags & KEY_ANGLE) || strcmp(k->unit, "deg") == 0 ? "degrees" : k->unit;
@@ -337,7 +337,7 @@ static const char *quantity_unit_words(const struct quantity_spec *q)
  * (with a list's or a record list's shape). */
 static void quantity_row(const struct quantity_spec *q)
 {
-    char cell[KEY_TEXT_MAX];
+    char cell[2 * KEY_TEXT_MAX];
     snprintf(cell, sizeof cell, "`%s`", q->name);
     md_cell(cell);
     md_cell(quantity_unit_words(q));

@@ -100,7 +100,8 @@ test_layout = executable('test_layout', 'test_layout.c',
   link_with : [placement_lib, image_lib], dependencies : [core_dep])
 test('layout', test_layout, env : test_env, timeout : 600)
 
-# The README's task-key tables are `apogee --keys` (tools/readme-keys.sh).
+# docs/tasks.md's key and quantity tables are `apogee --keys N` (tools/readme-keys.sh),
+# and every task has its section, scene and quantities.
 test('readme-keys', bash, args : [files('test_readme_keys.sh')], env : test_env)
 
 # Task 11's globe panel decoded: markers, the hidden far side, the

@@ -1,4 +1,4 @@
-/* The real objects' numbers (objects.h); the README's "Real objects" table
+/* The real objects' numbers (objects.h); docs/tasks.md's "Real objects" table
  * gives each one's source. */
 #include "model/objects.h"
 

@@ -1,6 +1,6 @@
 /* Real objects for tasks 9 and 10 (`object = baseball`): mass, area and
- * drag coefficient of things a lesson throws, each with its source in the
- * README ("Real objects"). Sizes and masses are the middle of the sport's
+ * drag coefficient of things a lesson throws, each with its source in
+ * docs/tasks.md ("Real objects"). Sizes and masses are the middle of the sport's
  * rule-book range; drag coefficients a published measurement where there
  * is one, else the smooth sphere's below the drag crisis, 0.47. */
 #ifndef AP_OBJECTS_H

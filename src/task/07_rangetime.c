@@ -162,7 +162,7 @@ static void release(void *results)
 
 /* What run reports (docs/tasks.md), in its order. */
 static const struct quantity_spec quantities[] = {
-    {.name = "extrema", .kind = Q_RECORDS, .unit = "deg (theta), s (t_), m",
+    {.name = "extrema", .kind = Q_RECORDS, .unit = "degrees (theta), s (t_max, t_min), m",
      .fields = "theta,t_max,r_max,x_max,y_max,dy_max,t_min,r_min,x_min,y_min,dy_min",
      .meaning = "one record per angle whose r(t) has a local maximum and minimum: the "
                 "angle, and at each the time, r, x from the launch, y above the ground "

@@ -60,7 +60,7 @@ struct key_spec {
     double min, max;
     unsigned flags;
     const char *unit;     /* SI unit as printed in help and errors, "" if none */
-    const char *help;     /* one line for --help and the README */
+    const char *help;     /* one line for --help and docs/tasks.md */
     const char *choices;  /* KEY_CHOICE: the words, comma-separated; def is an index */
     size_t offset, size;  /* TASK_FIELD of the argument struct; unused outside tasks */
     const char *symbol;   /* UTF-8, as a title writes the key ("\xCE\xB8" for theta);
