@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Animation frames (issue 14), from the command line, decoded with PIL
 # (tests/frames_check.py):
-#  - a 120-frame animation of every task (1..11) at 640x400 and of tasks 2
-#    and 8 at 1600x1000 (tests/scenes/frames.ini), through the band encoder
+#  - a 120-frame animation of every task (those `apogee --keys` lists) at
+#    640x400 and of tasks 2 and 8 at 1600x1000 (tests/scenes/frames.ini,
+#    with an item tN a task added), through the band encoder
 #    (png_level 2, the default) and plain libpng (png_level = 4): every
 #    frame decodes to the same pixels;
 #  - the same bytes (sha256 of every file) with -j 1, 2 and 4 and from a
@@ -32,8 +33,16 @@ bad() { fail=$((fail+1)); echo "FAIL: $*"; }
 count() { ls "$1" 2> /dev/null | grep -c '^frame_[0-9]\{5\}\.png$'; }
 sums() { (cd "$1" && find . -type f -name '*.png' | LC_ALL=C sort | xargs sha256sum); }
 
-SCENE="$ROOT/tests/scenes/frames.ini"
-mkdir -p "$T/libpng"
+# The scene: tests/scenes/frames.ini and an animation tN of every task N.
+tasks=$("$APOGEE" --keys | sed -n 's/^#### Task \([0-9]*\) `.*/\1/p')
+[ -n "$tasks" ] || { echo "FAIL: apogee --keys lists no tasks"; exit 1; }
+items=$(for n in $tasks; do printf 't%s ' "$n"; done)
+mkdir -p "$T/scene" "$T/libpng"
+SCENE="$T/scene/frames.ini"
+{
+    cat "$ROOT/tests/scenes/frames.ini"
+    for n in $tasks; do printf '\n[animation t%s]\ntask = %s\nframes = 120\n' "$n" "$n"; done
+} > "$SCENE"
 # The same scene with png_level = 4 (plain libpng), under the same stem.
 sed 's/^\[scene\]$/[scene]\npng_level = 4/' "$SCENE" > "$T/libpng/frames.ini"
 grep -q '^png_level = 4$' "$T/libpng/frames.ini" || { echo "FAIL: no png_level in the copy"; exit 1; }
@@ -43,19 +52,21 @@ for j in 1 2 4; do
 done
 "$APOGEE" -q -j 2 -o "$T/again" "$SCENE" 2> "$T/err" && ok || bad "second run: $(cat "$T/err")"
 # libpng is slower (4x): its run leaves out big8, which big2 stands for.
-only=$(for n in t1 t2 t3 t4 t5 t6 t7 t8 t9 t10 t11 big2; do printf -- '--only %s ' $n; done)
+only=$(for n in $items big2; do printf -- '--only %s ' $n; done)
 "$APOGEE" -q -j 2 $only -o "$T/lib" "$T/libpng/frames.ini" 2> "$T/err" && ok || bad "png_level 4: $(cat "$T/err")"
 echo "rendered in ${SECONDS} s"
 
 # Every item has its 120 frames.
-for name in t1 t2 t3 t4 t5 t6 t7 t8 t9 t10 t11 big2 big8; do
+nitems=0
+for name in $items big2 big8; do
+    nitems=$((nitems + 1))
     n=$(count "$T/j2/frames/$name")
     [ "$n" = 120 ] && ok || bad "$name: $n frames, want 120"
 done
 
 # Byte-identical across thread counts and runs.
 sums "$T/j2" > "$T/j2.sum"
-[ "$(wc -l < "$T/j2.sum")" -ge 1560 ] && ok || bad "only $(wc -l < "$T/j2.sum") PNGs"
+[ "$(wc -l < "$T/j2.sum")" -ge $((120 * nitems)) ] && ok || bad "only $(wc -l < "$T/j2.sum") PNGs"
 for o in j1 j4 again; do
     sums "$T/$o" > "$T/$o.sum"
     if cmp -s "$T/j2.sum" "$T/$o.sum"; then ok; else

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Every shipped scene renders, and each item's legend in summary.json has
-# the entries docs/tasks.md lists for its task; edge-case inputs give clear
+# Every shipped scene renders, each item's legend in summary.json has the
+# entries docs/tasks.md lists for its task, and its quantities are exactly
+# those its task declares; edge-case inputs give clear
 # errors or figures, never NaN in summary.json.
 set -u
 APOGEE=${APOGEE:?set APOGEE to the apogee binary}
@@ -41,26 +42,60 @@ legend task9 drag "^With drag$" "^Without drag$"
 legend task10 atmosphere "^No drag$" "^Drag, constant ρ₀$" "^Drag, thinning air$"
 legend task10 paris-gun "^No drag$" "^Drag, constant ρ₀$" "^Drag, thinning air$"
 
-# Quantities under the names of docs/tasks.md.
-python3 - "$T/out" <<'PY' && ok || bad "quantity names"
-import json, sys
-want = {
-    "task1": ["T", "R", "steps"],
-    "task2": ["R", "T", "x_apogee", "y_apogee"],
-    "task3": ["u_min", "theta_min", "theta_low", "theta_high", "T_low", "T_high", "T_min"],
-    "task4": ["R", "T", "x_apogee", "y_apogee", "theta_max", "R_max", "T_max"],
-    "task5": ["u_min", "theta_low", "theta_high", "theta_max", "R_max"],
-    "task6": ["s", "s_max_range", "theta_s_max", "s_max"],
-    "task7": ["extrema"],
-    "task8": ["contacts", "x_end", "t_end"],
-    "task9": ["k", "R_drag", "T_drag", "x_apogee_drag", "y_apogee_drag", "R_free", "T_free"],
-    "task10": ["R_free", "R_const", "R_alt", "T_const", "T_alt", "y_apogee_const",
-               "y_apogee_alt", "H"],
-}
+# Quantities: every item of every task's scene (scenes/taskN*.ini, the
+# tasks being those --keys lists) reports exactly the quantities its task
+# declares (the reports table of `apogee --keys N`), those with a `when`
+# exactly when it holds: a key's value in params, or another quantity's.
+python3 - "$T/out" "$APOGEE" "$ROOT" <<'PY' && ok || bad "quantity names"
+import glob, json, os, re, subprocess, sys
+out, apogee, root = sys.argv[1:4]
+keys = subprocess.run([apogee, "--keys"], capture_output=True, text=True, check=True).stdout
+tasks = [int(n) for n in re.findall(r"^#### Task (\d+) `", keys, re.M)]
 bad = []
-for scene, names in want.items():
-    q = json.load(open("%s/%s/summary.json" % (sys.argv[1], scene)))["items"][0]["quantities"]
-    bad += ["%s.%s" % (scene, n) for n in names if n not in q]
+if not tasks:
+    bad.append("apogee --keys lists no tasks")
+def declared(n):
+    text = subprocess.run([apogee, "--keys", str(n)], capture_output=True, text=True,
+                          check=True).stdout
+    rows = text[text.index("| reports |"):].splitlines()[2:]
+    decl = {}
+    for row in rows:
+        m = re.match(r"^\| `([^`]+)` \| [^|]* \| (always|when `([^`]+)`) \|", row)
+        if m:
+            decl[m.group(1)] = m.group(3)
+    return decl
+def holds(when, params, q):
+    if when is None:
+        return True
+    name, value = [w.strip() for w in when.split("=")]
+    if name in params:
+        return str(params[name]) == value
+    return name in q and not isinstance(q[name], (list, dict)) and q[name] == float(value)
+for n in tasks:
+    decl = declared(n)
+    if not decl:
+        bad.append("task %d declares no quantities" % n)
+    scenes = sorted(glob.glob("%s/scenes/task%d.ini" % (root, n)) +
+                    glob.glob("%s/scenes/task%d_*.ini" % (root, n)))
+    if not scenes:
+        bad.append("task %d has no scene scenes/task%d.ini" % (n, n))
+    for scene in scenes:
+        stem = os.path.splitext(os.path.basename(scene))[0]
+        items = [i for i in json.load(open("%s/%s/summary.json" % (out, stem)))["items"]
+                 if i["task"] == n]
+        if not items:
+            bad.append("%s has no item of task %d" % (scene, n))
+        for it in items:
+            q, p = it["quantities"], it["params"]
+            if "sweep" in it:  # arrays a combination: the names only
+                want = {k for k, w in decl.items() if w is None}
+                if not want <= set(q) or not set(q) <= set(decl):
+                    bad.append("%s/%s: %s, declared %s" % (stem, it["name"], sorted(q), sorted(decl)))
+                continue
+            want = {k for k, w in decl.items() if holds(w, p, q)}
+            if set(q) != want:
+                bad.append("%s/%s: reports %s it should not, lacks %s" % (stem, it["name"],
+                           sorted(set(q) - want), sorted(want - set(q))))
 ex = json.load(open("%s/task7/summary.json" % sys.argv[1]))["items"][0]["quantities"]["extrema"]
 if sorted(round(e["theta"], 6) for e in ex) != [78, 85]:
     bad.append("task7 extrema at %s" % [e["theta"] for e in ex])
@@ -70,9 +105,6 @@ if len(json.load(open("%s/task8/summary.json" % sys.argv[1]))["items"][0]["quant
 # constants); thinner air never shortens the range.
 for it in json.load(open("%s/task10/summary.json" % sys.argv[1]))["items"]:
     p, q = it["params"], it["quantities"]
-    for n in want["task10"][:-1]:
-        if n not in q:
-            bad.append("task10/%s.%s" % (it["name"], n))
     if p["atmosphere"] == "isothermal":
         H = 8.314462618 * p["T0"] / (0.0289644 * p["g"])
         if not abs(q.get("H", 0) - H) <= 1e-12 * H:

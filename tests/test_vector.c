@@ -76,6 +76,7 @@
 
 #include "check.h"
 #include "image.h"
+#include "task/task.h"
 
 #define MAD_MAX 3.5    /* levels of 255: text is rasterised by cairo there and by our
                         * FreeType path here, and a column figure is a third text */
@@ -597,9 +598,10 @@ static const struct tool TOOLS[] = {
     {"gs", "ghostscript"},
 };
 
-static const char *const SHIPPED[] = {"task1",  "task2",  "task3", "task4", "task5",
-                                      "task6",  "task7",  "task8", "task9", "task10",
-                                      "task11", "column", "sweeps"};
+/* The shipped scenes rendered: scenes/taskN.ini of every task of the
+ * table (task_all), then these. */
+static const char *const SHIPPED_MORE[] = {"column", "sweeps"};
+#define SCENES_MAX 64
 
 /* Extremes of our own: physical sizes at high dpi, small and large text. */
 static const char EXTREME_INI[] =
@@ -687,12 +689,23 @@ int main(int argc, char **argv)
     mkdir(ras, 0755);
 
     /* Render: every scene once, its figures only. */
-    int nscenes = (int)(sizeof SHIPPED / sizeof SHIPPED[0]) + 1;
-    char scene_path[16][512], scene_name[16][64];
+    size_t ntasks;
+    const struct task *const *tasks = task_all(&ntasks);
+    int nmore = (int)(sizeof SHIPPED_MORE / sizeof SHIPPED_MORE[0]);
+    int nscenes = (int)ntasks + nmore + 1;
+    CHECK(nscenes <= SCENES_MAX, "%d scenes fit in %d", nscenes, SCENES_MAX);
+    if (nscenes > SCENES_MAX)
+        return check_report("vector");
+    static char scene_path[SCENES_MAX][512], scene_name[SCENES_MAX][64];
     for (int s = 0; s < nscenes; s++) {
         if (s < nscenes - 1) {
-            snprintf(scene_path[s], sizeof scene_path[s], "%s/scenes/%s.ini", root, SHIPPED[s]);
-            snprintf(scene_name[s], sizeof scene_name[s], "%s", SHIPPED[s]);
+            if (s < (int)ntasks)
+                snprintf(scene_name[s], sizeof scene_name[s], "task%d", tasks[s]->number);
+            else
+                snprintf(scene_name[s], sizeof scene_name[s], "%s",
+                         SHIPPED_MORE[s - (int)ntasks]);
+            snprintf(scene_path[s], sizeof scene_path[s], "%s/scenes/%s.ini", root,
+                     scene_name[s]);
         } else {
             snprintf(scene_path[s], sizeof scene_path[s], "%s/extreme.ini", dir);
             snprintf(scene_name[s], sizeof scene_name[s], "extreme");
@@ -713,7 +726,7 @@ int main(int argc, char **argv)
 
     /* Every figure PNG with its three vector siblings. */
     struct shot shots[128];
-    cJSON *summaries[16] = {0};
+    cJSON *summaries[SCENES_MAX] = {0};
     int nshots = 0;
     for (int s = 0; s < nscenes; s++) {
         snprintf(path, sizeof path, "%s/%s/summary.json", out, scene_name[s]);
