@@ -91,8 +91,9 @@ static void usage(FILE *f)
         "                    missing items)\n"
         "  -v, --verbose     print per-item timings and RDP statistics\n"
         "  -h, --help        this help, with every scene key\n"
-        "      --keys        every task's keys, defaults and ranges as Markdown tables\n"
-        "                    (those of docs/tasks.md)\n"
+        "      --keys [TASK...]  every task's (or the TASKs': numbers or names) keys,\n"
+        "                    defaults and ranges, and the quantities it reports with\n"
+        "                    their units, as Markdown tables (docs/tasks.md's)\n"
         "  -V, --version     version\n"
         "\n");
     fprintf(f,
@@ -189,7 +190,7 @@ static void help_keys(void)
            "                     also fps = 30, frames = 120 (1..100000), duration (s of\n"
            "                     video), speed (1 = real time), clock = on, reveal = on,\n"
            "                     readout = off (on: t, x, y, vx, vy, |v| in the clock's box),\n"
-           "                     video = mp4, webm, gif, keep_frames = yes, crf (docs/scene.md)\n"
+           "                     video = mp4, webm, gif, keep_frames = yes, crf (README)\n"
            "\n"
            "keys of every item:\n"
            "  task = N|NAME      the task: its number or name, listed below (required)\n"
@@ -262,7 +263,7 @@ static void help_keys(void)
 /* UTF-8 for the less-than-or-equal sign of the key ranges. */
 #define LESS_EQ "\xE2\x89\xA4"
 
-/* The unit in words for the README: angles are in degrees. */
+/* The unit in words for docs/tasks.md: angles are in degrees. */
 static const char *key_unit_words(const struct key_spec *k)
 {
     return (k->flags & KEY_ANGLE) || strcmp(k->unit, "deg") == 0 ? "degrees" : k->unit;
@@ -327,18 +328,85 @@ static void keys_row(const struct key_spec *k)
     puts("|");
 }
 
-/* --keys: every task's keys as the README's Markdown tables. */
-static void print_keys_markdown(void)
+/* The unit of a quantity in words: angles are in degrees. */
+static const char *quantity_unit_words(const struct quantity_spec *q)
+{
+    return strcmp(q->unit, "deg") == 0 ? "degrees" : q->unit;
+}
+
+/* One reported quantity's row: name, unit, when it is reported, meaning
+ * (with a list's or a record list's shape). */
+static void quantity_row(const struct quantity_spec *q)
+{
+    char cell[2 * KEY_TEXT_MAX];
+    snprintf(cell, sizeof cell, "`%s`", q->name);
+    md_cell(cell);
+    md_cell(quantity_unit_words(q));
+    snprintf(cell, sizeof cell, q->when ? "when `%s`" : "always", q->when);
+    md_cell(cell);
+    if (q->kind == Q_LIST) {
+        snprintf(cell, sizeof cell, "%s (a list)", q->meaning);
+    } else if (q->kind == Q_RECORDS) {
+        snprintf(cell, sizeof cell, "%s; a list of records of", q->meaning);
+        for (const char *c = q->fields; *c;) {
+            size_t len = strcspn(c, ",");
+            char field[QUANTITY_NAME_MAX + 8];
+            snprintf(field, sizeof field, " `%.*s`", (int)len, c);
+            append(cell, sizeof cell, c == q->fields ? "" : ",", field, "");
+            c += len + (c[len] == ',');
+        }
+    } else {
+        snprintf(cell, sizeof cell, "%s", q->meaning);
+    }
+    md_cell(cell);
+    puts("|");
+}
+
+/* Task t's keys, then the quantities it reports, as Markdown tables. */
+static void print_task_tables(const struct task *t)
+{
+    puts("| key | default | range | meaning |\n| --- | --- | --- | --- |");
+    for (size_t k = 0; k < t->nkeys; k++)
+        keys_row(&t->keys[k]);
+    puts("\n| reports | unit | when | meaning |\n| --- | --- | --- | --- |");
+    for (size_t k = 0; k < t->nquantities; k++)
+        quantity_row(&t->quantities[k]);
+}
+
+/* The task a word names: its number or its name; NULL if none. */
+static const struct task *task_named(const char *word)
+{
+    char *end;
+    long number = strtol(word, &end, 10);
+    return *end || end == word ? task_by_name(word) : task_by_number((int)number);
+}
+
+/* --keys: every task's tables under its heading; --keys TASK...: those
+ * tasks' tables alone (docs/tasks.md has one a section). */
+static int print_keys_markdown(int argc, char **argv)
 {
     size_t n;
     const struct task *const *all = task_all(&n);
-    for (size_t i = 0; i < n; i++) {
-        const struct task *t = all[i];
-        printf("%s#### Task %d `%s`: %s\n\n", i ? "\n" : "", t->number, t->name, t->title);
-        puts("| key | default | range | meaning |\n| --- | --- | --- | --- |");
-        for (size_t k = 0; k < t->nkeys; k++)
-            keys_row(&t->keys[k]);
+    if (argc == 0) {
+        for (size_t i = 0; i < n; i++) {
+            const struct task *t = all[i];
+            printf("%s#### Task %d `%s`: %s\n\n", i ? "\n" : "", t->number, t->name, t->title);
+            print_task_tables(t);
+        }
+        return 0;
     }
+    for (int i = 0; i < argc; i++) {
+        if (!task_named(argv[i])) {
+            fprintf(stderr, "apogee: --keys: no task '%s' (a number from 1 to %zu, or a "
+                    "name: apogee --keys lists them)\n", argv[i], n);
+            return EXIT_USAGE;
+        }
+    }
+    for (int i = 0; i < argc; i++) {
+        printf("%s", i ? "\n" : "");
+        print_task_tables(task_named(argv[i]));
+    }
+    return 0;
 }
 
 /* --compare DIR must name a folder, and not OUT itself (the run would
@@ -556,7 +624,7 @@ static int run(const struct options *op)
 {
     switch (op->action) {
     case OPTIONS_HELP: usage(stdout); help_keys(); return 0;
-    case OPTIONS_KEYS: print_keys_markdown(); return 0;
+    case OPTIONS_KEYS: return print_keys_markdown((int)op->nscenes, op->scenes);
     case OPTIONS_VERSION: printf("apogee %s\n", APOGEE_VERSION); return 0;
     case OPTIONS_USAGE: usage(stderr); return EXIT_USAGE;
     case OPTIONS_RUN: break;

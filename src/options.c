@@ -165,12 +165,14 @@ int options_parse(int argc, char **argv, char **only, struct options *o, struct 
     while ((c = getopt_long(argc, argv, "o:j:qvhV", options_table, NULL)) != -1) {
         if (options_one(c, optarg, only, o, err))
             return -1;
-        if (o->action != OPTIONS_RUN)
+        if (o->action == OPTIONS_HELP || o->action == OPTIONS_VERSION)
             return 0;
     }
     o->run.only = only;
     o->scenes = argv + optind;
     o->nscenes = (size_t)(argc - optind);
+    if (o->action == OPTIONS_KEYS) /* the arguments are task names */
+        return 0;
     if (options_epoch(&o->run.epoch, err))
         return -1;
     o->run.progress = !o->run.quiet && isatty(STDERR_FILENO);

@@ -17,7 +17,7 @@
 enum options_action {
     OPTIONS_RUN,     /* render (or --check, or --merge) the scenes */
     OPTIONS_HELP,    /* --help: usage and every key, on stdout */
-    OPTIONS_KEYS,    /* --keys: every key as Markdown tables */
+    OPTIONS_KEYS,    /* --keys [TASK...]: keys and quantities as Markdown tables */
     OPTIONS_VERSION, /* --version */
     OPTIONS_USAGE,   /* no scene files: usage on stderr, exit 2 */
 };
@@ -30,7 +30,7 @@ struct options {
     int gallery;             /* --gallery */
     const char *depfile;     /* --depfile FILE, or NULL */
     const char *merge;       /* --merge OUT, or NULL */
-    char **scenes;           /* the scene files named */
+    char **scenes;           /* the scene files named (with --keys, task names) */
     size_t nscenes;
 };
 
