@@ -148,17 +148,11 @@ static void component(const struct trajectory *tr, int c, double *x, double *y)
 static void drag_forces(struct plot *p, int id, const struct drag_params *dp,
                         const struct trajectory *tr)
 {
-    size_t n = tr->n ? tr->n : 1;
-    double *gx = mem_calloc(n, sizeof *gx), *gy = mem_malloc(n * sizeof *gy);
-    double *dx = mem_malloc(n * sizeof *dx), *dy = mem_malloc(n * sizeof *dy);
+    struct task_forces f = task_forces_new(tr->n);
     for (size_t i = 0; i < tr->n; i++)
-        gy[i] = -dp->launch.g;
-    drag_accel_along(dp, tr, dx, dy);
-    plot_series_accel(p, id, gx, gy, dx, dy, dp->m);
-    free(gx);
-    free(gy);
-    free(dx);
-    free(dy);
+        f.gy[i] = -dp->launch.g;
+    drag_accel_along(dp, tr, f.dx, f.dy);
+    task_forces_put(p, id, &f, 1, dp->m);
 }
 
 static void describe(const void *args, const void *results, const char *title, struct plot *p)

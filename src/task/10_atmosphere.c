@@ -280,15 +280,9 @@ static void describe(const void *args, const void *results, const char *title, s
     for (int i = 0; i < 3; i++) {
         int id = task_path(p, p1, names[i], paths[i], ap->launch.g, ap->m, styles[i],
                            legends[i]);
-        size_t n = paths[i]->n ? paths[i]->n : 1;
-        double *gx = mem_calloc(n, sizeof *gx), *gy = mem_malloc(n * sizeof *gy);
-        double *dx = mem_malloc(n * sizeof *dx), *dy = mem_malloc(n * sizeof *dy);
-        atmosphere_accel_along(ap, i, paths[i], gy, dx, dy);
-        plot_series_accel(p, id, gx, gy, i ? dx : NULL, i ? dy : NULL, ap->m);
-        free(gx);
-        free(gy);
-        free(dx);
-        free(dy);
+        struct task_forces f = task_forces_new(paths[i]->n);
+        atmosphere_accel_along(ap, i, paths[i], f.gy, f.dx, f.dy);
+        task_forces_put(p, id, &f, i > 0, ap->m);
     }
 
     int p2 = plot_panel(p, "Altitude y (m)", "Air density \xCF\x81 (kg/m\xC2\xB3)");

@@ -4,6 +4,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 
 int task_check_reach(const double *u_key, double h, const double *g, const double *theta,
                      const void **bad, struct ap_err *err)
@@ -149,4 +150,21 @@ void task_object_preset(const struct task *t, struct params *p)
         if (k >= 0 && p->v[k].line == 0 && !p->v[k].list)
             p->v[k].x = value[i];
     }
+}
+
+struct task_forces task_forces_new(size_t n)
+{
+    size_t m = n ? n : 1;
+    return (struct task_forces){mem_calloc(m, sizeof(double)), mem_calloc(m, sizeof(double)),
+                                mem_calloc(m, sizeof(double)), mem_calloc(m, sizeof(double)), n};
+}
+
+void task_forces_put(struct plot *p, int id, struct task_forces *f, int with_drag, double m)
+{
+    plot_series_accel(p, id, f->gx, f->gy, with_drag ? f->dx : NULL, with_drag ? f->dy : NULL, m);
+    free(f->gx);
+    free(f->gy);
+    free(f->dx);
+    free(f->dy);
+    *f = (struct task_forces){0};
 }

@@ -138,6 +138,18 @@ struct plot_style task_dashed(struct rgba color, double width_pt);
 struct plot_style task_long_dashed(struct rgba color, double width_pt);
 struct plot_style task_dotted(struct rgba color, double width_pt);
 
+/* The forces on a path of n points, per unit mass, for `vectors`: gravity
+ * (gx, gy) and drag (dx, dy), each an array of n, zeroed. A task fills
+ * them from its model, then task_forces_put hands them to series id. */
+struct task_forces {
+    double *gx, *gy, *dx, *dy;
+    size_t n;
+};
+struct task_forces task_forces_new(size_t n);
+/* Series id's forces (drag only when with_drag) on a body of mass m (kg);
+ * frees f. */
+void task_forces_put(struct plot *p, int id, struct task_forces *f, int with_drag, double m);
+
 /* A sampled path as a series of y against x, with its times for the
  * animation, under uniform gravity g of a body of mass m (kg; NaN: none,
  * no forces drawn); returns the series index. */
