@@ -131,14 +131,14 @@ static int write_figure(const struct scene *s, const struct item *it, struct sta
             scene_page_pt(&it->opts, page);
             struct vector_doc doc = {page[0], page[1], it->opts.dpi, title, subject,
                                      "apogee " APOGEE_VERSION, o->epoch, alt};
-            struct vector_buf buf = {0};
+            struct strbuf buf = {0};
             enum vector_format vf = f == FORMAT_PDF ? VECTOR_PDF
                                     : f == FORMAT_SVG ? VECTOR_SVG : VECTOR_EPS;
             int rc = vector_write(dl, vf, &doc, &buf, err);
             free(subject);
             if (!rc)
-                rc = stage_write(st, rel, buf.data, buf.len, err);
-            free(buf.data);
+                rc = stage_write(st, rel, buf.s, buf.n, err);
+            free(buf.s);
             if (rc)
                 return -1;
         }

@@ -30,6 +30,7 @@
 #include <zlib.h>
 
 #include "apogee_config.h"
+#include "core/fs.h"
 #include "core/vec.h"
 #include "output/stage.h"
 #include "output/summary.h"
@@ -38,59 +39,14 @@
 #include "core/mem.h"
 
 
-const char *const status_name[ST_COUNT] = {"identical", "within", "changed", "new",
-                                           "missing"};
 
 /* ---- small helpers ---- */
-
-/* printf into a new malloc'd string. */
-char *compare_strf(const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    int n = vsnprintf(NULL, 0, fmt, ap);
-    va_end(ap);
-    char *s = mem_malloc((size_t)(n < 0 ? 0 : n) + 1);
-    va_start(ap, fmt);
-    vsnprintf(s, (size_t)(n < 0 ? 0 : n) + 1, fmt, ap);
-    va_end(ap);
-    return s;
-}
-
-
-void compare_sb_printf(struct sbuf *b, const char *fmt, ...)
-{
-    for (;;) {
-        va_list ap;
-        va_start(ap, fmt);
-        int k = vsnprintf(b->s ? b->s + b->n : NULL, b->s ? b->cap - b->n : 0, fmt, ap);
-        va_end(ap);
-        if (k < 0)
-            return;
-        if (b->s && (size_t)k < b->cap - b->n) {
-            b->n += (size_t)k;
-            return;
-        }
-        b->cap = (b->cap + (size_t)k + 1) * 2;
-        b->s = mem_realloc(b->s, b->cap);
-    }
-}
-
-void compare_sb_putc(struct sbuf *b, char ch)
-{
-    if (b->n + 2 > b->cap) {
-        b->cap = (b->cap + 2) * 2;
-        b->s = mem_realloc(b->s, b->cap);
-    }
-    b->s[b->n++] = ch;
-    b->s[b->n] = 0;
-}
 
 /* A deep copy of a parsed value whose numbers print round-trippably. */
 cJSON *compare_json_copy(const cJSON *v)
 {
     if (cJSON_IsNumber(v))
-        return summary_json_number(v->valuedouble);
+        return schema_number(v->valuedouble);
     if (cJSON_IsArray(v) || cJSON_IsObject(v)) {
         cJSON *c = cJSON_IsArray(v) ? cJSON_CreateArray() : cJSON_CreateObject();
         const cJSON *e;
@@ -105,14 +61,6 @@ cJSON *compare_json_copy(const cJSON *v)
     return cJSON_Duplicate(v, 1);
 }
 
-/* Whether s is a plain file name, safe to open in a scene folder: no
- * folder part, no "." or "..", not hidden (a run's temporary names are). */
-static int plain_name(const char *s)
-{
-    size_t n = strlen(s);
-    return n > 0 && n < NAME_MAX && s[0] != '.' && !strchr(s, '/');
-}
-
 int compare_ends_with(const char *s, const char *suffix)
 {
     size_t n = strlen(s), k = strlen(suffix);
@@ -125,70 +73,28 @@ int compare_ends_with(const char *s, const char *suffix)
 int compare_slurp(int dirfd, const char *rel, const char *shown, char **out, size_t *len,
                  struct ap_err *err)
 {
-    *out = NULL;
-    *len = 0;
-    int fd = openat(dirfd, rel, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
-    if (fd < 0) {
-        int e = errno;
+    int rc = fs_slurp(dirfd, rel, READ_MAX, out, len);
+    if (rc == 0)
+        return 0;
+    int e = errno;
+    if (rc == -1)
         err_fail(err, "%s: cannot open: %s", shown,
-                e == ELOOP ? "is a symbolic link, which is not followed" : strerror(e));
-        errno = e;
-        return -1;
-    }
-    struct stat sb;
-    int e = 0;
-    if (fstat(fd, &sb) != 0)
-        e = errno;
-    else if (!S_ISREG(sb.st_mode))
-        e = EINVAL;
-    else if ((uintmax_t)sb.st_size > READ_MAX)
-        e = EFBIG;
-    if (e) {
-        close(fd);
+                 e == ELOOP ? "is a symbolic link, which is not followed" : strerror(e));
+    else if (e == EINVAL || e == EFBIG)
         err_fail(err, "%s: %s", shown,
-                e == EINVAL ? "not a regular file"
-                : e == EFBIG ? "larger than the 512 MiB apogee reads" : strerror(e));
-        errno = e;
-        return -1;
-    }
-    size_t cap = (size_t)sb.st_size + 1, n = 0;
-    char *buf = mem_malloc(cap);
-    for (;;) {
-        if (n + 1 >= cap) { /* the file grew while it was read */
-            if (cap > READ_MAX)
-                break;
-            buf = mem_realloc(buf, cap *= 2);
-        }
-        ssize_t k = read(fd, buf + n, cap - n - 1);
-        if (k < 0 && errno == EINTR)
-            continue;
-        if (k < 0) {
-            e = errno;
-            break;
-        }
-        if (k == 0)
-            break;
-        n += (size_t)k;
-    }
-    close(fd);
-    if (e) {
-        free(buf);
+                 e == EINVAL ? "not a regular file" : "larger than the 512 MiB apogee reads");
+    else
         err_fail(err, "%s: cannot read: %s", shown, strerror(e));
-        errno = e;
-        return -1;
-    }
-    buf[n] = 0;
-    *out = buf;
-    *len = n;
-    return 0;
+    errno = e;
+    return -1;
 }
 
 /* Whether regular files a/name and b/name hold the same bytes: 1, 0, or -1
  * when either cannot be read (note says why). */
 int compare_same_bytes(int a, int b, const char *name, char *note, size_t nn)
 {
-    int fa = openat(a, name, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
-    int fb = fa < 0 ? -1 : openat(b, name, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+    int fa = fs_open_file(a, name);
+    int fb = fa < 0 ? -1 : fs_open_file(b, name);
     if (fa < 0 || fb < 0) {
         snprintf(note, nn, "cannot read %s's file: %s", fa < 0 ? "this run" : "the baseline",
                  strerror(errno));
@@ -224,37 +130,37 @@ int compare_same_bytes(int a, int b, const char *name, char *note, size_t nn)
 /* "OUT/STEM/rel" or "BASE/STEM/rel", for messages (malloc'd). */
 char *compare_shown_new(const struct cmp *c, const char *rel)
 {
-    return compare_strf("%s/%s/%s", c->out, c->stem, rel);
+    return strbuf_strf("%s/%s/%s", c->out, c->stem, rel);
 }
 
 char *compare_shown_base(const struct cmp *c, const char *rel)
 {
-    return compare_strf("%s/%s/%s", c->base, c->stem, rel);
+    return strbuf_strf("%s/%s/%s", c->base, c->stem, rel);
 }
 
 /* ---- items ---- */
 
-static const char *string_of(const cJSON *e, const char *key, const char *dflt)
+static const char *string_of(const cJSON *e, enum schema_key key, const char *dflt)
 {
-    const cJSON *v = cJSON_GetObjectItemCaseSensitive(e, key);
-    return cJSON_IsString(v) ? v->valuestring : dflt;
+    const char *v = schema_get_string(e, key);
+    return v ? v : dflt;
 }
 
-/* The file names an entry lists (only plain names: see plain_name). */
+/* The file names an entry lists (only plain names, not hidden: fs_plain_name). */
 static void files_of(const cJSON *e, names_t *out, cJSON *notes, const char *side)
 {
-    const cJSON *f = cJSON_GetObjectItemCaseSensitive(e, "files");
+    const cJSON *f = schema_get(e, SK_FILES);
     if (!f)
         return;
     if (!cJSON_IsArray(f)) {
-        char *n = compare_strf("%s's files: not a list", side);
+        char *n = strbuf_strf("%s's files: not a list", side);
         cJSON_AddItemToArray(notes, cJSON_CreateString(n));
         free(n);
         return;
     }
     const cJSON *x;
     cJSON_ArrayForEach(x, f) {
-        if (cJSON_IsString(x) && plain_name(x->valuestring)) {
+        if (cJSON_IsString(x) && fs_plain_name(x->valuestring, 0)) {
             int dup = 0;
             for (size_t i = 0; i < out->n && !dup; i++)
                 dup = strcmp(out->v[i], x->valuestring) == 0;
@@ -262,7 +168,7 @@ static void files_of(const cJSON *e, names_t *out, cJSON *notes, const char *sid
                 vec_push(out, mem_strdup(x->valuestring));
             continue;
         }
-        char *n = compare_strf("%s's files: an entry that is not a plain file name is ignored", side);
+        char *n = strbuf_strf("%s's files: an entry that is not a plain file name is ignored", side);
         cJSON_AddItemToArray(notes, cJSON_CreateString(n));
         free(n);
     }
@@ -277,49 +183,51 @@ static int has_name(const names_t *v, const char *s)
 }
 
 /* The table's words for a file's difference. */
-static void file_detail(struct sbuf *b, const char *name, const cJSON *fo)
+static void file_detail(struct strbuf *b, const char *name, const cJSON *fo)
 {
-    const char *st = string_of(fo, "status", "");
-    const cJSON *rms = cJSON_GetObjectItemCaseSensitive(fo, "rms");
-    const cJSON *max = cJSON_GetObjectItemCaseSensitive(fo, "max");
-    const cJSON *frames = cJSON_GetObjectItemCaseSensitive(fo, "frames");
-    compare_sb_printf(b, "%s%s", b->n ? "; " : "", name);
-    if (strcmp(st, "new") == 0 || strcmp(st, "missing") == 0) {
-        compare_sb_printf(b, " %s", strcmp(st, "new") == 0 ? "only in this run" : "only in the baseline");
+    const char *st = string_of(fo, SK_STATUS, "");
+    const cJSON *rms = schema_get(fo, SK_RMS);
+    const cJSON *max = schema_get(fo, SK_MAX);
+    const cJSON *frames = schema_get(fo, SK_FRAMES);
+    strbuf_printf(b, "%s%s", b->n ? "; " : "", name);
+    if (schema_is_word(st, SW_NEW) || schema_is_word(st, SW_MISSING)) {
+        strbuf_printf(b, " %s", schema_is_word(st, SW_NEW) ? "only in this run"
+                                                            : "only in the baseline");
         return;
     }
     if (cJSON_IsNumber(frames)) {
         int k = 0;
-        static const char *const keys[] = {"frames_changed", "frames_new", "frames_missing"};
+        static const enum schema_key keys[] = {SK_FRAMES_CHANGED, SK_FRAMES_NEW,
+                                               SK_FRAMES_MISSING};
         for (int i = 0; i < 3; i++) {
-            const cJSON *v = cJSON_GetObjectItemCaseSensitive(fo, keys[i]);
+            const cJSON *v = schema_get(fo, keys[i]);
             k += cJSON_IsNumber(v) ? v->valueint : 0;
         }
-        const cJSON *w = cJSON_GetObjectItemCaseSensitive(fo, "frames_within");
+        const cJSON *w = schema_get(fo, SK_FRAMES_WITHIN);
         if (k)
-            compare_sb_printf(b, " %d of %d frames changed,", k, frames->valueint);
+            strbuf_printf(b, " %d of %d frames changed,", k, frames->valueint);
         else
-            compare_sb_printf(b, " %d of %d frames within%s", cJSON_IsNumber(w) ? w->valueint : 0,
+            strbuf_printf(b, " %d of %d frames within%s", cJSON_IsNumber(w) ? w->valueint : 0,
                       frames->valueint, cJSON_IsNumber(max) && max->valueint ? "," : "");
         if (!k && cJSON_IsNumber(max) && max->valueint == 0)
-            compare_sb_printf(b, ", same pixels");
+            strbuf_printf(b, ", same pixels");
         else if (cJSON_IsRaw(rms) && cJSON_IsNumber(max))
-            compare_sb_printf(b, " rms %.3g max %d", strtod(rms->valuestring, NULL), max->valueint);
+            strbuf_printf(b, " rms %.3g max %d", strtod(rms->valuestring, NULL), max->valueint);
     } else if (cJSON_IsNumber(max) && max->valueint == 0) {
-        compare_sb_printf(b, " same pixels, other bytes");
+        strbuf_printf(b, " same pixels, other bytes");
     } else if (cJSON_IsRaw(rms) && cJSON_IsNumber(max)) {
-        compare_sb_printf(b, " rms %.3g max %d", strtod(rms->valuestring, NULL), max->valueint);
-    } else if (strcmp(string_of(fo, "by", ""), "fields") == 0 && strcmp(st, "within")) {
-        compare_sb_printf(b, " at %s", string_of(fo, "at", "?"));
-    } else if (strcmp(string_of(fo, "by", ""), "fields") == 0) {
-        const cJSON *rel = cJSON_GetObjectItemCaseSensitive(fo, "max_rel");
-        compare_sb_printf(b, " within (rel %.2g)", cJSON_IsRaw(rel) ? strtod(rel->valuestring, NULL) : 0);
+        strbuf_printf(b, " rms %.3g max %d", strtod(rms->valuestring, NULL), max->valueint);
+    } else if (schema_get_is_word(fo, SK_BY, SW_BY_FIELDS) && !schema_is_word(st, SW_WITHIN)) {
+        strbuf_printf(b, " at %s", string_of(fo, SK_AT, "?"));
+    } else if (schema_get_is_word(fo, SK_BY, SW_BY_FIELDS)) {
+        const cJSON *rel = schema_get(fo, SK_MAX_REL);
+        strbuf_printf(b, " within (rel %.2g)", cJSON_IsRaw(rel) ? strtod(rel->valuestring, NULL) : 0);
     } else {
-        compare_sb_printf(b, " %s", strcmp(st, "within") == 0 ? "within" : "differs");
+        strbuf_printf(b, " %s", strcmp(st, "within") == 0 ? "within" : "differs");
     }
-    const char *note = string_of(fo, "note", NULL);
+    const char *note = string_of(fo, SK_NOTE, NULL);
     if (note)
-        compare_sb_printf(b, " (%.80s)", note);
+        strbuf_printf(b, " (%.80s)", note);
 }
 
 /* Compare entry nw (this run's, may be NULL: missing) with bs (the
@@ -327,20 +235,20 @@ static void file_detail(struct sbuf *b, const char *name, const cJSON *fo)
 static int compare_item(struct cmp *c, const cJSON *nw, const cJSON *bs, struct ap_err *err)
 {
     const cJSON *e = nw ? nw : bs;
-    const char *name = string_of(e, "name", "?");
+    const char *name = string_of(e, SK_NAME, "?");
     cJSON *io = cJSON_CreateObject();
-    cJSON_AddStringToObject(io, "scene", c->stem);
-    cJSON_AddStringToObject(io, "name", name);
-    cJSON_AddStringToObject(io, "kind", string_of(e, "kind", "?"));
-    cJSON *ist = cJSON_AddStringToObject(io, "status", ""); /* set at the end */
+    schema_put_string(io, SK_SCENE, c->stem);
+    schema_put_string(io, SK_NAME, name);
+    schema_put_string(io, SK_KIND, string_of(e, SK_KIND, "?"));
+    cJSON *ist = schema_put_string(io, SK_STATUS, ""); /* set at the end */
     cJSON *files = cJSON_CreateArray(), *quant = cJSON_CreateArray();
     cJSON *params = cJSON_CreateArray(), *notes = cJSON_CreateArray();
-    const cJSON *dpi = cJSON_GetObjectItemCaseSensitive(e, "dpi");
+    const cJSON *dpi = schema_get(e, SK_DPI);
     c->dpi = cJSON_IsNumber(dpi) && dpi->valuedouble > 0 && dpi->valuedouble < 1e5
                  ? dpi->valuedouble : 72;
     names_t fn = {0}, fb = {0};
     for (int side = 0; side < 2; side++) {
-        const cJSON *h = cJSON_GetObjectItemCaseSensitive(side ? bs : nw, "sha256");
+        const cJSON *h = schema_get(side ? bs : nw, SK_SHA256);
         if (h && !cJSON_IsObject(h))
             cJSON_AddItemToArray(notes, cJSON_CreateString(side ? "the baseline's sha256: not "
                                                                   "an object"
@@ -353,7 +261,7 @@ static int compare_item(struct cmp *c, const cJSON *nw, const cJSON *bs, struct 
         files_of(bs, &fb, notes, "the baseline");
     enum status s = !bs ? ST_NEW : !nw ? ST_MISSING : cJSON_GetArraySize(notes) ? ST_CHANGED
                                                                                : ST_IDENTICAL;
-    struct sbuf detail = {0};
+    struct strbuf detail = {0};
     int rc = 0;
     /* Files: this run's in order, then the baseline's it no longer has. */
     for (int pass = 0; pass < 2 && !rc; pass++)
@@ -362,12 +270,12 @@ static int compare_item(struct cmp *c, const cJSON *nw, const cJSON *bs, struct 
             if (pass && has_name(&fn, f))
                 continue;
             cJSON *fo = cJSON_CreateObject();
-            cJSON_AddStringToObject(fo, "file", f);
-            cJSON *fst = cJSON_AddStringToObject(fo, "status", ""); /* first; set below */
+            schema_put_string(fo, SK_FILE, f);
+            cJSON *fst = schema_put_string(fo, SK_STATUS, ""); /* first; set below */
             enum status fs = pass ? ST_MISSING : !has_name(&fb, f) ? ST_NEW : ST_IDENTICAL;
             if (fs == ST_IDENTICAL)
                 rc = compare_file(c, f, compare_hash_of(nw, f), compare_hash_of(bs, f), fo, &fs, err);
-            cJSON_SetValuestring(fst, status_name[fs]);
+            cJSON_SetValuestring(fst, compare_status_name(fs));
             cJSON_AddItemToArray(files, fo);
             if (nw && bs) {
                 s = worse(s, fs);
@@ -378,58 +286,58 @@ static int compare_item(struct cmp *c, const cJSON *nw, const cJSON *bs, struct 
     compare_free_names(&fn);
     compare_free_names(&fb);
     if (nw && bs) {
-        const char *kn = string_of(nw, "kind", "?"), *kb = string_of(bs, "kind", "?");
+        const char *kn = string_of(nw, SK_KIND, "?"), *kb = string_of(bs, SK_KIND, "?");
         if (strcmp(kn, kb) != 0) {
-            char *n = compare_strf("kind: %s, the baseline's %s", kn, kb);
+            char *n = strbuf_strf("kind: %s, the baseline's %s", kn, kb);
             cJSON_AddItemToArray(notes, cJSON_CreateString(n));
-            compare_sb_printf(&detail, "%s%s", detail.n ? "; " : "", n);
+            strbuf_printf(&detail, "%s%s", detail.n ? "; " : "", n);
             free(n);
             s = ST_CHANGED;
         }
         cJSON *empty = cJSON_CreateObject();
         int bad = 0;
-        const cJSON *qn = compare_object_of(nw, "quantities", empty, &bad);
-        const cJSON *qb = compare_object_of(bs, "quantities", empty, &bad);
-        struct sbuf qnames = {0};
+        const cJSON *qn = compare_object_of(nw, SK_QUANTITIES, empty, &bad);
+        const cJSON *qb = compare_object_of(bs, SK_QUANTITIES, empty, &bad);
+        struct strbuf qnames = {0};
         if (bad) { /* compared with nothing, every quantity would be listed */
             cJSON_AddItemToArray(notes, cJSON_CreateString("quantities: not an object"));
-            compare_sb_printf(&detail, "%squantities unreadable", detail.n ? "; " : "");
+            strbuf_printf(&detail, "%squantities unreadable", detail.n ? "; " : "");
             s = ST_CHANGED;
         } else {
             s = worse(s, compare_values(qn, qb, c->o->rtol, quant, 1, &qnames));
         }
         if (qnames.n)
-            compare_sb_printf(&detail, "%squantities %s", detail.n ? "; " : "", qnames.s);
+            strbuf_printf(&detail, "%squantities %s", detail.n ? "; " : "", qnames.s);
         free(qnames.s);
         /* Params are reported, not judged: the files and quantities say
          * whether a different input made a different figure. */
         bad = 0;
-        const cJSON *pn = compare_object_of(nw, "params", empty, &bad);
-        const cJSON *pb = compare_object_of(bs, "params", empty, &bad);
-        struct sbuf pnames = {0};
+        const cJSON *pn = compare_object_of(nw, SK_PARAMS, empty, &bad);
+        const cJSON *pb = compare_object_of(bs, SK_PARAMS, empty, &bad);
+        struct strbuf pnames = {0};
         if (bad)
             cJSON_AddItemToArray(notes, cJSON_CreateString("params: not an object"));
         else
             compare_values(pn, pb, 0, params, 0, &pnames);
         if (pnames.n)
-            compare_sb_printf(&detail, "%sparams %s", detail.n ? "; " : "", pnames.s);
+            strbuf_printf(&detail, "%sparams %s", detail.n ? "; " : "", pnames.s);
         free(pnames.s);
         cJSON_Delete(empty);
     } else {
-        compare_sb_printf(&detail, "%s", nw ? "only in this run" : "only in the baseline");
+        strbuf_printf(&detail, "%s", nw ? "only in this run" : "only in the baseline");
     }
     /* A field of the wrong type (noted) is a change, whatever else agrees. */
     if (cJSON_GetArraySize(notes) && s < ST_CHANGED)
         s = ST_CHANGED;
-    cJSON_SetValuestring(ist, status_name[s]);
-    cJSON_AddItemToObject(io, "files", files);
-    cJSON_AddItemToObject(io, "quantities", quant);
-    cJSON_AddItemToObject(io, "params", params);
-    cJSON_AddItemToObject(io, "notes", notes);
+    cJSON_SetValuestring(ist, compare_status_name(s));
+    schema_put(io, SK_FILES, files);
+    schema_put(io, SK_QUANTITIES, quant);
+    schema_put(io, SK_PARAMS, params);
+    schema_put(io, SK_NOTES, notes);
     cJSON_AddItemToArray(c->items, io);
     c->count[s]++;
     if (s != ST_IDENTICAL)
-        vec_push(&c->rows, (struct row){s, compare_strf("%s/%s", c->stem, name),
+        vec_push(&c->rows, (struct row){s, strbuf_strf("%s/%s", c->stem, name),
                                            detail.s ? detail.s : mem_strdup("")});
     else
         free(detail.s);
@@ -465,7 +373,7 @@ static int load_summary(int dir, const char *shown, cJSON **out, struct ap_err *
                        "apogee wrote, or damaged", shown, line, at);
     }
     free(text);
-    const cJSON *items = cJSON_GetObjectItemCaseSensitive(root, "items");
+    const cJSON *items = schema_get(root, SK_ITEMS);
     int rc = 0;
     if (!cJSON_IsObject(root) || !cJSON_IsArray(items)) {
         rc = err_fail(err, "%s: not an apogee summary (no \"items\" list)", shown);
@@ -473,7 +381,7 @@ static int load_summary(int dir, const char *shown, cJSON **out, struct ap_err *
         int i = 0;
         const cJSON *it;
         cJSON_ArrayForEach(it, items) {
-            if (!cJSON_IsObject(it) || !cJSON_IsString(cJSON_GetObjectItemCaseSensitive(it, "name"))) {
+            if (!cJSON_IsObject(it) || !cJSON_IsString(schema_get(it, SK_NAME))) {
                 rc = err_fail(err, "%s: item %d of \"items\" has no \"name\": not an apogee "
                              "summary, or damaged", shown, i);
                 break;
@@ -492,17 +400,17 @@ static int load_summary(int dir, const char *shown, cJSON **out, struct ap_err *
  * bj (NULL: none), then the baseline's items this run does not have. */
 static int compare_items(struct cmp *c, const cJSON *nj, const cJSON *bj, struct ap_err *err)
 {
-    const cJSON *ni = cJSON_GetObjectItemCaseSensitive(nj, "items");
-    const cJSON *bi = bj ? cJSON_GetObjectItemCaseSensitive(bj, "items") : NULL;
+    const cJSON *ni = schema_get(nj, SK_ITEMS);
+    const cJSON *bi = bj ? schema_get(bj, SK_ITEMS) : NULL;
     int nb = bi ? cJSON_GetArraySize(bi) : 0, rc = 0;
     char *used = mem_calloc((size_t)nb + 1, 1); /* a baseline entry matches once */
     const cJSON *it;
     cJSON_ArrayForEach(it, ni) {
-        const char *name = string_of(it, "name", "");
+        const char *name = string_of(it, SK_NAME, "");
         const cJSON *match = NULL;
         int k = 0;
         for (const cJSON *x = bi ? bi->child : NULL; x && !match; x = x->next, k++)
-            if (!used[k] && strcmp(string_of(x, "name", ""), name) == 0) {
+            if (!used[k] && strcmp(string_of(x, SK_NAME, ""), name) == 0) {
                 match = x;
                 used[k] = 1;
             }
@@ -517,12 +425,6 @@ static int compare_items(struct cmp *c, const cJSON *nj, const cJSON *bj, struct
     return rc;
 }
 
-/* Open folder `stem` of dir (never through a link); -1 with errno. */
-static int open_folder(int dir, const char *stem)
-{
-    return openat(dir, stem, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
-}
-
 /* Open OUT/STEM and BASE/STEM (c->base_fd -1 when there is none) and read
  * their summaries (*bj NULL: the baseline has none). */
 static int open_scene(struct cmp *c, int out_fd, int base_root, cJSON **nj, cJSON **bj,
@@ -531,8 +433,8 @@ static int open_scene(struct cmp *c, int out_fd, int base_root, cJSON **nj, cJSO
     char *sn = compare_shown_new(c, "summary.json"), *sb = compare_shown_base(c, "summary.json");
     int rc = -1;
     struct stat a, b;
-    c->new_fd = open_folder(out_fd, c->stem);
-    c->base_fd = c->new_fd < 0 ? -1 : open_folder(base_root, c->stem);
+    c->new_fd = fs_open_folder(out_fd, c->stem);
+    c->base_fd = c->new_fd < 0 ? -1 : fs_open_folder(base_root, c->stem);
     if (c->new_fd < 0)
         err_fail(err, "%s/%s: cannot open this run's folder: %s", c->out, c->stem,
                 strerror(errno));
@@ -577,19 +479,19 @@ static int compare_scene(struct cmp *c, int out_fd, int base_root, struct ap_err
 static int write_report(struct cmp *c, struct ap_err *err)
 {
     cJSON *root = cJSON_CreateObject();
-    cJSON_AddStringToObject(root, "version", APOGEE_VERSION);
-    cJSON_AddStringToObject(root, "baseline", c->base);
-    cJSON_AddStringToObject(root, "out", c->out);
-    cJSON_AddItemToObject(root, "rtol", summary_json_number(c->o->rtol));
-    cJSON_AddItemToObject(root, "image_tol", summary_json_number(c->o->image_tol));
-    cJSON_AddNumberToObject(root, "diff_threshold", DIFF_THRESHOLD);
-    cJSON_AddNumberToObject(root, "diff_frames_max", DIFF_FRAMES_MAX);
-    cJSON_AddBoolToObject(root, "ok", c->count[ST_CHANGED] + c->count[ST_NEW] +
+    schema_put_string(root, SK_VERSION, APOGEE_VERSION);
+    schema_put_string(root, SK_BASELINE, c->base);
+    schema_put_string(root, SK_OUT, c->out);
+    schema_put(root, SK_RTOL, schema_number(c->o->rtol));
+    schema_put(root, SK_IMAGE_TOL, schema_number(c->o->image_tol));
+    schema_put_count(root, SK_DIFF_THRESHOLD, DIFF_THRESHOLD);
+    schema_put_count(root, SK_DIFF_FRAMES_MAX, DIFF_FRAMES_MAX);
+    schema_put_bool(root, SK_OK, c->count[ST_CHANGED] + c->count[ST_NEW] +
                                           c->count[ST_MISSING] == 0);
-    cJSON *counts = cJSON_AddObjectToObject(root, "counts");
+    cJSON *counts = schema_put_object(root, SK_COUNTS);
     for (int s = 0; s < ST_COUNT; s++)
-        cJSON_AddNumberToObject(counts, status_name[s], (double)c->count[s]);
-    cJSON_AddItemToObject(root, "items", c->items);
+        cJSON_AddNumberToObject(counts, compare_status_name(s), (double)c->count[s]);
+    schema_put(root, SK_ITEMS, c->items);
     c->items = NULL;
     char *text = cJSON_Print(root);
     cJSON_Delete(root);
@@ -646,7 +548,7 @@ static void print_table(const struct cmp *c, int quiet)
     for (size_t i = 0; i < c->rows.n; i++) {
         const struct row *r = &c->rows.v[i];
         if (!quiet || row_fails(r)) {
-            printf("%-9s ", status_name[r->s]);
+            printf("%-9s ", compare_status_name(r->s));
             put_safe(r->what, 4096, (int)w);
             printf("  ");
             put_safe(r->detail, 300, 0);

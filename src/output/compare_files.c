@@ -23,6 +23,7 @@
 #include "apogee_config.h"
 #include "output/summary.h"
 #include "png/pngwrite.h"
+#include "core/fs.h"
 #include "core/mem.h"
 
 /* ---- pixels ---- */
@@ -97,7 +98,7 @@ static int diff_folder(struct cmp *c, const char *sub, struct ap_err *err)
     }
     if (!sub)
         return 0;
-    char *rel = compare_strf("%s/%s", c->stem, sub);
+    char *rel = strbuf_strf("%s/%s", c->stem, sub);
     int rc = stage_mkdir(&c->st, rel, err);
     free(rel);
     return rc;
@@ -126,7 +127,7 @@ static int write_diff(struct cmp *c, const struct pngread_image *nw, const struc
     }
     char shown[4400];
     stage_shown(&c->st, diff_rel, shown, sizeof shown);
-    char *source = compare_strf("compare: %s/%s against %s", c->out, c->stem, c->base);
+    char *source = strbuf_strf("compare: %s/%s against %s", c->out, c->stem, c->base);
     struct pngwrite_pixels px = {rgb, nw->width, nw->height, 3, 0};
     struct pngwrite_meta meta = {c->dpi, "apogee " APOGEE_VERSION, source, 6, NULL};
     int rc = pngwrite_file(c->st.fd, diff_rel, shown, &px, &meta, err);
@@ -156,7 +157,7 @@ static int png_compare(struct cmp *c, int new_dir, int base_dir, const char *nam
         return 0;
     }
     if (wa != wb || ha != hb) {
-        d->by = "pixels";
+        d->by = schema_word(SW_BY_PIXELS);
         snprintf(d->note, sizeof d->note, "size %dx%d, the baseline's %dx%d", wa, ha, wb, hb);
         return 0;
     }
@@ -176,11 +177,11 @@ static int png_compare(struct cmp *c, int new_dir, int base_dir, const char *nam
     free(fb);
     if (image) {
         d->decoded = 1;
-        d->by = same ? "bytes" : "image data";
+        d->by = schema_word(same ? SW_BY_BYTES : SW_BY_IMAGE_DATA);
         *s = same ? ST_IDENTICAL : ST_WITHIN;
         return 0;
     }
-    d->by = "pixels";
+    d->by = schema_word(SW_BY_PIXELS);
     struct pngread_image a, b;
     if (pngread_file(new_dir, name, shown_n, &a, &e)) {
         snprintf(d->note, sizeof d->note, "%s", e.msg);
@@ -222,12 +223,12 @@ static int png_compare(struct cmp *c, int new_dir, int base_dir, const char *nam
 static void add_pixdiff(cJSON *o, const struct pixdiff *d)
 {
     if (d->decoded) {
-        cJSON_AddItemToObject(o, "rms", summary_json_number(d->rms));
-        cJSON_AddNumberToObject(o, "max", d->max);
-        cJSON_AddNumberToObject(o, "pixels", (double)d->pixels);
+        schema_put(o, SK_RMS, schema_number(d->rms));
+        schema_put_count(o, SK_MAX, d->max);
+        schema_put_count(o, SK_PIXELS, (double)d->pixels);
     }
     if (d->note[0])
-        cJSON_AddStringToObject(o, "note", d->note);
+        schema_put_string(o, SK_NOTE, d->note);
 }
 
 /* ---- CSV ---- */
@@ -238,7 +239,7 @@ struct csv {
     const char *p, *end;
     int line;     /* of the record being read, from 1 */
     int fresh;    /* at the start of a record */
-    struct sbuf field;
+    struct strbuf field;
 };
 
 enum { CSV_END, CSV_FIELD, CSV_LAST, CSV_COMMENT };
@@ -247,14 +248,13 @@ enum { CSV_END, CSV_FIELD, CSV_LAST, CSV_COMMENT };
  * (it ends its record), CSV_COMMENT (a whole '#' line) or CSV_END. */
 static int csv_next(struct csv *cur)
 {
-    cur->field.n = 0;
-    compare_sb_printf(&cur->field, "%s", ""); /* an empty field, NUL-terminated */
+    strbuf_reset(&cur->field); /* an empty field, NUL-terminated */
     if (cur->p >= cur->end)
         return CSV_END;
     if (cur->fresh && *cur->p == '#') {
         const char *nl = memchr(cur->p, '\n', (size_t)(cur->end - cur->p));
         const char *stop = nl ? nl : cur->end;
-        compare_sb_printf(&cur->field, "%.*s", (int)(stop - cur->p), cur->p);
+        strbuf_printf(&cur->field, "%.*s", (int)(stop - cur->p), cur->p);
         cur->p = nl ? nl + 1 : cur->end;
         cur->line++;
         return CSV_COMMENT;
@@ -267,7 +267,7 @@ static int csv_next(struct csv *cur)
         char ch = *cur->p;
         if (quoted && ch == '"') {
             if (cur->p + 1 < cur->end && cur->p[1] == '"') {
-                compare_sb_putc(&cur->field, '"');
+                strbuf_putc(&cur->field, '"');
                 cur->p += 2;
                 continue;
             }
@@ -279,7 +279,7 @@ static int csv_next(struct csv *cur)
             break;
         if (ch == '\n')
             cur->line++;
-        compare_sb_putc(&cur->field, ch);
+        strbuf_putc(&cur->field, ch);
         cur->p++;
     }
     if (cur->p < cur->end && *cur->p == ',') {
@@ -384,11 +384,11 @@ static enum status csv_compare(const char *a, size_t na, const char *b, size_t n
     }
     free(x.field.s);
     free(y.field.s);
-    cJSON_AddNumberToObject(fo, "rows", (double)rows);
-    cJSON_AddNumberToObject(fo, "fields_differ", (double)differ);
-    cJSON_AddItemToObject(fo, "max_rel", summary_json_number(worst));
+    schema_put_count(fo, SK_ROWS, (double)rows);
+    schema_put_count(fo, SK_FIELDS_DIFFER, (double)differ);
+    schema_put(fo, SK_MAX_REL, schema_number(worst));
     if (at[0])
-        cJSON_AddStringToObject(fo, "at", at);
+        schema_put_string(fo, SK_AT, at);
     /* The bytes differ, so equal fields are at best within. */
     return s == ST_IDENTICAL ? ST_WITHIN : s;
 }
@@ -398,9 +398,7 @@ static enum status csv_compare(const char *a, size_t na, const char *b, size_t n
 /* A recorded SHA-256 of item entry e for file name, when it looks like one. */
 const char *compare_hash_of(const cJSON *e, const char *name)
 {
-    const cJSON *h = cJSON_GetObjectItemCaseSensitive(cJSON_GetObjectItemCaseSensitive(e,
-                                                                                    "sha256"),
-                                                      name);
+    const cJSON *h = cJSON_GetObjectItemCaseSensitive(schema_get(e, SK_SHA256), name);
     return cJSON_IsString(h) && strlen(h->valuestring) == 64 ? h->valuestring : NULL;
 }
 
@@ -412,7 +410,7 @@ static int by_name(const void *a, const void *b)
 
 static int list_folder(int dir, const char *name, names_t *out, int *fd_out)
 {
-    int fd = dir < 0 ? -1 : openat(dir, name, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+    int fd = dir < 0 ? -1 : fs_open_folder(dir, name);
     if (dir < 0)
         errno = ENOENT;
     if (fd < 0)
@@ -470,12 +468,12 @@ static int compare_folder(struct cmp *c, const char *name, cJSON *fo, enum statu
     names_t na = {0}, nb = {0};
     int fa = -1, fb = -1;
     *out = ST_CHANGED;
-    cJSON_AddStringToObject(fo, "by", "frames");
+    schema_put_word(fo, SK_BY, SW_BY_FRAMES);
     if (list_folder(c->new_fd, name, &na, &fa) || list_folder(c->base_fd, name, &nb, &fb)) {
-        char *note = compare_strf("cannot read %s's folder: %s", fa < 0 ? "this run" : "the baseline",
+        char *note = strbuf_strf("cannot read %s's folder: %s", fa < 0 ? "this run" : "the baseline",
                           errno == ELOOP || errno == ENOTDIR ? "not a folder (or a link)"
                                                              : strerror(errno));
-        cJSON_AddStringToObject(fo, "note", note);
+        schema_put_string(fo, SK_NOTE, note);
         free(note);
         compare_free_names(&na);
         compare_free_names(&nb);
@@ -496,7 +494,7 @@ static int compare_folder(struct cmp *c, const char *name, cJSON *fo, enum statu
             f.s = ST_MISSING;
         } else {
             if (compare_ends_with(f.name, ".png")) {
-                char *a = compare_strf("%s/%s", sn, f.name), *b = compare_strf("%s/%s", sb, f.name);
+                char *a = strbuf_strf("%s/%s", sn, f.name), *b = strbuf_strf("%s/%s", sb, f.name);
                 png_compare(c, fa, fb, f.name, a, b, NULL, &f.d, &f.s, err);
                 free(a);
                 free(b);
@@ -527,8 +525,8 @@ static int compare_folder(struct cmp *c, const char *name, cJSON *fo, enum statu
     for (size_t k = 0; k < ndiff && !rc; k++) {
         struct frame *f = worst[k];
         size_t stem_len = strlen(f->name) - 4; /* ".png" */
-        f->diff = compare_strf("%s/%s/%.*s.diff.png", c->stem, name, (int)stem_len, f->name);
-        char *a = compare_strf("%s/%s", sn, f->name), *b = compare_strf("%s/%s", sb, f->name);
+        f->diff = strbuf_strf("%s/%s/%.*s.diff.png", c->stem, name, (int)stem_len, f->name);
+        char *a = strbuf_strf("%s/%s", sn, f->name), *b = strbuf_strf("%s/%s", sb, f->name);
         enum status again;
         rc = png_compare(c, fa, fb, f->name, a, b, f->diff, &f->d, &again, err);
         free(a);
@@ -537,7 +535,7 @@ static int compare_folder(struct cmp *c, const char *name, cJSON *fo, enum statu
     /* The folder's own "diff": its most different frame's, so a reader
      * that shows one image an item finds one. */
     if (ndiff && !rc)
-        cJSON_AddStringToObject(fo, "diff", worst[0]->diff);
+        schema_put_string(fo, SK_DIFF, worst[0]->diff);
     free(worst);
     /* The report: counts, the worst difference, every frame not identical. */
     double rms = 0;
@@ -546,11 +544,11 @@ static int compare_folder(struct cmp *c, const char *name, cJSON *fo, enum statu
     for (size_t k = 0; k < fr.n; k++) {
         struct frame *f = &fr.v[k];
         cJSON *o = cJSON_CreateObject();
-        cJSON_AddStringToObject(o, "file", f->name);
-        cJSON_AddStringToObject(o, "status", status_name[f->s]);
+        schema_put_string(o, SK_FILE, f->name);
+        schema_put_string(o, SK_STATUS, compare_status_name(f->s));
         add_pixdiff(o, &f->d);
         if (f->diff)
-            cJSON_AddStringToObject(o, "diff", f->diff);
+            schema_put_string(o, SK_DIFF, f->diff);
         cJSON_AddItemToArray(list, o);
         if (f->d.decoded) {
             rms = fmax(rms, f->d.rms);
@@ -559,17 +557,15 @@ static int compare_folder(struct cmp *c, const char *name, cJSON *fo, enum statu
         free(f->name);
         free(f->diff);
     }
-    cJSON_AddNumberToObject(fo, "frames", (double)total);
-    for (int k = ST_WITHIN; k < ST_COUNT; k++) {
-        char key[32];
-        snprintf(key, sizeof key, "frames_%s", status_name[k]);
-        cJSON_AddNumberToObject(fo, key, (double)counts[k]);
-    }
-    cJSON_AddItemToObject(fo, "rms", summary_json_number(rms));
-    cJSON_AddNumberToObject(fo, "max", max);
-    cJSON_AddNumberToObject(fo, "diffs", (double)ndiff);
-    cJSON_AddBoolToObject(fo, "diffs_capped", nw > ndiff);
-    cJSON_AddItemToObject(fo, "frame_files", list);
+    schema_put_count(fo, SK_FRAMES, (double)total);
+    for (int k = ST_WITHIN; k < ST_COUNT; k++)
+        schema_put_count(fo, (enum schema_key)(SK_FRAMES_WITHIN + (k - ST_WITHIN)),
+                         (double)counts[k]);
+    schema_put(fo, SK_RMS, schema_number(rms));
+    schema_put_count(fo, SK_MAX, max);
+    schema_put_count(fo, SK_DIFFS, (double)ndiff);
+    schema_put_bool(fo, SK_DIFFS_CAPPED, nw > ndiff);
+    schema_put(fo, SK_FRAME_FILES, list);
     vec_free(&fr);
     free(sn);
     free(sb);
@@ -588,7 +584,7 @@ int compare_file(struct cmp *c, const char *name, const char *hn, const char *hb
 {
     *out = ST_IDENTICAL;
     if (hn && hb && strcasecmp(hn, hb) == 0) {
-        cJSON_AddStringToObject(fo, "by", "sha256");
+        schema_put_word(fo, SK_BY, SW_BY_SHA256);
         return 0;
     }
     struct stat sb;
@@ -604,31 +600,31 @@ int compare_file(struct cmp *c, const char *name, const char *hn, const char *hb
         same = compare_same_bytes(c->new_fd, c->base_fd, name, note, sizeof note);
     int rc = 0;
     if (same == 1) {
-        cJSON_AddStringToObject(fo, "by", "bytes");
+        schema_put_word(fo, SK_BY, SW_BY_BYTES);
     } else if (same < 0) {
         *out = ST_CHANGED;
-        cJSON_AddStringToObject(fo, "by", "bytes");
-        cJSON_AddStringToObject(fo, "note", note);
+        schema_put_word(fo, SK_BY, SW_BY_BYTES);
+        schema_put_string(fo, SK_NOTE, note);
     } else if (png) {
         struct pixdiff d;
         char *sn = compare_shown_new(c, name), *sbase = compare_shown_base(c, name);
-        char *diff = compare_strf("%s/%.*s.diff.png", c->stem, (int)strlen(name) - 4, name);
+        char *diff = strbuf_strf("%s/%.*s.diff.png", c->stem, (int)strlen(name) - 4, name);
         rc = png_compare(c, c->new_fd, c->base_fd, name, sn, sbase, diff, &d, out, err);
-        cJSON_AddStringToObject(fo, "by", d.by ? d.by : "pixels");
+        schema_put_string(fo, SK_BY, d.by ? d.by : schema_word(SW_BY_PIXELS));
         add_pixdiff(fo, &d);
         if (!rc && *out == ST_CHANGED && d.decoded)
-            cJSON_AddStringToObject(fo, "diff", diff);
+            schema_put_string(fo, SK_DIFF, diff);
         free(diff);
         free(sn);
         free(sbase);
     } else if (compare_ends_with(name, ".csv")) {
-        cJSON_AddStringToObject(fo, "by", "fields");
+        schema_put_word(fo, SK_BY, SW_BY_FIELDS);
         char *a, *b, *sn = compare_shown_new(c, name), *sbase = compare_shown_base(c, name);
         size_t la, lb;
         struct ap_err e;
         if (compare_slurp(c->new_fd, name, sn, &a, &la, &e) || compare_slurp(c->base_fd, name, sbase, &b, &lb, &e)) {
             *out = ST_CHANGED;
-            cJSON_AddStringToObject(fo, "note", e.msg);
+            schema_put_string(fo, SK_NOTE, e.msg);
         } else {
             *out = csv_compare(a, la, b, lb, c->o->rtol, fo);
             free(b);
@@ -638,7 +634,7 @@ int compare_file(struct cmp *c, const char *name, const char *hn, const char *hb
         free(sbase);
     } else {
         *out = ST_CHANGED; /* PDF, SVG, EPS, MP4: their bytes are what is compared */
-        cJSON_AddStringToObject(fo, "by", "bytes");
+        schema_put_word(fo, SK_BY, SW_BY_BYTES);
     }
     return rc;
 }

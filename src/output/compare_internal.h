@@ -11,8 +11,10 @@
 #include <stddef.h>
 
 #include "core/err.h"
+#include "core/strbuf.h"
 #include "core/vec.h"
 #include "output/compare.h"
+#include "output/schema.h"
 #include "output/stage.h"
 #include "png/pngread.h"
 
@@ -38,7 +40,11 @@ static const unsigned char HIGHLIGHT[3] = {255, 0, 255};
  * within < changed); new and missing are changes of their own. */
 enum status { ST_IDENTICAL, ST_WITHIN, ST_CHANGED, ST_NEW, ST_MISSING, ST_COUNT };
 
-extern const char *const status_name[ST_COUNT];
+/* A status's word in compare.json and the table. */
+static inline const char *compare_status_name(enum status s)
+{
+    return schema_word((enum schema_word)(SW_IDENTICAL + (int)s));
+}
 
 static inline enum status worse(enum status a, enum status b)
 {
@@ -46,12 +52,6 @@ static inline enum status worse(enum status a, enum status b)
         return ST_CHANGED;
     return a > b ? a : b;
 }
-
-/* A growing string, for the table's detail column. */
-struct sbuf {
-    char *s;
-    size_t n, cap;
-};
 
 /* ---- the comparison's state ---- */
 
@@ -100,17 +100,6 @@ struct vdiff {
 /* Names the table lists of the quantities or params that differ. */
 #define TABLE_NAMES 4
 
-char *compare_strf(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
-
-/* printf into a new malloc'd string. */
-char *compare_strf(const char *fmt, ...);
-
-void compare_sb_printf(struct sbuf *b, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-
-void compare_sb_printf(struct sbuf *b, const char *fmt, ...);
-
-void compare_sb_putc(struct sbuf *b, char ch);
-
 /* A deep copy of a parsed value whose numbers print round-trippably. */
 cJSON *compare_json_copy(const cJSON *v);
 
@@ -147,13 +136,14 @@ int compare_file(struct cmp *c, const char *name, const char *hn, const char *hb
 
 /* The object `key` of item entry e; an empty one when absent, and a note
  * (a change) when it is something else. */
-const cJSON *compare_object_of(const cJSON *e, const char *key, const cJSON *empty, int *bad);
+const cJSON *compare_object_of(const cJSON *e, enum schema_key key, const cJSON *empty,
+                              int *bad);
 
 /* Every quantity (with rtol) or param (exactly: rtol 0) of the two
  * entries that differs, into list; the worst status, and the first
  * TABLE_NAMES names that differ (quantities with their relative
  * difference) into *names. */
 enum status compare_values(const cJSON *a, const cJSON *b, double rtol, cJSON *list,
-                                  int with_status, struct sbuf *names);
+                                  int with_status, struct strbuf *names);
 
 #endif

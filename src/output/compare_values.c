@@ -91,9 +91,10 @@ static void value_cmp(const cJSON *a, const cJSON *b, double rtol, const char *p
 
 /* The object `key` of item entry e; an empty one when absent, and a note
  * (a change) when it is something else. */
-const cJSON *compare_object_of(const cJSON *e, const char *key, const cJSON *empty, int *bad)
+const cJSON *compare_object_of(const cJSON *e, enum schema_key key, const cJSON *empty,
+                              int *bad)
 {
-    const cJSON *o = cJSON_GetObjectItemCaseSensitive(e, key);
+    const cJSON *o = schema_get(e, key);
     if (!o)
         return empty;
     if (!cJSON_IsObject(o)) {
@@ -109,7 +110,7 @@ const cJSON *compare_object_of(const cJSON *e, const char *key, const cJSON *emp
  * TABLE_NAMES names that differ (quantities with their relative
  * difference) into *names. */
 enum status compare_values(const cJSON *a, const cJSON *b, double rtol, cJSON *list,
-                                  int with_status, struct sbuf *names)
+                                  int with_status, struct strbuf *names)
 {
     enum status s = ST_IDENTICAL;
     int listed = 0;
@@ -133,27 +134,27 @@ enum status compare_values(const cJSON *a, const cJSON *b, double rtol, cJSON *l
                 continue;
             s = worse(s, d.s);
             cJSON *o = cJSON_CreateObject();
-            cJSON_AddStringToObject(o, "name", x->string);
+            schema_put_string(o, SK_NAME, x->string);
             if (with_status)
-                cJSON_AddStringToObject(o, "status", status_name[d.s]);
+                schema_put_string(o, SK_STATUS, compare_status_name(d.s));
             if (bs)
-                cJSON_AddItemToObject(o, "base", compare_json_copy(bs));
+                schema_put(o, SK_BASE, compare_json_copy(bs));
             if (nw)
-                cJSON_AddItemToObject(o, "new", compare_json_copy(nw));
+                schema_put(o, SK_NEW, compare_json_copy(nw));
             if (with_status) {
-                cJSON_AddItemToObject(o, "rel", summary_json_number(d.rel));
-                cJSON_AddStringToObject(o, "at", d.at);
+                schema_put(o, SK_REL, schema_number(d.rel));
+                schema_put_string(o, SK_AT, d.at);
             }
             cJSON_AddItemToArray(list, o);
             if (listed++ < TABLE_NAMES) {
-                compare_sb_printf(names, "%s%.40s", names->n ? ", " : "", x->string);
+                strbuf_printf(names, "%s%.40s", names->n ? ", " : "", x->string);
                 if (with_status && isfinite(d.rel))
-                    compare_sb_printf(names, " (rel %.2g)", d.rel);
+                    strbuf_printf(names, " (rel %.2g)", d.rel);
             }
         }
     }
     if (listed > TABLE_NAMES)
-        compare_sb_printf(names, " and %d more", listed - TABLE_NAMES);
+        strbuf_printf(names, " and %d more", listed - TABLE_NAMES);
     return s;
 }
 

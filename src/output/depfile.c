@@ -11,6 +11,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "core/fs.h"
 #include "core/vec.h"
 #include "scene/scene.h"
 #include "text/font.h"
@@ -34,7 +35,7 @@ int depfile_write(const struct scene *scenes, size_t n, const char *out, const c
 {
     char tmp[4200];
     snprintf(tmp, sizeof tmp, "%s.tmp-%ld", file, (long)getpid());
-    int fd = open(tmp, O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+    int fd = fs_create(AT_FDCWD, tmp);
     FILE *f = fd >= 0 ? fdopen(fd, "w") : NULL;
     if (!f) {
         if (fd >= 0)

@@ -26,8 +26,10 @@
 #include <unistd.h>
 
 #include "apogee_config.h"
+#include "core/fs.h"
 #include "core/utf8.h"
 #include "output/compare.h"
+#include "output/schema.h"
 #include "output/summary.h"
 #include "png/pngread.h"
 #include "png/pngwrite.h"
@@ -44,7 +46,7 @@ struct compare {
 
 static const cJSON *compare_items(const struct compare *c)
 {
-    const cJSON *items = cJSON_GetObjectItemCaseSensitive(c->root, "items");
+    const cJSON *items = schema_get(c->root, SK_ITEMS);
     return cJSON_IsArray(items) ? items : NULL;
 }
 
@@ -56,7 +58,7 @@ static const cJSON *compare_find(const struct compare *c, const char *stem, cons
     cJSON_ArrayForEach(e, items) {
         if (i++ >= 4 * MAX_ITEMS)
             break;
-        const char *s = page_json_str(e, "scene"), *nm = page_json_str(e, "name");
+        const char *s = schema_get_string(e, SK_SCENE), *nm = schema_get_string(e, SK_NAME);
         if (s && nm && strcmp(s, stem) == 0 && strcmp(nm, name) == 0)
             return e;
     }
@@ -64,16 +66,15 @@ static const cJSON *compare_find(const struct compare *c, const char *stem, cons
 }
 
 /* A status as a badge; an unknown word is shown, escaped, unstyled. */
-static void put_badge(struct page *p, const char *status)
+static void put_badge(struct strbuf *p, const char *status)
 {
-    static const char *const known[] = {"identical", "within", "changed", "new", "missing"};
     const char *cls = "";
-    for (size_t i = 0; i < sizeof known / sizeof *known; i++)
-        if (strcmp(status, known[i]) == 0)
-            cls = known[i];
-    page_putf(p, " <span class=\"badge %s\">", cls);
-    page_put_text(p, strcmp(status, "within") == 0 ? "within tolerance" : status, 40);
-    page_put(p, "</span>");
+    for (int w = SW_IDENTICAL; w <= SW_MISSING; w++)
+        if (schema_is_word(status, (enum schema_word)w))
+            cls = schema_word((enum schema_word)w);
+    strbuf_printf(p, " <span class=\"badge %s\">", cls);
+    page_put_text(p, schema_is_word(status, SW_WITHIN) ? "within tolerance" : status, 40);
+    strbuf_puts(p, "</span>");
 }
 
 /* ---- cards ---- */
@@ -89,7 +90,7 @@ static int item_png(int dir, const cJSON *files, char *rel, size_t size)
         if (i++ >= MAX_FILES)
             break;
         const char *name = cJSON_IsString(f) ? f->valuestring : NULL;
-        if (!page_plain_name(name))
+        if (!fs_plain_name(name, 0))
             continue;
         int type = page_entry_type(dir, name);
         if (type == S_IFREG && page_ends_with(name, ".png")) {
@@ -107,41 +108,41 @@ static int item_png(int dir, const cJSON *files, char *rel, size_t size)
 
 /* The link target of an item's thumbnail: its PNG, or an animation's
  * folder (where the frames are). */
-static void thumb_href(struct page *h, const char *stem, const char *rel)
+static void thumb_href(struct strbuf *h, const char *stem, const char *rel)
 {
     page_put_url_segment(h, stem);
-    page_put(h, "/");
+    strbuf_puts(h, "/");
     const char *frame = strstr(rel, "/frame_00000.png");
     if (frame) {
         char folder[512];
         snprintf(folder, sizeof folder, "%.*s", (int)(frame - rel), rel);
         page_put_url_segment(h, folder);
-        page_put(h, "/");
+        strbuf_puts(h, "/");
     } else {
         page_put_url_segment(h, rel);
     }
 }
 
 /* An item's thumbnail, or a placeholder naming the files it has. */
-static void put_item_thumb(struct page *p, int dir, const char *stem, const cJSON *item)
+static void put_item_thumb(struct strbuf *p, int dir, const char *stem, const cJSON *item)
 {
-    const cJSON *files = cJSON_GetObjectItemCaseSensitive(item, "files");
-    const char *name = page_json_str(item, "name");
+    const cJSON *files = schema_get(item, SK_FILES);
+    const char *name = schema_get_string(item, SK_NAME);
     char rel[600];
     if (!cJSON_IsArray(files) || item_png(dir, files, rel, sizeof rel)) {
-        struct page t = {0};
-        page_put(&t, "No PNG");
+        struct strbuf t = {0};
+        strbuf_puts(&t, "No PNG");
         const cJSON *f;
         int i = 0;
         cJSON_ArrayForEach(f, files) {
             if (!cJSON_IsString(f))
                 continue;
-            page_put(&t, i ? ", " : ": ");
+            strbuf_puts(&t, i ? ", " : ": ");
             if (i++ == 5) {
-                page_put(&t, "\xE2\x80\xA6");
+                strbuf_puts(&t, "\xE2\x80\xA6");
                 break;
             }
-            page_put_n(&t, f->valuestring, page_utf8_cut(f->valuestring, strlen(f->valuestring), 80));
+            strbuf_append(&t, f->valuestring, page_utf8_cut(f->valuestring, strlen(f->valuestring), 80));
         }
         page_put_placeholder(p, t.s);
         free(t.s);
@@ -150,12 +151,12 @@ static void put_item_thumb(struct page *p, int dir, const char *stem, const cJSO
     char shown[1200], alt[MAX_ALT + 700];
     snprintf(shown, sizeof shown, "%s/%s", stem, rel);
     /* The figure's own alternative text (summary.json's), else its name. */
-    const char *own = page_json_str(item, "alt");
+    const char *own = schema_get_string(item, SK_ALT);
     if (own)
         snprintf(alt, sizeof alt, "%s", own);
     else
         snprintf(alt, sizeof alt, "%s: %s", name ? name : "item", rel);
-    struct page h = {0};
+    struct strbuf h = {0};
     thumb_href(&h, stem, rel);
     page_put_thumb(p, dir, rel, shown, h.s, alt);
     free(h.s);
@@ -163,44 +164,44 @@ static void put_item_thumb(struct page *p, int dir, const char *stem, const cJSO
 
 /* The line under an item's name: kind, task, model, size; an animation's
  * frames; a sweep's keys and number of values. */
-static void put_meta(struct page *p, const cJSON *item)
+static void put_meta(struct strbuf *p, const cJSON *item)
 {
-    const char *kind = page_json_str(item, "kind"), *model = page_json_str(item, "model");
-    const cJSON *task = cJSON_GetObjectItemCaseSensitive(item, "task");
-    const cJSON *size = cJSON_GetObjectItemCaseSensitive(item, "size_px");
-    const cJSON *dpi = cJSON_GetObjectItemCaseSensitive(item, "dpi");
-    const cJSON *frames = cJSON_GetObjectItemCaseSensitive(item, "frames");
-    const cJSON *fps = cJSON_GetObjectItemCaseSensitive(item, "fps");
-    page_put(p, "<p class=\"meta\">");
+    const char *kind = schema_get_string(item, SK_KIND), *model = schema_get_string(item, SK_MODEL);
+    const cJSON *task = schema_get(item, SK_TASK);
+    const cJSON *size = schema_get(item, SK_SIZE_PX);
+    const cJSON *dpi = schema_get(item, SK_DPI);
+    const cJSON *frames = schema_get(item, SK_FRAMES);
+    const cJSON *fps = schema_get(item, SK_FPS);
+    strbuf_puts(p, "<p class=\"meta\">");
     page_put_text(p, kind ? kind : "item", 40);
     if (cJSON_IsNumber(task))
-        page_putf(p, " \xC2\xB7 task %.6g", task->valuedouble);
+        strbuf_printf(p, " \xC2\xB7 task %.6g", task->valuedouble);
     if (model) {
-        page_put(p, " (");
+        strbuf_puts(p, " (");
         page_put_text(p, model, 60);
-        page_put(p, ")");
+        strbuf_puts(p, ")");
     }
     if (cJSON_GetArraySize(size) == 2 && cJSON_IsNumber(size->child) &&
         cJSON_IsNumber(size->child->next))
-        page_putf(p, " \xC2\xB7 %.6g\xC3\x97%.6g px", size->child->valuedouble,
+        strbuf_printf(p, " \xC2\xB7 %.6g\xC3\x97%.6g px", size->child->valuedouble,
              size->child->next->valuedouble);
     if (cJSON_IsNumber(dpi))
-        page_putf(p, " \xC2\xB7 %.6g dpi", dpi->valuedouble);
+        strbuf_printf(p, " \xC2\xB7 %.6g dpi", dpi->valuedouble);
     if (cJSON_IsNumber(frames)) {
-        page_putf(p, " \xC2\xB7 %.6g frames", frames->valuedouble);
+        strbuf_printf(p, " \xC2\xB7 %.6g frames", frames->valuedouble);
         if (cJSON_IsNumber(fps))
-            page_putf(p, " at %.6g fps", fps->valuedouble);
+            strbuf_printf(p, " at %.6g fps", fps->valuedouble);
     }
-    const cJSON *sweep = cJSON_GetObjectItemCaseSensitive(item, "sweep");
+    const cJSON *sweep = schema_get(item, SK_SWEEP);
     if (cJSON_IsObject(sweep)) {
-        const char *mode = page_json_str(sweep, "mode");
-        const cJSON *keys = cJSON_GetObjectItemCaseSensitive(sweep, "keys");
-        const cJSON *values = cJSON_GetObjectItemCaseSensitive(sweep, "values");
-        page_put(p, "<br>sweep");
+        const char *mode = schema_get_string(sweep, SK_MODE);
+        const cJSON *keys = schema_get(sweep, SK_KEYS);
+        const cJSON *values = schema_get(sweep, SK_VALUES);
+        strbuf_puts(p, "<br>sweep");
         if (mode) {
-            page_put(p, " (");
+            strbuf_puts(p, " (");
             page_put_text(p, mode, 20);
-            page_put(p, ")");
+            strbuf_puts(p, ")");
         }
         const cJSON *k;
         int i = 0;
@@ -208,148 +209,148 @@ static void put_meta(struct page *p, const cJSON *item)
             if (!cJSON_IsString(k))
                 continue;
             if (i == 8) {
-                page_put(p, ", \xE2\x80\xA6");
+                strbuf_puts(p, ", \xE2\x80\xA6");
                 break;
             }
-            page_put(p, i++ ? ", " : " of ");
+            strbuf_puts(p, i++ ? ", " : " of ");
             page_put_text(p, k->valuestring, 40);
         }
         if (cJSON_IsArray(values)) {
-            struct page t = {0};
+            struct strbuf t = {0};
             page_value_text(&t, values, 0);
-            page_put(p, ": ");
+            strbuf_puts(p, ": ");
             page_put_text(p, t.s ? t.s : "", MAX_VALUE);
             free(t.s);
         }
     }
-    page_put(p, "</p>");
+    strbuf_puts(p, "</p>");
 }
 
 /* The title as drawn: its lines (texts of role "title", then "subtitle") joined. */
-static void put_title(struct page *p, const cJSON *item)
+static void put_title(struct strbuf *p, const cJSON *item)
 {
-    const cJSON *texts = cJSON_GetObjectItemCaseSensitive(item, "texts"), *t;
-    struct page line = {0};
+    const cJSON *texts = schema_get(item, SK_TEXTS), *t;
+    struct strbuf line = {0};
     int i = 0;
     cJSON_ArrayForEach(t, texts) {
         if (i++ >= 1000)
             break;
-        const char *role = page_json_str(t, "role"), *text = page_json_str(t, "text");
-        if (role && text && (strcmp(role, "title") == 0 || strcmp(role, "subtitle") == 0) &&
+        const char *role = schema_get_string(t, SK_ROLE), *text = schema_get_string(t, SK_TEXT);
+        if (role && text && (schema_is_word(role, SW_TITLE) || schema_is_word(role, SW_SUBTITLE)) &&
             line.n < MAX_TEXT) {
             if (line.n)
-                page_put(&line, " ");
-            page_put_n(&line, text, strnlen(text, MAX_TEXT + 1));
+                strbuf_puts(&line, " ");
+            strbuf_append(&line, text, strnlen(text, MAX_TEXT + 1));
         }
     }
     if (line.n) {
-        page_put(p, "<p class=\"title\">");
+        strbuf_puts(p, "<p class=\"title\">");
         page_put_text(p, line.s, MAX_TEXT);
-        page_put(p, "</p>");
+        strbuf_puts(p, "</p>");
     }
     free(line.s);
 }
 
-static void put_warnings(struct page *p, const cJSON *item)
+static void put_warnings(struct strbuf *p, const cJSON *item)
 {
-    const cJSON *w = cJSON_GetObjectItemCaseSensitive(item, "warnings"), *e;
+    const cJSON *w = schema_get(item, SK_WARNINGS), *e;
     int n = cJSON_IsArray(w) ? cJSON_GetArraySize(w) : 0, i = 0;
     if (!n)
         return;
-    page_put(p, "<ul class=\"warn\">");
+    strbuf_puts(p, "<ul class=\"warn\">");
     cJSON_ArrayForEach(e, w) {
         if (i++ >= MAX_WARNINGS)
             break;
-        page_put(p, "<li>");
+        strbuf_puts(p, "<li>");
         page_put_text(p, cJSON_IsString(e) ? e->valuestring : "(not a string)", MAX_TEXT);
-        page_put(p, "</li>");
+        strbuf_puts(p, "</li>");
     }
     if (n > MAX_WARNINGS)
-        page_putf(p, "<li>\xE2\x80\xA6 and %d more</li>", n - MAX_WARNINGS);
-    page_put(p, "</ul>");
+        strbuf_printf(p, "<li>\xE2\x80\xA6 and %d more</li>", n - MAX_WARNINGS);
+    strbuf_puts(p, "</ul>");
 }
 
 /* A link to every file the item lists that is there; the others named,
  * unlinked, with the reason. */
-static void put_files(struct page *p, int dir, const char *stem, const cJSON *item)
+static void put_files(struct strbuf *p, int dir, const char *stem, const cJSON *item)
 {
-    const cJSON *files = cJSON_GetObjectItemCaseSensitive(item, "files"), *f;
+    const cJSON *files = schema_get(item, SK_FILES), *f;
     if (!cJSON_IsArray(files))
         return;
     int n = cJSON_GetArraySize(files), i = 0;
-    page_put(p, "<p class=\"files\">");
+    strbuf_puts(p, "<p class=\"files\">");
     cJSON_ArrayForEach(f, files) {
         if (i++ >= MAX_FILES)
             break;
         const char *name = cJSON_IsString(f) ? f->valuestring : NULL;
-        int type = page_plain_name(name) ? page_entry_type(dir, name) : 0;
+        int type = fs_plain_name(name, 0) ? page_entry_type(dir, name) : 0;
         if (type) {
-            page_put(p, "<a href=\"");
+            strbuf_puts(p, "<a href=\"");
             page_put_url_segment(p, stem);
-            page_put(p, "/");
+            strbuf_puts(p, "/");
             page_put_url_segment(p, name);
-            page_put(p, type == S_IFDIR ? "/\">" : "\">");
+            strbuf_puts(p, type == S_IFDIR ? "/\">" : "\">");
             page_put_text(p, name, MAX_TEXT);
-            page_put(p, type == S_IFDIR ? "/</a> " : "</a> ");
+            strbuf_puts(p, type == S_IFDIR ? "/</a> " : "</a> ");
         } else {
-            page_put(p, "<span class=\"missing\">");
+            strbuf_puts(p, "<span class=\"missing\">");
             page_put_text(p, name ? name : "(not a string)", 80);
-            page_put(p, !name ? "" : page_plain_name(name) ? " (missing)" : " (not a file name)");
-            page_put(p, "</span> ");
+            strbuf_puts(p, !name ? "" : fs_plain_name(name, 0) ? " (missing)" : " (not a file name)");
+            strbuf_puts(p, "</span> ");
         }
     }
     if (n > MAX_FILES)
-        page_putf(p, "\xE2\x80\xA6 and %d more", n - MAX_FILES);
-    page_put(p, "</p>");
+        strbuf_printf(p, "\xE2\x80\xA6 and %d more", n - MAX_FILES);
+    strbuf_puts(p, "</p>");
 }
 
 /* The anchor of an item's card: its scene and name, URL-encoded (no
  * spaces, so a valid id whatever the names). */
-static void put_card_id(struct page *p, const char *prefix, const char *stem, const char *name)
+static void put_card_id(struct strbuf *p, const char *prefix, const char *stem, const char *name)
 {
-    page_put(p, prefix);
+    strbuf_puts(p, prefix);
     page_put_url_segment(p, stem);
-    page_put(p, "/");
+    strbuf_puts(p, "/");
     page_put_url_segment(p, name);
 }
 
-static void put_card(struct page *p, int dir, const char *stem, const cJSON *item,
+static void put_card(struct strbuf *p, int dir, const char *stem, const cJSON *item,
                      const struct compare *cmp)
 {
-    const char *name = page_json_str(item, "name");
+    const char *name = schema_get_string(item, SK_NAME);
     if (!name)
         name = "(no name)";
-    page_put(p, "<article class=\"card\" id=\"");
+    strbuf_puts(p, "<article class=\"card\" id=\"");
     put_card_id(p, "", stem, name);
-    page_put(p, "\" data-scene=\"");
+    strbuf_puts(p, "\" data-scene=\"");
     page_put_text(p, stem, 1000);
-    page_put(p, "\" data-name=\"");
+    strbuf_puts(p, "\" data-name=\"");
     page_put_text(p, name, 1000);
-    page_put(p, "\"><div class=\"thumb\">");
+    strbuf_puts(p, "\"><div class=\"thumb\">");
     put_item_thumb(p, dir, stem, item);
-    page_put(p, "</div><h3>");
+    strbuf_puts(p, "</div><h3>");
     page_put_text(p, name, 120);
     const cJSON *c = cmp->root ? compare_find(cmp, stem, name) : NULL;
-    const char *status = page_json_str(c, "status");
+    const char *status = schema_get_string(c, SK_STATUS);
     if (status) {
-        int listed = strcmp(status, "changed") == 0 || strcmp(status, "new") == 0;
+        int listed = schema_is_word(status, SW_CHANGED) || schema_is_word(status, SW_NEW);
         if (listed) {
-            page_put(p, " <a href=\"#");
+            strbuf_puts(p, " <a href=\"#");
             put_card_id(p, "changed/", stem, name);
-            page_put(p, "\">");
+            strbuf_puts(p, "\">");
         }
         put_badge(p, status);
         if (listed)
-            page_put(p, "</a>");
+            strbuf_puts(p, "</a>");
     }
-    page_put(p, "</h3>");
+    strbuf_puts(p, "</h3>");
     put_meta(p, item);
     put_title(p, item);
-    page_put_table(p, "parameters", cJSON_GetObjectItemCaseSensitive(item, "params"));
-    page_put_table(p, "quantities", cJSON_GetObjectItemCaseSensitive(item, "quantities"));
+    page_put_table(p, "parameters", schema_get(item, SK_PARAMS));
+    page_put_table(p, schema_key(SK_QUANTITIES), schema_get(item, SK_QUANTITIES));
     put_warnings(p, item);
     put_files(p, dir, stem, item);
-    page_put(p, "</article>\n");
+    strbuf_puts(p, "</article>\n");
 }
 
 /* ---- scenes ---- */
@@ -363,7 +364,7 @@ struct scene_page {
 
 static const cJSON *scene_items(const struct scene_page *s)
 {
-    const cJSON *items = cJSON_GetObjectItemCaseSensitive(s->root, "items");
+    const cJSON *items = schema_get(s->root, SK_ITEMS);
     return cJSON_IsArray(items) ? items : NULL;
 }
 
@@ -374,7 +375,7 @@ static const cJSON *scene_item(const struct scene_page *s, const char *name)
     cJSON_ArrayForEach(e, scene_items(s)) {
         if (i++ >= MAX_ITEMS)
             break;
-        const char *nm = page_json_str(e, "name");
+        const char *nm = schema_get_string(e, SK_NAME);
         if (nm && strcmp(nm, name) == 0)
             return e;
     }
@@ -386,7 +387,7 @@ static void scene_open(struct scene_page *s, int out, const char *out_shown, con
     s->stem = stem;
     s->root = NULL;
     s->note.msg[0] = '\0';
-    s->dir = openat(out, stem, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+    s->dir = fs_open_folder(out, stem);
     char shown[4200];
     snprintf(shown, sizeof shown, "%s/%s/summary.json", out_shown, stem);
     struct ap_err err;
@@ -407,186 +408,186 @@ static void scene_close(struct scene_page *s)
     cJSON_Delete(s->root);
 }
 
-static void put_scene(struct page *p, const struct scene_page *s, size_t index,
+static void put_scene(struct strbuf *p, const struct scene_page *s, size_t index,
                       const struct compare *cmp)
 {
-    page_putf(p, "<section class=\"scene\" id=\"scene-%zu\"><h2>", index);
+    strbuf_printf(p, "<section class=\"scene\" id=\"scene-%zu\"><h2>", index);
     page_put_text(p, s->stem, MAX_TEXT);
-    const char *path = page_json_str(s->root, "scene");
+    const char *path = schema_get_string(s->root, SK_SCENE);
     if (path) {
-        page_put(p, " <small>");
+        strbuf_puts(p, " <small>");
         page_put_text(p, path, MAX_TEXT);
-        page_put(p, "</small>");
+        strbuf_puts(p, "</small>");
     }
-    page_put(p, "</h2>\n");
-    const char *note = page_json_str(s->root, "scene_note");
+    strbuf_puts(p, "</h2>\n");
+    const char *note = schema_get_string(s->root, SK_SCENE_NOTE);
     if (note) {
-        page_put(p, "<p class=\"note\">");
+        strbuf_puts(p, "<p class=\"note\">");
         page_put_text(p, note, MAX_TEXT);
-        page_put(p, "</p>");
+        strbuf_puts(p, "</p>");
     }
     if (s->note.msg[0]) {
-        page_put(p, "<p class=\"note\">");
+        strbuf_puts(p, "<p class=\"note\">");
         page_put_text(p, s->note.msg, AP_ERR_MSG);
-        page_put(p, "</p>");
+        strbuf_puts(p, "</p>");
     }
     const cJSON *items = scene_items(s), *e;
     int n = cJSON_GetArraySize(items), i = 0;
     if (items && !n)
-        page_put(p, "<p class=\"note\">No items.</p>");
-    page_put(p, "<div class=\"grid\">\n");
+        strbuf_puts(p, "<p class=\"note\">No items.</p>");
+    strbuf_puts(p, "<div class=\"grid\">\n");
     cJSON_ArrayForEach(e, items) {
         if (i++ >= MAX_ITEMS)
             break;
         if (cJSON_IsObject(e))
             put_card(p, s->dir, s->stem, e, cmp);
     }
-    page_put(p, "</div>");
+    strbuf_puts(p, "</div>");
     if (n > MAX_ITEMS)
-        page_putf(p, "<p class=\"note\">\xE2\x80\xA6 and %d more items, not shown.</p>",
+        strbuf_printf(p, "<p class=\"note\">\xE2\x80\xA6 and %d more items, not shown.</p>",
              n - MAX_ITEMS);
-    page_put(p, "</section>\n");
+    strbuf_puts(p, "</section>\n");
 }
 
 /* ---- the comparison's section ---- */
 
 /* A changed item's diff images, the first few, as thumbnails linked to
  * the full images (OUT/compare/...). */
-static void put_diff_thumbs(struct page *p, const struct compare *cmp, const cJSON *files)
+static void put_diff_thumbs(struct strbuf *p, const struct compare *cmp, const cJSON *files)
 {
     const cJSON *f;
     int shown = 0, i = 0;
     cJSON_ArrayForEach(f, files) {
         if (shown >= MAX_DIFFS || i++ >= MAX_FILES)
             break;
-        const char *diff = page_json_str(f, "diff"), *file = page_json_str(f, "file");
+        const char *diff = schema_get_string(f, SK_DIFF), *file = schema_get_string(f, SK_FILE);
         if (!diff)
             continue;
-        page_put(p, "<figure><div class=\"thumb\">");
-        if (!page_plain_path(diff)) {
+        strbuf_puts(p, "<figure><div class=\"thumb\">");
+        if (!fs_plain_path(diff)) {
             page_put_placeholder(p, "No thumbnail: the diff image's path is not a relative path");
         } else if (cmp->dir < 0) {
             page_put_placeholder(p, "No thumbnail: cannot open the folder " COMPARE_DIR);
         } else {
             char shown_path[1100];
             snprintf(shown_path, sizeof shown_path, COMPARE_DIR "/%s", diff);
-            struct page h = {0};
-            page_put(&h, COMPARE_DIR "/");
+            struct strbuf h = {0};
+            strbuf_puts(&h, COMPARE_DIR "/");
             page_put_url_path(&h, diff);
             page_put_thumb(p, cmp->dir, diff, shown_path, h.s, shown_path);
             free(h.s);
         }
-        page_put(p, "</div><figcaption>difference: ");
+        strbuf_puts(p, "</div><figcaption>difference: ");
         page_put_text(p, file ? file : diff, 120);
-        page_put(p, "</figcaption></figure>");
+        strbuf_puts(p, "</figcaption></figure>");
         shown++;
     }
 }
 
 /* Each file's status and differences, as compare.json gives them. */
-static void put_diff_table(struct page *p, const cJSON *files)
+static void put_diff_table(struct strbuf *p, const cJSON *files)
 {
     int n = cJSON_GetArraySize(files), rows = 0;
     if (!n)
         return;
-    page_put(p, "<table class=\"kv\"><caption>files</caption>");
+    strbuf_puts(p, "<table class=\"kv\"><caption>files</caption>");
     const cJSON *f;
     cJSON_ArrayForEach(f, files) {
         if (rows++ >= MAX_DIFF_ROWS)
             break;
-        const char *file = page_json_str(f, "file"), *status = page_json_str(f, "status");
-        const char *note = page_json_str(f, "note");
-        const cJSON *rms = cJSON_GetObjectItemCaseSensitive(f, "rms");
-        const cJSON *max = cJSON_GetObjectItemCaseSensitive(f, "max");
-        const cJSON *frames = cJSON_GetObjectItemCaseSensitive(f, "frames");
-        const cJSON *fch = cJSON_GetObjectItemCaseSensitive(f, "frames_changed");
-        page_put(p, "<tr><th>");
+        const char *file = schema_get_string(f, SK_FILE), *status = schema_get_string(f, SK_STATUS);
+        const char *note = schema_get_string(f, SK_NOTE);
+        const cJSON *rms = schema_get(f, SK_RMS);
+        const cJSON *max = schema_get(f, SK_MAX);
+        const cJSON *frames = schema_get(f, SK_FRAMES);
+        const cJSON *fch = schema_get(f, SK_FRAMES_CHANGED);
+        strbuf_puts(p, "<tr><th>");
         page_put_text(p, file ? file : "?", 80);
-        page_put(p, "</th><td>");
+        strbuf_puts(p, "</th><td>");
         page_put_text(p, status ? status : "", 40);
         if (cJSON_IsNumber(fch) && cJSON_IsNumber(frames))
-            page_putf(p, " \xC2\xB7 %.0f of %.0f frames changed", fch->valuedouble,
+            strbuf_printf(p, " \xC2\xB7 %.0f of %.0f frames changed", fch->valuedouble,
                  frames->valuedouble);
         if (cJSON_IsNumber(rms))
-            page_putf(p, " \xC2\xB7 RMS %.4g", rms->valuedouble);
+            strbuf_printf(p, " \xC2\xB7 RMS %.4g", rms->valuedouble);
         if (cJSON_IsNumber(max))
-            page_putf(p, " \xC2\xB7 max %.4g", max->valuedouble);
+            strbuf_printf(p, " \xC2\xB7 max %.4g", max->valuedouble);
         if (note) {
-            page_put(p, " \xC2\xB7 ");
+            strbuf_puts(p, " \xC2\xB7 ");
             page_put_text(p, note, MAX_TEXT);
         }
-        page_put(p, "</td></tr>");
+        strbuf_puts(p, "</td></tr>");
     }
     if (n > MAX_DIFF_ROWS)
-        page_putf(p, "<tr><th></th><td>\xE2\x80\xA6 and %d more</td></tr>", n - MAX_DIFF_ROWS);
-    page_put(p, "</table>");
+        strbuf_printf(p, "<tr><th></th><td>\xE2\x80\xA6 and %d more</td></tr>", n - MAX_DIFF_ROWS);
+    strbuf_puts(p, "</table>");
 }
 
 /* What changed in an item's parameters or quantities: a row each,
  * baseline -> this run (compare.json's "params" and "quantities": lists of
  * {name, base, new, rel}). */
-static void put_value_changes(struct page *p, const char *caption, const cJSON *list)
+static void put_value_changes(struct strbuf *p, const char *caption, const cJSON *list)
 {
     int n = cJSON_IsArray(list) ? cJSON_GetArraySize(list) : 0, rows = 0;
     if (!n)
         return;
-    page_putf(p, "<table class=\"kv\"><caption>%s</caption>", caption);
+    strbuf_printf(p, "<table class=\"kv\"><caption>%s</caption>", caption);
     const cJSON *e;
     cJSON_ArrayForEach(e, list) {
         if (rows++ >= MAX_ROWS)
             break;
-        const char *name = page_json_str(e, "name");
-        const cJSON *base = cJSON_GetObjectItemCaseSensitive(e, "base");
-        const cJSON *now = cJSON_GetObjectItemCaseSensitive(e, "new");
-        const cJSON *rel = cJSON_GetObjectItemCaseSensitive(e, "rel");
-        struct page t = {0};
+        const char *name = schema_get_string(e, SK_NAME);
+        const cJSON *base = schema_get(e, SK_BASE);
+        const cJSON *now = schema_get(e, SK_NEW);
+        const cJSON *rel = schema_get(e, SK_REL);
+        struct strbuf t = {0};
         if (base)
             page_value_text(&t, base, 1);
         else
-            page_put(&t, "(none)");
-        page_put(&t, " \xE2\x86\x92 "); /* → */
+            strbuf_puts(&t, "(none)");
+        strbuf_puts(&t, " \xE2\x86\x92 "); /* → */
         if (now)
             page_value_text(&t, now, 1);
         else
-            page_put(&t, "(none)");
+            strbuf_puts(&t, "(none)");
         if (cJSON_IsNumber(rel))
-            page_putf(&t, " (relative %.3g)", rel->valuedouble);
-        page_put(p, "<tr><th>");
+            strbuf_printf(&t, " (relative %.3g)", rel->valuedouble);
+        strbuf_puts(p, "<tr><th>");
         page_put_text(p, name ? name : "?", 60);
-        page_put(p, "</th><td>");
+        strbuf_puts(p, "</th><td>");
         page_put_text(p, t.s, MAX_VALUE);
-        page_put(p, "</td></tr>");
+        strbuf_puts(p, "</td></tr>");
         free(t.s);
     }
     if (n > MAX_ROWS)
-        page_putf(p, "<tr><th></th><td>\xE2\x80\xA6 and %d more</td></tr>", n - MAX_ROWS);
-    page_put(p, "</table>");
+        strbuf_printf(p, "<tr><th></th><td>\xE2\x80\xA6 and %d more</td></tr>", n - MAX_ROWS);
+    strbuf_puts(p, "</table>");
 }
 
-static void put_notes(struct page *p, const cJSON *notes)
+static void put_notes(struct strbuf *p, const cJSON *notes)
 {
     const cJSON *e;
     int i = 0;
     if (!cJSON_IsArray(notes) || !cJSON_GetArraySize(notes))
         return;
-    page_put(p, "<ul class=\"warn\">");
+    strbuf_puts(p, "<ul class=\"warn\">");
     cJSON_ArrayForEach(e, notes) {
         if (i++ >= MAX_WARNINGS)
             break;
         if (cJSON_IsString(e)) {
-            page_put(p, "<li>");
+            strbuf_puts(p, "<li>");
             page_put_text(p, e->valuestring, MAX_TEXT);
-            page_put(p, "</li>");
+            strbuf_puts(p, "</li>");
         }
     }
-    page_put(p, "</ul>");
+    strbuf_puts(p, "</ul>");
 }
 
-static void put_change(struct page *p, const struct compare *cmp, const cJSON *e,
+static void put_change(struct strbuf *p, const struct compare *cmp, const cJSON *e,
                        const struct scene_page *scenes, size_t n)
 {
-    const char *stem = page_json_str(e, "scene"), *name = page_json_str(e, "name");
-    const char *status = page_json_str(e, "status"), *kind = page_json_str(e, "kind");
+    const char *stem = schema_get_string(e, SK_SCENE), *name = schema_get_string(e, SK_NAME);
+    const char *status = schema_get_string(e, SK_STATUS), *kind = schema_get_string(e, SK_KIND);
     if (!stem || !name || !status)
         return;
     const struct scene_page *s = NULL;
@@ -594,92 +595,92 @@ static void put_change(struct page *p, const struct compare *cmp, const cJSON *e
         if (strcmp(scenes[i].stem, stem) == 0)
             s = &scenes[i];
     const cJSON *item = s ? scene_item(s, name) : NULL;
-    page_put(p, "<article class=\"card change\" id=\"");
+    strbuf_puts(p, "<article class=\"card change\" id=\"");
     put_card_id(p, "changed/", stem, name);
-    page_put(p, "\" data-scene=\"");
+    strbuf_puts(p, "\" data-scene=\"");
     page_put_text(p, stem, 1000);
-    page_put(p, "\" data-name=\"");
+    strbuf_puts(p, "\" data-name=\"");
     page_put_text(p, name, 1000);
-    page_put(p, "\"><h3>");
+    strbuf_puts(p, "\"><h3>");
     if (item) {
-        page_put(p, "<a href=\"#");
+        strbuf_puts(p, "<a href=\"#");
         put_card_id(p, "", stem, name);
-        page_put(p, "\">");
+        strbuf_puts(p, "\">");
     }
     page_put_text(p, stem, 120);
-    page_put(p, " / ");
+    strbuf_puts(p, " / ");
     page_put_text(p, name, 120);
     if (item)
-        page_put(p, "</a>");
+        strbuf_puts(p, "</a>");
     put_badge(p, status);
-    page_put(p, "</h3>");
+    strbuf_puts(p, "</h3>");
     if (kind) {
-        page_put(p, "<p class=\"meta\">");
+        strbuf_puts(p, "<p class=\"meta\">");
         page_put_text(p, kind, 40);
-        page_put(p, "</p>");
+        strbuf_puts(p, "</p>");
     }
-    page_put(p, "<div class=\"body\"><div class=\"pair\"><figure><div class=\"thumb\">");
+    strbuf_puts(p, "<div class=\"body\"><div class=\"pair\"><figure><div class=\"thumb\">");
     if (item)
         put_item_thumb(p, s->dir, stem, item);
     else
-        page_put_placeholder(p, strcmp(status, "missing") == 0
+        page_put_placeholder(p, schema_is_word(status, SW_MISSING)
                                ? "Only in the baseline: this run has no such item"
                                : "Not in this run's summary.json");
-    page_put(p, "</div><figcaption>");
-    page_put(p, strcmp(status, "missing") == 0 ? "baseline only" : "this run");
-    page_put(p, "</figcaption></figure>");
-    const cJSON *files = cJSON_GetObjectItemCaseSensitive(e, "files");
+    strbuf_puts(p, "</div><figcaption>");
+    strbuf_puts(p, schema_is_word(status, SW_MISSING) ? "baseline only" : "this run");
+    strbuf_puts(p, "</figcaption></figure>");
+    const cJSON *files = schema_get(e, SK_FILES);
     if (!cJSON_IsArray(files))
         files = NULL;
     put_diff_thumbs(p, cmp, files);
-    page_put(p, "</div><div class=\"details\">");
-    put_value_changes(p, "parameters changed", cJSON_GetObjectItemCaseSensitive(e, "params"));
+    strbuf_puts(p, "</div><div class=\"details\">");
+    put_value_changes(p, "parameters changed", schema_get(e, SK_PARAMS));
     put_value_changes(p, "quantities changed",
-                      cJSON_GetObjectItemCaseSensitive(e, "quantities"));
+                      schema_get(e, SK_QUANTITIES));
     put_diff_table(p, files);
-    put_notes(p, cJSON_GetObjectItemCaseSensitive(e, "notes"));
-    page_put(p, "</div></div></article>\n");
+    put_notes(p, schema_get(e, SK_NOTES));
+    strbuf_puts(p, "</div></div></article>\n");
 }
 
 /* "Changed since the baseline": the changed items, then the new, then the
  * missing, each in compare.json's order. */
-static void put_changes(struct page *p, const struct compare *cmp,
+static void put_changes(struct strbuf *p, const struct compare *cmp,
                         const struct scene_page *scenes, size_t n)
 {
-    page_put(p, "<section class=\"changes\" id=\"changes\"><h2>Changed since the baseline");
-    const char *base = page_json_str(cmp->root, "baseline");
+    strbuf_puts(p, "<section class=\"changes\" id=\"changes\"><h2>Changed since the baseline");
+    const char *base = schema_get_string(cmp->root, SK_BASELINE);
     if (base) {
-        page_put(p, " <small>");
+        strbuf_puts(p, " <small>");
         page_put_text(p, base, MAX_TEXT);
-        page_put(p, "</small>");
+        strbuf_puts(p, "</small>");
     }
-    page_put(p, "</h2>\n");
+    strbuf_puts(p, "</h2>\n");
     if (cmp->note.msg[0]) {
-        page_put(p, "<p class=\"note\">");
+        strbuf_puts(p, "<p class=\"note\">");
         page_put_text(p, cmp->note.msg, AP_ERR_MSG);
-        page_put(p, "</p></section>\n");
+        strbuf_puts(p, "</p></section>\n");
         return;
     }
-    page_put(p, "<p class=\"meta\">");
-    const cJSON *counts = cJSON_GetObjectItemCaseSensitive(cmp->root, "counts"), *c;
+    strbuf_puts(p, "<p class=\"meta\">");
+    const cJSON *counts = schema_get(cmp->root, SK_COUNTS), *c;
     if (!cJSON_IsObject(counts))
         counts = NULL;
     int i = 0;
     cJSON_ArrayForEach(c, counts) {
         if (i >= 10 || !cJSON_IsNumber(c) || !c->string)
             continue;
-        page_put(p, i++ ? " \xC2\xB7 " : "");
-        page_putf(p, "%.6g ", c->valuedouble);
+        strbuf_puts(p, i++ ? " \xC2\xB7 " : "");
+        strbuf_printf(p, "%.6g ", c->valuedouble);
         page_put_text(p, c->string, 30);
     }
-    const cJSON *rtol = cJSON_GetObjectItemCaseSensitive(cmp->root, "rtol");
-    const cJSON *itol = cJSON_GetObjectItemCaseSensitive(cmp->root, "image_tol");
+    const cJSON *rtol = schema_get(cmp->root, SK_RTOL);
+    const cJSON *itol = schema_get(cmp->root, SK_IMAGE_TOL);
     if (cJSON_IsNumber(rtol))
-        page_putf(p, "%srtol %.3g", i++ ? " \xC2\xB7 " : "", rtol->valuedouble);
+        strbuf_printf(p, "%srtol %.3g", i++ ? " \xC2\xB7 " : "", rtol->valuedouble);
     if (cJSON_IsNumber(itol))
-        page_putf(p, "%simage tolerance %.3g RMS", i++ ? " \xC2\xB7 " : "", itol->valuedouble);
-    page_put(p, "</p><div class=\"grid\">\n");
-    static const char *const order[] = {"changed", "new", "missing"};
+        strbuf_printf(p, "%simage tolerance %.3g RMS", i++ ? " \xC2\xB7 " : "", itol->valuedouble);
+    strbuf_puts(p, "</p><div class=\"grid\">\n");
+    static const enum schema_word order[] = {SW_CHANGED, SW_NEW, SW_MISSING};
     int listed = 0;
     for (int k = 0; k < 3; k++) {
         const cJSON *e;
@@ -687,18 +688,18 @@ static void put_changes(struct page *p, const struct compare *cmp,
         cJSON_ArrayForEach(e, compare_items(cmp)) {
             if (j++ >= 4 * MAX_ITEMS || listed >= MAX_ITEMS)
                 break;
-            const char *status = page_json_str(e, "status");
-            if (status && strcmp(status, order[k]) == 0) {
+            const char *status = schema_get_string(e, SK_STATUS);
+            if (schema_is_word(status, order[k])) {
                 put_change(p, cmp, e, scenes, n);
                 listed++;
             }
         }
     }
-    page_put(p, "</div>");
+    strbuf_puts(p, "</div>");
     if (!listed)
-        page_put(p, "<p class=\"note\">Nothing changed: every item is identical or within "
+        strbuf_puts(p, "<p class=\"note\">Nothing changed: every item is identical or within "
                "tolerance.</p>");
-    page_put(p, "</section>\n");
+    strbuf_puts(p, "</section>\n");
 }
 
 /* The modification time of dir/rel in nanoseconds, or -1. */
@@ -719,7 +720,7 @@ static void compare_open(struct compare *c, int out, const char *out_shown,
 {
     c->root = NULL;
     c->note.msg[0] = '\0';
-    c->dir = openat(out, COMPARE_DIR, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+    c->dir = fs_open_folder(out, COMPARE_DIR);
     if (c->dir < 0)
         return;
     char shown[4200];
@@ -795,48 +796,47 @@ static const char css[] =
     ".details{flex:1 1 300px;min-width:0}\n"
     "figure{margin:0}figcaption{font-size:12px;color:#555;text-align:center}\n";
 
-static void put_page(struct page *p, const struct scene_page *scenes, size_t n,
+static void put_page(struct strbuf *p, const struct scene_page *scenes, size_t n,
                      const struct compare *cmp)
 {
     size_t items = 0;
     for (size_t i = 0; i < n; i++)
         items += (size_t)cJSON_GetArraySize(scene_items(&scenes[i]));
-    page_put(p, "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+    strbuf_puts(p, "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
            "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
            "<meta name=\"generator\" content=\"apogee " APOGEE_VERSION "\">\n"
            "<title>apogee gallery</title>\n<style>\n");
-    page_put(p, css);
-    page_put(p, "</style>\n</head>\n<body>\n<header><h1>apogee gallery</h1>");
-    page_putf(p, "<p>%zu scene%s, %zu item%s \xC2\xB7 apogee " APOGEE_VERSION "</p><nav>", n,
+    strbuf_puts(p, css);
+    strbuf_puts(p, "</style>\n</head>\n<body>\n<header><h1>apogee gallery</h1>");
+    strbuf_printf(p, "<p>%zu scene%s, %zu item%s \xC2\xB7 apogee " APOGEE_VERSION "</p><nav>", n,
          n == 1 ? "" : "s", items, items == 1 ? "" : "s");
     if (cmp->root)
-        page_put(p, "<a href=\"#changes\">Changed since the baseline</a>");
+        strbuf_puts(p, "<a href=\"#changes\">Changed since the baseline</a>");
     for (size_t i = 0; i < n; i++) {
-        page_putf(p, "<a href=\"#scene-%zu\">", i);
+        strbuf_printf(p, "<a href=\"#scene-%zu\">", i);
         page_put_text(p, scenes[i].stem, 80);
-        page_put(p, "</a>");
+        strbuf_puts(p, "</a>");
     }
-    page_put(p, "</nav></header>\n");
+    strbuf_puts(p, "</nav></header>\n");
     if (cmp->root)
         put_changes(p, cmp, scenes, n);
     for (size_t i = 0; i < n; i++)
         put_scene(p, &scenes[i], i, cmp);
-    page_put(p, "</body>\n</html>\n");
+    strbuf_puts(p, "</body>\n</html>\n");
 }
 
 /* p as out/index.html: a new temporary file beside it (never through a
  * link), renamed over it, so the page is the old one or the new one. */
-static int write_page(int out, const char *out_shown, const struct page *p, struct ap_err *err)
+static int write_page(int out, const char *out_shown, const struct strbuf *p, struct ap_err *err)
 {
     char tmp[64];
     snprintf(tmp, sizeof tmp, ".index.html.tmp-%ld", (long)getpid());
-    int flags = O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC;
-    int fd = openat(out, tmp, flags, 0666);
+    int fd = fs_create(out, tmp);
     if (fd < 0 && errno == EEXIST) {
         /* Left by a killed run that had this process id: only a run with
          * this id writes that name, and no other is running now. */
         unlinkat(out, tmp, 0);
-        fd = openat(out, tmp, flags, 0666);
+        fd = fs_create(out, tmp);
     }
     if (fd < 0)
         return err_fail(err, "%s/%s: cannot create: %s", out_shown, tmp, strerror(errno));
@@ -878,7 +878,7 @@ int gallery_write(const char *out, const char *const *stems, size_t n, int with_
     struct compare cmp = {NULL, -1, {""}};
     if (with_compare)
         compare_open(&cmp, dir, out, scenes, n);
-    struct page p = {0};
+    struct strbuf p = {0};
     put_page(&p, scenes, n, &cmp);
     int rc = write_page(dir, out, &p, err);
     free(p.s);

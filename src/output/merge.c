@@ -12,7 +12,9 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "core/fs.h"
 #include "core/vec.h"
+#include "output/schema.h"
 #include "output/stage.h"
 #include "output/summary.h"
 #include "output/video.h"
@@ -21,44 +23,12 @@
 /* The largest part read: a summary of thousands of items is a few MB. */
 #define PART_MAX (256u << 20)
 
-/* Folder dirfd/name, never through a symlink; -1 when missing. */
-static int open_folder(int dirfd, const char *name)
-{
-    return openat(dirfd, name, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
-}
-
-/* The whole regular file dirfd/name, NUL-terminated, or NULL. */
-static char *read_text(int dirfd, const char *name)
-{
-    int fd = openat(dirfd, name, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
-    if (fd < 0)
-        return NULL;
-    size_t cap = 1 << 16, len = 0;
-    char *buf = mem_malloc(cap);
-    ssize_t k;
-    while ((k = read(fd, buf + len, cap - len - 1)) > 0) {
-        len += (size_t)k;
-        if (cap - len < 2 && cap < PART_MAX)
-            buf = mem_realloc(buf, cap *= 2);
-        else if (cap - len < 2)
-            break;
-    }
-    close(fd);
-    buf[len] = 0;
-    return buf;
-}
-
 /* One shard's folder and its parsed part. */
 struct part {
     int fd;
     char folder[STAGE_STEM_MAX + 64];
     cJSON *root;
 };
-
-static const char *str_of(const cJSON *o, const char *name)
-{
-    return cJSON_GetStringValue(cJSON_GetObjectItemCaseSensitive(o, name));
-}
 
 /* Link every entry of shard folder p (its part excepted) into the stage:
  * files as they are, an animation's folder frame by frame. A name two
@@ -91,7 +61,7 @@ static int link_part(struct stage *st, const struct part *p, const char *part_na
             rc = err_fail(err, "%s/%s: cannot create: %s", st->real, name, strerror(errno));
             break;
         }
-        int from = open_folder(p->fd, name), to = open_folder(st->fd, name);
+        int from = fs_open_folder(p->fd, name), to = fs_open_folder(st->fd, name);
         DIR *sub = from >= 0 ? fdopendir(from) : NULL;
         if (!sub || to < 0) {
             rc = err_fail(err, "%s/%s/%s: cannot read: %s", st->real, p->folder, name,
@@ -122,7 +92,7 @@ static int frames_covered(struct part *parts, int n, const char *name, double fr
     double next = 0;
     for (int pass = 0; pass < n; pass++) { /* ranges come in shard order */
         const cJSON *r = cJSON_GetObjectItemCaseSensitive(
-            cJSON_GetObjectItemCaseSensitive(parts[pass].root, "ranges"), name);
+            schema_get(parts[pass].root, SK_RANGES), name);
         if (!r)
             continue;
         const cJSON *a = cJSON_GetArrayItem(r, 0), *b = cJSON_GetArrayItem(r, 1);
@@ -137,20 +107,13 @@ static int frames_covered(struct part *parts, int n, const char *name, double fr
     return next == frames;
 }
 
-/* A raw number's value (summary_parse makes numbers raw), or NaN. */
-static double raw_number(const cJSON *o)
-{
-    return cJSON_IsRaw(o) ? strtod(o->valuestring, NULL) : cJSON_IsNumber(o) ? o->valuedouble
-                                                                             : NAN;
-}
-
 /* The videos joined animation entry e asks for, a set of 1 << enum
  * scene_video: its "video" list (the scene's video key), or without one
  * an MP4 with --video. -1 with err for a word apogee does not know. */
 static int entry_videos(struct stage *st, const cJSON *e, const char *name, int flag,
                         unsigned *want, struct ap_err *err)
 {
-    const cJSON *list = cJSON_GetObjectItemCaseSensitive(e, "video"), *v;
+    const cJSON *list = schema_get(e, SK_VIDEO), *v;
     *want = !list && flag ? 1u << VIDEO_MP4 : 0;
     if (!list)
         return 0;
@@ -176,10 +139,11 @@ static int entry_videos(struct stage *st, const cJSON *e, const char *name, int 
 static int entry_encoding(struct stage *st, const cJSON *e, const char *name, double *fps,
                           int *frames, int *crf, struct ap_err *err)
 {
-    *fps = raw_number(cJSON_GetObjectItemCaseSensitive(e, "fps"));
-    double nf = raw_number(cJSON_GetObjectItemCaseSensitive(e, "frames"));
-    const cJSON *c = cJSON_GetObjectItemCaseSensitive(e, "crf");
-    double q = c ? raw_number(c) : -1;
+    double nf, q = -1;
+    schema_get_number(e, SK_FPS, fps);
+    schema_get_number(e, SK_FRAMES, &nf);
+    if (schema_get(e, SK_CRF))
+        schema_get_number(e, SK_CRF, &q);
     if (!(*fps > 0 && *fps <= 1000) || !(nf >= 1 && nf <= 100000) || nf != floor(nf) ||
         !(q >= -1 && q <= 63) || q != floor(q))
         return err_fail(err, "%s: animation %s: its fps (0 to 1000), frames (1 to 100000) or "
@@ -193,7 +157,7 @@ static int entry_encoding(struct stage *st, const cJSON *e, const char *name, do
 /* The entry's files without `rel`, and its sha256 without rel's. */
 static void entry_drop_file(cJSON *e, const char *rel)
 {
-    cJSON *files = cJSON_GetObjectItemCaseSensitive(e, "files"), *f;
+    cJSON *files = schema_get(e, SK_FILES), *f;
     int i = 0;
     cJSON_ArrayForEach(f, files) {
         if (cJSON_IsString(f) && !strcmp(f->valuestring, rel))
@@ -202,7 +166,7 @@ static void entry_drop_file(cJSON *e, const char *rel)
     }
     if (f)
         cJSON_DeleteItemFromArray(files, i);
-    cJSON_DeleteItemFromObjectCaseSensitive(cJSON_GetObjectItemCaseSensitive(e, "sha256"), rel);
+    cJSON_DeleteItemFromObjectCaseSensitive(schema_get(e, SK_SHA256), rel);
 }
 
 /* Make joined animation e's videos from its joined frames, as an
@@ -217,11 +181,11 @@ static int join_videos(struct stage *st, cJSON *e, const char *name, const char 
     unsigned want;
     if (entry_videos(st, e, name, flag_ffmpeg != NULL, &want, err))
         return -1;
-    int keep = !cJSON_IsFalse(cJSON_GetObjectItemCaseSensitive(e, "keep_frames"));
+    int keep = !cJSON_IsFalse(schema_get(e, SK_KEEP_FRAMES));
     if (!want) {
         static const char msg[] = "keep_frames = no needs a video (a video key or --video); "
                                   "the frames are kept";
-        cJSON *w = cJSON_GetObjectItemCaseSensitive(e, "warnings");
+        cJSON *w = schema_get(e, SK_WARNINGS);
         if (!keep && cJSON_IsArray(w)) {
             cJSON_AddItemToArray(w, cJSON_CreateString(msg));
             if (!quiet)
@@ -240,8 +204,8 @@ static int join_videos(struct stage *st, cJSON *e, const char *name, const char 
                        "ffmpeg), and its video key asks for a video", st->real, name);
     char rel[300], folder[4400], outp[4400], shown[4400];
     stage_path(st, name, folder, sizeof folder);
-    cJSON *files = cJSON_GetObjectItemCaseSensitive(e, "files");
-    cJSON *sums = cJSON_GetObjectItemCaseSensitive(e, "sha256");
+    cJSON *files = schema_get(e, SK_FILES);
+    cJSON *sums = schema_get(e, SK_SHA256);
     int rc = 0;
     for (int k = 0; k < VIDEO_COUNT && !rc; k++) {
         if (!(want & (1u << k)))
@@ -272,7 +236,7 @@ static int join_videos(struct stage *st, cJSON *e, const char *name, const char 
 static cJSON *joined_entry(struct stage *st, struct part *parts, int n, const char *name,
                            const char *ffmpeg, int quiet, struct ap_err *err)
 {
-    if (!summary_plain_name(name)) {
+    if (!fs_plain_name(name, FS_HIDDEN)) {
         err_fail(err, "%s: the shards name an item '%s', which is not a plain name", st->real,
                 name);
         return NULL;
@@ -280,8 +244,8 @@ static cJSON *joined_entry(struct stage *st, struct part *parts, int n, const ch
     cJSON *e = NULL;
     for (int k = 0; k < n && !e; k++) {
         cJSON *it;
-        cJSON_ArrayForEach(it, cJSON_GetObjectItemCaseSensitive(parts[k].root, "items"))
-            if (str_of(it, "name") && !strcmp(str_of(it, "name"), name)) {
+        cJSON_ArrayForEach(it, schema_get(parts[k].root, SK_ITEMS))
+            if (schema_get_string(it, SK_NAME) && !strcmp(schema_get_string(it, SK_NAME), name)) {
                 e = cJSON_Duplicate(it, 1);
                 break;
             }
@@ -300,15 +264,16 @@ static cJSON *joined_entry(struct stage *st, struct part *parts, int n, const ch
                 name);
         return NULL;
     }
-    int anim = str_of(e, "kind") && !strcmp(str_of(e, "kind"), "animation");
-    if (anim && !frames_covered(parts, n, name,
-                                raw_number(cJSON_GetObjectItemCaseSensitive(e, "frames")))) {
+    int anim = schema_get_is_word(e, SK_KIND, SW_ANIMATION);
+    double frames;
+    schema_get_number(e, SK_FRAMES, &frames);
+    if (anim && !frames_covered(parts, n, name, frames)) {
         cJSON_Delete(e);
         err_fail(err, "%s: the shards' frames of animation %s do not join up", st->real, name);
         return NULL;
     }
-    cJSON *files = cJSON_GetObjectItemCaseSensitive(e, "files");
-    cJSON *sums = cJSON_GetObjectItemCaseSensitive(e, "sha256");
+    cJSON *files = schema_get(e, SK_FILES);
+    cJSON *sums = schema_get(e, SK_SHA256);
     if (anim && cJSON_IsArray(files) && cJSON_IsObject(sums) &&
         join_videos(st, e, name, ffmpeg, quiet, err)) {
         cJSON_Delete(e);
@@ -324,7 +289,7 @@ static cJSON *joined_entry(struct stage *st, struct part *parts, int n, const ch
     cJSON_ArrayForEach(f, files) {
         char hex[65];
         struct stat sb;
-        if (!cJSON_IsString(f) || !summary_plain_name(f->valuestring) ||
+        if (!cJSON_IsString(f) || !fs_plain_name(f->valuestring, FS_HIDDEN) ||
             fstatat(st->fd, f->valuestring, &sb, AT_SYMLINK_NOFOLLOW) != 0) {
             err_fail(err, "%s: item %s: its file %.200s is in no shard", st->real, name,
                     cJSON_IsString(f) ? f->valuestring : "?");
@@ -353,13 +318,13 @@ static int keep_unowned(const char *name, int taken, void *ctx)
 static int check_part(struct stage *st, const struct part *p, struct ap_err *err)
 {
     const cJSON *it;
-    cJSON_ArrayForEach(it, cJSON_GetObjectItemCaseSensitive(p->root, "items")) {
-        const cJSON *sums = cJSON_GetObjectItemCaseSensitive(it, "sha256"), *f;
-        cJSON_ArrayForEach(f, cJSON_GetObjectItemCaseSensitive(it, "files")) {
+    cJSON_ArrayForEach(it, schema_get(p->root, SK_ITEMS)) {
+        const cJSON *sums = schema_get(it, SK_SHA256), *f;
+        cJSON_ArrayForEach(f, schema_get(it, SK_FILES)) {
             const char *want = cJSON_GetStringValue(
                 cJSON_GetObjectItemCaseSensitive(sums, cJSON_GetStringValue(f)));
             char hex[65];
-            if (!cJSON_IsString(f) || !summary_plain_name(f->valuestring) || !want ||
+            if (!cJSON_IsString(f) || !fs_plain_name(f->valuestring, FS_HIDDEN) || !want ||
                 summary_hash(p->fd, f->valuestring, hex) != 0 || strcmp(hex, want) != 0)
                 return err_fail(err, "%s/../%s/%.200s: missing, or not what its shard wrote "
                                "(its SHA-256 differs): copy the shard folder again or render "
@@ -381,10 +346,11 @@ static int same_inputs(const struct part *parts, int n, struct ap_err *err)
     int rc = 0;
     for (int k = 0; k < n && !rc; k++) {
         const cJSON *it;
-        cJSON_ArrayForEach(it, cJSON_GetObjectItemCaseSensitive(parts[k].root, "items")) {
-            const char *name = str_of(it, "name"), *in = str_of(it, "inputs");
+        cJSON_ArrayForEach(it, schema_get(parts[k].root, SK_ITEMS)) {
+            const char *name = schema_get_string(it, SK_NAME);
+            const char *in = schema_get_string(it, SK_INPUTS);
             size_t i = 0;
-            while (name && i < seen.n && strcmp(str_of(seen.v[i], "name"), name) != 0)
+            while (name && i < seen.n && strcmp(schema_get_string(seen.v[i], SK_NAME), name) != 0)
                 i++;
             if (!name)
                 continue;
@@ -393,7 +359,7 @@ static int same_inputs(const struct part *parts, int n, struct ap_err *err)
                 vec_push(&from, k);
                 continue;
             }
-            const char *first = str_of(seen.v[i], "inputs");
+            const char *first = schema_get_string(seen.v[i], SK_INPUTS);
             if (!in || !first || strcmp(in, first) != 0) {
                 rc = err_fail(err, "%s and %s rendered item %s from other inputs (font file, "
                              "renderer, options or scene): render them again alike",
@@ -413,10 +379,13 @@ static int open_parts(struct stage *st, const char *stem, int n, struct part *pa
     for (int k = 0; k < n; k++) {
         struct part *p = &parts[k];
         snprintf(p->folder, sizeof p->folder, "%s.shard-%d-of-%d", stem, k + 1, n);
-        p->fd = open_folder(st->root_fd, p->folder);
+        p->fd = fs_open_folder(st->root_fd, p->folder);
         char name[96];
         snprintf(name, sizeof name, "summary.shard-%d-of-%d.json", k + 1, n);
-        char *text = p->fd >= 0 ? read_text(p->fd, name) : NULL;
+        char *text = NULL;
+        size_t len;
+        if (p->fd >= 0)
+            fs_slurp(p->fd, name, PART_MAX, &text, &len);
         p->root = summary_parse(text);
         free(text);
         /* Reopened for each use: N may be more than the descriptors a
@@ -453,13 +422,14 @@ int merge_scene(const char *out, const char *stem, int n, const char *ffmpeg, in
         goto done;
     }
     /* All parts must be of one run: one version, one scene, one list. */
-    const cJSON *order = cJSON_GetObjectItemCaseSensitive(parts[0].root, "order");
+    const cJSON *order = schema_get(parts[0].root, SK_ORDER);
     char *order0 = cJSON_PrintUnformatted(order);
     for (int k = 1; k < n && !rc; k++) {
-        char *o = cJSON_PrintUnformatted(cJSON_GetObjectItemCaseSensitive(parts[k].root, "order"));
-        const char *v0 = str_of(parts[0].root, "version"), *vk = str_of(parts[k].root, "version");
-        const char *s0 = str_of(parts[0].root, "scene"), *sk = str_of(parts[k].root, "scene");
-        const char *p0 = str_of(parts[0].root, "plan"), *pk = str_of(parts[k].root, "plan");
+        char *o = cJSON_PrintUnformatted(schema_get(parts[k].root, SK_ORDER));
+        const cJSON *r0 = parts[0].root, *rk = parts[k].root;
+        const char *v0 = schema_get_string(r0, SK_VERSION), *vk = schema_get_string(rk, SK_VERSION);
+        const char *s0 = schema_get_string(r0, SK_SCENE), *sk = schema_get_string(rk, SK_SCENE);
+        const char *p0 = schema_get_string(r0, SK_PLAN), *pk = schema_get_string(rk, SK_PLAN);
         if (!o || !order0 || strcmp(o, order0) || !v0 || !vk || strcmp(v0, vk) || !s0 || !sk ||
             strcmp(s0, sk) || !p0 || !pk || strcmp(p0, pk))
             rc = err_fail(err, "%s/%s and %s/%s are not shards of one run (other scene "
@@ -480,7 +450,7 @@ int merge_scene(const char *out, const char *stem, int n, const char *ffmpeg, in
     char name[96];
     for (int k = 0; k < n && !rc; k++) {
         snprintf(name, sizeof name, "summary.shard-%d-of-%d.json", k + 1, n);
-        parts[k].fd = open_folder(st.root_fd, parts[k].folder);
+        parts[k].fd = fs_open_folder(st.root_fd, parts[k].folder);
         if (parts[k].fd < 0)
             rc = err_fail(err, "%s/%s: cannot open: %s", out, parts[k].folder, strerror(errno));
         if (!rc)
@@ -494,11 +464,11 @@ int merge_scene(const char *out, const char *stem, int n, const char *ffmpeg, in
     cJSON *root = NULL;
     if (!rc) {
         root = cJSON_CreateObject();
-        static const char *const head[] = {"version", "scene", "scene_note"};
+        static const enum schema_key head[] = {SK_VERSION, SK_SCENE, SK_SCENE_NOTE};
         for (int i = 0; i < 3; i++)
-            if (str_of(parts[0].root, head[i]))
-                cJSON_AddStringToObject(root, head[i], str_of(parts[0].root, head[i]));
-        cJSON *items = cJSON_AddArrayToObject(root, "items");
+            if (schema_get_string(parts[0].root, head[i]))
+                schema_put_string(root, head[i], schema_get_string(parts[0].root, head[i]));
+        cJSON *items = schema_put_array(root, SK_ITEMS);
         const cJSON *nm;
         cJSON_ArrayForEach(nm, order) {
             cJSON *e = cJSON_IsString(nm) ? joined_entry(&st, parts, n, nm->valuestring, ffmpeg,

@@ -16,45 +16,12 @@
 #include <unistd.h>
 
 #include "apogee_config.h"
+#include "core/fs.h"
 #include "core/utf8.h"
 #include "output/summary.h"
 #include "png/pngread.h"
 #include "png/pngwrite.h"
 #include "core/mem.h"
-
-/* ---- the page: a string that grows ---- */
-
-
-void page_put_n(struct page *p, const char *s, size_t n)
-{
-    if (n >= p->cap - p->n) {
-        size_t cap = p->cap ? p->cap : 1 << 16;
-        while (n >= cap - p->n)
-            cap *= 2;
-        p->s = mem_realloc(p->s, cap);
-        p->cap = cap;
-    }
-    memcpy(p->s + p->n, s, n);
-    p->n += n;
-    p->s[p->n] = '\0';
-}
-
-void page_put(struct page *p, const char *s)
-{
-    page_put_n(p, s, strlen(s));
-}
-
-void page_putf(struct page *p, const char *fmt, ...)
-{
-    char buf[512];
-    va_list ap;
-    va_start(ap, fmt);
-    int k = vsnprintf(buf, sizeof buf, fmt, ap);
-    va_end(ap);
-    /* Only short, program-made strings come through here. */
-    if (k > 0)
-        page_put_n(p, buf, (size_t)k < sizeof buf ? (size_t)k : sizeof buf - 1);
-}
 
 /* The length of the longest start of s, at most max bytes, that does not
  * cut a UTF-8 sequence. */
@@ -72,7 +39,7 @@ size_t page_utf8_cut(const char *s, size_t len, size_t max)
  * characters and noncharacters replaced (HTML allows none of them), cut to
  * max bytes with an ellipsis, and <>&"' escaped, so it is safe in element
  * content and in a quoted attribute alike. */
-void page_put_text(struct page *p, const char *s, size_t max)
+void page_put_text(struct strbuf *p, const char *s, size_t max)
 {
     size_t len = strnlen(s, max + 8);
     char *raw = mem_malloc(len + 1);
@@ -95,12 +62,12 @@ void page_put_text(struct page *p, const char *s, size_t max)
         case '\'': rep = "&#39;"; break;
         }
         if (rep)
-            page_put(p, rep);
+            strbuf_puts(p, rep);
         else
-            page_put_n(p, &c[i], 1);
+            strbuf_append(p, &c[i], 1);
     }
     if (keep < tl || len > max)
-        page_put(p, "\xE2\x80\xA6"); /* … */
+        strbuf_puts(p, "\xE2\x80\xA6"); /* … */
     free(t);
 }
 
@@ -108,22 +75,22 @@ void page_put_text(struct page *p, const char *s, size_t max)
  * name with spaces, '#', '?', ':' or non-ASCII bytes links to itself and
  * can never become a scheme, a query or another folder. The result needs
  * no HTML escaping. */
-void page_put_url_segment(struct page *p, const char *s)
+void page_put_url_segment(struct strbuf *p, const char *s)
 {
     static const char hex[] = "0123456789ABCDEF";
     for (const unsigned char *c = (const unsigned char *)s; *c; c++) {
         if ((*c >= 'a' && *c <= 'z') || (*c >= 'A' && *c <= 'Z') || (*c >= '0' && *c <= '9') ||
             *c == '-' || *c == '.' || *c == '_' || *c == '~') {
-            page_put_n(p, (const char *)c, 1);
+            strbuf_append(p, (const char *)c, 1);
         } else {
             char e[3] = {'%', hex[*c >> 4], hex[*c & 15]};
-            page_put_n(p, e, 3);
+            strbuf_append(p, e, 3);
         }
     }
 }
 
 /* A relative path (segments joined by '/') as a URL. */
-void page_put_url_path(struct page *p, const char *path)
+void page_put_url_path(struct strbuf *p, const char *path)
 {
     char seg[1024];
     for (const char *s = path;;) {
@@ -132,12 +99,12 @@ void page_put_url_path(struct page *p, const char *path)
         page_put_url_segment(p, seg);
         if (!s[k])
             break;
-        page_put(p, "/");
+        strbuf_puts(p, "/");
         s += k + 1;
     }
 }
 
-static void put_base64(struct page *p, const unsigned char *d, size_t n)
+static void put_base64(struct strbuf *p, const unsigned char *d, size_t n)
 {
     static const char a[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
     char q[4];
@@ -151,60 +118,31 @@ static void put_base64(struct page *p, const unsigned char *d, size_t n)
         q[1] = a[v >> 12 & 63];
         q[2] = i + 1 < n ? a[v >> 6 & 63] : '=';
         q[3] = i + 2 < n ? a[v & 63] : '=';
-        page_put_n(p, q, 4);
+        strbuf_append(p, q, 4);
     }
 }
 
 /* ---- reading: files, JSON ---- */
 
-/* The whole regular file dir/rel, NUL-terminated, if it is at most max
- * bytes; NULL with err (errno kept for a caller that asks about ENOENT). */
-static char *read_file(int dir, const char *rel, const char *shown, size_t max,
-                       struct ap_err *err)
-{
-    int fd = openat(dir, rel, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
-    if (fd < 0) {
-        int e = errno;
-        err_fail(err, "%s: cannot open: %s", shown, strerror(e));
-        errno = e;
-        return NULL;
-    }
-    struct stat sb;
-    if (fstat(fd, &sb) || !S_ISREG(sb.st_mode) || (size_t)sb.st_size > max) {
-        if (S_ISREG(sb.st_mode) && (size_t)sb.st_size > max)
-            err_fail(err, "%s: %lld bytes, more than the gallery reads (%zu MiB)", shown,
-                    (long long)sb.st_size, max >> 20);
-        else
-            err_fail(err, "%s: not a regular file", shown);
-        close(fd);
-        errno = EINVAL;
-        return NULL;
-    }
-    size_t size = (size_t)sb.st_size, got = 0;
-    char *text = mem_malloc(size + 1);
-    while (got < size) {
-        ssize_t k = read(fd, text + got, size - got);
-        if (k < 0 && errno == EINTR)
-            continue;
-        if (k <= 0) {
-            err_fail(err, "%s: cannot read: %s", shown, k < 0 ? strerror(errno) : "it shrank");
-            free(text);
-            close(fd);
-            errno = EIO;
-            return NULL;
-        }
-        got += (size_t)k;
-    }
-    close(fd);
-    text[size] = '\0';
-    return text;
-}
-
 cJSON *page_read_json(int dir, const char *rel, const char *shown, struct ap_err *err)
 {
-    char *text = read_file(dir, rel, shown, MAX_JSON_BYTES, err);
-    if (!text)
+    char *text;
+    size_t len;
+    int rc = fs_slurp(dir, rel, MAX_JSON_BYTES, &text, &len);
+    if (rc) {
+        int e = errno;
+        if (rc == -1)
+            err_fail(err, "%s: cannot open: %s", shown, strerror(e));
+        else if (e == EFBIG)
+            err_fail(err, "%s: %zu bytes, more than the gallery reads (%zu MiB)", shown, len,
+                     MAX_JSON_BYTES >> 20);
+        else if (e == EINVAL)
+            err_fail(err, "%s: not a regular file", shown);
+        else
+            err_fail(err, "%s: cannot read: %s", shown, strerror(e));
+        errno = rc == -1 ? e : e == EFBIG || e == EINVAL ? EINVAL : EIO;
         return NULL;
+    }
     if (!summary_json_small(text, strlen(text))) {
         free(text);
         err_fail(err, "%s: more than %d values: not a file that apogee wrote", shown,
@@ -218,36 +156,6 @@ cJSON *page_read_json(int dir, const char *rel, const char *shown, struct ap_err
         err_fail(err, "%s: not valid JSON", shown);
     }
     return root;
-}
-
-const char *page_json_str(const cJSON *o, const char *key)
-{
-    const cJSON *v = cJSON_GetObjectItemCaseSensitive(o, key);
-    return cJSON_IsString(v) ? v->valuestring : NULL;
-}
-
-/* A name that is one entry of its folder: no '/', not "." or "..", no
- * hidden file. Anything else in a summary's "files" is shown, not linked. */
-int page_plain_name(const char *s)
-{
-    return s && s[0] && s[0] != '.' && !strchr(s, '/') && strlen(s) < 256;
-}
-
-/* A relative path of plain names, as compare.json's diff images are. */
-int page_plain_path(const char *s)
-{
-    if (!s || !*s || strlen(s) >= 1024)
-        return 0;
-    char seg[1024];
-    for (;;) {
-        size_t k = strcspn(s, "/");
-        snprintf(seg, sizeof seg, "%.*s", (int)k, s);
-        if (!page_plain_name(seg))
-            return 0;
-        if (!s[k])
-            return 1;
-        s += k + 1;
-    }
 }
 
 /* S_IFREG or S_IFDIR for dir/rel (never through a symlink), else 0. */
@@ -354,17 +262,17 @@ static int thumb_png(int dir, const char *rel, const char *shown, unsigned char 
 }
 
 /* A box where a thumbnail would be, saying why there is none. */
-void page_put_placeholder(struct page *p, const char *why)
+void page_put_placeholder(struct strbuf *p, const char *why)
 {
-    page_put(p, "<div class=\"ph\">");
+    strbuf_puts(p, "<div class=\"ph\">");
     page_put_text(p, why, MAX_TEXT * 2);
-    page_put(p, "</div>");
+    strbuf_puts(p, "</div>");
 }
 
 /* The thumbnail of dir/rel as an <img> inside a link to href (a URL
  * already encoded) or, when the image cannot be read, a placeholder with
  * the reason: never an <img> a browser would show broken. */
-void page_put_thumb(struct page *p, int dir, const char *rel, const char *shown,
+void page_put_thumb(struct strbuf *p, int dir, const char *rel, const char *shown,
                       const char *href, const char *alt)
 {
     unsigned char *png;
@@ -377,13 +285,13 @@ void page_put_thumb(struct page *p, int dir, const char *rel, const char *shown,
         page_put_placeholder(p, why);
         return;
     }
-    page_put(p, "<a href=\"");
-    page_put(p, href);
-    page_putf(p, "\"><img width=\"%d\" height=\"%d\" alt=\"", w, h);
+    strbuf_puts(p, "<a href=\"");
+    strbuf_puts(p, href);
+    strbuf_printf(p, "\"><img width=\"%d\" height=\"%d\" alt=\"", w, h);
     page_put_text(p, alt, MAX_ALT);
-    page_put(p, "\" src=\"data:image/png;base64,");
+    strbuf_puts(p, "\" src=\"data:image/png;base64,");
     put_base64(p, png, size);
-    page_put(p, "\"></a>");
+    strbuf_puts(p, "\"></a>");
     free(png);
 }
 
@@ -393,19 +301,19 @@ void page_put_thumb(struct page *p, int dir, const char *rel, const char *shown,
  * digits, a list as its first few entries and its length, a record as its
  * first few fields. Depth and counts are capped, so any JSON gives a few
  * hundred bytes at most. */
-void page_value_text(struct page *t, const cJSON *v, int depth)
+void page_value_text(struct strbuf *t, const cJSON *v, int depth)
 {
     if (cJSON_IsNumber(v)) {
-        page_putf(t, "%.6g", v->valuedouble);
+        strbuf_printf(t, "%.6g", v->valuedouble);
     } else if (cJSON_IsNull(v)) {
-        page_put(t, "\xE2\x80\x94"); /* —: none, e.g. a flight that never lands */
+        strbuf_puts(t, "\xE2\x80\x94"); /* —: none, e.g. a flight that never lands */
     } else if (cJSON_IsBool(v)) {
-        page_put(t, cJSON_IsTrue(v) ? "true" : "false");
+        strbuf_puts(t, cJSON_IsTrue(v) ? "true" : "false");
     } else if (cJSON_IsString(v)) {
         size_t len = strlen(v->valuestring), keep = page_utf8_cut(v->valuestring, len, 60);
-        page_put_n(t, v->valuestring, keep);
+        strbuf_append(t, v->valuestring, keep);
         if (keep < len)
-            page_put(t, "\xE2\x80\xA6");
+            strbuf_puts(t, "\xE2\x80\xA6");
     } else if (cJSON_IsArray(v) || cJSON_IsObject(v)) {
         int obj = cJSON_IsObject(v), n = cJSON_GetArraySize(v);
         /* Records show fewer entries: each is long. */
@@ -413,47 +321,47 @@ void page_value_text(struct page *t, const cJSON *v, int depth)
         if (obj)
             first = depth ? 4 : 8;
         if (depth >= 2) {
-            page_putf(t, obj ? "{%d field%s}" : "[%d value%s]", n, n == 1 ? "" : "s");
+            strbuf_printf(t, obj ? "{%d field%s}" : "[%d value%s]", n, n == 1 ? "" : "s");
             return;
         }
-        page_put(t, obj ? "{" : "[");
+        strbuf_puts(t, obj ? "{" : "[");
         int i = 0;
         for (const cJSON *e = v->child; e && i < first; e = e->next, i++) {
             if (i)
-                page_put(t, ", ");
+                strbuf_puts(t, ", ");
             if (obj && e->string) {
                 size_t len = strlen(e->string);
-                page_put_n(t, e->string, page_utf8_cut(e->string, len, 30));
-                page_put(t, " ");
+                strbuf_append(t, e->string, page_utf8_cut(e->string, len, 30));
+                strbuf_puts(t, " ");
             }
             page_value_text(t, e, depth + 1);
         }
         if (n > first)
-            page_put(t, ", \xE2\x80\xA6");
-        page_put(t, obj ? "}" : "]");
+            strbuf_puts(t, ", \xE2\x80\xA6");
+        strbuf_puts(t, obj ? "}" : "]");
         if (n > first)
-            page_putf(t, " (%d %s)", n,
-                 obj ? "fields" : cJSON_IsObject(v->child) ? "records" : "values");
+            strbuf_printf(t, obj ? " (%d fields)" : cJSON_IsObject(v->child) ? " (%d records)"
+                                                                           : " (%d values)", n);
     } else {
-        page_put(t, "?");
+        strbuf_puts(t, "?");
     }
 }
 
 /* A caption and a table of an object's members, or a note when it is not
  * an object. Short entries go two to a row, so a task of fifteen keys does
  * not make a card twice as tall as the rest. */
-void page_put_table(struct page *p, const char *caption, const cJSON *o)
+void page_put_table(struct strbuf *p, const char *caption, const cJSON *o)
 {
     if (!o)
         return;
     if (!cJSON_IsObject(o)) {
-        page_putf(p, "<p class=\"note\">%s: not an object in summary.json</p>", caption);
+        strbuf_printf(p, "<p class=\"note\">%s: not an object in summary.json</p>", caption);
         return;
     }
     int n = cJSON_GetArraySize(o), shown = n < MAX_ROWS ? n : MAX_ROWS;
     if (!n)
         return;
-    struct page *val = mem_calloc((size_t)shown, sizeof *val);
+    struct strbuf *val = mem_calloc((size_t)shown, sizeof *val);
     const cJSON *e = o->child;
     int pairs = 2;
     for (int i = 0; i < shown && e; i++, e = e->next) {
@@ -461,23 +369,23 @@ void page_put_table(struct page *p, const char *caption, const cJSON *o)
         if (val[i].n > 12 || !e->string || strlen(e->string) > 12)
             pairs = 1;
     }
-    page_putf(p, "<table class=\"kv\"><caption>%s</caption>", caption);
+    strbuf_printf(p, "<table class=\"kv\"><caption>%s</caption>", caption);
     e = o->child;
     for (int i = 0; i < shown && e; i++, e = e->next) {
         if (i % pairs == 0)
-            page_put(p, "<tr>");
-        page_put(p, "<th>");
+            strbuf_puts(p, "<tr>");
+        strbuf_puts(p, "<th>");
         page_put_text(p, e->string ? e->string : "?", 60);
-        page_put(p, "</th><td>");
+        strbuf_puts(p, "</th><td>");
         page_put_text(p, val[i].s ? val[i].s : "", MAX_VALUE);
-        page_put(p, "</td>");
+        strbuf_puts(p, "</td>");
         if (i % pairs == pairs - 1 || i == shown - 1)
-            page_put(p, "</tr>");
+            strbuf_puts(p, "</tr>");
     }
     if (n > shown)
-        page_putf(p, "<tr><th></th><td colspan=\"%d\">\xE2\x80\xA6 and %d more</td></tr>",
+        strbuf_printf(p, "<tr><th></th><td colspan=\"%d\">\xE2\x80\xA6 and %d more</td></tr>",
              2 * pairs - 1, n - shown);
-    page_put(p, "</table>");
+    strbuf_puts(p, "</table>");
     for (int i = 0; i < shown; i++)
         free(val[i].s);
     free(val);

@@ -1,5 +1,5 @@
-/* The gallery's page as it is built (gallery.c writes it): a string that
- * grows, text and URLs escaped for HTML, the untrusted JSON read with
+/* The gallery's page as it is built (gallery.c writes it) in a strbuf:
+ * text and URLs escaped for HTML, the untrusted JSON read with
  * bounds, thumbnails as data: PNGs, and values as tables. Private to
  * src/output/gallery*.c.
  */
@@ -10,6 +10,7 @@
 #include <stddef.h>
 
 #include "core/err.h"
+#include "core/strbuf.h"
 
 /* A thumbnail fits this box; three cards side by side on a laptop screen. */
 enum { THUMB_W = 360, THUMB_H = 260 };
@@ -29,18 +30,6 @@ enum {
     MAX_DIFF_ROWS = 20, /* rows of one changed item's table of files */
 };
 
-/* The page as it grows: s[0..n), cap allocated. */
-struct page {
-    char *s;
-    size_t n, cap;
-};
-
-void page_put_n(struct page *p, const char *s, size_t n);
-
-void page_put(struct page *p, const char *s);
-
-void page_putf(struct page *p, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-
 /* The length of the longest start of s, at most max bytes, that does not
  * cut a UTF-8 sequence. */
 size_t page_utf8_cut(const char *s, size_t len, size_t max);
@@ -49,27 +38,18 @@ size_t page_utf8_cut(const char *s, size_t len, size_t max);
  * characters and noncharacters replaced (HTML allows none of them), cut to
  * max bytes with an ellipsis, and <>&"' escaped, so it is safe in element
  * content and in a quoted attribute alike. */
-void page_put_text(struct page *p, const char *s, size_t max);
+void page_put_text(struct strbuf *p, const char *s, size_t max);
 
 /* A path segment in a URL: every byte but the unreserved ones as %XX, so a
  * name with spaces, '#', '?', ':' or non-ASCII bytes links to itself and
  * can never become a scheme, a query or another folder. The result needs
  * no HTML escaping. */
-void page_put_url_segment(struct page *p, const char *s);
+void page_put_url_segment(struct strbuf *p, const char *s);
 
 /* A relative path (segments joined by '/') as a URL. */
-void page_put_url_path(struct page *p, const char *path);
+void page_put_url_path(struct strbuf *p, const char *path);
 
 cJSON *page_read_json(int dir, const char *rel, const char *shown, struct ap_err *err);
-
-const char *page_json_str(const cJSON *o, const char *key);
-
-/* A name that is one entry of its folder: no '/', not "." or "..", no
- * hidden file. Anything else in a summary's "files" is shown, not linked. */
-int page_plain_name(const char *s);
-
-/* A relative path of plain names, as compare.json's diff images are. */
-int page_plain_path(const char *s);
 
 /* S_IFREG or S_IFDIR for dir/rel (never through a symlink), else 0. */
 int page_entry_type(int dir, const char *rel);
@@ -77,23 +57,23 @@ int page_entry_type(int dir, const char *rel);
 int page_ends_with(const char *s, const char *tail);
 
 /* A box where a thumbnail would be, saying why there is none. */
-void page_put_placeholder(struct page *p, const char *why);
+void page_put_placeholder(struct strbuf *p, const char *why);
 
 /* The thumbnail of dir/rel as an <img> inside a link to href (a URL
  * already encoded) or, when the image cannot be read, a placeholder with
  * the reason: never an <img> a browser would show broken. */
-void page_put_thumb(struct page *p, int dir, const char *rel, const char *shown,
+void page_put_thumb(struct strbuf *p, int dir, const char *rel, const char *shown,
                       const char *href, const char *alt);
 
 /* v as short plain text into t (escaped later): numbers to 6 significant
  * digits, a list as its first few entries and its length, a record as its
  * first few fields. Depth and counts are capped, so any JSON gives a few
  * hundred bytes at most. */
-void page_value_text(struct page *t, const cJSON *v, int depth);
+void page_value_text(struct strbuf *t, const cJSON *v, int depth);
 
 /* A caption and a table of an object's members, or a note when it is not
  * an object. Short entries go two to a row, so a task of fifteen keys does
  * not make a card twice as tall as the rest. */
-void page_put_table(struct page *p, const char *caption, const cJSON *o);
+void page_put_table(struct strbuf *p, const char *caption, const cJSON *o);
 
 #endif

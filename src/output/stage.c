@@ -1,7 +1,9 @@
 /* A scene's output folder, written privately and swapped in whole. */
 #define _GNU_SOURCE /* renameat2, RENAME_EXCHANGE */
 #include "output/stage.h"
+#include "core/fs.h"
 #include "core/mem.h"
+#include "output/schema.h"
 
 #include <dirent.h>
 #include <errno.h>
@@ -91,7 +93,7 @@ static int mkdir_p(const char *path, struct ap_err *err)
  * DIR with its own descriptor, or NULL. */
 static DIR *open_dir(int parent, const char *name)
 {
-    int fd = openat(parent, name, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+    int fd = fs_open_folder(parent, name);
     DIR *d = fd >= 0 ? fdopendir(fd) : NULL;
     if (!d && fd >= 0)
         close(fd);
@@ -241,7 +243,7 @@ static long leftover_pid(const char *entry, const char *stem, int *old)
  * member; one written with JSON escapes is not compared, and stays. */
 static int leftover_ours(int fd, const char *stem)
 {
-    int in = openat(fd, "summary.json", O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+    int in = fs_open_file(fd, "summary.json");
     if (in < 0)
         return errno == ENOENT;
     char buf[8192];
@@ -250,10 +252,12 @@ static int leftover_ours(int fd, const char *stem)
     if (n <= 0)
         return 1; /* empty: not a finished run's */
     buf[n] = 0;
-    char *p = strstr(buf, "\"scene\"");
+    char key[32];
+    snprintf(key, sizeof key, "\"%s\"", schema_key(SK_SCENE));
+    char *p = strstr(buf, key);
     if (!p)
         return 0;
-    p += 7;
+    p += strlen(key);
     while (*p == ' ' || *p == '\t' || *p == '\n' || *p == '\r' || *p == ':')
         p++;
     if (*p++ != '"')
@@ -295,7 +299,7 @@ static void clean_leftovers(struct stage *st, int locked)
                 unlinkat(st->root_fd, e->d_name, 0);
             continue;
         }
-        int fd = openat(st->root_fd, e->d_name, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+        int fd = fs_open_folder(st->root_fd, e->d_name);
         if (fd < 0)
             continue;
         if (leftover_ours(fd, st->stem) && flock(fd, LOCK_EX | LOCK_NB) == 0) {
@@ -375,7 +379,7 @@ static int open_real(int dirfd, const char *stem, const char *shown, int *out,
     if (!S_ISDIR(sb.st_mode))
         return err_fail(err, "%s: exists and is not a folder; move it away or choose another "
                        "--out", shown);
-    int fd = openat(dirfd, stem, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+    int fd = fs_open_folder(dirfd, stem);
     if (fd < 0)
         return err_fail(err, "%s: cannot open the folder: %s", shown, strerror(errno));
     if (!replaceable(fd)) {
@@ -524,7 +528,7 @@ int stage_open(struct stage *st, const char *root, const char *stem, int no_wait
     remove_tree(st->root_fd, st->tmp); /* this pid's, from a run long gone */
     if (mkdirat(st->root_fd, st->tmp, 0700) != 0)
         return err_fail(err, "%s/%s: cannot create folder: %s", root, st->tmp, strerror(errno));
-    st->fd = openat(st->root_fd, st->tmp, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+    st->fd = fs_open_folder(st->root_fd, st->tmp);
     if (st->fd < 0)
         return err_fail(err, "%s/%s: cannot open the folder: %s", root, st->tmp,
                        strerror(errno));
@@ -560,7 +564,7 @@ int stage_mkdir(struct stage *st, const char *rel, struct ap_err *err)
  * descriptor, or -1 with err naming the file's real path. */
 static int stage_create(struct stage *st, const char *rel, struct ap_err *err)
 {
-    int fd = openat(st->fd, rel, O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+    int fd = fs_create(st->fd, rel);
     if (fd < 0) {
         char shown[4400];
         err_fail(err, "%s: cannot create: %s", stage_shown(st, rel, shown, sizeof shown),
@@ -601,10 +605,10 @@ int stage_write(struct stage *st, const char *rel, const void *data, size_t len,
 /* Copy src_dir/name to dst_dir/name byte for byte (where links fail). */
 static int copy_file(int src_dir, int dst_dir, const char *name)
 {
-    int in = openat(src_dir, name, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+    int in = fs_open_file(src_dir, name);
     if (in < 0)
         return -1;
-    int out = openat(dst_dir, name, O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+    int out = fs_create(dst_dir, name);
     int rc = out < 0 ? -1 : 0;
     char buf[65536];
     ssize_t k;
@@ -646,7 +650,7 @@ static int keep_tree(int src_dir, int dst_dir, const char *name)
             break;
         }
         DIR *d = open_dir(from, at);
-        int to = openat(into, at, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+        int to = fs_open_folder(into, at);
         if (!d || to < 0) {
             if (d)
                 closedir(d);
@@ -714,30 +718,12 @@ char *stage_old_summary(struct stage *st, size_t max)
 {
     if (st->old_fd < 0)
         return NULL;
-    int fd = openat(st->old_fd, "summary.json", O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
-    if (fd < 0)
+    char *text;
+    size_t len;
+    int rc = fs_slurp(st->old_fd, "summary.json", max, &text, &len);
+    if (rc == -1)
         return NULL;
-    struct stat sb;
-    if (fstat(fd, &sb) != 0 || !S_ISREG(sb.st_mode) || (size_t)sb.st_size > max) {
-        close(fd);
-        return mem_strdup(""); /* not a summary this scene writes */
-    }
-    size_t cap = 65536, len = 0;
-    char *buf = mem_malloc(cap);
-    ssize_t k;
-    while ((k = read(fd, buf + len, cap - len - 1)) > 0) {
-        len += (size_t)k;
-        if (len > max) { /* grew while read */
-            close(fd);
-            buf[0] = 0;
-            return buf;
-        }
-        if (cap - len < 2)
-            buf = mem_realloc(buf, cap *= 2);
-    }
-    close(fd);
-    buf[len] = 0;
-    return buf;
+    return rc ? mem_strdup("") : text; /* "": not a summary this scene writes */
 }
 
 /* The process's umask from /proc (Linux 4.7 and later), else 022. */

@@ -17,39 +17,12 @@
 #include <unistd.h>
 
 #include "apogee_config.h"
+#include "core/fs.h"
 #include "core/utf8.h"
 #include "core/sha256.h"
+#include "output/schema.h"
 #include "output/stage.h"
 #include "core/mem.h"
-
-/* v as JSON: the shortest decimal that reads back as the same double
- * (cJSON's own printing accepts one that is an ulp off), null when not
- * finite. */
-cJSON *summary_json_number(double v)
-{
-    if (!isfinite(v))
-        return cJSON_CreateNull();
-    char buf[40];
-    for (int digits = 15; digits <= 17; digits++) {
-        snprintf(buf, sizeof buf, "%.*g", digits, v);
-        if (strtod(buf, NULL) == v)
-            break;
-    }
-    return cJSON_CreateRaw(buf);
-}
-
-static cJSON *json_numbers(const double *v, int n)
-{
-    cJSON *a = cJSON_CreateArray();
-    for (int i = 0; i < n; i++)
-        cJSON_AddItemToArray(a, summary_json_number(v[i]));
-    return a;
-}
-
-static void json_add_number(cJSON *o, const char *name, double v)
-{
-    cJSON_AddItemToObject(o, name, summary_json_number(v));
-}
 
 static cJSON *params_json(const struct item *it)
 {
@@ -59,7 +32,7 @@ static cJSON *params_json(const struct item *it)
         const struct param_value *v = &it->params.v[i];
         if (m->keys[i].kind == KEY_LIST || (m->keys[i].kind == KEY_REAL && v->list))
             cJSON_AddItemToObject(o, m->keys[i].name,
-                                  json_numbers(v->list, (int)v->n));
+                                  schema_numbers(v->list, (int)v->n));
         else if (m->keys[i].kind == KEY_CHOICE)
         {
             char word[KEY_WORD_MAX];
@@ -67,9 +40,9 @@ static cJSON *params_json(const struct item *it)
                                     task_key_choice(&m->keys[i], (int)v->x, word));
         }
         else if ((m->keys[i].flags & KEY_AUTO) && v->line == 0)
-            cJSON_AddStringToObject(o, m->keys[i].name, "auto");
+            cJSON_AddStringToObject(o, m->keys[i].name, schema_word(SW_AUTO));
         else
-            json_add_number(o, m->keys[i].name, v->x);
+            cJSON_AddItemToObject(o, m->keys[i].name, schema_number(v->x));
     }
     return o;
 }
@@ -77,14 +50,15 @@ static cJSON *params_json(const struct item *it)
 static cJSON *quantity_json(const struct quantity *e)
 {
     if (e->kind == Q_NUMBER)
-        return summary_json_number(e->value);
+        return schema_number(e->value);
     if (e->kind == Q_LIST)
-        return json_numbers(e->list, (int)e->n);
+        return schema_numbers(e->list, (int)e->n);
     cJSON *list = cJSON_CreateArray();
     for (size_t k = 0; k < e->n; k++) {
         cJSON *rec = cJSON_CreateObject();
         for (int f = 0; f < e->records[k].n; f++)
-            json_add_number(rec, e->records[k].names[f], e->records[k].values[f]);
+            cJSON_AddItemToObject(rec, e->records[k].names[f],
+                                  schema_number(e->records[k].values[f]));
         cJSON_AddItemToArray(list, rec);
     }
     return list;
@@ -103,7 +77,7 @@ static const struct quantity *find_quantity(const struct quantities *q, const ch
 static void add_errors(cJSON *o, cJSON *errors)
 {
     if (errors->child)
-        cJSON_AddItemToObject(o, "error", errors);
+        schema_put(o, SK_ERROR, errors);
     else
         cJSON_Delete(errors);
 }
@@ -112,20 +86,19 @@ static void add_errors(cJSON *o, cJSON *errors)
  * order of the quantities' arrays. */
 static cJSON *sweep_json(const struct item *it)
 {
-    static const char *const modes[] = {"overlay", "panels", "separate", "frames"};
     cJSON *o = cJSON_CreateObject();
-    cJSON_AddStringToObject(o, "mode", modes[it->sweep.mode]);
-    cJSON *keys = cJSON_AddArrayToObject(o, "keys");
+    schema_put_word(o, SK_MODE, (enum schema_word)(SW_OVERLAY + it->sweep.mode));
+    cJSON *keys = schema_put_array(o, SK_KEYS);
     for (int j = 0; j < it->sweep.nkeys; j++)
         cJSON_AddItemToArray(keys, cJSON_CreateString(it->task->keys[it->sweep.key[j]].name));
-    cJSON *vals = cJSON_AddArrayToObject(o, "values");
+    cJSON *vals = schema_put_array(o, SK_VALUES);
     for (size_t i = 0; i < it->sweep.count; i++) {
         double v[SWEEP_MAX_KEYS];
         for (int j = 0; j < it->sweep.nkeys; j++)
             v[j] = scene_sweep_value(it, i, j);
         cJSON_AddItemToArray(vals, it->sweep.nkeys == 1
-                                       ? summary_json_number(v[0])
-                                       : json_numbers(v, it->sweep.nkeys));
+                                       ? schema_number(v[0])
+                                       : schema_numbers(v, it->sweep.nkeys));
     }
     return o;
 }
@@ -133,7 +106,7 @@ static cJSON *sweep_json(const struct item *it)
 /* SHA-256 of the regular file rel in folder dir, as hex; 0, or -1. */
 static int hash_file(int dir, const char *rel, char hex[65])
 {
-    int fd = openat(dir, rel, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+    int fd = fs_open_file(dir, rel);
     if (fd < 0)
         return -1;
     struct sha256 s;
@@ -185,7 +158,7 @@ static void hash_line(struct sha256 *s, const char h[64], const char *name)
  * lists it is not up to date. */
 static int hash_folder(int dir, const char *rel, char hex[65])
 {
-    int fd = openat(dir, rel, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+    int fd = fs_open_folder(dir, rel);
     DIR *d = fd < 0 ? NULL : fdopendir(fd);
     if (!d) {
         if (fd >= 0)
@@ -235,7 +208,7 @@ int summary_hash(int dir, const char *rel, char hex[65])
  * name, read back from the stage as written. */
 static void add_hashes(cJSON *o, const cJSON *files, const struct stage *st)
 {
-    cJSON *h = cJSON_AddObjectToObject(o, "sha256");
+    cJSON *h = schema_put_object(o, SK_SHA256);
     const cJSON *f;
     cJSON_ArrayForEach(f, files) {
         char hex[65];
@@ -249,54 +222,56 @@ static void add_hashes(cJSON *o, const cJSON *files, const struct stage *st)
  * figure's arrows (path, kind, time, base and tip in px, magnitude). */
 static void add_vectors(cJSON *o, const struct layout_report *rep)
 {
-    static const char *const names[SCALE_COUNT] = {"velocity", "acceleration", "force"};
+    static const enum schema_key names[SCALE_COUNT] = {SK_VELOCITY, SK_ACCELERATION, SK_FORCE};
     cJSON *v = NULL, *scales = NULL;
     for (int k = 0; k < SCALE_COUNT; k++) {
         if (!(rep->arrow_value[k] > 0))
             continue;
         if (!v) {
-            v = cJSON_AddObjectToObject(o, "vectors");
-            scales = cJSON_AddObjectToObject(v, "scales");
+            v = schema_put_object(o, SK_VECTORS);
+            scales = schema_put_object(v, SK_SCALES);
         }
-        cJSON *s = cJSON_AddObjectToObject(scales, names[k]);
-        json_add_number(s, "value", rep->arrow_value[k]);
-        json_add_number(s, "px_per_unit", rep->arrow_px[k]);
-        cJSON_AddStringToObject(s, "unit", plot_scale_unit_ascii[k]);
+        cJSON *s = schema_put_object(scales, names[k]);
+        schema_put_number(s, SK_VALUE, rep->arrow_value[k]);
+        schema_put_number(s, SK_PX_PER_UNIT, rep->arrow_px[k]);
+        schema_put_string(s, SK_UNIT, plot_scale_unit_ascii[k]);
     }
     if (!v)
         return;
     /* Each kind's colour. */
-    cJSON *colors = cJSON_AddObjectToObject(v, "colors");
+    cJSON *colors = schema_put_object(v, SK_COLORS);
     for (int k = 0; k < ARROW_COUNT; k++) {
         const struct rgba *c = &plot_arrow_kinds[k].color;
         int rgb[3] = {(int)lround(c->r * 255), (int)lround(c->g * 255), (int)lround(c->b * 255)};
         cJSON_AddItemToObject(colors, plot_arrow_kinds[k].name, cJSON_CreateIntArray(rgb, 3));
     }
-    cJSON *arrows = cJSON_AddArrayToObject(v, "arrows");
+    cJSON *arrows = schema_put_array(v, SK_ARROWS);
     for (size_t i = 0; i < rep->arrows.n; i++) {
         const struct layout_arrow *a = &rep->arrows.v[i];
         cJSON *aj = cJSON_CreateObject();
-        cJSON_AddStringToObject(aj, "series", a->series);
-        cJSON_AddStringToObject(aj, "kind", plot_arrow_kinds[a->kind].name);
-        json_add_number(aj, "t", a->t);
+        schema_put_string(aj, SK_SERIES, a->series);
+        schema_put_string(aj, SK_KIND, plot_arrow_kinds[a->kind].name);
+        schema_put_number(aj, SK_T, a->t);
         double from[2] = {a->x0, a->y0}, to[2] = {a->x1, a->y1};
-        cJSON_AddItemToObject(aj, "from_px", json_numbers(from, 2));
-        cJSON_AddItemToObject(aj, "to_px", json_numbers(to, 2));
-        json_add_number(aj, "magnitude", a->magnitude);
+        schema_put_numbers(aj, SK_FROM_PX, from, 2);
+        schema_put_numbers(aj, SK_TO_PX, to, 2);
+        schema_put_number(aj, SK_MAGNITUDE, a->magnitude);
         cJSON_AddItemToArray(arrows, aj);
     }
 }
 
-static cJSON *item_json(const struct item_result *r, const struct stage *st)
+/* An item's first members: what it is, its files and their hashes, its
+ * alternative text, and the picture: pixels, their resolution and the
+ * page of a vector file. */
+static void item_head(cJSON *o, const struct item_result *r, const struct stage *st)
 {
     const struct item *it = r->item;
-    cJSON *o = cJSON_CreateObject();
-    cJSON_AddStringToObject(o, "name", it->name);
-    cJSON_AddStringToObject(o, "kind", it->kind == ITEM_FIGURE ? "figure" : "animation");
-    json_add_number(o, "task", it->task->number);
-    cJSON_AddStringToObject(o, "model", it->task->name);
-    cJSON_AddStringToObject(o, "inputs", r->inputs);
-    cJSON *files = cJSON_AddArrayToObject(o, "files");
+    schema_put_string(o, SK_NAME, it->name);
+    schema_put_word(o, SK_KIND, it->kind == ITEM_FIGURE ? SW_FIGURE : SW_ANIMATION);
+    schema_put_number(o, SK_TASK, it->task->number);
+    schema_put_string(o, SK_MODEL, it->task->name);
+    schema_put_string(o, SK_INPUTS, r->inputs);
+    cJSON *files = schema_put_array(o, SK_FILES);
     cJSON_AddItemToArray(files, cJSON_CreateString(r->file));
     for (size_t i = 0; i < r->more.n; i++)
         cJSON_AddItemToArray(files, cJSON_CreateString(r->more.v[i]));
@@ -304,168 +279,203 @@ static cJSON *item_json(const struct item_result *r, const struct stage *st)
         cJSON_AddItemToArray(files, cJSON_CreateString(r->csv));
     add_hashes(o, files, st);
     if (r->alt)
-        cJSON_AddStringToObject(o, "alt", r->alt);
-    /* The picture: pixels, their resolution and the page of a vector file. */
+        schema_put_string(o, SK_ALT, r->alt);
     double size[2] = {it->opts.width, it->opts.height}, page[2];
     scene_page_pt(&it->opts, page);
-    cJSON_AddItemToObject(o, "size_px", json_numbers(size, 2));
-    json_add_number(o, "dpi", it->opts.dpi);
-    cJSON_AddItemToObject(o, "page_pt", json_numbers(page, 2));
-    if (it->kind == ITEM_ANIMATION) {
-        int frames = it->sweep.nkeys && it->sweep.mode == SWEEP_FRAMES ? (int)it->sweep.count
-                                                                       : it->frames;
-        json_add_number(o, "frames", frames);
-        json_add_number(o, "fps", it->fps);
-        /* Frame i shows the motion at min(i frame_dt, t_end), the last at
-         * t_end: what a text's or marker's reveal time "t" is read against. */
-        if (it->sweep.mode != SWEEP_FRAMES && r->frame_dt > 0 && isfinite(r->t_end)) {
-            json_add_number(o, "t_end", r->t_end);
-            json_add_number(o, "frame_dt", r->frame_dt);
-        }
-        /* The video keys, where given: what a shard's join needs to make
-         * the videos (without a video key, --merge --video makes MP4s). */
-        if (it->video_line) {
-            cJSON *v = cJSON_AddArrayToObject(o, "video");
-            for (int k = 0; k < VIDEO_COUNT; k++)
-                if (it->videos & (1u << k))
-                    cJSON_AddItemToArray(v, cJSON_CreateString(scene_video_ext[k]));
-        }
-        if (it->crf >= 0)
-            json_add_number(o, "crf", it->crf);
-        if (!it->keep_frames)
-            cJSON_AddFalseToObject(o, "keep_frames");
+    schema_put_numbers(o, SK_SIZE_PX, size, 2);
+    schema_put_number(o, SK_DPI, it->opts.dpi);
+    schema_put_numbers(o, SK_PAGE_PT, page, 2);
+}
+
+/* An animation's members: frames, their rate and times, its videos. */
+static void item_animation(cJSON *o, const struct item_result *r)
+{
+    const struct item *it = r->item;
+    int frames = it->sweep.nkeys && it->sweep.mode == SWEEP_FRAMES ? (int)it->sweep.count
+                                                                   : it->frames;
+    schema_put_number(o, SK_FRAMES, frames);
+    schema_put_number(o, SK_FPS, it->fps);
+    /* Frame i shows the motion at min(i frame_dt, t_end), the last at
+     * t_end: what a text's or marker's reveal time "t" is read against. */
+    if (it->sweep.mode != SWEEP_FRAMES && r->frame_dt > 0 && isfinite(r->t_end)) {
+        schema_put_number(o, SK_T_END, r->t_end);
+        schema_put_number(o, SK_FRAME_DT, r->frame_dt);
     }
-    cJSON_AddItemToObject(o, "params", params_json(it));
-    if (r->nswept) {
-        /* Each quantity an array, one entry a combination (null where a
-         * combination has none: a flight that does not land). */
-        cJSON *q = cJSON_AddObjectToObject(o, "quantities");
-        cJSON *errors = cJSON_CreateObject();
-        for (size_t c = 0; c < r->nswept; c++)
-            for (size_t i = 0; i < r->swept[c].v.n; i++) {
-                const char *name = r->swept[c].v.v[i].name;
-                if (cJSON_GetObjectItemCaseSensitive(q, name))
-                    continue;
-                cJSON *arr = cJSON_AddArrayToObject(q, name), *earr = cJSON_CreateArray();
-                int any_error = 0;
-                for (size_t d = 0; d < r->nswept; d++) {
-                    const struct quantity *e = find_quantity(&r->swept[d], name);
-                    cJSON_AddItemToArray(arr, e ? quantity_json(e) : cJSON_CreateNull());
-                    int has = e && e->kind == Q_NUMBER && isfinite(e->error);
-                    any_error |= has;
-                    cJSON_AddItemToArray(earr, has ? summary_json_number(e->error)
-                                                   : cJSON_CreateNull());
-                }
-                if (any_error)
-                    cJSON_AddItemToObject(errors, name, earr);
-                else
-                    cJSON_Delete(earr);
-            }
-        add_errors(o, errors);
-        cJSON_AddItemToObject(o, "sweep", sweep_json(it));
-    } else {
-        cJSON *q = cJSON_AddObjectToObject(o, "quantities");
-        cJSON *errors = cJSON_CreateObject();
+    /* The video keys, where given: what a shard's join needs to make
+     * the videos (without a video key, --merge --video makes MP4s). */
+    if (it->video_line) {
+        cJSON *v = schema_put_array(o, SK_VIDEO);
+        for (int k = 0; k < VIDEO_COUNT; k++)
+            if (it->videos & (1u << k))
+                cJSON_AddItemToArray(v, cJSON_CreateString(scene_video_ext[k]));
+    }
+    if (it->crf >= 0)
+        schema_put_number(o, SK_CRF, it->crf);
+    if (!it->keep_frames)
+        schema_put_bool(o, SK_KEEP_FRAMES, 0);
+}
+
+/* "quantities" and "error" (add_errors), and a sweep's "sweep". */
+static void item_quantities(cJSON *o, const struct item_result *r)
+{
+    cJSON *q = schema_put_object(o, SK_QUANTITIES);
+    cJSON *errors = cJSON_CreateObject();
+    if (!r->nswept) {
         for (size_t i = 0; i < r->quantities.v.n; i++) {
             const struct quantity *e = &r->quantities.v.v[i];
             cJSON_AddItemToObject(q, e->name, quantity_json(e));
             if (e->kind == Q_NUMBER && isfinite(e->error))
-                cJSON_AddItemToObject(errors, e->name, summary_json_number(e->error));
+                cJSON_AddItemToObject(errors, e->name, schema_number(e->error));
         }
         add_errors(o, errors);
+        return;
     }
-    cJSON *panels = cJSON_AddArrayToObject(o, "panels");
-    for (size_t i = 0; i < r->report.panels.n; i++) {
-        const struct layout_panel *p = &r->report.panels.v[i];
+    /* Each quantity an array, one entry a combination (null where a
+     * combination has none: a flight that does not land). */
+    for (size_t c = 0; c < r->nswept; c++)
+        for (size_t i = 0; i < r->swept[c].v.n; i++) {
+            const char *name = r->swept[c].v.v[i].name;
+            if (cJSON_GetObjectItemCaseSensitive(q, name))
+                continue;
+            cJSON *arr = cJSON_AddArrayToObject(q, name), *earr = cJSON_CreateArray();
+            int any_error = 0;
+            for (size_t d = 0; d < r->nswept; d++) {
+                const struct quantity *e = find_quantity(&r->swept[d], name);
+                cJSON_AddItemToArray(arr, e ? quantity_json(e) : cJSON_CreateNull());
+                int has = e && e->kind == Q_NUMBER && isfinite(e->error);
+                any_error |= has;
+                cJSON_AddItemToArray(earr, has ? schema_number(e->error) : cJSON_CreateNull());
+            }
+            if (any_error)
+                cJSON_AddItemToObject(errors, name, earr);
+            else
+                cJSON_Delete(earr);
+        }
+    add_errors(o, errors);
+    schema_put(o, SK_SWEEP, sweep_json(r->item));
+}
+
+/* A colour as [R, G, B], 0..255. */
+static void put_rgb(cJSON *o, enum schema_key k, struct rgba c)
+{
+    int rgb[3] = {(int)lround(c.r * 255), (int)lround(c.g * 255), (int)lround(c.b * 255)};
+    schema_put_ints(o, k, rgb, 3);
+}
+
+/* One entry of "series": its points, its line and its markers. */
+static cJSON *series_json(const struct layout_series *s)
+{
+    cJSON *sj = cJSON_CreateObject();
+    schema_put_string(sj, SK_LABEL, s->name);
+    schema_put_number(sj, SK_PANEL, s->panel);
+    schema_put_number(sj, SK_POINTS, (double)s->points);
+    schema_put_number(sj, SK_KEPT, (double)s->kept);
+    schema_put_number(sj, SK_MAX_DEV_PX, s->max_dev_px);
+    put_rgb(sj, SK_COLOR, s->color);
+    schema_put_number(sj, SK_WIDTH_PX, s->width_px);
+    double dash[2] = {s->dash_on_px, s->dash_off_px};
+    schema_put_numbers(sj, SK_DASH_PX, dash, 2);
+    /* Per-step markers: how many, and which points where some are left
+     * out to keep them apart (every point's marker otherwise). */
+    schema_put_number(sj, SK_MARKER_COUNT, (double)s->n_markers);
+    if (s->marker_at) {
+        cJSON *at = schema_put_array(sj, SK_MARKERS_AT);
+        for (size_t j = 0; j < s->n_markers; j++)
+            cJSON_AddItemToArray(at, cJSON_CreateNumber((double)s->marker_at[j]));
+    }
+    schema_put_number(sj, SK_MARKER_PX, s->marker_px);
+    if (s->time_step > 0) {
+        /* time_marks: the step and each dot's centre, px. */
+        cJSON *tm = schema_put_object(sj, SK_TIME_MARKS);
+        schema_put_number(tm, SK_STEP, s->time_step);
+        schema_put_number(tm, SK_R_PX, s->time_mark_px);
+        cJSON *px = schema_put_array(tm, SK_PX);
+        for (size_t j = 0; j < s->n_time_marks; j++)
+            cJSON_AddItemToArray(px, schema_numbers(s->time_marks + 2 * j, 2));
+    }
+    return sj;
+}
+
+/* An array member k of o holding each string of v[0..n). */
+static void put_strings(cJSON *o, enum schema_key k, char *const *v, size_t n)
+{
+    cJSON *a = schema_put_array(o, k);
+    for (size_t i = 0; i < n; i++)
+        cJSON_AddItemToArray(a, cJSON_CreateString(v[i]));
+}
+
+/* The layout: "panels", "legend", "series", the fonts and the clock. */
+static void item_layout(cJSON *o, const struct layout_report *rep)
+{
+    cJSON *panels = schema_put_array(o, SK_PANELS);
+    for (size_t i = 0; i < rep->panels.n; i++) {
+        const struct layout_panel *p = &rep->panels.v[i];
         cJSON *pj = cJSON_CreateObject();
         double x[2] = {p->x0, p->x1}, y[2] = {p->y0, p->y1};
         int px[4] = {p->left, p->top, p->right, p->bottom};
-        cJSON_AddItemToObject(pj, "x", json_numbers(x, 2));
-        cJSON_AddItemToObject(pj, "y", json_numbers(y, 2));
-        cJSON_AddItemToObject(pj, "plot_px", cJSON_CreateIntArray(px, 4));
+        schema_put_numbers(pj, SK_X, x, 2);
+        schema_put_numbers(pj, SK_Y, y, 2);
+        schema_put_ints(pj, SK_PLOT_PX, px, 4);
         if (p->has_legend)
-            cJSON_AddItemToObject(pj, "legend_px", cJSON_CreateIntArray(p->legend_px, 4));
+            schema_put_ints(pj, SK_LEGEND_PX, p->legend_px, 4);
         cJSON_AddItemToArray(panels, pj);
     }
-    cJSON *legend = cJSON_AddArrayToObject(o, "legend");
-    for (size_t i = 0; i < r->report.legend.n; i++)
-        cJSON_AddItemToArray(legend, cJSON_CreateString(r->report.legend.v[i]));
-    cJSON *series = cJSON_AddArrayToObject(o, "series");
-    for (size_t i = 0; i < r->report.series.n; i++) {
-        const struct layout_series *s = &r->report.series.v[i];
-        cJSON *sj = cJSON_CreateObject();
-        cJSON_AddStringToObject(sj, "label", s->name);
-        json_add_number(sj, "panel", s->panel);
-        json_add_number(sj, "points", (double)s->points);
-        json_add_number(sj, "kept", (double)s->kept);
-        json_add_number(sj, "max_dev_px", s->max_dev_px);
-        int rgb[3] = {(int)lround(s->color.r * 255), (int)lround(s->color.g * 255),
-                      (int)lround(s->color.b * 255)};
-        cJSON_AddItemToObject(sj, "color", cJSON_CreateIntArray(rgb, 3));
-        json_add_number(sj, "width_px", s->width_px);
-        double dash[2] = {s->dash_on_px, s->dash_off_px};
-        cJSON_AddItemToObject(sj, "dash_px", json_numbers(dash, 2));
-        /* Per-step markers: how many, and which points where some are left
-         * out to keep them apart (every point's marker otherwise). */
-        json_add_number(sj, "marker_count", (double)s->n_markers);
-        if (s->marker_at) {
-            cJSON *at = cJSON_AddArrayToObject(sj, "markers_at");
-            for (size_t j = 0; j < s->n_markers; j++)
-                cJSON_AddItemToArray(at, cJSON_CreateNumber((double)s->marker_at[j]));
-        }
-        json_add_number(sj, "marker_px", s->marker_px);
-        if (s->time_step > 0) {
-            /* time_marks: the step and each dot's centre, px. */
-            cJSON *tm = cJSON_AddObjectToObject(sj, "time_marks");
-            json_add_number(tm, "step", s->time_step);
-            json_add_number(tm, "r_px", s->time_mark_px);
-            cJSON *px = cJSON_AddArrayToObject(tm, "px");
-            for (size_t j = 0; j < s->n_time_marks; j++)
-                cJSON_AddItemToArray(px, json_numbers(s->time_marks + 2 * j, 2));
-        }
-        cJSON_AddItemToArray(series, sj);
-    }
-    json_add_number(o, "font_px", r->report.font_px);
-    cJSON *fonts = cJSON_AddArrayToObject(o, "fonts");
-    for (size_t i = 0; i < r->report.fonts.n; i++)
-        cJSON_AddItemToArray(fonts, cJSON_CreateString(r->report.fonts.v[i]));
-    if (r->report.clock_panel >= 0) {
-        const struct dlist_rect *b = &r->report.clock_box;
-        cJSON *cj = cJSON_AddObjectToObject(o, "clock");
-        json_add_number(cj, "panel", r->report.clock_panel);
+    put_strings(o, SK_LEGEND, rep->legend.v, rep->legend.n);
+    cJSON *series = schema_put_array(o, SK_SERIES);
+    for (size_t i = 0; i < rep->series.n; i++)
+        cJSON_AddItemToArray(series, series_json(&rep->series.v[i]));
+    schema_put_number(o, SK_FONT_PX, rep->font_px);
+    put_strings(o, SK_FONTS, rep->fonts.v, rep->fonts.n);
+    if (rep->clock_panel >= 0) {
+        const struct dlist_rect *b = &rep->clock_box;
+        cJSON *cj = schema_put_object(o, SK_CLOCK);
+        schema_put_number(cj, SK_PANEL, rep->clock_panel);
         double box[4] = {b->x0, b->y0, b->x1, b->y1};
-        cJSON_AddItemToObject(cj, "box_px", json_numbers(box, 4));
+        schema_put_numbers(cj, SK_BOX_PX, box, 4);
     }
-    add_vectors(o, &r->report);
-    cJSON *texts = cJSON_AddArrayToObject(o, "texts");
-    for (size_t i = 0; i < r->report.texts.n; i++) {
-        const struct layout_text *t = &r->report.texts.v[i];
+}
+
+/* What is drawn over the plot: "texts" and "markers". */
+static void item_marks(cJSON *o, const struct layout_report *rep)
+{
+    cJSON *texts = schema_put_array(o, SK_TEXTS);
+    for (size_t i = 0; i < rep->texts.n; i++) {
+        const struct layout_text *t = &rep->texts.v[i];
         cJSON *tj = cJSON_CreateObject();
-        cJSON_AddStringToObject(tj, "text", t->text);
-        cJSON_AddStringToObject(tj, "role", layout_text_role_name(t->role));
-        cJSON_AddItemToObject(tj, "box", cJSON_CreateIntArray(t->box, 4));
+        schema_put_string(tj, SK_TEXT, t->text);
+        schema_put_string(tj, SK_ROLE, layout_text_role_name(t->role));
+        schema_put_ints(tj, SK_BOX, t->box, 4);
         if (isfinite(t->t))
-            json_add_number(tj, "t", t->t);
+            schema_put_number(tj, SK_T, t->t);
         cJSON_AddItemToArray(texts, tj);
     }
-    cJSON *marks = cJSON_AddArrayToObject(o, "markers");
-    for (size_t i = 0; i < r->report.marks.n; i++) {
-        const struct layout_mark *m = &r->report.marks.v[i];
+    cJSON *marks = schema_put_array(o, SK_MARKERS);
+    for (size_t i = 0; i < rep->marks.n; i++) {
+        const struct layout_mark *m = &rep->marks.v[i];
         cJSON *mj = cJSON_CreateObject();
-        json_add_number(mj, "panel", m->panel);
+        schema_put_number(mj, SK_PANEL, m->panel);
         double xy[2] = {m->x, m->y};
-        cJSON_AddItemToObject(mj, "px", json_numbers(xy, 2));
-        json_add_number(mj, "r", m->r);
-        int rgb[3] = {(int)lround(m->color.r * 255), (int)lround(m->color.g * 255),
-                      (int)lround(m->color.b * 255)};
-        cJSON_AddItemToObject(mj, "color", cJSON_CreateIntArray(rgb, 3));
+        schema_put_numbers(mj, SK_PX, xy, 2);
+        schema_put_number(mj, SK_R, m->r);
+        put_rgb(mj, SK_COLOR, m->color);
         if (isfinite(m->t))
-            json_add_number(mj, "t", m->t);
+            schema_put_number(mj, SK_T, m->t);
         cJSON_AddItemToArray(marks, mj);
     }
-    cJSON *warn = cJSON_AddArrayToObject(o, "warnings");
-    for (size_t i = 0; i < r->report.warnings.n; i++)
-        cJSON_AddItemToArray(warn, cJSON_CreateString(r->report.warnings.v[i]));
+}
+
+static cJSON *item_json(const struct item_result *r, const struct stage *st)
+{
+    cJSON *o = cJSON_CreateObject();
+    item_head(o, r, st);
+    if (r->item->kind == ITEM_ANIMATION)
+        item_animation(o, r);
+    schema_put(o, SK_PARAMS, params_json(r->item));
+    item_quantities(o, r);
+    item_layout(o, &r->report);
+    add_vectors(o, &r->report);
+    item_marks(o, &r->report);
+    put_strings(o, SK_WARNINGS, r->report.warnings.v, r->report.warnings.n);
     return o;
 }
 
@@ -481,7 +491,7 @@ static void numbers_raw(cJSON *o)
     for (cJSON *c = o->child, *next; c; c = next) {
         next = c->next;
         if (cJSON_IsNumber(c)) {
-            cJSON *raw = summary_json_number(c->valuedouble);
+            cJSON *raw = schema_number(c->valuedouble);
             raw->string = c->string; /* the member's name moves over */
             c->string = NULL;
             cJSON_ReplaceItemViaPointer(o, c, raw);
@@ -519,7 +529,7 @@ struct summary_old *summary_old_parse(const char *text)
     old->root = text && !strstr(text, "\\u0000") && summary_json_small(text, strlen(text))
                     ? cJSON_Parse(text)
                     : NULL;
-    if (old->root && !cJSON_IsArray(cJSON_GetObjectItemCaseSensitive(old->root, "items"))) {
+    if (old->root && !schema_get_array(old->root, SK_ITEMS)) {
         cJSON_Delete(old->root);
         old->root = NULL;
     }
@@ -547,10 +557,10 @@ static cJSON *find_entry(const struct summary_old *old, const char *name, int *i
         return NULL;
     int k = 0;
     cJSON *e;
-    cJSON_ArrayForEach(e, cJSON_GetObjectItemCaseSensitive(old->root, "items"))
+    cJSON_ArrayForEach(e, schema_get(old->root, SK_ITEMS))
     {
-        const cJSON *nm = cJSON_GetObjectItemCaseSensitive(e, "name");
-        if (cJSON_IsString(nm) && strcmp(nm->valuestring, name) == 0) {
+        const char *nm = schema_get_string(e, SK_NAME);
+        if (nm && strcmp(nm, name) == 0) {
             if (index)
                 *index = k;
             return e;
@@ -566,7 +576,7 @@ static cJSON *old_entry(struct summary_old *old, const char *name)
     int k;
     if (!find_entry(old, name, &k))
         return NULL;
-    return cJSON_DetachItemFromArray(cJSON_GetObjectItemCaseSensitive(old->root, "items"), k);
+    return cJSON_DetachItemFromArray(schema_get(old->root, SK_ITEMS), k);
 }
 
 /* The SHA-256 of entry e as written, less its own "entry_sha256": a
@@ -578,7 +588,7 @@ static int entry_digest(const cJSON *e, char hex[65])
     cJSON *copy = cJSON_Duplicate(e, 1);
     if (!copy)
         return -1;
-    cJSON_DeleteItemFromObjectCaseSensitive(copy, "entry_sha256");
+    schema_delete(copy, SK_ENTRY_SHA256);
     char *text = cJSON_PrintUnformatted(copy);
     cJSON_Delete(copy);
     if (!text)
@@ -595,17 +605,17 @@ static int entry_digest(const cJSON *e, char hex[65])
 
 int summary_entry_intact(const cJSON *e)
 {
-    const cJSON *dg = cJSON_GetObjectItemCaseSensitive(e, "entry_sha256");
+    const char *dg = schema_get_string(e, SK_ENTRY_SHA256);
     char hex[65];
-    return cJSON_IsString(dg) && entry_digest(e, hex) == 0 && strcmp(hex, dg->valuestring) == 0;
+    return dg && entry_digest(e, hex) == 0 && strcmp(hex, dg) == 0;
 }
 
 cJSON *summary_entry_digest(cJSON *e)
 {
     char hex[65];
-    cJSON_DeleteItemFromObjectCaseSensitive(e, "entry_sha256");
+    schema_delete(e, SK_ENTRY_SHA256);
     if (entry_digest(e, hex) == 0)
-        cJSON_AddStringToObject(e, "entry_sha256", hex);
+        schema_put_string(e, SK_ENTRY_SHA256, hex);
     return e;
 }
 
@@ -635,26 +645,22 @@ static int names_distinct(const cJSON *files)
     return ok;
 }
 
-int summary_plain_name(const char *rel)
-{
-    return rel && *rel && !strchr(rel, '/') && strcmp(rel, ".") != 0 && strcmp(rel, "..") != 0;
-}
-
 int summary_old_current(const struct summary_old *old, const char *name, const char *inputs,
                         int dir)
 {
     const cJSON *e = find_entry(old, name, NULL);
-    const cJSON *in = cJSON_GetObjectItemCaseSensitive(e, "inputs");
-    const cJSON *files = cJSON_GetObjectItemCaseSensitive(e, "files");
-    const cJSON *sums = cJSON_GetObjectItemCaseSensitive(e, "sha256");
-    if (!cJSON_IsString(in) || strcmp(in->valuestring, inputs) != 0 || !cJSON_IsArray(files) ||
+    const char *in = schema_get_string(e, SK_INPUTS);
+    const cJSON *files = schema_get_array(e, SK_FILES);
+    const cJSON *sums = schema_get(e, SK_SHA256);
+    if (!in || strcmp(in, inputs) != 0 || !files ||
         !cJSON_GetArraySize(files) || !names_distinct(files) || !summary_entry_intact(e))
         return 0;
     const cJSON *f;
     cJSON_ArrayForEach(f, files) {
         const cJSON *want = cJSON_GetObjectItemCaseSensitive(sums, cJSON_GetStringValue(f));
         char hex[65];
-        if (!cJSON_IsString(f) || !cJSON_IsString(want) || !summary_plain_name(f->valuestring) ||
+        if (!cJSON_IsString(f) || !cJSON_IsString(want) ||
+            !fs_plain_name(f->valuestring, FS_HIDDEN) ||
             summary_hash(dir, f->valuestring, hex) != 0 || strcmp(hex, want->valuestring) != 0)
             return 0;
     }
@@ -666,12 +672,13 @@ const char *summary_old_owner(const struct summary_old *old, const char *rel)
     if (!old || !old->root)
         return NULL;
     const cJSON *e;
-    cJSON_ArrayForEach(e, cJSON_GetObjectItemCaseSensitive(old->root, "items"))
+    cJSON_ArrayForEach(e, schema_get(old->root, SK_ITEMS))
     {
-        const cJSON *nm = cJSON_GetObjectItemCaseSensitive(e, "name"), *f;
-        cJSON_ArrayForEach(f, cJSON_GetObjectItemCaseSensitive(e, "files"))
-            if (cJSON_IsString(nm) && cJSON_IsString(f) && strcmp(f->valuestring, rel) == 0)
-                return nm->valuestring;
+        const char *nm = schema_get_string(e, SK_NAME);
+        const cJSON *f;
+        cJSON_ArrayForEach(f, schema_get(e, SK_FILES))
+            if (nm && cJSON_IsString(f) && strcmp(f->valuestring, rel) == 0)
+                return nm;
     }
     return NULL;
 }
@@ -681,8 +688,7 @@ size_t summary_old_warnings(const struct summary_old *old, const char *name, con
 {
     size_t n = 0;
     const cJSON *w;
-    cJSON_ArrayForEach(w, cJSON_GetObjectItemCaseSensitive(find_entry(old, name, NULL),
-                                                           "warnings"))
+    cJSON_ArrayForEach(w, schema_get(find_entry(old, name, NULL), SK_WARNINGS))
         if (cJSON_IsString(w) && n++ < max)
             out[n - 1] = w->valuestring;
     return n;
@@ -692,13 +698,13 @@ size_t summary_old_warnings(const struct summary_old *old, const char *name, con
 static cJSON *summary_root(const struct scene *s)
 {
     cJSON *root = cJSON_CreateObject();
-    cJSON_AddStringToObject(root, "version", APOGEE_VERSION);
+    schema_put_string(root, SK_VERSION, APOGEE_VERSION);
     /* A file name need not be UTF-8; JSON must be. */
     char *scene = utf8_sanitize(s->source);
-    cJSON_AddStringToObject(root, "scene", scene);
+    schema_put_string(root, SK_SCENE, scene);
     if (strcmp(scene, s->source) != 0)
-        cJSON_AddStringToObject(root, "scene_note",
-                                "the scene's file name is not UTF-8: invalid bytes are U+FFFD");
+        schema_put_string(root, SK_SCENE_NOTE,
+                          "the scene's file name is not UTF-8: invalid bytes are U+FFFD");
     free(scene);
     return root;
 }
@@ -723,7 +729,7 @@ int summary_write(struct stage *st, const struct scene *s, const struct item_res
     cJSON *root = summary_root(s);
     /* In scene order: what this run rendered, and for the items it did not
      * (--only, up to date), what the folder keeps of the last run that did. */
-    cJSON *items = cJSON_AddArrayToObject(root, "items");
+    cJSON *items = schema_put_array(root, SK_ITEMS);
     for (size_t k = 0; k < s->nitems; k++) {
         const struct item_result *r = NULL;
         for (size_t i = 0; i < n && !r; i++)
@@ -742,18 +748,18 @@ int summary_write_part(struct stage *st, const char *rel, const struct scene *s,
 {
     cJSON *root = summary_root(s);
     int shard[2] = {k, nshards};
-    cJSON_AddItemToObject(root, "shard", cJSON_CreateIntArray(shard, 2));
-    cJSON_AddStringToObject(root, "plan", plan);
-    cJSON *order = cJSON_AddArrayToObject(root, "order");
+    schema_put_ints(root, SK_SHARD, shard, 2);
+    schema_put_string(root, SK_PLAN, plan);
+    cJSON *order = schema_put_array(root, SK_ORDER);
     for (size_t i = 0; i < s->nitems; i++)
         cJSON_AddItemToArray(order, cJSON_CreateString(s->items[i].name));
-    cJSON *ranges = cJSON_AddObjectToObject(root, "ranges");
-    cJSON *items = cJSON_AddArrayToObject(root, "items");
+    cJSON *ranges = schema_put_object(root, SK_RANGES);
+    cJSON *items = schema_put_array(root, SK_ITEMS);
     for (size_t i = 0; i < n; i++) {
         cJSON_AddItemToArray(items, summary_entry_digest(item_json(&res[i], st)));
         if (res[i].item->kind == ITEM_ANIMATION) {
             double r[2] = {(double)res[i].first, (double)res[i].last};
-            cJSON_AddItemToObject(ranges, res[i].item->name, json_numbers(r, 2));
+            cJSON_AddItemToObject(ranges, res[i].item->name, schema_numbers(r, 2));
         }
     }
     return summary_write_json(st, rel, root, err);

@@ -60,10 +60,6 @@ void summary_old_free(struct summary_old *old);
 int summary_old_current(const struct summary_old *old, const char *name, const char *inputs,
                         int dir);
 
-/* Whether rel names an entry of the folder itself: not empty, no '/', not
- * "." or "..". A summary's names are checked before any is opened. */
-int summary_plain_name(const char *rel);
-
 /* The item whose entry in old lists file (or folder) `rel`, or NULL: a
  * file apogee wrote, not one somebody put in the folder. */
 const char *summary_old_owner(const struct summary_old *old, const char *rel);
@@ -98,10 +94,6 @@ int summary_write_part(struct stage *st, const char *rel, const struct scene *s,
 struct cJSON;
 struct cJSON *summary_parse(const char *text);
 
-/* v as summary.json prints a number: the shortest decimal that reads back
- * as the same double (cJSON's own printing can be an ulp off), null when
- * not finite. */
-struct cJSON *summary_json_number(double v);
 /* Item entry e with its "entry_sha256" (re)computed, as its last member:
  * the SHA-256 of the entry printed without it, which a later run checks
  * before it takes the entry as up to date (an entry edited by hand is

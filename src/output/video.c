@@ -22,6 +22,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "core/fs.h"
 #include "core/vec.h"
 #include "core/mem.h"
 
@@ -401,7 +402,7 @@ int video_encode(const struct video_job *job, struct ap_err *err)
 
 int video_remove_frames(int dir, const char *name, const char *shown, struct ap_err *err)
 {
-    int fd = openat(dir, name, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+    int fd = fs_open_folder(dir, name);
     DIR *d = fd >= 0 ? fdopendir(fd) : NULL;
     if (!d) {
         int e = errno;

@@ -11,6 +11,7 @@
 #include <unistd.h>
 #include <zlib.h>
 
+#include "core/fs.h"
 #include "core/utf8.h"
 #include "png/adler32.h"
 #include "png/deflate_rle.h"
@@ -396,7 +397,7 @@ int pngframes_write(struct pngframes_cache *c, int dirfd, const char *rel, const
         free(o.v);
         return err_fail(err, "%s: %s", shown, e.msg);
     }
-    int fd = openat(dirfd, rel, O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+    int fd = fs_create(dirfd, rel);
     if (fd < 0) {
         free(o.v);
         return err_fail(err, "%s: cannot create: %s", shown, strerror(errno));

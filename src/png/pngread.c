@@ -1,6 +1,7 @@
 /* PNG decoding with libpng's simplified (png_image) API, which keeps the
  * longjmp inside libpng. */
 #include "png/pngread.h"
+#include "core/fs.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -14,7 +15,7 @@ int pngread_file(int dirfd, const char *rel, const char *shown, struct pngread_i
                struct ap_err *err)
 {
     *img = (struct pngread_image){0};
-    int fd = openat(dirfd, rel, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+    int fd = fs_open_file(dirfd, rel);
     FILE *f = fd >= 0 ? fdopen(fd, "rb") : NULL;
     if (!f) {
         int e = errno;
@@ -57,7 +58,7 @@ int pngread_size(int dirfd, const char *rel, const char *shown, int *width, int 
                struct ap_err *err)
 {
     static const unsigned char sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-    int fd = openat(dirfd, rel, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+    int fd = fs_open_file(dirfd, rel);
     if (fd < 0)
         return err_fail(err, "%s: cannot open: %s", shown, strerror(errno));
     unsigned char h[24];

@@ -15,6 +15,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "core/fs.h"
 #include "core/utf8.h"
 
 struct encode_err {
@@ -159,7 +160,7 @@ static int encode(FILE *f, struct mem_sink *mem, const struct pngwrite_pixels *p
 int pngwrite_file(int dirfd, const char *rel, const char *shown, const struct pngwrite_pixels *px,
                  const struct pngwrite_meta *meta, struct ap_err *err)
 {
-    int fd = openat(dirfd, rel, O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+    int fd = fs_create(dirfd, rel);
     if (fd < 0)
         return err_fail(err, "%s: cannot create: %s", shown, strerror(errno));
     FILE *f = fdopen(fd, "wb");

@@ -8,12 +8,8 @@
 
 #include "vector/vector.h"
 
-/* A cairo_write_func_t appending to the struct vector_buf at closure. */
+/* A cairo_write_func_t appending to the struct strbuf at closure. */
 int vector_buf_write(void *closure, const unsigned char *data, unsigned int length);
-
-/* Append n bytes, or a printf-formatted string, to b. */
-void vector_buf_append(struct vector_buf *b, const void *data, size_t n);
-void vector_buf_printf(struct vector_buf *b, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
 /* Whether a point has finite coordinates. */
 static inline int vector_finite(struct dlist_point p)
@@ -89,8 +85,8 @@ void vector_image_flatten(struct vector_image *img, struct rgba bg);
 
 /* The two backends of vector_write. */
 int vector_cairo(const struct dlist *dl, enum vector_format fmt, const struct vector_doc *doc,
-                 struct vector_buf *out, struct ap_err *err);
-int vector_svg(const struct dlist *dl, const struct vector_doc *doc, struct vector_buf *out,
+                 struct strbuf *out, struct ap_err *err);
+int vector_svg(const struct dlist *dl, const struct vector_doc *doc, struct strbuf *out,
                struct ap_err *err);
 
 #endif

@@ -315,55 +315,56 @@ static void paint_items(struct painter *p)
  * it is set to a placeholder of fixed length): rewritten in place from the
  * epoch, or blanked, spaces filling what is left, so every byte offset
  * stays true. */
-static void pdf_date(struct vector_buf *b, long long epoch)
+static void pdf_date(struct strbuf *b, long long epoch)
 {
     static const char key[] = "/CreationDate (";
     size_t kl = sizeof key - 1;
-    for (size_t i = 0; i + kl <= b->len; i++) {
-        if (memcmp(b->data + i, key, kl) != 0)
+    for (size_t i = 0; i + kl <= b->n; i++) {
+        if (memcmp(b->s + i, key, kl) != 0)
             continue;
         size_t j = i + kl;
-        while (j < b->len && b->data[j] != ')' && b->data[j] != '\n')
+        while (j < b->n && b->s[j] != ')' && b->s[j] != '\n')
             j++;
-        if (j >= b->len || b->data[j] != ')')
+        if (j >= b->n || b->s[j] != ')')
             return;
         char field[64];
         vector_date(epoch, "/CreationDate (D:%Y%m%d%H%M%SZ)", field, sizeof field);
         size_t n = strlen(field), room = j + 1 - i;
         if (n > room)
             n = 0; /* cannot happen: the placeholder is longer */
-        memset(b->data + i, ' ', room);
-        memcpy(b->data + i, field, n);
+        memset(b->s + i, ' ', room);
+        memcpy(b->s + i, field, n);
         return;
     }
 }
 
 /* The EPS's %%CreationDate line rewritten from the epoch, or dropped. */
-static void eps_date(struct vector_buf *b, long long epoch)
+static void eps_date(struct strbuf *b, long long epoch)
 {
     static const char key[] = "%%CreationDate:";
     size_t kl = sizeof key - 1;
-    for (size_t i = 0; i + kl <= b->len; i++) {
-        if ((i && b->data[i - 1] != '\n') || memcmp(b->data + i, key, kl) != 0)
+    for (size_t i = 0; i + kl <= b->n; i++) {
+        if ((i && b->s[i - 1] != '\n') || memcmp(b->s + i, key, kl) != 0)
             continue;
         size_t j = i;
-        while (j < b->len && b->data[j] != '\n')
+        while (j < b->n && b->s[j] != '\n')
             j++;
-        j += j < b->len;
+        j += j < b->n;
         char line[96];
         vector_date(epoch, "%%%%CreationDate: %Y-%m-%dT%H:%M:%SZ\n", line, sizeof line);
-        size_t nl = strlen(line), tail = b->len - j;
+        size_t nl = strlen(line), tail = b->n - j;
         if (nl > j - i)
-            vector_buf_append(b, line, nl - (j - i)); /* room at the end for the longer line */
-        memmove(b->data + i + nl, b->data + j, tail);
-        memcpy(b->data + i, line, nl);
-        b->len = i + nl + tail;
+            strbuf_append(b, line, nl - (j - i)); /* room at the end for the longer line */
+        memmove(b->s + i + nl, b->s + j, tail);
+        memcpy(b->s + i, line, nl);
+        b->n = i + nl + tail;
+        b->s[b->n] = '\0';
         return;
     }
 }
 
 static cairo_surface_t *make_surface(const struct dlist *dl, enum vector_format fmt,
-                                     const struct vector_doc *doc, struct vector_buf *out)
+                                     const struct vector_doc *doc, struct strbuf *out)
 {
     if (fmt == VECTOR_PDF) {
         cairo_surface_t *s =
@@ -417,7 +418,7 @@ static cairo_surface_t *make_surface(const struct dlist *dl, enum vector_format 
 }
 
 int vector_cairo(const struct dlist *dl, enum vector_format fmt, const struct vector_doc *doc,
-                 struct vector_buf *out, struct ap_err *err)
+                 struct strbuf *out, struct ap_err *err)
 {
     cairo_surface_t *s = make_surface(dl, fmt, doc, out);
     /* Should anything still need cairo's raster fallback, at the
@@ -444,7 +445,7 @@ int vector_cairo(const struct dlist *dl, enum vector_format fmt, const struct ve
     for (int i = 0; i < p.faces.n; i++)
         cairo_font_face_destroy(p.faces.face[i]);
     if (st != CAIRO_STATUS_SUCCESS) {
-        out->len = 0;
+        strbuf_reset(out);
         return err_fail(err, "cairo cannot write the %s: %s", fmt == VECTOR_PDF ? "PDF" : "EPS",
                        cairo_status_to_string(st));
     }

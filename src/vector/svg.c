@@ -27,15 +27,15 @@
 #define CLIPS_MAX 64
 
 struct svg {
-    struct vector_buf *out;
+    struct strbuf *out;
     const struct dlist *dl;
     struct dlist_rect clip[CLIPS_MAX]; /* the latest clip paths: id "cN" at N % CLIPS_MAX */
     int nclip;                      /* ids handed out */
-    struct vector_buf d;            /* a path's d attribute, being built */
+    struct strbuf d;            /* a path's d attribute, being built */
 };
 
 /* v with at most three decimals, no trailing zeros, no "-0". */
-static void num(struct vector_buf *b, double v)
+static void num(struct strbuf *b, double v)
 {
     char s[48];
     if (!isfinite(v))
@@ -47,15 +47,15 @@ static void num(struct vector_buf *b, double v)
         *--e = 0;
     if (e[-1] == '.')
         *--e = 0;
-    vector_buf_printf(b, "%s", strcmp(s, "-0") == 0 ? "0" : s);
+    strbuf_printf(b, "%s", strcmp(s, "-0") == 0 ? "0" : s);
 }
 
 /* " name="v"" with v a number. */
-static void num_attr(struct vector_buf *b, const char *name, double v)
+static void num_attr(struct strbuf *b, const char *name, double v)
 {
-    vector_buf_printf(b, " %s=\"", name);
+    strbuf_printf(b, " %s=\"", name);
     num(b, v);
-    vector_buf_append(b, "\"", 1);
+    strbuf_append(b, "\"", 1);
 }
 
 static unsigned byte_of(float v)
@@ -64,9 +64,9 @@ static unsigned byte_of(float v)
 }
 
 /* A paint attribute ("fill" or "stroke") with its opacity when not 1. */
-static void paint_attr(struct vector_buf *b, const char *what, struct rgba c)
+static void paint_attr(struct strbuf *b, const char *what, struct rgba c)
 {
-    vector_buf_printf(b, " %s=\"#%02x%02x%02x\"", what, byte_of(c.r), byte_of(c.g), byte_of(c.b));
+    strbuf_printf(b, " %s=\"#%02x%02x%02x\"", what, byte_of(c.r), byte_of(c.g), byte_of(c.b));
     if (c.a < 1) {
         char name[24];
         snprintf(name, sizeof name, "%s-opacity", what);
@@ -75,21 +75,21 @@ static void paint_attr(struct vector_buf *b, const char *what, struct rgba c)
 }
 
 /* One byte of text in XML, escaped where XML needs it. */
-static void escaped_char(struct vector_buf *b, char c)
+static void escaped_char(struct strbuf *b, char c)
 {
     switch (c) {
-    case '&': vector_buf_printf(b, "&amp;"); break;
-    case '<': vector_buf_printf(b, "&lt;"); break;
-    case '>': vector_buf_printf(b, "&gt;"); break;
-    case '"': vector_buf_printf(b, "&quot;"); break;
-    default: vector_buf_append(b, &c, 1);
+    case '&': strbuf_printf(b, "&amp;"); break;
+    case '<': strbuf_printf(b, "&lt;"); break;
+    case '>': strbuf_printf(b, "&gt;"); break;
+    case '"': strbuf_printf(b, "&quot;"); break;
+    default: strbuf_append(b, &c, 1);
     }
 }
 
 /* Text as XML character data or an attribute value. What XML 1.0 cannot
  * hold (controls, U+FFFE, U+FFFF, invalid bytes) becomes U+FFFD, and so
  * do the other noncharacters, for all of apogee's formats alike. */
-static void escaped(struct vector_buf *b, const char *text)
+static void escaped(struct strbuf *b, const char *text)
 {
     char *clean = utf8_printable(text, NULL);
     for (const char *s = clean; *s; s++)
@@ -114,12 +114,12 @@ static int clip_id(struct svg *g, const struct dlist_item *it)
     const struct dlist_rect *r = &it->clip;
     int id = g->nclip++;
     g->clip[id % CLIPS_MAX] = *r;
-    vector_buf_printf(g->out, "<clipPath id=\"c%d\"><rect", id);
+    strbuf_printf(g->out, "<clipPath id=\"c%d\"><rect", id);
     num_attr(g->out, "x", r->x0);
     num_attr(g->out, "y", r->y0);
     num_attr(g->out, "width", r->x1 - r->x0);
     num_attr(g->out, "height", r->y1 - r->y0);
-    vector_buf_printf(g->out, "/></clipPath>\n");
+    strbuf_printf(g->out, "/></clipPath>\n");
     return id;
 }
 
@@ -128,16 +128,16 @@ static int clip_id(struct svg *g, const struct dlist_item *it)
 static void open_tag(struct svg *g, const char *tag, const struct dlist_item *it)
 {
     int id = it->clipped ? clip_id(g, it) : -1;
-    vector_buf_printf(g->out, "<%s", tag);
+    strbuf_printf(g->out, "<%s", tag);
     if (id >= 0)
-        vector_buf_printf(g->out, " clip-path=\"url(#c%d)\"", id);
+        strbuf_printf(g->out, " clip-path=\"url(#c%d)\"", id);
 }
 
 static void d_point(struct svg *g, const char *op, double x, double y)
 {
-    vector_buf_append(&g->d, op, 1);
+    strbuf_append(&g->d, op, 1);
     num(&g->d, x);
-    vector_buf_append(&g->d, " ", 1);
+    strbuf_append(&g->d, " ", 1);
     num(&g->d, y);
 }
 
@@ -155,13 +155,13 @@ static void d_line(void *ctx, double x, double y)
  * nothing when d is empty: returns 0 then. */
 static int open_path(struct svg *g, const struct dlist_item *it, const char *close)
 {
-    if (!g->d.len)
+    if (!g->d.n)
         return 0;
     open_tag(g, "path", it);
-    vector_buf_printf(g->out, " d=\"");
-    vector_buf_append(g->out, g->d.data, g->d.len);
-    vector_buf_printf(g->out, "%s\"", close);
-    g->d.len = 0;
+    strbuf_printf(g->out, " d=\"");
+    strbuf_append(g->out, g->d.s, g->d.n);
+    strbuf_printf(g->out, "%s\"", close);
+    strbuf_reset(&g->d);
     return 1;
 }
 
@@ -172,54 +172,54 @@ static size_t svg_polylines(struct svg *g, const struct dlist_item *it, size_t a
     size_t n = 1;
     while (n < avail && dlist_same_stroke(it, &it[n]))
         n++;
-    struct vector_buf *b = g->out;
+    struct strbuf *b = g->out;
     struct vector_path_sink sink = {d_move, d_line, g};
     for (size_t k = 0; k < n; k++)
         vector_guarded_path(it[k].pts, it[k].n, g->dl->width, g->dl->height, &sink);
     if (!open_path(g, it, ""))
         return n; /* nothing of it inside */
-    vector_buf_printf(b, " fill=\"none\"");
+    strbuf_printf(b, " fill=\"none\"");
     paint_attr(b, "stroke", it->color);
     num_attr(b, "stroke-width", it->u.line.width);
-    vector_buf_printf(b, " stroke-linecap=\"round\" stroke-linejoin=\"round\"");
+    strbuf_printf(b, " stroke-linecap=\"round\" stroke-linejoin=\"round\"");
     if (vector_dashed(it)) {
-        vector_buf_printf(b, " stroke-dasharray=\"");
+        strbuf_printf(b, " stroke-dasharray=\"");
         num(b, it->u.line.dash_on);
-        vector_buf_append(b, " ", 1);
+        strbuf_append(b, " ", 1);
         num(b, it->u.line.dash_off);
-        vector_buf_append(b, "\"", 1);
+        strbuf_append(b, "\"", 1);
     }
-    vector_buf_printf(b, "/>\n");
+    strbuf_printf(b, "/>\n");
     return n;
 }
 
 /* One marker's outline: a circle element or a closed path. */
-static void marker_shape(struct vector_buf *b, enum dlist_marker shape, double r, struct dlist_point c)
+static void marker_shape(struct strbuf *b, enum dlist_marker shape, double r, struct dlist_point c)
 {
     struct dlist_point v[VECTOR_MARKER_MAX];
     int m = vector_marker_shape(shape, r, v);
     if (!m) {
-        vector_buf_printf(b, "<circle");
+        strbuf_printf(b, "<circle");
         num_attr(b, "cx", c.x);
         num_attr(b, "cy", c.y);
         num_attr(b, "r", r);
         return;
     }
-    vector_buf_printf(b, "<path d=\"");
+    strbuf_printf(b, "<path d=\"");
     for (int i = 0; i < m; i++) {
-        vector_buf_append(b, i ? "L" : "M", 1);
+        strbuf_append(b, i ? "L" : "M", 1);
         num(b, c.x + v[i].x);
-        vector_buf_append(b, " ", 1);
+        strbuf_append(b, " ", 1);
         num(b, c.y + v[i].y);
     }
-    vector_buf_printf(b, "Z\"");
+    strbuf_printf(b, "Z\"");
 }
 
 /* Markers as the cairo backend draws them: the outline ring a stroke of
  * twice the edge width under the opaque fill. */
 static void svg_markers(struct svg *g, const struct dlist_item *it)
 {
-    struct vector_buf *b = g->out;
+    struct strbuf *b = g->out;
     double r = it->u.marker.radius, ew = it->u.marker.edge_width;
     int edged = ew > 0 && it->u.marker.edge.a > 0;
     size_t n;
@@ -229,7 +229,7 @@ static void svg_markers(struct svg *g, const struct dlist_item *it)
         return;
     }
     open_tag(g, "g", it);
-    vector_buf_printf(b, ">\n");
+    strbuf_printf(b, ">\n");
     for (size_t i = 0; i < n; i++) {
         if (edged) {
             marker_shape(b, it->u.marker.shape, r, c[i]);
@@ -237,15 +237,15 @@ static void svg_markers(struct svg *g, const struct dlist_item *it)
             paint_attr(b, "stroke", it->u.marker.edge);
             num_attr(b, "stroke-width", 2 * ew);
             /* sharp corners for the diamond, as the shader's ring has */
-            vector_buf_printf(b, " stroke-linejoin=\"%s\"/>\n",
+            strbuf_printf(b, " stroke-linejoin=\"%s\"/>\n",
                         it->u.marker.shape == DLIST_MARKER_DIAMOND ? "miter" : "round");
         }
         marker_shape(b, it->u.marker.shape, r, c[i]);
         paint_attr(b, "fill", it->color);
-        vector_buf_printf(b, "/>\n");
+        strbuf_printf(b, "/>\n");
     }
     free(c);
-    vector_buf_printf(b, "</g>\n");
+    strbuf_printf(b, "</g>\n");
 }
 
 static void svg_fill(struct svg *g, const struct dlist_item *it)
@@ -259,9 +259,9 @@ static void svg_fill(struct svg *g, const struct dlist_item *it)
     free(q);
     if (!open_path(g, it, "Z"))
         return;
-    vector_buf_printf(g->out, " fill-rule=\"evenodd\"");
+    strbuf_printf(g->out, " fill-rule=\"evenodd\"");
     paint_attr(g->out, "fill", it->color);
-    vector_buf_printf(g->out, "/>\n");
+    strbuf_printf(g->out, "/>\n");
 }
 
 static void svg_rect(struct svg *g, const struct dlist_item *it)
@@ -269,18 +269,18 @@ static void svg_rect(struct svg *g, const struct dlist_item *it)
     struct dlist_rect r = vector_rect(it->u.rect);
     if (!(r.x1 > r.x0 && r.y1 > r.y0))
         return; /* empty: shows nothing */
-    struct vector_buf *b = g->out;
+    struct strbuf *b = g->out;
     open_tag(g, "rect", it);
     num_attr(b, "x", r.x0);
     num_attr(b, "y", r.y0);
     num_attr(b, "width", r.x1 - r.x0);
     num_attr(b, "height", r.y1 - r.y0);
     paint_attr(b, "fill", it->color);
-    vector_buf_printf(b, "/>\n");
+    strbuf_printf(b, "/>\n");
 }
 
 /* base64 of data[0..n), RFC 4648, no line breaks. */
-static void base64(struct vector_buf *b, const unsigned char *data, size_t n)
+static void base64(struct strbuf *b, const unsigned char *data, size_t n)
 {
     static const char abc[] =
         "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
@@ -289,7 +289,7 @@ static void base64(struct vector_buf *b, const unsigned char *data, size_t n)
                      (i + 2 < n ? data[i + 2] : 0);
         char q[4] = {abc[v >> 18 & 63], abc[v >> 12 & 63],
                      i + 1 < n ? abc[v >> 6 & 63] : '=', i + 2 < n ? abc[v & 63] : '='};
-        vector_buf_append(b, q, 4);
+        strbuf_append(b, q, 4);
     }
 }
 
@@ -302,36 +302,36 @@ static int svg_sphere(struct svg *g, const struct dlist_item *it, struct ap_err 
         return 0; /* nothing of it in view */
     cairo_surface_t *s = cairo_image_surface_create_for_data(
         (unsigned char *)img.argb, CAIRO_FORMAT_ARGB32, img.w, img.h, img.w * 4);
-    struct vector_buf png = {0};
+    struct strbuf png = {0};
     cairo_status_t st = cairo_surface_write_to_png_stream(s, (cairo_write_func_t)vector_buf_write, &png);
     cairo_surface_destroy(s);
     free(img.argb);
     if (st == CAIRO_STATUS_SUCCESS) {
-        struct vector_buf *b = g->out;
+        struct strbuf *b = g->out;
         open_tag(g, "image", it);
-        vector_buf_printf(b, " x=\"%d\" y=\"%d\" width=\"%d\" height=\"%d\" "
+        strbuf_printf(b, " x=\"%d\" y=\"%d\" width=\"%d\" height=\"%d\" "
                     "image-rendering=\"optimizeSpeed\" xlink:href=\"data:image/png;base64,", img.x, img.y, img.w, img.h);
-        base64(b, png.data, png.len);
-        vector_buf_printf(b, "\"/>\n");
+        base64(b, (const unsigned char *)png.s, png.n);
+        strbuf_printf(b, "\"/>\n");
     }
-    free(png.data);
+    free(png.s);
     return st == CAIRO_STATUS_SUCCESS
                ? 0 : err_fail(err, "cannot encode the globe's image: %s", cairo_status_to_string(st));
 }
 
 /* A family name as a CSS string (no quote or backslash in it). */
-static void font_name(struct vector_buf *b, const char *family)
+static void font_name(struct strbuf *b, const char *family)
 {
-    vector_buf_printf(b, "'");
+    strbuf_printf(b, "'");
     for (const char *c = family; *c; c++)
         if (*c != '\'' && *c != '\\')
             escaped_char(b, *c);
-    vector_buf_printf(b, "'");
+    strbuf_printf(b, "'");
 }
 
 static void svg_text(struct svg *g, const struct dlist_item *it)
 {
-    struct vector_buf *b = g->out;
+    struct strbuf *b = g->out;
     struct font_run run;
     font_shape(it->u.text.font, it->u.text.size, it->u.text.utf8, &run);
     struct font_style st;
@@ -341,99 +341,99 @@ static void svg_text(struct svg *g, const struct dlist_item *it)
     int group = it->clipped && it->u.text.vertical;
     if (group) {
         open_tag(g, "g", it);
-        vector_buf_printf(b, ">");
-        vector_buf_printf(b, "<text");
+        strbuf_printf(b, ">");
+        strbuf_printf(b, "<text");
     } else {
         open_tag(g, "text", it);
     }
     if (it->u.text.vertical)
-        vector_buf_printf(b, " transform=\"translate(%d %d) rotate(-90)\" y=\"0\"", it->u.text.x,
+        strbuf_printf(b, " transform=\"translate(%d %d) rotate(-90)\" y=\"0\"", it->u.text.x,
                     it->u.text.y);
     else
-        vector_buf_printf(b, " y=\"%d\"", it->u.text.y);
+        strbuf_printf(b, " y=\"%d\"", it->u.text.y);
     int ox = it->u.text.vertical ? 0 : it->u.text.x;
-    vector_buf_printf(b, " x=\"");
+    strbuf_printf(b, " x=\"");
     for (size_t i = 0; i < run.n; i++)
-        vector_buf_printf(b, i ? " %d" : "%d", ox + run.glyphs[i].x);
+        strbuf_printf(b, i ? " %d" : "%d", ox + run.glyphs[i].x);
     if (!run.n)
-        vector_buf_printf(b, "%d", ox);
-    vector_buf_printf(b, "\" font-family=\"");
+        strbuf_printf(b, "%d", ox);
+    strbuf_printf(b, "\" font-family=\"");
     font_name(b, family);
     /* The fallbacks the run draws characters from, in the order it uses
      * them: a viewer with those fonts draws the same glyphs. */
     for (unsigned k = 1; k < FONT_FACES_MAX; k++)
         if (run.faces & 1u << k) {
             struct font_style fst;
-            vector_buf_printf(b, ", ");
+            strbuf_printf(b, ", ");
             font_name(b, font_family(it->u.text.font, k, &fst));
         }
-    vector_buf_printf(b, ", %s\"", st.generic);
+    strbuf_printf(b, ", %s\"", st.generic);
     num_attr(b, "font-size", it->u.text.size);
     static const char *const stretch[] = {"", "ultra-condensed", "extra-condensed", "condensed",
                                           "semi-condensed", "normal", "semi-expanded",
                                           "expanded", "extra-expanded", "ultra-expanded"};
     if (st.weight != 400)
-        vector_buf_printf(b, " font-weight=\"%d\"", st.weight);
+        strbuf_printf(b, " font-weight=\"%d\"", st.weight);
     if (st.width != 5)
-        vector_buf_printf(b, " font-stretch=\"%s\"", stretch[st.width]);
+        strbuf_printf(b, " font-stretch=\"%s\"", stretch[st.width]);
     if (st.italic)
-        vector_buf_printf(b, " font-style=\"italic\"");
+        strbuf_printf(b, " font-style=\"italic\"");
     paint_attr(b, "fill", it->color);
-    vector_buf_printf(b, ">");
+    strbuf_printf(b, ">");
     escaped(b, it->u.text.utf8);
-    vector_buf_printf(b, group ? "</text></g>\n" : "</text>\n");
+    strbuf_printf(b, group ? "</text></g>\n" : "</text>\n");
     font_run_free(&run);
 }
 
-int vector_svg(const struct dlist *dl, const struct vector_doc *doc, struct vector_buf *out,
+int vector_svg(const struct dlist *dl, const struct vector_doc *doc, struct strbuf *out,
                struct ap_err *err)
 {
     struct svg g = {.out = out, .dl = dl};
     double vw = doc->width_pt * doc->dpi / 72, vh = doc->height_pt * doc->dpi / 72;
-    vector_buf_printf(out, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+    strbuf_printf(out, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
                 "<svg xmlns=\"http://www.w3.org/2000/svg\" "
                 "xmlns:xlink=\"http://www.w3.org/1999/xlink\" version=\"1.1\"");
-    vector_buf_printf(out, " width=\"");
+    strbuf_printf(out, " width=\"");
     num(out, doc->width_pt);
-    vector_buf_printf(out, "pt\" height=\"");
+    strbuf_printf(out, "pt\" height=\"");
     num(out, doc->height_pt);
-    vector_buf_printf(out, "pt\" viewBox=\"0 0 ");
+    strbuf_printf(out, "pt\" viewBox=\"0 0 ");
     num(out, vw);
-    vector_buf_append(out, " ", 1);
+    strbuf_append(out, " ", 1);
     num(out, vh);
-    vector_buf_printf(out, "\" xml:space=\"preserve\"");
+    strbuf_printf(out, "\" xml:space=\"preserve\"");
     /* An image to a screen reader, named by its title and described by
      * the alternative text; where it came from is metadata. */
     if (doc->alt)
-        vector_buf_printf(out, " role=\"img\" aria-labelledby=\"%s\"",
+        strbuf_printf(out, " role=\"img\" aria-labelledby=\"%s\"",
                     doc->title ? "apogee-title apogee-desc" : "apogee-desc");
-    vector_buf_printf(out, ">\n");
+    strbuf_printf(out, ">\n");
     if (doc->title) {
-        vector_buf_printf(out, "<title id=\"apogee-title\">");
+        strbuf_printf(out, "<title id=\"apogee-title\">");
         escaped(out, doc->title);
-        vector_buf_printf(out, "</title>\n");
+        strbuf_printf(out, "</title>\n");
     }
     if (doc->alt) {
-        vector_buf_printf(out, "<desc id=\"apogee-desc\">");
+        strbuf_printf(out, "<desc id=\"apogee-desc\">");
         escaped(out, doc->alt);
-        vector_buf_printf(out, "</desc>\n");
+        strbuf_printf(out, "</desc>\n");
     }
-    vector_buf_printf(out, doc->alt ? "<metadata>" : "<desc>");
+    strbuf_printf(out, doc->alt ? "<metadata>" : "<desc>");
     if (doc->subject) {
         escaped(out, doc->subject);
-        vector_buf_printf(out, "; ");
+        strbuf_printf(out, "; ");
     }
     escaped(out, doc->creator);
     char date[40];
     vector_date(doc->epoch, "; %Y-%m-%dT%H:%M:%SZ", date, sizeof date);
-    vector_buf_printf(out, "%s", date);
-    vector_buf_printf(out, doc->alt ? "</metadata>\n" : "</desc>\n");
-    vector_buf_printf(out, "<rect x=\"0\" y=\"0\"");
+    strbuf_printf(out, "%s", date);
+    strbuf_printf(out, doc->alt ? "</metadata>\n" : "</desc>\n");
+    strbuf_printf(out, "<rect x=\"0\" y=\"0\"");
     num_attr(out, "width", vw);
     num_attr(out, "height", vh);
     paint_attr(out, "fill", (struct rgba){dl->background.r, dl->background.g,
                                           dl->background.b, 1});
-    vector_buf_printf(out, "/>\n");
+    strbuf_printf(out, "/>\n");
     for (size_t i = 0; i < dl->items.n; i++) {
         const struct dlist_item *it = &dl->items.v[i];
         if (!vector_visible(it))
@@ -445,14 +445,14 @@ int vector_svg(const struct dlist *dl, const struct vector_doc *doc, struct vect
         case DLIST_RECT: svg_rect(&g, it); break;
         case DLIST_SPHERE:
             if (svg_sphere(&g, it, err)) {
-                free(g.d.data);
+                free(g.d.s);
                 return -1;
             }
             break;
         case DLIST_TEXT: svg_text(&g, it); break;
         }
     }
-    vector_buf_printf(out, "</svg>\n");
-    free(g.d.data);
+    strbuf_printf(out, "</svg>\n");
+    free(g.d.s);
     return 0;
 }

@@ -10,7 +10,7 @@
 #include <time.h>
 
 int vector_write(const struct dlist *dl, enum vector_format fmt, const struct vector_doc *doc,
-                 struct vector_buf *out, struct ap_err *err)
+                 struct strbuf *out, struct ap_err *err)
 {
     if (!(doc->width_pt > 0 && doc->height_pt > 0 && doc->dpi > 0))
         return err_fail(err, "internal: a %gx%g pt page at %g dpi", doc->width_pt,
@@ -23,42 +23,8 @@ int vector_write(const struct dlist *dl, enum vector_format fmt, const struct ve
 
 int vector_buf_write(void *closure, const unsigned char *data, unsigned int length)
 {
-    vector_buf_append(closure, data, length);
+    strbuf_append(closure, data, length);
     return 0; /* CAIRO_STATUS_SUCCESS */
-}
-
-void vector_buf_append(struct vector_buf *b, const void *data, size_t n)
-{
-    if (b->len + n > b->cap) {
-        size_t cap = b->cap ? b->cap : 1 << 16;
-        while (cap < b->len + n)
-            cap *= 2;
-        b->data = mem_realloc(b->data, cap);
-        b->cap = cap;
-    }
-    memcpy(b->data + b->len, data, n);
-    b->len += n;
-}
-
-void vector_buf_printf(struct vector_buf *b, const char *fmt, ...)
-{
-    char small[512];
-    va_list ap;
-    va_start(ap, fmt);
-    int k = vsnprintf(small, sizeof small, fmt, ap);
-    va_end(ap);
-    if (k < 0)
-        return;
-    if ((size_t)k < sizeof small) {
-        vector_buf_append(b, small, (size_t)k);
-        return;
-    }
-    char *big = mem_malloc((size_t)k + 1);
-    va_start(ap, fmt);
-    vsnprintf(big, (size_t)k + 1, fmt, ap);
-    va_end(ap);
-    vector_buf_append(b, big, (size_t)k);
-    free(big);
 }
 
 void vector_date(long long epoch, const char *fmt, char *out, size_t n)

@@ -20,6 +20,7 @@
 #include <stddef.h>
 
 #include "core/err.h"
+#include "core/strbuf.h"
 #include "figure/dlist.h"
 
 enum vector_format { VECTOR_PDF, VECTOR_SVG, VECTOR_EPS };
@@ -35,15 +36,9 @@ struct vector_doc {
     const char *alt;            /* the figure's alternative text, UTF-8; may be NULL */
 };
 
-/* A growing byte buffer: a whole file, written out once it is complete. */
-struct vector_buf {
-    unsigned char *data;
-    size_t len, cap;
-};
-
-/* Draw dl as a document of format fmt into out, which must be empty (free
- * out->data after). Returns 0, or -1 with err. */
+/* Draw dl as a document of format fmt into out (a whole file, written out
+ * once it is complete), which must be empty (strbuf_free it after). Returns 0, or -1 with err. */
 int vector_write(const struct dlist *dl, enum vector_format fmt, const struct vector_doc *doc,
-                 struct vector_buf *out, struct ap_err *err);
+                 struct strbuf *out, struct ap_err *err);
 
 #endif

@@ -42,19 +42,19 @@ static void vector_files(const struct dlist *dl, const struct render_opts *ro)
         double page[2];
         scene_page_pt(ro, page);
         struct vector_doc doc = {page[0], page[1], ro->dpi, "fuzz", "fuzz", "apogee", -1, NULL};
-        struct vector_buf buf = {0};
+        struct strbuf buf = {0};
         struct ap_err err;
         if (vector_write(dl, fmt[f], &doc, &buf, &err)) {
             fprintf(stderr, "fuzz_scene: %s failed: %s\n", scene_format_ext[f], err.msg);
             abort();
         }
         static const char end[] = "</svg>\n";
-        if (f == FORMAT_SVG && (buf.len < 40 || memcmp(buf.data, "<?xml", 5) != 0 ||
-                                memcmp(buf.data + buf.len - 7, end, 7) != 0)) {
+        if (f == FORMAT_SVG && (buf.n < 40 || memcmp(buf.s, "<?xml", 5) != 0 ||
+                                memcmp(buf.s + buf.n - 7, end, 7) != 0)) {
             fprintf(stderr, "fuzz_scene: the SVG is not one whole document\n");
             abort();
         }
-        free(buf.data);
+        free(buf.s);
     }
 }
 
