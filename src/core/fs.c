@@ -23,6 +23,18 @@ int fs_open_folder(int dir, const char *rel)
     return openat(dir, rel, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
 }
 
+DIR *fs_open_dir(int dir, const char *rel)
+{
+    int fd = fs_open_folder(dir, rel);
+    DIR *d = fd >= 0 ? fdopendir(fd) : NULL;
+    if (!d && fd >= 0) {
+        int e = errno;
+        close(fd);
+        errno = e;
+    }
+    return d;
+}
+
 int fs_create(int dir, const char *rel)
 {
     return openat(dir, rel, O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);

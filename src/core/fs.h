@@ -8,12 +8,17 @@
 #ifndef AP_FS_H
 #define AP_FS_H
 
+#include <dirent.h>
 #include <stddef.h>
 
 /* dir/rel for reading, or the folder dir/rel, never through a symbolic
  * link (ELOOP for one) and closed on exec: a descriptor, or -1 with errno. */
 int fs_open_file(int dir, const char *rel);
 int fs_open_folder(int dir, const char *rel);
+
+/* The folder dir/rel (fs_open_folder) to read its entries: NULL with
+ * errno when it cannot be opened. closedir closes it. */
+DIR *fs_open_dir(int dir, const char *rel);
 
 /* A new file dir/rel for writing (mode 0666 less the umask): never over
  * an existing file or link (EEXIST), never through a link. */

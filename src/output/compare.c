@@ -493,20 +493,7 @@ static int write_report(struct cmp *c, struct ap_err *err)
         cJSON_AddNumberToObject(counts, compare_status_name(s), (double)c->count[s]);
     schema_put(root, SK_ITEMS, c->items);
     c->items = NULL;
-    char *text = cJSON_Print(root);
-    cJSON_Delete(root);
-    char shown[4400];
-    if (!text)
-        return err_fail(err, "%s: out of memory", stage_shown(&c->st, "compare.json", shown,
-                                                             sizeof shown));
-    size_t len = strlen(text);
-    char *file = mem_malloc(len + 1);
-    memcpy(file, text, len);
-    file[len] = '\n';
-    free(text);
-    int rc = stage_write(&c->st, "compare.json", file, len + 1, err);
-    free(file);
-    return rc;
+    return summary_write_json(&c->st, "compare.json", root, err);
 }
 
 /* The table: one line per item that is not identical, then the counts. */

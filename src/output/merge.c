@@ -61,8 +61,8 @@ static int link_part(struct stage *st, const struct part *p, const char *part_na
             rc = err_fail(err, "%s/%s: cannot create: %s", st->real, name, strerror(errno));
             break;
         }
-        int from = fs_open_folder(p->fd, name), to = fs_open_folder(st->fd, name);
-        DIR *sub = from >= 0 ? fdopendir(from) : NULL;
+        DIR *sub = fs_open_dir(p->fd, name);
+        int to = fs_open_folder(st->fd, name);
         if (!sub || to < 0) {
             rc = err_fail(err, "%s/%s/%s: cannot read: %s", st->real, p->folder, name,
                          strerror(errno));
@@ -76,8 +76,6 @@ static int link_part(struct stage *st, const struct part *p, const char *part_na
         }
         if (sub)
             closedir(sub);
-        else if (from >= 0)
-            close(from);
         if (to >= 0)
             close(to);
     }

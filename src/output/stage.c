@@ -91,15 +91,6 @@ static int mkdir_p(const char *path, struct ap_err *err)
 
 /* Folder dirfd/name (never through a symlink; "." for dirfd itself) as a
  * DIR with its own descriptor, or NULL. */
-static DIR *open_dir(int parent, const char *name)
-{
-    int fd = fs_open_folder(parent, name);
-    DIR *d = fd >= 0 ? fdopendir(fd) : NULL;
-    if (!d && fd >= 0)
-        close(fd);
-    return d;
-}
-
 static int is_dot(const char *name)
 {
     return strcmp(name, ".") == 0 || strcmp(name, "..") == 0;
@@ -149,7 +140,7 @@ static void remove_tree(int parent, const char *name)
     if (unlinkat(parent, name, 0) == 0 || (errno != EISDIR && errno != EPERM))
         return;
     struct walk w = {.n = 0};
-    DIR *d = open_dir(parent, name);
+    DIR *d = fs_open_dir(parent, name);
     if (!d || walk_push(&w, d, -1, name))
         return;
     while (w.n) {
@@ -165,7 +156,7 @@ static void remove_tree(int parent, const char *name)
         if (is_dot(e->d_name) || unlinkat(dirfd(top), e->d_name, 0) == 0 ||
             (errno != EISDIR && errno != EPERM))
             continue;
-        DIR *c = open_dir(dirfd(top), e->d_name);
+        DIR *c = fs_open_dir(dirfd(top), e->d_name);
         if (c)
             walk_push(&w, c, -1, e->d_name);
     }
@@ -177,7 +168,7 @@ static void remove_tree(int parent, const char *name)
 static int tree_too_deep(int fd, char *buf, size_t n)
 {
     struct walk w = {.n = 0};
-    DIR *d = open_dir(fd, ".");
+    DIR *d = fs_open_dir(fd, ".");
     if (!d)
         return -1;
     walk_push(&w, d, -1, ".");
@@ -203,7 +194,7 @@ static int tree_too_deep(int fd, char *buf, size_t n)
             rc = 1;
             break;
         }
-        DIR *c = open_dir(dirfd(w.d[w.n - 1]), e->d_name);
+        DIR *c = fs_open_dir(dirfd(w.d[w.n - 1]), e->d_name);
         if (!c)
             rc = -1;
         else
@@ -283,7 +274,7 @@ static int leftover_ours(int fd, const char *stem)
  * that is not a folder (never a run's: a planted link) is unlinked. */
 static void clean_leftovers(struct stage *st, int locked)
 {
-    DIR *d = open_dir(st->root_fd, ".");
+    DIR *d = fs_open_dir(st->root_fd, ".");
     if (!d)
         return;
     struct dirent *e;
@@ -323,7 +314,7 @@ static int replaceable(int fd)
         return 1;
     if (fstatat(fd, "compare.json", &sb, AT_SYMLINK_NOFOLLOW) == 0 && S_ISREG(sb.st_mode))
         return 1;
-    DIR *d = open_dir(fd, ".");
+    DIR *d = fs_open_dir(fd, ".");
     if (!d)
         return 0;
     int empty = 1, part = 0;
@@ -649,7 +640,7 @@ static int keep_tree(int src_dir, int dst_dir, const char *name)
             rc = -1;
             break;
         }
-        DIR *d = open_dir(from, at);
+        DIR *d = fs_open_dir(from, at);
         int to = fs_open_folder(into, at);
         if (!d || to < 0) {
             if (d)
@@ -693,7 +684,7 @@ int stage_carry(struct stage *st, int (*keep)(const char *name, int taken, void 
 {
     if (st->old_fd < 0)
         return 0;
-    DIR *d = open_dir(st->old_fd, ".");
+    DIR *d = fs_open_dir(st->old_fd, ".");
     if (!d)
         return err_fail(err, "%s: cannot read the folder: %s", st->real, strerror(errno));
     int rc = 0;

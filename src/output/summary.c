@@ -158,13 +158,9 @@ static void hash_line(struct sha256 *s, const char h[64], const char *name)
  * lists it is not up to date. */
 static int hash_folder(int dir, const char *rel, char hex[65])
 {
-    int fd = fs_open_folder(dir, rel);
-    DIR *d = fd < 0 ? NULL : fdopendir(fd);
-    if (!d) {
-        if (fd >= 0)
-            close(fd);
+    DIR *d = fs_open_dir(dir, rel);
+    if (!d)
         return -1;
-    }
     AP_VEC(char *) names = {0};
     int rc = 0;
     for (struct dirent *e; (e = readdir(d));) {
@@ -619,11 +615,6 @@ cJSON *summary_entry_digest(cJSON *e)
     return e;
 }
 
-static int compare_strp(const void *a, const void *b)
-{
-    return strcmp(*(const char *const *)a, *(const char *const *)b);
-}
-
 /* Whether the names in files are all different (a run never lists a file
  * twice; 5000 copies of one name made a run hash it 5000 times). */
 static int names_distinct(const cJSON *files)
@@ -638,7 +629,7 @@ static int names_distinct(const cJSON *files)
         }
         v[k++] = f->valuestring;
     }
-    qsort(v, (size_t)k, sizeof *v, compare_strp);
+    qsort(v, (size_t)k, sizeof *v, by_name);
     for (int i = 1; i < k && ok; i++)
         ok = strcmp(v[i - 1], v[i]) != 0;
     free(v);

@@ -104,6 +104,9 @@ struct cJSON *summary_entry_digest(struct cJSON *e);
  * entry is as apogee wrote it. */
 int summary_entry_intact(const struct cJSON *e);
 
+/* root printed (and freed) as apogee's JSON files are, cJSON_Print's
+ * layout and a final newline, into file rel of the stage: summary.json,
+ * a shard's part, compare.json. 0, or -1 with err. */
 int summary_write_json(struct stage *st, const char *rel, struct cJSON *root,
                        struct ap_err *err);
 

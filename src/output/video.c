@@ -402,14 +402,9 @@ int video_encode(const struct video_job *job, struct ap_err *err)
 
 int video_remove_frames(int dir, const char *name, const char *shown, struct ap_err *err)
 {
-    int fd = fs_open_folder(dir, name);
-    DIR *d = fd >= 0 ? fdopendir(fd) : NULL;
-    if (!d) {
-        int e = errno;
-        if (fd >= 0)
-            close(fd);
-        return err_fail(err, "%s: cannot read: %s", shown, strerror(e));
-    }
+    DIR *d = fs_open_dir(dir, name);
+    if (!d)
+        return err_fail(err, "%s: cannot read: %s", shown, strerror(errno));
     /* The names first: what readdir returns once entries go is unspecified. */
     AP_VEC(char *) names = {0};
     for (struct dirent *e; (e = readdir(d));)
