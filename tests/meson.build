@@ -194,6 +194,10 @@ test('frames', bash, args : [files('test_frames.sh')], env : test_env, timeout :
 # marker, ticks by 1, 2, 2.5 or 5 x 10^n with three labels.
 sys_python = find_program('/usr/bin/python3', required : false)
 if sys_python.found()
+  # The code's shape (CONTRIBUTING.md): files of at most 1000 lines,
+  # functions of at most 120, one prefix per module, the folders' layers,
+  # every cited document in the repository.
+  test('shape', sys_python, args : [files('test_shape.py')], env : test_env)
   # The documents: every link and anchor resolves, the README's option
   # table is --help's, docs/scene.md describes every key of every item.
   test('docs', sys_python, args : [files('test_docs.py')], env : test_env)

@@ -103,8 +103,9 @@ cited = set()
 for top in ('src', 'tests'):
     for p in sources(os.path.join(ROOT, top), ('.c', '.h', '.py', '.sh', '.build')):
         text = open(p, encoding='utf-8', errors='replace').read()
-        for m in re.finditer(r'\b([A-Za-z0-9_./-]+\.md)\b', text):
-            cited.add((m.group(1), rel(p)))
+        for m in re.finditer(r'([A-Za-z0-9_./${}-]+\.md)\b', text):
+            if '$' not in m.group(1):  # a path the test makes ($T/x.md) is not a citation
+                cited.add((m.group(1), rel(p)))
 for doc, where in sorted(cited):
     cand = [os.path.join(ROOT, doc), os.path.join(ROOT, os.path.basename(doc)),
             os.path.join(ROOT, 'docs', os.path.basename(doc))]
