@@ -46,4 +46,10 @@ int fs_plain_name(const char *s, unsigned flags);
  * compare.json's diff images are. */
 int fs_plain_path(const char *s);
 
+/* Whether file name s ends in suffix (".png"), ignoring ASCII case. */
+int fs_has_suffix(const char *s, const char *suffix);
+
+/* qsort's order of file names (char * elements), byte by byte. */
+int fs_name_order(const void *a, const void *b);
+
 #endif

@@ -201,6 +201,9 @@ void plot_series_path(struct plot *p, int id, const double *vx, const double *vy
     s->vy = vx && vy ? dup_doubles(vy, s->n) : NULL;
 }
 
+const char *const plot_vector_words[PLOT_VECTOR_COUNT] = {"velocity", "components",
+                                                          "acceleration", "forces"};
+
 /* Black, grey and Tol's wine, green and indigo: 5.6:1 and more against white, and
  * apart from the curves' palette (the drag-free flight's orange). */
 const struct plot_arrow_kind plot_arrow_kinds[ARROW_COUNT] = {

@@ -82,6 +82,9 @@ enum plot_vector {
     PLOT_VEC_FORCES = 8,       /* weight and drag, apart */
 };
 #define PLOT_VECTOR_WORDS "velocity,components,acceleration,forces"
+/* The words of the bits, in order: plot_vector_words[b] names bit 1 << b. */
+#define PLOT_VECTOR_COUNT 4
+extern const char *const plot_vector_words[PLOT_VECTOR_COUNT];
 
 /* The arrows, one kind each: what they show and the scale they share
  * (velocity and its components one scale, the forces another). */

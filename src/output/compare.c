@@ -61,12 +61,6 @@ cJSON *compare_json_copy(const cJSON *v)
     return cJSON_Duplicate(v, 1);
 }
 
-int compare_ends_with(const char *s, const char *suffix)
-{
-    size_t n = strlen(s), k = strlen(suffix);
-    return n >= k && strcasecmp(s + n - k, suffix) == 0;
-}
-
 /* The whole regular file dirfd/rel (never through a symlink), NUL
  * terminated, into *out (malloc'd). 0, or -1 with err naming `shown` and
  * errno kept (ENOENT: there is none). */

@@ -402,12 +402,6 @@ const char *compare_hash_of(const cJSON *e, const char *name)
     return cJSON_IsString(h) && strlen(h->valuestring) == 64 ? h->valuestring : NULL;
 }
 
-
-static int by_name(const void *a, const void *b)
-{
-    return strcmp(*(char *const *)a, *(char *const *)b);
-}
-
 static int list_folder(int dir, const char *name, names_t *out, int *fd_out)
 {
     int fd = dir < 0 ? -1 : fs_open_folder(dir, name);
@@ -430,7 +424,7 @@ static int list_folder(int dir, const char *name, names_t *out, int *fd_out)
             vec_push(out, mem_strdup(e->d_name));
     closedir(d);
     if (out->n)
-        qsort(out->v, out->n, sizeof *out->v, by_name);
+        qsort(out->v, out->n, sizeof *out->v, fs_name_order);
     *fd_out = fd;
     return 0;
 }
@@ -493,7 +487,7 @@ static int compare_folder(struct cmp *c, const char *name, cJSON *fo, enum statu
         } else if (k > 0) {
             f.s = ST_MISSING;
         } else {
-            if (compare_ends_with(f.name, ".png")) {
+            if (fs_has_suffix(f.name, ".png")) {
                 char *a = strbuf_strf("%s/%s", sn, f.name), *b = strbuf_strf("%s/%s", sb, f.name);
                 png_compare(c, fa, fb, f.name, a, b, NULL, &f.d, &f.s, err);
                 free(a);
@@ -591,7 +585,7 @@ int compare_file(struct cmp *c, const char *name, const char *hn, const char *hb
     if (fstatat(c->new_fd, name, &sb, AT_SYMLINK_NOFOLLOW) == 0 && S_ISDIR(sb.st_mode))
         return compare_folder(c, name, fo, out, err);
     char note[AP_ERR_MSG] = "";
-    int same = -1, png = compare_ends_with(name, ".png");
+    int same = -1, png = fs_has_suffix(name, ".png");
     if (c->base_fd < 0)
         snprintf(note, sizeof note, "the baseline has no folder %s/%s", c->base, c->stem);
     else if ((hn && hb) || png) /* the hashes differ, or png_compare reads it */
@@ -617,7 +611,7 @@ int compare_file(struct cmp *c, const char *name, const char *hn, const char *hb
         free(diff);
         free(sn);
         free(sbase);
-    } else if (compare_ends_with(name, ".csv")) {
+    } else if (fs_has_suffix(name, ".csv")) {
         schema_put_word(fo, SK_BY, SW_BY_FIELDS);
         char *a, *b, *sn = compare_shown_new(c, name), *sbase = compare_shown_base(c, name);
         size_t la, lb;

@@ -103,7 +103,6 @@ struct vdiff {
 /* A deep copy of a parsed value whose numbers print round-trippably. */
 cJSON *compare_json_copy(const cJSON *v);
 
-int compare_ends_with(const char *s, const char *suffix);
 
 /* The whole regular file dirfd/rel (never through a symlink), NUL
  * terminated, into *out (malloc'd). 0, or -1 with err naming `shown` and

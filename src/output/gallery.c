@@ -93,7 +93,7 @@ static int item_png(int dir, const cJSON *files, char *rel, size_t size)
         if (!fs_plain_name(name, 0))
             continue;
         int type = page_entry_type(dir, name);
-        if (type == S_IFREG && page_ends_with(name, ".png")) {
+        if (type == S_IFREG && fs_has_suffix(name, ".png")) {
             snprintf(rel, size, "%s", name);
             return 0;
         }

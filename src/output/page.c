@@ -167,12 +167,6 @@ int page_entry_type(int dir, const char *rel)
     return S_ISREG(sb.st_mode) ? S_IFREG : S_ISDIR(sb.st_mode) ? S_IFDIR : 0;
 }
 
-int page_ends_with(const char *s, const char *tail)
-{
-    size_t a = strlen(s), b = strlen(tail);
-    return a >= b && strcmp(s + a - b, tail) == 0;
-}
-
 /* ---- thumbnails ---- */
 
 /* img shrunk to fit THUMB_W x THUMB_H (never enlarged) as RGB, each

@@ -54,7 +54,6 @@ cJSON *page_read_json(int dir, const char *rel, const char *shown, struct ap_err
 /* S_IFREG or S_IFDIR for dir/rel (never through a symlink), else 0. */
 int page_entry_type(int dir, const char *rel);
 
-int page_ends_with(const char *s, const char *tail);
 
 /* A box where a thumbnail would be, saying why there is none. */
 void page_put_placeholder(struct strbuf *p, const char *why);

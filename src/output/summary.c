@@ -64,14 +64,6 @@ static cJSON *quantity_json(const struct quantity *e)
     return list;
 }
 
-static const struct quantity *find_quantity(const struct quantities *q, const char *name)
-{
-    for (size_t k = 0; k < q->v.n; k++)
-        if (strcmp(q->v.v[k].name, name) == 0)
-            return &q->v.v[k];
-    return NULL;
-}
-
 /* "error": the estimated absolute error of each integrated quantity, by
  * the quantity's name (an array of a sweep's); left out when none is. */
 static void add_errors(cJSON *o, cJSON *errors)
@@ -125,11 +117,6 @@ static int hash_file(int dir, const char *rel, char hex[65])
     return 0;
 }
 
-static int by_name(const void *a, const void *b)
-{
-    return strcmp(*(char *const *)a, *(char *const *)b);
-}
-
 /* One line of `sha256sum` for file name with hash h: "HEX  NAME\n", or,
  * for a name with a backslash, newline or carriage return, GNU's escaped
  * form "\HEX  NAME" with those as \\, \n and \r: unambiguous, so a newline
@@ -171,7 +158,7 @@ static int hash_folder(int dir, const char *rel, char hex[65])
         else
             vec_push(&names, mem_strdup(e->d_name));
     }
-    qsort(names.v, names.n, sizeof *names.v, by_name);
+    qsort(names.v, names.n, sizeof *names.v, fs_name_order);
     struct sha256 s;
     sha256_init(&s);
     for (size_t i = 0; i < names.n; i++) {
@@ -336,7 +323,7 @@ static void item_quantities(cJSON *o, const struct item_result *r)
             cJSON *arr = cJSON_AddArrayToObject(q, name), *earr = cJSON_CreateArray();
             int any_error = 0;
             for (size_t d = 0; d < r->nswept; d++) {
-                const struct quantity *e = find_quantity(&r->swept[d], name);
+                const struct quantity *e = quantity_find(&r->swept[d], name);
                 cJSON_AddItemToArray(arr, e ? quantity_json(e) : cJSON_CreateNull());
                 int has = e && e->kind == Q_NUMBER && isfinite(e->error);
                 any_error |= has;
@@ -629,7 +616,7 @@ static int names_distinct(const cJSON *files)
         }
         v[k++] = f->valuestring;
     }
-    qsort(v, (size_t)k, sizeof *v, by_name);
+    qsort(v, (size_t)k, sizeof *v, fs_name_order);
     for (int i = 1; i < k && ok; i++)
         ok = strcmp(v[i - 1], v[i]) != 0;
     free(v);

@@ -13,6 +13,7 @@
 #include <strings.h>
 
 #include "core/utf8.h"
+#include "figure/plot.h"
 #include "scene/suggest.h"
 #include "core/mem.h"
 
@@ -450,8 +451,7 @@ int scene_parse_formats(const char *text, unsigned *set, struct ap_err *err)
 
 int scene_parse_vectors(const char *text, unsigned *set, struct ap_err *err)
 {
-    static const char *const words[] = {"velocity", "components", "acceleration", "forces"};
-    return parse_word_set(text, words, 4, "vector", set, err);
+    return parse_word_set(text, plot_vector_words, PLOT_VECTOR_COUNT, "vector", set, err);
 }
 
 int scene_parse_videos(const char *text, unsigned *set, struct ap_err *err)

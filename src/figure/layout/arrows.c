@@ -139,7 +139,6 @@ void layout_arrow_scales(struct ctx *c, const double *plot_wh)
 
 void layout_arrow_warnings(const struct plot *p, struct layout_report *rep)
 {
-    static const char *const words[] = {"velocity", "components", "acceleration", "forces"};
     int paths = 0, accel = 0, mass = 0;
     for (size_t i = 0; i < p->series.n; i++) {
         const struct plot_series *s = &p->series.v[i];
@@ -157,7 +156,7 @@ void layout_arrow_warnings(const struct plot *p, struct layout_report *rep)
                               ? "forces need a mass, and this task has none (no key m)"
                               : "no path of this figure has an acceleration";
         char msg[200];
-        snprintf(msg, sizeof msg, "vectors = %s: nothing drawn, %s", words[b], why);
+        snprintf(msg, sizeof msg, "vectors = %s: nothing drawn, %s", plot_vector_words[b], why);
         vec_push(&rep->warnings, mem_strdup(msg));
     }
 }
