@@ -572,9 +572,15 @@ touch "$T/a-file"
     bad "unwritable output: rc=$rc $(cat "$T/stderr")"
 
 # Render every shipped scene twice (1 and 2 encoder threads): valid PNGs,
-# byte-identical, no temporary files left, summary in place.
+# byte-identical, no temporary files left, summary in place. The 2-thread
+# run is the one tests/render_shipped.sh made for every test (SHIPPED_OUT,
+# apogee -q -j 2 -o SHIPPED_OUT scenes/*.ini) when meson gives it.
 "$APOGEE" -q -j 1 -o "$T/r1" "$ROOT"/scenes/*.ini; rc1=$?
-"$APOGEE" -q -j 2 -o "$T/r2" "$ROOT"/scenes/*.ini; rc2=$?
+if [ -n "${SHIPPED_OUT:-}" ] && [ -d "$SHIPPED_OUT" ]; then
+    ln -s "$SHIPPED_OUT" "$T/r2"; rc2=0
+else
+    "$APOGEE" -q -j 2 -o "$T/r2" "$ROOT"/scenes/*.ini; rc2=$?
+fi
 [ $rc1 -eq 0 ] && [ $rc2 -eq 0 ] && ok || bad "render shipped scenes: $rc1 $rc2"
 for s in "$ROOT"/scenes/*.ini; do
     stem=$(basename "$s" .ini)
@@ -596,7 +602,7 @@ for f in "${pngs[@]}"; do
         grep -q "Source" <<< "$info" && grep -q "RGB" <<< "$info" && ok ||
         bad "${f#"$T/r1/"}: chunks: $info"
 done
-leftover=$(find "$T/r1" "$T/r2" -name '.*' | head -n 3)
+leftover=$(find "$T/r1" "$T/r2/" -name '.*' | head -n 3)
 [ -z "$leftover" ] && ok || bad "temporary files left: $leftover"
 
 # The font key: another family changes the pixels; a missing one warns.

@@ -148,6 +148,17 @@ start=$(date +%s)
 shipped=("$ROOT"/scenes/*.ini)
 [ -n "${ASAN_OPTIONS:-}" ] &&
     shipped=("$ROOT/scenes/task2.ini" "$ROOT/scenes/task11.ini" "$ROOT/scenes/sweeps.ini")
+# The shipped scenes' files from tests/render_shipped.sh when meson gives
+# it (SHIPPED_OUT), hard-linked in (apogee replaces a file, never writes
+# into one): this run finds them up to date and writes the page of them all.
+if [ -n "${SHIPPED_OUT:-}" ] && [ -d "$SHIPPED_OUT" ]; then
+    mkdir -p "$T/out"
+    for s in "${shipped[@]}"; do
+        stem=$(basename "$s" .ini)
+        cp -al "$SHIPPED_OUT/$stem" "$T/out/" 2>/dev/null || cp -a "$SHIPPED_OUT/$stem" "$T/out/" ||
+            bad "cannot copy $SHIPPED_OUT/$stem"
+    done
+fi
 "$APOGEE" -q -o "$T/out" --gallery "$T/gal.ini" "$ODD" "${shipped[@]}" 2> "$T/stderr1"
 rc=$?
 check "--gallery run: exit $rc, expected 0 ($(head -c 300 "$T/stderr1"))" test $rc -eq 0
@@ -160,7 +171,11 @@ check "no temporary file left in OUT" bash -c "! ls -a '$T/out' | grep -q '^\\.i
 
 if [ -n "$CHROMIUM" ]; then
     start=$(date +%s)
-    if shot "$T/out/index.html" "$T/shot1.png" 16000; then
+    # Every shipped scene's page is taller than 16000 px (the shot was
+    # taken again at 32000): start there; the three scenes' fit in 16000.
+    first_h=32000
+    [ ${#shipped[@]} -le 3 ] && first_h=16000
+    if shot "$T/out/index.html" "$T/shot1.png" $first_h; then
         ok
         echo "screenshot: $(( $(date +%s) - start )) s, $("$PY" -c 'import sys; from PIL import Image; print("%dx%d" % Image.open(sys.argv[1]).size)' "$T/shot1.png")"
         check "every thumbnail in the screenshot" "$PY" "$CHECK" find "$T/shot1.png" "$T/thumbs1"

@@ -391,11 +391,13 @@ def parse_number(text):
 
 def check_digits(tmp):
     scenes = sorted(f for f in os.listdir(os.path.join(ROOT, "scenes")) if f.endswith(".ini"))
-    out = os.path.join(tmp, "shipped")
-    r = subprocess.run([APOGEE, "--force", "-o", out] +
-                       [os.path.join(ROOT, "scenes", f) for f in scenes],
-                       capture_output=True, text=True)
-    check(r.returncode == 0, "the shipped scenes render: %s" % r.stderr[-300:])
+    out = testlib.shipped_out()
+    if out is None:
+        out = os.path.join(tmp, "shipped")
+        r = subprocess.run([APOGEE, "--force", "-o", out] +
+                           [os.path.join(ROOT, "scenes", f) for f in scenes],
+                           capture_output=True, text=True)
+        check(r.returncode == 0, "the shipped scenes render: %s" % r.stderr[-300:])
     numbers = 0
     for f in scenes:
         path = os.path.join(out, f[:-4], "summary.json")

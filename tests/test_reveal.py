@@ -51,8 +51,19 @@ def with_reveal_off(src, dst):
 
 
 def frame(folder, name, i):
-    return np.asarray(Image.open(os.path.join(folder, name, "frame_%05d.png" % i))
-                      .convert("RGB"), dtype=np.int16)
+    im = Image.open(os.path.join(folder, name, "frame_%05d.png" % i))
+    return np.asarray(im if im.mode == "RGB" else im.convert("RGB"))
+
+
+def changed(a, b):
+    """Where a channel of the two uint8 frames differs by more than 8: the
+    same as np.abs(int16(a) - int16(b)).max(axis=2) > 8, in uint8 (no
+    copies to int16), and at once when the frames are the same."""
+    if a.shape == b.shape and np.array_equal(a, b):
+        return np.zeros(a.shape[:2], dtype=bool)
+    d = np.maximum(a, b)
+    d -= np.minimum(a, b)
+    return (d > 8).any(axis=2)
 
 
 def box_of(entry, W, H, pad=2):
@@ -93,7 +104,7 @@ def check_animation(stem, on_dir, off_dir, it):
         tau = t_end if i == frames - 1 else min(i * dt, t_end)
         a, b = frame(on_dir, name, i), frame(off_dir, name, i)
         H, W = a.shape[:2]
-        diff = np.abs(a - b).max(axis=2) > 8
+        diff = changed(a, b)
         hidden = np.zeros_like(diff)
         # An annotation's leader runs between its text and its marker: the
         # items of one time hide the box around them all.
@@ -146,7 +157,12 @@ def body(tmp):
         with_reveal_off(s, dst)
         offs.append(dst)
     on, off = os.path.join(tmp, "on"), os.path.join(tmp, "off")
-    render(on, scenes)
+    # Reveal on is the scenes as shipped: tests/render_shipped.sh's run of
+    # them (SHIPPED_OUT) when meson gives it.
+    if testlib.shipped_out() is not None:
+        on = testlib.shipped_out()
+    else:
+        render(on, scenes)
     render(off, offs)
     animations = frames = revealed = 0
     for s in scenes:

@@ -38,7 +38,21 @@ width = 96
 height = 72
 INI
 scenes=(*.ini)
-"$APOGEE" -q -o ref "${scenes[@]}" || bad "the unsharded run failed"
+# The unsharded run: the shipped scenes' from tests/render_shipped.sh when
+# meson gives it (SHIPPED_OUT: the same apogee on the same scenes, and a
+# scene's files do not depend on the path it is given by, test_stable.sh),
+# linked in scene by scene, and long.ini's here.
+if [ -n "${SHIPPED_OUT:-}" ] && [ -d "$SHIPPED_OUT" ]; then
+    mkdir ref
+    for s in "${scenes[@]}"; do
+        [ "$s" = long.ini ] && continue
+        if [ -d "$SHIPPED_OUT/${s%.ini}" ]; then ln -s "$SHIPPED_OUT/${s%.ini}" "ref/${s%.ini}"
+        else bad "$SHIPPED_OUT has no ${s%.ini}"; fi
+    done
+    "$APOGEE" -q -o ref long.ini || bad "the unsharded run of long.ini failed"
+else
+    "$APOGEE" -q -o ref "${scenes[@]}" || bad "the unsharded run failed"
+fi
 
 same() { # same REF OUT WHAT
     if diff -r "$1" "$2" >"$T/diff.txt" 2>&1; then ok "$3: byte-identical to the unsharded run"

@@ -38,6 +38,14 @@ def render(tmp, name, text, extra=(), expect=0):
     return r, {it["name"]: it for it in items}
 
 
+def shipped_out():
+    """The shipped scenes rendered once for every test by
+    tests/render_shipped.sh (apogee -q -j 2 -o SHIPPED_OUT scenes/*.ini),
+    read-only; None when the test runs without it."""
+    d = os.environ.get("SHIPPED_OUT")
+    return d if d and os.path.isdir(d) else None
+
+
 def run_main(prefix, body):
     """body(tmp) in a fresh temporary folder, then the verdict as the exit
     status."""
