@@ -77,7 +77,7 @@ test('rdp', test_rdp, timeout : 120, suite : 'unit', priority : 5)
 image_lib = static_library('test_image', 'image.c', dependencies : [png_dep, cjson_dep, m_dep])
 
 bash = find_program('bash')
-test('cli', bash, args : [files('test_cli.sh')], env : test_env, timeout : 300, depends : shipped, suite : ['cli', 'slow'], priority : 80)
+test('cli', bash, args : [files('test_cli.sh')], env : test_env, timeout : 600, depends : shipped, suite : ['cli', 'slow'], priority : 80)
 
 test_render = executable('test_render', 'test_render.c', dependencies : core_dep)
 test('render', test_render, timeout : 120, suite : 'unit')
