@@ -232,8 +232,8 @@ static void check_args(struct parse_ctx *c, const struct raw_section *sec,
 /* The work of the whole item, over every combination of its sweep: the
  * samples of its curves (points, or steps of dt), a CSV's rows counted
  * again, within TASK_WORK_MAX; an animation's curves times frames within
- * ANIM_CURVE_FRAMES_MAX. Each a single combination passes on its own
- * (check_args), so the error names the sweep's size. */
+ * ANIM_CURVE_FRAMES_MAX. The first combination has passed its task's
+ * check on its own (check_args), so the error names the sweep's size. */
 static void check_work(struct parse_ctx *c, const struct raw_section *sec, const struct item *it,
                        int frames_line)
 {
@@ -500,15 +500,20 @@ static int build_item(struct parse_ctx *c, const struct raw_section *sec, enum i
     if (c->errors == before && it->task) {
         task_preset(it->task, &it->params);
         it->args = task_fill(it->task, &it->params);
-        if (!it->sweep.nkeys)
-            check_args(c, sec, it, it->args, 0);
-        for (size_t i = 0; i < it->sweep.count && c->errors == before; i++) {
+        for (size_t i = 0; i < it->sweep.count; i++) {
             struct params pc = combination(it, i);
             it->sweep.args[i] = task_fill(it->task, &pc);
-            check_args(c, sec, it, it->sweep.args[i], i);
         }
+        /* A task's check may fly the ball (task 9's drag flight), so the
+         * item's work, which is predicted, comes before the rest of a
+         * sweep's checks: 71 values at dt = 1e-5 took 29 s to be refused.
+         * The first combination goes first, so that a value too much on
+         * its own is blamed for itself rather than the sweep's size. */
+        check_args(c, sec, it, it->sweep.nkeys ? it->sweep.args[0] : it->args, 0);
         if (c->errors == before)
             check_work(c, sec, it, frames_line);
+        for (size_t i = 1; i < it->sweep.count && c->errors == before; i++)
+            check_args(c, sec, it, it->sweep.args[i], i);
     }
     item_digest(c, sec, it);
     return c->errors == before ? 0 : -1;
