@@ -15,6 +15,9 @@
  *   4. Same-style polylines drawn as one by the renderer (src/render): two
  *      overlapping translucent strokes of one colour leave the overlap as
  *      dark as one stroke, never darker (checked through OSMesa).
+ *   5. Over a globe every curve has a white casing: simplified with the
+ *      curve (the same kept points), in the still layer and in the frames.
+ *      Unsimplified, a 7500-point path's casing tripled the globe's frames.
  */
 #include <math.h>
 #include <stdio.h>
@@ -25,6 +28,7 @@
 #include "figure/layout.h"
 #include "figure/plot.h"
 #include "render/render.h"
+#include "simplify/rdp.h"
 #include "text/font.h"
 
 static const struct rgba red = {1, 0, 0, 1}, blue = {0, 0, 1, 1}, green = {0, 0.6f, 0, 1};
@@ -174,6 +178,75 @@ static void frame_checks(struct font *font)
     CHECK(freed == 1, "plot_free releases the motion's context once (%d)", freed);
 }
 
+/* Every polyline of dl: at most max_n points, and a casing (white, the
+ * item right before a curve) with its curve's points. */
+static void casings_simplified(const struct dlist *dl, size_t max_n, const char *what)
+{
+    int casings = 0;
+    for (size_t i = 0; i < dl->items.n; i++) {
+        const struct dlist_item *it = &dl->items.v[i];
+        if (it->kind != DLIST_POLYLINE)
+            continue;
+        CHECK(it->n <= max_n, "%s: a polyline of %zu points after RDP (a colour %.2f %.2f "
+              "%.2f), want at most %zu", what, it->n, it->color.r, it->color.g, it->color.b,
+              max_n);
+        const struct dlist_item *next = i + 1 < dl->items.n ? it + 1 : NULL;
+        if (it->color.r == 1 && it->color.g == 1 && it->color.b == 1 && next &&
+            next->kind == DLIST_POLYLINE) {
+            casings++;
+            CHECK(next->n == it->n && memcmp(next->pts, it->pts, it->n * sizeof *it->pts) == 0,
+                  "%s: the casing keeps %zu points, its curve %zu", what, it->n, next->n);
+        }
+    }
+    CHECK(casings >= 1, "%s: no casing under the curve over the globe", what);
+}
+
+/* 5: a smooth 7500-point timed path over a sphere. */
+static void globe_casing(struct font *font)
+{
+    enum { N = 7500 };
+    struct plot p;
+    plot_init(&p, "casing");
+    int pn = plot_panel(&p, "u", "v");
+    p.panels.v[pn].has_lim = 1;
+    p.panels.v[pn].lim[0] = p.panels.v[pn].lim[2] = -1;
+    p.panels.v[pn].lim[1] = p.panels.v[pn].lim[3] = 1;
+    plot_sphere(&p, pn, 3, 0.8, (struct rgba){0.7f, 0.8f, 0.9f, 1});
+    static double x[N], y[N], t[N];
+    for (int i = 0; i < N; i++) {
+        t[i] = i / (double)(N - 1);
+        x[i] = -0.8 + 1.6 * t[i];
+        y[i] = 0.5 * sin(3 * t[i]);
+    }
+    int s = plot_series(&p, pn, "path", x, y, N, plot_line(blue, 1.5), NULL);
+    plot_series_time(&p, s, t);
+    struct layout_opts o = {.width = 400, .height = 400, .dpi = 100, .font = font,
+                            .font_pt = 10};
+    for (o.animated = 0; o.animated <= 1; o.animated++) {
+        struct dlist dl;
+        struct layout_report rep;
+        struct ap_err err;
+        CHECK(layout_figure(&p, &o, &dl, &rep, &err) == 0, "layout: %s", err.msg);
+        rdp_dlist(&dl, 0.25, &rep);
+        casings_simplified(&dl, 200, o.animated ? "the still layer" : "the figure");
+        dlist_free(&dl);
+        if (o.animated) {
+            struct layout_trails tr;
+            layout_trails_map(&p, &rep, &tr);
+            rdp_trails(&tr, 0.25);
+            for (int k = 1; k <= 3; k++) {
+                layout_frame(&p, &rep, &o, &tr, k / 3.0, &dl);
+                rdp_dlist(&dl, 0.25, NULL);
+                casings_simplified(&dl, 200, "a frame");
+                dlist_free(&dl);
+            }
+            layout_trails_free(&tr);
+        }
+        layout_report_free(&rep);
+    }
+    plot_free(&p);
+}
+
 /* 4: two overlapping strokes of one translucent colour. */
 static void merged_strokes(void)
 {
@@ -213,6 +286,7 @@ int main(void)
     CHECK(font_open("DejaVu Sans", &font, &sub, &err) == 0, "font: %s", err.msg);
     free(sub);
     frame_checks(font);
+    globe_casing(font);
     font_close(font);
     merged_strokes();
     return check_report("test_frame");

@@ -288,7 +288,8 @@ static int moves(const struct ctx *c, int i)
 }
 
 void layout_casing(const struct plot *p, int panel, struct dlist *dl, const struct dlist_point *q,
-                   size_t n, const struct plot_style *st, double sp, struct dlist_rect clip)
+                   size_t n, const struct plot_style *st, double sp, struct dlist_rect clip,
+                   int series)
 {
     int on_sphere = 0;
     for (size_t k = 0; k < p->spheres.n && !on_sphere; k++)
@@ -297,7 +298,9 @@ void layout_casing(const struct plot *p, int panel, struct dlist *dl, const stru
         return;
     struct plot_style w = plot_line(layout_white, st->width_pt + 2 * PT_CASING);
     w.color.a = st->color.a;
-    dlist_clip(layout_stroke(dl, q, n, &w, sp), clip);
+    struct dlist_item *it = layout_stroke(dl, q, n, &w, sp);
+    it->series = series;
+    dlist_clip(it, clip);
 }
 
 /* Backdrop line b in panel f, clipped to it. */
@@ -436,7 +439,7 @@ static void panel_lines(struct ctx *c, int i)
             st.marker = 0;
         }
         if (st.width_pt > 0 && m >= 2) {
-            layout_casing(c->p, i, c->dl, q, m, &st, c->sp, layout_panel_rect(f));
+            layout_casing(c->p, i, c->dl, q, m, &st, c->sp, layout_panel_rect(f), id);
             struct dlist_item *it = layout_stroke(c->dl, q, m, &st, c->sp);
             it->series = id;
             dlist_clip(it, layout_panel_rect(f));

@@ -88,9 +88,10 @@ static void frame_motion(const struct plot *p, const struct plot *fr,
         size_t m;
         struct dlist_point *q = layout_map_series(f, s, &m);
         if (s->panel == pn && s->style.width_pt > 0 && m >= 2) {
-            layout_casing(p, pn, dl, q, m, &s->style, sp, layout_panel_rect(f));
+            int id = (int)(p->series.n + k); /* data, though not the report's */
+            layout_casing(p, pn, dl, q, m, &s->style, sp, layout_panel_rect(f), id);
             struct dlist_item *it = layout_stroke(dl, q, m, &s->style, sp);
-            it->series = (int)(p->series.n + k); /* data, though not the report's */
+            it->series = id;
             dlist_clip(it, layout_panel_rect(f));
         }
         free(q);
@@ -205,10 +206,11 @@ void layout_frame(const struct plot *p, const struct layout_report *rep, const s
         struct dlist_point *q = mem_malloc((k + 2) * sizeof *q);
         size_t m = trail_points(s, fp, t, k, head, has_head, q);
         if (s->style.width_pt > 0 && m >= 2) {
-            layout_casing(p, s->panel, dl, q, m, &s->style, sp, clip);
-            struct dlist_item *it = layout_stroke(dl, q, m, &s->style, sp);
             /* Data: simplified like a figure's curves, unless it already is. */
-            it->series = t && t->kept ? -1 : (int)i;
+            int id = t && t->kept ? -1 : (int)i;
+            layout_casing(p, s->panel, dl, q, m, &s->style, sp, clip, id);
+            struct dlist_item *it = layout_stroke(dl, q, m, &s->style, sp);
+            it->series = id;
             dlist_clip(it, clip);
         }
         if (s->style.marker && i < rep->series.n) {

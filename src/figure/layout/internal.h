@@ -475,10 +475,14 @@ struct dlist_item *layout_stroke(struct dlist *dl, const struct dlist_point *q, 
 
 /* A white casing under a curve of style st in a panel with a sphere (a
  * globe): the curve then has its contrast against white, whatever the
- * shading under it. Nothing elsewhere. */
+ * shading under it. Nothing elsewhere. series is the curve's own
+ * dlist_item.series, so that the simplifier keeps the same points of
+ * both (an unsimplified casing of a 7500-point path tripled the globe
+ * animation's time). */
 #define PT_CASING 0.9
 void layout_casing(const struct plot *p, int panel, struct dlist *dl, const struct dlist_point *q,
-                   size_t n, const struct plot_style *st, double sp, struct dlist_rect clip);
+                   size_t n, const struct plot_style *st, double sp, struct dlist_rect clip,
+                   int series);
 
 void layout_draw_grid(struct ctx *c, int i);
 
