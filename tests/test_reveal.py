@@ -51,19 +51,25 @@ def with_reveal_off(src, dst):
 
 
 def frame(folder, name, i):
-    im = Image.open(os.path.join(folder, name, "frame_%05d.png" % i))
-    return np.asarray(im if im.mode == "RGB" else im.convert("RGB"))
+    return testlib.read_rgb(os.path.join(folder, name, "frame_%05d.png" % i))
 
 
 def changed(a, b):
     """Where a channel of the two uint8 frames differs by more than 8: the
     same as np.abs(int16(a) - int16(b)).max(axis=2) > 8, in uint8 (no
-    copies to int16), and at once when the frames are the same."""
-    if a.shape == b.shape and np.array_equal(a, b):
-        return np.zeros(a.shape[:2], dtype=bool)
-    d = np.maximum(a, b)
-    d -= np.minimum(a, b)
-    return (d > 8).any(axis=2)
+    copies to int16), on the rows that differ at all."""
+    out = np.zeros(a.shape[:2], dtype=bool)
+    if a.shape != b.shape:
+        out[:] = True
+        return out
+    H = a.shape[0]
+    rows = np.flatnonzero((a.reshape(H, -1) != b.reshape(H, -1)).any(axis=1))
+    if rows.size:
+        sa, sb = a[rows], b[rows]
+        d = np.maximum(sa, sb)
+        d -= np.minimum(sa, sb)
+        out[rows] = (d > 8).any(axis=2)
+    return out
 
 
 def box_of(entry, W, H, pad=2):
@@ -103,6 +109,11 @@ def check_animation(stem, on_dir, off_dir, it):
     for i in range(frames):
         tau = t_end if i == frames - 1 else min(i * dt, t_end)
         a, b = frame(on_dir, name, i), frame(off_dir, name, i)
+        if i in (0, frames - 1):
+            # The fast decoder (testlib.read_rgb) against PIL's.
+            with Image.open(os.path.join(on_dir, name, "frame_%05d.png" % i)) as im:
+                check(np.array_equal(a, np.asarray(im.convert("RGB"))),
+                      "%s frame %d: testlib.read_rgb decodes it unlike PIL" % (what, i))
         H, W = a.shape[:2]
         diff = changed(a, b)
         hidden = np.zeros_like(diff)
@@ -128,9 +139,11 @@ def check_animation(stem, on_dir, off_dir, it):
                 check(not (diff[t:bt, l:r] & ~hidden[t:bt, l:r]).any(),
                       "%s frame %d (t = %.4g s): '%s' (t = %.4g s) is missing after its time"
                       % (what, i, tau, label, m["t"]))
-        ys, xs = np.nonzero(diff & ~hidden)
-        check(len(xs) == 0, "%s frame %d (t = %.4g s): %d pixels differ outside every hidden "
-              "item, e.g. at (%s, %s)" % (what, i, tau, len(xs), xs[:1], ys[:1]))
+        outside = diff & ~hidden
+        if outside.any():
+            ys, xs = np.nonzero(outside)
+            check(False, "%s frame %d (t = %.4g s): %d pixels differ outside every hidden "
+                  "item, e.g. at (%s, %s)" % (what, i, tau, len(xs), xs[:1], ys[:1]))
         checked += 1
     # Before its time an item is not drawn: its box differs in every frame,
     # but in the quarter of the flight just before it, where the moving

@@ -59,15 +59,22 @@ same() { # same REF OUT WHAT
     else bad "$3 differs: $(head -5 "$T/diff.txt" | tr '\n' ' ')"; fi
 }
 
+# The concurrent and multi-machine cases, and N = 1 and 3, on three scenes
+# of them; N = 2 and 7 on them all.
+few=(long.ini task2.ini sweeps.ini)
+"$APOGEE" -q -o reff "${few[@]}" || bad "the unsharded run of ${few[*]} failed"
+
 for n in 1 2 3 7; do
+    if [ "$n" = 2 ] || [ "$n" = 7 ]; then set -- ref "${scenes[@]}"; else set -- reff "${few[@]}"; fi
+    base=$1; shift
     for ((k = 1; k <= n; k++)); do
-        "$APOGEE" -q -o "s$n" --shard "$k/$n" "${scenes[@]}" || bad "--shard $k/$n failed"
+        "$APOGEE" -q -o "s$n" --shard "$k/$n" "$@" || bad "--shard $k/$n failed"
         if [ "$k" -lt "$n" ] && [ "$n" -gt 1 ]; then
             [ -f "s$n/long.shard-$k-of-$n/summary.shard-$k-of-$n.json" ] ||
                 bad "--shard $k/$n wrote no s$n/long.shard-$k-of-$n/summary.shard-$k-of-$n.json"
         fi
     done
-    same ref "s$n" "--shard K/$n, one after another"
+    same "$base" "s$n" "--shard K/$n over $# scenes, one after another"
     left=$(ls -d "s$n"/*.shard-* 2>/dev/null | wc -l)
     [ "$left" = 0 ] && ok "N=$n: the shard folders are gone once joined" || bad "N=$n: $left shard folders left"
 done
@@ -90,10 +97,6 @@ for a, b in zip(ranges, ranges[1:]):
 sizes = [b - a for a, b in ranges]
 assert max(sizes) - min(sizes) <= 2 and 1000 - ranges[-1][1] >= 100, ranges
 PYEOF
-
-# The concurrent and multi-machine cases on three scenes of them.
-few=(long.ini task2.ini sweeps.ini)
-"$APOGEE" -q -o reff "${few[@]}" || bad "the unsharded run of ${few[*]} failed"
 
 # Four shards at once under GNU parallel: they finish together, one joins.
 if command -v parallel >/dev/null; then

@@ -3,9 +3,13 @@ into a temporary folder, and the folder's life (KEEP=1 keeps it)."""
 import json
 import os
 import shutil
+import struct
 import subprocess
 import sys
 import tempfile
+import zlib
+
+import numpy as np
 
 APOGEE = os.environ["APOGEE"]
 failures = 0
@@ -36,6 +40,35 @@ def render(tmp, name, text, extra=(), expect=0):
         return r, None
     items = json.load(open(os.path.join(tmp, "out", name, "summary.json")))["items"]
     return r, {it["name"]: it for it in items}
+
+
+def read_rgb(path):
+    """The PNG at path as an (h, w, 3) uint8 array, its alpha dropped.
+
+    apogee's animation frames (8-bit RGB, every row filtered UP) are
+    inflated with zlib and unfiltered by a running sum down the rows, in
+    half the time PIL takes; any other PNG goes to PIL."""
+    data = open(path, "rb").read()
+    pos, idat, head = 8, [], None
+    while pos + 8 <= len(data):
+        n, typ = struct.unpack(">I4s", data[pos:pos + 8])
+        if typ == b"IHDR":
+            head = struct.unpack(">IIBBBBB", data[pos + 8:pos + 21])
+        elif typ == b"IDAT":
+            idat.append(data[pos + 8:pos + 8 + n])
+        elif typ == b"IEND":
+            break
+        pos += 12 + n
+    if head and head[2:] == (8, 2, 0, 0, 0):
+        w, h = head[0], head[1]
+        rows = np.frombuffer(zlib.decompress(b"".join(idat)), dtype=np.uint8)
+        if rows.size == h * (1 + 3 * w):
+            rows = rows.reshape(h, 1 + 3 * w)
+            if (rows[:, 0] == 2).all():
+                return np.cumsum(rows[:, 1:], axis=0, dtype=np.uint8).reshape(h, w, 3)
+    from PIL import Image
+    with Image.open(path) as im:
+        return np.asarray(im if im.mode == "RGB" else im.convert("RGB"))
 
 
 def shipped_out():
