@@ -95,6 +95,20 @@ static void take_leader(struct ctx *c, struct dlist_point q, struct dlist_rect b
     }
 }
 
+/* The first and last grid offsets (in steps, within +-reach) at or after,
+ * and at or before, a distance d in pixels. */
+static int offset_from(double d, double step, int reach)
+{
+    double k = ceil(d / step);
+    return k > -reach ? (k < reach ? (int)k : reach + 1) : -reach;
+}
+
+static int offset_to(double d, double step, int reach)
+{
+    double k = floor(d / step);
+    return k < reach ? (k > -reach ? (int)k : -reach - 1) : reach;
+}
+
 /* The annotation of point k: the nearest free place around it, inside the
  * frame, covering no curve, marker, legend, other annotation or leader, and
  * with a leader (when it sits away from its point) that crosses no legend
@@ -120,8 +134,17 @@ static int place_annotation(struct ctx *c, const struct plot_point *pp, int allo
         double step = steps[pass];
         if (pass == 1 && !(step > steps[0]))
             break; /* the first grid covered the plot already */
-        for (int j = -reach; j <= reach; j++)
-            for (int i = -reach; i <= reach; i++) {
+        /* Only the offsets whose box can lie inside the frame (a pixel
+         * wider each way than the inside test below, which is exact): in
+         * a small plot most of the grid is outside, and each candidate
+         * inside costs an occupancy query. */
+        const double in = c->em * 0.2;
+        int i0 = offset_from(f->left + in + bw / 2 - 1 - q.x, step, reach);
+        int i1 = offset_to(f->right - in - bw / 2 + 1 - q.x, step, reach);
+        int j0 = offset_from(f->top + in + bh / 2 - 1 - q.y, step, reach);
+        int j1 = offset_to(f->bottom - in - bh / 2 + 1 - q.y, step, reach);
+        for (int j = j0; j <= j1; j++)
+            for (int i = i0; i <= i1; i++) {
                 double cx = q.x + i * step, cy = q.y + j * step;
                 struct dlist_rect b = {round(cx - bw / 2), round(cy - bh / 2), 0, 0};
                 b.x1 = b.x0 + bw;
