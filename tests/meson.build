@@ -1,10 +1,21 @@
 # Tests: one program a stage, plus command-line and image tests that run the
 # real binary on real scenes. `meson test` runs them all.
 
-test_env = environment()
-test_env.set('APOGEE', apogee.full_path())
-test_env.set('SOURCE_ROOT', meson.project_source_root())
-test_env.set('BUILD_ROOT', meson.project_build_root())
+test_vars = {
+  'APOGEE' : apogee.full_path(),
+  'SOURCE_ROOT' : meson.project_source_root(),
+  'BUILD_ROOT' : meson.project_build_root(),
+}
+test_env = environment(test_vars)
+# The Python tests' own environment. meson fills every allocation of a test
+# with a random byte (MALLOC_PERTURB_) to shake out reads of memory never
+# written; in NumPy and PIL that doubled the time (test vectors 46 -> 22 s)
+# and tests nothing of apogee's. Python runs without it, and every apogee it
+# starts gets the byte again (tests/testlib.py, APOGEE_MALLOC_PERTURB), as
+# apogee does in the C and shell tests, which keep meson's.
+py_vars = test_vars
+py_vars += {'MALLOC_PERTURB_' : '0', 'APOGEE_MALLOC_PERTURB' : '165'}
+py_env = environment(py_vars)
 
 # Under -Db_sanitize every test, and each apogee a test runs, reports leaks
 # (less tests/fuzz/lsan.supp's) and stops at the first UB report; options
@@ -49,6 +60,7 @@ shipped = custom_target('shipped',
   env : shipped_env,
   build_by_default : false)
 test_env.set('SHIPPED_OUT', meson.current_build_dir() / 'shipped')
+py_env.set('SHIPPED_OUT', meson.current_build_dir() / 'shipped')
 
 test_model = executable('test_model', 'test_model.c', dependencies : core_dep)
 test('model', test_model, timeout : 120, suite : 'unit', priority : 4)
@@ -222,20 +234,20 @@ if sys_python.found()
   # The code's shape (CONTRIBUTING.md): files of at most 1000 lines,
   # functions of at most 120, one prefix per module, the folders' layers,
   # every cited document in the repository.
-  test('shape', sys_python, args : [files('test_shape.py')], env : test_env, suite : 'unit')
+  test('shape', sys_python, args : [files('test_shape.py')], env : py_env, suite : 'unit')
   # The documents: every link and anchor resolves, the README's option
   # table is --help's, docs/scene.md describes every key of every item.
-  test('docs', sys_python, args : [files('test_docs.py')], env : test_env, suite : 'unit')
+  test('docs', sys_python, args : [files('test_docs.py')], env : py_env, suite : 'unit')
   # A Japanese title in DejaVu Sans: its glyphs from fontconfig's CJK
   # fallback in PNG, PDF, EPS and SVG, measured against FreeType's own.
-  test('font-fallback', sys_python, args : [files('test_fallback.py')], env : test_env,
+  test('font-fallback', sys_python, args : [files('test_fallback.py')], env : py_env,
        timeout : 120, suite : 'figure', priority : 5)
   # Small figures keep their plot: shares at 85x60 mm, the short title,
   # axes that end past the data, a grid that settles, the legend given up
   # alone.
-  test('column-fit', sys_python, args : [files('test_column_fit.py')], env : test_env,
+  test('column-fit', sys_python, args : [files('test_column_fit.py')], env : py_env,
        timeout : 120, suite : 'figure', priority : 5)
-  test('property', sys_python, args : [files('test_property.py')], env : test_env,
+  test('property', sys_python, args : [files('test_property.py')], env : py_env,
        timeout : 600, suite : ['figure', 'slow'], priority : 39)
   # Issue 25: every number against a reference written from the equations
   # (mpmath, SciPy's DOP853): task 6's longest path, tasks 9 and 10 at
@@ -243,7 +255,7 @@ if sys_python.found()
   # estimates within 3x, task 7's heights, the defaults as printed, task 8's
   # contacts over 10000 rebounds, and no digit a text shows that its error
   # does not support.
-  test('numerics', sys_python, args : [files('test_numerics.py')], env : test_env,
+  test('numerics', sys_python, args : [files('test_numerics.py')], env : py_env,
        timeout : 600, depends : shipped, suite : ['figure', 'slow'], priority : 38)
   # Issue 26: dots every 0.1 s on every path, where the equations put the
   # ball (task 2's closed form, task 9 by SciPy), at 85 mm and 1600 px;
@@ -253,9 +265,9 @@ if sys_python.found()
   # against white; sweeps ordered by value in greyscale, two keys as colour
   # and line style; the alternative text in the SVG, PDF, PNG, summary.json
   # and gallery, with the results it must name, and alt = ... replacing it.
-  test('access', sys_python, args : [files('test_access.py')], env : test_env,
+  test('access', sys_python, args : [files('test_access.py')], env : py_env,
        timeout : 300, suite : 'figure', priority : 26)
-  test('time-marks', sys_python, args : [files('test_time_marks.py')], env : test_env,
+  test('time-marks', sys_python, args : [files('test_time_marks.py')], env : py_env,
        timeout : 300, suite : 'figure', priority : 10)
   # vectors: every arrow of tasks 2, 9 and 11 (figures at five times and at
   # time marks, animation frames) where the equations put it, at 85 mm and
@@ -263,21 +275,21 @@ if sys_python.found()
   # px_per_unit x |v|, |a|, m g, m k |v| v, in summary.json and measured in
   # the PNG's pixels; the scales against sqrt(w h)/6 at extremes, the
   # legend's scale bar, labels, errors and the no-mass warning.
-  test('vectors', sys_python, args : [files('test_vectors.py')], env : test_env,
+  test('vectors', sys_python, args : [files('test_vectors.py')], env : py_env,
        timeout : 300, suite : ['figure', 'slow'], priority : 64)
   # energy = on: the Energy panel's kinetic, potential, total, drag_work and
   # bounce_loss from the CSV against the closed form (tasks 1, 2, 4, 6),
   # SciPy's DOP853 with the drag's work integrated (tasks 9, 10), the
   # bounces' (1 - e^2) m v_y^2 / 2 (task 8), v^2/2 - G M / r (task 11);
   # verlet's second order; the launch, apogee and landing records.
-  test('energy', sys_python, args : [files('test_energy.py')], env : test_env,
+  test('energy', sys_python, args : [files('test_energy.py')], env : py_env,
        timeout : 300, suite : 'figure', priority : 10)
   # Issue 26: object = baseball ... against the rule books' ranges and the
   # papers' drag coefficients, overrides, sweeps, titles and a typo.
-  test('objects', sys_python, args : [files('test_objects.py')], env : test_env,
+  test('objects', sys_python, args : [files('test_objects.py')], env : py_env,
        timeout : 120, suite : 'figure', priority : 8)
   # Every shipped animation frame by frame, reveal on against off: results
   # appear when the motion reaches them, on every panel.
-  test('reveal', sys_python, args : [files('test_reveal.py')], env : test_env,
+  test('reveal', sys_python, args : [files('test_reveal.py')], env : py_env,
        timeout : 600, depends : shipped, suite : ['output', 'slow'], priority : 160)
 endif

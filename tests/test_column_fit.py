@@ -32,6 +32,8 @@ import tempfile
 import numpy as np
 from PIL import Image
 
+import testlib  # noqa: F401 (apogee's MALLOC_PERTURB_, tests/testlib.py)
+
 APOGEE = os.environ["APOGEE"]
 HERE = os.path.dirname(os.path.abspath(__file__))
 failures = 0

@@ -33,6 +33,8 @@ import xml.etree.ElementTree as ET
 import numpy as np
 from PIL import Image, ImageFont, ImageDraw
 
+import testlib  # noqa: F401 (apogee's MALLOC_PERTURB_, tests/testlib.py)
+
 APOGEE = os.environ["APOGEE"]
 TITLE = "放物線の軌道"
 LABEL = "軌道"

@@ -20,7 +20,9 @@
 set -u
 APOGEE=${APOGEE:?}
 ROOT=${SOURCE_ROOT:?}
-PY=/usr/bin/python3
+# Python without meson's MALLOC_PERTURB_ fill byte, which doubles NumPy's
+# time (tests/meson.build); apogee keeps it.
+PY="env MALLOC_PERTURB_=0 /usr/bin/python3"
 CHECK="$ROOT/tests/frames_check.py"
 $PY -c 'import PIL, numpy' 2> /dev/null || {
     echo "FAIL: python3 with numpy and PIL is needed: install the Debian packages python3-numpy" \

@@ -63,6 +63,11 @@ if [ -z "$PY" ] || ! "$PY" -c 'import numpy, PIL' 2>/dev/null; then
     exit 1
 fi
 CHECK="$ROOT/tests/test_gallery.py"
+# Python and Chromium without meson's MALLOC_PERTURB_ fill byte, which
+# doubles their time (tests/meson.build); apogee keeps it.
+PYBIN=$PY
+py() { MALLOC_PERTURB_=0 "$PYBIN" "$@"; }
+PY=py
 CHROMIUM=${CHROMIUM:-$(command -v chromium || command -v chromium-browser || true)}
 
 # shot URL_FILE PNG: a screenshot of the whole page, 1400 px wide: tall
@@ -71,7 +76,7 @@ shot() {
     local page=$1 png=$2 h=${3:-4000}
     while :; do
         rm -f "$png"
-        timeout 180 "$CHROMIUM" --headless --no-sandbox --disable-gpu --hide-scrollbars \
+        MALLOC_PERTURB_=0 timeout 180 "$CHROMIUM" --headless --no-sandbox --disable-gpu --hide-scrollbars \
             --force-device-scale-factor=1 --user-data-dir="$T/chromium-profile" \
             --no-first-run --window-size=1400,$h --screenshot="$png" "file://$page" \
             > "$T/chromium.log" 2>&1

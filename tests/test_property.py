@@ -47,6 +47,8 @@ import tempfile
 import numpy as np
 from PIL import Image, ImageFont
 
+import testlib  # noqa: F401 (apogee's MALLOC_PERTURB_, tests/testlib.py)
+
 APOGEE = os.environ.get("APOGEE", "build/apogee")
 N = int(sys.argv[1]) if len(sys.argv) > 1 else 300
 SEED = int(sys.argv[2]) if len(sys.argv) > 2 else 23

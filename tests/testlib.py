@@ -14,6 +14,12 @@ import numpy as np
 APOGEE = os.environ["APOGEE"]
 failures = 0
 
+# Python runs with MALLOC_PERTURB_=0 (tests/meson.build: meson's random
+# fill byte doubled NumPy's time); every process it starts, apogee above
+# all, gets the fill byte again.
+if os.environ.get("APOGEE_MALLOC_PERTURB"):
+    os.environ["MALLOC_PERTURB_"] = os.environ["APOGEE_MALLOC_PERTURB"]
+
 
 def check(ok, what, quiet=False):
     """Count a failure; print it (and, unless quiet, a passing check too)."""
