@@ -41,7 +41,7 @@ endif
 # The shipped scenes rendered once (apogee -q -j 2 -o tests/shipped
 # scenes/*.ini, files made read-only) for the tests that read them as a
 # user's run would leave them: cli (its 2-thread run), shard (the unsharded
-# run), gallery, numerics and reveal (reveal = on). `meson test` builds it
+# run), gallery and numerics. `meson test` builds it
 # before the tests that depend on it, with both cores; it is rendered again
 # when apogee, a scene, the scenes folder or a font changes.
 shipped_env = environment()
@@ -288,8 +288,9 @@ if sys_python.found()
   # papers' drag coefficients, overrides, sweeps, titles and a typo.
   test('objects', sys_python, args : [files('test_objects.py')], env : py_env,
        timeout : 120, suite : 'figure', priority : 8)
-  # Every shipped animation frame by frame, reveal on against off: results
-  # appear when the motion reaches them, on every panel.
+  # Every shipped animation frame by frame, reveal on against off (both at
+  # half the pixels): results appear when the motion reaches them, on every
+  # panel.
   test('reveal', sys_python, args : [files('test_reveal.py')], env : py_env,
-       timeout : 600, depends : shipped, suite : ['output', 'slow'], priority : 160)
+       timeout : 600, suite : ['output', 'slow'], priority : 160)
 endif

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The shipped scenes rendered once for every test that reads them (cli,
-# shard, gallery, numerics, reveal): a custom_target in tests/meson.build,
+# shard, gallery, numerics): a custom_target in tests/meson.build,
 # built by `meson test` before the tests that depend on it.
 #
 #   render_shipped.sh APOGEE OUT STAMP DEPFILE SCENES_DIR

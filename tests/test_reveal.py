@@ -3,9 +3,11 @@
 7), checked frame by frame on every shipped animation from the PNGs and
 summary.json.
 
-Each shipped scene is rendered twice: as shipped (reveal = on, the default)
-and with reveal = off, which draws everything from the first frame. The
-two runs draw the same motion, so frame i of one differs from frame i of
+Each shipped scene is rendered twice, at half its pixels and the same in
+points (at_half_size: the same results marked and revealed, a quarter of
+the pixels to decode): as shipped (reveal = on, the default) and with
+reveal = off, which draws everything from the first frame. The two runs
+draw the same motion, so frame i of one differs from frame i of
 the other only where something is not yet revealed. summary.json gives
 each revealed marker and text its time "t", and each animation its t_end
 and frame_dt (frame i shows the motion at min(i frame_dt, t_end)).
@@ -44,10 +46,28 @@ def render(out, scenes):
         sys.exit("apogee failed: %s" % r.stderr)
 
 
-def with_reveal_off(src, dst):
-    text = open(src).read()
-    text = re.sub(r"^(\[animation [^\]]+\])[ \t]*$", r"\1\nreveal = off", text, flags=re.M)
-    open(dst, "w").write(text)
+def at_half_size(text):
+    """The scene at half its pixels, the same in points: every pixel size
+    and dpi halved, [scene]'s defaults (1600 x 1000 px at 100 dpi) too.
+    The layout is the one in points, so the same results are marked and
+    revealed, in a quarter of the pixels to decode."""
+    def halve(m):
+        return "%s%s" % (m.group(1), max(1, round(float(m.group(2)) / 2)))
+    text = re.sub(r"^((?:width|height|dpi)[ \t]*=[ \t]*)([0-9.]+)[ \t]*(?=$|;)", halve, text,
+                  flags=re.M)
+    scene = re.search(r"^\[scene\][ \t]*$", text, flags=re.M)
+    if not scene:
+        return "[scene]\nwidth = 800\nheight = 500\ndpi = 50\n\n" + text
+    head = text[scene.end():]
+    nxt = re.search(r"^\[", head, flags=re.M)
+    body = head[:nxt.start()] if nxt else head
+    add = "".join("\n%s = %s" % (k, v) for k, v in (("width", 800), ("height", 500), ("dpi", 50))
+                  if not re.search(r"^%s[ \t]*=" % k, body, flags=re.M))
+    return text[:scene.end()] + add + head
+
+
+def with_reveal_off(text):
+    return re.sub(r"^(\[animation [^\]]+\])[ \t]*$", r"\1\nreveal = off", text, flags=re.M)
 
 
 def frame(folder, name, i):
@@ -163,20 +183,20 @@ def check_animation(stem, on_dir, off_dir, it):
 def body(tmp):
     scenes = sorted(os.path.join(ROOT, "scenes", f)
                     for f in os.listdir(os.path.join(ROOT, "scenes")) if f.endswith(".ini"))
-    offs = []
-    os.makedirs(os.path.join(tmp, "off-scenes"))
-    for s in scenes:
-        dst = os.path.join(tmp, "off-scenes", os.path.basename(s))
-        with_reveal_off(s, dst)
-        offs.append(dst)
+    # Both runs at half the pixels (at_half_size): a quarter of the frames'
+    # pixels to decode.
+    runs = {}
+    for kind in ("on", "off"):
+        os.makedirs(os.path.join(tmp, kind + "-scenes"))
+        runs[kind] = []
+        for s in scenes:
+            text = at_half_size(open(s).read())
+            dst = os.path.join(tmp, kind + "-scenes", os.path.basename(s))
+            open(dst, "w").write(with_reveal_off(text) if kind == "off" else text)
+            runs[kind].append(dst)
     on, off = os.path.join(tmp, "on"), os.path.join(tmp, "off")
-    # Reveal on is the scenes as shipped: tests/render_shipped.sh's run of
-    # them (SHIPPED_OUT) when meson gives it.
-    if testlib.shipped_out() is not None:
-        on = testlib.shipped_out()
-    else:
-        render(on, scenes)
-    render(off, offs)
+    render(on, runs["on"])
+    render(off, runs["off"])
     animations = frames = revealed = 0
     for s in scenes:
         stem = os.path.basename(s)[:-4]
