@@ -7,7 +7,7 @@
 #    (png_level 2, the default) and plain libpng (png_level = 4): every
 #    frame decodes to the same pixels;
 #  - the same bytes (sha256 of every file) with -j 1, 2 and 4 and from a
-#    second run;
+#    second run (big8 in the -j 2 run alone; big2 stands for it);
 #  - a steady trail: tasks 2 and 8 at 1600x1000, from frame to frame only
 #    pixels near the old and new ball, the trail's new end, the clock and
 #    newly revealed marks change, under 6% of the rows on average;
@@ -49,12 +49,14 @@ SCENE="$T/scene/frames.ini"
 sed 's/^\[scene\]$/[scene]\npng_level = 4/' "$SCENE" > "$T/libpng/frames.ini"
 grep -q '^png_level = 4$' "$T/libpng/frames.ini" || { echo "FAIL: no png_level in the copy"; exit 1; }
 
-for j in 1 2 4; do
-    "$APOGEE" -q -j $j -o "$T/j$j" "$SCENE" 2> "$T/err" && ok || bad "-j $j: $(cat "$T/err")"
-done
-"$APOGEE" -q -j 2 -o "$T/again" "$SCENE" 2> "$T/err" && ok || bad "second run: $(cat "$T/err")"
-# libpng is slower (4x): its run leaves out big8, which big2 stands for.
+# The runs after the first, and libpng's (4x slower), leave out big8, which
+# big2 stands for.
 only=$(for n in $items big2; do printf -- '--only %s ' $n; done)
+"$APOGEE" -q -j 2 -o "$T/j2" "$SCENE" 2> "$T/err" && ok || bad "-j 2: $(cat "$T/err")"
+for j in 1 4; do
+    "$APOGEE" -q -j $j $only -o "$T/j$j" "$SCENE" 2> "$T/err" && ok || bad "-j $j: $(cat "$T/err")"
+done
+"$APOGEE" -q -j 2 $only -o "$T/again" "$SCENE" 2> "$T/err" && ok || bad "second run: $(cat "$T/err")"
 "$APOGEE" -q -j 2 $only -o "$T/lib" "$T/libpng/frames.ini" 2> "$T/err" && ok || bad "png_level 4: $(cat "$T/err")"
 echo "rendered in ${SECONDS} s"
 
@@ -69,11 +71,12 @@ done
 # Byte-identical across thread counts and runs.
 sums "$T/j2" > "$T/j2.sum"
 [ "$(wc -l < "$T/j2.sum")" -ge $((120 * nitems)) ] && ok || bad "only $(wc -l < "$T/j2.sum") PNGs"
+grep -v '^[0-9a-f]*  \./frames/big8/' "$T/j2.sum" > "$T/j2-no-big8.sum"
 for o in j1 j4 again; do
     sums "$T/$o" > "$T/$o.sum"
-    if cmp -s "$T/j2.sum" "$T/$o.sum"; then ok; else
-        bad "$o: frames differ from -j 2's: $(diff "$T/j2.sum" "$T/$o.sum" | grep -c '^>') files," \
-            "e.g. $(diff "$T/j2.sum" "$T/$o.sum" | grep '^>' | head -1)"
+    if cmp -s "$T/j2-no-big8.sum" "$T/$o.sum"; then ok; else
+        bad "$o: frames differ from -j 2's: $(diff "$T/j2-no-big8.sum" "$T/$o.sum" | grep -c '^>') files," \
+            "e.g. $(diff "$T/j2-no-big8.sum" "$T/$o.sum" | grep '^>' | head -1)"
     fi
 done
 

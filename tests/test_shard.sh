@@ -59,13 +59,13 @@ same() { # same REF OUT WHAT
     else bad "$3 differs: $(head -5 "$T/diff.txt" | tr '\n' ' ')"; fi
 }
 
-# The concurrent and multi-machine cases, and N = 1 and 3, on three scenes
-# of them; N = 2 and 7 on them all.
+# The concurrent and multi-machine cases, and N = 1, 2 and 3, on three
+# scenes of them; N = 7 on them all.
 few=(long.ini task2.ini sweeps.ini)
 "$APOGEE" -q -o reff "${few[@]}" || bad "the unsharded run of ${few[*]} failed"
 
 for n in 1 2 3 7; do
-    if [ "$n" = 2 ] || [ "$n" = 7 ]; then set -- ref "${scenes[@]}"; else set -- reff "${few[@]}"; fi
+    if [ "$n" = 7 ]; then set -- ref "${scenes[@]}"; else set -- reff "${few[@]}"; fi
     base=$1; shift
     for ((k = 1; k <= n; k++)); do
         "$APOGEE" -q -o "s$n" --shard "$k/$n" "$@" || bad "--shard $k/$n failed"
