@@ -47,7 +47,7 @@ import tempfile
 import numpy as np
 from PIL import Image, ImageFont
 
-import testlib  # read_rgb; apogee's MALLOC_PERTURB_ (tests/testlib.py)
+import testlib  # noqa: F401 (apogee's MALLOC_PERTURB_, tests/testlib.py)
 
 APOGEE = os.environ.get("APOGEE", "build/apogee")
 N = int(sys.argv[1]) if len(sys.argv) > 1 else 300
@@ -371,7 +371,7 @@ def main():
             if not png.endswith(".png"):
                 continue
             nfig += 1
-            img = np.asarray(Image.fromarray(testlib.read_rgb(png)).convert("L"))
+            img = np.asarray(Image.open(png).convert("L"))
             H, W = img.shape
             boxes = [tx["box"] for tx in item["texts"]]
             for tx in item["texts"]:
