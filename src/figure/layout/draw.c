@@ -287,20 +287,25 @@ static int moves(const struct ctx *c, int i)
     return c->o->animated && c->p->motion.draw && c->p->motion.panel == i;
 }
 
-void layout_casing(const struct plot *p, int panel, struct dlist *dl, const struct dlist_point *q,
-                   size_t n, const struct plot_style *st, double sp, struct dlist_rect clip,
-                   int series)
+struct dlist_item *layout_curve(const struct plot *p, int panel, struct dlist *dl,
+                                const struct dlist_point *q, size_t n,
+                                const struct plot_style *st, double sp, struct dlist_rect clip,
+                                int series)
 {
     int on_sphere = 0;
     for (size_t k = 0; k < p->spheres.n && !on_sphere; k++)
         on_sphere = p->spheres.v[k].panel == panel;
-    if (!on_sphere || !(st->width_pt > 0) || n < 2)
-        return;
-    struct plot_style w = plot_line(layout_white, st->width_pt + 2 * PT_CASING);
-    w.color.a = st->color.a;
-    struct dlist_item *it = layout_stroke(dl, q, n, &w, sp);
+    if (on_sphere && st->width_pt > 0 && n >= 2) {
+        struct plot_style w = plot_line(layout_white, st->width_pt + 2 * PT_CASING);
+        w.color.a = st->color.a;
+        struct dlist_item *casing = layout_stroke(dl, q, n, &w, sp);
+        casing->series = series;
+        dlist_clip(casing, clip);
+    }
+    struct dlist_item *it = layout_stroke(dl, q, n, st, sp);
     it->series = series;
     dlist_clip(it, clip);
+    return it;
 }
 
 /* Backdrop line b in panel f, clipped to it. */
@@ -439,10 +444,7 @@ static void panel_lines(struct ctx *c, int i)
             st.marker = 0;
         }
         if (st.width_pt > 0 && m >= 2) {
-            layout_casing(c->p, i, c->dl, q, m, &st, c->sp, layout_panel_rect(f), id);
-            struct dlist_item *it = layout_stroke(c->dl, q, m, &st, c->sp);
-            it->series = id;
-            dlist_clip(it, layout_panel_rect(f));
+            layout_curve(c->p, i, c->dl, q, m, &st, c->sp, layout_panel_rect(f), id);
         }
         if (st.marker)
             layout_step_markers(c->dl, q, m, &c->marks[k], &st, c->sp, layout_panel_rect(f));

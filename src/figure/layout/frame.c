@@ -88,11 +88,9 @@ static void frame_motion(const struct plot *p, const struct plot *fr,
         size_t m;
         struct dlist_point *q = layout_map_series(f, s, &m);
         if (s->panel == pn && s->style.width_pt > 0 && m >= 2) {
-            int id = (int)(p->series.n + k); /* data, though not the report's */
-            layout_casing(p, pn, dl, q, m, &s->style, sp, layout_panel_rect(f), id);
-            struct dlist_item *it = layout_stroke(dl, q, m, &s->style, sp);
-            it->series = id;
-            dlist_clip(it, layout_panel_rect(f));
+            /* Data, though not the report's. */
+            layout_curve(p, pn, dl, q, m, &s->style, sp, layout_panel_rect(f),
+                         (int)(p->series.n + k));
         }
         free(q);
     }
@@ -207,11 +205,7 @@ void layout_frame(const struct plot *p, const struct layout_report *rep, const s
         size_t m = trail_points(s, fp, t, k, head, has_head, q);
         if (s->style.width_pt > 0 && m >= 2) {
             /* Data: simplified like a figure's curves, unless it already is. */
-            int id = t && t->kept ? -1 : (int)i;
-            layout_casing(p, s->panel, dl, q, m, &s->style, sp, clip, id);
-            struct dlist_item *it = layout_stroke(dl, q, m, &s->style, sp);
-            it->series = id;
-            dlist_clip(it, clip);
+            layout_curve(p, s->panel, dl, q, m, &s->style, sp, clip, t && t->kept ? -1 : (int)i);
         }
         if (s->style.marker && i < rep->series.n) {
             struct layout_marks mk = {rep->series.v[i].marker_at, rep->series.v[i].n_markers};

@@ -473,16 +473,18 @@ void layout_plan(struct ctx *c);
 struct dlist_item *layout_stroke(struct dlist *dl, const struct dlist_point *q, size_t n,
                               const struct plot_style *st, double sp);
 
-/* A white casing under a curve of style st in a panel with a sphere (a
- * globe): the curve then has its contrast against white, whatever the
- * shading under it. Nothing elsewhere. series is the curve's own
- * dlist_item.series, so that the simplifier keeps the same points of
- * both (an unsimplified casing of a 7500-point path tripled the globe
- * animation's time). */
+/* Curve q[0..n) of style st, clipped to clip, as dlist_item.series
+ * `series` (-1: not simplified): the stroke, returned, and under it in a
+ * panel with a sphere (a globe) a white casing, so that the curve has its
+ * contrast against white whatever the shading under it. The casing has the
+ * curve's series, so the simplifier keeps the same points of both (an
+ * unsimplified casing of a 7500-point path tripled the globe animation's
+ * time). */
 #define PT_CASING 0.9
-void layout_casing(const struct plot *p, int panel, struct dlist *dl, const struct dlist_point *q,
-                   size_t n, const struct plot_style *st, double sp, struct dlist_rect clip,
-                   int series);
+struct dlist_item *layout_curve(const struct plot *p, int panel, struct dlist *dl,
+                                const struct dlist_point *q, size_t n,
+                                const struct plot_style *st, double sp, struct dlist_rect clip,
+                                int series);
 
 void layout_draw_grid(struct ctx *c, int i);
 
