@@ -11,7 +11,9 @@ if get_option('fuzz')
     error('-Dfuzz=true needs clang: CC=clang meson setup build-fuzz -Dfuzz=true')
   endif
   # Everything the harnesses reach is instrumented for coverage and checked.
-  add_project_arguments('-fsanitize=fuzzer-no-link,address,undefined', language : 'c')
+  # The macro is libFuzzer's convention: smaller work budgets (integrate.h).
+  add_project_arguments('-fsanitize=fuzzer-no-link,address,undefined',
+                        '-DFUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION', language : 'c')
   add_project_link_arguments('-fsanitize=address,undefined', language : 'c')
 endif
 add_project_arguments('-D_XOPEN_SOURCE=700', '-Wshadow', '-Wstrict-prototypes',

@@ -81,6 +81,8 @@ printf "${small}[figure f]\ntask = 8\ndt = 0.0001\ne = 0.9\ntheta = 10:80:1\n" >
 budget "3: task 8's steps over a sweep" p3e.ini 7 "dt: the item's 71 curves .*use dt >= "
 printf "${small}[figure f]\ntask = 10\ndt = 0.001\ntheta = 10:80:1\n" > p3f.ini
 budget "3: task 10's three flights over a sweep" p3f.ini 7 "dt: the item's 71 curves .*use dt >= "
+printf "${small}[figure f]\ntask = 11\nu = 65000:66000:200\nt_max = 150000\n" > p3g.ini
+budget "3: task 11's escapes over a sweep" p3g.ini 7 "dt: the item's 6 curves take 18 million samples.*use dt >= "
 printf "[animation a]\ntask = 2\ntheta = 10:80:0.1\nwidth = 100\nheight = 100\nframes = 2000\n" > p4.ini
 budget "4: 701 curves over 2000 frames" p4.ini 6 "frames: 2000 frames of 701 curves.*at most 285"
 printf "[figure f]\ntask = 11\nperiod = 1\n" > p5.ini

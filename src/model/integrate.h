@@ -42,8 +42,15 @@ typedef double (*integrate_rate)(const struct integrate_state *s, const void *ct
 /* The work budget of one item: at most this many integration steps over
  * all of its curves (about 100 bytes and 0.5 us a step through the whole
  * pipeline: 4 million steps stay under 0.5 GB and a few seconds). Inputs
- * that need more are refused at validation, naming the key to change. */
+ * that need more are refused at validation, naming the key to change.
+ * A fuzzing build (meson -Dfuzz=true) has a smaller budget, so that every
+ * valid input runs in well under libFuzzer's timeout with the sanitizers'
+ * 10-30x slowdown: a day-long escape from task 11 took 25 s. */
+#ifdef FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION
+#define INTEGRATE_BUDGET_STEPS 100000u
+#else
 #define INTEGRATE_BUDGET_STEPS 4000000u
+#endif
 
 struct integrate_opts {
     enum integrate_method method;

@@ -82,6 +82,16 @@ static const char *const title_keys[] = {"u", "theta", "azimuth", "lat", "lon", 
 /* The most turns of the planet under one flight that a figure shows. */
 #define PLANET_TURNS_MAX 1000
 
+/* The spans (s) of the flight and of the same launch on a planet that does
+ * not turn, each followed until it lands, finishes an orbit or t_max. */
+static void spans(const struct planet_params *pp, double *span, double *span0)
+{
+    struct planet_params still = *pp;
+    still.period = 0;
+    planet_predict(pp, span);
+    planet_predict(&still, span0);
+}
+
 static int check(const void *args, const void **bad, struct ap_err *err)
 {
     const struct args *a = args;
@@ -98,13 +108,9 @@ static int check(const void *args, const void **bad, struct ap_err *err)
                        "> 0): at theta = 0 it starts on the surface moving along it, and below "
                        "orbital speed it is under the ground at once");
     }
-    /* The flight and the same launch on a planet that does not turn, each
-     * followed for its predicted span, in steps of dt. */
-    struct planet_params still = *pp;
-    still.period = 0;
+    /* The flight and its twin, each followed for its span in steps of dt. */
     double span, span0;
-    planet_predict(pp, &span);
-    planet_predict(&still, &span0);
+    spans(pp, &span, &span0);
     /* A planet that turns a thousand times under the flight winds its
      * ground track round the globe as often: hundreds of thousands of
      * points to draw for a blot of ink (period = 1 s: 86 400 turns). */
@@ -118,6 +124,17 @@ static int check(const void *args, const void **bad, struct ap_err *err)
     }
     return task_steps_fit(span + span0, &pp->dt, "the flight and its non-rotating twin", bad,
                           err);
+}
+
+/* The steps of the flight and its twin: rk45's are at most dt long, so
+ * this is also its fewest (a sweep's work budget). */
+static double work(const void *args, const void **key)
+{
+    const struct planet_params *pp = &((const struct args *)args)->p;
+    double span, span0;
+    spans(pp, &span, &span0);
+    *key = &pp->dt;
+    return (span + span0) / pp->dt;
 }
 
 struct results {
@@ -741,6 +758,7 @@ const struct task task_planet = {
     .args_size = sizeof(struct args),
     .results_size = sizeof(struct results),
     .check = check,
+    .work = work,
     .run = run,
     .describe = describe,
     .release = release,

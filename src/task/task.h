@@ -127,8 +127,13 @@ struct task {
 };
 
 /* The samples an item may take over all its curves and combinations,
- * counting a CSV's rows again: what INTEGRATE_BUDGET_STEPS is to one flight. */
+ * counting a CSV's rows again: what INTEGRATE_BUDGET_STEPS is to one flight
+ * (and, like it, smaller in a fuzzing build). */
+#ifdef FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION
+#define TASK_WORK_MAX 4e5
+#else
 #define TASK_WORK_MAX 8e6
+#endif
 
 /* All tasks, in number order (1, 2, ...); *n receives their count. */
 const struct task *const *task_all(size_t *n);
