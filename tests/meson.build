@@ -1,18 +1,23 @@
 # Tests: one program a stage, plus command-line and image tests that run the
 # real binary on real scenes. `meson test` runs them all.
 
+# Every allocation is filled with a byte (MALLOC_PERTURB_), to shake out
+# reads of memory never written. meson picks a random one a test; this is
+# one fixed byte instead, so that a failure it causes comes back on the
+# next run, and because ffmpeg's x264 output depends on it: with the bytes
+# 2 to 7 (new memory 0xfd to 0xf8) its MP4 of the same frames differs, so
+# a test that compared a video with tests/shipped's failed 1 run in 40.
 test_vars = {
   'APOGEE' : apogee.full_path(),
   'SOURCE_ROOT' : meson.project_source_root(),
   'BUILD_ROOT' : meson.project_build_root(),
+  'MALLOC_PERTURB_' : '165',
 }
 test_env = environment(test_vars)
-# The Python tests' own environment. meson fills every allocation of a test
-# with a random byte (MALLOC_PERTURB_) to shake out reads of memory never
-# written; in NumPy and PIL that doubled the time (test vectors 46 -> 22 s)
-# and tests nothing of apogee's. Python runs without it, and every apogee it
-# starts gets the byte again (tests/testlib.py, APOGEE_MALLOC_PERTURB), as
-# apogee does in the C and shell tests, which keep meson's.
+# The Python tests' own environment: in NumPy and PIL the byte doubled the
+# time (test vectors 46 -> 22 s) and tests nothing of apogee's. Python runs
+# without it, and every apogee it starts gets it again (tests/testlib.py,
+# APOGEE_MALLOC_PERTURB), as apogee does in the C and shell tests.
 py_vars = test_vars
 py_vars += {'MALLOC_PERTURB_' : '0', 'APOGEE_MALLOC_PERTURB' : '165'}
 py_env = environment(py_vars)

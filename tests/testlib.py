@@ -14,9 +14,9 @@ import numpy as np
 APOGEE = os.environ["APOGEE"]
 failures = 0
 
-# Python runs with MALLOC_PERTURB_=0 (tests/meson.build: meson's random
-# fill byte doubled NumPy's time); every process it starts, apogee above
-# all, gets the fill byte again.
+# Python runs with MALLOC_PERTURB_=0 (tests/meson.build: the fill byte
+# doubled NumPy's time); every process it starts, apogee above all, gets
+# the fill byte again.
 if os.environ.get("APOGEE_MALLOC_PERTURB"):
     os.environ["MALLOC_PERTURB_"] = os.environ["APOGEE_MALLOC_PERTURB"]
 
