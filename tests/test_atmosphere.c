@@ -626,8 +626,56 @@ static void check_task_defaults(void)
     task_params_free(&v);
 }
 
+/* The closed-form drag-free flight time with inverse-square gravity (the
+ * radial Kepler orbit) against this file's own RK4 flight, up, down, from
+ * a height, on a small planet, and near the escape speed; and the uniform
+ * parabola's where gravity is uniform or the planet huge. */
+static void check_free_flight_time(void)
+{
+    static const struct {
+        double u, theta, h, R, step;
+    } cases[] = {
+        {300, 45, 0, 6.371e6, 1e-3},  {3000, 80, 0, 6.371e6, 2e-3}, {50, -30, 2000, 6.371e6, 1e-3},
+        {8000, 85, 0, 6.371e6, 0.02}, {900, 60, 5e4, 1e6, 5e-3},    {10, 90, 1, 6.371e6, 1e-4},
+        {10900, 89, 0, 6.371e6, 0.5},
+    };
+    for (size_t i = 0; i < N(cases); i++) {
+        struct atmosphere_params p = defaults(ATMOSPHERE_ISOTHERMAL, INTEGRATE_RK4);
+        p.launch.u = cases[i].u;
+        p.launch.theta = ballistic_deg2rad(cases[i].theta);
+        p.launch.h = cases[i].h;
+        p.R_planet = cases[i].R;
+        p.gravity = ATMOSPHERE_G_INVERSE_SQUARE;
+        struct ref_cfg c = cfg_of(&p, AIR_NONE);
+        struct ref_out f = ref_fly(&c, cases[i].u, cases[i].theta, cases[i].h, cases[i].step);
+        double T = atmosphere_free_flight_time(&p);
+        printf("6. drag-free flight time, inverse square, u=%g theta=%g h=%g R=%g: %.10g s, "
+               "RK4 %.10g s, rel %.1e\n", cases[i].u, cases[i].theta, cases[i].h, cases[i].R, T,
+               f.T, rel(T, f.T));
+        CHECK(rel(T, f.T) <= 1e-7, "free flight time %.17g vs RK4 %.17g", T, f.T);
+        p.gravity = ATMOSPHERE_G_UNIFORM;
+        CHECK(atmosphere_free_flight_time(&p) == ballistic_flight_time(&p.launch),
+              "uniform gravity: %.17g", atmosphere_free_flight_time(&p));
+        p.gravity = ATMOSPHERE_G_INVERSE_SQUARE;
+        /* On a planet of 1e9 m, gravity changes by 2 y / R over the flight. */
+        p.R_planet = 1e9;
+        double vy = p.launch.u * sin(p.launch.theta), top = p.launch.h + vy * vy / (2 * 9.81);
+        CHECK(rel(atmosphere_free_flight_time(&p), ballistic_flight_time(&p.launch)) <=
+                  4 * top / p.R_planet + 1e-7,
+              "R = 1e9: %.17g vs %.17g", atmosphere_free_flight_time(&p),
+              ballistic_flight_time(&p.launch));
+    }
+    struct atmosphere_params p = defaults(ATMOSPHERE_ISOTHERMAL, INTEGRATE_RK4);
+    p.gravity = ATMOSPHERE_G_INVERSE_SQUARE;
+    p.launch.u = 12000;
+    p.launch.theta = ballistic_deg2rad(90);
+    CHECK(isinf(atmosphere_free_flight_time(&p)), "12 km/s straight up: %g s",
+          atmosphere_free_flight_time(&p));
+}
+
 int main(void)
 {
+    check_free_flight_time();
     check_task_defaults();
     check_vacuum();
     check_huge_H();

@@ -193,6 +193,39 @@ void atmosphere_density_along(const struct atmosphere_params *p, const struct tr
         rho[i] = atmosphere_density(p, path->y[i]);
 }
 
+/* eta - sin(eta), without the cancellation of small eta. */
+static double eta_minus_sin(double eta)
+{
+    if (eta > 0.5)
+        return eta - sin(eta);
+    double e2 = eta * eta, term = eta * e2 / 6, sum = 0;
+    for (int k = 1; k < 12 && term != 0; k++) {
+        sum += term;
+        term *= -e2 / ((2 * k + 2) * (2 * k + 3));
+    }
+    return sum;
+}
+
+double atmosphere_free_flight_time(const struct atmosphere_params *p)
+{
+    const struct launch *l = &p->launch;
+    if (p->gravity != ATMOSPHERE_G_INVERSE_SQUARE)
+        return ballistic_flight_time(l);
+    /* Radial Kepler motion, r = R + y, GM = g R^2, energy E < 0: with
+     * a = GM / (-2E), r = a (1 - cos eta), t = sqrt(a^3 / GM) (eta - sin eta)
+     * from r = 0; the time from r to the top (r = 2a) and back is
+     * sqrt(a^3 / GM) (pi - (eta - sin eta)) each way. */
+    double R = p->R_planet, GM = l->g * R * R, r0 = R + l->h, vy = l->u * sin(l->theta);
+    double E = vy * vy / 2 - GM / r0;
+    if (!(E < 0))
+        return INFINITY;
+    double a = GM / (-2 * E), scale = sqrt(a / GM) * a;
+    /* eta = 2 asin(sqrt(r / 2a)): r = 2a sin^2(eta / 2), stable near 0. */
+    double eta0 = 2 * asin(fmin(1, sqrt(r0 / (2 * a)))), etaR = 2 * asin(fmin(1, sqrt(R / (2 * a))));
+    double up = M_PI - eta_minus_sin(eta0), ground = M_PI - eta_minus_sin(etaR);
+    return scale * (vy >= 0 ? up + ground : ground - up);
+}
+
 double atmosphere_escape_speed(const struct atmosphere_params *p)
 {
     if (p->gravity != ATMOSPHERE_G_INVERSE_SQUARE)

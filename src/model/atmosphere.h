@@ -75,6 +75,12 @@ void atmosphere_density_along(const struct atmosphere_params *p, const struct tr
  * u sin(theta) is at least this never lands. Infinite for uniform gravity. */
 double atmosphere_escape_speed(const struct atmosphere_params *p);
 
+/* The drag-free flight time (s) from the launch to y = 0: the uniform
+ * parabola's, or with inverse-square gravity that of the radial Kepler
+ * orbit its vertical motion is (docs/tasks.md, task 10). Infinite at or
+ * above the escape speed. */
+double atmosphere_free_flight_time(const struct atmosphere_params *p);
+
 /* Gravity (m/s^2, downwards) at altitude y. */
 double atmosphere_gravity_at(const struct atmosphere_params *p, double y);
 

@@ -114,6 +114,13 @@ static int check(const void *args, const void **bad, struct ap_err *err)
                        "m/s^2, R_planet = %g m): the drag-free ball never comes down", vy,
                        v_esc, l->h, l->g, ap->R_planet);
     }
+    /* Inverse-square gravity makes the drag-free flight longer than the
+     * uniform estimate, and near the escape speed far longer than the drag
+     * flights (days against minutes). When it alone is over the budget,
+     * the item is refused without flying it at dt first (4 million steps
+     * for nothing); name_dt flies coarser steps to name a dt that fits. */
+    if (atmosphere_free_flight_time(ap) / ap->dt > INTEGRATE_BUDGET_STEPS)
+        return name_dt(ap, bad, err);
     if (ap->model == ATMOSPHERE_ISOTHERMAL && !(atmosphere_scale_height(ap->T0, l->g) > 0)) {
         *bad = &ap->T0;
         return err_fail(err, "T0 = %g K gives a scale height H = R T0 / (M g) of %g m: the air "
