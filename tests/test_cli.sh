@@ -571,29 +571,69 @@ touch "$T/a-file"
 [ $rc -eq 2 ] && grep -q "not a folder" "$T/stderr" && ok ||
     bad "unwritable output: rc=$rc $(cat "$T/stderr")"
 
-# Render every shipped scene twice (1 and 2 encoder threads): valid PNGs,
-# byte-identical, no temporary files left, summary in place. The 2-thread
-# run is the one tests/render_shipped.sh made for every test (SHIPPED_OUT,
-# apogee -q -j 2 -o SHIPPED_OUT scenes/*.ini) when meson gives it.
-"$APOGEE" -q -j 1 -o "$T/r1" "$ROOT"/scenes/*.ini; rc1=$?
+# Every shipped scene rendered: valid PNGs, no temporary files left, a
+# summary in place. The run is the one tests/render_shipped.sh made for
+# every test (SHIPPED_OUT, apogee -q -j 2 -o SHIPPED_OUT scenes/*.ini) when
+# meson gives it; test_shard.sh's 7 shards at -j 1 must equal it byte for
+# byte (one thread against two, sharded against not).
 if [ -n "${SHIPPED_OUT:-}" ] && [ -d "$SHIPPED_OUT" ]; then
-    ln -s "$SHIPPED_OUT" "$T/r2"; rc2=0
+    ln -s "$SHIPPED_OUT" "$T/r1"; rc1=0
 else
-    "$APOGEE" -q -j 2 -o "$T/r2" "$ROOT"/scenes/*.ini; rc2=$?
+    "$APOGEE" -q -j 2 -o "$T/r1" "$ROOT"/scenes/*.ini; rc1=$?
 fi
-[ $rc1 -eq 0 ] && [ $rc2 -eq 0 ] && ok || bad "render shipped scenes: $rc1 $rc2"
+[ $rc1 -eq 0 ] && ok || bad "render shipped scenes: $rc1"
 for s in "$ROOT"/scenes/*.ini; do
     stem=$(basename "$s" .ini)
     [ -f "$T/r1/$stem/summary.json" ] && ok || bad "$stem: no summary.json"
 done
-# Every PNG passes pngcheck (one run for all), the two runs are identical
-# byte for byte, and each file carries its chunks (checked on the figures
-# and each animation's first frame).
-mapfile -t pngs < <(find "$T/r1" -name '*.png' | sort)
+# Every PNG is whole: a
+# signature, chunks in order with their CRCs, one IHDR first, IEND last.
+# pngcheck inflates and checks the figures and each animation's first,
+# middle and last frames; inflating all 1000 frames (4.8 GB of pixels) took
+# 11 s of the test, and test_frames.sh decodes 1560 frames of the same
+# encoder pixel for pixel against libpng's. Each file carries its chunks
+# (checked on the figures and each animation's first frame).
+mapfile -t pngs < <(find "$T/r1/" -name '*.png' | sort)
 npng=${#pngs[@]}
 [ "$npng" -ge 2 ] && ok || bad "only $npng PNGs rendered"
-if pngcheck -q "${pngs[@]}" > "$T/pngcheck" 2>&1; then ok; else bad "pngcheck: $(head -5 "$T/pngcheck")"; fi
-if diff -rq "$T/r1" "$T/r2" > "$T/diff" 2>&1; then ok; else bad "runs differ: $(head -5 "$T/diff")"; fi
+if MALLOC_PERTURB_=0 /usr/bin/python3 - "${pngs[@]}" > "$T/chunks" 2>&1 <<'PY'
+import struct, sys, zlib
+bad = 0
+for path in sys.argv[1:]:
+    d, p, kinds = open(path, "rb").read(), 8, []
+    why = "" if d[:8] == b"\x89PNG\r\n\x1a\n" else "no PNG signature"
+    while not why and p < len(d):
+        if p + 12 > len(d):
+            why = "a chunk cut short at byte %d" % p
+            break
+        n, kind = struct.unpack(">I4s", d[p:p + 8])
+        if p + 12 + n > len(d) or zlib.crc32(d[p + 4:p + 8 + n]) != struct.unpack(">I", d[p + 8 + n:p + 12 + n])[0]:
+            why = "chunk %r at byte %d: cut short or a wrong CRC" % (kind, p)
+        kinds.append(kind)
+        p += 12 + n
+    if not why and (not kinds or kinds[0] != b"IHDR" or kinds[-1] != b"IEND" or b"IDAT" not in kinds):
+        why = "chunks %r" % kinds[:6]
+    if why:
+        bad += 1
+        print(path, why)
+sys.exit(1 if bad else 0)
+PY
+then ok; else bad "PNG chunks: $(head -5 "$T/chunks")"; fi
+declare -A nframes
+for f in "${pngs[@]}"; do
+    [[ ${f##*/} == frame_* ]] && nframes[${f%/*}]=$((${nframes[${f%/*}]:-0} + 1))
+done
+inflate=()
+for f in "${pngs[@]}"; do
+    base=${f##*/} n=${nframes[${f%/*}]:-0}
+    if [[ $base == frame_* ]]; then
+        [[ $base == frame_00000.png || $base == "$(printf 'frame_%05d.png' $((n / 2)))" ||
+           $base == "$(printf 'frame_%05d.png' $((n - 1)))" ]] || continue
+    fi
+    inflate+=("$f")
+done
+[ ${#inflate[@]} -ge 3 ] && ok || bad "only ${#inflate[@]} PNGs for pngcheck"
+if pngcheck -q "${inflate[@]}" > "$T/pngcheck" 2>&1; then ok; else bad "pngcheck: $(head -5 "$T/pngcheck")"; fi
 for f in "${pngs[@]}"; do
     base=${f##*/}
     [[ $base == frame_* && $base != frame_00000.png ]] && continue
@@ -602,7 +642,7 @@ for f in "${pngs[@]}"; do
         grep -q "Source" <<< "$info" && grep -q "RGB" <<< "$info" && ok ||
         bad "${f#"$T/r1/"}: chunks: $info"
 done
-leftover=$(find "$T/r1" "$T/r2/" -name '.*' | head -n 3)
+leftover=$(find "$T/r1/" -name '.*' | head -n 3)
 [ -z "$leftover" ] && ok || bad "temporary files left: $leftover"
 
 # The font key: another family changes the pixels; a missing one warns.

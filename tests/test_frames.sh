@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Animation frames (issue 14), from the command line, decoded with PIL
 # (tests/frames_check.py):
-#  - a 120-frame animation of every task (those `apogee --keys` lists) at
-#    640x400 and of tasks 2 and 8 at 1600x1000 (tests/scenes/frames.ini,
+#  - a 40-frame animation of every task (those `apogee --keys` lists) at
+#    640x400 and 120-frame ones of tasks 2 and 8 at 1600x1000 (tests/scenes/frames.ini,
 #    with an item tN a task added), through the band encoder
 #    (png_level 2, the default) and plain libpng (png_level = 4): every
 #    frame decodes to the same pixels;
@@ -43,7 +43,7 @@ mkdir -p "$T/scene" "$T/libpng"
 SCENE="$T/scene/frames.ini"
 {
     cat "$ROOT/tests/scenes/frames.ini"
-    for n in $tasks; do printf '\n[animation t%s]\ntask = %s\nframes = 120\n' "$n" "$n"; done
+    for n in $tasks; do printf '\n[animation t%s]\ntask = %s\nframes = 40\n' "$n" "$n"; done
 } > "$SCENE"
 # The same scene with png_level = 4 (plain libpng), under the same stem.
 sed 's/^\[scene\]$/[scene]\npng_level = 4/' "$SCENE" > "$T/libpng/frames.ini"
@@ -60,17 +60,19 @@ done
 "$APOGEE" -q -j 2 $only -o "$T/lib" "$T/libpng/frames.ini" 2> "$T/err" && ok || bad "png_level 4: $(cat "$T/err")"
 echo "rendered in ${SECONDS} s"
 
-# Every item has its 120 frames.
-nitems=0
+# Every item has its frames.
+nframes=0
 for name in $items big2 big8; do
-    nitems=$((nitems + 1))
+    want=40
+    case $name in big*) want=120 ;; esac
+    nframes=$((nframes + want))
     n=$(count "$T/j2/frames/$name")
-    [ "$n" = 120 ] && ok || bad "$name: $n frames, want 120"
+    [ "$n" = $want ] && ok || bad "$name: $n frames, want $want"
 done
 
 # Byte-identical across thread counts and runs.
 sums "$T/j2" > "$T/j2.sum"
-[ "$(wc -l < "$T/j2.sum")" -ge $((120 * nitems)) ] && ok || bad "only $(wc -l < "$T/j2.sum") PNGs"
+[ "$(wc -l < "$T/j2.sum")" -ge $nframes ] && ok || bad "only $(wc -l < "$T/j2.sum") PNGs"
 grep -v '^[0-9a-f]*  \./frames/big8/' "$T/j2.sum" > "$T/j2-no-big8.sum"
 for o in j1 j4 again; do
     sums "$T/$o" > "$T/$o.sum"

@@ -302,9 +302,7 @@ report_ok() { # OUT: compare.json parses and every PNG in OUT/compare is whole
     [ -e "$1/compare" ] || return 0
     "$PY" -c 'import json, sys; json.load(open(sys.argv[1]))' "$1/compare/compare.json" \
         2> /dev/null || return 1
-    local f
-    while IFS= read -r -d '' f; do pngcheck -q "$f" > /dev/null 2>&1 || return 1; done \
-        < <(find "$1/compare" -name '*.png' -print0)
+    find "$1/compare" -name '*.png' -print0 | xargs -0 -r pngcheck -q > /dev/null 2>&1
 }
 # (tail's newline: the $() drops it; the page ends "</html>\n")
 page_ok() { [ ! -e "$1/index.html" ] || [ "$(tail -c 8 "$1/index.html" | od -An -c | tr -d ' ')" = '</html>\n' ]; }

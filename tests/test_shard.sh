@@ -64,17 +64,20 @@ same() { # same REF OUT WHAT
 few=(long.ini task2.ini sweeps.ini)
 "$APOGEE" -q -o reff "${few[@]}" || bad "the unsharded run of ${few[*]} failed"
 
+# The 7 shards run with one encoder thread, the unsharded runs with two:
+# that the thread count changes no byte is checked here too, on every
+# shipped scene.
 for n in 1 2 3 7; do
-    if [ "$n" = 7 ]; then set -- ref "${scenes[@]}"; else set -- reff "${few[@]}"; fi
-    base=$1; shift
+    if [ "$n" = 7 ]; then set -- ref -j1 "${scenes[@]}"; else set -- reff -j2 "${few[@]}"; fi
+    base=$1 jobs=$2; shift 2
     for ((k = 1; k <= n; k++)); do
-        "$APOGEE" -q -o "s$n" --shard "$k/$n" "$@" || bad "--shard $k/$n failed"
+        "$APOGEE" -q $jobs -o "s$n" --shard "$k/$n" "$@" || bad "--shard $k/$n failed"
         if [ "$k" -lt "$n" ] && [ "$n" -gt 1 ]; then
             [ -f "s$n/long.shard-$k-of-$n/summary.shard-$k-of-$n.json" ] ||
                 bad "--shard $k/$n wrote no s$n/long.shard-$k-of-$n/summary.shard-$k-of-$n.json"
         fi
     done
-    same "$base" "s$n" "--shard K/$n over $# scenes, one after another"
+    same "$base" "s$n" "--shard K/$n $jobs over $# scenes, one after another"
     left=$(ls -d "s$n"/*.shard-* 2>/dev/null | wc -l)
     [ "$left" = 0 ] && ok "N=$n: the shard folders are gone once joined" || bad "N=$n: $left shard folders left"
 done
