@@ -125,7 +125,7 @@ test('figure-task2', test_figure_task2, env : test_env, timeout : 120, suite : '
 test_figures = executable('test_figures', 'test_figures.c',
   link_with : [placement_lib, image_lib], dependencies : [core_dep])
 test('figures', test_figures, env : test_env, timeout : 300, suite : 'figure', priority : 12)
-test('tasks-cli', bash, args : [files('test_tasks_cli.sh')], env : test_env, timeout : 300, suite : ['cli', 'slow'], priority : 45)
+test('tasks-cli', bash, args : [files('test_tasks_cli.sh')], env : test_env, timeout : 300, depends : shipped, suite : ['cli', 'slow'], priority : 45)
 
 test_anim = executable('test_anim', 'test_anim.c', link_with : [placement_lib, image_lib],
   dependencies : [core_dep])
@@ -271,7 +271,7 @@ if sys_python.found()
   # and line style; the alternative text in the SVG, PDF, PNG, summary.json
   # and gallery, with the results it must name, and alt = ... replacing it.
   test('access', sys_python, args : [files('test_access.py')], env : py_env,
-       timeout : 300, suite : 'figure', priority : 26)
+       timeout : 300, depends : shipped, suite : 'figure', priority : 26)
   test('time-marks', sys_python, args : [files('test_time_marks.py')], env : py_env,
        timeout : 300, suite : 'figure', priority : 10)
   # vectors: every arrow of tasks 2, 9 and 11 (figures at five times and at

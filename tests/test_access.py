@@ -29,13 +29,14 @@ import glob
 import json
 import os
 import re
+import shutil
 import subprocess
 import xml.etree.ElementTree as ET
 from html.parser import HTMLParser
 
 from PIL import Image
 
-from testlib import APOGEE, check, render, run_main
+from testlib import APOGEE, check, render, run_main, shipped_out
 
 
 def luminance(rgb):
@@ -70,8 +71,17 @@ def check_contrast(where, item, bg=(255, 255, 255)):
 
 
 def shipped(tmp):
+    """Every shipped scene as PNG, PDF and SVG, with the gallery. From
+    tests/render_shipped.sh's run when meson gives it, hard-linked in
+    (apogee replaces a file, never writes into one): the animations are up
+    to date and only the figures are drawn again, in 2 s instead of 10."""
     out = os.path.join(tmp, "shipped")
-    r = subprocess.run([APOGEE, "-q", "--force", "--format", "png,pdf,svg", "--gallery",
+    force = []
+    if shipped_out():
+        shutil.copytree(shipped_out(), out, copy_function=os.link)
+    else:
+        force = ["--force"]
+    r = subprocess.run([APOGEE, "-q", *force, "--format", "png,pdf,svg", "--gallery",
                         "-o", out] +
                        sorted(glob.glob(os.path.join(os.environ.get("SOURCE_ROOT", "."),
                                                      "scenes", "*.ini"))),

@@ -12,7 +12,13 @@ pass=0 fail=0
 ok()  { pass=$((pass + 1)); }
 bad() { fail=$((fail + 1)); echo "FAIL: $*" >&2; }
 
-"$APOGEE" -q -o "$T/out" "$ROOT"/scenes/*.ini; rc=$?
+# The shipped scenes' summaries: tests/render_shipped.sh's run when meson
+# gives it (SHIPPED_OUT; this test only reads it), else a run here.
+if [ -n "${SHIPPED_OUT:-}" ] && [ -d "$SHIPPED_OUT" ]; then
+    ln -s "$SHIPPED_OUT" "$T/out"; rc=0
+else
+    "$APOGEE" -q -o "$T/out" "$ROOT"/scenes/*.ini; rc=$?
+fi
 [ $rc -eq 0 ] && ok || bad "shipped scenes: exit $rc"
 
 # legend SCENE ITEM PATTERN...: every pattern matches one legend entry.
