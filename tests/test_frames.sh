@@ -2,10 +2,10 @@
 # Animation frames (issue 14), from the command line, decoded with PIL
 # (tests/frames_check.py):
 #  - a 40-frame animation of every task (those `apogee --keys` lists) at
-#    640x400 and 120-frame ones of tasks 2 and 8 at 1600x1000 (tests/scenes/frames.ini,
-#    with an item tN a task added), through the band encoder
-#    (png_level 2, the default) and plain libpng (png_level = 4): every
-#    frame decodes to the same pixels;
+#    640x400 and 120-frame ones of tasks 2 and 8 at 1600x1000
+#    (tests/scenes/frames.ini, with an item tN a task added); the task
+#    animations through the band encoder (png_level 2, the default) and
+#    plain libpng (png_level = 4): every frame decodes to the same pixels;
 #  - the same bytes (sha256 of every file) with -j 1, 2 and 4 and from a
 #    second run (big8 in the -j 2 run alone; big2 stands for it);
 #  - a steady trail: tasks 2 and 8 at 1600x1000, from frame to frame only
@@ -49,15 +49,17 @@ SCENE="$T/scene/frames.ini"
 sed 's/^\[scene\]$/[scene]\npng_level = 4/' "$SCENE" > "$T/libpng/frames.ini"
 grep -q '^png_level = 4$' "$T/libpng/frames.ini" || { echo "FAIL: no png_level in the copy"; exit 1; }
 
-# The runs after the first, and libpng's (4x slower), leave out big8, which
-# big2 stands for.
+# The runs after the first leave out big8, which big2 stands for; libpng's
+# (4x slower) has the task animations alone (test_png_frames checks the
+# two encoders at every size, 1600x1000 among them, on the same buffers).
 only=$(for n in $items big2; do printf -- '--only %s ' $n; done)
+only_tasks=$(for n in $items; do printf -- '--only %s ' $n; done)
 "$APOGEE" -q -j 2 -o "$T/j2" "$SCENE" 2> "$T/err" && ok || bad "-j 2: $(cat "$T/err")"
 for j in 1 4; do
     "$APOGEE" -q -j $j $only -o "$T/j$j" "$SCENE" 2> "$T/err" && ok || bad "-j $j: $(cat "$T/err")"
 done
 "$APOGEE" -q -j 2 $only -o "$T/again" "$SCENE" 2> "$T/err" && ok || bad "second run: $(cat "$T/err")"
-"$APOGEE" -q -j 2 $only -o "$T/lib" "$T/libpng/frames.ini" 2> "$T/err" && ok || bad "png_level 4: $(cat "$T/err")"
+"$APOGEE" -q -j 2 $only_tasks -o "$T/lib" "$T/libpng/frames.ini" 2> "$T/err" && ok || bad "png_level 4: $(cat "$T/err")"
 echo "rendered in ${SECONDS} s"
 
 # Every item has its frames.
