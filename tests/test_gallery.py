@@ -107,7 +107,9 @@ def area_shrink(a, m):
     integral of a at each edge, differenced. (PIL's BOX filter counts a
     source row whole or not at all, by its centre: not this.)"""
     n = a.shape[0]
-    integral = np.concatenate([np.zeros((1,) + a.shape[1:]), np.cumsum(a, axis=0)])
+    # Whole numbers (an opaque image's bytes) are summed exactly in int64.
+    acc = np.int64 if np.issubdtype(a.dtype, np.integer) else float
+    integral = np.concatenate([np.zeros((1,) + a.shape[1:], acc), np.cumsum(a, axis=0, dtype=acc)])
     edges = np.arange(m + 1) * (n / m)
     k = np.minimum(np.floor(edges).astype(int), n - 1)
     frac = (edges - k).reshape((-1,) + (1,) * (a.ndim - 1))
@@ -121,9 +123,12 @@ def box_shrink(im):
     w, h = im.size
     s = min(1.0, THUMB_W / w, THUMB_H / h)
     tw, th = max(1, int(w * s + 0.5)), max(1, int(h * s + 0.5))
-    rgba = np.asarray(im.convert("RGBA"), float)
-    a = rgba[..., 3:] / 255
-    rgb = rgba[..., :3] * a + 255 * (1 - a)
+    if im.mode == "RGB":  # opaque: its bytes, nothing to put over white
+        rgb = np.asarray(im)
+    else:
+        rgba = np.asarray(im.convert("RGBA"), float)
+        a = rgba[..., 3:] / 255
+        rgb = rgba[..., :3] * a + 255 * (1 - a)
     out = area_shrink(area_shrink(rgb, th).transpose(1, 0, 2), tw).transpose(1, 0, 2)
     return np.clip(np.rint(out), 0, 255)
 
