@@ -637,7 +637,7 @@ static void check_free_flight_time(void)
     } cases[] = {
         {300, 45, 0, 6.371e6, 1e-3},  {3000, 80, 0, 6.371e6, 2e-3}, {50, -30, 2000, 6.371e6, 1e-3},
         {8000, 85, 0, 6.371e6, 0.02}, {900, 60, 5e4, 1e6, 5e-3},    {10, 90, 1, 6.371e6, 1e-4},
-        {10900, 89, 0, 6.371e6, 0.5},
+        {10900, 89, 0, 6.371e6, 0.5}, {3000, -30, 100, 1e5, 1e-6},  {9000, -60, 5e4, 1e5, 1e-5},
     };
     for (size_t i = 0; i < N(cases); i++) {
         struct atmosphere_params p = defaults(ATMOSPHERE_ISOTHERMAL, INTEGRATE_RK4);
@@ -671,6 +671,15 @@ static void check_free_flight_time(void)
     p.launch.theta = ballistic_deg2rad(90);
     CHECK(isinf(atmosphere_free_flight_time(&p)), "12 km/s straight up: %g s",
           atmosphere_free_flight_time(&p));
+    /* Straight down at exactly the escape speed from 1 km: the parabolic
+     * fall, t = sqrt(2 / 9GM) (r0^1.5 - R^1.5), against RK4. */
+    p.launch.h = 1000;
+    p.launch.theta = ballistic_deg2rad(-90);
+    p.launch.u = atmosphere_escape_speed(&p);
+    struct ref_cfg c = cfg_of(&p, AIR_NONE);
+    struct ref_out f = ref_fly(&c, p.launch.u, -90, 1000, 1e-6);
+    CHECK(rel(atmosphere_free_flight_time(&p), f.T) <= 1e-6, "down at the escape speed: %.17g vs "
+          "RK4 %.17g", atmosphere_free_flight_time(&p), f.T);
 }
 
 int main(void)

@@ -193,15 +193,16 @@ void atmosphere_density_along(const struct atmosphere_params *p, const struct tr
         rho[i] = atmosphere_density(p, path->y[i]);
 }
 
-/* eta - sin(eta), without the cancellation of small eta. */
-static double eta_minus_sin(double eta)
+/* eta - sin(eta) (sign -1) or sinh(eta) - eta (sign +1), without the
+ * cancellation of small eta. */
+static double eta_minus(double eta, double sign)
 {
     if (eta > 0.5)
-        return eta - sin(eta);
+        return sign < 0 ? eta - sin(eta) : sinh(eta) - eta;
     double e2 = eta * eta, term = eta * e2 / 6, sum = 0;
     for (int k = 1; k < 12 && term != 0; k++) {
         sum += term;
-        term *= -e2 / ((2 * k + 2) * (2 * k + 3));
+        term *= sign * e2 / ((2 * k + 2) * (2 * k + 3));
     }
     return sum;
 }
@@ -211,18 +212,26 @@ double atmosphere_free_flight_time(const struct atmosphere_params *p)
     const struct launch *l = &p->launch;
     if (p->gravity != ATMOSPHERE_G_INVERSE_SQUARE)
         return ballistic_flight_time(l);
-    /* Radial Kepler motion, r = R + y, GM = g R^2, energy E < 0: with
-     * a = GM / (-2E), r = a (1 - cos eta), t = sqrt(a^3 / GM) (eta - sin eta)
-     * from r = 0; the time from r to the top (r = 2a) and back is
-     * sqrt(a^3 / GM) (pi - (eta - sin eta)) each way. */
+    /* Radial Kepler motion, r = R + y, GM = g R^2, energy E. Bound (E < 0):
+     * with a = GM / (-2E), r = 2a sin^2(eta / 2) and t = sqrt(a^3 / GM)
+     * (eta - sin eta) from r = 0, so the time from r to the top (eta = pi)
+     * is sqrt(a^3 / GM) (pi - eta + sin eta). Unbound (E >= 0, launched
+     * downwards, else it escapes): a = GM / 2E, r = 2a sinh^2(eta / 2),
+     * t = sqrt(a^3 / GM) (sinh eta - eta); at E = 0, t = sqrt(2 / 9GM) r^1.5.
+     * (The half-angle forms are stable for small eta.) */
     double R = p->R_planet, GM = l->g * R * R, r0 = R + l->h, vy = l->u * sin(l->theta);
     double E = vy * vy / 2 - GM / r0;
-    if (!(E < 0))
+    if (!(E < 0) && vy >= 0)
         return INFINITY;
-    double a = GM / (-2 * E), scale = sqrt(a / GM) * a;
-    /* eta = 2 asin(sqrt(r / 2a)): r = 2a sin^2(eta / 2), stable near 0. */
+    if (E == 0)
+        return sqrt(2 / (9 * GM)) * (r0 * sqrt(r0) - R * sqrt(R));
+    double a = GM / (2 * fabs(E)), scale = sqrt(a / GM) * a;
+    if (E > 0) {
+        double eta0 = 2 * asinh(sqrt(r0 / (2 * a))), etaR = 2 * asinh(sqrt(R / (2 * a)));
+        return scale * (eta_minus(eta0, 1) - eta_minus(etaR, 1));
+    }
     double eta0 = 2 * asin(fmin(1, sqrt(r0 / (2 * a)))), etaR = 2 * asin(fmin(1, sqrt(R / (2 * a))));
-    double up = M_PI - eta_minus_sin(eta0), ground = M_PI - eta_minus_sin(etaR);
+    double up = M_PI - eta_minus(eta0, -1), ground = M_PI - eta_minus(etaR, -1);
     return scale * (vy >= 0 ? up + ground : ground - up);
 }
 

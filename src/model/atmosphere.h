@@ -77,8 +77,8 @@ double atmosphere_escape_speed(const struct atmosphere_params *p);
 
 /* The drag-free flight time (s) from the launch to y = 0: the uniform
  * parabola's, or with inverse-square gravity that of the radial Kepler
- * orbit its vertical motion is (docs/tasks.md, task 10). Infinite at or
- * above the escape speed. */
+ * orbit its vertical motion is (docs/tasks.md, task 10). Infinite when
+ * launched upwards at or above the escape speed. */
 double atmosphere_free_flight_time(const struct atmosphere_params *p);
 
 /* Gravity (m/s^2, downwards) at altitude y. */
