@@ -627,8 +627,9 @@ inflate=()
 for f in "${pngs[@]}"; do
     base=${f##*/} n=${nframes[${f%/*}]:-0}
     if [[ $base == frame_* ]]; then
-        [[ $base == frame_00000.png || $base == "$(printf 'frame_%05d.png' $((n / 2)))" ||
-           $base == "$(printf 'frame_%05d.png' $((n - 1)))" ]] || continue
+        printf -v mid 'frame_%05d.png' $((n / 2))
+        printf -v last 'frame_%05d.png' $((n - 1))
+        [[ $base == frame_00000.png || $base == "$mid" || $base == "$last" ]] || continue
     fi
     inflate+=("$f")
 done
