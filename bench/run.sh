@@ -6,7 +6,8 @@
 #   bench/run.sh              # after the README quick start (build/apogee exists)
 #
 # Prints a table of wall times and ratios and writes it as Markdown to
-# bench/results.md. Every output goes to a temporary folder under /tmp,
+# bench/results.md, and the headline numbers into README.md's table
+# (between its bench markers). Every output goes to a temporary folder under /tmp,
 # removed at the end. About 3-5 minutes on 2 cores.
 #
 #   (a) a 300-frame 1600x1000 bouncing-ball animation (bench/scenes/anim300.ini,
@@ -193,6 +194,8 @@ pratio() {
     printf '%s ' "${arr[@]}" | median | awk '{ printf "%.1f", $1 }'
 }
 NPAIR=${BENCH_PAIRS:-5}
+# The share of the cores a paired measurement kept busy: CPU / wall / nproc.
+busy() { awk -v c="${PMC[$1]}" -v w="${PMW[$1]}" -v n="$NPROC" 'BEGIN { printf "%.0f%%", 100 * c / w / n }'; }
 
 # ---------------------------------------------------------------- (a) animation
 echo "bench: (a) 300-frame animation, $NPAIR paired rounds" >&2
@@ -393,7 +396,7 @@ echo "| apogee | ${PMW[anim.apogee]} | ${PMC[anim.apogee]} | $(awk -v t="${PMW[a
 echo "| gnuplot pngcairo, one process | ${PMW[anim.gnuplot]} | ${PMC[anim.gnuplot]} | $(awk -v t="${PMW[anim.gnuplot]}" 'BEGIN { printf "%.0f", 300 / t }') | $(pratio anim apogee gnuplot W "$NPAIR") | $(pratio anim apogee gnuplot C "$NPAIR") |"
 echo "| matplotlib Agg, one figure, savefig per frame | ${PMW[anim.mpl]} | ${PMC[anim.mpl]} | $(awk -v t="${PMW[anim.mpl]}" 'BEGIN { printf "%.1f", 300 / t }') | $(pratio anim apogee mpl W "$NPAIR") | $(pratio anim apogee mpl C "$NPAIR") |"
 echo
-echo "Encoding inside apogee (\`-v\`): ${ENC_MS:-n/a} ms of CPU a frame."
+echo "Encoding inside apogee (\`-v\`): ${ENC_MS:-n/a} ms of CPU a frame. apogee's cores busy: $(busy anim.apogee) of $NPROC (CPU time / wall time / cores)."
 echo
 echo "## (b) 20 static 1600x1000 figures (bench/scenes/static20.ini)"
 echo
@@ -505,6 +508,29 @@ true
 } >"$TMP/results.md"
 
 cp "$TMP/results.md" "$B/results.md"
+
+# The README's table: the headline numbers, between its bench markers.
+{
+echo "<!-- bench:begin (written by bench/run.sh: do not edit) -->"
+echo "| work (1600x1000) | apogee | gnuplot pngcairo | matplotlib Agg |"
+echo "| --- | ---: | ---: | ---: |"
+echo "| 300 frames, task 8 | ${PMW[anim.apogee]} s | ${PMW[anim.gnuplot]} s ($(pratio anim apogee gnuplot W "$NPAIR")x) | ${PMW[anim.mpl]} s ($(pratio anim apogee mpl W "$NPAIR")x) |"
+echo "| 20 figures, shader cache warm | ${PMW[static.apogee]} s | ${PMW[static.gnuplot]} s ($(pratio static apogee gnuplot W "$NPAIR")x) | ${PMW[static.mpl]} s ($(pratio static apogee mpl W "$NPAIR")x) |"
+echo "| 20 figures, shader cache cold | ${PMW[static.apogee_cold]} s | ($(pratio static apogee_cold gnuplot W "$NPAIR")x) | ($(pratio static apogee_cold mpl W "$NPAIR")x) |"
+echo "| one figure, a fresh process, warm / cold | ${PMW[start.one_warm]} / ${PMW[start.one_cold]} s | | |"
+echo "| 300 frames of the globe, task 11 | ${T[apogee_globe]} s | | |"
+echo
+echo "Wall times, medians of $NPAIR paired rounds (the globe: best of 3); in brackets, the other tool's time over apogee's. Peak memory: $(mib "$RSS300") MiB for 300 frames, $(mib "$RSS3000") MiB for 3000. $DATE, on $CPU, $NPROC cores, $MEM; $MESA."
+echo "<!-- bench:end -->"
+} >"$TMP/readme_table.md"
+if grep -q '^<!-- bench:begin' "$ROOT/README.md" && grep -q '^<!-- bench:end' "$ROOT/README.md"; then
+    awk -v table="$TMP/readme_table.md" '
+        /^<!-- bench:begin/ { while ((getline l < table) > 0) print l; skip = 1; next }
+        /^<!-- bench:end/ { skip = 0; next }
+        !skip { print }
+    ' "$ROOT/README.md" >"$TMP/README.md" && cp "$TMP/README.md" "$ROOT/README.md"
+    echo "bench: the table in README.md rewritten" >&2
+fi
 # The same tables on the terminal, each aligned, without the Markdown rules.
 awk '
 function isnum(c) { return c ~ /^-?[0-9][0-9.]*$/ || c == "n/a" }

@@ -1,11 +1,16 @@
-/* What pipeline.c shares with pipeline_item.c, pipeline_check.c and pipeline_fonts.c: an
+/* What pipeline.c shares with pipeline_item.c, pipeline_frames.c, pipeline_check.c and
+ * pipeline_fonts.c: an
  * item's content, built as the render builds it, its result's release, and
  * the run's fonts.
  */
 #ifndef AP_PIPELINE_INTERNAL_H
 #define AP_PIPELINE_INTERNAL_H
 
+#include <stdint.h>
+
 #include "core/err.h"
+#include "figure/dlist.h"
+#include "render/render.h"
 #include "output/summary.h"
 #include "scene/scene.h"
 
@@ -78,6 +83,41 @@ int pipeline_render_animation(const struct scene *s, const struct item *it, stru
 int pipeline_make_videos(const struct scene *s, struct stage *st, const char *ffmpeg,
                          struct run_state *fc, const struct run_opts *o, struct item_result *r,
                          struct ap_err *err);
+
+/* An animation's frames drawn in turn, each only where it changed
+ * (pipeline_frames.c): what one frame leaves the next. */
+#define PIPELINE_FRAME_HISTORY 8 /* frames whose changed boxes are kept */
+struct pipeline_frames {
+    struct renderer *rd;
+    struct writer *wr;
+    int width, height;
+    uint64_t id;        /* its buffers' tags: id + frame + 1 */
+    int first, last;    /* the frames drawn so far */
+    struct dlist prev;  /* the last frame's list */
+    int have_prev;
+    struct render_damage hist[PIPELINE_FRAME_HISTORY]; /* frame j's changes at j % HISTORY */
+    uint64_t *keys;     /* the last frame's PNG band keys, two words a band */
+    int nbands;
+    int whole;          /* APOGEE_WHOLE_FRAMES: every frame drawn and read whole */
+};
+
+/* A frame ready for the writer: its pixels, their tag and band keys,
+ * for the job (which then owns them). */
+struct pipeline_frame {
+    unsigned char *rgba;
+    uint64_t tag;
+    uint64_t *band_keys;
+};
+
+void pipeline_frames_init(struct pipeline_frames *f, struct renderer *rd, struct writer *wr,
+                          int width, int height);
+
+/* Draw frame i, its list dl (which f takes, even on failure), over the
+ * base layer; frames are drawn in order. Returns 0 with *out, or -1. */
+int pipeline_frames_draw(struct pipeline_frames *f, int i, struct dlist *dl,
+                         struct pipeline_frame *out, struct ap_err *err);
+
+void pipeline_frames_free(struct pipeline_frames *f);
 
 /* Release what a result holds. */
 void pipeline_result_free(struct item_result *r);

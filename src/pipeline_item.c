@@ -54,7 +54,7 @@ static struct writer_job writer_job(const struct scene *s, const struct item *it
     struct writer_job job = {&res->files, st->fd, mem_strdup(rel),
                           mem_strdup(stage_shown(st, rel, shown, sizeof shown)), rgba,
                           it->opts.width, it->opts.height, it->opts.dpi,
-                          utf8_sanitize(source), it->opts.png_level, NULL, NULL};
+                          utf8_sanitize(source), it->opts.png_level, NULL, NULL, 0, NULL};
     return job;
 }
 
@@ -481,17 +481,16 @@ int pipeline_render_animation(const struct scene *s, const struct item *it, stru
     char what[256];
     snprintf(what, sizeof what, "%s/%s", s->stem, it->name);
     struct progress pr = {t0, 0, 0};
-    size_t bytes = (size_t)it->opts.width * (size_t)it->opts.height * 4;
     struct pngframes_cache *cache = pngframes_cache_new(it->opts.width, it->opts.height);
+    struct pipeline_frames frames;
+    pipeline_frames_init(&frames, rd, wr, it->opts.width, it->opts.height);
     for (int i = (int)res->first; i < (int)res->last; i++) {
         double tau = frame_time(it, t_end, i);
         layout_frame(&plot, &res->report, &fo, &trails, tau, &dl);
         rdp_dlist(&dl, it->opts.tolerance, NULL);
-        unsigned char *rgba = writer_buffer(wr, bytes);
-        rc = render_over_base(rd, &dl, rgba, err);
-        dlist_free(&dl);
-        if (rc) {
-            writer_release(wr, rgba);
+        struct pipeline_frame fr;
+        if (pipeline_frames_draw(&frames, i, &dl, &fr, err)) {
+            pipeline_frames_free(&frames);
             layout_trails_free(&trails);
             pngframes_cache_release(cache);
             plot_free(&plot);
@@ -499,11 +498,15 @@ int pipeline_render_animation(const struct scene *s, const struct item *it, stru
         }
         char rel[SCENE_NAME_MAX + 32];
         snprintf(rel, sizeof rel, "%s/frame_%05d.png", it->name, i);
-        writer_submit(wr, frame_job(s, it, st, rel, rgba, res, cache));
+        struct writer_job job = frame_job(s, it, st, rel, fr.rgba, res, cache);
+        job.tag = fr.tag;
+        job.band_keys = fr.band_keys;
+        writer_submit(wr, job);
         int done = i + 1 - (int)res->first, total = (int)(res->last - res->first);
         if (o->progress)
             show_progress(&pr, what, done, total, done == total);
     }
+    pipeline_frames_free(&frames);
     layout_trails_free(&trails);
     pngframes_cache_release(cache);
     plot_free(&plot);

@@ -106,6 +106,9 @@ test('render', test_render, timeout : 120, suite : 'unit')
 test_frame = executable('test_frame', 'test_frame.c', dependencies : core_dep)
 test('frame', test_frame, timeout : 120, suite : 'unit')
 
+test_frame_damage = executable('test_frame_damage', 'test_frame_damage.c', dependencies : core_dep)
+test('frame_damage', test_frame_damage, timeout : 120, suite : 'unit')
+
 test_tasks = executable('test_tasks', 'test_tasks.c', dependencies : core_dep)
 test('tasks', test_tasks, timeout : 120, suite : 'unit')
 

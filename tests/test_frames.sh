@@ -7,7 +7,8 @@
 #    animations through the band encoder (png_level 2, the default) and
 #    plain libpng (png_level = 4): every frame decodes to the same pixels;
 #  - the same bytes (sha256 of every file) with -j 1, 2 and 4 and from a
-#    second run (big8 in the -j 2 run alone; big2 stands for it);
+#    second run that draws every frame whole (APOGEE_WHOLE_FRAMES=1; big8
+#    in the -j 2 run alone; big2 stands for it);
 #  - a steady trail: tasks 2 and 8 at 1600x1000, from frame to frame only
 #    pixels near the old and new ball, the trail's new end, the clock and
 #    newly revealed marks change, under 6% of the rows on average;
@@ -58,7 +59,8 @@ only_tasks=$(for n in $items; do printf -- '--only %s ' $n; done)
 for j in 1 4; do
     "$APOGEE" -q -j $j $only -o "$T/j$j" "$SCENE" 2> "$T/err" && ok || bad "-j $j: $(cat "$T/err")"
 done
-"$APOGEE" -q -j 2 $only -o "$T/again" "$SCENE" 2> "$T/err" && ok || bad "second run: $(cat "$T/err")"
+APOGEE_WHOLE_FRAMES=1 "$APOGEE" -q -j 2 $only -o "$T/again" "$SCENE" 2> "$T/err" && ok ||
+    bad "second run, whole frames: $(cat "$T/err")"
 "$APOGEE" -q -j 2 $only_tasks -o "$T/lib" "$T/libpng/frames.ini" 2> "$T/err" && ok || bad "png_level 4: $(cat "$T/err")"
 echo "rendered in ${SECONDS} s"
 

@@ -66,12 +66,16 @@ few=(long.ini task2.ini sweeps.ini)
 
 # The 7 shards run with one encoder thread, the unsharded runs with two:
 # that the thread count changes no byte is checked here too, on every
-# shipped scene.
+# shipped scene. And the 7 shards draw every frame whole
+# (APOGEE_WHOLE_FRAMES=1), the unsharded run only where frames changed
+# (src/pipeline_frames.c): that this changes no byte either.
 for n in 1 2 3 7; do
-    if [ "$n" = 7 ]; then set -- ref -j1 "${scenes[@]}"; else set -- reff -j2 "${few[@]}"; fi
+    whole=()
+    if [ "$n" = 7 ]; then set -- ref -j1 "${scenes[@]}"; whole=(env APOGEE_WHOLE_FRAMES=1)
+    else set -- reff -j2 "${few[@]}"; fi
     base=$1 jobs=$2; shift 2
     for ((k = 1; k <= n; k++)); do
-        "$APOGEE" -q $jobs -o "s$n" --shard "$k/$n" "$@" || bad "--shard $k/$n failed"
+        "${whole[@]}" "$APOGEE" -q $jobs -o "s$n" --shard "$k/$n" "$@" || bad "--shard $k/$n failed"
         if [ "$k" -lt "$n" ] && [ "$n" -gt 1 ]; then
             [ -f "s$n/long.shard-$k-of-$n/summary.shard-$k-of-$n.json" ] ||
                 bad "--shard $k/$n wrote no s$n/long.shard-$k-of-$n/summary.shard-$k-of-$n.json"

@@ -3,6 +3,7 @@
 #include "core/mem.h"
 
 #include <pthread.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -20,8 +21,10 @@ struct writer {
     pthread_t *threads;
     char *software;
     int failed;
-    /* Finished jobs' pixel buffers, all of pool_bytes, for writer_buffer. */
+    /* Finished jobs' pixel buffers, all of pool_bytes, for writer_buffer,
+     * with the tags of what they hold. */
     unsigned char **pool;
+    uint64_t *pool_tag;
     size_t pool_n, pool_cap, pool_bytes;
 };
 
@@ -39,7 +42,7 @@ static size_t writer_max_buffers(int threads, size_t bytes)
     return fit < 2 ? 2 : fit < all ? fit : all;
 }
 
-static void recycle(struct writer *w, unsigned char *buf, size_t bytes)
+static void recycle(struct writer *w, unsigned char *buf, size_t bytes, uint64_t tag)
 {
     pthread_mutex_lock(&w->lock);
     w->live--;
@@ -52,6 +55,7 @@ static void recycle(struct writer *w, unsigned char *buf, size_t bytes)
         w->pool_bytes = bytes;
     }
     if (w->pool_n < w->pool_cap) {
+        w->pool_tag[w->pool_n] = tag;
         w->pool[w->pool_n++] = buf;
         buf = NULL;
     }
@@ -59,18 +63,27 @@ static void recycle(struct writer *w, unsigned char *buf, size_t bytes)
     free(buf);
 }
 
-unsigned char *writer_buffer(struct writer *w, size_t bytes)
+unsigned char *writer_buffer_tagged(struct writer *w, size_t bytes, uint64_t *tag)
 {
     unsigned char *buf = NULL;
+    *tag = 0;
     pthread_mutex_lock(&w->lock);
     size_t max = writer_max_buffers(w->nthreads, bytes);
     while (w->live >= max && w->nthreads)
         pthread_cond_wait(&w->freed, &w->lock);
     w->live++;
-    if (w->pool_n && w->pool_bytes == bytes)
+    if (w->pool_n && w->pool_bytes == bytes) {
         buf = w->pool[--w->pool_n];
+        *tag = w->pool_tag[w->pool_n];
+    }
     pthread_mutex_unlock(&w->lock);
     return buf ? buf : mem_malloc(bytes);
+}
+
+unsigned char *writer_buffer(struct writer *w, size_t bytes)
+{
+    uint64_t tag;
+    return writer_buffer_tagged(w, bytes, &tag);
 }
 
 void writer_reserve(struct writer *w, size_t bytes)
@@ -92,6 +105,7 @@ void writer_reserve(struct writer *w, size_t bytes)
         memset(buf, 0, bytes); /* the page faults, now */
         pthread_mutex_lock(&w->lock);
         if (w->pool_bytes == bytes && w->pool_n < w->pool_cap) {
+            w->pool_tag[w->pool_n] = 0;
             w->pool[w->pool_n++] = buf;
             buf = NULL;
         }
@@ -126,11 +140,13 @@ static void run_job(struct writer *w, struct writer_job *j)
      * encoder too, for its fast deflate; levels 4 to 9 are libpng's. */
     if (!j->frames && j->level <= 3)
         j->frames = pngframes_cache_new(j->width, j->height);
-    int rc = j->frames ? pngframes_write(j->frames, j->dirfd, j->rel, j->shown, &px, &meta, &err)
+    int rc = j->frames ? pngframes_write_keyed(j->frames, j->dirfd, j->rel, j->shown, &px, &meta,
+                                               j->band_keys, &err)
                        : pngwrite_file(j->dirfd, j->rel, j->shown, &px, &meta, &err);
     double ms = cpu_ms() - t0;
     pngframes_cache_release(j->frames);
-    recycle(w, j->rgba, (size_t)j->width * (size_t)j->height * 4);
+    free(j->band_keys);
+    recycle(w, j->rgba, (size_t)j->width * (size_t)j->height * 4, j->tag);
     free(j->rel);
     free(j->shown);
     free(j->source);
@@ -185,6 +201,7 @@ int writer_start(struct writer **out, int threads, const char *software, struct 
     /* Enough for every buffer in flight: queued, encoding, being drawn. */
     w->pool_cap = w->cap + (size_t)(threads > 0 ? threads : 1) + 1;
     w->pool = mem_calloc(w->pool_cap, sizeof *w->pool);
+    w->pool_tag = mem_calloc(w->pool_cap, sizeof *w->pool_tag);
     w->threads = mem_calloc(threads > 0 ? (size_t)threads : 1, sizeof *w->threads);
     for (int i = 0; i < threads; i++) {
         if (pthread_create(&w->threads[i], NULL, worker, w) != 0) {
@@ -242,6 +259,7 @@ int writer_finish(struct writer *w)
     for (size_t i = 0; i < w->pool_n; i++)
         free(w->pool[i]);
     free(w->pool);
+    free(w->pool_tag);
     free(w->threads);
     free(w->software);
     free(w);

@@ -7,6 +7,8 @@
 #ifndef AP_WRITER_H
 #define AP_WRITER_H
 
+#include <stdint.h>
+
 #include "core/err.h"
 #include "png/pngframes.h"
 #include "png/pngwrite.h"
@@ -36,6 +38,8 @@ struct writer_job {
     int level;
     struct pngframes_cache *frames; /* an animation's band cache (held by the job), or NULL */
     char *description;         /* iTXt Description (a figure's alt text), or NULL; owned */
+    uint64_t tag;              /* what rgba holds, for writer_buffer_tagged (0: nothing known) */
+    uint64_t *band_keys;       /* the frame's band keys (pngframes_band_keys), or NULL; owned */
 };
 
 /* Start a pool of `threads` workers (0: encode in writer_submit itself). */
@@ -48,6 +52,12 @@ int writer_start(struct writer **out, int threads, const char *software, struct 
  * the threads, fewer where WRITER_MEMORY does not hold that many, and at
  * least two (the largest images): this waits for one. */
 unsigned char *writer_buffer(struct writer *w, size_t bytes);
+
+/* writer_buffer, and *tag, the tag of the job that last used the buffer:
+ * an animation tags its frames, so that a recycled buffer that held an
+ * earlier frame is brought up to date where frames changed since, not
+ * read back whole. 0 for a new buffer, or one whose job had no tag. */
+unsigned char *writer_buffer_tagged(struct writer *w, size_t bytes, uint64_t *tag);
 
 /* Fill the pool with as many buffers of `bytes` as can be in flight,
  * their pages touched: a new page costs a fault (on a virtual machine,

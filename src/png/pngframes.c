@@ -93,7 +93,7 @@ struct pngframes_cache *pngframes_cache_new(int width, int height)
     pthread_mutex_init(&c->lock, NULL);
     c->width = width;
     c->height = height;
-    c->nbands = (height + PNGFRAMES_BAND_ROWS - 1) / PNGFRAMES_BAND_ROWS;
+    c->nbands = pngframes_bands(height);
     c->bands = mem_calloc((size_t)c->nbands, sizeof *c->bands);
     c->next = mem_calloc((size_t)c->nbands, sizeof *c->next);
     c->refs = 1;
@@ -287,13 +287,35 @@ static int band_compress(struct pngframes_cache *c, const struct pngwrite_pixels
     return 0;
 }
 
+int pngframes_bands(int height)
+{
+    return height > 0 ? (height + PNGFRAMES_BAND_ROWS - 1) / PNGFRAMES_BAND_ROWS : 0;
+}
+
+void pngframes_band_keys(const struct pngwrite_pixels *px, int y0, int y1, uint64_t *keys)
+{
+    int nbands = pngframes_bands(px->height);
+    /* Row y is in band y / ROWS, and the next band's key reads it too
+     * when it is its band's last. */
+    int b0 = y0 > 0 ? y0 / PNGFRAMES_BAND_ROWS : 0;
+    int b1 = y1 / PNGFRAMES_BAND_ROWS;
+    for (int b = b0; b <= b1 && b < nbands; b++)
+        band_key(px, b, keys + 2 * b);
+}
+
 /* Band b's bytes appended to o: the cache's when it has them, else made
- * and kept. *adler gets its Adler-32, *rawlen its filtered length. */
+ * and kept. *adler gets its Adler-32. key is the band's, or NULL to
+ * compute it here. */
 static int band_put(struct pngframes_cache *c, const struct pngwrite_pixels *px, int b, struct out *o,
-                    uint32_t *adler)
+                    uint32_t *adler, const uint64_t *given)
 {
     uint64_t key[2];
-    band_key(px, b, key);
+    if (given) {
+        key[0] = given[0];
+        key[1] = given[1];
+    } else {
+        band_key(px, b, key);
+    }
     pthread_mutex_lock(&c->lock);
     for (int k = 0; k < KEEP; k++) {
         struct band *e = &c->bands[b][k];
@@ -330,7 +352,8 @@ static int band_put(struct pngframes_cache *c, const struct pngwrite_pixels *px,
 }
 
 static int encode(struct pngframes_cache *c, const struct pngwrite_pixels *px,
-                  const struct pngwrite_meta *m, struct out *o, struct ap_err *err)
+                  const struct pngwrite_meta *m, const uint64_t *keys, struct out *o,
+                  struct ap_err *err)
 {
     if (px->width != c->width || px->height != c->height)
         return err_fail(err, "internal: a %dx%d frame for a cache of %dx%d", px->width,
@@ -358,7 +381,7 @@ static int encode(struct pngframes_cache *c, const struct pngwrite_pixels *px,
     size_t rowlen = (size_t)px->width * 3 + 1;
     for (int b = 0; b < c->nbands; b++) {
         uint32_t a;
-        if (band_put(c, px, b, o, &a))
+        if (band_put(c, px, b, o, &a, keys ? keys + 2 * b : NULL))
             return err_fail(err, "out of memory");
         int rows = b == c->nbands - 1 ? px->height - b * PNGFRAMES_BAND_ROWS : PNGFRAMES_BAND_ROWS;
         adler = adler32_combine(adler, a, (z_off_t)(rowlen * (size_t)rows));
@@ -378,7 +401,7 @@ int pngframes_encode_mem(struct pngframes_cache *c, const struct pngwrite_pixels
                     struct ap_err *err)
 {
     struct out o = {0};
-    if (encode(c, px, meta, &o, err)) {
+    if (encode(c, px, meta, NULL, &o, err)) {
         free(o.v);
         return -1;
     }
@@ -391,9 +414,17 @@ int pngframes_write(struct pngframes_cache *c, int dirfd, const char *rel, const
                const struct pngwrite_pixels *px, const struct pngwrite_meta *meta,
                struct ap_err *err)
 {
+    return pngframes_write_keyed(c, dirfd, rel, shown, px, meta, NULL, err);
+}
+
+int pngframes_write_keyed(struct pngframes_cache *c, int dirfd, const char *rel,
+                          const char *shown, const struct pngwrite_pixels *px,
+                          const struct pngwrite_meta *meta, const uint64_t *keys,
+                          struct ap_err *err)
+{
     struct out o = {0};
     struct ap_err e;
-    if (encode(c, px, meta, &o, &e)) {
+    if (encode(c, px, meta, keys, &o, &e)) {
         free(o.v);
         return err_fail(err, "%s: %s", shown, e.msg);
     }

@@ -44,6 +44,24 @@ int pngframes_write(struct pngframes_cache *c, int dirfd, const char *rel, const
                const struct pngwrite_pixels *px, const struct pngwrite_meta *meta,
                struct ap_err *err);
 
+/* pngframes_write with the bands' keys given (band b's at keys + 2b, as
+ * pngframes_band_keys computes them; NULL: computed here): the thread
+ * that knows which rows a frame changed hashes only those bands. The
+ * bytes are pngframes_write's. */
+int pngframes_write_keyed(struct pngframes_cache *c, int dirfd, const char *rel,
+                          const char *shown, const struct pngwrite_pixels *px,
+                          const struct pngwrite_meta *meta, const uint64_t *keys,
+                          struct ap_err *err);
+
+/* The bands of an image height rows high. */
+int pngframes_bands(int height);
+
+/* The keys of px's bands that rows [y0, y1) (0 at the top) enter: the
+ * bands holding them, and the one after (its UP filter reads the row
+ * above it); keys has two words for each of pngframes_bands(px->height)
+ * bands, and the others' are left alone. */
+void pngframes_band_keys(const struct pngwrite_pixels *px, int y0, int y1, uint64_t *keys);
+
 /* Encode px into memory (*data malloc'd, *size bytes), as pngframes_write writes it. */
 int pngframes_encode_mem(struct pngframes_cache *c, const struct pngwrite_pixels *px,
                     const struct pngwrite_meta *meta, unsigned char **data, size_t *size,

@@ -24,7 +24,7 @@
  * Blending is premultiplied (ONE, ONE_MINUS_SRC_ALPHA) throughout, over an
  * opaque background.
  */
-#include "render/render.h"
+#include "render/render_internal.h"
 
 #include <errno.h>
 #include <limits.h>
@@ -46,50 +46,6 @@ extern const char apogee_shader_common_vert[], apogee_shader_line_frag[],
     apogee_shader_marker_frag[], apogee_shader_solid_frag[], apogee_shader_composite_frag[],
     apogee_shader_text_frag[], apogee_shader_sphere_frag[];
 
-#define ATLAS_SIZE 2048
-#define ATLAS_SLOTS 8192 /* hash slots for cached glyphs; a power of two */
-
-struct vtx {
-    float x, y;
-    float d0[4], d1[4];
-};
-
-struct program {
-    GLuint id;
-    GLint u_size, u_color, u_edge, u_mode, u_tex;
-};
-
-struct glyph_slot {
-    const struct font *font;
-    long size_key;
-    unsigned face, index; /* the glyph: its face in font, its index there */
-    int used;
-    int ax, ay, w, h, left, top; /* atlas position and bitmap metrics */
-};
-
-struct renderer {
-    struct glctx *ctx;
-    struct program line, marker, solid, composite, text, sphere;
-    GLuint vao, vbo;
-    GLuint fbo, color_rb;               /* the image */
-    GLuint base_fbo, base_rb;           /* an animation's still layer */
-    int base_w, base_h;
-    GLuint cov_fbo, cov_tex, cov_depth; /* coverage buffer + stencil */
-    GLuint atlas;
-    int width, height;                  /* current target size */
-    struct glyph_slot *slots;
-    int shelf_x, shelf_y, shelf_h;      /* atlas packing cursor */
-    unsigned atlas_generation;          /* bumped whenever the atlas is emptied */
-    AP_VEC(struct vtx) verts;
-    struct batch {                      /* simple items queued into one draw */
-        const struct program *prog;     /* NULL: nothing queued */
-        struct rgba color, edge;
-        int mode;
-        int sx, sy, sw, sh;             /* GL scissor box */
-    } batch;
-};
-
-/* ---- setup ---- */
 
 static GLuint compile(GLenum type, const char *src, const char *name, struct ap_err *err)
 {
@@ -155,12 +111,21 @@ static int make_dirs(const char *path)
     return mkdir(buf, 0700) != 0 && errno != EEXIST ? -1 : 0;
 }
 
-/* Mesa compiles apogee's shaders with LLVM on every start (0.3 s of CPU)
+/* Mesa's settings, before any thread starts (setenv is not thread-safe).
+ *
+ * Mesa compiles apogee's shaders with LLVM on every start (0.3 s of CPU)
  * unless its disk cache has them: point the cache at apogee's own folder,
  * $XDG_CACHE_HOME/apogee/mesa (~/.cache/apogee/mesa), unless the user
- * chose one. Called before any thread starts: setenv is not thread-safe. */
-static void shader_cache(void)
+ * chose one. */
+static void mesa_env(void)
 {
+    /* llvmpipe rasterises on threads of its own, one a core, woken for
+     * every read back. apogee's encoders keep the cores busy, and an
+     * animation's frame redraws a few boxes (render_frame), so those
+     * threads only add their waking: drawing on the GL thread is 20%
+     * faster for 300 frames, 10% for 20 figures, the same pixels
+     * (bench/run.sh). A user's LP_NUM_THREADS is kept. */
+    setenv("LP_NUM_THREADS", "0", 0);
     if (getenv("MESA_SHADER_CACHE_DIR") || getenv("MESA_GLSL_CACHE_DIR"))
         return;
     const char *xdg = getenv("XDG_CACHE_HOME"), *home = getenv("HOME");
@@ -180,7 +145,7 @@ static int create(struct renderer **out, struct ap_err *err);
 
 int render_create(struct renderer **out, struct ap_err *err)
 {
-    shader_cache();
+    mesa_env();
     return create(out, err);
 }
 
@@ -203,7 +168,7 @@ static void *start_main(void *arg)
 struct render_start *render_start_async(void)
 {
     struct render_start *s = mem_calloc(1, sizeof *s);
-    shader_cache(); /* its setenv, before the thread */
+    mesa_env(); /* its setenv, before the thread */
     s->started = pthread_create(&s->thread, NULL, start_main, s) == 0;
     return s;
 }
@@ -317,6 +282,7 @@ static int ensure_targets(struct renderer *r, int w, int h, struct ap_err *err)
 {
     if (r->fbo && r->width == w && r->height == h)
         return 0;
+    r->holds_frame = 0;
     free_targets(r);
     if (make_targets(r, w, h, err) == 0)
         return 0;
@@ -375,482 +341,6 @@ static int make_targets(struct renderer *r, int w, int h, struct ap_err *err)
     return 0;
 }
 
-/* ---- geometry ---- */
-
-static void push_vtx(struct renderer *r, double x, double y, const float d0[4],
-                     const float d1[4])
-{
-    struct vtx v = {(float)x, (float)y, {d0[0], d0[1], d0[2], d0[3]},
-                    {d1[0], d1[1], d1[2], d1[3]}};
-    vec_push(&r->verts, v);
-}
-
-/* Two triangles covering the rectangle [x0, x1] x [y0, y1]. */
-static void push_rect(struct renderer *r, double x0, double y0, double x1, double y1,
-                      const float d0[4], const float d1[4])
-{
-    push_vtx(r, x0, y0, d0, d1);
-    push_vtx(r, x1, y0, d0, d1);
-    push_vtx(r, x1, y1, d0, d1);
-    push_vtx(r, x0, y0, d0, d1);
-    push_vtx(r, x1, y1, d0, d1);
-    push_vtx(r, x0, y1, d0, d1);
-}
-
-/* An oriented quad around segment a-b, extended by `pad` px on every side. */
-static void push_segment(struct renderer *r, struct dlist_point a, struct dlist_point b, double pad,
-                         const float d1[4])
-{
-    double dx = b.x - a.x, dy = b.y - a.y, len = sqrt(dx * dx + dy * dy);
-    double ux = len > 0 ? dx / len : 1, uy = len > 0 ? dy / len : 0;
-    double nx = -uy * pad, ny = ux * pad;
-    ux *= pad;
-    uy *= pad;
-    float d0[4] = {(float)a.x, (float)a.y, (float)b.x, (float)b.y};
-    struct dlist_point p0 = {a.x - ux + nx, a.y - uy + ny}, p1 = {b.x + ux + nx, b.y + uy + ny};
-    struct dlist_point p2 = {b.x + ux - nx, b.y + uy - ny}, p3 = {a.x - ux - nx, a.y - uy - ny};
-    push_vtx(r, p0.x, p0.y, d0, d1);
-    push_vtx(r, p1.x, p1.y, d0, d1);
-    push_vtx(r, p2.x, p2.y, d0, d1);
-    push_vtx(r, p0.x, p0.y, d0, d1);
-    push_vtx(r, p2.x, p2.y, d0, d1);
-    push_vtx(r, p3.x, p3.y, d0, d1);
-}
-
-static void upload(struct renderer *r)
-{
-    glBufferData(GL_ARRAY_BUFFER, (GLsizeiptr)(r->verts.n * sizeof *r->verts.v), r->verts.v,
-                 GL_STREAM_DRAW);
-}
-
-static void draw(struct renderer *r, GLenum mode)
-{
-    if (!r->verts.n)
-        return;
-    upload(r);
-    glDrawArrays(mode, 0, (GLsizei)r->verts.n);
-    r->verts.n = 0;
-}
-
-static void use(struct renderer *r, const struct program *p, struct rgba color)
-{
-    glUseProgram(p->id);
-    glUniform2f(p->u_size, (float)r->width, (float)r->height);
-    if (p->u_color >= 0)
-        glUniform4f(p->u_color, color.r, color.g, color.b, color.a);
-}
-
-/* ---- clipping ---- */
-
-struct irect {
-    int x0, y0, x1, y1; /* image pixels, y down, half-open */
-};
-
-/* v as a pixel index in 0..n (NaN: 0). */
-static int pixel_clamp(double v, int n)
-{
-    return v > 0 ? (v < n ? (int)v : n) : 0;
-}
-
-static struct irect bounds_of(const struct dlist_point *pts, size_t n, double pad, int w, int h)
-{
-    double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
-    for (size_t i = 0; i < n; i++) {
-        x0 = fmin(x0, pts[i].x);
-        y0 = fmin(y0, pts[i].y);
-        x1 = fmax(x1, pts[i].x);
-        y1 = fmax(y1, pts[i].y);
-    }
-    /* Points far off the image (a narrow xlim maps data to 1e12 px) clamp
-     * before they become ints: a double beyond INT_MAX is undefined. */
-    struct irect r = {pixel_clamp(floor(x0 - pad), w), pixel_clamp(floor(y0 - pad), h),
-                      pixel_clamp(ceil(x1 + pad), w), pixel_clamp(ceil(y1 + pad), h)};
-    return r;
-}
-
-static struct irect clip_to(struct irect b, const struct dlist_item *it)
-{
-    if (!it->clipped)
-        return b;
-    int cx0 = pixel_clamp(floor(it->clip.x0), INT_MAX / 2);
-    int cy0 = pixel_clamp(floor(it->clip.y0), INT_MAX / 2);
-    int cx1 = pixel_clamp(ceil(it->clip.x1), INT_MAX / 2);
-    int cy1 = pixel_clamp(ceil(it->clip.y1), INT_MAX / 2);
-    if (b.x0 < cx0) b.x0 = cx0;
-    if (b.y0 < cy0) b.y0 = cy0;
-    if (b.x1 > cx1) b.x1 = cx1;
-    if (b.y1 > cy1) b.y1 = cy1;
-    return b;
-}
-
-/* Scissor to b (image coordinates); returns 0 when b is empty. */
-static int scissor(struct renderer *r, struct irect b)
-{
-    if (b.x1 <= b.x0 || b.y1 <= b.y0)
-        return 0;
-    glScissor(b.x0, r->height - b.y1, b.x1 - b.x0, b.y1 - b.y0);
-    return 1;
-}
-
-/* Draw what the batch holds. Every draw that is not batched flushes first,
- * so the order of items is kept. */
-static void flush(struct renderer *r)
-{
-    struct batch *b = &r->batch;
-    if (!b->prog)
-        return;
-    glScissor(b->sx, b->sy, b->sw, b->sh);
-    use(r, b->prog, b->color);
-    if (b->prog->u_edge >= 0)
-        glUniform4f(b->prog->u_edge, b->edge.r, b->edge.g, b->edge.b, b->edge.a);
-    if (b->prog->u_mode >= 0)
-        glUniform1i(b->prog->u_mode, b->mode);
-    if (b->prog->u_tex >= 0) {
-        glActiveTexture(GL_TEXTURE0);
-        glBindTexture(GL_TEXTURE_2D, r->atlas);
-        glUniform1i(b->prog->u_tex, 0);
-    }
-    draw(r, GL_TRIANGLES);
-    b->prog = NULL;
-}
-
-/* Make the batch take triangles for program p with these uniforms, inside
- * clip box c: keeps queuing when they match, else flushes and starts anew.
- * Returns 0 when c is empty (nothing to draw). */
-static int batch(struct renderer *r, const struct program *p, struct rgba color,
-                 struct rgba edge, int mode, struct irect c)
-{
-    if (c.x1 <= c.x0 || c.y1 <= c.y0)
-        return 0;
-    struct batch *b = &r->batch;
-    int sx = c.x0, sy = r->height - c.y1, sw = c.x1 - c.x0, sh = c.y1 - c.y0;
-    if (b->prog == p && dlist_same_rgba(b->color, color) && dlist_same_rgba(b->edge, edge) &&
-        b->mode == mode && b->sx == sx && b->sy == sy && b->sw == sw && b->sh == sh)
-        return 1;
-    flush(r);
-    *b = (struct batch){p, color, edge, mode, sx, sy, sw, sh};
-    return 1;
-}
-
-/* ---- strokes and fills through the coverage buffer ---- */
-
-static void begin_coverage(struct renderer *r)
-{
-    glBindFramebuffer(GL_FRAMEBUFFER, r->cov_fbo);
-    glBlendEquation(GL_MAX);
-    glBlendFunc(GL_ONE, GL_ONE);
-}
-
-static void composite_setup(struct renderer *r, struct rgba color)
-{
-    glBindFramebuffer(GL_FRAMEBUFFER, r->fbo);
-    glBlendEquation(GL_FUNC_ADD);
-    glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-    use(r, &r->composite, color);
-    glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_2D, r->cov_tex);
-    glUniform1i(r->composite.u_tex, 0);
-}
-
-/* Paint color through the coverage buffer over the rectangle b. */
-static void composite(struct renderer *r, struct irect b, struct rgba color)
-{
-    composite_setup(r, color);
-    static const float z[4] = {0, 0, 0, 0};
-    push_rect(r, b.x0, b.y0, b.x1, b.y1, z, z);
-    draw(r, GL_TRIANGLES);
-}
-
-/* Queue one quad a segment (no draw yet). */
-static void queue_segments(struct renderer *r, const struct dlist_point *pts, size_t n,
-                           double half_width, double on, double off, int closed)
-{
-    double pad = half_width + 1.5;
-    double s = 0;
-    size_t segs = closed ? n : n - 1;
-    for (size_t i = 0; i < segs; i++) {
-        struct dlist_point a = pts[i], b = pts[(i + 1) % n];
-        float d1[4] = {(float)half_width, (float)s, (float)on, (float)off};
-        push_segment(r, a, b, pad, d1);
-        s += hypot(b.x - a.x, b.y - a.y);
-    }
-}
-
-/* Polylines it[0..n), drawn alike (dlist_same_stroke): their joins and crossings
- * take the most coverage of any, never coverage twice, so a line's own
- * overlaps and a map's touching coastlines show no darker knots; and one
- * set of passes serves them all (an animation redraws a globe's 200
- * coastlines every frame). Returns how many items it drew: the first, and
- * the ones after it that are drawn alike. */
-static size_t draw_polylines(struct renderer *r, const struct dlist_item *it, size_t avail)
-{
-    if (it->n < 2)
-        return 1;
-    double hw = it->u.line.width / 2;
-    if (it->n == 2) {
-        /* One segment (grid lines, ticks): no joins, straight into the image. */
-        struct irect full = {0, 0, r->width, r->height};
-        static const struct rgba none = {0, 0, 0, 0};
-        if (batch(r, &r->line, it->color, none, 2, clip_to(full, it)))
-            queue_segments(r, it->pts, it->n, hw, it->u.line.dash_on, it->u.line.dash_off,
-                           0);
-        return 1;
-    }
-    size_t n = 1;
-    while (n < avail && dlist_same_stroke(it, &it[n]))
-        n++;
-    flush(r);
-    struct irect b = {r->width, r->height, 0, 0};
-    for (size_t k = 0; k < n; k++) {
-        struct irect e = clip_to(bounds_of(it[k].pts, it[k].n, hw + 2, r->width, r->height),
-                                 &it[k]);
-        if (e.x1 <= e.x0 || e.y1 <= e.y0)
-            continue;
-        b = (struct irect){e.x0 < b.x0 ? e.x0 : b.x0, e.y0 < b.y0 ? e.y0 : b.y0,
-                           e.x1 > b.x1 ? e.x1 : b.x1, e.y1 > b.y1 ? e.y1 : b.y1};
-        queue_segments(r, it[k].pts, it[k].n, hw, it->u.line.dash_on, it->u.line.dash_off, 0);
-    }
-    if (!scissor(r, b)) {
-        r->verts.n = 0;
-        return n;
-    }
-    GLsizei count = (GLsizei)r->verts.n;
-    upload(r);
-    r->verts.n = 0;
-
-    /* 1: coverage, MAX-blended, every touched pixel marked in the stencil. */
-    begin_coverage(r);
-    use(r, &r->line, it->color);
-    glUniform1i(r->line.u_mode, 0);
-    glEnable(GL_STENCIL_TEST);
-    glStencilFunc(GL_ALWAYS, 1, 0xFF);
-    glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
-    glDrawArrays(GL_TRIANGLES, 0, count);
-    /* 2: colour through the coverage, once a marked pixel, unmarking it. */
-    composite_setup(r, it->color);
-    glStencilFunc(GL_EQUAL, 1, 0xFF);
-    glStencilOp(GL_KEEP, GL_KEEP, GL_ZERO);
-    glDrawArrays(GL_TRIANGLES, 0, count);
-    glDisable(GL_STENCIL_TEST);
-    /* 3: back to zero coverage under the same quads. */
-    glBindFramebuffer(GL_FRAMEBUFFER, r->cov_fbo);
-    glDisable(GL_BLEND);
-    use(r, &r->solid, (struct rgba){0, 0, 0, 0});
-    glDrawArrays(GL_TRIANGLES, 0, count);
-    glEnable(GL_BLEND);
-    glBindFramebuffer(GL_FRAMEBUFFER, r->fbo);
-    return n;
-}
-
-static void draw_fill(struct renderer *r, const struct dlist_item *it)
-{
-    if (it->n < 3)
-        return;
-    flush(r);
-    struct irect b = clip_to(bounds_of(it->pts, it->n, 2, r->width, r->height), it);
-    if (!scissor(r, b))
-        return;
-    begin_coverage(r);
-    /* Even-odd stencil: every pixel covered an odd number of times by the
-     * fan is inside. */
-    glEnable(GL_STENCIL_TEST);
-    glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-    glStencilFunc(GL_ALWAYS, 0, 0xFF);
-    glStencilOp(GL_KEEP, GL_KEEP, GL_INVERT);
-    use(r, &r->solid, (struct rgba){1, 1, 1, 1});
-    static const float z[4] = {0, 0, 0, 0};
-    for (size_t i = 0; i < it->n; i++)
-        push_vtx(r, it->pts[i].x, it->pts[i].y, z, z);
-    draw(r, GL_TRIANGLE_FAN);
-    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-    glStencilFunc(GL_NOTEQUAL, 0, 0xFF);
-    glStencilOp(GL_ZERO, GL_ZERO, GL_ZERO);
-    push_rect(r, b.x0, b.y0, b.x1, b.y1, z, z);
-    draw(r, GL_TRIANGLES);
-    glDisable(GL_STENCIL_TEST);
-    /* Antialias the outline: pixels just outside get their partial cover. */
-    use(r, &r->line, it->color);
-    glUniform1i(r->line.u_mode, 1);
-    queue_segments(r, it->pts, it->n, 0, 0, 0, 1);
-    draw(r, GL_TRIANGLES);
-    composite(r, b, it->color);
-    /* Restore the all-zero coverage and stencil over the box. */
-    glBindFramebuffer(GL_FRAMEBUFFER, r->cov_fbo);
-    glClearColor(0, 0, 0, 0);
-    glClearStencil(0);
-    glClear(GL_COLOR_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
-    glBindFramebuffer(GL_FRAMEBUFFER, r->fbo);
-}
-
-/* ---- markers, rectangles ---- */
-
-static void draw_markers(struct renderer *r, const struct dlist_item *it)
-{
-    double rad = it->u.marker.radius, ew = it->u.marker.edge_width;
-    double pad = rad * 1.3 + ew + 1.5;
-    struct irect b = {0, 0, r->width, r->height};
-    if (!batch(r, &r->marker, it->color, it->u.marker.edge, 0, clip_to(b, it)))
-        return;
-    for (size_t i = 0; i < it->n; i++) {
-        struct dlist_point c = it->pts[i];
-        float d0[4] = {(float)c.x, (float)c.y, (float)rad, (float)it->u.marker.shape};
-        float d1[4] = {(float)ew, 0, 0, 0};
-        push_rect(r, c.x - pad, c.y - pad, c.x + pad, c.y + pad, d0, d1);
-    }
-}
-
-static void draw_sphere(struct renderer *r, const struct dlist_item *it)
-{
-    double ppu = it->u.sphere.px_per_unit, d = it->u.sphere.distance, s = it->u.sphere.scale;
-    if (!(d > 1 && s > 0 && ppu > 0))
-        return;
-    double limb = ppu / (sqrt(d * d - 1) * s) + 1.5;
-    struct dlist_point c = it->pts[0];
-    struct irect b = {0, 0, r->width, r->height};
-    static const struct rgba none = {0, 0, 0, 0};
-    if (!batch(r, &r->sphere, it->color, none, 0, clip_to(b, it)))
-        return;
-    /* The disc's box, no larger than the image (a near camera's limb is
-     * far outside it). */
-    double x0 = fmax(c.x - limb, 0), y0 = fmax(c.y - limb, 0);
-    double x1 = fmin(c.x + limb, r->width), y1 = fmin(c.y + limb, r->height);
-    if (x1 <= x0 || y1 <= y0)
-        return;
-    float d0[4] = {(float)c.x, (float)c.y, (float)ppu, (float)d};
-    float d1[4] = {(float)s, 0, 0, 0};
-    push_rect(r, x0, y0, x1, y1, d0, d1);
-}
-
-static void draw_rect(struct renderer *r, const struct dlist_item *it)
-{
-    struct irect b = {0, 0, r->width, r->height};
-    static const struct rgba none = {0, 0, 0, 0};
-    if (!batch(r, &r->solid, it->color, none, 0, clip_to(b, it)))
-        return;
-    static const float z[4] = {0, 0, 0, 0};
-    push_rect(r, it->u.rect.x0, it->u.rect.y0, it->u.rect.x1, it->u.rect.y1, z, z);
-}
-
-/* ---- text ---- */
-
-static void atlas_reset(struct renderer *r)
-{
-    flush(r); /* queued glyphs point at texels about to be reused */
-    memset(r->slots, 0, ATLAS_SLOTS * sizeof *r->slots);
-    r->shelf_x = r->shelf_y = r->shelf_h = 0;
-    r->atlas_generation++;
-}
-
-static size_t slot_hash(const struct font *f, long size_key, unsigned face, unsigned index)
-{
-    uint64_t h = (uint64_t)(uintptr_t)f * 0x9E3779B97F4A7C15ull;
-    h ^= (uint64_t)size_key * 0xC2B2AE3D27D4EB4Full;
-    h ^= ((uint64_t)face << 32 | index) * 0x165667B19E3779F9ull;
-    h ^= h >> 29;
-    return (size_t)h & (ATLAS_SLOTS - 1);
-}
-
-/* The atlas entry of a glyph, rasterising and uploading it on first use. */
-static const struct glyph_slot *glyph(struct renderer *r, struct font *f, double size,
-                                      struct font_glyph tg)
-{
-    long key = font_size_key(size);
-    unsigned face = tg.face, index = tg.index;
-    for (int attempt = 0; attempt < 2; attempt++) {
-        size_t h = slot_hash(f, key, face, index), probes = 0;
-        while (r->slots[h].used && probes < ATLAS_SLOTS / 2) {
-            struct glyph_slot *s = &r->slots[h];
-            if (s->font == f && s->size_key == key && s->face == face && s->index == index)
-                return s;
-            h = (h + 1) & (ATLAS_SLOTS - 1);
-            probes++;
-        }
-        struct font_bitmap bm;
-        if (font_glyph_bitmap(f, size, face, index, &bm))
-            return NULL;
-        if (r->shelf_x + bm.width + 1 > ATLAS_SIZE) {
-            r->shelf_x = 0;
-            r->shelf_y += r->shelf_h + 1;
-            r->shelf_h = 0;
-        }
-        if (probes >= ATLAS_SLOTS / 2 || r->shelf_y + bm.rows + 1 > ATLAS_SIZE ||
-            bm.width + 1 > ATLAS_SIZE) {
-            atlas_reset(r); /* full: start over (earlier draws keep their texels) */
-            continue;
-        }
-        struct glyph_slot *s = &r->slots[h];
-        *s = (struct glyph_slot){f, key, face, index, 1, r->shelf_x, r->shelf_y, bm.width,
-                                 bm.rows, bm.left, bm.top};
-        if (bm.width > 0 && bm.rows > 0) {
-            glBindTexture(GL_TEXTURE_2D, r->atlas);
-            glPixelStorei(GL_UNPACK_ROW_LENGTH, bm.pitch);
-            glTexSubImage2D(GL_TEXTURE_2D, 0, s->ax, s->ay, bm.width, bm.rows, GL_RED,
-                            GL_UNSIGNED_BYTE, bm.buffer);
-            glPixelStorei(GL_UNPACK_ROW_LENGTH, 0);
-        }
-        r->shelf_x += bm.width + 1;
-        if (bm.rows > r->shelf_h)
-            r->shelf_h = bm.rows;
-        return s;
-    }
-    return NULL;
-}
-
-static void draw_text(struct renderer *r, const struct dlist_item *it)
-{
-    struct irect b = clip_to((struct irect){0, 0, r->width, r->height}, it);
-    if (b.x1 <= b.x0 || b.y1 <= b.y0)
-        return;
-    struct font_run run;
-    font_shape(it->u.text.font, it->u.text.size, it->u.text.utf8, &run);
-    /* Rasterise first: uploading may reset the atlas, which must not happen
-     * between queuing a glyph's quad and drawing it. */
-    const struct glyph_slot **gs = mem_malloc((run.n ? run.n : 1) * sizeof *gs);
-    for (int attempt = 0; attempt < 2; attempt++) {
-        unsigned gen = r->atlas_generation;
-        for (size_t i = 0; i < run.n; i++)
-            gs[i] = glyph(r, it->u.text.font, it->u.text.size, run.glyphs[i]);
-        if (gen == r->atlas_generation)
-            break;
-    }
-    static const struct rgba none = {0, 0, 0, 0};
-    batch(r, &r->text, it->color, none, 0, b);
-    static const float z[4] = {0, 0, 0, 0};
-    int ox = it->u.text.x, oy = it->u.text.y;
-    for (size_t i = 0; i < run.n; i++) {
-        const struct glyph_slot *g = gs[i];
-        if (!g || g->w == 0 || g->h == 0)
-            continue;
-        int u0 = run.glyphs[i].x + g->left, v0 = -g->top; /* bitmap corner, layout space */
-        float t00[4] = {(float)g->ax, (float)g->ay, 0, 0};
-        float t10[4] = {(float)(g->ax + g->w), (float)g->ay, 0, 0};
-        float t01[4] = {(float)g->ax, (float)(g->ay + g->h), 0, 0};
-        float t11[4] = {(float)(g->ax + g->w), (float)(g->ay + g->h), 0, 0};
-        if (!it->u.text.vertical) {
-            double x0 = ox + u0, y0 = oy + v0, x1 = x0 + g->w, y1 = y0 + g->h;
-            push_vtx(r, x0, y0, t00, z);
-            push_vtx(r, x1, y0, t10, z);
-            push_vtx(r, x1, y1, t11, z);
-            push_vtx(r, x0, y0, t00, z);
-            push_vtx(r, x1, y1, t11, z);
-            push_vtx(r, x0, y1, t01, z);
-        } else {
-            /* Rotated a quarter turn to read upwards: layout (u, v) goes to
-             * image (ox + v, oy - u). */
-            double xa = ox + v0, xb = xa + g->h; /* bitmap rows run along +x */
-            double ya = oy - u0, yb = ya - g->w; /* bitmap columns run along -y */
-            push_vtx(r, xa, ya, t00, z);
-            push_vtx(r, xb, ya, t01, z);
-            push_vtx(r, xb, yb, t11, z);
-            push_vtx(r, xa, ya, t00, z);
-            push_vtx(r, xb, yb, t11, z);
-            push_vtx(r, xa, yb, t10, z);
-        }
-    }
-    free(gs);
-    font_run_free(&run);
-}
-
 /* ---- a whole list ---- */
 
 /* The programs a list needs that are not linked yet: the sphere's, which
@@ -866,31 +356,10 @@ static int need_programs(struct renderer *r, const struct dlist *dl, struct ap_e
     return 0;
 }
 
-static void draw_list(struct renderer *r, const struct dlist *dl)
-{
-    glEnable(GL_BLEND);
-    glEnable(GL_SCISSOR_TEST);
-    glBindFramebuffer(GL_FRAMEBUFFER, r->fbo);
-    glBlendEquation(GL_FUNC_ADD);
-    glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-    for (size_t i = 0; i < dl->items.n; i++) {
-        const struct dlist_item *it = &dl->items.v[i];
-        switch (it->kind) {
-        case DLIST_POLYLINE: i += draw_polylines(r, it, dl->items.n - i) - 1; break;
-        case DLIST_FILL: draw_fill(r, it); break;
-        case DLIST_MARKERS: draw_markers(r, it); break;
-        case DLIST_RECT: draw_rect(r, it); break;
-        case DLIST_SPHERE: draw_sphere(r, it); break;
-        case DLIST_TEXT: draw_text(r, it); break;
-        }
-    }
-    flush(r);
-    glDisable(GL_SCISSOR_TEST);
-    glBindFramebuffer(GL_FRAMEBUFFER, r->fbo);
-}
-
 static void clear_to(struct renderer *r, const struct dlist *dl)
 {
+    r->holds_frame = 0;
+    r->limit = (struct irect){0, 0, r->width, r->height};
     glBindFramebuffer(GL_FRAMEBUFFER, r->fbo);
     glViewport(0, 0, dl->width, dl->height);
     glDisable(GL_SCISSOR_TEST);
@@ -916,7 +385,7 @@ int render_dlist(struct renderer *r, const struct dlist *dl, unsigned char *rgba
     clear_to(r, dl);
     if (need_programs(r, dl, err))
         return -1;
-    draw_list(r, dl);
+    render_draw_list(r, dl);
     return read_back(r, rgba, err);
 }
 
@@ -942,7 +411,7 @@ int render_base(struct renderer *r, const struct dlist *dl, struct ap_err *err)
     clear_to(r, dl);
     if (need_programs(r, dl, err))
         return -1;
-    draw_list(r, dl);
+    render_draw_list(r, dl);
     glBindFramebuffer(GL_READ_FRAMEBUFFER, r->fbo);
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, r->base_fbo);
     glBlitFramebuffer(0, 0, dl->width, dl->height, 0, 0, dl->width, dl->height,
@@ -952,21 +421,69 @@ int render_base(struct renderer *r, const struct dlist *dl, struct ap_err *err)
     return e == GL_NO_ERROR ? 0 : err_fail(err, "OpenGL error 0x%04x in the base layer", e);
 }
 
-int render_over_base(struct renderer *r, const struct dlist *dl, unsigned char *rgba,
-                     struct ap_err *err)
+/* Copy the base layer's box b (image coordinates) into the image. */
+static void restore_base(struct renderer *r, struct irect b)
 {
-    if (!r->base_fbo || r->base_w != dl->width || r->base_h != dl->height)
+    int y0 = r->height - b.y1, y1 = r->height - b.y0; /* GL's rows run up */
+    glBlitFramebuffer(b.x0, y0, b.x1, y1, b.x0, y0, b.x1, y1, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+}
+
+int render_frame(struct renderer *r, const struct dlist *prev, const struct dlist *dl,
+                 struct render_damage *changed, struct ap_err *err)
+{
+    if (!r->base_fbo || r->base_w != dl->width || r->base_h != dl->height ||
+        r->width != dl->width || r->height != dl->height)
         return err_fail(err, "internal: no %dx%d base layer to draw over", dl->width,
                        dl->height);
-    glDisable(GL_SCISSOR_TEST);
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, r->base_fbo);
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, r->fbo);
-    glBlitFramebuffer(0, 0, dl->width, dl->height, 0, 0, dl->width, dl->height,
-                      GL_COLOR_BUFFER_BIT, GL_NEAREST);
-    glBindFramebuffer(GL_FRAMEBUFFER, r->fbo);
-    glViewport(0, 0, dl->width, dl->height);
     if (need_programs(r, dl, err))
         return -1;
-    draw_list(r, dl);
-    return read_back(r, rgba, err);
+    struct render_damage d;
+    if (prev && r->holds_frame && prev->width == dl->width && prev->height == dl->height)
+        render_damage_diff(r, prev, dl, &d);
+    else
+        d = (struct render_damage){1, {{0, 0, dl->width, dl->height}}};
+    glDisable(GL_SCISSOR_TEST);
+    glViewport(0, 0, dl->width, dl->height);
+    for (int k = 0; k < d.n; k++) {
+        struct irect b = {d.box[k].x0, d.box[k].y0, d.box[k].x1, d.box[k].y1};
+        glBindFramebuffer(GL_READ_FRAMEBUFFER, r->base_fbo);
+        glBindFramebuffer(GL_DRAW_FRAMEBUFFER, r->fbo);
+        restore_base(r, b);
+        r->limit = b;
+        render_draw_list(r, dl);
+    }
+    r->limit = (struct irect){0, 0, r->width, r->height};
+    glBindFramebuffer(GL_FRAMEBUFFER, r->fbo);
+    GLenum e = glGetError();
+    if (e != GL_NO_ERROR) {
+        r->holds_frame = 0;
+        return err_fail(err, "OpenGL error 0x%04x while drawing", e);
+    }
+    r->holds_frame = 1;
+    *changed = d;
+    return 0;
+}
+
+int render_read(struct renderer *r, const struct render_damage *boxes, unsigned char *rgba,
+                struct ap_err *err)
+{
+    if (!boxes)
+        return read_back(r, rgba, err);
+    glBindFramebuffer(GL_FRAMEBUFFER, r->fbo);
+    glPixelStorei(GL_PACK_ROW_LENGTH, r->width);
+    for (int k = 0; k < boxes->n; k++) {
+        const struct render_box *b = &boxes->box[k];
+        if (b->x1 <= b->x0 || b->y1 <= b->y0)
+            continue;
+        /* rgba is bottom row first, as glReadPixels writes it. */
+        int gy = r->height - b->y1;
+        size_t at = ((size_t)gy * (size_t)r->width + (size_t)b->x0) * 4;
+        glReadPixels(b->x0, gy, b->x1 - b->x0, b->y1 - b->y0, GL_RGBA, GL_UNSIGNED_BYTE,
+                     rgba + at);
+    }
+    glPixelStorei(GL_PACK_ROW_LENGTH, 0);
+    GLenum e = glGetError();
+    if (e != GL_NO_ERROR)
+        return err_fail(err, "OpenGL error 0x%04x while reading back", e);
+    return 0;
 }
