@@ -36,7 +36,8 @@
 #   (j) task 1 stepped at dt = 1e-5 against dt = 0.02 (a figure and 120
 #       frames each): issue 14 asks within 1.5x in time and memory
 #   (k) start-up: --version, --check, one figure with Mesa's shader cache
-#       cold and warm
+#       cold and warm, and the floor under them: a program that only opens
+#       OSMesa, makes a context and clears it (bench/osmesa_floor.c)
 #
 # (a), (b), (j) and (k) run in BENCH_PAIRS rounds (default 5), every tool
 # once a round, back to back, and report medians: CPU time (user + system)
@@ -358,7 +359,10 @@ read -r RSS_F _ < <(rss_run "$STEP_F" "$TMP/t1f")
 
 # ---------------------------------------------------------------- (k) start-up
 echo "bench: (k) start-up" >&2
+cc -O2 "$B/osmesa_floor.c" -ldl -o "$TMP/osmesa_floor" || die "cannot build bench/osmesa_floor.c"
+"$TMP/osmesa_floor" >/dev/null || die "bench/osmesa_floor.c found no OSMesa"
 paired start "$NPAIR" "version|$TMP/ver|$APOGEE --version" \
+    "osmesa|$TMP/osm|$TMP/osmesa_floor" \
     "check|$TMP/chk|$APOGEE --check -q $SONE" \
     "one_cold|$TMP/one_cold|MESA_SHADER_CACHE_DIR=$TMP/cold_cache $APOGEE -q -o $TMP/one_cold $SONE" \
     "one_warm|$TMP/one_warm|$APOGEE -q -o $TMP/one_warm $SONE"
@@ -486,6 +490,7 @@ echo "| apogee --version (max RSS $(mib "$RSS_VER") MiB: no libLLVM) | ${PMW[sta
 echo "| apogee --check, one figure | ${PMW[start.check]} | ${PMC[start.check]} |"
 echo "| one figure, shader cache cold | ${PMW[start.one_cold]} | ${PMC[start.one_cold]} |"
 echo "| one figure, shader cache warm | ${PMW[start.one_warm]} | ${PMC[start.one_warm]} |"
+echo "| the OSMesa floor (bench/osmesa_floor.c: open libOSMesa, a 1600x1000 context, one clear) | ${PMW[start.osmesa]} | ${PMC[start.osmesa]} |"
 echo
 echo "## Machine"
 echo
@@ -518,6 +523,7 @@ echo "| 300 frames, task 8 | ${PMW[anim.apogee]} s | ${PMW[anim.gnuplot]} s ($(p
 echo "| 20 figures, shader cache warm | ${PMW[static.apogee]} s | ${PMW[static.gnuplot]} s ($(pratio static apogee gnuplot W "$NPAIR")x) | ${PMW[static.mpl]} s ($(pratio static apogee mpl W "$NPAIR")x) |"
 echo "| 20 figures, shader cache cold | ${PMW[static.apogee_cold]} s | ($(pratio static apogee_cold gnuplot W "$NPAIR")x) | ($(pratio static apogee_cold mpl W "$NPAIR")x) |"
 echo "| one figure, a fresh process, warm / cold | ${PMW[start.one_warm]} / ${PMW[start.one_cold]} s | | |"
+echo "| (OSMesa alone: open it, a context, one clear) | ${PMW[start.osmesa]} s | | |"
 echo "| 300 frames of the globe, task 11 | ${T[apogee_globe]} s | | |"
 echo
 echo "Wall times, medians of $NPAIR paired rounds (the globe: best of 3); in brackets, the other tool's time over apogee's. Peak memory: $(mib "$RSS300") MiB for 300 frames, $(mib "$RSS3000") MiB for 3000. $DATE, on $CPU, $NPROC cores, $MEM; $MESA."

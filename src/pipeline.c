@@ -397,16 +397,25 @@ int pipeline_run(const struct scene *scenes, size_t n, struct run_opts *o,
             render_destroy(rc.rd);
         return -1;
     }
-    /* While the context starts on its thread: the first PNG's buffers. */
-    for (size_t si = 0, done = 0; si < n && !done; si++)
-        for (size_t i = 0; i < scenes[si].nitems && !done; i++) {
+    /* While the context starts on its thread: buffers of the first PNG's
+     * size, no more than the run has images of it (a figure alone needs
+     * one: 6.4 MB at 1600x1000, where three were faulted in). */
+    size_t first = 0, images = 0;
+    for (size_t si = 0; si < n; si++)
+        for (size_t i = 0; i < scenes[si].nitems; i++) {
             const struct item *it = &scenes[si].items[i];
-            if (pipeline_selected(o, it->name) &&
-                (it->kind == ITEM_ANIMATION || (pipeline_formats(it, o) & (1u << FORMAT_PNG)))) {
-                writer_reserve(rc.wr, (size_t)it->opts.width * (size_t)it->opts.height * 4);
-                done = 1;
-            }
+            if (!pipeline_selected(o, it->name) ||
+                !(it->kind == ITEM_ANIMATION || (pipeline_formats(it, o) & (1u << FORMAT_PNG))))
+                continue;
+            size_t bytes = (size_t)it->opts.width * (size_t)it->opts.height * 4;
+            if (!first)
+                first = bytes;
+            if (bytes == first)
+                images += it->kind == ITEM_ANIMATION || it->sweep.mode == SWEEP_SEPARATE
+                              ? SIZE_MAX / 4 : 1;
         }
+    if (first)
+        writer_reserve(rc.wr, first, images);
     if (gl ? render_start_finish(gl, &rc.rd, &err) : render_create(&rc.rd, &err)) {
         err_diag_add(diag, "apogee: %s", err.msg);
         writer_finish(rc.wr);

@@ -86,11 +86,13 @@ unsigned char *writer_buffer(struct writer *w, size_t bytes)
     return writer_buffer_tagged(w, bytes, &tag);
 }
 
-void writer_reserve(struct writer *w, size_t bytes)
+void writer_reserve(struct writer *w, size_t bytes, size_t images)
 {
     size_t n = writer_max_buffers(w->nthreads, bytes);
     if (n > w->pool_cap)
         n = w->pool_cap;
+    if (n > images)
+        n = images;
     pthread_mutex_lock(&w->lock);
     if (w->pool_n || w->live) {
         pthread_mutex_unlock(&w->lock);

@@ -59,11 +59,12 @@ unsigned char *writer_buffer(struct writer *w, size_t bytes);
  * read back whole. 0 for a new buffer, or one whose job had no tag. */
 unsigned char *writer_buffer_tagged(struct writer *w, size_t bytes, uint64_t *tag);
 
-/* Fill the pool with as many buffers of `bytes` as can be in flight,
+/* Fill the pool with as many buffers of `bytes` as can be in flight (no
+ * more than `images`, the images of that size the run will make),
  * their pages touched: a new page costs a fault (on a virtual machine,
  * about 2 ms a MB), so this is done while the GL context starts rather
  * than when the first figures wait. Does nothing once buffers are used. */
-void writer_reserve(struct writer *w, size_t bytes);
+void writer_reserve(struct writer *w, size_t bytes, size_t images);
 
 /* Give back a buffer that will not be submitted (a render that failed). */
 void writer_release(struct writer *w, unsigned char *buf);
