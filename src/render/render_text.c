@@ -115,6 +115,21 @@ static void glyph_box(const struct dlist_item *it, const struct glyph_slot *g, i
     }
 }
 
+/* From glyph *i of the run on, the first that has ink: its slot and its
+ * quad's box b (glyph_box's x0, y0, x1, y1); 0 past the last. */
+static const struct glyph_slot *next_ink(const struct dlist_item *it, const struct font_run *run,
+                                         const struct glyph_slot **gs, size_t *i, double b[4])
+{
+    for (; *i < run->n; ++*i) {
+        const struct glyph_slot *g = gs[*i];
+        if (g && g->w > 0 && g->h > 0) {
+            glyph_box(it, g, run->glyphs[*i].x, &b[0], &b[1], &b[2], &b[3]);
+            return g;
+        }
+    }
+    return NULL;
+}
+
 void render_draw_text(struct renderer *r, const struct dlist_item *it)
 {
     struct irect b = render_clip_to((struct irect){0, 0, r->width, r->height}, it);
@@ -127,12 +142,10 @@ void render_draw_text(struct renderer *r, const struct dlist_item *it)
     if (!render_batch(r, &r->text, it->color, none, 0, b))
         run.n = 0; /* outside the limit */
     static const float z[4] = {0, 0, 0, 0};
-    for (size_t i = 0; i < run.n; i++) {
-        const struct glyph_slot *g = gs[i];
-        if (!g || g->w == 0 || g->h == 0)
-            continue;
-        double x0, y0, x1, y1;
-        glyph_box(it, g, run.glyphs[i].x, &x0, &y0, &x1, &y1);
+    const struct glyph_slot *g;
+    double q[4];
+    for (size_t i = 0; (g = next_ink(it, &run, gs, &i, q)); i++) {
+        double x0 = q[0], y0 = q[1], x1 = q[2], y1 = q[3];
         if (!render_visible(r, x0, y0, x1, y1))
             continue;
         float t00[4] = {(float)g->ax, (float)g->ay, 0, 0};
@@ -165,17 +178,12 @@ struct irect render_text_box(struct renderer *r, const struct dlist_item *it)
     struct font_run run;
     const struct glyph_slot **gs;
     text_glyphs(r, it, &run, &gs);
-    double bx0 = 1e300, by0 = 1e300, bx1 = -1e300, by1 = -1e300;
-    for (size_t i = 0; i < run.n; i++) {
-        const struct glyph_slot *g = gs[i];
-        if (!g || g->w == 0 || g->h == 0)
-            continue;
-        double x0, y0, x1, y1;
-        glyph_box(it, g, run.glyphs[i].x, &x0, &y0, &x1, &y1);
-        bx0 = fmin(bx0, x0);
-        by0 = fmin(by0, y0);
-        bx1 = fmax(bx1, x1);
-        by1 = fmax(by1, y1);
+    double bx0 = 1e300, by0 = 1e300, bx1 = -1e300, by1 = -1e300, q[4];
+    for (size_t i = 0; next_ink(it, &run, gs, &i, q); i++) {
+        bx0 = fmin(bx0, q[0]);
+        by0 = fmin(by0, q[1]);
+        bx1 = fmax(bx1, q[2]);
+        by1 = fmax(by1, q[3]);
     }
     free(gs);
     font_run_free(&run);
