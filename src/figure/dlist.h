@@ -1,9 +1,11 @@
 /* The display list: everything a figure draws, in image pixels.
  *
- * Three backends draw it: the OpenGL renderer (src/render/render.c and
- * shaders/) and the vector ones (src/vector/cairo.c, src/vector/svg.c);
+ * Three backends draw it: the OpenGL renderer (src/render/render_draw.c
+ * and shaders/) and the vector ones (src/vector/cairo.c, src/vector/svg.c);
  * a new kind of item needs all three, and tests/test_vector.c shows
- * whether they agree.
+ * whether they agree. The renderer also needs its pixels' box
+ * (render_primitive_box) and when two of it draw alike
+ * (src/render/render_damage.c), which tests/test_frame_damage.c checks.
  *
  * The figure stage decides where everything goes and records it here; a
  * renderer draws the list and knows nothing of axes or data. Coordinates
