@@ -410,9 +410,11 @@ int pipeline_run(const struct scene *scenes, size_t n, struct run_opts *o,
             size_t bytes = (size_t)it->opts.width * (size_t)it->opts.height * 4;
             if (!first)
                 first = bytes;
-            if (bytes == first)
+            /* Counted up to more than the pool holds: an animation or a
+             * sweep's figures fill it. */
+            if (bytes == first && images < 64)
                 images += it->kind == ITEM_ANIMATION || it->sweep.mode == SWEEP_SEPARATE
-                              ? SIZE_MAX / 4 : 1;
+                              ? 64 : 1;
         }
     if (first)
         writer_reserve(rc.wr, first, images);

@@ -177,7 +177,7 @@ static void sequence(struct renderer *r, struct font *font, int w, int h, unsign
         memset(ring[k], 0x5a, image_bytes(&wd));
         held[k] = -1;
     }
-    int cheap = 0, trail_only = 0;
+    int cheap = 0;
     for (int i = 0; i < FRAMES; i++) {
         frame_list(&wd, font, i, &lists[i]);
         CHECK(render_frame(r, i ? &lists[i - 1] : NULL, &lists[i], &hist[i], &err) == 0,
@@ -203,7 +203,6 @@ static void sequence(struct renderer *r, struct font *font, int w, int h, unsign
         for (int b = 0; b < hist[i].n; b++)
             px += (long)(hist[i].box[b].x1 - hist[i].box[b].x0) *
                   (hist[i].box[b].y1 - hist[i].box[b].y0);
-        (void)trail_only;
         if (i > 0 && px < 0.04 * w * h)
             cheap++;
     }

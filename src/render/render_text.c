@@ -148,26 +148,19 @@ void render_draw_text(struct renderer *r, const struct dlist_item *it)
         double x0 = q[0], y0 = q[1], x1 = q[2], y1 = q[3];
         if (!render_visible(r, x0, y0, x1, y1))
             continue;
-        float t00[4] = {(float)g->ax, (float)g->ay, 0, 0};
-        float t10[4] = {(float)(g->ax + g->w), (float)g->ay, 0, 0};
-        float t01[4] = {(float)g->ax, (float)(g->ay + g->h), 0, 0};
-        float t11[4] = {(float)(g->ax + g->w), (float)(g->ay + g->h), 0, 0};
-        if (!it->u.text.vertical) {
-            render_push_vtx(r, x0, y0, t00, z);
-            render_push_vtx(r, x1, y0, t10, z);
-            render_push_vtx(r, x1, y1, t11, z);
-            render_push_vtx(r, x0, y0, t00, z);
-            render_push_vtx(r, x1, y1, t11, z);
-            render_push_vtx(r, x0, y1, t01, z);
-        } else {
-            /* (x0, y1) is the bitmap's top-left corner. */
-            render_push_vtx(r, x0, y1, t00, z);
-            render_push_vtx(r, x1, y1, t01, z);
-            render_push_vtx(r, x1, y0, t11, z);
-            render_push_vtx(r, x0, y1, t00, z);
-            render_push_vtx(r, x1, y0, t11, z);
-            render_push_vtx(r, x0, y0, t10, z);
-        }
+        /* The bitmap's corners, top-left first and round: upright its
+         * rows run down the image; vertical, (x0, y1) is its top-left
+         * corner and its rows run along +x. */
+        int v = it->u.text.vertical;
+        double cx[4] = {x0, x1, x1, x0};
+        double cy[4] = {v ? y1 : y0, v ? y1 : y0, v ? y0 : y1, v ? y0 : y1};
+        float tx0 = (float)g->ax, tx1 = (float)(g->ax + g->w);
+        float ty0 = (float)g->ay, ty1 = (float)(g->ay + g->h);
+        float t[4][4] = {{tx0, ty0, 0, 0}, {v ? tx0 : tx1, v ? ty1 : ty0, 0, 0},
+                         {tx1, ty1, 0, 0}, {v ? tx1 : tx0, v ? ty0 : ty1, 0, 0}};
+        static const int tri[6] = {0, 1, 2, 0, 2, 3};
+        for (int k = 0; k < 6; k++)
+            render_push_vtx(r, cx[tri[k]], cy[tri[k]], t[tri[k]], z);
     }
     free(gs);
     font_run_free(&run);
